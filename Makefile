@@ -1,0 +1,154 @@
+# evoreg - every build from one Makefile. `make help` lists the targets.
+# Honours CC, CXX, CFLAGS, CXXFLAGS, LDFLAGS, PREFIX, DESTDIR; V=1 echoes
+# the commands.
+
+VERSION := $(shell awk '/define EVOREG_VERSION_(MAJOR|MINOR|PATCH)/{v=v sep $$3; sep="."} END{print v}' include/evoreg.h)
+
+CC       ?= cc
+CXX      ?= c++
+CFLAGS   ?= -O2 -g
+CXXFLAGS ?= -O2 -g
+PREFIX   ?= /usr/local
+AR       ?= ar
+
+# Our own code builds warning-free; these apply to it whatever the user sets.
+WARNINGS   := -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion
+# The library's rules (DESIGN.md, Memory): no exceptions, no RTTI, no static
+# initialisation guards, no errno from maths so sqrt is an instruction.
+LIB_FLAGS  := -std=c++17 -fno-exceptions -fno-rtti -fno-threadsafe-statics \
+              -fno-math-errno -fvisibility=hidden -fPIC
+C_STD      := -std=c99
+
+BUILD ?= build/host
+ifeq ($(V),1)
+Q :=
+else
+Q := @
+endif
+
+include lib/sources.mk
+LIB_OBJECTS := $(LIB_SOURCES:%.cpp=$(BUILD)/%.o)
+LIB_A  := $(BUILD)/libevoreg.a
+LIB_SO := $(BUILD)/libevoreg.so
+
+TOOL_SOURCES := tools/main.c tools/image_io.c tools/paper_case.c
+TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
+TOOL := $(BUILD)/evoreg
+
+TEST_NAMES   := test_objective test_api test_exhaustive
+TEST_SUPPORT := tests/support.c
+TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
+BENCH := $(BUILD)/tests/bench_objective
+
+PKG_CFLAGS := -I/usr/include/stb
+TOOL_LIBS  := -lstb -lm
+TEST_LIBS  := -lcmocka -lstb -lm
+
+# Debian packages each goal needs; `deps-*` installs them when run as root.
+PACKAGES_TOOL := libstb-dev
+PACKAGES_TEST := libcmocka-dev libstb-dev
+
+.PHONY: all lib tools test demo bench sanitize size install clean help \
+        deps-tool deps-test check-symbols
+
+all: lib tools ## Build the library (static and shared) and the tool
+
+help: ## List the targets
+	@awk -F':.*## ' '/^[a-z-]+:.*## /{printf "  %-10s %s\n", $$1, $$2}' $(MAKEFILE_LIST)
+
+lib: $(LIB_A) $(LIB_SO) ## Build libevoreg.a and libevoreg.so
+
+tools: $(TOOL) ## Build the evoreg host tool
+
+$(BUILD)/lib/%.o: lib/%.cpp $(wildcard lib/*.h) include/evoreg.h
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CXX     $<")
+	$(Q)$(CXX) $(CXXFLAGS) $(LIB_FLAGS) $(WARNINGS) -c $< -o $@
+
+$(LIB_A): $(LIB_OBJECTS)
+	@$(if $(Q),echo "  AR      $@")
+	$(Q)rm -f $@ && $(AR) rcs $@ $^
+
+$(LIB_SO): $(LIB_OBJECTS)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CXXFLAGS) $(LDFLAGS) -shared -Wl,-soname,libevoreg.so.0 $^ -o $@
+
+$(BUILD)/tools/%.o: tools/%.c $(wildcard tools/*.h) include/evoreg.h | deps-tool
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) $(PKG_CFLAGS) -c $< -o $@
+
+$(TOOL): $(TOOL_OBJECTS) $(LIB_A)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TOOL_LIBS) -o $@
+
+$(BUILD)/tests/%.o: tests/%.c $(wildcard tests/*.h) include/evoreg.h | deps-test
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/tests/support.o $(LIB_A)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
+
+# A library object that needs the heap, exceptions or RTTI fails the build.
+check-symbols: $(LIB_A)
+	@bad=$$(nm -C -u $(LIB_A) | awk '{print $$2}' | \
+	  grep -E '^(malloc|calloc|realloc|free|operator new|operator delete|__cxa_|__gxx_personality|_Unwind_|typeinfo)' | sort -u); \
+	if [ -n "$$bad" ]; then echo "libevoreg.a needs forbidden symbols: $$bad" >&2; exit 1; fi; \
+	echo "  CHECK   $(LIB_A): no heap, exception or RTTI symbols"
+
+test: check-symbols $(TEST_BINS) ## Build and run the CMocka tests
+	@set -e; for t in $(TEST_BINS); do echo "  RUN     $$t"; (cd tests && ../$$t); done
+
+demo: $(TOOL) ## Register the paper case on the bundled astronaut image
+	$(Q)$(TOOL) demo tests/data/astronaut.png
+
+bench: $(BENCH) ## Time the objective (median ns per evaluation and per pixel)
+	$(Q)$(BENCH) tests/data/astronaut.png
+
+sanitize: ## Run the tests under AddressSanitizer and UndefinedBehaviorSanitizer
+	$(Q)$(MAKE) --no-print-directory test BUILD=build/sanitize \
+	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
+	  CXXFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
+	  LDFLAGS="-fsanitize=address,undefined"
+
+size: $(LIB_A) ## Print the size of each library object
+	$(Q)size -t $(LIB_A)
+
+install: lib tools ## Install header, libraries and tool under $(DESTDIR)$(PREFIX)
+	install -d $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/bin
+	install -m 644 include/evoreg.h $(DESTDIR)$(PREFIX)/include/
+	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/libevoreg.so.$(VERSION)
+	ln -sf libevoreg.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libevoreg.so.0
+	ln -sf libevoreg.so.0 $(DESTDIR)$(PREFIX)/lib/libevoreg.so
+	install -m 755 $(TOOL) $(DESTDIR)$(PREFIX)/bin/
+
+clean: ## Remove every build
+	rm -rf build
+
+# Install missing Debian packages as root; otherwise stop with the command.
+define need_packages
+	@missing=""; for p in $(1); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "  APT    $$missing"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	  else \
+	    echo "missing Debian packages:$$missing; run: sudo apt-get install -y --no-install-recommends$$missing" >&2; \
+	    exit 1; \
+	  fi; \
+	fi
+endef
+
+deps-tool:
+	$(call need_packages,$(PACKAGES_TOOL))
+
+deps-test:
+	$(call need_packages,$(PACKAGES_TEST))
+
+# Objects are precious to the static pattern: keep intermediate test objects.
+.SECONDARY:

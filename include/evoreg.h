@@ -1,0 +1,280 @@
+/*
+ * evoreg.h - register a template image into a scene by optimisation.
+ *
+ * evoreg finds the pose (x, y, s) at which a template best matches a scene:
+ * an integer translation (x, y) of the template footprint's top-left corner
+ * and a continuous uniform scale s. It minimises
+ *
+ *     error(p) = sum_in (A(x+i, y+j) - Ts(i, j))^2 / n_in  +  c * n_out
+ *
+ * where Ts is the template resampled to the footprint size
+ * (fw, fh) = (max(1, round(W*s)), max(1, round(H*s))), n_in the footprint
+ * pixels inside the scene and n_out those outside. If n_in == 0 the error is
+ * c * n_out. A perfect match is 0.
+ *
+ * Usage:
+ *     evoreg_config cfg;
+ *     evoreg_config_init(&cfg, scene.width, scene.height, tmpl.width, tmpl.height);
+ *     size_t need;
+ *     evoreg_workspace_size(&cfg, scene.width, scene.height,
+ *                           tmpl.width, tmpl.height, &need);
+ *     void *ws = my_static_buffer;          // at least `need` bytes
+ *     evoreg_result res;
+ *     if (evoreg_register(&scene, &tmpl, &cfg, ws, need, &res) == EVOREG_OK)
+ *         use(res.pose);
+ *
+ * Memory: the library never allocates. Every call that needs memory takes a
+ * caller-owned workspace (any alignment; it aligns internally) that must stay
+ * valid for the duration of the call only. Nothing is kept between calls, so
+ * calls with distinct workspaces may run concurrently.
+ *
+ * Errors: every entry point returns an evoreg_status. On any status other
+ * than EVOREG_OK nothing is written through the output pointers.
+ *
+ * Valid C99 and C++.
+ */
+#ifndef EVOREG_H
+#define EVOREG_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Marks the exported functions: the shared library exports nothing else. */
+#if defined(__GNUC__)
+#define EVOREG_API __attribute__((visibility("default")))
+#else
+#define EVOREG_API
+#endif
+
+/* ---- Version ----------------------------------------------------------- */
+
+#define EVOREG_VERSION_MAJOR 0
+#define EVOREG_VERSION_MINOR 1
+#define EVOREG_VERSION_PATCH 0
+#define EVOREG_VERSION_NUMBER \
+    (EVOREG_VERSION_MAJOR * 10000 + EVOREG_VERSION_MINOR * 100 + EVOREG_VERSION_PATCH)
+
+/* The library's version as EVOREG_VERSION_NUMBER, to compare the header a
+ * program was built with against the library it runs with. */
+EVOREG_API int evoreg_version(void);
+
+/* ---- Status codes ------------------------------------------------------- */
+
+/* X(name, number, description). Numbers are stable and never reused. */
+#define EVOREG_STATUS_LIST(X)                                                          \
+    X(EVOREG_OK, 0, "ok")                                                              \
+    X(EVOREG_ERR_NULL, 1, "a required pointer is NULL")                                \
+    X(EVOREG_ERR_IMAGE_SIZE, 2, "image width or height is zero or negative")           \
+    X(EVOREG_ERR_STRIDE, 3, "image stride is smaller than its width")                  \
+    X(EVOREG_ERR_TOO_LARGE, 4, "image or footprint larger than EVOREG_MAX_DIMENSION")   \
+    X(EVOREG_ERR_BOUNDS, 5, "translation bounds are inverted or out of range")         \
+    X(EVOREG_ERR_SCALE, 6, "scale limits are not finite, not positive or inverted")    \
+    X(EVOREG_ERR_CONFIG, 7, "a config value is not finite or out of its range")       \
+    X(EVOREG_ERR_BUDGET, 8, "the evaluation budget is zero")                          \
+    X(EVOREG_ERR_NO_FIT, 9, "the template does not fit in the scene at the smallest scale") \
+    X(EVOREG_ERR_WORKSPACE, 10, "the workspace is too small")                          \
+    X(EVOREG_ERR_METHOD, 11, "unknown method")                                         \
+    X(EVOREG_ERR_POSE, 12, "pose outside the configured scale limits or not finite")
+
+typedef enum evoreg_status {
+#define EVOREG_STATUS_ENUM_(name, number, text) name = number,
+    EVOREG_STATUS_LIST(EVOREG_STATUS_ENUM_)
+#undef EVOREG_STATUS_ENUM_
+    EVOREG_STATUS_COUNT_
+} evoreg_status;
+
+/* A short English description of a status; "unknown status" for numbers
+ * that are not in the list. Never NULL. */
+EVOREG_API const char *evoreg_status_string(evoreg_status status);
+
+/* ---- Numbers ------------------------------------------------------------ */
+
+/* The type of scales, the penalty constant and errors in this build. */
+typedef float evoreg_real;
+
+/* Largest image or footprint side, in pixels. Sized so that a row's SSD fits
+ * a 32-bit accumulator (32767 * 255^2 < 2^31) and a coordinate fits Q16.16. */
+#define EVOREG_MAX_DIMENSION 32767
+
+/* ---- Images and poses --------------------------------------------------- */
+
+/* A read-only view of an 8-bit grayscale image owned by the caller.
+ * Pixel (x, y) is pixels[y * stride + x]. */
+typedef struct evoreg_image {
+    const uint8_t *pixels;  /* not NULL */
+    int32_t width;          /* 1..EVOREG_MAX_DIMENSION */
+    int32_t height;         /* 1..EVOREG_MAX_DIMENSION */
+    size_t stride;          /* bytes between rows, >= width */
+} evoreg_image;
+
+/* Where the template sits: (x, y) is the scene position of the top-left
+ * corner of its footprint, s its uniform scale (footprint = template * s). */
+typedef struct evoreg_pose {
+    int32_t x;
+    int32_t y;
+    evoreg_real s;
+} evoreg_pose;
+
+/* Footprint of a W x H template at scale s: max(1, round(W*s)) by
+ * max(1, round(H*s)), rounding halves up. Writes *fw and *fh.
+ * EVOREG_ERR_POSE if s is not finite or not positive; EVOREG_ERR_TOO_LARGE if
+ * a side would exceed EVOREG_MAX_DIMENSION. */
+EVOREG_API evoreg_status evoreg_footprint(int32_t tmpl_w, int32_t tmpl_h, evoreg_real s,
+                               int32_t *fw, int32_t *fh);
+
+/* The benchmark's distance between two poses of a W x H template:
+ * sqrt(dxc^2 + dyc^2 + ds^2) on footprint-centre coordinates
+ * (x + fw/2, y + fh/2) and scale. A registration succeeds when it is < 1. */
+EVOREG_API evoreg_status evoreg_distance(int32_t tmpl_w, int32_t tmpl_h, evoreg_pose a,
+                              evoreg_pose b, evoreg_real *distance);
+
+/* Resample a whole image to dst_w x dst_h with the objective's bilinear
+ * pixel-centre rule (see DESIGN.md and lib/resample.h): the rule that the
+ * objective applies to the template, offered so that test cases can be
+ * synthesised with it. dst must hold dst_stride * dst_h bytes. */
+EVOREG_API evoreg_status evoreg_resample(const evoreg_image *src, uint8_t *dst, int32_t dst_w,
+                              int32_t dst_h, size_t dst_stride);
+
+/* ---- Methods ------------------------------------------------------------ */
+
+/* X(name, number, short name). Numbers are stable and never reused. */
+#define EVOREG_METHOD_LIST(X) X(EVOREG_METHOD_EXHAUSTIVE, 0, "exhaustive")
+
+typedef enum evoreg_method {
+#define EVOREG_METHOD_ENUM_(name, number, text) name = number,
+    EVOREG_METHOD_LIST(EVOREG_METHOD_ENUM_)
+#undef EVOREG_METHOD_ENUM_
+    EVOREG_METHOD_COUNT_
+} evoreg_method;
+
+/* The method's short name ("exhaustive", ...); NULL if unknown. */
+EVOREG_API const char *evoreg_method_name(evoreg_method method);
+
+/* Why a registration stopped. X(name, number, description). */
+#define EVOREG_STOP_LIST(X)                                           \
+    X(EVOREG_STOP_BUDGET, 0, "evaluation budget used up")             \
+    X(EVOREG_STOP_COMPLETE, 1, "the method finished its search")      \
+    X(EVOREG_STOP_CONVERGED, 2, "the method met its tolerance")
+
+typedef enum evoreg_stop {
+#define EVOREG_STOP_ENUM_(name, number, text) name = number,
+    EVOREG_STOP_LIST(EVOREG_STOP_ENUM_)
+#undef EVOREG_STOP_ENUM_
+    EVOREG_STOP_COUNT_
+} evoreg_stop;
+
+/* A short description of a stop reason; "unknown stop reason" otherwise. */
+EVOREG_API const char *evoreg_stop_string(evoreg_stop stop);
+
+/* ---- Configuration ------------------------------------------------------ */
+
+typedef struct evoreg_config {
+    /* The optimiser. Default EVOREG_METHOD_EXHAUSTIVE. */
+    evoreg_method method;
+
+    /* Inclusive range of the footprint's top-left corner, in scene pixels,
+     * |value| <= EVOREG_MAX_DIMENSION. Default: every position at which the
+     * smallest footprint lies wholly inside the scene, [0, Ws - fw(s_min)]
+     * and [0, Hs - fh(s_min)]. */
+    int32_t x_min, x_max;
+    int32_t y_min, y_max;
+
+    /* Hard scale limits, 0 < s_min <= s_max, finite. Default: s_min makes the
+     * footprint's short side 8 px (or 1 if the template is shorter than 8
+     * px); s_max is the largest scale at which the footprint fits the scene. */
+    evoreg_real s_min, s_max;
+
+    /* c, the error added per footprint pixel outside the scene; finite and
+     * >= 0. Default 1000. */
+    evoreg_real penalty;
+
+    /* Most objective evaluations a registration may use, >= 1. Default 1000.
+     * Every method stops when it is spent (stop = EVOREG_STOP_BUDGET). */
+    uint32_t budget;
+
+    /* Seed of the run's random number generator: equal seeds and inputs give
+     * bit-identical results. Default 1. */
+    uint64_t seed;
+
+    /* Resampled templates kept in the workspace, one per footprint size, so
+     * that a repeated footprint costs one SSD pass. >= 1. Default 4. Each
+     * slot costs about fw(s_max) * fh(s_max) bytes. */
+    uint32_t cache_slots;
+
+    /* Exhaustive method: step between grid positions in x and y, >= 1
+     * (default 1), and between grid scales, s_min + k * scale_step <= s_max,
+     * finite and > 0 (default 0.01). A grid scale whose footprint equals the
+     * previous grid scale's is skipped: its errors would be identical. */
+    int32_t grid_stride;
+    evoreg_real scale_step;
+} evoreg_config;
+
+/* Fill *cfg with the defaults above for a scene_w x scene_h scene and a
+ * tmpl_w x tmpl_h template. EVOREG_ERR_NO_FIT if even the smallest default
+ * footprint is larger than the scene. */
+EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
+                                 int32_t tmpl_w, int32_t tmpl_h);
+
+/* ---- Workspace ---------------------------------------------------------- */
+
+/* Bytes of workspace a call needs, as an integer constant expression for a
+ * static buffer: fw_max x fh_max is the footprint at s_max (see
+ * evoreg_footprint()) and cache_slots the config's value. Equals what
+ * evoreg_workspace_size() reports for the same values. */
+#define EVOREG_WORKSPACE_ALIGN 16
+#define EVOREG_ROUND_UP_(n) (((size_t)(n) + 15u) & ~(size_t)15u)
+#define EVOREG_WORKSPACE_SIZE(fw_max, fh_max, cache_slots)            \
+    ((size_t)EVOREG_WORKSPACE_ALIGN - 1u +                            \
+     EVOREG_ROUND_UP_((size_t)(cache_slots) * 16u) +                  \
+     (size_t)(cache_slots) * EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max)))
+
+/* Bytes of workspace evoreg_register() and evoreg_evaluate() need for this
+ * config and these image sizes; the config is validated as they would. */
+EVOREG_API evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w,
+                                    int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
+                                    size_t *size);
+
+/* ---- The objective ------------------------------------------------------ */
+
+typedef struct evoreg_evaluation {
+    evoreg_real error;  /* the objective at the pose */
+    int32_t fw, fh;     /* the footprint size */
+    uint64_t n_in;      /* footprint pixels inside the scene */
+    uint64_t n_out;     /* footprint pixels outside the scene */
+} evoreg_evaluation;
+
+/* The objective at one pose. Any x, y with |x|, |y| <= EVOREG_MAX_DIMENSION
+ * is allowed (pixels off the scene are penalised); s must lie in
+ * [cfg->s_min, cfg->s_max], else EVOREG_ERR_POSE. The workspace is sized by
+ * evoreg_workspace_size(). */
+EVOREG_API evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmpl,
+                              const evoreg_config *cfg, evoreg_pose pose,
+                              void *workspace, size_t workspace_size,
+                              evoreg_evaluation *out);
+
+/* ---- Registration ------------------------------------------------------- */
+
+typedef struct evoreg_result {
+    evoreg_pose pose;             /* best pose evaluated */
+    evoreg_real error;            /* its error */
+    int32_t fw, fh;               /* its footprint; effective scales are
+                                     fw / W and fh / H */
+    uint32_t evaluations;         /* objective evaluations, <= cfg->budget */
+    uint64_t pixel_comparisons;   /* sum of fw * fh over all evaluations */
+    evoreg_stop stop;             /* why the method stopped */
+} evoreg_result;
+
+/* Run cfg->method and write the best pose it evaluated to *result. */
+EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,
+                              const evoreg_config *cfg, void *workspace,
+                              size_t workspace_size, evoreg_result *result);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* EVOREG_H */

@@ -1,0 +1,200 @@
+// The extern "C" entry points: validate, then hand over to the C++ core.
+// Outputs are written only on EVOREG_OK.
+#include "../include/evoreg.h"
+#include "numeric.h"
+#include "optimiser.h"
+#include "registration.h"
+#include "resample.h"
+#include "validate.h"
+
+using namespace evoreg;
+
+namespace {
+
+// Checks both images and the config, in that order.
+evoreg_status check_inputs(const evoreg_image *scene, const evoreg_image *tmpl,
+                           const evoreg_config *cfg, Geometry *g) {
+    evoreg_status st = check_image(scene);
+    if (st == EVOREG_OK) st = check_image(tmpl);
+    if (st == EVOREG_OK)
+        st = check_config(cfg, scene->width, scene->height, tmpl->width, tmpl->height, g);
+    return st;
+}
+
+}  // namespace
+
+extern "C" {
+
+int evoreg_version(void) { return EVOREG_VERSION_NUMBER; }
+
+const char *evoreg_status_string(evoreg_status status) {
+    switch (status) {
+#define EVOREG_STATUS_CASE_(name, number, text) \
+    case name: return text;
+        EVOREG_STATUS_LIST(EVOREG_STATUS_CASE_)
+#undef EVOREG_STATUS_CASE_
+    default: return "unknown status";
+    }
+}
+
+const char *evoreg_method_name(evoreg_method method) {
+    switch (method) {
+#define EVOREG_METHOD_CASE_(name, number, text) \
+    case name: return text;
+        EVOREG_METHOD_LIST(EVOREG_METHOD_CASE_)
+#undef EVOREG_METHOD_CASE_
+    default: return nullptr;
+    }
+}
+
+const char *evoreg_stop_string(evoreg_stop stop) {
+    switch (stop) {
+#define EVOREG_STOP_CASE_(name, number, text) \
+    case name: return text;
+        EVOREG_STOP_LIST(EVOREG_STOP_CASE_)
+#undef EVOREG_STOP_CASE_
+    default: return "unknown stop reason";
+    }
+}
+
+evoreg_status evoreg_footprint(int32_t tmpl_w, int32_t tmpl_h, evoreg_real s, int32_t *fw,
+                               int32_t *fh) {
+    if (fw == nullptr || fh == nullptr) return EVOREG_ERR_NULL;
+    const evoreg_status st = check_dimensions(tmpl_w, tmpl_h);
+    if (st != EVOREG_OK) return st;
+    if (!real_is_finite(s) || !(s > 0)) return EVOREG_ERR_POSE;
+    const int32_t w = real_scaled_len(tmpl_w, s), h = real_scaled_len(tmpl_h, s);
+    if (w > EVOREG_MAX_DIMENSION || h > EVOREG_MAX_DIMENSION) return EVOREG_ERR_TOO_LARGE;
+    *fw = w;
+    *fh = h;
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_distance(int32_t tmpl_w, int32_t tmpl_h, evoreg_pose a, evoreg_pose b,
+                              evoreg_real *distance) {
+    if (distance == nullptr) return EVOREG_ERR_NULL;
+    int32_t aw, ah, bw, bh;
+    evoreg_status st = evoreg_footprint(tmpl_w, tmpl_h, a.s, &aw, &ah);
+    if (st == EVOREG_OK) st = evoreg_footprint(tmpl_w, tmpl_h, b.s, &bw, &bh);
+    if (st != EVOREG_OK) return st;
+    if (!(a.x >= -EVOREG_MAX_DIMENSION && a.x <= EVOREG_MAX_DIMENSION && a.y >= -EVOREG_MAX_DIMENSION &&
+          a.y <= EVOREG_MAX_DIMENSION && b.x >= -EVOREG_MAX_DIMENSION && b.x <= EVOREG_MAX_DIMENSION &&
+          b.y >= -EVOREG_MAX_DIMENSION && b.y <= EVOREG_MAX_DIMENSION))
+        return EVOREG_ERR_POSE;
+    // Twice the centre, 2x + fw, is an integer: the halves stay exact.
+    const real dx = real_from_int((2 * a.x + aw) - (2 * b.x + bw)) / real(2);
+    const real dy = real_from_int((2 * a.y + ah) - (2 * b.y + bh)) / real(2);
+    const real ds = a.s - b.s;
+    *distance = real_sqrt(dx * dx + dy * dy + ds * ds);
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_resample(const evoreg_image *src, uint8_t *dst, int32_t dst_w,
+                              int32_t dst_h, size_t dst_stride) {
+    evoreg_status st = check_image(src);
+    if (st != EVOREG_OK) return st;
+    if (dst == nullptr) return EVOREG_ERR_NULL;
+    const evoreg_image out = {dst, dst_w, dst_h, dst_stride};
+    st = check_image(&out);
+    if (st != EVOREG_OK) return st;
+    resample(ImageView{src->pixels, src->width, src->height, src->stride}, dst, dst_w, dst_h,
+             dst_stride);
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
+                                 int32_t tmpl_w, int32_t tmpl_h) {
+    if (cfg == nullptr) return EVOREG_ERR_NULL;
+    evoreg_status st = check_dimensions(scene_w, scene_h);
+    if (st == EVOREG_OK) st = check_dimensions(tmpl_w, tmpl_h);
+    if (st != EVOREG_OK) return st;
+
+    evoreg_config c;
+    c.method = EVOREG_METHOD_EXHAUSTIVE;
+    const int32_t short_side = tmpl_w < tmpl_h ? tmpl_w : tmpl_h;
+    c.s_min = short_side <= 8 ? real(1) : real(8) / real_from_int(short_side);
+    const real sx = real_from_int(scene_w) / real_from_int(tmpl_w);
+    const real sy = real_from_int(scene_h) / real_from_int(tmpl_h);
+    c.s_max = sx < sy ? sx : sy;
+    const int32_t fw_min = real_scaled_len(tmpl_w, c.s_min);
+    const int32_t fh_min = real_scaled_len(tmpl_h, c.s_min);
+    if (c.s_max < c.s_min || fw_min > scene_w || fh_min > scene_h) return EVOREG_ERR_NO_FIT;
+    c.x_min = 0;
+    c.x_max = scene_w - fw_min;
+    c.y_min = 0;
+    c.y_max = scene_h - fh_min;
+    c.penalty = real(1000);
+    c.budget = 1000;
+    c.seed = 1;
+    c.cache_slots = 4;
+    c.grid_stride = 1;
+    c.scale_step = real(0.01);
+    *cfg = c;
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
+                                    int32_t tmpl_w, int32_t tmpl_h, size_t *size) {
+    if (size == nullptr) return EVOREG_ERR_NULL;
+    evoreg_status st = check_dimensions(scene_w, scene_h);
+    if (st == EVOREG_OK) st = check_dimensions(tmpl_w, tmpl_h);
+    Geometry g;
+    if (st == EVOREG_OK) st = check_config(cfg, scene_w, scene_h, tmpl_w, tmpl_h, &g);
+    if (st != EVOREG_OK) return st;
+    *size = g.workspace_bytes;
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmpl,
+                              const evoreg_config *cfg, evoreg_pose pose, void *workspace,
+                              size_t workspace_size, evoreg_evaluation *out) {
+    if (out == nullptr) return EVOREG_ERR_NULL;
+    Geometry g;
+    evoreg_status st = check_inputs(scene, tmpl, cfg, &g);
+    if (st != EVOREG_OK) return st;
+    if (!real_is_finite(pose.s) || pose.s < cfg->s_min || pose.s > cfg->s_max ||
+        pose.x < -EVOREG_MAX_DIMENSION || pose.x > EVOREG_MAX_DIMENSION ||
+        pose.y < -EVOREG_MAX_DIMENSION || pose.y > EVOREG_MAX_DIMENSION)
+        return EVOREG_ERR_POSE;
+    Registration reg(*scene, *tmpl, *cfg);
+    st = reg.carve(g, workspace, workspace_size);
+    if (st != EVOREG_OK) return st;
+    const Evaluation e = reg.evaluate(pose.x, pose.y, pose.s);
+    out->error = e.error;
+    out->fw = e.fw;
+    out->fh = e.fh;
+    out->n_in = e.n_in;
+    out->n_out = e.n_out;
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,
+                              const evoreg_config *cfg, void *workspace, size_t workspace_size,
+                              evoreg_result *result) {
+    if (result == nullptr) return EVOREG_ERR_NULL;
+    Geometry g;
+    evoreg_status st = check_inputs(scene, tmpl, cfg, &g);
+    if (st != EVOREG_OK) return st;
+    Registration reg(*scene, *tmpl, *cfg);
+    st = reg.carve(g, workspace, workspace_size);
+    if (st != EVOREG_OK) return st;
+
+    Run run(reg.problem(), cfg->budget);
+    optimiser_for(cfg->method)(run, *cfg, reg.scratch());
+
+    const real *best = run.best_x();
+    evoreg_result r;
+    r.pose.x = real_round(best[0]);
+    r.pose.y = real_round(best[1]);
+    r.pose.s = best[2];
+    r.error = run.best_f();
+    r.fw = real_scaled_len(tmpl->width, r.pose.s);
+    r.fh = real_scaled_len(tmpl->height, r.pose.s);
+    r.evaluations = run.used();
+    r.pixel_comparisons = reg.objective().pixel_comparisons;
+    r.stop = run.stop;
+    *result = r;
+    return EVOREG_OK;
+}
+
+}  // extern "C"

@@ -1,0 +1,44 @@
+// The registration objective of DESIGN.md at one pose:
+//     error = SSD(scene, resampled template) / n_in + c * n_out
+// over the footprint's pixels inside (n_in) and outside (n_out) the scene.
+#ifndef EVOREG_OBJECTIVE_H
+#define EVOREG_OBJECTIVE_H
+
+#include <stdint.h>
+
+#include "footprint_cache.h"
+#include "image_view.h"
+#include "numeric.h"
+
+namespace evoreg {
+
+struct Evaluation {
+    real error;
+    int32_t fw, fh;
+    uint64_t n_in, n_out;
+};
+
+class Objective {
+public:
+    Objective(const ImageView &scene, const ImageView &tmpl, real penalty,
+              FootprintCache &cache)
+        : scene_(scene), tmpl_(tmpl), penalty_(penalty), cache_(cache) {}
+
+    // |x|, |y| <= EVOREG_MAX_DIMENSION; the footprint fits the cache.
+    Evaluation at(int32_t x, int32_t y, int32_t fw, int32_t fh);
+
+    const ImageView &tmpl() const { return tmpl_; }
+
+    // fw * fh summed over every evaluation: the cost that DESIGN.md reports.
+    uint64_t pixel_comparisons = 0;
+
+private:
+    ImageView scene_;
+    ImageView tmpl_;
+    real penalty_;
+    FootprintCache &cache_;
+};
+
+}  // namespace evoreg
+
+#endif

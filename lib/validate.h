@@ -1,0 +1,30 @@
+// Input checks shared by every entry point, and the sizes derived from a
+// valid config. Each returns the status that names the first problem found.
+#ifndef EVOREG_VALIDATE_H
+#define EVOREG_VALIDATE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../include/evoreg.h"
+
+namespace evoreg {
+
+// What a valid config implies for given image sizes.
+struct Geometry {
+    int32_t fw_min, fh_min;  // footprint at s_min
+    int32_t fw_max, fh_max;  // footprint at s_max
+    size_t workspace_bytes;  // what evoreg_workspace_size() reports
+};
+
+evoreg_status check_dimensions(int32_t width, int32_t height);
+evoreg_status check_image(const evoreg_image *image);
+
+// Checks cfg against the image sizes (which must already be valid) and
+// fills *geometry.
+evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
+                           int32_t tmpl_w, int32_t tmpl_h, Geometry *geometry);
+
+}  // namespace evoreg
+
+#endif

@@ -1,0 +1,65 @@
+// The one allocator: a bump pointer over the caller's workspace.
+//
+// Layout of a workspace, in the order the library carves it:
+//
+//   [ slack to the first 16-byte boundary                    ]  <= 15 bytes
+//   [ footprint cache: cache_slots slot records (16 B each)  ]  rounded to 16
+//   [ slot 0 pixels: fw_max * fh_max bytes                   ]  rounded to 16
+//   [ ...                                                    ]
+//   [ slot N-1 pixels                                        ]
+//
+// EVOREG_WORKSPACE_SIZE() in evoreg.h adds up the same terms; a test checks
+// that it and evoreg_workspace_size() agree with what is actually carved.
+// Nothing is freed: the workspace lives for one call.
+#ifndef EVOREG_WORKSPACE_H
+#define EVOREG_WORKSPACE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+namespace evoreg {
+
+constexpr size_t kAlign = 16;
+
+constexpr size_t round_up(size_t n) { return (n + (kAlign - 1)) & ~(kAlign - 1); }
+
+// n * m bytes rounded up, or SIZE_MAX if that overflows size_t.
+constexpr size_t checked_area(size_t n, size_t m) {
+    return (m != 0 && n > (SIZE_MAX - kAlign) / m) ? SIZE_MAX : round_up(n * m);
+}
+
+class Arena {
+public:
+    Arena(void *base, size_t size) : next_(0), size_(0), base_(nullptr) {
+        const uintptr_t p = reinterpret_cast<uintptr_t>(base);
+        const size_t slack = static_cast<size_t>((kAlign - p % kAlign) % kAlign);
+        if (base != nullptr && size >= slack) {
+            base_ = static_cast<unsigned char *>(base) + slack;
+            size_ = size - slack;
+        }
+    }
+
+    // n bytes aligned to kAlign, or nullptr when the workspace is spent.
+    void *take(size_t n) {
+        const size_t rounded = n > SIZE_MAX - kAlign ? SIZE_MAX : round_up(n);
+        if (base_ == nullptr || rounded > size_ - next_) return nullptr;
+        void *p = base_ + next_;
+        next_ += rounded;
+        return p;
+    }
+
+    template <typename T>
+    T *take_array(size_t count) {
+        if (count > SIZE_MAX / sizeof(T)) return nullptr;
+        return static_cast<T *>(take(count * sizeof(T)));
+    }
+
+private:
+    size_t next_;
+    size_t size_;
+    unsigned char *base_;
+};
+
+}  // namespace evoreg
+
+#endif

@@ -1,0 +1,46 @@
+/* Helpers shared by the tests: images from tests/data, synthetic images, the
+ * paper case, and a double-tolerance assertion (CMocka 1.1.5's
+ * assert_float_equal casts to float). */
+#ifndef EVOREG_TEST_SUPPORT_H
+#define EVOREG_TEST_SUPPORT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../include/evoreg.h"
+
+/* An image the tests own (pixels on the heap; free with image_free). */
+typedef struct test_image {
+    uint8_t *pixels;
+    evoreg_image view;
+} test_image;
+
+/* tests/data/NAME as 8-bit gray; fails the test if it cannot be read. */
+test_image image_load(const char *name);
+/* width x height with the given stride, filled from a seeded generator. */
+test_image image_random(int32_t width, int32_t height, size_t stride, uint64_t seed);
+void image_free(test_image *image);
+
+/* The paper case of DESIGN.md: the 85x69 region at (109, 117) of scene,
+ * upscaled by 2.0 to 170x138 with evoreg_resample(). Truth (109, 117, 0.5). */
+test_image paper_template(const evoreg_image *scene);
+#define PAPER_X 109
+#define PAPER_Y 117
+#define PAPER_S 0.5f
+
+/* A small deterministic generator (SplitMix64) for test data. */
+uint64_t test_rand(uint64_t *state);
+/* Uniform integer in [lo, hi]. */
+int32_t test_rand_range(uint64_t *state, int32_t lo, int32_t hi);
+
+/* Fails the test unless |a - b| <= tolerance. */
+#define assert_near(a, b, tolerance) \
+    assert_near_impl((double)(a), (double)(b), (double)(tolerance), #a, __FILE__, __LINE__)
+void assert_near_impl(double a, double b, double tolerance, const char *what, const char *file,
+                      int line);
+
+/* Fails the test unless status is EVOREG_OK, naming the status. */
+#define assert_ok(status) assert_ok_impl((status), #status, __FILE__, __LINE__)
+void assert_ok_impl(evoreg_status status, const char *what, const char *file, int line);
+
+#endif

@@ -1,0 +1,292 @@
+/* The API's contract: names and versions, defaults, workspace sizing, and a
+ * specific status for every bad input of DESIGN.md, with nothing written. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "../include/evoreg.h"
+#include "support.h"
+
+#define SENTINEL 0xA5
+
+static int untouched(const void *p, size_t n) {
+    const uint8_t *b = p;
+    for (size_t k = 0; k < n; ++k)
+        if (b[k] != SENTINEL) return 0;
+    return 1;
+}
+
+/* A small valid case that every negative test breaks in one place. */
+typedef struct fixture {
+    test_image scene, tmpl;
+    evoreg_config cfg;
+    size_t ws_size;
+    void *ws;
+} fixture;
+
+static int setup(void **state) {
+    fixture *f = calloc(1, sizeof *f);
+    f->scene = image_random(48, 40, 50, 1);
+    f->tmpl = image_random(16, 12, 16, 2);
+    assert_ok(evoreg_config_init(&f->cfg, 48, 40, 16, 12));
+    assert_ok(evoreg_workspace_size(&f->cfg, 48, 40, 16, 12, &f->ws_size));
+    f->ws = malloc(f->ws_size);
+    *state = f;
+    return 0;
+}
+
+static int teardown(void **state) {
+    fixture *f = *state;
+    image_free(&f->scene);
+    image_free(&f->tmpl);
+    free(f->ws);
+    free(f);
+    return 0;
+}
+
+/* Both calls that take images, with one broken input each. */
+static void expect_status(fixture *f, const evoreg_image *scene, const evoreg_image *tmpl,
+                          const evoreg_config *cfg, void *ws, size_t ws_size,
+                          evoreg_status expected) {
+    evoreg_result r;
+    memset(&r, SENTINEL, sizeof r);
+    assert_int_equal(evoreg_register(scene, tmpl, cfg, ws, ws_size, &r), expected);
+    assert_true(untouched(&r, sizeof r));
+    evoreg_evaluation e;
+    memset(&e, SENTINEL, sizeof e);
+    evoreg_pose p = {1, 1, f->cfg.s_min};
+    assert_int_equal(evoreg_evaluate(scene, tmpl, cfg, p, ws, ws_size, &e), expected);
+    assert_true(untouched(&e, sizeof e));
+}
+
+static void names_and_version(void **state) {
+    (void)state;
+    assert_int_equal(evoreg_version(), EVOREG_VERSION_NUMBER);
+    assert_string_equal(evoreg_status_string(EVOREG_OK), "ok");
+    assert_string_equal(evoreg_status_string(EVOREG_ERR_WORKSPACE), "the workspace is too small");
+    assert_string_equal(evoreg_status_string((evoreg_status)999), "unknown status");
+    assert_string_equal(evoreg_method_name(EVOREG_METHOD_EXHAUSTIVE), "exhaustive");
+    assert_null(evoreg_method_name((evoreg_method)999));
+    assert_string_equal(evoreg_stop_string((evoreg_stop)999), "unknown stop reason");
+    /* Every listed status has its own text. */
+    for (int a = 0; a < EVOREG_STATUS_COUNT_; ++a)
+        for (int b = a + 1; b < EVOREG_STATUS_COUNT_; ++b)
+            assert_string_not_equal(evoreg_status_string((evoreg_status)a),
+                                    evoreg_status_string((evoreg_status)b));
+}
+
+static void config_defaults(void **state) {
+    (void)state;
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
+    assert_int_equal(c.method, EVOREG_METHOD_EXHAUSTIVE);
+    assert_int_equal(c.budget, 1000);
+    assert_near(c.penalty, 1000.0, 0.0);
+    assert_near(c.s_min, 8.0 / 138.0, 1e-7);      /* short side 8 px */
+    assert_near(c.s_max, 256.0 / 170.0, 1e-6);    /* fits the scene */
+    assert_int_equal(c.x_min, 0);
+    assert_int_equal(c.x_max, 256 - 10);          /* 170 * 8/138 = 9.86 -> 10 */
+    assert_int_equal(c.y_max, 256 - 8);
+    assert_int_equal(c.cache_slots, 4);
+    assert_int_equal(c.grid_stride, 1);
+    /* Tiny templates keep scale 1. */
+    assert_ok(evoreg_config_init(&c, 20, 20, 4, 6));
+    assert_near(c.s_min, 1.0, 0.0);
+    assert_near(c.s_max, 20.0 / 6.0, 1e-6);
+    /* A template that never fits. */
+    memset(&c, SENTINEL, sizeof c);
+    assert_int_equal(evoreg_config_init(&c, 20, 20, 100, 300), EVOREG_ERR_NO_FIT);
+    assert_int_equal(evoreg_config_init(&c, 0, 20, 4, 4), EVOREG_ERR_IMAGE_SIZE);
+    assert_int_equal(evoreg_config_init(&c, 20, 20, 4, EVOREG_MAX_DIMENSION + 1), EVOREG_ERR_TOO_LARGE);
+    assert_int_equal(evoreg_config_init(NULL, 20, 20, 4, 4), EVOREG_ERR_NULL);
+    assert_true(untouched(&c, sizeof c));
+}
+
+/* The macro is an integer constant expression, equal to the function. */
+static uint8_t static_workspace[EVOREG_WORKSPACE_SIZE(255, 207, 4)];
+
+static void workspace_macro_matches_function(void **state) {
+    (void)state;
+    static const int32_t cases[][5] = {
+        /* scene w, h, template w, h, cache slots */
+        {256, 256, 170, 138, 4}, {256, 256, 170, 138, 1}, {48, 40, 16, 12, 7},
+        {31, 7, 3, 5, 2},        {100, 100, 1, 1, 1},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        evoreg_config c;
+        assert_ok(evoreg_config_init(&c, cases[k][0], cases[k][1], cases[k][2], cases[k][3]));
+        c.cache_slots = (uint32_t)cases[k][4];
+        int32_t fw, fh;
+        assert_ok(evoreg_footprint(cases[k][2], cases[k][3], c.s_max, &fw, &fh));
+        size_t n;
+        assert_ok(evoreg_workspace_size(&c, cases[k][0], cases[k][1], cases[k][2], cases[k][3], &n));
+        assert_int_equal(n, EVOREG_WORKSPACE_SIZE(fw, fh, c.cache_slots));
+    }
+    /* The paper case at the benchmark's s_max = 1.5 fits the static buffer. */
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
+    c.s_min = 0.2f;
+    c.s_max = 1.5f;
+    size_t n;
+    assert_ok(evoreg_workspace_size(&c, 256, 256, 170, 138, &n));
+    assert_int_equal(n, sizeof static_workspace);
+}
+
+/* The reported size counts the worst alignment: it is enough at every
+ * address, and one byte less fails at an address 1 past a 16-byte boundary
+ * (15 bytes of slack); 16 bytes less fails everywhere. */
+static void workspace_exact_and_one_short(void **state) {
+    fixture *f = *state;
+    uint8_t *big = malloc(f->ws_size + 32);
+    evoreg_result r;
+    for (size_t offset = 0; offset < 16; ++offset) {
+        assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, &f->cfg, big + offset,
+                                  f->ws_size, &r));
+        expect_status(f, &f->scene.view, &f->tmpl.view, &f->cfg, big + offset,
+                      f->ws_size - 16, EVOREG_ERR_WORKSPACE);
+    }
+    uint8_t *worst = big;
+    while ((uintptr_t)worst % 16 != 1) ++worst;
+    expect_status(f, &f->scene.view, &f->tmpl.view, &f->cfg, worst, f->ws_size - 1,
+                  EVOREG_ERR_WORKSPACE);
+    expect_status(f, &f->scene.view, &f->tmpl.view, &f->cfg, f->ws, 0, EVOREG_ERR_WORKSPACE);
+    expect_status(f, &f->scene.view, &f->tmpl.view, &f->cfg, NULL, f->ws_size, EVOREG_ERR_NULL);
+    free(big);
+}
+
+static void bad_images(void **state) {
+    fixture *f = *state;
+    const evoreg_image good = f->scene.view;
+    evoreg_image bad;
+    expect_status(f, NULL, &f->tmpl.view, &f->cfg, f->ws, f->ws_size, EVOREG_ERR_NULL);
+    expect_status(f, &good, NULL, &f->cfg, f->ws, f->ws_size, EVOREG_ERR_NULL);
+    bad = good, bad.pixels = NULL;
+    expect_status(f, &bad, &f->tmpl.view, &f->cfg, f->ws, f->ws_size, EVOREG_ERR_NULL);
+    bad = good, bad.width = 0;
+    expect_status(f, &bad, &f->tmpl.view, &f->cfg, f->ws, f->ws_size, EVOREG_ERR_IMAGE_SIZE);
+    bad = good, bad.height = -3;
+    expect_status(f, &bad, &f->tmpl.view, &f->cfg, f->ws, f->ws_size, EVOREG_ERR_IMAGE_SIZE);
+    bad = f->tmpl.view, bad.width = -1;
+    expect_status(f, &good, &bad, &f->cfg, f->ws, f->ws_size, EVOREG_ERR_IMAGE_SIZE);
+    bad = good, bad.stride = (size_t)good.width - 1;
+    expect_status(f, &bad, &f->tmpl.view, &f->cfg, f->ws, f->ws_size, EVOREG_ERR_STRIDE);
+    bad = good, bad.width = EVOREG_MAX_DIMENSION + 1, bad.stride = (size_t)bad.width;
+    expect_status(f, &bad, &f->tmpl.view, &f->cfg, f->ws, f->ws_size, EVOREG_ERR_TOO_LARGE);
+    /* stride * height overflows size_t */
+    bad = good, bad.stride = SIZE_MAX / 4;
+    expect_status(f, &bad, &f->tmpl.view, &f->cfg, f->ws, f->ws_size, EVOREG_ERR_TOO_LARGE);
+}
+
+static void bad_configs(void **state) {
+    fixture *f = *state;
+    const evoreg_image *s = &f->scene.view, *t = &f->tmpl.view;
+    evoreg_config c;
+    expect_status(f, s, t, NULL, f->ws, f->ws_size, EVOREG_ERR_NULL);
+#define EXPECT(field_change, status)                          \
+    do {                                                      \
+        c = f->cfg;                                           \
+        field_change;                                         \
+        expect_status(f, s, t, &c, f->ws, f->ws_size, status); \
+        size_t n = 12345;                                     \
+        assert_int_equal(evoreg_workspace_size(&c, 48, 40, 16, 12, &n), status); \
+        assert_int_equal(n, 12345);                           \
+    } while (0)
+    EXPECT(c.method = (evoreg_method)77, EVOREG_ERR_METHOD);
+    EXPECT(c.x_min = c.x_max + 1, EVOREG_ERR_BOUNDS);
+    EXPECT(c.y_max = c.y_min - 1, EVOREG_ERR_BOUNDS);
+    EXPECT(c.x_min = -EVOREG_MAX_DIMENSION - 1, EVOREG_ERR_BOUNDS);
+    EXPECT(c.y_max = INT32_MAX, EVOREG_ERR_BOUNDS);
+    EXPECT(c.s_min = 0.0f, EVOREG_ERR_SCALE);
+    EXPECT(c.s_min = -0.5f, EVOREG_ERR_SCALE);
+    EXPECT(c.s_min = c.s_max * 1.5f, EVOREG_ERR_SCALE);
+    EXPECT(c.s_max = NAN, EVOREG_ERR_SCALE);
+    EXPECT(c.s_min = NAN, EVOREG_ERR_SCALE);
+    EXPECT(c.s_max = INFINITY, EVOREG_ERR_SCALE);
+    EXPECT(c.penalty = NAN, EVOREG_ERR_CONFIG);
+    EXPECT(c.penalty = -1.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.penalty = INFINITY, EVOREG_ERR_CONFIG);
+    EXPECT(c.budget = 0, EVOREG_ERR_BUDGET);
+    EXPECT(c.cache_slots = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.cache_slots = 100000, EVOREG_ERR_CONFIG);
+    EXPECT(c.grid_stride = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.scale_step = 0.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.scale_step = NAN, EVOREG_ERR_CONFIG);
+    EXPECT(c.s_max = 5000.0f, EVOREG_ERR_TOO_LARGE);  /* footprint side > max */
+    EXPECT(c.s_min = 3.5f; c.s_max = 4.0f, EVOREG_ERR_NO_FIT); /* 56 px > 48 */
+#undef EXPECT
+}
+
+static void bad_poses(void **state) {
+    fixture *f = *state;
+    const evoreg_pose poses[] = {
+        {0, 0, 0.0f}, {0, 0, NAN}, {0, 0, INFINITY}, {0, 0, 100.0f},
+        {EVOREG_MAX_DIMENSION + 1, 0, 1.0f}, {0, INT32_MIN, 1.0f},
+    };
+    for (size_t k = 0; k < sizeof poses / sizeof poses[0]; ++k) {
+        evoreg_evaluation e;
+        memset(&e, SENTINEL, sizeof e);
+        evoreg_pose p = poses[k];
+        if (p.s == 1.0f) p.s = f->cfg.s_min;
+        assert_int_equal(evoreg_evaluate(&f->scene.view, &f->tmpl.view, &f->cfg, p, f->ws,
+                                         f->ws_size, &e),
+                         EVOREG_ERR_POSE);
+        assert_true(untouched(&e, sizeof e));
+    }
+    evoreg_pose p = {0, 0, f->cfg.s_min};
+    assert_int_equal(evoreg_evaluate(&f->scene.view, &f->tmpl.view, &f->cfg, p, f->ws, f->ws_size, NULL),
+                     EVOREG_ERR_NULL);
+    assert_int_equal(evoreg_register(&f->scene.view, &f->tmpl.view, &f->cfg, f->ws, f->ws_size, NULL),
+                     EVOREG_ERR_NULL);
+}
+
+static void bad_helpers(void **state) {
+    (void)state;
+    int32_t fw = 7, fh = 7;
+    assert_int_equal(evoreg_footprint(0, 5, 1.0f, &fw, &fh), EVOREG_ERR_IMAGE_SIZE);
+    assert_int_equal(evoreg_footprint(5, 5, NAN, &fw, &fh), EVOREG_ERR_POSE);
+    assert_int_equal(evoreg_footprint(5, 5, -1.0f, &fw, &fh), EVOREG_ERR_POSE);
+    assert_int_equal(evoreg_footprint(5, 5, 1e9f, &fw, &fh), EVOREG_ERR_TOO_LARGE);
+    assert_int_equal(evoreg_footprint(5, 5, 1.0f, NULL, &fh), EVOREG_ERR_NULL);
+    assert_int_equal(fw, 7);
+    assert_int_equal(fh, 7);
+    float d = 3.0f;
+    evoreg_pose a = {0, 0, 1.0f}, bad = {0, 0, NAN};
+    assert_int_equal(evoreg_distance(5, 5, a, bad, &d), EVOREG_ERR_POSE);
+    assert_int_equal(evoreg_distance(5, 5, a, a, NULL), EVOREG_ERR_NULL);
+    assert_near(d, 3.0, 0.0);
+    uint8_t src_px[4] = {1, 2, 3, 4}, dst[16];
+    memset(dst, SENTINEL, sizeof dst);
+    evoreg_image src = {src_px, 2, 2, 2};
+    assert_int_equal(evoreg_resample(&src, NULL, 4, 4, 4), EVOREG_ERR_NULL);
+    assert_int_equal(evoreg_resample(&src, dst, 0, 4, 4), EVOREG_ERR_IMAGE_SIZE);
+    assert_int_equal(evoreg_resample(&src, dst, 4, 4, 3), EVOREG_ERR_STRIDE);
+    src.stride = 1;
+    assert_int_equal(evoreg_resample(&src, dst, 4, 4, 4), EVOREG_ERR_STRIDE);
+    assert_true(untouched(dst, sizeof dst));
+    size_t n = 5;
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 48, 40, 16, 12));
+    assert_int_equal(evoreg_workspace_size(&c, 48, 0, 16, 12, &n), EVOREG_ERR_IMAGE_SIZE);
+    assert_int_equal(evoreg_workspace_size(&c, 48, 40, 16, 12, NULL), EVOREG_ERR_NULL);
+    assert_int_equal(n, 5);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(names_and_version),
+        cmocka_unit_test(config_defaults),
+        cmocka_unit_test(workspace_macro_matches_function),
+        cmocka_unit_test_setup_teardown(workspace_exact_and_one_short, setup, teardown),
+        cmocka_unit_test_setup_teardown(bad_images, setup, teardown),
+        cmocka_unit_test_setup_teardown(bad_configs, setup, teardown),
+        cmocka_unit_test_setup_teardown(bad_poses, setup, teardown),
+        cmocka_unit_test(bad_helpers),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
