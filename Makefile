@@ -15,8 +15,10 @@ AR       ?= ar
 WARNINGS   := -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion
 # The library's rules (DESIGN.md, Memory): no exceptions, no RTTI, no static
 # initialisation guards, no errno from maths so sqrt is an instruction.
+# -ftree-vectorize: GCC's -O2 leaves the SSD kernel scalar, 5.6x slower
+# (make bench); vectorising never reassociates float arithmetic.
 LIB_FLAGS  := -std=c++17 -fno-exceptions -fno-rtti -fno-threadsafe-statics \
-              -fno-math-errno -fvisibility=hidden -fPIC
+              -fno-math-errno -fvisibility=hidden -fPIC -ftree-vectorize
 C_STD      := -std=c99
 
 BUILD ?= build/host
@@ -48,7 +50,7 @@ TEST_LIBS  := -lcmocka -lstb -lm
 PACKAGES_TOOL := libstb-dev
 PACKAGES_TEST := libcmocka-dev libstb-dev
 
-.PHONY: all lib tools test demo bench sanitize size install clean help \
+.PHONY: all lib tools test demo bench bench-exhaustive sanitize size install clean help \
         deps-tool deps-test check-symbols
 
 all: lib tools ## Build the library (static and shared) and the tool
@@ -87,6 +89,15 @@ $(BUILD)/tests/%.o: tests/%.c $(wildcard tests/*.h) include/evoreg.h | deps-test
 	@$(if $(Q),echo "  CC      $<")
 	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
 
+$(BUILD)/tests/%.o: tests/%.cpp $(wildcard lib/*.h) include/evoreg.h | deps-test
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CXX     $<")
+	$(Q)$(CXX) -std=c++17 $(CXXFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+
+$(BENCH): $(BUILD)/tests/bench_objective.o $(LIB_A)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
+
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/tests/support.o $(LIB_A)
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
@@ -106,6 +117,9 @@ demo: $(TOOL) ## Register the paper case on the bundled astronaut image
 
 bench: $(BENCH) ## Time the objective (median ns per evaluation and per pixel)
 	$(Q)$(BENCH) tests/data/astronaut.png
+
+bench-exhaustive: $(BENCH) ## Cost of the exhaustive method over the paper case's full bounds (minutes)
+	$(Q)$(BENCH) tests/data/astronaut.png --exhaustive
 
 sanitize: ## Run the tests under AddressSanitizer and UndefinedBehaviorSanitizer
 	$(Q)$(MAKE) --no-print-directory test BUILD=build/sanitize \

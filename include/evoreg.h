@@ -84,7 +84,8 @@ typedef enum evoreg_status {
 #define EVOREG_STATUS_ENUM_(name, number, text) name = number,
     EVOREG_STATUS_LIST(EVOREG_STATUS_ENUM_)
 #undef EVOREG_STATUS_ENUM_
-    EVOREG_STATUS_COUNT_
+    EVOREG_STATUS_COUNT_,
+    EVOREG_STATUS_MAX_ = 0x7fffffff /* any int is a value of the type */
 } evoreg_status;
 
 /* A short English description of a status; "unknown status" for numbers
@@ -148,7 +149,8 @@ typedef enum evoreg_method {
 #define EVOREG_METHOD_ENUM_(name, number, text) name = number,
     EVOREG_METHOD_LIST(EVOREG_METHOD_ENUM_)
 #undef EVOREG_METHOD_ENUM_
-    EVOREG_METHOD_COUNT_
+    EVOREG_METHOD_COUNT_,
+    EVOREG_METHOD_MAX_ = 0x7fffffff /* any int is a value of the type */
 } evoreg_method;
 
 /* The method's short name ("exhaustive", ...); NULL if unknown. */
@@ -164,7 +166,8 @@ typedef enum evoreg_stop {
 #define EVOREG_STOP_ENUM_(name, number, text) name = number,
     EVOREG_STOP_LIST(EVOREG_STOP_ENUM_)
 #undef EVOREG_STOP_ENUM_
-    EVOREG_STOP_COUNT_
+    EVOREG_STOP_COUNT_,
+    EVOREG_STOP_MAX_ = 0x7fffffff /* any int is a value of the type */
 } evoreg_stop;
 
 /* A short description of a stop reason; "unknown stop reason" otherwise. */

@@ -1,0 +1,108 @@
+// The objective's speed at the paper case's truth pose (s = 0.5, 85x69
+// footprint), as medians of repeated timed batches: a benchmark, not a test.
+//   bench_objective SCENE             the objective, cached and cold
+//   bench_objective SCENE --exhaustive   the exhaustive method over the
+//                                     benchmark bounds (x, y in [0, 255],
+//                                     s in [0.2, 1.5]); minutes
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <stb_image.h>
+
+#include "../include/evoreg.h"
+#include "../lib/registration.h"
+#include "../lib/resample.h"
+
+namespace {
+
+double now() {
+    timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+int compare(const void *a, const void *b) {
+    const double x = *static_cast<const double *>(a), y = *static_cast<const double *>(b);
+    return (x > y) - (x < y);
+}
+
+// Median over `rounds` batches of `n` calls of f, in ns per call.
+template <typename F>
+double median_ns(int rounds, int n, F f) {
+    double t[64];
+    for (int r = 0; r < rounds; ++r) {
+        const double t0 = now();
+        for (int k = 0; k < n; ++k) f();
+        t[r] = (now() - t0) * 1e9 / n;
+    }
+    qsort(t, size_t(rounds), sizeof t[0], compare);
+    return t[rounds / 2];
+}
+
+volatile float sink;
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    if (argc < 2) {
+        fprintf(stderr, "usage: bench_objective SCENE [--exhaustive]\n");
+        return 2;
+    }
+    int w, h, c;
+    unsigned char *px = stbi_load(argv[1], &w, &h, &c, 1);
+    if (px == nullptr || w != 256 || h != 256) {
+        fprintf(stderr, "bench_objective: %s: not a readable 256x256 image\n", argv[1]);
+        return 2;
+    }
+    const evoreg_image scene = {px, w, h, size_t(w)};
+    const evoreg_image region = {px + 117 * w + 109, 85, 69, size_t(w)};
+    static uint8_t tpx[170 * 138];
+    evoreg_resample(&region, tpx, 170, 138, 170);
+    const evoreg_image tmpl = {tpx, 170, 138, 170};
+
+    evoreg_config cfg;
+    evoreg_config_init(&cfg, 256, 256, 170, 138);
+    cfg.x_min = 0, cfg.x_max = 255, cfg.y_min = 0, cfg.y_max = 255;
+    cfg.s_min = 0.2f, cfg.s_max = 1.5f;
+    size_t need;
+    evoreg_workspace_size(&cfg, 256, 256, 170, 138, &need);
+    void *ws = malloc(need);
+
+    if (argc > 2 && strcmp(argv[2], "--exhaustive") == 0) {
+        cfg.budget = UINT32_MAX;
+        evoreg_result r;
+        const double t0 = now();
+        evoreg_register(&scene, &tmpl, &cfg, ws, need, &r);
+        printf("exhaustive paper case: pose (%d, %d, %.3f) error %.3f, %u evaluations, "
+               "%llu pixel comparisons, %.1f s\n",
+               r.pose.x, r.pose.y, double(r.pose.s), double(r.error), r.evaluations,
+               (unsigned long long)r.pixel_comparisons, now() - t0);
+        return 0;
+    }
+
+    evoreg::Geometry g;
+    evoreg::check_config(&cfg, 256, 256, 170, 138, &g);
+    evoreg::Registration reg(scene, tmpl, cfg);
+    reg.carve(g, ws, need);
+    const double pixels = 85.0 * 69.0;
+    const double hit = median_ns(21, 20000, [&] { sink = reg.evaluate(109, 117, 0.5f).error; });
+    printf("evaluation, cached footprint: %8.1f ns  %6.3f ns/pixel\n", hit, hit / pixels);
+
+    static uint8_t out[85 * 69];
+    const evoreg::ImageView tview{tpx, 170, 138, 170};
+    const double rs = median_ns(21, 2000, [&] { evoreg::resample(tview, out, 85, 69, 85); sink = out[7]; });
+    printf("resample 170x138 -> 85x69:    %8.1f ns  %6.3f ns/pixel\n", rs, rs / pixels);
+
+    const evoreg_pose truth = {109, 117, 0.5f};
+    evoreg_evaluation e;
+    const double cold = median_ns(21, 2000, [&] {
+        evoreg_evaluate(&scene, &tmpl, &cfg, truth, ws, need, &e);
+        sink = e.error;
+    });
+    printf("evoreg_evaluate() (cold):     %8.1f ns  %6.3f ns/pixel\n", cold, cold / pixels);
+    free(ws);
+    stbi_image_free(px);
+    return 0;
+}
