@@ -33,7 +33,7 @@ LIB_OBJECTS := $(LIB_SOURCES:%.cpp=$(BUILD)/%.o)
 LIB_A  := $(BUILD)/libevoreg.a
 LIB_SO := $(BUILD)/libevoreg.so
 
-TOOL_SOURCES := tools/main.c tools/image_io.c tools/paper_case.c
+TOOL_SOURCES := tools/main.c tools/bench.c tools/image_io.c tools/paper_case.c
 TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
 TOOL := $(BUILD)/evoreg
 
@@ -73,7 +73,7 @@ $(LIB_A): $(LIB_OBJECTS)
 
 $(LIB_SO): $(LIB_OBJECTS)
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CXXFLAGS) $(LDFLAGS) -shared -Wl,-soname,libevoreg.so.0 $^ -o $@
+	$(Q)$(CC) $(CXXFLAGS) $(LDFLAGS) -shared -Wl,-soname,libevoreg.so.0 $^ -lm -o $@
 
 $(BUILD)/tools/%.o: tools/%.c $(wildcard tools/*.h) include/evoreg.h | deps-tool
 	@mkdir -p $(@D)

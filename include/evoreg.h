@@ -142,8 +142,20 @@ EVOREG_API evoreg_status evoreg_resample(const evoreg_image *src, uint8_t *dst, 
 
 /* ---- Methods ------------------------------------------------------------ */
 
-/* X(name, number, short name). Numbers are stable and never reused. */
-#define EVOREG_METHOD_LIST(X) X(EVOREG_METHOD_EXHAUSTIVE, 0, "exhaustive")
+/* X(name, number, short name). Numbers are stable and never reused.
+ * - simplex: Nelder-Mead refining the best well-separated minima of a coarse
+ *   pre-processing grid (reduced-resolution images);
+ * - annealing: the same simplex engine with Numerical Recipes' amebsa
+ *   thermal fluctuations, geometric cooling and restarts when stuck;
+ * - genetic: a real-coded genetic algorithm with GAOT's operators;
+ * - swarm: particle swarm optimisation with a ring neighbourhood;
+ * - exhaustive: every grid point, the reference the others are measured by. */
+#define EVOREG_METHOD_LIST(X)                 \
+    X(EVOREG_METHOD_EXHAUSTIVE, 0, "exhaustive") \
+    X(EVOREG_METHOD_SIMPLEX, 1, "simplex")       \
+    X(EVOREG_METHOD_ANNEALING, 2, "annealing")   \
+    X(EVOREG_METHOD_GENETIC, 3, "genetic")       \
+    X(EVOREG_METHOD_SWARM, 4, "swarm")
 
 typedef enum evoreg_method {
 #define EVOREG_METHOD_ENUM_(name, number, text) name = number,
@@ -160,7 +172,8 @@ EVOREG_API const char *evoreg_method_name(evoreg_method method);
 #define EVOREG_STOP_LIST(X)                                           \
     X(EVOREG_STOP_BUDGET, 0, "evaluation budget used up")             \
     X(EVOREG_STOP_COMPLETE, 1, "the method finished its search")      \
-    X(EVOREG_STOP_CONVERGED, 2, "the method met its tolerance")
+    X(EVOREG_STOP_CONVERGED, 2, "the method met its tolerance")      \
+    X(EVOREG_STOP_CALLBACK, 3, "the progress callback asked to stop")
 
 typedef enum evoreg_stop {
 #define EVOREG_STOP_ENUM_(name, number, text) name = number,
@@ -175,8 +188,122 @@ EVOREG_API const char *evoreg_stop_string(evoreg_stop stop);
 
 /* ---- Configuration ------------------------------------------------------ */
 
+/* Progress of a registration, passed to the optional callback. */
+typedef struct evoreg_progress {
+    uint32_t evaluations;    /* budgeted evaluations so far */
+    evoreg_real best_error;  /* the best error so far */
+    evoreg_pose best_pose;   /* where it was found */
+} evoreg_progress;
+
+/* Called after every budgeted evaluation; a nonzero return stops the run
+ * (stop = EVOREG_STOP_CALLBACK) with the best result so far. */
+typedef int (*evoreg_progress_fn)(void *user, const evoreg_progress *progress);
+
+/* Most starting points the simplex method refines. */
+#define EVOREG_MAX_STARTS 8
+
+/* Simplex (Nelder-Mead: reflection 1, expansion 2, contraction 0.5,
+ * shrink 0.5). Its starts come from a pre-processing stage: the objective
+ * on scene and template box-filtered by preprocess_factor, over a coarse grid
+ * (every preprocess_factor px in x and y, preprocess_scales scales evenly
+ * spaced over [s_min, s_max]); the best `starts` grid minima that are more
+ * than 2 grid steps apart on some axis are each refined in turn, best first,
+ * within the shared budget. Coarse evaluations are not budgeted: the result
+ * reports them and their pixel comparisons. */
+typedef struct evoreg_simplex_config {
+    uint32_t preprocess_factor;  /* 1..16; default: template short side / 16, in [1, 4] */
+    uint32_t preprocess_scales;  /* >= 1; default 14 */
+    uint32_t starts;             /* 1..EVOREG_MAX_STARTS; default 4 */
+    /* A refinement has converged when its vertices span less than 1 px in x
+     * and y and less than tolerance_s in s (default 0.002, finite, > 0). */
+    evoreg_real tolerance_s;
+} evoreg_simplex_config;
+
+/* How annealing restarts a stuck simplex. */
+typedef enum evoreg_restart {
+    EVOREG_RESTART_FRESH = 0,     /* a new random simplex anywhere in the bounds */
+    EVOREG_RESTART_KEEP_BEST = 1, /* a new random simplex with the best point as a vertex */
+    EVOREG_RESTART_MAX_ = 0x7fffffff
+} evoreg_restart;
+
+/* Annealing: the simplex engine with amebsa fluctuations. Stored vertex
+ * values become y - T ln u and trial values y + T ln u (u uniform in (0, 1]),
+ * so uphill moves are accepted with probability about exp(-dE / T). The
+ * temperature cools geometrically with the evaluations used, from
+ * t_start * V to t_start * t_end * V at the end of the budget, where V is
+ * the objective's scale without penalties: twice the variance of the
+ * template's pixels (the expected SSD between unrelated patches of like
+ * contrast), so that the 1000-per-pixel penalty cannot inflate it. A simplex
+ * whose best value and rounded vertices have not changed for
+ * stall_iterations iterations, or that has converged, restarts. */
+typedef struct evoreg_annealing_config {
+    evoreg_real t_start;         /* >= 0, finite; default see evoreg_config_init */
+    evoreg_real t_end;           /* in (0, 1]; default 0.001 */
+    uint32_t stall_iterations;   /* >= 1; default 10 */
+    evoreg_restart restart;      /* default EVOREG_RESTART_FRESH (measured better) */
+    /* Size of a new simplex as a fraction of the bounds on each axis, at
+     * least 1 px in x and y; in (0, 1]; default 0.1. */
+    evoreg_real initial_step;
+} evoreg_annealing_config;
+
+/* Genetic: real-coded, after GAOT. Each generation selects a new population
+ * by normalised geometric ranking (rank r has probability q'(1-q)^(r-1),
+ * q' = q / (1 - (1-q)^P)); applies `crossovers` arithmetic crossovers (two
+ * random members a, b and one r uniform in [0, 1) give r*a + (1-r)*b and
+ * (1-r)*a + r*b) and `mutations` multi-non-uniform mutations (every gene
+ * moves towards a random bound by (r * (1 - g/G))^shape of its distance to
+ * it); a child equal to its parent keeps the parent's value; and the
+ * previous best replaces the new worst. */
+typedef struct evoreg_genetic_config {
+    /* P, >= 2, or 0 to derive it from the budget: budget / 10 in [10, 80]. */
+    uint32_t population;
+    uint32_t crossovers;   /* per generation; default 10 */
+    uint32_t mutations;    /* per generation; default 20 */
+    evoreg_real q;         /* probability of the best, in (0, 1); default 0.6 */
+    uint32_t shape;        /* b, 1..16; default 3 */
+} evoreg_genetic_config;
+/* GAOT's g/G, the progress that narrows the mutation, is the share of the
+ * budget spent after the initial population (capped at 0.99, as GAOT caps
+ * it): generations would finish the schedule early, since children equal to
+ * their parents cost no evaluation. A generation that evaluates nothing
+ * (the population has collapsed) ends the run, stop = CONVERGED. */
+
+/* Swarm presets. */
+typedef enum evoreg_swarm_preset {
+    /* The paper's: inertia 0.99, attractions 0.01 each, no random factors
+     * (stable but hardly damped). */
+    EVOREG_SWARM_PAPER = 0,
+    /* Clerc and Kennedy's constriction: 0.7298, 1.49618 each, each
+     * attraction times a uniform random factor per axis. */
+    EVOREG_SWARM_CONSTRICTION = 1,
+    EVOREG_SWARM_PRESET_MAX_ = 0x7fffffff
+} evoreg_swarm_preset;
+
+/* Swarm: particles start uniformly in the bounds with velocities uniform in
+ * +-initial_velocity of each axis' range; each is drawn to its own best point
+ * p_i and to the best p_g of the `neighbours` particles either side of it by
+ * index (a ring), v <- inertia*v + c_personal*(p_i - x) + c_neighbour*(p_g - x),
+ * x <- x + v. Walls absorb: a particle that would leave the bounds stops on
+ * the wall with that axis' velocity set to 0; velocities are limited to each
+ * axis' range. A swarm whose every velocity is under half a pixel in x and y
+ * and under tolerance_s in s has converged. */
+typedef struct evoreg_swarm_config {
+    uint32_t size;              /* particles, >= 1; default 20 */
+    uint32_t neighbours;        /* either side, >= 1; default 3 */
+    evoreg_real inertia;        /* finite; default by preset */
+    evoreg_real c_personal;     /* finite; default by preset */
+    evoreg_real c_neighbour;    /* finite; default by preset */
+    int32_t random_factors;     /* 0 or 1; default by preset */
+    evoreg_real initial_velocity; /* in [0, 1]; default 0.1 */
+    evoreg_real tolerance_s;    /* > 0; default 0.002 */
+} evoreg_swarm_config;
+
+/* Set the swarm's coefficients to a preset; EVOREG_ERR_CONFIG if unknown. */
+EVOREG_API evoreg_status evoreg_swarm_set_preset(evoreg_swarm_config *swarm,
+                                                 evoreg_swarm_preset preset);
+
 typedef struct evoreg_config {
-    /* The optimiser. Default EVOREG_METHOD_EXHAUSTIVE. */
+    /* The optimiser. Default EVOREG_METHOD_SIMPLEX. */
     evoreg_method method;
 
     /* Inclusive range of the footprint's top-left corner, in scene pixels,
@@ -199,8 +326,8 @@ typedef struct evoreg_config {
      * Every method stops when it is spent (stop = EVOREG_STOP_BUDGET). */
     uint32_t budget;
 
-    /* Seed of the run's random number generator: equal seeds and inputs give
-     * bit-identical results. Default 1. */
+    /* Seed of the run's random number generator (PCG32): equal seeds and
+     * inputs give bit-identical results. Default 1. */
     uint64_t seed;
 
     /* Resampled templates kept in the workspace, one per footprint size, so
@@ -214,6 +341,17 @@ typedef struct evoreg_config {
      * previous grid scale's is skipped: its errors would be identical. */
     int32_t grid_stride;
     evoreg_real scale_step;
+
+    /* The other methods' parameters; evoreg_config_init fills the paper's
+     * presets. */
+    evoreg_simplex_config simplex;
+    evoreg_annealing_config annealing;
+    evoreg_genetic_config genetic;
+    evoreg_swarm_config swarm;
+
+    /* Optional progress callback (NULL: none) and its first argument. */
+    evoreg_progress_fn progress;
+    void *progress_user;
 } evoreg_config;
 
 /* Fill *cfg with the defaults above for a scene_w x scene_h scene and a
@@ -224,16 +362,30 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
 
 /* ---- Workspace ---------------------------------------------------------- */
 
-/* Bytes of workspace a call needs, as an integer constant expression for a
- * static buffer: fw_max x fh_max is the footprint at s_max (see
- * evoreg_footprint()) and cache_slots the config's value. Equals what
- * evoreg_workspace_size() reports for the same values. */
+/* Bytes of workspace a call needs, as integer constant expressions for a
+ * static buffer:
+ *
+ *   EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw_max, fh_max, cache_slots),
+ *                         scratch)
+ *
+ * where fw_max x fh_max is the footprint at s_max (evoreg_footprint()) and
+ * scratch is what the method needs besides the footprint cache:
+ *   exhaustive, annealing: 0
+ *   simplex: EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h,
+ *            preprocess_factor)   (the box-filtered images)
+ *   genetic: EVOREG_POPULATION_BYTES(P)   swarm: EVOREG_POPULATION_BYTES(size)
+ * evoreg_workspace_size() reports the same sum for the same values. */
 #define EVOREG_WORKSPACE_ALIGN 16
 #define EVOREG_ROUND_UP_(n) (((size_t)(n) + 15u) & ~(size_t)15u)
-#define EVOREG_WORKSPACE_SIZE(fw_max, fh_max, cache_slots)            \
-    ((size_t)EVOREG_WORKSPACE_ALIGN - 1u +                            \
-     EVOREG_ROUND_UP_((size_t)(cache_slots) * 16u) +                  \
+#define EVOREG_CACHE_BYTES(fw_max, fh_max, cache_slots)    \
+    (EVOREG_ROUND_UP_((size_t)(cache_slots) * 16u) +      \
      (size_t)(cache_slots) * EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max)))
+#define EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, factor)                 \
+    (EVOREG_ROUND_UP_((size_t)((scene_w) / (factor)) * (size_t)((scene_h) / (factor))) + \
+     EVOREG_ROUND_UP_((size_t)((tmpl_w) / (factor)) * (size_t)((tmpl_h) / (factor))))
+#define EVOREG_POPULATION_BYTES(n) EVOREG_ROUND_UP_((size_t)(n) * 48u)
+#define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes) \
+    ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + (size_t)(cache_bytes) + (size_t)(scratch_bytes))
 
 /* Bytes of workspace evoreg_register() and evoreg_evaluate() need for this
  * config and these image sizes; the config is validated as they would. */
@@ -266,8 +418,13 @@ typedef struct evoreg_result {
     evoreg_real error;            /* its error */
     int32_t fw, fh;               /* its footprint; effective scales are
                                      fw / W and fh / H */
-    uint32_t evaluations;         /* objective evaluations, <= cfg->budget */
-    uint64_t pixel_comparisons;   /* sum of fw * fh over all evaluations */
+    uint32_t evaluations;         /* budgeted evaluations, <= cfg->budget */
+    uint64_t pixel_comparisons;   /* sum of fw * fh over every evaluation,
+                                     pre-processing included */
+    uint32_t preprocess_evaluations;       /* simplex: coarse-grid evaluations */
+    uint64_t preprocess_pixel_comparisons; /* ... and their pixel comparisons */
+    uint32_t restarts;            /* simplex: starts refined after the first;
+                                     annealing: restarts */
     evoreg_stop stop;             /* why the method stopped */
 } evoreg_result;
 

@@ -110,7 +110,7 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (st != EVOREG_OK) return st;
 
     evoreg_config c;
-    c.method = EVOREG_METHOD_EXHAUSTIVE;
+    c.method = EVOREG_METHOD_SIMPLEX;
     const int32_t short_side = tmpl_w < tmpl_h ? tmpl_w : tmpl_h;
     c.s_min = short_side <= 8 ? real(1) : real(8) / real_from_int(short_side);
     const real sx = real_from_int(scene_w) / real_from_int(tmpl_w);
@@ -129,8 +129,52 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     c.cache_slots = 4;
     c.grid_stride = 1;
     c.scale_step = real(0.01);
+
+    const int32_t factor = short_side / 16;
+    c.simplex.preprocess_factor = uint32_t(factor < 1 ? 1 : (factor > 4 ? 4 : factor));
+    c.simplex.preprocess_scales = 14;
+    c.simplex.starts = 4;
+    c.simplex.tolerance_s = real(0.002);
+
+    c.annealing.t_start = real(0.05);
+    c.annealing.t_end = real(0.001);
+    c.annealing.stall_iterations = 10;
+    c.annealing.restart = EVOREG_RESTART_FRESH;
+    c.annealing.initial_step = real(0.1);
+
+    c.genetic.population = 0;
+    c.genetic.crossovers = 10;
+    c.genetic.mutations = 20;
+    c.genetic.q = real(0.6);
+    c.genetic.shape = 3;
+
+    c.swarm.size = 20;
+    c.swarm.neighbours = 3;
+    c.swarm.initial_velocity = real(0.1);
+    c.swarm.tolerance_s = real(0.002);
+    evoreg_swarm_set_preset(&c.swarm, EVOREG_SWARM_PAPER);
+
+    c.progress = nullptr;
+    c.progress_user = nullptr;
     *cfg = c;
     return EVOREG_OK;
+}
+
+evoreg_status evoreg_swarm_set_preset(evoreg_swarm_config *swarm, evoreg_swarm_preset preset) {
+    if (swarm == nullptr) return EVOREG_ERR_NULL;
+    switch (preset) {
+    case EVOREG_SWARM_PAPER:
+        swarm->inertia = real(0.99);
+        swarm->c_personal = swarm->c_neighbour = real(0.01);
+        swarm->random_factors = 0;
+        return EVOREG_OK;
+    case EVOREG_SWARM_CONSTRICTION:
+        swarm->inertia = real(0.7298);
+        swarm->c_personal = swarm->c_neighbour = real(1.49618);
+        swarm->random_factors = 1;
+        return EVOREG_OK;
+    default: return EVOREG_ERR_CONFIG;
+    }
 }
 
 evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
@@ -179,21 +223,7 @@ evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmp
     st = reg.carve(g, workspace, workspace_size);
     if (st != EVOREG_OK) return st;
 
-    Run run(reg.problem(), cfg->budget);
-    optimiser_for(cfg->method)(run, *cfg, reg.scratch());
-
-    const real *best = run.best_x();
-    evoreg_result r;
-    r.pose.x = real_round(best[0]);
-    r.pose.y = real_round(best[1]);
-    r.pose.s = best[2];
-    r.error = run.best_f();
-    r.fw = real_scaled_len(tmpl->width, r.pose.s);
-    r.fh = real_scaled_len(tmpl->height, r.pose.s);
-    r.evaluations = run.used();
-    r.pixel_comparisons = reg.objective().pixel_comparisons;
-    r.stop = run.stop;
-    *result = r;
+    reg.run(result);
     return EVOREG_OK;
 }
 

@@ -5,53 +5,37 @@
 // axis whose first point the problem calls equivalent to the previous
 // slice's is skipped whole: for registration, a scale with the same
 // footprint as the previous one gives the same errors everywhere.
+#include "grid.h"
 #include "optimiser.h"
 
 namespace evoreg {
 
-namespace {
-
-real grid_value(const Problem &p, const MethodSettings &s, int d, uint32_t k) {
-    const real step = p.discrete[d] ? real_from_int(s.grid_stride) : s.scale_step;
-    return p.lower[d] + real_from_int(k) * step;
-}
-
-}  // namespace
-
 void exhaustive(Run &run, const MethodSettings &settings, Arena &) {
     const Problem &p = run.problem();
     const int outer = p.dim - 1;
-    uint32_t k[kMaxDim] = {};
-    real x[kMaxDim], slice_start[kMaxDim], previous_start[kMaxDim];
+    Grid grid(p.dim);
+    for (int d = 0; d < p.dim; ++d)
+        grid.set_by_step(d, p.lower[d],
+                         p.discrete[d] ? real_from_int(settings.grid_stride) : settings.scale_step,
+                         p.upper[d]);
+    real x[kMaxDim], start[kMaxDim], previous[kMaxDim];
     bool have_previous = false;
-    for (int d = 0; d < p.dim; ++d) x[d] = p.lower[d];
-
-    for (;;) {
-        // Odometer over k: x[d] = lower + k[d] * step, innermost axis 0.
-        bool starts_slice = true;
-        for (int d = 0; d < outer; ++d) starts_slice = starts_slice && k[d] == 0;
-        bool skip_slice = false;
-        if (starts_slice) {
-            run.snap(x, slice_start);
-            skip_slice = have_previous && p.equivalent != nullptr &&
-                         p.equivalent(p.ctx, previous_start, slice_start);
-            for (int d = 0; d < p.dim; ++d) previous_start[d] = slice_start[d];
+    for (int moved = outer; moved < p.dim;) {
+        grid.point(x);
+        if (moved >= outer) {  // the first point of a slice
+            run.snap(x, start);
+            const bool skip = have_previous && p.equivalent != nullptr &&
+                              p.equivalent(p.ctx, previous, start);
+            for (int d = 0; d < p.dim; ++d) previous[d] = start[d];
             have_previous = true;
+            if (skip) {
+                moved = grid.advance(outer);
+                continue;
+            }
         }
-        if (!skip_slice) {
-            real fx;
-            if (!run.evaluate(x, &fx)) return;  // stop = BUDGET
-        }
-        int d = skip_slice ? outer : 0;
-        // A skipped slice starts with every inner k at 0: step the outer axis.
-        for (; d < p.dim; ++d) {
-            ++k[d];
-            x[d] = grid_value(p, settings, d, k[d]);
-            if (x[d] <= p.upper[d]) break;
-            k[d] = 0;
-            x[d] = p.lower[d];
-        }
-        if (d == p.dim) break;
+        real fx;
+        if (!run.evaluate(x, &fx)) return;  // stop: BUDGET or CALLBACK
+        moved = grid.advance();
     }
     run.stop = EVOREG_STOP_COMPLETE;
 }

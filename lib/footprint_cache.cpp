@@ -23,11 +23,12 @@ bool FootprintCache::carve(Arena &arena, uint32_t slots, size_t max_area) {
     return true;
 }
 
-const uint8_t *FootprintCache::get(const ImageView &tmpl, int32_t fw, int32_t fh) {
+const uint8_t *FootprintCache::get(const ImageView &tmpl, uint32_t tmpl_id, int32_t fw,
+                                   int32_t fh) {
     ++clock_;
     uint32_t victim = 0;
     for (uint32_t k = 0; k < count_; ++k) {
-        if (slots_[k].fw == fw && slots_[k].fh == fh) {
+        if (slots_[k].fw == fw && slots_[k].fh == fh && slots_[k].tmpl_id == tmpl_id) {
             slots_[k].last_use = clock_;
             return pixels_ + k * slot_bytes_;
         }
@@ -36,7 +37,7 @@ const uint8_t *FootprintCache::get(const ImageView &tmpl, int32_t fw, int32_t fh
     }
     uint8_t *dst = pixels_ + victim * slot_bytes_;
     resample(tmpl, dst, fw, fh, static_cast<size_t>(fw));
-    slots_[victim] = CacheSlot{fw, fh, clock_, 0};
+    slots_[victim] = CacheSlot{fw, fh, clock_, tmpl_id};
     return dst;
 }
 

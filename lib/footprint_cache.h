@@ -1,4 +1,5 @@
-// Resampled templates, one per footprint size, kept in workspace slots.
+// Resampled templates, one per template and footprint size, kept in
+// workspace slots.
 //
 // The resampled template depends on the footprint size (fw, fh) alone, so
 // every evaluation with a size already in a slot costs only the SSD pass.
@@ -15,10 +16,10 @@
 
 namespace evoreg {
 
-struct CacheSlot {  // 16 bytes, as EVOREG_WORKSPACE_SIZE() counts them
+struct CacheSlot {  // 16 bytes, as EVOREG_CACHE_BYTES() counts them
     int32_t fw, fh;    // 0 x 0 while empty
     uint32_t last_use;
-    uint32_t unused;
+    uint32_t tmpl_id;  // which template: the full one or the coarse one
 };
 
 class FootprintCache {
@@ -30,8 +31,9 @@ public:
     // Takes the slots from the arena; false if it has too little room.
     bool carve(Arena &arena, uint32_t slots, size_t max_area);
 
-    // The template resampled to fw x fh (rows fw apart); fw * fh <= max_area.
-    const uint8_t *get(const ImageView &tmpl, int32_t fw, int32_t fh);
+    // Template tmpl (known by tmpl_id) resampled to fw x fh (rows fw apart);
+    // fw * fh <= max_area.
+    const uint8_t *get(const ImageView &tmpl, uint32_t tmpl_id, int32_t fw, int32_t fh);
 
 private:
     CacheSlot *slots_ = nullptr;

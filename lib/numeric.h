@@ -39,6 +39,16 @@ inline real real_ratio(uint64_t num, uint64_t den) {
 
 inline real real_mul_int(real a, uint64_t n) { return a * static_cast<real>(n); }
 
+// Natural logarithm of v > 0 and e^v: annealing's fluctuations and its
+// geometric cooling. libm's, in the float build.
+inline real real_log(real v) { return __builtin_logf(v); }
+inline real real_exp(real v) { return __builtin_expf(v); }
+
+inline real real_abs(real v) { return v < real(0) ? -v : v; }
+
+// Uniform in [0, 1) from the top 24 bits of a random word: exact in float.
+inline real real_unit(uint32_t bits) { return static_cast<real>(bits >> 8) * real(1.0 / 16777216.0); }
+
 // Square root of v >= 0. The build passes -fno-math-errno, so this is an
 // instruction, not a libm call.
 inline real real_sqrt(real v) { return __builtin_sqrtf(v); }

@@ -20,9 +20,15 @@ struct Evaluation {
 
 class Objective {
 public:
-    Objective(const ImageView &scene, const ImageView &tmpl, real penalty,
+    // tmpl_id tells this objective's template from others in a shared cache.
+    Objective(const ImageView &scene, const ImageView &tmpl, uint32_t tmpl_id, real penalty,
               FootprintCache &cache)
-        : scene_(scene), tmpl_(tmpl), penalty_(penalty), cache_(cache) {}
+        : scene_(scene), tmpl_(tmpl), tmpl_id_(tmpl_id), penalty_(penalty), cache_(cache) {}
+
+    void set_images(const ImageView &scene, const ImageView &tmpl) {
+        scene_ = scene;
+        tmpl_ = tmpl;
+    }
 
     // |x|, |y| <= EVOREG_MAX_DIMENSION; the footprint fits the cache.
     Evaluation at(int32_t x, int32_t y, int32_t fw, int32_t fh);
@@ -35,6 +41,7 @@ public:
 private:
     ImageView scene_;
     ImageView tmpl_;
+    uint32_t tmpl_id_;
     real penalty_;
     FootprintCache &cache_;
 };

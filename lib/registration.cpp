@@ -1,5 +1,7 @@
 #include "registration.h"
 
+#include "box_filter.h"
+
 namespace evoreg {
 
 namespace {
@@ -8,15 +10,32 @@ ImageView view_of(const evoreg_image &image) {
     return ImageView{image.pixels, image.width, image.height, image.stride};
 }
 
+// Twice the variance of the template's pixels: the expected SSD between two
+// unrelated patches of its contrast, annealing's unit of temperature.
+real twice_variance(const ImageView &t) {
+    uint64_t sum = 0, squares = 0;
+    for (int32_t j = 0; j < t.height; ++j)
+        for (int32_t i = 0; i < t.width; ++i) {
+            const uint32_t v = t.row(j)[i];
+            sum += v;
+            squares += v * v;
+        }
+    const uint64_t n = uint64_t(t.width) * uint64_t(t.height);
+    const real mean = real_ratio(sum, n);
+    const real v = real_ratio(squares, n) - mean * mean;
+    return v > real(0) ? real(2) * v : real(1);  // a flat template: any unit
+}
+
 }  // namespace
 
 Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
                            const evoreg_config &cfg)
-    : scene_(view_of(scene)),
+    : cfg_(cfg),
+      scene_(view_of(scene)),
       tmpl_(view_of(tmpl)),
-      cache_slots_(cfg.cache_slots),
       arena_(nullptr, 0),
-      objective_(scene_, tmpl_, cfg.penalty, cache_) {
+      objective_(scene_, tmpl_, 0, cfg.penalty, cache_),
+      coarse_objective_(scene_, tmpl_, 1, cfg.penalty, cache_) {
     problem_.dim = 3;
     problem_.lower[0] = real_from_int(cfg.x_min);
     problem_.upper[0] = real_from_int(cfg.x_max);
@@ -29,13 +48,36 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     problem_.f = problem_f;
     problem_.equivalent = problem_equivalent;
     problem_.ctx = this;
+    problem_.value_scale = real(1);
+    problem_.coarse = nullptr;
+    coarse_problem_ = problem_;
+    coarse_problem_.f = coarse_f;
+    coarse_problem_.equivalent = nullptr;
 }
 
 evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t workspace_size) {
     if (workspace == nullptr) return EVOREG_ERR_NULL;
     arena_ = Arena(workspace, workspace_size);
-    if (!cache_.carve(arena_, cache_slots_, size_t(g.fw_max) * size_t(g.fh_max)))
+    if (!cache_.carve(arena_, cfg_.cache_slots, size_t(g.fw_max) * size_t(g.fh_max)))
         return EVOREG_ERR_WORKSPACE;
+    if (cfg_.method == EVOREG_METHOD_SIMPLEX) {
+        const int32_t f = int32_t(cfg_.simplex.preprocess_factor);
+        const ImageView s{nullptr, scene_.width / f, scene_.height / f, size_t(scene_.width / f)};
+        const ImageView t{nullptr, tmpl_.width / f, tmpl_.height / f, size_t(tmpl_.width / f)};
+        uint8_t *sp = arena_.take_array<uint8_t>(size_t(s.width) * size_t(s.height));
+        uint8_t *tp = arena_.take_array<uint8_t>(size_t(t.width) * size_t(t.height));
+        if (sp == nullptr || tp == nullptr) return EVOREG_ERR_WORKSPACE;
+        box_filter(scene_, f, sp);
+        box_filter(tmpl_, f, tp);
+        coarse_objective_.set_images(ImageView{sp, s.width, s.height, s.stride},
+                                     ImageView{tp, t.width, t.height, t.stride});
+        coarse_factor_ = f;
+        coarse_tmpl_w_ = t.width;
+        coarse_tmpl_h_ = t.height;
+        problem_.coarse = &coarse_problem_;
+    }
+    if (arena_.remaining() < g.optimiser_bytes) return EVOREG_ERR_WORKSPACE;
+    if (cfg_.method == EVOREG_METHOD_ANNEALING) problem_.value_scale = twice_variance(tmpl_);
     return EVOREG_OK;
 }
 
@@ -48,11 +90,56 @@ real Registration::problem_f(void *ctx, const real *x) {
     return static_cast<Registration *>(ctx)->evaluate(real_round(x[0]), real_round(x[1]), x[2]).error;
 }
 
+real Registration::coarse_f(void *ctx, const real *x) {
+    Registration &r = *static_cast<Registration *>(ctx);
+    const real f = real_from_int(r.coarse_factor_);
+    return r.coarse_objective_
+        .at(real_round(x[0] / f), real_round(x[1] / f), real_scaled_len(r.coarse_tmpl_w_, x[2]),
+            real_scaled_len(r.coarse_tmpl_h_, x[2]))
+        .error;
+}
+
 bool Registration::problem_equivalent(void *ctx, const real *a, const real *b) {
     const ImageView &t = static_cast<Registration *>(ctx)->tmpl_;
     return a[0] == b[0] && a[1] == b[1] &&
            real_scaled_len(t.width, a[2]) == real_scaled_len(t.width, b[2]) &&
            real_scaled_len(t.height, a[2]) == real_scaled_len(t.height, b[2]);
+}
+
+evoreg_pose Registration::pose_of(const real *x) const {
+    evoreg_pose pose;
+    pose.x = real_round(x[0]);
+    pose.y = real_round(x[1]);
+    pose.s = x[2];
+    return pose;
+}
+
+bool Registration::progress(void *ctx, uint32_t used, real best_f, const real *best_x) {
+    const Registration &r = *static_cast<Registration *>(ctx);
+    evoreg_progress p;
+    p.evaluations = used;
+    p.best_error = best_f;
+    p.best_pose = r.pose_of(best_x);
+    return r.cfg_.progress(r.cfg_.progress_user, &p) != 0;
+}
+
+void Registration::run(evoreg_result *result) {
+    Run run(problem_, cfg_.budget, cfg_.seed);
+    if (cfg_.progress != nullptr) run.set_progress(progress, this);
+    optimiser_for(cfg_.method)(run, cfg_, arena_);
+
+    evoreg_result r;
+    r.pose = pose_of(run.best_x());
+    r.error = run.best_f();
+    r.fw = real_scaled_len(tmpl_.width, r.pose.s);
+    r.fh = real_scaled_len(tmpl_.height, r.pose.s);
+    r.evaluations = run.used();
+    r.preprocess_evaluations = run.coarse_used();
+    r.preprocess_pixel_comparisons = coarse_objective_.pixel_comparisons;
+    r.pixel_comparisons = objective_.pixel_comparisons + coarse_objective_.pixel_comparisons;
+    r.restarts = run.restarts;
+    r.stop = run.stop;
+    *result = r;
 }
 
 }  // namespace evoreg

@@ -1,6 +1,7 @@
 // The registration as an optimisation problem: the objective over the
-// caller's images, its footprint cache carved from the workspace, and the
-// Problem (x, y discrete; s continuous) that the optimisers minimise.
+// caller's images, the footprint cache carved from the workspace, the
+// Problem (x, y discrete; s continuous) that the optimisers minimise, and
+// for the simplex its coarse twin over box-filtered images.
 #ifndef EVOREG_REGISTRATION_H
 #define EVOREG_REGISTRATION_H
 
@@ -17,28 +18,39 @@ public:
     // Inputs have passed check_image() and check_config().
     Registration(const evoreg_image &scene, const evoreg_image &tmpl, const evoreg_config &cfg);
 
-    // Carves the workspace; EVOREG_ERR_WORKSPACE if it is too small.
+    // Carves the workspace (cache, coarse images, then what is left for the
+    // optimiser); EVOREG_ERR_WORKSPACE if it is too small.
     evoreg_status carve(const Geometry &geometry, void *workspace, size_t workspace_size);
 
     // The objective at a pose with s inside the config's scale limits.
     Evaluation evaluate(int32_t x, int32_t y, real s);
 
+    // Runs the configured method and fills *result.
+    void run(evoreg_result *result);
+
     Objective &objective() { return objective_; }
+    const Problem &problem() const { return problem_; }
     // What is left of the workspace after carve(), for the optimiser.
     Arena &scratch() { return arena_; }
-    const Problem &problem() const { return problem_; }
 
 private:
     static real problem_f(void *ctx, const real *x);
+    static real coarse_f(void *ctx, const real *x);
     static bool problem_equivalent(void *ctx, const real *a, const real *b);
+    static bool progress(void *ctx, uint32_t used, real best_f, const real *best_x);
+    evoreg_pose pose_of(const real *x) const;
 
+    const evoreg_config &cfg_;
     ImageView scene_;
     ImageView tmpl_;
-    uint32_t cache_slots_;
     Arena arena_;
     FootprintCache cache_;
     Objective objective_;
+    Objective coarse_objective_;
+    int32_t coarse_factor_ = 1;
+    int32_t coarse_tmpl_w_ = 1, coarse_tmpl_h_ = 1;
     Problem problem_;
+    Problem coarse_problem_;
 };
 
 }  // namespace evoreg

@@ -2,7 +2,8 @@
 
 namespace evoreg {
 
-Run::Run(const Problem &problem, uint32_t budget) : problem_(problem), budget_(budget) {}
+Run::Run(const Problem &problem, uint32_t budget, uint64_t seed)
+    : problem_(problem), budget_(budget), rng_(seed) {}
 
 void Run::snap(const real *x, real *out) const {
     for (int d = 0; d < problem_.dim; ++d) {
@@ -17,11 +18,20 @@ void Run::snap(const real *x, real *out) const {
     }
 }
 
-bool Run::evaluate(const real *x, real *fx) {
-    if (spent()) {
-        stop = EVOREG_STOP_BUDGET;
-        return false;
+bool Run::refuse() {
+    if (cancelled_) {
+        stop = EVOREG_STOP_CALLBACK;
+        return true;
     }
+    if (used_ >= budget_) {
+        stop = EVOREG_STOP_BUDGET;
+        return true;
+    }
+    return false;
+}
+
+bool Run::evaluate(const real *x, real *fx) {
+    if (refuse()) return false;
     real p[kMaxDim];
     snap(x, p);
     const real f = problem_.f(problem_.ctx, p);
@@ -32,12 +42,29 @@ bool Run::evaluate(const real *x, real *fx) {
     }
     ++used_;
     *fx = f;
+    if (progress_ != nullptr && progress_(progress_ctx_, used_, best_f_, best_x_)) {
+        cancelled_ = true;
+        stop = EVOREG_STOP_CALLBACK;
+    }
+    return true;
+}
+
+bool Run::evaluate_coarse(const real *x, real *fx) {
+    if (cancelled_ || problem_.coarse == nullptr) return false;
+    real p[kMaxDim];
+    snap(x, p);
+    *fx = problem_.coarse->f(problem_.coarse->ctx, p);
+    ++coarse_used_;
     return true;
 }
 
 Optimiser optimiser_for(evoreg_method method) {
     switch (method) {
     case EVOREG_METHOD_EXHAUSTIVE: return exhaustive;
+    case EVOREG_METHOD_SIMPLEX: return simplex;
+    case EVOREG_METHOD_ANNEALING: return annealing;
+    case EVOREG_METHOD_GENETIC: return genetic;
+    case EVOREG_METHOD_SWARM: return swarm;
     default: return nullptr;
     }
 }

@@ -1,11 +1,18 @@
 # The library's sources, listed once for every build that compiles them.
 LIB_SOURCES := \
+	lib/annealing.cpp \
 	lib/api.cpp \
+	lib/box_filter.cpp \
 	lib/exhaustive.cpp \
 	lib/footprint_cache.cpp \
+	lib/genetic.cpp \
+	lib/grid.cpp \
+	lib/nelder_mead.cpp \
 	lib/objective.cpp \
 	lib/registration.cpp \
 	lib/resample.cpp \
 	lib/run.cpp \
+	lib/simplex.cpp \
 	lib/ssd.cpp \
+	lib/swarm.cpp \
 	lib/validate.cpp

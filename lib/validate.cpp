@@ -13,6 +13,60 @@ constexpr uint32_t kMaxCacheSlots = 1024;
 
 bool coordinate_ok(int32_t v) { return v >= -EVOREG_MAX_DIMENSION && v <= EVOREG_MAX_DIMENSION; }
 
+bool finite_in(real v, real lo, real hi) { return real_is_finite(v) && v >= lo && v <= hi; }
+
+// Generous caps that keep every count's arithmetic far from overflow.
+constexpr uint32_t kMaxCount = 1u << 16;
+
+// The chosen method's parameters (the others are not read, so not checked).
+evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scene_h,
+                           int32_t tmpl_w, int32_t tmpl_h) {
+    const evoreg_simplex_config &sx = c.simplex;
+    const bool uses_simplex = c.method == EVOREG_METHOD_SIMPLEX || c.method == EVOREG_METHOD_ANNEALING;
+    if (uses_simplex && !(real_is_finite(sx.tolerance_s) && sx.tolerance_s > real(0)))
+        return EVOREG_ERR_CONFIG;
+    switch (c.method) {
+    case EVOREG_METHOD_SIMPLEX: {
+        const int32_t f = int32_t(sx.preprocess_factor);
+        if (sx.preprocess_factor < 1 || sx.preprocess_factor > 16 || sx.preprocess_scales < 1 ||
+            sx.preprocess_scales > kMaxCount || sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS)
+            return EVOREG_ERR_CONFIG;
+        // Every reduced image keeps at least one pixel.
+        if (tmpl_w < f || tmpl_h < f || scene_w < f || scene_h < f) return EVOREG_ERR_CONFIG;
+        return EVOREG_OK;
+    }
+    case EVOREG_METHOD_ANNEALING: {
+        const evoreg_annealing_config &a = c.annealing;
+        if (!finite_in(a.t_start, real(0), real(1e30)) || !(a.t_end > real(0)) || !(a.t_end <= real(1)) ||
+            a.stall_iterations < 1 ||
+            (a.restart != EVOREG_RESTART_FRESH && a.restart != EVOREG_RESTART_KEEP_BEST) ||
+            !(a.initial_step > real(0)) || !(a.initial_step <= real(1)))
+            return EVOREG_ERR_CONFIG;
+        return EVOREG_OK;
+    }
+    case EVOREG_METHOD_GENETIC: {
+        const evoreg_genetic_config &g = c.genetic;
+        if (g.population == 1 || g.population > kMaxCount - 1 || g.crossovers > kMaxCount ||
+            g.mutations > kMaxCount || !(g.q > real(0)) || !(g.q < real(1)) || g.shape < 1 ||
+            g.shape > 16)
+            return EVOREG_ERR_CONFIG;
+        return EVOREG_OK;
+    }
+    case EVOREG_METHOD_SWARM: {
+        const evoreg_swarm_config &w = c.swarm;
+        const real big = real(1e6);
+        if (w.size < 1 || w.size > kMaxCount || w.neighbours < 1 || w.neighbours > kMaxCount ||
+            !finite_in(w.inertia, -big, big) || !finite_in(w.c_personal, -big, big) ||
+            !finite_in(w.c_neighbour, -big, big) || (w.random_factors != 0 && w.random_factors != 1) ||
+            !finite_in(w.initial_velocity, real(0), real(1)) ||
+            !(real_is_finite(w.tolerance_s) && w.tolerance_s > real(0)))
+            return EVOREG_ERR_CONFIG;
+        return EVOREG_OK;
+    }
+    default: return EVOREG_OK;
+    }
+}
+
 }  // namespace
 
 evoreg_status check_dimensions(int32_t width, int32_t height) {
@@ -47,6 +101,8 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (cfg->cache_slots == 0 || cfg->cache_slots > kMaxCacheSlots) return EVOREG_ERR_CONFIG;
     if (cfg->grid_stride < 1 || !real_is_finite(cfg->scale_step) || !(cfg->scale_step > 0))
         return EVOREG_ERR_CONFIG;
+    const evoreg_status st = check_method(*cfg, scene_w, scene_h, tmpl_w, tmpl_h);
+    if (st != EVOREG_OK) return st;
 
     Geometry out;
     out.fw_min = real_scaled_len(tmpl_w, cfg->s_min);
@@ -59,8 +115,18 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
 
     const size_t cache = FootprintCache::bytes(cfg->cache_slots,
                                                size_t(out.fw_max) * size_t(out.fh_max));
-    if (cache > SIZE_MAX - kAlign) return EVOREG_ERR_TOO_LARGE;
-    out.workspace_bytes = (kAlign - 1) + cache;
+    out.preprocess_bytes = 0;
+    out.optimiser_bytes = 0;
+    if (cfg->method == EVOREG_METHOD_SIMPLEX)
+        out.preprocess_bytes = EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h,
+                                                       int32_t(cfg->simplex.preprocess_factor));
+    if (cfg->method == EVOREG_METHOD_GENETIC)
+        out.optimiser_bytes = EVOREG_POPULATION_BYTES(genetic_population(*cfg));
+    if (cfg->method == EVOREG_METHOD_SWARM)
+        out.optimiser_bytes = EVOREG_POPULATION_BYTES(cfg->swarm.size);
+    // Each term is below 2^32 * 48 or checked; only the cache can be huge.
+    if (cache > SIZE_MAX / 2) return EVOREG_ERR_TOO_LARGE;
+    out.workspace_bytes = EVOREG_WORKSPACE_SIZE(cache, out.preprocess_bytes + out.optimiser_bytes);
     *g = out;
     return EVOREG_OK;
 }

@@ -12,9 +12,11 @@ namespace evoreg {
 
 // What a valid config implies for given image sizes.
 struct Geometry {
-    int32_t fw_min, fh_min;  // footprint at s_min
-    int32_t fw_max, fh_max;  // footprint at s_max
-    size_t workspace_bytes;  // what evoreg_workspace_size() reports
+    int32_t fw_min, fh_min;    // footprint at s_min
+    int32_t fw_max, fh_max;    // footprint at s_max
+    size_t preprocess_bytes;   // simplex: the box-filtered scene and template
+    size_t optimiser_bytes;    // genetic, swarm: the population
+    size_t workspace_bytes;    // what evoreg_workspace_size() reports
 };
 
 evoreg_status check_dimensions(int32_t width, int32_t height);

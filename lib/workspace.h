@@ -7,6 +7,8 @@
 //   [ slot 0 pixels: fw_max * fh_max bytes                   ]  rounded to 16
 //   [ ...                                                    ]
 //   [ slot N-1 pixels                                        ]
+//   [ method scratch: simplex: the coarse scene and template  ]  each rounded to 16
+//   [   genetic: two populations and a rank order; swarm: the particles ]
 //
 // EVOREG_WORKSPACE_SIZE() in evoreg.h adds up the same terms; a test checks
 // that it and evoreg_workspace_size() agree with what is actually carved.
@@ -47,6 +49,8 @@ public:
         next_ += rounded;
         return p;
     }
+
+    size_t remaining() const { return size_ - next_; }
 
     template <typename T>
     T *take_array(size_t count) {

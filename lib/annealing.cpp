@@ -1,0 +1,56 @@
+// Simulated annealing: the simplex engine (nelder_mead.h) with amebsa's
+// thermal fluctuations, geometric cooling and restarts.
+//
+// Temperature: T = t_start * V * t_end^(used / budget), V the problem's
+// value scale (for registration, twice the template's pixel variance: a
+// scale free of the outside-pixel penalty, whose 1000 per pixel would make
+// the spread of raw values useless as a unit).
+// Restart: when the simplex has converged (as the simplex method defines
+// it) or its rounded vertices and values have not changed for
+// stall_iterations iterations, a new random simplex: its base is uniform in
+// the box (FRESH) or the best point so far (KEEP_BEST), its steps uniform in
+// [0.5, 1] x initial_step of each axis' range (at least 1 on discrete axes),
+// each in a random direction.
+#include "nelder_mead.h"
+#include "optimiser.h"
+
+namespace evoreg {
+
+namespace {
+
+bool random_start(Run &run, NelderMead &nm, const evoreg_annealing_config &cfg, bool keep_best) {
+    const Problem &p = run.problem();
+    real base[kMaxDim], step[kMaxDim];
+    for (int d = 0; d < p.dim; ++d) {
+        base[d] = keep_best ? run.best_x()[d] : run.rng().between(p.lower[d], p.upper[d]);
+        real s = (p.upper[d] - p.lower[d]) * cfg.initial_step * run.rng().between(real(0.5), real(1));
+        if (p.discrete[d] && s < real(1)) s = real(1);
+        step[d] = run.rng().below(2) ? s : -s;
+    }
+    return nm.start(base, step);
+}
+
+}  // namespace
+
+void annealing(Run &run, const MethodSettings &settings, Arena &) {
+    const Problem &p = run.problem();
+    const evoreg_annealing_config &cfg = settings.annealing;
+    real tolerance[kMaxDim];
+    for (int d = 0; d < p.dim; ++d) tolerance[d] = p.discrete[d] ? real(1) : settings.simplex.tolerance_s;
+    const real t0 = cfg.t_start * p.value_scale;
+    const real log_end = real_log(cfg.t_end);
+    const real per_evaluation = real(1) / real_from_int(run.budget());
+
+    NelderMead nm(run);
+    if (!random_start(run, nm, cfg, false)) return;
+    for (;;) {
+        const real t = t0 * real_exp(log_end * real_from_int(run.used()) * per_evaluation);
+        if (!nm.iterate(t)) return;  // stop: BUDGET or CALLBACK
+        if (nm.converged(tolerance) || nm.unchanged_iterations() >= cfg.stall_iterations) {
+            ++run.restarts;
+            if (!random_start(run, nm, cfg, cfg.restart == EVOREG_RESTART_KEEP_BEST)) return;
+        }
+    }
+}
+
+}  // namespace evoreg

@@ -1,0 +1,20 @@
+// Reduced-resolution copies for the simplex's pre-processing: the mean of
+// each factor x factor block, rounded (halves up). Partial blocks at the
+// right and bottom edges are dropped: the result is floor(w / factor) x
+// floor(h / factor).
+#ifndef EVOREG_BOX_FILTER_H
+#define EVOREG_BOX_FILTER_H
+
+#include <stdint.h>
+
+#include "image_view.h"
+
+namespace evoreg {
+
+// dst holds (src.width / factor) * (src.height / factor) bytes, rows
+// src.width / factor apart; 1 <= factor <= 16, both sides >= factor.
+void box_filter(const ImageView &src, int32_t factor, uint8_t *dst);
+
+}  // namespace evoreg
+
+#endif

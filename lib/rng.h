@@ -1,0 +1,49 @@
+// The run's random numbers: PCG32 (O'Neill 2014, "PCG: A Family of Simple
+// Fast Space-Efficient Statistically Good Algorithms for Random Number
+// Generation", pcg32_random_r with the XSH-RR output). 64-bit state in the
+// run, no global generator; the same seed gives the same stream everywhere.
+#ifndef EVOREG_RNG_H
+#define EVOREG_RNG_H
+
+#include <stdint.h>
+
+#include "numeric.h"
+
+namespace evoreg {
+
+class Rng {
+public:
+    explicit Rng(uint64_t seed) : state_(0) {
+        next();
+        state_ += seed;
+        next();
+    }
+
+    uint32_t next() {
+        const uint64_t old = state_;
+        state_ = old * 6364136223846793005ull + kIncrement;
+        const uint32_t xorshifted = static_cast<uint32_t>(((old >> 18u) ^ old) >> 27u);
+        const uint32_t rot = static_cast<uint32_t>(old >> 59u);
+        return (xorshifted >> rot) | (xorshifted << ((32u - rot) & 31u));
+    }
+
+    // Uniform in [0, 1).
+    real unit() { return real_unit(next()); }
+    // Uniform in (0, 1]: safe to take the logarithm of.
+    real unit_open0() { return real(1) - unit(); }
+    // Uniform in [lo, hi].
+    real between(real lo, real hi) { return lo + (hi - lo) * unit(); }
+    // Uniform integer in [0, n), n >= 1 (multiply-shift; the bias is below
+    // n / 2^32 and the same on every CPU).
+    uint32_t below(uint32_t n) { return static_cast<uint32_t>((uint64_t(next()) * n) >> 32); }
+
+private:
+    // The stream pcg32's reference seeds with (pcg32_srandom_r's initseq
+    // 0xda3e39cb94b95bdb, shifted left and made odd).
+    static constexpr uint64_t kIncrement = (0xda3e39cb94b95bdbull << 1u) | 1u;
+    uint64_t state_;
+};
+
+}  // namespace evoreg
+
+#endif

@@ -1,0 +1,88 @@
+// Particle swarm optimisation (Kennedy and Eberhart 1995) with a ring
+// ("social") neighbourhood: particle i is drawn to its own best point and to
+// the best of particles i-K..i+K (indices modulo the swarm size). Updates are
+// synchronous: the neighbourhood bests of an iteration are chosen before any
+// particle moves. evoreg.h documents the initialisation, the walls and the
+// convergence test; the presets are set by evoreg_swarm_set_preset().
+#include "optimiser.h"
+
+namespace evoreg {
+
+namespace {
+
+struct Particle {
+    real x[kMaxDim];
+    real v[kMaxDim];
+    real best_x[kMaxDim];
+    real best_f;
+    uint32_t guide;  // index of the neighbourhood's best, this iteration
+};
+
+}  // namespace
+
+void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
+    const Problem &p = run.problem();
+    const evoreg_swarm_config &cfg = settings.swarm;
+    const uint32_t n = cfg.size;
+    Particle *s = scratch.take_array<Particle>(n);
+    if (s == nullptr) return;  // evoreg_workspace_size counted it
+
+    real range[kMaxDim], tolerance[kMaxDim];
+    for (int d = 0; d < p.dim; ++d) {
+        range[d] = p.upper[d] - p.lower[d];
+        tolerance[d] = p.discrete[d] ? real(0.5) : cfg.tolerance_s;
+    }
+    for (uint32_t i = 0; i < n; ++i) {
+        for (int d = 0; d < p.dim; ++d) {
+            s[i].x[d] = run.rng().between(p.lower[d], p.upper[d]);
+            const real vmax = cfg.initial_velocity * range[d];
+            s[i].v[d] = run.rng().between(-vmax, vmax);
+            s[i].best_x[d] = s[i].x[d];
+        }
+        if (!run.evaluate(s[i].x, &s[i].best_f)) return;
+    }
+
+    const uint32_t k = cfg.neighbours;
+    for (;;) {
+        for (uint32_t i = 0; i < n; ++i) {
+            // Scan i-K..i+K in order; the first of equal bests wins.
+            uint32_t guide = (i + n - k % n) % n;
+            for (uint32_t j = 1; j <= 2 * k; ++j) {
+                const uint32_t c = (i + n - k % n + j) % n;
+                if (s[c].best_f < s[guide].best_f) guide = c;
+            }
+            s[i].guide = guide;
+        }
+        bool moving = false;
+        for (uint32_t i = 0; i < n; ++i) {
+            Particle &q = s[i];
+            const real *g = s[q.guide].best_x;
+            for (int d = 0; d < p.dim; ++d) {
+                const real r1 = cfg.random_factors ? run.rng().unit() : real(1);
+                const real r2 = cfg.random_factors ? run.rng().unit() : real(1);
+                real v = cfg.inertia * q.v[d] + cfg.c_personal * r1 * (q.best_x[d] - q.x[d]) +
+                         cfg.c_neighbour * r2 * (g[d] - q.x[d]);
+                if (v > range[d]) v = range[d];
+                if (v < -range[d]) v = -range[d];
+                real x = q.x[d] + v;
+                if (x < p.lower[d]) x = p.lower[d], v = real(0);
+                if (x > p.upper[d]) x = p.upper[d], v = real(0);
+                q.x[d] = x;
+                q.v[d] = v;
+                moving = moving || real_abs(v) >= tolerance[d];
+            }
+            real f;
+            if (!run.evaluate(q.x, &f)) return;  // stop: BUDGET or CALLBACK
+            if (f < q.best_f) {
+                q.best_f = f;
+                for (int d = 0; d < p.dim; ++d) q.best_x[d] = q.x[d];
+            }
+        }
+        if (!moving) {
+            run.stop = EVOREG_STOP_CONVERGED;
+            return;
+        }
+    }
+}
+
+}  // namespace evoreg
