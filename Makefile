@@ -37,7 +37,7 @@ TOOL_SOURCES := tools/main.c tools/bench.c tools/image_io.c tools/paper_case.c
 TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
 TOOL := $(BUILD)/evoreg
 
-TEST_NAMES   := test_objective test_api test_exhaustive
+TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_methods
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
 BENCH := $(BUILD)/tests/bench_objective

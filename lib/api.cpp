@@ -136,11 +136,11 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     c.simplex.starts = 4;
     c.simplex.tolerance_s = real(0.002);
 
-    c.annealing.t_start = real(0.05);
+    c.annealing.t_start = real(0.0005);
     c.annealing.t_end = real(0.001);
     c.annealing.stall_iterations = 10;
     c.annealing.restart = EVOREG_RESTART_FRESH;
-    c.annealing.initial_step = real(0.1);
+    c.annealing.initial_step = real(0.2);
 
     c.genetic.population = 0;
     c.genetic.crossovers = 10;

@@ -122,6 +122,14 @@ bool NelderMead::iterate(real temperature) {
 }
 
 bool NelderMead::converged(const real *tolerance) const {
+    real ylo = y_[0], yhi = y_[0];
+    for (int i = 1; i <= n_; ++i) {
+        if (y_[i] < ylo) ylo = y_[i];
+        if (y_[i] > yhi) yhi = y_[i];
+    }
+    // 2 |yhi - ylo| / (|yhi| + |ylo| + tiny) < 1e-5, without the division.
+    const real spread = real(2) * (yhi - ylo);
+    if (spread < real(1e-5) * (real_abs(yhi) + real_abs(ylo)) + real(1e-10)) return true;
     for (int d = 0; d < n_; ++d) {
         real lo = p_[0][d], hi = p_[0][d];
         for (int i = 1; i <= n_; ++i) {

@@ -28,7 +28,9 @@ public:
     // stopped.
     bool iterate(real temperature);
 
-    // The vertices span less than tolerance[d] on every axis.
+    // The vertices span less than tolerance[d] on every axis, or their
+    // values agree to a relative kValueTolerance (Numerical Recipes' rtol
+    // test: for registration, vertices on one pixel and footprint).
     bool converged(const real *tolerance) const;
 
     // Consecutive iterations after which no vertex's rounded position or

@@ -13,7 +13,9 @@ namespace evoreg {
 
 class Rng {
 public:
-    explicit Rng(uint64_t seed) : state_(0) {
+    // pcg32_srandom_r(seed, stream); every run uses the default stream.
+    explicit Rng(uint64_t seed, uint64_t stream = kDefaultStream)
+        : state_(0), increment_((stream << 1u) | 1u) {
         next();
         state_ += seed;
         next();
@@ -21,7 +23,7 @@ public:
 
     uint32_t next() {
         const uint64_t old = state_;
-        state_ = old * 6364136223846793005ull + kIncrement;
+        state_ = old * 6364136223846793005ull + increment_;
         const uint32_t xorshifted = static_cast<uint32_t>(((old >> 18u) ^ old) >> 27u);
         const uint32_t rot = static_cast<uint32_t>(old >> 59u);
         return (xorshifted >> rot) | (xorshifted << ((32u - rot) & 31u));
@@ -38,10 +40,10 @@ public:
     uint32_t below(uint32_t n) { return static_cast<uint32_t>((uint64_t(next()) * n) >> 32); }
 
 private:
-    // The stream pcg32's reference seeds with (pcg32_srandom_r's initseq
-    // 0xda3e39cb94b95bdb, shifted left and made odd).
-    static constexpr uint64_t kIncrement = (0xda3e39cb94b95bdbull << 1u) | 1u;
+    // The stream of pcg32's static initialiser (PCG32_INITIALIZER).
+    static constexpr uint64_t kDefaultStream = 0xda3e39cb94b95bdbull;
     uint64_t state_;
+    uint64_t increment_;
 };
 
 }  // namespace evoreg

@@ -72,6 +72,11 @@ static void names_and_version(void **state) {
     assert_string_equal(evoreg_status_string(EVOREG_ERR_WORKSPACE), "the workspace is too small");
     assert_string_equal(evoreg_status_string((evoreg_status)999), "unknown status");
     assert_string_equal(evoreg_method_name(EVOREG_METHOD_EXHAUSTIVE), "exhaustive");
+    assert_string_equal(evoreg_method_name(EVOREG_METHOD_SIMPLEX), "simplex");
+    assert_string_equal(evoreg_method_name(EVOREG_METHOD_ANNEALING), "annealing");
+    assert_string_equal(evoreg_method_name(EVOREG_METHOD_GENETIC), "genetic");
+    assert_string_equal(evoreg_method_name(EVOREG_METHOD_SWARM), "swarm");
+    assert_string_equal(evoreg_stop_string(EVOREG_STOP_CALLBACK), "the progress callback asked to stop");
     assert_null(evoreg_method_name((evoreg_method)999));
     assert_string_equal(evoreg_stop_string((evoreg_stop)999), "unknown stop reason");
     /* Every listed status has its own text. */
@@ -85,7 +90,27 @@ static void config_defaults(void **state) {
     (void)state;
     evoreg_config c;
     assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
-    assert_int_equal(c.method, EVOREG_METHOD_EXHAUSTIVE);
+    assert_int_equal(c.method, EVOREG_METHOD_SIMPLEX);
+    assert_int_equal(c.simplex.preprocess_factor, 4); /* 138 / 16, at most 4 */
+    assert_int_equal(c.simplex.starts, 4);
+    assert_int_equal(c.annealing.restart, EVOREG_RESTART_FRESH);
+    assert_int_equal(c.genetic.population, 0);
+    assert_int_equal(c.genetic.crossovers, 10);
+    assert_int_equal(c.genetic.mutations, 20);
+    assert_near(c.genetic.q, 0.6, 1e-7);
+    assert_int_equal(c.genetic.shape, 3);
+    assert_int_equal(c.swarm.neighbours, 3);
+    assert_near(c.swarm.inertia, 0.99, 1e-7);  /* the paper's preset */
+    assert_near(c.swarm.c_personal, 0.01, 1e-7);
+    assert_near(c.swarm.c_neighbour, 0.01, 1e-7);
+    assert_int_equal(c.swarm.random_factors, 0);
+    assert_null(c.progress);
+    assert_ok(evoreg_swarm_set_preset(&c.swarm, EVOREG_SWARM_CONSTRICTION));
+    assert_near(c.swarm.inertia, 0.7298, 1e-7);
+    assert_near(c.swarm.c_personal, 1.49618, 1e-6);
+    assert_int_equal(c.swarm.random_factors, 1);
+    assert_int_equal(evoreg_swarm_set_preset(&c.swarm, (evoreg_swarm_preset)9), EVOREG_ERR_CONFIG);
+    assert_int_equal(evoreg_swarm_set_preset(NULL, EVOREG_SWARM_PAPER), EVOREG_ERR_NULL);
     assert_int_equal(c.budget, 1000);
     assert_near(c.penalty, 1000.0, 0.0);
     assert_near(c.s_min, 8.0 / 138.0, 1e-7);      /* short side 8 px */
@@ -108,8 +133,9 @@ static void config_defaults(void **state) {
     assert_true(untouched(&c, sizeof c));
 }
 
-/* The macro is an integer constant expression, equal to the function. */
-static uint8_t static_workspace[EVOREG_WORKSPACE_SIZE(255, 207, 4)];
+/* The macros are integer constant expressions, equal to the function. */
+static uint8_t static_workspace[EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(255, 207, 4),
+                                                      EVOREG_PREPROCESS_BYTES(256, 256, 170, 138, 4))];
 
 static void workspace_macro_matches_function(void **state) {
     (void)state;
@@ -118,16 +144,27 @@ static void workspace_macro_matches_function(void **state) {
         {256, 256, 170, 138, 4}, {256, 256, 170, 138, 1}, {48, 40, 16, 12, 7},
         {31, 7, 3, 5, 2},        {100, 100, 1, 1, 1},
     };
-    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
-        evoreg_config c;
-        assert_ok(evoreg_config_init(&c, cases[k][0], cases[k][1], cases[k][2], cases[k][3]));
-        c.cache_slots = (uint32_t)cases[k][4];
-        int32_t fw, fh;
-        assert_ok(evoreg_footprint(cases[k][2], cases[k][3], c.s_max, &fw, &fh));
-        size_t n;
-        assert_ok(evoreg_workspace_size(&c, cases[k][0], cases[k][1], cases[k][2], cases[k][3], &n));
-        assert_int_equal(n, EVOREG_WORKSPACE_SIZE(fw, fh, c.cache_slots));
-    }
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k)
+        for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+            const int32_t sw = cases[k][0], sh = cases[k][1], tw = cases[k][2], th = cases[k][3];
+            evoreg_config c;
+            assert_ok(evoreg_config_init(&c, sw, sh, tw, th));
+            c.method = (evoreg_method)m;
+            c.cache_slots = (uint32_t)cases[k][4];
+            c.genetic.population = k == 2 ? 33 : 0; /* 0: derived from the budget, 100 */
+            c.swarm.size = 17;
+            int32_t fw, fh;
+            assert_ok(evoreg_footprint(tw, th, c.s_max, &fw, &fh));
+            size_t scratch = 0;
+            const uint32_t f = c.simplex.preprocess_factor;
+            if (c.method == EVOREG_METHOD_SIMPLEX) scratch = EVOREG_PREPROCESS_BYTES(sw, sh, tw, th, f);
+            if (c.method == EVOREG_METHOD_GENETIC)
+                scratch = EVOREG_POPULATION_BYTES(k == 2 ? 33 : 80); /* budget 1000 / 10, at most 80 */
+            if (c.method == EVOREG_METHOD_SWARM) scratch = EVOREG_POPULATION_BYTES(17);
+            size_t n;
+            assert_ok(evoreg_workspace_size(&c, sw, sh, tw, th, &n));
+            assert_int_equal(n, EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw, fh, c.cache_slots), scratch));
+        }
     /* The paper case at the benchmark's s_max = 1.5 fits the static buffer. */
     evoreg_config c;
     assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
@@ -219,6 +256,33 @@ static void bad_configs(void **state) {
     EXPECT(c.scale_step = NAN, EVOREG_ERR_CONFIG);
     EXPECT(c.s_max = 5000.0f, EVOREG_ERR_TOO_LARGE);  /* footprint side > max */
     EXPECT(c.s_min = 3.5f; c.s_max = 4.0f, EVOREG_ERR_NO_FIT); /* 56 px > 48 */
+    /* Each method's own parameters. */
+    EXPECT(c.simplex.preprocess_factor = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.simplex.preprocess_factor = 17, EVOREG_ERR_CONFIG);
+    EXPECT(c.simplex.preprocess_factor = 13, EVOREG_ERR_CONFIG); /* template 12 px high */
+    EXPECT(c.simplex.preprocess_scales = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.simplex.starts = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.simplex.starts = EVOREG_MAX_STARTS + 1, EVOREG_ERR_CONFIG);
+    EXPECT(c.simplex.tolerance_s = NAN, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_start = -1.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_start = NAN, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_end = 0.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_end = 1.5f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.stall_iterations = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.restart = (evoreg_restart)5, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.initial_step = 0.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.simplex.tolerance_s = 0.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.population = 1, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.population = 70000, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.q = 0.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.q = 1.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.shape = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.size = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.neighbours = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.inertia = INFINITY, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.random_factors = 2, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.initial_velocity = -0.1f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.tolerance_s = 0.0f, EVOREG_ERR_CONFIG);
 #undef EXPECT
 }
 

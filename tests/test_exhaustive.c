@@ -28,6 +28,7 @@ static evoreg_result run(const evoreg_image *scene, const evoreg_image *tmpl,
 static evoreg_config paper_config(void) {
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 256, 256, 170, 138));
+    cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.x_min = PAPER_X - 12, cfg.x_max = PAPER_X + 12;
     cfg.y_min = PAPER_Y - 12, cfg.y_max = PAPER_Y + 12;
     cfg.s_min = 0.3f, cfg.s_max = 0.75f;
@@ -75,6 +76,7 @@ static void exact_crop_and_cost(void **state) {
     const evoreg_image tmpl = {crop, 9, 7, 9};
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 40, 30, 9, 7));
+    cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.s_min = 1.0f, cfg.s_max = 1.0f;
     cfg.budget = UINT32_MAX;
     evoreg_result r = run(&scene.view, &tmpl, &cfg);
@@ -102,6 +104,7 @@ static void repeated_footprints_skipped(void **state) {
     test_image tmpl = image_random(3, 3, 3, 4);
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 12, 12, 3, 3));
+    cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.s_min = 1.0f, cfg.s_max = 1.3f;
     cfg.x_min = 0, cfg.x_max = 4, cfg.y_min = 0, cfg.y_max = 4;
     cfg.budget = UINT32_MAX;

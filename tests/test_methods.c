@@ -1,0 +1,168 @@
+/* The four methods end to end through the public API: the paper's protocol
+ * (DESIGN.md, "Benchmark protocol": seeds 1..50, 1000 evaluations, bounds
+ * x, y in [0, 255], s in [0.2, 1.5]) on the paper case of two images, the
+ * progress callback, and determinism. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "../include/evoreg.h"
+#include "support.h"
+
+static evoreg_config paper_config(evoreg_method method) {
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
+    c.method = method;
+    c.x_min = 0, c.x_max = 255, c.y_min = 0, c.y_max = 255;
+    c.s_min = 0.2f, c.s_max = 1.5f;
+    return c;
+}
+
+static evoreg_result run(const test_image *scene, const test_image *tmpl, const evoreg_config *c) {
+    size_t n;
+    assert_ok(evoreg_workspace_size(c, 256, 256, 170, 138, &n));
+    void *ws = malloc(n);
+    evoreg_result r;
+    assert_ok(evoreg_register(&scene->view, &tmpl->view, c, ws, n, &r));
+    free(ws);
+    return r;
+}
+
+/* Successes (distance < 1 from the truth) in seeds 1..50. */
+static int successes(const char *image, evoreg_config c) {
+    test_image scene = image_load(image);
+    test_image tmpl = paper_template(&scene.view);
+    const evoreg_pose truth = {PAPER_X, PAPER_Y, PAPER_S};
+    int ok = 0;
+    for (uint64_t seed = 1; seed <= 50; ++seed) {
+        c.seed = seed;
+        const evoreg_result r = run(&scene, &tmpl, &c);
+        assert_true(r.evaluations <= c.budget);
+        float d;
+        assert_ok(evoreg_distance(170, 138, r.pose, truth, &d));
+        ok += d < 1.0f;
+    }
+    image_free(&tmpl);
+    image_free(&scene);
+    return ok;
+}
+
+/* Each threshold is about 5 points under the rate measured with
+ * `evoreg bench --paper-case` (README, "Measured"). */
+typedef struct protocol_case {
+    evoreg_method method;
+    int constriction;
+    int percent_astronaut, percent_camera;
+} protocol_case;
+
+static const protocol_case protocol[] = {
+    {EVOREG_METHOD_SIMPLEX, 0, 95, 95},   /* measured 100, 100 */
+    {EVOREG_METHOD_ANNEALING, 0, 53, 69}, /* measured 58, 74 */
+    {EVOREG_METHOD_GENETIC, 0, 15, 41},   /* measured 20, 46 */
+    {EVOREG_METHOD_SWARM, 1, 9, 67},      /* constriction; measured 14, 72 */
+};
+
+static void paper_protocol(void **state) {
+    (void)state;
+    int failures = 0;
+    for (size_t k = 0; k < sizeof protocol / sizeof protocol[0]; ++k) {
+        evoreg_config c = paper_config(protocol[k].method);
+        if (protocol[k].constriction) evoreg_swarm_set_preset(&c.swarm, EVOREG_SWARM_CONSTRICTION);
+        const int a = 2 * successes("astronaut.png", c), b = 2 * successes("camera.png", c);
+        print_message("%-10s astronaut %3d%% (>= %d)  camera %3d%% (>= %d)\n",
+                      evoreg_method_name(c.method), a, protocol[k].percent_astronaut, b,
+                      protocol[k].percent_camera);
+        failures += a < protocol[k].percent_astronaut || b < protocol[k].percent_camera;
+    }
+    assert_int_equal(failures, 0);
+}
+
+/* The simplex reports its pre-processing apart from the budget. */
+static void simplex_reports_preprocessing(void **state) {
+    (void)state;
+    test_image scene = image_load("astronaut.png");
+    test_image tmpl = paper_template(&scene.view);
+    const evoreg_config c = paper_config(EVOREG_METHOD_SIMPLEX);
+    const evoreg_result r = run(&scene, &tmpl, &c);
+    /* x, y every 4 px over [0, 255] (64 each) times 14 scales. */
+    assert_int_equal(r.preprocess_evaluations, 64 * 64 * 14);
+    assert_true(r.preprocess_pixel_comparisons > 0);
+    assert_true(r.pixel_comparisons > r.preprocess_pixel_comparisons);
+    assert_true(r.evaluations <= c.budget);
+    assert_true(r.restarts <= c.simplex.starts - 1);
+    image_free(&tmpl);
+    image_free(&scene);
+}
+
+typedef struct watcher {
+    uint32_t calls, stop_at;
+    float last_best;
+} watcher;
+
+static int watch(void *user, const evoreg_progress *p) {
+    watcher *w = user;
+    ++w->calls;
+    assert_int_equal(p->evaluations, w->calls);       /* once per evaluation */
+    if (w->calls > 1) assert_true(p->best_error <= w->last_best); /* never worse */
+    w->last_best = p->best_error;
+    return p->evaluations >= w->stop_at;
+}
+
+static void progress_callback_stops(void **state) {
+    (void)state;
+    test_image scene = image_load("camera.png");
+    test_image tmpl = paper_template(&scene.view);
+    for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        evoreg_config c = paper_config((evoreg_method)m);
+        watcher w = {0, 123, 0};
+        c.progress = watch;
+        c.progress_user = &w;
+        const evoreg_result r = run(&scene, &tmpl, &c);
+        assert_int_equal(r.evaluations, 123);
+        assert_int_equal(w.calls, 123);
+        assert_int_equal(r.stop, EVOREG_STOP_CALLBACK);
+        assert_true(r.error == w.last_best);
+    }
+    image_free(&tmpl);
+    image_free(&scene);
+}
+
+static void deterministic_by_seed(void **state) {
+    (void)state;
+    test_image scene = image_load("astronaut.png");
+    test_image tmpl = paper_template(&scene.view);
+    for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        if (m == EVOREG_METHOD_EXHAUSTIVE) continue; /* no random numbers; tested elsewhere */
+        evoreg_config c = paper_config((evoreg_method)m);
+        c.seed = 99;
+        const evoreg_result a = run(&scene, &tmpl, &c), b = run(&scene, &tmpl, &c);
+        assert_int_equal(a.pose.x, b.pose.x);
+        assert_int_equal(a.pose.y, b.pose.y);
+        assert_memory_equal(&a.pose.s, &b.pose.s, sizeof a.pose.s);
+        assert_memory_equal(&a.error, &b.error, sizeof a.error);
+        assert_int_equal(a.evaluations, b.evaluations);
+        assert_int_equal(a.pixel_comparisons, b.pixel_comparisons);
+        if (m == EVOREG_METHOD_SIMPLEX) continue; /* deterministic by design */
+        c.seed = 100;
+        const evoreg_result d = run(&scene, &tmpl, &c);
+        assert_true(d.pixel_comparisons != a.pixel_comparisons || d.error != a.error ||
+                    d.pose.s != a.pose.s);
+    }
+    image_free(&tmpl);
+    image_free(&scene);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(paper_protocol),
+        cmocka_unit_test(simplex_reports_preprocessing),
+        cmocka_unit_test(progress_callback_stops),
+        cmocka_unit_test(deterministic_by_seed),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
