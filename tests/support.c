@@ -43,6 +43,30 @@ test_image paper_template(const evoreg_image *scene) {
     return img;
 }
 
+evoreg_result register_ok(const evoreg_image *scene, const evoreg_image *tmpl,
+                          const evoreg_config *cfg) {
+    size_t n;
+    assert_ok(evoreg_workspace_size(cfg, scene->width, scene->height, tmpl->width, tmpl->height, &n));
+    void *ws = malloc(n);
+    assert_non_null(ws);
+    evoreg_result r;
+    assert_ok(evoreg_register(scene, tmpl, cfg, ws, n, &r));
+    free(ws);
+    return r;
+}
+
+void assert_same_result(const evoreg_result *a, const evoreg_result *b) {
+    assert_int_equal(a->pose.x, b->pose.x);
+    assert_int_equal(a->pose.y, b->pose.y);
+    assert_memory_equal(&a->pose.s, &b->pose.s, sizeof a->pose.s);
+    assert_memory_equal(&a->error, &b->error, sizeof a->error);
+    assert_int_equal(a->evaluations, b->evaluations);
+    assert_int_equal(a->pixel_comparisons, b->pixel_comparisons);
+    assert_int_equal(a->preprocess_evaluations, b->preprocess_evaluations);
+    assert_int_equal(a->restarts, b->restarts);
+    assert_int_equal(a->stop, b->stop);
+}
+
 uint64_t test_rand(uint64_t *state) {
     uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;

@@ -28,6 +28,14 @@ test_image paper_template(const evoreg_image *scene);
 #define PAPER_Y 117
 #define PAPER_S 0.5f
 
+/* evoreg_register with a workspace of the reported size; fails the test
+ * unless it returns EVOREG_OK. */
+evoreg_result register_ok(const evoreg_image *scene, const evoreg_image *tmpl,
+                          const evoreg_config *cfg);
+
+/* Fails the test unless two results are identical, floats bit for bit. */
+void assert_same_result(const evoreg_result *a, const evoreg_result *b);
+
 /* A small deterministic generator (SplitMix64) for test data. */
 uint64_t test_rand(uint64_t *state);
 /* Uniform integer in [lo, hi]. */

@@ -12,17 +12,6 @@
 #include "../include/evoreg.h"
 #include "support.h"
 
-static evoreg_result run(const evoreg_image *scene, const evoreg_image *tmpl,
-                         const evoreg_config *cfg) {
-    size_t n;
-    assert_ok(evoreg_workspace_size(cfg, scene->width, scene->height, tmpl->width, tmpl->height, &n));
-    void *ws = malloc(n);
-    evoreg_result r;
-    assert_ok(evoreg_register(scene, tmpl, cfg, ws, n, &r));
-    free(ws);
-    return r;
-}
-
 /* The paper case, bounds narrowed around the truth to keep the test fast:
  * x, y within 12 px and s in [0.3, 0.75], every grid point visited. */
 static evoreg_config paper_config(void) {
@@ -40,7 +29,7 @@ static void finds_paper_truth(const char *image) {
     test_image scene = image_load(image);
     test_image tmpl = paper_template(&scene.view);
     evoreg_config cfg = paper_config();
-    evoreg_result r = run(&scene.view, &tmpl.view, &cfg);
+    evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
     const evoreg_pose truth = {PAPER_X, PAPER_Y, PAPER_S};
     float d;
     assert_ok(evoreg_distance(170, 138, r.pose, truth, &d));
@@ -79,7 +68,7 @@ static void exact_crop_and_cost(void **state) {
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.s_min = 1.0f, cfg.s_max = 1.0f;
     cfg.budget = UINT32_MAX;
-    evoreg_result r = run(&scene.view, &tmpl, &cfg);
+    evoreg_result r = register_ok(&scene.view, &tmpl, &cfg);
     assert_int_equal(r.pose.x, 21);
     assert_int_equal(r.pose.y, 13);
     assert_near(r.error, 0.0, 0.0);
@@ -89,7 +78,7 @@ static void exact_crop_and_cost(void **state) {
     /* A stride of 4 visits every 4th position from x_min, y_min. */
     cfg.grid_stride = 4;
     cfg.x_min = 1, cfg.y_min = 1;
-    r = run(&scene.view, &tmpl, &cfg);
+    r = register_ok(&scene.view, &tmpl, &cfg);
     assert_int_equal(r.evaluations, 8 * 6); /* x: 1, 5, ..., 29; y: 1, 5, ..., 21 */
     assert_int_equal(r.pose.x, 21);         /* on the grid: 21 = 1 + 5 * 4 */
     assert_int_equal(r.pose.y, 13);
@@ -108,7 +97,7 @@ static void repeated_footprints_skipped(void **state) {
     cfg.s_min = 1.0f, cfg.s_max = 1.3f;
     cfg.x_min = 0, cfg.x_max = 4, cfg.y_min = 0, cfg.y_max = 4;
     cfg.budget = UINT32_MAX;
-    evoreg_result r = run(&scene.view, &tmpl.view, &cfg);
+    evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_int_equal(r.evaluations, 2 * 25);
     assert_int_equal(r.pixel_comparisons, 25 * 9 + 25 * 16);
     image_free(&scene);
@@ -123,7 +112,7 @@ static void budget_is_respected(void **state) {
     const uint32_t budgets[] = {1, 2, 3, 10, 999, 1000, 1001};
     for (size_t k = 0; k < sizeof budgets / sizeof budgets[0]; ++k) {
         cfg.budget = budgets[k];
-        evoreg_result r = run(&scene.view, &tmpl.view, &cfg);
+        evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
         assert_int_equal(r.evaluations, budgets[k]);
         assert_int_equal(r.stop, EVOREG_STOP_BUDGET);
         /* 625 positions at s = 0.3 (51x41), then s = 0.31 (53x43). */
@@ -140,16 +129,10 @@ static void deterministic(void **state) {
     test_image tmpl = paper_template(&scene.view);
     evoreg_config cfg = paper_config();
     cfg.grid_stride = 3;
-    evoreg_result a = run(&scene.view, &tmpl.view, &cfg);
+    evoreg_result a = register_ok(&scene.view, &tmpl.view, &cfg);
     cfg.cache_slots = 1; /* the cache changes the cost, never the answer */
-    evoreg_result b = run(&scene.view, &tmpl.view, &cfg);
-    assert_int_equal(a.pose.x, b.pose.x);
-    assert_int_equal(a.pose.y, b.pose.y);
-    assert_memory_equal(&a.pose.s, &b.pose.s, sizeof a.pose.s); /* bit for bit */
-    assert_memory_equal(&a.error, &b.error, sizeof a.error);
-    assert_int_equal(a.evaluations, b.evaluations);
-    assert_int_equal(a.pixel_comparisons, b.pixel_comparisons);
-    assert_int_equal(a.stop, b.stop);
+    evoreg_result b = register_ok(&scene.view, &tmpl.view, &cfg);
+    assert_same_result(&a, &b);
     image_free(&tmpl);
     image_free(&scene);
 }

@@ -23,16 +23,6 @@ static evoreg_config paper_config(evoreg_method method) {
     return c;
 }
 
-static evoreg_result run(const test_image *scene, const test_image *tmpl, const evoreg_config *c) {
-    size_t n;
-    assert_ok(evoreg_workspace_size(c, 256, 256, 170, 138, &n));
-    void *ws = malloc(n);
-    evoreg_result r;
-    assert_ok(evoreg_register(&scene->view, &tmpl->view, c, ws, n, &r));
-    free(ws);
-    return r;
-}
-
 /* Successes (distance < 1 from the truth) in seeds 1..50. */
 static int successes(const char *image, evoreg_config c) {
     test_image scene = image_load(image);
@@ -41,7 +31,7 @@ static int successes(const char *image, evoreg_config c) {
     int ok = 0;
     for (uint64_t seed = 1; seed <= 50; ++seed) {
         c.seed = seed;
-        const evoreg_result r = run(&scene, &tmpl, &c);
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &c);
         assert_true(r.evaluations <= c.budget);
         float d;
         assert_ok(evoreg_distance(170, 138, r.pose, truth, &d));
@@ -88,7 +78,7 @@ static void simplex_reports_preprocessing(void **state) {
     test_image scene = image_load("astronaut.png");
     test_image tmpl = paper_template(&scene.view);
     const evoreg_config c = paper_config(EVOREG_METHOD_SIMPLEX);
-    const evoreg_result r = run(&scene, &tmpl, &c);
+    const evoreg_result r = register_ok(&scene.view, &tmpl.view, &c);
     /* x, y every 4 px over [0, 255] (64 each) times 14 scales. */
     assert_int_equal(r.preprocess_evaluations, 64 * 64 * 14);
     assert_true(r.preprocess_pixel_comparisons > 0);
@@ -122,7 +112,7 @@ static void progress_callback_stops(void **state) {
         watcher w = {0, 123, 0};
         c.progress = watch;
         c.progress_user = &w;
-        const evoreg_result r = run(&scene, &tmpl, &c);
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &c);
         assert_int_equal(r.evaluations, 123);
         assert_int_equal(w.calls, 123);
         assert_int_equal(r.stop, EVOREG_STOP_CALLBACK);
@@ -140,16 +130,12 @@ static void deterministic_by_seed(void **state) {
         if (m == EVOREG_METHOD_EXHAUSTIVE) continue; /* no random numbers; tested elsewhere */
         evoreg_config c = paper_config((evoreg_method)m);
         c.seed = 99;
-        const evoreg_result a = run(&scene, &tmpl, &c), b = run(&scene, &tmpl, &c);
-        assert_int_equal(a.pose.x, b.pose.x);
-        assert_int_equal(a.pose.y, b.pose.y);
-        assert_memory_equal(&a.pose.s, &b.pose.s, sizeof a.pose.s);
-        assert_memory_equal(&a.error, &b.error, sizeof a.error);
-        assert_int_equal(a.evaluations, b.evaluations);
-        assert_int_equal(a.pixel_comparisons, b.pixel_comparisons);
+        const evoreg_result a = register_ok(&scene.view, &tmpl.view, &c);
+        const evoreg_result b = register_ok(&scene.view, &tmpl.view, &c);
+        assert_same_result(&a, &b);
         if (m == EVOREG_METHOD_SIMPLEX) continue; /* deterministic by design */
         c.seed = 100;
-        const evoreg_result d = run(&scene, &tmpl, &c);
+        const evoreg_result d = register_ok(&scene.view, &tmpl.view, &c);
         assert_true(d.pixel_comparisons != a.pixel_comparisons || d.error != a.error ||
                     d.pose.s != a.pose.s);
     }
