@@ -33,7 +33,10 @@ LIB_OBJECTS := $(LIB_SOURCES:%.cpp=$(BUILD)/%.o)
 LIB_A  := $(BUILD)/libevoreg.a
 LIB_SO := $(BUILD)/libevoreg.so
 
-TOOL_SOURCES := tools/main.c tools/bench.c tools/image_io.c tools/paper_case.c
+TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/methods.c tools/cmd_register.c \
+                tools/cmd_synth.c tools/cmd_bench.c tools/bench.c tools/image_io.c \
+                tools/out_file.c tools/paper_case.c tools/distort.c tools/plot.c tools/raster.c \
+                tools/font.c
 TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
 TOOL := $(BUILD)/evoreg
 
@@ -48,7 +51,7 @@ TEST_LIBS  := -lcmocka -lstb -lm
 
 # Debian packages each goal needs; `deps-*` installs them when run as root.
 PACKAGES_TOOL := libstb-dev
-PACKAGES_TEST := libcmocka-dev libstb-dev
+PACKAGES_TEST := libcmocka-dev libstb-dev libxml2-utils
 
 .PHONY: all lib tools test demo bench bench-exhaustive sanitize size install clean help \
         deps-tool deps-test check-symbols
@@ -98,6 +101,12 @@ $(BENCH): $(BUILD)/tests/bench_objective.o $(LIB_A)
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
 
+# The tool's tests link its objects (all but main) and run the tool itself.
+$(BUILD)/tests/test_tool%: $(BUILD)/tests/test_tool%.o $(BUILD)/tests/support.o \
+                           $(filter-out $(BUILD)/tools/main.o,$(TOOL_OBJECTS)) $(LIB_A) | $(TOOL)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $(filter-out $(TOOL),$^) $(TEST_LIBS) -o $@
+
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/tests/support.o $(LIB_A)
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
@@ -112,8 +121,9 @@ check-symbols: $(LIB_A)
 test: check-symbols $(TEST_BINS) ## Build and run the CMocka tests
 	@set -e; for t in $(TEST_BINS); do echo "  RUN     $$t"; (cd tests && ../$$t); done
 
-demo: $(TOOL) ## Register the paper case on the bundled astronaut image
-	$(Q)$(TOOL) demo tests/data/astronaut.png
+demo: $(TOOL) ## The paper's benchmark on the bundled astronaut image, 10 runs, with its plot
+	$(Q)$(TOOL) bench --paper-case tests/data/astronaut.png --runs 10 --png $(BUILD)/demo.png
+	@echo "plot: $(BUILD)/demo.png"
 
 bench: $(BENCH) ## Time the objective (median ns per evaluation and per pixel)
 	$(Q)$(BENCH) tests/data/astronaut.png

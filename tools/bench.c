@@ -3,13 +3,8 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
-static double seconds_now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "cli.h"
 
 static int compare_doubles(const void *a, const void *b) {
     const double x = *(const double *)a, y = *(const double *)b;
@@ -21,14 +16,9 @@ static double median(double *v, int n) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-void bench_bounds(evoreg_config *cfg, const evoreg_image *scene) {
-    cfg->x_min = 0, cfg->x_max = scene->width - 1;
-    cfg->y_min = 0, cfg->y_max = scene->height - 1;
-    cfg->s_min = 0.2f, cfg->s_max = 1.5f;
-}
-
 int bench_method(const evoreg_image *scene, const evoreg_image *tmpl, evoreg_pose truth,
-                 const evoreg_config *cfg, int runs, bench_summary *out) {
+                 const evoreg_config *cfg, int runs, bench_summary *out, bench_run *records,
+                 bench_progress_fn progress, void *progress_user) {
     size_t need = 0;
     evoreg_status st = evoreg_workspace_size(cfg, scene->width, scene->height, tmpl->width,
                                              tmpl->height, &need);
@@ -51,10 +41,11 @@ int bench_method(const evoreg_image *scene, const evoreg_image *tmpl, evoreg_pos
     for (int k = 0; k < runs && st == EVOREG_OK; ++k) {
         c.seed = (uint64_t)k + 1;
         evoreg_result r;
-        const double t0 = seconds_now();
+        const double t0 = cli_seconds();
         st = evoreg_register(scene, tmpl, &c, ws, need, &r);
-        secs[k] = seconds_now() - t0;
+        secs[k] = cli_seconds() - t0;
         float d = 0;
+        if (st != EVOREG_OK) memset(&r, 0, sizeof r);
         if (st == EVOREG_OK) st = evoreg_distance(tmpl->width, tmpl->height, r.pose, truth, &d);
         dist[k] = d;
         evals[k] = r.evaluations;
@@ -62,6 +53,13 @@ int bench_method(const evoreg_image *scene, const evoreg_image *tmpl, evoreg_pos
         out->successes += d < 1.0f;
         out->histogram[d >= BENCH_BINS - 1 ? BENCH_BINS - 1 : (int)d]++;
         if (d > out->worst_distance) out->worst_distance = d;
+        if (records != NULL && st == EVOREG_OK) {
+            records[k].seed = c.seed;
+            records[k].result = r;
+            records[k].distance = d;
+            records[k].seconds = secs[k];
+        }
+        if (progress != NULL) progress(progress_user, k + 1, runs);
     }
     if (st == EVOREG_OK) {
         out->median_distance = median(dist, runs);
@@ -89,4 +87,32 @@ void bench_print_row(FILE *out, const char *label, const bench_summary *s) {
     fprintf(out, "%-24s %6.0f%%  %-39s %8.2f %8.2f %8.0f %10.3g %9.2f\n", label,
             100.0 * s->successes / s->runs, hist, s->median_distance, s->worst_distance,
             s->median_evaluations, s->median_pixel_comparisons, 1e3 * s->median_seconds);
+}
+
+void bench_print_bars(FILE *out, const bench_summary *s) {
+    enum { WIDTH = 40 };
+    for (int b = 0; b < BENCH_BINS; ++b) {
+        char label[16], bar[WIDTH + 1];
+        if (b + 1 < BENCH_BINS) snprintf(label, sizeof label, "[%d,%d)", b, b + 1);
+        else snprintf(label, sizeof label, "[%d,inf)", b);
+        /* Round up, so that a single run still shows. */
+        const int len = (s->histogram[b] * WIDTH + s->runs - 1) / s->runs;
+        memset(bar, '#', (size_t)len);
+        bar[len] = '\0';
+        fprintf(out, "    %-8s |%-*s %d\n", label, WIDTH, bar, s->histogram[b]);
+    }
+}
+
+void bench_csv_header(FILE *out) {
+    fputs("method,seed,x,y,s,fw,fh,error,distance,success,evaluations,pixel_comparisons,"
+          "preprocess_evaluations,stop,seconds\n", out);
+}
+
+void bench_csv_row(FILE *out, const char *label, const bench_run *run) {
+    const evoreg_result *r = &run->result;
+    fprintf(out, "%s,%llu,%d,%d,%.9g,%d,%d,%.9g,%.9g,%d,%u,%llu,%u,%s,%.6f\n", label,
+            (unsigned long long)run->seed, r->pose.x, r->pose.y, (double)r->pose.s, r->fw, r->fh,
+            (double)r->error, run->distance, run->distance < 1.0, r->evaluations,
+            (unsigned long long)r->pixel_comparisons, r->preprocess_evaluations,
+            evoreg_stop_string(r->stop), run->seconds);
 }

@@ -4,6 +4,7 @@
 #ifndef EVOREG_TOOL_BENCH_H
 #define EVOREG_TOOL_BENCH_H
 
+#include <stdint.h>
 #include <stdio.h>
 
 #include "../include/evoreg.h"
@@ -21,16 +22,31 @@ typedef struct bench_summary {
     double median_seconds;
 } bench_summary;
 
-/* The benchmark's bounds: x, y in [0, Ws-1] x [0, Hs-1], s in [0.2, 1.5]. */
-void bench_bounds(evoreg_config *cfg, const evoreg_image *scene);
+/* One run, for --csv. */
+typedef struct bench_run {
+    uint64_t seed;
+    evoreg_result result;
+    double distance, seconds;
+} bench_run;
 
-/* Runs cfg (method included) with seeds 1..runs; 0 on success, else -1 with
- * a reason on stderr. */
+/* Told after each run: runs done so far of `runs`. */
+typedef void (*bench_progress_fn)(void *user, int done, int runs);
+
+/* Runs cfg (method included) with seeds 1..runs, filling *out and, unless
+ * NULL, records[0..runs). 0 on success, else -1 with a reason on stderr. */
 int bench_method(const evoreg_image *scene, const evoreg_image *tmpl, evoreg_pose truth,
-                 const evoreg_config *cfg, int runs, bench_summary *out);
+                 const evoreg_config *cfg, int runs, bench_summary *out, bench_run *records,
+                 bench_progress_fn progress, void *progress_user);
 
 /* One row of the results table; bench_print_header() first. */
 void bench_print_header(FILE *out);
 void bench_print_row(FILE *out, const char *label, const bench_summary *s);
+
+/* The histogram as a text bar chart, one line a bin, bars scaled to `runs`. */
+void bench_print_bars(FILE *out, const bench_summary *s);
+
+/* --csv: a header line, then one line per run. */
+void bench_csv_header(FILE *out);
+void bench_csv_row(FILE *out, const char *label, const bench_run *run);
 
 #endif

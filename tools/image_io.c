@@ -1,33 +1,75 @@
 #include "image_io.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
 
 #include <stb_image.h>
+#include <stb_image_write.h>
+
+#include "out_file.h"
 
 evoreg_image gray_image_view(const gray_image *image) {
     evoreg_image v = {image->pixels, image->width, image->height, (size_t)image->width};
     return v;
 }
 
+static uint8_t *alloc_pixels(int32_t width, int32_t height, size_t bytes_per_pixel) {
+    if (width < 1 || height < 1) return NULL;
+    return malloc((size_t)width * (size_t)height * bytes_per_pixel);
+}
+
 int gray_image_alloc(gray_image *image, int32_t width, int32_t height) {
-    image->pixels = malloc((size_t)width * (size_t)height);
+    image->pixels = alloc_pixels(width, height, 1);
+    image->width = width;
+    image->height = height;
+    return image->pixels != NULL ? 0 : -1;
+}
+
+int rgb_image_alloc(rgb_image *image, int32_t width, int32_t height) {
+    image->pixels = alloc_pixels(width, height, 3);
     image->width = width;
     image->height = height;
     return image->pixels != NULL ? 0 : -1;
 }
 
 int gray_image_load(const char *path, gray_image *image, char *err, size_t err_size) {
-    int w = 0, h = 0, channels = 0;
-    unsigned char *px = stbi_load(path, &w, &h, &channels, 1);
-    if (px == NULL) {
-        snprintf(err, err_size, "%s: cannot read image: %s", path, stbi_failure_reason());
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        snprintf(err, err_size, "%s: cannot read image: %s", path, strerror(errno));
         return -1;
     }
-    if (w > EVOREG_MAX_DIMENSION || h > EVOREG_MAX_DIMENSION) {
-        snprintf(err, err_size, "%s: image %dx%d is larger than %d pixels on a side", path, w, h,
-                 EVOREG_MAX_DIMENSION);
-        stbi_image_free(px);
+    if (S_ISDIR(st.st_mode)) {
+        snprintf(err, err_size, "%s: cannot read image: is a directory", path);
+        return -1;
+    }
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        snprintf(err, err_size, "%s: cannot read image: %s", path, strerror(errno));
+        return -1;
+    }
+    int w = 0, h = 0, channels = 0;
+    /* The header first: refuse a huge image before decoding a pixel of it. */
+    if (!stbi_info_from_file(f, &w, &h, &channels)) {
+        snprintf(err, err_size, "%s: not an image stb_image can read: %s", path,
+                 stbi_failure_reason());
+        fclose(f);
+        return -1;
+    }
+    if (w > EVOREG_MAX_DIMENSION || h > EVOREG_MAX_DIMENSION ||
+        (long)w * (long)h > TOOL_MAX_PIXELS) {
+        snprintf(err, err_size,
+                 "%s: image %dx%d is too large (at most %d pixels a side, %ld in all)", path, w,
+                 h, EVOREG_MAX_DIMENSION, TOOL_MAX_PIXELS);
+        fclose(f);
+        return -1;
+    }
+    unsigned char *px = stbi_load_from_file(f, &w, &h, &channels, 1);
+    fclose(f);
+    if (px == NULL) {
+        snprintf(err, err_size, "%s: corrupt or truncated image: %s", path, stbi_failure_reason());
         return -1;
     }
     image->pixels = px;
@@ -36,7 +78,45 @@ int gray_image_load(const char *path, gray_image *image, char *err, size_t err_s
     return 0;
 }
 
+static void write_to_stream(void *context, void *data, int size) {
+    fwrite(data, 1, (size_t)size, (FILE *)context);
+}
+
+static int encode_png(FILE *stream, int32_t w, int32_t h, int channels, const uint8_t *pixels) {
+    return stbi_write_png_to_func(write_to_stream, stream, w, h, channels, pixels, w * channels) ? 0
+                                                                                                 : -1;
+}
+
+int rgb_image_write_png_stream(FILE *stream, const rgb_image *image) {
+    return encode_png(stream, image->width, image->height, 3, image->pixels);
+}
+
+static int write_png(const char *path, int32_t w, int32_t h, int channels, const uint8_t *pixels,
+                     char *err, size_t err_size) {
+    out_file f;
+    if (out_open(&f, path, err, err_size) != 0) return -1;
+    if (encode_png(f.stream, w, h, channels, pixels) != 0) {
+        snprintf(err, err_size, "%s: PNG encoding failed", path);
+        out_abort(&f);
+        return -1;
+    }
+    return out_commit(&f, err, err_size);
+}
+
+int gray_image_write_png(const char *path, const gray_image *image, char *err, size_t err_size) {
+    return write_png(path, image->width, image->height, 1, image->pixels, err, err_size);
+}
+
+int rgb_image_write_png(const char *path, const rgb_image *image, char *err, size_t err_size) {
+    return write_png(path, image->width, image->height, 3, image->pixels, err, err_size);
+}
+
 void gray_image_free(gray_image *image) {
+    free(image->pixels);
+    image->pixels = NULL;
+}
+
+void rgb_image_free(rgb_image *image) {
     free(image->pixels);
     image->pixels = NULL;
 }

@@ -1,9 +1,11 @@
 /* Test cases made from a scene: a region upscaled with the objective's own
- * bilinear rule, and the paper's case of DESIGN.md. */
+ * bilinear rule, optionally distorted, and the pose at which it truly sits;
+ * the paper's case of DESIGN.md. */
 #ifndef EVOREG_TOOL_PAPER_CASE_H
 #define EVOREG_TOOL_PAPER_CASE_H
 
 #include "../include/evoreg.h"
+#include "distort.h"
 #include "image_io.h"
 
 typedef struct crop_spec {
@@ -14,9 +16,14 @@ typedef struct crop_spec {
 /* The paper's case: the 85x69 region at (109, 117), upscaled by 2. */
 extern const crop_spec paper_crop;
 
-/* Make the template of spec from scene and write the pose at which it
- * truly sits, (x, y, 1 / upscale). 0 on success; -1 with a reason in err. */
-int synth_template(const gray_image *scene, const crop_spec *spec, gray_image *tmpl,
-                   evoreg_pose *truth, char *err, size_t err_size);
+/* Make the template of spec from scene, apply the distortions (seeded by
+ * seed) and write the pose at which it truly sits. Without a change of size
+ * that is (x, y, 1 / upscale). A distortion that changes the template's size
+ * to W' x H' (stretch) makes the truth the uniform scale closest to the
+ * region's w x h, s = sqrt((w / W') * (h / H')) (geometric mean of the two
+ * axes' scales), placed so that its footprint's centre is the region's
+ * centre. 0 on success; -1 with a reason in err. */
+int synth_case(const gray_image *scene, const crop_spec *spec, const distortion_list *distortions,
+               uint64_t seed, gray_image *tmpl, evoreg_pose *truth, char *err, size_t err_size);
 
 #endif

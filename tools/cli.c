@@ -1,0 +1,109 @@
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+int cli_error(const char *command, const char *format, ...) {
+    va_list ap;
+    va_start(ap, format);
+    fprintf(stderr, "evoreg%s%s: ", command ? " " : "", command ? command : "");
+    vfprintf(stderr, format, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    return EXIT_USAGE;
+}
+
+const char *cli_value(const char *command, int argc, char **argv, int *k) {
+    if (*k + 1 >= argc) {
+        cli_error(command, "%s: missing value", argv[*k]);
+        return NULL;
+    }
+    return argv[++*k];
+}
+
+int cli_long(const char *command, const char *option, const char *text, long lo, long hi,
+             long *out) {
+    char *end;
+    errno = 0;
+    const long v = strtol(text, &end, 10);
+    if (*text == '\0' || *end != '\0' || errno != 0 || v < lo || v > hi)
+        return cli_error(command, "%s: '%s' is not a whole number in %ld..%ld", option, text, lo,
+                         hi);
+    *out = v;
+    return 0;
+}
+
+/* One number from text up to a comma or the end; NULL if there is none. */
+static const char *scan_double(const char *text, double *out) {
+    char *end;
+    errno = 0;
+    *out = strtod(text, &end);
+    if (end == text || errno == ERANGE || !isfinite(*out) || (*end != '\0' && *end != ','))
+        return NULL;
+    return end;
+}
+
+int cli_double(const char *command, const char *option, const char *text, double lo, double hi,
+               double *out) {
+    double v;
+    const char *end = scan_double(text, &v);
+    if (end == NULL || *end != '\0' || v < lo || v > hi)
+        return cli_error(command, "%s: '%s' is not a number in [%g, %g]", option, text, lo, hi);
+    *out = v;
+    return 0;
+}
+
+int cli_doubles(const char *command, const char *option, const char *text, int n_min, int n_max,
+                double *out, int *n) {
+    int count = 0;
+    for (const char *p = text;; ++p) {
+        const char *end = count < n_max ? scan_double(p, &out[count]) : NULL;
+        if (end == NULL) break;
+        ++count;
+        p = end;
+        if (*p == '\0') {
+            if (count < n_min) break;
+            *n = count;
+            return 0;
+        }
+    }
+    if (n_min == n_max)
+        return cli_error(command, "%s: '%s' is not %d comma-separated numbers", option, text,
+                         n_min);
+    return cli_error(command, "%s: '%s' is not %d to %d comma-separated numbers", option, text,
+                     n_min, n_max);
+}
+
+int cli_is_help(const char *text) { return strcmp(text, "--help") == 0 || strcmp(text, "-h") == 0; }
+
+int cli_seed(const char *command, const char *option, const char *text, uint64_t *out) {
+    char *end;
+    errno = 0;
+    const unsigned long long v = strtoull(text, &end, 10);
+    if (*text < '0' || *text > '9' || *end != '\0' || errno != 0)
+        return cli_error(command, "%s: '%s' is not a whole number in 0..2^64-1", option, text);
+    *out = (uint64_t)v;
+    return 0;
+}
+
+void cli_json_string(FILE *out, const char *text) {
+    fputc('"', out);
+    for (const unsigned char *p = (const unsigned char *)text; *p; ++p) {
+        if (*p == '"' || *p == '\\') fprintf(out, "\\%c", *p);
+        else if (*p < 0x20) fprintf(out, "\\u%04x", *p);
+        else fputc(*p, out);
+    }
+    fputc('"', out);
+}
+
+double cli_seconds(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}

@@ -1,0 +1,49 @@
+/* Command-line plumbing shared by the commands: exit codes, the one-line
+ * error message, and parsers for option values. */
+#ifndef EVOREG_TOOL_CLI_H
+#define EVOREG_TOOL_CLI_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+/* Exit status: 0 ok, 1 registration failed or no match, 2 bad usage or input. */
+enum { EXIT_OK = 0, EXIT_FAILED = 1, EXIT_USAGE = 2 };
+
+/* Print "evoreg COMMAND: message" as one line on stderr; returns EXIT_USAGE
+ * so that `return cli_error(...)` reads as what it does. */
+int cli_error(const char *command, const char *format, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* The value of option argv[*k] (argv[*k + 1]), advancing *k; NULL after a
+ * message if it is missing. */
+const char *cli_value(const char *command, int argc, char **argv, int *k);
+
+/* Parse one whole number in [lo, hi] / one finite number in [lo, hi] for
+ * option `option`; 0, or EXIT_USAGE after a message. */
+int cli_long(const char *command, const char *option, const char *text, long lo, long hi,
+             long *out);
+int cli_double(const char *command, const char *option, const char *text, double lo, double hi,
+               double *out);
+
+/* A comma-separated list of n_min..n_max finite numbers; writes *n.
+ * 0, or EXIT_USAGE after a message. */
+int cli_doubles(const char *command, const char *option, const char *text, int n_min, int n_max,
+                double *out, int *n);
+
+/* A seed: a whole number in 0..2^64-1. 0, or EXIT_USAGE after a message. */
+int cli_seed(const char *command, const char *option, const char *text, uint64_t *out);
+
+/* text as a JSON string, quoted and escaped. */
+void cli_json_string(FILE *out, const char *text);
+
+/* Monotonic seconds, for timing runs. */
+double cli_seconds(void);
+
+/* Whether text is "--help" or "-h". */
+int cli_is_help(const char *text);
+
+#endif

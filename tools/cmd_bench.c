@@ -1,0 +1,254 @@
+/* evoreg bench and evoreg demo: the paper's experiment on one case. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "bench.h"
+#include "cli.h"
+#include "commands.h"
+#include "distort.h"
+#include "image_io.h"
+#include "methods.h"
+#include "out_file.h"
+#include "paper_case.h"
+#include "plot.h"
+
+/* The case a benchmark runs on. */
+typedef struct bench_case {
+    gray_image scene, tmpl;
+    evoreg_pose truth;
+} bench_case;
+
+/* The paper case of scene_path, distorted: 0, or EXIT_USAGE after a message. */
+static int load_paper_case(const char *command, const char *scene_path,
+                           const distortion_list *list, uint64_t seed, bench_case *c) {
+    char err[512];
+    if (gray_image_load(scene_path, &c->scene, err, sizeof err) != 0)
+        return cli_error(command, "%s", err);
+    if (synth_case(&c->scene, &paper_crop, list, seed, &c->tmpl, &c->truth, err, sizeof err) != 0) {
+        gray_image_free(&c->scene);
+        return cli_error(command, "%s: %s", scene_path, err);
+    }
+    return 0;
+}
+
+static void free_case(bench_case *c) {
+    gray_image_free(&c->tmpl);
+    gray_image_free(&c->scene);
+}
+
+/* Each method once on the paper case: a line each. */
+int cmd_demo(int argc, char **argv) {
+    if (argc > 1) return cli_error("demo", "%s: unexpected argument (see evoreg demo --help)", argv[1]);
+    const char *scene_path = argc == 1 ? argv[0] : "tests/data/astronaut.png";
+    bench_case c;
+    int code = load_paper_case("demo", scene_path, NULL, 1, &c);
+    if (code != 0) return code;
+    const evoreg_image sv = gray_image_view(&c.scene), tv = gray_image_view(&c.tmpl);
+    printf("paper case on %s: template %dx%d = region 85x69 at (109, 117) upscaled 2.0;\n"
+           "truth x=%d y=%d s=%.3f; bounds x, y in [0, %d], s in [0.2, 1.5]; budget 1000, seed 1\n",
+           scene_path, tv.width, tv.height, c.truth.x, c.truth.y, (double)c.truth.s, sv.width - 1);
+    const char *labels[] = {"simplex", "annealing", "genetic", "swarm"};
+    config_options opts;
+    memset(&opts, 0, sizeof opts);
+    for (size_t k = 0; k < sizeof labels / sizeof labels[0] && code == 0; ++k) {
+        evoreg_config cfg;
+        size_t need = 0;
+        code = config_make("demo", variant_find(labels[k], strlen(labels[k])), &opts,
+                           DEFAULTS_BENCH, &sv, &tv, scene_path, &cfg, &need);
+        bench_summary s;
+        bench_run run;
+        if (code == 0 && bench_method(&sv, &tv, c.truth, &cfg, 1, &s, &run, NULL, NULL) != 0)
+            code = EXIT_FAILED;
+        if (code != 0) break;
+        const evoreg_result *r = &run.result;
+        printf("%-10s x=%3d y=%3d s=%.3f  error %9.2f  d=%6.2f %-7s %4u evals %10llu pixels %7.2f ms  %s\n",
+               labels[k], r->pose.x, r->pose.y, (double)r->pose.s, (double)r->error, run.distance,
+               run.distance < 1 ? "success" : "miss", r->evaluations,
+               (unsigned long long)r->pixel_comparisons, 1e3 * run.seconds,
+               evoreg_stop_string(r->stop));
+    }
+    free_case(&c);
+    return code;
+}
+
+/* The progress bar: one line on stderr, redrawn in place. */
+typedef struct progress_state {
+    const char *label;
+    int method, methods;
+} progress_state;
+
+static void draw_progress(void *user, int done, int runs) {
+    const progress_state *p = user;
+    enum { WIDTH = 30 };
+    const int fill = done * WIDTH / runs;
+    fprintf(stderr, "\r[%.*s%*s] %d/%d %s %d/%d\033[K", fill,
+            "##############################", WIDTH - fill, "", p->method + 1, p->methods,
+            p->label, done, runs);
+    fflush(stderr);
+}
+
+/* The --methods list into chosen[]: 0, or EXIT_USAGE after a message. */
+static int parse_methods(const char *text, const variant **chosen, size_t *n) {
+    *n = 0;
+    if (text == NULL || strcmp(text, "all") == 0) {
+        for (size_t k = 0; k < VARIANT_ALL_COUNT; ++k) chosen[(*n)++] = &variants[k];
+        return 0;
+    }
+    for (const char *p = text;;) {
+        const size_t len = strcspn(p, ",");
+        const variant *v = variant_find(p, len);
+        if (v == NULL) return cli_error("bench", "--methods: unknown method '%.*s'", (int)len, p);
+        if (*n == variant_count) return cli_error("bench", "--methods: more than %zu methods", variant_count);
+        chosen[(*n)++] = v;
+        if (p[len] == '\0') return 0;
+        p += len + 1;
+    }
+}
+
+/* --csv, --svg, --png: opened before the runs, committed after them. */
+enum { OUT_CSV, OUT_SVG, OUT_PNG, OUT_COUNT };
+static const char *const out_options[OUT_COUNT] = {"--csv", "--svg", "--png"};
+
+int cmd_bench(int argc, char **argv) {
+    static const char cmd[] = "bench";
+    const char *paths[2] = {NULL, NULL}, *paper = NULL, *methods = NULL, *val;
+    const char *out_paths[OUT_COUNT] = {NULL, NULL, NULL};
+    config_options opts;
+    memset(&opts, 0, sizeof opts);
+    distortion_list list;
+    list.count = 0;
+    uint64_t seed = 1;
+    long runs = 50;
+    int n_paths = 0, has_truth = 0, has_seed = 0;
+    double truth_v[3];
+    for (int k = 0; k < argc; ++k) {
+        const char *opt = argv[k];
+        int used = config_option(cmd, argc, argv, &k, &opts);
+        if (used == 0) used = distortion_option(cmd, argc, argv, &k, &list);
+        if (used < 0) return EXIT_USAGE;
+        if (used > 0) continue;
+        int out = -1;
+        for (int i = 0; i < OUT_COUNT; ++i)
+            if (strcmp(opt, out_options[i]) == 0) out = i;
+        if (out >= 0) {
+            if ((out_paths[out] = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
+        } else if (strcmp(opt, "--paper-case") == 0) {
+            if ((paper = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
+        } else if (strcmp(opt, "--methods") == 0) {
+            if ((methods = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
+        } else if (strcmp(opt, "--runs") == 0) {
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL ||
+                cli_long(cmd, opt, val, 1, 100000, &runs) != 0)
+                return EXIT_USAGE;
+        } else if (strcmp(opt, "--seed") == 0) {
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL || cli_seed(cmd, opt, val, &seed) != 0)
+                return EXIT_USAGE;
+            has_seed = 1;
+        } else if (strcmp(opt, "--truth") == 0) {
+            int n;
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL ||
+                cli_doubles(cmd, opt, val, 3, 3, truth_v, &n) != 0)
+                return EXIT_USAGE;
+            if (truth_v[0] != (double)(int32_t)truth_v[0] || truth_v[1] != (double)(int32_t)truth_v[1] ||
+                !(truth_v[2] > 0))
+                return cli_error(cmd, "%s: '%s' is not whole X, Y and a positive S", opt, val);
+            has_truth = 1;
+        } else if (opt[0] == '-' && opt[1] != '\0') {
+            return cli_error(cmd, "%s: unknown option (see evoreg bench --help)", opt);
+        } else if (n_paths == 2) {
+            return cli_error(cmd, "%s: unexpected argument", opt);
+        } else {
+            paths[n_paths++] = opt;
+        }
+    }
+    if (paper != NULL && (n_paths > 0 || has_truth))
+        return cli_error(cmd, "--paper-case SCENE takes no TEMPLATE and no --truth");
+    if (paper == NULL && (n_paths < 2 || !has_truth))
+        return cli_error(cmd, "give SCENE TEMPLATE --truth X,Y,S or --paper-case SCENE "
+                              "(see evoreg bench --help)");
+    if (paper == NULL && (list.count > 0 || has_seed))
+        return cli_error(cmd, "distortions and --seed apply to --paper-case only; distort a "
+                              "template with evoreg synth");
+    const variant *chosen[16];
+    size_t n = 0;
+    if (parse_methods(methods, chosen, &n) != 0) return EXIT_USAGE;
+
+    char err[512];
+    out_file outs[OUT_COUNT];
+    memset(outs, 0, sizeof outs);
+    int code = 0;
+    for (int i = 0; i < OUT_COUNT && code == 0; ++i)
+        if (out_paths[i] != NULL && out_open(&outs[i], out_paths[i], err, sizeof err) != 0)
+            code = cli_error(cmd, "%s: %s", out_options[i], err);
+    bench_case c;
+    const char *scene_name = paper != NULL ? paper : paths[0];
+    if (code == 0 && paper != NULL) code = load_paper_case(cmd, paper, &list, seed, &c);
+    if (code == 0 && paper == NULL) {
+        if (gray_image_load(paths[0], &c.scene, err, sizeof err) != 0) {
+            code = cli_error(cmd, "%s", err);
+        } else if (gray_image_load(paths[1], &c.tmpl, err, sizeof err) != 0) {
+            gray_image_free(&c.scene);
+            code = cli_error(cmd, "%s", err);
+        }
+        c.truth.x = (int32_t)truth_v[0], c.truth.y = (int32_t)truth_v[1];
+        c.truth.s = (evoreg_real)truth_v[2];
+    }
+    if (code != 0) {
+        for (int i = 0; i < OUT_COUNT; ++i) out_abort(&outs[i]);
+        return code;
+    }
+    const evoreg_image sv = gray_image_view(&c.scene), tv = gray_image_view(&c.tmpl);
+    plot_series series[16];
+    bench_run *records = malloc(sizeof *records * (size_t)runs);
+    if (records == NULL) code = cli_error(cmd, "out of memory");
+    char title[160];
+    snprintf(title, sizeof title, "%s%s, %ld runs", paper ? "paper case on " : "", scene_name, runs);
+    for (int k = 0; k < list.count; ++k) {
+        char what[64];
+        distortion_describe(&list.items[k], what, sizeof what);
+        const size_t at = strlen(title);
+        snprintf(title + at, sizeof title - at, ", %s", what);
+    }
+    if (code == 0) {
+        printf("%s; template %dx%d, truth x=%d y=%d s=%.9g; seeds 1..%ld\n", title, tv.width,
+               tv.height, c.truth.x, c.truth.y, (double)c.truth.s, runs);
+        if (outs[OUT_CSV].stream) bench_csv_header(outs[OUT_CSV].stream);
+    }
+    const int show_progress = isatty(STDERR_FILENO);
+    for (size_t k = 0; k < n && code == 0; ++k) {
+        evoreg_config cfg;
+        size_t need;
+        code = config_make(cmd, chosen[k], &opts, DEFAULTS_BENCH, &sv, &tv,
+                           paper ? paper : paths[1], &cfg, &need);
+        if (code != 0) break;
+        progress_state p = {chosen[k]->label, (int)k, (int)n};
+        series[k].label = chosen[k]->label;
+        if (bench_method(&sv, &tv, c.truth, &cfg, (int)runs, &series[k].summary, records,
+                         show_progress ? draw_progress : NULL, &p) != 0) {
+            code = EXIT_FAILED;
+            break;
+        }
+        if (show_progress) fputs("\r\033[K", stderr);
+        if (k == 0) bench_print_header(stdout);
+        bench_print_row(stdout, chosen[k]->label, &series[k].summary);
+        bench_print_bars(stdout, &series[k].summary);
+        fflush(stdout);
+        for (long r = 0; r < runs && outs[OUT_CSV].stream; ++r)
+            bench_csv_row(outs[OUT_CSV].stream, chosen[k]->label, &records[r]);
+    }
+    if (code == 0 && outs[OUT_SVG].stream && plot_svg(outs[OUT_SVG].stream, title, series, (int)n) != 0)
+        code = cli_error(cmd, "--svg: %s: write failed", out_paths[OUT_SVG]);
+    if (code == 0 && outs[OUT_PNG].stream && plot_png(outs[OUT_PNG].stream, title, series, (int)n) != 0)
+        code = cli_error(cmd, "--png: %s: write failed", out_paths[OUT_PNG]);
+    for (int i = 0; i < OUT_COUNT; ++i) {
+        if (code == 0 && outs[i].stream != NULL && out_commit(&outs[i], err, sizeof err) != 0)
+            code = cli_error(cmd, "%s: %s", out_options[i], err);
+        out_abort(&outs[i]);
+    }
+    free(records);
+    free_case(&c);
+    return code;
+}

@@ -1,0 +1,159 @@
+/* evoreg register SCENE TEMPLATE: one registration of two image files. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "image_io.h"
+#include "methods.h"
+#include "out_file.h"
+#include "raster.h"
+
+static const char cmd[] = "register";
+
+/* The scene in colour with the footprint outlined (2 px, red, clipped). */
+static int write_overlay(out_file *out, const gray_image *scene, const evoreg_result *r,
+                         char *err, size_t err_size) {
+    rgb_image img;
+    if (rgb_image_alloc(&img, scene->width, scene->height) != 0) {
+        snprintf(err, err_size, "%s: out of memory", out->path);
+        return -1;
+    }
+    const size_t n = (size_t)scene->width * (size_t)scene->height;
+    for (size_t k = 0; k < n; ++k) memset(img.pixels + 3 * k, scene->pixels[k], 3);
+    const uint32_t red = 0xff0000;
+    const int x = r->pose.x, y = r->pose.y, w = r->fw, h = r->fh;
+    raster_rect(&img, x - 1, y - 1, w + 2, 2, red);
+    raster_rect(&img, x - 1, y + h - 1, w + 2, 2, red);
+    raster_rect(&img, x - 1, y - 1, 2, h + 2, red);
+    raster_rect(&img, x + w - 1, y - 1, 2, h + 2, red);
+    int rc = rgb_image_write_png_stream(out->stream, &img);
+    rgb_image_free(&img);
+    if (rc != 0) snprintf(err, err_size, "%s: PNG encoding failed", out->path);
+    else rc = out_commit(out, err, err_size);
+    return rc;
+}
+
+static void print_result(int json, const char *scene_path, const char *tmpl_path,
+                         const char *label, const gray_image *tmpl, const evoreg_result *r,
+                         double seconds) {
+    const double cx = r->pose.x + 0.5 * r->fw, cy = r->pose.y + 0.5 * r->fh;
+    if (!json) {
+        printf("x=%d y=%d s=%.6g footprint %dx%d centre (%.1f, %.1f) error %.6g\n", r->pose.x,
+               r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy, (double)r->error);
+        printf("%s: %u evaluations, %llu pixel comparisons, %.2f ms; %s\n", label, r->evaluations,
+               (unsigned long long)r->pixel_comparisons, 1e3 * seconds, evoreg_stop_string(r->stop));
+        return;
+    }
+    printf("{\"scene\": ");
+    cli_json_string(stdout, scene_path);
+    printf(", \"template\": ");
+    cli_json_string(stdout, tmpl_path);
+    printf(", \"method\": ");
+    cli_json_string(stdout, label);
+    printf(", \"pose\": {\"x\": %d, \"y\": %d, \"s\": %.9g}, \"footprint\": {\"width\": %d, "
+           "\"height\": %d}, \"centre\": {\"x\": %.1f, \"y\": %.1f}, \"effective_scale\": "
+           "{\"x\": %.9g, \"y\": %.9g}, \"error\": %.9g, \"evaluations\": %u, "
+           "\"pixel_comparisons\": %llu, \"preprocess_evaluations\": %u, \"restarts\": %u, "
+           "\"stop\": ",
+           r->pose.x, r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy,
+           (double)r->fw / tmpl->width, (double)r->fh / tmpl->height, (double)r->error,
+           r->evaluations, (unsigned long long)r->pixel_comparisons, r->preprocess_evaluations,
+           r->restarts);
+    cli_json_string(stdout, evoreg_stop_string(r->stop));
+    printf(", \"seconds\": %.6f}\n", seconds);
+}
+
+int cmd_register(int argc, char **argv) {
+    const char *paths[2] = {NULL, NULL}, *method = "simplex", *preset = NULL, *overlay = NULL;
+    config_options opts;
+    memset(&opts, 0, sizeof opts);
+    uint64_t seed = 1;
+    int json = 0, has_max_error = 0, n_paths = 0;
+    double max_error = 0;
+    for (int k = 0; k < argc; ++k) {
+        const char *opt = argv[k], *val;
+        const int used = config_option(cmd, argc, argv, &k, &opts);
+        if (used < 0) return EXIT_USAGE;
+        if (used > 0) continue;
+        if (strcmp(opt, "--json") == 0) {
+            json = 1;
+        } else if (strcmp(opt, "--method") == 0) {
+            if ((method = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
+        } else if (strcmp(opt, "--preset") == 0) {
+            if ((preset = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
+        } else if (strcmp(opt, "--overlay") == 0) {
+            if ((overlay = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
+        } else if (strcmp(opt, "--seed") == 0) {
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL || cli_seed(cmd, opt, val, &seed) != 0)
+                return EXIT_USAGE;
+        } else if (strcmp(opt, "--max-error") == 0) {
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL ||
+                cli_double(cmd, opt, val, 0, 1e30, &max_error) != 0)
+                return EXIT_USAGE;
+            has_max_error = 1;
+        } else if (opt[0] == '-' && opt[1] != '\0') {
+            return cli_error(cmd, "%s: unknown option (see evoreg register --help)", opt);
+        } else if (n_paths == 2) {
+            return cli_error(cmd, "%s: unexpected argument: give SCENE and TEMPLATE only", opt);
+        } else {
+            paths[n_paths++] = opt;
+        }
+    }
+    if (n_paths < 2) return cli_error(cmd, "SCENE and TEMPLATE are required (see evoreg register --help)");
+    char label[64];
+    snprintf(label, sizeof label, "%s%s%s", method, preset ? "/" : "", preset ? preset : "");
+    const variant *v = variant_find(label, strlen(label));
+    if (v == NULL)
+        return cli_error(cmd, "--method/--preset: unknown method '%s' (see evoreg register --help)",
+                         label);
+
+    char err[512];
+    /* Opened first, so that an unwritable path fails before any work. */
+    out_file out = {NULL, NULL, NULL};
+    if (overlay != NULL && out_open(&out, overlay, err, sizeof err) != 0)
+        return cli_error(cmd, "--overlay: %s", err);
+    gray_image scene, tmpl;
+    if (gray_image_load(paths[0], &scene, err, sizeof err) != 0) {
+        out_abort(&out);
+        return cli_error(cmd, "%s", err);
+    }
+    if (gray_image_load(paths[1], &tmpl, err, sizeof err) != 0) {
+        out_abort(&out);
+        gray_image_free(&scene);
+        return cli_error(cmd, "%s", err);
+    }
+    const evoreg_image sv = gray_image_view(&scene), tv = gray_image_view(&tmpl);
+    evoreg_config cfg;
+    size_t need = 0;
+    int code = config_make(cmd, v, &opts, DEFAULTS_LIBRARY, &sv, &tv, paths[1], &cfg, &need);
+    cfg.seed = seed;
+    void *ws = code == 0 ? malloc(need) : NULL;
+    if (code == 0 && ws == NULL) code = cli_error(cmd, "out of memory for a %zu-byte workspace", need);
+    if (code == 0) {
+        evoreg_result r;
+        const double t0 = cli_seconds();
+        const evoreg_status st = evoreg_register(&sv, &tv, &cfg, ws, need, &r);
+        const double seconds = cli_seconds() - t0;
+        if (st != EVOREG_OK) {
+            cli_error(cmd, "registration failed: %s", evoreg_status_string(st));
+            code = EXIT_FAILED;
+        } else {
+            print_result(json, paths[0], paths[1], label, &tmpl, &r, seconds);
+            if (overlay != NULL && write_overlay(&out, &scene, &r, err, sizeof err) != 0)
+                code = cli_error(cmd, "--overlay: %s", err);
+            else if (has_max_error && (double)r.error > max_error) {
+                cli_error(cmd, "no match: the best error %.6g is above --max-error %g",
+                          (double)r.error, max_error);
+                code = EXIT_FAILED;
+            }
+        }
+    }
+    out_abort(&out);
+    free(ws);
+    gray_image_free(&tmpl);
+    gray_image_free(&scene);
+    return code;
+}

@@ -1,0 +1,72 @@
+#define _POSIX_C_SOURCE 200809L
+#include "out_file.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static void clear(out_file *f) {
+    free(f->path);
+    free(f->temp_path);
+    f->stream = NULL;
+    f->path = f->temp_path = NULL;
+}
+
+int out_open(out_file *f, const char *path, char *err, size_t err_size) {
+    static const char suffix[] = ".tmp-XXXXXX";
+    f->stream = NULL;
+    f->path = strdup(path);
+    f->temp_path = malloc(strlen(path) + sizeof suffix);
+    if (f->path == NULL || f->temp_path == NULL) {
+        snprintf(err, err_size, "%s: out of memory", path);
+        clear(f);
+        return -1;
+    }
+    strcpy(f->temp_path, path);
+    strcat(f->temp_path, suffix);
+    const int fd = mkstemp(f->temp_path);
+    if (fd < 0) {
+        snprintf(err, err_size, "%s: cannot create: %s", path, strerror(errno));
+        clear(f);
+        return -1;
+    }
+    /* mkstemp makes the file 0600; give it the permissions a plain fopen would. */
+    const mode_t mask = umask(0);
+    umask(mask);
+    (void)fchmod(fd, 0666 & ~mask);
+    f->stream = fdopen(fd, "wb");
+    if (f->stream == NULL) {
+        snprintf(err, err_size, "%s: cannot create: %s", path, strerror(errno));
+        close(fd);
+        unlink(f->temp_path);
+        clear(f);
+        return -1;
+    }
+    return 0;
+}
+
+int out_commit(out_file *f, char *err, size_t err_size) {
+    const int failed = ferror(f->stream) != 0;
+    const int closed = fclose(f->stream);
+    f->stream = NULL;
+    if (failed || closed != 0) {
+        snprintf(err, err_size, "%s: write failed: %s", f->path, strerror(errno));
+    } else if (rename(f->temp_path, f->path) != 0) {
+        snprintf(err, err_size, "%s: cannot rename into place: %s", f->path, strerror(errno));
+    } else {
+        clear(f);
+        return 0;
+    }
+    unlink(f->temp_path);
+    clear(f);
+    return -1;
+}
+
+void out_abort(out_file *f) {
+    if (f->temp_path == NULL) return;
+    if (f->stream != NULL) fclose(f->stream);
+    unlink(f->temp_path);
+    clear(f);
+}
