@@ -17,11 +17,26 @@ WARNINGS   := -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion
 # initialisation guards, no errno from maths so sqrt is an instruction.
 # -ftree-vectorize: GCC's -O2 leaves the SSD kernel scalar, 5.6x slower
 # (make bench); vectorising never reassociates float arithmetic.
-LIB_FLAGS  := -std=c++17 -fno-exceptions -fno-rtti -fno-threadsafe-statics \
+LIB_FLAGS  := -std=c++20 -fno-exceptions -fno-rtti -fno-threadsafe-statics \
               -fno-math-errno -fvisibility=hidden -fPIC -ftree-vectorize
 C_STD      := -std=c99
 
-BUILD ?= build/host
+# MODE=fixed builds the Q16.16 library (EVOREG_FIXED_POINT): no floating
+# point, symbols evoreg_q16_*, archive libevoreg-q16.a, in build/fixed.
+MODE       ?= float
+BUILD_ROOT ?= build
+ifeq ($(MODE),fixed)
+BUILD      := $(BUILD_ROOT)/fixed
+# The internal C++ namespace is renamed too, so that a program may link
+# both archives (the parity test does) without clashing.
+MODE_FLAGS := -DEVOREG_FIXED_POINT -Devoreg=evoreg_q16
+LIB_NAME   := libevoreg-q16
+else
+BUILD      := $(BUILD_ROOT)/host
+MODE_FLAGS :=
+LIB_NAME   := libevoreg
+endif
+FLOAT_LIB_A := $(BUILD_ROOT)/host/libevoreg.a
 ifeq ($(V),1)
 Q :=
 else
@@ -30,8 +45,8 @@ endif
 
 include lib/sources.mk
 LIB_OBJECTS := $(LIB_SOURCES:%.cpp=$(BUILD)/%.o)
-LIB_A  := $(BUILD)/libevoreg.a
-LIB_SO := $(BUILD)/libevoreg.so
+LIB_A  := $(BUILD)/$(LIB_NAME).a
+LIB_SO := $(BUILD)/$(LIB_NAME).so
 
 TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/methods.c tools/cmd_register.c \
                 tools/cmd_synth.c tools/cmd_bench.c tools/bench.c tools/image_io.c \
@@ -40,7 +55,8 @@ TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/methods.c tools/cmd_
 TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
 TOOL := $(BUILD)/evoreg
 
-TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_methods
+TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_methods \
+                test_tool_synth test_tool_cli
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
 BENCH := $(BUILD)/tests/bench_objective
@@ -53,7 +69,7 @@ TEST_LIBS  := -lcmocka -lstb -lm
 PACKAGES_TOOL := libstb-dev
 PACKAGES_TEST := libcmocka-dev libstb-dev libxml2-utils
 
-.PHONY: all lib tools test demo bench bench-exhaustive sanitize size install clean help \
+.PHONY: all lib lib-static tools test demo bench bench-exhaustive sanitize size install clean help \
         deps-tool deps-test check-symbols
 
 all: lib tools ## Build the library (static and shared) and the tool
@@ -61,14 +77,16 @@ all: lib tools ## Build the library (static and shared) and the tool
 help: ## List the targets
 	@awk -F':.*## ' '/^[a-z-]+:.*## /{printf "  %-10s %s\n", $$1, $$2}' $(MAKEFILE_LIST)
 
-lib: $(LIB_A) $(LIB_SO) ## Build libevoreg.a and libevoreg.so
+lib: $(LIB_A) $(LIB_SO) ## Build libevoreg.a and libevoreg.so (MODE=fixed: libevoreg-q16.*)
+
+lib-static: $(LIB_A)
 
 tools: $(TOOL) ## Build the evoreg host tool
 
 $(BUILD)/lib/%.o: lib/%.cpp $(wildcard lib/*.h) include/evoreg.h
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX     $<")
-	$(Q)$(CXX) $(CXXFLAGS) $(LIB_FLAGS) $(WARNINGS) -c $< -o $@
+	$(Q)$(CXX) $(CXXFLAGS) $(LIB_FLAGS) $(MODE_FLAGS) $(WARNINGS) -c $< -o $@
 
 $(LIB_A): $(LIB_OBJECTS)
 	@$(if $(Q),echo "  AR      $@")
@@ -90,12 +108,41 @@ $(TOOL): $(TOOL_OBJECTS) $(LIB_A)
 $(BUILD)/tests/%.o: tests/%.c $(wildcard tests/*.h) include/evoreg.h | deps-test
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CC      $<")
-	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
 
 $(BUILD)/tests/%.o: tests/%.cpp $(wildcard lib/*.h) include/evoreg.h | deps-test
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX     $<")
-	$(Q)$(CXX) -std=c++17 $(CXXFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+	$(Q)$(CXX) -std=c++20 $(CXXFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+
+# The parity test runs one registration source compiled in each mode, side
+# by side: the mode-tagged symbols let both archives link into one program.
+$(BUILD)/tests/parity_run_float.o: tests/parity_run.c include/evoreg.h | deps-test
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion -DPARITY_RUN=parity_run_float -c $< -o $@
+
+$(BUILD)/tests/parity_run_fixed.o: tests/parity_run.c include/evoreg.h | deps-test
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion -DEVOREG_FIXED_POINT -DPARITY_RUN=parity_run_fixed -c $< -o $@
+
+$(BUILD)/tests/test_parity.o: tests/test_parity.c $(wildcard tests/*.h) include/evoreg.h | deps-test
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+
+$(BUILD)/tests/test_parity: $(BUILD)/tests/test_parity.o $(BUILD)/tests/parity_run_float.o \
+		$(BUILD)/tests/parity_run_fixed.o $(BUILD)/tests/support_float.o $(LIB_A) $(FLOAT_LIB_A)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
+
+$(BUILD)/tests/support_float.o: tests/support.c tests/support.h include/evoreg.h | deps-test
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+
+ifeq ($(MODE),fixed)
+$(FLOAT_LIB_A): FORCE
+	$(Q)$(MAKE) --no-print-directory MODE=float lib-static
+FORCE:
+endif
 
 $(BENCH): $(BUILD)/tests/bench_objective.o $(LIB_A)
 	@$(if $(Q),echo "  LD      $@")
@@ -118,8 +165,20 @@ check-symbols: $(LIB_A)
 	if [ -n "$$bad" ]; then echo "libevoreg.a needs forbidden symbols: $$bad" >&2; exit 1; fi; \
 	echo "  CHECK   $(LIB_A): no heap, exception or RTTI symbols"
 
-test: check-symbols $(TEST_BINS) ## Build and run the CMocka tests
-	@set -e; for t in $(TEST_BINS); do echo "  RUN     $$t"; (cd tests && ../$$t); done
+# The fixed build runs the suites written for both modes, and the parity
+# test against the float build.
+FIXED_TEST_NAMES := test_objective test_api test_exhaustive test_parity
+ifeq ($(MODE),fixed)
+RUN_TESTS := $(FIXED_TEST_NAMES:%=$(BUILD)/tests/%)
+else
+RUN_TESTS := $(TEST_BINS)
+endif
+
+test: check-symbols $(RUN_TESTS) ## Build and run the CMocka tests, float build then fixed
+	@set -e; for t in $(RUN_TESTS); do echo "  RUN     $$t"; (cd tests && ../$$t); done
+ifneq ($(MODE),fixed)
+	$(Q)$(MAKE) --no-print-directory MODE=fixed test
+endif
 
 demo: $(TOOL) ## The paper's benchmark on the bundled astronaut image, 10 runs, with its plot
 	$(Q)$(TOOL) bench --paper-case tests/data/astronaut.png --runs 10 --png $(BUILD)/demo.png
@@ -132,7 +191,7 @@ bench-exhaustive: $(BENCH) ## Cost of the exhaustive method over the paper case'
 	$(Q)$(BENCH) tests/data/astronaut.png --exhaustive
 
 sanitize: ## Run the tests under AddressSanitizer and UndefinedBehaviorSanitizer
-	$(Q)$(MAKE) --no-print-directory test BUILD=build/sanitize \
+	$(Q)$(MAKE) --no-print-directory test BUILD_ROOT=build/sanitize \
 	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  CXXFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  LDFLAGS="-fsanitize=address,undefined"

@@ -50,6 +50,22 @@ extern "C" {
 #define EVOREG_API
 #endif
 
+#ifdef EVOREG_FIXED_POINT
+/* The fixed build's symbols carry the mode (see "Numbers" below). */
+#define evoreg_version evoreg_q16_version
+#define evoreg_status_string evoreg_q16_status_string
+#define evoreg_footprint evoreg_q16_footprint
+#define evoreg_distance evoreg_q16_distance
+#define evoreg_resample evoreg_q16_resample
+#define evoreg_method_name evoreg_q16_method_name
+#define evoreg_stop_string evoreg_q16_stop_string
+#define evoreg_swarm_set_preset evoreg_q16_swarm_set_preset
+#define evoreg_config_init evoreg_q16_config_init
+#define evoreg_workspace_size evoreg_q16_workspace_size
+#define evoreg_evaluate evoreg_q16_evaluate
+#define evoreg_register evoreg_q16_register
+#endif
+
 /* ---- Version ----------------------------------------------------------- */
 
 #define EVOREG_VERSION_MAJOR 0
@@ -94,8 +110,28 @@ EVOREG_API const char *evoreg_status_string(evoreg_status status);
 
 /* ---- Numbers ------------------------------------------------------------ */
 
-/* The type of scales, the penalty constant and errors in this build. */
+/* Two builds from one source. The float build (the default) takes and
+ * returns float. The fixed-point build (define EVOREG_FIXED_POINT for the
+ * library and every file that includes this header) has no floating point
+ * anywhere: evoreg_real is Q16.16 in an int32_t (value / 65536, range
+ * +-32768) and evoreg_error is Q47.16 in an int64_t (value / 65536). Its
+ * functions are exported as evoreg_q16_*, so a program built for one mode
+ * and linked with the other's library fails to link instead of running
+ * wrong; its archive is libevoreg-q16.a. */
+#ifdef EVOREG_FIXED_POINT
+typedef int32_t evoreg_real;   /* scales, the penalty, coefficients: Q16.16 */
+typedef int64_t evoreg_error;  /* errors: Q47.16 */
+/* A real constant, rounded to nearest; the compiler folds it for literals. */
+#define EVOREG_REAL(x) ((evoreg_real)((x) * 65536.0 + ((x) < 0 ? -0.5 : 0.5)))
+#define EVOREG_REAL_TO_DOUBLE(v) ((double)(v) / 65536.0)
+#define EVOREG_ERROR_TO_DOUBLE(v) ((double)(v) / 65536.0)
+#else
 typedef float evoreg_real;
+typedef float evoreg_error;
+#define EVOREG_REAL(x) ((evoreg_real)(x))
+#define EVOREG_REAL_TO_DOUBLE(v) ((double)(v))
+#define EVOREG_ERROR_TO_DOUBLE(v) ((double)(v))
+#endif
 
 /* Largest image or footprint side, in pixels. Sized so that a row's SSD fits
  * a 32-bit accumulator (32767 * 255^2 < 2^31) and a coordinate fits Q16.16. */
@@ -191,7 +227,7 @@ EVOREG_API const char *evoreg_stop_string(evoreg_stop stop);
 /* Progress of a registration, passed to the optional callback. */
 typedef struct evoreg_progress {
     uint32_t evaluations;    /* budgeted evaluations so far */
-    evoreg_real best_error;  /* the best error so far */
+    evoreg_error best_error; /* the best error so far */
     evoreg_pose best_pose;   /* where it was found */
 } evoreg_progress;
 
@@ -383,7 +419,12 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
 #define EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, factor)                 \
     (EVOREG_ROUND_UP_((size_t)((scene_w) / (factor)) * (size_t)((scene_h) / (factor))) + \
      EVOREG_ROUND_UP_((size_t)((tmpl_w) / (factor)) * (size_t)((tmpl_h) / (factor))))
-#define EVOREG_POPULATION_BYTES(n) EVOREG_ROUND_UP_((size_t)(n) * 48u)
+#ifdef EVOREG_FIXED_POINT
+#define EVOREG_AGENT_BYTES_ 64u  /* Q16.16 genes and a 64-bit error */
+#else
+#define EVOREG_AGENT_BYTES_ 48u
+#endif
+#define EVOREG_POPULATION_BYTES(n) EVOREG_ROUND_UP_((size_t)(n) * EVOREG_AGENT_BYTES_)
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes) \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + (size_t)(cache_bytes) + (size_t)(scratch_bytes))
 
@@ -396,7 +437,7 @@ EVOREG_API evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t
 /* ---- The objective ------------------------------------------------------ */
 
 typedef struct evoreg_evaluation {
-    evoreg_real error;  /* the objective at the pose */
+    evoreg_error error; /* the objective at the pose */
     int32_t fw, fh;     /* the footprint size */
     uint64_t n_in;      /* footprint pixels inside the scene */
     uint64_t n_out;     /* footprint pixels outside the scene */
@@ -415,7 +456,7 @@ EVOREG_API evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg
 
 typedef struct evoreg_result {
     evoreg_pose pose;             /* best pose evaluated */
-    evoreg_real error;            /* its error */
+    evoreg_error error;           /* its error */
     int32_t fw, fh;               /* its footprint; effective scales are
                                      fw / W and fh / H */
     uint32_t evaluations;         /* budgeted evaluations, <= cfg->budget */
@@ -426,6 +467,10 @@ typedef struct evoreg_result {
     uint32_t restarts;            /* simplex: starts refined after the first;
                                      annealing: restarts */
     evoreg_stop stop;             /* why the method stopped */
+    /* Fixed build: nonzero if a coordinate or an error reached the limit of
+     * its Q format during the run (saturated instead of wrapping); the
+     * result is then less trustworthy. Always 0 in the float build. */
+    int32_t saturated;
 } evoreg_result;
 
 /* Run cfg->method and write the best pose it evaluated to *result. */

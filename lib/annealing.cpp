@@ -23,7 +23,8 @@ bool random_start(Run &run, NelderMead &nm, const evoreg_annealing_config &cfg, 
     real base[kMaxDim], step[kMaxDim];
     for (int d = 0; d < p.dim; ++d) {
         base[d] = keep_best ? run.best_x()[d] : run.rng().between(p.lower[d], p.upper[d]);
-        real s = (p.upper[d] - p.lower[d]) * cfg.initial_step * run.rng().between(real(0.5), real(1));
+        real s = (p.upper[d] - p.lower[d]) * real_from_api(cfg.initial_step) *
+                 run.rng().between(real(0.5), real(1));
         if (p.discrete[d] && s < real(1)) s = real(1);
         step[d] = run.rng().below(2) ? s : -s;
     }
@@ -36,15 +37,15 @@ void annealing(Run &run, const MethodSettings &settings, Arena &) {
     const Problem &p = run.problem();
     const evoreg_annealing_config &cfg = settings.annealing;
     real tolerance[kMaxDim];
-    for (int d = 0; d < p.dim; ++d) tolerance[d] = p.discrete[d] ? real(1) : settings.simplex.tolerance_s;
-    const real t0 = cfg.t_start * p.value_scale;
-    const real log_end = real_log(cfg.t_end);
-    const real per_evaluation = real(1) / real_from_int(run.budget());
+    for (int d = 0; d < p.dim; ++d)
+        tolerance[d] = p.discrete[d] ? real(1) : real_from_api(settings.simplex.tolerance_s);
+    const value t0 = value_times(p.value_scale, real_from_api(cfg.t_start));
+    const real log_end = real_log(real_from_api(cfg.t_end));
 
     NelderMead nm(run);
     if (!random_start(run, nm, cfg, false)) return;
     for (;;) {
-        const real t = t0 * real_exp(log_end * real_from_int(run.used()) * per_evaluation);
+        const value t = value_times(t0, real_exp(log_end * real_ratio(run.used(), run.budget())));
         if (!nm.iterate(t)) return;  // stop: BUDGET or CALLBACK
         if (nm.converged(tolerance) || nm.unchanged_iterations() >= cfg.stall_iterations) {
             ++run.restarts;

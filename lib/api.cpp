@@ -62,8 +62,9 @@ evoreg_status evoreg_footprint(int32_t tmpl_w, int32_t tmpl_h, evoreg_real s, in
     if (fw == nullptr || fh == nullptr) return EVOREG_ERR_NULL;
     const evoreg_status st = check_dimensions(tmpl_w, tmpl_h);
     if (st != EVOREG_OK) return st;
-    if (!real_is_finite(s) || !(s > 0)) return EVOREG_ERR_POSE;
-    const int32_t w = real_scaled_len(tmpl_w, s), h = real_scaled_len(tmpl_h, s);
+    const real sr = real_from_api(s);
+    if (!real_is_finite(sr) || !(sr > real(0))) return EVOREG_ERR_POSE;
+    const int32_t w = real_scaled_len(tmpl_w, sr), h = real_scaled_len(tmpl_h, sr);
     if (w > EVOREG_MAX_DIMENSION || h > EVOREG_MAX_DIMENSION) return EVOREG_ERR_TOO_LARGE;
     *fw = w;
     *fh = h;
@@ -84,8 +85,8 @@ evoreg_status evoreg_distance(int32_t tmpl_w, int32_t tmpl_h, evoreg_pose a, evo
     // Twice the centre, 2x + fw, is an integer: the halves stay exact.
     const real dx = real_from_int((2 * a.x + aw) - (2 * b.x + bw)) / real(2);
     const real dy = real_from_int((2 * a.y + ah) - (2 * b.y + bh)) / real(2);
-    const real ds = a.s - b.s;
-    *distance = real_sqrt(dx * dx + dy * dy + ds * ds);
+    const real ds = real_from_api(a.s) - real_from_api(b.s);
+    *distance = real_to_api(real_hypot3(dx, dy, ds));
     return EVOREG_OK;
 }
 
@@ -112,46 +113,48 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     evoreg_config c;
     c.method = EVOREG_METHOD_SIMPLEX;
     const int32_t short_side = tmpl_w < tmpl_h ? tmpl_w : tmpl_h;
-    c.s_min = short_side <= 8 ? real(1) : real(8) / real_from_int(short_side);
+    const real s_min = short_side <= 8 ? real(1) : real(8) / real_from_int(short_side);
     const real sx = real_from_int(scene_w) / real_from_int(tmpl_w);
     const real sy = real_from_int(scene_h) / real_from_int(tmpl_h);
-    c.s_max = sx < sy ? sx : sy;
-    const int32_t fw_min = real_scaled_len(tmpl_w, c.s_min);
-    const int32_t fh_min = real_scaled_len(tmpl_h, c.s_min);
-    if (c.s_max < c.s_min || fw_min > scene_w || fh_min > scene_h) return EVOREG_ERR_NO_FIT;
+    const real s_max = sx < sy ? sx : sy;
+    const int32_t fw_min = real_scaled_len(tmpl_w, s_min);
+    const int32_t fh_min = real_scaled_len(tmpl_h, s_min);
+    if (s_max < s_min || fw_min > scene_w || fh_min > scene_h) return EVOREG_ERR_NO_FIT;
+    c.s_min = real_to_api(s_min);
+    c.s_max = real_to_api(s_max);
     c.x_min = 0;
     c.x_max = scene_w - fw_min;
     c.y_min = 0;
     c.y_max = scene_h - fh_min;
-    c.penalty = real(1000);
+    c.penalty = real_to_api(real(1000));
     c.budget = 1000;
     c.seed = 1;
     c.cache_slots = 4;
     c.grid_stride = 1;
-    c.scale_step = real(0.01);
+    c.scale_step = real_to_api(real(0.01));
 
     const int32_t factor = short_side / 16;
     c.simplex.preprocess_factor = uint32_t(factor < 1 ? 1 : (factor > 4 ? 4 : factor));
     c.simplex.preprocess_scales = 14;
     c.simplex.starts = 4;
-    c.simplex.tolerance_s = real(0.002);
+    c.simplex.tolerance_s = real_to_api(real(0.002));
 
-    c.annealing.t_start = real(0.0005);
-    c.annealing.t_end = real(0.001);
+    c.annealing.t_start = real_to_api(real(1.0 / 2048));  // exact in Q16.16 too
+    c.annealing.t_end = real_to_api(real(1.0 / 1024));
     c.annealing.stall_iterations = 10;
     c.annealing.restart = EVOREG_RESTART_FRESH;
-    c.annealing.initial_step = real(0.2);
+    c.annealing.initial_step = real_to_api(real(0.2));
 
     c.genetic.population = 0;
     c.genetic.crossovers = 10;
     c.genetic.mutations = 20;
-    c.genetic.q = real(0.6);
+    c.genetic.q = real_to_api(real(0.6));
     c.genetic.shape = 3;
 
     c.swarm.size = 20;
     c.swarm.neighbours = 3;
-    c.swarm.initial_velocity = real(0.1);
-    c.swarm.tolerance_s = real(0.002);
+    c.swarm.initial_velocity = real_to_api(real(0.1));
+    c.swarm.tolerance_s = real_to_api(real(0.002));
     evoreg_swarm_set_preset(&c.swarm, EVOREG_SWARM_PAPER);
 
     c.progress = nullptr;
@@ -164,13 +167,13 @@ evoreg_status evoreg_swarm_set_preset(evoreg_swarm_config *swarm, evoreg_swarm_p
     if (swarm == nullptr) return EVOREG_ERR_NULL;
     switch (preset) {
     case EVOREG_SWARM_PAPER:
-        swarm->inertia = real(0.99);
-        swarm->c_personal = swarm->c_neighbour = real(0.01);
+        swarm->inertia = real_to_api(real(0.99));
+        swarm->c_personal = swarm->c_neighbour = real_to_api(real(0.01));
         swarm->random_factors = 0;
         return EVOREG_OK;
     case EVOREG_SWARM_CONSTRICTION:
-        swarm->inertia = real(0.7298);
-        swarm->c_personal = swarm->c_neighbour = real(1.49618);
+        swarm->inertia = real_to_api(real(0.7298));
+        swarm->c_personal = swarm->c_neighbour = real_to_api(real(1.49618));
         swarm->random_factors = 1;
         return EVOREG_OK;
     default: return EVOREG_ERR_CONFIG;
@@ -196,15 +199,16 @@ evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmp
     Geometry g;
     evoreg_status st = check_inputs(scene, tmpl, cfg, &g);
     if (st != EVOREG_OK) return st;
-    if (!real_is_finite(pose.s) || pose.s < cfg->s_min || pose.s > cfg->s_max ||
+    const real s = real_from_api(pose.s);
+    if (!real_is_finite(s) || s < real_from_api(cfg->s_min) || s > real_from_api(cfg->s_max) ||
         pose.x < -EVOREG_MAX_DIMENSION || pose.x > EVOREG_MAX_DIMENSION ||
         pose.y < -EVOREG_MAX_DIMENSION || pose.y > EVOREG_MAX_DIMENSION)
         return EVOREG_ERR_POSE;
     Registration reg(*scene, *tmpl, *cfg);
     st = reg.carve(g, workspace, workspace_size);
     if (st != EVOREG_OK) return st;
-    const Evaluation e = reg.evaluate(pose.x, pose.y, pose.s);
-    out->error = e.error;
+    const Evaluation e = reg.evaluate(pose.x, pose.y, s);
+    out->error = value_to_api(e.error);
     out->fw = e.fw;
     out->fh = e.fh;
     out->n_in = e.n_in;

@@ -16,7 +16,8 @@ void exhaustive(Run &run, const MethodSettings &settings, Arena &) {
     Grid grid(p.dim);
     for (int d = 0; d < p.dim; ++d)
         grid.set_by_step(d, p.lower[d],
-                         p.discrete[d] ? real_from_int(settings.grid_stride) : settings.scale_step,
+                         p.discrete[d] ? real_from_int(settings.grid_stride)
+                                       : real_from_api(settings.scale_step),
                          p.upper[d]);
     real x[kMaxDim], start[kMaxDim], previous[kMaxDim];
     bool have_previous = false;
@@ -33,7 +34,7 @@ void exhaustive(Run &run, const MethodSettings &settings, Arena &) {
                 continue;
             }
         }
-        real fx;
+        value fx;
         if (!run.evaluate(x, &fx)) return;  // stop: BUDGET or CALLBACK
         moved = grid.advance();
     }

@@ -22,7 +22,7 @@ namespace {
 
 struct Individual {
     real x[kMaxDim];
-    real f;
+    value f;
 };
 
 bool same_point(Run &run, const real *a, const real *b) {
@@ -84,9 +84,9 @@ void genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
     // of the budget after the initial population that is spent. Counting
     // generations instead would finish the schedule early, since children
     // equal to their parents cost nothing.
-    const real after_initial = real_from_int(run.budget() > n ? run.budget() - n : 1);
+    const uint32_t after_initial = run.budget() > n ? run.budget() - n : 1;
     // q' normalises the truncated geometric distribution over P ranks.
-    const real q = cfg.q;
+    const real q = real_from_api(cfg.q);
     const real q_norm = q / (real(1) - integer_power(real(1) - q, n));
 
     for (uint32_t i = 0; i < n; ++i) {
@@ -128,7 +128,7 @@ void genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
             if (!adopt(run, a, ca) || !adopt(run, b, cb)) return;
         }
 
-        real ratio = real_from_int(run.used() - n) / after_initial;
+        real ratio = real_ratio(run.used() - n, after_initial);
         if (ratio > real(0.99)) ratio = real(0.99);
         for (uint32_t m = 0; m < cfg.mutations; ++m) {
             Individual *a = &next[run.rng().below(n)];

@@ -3,12 +3,7 @@
 namespace evoreg {
 
 void Grid::set_by_step(int d, real lower, real step, real upper) {
-    // Count the k with lower + k * step <= upper, exactly as point() will
-    // compute them (the first estimate may be off by one either way).
-    const real span = (upper - lower) / step;
-    uint32_t n = span < real(4e9) ? static_cast<uint32_t>(span) + 1u : 4000000000u;
-    while (n > 1 && lower + real_from_int(n - 1) * step > upper) --n;
-    while (n < 4000000000u && lower + real_from_int(n) * step <= upper) ++n;
+    const uint32_t n = real_grid_count(lower, step, upper);
     lower_[d] = lower;
     step_[d] = step;
     count_[d] = n;
@@ -29,7 +24,7 @@ void Grid::set_by_count(int d, real lower, real upper, uint32_t count) {
 }
 
 void Grid::point(real *x) const {
-    for (int d = 0; d < dim_; ++d) x[d] = lower_[d] + real_from_int(k_[d]) * step_[d];
+    for (int d = 0; d < dim_; ++d) x[d] = lower_[d] + real_times_count(step_[d], k_[d]);
 }
 
 int Grid::advance(int from) {

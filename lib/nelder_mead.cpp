@@ -18,9 +18,9 @@ void NelderMead::update_psum() {
     }
 }
 
-real NelderMead::noise(real temperature) {
-    if (!(temperature > real(0))) return real(0);
-    return -temperature * real_log(run_.rng().unit_open0());
+value NelderMead::noise(value temperature) {
+    if (!(temperature > value(0))) return value(0);
+    return value_times(temperature, run_.rng().neg_log_unit());
 }
 
 bool NelderMead::start(const real *base, const real *step) {
@@ -41,13 +41,13 @@ bool NelderMead::start(const real *base, const real *step) {
     return true;
 }
 
-bool NelderMead::try_move(int hi, real factor, real temperature, real *yhi, real *yflu) {
+bool NelderMead::try_move(int hi, real factor, value temperature, value *yhi, value *yflu) {
     const real f1 = (real(1) - factor) / real_from_int(n_);
     const real f2 = f1 - factor;
     real trial[kMaxDim];
     for (int d = 0; d < n_; ++d) trial[d] = psum_[d] * f1 - p_[hi][d] * f2;
     clamp_into_box(trial);
-    real y;
+    value y;
     if (!run_.evaluate(trial, &y)) return false;
     // amebsa: the trial's value is fluctuated downwards, the stored ones up.
     *yflu = y - noise(temperature);
@@ -72,11 +72,12 @@ bool NelderMead::shrink_towards(int lo) {
     return true;
 }
 
-bool NelderMead::iterate(real temperature) {
+bool NelderMead::iterate(value temperature) {
     if (run_.stopped()) return false;
 
     // Before the move: the rounded vertices and values, to detect a stall.
-    real before[kMaxDim + 1][kMaxDim], before_y[kMaxDim + 1];
+    real before[kMaxDim + 1][kMaxDim];
+    value before_y[kMaxDim + 1];
     for (int i = 0; i <= n_; ++i) {
         run_.snap(p_[i], before[i]);
         before_y[i] = y_[i];
@@ -84,14 +85,14 @@ bool NelderMead::iterate(real temperature) {
 
     // The highest, next-highest and lowest vertex by fluctuated value.
     int lo = 0, hi = 1;
-    real ylo = y_[0] + noise(temperature), ynhi = ylo;
-    real yhi = y_[1] + noise(temperature);
+    value ylo = y_[0] + noise(temperature), ynhi = ylo;
+    value yhi = y_[1] + noise(temperature);
     if (ylo > yhi) {
         hi = 0, lo = 1;
         ynhi = yhi, yhi = ylo, ylo = ynhi;
     }
     for (int i = 2; i <= n_; ++i) {
-        const real yt = y_[i] + noise(temperature);
+        const value yt = y_[i] + noise(temperature);
         if (yt <= ylo) lo = i, ylo = yt;
         if (yt > yhi) {
             ynhi = yhi, hi = i, yhi = yt;
@@ -100,12 +101,12 @@ bool NelderMead::iterate(real temperature) {
         }
     }
 
-    real ytry;
+    value ytry;
     bool ok = try_move(hi, real(-1), temperature, &yhi, &ytry);  // reflect
     if (ok && ytry <= ylo) {
         ok = try_move(hi, real(2), temperature, &yhi, &ytry);  // expand
     } else if (ok && ytry >= ynhi) {
-        const real ysave = yhi;
+        const value ysave = yhi;
         ok = try_move(hi, real(0.5), temperature, &yhi, &ytry);  // contract
         if (ok && ytry >= ysave) ok = shrink_towards(lo);
     }
@@ -122,14 +123,12 @@ bool NelderMead::iterate(real temperature) {
 }
 
 bool NelderMead::converged(const real *tolerance) const {
-    real ylo = y_[0], yhi = y_[0];
+    value ylo = y_[0], yhi = y_[0];
     for (int i = 1; i <= n_; ++i) {
         if (y_[i] < ylo) ylo = y_[i];
         if (y_[i] > yhi) yhi = y_[i];
     }
-    // 2 |yhi - ylo| / (|yhi| + |ylo| + tiny) < 1e-5, without the division.
-    const real spread = real(2) * (yhi - ylo);
-    if (spread < real(1e-5) * (real_abs(yhi) + real_abs(ylo)) + real(1e-10)) return true;
+    if (values_agree(yhi, ylo)) return true;
     for (int d = 0; d < n_; ++d) {
         real lo = p_[0][d], hi = p_[0][d];
         for (int i = 1; i <= n_; ++i) {

@@ -26,7 +26,7 @@ public:
 
     // One Nelder-Mead move at temperature T >= 0. False once the run has
     // stopped.
-    bool iterate(real temperature);
+    bool iterate(value temperature);
 
     // The vertices span less than tolerance[d] on every axis, or their
     // values agree to a relative kValueTolerance (Numerical Recipes' rtol
@@ -41,17 +41,17 @@ private:
     // Move vertex `hi` through the centroid of the others by `factor`
     // (amotsa); returns the trial's fluctuated value. *yhi is the fluctuated
     // value of vertex hi, updated if the trial replaces it.
-    bool try_move(int hi, real factor, real temperature, real *yhi, real *yflu);
+    bool try_move(int hi, real factor, value temperature, value *yhi, value *yflu);
     bool shrink_towards(int lo);
     void update_psum();
     void clamp_into_box(real *x) const;
     // -T ln u: amebsa's thermal noise, >= 0, 0 at T = 0 (no random draw).
-    real noise(real temperature);
+    value noise(value temperature);
 
     Run &run_;
     int n_;
     real p_[kMaxDim + 1][kMaxDim];
-    real y_[kMaxDim + 1];
+    value y_[kMaxDim + 1];
     real psum_[kMaxDim];
     uint32_t unchanged_ = 0;
 };

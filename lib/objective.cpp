@@ -24,14 +24,14 @@ Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
     e.fh = fh;
     e.n_in = (i1 > i0 && j1 > j0) ? uint64_t(i1 - i0) * uint64_t(j1 - j0) : 0;
     e.n_out = area - e.n_in;
-    e.error = real_mul_int(penalty_, e.n_out);
+    e.error = value_penalty(penalty_, e.n_out);
     if (e.n_in == 0) return e;
 
     const uint8_t *ts = cache_.get(tmpl_, tmpl_id_, fw, fh);
     const uint64_t sum =
         ssd(scene_.row(y + j0) + (x + i0), scene_.stride,
             ts + static_cast<size_t>(j0) * size_t(fw) + i0, size_t(fw), i1 - i0, j1 - j0);
-    e.error = real_ratio(sum, e.n_in) + e.error;
+    e.error = value_ratio(sum, e.n_in) + e.error;
     return e;
 }
 

@@ -13,7 +13,7 @@
 namespace evoreg {
 
 struct Evaluation {
-    real error;
+    value error;
     int32_t fw, fh;
     uint64_t n_in, n_out;
 };

@@ -26,14 +26,14 @@ struct Problem {
     real lower[kMaxDim];          // inclusive box; integers where discrete
     real upper[kMaxDim];
     bool discrete[kMaxDim];       // rounded to the nearest integer
-    real (*f)(void *ctx, const real *x);
+    value (*f)(void *ctx, const real *x);
     // Optional: true if f is known to be equal at two snapped points, so
     // that a method may skip the second (NULL: never).
     bool (*equivalent)(void *ctx, const real *a, const real *b);
     void *ctx;
     // The typical spread of f between unrelated points, penalties aside:
     // the unit of annealing's temperature. > 0.
-    real value_scale;
+    value value_scale;
     // Optional: a cheaper approximation of f on the same coordinates, for
     // the simplex's pre-processing grid (NULL: the grid evaluates f itself,
     // within the budget). Its evaluations are counted apart.
@@ -41,7 +41,7 @@ struct Problem {
 };
 
 // Called after each budgeted evaluation; true asks the run to stop.
-typedef bool (*ProgressFn)(void *ctx, uint32_t used, real best_f, const real *best_x);
+typedef bool (*ProgressFn)(void *ctx, uint32_t used, value best_f, const real *best_x);
 
 class Run {
 public:
@@ -55,15 +55,15 @@ public:
     // Snap x into the problem's box and evaluate it there. Returns false,
     // evaluating nothing, once the budget is spent (stop = BUDGET) or the
     // progress callback has asked to stop (stop = CALLBACK).
-    bool evaluate(const real *x, real *fx);
+    bool evaluate(const real *x, value *fx);
 
     // Evaluate x on problem().coarse, outside the budget; false (nothing
     // evaluated) once the run has been stopped.
-    bool evaluate_coarse(const real *x, real *fx);
+    bool evaluate_coarse(const real *x, value *fx);
 
     // x moved into the box, discrete coordinates rounded: the point that
     // evaluate() would evaluate.
-    void snap(const real *x, real *out) const;
+    void snap(const real *x, real *out);
 
     // True once the budget is spent or the callback has asked to stop; then
     // stop says which.
@@ -76,7 +76,9 @@ public:
 
     bool has_best() const { return used_ > 0; }
     const real *best_x() const { return best_x_; }
-    real best_f() const { return best_f_; }
+    value best_f() const { return best_f_; }
+    // A snapped coordinate or a value reached its numeric limit (fixed build).
+    bool saturated() const { return saturated_; }
 
     evoreg_stop stop = EVOREG_STOP_COMPLETE;
     uint32_t restarts = 0;
@@ -90,7 +92,8 @@ private:
     uint32_t coarse_used_ = 0;
     bool cancelled_ = false;
     real best_x_[kMaxDim] = {};
-    real best_f_ = real(0);
+    value best_f_ = value(0);
+    bool saturated_ = false;
     ProgressFn progress_ = nullptr;
     void *progress_ctx_ = nullptr;
     Rng rng_;

@@ -12,7 +12,7 @@ ImageView view_of(const evoreg_image &image) {
 
 // Twice the variance of the template's pixels: the expected SSD between two
 // unrelated patches of its contrast, annealing's unit of temperature.
-real twice_variance(const ImageView &t) {
+value twice_variance(const ImageView &t) {
     uint64_t sum = 0, squares = 0;
     for (int32_t j = 0; j < t.height; ++j)
         for (int32_t i = 0; i < t.width; ++i) {
@@ -21,9 +21,9 @@ real twice_variance(const ImageView &t) {
             squares += v * v;
         }
     const uint64_t n = uint64_t(t.width) * uint64_t(t.height);
-    const real mean = real_ratio(sum, n);
-    const real v = real_ratio(squares, n) - mean * mean;
-    return v > real(0) ? real(2) * v : real(1);  // a flat template: any unit
+    const real mean = real_ratio(sum, n);  // <= 255
+    const value v = value_ratio(squares, n) - value_times(value_from_real(mean), mean);
+    return v > value(0) ? v + v : value(1);  // a flat template: any unit
 }
 
 }  // namespace
@@ -34,21 +34,21 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
       scene_(view_of(scene)),
       tmpl_(view_of(tmpl)),
       arena_(nullptr, 0),
-      objective_(scene_, tmpl_, 0, cfg.penalty, cache_),
-      coarse_objective_(scene_, tmpl_, 1, cfg.penalty, cache_) {
+      objective_(scene_, tmpl_, 0, real_from_api(cfg.penalty), cache_),
+      coarse_objective_(scene_, tmpl_, 1, real_from_api(cfg.penalty), cache_) {
     problem_.dim = 3;
     problem_.lower[0] = real_from_int(cfg.x_min);
     problem_.upper[0] = real_from_int(cfg.x_max);
     problem_.lower[1] = real_from_int(cfg.y_min);
     problem_.upper[1] = real_from_int(cfg.y_max);
-    problem_.lower[2] = cfg.s_min;
-    problem_.upper[2] = cfg.s_max;
+    problem_.lower[2] = real_from_api(cfg.s_min);
+    problem_.upper[2] = real_from_api(cfg.s_max);
     problem_.discrete[0] = problem_.discrete[1] = true;
     problem_.discrete[2] = false;
     problem_.f = problem_f;
     problem_.equivalent = problem_equivalent;
     problem_.ctx = this;
-    problem_.value_scale = real(1);
+    problem_.value_scale = value(1);
     problem_.coarse = nullptr;
     coarse_problem_ = problem_;
     coarse_problem_.f = coarse_f;
@@ -85,12 +85,12 @@ Evaluation Registration::evaluate(int32_t x, int32_t y, real s) {
     return objective_.at(x, y, real_scaled_len(tmpl_.width, s), real_scaled_len(tmpl_.height, s));
 }
 
-real Registration::problem_f(void *ctx, const real *x) {
+value Registration::problem_f(void *ctx, const real *x) {
     // Run::evaluate() has snapped x: x[0], x[1] are integers in the bounds.
     return static_cast<Registration *>(ctx)->evaluate(real_round(x[0]), real_round(x[1]), x[2]).error;
 }
 
-real Registration::coarse_f(void *ctx, const real *x) {
+value Registration::coarse_f(void *ctx, const real *x) {
     Registration &r = *static_cast<Registration *>(ctx);
     const real f = real_from_int(r.coarse_factor_);
     return r.coarse_objective_
@@ -110,15 +110,15 @@ evoreg_pose Registration::pose_of(const real *x) const {
     evoreg_pose pose;
     pose.x = real_round(x[0]);
     pose.y = real_round(x[1]);
-    pose.s = x[2];
+    pose.s = real_to_api(x[2]);
     return pose;
 }
 
-bool Registration::progress(void *ctx, uint32_t used, real best_f, const real *best_x) {
+bool Registration::progress(void *ctx, uint32_t used, value best_f, const real *best_x) {
     const Registration &r = *static_cast<Registration *>(ctx);
     evoreg_progress p;
     p.evaluations = used;
-    p.best_error = best_f;
+    p.best_error = value_to_api(best_f);
     p.best_pose = r.pose_of(best_x);
     return r.cfg_.progress(r.cfg_.progress_user, &p) != 0;
 }
@@ -130,15 +130,16 @@ void Registration::run(evoreg_result *result) {
 
     evoreg_result r;
     r.pose = pose_of(run.best_x());
-    r.error = run.best_f();
-    r.fw = real_scaled_len(tmpl_.width, r.pose.s);
-    r.fh = real_scaled_len(tmpl_.height, r.pose.s);
+    r.error = value_to_api(run.best_f());
+    r.fw = real_scaled_len(tmpl_.width, run.best_x()[2]);
+    r.fh = real_scaled_len(tmpl_.height, run.best_x()[2]);
     r.evaluations = run.used();
     r.preprocess_evaluations = run.coarse_used();
     r.preprocess_pixel_comparisons = coarse_objective_.pixel_comparisons;
     r.pixel_comparisons = objective_.pixel_comparisons + coarse_objective_.pixel_comparisons;
     r.restarts = run.restarts;
     r.stop = run.stop;
+    r.saturated = run.saturated();
     *result = r;
 }
 

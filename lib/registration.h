@@ -34,10 +34,10 @@ public:
     Arena &scratch() { return arena_; }
 
 private:
-    static real problem_f(void *ctx, const real *x);
-    static real coarse_f(void *ctx, const real *x);
+    static value problem_f(void *ctx, const real *x);
+    static value coarse_f(void *ctx, const real *x);
     static bool problem_equivalent(void *ctx, const real *a, const real *b);
-    static bool progress(void *ctx, uint32_t used, real best_f, const real *best_x);
+    static bool progress(void *ctx, uint32_t used, value best_f, const real *best_x);
     evoreg_pose pose_of(const real *x) const;
 
     const evoreg_config &cfg_;

@@ -33,6 +33,8 @@ public:
     real unit() { return real_unit(next()); }
     // Uniform in (0, 1]: safe to take the logarithm of.
     real unit_open0() { return real(1) - unit(); }
+    // -ln u for u uniform in (0, 1]: the same number in both builds.
+    real neg_log_unit() { return real_neg_log_unit(next()); }
     // Uniform in [lo, hi].
     real between(real lo, real hi) { return lo + (hi - lo) * unit(); }
     // Uniform integer in [0, n), n >= 1 (multiply-shift; the bias is below

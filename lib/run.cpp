@@ -5,9 +5,10 @@ namespace evoreg {
 Run::Run(const Problem &problem, uint32_t budget, uint64_t seed)
     : problem_(problem), budget_(budget), rng_(seed) {}
 
-void Run::snap(const real *x, real *out) const {
+void Run::snap(const real *x, real *out) {
     for (int d = 0; d < problem_.dim; ++d) {
         real v = x[d];
+        if (real_saturated(v)) saturated_ = true;
         // Clamp first, so rounding sees a bounded value; NaN compares false
         // everywhere and lands on the lower bound. Discrete bounds are
         // integers, so the rounded value stays inside.
@@ -30,11 +31,12 @@ bool Run::refuse() {
     return false;
 }
 
-bool Run::evaluate(const real *x, real *fx) {
+bool Run::evaluate(const real *x, value *fx) {
     if (refuse()) return false;
     real p[kMaxDim];
     snap(x, p);
-    const real f = problem_.f(problem_.ctx, p);
+    const value f = problem_.f(problem_.ctx, p);
+    if (value_saturated(f)) saturated_ = true;
     // Strictly better only: the first of equal points stays best.
     if (used_ == 0 || f < best_f_) {
         best_f_ = f;
@@ -49,7 +51,7 @@ bool Run::evaluate(const real *x, real *fx) {
     return true;
 }
 
-bool Run::evaluate_coarse(const real *x, real *fx) {
+bool Run::evaluate_coarse(const real *x, value *fx) {
     if (cancelled_ || problem_.coarse == nullptr) return false;
     real p[kMaxDim];
     snap(x, p);

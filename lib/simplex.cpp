@@ -23,7 +23,7 @@ namespace {
 
 struct Start {
     real x[kMaxDim];
-    real f;
+    value f;
 };
 
 class StartList {
@@ -31,7 +31,7 @@ public:
     StartList(int dim, uint32_t capacity, const real *separation)
         : dim_(dim), capacity_(capacity), separation_(separation) {}
 
-    void offer(const real *x, real f) {
+    void offer(const real *x, value f) {
         // Kept points near x: x replaces them only if it beats every one.
         bool near_any = false;
         for (uint32_t i = 0; i < count_; ++i) {
@@ -96,11 +96,12 @@ void simplex(Run &run, const MethodSettings &settings, Arena &) {
         step[d] = single ? (p.upper[d] - p.lower[d]) * real(0.1) : grid.step(d);
         if (p.discrete[d] && step[d] < real(1)) step[d] = real(1);
         separation[d] = real(2) * grid.step(d);
-        tolerance[d] = p.discrete[d] ? real(1) : cfg.tolerance_s;
+        tolerance[d] = p.discrete[d] ? real(1) : real_from_api(cfg.tolerance_s);
     }
 
     StartList starts(p.dim, cfg.starts, separation);
-    real x[kMaxDim], fx;
+    real x[kMaxDim];
+    value fx;
     for (int moved = 0; moved < p.dim; moved = grid.advance()) {
         grid.point(x);
         const bool ok = p.coarse != nullptr ? run.evaluate_coarse(x, &fx) : run.evaluate(x, &fx);
@@ -116,7 +117,7 @@ void simplex(Run &run, const MethodSettings &settings, Arena &) {
         if (s > 0) ++run.restarts;
         if (!nm.start(starts[s].x, step)) return;
         while (!nm.converged(tolerance))
-            if (!nm.iterate(real(0))) return;
+            if (!nm.iterate(value(0))) return;
     }
     run.stop = EVOREG_STOP_CONVERGED;
 }

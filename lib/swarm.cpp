@@ -14,7 +14,7 @@ struct Particle {
     real x[kMaxDim];
     real v[kMaxDim];
     real best_x[kMaxDim];
-    real best_f;
+    value best_f;
     uint32_t guide;  // index of the neighbourhood's best, this iteration
 };
 
@@ -30,12 +30,12 @@ void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
     real range[kMaxDim], tolerance[kMaxDim];
     for (int d = 0; d < p.dim; ++d) {
         range[d] = p.upper[d] - p.lower[d];
-        tolerance[d] = p.discrete[d] ? real(0.5) : cfg.tolerance_s;
+        tolerance[d] = p.discrete[d] ? real(0.5) : real_from_api(cfg.tolerance_s);
     }
     for (uint32_t i = 0; i < n; ++i) {
         for (int d = 0; d < p.dim; ++d) {
             s[i].x[d] = run.rng().between(p.lower[d], p.upper[d]);
-            const real vmax = cfg.initial_velocity * range[d];
+            const real vmax = real_from_api(cfg.initial_velocity) * range[d];
             s[i].v[d] = run.rng().between(-vmax, vmax);
             s[i].best_x[d] = s[i].x[d];
         }
@@ -43,6 +43,9 @@ void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
     }
 
     const uint32_t k = cfg.neighbours;
+    const real inertia = real_from_api(cfg.inertia);
+    const real c_personal = real_from_api(cfg.c_personal);
+    const real c_neighbour = real_from_api(cfg.c_neighbour);
     for (;;) {
         for (uint32_t i = 0; i < n; ++i) {
             // Scan i-K..i+K in order; the first of equal bests wins.
@@ -60,8 +63,8 @@ void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
             for (int d = 0; d < p.dim; ++d) {
                 const real r1 = cfg.random_factors ? run.rng().unit() : real(1);
                 const real r2 = cfg.random_factors ? run.rng().unit() : real(1);
-                real v = cfg.inertia * q.v[d] + cfg.c_personal * r1 * (q.best_x[d] - q.x[d]) +
-                         cfg.c_neighbour * r2 * (g[d] - q.x[d]);
+                real v = inertia * q.v[d] + c_personal * r1 * (q.best_x[d] - q.x[d]) +
+                         c_neighbour * r2 * (g[d] - q.x[d]);
                 if (v > range[d]) v = range[d];
                 if (v < -range[d]) v = -range[d];
                 real x = q.x[d] + v;
@@ -71,7 +74,7 @@ void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
                 q.v[d] = v;
                 moving = moving || real_abs(v) >= tolerance[d];
             }
-            real f;
+            value f;
             if (!run.evaluate(q.x, &f)) return;  // stop: BUDGET or CALLBACK
             if (f < q.best_f) {
                 q.best_f = f;

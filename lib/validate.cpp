@@ -13,7 +13,14 @@ constexpr uint32_t kMaxCacheSlots = 1024;
 
 bool coordinate_ok(int32_t v) { return v >= -EVOREG_MAX_DIMENSION && v <= EVOREG_MAX_DIMENSION; }
 
-bool finite_in(real v, real lo, real hi) { return real_is_finite(v) && v >= lo && v <= hi; }
+// The config's numbers as the library's: float, or Q16.16 raw integers.
+real R(evoreg_real v) { return real_from_api(v); }
+
+bool finite_in(evoreg_real api, real lo, real hi) {
+    const real v = R(api);
+    return real_is_finite(v) && v >= lo && v <= hi;
+}
+bool positive(evoreg_real api) { return real_is_finite(R(api)) && R(api) > real(0); }
 
 // Generous caps that keep every count's arithmetic far from overflow.
 constexpr uint32_t kMaxCount = 1u << 16;
@@ -23,7 +30,7 @@ evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scen
                            int32_t tmpl_w, int32_t tmpl_h) {
     const evoreg_simplex_config &sx = c.simplex;
     const bool uses_simplex = c.method == EVOREG_METHOD_SIMPLEX || c.method == EVOREG_METHOD_ANNEALING;
-    if (uses_simplex && !(real_is_finite(sx.tolerance_s) && sx.tolerance_s > real(0)))
+    if (uses_simplex && !positive(sx.tolerance_s))
         return EVOREG_ERR_CONFIG;
     switch (c.method) {
     case EVOREG_METHOD_SIMPLEX: {
@@ -37,29 +44,29 @@ evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scen
     }
     case EVOREG_METHOD_ANNEALING: {
         const evoreg_annealing_config &a = c.annealing;
-        if (!finite_in(a.t_start, real(0), real(1e30)) || !(a.t_end > real(0)) || !(a.t_end <= real(1)) ||
+        if (!finite_in(a.t_start, real(0), real(30000)) || !positive(a.t_end) || !(R(a.t_end) <= real(1)) ||
             a.stall_iterations < 1 ||
             (a.restart != EVOREG_RESTART_FRESH && a.restart != EVOREG_RESTART_KEEP_BEST) ||
-            !(a.initial_step > real(0)) || !(a.initial_step <= real(1)))
+            !positive(a.initial_step) || !(R(a.initial_step) <= real(1)))
             return EVOREG_ERR_CONFIG;
         return EVOREG_OK;
     }
     case EVOREG_METHOD_GENETIC: {
         const evoreg_genetic_config &g = c.genetic;
         if (g.population == 1 || g.population > kMaxCount - 1 || g.crossovers > kMaxCount ||
-            g.mutations > kMaxCount || !(g.q > real(0)) || !(g.q < real(1)) || g.shape < 1 ||
+            g.mutations > kMaxCount || !positive(g.q) || !(R(g.q) < real(1)) || g.shape < 1 ||
             g.shape > 16)
             return EVOREG_ERR_CONFIG;
         return EVOREG_OK;
     }
     case EVOREG_METHOD_SWARM: {
         const evoreg_swarm_config &w = c.swarm;
-        const real big = real(1e6);
+        const real big = real(30000);
         if (w.size < 1 || w.size > kMaxCount || w.neighbours < 1 || w.neighbours > kMaxCount ||
             !finite_in(w.inertia, -big, big) || !finite_in(w.c_personal, -big, big) ||
             !finite_in(w.c_neighbour, -big, big) || (w.random_factors != 0 && w.random_factors != 1) ||
             !finite_in(w.initial_velocity, real(0), real(1)) ||
-            !(real_is_finite(w.tolerance_s) && w.tolerance_s > real(0)))
+            !positive(w.tolerance_s))
             return EVOREG_ERR_CONFIG;
         return EVOREG_OK;
     }
@@ -90,27 +97,29 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
                            int32_t tmpl_w, int32_t tmpl_h, Geometry *g) {
     if (cfg == nullptr) return EVOREG_ERR_NULL;
     if (optimiser_for(cfg->method) == nullptr) return EVOREG_ERR_METHOD;
-    if (!real_is_finite(cfg->s_min) || !real_is_finite(cfg->s_max) || !(cfg->s_min > 0) ||
-        cfg->s_min > cfg->s_max)
+    if (!positive(cfg->s_min) || !real_is_finite(R(cfg->s_max)) || R(cfg->s_min) > R(cfg->s_max))
         return EVOREG_ERR_SCALE;
     if (cfg->x_min > cfg->x_max || cfg->y_min > cfg->y_max || !coordinate_ok(cfg->x_min) ||
-        !coordinate_ok(cfg->x_max) || !coordinate_ok(cfg->y_min) || !coordinate_ok(cfg->y_max))
+        !coordinate_ok(cfg->x_max) || !coordinate_ok(cfg->y_min) || !coordinate_ok(cfg->y_max) ||
+        cfg->x_max - cfg->x_min > EVOREG_MAX_DIMENSION || cfg->y_max - cfg->y_min > EVOREG_MAX_DIMENSION)
         return EVOREG_ERR_BOUNDS;
-    if (!real_is_finite(cfg->penalty) || cfg->penalty < 0) return EVOREG_ERR_CONFIG;
+    if (!finite_in(cfg->penalty, real(0), real(30000))) return EVOREG_ERR_CONFIG;
     if (cfg->budget == 0) return EVOREG_ERR_BUDGET;
     if (cfg->cache_slots == 0 || cfg->cache_slots > kMaxCacheSlots) return EVOREG_ERR_CONFIG;
-    if (cfg->grid_stride < 1 || !real_is_finite(cfg->scale_step) || !(cfg->scale_step > 0))
-        return EVOREG_ERR_CONFIG;
+    if (cfg->grid_stride < 1 || !positive(cfg->scale_step)) return EVOREG_ERR_CONFIG;
     const evoreg_status st = check_method(*cfg, scene_w, scene_h, tmpl_w, tmpl_h);
     if (st != EVOREG_OK) return st;
 
     Geometry out;
-    out.fw_min = real_scaled_len(tmpl_w, cfg->s_min);
-    out.fh_min = real_scaled_len(tmpl_h, cfg->s_min);
-    out.fw_max = real_scaled_len(tmpl_w, cfg->s_max);
-    out.fh_max = real_scaled_len(tmpl_h, cfg->s_max);
+    out.fw_min = real_scaled_len(tmpl_w, R(cfg->s_min));
+    out.fh_min = real_scaled_len(tmpl_h, R(cfg->s_min));
+    out.fw_max = real_scaled_len(tmpl_w, R(cfg->s_max));
+    out.fh_max = real_scaled_len(tmpl_h, R(cfg->s_max));
     if (out.fw_max > EVOREG_MAX_DIMENSION || out.fh_max > EVOREG_MAX_DIMENSION)
         return EVOREG_ERR_TOO_LARGE;
+    // Every exhaustive grid stays within kMaxGridCount points per axis.
+    if ((R(cfg->s_max) - R(cfg->s_min)) / R(cfg->scale_step) >= real_from_int(kMaxGridCount - 1))
+        return EVOREG_ERR_CONFIG;
     if (out.fw_min > scene_w || out.fh_min > scene_h) return EVOREG_ERR_NO_FIT;
 
     const size_t cache = FootprintCache::bytes(cfg->cache_slots,

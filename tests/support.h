@@ -26,7 +26,7 @@ void image_free(test_image *image);
 test_image paper_template(const evoreg_image *scene);
 #define PAPER_X 109
 #define PAPER_Y 117
-#define PAPER_S 0.5f
+#define PAPER_S EVOREG_REAL(0.5)
 
 /* evoreg_register with a workspace of the reported size; fails the test
  * unless it returns EVOREG_OK. */
@@ -46,6 +46,18 @@ int32_t test_rand_range(uint64_t *state, int32_t lo, int32_t hi);
     assert_near_impl((double)(a), (double)(b), (double)(tolerance), #a, __FILE__, __LINE__)
 void assert_near_impl(double a, double b, double tolerance, const char *what, const char *file,
                       int line);
+
+/* The same for the library's numbers, in either build: a fixed-point value
+ * is also allowed its format's step. */
+#ifdef EVOREG_FIXED_POINT
+#define TEST_REAL_STEP (1.0 / 65536.0)
+#else
+#define TEST_REAL_STEP 0.0
+#endif
+#define assert_real_near(a, b, tolerance) \
+    assert_near(EVOREG_REAL_TO_DOUBLE(a), (b), (tolerance) + TEST_REAL_STEP)
+#define assert_error_near(a, b, tolerance) \
+    assert_near(EVOREG_ERROR_TO_DOUBLE(a), (b), (tolerance) + TEST_REAL_STEP)
 
 /* Fails the test unless status is EVOREG_OK, naming the status. */
 #define assert_ok(status) assert_ok_impl((status), #status, __FILE__, __LINE__)

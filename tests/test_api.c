@@ -97,24 +97,24 @@ static void config_defaults(void **state) {
     assert_int_equal(c.genetic.population, 0);
     assert_int_equal(c.genetic.crossovers, 10);
     assert_int_equal(c.genetic.mutations, 20);
-    assert_near(c.genetic.q, 0.6, 1e-7);
+    assert_real_near(c.genetic.q, 0.6, 1e-7);
     assert_int_equal(c.genetic.shape, 3);
     assert_int_equal(c.swarm.neighbours, 3);
-    assert_near(c.swarm.inertia, 0.99, 1e-7);  /* the paper's preset */
-    assert_near(c.swarm.c_personal, 0.01, 1e-7);
-    assert_near(c.swarm.c_neighbour, 0.01, 1e-7);
+    assert_real_near(c.swarm.inertia, 0.99, 1e-7);  /* the paper's preset */
+    assert_real_near(c.swarm.c_personal, 0.01, 1e-7);
+    assert_real_near(c.swarm.c_neighbour, 0.01, 1e-7);
     assert_int_equal(c.swarm.random_factors, 0);
     assert_null(c.progress);
     assert_ok(evoreg_swarm_set_preset(&c.swarm, EVOREG_SWARM_CONSTRICTION));
-    assert_near(c.swarm.inertia, 0.7298, 1e-7);
-    assert_near(c.swarm.c_personal, 1.49618, 1e-6);
+    assert_real_near(c.swarm.inertia, 0.7298, 1e-7);
+    assert_real_near(c.swarm.c_personal, 1.49618, 1e-6);
     assert_int_equal(c.swarm.random_factors, 1);
     assert_int_equal(evoreg_swarm_set_preset(&c.swarm, (evoreg_swarm_preset)9), EVOREG_ERR_CONFIG);
     assert_int_equal(evoreg_swarm_set_preset(NULL, EVOREG_SWARM_PAPER), EVOREG_ERR_NULL);
     assert_int_equal(c.budget, 1000);
-    assert_near(c.penalty, 1000.0, 0.0);
-    assert_near(c.s_min, 8.0 / 138.0, 1e-7);      /* short side 8 px */
-    assert_near(c.s_max, 256.0 / 170.0, 1e-6);    /* fits the scene */
+    assert_real_near(c.penalty, 1000.0, 0.0);
+    assert_real_near(c.s_min, 8.0 / 138.0, 1e-7);      /* short side 8 px */
+    assert_real_near(c.s_max, 256.0 / 170.0, 1e-6);    /* fits the scene */
     assert_int_equal(c.x_min, 0);
     assert_int_equal(c.x_max, 256 - 10);          /* 170 * 8/138 = 9.86 -> 10 */
     assert_int_equal(c.y_max, 256 - 8);
@@ -122,8 +122,8 @@ static void config_defaults(void **state) {
     assert_int_equal(c.grid_stride, 1);
     /* Tiny templates keep scale 1. */
     assert_ok(evoreg_config_init(&c, 20, 20, 4, 6));
-    assert_near(c.s_min, 1.0, 0.0);
-    assert_near(c.s_max, 20.0 / 6.0, 1e-6);
+    assert_real_near(c.s_min, 1.0, 0.0);
+    assert_real_near(c.s_max, 20.0 / 6.0, 1e-6);
     /* A template that never fits. */
     memset(&c, SENTINEL, sizeof c);
     assert_int_equal(evoreg_config_init(&c, 20, 20, 100, 300), EVOREG_ERR_NO_FIT);
@@ -168,8 +168,8 @@ static void workspace_macro_matches_function(void **state) {
     /* The paper case at the benchmark's s_max = 1.5 fits the static buffer. */
     evoreg_config c;
     assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
-    c.s_min = 0.2f;
-    c.s_max = 1.5f;
+    c.s_min = EVOREG_REAL(0.2);
+    c.s_max = EVOREG_REAL(1.5);
     size_t n;
     assert_ok(evoreg_workspace_size(&c, 256, 256, 170, 138, &n));
     assert_int_equal(n, sizeof static_workspace);
@@ -239,23 +239,35 @@ static void bad_configs(void **state) {
     EXPECT(c.y_max = c.y_min - 1, EVOREG_ERR_BOUNDS);
     EXPECT(c.x_min = -EVOREG_MAX_DIMENSION - 1, EVOREG_ERR_BOUNDS);
     EXPECT(c.y_max = INT32_MAX, EVOREG_ERR_BOUNDS);
-    EXPECT(c.s_min = 0.0f, EVOREG_ERR_SCALE);
-    EXPECT(c.s_min = -0.5f, EVOREG_ERR_SCALE);
-    EXPECT(c.s_min = c.s_max * 1.5f, EVOREG_ERR_SCALE);
+    EXPECT(c.s_min = EVOREG_REAL(0.0), EVOREG_ERR_SCALE);
+    EXPECT(c.s_min = EVOREG_REAL(-0.5), EVOREG_ERR_SCALE);
+    EXPECT(c.s_min = c.s_max * EVOREG_REAL(1.5), EVOREG_ERR_SCALE);
+#ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.s_max = NAN, EVOREG_ERR_SCALE);
+#endif
+#ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.s_min = NAN, EVOREG_ERR_SCALE);
+#endif
+#ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.s_max = INFINITY, EVOREG_ERR_SCALE);
+#endif
+#ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.penalty = NAN, EVOREG_ERR_CONFIG);
-    EXPECT(c.penalty = -1.0f, EVOREG_ERR_CONFIG);
+#endif
+    EXPECT(c.penalty = EVOREG_REAL(-1.0), EVOREG_ERR_CONFIG);
+#ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.penalty = INFINITY, EVOREG_ERR_CONFIG);
+#endif
     EXPECT(c.budget = 0, EVOREG_ERR_BUDGET);
     EXPECT(c.cache_slots = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.cache_slots = 100000, EVOREG_ERR_CONFIG);
     EXPECT(c.grid_stride = 0, EVOREG_ERR_CONFIG);
-    EXPECT(c.scale_step = 0.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.scale_step = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
+#ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.scale_step = NAN, EVOREG_ERR_CONFIG);
-    EXPECT(c.s_max = 5000.0f, EVOREG_ERR_TOO_LARGE);  /* footprint side > max */
-    EXPECT(c.s_min = 3.5f; c.s_max = 4.0f, EVOREG_ERR_NO_FIT); /* 56 px > 48 */
+#endif
+    EXPECT(c.s_max = EVOREG_REAL(5000.0), EVOREG_ERR_TOO_LARGE);  /* footprint side > max */
+    EXPECT(c.s_min = EVOREG_REAL(3.5); c.s_max = EVOREG_REAL(4.0), EVOREG_ERR_NO_FIT); /* 56 px > 48 */
     /* Each method's own parameters. */
     EXPECT(c.simplex.preprocess_factor = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.simplex.preprocess_factor = 17, EVOREG_ERR_CONFIG);
@@ -263,40 +275,49 @@ static void bad_configs(void **state) {
     EXPECT(c.simplex.preprocess_scales = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.simplex.starts = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.simplex.starts = EVOREG_MAX_STARTS + 1, EVOREG_ERR_CONFIG);
+#ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.simplex.tolerance_s = NAN, EVOREG_ERR_CONFIG);
-    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_start = -1.0f, EVOREG_ERR_CONFIG);
+#endif
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_start = EVOREG_REAL(-1.0), EVOREG_ERR_CONFIG);
+#ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_start = NAN, EVOREG_ERR_CONFIG);
-    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_end = 0.0f, EVOREG_ERR_CONFIG);
-    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_end = 1.5f, EVOREG_ERR_CONFIG);
+#endif
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_end = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_end = EVOREG_REAL(1.5), EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.stall_iterations = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.restart = (evoreg_restart)5, EVOREG_ERR_CONFIG);
-    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.initial_step = 0.0f, EVOREG_ERR_CONFIG);
-    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.simplex.tolerance_s = 0.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.initial_step = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.simplex.tolerance_s = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.population = 1, EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.population = 70000, EVOREG_ERR_CONFIG);
-    EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.q = 0.0f, EVOREG_ERR_CONFIG);
-    EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.q = 1.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.q = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.q = EVOREG_REAL(1.0), EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_GENETIC; c.genetic.shape = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.size = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.neighbours = 0, EVOREG_ERR_CONFIG);
+#ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.inertia = INFINITY, EVOREG_ERR_CONFIG);
+#endif
     EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.random_factors = 2, EVOREG_ERR_CONFIG);
-    EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.initial_velocity = -0.1f, EVOREG_ERR_CONFIG);
-    EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.tolerance_s = 0.0f, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.initial_velocity = EVOREG_REAL(-0.1), EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.swarm.tolerance_s = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
 #undef EXPECT
 }
 
 static void bad_poses(void **state) {
     fixture *f = *state;
     const evoreg_pose poses[] = {
-        {0, 0, 0.0f}, {0, 0, NAN}, {0, 0, INFINITY}, {0, 0, 100.0f},
-        {EVOREG_MAX_DIMENSION + 1, 0, 1.0f}, {0, INT32_MIN, 1.0f},
+        {0, 0, EVOREG_REAL(0.0)}, {0, 0, EVOREG_REAL(100.0)},
+#ifndef EVOREG_FIXED_POINT
+        {0, 0, NAN}, {0, 0, INFINITY},
+#endif
+        {EVOREG_MAX_DIMENSION + 1, 0, EVOREG_REAL(1.0)}, {0, INT32_MIN, EVOREG_REAL(1.0)},
     };
     for (size_t k = 0; k < sizeof poses / sizeof poses[0]; ++k) {
         evoreg_evaluation e;
         memset(&e, SENTINEL, sizeof e);
         evoreg_pose p = poses[k];
-        if (p.s == 1.0f) p.s = f->cfg.s_min;
+        if (p.s == EVOREG_REAL(1.0)) p.s = f->cfg.s_min;
         assert_int_equal(evoreg_evaluate(&f->scene.view, &f->tmpl.view, &f->cfg, p, f->ws,
                                          f->ws_size, &e),
                          EVOREG_ERR_POSE);
@@ -312,18 +333,20 @@ static void bad_poses(void **state) {
 static void bad_helpers(void **state) {
     (void)state;
     int32_t fw = 7, fh = 7;
-    assert_int_equal(evoreg_footprint(0, 5, 1.0f, &fw, &fh), EVOREG_ERR_IMAGE_SIZE);
+    assert_int_equal(evoreg_footprint(0, 5, EVOREG_REAL(1.0), &fw, &fh), EVOREG_ERR_IMAGE_SIZE);
+#ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     assert_int_equal(evoreg_footprint(5, 5, NAN, &fw, &fh), EVOREG_ERR_POSE);
-    assert_int_equal(evoreg_footprint(5, 5, -1.0f, &fw, &fh), EVOREG_ERR_POSE);
-    assert_int_equal(evoreg_footprint(5, 5, 1e9f, &fw, &fh), EVOREG_ERR_TOO_LARGE);
-    assert_int_equal(evoreg_footprint(5, 5, 1.0f, NULL, &fh), EVOREG_ERR_NULL);
+#endif
+    assert_int_equal(evoreg_footprint(5, 5, EVOREG_REAL(-1.0), &fw, &fh), EVOREG_ERR_POSE);
+    assert_int_equal(evoreg_footprint(5, 5, EVOREG_REAL(1e9), &fw, &fh), EVOREG_ERR_TOO_LARGE);
+    assert_int_equal(evoreg_footprint(5, 5, EVOREG_REAL(1.0), NULL, &fh), EVOREG_ERR_NULL);
     assert_int_equal(fw, 7);
     assert_int_equal(fh, 7);
-    float d = 3.0f;
-    evoreg_pose a = {0, 0, 1.0f}, bad = {0, 0, NAN};
+    evoreg_real d = EVOREG_REAL(3.0);
+    evoreg_pose a = {0, 0, EVOREG_REAL(1.0)}, bad = {0, 0, EVOREG_REAL(-1.0)};
     assert_int_equal(evoreg_distance(5, 5, a, bad, &d), EVOREG_ERR_POSE);
     assert_int_equal(evoreg_distance(5, 5, a, a, NULL), EVOREG_ERR_NULL);
-    assert_near(d, 3.0, 0.0);
+    assert_real_near(d, 3.0, 0.0);
     uint8_t src_px[4] = {1, 2, 3, 4}, dst[16];
     memset(dst, SENTINEL, sizeof dst);
     evoreg_image src = {src_px, 2, 2, 2};

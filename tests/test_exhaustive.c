@@ -20,7 +20,7 @@ static evoreg_config paper_config(void) {
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.x_min = PAPER_X - 12, cfg.x_max = PAPER_X + 12;
     cfg.y_min = PAPER_Y - 12, cfg.y_max = PAPER_Y + 12;
-    cfg.s_min = 0.3f, cfg.s_max = 0.75f;
+    cfg.s_min = EVOREG_REAL(0.3), cfg.s_max = EVOREG_REAL(0.75);
     cfg.budget = UINT32_MAX;
     return cfg;
 }
@@ -31,9 +31,9 @@ static void finds_paper_truth(const char *image) {
     evoreg_config cfg = paper_config();
     evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
     const evoreg_pose truth = {PAPER_X, PAPER_Y, PAPER_S};
-    float d;
+    evoreg_real d;
     assert_ok(evoreg_distance(170, 138, r.pose, truth, &d));
-    assert_true(d < 1.0f);
+    assert_true(EVOREG_REAL_TO_DOUBLE(d) < 1.0);
     assert_int_equal(r.stop, EVOREG_STOP_COMPLETE);
     assert_int_equal(r.fw, 85);
     assert_int_equal(r.fh, 69);
@@ -66,12 +66,12 @@ static void exact_crop_and_cost(void **state) {
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 40, 30, 9, 7));
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
-    cfg.s_min = 1.0f, cfg.s_max = 1.0f;
+    cfg.s_min = EVOREG_REAL(1.0), cfg.s_max = EVOREG_REAL(1.0);
     cfg.budget = UINT32_MAX;
     evoreg_result r = register_ok(&scene.view, &tmpl, &cfg);
     assert_int_equal(r.pose.x, 21);
     assert_int_equal(r.pose.y, 13);
-    assert_near(r.error, 0.0, 0.0);
+    assert_error_near(r.error, 0.0, 0.0);
     assert_int_equal(r.evaluations, (40 - 9 + 1) * (30 - 7 + 1));
     assert_int_equal(r.pixel_comparisons, (uint64_t)r.evaluations * 9 * 7);
 
@@ -94,7 +94,7 @@ static void repeated_footprints_skipped(void **state) {
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 12, 12, 3, 3));
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
-    cfg.s_min = 1.0f, cfg.s_max = 1.3f;
+    cfg.s_min = EVOREG_REAL(1.0), cfg.s_max = EVOREG_REAL(1.3);
     cfg.x_min = 0, cfg.x_max = 4, cfg.y_min = 0, cfg.y_max = 4;
     cfg.budget = UINT32_MAX;
     evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);

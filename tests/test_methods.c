@@ -52,9 +52,9 @@ typedef struct protocol_case {
 
 static const protocol_case protocol[] = {
     {EVOREG_METHOD_SIMPLEX, 0, 95, 95},   /* measured 100, 100 */
-    {EVOREG_METHOD_ANNEALING, 0, 53, 69}, /* measured 58, 74 */
-    {EVOREG_METHOD_GENETIC, 0, 15, 41},   /* measured 20, 46 */
-    {EVOREG_METHOD_SWARM, 1, 9, 67},      /* constriction; measured 14, 72 */
+    {EVOREG_METHOD_ANNEALING, 0, 47, 63}, /* measured 52, 68 */
+    {EVOREG_METHOD_GENETIC, 0, 15, 39},   /* measured 20, 44 */
+    {EVOREG_METHOD_SWARM, 1, 9, 69},      /* constriction; measured 14, 74 */
 };
 
 static void paper_protocol(void **state) {

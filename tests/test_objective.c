@@ -36,10 +36,14 @@ static uint8_t ref_sample(const evoreg_image *t, int32_t i, int32_t j, int32_t f
     return (uint8_t)((sum + 32768) / 65536);
 }
 
-static int32_t ref_len(int32_t len, float s) {
+static int32_t ref_len(int32_t len, evoreg_real s) {
+#ifdef EVOREG_FIXED_POINT
+    int64_t n = ((int64_t)len * s + 32768) / 65536; /* the exact Q16.16 product */
+#else
     double v = (double)((float)len * s); /* the product in the build's type */
-    int32_t n = (int32_t)(v + 0.5);
-    return n < 1 ? 1 : n;
+    int64_t n = (int64_t)(v + 0.5);
+#endif
+    return n < 1 ? 1 : (int32_t)n;
 }
 
 typedef struct ref_eval {
@@ -87,16 +91,16 @@ static void check_pose(const evoreg_image *scene, const evoreg_image *tmpl,
     evoreg_evaluation e;
     assert_ok(evoreg_evaluate(scene, tmpl, cfg, p, ws, n, &e));
     free(ws);
-    ref_eval r = ref_evaluate(scene, tmpl, cfg->penalty, p);
+    ref_eval r = ref_evaluate(scene, tmpl, EVOREG_REAL_TO_DOUBLE(cfg->penalty), p);
     assert_int_equal(e.fw, r.fw);
     assert_int_equal(e.fh, r.fh);
     assert_int_equal(e.n_in, r.n_in);
     assert_int_equal(e.n_out, r.n_out);
-    assert_near(e.error, r.error, 1e-6 * r.error + 1e-4);
+    assert_error_near(e.error, r.error, 1e-6 * r.error + 1e-4);
 }
 
-static evoreg_config wide_config(const evoreg_image *scene, const evoreg_image *tmpl, float s_min,
-                                 float s_max) {
+static evoreg_config wide_config(const evoreg_image *scene, const evoreg_image *tmpl,
+                                 evoreg_real s_min, evoreg_real s_max) {
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, scene->width, scene->height, 1, 1));
     (void)tmpl;
@@ -183,11 +187,11 @@ static void evaluate_random_poses(void **state) {
                                         1000 + (uint64_t)trial);
         test_image tmpl = image_random(tw, th, (size_t)tw + (size_t)test_rand_range(&rng, 0, 3),
                                        2000 + (uint64_t)trial);
-        evoreg_config cfg = wide_config(&scene.view, &tmpl.view, 0.01f, 2.5f);
-        cfg.penalty = (float)test_rand_range(&rng, 0, 2000);
+        evoreg_config cfg = wide_config(&scene.view, &tmpl.view, EVOREG_REAL(0.01), EVOREG_REAL(2.5));
+        cfg.penalty = EVOREG_REAL((double)test_rand_range(&rng, 0, 2000));
         for (int k = 0; k < 8; ++k) {
             evoreg_pose p;
-            p.s = 0.01f + 2.49f * (float)(test_rand(&rng) >> 40) / (float)(1 << 24);
+            p.s = EVOREG_REAL(0.01 + 2.49 * (double)(test_rand(&rng) >> 40) / (double)(1 << 24));
             p.x = test_rand_range(&rng, -2 * tw, sw + 2);
             p.y = test_rand_range(&rng, -2 * th, sh + 2);
             check_pose(&scene.view, &tmpl.view, &cfg, p);
@@ -201,17 +205,17 @@ static void evaluate_edge_cases(void **state) {
     (void)state;
     test_image scene = image_random(41, 37, 45, 5);
     test_image tmpl = image_random(20, 16, 21, 6);
-    evoreg_config cfg = wide_config(&scene.view, &tmpl.view, 0.02f, 1.75f);
+    evoreg_config cfg = wide_config(&scene.view, &tmpl.view, EVOREG_REAL(0.02), EVOREG_REAL(1.75));
     const evoreg_pose poses[] = {
-        {0, 0, 1.0f},      /* inside */
-        {30, 25, 1.0f},    /* partial overlap, bottom right */
-        {-8, -5, 1.0f},    /* partial overlap, top left */
-        {-40, 3, 1.0f},    /* fully outside, left */
-        {41, 37, 1.0f},    /* fully outside, just past the corner */
-        {3, 4, 0.02f},     /* s at s_min: a 1x1 footprint (20*0.02 = 0.4) */
-        {40, 36, 0.02f},   /* 1 pixel footprint at the last scene pixel */
-        {5, 5, 1.75f},     /* s at s_max */
-        {-2, -2, 1.75f},
+        {0, 0, EVOREG_REAL(1.0)},      /* inside */
+        {30, 25, EVOREG_REAL(1.0)},    /* partial overlap, bottom right */
+        {-8, -5, EVOREG_REAL(1.0)},    /* partial overlap, top left */
+        {-40, 3, EVOREG_REAL(1.0)},    /* fully outside, left */
+        {41, 37, EVOREG_REAL(1.0)},    /* fully outside, just past the corner */
+        {3, 4, EVOREG_REAL(0.02)},     /* s at s_min: a 1x1 footprint (20*0.02 = 0.4) */
+        {40, 36, EVOREG_REAL(0.02)},   /* 1 pixel footprint at the last scene pixel */
+        {5, 5, EVOREG_REAL(1.75)},     /* s at s_max */
+        {-2, -2, EVOREG_REAL(1.75)},
     };
     for (size_t k = 0; k < sizeof poses / sizeof poses[0]; ++k)
         check_pose(&scene.view, &tmpl.view, &cfg, poses[k]);
@@ -239,7 +243,7 @@ static void evaluate_paper_truth(void **state) {
     assert_int_equal(at_truth.n_out, 0);
     check_pose(&scene.view, &tmpl.view, &cfg, truth);
     const evoreg_pose near[] = {{PAPER_X + 1, PAPER_Y, PAPER_S}, {PAPER_X, PAPER_Y - 1, PAPER_S},
-                                {PAPER_X, PAPER_Y, 0.52f}, {PAPER_X, PAPER_Y, 0.48f}};
+                                {PAPER_X, PAPER_Y, EVOREG_REAL(0.52)}, {PAPER_X, PAPER_Y, EVOREG_REAL(0.48)}};
     for (size_t k = 0; k < sizeof near / sizeof near[0]; ++k) {
         assert_ok(evoreg_evaluate(&scene.view, &tmpl.view, &cfg, near[k], ws, n, &e));
         assert_true(e.error > at_truth.error);
@@ -253,30 +257,30 @@ static void evaluate_paper_truth(void **state) {
 static void footprint_rounding(void **state) {
     (void)state;
     int32_t fw, fh;
-    assert_ok(evoreg_footprint(170, 138, 0.5f, &fw, &fh));
+    assert_ok(evoreg_footprint(170, 138, EVOREG_REAL(0.5), &fw, &fh));
     assert_int_equal(fw, 85);
     assert_int_equal(fh, 69);
-    assert_ok(evoreg_footprint(3, 5, 0.5f, &fw, &fh)); /* 1.5 -> 2, 2.5 -> 3 */
+    assert_ok(evoreg_footprint(3, 5, EVOREG_REAL(0.5), &fw, &fh)); /* 1.5 -> 2, 2.5 -> 3 */
     assert_int_equal(fw, 2);
     assert_int_equal(fh, 3);
-    assert_ok(evoreg_footprint(10, 10, 0.001f, &fw, &fh));
+    assert_ok(evoreg_footprint(10, 10, EVOREG_REAL(0.001), &fw, &fh));
     assert_int_equal(fw, 1);
     assert_int_equal(fh, 1);
 }
 
 static void distance_on_centres(void **state) {
     (void)state;
-    float d;
-    evoreg_pose truth = {109, 117, 0.5f};
+    evoreg_real d;
+    evoreg_pose truth = {109, 117, EVOREG_REAL(0.5)};
     assert_ok(evoreg_distance(170, 138, truth, truth, &d));
-    assert_near(d, 0.0, 0.0);
-    evoreg_pose p = {112, 121, 0.5f}; /* centre moved by (3, 4) */
+    assert_real_near(d, 0.0, 0.0);
+    evoreg_pose p = {112, 121, EVOREG_REAL(0.5)}; /* centre moved by (3, 4) */
     assert_ok(evoreg_distance(170, 138, p, truth, &d));
-    assert_near(d, 5.0, 1e-6);
+    assert_real_near(d, 5.0, 1e-6);
     /* s 0.5 -> 0.6: footprint 85x69 -> 102x83, centre +8.5, +7 and ds 0.1 */
-    evoreg_pose q = {109, 117, 0.6f};
+    evoreg_pose q = {109, 117, EVOREG_REAL(0.6)};
     assert_ok(evoreg_distance(170, 138, q, truth, &d));
-    assert_near(d, 11.0114, 1e-3);
+    assert_real_near(d, 11.0114, 1e-3);
 }
 
 int main(void) {
