@@ -2,6 +2,8 @@
 # Honours CC, CXX, CFLAGS, CXXFLAGS, LDFLAGS, PREFIX, DESTDIR; V=1 echoes
 # the commands.
 
+SHELL := /bin/bash
+
 VERSION := $(shell awk '/define EVOREG_VERSION_(MAJOR|MINOR|PATCH)/{v=v sep $$3; sep="."} END{print v}' include/evoreg.h)
 
 CC       ?= cc
@@ -115,6 +117,15 @@ $(BUILD)/tests/%.o: tests/%.cpp $(wildcard lib/*.h) include/evoreg.h | deps-test
 	@$(if $(Q),echo "  CXX     $<")
 	$(Q)$(CXX) -std=c++20 $(CXXFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
 
+# The on-target tests, built for the host against the fixed library: the
+# same source and stored values as on the boards (make port-test).
+$(BUILD)/port/target_tests: port/tests/target_tests.cpp port/runner.cpp port/host_io.cpp \
+		port/runner.h $(LIB_A)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CXX     $@")
+	$(Q)$(CXX) -std=c++20 $(CXXFLAGS) $(MODE_FLAGS) $(WARNINGS) port/tests/target_tests.cpp \
+	  port/runner.cpp port/host_io.cpp $(LIB_A) -o $@
+
 # The parity test runs one registration source compiled in each mode, side
 # by side: the mode-tagged symbols let both archives link into one program.
 $(BUILD)/tests/parity_run_float.o: tests/parity_run.c include/evoreg.h | deps-test
@@ -169,7 +180,7 @@ check-symbols: $(LIB_A)
 # test against the float build.
 FIXED_TEST_NAMES := test_objective test_api test_exhaustive test_parity
 ifeq ($(MODE),fixed)
-RUN_TESTS := $(FIXED_TEST_NAMES:%=$(BUILD)/tests/%)
+RUN_TESTS := $(FIXED_TEST_NAMES:%=$(BUILD)/tests/%) $(BUILD)/port/target_tests
 else
 RUN_TESTS := $(TEST_BINS)
 endif
@@ -235,3 +246,5 @@ deps-test:
 
 # Objects are precious to the static pattern: keep intermediate test objects.
 .SECONDARY:
+
+include port/port.mk

@@ -1,0 +1,88 @@
+# The firmware port: the fixed-point library cross-built for Cortex-M with
+# Debian's gcc-arm-none-eabi, its footprint and symbol checks, and the
+# on-target tests under qemu-system-arm. Included by the top-level Makefile.
+
+PORT_CXX    ?= arm-none-eabi-g++
+PORT_AR     ?= arm-none-eabi-ar
+PORT_NM     ?= arm-none-eabi-nm
+PORT_SIZE   ?= arm-none-eabi-size
+PORT_QEMU   ?= qemu-system-arm
+PORT_CPUS   := cortex-m4 cortex-m0
+PORT_BOARD_cortex-m4 := mps2-an386
+PORT_BOARD_cortex-m0 := microbit
+PACKAGES_PORT := gcc-arm-none-eabi qemu-system-arm
+
+# Soft-float even on an M4F, so that any float operation would show up as
+# an __aeabi_f*/d* call and fail the symbol check.
+PORT_FLAGS := -mthumb -mfloat-abi=soft -Os -std=c++20 -ffreestanding -fno-exceptions -fno-rtti \
+              -fno-threadsafe-statics -fno-use-cxa-atexit -ffunction-sections -fdata-sections \
+              -fstack-usage -DEVOREG_FIXED_POINT -Devoreg=evoreg_q16 $(WARNINGS)
+# What the archive may need from outside: libgcc's integer helpers and the
+# three memory functions.
+PORT_ALLOWED := __aeabi_ldivmod __aeabi_uldivmod __aeabi_lmul __aeabi_idiv __aeabi_uidiv \
+                __aeabi_idivmod __aeabi_uidivmod __aeabi_llsl __aeabi_llsr __aeabi_lasr \
+                __gnu_thumb1_case_uqi __gnu_thumb1_case_sqi __gnu_thumb1_case_uhi \
+                __gnu_thumb1_case_shi __gnu_thumb1_case_si memcpy memset memmove
+# What the linked test image must not contain: heap, exceptions, libm,
+# printf, soft-float.
+PORT_DENIED := '^(malloc|free|calloc|realloc|abort|exit|atexit|(sqrt|sin|cos|tan|atan2|exp|log|pow|floor|ceil|fabs|lround|round)f?|v?s?n?printf|puts)$$|^(_Zn[wa]|_Zd[la]|__cxa_|__gxx_personality|_Unwind_|__aeabi_unwind|__aeabi_[fd]|__aeabi_u?[il]2[fd]|__aeabi_ul2[fd]|__(add|sub|mul|div|neg|fix|float|extend|trunc|cmp|eq|ne|lt|le|gt|ge|unord)[sdt]f)'
+
+PORT_TARGET_SOURCES := port/target/startup.cpp port/target/semihost.cpp port/target/target_io.cpp \
+                       port/runner.cpp
+
+define port_cpu
+PORT_DIR_$(1) := build/port/$(1)
+PORT_LIB_$(1) := build/port/$(1)/libevoreg-q16.a
+PORT_LIB_OBJECTS_$(1) := $$(LIB_SOURCES:%.cpp=build/port/$(1)/%.o)
+PORT_ELF_$(1) := build/port/$(1)/target_tests.elf
+
+build/port/$(1)/%.o: %.cpp $$(wildcard lib/*.h) include/evoreg.h port/runner.h port/target/semihost.h | deps-port
+	@mkdir -p $$(@D)
+	@$$(if $$(Q),echo "  ARMCXX  $$< ($(1))")
+	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) \
+	  $$(if $$(findstring startup,$$<),-fno-tree-loop-distribute-patterns) -c $$< -o $$@
+
+# Re-archived every time, so that a deleted source leaves no stale object.
+$$(PORT_LIB_$(1)): $$(PORT_LIB_OBJECTS_$(1)) FORCE_PORT
+	$$(Q)rm -f $$@ && $$(PORT_AR) rcs $$@ $$(PORT_LIB_OBJECTS_$(1))
+
+$$(PORT_ELF_$(1)): $$(PORT_TARGET_SOURCES:%.cpp=build/port/$(1)/%.o) build/port/$(1)/port/tests/target_tests.o $$(PORT_LIB_$(1))
+	@$$(if $$(Q),echo "  ARMLD   $$@")
+	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -nostdlib -T port/target/cm.ld -Wl,--gc-sections \
+	  -Wl,--print-memory-usage $$^ -lgcc -o $$@ > build/port/$(1)/memory.txt
+endef
+$(foreach cpu,$(PORT_CPUS),$(eval $(call port_cpu,$(cpu))))
+
+FORCE_PORT:
+
+.PHONY: port port-test deps-port FORCE_PORT
+
+port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) ## Cross-build for Cortex-M4 and M0, print the footprint, check symbols
+	@set -e; for cpu in $(PORT_CPUS); do \
+	  dir=build/port/$$cpu; lib=$$dir/libevoreg-q16.a; \
+	  echo "== $$cpu: $$lib"; \
+	  $(PORT_SIZE) -t $$lib | tail -1 | awk '{printf "  archive text %s  data %s  bss %s (bytes)\n", $$1, $$2, $$3}'; \
+	  echo "  worst stack frames:"; \
+	  cat $$dir/lib/*.su | awk -F'\t' '{print $$2, $$1}' | sort -n | tail -3 | sed 's/^/    /'; \
+	  sed 's/^/  /' $$dir/memory.txt | grep -E 'FLASH|RAM'; \
+	  need=$$($(PORT_NM) -u $$lib | awk 'NF==2{print $$2}' | sort -u); \
+	  have=$$($(PORT_NM) --defined-only $$lib | awk 'NF==3{print $$3}' | sort -u); \
+	  bad=$$(comm -23 <(echo "$$need") <(echo "$$have") | grep -vxF $(foreach s,$(PORT_ALLOWED),-e $(s)) || true); \
+	  if [ -n "$$bad" ]; then echo "$$lib needs symbols outside the allowlist: $$bad" >&2; exit 1; fi; \
+	  echo "  CHECK   archive needs only: $$(comm -23 <(echo "$$need") <(echo "$$have") | tr '\n' ' ')"; \
+	  bad=$$($(PORT_NM) $$dir/target_tests.elf | awk '{print $$NF}' | grep -E $(PORT_DENIED) || true); \
+	  if [ -n "$$bad" ]; then echo "$$dir/target_tests.elf contains denied symbols: $$bad" >&2; exit 1; fi; \
+	  echo "  CHECK   test image: no heap, exception, libm, printf or soft-float symbols"; \
+	done
+
+port-test: port ## Run the on-target tests under QEMU (M4 on mps2-an386, M0 on microbit)
+	@set -e; for cpu in $(PORT_CPUS); do \
+	  case $$cpu in cortex-m4) board=$(PORT_BOARD_cortex-m4);; cortex-m0) board=$(PORT_BOARD_cortex-m0);; esac; \
+	  echo "  QEMU    $$cpu on $$board"; \
+	  timeout 120 $(PORT_QEMU) -M $$board -nographic -monitor none -serial none \
+	    -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi \
+	    -kernel build/port/$$cpu/target_tests.elf < /dev/null; \
+	done
+
+deps-port:
+	$(call need_packages,$(PACKAGES_PORT))

@@ -1,0 +1,13 @@
+/* One memory map for the emulated boards (PORT-NOTES.md): mps2-an386
+   (Cortex-M4) and microbit (Cortex-M0, the smallest: 16 KB of RAM). */
+MEMORY { FLASH (rx) : ORIGIN = 0x00000000, LENGTH = 256K
+         RAM  (rwx) : ORIGIN = 0x20000000, LENGTH = 16K }
+ENTRY(Reset_Handler)
+SECTIONS {
+  .text : { KEEP(*(.vectors)) *(.text .text.*) *(.rodata .rodata.*) . = ALIGN(4); } > FLASH
+  .ARM.exidx : { *(.ARM.exidx* .gnu.linkonce.armexidx.*) } > FLASH
+  __etext_data = .;
+  .data : AT(__etext_data) { __data_start = .; *(.data .data.*) . = ALIGN(4); __data_end = .; } > RAM
+  .bss (NOLOAD) : { __bss_start = .; *(.bss .bss.* COMMON) . = ALIGN(4); __bss_end = .; } > RAM
+  __stack_top = ORIGIN(RAM) + LENGTH(RAM);
+}

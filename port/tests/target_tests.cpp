@@ -1,0 +1,179 @@
+// The fixed-point library on target: a 64x64 scene and a 24x20 template,
+// synthesised in code, registered by every method; pose, error and
+// evaluation count must equal the values the host's fixed build produced
+// (stored below), so x86-64, Cortex-M4 and Cortex-M0 agree bit for bit.
+// Also: the workspace macros equal the function, and a workspace one
+// alignment short fails cleanly. Runs on the host too (make test), where
+// `target_tests --print` prints the table of expected values.
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../../include/evoreg.h"
+#include "../runner.h"
+
+namespace {
+
+constexpr int32_t kSceneW = 64, kSceneH = 64, kTmplW = 24, kTmplH = 20;
+constexpr int32_t kTruthX = 30, kTruthY = 25;  // region 12x10, upscaled by 2
+
+uint8_t scene_pixels[kSceneW * kSceneH];
+uint8_t tmpl_pixels[kTmplW * kTmplH];
+
+// Smooth blobs plus a little hash noise: structure at the coarse scale for
+// the pre-processing and texture at the fine one. Integer arithmetic only.
+void synthesise() {
+    static const int32_t blobs[][4] = {
+        // centre x, centre y, radius, amplitude
+        {12, 14, 11, 90}, {40, 30, 9, -70}, {34, 28, 5, 60}, {52, 50, 13, 80}, {20, 48, 8, -60},
+    };
+    for (int32_t y = 0; y < kSceneH; ++y)
+        for (int32_t x = 0; x < kSceneW; ++x) {
+            int32_t v = 110 + x + y / 2;
+            for (const auto &b : blobs) {
+                const int32_t dx = x - b[0], dy = y - b[1], r2 = b[2] * b[2];
+                const int32_t d2 = dx * dx + dy * dy;
+                if (d2 < r2) v += b[3] * (r2 - d2) / r2;
+            }
+            const uint32_t h = (static_cast<uint32_t>(x) * 73856093u) ^ (static_cast<uint32_t>(y) * 19349663u);
+            v += static_cast<int32_t>((h >> 7) % 17) - 8;
+            scene_pixels[y * kSceneW + x] = static_cast<uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
+        }
+    const evoreg_image region = {scene_pixels + kTruthY * kSceneW + kTruthX, 12, 10, kSceneW};
+    evoreg_resample(&region, tmpl_pixels, kTmplW, kTmplH, kTmplW);
+}
+
+const evoreg_image scene = {scene_pixels, kSceneW, kSceneH, kSceneW};
+const evoreg_image tmpl = {tmpl_pixels, kTmplW, kTmplH, kTmplW};
+
+constexpr uint32_t kSlots = 2;
+constexpr uint32_t kBudget = 300;
+
+// The largest method scratch: the simplex's pre-processing at factor 1.
+alignas(16) uint8_t workspace[EVOREG_WORKSPACE_SIZE(
+    EVOREG_CACHE_BYTES(kTmplW, kTmplH, kSlots),
+    EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, 1))];
+
+evoreg_config config_for(evoreg_method method) {
+    evoreg_config c;
+    evoreg_config_init(&c, kSceneW, kSceneH, kTmplW, kTmplH);
+    c.method = method;
+    c.x_min = 0, c.x_max = kSceneW - 1, c.y_min = 0, c.y_max = kSceneH - 1;
+    c.s_min = EVOREG_REAL(0.3), c.s_max = EVOREG_REAL(1.0);
+    c.budget = kBudget;
+    c.seed = 7;
+    c.cache_slots = kSlots;
+    evoreg_swarm_set_preset(&c.swarm, EVOREG_SWARM_CONSTRICTION);
+    if (method == EVOREG_METHOD_EXHAUSTIVE) {
+        c.x_min = kTruthX - 4, c.x_max = kTruthX + 4, c.y_min = kTruthY - 4, c.y_max = kTruthY + 4;
+        c.s_min = EVOREG_REAL(0.4), c.s_max = EVOREG_REAL(0.6);
+        c.scale_step = EVOREG_REAL(0.05);
+        c.budget = 100000;
+    }
+    return c;
+}
+
+struct Expected {
+    evoreg_method method;
+    int32_t x, y;
+    evoreg_real s;
+    evoreg_error error;
+    uint32_t evaluations;
+};
+
+// Produced by the host's fixed build: `build/fixed/port/target_tests --print`.
+const Expected expected[] = {
+    {EVOREG_METHOD_EXHAUSTIVE, 30, 25, 32768, 352802, 405},
+    {EVOREG_METHOD_SIMPLEX, 30, 25, 33777, 352802, 115},
+    {EVOREG_METHOD_ANNEALING, 9, 44, 24367, 34693510, 300},
+    {EVOREG_METHOD_GENETIC, 11, 40, 24965, 39468146, 243},
+    {EVOREG_METHOD_SWARM, 30, 25, 31166, 3070659, 300},
+};
+
+bool print_table = false;
+
+void registers_like_the_host() {
+    if (print_table) runner_write("--- expected values ---\n");
+    for (const Expected &e : expected) {
+        const evoreg_config c = config_for(e.method);
+        evoreg_result r;
+        const evoreg_status st = evoreg_register(&scene, &tmpl, &c, workspace, sizeof workspace, &r);
+        CHECK_EQ(st, EVOREG_OK);
+        if (st != EVOREG_OK) continue;
+        CHECK_EQ(r.saturated, 0);
+        if (print_table) {
+            runner_write("    {");
+            runner_write(evoreg_method_name(e.method));
+            runner_write(", ");
+            runner::write_int(r.pose.x);
+            runner_write(", ");
+            runner::write_int(r.pose.y);
+            runner_write(", ");
+            runner::write_int(r.pose.s);
+            runner_write(", ");
+            runner::write_int(r.error);
+            runner_write(", ");
+            runner::write_int(r.evaluations);
+            runner_write("},\n");
+            continue;
+        }
+        CHECK_EQ(r.pose.x, e.x);
+        CHECK_EQ(r.pose.y, e.y);
+        CHECK_EQ(r.pose.s, e.s);
+        CHECK_EQ(r.error, e.error);
+        CHECK_EQ(r.evaluations, e.evaluations);
+    }
+}
+
+// The simplex finds the truth: the case is a fair one.
+void simplex_finds_truth() {
+    const evoreg_config c = config_for(EVOREG_METHOD_SIMPLEX);
+    evoreg_result r;
+    CHECK_EQ(evoreg_register(&scene, &tmpl, &c, workspace, sizeof workspace, &r), EVOREG_OK);
+    const evoreg_pose truth = {kTruthX, kTruthY, EVOREG_REAL(0.5)};
+    evoreg_real d = EVOREG_REAL(99.0);
+    CHECK_EQ(evoreg_distance(kTmplW, kTmplH, r.pose, truth, &d), EVOREG_OK);
+    CHECK(d < EVOREG_REAL(1.0));
+}
+
+void workspace_macros_match_function() {
+    for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        const evoreg_config c = config_for(static_cast<evoreg_method>(m));
+        int32_t fw = 0, fh = 0;
+        CHECK_EQ(evoreg_footprint(kTmplW, kTmplH, c.s_max, &fw, &fh), EVOREG_OK);
+        size_t scratch = 0;
+        if (m == EVOREG_METHOD_SIMPLEX)
+            scratch = EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, c.simplex.preprocess_factor);
+        if (m == EVOREG_METHOD_GENETIC) scratch = EVOREG_POPULATION_BYTES(kBudget / 10);
+        if (m == EVOREG_METHOD_SWARM) scratch = EVOREG_POPULATION_BYTES(c.swarm.size);
+        size_t n = 0;
+        CHECK_EQ(evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &n), EVOREG_OK);
+        CHECK_EQ(n, EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw, fh, c.cache_slots), scratch));
+        CHECK(n <= sizeof workspace);
+    }
+}
+
+void too_small_workspace_fails() {
+    for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        const evoreg_config c = config_for(static_cast<evoreg_method>(m));
+        size_t n = 0;
+        evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &n);
+        evoreg_result r;
+        r.evaluations = 12345;
+        // 16 bytes short fails at any alignment; nothing is written.
+        CHECK_EQ(evoreg_register(&scene, &tmpl, &c, workspace, n - 16, &r), EVOREG_ERR_WORKSPACE);
+        CHECK_EQ(r.evaluations, 12345u);
+        CHECK_EQ(evoreg_register(&scene, &tmpl, &c, workspace, n, &r), EVOREG_OK);
+    }
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    print_table = argc > 1 && argv != nullptr && argv[1][0] == '-';
+    synthesise();
+    runner::run(registers_like_the_host, "registers_like_the_host");
+    runner::run(simplex_finds_truth, "simplex_finds_truth");
+    runner::run(workspace_macros_match_function, "workspace_macros_match_function");
+    runner::run(too_small_workspace_fails, "too_small_workspace_fails");
+    return runner::finish();
+}
