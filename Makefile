@@ -178,7 +178,7 @@ check-symbols: $(LIB_A)
 
 # The fixed build runs the suites written for both modes, and the parity
 # test against the float build.
-FIXED_TEST_NAMES := test_objective test_api test_exhaustive test_parity
+FIXED_TEST_NAMES := test_numeric test_objective test_api test_exhaustive test_parity
 ifeq ($(MODE),fixed)
 RUN_TESTS := $(FIXED_TEST_NAMES:%=$(BUILD)/tests/%) $(BUILD)/port/target_tests
 else

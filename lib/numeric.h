@@ -160,7 +160,8 @@ constexpr Q16 operator/(Q16 a, Q16 b) {
     const int64_t num = int64_t(a.raw) * 65536;
     const int64_t den = b.raw;
     const int64_t half = (den < 0 ? -den : den) / 2;
-    const int64_t q = ((num < 0) == (den < 0) ? num + half : num - half) / den;
+    // Truncation of (|num| + |den| / 2) / |den|, with the sign: halves away from zero.
+    const int64_t q = (num < 0 ? num - half : num + half) / den;
     return Q16::from_raw(saturate32(q));
 }
 constexpr Q16 &operator+=(Q16 &a, Q16 b) { return a = a + b; }
