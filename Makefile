@@ -71,7 +71,7 @@ TEST_LIBS  := -lcmocka -lstb -lm
 PACKAGES_TOOL := libstb-dev
 PACKAGES_TEST := libcmocka-dev libstb-dev libxml2-utils
 
-.PHONY: all lib lib-static tools test demo bench bench-exhaustive sanitize size install clean help \
+.PHONY: all lib lib-static tools test demo bench bench-instructions bench-exhaustive sanitize size install clean help \
         deps-tool deps-test check-symbols
 
 all: lib tools ## Build the library (static and shared) and the tool
@@ -195,8 +195,18 @@ demo: $(TOOL) ## The paper's benchmark on the bundled astronaut image, 10 runs, 
 	$(Q)$(TOOL) bench --paper-case tests/data/astronaut.png --runs 10 --png $(BUILD)/demo.png
 	@echo "plot: $(BUILD)/demo.png"
 
-bench: $(BENCH) ## Time the objective (median ns per evaluation and per pixel)
+bench: $(BENCH) ## Time the objective (median ns per evaluation and per pixel); instructions with callgrind
 	$(Q)$(BENCH) tests/data/astronaut.png
+	$(Q)$(MAKE) --no-print-directory bench-instructions
+	$(Q)$(MAKE) --no-print-directory MODE=fixed bench-instructions
+
+# Instructions per cached evaluation at the paper truth (85x69 footprint):
+# callgrind over 1000 calls of evaluate_many(), repeatable on a noisy machine.
+bench-instructions: $(BENCH)
+	@n=$$(valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect='evaluate_many*' \
+	    $(BENCH) tests/data/astronaut.png --count 1000 2>&1 | awk '/Collected/{print $$4}'); \
+	  echo "$(MODE) build, host: $$n instructions / 1000 evaluations = $$((n / 1000)) per evaluation," \
+	    "$$(awk -v n=$$n 'BEGIN{printf "%.2f", n / 1000 / (85 * 69)}') per footprint pixel"
 
 bench-exhaustive: $(BENCH) ## Cost of the exhaustive method over the paper case's full bounds (minutes)
 	$(Q)$(BENCH) tests/data/astronaut.png --exhaustive

@@ -205,7 +205,7 @@ evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmp
         pose.y < -EVOREG_MAX_DIMENSION || pose.y > EVOREG_MAX_DIMENSION)
         return EVOREG_ERR_POSE;
     Registration reg(*scene, *tmpl, *cfg);
-    st = reg.carve(g, workspace, workspace_size);
+    st = reg.carve(g, workspace, workspace_size, false);
     if (st != EVOREG_OK) return st;
     const Evaluation e = reg.evaluate(pose.x, pose.y, s);
     out->error = value_to_api(e.error);
@@ -224,7 +224,7 @@ evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmp
     evoreg_status st = check_inputs(scene, tmpl, cfg, &g);
     if (st != EVOREG_OK) return st;
     Registration reg(*scene, *tmpl, *cfg);
-    st = reg.carve(g, workspace, workspace_size);
+    st = reg.carve(g, workspace, workspace_size, true);
     if (st != EVOREG_OK) return st;
 
     reg.run(result);

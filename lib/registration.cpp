@@ -55,11 +55,15 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     coarse_problem_.equivalent = nullptr;
 }
 
-evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t workspace_size) {
+evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t workspace_size,
+                                  bool for_run) {
     if (workspace == nullptr) return EVOREG_ERR_NULL;
+    // The same size is required whether or not the method's part is used.
+    if (workspace_size < g.workspace_bytes) return EVOREG_ERR_WORKSPACE;
     arena_ = Arena(workspace, workspace_size);
     if (!cache_.carve(arena_, cfg_.cache_slots, size_t(g.fw_max) * size_t(g.fh_max)))
         return EVOREG_ERR_WORKSPACE;
+    if (!for_run) return EVOREG_OK;
     if (cfg_.method == EVOREG_METHOD_SIMPLEX) {
         const int32_t f = int32_t(cfg_.simplex.preprocess_factor);
         const ImageView s{nullptr, scene_.width / f, scene_.height / f, size_t(scene_.width / f)};

@@ -18,9 +18,11 @@ public:
     // Inputs have passed check_image() and check_config().
     Registration(const evoreg_image &scene, const evoreg_image &tmpl, const evoreg_config &cfg);
 
-    // Carves the workspace (cache, coarse images, then what is left for the
-    // optimiser); EVOREG_ERR_WORKSPACE if it is too small.
-    evoreg_status carve(const Geometry &geometry, void *workspace, size_t workspace_size);
+    // Carves the workspace: the cache, and for a registration (`for_run`)
+    // the method's coarse images and scratch; EVOREG_ERR_WORKSPACE if it is
+    // smaller than evoreg_workspace_size() says.
+    evoreg_status carve(const Geometry &geometry, void *workspace, size_t workspace_size,
+                        bool for_run);
 
     // The objective at a pose with s inside the config's scale limits.
     Evaluation evaluate(int32_t x, int32_t y, real s);

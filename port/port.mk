@@ -55,7 +55,16 @@ $(foreach cpu,$(PORT_CPUS),$(eval $(call port_cpu,$(cpu))))
 
 FORCE_PORT:
 
-.PHONY: port port-test deps-port FORCE_PORT
+PORT_BENCH := build/port/cortex-m4/target_bench.elf
+$(PORT_BENCH): $(PORT_TARGET_SOURCES:%.cpp=build/port/cortex-m4/%.o) build/port/cortex-m4/port/tests/target_bench.o $(PORT_LIB_cortex-m4)
+	$(Q)$(PORT_CXX) -mcpu=cortex-m4 $(PORT_FLAGS) -nostdlib -T port/target/cm.ld -Wl,--gc-sections $^ -lgcc -o $@
+
+port-bench: $(PORT_BENCH) ## Instructions per evaluation on Cortex-M4 (QEMU -icount and SysTick)
+	@timeout 120 $(PORT_QEMU) -M $(PORT_BOARD_cortex-m4) -icount shift=0,sleep=off -nographic -monitor none \
+	  -serial none -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi \
+	  -kernel $(PORT_BENCH) < /dev/null
+
+.PHONY: port port-test port-bench deps-port FORCE_PORT
 
 port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) ## Cross-build for Cortex-M4 and M0, print the footprint, check symbols
 	@set -e; for cpu in $(PORT_CPUS); do \

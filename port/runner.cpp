@@ -45,6 +45,7 @@ void run(void (*test)(), const char *name) {
 }
 
 int finish() {
+    if (runner_platform_report != nullptr) runner_platform_report();
     write_int(passed);
     runner_write(" passed, ");
     write_int(failed);

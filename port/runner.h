@@ -7,8 +7,10 @@
 
 #include <stdint.h>
 
-// Provided by the platform: write a NUL-terminated string.
+// Provided by the platform: write a NUL-terminated string, and (optional,
+// weak) report platform figures before the summary line.
 extern "C" void runner_write(const char *text);
+extern "C" void runner_platform_report(void) __attribute__((weak));
 
 namespace runner {
 

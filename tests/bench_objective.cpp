@@ -1,6 +1,9 @@
 // The objective's speed at the paper case's truth pose (s = 0.5, 85x69
 // footprint), as medians of repeated timed batches: a benchmark, not a test.
 //   bench_objective SCENE             the objective, cached and cold
+//   bench_objective SCENE --count N   N cached evaluations in
+//                                     evaluate_many(), for callgrind's
+//                                     --toggle-collect (instructions)
 //   bench_objective SCENE --exhaustive   the exhaustive method over the
 //                                     benchmark bounds (x, y in [0, 255],
 //                                     s in [0.2, 1.5]); minutes
@@ -41,9 +44,22 @@ double median_ns(int rounds, int n, F f) {
     return t[rounds / 2];
 }
 
-volatile float sink;
+volatile int64_t sink;
+
+int64_t bits(evoreg::value v) {
+#ifdef EVOREG_FIXED_POINT
+    return v.raw;
+#else
+    return static_cast<int64_t>(v);
+#endif
+}
 
 }  // namespace
+
+// Not inlined, so that callgrind can count its instructions alone.
+__attribute__((noinline)) void evaluate_many(evoreg::Registration &reg, int n) {
+    for (int k = 0; k < n; ++k) sink = bits(reg.evaluate(109, 117, evoreg::real(0.5)).error);
+}
 
 int main(int argc, char **argv) {
     if (argc < 2) {
@@ -65,7 +81,7 @@ int main(int argc, char **argv) {
     evoreg_config cfg;
     evoreg_config_init(&cfg, 256, 256, 170, 138);
     cfg.x_min = 0, cfg.x_max = 255, cfg.y_min = 0, cfg.y_max = 255;
-    cfg.s_min = 0.2f, cfg.s_max = 1.5f;
+    cfg.s_min = EVOREG_REAL(0.2), cfg.s_max = EVOREG_REAL(1.5);
     size_t need;
     evoreg_workspace_size(&cfg, 256, 256, 170, 138, &need);
     void *ws = malloc(need);
@@ -77,7 +93,7 @@ int main(int argc, char **argv) {
         evoreg_register(&scene, &tmpl, &cfg, ws, need, &r);
         printf("exhaustive paper case: pose (%d, %d, %.3f) error %.3f, %u evaluations, "
                "%llu pixel comparisons, %.1f s\n",
-               r.pose.x, r.pose.y, double(r.pose.s), double(r.error), r.evaluations,
+               r.pose.x, r.pose.y, EVOREG_REAL_TO_DOUBLE(r.pose.s), EVOREG_ERROR_TO_DOUBLE(r.error), r.evaluations,
                (unsigned long long)r.pixel_comparisons, now() - t0);
         return 0;
     }
@@ -85,9 +101,13 @@ int main(int argc, char **argv) {
     evoreg::Geometry g;
     evoreg::check_config(&cfg, 256, 256, 170, 138, &g);
     evoreg::Registration reg(scene, tmpl, cfg);
-    reg.carve(g, ws, need);
+    reg.carve(g, ws, need, false);
+    if (argc > 3 && strcmp(argv[2], "--count") == 0) {
+        evaluate_many(reg, atoi(argv[3]));
+        return 0;
+    }
     const double pixels = 85.0 * 69.0;
-    const double hit = median_ns(21, 20000, [&] { sink = reg.evaluate(109, 117, 0.5f).error; });
+    const double hit = median_ns(21, 20000, [&] { evaluate_many(reg, 1); });
     printf("evaluation, cached footprint: %8.1f ns  %6.3f ns/pixel\n", hit, hit / pixels);
 
     static uint8_t out[85 * 69];
@@ -95,11 +115,11 @@ int main(int argc, char **argv) {
     const double rs = median_ns(21, 2000, [&] { evoreg::resample(tview, out, 85, 69, 85); sink = out[7]; });
     printf("resample 170x138 -> 85x69:    %8.1f ns  %6.3f ns/pixel\n", rs, rs / pixels);
 
-    const evoreg_pose truth = {109, 117, 0.5f};
+    const evoreg_pose truth = {109, 117, EVOREG_REAL(0.5)};
     evoreg_evaluation e;
     const double cold = median_ns(21, 2000, [&] {
         evoreg_evaluate(&scene, &tmpl, &cfg, truth, ws, need, &e);
-        sink = e.error;
+        sink = static_cast<int64_t>(e.error);
     });
     printf("evoreg_evaluate() (cold):     %8.1f ns  %6.3f ns/pixel\n", cold, cold / pixels);
     free(ws);

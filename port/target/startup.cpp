@@ -11,11 +11,24 @@ extern "C" {
 extern uint32_t __etext_data, __data_start, __data_end, __bss_start, __bss_end, __stack_top;
 int main(int argc, char **argv);
 
+// The stack below the handler's own frame is painted, so that the runner
+// can report how deep it ever went (stack_high_water()).
+constexpr uint32_t kPaint = 0xA5A5A5A5u;
+
 [[noreturn]] void Reset_Handler(void) {
     const uint32_t *src = &__etext_data;
     for (uint32_t *dst = &__data_start; dst < &__data_end;) *dst++ = *src++;
     for (uint32_t *dst = &__bss_start; dst < &__bss_end;) *dst++ = 0;
+    // Up to 64 bytes below this frame's own stack pointer.
+    const uintptr_t sp = reinterpret_cast<uintptr_t>(__builtin_frame_address(0)) - 64;
+    for (uint32_t *p = &__bss_end; reinterpret_cast<uintptr_t>(p) < sp;) *p++ = kPaint;
     semihost_exit(main(0, nullptr));
+}
+
+uint32_t stack_high_water(void) {
+    const uint32_t *p = &__bss_end;
+    while (p < &__stack_top && *p == kPaint) ++p;
+    return static_cast<uint32_t>(reinterpret_cast<uintptr_t>(&__stack_top) - reinterpret_cast<uintptr_t>(p));
 }
 
 [[noreturn]] void Fault_Handler(void) {

@@ -1,0 +1,59 @@
+// Instructions per evaluation on the board: the paper case's cached
+// evaluation at its truth (85x69 footprint), timed with SysTick under
+// QEMU's -icount shift=0, where one instruction takes 1 ns of virtual time
+// and SysTick ticks at 25 MHz: instructions = ticks * 40 (PORT-NOTES.md).
+#include <stdint.h>
+
+#include "../../include/evoreg.h"
+#include "../../lib/registration.h"
+#include "../runner.h"
+
+namespace {
+
+constexpr int32_t kScene = 256, kTmplW = 170, kTmplH = 138;
+__attribute__((section(".big"))) uint8_t scene_pixels[kScene * kScene];
+__attribute__((section(".big"))) uint8_t tmpl_pixels[kTmplW * kTmplH];
+__attribute__((section(".big"))) alignas(16) uint8_t workspace[300000];
+
+volatile uint32_t *const syst_csr = reinterpret_cast<volatile uint32_t *>(0xE000E010);
+volatile uint32_t *const syst_rvr = reinterpret_cast<volatile uint32_t *>(0xE000E014);
+volatile uint32_t *const syst_cvr = reinterpret_cast<volatile uint32_t *>(0xE000E018);
+
+uint32_t ticks() { return *syst_cvr; }  // counts down, 24 bits
+
+volatile int64_t sink;
+
+}  // namespace
+
+int main(int, char **) {
+    for (int32_t y = 0; y < kScene; ++y)
+        for (int32_t x = 0; x < kScene; ++x)
+            scene_pixels[y * kScene + x] = static_cast<uint8_t>((x * 7 + y * 3 + ((x * y) >> 5)) & 0xFF);
+    const evoreg_image region = {scene_pixels + 117 * kScene + 109, 85, 69, kScene};
+    evoreg_resample(&region, tmpl_pixels, kTmplW, kTmplH, kTmplW);
+    const evoreg_image scene = {scene_pixels, kScene, kScene, kScene};
+    const evoreg_image tmpl = {tmpl_pixels, kTmplW, kTmplH, kTmplW};
+    evoreg_config cfg;
+    evoreg_config_init(&cfg, kScene, kScene, kTmplW, kTmplH);
+    cfg.s_min = EVOREG_REAL(0.2), cfg.s_max = EVOREG_REAL(1.5);
+    evoreg_q16::Geometry g;
+    evoreg_q16::check_config(&cfg, kScene, kScene, kTmplW, kTmplH, &g);
+    evoreg_q16::Registration reg(scene, tmpl, cfg);
+    if (reg.carve(g, workspace, sizeof workspace, false) != EVOREG_OK) return 2;
+    sink = reg.evaluate(109, 117, evoreg_q16::real(0.5)).error.raw;  // fill the cache
+
+    *syst_rvr = 0xFFFFFF;
+    *syst_cvr = 0;
+    *syst_csr = 5;  // enable, processor clock
+    constexpr int kRuns = 20;
+    const uint32_t t0 = ticks();
+    for (int k = 0; k < kRuns; ++k) sink = reg.evaluate(109, 117, evoreg_q16::real(0.5)).error.raw;
+    const uint32_t t1 = ticks();
+    const int64_t instructions = int64_t((t0 - t1) & 0xFFFFFF) * 40 / kRuns;
+    runner_write("cortex-m4 (mps2-an386, qemu -icount shift=0): ");
+    runner::write_int(instructions);
+    runner_write(" instructions per cached evaluation, 85x69 footprint = ");
+    runner::write_int(instructions * 100 / (85 * 69));
+    runner_write("/100 per pixel\n");
+    return 0;
+}
