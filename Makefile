@@ -71,7 +71,7 @@ TEST_LIBS  := -lcmocka -lstb -lm
 PACKAGES_TOOL := libstb-dev
 PACKAGES_TEST := libcmocka-dev libstb-dev libxml2-utils
 
-.PHONY: all lib lib-static tools test demo bench bench-instructions bench-exhaustive sanitize size install clean help \
+.PHONY: check-mode-mismatch all lib lib-static tools test demo bench bench-instructions bench-exhaustive sanitize size install clean help \
         deps-tool deps-test check-symbols
 
 all: lib tools ## Build the library (static and shared) and the tool
@@ -189,7 +189,19 @@ test: check-symbols $(RUN_TESTS) ## Build and run the CMocka tests, float build 
 	@set -e; for t in $(RUN_TESTS); do echo "  RUN     $$t"; (cd tests && ../$$t); done
 ifneq ($(MODE),fixed)
 	$(Q)$(MAKE) --no-print-directory MODE=fixed test
+else
+	$(Q)$(MAKE) --no-print-directory MODE=fixed check-mode-mismatch
 endif
+
+# A caller built for one mode must not link with the other mode's archive.
+check-mode-mismatch: $(LIB_A) $(FLOAT_LIB_A)
+	@mkdir -p $(BUILD)/tests
+	@if $(CC) $(C_STD) tests/mode_mismatch.c $(LIB_A) -lm -o $(BUILD)/tests/mismatch 2>/dev/null; then \
+	  echo "a float caller linked with $(LIB_A)" >&2; exit 1; fi
+	@if $(CC) $(C_STD) -DEVOREG_FIXED_POINT tests/mode_mismatch.c $(FLOAT_LIB_A) -lm -o $(BUILD)/tests/mismatch 2>/dev/null; then \
+	  echo "a fixed caller linked with $(FLOAT_LIB_A)" >&2; exit 1; fi
+	@$(CC) $(C_STD) -DEVOREG_FIXED_POINT tests/mode_mismatch.c $(LIB_A) -o $(BUILD)/tests/mismatch
+	@echo "  CHECK   mixed modes fail to link; matched modes link"
 
 demo: $(TOOL) ## The paper's benchmark on the bundled astronaut image, 10 runs, with its plot
 	$(Q)$(TOOL) bench --paper-case tests/data/astronaut.png --runs 10 --png $(BUILD)/demo.png
