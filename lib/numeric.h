@@ -167,12 +167,6 @@ constexpr Q16 operator/(Q16 a, Q16 b) {
 constexpr Q16 &operator+=(Q16 &a, Q16 b) { return a = a + b; }
 constexpr Q16 &operator-=(Q16 &a, Q16 b) { return a = a - b; }
 constexpr Q16 &operator*=(Q16 &a, Q16 b) { return a = a * b; }
-constexpr bool operator==(Q16 a, Q16 b) { return a.raw == b.raw; }
-constexpr bool operator!=(Q16 a, Q16 b) { return a.raw != b.raw; }
-constexpr bool operator<(Q16 a, Q16 b) { return a.raw < b.raw; }
-constexpr bool operator<=(Q16 a, Q16 b) { return a.raw <= b.raw; }
-constexpr bool operator>(Q16 a, Q16 b) { return a.raw > b.raw; }
-constexpr bool operator>=(Q16 a, Q16 b) { return a.raw >= b.raw; }
 
 // Q47.16 for objective values.
 struct Q47 {
@@ -194,12 +188,17 @@ constexpr int64_t saturate47(int64_t v) { return v > kQ47Max ? kQ47Max : (v < -k
 constexpr Q47 operator+(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw + b.raw)); }
 constexpr Q47 operator-(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw - b.raw)); }
 constexpr Q47 operator-(Q47 a) { return Q47::from_raw(-a.raw); }
-constexpr bool operator==(Q47 a, Q47 b) { return a.raw == b.raw; }
-constexpr bool operator!=(Q47 a, Q47 b) { return a.raw != b.raw; }
-constexpr bool operator<(Q47 a, Q47 b) { return a.raw < b.raw; }
-constexpr bool operator<=(Q47 a, Q47 b) { return a.raw <= b.raw; }
-constexpr bool operator>(Q47 a, Q47 b) { return a.raw > b.raw; }
-constexpr bool operator>=(Q47 a, Q47 b) { return a.raw >= b.raw; }
+
+// Two numbers of one format compare as their raw integers (one set of
+// operators for both formats; no <compare>, which freestanding lacks).
+template <typename T>
+concept FixedPoint = requires(T t) { t.raw; };
+template <FixedPoint T> constexpr bool operator==(T a, T b) { return a.raw == b.raw; }
+template <FixedPoint T> constexpr bool operator!=(T a, T b) { return a.raw != b.raw; }
+template <FixedPoint T> constexpr bool operator<(T a, T b) { return a.raw < b.raw; }
+template <FixedPoint T> constexpr bool operator<=(T a, T b) { return a.raw <= b.raw; }
+template <FixedPoint T> constexpr bool operator>(T a, T b) { return a.raw > b.raw; }
+template <FixedPoint T> constexpr bool operator>=(T a, T b) { return a.raw >= b.raw; }
 
 typedef Q16 real;
 typedef Q47 value;
