@@ -196,11 +196,11 @@ endif
 # A caller built for one mode must not link with the other mode's archive.
 check-mode-mismatch: $(LIB_A) $(FLOAT_LIB_A)
 	@mkdir -p $(BUILD)/tests
-	@if $(CC) $(C_STD) tests/mode_mismatch.c $(LIB_A) -lm -o $(BUILD)/tests/mismatch 2>/dev/null; then \
+	@if $(CC) $(C_STD) $(CFLAGS) $(LDFLAGS) tests/mode_mismatch.c $(LIB_A) -lm -o $(BUILD)/tests/mismatch 2>/dev/null; then \
 	  echo "a float caller linked with $(LIB_A)" >&2; exit 1; fi
-	@if $(CC) $(C_STD) -DEVOREG_FIXED_POINT tests/mode_mismatch.c $(FLOAT_LIB_A) -lm -o $(BUILD)/tests/mismatch 2>/dev/null; then \
+	@if $(CC) $(C_STD) $(CFLAGS) $(LDFLAGS) -DEVOREG_FIXED_POINT tests/mode_mismatch.c $(FLOAT_LIB_A) -lm -o $(BUILD)/tests/mismatch 2>/dev/null; then \
 	  echo "a fixed caller linked with $(FLOAT_LIB_A)" >&2; exit 1; fi
-	@$(CC) $(C_STD) -DEVOREG_FIXED_POINT tests/mode_mismatch.c $(LIB_A) -o $(BUILD)/tests/mismatch
+	@$(CC) $(C_STD) $(CFLAGS) $(LDFLAGS) -DEVOREG_FIXED_POINT tests/mode_mismatch.c $(LIB_A) -o $(BUILD)/tests/mismatch
 	@echo "  CHECK   mixed modes fail to link; matched modes link"
 
 demo: $(TOOL) ## The paper's benchmark on the bundled astronaut image, 10 runs, with its plot

@@ -270,15 +270,18 @@ typedef enum evoreg_restart {
  * the objective's scale without penalties: twice the variance of the
  * template's pixels (the expected SSD between unrelated patches of like
  * contrast), so that the 1000-per-pixel penalty cannot inflate it. A simplex
- * whose best value and rounded vertices have not changed for
- * stall_iterations iterations, or that has converged, restarts. */
+ * whose vertices' values and rounded positions have not changed for
+ * stall_iterations iterations, or that has converged (as the simplex
+ * method's tolerance, or values agreeing to 1e-5), restarts. The defaults
+ * are what measured best on the paper case (README): a temperature close to
+ * zero, and fresh restarts rather than the paper's keep-best ones. */
 typedef struct evoreg_annealing_config {
-    evoreg_real t_start;         /* >= 0, finite; default see evoreg_config_init */
-    evoreg_real t_end;           /* in (0, 1]; default 0.001 */
+    evoreg_real t_start;         /* in [0, 30000]; default 1/2048 */
+    evoreg_real t_end;           /* in (0, 1]; default 1/1024 */
     uint32_t stall_iterations;   /* >= 1; default 10 */
     evoreg_restart restart;      /* default EVOREG_RESTART_FRESH (measured better) */
     /* Size of a new simplex as a fraction of the bounds on each axis, at
-     * least 1 px in x and y; in (0, 1]; default 0.1. */
+     * least 1 px in x and y; in (0, 1]; default 0.2. */
     evoreg_real initial_step;
 } evoreg_annealing_config;
 
@@ -343,7 +346,8 @@ typedef struct evoreg_config {
     evoreg_method method;
 
     /* Inclusive range of the footprint's top-left corner, in scene pixels,
-     * |value| <= EVOREG_MAX_DIMENSION. Default: every position at which the
+     * |value| <= EVOREG_MAX_DIMENSION, max - min <= EVOREG_MAX_DIMENSION
+     * (the fixed build's Q16.16 range). Default: every position at which the
      * smallest footprint lies wholly inside the scene, [0, Ws - fw(s_min)]
      * and [0, Hs - fh(s_min)]. */
     int32_t x_min, x_max;
@@ -354,8 +358,8 @@ typedef struct evoreg_config {
      * px); s_max is the largest scale at which the footprint fits the scene. */
     evoreg_real s_min, s_max;
 
-    /* c, the error added per footprint pixel outside the scene; finite and
-     * >= 0. Default 1000. */
+    /* c, the error added per footprint pixel outside the scene; in
+     * [0, 30000]. Default 1000. */
     evoreg_real penalty;
 
     /* Most objective evaluations a registration may use, >= 1. Default 1000.
@@ -429,7 +433,8 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + (size_t)(cache_bytes) + (size_t)(scratch_bytes))
 
 /* Bytes of workspace evoreg_register() and evoreg_evaluate() need for this
- * config and these image sizes; the config is validated as they would. */
+ * config and these image sizes; the config is validated as they would. A
+ * smaller workspace is refused with EVOREG_ERR_WORKSPACE. */
 EVOREG_API evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w,
                                     int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
                                     size_t *size);

@@ -241,7 +241,7 @@ static void bad_configs(void **state) {
     EXPECT(c.y_max = INT32_MAX, EVOREG_ERR_BOUNDS);
     EXPECT(c.s_min = EVOREG_REAL(0.0), EVOREG_ERR_SCALE);
     EXPECT(c.s_min = EVOREG_REAL(-0.5), EVOREG_ERR_SCALE);
-    EXPECT(c.s_min = c.s_max * EVOREG_REAL(1.5), EVOREG_ERR_SCALE);
+    EXPECT(c.s_min = c.s_max + EVOREG_REAL(0.5), EVOREG_ERR_SCALE); /* inverted */
 #ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.s_max = NAN, EVOREG_ERR_SCALE);
 #endif

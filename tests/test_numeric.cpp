@@ -92,9 +92,9 @@ void q16_against_double(void **) {
     uint64_t state = 12345;
     for (int k = 0; k < 100000; ++k) {
         state = state * 6364136223846793005ull + 1442695040888963407ull;
-        const int32_t ra = static_cast<int32_t>(state >> 32) >> (static_cast<int>(state >> 8) % 16);
+        const int32_t ra = static_cast<int32_t>(state >> 32) >> ((state >> 8) % 16);
         state = state * 6364136223846793005ull + 1442695040888963407ull;
-        const int32_t rb = static_cast<int32_t>(state >> 32) >> (static_cast<int>(state >> 8) % 20);
+        const int32_t rb = static_cast<int32_t>(state >> 32) >> ((state >> 8) % 20);
         const double a = ra / 65536.0, b = rb / 65536.0;
         const int64_t p = round_half_up(a * b);
         if (p > INT32_MIN && p < INT32_MAX) assert_int_equal((q(ra) * q(rb)).raw, p);
