@@ -87,6 +87,7 @@ int main(int argc, char **argv) {
     void *ws = malloc(need);
 
     if (argc > 2 && strcmp(argv[2], "--exhaustive") == 0) {
+        cfg.method = EVOREG_METHOD_EXHAUSTIVE;
         cfg.budget = UINT32_MAX;
         evoreg_result r;
         const double t0 = now();
