@@ -35,6 +35,37 @@ int rgb_image_alloc(rgb_image *image, int32_t width, int32_t height) {
     return image->pixels != NULL ? 0 : -1;
 }
 
+/* stb_image reads a binary PNM (P5, P6) that ends early without an error,
+ * filling the rest with zeros: compare the file's size with its header's.
+ * 1 if f is such a file and too short; the header is parsed as stb does
+ * (whitespace and # comments between the fields). */
+static int pnm_truncated(FILE *f, long file_size) {
+    char magic[2];
+    rewind(f);
+    int truncated = 0;
+    if (fread(magic, 1, 2, f) == 2 && magic[0] == 'P' && (magic[1] == '5' || magic[1] == '6')) {
+        long field[3] = {0, 0, 0};
+        int c = fgetc(f);
+        for (int i = 0; i < 3; ++i) {
+            while (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v' || c == '#') {
+                if (c == '#')
+                    while (c != EOF && c != '\n' && c != '\r') c = fgetc(f);
+                c = fgetc(f);
+            }
+            while (c >= '0' && c <= '9' && field[i] < 100000000L) {
+                field[i] = field[i] * 10 + (c - '0');
+                c = fgetc(f);
+            }
+        }
+        /* One whitespace character, then the samples. */
+        const long data = ftell(f);
+        const long samples = field[0] * field[1] * (magic[1] == '6' ? 3 : 1);
+        truncated = data > 0 && file_size - data < samples * (field[2] > 255 ? 2 : 1);
+    }
+    rewind(f);
+    return truncated;
+}
+
 int gray_image_load(const char *path, gray_image *image, char *err, size_t err_size) {
     struct stat st;
     if (stat(path, &st) != 0) {
@@ -63,6 +94,12 @@ int gray_image_load(const char *path, gray_image *image, char *err, size_t err_s
         snprintf(err, err_size,
                  "%s: image %dx%d is too large (at most %d pixels a side, %ld in all)", path, w,
                  h, EVOREG_MAX_DIMENSION, TOOL_MAX_PIXELS);
+        fclose(f);
+        return -1;
+    }
+    if (pnm_truncated(f, (long)st.st_size)) {
+        snprintf(err, err_size, "%s: corrupt or truncated image: the file ends before its pixels do",
+                 path);
         fclose(f);
         return -1;
     }

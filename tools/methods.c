@@ -108,9 +108,9 @@ int config_make(const char *command, const variant *v, const config_options *o,
     }
     if (o->has_s_min) cfg->s_min = (evoreg_real)o->s_min;
     if (o->has_s_max) cfg->s_max = (evoreg_real)o->s_max;
-    if (cfg->s_min > cfg->s_max)
-        return cli_error(command, "--scale-min %g is greater than %s %g", (double)cfg->s_min,
-                         o->has_s_max ? "--scale-max" : "the default scale max", (double)cfg->s_max);
+    if (cfg->s_min > cfg->s_max && o->has_s_max)
+        return cli_error(command, "--scale-min %g is greater than --scale-max %g",
+                         (double)cfg->s_min, (double)cfg->s_max);
     if (o->has_bounds) {
         cfg->x_min = o->bounds[0], cfg->y_min = o->bounds[1];
         cfg->x_max = o->bounds[2], cfg->y_max = o->bounds[3];
@@ -135,7 +135,7 @@ int config_make(const char *command, const variant *v, const config_options *o,
     if (o->swarm_size > 0) cfg->swarm.size = (uint32_t)o->swarm_size;
     if (o->starts > 0) cfg->simplex.starts = (uint32_t)o->starts;
     st = evoreg_workspace_size(cfg, scene->width, scene->height, tmpl->width, tmpl->height, need);
-    if (st == EVOREG_ERR_NO_FIT)
+    if (st == EVOREG_ERR_NO_FIT || (st == EVOREG_ERR_SCALE && cfg->s_min > cfg->s_max))
         return cli_error(command, "%s: the %dx%d template does not fit in the %dx%d scene at the "
                          "smallest scale %g", tmpl_name, tmpl->width, tmpl->height, scene->width,
                          scene->height, (double)cfg->s_min);

@@ -29,9 +29,10 @@ void plot_size(int series, int *width, int *height) {
 
 /* A tick step of 1, 2 or 5 times a power of ten giving at most 5 steps. */
 static int tick_step(int max) {
+    static const int mantissa[] = {1, 2, 5};
     for (int step = 1;; step *= 10)
-        for (int m = 1; m <= 5; m = m == 1 ? 2 : 5)
-            if (max <= 5 * step * m) return step * m;
+        for (int m = 0; m < 3; ++m)
+            if (max <= 5 * step * mantissa[m]) return step * mantissa[m];
 }
 
 static void draw_panel(const plot_target *t, int px, int py, const plot_series *s) {

@@ -1,0 +1,423 @@
+/* The evoreg tool as a user meets it: the built binary run with arguments,
+ * its exit status, stdout, stderr and files checked. Help agrees with the
+ * manual and the README; every bad input is one line on stderr with status
+ * 2 and leaves no file behind; synth then register finds the truth. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+#include <stb_image.h>
+
+#include "../include/evoreg.h"
+#include "support.h"
+
+static char tool[512];     /* the binary: ../evoreg beside this test's folder */
+static char scratch[64];   /* a temporary folder for this run's files */
+static char out[1 << 16], err[1 << 16];
+
+static void read_text(const char *path, char *buf, size_t size) {
+    FILE *f = fopen(path, "rb");
+    size_t n = 0;
+    if (f != NULL) {
+        n = fread(buf, 1, size - 1, f);
+        fclose(f);
+    }
+    buf[n] = '\0';
+}
+
+/* Run the tool with the arguments (a shell word list); stdout and stderr go
+ * to out and err; the exit status is returned. */
+static int run(const char *format, ...) {
+    char args[4096], command[8192];
+    va_list ap;
+    va_start(ap, format);
+    vsnprintf(args, sizeof args, format, ap);
+    va_end(ap);
+    snprintf(command, sizeof command, "%s %s >%s/out 2>%s/err </dev/null", tool, args, scratch,
+             scratch);
+    const int status = system(command);
+    char path[128];
+    snprintf(path, sizeof path, "%s/out", scratch);
+    read_text(path, out, sizeof out);
+    snprintf(path, sizeof path, "%s/err", scratch);
+    read_text(path, err, sizeof err);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+static int exists(const char *name) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s", scratch, name);
+    return access(path, F_OK) == 0;
+}
+
+/* No file in the scratch folder whose name starts with prefix. */
+static void assert_no_file_like(const char *prefix) {
+    char command[256];
+    snprintf(command, sizeof command, "ls %s | grep -q '^%s'", scratch, prefix);
+    if (system(command) == 0) fail_msg("a file %s* was left in %s", prefix, scratch);
+}
+
+static void write_bytes(const char *name, const void *data, size_t n) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s", scratch, name);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(data, 1, n, f), n);
+    fclose(f);
+}
+
+/* The first fenced block after the line `heading` in file. */
+static void fenced_block(const char *file, const char *heading, char *block, size_t size) {
+    static char text[1 << 17];
+    read_text(file, text, sizeof text);
+    char line[256];
+    snprintf(line, sizeof line, "\n%s\n", heading);
+    const char *at = strstr(text, line);
+    if (at == NULL) fail_msg("%s: no heading '%s'", file, heading);
+    const char *start = strstr(at, "\n```\n");
+    assert_non_null(start);
+    start += 5;
+    const char *end = strstr(start, "```\n");
+    assert_non_null(end);
+    assert_true((size_t)(end - start) < size);
+    memcpy(block, start, (size_t)(end - start));
+    block[end - start] = '\0';
+}
+
+/* ---- help, version, manual, README -------------------------------------- */
+
+static void help_matches_manual_and_readme(void **state) {
+    (void)state;
+    static char block[1 << 14];
+    assert_int_equal(run("--help"), 0);
+    fenced_block("../tools/evoreg.1.md", "## SYNOPSIS", block, sizeof block);
+    assert_string_equal(out, block);
+    fenced_block("../README.md", "## The tool", block, sizeof block);
+    assert_string_equal(out, block);
+    assert_non_null(strstr(out, "(77 R + 150 G + 29 B) >> 8"));
+    const char *commands[] = {"register", "synth", "bench", "demo"};
+    for (size_t k = 0; k < 4; ++k) {
+        char heading[64];
+        snprintf(heading, sizeof heading, "### evoreg %s", commands[k]);
+        assert_int_equal(run("%s --help", commands[k]), 0);
+        fenced_block("../tools/evoreg.1.md", heading, block, sizeof block);
+        assert_string_equal(out, block);
+        assert_string_equal(err, "");
+    }
+}
+
+static void version_is_the_headers(void **state) {
+    (void)state;
+    assert_int_equal(run("--version"), 0);
+    char expect[64];
+    snprintf(expect, sizeof expect, "evoreg %d.%d.%d ", EVOREG_VERSION_MAJOR, EVOREG_VERSION_MINOR,
+             EVOREG_VERSION_PATCH);
+    assert_true(strncmp(out, expect, strlen(expect)) == 0);
+}
+
+/* ---- bad input ------------------------------------------------------------ */
+
+typedef struct bad_case {
+    const char *args;     /* %s is the scratch folder */
+    const char *message;  /* a part of the one line on stderr */
+} bad_case;
+
+static const bad_case bad_cases[] = {
+    {"", "no command given"},
+    {"frobnicate", "frobnicate: unknown command"},
+    /* files */
+    {"register %s/missing.png data/camera.png", "missing.png: cannot read image: No such file"},
+    {"register data data/camera.png", "data: cannot read image: is a directory"},
+    {"register data/camera.png %s/truncated.png", "truncated.png: corrupt or truncated image"},
+    {"register data/camera.png %s/short.pgm", "short.pgm: corrupt or truncated image"},
+    {"register %s/junk.png data/camera.png", "junk.png: not an image stb_image can read"},
+    {"register %s/wide.pgm data/camera.png", "wide.pgm: image 40000x10 is too large"},
+    {"register %s/huge.pgm data/camera.png", "huge.pgm: image 10000x10000 is too large"},
+    {"register %s/small.png data/camera.png --scale-min 1", "camera.png: the 256x256 template does not fit in the 64x64 scene"},
+    {"register %s/small.png data/camera.png --scale-min 1 --scale-max 2", "does not fit in the 64x64 scene"},
+    /* option values */
+    {"register data/camera.png data/coins.png --budget -5", "--budget: '-5' is not a whole number"},
+    {"register data/camera.png data/coins.png --budget 0", "--budget: '0' is not a whole number"},
+    {"register data/camera.png data/coins.png --budget ten", "--budget: 'ten' is not a whole number"},
+    {"register data/camera.png data/coins.png --scale-min 2 --scale-max 1", "--scale-min 2 is greater than --scale-max 1"},
+    {"register data/camera.png data/coins.png --scale-min nan", "--scale-min: 'nan' is not a number"},
+    {"register data/camera.png data/coins.png --scale-max 1x", "--scale-max: '1x' is not a number"},
+    {"register data/camera.png data/coins.png --bounds 1,2,3", "--bounds: '1,2,3' is not 4 comma-separated numbers"},
+    {"register data/camera.png data/coins.png --bounds 9,0,1,5", "--bounds: '9,0,1,5' is inverted"},
+    {"register data/camera.png data/coins.png --penalty -1", "--penalty: '-1' is not a number"},
+    {"register data/camera.png data/coins.png --seed -1", "--seed: '-1' is not a whole number"},
+    {"register data/camera.png data/coins.png --method newton", "unknown method 'newton'"},
+    {"register data/camera.png data/coins.png --method swarm --preset fast", "unknown method 'swarm/fast'"},
+    {"register data/camera.png data/coins.png --frobnicate", "--frobnicate: unknown option"},
+    {"register data/camera.png data/coins.png --budget", "--budget: missing value"},
+    {"register data/camera.png", "SCENE and TEMPLATE are required"},
+    {"register data/camera.png data/coins.png data/text.png", "data/text.png: unexpected argument"},
+    {"synth data/camera.png --crop 200,0,100,50 --upscale 2 -o %s/t.png", "--crop: 200,0,100,50 is not inside the 256x256 scene"},
+    {"synth data/camera.png --crop 1,2,3 --upscale 2 -o %s/t.png", "--crop: '1,2,3' is not 4"},
+    {"synth data/camera.png --crop 0,0,10,10 --upscale 0 -o %s/t.png", "--upscale: '0' is not a number"},
+    {"synth data/camera.png --crop 0,0,10,10 --upscale 2 --blur -1 -o %s/t.png", "--blur: '-1' is not in"},
+    {"synth data/camera.png --crop 0,0,10,10 --upscale 2 --stretch 2 -o %s/t.png", "--stretch: '2' is not 2 comma-separated numbers"},
+    {"synth data/camera.png --crop 0,0,10,10 --upscale 2 --vortex 1,2,3 -o %s/t.png", "--vortex: '1,2,3' is not 1 to 2"},
+    {"synth data/camera.png --crop 0,0,10,10 --upscale 2", "-o TEMPLATE.png is required"},
+    {"synth data/camera.png --upscale 2 -o %s/t.png", "--crop X,Y,W,H is required"},
+    {"synth %s/junk.png --crop 0,0,10,10 --upscale 2 -o %s/t.png", "junk.png: not an image"},
+    {"synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/nowhere/t.png", "nowhere/t.png: cannot create"},
+    {"bench --paper-case data/camera.png --runs 0", "--runs: '0' is not a whole number"},
+    {"bench --paper-case data/camera.png --methods simplex,newton", "--methods: unknown method 'newton'"},
+    {"bench data/camera.png data/coins.png", "give SCENE TEMPLATE --truth X,Y,S or --paper-case SCENE"},
+    {"bench data/camera.png data/coins.png --truth 1,2", "--truth: '1,2' is not 3"},
+    {"bench data/camera.png data/coins.png --truth 1,2,0.5 --blur 1", "apply to --paper-case only"},
+    {"bench --paper-case %s/missing.png", "missing.png: cannot read image"},
+    {"bench --paper-case %s/small.png", "--crop: 109,117,85,69 is not inside the 64x64 scene"},
+    {"bench --paper-case data/camera.png --png %s/nowhere/p.png", "--png: "},
+    {"demo data/camera.png data/coins.png", "data/coins.png: unexpected argument"},
+};
+
+static void make_bad_files(void) {
+    static unsigned char png[1 << 16];
+    FILE *f = fopen("data/astronaut.png", "rb");
+    assert_non_null(f);
+    const size_t n = fread(png, 1, sizeof png, f);
+    fclose(f);
+    write_bytes("truncated.png", png, n / 3);
+    unsigned char junk[300];
+    uint64_t rng = 3;
+    for (size_t k = 0; k < sizeof junk; ++k) junk[k] = (unsigned char)test_rand(&rng);
+    write_bytes("junk.png", junk, sizeof junk);
+    write_bytes("wide.pgm", "P5\n40000 10\n255\n", 16);
+    write_bytes("huge.pgm", "P5\n10000 10000\n255\nabc", 23);
+    write_bytes("short.pgm", "P5\n# a comment\n100 100\n255\nabc", 30);
+    assert_int_equal(run("synth data/camera.png --crop 0,0,64,64 --upscale 1 -o %s/small.png", scratch), 0);
+}
+
+static void bad_input_is_one_line_and_status_2(void **state) {
+    (void)state;
+    make_bad_files();
+    for (size_t k = 0; k < sizeof bad_cases / sizeof bad_cases[0]; ++k) {
+        const int status = run(bad_cases[k].args, scratch, scratch);
+        const char *nl = strchr(err, '\n');
+        if (status != 2 || strncmp(err, "evoreg", 6) != 0 || nl == NULL || nl[1] != '\0' ||
+            strstr(err, bad_cases[k].message) == NULL || out[0] != '\0')
+            fail_msg("evoreg %s: status %d, stderr '%s', stdout '%.80s'; want 2 and one line "
+                     "with '%s'", bad_cases[k].args, status, err, out, bad_cases[k].message);
+    }
+    assert_no_file_like("t.png");
+    assert_no_file_like("nowhere");
+}
+
+/* A failing command leaves no output, not even a temporary file, and an
+ * existing output as it was. */
+static void failures_leave_no_files(void **state) {
+    (void)state;
+    make_bad_files();
+    assert_int_equal(run("register data/camera.png %s/junk.png --overlay %s/overlay.png", scratch, scratch), 2);
+    assert_false(exists("overlay.png"));
+    assert_no_file_like("overlay.png");
+    write_bytes("keep.png", "old", 3);
+    assert_int_equal(run("synth data/camera.png --crop 250,0,10,10 --upscale 2 -o %s/keep.png", scratch), 2);
+    char path[256], text[16];
+    snprintf(path, sizeof path, "%s/keep.png", scratch);
+    read_text(path, text, sizeof text);
+    assert_string_equal(text, "old");
+    assert_int_equal(run("bench data/camera.png %s/junk.png --truth 1,1,1 --csv %s/c.csv --svg %s/s.svg",
+                         scratch, scratch, scratch), 2);
+    assert_no_file_like("c.csv");
+    assert_no_file_like("s.svg");
+}
+
+/* ---- register ------------------------------------------------------------- */
+
+/* Crude field reader for the tool's one-line JSON: the number after "key": . */
+static double json_number(const char *json, const char *key) {
+    char pattern[64];
+    snprintf(pattern, sizeof pattern, "\"%s\": ", key);
+    const char *at = strstr(json, pattern);
+    if (at == NULL) fail_msg("no %s in %s", key, json);
+    return strtod(at + strlen(pattern), NULL);
+}
+
+/* synth then register, 20 seeded random crops of astronaut and camera
+ * (sizes 40..110, upscale 1.2..3.0): the exhaustive method over narrowed
+ * bounds finds the truth synth printed. */
+static void synth_register_round_trip(void **state) {
+    (void)state;
+    uint64_t rng = 2024;
+    for (int k = 0; k < 20; ++k) {
+        const char *image = k % 2 ? "data/camera.png" : "data/astronaut.png";
+        const int w = test_rand_range(&rng, 40, 110), h = test_rand_range(&rng, 40, 110);
+        const int x = test_rand_range(&rng, 0, 256 - w), y = test_rand_range(&rng, 0, 256 - h);
+        const double f = test_rand_range(&rng, 1200, 3000) / 1000.0;  /* 1.2..3.0, printed exactly */
+        assert_int_equal(run("synth %s --crop %d,%d,%d,%d --upscale %.3f -o %s/rt.png --json",
+                             image, x, y, w, h, f, scratch), 0);
+        const double tx = json_number(out, "x"), ty = json_number(out, "y"), ts = json_number(out, "s");
+        const int tw = (int)json_number(out, "width"), th = (int)json_number(out, "height");
+        assert_int_equal((int)tx, x);
+        assert_int_equal((int)ty, y);
+        assert_near(ts, 1.0 / f, 1e-6);
+        assert_int_equal(run("register %s %s/rt.png --method exhaustive --bounds %d,%d,%d,%d "
+                             "--scale-min %.6f --scale-max %.6f --scale-step 0.0005 --json",
+                             image, scratch, x - 4, y - 4, x + 4, y + 4, ts - 0.03, ts + 0.03), 0);
+        const evoreg_pose truth = {(int32_t)tx, (int32_t)ty, (float)ts};
+        const evoreg_pose found = {(int32_t)json_number(out, "x"), (int32_t)json_number(out, "y"),
+                                   (float)json_number(out, "s")};
+        float d;
+        assert_ok(evoreg_distance(tw, th, found, truth, &d));
+        if (!(d < 1.0f))
+            fail_msg("crop %d: %dx%d at (%d, %d) x %.3f of %s: found (%d, %d, %.4f), d = %.2f", k,
+                     w, h, x, y, f, image, found.x, found.y, (double)found.s, (double)d);
+    }
+}
+
+static void register_overlay_json_and_no_match(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
+    assert_non_null(strstr(out, "truth x=109 y=117 s=0.5 footprint 85x69 centre (151.5, 151.5)"));
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --overlay %s/overlay.png", scratch, scratch), 0);
+    assert_non_null(strstr(out, "x=109 y=117"));
+    char path[256];
+    snprintf(path, sizeof path, "%s/overlay.png", scratch);
+    int w, h, ch;
+    unsigned char *px = stbi_load(path, &w, &h, &ch, 3);
+    assert_non_null(px);
+    assert_int_equal(w, 256);
+    assert_int_equal(h, 256);
+    const unsigned char *corner = px + 3 * (117 * 256 + 109);  /* the outline's top-left */
+    assert_int_equal(corner[0], 255);
+    assert_int_equal(corner[1], 0);
+    stbi_image_free(px);
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --json --method genetic --seed 3", scratch), 0);
+    assert_int_equal(out[0], '{');
+    assert_near(json_number(out, "evaluations"), 1000, 1000);
+    assert_non_null(strstr(out, "\"method\": \"genetic\""));
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --max-error 0", scratch), 1);
+    assert_non_null(strstr(err, "no match"));
+}
+
+/* ---- synth ---------------------------------------------------------------- */
+
+static int same_file(const char *a, const char *b) {
+    char command[256];
+    snprintf(command, sizeof command, "cmp -s %s/%s %s/%s", scratch, a, scratch, b);
+    return system(command) == 0;
+}
+
+static void synth_is_deterministic(void **state) {
+    (void)state;
+    const char *args = "synth data/camera.png --crop 50,60,70,80 --upscale 1.7 --noise 8 --smudge 4 --vortex 30";
+    assert_int_equal(run("%s --seed 5 -o %s/a.png", args, scratch), 0);
+    assert_int_equal(run("%s --seed 5 -o %s/b.png", args, scratch), 0);
+    assert_int_equal(run("%s --seed 6 -o %s/c.png", args, scratch), 0);
+    assert_true(same_file("a.png", "b.png"));
+    assert_false(same_file("a.png", "c.png"));
+    assert_int_equal(run("synth data/camera.png --crop 109,117,85,69 --upscale 2 --stretch 1.2,0.9 -o %s/s.png --json", scratch), 0);
+    assert_int_equal((int)json_number(out, "width"), 204);
+    assert_near(json_number(out, "s"), sqrt(85.0 / 204 * (69.0 / 124)), 1e-6);
+}
+
+/* ---- bench ---------------------------------------------------------------- */
+
+static void bench_writes_csv_svg_png(void **state) {
+    (void)state;
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 3 --methods simplex,genetic "
+                         "--csv %s/b.csv --svg %s/b.svg --png %s/b.png", scratch, scratch, scratch), 0);
+    assert_string_equal(err, "");  /* not a terminal: no progress bar */
+    assert_non_null(strstr(out, "simplex "));
+    assert_non_null(strstr(out, "[9,inf)"));
+    char path[256], text[8192];
+    snprintf(path, sizeof path, "%s/b.csv", scratch);
+    read_text(path, text, sizeof text);
+    int lines = 0;
+    for (const char *p = text; *p; ++p) lines += *p == '\n';
+    assert_int_equal(lines, 1 + 2 * 3);
+    assert_true(strncmp(text, "method,seed,", 12) == 0);
+    char command[256];
+    snprintf(command, sizeof command, "xmllint --noout %s/b.svg", scratch);
+    assert_int_equal(system(command), 0);
+    snprintf(path, sizeof path, "%s/b.png", scratch);
+    int w, h, ch;
+    unsigned char *px = stbi_load(path, &w, &h, &ch, 3);
+    assert_non_null(px);
+    assert_int_equal(w, 20 + 300 * 2);
+    assert_int_equal(h, 50 + 290);
+    stbi_image_free(px);
+    assert_no_file_like("b.csv.");
+}
+
+/* SCENE TEMPLATE --truth gives what --paper-case gives for the same case. */
+static void bench_on_files_matches_paper_case(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/camera.png --crop 109,117,85,69 --upscale 2 --blur 1 -o %s/blur.png", scratch), 0);
+    assert_int_equal(run("bench data/camera.png %s/blur.png --truth 109,117,0.5 --runs 2 --methods swarm --csv %s/f.csv", scratch, scratch), 0);
+    assert_int_equal(run("bench --paper-case data/camera.png --blur 1 --runs 2 --methods swarm --csv %s/p.csv", scratch), 0);
+    char a[4096], b[4096], path[256];
+    snprintf(path, sizeof path, "%s/f.csv", scratch);
+    read_text(path, a, sizeof a);
+    snprintf(path, sizeof path, "%s/p.csv", scratch);
+    read_text(path, b, sizeof b);
+    /* Equal up to the last column, the time. */
+    char *la = a, *lb = b;
+    while (*la && *lb) {
+        char *ea = strchr(la, '\n'), *eb = strchr(lb, '\n');
+        assert_non_null(ea);
+        assert_non_null(eb);
+        char *ca = ea, *cb = eb;
+        while (*ca != ',') --ca;
+        while (*cb != ',') --cb;
+        assert_int_equal(ca - la, cb - lb);
+        assert_memory_equal(la, lb, (size_t)(ca - la));
+        la = ea + 1, lb = eb + 1;
+    }
+    assert_true(*la == '\0' && *lb == '\0');
+}
+
+/* On a terminal, a progress bar on stderr (script(1) gives the tool one). */
+static void bench_progress_bar_on_a_terminal(void **state) {
+    (void)state;
+    if (system("command -v script >/dev/null 2>&1") != 0) skip();
+    char command[1024];
+    snprintf(command, sizeof command,
+             "script -qec '%s bench --paper-case data/astronaut.png --runs 2 --methods simplex "
+             ">/dev/null' /dev/null >%s/tty 2>&1", tool, scratch);
+    assert_int_equal(system(command), 0);
+    char path[256], text[4096];
+    snprintf(path, sizeof path, "%s/tty", scratch);
+    read_text(path, text, sizeof text);
+    assert_non_null(strstr(text, "] 1/1 simplex 2/2"));
+}
+
+int main(int argc, char **argv) {
+    (void)argc;
+    /* build/.../tests/test_tool_cli -> build/.../evoreg */
+    snprintf(tool, sizeof tool, "%s", argv[0]);
+    char *slash = strrchr(tool, '/');
+    if (slash == NULL) return fprintf(stderr, "run me by my path\n"), 1;
+    strcpy(slash, "/../evoreg");
+    strcpy(scratch, "/tmp/evoreg-cli-XXXXXX");
+    if (mkdtemp(scratch) == NULL) return perror("mkdtemp"), 1;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(help_matches_manual_and_readme),
+        cmocka_unit_test(version_is_the_headers),
+        cmocka_unit_test(bad_input_is_one_line_and_status_2),
+        cmocka_unit_test(failures_leave_no_files),
+        cmocka_unit_test(synth_register_round_trip),
+        cmocka_unit_test(register_overlay_json_and_no_match),
+        cmocka_unit_test(synth_is_deterministic),
+        cmocka_unit_test(bench_writes_csv_svg_png),
+        cmocka_unit_test(bench_on_files_matches_paper_case),
+        cmocka_unit_test(bench_progress_bar_on_a_terminal),
+    };
+    const int failed = cmocka_run_group_tests(tests, NULL, NULL);
+    char command[128];
+    snprintf(command, sizeof command, "rm -rf %s", scratch);
+    if (system(command) != 0) fprintf(stderr, "could not remove %s\n", scratch);
+    return failed;
+}

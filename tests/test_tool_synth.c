@@ -1,0 +1,378 @@
+/* The tool's synthesis, distortions and plots, in-process through the
+ * tool's own modules (the headers in tools/): crops that follow the objective's rule,
+ * each distortion deterministic and measurable, the paper case still found
+ * under mild distortion, and plots that parse and decode. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+#include <stb_image.h>
+
+#include "../include/evoreg.h"
+#include "../tools/distort.h"
+#include "../tools/font.h"
+#include "../tools/image_io.h"
+#include "../tools/paper_case.h"
+#include "../tools/plot.h"
+#include "../tools/raster.h"
+#include "support.h"
+
+static gray_image load(const char *name) {
+    char path[128], err[256];
+    snprintf(path, sizeof path, "data/%s", name);
+    gray_image img;
+    if (gray_image_load(path, &img, err, sizeof err) != 0) fail_msg("%s", err);
+    return img;
+}
+
+static gray_image paper_case(const gray_image *scene, const distortion_list *list, uint64_t seed,
+                             evoreg_pose *truth) {
+    gray_image t;
+    char err[256];
+    if (synth_case(scene, &paper_crop, list, seed, &t, truth, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    return t;
+}
+
+static double mean_abs_diff(const gray_image *a, const gray_image *b) {
+    assert_int_equal(a->width, b->width);
+    assert_int_equal(a->height, b->height);
+    const size_t n = (size_t)a->width * (size_t)a->height;
+    double sum = 0;
+    for (size_t k = 0; k < n; ++k) sum += fabs((double)a->pixels[k] - b->pixels[k]);
+    return sum / (double)n;
+}
+
+static int same_bytes(const gray_image *a, const gray_image *b) {
+    return a->width == b->width && a->height == b->height &&
+           memcmp(a->pixels, b->pixels, (size_t)a->width * (size_t)a->height) == 0;
+}
+
+/* A crop is the scene region resampled by the library's rule, and its truth
+ * is (x, y, 1/F) with a footprint of the region's size. */
+static void crops_follow_the_objective_rule(void **state) {
+    (void)state;
+    gray_image scene = load("camera.png");
+    uint64_t rng = 7;
+    for (int k = 0; k < 10; ++k) {
+        crop_spec spec;
+        spec.width = test_rand_range(&rng, 40, 110), spec.height = test_rand_range(&rng, 40, 110);
+        spec.x = test_rand_range(&rng, 0, 256 - spec.width);
+        spec.y = test_rand_range(&rng, 0, 256 - spec.height);
+        spec.upscale = 1.2 + 1.8 * (double)test_rand_range(&rng, 0, 1000) / 1000.0;
+        gray_image t;
+        evoreg_pose truth;
+        char err[256];
+        assert_int_equal(synth_case(&scene, &spec, NULL, 1, &t, &truth, err, sizeof err), 0);
+        assert_int_equal(t.width, (int32_t)floor(spec.width * spec.upscale + 0.5));
+        assert_int_equal(t.height, (int32_t)floor(spec.height * spec.upscale + 0.5));
+        const evoreg_image region = {scene.pixels + spec.y * 256 + spec.x, spec.width,
+                                     spec.height, 256};
+        uint8_t *expect = malloc((size_t)t.width * (size_t)t.height);
+        assert_ok(evoreg_resample(&region, expect, t.width, t.height, (size_t)t.width));
+        assert_memory_equal(expect, t.pixels, (size_t)t.width * (size_t)t.height);
+        free(expect);
+        assert_int_equal(truth.x, spec.x);
+        assert_int_equal(truth.y, spec.y);
+        assert_near(truth.s, 1.0 / spec.upscale, 1e-6);
+        int32_t fw, fh;
+        assert_ok(evoreg_footprint(t.width, t.height, truth.s, &fw, &fh));
+        assert_int_equal(fw, spec.width);
+        assert_int_equal(fh, spec.height);
+        gray_image_free(&t);
+    }
+    gray_image_free(&scene);
+}
+
+static void crops_outside_the_scene_fail(void **state) {
+    (void)state;
+    gray_image scene = load("camera.png");
+    const crop_spec bad[] = {{200, 0, 100, 50, 2.0}, {-1, 0, 10, 10, 2.0}, {0, 0, 0, 10, 2.0},
+                             {0, 0, 10, 10, 0.0},    {0, 0, 10, 10, 1e6}};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+        gray_image t = {NULL, 0, 0};
+        evoreg_pose truth;
+        char err[256] = "";
+        assert_int_equal(synth_case(&scene, &bad[k], NULL, 1, &t, &truth, err, sizeof err), -1);
+        assert_non_null(strstr(err, k < 3 ? "--crop" : "--upscale"));
+        assert_null(t.pixels);
+    }
+    gray_image_free(&scene);
+}
+
+/* Every distortion at two strengths: repeatable to the byte, a measurable
+ * change that grows with the strength; the seeded ones change with the seed. */
+typedef struct distortion_case {
+    distortion mild, strong;
+    int seeded;
+    double min_change;  /* mean absolute difference of the mild one, gray levels */
+} distortion_case;
+
+static const distortion_case distortions[] = {
+    {{DISTORT_BLUR, 1.0, 0}, {DISTORT_BLUR, 4.0, 0}, 0, 0.5},
+    {{DISTORT_NOISE, 5.0, 0}, {DISTORT_NOISE, 30.0, 0}, 1, 2.0},
+    {{DISTORT_VORTEX, 20.0, 0}, {DISTORT_VORTEX, 90.0, 0}, 0, 0.5},
+    {{DISTORT_SMUDGE, 3.0, 0}, {DISTORT_SMUDGE, 15.0, 0}, 1, 0.5},
+};
+
+static void distortions_are_deterministic_and_measurable(void **state) {
+    (void)state;
+    gray_image scene = load("astronaut.png");
+    evoreg_pose truth;
+    gray_image clean = paper_case(&scene, NULL, 1, &truth);
+    for (size_t k = 0; k < sizeof distortions / sizeof distortions[0]; ++k) {
+        const distortion_case *c = &distortions[k];
+        gray_image a, b, other, strong;
+        char err[256];
+        assert_int_equal(distortion_apply(&c->mild, 42, 0, &clean, &a, err, sizeof err), 0);
+        assert_int_equal(distortion_apply(&c->mild, 42, 0, &clean, &b, err, sizeof err), 0);
+        assert_int_equal(distortion_apply(&c->mild, 43, 0, &clean, &other, err, sizeof err), 0);
+        assert_int_equal(distortion_apply(&c->strong, 42, 0, &clean, &strong, err, sizeof err), 0);
+        assert_true(same_bytes(&a, &b));
+        assert_int_equal(same_bytes(&a, &other), !c->seeded);
+        const double mild = mean_abs_diff(&clean, &a), hard = mean_abs_diff(&clean, &strong);
+        print_message("%-7s mild %.2f strong %.2f gray levels\n",
+                      k == 0 ? "blur" : k == 1 ? "noise" : k == 2 ? "vortex" : "smudge", mild, hard);
+        assert_true(mild >= c->min_change);
+        assert_true(hard > 1.5 * mild);
+        gray_image_free(&a), gray_image_free(&b), gray_image_free(&other), gray_image_free(&strong);
+    }
+    gray_image_free(&clean);
+    gray_image_free(&scene);
+}
+
+/* Noise has the standard deviation asked for (mid-gray, so nothing clamps);
+ * blur keeps the mean and removes the high frequencies; a vortex leaves the
+ * pixels beyond its radius alone; length 0 and angle 0 change nothing. */
+static void distortions_do_what_they_say(void **state) {
+    (void)state;
+    gray_image flat, out;
+    char err[256];
+    assert_int_equal(gray_image_alloc(&flat, 200, 100), 0);
+    memset(flat.pixels, 128, 200 * 100);
+    const distortion noise = {DISTORT_NOISE, 12.0, 0};
+    assert_int_equal(distortion_apply(&noise, 5, 0, &flat, &out, err, sizeof err), 0);
+    double sum = 0, sq = 0;
+    for (int k = 0; k < 200 * 100; ++k) sum += out.pixels[k] - 128.0, sq += (out.pixels[k] - 128.0) * (out.pixels[k] - 128.0);
+    const double mean = sum / 20000, sd = sqrt(sq / 20000 - mean * mean);
+    assert_near(mean, 0, 0.5);
+    assert_near(sd, 12.0, 0.5);
+    gray_image_free(&out);
+    gray_image_free(&flat);
+
+    gray_image scene = load("astronaut.png");
+    evoreg_pose truth;
+    gray_image t = paper_case(&scene, NULL, 1, &truth);
+    const distortion blur = {DISTORT_BLUR, 2.0, 0};
+    assert_int_equal(distortion_apply(&blur, 1, 0, &t, &out, err, sizeof err), 0);
+    double m0 = 0, m1 = 0, g0 = 0, g1 = 0;
+    for (int y = 0; y < t.height; ++y)
+        for (int x = 0; x + 1 < t.width; ++x) {
+            const size_t i = (size_t)y * (size_t)t.width + (size_t)x;
+            m0 += t.pixels[i], m1 += out.pixels[i];
+            g0 += fabs((double)t.pixels[i + 1] - t.pixels[i]);
+            g1 += fabs((double)out.pixels[i + 1] - out.pixels[i]);
+        }
+    assert_near(m1 / m0, 1.0, 0.01);
+    assert_true(g1 < 0.7 * g0);
+    gray_image_free(&out);
+
+    const distortion swirl = {DISTORT_VORTEX, 60.0, 30.0};
+    assert_int_equal(distortion_apply(&swirl, 1, 0, &t, &out, err, sizeof err), 0);
+    int changed_inside = 0, changed_outside = 0;
+    for (int y = 0; y < t.height; ++y)
+        for (int x = 0; x < t.width; ++x) {
+            const double dx = x + 0.5 - t.width / 2.0, dy = y + 0.5 - t.height / 2.0;
+            const size_t i = (size_t)y * (size_t)t.width + (size_t)x;
+            const int changed = t.pixels[i] != out.pixels[i];
+            if (sqrt(dx * dx + dy * dy) >= 30.0) changed_outside += changed;
+            else changed_inside += changed;
+        }
+    assert_int_equal(changed_outside, 0);
+    assert_true(changed_inside > 500);
+    gray_image_free(&out);
+
+    const distortion nothing[] = {{DISTORT_VORTEX, 0.0, 0}, {DISTORT_SMUDGE, 0.0, 0}, {DISTORT_NOISE, 0.0, 0}};
+    for (size_t k = 0; k < 3; ++k) {
+        assert_int_equal(distortion_apply(&nothing[k], 1, 0, &t, &out, err, sizeof err), 0);
+        assert_true(same_bytes(&t, &out));
+        gray_image_free(&out);
+    }
+    gray_image_free(&t);
+    gray_image_free(&scene);
+}
+
+/* Stretching changes the size, and the truth follows: the mean scale of the
+ * two axes, footprint centred on the region. */
+static void stretch_moves_the_truth(void **state) {
+    (void)state;
+    gray_image scene = load("camera.png");
+    distortion_list list = {{{DISTORT_STRETCH, 1.2, 0.9}}, 1};
+    evoreg_pose truth;
+    gray_image t = paper_case(&scene, &list, 1, &truth);
+    assert_int_equal(t.width, 204);   /* round(170 * 1.2) */
+    assert_int_equal(t.height, 124);  /* round(138 * 0.9) */
+    assert_near(truth.s, sqrt(85.0 / 204 * (69.0 / 124)), 1e-6);
+    int32_t fw, fh;
+    assert_ok(evoreg_footprint(t.width, t.height, truth.s, &fw, &fh));
+    assert_near(truth.x + fw / 2.0, 109 + 85 / 2.0, 0.51);
+    assert_near(truth.y + fh / 2.0, 117 + 69 / 2.0, 0.51);
+    gray_image_free(&t);
+    gray_image_free(&scene);
+}
+
+/* A list applies in order, each item its own stream: adding an item after
+ * the noise leaves the noise as it was. */
+static void list_items_have_their_own_streams(void **state) {
+    (void)state;
+    gray_image scene = load("astronaut.png");
+    evoreg_pose truth;
+    distortion_list one = {{{DISTORT_NOISE, 10, 0}}, 1};
+    distortion_list two = {{{DISTORT_NOISE, 10, 0}, {DISTORT_SMUDGE, 0, 0}}, 2};
+    gray_image a = paper_case(&scene, &one, 9, &truth), b = paper_case(&scene, &two, 9, &truth);
+    assert_true(same_bytes(&a, &b));
+    gray_image_free(&a), gray_image_free(&b);
+    gray_image_free(&scene);
+}
+
+/* The issue's robustness check: at a mild strength of each distortion the
+ * paper case is still found within distance 1 by the best method (simplex,
+ * README "Measured"), on both images. */
+static void mild_distortions_still_register(void **state) {
+    (void)state;
+    const distortion mild[] = {{DISTORT_BLUR, 1.0, 0}, {DISTORT_NOISE, 10.0, 0},
+                               {DISTORT_VORTEX, 10.0, 0}, {DISTORT_SMUDGE, 3.0, 0},
+                               {DISTORT_STRETCH, 1.05, 0.95}};
+    const char *images[] = {"astronaut.png", "camera.png"};
+    for (size_t i = 0; i < 2; ++i) {
+        gray_image scene = load(images[i]);
+        const evoreg_image sv = gray_image_view(&scene);
+        for (size_t k = 0; k < sizeof mild / sizeof mild[0]; ++k) {
+            distortion_list list = {{mild[k]}, 1};
+            evoreg_pose truth;
+            gray_image t = paper_case(&scene, &list, 1, &truth);
+            const evoreg_image tv = gray_image_view(&t);
+            evoreg_config c;
+            assert_ok(evoreg_config_init(&c, 256, 256, t.width, t.height));
+            c.x_min = 0, c.x_max = 255, c.y_min = 0, c.y_max = 255;
+            c.s_min = 0.2f, c.s_max = 1.5f;
+            const evoreg_result r = register_ok(&sv, &tv, &c);
+            float d;
+            assert_ok(evoreg_distance(t.width, t.height, r.pose, truth, &d));
+            char what[64];
+            distortion_describe(&mild[k], what, sizeof what);
+            print_message("%-10s %-14s d = %.3f\n", images[i], what, (double)d);
+            assert_true(d < 1.0f);
+            gray_image_free(&t);
+        }
+        gray_image_free(&scene);
+    }
+}
+
+/* Every character the plots draw has a glyph of its own, and text lands
+ * where the glyph says. */
+static void font_covers_the_plots(void **state) {
+    (void)state;
+    const uint8_t *unknown = font_glyph('?');
+    assert_non_null(unknown);
+    const char *needed = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789 .,:;-+/()[]%=_<>'\"*#!";
+    for (const char *p = needed; *p; ++p) assert_true(font_glyph(*p) != unknown);
+    assert_true(font_glyph('~') == unknown);
+    rgb_image img;
+    assert_int_equal(rgb_image_alloc(&img, 20, 20), 0);
+    raster_fill(&img, 0xffffff);
+    raster_text(&img, 3, 4, 1, -1, 0, "7", 0x000000);
+    const uint8_t *seven = font_glyph('7');
+    for (int y = 0; y < 20; ++y)
+        for (int x = 0; x < 20; ++x) {
+            const int in = x >= 3 && x < 3 + FONT_WIDTH && y >= 4 && y < 4 + FONT_HEIGHT;
+            const int ink = in && (seven[y - 4] >> (FONT_WIDTH - 1 - (x - 3)) & 1);
+            assert_int_equal(img.pixels[3 * (y * 20 + x)], ink ? 0 : 255);
+        }
+    assert_int_equal(raster_text_width("ab", 2), 22);
+    rgb_image_free(&img);
+}
+
+static plot_series sample_series(int k) {
+    plot_series s;
+    memset(&s, 0, sizeof s);
+    static const char *labels[] = {"simplex", "annealing/keep-best", "genetic", "swarm", "exhaustive"};
+    s.label = labels[k % 5];
+    s.summary.runs = 50;
+    s.summary.histogram[0] = 10 * k;
+    s.summary.histogram[9] = 50 - 10 * k;
+    s.summary.successes = 10 * k;
+    return s;
+}
+
+/* SVG parses as XML (xmllint) and names every method; the PNG decodes with
+ * stb_image at plot_size()'s size, with the success bar in green. */
+static void plots_parse_and_decode(void **state) {
+    (void)state;
+    for (int n = 1; n <= 5; n += 4) {
+        plot_series series[5];
+        for (int k = 0; k < n; ++k) series[k] = sample_series(k);
+        char svg_path[] = "/tmp/evoreg-plot-XXXXXX";
+        const int fd = mkstemp(svg_path);
+        assert_true(fd >= 0);
+        FILE *f = fdopen(fd, "w+b");
+        assert_int_equal(plot_svg(f, "title & <escapes>", series, n), 0);
+        fclose(f);
+        char command[128];
+        snprintf(command, sizeof command, "xmllint --noout %s", svg_path);
+        assert_int_equal(system(command), 0);
+        f = fopen(svg_path, "rb");
+        char text[65536];
+        const size_t len = fread(text, 1, sizeof text - 1, f);
+        text[len] = '\0';
+        fclose(f);
+        unlink(svg_path);
+        for (int k = 0; k < n; ++k) assert_non_null(strstr(text, series[k].label));
+        assert_non_null(strstr(text, "distance to truth"));
+
+        FILE *png = tmpfile();
+        assert_int_equal(plot_png(png, "title", series, n), 0);
+        const long size = ftell(png);
+        rewind(png);
+        unsigned char *bytes = malloc((size_t)size);
+        assert_int_equal(fread(bytes, 1, (size_t)size, png), (size_t)size);
+        fclose(png);
+        int w, h, ch;
+        unsigned char *px = stbi_load_from_memory(bytes, (int)size, &w, &h, &ch, 3);
+        assert_non_null(px);
+        int ew, eh;
+        plot_size(n, &ew, &eh);
+        assert_int_equal(w, ew);
+        assert_int_equal(h, eh);
+        assert_int_equal(ew, 20 + 300 * (n < 2 ? 2 : n > 4 ? 4 : n));
+        assert_int_equal(eh, 50 + 290 * ((n + 3) / 4));
+        int green = 0;
+        for (int k = 0; k < w * h; ++k) green += px[3 * k] == 0x2c && px[3 * k + 1] == 0xa0;
+        assert_true(n == 1 || green > 0);
+        stbi_image_free(px);
+        free(bytes);
+    }
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(crops_follow_the_objective_rule),
+        cmocka_unit_test(crops_outside_the_scene_fail),
+        cmocka_unit_test(distortions_are_deterministic_and_measurable),
+        cmocka_unit_test(distortions_do_what_they_say),
+        cmocka_unit_test(stretch_moves_the_truth),
+        cmocka_unit_test(list_items_have_their_own_streams),
+        cmocka_unit_test(mild_distortions_still_register),
+        cmocka_unit_test(font_covers_the_plots),
+        cmocka_unit_test(plots_parse_and_decode),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
