@@ -232,6 +232,12 @@ static void failures_leave_no_files(void **state) {
                          scratch, scratch, scratch), 2);
     assert_no_file_like("c.csv");
     assert_no_file_like("s.svg");
+    /* Killed by a closed pipe half way: the temporary file goes too. */
+    char command[1024];
+    snprintf(command, sizeof command, "%s bench --paper-case data/astronaut.png --runs 3 --methods "
+             "simplex,genetic,swarm --csv %s/pipe.csv | head -c 1 >/dev/null", tool, scratch);
+    assert_int_equal(system(command), 0);
+    assert_no_file_like("pipe.csv");
 }
 
 /* ---- register ------------------------------------------------------------- */

@@ -92,7 +92,7 @@ void bench_print_row(FILE *out, const char *label, const bench_summary *s) {
 void bench_print_bars(FILE *out, const bench_summary *s) {
     enum { WIDTH = 40 };
     for (int b = 0; b < BENCH_BINS; ++b) {
-        char label[16], bar[WIDTH + 1];
+        char label[32], bar[WIDTH + 1];
         if (b + 1 < BENCH_BINS) snprintf(label, sizeof label, "[%d,%d)", b, b + 1);
         else snprintf(label, sizeof label, "[%d,inf)", b);
         /* Round up, so that a single run still shows. */

@@ -99,18 +99,20 @@ static void vortex(double degrees, double radius, const gray_image *in, gray_ima
         }
 }
 
-/* Smear as if dragged along a random direction: each pixel becomes the
- * mean of the pixels up to `length` px behind it on that line, weights
- * falling linearly from 1 at the pixel to 1/(n) at the far end. */
+/* Smear along a random direction: each pixel becomes the mean of the
+ * samples on that line within length/2 px either side of it, weights
+ * falling linearly from the pixel outwards. Centred, so that the smear
+ * blurs the template without moving it: the truth stays where it was. */
 static void smudge(double length, uint64_t *rng, const gray_image *in, gray_image *out) {
     const double angle = 2.0 * pi * uniform(rng), ux = cos(angle), uy = sin(angle);
-    const int steps = (int)ceil(length);
+    const int steps = (int)ceil(length / 2);
     for (int32_t y = 0; y < in->height; ++y)
         for (int32_t x = 0; x < in->width; ++x) {
             double acc = 0, weights = 0;
-            for (int t = 0; t <= steps; ++t) {
-                const double d = length * t / (steps > 0 ? steps : 1), w = steps + 1.0 - t;
-                acc += w * sample(in, x - d * ux, y - d * uy);
+            for (int t = -steps; t <= steps; ++t) {
+                const double d = 0.5 * length * t / (steps > 0 ? steps : 1);
+                const double w = steps + 1.0 - (t < 0 ? -t : t);
+                acc += w * sample(in, x + d * ux, y + d * uy);
                 weights += w;
             }
             out->pixels[(size_t)y * (size_t)in->width + (size_t)x] = to_byte(acc / weights);

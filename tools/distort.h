@@ -13,7 +13,7 @@ typedef enum distortion_kind {
     DISTORT_BLUR,     /* a = sigma, px: Gaussian blur, kernel radius ceil(3 sigma) */
     DISTORT_NOISE,    /* a = sigma, gray levels: additive Gaussian noise, clamped */
     DISTORT_VORTEX,   /* a = angle, degrees; b = radius, px (0: half the short side) */
-    DISTORT_SMUDGE,   /* a = length, px: smear along a random direction */
+    DISTORT_SMUDGE,   /* a = length, px: centred smear along a random direction */
     DISTORT_STRETCH   /* a, b = factors in x and y: non-uniform stretching */
 } distortion_kind;
 

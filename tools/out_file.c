@@ -2,12 +2,45 @@
 #include "out_file.h"
 
 #include <errno.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+/* The temporary files open now, so that a command killed by a signal
+ * (Ctrl-C, a closed pipe) removes them too: unlink is async-signal-safe. */
+#define MAX_OPEN 8
+static char *volatile open_temps[MAX_OPEN];
+
+static void remove_temps_and_die(int sig) {
+    for (int k = 0; k < MAX_OPEN; ++k)
+        if (open_temps[k] != NULL) unlink(open_temps[k]);
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void track(char *temp_path, char *untrack) {
+    static int handlers_installed;
+    if (!handlers_installed) {
+        const int signals[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = remove_temps_and_die;
+        sigemptyset(&sa.sa_mask);
+        for (size_t k = 0; k < sizeof signals / sizeof signals[0]; ++k)
+            sigaction(signals[k], &sa, NULL);
+        handlers_installed = 1;
+    }
+    for (int k = 0; k < MAX_OPEN; ++k)
+        if (open_temps[k] == untrack) {
+            open_temps[k] = temp_path;
+            return;
+        }
+}
+
 static void clear(out_file *f) {
+    if (f->temp_path != NULL) track(NULL, f->temp_path);
     free(f->path);
     free(f->temp_path);
     f->stream = NULL;
@@ -36,6 +69,7 @@ int out_open(out_file *f, const char *path, char *err, size_t err_size) {
     const mode_t mask = umask(0);
     umask(mask);
     (void)fchmod(fd, 0666 & ~mask);
+    track(f->temp_path, NULL);
     f->stream = fdopen(fd, "wb");
     if (f->stream == NULL) {
         snprintf(err, err_size, "%s: cannot create: %s", path, strerror(errno));
