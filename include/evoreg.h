@@ -244,14 +244,18 @@ typedef int (*evoreg_progress_fn)(void *user, const evoreg_progress *progress);
  * (every preprocess_factor px in x and y, preprocess_scales scales evenly
  * spaced over [s_min, s_max]); the best `starts` grid minima that are more
  * than 2 grid steps apart on some axis are each refined in turn, best first,
- * within the shared budget. Coarse evaluations are not budgeted: the result
- * reports them and their pixel comparisons. */
+ * within the shared budget; a refinement has converged when its vertices
+ * span less than 1 px in x and y and tolerance_s in s, or when their values
+ * agree to 1e-5. Coarse evaluations are not budgeted: the result reports
+ * them and their pixel comparisons, and a config whose coarse grid would
+ * exceed 2^22 points is refused (EVOREG_ERR_CONFIG: raise the factor). */
 typedef struct evoreg_simplex_config {
-    uint32_t preprocess_factor;  /* 1..16; default: template short side / 16, in [1, 4] */
-    uint32_t preprocess_scales;  /* >= 1; default 14 */
+    /* 1..16, at most the template's and the scene's short side; default:
+     * template short side / 16, in [1, 4]. */
+    uint32_t preprocess_factor;
+    uint32_t preprocess_scales;  /* 1..32767; default 14 */
     uint32_t starts;             /* 1..EVOREG_MAX_STARTS; default 4 */
-    /* A refinement has converged when its vertices span less than 1 px in x
-     * and y and less than tolerance_s in s (default 0.002, finite, > 0). */
+    /* See above; finite, > 0; default 0.002. Annealing uses it too. */
     evoreg_real tolerance_s;
 } evoreg_simplex_config;
 
@@ -294,10 +298,10 @@ typedef struct evoreg_annealing_config {
  * it); a child equal to its parent keeps the parent's value; and the
  * previous best replaces the new worst. */
 typedef struct evoreg_genetic_config {
-    /* P, >= 2, or 0 to derive it from the budget: budget / 10 in [10, 80]. */
+    /* P, 2..65535, or 0 to derive it from the budget: budget / 10 in [10, 80]. */
     uint32_t population;
-    uint32_t crossovers;   /* per generation; default 10 */
-    uint32_t mutations;    /* per generation; default 20 */
+    uint32_t crossovers;   /* per generation, <= 65536; default 10 */
+    uint32_t mutations;    /* per generation, <= 65536; default 20 */
     evoreg_real q;         /* probability of the best, in (0, 1); default 0.6 */
     uint32_t shape;        /* b, 1..16; default 3 */
 } evoreg_genetic_config;
@@ -327,8 +331,8 @@ typedef enum evoreg_swarm_preset {
  * axis' range. A swarm whose every velocity is under half a pixel in x and y
  * and under tolerance_s in s has converged. */
 typedef struct evoreg_swarm_config {
-    uint32_t size;              /* particles, >= 1; default 20 */
-    uint32_t neighbours;        /* either side, >= 1; default 3 */
+    uint32_t size;              /* particles, 1..65536; default 20 */
+    uint32_t neighbours;        /* either side, 1..65536; default 3 */
     evoreg_real inertia;        /* finite; default by preset */
     evoreg_real c_personal;     /* finite; default by preset */
     evoreg_real c_neighbour;    /* finite; default by preset */
@@ -371,13 +375,14 @@ typedef struct evoreg_config {
     uint64_t seed;
 
     /* Resampled templates kept in the workspace, one per footprint size, so
-     * that a repeated footprint costs one SSD pass. >= 1. Default 4. Each
+     * that a repeated footprint costs one SSD pass. 1..1024. Default 4. Each
      * slot costs about fw(s_max) * fh(s_max) bytes. */
     uint32_t cache_slots;
 
-    /* Exhaustive method: step between grid positions in x and y, >= 1
-     * (default 1), and between grid scales, s_min + k * scale_step <= s_max,
-     * finite and > 0 (default 0.01). A grid scale whose footprint equals the
+    /* Exhaustive method: step between grid positions in x and y,
+     * 1..EVOREG_MAX_DIMENSION (default 1), and between grid scales,
+     * s_min + k * scale_step <= s_max, finite and > 0, fewer than 2^24 grid
+     * scales (default 0.01). A grid scale whose footprint equals the
      * previous grid scale's is skipped: its errors would be identical. */
     int32_t grid_stride;
     evoreg_real scale_step;
@@ -467,14 +472,15 @@ typedef struct evoreg_result {
     uint32_t evaluations;         /* budgeted evaluations, <= cfg->budget */
     uint64_t pixel_comparisons;   /* sum of fw * fh over every evaluation,
                                      pre-processing included */
-    uint32_t preprocess_evaluations;       /* simplex: coarse-grid evaluations */
+    uint64_t preprocess_evaluations;       /* simplex: coarse-grid evaluations */
     uint64_t preprocess_pixel_comparisons; /* ... and their pixel comparisons */
     uint32_t restarts;            /* simplex: starts refined after the first;
                                      annealing: restarts */
     evoreg_stop stop;             /* why the method stopped */
-    /* Fixed build: nonzero if a coordinate or an error reached the limit of
-     * its Q format during the run (saturated instead of wrapping); the
-     * result is then less trustworthy. Always 0 in the float build. */
+    /* Nonzero if a coordinate or an error reached the limit of its number
+     * format during the run: in the fixed build, a Q format's end
+     * (saturated instead of wrapping); in the float build, infinity or NaN.
+     * The result is then less trustworthy. */
     int32_t saturated;
 } evoreg_result;
 

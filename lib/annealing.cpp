@@ -37,8 +37,7 @@ void annealing(Run &run, const MethodSettings &settings, Arena &) {
     const Problem &p = run.problem();
     const evoreg_annealing_config &cfg = settings.annealing;
     real tolerance[kMaxDim];
-    for (int d = 0; d < p.dim; ++d)
-        tolerance[d] = p.discrete[d] ? real(1) : real_from_api(settings.simplex.tolerance_s);
+    axis_tolerances(p, real(1), real_from_api(settings.simplex.tolerance_s), tolerance);
     const value t0 = value_times(p.value_scale, real_from_api(cfg.t_start));
     const real log_end = real_log(real_from_api(cfg.t_end));
 

@@ -64,10 +64,10 @@ evoreg_status evoreg_footprint(int32_t tmpl_w, int32_t tmpl_h, evoreg_real s, in
     if (st != EVOREG_OK) return st;
     const real sr = real_from_api(s);
     if (!real_is_finite(sr) || !(sr > real(0))) return EVOREG_ERR_POSE;
-    const int32_t w = real_scaled_len(tmpl_w, sr), h = real_scaled_len(tmpl_h, sr);
-    if (w > EVOREG_MAX_DIMENSION || h > EVOREG_MAX_DIMENSION) return EVOREG_ERR_TOO_LARGE;
-    *fw = w;
-    *fh = h;
+    const Footprint f = footprint_of(tmpl_w, tmpl_h, sr);
+    if (f.w > EVOREG_MAX_DIMENSION || f.h > EVOREG_MAX_DIMENSION) return EVOREG_ERR_TOO_LARGE;
+    *fw = f.w;
+    *fh = f.h;
     return EVOREG_OK;
 }
 
@@ -78,13 +78,10 @@ evoreg_status evoreg_distance(int32_t tmpl_w, int32_t tmpl_h, evoreg_pose a, evo
     evoreg_status st = evoreg_footprint(tmpl_w, tmpl_h, a.s, &aw, &ah);
     if (st == EVOREG_OK) st = evoreg_footprint(tmpl_w, tmpl_h, b.s, &bw, &bh);
     if (st != EVOREG_OK) return st;
-    if (!(a.x >= -EVOREG_MAX_DIMENSION && a.x <= EVOREG_MAX_DIMENSION && a.y >= -EVOREG_MAX_DIMENSION &&
-          a.y <= EVOREG_MAX_DIMENSION && b.x >= -EVOREG_MAX_DIMENSION && b.x <= EVOREG_MAX_DIMENSION &&
-          b.y >= -EVOREG_MAX_DIMENSION && b.y <= EVOREG_MAX_DIMENSION))
-        return EVOREG_ERR_POSE;
+    if (!position_ok(a.x, a.y) || !position_ok(b.x, b.y)) return EVOREG_ERR_POSE;
     // Twice the centre, 2x + fw, is an integer: the halves stay exact.
-    const real dx = real_from_int((2 * a.x + aw) - (2 * b.x + bw)) / real(2);
-    const real dy = real_from_int((2 * a.y + ah) - (2 * b.y + bh)) / real(2);
+    const real dx = real_half_of((2 * int64_t(a.x) + aw) - (2 * int64_t(b.x) + bw));
+    const real dy = real_half_of((2 * int64_t(a.y) + ah) - (2 * int64_t(b.y) + bh));
     const real ds = real_from_api(a.s) - real_from_api(b.s);
     *distance = real_to_api(real_hypot3(dx, dy, ds));
     return EVOREG_OK;
@@ -117,15 +114,14 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     const real sx = real_from_int(scene_w) / real_from_int(tmpl_w);
     const real sy = real_from_int(scene_h) / real_from_int(tmpl_h);
     const real s_max = sx < sy ? sx : sy;
-    const int32_t fw_min = real_scaled_len(tmpl_w, s_min);
-    const int32_t fh_min = real_scaled_len(tmpl_h, s_min);
-    if (s_max < s_min || fw_min > scene_w || fh_min > scene_h) return EVOREG_ERR_NO_FIT;
+    const Footprint smallest = footprint_of(tmpl_w, tmpl_h, s_min);
+    if (s_max < s_min || smallest.w > scene_w || smallest.h > scene_h) return EVOREG_ERR_NO_FIT;
     c.s_min = real_to_api(s_min);
     c.s_max = real_to_api(s_max);
     c.x_min = 0;
-    c.x_max = scene_w - fw_min;
+    c.x_max = scene_w - smallest.w;
     c.y_min = 0;
-    c.y_max = scene_h - fh_min;
+    c.y_max = scene_h - smallest.h;
     c.penalty = real_to_api(real(1000));
     c.budget = 1000;
     c.seed = 1;
@@ -201,8 +197,7 @@ evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmp
     if (st != EVOREG_OK) return st;
     const real s = real_from_api(pose.s);
     if (!real_is_finite(s) || s < real_from_api(cfg->s_min) || s > real_from_api(cfg->s_max) ||
-        pose.x < -EVOREG_MAX_DIMENSION || pose.x > EVOREG_MAX_DIMENSION ||
-        pose.y < -EVOREG_MAX_DIMENSION || pose.y > EVOREG_MAX_DIMENSION)
+        !position_ok(pose.x, pose.y))
         return EVOREG_ERR_POSE;
     Registration reg(*scene, *tmpl, *cfg);
     st = reg.carve(g, workspace, workspace_size, false);

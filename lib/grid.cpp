@@ -12,7 +12,7 @@ void Grid::set_by_step(int d, real lower, real step, real upper) {
 
 void Grid::set_by_count(int d, real lower, real upper, uint32_t count) {
     if (count <= 1) {
-        lower_[d] = (lower + upper) * real(0.5);
+        lower_[d] = lower + (upper - lower) * real(0.5);
         step_[d] = upper - lower;
         count_[d] = 1;
     } else {

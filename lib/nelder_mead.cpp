@@ -2,22 +2,6 @@
 
 namespace evoreg {
 
-void NelderMead::clamp_into_box(real *x) const {
-    const Problem &p = run_.problem();
-    for (int d = 0; d < n_; ++d) {
-        if (!(x[d] >= p.lower[d])) x[d] = p.lower[d];
-        if (x[d] > p.upper[d]) x[d] = p.upper[d];
-    }
-}
-
-void NelderMead::update_psum() {
-    for (int d = 0; d < n_; ++d) {
-        real sum = real(0);
-        for (int i = 0; i <= n_; ++i) sum += p_[i][d];
-        psum_[d] = sum;
-    }
-}
-
 value NelderMead::noise(value temperature) {
     if (!(temperature > value(0))) return value(0);
     return value_times(temperature, run_.rng().neg_log_unit());
@@ -27,26 +11,35 @@ bool NelderMead::start(const real *base, const real *step) {
     const Problem &p = run_.problem();
     for (int i = 0; i <= n_; ++i) {
         for (int d = 0; d < n_; ++d) p_[i][d] = base[d];
-        clamp_into_box(p_[i]);
+        run_.clamp(p_[i]);
         if (i > 0) {
+            // A step that would leave the box, on either side, goes the other way.
             const int d = i - 1;
-            const real up = p_[i][d] + step[d];
-            p_[i][d] = up <= p.upper[d] ? up : p_[i][d] - step[d];
-            clamp_into_box(p_[i]);
+            const real there = p_[i][d] + step[d];
+            p_[i][d] = there >= p.lower[d] && there <= p.upper[d] ? there : p_[i][d] - step[d];
+            run_.clamp(p_[i]);
         }
         if (!run_.evaluate(p_[i], &y_[i])) return false;
     }
-    update_psum();
     unchanged_ = 0;
     return true;
 }
 
+// Numerical Recipes' amotsa, written around the centroid c of the other
+// vertices: trial = c + factor * (p_hi - c). The fixed build's Q16.16 cannot
+// hold a sum of coordinates near its range, but c and p_hi - c stay inside
+// the box's span; a trial that saturates is outside the box and is clamped.
 bool NelderMead::try_move(int hi, real factor, value temperature, value *yhi, value *yflu) {
-    const real f1 = (real(1) - factor) / real_from_int(n_);
-    const real f2 = f1 - factor;
     real trial[kMaxDim];
-    for (int d = 0; d < n_; ++d) trial[d] = psum_[d] * f1 - p_[hi][d] * f2;
-    clamp_into_box(trial);
+    for (int d = 0; d < n_; ++d) {
+        real others[kMaxDim];
+        int k = 0;
+        for (int i = 0; i <= n_; ++i)
+            if (i != hi) others[k++] = p_[i][d];
+        const real c = real_mean(others, n_);
+        trial[d] = c + factor * (p_[hi][d] - c);
+    }
+    run_.clamp(trial);
     value y;
     if (!run_.evaluate(trial, &y)) return false;
     // amebsa: the trial's value is fluctuated downwards, the stored ones up.
@@ -54,10 +47,7 @@ bool NelderMead::try_move(int hi, real factor, value temperature, value *yhi, va
     if (*yflu < *yhi) {
         y_[hi] = y;
         *yhi = *yflu;
-        for (int d = 0; d < n_; ++d) {
-            psum_[d] += trial[d] - p_[hi][d];
-            p_[hi][d] = trial[d];
-        }
+        for (int d = 0; d < n_; ++d) p_[hi][d] = trial[d];
     }
     return true;
 }
@@ -65,10 +55,10 @@ bool NelderMead::try_move(int hi, real factor, value temperature, value *yhi, va
 bool NelderMead::shrink_towards(int lo) {
     for (int i = 0; i <= n_; ++i) {
         if (i == lo) continue;
-        for (int d = 0; d < n_; ++d) p_[i][d] = real(0.5) * (p_[i][d] + p_[lo][d]);
+        // Halfway towards the best vertex; the difference stays in range.
+        for (int d = 0; d < n_; ++d) p_[i][d] = p_[lo][d] + real(0.5) * (p_[i][d] - p_[lo][d]);
         if (!run_.evaluate(p_[i], &y_[i])) return false;
     }
-    update_psum();
     return true;
 }
 

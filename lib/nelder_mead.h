@@ -43,8 +43,6 @@ private:
     // value of vertex hi, updated if the trial replaces it.
     bool try_move(int hi, real factor, value temperature, value *yhi, value *yflu);
     bool shrink_towards(int lo);
-    void update_psum();
-    void clamp_into_box(real *x) const;
     // -T ln u: amebsa's thermal noise, >= 0, 0 at T = 0 (no random draw).
     value noise(value temperature);
 
@@ -52,7 +50,6 @@ private:
     int n_;
     real p_[kMaxDim + 1][kMaxDim];
     value y_[kMaxDim + 1];
-    real psum_[kMaxDim];
     uint32_t unchanged_ = 0;
 };
 

@@ -83,6 +83,17 @@ inline value value_ratio(uint64_t num, uint64_t den) { return real_ratio(num, de
 
 inline value value_from_real(real v) { return v; }
 inline value value_times(value v, real r) { return v * r; }
+// The mean of n values, n >= 1: in the fixed build the sum is taken in 64
+// bits, so coordinates near the range's end cannot overflow it.
+inline real real_mean(const real *v, int n) {
+    real sum = real(0);
+    for (int i = 0; i < n; ++i) sum += v[i];
+    return sum / static_cast<real>(n);
+}
+// lo + (hi - lo) * t without forming hi - lo in the format (fixed build).
+inline real real_lerp(real lo, real hi, real t) { return lo + (hi - lo) * t; }
+// n / 2 for an integer n, e.g. a difference of doubled centres.
+inline real real_half_of(int64_t n) { return static_cast<real>(n) * real(0.5); }
 inline value value_penalty(real c, uint64_t n) { return c * static_cast<real>(n); }
 // step * k, the k-th grid offset.
 inline real real_times_count(real step, uint32_t k) { return step * static_cast<real>(k); }
@@ -226,7 +237,8 @@ inline bool value_saturated(value v) { return v.raw == kQ47Max || v.raw == -kQ47
 // no intermediate overflows.
 inline uint64_t ratio_q16(uint64_t num, uint64_t den) {
     const uint64_t q = num / den, r = num % den;
-    return (q << 16) + ((r << 16) + den / 2) / den;  // r < den < 2^47 keeps r << 16 in range
+    return (q << 16) + ((r << 16) + den / 2) / den;  // r < den < 2^47 keeps r << 16 in range;
+                                                     // callers' den (n_in, a budget) is far smaller
 }
 inline real real_ratio(uint64_t num, uint64_t den) {
     const uint64_t q = ratio_q16(num, den);
@@ -238,6 +250,17 @@ inline value value_ratio(uint64_t num, uint64_t den) {
 }
 
 inline value value_from_real(real v) { return Q47::from_raw(v.raw); }
+inline real real_mean(const real *v, int n) {
+    int64_t sum = 0;
+    for (int i = 0; i < n; ++i) sum += v[i].raw;
+    const int64_t half = n / 2;
+    return Q16::from_raw(static_cast<int32_t>((sum < 0 ? sum - half : sum + half) / n));
+}
+inline real real_lerp(real lo, real hi, real t) {
+    const int64_t span = int64_t(hi.raw) - lo.raw;  // up to 2^33: fits
+    return Q16::from_raw(saturate32(lo.raw + ((span * t.raw + 0x8000) >> 16)));
+}
+inline real real_half_of(int64_t n) { return Q16::from_raw(saturate32(n * 32768)); }
 // v * r through 64 bits: v = hi * 2^16 + lo, so hi * r and lo * r each fit.
 inline value value_times(value v, real r) {
     const int64_t hi = v.raw >> 16, lo = v.raw & 0xFFFF;
@@ -341,6 +364,15 @@ inline int32_t real_scaled_len(int32_t len, real s) {
     const int32_t n = n64 > INT32_MAX ? INT32_MAX : static_cast<int32_t>(n64);
 #endif
     return n < 1 ? 1 : n;
+}
+
+// The footprint of a w x h template at scale s (DESIGN.md, step 1).
+struct Footprint {
+    int32_t w, h;
+    bool operator==(const Footprint &o) const { return w == o.w && h == o.h; }
+};
+inline Footprint footprint_of(int32_t w, int32_t h, real s) {
+    return Footprint{real_scaled_len(w, s), real_scaled_len(h, s)};
 }
 
 }  // namespace evoreg

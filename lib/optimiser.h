@@ -64,13 +64,15 @@ public:
     // x moved into the box, discrete coordinates rounded: the point that
     // evaluate() would evaluate.
     void snap(const real *x, real *out);
+    // x moved into the box, in place (NaN lands on the lower bound).
+    void clamp(real *x) const;
 
     // True once the budget is spent or the callback has asked to stop; then
     // stop says which.
     bool stopped() { return refuse(); }
     uint32_t used() const { return used_; }
     uint32_t budget() const { return budget_; }
-    uint32_t coarse_used() const { return coarse_used_; }
+    uint64_t coarse_used() const { return coarse_used_; }
     const Problem &problem() const { return problem_; }
     Rng &rng() { return rng_; }
 
@@ -89,7 +91,7 @@ private:
     const Problem &problem_;
     uint32_t budget_;
     uint32_t used_ = 0;
-    uint32_t coarse_used_ = 0;
+    uint64_t coarse_used_ = 0;
     bool cancelled_ = false;
     real best_x_[kMaxDim] = {};
     value best_f_ = value(0);
@@ -118,6 +120,10 @@ Optimiser optimiser_for(evoreg_method method);
 
 // The genetic algorithm's population size P for these settings.
 uint32_t genetic_population(const MethodSettings &settings);
+
+// Per-axis tolerances: `on_discrete` on discrete axes, `on_continuous` on
+// the others.
+void axis_tolerances(const Problem &p, real on_discrete, real on_continuous, real *out);
 
 }  // namespace evoreg
 

@@ -86,7 +86,8 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
 }
 
 Evaluation Registration::evaluate(int32_t x, int32_t y, real s) {
-    return objective_.at(x, y, real_scaled_len(tmpl_.width, s), real_scaled_len(tmpl_.height, s));
+    const Footprint f = footprint_of(tmpl_.width, tmpl_.height, s);
+    return objective_.at(x, y, f.w, f.h);
 }
 
 value Registration::problem_f(void *ctx, const real *x) {
@@ -97,17 +98,14 @@ value Registration::problem_f(void *ctx, const real *x) {
 value Registration::coarse_f(void *ctx, const real *x) {
     Registration &r = *static_cast<Registration *>(ctx);
     const real f = real_from_int(r.coarse_factor_);
-    return r.coarse_objective_
-        .at(real_round(x[0] / f), real_round(x[1] / f), real_scaled_len(r.coarse_tmpl_w_, x[2]),
-            real_scaled_len(r.coarse_tmpl_h_, x[2]))
-        .error;
+    const Footprint fp = footprint_of(r.coarse_tmpl_w_, r.coarse_tmpl_h_, x[2]);
+    return r.coarse_objective_.at(real_round(x[0] / f), real_round(x[1] / f), fp.w, fp.h).error;
 }
 
 bool Registration::problem_equivalent(void *ctx, const real *a, const real *b) {
     const ImageView &t = static_cast<Registration *>(ctx)->tmpl_;
     return a[0] == b[0] && a[1] == b[1] &&
-           real_scaled_len(t.width, a[2]) == real_scaled_len(t.width, b[2]) &&
-           real_scaled_len(t.height, a[2]) == real_scaled_len(t.height, b[2]);
+           footprint_of(t.width, t.height, a[2]) == footprint_of(t.width, t.height, b[2]);
 }
 
 evoreg_pose Registration::pose_of(const real *x) const {
@@ -135,8 +133,9 @@ void Registration::run(evoreg_result *result) {
     evoreg_result r;
     r.pose = pose_of(run.best_x());
     r.error = value_to_api(run.best_f());
-    r.fw = real_scaled_len(tmpl_.width, run.best_x()[2]);
-    r.fh = real_scaled_len(tmpl_.height, run.best_x()[2]);
+    const Footprint f = footprint_of(tmpl_.width, tmpl_.height, run.best_x()[2]);
+    r.fw = f.w;
+    r.fh = f.h;
     r.evaluations = run.used();
     r.preprocess_evaluations = run.coarse_used();
     r.preprocess_pixel_comparisons = coarse_objective_.pixel_comparisons;

@@ -36,7 +36,7 @@ public:
     // -ln u for u uniform in (0, 1]: the same number in both builds.
     real neg_log_unit() { return real_neg_log_unit(next()); }
     // Uniform in [lo, hi].
-    real between(real lo, real hi) { return lo + (hi - lo) * unit(); }
+    real between(real lo, real hi) { return real_lerp(lo, hi, unit()); }
     // Uniform integer in [0, n), n >= 1 (multiply-shift; the bias is below
     // n / 2^32 and the same on every CPU).
     uint32_t below(uint32_t n) { return static_cast<uint32_t>((uint64_t(next()) * n) >> 32); }

@@ -5,18 +5,28 @@ namespace evoreg {
 Run::Run(const Problem &problem, uint32_t budget, uint64_t seed)
     : problem_(problem), budget_(budget), rng_(seed) {}
 
+void Run::clamp(real *x) const {
+    for (int d = 0; d < problem_.dim; ++d) {
+        // NaN compares false everywhere and lands on the lower bound.
+        if (!(x[d] >= problem_.lower[d])) x[d] = problem_.lower[d];
+        if (x[d] > problem_.upper[d]) x[d] = problem_.upper[d];
+    }
+}
+
 void Run::snap(const real *x, real *out) {
     for (int d = 0; d < problem_.dim; ++d) {
-        real v = x[d];
-        if (real_saturated(v)) saturated_ = true;
-        // Clamp first, so rounding sees a bounded value; NaN compares false
-        // everywhere and lands on the lower bound. Discrete bounds are
-        // integers, so the rounded value stays inside.
-        if (!(v >= problem_.lower[d])) v = problem_.lower[d];
-        if (v > problem_.upper[d]) v = problem_.upper[d];
-        if (problem_.discrete[d]) v = real_from_int(real_round(v));
-        out[d] = v;
+        if (real_saturated(x[d])) saturated_ = true;
+        out[d] = x[d];
     }
+    // Clamp first, so rounding sees a bounded value. Discrete bounds are
+    // integers, so the rounded value stays inside.
+    clamp(out);
+    for (int d = 0; d < problem_.dim; ++d)
+        if (problem_.discrete[d]) out[d] = real_from_int(real_round(out[d]));
+}
+
+void axis_tolerances(const Problem &p, real on_discrete, real on_continuous, real *out) {
+    for (int d = 0; d < p.dim; ++d) out[d] = p.discrete[d] ? on_discrete : on_continuous;
 }
 
 bool Run::refuse() {

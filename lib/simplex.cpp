@@ -96,8 +96,8 @@ void simplex(Run &run, const MethodSettings &settings, Arena &) {
         step[d] = single ? (p.upper[d] - p.lower[d]) * real(0.1) : grid.step(d);
         if (p.discrete[d] && step[d] < real(1)) step[d] = real(1);
         separation[d] = real(2) * grid.step(d);
-        tolerance[d] = p.discrete[d] ? real(1) : real_from_api(cfg.tolerance_s);
     }
+    axis_tolerances(p, real(1), real_from_api(cfg.tolerance_s), tolerance);
 
     StartList starts(p.dim, cfg.starts, separation);
     real x[kMaxDim];

@@ -28,10 +28,8 @@ void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
     if (s == nullptr) return;  // evoreg_workspace_size counted it
 
     real range[kMaxDim], tolerance[kMaxDim];
-    for (int d = 0; d < p.dim; ++d) {
-        range[d] = p.upper[d] - p.lower[d];
-        tolerance[d] = p.discrete[d] ? real(0.5) : real_from_api(cfg.tolerance_s);
-    }
+    for (int d = 0; d < p.dim; ++d) range[d] = p.upper[d] - p.lower[d];
+    axis_tolerances(p, real(0.5), real_from_api(cfg.tolerance_s), tolerance);
     for (uint32_t i = 0; i < n; ++i) {
         for (int d = 0; d < p.dim; ++d) {
             s[i].x[d] = run.rng().between(p.lower[d], p.upper[d]);

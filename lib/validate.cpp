@@ -24,6 +24,8 @@ bool positive(evoreg_real api) { return real_is_finite(R(api)) && R(api) > real(
 
 // Generous caps that keep every count's arithmetic far from overflow.
 constexpr uint32_t kMaxCount = 1u << 16;
+constexpr uint32_t kMaxPreprocessScales = 32767;      // a Q16.16 count
+constexpr uint64_t kMaxPreprocessPoints = 1u << 22;   // about a second of coarse grid
 
 // The chosen method's parameters (the others are not read, so not checked).
 evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scene_h,
@@ -36,8 +38,12 @@ evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scen
     case EVOREG_METHOD_SIMPLEX: {
         const int32_t f = int32_t(sx.preprocess_factor);
         if (sx.preprocess_factor < 1 || sx.preprocess_factor > 16 || sx.preprocess_scales < 1 ||
-            sx.preprocess_scales > kMaxCount || sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS)
+            sx.preprocess_scales > kMaxPreprocessScales || sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS)
             return EVOREG_ERR_CONFIG;
+        // The coarse grid is not budgeted: bound its cost.
+        const uint64_t nx = uint64_t(c.x_max - c.x_min) / sx.preprocess_factor + 1;
+        const uint64_t ny = uint64_t(c.y_max - c.y_min) / sx.preprocess_factor + 1;
+        if (nx * ny * sx.preprocess_scales > kMaxPreprocessPoints) return EVOREG_ERR_CONFIG;
         // Every reduced image keeps at least one pixel.
         if (tmpl_w < f || tmpl_h < f || scene_w < f || scene_h < f) return EVOREG_ERR_CONFIG;
         return EVOREG_OK;
@@ -76,6 +82,8 @@ evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scen
 
 }  // namespace
 
+bool position_ok(int32_t x, int32_t y) { return coordinate_ok(x) && coordinate_ok(y); }
+
 evoreg_status check_dimensions(int32_t width, int32_t height) {
     if (width <= 0 || height <= 0) return EVOREG_ERR_IMAGE_SIZE;
     if (width > EVOREG_MAX_DIMENSION || height > EVOREG_MAX_DIMENSION) return EVOREG_ERR_TOO_LARGE;
@@ -99,26 +107,28 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (optimiser_for(cfg->method) == nullptr) return EVOREG_ERR_METHOD;
     if (!positive(cfg->s_min) || !real_is_finite(R(cfg->s_max)) || R(cfg->s_min) > R(cfg->s_max))
         return EVOREG_ERR_SCALE;
-    if (cfg->x_min > cfg->x_max || cfg->y_min > cfg->y_max || !coordinate_ok(cfg->x_min) ||
-        !coordinate_ok(cfg->x_max) || !coordinate_ok(cfg->y_min) || !coordinate_ok(cfg->y_max) ||
+    if (cfg->x_min > cfg->x_max || cfg->y_min > cfg->y_max || !position_ok(cfg->x_min, cfg->y_min) ||
+        !position_ok(cfg->x_max, cfg->y_max) ||
         cfg->x_max - cfg->x_min > EVOREG_MAX_DIMENSION || cfg->y_max - cfg->y_min > EVOREG_MAX_DIMENSION)
         return EVOREG_ERR_BOUNDS;
     if (!finite_in(cfg->penalty, real(0), real(30000))) return EVOREG_ERR_CONFIG;
     if (cfg->budget == 0) return EVOREG_ERR_BUDGET;
     if (cfg->cache_slots == 0 || cfg->cache_slots > kMaxCacheSlots) return EVOREG_ERR_CONFIG;
-    if (cfg->grid_stride < 1 || !positive(cfg->scale_step)) return EVOREG_ERR_CONFIG;
+    if (cfg->grid_stride < 1 || cfg->grid_stride > EVOREG_MAX_DIMENSION || !positive(cfg->scale_step))
+        return EVOREG_ERR_CONFIG;
     const evoreg_status st = check_method(*cfg, scene_w, scene_h, tmpl_w, tmpl_h);
     if (st != EVOREG_OK) return st;
 
     Geometry out;
-    out.fw_min = real_scaled_len(tmpl_w, R(cfg->s_min));
-    out.fh_min = real_scaled_len(tmpl_h, R(cfg->s_min));
-    out.fw_max = real_scaled_len(tmpl_w, R(cfg->s_max));
-    out.fh_max = real_scaled_len(tmpl_h, R(cfg->s_max));
+    const Footprint smallest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_min));
+    const Footprint largest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_max));
+    out.fw_min = smallest.w, out.fh_min = smallest.h;
+    out.fw_max = largest.w, out.fh_max = largest.h;
     if (out.fw_max > EVOREG_MAX_DIMENSION || out.fh_max > EVOREG_MAX_DIMENSION)
         return EVOREG_ERR_TOO_LARGE;
-    // Every exhaustive grid stays within kMaxGridCount points per axis.
-    if ((R(cfg->s_max) - R(cfg->s_min)) / R(cfg->scale_step) >= real_from_int(kMaxGridCount - 1))
+    // The exhaustive scale grid stays within kMaxGridCount points, counted
+    // the same way in both builds.
+    if (real_grid_count(R(cfg->s_min), R(cfg->scale_step), R(cfg->s_max)) >= kMaxGridCount)
         return EVOREG_ERR_CONFIG;
     if (out.fw_min > scene_w || out.fh_min > scene_h) return EVOREG_ERR_NO_FIT;
 

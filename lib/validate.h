@@ -20,6 +20,8 @@ struct Geometry {
 };
 
 evoreg_status check_dimensions(int32_t width, int32_t height);
+// A footprint corner within +-EVOREG_MAX_DIMENSION on both axes.
+bool position_ok(int32_t x, int32_t y);
 evoreg_status check_image(const evoreg_image *image);
 
 // Checks cfg against the image sizes (which must already be valid) and

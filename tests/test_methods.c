@@ -52,7 +52,7 @@ typedef struct protocol_case {
 
 static const protocol_case protocol[] = {
     {EVOREG_METHOD_SIMPLEX, 0, 95, 95},   /* measured 100, 100 */
-    {EVOREG_METHOD_ANNEALING, 0, 47, 63}, /* measured 52, 68 */
+    {EVOREG_METHOD_ANNEALING, 0, 55, 69}, /* measured 60, 74 */
     {EVOREG_METHOD_GENETIC, 0, 15, 39},   /* measured 20, 44 */
     {EVOREG_METHOD_SWARM, 1, 9, 69},      /* constriction; measured 14, 74 */
 };

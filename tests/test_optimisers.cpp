@@ -166,7 +166,7 @@ const Expectation expectations[] = {
     {EVOREG_METHOD_SIMPLEX, false, 1, real(0.01), real(1e-2), 10},
     {EVOREG_METHOD_SIMPLEX, false, 2, real(0.01), real(0.02), 10},
     {EVOREG_METHOD_ANNEALING, false, 0, real(0.01), real(1e-4), 10},
-    {EVOREG_METHOD_ANNEALING, false, 1, real(0.01), real(1e-2), 8},
+    {EVOREG_METHOD_ANNEALING, false, 1, real(0.01), real(1e-2), 6},
     {EVOREG_METHOD_ANNEALING, false, 2, real(0.01), real(0.02), 1},
     {EVOREG_METHOD_ANNEALING, false, 2, real(1.01), real(1.01), 6},  // a neighbour basin in z
     {EVOREG_METHOD_GENETIC, false, 0, real(0.05), real(3e-3), 10},

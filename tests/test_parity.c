@@ -1,14 +1,13 @@
 /* The fixed-point build against the float build on the same cases: the
- * paper case of astronaut and camera with seeds 1..20, and 20 random
+ * paper case of astronaut and camera with seeds 1..50, and 20 random
  * synthesised cases (crops of 40..110 px upscaled 1.2..3.0). For each
  * method the two success rates (distance < 1 from the truth) are within 10
  * points, and the fixed result is within distance 1 of the float result in
  * at least 90% of runs -- except annealing's: its thermal noise decides
  * between vertices of equal or nearly equal value, so the builds' last-bit
- * differences in the objective send its trajectories apart (about half the
- * runs end elsewhere; with T = 0, 87% agree). For annealing that share is
- * guarded at the 40% measured less a margin; its success rate still must
- * match. */
+ * differences in the objective send its trajectories apart (59% of its
+ * runs agree). For annealing that share is guarded at 40%; its success rate
+ * still must match. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -21,6 +20,12 @@
 #include "../include/evoreg.h"
 #include "parity.h"
 #include "support.h"
+
+/* Seeds per image on the paper case: 50 rather than the issue's 20, because
+ * annealing's two builds follow different trajectories, so its two success
+ * rates are independent samples; 2 x 50 + 20 runs keep their difference
+ * within the 10 points by more than sampling luck. */
+#define PAPER_SEEDS 50
 
 /* DESIGN.md's distance on footprint centres and scale. */
 static double distance(int32_t x, int32_t y, int32_t fw, int32_t fh, double s, double tx,
@@ -64,7 +69,7 @@ static void fixed_matches_float(void **state) {
         tally t = {0, 0, 0, 0};
         for (int i = 0; i < 2; ++i) {
             test_image tmpl = paper_template(&scenes[i].view);
-            for (uint64_t seed = 1; seed <= 20; ++seed)
+            for (uint64_t seed = 1; seed <= PAPER_SEEDS; ++seed)
                 compare(&scenes[i], &tmpl, PAPER_X, PAPER_Y, 0.5, methods[m], seed, &t);
             image_free(&tmpl);
         }

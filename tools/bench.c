@@ -110,9 +110,9 @@ void bench_csv_header(FILE *out) {
 
 void bench_csv_row(FILE *out, const char *label, const bench_run *run) {
     const evoreg_result *r = &run->result;
-    fprintf(out, "%s,%llu,%d,%d,%.9g,%d,%d,%.9g,%.9g,%d,%u,%llu,%u,%s,%.6f\n", label,
+    fprintf(out, "%s,%llu,%d,%d,%.9g,%d,%d,%.9g,%.9g,%d,%u,%llu,%llu,%s,%.6f\n", label,
             (unsigned long long)run->seed, r->pose.x, r->pose.y, (double)r->pose.s, r->fw, r->fh,
             (double)r->error, run->distance, run->distance < 1.0, r->evaluations,
-            (unsigned long long)r->pixel_comparisons, r->preprocess_evaluations,
+            (unsigned long long)r->pixel_comparisons, (unsigned long long)r->preprocess_evaluations,
             evoreg_stop_string(r->stop), run->seconds);
 }

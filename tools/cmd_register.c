@@ -56,12 +56,12 @@ static void print_result(int json, const char *scene_path, const char *tmpl_path
     printf(", \"pose\": {\"x\": %d, \"y\": %d, \"s\": %.9g}, \"footprint\": {\"width\": %d, "
            "\"height\": %d}, \"centre\": {\"x\": %.1f, \"y\": %.1f}, \"effective_scale\": "
            "{\"x\": %.9g, \"y\": %.9g}, \"error\": %.9g, \"evaluations\": %u, "
-           "\"pixel_comparisons\": %llu, \"preprocess_evaluations\": %u, \"restarts\": %u, "
+           "\"pixel_comparisons\": %llu, \"preprocess_evaluations\": %llu, \"restarts\": %u, "
            "\"stop\": ",
            r->pose.x, r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy,
            (double)r->fw / tmpl->width, (double)r->fh / tmpl->height, (double)r->error,
-           r->evaluations, (unsigned long long)r->pixel_comparisons, r->preprocess_evaluations,
-           r->restarts);
+           r->evaluations, (unsigned long long)r->pixel_comparisons,
+           (unsigned long long)r->preprocess_evaluations, r->restarts);
     cli_json_string(stdout, evoreg_stop_string(r->stop));
     printf(", \"seconds\": %.6f}\n", seconds);
 }

@@ -1,4 +1,4 @@
-/* One memory map for the emulated boards (PORT-NOTES.md): mps2-an386
+/* One memory map for the emulated boards (../shared/PORT-NOTES.md): mps2-an386
    (Cortex-M4) and microbit (Cortex-M0, the smallest: 16 KB of RAM). BIG is
    mps2's PSRAM, used only by the M4 benchmark for the paper case's images
    (section .big); the tests leave it empty. */

@@ -1,7 +1,7 @@
 // Instructions per evaluation on the board: the paper case's cached
 // evaluation at its truth (85x69 footprint), timed with SysTick under
 // QEMU's -icount shift=0, where one instruction takes 1 ns of virtual time
-// and SysTick ticks at 25 MHz: instructions = ticks * 40 (PORT-NOTES.md).
+// and SysTick ticks at 25 MHz: instructions = ticks * 40 (../shared/PORT-NOTES.md).
 #include <stdint.h>
 
 #include "../../include/evoreg.h"
