@@ -281,6 +281,33 @@ static void distance_on_centres(void **state) {
     evoreg_pose q = {109, 117, EVOREG_REAL(0.6)};
     assert_ok(evoreg_distance(170, 138, q, truth, &d));
     assert_real_near(d, 11.0114, 1e-3);
+    /* Offsets beyond half the coordinate range stay exact (no early clamp). */
+    evoreg_pose far = {20109, 117, EVOREG_REAL(0.5)};
+    assert_ok(evoreg_distance(170, 138, far, truth, &d));
+    assert_real_near(d, 20000.0, 1e-3);
+}
+
+/* A template far along a long scene, where the fixed build's Q16.16 is near
+ * its range: the simplex converges on it as anywhere else. */
+static void registers_far_along_the_scene(void **state) {
+    (void)state;
+    test_image scene = image_random(12000, 40, 12000, 77);
+    uint8_t *px = malloc(20 * 20);
+    for (int j = 0; j < 20; ++j) memcpy(px + j * 20, scene.pixels + (size_t)(10 + j) * 12000 + 10000, 20);
+    const evoreg_image tmpl = {px, 20, 20, 20};
+    evoreg_config cfg;
+    assert_ok(evoreg_config_init(&cfg, 12000, 40, 20, 20));
+    cfg.method = EVOREG_METHOD_SIMPLEX;
+    cfg.x_min = 9000, cfg.x_max = 11000, cfg.y_min = 0, cfg.y_max = 20;
+    cfg.s_min = EVOREG_REAL(0.9), cfg.s_max = EVOREG_REAL(1.1);
+    const evoreg_result r = register_ok(&scene.view, &tmpl, &cfg);
+    assert_int_equal(r.pose.x, 10000);
+    assert_int_equal(r.pose.y, 10);
+    assert_int_equal(r.fw, 20);
+    assert_true(r.evaluations < cfg.budget);
+    assert_int_equal(r.saturated, 0);
+    free(px);
+    image_free(&scene);
 }
 
 int main(void) {
@@ -293,6 +320,7 @@ int main(void) {
         cmocka_unit_test(evaluate_paper_truth),
         cmocka_unit_test(footprint_rounding),
         cmocka_unit_test(distance_on_centres),
+        cmocka_unit_test(registers_far_along_the_scene),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
