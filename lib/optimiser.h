@@ -76,7 +76,6 @@ public:
     const Problem &problem() const { return problem_; }
     Rng &rng() { return rng_; }
 
-    bool has_best() const { return used_ > 0; }
     const real *best_x() const { return best_x_; }
     value best_f() const { return best_f_; }
     // A snapped coordinate or a value reached its numeric limit (fixed build).

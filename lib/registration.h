@@ -30,11 +30,6 @@ public:
     // Runs the configured method and fills *result.
     void run(evoreg_result *result);
 
-    Objective &objective() { return objective_; }
-    const Problem &problem() const { return problem_; }
-    // What is left of the workspace after carve(), for the optimiser.
-    Arena &scratch() { return arena_; }
-
 private:
     static value problem_f(void *ctx, const real *x);
     static value coarse_f(void *ctx, const real *x);

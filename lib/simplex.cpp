@@ -12,7 +12,8 @@
 // Refinement: from each start, best first, an initial simplex of one grid
 // step per axis (at least 1 px on discrete axes), iterated until its
 // vertices span less than 1 on discrete axes and tolerance_s on continuous
-// ones, or the budget is spent.
+// ones, or their values agree (NelderMead::converged), or the budget is
+// spent.
 #include "grid.h"
 #include "nelder_mead.h"
 #include "optimiser.h"
