@@ -185,13 +185,19 @@ EVOREG_API evoreg_status evoreg_resample(const evoreg_image *src, uint8_t *dst, 
  *   thermal fluctuations, geometric cooling and restarts when stuck;
  * - genetic: a real-coded genetic algorithm with GAOT's operators;
  * - swarm: particle swarm optimisation with a ring neighbourhood;
- * - exhaustive: every grid point, the reference the others are measured by. */
+ * - exhaustive: every footprint size between the scale limits at every
+ *   position in the bounds: the objective's exact global minimum, found
+ *   with a lower bound that never prunes it (see the config);
+ * - auto (the default): the coarse-to-fine pyramid search (below), then a
+ *   full-resolution polish of its best candidates: what measured best on
+ *   templates cut from photographs and resized by other software. */
 #define EVOREG_METHOD_LIST(X)                 \
     X(EVOREG_METHOD_EXHAUSTIVE, 0, "exhaustive") \
     X(EVOREG_METHOD_SIMPLEX, 1, "simplex")       \
     X(EVOREG_METHOD_ANNEALING, 2, "annealing")   \
     X(EVOREG_METHOD_GENETIC, 3, "genetic")       \
-    X(EVOREG_METHOD_SWARM, 4, "swarm")
+    X(EVOREG_METHOD_SWARM, 4, "swarm")           \
+    X(EVOREG_METHOD_AUTO, 5, "auto")
 
 typedef enum evoreg_method {
 #define EVOREG_METHOD_ENUM_(name, number, text) name = number,
@@ -345,6 +351,42 @@ typedef struct evoreg_swarm_config {
 EVOREG_API evoreg_status evoreg_swarm_set_preset(evoreg_swarm_config *swarm,
                                                  evoreg_swarm_preset preset);
 
+/* Where a method starts: its pre-processing stage. */
+typedef enum evoreg_preprocess {
+    /* None: the method searches the whole box from its own starting points
+     * (the paper's annealing, genetic and swarm). */
+    EVOREG_PREPROCESS_NONE = 0,
+    /* The simplex's coarse grid on box-filtered images (evoreg_simplex_config),
+     * the paper's simplex; simplex only. */
+    EVOREG_PREPROCESS_GRID = 1,
+    /* The coarse-to-fine pyramid search (evoreg_pyramid_config): the method
+     * then works at full resolution in regions around its candidates. */
+    EVOREG_PREPROCESS_PYRAMID = 2,
+    EVOREG_PREPROCESS_MAX_ = 0x7fffffff
+} evoreg_preprocess;
+
+/* Most candidates the pyramid search carries from level to level. */
+#define EVOREG_MAX_CANDIDATES 16
+
+/* The coarse-to-fine pyramid search. Scene and template are halved level by
+ * level (2x2 box means). Every footprint size (fw, fh) between the scale
+ * limits is searched, at every position of the bounds, at the coarsest
+ * level at which its short side keeps at least min_side pixels (level 0,
+ * full resolution, for footprints shorter than 2 * min_side), each level's
+ * footprint resampled from the template level nearest above it. The best
+ * `candidates` poses that are well separated (footprint centres more than
+ * half the smaller footprint's short side apart, or footprints differing by
+ * more than a quarter) are carried down level by level, each re-searched at
+ * the finer level over +-2 px and +-1 footprint px around where it lands;
+ * at full resolution each candidate is evaluated with the objective itself.
+ * Its coarse evaluations and pixel comparisons are counted in the result's
+ * preprocess_* fields and against pixel_budget; its full-resolution
+ * evaluations are budgeted evaluations like the method's own. */
+typedef struct evoreg_pyramid_config {
+    uint32_t min_side;    /* 4..64; default 8 */
+    uint32_t candidates;  /* 1..EVOREG_MAX_CANDIDATES; default 8 */
+} evoreg_pyramid_config;
+
 typedef struct evoreg_config {
     /* The optimiser. Default EVOREG_METHOD_SIMPLEX. */
     evoreg_method method;
@@ -397,6 +439,18 @@ typedef struct evoreg_config {
     /* Optional progress callback (NULL: none) and its first argument. */
     evoreg_progress_fn progress;
     void *progress_user;
+
+    /* The method's pre-processing; ignored by exhaustive and auto (auto
+     * always runs the pyramid search). Default EVOREG_PREPROCESS_PYRAMID. */
+    evoreg_preprocess preprocess;
+    evoreg_pyramid_config pyramid;
+
+    /* Most pixel comparisons (the sum of fw * fh over every evaluation at
+     * every level and stage) a registration may use; 0: no limit. It bounds
+     * all the work, pre-processing included: a run stops (stop =
+     * EVOREG_STOP_BUDGET) before an evaluation that would pass it. Default:
+     * 1024 per scene pixel, which the auto search stays well inside. */
+    uint64_t pixel_budget;
 } evoreg_config;
 
 /* Fill *cfg with the defaults above for a scene_w x scene_h scene and a
@@ -482,7 +536,22 @@ typedef struct evoreg_result {
      * (saturated instead of wrapping); in the float build, infinity or NaN.
      * The result is then less trustworthy. */
     int32_t saturated;
+
+    /* The verdict. score: the zero-mean normalised cross-correlation of the
+     * scene under the footprint (pixels inside the scene) with the resampled
+     * template, in [-1, 1], independent of contrast and brightness (0 if
+     * either is flat). rival_score: the same score at the best candidate
+     * well separated from the result (see evoreg_pyramid_config), -1 if the
+     * run had none. reliable: 1 if score >= EVOREG_RELIABLE_SCORE and
+     * score - rival_score >= EVOREG_RELIABLE_MARGIN, else 0. */
+    evoreg_real score;
+    evoreg_real rival_score;
+    int32_t reliable;
 } evoreg_result;
+
+/* The verdict's thresholds (see evoreg_result). */
+#define EVOREG_RELIABLE_SCORE 0.8
+#define EVOREG_RELIABLE_MARGIN 0.05
 
 /* Run cfg->method and write the best pose it evaluated to *result. */
 EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,

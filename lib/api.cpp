@@ -108,7 +108,7 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (st != EVOREG_OK) return st;
 
     evoreg_config c;
-    c.method = EVOREG_METHOD_SIMPLEX;
+    c.method = EVOREG_METHOD_AUTO;
     const int32_t short_side = tmpl_w < tmpl_h ? tmpl_w : tmpl_h;
     const real s_min = short_side <= 8 ? real(1) : real(8) / real_from_int(short_side);
     const real sx = real_from_int(scene_w) / real_from_int(tmpl_w);
@@ -155,6 +155,10 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
 
     c.progress = nullptr;
     c.progress_user = nullptr;
+    c.preprocess = EVOREG_PREPROCESS_PYRAMID;
+    c.pyramid.min_side = 6;
+    c.pyramid.candidates = 4;
+    c.pixel_budget = uint64_t(1024) * uint64_t(scene_w) * uint64_t(scene_h);
     *cfg = c;
     return EVOREG_OK;
 }

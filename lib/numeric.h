@@ -45,6 +45,22 @@ inline int32_t log_q16(int32_t v) {
     return static_cast<int32_t>((q30 + (int64_t(1) << 13)) >> 14);
 }
 
+// floor(sqrt(n)), bit by bit: integers only, the same in both builds.
+inline uint64_t isqrt64(uint64_t n) {
+    uint64_t root = 0, bit = uint64_t(1) << 62;
+    while (bit > n) bit >>= 2;
+    while (bit != 0) {
+        if (n >= root + bit) {
+            n -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    return root;
+}
+
 // Most points of a grid axis (validated; the fixed build's Q16.16 holds fewer).
 constexpr uint32_t kMaxGridCount = 1u << 24;
 
@@ -73,6 +89,8 @@ inline int32_t real_round(real v) {
 inline bool real_is_finite(real v) { return v == v && v - v == real(0); }
 inline bool real_saturated(real v) { return !real_is_finite(v); }
 inline bool value_saturated(value v) { return !real_is_finite(v); }
+// Worse than any error the objective can return (at most 65025 + 30000 * 2^30).
+inline value value_worst() { return value(1e30); }
 
 // num / den, den > 0. The integer quotient is exact; only the remainder's
 // fraction is rounded, so large sums keep precision.
@@ -232,6 +250,7 @@ inline int32_t real_round(real v) {
 inline bool real_is_finite(real) { return true; }
 inline bool real_saturated(real v) { return v.raw == INT32_MAX || v.raw == INT32_MIN; }
 inline bool value_saturated(value v) { return v.raw == kQ47Max || v.raw == -kQ47Max; }
+inline value value_worst() { return Q47::from_raw(kQ47Max); }
 
 // num / den rounded to nearest, den > 0: 64-bit quotient and remainder, so
 // no intermediate overflows.
@@ -317,20 +336,6 @@ inline real real_neg_log_unit(uint32_t bits) {
 }
 
 // Integer square root: floor(sqrt(n)), bit by bit.
-inline uint64_t isqrt64(uint64_t n) {
-    uint64_t root = 0, bit = uint64_t(1) << 62;
-    while (bit > n) bit >>= 2;
-    while (bit != 0) {
-        if (n >= root + bit) {
-            n -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
-    }
-    return root;
-}
 
 // sqrt(a^2 + b^2 + c^2), saturating. Each square is Q32.32 below 2^62; a
 // quarter of each keeps their sum inside 64 bits, and sqrt(x / 4) * 2 brings

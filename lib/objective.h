@@ -18,6 +18,17 @@ struct Evaluation {
     uint64_t n_in, n_out;
 };
 
+// The error of DESIGN.md for a footprint fw x fh at (x, y) of scene, the
+// template already resampled to it in t (rows fw apart; not read when the
+// footprint misses the scene): the one formula every level and method uses.
+Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
+                           int32_t x, int32_t y, real penalty);
+
+// True if a fw x fh footprint at (x, y) overlaps the scene.
+inline bool overlaps(const ImageView &scene, int32_t fw, int32_t fh, int32_t x, int32_t y) {
+    return x < scene.width && y < scene.height && x + fw > 0 && y + fh > 0;
+}
+
 class Objective {
 public:
     // tmpl_id tells this objective's template from others in a shared cache.

@@ -13,6 +13,7 @@
 #include <stdint.h>
 
 #include "../include/evoreg.h"
+#include "image_view.h"
 #include "numeric.h"
 #include "rng.h"
 #include "workspace.h"
@@ -20,6 +21,23 @@
 namespace evoreg {
 
 constexpr int kMaxDim = 3;
+
+// The images behind a registration Problem, for the methods that search
+// them directly (the exact exhaustive's lower bound, the pyramid search).
+// Coordinates are the Problem's: x, y, s.
+struct ImageProblem {
+    ImageView scene, tmpl;
+    real penalty;
+    // The template resampled to fw x fh by the objective's rule (rows fw
+    // apart), valid until the next call; fw x fh within the footprint at
+    // the upper scale bound.
+    const uint8_t *(*resampled)(void *ctx, int32_t fw, int32_t fh);
+    void *ctx;
+    // When a pyramid search ran: a scale for every footprint size between
+    // the scale limits, ascending (NULL otherwise).
+    const real *scales;
+    uint32_t scale_count;
+};
 
 struct Problem {
     int dim;                      // 1..kMaxDim
@@ -38,6 +56,15 @@ struct Problem {
     // the simplex's pre-processing grid (NULL: the grid evaluates f itself,
     // within the budget). Its evaluations are counted apart.
     const Problem *coarse;
+    // Optional: the pixel comparisons f costs at a snapped point, charged
+    // against the run's pixel budget (NULL: f costs none).
+    uint64_t (*cost)(void *ctx, const real *x) = nullptr;
+    // Optional: the images, for a registration (NULL otherwise).
+    const ImageProblem *images = nullptr;
+    // Optional: starting points found by a pre-processing stage, best
+    // first, point i at starts[i * kMaxDim]; already evaluated.
+    const real *starts = nullptr;
+    uint32_t start_count = 0;
 };
 
 // Called after each budgeted evaluation; true asks the run to stop.
@@ -45,7 +72,8 @@ typedef bool (*ProgressFn)(void *ctx, uint32_t used, value best_f, const real *b
 
 class Run {
 public:
-    Run(const Problem &problem, uint32_t budget, uint64_t seed);
+    // pixel_budget: most pixel comparisons over the whole run (0: no limit).
+    Run(const Problem &problem, uint32_t budget, uint64_t seed, uint64_t pixel_budget = 0);
 
     void set_progress(ProgressFn fn, void *ctx) {
         progress_ = fn;
@@ -57,9 +85,16 @@ public:
     // progress callback has asked to stop (stop = CALLBACK).
     bool evaluate(const real *x, value *fx);
 
-    // Evaluate x on problem().coarse, outside the budget; false (nothing
-    // evaluated) once the run has been stopped.
+    // Evaluate x on problem().coarse, outside the evaluation budget but
+    // inside the pixel budget; false (nothing evaluated) once the run has
+    // been stopped.
     bool evaluate_coarse(const real *x, value *fx);
+
+    // Work done outside evaluate(): `pixels` comparisons of a coarse search
+    // or a bound. False, charging nothing, if they would pass the pixel
+    // budget (stop = BUDGET) or the run has been stopped; calls the
+    // progress callback at least every 2^16 charged pixels.
+    bool charge(uint64_t pixels);
 
     // x moved into the box, discrete coordinates rounded: the point that
     // evaluate() would evaluate.
@@ -67,12 +102,28 @@ public:
     // x moved into the box, in place (NaN lands on the lower bound).
     void clamp(real *x) const;
 
+    // Shrinks the box to its intersection with [lower, upper] (discrete
+    // bounds rounded inwards), so that a method searches a region found by
+    // pre-processing; an empty intersection leaves the box unchanged.
+    void narrow(const real *lower, const real *upper);
+    // The pre-processing's starting points.
+    void set_starts(const real *starts, uint32_t count) {
+        problem_.starts = starts;
+        problem_.start_count = count;
+    }
+
     // True once the budget is spent or the callback has asked to stop; then
     // stop says which.
     bool stopped() { return refuse(); }
     uint32_t used() const { return used_; }
     uint32_t budget() const { return budget_; }
     uint64_t coarse_used() const { return coarse_used_; }
+    // Pixel comparisons so far: all of them, and those charged by charge()
+    // or evaluate_coarse().
+    uint64_t pixels() const { return pixels_; }
+    uint64_t coarse_pixels() const { return coarse_pixels_; }
+    // Counts coarse evaluations made through charge() (pyramid levels).
+    void count_coarse(uint64_t n) { coarse_used_ += n; }
     const Problem &problem() const { return problem_; }
     Rng &rng() { return rng_; }
 
@@ -86,12 +137,19 @@ public:
 
 private:
     bool refuse();
+    bool afford(uint64_t pixels);
+    void poll();
 
-    const Problem &problem_;
+    Problem problem_;  // a copy: narrow() may shrink its box
     uint32_t budget_;
     uint32_t used_ = 0;
     uint64_t coarse_used_ = 0;
+    uint64_t pixel_budget_;
+    uint64_t pixels_ = 0;
+    uint64_t coarse_pixels_ = 0;
+    uint64_t next_poll_ = 0;
     bool cancelled_ = false;
+    bool pixels_spent_ = false;
     real best_x_[kMaxDim] = {};
     value best_f_ = value(0);
     bool saturated_ = false;
@@ -113,6 +171,7 @@ void simplex(Run &run, const MethodSettings &settings, Arena &scratch);
 void annealing(Run &run, const MethodSettings &settings, Arena &scratch);
 void genetic(Run &run, const MethodSettings &settings, Arena &scratch);
 void swarm(Run &run, const MethodSettings &settings, Arena &scratch);
+void auto_polish(Run &run, const MethodSettings &settings, Arena &scratch);
 
 // The optimiser of a method, or NULL if the method is unknown.
 Optimiser optimiser_for(evoreg_method method);

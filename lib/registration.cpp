@@ -1,6 +1,7 @@
 #include "registration.h"
 
 #include "box_filter.h"
+#include "verdict.h"
 
 namespace evoreg {
 
@@ -50,10 +51,16 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     problem_.ctx = this;
     problem_.value_scale = value(1);
     problem_.coarse = nullptr;
+    problem_.cost = problem_cost;
+    images_ = ImageProblem{scene_, tmpl_, real_from_api(cfg.penalty), resampled, this, nullptr, 0};
+    problem_.images = &images_;
     coarse_problem_ = problem_;
     coarse_problem_.f = coarse_f;
+    coarse_problem_.cost = coarse_cost;
     coarse_problem_.equivalent = nullptr;
+    coarse_problem_.images = nullptr;
 }
+
 
 evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t workspace_size,
                                   bool for_run) {
@@ -64,7 +71,16 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
     if (!cache_.carve(arena_, cfg_.cache_slots, size_t(g.fw_max) * size_t(g.fh_max)))
         return EVOREG_ERR_WORKSPACE;
     if (!for_run) return EVOREG_OK;
-    if (cfg_.method == EVOREG_METHOD_SIMPLEX) {
+    if (uses_pyramid(cfg_)) {
+        if (!pyramid_.carve(arena_, images_, cfg_.pyramid, real_from_api(cfg_.s_min),
+                            real_from_api(cfg_.s_max), cfg_.x_min, cfg_.x_max, cfg_.y_min,
+                            cfg_.y_max))
+            return EVOREG_ERR_WORKSPACE;
+        use_pyramid_ = true;
+        images_.scales = pyramid_.scales();
+        images_.scale_count = pyramid_.size_count();
+    }
+    if (uses_grid(cfg_)) {
         const int32_t f = int32_t(cfg_.simplex.preprocess_factor);
         const ImageView s{nullptr, scene_.width / f, scene_.height / f, size_t(scene_.width / f)};
         const ImageView t{nullptr, tmpl_.width / f, tmpl_.height / f, size_t(tmpl_.width / f)};
@@ -85,6 +101,45 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
     return EVOREG_OK;
 }
 
+// The score at the result and at the best candidate well separated from
+// it; two passes over footprints, outside the budget.
+void Registration::verdict(const Run &run, evoreg_result *r) {
+    r->score = real_to_api(real(0));
+    r->rival_score = real_to_api(real(-1));
+    r->reliable = 0;
+    if (run.used() == 0) {
+        // Nothing fitted the budget: no pose was evaluated.
+        r->error = value_to_api(value_worst());
+        return;
+    }
+    const real score = match_score(scene_, resampled(this, r->fw, r->fh), r->fw, r->fh,
+                                   r->pose.x, r->pose.y);
+    real rival = real(-1);
+    if (use_pyramid_) {
+        const int32_t best = footprint_index(*r);
+        for (uint32_t i = 0; i < pyramid_.count(); ++i) {
+            const Candidate &c = pyramid_.candidate(i);
+            if (best >= 0 && pyramid_.near(c.x, c.y, c.size, r->pose.x, r->pose.y, best)) continue;
+            const Footprint f = pyramid_.footprint_of_size(c.size);
+            rival = match_score(scene_, resampled(this, f.w, f.h), f.w, f.h, c.x, c.y);
+            break;
+        }
+    }
+    r->score = real_to_api(score);
+    r->rival_score = real_to_api(rival);
+    r->reliable = score >= real(EVOREG_RELIABLE_SCORE) &&
+                  score - rival >= real(EVOREG_RELIABLE_MARGIN);
+}
+
+// The index of the result's footprint in the pyramid's size table, or -1.
+int32_t Registration::footprint_index(const evoreg_result &r) const {
+    for (uint32_t i = 0; i < pyramid_.size_count(); ++i) {
+        const Footprint f = pyramid_.footprint_of_size(int32_t(i));
+        if (f.w == r.fw && f.h == r.fh) return int32_t(i);
+    }
+    return -1;
+}
+
 Evaluation Registration::evaluate(int32_t x, int32_t y, real s) {
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, s);
     return objective_.at(x, y, f.w, f.h);
@@ -93,6 +148,23 @@ Evaluation Registration::evaluate(int32_t x, int32_t y, real s) {
 value Registration::problem_f(void *ctx, const real *x) {
     // Run::evaluate() has snapped x: x[0], x[1] are integers in the bounds.
     return static_cast<Registration *>(ctx)->evaluate(real_round(x[0]), real_round(x[1]), x[2]).error;
+}
+
+uint64_t Registration::problem_cost(void *ctx, const real *x) {
+    const ImageView &t = static_cast<Registration *>(ctx)->tmpl_;
+    const Footprint f = footprint_of(t.width, t.height, x[2]);
+    return uint64_t(f.w) * uint64_t(f.h);
+}
+
+uint64_t Registration::coarse_cost(void *ctx, const real *x) {
+    const Registration &r = *static_cast<Registration *>(ctx);
+    const Footprint f = footprint_of(r.coarse_tmpl_w_, r.coarse_tmpl_h_, x[2]);
+    return uint64_t(f.w) * uint64_t(f.h);
+}
+
+const uint8_t *Registration::resampled(void *ctx, int32_t fw, int32_t fh) {
+    Registration &r = *static_cast<Registration *>(ctx);
+    return r.cache_.get(r.tmpl_, 0, fw, fh);
 }
 
 value Registration::coarse_f(void *ctx, const real *x) {
@@ -125,10 +197,41 @@ bool Registration::progress(void *ctx, uint32_t used, value best_f, const real *
     return r.cfg_.progress(r.cfg_.progress_user, &p) != 0;
 }
 
+void Registration::preprocess(Run &run) {
+    if (!pyramid_.search(run)) return;
+    // The candidates' exact errors are known; evaluating them through the
+    // run makes them budgeted evaluations and candidates for the best.
+    start_count_ = 0;
+    for (uint32_t i = 0; i < pyramid_.count(); ++i) {
+        const Candidate &c = pyramid_.candidate(i);
+        real *x = starts_ + start_count_ * kMaxDim;
+        x[0] = real_from_int(c.x);
+        x[1] = real_from_int(c.y);
+        x[2] = pyramid_.scale_of(c.size);
+        value fx;
+        if (!run.evaluate(x, &fx)) break;
+        ++start_count_;
+    }
+    run.set_starts(starts_, start_count_);
+    if (start_count_ == 0) return;
+    // The stochastic methods search a region around the best candidate:
+    // +-max(3, short side / 8) px and scales within 8%.
+    if (cfg_.method == EVOREG_METHOD_ANNEALING || cfg_.method == EVOREG_METHOD_GENETIC ||
+        cfg_.method == EVOREG_METHOD_SWARM) {
+        const Footprint f = footprint_of(tmpl_.width, tmpl_.height, starts_[2]);
+        const int32_t short_side = f.w < f.h ? f.w : f.h;
+        const real r = real_from_int(short_side / 8 > 3 ? short_side / 8 : 3);
+        const real lower[3] = {starts_[0] - r, starts_[1] - r, starts_[2] * real(0.92)};
+        const real upper[3] = {starts_[0] + r, starts_[1] + r, starts_[2] * real(1.08)};
+        run.narrow(lower, upper);
+    }
+}
+
 void Registration::run(evoreg_result *result) {
-    Run run(problem_, cfg_.budget, cfg_.seed);
+    Run run(problem_, cfg_.budget, cfg_.seed, cfg_.pixel_budget);
     if (cfg_.progress != nullptr) run.set_progress(progress, this);
-    optimiser_for(cfg_.method)(run, cfg_, arena_);
+    if (use_pyramid_) preprocess(run);
+    if (!run.stopped()) optimiser_for(cfg_.method)(run, cfg_, arena_);
 
     evoreg_result r;
     r.pose = pose_of(run.best_x());
@@ -138,11 +241,12 @@ void Registration::run(evoreg_result *result) {
     r.fh = f.h;
     r.evaluations = run.used();
     r.preprocess_evaluations = run.coarse_used();
-    r.preprocess_pixel_comparisons = coarse_objective_.pixel_comparisons;
-    r.pixel_comparisons = objective_.pixel_comparisons + coarse_objective_.pixel_comparisons;
+    r.preprocess_pixel_comparisons = run.coarse_pixels();
+    r.pixel_comparisons = run.pixels();
     r.restarts = run.restarts;
     r.stop = run.stop;
     r.saturated = run.saturated();
+    verdict(run, &r);
     *result = r;
 }
 

@@ -9,6 +9,7 @@
 #include "footprint_cache.h"
 #include "objective.h"
 #include "optimiser.h"
+#include "pyramid_search.h"
 #include "validate.h"
 
 namespace evoreg {
@@ -34,8 +35,16 @@ private:
     static value problem_f(void *ctx, const real *x);
     static value coarse_f(void *ctx, const real *x);
     static bool problem_equivalent(void *ctx, const real *a, const real *b);
+    static uint64_t problem_cost(void *ctx, const real *x);
+    static uint64_t coarse_cost(void *ctx, const real *x);
+    static const uint8_t *resampled(void *ctx, int32_t fw, int32_t fh);
     static bool progress(void *ctx, uint32_t used, value best_f, const real *best_x);
     evoreg_pose pose_of(const real *x) const;
+    // The pyramid search, its candidates evaluated and handed to the method
+    // as starts (and, for the stochastic methods, as the region to search).
+    void preprocess(Run &run);
+    void verdict(const Run &run, evoreg_result *r);
+    int32_t footprint_index(const evoreg_result &r) const;
 
     const evoreg_config &cfg_;
     ImageView scene_;
@@ -48,6 +57,15 @@ private:
     int32_t coarse_tmpl_w_ = 1, coarse_tmpl_h_ = 1;
     Problem problem_;
     Problem coarse_problem_;
+    ImageProblem images_;
+    PyramidSearch pyramid_;
+    bool use_pyramid_ = false;
+    real starts_[EVOREG_MAX_CANDIDATES * kMaxDim] = {};
+    uint32_t start_count_ = 0;
+    // The best candidate well separated from the result (verdict): its
+    // pose, valid if has_rival_.
+    evoreg_pose rival_ = {0, 0, real_to_api(real(1))};
+    bool has_rival_ = false;
 };
 
 }  // namespace evoreg

@@ -2,8 +2,8 @@
 
 namespace evoreg {
 
-Run::Run(const Problem &problem, uint32_t budget, uint64_t seed)
-    : problem_(problem), budget_(budget), rng_(seed) {}
+Run::Run(const Problem &problem, uint32_t budget, uint64_t seed, uint64_t pixel_budget)
+    : problem_(problem), budget_(budget), pixel_budget_(pixel_budget), rng_(seed) {}
 
 void Run::clamp(real *x) const {
     for (int d = 0; d < problem_.dim; ++d) {
@@ -11,6 +11,21 @@ void Run::clamp(real *x) const {
         if (!(x[d] >= problem_.lower[d])) x[d] = problem_.lower[d];
         if (x[d] > problem_.upper[d]) x[d] = problem_.upper[d];
     }
+}
+
+void Run::narrow(const real *lower, const real *upper) {
+    real lo[kMaxDim], hi[kMaxDim];
+    for (int d = 0; d < problem_.dim; ++d) {
+        lo[d] = lower[d] > problem_.lower[d] ? lower[d] : problem_.lower[d];
+        hi[d] = upper[d] < problem_.upper[d] ? upper[d] : problem_.upper[d];
+        if (problem_.discrete[d]) {
+            const int32_t a = real_round(lo[d]), b = real_round(hi[d]);
+            lo[d] = real_from_int(real_from_int(a) < lo[d] ? a + 1 : a);
+            hi[d] = real_from_int(real_from_int(b) > hi[d] ? b - 1 : b);
+        }
+        if (hi[d] < lo[d]) return;
+    }
+    for (int d = 0; d < problem_.dim; ++d) problem_.lower[d] = lo[d], problem_.upper[d] = hi[d];
 }
 
 void Run::snap(const real *x, real *out) {
@@ -34,17 +49,48 @@ bool Run::refuse() {
         stop = EVOREG_STOP_CALLBACK;
         return true;
     }
-    if (used_ >= budget_) {
+    if (used_ >= budget_ || pixels_spent_) {
         stop = EVOREG_STOP_BUDGET;
         return true;
     }
     return false;
 }
 
+// Once an evaluation would pass the pixel budget the run stops: later,
+// smaller ones are refused too, so the stop is final.
+bool Run::afford(uint64_t pixels) {
+    if (pixel_budget_ != 0 && (pixels > pixel_budget_ || pixels_ > pixel_budget_ - pixels)) {
+        pixels_spent_ = true;
+        stop = EVOREG_STOP_BUDGET;
+        return false;
+    }
+    pixels_ += pixels;
+    return true;
+}
+
+void Run::poll() {
+    if (progress_ == nullptr || pixels_ < next_poll_) return;
+    next_poll_ = pixels_ + (uint64_t(1) << 16);
+    // Before the first evaluation there is no best point: report the worst.
+    const value best = used_ == 0 ? value_worst() : best_f_;
+    if (progress_(progress_ctx_, used_, best, best_x_)) {
+        cancelled_ = true;
+        stop = EVOREG_STOP_CALLBACK;
+    }
+}
+
+bool Run::charge(uint64_t pixels) {
+    if (refuse() || !afford(pixels)) return false;
+    coarse_pixels_ += pixels;
+    poll();
+    return true;
+}
+
 bool Run::evaluate(const real *x, value *fx) {
     if (refuse()) return false;
     real p[kMaxDim];
     snap(x, p);
+    if (problem_.cost != nullptr && !afford(problem_.cost(problem_.ctx, p))) return false;
     const value f = problem_.f(problem_.ctx, p);
     if (value_saturated(f)) saturated_ = true;
     // Strictly better only: the first of equal points stays best.
@@ -65,6 +111,12 @@ bool Run::evaluate_coarse(const real *x, value *fx) {
     if (cancelled_ || problem_.coarse == nullptr) return false;
     real p[kMaxDim];
     snap(x, p);
+    if (pixels_spent_) return false;
+    if (problem_.coarse->cost != nullptr) {
+        const uint64_t c = problem_.coarse->cost(problem_.coarse->ctx, p);
+        if (!afford(c)) return false;
+        coarse_pixels_ += c;
+    }
     *fx = problem_.coarse->f(problem_.coarse->ctx, p);
     ++coarse_used_;
     return true;
@@ -77,6 +129,7 @@ Optimiser optimiser_for(evoreg_method method) {
     case EVOREG_METHOD_ANNEALING: return annealing;
     case EVOREG_METHOD_GENETIC: return genetic;
     case EVOREG_METHOD_SWARM: return swarm;
+    case EVOREG_METHOD_AUTO: return auto_polish;
     default: return nullptr;
     }
 }

@@ -80,9 +80,37 @@ private:
 
 }  // namespace
 
+namespace {
+
+// Nelder-Mead from each pre-processing start in turn, best first, with a
+// simplex of 2 px and 2% of the scale: the starts are already close.
+void refine_starts(Run &run, const evoreg_simplex_config &cfg) {
+    const Problem &p = run.problem();
+    real tolerance[kMaxDim];
+    axis_tolerances(p, real(1), real_from_api(cfg.tolerance_s), tolerance);
+    NelderMead nm(run);
+    const uint32_t n = p.start_count < cfg.starts ? p.start_count : cfg.starts;
+    for (uint32_t s = 0; s < n; ++s) {
+        const real *x = p.starts + s * kMaxDim;
+        real step[kMaxDim];
+        for (int d = 0; d < p.dim; ++d) step[d] = p.discrete[d] ? real(2) : x[d] * real(0.02);
+        if (s > 0) ++run.restarts;
+        if (!nm.start(x, step)) return;
+        while (!nm.converged(tolerance))
+            if (!nm.iterate(value(0))) return;
+    }
+    run.stop = EVOREG_STOP_CONVERGED;
+}
+
+}  // namespace
+
 void simplex(Run &run, const MethodSettings &settings, Arena &) {
     const Problem &p = run.problem();
     const evoreg_simplex_config &cfg = settings.simplex;
+    if (p.start_count > 0) {
+        refine_starts(run, cfg);
+        return;
+    }
 
     Grid grid(p.dim);
     for (int d = 0; d < p.dim; ++d) {

@@ -2,17 +2,22 @@
 LIB_SOURCES := \
 	lib/annealing.cpp \
 	lib/api.cpp \
+	lib/auto_polish.cpp \
+	lib/block_bound.cpp \
 	lib/box_filter.cpp \
 	lib/exhaustive.cpp \
 	lib/footprint_cache.cpp \
+	lib/footprint_sizes.cpp \
 	lib/genetic.cpp \
 	lib/grid.cpp \
 	lib/nelder_mead.cpp \
 	lib/objective.cpp \
+	lib/pyramid_search.cpp \
 	lib/registration.cpp \
 	lib/resample.cpp \
 	lib/run.cpp \
 	lib/simplex.cpp \
 	lib/ssd.cpp \
 	lib/swarm.cpp \
-	lib/validate.cpp
+	lib/validate.cpp \
+	lib/verdict.cpp

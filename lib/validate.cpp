@@ -3,6 +3,7 @@
 #include "footprint_cache.h"
 #include "numeric.h"
 #include "optimiser.h"
+#include "pyramid_search.h"
 #include "workspace.h"
 
 namespace evoreg {
@@ -34,8 +35,20 @@ evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scen
     const bool uses_simplex = c.method == EVOREG_METHOD_SIMPLEX || c.method == EVOREG_METHOD_ANNEALING;
     if (uses_simplex && !positive(sx.tolerance_s))
         return EVOREG_ERR_CONFIG;
+    const int32_t preprocess = int32_t(c.preprocess);  // any int: read it as one
+    const bool reads_preprocess = c.method != EVOREG_METHOD_EXHAUSTIVE && c.method != EVOREG_METHOD_AUTO;
+    if (reads_preprocess && (preprocess < EVOREG_PREPROCESS_NONE || preprocess > EVOREG_PREPROCESS_PYRAMID ||
+                             (preprocess == EVOREG_PREPROCESS_GRID && c.method != EVOREG_METHOD_SIMPLEX)))
+        return EVOREG_ERR_CONFIG;
+    if (uses_pyramid(c) && (c.pyramid.min_side < 4 || c.pyramid.min_side > 64 ||
+                            c.pyramid.candidates < 1 || c.pyramid.candidates > EVOREG_MAX_CANDIDATES))
+        return EVOREG_ERR_CONFIG;
     switch (c.method) {
     case EVOREG_METHOD_SIMPLEX: {
+        if (!uses_grid(c)) {
+            if (sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS) return EVOREG_ERR_CONFIG;
+            return EVOREG_OK;
+        }
         const int32_t f = int32_t(sx.preprocess_factor);
         if (sx.preprocess_factor < 1 || sx.preprocess_factor > 16 || sx.preprocess_scales < 1 ||
             sx.preprocess_scales > kMaxPreprocessScales || sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS)
@@ -81,6 +94,21 @@ evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scen
 }
 
 }  // namespace
+
+bool uses_pyramid(const evoreg_config &cfg) {
+    switch (cfg.method) {
+    case EVOREG_METHOD_AUTO: return true;
+    case EVOREG_METHOD_SIMPLEX:
+    case EVOREG_METHOD_ANNEALING:
+    case EVOREG_METHOD_GENETIC:
+    case EVOREG_METHOD_SWARM: return cfg.preprocess == EVOREG_PREPROCESS_PYRAMID;
+    default: return false;
+    }
+}
+
+bool uses_grid(const evoreg_config &cfg) {
+    return cfg.method == EVOREG_METHOD_SIMPLEX && cfg.preprocess == EVOREG_PREPROCESS_GRID;
+}
 
 bool position_ok(int32_t x, int32_t y) { return coordinate_ok(x) && coordinate_ok(y); }
 
@@ -136,9 +164,14 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
                                                size_t(out.fw_max) * size_t(out.fh_max));
     out.preprocess_bytes = 0;
     out.optimiser_bytes = 0;
-    if (cfg->method == EVOREG_METHOD_SIMPLEX)
+    if (uses_grid(*cfg))
         out.preprocess_bytes = EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h,
                                                        int32_t(cfg->simplex.preprocess_factor));
+    if (uses_pyramid(*cfg)) {
+        const PyramidPlan plan = PyramidSearch::plan(scene_w, scene_h, tmpl_w, tmpl_h, R(cfg->s_min),
+                                                     R(cfg->s_max), cfg->pyramid);
+        out.preprocess_bytes = PyramidSearch::bytes(plan, scene_w, scene_h, tmpl_w, tmpl_h);
+    }
     if (cfg->method == EVOREG_METHOD_GENETIC)
         out.optimiser_bytes = EVOREG_POPULATION_BYTES(genetic_population(*cfg));
     if (cfg->method == EVOREG_METHOD_SWARM)

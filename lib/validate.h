@@ -14,10 +14,15 @@ namespace evoreg {
 struct Geometry {
     int32_t fw_min, fh_min;    // footprint at s_min
     int32_t fw_max, fh_max;    // footprint at s_max
-    size_t preprocess_bytes;   // simplex: the box-filtered scene and template
+    size_t preprocess_bytes;   // the pyramid, or the simplex's box-filtered images
     size_t optimiser_bytes;    // genetic, swarm: the population
     size_t workspace_bytes;    // what evoreg_workspace_size() reports
 };
+
+// Whether a (valid) config's method runs the pyramid search, or the
+// simplex's grid.
+bool uses_pyramid(const evoreg_config &cfg);
+bool uses_grid(const evoreg_config &cfg);
 
 evoreg_status check_dimensions(int32_t width, int32_t height);
 // A footprint corner within +-EVOREG_MAX_DIMENSION on both axes.

@@ -1,0 +1,347 @@
+#include "pyramid_search.h"
+
+#include "box_filter.h"
+#include "footprint_sizes.h"
+#include "objective.h"
+#include "resample.h"
+
+namespace evoreg {
+
+namespace {
+
+int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
+int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
+int32_t abs32(int32_t a) { return a < 0 ? -a : a; }
+
+// A candidate carried down a level is re-searched over this many coarse
+// sizes either side and this many pixels either side of its centre.
+constexpr int32_t kShift = 1;
+// A level's scan visits sizes whose scales are this ratio apart (three an
+// octave); the local search then tries those in between.
+constexpr real kScanRatio = real(1.26);
+
+// A length at level k: halves round up, at least 1 (the footprint rule).
+int32_t at_level(int32_t len, int level) {
+    const int32_t v = level == 0 ? len : (len + (1 << (level - 1))) >> level;
+    return v < 1 ? 1 : v;
+}
+
+// Enough pixels to tell a match: the area of a min_side square, and at
+// least 3 px across (an elongated footprint may be narrower than min_side).
+bool discriminates(Footprint f, uint32_t min_side) {
+    return uint64_t(f.w) * uint64_t(f.h) >= uint64_t(min_side) * min_side && f.w >= 3 && f.h >= 3;
+}
+
+// Levels above 0 that the scene and the largest footprint both allow.
+int32_t level_count(int32_t scene_w, int32_t scene_h, Footprint largest, uint32_t min_side) {
+    const int32_t m = int32_t(min_side);
+    const int32_t scene_short = min32(scene_w, scene_h);
+    int32_t levels = 0;
+    while (levels < kMaxLevels && (scene_short >> (levels + 1)) >= m &&
+           discriminates(Footprint{at_level(largest.w, levels + 1), at_level(largest.h, levels + 1)},
+                         min_side))
+        ++levels;
+    return levels;
+}
+
+// Template levels: halve while both sides keep at least 2 pixels.
+int32_t template_levels(int32_t tmpl_w, int32_t tmpl_h) {
+    int32_t t = 0;
+    while (t < kMaxLevels && (tmpl_w >> (t + 1)) >= 1 && (tmpl_h >> (t + 1)) >= 1) ++t;
+    return t;
+}
+
+size_t level_bytes(int32_t w, int32_t h, int32_t levels) {
+    size_t n = 0;
+    for (int k = 1; k <= levels; ++k) n += round_up(size_t(w >> k) * size_t(h >> k));
+    return n;
+}
+
+}  // namespace
+
+PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w,
+                                int32_t tmpl_h, real s_min, real s_max,
+                                const evoreg_pyramid_config &cfg) {
+    const uint32_t min_side = cfg.min_side;
+    PyramidPlan p = {0, 0, 0, cfg.candidates};
+    FootprintSizes sizes(tmpl_w, tmpl_h, s_min, s_max);
+    Footprint f, largest = {1, 1};
+    real s;
+    while (sizes.next(&f, &s)) {
+        ++p.sizes;
+        largest = f;
+    }
+    p.levels = level_count(scene_w, scene_h, largest, min_side);
+    // Level 1 holds the largest coarse footprints.
+    if (p.levels > 0)
+        p.buffer_bytes = round_up(size_t(at_level(largest.w, 1)) * size_t(at_level(largest.h, 1)));
+    return p;
+}
+
+size_t PyramidSearch::bytes(const PyramidPlan &p, int32_t scene_w, int32_t scene_h,
+                            int32_t tmpl_w, int32_t tmpl_h) {
+    return size_t(p.levels + 1) * round_up(size_t(p.candidates) * sizeof(Candidate)) +
+           level_bytes(scene_w, scene_h, p.levels) +
+           level_bytes(tmpl_w, tmpl_h, template_levels(tmpl_w, tmpl_h)) +
+           round_up(size_t(p.sizes) * sizeof(Footprint)) + round_up(size_t(p.sizes) * sizeof(real)) +
+           p.buffer_bytes;
+}
+
+bool PyramidSearch::carve(Arena &arena, const ImageProblem &images,
+                          const evoreg_pyramid_config &cfg, real s_min, real s_max,
+                          int32_t x_min, int32_t x_max, int32_t y_min, int32_t y_max) {
+    images_ = &images;
+    min_side_ = cfg.min_side;
+    capacity_ = cfg.candidates;
+    x_min_ = x_min, x_max_ = x_max, y_min_ = y_min, y_max_ = y_max;
+    plan_ = plan(images.scene.width, images.scene.height, images.tmpl.width, images.tmpl.height,
+                 s_min, s_max, cfg);
+    tmpl_levels_ = template_levels(images.tmpl.width, images.tmpl.height);
+    scene_[0] = images.scene;
+    tmpl_[0] = images.tmpl;
+    for (int k = 1; k <= plan_.levels; ++k) {
+        const ImageView &up = scene_[k - 1];
+        uint8_t *p = arena.take_array<uint8_t>(size_t(up.width / 2) * size_t(up.height / 2));
+        if (p == nullptr) return false;
+        box_filter(up, 2, p);
+        scene_[k] = ImageView{p, up.width / 2, up.height / 2, size_t(up.width / 2)};
+    }
+    for (int k = 1; k <= tmpl_levels_; ++k) {
+        const ImageView &up = tmpl_[k - 1];
+        uint8_t *p = arena.take_array<uint8_t>(size_t(up.width / 2) * size_t(up.height / 2));
+        if (p == nullptr) return false;
+        box_filter(up, 2, p);
+        tmpl_[k] = ImageView{p, up.width / 2, up.height / 2, size_t(up.width / 2)};
+    }
+    for (int b = 0; b <= plan_.levels; ++b) {
+        bands_[b].items = arena.take_array<Candidate>(capacity_);
+        bands_[b].capacity = capacity_;
+        bands_[b].count = 0;
+        if (bands_[b].items == nullptr) return false;
+    }
+    final_ = CandidateList{final_items_, 0, capacity_};
+    sizes_ = arena.take_array<Footprint>(plan_.sizes);
+    scales_ = arena.take_array<real>(plan_.sizes);
+    buffer_ = plan_.buffer_bytes == 0 ? nullptr : arena.take_array<uint8_t>(plan_.buffer_bytes);
+    if (sizes_ == nullptr || scales_ == nullptr || (plan_.buffer_bytes != 0 && buffer_ == nullptr))
+        return false;
+    FootprintSizes sizes(images.tmpl.width, images.tmpl.height, s_min, s_max);
+    for (uint32_t i = 0; i < plan_.sizes; ++i) sizes.next(&sizes_[i], &scales_[i]);
+    return true;
+}
+
+Footprint PyramidSearch::level_size(int32_t size, int level) const {
+    return Footprint{at_level(sizes_[size].w, level), at_level(sizes_[size].h, level)};
+}
+
+int PyramidSearch::home_level(int32_t size) const {
+    int k = 0;
+    while (k < plan_.levels && discriminates(level_size(size, k + 1), min_side_)) ++k;
+    // Level 0 is never scanned whole when there is a level above it: the
+    // smallest footprints are scanned at level 1 with fewer pixels, and
+    // their candidates re-searched at full resolution like the others.
+    return k == 0 && plan_.levels > 0 ? 1 : k;
+}
+
+const uint8_t *PyramidSearch::level_template(int level, Footprint f) {
+    if (level == 0) return images_->resampled(images_->ctx, f.w, f.h);
+    // The finest template level no smaller than the footprint: resampling
+    // then shrinks by less than 2, which bilinear sampling does without
+    // skipping pixels.
+    int t = 0;
+    while (t < tmpl_levels_ && tmpl_[t + 1].width >= f.w && tmpl_[t + 1].height >= f.h) ++t;
+    resample(tmpl_[t], buffer_, f.w, f.h, size_t(f.w));
+    return buffer_;
+}
+
+value PyramidSearch::level_error(int level, const uint8_t *t, Footprint f, int32_t x,
+                                 int32_t y) const {
+    return footprint_error(scene_[level], t, f.w, f.h, x, y, images_->penalty).error;
+}
+
+bool PyramidSearch::near(int32_t xa, int32_t ya, int32_t sa, int32_t xb, int32_t yb,
+                         int32_t sb) const {
+    const Footprint a = sizes_[sa], b = sizes_[sb];
+    // Twice the centres, to stay in integers.
+    const int32_t dx = abs32((2 * xa + a.w) - (2 * xb + b.w));
+    const int32_t dy = abs32((2 * ya + a.h) - (2 * yb + b.h));
+    const int32_t short_side = min32(min32(a.w, a.h), min32(b.w, b.h));
+    const bool same_size = 4 * abs32(a.w - b.w) <= max32(a.w, b.w) &&
+                           4 * abs32(a.h - b.h) <= max32(a.h, b.h);
+    return same_size && dx <= short_side && dy <= short_side;
+}
+
+void PyramidSearch::offer(CandidateList &l, const Candidate &c, int level) const {
+    // Compared at full resolution: a level-k position is x << k.
+    if (l.count == l.capacity && !(c.error < l.items[l.count - 1].error)) return;
+    const auto near_c = [&](const Candidate &o) {
+        return near(c.x << level, c.y << level, c.size, o.x << level, o.y << level, o.size);
+    };
+    bool near_any = false;
+    for (uint32_t i = 0; i < l.count; ++i) {
+        if (!near_c(l.items[i])) continue;
+        if (!(c.error < l.items[i].error)) return;
+        near_any = true;
+    }
+    if (near_any) {
+        uint32_t kept = 0;
+        for (uint32_t i = 0; i < l.count; ++i)
+            if (!near_c(l.items[i])) l.items[kept++] = l.items[i];
+        l.count = kept;
+    }
+    if (l.count == l.capacity) --l.count;
+    uint32_t at = l.count;
+    while (at > 0 && c.error < l.items[at - 1].error) {
+        l.items[at] = l.items[at - 1];
+        --at;
+    }
+    l.items[at] = c;
+    ++l.count;
+}
+
+bool PyramidSearch::scan(Run &run, int level, CandidateList &l) {
+    const int32_t x0 = x_min_ >> level, x1 = x_max_ >> level;
+    const int32_t y0 = y_min_ >> level, y1 = y_max_ >> level;
+    const uint64_t nx = uint64_t(x1 - x0 + 1);
+    real last_scale = real(0);
+    for (int32_t first = 0; first < int32_t(plan_.sizes);) {
+        // The run of sizes that coincide at this level; its middle stands
+        // for all of them.
+        const Footprint f = level_size(first, level);
+        int32_t last = first;
+        while (last + 1 < int32_t(plan_.sizes) && level_size(last + 1, level) == f) ++last;
+        const int32_t size = first + (last - first) / 2;
+        first = last + 1;
+        if (home_level(size) != level) continue;
+        // Sizes on a geometric grid: the local search after the scan tries
+        // the ones in between.
+        if (scales_[size] < last_scale * kScanRatio) continue;
+        last_scale = scales_[size];
+        const uint8_t *t = level_template(level, f);
+        const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
+        for (int32_t y = y0; y <= y1; ++y) {
+            if (!run.charge(nx * area)) return false;
+            run.count_coarse(nx);
+            for (int32_t x = x0; x <= x1; ++x) {
+                const value e = level_error(level, t, f, x, y);
+                if (l.count == l.capacity && !(e < l.items[l.count - 1].error)) continue;
+                offer(l, Candidate{x, y, size, e}, level);
+            }
+        }
+    }
+    return true;
+}
+
+// The middle of the run of sizes that coincide with `size` at this level,
+// stepped `runs` runs up (runs > 0) or down; -1 past either end.
+int32_t PyramidSearch::run_middle(int32_t size, int level, int runs) const {
+    int32_t lo = size, hi = size;
+    const int32_t n = int32_t(plan_.sizes);
+    for (;;) {
+        const Footprint here = level_size(lo, level);
+        while (lo > 0 && level_size(lo - 1, level) == here) --lo;
+        while (hi + 1 < n && level_size(hi + 1, level) == here) ++hi;
+        if (runs == 0) return lo + (hi - lo) / 2;
+        if (runs > 0) {
+            if (hi + 1 >= n) return -1;
+            lo = hi = hi + 1;
+            --runs;
+        } else {
+            if (lo == 0) return -1;
+            lo = hi = lo - 1;
+            ++runs;
+        }
+    }
+}
+
+bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
+                                 int32_t last, Candidate &c) {
+    Candidate best = c;
+    bool have = false;
+    const int32_t x_lo = x_min_ >> level, x_hi = x_max_ >> level;
+    const int32_t y_lo = y_min_ >> level, y_hi = y_max_ >> level;
+    for (int32_t size = run_middle(first, level, 0); size >= 0 && size <= last;
+         size = run_middle(size, level, 1)) {
+        const Footprint f = level_size(size, level);
+        // The corner that keeps the centre, +-kShift px.
+        const int32_t x0 = (cx2 - f.w) >> 1, y0 = (cy2 - f.h) >> 1;
+        const int32_t xa = max32(x_lo, x0 - kShift), xb = min32(x_hi, x0 + kShift);
+        const int32_t ya = max32(y_lo, y0 - kShift), yb = min32(y_hi, y0 + kShift);
+        if (xb < xa || yb < ya) continue;
+        const uint64_t count = uint64_t(xb - xa + 1) * uint64_t(yb - ya + 1);
+        if (!run.charge(count * uint64_t(f.w) * uint64_t(f.h))) return false;
+        run.count_coarse(count);
+        const uint8_t *t = level_template(level, f);
+        for (int32_t y = ya; y <= yb; ++y)
+            for (int32_t x = xa; x <= xb; ++x) {
+                const value e = level_error(level, t, f, x, y);
+                if (!have || e < best.error) best = Candidate{x, y, size, e}, have = true;
+            }
+    }
+    if (have) c = best;
+    return true;
+}
+
+bool PyramidSearch::descend(Run &run, int level, Candidate &c) {
+    // c is at level + 1. Its centre here, twice over to stay in integers:
+    // 2 * (2 x + w) where w is its footprint one level up.
+    const Footprint up = level_size(c.size, level + 1);
+    const int32_t cx2 = 2 * (2 * c.x + up.w), cy2 = 2 * (2 * c.y + up.h);
+    const int32_t below = run_middle(c.size, level, -1), above = run_middle(c.size, level, 1);
+    Candidate moved = c;
+    // Where it lands if no position here is in the bounds: the worst error.
+    moved.x = min32(max32(2 * c.x, x_min_ >> level), x_max_ >> level);
+    moved.y = min32(max32(2 * c.y, y_min_ >> level), y_max_ >> level);
+    moved.error = value_worst();
+    if (!local_search(run, level, cx2, cy2, below >= 0 ? below : c.size, above >= 0 ? above : c.size,
+                      moved))
+        return false;
+    c = moved;
+    return true;
+}
+
+bool PyramidSearch::settle(Run &run, int level, Candidate &c) {
+    // Every size between the scanned ones around c's, at its centre.
+    const Footprint f = level_size(c.size, level);
+    const real lo = scales_[c.size] / kScanRatio, hi = scales_[c.size] * kScanRatio;
+    int32_t first = c.size, last = c.size;
+    while (first > 0 && scales_[first - 1] >= lo) --first;
+    while (last + 1 < int32_t(plan_.sizes) && scales_[last + 1] <= hi) ++last;
+    return local_search(run, level, 2 * c.x + f.w, 2 * c.y + f.h, first, last, c);
+}
+
+bool PyramidSearch::search(Run &run) {
+    for (int b = 0; b <= plan_.levels; ++b) bands_[b].count = 0;
+    Candidate moved[EVOREG_MAX_CANDIDATES];
+    for (int level = plan_.levels; level >= 0; --level) {
+        // The bands found above: each candidate re-searched here.
+        for (int b = level + 1; b <= plan_.levels; ++b) {
+            CandidateList &l = bands_[b];
+            const uint32_t n = l.count;
+            for (uint32_t i = 0; i < n; ++i) {
+                moved[i] = l.items[i];
+                if (!descend(run, level, moved[i])) return false;
+            }
+            l.count = 0;
+            for (uint32_t i = 0; i < n; ++i) offer(l, moved[i], level);
+        }
+        // This level's own sizes, each candidate then settled on the best
+        // size and position between the scanned sizes.
+        CandidateList &l = bands_[level];
+        if (!scan(run, level, l)) return false;
+        const uint32_t n = l.count;
+        for (uint32_t i = 0; i < n; ++i) {
+            moved[i] = l.items[i];
+            if (!settle(run, level, moved[i])) return false;
+        }
+        l.count = 0;
+        for (uint32_t i = 0; i < n; ++i) offer(l, moved[i], level);
+    }
+    // At level 0 every error is the objective's: one list for all bands.
+    final_.count = 0;
+    for (int b = 0; b <= plan_.levels; ++b)
+        for (uint32_t i = 0; i < bands_[b].count; ++i) offer(final_, bands_[b].items[i], 0);
+    return true;
+}
+
+}  // namespace evoreg
