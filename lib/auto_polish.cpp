@@ -1,8 +1,9 @@
 // The auto method's last stage: the pyramid search (pyramid_search.h) has
 // evaluated its candidates at full resolution; each of the best few is
-// polished by a discrete descent over its neighbours (the next three
+// polished by a discrete descent over its neighbours (the next six
 // footprint sizes either way, each at the corner that keeps the footprint's
-// centre, and every corner +-1 px from it) until none is better: a local minimum of
+// centre, and for the nearest sizes every corner +-1 px from it) until none
+// is better: a local minimum of
 // the objective over positions and footprint sizes, which the continuous
 // simplex cannot promise on a step function of the scale.
 #include "optimiser.h"
@@ -12,8 +13,11 @@ namespace evoreg {
 namespace {
 
 constexpr uint32_t kPolished = 3;
-// Footprint sizes tried either side of the current one at each step.
-constexpr int32_t kSizeSteps = 3;
+// Footprint sizes tried either side of the current one at each step, at
+// the corner that keeps the centre; the nearest kShiftedSteps also +-1 px
+// around that corner.
+constexpr int32_t kSizeSteps = 6;
+constexpr int32_t kShiftedSteps = 3;
 
 // The index of the footprint size whose scale is nearest s.
 uint32_t size_index(const ImageProblem &im, real s) {
@@ -54,8 +58,9 @@ void auto_polish(Run &run, const MethodSettings &, Arena &) {
                 // The corner that keeps the centre, then +-1 px around it.
                 const Footprint g = footprint_of(im.tmpl.width, im.tmpl.height, im.scales[j]);
                 const int32_t cx = x + ((f.w - g.w) >> 1), cy = y + ((f.h - g.h) >> 1);
-                for (int32_t qy = cy - 1; qy <= cy + 1; ++qy)
-                    for (int32_t qx = cx - 1; qx <= cx + 1; ++qx) {
+                const int32_t r = j - i <= kShiftedSteps && i - j <= kShiftedSteps ? 1 : 0;
+                for (int32_t qy = cy - r; qy <= cy + r; ++qy)
+                    for (int32_t qx = cx - r; qx <= cx + r; ++qx) {
                         if (j == i && qx == x && qy == y) continue;
                         if (real_from_int(qx) < p.lower[0] || real_from_int(qx) > p.upper[0] ||
                             real_from_int(qy) < p.lower[1] || real_from_int(qy) > p.upper[1])

@@ -23,13 +23,6 @@ void span_along(int32_t origin, int32_t side, int32_t count, int32_t limit, int3
     *last = max32(lo, hi);
 }
 
-constexpr size_t template_sums() {
-    size_t n = 0;
-    for (const BoundLevelSpec &s : kBoundLevels) n += size_t(s.blocks) * size_t(s.blocks);
-    return n;
-}
-static_assert(template_sums() == kBoundTemplateSums, "kBoundTemplateSums is the levels' sum");
-
 }  // namespace
 
 size_t BlockBound::bytes(int32_t scene_w, int32_t scene_h) {

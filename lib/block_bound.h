@@ -39,12 +39,22 @@ struct BoundLevelSpec {
     int32_t blocks;
     int32_t min_side;
 };
-constexpr BoundLevelSpec kBoundLevels[] = {{4, 4}, {16, 4}};
+constexpr BoundLevelSpec kBoundLevels[] = {{8, 4}, {32, 4}};
 constexpr int kBoundLevelCount = int(sizeof kBoundLevels / sizeof kBoundLevels[0]);
-constexpr int32_t kMaxBoundBlocks = 16;  // the largest `blocks` above
 
-// Template block sums over all levels, kx * ky <= blocks^2 each.
-constexpr size_t kBoundTemplateSums = 4 * 4 + 16 * 16;
+constexpr int32_t bound_max_blocks() {
+    int32_t m = 1;
+    for (const BoundLevelSpec &s : kBoundLevels) m = s.blocks > m ? s.blocks : m;
+    return m;
+}
+constexpr size_t bound_template_sums() {
+    size_t n = 0;
+    for (const BoundLevelSpec &s : kBoundLevels) n += size_t(s.blocks) * size_t(s.blocks);
+    return n;
+}
+constexpr int32_t kMaxBoundBlocks = bound_max_blocks();  // blocks a side, at most
+// Template block sums over all levels (kx * ky <= blocks^2 each): 272.
+constexpr size_t kBoundTemplateSums = bound_template_sums();
 
 // One level laid over the current footprint.
 struct BlockGrid {

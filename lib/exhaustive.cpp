@@ -128,6 +128,7 @@ private:
     int32_t fw_ = 0, fh_ = 0;
     int32_t x_ = 0, y_ = 0;
     bool sums_ready_ = false;
+    uint64_t sum_cost_ = 0;  // template pixels the block sums read
     // For positions wholly inside, valid while `fresh_`: whether any SSD
     // reaches the best (`reachable_`), the least that does, and per level
     // the numerator that proves it (`limit_`, unusable when it overflows).
@@ -141,7 +142,7 @@ private:
 
 bool ExactSearch::prepare_sums() {
     if (sums_ready_) return true;
-    if (!run_.charge(bound_.lay(fw_, fh_))) return false;
+    if (!run_.charge(sum_cost_)) return false;
     bound_.sum_template(im_.resampled(im_.ctx, fw_, fh_));
     sums_ready_ = true;
     return true;
@@ -216,6 +217,9 @@ void ExactSearch::walk(int32_t stride) {
     while (sizes.next(&f, &s)) {
         fw_ = f.w;
         fh_ = f.h;
+        // The levels are laid at once (the limits need their block areas);
+        // the template is summed when a bound first needs it.
+        if (pruning_) sum_cost_ = bound_.lay(fw_, fh_);
         sums_ready_ = false;
         fresh_ = false;
         for (int32_t y = y_min; y <= y_max; y += stride) {

@@ -4,6 +4,7 @@
 #include "footprint_sizes.h"
 #include "objective.h"
 #include "resample.h"
+#include "ssd.h"
 
 namespace evoreg {
 
@@ -15,7 +16,12 @@ int32_t abs32(int32_t a) { return a < 0 ? -a : a; }
 
 // A candidate carried down a level is re-searched over this many coarse
 // sizes either side and this many pixels either side of its centre.
-constexpr int32_t kShift = 1;
+constexpr int32_t kShift = 2;
+constexpr int kDescendRuns = 2;
+// At full resolution, where footprints are largest, +-1 of each: the
+// polish that follows walks on from there.
+constexpr int32_t kShiftFull = 1;
+constexpr int kDescendRunsFull = 1;
 // A level's scan visits sizes whose scales are this ratio apart (three an
 // octave); the local search then tries those in between.
 constexpr real kScanRatio = real(1.26);
@@ -84,7 +90,7 @@ size_t PyramidSearch::bytes(const PyramidPlan &p, int32_t scene_w, int32_t scene
            level_bytes(scene_w, scene_h, p.levels) +
            level_bytes(tmpl_w, tmpl_h, template_levels(tmpl_w, tmpl_h)) +
            round_up(size_t(p.sizes) * sizeof(Footprint)) + round_up(size_t(p.sizes) * sizeof(real)) +
-           p.buffer_bytes;
+           p.buffer_bytes + round_up(size_t(scene_w) * sizeof(uint32_t));
 }
 
 bool PyramidSearch::carve(Arena &arena, const ImageProblem &images,
@@ -123,7 +129,9 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images,
     sizes_ = arena.take_array<Footprint>(plan_.sizes);
     scales_ = arena.take_array<real>(plan_.sizes);
     buffer_ = plan_.buffer_bytes == 0 ? nullptr : arena.take_array<uint8_t>(plan_.buffer_bytes);
-    if (sizes_ == nullptr || scales_ == nullptr || (plan_.buffer_bytes != 0 && buffer_ == nullptr))
+    sums_ = arena.take_array<uint32_t>(size_t(images.scene.width));
+    if (sizes_ == nullptr || scales_ == nullptr || sums_ == nullptr ||
+        (plan_.buffer_bytes != 0 && buffer_ == nullptr))
         return false;
     FootprintSizes sizes(images.tmpl.width, images.tmpl.height, s_min, s_max);
     for (uint32_t i = 0; i < plan_.sizes; ++i) sizes.next(&sizes_[i], &scales_[i]);
@@ -219,11 +227,21 @@ bool PyramidSearch::scan(Run &run, int level, CandidateList &l) {
         last_scale = scales_[size];
         const uint8_t *t = level_template(level, f);
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
+        const ImageView &scene = scene_[level];
+        // Positions whose footprint lies wholly inside the scene are swept
+        // a row at a time; the others take the clipped formula.
+        const int32_t xi0 = max32(x0, 0), xi1 = min32(x1, scene.width - f.w);
+        const bool sweep = area <= kMaxSweepArea && xi1 >= xi0;
         for (int32_t y = y0; y <= y1; ++y) {
             if (!run.charge(nx * area)) return false;
             run.count_coarse(nx);
+            const bool row_inside = sweep && y >= 0 && y + f.h <= scene.height;
+            if (row_inside)
+                ssd_sweep(scene.row(y) + xi0, scene.stride, t, f.w, f.h, xi1 - xi0 + 1, sums_);
             for (int32_t x = x0; x <= x1; ++x) {
-                const value e = level_error(level, t, f, x, y);
+                const value e = row_inside && x >= xi0 && x <= xi1
+                                    ? value_ratio(sums_[x - xi0], area)
+                                    : level_error(level, t, f, x, y);
                 if (l.count == l.capacity && !(e < l.items[l.count - 1].error)) continue;
                 offer(l, Candidate{x, y, size, e}, level);
             }
@@ -255,7 +273,7 @@ int32_t PyramidSearch::run_middle(int32_t size, int level, int runs) const {
 }
 
 bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
-                                 int32_t last, Candidate &c) {
+                                 int32_t last, int32_t shift, Candidate &c) {
     Candidate best = c;
     bool have = false;
     const int32_t x_lo = x_min_ >> level, x_hi = x_max_ >> level;
@@ -263,10 +281,10 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
     for (int32_t size = run_middle(first, level, 0); size >= 0 && size <= last;
          size = run_middle(size, level, 1)) {
         const Footprint f = level_size(size, level);
-        // The corner that keeps the centre, +-kShift px.
+        // The corner that keeps the centre, +-shift px.
         const int32_t x0 = (cx2 - f.w) >> 1, y0 = (cy2 - f.h) >> 1;
-        const int32_t xa = max32(x_lo, x0 - kShift), xb = min32(x_hi, x0 + kShift);
-        const int32_t ya = max32(y_lo, y0 - kShift), yb = min32(y_hi, y0 + kShift);
+        const int32_t xa = max32(x_lo, x0 - shift), xb = min32(x_hi, x0 + shift);
+        const int32_t ya = max32(y_lo, y0 - shift), yb = min32(y_hi, y0 + shift);
         if (xb < xa || yb < ya) continue;
         const uint64_t count = uint64_t(xb - xa + 1) * uint64_t(yb - ya + 1);
         if (!run.charge(count * uint64_t(f.w) * uint64_t(f.h))) return false;
@@ -287,14 +305,15 @@ bool PyramidSearch::descend(Run &run, int level, Candidate &c) {
     // 2 * (2 x + w) where w is its footprint one level up.
     const Footprint up = level_size(c.size, level + 1);
     const int32_t cx2 = 2 * (2 * c.x + up.w), cy2 = 2 * (2 * c.y + up.h);
-    const int32_t below = run_middle(c.size, level, -1), above = run_middle(c.size, level, 1);
+    const int runs = level == 0 ? kDescendRunsFull : kDescendRuns;
+    const int32_t below = run_middle(c.size, level, -runs), above = run_middle(c.size, level, runs);
     Candidate moved = c;
     // Where it lands if no position here is in the bounds: the worst error.
     moved.x = min32(max32(2 * c.x, x_min_ >> level), x_max_ >> level);
     moved.y = min32(max32(2 * c.y, y_min_ >> level), y_max_ >> level);
     moved.error = value_worst();
     if (!local_search(run, level, cx2, cy2, below >= 0 ? below : c.size, above >= 0 ? above : c.size,
-                      moved))
+                      level == 0 ? kShiftFull : kShift, moved))
         return false;
     c = moved;
     return true;
@@ -307,7 +326,7 @@ bool PyramidSearch::settle(Run &run, int level, Candidate &c) {
     int32_t first = c.size, last = c.size;
     while (first > 0 && scales_[first - 1] >= lo) --first;
     while (last + 1 < int32_t(plan_.sizes) && scales_[last + 1] <= hi) ++last;
-    return local_search(run, level, 2 * c.x + f.w, 2 * c.y + f.h, first, last, c);
+    return local_search(run, level, 2 * c.x + f.w, 2 * c.y + f.h, first, last, kShift, c);
 }
 
 bool PyramidSearch::search(Run &run) {

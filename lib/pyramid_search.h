@@ -18,8 +18,8 @@
 // positions.
 //
 // Workspace (carve() takes it from the arena, bytes() sizes it): the scene
-// and template levels 1..L, the table of footprint sizes, and one buffer for
-// a coarse resampled template.
+// and template levels 1..L, the table of footprint sizes, one buffer for a
+// coarse resampled template, the bands' candidates and a row of sums.
 #ifndef EVOREG_PYRAMID_SEARCH_H
 #define EVOREG_PYRAMID_SEARCH_H
 
@@ -93,7 +93,7 @@ private:
     value level_error(int level, const uint8_t *t, Footprint f, int32_t x, int32_t y) const;
     bool scan(Run &run, int level, CandidateList &l);
     bool local_search(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
-                      int32_t last, Candidate &c);
+                      int32_t last, int32_t shift, Candidate &c);
     bool descend(Run &run, int level, Candidate &c);
     bool settle(Run &run, int level, Candidate &c);
     int32_t run_middle(int32_t size, int level, int runs) const;
@@ -107,6 +107,7 @@ private:
     Footprint *sizes_ = nullptr;
     real *scales_ = nullptr;
     uint8_t *buffer_ = nullptr;
+    uint32_t *sums_ = nullptr;  // a row of swept SSDs, one per scene column
     uint32_t min_side_ = 8;
     uint32_t capacity_ = 8;
     int32_t x_min_ = 0, x_max_ = 0, y_min_ = 0, y_max_ = 0;

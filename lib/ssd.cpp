@@ -63,4 +63,20 @@ uint64_t ssd(const uint8_t *a, size_t a_stride, const uint8_t *b, size_t b_strid
     return total;
 }
 
+void ssd_sweep(const uint8_t *a, size_t a_stride, const uint8_t *t, int32_t w, int32_t h,
+               int32_t count, uint32_t *acc) {
+    for (int32_t k = 0; k < count; ++k) acc[k] = 0;
+    for (int32_t j = 0; j < h; ++j) {
+        const uint8_t *row = a + size_t(j) * a_stride;
+        for (int32_t i = 0; i < w; ++i) {
+            const int32_t v = t[size_t(j) * size_t(w) + size_t(i)];
+            const uint8_t *p = row + i;
+            for (int32_t k = 0; k < count; ++k) {
+                const int32_t d = int32_t(p[k]) - v;
+                acc[k] += static_cast<uint32_t>(d * d);
+            }
+        }
+    }
+}
+
 }  // namespace evoreg

@@ -13,6 +13,14 @@ namespace evoreg {
 uint64_t ssd(const uint8_t *a, size_t a_stride, const uint8_t *b, size_t b_stride,
              int32_t w, int32_t h);
 
+// The SSD of a w x h template t (rows w apart) at `count` consecutive
+// positions of a row: acc[k] = sum over the rectangle at a + k. Swept
+// position-wise, so that a narrow template still fills the vector unit;
+// w * h <= kMaxSweepArea keeps each sum within 32 bits.
+constexpr uint64_t kMaxSweepArea = 66052;  // floor(2^32 / 255^2)
+void ssd_sweep(const uint8_t *a, size_t a_stride, const uint8_t *t, int32_t w, int32_t h,
+               int32_t count, uint32_t *acc);
+
 }  // namespace evoreg
 
 #endif
