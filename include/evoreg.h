@@ -477,7 +477,7 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
 #define EVOREG_WORKSPACE_ALIGN 16
 #define EVOREG_ROUND_UP_(n) (((size_t)(n) + 15u) & ~(size_t)15u)
 #define EVOREG_CACHE_BYTES(fw_max, fh_max, cache_slots)    \
-    (EVOREG_ROUND_UP_((size_t)(cache_slots) * 16u) +      \
+    (EVOREG_ROUND_UP_((size_t)(cache_slots) * 128u) +     \
      (size_t)(cache_slots) * EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max)))
 #define EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, factor)                 \
     (EVOREG_ROUND_UP_((size_t)((scene_w) / (factor)) * (size_t)((scene_h) / (factor))) + \

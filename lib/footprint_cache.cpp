@@ -5,7 +5,7 @@
 namespace evoreg {
 
 size_t FootprintCache::bytes(uint32_t slots, size_t max_area) {
-    const size_t records = checked_area(slots, sizeof(CacheSlot));
+    const size_t records = checked_area(size_t(slots) * kRecordsPerSlot, sizeof(CacheRecord));
     const size_t pixels = checked_area(slots, round_up(max_area));
     if (records == SIZE_MAX || pixels == SIZE_MAX || round_up(max_area) < max_area)
         return SIZE_MAX;
@@ -13,31 +13,49 @@ size_t FootprintCache::bytes(uint32_t slots, size_t max_area) {
 }
 
 bool FootprintCache::carve(Arena &arena, uint32_t slots, size_t max_area) {
-    slots_ = arena.take_array<CacheSlot>(slots);
-    slot_bytes_ = round_up(max_area);
-    pixels_ = slots_ == nullptr ? nullptr : arena.take_array<uint8_t>(checked_area(slots, slot_bytes_));
-    if (pixels_ == nullptr) return false;
-    count_ = slots;
-    clock_ = 0;
-    for (uint32_t k = 0; k < slots; ++k) slots_[k] = CacheSlot{0, 0, 0, 0};
+    count_ = slots * kRecordsPerSlot;
+    records_ = arena.take_array<CacheRecord>(count_);
+    const size_t pool_bytes = checked_area(slots, round_up(max_area));
+    pool_ = records_ == nullptr ? nullptr : arena.take_array<uint8_t>(pool_bytes);
+    if (pool_ == nullptr) return false;
+    // Offsets are 32-bit units: a larger pool keeps only its first 64 GiB.
+    pool_units_ = pool_bytes / kAlign > UINT32_MAX ? UINT32_MAX : pool_bytes / kAlign;
+    next_record_ = 0;
+    head_ = 0;
+    last_hit_ = 0;
+    for (uint32_t k = 0; k < count_; ++k) records_[k] = CacheRecord{0, 0, 0, 0};
     return true;
 }
 
 const uint8_t *FootprintCache::get(const ImageView &tmpl, uint32_t tmpl_id, int32_t fw,
                                    int32_t fh) {
-    ++clock_;
-    uint32_t victim = 0;
-    for (uint32_t k = 0; k < count_; ++k) {
-        if (slots_[k].fw == fw && slots_[k].fh == fh && slots_[k].tmpl_id == tmpl_id) {
-            slots_[k].last_use = clock_;
-            return pixels_ + k * slot_bytes_;
+    const auto hit = [&](const CacheRecord &r) {
+        return r.fw == fw && r.fh == fh && r.tmpl_id == tmpl_id;
+    };
+    // Searches mostly evaluate the same size again: try the last hit first.
+    if (hit(records_[last_hit_])) return pool_ + size_t(records_[last_hit_].offset) * kAlign;
+    for (uint32_t k = 0; k < count_; ++k)
+        if (hit(records_[k])) {
+            last_hit_ = k;
+            return pool_ + size_t(records_[k].offset) * kAlign;
         }
-        // Unsigned distance from the clock survives wrap-around.
-        if (clock_ - slots_[k].last_use > clock_ - slots_[victim].last_use) victim = k;
+    // A miss: the next units of the ring (from the start if they would run
+    // past its end), evicting every entry they overlap.
+    const size_t units = round_up(size_t(fw) * size_t(fh)) / kAlign;
+    if (head_ + units > pool_units_) head_ = 0;
+    for (uint32_t k = 0; k < count_; ++k) {
+        CacheRecord &r = records_[k];
+        if (r.fw == 0) continue;
+        const size_t start = r.offset, end = start + round_up(size_t(r.fw) * size_t(r.fh)) / kAlign;
+        if (start < head_ + units && head_ < end) r = CacheRecord{0, 0, 0, 0};
     }
-    uint8_t *dst = pixels_ + victim * slot_bytes_;
+    const uint32_t k = next_record_;
+    next_record_ = (next_record_ + 1) % count_;
+    records_[k] = CacheRecord{fw, fh, tmpl_id, static_cast<uint32_t>(head_)};
+    uint8_t *dst = pool_ + head_ * kAlign;
+    head_ += units;
     resample(tmpl, dst, fw, fh, static_cast<size_t>(fw));
-    slots_[victim] = CacheSlot{fw, fh, clock_, tmpl_id};
+    last_hit_ = k;
     return dst;
 }
 

@@ -1,10 +1,15 @@
-// Resampled templates, one per template and footprint size, kept in
-// workspace slots.
+// Resampled templates, one per template and footprint size, kept in a pool
+// carved from the workspace.
 //
 // The resampled template depends on the footprint size (fw, fh) alone, so
-// every evaluation with a size already in a slot costs only the SSD pass.
-// A miss resamples into the least recently used slot (ties: lowest index),
-// which keeps the cache deterministic.
+// every evaluation with a size already in the pool costs only the SSD pass.
+// The pool holds cache_slots * round16(fw_max * fh_max) bytes, and entries
+// take round16(fw * fh) each, so it keeps many small footprints or a few
+// large ones: a search that walks the sizes around a candidate finds them
+// still there. Entries are placed first-in first-out, in a ring over the
+// pool (a new entry evicts those it overlaps) and a ring of
+// kRecordsPerSlot * cache_slots records: deterministic, and no entry is
+// ever split.
 #ifndef EVOREG_FOOTPRINT_CACHE_H
 #define EVOREG_FOOTPRINT_CACHE_H
 
@@ -16,10 +21,13 @@
 
 namespace evoreg {
 
-struct CacheSlot {  // 16 bytes, as EVOREG_CACHE_BYTES() counts them
+// Records per slot of pool: EVOREG_CACHE_BYTES() counts them.
+constexpr uint32_t kRecordsPerSlot = 8;
+
+struct CacheRecord {  // 16 bytes, as EVOREG_CACHE_BYTES() counts them
     int32_t fw, fh;    // 0 x 0 while empty
-    uint32_t last_use;
-    uint32_t tmpl_id;  // which template: the full one or the coarse one
+    uint32_t tmpl_id;  // which template: the full one, a coarse one
+    uint32_t offset;   // in 16-byte units into the pool
 };
 
 class FootprintCache {
@@ -28,19 +36,22 @@ public:
     // (SIZE_MAX on overflow).
     static size_t bytes(uint32_t slots, size_t max_area);
 
-    // Takes the slots from the arena; false if it has too little room.
+    // Takes the records and the pool from the arena; false if it has too
+    // little room.
     bool carve(Arena &arena, uint32_t slots, size_t max_area);
 
     // Template tmpl (known by tmpl_id) resampled to fw x fh (rows fw apart);
-    // fw * fh <= max_area.
+    // fw * fh <= max_area. Valid until the next call.
     const uint8_t *get(const ImageView &tmpl, uint32_t tmpl_id, int32_t fw, int32_t fh);
 
 private:
-    CacheSlot *slots_ = nullptr;
-    uint8_t *pixels_ = nullptr;
-    size_t slot_bytes_ = 0;
-    uint32_t count_ = 0;
-    uint32_t clock_ = 0;
+    CacheRecord *records_ = nullptr;
+    uint8_t *pool_ = nullptr;
+    size_t pool_units_ = 0;   // pool size in 16-byte units
+    uint32_t count_ = 0;      // records
+    uint32_t next_record_ = 0;
+    size_t head_ = 0;         // next free unit of the pool
+    uint32_t last_hit_ = 0;
 };
 
 }  // namespace evoreg

@@ -3,7 +3,6 @@
 #include "box_filter.h"
 #include "footprint_sizes.h"
 #include "objective.h"
-#include "resample.h"
 #include "ssd.h"
 
 namespace evoreg {
@@ -16,12 +15,20 @@ int32_t abs32(int32_t a) { return a < 0 ? -a : a; }
 
 // A candidate carried down a level is re-searched over this many coarse
 // sizes either side and this many pixels either side of its centre.
+// Cache keys of the template levels (0 is the caller's template, 1 the
+// simplex grid's coarse one).
+constexpr uint32_t kCoarseTemplateId = 16;
+
+// Levels at and below kThinLevel carry at most kThinCount candidates a band.
+constexpr int kThinLevel = 0;
+constexpr uint32_t kThinCount = 2;
+
 constexpr int32_t kShift = 2;
 constexpr int kDescendRuns = 2;
 // At full resolution, where footprints are largest, +-1 of each: the
 // polish that follows walks on from there.
 constexpr int32_t kShiftFull = 1;
-constexpr int kDescendRunsFull = 1;
+constexpr int kDescendRunsFull = 0;
 // A level's scan visits sizes whose scales are this ratio apart (three an
 // octave); the local search then tries those in between.
 constexpr real kScanRatio = real(1.26);
@@ -69,7 +76,7 @@ PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w
                                 int32_t tmpl_h, real s_min, real s_max,
                                 const evoreg_pyramid_config &cfg) {
     const uint32_t min_side = cfg.min_side;
-    PyramidPlan p = {0, 0, 0, cfg.candidates};
+    PyramidPlan p = {0, 0, cfg.candidates};
     FootprintSizes sizes(tmpl_w, tmpl_h, s_min, s_max);
     Footprint f, largest = {1, 1};
     real s;
@@ -78,9 +85,6 @@ PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w
         largest = f;
     }
     p.levels = level_count(scene_w, scene_h, largest, min_side);
-    // Level 1 holds the largest coarse footprints.
-    if (p.levels > 0)
-        p.buffer_bytes = round_up(size_t(at_level(largest.w, 1)) * size_t(at_level(largest.h, 1)));
     return p;
 }
 
@@ -90,13 +94,14 @@ size_t PyramidSearch::bytes(const PyramidPlan &p, int32_t scene_w, int32_t scene
            level_bytes(scene_w, scene_h, p.levels) +
            level_bytes(tmpl_w, tmpl_h, template_levels(tmpl_w, tmpl_h)) +
            round_up(size_t(p.sizes) * sizeof(Footprint)) + round_up(size_t(p.sizes) * sizeof(real)) +
-           p.buffer_bytes + round_up(size_t(scene_w) * sizeof(uint32_t));
+           round_up(size_t(scene_w) * sizeof(uint32_t));
 }
 
-bool PyramidSearch::carve(Arena &arena, const ImageProblem &images,
+bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCache &cache,
                           const evoreg_pyramid_config &cfg, real s_min, real s_max,
                           int32_t x_min, int32_t x_max, int32_t y_min, int32_t y_max) {
     images_ = &images;
+    cache_ = &cache;
     min_side_ = cfg.min_side;
     capacity_ = cfg.candidates;
     x_min_ = x_min, x_max_ = x_max, y_min_ = y_min, y_max_ = y_max;
@@ -128,10 +133,8 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images,
     final_ = CandidateList{final_items_, 0, capacity_};
     sizes_ = arena.take_array<Footprint>(plan_.sizes);
     scales_ = arena.take_array<real>(plan_.sizes);
-    buffer_ = plan_.buffer_bytes == 0 ? nullptr : arena.take_array<uint8_t>(plan_.buffer_bytes);
     sums_ = arena.take_array<uint32_t>(size_t(images.scene.width));
-    if (sizes_ == nullptr || scales_ == nullptr || sums_ == nullptr ||
-        (plan_.buffer_bytes != 0 && buffer_ == nullptr))
+    if (sizes_ == nullptr || scales_ == nullptr || sums_ == nullptr)
         return false;
     FootprintSizes sizes(images.tmpl.width, images.tmpl.height, s_min, s_max);
     for (uint32_t i = 0; i < plan_.sizes; ++i) sizes.next(&sizes_[i], &scales_[i]);
@@ -158,8 +161,7 @@ const uint8_t *PyramidSearch::level_template(int level, Footprint f) {
     // skipping pixels.
     int t = 0;
     while (t < tmpl_levels_ && tmpl_[t + 1].width >= f.w && tmpl_[t + 1].height >= f.h) ++t;
-    resample(tmpl_[t], buffer_, f.w, f.h, size_t(f.w));
-    return buffer_;
+    return cache_->get(tmpl_[t], kCoarseTemplateId + uint32_t(t), f.w, f.h);
 }
 
 value PyramidSearch::level_error(int level, const uint8_t *t, Footprint f, int32_t x,
@@ -336,7 +338,9 @@ bool PyramidSearch::search(Run &run) {
         // The bands found above: each candidate re-searched here.
         for (int b = level + 1; b <= plan_.levels; ++b) {
             CandidateList &l = bands_[b];
-            const uint32_t n = l.count;
+            // Near full resolution, where footprints are largest, a band
+            // carries only its best few.
+            const uint32_t n = level <= kThinLevel && l.count > kThinCount ? kThinCount : l.count;
             for (uint32_t i = 0; i < n; ++i) {
                 moved[i] = l.items[i];
                 if (!descend(run, level, moved[i])) return false;

@@ -18,8 +18,9 @@
 // positions.
 //
 // Workspace (carve() takes it from the arena, bytes() sizes it): the scene
-// and template levels 1..L, the table of footprint sizes, one buffer for a
-// coarse resampled template, the bands' candidates and a row of sums.
+// and template levels 1..L, the table of footprint sizes, the bands'
+// candidates and a row of sums. Coarse resampled templates share the
+// registration's footprint cache.
 #ifndef EVOREG_PYRAMID_SEARCH_H
 #define EVOREG_PYRAMID_SEARCH_H
 
@@ -27,6 +28,7 @@
 #include <stdint.h>
 
 #include "../include/evoreg.h"
+#include "footprint_cache.h"
 #include "image_view.h"
 #include "numeric.h"
 #include "optimiser.h"
@@ -46,7 +48,6 @@ struct Candidate {
 struct PyramidPlan {
     int32_t levels;       // pyramid levels above 0 that hold images
     uint32_t sizes;       // distinct full-resolution footprints
-    size_t buffer_bytes;  // the largest coarse resampled template
     uint32_t candidates;  // kept per band
 };
 
@@ -67,7 +68,8 @@ public:
 
     // Builds the pyramids and the size table in the arena; false if it is
     // too small.
-    bool carve(Arena &arena, const ImageProblem &images, const evoreg_pyramid_config &cfg,
+    bool carve(Arena &arena, const ImageProblem &images, FootprintCache &cache,
+               const evoreg_pyramid_config &cfg,
                real s_min, real s_max, int32_t x_min, int32_t x_max, int32_t y_min,
                int32_t y_max);
 
@@ -99,14 +101,14 @@ private:
     int32_t run_middle(int32_t size, int level, int runs) const;
     void offer(CandidateList &l, const Candidate &c, int level) const;
 
-    PyramidPlan plan_ = {0, 0, 0, 0};
+    PyramidPlan plan_ = {0, 0, 0};
     const ImageProblem *images_ = nullptr;
     ImageView scene_[kMaxLevels + 1] = {};
     ImageView tmpl_[kMaxLevels + 1] = {};
     int32_t tmpl_levels_ = 0;
     Footprint *sizes_ = nullptr;
     real *scales_ = nullptr;
-    uint8_t *buffer_ = nullptr;
+    FootprintCache *cache_ = nullptr;
     uint32_t *sums_ = nullptr;  // a row of swept SSDs, one per scene column
     uint32_t min_side_ = 8;
     uint32_t capacity_ = 8;

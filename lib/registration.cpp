@@ -72,7 +72,7 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
         return EVOREG_ERR_WORKSPACE;
     if (!for_run) return EVOREG_OK;
     if (uses_pyramid(cfg_)) {
-        if (!pyramid_.carve(arena_, images_, cfg_.pyramid, real_from_api(cfg_.s_min),
+        if (!pyramid_.carve(arena_, images_, cache_, cfg_.pyramid, real_from_api(cfg_.s_min),
                             real_from_api(cfg_.s_max), cfg_.x_min, cfg_.x_max, cfg_.y_min,
                             cfg_.y_max))
             return EVOREG_ERR_WORKSPACE;
