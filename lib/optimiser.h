@@ -171,7 +171,14 @@ void simplex(Run &run, const MethodSettings &settings, Arena &scratch);
 void annealing(Run &run, const MethodSettings &settings, Arena &scratch);
 void genetic(Run &run, const MethodSettings &settings, Arena &scratch);
 void swarm(Run &run, const MethodSettings &settings, Arena &scratch);
-void auto_polish(Run &run, const MethodSettings &settings, Arena &scratch);
+// The auto method: the pyramid search and the polish are all its work.
+void automatic(Run &run, const MethodSettings &settings, Arena &scratch);
+
+// Polishes the first few of `count` starts (already evaluated, values[i]
+// their errors, best first) into local minima over positions and footprint
+// sizes, in place, and sorts them best first again; needs problem().images
+// with its scales (else it does nothing). False if the run stopped.
+bool polish_starts(Run &run, real *starts, value *values, uint32_t count);
 
 // The optimiser of a method, or NULL if the method is unknown.
 Optimiser optimiser_for(evoreg_method method);

@@ -208,12 +208,11 @@ void Registration::preprocess(Run &run) {
         x[0] = real_from_int(c.x);
         x[1] = real_from_int(c.y);
         x[2] = pyramid_.scale_of(c.size);
-        value fx;
-        if (!run.evaluate(x, &fx)) break;
+        if (!run.evaluate(x, &start_values_[start_count_])) break;
         ++start_count_;
     }
+    if (start_count_ == 0 || !polish_starts(run, starts_, start_values_, start_count_)) return;
     run.set_starts(starts_, start_count_);
-    if (start_count_ == 0) return;
     // The stochastic methods search a region around the best candidate:
     // +-max(3, short side / 8) px and scales within 8%.
     if (cfg_.method == EVOREG_METHOD_ANNEALING || cfg_.method == EVOREG_METHOD_GENETIC ||

@@ -61,6 +61,7 @@ private:
     PyramidSearch pyramid_;
     bool use_pyramid_ = false;
     real starts_[EVOREG_MAX_CANDIDATES * kMaxDim] = {};
+    value start_values_[EVOREG_MAX_CANDIDATES] = {};
     uint32_t start_count_ = 0;
     // The best candidate well separated from the result (verdict): its
     // pose, valid if has_rival_.

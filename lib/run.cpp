@@ -129,7 +129,7 @@ Optimiser optimiser_for(evoreg_method method) {
     case EVOREG_METHOD_ANNEALING: return annealing;
     case EVOREG_METHOD_GENETIC: return genetic;
     case EVOREG_METHOD_SWARM: return swarm;
-    case EVOREG_METHOD_AUTO: return auto_polish;
+    case EVOREG_METHOD_AUTO: return automatic;
     default: return nullptr;
     }
 }

@@ -2,7 +2,6 @@
 LIB_SOURCES := \
 	lib/annealing.cpp \
 	lib/api.cpp \
-	lib/auto_polish.cpp \
 	lib/block_bound.cpp \
 	lib/box_filter.cpp \
 	lib/exhaustive.cpp \
@@ -12,6 +11,7 @@ LIB_SOURCES := \
 	lib/grid.cpp \
 	lib/nelder_mead.cpp \
 	lib/objective.cpp \
+	lib/polish.cpp \
 	lib/pyramid_search.cpp \
 	lib/registration.cpp \
 	lib/resample.cpp \

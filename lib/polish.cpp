@@ -1,6 +1,7 @@
-// The auto method's last stage: the pyramid search (pyramid_search.h) has
-// evaluated its candidates at full resolution; each of the best few is
-// polished by a discrete descent over its neighbours (the next six
+// The pre-processing's last stage: the pyramid search (pyramid_search.h)
+// has evaluated its candidates at full resolution, each within a pixel or
+// two and a few footprint sizes of a minimum; the best few are polished by a
+// discrete descent over its neighbours (the next six
 // footprint sizes either way, each at the corner that keeps the footprint's
 // centre, and for the nearest sizes every corner +-1 px from it) until none
 // is better: a local minimum of
@@ -33,22 +34,18 @@ uint32_t size_index(const ImageProblem &im, real s) {
 
 }  // namespace
 
-void auto_polish(Run &run, const MethodSettings &, Arena &) {
+bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) {
     const Problem &p = run.problem();
-    if (p.images == nullptr || p.images->scales == nullptr || p.images->scale_count == 0) {
-        run.stop = EVOREG_STOP_COMPLETE;
-        return;
-    }
+    if (p.images == nullptr || p.images->scales == nullptr || p.images->scale_count == 0)
+        return true;
     const ImageProblem &im = *p.images;
     const int32_t count = int32_t(im.scale_count);
-    const uint32_t n = p.start_count < kPolished ? p.start_count : kPolished;
+    const uint32_t n = start_count < kPolished ? start_count : kPolished;
     for (uint32_t k = 0; k < n; ++k) {
-        const real *start = p.starts + k * kMaxDim;
+        real *start = starts + k * kMaxDim;
         int32_t x = real_round(start[0]), y = real_round(start[1]);
         int32_t i = int32_t(size_index(im, start[2]));
-        value fx = value_worst();
-        const real here[kMaxDim] = {real_from_int(x), real_from_int(y), im.scales[i]};
-        if (!run.evaluate(here, &fx)) return;
+        value fx = values[k];
         for (bool moved = true; moved;) {
             moved = false;
             int32_t bx = x, by = y, bi = i;
@@ -67,13 +64,35 @@ void auto_polish(Run &run, const MethodSettings &, Arena &) {
                             continue;
                         const real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), im.scales[j]};
                         value fq;
-                        if (!run.evaluate(q, &fq)) return;
+                        if (!run.evaluate(q, &fq)) return false;
                         if (fq < fx) fx = fq, bx = qx, by = qy, bi = j, moved = true;
                     }
             }
             x = bx, y = by, i = bi;
         }
+        start[0] = real_from_int(x);
+        start[1] = real_from_int(y);
+        start[2] = im.scales[i];
+        values[k] = fx;
     }
+    // Best first again: a polished start may have overtaken another.
+    for (uint32_t k = 1; k < n; ++k)
+        for (uint32_t j = k; j > 0 && values[j] < values[j - 1]; --j) {
+            for (int d = 0; d < kMaxDim; ++d) {
+                const real t = starts[j * kMaxDim + d];
+                starts[j * kMaxDim + d] = starts[(j - 1) * kMaxDim + d];
+                starts[(j - 1) * kMaxDim + d] = t;
+            }
+            const value t = values[j];
+            values[j] = values[j - 1];
+            values[j - 1] = t;
+        }
+    return true;
+}
+
+void automatic(Run &run, const MethodSettings &, Arena &) {
+    // The pre-processing has found and polished the candidates: what is
+    // left of the budget is not needed.
     run.stop = EVOREG_STOP_CONVERGED;
 }
 
