@@ -215,7 +215,8 @@ EVOREG_API const char *evoreg_method_name(evoreg_method method);
     X(EVOREG_STOP_BUDGET, 0, "evaluation budget used up")             \
     X(EVOREG_STOP_COMPLETE, 1, "the method finished its search")      \
     X(EVOREG_STOP_CONVERGED, 2, "the method met its tolerance")      \
-    X(EVOREG_STOP_CALLBACK, 3, "the progress callback asked to stop")
+    X(EVOREG_STOP_CALLBACK, 3, "the progress callback asked to stop") \
+    X(EVOREG_STOP_PIXEL_BUDGET, 4, "pixel budget used up")
 
 typedef enum evoreg_stop {
 #define EVOREG_STOP_ENUM_(name, number, text) name = number,
@@ -237,24 +238,31 @@ typedef struct evoreg_progress {
     evoreg_pose best_pose;   /* where it was found */
 } evoreg_progress;
 
-/* Called after every budgeted evaluation; a nonzero return stops the run
- * (stop = EVOREG_STOP_CALLBACK) with the best result so far. */
+/* Called after every budgeted evaluation, and during coarse work (the
+ * pyramid's levels, the simplex's grid, the exhaustive's bounds) at least
+ * every 65536 pixel comparisons (best_error is then the largest value
+ * until a pose has been evaluated); a nonzero return stops the run (stop =
+ * EVOREG_STOP_CALLBACK) with the best result so far. */
 typedef int (*evoreg_progress_fn)(void *user, const evoreg_progress *progress);
 
 /* Most starting points the simplex method refines. */
 #define EVOREG_MAX_STARTS 8
 
 /* Simplex (Nelder-Mead: reflection 1, expansion 2, contraction 0.5,
- * shrink 0.5). Its starts come from a pre-processing stage: the objective
+ * shrink 0.5). Its starts come from the pre-processing (evoreg_config's
+ * preprocess). With the pyramid (the default), its polished candidates,
+ * each refined from a simplex of 2 px and 2% of the scale. With the grid
+ * (the paper's; the fields below): the objective
  * on scene and template box-filtered by preprocess_factor, over a coarse grid
  * (every preprocess_factor px in x and y, preprocess_scales scales evenly
  * spaced over [s_min, s_max]); the best `starts` grid minima that are more
  * than 2 grid steps apart on some axis are each refined in turn, best first,
  * within the shared budget; a refinement has converged when its vertices
  * span less than 1 px in x and y and tolerance_s in s, or when their values
- * agree to 1e-5. Coarse evaluations are not budgeted: the result reports
- * them and their pixel comparisons, and a config whose coarse grid would
- * exceed 2^22 points is refused (EVOREG_ERR_CONFIG: raise the factor). */
+ * agree to 1e-5. Coarse evaluations are not budgeted evaluations but count
+ * against pixel_budget: the result reports them and their pixel
+ * comparisons, and a config whose coarse grid would exceed 2^22 points is
+ * refused (EVOREG_ERR_CONFIG: raise the factor). */
 typedef struct evoreg_simplex_config {
     /* 1..16, at most the template's and the scene's short side; default:
      * template short side / 16, in [1, 4]. */
@@ -383,12 +391,12 @@ typedef enum evoreg_preprocess {
  * preprocess_* fields and against pixel_budget; its full-resolution
  * evaluations are budgeted evaluations like the method's own. */
 typedef struct evoreg_pyramid_config {
-    uint32_t min_side;    /* 4..64; default 8 */
-    uint32_t candidates;  /* 1..EVOREG_MAX_CANDIDATES; default 8 */
+    uint32_t min_side;    /* 4..64; default 6 */
+    uint32_t candidates;  /* per band, 1..EVOREG_MAX_CANDIDATES; default 4 */
 } evoreg_pyramid_config;
 
 typedef struct evoreg_config {
-    /* The optimiser. Default EVOREG_METHOD_SIMPLEX. */
+    /* The optimiser. Default EVOREG_METHOD_AUTO. */
     evoreg_method method;
 
     /* Inclusive range of the footprint's top-left corner, in scene pixels,
@@ -448,8 +456,9 @@ typedef struct evoreg_config {
     /* Most pixel comparisons (the sum of fw * fh over every evaluation at
      * every level and stage) a registration may use; 0: no limit. It bounds
      * all the work, pre-processing included: a run stops (stop =
-     * EVOREG_STOP_BUDGET) before an evaluation that would pass it. Default:
-     * 1024 per scene pixel, which the auto search stays well inside. */
+     * EVOREG_STOP_PIXEL_BUDGET) before an evaluation that would pass it.
+     * Default: 4096 per scene pixel; auto on a user's case uses about 150
+     * (README), the simplex's grid on the paper's box about 1100. */
     uint64_t pixel_budget;
 } evoreg_config;
 
@@ -468,11 +477,15 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
  *                         scratch)
  *
  * where fw_max x fh_max is the footprint at s_max (evoreg_footprint()) and
- * scratch is what the method needs besides the footprint cache:
- *   exhaustive, annealing: 0
- *   simplex: EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h,
- *            preprocess_factor)   (the box-filtered images)
- *   genetic: EVOREG_POPULATION_BYTES(P)   swarm: EVOREG_POPULATION_BYTES(size)
+ * scratch is what the method needs besides the footprint cache: its
+ * pre-processing's bytes plus its own,
+ *   pre-processing PYRAMID (and auto): EVOREG_PYRAMID_BYTES(scene_w, scene_h,
+ *            tmpl_w, tmpl_h, fw_max, fh_max, pyramid.candidates)
+ *   pre-processing GRID (simplex): EVOREG_PREPROCESS_BYTES(scene_w, scene_h,
+ *            tmpl_w, tmpl_h, preprocess_factor)   (the box-filtered images)
+ *   pre-processing NONE: 0
+ *   own: genetic: EVOREG_POPULATION_BYTES(P)   swarm: EVOREG_POPULATION_BYTES(size)
+ *        exhaustive: EVOREG_EXHAUSTIVE_BYTES(...)   others: 0
  * evoreg_workspace_size() reports the same sum for the same values. */
 #define EVOREG_WORKSPACE_ALIGN 16
 #define EVOREG_ROUND_UP_(n) (((size_t)(n) + 15u) & ~(size_t)15u)
@@ -482,6 +495,15 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
 #define EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, factor)                 \
     (EVOREG_ROUND_UP_((size_t)((scene_w) / (factor)) * (size_t)((scene_h) / (factor))) + \
      EVOREG_ROUND_UP_((size_t)((tmpl_w) / (factor)) * (size_t)((tmpl_h) / (factor))))
+/* The pyramid search (an upper bound that evoreg_workspace_size() reports
+ * as it is): both images' levels, the footprint-size table, the bands'
+ * candidates and a row of sums. */
+#define EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates) \
+    ((size_t)(scene_w) * (size_t)(scene_h) / 3u + (size_t)(tmpl_w) * (size_t)(tmpl_h) / 3u +   \
+     320u + 11u * EVOREG_ROUND_UP_((size_t)(candidates) * 16u) +                                \
+     EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 8u) +                             \
+     EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 4u) +                             \
+     EVOREG_ROUND_UP_((size_t)(scene_w) * 4u))
 #ifdef EVOREG_FIXED_POINT
 #define EVOREG_AGENT_BYTES_ 64u  /* Q16.16 genes and a 64-bit error */
 #else
@@ -523,11 +545,18 @@ typedef struct evoreg_result {
     evoreg_error error;           /* its error */
     int32_t fw, fh;               /* its footprint; effective scales are
                                      fw / W and fh / H */
-    uint32_t evaluations;         /* budgeted evaluations, <= cfg->budget */
-    uint64_t pixel_comparisons;   /* sum of fw * fh over every evaluation,
-                                     pre-processing included */
-    uint64_t preprocess_evaluations;       /* simplex: coarse-grid evaluations */
-    uint64_t preprocess_pixel_comparisons; /* ... and their pixel comparisons */
+    /* Budgeted (full-resolution) evaluations, <= cfg->budget. 0 if the
+     * pixel budget or the callback stopped the run before the first: then
+     * no pose was evaluated, pose is (x_min, y_min, s_min), error is the
+     * largest value of evoreg_error and reliable is 0. */
+    uint32_t evaluations;
+    uint64_t pixel_comparisons;   /* sum of fw * fh over every evaluation at
+                                     every level, <= cfg->pixel_budget */
+    /* Work outside the budgeted evaluations: the pyramid's coarse levels,
+     * the simplex grid's coarse evaluations, the exact exhaustive's bounds;
+     * their count and their pixel comparisons (part of pixel_comparisons). */
+    uint64_t preprocess_evaluations;
+    uint64_t preprocess_pixel_comparisons;
     uint32_t restarts;            /* simplex: starts refined after the first;
                                      annealing: restarts */
     evoreg_stop stop;             /* why the method stopped */

@@ -158,7 +158,7 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     c.preprocess = EVOREG_PREPROCESS_PYRAMID;
     c.pyramid.min_side = 6;
     c.pyramid.candidates = 4;
-    c.pixel_budget = uint64_t(1024) * uint64_t(scene_w) * uint64_t(scene_h);
+    c.pixel_budget = uint64_t(4096) * uint64_t(scene_w) * uint64_t(scene_h);
     *cfg = c;
     return EVOREG_OK;
 }

@@ -13,6 +13,10 @@ int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
 int32_t abs32(int32_t a) { return a < 0 ? -a : a; }
 
+static_assert(sizeof(Candidate) == 16, "EVOREG_PYRAMID_BYTES counts 16 bytes a candidate");
+static_assert(sizeof(Footprint) + sizeof(real) <= 12, "EVOREG_PYRAMID_BYTES counts 12 bytes a size");
+static_assert(kMaxLevels == 10, "EVOREG_PYRAMID_BYTES counts 11 bands and 320 bytes of rounding");
+
 // A candidate carried down a level is re-searched over this many coarse
 // sizes either side and this many pixels either side of its centre.
 // Cache keys of the template levels (0 is the caller's template, 1 the
@@ -89,7 +93,14 @@ PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w
 }
 
 size_t PyramidSearch::bytes(const PyramidPlan &p, int32_t scene_w, int32_t scene_h,
-                            int32_t tmpl_w, int32_t tmpl_h) {
+                            int32_t tmpl_w, int32_t tmpl_h, int32_t fw_max, int32_t fh_max) {
+    // The header's bound, so that its macro and evoreg_workspace_size()
+    // agree; carve() takes at most this (see the header's terms).
+    return EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, p.candidates);
+}
+
+size_t PyramidSearch::carved_bytes(const PyramidPlan &p, int32_t scene_w, int32_t scene_h,
+                                   int32_t tmpl_w, int32_t tmpl_h) {
     return size_t(p.levels + 1) * round_up(size_t(p.candidates) * sizeof(Candidate)) +
            level_bytes(scene_w, scene_h, p.levels) +
            level_bytes(tmpl_w, tmpl_h, template_levels(tmpl_w, tmpl_h)) +

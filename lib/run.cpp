@@ -3,7 +3,10 @@
 namespace evoreg {
 
 Run::Run(const Problem &problem, uint32_t budget, uint64_t seed, uint64_t pixel_budget)
-    : problem_(problem), budget_(budget), pixel_budget_(pixel_budget), rng_(seed) {}
+    : problem_(problem), budget_(budget), pixel_budget_(pixel_budget), rng_(seed) {
+    // Before any evaluation the "best" point is the box's lower corner.
+    for (int d = 0; d < problem_.dim; ++d) best_x_[d] = problem_.lower[d];
+}
 
 void Run::clamp(real *x) const {
     for (int d = 0; d < problem_.dim; ++d) {
@@ -49,7 +52,11 @@ bool Run::refuse() {
         stop = EVOREG_STOP_CALLBACK;
         return true;
     }
-    if (used_ >= budget_ || pixels_spent_) {
+    if (pixels_spent_) {
+        stop = EVOREG_STOP_PIXEL_BUDGET;
+        return true;
+    }
+    if (used_ >= budget_) {
         stop = EVOREG_STOP_BUDGET;
         return true;
     }
@@ -61,7 +68,7 @@ bool Run::refuse() {
 bool Run::afford(uint64_t pixels) {
     if (pixel_budget_ != 0 && (pixels > pixel_budget_ || pixels_ > pixel_budget_ - pixels)) {
         pixels_spent_ = true;
-        stop = EVOREG_STOP_BUDGET;
+        stop = EVOREG_STOP_PIXEL_BUDGET;
         return false;
     }
     pixels_ += pixels;

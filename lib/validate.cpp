@@ -170,7 +170,8 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (uses_pyramid(*cfg)) {
         const PyramidPlan plan = PyramidSearch::plan(scene_w, scene_h, tmpl_w, tmpl_h, R(cfg->s_min),
                                                      R(cfg->s_max), cfg->pyramid);
-        out.preprocess_bytes = PyramidSearch::bytes(plan, scene_w, scene_h, tmpl_w, tmpl_h);
+        out.preprocess_bytes =
+            PyramidSearch::bytes(plan, scene_w, scene_h, tmpl_w, tmpl_h, out.fw_max, out.fh_max);
     }
     if (cfg->method == EVOREG_METHOD_GENETIC)
         out.optimiser_bytes = EVOREG_POPULATION_BYTES(genetic_population(*cfg));

@@ -90,7 +90,11 @@ static void config_defaults(void **state) {
     (void)state;
     evoreg_config c;
     assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
-    assert_int_equal(c.method, EVOREG_METHOD_SIMPLEX);
+    assert_int_equal(c.method, EVOREG_METHOD_AUTO);
+    assert_int_equal(c.preprocess, EVOREG_PREPROCESS_PYRAMID);
+    assert_int_equal(c.pyramid.min_side, 6);
+    assert_int_equal(c.pyramid.candidates, 4);
+    assert_int_equal(c.pixel_budget, 4096u * 256u * 256u);
     assert_int_equal(c.simplex.preprocess_factor, 4); /* 138 / 16, at most 4 */
     assert_int_equal(c.simplex.starts, 4);
     assert_int_equal(c.annealing.restart, EVOREG_RESTART_FRESH);
@@ -134,8 +138,8 @@ static void config_defaults(void **state) {
 }
 
 /* The macros are integer constant expressions, equal to the function. */
-static uint8_t static_workspace[EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(255, 207, 4),
-                                                      EVOREG_PREPROCESS_BYTES(256, 256, 170, 138, 4))];
+static uint8_t static_workspace[EVOREG_WORKSPACE_SIZE(
+    EVOREG_CACHE_BYTES(255, 207, 4), EVOREG_PYRAMID_BYTES(256, 256, 170, 138, 255, 207, 4))];
 
 static void workspace_macro_matches_function(void **state) {
     (void)state;
@@ -155,12 +159,18 @@ static void workspace_macro_matches_function(void **state) {
             c.swarm.size = 17;
             int32_t fw, fh;
             assert_ok(evoreg_footprint(tw, th, c.s_max, &fw, &fh));
+            /* Every method but exhaustive runs the pyramid by default; the
+             * simplex's grid is tried on every other case. */
             size_t scratch = 0;
             const uint32_t f = c.simplex.preprocess_factor;
-            if (c.method == EVOREG_METHOD_SIMPLEX) scratch = EVOREG_PREPROCESS_BYTES(sw, sh, tw, th, f);
+            if (c.method == EVOREG_METHOD_SIMPLEX && k % 2 == 1) c.preprocess = EVOREG_PREPROCESS_GRID;
+            if (c.method != EVOREG_METHOD_EXHAUSTIVE)
+                scratch = c.preprocess == EVOREG_PREPROCESS_GRID
+                              ? EVOREG_PREPROCESS_BYTES(sw, sh, tw, th, f)
+                              : EVOREG_PYRAMID_BYTES(sw, sh, tw, th, fw, fh, c.pyramid.candidates);
             if (c.method == EVOREG_METHOD_GENETIC)
-                scratch = EVOREG_POPULATION_BYTES(k == 2 ? 33 : 80); /* budget 1000 / 10, at most 80 */
-            if (c.method == EVOREG_METHOD_SWARM) scratch = EVOREG_POPULATION_BYTES(17);
+                scratch += EVOREG_POPULATION_BYTES(k == 2 ? 33 : 80); /* budget 1000 / 10, at most 80 */
+            if (c.method == EVOREG_METHOD_SWARM) scratch += EVOREG_POPULATION_BYTES(17);
             size_t n;
             assert_ok(evoreg_workspace_size(&c, sw, sh, tw, th, &n));
             assert_int_equal(n, EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw, fh, c.cache_slots), scratch));
@@ -269,15 +279,28 @@ static void bad_configs(void **state) {
     EXPECT(c.s_max = EVOREG_REAL(5000.0), EVOREG_ERR_TOO_LARGE);  /* footprint side > max */
     EXPECT(c.s_min = EVOREG_REAL(3.5); c.s_max = EVOREG_REAL(4.0), EVOREG_ERR_NO_FIT); /* 56 px > 48 */
     /* Each method's own parameters. */
-    EXPECT(c.simplex.preprocess_factor = 0, EVOREG_ERR_CONFIG);
-    EXPECT(c.simplex.preprocess_factor = 17, EVOREG_ERR_CONFIG);
-    EXPECT(c.simplex.preprocess_factor = 13, EVOREG_ERR_CONFIG); /* template 12 px high */
-    EXPECT(c.simplex.preprocess_scales = 0, EVOREG_ERR_CONFIG);
-    EXPECT(c.simplex.starts = 0, EVOREG_ERR_CONFIG);
-    EXPECT(c.simplex.starts = EVOREG_MAX_STARTS + 1, EVOREG_ERR_CONFIG);
+#define GRID_SIMPLEX c.method = EVOREG_METHOD_SIMPLEX; c.preprocess = EVOREG_PREPROCESS_GRID
+    EXPECT(GRID_SIMPLEX; c.simplex.preprocess_factor = 0, EVOREG_ERR_CONFIG);
+    EXPECT(GRID_SIMPLEX; c.simplex.preprocess_factor = 17, EVOREG_ERR_CONFIG);
+    EXPECT(GRID_SIMPLEX; c.simplex.preprocess_factor = 13, EVOREG_ERR_CONFIG); /* template 12 px high */
+    EXPECT(GRID_SIMPLEX; c.simplex.preprocess_scales = 0, EVOREG_ERR_CONFIG);
+    EXPECT(GRID_SIMPLEX; c.simplex.starts = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SIMPLEX; c.simplex.starts = 0, EVOREG_ERR_CONFIG);
+    EXPECT(GRID_SIMPLEX; c.simplex.starts = EVOREG_MAX_STARTS + 1, EVOREG_ERR_CONFIG);
 #ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
-    EXPECT(c.simplex.tolerance_s = NAN, EVOREG_ERR_CONFIG);
+    EXPECT(GRID_SIMPLEX; c.simplex.tolerance_s = NAN, EVOREG_ERR_CONFIG);
 #endif
+    /* The pre-processing: its enum read as an int, the grid for the
+     * simplex only, the pyramid's own limits. */
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.preprocess = (evoreg_preprocess)3, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.preprocess = (evoreg_preprocess)-1, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_SWARM; c.preprocess = EVOREG_PREPROCESS_GRID, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_GENETIC; c.preprocess = EVOREG_PREPROCESS_GRID, EVOREG_ERR_CONFIG);
+    EXPECT(c.pyramid.min_side = 3, EVOREG_ERR_CONFIG);
+    EXPECT(c.pyramid.min_side = 65, EVOREG_ERR_CONFIG);
+    EXPECT(c.pyramid.candidates = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.pyramid.candidates = EVOREG_MAX_CANDIDATES + 1, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.pyramid.candidates = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_start = EVOREG_REAL(-1.0), EVOREG_ERR_CONFIG);
 #ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.t_start = NAN, EVOREG_ERR_CONFIG);

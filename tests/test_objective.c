@@ -288,7 +288,9 @@ static void distance_on_centres(void **state) {
 }
 
 /* A template far along a long scene, where the fixed build's Q16.16 is near
- * its range: the simplex converges on it as anywhere else. */
+ * its range: the simplex converges on it as anywhere else. The scene is
+ * noise, which has no coarse structure for the pyramid to find, so the
+ * simplex starts from its grid. */
 static void registers_far_along_the_scene(void **state) {
     (void)state;
     test_image scene = image_random(12000, 40, 12000, 77);
@@ -298,6 +300,7 @@ static void registers_far_along_the_scene(void **state) {
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 12000, 40, 20, 20));
     cfg.method = EVOREG_METHOD_SIMPLEX;
+    cfg.preprocess = EVOREG_PREPROCESS_GRID;
     cfg.x_min = 9000, cfg.x_max = 11000, cfg.y_min = 0, cfg.y_max = 20;
     cfg.s_min = EVOREG_REAL(0.9), cfg.s_max = EVOREG_REAL(1.1);
     const evoreg_result r = register_ok(&scene.view, &tmpl, &cfg);

@@ -105,7 +105,7 @@ Outcome optimise(const Function &fn, const evoreg_config &settings, bool coarse 
     memset(&out, 0, sizeof out);
     Problem p, twin;
     Tally twin_tally;
-    memset(&p, 0, sizeof p);
+    p = Problem();
     memset(&twin_tally, 0, sizeof twin_tally);
     p.dim = 3;
     for (int d = 0; d < 3; ++d) {
@@ -257,7 +257,7 @@ void progress_can_stop(void **) {
     for (evoreg_method m : all_methods) {
         const evoreg_config s = settings_for(m, 1000);
         Problem p;
-        memset(&p, 0, sizeof p);
+        p = Problem();
         p.dim = 3;
         for (int d = 0; d < 3; ++d) {
             p.lower[d] = functions[0].lower[d];
