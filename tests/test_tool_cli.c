@@ -1,7 +1,10 @@
 /* The evoreg tool as a user meets it: the built binary run with arguments,
  * its exit status, stdout, stderr and files checked. Help agrees with the
- * manual and the README; every bad input is one line on stderr with status
- * 2 and leaves no file behind; synth then register finds the truth. */
+ * manual, the README and the library's defaults; every bad input is one
+ * line on stderr with status 2 and leaves no file behind; synth then
+ * register finds the truth; register's exit status follows the verdict and
+ * its output tells all the work; bench runs the paper's protocol and each
+ * configuration once. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <setjmp.h>
@@ -115,6 +118,29 @@ static void help_matches_manual_and_readme(void **state) {
     }
 }
 
+/* The pyramid defaults register's help states are evoreg_config_init's. */
+static void help_states_the_library_defaults(void **state) {
+    (void)state;
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
+    assert_int_equal(run("register --help"), 0);
+    char want[128];
+    snprintf(want, sizeof want, "coarse level, 4..64 (default %u)\n", (unsigned)c.pyramid.min_side);
+    if (strstr(out, want) == NULL) fail_msg("register --help lacks '%s'", want);
+    snprintf(want, sizeof want, "1..%d\n                         (default %u)\n",
+             EVOREG_MAX_CANDIDATES, (unsigned)c.pyramid.candidates);
+    if (strstr(out, want) == NULL) fail_msg("register --help lacks '%s'", want);
+    assert_int_equal(c.method, EVOREG_METHOD_AUTO);
+    assert_non_null(strstr(out, "--method NAME          auto (default)"));
+    assert_int_equal(c.preprocess, EVOREG_PREPROCESS_PYRAMID);
+    assert_non_null(strstr(out, "pyramid (default"));
+    assert_true(c.pixel_budget == 4096u * 256u * 256u);
+    assert_non_null(strstr(out, "(default 4096 per SCENE\n"));
+    snprintf(want, sizeof want, "at the match) >= %g and\nat least %g above the rival's",
+             EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_MARGIN);
+    if (strstr(out, want) == NULL) fail_msg("register --help lacks '%s'", want);
+}
+
 static void version_is_the_headers(void **state) {
     (void)state;
     assert_int_equal(run("--version"), 0);
@@ -157,6 +183,22 @@ static const bad_case bad_cases[] = {
     {"register data/camera.png data/coins.png --seed -1", "--seed: '-1' is not a whole number"},
     {"register data/camera.png data/coins.png --method newton", "unknown method 'newton'"},
     {"register data/camera.png data/coins.png --method swarm --preset fast", "unknown method 'swarm/fast'"},
+    {"register data/camera.png data/coins.png --penalty 40000", "--penalty: '40000' is not a number in [0, 30000]"},
+    {"register data/camera.png data/coins.png --pixel-budget -1", "--pixel-budget: '-1' is not a whole number in 0..2^64-1"},
+    {"register data/camera.png data/coins.png --pixel-budget 1e9", "--pixel-budget: '1e9' is not a whole number"},
+    {"register data/camera.png data/coins.png --min-side 3", "--min-side: '3' is not a whole number in 4..64"},
+    {"register data/camera.png data/coins.png --min-side 65", "--min-side: '65' is not a whole number in 4..64"},
+    {"register data/camera.png data/coins.png --candidates 0", "--candidates: '0' is not a whole number in 1..16"},
+    {"register data/camera.png data/coins.png --candidates 17", "--candidates: '17' is not a whole number in 1..16"},
+    {"register data/camera.png data/coins.png --population 1", "--population: '1' is not a whole number in 2..65535"},
+    {"register data/camera.png data/coins.png --preprocess fast", "--preprocess: 'fast' is not none, grid or pyramid"},
+    {"register data/camera.png data/coins.png --preprocess none,pyramid", "--preprocess: give one of none, grid, pyramid"},
+    {"register data/camera.png data/coins.png --method swarm --preprocess grid", "--preprocess grid: the library refuses it for swarm (the grid is the simplex's"},
+    {"register data/camera.png data/coins.png --method annealing --preset keep-best --preprocess grid", "refuses it for annealing/keep-best"},
+    {"register data/camera.png data/coins.png --method genetic --preprocess grid", "refuses it for genetic"},
+    {"register data/camera.png data/coins.png --preprocess grid", "--preprocess grid: auto always starts with the pyramid search"},
+    {"register data/camera.png data/coins.png --method exhaustive --preprocess pyramid", "exhaustive has no pre-processing"},
+    {"register data/camera.png data/coins.png --method auto --preset fast", "unknown method 'auto/fast'"},
     {"register data/camera.png data/coins.png --frobnicate", "--frobnicate: unknown option"},
     {"register data/camera.png data/coins.png --budget", "--budget: missing value"},
     {"register data/camera.png", "SCENE and TEMPLATE are required"},
@@ -173,6 +215,11 @@ static const bad_case bad_cases[] = {
     {"synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/nowhere/t.png", "nowhere/t.png: cannot create"},
     {"bench --paper-case data/camera.png --runs 0", "--runs: '0' is not a whole number"},
     {"bench --paper-case data/camera.png --methods simplex,newton", "--methods: unknown method 'newton'"},
+    {"bench --paper-case data/camera.png --methods swarm,genetic --preprocess grid", "--preprocess: no method of --methods takes it (grid is the simplex's"},
+    {"bench --paper-case data/camera.png --preprocess none,pyramid,none", "--preprocess: 'none,pyramid,none' names none twice"},
+    {"bench --paper-case data/camera.png --preprocess none,", "--preprocess: '' is not none, grid or pyramid"},
+    {"bench --paper-case data/camera.png --min-side 100", "--min-side: '100' is not a whole number in 4..64"},
+    {"bench --paper-case data/camera.png --pixel-budget x", "--pixel-budget: 'x' is not a whole number"},
     {"bench data/camera.png data/coins.png", "give SCENE TEMPLATE --truth X,Y,S or --paper-case SCENE"},
     {"bench data/camera.png data/coins.png --truth 1,2", "--truth: '1,2' is not 3"},
     {"bench data/camera.png data/coins.png --truth 1,2,0.5 --blur 1", "apply to --paper-case only"},
@@ -303,9 +350,108 @@ static void register_overlay_json_and_no_match(void **state) {
     assert_int_equal(run("register data/astronaut.png %s/paper.png --json --method genetic --seed 3", scratch), 0);
     assert_int_equal(out[0], '{');
     assert_near(json_number(out, "evaluations"), 1000, 1000);
-    assert_non_null(strstr(out, "\"method\": \"genetic\""));
+    assert_non_null(strstr(out, "\"method\": \"genetic\", \"preprocess\": \"pyramid\""));
+    assert_non_null(strstr(out, "\"reliable\": true"));
     assert_int_equal(run("register data/astronaut.png %s/paper.png --max-error 0", scratch), 1);
-    assert_non_null(strstr(err, "no match"));
+    assert_non_null(strstr(err, "no match: the best error"));
+    assert_non_null(strstr(out, "x=109 y=117"));  /* the result all the same */
+}
+
+/* One line on stderr, starting "evoreg register: " and holding part. */
+static void assert_one_line(const char *part) {
+    const char *nl = strchr(err, '\n');
+    if (strncmp(err, "evoreg register: ", 17) != 0 || nl == NULL || nl[1] != '\0' ||
+        strstr(err, part) == NULL)
+        fail_msg("stderr '%s': want one line with '%s'", err, part);
+}
+
+/* The verdict sets the exit status: a crop of the scene is a reliable
+ * match (0); random noise in a photograph is not (1, one line on stderr,
+ * the result still printed), unless --accept-unreliable. */
+static void register_exit_status_is_the_verdict(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/camera.png --crop 60,40,90,70 --upscale 1.6 -o %s/crop.png", scratch), 0);
+    assert_int_equal(run("register data/camera.png %s/crop.png", scratch), 0);
+    assert_string_equal(err, "");
+    assert_non_null(strstr(out, "x=60 y=40 "));
+    assert_non_null(strstr(out, "\nverdict: reliable, score "));
+    assert_non_null(strstr(out, "\nauto (pyramid): "));
+    assert_int_equal(run("register data/camera.png %s/crop.png --json", scratch), 0);
+    assert_true(json_number(out, "score") >= EVOREG_RELIABLE_SCORE);
+    assert_true(json_number(out, "score") - json_number(out, "rival_score") >= EVOREG_RELIABLE_MARGIN);
+
+    /* Noise: 64x64 uniform random gray levels, as a binary PGM. */
+    static unsigned char pgm[32 + 64 * 64];
+    const int head = snprintf((char *)pgm, 32, "P5\n64 64\n255\n");
+    uint64_t rng = 11;
+    for (int k = 0; k < 64 * 64; ++k) pgm[head + k] = (unsigned char)test_rand(&rng);
+    write_bytes("noise.pgm", pgm, (size_t)head + 64 * 64);
+    assert_int_equal(run("register data/astronaut.png %s/noise.pgm", scratch), 1);
+    assert_one_line("no reliable match (score ");
+    char want[96];
+    snprintf(want, sizeof want, "; thresholds score >= %g, margin >= %g)\n", EVOREG_RELIABLE_SCORE,
+             EVOREG_RELIABLE_MARGIN);
+    assert_non_null(strstr(err, want));
+    assert_true(strncmp(out, "x=", 2) == 0);
+    assert_non_null(strstr(out, "\nverdict: not reliable, score "));
+    assert_int_equal(run("register data/astronaut.png %s/noise.pgm --json", scratch), 1);
+    assert_non_null(strstr(out, "\"reliable\": false"));
+    assert_true(json_number(out, "score") < EVOREG_RELIABLE_SCORE ||
+                json_number(out, "score") - json_number(out, "rival_score") < EVOREG_RELIABLE_MARGIN);
+    assert_one_line("no reliable match");
+    assert_int_equal(run("register data/astronaut.png %s/noise.pgm --accept-unreliable", scratch), 0);
+    assert_string_equal(err, "");
+    assert_non_null(strstr(out, "verdict: not reliable"));
+    /* --max-error still fails a match that is accepted. */
+    assert_int_equal(run("register data/astronaut.png %s/noise.pgm --accept-unreliable --max-error 1", scratch), 1);
+    assert_one_line("no match: the best error");
+}
+
+/* The number after `key` in text, which must hold it. */
+static double number_after(const char *text, const char *key) {
+    const char *at = strstr(text, key);
+    if (at == NULL) fail_msg("no '%s' in '%s'", key, text);
+    return strtod(at + strlen(key), NULL);
+}
+
+/* --budget 10: the output tells all the work, the 10 budgeted evaluations
+ * and the pre-processing's coarse ones with their pixel comparisons; a pixel
+ * budget spent before any full-resolution evaluation leaves no pose. */
+static void register_output_tells_all_the_work(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --budget 10", scratch), 0);
+    assert_non_null(strstr(out, "auto (pyramid): 10 evaluations at full resolution (budget 10) and "));
+    assert_true(number_after(out, "(budget 10) and ") > 0);
+    const char *line = strstr(out, "\npixel comparisons: ");
+    assert_non_null(line);
+    const double pixels = number_after(line, "pixel comparisons: "), coarse = number_after(line, ", ");
+    assert_true(coarse > 0 && coarse < pixels);
+    assert_non_null(strstr(out, " of them coarse (budget 268435456)\n"));
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --budget 10 --json", scratch), 0);
+    assert_int_equal((int)json_number(out, "evaluations"), 10);
+    assert_int_equal((int)json_number(out, "budget"), 10);
+    assert_true(json_number(out, "preprocess_evaluations") > 0);
+    assert_true(json_number(out, "preprocess_pixel_comparisons") > 0);
+    assert_true(json_number(out, "pixel_comparisons") > json_number(out, "preprocess_pixel_comparisons"));
+    assert_near(json_number(out, "pixel_budget"), 4096.0 * 256 * 256, 0.5);
+    /* The paper's simplex: its coarse grid, no pixel budget. */
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --method simplex --preprocess grid "
+                         "--pixel-budget 0 --json", scratch), 0);
+    assert_non_null(strstr(out, "\"preprocess\": \"grid\""));
+    assert_true(json_number(out, "preprocess_evaluations") > 0);
+    assert_int_equal((int)json_number(out, "pixel_budget"), 0);
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --method swarm --preprocess none "
+                         "--accept-unreliable", scratch), 0);
+    assert_non_null(strstr(out, "swarm (none): "));
+    assert_non_null(strstr(out, " and 0 coarse; "));
+    /* Nothing affordable at full resolution. */
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --pixel-budget 1000 --accept-unreliable", scratch), 1);
+    assert_one_line("no match: the pixel budget ran out before any evaluation at full resolution");
+    assert_true(strncmp(out, "no pose: ", 9) == 0);
+    assert_non_null(strstr(out, "0 evaluations at full resolution"));
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --pixel-budget 1000 --json", scratch), 1);
+    assert_non_null(strstr(out, "\"pose\": null"));
 }
 
 /* ---- synth ---------------------------------------------------------------- */
@@ -356,6 +502,115 @@ static void bench_writes_csv_svg_png(void **state) {
     assert_int_equal(h, 50 + 290);
     stbi_image_free(px);
     assert_no_file_like("b.csv.");
+}
+
+/* The CSV's lines as rows of fields, up to max_rows; the header is row 0. */
+enum { CSV_ROWS = 64, CSV_FIELDS = 24 };
+static char csv_text[1 << 16];
+static int read_csv(const char *name, char *rows[CSV_ROWS][CSV_FIELDS]) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s", scratch, name);
+    read_text(path, csv_text, sizeof csv_text);
+    int n = 0;
+    for (char *line = csv_text; *line && n < CSV_ROWS; ++n) {
+        char *end = strchr(line, '\n');
+        assert_non_null(end);
+        *end = '\0';
+        int f = 0;
+        for (char *p = line; f < CSV_FIELDS; ++f) {
+            rows[n][f] = p;
+            char *comma = strchr(p, ',');
+            if (comma == NULL) break;
+            *comma = '\0';
+            p = comma + 1;
+        }
+        for (++f; f < CSV_FIELDS; ++f) rows[n][f] = NULL;
+        line = end + 1;
+    }
+    return n;
+}
+
+/* The column of the header row named name. */
+static int csv_column(char *rows[CSV_ROWS][CSV_FIELDS], const char *name) {
+    for (int f = 0; f < CSV_FIELDS && rows[0][f]; ++f)
+        if (strcmp(rows[0][f], name) == 0) return f;
+    fail_msg("no CSV column %s", name);
+    return -1;
+}
+
+/* `all` runs each distinct configuration once, auto first; other names of
+ * a variant and repeats run once; with --preprocess each method runs with
+ * each pre-processing it takes, labelled unless it is the paper's. */
+static void bench_runs_each_configuration_once(void **state) {
+    (void)state;
+    static char *rows[CSV_ROWS][CSV_FIELDS];
+    const char *expect_all[] = {"auto", "simplex", "annealing", "annealing/keep-best",
+                                "annealing/t0", "genetic", "swarm", "swarm/constriction"};
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 1 --methods all --csv %s/all.csv", scratch), 0);
+    int n = read_csv("all.csv", rows);
+    assert_int_equal(n, 1 + 8);
+    for (int k = 0; k < 8; ++k) assert_string_equal(rows[1 + k][0], expect_all[k]);
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 1 --methods swarm,swarm/paper,"
+                         "annealing/fresh,annealing,swarm --csv %s/same.csv", scratch), 0);
+    n = read_csv("same.csv", rows);
+    assert_int_equal(n, 1 + 2);
+    assert_string_equal(rows[1][0], "swarm");
+    assert_string_equal(rows[2][0], "annealing/fresh");
+    const char *expect_pre[] = {"auto", "simplex/none", "simplex", "simplex/pyramid",
+                                "annealing", "annealing/pyramid", "annealing/keep-best",
+                                "annealing/keep-best/pyramid", "annealing/t0", "annealing/t0/pyramid",
+                                "genetic", "genetic/pyramid", "swarm", "swarm/pyramid",
+                                "swarm/constriction", "swarm/constriction/pyramid"};
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 1 --methods all "
+                         "--preprocess none,grid,pyramid --csv %s/pre.csv", scratch), 0);
+    n = read_csv("pre.csv", rows);
+    assert_int_equal(n, 1 + 16);
+    for (int k = 0; k < 16; ++k) assert_string_equal(rows[1 + k][0], expect_pre[k]);
+    assert_non_null(strstr(out, "\nannealing/keep-best/pyramid "));
+    /* grid alone: only the simplex takes it; auto and exhaustive run once. */
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 1 --methods swarm,auto,simplex "
+                         "--preprocess grid --csv %s/grid.csv", scratch), 0);
+    n = read_csv("grid.csv", rows);
+    assert_int_equal(n, 1 + 2);
+    assert_string_equal(rows[1][0], "auto");
+    assert_string_equal(rows[2][0], "simplex");
+}
+
+/* --paper-case runs each method as the paper did: the simplex on its coarse
+ * grid with no pixel budget (the grid alone passes the library's default),
+ * the others without pre-processing, 1000 evaluations; --preprocess pyramid
+ * gives them the pyramid. */
+static void bench_paper_case_is_the_papers(void **state) {
+    (void)state;
+    static char *rows[CSV_ROWS][CSV_FIELDS];
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 1 --methods simplex,annealing,"
+                         "swarm --csv %s/paper.csv", scratch), 0);
+    int n = read_csv("paper.csv", rows);
+    assert_int_equal(n, 1 + 3);
+    const int evals = csv_column(rows, "evaluations"), coarse = csv_column(rows, "preprocess_evaluations");
+    const int success = csv_column(rows, "success"), stop = csv_column(rows, "stop");
+    const int pixels = csv_column(rows, "pixel_comparisons");
+    const int coarse_pixels = csv_column(rows, "preprocess_pixel_comparisons");
+    assert_null(rows[0][csv_column(rows, "seconds") + 1]);  /* the time last, as ever */
+    /* simplex: the grid's coarse evaluations, all of it, and the truth. */
+    assert_true(atof(rows[1][coarse]) > 0);
+    assert_true(atof(rows[1][coarse_pixels]) > 1024.0 * 256 * 256);
+    assert_true(atof(rows[1][pixels]) > atof(rows[1][coarse_pixels]));
+    assert_string_equal(rows[1][success], "1");
+    assert_string_equal(rows[1][stop], "the method met its tolerance");
+    for (int k = 2; k <= 3; ++k) {
+        assert_string_equal(rows[k][coarse], "0");
+        assert_string_equal(rows[k][evals], "1000");
+        assert_string_equal(rows[k][stop], "evaluation budget used up");
+    }
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 1 --methods annealing "
+                         "--preprocess pyramid --budget 300 --csv %s/pyr.csv", scratch), 0);
+    n = read_csv("pyr.csv", rows);
+    assert_int_equal(n, 1 + 1);
+    assert_string_equal(rows[1][0], "annealing/pyramid");
+    assert_true(atof(rows[1][coarse]) > 0);
+    assert_string_equal(rows[1][evals], "300");
+    assert_string_equal(rows[1][csv_column(rows, "reliable")], "1");
 }
 
 /* SCENE TEMPLATE --truth gives what --paper-case gives for the same case. */
@@ -411,13 +666,18 @@ int main(int argc, char **argv) {
     if (mkdtemp(scratch) == NULL) return perror("mkdtemp"), 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(help_matches_manual_and_readme),
+        cmocka_unit_test(help_states_the_library_defaults),
         cmocka_unit_test(version_is_the_headers),
         cmocka_unit_test(bad_input_is_one_line_and_status_2),
         cmocka_unit_test(failures_leave_no_files),
         cmocka_unit_test(synth_register_round_trip),
         cmocka_unit_test(register_overlay_json_and_no_match),
+        cmocka_unit_test(register_exit_status_is_the_verdict),
+        cmocka_unit_test(register_output_tells_all_the_work),
         cmocka_unit_test(synth_is_deterministic),
         cmocka_unit_test(bench_writes_csv_svg_png),
+        cmocka_unit_test(bench_runs_each_configuration_once),
+        cmocka_unit_test(bench_paper_case_is_the_papers),
         cmocka_unit_test(bench_on_files_matches_paper_case),
         cmocka_unit_test(bench_progress_bar_on_a_terminal),
     };

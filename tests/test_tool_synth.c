@@ -1,7 +1,9 @@
-/* The tool's synthesis, distortions and plots, in-process through the
- * tool's own modules (the headers in tools/): crops that follow the objective's rule,
- * each distortion deterministic and measurable, the paper case still found
- * under mild distortion, and plots that parse and decode. */
+/* The tool's synthesis, distortions, plots and method configs, in-process
+ * through the tool's own modules (the headers in tools/): crops that follow
+ * the objective's rule, each distortion deterministic and measurable, the
+ * paper case still found under mild distortion, plots that parse and
+ * decode, bench's configs the paper's protocol, and a variant's other name
+ * the same config. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <setjmp.h>
@@ -20,6 +22,7 @@
 #include "../tools/distort.h"
 #include "../tools/font.h"
 #include "../tools/image_io.h"
+#include "../tools/methods.h"
 #include "../tools/paper_case.h"
 #include "../tools/plot.h"
 #include "../tools/raster.h"
@@ -243,9 +246,25 @@ static void list_items_have_their_own_streams(void **state) {
     gray_image_free(&scene);
 }
 
+/* The objective at pose. */
+static float error_at(const evoreg_image *scene, const evoreg_image *tmpl, const evoreg_config *c,
+                      evoreg_pose pose) {
+    size_t n;
+    assert_ok(evoreg_workspace_size(c, scene->width, scene->height, tmpl->width, tmpl->height, &n));
+    void *ws = malloc(n);
+    assert_non_null(ws);
+    evoreg_evaluation e;
+    assert_ok(evoreg_evaluate(scene, tmpl, c, pose, ws, n, &e));
+    free(ws);
+    return e.error;
+}
+
 /* The issue's robustness check: at a mild strength of each distortion the
- * paper case is still found within distance 1 by the best method (simplex,
- * README "Measured"), on both images. */
+ * paper case is still found by the library's default method (auto), on
+ * both images: within distance 1 of the truth, except that a stretch's
+ * truth is a convention (synth), which the objective's own minimum may miss
+ * by a pixel (README, "Distorted templates": d = 1.00 for 1.05,0.95); there
+ * the result must fit at least as well as the truth, and lie within 2. */
 static void mild_distortions_still_register(void **state) {
     (void)state;
     const distortion mild[] = {{DISTORT_BLUR, 1.0, 0}, {DISTORT_NOISE, 10.0, 0},
@@ -270,7 +289,12 @@ static void mild_distortions_still_register(void **state) {
             char what[64];
             distortion_describe(&mild[k], what, sizeof what);
             print_message("%-10s %-14s d = %.3f\n", images[i], what, (double)d);
-            assert_true(d < 1.0f);
+            if (mild[k].kind != DISTORT_STRETCH) {
+                assert_true(d < 1.0f);
+            } else {
+                assert_true(d < 2.0f);
+                assert_true(r.error <= error_at(&sv, &tv, &c, truth));
+            }
             gray_image_free(&t);
         }
         gray_image_free(&scene);
@@ -362,6 +386,104 @@ static void plots_parse_and_decode(void **state) {
     }
 }
 
+static const variant *find(const char *label) {
+    const variant *v = variant_find(label, strlen(label));
+    if (v == NULL) fail_msg("no variant %s", label);
+    return v;
+}
+
+static evoreg_config make(const char *label, int preprocess, const config_options *o,
+                          config_defaults defaults, const evoreg_image *scene,
+                          const evoreg_image *tmpl) {
+    evoreg_config c;
+    size_t need;
+    assert_int_equal(config_make("test", find(label), preprocess, o, defaults, scene, tmpl,
+                                 "tmpl", &c, &need), 0);
+    return c;
+}
+
+/* bench runs the paper's protocol: its box, 1000 evaluations, no pixel
+ * budget, the simplex on its grid and the others without pre-processing;
+ * register the library's defaults, exhaustive unbounded unless told. */
+static void bench_configs_are_the_papers(void **state) {
+    (void)state;
+    gray_image scene = load("astronaut.png");
+    evoreg_pose truth;
+    gray_image t = paper_case(&scene, NULL, 1, &truth);
+    const evoreg_image sv = gray_image_view(&scene), tv = gray_image_view(&t);
+    config_options none;
+    memset(&none, 0, sizeof none);
+    const char *labels[] = {"simplex", "annealing", "genetic", "swarm", "auto"};
+    const evoreg_preprocess paper[] = {EVOREG_PREPROCESS_GRID, EVOREG_PREPROCESS_NONE,
+                                       EVOREG_PREPROCESS_NONE, EVOREG_PREPROCESS_NONE};
+    for (size_t k = 0; k < 5; ++k) {
+        const evoreg_config c = make(labels[k], PREPROCESS_DEFAULT, &none, DEFAULTS_BENCH, &sv, &tv);
+        assert_int_equal(c.budget, 1000);
+        assert_true(c.pixel_budget == 0);
+        assert_int_equal(c.x_min, 0);
+        assert_int_equal(c.x_max, 255);
+        assert_int_equal(c.y_max, 255);
+        assert_true(c.s_min == 0.2f && c.s_max == 1.5f);
+        if (k < 4) assert_int_equal(c.preprocess, paper[k]);
+        else assert_int_equal(c.method, EVOREG_METHOD_AUTO);
+    }
+    const evoreg_config p = make("swarm", EVOREG_PREPROCESS_PYRAMID, &none, DEFAULTS_BENCH, &sv, &tv);
+    assert_int_equal(p.preprocess, EVOREG_PREPROCESS_PYRAMID);
+    evoreg_config lib;
+    assert_ok(evoreg_config_init(&lib, sv.width, sv.height, tv.width, tv.height));
+    const evoreg_config r = make("simplex", PREPROCESS_DEFAULT, &none, DEFAULTS_LIBRARY, &sv, &tv);
+    assert_int_equal(r.preprocess, lib.preprocess);
+    assert_true(r.pixel_budget == lib.pixel_budget);
+    assert_int_equal(r.budget, lib.budget);
+    const evoreg_config e = make("exhaustive", PREPROCESS_DEFAULT, &none, DEFAULTS_LIBRARY, &sv, &tv);
+    assert_int_equal(e.budget, UINT32_MAX);
+    assert_true(e.pixel_budget == 0);
+    /* Options given win over every default. */
+    config_options o;
+    memset(&o, 0, sizeof o);
+    char a0[] = "--pixel-budget", a1[] = "5000", a2[] = "--min-side", a3[] = "12";
+    char *argv[] = {a0, a1, a2, a3};
+    for (int k = 0; k < 4; ++k) assert_int_equal(config_option("test", 4, argv, &k, &o), 1);
+    const evoreg_config g = make("exhaustive", PREPROCESS_DEFAULT, &o, DEFAULTS_BENCH, &sv, &tv);
+    assert_true(g.pixel_budget == 5000);
+    assert_int_equal(g.pyramid.min_side, 12);
+    gray_image_free(&t);
+    gray_image_free(&scene);
+}
+
+/* annealing/fresh and swarm/paper are the plain methods' configs; `all`
+ * holds neither, nor exhaustive, and starts with auto. */
+static void other_names_are_the_same_config(void **state) {
+    (void)state;
+    gray_image scene = load("camera.png");
+    evoreg_pose truth;
+    gray_image t = paper_case(&scene, NULL, 1, &truth);
+    const evoreg_image sv = gray_image_view(&scene), tv = gray_image_view(&t);
+    config_options none;
+    memset(&none, 0, sizeof none);
+    int others = 0;
+    for (size_t k = 0; k < variant_count; ++k) {
+        const variant *v = &variants[k];
+        if (v->same_as == NULL) continue;
+        ++others;
+        assert_false(variant_in_all(v));
+        assert_ptr_equal(variant_canonical(v), find(v->same_as));
+        const evoreg_config a = make(v->label, PREPROCESS_DEFAULT, &none, DEFAULTS_LIBRARY, &sv, &tv);
+        const evoreg_config b = make(v->same_as, PREPROCESS_DEFAULT, &none, DEFAULTS_LIBRARY, &sv, &tv);
+        assert_int_equal(a.method, b.method);
+        assert_memory_equal(&a.annealing, &b.annealing, sizeof a.annealing);
+        assert_memory_equal(&a.swarm, &b.swarm, sizeof a.swarm);
+        assert_memory_equal(&a.genetic, &b.genetic, sizeof a.genetic);
+        assert_memory_equal(&a.simplex, &b.simplex, sizeof a.simplex);
+    }
+    assert_int_equal(others, 2);
+    assert_string_equal(variants[0].label, "auto");
+    assert_int_equal(variants[variant_count - 1].method, EVOREG_METHOD_EXHAUSTIVE);
+    assert_false(variant_in_all(&variants[variant_count - 1]));
+    gray_image_free(&t);
+    gray_image_free(&scene);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(crops_follow_the_objective_rule),
@@ -373,6 +495,8 @@ int main(void) {
         cmocka_unit_test(mild_distortions_still_register),
         cmocka_unit_test(font_covers_the_plots),
         cmocka_unit_test(plots_parse_and_decode),
+        cmocka_unit_test(bench_configs_are_the_papers),
+        cmocka_unit_test(other_names_are_the_same_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "bench.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -46,7 +47,10 @@ int bench_method(const evoreg_image *scene, const evoreg_image *tmpl, evoreg_pos
         secs[k] = cli_seconds() - t0;
         float d = 0;
         if (st != EVOREG_OK) memset(&r, 0, sizeof r);
-        if (st == EVOREG_OK) st = evoreg_distance(tmpl->width, tmpl->height, r.pose, truth, &d);
+        /* A run that evaluated nothing (its pixel budget ran out first) has
+         * no pose: a miss at an infinite distance. */
+        if (st == EVOREG_OK && r.evaluations == 0) d = INFINITY;
+        else if (st == EVOREG_OK) st = evoreg_distance(tmpl->width, tmpl->height, r.pose, truth, &d);
         dist[k] = d;
         evals[k] = r.evaluations;
         pixels[k] = (double)r.pixel_comparisons;
@@ -74,7 +78,7 @@ int bench_method(const evoreg_image *scene, const evoreg_image *tmpl, evoreg_pos
 }
 
 void bench_print_header(FILE *out) {
-    fprintf(out, "%-24s %7s  %-39s %8s %8s %8s %10s %9s\n", "method", "success",
+    fprintf(out, "%-27s %7s  %-39s %8s %8s %8s %10s %9s\n", "method", "success",
             "histogram d: [0,1) [1,2) ... [9,inf)", "med d", "worst d", "med eval", "med pixels",
             "med ms");
 }
@@ -84,7 +88,7 @@ void bench_print_row(FILE *out, const char *label, const bench_summary *s) {
     size_t at = 0;
     for (int b = 0; b < BENCH_BINS; ++b)
         at += (size_t)snprintf(hist + at, sizeof hist - at, "%s%d", b ? " " : "", s->histogram[b]);
-    fprintf(out, "%-24s %6.0f%%  %-39s %8.2f %8.2f %8.0f %10.3g %9.2f\n", label,
+    fprintf(out, "%-27s %6.0f%%  %-39s %8.2f %8.2f %8.0f %10.3g %9.2f\n", label,
             100.0 * s->successes / s->runs, hist, s->median_distance, s->worst_distance,
             s->median_evaluations, s->median_pixel_comparisons, 1e3 * s->median_seconds);
 }
@@ -105,14 +109,16 @@ void bench_print_bars(FILE *out, const bench_summary *s) {
 
 void bench_csv_header(FILE *out) {
     fputs("method,seed,x,y,s,fw,fh,error,distance,success,evaluations,pixel_comparisons,"
-          "preprocess_evaluations,stop,seconds\n", out);
+          "preprocess_evaluations,preprocess_pixel_comparisons,score,rival_score,reliable,stop,"
+          "seconds\n", out);
 }
 
 void bench_csv_row(FILE *out, const char *label, const bench_run *run) {
     const evoreg_result *r = &run->result;
-    fprintf(out, "%s,%llu,%d,%d,%.9g,%d,%d,%.9g,%.9g,%d,%u,%llu,%llu,%s,%.6f\n", label,
-            (unsigned long long)run->seed, r->pose.x, r->pose.y, (double)r->pose.s, r->fw, r->fh,
-            (double)r->error, run->distance, run->distance < 1.0, r->evaluations,
+    fprintf(out, "%s,%llu,%d,%d,%.9g,%d,%d,%.9g,%.9g,%d,%u,%llu,%llu,%llu,%.6f,%.6f,%d,%s,%.6f\n",
+            label, (unsigned long long)run->seed, r->pose.x, r->pose.y, (double)r->pose.s, r->fw,
+            r->fh, (double)r->error, run->distance, run->distance < 1.0, r->evaluations,
             (unsigned long long)r->pixel_comparisons, (unsigned long long)r->preprocess_evaluations,
-            evoreg_stop_string(r->stop), run->seconds);
+            (unsigned long long)r->preprocess_pixel_comparisons, (double)r->score,
+            (double)r->rival_score, r->reliable != 0, evoreg_stop_string(r->stop), run->seconds);
 }

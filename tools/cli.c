@@ -82,7 +82,7 @@ int cli_doubles(const char *command, const char *option, const char *text, int n
 
 int cli_is_help(const char *text) { return strcmp(text, "--help") == 0 || strcmp(text, "-h") == 0; }
 
-int cli_seed(const char *command, const char *option, const char *text, uint64_t *out) {
+int cli_uint64(const char *command, const char *option, const char *text, uint64_t *out) {
     char *end;
     errno = 0;
     const unsigned long long v = strtoull(text, &end, 10);

@@ -7,7 +7,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
-/* Exit status: 0 ok, 1 registration failed or no match, 2 bad usage or input. */
+/* Exit status: 0 ok; 1 registration failed, no reliable match or the error
+ * above --max-error; 2 bad usage or input. */
 enum { EXIT_OK = 0, EXIT_FAILED = 1, EXIT_USAGE = 2 };
 
 /* Print "evoreg COMMAND: message" as one line on stderr; returns EXIT_USAGE
@@ -34,8 +35,9 @@ int cli_double(const char *command, const char *option, const char *text, double
 int cli_doubles(const char *command, const char *option, const char *text, int n_min, int n_max,
                 double *out, int *n);
 
-/* A seed: a whole number in 0..2^64-1. 0, or EXIT_USAGE after a message. */
-int cli_seed(const char *command, const char *option, const char *text, uint64_t *out);
+/* A whole number in 0..2^64-1 (a seed, a pixel budget). 0, or EXIT_USAGE
+ * after a message. */
+int cli_uint64(const char *command, const char *option, const char *text, uint64_t *out);
 
 /* text as a JSON string, quoted and escaped. */
 void cli_json_string(FILE *out, const char *text);

@@ -50,14 +50,14 @@ int cmd_demo(int argc, char **argv) {
     printf("paper case on %s: template %dx%d = region 85x69 at (109, 117) upscaled 2.0;\n"
            "truth x=%d y=%d s=%.3f; bounds x, y in [0, %d], s in [0.2, 1.5]; budget 1000, seed 1\n",
            scene_path, tv.width, tv.height, c.truth.x, c.truth.y, (double)c.truth.s, sv.width - 1);
-    const char *labels[] = {"simplex", "annealing", "genetic", "swarm"};
+    const char *labels[] = {"auto", "simplex", "annealing", "genetic", "swarm"};
     config_options opts;
     memset(&opts, 0, sizeof opts);
     for (size_t k = 0; k < sizeof labels / sizeof labels[0] && code == 0; ++k) {
         evoreg_config cfg;
         size_t need = 0;
-        code = config_make("demo", variant_find(labels[k], strlen(labels[k])), &opts,
-                           DEFAULTS_BENCH, &sv, &tv, scene_path, &cfg, &need);
+        code = config_make("demo", variant_find(labels[k], strlen(labels[k])), PREPROCESS_DEFAULT,
+                           &opts, DEFAULTS_BENCH, &sv, &tv, scene_path, &cfg, &need);
         bench_summary s;
         bench_run run;
         if (code == 0 && bench_method(&sv, &tv, c.truth, &cfg, 1, &s, &run, NULL, NULL) != 0)
@@ -90,22 +90,66 @@ static void draw_progress(void *user, int done, int runs) {
     fflush(stderr);
 }
 
-/* The --methods list into chosen[]: 0, or EXIT_USAGE after a message. */
+/* The --methods list into chosen[] (room for variant_count), each variant
+ * once however it is named: 0, or EXIT_USAGE after a message. */
 static int parse_methods(const char *text, const variant **chosen, size_t *n) {
     *n = 0;
     if (text == NULL || strcmp(text, "all") == 0) {
-        for (size_t k = 0; k < VARIANT_ALL_COUNT; ++k) chosen[(*n)++] = &variants[k];
+        for (size_t k = 0; k < variant_count; ++k)
+            if (variant_in_all(&variants[k])) chosen[(*n)++] = &variants[k];
         return 0;
     }
     for (const char *p = text;;) {
         const size_t len = strcspn(p, ",");
         const variant *v = variant_find(p, len);
         if (v == NULL) return cli_error("bench", "--methods: unknown method '%.*s'", (int)len, p);
-        if (*n == variant_count) return cli_error("bench", "--methods: more than %zu methods", variant_count);
-        chosen[(*n)++] = v;
+        int seen = 0;
+        for (size_t k = 0; k < *n; ++k) seen |= variant_canonical(chosen[k]) == variant_canonical(v);
+        if (!seen) chosen[(*n)++] = v;
         if (p[len] == '\0') return 0;
         p += len + 1;
     }
+}
+
+/* One row of the table: a variant with a pre-processing. */
+typedef struct bench_row {
+    const variant *v;
+    int preprocess;  /* an evoreg_preprocess or PREPROCESS_DEFAULT (the paper's) */
+    char label[64];  /* the variant's, "/NAME" added if not the paper's pre-processing */
+} bench_row;
+
+/* The rows: each chosen variant with each --preprocess it takes (auto and
+ * exhaustive once: they do not read it). A pre-processing the library
+ * refuses for a method that it otherwise takes is skipped, so that `all`
+ * with `grid` runs the simplex only. 0, or EXIT_USAGE after a message. */
+static int plan_rows(const variant **chosen, size_t n, const config_options *o,
+                     const evoreg_image *scene, const evoreg_image *tmpl, bench_row *rows,
+                     size_t *count) {
+    *count = 0;
+    for (size_t k = 0; k < n; ++k) {
+        const variant *v = chosen[k];
+        const int own = o->preprocess_count == 0 || !variant_reads_preprocess(v);
+        for (int i = 0; i < (own ? 1 : o->preprocess_count); ++i) {
+            const int p = own ? PREPROCESS_DEFAULT : (int)o->preprocess[i];
+            if (!own && !config_accepted(v, p, o, DEFAULTS_BENCH, scene, tmpl) &&
+                config_accepted(v, PREPROCESS_DEFAULT, o, DEFAULTS_BENCH, scene, tmpl))
+                continue;
+            bench_row *r = &rows[(*count)++];
+            r->v = v;
+            r->preprocess = p;
+            if (own || (evoreg_preprocess)p == paper_preprocess(v->method))
+                snprintf(r->label, sizeof r->label, "%s", v->label);
+            else
+                snprintf(r->label, sizeof r->label, "%s/%s", v->label,
+                         preprocess_name((evoreg_preprocess)p));
+        }
+    }
+    if (*count == 0)
+        return cli_error("bench", "--preprocess: no method of --methods takes %s%s",
+                         o->preprocess_count > 1 ? "any of those" : "it",
+                         o->preprocess_count == 1 && o->preprocess[0] == EVOREG_PREPROCESS_GRID
+                             ? " (grid is the simplex's pre-processing)" : "");
+    return 0;
 }
 
 /* --csv, --svg, --png: opened before the runs, committed after them. */
@@ -144,7 +188,7 @@ int cmd_bench(int argc, char **argv) {
                 cli_long(cmd, opt, val, 1, 100000, &runs) != 0)
                 return EXIT_USAGE;
         } else if (strcmp(opt, "--seed") == 0) {
-            if ((val = cli_value(cmd, argc, argv, &k)) == NULL || cli_seed(cmd, opt, val, &seed) != 0)
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL || cli_uint64(cmd, opt, val, &seed) != 0)
                 return EXIT_USAGE;
             has_seed = 1;
         } else if (strcmp(opt, "--truth") == 0) {
@@ -172,8 +216,10 @@ int cmd_bench(int argc, char **argv) {
     if (paper == NULL && (list.count > 0 || has_seed))
         return cli_error(cmd, "distortions and --seed apply to --paper-case only; distort a "
                               "template with evoreg synth");
-    const variant *chosen[16];
+    enum { MAX_VARIANTS = 32, MAX_ROWS = MAX_VARIANTS * PREPROCESS_KINDS };
+    const variant *chosen[MAX_VARIANTS];
     size_t n = 0;
+    if (variant_count > MAX_VARIANTS) return cli_error(cmd, "internal: too many method variants");
     if (parse_methods(methods, chosen, &n) != 0) return EXIT_USAGE;
 
     char err[512];
@@ -201,9 +247,12 @@ int cmd_bench(int argc, char **argv) {
         return code;
     }
     const evoreg_image sv = gray_image_view(&c.scene), tv = gray_image_view(&c.tmpl);
-    plot_series series[16];
-    bench_run *records = malloc(sizeof *records * (size_t)runs);
-    if (records == NULL) code = cli_error(cmd, "out of memory");
+    bench_row rows[MAX_ROWS];
+    plot_series series[MAX_ROWS];
+    size_t n_rows = 0;
+    code = plan_rows(chosen, n, &opts, &sv, &tv, rows, &n_rows);
+    bench_run *records = code == 0 ? malloc(sizeof *records * (size_t)runs) : NULL;
+    if (code == 0 && records == NULL) code = cli_error(cmd, "out of memory");
     char title[160];
     snprintf(title, sizeof title, "%s%s, %ld runs", paper ? "paper case on " : "", scene_name, runs);
     for (int k = 0; k < list.count; ++k) {
@@ -218,14 +267,14 @@ int cmd_bench(int argc, char **argv) {
         if (outs[OUT_CSV].stream) bench_csv_header(outs[OUT_CSV].stream);
     }
     const int show_progress = isatty(STDERR_FILENO);
-    for (size_t k = 0; k < n && code == 0; ++k) {
+    for (size_t k = 0; k < n_rows && code == 0; ++k) {
         evoreg_config cfg;
         size_t need;
-        code = config_make(cmd, chosen[k], &opts, DEFAULTS_BENCH, &sv, &tv,
+        code = config_make(cmd, rows[k].v, rows[k].preprocess, &opts, DEFAULTS_BENCH, &sv, &tv,
                            paper ? paper : paths[1], &cfg, &need);
         if (code != 0) break;
-        progress_state p = {chosen[k]->label, (int)k, (int)n};
-        series[k].label = chosen[k]->label;
+        progress_state p = {rows[k].label, (int)k, (int)n_rows};
+        series[k].label = rows[k].label;
         if (bench_method(&sv, &tv, c.truth, &cfg, (int)runs, &series[k].summary, records,
                          show_progress ? draw_progress : NULL, &p) != 0) {
             code = EXIT_FAILED;
@@ -233,15 +282,15 @@ int cmd_bench(int argc, char **argv) {
         }
         if (show_progress) fputs("\r\033[K", stderr);
         if (k == 0) bench_print_header(stdout);
-        bench_print_row(stdout, chosen[k]->label, &series[k].summary);
+        bench_print_row(stdout, rows[k].label, &series[k].summary);
         bench_print_bars(stdout, &series[k].summary);
         fflush(stdout);
         for (long r = 0; r < runs && outs[OUT_CSV].stream; ++r)
-            bench_csv_row(outs[OUT_CSV].stream, chosen[k]->label, &records[r]);
+            bench_csv_row(outs[OUT_CSV].stream, rows[k].label, &records[r]);
     }
-    if (code == 0 && outs[OUT_SVG].stream && plot_svg(outs[OUT_SVG].stream, title, series, (int)n) != 0)
+    if (code == 0 && outs[OUT_SVG].stream && plot_svg(outs[OUT_SVG].stream, title, series, (int)n_rows) != 0)
         code = cli_error(cmd, "--svg: %s: write failed", out_paths[OUT_SVG]);
-    if (code == 0 && outs[OUT_PNG].stream && plot_png(outs[OUT_PNG].stream, title, series, (int)n) != 0)
+    if (code == 0 && outs[OUT_PNG].stream && plot_png(outs[OUT_PNG].stream, title, series, (int)n_rows) != 0)
         code = cli_error(cmd, "--png: %s: write failed", out_paths[OUT_PNG]);
     for (int i = 0; i < OUT_COUNT; ++i) {
         if (code == 0 && outs[i].stream != NULL && out_commit(&outs[i], err, sizeof err) != 0)

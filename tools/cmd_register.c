@@ -1,4 +1,5 @@
-/* evoreg register SCENE TEMPLATE: one registration of two image files. */
+/* evoreg register SCENE TEMPLATE: one registration of two image files, its
+ * verdict and the work it took; the exit status says whether to trust it. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,7 +14,8 @@
 
 static const char cmd[] = "register";
 
-/* The scene in colour with the footprint outlined (2 px, red, clipped). */
+/* The scene in colour with the footprint outlined (2 px, red, clipped); no
+ * outline if no pose was evaluated. */
 static int write_overlay(out_file *out, const gray_image *scene, const evoreg_result *r,
                          char *err, size_t err_size) {
     rgb_image img;
@@ -25,10 +27,12 @@ static int write_overlay(out_file *out, const gray_image *scene, const evoreg_re
     for (size_t k = 0; k < n; ++k) memset(img.pixels + 3 * k, scene->pixels[k], 3);
     const uint32_t red = 0xff0000;
     const int x = r->pose.x, y = r->pose.y, w = r->fw, h = r->fh;
-    raster_rect(&img, x - 1, y - 1, w + 2, 2, red);
-    raster_rect(&img, x - 1, y + h - 1, w + 2, 2, red);
-    raster_rect(&img, x - 1, y - 1, 2, h + 2, red);
-    raster_rect(&img, x + w - 1, y - 1, 2, h + 2, red);
+    if (r->evaluations > 0) {
+        raster_rect(&img, x - 1, y - 1, w + 2, 2, red);
+        raster_rect(&img, x - 1, y + h - 1, w + 2, 2, red);
+        raster_rect(&img, x - 1, y - 1, 2, h + 2, red);
+        raster_rect(&img, x + w - 1, y - 1, 2, h + 2, red);
+    }
     int rc = rgb_image_write_png_stream(out->stream, &img);
     rgb_image_free(&img);
     if (rc != 0) snprintf(err, err_size, "%s: PNG encoding failed", out->path);
@@ -36,15 +40,37 @@ static int write_overlay(out_file *out, const gray_image *scene, const evoreg_re
     return rc;
 }
 
+/* The score as printed: the rival's -1 means the run had none. */
+static void format_score(char *buf, size_t size, evoreg_real score) {
+    if ((double)score == -1.0) snprintf(buf, size, "none");
+    else snprintf(buf, size, "%.4f", (double)score);
+}
+
 static void print_result(int json, const char *scene_path, const char *tmpl_path,
-                         const char *label, const gray_image *tmpl, const evoreg_result *r,
-                         double seconds) {
+                         const char *label, const char *preprocess, const evoreg_config *cfg,
+                         const gray_image *tmpl, const evoreg_result *r, double seconds) {
     const double cx = r->pose.x + 0.5 * r->fw, cy = r->pose.y + 0.5 * r->fh;
     if (!json) {
-        printf("x=%d y=%d s=%.6g footprint %dx%d centre (%.1f, %.1f) error %.6g\n", r->pose.x,
-               r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy, (double)r->error);
-        printf("%s: %u evaluations, %llu pixel comparisons, %.2f ms; %s\n", label, r->evaluations,
-               (unsigned long long)r->pixel_comparisons, 1e3 * seconds, evoreg_stop_string(r->stop));
+        char rival[32], pixel_budget[48];
+        format_score(rival, sizeof rival, r->rival_score);
+        if (cfg->pixel_budget == 0) snprintf(pixel_budget, sizeof pixel_budget, "no budget");
+        else snprintf(pixel_budget, sizeof pixel_budget, "budget %llu",
+                      (unsigned long long)cfg->pixel_budget);
+        if (r->evaluations == 0)
+            printf("no pose: nothing was evaluated at full resolution\n");
+        else
+            printf("x=%d y=%d s=%.6g footprint %dx%d centre (%.1f, %.1f) error %.6g\n", r->pose.x,
+                   r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy, (double)r->error);
+        printf("verdict: %s, score %.4f, rival %s (thresholds: score >= %g, margin >= %g)\n",
+               r->reliable ? "reliable" : "not reliable", (double)r->score, rival,
+               EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_MARGIN);
+        printf("%s (%s): %u evaluations at full resolution (budget %u) and %llu coarse; "
+               "%.2f ms; %s\n", label, preprocess, r->evaluations, cfg->budget,
+               (unsigned long long)r->preprocess_evaluations, 1e3 * seconds,
+               evoreg_stop_string(r->stop));
+        printf("pixel comparisons: %llu, %llu of them coarse (%s)\n",
+               (unsigned long long)r->pixel_comparisons,
+               (unsigned long long)r->preprocess_pixel_comparisons, pixel_budget);
         return;
     }
     printf("{\"scene\": ");
@@ -53,25 +79,39 @@ static void print_result(int json, const char *scene_path, const char *tmpl_path
     cli_json_string(stdout, tmpl_path);
     printf(", \"method\": ");
     cli_json_string(stdout, label);
-    printf(", \"pose\": {\"x\": %d, \"y\": %d, \"s\": %.9g}, \"footprint\": {\"width\": %d, "
-           "\"height\": %d}, \"centre\": {\"x\": %.1f, \"y\": %.1f}, \"effective_scale\": "
-           "{\"x\": %.9g, \"y\": %.9g}, \"error\": %.9g, \"evaluations\": %u, "
-           "\"pixel_comparisons\": %llu, \"preprocess_evaluations\": %llu, \"restarts\": %u, "
-           "\"stop\": ",
-           r->pose.x, r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy,
-           (double)r->fw / tmpl->width, (double)r->fh / tmpl->height, (double)r->error,
-           r->evaluations, (unsigned long long)r->pixel_comparisons,
-           (unsigned long long)r->preprocess_evaluations, r->restarts);
+    printf(", \"preprocess\": ");
+    cli_json_string(stdout, preprocess);
+    /* Without an evaluation the library's pose is a placeholder: say none. */
+    if (r->evaluations == 0)
+        printf(", \"pose\": null, \"footprint\": null, \"centre\": null, \"effective_scale\": "
+               "null, \"error\": null, ");
+    else
+        printf(", \"pose\": {\"x\": %d, \"y\": %d, \"s\": %.9g}, \"footprint\": {\"width\": "
+               "%d, \"height\": %d}, \"centre\": {\"x\": %.1f, \"y\": %.1f}, "
+               "\"effective_scale\": {\"x\": %.9g, \"y\": %.9g}, \"error\": %.9g, ",
+               r->pose.x, r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy,
+               (double)r->fw / tmpl->width, (double)r->fh / tmpl->height, (double)r->error);
+    printf("\"score\": %.6f, \"rival_score\": %.6f, \"reliable\": %s, \"thresholds\": "
+           "{\"score\": %g, \"margin\": %g}, ",
+           (double)r->score, (double)r->rival_score, r->reliable ? "true" : "false",
+           EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_MARGIN);
+    printf("\"evaluations\": %u, \"budget\": %u, \"preprocess_evaluations\": %llu, "
+           "\"pixel_comparisons\": %llu, \"preprocess_pixel_comparisons\": %llu, "
+           "\"pixel_budget\": %llu, \"restarts\": %u, \"stop\": ",
+           r->evaluations, cfg->budget, (unsigned long long)r->preprocess_evaluations,
+           (unsigned long long)r->pixel_comparisons,
+           (unsigned long long)r->preprocess_pixel_comparisons,
+           (unsigned long long)cfg->pixel_budget, r->restarts);
     cli_json_string(stdout, evoreg_stop_string(r->stop));
     printf(", \"seconds\": %.6f}\n", seconds);
 }
 
 int cmd_register(int argc, char **argv) {
-    const char *paths[2] = {NULL, NULL}, *method = "simplex", *preset = NULL, *overlay = NULL;
+    const char *paths[2] = {NULL, NULL}, *method = "auto", *preset = NULL, *overlay = NULL;
     config_options opts;
     memset(&opts, 0, sizeof opts);
     uint64_t seed = 1;
-    int json = 0, has_max_error = 0, n_paths = 0;
+    int json = 0, has_max_error = 0, accept_unreliable = 0, n_paths = 0;
     double max_error = 0;
     for (int k = 0; k < argc; ++k) {
         const char *opt = argv[k], *val;
@@ -80,6 +120,8 @@ int cmd_register(int argc, char **argv) {
         if (used > 0) continue;
         if (strcmp(opt, "--json") == 0) {
             json = 1;
+        } else if (strcmp(opt, "--accept-unreliable") == 0) {
+            accept_unreliable = 1;
         } else if (strcmp(opt, "--method") == 0) {
             if ((method = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
         } else if (strcmp(opt, "--preset") == 0) {
@@ -87,7 +129,7 @@ int cmd_register(int argc, char **argv) {
         } else if (strcmp(opt, "--overlay") == 0) {
             if ((overlay = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
         } else if (strcmp(opt, "--seed") == 0) {
-            if ((val = cli_value(cmd, argc, argv, &k)) == NULL || cli_seed(cmd, opt, val, &seed) != 0)
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL || cli_uint64(cmd, opt, val, &seed) != 0)
                 return EXIT_USAGE;
         } else if (strcmp(opt, "--max-error") == 0) {
             if ((val = cli_value(cmd, argc, argv, &k)) == NULL ||
@@ -109,6 +151,17 @@ int cmd_register(int argc, char **argv) {
     if (v == NULL)
         return cli_error(cmd, "--method/--preset: unknown method '%s' (see evoreg register --help)",
                          label);
+    if (opts.preprocess_count > 1)
+        return cli_error(cmd, "--preprocess: give one of none, grid, pyramid (a list is for bench)");
+    const int preprocess = opts.preprocess_count ? (int)opts.preprocess[0] : PREPROCESS_DEFAULT;
+    /* Auto and exhaustive do not read the choice: refuse one they would not
+     * follow rather than ignore it. */
+    if (preprocess != PREPROCESS_DEFAULT && !variant_reads_preprocess(v) &&
+        variant_preprocess(v, (evoreg_preprocess)preprocess) != (evoreg_preprocess)preprocess)
+        return cli_error(cmd, "--preprocess %s: %s", preprocess_name((evoreg_preprocess)preprocess),
+                         v->method == EVOREG_METHOD_AUTO
+                             ? "auto always starts with the pyramid search"
+                             : "exhaustive has no pre-processing (it searches the whole grid)");
 
     char err[512];
     /* Opened first, so that an unwritable path fails before any work. */
@@ -128,7 +181,8 @@ int cmd_register(int argc, char **argv) {
     const evoreg_image sv = gray_image_view(&scene), tv = gray_image_view(&tmpl);
     evoreg_config cfg;
     size_t need = 0;
-    int code = config_make(cmd, v, &opts, DEFAULTS_LIBRARY, &sv, &tv, paths[1], &cfg, &need);
+    int code = config_make(cmd, v, preprocess, &opts, DEFAULTS_LIBRARY, &sv, &tv, paths[1], &cfg,
+                           &need);
     cfg.seed = seed;
     void *ws = code == 0 ? malloc(need) : NULL;
     if (code == 0 && ws == NULL) code = cli_error(cmd, "out of memory for a %zu-byte workspace", need);
@@ -141,12 +195,27 @@ int cmd_register(int argc, char **argv) {
             cli_error(cmd, "registration failed: %s", evoreg_status_string(st));
             code = EXIT_FAILED;
         } else {
-            print_result(json, paths[0], paths[1], label, &tmpl, &r, seconds);
-            if (overlay != NULL && write_overlay(&out, &scene, &r, err, sizeof err) != 0)
+            print_result(json, paths[0], paths[1], v->label,
+                         preprocess_name(variant_preprocess(v, cfg.preprocess)), &cfg, &tmpl, &r,
+                         seconds);
+            char rival[32];
+            format_score(rival, sizeof rival, r.rival_score);
+            /* One line on stderr for the first reason the match fails. */
+            if (overlay != NULL && write_overlay(&out, &scene, &r, err, sizeof err) != 0) {
                 code = cli_error(cmd, "--overlay: %s", err);
-            else if (has_max_error && (double)r.error > max_error) {
+            } else if (r.evaluations == 0) {
+                /* Only the pixel budget can leave the budgeted stage with nothing. */
+                cli_error(cmd, "no match: the pixel budget ran out before any evaluation at full "
+                          "resolution (--pixel-budget %llu)", (unsigned long long)cfg.pixel_budget);
+                code = EXIT_FAILED;
+            } else if (has_max_error && (double)r.error > max_error) {
                 cli_error(cmd, "no match: the best error %.6g is above --max-error %g",
                           (double)r.error, max_error);
+                code = EXIT_FAILED;
+            } else if (!r.reliable && !accept_unreliable) {
+                cli_error(cmd, "no reliable match (score %.4f, rival %s; thresholds score >= %g, "
+                          "margin >= %g)", (double)r.score, rival, EVOREG_RELIABLE_SCORE,
+                          EVOREG_RELIABLE_MARGIN);
                 code = EXIT_FAILED;
             }
         }

@@ -42,7 +42,7 @@ int cmd_synth(int argc, char **argv) {
                 return EXIT_USAGE;
             has_upscale = 1;
         } else if (strcmp(opt, "--seed") == 0) {
-            if ((val = cli_value(cmd, argc, argv, &k)) == NULL || cli_seed(cmd, opt, val, &seed) != 0)
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL || cli_uint64(cmd, opt, val, &seed) != 0)
                 return EXIT_USAGE;
         } else if (strcmp(opt, "-o") == 0 || strcmp(opt, "--output") == 0) {
             if ((out_path = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;

@@ -5,6 +5,7 @@
 
 #include "cli.h"
 
+static void fresh(evoreg_config *c) { c->annealing.restart = EVOREG_RESTART_FRESH; }
 static void keep_best(evoreg_config *c) { c->annealing.restart = EVOREG_RESTART_KEEP_BEST; }
 static void zero_temperature(evoreg_config *c) { c->annealing.t_start = 0; }
 static void swarm_paper(evoreg_config *c) { evoreg_swarm_set_preset(&c->swarm, EVOREG_SWARM_PAPER); }
@@ -12,17 +13,22 @@ static void swarm_constriction(evoreg_config *c) {
     evoreg_swarm_set_preset(&c->swarm, EVOREG_SWARM_CONSTRICTION);
 }
 
-/* Exhaustive last: `all` is the rest. */
+/* Auto first and exhaustive last: `all` is every one between that has no
+ * other name. The other names set their preset all the same, so that they
+ * stay what they say if a library default changes (test_tool_synth checks
+ * that they still equal the plain method). */
 const variant variants[] = {
-    {"simplex", EVOREG_METHOD_SIMPLEX, NULL},
-    {"annealing", EVOREG_METHOD_ANNEALING, NULL},
-    {"annealing/keep-best", EVOREG_METHOD_ANNEALING, keep_best},
-    {"annealing/t0", EVOREG_METHOD_ANNEALING, zero_temperature},
-    {"genetic", EVOREG_METHOD_GENETIC, NULL},
-    {"swarm", EVOREG_METHOD_SWARM, NULL},
-    {"swarm/paper", EVOREG_METHOD_SWARM, swarm_paper},
-    {"swarm/constriction", EVOREG_METHOD_SWARM, swarm_constriction},
-    {"exhaustive", EVOREG_METHOD_EXHAUSTIVE, NULL},
+    {"auto", EVOREG_METHOD_AUTO, NULL, NULL},
+    {"simplex", EVOREG_METHOD_SIMPLEX, NULL, NULL},
+    {"annealing", EVOREG_METHOD_ANNEALING, NULL, NULL},
+    {"annealing/fresh", EVOREG_METHOD_ANNEALING, fresh, "annealing"},
+    {"annealing/keep-best", EVOREG_METHOD_ANNEALING, keep_best, NULL},
+    {"annealing/t0", EVOREG_METHOD_ANNEALING, zero_temperature, NULL},
+    {"genetic", EVOREG_METHOD_GENETIC, NULL, NULL},
+    {"swarm", EVOREG_METHOD_SWARM, NULL, NULL},
+    {"swarm/paper", EVOREG_METHOD_SWARM, swarm_paper, "swarm"},
+    {"swarm/constriction", EVOREG_METHOD_SWARM, swarm_constriction, NULL},
+    {"exhaustive", EVOREG_METHOD_EXHAUSTIVE, NULL, NULL},
 };
 const size_t variant_count = sizeof variants / sizeof variants[0];
 
@@ -33,63 +39,132 @@ const variant *variant_find(const char *text, size_t n) {
     return NULL;
 }
 
-int config_option(const char *command, int argc, char **argv, int *k, config_options *o) {
-    const char *opt = argv[*k];
-    long *count = NULL, count_max = 0;
-    double *real = NULL, real_lo = 0, real_hi = 0;
-    int *flag = NULL;
-    if (strcmp(opt, "--budget") == 0) count = &o->budget, count_max = 4294967295L;
-    else if (strcmp(opt, "--grid-stride") == 0) count = &o->grid_stride, count_max = EVOREG_MAX_DIMENSION;
-    else if (strcmp(opt, "--population") == 0) count = &o->population, count_max = 100000;
-    else if (strcmp(opt, "--swarm-size") == 0) count = &o->swarm_size, count_max = 100000;
-    else if (strcmp(opt, "--starts") == 0) count = &o->starts, count_max = EVOREG_MAX_STARTS;
-    else if (strcmp(opt, "--scale-min") == 0) real = &o->s_min, flag = &o->has_s_min, real_lo = 1e-6, real_hi = EVOREG_MAX_DIMENSION;
-    else if (strcmp(opt, "--scale-max") == 0) real = &o->s_max, flag = &o->has_s_max, real_lo = 1e-6, real_hi = EVOREG_MAX_DIMENSION;
-    else if (strcmp(opt, "--penalty") == 0) real = &o->penalty, flag = &o->has_penalty, real_lo = 0, real_hi = 1e30;
-    else if (strcmp(opt, "--scale-step") == 0) real = &o->scale_step, flag = &o->has_scale_step, real_lo = 1e-6, real_hi = 1e6;
-    else if (strcmp(opt, "--t-start") == 0) real = &o->t_start, flag = &o->has_t_start, real_lo = 0, real_hi = 1e6;
-    else if (strcmp(opt, "--bounds") != 0) return 0;
+const variant *variant_canonical(const variant *v) {
+    const variant *same = v->same_as ? variant_find(v->same_as, strlen(v->same_as)) : NULL;
+    return same ? same : v;
+}
 
-    const char *val = cli_value(command, argc, argv, k);
-    if (val == NULL) return -1;
-    if (count != NULL) return cli_long(command, opt, val, 1, count_max, count) == 0 ? 1 : -1;
-    if (real != NULL) {
-        *flag = 1;
-        return cli_double(command, opt, val, real_lo, real_hi, real) == 0 ? 1 : -1;
+int variant_in_all(const variant *v) {
+    return v->same_as == NULL && v->method != EVOREG_METHOD_EXHAUSTIVE;
+}
+
+int variant_reads_preprocess(const variant *v) {
+    return v->method != EVOREG_METHOD_AUTO && v->method != EVOREG_METHOD_EXHAUSTIVE;
+}
+
+evoreg_preprocess variant_preprocess(const variant *v, evoreg_preprocess p) {
+    if (v->method == EVOREG_METHOD_AUTO) return EVOREG_PREPROCESS_PYRAMID;
+    if (v->method == EVOREG_METHOD_EXHAUSTIVE) return EVOREG_PREPROCESS_NONE;
+    return p;
+}
+
+evoreg_preprocess paper_preprocess(evoreg_method method) {
+    return method == EVOREG_METHOD_SIMPLEX ? EVOREG_PREPROCESS_GRID : EVOREG_PREPROCESS_NONE;
+}
+
+static const char *const preprocess_names[PREPROCESS_KINDS] = {"none", "grid", "pyramid"};
+
+const char *preprocess_name(evoreg_preprocess p) {
+    return (int)p >= 0 && (int)p < PREPROCESS_KINDS ? preprocess_names[p] : "?";
+}
+
+typedef enum { KIND_COUNT, KIND_REAL, KIND_UINT64, KIND_BOUNDS, KIND_PREPROCESS } option_kind;
+
+/* Ranges are the library's (evoreg.h), so that a bad value gets the tool's
+ * message naming its range rather than the library's generic status. */
+typedef struct option_spec {
+    const char *name;
+    option_kind kind;
+    double lo, hi;
+} option_spec;
+
+static const option_spec specs[OPT_COUNT] = {
+    [OPT_BUDGET] = {"--budget", KIND_COUNT, 1, 4294967295.0},
+    [OPT_PIXEL_BUDGET] = {"--pixel-budget", KIND_UINT64, 0, 0},
+    [OPT_SCALE_MIN] = {"--scale-min", KIND_REAL, 1e-6, EVOREG_MAX_DIMENSION},
+    [OPT_SCALE_MAX] = {"--scale-max", KIND_REAL, 1e-6, EVOREG_MAX_DIMENSION},
+    [OPT_BOUNDS] = {"--bounds", KIND_BOUNDS, 0, 0},
+    [OPT_PENALTY] = {"--penalty", KIND_REAL, 0, 30000},
+    [OPT_PREPROCESS] = {"--preprocess", KIND_PREPROCESS, 0, 0},
+    [OPT_MIN_SIDE] = {"--min-side", KIND_COUNT, 4, 64},
+    [OPT_CANDIDATES] = {"--candidates", KIND_COUNT, 1, EVOREG_MAX_CANDIDATES},
+    [OPT_SCALE_STEP] = {"--scale-step", KIND_REAL, 1e-6, 1e6},
+    [OPT_GRID_STRIDE] = {"--grid-stride", KIND_COUNT, 1, EVOREG_MAX_DIMENSION},
+    [OPT_STARTS] = {"--starts", KIND_COUNT, 1, EVOREG_MAX_STARTS},
+    [OPT_T_START] = {"--t-start", KIND_REAL, 0, 30000},
+    [OPT_POPULATION] = {"--population", KIND_COUNT, 2, 65535},
+    [OPT_SWARM_SIZE] = {"--swarm-size", KIND_COUNT, 1, 65536},
+};
+
+static int given(const config_options *o, config_option_id id) { return (o->given >> id) & 1u; }
+
+/* --preprocess LIST: names from the table, none twice. */
+static int parse_preprocess(const char *command, const char *val, config_options *o) {
+    o->preprocess_count = 0;
+    for (const char *p = val;;) {
+        const size_t len = strcspn(p, ",");
+        int found = -1;
+        for (int i = 0; i < PREPROCESS_KINDS; ++i)
+            if (strlen(preprocess_names[i]) == len && strncmp(preprocess_names[i], p, len) == 0)
+                found = i;
+        if (found < 0)
+            return cli_error(command, "--preprocess: '%.*s' is not none, grid or pyramid", (int)len, p);
+        for (int i = 0; i < o->preprocess_count; ++i)
+            if ((int)o->preprocess[i] == found)
+                return cli_error(command, "--preprocess: '%s' names %s twice", val,
+                                 preprocess_names[found]);
+        o->preprocess[o->preprocess_count++] = (evoreg_preprocess)found;
+        if (p[len] == '\0') return 0;
+        p += len + 1;
     }
+}
+
+static int parse_bounds(const char *command, const char *opt, const char *val, config_options *o) {
     double b[4];
     int n;
-    if (cli_doubles(command, opt, val, 4, 4, b, &n) != 0) return -1;
+    if (cli_doubles(command, opt, val, 4, 4, b, &n) != 0) return EXIT_USAGE;
     for (int i = 0; i < 4; ++i) {
-        if (b[i] != (double)(int32_t)b[i] || b[i] < -EVOREG_MAX_DIMENSION || b[i] > EVOREG_MAX_DIMENSION) {
-            cli_error(command, "%s: '%s' is not four whole numbers in [-%d, %d]", opt, val,
-                      EVOREG_MAX_DIMENSION, EVOREG_MAX_DIMENSION);
-            return -1;
-        }
+        if (b[i] != (double)(int32_t)b[i] || b[i] < -EVOREG_MAX_DIMENSION || b[i] > EVOREG_MAX_DIMENSION)
+            return cli_error(command, "%s: '%s' is not four whole numbers in [-%d, %d]", opt, val,
+                             EVOREG_MAX_DIMENSION, EVOREG_MAX_DIMENSION);
         o->bounds[i] = (int32_t)b[i];
     }
-    if (o->bounds[0] > o->bounds[2] || o->bounds[1] > o->bounds[3]) {
-        cli_error(command, "%s: '%s' is inverted (x0 > x1 or y0 > y1)", opt, val);
-        return -1;
+    if (o->bounds[0] > o->bounds[2] || o->bounds[1] > o->bounds[3])
+        return cli_error(command, "%s: '%s' is inverted (x0 > x1 or y0 > y1)", opt, val);
+    return 0;
+}
+
+int config_option(const char *command, int argc, char **argv, int *k, config_options *o) {
+    const char *opt = argv[*k];
+    int id = -1;
+    for (int i = 0; i < OPT_COUNT && id < 0; ++i)
+        if (strcmp(opt, specs[i].name) == 0) id = i;
+    if (id < 0) return 0;
+    const option_spec *s = &specs[id];
+    const char *val = cli_value(command, argc, argv, k);
+    if (val == NULL) return -1;
+    int rc = 0;
+    long count;
+    switch (s->kind) {
+    case KIND_COUNT:
+        rc = cli_long(command, opt, val, (long)s->lo, (long)s->hi, &count);
+        o->value[id] = (double)count;
+        break;
+    case KIND_REAL: rc = cli_double(command, opt, val, s->lo, s->hi, &o->value[id]); break;
+    case KIND_UINT64: rc = cli_uint64(command, opt, val, &o->pixel_budget); break;
+    case KIND_BOUNDS: rc = parse_bounds(command, opt, val, o); break;
+    case KIND_PREPROCESS: rc = parse_preprocess(command, val, o); break;
     }
-    o->has_bounds = 1;
+    if (rc != 0) return -1;
+    o->given |= 1u << id;
     return 1;
 }
 
-/* The option a library status points at, for the message. */
-static const char *culprit(evoreg_status st) {
-    switch (st) {
-    case EVOREG_ERR_BOUNDS: return "--bounds";
-    case EVOREG_ERR_SCALE: return "--scale-min/--scale-max";
-    case EVOREG_ERR_BUDGET: return "--budget";
-    case EVOREG_ERR_TOO_LARGE: return "--scale-max";
-    default: return "method options";
-    }
-}
-
-int config_make(const char *command, const variant *v, const config_options *o,
-                config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl,
-                const char *tmpl_name, evoreg_config *cfg, size_t *need) {
+/* The config, not yet validated: EVOREG_OK, or evoreg_config_init()'s
+ * status for these image sizes. */
+static evoreg_status build(const variant *v, int preprocess, const config_options *o,
+                           config_defaults defaults, const evoreg_image *scene,
+                           const evoreg_image *tmpl, evoreg_config *cfg) {
     evoreg_status st = evoreg_config_init(cfg, scene->width, scene->height, tmpl->width, tmpl->height);
     if (st == EVOREG_ERR_NO_FIT) {
         /* The library's default smallest footprint is larger than the scene,
@@ -99,19 +174,25 @@ int config_make(const char *command, const variant *v, const config_options *o,
         const double sx = (double)scene->width / tmpl->width, sy = (double)scene->height / tmpl->height;
         cfg->s_max = (evoreg_real)(sx < sy ? sx : sy);
         cfg->x_max = cfg->y_max = 0;
+        /* The default pixel budget is per scene pixel: rescale it to the real scene. */
+        cfg->pixel_budget = cfg->pixel_budget / ((uint64_t)tmpl->width * (uint64_t)tmpl->height) *
+                            ((uint64_t)scene->width * (uint64_t)scene->height);
     }
-    if (st != EVOREG_OK) return cli_error(command, "%s: %s", tmpl_name, evoreg_status_string(st));
+    if (st != EVOREG_OK) return st;
+    cfg->method = v->method;
     if (defaults == DEFAULTS_BENCH) {
+        /* The paper's protocol: its box, its budget and its pre-processing,
+         * and no pixel budget, which the paper's coarse grid would pass. */
         cfg->x_min = 0, cfg->x_max = scene->width - 1;
         cfg->y_min = 0, cfg->y_max = scene->height - 1;
         cfg->s_min = 0.2f, cfg->s_max = 1.5f;
+        cfg->budget = 1000;
+        cfg->pixel_budget = 0;
+        cfg->preprocess = paper_preprocess(v->method);
     }
-    if (o->has_s_min) cfg->s_min = (evoreg_real)o->s_min;
-    if (o->has_s_max) cfg->s_max = (evoreg_real)o->s_max;
-    if (cfg->s_min > cfg->s_max && o->has_s_max)
-        return cli_error(command, "--scale-min %g is greater than --scale-max %g",
-                         (double)cfg->s_min, (double)cfg->s_max);
-    if (o->has_bounds) {
+    if (given(o, OPT_SCALE_MIN)) cfg->s_min = (evoreg_real)o->value[OPT_SCALE_MIN];
+    if (given(o, OPT_SCALE_MAX)) cfg->s_max = (evoreg_real)o->value[OPT_SCALE_MAX];
+    if (given(o, OPT_BOUNDS)) {
         cfg->x_min = o->bounds[0], cfg->y_min = o->bounds[1];
         cfg->x_max = o->bounds[2], cfg->y_max = o->bounds[3];
     } else if (defaults == DEFAULTS_LIBRARY) {
@@ -122,23 +203,85 @@ int config_make(const char *command, const variant *v, const config_options *o,
             cfg->y_max = scene->height - fh > 0 ? scene->height - fh : 0;
         }
     }
-    cfg->method = v->method;
-    /* The exhaustive method is the reference: unless told, it covers its grid. */
-    if (v->method == EVOREG_METHOD_EXHAUSTIVE) cfg->budget = UINT32_MAX;
-    if (o->budget > 0) cfg->budget = (uint32_t)o->budget;
-    if (o->has_penalty) cfg->penalty = (evoreg_real)o->penalty;
-    if (o->has_scale_step) cfg->scale_step = (evoreg_real)o->scale_step;
-    if (o->grid_stride > 0) cfg->grid_stride = (int32_t)o->grid_stride;
+    /* The exhaustive method is the reference: unless told, it covers its
+     * grid, whatever that costs. */
+    if (v->method == EVOREG_METHOD_EXHAUSTIVE) cfg->budget = UINT32_MAX, cfg->pixel_budget = 0;
+    if (preprocess != PREPROCESS_DEFAULT) cfg->preprocess = (evoreg_preprocess)preprocess;
+    if (given(o, OPT_BUDGET)) cfg->budget = (uint32_t)o->value[OPT_BUDGET];
+    if (given(o, OPT_PIXEL_BUDGET)) cfg->pixel_budget = o->pixel_budget;
+    if (given(o, OPT_PENALTY)) cfg->penalty = (evoreg_real)o->value[OPT_PENALTY];
+    if (given(o, OPT_MIN_SIDE)) cfg->pyramid.min_side = (uint32_t)o->value[OPT_MIN_SIDE];
+    if (given(o, OPT_CANDIDATES)) cfg->pyramid.candidates = (uint32_t)o->value[OPT_CANDIDATES];
+    if (given(o, OPT_SCALE_STEP)) cfg->scale_step = (evoreg_real)o->value[OPT_SCALE_STEP];
+    if (given(o, OPT_GRID_STRIDE)) cfg->grid_stride = (int32_t)o->value[OPT_GRID_STRIDE];
     if (v->tweak != NULL) v->tweak(cfg);
-    if (o->has_t_start) cfg->annealing.t_start = (evoreg_real)o->t_start;
-    if (o->population > 0) cfg->genetic.population = (uint32_t)o->population;
-    if (o->swarm_size > 0) cfg->swarm.size = (uint32_t)o->swarm_size;
-    if (o->starts > 0) cfg->simplex.starts = (uint32_t)o->starts;
+    if (given(o, OPT_T_START)) cfg->annealing.t_start = (evoreg_real)o->value[OPT_T_START];
+    if (given(o, OPT_POPULATION)) cfg->genetic.population = (uint32_t)o->value[OPT_POPULATION];
+    if (given(o, OPT_SWARM_SIZE)) cfg->swarm.size = (uint32_t)o->value[OPT_SWARM_SIZE];
+    if (given(o, OPT_STARTS)) cfg->simplex.starts = (uint32_t)o->value[OPT_STARTS];
+    return EVOREG_OK;
+}
+
+int config_accepted(const variant *v, int preprocess, const config_options *o,
+                    config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl) {
+    evoreg_config cfg;
+    size_t need;
+    return build(v, preprocess, o, defaults, scene, tmpl, &cfg) == EVOREG_OK &&
+           evoreg_workspace_size(&cfg, scene->width, scene->height, tmpl->width, tmpl->height,
+                                 &need) == EVOREG_OK;
+}
+
+/* The one choice that, left at its default, makes the library take the
+ * config: a refused combination (say --preprocess grid with swarm) is then
+ * named, whatever the library's reason. OPT_COUNT if there is none. */
+static int blame(const variant *v, int preprocess, const config_options *o,
+                 config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl) {
+    if (preprocess != PREPROCESS_DEFAULT &&
+        config_accepted(v, PREPROCESS_DEFAULT, o, defaults, scene, tmpl))
+        return OPT_PREPROCESS;
+    for (int id = 0; id < OPT_COUNT; ++id) {
+        if (id == OPT_PREPROCESS || !given(o, (config_option_id)id)) continue;
+        config_options without = *o;
+        without.given &= ~(1u << id);
+        if (config_accepted(v, preprocess, &without, defaults, scene, tmpl)) return id;
+    }
+    return OPT_COUNT;
+}
+
+/* The option a library status points at, when no single one is to blame. */
+static const char *culprit(evoreg_status st) {
+    switch (st) {
+    case EVOREG_ERR_BOUNDS: return "--bounds";
+    case EVOREG_ERR_SCALE: return "--scale-min/--scale-max";
+    case EVOREG_ERR_BUDGET: return "--budget";
+    case EVOREG_ERR_TOO_LARGE: return "--scale-max";
+    default: return "method options";
+    }
+}
+
+int config_make(const char *command, const variant *v, int preprocess, const config_options *o,
+                config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl,
+                const char *tmpl_name, evoreg_config *cfg, size_t *need) {
+    evoreg_status st = build(v, preprocess, o, defaults, scene, tmpl, cfg);
+    if (st != EVOREG_OK) return cli_error(command, "%s: %s", tmpl_name, evoreg_status_string(st));
+    if (cfg->s_min > cfg->s_max && given(o, OPT_SCALE_MAX))
+        return cli_error(command, "--scale-min %g is greater than --scale-max %g",
+                         (double)cfg->s_min, (double)cfg->s_max);
     st = evoreg_workspace_size(cfg, scene->width, scene->height, tmpl->width, tmpl->height, need);
     if (st == EVOREG_ERR_NO_FIT || (st == EVOREG_ERR_SCALE && cfg->s_min > cfg->s_max))
         return cli_error(command, "%s: the %dx%d template does not fit in the %dx%d scene at the "
                          "smallest scale %g", tmpl_name, tmpl->width, tmpl->height, scene->width,
                          scene->height, (double)cfg->s_min);
-    if (st != EVOREG_OK) return cli_error(command, "%s: %s", culprit(st), evoreg_status_string(st));
-    return 0;
+    if (st == EVOREG_OK) return 0;
+    const int id = blame(v, preprocess, o, defaults, scene, tmpl);
+    if (id == OPT_PREPROCESS) {
+        const evoreg_preprocess p = (evoreg_preprocess)preprocess;
+        if (p == EVOREG_PREPROCESS_GRID && v->method != EVOREG_METHOD_SIMPLEX)
+            return cli_error(command, "--preprocess grid: the library refuses it for %s (the "
+                             "grid is the simplex's pre-processing; give none or pyramid)", v->label);
+        return cli_error(command, "--preprocess %s: the library refuses it for %s: %s",
+                         preprocess_name(p), v->label, evoreg_status_string(st));
+    }
+    return cli_error(command, "%s: %s", id < OPT_COUNT ? specs[id].name : culprit(st),
+                     evoreg_status_string(st));
 }

@@ -13,12 +13,16 @@ static const uint32_t ink = 0x000000, grid = 0xdddddd, bar = 0x3366cc, hit = 0x2
                       paper = 0xffffff;
 
 /* What a drawing needs from its target: filled rectangles and text (see
- * raster_text for anchor and vertical). */
+ * raster_text for anchor, vertical and scale). */
 typedef struct plot_target {
     void (*rect)(void *ctx, int x, int y, int w, int h, uint32_t rgb);
-    void (*text)(void *ctx, int x, int y, int anchor, int vertical, const char *s);
+    void (*text)(void *ctx, int x, int y, int anchor, int vertical, int scale, const char *s);
     void *ctx;
 } plot_target;
+
+static void text(const plot_target *t, int x, int y, int anchor, int vertical, const char *s) {
+    t->text(t->ctx, x, y, anchor, vertical, TEXT_SCALE, s);
+}
 
 void plot_size(int series, int *width, int *height) {
     const int cols = series < PLOT_COLUMNS ? series : PLOT_COLUMNS;
@@ -40,33 +44,37 @@ static void draw_panel(const plot_target *t, int px, int py, const plot_series *
     const int runs = s->summary.runs > 0 ? s->summary.runs : 1;
     char buf[96];
     snprintf(buf, sizeof buf, "%s %d%%", s->label, 100 * s->summary.successes / runs);
-    t->text(t->ctx, px + PLOT_PANEL_W / 2, py + 10, 0, 0, buf);
+    /* A long label (a preset and a pre-processing) at half size, to stay
+     * inside its panel. */
+    const int wide = (int)strlen(buf) * FONT_ADVANCE * TEXT_SCALE > PLOT_PANEL_W - 2 * PLOT_MARGIN;
+    t->text(t->ctx, px + PLOT_PANEL_W / 2, py + (wide ? 14 : 10), 0, 0,
+            wide ? TEXT_SCALE / 2 : TEXT_SCALE, buf);
     const int step = tick_step(runs);
     for (int v = 0; v <= runs; v += step) {
         const int y = bottom - v * AREA_H / runs;
         t->rect(t->ctx, left, y, AREA_W, 1, grid);
         t->rect(t->ctx, left - 5, y, 5, 1, ink);
         snprintf(buf, sizeof buf, "%d", v);
-        t->text(t->ctx, left - 8, y - FONT_HEIGHT * TEXT_SCALE / 2, 1, 0, buf);
+        text(t, left - 8, y - FONT_HEIGHT * TEXT_SCALE / 2, 1, 0, buf);
     }
     const int bin_w = AREA_W / BENCH_BINS;
     for (int b = 0; b < BENCH_BINS; ++b) {
         const int h = s->summary.histogram[b] * AREA_H / runs, x = left + b * bin_w;
         if (h > 0) t->rect(t->ctx, x + 2, bottom - h, bin_w - 4, h, b == 0 ? hit : bar);
         snprintf(buf, sizeof buf, b + 1 < BENCH_BINS ? "%d" : "%d+", b);
-        t->text(t->ctx, x + bin_w / 2, bottom + 6, 0, 0, buf);
+        text(t, x + bin_w / 2, bottom + 6, 0, 0, buf);
     }
     t->rect(t->ctx, left, top, 1, AREA_H + 1, ink);
     t->rect(t->ctx, left, bottom, AREA_W, 1, ink);
-    t->text(t->ctx, left + AREA_W / 2, bottom + 28, 0, 0, "distance to truth");
-    t->text(t->ctx, px + 14, top + AREA_H / 2, 0, 1, "runs");
+    text(t, left + AREA_W / 2, bottom + 28, 0, 0, "distance to truth");
+    text(t, px + 14, top + AREA_H / 2, 0, 1, "runs");
 }
 
 static void draw_figure(const plot_target *t, const char *title, const plot_series *series, int n) {
     int w, h;
     plot_size(n, &w, &h);
     t->rect(t->ctx, 0, 0, w, h, paper);
-    t->text(t->ctx, w / 2, 12, 0, 0, title);
+    text(t, w / 2, 12, 0, 0, title);
     for (int k = 0; k < n; ++k)
         draw_panel(t, PLOT_MARGIN + (k % PLOT_COLUMNS) * PLOT_PANEL_W,
                    PLOT_TITLE_H + (k / PLOT_COLUMNS) * PLOT_PANEL_H, &series[k]);
@@ -79,9 +87,9 @@ static void svg_rect(void *ctx, int x, int y, int w, int h, uint32_t rgb) {
             x, y, w, h, (unsigned)rgb);
 }
 
-static void svg_text(void *ctx, int x, int y, int anchor, int vertical, const char *s) {
+static void svg_text(void *ctx, int x, int y, int anchor, int vertical, int scale, const char *s) {
     FILE *out = ctx;
-    const int cap = FONT_HEIGHT * TEXT_SCALE;
+    const int cap = FONT_HEIGHT * scale;
     const char *align = anchor < 0 ? "start" : anchor == 0 ? "middle" : "end";
     /* (x, y) is the top of the glyphs (their centre when vertical); SVG
      * places the baseline. */
@@ -119,8 +127,8 @@ static void png_rect(void *ctx, int x, int y, int w, int h, uint32_t rgb) {
     raster_rect(ctx, x, y, w, h, rgb);
 }
 
-static void png_text(void *ctx, int x, int y, int anchor, int vertical, const char *s) {
-    raster_text(ctx, x, y, TEXT_SCALE, anchor, vertical, s, ink);
+static void png_text(void *ctx, int x, int y, int anchor, int vertical, int scale, const char *s) {
+    raster_text(ctx, x, y, scale, anchor, vertical, s, ink);
 }
 
 int plot_png(FILE *out, const char *title, const plot_series *series, int n) {
