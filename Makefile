@@ -58,7 +58,7 @@ TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
 TOOL := $(BUILD)/evoreg
 
 TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_methods \
-                test_tool_synth test_tool_cli
+                test_tool_synth test_tool_cli test_budget test_search test_auto
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
 BENCH := $(BUILD)/tests/bench_objective
@@ -159,6 +159,18 @@ $(BENCH): $(BUILD)/tests/bench_objective.o $(LIB_A)
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
 
+# The budget test links the library built with a pixel-counting hook in its
+# SSD kernels (EVOREG_PIXEL_HOOK), to count the work the run does not see.
+HOOKED_OBJECTS := $(LIB_SOURCES:%.cpp=$(BUILD)/hooked/%.o)
+$(BUILD)/hooked/lib/%.o: lib/%.cpp $(wildcard lib/*.h) include/evoreg.h
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CXX     $< (hooked)")
+	$(Q)$(CXX) $(CXXFLAGS) $(LIB_FLAGS) $(MODE_FLAGS) -DEVOREG_PIXEL_HOOK $(WARNINGS) -c $< -o $@
+
+$(BUILD)/tests/test_budget: $(BUILD)/tests/test_budget.o $(BUILD)/tests/support.o $(HOOKED_OBJECTS)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
+
 # The tool's tests link its objects (all but main) and run the tool itself.
 $(BUILD)/tests/test_tool%: $(BUILD)/tests/test_tool%.o $(BUILD)/tests/support.o \
                            $(filter-out $(BUILD)/tools/main.o,$(TOOL_OBJECTS)) $(LIB_A) | $(TOOL)
@@ -178,7 +190,7 @@ check-symbols: $(LIB_A)
 
 # The fixed build runs the suites written for both modes, and the parity
 # test against the float build.
-FIXED_TEST_NAMES := test_numeric test_objective test_api test_exhaustive test_parity
+FIXED_TEST_NAMES := test_numeric test_objective test_api test_exhaustive test_budget test_auto test_parity
 ifeq ($(MODE),fixed)
 RUN_TESTS := $(FIXED_TEST_NAMES:%=$(BUILD)/tests/%) $(BUILD)/port/target_tests
 else
@@ -270,3 +282,5 @@ deps-test:
 .SECONDARY:
 
 include port/port.mk
+
+include tests/bench.mk

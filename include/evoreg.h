@@ -500,7 +500,7 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
  * candidates and a row of sums. */
 #define EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates) \
     ((size_t)(scene_w) * (size_t)(scene_h) / 3u + (size_t)(tmpl_w) * (size_t)(tmpl_h) / 3u +   \
-     320u + 11u * EVOREG_ROUND_UP_((size_t)(candidates) * 16u) +                                \
+     320u + 11u * EVOREG_ROUND_UP_((size_t)(candidates) * 24u) +                                \
      EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 8u) +                             \
      EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 4u) +                             \
      EVOREG_ROUND_UP_((size_t)(scene_w) * 4u))

@@ -13,7 +13,7 @@ int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
 int32_t abs32(int32_t a) { return a < 0 ? -a : a; }
 
-static_assert(sizeof(Candidate) == 16, "EVOREG_PYRAMID_BYTES counts 16 bytes a candidate");
+static_assert(sizeof(Candidate) <= 24, "EVOREG_PYRAMID_BYTES counts 24 bytes a candidate");
 static_assert(sizeof(Footprint) + sizeof(real) <= 12, "EVOREG_PYRAMID_BYTES counts 12 bytes a size");
 static_assert(kMaxLevels == 10, "EVOREG_PYRAMID_BYTES counts 11 bands and 320 bytes of rounding");
 

@@ -4,6 +4,16 @@
 #include <arm_acle.h>
 #endif
 
+// Test builds only (make test's budget test): every pixel the kernels
+// compare is reported, so that a test can count the work independently of
+// the run's own accounting. The library proper has no hook.
+#ifdef EVOREG_PIXEL_HOOK
+extern "C" void evoreg_pixel_hook(uint64_t pixels);
+#define EVOREG_COUNT_PIXELS_(n) evoreg_pixel_hook(n)
+#else
+#define EVOREG_COUNT_PIXELS_(n) ((void)0)
+#endif
+
 namespace evoreg {
 
 namespace {
@@ -54,6 +64,7 @@ uint32_t row_ssd(const uint8_t *a, const uint8_t *b, int32_t w) {
 
 uint64_t ssd(const uint8_t *a, size_t a_stride, const uint8_t *b, size_t b_stride,
              int32_t w, int32_t h) {
+    EVOREG_COUNT_PIXELS_(uint64_t(w) * uint64_t(h));
     uint64_t total = 0;
     for (int32_t j = 0; j < h; ++j) {
         total += row_ssd(a, b, w);
@@ -65,6 +76,7 @@ uint64_t ssd(const uint8_t *a, size_t a_stride, const uint8_t *b, size_t b_strid
 
 void ssd_sweep(const uint8_t *a, size_t a_stride, const uint8_t *t, int32_t w, int32_t h,
                int32_t count, uint32_t *acc) {
+    EVOREG_COUNT_PIXELS_(uint64_t(w) * uint64_t(h) * uint64_t(count));
     for (int32_t k = 0; k < count; ++k) acc[k] = 0;
     for (int32_t j = 0; j < h; ++j) {
         const uint8_t *row = a + size_t(j) * a_stride;

@@ -48,18 +48,27 @@ const evoreg_image tmpl = {tmpl_pixels, kTmplW, kTmplH, kTmplW};
 constexpr uint32_t kSlots = 2;
 constexpr uint32_t kBudget = 300;
 
-// The largest method scratch: the simplex's pre-processing at factor 1.
+// The largest method scratch: the pyramid and a population, or the
+// simplex's grid at factor 1.
+constexpr size_t kPyramidScratch =
+    EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, kTmplW, kTmplH, 4) + EVOREG_POPULATION_BYTES(30);
+constexpr size_t kGridScratch = EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, 1);
 alignas(16) uint8_t workspace[EVOREG_WORKSPACE_SIZE(
     EVOREG_CACHE_BYTES(kTmplW, kTmplH, kSlots),
-    EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, 1))];
+    kPyramidScratch > kGridScratch ? kPyramidScratch : kGridScratch)];
 
-evoreg_config config_for(evoreg_method method) {
+// The paper's pre-processing (the simplex's grid, none for the others)
+// unless `pyramid`.
+evoreg_config config_for(evoreg_method method, bool pyramid = false) {
     evoreg_config c;
     evoreg_config_init(&c, kSceneW, kSceneH, kTmplW, kTmplH);
     c.method = method;
+    c.preprocess = pyramid ? EVOREG_PREPROCESS_PYRAMID
+                           : (method == EVOREG_METHOD_SIMPLEX ? EVOREG_PREPROCESS_GRID : EVOREG_PREPROCESS_NONE);
     c.x_min = 0, c.x_max = kSceneW - 1, c.y_min = 0, c.y_max = kSceneH - 1;
     c.s_min = EVOREG_REAL(0.3), c.s_max = EVOREG_REAL(1.0);
     c.budget = kBudget;
+    if (!pyramid) c.pixel_budget = 0;  // the paper's runs: evaluations only
     c.seed = 7;
     c.cache_slots = kSlots;
     evoreg_swarm_set_preset(&c.swarm, EVOREG_SWARM_CONSTRICTION);
@@ -74,6 +83,7 @@ evoreg_config config_for(evoreg_method method) {
 
 struct Expected {
     evoreg_method method;
+    bool pyramid;
     int32_t x, y;
     evoreg_real s;
     evoreg_error error;
@@ -82,11 +92,16 @@ struct Expected {
 
 // Produced by the host's fixed build: `build/fixed/port/target_tests --print`.
 const Expected expected[] = {
-    {EVOREG_METHOD_EXHAUSTIVE, 30, 25, 32768, 352802, 405},
-    {EVOREG_METHOD_SIMPLEX, 30, 25, 33777, 352802, 115},
-    {EVOREG_METHOD_ANNEALING, 32, 26, 25554, 6313301, 300},
-    {EVOREG_METHOD_GENETIC, 11, 40, 24965, 39468146, 243},
-    {EVOREG_METHOD_SWARM, 30, 25, 31166, 3070659, 300},
+    {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 352802, 405},
+    {EVOREG_METHOD_SIMPLEX, false, 30, 25, 33777, 352802, 115},
+    {EVOREG_METHOD_ANNEALING, false, 32, 26, 25554, 6313301, 300},
+    {EVOREG_METHOD_GENETIC, false, 11, 40, 24965, 39468146, 243},
+    {EVOREG_METHOD_SWARM, false, 30, 25, 31166, 3070659, 300},
+    {EVOREG_METHOD_AUTO, true, 30, 25, 32768, 352802, 300},
+    {EVOREG_METHOD_SIMPLEX, true, 30, 25, 32768, 352802, 300},
+    {EVOREG_METHOD_ANNEALING, true, 30, 25, 32768, 352802, 300},
+    {EVOREG_METHOD_GENETIC, true, 30, 25, 32768, 352802, 300},
+    {EVOREG_METHOD_SWARM, true, 30, 25, 32768, 352802, 300},
 };
 
 bool print_table = false;
@@ -94,7 +109,7 @@ bool print_table = false;
 void registers_like_the_host() {
     if (print_table) runner_write("--- expected values ---\n");
     for (const Expected &e : expected) {
-        const evoreg_config c = config_for(e.method);
+        const evoreg_config c = config_for(e.method, e.pyramid);
         evoreg_result r;
         const evoreg_status st = evoreg_register(&scene, &tmpl, &c, workspace, sizeof workspace, &r);
         CHECK_EQ(st, EVOREG_OK);
@@ -103,7 +118,7 @@ void registers_like_the_host() {
         if (print_table) {
             runner_write("    {");
             runner_write(evoreg_method_name(e.method));
-            runner_write(", ");
+            runner_write(e.pyramid ? ", true, " : ", false, ");
             runner::write_int(r.pose.x);
             runner_write(", ");
             runner::write_int(r.pose.y);
@@ -136,15 +151,18 @@ void simplex_finds_truth() {
 }
 
 void workspace_macros_match_function() {
+    for (int pyramid = 0; pyramid < 2; ++pyramid)
     for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
-        const evoreg_config c = config_for(static_cast<evoreg_method>(m));
+        const evoreg_config c = config_for(static_cast<evoreg_method>(m), pyramid != 0);
         int32_t fw = 0, fh = 0;
         CHECK_EQ(evoreg_footprint(kTmplW, kTmplH, c.s_max, &fw, &fh), EVOREG_OK);
         size_t scratch = 0;
-        if (m == EVOREG_METHOD_SIMPLEX)
+        if (m == EVOREG_METHOD_SIMPLEX && !pyramid)
             scratch = EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, c.simplex.preprocess_factor);
-        if (m == EVOREG_METHOD_GENETIC) scratch = EVOREG_POPULATION_BYTES(kBudget / 10);
-        if (m == EVOREG_METHOD_SWARM) scratch = EVOREG_POPULATION_BYTES(c.swarm.size);
+        if ((pyramid && m != EVOREG_METHOD_EXHAUSTIVE) || m == EVOREG_METHOD_AUTO)
+            scratch = EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, fw, fh, c.pyramid.candidates);
+        if (m == EVOREG_METHOD_GENETIC) scratch += EVOREG_POPULATION_BYTES(kBudget / 10);
+        if (m == EVOREG_METHOD_SWARM) scratch += EVOREG_POPULATION_BYTES(c.swarm.size);
         size_t n = 0;
         CHECK_EQ(evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &n), EVOREG_OK);
         CHECK_EQ(n, EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw, fh, c.cache_slots), scratch));

@@ -1,0 +1,25 @@
+# bench-user and bench-opencv: benchmarks of "a user's case" (not tests).
+# Included from the Makefile; uses its BUILD, LIB_A, CC, CFLAGS, Q, ...
+
+BENCH_USER := $(BUILD)/tests/bench_user
+# Extra arguments, e.g. make bench-user BENCH_USER_ARGS="--method simplex --cases 40"
+BENCH_USER_ARGS ?=
+
+.PHONY: bench-user bench-opencv
+
+# C, against the public header only; the archive needs no libstdc++.
+$(BENCH_USER): tests/bench_user.c include/evoreg.h $(LIB_A) | deps-tool
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CC      $@")
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) \
+	  $(LDFLAGS) tests/bench_user.c $(LIB_A) $(TOOL_LIBS) -o $@
+
+bench-user: $(BENCH_USER) ## Register user-like resized crops (and the paper case, scene sizes): success, time, verdict
+	$(Q)$(BENCH_USER) --group all $(BENCH_USER_ARGS)
+
+bench-opencv: ## The user cases with OpenCV's matchTemplate for comparison (needs libopencv-dev)
+	@if ! pkg-config --exists opencv4 2>/dev/null; then \
+	  echo "libopencv-dev is not installed; run: sudo apt-get install libopencv-dev" >&2; exit 1; \
+	fi; \
+	echo "opencv4 $$(pkg-config --modversion opencv4) is installed, but the OpenCV comparison is not written yet" >&2; \
+	exit 1

@@ -1,0 +1,1005 @@
+/*
+ * bench_user - "a user's case": a benchmark, not a test (make bench-user).
+ *
+ * A user cuts a template out of a picture, resizes it with other software
+ * and asks where it is in the scene, with no hint about the scale. This
+ * program makes such cases, deterministically from a seed, registers them
+ * through the public API only (include/evoreg.h) and prints figures: it
+ * asserts nothing.
+ *
+ * Groups (--group, default all):
+ *   user          random crops 24..120 px a side (independently) of the four
+ *                 256x256 images in DATA, resized by f in [0.6, 3.0] with
+ *                 stb_image_resize (its default filters); config defaults
+ *   paper         the paper case (85x69 at (109, 117), upscaled 2.0 with
+ *                 evoreg_resample) on astronaut and camera, with the
+ *                 defaults and with the paper bounds, seeds 1..50
+ *   paper-bounds  random crops 40..110 px a side, upscaled by f in [1.2, 3.0]
+ *                 with evoreg_resample, astronaut and camera alternately,
+ *                 registered within the paper bounds
+ *   sizes         scenes 256x256 (the four images), 1024x1024 and 1920x1080
+ *                 (the four images tiled 2x2 into 512x512 and resized with
+ *                 stb_image_resize); crops 24..200 px resized by [0.6, 3.0]
+ *
+ * Success: |x - cx| <= 1, |y - cy| <= 1, |fw - w| <= 1, |fh - h| <= 1, with
+ * (cx, cy) the crop's corner and w x h its size (the true footprint).
+ * Times: CLOCK_MONOTONIC around evoreg_register() alone, in this process.
+ */
+#define _POSIX_C_SOURCE 199309L
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <stb_image.h>
+#include <stb_image_resize.h>
+
+#include "../include/evoreg.h"
+
+/* ---- Small helpers ------------------------------------------------------- */
+
+static double now_s(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* CPU time of this thread: unlike the wall clock, not inflated when the
+ * machine is busy with other work. */
+static double cpu_s(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void *xmalloc(size_t n) {
+    void *p = malloc(n > 0 ? n : 1);
+    if (p == NULL) {
+        fprintf(stderr, "bench_user: out of memory (%zu bytes)\n", n);
+        exit(2);
+    }
+    return p;
+}
+
+/* SplitMix64. */
+static uint64_t rng_next(uint64_t *state) {
+    uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+/* Uniform in [0, 1). */
+static double rng_unit(uint64_t *state) { return (double)(rng_next(state) >> 11) * 0x1.0p-53; }
+
+/* Uniform integer in [lo, hi]. */
+static int rng_int(uint64_t *state, int lo, int hi) {
+    const uint64_t span = (uint64_t)(hi - lo) + 1u;
+    return lo + (int)(rng_next(state) % span);
+}
+
+static double rng_range(uint64_t *state, double lo, double hi) {
+    return lo + (hi - lo) * rng_unit(state);
+}
+
+static int cmp_double(const void *a, const void *b) {
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Percentile q in [0, 1] of v[0..n) by nearest rank (q = 0.5: the median,
+ * the mean of the two middle values when n is even). NAN if n == 0. */
+static double percentile(const double *v, size_t n, double q) {
+    if (n == 0) return NAN;
+    double *s = xmalloc(n * sizeof *s);
+    memcpy(s, v, n * sizeof *s);
+    qsort(s, n, sizeof *s, cmp_double);
+    double r;
+    if (q == 0.5) {
+        r = (n % 2) ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+    } else {
+        size_t k = (size_t)ceil(q * (double)n);
+        if (k < 1) k = 1;
+        if (k > n) k = n;
+        r = s[k - 1];
+    }
+    free(s);
+    return r;
+}
+
+static double pct(size_t part, size_t whole) {
+    return whole > 0 ? 100.0 * (double)part / (double)whole : NAN;
+}
+
+/* ---- Images -------------------------------------------------------------- */
+
+typedef struct image {
+    uint8_t *px;
+    int32_t w, h;
+    char name[32];
+} image;
+
+static evoreg_image view_of(const image *im) {
+    evoreg_image v = {im->px, im->w, im->h, (size_t)im->w};
+    return v;
+}
+
+static void image_alloc(image *im, int32_t w, int32_t h, const char *name) {
+    im->px = xmalloc((size_t)w * (size_t)h);
+    im->w = w;
+    im->h = h;
+    snprintf(im->name, sizeof im->name, "%s", name);
+}
+
+static void image_free(image *im) {
+    free(im->px);
+    im->px = NULL;
+}
+
+static void image_load(image *im, const char *dir, const char *name) {
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s.png", dir, name);
+    int w = 0, h = 0, channels = 0;
+    unsigned char *px = stbi_load(path, &w, &h, &channels, 1);
+    if (px == NULL) {
+        fprintf(stderr, "bench_user: cannot read %s: %s\n", path, stbi_failure_reason());
+        exit(2);
+    }
+    image_alloc(im, w, h, name);
+    memcpy(im->px, px, (size_t)w * (size_t)h);
+    stbi_image_free(px);
+}
+
+/* The crop (x, y, w, h) of src resized to tw x th with stb_image_resize. */
+static void crop_stbir(const image *src, int x, int y, int w, int h, int tw, int th, image *out) {
+    image_alloc(out, tw, th, "template");
+    if (!stbir_resize_uint8(src->px + (size_t)y * (size_t)src->w + (size_t)x, w, h, src->w,
+                            out->px, tw, th, tw, 1)) {
+        fprintf(stderr, "bench_user: stbir_resize_uint8 failed\n");
+        exit(2);
+    }
+}
+
+/* The crop resized to tw x th with the library's evoreg_resample(). */
+static void crop_evoreg(const image *src, int x, int y, int w, int h, int tw, int th, image *out) {
+    image_alloc(out, tw, th, "template");
+    evoreg_image crop = {src->px + (size_t)y * (size_t)src->w + (size_t)x, w, h, (size_t)src->w};
+    evoreg_status st = evoreg_resample(&crop, out->px, tw, th, (size_t)tw);
+    if (st != EVOREG_OK) {
+        fprintf(stderr, "bench_user: evoreg_resample: %s\n", evoreg_status_string(st));
+        exit(2);
+    }
+}
+
+/* ---- Options ------------------------------------------------------------- */
+
+enum { G_USER = 1, G_PAPER = 2, G_PAPER_BOUNDS = 4, G_SIZES = 8, G_ALL = 15 };
+
+typedef struct options {
+    long cases; /* -1: each group's default */
+    uint64_t seed;
+    int method_set;
+    evoreg_method method;
+    int budget_set;
+    uint32_t budget;
+    int pixel_budget_set;
+    uint64_t pixel_budget;
+    unsigned groups;
+    int check_misses;
+    const char *csv;
+    int verbose;
+    const char *data;
+} options;
+
+#define USAGE                                                                               \
+    "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
+    "[--group user|paper|paper-bounds|sizes|all] [--check-misses] [--csv FILE] [--data DIR] [-v]"
+
+/* Bad usage: one line on stderr, exit 2. */
+static void usage_exit(const char *msg) {
+    fprintf(stderr, "bench_user: %s (%s)\n", msg, USAGE);
+    exit(2);
+}
+
+static void help_exit(void) {
+    printf("%s\n"
+           "  --cases N         cases per group (default: user 240, paper 50 seeds per row,\n"
+           "                    paper-bounds 100, sizes 40 per scene size)\n"
+           "  --seed N          seed of the cases (SplitMix64; default 1)\n"
+           "  --method NAME     override the default method (evoreg_method_name)\n"
+           "  --budget N        override cfg.budget; --pixel-budget N: cfg.pixel_budget\n"
+           "  --group G         user, paper, paper-bounds, sizes or all (default)\n"
+           "  --check-misses    run the exhaustive method on each failed user case\n"
+           "  --csv FILE        one line per case; --data DIR: the images (tests/data)\n"
+           "  -v                one line per case\n",
+           USAGE);
+    exit(0);
+}
+
+static unsigned long long parse_number(const char *opt, const char *s, unsigned long long max) {
+    char *end = NULL;
+    if (s == NULL || *s == '\0' || *s == '-') {
+        fprintf(stderr, "bench_user: %s needs a non-negative integer (%s)\n", opt, USAGE);
+        exit(2);
+    }
+    unsigned long long v = strtoull(s, &end, 10);
+    if (*end != '\0' || v > max) {
+        fprintf(stderr, "bench_user: bad value for %s: %s (%s)\n", opt, s, USAGE);
+        exit(2);
+    }
+    return v;
+}
+
+static void parse_options(int argc, char **argv, options *o) {
+    memset(o, 0, sizeof *o);
+    o->cases = -1;
+    o->seed = 1;
+    o->groups = G_ALL;
+    o->data = "tests/data";
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "-v") == 0 || strcmp(a, "--verbose") == 0) {
+            o->verbose = 1;
+        } else if (strcmp(a, "--check-misses") == 0) {
+            o->check_misses = 1;
+        } else if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            help_exit();
+        } else if (v == NULL) {
+            char msg[128];
+            snprintf(msg, sizeof msg, "unknown option or missing value: %s", a);
+            usage_exit(msg);
+        } else if (strcmp(a, "--cases") == 0) {
+            o->cases = (long)parse_number(a, v, 1000000), ++i;
+            if (o->cases < 1) usage_exit("--cases must be at least 1");
+        } else if (strcmp(a, "--seed") == 0) {
+            o->seed = (uint64_t)parse_number(a, v, UINT64_MAX), ++i;
+        } else if (strcmp(a, "--budget") == 0) {
+            o->budget = (uint32_t)parse_number(a, v, UINT32_MAX), o->budget_set = 1, ++i;
+        } else if (strcmp(a, "--pixel-budget") == 0) {
+            o->pixel_budget = (uint64_t)parse_number(a, v, UINT64_MAX), o->pixel_budget_set = 1, ++i;
+        } else if (strcmp(a, "--csv") == 0) {
+            o->csv = v, ++i;
+        } else if (strcmp(a, "--data") == 0) {
+            o->data = v, ++i;
+        } else if (strcmp(a, "--method") == 0) {
+            int k;
+            for (k = 0; k < 16; ++k) {
+                const char *name = evoreg_method_name((evoreg_method)k);
+                if (name != NULL && strcmp(name, v) == 0) break;
+            }
+            if (k == 16) {
+                char msg[256];
+                int len = snprintf(msg, sizeof msg, "unknown method %s; known:", v);
+                for (int j = 0; j < 16 && len > 0 && (size_t)len < sizeof msg; ++j) {
+                    const char *name = evoreg_method_name((evoreg_method)j);
+                    if (name != NULL) len += snprintf(msg + len, sizeof msg - (size_t)len, " %s", name);
+                }
+                usage_exit(msg);
+            }
+            o->method = (evoreg_method)k, o->method_set = 1, ++i;
+        } else if (strcmp(a, "--group") == 0) {
+            if (strcmp(v, "user") == 0) o->groups = G_USER;
+            else if (strcmp(v, "paper") == 0) o->groups = G_PAPER;
+            else if (strcmp(v, "paper-bounds") == 0) o->groups = G_PAPER_BOUNDS;
+            else if (strcmp(v, "sizes") == 0) o->groups = G_SIZES;
+            else if (strcmp(v, "all") == 0) o->groups = G_ALL;
+            else usage_exit("--group takes user, paper, paper-bounds, sizes or all");
+            ++i;
+        } else {
+            char msg[128];
+            snprintf(msg, sizeof msg, "unknown option: %s", a);
+            usage_exit(msg);
+        }
+    }
+}
+
+/* ---- Cases and their results --------------------------------------------- */
+
+typedef struct bench_case {
+    const image *scene;
+    const char *image_name;
+    int cx, cy, cw, ch; /* the crop: the true corner and footprint */
+    double factor;      /* template size / crop size */
+    image tmpl;         /* owned */
+    int paper_bounds;   /* register within x, y in [0, 255], s in [0.2, 1.5] */
+    int set_seed;       /* cfg.seed = seed */
+    uint64_t seed;
+    int exhaustive_check; /* --check-misses applies (user group) */
+} bench_case;
+
+typedef struct record {
+    evoreg_status status;
+    int ok;
+    double ms, cpu_ms; /* wall and thread CPU time of evoreg_register() */
+    double pixels, evals;
+    double score, rival; /* NAN if the header has no verdict */
+    int reliable;        /* -1 if the header has no verdict */
+    /* Failures only: 1 if the found pose's error is below the truth's (the
+     * objective prefers the wrong pose), 0 if not, -1 unknown. */
+    int found_below_truth;
+    /* --check-misses, failures only: 1 if the exhaustive minimum is off the
+     * truth (an objective miss), 0 if on it, -1 not run or failed. */
+    int objective_miss;
+    double own_score; /* the harness's own ZNCC at the found pose, NAN if none */
+} record;
+
+typedef struct rowset {
+    char label[48];
+    record *r;
+    size_t n, cap;
+} rowset;
+
+static void rowset_init(rowset *s, const char *label) {
+    memset(s, 0, sizeof *s);
+    snprintf(s->label, sizeof s->label, "%s", label);
+}
+
+static void rowset_push(rowset *s, const record *r) {
+    if (s->n == s->cap) {
+        s->cap = s->cap ? 2 * s->cap : 64;
+        record *grown = realloc(s->r, s->cap * sizeof *grown);
+        if (grown == NULL) {
+            fprintf(stderr, "bench_user: out of memory\n");
+            exit(2);
+        }
+        s->r = grown;
+    }
+    s->r[s->n++] = *r;
+}
+
+static void rowset_free(rowset *s) { free(s->r); }
+
+/* The scale whose footprint of a tw x th template is w x h, if there is one
+ * (else the nearest compromise); writes its footprint. */
+static evoreg_real truth_scale(int tw, int th, int w, int h, int32_t *fw, int32_t *fh) {
+    const double lo_w = (w - 0.5) / tw, hi_w = (w + 0.5) / tw;
+    const double lo_h = (h - 0.5) / th, hi_h = (h + 0.5) / th;
+    const double lo = lo_w > lo_h ? lo_w : lo_h, hi = hi_w < hi_h ? hi_w : hi_h;
+    double s = lo < hi ? 0.5 * (lo + hi) : 0.5 * ((double)w / tw + (double)h / th);
+    evoreg_real rs = EVOREG_REAL(s);
+    if (evoreg_footprint(tw, th, rs, fw, fh) != EVOREG_OK) *fw = *fh = -1;
+    return rs;
+}
+
+/* The zero-mean normalised cross-correlation of the scene under the
+ * footprint (pixels inside the scene) with the template resampled by
+ * evoreg_resample(): the harness's own reading of result.score. */
+static double own_zncc(const image *scene, const image *tmpl, int x, int y, int fw, int fh) {
+    if (fw < 1 || fh < 1) return NAN;
+    uint8_t *t = xmalloc((size_t)fw * (size_t)fh);
+    evoreg_image tv = view_of(tmpl);
+    if (evoreg_resample(&tv, t, fw, fh, (size_t)fw) != EVOREG_OK) {
+        free(t);
+        return NAN;
+    }
+    double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, n = 0;
+    for (int j = 0; j < fh; ++j) {
+        const int yy = y + j;
+        if (yy < 0 || yy >= scene->h) continue;
+        for (int i = 0; i < fw; ++i) {
+            const int xx = x + i;
+            if (xx < 0 || xx >= scene->w) continue;
+            const double a = scene->px[(size_t)yy * (size_t)scene->w + (size_t)xx];
+            const double b = t[(size_t)j * (size_t)fw + (size_t)i];
+            sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b, n += 1;
+        }
+    }
+    free(t);
+    if (n == 0) return 0;
+    const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cov = sab - sa * sb / n;
+    if (va <= 0 || vb <= 0) return 0;
+    return cov / sqrt(va * vb);
+}
+
+static int pose_ok(const bench_case *c, int x, int y, int fw, int fh) {
+    return abs(x - c->cx) <= 1 && abs(y - c->cy) <= 1 && abs(fw - c->cw) <= 1 &&
+           abs(fh - c->ch) <= 1;
+}
+
+static void paper_bounds(evoreg_config *cfg) {
+    cfg->x_min = cfg->y_min = 0;
+    cfg->x_max = cfg->y_max = 255;
+    cfg->s_min = EVOREG_REAL(0.2);
+    cfg->s_max = EVOREG_REAL(1.5);
+}
+
+static evoreg_status make_config(const options *o, const bench_case *c, evoreg_config *cfg) {
+    memset(cfg, 0, sizeof *cfg);
+    evoreg_status st =
+        evoreg_config_init(cfg, c->scene->w, c->scene->h, c->tmpl.w, c->tmpl.h);
+    if (st != EVOREG_OK) return st;
+    if (o->method_set) cfg->method = o->method;
+    if (o->budget_set) cfg->budget = o->budget;
+    if (o->pixel_budget_set) cfg->pixel_budget = o->pixel_budget;
+    if (c->paper_bounds) paper_bounds(cfg);
+    if (c->set_seed) cfg->seed = c->seed;
+    return EVOREG_OK;
+}
+
+/* Register the case; the exhaustive objective-miss check if asked. */
+static void run_case(const options *o, const char *group, bench_case *c, record *r, FILE *csv) {
+    memset(r, 0, sizeof *r);
+    r->score = r->rival = r->own_score = NAN;
+    r->reliable = -1;
+    r->found_below_truth = -1;
+    r->objective_miss = -1;
+
+    const evoreg_image scene = view_of(c->scene), tmpl = view_of(&c->tmpl);
+    evoreg_config cfg;
+    evoreg_result res;
+    memset(&res, 0, sizeof res);
+    size_t need = 0;
+    void *ws = NULL;
+    evoreg_status st = make_config(o, c, &cfg);
+    if (st == EVOREG_OK)
+        st = evoreg_workspace_size(&cfg, scene.width, scene.height, tmpl.width, tmpl.height, &need);
+    if (st == EVOREG_OK) {
+        ws = xmalloc(need);
+        const double c0 = cpu_s(), t0 = now_s();
+        st = evoreg_register(&scene, &tmpl, &cfg, ws, need, &res);
+        r->ms = 1e3 * (now_s() - t0);
+        r->cpu_ms = 1e3 * (cpu_s() - c0);
+    }
+    r->status = st;
+    if (st == EVOREG_OK) {
+        r->ok = pose_ok(c, res.pose.x, res.pose.y, res.fw, res.fh);
+        r->pixels = (double)res.pixel_comparisons;
+        r->evals = (double)res.evaluations;
+#ifdef EVOREG_RELIABLE_SCORE
+        r->score = EVOREG_REAL_TO_DOUBLE(res.score);
+        r->rival = EVOREG_REAL_TO_DOUBLE(res.rival_score);
+        r->reliable = res.reliable != 0;
+#endif
+        r->own_score = own_zncc(c->scene, &c->tmpl, res.pose.x, res.pose.y, res.fw, res.fh);
+    }
+
+    /* A failure: does the objective itself prefer the found pose? */
+    double truth_error = NAN;
+    int32_t tfw = -1, tfh = -1;
+    const evoreg_real ts = truth_scale(c->tmpl.w, c->tmpl.h, c->cw, c->ch, &tfw, &tfh);
+    if (st == EVOREG_OK && !r->ok && tfw > 0 && ts >= cfg.s_min && ts <= cfg.s_max) {
+        evoreg_pose tp = {c->cx, c->cy, ts};
+        evoreg_evaluation ev;
+        if (evoreg_evaluate(&scene, &tmpl, &cfg, tp, ws, need, &ev) == EVOREG_OK) {
+            truth_error = EVOREG_ERROR_TO_DOUBLE(ev.error);
+            r->found_below_truth = EVOREG_ERROR_TO_DOUBLE(res.error) < truth_error;
+        }
+    }
+    free(ws);
+
+    /* --check-misses: the exhaustive minimum over the default box, every
+     * footprint size (a scale step of at most half a pixel on the long side). */
+    evoreg_result ex;
+    memset(&ex, 0, sizeof ex);
+    double ex_ms = NAN;
+    if (o->check_misses && c->exhaustive_check && st == EVOREG_OK && !r->ok) {
+        evoreg_config ec;
+        memset(&ec, 0, sizeof ec);
+        evoreg_status es = evoreg_config_init(&ec, scene.width, scene.height, tmpl.width, tmpl.height);
+        if (es == EVOREG_OK) {
+            ec.method = EVOREG_METHOD_EXHAUSTIVE;
+            ec.budget = UINT32_MAX;
+            ec.pixel_budget = 0;
+            const int long_side = tmpl.width > tmpl.height ? tmpl.width : tmpl.height;
+            const evoreg_real fine = EVOREG_REAL(0.5 / long_side);
+            if (fine < ec.scale_step) ec.scale_step = fine;
+            size_t eneed = 0;
+            es = evoreg_workspace_size(&ec, scene.width, scene.height, tmpl.width, tmpl.height, &eneed);
+            if (es == EVOREG_OK) {
+                void *ews = xmalloc(eneed);
+                const double t0 = now_s();
+                es = evoreg_register(&scene, &tmpl, &ec, ews, eneed, &ex);
+                ex_ms = 1e3 * (now_s() - t0);
+                free(ews);
+            }
+        }
+        if (es == EVOREG_OK)
+            r->objective_miss = !pose_ok(c, ex.pose.x, ex.pose.y, ex.fw, ex.fh);
+        else
+            fprintf(stderr, "bench_user: exhaustive check failed: %s\n", evoreg_status_string(es));
+    }
+
+    const char *mname = evoreg_method_name(o->method_set ? o->method : cfg.method);
+    if (mname == NULL) mname = "?";
+    if (o->verbose) {
+        if (st == EVOREG_OK)
+            printf("  %-14s %-9s crop %3dx%-3d at (%3d,%3d) f %.3f tmpl %3dx%-3d truth (%d,%d) %dx%d"
+                   "  found (%d,%d) %dx%d s %.4f  %s  score %.3f rival %.3f%s  %.2f ms%s",
+                   group, c->image_name, c->cw, c->ch, c->cx, c->cy, c->factor, c->tmpl.w,
+                   c->tmpl.h, c->cx, c->cy, c->cw, c->ch, res.pose.x, res.pose.y, res.fw, res.fh,
+                   EVOREG_REAL_TO_DOUBLE(res.pose.s), r->ok ? "ok  " : "MISS", r->score, r->rival,
+                   r->reliable == 1 ? " reliable" : (r->reliable == 0 ? " unreliable" : ""), r->ms,
+                   r->objective_miss == 1   ? "  [objective miss: exhaustive finds"
+                   : r->objective_miss == 0 ? "  [search miss: exhaustive finds"
+                                            : "");
+        if (st == EVOREG_OK && r->objective_miss >= 0)
+            printf(" (%d,%d) %dx%d in %.0f ms]\n", ex.pose.x, ex.pose.y, ex.fw, ex.fh, ex_ms);
+        else if (st == EVOREG_OK)
+            printf("\n");
+        else
+            printf("  %-14s %-9s crop %3dx%-3d at (%3d,%3d) f %.3f tmpl %3dx%-3d  status: %s\n",
+                   group, c->image_name, c->cw, c->ch, c->cx, c->cy, c->factor, c->tmpl.w,
+                   c->tmpl.h, evoreg_status_string(st));
+        fflush(stdout);
+    }
+    if (csv != NULL) {
+        fprintf(csv,
+                "%s,%s,%d,%d,%d,%d,%d,%d,%.6f,%d,%d,%llu,%s,%d,%d,%d,%.6f,%d,%d,%d,%.4f,%.0f,%.0f,"
+                "%.6f,%.6f,%d,%.6f,%.6f,%.6f,%d,%d,%d,%d,%.6f,%.1f,%.4f\n",
+                group, c->image_name, c->scene->w, c->scene->h, c->cx, c->cy, c->cw, c->ch,
+                c->factor, c->tmpl.w, c->tmpl.h,
+                (unsigned long long)(c->set_seed ? c->seed : cfg.seed), mname, (int)st,
+                st == EVOREG_OK ? res.pose.x : 0, st == EVOREG_OK ? res.pose.y : 0,
+                st == EVOREG_OK ? EVOREG_REAL_TO_DOUBLE(res.pose.s) : 0.0,
+                st == EVOREG_OK ? res.fw : 0, st == EVOREG_OK ? res.fh : 0, r->ok, r->ms, r->evals,
+                r->pixels, r->score, r->rival, r->reliable, r->own_score,
+                st == EVOREG_OK ? EVOREG_ERROR_TO_DOUBLE(res.error) : NAN, truth_error,
+                r->found_below_truth, r->objective_miss, r->objective_miss >= 0 ? ex.pose.x : 0,
+                r->objective_miss >= 0 ? ex.pose.y : 0,
+                r->objective_miss >= 0 ? EVOREG_REAL_TO_DOUBLE(ex.pose.s) : 0.0, ex_ms, r->cpu_ms);
+    }
+}
+
+/* ---- Reports ------------------------------------------------------------- */
+
+static void print_header(void) {
+    printf("%-22s %5s %4s %7s %8s %8s %8s %10s %10s %7s %8s %8s\n", "group", "cases", "err",
+           "success", "med ms", "p95 ms", "med cpu", "med pixels", "p95 pixels", "med ev", "wrong",
+           "right");
+    printf("%-22s %5s %4s %7s %8s %8s %8s %10s %10s %7s %8s %8s\n", "", "", "", "", "", "", "ms", "",
+           "", "", "flagged", "rejected");
+}
+
+typedef struct summary {
+    size_t n, errors, ok, wrong, wrong_flagged, right_rejected, verdicts;
+    double med_ms, p95_ms, med_cpu, med_px, p95_px, med_ev;
+} summary;
+
+static summary summarise(const rowset *s) {
+    summary m;
+    memset(&m, 0, sizeof m);
+    m.n = s->n;
+    double *ms = xmalloc(s->n * sizeof *ms), *px = xmalloc(s->n * sizeof *px),
+           *ev = xmalloc(s->n * sizeof *ev), *cpu = xmalloc(s->n * sizeof *cpu);
+    size_t k = 0;
+    for (size_t i = 0; i < s->n; ++i) {
+        const record *r = &s->r[i];
+        if (r->status != EVOREG_OK) {
+            ++m.errors;
+            continue;
+        }
+        ms[k] = r->ms, cpu[k] = r->cpu_ms, px[k] = r->pixels, ev[k] = r->evals, ++k;
+        if (r->ok) ++m.ok;
+        else ++m.wrong;
+        if (r->reliable >= 0) {
+            ++m.verdicts;
+            if (!r->ok && r->reliable == 0) ++m.wrong_flagged;
+            if (r->ok && r->reliable == 0) ++m.right_rejected;
+        }
+    }
+    m.med_ms = percentile(ms, k, 0.5);
+    m.p95_ms = percentile(ms, k, 0.95);
+    m.med_cpu = percentile(cpu, k, 0.5);
+    m.med_px = percentile(px, k, 0.5);
+    m.p95_px = percentile(px, k, 0.95);
+    m.med_ev = percentile(ev, k, 0.5);
+    free(ms), free(px), free(ev), free(cpu);
+    return m;
+}
+
+static void print_row(const rowset *s) {
+    if (s->n == 0) return;
+    const summary m = summarise(s);
+    char flagged[16] = "n/a", rejected[16] = "n/a";
+    if (m.verdicts > 0 && m.wrong > 0) snprintf(flagged, sizeof flagged, "%.1f%%", pct(m.wrong_flagged, m.wrong));
+    if (m.verdicts > 0 && m.ok > 0) snprintf(rejected, sizeof rejected, "%.1f%%", pct(m.right_rejected, m.ok));
+    if (m.verdicts > 0 && m.wrong == 0) snprintf(flagged, sizeof flagged, "-");
+    if (m.verdicts > 0 && m.ok == 0) snprintf(rejected, sizeof rejected, "-");
+    printf("%-22s %5zu %4zu %6.1f%% %8.2f %8.2f %8.2f %10.3g %10.3g %7.0f %8s %8s\n", s->label,
+           m.n, m.errors, pct(m.ok, m.n), m.med_ms, m.p95_ms, m.med_cpu, m.med_px, m.p95_px,
+           m.med_ev, flagged, rejected);
+}
+
+/* Statuses other than OK, once per distinct status. */
+static void print_errors(rowset *sets, size_t nsets) {
+    int seen[64] = {0};
+    for (size_t g = 0; g < nsets; ++g)
+        for (size_t i = 0; i < sets[g].n; ++i) {
+            const evoreg_status st = sets[g].r[i].status;
+            if (st == EVOREG_OK || (int)st < 0 || (int)st >= 64 || seen[st]) continue;
+            seen[st] = 1;
+            size_t count = 0;
+            for (size_t h = 0; h < nsets; ++h)
+                for (size_t j = 0; j < sets[h].n; ++j) count += sets[h].r[j].status == st;
+            printf("  errors: %zu x status %d (%s)\n", count, (int)st, evoreg_status_string(st));
+        }
+}
+
+/* Score threshold x margin threshold: flagged-wrong% / rejected-right% over
+ * the pooled rowsets, with flagged = !(score >= T && score - rival >= M). */
+static void print_thresholds(const char *label, rowset *sets, size_t nsets) {
+#ifdef EVOREG_RELIABLE_SCORE
+    static const double scores[] = {0.5, 0.6, 0.7, 0.8, 0.9};
+    static const double margins[] = {0, 0.02, 0.05, 0.1};
+    size_t wrong = 0, right = 0;
+    for (size_t g = 0; g < nsets; ++g)
+        for (size_t i = 0; i < sets[g].n; ++i)
+            if (sets[g].r[i].status == EVOREG_OK) {
+                if (sets[g].r[i].ok) ++right;
+                else ++wrong;
+            }
+    printf("  verdict thresholds, %s (%zu wrong, %zu right; library: score %.2f, margin %.2f):\n",
+           label, wrong, right, (double)EVOREG_RELIABLE_SCORE, (double)EVOREG_RELIABLE_MARGIN);
+    printf("    flagged-wrong%% / rejected-right%%\n    %-7s", "score");
+    for (size_t mi = 0; mi < sizeof margins / sizeof *margins; ++mi) printf("   margin %-5.2f", margins[mi]);
+    printf("\n");
+    for (size_t si = 0; si < sizeof scores / sizeof *scores; ++si) {
+        printf("    >= %-4.2f", scores[si]);
+        for (size_t mi = 0; mi < sizeof margins / sizeof *margins; ++mi) {
+            size_t fw = 0, rr = 0;
+            for (size_t g = 0; g < nsets; ++g)
+                for (size_t i = 0; i < sets[g].n; ++i) {
+                    const record *r = &sets[g].r[i];
+                    if (r->status != EVOREG_OK) continue;
+                    const int pass = r->score >= scores[si] && r->score - r->rival >= margins[mi];
+                    if (!pass && !r->ok) ++fw;
+                    if (!pass && r->ok) ++rr;
+                }
+            char a[16] = "    -", b[16] = "-", cell[40];
+            if (wrong) snprintf(a, sizeof a, "%5.1f", pct(fw, wrong));
+            if (right) snprintf(b, sizeof b, "%.1f", pct(rr, right));
+            snprintf(cell, sizeof cell, "%s / %s", a, b);
+            printf("  %-13s", cell);
+        }
+        printf("\n");
+    }
+    /* The harness's own ZNCC at the found pose against result.score. */
+    double worst = 0;
+    size_t n = 0;
+    for (size_t g = 0; g < nsets; ++g)
+        for (size_t i = 0; i < sets[g].n; ++i) {
+            const record *r = &sets[g].r[i];
+            if (r->status != EVOREG_OK || isnan(r->own_score) || isnan(r->score)) continue;
+            const double d = fabs(r->own_score - r->score);
+            if (d > worst) worst = d;
+            ++n;
+        }
+    /* And reliable against the documented rule applied to score and rival. */
+    size_t agree = 0, in_range = 0;
+    for (size_t g = 0; g < nsets; ++g)
+        for (size_t i = 0; i < sets[g].n; ++i) {
+            const record *r = &sets[g].r[i];
+            if (r->status != EVOREG_OK) continue;
+            const int rule = r->score >= (double)(float)EVOREG_RELIABLE_SCORE &&
+                             r->score - r->rival >= (double)(float)EVOREG_RELIABLE_MARGIN - 1e-6;
+            agree += rule == r->reliable;
+            in_range += r->score >= -1.0 && r->score <= 1.0 && r->rival >= -1.0 && r->rival <= 1.0;
+        }
+    if (n > 0) {
+        printf("    verdict check: max |result.score - harness ZNCC at the found pose| = %.4f over "
+               "%zu results; reliable agrees with the documented rule in %zu, scores in [-1, 1] in "
+               "%zu\n",
+               worst, n, agree, in_range);
+        if (worst > 0.02 || agree != n || in_range != n)
+            printf("    WARNING: the library's verdict does not look filled in as documented; "
+                   "the verdict figures above are not meaningful\n");
+    }
+#else
+    (void)sets, (void)nsets;
+    printf("  verdict thresholds, %s: n/a (the header has no EVOREG_RELIABLE_SCORE)\n", label);
+#endif
+}
+
+/* Failures: the cheap check (found error below the truth's) and, with
+ * --check-misses, the exhaustive one. */
+static void print_misses(const options *o, const char *label, rowset *sets, size_t nsets,
+                         int exhaustive_group) {
+    size_t n = 0, ok = 0, failed = 0, below = 0, known = 0, checked = 0, misses = 0;
+    for (size_t g = 0; g < nsets; ++g)
+        for (size_t i = 0; i < sets[g].n; ++i) {
+            const record *r = &sets[g].r[i];
+            ++n;
+            if (r->ok) ++ok;
+            if (r->status != EVOREG_OK || r->ok) continue;
+            ++failed;
+            if (r->found_below_truth >= 0) ++known, below += r->found_below_truth == 1;
+            if (r->objective_miss >= 0) ++checked, misses += r->objective_miss == 1;
+        }
+    if (failed == 0) return;
+    printf("  misses, %s: %zu wrong poses; %zu of %zu evaluated have an error below the truth's "
+           "(the objective prefers them)\n",
+           label, failed, below, known);
+    if (exhaustive_group && o->check_misses) {
+        printf("    exhaustive (every footprint, default box): %zu of %zu checked are objective "
+               "misses (its minimum is off the truth), %zu search misses\n",
+               misses, checked, checked - misses);
+        if (checked == failed)
+            printf("    success where the objective's minimum is on the truth: %zu / %zu = %.1f%%\n",
+                   ok, n - misses, pct(ok, n - misses));
+    } else if (exhaustive_group) {
+        printf("    (--check-misses runs the exhaustive method on each to separate objective "
+               "misses from search misses)\n");
+    }
+}
+
+/* Seconds spent inside evoreg_register() over the rowsets. */
+static double registering_s(const rowset *sets, size_t nsets) {
+    double ms = 0;
+    for (size_t g = 0; g < nsets; ++g)
+        for (size_t i = 0; i < sets[g].n; ++i) ms += sets[g].r[i].ms;
+    return ms / 1e3;
+}
+
+/* ---- Groups -------------------------------------------------------------- */
+
+typedef struct scenes {
+    image base[4]; /* astronaut, camera, coins, text */
+    image big[2];  /* 1024x1024, 1920x1080 (the four tiled 2x2, resized) */
+    int have_big;
+} scenes;
+
+static const char *const kNames[4] = {"astronaut", "camera", "coins", "text"};
+
+/* A crop of (lo..hi) px a side inside the scene, resized by f in [flo, fhi]. */
+static void random_case(bench_case *c, uint64_t *rng, const image *scene, int lo, int hi,
+                        double flo, double fhi, int with_stbir) {
+    memset(c, 0, sizeof *c);
+    c->scene = scene;
+    c->image_name = scene->name;
+    c->cw = rng_int(rng, lo, hi < scene->w ? hi : scene->w);
+    c->ch = rng_int(rng, lo, hi < scene->h ? hi : scene->h);
+    c->cx = rng_int(rng, 0, scene->w - c->cw);
+    c->cy = rng_int(rng, 0, scene->h - c->ch);
+    c->factor = rng_range(rng, flo, fhi);
+    int tw = (int)lround(c->cw * c->factor), th = (int)lround(c->ch * c->factor);
+    if (tw < 1) tw = 1;
+    if (th < 1) th = 1;
+    if (with_stbir) crop_stbir(scene, c->cx, c->cy, c->cw, c->ch, tw, th, &c->tmpl);
+    else crop_evoreg(scene, c->cx, c->cy, c->cw, c->ch, tw, th, &c->tmpl);
+}
+
+static void run_and_push(const options *o, rowset *s, bench_case *c, FILE *csv) {
+    record r;
+    run_case(o, s->label, c, &r, csv);
+    rowset_push(s, &r);
+    image_free(&c->tmpl);
+}
+
+static void group_user(const options *o, const scenes *sc, FILE *csv) {
+    const long n = o->cases > 0 ? o->cases : 240;
+    uint64_t rng = o->seed ^ 0x75736572ull; /* "user" */
+    rowset all, per[4];
+    rowset_init(&all, "user");
+    for (int k = 0; k < 4; ++k) {
+        char label[48];
+        snprintf(label, sizeof label, "  user %s", kNames[k]);
+        rowset_init(&per[k], label);
+    }
+    const double t0 = now_s();
+    for (long i = 0; i < n; ++i) {
+        bench_case c;
+        random_case(&c, &rng, &sc->base[i % 4], 24, 120, 0.6, 3.0, 1);
+        c.exhaustive_check = 1;
+        record r;
+        run_case(o, "user", &c, &r, csv);
+        rowset_push(&all, &r);
+        rowset_push(&per[i % 4], &r);
+        image_free(&c.tmpl);
+    }
+    const double elapsed = now_s() - t0;
+    printf("\n== user: %ld crops 24..120 px a side of the four 256x256 images, resized by "
+           "[0.6, 3.0] with stb_image_resize; config defaults (%.1f s in all, %.1f s of it in "
+           "evoreg_register)\n",
+           n, elapsed, registering_s(&all, 1));
+    print_header();
+    print_row(&all);
+    for (int k = 0; k < 4; ++k) print_row(&per[k]);
+    print_errors(&all, 1);
+    print_misses(o, "user", &all, 1, 1);
+    print_thresholds("user", &all, 1);
+    rowset_free(&all);
+    for (int k = 0; k < 4; ++k) rowset_free(&per[k]);
+}
+
+static void group_paper(const options *o, const scenes *sc, FILE *csv) {
+    const long seeds = o->cases > 0 ? o->cases : 50;
+    rowset sets[4];
+    const double t0 = now_s();
+    for (int b = 0; b < 2; ++b)
+        for (int k = 0; k < 2; ++k) {
+            rowset *s = &sets[2 * b + k];
+            char label[48];
+            snprintf(label, sizeof label, "paper %s%s", kNames[k], b ? " bounds" : "");
+            rowset_init(s, label);
+            for (long seed = 1; seed <= seeds; ++seed) {
+                bench_case c;
+                memset(&c, 0, sizeof c);
+                c.scene = &sc->base[k];
+                c.image_name = kNames[k];
+                c.cx = 109, c.cy = 117, c.cw = 85, c.ch = 69;
+                c.factor = 2.0;
+                crop_evoreg(c.scene, 109, 117, 85, 69, 170, 138, &c.tmpl);
+                c.paper_bounds = b;
+                c.set_seed = 1;
+                c.seed = (uint64_t)seed;
+                run_and_push(o, s, &c, csv);
+            }
+        }
+    const double elapsed = now_s() - t0;
+    printf("\n== paper: 85x69 at (109, 117) upscaled 2.0 (evoreg_resample) to 170x138, truth "
+           "(109, 117, 0.5); seeds 1..%ld; defaults, and bounds x, y in [0, 255], s in [0.2, 1.5] "
+           "(%.1f s in all, %.1f s of it in evoreg_register)\n",
+           seeds, elapsed, registering_s(sets, 4));
+    print_header();
+    for (int k = 0; k < 4; ++k) print_row(&sets[k]);
+    print_errors(sets, 4);
+    print_misses(o, "paper", sets, 4, 0);
+    print_thresholds("paper, all four rows", sets, 4);
+    for (int k = 0; k < 4; ++k) rowset_free(&sets[k]);
+}
+
+static void group_paper_bounds(const options *o, const scenes *sc, FILE *csv) {
+    const long n = o->cases > 0 ? o->cases : 100;
+    uint64_t rng = o->seed ^ 0x7061706572ull; /* "paper" */
+    rowset s;
+    rowset_init(&s, "paper-bounds");
+    const double t0 = now_s();
+    for (long i = 0; i < n; ++i) {
+        bench_case c;
+        random_case(&c, &rng, &sc->base[i % 2], 40, 110, 1.2, 3.0, 0);
+        c.paper_bounds = 1;
+        run_and_push(o, &s, &c, csv);
+    }
+    const double elapsed = now_s() - t0;
+    printf("\n== paper-bounds: %ld crops 40..110 px a side upscaled by [1.2, 3.0] "
+           "(evoreg_resample), astronaut and camera alternately; bounds x, y in [0, 255], s in "
+           "[0.2, 1.5] (%.1f s in all, %.1f s of it in evoreg_register)\n",
+           n, elapsed, registering_s(&s, 1));
+    print_header();
+    print_row(&s);
+    print_errors(&s, 1);
+    print_misses(o, "paper-bounds", &s, 1, 0);
+    print_thresholds("paper-bounds", &s, 1);
+    rowset_free(&s);
+}
+
+/* The four 256x256 images tiled 2x2 (astronaut camera / coins text), resized. */
+static void make_big_scenes(scenes *sc) {
+    const int w = sc->base[0].w, h = sc->base[0].h;
+    for (int k = 1; k < 4; ++k)
+        if (sc->base[k].w != w || sc->base[k].h != h) {
+            fprintf(stderr, "bench_user: the four images must have one size to be tiled\n");
+            exit(2);
+        }
+    image tile;
+    image_alloc(&tile, 2 * w, 2 * h, "tile");
+    for (int k = 0; k < 4; ++k)
+        for (int y = 0; y < h; ++y)
+            memcpy(tile.px + (size_t)(y + (k / 2) * h) * (size_t)tile.w + (size_t)((k % 2) * w),
+                   sc->base[k].px + (size_t)y * (size_t)w, (size_t)w);
+    static const int sizes[2][2] = {{1024, 1024}, {1920, 1080}};
+    for (int b = 0; b < 2; ++b) {
+        char name[32];
+        snprintf(name, sizeof name, "tile%dx%d", sizes[b][0], sizes[b][1]);
+        image_alloc(&sc->big[b], sizes[b][0], sizes[b][1], name);
+        if (!stbir_resize_uint8(tile.px, tile.w, tile.h, tile.w, sc->big[b].px, sc->big[b].w,
+                                sc->big[b].h, sc->big[b].w, 1)) {
+            fprintf(stderr, "bench_user: stbir_resize_uint8 failed\n");
+            exit(2);
+        }
+    }
+    image_free(&tile);
+    sc->have_big = 1;
+}
+
+static void group_sizes(const options *o, scenes *sc, FILE *csv) {
+    const long n = o->cases > 0 ? o->cases : 40;
+    if (!sc->have_big) make_big_scenes(sc);
+    rowset sets[3];
+    const char *labels[3] = {"sizes 256x256", "sizes 1024x1024", "sizes 1920x1080"};
+    double elapsed[3];
+    for (int b = 0; b < 3; ++b) {
+        uint64_t rng = o->seed ^ (0x73697a6573ull + (uint64_t)b); /* "sizes" */
+        rowset_init(&sets[b], labels[b]);
+        const double t0 = now_s();
+        for (long i = 0; i < n; ++i) {
+            bench_case c;
+            const image *scene = b == 0 ? &sc->base[i % 4] : &sc->big[b - 1];
+            random_case(&c, &rng, scene, 24, 200, 0.6, 3.0, 1);
+            run_and_push(o, &sets[b], &c, csv);
+        }
+        elapsed[b] = now_s() - t0;
+    }
+    printf("\n== sizes: crops 24..200 px a side resized by [0.6, 3.0] (stb_image_resize); scenes: "
+           "the four 256x256 images, and the four tiled 2x2 (512x512) resized with "
+           "stb_image_resize to 1024x1024 and 1920x1080; %ld cases each (%.1f, %.1f, %.1f s in all; %.1f, %.1f, %.1f s of it "
+           "in evoreg_register)\n",
+           n, elapsed[0], elapsed[1], elapsed[2], registering_s(&sets[0], 1),
+           registering_s(&sets[1], 1), registering_s(&sets[2], 1));
+    print_header();
+    for (int b = 0; b < 3; ++b) print_row(&sets[b]);
+    print_errors(sets, 3);
+    summary m[3];
+    for (int b = 0; b < 3; ++b) m[b] = summarise(&sets[b]);
+    printf("\n  %-11s %5s %8s %8s %8s %8s %11s %11s %10s %12s\n", "scene", "cases", "success",
+           "med ms", "p95 ms", "med cpu", "med pixels", "time ratio", "cpu ratio", "pixel ratio");
+    static const double pixels[3] = {256.0 * 256.0, 1024.0 * 1024.0, 1920.0 * 1080.0};
+    static const char *names[3] = {"256x256", "1024x1024", "1920x1080"};
+    for (int b = 0; b < 3; ++b)
+        printf("  %-11s %5zu %7.1f%% %8.2f %8.2f %8.2f %11.3g %11.2f %10.2f %12.2f\n", names[b],
+               m[b].n, pct(m[b].ok, m[b].n), m[b].med_ms, m[b].p95_ms, m[b].med_cpu, m[b].med_px,
+               m[b].med_ms / m[0].med_ms, m[b].med_cpu / m[0].med_cpu, pixels[b] / pixels[0]);
+    for (int b = 0; b < 3; ++b) {
+        print_misses(o, labels[b], &sets[b], 1, 0);
+        print_thresholds(labels[b], &sets[b], 1);
+    }
+    for (int b = 0; b < 3; ++b) rowset_free(&sets[b]);
+}
+
+/* ---- Main ---------------------------------------------------------------- */
+
+int main(int argc, char **argv) {
+    options o;
+    parse_options(argc, argv, &o);
+
+    scenes sc;
+    memset(&sc, 0, sizeof sc);
+    for (int k = 0; k < 4; ++k) image_load(&sc.base[k], o.data, kNames[k]);
+
+    FILE *csv = NULL;
+    if (o.csv != NULL) {
+        csv = fopen(o.csv, "w");
+        if (csv == NULL) {
+            fprintf(stderr, "bench_user: cannot write %s\n", o.csv);
+            return 2;
+        }
+        fprintf(csv, "group,image,scene_w,scene_h,crop_x,crop_y,crop_w,crop_h,factor,tmpl_w,"
+                     "tmpl_h,seed,method,status,x,y,s,fw,fh,ok,ms,evaluations,pixel_comparisons,"
+                     "score,rival_score,reliable,own_score,error,truth_error,found_below_truth,"
+                     "objective_miss,exhaustive_x,exhaustive_y,exhaustive_s,exhaustive_ms,cpu_ms\n");
+    }
+
+    /* What the defaults are, for the record. */
+    evoreg_config probe;
+    memset(&probe, 0, sizeof probe);
+    evoreg_config_init(&probe, 256, 256, 64, 64);
+    const evoreg_method method = o.method_set ? o.method : probe.method;
+    const char *mname = evoreg_method_name(method);
+    printf("bench_user: method %s%s, budget %s, pixel budget %s, seed %llu, library %d\n",
+           mname ? mname : "?", o.method_set ? "" : " (the default)",
+           o.budget_set ? "set" : "default", o.pixel_budget_set ? "set" : "default",
+           (unsigned long long)o.seed, evoreg_version());
+    if (o.budget_set) printf("  budget %u evaluations\n", o.budget);
+    if (o.pixel_budget_set)
+        printf("  pixel budget %llu comparisons\n", (unsigned long long)o.pixel_budget);
+    if (method == EVOREG_METHOD_EXHAUSTIVE && !o.budget_set)
+        printf("note: the exhaustive method stops at the default budget (1000 evaluations); "
+               "--budget 4294967295 covers its whole grid\n");
+    printf("times: wall clock of each evoreg_register() call alone (CLOCK_MONOTONIC, in process); "
+           "image loading, template resizing and workspace allocation are excluded; med cpu: the "
+           "median thread CPU time of the same calls (a check on a busy machine)\n");
+    printf("success: |x - cx| <= 1, |y - cy| <= 1, |fw - w| <= 1, |fh - h| <= 1; err = calls "
+           "that returned a status other than ok (counted as failures)\n");
+    printf("wrong flagged: wrong poses with reliable == 0; right rejected: right poses with "
+           "reliable == 0\n");
+
+    const double t0 = now_s();
+    if (o.groups & G_USER) group_user(&o, &sc, csv);
+    if (o.groups & G_PAPER) group_paper(&o, &sc, csv);
+    if (o.groups & G_PAPER_BOUNDS) group_paper_bounds(&o, &sc, csv);
+    if (o.groups & G_SIZES) group_sizes(&o, &sc, csv);
+    printf("\nbench_user: %.1f s in all\n", now_s() - t0);
+
+    if (csv != NULL && fclose(csv) != 0) {
+        fprintf(stderr, "bench_user: cannot write %s\n", o.csv);
+        return 2;
+    }
+    for (int k = 0; k < 4; ++k) image_free(&sc.base[k]);
+    for (int b = 0; b < 2; ++b)
+        if (sc.have_big) image_free(&sc.big[b]);
+    return 0;
+}

@@ -1,0 +1,106 @@
+/* The default registration on a user's case, through the public API: crops
+ * of the bundled photos resized by another program's resampler (stb's), found
+ * with no hints about scale; the verdict on right and wrong poses. The full
+ * measurement is `make bench-user`; this is its floor. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+#include <stb_image_resize.h>
+
+#include "../include/evoreg.h"
+#include "support.h"
+
+static int abs_diff(int32_t a, int32_t b) { return a > b ? a - b : b - a; }
+
+static test_image foreign_resize(const evoreg_image *scene, int32_t x, int32_t y, int32_t w,
+                                 int32_t h, int32_t tw, int32_t th) {
+    test_image t;
+    t.pixels = malloc((size_t)tw * (size_t)th);
+    assert_true(stbir_resize_uint8(scene->pixels + (size_t)y * scene->stride + (size_t)x, w, h,
+                                   (int)scene->stride, t.pixels, tw, th, tw, 1) == 1);
+    t.view = (evoreg_image){t.pixels, tw, th, (size_t)tw};
+    return t;
+}
+
+/* 32 seeded cases on two images: found = position and footprint within
+ * 1 px. Measured 32 of 32 (bench-user: 98.8% of 240); the floor is 30. */
+static void finds_resized_crops(void **state) {
+    (void)state;
+    const char *names[2] = {"astronaut.png", "coins.png"};
+    uint64_t rng = 2026;
+    int found = 0, reliable_found = 0, cases = 0;
+    for (int im = 0; im < 2; ++im) {
+        test_image scene = image_load(names[im]);
+        for (int k = 0; k < 16; ++k, ++cases) {
+            const int32_t w = test_rand_range(&rng, 24, 120), h = test_rand_range(&rng, 24, 120);
+            const int32_t x = test_rand_range(&rng, 0, 256 - w), y = test_rand_range(&rng, 0, 256 - h);
+            const int32_t f100 = test_rand_range(&rng, 60, 300); /* factor in hundredths */
+            const int32_t tw = (w * f100 + 50) / 100, th = (h * f100 + 50) / 100;
+            test_image tmpl = foreign_resize(&scene.view, x, y, w, h, tw, th);
+            evoreg_config c;
+            assert_ok(evoreg_config_init(&c, 256, 256, tw, th));
+            const evoreg_result r = register_ok(&scene.view, &tmpl.view, &c);
+            const int ok = abs_diff(r.pose.x, x) <= 1 && abs_diff(r.pose.y, y) <= 1 &&
+                           abs_diff(r.fw, w) <= 1 && abs_diff(r.fh, h) <= 1;
+            found += ok;
+            reliable_found += ok && r.reliable;
+            assert_true(r.evaluations <= c.budget);
+            assert_true(r.pixel_comparisons <= c.pixel_budget);
+            image_free(&tmpl);
+        }
+        image_free(&scene);
+    }
+    print_message("auto found %d of %d resized crops, %d of them reliable\n", found, cases,
+                  reliable_found);
+    assert_true(found >= 30);
+    assert_true(reliable_found >= found - 2);
+}
+
+/* A template that is not in the scene is not a reliable match. */
+static void noise_is_not_reliable(void **state) {
+    (void)state;
+    test_image scene = image_load("camera.png");
+    for (uint64_t seed = 1; seed <= 4; ++seed) {
+        test_image tmpl = image_random(40 + 10 * (int32_t)seed, 50, 40 + 10 * (size_t)seed, seed);
+        evoreg_config c;
+        assert_ok(evoreg_config_init(&c, 256, 256, tmpl.view.width, tmpl.view.height));
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &c);
+        assert_int_equal(r.reliable, 0);
+        assert_true(r.score < EVOREG_REAL(EVOREG_RELIABLE_SCORE));
+        image_free(&tmpl);
+    }
+    image_free(&scene);
+}
+
+/* An exact crop at scale 1: score 1, reliable, error 0. */
+static void exact_crop_scores_one(void **state) {
+    (void)state;
+    test_image scene = image_load("astronaut.png");
+    const evoreg_image crop = {scene.pixels + 90 * 256 + 70, 64, 48, 256};
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 256, 256, 64, 48));
+    const evoreg_result r = register_ok(&scene.view, &crop, &c);
+    assert_int_equal(r.pose.x, 70);
+    assert_int_equal(r.pose.y, 90);
+    assert_int_equal(r.fw, 64);
+    assert_int_equal(r.fh, 48);
+    assert_true(r.error == 0);
+    assert_true(r.score == EVOREG_REAL(1.0));
+    assert_int_equal(r.reliable, 1);
+    assert_true(r.rival_score < r.score);
+    image_free(&scene);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(finds_resized_crops),
+        cmocka_unit_test(noise_is_not_reliable),
+        cmocka_unit_test(exact_crop_scores_one),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,167 @@
+// The pieces of the coarse-to-fine search, through the library's internals:
+// every footprint size enumerated exactly, the footprint cache's pool
+// returning the right template whatever it evicted, the verdict's score
+// against a double-precision reference.
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+extern "C" {
+#include <cmocka.h>
+}
+
+#include "../lib/footprint_cache.h"
+#include "../lib/footprint_sizes.h"
+#include "../lib/resample.h"
+#include "../lib/verdict.h"
+#include "../lib/workspace.h"
+
+using namespace evoreg;
+
+namespace {
+
+uint64_t next(uint64_t *s) {  // SplitMix64
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+int32_t range(uint64_t *s, int32_t lo, int32_t hi) {
+    return lo + int32_t(next(s) % uint64_t(hi - lo + 1));
+}
+
+// Every footprint of a w x h template for s in [lo, hi], by brute force: a
+// scale sweep far finer than any size's interval, in the build's own
+// footprint rule, plus both limits.
+int brute_sizes(int32_t w, int32_t h, real lo, real hi, Footprint *out, int cap) {
+    int n = 0;
+    const int steps = 200000;
+    for (int k = 0; k <= steps; ++k) {
+        const real s = k == steps ? hi : lo + (hi - lo) * real(float(k) / float(steps));
+        const Footprint f = footprint_of(w, h, s);
+        if (n == 0 || !(out[n - 1] == f)) {
+            assert_true(n < cap);
+            out[n++] = f;
+        }
+    }
+    return n;
+}
+
+void every_footprint_size(void **) {
+    static Footprint brute[4096];
+    uint64_t seed = 5;
+    for (int trial = 0; trial < 60; ++trial) {
+        const int32_t w = range(&seed, 1, 300), h = range(&seed, 1, 300);
+        real lo = real(float(range(&seed, 1, 1000)) / 1000.0f);
+        real hi = lo + real(float(range(&seed, 0, 1500)) / 1000.0f);
+        if (trial == 0) lo = hi = real(1);  // one scale
+        const int n = brute_sizes(w, h, lo, hi, brute, 4096);
+        FootprintSizes sizes(w, h, lo, hi);
+        Footprint f;
+        real s;
+        int k = 0;
+        while (sizes.next(&f, &s)) {
+            // Ascending, each given by its scale, within the limits.
+            assert_true(s >= lo && s <= hi);
+            assert_true(footprint_of(w, h, s) == f);
+            // The sweep found it too, in the same order.
+            while (k < n && !(brute[k] == f)) ++k;
+            assert_true(k < n);
+            ++k;
+        }
+        // And nothing the sweep found was skipped: count them.
+        FootprintSizes again(w, h, lo, hi);
+        int count = 0;
+        while (again.next(&f, &s)) ++count;
+        assert_int_equal(count, n);
+    }
+}
+
+// A 254 px template gets its 254 px footprint (the old exhaustive's grid
+// stepped past it).
+void the_template_size_itself(void **) {
+    FootprintSizes sizes(254, 254, real(0.9), real(1.0));
+    Footprint f, last = {0, 0};
+    real s;
+    while (sizes.next(&f, &s)) last = f;
+    assert_int_equal(last.w, 254);
+    assert_int_equal(last.h, 254);
+}
+
+void cache_returns_the_right_template(void **) {
+    uint64_t seed = 11;
+    const int32_t tw = 37, th = 29;
+    uint8_t tmpl[37 * 29];
+    for (auto &v : tmpl) v = uint8_t(next(&seed));
+    const ImageView t{tmpl, tw, th, size_t(tw)};
+    const int32_t max_w = 60, max_h = 50;
+    static unsigned char space[1 << 16];
+    Arena arena(space, sizeof space);
+    FootprintCache cache;
+    assert_true(cache.carve(arena, 2, size_t(max_w) * max_h));
+    static uint8_t expect[60 * 50];
+    for (int k = 0; k < 3000; ++k) {
+        // Mostly small sizes near each other, some large: evictions of
+        // every kind, two template ids.
+        const bool large = next(&seed) % 8 == 0;
+        const int32_t fw = large ? range(&seed, 40, max_w) : range(&seed, 1, 14);
+        const int32_t fh = large ? range(&seed, 30, max_h) : range(&seed, 1, 12);
+        const uint32_t id = uint32_t(next(&seed) % 2);
+        const uint8_t *got = cache.get(t, id, fw, fh);
+        resample(t, expect, fw, fh, size_t(fw));
+        assert_memory_equal(got, expect, size_t(fw) * size_t(fh));
+    }
+}
+
+double score_reference(const uint8_t *a, size_t stride, const uint8_t *b, int w, int h) {
+    double sa = 0, sb = 0;
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) sa += a[j * stride + i], sb += b[j * w + i];
+    const double ma = sa / (w * h), mb = sb / (w * h);
+    double c = 0, va = 0, vb = 0;
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            const double da = a[j * stride + i] - ma, db = b[j * w + i] - mb;
+            c += da * db, va += da * da, vb += db * db;
+        }
+    return va == 0 || vb == 0 ? 0 : c / sqrt(va * vb);
+}
+
+void score_matches_reference(void **) {
+    uint64_t seed = 3;
+    static uint8_t scene[120 * 100], t[60 * 60];
+    for (auto &v : scene) v = uint8_t(next(&seed));
+    const ImageView sv{scene, 120, 100, 120};
+    for (int k = 0; k < 40; ++k) {
+        const int32_t w = range(&seed, 2, 60), h = range(&seed, 2, 60);
+        const int32_t x = range(&seed, 0, 120 - w), y = range(&seed, 0, 100 - h);
+        // Half the cases: the scene itself plus noise (high scores).
+        for (int i = 0; i < w * h; ++i) {
+            const int v = scene[(y + i / w) * 120 + x + i % w];
+            t[i] = k % 2 ? uint8_t(next(&seed)) : uint8_t(v / 2 + int(next(&seed) % 20));
+        }
+        const double want = score_reference(scene + y * 120 + x, 120, t, w, h);
+        const double got = double(match_score(sv, t, w, h, x, y));
+        assert_true(fabs(got - want) < 2e-3);
+    }
+    // Flat: 0; fully outside: 0.
+    memset(t, 7, sizeof t);
+    assert_true(match_score(sv, t, 10, 10, 5, 5) == real(0));
+    assert_true(match_score(sv, t, 10, 10, 200, 5) == real(0));
+}
+
+}  // namespace
+
+int main() {
+    const CMUnitTest tests[] = {
+        cmocka_unit_test(every_footprint_size),
+        cmocka_unit_test(the_template_size_itself),
+        cmocka_unit_test(cache_returns_the_right_template),
+        cmocka_unit_test(score_matches_reference),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
