@@ -569,18 +569,30 @@ typedef struct evoreg_result {
     /* The verdict. score: the zero-mean normalised cross-correlation of the
      * scene under the footprint (pixels inside the scene) with the resampled
      * template, in [-1, 1], independent of contrast and brightness (0 if
-     * either is flat). rival_score: the same score at the best candidate
-     * well separated from the result (see evoreg_pyramid_config), -1 if the
-     * run had none. reliable: 1 if score >= EVOREG_RELIABLE_SCORE and
-     * score - rival_score >= EVOREG_RELIABLE_MARGIN, else 0. */
+     * either is flat). rival_score: the same score at the best pyramid
+     * candidate well separated from the result (see evoreg_pyramid_config);
+     * -1 if the run had none (no pyramid, or one candidate), so that any
+     * score passes the rival test. settled: 1 if a discrete descent from
+     * the pose (the six footprint sizes either way, each centred, and +-1 px
+     * around the nearest; at most 8 steps, charged to pixel_budget only and
+     * counted in pixel_comparisons) ends within 1 px and 1 footprint px of
+     * it, 0 if it
+     * moves further or does not fit the pixel budget: a pose short of its
+     * minimum is not a converged match. reliable: 1 if settled, score >=
+     * EVOREG_RELIABLE_SCORE and the rival's mismatch is at least
+     * EVOREG_RELIABLE_RIVAL_RATIO times the result's, 1 - rival_score >=
+     * ratio * (1 - score), else 0 (measured in the README: on templates
+     * resized by other software it flags 98% of the wrong poses of the
+     * paper's methods and rejects 1.5% of the right ones). */
     evoreg_real score;
     evoreg_real rival_score;
+    int32_t settled;
     int32_t reliable;
 } evoreg_result;
 
 /* The verdict's thresholds (see evoreg_result). */
 #define EVOREG_RELIABLE_SCORE 0.8
-#define EVOREG_RELIABLE_MARGIN 0.05
+#define EVOREG_RELIABLE_RIVAL_RATIO 2.0
 
 /* Run cfg->method and write the best pose it evaluated to *result. */
 EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,

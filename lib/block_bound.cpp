@@ -13,14 +13,32 @@ int32_t blocks_along(int32_t len, const BoundLevelSpec &spec) {
     return max32(1, min32(spec.blocks, len / spec.min_side));
 }
 
-// The blocks [first, last) of side `side` from `origin` that lie wholly in
-// [0, limit).
-void span_along(int32_t origin, int32_t side, int32_t count, int32_t limit, int32_t *first,
+// Splits `len` into k parts at c[i] = i len / k, and gives each part the
+// weight W / width, W = b (b + 1) if both widths b = len / k and b + 1
+// occur, else b. Returns W.
+uint32_t split(int32_t len, int32_t k, int32_t *c, uint32_t *w) {
+    for (int32_t i = 0; i <= k; ++i) c[i] = int32_t(int64_t(i) * len / k);
+    const uint32_t b = uint32_t(len / k);
+    const uint32_t whole = len % k == 0 ? b : b * (b + 1);
+    for (int32_t i = 0; i < k; ++i) w[i] = whole / uint32_t(c[i + 1] - c[i]);
+    return whole;
+}
+
+// The blocks [first, last) of boundaries c (count blocks) from `origin` that
+// lie wholly in [0, limit).
+void span_along(int32_t origin, const int32_t *c, int32_t count, int32_t limit, int32_t *first,
                 int32_t *last) {
-    const int32_t lo = origin < 0 ? (side - 1 - origin) / side : 0;
-    const int32_t hi = limit - origin < 0 ? 0 : min32(count, (limit - origin) / side);
+    int32_t lo = 0, hi = count;
+    while (lo < count && origin + c[lo] < 0) ++lo;
+    while (hi > lo && origin + c[hi] > limit) --hi;
     *first = lo;
-    *last = max32(lo, hi);
+    *last = hi;
+}
+
+uint64_t saturating_add(uint64_t a, uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; }
+uint64_t saturating_mul(uint64_t a, uint64_t b) {
+    uint64_t p;
+    return __builtin_mul_overflow(a, b, &p) ? UINT64_MAX : p;
 }
 
 }  // namespace
@@ -65,78 +83,122 @@ uint64_t BlockBound::lay(int32_t fw, int32_t fh) {
         BlockGrid &g = grids_[l];
         g.kx = blocks_along(fw, kBoundLevels[l]);
         g.ky = blocks_along(fh, kBoundLevels[l]);
-        g.bw = fw / g.kx;
-        g.bh = fh / g.ky;
-        g.area = uint64_t(g.bw) * uint64_t(g.bh);
-        g.tmpl = sums;
         // A level equal to the one before adds nothing; one whose block sums
         // could reach 2^32 cannot be read from the 32-bit integral image.
         const bool repeat = l > 0 && g.kx == grids_[l - 1].kx && g.ky == grids_[l - 1].ky;
-        if (repeat || g.area > UINT32_MAX / 255u) {
+        const uint64_t largest = uint64_t(fw / g.kx + 1) * uint64_t(fh / g.ky + 1);
+        if (repeat || largest > UINT32_MAX / 255u) {
             g.kx = g.ky = 0;
             continue;
         }
+        const uint64_t wx = split(fw, g.kx, g.cx, g.wx), wy = split(fh, g.ky, g.cy, g.wy);
+        g.denominator = wx * wy;
+        // Every term is (block difference)^2 (Wx / w)(Wy / h) <= 255^2 w h Wx Wy
+        // <= 255^2 (bw + 1)(bh + 1) M: below 2^64 / blocks for usual sizes,
+        // which lets the sums skip their overflow checks.
+        const uint64_t blocks = uint64_t(g.kx) * uint64_t(g.ky);
+        const uint64_t term = 65025 * largest;  // largest < 2^32 / 255
+        g.saturate = g.denominator > UINT64_MAX / term || term * g.denominator > UINT64_MAX / blocks;
+        g.tmpl = sums;
         sums += size_t(g.kx) * size_t(g.ky);
-        read += g.area * uint64_t(g.kx) * uint64_t(g.ky);
+        read += uint64_t(fw) * uint64_t(fh);
     }
     return read;
 }
 
 void BlockBound::sum_template(const uint8_t *t) {
-    for (const BlockGrid &g : grids_)
-        for (int32_t q = 0; q < g.ky; ++q)
-            for (int32_t p = 0; p < g.kx; ++p) {
-                uint32_t s = 0;  // below 2^32: the level is used only then
-                for (int32_t j = q * g.bh; j < (q + 1) * g.bh; ++j) {
-                    const uint8_t *row = t + size_t(j) * size_t(fw_) + size_t(p * g.bw);
-                    for (int32_t i = 0; i < g.bw; ++i) s += row[i];
-                }
-                g.tmpl[q * g.kx + p] = s;
+    for (const BlockGrid &g : grids_) {
+        if (g.kx == 0) continue;
+        for (int32_t q = 0; q < g.ky; ++q) {
+            uint32_t *s = g.tmpl + size_t(q) * size_t(g.kx);
+            for (int32_t p = 0; p < g.kx; ++p) s[p] = 0;
+            // Below 2^32 each: the level is used only then.
+            for (int32_t j = g.cy[q]; j < g.cy[q + 1]; ++j) {
+                const uint8_t *row = t + size_t(j) * size_t(fw_);
+                for (int32_t p = 0; p < g.kx; ++p)
+                    for (int32_t i = g.cx[p]; i < g.cx[p + 1]; ++i) s[p] += row[i];
             }
+        }
+    }
 }
 
 BlockSpan BlockBound::inside(int level, int32_t x, int32_t y) const {
     const BlockGrid &g = grids_[level];
     BlockSpan s;
-    span_along(x, g.bw, g.kx, width_, &s.p0, &s.p1);
-    span_along(y, g.bh, g.ky, height_, &s.q0, &s.q1);
+    span_along(x, g.cx, g.kx, width_, &s.p0, &s.p1);
+    span_along(y, g.cy, g.ky, height_, &s.q0, &s.q1);
     return s;
 }
 
+namespace {
+
+// One block row: columns c[0..n] of corner row `row` (offsets from c[0]),
+// `above` the strip sums down to the previous corner row (updated), t the
+// template's sums and w the column weights. The row's numerator share
+// before the row weight.
+template <bool kSaturate>
+inline uint64_t row_sum(const uint32_t *row, const int32_t *c, int32_t n, uint32_t *above,
+                        const uint32_t *t, const uint32_t *w) {
+    uint64_t acc = 0;
+    uint32_t left = row[0];
+    for (int32_t p = 0; p < n; ++p) {
+        const uint32_t right = row[c[p + 1] - c[0]];
+        const uint32_t strip = right - left;
+        left = right;
+        const uint32_t block = strip - above[p];  // exact: the sum is below 2^32
+        above[p] = strip;
+        const uint32_t d = block > t[p] ? block - t[p] : t[p] - block;
+        const uint64_t d2 = uint64_t(d) * uint64_t(d);
+        if (kSaturate)
+            acc = saturating_add(acc, saturating_mul(d2, w[p]));
+        else
+            acc += d2 * w[p];
+    }
+    return acc;
+}
+
+}  // namespace
+
 void BlockBound::begin(int level, int32_t x, int32_t y, const BlockSpan &span, Rows *r) const {
     const BlockGrid &g = grids_[level];
+    r->grid = &g;
+    r->y = y;
+    r->q = span.q0;
+    r->p0 = span.p0;
     r->n = span.p1 - span.p0;
-    r->bw = g.bw;
-    r->bh = g.bh;
-    r->kx = g.kx;
-    r->corners = integral_ + size_t(y + span.q0 * g.bh) * stride_ + size_t(x + span.p0 * g.bw);
-    r->tmpl = g.tmpl + size_t(span.q0) * size_t(g.kx) + size_t(span.p0);
+    r->left = integral_ + size_t(x + g.cx[span.p0]);
     // Strip sums from the scene's top to this corner row, one per block column.
-    const size_t step = size_t(g.bw);
-    for (int32_t p = 0; p < r->n; ++p)
-        r->above[p] = r->corners[size_t(p + 1) * step] - r->corners[size_t(p) * step];
+    const uint32_t *row = r->left + size_t(y + g.cy[span.q0]) * stride_;
+    const int32_t *c = g.cx + span.p0;
+    for (int32_t p = 0; p < r->n; ++p) r->above[p] = row[c[p + 1] - c[0]] - row[c[p] - c[0]];
 }
 
 uint64_t BlockBound::next_row(Rows *r) const {
-    const size_t step = size_t(r->bw);
-    const uint32_t *row = r->corners + size_t(r->bh) * stride_;
-    const uint32_t *t = r->tmpl;
+    const BlockGrid &g = *r->grid;
+    const uint32_t *row = r->left + size_t(r->y + g.cy[r->q + 1]) * stride_;
+    const int32_t *c = g.cx + r->p0;
+    const uint32_t *t = g.tmpl + size_t(r->q) * size_t(g.kx) + size_t(r->p0);
+    const uint32_t *w = g.wx + r->p0;
+    const uint32_t wy = g.wy[r->q++];
+    if (g.saturate) return saturating_mul(row_sum<true>(row, c, r->n, r->above, t, w), wy);
+    return row_sum<false>(row, c, r->n, r->above, t, w) * wy;
+}
+
+uint64_t BlockBound::numerator(int level, int32_t x, int32_t y, const BlockSpan &span) const {
+    Rows r;
+    begin(level, x, y, span, &r);
+    const BlockGrid &g = grids_[level];
+    const int32_t *c = g.cx + span.p0;
+    const uint32_t *w = g.wx + span.p0;
     uint64_t acc = 0;
-    uint32_t left = row[0];
-    for (int32_t p = 0; p < r->n; ++p) {
-        const uint32_t right = row[size_t(p + 1) * step];
-        const uint32_t strip = right - left;
-        left = right;
-        const uint32_t block = strip - r->above[p];  // exact: the sum is below 2^32
-        r->above[p] = strip;
-        const uint32_t d = block > t[p] ? block - t[p] : t[p] - block;
-        // Each term is below 2^64 but their sum need not be: saturate, which
-        // keeps it a lower bound.
-        const uint64_t d2 = uint64_t(d) * uint64_t(d);
-        acc = acc > UINT64_MAX - d2 ? UINT64_MAX : acc + d2;
+    for (int32_t q = span.q0; q < span.q1; ++q) {
+        const uint32_t *row = r.left + size_t(y + g.cy[q + 1]) * stride_;
+        const uint32_t *t = g.tmpl + size_t(q) * size_t(g.kx) + size_t(span.p0);
+        if (g.saturate)
+            acc = saturating_add(acc, saturating_mul(row_sum<true>(row, c, r.n, r.above, t, w), g.wy[q]));
+        else
+            acc += row_sum<false>(row, c, r.n, r.above, t, w) * g.wy[q];
     }
-    r->corners = row;
-    r->tmpl = t + r->kx;
     return acc;
 }
 

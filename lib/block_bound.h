@@ -7,19 +7,24 @@
 // a the scene, t the resampled template. The scene's block sums come from
 // an integral image, the template's are computed once per footprint size.
 //
-// Each level is a grid of kx x ky equal blocks of bw x bh pixels anchored at
-// the footprint's top-left corner, bw = fw / kx, bh = fh / ky; the last
-// fw % kx columns and fh % ky rows belong to no block. Equal blocks make the
-// bound one integer numerator over one denominator, bw * bh, so that it is
-// compared with exact integers; the margin only weakens it a little. A
-// block that is not wholly inside the scene is left out, which keeps the
+// A level is a grid of kx x ky blocks tiling the footprint: column p spans
+// [p fw / kx, (p + 1) fw / kx) (integer division), so widths are bw or
+// bw + 1 with bw = fw / kx, and likewise heights. To compare the bound with
+// exact integers, every term is brought to one denominator M = Wx * Wy,
+// Wx = bw (bw + 1) if both widths occur and bw otherwise (likewise Wy): a
+// block w x h weighs (Wx / w) (Wy / h), an integer, and
+//
+//     numerator = sum_B (Wx / w_B) (Wy / h_B) (sum_B a - sum_B t)^2,
+//     bound on the SSD = numerator / M.
+//
+// A block that is not wholly inside the scene is left out, which keeps the
 // bound valid at positions partly outside.
 //
 // Integral image: (scene_w + 1) x (scene_h + 1) uint32_t, sums modulo 2^32.
-// A block's sum is at most 255 * bw * bh, so a level is used only when that
-// stays below 2^32; the four-corner difference is then exact despite the
-// wrap-around. A level's numerator saturates at 2^64 - 1, which keeps it a
-// lower bound of the true sum.
+// A block's sum is at most 255 (bw + 1)(bh + 1), so a level is used only
+// when that stays below 2^32; the four-corner difference is then exact
+// despite the wrap-around. Products and sums saturate at 2^64 - 1 instead
+// of wrapping, which keeps the numerator a lower bound.
 #ifndef EVOREG_BLOCK_BOUND_H
 #define EVOREG_BLOCK_BOUND_H
 
@@ -32,14 +37,15 @@
 namespace evoreg {
 
 // Levels, coarse to fine: at most `blocks` blocks a side, blocks at least
-// `min_side` pixels a side (fewer blocks on a short footprint). Measured
-// on the paper case (README): a 4x4 level that rejects most positions for
-// 25 reads, then a 16x16 level, read block row by block row, for the rest.
+// `min_side` pixels a side (fewer blocks on a short footprint); a level the
+// same as the one before is skipped. Measured on the paper case (README):
+// a 4x4 level rejects most positions for 25 reads, a 16x16 level read block
+// row by block row the rest.
 struct BoundLevelSpec {
     int32_t blocks;
     int32_t min_side;
 };
-constexpr BoundLevelSpec kBoundLevels[] = {{8, 4}, {32, 4}};
+constexpr BoundLevelSpec kBoundLevels[] = {{2, 8}, {4, 4}, {8, 4}};
 constexpr int kBoundLevelCount = int(sizeof kBoundLevels / sizeof kBoundLevels[0]);
 
 constexpr int32_t bound_max_blocks() {
@@ -58,10 +64,14 @@ constexpr size_t kBoundTemplateSums = bound_template_sums();
 
 // One level laid over the current footprint.
 struct BlockGrid {
-    int32_t kx, ky;    // blocks across and down; 0 if the level is unused
-    int32_t bw, bh;    // block size
-    uint64_t area;     // bw * bh, the numerator's denominator
-    uint32_t *tmpl;    // the template's block sums, kx per row
+    int32_t kx, ky;                      // blocks across and down; 0: level unused
+    int32_t cx[kMaxBoundBlocks + 1];     // block column p spans [cx[p], cx[p + 1])
+    int32_t cy[kMaxBoundBlocks + 1];
+    uint32_t wx[kMaxBoundBlocks];        // Wx / width of column p
+    uint32_t wy[kMaxBoundBlocks];
+    uint64_t denominator;                // M = Wx * Wy
+    bool saturate;                       // the numerator might pass 2^64 - 1
+    uint32_t *tmpl;                      // the template's block sums, kx per row
 };
 
 // The blocks [p0, p1) x [q0, q1) of a level that lie wholly in the scene.
@@ -81,7 +91,7 @@ public:
     bool carve(Arena &arena, const ImageView &scene);
 
     // Lays the levels over a fw x fh footprint; returns the template pixels
-    // sum_template() will read (at most fw * fh per level).
+    // sum_template() will read (fw * fh per level used).
     uint64_t lay(int32_t fw, int32_t fh);
     // Sums the template t, resampled to the footprint of the last lay()
     // (rows fw apart), over the levels' blocks.
@@ -92,15 +102,20 @@ public:
     // The blocks of `level` inside the scene with the footprint at (x, y).
     BlockSpan inside(int level, int32_t x, int32_t y) const;
 
+    // The numerator over the span's blocks (saturating at 2^64 - 1).
+    uint64_t numerator(int level, int32_t x, int32_t y, const BlockSpan &span) const;
+
     // Reads a span block row by block row: begin() reads the span's top
     // corner row, each next_row() the corner row below and returns that
-    // block row's sum of (scene block sum - template block sum)^2, below
-    // 2^64 (a block's difference is below 2^32). Nothing is charged here.
+    // block row's share of the numerator (saturating). Nothing is charged
+    // here.
     struct Rows {
-        const uint32_t *corners;  // the current corner row, at the span's left
-        const uint32_t *tmpl;     // the template sums of the next block row
-        uint32_t above[kMaxBoundBlocks];
-        int32_t n, bw, bh, kx;
+        const BlockGrid *grid;
+        const uint32_t *left;     // the integral image at the span's left column, row 0
+        int32_t y;                // the footprint's top row
+        int32_t q;                // the block row next_row() reads
+        int32_t p0, n;            // the span's first column and column count
+        uint32_t above[kMaxBoundBlocks];  // strip sums down to the last corner row
     };
     void begin(int level, int32_t x, int32_t y, const BlockSpan &span, Rows *rows) const;
     uint64_t next_row(Rows *rows) const;

@@ -95,6 +95,9 @@ public:
     // budget (stop = BUDGET) or the run has been stopped; calls the
     // progress callback at least every 2^16 charged pixels.
     bool charge(uint64_t pixels);
+    // Work after the search (the verdict's): against the pixel budget only,
+    // so that a spent evaluation budget still lets the result be checked.
+    bool charge_extra(uint64_t pixels) { return afford(pixels); }
 
     // x moved into the box, discrete coordinates rounded: the point that
     // evaluate() would evaluate.

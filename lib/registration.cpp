@@ -1,6 +1,7 @@
 #include "registration.h"
 
 #include "box_filter.h"
+#include "descent.h"
 #include "verdict.h"
 
 namespace evoreg {
@@ -101,11 +102,43 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
     return EVOREG_OK;
 }
 
+// Whether the descent of descent.h from the result (at most kSettleSteps
+// steps) ends within 1 px and 1 footprint px of it: a pose short of its
+// minimum by more is not a converged match. Charged against the pixel
+// budget only; false if it does not fit.
+bool Registration::settled(Run &run, const evoreg_result &r) {
+    int32_t x = r.pose.x, y = r.pose.y;
+    real s = real_from_api(r.pose.s);
+    value fx = run.best_f();  // the result's error
+    const int32_t bounds[4] = {cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max};
+    const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
+        const Footprint f = footprint_of(tmpl_.width, tmpl_.height, qs);
+        if (!run.charge_extra(uint64_t(f.w) * uint64_t(f.h))) return false;
+        *v = objective_.at(qx, qy, f.w, f.h).error;
+        return true;
+    };
+    for (int step = 0; step < kSettleSteps; ++step) {
+        SizeWindow w;
+        if (use_pyramid_)
+            window_from_table(pyramid_.scales(), pyramid_.size_count(), s, &w);
+        else
+            window_from_limits(tmpl_.width, tmpl_.height, real_from_api(cfg_.s_min),
+                               real_from_api(cfg_.s_max), s, &w);
+        const Step st = descent_step(tmpl_.width, tmpl_.height, bounds, w, &x, &y, &s, &fx, eval);
+        if (st == Step::kStopped) return false;
+        if (st == Step::kStayed) break;
+    }
+    const Footprint f = footprint_of(tmpl_.width, tmpl_.height, s);
+    const auto off = [](int32_t a, int32_t b) { return a > b + 1 || b > a + 1; };
+    return !(off(x, r.pose.x) || off(y, r.pose.y) || off(f.w, r.fw) || off(f.h, r.fh));
+}
+
 // The score at the result and at the best candidate well separated from
-// it; two passes over footprints, outside the budget.
-void Registration::verdict(const Run &run, evoreg_result *r) {
+// it, and whether the result is settled.
+void Registration::verdict(Run &run, evoreg_result *r) {
     r->score = real_to_api(real(0));
     r->rival_score = real_to_api(real(-1));
+    r->settled = 0;
     r->reliable = 0;
     if (run.used() == 0) {
         // Nothing fitted the budget: no pose was evaluated.
@@ -125,10 +158,17 @@ void Registration::verdict(const Run &run, evoreg_result *r) {
             break;
         }
     }
+    const bool is_settled = settled(run, *r);
+    r->pixel_comparisons = run.pixels();
     r->score = real_to_api(score);
     r->rival_score = real_to_api(rival);
-    r->reliable = score >= real(EVOREG_RELIABLE_SCORE) &&
-                  score - rival >= real(EVOREG_RELIABLE_MARGIN);
+    r->settled = is_settled;
+    // The rival's mismatch, 1 - rival, against the result's: a result no
+    // clearer than a rival elsewhere is ambiguous (correlations of smooth
+    // images crowd near 1, so a ratio separates them where a difference
+    // would not).
+    r->reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) &&
+                  real(1) - rival >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score);
 }
 
 // The index of the result's footprint in the pyramid's size table, or -1.

@@ -43,7 +43,9 @@ private:
     // The pyramid search, its candidates evaluated and handed to the method
     // as starts (and, for the stochastic methods, as the region to search).
     void preprocess(Run &run);
-    void verdict(const Run &run, evoreg_result *r);
+    void verdict(Run &run, evoreg_result *r);
+    bool settled(Run &run, const evoreg_result &r);
+    static constexpr int kSettleSteps = 8;
     int32_t footprint_index(const evoreg_result &r) const;
 
     const evoreg_config &cfg_;

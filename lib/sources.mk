@@ -4,6 +4,7 @@ LIB_SOURCES := \
 	lib/api.cpp \
 	lib/block_bound.cpp \
 	lib/box_filter.cpp \
+	lib/descent.cpp \
 	lib/exhaustive.cpp \
 	lib/footprint_cache.cpp \
 	lib/footprint_sizes.cpp \

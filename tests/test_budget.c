@@ -88,7 +88,7 @@ static void pixel_budget_bounds_every_method(void **state) {
 
 /* A small evaluation budget ends every method quickly: the auto search
  * still runs its coarse levels (pixel budget) but at most `budget`
- * full-resolution evaluations. */
+ * full-resolution evaluations, besides the verdict's bounded check. */
 static void evaluation_budget_bounds_full_resolution_work(void **state) {
     (void)state;
     test_image scene = image_load("camera.png");
@@ -102,10 +102,12 @@ static void evaluation_budget_bounds_full_resolution_work(void **state) {
         const evoreg_result r = counted(&scene.view, &tmpl.view, &c, &pixels);
         assert_true(r.evaluations <= 10);
         assert_true(pixels <= r.pixel_comparisons);
-        /* Full-resolution work: at most 10 footprints of the largest size. */
+        /* Full-resolution work: at most 10 footprints of the largest size,
+         * and the verdict's descent, 8 steps of at most 69 footprints. */
         int32_t fw, fh;
         assert_ok(evoreg_footprint(170, 138, c.s_max, &fw, &fh));
-        assert_true(r.pixel_comparisons - r.preprocess_pixel_comparisons <= 10u * (uint64_t)fw * (uint64_t)fh);
+        assert_true(r.pixel_comparisons - r.preprocess_pixel_comparisons <=
+                    (10u + 8u * 69u) * (uint64_t)fw * (uint64_t)fh);
     }
     image_free(&tmpl);
     image_free(&scene);

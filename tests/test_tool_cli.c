@@ -136,8 +136,8 @@ static void help_states_the_library_defaults(void **state) {
     assert_non_null(strstr(out, "pyramid (default"));
     assert_true(c.pixel_budget == 4096u * 256u * 256u);
     assert_non_null(strstr(out, "(default 4096 per SCENE\n"));
-    snprintf(want, sizeof want, "at the match) >= %g and\nat least %g above the rival's",
-             EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_MARGIN);
+    snprintf(want, sizeof want, "at the match) >= %g, the\nrival's mismatch (1 - its score; the best "
+             "candidate elsewhere) at least %g\n", EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_RIVAL_RATIO);
     if (strstr(out, want) == NULL) fail_msg("register --help lacks '%s'", want);
 }
 
@@ -378,7 +378,9 @@ static void register_exit_status_is_the_verdict(void **state) {
     assert_non_null(strstr(out, "\nauto (pyramid): "));
     assert_int_equal(run("register data/camera.png %s/crop.png --json", scratch), 0);
     assert_true(json_number(out, "score") >= EVOREG_RELIABLE_SCORE);
-    assert_true(json_number(out, "score") - json_number(out, "rival_score") >= EVOREG_RELIABLE_MARGIN);
+    assert_true(1 - json_number(out, "rival_score") >=
+                EVOREG_RELIABLE_RIVAL_RATIO * (1 - json_number(out, "score")));
+    assert_non_null(strstr(out, "\"settled\": true"));
 
     /* Noise: 64x64 uniform random gray levels, as a binary PGM. */
     static unsigned char pgm[32 + 64 * 64];
@@ -388,16 +390,18 @@ static void register_exit_status_is_the_verdict(void **state) {
     write_bytes("noise.pgm", pgm, (size_t)head + 64 * 64);
     assert_int_equal(run("register data/astronaut.png %s/noise.pgm", scratch), 1);
     assert_one_line("no reliable match (score ");
-    char want[96];
-    snprintf(want, sizeof want, "; thresholds score >= %g, margin >= %g)\n", EVOREG_RELIABLE_SCORE,
-             EVOREG_RELIABLE_MARGIN);
+    char want[128];
+    snprintf(want, sizeof want, "; thresholds score >= %g, 1 - rival >= %g (1 - score), settled)\n",
+             EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_RIVAL_RATIO);
     assert_non_null(strstr(err, want));
     assert_true(strncmp(out, "x=", 2) == 0);
     assert_non_null(strstr(out, "\nverdict: not reliable, score "));
     assert_int_equal(run("register data/astronaut.png %s/noise.pgm --json", scratch), 1);
     assert_non_null(strstr(out, "\"reliable\": false"));
     assert_true(json_number(out, "score") < EVOREG_RELIABLE_SCORE ||
-                json_number(out, "score") - json_number(out, "rival_score") < EVOREG_RELIABLE_MARGIN);
+                1 - json_number(out, "rival_score") <
+                    EVOREG_RELIABLE_RIVAL_RATIO * (1 - json_number(out, "score")) ||
+                strstr(out, "\"settled\": false") != NULL);
     assert_one_line("no reliable match");
     assert_int_equal(run("register data/astronaut.png %s/noise.pgm --accept-unreliable", scratch), 0);
     assert_string_equal(err, "");

@@ -61,9 +61,11 @@ static void print_result(int json, const char *scene_path, const char *tmpl_path
         else
             printf("x=%d y=%d s=%.6g footprint %dx%d centre (%.1f, %.1f) error %.6g\n", r->pose.x,
                    r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy, (double)r->error);
-        printf("verdict: %s, score %.4f, rival %s (thresholds: score >= %g, margin >= %g)\n",
+        printf("verdict: %s, score %.4f, rival %s, %s (thresholds: score >= %g, "
+               "1 - rival >= %g (1 - score), settled)\n",
                r->reliable ? "reliable" : "not reliable", (double)r->score, rival,
-               EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_MARGIN);
+               r->settled ? "settled" : "not settled", EVOREG_RELIABLE_SCORE,
+               EVOREG_RELIABLE_RIVAL_RATIO);
         printf("%s (%s): %u evaluations at full resolution (budget %u) and %llu coarse; "
                "%.2f ms; %s\n", label, preprocess, r->evaluations, cfg->budget,
                (unsigned long long)r->preprocess_evaluations, 1e3 * seconds,
@@ -91,10 +93,10 @@ static void print_result(int json, const char *scene_path, const char *tmpl_path
                "\"effective_scale\": {\"x\": %.9g, \"y\": %.9g}, \"error\": %.9g, ",
                r->pose.x, r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy,
                (double)r->fw / tmpl->width, (double)r->fh / tmpl->height, (double)r->error);
-    printf("\"score\": %.6f, \"rival_score\": %.6f, \"reliable\": %s, \"thresholds\": "
-           "{\"score\": %g, \"margin\": %g}, ",
-           (double)r->score, (double)r->rival_score, r->reliable ? "true" : "false",
-           EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_MARGIN);
+    printf("\"score\": %.6f, \"rival_score\": %.6f, \"settled\": %s, \"reliable\": %s, "
+           "\"thresholds\": {\"score\": %g, \"rival_ratio\": %g}, ",
+           (double)r->score, (double)r->rival_score, r->settled ? "true" : "false",
+           r->reliable ? "true" : "false", EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_RIVAL_RATIO);
     printf("\"evaluations\": %u, \"budget\": %u, \"preprocess_evaluations\": %llu, "
            "\"pixel_comparisons\": %llu, \"preprocess_pixel_comparisons\": %llu, "
            "\"pixel_budget\": %llu, \"restarts\": %u, \"stop\": ",
@@ -213,9 +215,10 @@ int cmd_register(int argc, char **argv) {
                           (double)r.error, max_error);
                 code = EXIT_FAILED;
             } else if (!r.reliable && !accept_unreliable) {
-                cli_error(cmd, "no reliable match (score %.4f, rival %s; thresholds score >= %g, "
-                          "margin >= %g)", (double)r.score, rival, EVOREG_RELIABLE_SCORE,
-                          EVOREG_RELIABLE_MARGIN);
+                cli_error(cmd, "no reliable match (score %.4f, rival %s, %s; thresholds score "
+                          ">= %g, 1 - rival >= %g (1 - score), settled)", (double)r.score, rival,
+                          r.settled ? "settled" : "not settled", EVOREG_RELIABLE_SCORE,
+                          EVOREG_RELIABLE_RIVAL_RATIO);
                 code = EXIT_FAILED;
             }
         }

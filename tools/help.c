@@ -66,8 +66,9 @@ static const char help_register[] =
     "  --accept-unreliable    exit 0 even if the verdict is not reliable\n"
     "  --json                 print one JSON object instead of text\n"
     "  --overlay OUT.png      write SCENE with the found footprint drawn in red\n"
-    "Reliable: score (the normalised cross-correlation at the match) >= 0.8 and\n"
-    "at least 0.05 above the rival's (the best candidate elsewhere).\n"
+    "Reliable: score (the normalised cross-correlation at the match) >= 0.8, the\n"
+    "rival's mismatch (1 - its score; the best candidate elsewhere) at least 2\n"
+    "times the match's, and settled (no better pose a step or two away).\n"
     "Exit status: 0 a reliable match; 1 not reliable (unless --accept-unreliable),\n"
     "the error above --max-error or registration failed, with one line on\n"
     "stderr, the result still printed; 2 bad usage or input.\n";

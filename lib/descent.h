@@ -1,0 +1,70 @@
+// A discrete descent over positions and footprint sizes: the neighbours of
+// a pose are the next kSizeSteps footprint sizes either way, each at the
+// corner that keeps the footprint's centre, and for the nearest
+// kShiftedSteps sizes (the pose's own included) every corner +-1 px around
+// that one. The pre-processing's polish walks it through the run's
+// budgeted evaluations; the verdict walks it to see whether a result is
+// settled. The objective is a step function of the scale, so the
+// continuous simplex cannot promise such a local minimum.
+#ifndef EVOREG_DESCENT_H
+#define EVOREG_DESCENT_H
+
+#include <stdint.h>
+
+#include "footprint_sizes.h"
+#include "numeric.h"
+
+namespace evoreg {
+
+constexpr int32_t kSizeSteps = 6;
+constexpr int32_t kShiftedSteps = 3;
+
+// The scales of the sizes around one: scale[k] is the size k - kSizeSteps
+// away, where valid[k].
+struct SizeWindow {
+    real scale[2 * kSizeSteps + 1];
+    bool valid[2 * kSizeSteps + 1];
+};
+
+// From an ascending table of every size's scale, around the size whose
+// scale is nearest s.
+void window_from_table(const real *scales, uint32_t count, real s, SizeWindow *w);
+// By enumerating the sizes of a tmpl_w x tmpl_h template between the scale
+// limits (FootprintSizes), around s's footprint.
+void window_from_limits(int32_t tmpl_w, int32_t tmpl_h, real s_min, real s_max, real s,
+                        SizeWindow *w);
+
+enum class Step { kStayed, kMoved, kStopped };
+
+// One step from (x, y, s), whose value is *fx: every neighbour inside the
+// bounds {x_min, y_min, x_max, y_max} is given to eval(x, y, s, &value),
+// which returns false to stop; moves to the best one better than *fx.
+template <typename Eval>
+Step descent_step(int32_t tmpl_w, int32_t tmpl_h, const int32_t bounds[4], const SizeWindow &w,
+                  int32_t *x, int32_t *y, real *s, value *fx, Eval eval) {
+    const Footprint f = footprint_of(tmpl_w, tmpl_h, *s);
+    int32_t bx = *x, by = *y;
+    real bs = *s;
+    bool moved = false;
+    for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) {
+        if (!w.valid[k]) continue;
+        const int32_t away = k - kSizeSteps;
+        const Footprint g = footprint_of(tmpl_w, tmpl_h, w.scale[k]);
+        const int32_t cx = *x + ((f.w - g.w) >> 1), cy = *y + ((f.h - g.h) >> 1);
+        const int32_t r = away <= kShiftedSteps && -away <= kShiftedSteps ? 1 : 0;
+        for (int32_t qy = cy - r; qy <= cy + r; ++qy)
+            for (int32_t qx = cx - r; qx <= cx + r; ++qx) {
+                if (away == 0 && qx == *x && qy == *y) continue;
+                if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) continue;
+                value v;
+                if (!eval(qx, qy, w.scale[k], &v)) return Step::kStopped;
+                if (v < *fx) *fx = v, bx = qx, by = qy, bs = w.scale[k], moved = true;
+            }
+    }
+    *x = bx, *y = by, *s = bs;
+    return moved ? Step::kMoved : Step::kStayed;
+}
+
+}  // namespace evoreg
+
+#endif
