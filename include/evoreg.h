@@ -12,16 +12,18 @@
  * pixels inside the scene and n_out those outside. If n_in == 0 the error is
  * c * n_out. A perfect match is 0.
  *
- * Usage:
+ * Usage (the default method, auto, needs no hint about the scale):
  *     evoreg_config cfg;
- *     evoreg_config_init(&cfg, scene.width, scene.height, tmpl.width, tmpl.height);
  *     size_t need;
- *     evoreg_workspace_size(&cfg, scene.width, scene.height,
- *                           tmpl.width, tmpl.height, &need);
- *     void *ws = my_static_buffer;          // at least `need` bytes
  *     evoreg_result res;
- *     if (evoreg_register(&scene, &tmpl, &cfg, ws, need, &res) == EVOREG_OK)
- *         use(res.pose);
+ *     if (evoreg_config_init(&cfg, scene.width, scene.height,
+ *                            tmpl.width, tmpl.height) == EVOREG_OK &&
+ *         evoreg_workspace_size(&cfg, scene.width, scene.height,
+ *                               tmpl.width, tmpl.height, &need) == EVOREG_OK &&
+ *         need <= sizeof my_static_buffer &&
+ *         evoreg_register(&scene, &tmpl, &cfg, my_static_buffer, need,
+ *                         &res) == EVOREG_OK && res.reliable)
+ *         use(res.pose, res.fw, res.fh);
  *
  * Memory: the library never allocates. Every call that needs memory takes a
  * caller-owned workspace (any alignment; it aligns internally) that must stay
