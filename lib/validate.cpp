@@ -35,7 +35,11 @@ evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scen
     const bool uses_simplex = c.method == EVOREG_METHOD_SIMPLEX || c.method == EVOREG_METHOD_ANNEALING;
     if (uses_simplex && !positive(sx.tolerance_s))
         return EVOREG_ERR_CONFIG;
-    const int32_t preprocess = int32_t(c.preprocess);  // any int: read it as one
+    // The caller may store any int in the enum, which would be undefined
+    // behaviour to load as the enum type: read its bytes as an int.
+    static_assert(sizeof(c.preprocess) == sizeof(int32_t), "evoreg_preprocess is an int");
+    int32_t preprocess;
+    __builtin_memcpy(&preprocess, &c.preprocess, sizeof preprocess);
     const bool reads_preprocess = c.method != EVOREG_METHOD_EXHAUSTIVE && c.method != EVOREG_METHOD_AUTO;
     if (reads_preprocess && (preprocess < EVOREG_PREPROCESS_NONE || preprocess > EVOREG_PREPROCESS_PYRAMID ||
                              (preprocess == EVOREG_PREPROCESS_GRID && c.method != EVOREG_METHOD_SIMPLEX)))
