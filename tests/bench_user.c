@@ -23,7 +23,18 @@
  *
  * Success: |x - cx| <= 1, |y - cy| <= 1, |fw - w| <= 1, |fh - h| <= 1, with
  * (cx, cy) the crop's corner and w x h its size (the true footprint).
- * Times: CLOCK_MONOTONIC around evoreg_register() alone, in this process.
+ * Times: CLOCK_MONOTONIC around evoreg_register() alone, in this process
+ * (and the thread's CPU time, a check on a busy machine); making the cases
+ * is excluded. --cases N sets every group's count (user cases, paper seeds,
+ * paper-bounds cases, cases per scene size); the cases are a prefix of the
+ * default ones for the same --seed.
+ *
+ * Per group: success, time, pixel comparisons, evaluations; the verdict
+ * (result.reliable) on the wrong and the right poses and the same rule with
+ * other thresholds; for each wrong pose whether the objective prefers it to
+ * the truth (one evoreg_evaluate), and with --check-misses (user group)
+ * whether the exhaustive method's minimum, over every footprint size, is
+ * itself off the truth (an objective miss) or on it (a search miss).
  */
 #define _POSIX_C_SOURCE 199309L
 
@@ -318,12 +329,18 @@ typedef struct record {
     double pixels, evals;
     double score, rival; /* NAN if the header has no verdict */
     int reliable;        /* -1 if the header has no verdict */
+    int settled;         /* -1 if the header has no result.settled */
     /* Failures only: 1 if the found pose's error is below the truth's (the
      * objective prefers the wrong pose), 0 if not, -1 unknown. */
     int found_below_truth;
     /* --check-misses, failures only: 1 if the exhaustive minimum is off the
      * truth (an objective miss), 0 if on it, -1 not run or failed. */
     int objective_miss;
+    /* Wrong poses only: 1 if far from the truth (separated from it as the
+     * pyramid separates candidates: footprint centres more than half the
+     * smaller footprint's short side apart, or sizes differing by more than
+     * a quarter), 0 if near (off by a little). */
+    int far;
     double own_score; /* the harness's own ZNCC at the found pose, NAN if none */
 } record;
 
@@ -400,6 +417,17 @@ static int pose_ok(const bench_case *c, int x, int y, int fw, int fh) {
            abs(fh - c->ch) <= 1;
 }
 
+/* Two footprints are well separated (evoreg_pyramid_config's rule). */
+static int separated(int ax, int ay, int aw, int ah, int bx, int by, int bw, int bh) {
+    const double dx = (ax + 0.5 * aw) - (bx + 0.5 * bw), dy = (ay + 0.5 * ah) - (by + 0.5 * bh);
+    const int short_a = aw < ah ? aw : ah, short_b = bw < bh ? bw : bh;
+    const double half = 0.5 * (short_a < short_b ? short_a : short_b);
+    /* Sizes differing by more than a quarter (of the larger) on either axis. */
+    const int w_far = 4 * abs(aw - bw) > (aw > bw ? aw : bw);
+    const int h_far = 4 * abs(ah - bh) > (ah > bh ? ah : bh);
+    return sqrt(dx * dx + dy * dy) > half || w_far || h_far;
+}
+
 static void paper_bounds(evoreg_config *cfg) {
     cfg->x_min = cfg->y_min = 0;
     cfg->x_max = cfg->y_max = 255;
@@ -425,6 +453,7 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     memset(r, 0, sizeof *r);
     r->score = r->rival = r->own_score = NAN;
     r->reliable = -1;
+    r->settled = -1;
     r->found_below_truth = -1;
     r->objective_miss = -1;
 
@@ -447,12 +476,16 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     r->status = st;
     if (st == EVOREG_OK) {
         r->ok = pose_ok(c, res.pose.x, res.pose.y, res.fw, res.fh);
+        if (!r->ok) r->far = separated(res.pose.x, res.pose.y, res.fw, res.fh, c->cx, c->cy, c->cw, c->ch);
         r->pixels = (double)res.pixel_comparisons;
         r->evals = (double)res.evaluations;
 #ifdef EVOREG_RELIABLE_SCORE
         r->score = EVOREG_REAL_TO_DOUBLE(res.score);
         r->rival = EVOREG_REAL_TO_DOUBLE(res.rival_score);
         r->reliable = res.reliable != 0;
+#endif
+#ifdef EVOREG_RELIABLE_RIVAL_RATIO /* came with result.settled */
+        r->settled = res.settled != 0;
 #endif
         r->own_score = own_zncc(c->scene, &c->tmpl, res.pose.x, res.pose.y, res.fw, res.fh);
     }
@@ -512,7 +545,10 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
                    group, c->image_name, c->cw, c->ch, c->cx, c->cy, c->factor, c->tmpl.w,
                    c->tmpl.h, c->cx, c->cy, c->cw, c->ch, res.pose.x, res.pose.y, res.fw, res.fh,
                    EVOREG_REAL_TO_DOUBLE(res.pose.s), r->ok ? "ok  " : "MISS", r->score, r->rival,
-                   r->reliable == 1 ? " reliable" : (r->reliable == 0 ? " unreliable" : ""), r->ms,
+                   r->reliable == 1   ? " reliable"
+                   : r->reliable == 0 ? (r->settled == 0 ? " unreliable (unsettled)" : " unreliable")
+                                      : "",
+                   r->ms,
                    r->objective_miss == 1   ? "  [objective miss: exhaustive finds"
                    : r->objective_miss == 0 ? "  [search miss: exhaustive finds"
                                             : "");
@@ -529,7 +565,7 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     if (csv != NULL) {
         fprintf(csv,
                 "%s,%s,%d,%d,%d,%d,%d,%d,%.6f,%d,%d,%llu,%s,%d,%d,%d,%.6f,%d,%d,%d,%.4f,%.0f,%.0f,"
-                "%.6f,%.6f,%d,%.6f,%.6f,%.6f,%d,%d,%d,%d,%.6f,%.1f,%.4f\n",
+                "%.6f,%.6f,%d,%.6f,%.6f,%.6f,%d,%d,%d,%d,%.6f,%.1f,%.4f,%d\n",
                 group, c->image_name, c->scene->w, c->scene->h, c->cx, c->cy, c->cw, c->ch,
                 c->factor, c->tmpl.w, c->tmpl.h,
                 (unsigned long long)(c->set_seed ? c->seed : cfg.seed), mname, (int)st,
@@ -540,7 +576,7 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
                 st == EVOREG_OK ? EVOREG_ERROR_TO_DOUBLE(res.error) : NAN, truth_error,
                 r->found_below_truth, r->objective_miss, r->objective_miss >= 0 ? ex.pose.x : 0,
                 r->objective_miss >= 0 ? ex.pose.y : 0,
-                r->objective_miss >= 0 ? EVOREG_REAL_TO_DOUBLE(ex.pose.s) : 0.0, ex_ms, r->cpu_ms);
+                r->objective_miss >= 0 ? EVOREG_REAL_TO_DOUBLE(ex.pose.s) : 0.0, ex_ms, r->cpu_ms, r->settled);
     }
 }
 
@@ -619,78 +655,140 @@ static void print_errors(rowset *sets, size_t nsets) {
         }
 }
 
-/* Score threshold x margin threshold: flagged-wrong% / rejected-right% over
- * the pooled rowsets, with flagged = !(score >= T && score - rival >= M). */
-static void print_thresholds(const char *label, rowset *sets, size_t nsets) {
-#ifdef EVOREG_RELIABLE_SCORE
+/* The verdict's rule with other thresholds: settled (when the header has
+ * it), score >= t, and the rival test with parameter p, either the margin
+ * score - rival >= p or the ratio 1 - rival >= p * (1 - score). */
+enum { RIVAL_MARGIN, RIVAL_RATIO };
+
+static int passes(const record *r, double t, int kind, double p) {
+    if (r->settled == 0) return 0;
+    if (!(r->score >= t)) return 0;
+    return kind == RIVAL_MARGIN ? r->score - r->rival >= p : 1.0 - r->rival >= p * (1.0 - r->score);
+}
+
+/* One table: score thresholds x rival parameters, each cell
+ * flagged-wrong% (flagged-far%) / rejected-right%. */
+static void threshold_table(rowset *sets, size_t nsets, int kind, const double *params,
+                            size_t nparams, size_t wrong, size_t far, size_t right) {
     static const double scores[] = {0.5, 0.6, 0.7, 0.8, 0.9};
-    static const double margins[] = {0, 0.02, 0.05, 0.1};
-    size_t wrong = 0, right = 0;
-    for (size_t g = 0; g < nsets; ++g)
-        for (size_t i = 0; i < sets[g].n; ++i)
-            if (sets[g].r[i].status == EVOREG_OK) {
-                if (sets[g].r[i].ok) ++right;
-                else ++wrong;
-            }
-    printf("  verdict thresholds, %s (%zu wrong, %zu right; library: score %.2f, margin %.2f):\n",
-           label, wrong, right, (double)EVOREG_RELIABLE_SCORE, (double)EVOREG_RELIABLE_MARGIN);
-    printf("    flagged-wrong%% / rejected-right%%\n    %-7s", "score");
-    for (size_t mi = 0; mi < sizeof margins / sizeof *margins; ++mi) printf("   margin %-5.2f", margins[mi]);
+    printf("    %-8s", "score");
+    for (size_t k = 0; k < nparams; ++k)
+        printf("  %-6s %-13.2f", kind == RIVAL_MARGIN ? "margin" : "ratio", params[k]);
     printf("\n");
     for (size_t si = 0; si < sizeof scores / sizeof *scores; ++si) {
         printf("    >= %-4.2f", scores[si]);
-        for (size_t mi = 0; mi < sizeof margins / sizeof *margins; ++mi) {
-            size_t fw = 0, rr = 0;
+        for (size_t k = 0; k < nparams; ++k) {
+            size_t fw = 0, ff = 0, rr = 0;
             for (size_t g = 0; g < nsets; ++g)
                 for (size_t i = 0; i < sets[g].n; ++i) {
                     const record *r = &sets[g].r[i];
                     if (r->status != EVOREG_OK) continue;
-                    const int pass = r->score >= scores[si] && r->score - r->rival >= margins[mi];
-                    if (!pass && !r->ok) ++fw;
+                    const int pass = passes(r, scores[si], kind, params[k]);
+                    if (!pass && !r->ok) ++fw, ff += r->far;
                     if (!pass && r->ok) ++rr;
                 }
-            char a[16] = "    -", b[16] = "-", cell[40];
+            char a[16] = "    -", f[16] = "(-)", b[16] = "-", cell[64];
             if (wrong) snprintf(a, sizeof a, "%5.1f", pct(fw, wrong));
+            if (far) snprintf(f, sizeof f, "(%.0f)", pct(ff, far));
             if (right) snprintf(b, sizeof b, "%.1f", pct(rr, right));
-            snprintf(cell, sizeof cell, "%s / %s", a, b);
-            printf("  %-13s", cell);
+            snprintf(cell, sizeof cell, "%s %-5s / %s", a, f, b);
+            printf("  %-20s", cell);
         }
         printf("\n");
     }
-    /* The harness's own ZNCC at the found pose against result.score. */
-    double worst = 0;
-    size_t n = 0;
-    for (size_t g = 0; g < nsets; ++g)
-        for (size_t i = 0; i < sets[g].n; ++i) {
-            const record *r = &sets[g].r[i];
-            if (r->status != EVOREG_OK || isnan(r->own_score) || isnan(r->score)) continue;
-            const double d = fabs(r->own_score - r->score);
-            if (d > worst) worst = d;
-            ++n;
-        }
-    /* And reliable against the documented rule applied to score and rival. */
-    size_t agree = 0, in_range = 0;
+}
+
+/* The library's rule, as the header documents it, from the record's fields
+ * (in float, as the library computes): -1 if the header documents none. */
+static int documented_rule(const record *r) {
+#if defined(EVOREG_RELIABLE_RIVAL_RATIO)
+    const float score = (float)r->score, rival = (float)r->rival;
+    return r->settled == 1 && score >= (float)EVOREG_RELIABLE_SCORE &&
+           1.0f - rival >= (float)EVOREG_RELIABLE_RIVAL_RATIO * (1.0f - score);
+#elif defined(EVOREG_RELIABLE_MARGIN)
+    const float score = (float)r->score, rival = (float)r->rival;
+    return score >= (float)EVOREG_RELIABLE_SCORE && score - rival >= (float)EVOREG_RELIABLE_MARGIN;
+#else
+    (void)r;
+    return -1;
+#endif
+}
+
+/* The verdict over the pooled rowsets: what the library's flag catches,
+ * and the same rule with other thresholds, so that they can be chosen. */
+static void print_thresholds(const char *label, rowset *sets, size_t nsets) {
+#ifdef EVOREG_RELIABLE_SCORE
+    static const double margins[] = {0, 0.02, 0.05, 0.1};
+    static const double ratios[] = {1.0, 1.5, 2.0, 3.0};
+    size_t wrong = 0, right = 0, far = 0, far_flagged = 0, near_flagged = 0;
+    size_t unsettled_wrong = 0, unsettled_right = 0, have_settled = 0;
     for (size_t g = 0; g < nsets; ++g)
         for (size_t i = 0; i < sets[g].n; ++i) {
             const record *r = &sets[g].r[i];
             if (r->status != EVOREG_OK) continue;
-            const int rule = r->score >= (double)(float)EVOREG_RELIABLE_SCORE &&
-                             r->score - r->rival >= (double)(float)EVOREG_RELIABLE_MARGIN - 1e-6;
-            agree += rule == r->reliable;
-            in_range += r->score >= -1.0 && r->score <= 1.0 && r->rival >= -1.0 && r->rival <= 1.0;
+            have_settled += r->settled >= 0;
+            if (r->ok) {
+                ++right;
+                unsettled_right += r->settled == 0;
+                continue;
+            }
+            ++wrong;
+            far += r->far;
+            unsettled_wrong += r->settled == 0;
+            if (r->reliable == 0) far_flagged += r->far, near_flagged += !r->far;
         }
-    if (n > 0) {
-        printf("    verdict check: max |result.score - harness ZNCC at the found pose| = %.4f over "
-               "%zu results; reliable agrees with the documented rule in %zu, scores in [-1, 1] in "
-               "%zu\n",
-               worst, n, agree, in_range);
-        if (worst > 0.02 || agree != n || in_range != n)
-            printf("    WARNING: the library's verdict does not look filled in as documented; "
-                   "the verdict figures above are not meaningful\n");
-    }
+    if (wrong + right == 0) return;
+    printf("  verdict, %s: %zu wrong poses, %zu right; the library's thresholds: score >= %.2f",
+           label, wrong, right, (double)EVOREG_RELIABLE_SCORE);
+#if defined(EVOREG_RELIABLE_RIVAL_RATIO)
+    printf(", settled, 1 - rival >= %.2f (1 - score)\n", (double)EVOREG_RELIABLE_RIVAL_RATIO);
+#elif defined(EVOREG_RELIABLE_MARGIN)
+    printf(", score - rival >= %.2f\n", (double)EVOREG_RELIABLE_MARGIN);
+#else
+    printf("\n");
+#endif
+    if (wrong > 0)
+        printf("    wrong poses: %zu far from the truth (well separated from it), %zu near it (off "
+               "by a little); reliable == 0 for %zu far (%.1f%%) and %zu near (%.1f%%)\n",
+               far, wrong - far, far_flagged, far ? pct(far_flagged, far) : 0.0, near_flagged,
+               wrong - far ? pct(near_flagged, wrong - far) : 0.0);
+    if (have_settled > 0)
+        printf("    settled == 0 alone: %zu of the wrong poses (%.1f%%), %zu of the right (%.1f%%)\n",
+               unsettled_wrong, wrong ? pct(unsettled_wrong, wrong) : 0.0, unsettled_right,
+               right ? pct(unsettled_right, right) : 0.0);
+    printf("    other thresholds%s: flagged-wrong%% (flagged-far%%) / rejected-right%%\n",
+           have_settled > 0 ? " (settled required throughout)" : "");
+    threshold_table(sets, nsets, RIVAL_MARGIN, margins, sizeof margins / sizeof *margins, wrong,
+                    far, right);
+    threshold_table(sets, nsets, RIVAL_RATIO, ratios, sizeof ratios / sizeof *ratios, wrong, far,
+                    right);
+
+    /* The harness's own ZNCC at the found pose against result.score, and
+     * reliable against the documented rule applied to the fields. */
+    double worst = 0;
+    size_t n = 0, agree = 0, in_range = 0, ruled = 0;
+    for (size_t g = 0; g < nsets; ++g)
+        for (size_t i = 0; i < sets[g].n; ++i) {
+            const record *r = &sets[g].r[i];
+            if (r->status != EVOREG_OK) continue;
+            ++n;
+            if (!isnan(r->own_score) && fabs(r->own_score - r->score) > worst)
+                worst = fabs(r->own_score - r->score);
+            in_range += r->score >= -1.0 && r->score <= 1.0 && r->rival >= -1.0 && r->rival <= 1.0;
+            const int rule = documented_rule(r);
+            if (rule >= 0) ++ruled, agree += rule == r->reliable;
+        }
+    printf("    verdict check: max |result.score - harness ZNCC at the found pose| = %.4f over %zu "
+           "results; scores in [-1, 1] in %zu",
+           worst, n, in_range);
+    if (ruled > 0) printf("; reliable agrees with the documented rule in %zu of %zu", agree, ruled);
+    printf("\n");
+    if (worst > 0.02 || in_range != n || agree != ruled)
+        printf("    WARNING: the library's verdict does not look filled in as documented; "
+               "the verdict figures above may not be meaningful\n");
 #else
     (void)sets, (void)nsets;
-    printf("  verdict thresholds, %s: n/a (the header has no EVOREG_RELIABLE_SCORE)\n", label);
+    printf("  verdict, %s: n/a (the header has no EVOREG_RELIABLE_SCORE)\n", label);
 #endif
 }
 
@@ -960,7 +1058,7 @@ int main(int argc, char **argv) {
         fprintf(csv, "group,image,scene_w,scene_h,crop_x,crop_y,crop_w,crop_h,factor,tmpl_w,"
                      "tmpl_h,seed,method,status,x,y,s,fw,fh,ok,ms,evaluations,pixel_comparisons,"
                      "score,rival_score,reliable,own_score,error,truth_error,found_below_truth,"
-                     "objective_miss,exhaustive_x,exhaustive_y,exhaustive_s,exhaustive_ms,cpu_ms\n");
+                     "objective_miss,exhaustive_x,exhaustive_y,exhaustive_s,exhaustive_ms,cpu_ms,settled\n");
     }
 
     /* What the defaults are, for the record. */
