@@ -12,7 +12,13 @@ parity_result PARITY_RUN(const uint8_t *scene, int32_t scene_w, int32_t scene_h,
     const evoreg_image tv = {tmpl, tmpl_w, tmpl_h, (size_t)tmpl_w};
     evoreg_config cfg;
     evoreg_status st = evoreg_config_init(&cfg, scene_w, scene_h, tmpl_w, tmpl_h);
-    cfg.method = (evoreg_method)method;
+    /* PARITY_PAPER in `method`: the paper's pre-processing (the simplex's
+     * grid, none for the others) and no pixel budget; else the pyramid. */
+    cfg.method = (evoreg_method)(method & ~PARITY_PAPER);
+    if (method & PARITY_PAPER) {
+        cfg.preprocess = cfg.method == EVOREG_METHOD_SIMPLEX ? EVOREG_PREPROCESS_GRID : EVOREG_PREPROCESS_NONE;
+        cfg.pixel_budget = 0;
+    }
     cfg.x_min = 0, cfg.x_max = scene_w - 1, cfg.y_min = 0, cfg.y_max = scene_h - 1;
     cfg.s_min = EVOREG_REAL(0.2), cfg.s_max = EVOREG_REAL(1.5);
     cfg.seed = seed;

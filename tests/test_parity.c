@@ -59,8 +59,11 @@ static void compare(const test_image *scene, const test_image *tmpl, int32_t tx,
 
 static void fixed_matches_float(void **state) {
     (void)state;
-    const int methods[] = {EVOREG_METHOD_SIMPLEX, EVOREG_METHOD_ANNEALING, EVOREG_METHOD_GENETIC,
-                           EVOREG_METHOD_SWARM};
+    /* The paper's pre-processing first, then the pyramid (auto included). */
+    const int methods[] = {PARITY_PAPER | EVOREG_METHOD_SIMPLEX, PARITY_PAPER | EVOREG_METHOD_ANNEALING,
+                           PARITY_PAPER | EVOREG_METHOD_GENETIC, PARITY_PAPER | EVOREG_METHOD_SWARM,
+                           EVOREG_METHOD_AUTO,    EVOREG_METHOD_SIMPLEX,  EVOREG_METHOD_ANNEALING,
+                           EVOREG_METHOD_GENETIC, EVOREG_METHOD_SWARM};
     const char *images[] = {"astronaut.png", "camera.png"};
     test_image scenes[2];
     for (int i = 0; i < 2; ++i) scenes[i] = image_load(images[i]);
@@ -89,9 +92,13 @@ static void fixed_matches_float(void **state) {
         }
         const double agree = 100.0 * t.agree / t.runs;
         const double fl = 100.0 * t.float_ok / t.runs, fx = 100.0 * t.fixed_ok / t.runs;
-        print_message("%-10s fixed within 1 of float in %5.1f%% of %d runs; success float %5.1f%%, fixed %5.1f%%\n",
-                      evoreg_method_name((evoreg_method)methods[m]), agree, t.runs, fl, fx);
-        const double required = methods[m] == EVOREG_METHOD_ANNEALING ? 40.0 : 90.0;
+        const int method = methods[m] & ~PARITY_PAPER;
+        print_message("%-10s %-7s fixed within 1 of float in %5.1f%% of %d runs; success float %5.1f%%, fixed %5.1f%%\n",
+                      evoreg_method_name((evoreg_method)method), methods[m] & PARITY_PAPER ? "paper" : "pyramid",
+                      agree, t.runs, fl, fx);
+        /* Annealing's noise amplifies the builds' last-bit differences
+         * (README); from the pyramid's polished starts it agrees too. */
+        const double required = methods[m] == (PARITY_PAPER | EVOREG_METHOD_ANNEALING) ? 40.0 : 90.0;
         failures += agree < required || fabs(fl - fx) > 10.0;
     }
     for (int i = 0; i < 2; ++i) image_free(&scenes[i]);
