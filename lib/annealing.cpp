@@ -13,6 +13,7 @@
 // each in a random direction.
 #include "nelder_mead.h"
 #include "optimiser.h"
+#include "validate.h"
 
 namespace evoreg {
 
@@ -52,5 +53,37 @@ void annealing(Run &run, const MethodSettings &settings, Arena &) {
         }
     }
 }
+
+
+namespace {
+
+evoreg_status check_annealing(const evoreg_config &c, const ImageSizes &) {
+    const evoreg_annealing_config &a = c.annealing;
+    // Any int may be stored in the enum: read its bytes as one.
+    int32_t restart;
+    static_assert(sizeof restart == sizeof a.restart, "evoreg_restart is an int");
+    __builtin_memcpy(&restart, &a.restart, sizeof restart);
+    // It converges as the simplex does: the simplex's tolerance_s.
+    if (!api_positive(c.simplex.tolerance_s) || !api_finite_in(a.t_start, real(0), real(30000)) ||
+        !api_positive(a.t_end) || !(real_from_api(a.t_end) <= real(1)) || a.stall_iterations < 1 ||
+        (restart != EVOREG_RESTART_FRESH && restart != EVOREG_RESTART_KEEP_BEST) ||
+        !api_positive(a.initial_step) || !(real_from_api(a.initial_step) <= real(1)))
+        return EVOREG_ERR_CONFIG;
+    return EVOREG_OK;
+}
+
+size_t annealing_scratch(const evoreg_config &, const ImageSizes &) { return 0; }
+
+void annealing_defaults(evoreg_config *c, const ImageSizes &) {
+    c->annealing.t_start = real_to_api(real(1.0 / 2048));  // exact in Q16.16 too
+    c->annealing.t_end = real_to_api(real(1.0 / 1024));
+    c->annealing.stall_iterations = 10;
+    c->annealing.restart = EVOREG_RESTART_FRESH;
+    c->annealing.initial_step = real_to_api(real(0.2));
+}
+
+}  // namespace
+
+const MethodSpec kAnnealingSpec = {annealing, check_annealing, annealing_scratch, annealing_defaults};
 
 }  // namespace evoreg

@@ -126,32 +126,12 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     c.budget = 1000;
     c.seed = 1;
     c.cache_slots = 4;
-    c.grid_stride = 1;
-    c.scale_step = real_to_api(real(0.01));
-
-    const int32_t factor = short_side / 16;
-    c.simplex.preprocess_factor = uint32_t(factor < 1 ? 1 : (factor > 4 ? 4 : factor));
-    c.simplex.preprocess_scales = 14;
-    c.simplex.starts = 4;
-    c.simplex.tolerance_s = real_to_api(real(0.002));
-
-    c.annealing.t_start = real_to_api(real(1.0 / 2048));  // exact in Q16.16 too
-    c.annealing.t_end = real_to_api(real(1.0 / 1024));
-    c.annealing.stall_iterations = 10;
-    c.annealing.restart = EVOREG_RESTART_FRESH;
-    c.annealing.initial_step = real_to_api(real(0.2));
-
-    c.genetic.population = 0;
-    c.genetic.crossovers = 10;
-    c.genetic.mutations = 20;
-    c.genetic.q = real_to_api(real(0.6));
-    c.genetic.shape = 3;
-
-    c.swarm.size = 20;
-    c.swarm.neighbours = 3;
-    c.swarm.initial_velocity = real_to_api(real(0.1));
-    c.swarm.tolerance_s = real_to_api(real(0.002));
-    evoreg_swarm_set_preset(&c.swarm, EVOREG_SWARM_PAPER);
+    // Each method's own settings, from its file.
+    const Footprint largest = footprint_of(tmpl_w, tmpl_h, s_max);
+    const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h};
+    const MethodSpec *const specs[] = {&kExhaustiveSpec, &kSimplexSpec, &kAnnealingSpec,
+                                       &kGeneticSpec,    &kSwarmSpec,   &kAutoSpec};
+    for (const MethodSpec *spec : specs) spec->defaults(&c, sizes);
 
     c.progress = nullptr;
     c.progress_user = nullptr;
@@ -165,19 +145,7 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
 
 evoreg_status evoreg_swarm_set_preset(evoreg_swarm_config *swarm, evoreg_swarm_preset preset) {
     if (swarm == nullptr) return EVOREG_ERR_NULL;
-    switch (preset) {
-    case EVOREG_SWARM_PAPER:
-        swarm->inertia = real_to_api(real(0.99));
-        swarm->c_personal = swarm->c_neighbour = real_to_api(real(0.01));
-        swarm->random_factors = 0;
-        return EVOREG_OK;
-    case EVOREG_SWARM_CONSTRICTION:
-        swarm->inertia = real_to_api(real(0.7298));
-        swarm->c_personal = swarm->c_neighbour = real_to_api(real(1.49618));
-        swarm->random_factors = 1;
-        return EVOREG_OK;
-    default: return EVOREG_ERR_CONFIG;
-    }
+    return swarm_apply_preset(swarm, preset) ? EVOREG_OK : EVOREG_ERR_CONFIG;
 }
 
 evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,

@@ -35,16 +35,11 @@ void span_along(int32_t origin, const int32_t *c, int32_t count, int32_t limit, 
     *last = hi;
 }
 
-uint64_t saturating_add(uint64_t a, uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; }
-uint64_t saturating_mul(uint64_t a, uint64_t b) {
-    uint64_t p;
-    return __builtin_mul_overflow(a, b, &p) ? UINT64_MAX : p;
-}
-
 }  // namespace
 
 size_t BlockBound::bytes(int32_t scene_w, int32_t scene_h) {
-    const size_t integral = checked_area(size_t(scene_w + 1) * sizeof(uint32_t), size_t(scene_h + 1));
+    const size_t integral =
+        checked_area(size_t(scene_w + 1) * sizeof(uint32_t), size_t(scene_h + 1));
     const size_t sums = round_up(kBoundTemplateSums * sizeof(uint32_t));
     return integral > SIZE_MAX - sums ? SIZE_MAX : integral + sums;
 }
@@ -98,7 +93,8 @@ uint64_t BlockBound::lay(int32_t fw, int32_t fh) {
         // which lets the sums skip their overflow checks.
         const uint64_t blocks = uint64_t(g.kx) * uint64_t(g.ky);
         const uint64_t term = 65025 * largest;  // largest < 2^32 / 255
-        g.saturate = g.denominator > UINT64_MAX / term || term * g.denominator > UINT64_MAX / blocks;
+        g.saturate =
+            g.denominator > UINT64_MAX / term || term * g.denominator > UINT64_MAX / blocks;
         g.tmpl = sums;
         sums += size_t(g.kx) * size_t(g.ky);
         read += uint64_t(fw) * uint64_t(fh);
@@ -130,75 +126,12 @@ BlockSpan BlockBound::inside(int level, int32_t x, int32_t y) const {
     return s;
 }
 
-namespace {
-
-// One block row: columns c[0..n] of corner row `row` (offsets from c[0]),
-// `above` the strip sums down to the previous corner row (updated), t the
-// template's sums and w the column weights. The row's numerator share
-// before the row weight.
-template <bool kSaturate>
-inline uint64_t row_sum(const uint32_t *row, const int32_t *c, int32_t n, uint32_t *above,
-                        const uint32_t *t, const uint32_t *w) {
-    uint64_t acc = 0;
-    uint32_t left = row[0];
-    for (int32_t p = 0; p < n; ++p) {
-        const uint32_t right = row[c[p + 1] - c[0]];
-        const uint32_t strip = right - left;
-        left = right;
-        const uint32_t block = strip - above[p];  // exact: the sum is below 2^32
-        above[p] = strip;
-        const uint32_t d = block > t[p] ? block - t[p] : t[p] - block;
-        const uint64_t d2 = uint64_t(d) * uint64_t(d);
-        if (kSaturate)
-            acc = saturating_add(acc, saturating_mul(d2, w[p]));
-        else
-            acc += d2 * w[p];
-    }
-    return acc;
-}
-
-}  // namespace
-
-void BlockBound::begin(int level, int32_t x, int32_t y, const BlockSpan &span, Rows *r) const {
-    const BlockGrid &g = grids_[level];
-    r->grid = &g;
-    r->y = y;
-    r->q = span.q0;
-    r->p0 = span.p0;
-    r->n = span.p1 - span.p0;
-    r->left = integral_ + size_t(x + g.cx[span.p0]);
-    // Strip sums from the scene's top to this corner row, one per block column.
-    const uint32_t *row = r->left + size_t(y + g.cy[span.q0]) * stride_;
-    const int32_t *c = g.cx + span.p0;
-    for (int32_t p = 0; p < r->n; ++p) r->above[p] = row[c[p + 1] - c[0]] - row[c[p] - c[0]];
-}
-
-uint64_t BlockBound::next_row(Rows *r) const {
-    const BlockGrid &g = *r->grid;
-    const uint32_t *row = r->left + size_t(r->y + g.cy[r->q + 1]) * stride_;
-    const int32_t *c = g.cx + r->p0;
-    const uint32_t *t = g.tmpl + size_t(r->q) * size_t(g.kx) + size_t(r->p0);
-    const uint32_t *w = g.wx + r->p0;
-    const uint32_t wy = g.wy[r->q++];
-    if (g.saturate) return saturating_mul(row_sum<true>(row, c, r->n, r->above, t, w), wy);
-    return row_sum<false>(row, c, r->n, r->above, t, w) * wy;
-}
-
 uint64_t BlockBound::numerator(int level, int32_t x, int32_t y, const BlockSpan &span) const {
     Rows r;
     begin(level, x, y, span, &r);
-    const BlockGrid &g = grids_[level];
-    const int32_t *c = g.cx + span.p0;
-    const uint32_t *w = g.wx + span.p0;
     uint64_t acc = 0;
-    for (int32_t q = span.q0; q < span.q1; ++q) {
-        const uint32_t *row = r.left + size_t(y + g.cy[q + 1]) * stride_;
-        const uint32_t *t = g.tmpl + size_t(q) * size_t(g.kx) + size_t(span.p0);
-        if (g.saturate)
-            acc = saturating_add(acc, saturating_mul(row_sum<true>(row, c, r.n, r.above, t, w), g.wy[q]));
-        else
-            acc += row_sum<false>(row, c, r.n, r.above, t, w) * g.wy[q];
-    }
+    for (int32_t q = span.q0; q < span.q1; ++q)
+        acc = block_bound_detail::saturating_add(acc, next_row(&r));
     return acc;
 }
 

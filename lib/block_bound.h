@@ -38,14 +38,28 @@ namespace evoreg {
 
 // Levels, coarse to fine: at most `blocks` blocks a side, blocks at least
 // `min_side` pixels a side (fewer blocks on a short footprint); a level the
-// same as the one before is skipped. Measured on the paper case (README):
-// a 4x4 level rejects most positions for 25 reads, a 16x16 level read block
-// row by block row the rest.
+// same as the one before is skipped. A level is read block row by block row
+// and stops as soon as it suffices, so most positions cost one block row of
+// the first level. Paper case (x, y in [0, 255], s in [0.2, 1.5]: 398
+// sizes, 26.1M positions), astronaut, with exhaustive.cpp's seeding; best of
+// 7 on this 2-core x86-64 (instructions: callgrind, the whole benchmark):
+//
+//   levels                   full evaluations  bound units  instructions  time
+//   {2, 8}, {16, 4}          29                6.0e7        2.6e9         0.155 s
+//   {2, 8}, {8, 4}           187               7.3e7        2.5e9         0.141 s
+//   {2, 8}, {4, 4}, {16, 4}  29                7.1e7        2.7e9         0.159 s
+//   {4, 4}, {16, 4}          29                7.5e7        3.1e9         0.181 s
+//   {4, 4}                   1891              1.4e8        2.8e9         0.156 s
+//   {16, 4}                  29                1.5e8        5.8e9         0.337 s
+//
+// {2, 8}, {8, 4} is a hair faster here; {2, 8}, {16, 4} is within 10%,
+// leaves 6x fewer full (budgeted) evaluations, and was the faster of the
+// two on whole-scene and mid-size crops.
 struct BoundLevelSpec {
     int32_t blocks;
     int32_t min_side;
 };
-constexpr BoundLevelSpec kBoundLevels[] = {{2, 8}, {4, 4}, {8, 4}};
+constexpr BoundLevelSpec kBoundLevels[] = {{2, 8}, {16, 4}};
 constexpr int kBoundLevelCount = int(sizeof kBoundLevels / sizeof kBoundLevels[0]);
 
 constexpr int32_t bound_max_blocks() {
@@ -59,7 +73,8 @@ constexpr size_t bound_template_sums() {
     return n;
 }
 constexpr int32_t kMaxBoundBlocks = bound_max_blocks();  // blocks a side, at most
-// Template block sums over all levels (kx * ky <= blocks^2 each): 272.
+// Template block sums over all levels (kx * ky <= blocks^2 each): 260, so
+// 1040 bytes of scratch (exhaustive.h; EVOREG_EXHAUSTIVE_BYTES counts them).
 constexpr size_t kBoundTemplateSums = bound_template_sums();
 
 // One level laid over the current footprint.
@@ -128,6 +143,76 @@ private:
     uint32_t *sums_ = nullptr;            // kBoundTemplateSums
     BlockGrid grids_[kBoundLevelCount] = {};
 };
+
+namespace block_bound_detail {
+
+inline uint64_t saturating_add(uint64_t a, uint64_t b) {
+    return a > UINT64_MAX - b ? UINT64_MAX : a + b;
+}
+inline uint64_t saturating_mul(uint64_t a, uint64_t b) {
+    uint64_t p;
+    return __builtin_mul_overflow(a, b, &p) ? UINT64_MAX : p;
+}
+
+// One block row: columns c[0..n] of corner row `row` (offsets from c[0]),
+// `above` the strip sums down to the previous corner row (updated), t the
+// template's sums and w the column weights. The row's numerator share
+// before the row weight.
+template <bool kSaturate>
+inline uint64_t row_sum(const uint32_t *row, const int32_t *c, int32_t n, uint32_t *above,
+                        const uint32_t *t, const uint32_t *w) {
+    uint64_t acc = 0;
+    uint32_t left = row[0];
+    for (int32_t p = 0; p < n; ++p) {
+        const uint32_t right = row[c[p + 1] - c[0]];
+        const uint32_t strip = right - left;
+        left = right;
+        const uint32_t block = strip - above[p];  // exact: the sum is below 2^32
+        above[p] = strip;
+        const uint32_t d = block > t[p] ? block - t[p] : t[p] - block;
+        const uint64_t d2 = uint64_t(d) * uint64_t(d);
+        if (kSaturate)
+            acc = saturating_add(acc, saturating_mul(d2, w[p]));
+        else
+            acc += d2 * w[p];
+    }
+    return acc;
+}
+
+}  // namespace block_bound_detail
+
+// Inline: called for nearly every position, most of which one block row rejects.
+inline void BlockBound::begin(int level, int32_t x, int32_t y, const BlockSpan &span,
+                              Rows *r) const {
+    const BlockGrid &g = grids_[level];
+    r->grid = &g;
+    r->y = y;
+    r->q = span.q0;
+    r->p0 = span.p0;
+    r->n = span.p1 - span.p0;
+    r->left = integral_ + size_t(x + g.cx[span.p0]);
+    // Strip sums from the scene's top to this corner row, one per block column.
+    const uint32_t *row = r->left + size_t(y + g.cy[span.q0]) * stride_;
+    const int32_t *c = g.cx + span.p0;
+    uint32_t left = row[0];
+    for (int32_t p = 0; p < r->n; ++p) {
+        const uint32_t right = row[c[p + 1] - c[0]];
+        r->above[p] = right - left;
+        left = right;
+    }
+}
+
+inline uint64_t BlockBound::next_row(Rows *r) const {
+    const BlockGrid &g = *r->grid;
+    const uint32_t *row = r->left + size_t(r->y + g.cy[r->q + 1]) * stride_;
+    const int32_t *c = g.cx + r->p0;
+    const uint32_t *t = g.tmpl + size_t(r->q) * size_t(g.kx) + size_t(r->p0);
+    const uint32_t *w = g.wx + r->p0;
+    const uint32_t wy = g.wy[r->q++];
+    using namespace block_bound_detail;
+    if (g.saturate) return saturating_mul(row_sum<true>(row, c, r->n, r->above, t, w), wy);
+    return row_sum<false>(row, c, r->n, r->above, t, w) * wy;
+}
 
 }  // namespace evoreg
 

@@ -2,37 +2,53 @@
 //
 // On a registration (problem().images set) it is exact: it walks every
 // footprint size between the scale limits (FootprintSizes: no size is
-// skipped, each is evaluated at one scale that gives it) and every position
-// of the bounds, the scale outermost and ascending, then y, then x, and
-// returns the objective's global minimum; among equal errors, the first in
-// that order (the Run keeps the first of equal values). With grid_stride > 1
-// it walks every grid_stride-th x and y from the lower bounds instead, and
-// is exact only over those positions.
+// skipped, each is evaluated at one scale that gives it; in the fixed build
+// a size that no Q16.16 scale gives does not exist for the objective
+// either) and every position of the bounds, the scale outermost and
+// ascending, then y, then x, and returns the objective's global minimum;
+// among equal errors, the first in that order. With grid_stride > 1 it walks
+// every grid_stride-th x and y from the lower bounds instead, and is exact
+// only over those positions.
 //
-// A position is evaluated only if a lower bound of its error is below the
-// best error so far (successive elimination). The error is
-// value_ratio(SSD, n_in) + value_penalty(c, n_out), increasing in the SSD
-// for fixed n_in and n_out in both builds, so an integer lower bound L of
-// the SSD gives the lower bound value_ratio(L, n_in) + value_penalty(c,
-// n_out) of the error in the build's own arithmetic. L comes from
-// block_bound.h's block sums. A position whose bound is >= the best is
-// skipped: its error could at most equal the best, and an equal error later
-// in the walk would not replace it. So:
-//   - wholly inside the scene: the least SSD T whose error reaches the best
-//     is found once per footprint size and best error (a bisection), and a
-//     level prunes when its numerator reaches T * bw * bh; it is read block
-//     row by block row and stops as soon as it does;
-//   - partly outside: value_penalty(c, n_out) >= best prunes with no read;
-//     otherwise the blocks wholly inside give L, and the error bound is
-//     computed as above.
-// Cost: building the integral image is charged scene_w * scene_h pixels,
-// the template's block sums (once per footprint size, when first needed)
-// the template pixels they read, and a bound one unit per block it reads,
-// charged before each block row; full evaluations cost fw * fh as usual.
-// A refused charge (pixel budget spent, or the callback stopped the run)
-// ends the method with the run's stop reason. Without enough scratch for
-// the integral image (exhaustive_scratch_bytes()) the method evaluates every
-// position: the same answer, slower.
+// Successive elimination: a position is evaluated only if a lower bound of
+// its error could still beat the best. The error is value_ratio(SSD, n_in)
+// + value_penalty(c, n_out), non-decreasing in the SSD for fixed n_in, n_out
+// in both builds, so an integer lower bound L of the SSD (block_bound.h)
+// gives the error bound value_ratio(L, n_in) + value_penalty(c, n_out) in
+// the build's own arithmetic: never above the error evaluate() computes.
+//
+// First a seed: a sparse walk (every kSeedStride-th position of every
+// kSeedSizeStep-th size) pruning against its own best, then every position
+// and size within one sparse step of that best, each evaluated privately
+// (footprint_error(), the objective's formula on the cached template: bit
+// for bit what evaluate() returns). The seed is thus the error of a pose the
+// main walk visits. The main walk then skips a position whose bound is >=
+// the run's best so far (an equal error later in the walk would not replace
+// it: the Run keeps the first of equal values) or > the seed (the seed's own
+// pose, and any pose that ties it, still gets evaluated, so ties keep going
+// to the first in walk order). Without the seed the walk spends most of its
+// time at the sizes below the true one, pruning against a poor best
+// (figures at kSeedStride). The bound, in every pass:
+//   - Wholly inside the scene: the least SSD T that the test skips is found
+//     by bisection once per footprint size and best, and a level prunes when
+//     its numerator reaches T * M, read block row by block row and stopping
+//     as soon as it does.
+//   - Partly outside: the penalty alone is tried first (whole rows at once,
+//     and the rest of a row once the footprint leaves the scene's right
+//     side), then the blocks wholly inside give L.
+//
+// Cost, charged to the run before the work: the integral image
+// scene_w * scene_h pixels; a size's template block sums, when first needed
+// in a pass, fw * fh per level; a bound one unit per block it reads (the
+// first block row of the first level for a whole row of positions wholly
+// inside at once, the rest row by row); a seeding evaluation fw * fh
+// (counted as a pre-processing evaluation). Full evaluations cost fw * fh
+// through evaluate(). A refused charge (pixel budget spent, the evaluation
+// budget spent, or the callback stopped the run) ends the method with the
+// run's stop reason; the callback is polled as the charges accrue.
+//
+// Without the scratch for the integral image (exhaustive_scratch_bytes())
+// the method evaluates every position: the same answer, slower.
 //
 // On other problems (the analytic tests) it walks a grid, the last axis
 // outermost: discrete axes step by grid_stride, continuous ones by
@@ -40,6 +56,7 @@
 // outermost axis whose first point the problem calls equivalent to the
 // previous slice's is skipped whole.
 #include "exhaustive.h"
+#include "validate.h"
 
 #include "block_bound.h"
 #include "footprint_sizes.h"
@@ -116,14 +133,24 @@ bool least_pruned_ssd(uint64_t n, real penalty, const PruneTest &test, uint64_t 
     return true;
 }
 
-// The seeding pass walks every kSeedStride-th position (of the walk's own
-// positions) at every footprint size, with the same bound, evaluating
-// privately; measured on the paper case (README) against 2, 4 and 8.
+// The seeding pass's share of the walk: every 4th position (of the walk's
+// own) in x and y at every 2nd size; then every position and size within
+// one sparse step of its best. Paper case (block_bound.h), astronaut:
+//   no seed                     186,545 full evaluations   0.68 s
+//   every 4th, every 2nd size        29                     0.155 s
+//   every 4th, every size            52                     0.195 s
+//   every 2nd, every 2nd size        29                     0.32 s
+//   every 8th, every 2nd size       157                     0.166 s
 constexpr int32_t kSeedStride = 4;
-constexpr uint32_t kSeedSizeStep = 1;
+constexpr uint32_t kSeedSizeStep = 2;
 
-// Levels of at most this many block rows are read whole (one charge).
-constexpr int32_t kWholeRows = 4;
+// One walk: every `stride`-th x in [x0, x1] and y in [y0, y1] (from x0, y0)
+// at every `size_step`-th footprint size with index in [s0, s1].
+struct Pass {
+    int32_t x0, x1, y0, y1, stride;
+    uint32_t s0, s1, size_step;
+    bool seeding;  // evaluate privately, pruning against the seed
+};
 
 class ExactSearch {
 public:
@@ -136,10 +163,10 @@ public:
 private:
     enum Verdict { kEvaluate, kPrune, kStop };
 
-    // One walk over every size and every stride-th position; the seeding
-    // pass evaluates privately. False if the run stopped.
-    bool walk(int32_t stride, bool seeding);
-    Verdict inside();
+    // False if the run stopped.
+    bool walk(const Pass &pass);
+    Verdict inside(bool prepaid);
+    bool prepay(int32_t positions, bool *prepaid);
     Verdict clipped(int32_t x, int32_t y, uint64_t n_in, uint64_t n_out);
     bool prepare_sums();
     void refresh_limits();
@@ -161,11 +188,15 @@ private:
     int32_t fw_ = 0, fh_ = 0;
     int32_t x_ = 0, y_ = 0;
     bool sums_ready_ = false;
+    int first_level_ = -1;   // the first level used at this size, -1: none
     uint64_t sum_cost_ = 0;  // template pixels the block sums read
     PruneTest test_;
-    // The seeding pass's best error: an error of a pose the walk visits.
+    // The seeding passes' best error, an error of a pose the main walk
+    // visits, and that pose (x, y, size index).
     bool have_seed_ = false;
     value seed_ = value(0);
+    int32_t seed_x_ = 0, seed_y_ = 0;
+    uint32_t seed_size_ = 0;
     // For positions wholly inside, valid while `fresh_`: whether any SSD is
     // pruned (`reachable_`), the least that is, and per level the numerator
     // that proves it (`limit_`, unusable when it overflows).
@@ -193,28 +224,24 @@ void ExactSearch::refresh_limits() {
         limit_ok_[l] = !__builtin_mul_overflow(least_, bound_.grid(l).denominator, &limit_[l]);
 }
 
-// The footprint wholly inside the scene at (x_, y_).
-ExactSearch::Verdict ExactSearch::inside() {
+// The footprint wholly inside the scene at (x_, y_). `prepaid`: the first
+// block row of the first level was charged with the row of positions.
+ExactSearch::Verdict ExactSearch::inside(bool prepaid) {
     if (!fresh_) refresh_limits();
-    if (!reachable_) return kEvaluate;
-    if (least_ == 0) return kPrune;  // every error is pruned
-    if (!prepare_sums()) return kStop;
+    if (!prepaid) {
+        if (!reachable_) return kEvaluate;
+        if (least_ == 0) return kPrune;  // every error is pruned
+        if (!prepare_sums()) return kStop;
+    }
     for (int l = 0; l < kBoundLevelCount; ++l) {
         const BlockGrid &g = bound_.grid(l);
         if (g.kx == 0 || !limit_ok_[l]) continue;
-        const BlockSpan span = {0, g.kx, 0, g.ky};
-        // A level of a few block rows is read whole; a taller one row by
-        // row, stopping as soon as its partial sum suffices.
-        if (g.ky <= kWholeRows) {
-            if (!run_.charge(span.count())) return kStop;
-            if (bound_.numerator(l, x_, y_, span) >= limit_[l]) return kPrune;
-            continue;
-        }
         BlockBound::Rows rows;
-        bound_.begin(l, x_, y_, span, &rows);
+        bound_.begin(l, x_, y_, BlockSpan{0, g.kx, 0, g.ky}, &rows);
         uint64_t acc = 0;
         for (int32_t q = 0; q < g.ky; ++q) {
-            if (!run_.charge(uint64_t(g.kx))) return kStop;
+            if (!(prepaid && l == first_level_ && q == 0) && !run_.charge(uint64_t(g.kx)))
+                return kStop;
             const uint64_t r = bound_.next_row(&rows);
             acc = acc > UINT64_MAX - r ? UINT64_MAX : acc + r;
             if (acc >= limit_[l]) return kPrune;
@@ -242,35 +269,59 @@ ExactSearch::Verdict ExactSearch::clipped(int32_t x, int32_t y, uint64_t n_in, u
     return kEvaluate;
 }
 
-bool ExactSearch::walk(int32_t stride, bool seeding) {
-    const Problem &p = run_.problem();
+// Charges, for a row of `positions` positions wholly inside, the first block
+// row of the first level at each: one call instead of one per position.
+// The limits only tighten along the row, so each will read that block row.
+bool ExactSearch::prepay(int32_t positions, bool *prepaid) {
+    *prepaid = false;
+    if (positions <= 0 || first_level_ < 0 || !test_.any()) return true;
+    if (!fresh_) refresh_limits();
+    if (!reachable_ || least_ == 0 || !limit_ok_[first_level_]) return true;
+    if (!prepare_sums()) return false;
+    const uint64_t blocks = uint64_t(bound_.grid(first_level_).kx);
+    if (!run_.charge(uint64_t(positions) * blocks)) return false;
+    *prepaid = true;
+    return true;
+}
+
+bool ExactSearch::walk(const Pass &pass) {
     const int32_t scene_w = im_.scene.width, scene_h = im_.scene.height;
-    const int32_t x_min = real_round(p.lower[0]), x_max = real_round(p.upper[0]);
-    const int32_t y_min = real_round(p.lower[1]), y_max = real_round(p.upper[1]);
+    const int32_t x_min = pass.x0, x_max = pass.x1, y_min = pass.y0, y_max = pass.y1;
+    const int32_t stride = pass.stride;
+    const bool seeding = pass.seeding;
     // The main walk skips what cannot beat its best so far (ties keep the
     // first) or cannot tie the seed (a pose it visits: the first in walk
-    // order among equal minima is never skipped).
+    // order among equal minima is never skipped). The test changes only
+    // when something is evaluated.
     test_ = PruneTest{};
     test_.gt_on = !seeding && have_seed_;
     test_.gt = seed_;
+    update_test(seeding);
+    const Problem &p = run_.problem();
     FootprintSizes sizes(im_.tmpl.width, im_.tmpl.height, p.lower[2], p.upper[2]);
     Footprint f;
     real s;
-    uint32_t size_index = 0;
-    while (sizes.next(&f, &s)) {
-        if (seeding && size_index++ % kSeedSizeStep != 0) continue;
+    for (uint32_t size = 0; sizes.next(&f, &s) && size <= pass.s1; ++size) {
+        if (size < pass.s0 || (size - pass.s0) % pass.size_step != 0) continue;
         fw_ = f.w;
         fh_ = f.h;
         // The levels are laid at once (the limits need their denominators);
         // the template is summed when a bound first needs it.
-        if (pruning_) sum_cost_ = bound_.lay(fw_, fh_);
+        first_level_ = -1;
+        if (pruning_) {
+            sum_cost_ = bound_.lay(fw_, fh_);
+            for (int l = kBoundLevelCount - 1; l >= 0; --l)
+                if (bound_.grid(l).kx != 0) first_level_ = l;
+        }
         sums_ready_ = false;
         fresh_ = false;
         const uint64_t area = uint64_t(fw_) * uint64_t(fh_);
+        // Wholly inside: x in [0, scene_w - fw] and y in [0, scene_h - fh].
+        const int32_t inside_hi = scene_w - fw_;
         for (int32_t y = y_min; y <= y_max; y += stride) {
             const int32_t rows_in = max32(0, min32(fh_, scene_h - y) - max32(0, -y));
-            if (pruning_) update_test(seeding);
-            if (pruning_ && test_.any() && rows_in < fh_) {
+            const bool pruning = pruning_ && test_.any();
+            if (pruning && rows_in < fh_) {
                 // The row's fewest pixels outside: as many columns inside as
                 // the scene has. Below the scene they only grow with y.
                 const uint64_t most_in = uint64_t(min32(fw_, scene_w)) * uint64_t(rows_in);
@@ -279,19 +330,24 @@ bool ExactSearch::walk(int32_t stride, bool seeding) {
                     continue;
                 }
             }
+            bool prepaid = false;
+            if (pruning && rows_in == fh_) {
+                const int32_t lo = max32(x_min, 0), hi = min32(x_max, inside_hi);
+                const int32_t first = x_min + (lo - x_min + stride - 1) / stride * stride;
+                if (!prepay(hi < first ? 0 : (hi - first) / stride + 1, &prepaid)) return false;
+            }
             for (int32_t x = x_min; x <= x_max; x += stride) {
-                if (pruning_) update_test(seeding);
                 if (pruning_ && test_.any()) {
-                    const int32_t cols_in = max32(0, min32(fw_, scene_w - x) - max32(0, -x));
                     Verdict v;
-                    if (cols_in == fw_ && rows_in == fh_) {
+                    if (rows_in == fh_ && x >= 0 && x <= inside_hi) {
                         x_ = x;
                         y_ = y;
-                        v = inside();
+                        v = inside(prepaid);
                     } else {
+                        const int32_t cols_in = max32(0, min32(fw_, scene_w - x) - max32(0, -x));
                         const uint64_t n_in = uint64_t(cols_in) * uint64_t(rows_in);
                         // Right of the scene the pixels outside only grow with x.
-                        if (x > 0 && x > scene_w - fw_ &&
+                        if (x > 0 && x > inside_hi &&
                             test_.prunes(value_penalty(im_.penalty, area - n_in)))
                             break;
                         v = clipped(x, y, n_in, area - n_in);
@@ -310,12 +366,14 @@ bool ExactSearch::walk(int32_t stride, bool seeding) {
                     if (!have_seed_ || e < seed_) {
                         have_seed_ = true;
                         seed_ = e;
+                        seed_x_ = x, seed_y_ = y, seed_size_ = size;
                     }
-                    continue;
+                } else {
+                    const real pose[3] = {real_from_int(x), real_from_int(y), s};
+                    value fx;
+                    if (!run_.evaluate(pose, &fx)) return false;  // the run has set stop
                 }
-                const real pose[3] = {real_from_int(x), real_from_int(y), s};
-                value fx;
-                if (!run_.evaluate(pose, &fx)) return false;  // stop: BUDGET or CALLBACK
+                update_test(seeding);
             }
         }
     }
@@ -323,16 +381,35 @@ bool ExactSearch::walk(int32_t stride, bool seeding) {
 }
 
 void ExactSearch::search(int32_t stride) {
-    const ImageView &scene = im_.scene;
+    const Problem &p = run_.problem();
+    const int32_t x_min = real_round(p.lower[0]), x_max = real_round(p.upper[0]);
+    const int32_t y_min = real_round(p.lower[1]), y_max = real_round(p.upper[1]);
     if (pruning_) {
-        if (!run_.charge(uint64_t(scene.width) * uint64_t(scene.height))) return;
-        if (!walk(stride * kSeedStride, true)) return;
+        if (!run_.charge(uint64_t(im_.scene.width) * uint64_t(im_.scene.height))) return;
+        // The seed: a sparse walk, then every position and size between the
+        // sparse walk's neighbours of its best.
+        const int32_t sparse = stride * kSeedStride;
+        if (!walk(Pass{x_min, x_max, y_min, y_max, sparse, 0, UINT32_MAX, kSeedSizeStep, true}))
+            return;
+        if (have_seed_) {
+            const int32_t r = sparse - stride;
+            const uint32_t k = seed_size_;
+            const Pass near = {max32(x_min, seed_x_ - r), min32(x_max, seed_x_ + r),
+                               max32(y_min, seed_y_ - r), min32(y_max, seed_y_ + r), stride,
+                               k < kSeedSizeStep ? 0 : k - kSeedSizeStep, k + kSeedSizeStep, 1,
+                               true};
+            if (!walk(near)) return;
+        }
     }
-    if (!walk(stride, false)) return;
+    if (!walk(Pass{x_min, x_max, y_min, y_max, stride, 0, UINT32_MAX, 1, false})) return;
     run_.stop = EVOREG_STOP_COMPLETE;
 }
 
 }  // namespace
+
+// The constant of exhaustive.h's formula (and of EVOREG_EXHAUSTIVE_BYTES).
+static_assert(round_up(kBoundTemplateSums * sizeof(uint32_t)) == 1040,
+              "the template block sums changed: update exhaustive.h and evoreg.h");
 
 size_t exhaustive_scratch_bytes(int32_t scene_w, int32_t scene_h, int32_t, int32_t) {
     return BlockBound::bytes(scene_w, scene_h);
@@ -346,5 +423,33 @@ void exhaustive(Run &run, const MethodSettings &settings, Arena &scratch) {
     ExactSearch search(run, *run.problem().images, scratch);
     search.search(settings.grid_stride);
 }
+
+
+namespace {
+
+evoreg_status check_exhaustive(const evoreg_config &c, const ImageSizes &) {
+    if (c.grid_stride < 1 || c.grid_stride > EVOREG_MAX_DIMENSION || !api_positive(c.scale_step))
+        return EVOREG_ERR_CONFIG;
+    // The analytic problems' scale grid stays within kMaxGridCount points,
+    // counted the same way in both builds.
+    if (real_grid_count(real_from_api(c.s_min), real_from_api(c.scale_step),
+                        real_from_api(c.s_max)) >= kMaxGridCount)
+        return EVOREG_ERR_CONFIG;
+    return EVOREG_OK;
+}
+
+size_t exhaustive_scratch(const evoreg_config &, const ImageSizes &z) {
+    return exhaustive_scratch_bytes(z.scene_w, z.scene_h, z.fw_max, z.fh_max);
+}
+
+void exhaustive_defaults(evoreg_config *c, const ImageSizes &) {
+    c->grid_stride = 1;
+    c->scale_step = real_to_api(real(0.01));
+}
+
+}  // namespace
+
+const MethodSpec kExhaustiveSpec = {exhaustive, check_exhaustive, exhaustive_scratch,
+                                    exhaustive_defaults};
 
 }  // namespace evoreg

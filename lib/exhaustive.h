@@ -13,13 +13,14 @@ namespace evoreg {
 // SIZE_MAX on overflow. Scratch layout, each part rounded up to 16 bytes:
 //
 //   [ the scene's integral image: (scene_w + 1) * (scene_h + 1) uint32_t ]
-//   [ the template's block sums: kBoundTemplateSums (272) uint32_t      ]
+//   [ the template's block sums: 260 uint32_t                           ]
 //
-// that is round_up(4 (scene_w + 1)(scene_h + 1)) + 1088. The footprint does
-// not enter (the block grids have a fixed most blocks per level); it is a
-// parameter so that the layout may come to depend on it without changing
-// callers. With less scratch the method still finds the exact minimum, by
-// evaluating every position (no lower bound).
+// that is round_up(4 (scene_w + 1)(scene_h + 1)) + 1040 (exhaustive.cpp
+// checks the constant at compile time). The footprint does not enter: the
+// block grids have a fixed most blocks per level; it is a parameter so that
+// the layout may come to depend on it without changing callers. With less
+// scratch the method still finds the exact minimum, evaluating every
+// position (no lower bound).
 size_t exhaustive_scratch_bytes(int32_t scene_w, int32_t scene_h, int32_t fw_max, int32_t fh_max);
 
 }  // namespace evoreg

@@ -15,6 +15,7 @@
 // - a child whose snapped point equals its parent's keeps the parent's
 //   value without an evaluation.
 #include "optimiser.h"
+#include "validate.h"
 
 namespace evoreg {
 
@@ -152,5 +153,34 @@ void genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
         next = t;
     }
 }
+
+
+namespace {
+
+evoreg_status check_genetic(const evoreg_config &c, const ImageSizes &) {
+    const evoreg_genetic_config &g = c.genetic;
+    if (g.population == 1 || g.population > kMaxCount - 1 || g.crossovers > kMaxCount ||
+        g.mutations > kMaxCount || !api_positive(g.q) || !(real_from_api(g.q) < real(1)) ||
+        g.shape < 1 || g.shape > 16)
+        return EVOREG_ERR_CONFIG;
+    return EVOREG_OK;
+}
+
+// Two populations and a rank order (genetic() carves them).
+size_t genetic_scratch(const evoreg_config &c, const ImageSizes &) {
+    return EVOREG_POPULATION_BYTES(genetic_population(c));
+}
+
+void genetic_defaults(evoreg_config *c, const ImageSizes &) {
+    c->genetic.population = 0;
+    c->genetic.crossovers = 10;
+    c->genetic.mutations = 20;
+    c->genetic.q = real_to_api(real(0.6));
+    c->genetic.shape = 3;
+}
+
+}  // namespace
+
+const MethodSpec kGeneticSpec = {genetic, check_genetic, genetic_scratch, genetic_defaults};
 
 }  // namespace evoreg

@@ -183,8 +183,36 @@ void automatic(Run &run, const MethodSettings &settings, Arena &scratch);
 // with its scales (else it does nothing). False if the run stopped.
 bool polish_starts(Run &run, real *starts, value *values, uint32_t count);
 
+// The image sizes that a method's settings are checked and sized against.
+struct ImageSizes {
+    int32_t scene_w, scene_h, tmpl_w, tmpl_h;
+    int32_t fw_max, fh_max;  // the footprint at s_max
+};
+
+// One method in one place: its file defines its run function, the check of
+// its own settings (EVOREG_OK or EVOREG_ERR_CONFIG), the scratch it takes
+// from the arena besides the pre-processing's, and the defaults of its
+// settings, side by side. Each reads only its own part of the config (and
+// the budget, where the method's sizes follow it).
+struct MethodSpec {
+    Optimiser run;
+    evoreg_status (*check)(const evoreg_config &cfg, const ImageSizes &sizes);
+    size_t (*scratch_bytes)(const evoreg_config &cfg, const ImageSizes &sizes);
+    void (*defaults)(evoreg_config *cfg, const ImageSizes &sizes);
+};
+
+extern const MethodSpec kExhaustiveSpec, kSimplexSpec, kAnnealingSpec, kGeneticSpec, kSwarmSpec,
+    kAutoSpec;
+
+// The method's spec, or NULL if the method is unknown (any int is read
+// safely).
+const MethodSpec *method_spec(evoreg_method method);
+
 // The optimiser of a method, or NULL if the method is unknown.
 Optimiser optimiser_for(evoreg_method method);
+
+// Sets a swarm preset's coefficients; false if the preset is unknown.
+bool swarm_apply_preset(evoreg_swarm_config *swarm, evoreg_swarm_preset preset);
 
 // The genetic algorithm's population size P for these settings.
 uint32_t genetic_population(const MethodSettings &settings);

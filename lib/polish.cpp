@@ -64,4 +64,16 @@ void automatic(Run &run, const MethodSettings &, Arena &) {
     run.stop = EVOREG_STOP_CONVERGED;
 }
 
+
+namespace {
+
+evoreg_status check_auto(const evoreg_config &, const ImageSizes &) { return EVOREG_OK; }
+size_t auto_scratch(const evoreg_config &, const ImageSizes &) { return 0; }
+void auto_defaults(evoreg_config *, const ImageSizes &) {}
+
+}  // namespace
+
+// auto has no settings of its own: the pyramid's are the pre-processing's.
+const MethodSpec kAutoSpec = {automatic, check_auto, auto_scratch, auto_defaults};
+
 }  // namespace evoreg

@@ -129,16 +129,25 @@ bool Run::evaluate_coarse(const real *x, value *fx) {
     return true;
 }
 
-Optimiser optimiser_for(evoreg_method method) {
-    switch (method) {
-    case EVOREG_METHOD_EXHAUSTIVE: return exhaustive;
-    case EVOREG_METHOD_SIMPLEX: return simplex;
-    case EVOREG_METHOD_ANNEALING: return annealing;
-    case EVOREG_METHOD_GENETIC: return genetic;
-    case EVOREG_METHOD_SWARM: return swarm;
-    case EVOREG_METHOD_AUTO: return automatic;
+const MethodSpec *method_spec(evoreg_method method) {
+    // The caller may store any int in the enum: read its bytes as one.
+    static_assert(sizeof method == sizeof(int32_t), "evoreg_method is an int");
+    int32_t m;
+    __builtin_memcpy(&m, &method, sizeof m);
+    switch (m) {
+    case EVOREG_METHOD_EXHAUSTIVE: return &kExhaustiveSpec;
+    case EVOREG_METHOD_SIMPLEX: return &kSimplexSpec;
+    case EVOREG_METHOD_ANNEALING: return &kAnnealingSpec;
+    case EVOREG_METHOD_GENETIC: return &kGeneticSpec;
+    case EVOREG_METHOD_SWARM: return &kSwarmSpec;
+    case EVOREG_METHOD_AUTO: return &kAutoSpec;
     default: return nullptr;
     }
+}
+
+Optimiser optimiser_for(evoreg_method method) {
+    const MethodSpec *spec = method_spec(method);
+    return spec == nullptr ? nullptr : spec->run;
 }
 
 }  // namespace evoreg

@@ -17,6 +17,7 @@
 #include "grid.h"
 #include "nelder_mead.h"
 #include "optimiser.h"
+#include "validate.h"
 
 namespace evoreg {
 
@@ -150,5 +151,45 @@ void simplex(Run &run, const MethodSettings &settings, Arena &) {
     }
     run.stop = EVOREG_STOP_CONVERGED;
 }
+
+
+namespace {
+
+constexpr uint32_t kMaxPreprocessScales = 32767;     // a Q16.16 count
+constexpr uint64_t kMaxPreprocessPoints = 1u << 22;  // about a second of coarse grid
+
+evoreg_status check_simplex(const evoreg_config &c, const ImageSizes &z) {
+    const evoreg_simplex_config &sx = c.simplex;
+    if (!api_positive(sx.tolerance_s) || sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS)
+        return EVOREG_ERR_CONFIG;
+    if (!uses_grid(c)) return EVOREG_OK;
+    const int32_t f = int32_t(sx.preprocess_factor);
+    if (sx.preprocess_factor < 1 || sx.preprocess_factor > 16 || sx.preprocess_scales < 1 ||
+        sx.preprocess_scales > kMaxPreprocessScales)
+        return EVOREG_ERR_CONFIG;
+    // The grid's coarse evaluations are outside the evaluation budget:
+    // bound their number.
+    const uint64_t nx = uint64_t(c.x_max - c.x_min) / sx.preprocess_factor + 1;
+    const uint64_t ny = uint64_t(c.y_max - c.y_min) / sx.preprocess_factor + 1;
+    if (nx * ny * sx.preprocess_scales > kMaxPreprocessPoints) return EVOREG_ERR_CONFIG;
+    // Every reduced image keeps at least one pixel.
+    if (z.tmpl_w < f || z.tmpl_h < f || z.scene_w < f || z.scene_h < f) return EVOREG_ERR_CONFIG;
+    return EVOREG_OK;
+}
+
+// The grid's images are the pre-processing's (Geometry::preprocess_bytes).
+size_t simplex_scratch(const evoreg_config &, const ImageSizes &) { return 0; }
+
+void simplex_defaults(evoreg_config *c, const ImageSizes &z) {
+    const int32_t factor = (z.tmpl_w < z.tmpl_h ? z.tmpl_w : z.tmpl_h) / 16;
+    c->simplex.preprocess_factor = uint32_t(factor < 1 ? 1 : (factor > 4 ? 4 : factor));
+    c->simplex.preprocess_scales = 14;
+    c->simplex.starts = 4;
+    c->simplex.tolerance_s = real_to_api(real(0.002));
+}
+
+}  // namespace
+
+const MethodSpec kSimplexSpec = {simplex, check_simplex, simplex_scratch, simplex_defaults};
 
 }  // namespace evoreg

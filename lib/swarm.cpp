@@ -5,6 +5,7 @@
 // particle moves. evoreg.h documents the initialisation, the walls and the
 // convergence test; the presets are set by evoreg_swarm_set_preset().
 #include "optimiser.h"
+#include "validate.h"
 
 namespace evoreg {
 
@@ -85,5 +86,54 @@ void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
         }
     }
 }
+
+
+bool swarm_apply_preset(evoreg_swarm_config *swarm, evoreg_swarm_preset preset) {
+    int32_t p;  // any int may be stored in the enum: read its bytes as one
+    static_assert(sizeof p == sizeof preset, "evoreg_swarm_preset is an int");
+    __builtin_memcpy(&p, &preset, sizeof p);
+    switch (p) {
+    case EVOREG_SWARM_PAPER:
+        swarm->inertia = real_to_api(real(0.99));
+        swarm->c_personal = swarm->c_neighbour = real_to_api(real(0.01));
+        swarm->random_factors = 0;
+        return true;
+    case EVOREG_SWARM_CONSTRICTION:
+        swarm->inertia = real_to_api(real(0.7298));
+        swarm->c_personal = swarm->c_neighbour = real_to_api(real(1.49618));
+        swarm->random_factors = 1;
+        return true;
+    default: return false;
+    }
+}
+
+namespace {
+
+evoreg_status check_swarm(const evoreg_config &c, const ImageSizes &) {
+    const evoreg_swarm_config &w = c.swarm;
+    const real big = real(30000);
+    if (w.size < 1 || w.size > kMaxCount || w.neighbours < 1 || w.neighbours > kMaxCount ||
+        !api_finite_in(w.inertia, -big, big) || !api_finite_in(w.c_personal, -big, big) ||
+        !api_finite_in(w.c_neighbour, -big, big) || (w.random_factors != 0 && w.random_factors != 1) ||
+        !api_finite_in(w.initial_velocity, real(0), real(1)) || !api_positive(w.tolerance_s))
+        return EVOREG_ERR_CONFIG;
+    return EVOREG_OK;
+}
+
+size_t swarm_scratch(const evoreg_config &c, const ImageSizes &) {
+    return EVOREG_POPULATION_BYTES(c.swarm.size);
+}
+
+void swarm_defaults(evoreg_config *c, const ImageSizes &) {
+    c->swarm.size = 20;
+    c->swarm.neighbours = 3;
+    c->swarm.initial_velocity = real_to_api(real(0.1));
+    c->swarm.tolerance_s = real_to_api(real(0.002));
+    swarm_apply_preset(&c->swarm, EVOREG_SWARM_PAPER);
+}
+
+}  // namespace
+
+const MethodSpec kSwarmSpec = {swarm, check_swarm, swarm_scratch, swarm_defaults};
 
 }  // namespace evoreg

@@ -17,24 +17,12 @@ bool coordinate_ok(int32_t v) { return v >= -EVOREG_MAX_DIMENSION && v <= EVOREG
 // The config's numbers as the library's: float, or Q16.16 raw integers.
 real R(evoreg_real v) { return real_from_api(v); }
 
-bool finite_in(evoreg_real api, real lo, real hi) {
-    const real v = R(api);
-    return real_is_finite(v) && v >= lo && v <= hi;
-}
-bool positive(evoreg_real api) { return real_is_finite(R(api)) && R(api) > real(0); }
+bool finite_in(evoreg_real api, real lo, real hi) { return api_finite_in(api, lo, hi); }
+bool positive(evoreg_real api) { return api_positive(api); }
 
-// Generous caps that keep every count's arithmetic far from overflow.
-constexpr uint32_t kMaxCount = 1u << 16;
-constexpr uint32_t kMaxPreprocessScales = 32767;      // a Q16.16 count
-constexpr uint64_t kMaxPreprocessPoints = 1u << 22;   // about a second of coarse grid
-
-// The chosen method's parameters (the others are not read, so not checked).
-evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scene_h,
-                           int32_t tmpl_w, int32_t tmpl_h) {
-    const evoreg_simplex_config &sx = c.simplex;
-    const bool uses_simplex = c.method == EVOREG_METHOD_SIMPLEX || c.method == EVOREG_METHOD_ANNEALING;
-    if (uses_simplex && !positive(sx.tolerance_s))
-        return EVOREG_ERR_CONFIG;
+// The pre-processing's settings (shared by the methods that read them),
+// then the method's own (its MethodSpec's check).
+evoreg_status check_method(const evoreg_config &c, const MethodSpec &spec, const ImageSizes &sizes) {
     // The caller may store any int in the enum, which would be undefined
     // behaviour to load as the enum type: read its bytes as an int.
     static_assert(sizeof(c.preprocess) == sizeof(int32_t), "evoreg_preprocess is an int");
@@ -47,54 +35,7 @@ evoreg_status check_method(const evoreg_config &c, int32_t scene_w, int32_t scen
     if (uses_pyramid(c) && (c.pyramid.min_side < 4 || c.pyramid.min_side > 64 ||
                             c.pyramid.candidates < 1 || c.pyramid.candidates > EVOREG_MAX_CANDIDATES))
         return EVOREG_ERR_CONFIG;
-    switch (c.method) {
-    case EVOREG_METHOD_SIMPLEX: {
-        if (!uses_grid(c)) {
-            if (sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS) return EVOREG_ERR_CONFIG;
-            return EVOREG_OK;
-        }
-        const int32_t f = int32_t(sx.preprocess_factor);
-        if (sx.preprocess_factor < 1 || sx.preprocess_factor > 16 || sx.preprocess_scales < 1 ||
-            sx.preprocess_scales > kMaxPreprocessScales || sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS)
-            return EVOREG_ERR_CONFIG;
-        // The coarse grid is not budgeted: bound its cost.
-        const uint64_t nx = uint64_t(c.x_max - c.x_min) / sx.preprocess_factor + 1;
-        const uint64_t ny = uint64_t(c.y_max - c.y_min) / sx.preprocess_factor + 1;
-        if (nx * ny * sx.preprocess_scales > kMaxPreprocessPoints) return EVOREG_ERR_CONFIG;
-        // Every reduced image keeps at least one pixel.
-        if (tmpl_w < f || tmpl_h < f || scene_w < f || scene_h < f) return EVOREG_ERR_CONFIG;
-        return EVOREG_OK;
-    }
-    case EVOREG_METHOD_ANNEALING: {
-        const evoreg_annealing_config &a = c.annealing;
-        if (!finite_in(a.t_start, real(0), real(30000)) || !positive(a.t_end) || !(R(a.t_end) <= real(1)) ||
-            a.stall_iterations < 1 ||
-            (a.restart != EVOREG_RESTART_FRESH && a.restart != EVOREG_RESTART_KEEP_BEST) ||
-            !positive(a.initial_step) || !(R(a.initial_step) <= real(1)))
-            return EVOREG_ERR_CONFIG;
-        return EVOREG_OK;
-    }
-    case EVOREG_METHOD_GENETIC: {
-        const evoreg_genetic_config &g = c.genetic;
-        if (g.population == 1 || g.population > kMaxCount - 1 || g.crossovers > kMaxCount ||
-            g.mutations > kMaxCount || !positive(g.q) || !(R(g.q) < real(1)) || g.shape < 1 ||
-            g.shape > 16)
-            return EVOREG_ERR_CONFIG;
-        return EVOREG_OK;
-    }
-    case EVOREG_METHOD_SWARM: {
-        const evoreg_swarm_config &w = c.swarm;
-        const real big = real(30000);
-        if (w.size < 1 || w.size > kMaxCount || w.neighbours < 1 || w.neighbours > kMaxCount ||
-            !finite_in(w.inertia, -big, big) || !finite_in(w.c_personal, -big, big) ||
-            !finite_in(w.c_neighbour, -big, big) || (w.random_factors != 0 && w.random_factors != 1) ||
-            !finite_in(w.initial_velocity, real(0), real(1)) ||
-            !positive(w.tolerance_s))
-            return EVOREG_ERR_CONFIG;
-        return EVOREG_OK;
-    }
-    default: return EVOREG_OK;
-    }
+    return spec.check(c, sizes);
 }
 
 }  // namespace
@@ -112,6 +53,14 @@ bool uses_pyramid(const evoreg_config &cfg) {
 
 bool uses_grid(const evoreg_config &cfg) {
     return cfg.method == EVOREG_METHOD_SIMPLEX && cfg.preprocess == EVOREG_PREPROCESS_GRID;
+}
+
+bool api_finite_in(evoreg_real api, real lo, real hi) {
+    const real v = real_from_api(api);
+    return real_is_finite(v) && v >= lo && v <= hi;
+}
+bool api_positive(evoreg_real api) {
+    return real_is_finite(real_from_api(api)) && real_from_api(api) > real(0);
 }
 
 bool position_ok(int32_t x, int32_t y) { return coordinate_ok(x) && coordinate_ok(y); }
@@ -136,7 +85,8 @@ evoreg_status check_image(const evoreg_image *image) {
 evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
                            int32_t tmpl_w, int32_t tmpl_h, Geometry *g) {
     if (cfg == nullptr) return EVOREG_ERR_NULL;
-    if (optimiser_for(cfg->method) == nullptr) return EVOREG_ERR_METHOD;
+    const MethodSpec *spec = method_spec(cfg->method);
+    if (spec == nullptr) return EVOREG_ERR_METHOD;
     if (!positive(cfg->s_min) || !real_is_finite(R(cfg->s_max)) || R(cfg->s_min) > R(cfg->s_max))
         return EVOREG_ERR_SCALE;
     if (cfg->x_min > cfg->x_max || cfg->y_min > cfg->y_max || !position_ok(cfg->x_min, cfg->y_min) ||
@@ -146,22 +96,17 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (!finite_in(cfg->penalty, real(0), real(30000))) return EVOREG_ERR_CONFIG;
     if (cfg->budget == 0) return EVOREG_ERR_BUDGET;
     if (cfg->cache_slots == 0 || cfg->cache_slots > kMaxCacheSlots) return EVOREG_ERR_CONFIG;
-    if (cfg->grid_stride < 1 || cfg->grid_stride > EVOREG_MAX_DIMENSION || !positive(cfg->scale_step))
-        return EVOREG_ERR_CONFIG;
-    const evoreg_status st = check_method(*cfg, scene_w, scene_h, tmpl_w, tmpl_h);
-    if (st != EVOREG_OK) return st;
 
     Geometry out;
     const Footprint smallest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_min));
     const Footprint largest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_max));
     out.fw_min = smallest.w, out.fh_min = smallest.h;
     out.fw_max = largest.w, out.fh_max = largest.h;
+    const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h};
+    const evoreg_status st = check_method(*cfg, *spec, sizes);
+    if (st != EVOREG_OK) return st;
     if (out.fw_max > EVOREG_MAX_DIMENSION || out.fh_max > EVOREG_MAX_DIMENSION)
         return EVOREG_ERR_TOO_LARGE;
-    // The exhaustive scale grid stays within kMaxGridCount points, counted
-    // the same way in both builds.
-    if (real_grid_count(R(cfg->s_min), R(cfg->scale_step), R(cfg->s_max)) >= kMaxGridCount)
-        return EVOREG_ERR_CONFIG;
     if (out.fw_min > scene_w || out.fh_min > scene_h) return EVOREG_ERR_NO_FIT;
 
     const size_t cache = FootprintCache::bytes(cfg->cache_slots,
@@ -177,12 +122,10 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
         out.preprocess_bytes =
             PyramidSearch::bytes(plan, scene_w, scene_h, tmpl_w, tmpl_h, out.fw_max, out.fh_max);
     }
-    if (cfg->method == EVOREG_METHOD_GENETIC)
-        out.optimiser_bytes = EVOREG_POPULATION_BYTES(genetic_population(*cfg));
-    if (cfg->method == EVOREG_METHOD_SWARM)
-        out.optimiser_bytes = EVOREG_POPULATION_BYTES(cfg->swarm.size);
-    // Each term is below 2^32 * 48 or checked; only the cache can be huge.
-    if (cache > SIZE_MAX / 2) return EVOREG_ERR_TOO_LARGE;
+    out.optimiser_bytes = spec->scratch_bytes(*cfg, sizes);
+    // Each term is below 2^32 * 48 or checked; only the cache and the
+    // exhaustive's integral image can be huge.
+    if (cache > SIZE_MAX / 2 || out.optimiser_bytes > SIZE_MAX / 4) return EVOREG_ERR_TOO_LARGE;
     out.workspace_bytes = EVOREG_WORKSPACE_SIZE(cache, out.preprocess_bytes + out.optimiser_bytes);
     *g = out;
     return EVOREG_OK;

@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "../include/evoreg.h"
+#include "numeric.h"
 
 namespace evoreg {
 
@@ -23,6 +24,13 @@ struct Geometry {
 // simplex's grid.
 bool uses_pyramid(const evoreg_config &cfg);
 bool uses_grid(const evoreg_config &cfg);
+
+// Checks of config numbers, as the library reads them (float, or Q16.16).
+bool api_finite_in(evoreg_real v, real lo, real hi);  // finite, in [lo, hi]
+bool api_positive(evoreg_real v);                     // finite, > 0
+
+// Generous caps that keep every count's arithmetic far from overflow.
+constexpr uint32_t kMaxCount = 1u << 16;
 
 evoreg_status check_dimensions(int32_t width, int32_t height);
 // A footprint corner within +-EVOREG_MAX_DIMENSION on both axes.

@@ -4,9 +4,12 @@
 //   bench_objective SCENE --count N   N cached evaluations in
 //                                     evaluate_many(), for callgrind's
 //                                     --toggle-collect (instructions)
-//   bench_objective SCENE --exhaustive   the exhaustive method over the
-//                                     benchmark bounds (x, y in [0, 255],
-//                                     s in [0.2, 1.5]); minutes
+//   bench_objective SCENE --exhaustive   the exact exhaustive method over
+//                                     the benchmark bounds (x, y in [0, 255],
+//                                     s in [0.2, 1.5]): time, full
+//                                     evaluations, pruned positions
+//   bench_objective SCENE --plain     the same footprints and positions, each
+//                                     one evaluated (no bound); ~25 s
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +18,9 @@
 #include <stb_image.h>
 
 #include "../include/evoreg.h"
+#include "../lib/exhaustive.h"
+#include "../lib/footprint_sizes.h"
+#include "../lib/objective.h"
 #include "../lib/registration.h"
 #include "../lib/resample.h"
 
@@ -86,16 +92,69 @@ int main(int argc, char **argv) {
     evoreg_workspace_size(&cfg, 256, 256, 170, 138, &need);
     void *ws = malloc(need);
 
+    // (footprint, position) pairs of the benchmark bounds.
+    uint64_t sizes = 0;
+    {
+        evoreg::FootprintSizes fs(170, 138, evoreg::real_from_api(cfg.s_min),
+                                  evoreg::real_from_api(cfg.s_max));
+        evoreg::Footprint f;
+        evoreg::real s;
+        while (fs.next(&f, &s)) ++sizes;
+    }
+    const uint64_t pairs = sizes * 256 * 256;
+
     if (argc > 2 && strcmp(argv[2], "--exhaustive") == 0) {
         cfg.method = EVOREG_METHOD_EXHAUSTIVE;
         cfg.budget = UINT32_MAX;
+        cfg.pixel_budget = 0;
+        evoreg_workspace_size(&cfg, 256, 256, 170, 138, &need);
+        // The method's scratch, in case the size query does not count it.
+        need += evoreg::exhaustive_scratch_bytes(256, 256, 255, 207);
+        free(ws);
+        ws = malloc(need);
         evoreg_result r;
         const double t0 = now();
         evoreg_register(&scene, &tmpl, &cfg, ws, need, &r);
-        printf("exhaustive paper case: pose (%d, %d, %.3f) error %.3f, %u evaluations, "
-               "%llu pixel comparisons, %.1f s\n",
-               r.pose.x, r.pose.y, EVOREG_REAL_TO_DOUBLE(r.pose.s), EVOREG_ERROR_TO_DOUBLE(r.error), r.evaluations,
-               (unsigned long long)r.pixel_comparisons, now() - t0);
+        printf("exhaustive paper case: pose (%d, %d, %.3f) %dx%d error %.3f, %s; %llu sizes, "
+               "%llu pairs: %u full evaluations, %llu pruned; %llu pixel comparisons, %llu of them "
+               "bounds and seeding (%llu seeding evaluations), %.3f s\n",
+               r.pose.x, r.pose.y, EVOREG_REAL_TO_DOUBLE(r.pose.s), r.fw, r.fh,
+               EVOREG_ERROR_TO_DOUBLE(r.error), evoreg_stop_string(r.stop),
+               (unsigned long long)sizes, (unsigned long long)pairs, r.evaluations,
+               (unsigned long long)(pairs - r.evaluations), (unsigned long long)r.pixel_comparisons,
+               (unsigned long long)r.preprocess_pixel_comparisons,
+               (unsigned long long)r.preprocess_evaluations, now() - t0);
+        return 0;
+    }
+
+    if (argc > 2 && strcmp(argv[2], "--plain") == 0) {
+        // Every footprint size and position, in the exhaustive's walk order,
+        // with the objective's own formula and no bound.
+        static uint8_t t[255 * 207];
+        const evoreg::ImageView sv{px, 256, 256, 256}, tv{tpx, 170, 138, 170};
+        const double t0 = now();
+        evoreg::FootprintSizes fs(170, 138, evoreg::real_from_api(cfg.s_min),
+                                  evoreg::real_from_api(cfg.s_max));
+        evoreg::Footprint f, best_f = {0, 0};
+        evoreg::real s;
+        evoreg::value best = evoreg::value_worst();
+        int32_t bx = 0, by = 0;
+        uint64_t pixels = 0;
+        while (fs.next(&f, &s)) {
+            evoreg::resample(tv, t, f.w, f.h, size_t(f.w));
+            for (int32_t y = 0; y <= 255; ++y)
+                for (int32_t x = 0; x <= 255; ++x) {
+                    const evoreg::value e =
+                        evoreg::footprint_error(sv, t, f.w, f.h, x, y, evoreg::real(1000)).error;
+                    pixels += uint64_t(f.w) * uint64_t(f.h);
+                    if (e < best) best = e, bx = x, by = y, best_f = f;
+                }
+        }
+        printf("plain scan, paper case: (%d, %d) %dx%d error %.3f; %llu sizes, %llu evaluations, "
+               "%llu pixel comparisons, %.3f s\n",
+               bx, by, best_f.w, best_f.h, EVOREG_ERROR_TO_DOUBLE(evoreg::value_to_api(best)),
+               (unsigned long long)sizes, (unsigned long long)pairs, (unsigned long long)pixels,
+               now() - t0);
         return 0;
     }
 

@@ -171,6 +171,7 @@ static void workspace_macro_matches_function(void **state) {
             if (c.method == EVOREG_METHOD_GENETIC)
                 scratch += EVOREG_POPULATION_BYTES(k == 2 ? 33 : 80); /* budget 1000 / 10, at most 80 */
             if (c.method == EVOREG_METHOD_SWARM) scratch += EVOREG_POPULATION_BYTES(17);
+            if (c.method == EVOREG_METHOD_EXHAUSTIVE) scratch = EVOREG_EXHAUSTIVE_BYTES(sw, sh, fw, fh);
             size_t n;
             assert_ok(evoreg_workspace_size(&c, sw, sh, tw, th, &n));
             assert_int_equal(n, EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw, fh, c.cache_slots), scratch));
@@ -271,11 +272,13 @@ static void bad_configs(void **state) {
     EXPECT(c.budget = 0, EVOREG_ERR_BUDGET);
     EXPECT(c.cache_slots = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.cache_slots = 100000, EVOREG_ERR_CONFIG);
-    EXPECT(c.grid_stride = 0, EVOREG_ERR_CONFIG);
-    EXPECT(c.scale_step = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
+    /* The exhaustive's own settings, checked for it only. */
+    EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.grid_stride = 0, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.scale_step = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
 #ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
-    EXPECT(c.scale_step = NAN, EVOREG_ERR_CONFIG);
+    EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.scale_step = NAN, EVOREG_ERR_CONFIG);
 #endif
+    EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.restart = (evoreg_restart)-1, EVOREG_ERR_CONFIG);
     EXPECT(c.s_max = EVOREG_REAL(5000.0), EVOREG_ERR_TOO_LARGE);  /* footprint side > max */
     EXPECT(c.s_min = EVOREG_REAL(3.5); c.s_max = EVOREG_REAL(4.0), EVOREG_ERR_NO_FIT); /* 56 px > 48 */
     /* Each method's own parameters. */

@@ -138,12 +138,15 @@ static void progress_callback_stops(void **state) {
     for (int preprocess = 0; preprocess < 2; ++preprocess)
         for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
             evoreg_config c = preprocess ? bounded_config((evoreg_method)m) : paper_config((evoreg_method)m);
-            watcher w = {0, 0, 123, 0};
+            /* The exact exhaustive proves its answer in a few dozen full
+             * evaluations: stop it sooner. */
+            const uint32_t stop_at = m == EVOREG_METHOD_EXHAUSTIVE ? 10 : 123;
+            watcher w = {0, 0, stop_at, 0};
             c.progress = watch;
             c.progress_user = &w;
             const evoreg_result r = register_ok(&scene.view, &tmpl.view, &c);
-            assert_int_equal(r.evaluations, 123);
-            assert_int_equal(w.evaluated, 123);
+            assert_int_equal(r.evaluations, stop_at);
+            assert_int_equal(w.evaluated, stop_at);
             assert_int_equal(r.stop, EVOREG_STOP_CALLBACK);
             assert_true(r.error == w.last_best);
         }

@@ -149,7 +149,7 @@ value plain_f(void *, const real *x) { return value_from_real(x[0]); }
 
 void run_reports_saturation(void **) {
     Problem p;
-    memset(&p, 0, sizeof p);
+    p = Problem();
     p.dim = 1;
     p.lower[0] = real(0);
     p.upper[0] = real(10);

@@ -53,9 +53,11 @@ constexpr uint32_t kBudget = 300;
 constexpr size_t kPyramidScratch =
     EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, kTmplW, kTmplH, 4) + EVOREG_POPULATION_BYTES(30);
 constexpr size_t kGridScratch = EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, 1);
+constexpr size_t kExhaustiveScratch = EVOREG_EXHAUSTIVE_BYTES(kSceneW, kSceneH, kTmplW, kTmplH);
+constexpr size_t kMax2(size_t a, size_t b) { return a > b ? a : b; }
 alignas(16) uint8_t workspace[EVOREG_WORKSPACE_SIZE(
     EVOREG_CACHE_BYTES(kTmplW, kTmplH, kSlots),
-    kPyramidScratch > kGridScratch ? kPyramidScratch : kGridScratch)];
+    kMax2(kExhaustiveScratch, kMax2(kPyramidScratch, kGridScratch)))];
 
 // The paper's pre-processing (the simplex's grid, none for the others)
 // unless `pyramid`.
@@ -92,7 +94,7 @@ struct Expected {
 
 // Produced by the host's fixed build: `build/fixed/port/target_tests --print`.
 const Expected expected[] = {
-    {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 352802, 405},
+    {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 352802, 1},
     {EVOREG_METHOD_SIMPLEX, false, 30, 25, 33777, 352802, 115},
     {EVOREG_METHOD_ANNEALING, false, 32, 26, 25554, 6313301, 300},
     {EVOREG_METHOD_GENETIC, false, 11, 40, 24965, 39468146, 243},
@@ -163,6 +165,7 @@ void workspace_macros_match_function() {
             scratch = EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, fw, fh, c.pyramid.candidates);
         if (m == EVOREG_METHOD_GENETIC) scratch += EVOREG_POPULATION_BYTES(kBudget / 10);
         if (m == EVOREG_METHOD_SWARM) scratch += EVOREG_POPULATION_BYTES(c.swarm.size);
+        if (m == EVOREG_METHOD_EXHAUSTIVE) scratch = EVOREG_EXHAUSTIVE_BYTES(kSceneW, kSceneH, fw, fh);
         size_t n = 0;
         CHECK_EQ(evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &n), EVOREG_OK);
         CHECK_EQ(n, EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw, fh, c.cache_slots), scratch));
@@ -175,6 +178,8 @@ void too_small_workspace_fails() {
         const evoreg_config c = config_for(static_cast<evoreg_method>(m));
         size_t n = 0;
         evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &n);
+        CHECK(n <= sizeof workspace);
+        if (n > sizeof workspace) continue;  // never past the buffer
         evoreg_result r;
         r.evaluations = 12345;
         // 16 bytes short fails at any alignment; nothing is written.
