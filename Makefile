@@ -232,7 +232,7 @@ bench-instructions: $(BENCH)
 	  echo "$(MODE) build, host: $$n instructions / 1000 evaluations = $$((n / 1000)) per evaluation," \
 	    "$$(awk -v n=$$n 'BEGIN{printf "%.2f", n / 1000 / (85 * 69)}') per footprint pixel"
 
-bench-exhaustive: $(BENCH) ## Cost of the exhaustive method over the paper case's full bounds (minutes)
+bench-exhaustive: $(BENCH) ## Cost of the exact exhaustive over the paper case's full bounds (--plain: without its bound)
 	$(Q)$(BENCH) tests/data/astronaut.png --exhaustive
 
 sanitize: ## Run the tests under AddressSanitizer and UndefinedBehaviorSanitizer

@@ -431,11 +431,18 @@ typedef struct evoreg_config {
      * slot costs about fw(s_max) * fh(s_max) bytes. */
     uint32_t cache_slots;
 
-    /* Exhaustive method: step between grid positions in x and y,
-     * 1..EVOREG_MAX_DIMENSION (default 1), and between grid scales,
-     * s_min + k * scale_step <= s_max, finite and > 0, fewer than 2^24 grid
-     * scales (default 0.01). A grid scale whose footprint equals the
-     * previous grid scale's is skipped: its errors would be identical. */
+    /* Exhaustive method. It walks every footprint size between s_min and
+     * s_max (each at the middle of its scale interval; ascending) and, for
+     * each, every position of the bounds (y outer, x inner), and returns the
+     * objective's exact global minimum, the first in that order among equal
+     * errors; a lower bound from block sums (successive elimination) skips
+     * the positions it proves cannot win, so that it evaluates few. A
+     * private seed pass first evaluates every 4th position at every 2nd
+     * size (counted in preprocess_*). grid_stride: step between positions,
+     * 1..EVOREG_MAX_DIMENSION, default 1 (exact; larger is a coarser walk,
+     * exact only over its own positions). scale_step: finite, > 0, fewer
+     * than 2^24 steps over [s_min, s_max], default 0.01; used only by the
+     * library's own analytic problems (registration walks the sizes). */
     int32_t grid_stride;
     evoreg_real scale_step;
 
