@@ -494,7 +494,7 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
  *            tmpl_w, tmpl_h, preprocess_factor)   (the box-filtered images)
  *   pre-processing NONE: 0
  *   own: genetic: EVOREG_POPULATION_BYTES(P)   swarm: EVOREG_POPULATION_BYTES(size)
- *        exhaustive: EVOREG_EXHAUSTIVE_BYTES(scene_w, scene_h, fw_max, fh_max)
+ *        exhaustive: EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) (below)
  *        others: 0
  * evoreg_workspace_size() reports the same sum for the same values. */
 #define EVOREG_WORKSPACE_ALIGN 16
@@ -520,10 +520,16 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
 #define EVOREG_AGENT_BYTES_ 48u
 #endif
 #define EVOREG_POPULATION_BYTES(n) EVOREG_ROUND_UP_((size_t)(n) * EVOREG_AGENT_BYTES_)
-/* The exact exhaustive's integral image and template block sums (the
- * footprint does not enter today; it is a parameter so that it may). */
-#define EVOREG_EXHAUSTIVE_BYTES(scene_w, scene_h, fw_max, fh_max) \
-    (EVOREG_ROUND_UP_((size_t)((scene_w) + 1) * (size_t)((scene_h) + 1) * 4u) + 1040u)
+/* The exact exhaustive's integral image, over the scene region its
+ * footprints can cover, and its template block sums:
+ *   EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(scene_w, x_min, x_max, fw_max),
+ *                           EVOREG_EXHAUSTIVE_COVER(scene_h, y_min, y_max, fh_max)) */
+#define EVOREG_CLAMP_(v, n) ((v) < 0 ? 0 : ((v) > (long long)(n) ? (long long)(n) : (v)))
+#define EVOREG_EXHAUSTIVE_COVER(scene_len, lo, hi, f_max)                  \
+    (EVOREG_CLAMP_((long long)(hi) + (long long)(f_max), (scene_len)) - \
+     EVOREG_CLAMP_((long long)(lo), (scene_len)))
+#define EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) \
+    (EVOREG_ROUND_UP_((size_t)((cover_w) + 1) * (size_t)((cover_h) + 1) * 4u) + 1040u)
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes) \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + (size_t)(cache_bytes) + (size_t)(scratch_bytes))
 

@@ -37,26 +37,28 @@ void span_along(int32_t origin, const int32_t *c, int32_t count, int32_t limit, 
 
 }  // namespace
 
-size_t BlockBound::bytes(int32_t scene_w, int32_t scene_h) {
+size_t BlockBound::bytes(int32_t cover_w, int32_t cover_h) {
     const size_t integral =
-        checked_area(size_t(scene_w + 1) * sizeof(uint32_t), size_t(scene_h + 1));
+        checked_area(size_t(cover_w + 1) * sizeof(uint32_t), size_t(cover_h + 1));
     const size_t sums = round_up(kBoundTemplateSums * sizeof(uint32_t));
     return integral > SIZE_MAX - sums ? SIZE_MAX : integral + sums;
 }
 
-bool BlockBound::carve(Arena &arena, const ImageView &scene) {
-    const size_t total = bytes(scene.width, scene.height);
+bool BlockBound::carve(Arena &arena, const ImageView &scene, int32_t x0, int32_t y0, int32_t w,
+                       int32_t h) {
+    const size_t total = bytes(w, h);
     if (total == SIZE_MAX || arena.remaining() < total) return false;
-    stride_ = size_t(scene.width) + 1;
-    uint32_t *integral = arena.take_array<uint32_t>(stride_ * (size_t(scene.height) + 1));
+    stride_ = size_t(w) + 1;
+    uint32_t *integral = arena.take_array<uint32_t>(stride_ * (size_t(h) + 1));
     sums_ = arena.take_array<uint32_t>(kBoundTemplateSums);
-    width_ = scene.width;
-    height_ = scene.height;
+    x0_ = x0, y0_ = y0;
+    width_ = w;
+    height_ = h;
     // Row 0 and column 0 are zero; unsigned arithmetic wraps by definition,
     // and only differences of blocks whose sum is below 2^32 are used.
     for (size_t i = 0; i < stride_; ++i) integral[i] = 0;
     for (int32_t j = 0; j < height_; ++j) {
-        const uint8_t *a = scene.row(j);
+        const uint8_t *a = scene.row(y0 + j) + x0;
         const uint32_t *above = integral + size_t(j) * stride_;
         uint32_t *here = integral + size_t(j + 1) * stride_;
         uint32_t run = 0;
@@ -121,8 +123,8 @@ void BlockBound::sum_template(const uint8_t *t) {
 BlockSpan BlockBound::inside(int level, int32_t x, int32_t y) const {
     const BlockGrid &g = grids_[level];
     BlockSpan s;
-    span_along(x, g.cx, g.kx, width_, &s.p0, &s.p1);
-    span_along(y, g.cy, g.ky, height_, &s.q0, &s.q1);
+    span_along(x - x0_, g.cx, g.kx, width_, &s.p0, &s.p1);
+    span_along(y - y0_, g.cy, g.ky, height_, &s.q0, &s.q1);
     return s;
 }
 

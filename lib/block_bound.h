@@ -97,13 +97,17 @@ struct BlockSpan {
 
 class BlockBound {
 public:
-    // Bytes carve() takes for a scene_w x scene_h scene (SIZE_MAX on overflow).
-    static size_t bytes(int32_t scene_w, int32_t scene_h);
+    // Bytes carve() takes for a cover_w x cover_h region (SIZE_MAX on
+    // overflow).
+    static size_t bytes(int32_t cover_w, int32_t cover_h);
 
     // Takes the integral image and the template sums from the arena and
-    // builds the integral image (scene_w * scene_h additions); false,
-    // taking nothing, if the arena is too small.
-    bool carve(Arena &arena, const ImageView &scene);
+    // builds the integral image of the scene's region [x0, x0 + w) x
+    // [y0, y0 + h) (w * h additions): every pixel a footprint of the search
+    // can cover. Positions stay scene coordinates; blocks outside the region
+    // count as outside the scene, which only a footprint partly off the
+    // scene has. False, taking nothing, if the arena is too small.
+    bool carve(Arena &arena, const ImageView &scene, int32_t x0, int32_t y0, int32_t w, int32_t h);
 
     // Lays the levels over a fw x fh footprint; returns the template pixels
     // sum_template() will read (fw * fh per level used).
@@ -138,7 +142,8 @@ public:
 private:
     const uint32_t *integral_ = nullptr;  // (width_ + 1) per row
     size_t stride_ = 0;
-    int32_t width_ = 0, height_ = 0;
+    int32_t x0_ = 0, y0_ = 0;             // the region's corner in the scene
+    int32_t width_ = 0, height_ = 0;      // the region's size
     int32_t fw_ = 0;
     uint32_t *sums_ = nullptr;            // kBoundTemplateSums
     BlockGrid grids_[kBoundLevelCount] = {};
@@ -186,13 +191,13 @@ inline void BlockBound::begin(int level, int32_t x, int32_t y, const BlockSpan &
                               Rows *r) const {
     const BlockGrid &g = grids_[level];
     r->grid = &g;
-    r->y = y;
+    r->y = y - y0_;
     r->q = span.q0;
     r->p0 = span.p0;
     r->n = span.p1 - span.p0;
-    r->left = integral_ + size_t(x + g.cx[span.p0]);
-    // Strip sums from the scene's top to this corner row, one per block column.
-    const uint32_t *row = r->left + size_t(y + g.cy[span.q0]) * stride_;
+    r->left = integral_ + size_t(x - x0_ + g.cx[span.p0]);
+    // Strip sums from the region's top to this corner row, one per block column.
+    const uint32_t *row = r->left + size_t(r->y + g.cy[span.q0]) * stride_;
     const int32_t *c = g.cx + span.p0;
     uint32_t left = row[0];
     for (int32_t p = 0; p < r->n; ++p) {

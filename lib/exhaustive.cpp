@@ -155,7 +155,8 @@ struct Pass {
 class ExactSearch {
 public:
     ExactSearch(Run &run, const ImageProblem &images, Arena &scratch)
-        : run_(run), im_(images), pruning_(bound_.carve(scratch, images.scene)) {}
+        : run_(run), im_(images), cover_(cover_of(run.problem(), images)),
+          pruning_(bound_.carve(scratch, images.scene, cover_.x0, cover_.y0, cover_.w, cover_.h)) {}
 
     // Seeds (with pruning), then walks; sets run.stop.
     void search(int32_t stride);
@@ -181,8 +182,16 @@ private:
         }
     }
 
+    static Cover cover_of(const Problem &p, const ImageProblem &im) {
+        const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, p.upper[2]);
+        return exhaustive_cover(im.scene.width, im.scene.height, real_round(p.lower[0]),
+                                real_round(p.upper[0]), real_round(p.lower[1]),
+                                real_round(p.upper[1]), f.w, f.h);
+    }
+
     Run &run_;
     const ImageProblem &im_;
+    const Cover cover_;
     BlockBound bound_;
     const bool pruning_;
     int32_t fw_ = 0, fh_ = 0;
@@ -385,7 +394,7 @@ void ExactSearch::search(int32_t stride) {
     const int32_t x_min = real_round(p.lower[0]), x_max = real_round(p.upper[0]);
     const int32_t y_min = real_round(p.lower[1]), y_max = real_round(p.upper[1]);
     if (pruning_) {
-        if (!run_.charge(uint64_t(im_.scene.width) * uint64_t(im_.scene.height))) return;
+        if (!run_.charge(uint64_t(cover_.w) * uint64_t(cover_.h))) return;
         // The seed: a sparse walk, then every position and size between the
         // sparse walk's neighbours of its best.
         const int32_t sparse = stride * kSeedStride;
@@ -411,8 +420,24 @@ void ExactSearch::search(int32_t stride) {
 static_assert(round_up(kBoundTemplateSums * sizeof(uint32_t)) == 1040,
               "the template block sums changed: update exhaustive.h and evoreg.h");
 
-size_t exhaustive_scratch_bytes(int32_t scene_w, int32_t scene_h, int32_t, int32_t) {
-    return BlockBound::bytes(scene_w, scene_h);
+namespace {
+
+int32_t clamp_to(int64_t v, int32_t n) { return v < 0 ? 0 : (v > n ? n : int32_t(v)); }
+
+}  // namespace
+
+Cover exhaustive_cover(int32_t scene_w, int32_t scene_h, int32_t x_min, int32_t x_max,
+                       int32_t y_min, int32_t y_max, int32_t fw_max, int32_t fh_max) {
+    Cover c;
+    c.x0 = clamp_to(x_min, scene_w);
+    c.y0 = clamp_to(y_min, scene_h);
+    c.w = clamp_to(int64_t(x_max) + fw_max, scene_w) - c.x0;
+    c.h = clamp_to(int64_t(y_max) + fh_max, scene_h) - c.y0;
+    return c;
+}
+
+size_t exhaustive_scratch_bytes(int32_t cover_w, int32_t cover_h) {
+    return BlockBound::bytes(cover_w, cover_h);
 }
 
 void exhaustive(Run &run, const MethodSettings &settings, Arena &scratch) {
@@ -438,8 +463,10 @@ evoreg_status check_exhaustive(const evoreg_config &c, const ImageSizes &) {
     return EVOREG_OK;
 }
 
-size_t exhaustive_scratch(const evoreg_config &, const ImageSizes &z) {
-    return exhaustive_scratch_bytes(z.scene_w, z.scene_h, z.fw_max, z.fh_max);
+size_t exhaustive_scratch(const evoreg_config &c, const ImageSizes &z) {
+    const Cover k = exhaustive_cover(z.scene_w, z.scene_h, c.x_min, c.x_max, c.y_min, c.y_max,
+                                     z.fw_max, z.fh_max);
+    return exhaustive_scratch_bytes(k.w, k.h);
 }
 
 void exhaustive_defaults(evoreg_config *c, const ImageSizes &) {

@@ -108,8 +108,6 @@ int main(int argc, char **argv) {
         cfg.budget = UINT32_MAX;
         cfg.pixel_budget = 0;
         evoreg_workspace_size(&cfg, 256, 256, 170, 138, &need);
-        // The method's scratch, in case the size query does not count it.
-        need += evoreg::exhaustive_scratch_bytes(256, 256, 255, 207);
         free(ws);
         ws = malloc(need);
         evoreg_result r;

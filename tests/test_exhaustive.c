@@ -16,15 +16,9 @@
 #include "../include/evoreg.h"
 #include "support.h"
 
-/* The method's scratch (the scene's integral image and the template's block
- * sums), for as long as evoreg_workspace_size() does not count it yet;
- * without it the method scans without its bound (same answer, slower). */
-#ifdef EVOREG_EXHAUSTIVE_BYTES
+/* evoreg_workspace_size() counts the method's scratch (its integral image
+ * and block sums); registering with exactly that size checks it. */
 #define EXTRA_SCRATCH(scene_w, scene_h) 0u
-#else
-#define EXTRA_SCRATCH(scene_w, scene_h) \
-    (((size_t)((scene_w) + 1) * 4u * (size_t)((scene_h) + 1) + 15u) / 16u * 16u + 1040u)
-#endif
 
 static evoreg_result register_exhaustive(const evoreg_image *scene, const evoreg_image *tmpl,
                                          const evoreg_config *cfg) {

@@ -53,7 +53,12 @@ constexpr uint32_t kBudget = 300;
 constexpr size_t kPyramidScratch =
     EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, kTmplW, kTmplH, 4) + EVOREG_POPULATION_BYTES(30);
 constexpr size_t kGridScratch = EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, 1);
-constexpr size_t kExhaustiveScratch = EVOREG_EXHAUSTIVE_BYTES(kSceneW, kSceneH, kTmplW, kTmplH);
+// The exhaustive's window (below): +-4 px around the truth, footprints up to
+// 0.6 of the template.
+constexpr int32_t kWindow = 4;
+constexpr size_t kExhaustiveScratch =
+    EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(kSceneW, kTruthX - kWindow, kTruthX + kWindow, kTmplW),
+                            EVOREG_EXHAUSTIVE_COVER(kSceneH, kTruthY - kWindow, kTruthY + kWindow, kTmplH));
 constexpr size_t kMax2(size_t a, size_t b) { return a > b ? a : b; }
 alignas(16) uint8_t workspace[EVOREG_WORKSPACE_SIZE(
     EVOREG_CACHE_BYTES(kTmplW, kTmplH, kSlots),
@@ -75,7 +80,8 @@ evoreg_config config_for(evoreg_method method, bool pyramid = false) {
     c.cache_slots = kSlots;
     evoreg_swarm_set_preset(&c.swarm, EVOREG_SWARM_CONSTRICTION);
     if (method == EVOREG_METHOD_EXHAUSTIVE) {
-        c.x_min = kTruthX - 4, c.x_max = kTruthX + 4, c.y_min = kTruthY - 4, c.y_max = kTruthY + 4;
+        c.x_min = kTruthX - kWindow, c.x_max = kTruthX + kWindow;
+        c.y_min = kTruthY - kWindow, c.y_max = kTruthY + kWindow;
         c.s_min = EVOREG_REAL(0.4), c.s_max = EVOREG_REAL(0.6);
         c.scale_step = EVOREG_REAL(0.05);
         c.budget = 100000;
@@ -165,7 +171,9 @@ void workspace_macros_match_function() {
             scratch = EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, fw, fh, c.pyramid.candidates);
         if (m == EVOREG_METHOD_GENETIC) scratch += EVOREG_POPULATION_BYTES(kBudget / 10);
         if (m == EVOREG_METHOD_SWARM) scratch += EVOREG_POPULATION_BYTES(c.swarm.size);
-        if (m == EVOREG_METHOD_EXHAUSTIVE) scratch = EVOREG_EXHAUSTIVE_BYTES(kSceneW, kSceneH, fw, fh);
+        if (m == EVOREG_METHOD_EXHAUSTIVE)
+            scratch = EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(kSceneW, c.x_min, c.x_max, fw),
+                                              EVOREG_EXHAUSTIVE_COVER(kSceneH, c.y_min, c.y_max, fh));
         size_t n = 0;
         CHECK_EQ(evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &n), EVOREG_OK);
         CHECK_EQ(n, EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw, fh, c.cache_slots), scratch));
