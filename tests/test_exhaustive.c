@@ -17,22 +17,8 @@
 #include "support.h"
 
 /* evoreg_workspace_size() counts the method's scratch (its integral image
- * and block sums); registering with exactly that size checks it. */
-#define EXTRA_SCRATCH(scene_w, scene_h) 0u
-
-static evoreg_result register_exhaustive(const evoreg_image *scene, const evoreg_image *tmpl,
-                                         const evoreg_config *cfg) {
-    size_t n;
-    assert_ok(evoreg_workspace_size(cfg, scene->width, scene->height, tmpl->width, tmpl->height,
-                                    &n));
-    n += EXTRA_SCRATCH(scene->width, scene->height);
-    void *ws = malloc(n);
-    assert_non_null(ws);
-    evoreg_result r;
-    assert_ok(evoreg_register(scene, tmpl, cfg, ws, n, &r));
-    free(ws);
-    return r;
-}
+ * and block sums); register_ok() registers with exactly that size. */
+#define register_exhaustive register_ok
 
 /* ---- The reference: a plain scan through evoreg_evaluate() ------------- */
 
