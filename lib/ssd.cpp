@@ -80,8 +80,20 @@ void ssd_sweep(const uint8_t *a, size_t a_stride, const uint8_t *t, int32_t w, i
     for (int32_t k = 0; k < count; ++k) acc[k] = 0;
     for (int32_t j = 0; j < h; ++j) {
         const uint8_t *row = a + size_t(j) * a_stride;
-        for (int32_t i = 0; i < w; ++i) {
-            const int32_t v = t[size_t(j) * size_t(w) + size_t(i)];
+        const uint8_t *tr = t + size_t(j) * size_t(w);
+        int32_t i = 0;
+        // Two template pixels a pass halve the accumulators' loads and
+        // stores; the sum is the same integer.
+        for (; i + 2 <= w; i += 2) {
+            const int32_t v0 = tr[i], v1 = tr[i + 1];
+            const uint8_t *p = row + i;
+            for (int32_t k = 0; k < count; ++k) {
+                const int32_t d0 = int32_t(p[k]) - v0, d1 = int32_t(p[k + 1]) - v1;
+                acc[k] += static_cast<uint32_t>(d0 * d0 + d1 * d1);
+            }
+        }
+        for (; i < w; ++i) {
+            const int32_t v = tr[i];
             const uint8_t *p = row + i;
             for (int32_t k = 0; k < count; ++k) {
                 const int32_t d = int32_t(p[k]) - v;
