@@ -427,8 +427,11 @@ typedef struct evoreg_config {
     uint64_t seed;
 
     /* Resampled templates kept in the workspace, one per footprint size, so
-     * that a repeated footprint costs one SSD pass. 1..1024. Default 4. Each
-     * slot costs about fw(s_max) * fh(s_max) bytes. */
+     * that a repeated footprint costs one SSD pass: a pool of cache_slots *
+     * fw(s_max) * fh(s_max) bytes (each rounded to 16) and 8 records a slot,
+     * filled first in, first out, each entry taking its own footprint's
+     * bytes, so it holds many small footprints or a few large ones.
+     * 1..1024. Default 4. */
     uint32_t cache_slots;
 
     /* Exhaustive method. It walks every footprint size between s_min and
