@@ -15,7 +15,7 @@ AR       ?= ar
 
 # Our own code builds warning-free; these apply to it whatever the user sets.
 WARNINGS   := -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion
-# The library's rules (DESIGN.md, Memory): no exceptions, no RTTI, no static
+# The library's rules (lib/README.md): no exceptions, no RTTI, no static
 # initialisation guards, no errno from maths so sqrt is an instruction.
 # -ftree-vectorize: GCC's -O2 leaves the SSD kernel scalar, 5.6x slower
 # (make bench); vectorising never reassociates float arithmetic.

@@ -371,7 +371,8 @@ inline int32_t real_scaled_len(int32_t len, real s) {
     return n < 1 ? 1 : n;
 }
 
-// The footprint of a w x h template at scale s (DESIGN.md, step 1).
+// The footprint of a w x h template at scale s (evoreg.h: max(1, round(W s))
+// by max(1, round(H s)), halves up).
 struct Footprint {
     int32_t w, h;
     bool operator==(const Footprint &o) const { return w == o.w && h == o.h; }

@@ -1,4 +1,4 @@
-// The registration objective of DESIGN.md at one pose:
+// The registration objective (defined at the top of evoreg.h) at one pose:
 //     error = SSD(scene, resampled template) / n_in + c * n_out
 // over the footprint's pixels inside (n_in) and outside (n_out) the scene.
 #ifndef EVOREG_OBJECTIVE_H
@@ -18,7 +18,7 @@ struct Evaluation {
     uint64_t n_in, n_out;
 };
 
-// The error of DESIGN.md for a footprint fw x fh at (x, y) of scene, the
+// The objective's error for a footprint fw x fh at (x, y) of scene, the
 // template already resampled to it in t (rows fw apart; not read when the
 // footprint misses the scene): the one formula every level and method uses.
 Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
@@ -46,7 +46,7 @@ public:
 
     const ImageView &tmpl() const { return tmpl_; }
 
-    // fw * fh summed over every evaluation: the cost that DESIGN.md reports.
+    // fw * fh summed over every evaluation: the cost a result reports.
     uint64_t pixel_comparisons = 0;
 
 private:

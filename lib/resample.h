@@ -1,5 +1,6 @@
 // Bilinear pixel-centre resampling in integer arithmetic, the rule of the
-// objective (DESIGN.md, "The objective", step 2).
+// objective: footprint pixel (i, j) takes the template's bilinear sample at
+// u = (i + 0.5) W / fw - 0.5, v = (j + 0.5) H / fh - 0.5, clamped to it.
 //
 // Destination pixel i of an axis of length n, from a source axis of length
 // m, samples at u = (i + 0.5) * m / n - 0.5. In integers, with

@@ -21,7 +21,7 @@ test_image image_load(const char *name);
 test_image image_random(int32_t width, int32_t height, size_t stride, uint64_t seed);
 void image_free(test_image *image);
 
-/* The paper case of DESIGN.md: the 85x69 region at (109, 117) of scene,
+/* The paper's case (README, "The methods on the paper's protocol"): the 85x69 region at (109, 117) of scene,
  * upscaled by 2.0 to 170x138 with evoreg_resample(). Truth (109, 117, 0.5). */
 test_image paper_template(const evoreg_image *scene);
 #define PAPER_X 109

@@ -1,5 +1,5 @@
 /* The API's contract: names and versions, defaults, workspace sizing, and a
- * specific status for every bad input of DESIGN.md, with nothing written. */
+ * specific status for every bad input the header lists, with nothing written. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

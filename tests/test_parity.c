@@ -27,7 +27,7 @@
  * within the 10 points by more than sampling luck. */
 #define PAPER_SEEDS 50
 
-/* DESIGN.md's distance on footprint centres and scale. */
+/* The benchmark's distance on footprint centres and scale (evoreg_distance()). */
 static double distance(int32_t x, int32_t y, int32_t fw, int32_t fh, double s, double tx,
                        double ty, int32_t tfw, int32_t tfh, double ts) {
     const double dx = (x + fw / 2.0) - (tx + tfw / 2.0), dy = (y + fh / 2.0) - (ty + tfh / 2.0);

@@ -1,4 +1,4 @@
-/* The paper's experiment (DESIGN.md, "Benchmark protocol"): many seeded
+/* The paper's experiment (README, "The methods on the paper's protocol"): many seeded
  * runs of each method on one case, summarised as success rate, distance
  * histogram and median costs. */
 #ifndef EVOREG_TOOL_BENCH_H

@@ -84,7 +84,7 @@ typedef struct config_options {
 int config_option(const char *command, int argc, char **argv, int *k, config_options *o);
 
 /* Which defaults a config starts from: the library's (register), or the
- * paper's protocol (bench; DESIGN.md): x, y in [0, W-1] x [0, H-1], s in
+ * paper's protocol (bench): x, y in [0, W-1] x [0, H-1], s in
  * [0.2, 1.5], 1000 evaluations, no pixel budget, each method with the
  * paper's pre-processing (paper_preprocess()). */
 typedef enum { DEFAULTS_LIBRARY, DEFAULTS_BENCH } config_defaults;

@@ -1,6 +1,6 @@
 /* Test cases made from a scene: a region upscaled with the objective's own
  * bilinear rule, optionally distorted, and the pose at which it truly sits;
- * the paper's case of DESIGN.md. */
+ * the paper's case (the manual, "bench --paper-case"). */
 #ifndef EVOREG_TOOL_PAPER_CASE_H
 #define EVOREG_TOOL_PAPER_CASE_H
 

@@ -1,5 +1,7 @@
-/* One memory map for the emulated boards (../shared/PORT-NOTES.md): mps2-an386
-   (Cortex-M4) and microbit (Cortex-M0, the smallest: 16 KB of RAM). BIG is
+/* One memory map for the boards QEMU emulates (qemu-system-arm -M mps2-an386
+   and -M microbit; port/README.md): mps2-an386 (Cortex-M4) and microbit
+   (Cortex-M0, the smallest: 16 KB of RAM), both with flash at 0 and SRAM at
+   0x20000000, so one script serves both. BIG is
    mps2's PSRAM, used only by the M4 benchmark for the paper case's images
    (section .big); the tests leave it empty. */
 MEMORY { FLASH (rx) : ORIGIN = 0x00000000, LENGTH = 256K

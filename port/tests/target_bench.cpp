@@ -1,7 +1,8 @@
 // Instructions per evaluation on the board: the paper case's cached
 // evaluation at its truth (85x69 footprint), timed with SysTick under
 // QEMU's -icount shift=0, where one instruction takes 1 ns of virtual time
-// and SysTick ticks at 25 MHz: instructions = ticks * 40 (../shared/PORT-NOTES.md).
+// and SysTick ticks at 25 MHz (mps2-an386's system clock): instructions =
+// ticks * 40.
 #include <stdint.h>
 
 #include "../../include/evoreg.h"
