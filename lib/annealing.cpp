@@ -59,10 +59,7 @@ namespace {
 
 evoreg_status check_annealing(const evoreg_config &c, const ImageSizes &) {
     const evoreg_annealing_config &a = c.annealing;
-    // Any int may be stored in the enum: read its bytes as one.
-    int32_t restart;
-    static_assert(sizeof restart == sizeof a.restart, "evoreg_restart is an int");
-    __builtin_memcpy(&restart, &a.restart, sizeof restart);
+    const int32_t restart = enum_value(a.restart);
     // It converges as the simplex does: the simplex's tolerance_s.
     if (!api_positive(c.simplex.tolerance_s) || !api_finite_in(a.t_start, real(0), real(30000)) ||
         !api_positive(a.t_end) || !(real_from_api(a.t_end) <= real(1)) || a.stall_iterations < 1 ||

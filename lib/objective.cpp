@@ -34,7 +34,6 @@ Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw,
 }
 
 Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
-    pixel_comparisons += uint64_t(fw) * uint64_t(fh);
     const uint8_t *t = overlaps(scene_, fw, fh, x, y) ? cache_.get(tmpl_, tmpl_id_, fw, fh) : nullptr;
     return footprint_error(scene_, t, fw, fh, x, y, penalty_);
 }

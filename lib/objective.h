@@ -46,9 +46,6 @@ public:
 
     const ImageView &tmpl() const { return tmpl_; }
 
-    // fw * fh summed over every evaluation: the cost a result reports.
-    uint64_t pixel_comparisons = 0;
-
 private:
     ImageView scene_;
     ImageView tmpl_;

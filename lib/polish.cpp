@@ -64,7 +64,6 @@ void automatic(Run &run, const MethodSettings &, Arena &) {
     run.stop = EVOREG_STOP_CONVERGED;
 }
 
-
 namespace {
 
 evoreg_status check_auto(const evoreg_config &, const ImageSizes &) { return EVOREG_OK; }

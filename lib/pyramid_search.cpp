@@ -17,8 +17,6 @@ static_assert(sizeof(Candidate) <= 24, "EVOREG_PYRAMID_BYTES counts 24 bytes a c
 static_assert(sizeof(Footprint) + sizeof(real) <= 12, "EVOREG_PYRAMID_BYTES counts 12 bytes a size");
 static_assert(kMaxLevels == 10, "EVOREG_PYRAMID_BYTES counts 11 bands and 320 bytes of rounding");
 
-// A candidate carried down a level is re-searched over this many coarse
-// sizes either side and this many pixels either side of its centre.
 // Cache keys of the template levels (0 is the caller's template, 1 the
 // simplex grid's coarse one).
 constexpr uint32_t kCoarseTemplateId = 16;
@@ -27,6 +25,8 @@ constexpr uint32_t kCoarseTemplateId = 16;
 constexpr int kThinLevel = 0;
 constexpr uint32_t kThinCount = 2;
 
+// A candidate carried down a level is re-searched over this many coarse
+// sizes either side and this many pixels either side of its centre.
 constexpr int32_t kShift = 2;
 constexpr int kDescendRuns = 2;
 // At full resolution, where footprints are largest, +-1 of each: the
@@ -68,12 +68,6 @@ int32_t template_levels(int32_t tmpl_w, int32_t tmpl_h) {
     return t;
 }
 
-size_t level_bytes(int32_t w, int32_t h, int32_t levels) {
-    size_t n = 0;
-    for (int k = 1; k <= levels; ++k) n += round_up(size_t(w >> k) * size_t(h >> k));
-    return n;
-}
-
 }  // namespace
 
 PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w,
@@ -97,15 +91,6 @@ size_t PyramidSearch::bytes(const PyramidPlan &p, int32_t scene_w, int32_t scene
     // The header's bound, so that its macro and evoreg_workspace_size()
     // agree; carve() takes at most this (see the header's terms).
     return EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, p.candidates);
-}
-
-size_t PyramidSearch::carved_bytes(const PyramidPlan &p, int32_t scene_w, int32_t scene_h,
-                                   int32_t tmpl_w, int32_t tmpl_h) {
-    return size_t(p.levels + 1) * round_up(size_t(p.candidates) * sizeof(Candidate)) +
-           level_bytes(scene_w, scene_h, p.levels) +
-           level_bytes(tmpl_w, tmpl_h, template_levels(tmpl_w, tmpl_h)) +
-           round_up(size_t(p.sizes) * sizeof(Footprint)) + round_up(size_t(p.sizes) * sizeof(real)) +
-           round_up(size_t(scene_w) * sizeof(uint32_t));
 }
 
 bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCache &cache,

@@ -63,12 +63,10 @@ public:
     // Plans the search for these sizes and settings (a valid config).
     static PyramidPlan plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
                             real s_min, real s_max, const evoreg_pyramid_config &cfg);
-    // What evoreg_workspace_size() counts (EVOREG_PYRAMID_BYTES), and what
-    // carve() actually takes, never more.
+    // What evoreg_workspace_size() counts (EVOREG_PYRAMID_BYTES): a bound
+    // on what carve() takes, term by term (levels, bands, size table, sums).
     static size_t bytes(const PyramidPlan &plan, int32_t scene_w, int32_t scene_h,
                         int32_t tmpl_w, int32_t tmpl_h, int32_t fw_max, int32_t fh_max);
-    static size_t carved_bytes(const PyramidPlan &plan, int32_t scene_w, int32_t scene_h,
-                               int32_t tmpl_w, int32_t tmpl_h);
 
     // Builds the pyramids and the size table in the arena; false if it is
     // too small.

@@ -62,7 +62,6 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     coarse_problem_.images = nullptr;
 }
 
-
 evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t workspace_size,
                                   bool for_run) {
     if (workspace == nullptr) return EVOREG_ERR_NULL;

@@ -65,10 +65,6 @@ private:
     real starts_[EVOREG_MAX_CANDIDATES * kMaxDim] = {};
     value start_values_[EVOREG_MAX_CANDIDATES] = {};
     uint32_t start_count_ = 0;
-    // The best candidate well separated from the result (verdict): its
-    // pose, valid if has_rival_.
-    evoreg_pose rival_ = {0, 0, real_to_api(real(1))};
-    bool has_rival_ = false;
 };
 
 }  // namespace evoreg

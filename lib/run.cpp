@@ -1,4 +1,5 @@
 #include "optimiser.h"
+#include "validate.h"
 
 namespace evoreg {
 
@@ -130,11 +131,7 @@ bool Run::evaluate_coarse(const real *x, value *fx) {
 }
 
 const MethodSpec *method_spec(evoreg_method method) {
-    // The caller may store any int in the enum: read its bytes as one.
-    static_assert(sizeof method == sizeof(int32_t), "evoreg_method is an int");
-    int32_t m;
-    __builtin_memcpy(&m, &method, sizeof m);
-    switch (m) {
+    switch (enum_value(method)) {
     case EVOREG_METHOD_EXHAUSTIVE: return &kExhaustiveSpec;
     case EVOREG_METHOD_SIMPLEX: return &kSimplexSpec;
     case EVOREG_METHOD_ANNEALING: return &kAnnealingSpec;

@@ -89,10 +89,7 @@ void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
 
 
 bool swarm_apply_preset(evoreg_swarm_config *swarm, evoreg_swarm_preset preset) {
-    int32_t p;  // any int may be stored in the enum: read its bytes as one
-    static_assert(sizeof p == sizeof preset, "evoreg_swarm_preset is an int");
-    __builtin_memcpy(&p, &preset, sizeof p);
-    switch (p) {
+    switch (enum_value(preset)) {
     case EVOREG_SWARM_PAPER:
         swarm->inertia = real_to_api(real(0.99));
         swarm->c_personal = swarm->c_neighbour = real_to_api(real(0.01));

@@ -17,17 +17,10 @@ bool coordinate_ok(int32_t v) { return v >= -EVOREG_MAX_DIMENSION && v <= EVOREG
 // The config's numbers as the library's: float, or Q16.16 raw integers.
 real R(evoreg_real v) { return real_from_api(v); }
 
-bool finite_in(evoreg_real api, real lo, real hi) { return api_finite_in(api, lo, hi); }
-bool positive(evoreg_real api) { return api_positive(api); }
-
 // The pre-processing's settings (shared by the methods that read them),
 // then the method's own (its MethodSpec's check).
 evoreg_status check_method(const evoreg_config &c, const MethodSpec &spec, const ImageSizes &sizes) {
-    // The caller may store any int in the enum, which would be undefined
-    // behaviour to load as the enum type: read its bytes as an int.
-    static_assert(sizeof(c.preprocess) == sizeof(int32_t), "evoreg_preprocess is an int");
-    int32_t preprocess;
-    __builtin_memcpy(&preprocess, &c.preprocess, sizeof preprocess);
+    const int32_t preprocess = enum_value(c.preprocess);
     const bool reads_preprocess = c.method != EVOREG_METHOD_EXHAUSTIVE && c.method != EVOREG_METHOD_AUTO;
     if (reads_preprocess && (preprocess < EVOREG_PREPROCESS_NONE || preprocess > EVOREG_PREPROCESS_PYRAMID ||
                              (preprocess == EVOREG_PREPROCESS_GRID && c.method != EVOREG_METHOD_SIMPLEX)))
@@ -87,13 +80,13 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (cfg == nullptr) return EVOREG_ERR_NULL;
     const MethodSpec *spec = method_spec(cfg->method);
     if (spec == nullptr) return EVOREG_ERR_METHOD;
-    if (!positive(cfg->s_min) || !real_is_finite(R(cfg->s_max)) || R(cfg->s_min) > R(cfg->s_max))
+    if (!api_positive(cfg->s_min) || !real_is_finite(R(cfg->s_max)) || R(cfg->s_min) > R(cfg->s_max))
         return EVOREG_ERR_SCALE;
     if (cfg->x_min > cfg->x_max || cfg->y_min > cfg->y_max || !position_ok(cfg->x_min, cfg->y_min) ||
         !position_ok(cfg->x_max, cfg->y_max) ||
         cfg->x_max - cfg->x_min > EVOREG_MAX_DIMENSION || cfg->y_max - cfg->y_min > EVOREG_MAX_DIMENSION)
         return EVOREG_ERR_BOUNDS;
-    if (!finite_in(cfg->penalty, real(0), real(30000))) return EVOREG_ERR_CONFIG;
+    if (!api_finite_in(cfg->penalty, real(0), real(30000))) return EVOREG_ERR_CONFIG;
     if (cfg->budget == 0) return EVOREG_ERR_BUDGET;
     if (cfg->cache_slots == 0 || cfg->cache_slots > kMaxCacheSlots) return EVOREG_ERR_CONFIG;
 

@@ -29,6 +29,17 @@ bool uses_grid(const evoreg_config &cfg);
 bool api_finite_in(evoreg_real v, real lo, real hi);  // finite, in [lo, hi]
 bool api_positive(evoreg_real v);                     // finite, > 0
 
+// The int stored in one of the header's enums. The header lets a caller
+// store any int there, which would be undefined behaviour to load as the
+// enum type: read its bytes as an int.
+template <typename Enum>
+int32_t enum_value(const Enum &e) {
+    static_assert(sizeof(Enum) == sizeof(int32_t), "the header's enums are ints");
+    int32_t v;
+    __builtin_memcpy(&v, &e, sizeof v);
+    return v;
+}
+
 // Generous caps that keep every count's arithmetic far from overflow.
 constexpr uint32_t kMaxCount = 1u << 16;
 

@@ -16,10 +16,6 @@
 #include "../include/evoreg.h"
 #include "support.h"
 
-/* evoreg_workspace_size() counts the method's scratch (its integral image
- * and block sums); register_ok() registers with exactly that size. */
-#define register_exhaustive register_ok
-
 /* ---- The reference: a plain scan through evoreg_evaluate() ------------- */
 
 typedef struct scan_result {
@@ -179,13 +175,10 @@ static void matches_plain_scan(void **state) {
         cfg.y_min = c->y_min, cfg.y_max = c->scene_h - fh + c->y_max;
         cfg.penalty = EVOREG_REAL(c->penalty);
         const scan_result ref = plain_scan(&scene.view, &tmpl.view, &cfg);
-        const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+        /* register_ok() uses exactly the workspace the size query reports,
+         * which counts the method's scratch (integral image, block sums). */
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
         assert_same_minimum(&r, &ref);
-        /* With exactly the workspace the size query reports: the same
-         * answer (whether or not that size holds the method's scratch,
-         * without which it evaluates every position). */
-        const evoreg_result exact = register_ok(&scene.view, &tmpl.view, &cfg);
-        assert_same_minimum(&exact, &ref);
         image_free(&tmpl);
         image_free(&scene);
     }
@@ -240,7 +233,7 @@ static void matches_plain_scan_random(void **state) {
         /* Every third case on a coarser grid: exact over its positions. */
         cfg.grid_stride = 1 + k % 3;
         const scan_result ref = plain_scan(&scene.view, &tmpl.view, &cfg);
-        const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
         assert_same_minimum(&r, &ref);
         image_free(&tmpl);
         image_free(&scene);
@@ -273,7 +266,7 @@ static void minimum_partly_outside(void **state) {
     const scan_result ref = plain_scan(&scene.view, &tmpl.view, &cfg);
     assert_int_equal(ref.x, -3);
     assert_int_equal(ref.y, 14);
-    const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_same_minimum(&r, &ref);
     image_free(&tmpl);
     image_free(&scene);
@@ -291,7 +284,7 @@ static void template_is_the_scene(void **state) {
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
-    const evoreg_result r = register_exhaustive(&scene.view, &scene.view, &cfg);
+    const evoreg_result r = register_ok(&scene.view, &scene.view, &cfg);
     assert_int_equal(r.pose.x, 0);
     assert_int_equal(r.pose.y, 0);
     assert_int_equal(r.fw, 256);
@@ -312,7 +305,7 @@ static void crop_254(void **state) {
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
-    const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_int_equal(r.pose.x, 1);
     assert_int_equal(r.pose.y, 2);
     assert_int_equal(r.fw, 254);
@@ -341,7 +334,7 @@ static void size_between_grid_scales(void **state) {
     cfg.pixel_budget = 0;
     cfg.s_min = EVOREG_REAL(0.45), cfg.s_max = EVOREG_REAL(0.55);
     cfg.x_min = 0, cfg.x_max = 127, cfg.y_min = 0, cfg.y_max = 127;
-    const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_int_equal(r.pose.x, 20);
     assert_int_equal(r.pose.y, 30);
     assert_int_equal(r.fw, 86);
@@ -370,14 +363,14 @@ static void tie_first_copy(void **state) {
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
     cfg.s_min = EVOREG_REAL(0.9), cfg.s_max = EVOREG_REAL(1.1);
-    const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_int_equal(r.pose.x, 13);
     assert_int_equal(r.pose.y, 9);
     assert_int_equal(r.fw, 16);
     assert_error_near(r.error, 0.0, 0.0);
     /* Only the other copy: found there. */
     for (int j = 0; j < 12; ++j) memset(scene.pixels + (size_t)(9 + j) * 48 + 13, 0, 16);
-    const evoreg_result b = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    const evoreg_result b = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_int_equal(b.pose.x, 32);
     assert_int_equal(b.pose.y, 12);
     image_free(&tmpl);
@@ -399,7 +392,7 @@ static void tie_flat(void **state) {
     cfg.pixel_budget = 0;
     cfg.s_min = EVOREG_REAL(1.0), cfg.s_max = EVOREG_REAL(1.5);
     cfg.x_min = 2, cfg.y_min = 3;
-    const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_int_equal(r.pose.x, 2);
     assert_int_equal(r.pose.y, 3);
     assert_int_equal(r.fw, 9);
@@ -447,7 +440,7 @@ static void finds_paper_truth(const char *image, const evoreg_config *cfg,
                               uint32_t max_evaluations, uint64_t factor) {
     test_image scene = image_load(image);
     test_image tmpl = paper_template(&scene.view);
-    evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, cfg);
+    evoreg_result r = register_ok(&scene.view, &tmpl.view, cfg);
     assert_int_equal(r.pose.x, PAPER_X);
     assert_int_equal(r.pose.y, PAPER_Y);
     assert_int_equal(r.fw, 85);
@@ -504,7 +497,7 @@ static void exact_crop_and_cost(void **state) {
     cfg.s_min = EVOREG_REAL(1.0), cfg.s_max = EVOREG_REAL(1.0);
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
-    evoreg_result r = register_exhaustive(&scene.view, &tmpl, &cfg);
+    evoreg_result r = register_ok(&scene.view, &tmpl, &cfg);
     assert_int_equal(r.pose.x, 21);
     assert_int_equal(r.pose.y, 13);
     assert_error_near(r.error, 0.0, 0.0);
@@ -515,7 +508,7 @@ static void exact_crop_and_cost(void **state) {
     /* A stride of 4 visits every 4th position from x_min, y_min. */
     cfg.grid_stride = 4;
     cfg.x_min = 1, cfg.y_min = 1;
-    r = register_exhaustive(&scene.view, &tmpl, &cfg);
+    r = register_ok(&scene.view, &tmpl, &cfg);
     assert_true(r.evaluations <= 8 * 6); /* x: 1, 5, ..., 29; y: 1, 5, ..., 21 */
     assert_int_equal(r.pose.x, 21);      /* on the grid: 21 = 1 + 5 * 4 */
     assert_int_equal(r.pose.y, 13);
@@ -537,7 +530,7 @@ static void each_size_once(void **state) {
     cfg.pixel_budget = 0;
     const scan_result ref = plain_scan(&scene.view, &tmpl.view, &cfg);
     assert_int_equal(ref.sizes, 2);
-    const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_same_minimum(&r, &ref);
     assert_true(r.evaluations <= 2 * 25);
     image_free(&scene);
@@ -549,12 +542,12 @@ static void budget_is_respected(void **state) {
     test_image scene = image_load("astronaut.png");
     test_image tmpl = paper_template(&scene.view);
     evoreg_config cfg = paper_config();
-    const evoreg_result full = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    const evoreg_result full = register_ok(&scene.view, &tmpl.view, &cfg);
     const uint32_t budgets[] = {1, 2, 3, 10, full.evaluations - 1, full.evaluations,
                                 full.evaluations + 1};
     for (size_t k = 0; k < sizeof budgets / sizeof budgets[0]; ++k) {
         cfg.budget = budgets[k];
-        const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
         if (budgets[k] < full.evaluations) {
             assert_int_equal(r.evaluations, budgets[k]);
             assert_int_equal(r.stop, EVOREG_STOP_BUDGET);
@@ -577,13 +570,13 @@ static void budget_is_respected(void **state) {
     const uint64_t pixel_budgets[] = {1000, 65536, 300000, full.pixel_comparisons / 2};
     for (size_t k = 0; k < sizeof pixel_budgets / sizeof pixel_budgets[0]; ++k) {
         cfg.pixel_budget = pixel_budgets[k];
-        const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
         assert_int_equal(r.stop, EVOREG_STOP_PIXEL_BUDGET);
         assert_true(r.pixel_comparisons <= pixel_budgets[k]);
     }
     /* Exactly the full run's pixels: the same run. */
     cfg.pixel_budget = full.pixel_comparisons;
-    const evoreg_result same = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    const evoreg_result same = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_same_result(&same, &full);
     image_free(&tmpl);
     image_free(&scene);
@@ -611,7 +604,7 @@ static void callback_stops(void **state) {
         watcher w = {0, stops[k]};
         cfg.progress = watch;
         cfg.progress_user = &w;
-        const evoreg_result r = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
         assert_int_equal(r.stop, EVOREG_STOP_CALLBACK);
         assert_int_equal(w.calls, stops[k]);
     }
@@ -624,13 +617,13 @@ static void deterministic(void **state) {
     test_image scene = image_load("camera.png");
     test_image tmpl = paper_template(&scene.view);
     evoreg_config cfg = paper_config();
-    evoreg_result a = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    evoreg_result a = register_ok(&scene.view, &tmpl.view, &cfg);
     cfg.cache_slots = 1; /* the cache changes the cost, never the answer */
-    evoreg_result b = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    evoreg_result b = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_same_result(&a, &b);
     cfg.grid_stride = 3;
-    a = register_exhaustive(&scene.view, &tmpl.view, &cfg);
-    b = register_exhaustive(&scene.view, &tmpl.view, &cfg);
+    a = register_ok(&scene.view, &tmpl.view, &cfg);
+    b = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_same_result(&a, &b);
     image_free(&tmpl);
     image_free(&scene);
