@@ -71,10 +71,8 @@ int32_t template_levels(int32_t tmpl_w, int32_t tmpl_h) {
 }  // namespace
 
 PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w,
-                                int32_t tmpl_h, real s_min, real s_max,
-                                const evoreg_pyramid_config &cfg) {
-    const uint32_t min_side = cfg.min_side;
-    PyramidPlan p = {0, 0, cfg.candidates};
+                                int32_t tmpl_h, real s_min, real s_max, uint32_t min_side) {
+    PyramidPlan p = {0, 0};
     FootprintSizes sizes(tmpl_w, tmpl_h, s_min, s_max);
     Footprint f, largest = {1, 1};
     real s;
@@ -86,11 +84,11 @@ PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w
     return p;
 }
 
-size_t PyramidSearch::bytes(const PyramidPlan &p, int32_t scene_w, int32_t scene_h,
-                            int32_t tmpl_w, int32_t tmpl_h, int32_t fw_max, int32_t fh_max) {
+size_t PyramidSearch::bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
+                            int32_t fw_max, int32_t fh_max, uint32_t candidates) {
     // The header's bound, so that its macro and evoreg_workspace_size()
     // agree; carve() takes at most this (see the header's terms).
-    return EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, p.candidates);
+    return EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates);
 }
 
 bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCache &cache,
@@ -102,7 +100,7 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     capacity_ = cfg.candidates;
     x_min_ = x_min, x_max_ = x_max, y_min_ = y_min, y_max_ = y_max;
     plan_ = plan(images.scene.width, images.scene.height, images.tmpl.width, images.tmpl.height,
-                 s_min, s_max, cfg);
+                 s_min, s_max, min_side_);
     tmpl_levels_ = template_levels(images.tmpl.width, images.tmpl.height);
     scene_[0] = images.scene;
     tmpl_[0] = images.tmpl;

@@ -48,7 +48,6 @@ struct Candidate {
 struct PyramidPlan {
     int32_t levels;       // pyramid levels above 0 that hold images
     uint32_t sizes;       // distinct full-resolution footprints
-    uint32_t candidates;  // kept per band
 };
 
 // Best first, well separated, at most `capacity`.
@@ -60,13 +59,11 @@ struct CandidateList {
 
 class PyramidSearch {
 public:
-    // Plans the search for these sizes and settings (a valid config).
-    static PyramidPlan plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
-                            real s_min, real s_max, const evoreg_pyramid_config &cfg);
     // What evoreg_workspace_size() counts (EVOREG_PYRAMID_BYTES): a bound
     // on what carve() takes, term by term (levels, bands, size table, sums).
-    static size_t bytes(const PyramidPlan &plan, int32_t scene_w, int32_t scene_h,
-                        int32_t tmpl_w, int32_t tmpl_h, int32_t fw_max, int32_t fh_max);
+    // It needs no plan: the sizes enter only through fw_max + fh_max.
+    static size_t bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
+                        int32_t fw_max, int32_t fh_max, uint32_t candidates);
 
     // Builds the pyramids and the size table in the arena; false if it is
     // too small.
@@ -103,7 +100,11 @@ private:
     int32_t run_middle(int32_t size, int level, int runs) const;
     void offer(CandidateList &l, const Candidate &c, int level) const;
 
-    PyramidPlan plan_ = {0, 0, 0};
+    // Plans the search for these sizes and settings (a valid config).
+    static PyramidPlan plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
+                            real s_min, real s_max, uint32_t min_side);
+
+    PyramidPlan plan_ = {0, 0};
     const ImageProblem *images_ = nullptr;
     ImageView scene_[kMaxLevels + 1] = {};
     ImageView tmpl_[kMaxLevels + 1] = {};

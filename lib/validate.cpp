@@ -105,16 +105,12 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     const size_t cache = FootprintCache::bytes(cfg->cache_slots,
                                                size_t(out.fw_max) * size_t(out.fh_max));
     out.preprocess_bytes = 0;
-    out.optimiser_bytes = 0;
     if (uses_grid(*cfg))
         out.preprocess_bytes = EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h,
                                                        int32_t(cfg->simplex.preprocess_factor));
-    if (uses_pyramid(*cfg)) {
-        const PyramidPlan plan = PyramidSearch::plan(scene_w, scene_h, tmpl_w, tmpl_h, R(cfg->s_min),
-                                                     R(cfg->s_max), cfg->pyramid);
-        out.preprocess_bytes =
-            PyramidSearch::bytes(plan, scene_w, scene_h, tmpl_w, tmpl_h, out.fw_max, out.fh_max);
-    }
+    if (uses_pyramid(*cfg))
+        out.preprocess_bytes = PyramidSearch::bytes(scene_w, scene_h, tmpl_w, tmpl_h, out.fw_max,
+                                                    out.fh_max, cfg->pyramid.candidates);
     out.optimiser_bytes = spec->scratch_bytes(*cfg, sizes);
     // Each term is below 2^32 * 48 or checked; only the cache and the
     // exhaustive's integral image can be huge.
