@@ -3,8 +3,9 @@
  * manual, the README and the library's defaults; every bad input is one
  * line on stderr with status 2 and leaves no file behind; synth then
  * register finds the truth; register's exit status follows the verdict and
- * its output tells all the work; bench runs the paper's protocol and each
- * configuration once. */
+ * its output tells all the work, the same bytes for the same input unless
+ * --timing; --timeout stops a run; a refused config blames only options
+ * given; bench runs the paper's protocol and each configuration once. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <setjmp.h>
@@ -15,12 +16,14 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cmocka.h>
 #include <stb_image.h>
 
 #include "../include/evoreg.h"
+#include "../tools/methods.h"
 #include "support.h"
 
 static char tool[512];     /* the binary: ../evoreg beside this test's folder */
@@ -200,6 +203,14 @@ static const bad_case bad_cases[] = {
     {"register data/camera.png data/coins.png --method exhaustive --preprocess pyramid", "exhaustive has no pre-processing"},
     {"register data/camera.png data/coins.png --method auto --preset fast", "unknown method 'auto/fast'"},
     {"register data/camera.png data/coins.png --frobnicate", "--frobnicate: unknown option"},
+    {"register data/camera.png data/coins.png --timeout 0", "--timeout: '0' is not a positive number of seconds"},
+    {"register data/camera.png data/coins.png --timeout -1", "--timeout: '-1' is not a positive number"},
+    {"register data/camera.png data/coins.png --timeout nan", "--timeout: 'nan' is not a positive number"},
+    {"register data/camera.png data/coins.png --timeout inf", "--timeout: 'inf' is not a positive number"},
+    {"register data/camera.png data/coins.png --timeout 1e999", "--timeout: '1e999' is not a positive number"},
+    {"register data/camera.png data/coins.png --timeout 1s", "--timeout: '1s' is not a positive number"},
+    {"register data/camera.png data/coins.png --timeout", "--timeout: missing value"},
+    {"bench --paper-case data/camera.png --timeout 0", "--timeout: '0' is not a positive number of seconds"},
     {"register data/camera.png data/coins.png --budget", "--budget: missing value"},
     {"register data/camera.png", "SCENE and TEMPLATE are required"},
     {"register data/camera.png data/coins.png data/text.png", "data/text.png: unexpected argument"},
@@ -644,6 +655,124 @@ static void bench_on_files_matches_paper_case(void **state) {
     assert_true(*la == '\0' && *lb == '\0');
 }
 
+/* ---- timing, --timeout, refused configs ----------------------------------- */
+
+/* Equal inputs print equal bytes: no wall-clock time unless --timing. */
+static void register_output_is_deterministic(void **state) {
+    (void)state;
+    static char first[sizeof out];
+    assert_int_equal(run("synth data/camera.png --crop 60,40,90,70 --upscale 1.6 -o %s/det.png", scratch), 0);
+    const char *modes[] = {"--json", ""};
+    for (int m = 0; m < 2; ++m) {
+        assert_int_equal(run("register data/camera.png %s/det.png %s", scratch, modes[m]), 0);
+        strcpy(first, out);
+        assert_int_equal(run("register data/camera.png %s/det.png %s", scratch, modes[m]), 0);
+        assert_string_equal(out, first);
+        assert_null(strstr(out, "seconds"));
+        assert_null(strstr(out, " ms; "));
+    }
+    assert_int_equal(run("register data/camera.png %s/det.png --json --timing", scratch), 0);
+    assert_true(json_number(out, "seconds") > 0);
+    assert_non_null(strstr(out, "\"timeout\": null, "));
+    assert_int_equal(run("register data/camera.png %s/det.png --timing", scratch), 0);
+    assert_non_null(strstr(out, " coarse; "));
+    assert_non_null(strstr(out, " ms; the method "));
+}
+
+static double now(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* --timeout stops a long run soon after its time, through the library's
+ * progress callback: the best result so far is printed, the stop reason
+ * says so and the exit status is 1 (the exhaustive method on a 1024x1024
+ * scene takes about a minute and a half, annealing with a budget of 4e9
+ * evaluations far longer). A run that finishes in time is not affected. */
+static void register_timeout_stops_the_run(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/camera.png --crop 0,0,256,256 --upscale 4 -o %s/scene1k.png", scratch), 0);
+    assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
+    double t0 = now();
+    assert_int_equal(run("register %s/scene1k.png %s/paper.png --method exhaustive --timeout 0.05",
+                         scratch, scratch), 1);
+    assert_true(now() - t0 < 5);
+    assert_non_null(strstr(out, "; time limit used up (--timeout 0.05)\n"));
+    assert_one_line("no match: --timeout 0.05 stopped the run before any evaluation at full resolution");
+    t0 = now();
+    assert_int_equal(run("register %s/scene1k.png %s/paper.png --method annealing --preprocess none "
+                         "--budget 4000000000 --pixel-budget 0 --timeout 0.05 --json", scratch, scratch), 1);
+    assert_true(now() - t0 < 5);
+    assert_non_null(strstr(out, "\"stop\": \"time limit used up\""));
+    assert_near(json_number(out, "timeout"), 0.05, 1e-12);
+    assert_true(json_number(out, "evaluations") > 0);
+    assert_non_null(strstr(out, "\"pose\": {\"x\": "));
+    assert_one_line("no match: --timeout 0.05 stopped the run before the method finished (the best "
+                    "result so far is printed)");
+    /* --accept-unreliable does not accept a run cut short. */
+    assert_int_equal(run("register %s/scene1k.png %s/paper.png --method annealing --preprocess none "
+                         "--budget 4000000000 --pixel-budget 0 --timeout 0.05 --accept-unreliable",
+                         scratch, scratch), 1);
+    assert_one_line("stopped the run before the method finished");
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --timeout 600 --json", scratch), 0);
+    assert_string_equal(err, "");
+    assert_non_null(strstr(out, "\"timeout\": 600, "));
+    assert_null(strstr(out, "time limit"));
+    /* bench: each run on its own clock, counted as it stood; exit 0. */
+    t0 = now();
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 2 --methods annealing "
+                         "--budget 4000000000 --timeout 0.02 --csv %s/timeout.csv", scratch), 0);
+    assert_true(now() - t0 < 5);
+    assert_non_null(strstr(out, "\n    2 of 2 runs stopped by --timeout 0.02, each counted as it stood\n"));
+    static char *rows[CSV_ROWS][CSV_FIELDS];
+    assert_int_equal(read_csv("timeout.csv", rows), 1 + 2);
+    const int stop = csv_column(rows, "stop");
+    for (int k = 1; k <= 2; ++k) assert_string_equal(rows[k][stop], "the progress callback asked to stop");
+}
+
+/* A config the library refuses names an option the user gave, or says in
+ * plain words what is wrong; never "method options" when none was given. */
+static void config_errors_name_what_was_given(void **state) {
+    (void)state;
+    /* The exhaustive's scale grid: fewer than 2^24 steps (evoreg.h). */
+    assert_int_equal(run("synth data/camera.png --crop 100,100,8,8 --upscale 1 -o %s/t8.png", scratch), 0);
+    assert_int_equal(run("register data/camera.png %s/t8.png --method exhaustive --scale-step 0.000001",
+                         scratch), 2);
+    assert_string_equal(out, "");
+    assert_one_line("--scale-step: a step of 1e-06 makes 31000000 scale steps over [1, 32]; the "
+                    "library takes fewer than 16777216\n");
+    /* bench's paper protocol on a 2304x2304 scene, no option given: a
+     * library that refuses the simplex's grid there is reported as such,
+     * before any output. */
+    assert_int_equal(run("synth data/camera.png --crop 0,0,256,256 --upscale 9 -o %s/big.png", scratch), 0);
+    const int status = run("bench %s/big.png data/coins.png --truth 0,0,1 --methods simplex --runs 1 "
+                           "--budget 10", scratch);
+    if (status != 0) {
+        assert_int_equal(status, 2);
+        assert_string_equal(out, "");
+        assert_non_null(strstr(err, "evoreg bench: simplex with the paper's protocol on a 2304x2304 "
+                                    "scene and a 256x256 template: "));
+        assert_null(strstr(err, "method options"));
+    }
+    /* The message itself, for a refusal no option explains. */
+    static uint8_t pixels[256 * 256];
+    const evoreg_image scene = {pixels, 256, 256, 256}, tmpl = {pixels, 8, 8, 256};
+    evoreg_config cfg;
+    assert_ok(evoreg_config_init(&cfg, 256, 256, 8, 8));
+    config_options none;
+    memset(&none, 0, sizeof none);
+    char line[512];
+    config_refusal(line, sizeof line, variant_find("auto", 4), PREPROCESS_DEFAULT, &none,
+                   DEFAULTS_LIBRARY, &scene, &tmpl, &cfg, EVOREG_ERR_CONFIG);
+    assert_string_equal(line, "auto with the library's defaults on a 256x256 scene and a 8x8 "
+                              "template: a config value is not finite or out of its range");
+    config_refusal(line, sizeof line, variant_find("swarm", 5), PREPROCESS_DEFAULT, &none,
+                   DEFAULTS_BENCH, &scene, &tmpl, &cfg, EVOREG_ERR_TOO_LARGE);
+    assert_null(strstr(line, "--scale-max"));
+    assert_non_null(strstr(line, "swarm with the paper's protocol on a 256x256 scene"));
+}
+
 /* On a terminal, a progress bar on stderr (script(1) gives the tool one). */
 static void bench_progress_bar_on_a_terminal(void **state) {
     (void)state;
@@ -678,6 +807,9 @@ int main(int argc, char **argv) {
         cmocka_unit_test(register_overlay_json_and_no_match),
         cmocka_unit_test(register_exit_status_is_the_verdict),
         cmocka_unit_test(register_output_tells_all_the_work),
+        cmocka_unit_test(register_output_is_deterministic),
+        cmocka_unit_test(register_timeout_stops_the_run),
+        cmocka_unit_test(config_errors_name_what_was_given),
         cmocka_unit_test(synth_is_deterministic),
         cmocka_unit_test(bench_writes_csv_svg_png),
         cmocka_unit_test(bench_runs_each_configuration_once),

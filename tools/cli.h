@@ -7,8 +7,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
-/* Exit status: 0 ok; 1 registration failed, no reliable match or the error
- * above --max-error; 2 bad usage or input. */
+/* Exit status: 0 ok; 1 registration failed, no reliable match, the error
+ * above --max-error or the run stopped by --timeout; 2 bad usage or input. */
 enum { EXIT_OK = 0, EXIT_FAILED = 1, EXIT_USAGE = 2 };
 
 /* Print "evoreg COMMAND: message" as one line on stderr; returns EXIT_USAGE

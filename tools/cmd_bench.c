@@ -47,22 +47,31 @@ int cmd_demo(int argc, char **argv) {
     int code = load_paper_case("demo", scene_path, NULL, 1, &c);
     if (code != 0) return code;
     const evoreg_image sv = gray_image_view(&c.scene), tv = gray_image_view(&c.tmpl);
+    const char *labels[] = {"auto", "simplex", "annealing", "genetic", "swarm"};
+    enum { N = sizeof labels / sizeof labels[0] };
+    config_options opts;
+    memset(&opts, 0, sizeof opts);
+    /* Every config first, so that a refused one fails before any output. */
+    evoreg_config cfgs[N];
+    for (size_t k = 0; k < N && code == 0; ++k) {
+        size_t need = 0;
+        code = config_make("demo", variant_find(labels[k], strlen(labels[k])), PREPROCESS_DEFAULT,
+                           &opts, DEFAULTS_BENCH, &sv, &tv, scene_path, &cfgs[k], &need);
+    }
+    if (code != 0) {
+        free_case(&c);
+        return code;
+    }
     printf("paper case on %s: template %dx%d = region 85x69 at (109, 117) upscaled 2.0;\n"
            "truth x=%d y=%d s=%.3f; bounds x, y in [0, %d], s in [0.2, 1.5]; budget 1000, seed 1\n",
            scene_path, tv.width, tv.height, c.truth.x, c.truth.y, (double)c.truth.s, sv.width - 1);
-    const char *labels[] = {"auto", "simplex", "annealing", "genetic", "swarm"};
-    config_options opts;
-    memset(&opts, 0, sizeof opts);
-    for (size_t k = 0; k < sizeof labels / sizeof labels[0] && code == 0; ++k) {
-        evoreg_config cfg;
-        size_t need = 0;
-        code = config_make("demo", variant_find(labels[k], strlen(labels[k])), PREPROCESS_DEFAULT,
-                           &opts, DEFAULTS_BENCH, &sv, &tv, scene_path, &cfg, &need);
+    for (size_t k = 0; k < N && code == 0; ++k) {
         bench_summary s;
         bench_run run;
-        if (code == 0 && bench_method(&sv, &tv, c.truth, &cfg, 1, &s, &run, NULL, NULL) != 0)
+        if (bench_method(&sv, &tv, c.truth, &cfgs[k], 1, &s, &run, NULL, NULL) != 0) {
             code = EXIT_FAILED;
-        if (code != 0) break;
+            break;
+        }
         const evoreg_result *r = &run.result;
         printf("%-10s x=%3d y=%3d s=%.3f  error %9.2f  d=%6.2f %-7s %4u evals %10llu pixels %7.2f ms  %s\n",
                labels[k], r->pose.x, r->pose.y, (double)r->pose.s, (double)r->error, run.distance,
@@ -74,14 +83,19 @@ int cmd_demo(int argc, char **argv) {
     return code;
 }
 
-/* The progress bar: one line on stderr, redrawn in place. */
+/* After each run: the progress bar, one line on stderr redrawn in place
+ * (on a terminal), and the next run's --timeout clock. */
 typedef struct progress_state {
     const char *label;
     int method, methods;
+    int draw;
+    run_timer *timer;
 } progress_state;
 
-static void draw_progress(void *user, int done, int runs) {
+static void after_run(void *user, int done, int runs) {
     const progress_state *p = user;
+    run_timer_restart(p->timer);
+    if (!p->draw) return;
     enum { WIDTH = 30 };
     const int fill = done * WIDTH / runs;
     fprintf(stderr, "\r[%.*s%*s] %d/%d %s %d/%d\033[K", fill,
@@ -168,10 +182,12 @@ int cmd_bench(int argc, char **argv) {
     long runs = 50;
     int n_paths = 0, has_truth = 0, has_seed = 0;
     double truth_v[3];
+    run_timer timer = {0, 0};
     for (int k = 0; k < argc; ++k) {
         const char *opt = argv[k];
         int used = config_option(cmd, argc, argv, &k, &opts);
         if (used == 0) used = distortion_option(cmd, argc, argv, &k, &list);
+        if (used == 0) used = timeout_option(cmd, argc, argv, &k, &timer);
         if (used < 0) return EXIT_USAGE;
         if (used > 0) continue;
         int out = -1;
@@ -251,6 +267,13 @@ int cmd_bench(int argc, char **argv) {
     plot_series series[MAX_ROWS];
     size_t n_rows = 0;
     code = plan_rows(chosen, n, &opts, &sv, &tv, rows, &n_rows);
+    /* Every row's config first, so that a refused one fails before any output. */
+    evoreg_config cfgs[MAX_ROWS];
+    for (size_t k = 0; k < n_rows && code == 0; ++k) {
+        size_t need;
+        code = config_make(cmd, rows[k].v, rows[k].preprocess, &opts, DEFAULTS_BENCH, &sv, &tv,
+                           paper ? paper : paths[1], &cfgs[k], &need);
+    }
     bench_run *records = code == 0 ? malloc(sizeof *records * (size_t)runs) : NULL;
     if (code == 0 && records == NULL) code = cli_error(cmd, "out of memory");
     char title[160];
@@ -268,15 +291,12 @@ int cmd_bench(int argc, char **argv) {
     }
     const int show_progress = isatty(STDERR_FILENO);
     for (size_t k = 0; k < n_rows && code == 0; ++k) {
-        evoreg_config cfg;
-        size_t need;
-        code = config_make(cmd, rows[k].v, rows[k].preprocess, &opts, DEFAULTS_BENCH, &sv, &tv,
-                           paper ? paper : paths[1], &cfg, &need);
-        if (code != 0) break;
-        progress_state p = {rows[k].label, (int)k, (int)n_rows};
+        progress_state p = {rows[k].label, (int)k, (int)n_rows, show_progress, &timer};
         series[k].label = rows[k].label;
-        if (bench_method(&sv, &tv, c.truth, &cfg, (int)runs, &series[k].summary, records,
-                         show_progress ? draw_progress : NULL, &p) != 0) {
+        /* --timeout is per run: after_run restarts the clock for the next. */
+        run_timer_start(&timer, &cfgs[k]);
+        if (bench_method(&sv, &tv, c.truth, &cfgs[k], (int)runs, &series[k].summary, records,
+                         show_progress || timer.seconds > 0 ? after_run : NULL, &p) != 0) {
             code = EXIT_FAILED;
             break;
         }
@@ -284,6 +304,11 @@ int cmd_bench(int argc, char **argv) {
         if (k == 0) bench_print_header(stdout);
         bench_print_row(stdout, rows[k].label, &series[k].summary);
         bench_print_bars(stdout, &series[k].summary);
+        long stopped = 0;
+        for (long r = 0; r < runs; ++r) stopped += run_timer_stopped(&timer, &records[r].result);
+        if (stopped > 0)
+            printf("    %ld of %ld runs stopped by --timeout %g, each counted as it stood\n",
+                   stopped, runs, timer.seconds);
         fflush(stdout);
         for (long r = 0; r < runs && outs[OUT_CSV].stream; ++r)
             bench_csv_row(outs[OUT_CSV].stream, rows[k].label, &records[r]);

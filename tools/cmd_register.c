@@ -46,9 +46,12 @@ static void format_score(char *buf, size_t size, evoreg_real score) {
     else snprintf(buf, size, "%.4f", (double)score);
 }
 
+/* What a run printed: seconds < 0 leaves the time out, so that equal inputs
+ * print equal bytes (--timing puts it in). */
 static void print_result(int json, const char *scene_path, const char *tmpl_path,
                          const char *label, const char *preprocess, const evoreg_config *cfg,
-                         const gray_image *tmpl, const evoreg_result *r, double seconds) {
+                         const gray_image *tmpl, const evoreg_result *r, const run_timer *timer,
+                         double seconds) {
     const double cx = r->pose.x + 0.5 * r->fw, cy = r->pose.y + 0.5 * r->fh;
     if (!json) {
         char rival[32], pixel_budget[48];
@@ -66,10 +69,12 @@ static void print_result(int json, const char *scene_path, const char *tmpl_path
                r->reliable ? "reliable" : "not reliable", (double)r->score, rival,
                r->settled ? "settled" : "not settled", EVOREG_RELIABLE_SCORE,
                EVOREG_RELIABLE_RIVAL_RATIO);
-        printf("%s (%s): %u evaluations at full resolution (budget %u) and %llu coarse; "
-               "%.2f ms; %s\n", label, preprocess, r->evaluations, cfg->budget,
-               (unsigned long long)r->preprocess_evaluations, 1e3 * seconds,
-               evoreg_stop_string(r->stop));
+        char ms[48] = "", limit[48] = "";
+        if (seconds >= 0) snprintf(ms, sizeof ms, "%.2f ms; ", 1e3 * seconds);
+        if (run_timer_stopped(timer, r)) snprintf(limit, sizeof limit, " (--timeout %g)", timer->seconds);
+        printf("%s (%s): %u evaluations at full resolution (budget %u) and %llu coarse; %s%s%s\n",
+               label, preprocess, r->evaluations, cfg->budget,
+               (unsigned long long)r->preprocess_evaluations, ms, stop_string(timer, r), limit);
         printf("pixel comparisons: %llu, %llu of them coarse (%s)\n",
                (unsigned long long)r->pixel_comparisons,
                (unsigned long long)r->preprocess_pixel_comparisons, pixel_budget);
@@ -99,13 +104,17 @@ static void print_result(int json, const char *scene_path, const char *tmpl_path
            r->reliable ? "true" : "false", EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_RIVAL_RATIO);
     printf("\"evaluations\": %u, \"budget\": %u, \"preprocess_evaluations\": %llu, "
            "\"pixel_comparisons\": %llu, \"preprocess_pixel_comparisons\": %llu, "
-           "\"pixel_budget\": %llu, \"restarts\": %u, \"stop\": ",
+           "\"pixel_budget\": %llu, ",
            r->evaluations, cfg->budget, (unsigned long long)r->preprocess_evaluations,
            (unsigned long long)r->pixel_comparisons,
            (unsigned long long)r->preprocess_pixel_comparisons,
-           (unsigned long long)cfg->pixel_budget, r->restarts);
-    cli_json_string(stdout, evoreg_stop_string(r->stop));
-    printf(", \"seconds\": %.6f}\n", seconds);
+           (unsigned long long)cfg->pixel_budget);
+    if (timer->seconds > 0) printf("\"timeout\": %.9g, ", timer->seconds);
+    else printf("\"timeout\": null, ");
+    printf("\"restarts\": %u, \"stop\": ", r->restarts);
+    cli_json_string(stdout, stop_string(timer, r));
+    if (seconds >= 0) printf(", \"seconds\": %.6f", seconds);
+    printf("}\n");
 }
 
 int cmd_register(int argc, char **argv) {
@@ -113,15 +122,19 @@ int cmd_register(int argc, char **argv) {
     config_options opts;
     memset(&opts, 0, sizeof opts);
     uint64_t seed = 1;
-    int json = 0, has_max_error = 0, accept_unreliable = 0, n_paths = 0;
+    int json = 0, timing = 0, has_max_error = 0, accept_unreliable = 0, n_paths = 0;
     double max_error = 0;
+    run_timer timer = {0, 0};
     for (int k = 0; k < argc; ++k) {
         const char *opt = argv[k], *val;
-        const int used = config_option(cmd, argc, argv, &k, &opts);
+        int used = config_option(cmd, argc, argv, &k, &opts);
+        if (used == 0) used = timeout_option(cmd, argc, argv, &k, &timer);
         if (used < 0) return EXIT_USAGE;
         if (used > 0) continue;
         if (strcmp(opt, "--json") == 0) {
             json = 1;
+        } else if (strcmp(opt, "--timing") == 0) {
+            timing = 1;
         } else if (strcmp(opt, "--accept-unreliable") == 0) {
             accept_unreliable = 1;
         } else if (strcmp(opt, "--method") == 0) {
@@ -191,6 +204,7 @@ int cmd_register(int argc, char **argv) {
     if (code == 0) {
         evoreg_result r;
         const double t0 = cli_seconds();
+        run_timer_start(&timer, &cfg);
         const evoreg_status st = evoreg_register(&sv, &tv, &cfg, ws, need, &r);
         const double seconds = cli_seconds() - t0;
         if (st != EVOREG_OK) {
@@ -199,16 +213,30 @@ int cmd_register(int argc, char **argv) {
         } else {
             print_result(json, paths[0], paths[1], v->label,
                          preprocess_name(variant_preprocess(v, cfg.preprocess)), &cfg, &tmpl, &r,
-                         seconds);
+                         &timer, timing ? seconds : -1);
             char rival[32];
             format_score(rival, sizeof rival, r.rival_score);
             /* One line on stderr for the first reason the match fails. */
             if (overlay != NULL && write_overlay(&out, &scene, &r, err, sizeof err) != 0) {
                 code = cli_error(cmd, "--overlay: %s", err);
-            } else if (r.evaluations == 0) {
-                /* Only the pixel budget can leave the budgeted stage with nothing. */
+            } else if (r.evaluations == 0 && run_timer_stopped(&timer, &r)) {
+                cli_error(cmd, "no match: --timeout %g stopped the run before any evaluation at "
+                          "full resolution", timer.seconds);
+                code = EXIT_FAILED;
+            } else if (r.evaluations == 0 && r.stop == EVOREG_STOP_PIXEL_BUDGET) {
                 cli_error(cmd, "no match: the pixel budget ran out before any evaluation at full "
                           "resolution (--pixel-budget %llu)", (unsigned long long)cfg.pixel_budget);
+                code = EXIT_FAILED;
+            } else if (r.evaluations == 0) {
+                /* Whatever else stopped the run first (a library's limit on the work
+                 * outside evaluations): its own words. */
+                cli_error(cmd, "no match: the run stopped before any evaluation at full "
+                          "resolution: %s", evoreg_stop_string(r.stop));
+                code = EXIT_FAILED;
+            } else if (run_timer_stopped(&timer, &r)) {
+                /* A cut-short run is not the method's answer, whatever its verdict. */
+                cli_error(cmd, "no match: --timeout %g stopped the run before the method finished "
+                          "(the best result so far is printed)", timer.seconds);
                 code = EXIT_FAILED;
             } else if (has_max_error && (double)r.error > max_error) {
                 cli_error(cmd, "no match: the best error %.6g is above --max-error %g",

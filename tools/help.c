@@ -64,14 +64,18 @@ static const char help_register[] =
     "  --swarm-size N         swarm: particles, 1..65536 (default 20)\n"
     "  --max-error E          no match if the best error is above E\n"
     "  --accept-unreliable    exit 0 even if the verdict is not reliable\n"
+    "  --timeout SECONDS      stop the run after SECONDS (a positive number) and\n"
+    "                         print its best result so far; exit status 1\n"
     "  --json                 print one JSON object instead of text\n"
+    "  --timing               print the run's time too (without it equal inputs\n"
+    "                         print equal bytes)\n"
     "  --overlay OUT.png      write SCENE with the found footprint drawn in red\n"
     "Reliable: score (the normalised cross-correlation at the match) >= 0.8, the\n"
     "rival's mismatch (1 - its score; the best candidate elsewhere) at least 2\n"
     "times the match's, and settled (no better pose a step or two away).\n"
     "Exit status: 0 a reliable match; 1 not reliable (unless --accept-unreliable),\n"
-    "the error above --max-error or registration failed, with one line on\n"
-    "stderr, the result still printed; 2 bad usage or input.\n";
+    "the error above --max-error, stopped by --timeout or registration failed,\n"
+    "with one line on stderr, the result still printed; 2 bad usage or input.\n";
 
 static const char help_synth[] =
     "usage: evoreg synth SCENE --crop X,Y,W,H --upscale F [distortions] -o OUT.png\n"
@@ -120,6 +124,8 @@ static const char help_bench[] =
     "                      paper's is labelled METHOD/PREPROCESS\n"
     "  --budget N          evaluations per run (default 1000)\n"
     "  --pixel-budget N    pixel comparisons per run (default 0, no limit)\n"
+    "  --timeout SECONDS   stop each run after SECONDS; a run stopped counts\n"
+    "                      with its best pose so far\n"
     "  --scale-min S, --scale-max S, --bounds X0,Y0,X1,Y1, --penalty C and the\n"
     "                      method options of register; default bounds x, y in\n"
     "                      [0, W-1] x [0, H-1], s in [0.2, 1.5]\n"

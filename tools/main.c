@@ -1,6 +1,6 @@
 /* evoreg - the host tool: dispatches to the commands. Talks to the library
  * only through evoreg.h. Exit status: 0 ok, 1 registration failed or no
- * (reliable) match, 2 bad usage or bad input. */
+ * (reliable, complete) match, 2 bad usage or bad input. */
 #include <stdio.h>
 #include <string.h>
 

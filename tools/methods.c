@@ -1,6 +1,9 @@
 #include "methods.h"
 
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -248,15 +251,85 @@ static int blame(const variant *v, int preprocess, const config_options *o,
     return OPT_COUNT;
 }
 
-/* The option a library status points at, when no single one is to blame. */
-static const char *culprit(evoreg_status st) {
-    switch (st) {
-    case EVOREG_ERR_BOUNDS: return "--bounds";
-    case EVOREG_ERR_SCALE: return "--scale-min/--scale-max";
-    case EVOREG_ERR_BUDGET: return "--budget";
-    case EVOREG_ERR_TOO_LARGE: return "--scale-max";
-    default: return "method options";
+/* A refusal in plain words, from a limit evoreg.h documents, into buf; 0
+ * if none of them explains it (the library's status then has to do). Only
+ * limits that name their field: a guess at a general one would mislead. */
+static int explain(const evoreg_config *c, const evoreg_image *scene, const evoreg_image *tmpl,
+                   char *buf, size_t size) {
+    const uint32_t f = c->simplex.preprocess_factor;
+    const int32_t side = scene->width < scene->height ? scene->width : scene->height;
+    const int32_t tside = tmpl->width < tmpl->height ? tmpl->width : tmpl->height;
+    if (c->method == EVOREG_METHOD_SIMPLEX && c->preprocess == EVOREG_PREPROCESS_GRID &&
+        f >= 1 && f <= 16 && (int64_t)f > (side < tside ? side : tside)) {
+        snprintf(buf, size, "the simplex's coarse grid reduces the images %u times, more than "
+                 "the scene's or the template's short side", f);
+        return 1;
     }
+    if (c->method == EVOREG_METHOD_EXHAUSTIVE && c->scale_step > 0) {
+        const double steps = ((double)c->s_max - (double)c->s_min) / (double)c->scale_step;
+        if (steps >= 16777216.0 - 1) {
+            snprintf(buf, size, "a step of %g makes %.0f scale steps over [%g, %g]; the library "
+                     "takes fewer than 16777216", (double)c->scale_step, steps, (double)c->s_min,
+                     (double)c->s_max);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* The options a library status may point at, for when no single one is to
+ * blame: a set of OPT_* bits. */
+static unsigned suspects(evoreg_status st) {
+    switch (st) {
+    case EVOREG_ERR_BOUNDS: return 1u << OPT_BOUNDS;
+    case EVOREG_ERR_SCALE: return 1u << OPT_SCALE_MIN | 1u << OPT_SCALE_MAX;
+    case EVOREG_ERR_BUDGET: return 1u << OPT_BUDGET;
+    case EVOREG_ERR_TOO_LARGE: return 1u << OPT_SCALE_MAX;
+    default:
+        return ~(1u << OPT_BOUNDS | 1u << OPT_SCALE_MIN | 1u << OPT_SCALE_MAX | 1u << OPT_BUDGET |
+                 1u << OPT_PIXEL_BUDGET) & ((1u << OPT_COUNT) - 1);
+    }
+}
+
+void config_refusal(char *buf, size_t size, const variant *v, int preprocess,
+                    const config_options *o, config_defaults defaults, const evoreg_image *scene,
+                    const evoreg_image *tmpl, const evoreg_config *cfg, evoreg_status st) {
+    char why[320];
+    /* The limits explain() knows are all EVOREG_ERR_CONFIG's. */
+    const int explained = st == EVOREG_ERR_CONFIG && explain(cfg, scene, tmpl, why, sizeof why);
+    const char *reason = explained ? why : evoreg_status_string(st);
+    const int id = blame(v, preprocess, o, defaults, scene, tmpl);
+    if (id == OPT_PREPROCESS) {
+        const evoreg_preprocess p = (evoreg_preprocess)preprocess;
+        if (p == EVOREG_PREPROCESS_GRID && v->method != EVOREG_METHOD_SIMPLEX)
+            snprintf(buf, size, "--preprocess grid: the library refuses it for %s (the grid is "
+                     "the simplex's pre-processing; give none or pyramid)", v->label);
+        else if (explained)
+            snprintf(buf, size, "--preprocess %s: %s", preprocess_name(p), why);
+        else
+            snprintf(buf, size, "--preprocess %s: the library refuses it for %s: %s",
+                     preprocess_name(p), v->label, reason);
+        return;
+    }
+    if (id < OPT_COUNT) {
+        snprintf(buf, size, "%s: %s", specs[id].name, reason);
+        return;
+    }
+    /* No single option: name those given that the status may point at; none
+     * the user did not give, and none at all if the words say what. */
+    char names[256] = "";
+    size_t at = 0;
+    for (int i = 0; i < OPT_COUNT && !explained; ++i)
+        if (given(o, (config_option_id)i) && (suspects(st) >> i & 1u) && at < sizeof names)
+            at += (size_t)snprintf(names + at, sizeof names - at, "%s%s", at ? "/" : "",
+                                   specs[i].name);
+    if (at > 0) {
+        snprintf(buf, size, "%s: %s", names, reason);
+        return;
+    }
+    snprintf(buf, size, "%s with %s on a %dx%d scene and a %dx%d template: %s", v->label,
+             defaults == DEFAULTS_BENCH ? "the paper's protocol" : "the library's defaults",
+             scene->width, scene->height, tmpl->width, tmpl->height, reason);
 }
 
 int config_make(const char *command, const variant *v, int preprocess, const config_options *o,
@@ -273,15 +346,47 @@ int config_make(const char *command, const variant *v, int preprocess, const con
                          "smallest scale %g", tmpl_name, tmpl->width, tmpl->height, scene->width,
                          scene->height, (double)cfg->s_min);
     if (st == EVOREG_OK) return 0;
-    const int id = blame(v, preprocess, o, defaults, scene, tmpl);
-    if (id == OPT_PREPROCESS) {
-        const evoreg_preprocess p = (evoreg_preprocess)preprocess;
-        if (p == EVOREG_PREPROCESS_GRID && v->method != EVOREG_METHOD_SIMPLEX)
-            return cli_error(command, "--preprocess grid: the library refuses it for %s (the "
-                             "grid is the simplex's pre-processing; give none or pyramid)", v->label);
-        return cli_error(command, "--preprocess %s: the library refuses it for %s: %s",
-                         preprocess_name(p), v->label, evoreg_status_string(st));
+    char line[512];
+    config_refusal(line, sizeof line, v, preprocess, o, defaults, scene, tmpl, cfg, st);
+    return cli_error(command, "%s", line);
+}
+
+int timeout_option(const char *command, int argc, char **argv, int *k, run_timer *t) {
+    if (strcmp(argv[*k], "--timeout") != 0) return 0;
+    const char *val = cli_value(command, argc, argv, k);
+    if (val == NULL) return -1;
+    char *end;
+    errno = 0;
+    const double v = strtod(val, &end);
+    /* ERANGE also refuses an underflow to 0 or a denormal: no usable limit. */
+    if (end == val || *end != '\0' || errno == ERANGE || !isfinite(v) || !(v > 0)) {
+        cli_error(command, "--timeout: '%s' is not a positive number of seconds", val);
+        return -1;
     }
-    return cli_error(command, "%s: %s", id < OPT_COUNT ? specs[id].name : culprit(st),
-                     evoreg_status_string(st));
+    t->seconds = v;
+    return 1;
+}
+
+/* Sticky: once the deadline has passed every later poll says stop too. */
+static int past_deadline(void *user, const evoreg_progress *progress) {
+    (void)progress;
+    const run_timer *t = user;
+    return cli_seconds() >= t->deadline;
+}
+
+void run_timer_restart(run_timer *t) { t->deadline = cli_seconds() + t->seconds; }
+
+void run_timer_start(run_timer *t, evoreg_config *cfg) {
+    if (t->seconds <= 0) return;
+    run_timer_restart(t);
+    cfg->progress = past_deadline;
+    cfg->progress_user = t;
+}
+
+int run_timer_stopped(const run_timer *t, const evoreg_result *r) {
+    return t->seconds > 0 && r->stop == EVOREG_STOP_CALLBACK;
+}
+
+const char *stop_string(const run_timer *t, const evoreg_result *r) {
+    return run_timer_stopped(t, r) ? "time limit used up" : evoreg_stop_string(r->stop);
 }

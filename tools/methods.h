@@ -101,8 +101,43 @@ int config_make(const char *command, const variant *v, int preprocess, const con
                 config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl,
                 const char *tmpl_name, evoreg_config *cfg, size_t *need);
 
+/* The one line (no command, no newline) for a config the library refused
+ * with status st: the option given that, left at its default, would be
+ * taken, or those given that st may point at, else the method, its
+ * defaults and the image sizes; never an option the user did not give;
+ * the reason in plain words where evoreg.h documents the limit. */
+void config_refusal(char *buf, size_t size, const variant *v, int preprocess,
+                    const config_options *o, config_defaults defaults, const evoreg_image *scene,
+                    const evoreg_image *tmpl, const evoreg_config *cfg, evoreg_status st);
+
 /* Whether the library takes that config, silently. */
 int config_accepted(const variant *v, int preprocess, const config_options *o,
                     config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl);
+
+/* --timeout SECONDS: a run's time limit, kept by the library's progress
+ * callback (polled during every phase, so that a run stops within one
+ * evaluation or 65536 pixel comparisons of its deadline). */
+typedef struct run_timer {
+    double seconds;   /* the limit; 0: none */
+    double deadline;  /* cli_seconds() at which the run stops */
+} run_timer;
+
+/* If argv[*k] is --timeout, parse its value (a positive finite number,
+ * advancing *k) and return 1; 0 if it is not; -1 after a message. */
+int timeout_option(const char *command, int argc, char **argv, int *k, run_timer *t);
+
+/* With a limit, make cfg stop its run t->seconds from now; without one,
+ * leave cfg alone. */
+void run_timer_start(run_timer *t, evoreg_config *cfg);
+
+/* Restart the clock, for the next run of a config already started. */
+void run_timer_restart(run_timer *t);
+
+/* Whether the run that gave r was stopped by its time limit (the tool sets
+ * no other callback). */
+int run_timer_stopped(const run_timer *t, const evoreg_result *r);
+
+/* The stop reason as printed: the library's, or the time limit's. */
+const char *stop_string(const run_timer *t, const evoreg_result *r);
 
 #endif
