@@ -12,17 +12,25 @@
  * pixels inside the scene and n_out those outside. If n_in == 0 the error is
  * c * n_out. A perfect match is 0.
  *
- * Usage (the default method, auto, needs no hint about the scale):
+ * Usage (the default method, auto, needs no hint about the scale); every
+ * call's status is checked, and nothing is read from an output after an
+ * error:
  *     evoreg_config cfg;
- *     size_t need;
+ *     size_t need = 0;
  *     evoreg_result res;
- *     if (evoreg_config_init(&cfg, scene.width, scene.height,
- *                            tmpl.width, tmpl.height) == EVOREG_OK &&
- *         evoreg_workspace_size(&cfg, scene.width, scene.height,
- *                               tmpl.width, tmpl.height, &need) == EVOREG_OK &&
- *         need <= sizeof my_static_buffer &&
- *         evoreg_register(&scene, &tmpl, &cfg, my_static_buffer, need,
- *                         &res) == EVOREG_OK && res.reliable)
+ *     evoreg_status st = evoreg_config_init(&cfg, scene.width, scene.height,
+ *                                           tmpl.width, tmpl.height);
+ *     if (st == EVOREG_OK)
+ *         st = evoreg_workspace_size(&cfg, scene.width, scene.height,
+ *                                    tmpl.width, tmpl.height, &need);
+ *     if (st == EVOREG_OK && need > sizeof my_static_buffer)
+ *         st = EVOREG_ERR_WORKSPACE;
+ *     if (st == EVOREG_OK)
+ *         st = evoreg_register(&scene, &tmpl, &cfg, my_static_buffer, need,
+ *                              &res);
+ *     if (st != EVOREG_OK)
+ *         report(evoreg_status_string(st));
+ *     else if (res.reliable)
  *         use(res.pose, res.fw, res.fh);
  *
  * Memory: the library never allocates. Every call that needs memory takes a
@@ -96,7 +104,9 @@ EVOREG_API int evoreg_version(void);
     X(EVOREG_ERR_NO_FIT, 9, "the template does not fit in the scene at the smallest scale") \
     X(EVOREG_ERR_WORKSPACE, 10, "the workspace is too small")                          \
     X(EVOREG_ERR_METHOD, 11, "unknown method")                                         \
-    X(EVOREG_ERR_POSE, 12, "pose outside the configured scale limits or not finite")
+    X(EVOREG_ERR_POSE, 12, "pose outside the configured scale limits or not finite") \
+    X(EVOREG_ERR_OVERLAP, 13, "the workspace overlaps an input image")               \
+    X(EVOREG_ERR_INTERNAL, 14, "internal error: a library invariant failed (a bug)")
 
 typedef enum evoreg_status {
 #define EVOREG_STATUS_ENUM_(name, number, text) name = number,
@@ -240,11 +250,18 @@ typedef struct evoreg_progress {
     evoreg_pose best_pose;   /* where it was found */
 } evoreg_progress;
 
-/* Called after every budgeted evaluation, and during coarse work (the
- * pyramid's levels, the simplex's grid, the exhaustive's bounds) at least
- * every 65536 pixel comparisons (best_error is then the largest value
- * until a pose has been evaluated); a nonzero return stops the run (stop =
- * EVOREG_STOP_CALLBACK) with the best result so far. */
+/* Called after every budgeted evaluation, and before any work (an
+ * evaluation, a part of the pyramid's levels, of the simplex's grid or of
+ * the exhaustive's bounds) that would take the run more than 65536 pixel
+ * comparisons past the previous call, the first call before any work
+ * (best_error is the largest value until a pose has been evaluated). A
+ * nonzero return stops the run (stop = EVOREG_STOP_CALLBACK) with the best
+ * result so far, before that work and with no verdict work (settled 0):
+ * a stop costs at most 65536 comparisons, or one evaluation, more. Before
+ * the first call the library reads the images once to carve the workspace
+ * (the pyramid's levels, the grid's box filter; about 1 ms per 4
+ * megapixels here). The callback may change anything of the caller's,
+ * the config included: the library copies the config at entry. */
 typedef int (*evoreg_progress_fn)(void *user, const evoreg_progress *progress);
 
 /* Most starting points the simplex method refines. */
@@ -262,9 +279,10 @@ typedef int (*evoreg_progress_fn)(void *user, const evoreg_progress *progress);
  * within the shared budget; a refinement has converged when its vertices
  * span less than 1 px in x and y and tolerance_s in s, or when their values
  * agree to 1e-5. Coarse evaluations are not budgeted evaluations but count
- * against pixel_budget: the result reports them and their pixel
- * comparisons, and a config whose coarse grid would exceed 2^22 points is
- * refused (EVOREG_ERR_CONFIG: raise the factor). */
+ * against pixel_budget and the budget's allowance for work outside
+ * evaluations (see budget): the result reports them and their pixel
+ * comparisons; a grid larger than the allowance stops the run (raise the
+ * factor or the budget). */
 typedef struct evoreg_simplex_config {
     /* 1..16, at most the template's and the scene's short side; default:
      * template short side / 16, in [1, 4]. */
@@ -349,9 +367,9 @@ typedef enum evoreg_swarm_preset {
 typedef struct evoreg_swarm_config {
     uint32_t size;              /* particles, 1..65536; default 20 */
     uint32_t neighbours;        /* either side, 1..65536; default 3 */
-    evoreg_real inertia;        /* finite; default by preset */
-    evoreg_real c_personal;     /* finite; default by preset */
-    evoreg_real c_neighbour;    /* finite; default by preset */
+    evoreg_real inertia;        /* in [-30000, 30000]; default by preset */
+    evoreg_real c_personal;     /* in [-30000, 30000]; default by preset */
+    evoreg_real c_neighbour;    /* in [-30000, 30000]; default by preset */
     int32_t random_factors;     /* 0 or 1; default by preset */
     evoreg_real initial_velocity; /* in [0, 1]; default 0.1 */
     evoreg_real tolerance_s;    /* > 0; default 0.002 */
@@ -419,7 +437,13 @@ typedef struct evoreg_config {
     evoreg_real penalty;
 
     /* Most objective evaluations a registration may use, >= 1. Default 1000.
-     * Every method stops when it is spent (stop = EVOREG_STOP_BUDGET). */
+     * With a pixel_budget (the default), it bounds the work outside
+     * evaluations too (coarse evaluations, the pyramid's levels, the
+     * exhaustive's bounds) to 2^24 + budget * 2 * scene_w * scene_h pixel
+     * comparisons (auto takes about 130 scene-sized passes in all on a
+     * 256^2 scene, the paper's grid 1.1 per evaluation of its budget); with
+     * pixel_budget 0, as in the paper, it counts evaluations only. Every method stops when it is spent (stop =
+     * EVOREG_STOP_BUDGET). */
     uint32_t budget;
 
     /* Seed of the run's random number generator (PCG32): equal seeds and
@@ -599,9 +623,11 @@ typedef struct evoreg_result {
      * the pose (the six footprint sizes either way, each centred, and +-1 px
      * around the nearest; at most 8 steps, charged to pixel_budget only and
      * counted in pixel_comparisons) ends within 1 px and 1 footprint px of
-     * it, 0 if it
-     * moves further or does not fit the pixel budget: a pose short of its
-     * minimum is not a converged match. reliable: 1 if settled, score >=
+     * it; 0 if it moves further, if it does not fit the pixel budget or
+     * twice the work the run did before it (not started when its first
+     * step alone would not fit), or if the callback stopped the run: a pose
+     * short of its minimum is not a converged match, and a verdict never
+     * costs more than twice its search. reliable: 1 if settled, score >=
      * EVOREG_RELIABLE_SCORE and the rival's mismatch is at least
      * EVOREG_RELIABLE_RIVAL_RATIO times the result's, 1 - rival_score >=
      * ratio * (1 - score), else 0 (measured in the README: on templates

@@ -34,7 +34,7 @@ bool random_start(Run &run, NelderMead &nm, const evoreg_annealing_config &cfg, 
 
 }  // namespace
 
-void annealing(Run &run, const MethodSettings &settings, Arena &) {
+evoreg_status annealing(Run &run, const MethodSettings &settings, Arena &) {
     const Problem &p = run.problem();
     const evoreg_annealing_config &cfg = settings.annealing;
     real tolerance[kMaxDim];
@@ -43,13 +43,13 @@ void annealing(Run &run, const MethodSettings &settings, Arena &) {
     const real log_end = real_log(real_from_api(cfg.t_end));
 
     NelderMead nm(run);
-    if (!random_start(run, nm, cfg, false)) return;
+    if (!random_start(run, nm, cfg, false)) return EVOREG_OK;
     for (;;) {
         const value t = value_times(t0, real_exp(log_end * real_ratio(run.used(), run.budget())));
-        if (!nm.iterate(t)) return;  // stop: BUDGET or CALLBACK
+        if (!nm.iterate(t)) return EVOREG_OK;  // stop: BUDGET or CALLBACK
         if (nm.converged(tolerance) || nm.unchanged_iterations() >= cfg.stall_iterations) {
             ++run.restarts;
-            if (!random_start(run, nm, cfg, cfg.restart == EVOREG_RESTART_KEEP_BEST)) return;
+            if (!random_start(run, nm, cfg, cfg.restart == EVOREG_RESTART_KEEP_BEST)) return EVOREG_OK;
         }
     }
 }

@@ -21,14 +21,36 @@ evoreg_status check_inputs(const evoreg_image *scene, const evoreg_image *tmpl,
     return st;
 }
 
+// The bytes an image's pixels span: stride * (height - 1) + width (the
+// image has passed check_image(), so this fits).
+size_t span_of(const evoreg_image &image) {
+    return image.stride * size_t(image.height - 1) + size_t(image.width);
+}
+
+bool overlaps(const void *a, size_t a_size, const void *b, size_t b_size) {
+    const uintptr_t p = reinterpret_cast<uintptr_t>(a), q = reinterpret_cast<uintptr_t>(b);
+    return p < q + b_size && q < p + a_size;
+}
+
+// A workspace the run writes while it reads the images would change them
+// under it: refused, by address range (the workspace's whole size).
+evoreg_status check_apart(const evoreg_image &scene, const evoreg_image &tmpl, const void *workspace,
+                          size_t workspace_size) {
+    if (overlaps(workspace, workspace_size, scene.pixels, span_of(scene)) ||
+        overlaps(workspace, workspace_size, tmpl.pixels, span_of(tmpl)))
+        return EVOREG_ERR_OVERLAP;
+    return EVOREG_OK;
+}
+
 }  // namespace
 
 extern "C" {
 
 int evoreg_version(void) { return EVOREG_VERSION_NUMBER; }
 
+// Enum arguments are read as ints (validate.h): a caller may pass any.
 const char *evoreg_status_string(evoreg_status status) {
-    switch (status) {
+    switch (enum_value(status)) {
 #define EVOREG_STATUS_CASE_(name, number, text) \
     case name: return text;
         EVOREG_STATUS_LIST(EVOREG_STATUS_CASE_)
@@ -38,7 +60,7 @@ const char *evoreg_status_string(evoreg_status status) {
 }
 
 const char *evoreg_method_name(evoreg_method method) {
-    switch (method) {
+    switch (enum_value(method)) {
 #define EVOREG_METHOD_CASE_(name, number, text) \
     case name: return text;
         EVOREG_METHOD_LIST(EVOREG_METHOD_CASE_)
@@ -48,7 +70,7 @@ const char *evoreg_method_name(evoreg_method method) {
 }
 
 const char *evoreg_stop_string(evoreg_stop stop) {
-    switch (stop) {
+    switch (enum_value(stop)) {
 #define EVOREG_STOP_CASE_(name, number, text) \
     case name: return text;
         EVOREG_STOP_LIST(EVOREG_STOP_CASE_)
@@ -95,6 +117,7 @@ evoreg_status evoreg_resample(const evoreg_image *src, uint8_t *dst, int32_t dst
     const evoreg_image out = {dst, dst_w, dst_h, dst_stride};
     st = check_image(&out);
     if (st != EVOREG_OK) return st;
+    if (overlaps(dst, span_of(out), src->pixels, span_of(*src))) return EVOREG_ERR_OVERLAP;
     resample(ImageView{src->pixels, src->width, src->height, src->stride}, dst, dst_w, dst_h,
              dst_stride);
     return EVOREG_OK;
@@ -163,16 +186,19 @@ evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w, i
 evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmpl,
                               const evoreg_config *cfg, evoreg_pose pose, void *workspace,
                               size_t workspace_size, evoreg_evaluation *out) {
-    if (out == nullptr) return EVOREG_ERR_NULL;
+    if (out == nullptr || cfg == nullptr) return EVOREG_ERR_NULL;
+    const evoreg_config c = *cfg;  // read once
     Geometry g;
-    evoreg_status st = check_inputs(scene, tmpl, cfg, &g);
+    evoreg_status st = check_inputs(scene, tmpl, &c, &g);
     if (st != EVOREG_OK) return st;
     const real s = real_from_api(pose.s);
-    if (!real_is_finite(s) || s < real_from_api(cfg->s_min) || s > real_from_api(cfg->s_max) ||
+    if (!real_is_finite(s) || s < real_from_api(c.s_min) || s > real_from_api(c.s_max) ||
         !position_ok(pose.x, pose.y))
         return EVOREG_ERR_POSE;
-    Registration reg(*scene, *tmpl, *cfg);
-    st = reg.carve(g, workspace, workspace_size, false);
+    Registration reg(*scene, *tmpl, c);
+    // Before carve() writes to it.
+    if (workspace != nullptr) st = check_apart(*scene, *tmpl, workspace, workspace_size);
+    if (st == EVOREG_OK) st = reg.carve(g, workspace, workspace_size, false);
     if (st != EVOREG_OK) return st;
     const Evaluation e = reg.evaluate(pose.x, pose.y, s);
     out->error = value_to_api(e.error);
@@ -186,16 +212,18 @@ evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmp
 evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,
                               const evoreg_config *cfg, void *workspace, size_t workspace_size,
                               evoreg_result *result) {
-    if (result == nullptr) return EVOREG_ERR_NULL;
+    if (result == nullptr || cfg == nullptr) return EVOREG_ERR_NULL;
+    // Read once: the callback may change the caller's config, or free it.
+    const evoreg_config c = *cfg;
     Geometry g;
-    evoreg_status st = check_inputs(scene, tmpl, cfg, &g);
+    evoreg_status st = check_inputs(scene, tmpl, &c, &g);
     if (st != EVOREG_OK) return st;
-    Registration reg(*scene, *tmpl, *cfg);
-    st = reg.carve(g, workspace, workspace_size, true);
+    Registration reg(*scene, *tmpl, c);
+    // Before carve() writes to it.
+    if (workspace != nullptr) st = check_apart(*scene, *tmpl, workspace, workspace_size);
+    if (st == EVOREG_OK) st = reg.carve(g, workspace, workspace_size, true);
     if (st != EVOREG_OK) return st;
-
-    reg.run(result);
-    return EVOREG_OK;
+    return reg.run(result);
 }
 
 }  // extern "C"

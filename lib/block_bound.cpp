@@ -44,32 +44,31 @@ size_t BlockBound::bytes(int32_t cover_w, int32_t cover_h) {
     return integral > SIZE_MAX - sums ? SIZE_MAX : integral + sums;
 }
 
-bool BlockBound::carve(Arena &arena, const ImageView &scene, int32_t x0, int32_t y0, int32_t w,
-                       int32_t h) {
+bool BlockBound::carve(Arena &arena, int32_t x0, int32_t y0, int32_t w, int32_t h) {
     const size_t total = bytes(w, h);
     if (total == SIZE_MAX || arena.remaining() < total) return false;
     stride_ = size_t(w) + 1;
-    uint32_t *integral = arena.take_array<uint32_t>(stride_ * (size_t(h) + 1));
+    integral_ = arena.take_array<uint32_t>(stride_ * (size_t(h) + 1));
     sums_ = arena.take_array<uint32_t>(kBoundTemplateSums);
     x0_ = x0, y0_ = y0;
     width_ = w;
     height_ = h;
     // Row 0 and column 0 are zero; unsigned arithmetic wraps by definition,
     // and only differences of blocks whose sum is below 2^32 are used.
-    for (size_t i = 0; i < stride_; ++i) integral[i] = 0;
-    for (int32_t j = 0; j < height_; ++j) {
-        const uint8_t *a = scene.row(y0 + j) + x0;
-        const uint32_t *above = integral + size_t(j) * stride_;
-        uint32_t *here = integral + size_t(j + 1) * stride_;
-        uint32_t run = 0;
-        here[0] = 0;
-        for (int32_t i = 0; i < width_; ++i) {
-            run += a[i];
-            here[i + 1] = above[i + 1] + run;
-        }
-    }
-    integral_ = integral;
+    for (size_t i = 0; i < stride_; ++i) integral_[i] = 0;
     return true;
+}
+
+void BlockBound::build_row(const ImageView &scene, int32_t j) {
+    const uint8_t *a = scene.row(y0_ + j) + x0_;
+    const uint32_t *above = integral_ + size_t(j) * stride_;
+    uint32_t *here = integral_ + size_t(j + 1) * stride_;
+    uint32_t run = 0;
+    here[0] = 0;
+    for (int32_t i = 0; i < width_; ++i) {
+        run += a[i];
+        here[i + 1] = above[i + 1] + run;
+    }
 }
 
 uint64_t BlockBound::lay(int32_t fw, int32_t fh) {

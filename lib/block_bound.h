@@ -101,13 +101,18 @@ public:
     // overflow).
     static size_t bytes(int32_t cover_w, int32_t cover_h);
 
-    // Takes the integral image and the template sums from the arena and
-    // builds the integral image of the scene's region [x0, x0 + w) x
-    // [y0, y0 + h) (w * h additions): every pixel a footprint of the search
-    // can cover. Positions stay scene coordinates; blocks outside the region
-    // count as outside the scene, which only a footprint partly off the
-    // scene has. False, taking nothing, if the arena is too small.
-    bool carve(Arena &arena, const ImageView &scene, int32_t x0, int32_t y0, int32_t w, int32_t h);
+    // Takes the integral image and the template sums from the arena, for
+    // the scene's region [x0, x0 + w) x [y0, y0 + h): every pixel a
+    // footprint of the search can cover. Positions stay scene coordinates;
+    // blocks outside the region count as outside the scene, which only a
+    // footprint partly off the scene has. False, taking nothing, if the
+    // arena is too small.
+    bool carve(Arena &arena, int32_t x0, int32_t y0, int32_t w, int32_t h);
+    // Builds row j of the integral image (w additions), rows in order from
+    // 0 to h - 1, before any bound is used: the caller charges each.
+    void build_row(const ImageView &scene, int32_t j);
+    int32_t height() const { return height_; }
+    int32_t width() const { return width_; }
 
     // Lays the levels over a fw x fh footprint; returns the template pixels
     // sum_template() will read (fw * fh per level used).
@@ -140,7 +145,7 @@ public:
     uint64_t next_row(Rows *rows) const;
 
 private:
-    const uint32_t *integral_ = nullptr;  // (width_ + 1) per row
+    uint32_t *integral_ = nullptr;        // (width_ + 1) per row
     size_t stride_ = 0;
     int32_t x0_ = 0, y0_ = 0;             // the region's corner in the scene
     int32_t width_ = 0, height_ = 0;      // the region's size

@@ -36,31 +36,46 @@ void window_from_limits(int32_t tmpl_w, int32_t tmpl_h, real s_min, real s_max, 
 
 enum class Step { kStayed, kMoved, kStopped };
 
-// One step from (x, y, s), whose value is *fx: every neighbour inside the
-// bounds {x_min, y_min, x_max, y_max} is given to eval(x, y, s, &value),
-// which returns false to stop; moves to the best one better than *fx.
-template <typename Eval>
-Step descent_step(int32_t tmpl_w, int32_t tmpl_h, const int32_t bounds[4], const SizeWindow &w,
-                  int32_t *x, int32_t *y, real *s, value *fx, Eval eval) {
-    const Footprint f = footprint_of(tmpl_w, tmpl_h, *s);
-    int32_t bx = *x, by = *y;
-    real bs = *s;
-    bool moved = false;
+// Calls visit(qx, qy, scale) for every neighbour of (x, y, s) inside the
+// bounds {x_min, y_min, x_max, y_max}, in the descent's order, until visit
+// returns false; false then.
+template <typename Visit>
+bool for_each_neighbour(int32_t tmpl_w, int32_t tmpl_h, const int32_t bounds[4],
+                        const SizeWindow &w, int32_t x, int32_t y, real s, Visit visit) {
+    const Footprint f = footprint_of(tmpl_w, tmpl_h, s);
     for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) {
         if (!w.valid[k]) continue;
         const int32_t away = k - kSizeSteps;
         const Footprint g = footprint_of(tmpl_w, tmpl_h, w.scale[k]);
-        const int32_t cx = *x + ((f.w - g.w) >> 1), cy = *y + ((f.h - g.h) >> 1);
+        const int32_t cx = x + ((f.w - g.w) >> 1), cy = y + ((f.h - g.h) >> 1);
         const int32_t r = away <= kShiftedSteps && -away <= kShiftedSteps ? 1 : 0;
         for (int32_t qy = cy - r; qy <= cy + r; ++qy)
             for (int32_t qx = cx - r; qx <= cx + r; ++qx) {
-                if (away == 0 && qx == *x && qy == *y) continue;
+                if (away == 0 && qx == x && qy == y) continue;
                 if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) continue;
-                value v;
-                if (!eval(qx, qy, w.scale[k], &v)) return Step::kStopped;
-                if (v < *fx) *fx = v, bx = qx, by = qy, bs = w.scale[k], moved = true;
+                if (!visit(qx, qy, w.scale[k])) return false;
             }
     }
+    return true;
+}
+
+// One step from (x, y, s), whose value is *fx: every neighbour is given to
+// eval(x, y, s, &value), which returns false to stop; moves to the best one
+// better than *fx.
+template <typename Eval>
+Step descent_step(int32_t tmpl_w, int32_t tmpl_h, const int32_t bounds[4], const SizeWindow &w,
+                  int32_t *x, int32_t *y, real *s, value *fx, Eval eval) {
+    int32_t bx = *x, by = *y;
+    real bs = *s;
+    bool moved = false;
+    const bool done = for_each_neighbour(tmpl_w, tmpl_h, bounds, w, *x, *y, *s,
+                                         [&](int32_t qx, int32_t qy, real qs) {
+                                             value v;
+                                             if (!eval(qx, qy, qs, &v)) return false;
+                                             if (v < *fx) *fx = v, bx = qx, by = qy, bs = qs, moved = true;
+                                             return true;
+                                         });
+    if (!done) return Step::kStopped;
     *x = bx, *y = by, *s = bs;
     return moved ? Step::kMoved : Step::kStayed;
 }

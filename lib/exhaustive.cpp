@@ -156,7 +156,7 @@ class ExactSearch {
 public:
     ExactSearch(Run &run, const ImageProblem &images, Arena &scratch)
         : run_(run), im_(images), cover_(cover_of(run.problem(), images)),
-          pruning_(bound_.carve(scratch, images.scene, cover_.x0, cover_.y0, cover_.w, cover_.h)) {}
+          pruning_(bound_.carve(scratch, cover_.x0, cover_.y0, cover_.w, cover_.h)) {}
 
     // Seeds (with pruning), then walks; sets run.stop.
     void search(int32_t stride);
@@ -394,7 +394,11 @@ void ExactSearch::search(int32_t stride) {
     const int32_t x_min = real_round(p.lower[0]), x_max = real_round(p.upper[0]);
     const int32_t y_min = real_round(p.lower[1]), y_max = real_round(p.upper[1]);
     if (pruning_) {
-        if (!run_.charge(uint64_t(cover_.w) * uint64_t(cover_.h))) return;
+        // The integral image row by row, each charged before it is built.
+        for (int32_t j = 0; j < bound_.height(); ++j) {
+            if (!run_.charge(uint64_t(bound_.width()))) return;
+            bound_.build_row(im_.scene, j);
+        }
         // The seed: a sparse walk, then every position and size between the
         // sparse walk's neighbours of its best.
         const int32_t sparse = stride * kSeedStride;
@@ -440,13 +444,14 @@ size_t exhaustive_scratch_bytes(int32_t cover_w, int32_t cover_h) {
     return BlockBound::bytes(cover_w, cover_h);
 }
 
-void exhaustive(Run &run, const MethodSettings &settings, Arena &scratch) {
+evoreg_status exhaustive(Run &run, const MethodSettings &settings, Arena &scratch) {
     if (run.problem().images == nullptr) {
         grid_walk(run, settings);
-        return;
+        return EVOREG_OK;
     }
     ExactSearch search(run, *run.problem().images, scratch);
     search.search(settings.grid_stride);
+    return EVOREG_OK;
 }
 
 

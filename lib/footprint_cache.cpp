@@ -1,5 +1,7 @@
 #include "footprint_cache.h"
 
+#include "invariant.h"
+
 #include "resample.h"
 
 namespace evoreg {
@@ -42,6 +44,8 @@ const uint8_t *FootprintCache::get(const ImageView &tmpl, uint32_t tmpl_id, int3
     // A miss: the next units of the ring (from the start if they would run
     // past its end), evicting every entry they overlap.
     const size_t units = round_up(size_t(fw) * size_t(fh)) / kAlign;
+    // carve() sized each slot for the largest footprint the run asks for.
+    EVOREG_ASSERT(units <= pool_units_);
     if (head_ + units > pool_units_) head_ = 0;
     for (uint32_t k = 0; k < count_; ++k) {
         CacheRecord &r = records_[k];

@@ -71,7 +71,7 @@ uint32_t genetic_population(const MethodSettings &s) {
     return p < 10 ? 10 : (p > 80 ? 80 : p);
 }
 
-void genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
+evoreg_status genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
     const Problem &p = run.problem();
     const evoreg_genetic_config &cfg = settings.genetic;
     const uint32_t n = genetic_population(settings);
@@ -79,7 +79,7 @@ void genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
     Individual *next = scratch.take_array<Individual>(n);
     uint16_t *order = scratch.take_array<uint16_t>(n);
     // The workspace was sized for this population by evoreg_workspace_size.
-    if (pop == nullptr || next == nullptr || order == nullptr) return;
+    if (pop == nullptr || next == nullptr || order == nullptr) return EVOREG_ERR_INTERNAL;
 
     // GAOT's g/G, the run's progress, is measured in evaluations: the share
     // of the budget after the initial population that is spent. Counting
@@ -92,7 +92,7 @@ void genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
 
     for (uint32_t i = 0; i < n; ++i) {
         for (int d = 0; d < p.dim; ++d) pop[i].x[d] = run.rng().between(p.lower[d], p.upper[d]);
-        if (!run.evaluate(pop[i].x, &pop[i].f)) return;
+        if (!run.evaluate(pop[i].x, &pop[i].f)) return EVOREG_OK;
     }
     uint32_t last_used = UINT32_MAX;
 
@@ -101,7 +101,7 @@ void genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
         // the population has collapsed: nothing new would be evaluated.
         if (run.used() == last_used) {
             run.stop = EVOREG_STOP_CONVERGED;
-            return;
+            return EVOREG_OK;
         }
         last_used = run.used();
         rank(pop, n, order);
@@ -126,7 +126,7 @@ void genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
                 ca[d] = r * a->x[d] + (real(1) - r) * b->x[d];
                 cb[d] = (real(1) - r) * a->x[d] + r * b->x[d];
             }
-            if (!adopt(run, a, ca) || !adopt(run, b, cb)) return;
+            if (!adopt(run, a, ca) || !adopt(run, b, cb)) return EVOREG_OK;
         }
 
         real ratio = real_ratio(run.used() - n, after_initial);
@@ -140,7 +140,7 @@ void genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
                 child[d] = up ? a->x[d] + (p.upper[d] - a->x[d]) * step
                               : a->x[d] - (a->x[d] - p.lower[d]) * step;
             }
-            if (!adopt(run, a, child)) return;
+            if (!adopt(run, a, child)) return EVOREG_OK;
         }
 
         // Elitism: the previous best replaces the new worst.
@@ -167,6 +167,19 @@ evoreg_status check_genetic(const evoreg_config &c, const ImageSizes &) {
 }
 
 // Two populations and a rank order (genetic() carves them).
+// The bytes genetic() takes for a population of n, in the arena's rounding.
+constexpr size_t genetic_bytes(size_t n) {
+    return 2 * round_up(n * sizeof(Individual)) + round_up(n * sizeof(uint16_t));
+}
+
+// The header's per-agent bytes cover them at every population size.
+constexpr bool population_bytes_cover(size_t lo, size_t hi) {
+    for (size_t n = lo; n <= hi; ++n)
+        if (genetic_bytes(n) > EVOREG_POPULATION_BYTES(n)) return false;
+    return true;
+}
+static_assert(population_bytes_cover(2, 65535), "EVOREG_AGENT_BYTES_ is too small for genetic");
+
 size_t genetic_scratch(const evoreg_config &c, const ImageSizes &) {
     return EVOREG_POPULATION_BYTES(genetic_population(c));
 }

@@ -67,7 +67,9 @@ struct Problem {
     uint32_t start_count = 0;
 };
 
-// Called after each budgeted evaluation; true asks the run to stop.
+// Called after each budgeted evaluation, and before work that would take
+// the run more than 2^16 pixel comparisons past the previous call; true
+// asks the run to stop.
 typedef bool (*ProgressFn)(void *ctx, uint32_t used, value best_f, const real *best_x);
 
 class Run {
@@ -90,14 +92,25 @@ public:
     // been stopped.
     bool evaluate_coarse(const real *x, value *fx);
 
+    // Bounds the work outside evaluate() (charge(), evaluate_coarse()) to
+    // `pixels` comparisons, so that the evaluation budget bounds it too
+    // (0: no bound; once passed, stop = BUDGET).
+    void set_coarse_allowance(uint64_t pixels) { coarse_allowance_ = pixels; }
+
     // Work done outside evaluate(): `pixels` comparisons of a coarse search
     // or a bound. False, charging nothing, if they would pass the pixel
-    // budget (stop = BUDGET) or the run has been stopped; calls the
-    // progress callback at least every 2^16 charged pixels.
+    // budget (stop = PIXEL_BUDGET) or the coarse allowance (stop = BUDGET),
+    // or the run has been stopped; calls the progress callback at least
+    // every 2^16 charged pixels.
     bool charge(uint64_t pixels);
-    // Work after the search (the verdict's): against the pixel budget only,
-    // so that a spent evaluation budget still lets the result be checked.
-    bool charge_extra(uint64_t pixels) { return afford(pixels); }
+    // Work after the search (the verdict's): against the pixel budget, and
+    // at most twice the work the run did before it, so that a spent
+    // evaluation budget still lets the result be checked but a short run
+    // stays short. extra_room() is what is left of it.
+    bool charge_extra(uint64_t pixels);
+    uint64_t extra_room() const;
+    // The callback asked to stop.
+    bool cancelled() const { return cancelled_; }
 
     // x moved into the box, discrete coordinates rounded: the point that
     // evaluate() would evaluate.
@@ -141,7 +154,10 @@ public:
 private:
     bool refuse();
     bool afford(uint64_t pixels);
-    void poll();
+    bool afford_coarse(uint64_t pixels);
+    bool may_start(uint64_t pixels);
+    void ask();
+    static constexpr uint64_t kPollPixels = uint64_t(1) << 16;
 
     Problem problem_;  // a copy: narrow() may shrink its box
     uint32_t budget_;
@@ -151,8 +167,11 @@ private:
     uint64_t pixels_ = 0;
     uint64_t coarse_pixels_ = 0;
     uint64_t next_poll_ = 0;
+    uint64_t coarse_allowance_ = 0;
+    uint64_t extra_pixels_ = 0;
     bool cancelled_ = false;
     bool pixels_spent_ = false;
+    bool coarse_spent_ = false;
     real best_x_[kMaxDim] = {};
     value best_f_ = value(0);
     bool saturated_ = false;
@@ -167,15 +186,17 @@ typedef evoreg_config MethodSettings;
 
 // An optimiser runs until it is done or run.stopped(), and sets run.stop.
 // Scratch memory, if any, comes from the arena, sized by scratch_bytes().
-typedef void (*Optimiser)(Run &run, const MethodSettings &settings, Arena &scratch);
+// EVOREG_OK, or EVOREG_ERR_INTERNAL if an invariant failed (its scratch
+// missing): never an OK with nothing done.
+typedef evoreg_status (*Optimiser)(Run &run, const MethodSettings &settings, Arena &scratch);
 
-void exhaustive(Run &run, const MethodSettings &settings, Arena &scratch);
-void simplex(Run &run, const MethodSettings &settings, Arena &scratch);
-void annealing(Run &run, const MethodSettings &settings, Arena &scratch);
-void genetic(Run &run, const MethodSettings &settings, Arena &scratch);
-void swarm(Run &run, const MethodSettings &settings, Arena &scratch);
+evoreg_status exhaustive(Run &run, const MethodSettings &settings, Arena &scratch);
+evoreg_status simplex(Run &run, const MethodSettings &settings, Arena &scratch);
+evoreg_status annealing(Run &run, const MethodSettings &settings, Arena &scratch);
+evoreg_status genetic(Run &run, const MethodSettings &settings, Arena &scratch);
+evoreg_status swarm(Run &run, const MethodSettings &settings, Arena &scratch);
 // The auto method: the pyramid search and the polish are all its work.
-void automatic(Run &run, const MethodSettings &settings, Arena &scratch);
+evoreg_status automatic(Run &run, const MethodSettings &settings, Arena &scratch);
 
 // Polishes the first few of `count` starts (already evaluated, values[i]
 // their errors, best first) into local minima over positions and footprint
@@ -206,10 +227,10 @@ extern const MethodSpec kExhaustiveSpec, kSimplexSpec, kAnnealingSpec, kGeneticS
 
 // The method's spec, or NULL if the method is unknown (any int is read
 // safely).
-const MethodSpec *method_spec(evoreg_method method);
+const MethodSpec *method_spec(const evoreg_method &method);
 
 // The optimiser of a method, or NULL if the method is unknown.
-Optimiser optimiser_for(evoreg_method method);
+Optimiser optimiser_for(const evoreg_method &method);
 
 // Sets a swarm preset's coefficients; false if the preset is unknown.
 bool swarm_apply_preset(evoreg_swarm_config *swarm, evoreg_swarm_preset preset);

@@ -103,26 +103,41 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
 
 // Whether the descent of descent.h from the result (at most kSettleSteps
 // steps) ends within 1 px and 1 footprint px of it: a pose short of its
-// minimum by more is not a converged match. Charged against the pixel
-// budget only; false if it does not fit.
+// minimum by more is not a converged match. Charged with charge_extra();
+// false if it does not fit, without starting when its first step alone
+// would not (a run of a few evaluations cannot afford a verdict).
 bool Registration::settled(Run &run, const evoreg_result &r) {
     int32_t x = r.pose.x, y = r.pose.y;
     real s = real_from_api(r.pose.s);
     value fx = run.best_f();  // the result's error
     const int32_t bounds[4] = {cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max};
+    const auto cost = [&](real qs) {
+        const Footprint f = footprint_of(tmpl_.width, tmpl_.height, qs);
+        return uint64_t(f.w) * uint64_t(f.h);
+    };
     const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
         const Footprint f = footprint_of(tmpl_.width, tmpl_.height, qs);
-        if (!run.charge_extra(uint64_t(f.w) * uint64_t(f.h))) return false;
+        if (!run.charge_extra(cost(qs))) return false;
         *v = objective_.at(qx, qy, f.w, f.h).error;
         return true;
     };
-    for (int step = 0; step < kSettleSteps; ++step) {
-        SizeWindow w;
+    const auto window = [&](real at, SizeWindow *w) {
         if (use_pyramid_)
-            window_from_table(pyramid_.scales(), pyramid_.size_count(), s, &w);
+            window_from_table(pyramid_.scales(), pyramid_.size_count(), at, w);
         else
             window_from_limits(tmpl_.width, tmpl_.height, real_from_api(cfg_.s_min),
-                               real_from_api(cfg_.s_max), s, &w);
+                               real_from_api(cfg_.s_max), at, w);
+    };
+    SizeWindow w;
+    window(s, &w);
+    uint64_t first_step = 0;
+    for_each_neighbour(tmpl_.width, tmpl_.height, bounds, w, x, y, s, [&](int32_t, int32_t, real qs) {
+        first_step += cost(qs);
+        return true;
+    });
+    if (first_step > run.extra_room()) return false;
+    for (int step = 0; step < kSettleSteps; ++step) {
+        if (step > 0) window(s, &w);
         const Step st = descent_step(tmpl_.width, tmpl_.height, bounds, w, &x, &y, &s, &fx, eval);
         if (st == Step::kStopped) return false;
         if (st == Step::kStayed) break;
@@ -157,7 +172,8 @@ void Registration::verdict(Run &run, evoreg_result *r) {
             break;
         }
     }
-    const bool is_settled = settled(run, *r);
+    // A run the callback stopped gets no more work.
+    const bool is_settled = !run.cancelled() && settled(run, *r);
     r->pixel_comparisons = run.pixels();
     r->score = real_to_api(score);
     r->rival_score = real_to_api(rival);
@@ -265,11 +281,23 @@ void Registration::preprocess(Run &run) {
     }
 }
 
-void Registration::run(evoreg_result *result) {
+evoreg_status Registration::run(evoreg_result *result) {
     Run run(problem_, cfg_.budget, cfg_.seed, cfg_.pixel_budget);
+    // With a pixel budget the evaluation budget bounds the work outside
+    // evaluations too: 2^24 comparisons (a few milliseconds, enough for
+    // the pyramid on a 256^2 scene) and two scene-sized passes per budgeted
+    // evaluation (the paper's grid takes 1.1 per). Without one, as in the
+    // paper, it counts evaluations only.
+    if (cfg_.pixel_budget != 0)
+        run.set_coarse_allowance((uint64_t(1) << 24) + uint64_t(cfg_.budget) * 2u *
+                                                           uint64_t(scene_.width) *
+                                                           uint64_t(scene_.height));
     if (cfg_.progress != nullptr) run.set_progress(progress, this);
     if (use_pyramid_) preprocess(run);
-    if (!run.stopped()) optimiser_for(cfg_.method)(run, cfg_, arena_);
+    if (!run.stopped()) {
+        const evoreg_status st = optimiser_for(cfg_.method)(run, cfg_, arena_);
+        if (st != EVOREG_OK) return st;
+    }
 
     evoreg_result r;
     r.pose = pose_of(run.best_x());
@@ -286,6 +314,7 @@ void Registration::run(evoreg_result *result) {
     r.saturated = run.saturated();
     verdict(run, &r);
     *result = r;
+    return EVOREG_OK;
 }
 
 }  // namespace evoreg

@@ -28,8 +28,9 @@ public:
     // The objective at a pose with s inside the config's scale limits.
     Evaluation evaluate(int32_t x, int32_t y, real s);
 
-    // Runs the configured method and fills *result.
-    void run(evoreg_result *result);
+    // Runs the configured method and fills *result; EVOREG_ERR_INTERNAL
+    // (nothing written) if the method's invariants failed.
+    evoreg_status run(evoreg_result *result);
 
 private:
     static value problem_f(void *ctx, const real *x);
@@ -48,7 +49,9 @@ private:
     static constexpr int kSettleSteps = 8;
     int32_t footprint_index(const evoreg_result &r) const;
 
-    const evoreg_config &cfg_;
+    // A copy: the caller's config may change during the run (the callback
+    // may do anything), the run reads this one.
+    const evoreg_config cfg_;
     ImageView scene_;
     ImageView tmpl_;
     Arena arena_;

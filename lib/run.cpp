@@ -1,4 +1,5 @@
 #include "optimiser.h"
+#include "invariant.h"
 #include "validate.h"
 
 namespace evoreg {
@@ -57,7 +58,7 @@ bool Run::refuse() {
         stop = EVOREG_STOP_PIXEL_BUDGET;
         return true;
     }
-    if (used_ >= budget_) {
+    if (used_ >= budget_ || coarse_spent_) {
         stop = EVOREG_STOP_BUDGET;
         return true;
     }
@@ -76,9 +77,32 @@ bool Run::afford(uint64_t pixels) {
     return true;
 }
 
-void Run::poll() {
-    if (progress_ == nullptr || pixels_ < next_poll_) return;
-    next_poll_ = pixels_ + (uint64_t(1) << 16);
+// The coarse allowance, like the pixel budget, is final once passed.
+bool Run::afford_coarse(uint64_t pixels) {
+    if (coarse_allowance_ != 0 &&
+        (pixels > coarse_allowance_ || coarse_pixels_ > coarse_allowance_ - pixels)) {
+        coarse_spent_ = true;
+        stop = EVOREG_STOP_BUDGET;
+        return false;
+    }
+    return afford(pixels);
+}
+
+uint64_t Run::extra_room() const {
+    const uint64_t before = pixels_ - extra_pixels_;
+    uint64_t room = (before > UINT64_MAX / 2 ? UINT64_MAX : 2 * before) - extra_pixels_;
+    if (pixel_budget_ != 0 && pixel_budget_ - pixels_ < room) room = pixel_budget_ - pixels_;
+    return room;
+}
+
+bool Run::charge_extra(uint64_t pixels) {
+    if (pixels > extra_room() || !afford(pixels)) return false;
+    extra_pixels_ += pixels;
+    return true;
+}
+
+void Run::ask() {
+    next_poll_ = pixels_ + kPollPixels;
     // Before the first evaluation there is no best point: report the worst.
     const value best = used_ == 0 ? value_worst() : best_f_;
     if (progress_(progress_ctx_, used_, best, best_x_)) {
@@ -87,10 +111,16 @@ void Run::poll() {
     }
 }
 
+// Work that would take the run past the next poll point asks first, so
+// that a stop costs no more than kPollPixels (or one evaluation's) work.
+bool Run::may_start(uint64_t pixels) {
+    if (progress_ != nullptr && (pixels_ >= next_poll_ || pixels > next_poll_ - pixels_)) ask();
+    return !cancelled_;
+}
+
 bool Run::charge(uint64_t pixels) {
-    if (refuse() || !afford(pixels)) return false;
+    if (refuse() || !may_start(pixels) || !afford_coarse(pixels)) return false;
     coarse_pixels_ += pixels;
-    poll();
     return true;
 }
 
@@ -98,7 +128,9 @@ bool Run::evaluate(const real *x, value *fx) {
     if (refuse()) return false;
     real p[kMaxDim];
     snap(x, p);
-    if (problem_.cost != nullptr && !afford(problem_.cost(problem_.ctx, p))) return false;
+    const uint64_t cost = problem_.cost != nullptr ? problem_.cost(problem_.ctx, p) : 0;
+    if (!may_start(cost) || !afford(cost)) return false;
+    EVOREG_ASSERT(pixel_budget_ == 0 || pixels_ <= pixel_budget_);
     const value f = problem_.f(problem_.ctx, p);
     if (value_saturated(f)) saturated_ = true;
     // Strictly better only: the first of equal points stays best.
@@ -108,29 +140,24 @@ bool Run::evaluate(const real *x, value *fx) {
     }
     ++used_;
     *fx = f;
-    if (progress_ != nullptr && progress_(progress_ctx_, used_, best_f_, best_x_)) {
-        cancelled_ = true;
-        stop = EVOREG_STOP_CALLBACK;
-    }
+    if (progress_ != nullptr) ask();
     return true;
 }
 
 bool Run::evaluate_coarse(const real *x, value *fx) {
-    if (cancelled_ || problem_.coarse == nullptr) return false;
+    if (cancelled_ || pixels_spent_ || coarse_spent_ || problem_.coarse == nullptr) return false;
     real p[kMaxDim];
     snap(x, p);
-    if (pixels_spent_) return false;
-    if (problem_.coarse->cost != nullptr) {
-        const uint64_t c = problem_.coarse->cost(problem_.coarse->ctx, p);
-        if (!afford(c)) return false;
-        coarse_pixels_ += c;
-    }
+    const uint64_t c =
+        problem_.coarse->cost != nullptr ? problem_.coarse->cost(problem_.coarse->ctx, p) : 0;
+    if (!may_start(c) || !afford_coarse(c)) return false;
+    coarse_pixels_ += c;
     *fx = problem_.coarse->f(problem_.coarse->ctx, p);
     ++coarse_used_;
     return true;
 }
 
-const MethodSpec *method_spec(evoreg_method method) {
+const MethodSpec *method_spec(const evoreg_method &method) {
     switch (enum_value(method)) {
     case EVOREG_METHOD_EXHAUSTIVE: return &kExhaustiveSpec;
     case EVOREG_METHOD_SIMPLEX: return &kSimplexSpec;
@@ -142,7 +169,7 @@ const MethodSpec *method_spec(evoreg_method method) {
     }
 }
 
-Optimiser optimiser_for(evoreg_method method) {
+Optimiser optimiser_for(const evoreg_method &method) {
     const MethodSpec *spec = method_spec(method);
     return spec == nullptr ? nullptr : spec->run;
 }

@@ -105,12 +105,12 @@ void refine_starts(Run &run, const evoreg_simplex_config &cfg) {
 
 }  // namespace
 
-void simplex(Run &run, const MethodSettings &settings, Arena &) {
+evoreg_status simplex(Run &run, const MethodSettings &settings, Arena &) {
     const Problem &p = run.problem();
     const evoreg_simplex_config &cfg = settings.simplex;
     if (p.start_count > 0) {
         refine_starts(run, cfg);
-        return;
+        return EVOREG_OK;
     }
 
     Grid grid(p.dim);
@@ -137,7 +137,7 @@ void simplex(Run &run, const MethodSettings &settings, Arena &) {
         const bool ok = p.coarse != nullptr ? run.evaluate_coarse(x, &fx) : run.evaluate(x, &fx);
         if (!ok) {
             run.stopped();  // sets stop
-            return;
+            return EVOREG_OK;
         }
         starts.offer(x, fx);
     }
@@ -145,18 +145,18 @@ void simplex(Run &run, const MethodSettings &settings, Arena &) {
     NelderMead nm(run);
     for (uint32_t s = 0; s < starts.size(); ++s) {
         if (s > 0) ++run.restarts;
-        if (!nm.start(starts[s].x, step)) return;
+        if (!nm.start(starts[s].x, step)) return EVOREG_OK;
         while (!nm.converged(tolerance))
-            if (!nm.iterate(value(0))) return;
+            if (!nm.iterate(value(0))) return EVOREG_OK;
     }
     run.stop = EVOREG_STOP_CONVERGED;
+    return EVOREG_OK;
 }
 
 
 namespace {
 
-constexpr uint32_t kMaxPreprocessScales = 32767;     // a Q16.16 count
-constexpr uint64_t kMaxPreprocessPoints = 1u << 22;  // about a second of coarse grid
+constexpr uint32_t kMaxPreprocessScales = 32767;  // a Q16.16 count
 
 evoreg_status check_simplex(const evoreg_config &c, const ImageSizes &z) {
     const evoreg_simplex_config &sx = c.simplex;
@@ -167,11 +167,6 @@ evoreg_status check_simplex(const evoreg_config &c, const ImageSizes &z) {
     if (sx.preprocess_factor < 1 || sx.preprocess_factor > 16 || sx.preprocess_scales < 1 ||
         sx.preprocess_scales > kMaxPreprocessScales)
         return EVOREG_ERR_CONFIG;
-    // The grid's coarse evaluations are outside the evaluation budget:
-    // bound their number.
-    const uint64_t nx = uint64_t(c.x_max - c.x_min) / sx.preprocess_factor + 1;
-    const uint64_t ny = uint64_t(c.y_max - c.y_min) / sx.preprocess_factor + 1;
-    if (nx * ny * sx.preprocess_scales > kMaxPreprocessPoints) return EVOREG_ERR_CONFIG;
     // Every reduced image keeps at least one pixel.
     if (z.tmpl_w < f || z.tmpl_h < f || z.scene_w < f || z.scene_h < f) return EVOREG_ERR_CONFIG;
     return EVOREG_OK;

@@ -21,12 +21,12 @@ struct Particle {
 
 }  // namespace
 
-void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
+evoreg_status swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
     const Problem &p = run.problem();
     const evoreg_swarm_config &cfg = settings.swarm;
     const uint32_t n = cfg.size;
     Particle *s = scratch.take_array<Particle>(n);
-    if (s == nullptr) return;  // evoreg_workspace_size counted it
+    if (s == nullptr) return EVOREG_ERR_INTERNAL;  // evoreg_workspace_size counted it
 
     real range[kMaxDim], tolerance[kMaxDim];
     for (int d = 0; d < p.dim; ++d) range[d] = p.upper[d] - p.lower[d];
@@ -38,7 +38,7 @@ void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
             s[i].v[d] = run.rng().between(-vmax, vmax);
             s[i].best_x[d] = s[i].x[d];
         }
-        if (!run.evaluate(s[i].x, &s[i].best_f)) return;
+        if (!run.evaluate(s[i].x, &s[i].best_f)) return EVOREG_OK;
     }
 
     const uint32_t k = cfg.neighbours;
@@ -74,7 +74,7 @@ void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
                 moving = moving || real_abs(v) >= tolerance[d];
             }
             value f;
-            if (!run.evaluate(q.x, &f)) return;  // stop: BUDGET or CALLBACK
+            if (!run.evaluate(q.x, &f)) return EVOREG_OK;  // stop: BUDGET or CALLBACK
             if (f < q.best_f) {
                 q.best_f = f;
                 for (int d = 0; d < p.dim; ++d) q.best_x[d] = q.x[d];
@@ -82,7 +82,7 @@ void swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
         }
         if (!moving) {
             run.stop = EVOREG_STOP_CONVERGED;
-            return;
+            return EVOREG_OK;
         }
     }
 }
@@ -116,6 +116,10 @@ evoreg_status check_swarm(const evoreg_config &c, const ImageSizes &) {
         return EVOREG_ERR_CONFIG;
     return EVOREG_OK;
 }
+
+// The header's per-agent bytes cover a particle (one array, so the
+// rounding is the macro's own).
+static_assert(sizeof(Particle) <= EVOREG_AGENT_BYTES_, "EVOREG_AGENT_BYTES_ is too small for swarm");
 
 size_t swarm_scratch(const evoreg_config &c, const ImageSizes &) {
     return EVOREG_POPULATION_BYTES(c.swarm.size);

@@ -33,19 +33,21 @@ evoreg_status check_method(const evoreg_config &c, const MethodSpec &spec, const
 
 }  // namespace
 
+// Read as ints: the method may not have been validated yet.
 bool uses_pyramid(const evoreg_config &cfg) {
-    switch (cfg.method) {
+    switch (enum_value(cfg.method)) {
     case EVOREG_METHOD_AUTO: return true;
     case EVOREG_METHOD_SIMPLEX:
     case EVOREG_METHOD_ANNEALING:
     case EVOREG_METHOD_GENETIC:
-    case EVOREG_METHOD_SWARM: return cfg.preprocess == EVOREG_PREPROCESS_PYRAMID;
+    case EVOREG_METHOD_SWARM: return enum_value(cfg.preprocess) == EVOREG_PREPROCESS_PYRAMID;
     default: return false;
     }
 }
 
 bool uses_grid(const evoreg_config &cfg) {
-    return cfg.method == EVOREG_METHOD_SIMPLEX && cfg.preprocess == EVOREG_PREPROCESS_GRID;
+    return enum_value(cfg.method) == EVOREG_METHOD_SIMPLEX &&
+           enum_value(cfg.preprocess) == EVOREG_PREPROCESS_GRID;
 }
 
 bool api_finite_in(evoreg_real api, real lo, real hi) {

@@ -392,6 +392,52 @@ static void bad_helpers(void **state) {
     assert_int_equal(n, 5);
 }
 
+/* A workspace that overlaps an input image is refused before it is
+ * written: the run would change the pixels it reads. Images inside the
+ * workspace, at its ends and straddling them; one byte apart is fine. */
+static void overlapping_workspace_is_refused(void **state) {
+    fixture *f = *state;
+    const size_t scene_span = f->scene.view.stride * 39 + 48;
+    uint8_t *block = malloc(f->ws_size + 2 * scene_span);
+    assert_non_null(block);
+    /* The image's first byte, from the workspace's: straddling its start,
+     * at it, inside, at its last byte. */
+    for (int k = 0; k < 4; ++k) {
+        uint8_t *ws = block + scene_span;  /* the image may start before it */
+        const size_t tmpl_span = 16 * 12;  /* 16 x 12, rows packed */
+        const ptrdiff_t first[] = {1 - (ptrdiff_t)scene_span, 0, (ptrdiff_t)f->ws_size / 2,
+                                   (ptrdiff_t)f->ws_size - 1};
+        evoreg_image scene = f->scene.view;
+        scene.pixels = ws + first[k];
+        memcpy((uint8_t *)scene.pixels, f->scene.pixels, scene_span);
+        expect_status(f, &scene, &f->tmpl.view, &f->cfg, ws, f->ws_size, EVOREG_ERR_OVERLAP);
+        assert_memory_equal(scene.pixels, f->scene.pixels, scene_span);
+        evoreg_image tmpl = f->tmpl.view;
+        tmpl.pixels = ws + (k == 0 ? 1 - (ptrdiff_t)tmpl_span : first[k]);
+        memcpy((uint8_t *)tmpl.pixels, f->tmpl.pixels, tmpl_span);
+        expect_status(f, &f->scene.view, &tmpl, &f->cfg, ws, f->ws_size, EVOREG_ERR_OVERLAP);
+        assert_memory_equal(tmpl.pixels, f->tmpl.pixels, tmpl_span);
+    }
+    /* Adjacent on either side: accepted. */
+    uint8_t *ws = block + scene_span;
+    evoreg_image before = f->scene.view, after = f->scene.view;
+    before.pixels = ws - scene_span;
+    after.pixels = ws + f->ws_size;
+    memcpy((uint8_t *)before.pixels, f->scene.pixels, scene_span);
+    evoreg_result r;
+    assert_ok(evoreg_register(&before, &f->tmpl.view, &f->cfg, ws, f->ws_size, &r));
+    memcpy((uint8_t *)after.pixels, f->scene.pixels, scene_span);
+    assert_ok(evoreg_register(&after, &f->tmpl.view, &f->cfg, ws, f->ws_size, &r));
+    /* evoreg_resample(): a destination over its source. */
+    uint8_t px[64];
+    for (int i = 0; i < 64; ++i) px[i] = (uint8_t)(i * 7);
+    const evoreg_image src = {px, 4, 4, 4};
+    assert_int_equal(evoreg_resample(&src, px + 8, 4, 4, 4), EVOREG_ERR_OVERLAP);
+    assert_int_equal(px[8], 56);
+    assert_ok(evoreg_resample(&src, px + 16, 4, 4, 4));
+    free(block);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(names_and_version),
@@ -402,6 +448,7 @@ int main(void) {
         cmocka_unit_test_setup_teardown(bad_configs, setup, teardown),
         cmocka_unit_test_setup_teardown(bad_poses, setup, teardown),
         cmocka_unit_test(bad_helpers),
+        cmocka_unit_test_setup_teardown(overlapping_workspace_is_refused, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -113,10 +113,124 @@ static void evaluation_budget_bounds_full_resolution_work(void **state) {
     image_free(&scene);
 }
 
+/* Every method with every pre-processing it takes, as (method, preprocess). */
+static const int kRuns[][2] = {
+    {EVOREG_METHOD_EXHAUSTIVE, EVOREG_PREPROCESS_NONE}, {EVOREG_METHOD_SIMPLEX, EVOREG_PREPROCESS_NONE},
+    {EVOREG_METHOD_SIMPLEX, EVOREG_PREPROCESS_GRID},    {EVOREG_METHOD_SIMPLEX, EVOREG_PREPROCESS_PYRAMID},
+    {EVOREG_METHOD_ANNEALING, EVOREG_PREPROCESS_NONE},  {EVOREG_METHOD_ANNEALING, EVOREG_PREPROCESS_PYRAMID},
+    {EVOREG_METHOD_GENETIC, EVOREG_PREPROCESS_NONE},    {EVOREG_METHOD_GENETIC, EVOREG_PREPROCESS_PYRAMID},
+    {EVOREG_METHOD_SWARM, EVOREG_PREPROCESS_NONE},      {EVOREG_METHOD_SWARM, EVOREG_PREPROCESS_PYRAMID},
+    {EVOREG_METHOD_AUTO, EVOREG_PREPROCESS_PYRAMID},
+};
+#define RUN_COUNT (sizeof kRuns / sizeof kRuns[0])
+
+/* A large case for its size: a 512^2 scene and a 256^2 template, so that
+ * unbounded pre-processing would take seconds. */
+static void large_case(test_image *scene, test_image *tmpl) {
+    *scene = image_random(512, 512, 512, 11);
+    *tmpl = resized_crop(&scene->view, 40, 60, 200, 200, 256, 256);
+}
+
+static int stop_at_once(void *user, const evoreg_progress *p) {
+    (void)p;
+    ++*(int *)user;
+    return 1;
+}
+
+/* A callback that stops at its first call stops the run before any pixel
+ * is compared: it is called before any work. */
+static void first_callback_stops_before_any_work(void **state) {
+    (void)state;
+    test_image scene, tmpl;
+    large_case(&scene, &tmpl);
+    for (size_t k = 0; k < RUN_COUNT; ++k) {
+        evoreg_config c;
+        assert_ok(evoreg_config_init(&c, 512, 512, 256, 256));
+        c.method = (evoreg_method)kRuns[k][0];
+        c.preprocess = (evoreg_preprocess)kRuns[k][1];
+        int calls = 0;
+        c.progress = stop_at_once;
+        c.progress_user = &calls;
+        uint64_t pixels;
+        const evoreg_result r = counted(&scene.view, &tmpl.view, &c, &pixels);
+        assert_int_equal(calls, 1);
+        assert_int_equal(r.stop, EVOREG_STOP_CALLBACK);
+        assert_int_equal(pixels, 0);
+        assert_int_equal(r.pixel_comparisons, 0);
+        assert_int_equal(r.evaluations, 0);
+        assert_int_equal(r.reliable, 0);
+    }
+    image_free(&tmpl);
+    image_free(&scene);
+}
+
+/* Budget 1 bounds all the work (evoreg.h, budget): at most 2^24 + 2 scene
+ * passes outside evaluations, one evaluation, and a verdict of at most
+ * twice that. */
+static void budget_one_bounds_all_work(void **state) {
+    (void)state;
+    test_image scene, tmpl;
+    large_case(&scene, &tmpl);
+    for (size_t k = 0; k < RUN_COUNT; ++k) {
+        evoreg_config c;
+        assert_ok(evoreg_config_init(&c, 512, 512, 256, 256));
+        c.method = (evoreg_method)kRuns[k][0];
+        c.preprocess = (evoreg_preprocess)kRuns[k][1];
+        c.budget = 1;
+        uint64_t pixels;
+        const evoreg_result r = counted(&scene.view, &tmpl.view, &c, &pixels);
+        int32_t fw, fh;
+        assert_ok(evoreg_footprint(256, 256, c.s_max, &fw, &fh));
+        const uint64_t search = ((uint64_t)1 << 24) + 2u * 512u * 512u + (uint64_t)fw * (uint64_t)fh;
+        assert_true(r.evaluations <= 1);
+        assert_true(r.preprocess_pixel_comparisons <= ((uint64_t)1 << 24) + 2u * 512u * 512u);
+        assert_true(pixels <= r.pixel_comparisons);
+        assert_true(r.pixel_comparisons <= 3 * search);
+        assert_int_equal(r.stop, EVOREG_STOP_BUDGET);
+    }
+    image_free(&tmpl);
+    image_free(&scene);
+}
+
+/* The library reads the config once: a callback that wipes the caller's
+ * config (the callback pointer included) changes nothing of the run. */
+static evoreg_config *wiped;
+static int wipe_config(void *user, const evoreg_progress *p) {
+    (void)p;
+    (void)user;
+    memset(wiped, 0xA5, sizeof *wiped);
+    wiped->progress = NULL;
+    return 0;
+}
+
+static void config_is_read_once(void **state) {
+    (void)state;
+    test_image scene = image_load("astronaut.png");
+    test_image tmpl = resized_crop(&scene.view, 60, 100, 40, 52, 70, 91);
+    for (size_t k = 0; k < RUN_COUNT; ++k) {
+        evoreg_config c;
+        assert_ok(evoreg_config_init(&c, 256, 256, 70, 91));
+        c.method = (evoreg_method)kRuns[k][0];
+        c.preprocess = (evoreg_preprocess)kRuns[k][1];
+        c.budget = 200;
+        const evoreg_result plain = register_ok(&scene.view, &tmpl.view, &c);
+        evoreg_config changing = c;
+        changing.progress = wipe_config;
+        wiped = &changing;
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &changing);
+        assert_same_result(&r, &plain);
+    }
+    image_free(&tmpl);
+    image_free(&scene);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(pixel_budget_bounds_every_method),
         cmocka_unit_test(evaluation_budget_bounds_full_resolution_work),
+        cmocka_unit_test(first_callback_stops_before_any_work),
+        cmocka_unit_test(budget_one_bounds_all_work),
+        cmocka_unit_test(config_is_read_once),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

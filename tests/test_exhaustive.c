@@ -542,14 +542,27 @@ static void budget_is_respected(void **state) {
     test_image scene = image_load("astronaut.png");
     test_image tmpl = paper_template(&scene.view);
     evoreg_config cfg = paper_config();
+    /* With a pixel budget (one that never binds here), the budget bounds
+     * the bounds' work too. */
+    cfg.pixel_budget = UINT64_MAX;
     const evoreg_result full = register_ok(&scene.view, &tmpl.view, &cfg);
-    const uint32_t budgets[] = {1, 2, 3, 10, full.evaluations - 1, full.evaluations,
-                                full.evaluations + 1};
+    /* The budget bounds the evaluations and, at 2^24 and two scene-sized
+     * passes per evaluation, the bounds' work: the least budget that lets the full
+     * search finish is the larger of the two needs. */
+    const uint64_t pass = 2u * (uint64_t)scene.view.width * (uint64_t)scene.view.height;
+    const uint64_t floor = (uint64_t)1 << 24;
+    const uint64_t coarse = full.preprocess_pixel_comparisons;
+    const uint64_t for_bounds = coarse > floor ? (coarse - floor + pass - 1) / pass : 0;
+    const uint32_t least =
+        full.evaluations > for_bounds ? full.evaluations : (uint32_t)for_bounds;
+    assert_true(least < cfg.budget);
+    const uint32_t budgets[] = {1, 2, 3, 10, least - 1, least, least + 1};
     for (size_t k = 0; k < sizeof budgets / sizeof budgets[0]; ++k) {
         cfg.budget = budgets[k];
         const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
-        if (budgets[k] < full.evaluations) {
-            assert_int_equal(r.evaluations, budgets[k]);
+        assert_true(r.evaluations <= budgets[k]);
+        assert_true(r.preprocess_pixel_comparisons <= floor + (uint64_t)budgets[k] * pass);
+        if (budgets[k] < least) {
             assert_int_equal(r.stop, EVOREG_STOP_BUDGET);
             assert_true(r.pixel_comparisons < full.pixel_comparisons);
         } else if (budgets[k] == full.evaluations) {

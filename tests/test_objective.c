@@ -116,6 +116,9 @@ static void resample_matches_reference(void **state) {
     static const int32_t sizes[][4] = {
         {1, 1, 1, 1},   {1, 1, 5, 3},   {7, 5, 1, 1},     {85, 69, 170, 138},
         {170, 138, 85, 69}, {13, 17, 29, 8}, {64, 3, 200, 7}, {129, 65, 64, 130},
+        /* Long axes, where an incremental tap would drift if it were off. */
+        {4093, 2, 7919, 3}, {3, 4099, 2, 6007}, {32767, 1, 1, 1}, {1, 2, 32767, 1},
+        {2047, 1, 29989, 1}, {3, 3, 256, 768},
     };
     for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; ++k) {
         int32_t sw = sizes[k][0], sh = sizes[k][1], dw = sizes[k][2], dh = sizes[k][3];

@@ -129,7 +129,7 @@ Outcome optimise(const Function &fn, const evoreg_config &settings, bool coarse 
     }
     Run run(p, settings.budget, settings.seed);
     Arena scratch(scratch_memory, sizeof scratch_memory);
-    optimiser_for(settings.method)(run, settings, scratch);
+    assert_int_equal(optimiser_for(settings.method)(run, settings, scratch), EVOREG_OK);
     for (int d = 0; d < 3; ++d) out.best_x[d] = run.best_x()[d];
     out.best_f = run.best_f();
     out.used = run.used();
@@ -253,31 +253,52 @@ void different_seed_different_trajectory(void **) {
 // Stop from the progress callback: after exactly 37 evaluations.
 bool stop_at_37(void *, uint32_t used, real, const real *) { return used >= 37; }
 
+// The sphere on the first function's box, counted by t.
+void sphere_problem(Problem *p, Tally *t) {
+    *p = Problem();
+    p->dim = 3;
+    for (int d = 0; d < 3; ++d) {
+        p->lower[d] = functions[0].lower[d];
+        p->upper[d] = functions[0].upper[d];
+        p->discrete[d] = d < 2;
+    }
+    memset(t, 0, sizeof *t);
+    t->g = sphere;
+    t->problem = p;
+    p->f = tally_f;
+    p->ctx = t;
+    p->value_scale = 10;
+}
+
 void progress_can_stop(void **) {
     for (evoreg_method m : all_methods) {
         const evoreg_config s = settings_for(m, 1000);
         Problem p;
-        p = Problem();
-        p.dim = 3;
-        for (int d = 0; d < 3; ++d) {
-            p.lower[d] = functions[0].lower[d];
-            p.upper[d] = functions[0].upper[d];
-            p.discrete[d] = d < 2;
-        }
         Tally t;
-        memset(&t, 0, sizeof t);
-        t.g = sphere;
-        t.problem = &p;
-        p.f = tally_f;
-        p.ctx = &t;
-        p.value_scale = 10;
+        sphere_problem(&p, &t);
         Run run(p, s.budget, s.seed);
         run.set_progress(stop_at_37, nullptr);
         Arena scratch(scratch_memory, sizeof scratch_memory);
-        optimiser_for(m)(run, s, scratch);
+        assert_int_equal(optimiser_for(m)(run, s, scratch), EVOREG_OK);
         assert_int_equal(run.used(), 37);
         assert_int_equal(t.calls, 37);
         assert_int_equal(run.stop, EVOREG_STOP_CALLBACK);
+    }
+}
+
+// A method whose scratch is missing says so: an internal failure is a
+// status, never an OK with nothing evaluated.
+void missing_scratch_is_an_error(void **) {
+    const evoreg_method methods[] = {EVOREG_METHOD_GENETIC, EVOREG_METHOD_SWARM};
+    for (evoreg_method m : methods) {
+        const evoreg_config s = settings_for(m, 1000);
+        Problem p;
+        Tally t;
+        sphere_problem(&p, &t);
+        Run run(p, s.budget, s.seed);
+        Arena none(scratch_memory, 8);
+        assert_int_equal(optimiser_for(m)(run, s, none), EVOREG_ERR_INTERNAL);
+        assert_int_equal(run.used(), 0);
     }
 }
 
@@ -305,6 +326,7 @@ int main(void) {
         cmocka_unit_test(same_seed_same_result),
         cmocka_unit_test(different_seed_different_trajectory),
         cmocka_unit_test(progress_can_stop),
+        cmocka_unit_test(missing_scratch_is_an_error),
         cmocka_unit_test(rng_is_pcg32),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
