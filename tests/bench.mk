@@ -23,3 +23,15 @@ bench-opencv: ## The user cases with OpenCV's matchTemplate for comparison (need
 	fi; \
 	echo "opencv4 $$(pkg-config --modversion opencv4) is installed, but the OpenCV comparison is not written yet" >&2; \
 	exit 1
+
+# How fast a stopped run returns (budget 1; a callback that stops at once).
+BENCH_STOP := $(BUILD)/tests/bench_stop
+$(BENCH_STOP): tests/bench_stop.c include/evoreg.h $(LIB_A)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CC      $@")
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(LDFLAGS) \
+	  tests/bench_stop.c $(LIB_A) -lm -o $@
+
+.PHONY: bench-stop
+bench-stop: $(BENCH_STOP) ## Median time to return with budget 1 or a callback that stops at once, 4096^2 scene, every method
+	$(Q)$(BENCH_STOP) $(BENCH_STOP_ARGS)
