@@ -392,6 +392,51 @@ static void bad_helpers(void **state) {
     assert_int_equal(n, 5);
 }
 
+/* Whatever evoreg_config_init() fills, evoreg_workspace_size() accepts for
+ * every method, over scene and template sizes from 1 to the limit in odd
+ * and extreme aspect ratios; and evoreg_register() runs it, for the sizes
+ * whose workspace is small enough to allocate here. */
+static void defaults_always_accepted(void **state) {
+    (void)state;
+    static const int32_t sides[] = {1, 2, 3, 7, 8, 9, 16, 17, 31, 64, 255, 600, 800, 1023,
+                                    4096, 8191, 32767};
+    const size_t n = sizeof sides / sizeof sides[0];
+    uint64_t seed = 5;
+    size_t registered = 0, sized = 0;
+    for (size_t a = 0; a < n; ++a)
+        for (size_t b = 0; b < n; ++b)
+            for (size_t c = 0; c < n; ++c)
+                for (size_t d = 0; d < n; ++d) {
+                    const int32_t sw = sides[a], sh = sides[b], tw = sides[c], th = sides[d];
+                    evoreg_config cfg;
+                    const evoreg_status init = evoreg_config_init(&cfg, sw, sh, tw, th);
+                    if (init == EVOREG_ERR_NO_FIT) continue;
+                    assert_ok(init);
+                    for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+                        cfg.method = (evoreg_method)m;
+                        size_t need = 0;
+                        assert_ok(evoreg_workspace_size(&cfg, sw, sh, tw, th, &need));
+                        ++sized;
+                        /* Small cases run, each method with a small budget. */
+                        if ((uint64_t)sw * (uint64_t)sh > 70000 ||
+                            (uint64_t)tw * (uint64_t)th > 70000 || need > ((size_t)1 << 22) ||
+                            test_rand(&seed) % 16 != 0)
+                            continue;
+                        test_image scene = image_random(sw, sh, (size_t)sw, (uint64_t)(a * n + b));
+                        test_image tmpl = image_random(tw, th, (size_t)tw, (uint64_t)(c * n + d));
+                        evoreg_config small = cfg;
+                        small.budget = 30;
+                        small.pixel_budget = (uint64_t)1 << 20;
+                        (void)register_ok(&scene.view, &tmpl.view, &small);
+                        ++registered;
+                        image_free(&scene);
+                        image_free(&tmpl);
+                    }
+                }
+    assert_true(sized > 100000);
+    assert_true(registered > 100);
+}
+
 /* A workspace that overlaps an input image is refused before it is
  * written: the run would change the pixels it reads. Images inside the
  * workspace, at its ends and straddling them; one byte apart is fine. */
@@ -448,6 +493,7 @@ int main(void) {
         cmocka_unit_test_setup_teardown(bad_configs, setup, teardown),
         cmocka_unit_test_setup_teardown(bad_poses, setup, teardown),
         cmocka_unit_test(bad_helpers),
+        cmocka_unit_test(defaults_always_accepted),
         cmocka_unit_test_setup_teardown(overlapping_workspace_is_refused, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
