@@ -52,13 +52,13 @@ LIB_SO := $(BUILD)/$(LIB_NAME).so
 
 TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/methods.c tools/cmd_register.c \
                 tools/cmd_synth.c tools/cmd_bench.c tools/bench.c tools/image_io.c \
-                tools/out_file.c tools/paper_case.c tools/distort.c tools/plot.c tools/raster.c \
-                tools/font.c
+                tools/image_check.c tools/out_file.c tools/paper_case.c tools/distort.c \
+                tools/plot.c tools/raster.c tools/font.c
 TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
 TOOL := $(BUILD)/evoreg
 
 TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_methods \
-                test_tool_synth test_tool_cli test_budget test_search test_auto
+                test_tool_synth test_tool_cli test_budget test_search test_auto test_tool_image
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
 BENCH := $(BUILD)/tests/bench_objective

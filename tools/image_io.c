@@ -1,6 +1,7 @@
 #include "image_io.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +10,7 @@
 #include <stb_image.h>
 #include <stb_image_write.h>
 
+#include "image_check.h"
 #include "out_file.h"
 
 evoreg_image gray_image_view(const gray_image *image) {
@@ -35,38 +37,118 @@ int rgb_image_alloc(rgb_image *image, int32_t width, int32_t height) {
     return image->pixels != NULL ? 0 : -1;
 }
 
-/* stb_image reads a binary PNM (P5, P6) that ends early without an error,
- * filling the rest with zeros: compare the file's size with its header's.
- * 1 if f is such a file and too short; the header is parsed as stb does
- * (whitespace and # comments between the fields). */
-static int pnm_truncated(FILE *f, long file_size) {
-    char magic[2];
-    rewind(f);
-    int truncated = 0;
-    if (fread(magic, 1, 2, f) == 2 && magic[0] == 'P' && (magic[1] == '5' || magic[1] == '6')) {
-        long field[3] = {0, 0, 0};
-        int c = fgetc(f);
-        for (int i = 0; i < 3; ++i) {
-            while (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v' || c == '#') {
-                if (c == '#')
-                    while (c != EOF && c != '\n' && c != '\r') c = fgetc(f);
-                c = fgetc(f);
-            }
-            while (c >= '0' && c <= '9' && field[i] < 100000000L) {
-                field[i] = field[i] * 10 + (c - '0');
-                c = fgetc(f);
-            }
-        }
-        /* One whitespace character, then the samples. */
-        const long data = ftell(f);
-        const long samples = field[0] * field[1] * (magic[1] == '6' ? 3 : 1);
-        truncated = data > 0 && file_size - data < samples * (field[2] > 255 ? 2 : 1);
+static const char accepted[] = "the tool accepts PNG, JPEG, BMP and binary PGM/PPM (P5, P6)";
+
+/* The one-line reason for a refused file. */
+static void refusal(image_verdict v, const image_facts *f, size_t size, const char *why,
+                    const char *name, char *err, size_t err_size) {
+    switch (v) {
+        case IMAGE_FOREIGN:
+            if (why[0] != '\0')
+                snprintf(err, err_size, "%s: %s; %s", name, why, accepted);
+            else
+                snprintf(err, err_size,
+                         "%s: not an image stb_image can read (unknown signature); %s", name,
+                         accepted);
+            break;
+        case IMAGE_UNSUPPORTED:
+            snprintf(err, err_size, "%s: unsupported image: %s", name, why);
+            break;
+        case IMAGE_EMPTY:
+            snprintf(err, err_size, "%s: image %lldx%lld has no pixels", name, (long long)f->width,
+                     (long long)f->height);
+            break;
+        case IMAGE_TOO_LARGE:
+            snprintf(err, err_size,
+                     "%s: image %lldx%lld is too large (at most %d pixels a side, %ld in all)",
+                     name, (long long)f->width, (long long)f->height, EVOREG_MAX_DIMENSION,
+                     TOOL_MAX_PIXELS);
+            break;
+        case IMAGE_TOO_MUCH_MEMORY:
+            if (why[0] != '\0')
+                snprintf(err, err_size, "%s: %s while checking the image", name, why);
+            else
+                snprintf(
+                    err, err_size,
+                    "%s: this %lldx%lld %s needs about %llu MiB to decode, more than the "
+                    "tool's limit of %llu MiB",
+                    name, (long long)f->width, (long long)f->height, f->kind,
+                    (unsigned long long)(((uint64_t)size + f->decode_bytes + (1u << 20) - 1) >> 20),
+                    (unsigned long long)(TOOL_MAX_DECODE_BYTES >> 20));
+            break;
+        case IMAGE_CORRUPT:
+        default: snprintf(err, err_size, "%s: corrupt or truncated image: %s", name, why); break;
     }
-    rewind(f);
-    return truncated;
+}
+
+int gray_image_load_memory(const uint8_t *data, size_t size, const char *name, gray_image *image,
+                           char *err, size_t err_size) {
+    image->pixels = NULL;
+    image->width = image->height = 0;
+    const image_limits limits = {EVOREG_MAX_DIMENSION, TOOL_MAX_PIXELS,
+                                 TOOL_MAX_DECODE_BYTES < INT_MAX ? TOOL_MAX_DECODE_BYTES : INT_MAX};
+    image_facts facts;
+    char why[256];
+    const image_verdict v = image_check(data, size, &limits, &facts, why, sizeof why);
+    if (v != IMAGE_OK) {
+        refusal(v, &facts, size, why, name, err, err_size);
+        return -1;
+    }
+    int w = 0, h = 0, channels = 0;
+    unsigned char *px = stbi_load_from_memory(data, (int)size, &w, &h, &channels, 1);
+    if (px == NULL) {
+        snprintf(err, err_size, "%s: corrupt or truncated image: %s", name, stbi_failure_reason());
+        return -1;
+    }
+    if (w != facts.width || h != facts.height) {
+        snprintf(err, err_size, "%s: stb_image decoded %dx%d pixels, the header declares %lldx%lld",
+                 name, w, h, (long long)facts.width, (long long)facts.height);
+        stbi_image_free(px);
+        return -1;
+    }
+    image->pixels = px;
+    image->width = w;
+    image->height = h;
+    return 0;
+}
+
+/* The whole file, up to the decode limit (which bounds the file too: the
+ * decode holds it); first is the expected size, st_size for a regular file. */
+static uint8_t *read_file(FILE *f, const char *path, size_t first, size_t *size, char *err,
+                          size_t err_size) {
+    const size_t most = (size_t)TOOL_MAX_DECODE_BYTES + 1;
+    size_t cap = first + 1 < most ? first + 1 : most, n = 0;
+    uint8_t *buf = malloc(cap);
+    for (;;) {
+        if (buf == NULL) {
+            snprintf(err, err_size, "%s: out of memory reading the file", path);
+            return NULL;
+        }
+        n += fread(buf + n, 1, cap - n, f);
+        if (n < cap) break;
+        if (cap == most) {
+            snprintf(err, err_size, "%s: the file is larger than the tool's limit of %llu MiB",
+                     path, (unsigned long long)(TOOL_MAX_DECODE_BYTES >> 20));
+            free(buf);
+            return NULL;
+        }
+        cap = cap < most / 2 ? 2 * cap : most;
+        uint8_t *grown = realloc(buf, cap);
+        if (grown == NULL) free(buf);
+        buf = grown;
+    }
+    if (ferror(f)) {
+        snprintf(err, err_size, "%s: cannot read image: %s", path, strerror(errno));
+        free(buf);
+        return NULL;
+    }
+    *size = n;
+    return buf;
 }
 
 int gray_image_load(const char *path, gray_image *image, char *err, size_t err_size) {
+    image->pixels = NULL;
+    image->width = image->height = 0;
     struct stat st;
     if (stat(path, &st) != 0) {
         snprintf(err, err_size, "%s: cannot read image: %s", path, strerror(errno));
@@ -76,43 +158,25 @@ int gray_image_load(const char *path, gray_image *image, char *err, size_t err_s
         snprintf(err, err_size, "%s: cannot read image: is a directory", path);
         return -1;
     }
+    if (S_ISREG(st.st_mode) && (uint64_t)st.st_size > TOOL_MAX_DECODE_BYTES) {
+        snprintf(err, err_size, "%s: the file is %llu MiB, more than the tool's limit of %llu MiB",
+                 path, (unsigned long long)(((uint64_t)st.st_size + (1u << 20) - 1) >> 20),
+                 (unsigned long long)(TOOL_MAX_DECODE_BYTES >> 20));
+        return -1;
+    }
     FILE *f = fopen(path, "rb");
     if (f == NULL) {
         snprintf(err, err_size, "%s: cannot read image: %s", path, strerror(errno));
         return -1;
     }
-    int w = 0, h = 0, channels = 0;
-    /* The header first: refuse a huge image before decoding a pixel of it. */
-    if (!stbi_info_from_file(f, &w, &h, &channels)) {
-        snprintf(err, err_size, "%s: not an image stb_image can read: %s", path,
-                 stbi_failure_reason());
-        fclose(f);
-        return -1;
-    }
-    if (w > EVOREG_MAX_DIMENSION || h > EVOREG_MAX_DIMENSION ||
-        (long)w * (long)h > TOOL_MAX_PIXELS) {
-        snprintf(err, err_size,
-                 "%s: image %dx%d is too large (at most %d pixels a side, %ld in all)", path, w,
-                 h, EVOREG_MAX_DIMENSION, TOOL_MAX_PIXELS);
-        fclose(f);
-        return -1;
-    }
-    if (pnm_truncated(f, (long)st.st_size)) {
-        snprintf(err, err_size, "%s: corrupt or truncated image: the file ends before its pixels do",
-                 path);
-        fclose(f);
-        return -1;
-    }
-    unsigned char *px = stbi_load_from_file(f, &w, &h, &channels, 1);
+    size_t size = 0;
+    uint8_t *data = read_file(f, path, S_ISREG(st.st_mode) ? (size_t)st.st_size : 1 << 16, &size,
+                              err, err_size);
     fclose(f);
-    if (px == NULL) {
-        snprintf(err, err_size, "%s: corrupt or truncated image: %s", path, stbi_failure_reason());
-        return -1;
-    }
-    image->pixels = px;
-    image->width = w;
-    image->height = h;
-    return 0;
+    if (data == NULL) return -1;
+    const int status = gray_image_load_memory(data, size, path, image, err, err_size);
+    free(data);
+    return status;
 }
 
 static void write_to_stream(void *context, void *data, int size) {
@@ -120,8 +184,9 @@ static void write_to_stream(void *context, void *data, int size) {
 }
 
 static int encode_png(FILE *stream, int32_t w, int32_t h, int channels, const uint8_t *pixels) {
-    return stbi_write_png_to_func(write_to_stream, stream, w, h, channels, pixels, w * channels) ? 0
-                                                                                                 : -1;
+    return stbi_write_png_to_func(write_to_stream, stream, w, h, channels, pixels, w * channels)
+               ? 0
+               : -1;
 }
 
 int rgb_image_write_png_stream(FILE *stream, const rgb_image *image) {
