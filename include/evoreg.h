@@ -439,8 +439,9 @@ typedef struct evoreg_config {
     /* Most objective evaluations a registration may use, >= 1. Default 1000.
      * With a pixel_budget (the default), it bounds the work outside
      * evaluations too (coarse evaluations, the pyramid's levels, the
-     * exhaustive's bounds) to 2^24 + budget * 2 * scene_w * scene_h pixel
-     * comparisons (auto takes about 130 scene-sized passes in all on a
+     * exhaustive's bounds) to 2^24 + budget * 2 * scene_w * scene_h units:
+     * its pixel comparisons, and 128 for each step of it (a coarse
+     * evaluation, a row of bounds) (auto takes about 130 scene-sized passes in all on a
      * 256^2 scene, the paper's grid 1.1 per evaluation of its budget); with
      * pixel_budget 0, as in the paper, it counts evaluations only. Every method stops when it is spent (stop =
      * EVOREG_STOP_BUDGET). */

@@ -93,9 +93,11 @@ public:
     bool evaluate_coarse(const real *x, value *fx);
 
     // Bounds the work outside evaluate() (charge(), evaluate_coarse()) to
-    // `pixels` comparisons, so that the evaluation budget bounds it too
-    // (0: no bound; once passed, stop = BUDGET).
-    void set_coarse_allowance(uint64_t pixels) { coarse_allowance_ = pixels; }
+    // `units`: its pixel comparisons and kChargeUnits a call, so that the
+    // evaluation budget bounds it too (0: no bound; once passed, stop =
+    // BUDGET).
+    void set_coarse_allowance(uint64_t units) { coarse_allowance_ = units; }
+    static constexpr uint64_t kChargeUnits = 128;
 
     // Work done outside evaluate(): `pixels` comparisons of a coarse search
     // or a bound. False, charging nothing, if they would pass the pixel
@@ -168,6 +170,7 @@ private:
     uint64_t coarse_pixels_ = 0;
     uint64_t next_poll_ = 0;
     uint64_t coarse_allowance_ = 0;
+    uint64_t coarse_units_ = 0;
     uint64_t extra_pixels_ = 0;
     bool cancelled_ = false;
     bool pixels_spent_ = false;

@@ -77,13 +77,21 @@ bool Run::afford(uint64_t pixels) {
     return true;
 }
 
-// The coarse allowance, like the pixel budget, is final once passed.
+// The coarse allowance, like the pixel budget, is final once passed. Each
+// charge also counts kChargeUnits for its own cost: many tiny coarse
+// evaluations (a grid at s_min, the exhaustive's seeds) cost more in calls
+// than in pixels.
 bool Run::afford_coarse(uint64_t pixels) {
-    if (coarse_allowance_ != 0 &&
-        (pixels > coarse_allowance_ || coarse_pixels_ > coarse_allowance_ - pixels)) {
-        coarse_spent_ = true;
-        stop = EVOREG_STOP_BUDGET;
-        return false;
+    if (coarse_allowance_ != 0) {
+        const uint64_t units = pixels + kChargeUnits;
+        if (units < pixels || units > coarse_allowance_ || coarse_units_ > coarse_allowance_ - units) {
+            coarse_spent_ = true;
+            stop = EVOREG_STOP_BUDGET;
+            return false;
+        }
+        if (!afford(pixels)) return false;
+        coarse_units_ += units;
+        return true;
     }
     return afford(pixels);
 }
