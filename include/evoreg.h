@@ -289,7 +289,7 @@ typedef struct evoreg_simplex_config {
     uint32_t preprocess_factor;
     uint32_t preprocess_scales;  /* 1..32767; default 14 */
     uint32_t starts;             /* 1..EVOREG_MAX_STARTS; default 4 */
-    /* See above; finite, > 0; default 0.002. Annealing uses it too. */
+    /* See above; in (0, 30000]; default 0.002. Annealing uses it too. */
     evoreg_real tolerance_s;
 } evoreg_simplex_config;
 
@@ -372,7 +372,7 @@ typedef struct evoreg_swarm_config {
     evoreg_real c_neighbour;    /* in [-30000, 30000]; default by preset */
     int32_t random_factors;     /* 0 or 1; default by preset */
     evoreg_real initial_velocity; /* in [0, 1]; default 0.1 */
-    evoreg_real tolerance_s;    /* > 0; default 0.002 */
+    evoreg_real tolerance_s;    /* in (0, 30000]; default 0.002 */
 } evoreg_swarm_config;
 
 /* Set the swarm's coefficients to a preset; EVOREG_ERR_CONFIG if unknown. */
@@ -468,7 +468,7 @@ typedef struct evoreg_config {
      * private seed pass first evaluates every 4th position at every 2nd
      * size (counted in preprocess_*). grid_stride: step between positions,
      * 1..EVOREG_MAX_DIMENSION, default 1 (exact; larger is a coarser walk,
-     * exact only over its own positions). scale_step: finite, > 0, fewer
+     * exact only over its own positions). scale_step: in (0, 30000], fewer
      * than 2^24 steps over [s_min, s_max], default 0.01; used only by the
      * library's own analytic problems (registration walks the sizes). */
     int32_t grid_stride;
@@ -498,6 +498,65 @@ typedef struct evoreg_config {
      * (README), the simplex's grid on the paper's box about 1100. */
     uint64_t pixel_budget;
 } evoreg_config;
+
+/* The range of every numeric config field that EVOREG_ERR_CONFIG guards, as
+ * validation applies it (the field comments above say the same; a test
+ * checks each row against the library, at and beyond both ends):
+ *   X(field, method, kind, lo, hi, open)
+ * method: the one that reads the field (its value matters only then);
+ * kind: EVOREG_LIMIT_INT or EVOREG_LIMIT_REAL (an evoreg_real); open:
+ * EVOREG_LIMIT_CLOSED, or EVOREG_LIMIT_OPEN_LO / _OPEN_HI (that end
+ * excluded). Not in the table: the scale limits and bounds (their own
+ * statuses), pixel_budget (any value), genetic.population's 0 (derive it
+ * from the budget), simplex.preprocess_* outside the grid pre-processing,
+ * and exhaustive.scale_step's rule of fewer than 2^24 steps. */
+#define EVOREG_LIMIT_INT 0
+#define EVOREG_LIMIT_REAL 1
+#define EVOREG_LIMIT_CLOSED 0
+#define EVOREG_LIMIT_OPEN_LO 1
+#define EVOREG_LIMIT_OPEN_HI 2
+#define EVOREG_CONFIG_LIMITS(X)                                                              \
+    X(penalty, EVOREG_METHOD_AUTO, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_CLOSED)           \
+    X(budget, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 4294967295.0, EVOREG_LIMIT_CLOSED)      \
+    X(cache_slots, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 1024, EVOREG_LIMIT_CLOSED)         \
+    X(pyramid.min_side, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 4, 64, EVOREG_LIMIT_CLOSED)      \
+    X(pyramid.candidates, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, EVOREG_MAX_CANDIDATES,      \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(grid_stride, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_INT, 1, EVOREG_MAX_DIMENSION,        \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(scale_step, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO) \
+    X(simplex.preprocess_factor, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_INT, 1, 16,               \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(simplex.preprocess_scales, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_INT, 1, 32767,            \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(simplex.starts, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_INT, 1, EVOREG_MAX_STARTS,           \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(simplex.tolerance_s, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_REAL, 0, 30000,                 \
+      EVOREG_LIMIT_OPEN_LO)                                                                  \
+    X(annealing.t_start, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_REAL, 0, 30000,                 \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(annealing.t_end, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_REAL, 0, 1, EVOREG_LIMIT_OPEN_LO) \
+    X(annealing.stall_iterations, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_INT, 1, 4294967295.0,  \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(annealing.initial_step, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_REAL, 0, 1,                \
+      EVOREG_LIMIT_OPEN_LO)                                                                  \
+    X(genetic.population, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 2, 65535,                   \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(genetic.crossovers, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 0, 65536, EVOREG_LIMIT_CLOSED) \
+    X(genetic.mutations, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 0, 65536, EVOREG_LIMIT_CLOSED) \
+    X(genetic.q, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_REAL, 0, 1,                               \
+      EVOREG_LIMIT_OPEN_LO | EVOREG_LIMIT_OPEN_HI)                                           \
+    X(genetic.shape, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 1, 16, EVOREG_LIMIT_CLOSED)      \
+    X(swarm.size, EVOREG_METHOD_SWARM, EVOREG_LIMIT_INT, 1, 65536, EVOREG_LIMIT_CLOSED)        \
+    X(swarm.neighbours, EVOREG_METHOD_SWARM, EVOREG_LIMIT_INT, 1, 65536, EVOREG_LIMIT_CLOSED)  \
+    X(swarm.inertia, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, -30000, 30000, EVOREG_LIMIT_CLOSED) \
+    X(swarm.c_personal, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, -30000, 30000,                 \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(swarm.c_neighbour, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, -30000, 30000,                \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(swarm.random_factors, EVOREG_METHOD_SWARM, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_CLOSED)  \
+    X(swarm.initial_velocity, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, 0, 1, EVOREG_LIMIT_CLOSED) \
+    X(swarm.tolerance_s, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO)
 
 /* Fill *cfg with the defaults above for a scene_w x scene_h scene and a
  * tmpl_w x tmpl_h template. EVOREG_ERR_NO_FIT if even the smallest default

@@ -61,10 +61,10 @@ evoreg_status check_annealing(const evoreg_config &c, const ImageSizes &) {
     const evoreg_annealing_config &a = c.annealing;
     const int32_t restart = enum_value(a.restart);
     // It converges as the simplex does: the simplex's tolerance_s.
-    if (!api_positive(c.simplex.tolerance_s) || !api_finite_in(a.t_start, real(0), real(30000)) ||
-        !api_positive(a.t_end) || !(real_from_api(a.t_end) <= real(1)) || a.stall_iterations < 1 ||
-        (restart != EVOREG_RESTART_FRESH && restart != EVOREG_RESTART_KEEP_BEST) ||
-        !api_positive(a.initial_step) || !(real_from_api(a.initial_step) <= real(1)))
+    if (!api_positive_to(c.simplex.tolerance_s, real(30000)) ||
+        !api_finite_in(a.t_start, real(0), real(30000)) || !api_positive_to(a.t_end, real(1)) ||
+        a.stall_iterations < 1 || (restart != EVOREG_RESTART_FRESH && restart != EVOREG_RESTART_KEEP_BEST) ||
+        !api_positive_to(a.initial_step, real(1)))
         return EVOREG_ERR_CONFIG;
     return EVOREG_OK;
 }

@@ -458,7 +458,8 @@ evoreg_status exhaustive(Run &run, const MethodSettings &settings, Arena &scratc
 namespace {
 
 evoreg_status check_exhaustive(const evoreg_config &c, const ImageSizes &) {
-    if (c.grid_stride < 1 || c.grid_stride > EVOREG_MAX_DIMENSION || !api_positive(c.scale_step))
+    if (c.grid_stride < 1 || c.grid_stride > EVOREG_MAX_DIMENSION ||
+        !api_positive_to(c.scale_step, real(30000)))
         return EVOREG_ERR_CONFIG;
     // The analytic problems' scale grid stays within kMaxGridCount points,
     // counted the same way in both builds.

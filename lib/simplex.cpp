@@ -160,7 +160,7 @@ constexpr uint32_t kMaxPreprocessScales = 32767;  // a Q16.16 count
 
 evoreg_status check_simplex(const evoreg_config &c, const ImageSizes &z) {
     const evoreg_simplex_config &sx = c.simplex;
-    if (!api_positive(sx.tolerance_s) || sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS)
+    if (!api_positive_to(sx.tolerance_s, real(30000)) || sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS)
         return EVOREG_ERR_CONFIG;
     if (!uses_grid(c)) return EVOREG_OK;
     const int32_t f = int32_t(sx.preprocess_factor);

@@ -112,7 +112,7 @@ evoreg_status check_swarm(const evoreg_config &c, const ImageSizes &) {
     if (w.size < 1 || w.size > kMaxCount || w.neighbours < 1 || w.neighbours > kMaxCount ||
         !api_finite_in(w.inertia, -big, big) || !api_finite_in(w.c_personal, -big, big) ||
         !api_finite_in(w.c_neighbour, -big, big) || (w.random_factors != 0 && w.random_factors != 1) ||
-        !api_finite_in(w.initial_velocity, real(0), real(1)) || !api_positive(w.tolerance_s))
+        !api_finite_in(w.initial_velocity, real(0), real(1)) || !api_positive_to(w.tolerance_s, real(30000)))
         return EVOREG_ERR_CONFIG;
     return EVOREG_OK;
 }

@@ -58,6 +58,10 @@ bool api_positive(evoreg_real api) {
     return real_is_finite(real_from_api(api)) && real_from_api(api) > real(0);
 }
 
+bool api_positive_to(evoreg_real api, real hi) {
+    return api_positive(api) && real_from_api(api) <= hi;
+}
+
 bool position_ok(int32_t x, int32_t y) { return coordinate_ok(x) && coordinate_ok(y); }
 
 evoreg_status check_dimensions(int32_t width, int32_t height) {

@@ -28,6 +28,7 @@ bool uses_grid(const evoreg_config &cfg);
 // Checks of config numbers, as the library reads them (float, or Q16.16).
 bool api_finite_in(evoreg_real v, real lo, real hi);  // finite, in [lo, hi]
 bool api_positive(evoreg_real v);                     // finite, > 0
+bool api_positive_to(evoreg_real v, real hi);         // finite, in (0, hi]
 
 // The int stored in one of the header's enums. The header lets a caller
 // store any int there, which would be undefined behaviour to load as the

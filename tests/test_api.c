@@ -437,6 +437,70 @@ static void defaults_always_accepted(void **state) {
     assert_true(registered > 100);
 }
 
+/* ---- The documented limits (EVOREG_CONFIG_LIMITS) ---------------------- */
+
+typedef struct limit_row {
+    const char *name;
+    int method, kind;
+    double lo, hi;
+    int open;
+    size_t offset;
+} limit_row;
+
+#define LIMIT_ROW_(field, method, kind, lo, hi, open) \
+    {#field, method, kind, lo, hi, open, offsetof(evoreg_config, field)},
+static const limit_row limit_rows[] = {EVOREG_CONFIG_LIMITS(LIMIT_ROW_)};
+
+/* The smallest step of a real near v, in this build's numbers. */
+static double real_step(double v) {
+#ifdef EVOREG_FIXED_POINT
+    (void)v;
+    return 1.0 / 65536.0;
+#else
+    return fabs((double)nextafterf((float)v, INFINITY) - v) + 1e-30;
+#endif
+}
+
+/* The status of evoreg_workspace_size() with one field set to v. */
+static evoreg_status with_value(const limit_row *row, double v) {
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 64, 64, 32, 32));
+    c.method = (evoreg_method)row->method;
+    if (row->method == EVOREG_METHOD_SIMPLEX) c.preprocess = EVOREG_PREPROCESS_GRID;
+    unsigned char *field = (unsigned char *)&c + row->offset;
+    if (row->kind == EVOREG_LIMIT_REAL) {
+        const evoreg_real r = EVOREG_REAL(v);
+        memcpy(field, &r, sizeof r);
+    } else {
+        const uint32_t bits = (uint32_t)(int64_t)v;  /* int32 fields: the same bits */
+        memcpy(field, &bits, sizeof bits);
+    }
+    size_t need;
+    return evoreg_workspace_size(&c, 64, 64, 32, 32, &need);
+}
+
+/* Every row of the header's table holds: its ends (or just inside an open
+ * one) accepted, just beyond them refused. */
+static void documented_limits_hold(void **state) {
+    (void)state;
+    for (size_t k = 0; k < sizeof limit_rows / sizeof limit_rows[0]; ++k) {
+        const limit_row *row = &limit_rows[k];
+        const int real = row->kind == EVOREG_LIMIT_REAL;
+        const int open_lo = row->open & EVOREG_LIMIT_OPEN_LO, open_hi = row->open & EVOREG_LIMIT_OPEN_HI;
+        const double inside_lo = open_lo ? row->lo + 1.0 / 1024 : row->lo;
+        const double inside_hi = open_hi ? row->hi - 1.0 / 1024 : row->hi;
+        const double below = real ? (open_lo ? row->lo : row->lo - real_step(row->lo)) : row->lo - 1;
+        const double above = real ? (open_hi ? row->hi : row->hi + real_step(row->hi)) : row->hi + 1;
+        if (with_value(row, inside_lo) != EVOREG_OK || with_value(row, inside_hi) != EVOREG_OK)
+            fail_msg("%s: a documented end is refused", row->name);
+        /* An unsigned field has no value below 0, nor one above 2^32 - 1. */
+        if ((real || row->lo > 0) && with_value(row, below) == EVOREG_OK)
+            fail_msg("%s: %.9g, below the documented range, is accepted", row->name, below);
+        if ((real || row->hi < 4294967295.0) && with_value(row, above) == EVOREG_OK)
+            fail_msg("%s: %.9g, above the documented range, is accepted", row->name, above);
+    }
+}
+
 /* A workspace that overlaps an input image is refused before it is
  * written: the run would change the pixels it reads. Images inside the
  * workspace, at its ends and straddling them; one byte apart is fine. */
@@ -494,6 +558,7 @@ int main(void) {
         cmocka_unit_test_setup_teardown(bad_poses, setup, teardown),
         cmocka_unit_test(bad_helpers),
         cmocka_unit_test(defaults_always_accepted),
+        cmocka_unit_test(documented_limits_hold),
         cmocka_unit_test_setup_teardown(overlapping_workspace_is_refused, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
