@@ -130,15 +130,24 @@ static void other_formats_are_refused_by_signature(void **state) {
         assert_refused(path, cases[k].what);
         assert_refused(path, accepted);
     }
-    /* In memory too; and P1-P4, which stb_image does not read either. */
-    const char *const others[] = {"P2\n1 1\n255\n9\n", "P4\n8 1\n\xff", "II*\0\x08\0\0\0",
-                                  "RIFF\0\0\0\0WEBPVP8 "};
+    /* In memory too: ASCII and bitmap PNM (stb_image reads neither), TIFF, WebP. */
+    static const char p2[] = "P2\n1 1\n255\n9\n", p4[] = "P4\n8 1\n\xff",
+                      tiff[] = "II*\0\x08\0\0\0", webp[] = "RIFF\0\0\0\0WEBPVP8 ";
+    const struct {
+        const char *data;
+        size_t size;
+        const char *what;
+    } others[] = {{p2, sizeof p2 - 1, "an ASCII PGM image"},
+                  {p4, sizeof p4 - 1, "a PBM (1-bit) image"},
+                  {tiff, sizeof tiff - 1, "a TIFF image"},
+                  {webp, sizeof webp - 1, "a WebP image"}};
     for (size_t k = 0; k < sizeof others / sizeof others[0]; ++k) {
         gray_image img;
         char err[512];
-        assert_int_equal(gray_image_load_memory((const uint8_t *)others[k], strlen(others[k]) + 4,
+        assert_int_equal(gray_image_load_memory((const uint8_t *)others[k].data, others[k].size,
                                                 "x", &img, err, sizeof err),
                          -1);
+        assert_non_null(strstr(err, others[k].what));
         assert_non_null(strstr(err, accepted));
     }
 }
