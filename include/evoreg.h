@@ -106,7 +106,8 @@ EVOREG_API int evoreg_version(void);
     X(EVOREG_ERR_METHOD, 11, "unknown method")                                         \
     X(EVOREG_ERR_POSE, 12, "pose outside the configured scale limits or not finite") \
     X(EVOREG_ERR_OVERLAP, 13, "the workspace overlaps an input image")               \
-    X(EVOREG_ERR_INTERNAL, 14, "internal error: a library invariant failed (a bug)")
+    X(EVOREG_ERR_INTERNAL, 14, "internal error: a library invariant failed (a bug)")  \
+    X(EVOREG_ERR_CONFIG_SIZE, 15, "the config's size field is not one this library takes (set it with evoreg_config_init)")
 
 typedef enum evoreg_status {
 #define EVOREG_STATUS_ENUM_(name, number, text) name = number,
@@ -416,6 +417,18 @@ typedef struct evoreg_pyramid_config {
 } evoreg_pyramid_config;
 
 typedef struct evoreg_config {
+    /* The config's size in bytes, as the caller's header declares it:
+     * evoreg_config_init() sets it, and every entry point reads no more
+     * than that of the config. The ABI rule: fields are only ever appended,
+     * never moved, resized or reused; a library accepts any size from
+     * EVOREG_CONFIG_SIZE_MIN (this layout, the first with the field) to its
+     * own sizeof(evoreg_config), and gives the fields a smaller config
+     * lacks (those a later version appended) their evoreg_config_init()
+     * defaults for the call's image sizes. Any other size (0: a config not
+     * made by evoreg_config_init(); larger: a newer header than the
+     * library) is refused with EVOREG_ERR_CONFIG_SIZE. */
+    uint32_t size;
+
     /* The optimiser. Default EVOREG_METHOD_AUTO. */
     evoreg_method method;
 
@@ -498,6 +511,10 @@ typedef struct evoreg_config {
      * (README), the simplex's grid on the paper's box about 1100. */
     uint64_t pixel_budget;
 } evoreg_config;
+
+/* The smallest config size a library accepts: this layout's, up to its
+ * last field (see evoreg_config's size). */
+#define EVOREG_CONFIG_SIZE_MIN (offsetof(evoreg_config, pixel_budget) + sizeof(uint64_t))
 
 /* The range of every numeric config field that EVOREG_ERR_CONFIG guards, as
  * validation applies it (the field comments above say the same; a test

@@ -131,6 +131,7 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (st != EVOREG_OK) return st;
 
     evoreg_config c;
+    c.size = sizeof(evoreg_config);
     c.method = EVOREG_METHOD_AUTO;
     const int32_t short_side = tmpl_w < tmpl_h ? tmpl_w : tmpl_h;
     const real s_min = short_side <= 8 ? real(1) : real(8) / real_from_int(short_side);
@@ -174,10 +175,12 @@ evoreg_status evoreg_swarm_set_preset(evoreg_swarm_config *swarm, evoreg_swarm_p
 evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
                                     int32_t tmpl_w, int32_t tmpl_h, size_t *size) {
     if (size == nullptr) return EVOREG_ERR_NULL;
-    evoreg_status st = check_dimensions(scene_w, scene_h);
+    evoreg_config c;
+    evoreg_status st = copy_config(cfg, &c);
+    if (st == EVOREG_OK) st = check_dimensions(scene_w, scene_h);
     if (st == EVOREG_OK) st = check_dimensions(tmpl_w, tmpl_h);
     Geometry g;
-    if (st == EVOREG_OK) st = check_config(cfg, scene_w, scene_h, tmpl_w, tmpl_h, &g);
+    if (st == EVOREG_OK) st = check_config(&c, scene_w, scene_h, tmpl_w, tmpl_h, &g);
     if (st != EVOREG_OK) return st;
     *size = g.workspace_bytes;
     return EVOREG_OK;
@@ -186,10 +189,11 @@ evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w, i
 evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmpl,
                               const evoreg_config *cfg, evoreg_pose pose, void *workspace,
                               size_t workspace_size, evoreg_evaluation *out) {
-    if (out == nullptr || cfg == nullptr) return EVOREG_ERR_NULL;
-    const evoreg_config c = *cfg;  // read once
+    if (out == nullptr) return EVOREG_ERR_NULL;
+    evoreg_config c;
+    evoreg_status st = copy_config(cfg, &c);
     Geometry g;
-    evoreg_status st = check_inputs(scene, tmpl, &c, &g);
+    if (st == EVOREG_OK) st = check_inputs(scene, tmpl, &c, &g);
     if (st != EVOREG_OK) return st;
     const real s = real_from_api(pose.s);
     if (!real_is_finite(s) || s < real_from_api(c.s_min) || s > real_from_api(c.s_max) ||
@@ -212,11 +216,12 @@ evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmp
 evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,
                               const evoreg_config *cfg, void *workspace, size_t workspace_size,
                               evoreg_result *result) {
-    if (result == nullptr || cfg == nullptr) return EVOREG_ERR_NULL;
+    if (result == nullptr) return EVOREG_ERR_NULL;
     // Read once: the callback may change the caller's config, or free it.
-    const evoreg_config c = *cfg;
+    evoreg_config c;
+    evoreg_status st = copy_config(cfg, &c);
     Geometry g;
-    evoreg_status st = check_inputs(scene, tmpl, &c, &g);
+    if (st == EVOREG_OK) st = check_inputs(scene, tmpl, &c, &g);
     if (st != EVOREG_OK) return st;
     Registration reg(*scene, *tmpl, c);
     // Before carve() writes to it.

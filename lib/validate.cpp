@@ -81,6 +81,20 @@ evoreg_status check_image(const evoreg_image *image) {
     return EVOREG_OK;
 }
 
+evoreg_status copy_config(const evoreg_config *cfg, evoreg_config *out) {
+    if (cfg == nullptr) return EVOREG_ERR_NULL;
+    uint32_t size;
+    __builtin_memcpy(&size, &cfg->size, sizeof size);
+    if (size < EVOREG_CONFIG_SIZE_MIN || size > sizeof(evoreg_config)) return EVOREG_ERR_CONFIG_SIZE;
+    // Every field of this layout is within EVOREG_CONFIG_SIZE_MIN: what
+    // lies past the caller's size is padding. A later layout fills the
+    // fields it appends from the defaults here.
+    evoreg_config c = {};
+    __builtin_memcpy(&c, cfg, size);
+    *out = c;
+    return EVOREG_OK;
+}
+
 evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
                            int32_t tmpl_w, int32_t tmpl_h, Geometry *g) {
     if (cfg == nullptr) return EVOREG_ERR_NULL;

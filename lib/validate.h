@@ -49,6 +49,12 @@ evoreg_status check_dimensions(int32_t width, int32_t height);
 bool position_ok(int32_t x, int32_t y);
 evoreg_status check_image(const evoreg_image *image);
 
+// Copies the caller's config into *out, reading no more than its size
+// field says (evoreg.h, the ABI rule): EVOREG_ERR_NULL, or
+// EVOREG_ERR_CONFIG_SIZE for a size this library does not take. Read once:
+// the run uses the copy, whatever the callback does to the caller's.
+evoreg_status copy_config(const evoreg_config *cfg, evoreg_config *out);
+
 // Checks cfg against the image sizes (which must already be valid) and
 // fills *geometry.
 evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,

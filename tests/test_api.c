@@ -437,6 +437,38 @@ static void defaults_always_accepted(void **state) {
     assert_true(registered > 100);
 }
 
+/* The config's size field (evoreg.h, the ABI rule): set by
+ * evoreg_config_init(), read before anything else, and no more of the
+ * config read than it says (a buffer of exactly that size: ASan in make
+ * sanitize would see a read past it); sizes no library takes are refused
+ * by every entry point. */
+static void config_size_rule(void **state) {
+    fixture *f = *state;
+    assert_int_equal(f->cfg.size, sizeof(evoreg_config));
+    assert_true(EVOREG_CONFIG_SIZE_MIN <= sizeof(evoreg_config));
+    const size_t exact = EVOREG_CONFIG_SIZE_MIN;
+    evoreg_config *small = malloc(exact);
+    assert_non_null(small);
+    memcpy(small, &f->cfg, exact);
+    small->size = (uint32_t)exact;
+    size_t need = 0;
+    assert_ok(evoreg_workspace_size(small, 48, 40, 16, 12, &need));
+    assert_int_equal(need, f->ws_size);
+    evoreg_result r;
+    assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, small, f->ws, f->ws_size, &r));
+    free(small);
+    const uint32_t bad[] = {0, (uint32_t)EVOREG_CONFIG_SIZE_MIN - 1, (uint32_t)sizeof(evoreg_config) + 1,
+                            UINT32_MAX};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+        evoreg_config c = f->cfg;
+        c.size = bad[k];
+        size_t n = 5;
+        assert_int_equal(evoreg_workspace_size(&c, 48, 40, 16, 12, &n), EVOREG_ERR_CONFIG_SIZE);
+        assert_int_equal(n, 5);
+        expect_status(f, &f->scene.view, &f->tmpl.view, &c, f->ws, f->ws_size, EVOREG_ERR_CONFIG_SIZE);
+    }
+}
+
 /* ---- The documented limits (EVOREG_CONFIG_LIMITS) ---------------------- */
 
 typedef struct limit_row {
@@ -559,6 +591,7 @@ int main(void) {
         cmocka_unit_test(bad_helpers),
         cmocka_unit_test(defaults_always_accepted),
         cmocka_unit_test(documented_limits_hold),
+        cmocka_unit_test_setup_teardown(config_size_rule, setup, teardown),
         cmocka_unit_test_setup_teardown(overlapping_workspace_is_refused, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
