@@ -74,6 +74,7 @@ extern "C" {
 #define evoreg_workspace_size evoreg_q16_workspace_size
 #define evoreg_evaluate evoreg_q16_evaluate
 #define evoreg_register evoreg_q16_register
+#define evoreg_layout evoreg_q16_layout
 #endif
 
 /* ---- Version ----------------------------------------------------------- */
@@ -107,7 +108,8 @@ EVOREG_API int evoreg_version(void);
     X(EVOREG_ERR_POSE, 12, "pose outside the configured scale limits or not finite") \
     X(EVOREG_ERR_OVERLAP, 13, "the workspace overlaps an input image")               \
     X(EVOREG_ERR_INTERNAL, 14, "internal error: a library invariant failed (a bug)")  \
-    X(EVOREG_ERR_CONFIG_SIZE, 15, "the config's size field is not one this library takes (set it with evoreg_config_init)")
+    X(EVOREG_ERR_CONFIG_SIZE, 15, "the config's size field is not one this library takes (set it with evoreg_config_init)") \
+    X(EVOREG_ERR_UNKNOWN_NAME, 16, "no such public type or field")
 
 typedef enum evoreg_status {
 #define EVOREG_STATUS_ENUM_(name, number, text) name = number,
@@ -724,6 +726,16 @@ typedef struct evoreg_result {
 EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,
                               const evoreg_config *cfg, void *workspace,
                               size_t workspace_size, evoreg_result *result);
+
+/* ---- Layout ------------------------------------------------------------ */
+
+/* The offset and size in bytes of `field` of the public struct `type`
+ * ("evoreg_config", "pixel_budget"; a nested field as "swarm.inertia"), or
+ * with field NULL offset 0 and the struct's size: so that a binding in
+ * another language checks its copy of the structs against the library it
+ * loaded. EVOREG_ERR_UNKNOWN_NAME for a name the header does not declare. */
+EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size_t *offset,
+                                       size_t *size);
 
 #ifdef __cplusplus
 }

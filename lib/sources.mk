@@ -10,6 +10,7 @@ LIB_SOURCES := \
 	lib/footprint_sizes.cpp \
 	lib/genetic.cpp \
 	lib/grid.cpp \
+	lib/layout.cpp \
 	lib/nelder_mead.cpp \
 	lib/objective.cpp \
 	lib/polish.cpp \

@@ -533,6 +533,46 @@ static void documented_limits_hold(void **state) {
     }
 }
 
+/* evoreg_layout() reports the layout this test was compiled with: for a
+ * binding in another language, which cannot see the header. */
+static void layout_matches_the_header(void **state) {
+    (void)state;
+    size_t offset = 7, size = 7;
+#define EXPECT_FIELD(T, f)                                              \
+    assert_ok(evoreg_layout(#T, #f, &offset, &size));                   \
+    assert_int_equal(offset, offsetof(T, f));                           \
+    assert_int_equal(size, sizeof(((T *)0)->f));
+    EXPECT_FIELD(evoreg_image, stride)
+    EXPECT_FIELD(evoreg_pose, s)
+    EXPECT_FIELD(evoreg_progress, best_pose)
+    EXPECT_FIELD(evoreg_evaluation, n_out)
+    EXPECT_FIELD(evoreg_config, size)
+    EXPECT_FIELD(evoreg_config, progress_user)
+    EXPECT_FIELD(evoreg_config, annealing.restart)
+    EXPECT_FIELD(evoreg_result, reliable)
+    EXPECT_FIELD(evoreg_result, preprocess_pixel_comparisons)
+#undef EXPECT_FIELD
+    /* Every field of the table of ranges, where the header puts it. */
+    for (size_t k = 0; k < sizeof limit_rows / sizeof limit_rows[0]; ++k) {
+        assert_ok(evoreg_layout("evoreg_config", limit_rows[k].name, &offset, &size));
+        assert_int_equal(offset, limit_rows[k].offset);
+    }
+    assert_ok(evoreg_layout("evoreg_result", NULL, &offset, &size));
+    assert_int_equal(offset, 0);
+    assert_int_equal(size, sizeof(evoreg_result));
+    assert_ok(evoreg_layout("evoreg_config", NULL, &offset, &size));
+    assert_int_equal(size, sizeof(evoreg_config));
+    offset = 7, size = 7;
+    assert_int_equal(evoreg_layout("evoreg_config", "no_such_field", &offset, &size),
+                     EVOREG_ERR_UNKNOWN_NAME);
+    assert_int_equal(evoreg_layout("evoreg_nothing", NULL, &offset, &size), EVOREG_ERR_UNKNOWN_NAME);
+    assert_int_equal(evoreg_layout("evoreg_config", "swarm", &offset, &size), EVOREG_ERR_UNKNOWN_NAME);
+    assert_int_equal(evoreg_layout(NULL, NULL, &offset, &size), EVOREG_ERR_NULL);
+    assert_int_equal(evoreg_layout("evoreg_pose", "x", NULL, &size), EVOREG_ERR_NULL);
+    assert_int_equal(offset, 7);
+    assert_int_equal(size, 7);
+}
+
 /* A workspace that overlaps an input image is refused before it is
  * written: the run would change the pixels it reads. Images inside the
  * workspace, at its ends and straddling them; one byte apart is fine. */
@@ -592,6 +632,7 @@ int main(void) {
         cmocka_unit_test(defaults_always_accepted),
         cmocka_unit_test(documented_limits_hold),
         cmocka_unit_test_setup_teardown(config_size_rule, setup, teardown),
+        cmocka_unit_test(layout_matches_the_header),
         cmocka_unit_test_setup_teardown(overlapping_workspace_is_refused, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
