@@ -284,3 +284,5 @@ deps-test:
 include port/port.mk
 
 include tests/bench.mk
+
+include fuzz/fuzz.mk
