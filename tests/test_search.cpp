@@ -15,6 +15,7 @@ extern "C" {
 }
 
 #include "../lib/footprint_cache.h"
+#include "../lib/numeric.h"
 #include "../lib/footprint_sizes.h"
 #include "../lib/resample.h"
 #include "../lib/verdict.h"
@@ -154,11 +155,28 @@ void score_matches_reference(void **) {
     assert_true(match_score(sv, t, 10, 10, 200, 5) == real(0));
 }
 
+// The float build's own log and exp (no libm) stay within 3 ulp of the
+// exact values over annealing's range and beyond.
+void log_and_exp_without_libm(void **) {
+    for (float v = 1e-30f; v < 1e30f; v *= 1.0013f) {
+        const double exact = log((double)v);
+        const double ulp = nextafterf((float)exact, INFINITY) - (float)exact;
+        assert_true(fabs((double)evoreg::real_log(v) - exact) <= 3 * fabs(ulp) + 1e-45);
+    }
+    for (float v = -87.0f; v < 88.0f; v += 0.00037f) {
+        const double exact = exp((double)v);
+        assert_true(fabs((double)evoreg::real_exp(v) - exact) <= 2.5e-7 * exact);
+    }
+    assert_true(evoreg::real_exp(-100.0f) == 0.0f);
+    assert_true(evoreg::real_log(0.0f) < -1e38f);
+}
+
 }  // namespace
 
 int main() {
     const CMUnitTest tests[] = {
         cmocka_unit_test(every_footprint_size),
+        cmocka_unit_test(log_and_exp_without_libm),
         cmocka_unit_test(the_template_size_itself),
         cmocka_unit_test(cache_returns_the_right_template),
         cmocka_unit_test(score_matches_reference),
