@@ -1,0 +1,451 @@
+"""evoreg: register a template image into a scene (translation x, y and
+scale s), a ctypes binding of the C library libevoreg (include/evoreg.h).
+
+    import evoreg
+    r = evoreg.register(scene, template)          # 2-D uint8 numpy arrays
+    if r.verdict.reliable:
+        print(r.pose.x, r.pose.y, r.pose.s, r.footprint)
+
+Every library status other than EVOREG_OK raises evoreg.Error; wrong
+arguments raise TypeError or ValueError before the library is called. The
+GIL is released while the library works (the progress callback takes it
+back), so registrations in several threads run in parallel.
+"""
+
+import dataclasses
+import numbers
+import operator
+import typing
+
+import numpy as np
+
+from . import _lib
+
+_LIB, library_path = _lib.load()
+_INT32_MAX = 2**31 - 1
+MAX_DIMENSION = 32767  # EVOREG_MAX_DIMENSION: the largest image or footprint side
+
+__all__ = ["register", "evaluate", "footprint", "resample", "distance", "version",
+           "Error", "Pose", "Verdict", "Result", "Evaluation", "METHODS", "PREPROCESS",
+           "CONFIG_FIELDS", "library_path"]
+
+
+# ---- Statuses and errors ----------------------------------------------------
+
+# EVOREG_STATUS_LIST of include/evoreg.h (the tests compare the two).
+STATUS_NAMES = {
+    0: "EVOREG_OK", 1: "EVOREG_ERR_NULL", 2: "EVOREG_ERR_IMAGE_SIZE", 3: "EVOREG_ERR_STRIDE",
+    4: "EVOREG_ERR_TOO_LARGE", 5: "EVOREG_ERR_BOUNDS", 6: "EVOREG_ERR_SCALE",
+    7: "EVOREG_ERR_CONFIG", 8: "EVOREG_ERR_BUDGET", 9: "EVOREG_ERR_NO_FIT",
+    10: "EVOREG_ERR_WORKSPACE", 11: "EVOREG_ERR_METHOD", 12: "EVOREG_ERR_POSE",
+    13: "EVOREG_ERR_OVERLAP", 14: "EVOREG_ERR_INTERNAL", 15: "EVOREG_ERR_CONFIG_SIZE",
+    16: "EVOREG_ERR_UNKNOWN_NAME",
+}
+# evoreg.OK, evoreg.ERR_CONFIG, ...: the numbers, to compare Error.status with.
+globals().update({name[len("EVOREG_"):]: number for number, name in STATUS_NAMES.items()})
+_STATUS_BY_NAME = {name: number for number, name in STATUS_NAMES.items()}
+
+
+def status_string(status):
+    """The library's description of a status (evoreg_status_string)."""
+    return _LIB.evoreg_status_string(int(status)).decode()
+
+
+class Error(Exception):
+    """A status other than EVOREG_OK from the library.
+
+    status: the number (evoreg.ERR_CONFIG, ...); name: its C name
+    ("EVOREG_ERR_CONFIG"); message: the library's evoreg_status_string();
+    function: the C function that returned it."""
+
+    def __init__(self, status, function=None):
+        self.status = int(status)
+        self.name = STATUS_NAMES.get(self.status, f"EVOREG_STATUS_{self.status}")
+        self.message = status_string(self.status)
+        self.function = function
+        super().__init__(self.status, function)
+
+    def __str__(self):
+        where = f"{self.function}: " if self.function else ""
+        return f"{where}{self.message} ({self.name}, status {self.status})"
+
+
+def _check(status, function):
+    if status != 0:
+        raise Error(status, function)
+
+
+# ---- Names of the enums --------------------------------------------------------
+
+def _method_names():
+    names = {}
+    for number in range(64):
+        name = _LIB.evoreg_method_name(number)
+        if name is not None:
+            names[name.decode()] = number
+    return names
+
+
+METHODS = _method_names()  # {"exhaustive": 0, ..., "auto": 5}, from evoreg_method_name
+_METHOD_BY_NUMBER = {v: k for k, v in METHODS.items()}
+PREPROCESS = {"none": 0, "grid": 1, "pyramid": 2}           # evoreg_preprocess
+RESTARTS = {"fresh": 0, "keep_best": 1}                     # evoreg_restart
+SWARM_PRESETS = {"paper": 0, "constriction": 1}             # evoreg_swarm_preset
+# EVOREG_STOP_LIST: the short names of Result.stop_name.
+STOP_NAMES = {0: "budget", 1: "complete", 2: "converged", 3: "callback", 4: "pixel_budget"}
+globals().update({"STOP_" + name.upper(): number for number, name in STOP_NAMES.items()})
+# Config fields whose value may be given by name.
+_ENUM_FIELDS = {"method": METHODS, "preprocess": PREPROCESS, "annealing.restart": RESTARTS}
+
+
+def _enum_number(table, value, what):
+    if isinstance(value, str):
+        try:
+            return table[value]
+        except KeyError:
+            raise ValueError(f"unknown {what} {value!r}; one of: "
+                             + ", ".join(sorted(table, key=table.get))) from None
+    raise TypeError(f"{what} must be a name (one of: {', '.join(table)}), "
+                    f"got {type(value).__name__}")
+
+
+# ---- Results -------------------------------------------------------------------
+
+class Pose(typing.NamedTuple):
+    """Where the template sits: (x, y) the scene position of its footprint's
+    top-left corner, s its scale."""
+    x: int
+    y: int
+    s: float
+
+
+@dataclasses.dataclass(frozen=True)
+class Verdict:
+    """score: the normalised cross-correlation at the pose, in [-1, 1];
+    rival_score: the same at the best well-separated rival (-1 if none);
+    settled: a local descent stays at the pose; reliable: settled, score
+    and the rival test passed (see evoreg_result in include/evoreg.h)."""
+    score: float
+    rival_score: float
+    settled: bool
+    reliable: bool
+
+
+@dataclasses.dataclass(frozen=True)
+class Result:
+    """What evoreg.register() found (evoreg_result)."""
+    pose: Pose
+    footprint: typing.Tuple[int, int]   # (fw, fh)
+    error: float
+    verdict: Verdict
+    evaluations: int
+    pixel_comparisons: int
+    preprocess_evaluations: int
+    preprocess_pixel_comparisons: int
+    restarts: int
+    stop: int                           # evoreg_stop's number (evoreg.STOP_CALLBACK, ...)
+    stop_name: str                      # "budget", "complete", "converged", "callback", ...
+    stop_text: str                      # evoreg_stop_string()
+    saturated: bool
+    method: str
+
+    @classmethod
+    def _from_c(cls, r, method):
+        stop = int(r.stop)
+        return cls(pose=Pose(r.pose.x, r.pose.y, r.pose.s), footprint=(r.fw, r.fh),
+                   error=r.error,
+                   verdict=Verdict(r.score, r.rival_score, bool(r.settled), bool(r.reliable)),
+                   evaluations=r.evaluations, pixel_comparisons=r.pixel_comparisons,
+                   preprocess_evaluations=r.preprocess_evaluations,
+                   preprocess_pixel_comparisons=r.preprocess_pixel_comparisons,
+                   restarts=r.restarts, stop=stop,
+                   stop_name=STOP_NAMES.get(stop, f"stop_{stop}"),
+                   stop_text=_LIB.evoreg_stop_string(stop).decode(),
+                   saturated=bool(r.saturated), method=method)
+
+
+@dataclasses.dataclass(frozen=True)
+class Evaluation:
+    """The objective at one pose (evoreg_evaluation)."""
+    error: float
+    footprint: typing.Tuple[int, int]   # (fw, fh)
+    n_in: int                           # footprint pixels inside the scene
+    n_out: int                          # and outside it
+
+
+# ---- Arguments -------------------------------------------------------------------
+
+def _int32(value, what):
+    try:
+        v = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{what} must be an integer, got {type(value).__name__}") from None
+    if not -2**31 <= v <= _INT32_MAX:
+        raise ValueError(f"{what} = {v} does not fit a 32-bit int")
+    return v
+
+
+def _real(value, what):
+    if not isinstance(value, numbers.Real):
+        raise TypeError(f"{what} must be a real number, got {type(value).__name__}")
+    return float(value)
+
+
+def _image(array, what):
+    """An evoreg_image over a 2-D uint8 array and the array it points into
+    (keep it alive for the call): the array itself when each row's pixels
+    are contiguous (strides[1] == 1 and strides[0] >= width), else a
+    contiguous copy."""
+    a = array if isinstance(array, np.ndarray) else np.asarray(array)
+    if a.dtype != np.uint8:
+        raise TypeError(f"{what} must be a 2-D numpy array of dtype uint8, got dtype {a.dtype}"
+                        + ("" if isinstance(array, np.ndarray) else
+                           f" (from {type(array).__name__})"))
+    if a.ndim != 2:
+        raise ValueError(f"{what} must be 2-D (height, width), got {a.ndim}-D shape {a.shape}")
+    height, width = a.shape
+    if height == 0 or width == 0:
+        raise ValueError(f"{what} is empty: shape {a.shape}")
+    if height > _INT32_MAX or width > _INT32_MAX:
+        raise ValueError(f"{what} is too large: shape {a.shape}")
+    row, col = a.strides
+    if (col == 1 or width == 1) and (row >= width or height == 1):
+        stride = row if height > 1 else width
+    else:
+        a = np.ascontiguousarray(a)
+        stride = width
+    return _lib.Image(a.ctypes.data, width, height, stride), a
+
+
+def _walk_fields(struct, prefix=""):
+    for name, ctype in struct._fields_:
+        if isinstance(ctype, type) and issubclass(ctype, _lib.ctypes.Structure):
+            yield from _walk_fields(ctype, prefix + name + ".")
+        else:
+            yield prefix + name, ctype
+
+
+# Config fields settable through config={...}: every field of evoreg_config
+# by its C name ("budget", "swarm.inertia"), save those the binding owns.
+_OWNED = {"size", "progress", "progress_user"}
+CONFIG_FIELDS = {name: ctype for name, ctype in _walk_fields(_lib.Config) if name not in _OWNED}
+_UNSIGNED = {_lib.ctypes.c_uint32: 32, _lib.ctypes.c_uint64: 64}
+
+
+def _set_field(cfg, name, value):
+    if not isinstance(name, str):
+        raise TypeError(f"config field names are strings, got {type(name).__name__}")
+    ctype = CONFIG_FIELDS.get(name)
+    if ctype is None:
+        why = " (the binding sets it)" if name in _OWNED else ""
+        raise ValueError(f"unknown config field {name!r}{why}; the fields are: "
+                         + ", ".join(CONFIG_FIELDS))
+    what = f"config field {name!r}"
+    if name in _ENUM_FIELDS and isinstance(value, str):
+        value = _enum_number(_ENUM_FIELDS[name], value, f"{name} value")
+    if ctype is _lib.c_real:
+        value = _real(value, what)
+    elif ctype in _UNSIGNED:
+        try:
+            value = operator.index(value)
+        except TypeError:
+            raise TypeError(f"{what} must be an integer, got {type(value).__name__}") from None
+        bits = _UNSIGNED[ctype]
+        if not 0 <= value < 2**bits:
+            raise ValueError(f"{what} = {value} does not fit its type, uint{bits}_t")
+    else:
+        value = _int32(value, what)
+    target = cfg
+    *parents, leaf = name.split(".")
+    for part in parents:
+        target = getattr(target, part)
+    setattr(target, leaf, value)
+
+
+def _config(scene, tmpl, method="auto", preprocess=None, scale_min=None, scale_max=None,
+            bounds=None, budget=None, pixel_budget=None, seed=None, penalty=None,
+            swarm_preset=None, config=None):
+    """evoreg_config_init() for the images, then the keywords, then config."""
+    cfg = _lib.Config()
+    _check(_LIB.evoreg_config_init(_lib.ctypes.byref(cfg), scene.width, scene.height,
+                                   tmpl.width, tmpl.height), "evoreg_config_init")
+    assert cfg.size == _lib.ctypes.sizeof(_lib.Config)  # the layout check made it so
+    fields = {"method": _enum_number(METHODS, method, "method")}  # field: value
+    keyword = {"method": "method"}                                 # field: its keyword
+    if preprocess is not None:
+        fields["preprocess"] = _enum_number(PREPROCESS, preprocess, "preprocess")
+        keyword["preprocess"] = "preprocess"
+    if swarm_preset is not None:
+        _check(_LIB.evoreg_swarm_set_preset(
+            _lib.ctypes.byref(cfg.swarm),
+            _enum_number(SWARM_PRESETS, swarm_preset, "swarm_preset")),
+            "evoreg_swarm_set_preset")
+    for name, kw, value in (("s_min", "scale_min", scale_min), ("s_max", "scale_max", scale_max),
+                            ("budget", "budget", budget),
+                            ("pixel_budget", "pixel_budget", pixel_budget),
+                            ("seed", "seed", seed), ("penalty", "penalty", penalty)):
+        if value is not None:
+            fields[name] = value
+            keyword[name] = kw
+    if bounds is not None:
+        try:
+            x_min, x_max, y_min, y_max = bounds
+        except (TypeError, ValueError):
+            raise ValueError("bounds must be (x_min, x_max, y_min, y_max), got "
+                             f"{bounds!r}") from None
+        fields.update(x_min=x_min, x_max=x_max, y_min=y_min, y_max=y_max)
+        keyword.update(dict.fromkeys(("x_min", "x_max", "y_min", "y_max"), "bounds"))
+    if config is not None:
+        if not hasattr(config, "items"):
+            raise TypeError("config must be a mapping of C field names to values, "
+                            f"got {type(config).__name__}")
+        for name, value in config.items():
+            if name in keyword:
+                raise ValueError(f"config field {name!r} is set by the argument "
+                                 f"{keyword[name]}=; set it there only")
+            fields[name] = value
+    for name, value in fields.items():
+        _set_field(cfg, name, value)
+    return cfg
+
+
+def _workspace(cfg, scene, tmpl):
+    need = _lib.ctypes.c_size_t()
+    _check(_LIB.evoreg_workspace_size(_lib.ctypes.byref(cfg), scene.width, scene.height,
+                                      tmpl.width, tmpl.height, _lib.ctypes.byref(need)),
+           "evoreg_workspace_size")
+    return np.empty(max(need.value, 1), dtype=np.uint8), need.value
+
+
+# ---- The API ---------------------------------------------------------------------
+
+def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
+             scale_max=None, bounds=None, budget=None, pixel_budget=None, seed=None,
+             penalty=None, swarm_preset=None, config=None, progress=None):
+    """Register `template` into `scene` (2-D uint8 arrays) and return a Result.
+
+    method: "auto" (default), "simplex", "annealing", "genetic", "swarm" or
+    "exhaustive". preprocess: "none", "grid" or "pyramid" (the methods' own
+    default otherwise). scale_min, scale_max: the scale limits. bounds:
+    (x_min, x_max, y_min, y_max), the footprint's top-left corner. budget:
+    most evaluations; pixel_budget: most pixel comparisons (0: no limit);
+    seed; penalty: the error per footprint pixel off the scene.
+    swarm_preset: "paper" or "constriction". config: any other field of
+    evoreg_config by its C name, e.g. {"swarm.inertia": 0.7, "cache_slots": 8}
+    (enum fields take names too). Unset values keep evoreg_config_init()'s
+    defaults for the images' sizes.
+
+    progress: a callable progress(evaluations, best_error, best_pose) -> bool
+    called as the run goes; a true return stops it (stop_name "callback").
+    An exception raised by it stops the run and is re-raised here.
+    """
+    s_img, s_keep = _image(scene, "scene")
+    t_img, t_keep = _image(template, "template")
+    cfg = _config(s_img, t_img, method, preprocess, scale_min, scale_max, bounds, budget,
+                  pixel_budget, seed, penalty, swarm_preset, config)
+    raised = []
+    callback = None
+    if progress is not None:
+        if not callable(progress):
+            raise TypeError(f"progress must be callable, got {type(progress).__name__}")
+
+        def trampoline(_user, p):
+            if raised:
+                return 1
+            try:
+                pr = p.contents
+                pose = Pose(pr.best_pose.x, pr.best_pose.y, pr.best_pose.s)
+                return 1 if progress(pr.evaluations, pr.best_error, pose) else 0
+            except BaseException as e:  # KeyboardInterrupt too: stop, re-raise below
+                raised.append(e)
+                return 1
+        callback = _lib.ProgressFn(trampoline)
+        cfg.progress = callback
+    workspace, size = _workspace(cfg, s_img, t_img)
+    out = _lib.Result()
+    # The GIL is released for the call; the callback takes it back.
+    st = _LIB.evoreg_register(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),
+                              _lib.ctypes.byref(cfg), workspace.ctypes.data, size,
+                              _lib.ctypes.byref(out))
+    del s_keep, t_keep, workspace, callback
+    if raised:
+        raise raised[0]
+    _check(st, "evoreg_register")
+    return Result._from_c(out, _METHOD_BY_NUMBER.get(cfg.method, str(cfg.method)))
+
+
+def evaluate(scene, template, pose, *, scale_min=None, scale_max=None, penalty=None,
+             config=None):
+    """The objective at pose (x, y, s): an Evaluation (error, footprint,
+    n_in, n_out). s must lie within the scale limits (by default
+    evoreg_config_init()'s for the images, else evoreg.Error ERR_POSE)."""
+    s_img, s_keep = _image(scene, "scene")
+    t_img, t_keep = _image(template, "template")
+    try:
+        x, y, s = pose
+    except (TypeError, ValueError):
+        raise ValueError(f"pose must be (x, y, s), got {pose!r}") from None
+    p = _lib.Pose(_int32(x, "pose x"), _int32(y, "pose y"), _real(s, "pose s"))
+    cfg = _config(s_img, t_img, scale_min=scale_min, scale_max=scale_max, penalty=penalty,
+                  config=config)
+    workspace, size = _workspace(cfg, s_img, t_img)
+    out = _lib.Evaluation()
+    st = _LIB.evoreg_evaluate(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),
+                              _lib.ctypes.byref(cfg), p, workspace.ctypes.data, size,
+                              _lib.ctypes.byref(out))
+    del s_keep, t_keep, workspace
+    _check(st, "evoreg_evaluate")
+    return Evaluation(out.error, (out.fw, out.fh), out.n_in, out.n_out)
+
+
+def footprint(width, height, s):
+    """(fw, fh) of a width x height template at scale s:
+    max(1, round(width * s)) by max(1, round(height * s)), halves up."""
+    fw, fh = _lib.ctypes.c_int32(), _lib.ctypes.c_int32()
+    _check(_LIB.evoreg_footprint(_int32(width, "width"), _int32(height, "height"),
+                                 _real(s, "s"), _lib.ctypes.byref(fw), _lib.ctypes.byref(fh)),
+           "evoreg_footprint")
+    return fw.value, fh.value
+
+
+def distance(width, height, a, b):
+    """The benchmark's distance between poses a and b (x, y, s) of a
+    width x height template; a registration succeeds when it is < 1."""
+    poses = []
+    for name, p in (("a", a), ("b", b)):
+        try:
+            x, y, s = p
+        except (TypeError, ValueError):
+            raise ValueError(f"pose {name} must be (x, y, s), got {p!r}") from None
+        poses.append(_lib.Pose(_int32(x, f"{name} x"), _int32(y, f"{name} y"),
+                               _real(s, f"{name} s")))
+    d = _lib.c_real()
+    _check(_LIB.evoreg_distance(_int32(width, "width"), _int32(height, "height"),
+                                poses[0], poses[1], _lib.ctypes.byref(d)), "evoreg_distance")
+    return d.value
+
+
+def resample(image, width, height):
+    """A new (height, width) uint8 array: `image` resampled with the
+    objective's bilinear pixel-centre rule (evoreg_resample)."""
+    src, keep = _image(image, "image")
+    width, height = _int32(width, "width"), _int32(height, "height")
+    if width < 1 or height < 1:
+        raise ValueError(f"resample to {width} x {height}: both sides must be >= 1")
+    if width > MAX_DIMENSION or height > MAX_DIMENSION:
+        # The library would refuse it too; say so before allocating.
+        raise Error(_STATUS_BY_NAME["EVOREG_ERR_TOO_LARGE"], "evoreg_resample")
+    dst = np.empty((height, width), dtype=np.uint8)
+    st = _LIB.evoreg_resample(_lib.ctypes.byref(src), dst.ctypes.data, width, height, width)
+    del keep
+    _check(st, "evoreg_resample")
+    return dst
+
+
+def version():
+    """The loaded library's version, "major.minor.patch" (evoreg_version)."""
+    n = _LIB.evoreg_version()
+    return f"{n // 10000}.{n // 100 % 100}.{n % 100}"
+
+
+__version__ = version()
