@@ -288,3 +288,9 @@ include port/port.mk
 include tests/bench.mk
 
 include fuzz/fuzz.mk
+
+include python/python.mk
+# The Python tests run once per make test (the binding is the float build's).
+ifneq ($(MODE),fixed)
+test: python-test
+endif

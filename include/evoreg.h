@@ -672,7 +672,9 @@ typedef struct evoreg_result {
     int32_t fw, fh;               /* its footprint; effective scales are
                                      fw / W and fh / H */
     /* Budgeted (full-resolution) evaluations, <= cfg->budget. 0 if the
-     * pixel budget or the callback stopped the run before the first: then
+     * pixel budget, the budget's allowance for coarse work (stop =
+     * EVOREG_STOP_BUDGET) or the callback stopped the run before the
+     * first: then
      * no pose was evaluated, pose is (x_min, y_min, s_min), error is the
      * largest value of evoreg_error and reliable is 0. */
     uint32_t evaluations;

@@ -99,7 +99,7 @@ void grid_walk(Run &run, const MethodSettings &settings) {
         if (!run.evaluate(x, &fx)) return;  // stop: BUDGET or CALLBACK
         moved = grid.advance();
     }
-    run.stop = EVOREG_STOP_COMPLETE;
+    run.finish(EVOREG_STOP_COMPLETE);
 }
 
 // The objective's formula (objective.cpp) for a given SSD.
@@ -415,7 +415,7 @@ void ExactSearch::search(int32_t stride) {
         }
     }
     if (!walk(Pass{x_min, x_max, y_min, y_max, stride, 0, UINT32_MAX, 1, false})) return;
-    run_.stop = EVOREG_STOP_COMPLETE;
+    run_.finish(EVOREG_STOP_COMPLETE);
 }
 
 }  // namespace

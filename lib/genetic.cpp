@@ -100,7 +100,7 @@ evoreg_status genetic(Run &run, const MethodSettings &settings, Arena &scratch) 
         // A generation all of whose children equalled their parents means
         // the population has collapsed: nothing new would be evaluated.
         if (run.used() == last_used) {
-            run.stop = EVOREG_STOP_CONVERGED;
+            run.finish(EVOREG_STOP_CONVERGED);
             return EVOREG_OK;
         }
         last_used = run.used();

@@ -130,6 +130,13 @@ public:
         problem_.start_count = count;
     }
 
+    // A method's own end (CONVERGED, COMPLETE): the stop reason unless the
+    // run was stopped first (the callback may ask after the last
+    // evaluation a method makes; its stop stands).
+    void finish(evoreg_stop reason) {
+        if (!cancelled_) stop = reason;
+    }
+
     // True once the budget is spent or the callback has asked to stop; then
     // stop says which.
     bool stopped() { return refuse(); }

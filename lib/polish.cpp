@@ -61,7 +61,7 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) 
 evoreg_status automatic(Run &run, const MethodSettings &, Arena &) {
     // The pre-processing has found and polished the candidates: what is
     // left of the budget is not needed.
-    run.stop = EVOREG_STOP_CONVERGED;
+    run.finish(EVOREG_STOP_CONVERGED);
     return EVOREG_OK;
 }
 

@@ -100,7 +100,7 @@ void refine_starts(Run &run, const evoreg_simplex_config &cfg) {
         while (!nm.converged(tolerance))
             if (!nm.iterate(value(0))) return;
     }
-    run.stop = EVOREG_STOP_CONVERGED;
+    run.finish(EVOREG_STOP_CONVERGED);
 }
 
 }  // namespace
@@ -149,7 +149,7 @@ evoreg_status simplex(Run &run, const MethodSettings &settings, Arena &) {
         while (!nm.converged(tolerance))
             if (!nm.iterate(value(0))) return EVOREG_OK;
     }
-    run.stop = EVOREG_STOP_CONVERGED;
+    run.finish(EVOREG_STOP_CONVERGED);
     return EVOREG_OK;
 }
 

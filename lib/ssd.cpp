@@ -66,11 +66,10 @@ uint64_t ssd(const uint8_t *a, size_t a_stride, const uint8_t *b, size_t b_strid
              int32_t w, int32_t h) {
     EVOREG_COUNT_PIXELS_(uint64_t(w) * uint64_t(h));
     uint64_t total = 0;
-    for (int32_t j = 0; j < h; ++j) {
-        total += row_ssd(a, b, w);
-        a += a_stride;
-        b += b_stride;
-    }
+    // Row j at a + j * stride: never a pointer past the last row, which a
+    // huge stride would wrap (check_image bounds only the rows that exist).
+    for (int32_t j = 0; j < h; ++j)
+        total += row_ssd(a + size_t(j) * a_stride, b + size_t(j) * b_stride, w);
     return total;
 }
 

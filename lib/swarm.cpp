@@ -81,7 +81,7 @@ evoreg_status swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
             }
         }
         if (!moving) {
-            run.stop = EVOREG_STOP_CONVERGED;
+            run.finish(EVOREG_STOP_CONVERGED);
             return EVOREG_OK;
         }
     }
