@@ -220,9 +220,6 @@ static image decode_image(reader *r, int bad_side) {
          * accepted here would be a read outside it. */
         const size_t limit = (SIZE_MAX - (size_t)w) / (size_t)h;
         stride = s % 2 ? SIZE_MAX - s % 7 : limit + 1 - (s % 4 == 0 && h == 1);
-#ifdef FUZZ_AVOID_ONE_ROW_STRIDE
-        if (stride <= limit) stride = limit + 1; /* the known bug (README), refused instead */
-#endif
         bytes = (size_t)w;
         valid = h == 1 && stride <= limit;
     }
@@ -440,17 +437,17 @@ static void check_result(const evoreg_image *scene, const evoreg_image *tmpl,
     CHECK(r->reliable == 0 || r->reliable == 1);
     CHECK(!r->reliable || r->settled);
     CHECK(score_ok(r->score) && score_ok(r->rival_score));
+    /* With a pixel budget, the budget bounds the coarse work too. */
+    if (cfg->pixel_budget != 0)
+        CHECK(r->preprocess_pixel_comparisons <=
+              ((uint64_t)1 << 24) + (uint64_t)cfg->budget * 2u * (uint64_t)scene->width * (uint64_t)scene->height);
     if (r->evaluations == 0) {
-        /* Only the pixel budget or the callback can stop a run before its
-         * first evaluation; then the result is the box's corner, an error
-         * no pose can reach, and no verdict. */
-#ifdef FUZZ_AVOID_ZERO_EVALUATION_STOP
-        /* the known bug (README): the budget's allowance for coarse work */
+        /* Only the pixel budget, the budget's allowance for coarse work or
+         * the callback can stop a run before its first evaluation; then the
+         * result is the box's corner, an error no pose can reach, and no
+         * verdict. */
         CHECK(stop == EVOREG_STOP_PIXEL_BUDGET || stop == EVOREG_STOP_CALLBACK ||
-              stop == EVOREG_STOP_BUDGET);
-#else
-        CHECK(stop == EVOREG_STOP_PIXEL_BUDGET || stop == EVOREG_STOP_CALLBACK);
-#endif
+              (stop == EVOREG_STOP_BUDGET && cfg->pixel_budget != 0));
         CHECK(r->pose.x == cfg->x_min && r->pose.y == cfg->y_min);
         CHECK(same(&r->pose.s, &cfg->s_min, sizeof r->pose.s));
         CHECK(!r->reliable);
@@ -512,6 +509,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     const uint8_t b = u8(&rd);
     cfg.budget = b == 255 ? 0 : 1 + b % MAX_BUDGET;
     for (size_t k = 0; k < COUNT(kFields); ++k) mutate_field(&rd, &cfg, &kFields[k]);
+#ifdef FUZZ_AVOID_SIMPLEX_FACTOR_ZERO
+    if (cfg.simplex.preprocess_factor == 0) cfg.simplex.preprocess_factor = 1; /* the known bug (README) */
+#endif
     watch w = {&cfg, 0, u8(&rd), 0};
     if (with_callback) {
         cfg.progress = on_progress;
@@ -603,21 +603,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         check_result(&scene.view, &tmpl.view, &cfg, &res, ws, ws_size);
         if (with_callback) {
             /* Asked before any work and after every evaluation; a stop is
-             * final, with no evaluation after it, and at the first call it
-             * comes before any work. (A method with nothing left to do when
-             * asked may still say it completed: the exhaustive on its last
-             * point.) */
+             * final, with no evaluation after it, reported as such even when
+             * asked after a method's last evaluation, and at the first call
+             * it comes before any work. */
             const int32_t stop = enum_int(&res.stop);
             const int asked = w.stop_at != 255 && w.calls > w.stop_at;
             CHECK(w.calls >= 1);
             CHECK(w.stop_at == 255 || w.calls <= w.stop_at + 1);
-            if (stop == EVOREG_STOP_CALLBACK) CHECK(asked && res.settled == 0);
-            if (asked) CHECK(res.evaluations == w.evaluations_at_stop);
-#ifndef FUZZ_AVOID_GENETIC_STOP
-            /* Genetic ends only by a refused evaluation or after a
-             * generation: asked, it always had work left. */
-            if (asked && method == EVOREG_METHOD_GENETIC) CHECK(stop == EVOREG_STOP_CALLBACK);
-#endif
+            CHECK(asked == (stop == EVOREG_STOP_CALLBACK));
+            if (asked) CHECK(res.evaluations == w.evaluations_at_stop && res.settled == 0);
             else CHECK(w.calls >= res.evaluations + 1);
             if (w.stop_at == 0) CHECK(res.evaluations == 0 && res.pixel_comparisons == 0);
         }

@@ -33,7 +33,11 @@
  * ssd() stepped its row pointers past the last row by a stride that a
  * one-row image may make huge (one_row_any_stride, under make sanitize). A
  * run stopped by the budget's coarse allowance before its first evaluation
- * is documented (evoreg_result.evaluations). */
+ * is documented (evoreg_result.evaluations).
+ *
+ * KNOWN LIBRARY BUG, OPEN: simplex_grid_step_zero crashes the fixed build
+ * (SIGFPE): the simplex without pre-processing steps its grid by an
+ * unvalidated preprocess_factor of 0. */
 #include <float.h>
 #include <limits.h>
 #include <math.h>
@@ -1135,12 +1139,11 @@ static void callback_wrecks_config(void **state) {
 
 /* A callback that asks to stop gets stop = EVOREG_STOP_CALLBACK (header:
  * "A nonzero return stops the run (stop = EVOREG_STOP_CALLBACK) ... before
- * that work"). Fails on main at 7809635 for genetic: asked to stop after
- * its initial population, it goes on to a generation (children equal to
- * their parents cost no evaluation, so nothing refuses it), finds that the
- * generation evaluated nothing and reports EVOREG_STOP_CONVERGED. The
- * one-point box makes every child equal its parent. (A method that had no
- * work left when asked, as the exhaustive on one point, may say COMPLETE.) */
+ * that work"), and is not asked again. Failed before 6591988 for genetic:
+ * asked to stop after its initial population, it went on to a generation
+ * (children equal to their parents cost no evaluation, so nothing refused
+ * it), found that it evaluated nothing and reported EVOREG_STOP_CONVERGED.
+ * The one-point box makes every child equal its parent. */
 static int stop_at_call(void *user, const evoreg_progress *p) {
     uint32_t *counts = user; /* [0]: calls, [1]: the call that stops */
     (void)p;
@@ -1149,28 +1152,83 @@ static int stop_at_call(void *user, const evoreg_progress *p) {
 
 static void callback_stop_is_reported(void **state) {
     fixture *f = *state;
-    evoreg_config c = config_for(f, EVOREG_METHOD_GENETIC);
-    c.preprocess = EVOREG_PREPROCESS_NONE; /* its own population first */
-    c.x_min = c.x_max = 5;
-    c.y_min = c.y_max = 7;
-    c.s_min = c.s_max = EVOREG_REAL(1.0);
-    c.genetic.population = 10;
-    /* The first call comes before any work, then one after each of the 10
-     * initial evaluations: the 11th asks at the end of the population. */
-    uint32_t counts[2] = {0, 11};
-    c.progress = stop_at_call;
-    c.progress_user = counts;
-    size_t need;
-    assert_ok(evoreg_workspace_size(&c, SW, SH, TW, TH, &need));
-    evoreg_result r;
-    assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, &c, f->ws, need, &r));
-    check_result(&c, &r, "genetic stopped after its population");
-    assert_int_equal(counts[0], 11); /* never asked again */
-    assert_int_equal(r.evaluations, 10);
-    int32_t stop;
-    memcpy(&stop, &r.stop, sizeof stop);
-    if (stop != EVOREG_STOP_CALLBACK)
-        fail_msg("asked to stop, the run reports stop %d (%s)", stop, evoreg_stop_string(r.stop));
+    {
+        evoreg_config c = config_for(f, EVOREG_METHOD_GENETIC);
+        c.preprocess = EVOREG_PREPROCESS_NONE; /* its own population first */
+        c.x_min = c.x_max = 5;
+        c.y_min = c.y_max = 7;
+        c.s_min = c.s_max = EVOREG_REAL(1.0);
+        c.genetic.population = 10;
+        /* The first call comes before any work, then one after each of the
+         * 10 initial evaluations: the 11th asks at the end of the population. */
+        uint32_t counts[2] = {0, 11};
+        c.progress = stop_at_call;
+        c.progress_user = counts;
+        size_t need;
+        assert_ok(evoreg_workspace_size(&c, SW, SH, TW, TH, &need));
+        evoreg_result r;
+        assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, &c, f->ws, need, &r));
+        check_result(&c, &r, "genetic stopped after its population");
+        assert_int_equal(counts[0], 11); /* never asked again */
+        assert_int_equal(r.evaluations, 10);
+        int32_t stop;
+        memcpy(&stop, &r.stop, sizeof stop);
+        if (stop != EVOREG_STOP_CALLBACK)
+            fail_msg("asked to stop, the run reports stop %d (%s)", stop, evoreg_stop_string(r.stop));
+    }
+    /* Every method, asked at each call in turn, in the default box and in a
+     * one-point box (where methods end soonest): since 6591988 a stop asked
+     * after a method's last evaluation stands too. */
+    char what[96];
+    for (size_t m = 0; m < COUNT(kMethods); ++m)
+        for (int box = 0; box < 2; ++box)
+            for (uint32_t k = 1; k <= BUDGET + 2; ++k) {
+                evoreg_config c = config_for(f, kMethods[m]);
+                if (box) {
+                    c.x_min = c.x_max = 5;
+                    c.y_min = c.y_max = 7;
+                    c.s_min = c.s_max = EVOREG_REAL(1.0);
+                }
+                uint32_t counts[2] = {0, k};
+                c.progress = stop_at_call;
+                c.progress_user = counts;
+                size_t need;
+                assert_ok(evoreg_workspace_size(&c, SW, SH, TW, TH, &need));
+                evoreg_result r;
+                assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, &c, f->ws, need, &r));
+                snprintf(what, sizeof what, "method %d, %s box, stop at call %u", kMethods[m],
+                         box ? "one-point" : "default", k);
+                check_result(&c, &r, what);
+                int32_t stop;
+                memcpy(&stop, &r.stop, sizeof stop);
+                CHECK(counts[0] <= k, what); /* never asked again */
+                CHECK((counts[0] == k) == (stop == EVOREG_STOP_CALLBACK), what);
+            }
+}
+
+/* The simplex without the grid pre-processing (NONE, or a pyramid that left
+ * no starts) walks its own grid over the box, every preprocess_factor px,
+ * yet validation checks the factor for the grid pre-processing only. Fails
+ * on main at 6591988 in the fixed build: factor 0 is a zero step, and
+ * real_grid_count() (lib/numeric.h) divides by it: SIGFPE (make sanitize:
+ * "division by zero"); the float build walks 2^24 points of one column.
+ * fuzz/corpus/register/bug-q16-simplex-factor-zero is the fuzzer's case.
+ * Any status will do; a crash will not. */
+static void simplex_grid_step_zero(void **state) {
+    fixture *f = *state;
+    char what[64];
+    const uint32_t factors[] = {0, 17, UINT32_MAX};
+    const uint32_t scales[] = {0, 14, 32768};
+    for (size_t i = 0; i < COUNT(factors); ++i)
+        for (size_t k = 0; k < COUNT(scales); ++k) {
+            evoreg_config c = config_for(f, EVOREG_METHOD_SIMPLEX);
+            c.preprocess = EVOREG_PREPROCESS_NONE;
+            c.simplex.preprocess_factor = factors[i];
+            c.simplex.preprocess_scales = scales[k];
+            snprintf(what, sizeof what, "simplex, no pre-processing, factor %u, scales %u", factors[i],
+                     scales[k]);
+            config_case(f, &c, ANY, what);
+        }
 }
 
 /* The header: a result has 0 evaluations only "if the pixel budget or the
@@ -1261,6 +1319,7 @@ int main(void) {
         cmocka_unit_test_setup_teardown(callbacks_stop_and_continue, setup, teardown),
         cmocka_unit_test_setup_teardown(grid_polls_the_callback, setup, teardown),
         cmocka_unit_test_setup_teardown(callback_stop_is_reported, setup, teardown),
+        cmocka_unit_test_setup_teardown(simplex_grid_step_zero, setup, teardown),
         cmocka_unit_test_setup_teardown(no_evaluation_only_by_pixels_or_callback, setup, teardown),
         cmocka_unit_test_setup_teardown(poses_hostile, setup, teardown),
         cmocka_unit_test_setup_teardown(workspace_overlaps_images, setup, teardown),
