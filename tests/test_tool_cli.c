@@ -5,8 +5,11 @@
  * register finds the truth; register's exit status follows the verdict and
  * its output tells all the work, the same bytes for the same input unless
  * --timing; --timeout stops a run; a refused config blames only options
- * given; bench runs the paper's protocol and each configuration once. */
-#define _POSIX_C_SOURCE 200809L
+ * given; bench runs the paper's protocol and each configuration once; the
+ * tool stands on its own (demo from any directory, options that do not
+ * apply and misnamed outputs refused, swapped arguments named, --version
+ * anywhere, progress on a terminal). */
+#define _XOPEN_SOURCE 700  /* realpath */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -40,16 +43,15 @@ static void read_text(const char *path, char *buf, size_t size) {
     buf[n] = '\0';
 }
 
-/* Run the tool with the arguments (a shell word list); stdout and stderr go
- * to out and err; the exit status is returned. */
-static int run(const char *format, ...) {
+/* Run the tool in folder dir (NULL: this one) with standard input from
+ * file input (NULL: /dev/null) and the arguments (a shell word list);
+ * stdout and stderr go to out and err; the exit status is returned. */
+static int vrun(const char *dir, const char *input, const char *format, va_list ap) {
     char args[4096], command[8192];
-    va_list ap;
-    va_start(ap, format);
     vsnprintf(args, sizeof args, format, ap);
-    va_end(ap);
-    snprintf(command, sizeof command, "%s %s >%s/out 2>%s/err </dev/null", tool, args, scratch,
-             scratch);
+    snprintf(command, sizeof command, "%s%s%s%s %s >%s/out 2>%s/err <%s", dir ? "cd " : "",
+             dir ? dir : "", dir ? " && " : "", tool, args, scratch, scratch,
+             input ? input : "/dev/null");
     const int status = system(command);
     char path[128];
     snprintf(path, sizeof path, "%s/out", scratch);
@@ -57,6 +59,22 @@ static int run(const char *format, ...) {
     snprintf(path, sizeof path, "%s/err", scratch);
     read_text(path, err, sizeof err);
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+static int run(const char *format, ...) {
+    va_list ap;
+    va_start(ap, format);
+    const int status = vrun(NULL, NULL, format, ap);
+    va_end(ap);
+    return status;
+}
+
+static int run_in(const char *dir, const char *format, ...) {
+    va_list ap;
+    va_start(ap, format);
+    const int status = vrun(dir, NULL, format, ap);
+    va_end(ap);
+    return status;
 }
 
 static int exists(const char *name) {
@@ -171,8 +189,8 @@ static const bad_case bad_cases[] = {
     {"register %s/junk.png data/camera.png", "junk.png: not an image stb_image can read"},
     {"register %s/wide.pgm data/camera.png", "wide.pgm: image 40000x10 is too large"},
     {"register %s/huge.pgm data/camera.png", "huge.pgm: image 10000x10000 is too large"},
-    {"register %s/small.png data/camera.png --scale-min 1", "camera.png: the 256x256 template does not fit in the 64x64 scene"},
-    {"register %s/small.png data/camera.png --scale-min 1 --scale-max 2", "does not fit in the 64x64 scene"},
+    {"register %s/small.png data/camera.png --scale-min 1", "data/camera.png (256x256) does not fit "},
+    {"register %s/small.png data/camera.png --scale-min 1 --scale-max 2", "(64x64) at any scale from 1; are SCENE and TEMPLATE swapped?"},
     /* option values */
     {"register data/camera.png data/coins.png --budget -5", "--budget: '-5' is not a whole number"},
     {"register data/camera.png data/coins.png --budget 0", "--budget: '0' is not a whole number"},
@@ -185,7 +203,7 @@ static const bad_case bad_cases[] = {
     {"register data/camera.png data/coins.png --penalty -1", "--penalty: '-1' is not a number"},
     {"register data/camera.png data/coins.png --seed -1", "--seed: '-1' is not a whole number"},
     {"register data/camera.png data/coins.png --method newton", "unknown method 'newton'"},
-    {"register data/camera.png data/coins.png --method swarm --preset fast", "unknown method 'swarm/fast'"},
+    {"register data/camera.png data/coins.png --method swarm --preset fast", "--preset fast: not a preset of swarm (paper, constriction)"},
     {"register data/camera.png data/coins.png --penalty 40000", "--penalty: '40000' is not a number in [0, 30000]"},
     {"register data/camera.png data/coins.png --pixel-budget -1", "--pixel-budget: '-1' is not a whole number in 0..2^64-1"},
     {"register data/camera.png data/coins.png --pixel-budget 1e9", "--pixel-budget: '1e9' is not a whole number"},
@@ -201,7 +219,7 @@ static const bad_case bad_cases[] = {
     {"register data/camera.png data/coins.png --method genetic --preprocess grid", "refuses it for genetic"},
     {"register data/camera.png data/coins.png --preprocess grid", "--preprocess grid: auto always starts with the pyramid search"},
     {"register data/camera.png data/coins.png --method exhaustive --preprocess pyramid", "exhaustive has no pre-processing"},
-    {"register data/camera.png data/coins.png --method auto --preset fast", "unknown method 'auto/fast'"},
+    {"register data/camera.png data/coins.png --method auto --preset fast", "--preset fast: unknown preset (annealing: fresh, keep-best, t0; swarm: paper, constriction)"},
     {"register data/camera.png data/coins.png --frobnicate", "--frobnicate: unknown option"},
     {"register data/camera.png data/coins.png --timeout 0", "--timeout: '0' is not a positive number of seconds"},
     {"register data/camera.png data/coins.png --timeout -1", "--timeout: '-1' is not a positive number"},
@@ -788,6 +806,222 @@ static void bench_progress_bar_on_a_terminal(void **state) {
     assert_non_null(strstr(text, "] 1/1 simplex 2/2"));
 }
 
+/* ---- the tool on its own (issue 10) --------------------------------------- */
+
+typedef struct refusal {
+    const char *args;     /* %s is the scratch folder */
+    const char *command;  /* the command named on the line */
+    const char *message;  /* the line's end, after "evoreg COMMAND: " */
+} refusal;
+
+/* Each case: status 2, no stdout, exactly the one line. */
+static void assert_refusals(const refusal *cases, size_t n) {
+    for (size_t k = 0; k < n; ++k) {
+        char want[512];
+        snprintf(want, sizeof want, "evoreg %s: %s\n", cases[k].command, cases[k].message);
+        const int status = run(cases[k].args, scratch, scratch);
+        if (status != 2 || strcmp(err, want) != 0 || out[0] != '\0')
+            fail_msg("evoreg %s: status %d, stderr '%s', stdout '%.80s'; want 2 and '%s'",
+                     cases[k].args, status, err, out, want);
+    }
+}
+
+/* demo's default scene comes from EVOREG_DATA_DIR (tests/data for this
+ * build, relative to the working directory): from the tree's top it runs;
+ * from elsewhere the one line says where it looked and that demo takes a
+ * SCENE, which then runs from anywhere. */
+static void demo_default_scene_and_where_it_looked(void **state) {
+    (void)state;
+    assert_int_equal(run_in("..", "demo"), 0);
+    assert_true(strncmp(out, "paper case on tests/data/astronaut.png: ", 40) == 0);
+    assert_int_equal(run_in(scratch, "demo"), 2);
+    assert_string_equal(out, "");
+    char *here = realpath(scratch, NULL);
+    assert_non_null(here);
+    char want[512];
+    snprintf(want, sizeof want, "evoreg demo: default scene %s/tests/data/astronaut.png: cannot "
+             "read image: No such file or directory; demo takes a SCENE argument (evoreg demo "
+             "SCENE)\n", here);
+    free(here);
+    assert_string_equal(err, want);
+    char *scene = realpath("data/astronaut.png", NULL);
+    assert_non_null(scene);
+    assert_int_equal(run_in(scratch, "demo %s", scene), 0);
+    free(scene);
+    assert_non_null(strstr(out, "\nauto "));
+    assert_string_equal(err, "");
+}
+
+/* An option that would change nothing for the method or command chosen is
+ * refused, naming what it applies to; where it applies, it runs. */
+static void options_that_do_not_apply_are_refused(void **state) {
+    (void)state;
+    static const refusal cases[] = {
+        {"register data/camera.png data/coins.png --method genetic --swarm-size 5", "register",
+         "--swarm-size applies to --method swarm only"},
+        {"register data/camera.png data/coins.png --population 20", "register",
+         "--population applies to --method genetic only"},
+        {"register data/camera.png data/coins.png --method simplex --t-start 2", "register",
+         "--t-start applies to --method annealing only"},
+        {"register data/camera.png data/coins.png --method swarm --starts 2", "register",
+         "--starts applies to --method simplex only"},
+        {"register data/camera.png data/coins.png --grid-stride 2", "register",
+         "--grid-stride applies to --method exhaustive only"},
+        {"register data/camera.png data/coins.png --method annealing --preset t0 --t-start 3",
+         "register", "--t-start does not apply to --preset t0 (its start temperature is 0)"},
+        {"register data/camera.png data/coins.png --method exhaustive --min-side 8", "register",
+         "--min-side applies to the pyramid search only, which exhaustive does not run"},
+        {"register data/camera.png data/coins.png --method swarm --preprocess none --candidates 2",
+         "register", "--candidates applies to the pyramid search only, which --preprocess none "
+         "leaves out"},
+        {"register data/camera.png data/coins.png --preset constriction", "register",
+         "--preset constriction applies to --method swarm only (the method is auto)"},
+        {"register data/camera.png data/coins.png --method genetic --preset keep-best", "register",
+         "--preset keep-best applies to --method annealing only (the method is genetic)"},
+        {"bench --paper-case data/camera.png --methods simplex,genetic --swarm-size 5", "bench",
+         "--swarm-size applies to swarm only, which --methods leaves out"},
+        {"bench --paper-case data/camera.png --methods simplex,swarm --min-side 8", "bench",
+         "--min-side applies to the pyramid search only, which no row runs (auto does, and "
+         "--preprocess pyramid)"},
+        {"bench --paper-case data/camera.png --methods annealing/t0 --t-start 1", "bench",
+         "--t-start does not apply to annealing/t0 (its start temperature is 0)"},
+        {"register data/camera.png data/coins.png --csv %s/x.csv", "register",
+         "--csv applies to bench only (see evoreg register --help)"},
+        {"bench --paper-case data/camera.png --json", "bench",
+         "--json applies to register and synth only (see evoreg bench --help)"},
+        {"synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/t.png --budget 5", "synth",
+         "--budget applies to register and bench only (see evoreg synth --help)"},
+        {"demo --seed 3", "demo",
+         "--seed applies to register, synth and bench only (see evoreg demo --help)"},
+        {"demo data/camera.png --methods all", "demo",
+         "--methods applies to bench only (see evoreg demo --help)"},
+    };
+    assert_refusals(cases, sizeof cases / sizeof cases[0]);
+    assert_no_file_like("t.png");
+    /* Where they apply they run: a preset with its method, the pyramid's
+     * options with the pyramid, an option some bench row reads. */
+    assert_int_equal(run("register data/camera.png data/coins.png --method swarm --preset "
+                         "constriction --swarm-size 5 --min-side 8 --candidates 2 "
+                         "--accept-unreliable --budget 50"), 0);
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 1 --methods genetic,swarm "
+                         "--swarm-size 5 --budget 50"), 0);
+}
+
+/* An output file named for another format than the one written is refused
+ * before any work; a name of the right format in any case, or with no
+ * extension, is written. */
+static void output_names_match_their_format(void **state) {
+    (void)state;
+    static const refusal cases[] = {
+        {"register data/camera.png data/coins.png --overlay %s/out.jpg", "register",
+         "--overlay: %s/out.jpg"},
+        {"synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/t.bmp", "synth", "-o: %s/t.bmp"},
+        {"bench --paper-case data/camera.png --png %s/fig.svg", "bench", "--png: %s/fig.svg"},
+        {"bench --paper-case data/camera.png --svg %s/fig.png", "bench", "--svg: %s/fig.png"},
+        {"bench --paper-case data/camera.png --csv %s/runs.txt", "bench", "--csv: %s/runs.txt"},
+    };
+    static const char *const formats[][2] = {
+        {"PNG", "png"}, {"PNG", "png"}, {"PNG", "png"}, {"SVG", "svg"}, {"CSV", "csv"}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        char name[256], message[512];
+        snprintf(name, sizeof name, cases[k].message, scratch);
+        snprintf(message, sizeof message, "%s: the file is written as %s, so its name must end "
+                 "in .%s", name, formats[k][0], formats[k][1]);
+        const refusal one = {cases[k].args, cases[k].command, message};
+        assert_refusals(&one, 1);
+    }
+    assert_no_file_like("out.jpg");
+    assert_no_file_like("t.bmp");
+    assert_no_file_like("fig.");
+    assert_no_file_like("runs.txt");
+    assert_int_equal(run("synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/UP.PNG", scratch), 0);
+    assert_true(exists("UP.PNG"));
+    assert_int_equal(run("synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/plain", scratch), 0);
+    assert_true(exists("plain"));
+}
+
+/* A template that fits the scene at no allowed scale names both images and
+ * their sizes; larger both ways, it asks whether they are swapped. */
+static void swapped_scene_and_template_are_named(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/camera.png --crop 0,0,64,64 --upscale 1 -o %s/small.png", scratch), 0);
+    assert_int_equal(run("synth data/camera.png --crop 100,100,150,10 --upscale 2 -o %s/wide.png", scratch), 0);
+    char message[512];
+    snprintf(message, sizeof message, "data/camera.png (256x256) does not fit %s/small.png (64x64) "
+             "at any scale from 1; are SCENE and TEMPLATE swapped?", scratch);
+    const refusal swapped[] = {
+        {"register %s/small.png data/camera.png --scale-min 1", "register", message},
+        {"bench %s/small.png data/camera.png --truth 0,0,1 --scale-min 1", "bench", message},
+    };
+    assert_refusals(swapped, 2);
+    /* Too wide, not too high: the arguments are as they should be. */
+    snprintf(message, sizeof message, "%s/wide.png (300x20) does not fit data/camera.png (256x256) "
+             "at any scale from 1", scratch);
+    const refusal wide = {"register data/camera.png %s/wide.png --scale-min 1", "register", message};
+    assert_refusals(&wide, 1);
+    /* Not a scale the user gave: said so. */
+    const refusal low = {"register data/camera.png data/coins.png --scale-max 0.001", "register",
+                         "--scale-max 0.001 is below the smallest scale 0.03125 (the default of "
+                         "--scale-min)"};
+    assert_refusals(&low, 1);
+}
+
+/* --version after any command, whatever else is there. */
+static void version_after_any_command(void **state) {
+    (void)state;
+    const char *args[] = {"register --version", "register data/camera.png data/coins.png --version",
+                          "synth --version", "bench --paper-case x.png --version",
+                          "demo --version", "register --budget 0 --version"};
+    char expect[64];
+    snprintf(expect, sizeof expect, "evoreg %d.%d.%d ", EVOREG_VERSION_MAJOR, EVOREG_VERSION_MINOR,
+             EVOREG_VERSION_PATCH);
+    for (size_t k = 0; k < sizeof args / sizeof args[0]; ++k) {
+        if (run("%s", args[k]) != 0 || strncmp(out, expect, strlen(expect)) != 0 || err[0] != '\0')
+            fail_msg("evoreg %s: stdout '%s', stderr '%s'", args[k], out, err);
+    }
+}
+
+/* The tool's stderr on a terminal (script(1) gives it one), into text. */
+static void on_a_terminal(const char *args, char *text, size_t size) {
+    char command[2048], path[256];
+    snprintf(command, sizeof command, "script -qec '%s %s >/dev/null' /dev/null >%s/tty 2>&1",
+             tool, args, scratch);
+    if (system(command) == -1) fail_msg("script failed");
+    snprintf(path, sizeof path, "%s/tty", scratch);
+    read_text(path, text, size);
+}
+
+/* register draws its progress on stderr when that is a terminal, once a run
+ * has taken a quarter of a second (a bar when the budget bounds it), and
+ * clears it before its last line; nothing when it is not a terminal. */
+static void register_progress_on_a_terminal(void **state) {
+    (void)state;
+    if (system("command -v script >/dev/null 2>&1") != 0) skip();
+    if (!exists("scene1k.png"))
+        assert_int_equal(run("synth data/camera.png --crop 0,0,256,256 --upscale 4 -o %s/scene1k.png", scratch), 0);
+    assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
+    static char text[1 << 16];
+    char args[512];
+    snprintf(args, sizeof args, "register %s/scene1k.png %s/paper.png --method exhaustive "
+             "--timeout 0.6", scratch, scratch);
+    on_a_terminal(args, text, sizeof text);
+    assert_non_null(strstr(text, "\rexhaustive: "));
+    assert_non_null(strstr(text, " of 0.6 s\033[K"));
+    assert_non_null(strstr(text, "\r\033[Kevoreg register: no match: --timeout 0.6"));
+    snprintf(args, sizeof args, "register %s/scene1k.png %s/paper.png --method annealing "
+             "--preprocess none --budget 4000000000 --pixel-budget 0 --timeout 0.6", scratch, scratch);
+    on_a_terminal(args, text, sizeof text);
+    assert_non_null(strstr(text, "\rannealing: ["));
+    assert_non_null(strstr(text, "/4000000000 evaluations, best error "));
+    /* Not a terminal: the one line only. */
+    assert_int_equal(run("%s", args), 1);
+    assert_one_line("no match: --timeout 0.6 stopped the run before the method finished");
+    /* A quick run draws nothing. */
+    snprintf(args, sizeof args, "register data/astronaut.png %s/paper.png", scratch);
+    on_a_terminal(args, text, sizeof text);
+    assert_string_equal(text, "");
+}
+
 int main(int argc, char **argv) {
     (void)argc;
     /* build/.../tests/test_tool_cli -> build/.../evoreg */
@@ -795,6 +1029,11 @@ int main(int argc, char **argv) {
     char *slash = strrchr(tool, '/');
     if (slash == NULL) return fprintf(stderr, "run me by my path\n"), 1;
     strcpy(slash, "/../evoreg");
+    /* Absolute, so that the tool runs from any folder (run_in). */
+    char *absolute = realpath(tool, NULL);
+    if (absolute == NULL) return perror(tool), 1;
+    snprintf(tool, sizeof tool, "%s", absolute);
+    free(absolute);
     strcpy(scratch, "/tmp/evoreg-cli-XXXXXX");
     if (mkdtemp(scratch) == NULL) return perror("mkdtemp"), 1;
     const struct CMUnitTest tests[] = {
@@ -816,6 +1055,12 @@ int main(int argc, char **argv) {
         cmocka_unit_test(bench_paper_case_is_the_papers),
         cmocka_unit_test(bench_on_files_matches_paper_case),
         cmocka_unit_test(bench_progress_bar_on_a_terminal),
+        cmocka_unit_test(demo_default_scene_and_where_it_looked),
+        cmocka_unit_test(options_that_do_not_apply_are_refused),
+        cmocka_unit_test(output_names_match_their_format),
+        cmocka_unit_test(swapped_scene_and_template_are_named),
+        cmocka_unit_test(version_after_any_command),
+        cmocka_unit_test(register_progress_on_a_terminal),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
     char command[128];

@@ -9,6 +9,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "help.h"
+
 int cli_error(const char *command, const char *format, ...) {
     va_list ap;
     va_start(ap, format);
@@ -17,6 +19,14 @@ int cli_error(const char *command, const char *format, ...) {
     fputc('\n', stderr);
     va_end(ap);
     return EXIT_USAGE;
+}
+
+int cli_unknown_option(const char *command, const char *option) {
+    const char *owners = help_option_commands(option);
+    if (owners != NULL)
+        return cli_error(command, "%s applies to %s only (see evoreg %s --help)", option, owners,
+                         command);
+    return cli_error(command, "%s: unknown option (see evoreg %s --help)", option, command);
 }
 
 const char *cli_value(const char *command, int argc, char **argv, int *k) {

@@ -19,6 +19,11 @@ int cli_error(const char *command, const char *format, ...)
 #endif
     ;
 
+/* An option `command` does not take: "--X applies to register only (see
+ * evoreg COMMAND --help)" if another command takes it, else unknown.
+ * Returns EXIT_USAGE after the message. */
+int cli_unknown_option(const char *command, const char *option);
+
 /* The value of option argv[*k] (argv[*k + 1]), advancing *k; NULL after a
  * message if it is missing. */
 const char *cli_value(const char *command, int argc, char **argv, int *k);

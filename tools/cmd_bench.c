@@ -15,18 +15,25 @@
 #include "paper_case.h"
 #include "plot.h"
 
+/* Where demo finds its default scene: the source tree's test images for a
+ * build in the tree (run from its top), the installed copies for a build
+ * that `make install` makes (it sets this to PREFIX/share/evoreg). */
+#ifndef EVOREG_DATA_DIR
+#define EVOREG_DATA_DIR "tests/data"
+#endif
+#define DEMO_SCENE EVOREG_DATA_DIR "/astronaut.png"
+
 /* The case a benchmark runs on. */
 typedef struct bench_case {
     gray_image scene, tmpl;
     evoreg_pose truth;
 } bench_case;
 
-/* The paper case of scene_path, distorted: 0, or EXIT_USAGE after a message. */
-static int load_paper_case(const char *command, const char *scene_path,
+/* The paper case of c->scene (read from scene_path), distorted: 0, or
+ * EXIT_USAGE after a message (the scene then freed). */
+static int make_paper_case(const char *command, const char *scene_path,
                            const distortion_list *list, uint64_t seed, bench_case *c) {
     char err[512];
-    if (gray_image_load(scene_path, &c->scene, err, sizeof err) != 0)
-        return cli_error(command, "%s", err);
     if (synth_case(&c->scene, &paper_crop, list, seed, &c->tmpl, &c->truth, err, sizeof err) != 0) {
         gray_image_free(&c->scene);
         return cli_error(command, "%s: %s", scene_path, err);
@@ -34,17 +41,43 @@ static int load_paper_case(const char *command, const char *scene_path,
     return 0;
 }
 
+/* The paper case of scene_path, distorted: 0, or EXIT_USAGE after a message. */
+static int load_paper_case(const char *command, const char *scene_path,
+                           const distortion_list *list, uint64_t seed, bench_case *c) {
+    char err[512];
+    if (gray_image_load(scene_path, &c->scene, err, sizeof err) != 0)
+        return cli_error(command, "%s", err);
+    return make_paper_case(command, scene_path, list, seed, c);
+}
+
 static void free_case(bench_case *c) {
     gray_image_free(&c->tmpl);
     gray_image_free(&c->scene);
 }
 
+/* The default scene could not be read: say where the tool looked (a
+ * relative EVOREG_DATA_DIR is the working directory's) and that SCENE can
+ * be given. err is the loader's "PATH: reason". */
+static int no_default_scene(const char *err) {
+    char cwd[4096] = "";
+    const size_t n = strlen(DEMO_SCENE);
+    const char *reason = strncmp(err, DEMO_SCENE, n) == 0 && err[n] == ':' ? err + n + 2 : err;
+    if (DEMO_SCENE[0] != '/' && getcwd(cwd, sizeof cwd - 1) != NULL) strcat(cwd, "/");
+    return cli_error("demo", "default scene %s%s: %s; demo takes a SCENE argument (evoreg demo "
+                     "SCENE)", cwd, DEMO_SCENE, reason);
+}
+
 /* Each method once on the paper case: a line each. */
 int cmd_demo(int argc, char **argv) {
+    for (int k = 0; k < argc; ++k)
+        if (argv[k][0] == '-' && argv[k][1] != '\0') return cli_unknown_option("demo", argv[k]);
     if (argc > 1) return cli_error("demo", "%s: unexpected argument (see evoreg demo --help)", argv[1]);
-    const char *scene_path = argc == 1 ? argv[0] : "tests/data/astronaut.png";
+    const char *scene_path = argc == 1 ? argv[0] : DEMO_SCENE;
     bench_case c;
-    int code = load_paper_case("demo", scene_path, NULL, 1, &c);
+    char err[512];
+    if (gray_image_load(scene_path, &c.scene, err, sizeof err) != 0)
+        return argc == 1 ? cli_error("demo", "%s", err) : no_default_scene(err);
+    int code = make_paper_case("demo", scene_path, NULL, 1, &c);
     if (code != 0) return code;
     const evoreg_image sv = gray_image_view(&c.scene), tv = gray_image_view(&c.tmpl);
     const char *labels[] = {"auto", "simplex", "annealing", "genetic", "swarm"};
@@ -169,6 +202,34 @@ static int plan_rows(const variant **chosen, size_t n, const config_options *o,
 /* --csv, --svg, --png: opened before the runs, committed after them. */
 enum { OUT_CSV, OUT_SVG, OUT_PNG, OUT_COUNT };
 static const char *const out_options[OUT_COUNT] = {"--csv", "--svg", "--png"};
+static const char *const out_extensions[OUT_COUNT] = {"csv", "svg", "png"};
+static const char *const out_formats[OUT_COUNT] = {"CSV", "SVG", "PNG"};
+
+/* Refuse an option that no row reads (one some rows read applies to
+ * those): 0, or EXIT_USAGE after a message. */
+static int options_apply(const bench_row *rows, size_t n_rows, const config_options *o) {
+    for (int i = 0; i < OPT_COUNT; ++i) {
+        const config_option_id id = (config_option_id)i;
+        const char *scope = config_option_scope(id);
+        if (!(o->given >> i & 1u) || scope == NULL) continue;
+        int applies = 0, method_runs = 0;
+        for (size_t k = 0; k < n_rows; ++k) {
+            const evoreg_preprocess runs = config_runs(rows[k].v, rows[k].preprocess, DEFAULTS_BENCH);
+            applies |= config_option_applies(id, rows[k].v, runs);
+            method_runs |= strcmp(evoreg_method_name(rows[k].v->method), scope) == 0;
+        }
+        if (applies) continue;
+        if (id == OPT_MIN_SIDE || id == OPT_CANDIDATES)
+            return cli_error("bench", "%s applies to the pyramid search only, which no row runs "
+                             "(auto does, and --preprocess pyramid)", config_option_name(id));
+        if (method_runs)  /* annealing/t0 only */
+            return cli_error("bench", "%s does not apply to annealing/t0 (its start temperature "
+                             "is 0)", config_option_name(id));
+        return cli_error("bench", "%s applies to %s only, which --methods leaves out",
+                         config_option_name(id), scope);
+    }
+    return 0;
+}
 
 int cmd_bench(int argc, char **argv) {
     static const char cmd[] = "bench";
@@ -182,7 +243,8 @@ int cmd_bench(int argc, char **argv) {
     long runs = 50;
     int n_paths = 0, has_truth = 0, has_seed = 0;
     double truth_v[3];
-    run_timer timer = {0, 0};
+    run_timer timer;
+    memset(&timer, 0, sizeof timer);
     for (int k = 0; k < argc; ++k) {
         const char *opt = argv[k];
         int used = config_option(cmd, argc, argv, &k, &opts);
@@ -217,7 +279,7 @@ int cmd_bench(int argc, char **argv) {
                 return cli_error(cmd, "%s: '%s' is not whole X, Y and a positive S", opt, val);
             has_truth = 1;
         } else if (opt[0] == '-' && opt[1] != '\0') {
-            return cli_error(cmd, "%s: unknown option (see evoreg bench --help)", opt);
+            return cli_unknown_option(cmd, opt);
         } else if (n_paths == 2) {
             return cli_error(cmd, "%s: unexpected argument", opt);
         } else {
@@ -239,6 +301,10 @@ int cmd_bench(int argc, char **argv) {
     if (parse_methods(methods, chosen, &n) != 0) return EXIT_USAGE;
 
     char err[512];
+    for (int i = 0; i < OUT_COUNT; ++i)
+        if (out_paths[i] != NULL &&
+            out_check_name(out_paths[i], out_extensions[i], out_formats[i], err, sizeof err) != 0)
+            return cli_error(cmd, "%s: %s", out_options[i], err);
     out_file outs[OUT_COUNT];
     memset(outs, 0, sizeof outs);
     int code = 0;
@@ -267,12 +333,17 @@ int cmd_bench(int argc, char **argv) {
     plot_series series[MAX_ROWS];
     size_t n_rows = 0;
     code = plan_rows(chosen, n, &opts, &sv, &tv, rows, &n_rows);
+    if (code == 0) code = options_apply(rows, n_rows, &opts);
     /* Every row's config first, so that a refused one fails before any output. */
     evoreg_config cfgs[MAX_ROWS];
+    char paper_name[600];
+    snprintf(paper_name, sizeof paper_name, "the paper case of %s", scene_name);
     for (size_t k = 0; k < n_rows && code == 0; ++k) {
         size_t need;
-        code = config_make(cmd, rows[k].v, rows[k].preprocess, &opts, DEFAULTS_BENCH, &sv, &tv,
-                           paper ? paper : paths[1], &cfgs[k], &need);
+        code = config_check(rows[k].v, rows[k].preprocess, &opts, DEFAULTS_BENCH, &sv, &tv,
+                            scene_name, paper ? paper_name : paths[1], &cfgs[k], &need, err,
+                            sizeof err);
+        if (code != 0) cli_error(cmd, "%s", err);
     }
     bench_run *records = code == 0 ? malloc(sizeof *records * (size_t)runs) : NULL;
     if (code == 0 && records == NULL) code = cli_error(cmd, "out of memory");

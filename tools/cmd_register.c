@@ -1,9 +1,12 @@
 /* evoreg register SCENE TEMPLATE: one registration of two image files, its
- * verdict and the work it took; the exit status says whether to trust it. */
+ * verdict and the work it took; the exit status says whether to trust it.
+ * Its parts are in registration.h, for any command that registers. */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "commands.h"
@@ -11,6 +14,7 @@
 #include "methods.h"
 #include "out_file.h"
 #include "raster.h"
+#include "registration.h"
 
 static const char cmd[] = "register";
 
@@ -40,54 +44,241 @@ static int write_overlay(out_file *out, const gray_image *scene, const evoreg_re
     return rc;
 }
 
-/* The score as printed: the rival's -1 means the run had none. */
-static void format_score(char *buf, size_t size, evoreg_real score) {
+void register_format_score(char *buf, size_t size, evoreg_real score) {
     if ((double)score == -1.0) snprintf(buf, size, "none");
     else snprintf(buf, size, "%.4f", (double)score);
 }
 
-/* What a run printed: seconds < 0 leaves the time out, so that equal inputs
- * print equal bytes (--timing puts it in). */
-static void print_result(int json, const char *scene_path, const char *tmpl_path,
-                         const char *label, const char *preprocess, const evoreg_config *cfg,
-                         const gray_image *tmpl, const evoreg_result *r, const run_timer *timer,
-                         double seconds) {
-    const double cx = r->pose.x + 0.5 * r->fw, cy = r->pose.y + 0.5 * r->fh;
-    if (!json) {
-        char rival[32], pixel_budget[48];
-        format_score(rival, sizeof rival, r->rival_score);
-        if (cfg->pixel_budget == 0) snprintf(pixel_budget, sizeof pixel_budget, "no budget");
-        else snprintf(pixel_budget, sizeof pixel_budget, "budget %llu",
-                      (unsigned long long)cfg->pixel_budget);
-        if (r->evaluations == 0)
-            printf("no pose: nothing was evaluated at full resolution\n");
-        else
-            printf("x=%d y=%d s=%.6g footprint %dx%d centre (%.1f, %.1f) error %.6g\n", r->pose.x,
-                   r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy, (double)r->error);
-        printf("verdict: %s, score %.4f, rival %s, %s (thresholds: score >= %g, "
-               "1 - rival >= %g (1 - score), settled)\n",
-               r->reliable ? "reliable" : "not reliable", (double)r->score, rival,
-               r->settled ? "settled" : "not settled", EVOREG_RELIABLE_SCORE,
-               EVOREG_RELIABLE_RIVAL_RATIO);
-        char ms[48] = "", limit[48] = "";
-        if (seconds >= 0) snprintf(ms, sizeof ms, "%.2f ms; ", 1e3 * seconds);
-        if (run_timer_stopped(timer, r)) snprintf(limit, sizeof limit, " (--timeout %g)", timer->seconds);
-        printf("%s (%s): %u evaluations at full resolution (budget %u) and %llu coarse; %s%s%s\n",
-               label, preprocess, r->evaluations, cfg->budget,
-               (unsigned long long)r->preprocess_evaluations, ms, stop_string(timer, r), limit);
-        printf("pixel comparisons: %llu, %llu of them coarse (%s)\n",
-               (unsigned long long)r->pixel_comparisons,
-               (unsigned long long)r->preprocess_pixel_comparisons, pixel_budget);
-        return;
+void register_options_init(register_options *o) {
+    memset(o, 0, sizeof *o);
+    o->method = "auto";
+    o->seed = 1;
+    o->preprocess = PREPROCESS_DEFAULT;
+}
+
+int register_option(const char *command, int argc, char **argv, int *k, register_options *o) {
+    const char *opt = argv[*k], *val;
+    int used = config_option(command, argc, argv, k, &o->config);
+    if (used == 0) used = timeout_option(command, argc, argv, k, &o->timer);
+    if (used != 0) return used;
+    if (strcmp(opt, "--json") == 0) {
+        o->json = 1;
+    } else if (strcmp(opt, "--timing") == 0) {
+        o->timing = 1;
+    } else if (strcmp(opt, "--accept-unreliable") == 0) {
+        o->accept_unreliable = 1;
+    } else if (strcmp(opt, "--method") == 0) {
+        if ((o->method = cli_value(command, argc, argv, k)) == NULL) return -1;
+        o->method_given = 1;
+    } else if (strcmp(opt, "--preset") == 0) {
+        if ((o->preset = cli_value(command, argc, argv, k)) == NULL) return -1;
+    } else if (strcmp(opt, "--seed") == 0) {
+        if ((val = cli_value(command, argc, argv, k)) == NULL ||
+            cli_uint64(command, opt, val, &o->seed) != 0)
+            return -1;
+    } else if (strcmp(opt, "--max-error") == 0) {
+        if ((val = cli_value(command, argc, argv, k)) == NULL ||
+            cli_double(command, opt, val, 0, 1e30, &o->max_error) != 0)
+            return -1;
+        o->has_max_error = 1;
+    } else {
+        return 0;
     }
+    return 1;
+}
+
+/* The presets of method (its variants "METHOD/PRESET") into buf, ", "
+ * between; 0 if it has none. */
+static int list_presets(const char *method, char *buf, size_t size) {
+    const size_t n = strlen(method);
+    size_t at = 0;
+    buf[0] = '\0';
+    for (size_t k = 0; k < variant_count; ++k)
+        if (strncmp(variants[k].label, method, n) == 0 && variants[k].label[n] == '/' && at < size)
+            at += (size_t)snprintf(buf + at, size - at, "%s%s", at ? ", " : "",
+                                   variants[k].label + n + 1);
+    return at > 0;
+}
+
+/* --preset NAME without a variant METHOD/NAME: the method that has it, or
+ * the presets there are. */
+static int refuse_preset(const char *command, const register_options *o) {
+    char list[160];
+    for (size_t k = 0; k < variant_count; ++k) {
+        const char *slash = strchr(variants[k].label, '/');
+        if (slash == NULL || strcmp(slash + 1, o->preset) != 0) continue;
+        return cli_error(command, "--preset %s applies to --method %.*s only (the method is %s)",
+                         o->preset, (int)(slash - variants[k].label), variants[k].label,
+                         o->method);
+    }
+    if (list_presets(o->method, list, sizeof list))
+        return cli_error(command, "--preset %s: not a preset of %s (%s)", o->preset, o->method,
+                         list);
+    char swarm[80];
+    list_presets("annealing", list, sizeof list);
+    list_presets("swarm", swarm, sizeof swarm);
+    return cli_error(command, "--preset %s: unknown preset (annealing: %s; swarm: %s)", o->preset,
+                     list, swarm);
+}
+
+int register_options_resolve(const char *command, register_options *o) {
+    o->v = variant_find(o->method, strlen(o->method));
+    if (o->v == NULL)
+        return cli_error(command, "--method: unknown method '%s' (see evoreg register --help)",
+                         o->method);
+    if (o->preset != NULL) {
+        char label[64];
+        snprintf(label, sizeof label, "%s/%s", o->method, o->preset);
+        o->v = variant_find(label, strlen(label));
+        if (o->v == NULL) return refuse_preset(command, o);
+    }
+    const config_options *c = &o->config;
+    if (c->preprocess_count > 1)
+        return cli_error(command, "--preprocess: give one of none, grid, pyramid (a list is for "
+                         "bench)");
+    o->preprocess = c->preprocess_count ? (int)c->preprocess[0] : PREPROCESS_DEFAULT;
+    /* Auto and exhaustive do not read the choice: refuse one they would not
+     * follow rather than ignore it. */
+    const evoreg_preprocess p = (evoreg_preprocess)o->preprocess;
+    if (o->preprocess != PREPROCESS_DEFAULT && !variant_reads_preprocess(o->v) &&
+        variant_preprocess(o->v, p) != p)
+        return cli_error(command, "--preprocess %s: %s", preprocess_name(p),
+                         o->v->method == EVOREG_METHOD_AUTO
+                             ? "auto always starts with the pyramid search"
+                             : "exhaustive has no pre-processing (it searches the whole grid)");
+    return config_options_apply(command, o->v, o->preprocess, c, DEFAULTS_LIBRARY);
+}
+
+void workspace_free(workspace *ws) {
+    free(ws->data);
+    ws->data = NULL;
+    ws->size = 0;
+}
+
+int register_run(register_options *o, const gray_image *scene, const gray_image *tmpl,
+                 const char *scene_name, const char *tmpl_name, workspace *ws, registration *g,
+                 char *msg, size_t msg_size) {
+    const evoreg_image sv = gray_image_view(scene), tv = gray_image_view(tmpl);
+    size_t need = 0;
+    if (config_check(o->v, o->preprocess, &o->config, DEFAULTS_LIBRARY, &sv, &tv, scene_name,
+                     tmpl_name, &g->cfg, &need, msg, msg_size) != 0)
+        return EXIT_USAGE;
+    g->cfg.seed = o->seed;
+    /* Grown only: runs of like sizes share one workspace. */
+    if (need > ws->size) {
+        workspace_free(ws);
+        if ((ws->data = malloc(need)) == NULL) {
+            snprintf(msg, msg_size, "out of memory for a %zu-byte workspace", need);
+            return EXIT_USAGE;
+        }
+        ws->size = need;
+    }
+    const double t0 = cli_seconds();
+    run_timer_start(&o->timer, &g->cfg);
+    const evoreg_status st = evoreg_register(&sv, &tv, &g->cfg, ws->data, ws->size, &g->result);
+    g->seconds = o->timing ? cli_seconds() - t0 : -1;
+    run_timer_end(&o->timer);
+    if (st != EVOREG_OK) {
+        snprintf(msg, msg_size, "registration failed: %s", evoreg_status_string(st));
+        return EXIT_FAILED;
+    }
+    return EXIT_OK;
+}
+
+int register_no_match(const register_options *o, const registration *g, int brief, char *msg,
+                      size_t msg_size) {
+    const evoreg_result *r = &g->result;
+    const run_timer *t = &o->timer;
+    char rival[32];
+    register_format_score(rival, sizeof rival, r->rival_score);
+    if (r->evaluations == 0 && run_timer_stopped(t, r))
+        snprintf(msg, msg_size, "no match: --timeout %g stopped the run before any evaluation at "
+                 "full resolution", t->seconds);
+    else if (r->evaluations == 0 && r->stop == EVOREG_STOP_PIXEL_BUDGET)
+        snprintf(msg, msg_size, "no match: the pixel budget ran out before any evaluation at full "
+                 "resolution (--pixel-budget %llu)", (unsigned long long)g->cfg.pixel_budget);
+    else if (r->evaluations == 0)
+        /* Whatever else stopped the run first (a library's limit on the work
+         * outside evaluations): its own words. */
+        snprintf(msg, msg_size, "no match: the run stopped before any evaluation at full "
+                 "resolution: %s", evoreg_stop_string(r->stop));
+    else if (run_timer_stopped(t, r))
+        /* A cut-short run is not the method's answer, whatever its verdict. */
+        snprintf(msg, msg_size, "no match: --timeout %g stopped the run before the method "
+                 "finished (the best result so far is printed)", t->seconds);
+    else if (o->has_max_error && (double)r->error > o->max_error)
+        snprintf(msg, msg_size, "no match: the best error %.6g is above --max-error %g",
+                 (double)r->error, o->max_error);
+    else if (!r->reliable && !o->accept_unreliable && brief)
+        snprintf(msg, msg_size, "no reliable match");
+    else if (!r->reliable && !o->accept_unreliable)
+        snprintf(msg, msg_size, "no reliable match (score %.4f, rival %s, %s; thresholds score "
+                 ">= %g, 1 - rival >= %g (1 - score), settled)", (double)r->score, rival,
+                 r->settled ? "settled" : "not settled", EVOREG_RELIABLE_SCORE,
+                 EVOREG_RELIABLE_RIVAL_RATIO);
+    else
+        return 0;
+    return 1;
+}
+
+const char *register_preprocess_name(const register_options *o, const registration *g) {
+    return preprocess_name(variant_preprocess(o->v, g->cfg.preprocess));
+}
+
+/* register's four lines. */
+static void print_text(const register_options *o, const registration *g) {
+    const evoreg_result *r = &g->result;
+    const evoreg_config *cfg = &g->cfg;
+    const double cx = r->pose.x + 0.5 * r->fw, cy = r->pose.y + 0.5 * r->fh;
+    char rival[32], pixel_budget[48];
+    register_format_score(rival, sizeof rival, r->rival_score);
+    if (cfg->pixel_budget == 0) snprintf(pixel_budget, sizeof pixel_budget, "no budget");
+    else snprintf(pixel_budget, sizeof pixel_budget, "budget %llu",
+                  (unsigned long long)cfg->pixel_budget);
+    if (r->evaluations == 0)
+        printf("no pose: nothing was evaluated at full resolution\n");
+    else
+        printf("x=%d y=%d s=%.6g footprint %dx%d centre (%.1f, %.1f) error %.6g\n", r->pose.x,
+               r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy, (double)r->error);
+    printf("verdict: %s, score %.4f, rival %s, %s (thresholds: score >= %g, "
+           "1 - rival >= %g (1 - score), settled)\n",
+           r->reliable ? "reliable" : "not reliable", (double)r->score, rival,
+           r->settled ? "settled" : "not settled", EVOREG_RELIABLE_SCORE,
+           EVOREG_RELIABLE_RIVAL_RATIO);
+    char ms[48] = "", limit[48] = "";
+    if (g->seconds >= 0) snprintf(ms, sizeof ms, "%.2f ms; ", 1e3 * g->seconds);
+    if (run_timer_stopped(&o->timer, r))
+        snprintf(limit, sizeof limit, " (--timeout %g)", o->timer.seconds);
+    printf("%s (%s): %u evaluations at full resolution (budget %u) and %llu coarse; %s%s%s\n",
+           o->v->label, register_preprocess_name(o, g), r->evaluations, cfg->budget,
+           (unsigned long long)r->preprocess_evaluations, ms, stop_string(&o->timer, r), limit);
+    printf("pixel comparisons: %llu, %llu of them coarse (%s)\n",
+           (unsigned long long)r->pixel_comparisons,
+           (unsigned long long)r->preprocess_pixel_comparisons, pixel_budget);
+}
+
+void register_print_json(const register_options *o, const char *scene_name,
+                         const char *tmpl_name, const char *status, const char *message,
+                         const gray_image *tmpl, const registration *g) {
+    const evoreg_result *r = &g->result;
+    const evoreg_config *cfg = &g->cfg;
+    const run_timer *timer = &o->timer;
+    const double cx = r->pose.x + 0.5 * r->fw, cy = r->pose.y + 0.5 * r->fh;
     printf("{\"scene\": ");
-    cli_json_string(stdout, scene_path);
+    cli_json_string(stdout, scene_name);
     printf(", \"template\": ");
-    cli_json_string(stdout, tmpl_path);
+    cli_json_string(stdout, tmpl_name);
+    if (status != NULL) {
+        printf(", \"status\": ");
+        cli_json_string(stdout, status);
+        printf(", \"message\": ");
+        if (message != NULL) cli_json_string(stdout, message);
+        else printf("null");
+    }
     printf(", \"method\": ");
-    cli_json_string(stdout, label);
+    cli_json_string(stdout, o->v->label);
     printf(", \"preprocess\": ");
-    cli_json_string(stdout, preprocess);
+    cli_json_string(stdout, register_preprocess_name(o, g));
     /* Without an evaluation the library's pose is a placeholder: say none. */
     if (r->evaluations == 0)
         printf(", \"pose\": null, \"footprint\": null, \"centre\": null, \"effective_scale\": "
@@ -113,46 +304,24 @@ static void print_result(int json, const char *scene_path, const char *tmpl_path
     else printf("\"timeout\": null, ");
     printf("\"restarts\": %u, \"stop\": ", r->restarts);
     cli_json_string(stdout, stop_string(timer, r));
-    if (seconds >= 0) printf(", \"seconds\": %.6f", seconds);
+    if (g->seconds >= 0) printf(", \"seconds\": %.6f", g->seconds);
     printf("}\n");
 }
 
 int cmd_register(int argc, char **argv) {
-    const char *paths[2] = {NULL, NULL}, *method = "auto", *preset = NULL, *overlay = NULL;
-    config_options opts;
-    memset(&opts, 0, sizeof opts);
-    uint64_t seed = 1;
-    int json = 0, timing = 0, has_max_error = 0, accept_unreliable = 0, n_paths = 0;
-    double max_error = 0;
-    run_timer timer = {0, 0};
+    const char *paths[2] = {NULL, NULL}, *overlay = NULL;
+    register_options o;
+    register_options_init(&o);
+    int n_paths = 0;
     for (int k = 0; k < argc; ++k) {
-        const char *opt = argv[k], *val;
-        int used = config_option(cmd, argc, argv, &k, &opts);
-        if (used == 0) used = timeout_option(cmd, argc, argv, &k, &timer);
+        const char *opt = argv[k];
+        const int used = register_option(cmd, argc, argv, &k, &o);
         if (used < 0) return EXIT_USAGE;
         if (used > 0) continue;
-        if (strcmp(opt, "--json") == 0) {
-            json = 1;
-        } else if (strcmp(opt, "--timing") == 0) {
-            timing = 1;
-        } else if (strcmp(opt, "--accept-unreliable") == 0) {
-            accept_unreliable = 1;
-        } else if (strcmp(opt, "--method") == 0) {
-            if ((method = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
-        } else if (strcmp(opt, "--preset") == 0) {
-            if ((preset = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
-        } else if (strcmp(opt, "--overlay") == 0) {
+        if (strcmp(opt, "--overlay") == 0) {
             if ((overlay = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
-        } else if (strcmp(opt, "--seed") == 0) {
-            if ((val = cli_value(cmd, argc, argv, &k)) == NULL || cli_uint64(cmd, opt, val, &seed) != 0)
-                return EXIT_USAGE;
-        } else if (strcmp(opt, "--max-error") == 0) {
-            if ((val = cli_value(cmd, argc, argv, &k)) == NULL ||
-                cli_double(cmd, opt, val, 0, 1e30, &max_error) != 0)
-                return EXIT_USAGE;
-            has_max_error = 1;
         } else if (opt[0] == '-' && opt[1] != '\0') {
-            return cli_error(cmd, "%s: unknown option (see evoreg register --help)", opt);
+            return cli_unknown_option(cmd, opt);
         } else if (n_paths == 2) {
             return cli_error(cmd, "%s: unexpected argument: give SCENE and TEMPLATE only", opt);
         } else {
@@ -160,25 +329,11 @@ int cmd_register(int argc, char **argv) {
         }
     }
     if (n_paths < 2) return cli_error(cmd, "SCENE and TEMPLATE are required (see evoreg register --help)");
-    char label[64];
-    snprintf(label, sizeof label, "%s%s%s", method, preset ? "/" : "", preset ? preset : "");
-    const variant *v = variant_find(label, strlen(label));
-    if (v == NULL)
-        return cli_error(cmd, "--method/--preset: unknown method '%s' (see evoreg register --help)",
-                         label);
-    if (opts.preprocess_count > 1)
-        return cli_error(cmd, "--preprocess: give one of none, grid, pyramid (a list is for bench)");
-    const int preprocess = opts.preprocess_count ? (int)opts.preprocess[0] : PREPROCESS_DEFAULT;
-    /* Auto and exhaustive do not read the choice: refuse one they would not
-     * follow rather than ignore it. */
-    if (preprocess != PREPROCESS_DEFAULT && !variant_reads_preprocess(v) &&
-        variant_preprocess(v, (evoreg_preprocess)preprocess) != (evoreg_preprocess)preprocess)
-        return cli_error(cmd, "--preprocess %s: %s", preprocess_name((evoreg_preprocess)preprocess),
-                         v->method == EVOREG_METHOD_AUTO
-                             ? "auto always starts with the pyramid search"
-                             : "exhaustive has no pre-processing (it searches the whole grid)");
+    if (register_options_resolve(cmd, &o) != 0) return EXIT_USAGE;
 
     char err[512];
+    if (overlay != NULL && out_check_name(overlay, "png", "PNG", err, sizeof err) != 0)
+        return cli_error(cmd, "--overlay: %s", err);
     /* Opened first, so that an unwritable path fails before any work. */
     out_file out = {NULL, NULL, NULL};
     if (overlay != NULL && out_open(&out, overlay, err, sizeof err) != 0)
@@ -193,66 +348,25 @@ int cmd_register(int argc, char **argv) {
         gray_image_free(&scene);
         return cli_error(cmd, "%s", err);
     }
-    const evoreg_image sv = gray_image_view(&scene), tv = gray_image_view(&tmpl);
-    evoreg_config cfg;
-    size_t need = 0;
-    int code = config_make(cmd, v, preprocess, &opts, DEFAULTS_LIBRARY, &sv, &tv, paths[1], &cfg,
-                           &need);
-    cfg.seed = seed;
-    void *ws = code == 0 ? malloc(need) : NULL;
-    if (code == 0 && ws == NULL) code = cli_error(cmd, "out of memory for a %zu-byte workspace", need);
-    if (code == 0) {
-        evoreg_result r;
-        const double t0 = cli_seconds();
-        run_timer_start(&timer, &cfg);
-        const evoreg_status st = evoreg_register(&sv, &tv, &cfg, ws, need, &r);
-        const double seconds = cli_seconds() - t0;
-        if (st != EVOREG_OK) {
-            cli_error(cmd, "registration failed: %s", evoreg_status_string(st));
+    if (isatty(STDERR_FILENO)) run_timer_show(&o.timer, o.v->label);
+    workspace ws = {NULL, 0};
+    registration g;
+    int code = register_run(&o, &scene, &tmpl, paths[0], paths[1], &ws, &g, err, sizeof err);
+    if (code != EXIT_OK) {
+        cli_error(cmd, "%s", err);
+    } else {
+        if (o.json) register_print_json(&o, paths[0], paths[1], NULL, NULL, &tmpl, &g);
+        else print_text(&o, &g);
+        /* One line on stderr for the first reason the match fails. */
+        if (overlay != NULL && write_overlay(&out, &scene, &g.result, err, sizeof err) != 0) {
+            code = cli_error(cmd, "--overlay: %s", err);
+        } else if (register_no_match(&o, &g, 0, err, sizeof err)) {
+            cli_error(cmd, "%s", err);
             code = EXIT_FAILED;
-        } else {
-            print_result(json, paths[0], paths[1], v->label,
-                         preprocess_name(variant_preprocess(v, cfg.preprocess)), &cfg, &tmpl, &r,
-                         &timer, timing ? seconds : -1);
-            char rival[32];
-            format_score(rival, sizeof rival, r.rival_score);
-            /* One line on stderr for the first reason the match fails. */
-            if (overlay != NULL && write_overlay(&out, &scene, &r, err, sizeof err) != 0) {
-                code = cli_error(cmd, "--overlay: %s", err);
-            } else if (r.evaluations == 0 && run_timer_stopped(&timer, &r)) {
-                cli_error(cmd, "no match: --timeout %g stopped the run before any evaluation at "
-                          "full resolution", timer.seconds);
-                code = EXIT_FAILED;
-            } else if (r.evaluations == 0 && r.stop == EVOREG_STOP_PIXEL_BUDGET) {
-                cli_error(cmd, "no match: the pixel budget ran out before any evaluation at full "
-                          "resolution (--pixel-budget %llu)", (unsigned long long)cfg.pixel_budget);
-                code = EXIT_FAILED;
-            } else if (r.evaluations == 0) {
-                /* Whatever else stopped the run first (a library's limit on the work
-                 * outside evaluations): its own words. */
-                cli_error(cmd, "no match: the run stopped before any evaluation at full "
-                          "resolution: %s", evoreg_stop_string(r.stop));
-                code = EXIT_FAILED;
-            } else if (run_timer_stopped(&timer, &r)) {
-                /* A cut-short run is not the method's answer, whatever its verdict. */
-                cli_error(cmd, "no match: --timeout %g stopped the run before the method finished "
-                          "(the best result so far is printed)", timer.seconds);
-                code = EXIT_FAILED;
-            } else if (has_max_error && (double)r.error > max_error) {
-                cli_error(cmd, "no match: the best error %.6g is above --max-error %g",
-                          (double)r.error, max_error);
-                code = EXIT_FAILED;
-            } else if (!r.reliable && !accept_unreliable) {
-                cli_error(cmd, "no reliable match (score %.4f, rival %s, %s; thresholds score "
-                          ">= %g, 1 - rival >= %g (1 - score), settled)", (double)r.score, rival,
-                          r.settled ? "settled" : "not settled", EVOREG_RELIABLE_SCORE,
-                          EVOREG_RELIABLE_RIVAL_RATIO);
-                code = EXIT_FAILED;
-            }
         }
     }
     out_abort(&out);
-    free(ws);
+    workspace_free(&ws);
     gray_image_free(&tmpl);
     gray_image_free(&scene);
     return code;

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "distort.h"
 #include "image_io.h"
+#include "out_file.h"
 #include "paper_case.h"
 
 static const char cmd[] = "synth";
@@ -49,7 +50,7 @@ int cmd_synth(int argc, char **argv) {
         } else if (strcmp(opt, "--json") == 0) {
             json = 1;
         } else if (opt[0] == '-' && opt[1] != '\0') {
-            return cli_error(cmd, "%s: unknown option (see evoreg synth --help)", opt);
+            return cli_unknown_option(cmd, opt);
         } else if (scene_path != NULL) {
             return cli_error(cmd, "%s: unexpected argument: give one SCENE", opt);
         } else {
@@ -62,6 +63,8 @@ int cmd_synth(int argc, char **argv) {
     if (out_path == NULL) return cli_error(cmd, "-o TEMPLATE.png is required");
 
     char err[512];
+    if (out_check_name(out_path, "png", "PNG", err, sizeof err) != 0)
+        return cli_error(cmd, "-o: %s", err);
     gray_image scene, tmpl;
     evoreg_pose truth;
     if (gray_image_load(scene_path, &scene, err, sizeof err) != 0) return cli_error(cmd, "%s", err);

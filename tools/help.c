@@ -15,7 +15,7 @@ const char help_overview[] =
     "evoreg bench SCENE TEMPLATE --truth X,Y,S [bench options]\n"
     "evoreg bench --paper-case SCENE [distortions] [--seed N] [bench options]\n"
     "evoreg demo [SCENE]\n"
-    "evoreg --help | evoreg COMMAND --help | evoreg --version\n"
+    "evoreg --help | evoreg COMMAND --help | evoreg [COMMAND] --version\n"
     "\n"
     "Images: PNG, JPEG (baseline, progressive), BMP (uncompressed, 1 to 32 bits\n"
     "a pixel) and binary 8-bit PGM/PPM, checked whole before decoding (truncated or\n"
@@ -36,8 +36,9 @@ static const char help_register[] =
     "verdict (is the match reliable?) and the work done.\n"
     "  --method NAME          auto (default), simplex, annealing, genetic, swarm,\n"
     "                         exhaustive\n"
-    "  --preset NAME          annealing: fresh (default), keep-best, t0;\n"
-    "                         swarm: paper (default), constriction\n"
+    "  --preset NAME          with --method annealing: fresh (default), keep-best,\n"
+    "                         t0; with --method swarm: paper (default),\n"
+    "                         constriction\n"
     "  --preprocess NAME      where simplex, annealing, genetic and swarm start:\n"
     "                         pyramid (default: the coarse-to-fine search), grid\n"
     "                         (simplex only: the paper's coarse grid) or none;\n"
@@ -74,12 +75,16 @@ static const char help_register[] =
     "  --timing               print the run's time too (without it equal inputs\n"
     "                         print equal bytes)\n"
     "  --overlay OUT.png      write SCENE with the found footprint drawn in red\n"
+    "A method option applies to its method only (--min-side and --candidates to\n"
+    "the pyramid search): one that would change nothing is refused.\n"
     "Reliable: score (the normalised cross-correlation at the match) >= 0.8, the\n"
     "rival's mismatch (1 - its score; the best candidate elsewhere) at least 2\n"
     "times the match's, and settled (no better pose a step or two away).\n"
     "Exit status: 0 a reliable match; 1 not reliable (unless --accept-unreliable),\n"
     "the error above --max-error, stopped by --timeout or registration failed,\n"
-    "with one line on stderr, the result still printed; 2 bad usage or input.\n";
+    "with one line on stderr, the result still printed; 2 bad usage or input.\n"
+    "A progress line is drawn on stderr when stderr is a terminal and the run\n"
+    "takes more than a quarter of a second.\n";
 
 static const char help_synth[] =
     "usage: evoreg synth SCENE --crop X,Y,W,H --upscale F [distortions] -o OUT.png\n"
@@ -140,9 +145,64 @@ static const char help_bench[] =
 
 static const char help_demo[] =
     "usage: evoreg demo [SCENE]\n"
-    "Register the paper case of SCENE (default tests/data/astronaut.png) once\n"
-    "with auto and each of the paper's methods as the paper ran them, seed 1,\n"
-    "and print a line each.\n";
+    "Register the paper case of SCENE once with auto and each of the paper's\n"
+    "methods as the paper ran them, seed 1, and print a line each. SCENE\n"
+    "defaults to astronaut.png in the tool's data folder: PREFIX/share/evoreg\n"
+    "once installed, tests/data (from the working directory) for a build in the\n"
+    "source tree.\n";
+
+/* Which commands take each option, so that one given to another command is
+ * named as such rather than unknown. */
+static const struct {
+    const char *option, *commands;
+} option_commands[] = {
+    {"--method", "register"},
+    {"--preset", "register"},
+    {"--max-error", "register"},
+    {"--accept-unreliable", "register"},
+    {"--timing", "register"},
+    {"--overlay", "register"},
+    {"--json", "register and synth"},
+    {"--seed", "register, synth and bench"},
+    {"--timeout", "register and bench"},
+    {"--preprocess", "register and bench"},
+    {"--budget", "register and bench"},
+    {"--pixel-budget", "register and bench"},
+    {"--scale-min", "register and bench"},
+    {"--scale-max", "register and bench"},
+    {"--bounds", "register and bench"},
+    {"--penalty", "register and bench"},
+    {"--min-side", "register and bench"},
+    {"--candidates", "register and bench"},
+    {"--scale-step", "register and bench"},
+    {"--grid-stride", "register and bench"},
+    {"--starts", "register and bench"},
+    {"--t-start", "register and bench"},
+    {"--population", "register and bench"},
+    {"--swarm-size", "register and bench"},
+    {"--crop", "synth"},
+    {"--upscale", "synth"},
+    {"-o", "synth"},
+    {"--output", "synth"},
+    {"--blur", "synth and bench"},
+    {"--noise", "synth and bench"},
+    {"--vortex", "synth and bench"},
+    {"--smudge", "synth and bench"},
+    {"--stretch", "synth and bench"},
+    {"--truth", "bench"},
+    {"--paper-case", "bench"},
+    {"--runs", "bench"},
+    {"--methods", "bench"},
+    {"--csv", "bench"},
+    {"--svg", "bench"},
+    {"--png", "bench"},
+};
+
+const char *help_option_commands(const char *option) {
+    for (size_t k = 0; k < sizeof option_commands / sizeof option_commands[0]; ++k)
+        if (strcmp(option, option_commands[k].option) == 0) return option_commands[k].commands;
+    return NULL;
+}
 
 const char *help_command(const char *command) {
     if (strcmp(command, "register") == 0) return help_register;

@@ -101,6 +101,66 @@ static const option_spec specs[OPT_COUNT] = {
 
 static int given(const config_options *o, config_option_id id) { return (o->given >> id) & 1u; }
 
+const char *config_option_name(config_option_id id) { return specs[id].name; }
+
+evoreg_preprocess config_runs(const variant *v, int preprocess, config_defaults defaults) {
+    evoreg_preprocess p = (evoreg_preprocess)preprocess;
+    if (preprocess == PREPROCESS_DEFAULT)
+        p = defaults == DEFAULTS_BENCH ? paper_preprocess(v->method) : EVOREG_PREPROCESS_PYRAMID;
+    return variant_preprocess(v, p);
+}
+
+/* The method that reads each method option (evoreg.h's EVOREG_CONFIG_LIMITS);
+ * the pyramid's are read by whatever runs the pyramid. */
+static int option_method(config_option_id id, evoreg_method *method) {
+    switch (id) {
+    case OPT_SCALE_STEP:
+    case OPT_GRID_STRIDE: *method = EVOREG_METHOD_EXHAUSTIVE; return 1;
+    case OPT_STARTS: *method = EVOREG_METHOD_SIMPLEX; return 1;
+    case OPT_T_START: *method = EVOREG_METHOD_ANNEALING; return 1;
+    case OPT_POPULATION: *method = EVOREG_METHOD_GENETIC; return 1;
+    case OPT_SWARM_SIZE: *method = EVOREG_METHOD_SWARM; return 1;
+    default: return 0;
+    }
+}
+
+static int pyramid_option(config_option_id id) { return id == OPT_MIN_SIDE || id == OPT_CANDIDATES; }
+
+int config_option_applies(config_option_id id, const variant *v, evoreg_preprocess runs) {
+    evoreg_method m;
+    if (pyramid_option(id)) return runs == EVOREG_PREPROCESS_PYRAMID;
+    /* annealing/t0 is its temperature: a --t-start would undo the preset. */
+    if (id == OPT_T_START && v->tweak == zero_temperature) return 0;
+    return !option_method(id, &m) || m == v->method;
+}
+
+const char *config_option_scope(config_option_id id) {
+    evoreg_method m;
+    if (pyramid_option(id)) return "the pyramid search";
+    return option_method(id, &m) ? evoreg_method_name(m) : NULL;
+}
+
+int config_options_apply(const char *command, const variant *v, int preprocess,
+                         const config_options *o, config_defaults defaults) {
+    const evoreg_preprocess runs = config_runs(v, preprocess, defaults);
+    for (int i = 0; i < OPT_COUNT; ++i) {
+        const config_option_id id = (config_option_id)i;
+        if (!given(o, id) || config_option_applies(id, v, runs)) continue;
+        if (id == OPT_T_START && v->method == EVOREG_METHOD_ANNEALING)
+            return cli_error(command, "--t-start does not apply to --preset t0 (its start "
+                             "temperature is 0)");
+        if (!pyramid_option(id))
+            return cli_error(command, "%s applies to --method %s only", specs[id].name,
+                             config_option_scope(id));
+        if (v->method == EVOREG_METHOD_EXHAUSTIVE)
+            return cli_error(command, "%s applies to the pyramid search only, which exhaustive "
+                             "does not run", specs[id].name);
+        return cli_error(command, "%s applies to the pyramid search only, which --preprocess %s "
+                         "leaves out", specs[id].name, preprocess_name(runs));
+    }
+    return 0;
+}
+
 /* --preprocess LIST: names from the table, none twice. */
 static int parse_preprocess(const char *command, const char *val, config_options *o) {
     o->preprocess_count = 0;
@@ -332,22 +392,48 @@ void config_refusal(char *buf, size_t size, const variant *v, int preprocess,
              scene->width, scene->height, tmpl->width, tmpl->height, reason);
 }
 
+int config_check(const variant *v, int preprocess, const config_options *o,
+                 config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl,
+                 const char *scene_name, const char *tmpl_name, evoreg_config *cfg, size_t *need,
+                 char *msg, size_t msg_size) {
+    evoreg_status st = build(v, preprocess, o, defaults, scene, tmpl, cfg);
+    if (st != EVOREG_OK) {
+        snprintf(msg, msg_size, "%s: %s", tmpl_name, evoreg_status_string(st));
+        return EXIT_USAGE;
+    }
+    if (cfg->s_min > cfg->s_max && given(o, OPT_SCALE_MAX)) {
+        if (given(o, OPT_SCALE_MIN))
+            snprintf(msg, msg_size, "--scale-min %g is greater than --scale-max %g",
+                     (double)cfg->s_min, (double)cfg->s_max);
+        else
+            snprintf(msg, msg_size, "--scale-max %g is below the smallest scale %g (the "
+                     "default of --scale-min)", (double)cfg->s_max, (double)cfg->s_min);
+        return EXIT_USAGE;
+    }
+    st = evoreg_workspace_size(cfg, scene->width, scene->height, tmpl->width, tmpl->height, need);
+    if (st == EVOREG_ERR_NO_FIT || (st == EVOREG_ERR_SCALE && cfg->s_min > cfg->s_max)) {
+        /* Larger both ways than the scene is the sign of arguments given
+         * the wrong way round. */
+        const int swapped = tmpl->width > scene->width && tmpl->height > scene->height;
+        snprintf(msg, msg_size, "%s (%dx%d) does not fit %s (%dx%d) at any scale from %g%s%s",
+                 tmpl_name, tmpl->width, tmpl->height, scene_name ? scene_name : "the scene",
+                 scene->width, scene->height, (double)cfg->s_min,
+                 given(o, OPT_SCALE_MIN) ? "" : " (the smallest allowed; see --scale-min)",
+                 swapped ? "; are SCENE and TEMPLATE swapped?" : "");
+        return EXIT_USAGE;
+    }
+    if (st == EVOREG_OK) return 0;
+    config_refusal(msg, msg_size, v, preprocess, o, defaults, scene, tmpl, cfg, st);
+    return EXIT_USAGE;
+}
+
 int config_make(const char *command, const variant *v, int preprocess, const config_options *o,
                 config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl,
                 const char *tmpl_name, evoreg_config *cfg, size_t *need) {
-    evoreg_status st = build(v, preprocess, o, defaults, scene, tmpl, cfg);
-    if (st != EVOREG_OK) return cli_error(command, "%s: %s", tmpl_name, evoreg_status_string(st));
-    if (cfg->s_min > cfg->s_max && given(o, OPT_SCALE_MAX))
-        return cli_error(command, "--scale-min %g is greater than --scale-max %g",
-                         (double)cfg->s_min, (double)cfg->s_max);
-    st = evoreg_workspace_size(cfg, scene->width, scene->height, tmpl->width, tmpl->height, need);
-    if (st == EVOREG_ERR_NO_FIT || (st == EVOREG_ERR_SCALE && cfg->s_min > cfg->s_max))
-        return cli_error(command, "%s: the %dx%d template does not fit in the %dx%d scene at the "
-                         "smallest scale %g", tmpl_name, tmpl->width, tmpl->height, scene->width,
-                         scene->height, (double)cfg->s_min);
-    if (st == EVOREG_OK) return 0;
     char line[512];
-    config_refusal(line, sizeof line, v, preprocess, o, defaults, scene, tmpl, cfg, st);
+    if (config_check(v, preprocess, o, defaults, scene, tmpl, NULL, tmpl_name, cfg, need, line,
+                     sizeof line) == 0)
+        return 0;
     return cli_error(command, "%s", line);
 }
 
@@ -367,20 +453,60 @@ int timeout_option(const char *command, int argc, char **argv, int *k, run_timer
     return 1;
 }
 
+/* The progress line: a bar of the evaluation budget when there is one (the
+ * exhaustive's whole grid has none), the best error so far and the time;
+ * cut to 79 columns, since a line that wraps cannot be redrawn in place. */
+static void draw_progress(run_timer *t, const evoreg_progress *p, double now) {
+    enum { WIDTH = 16 };
+    char work[128], limit[48] = "", line[320];
+    const int fill = t->budget == UINT32_MAX ? 0
+                                             : (int)((uint64_t)p->evaluations * WIDTH / t->budget);
+    if (p->evaluations == 0)
+        snprintf(work, sizeof work, "coarse search, no evaluation yet");
+    else if (t->budget != UINT32_MAX)
+        snprintf(work, sizeof work, "[%.*s%*s] %u/%u evaluations, best error %.6g", fill,
+                 "################", WIDTH - fill, "", p->evaluations, t->budget,
+                 (double)p->best_error);
+    else
+        snprintf(work, sizeof work, "%u evaluations, best error %.6g", p->evaluations,
+                 (double)p->best_error);
+    if (t->seconds > 0) snprintf(limit, sizeof limit, " of %g", t->seconds);
+    snprintf(line, sizeof line, "%s: %s, %.1f%s s", t->label, work, now - t->start, limit);
+    fprintf(stderr, "\r%.79s\033[K", line);
+    fflush(stderr);
+    t->drawn = 1;
+    t->next_draw = now + 0.1;
+}
+
 /* Sticky: once the deadline has passed every later poll says stop too. */
-static int past_deadline(void *user, const evoreg_progress *progress) {
-    (void)progress;
-    const run_timer *t = user;
-    return cli_seconds() >= t->deadline;
+static int on_progress(void *user, const evoreg_progress *progress) {
+    run_timer *t = user;
+    const double now = cli_seconds();
+    if (t->show && now >= t->next_draw) draw_progress(t, progress, now);
+    return t->seconds > 0 && now >= t->deadline;
 }
 
 void run_timer_restart(run_timer *t) { t->deadline = cli_seconds() + t->seconds; }
 
+void run_timer_show(run_timer *t, const char *label) {
+    t->show = 1;
+    snprintf(t->label, sizeof t->label, "%s", label);
+}
+
 void run_timer_start(run_timer *t, evoreg_config *cfg) {
-    if (t->seconds <= 0) return;
+    if (t->seconds <= 0 && !t->show) return;
     run_timer_restart(t);
-    cfg->progress = past_deadline;
+    t->start = cli_seconds();
+    /* Quick runs draw nothing, so that they do not flicker. */
+    t->next_draw = t->start + 0.25;
+    t->budget = cfg->budget;
+    cfg->progress = on_progress;
     cfg->progress_user = t;
+}
+
+void run_timer_end(run_timer *t) {
+    if (t->drawn) fputs("\r\033[K", stderr);
+    t->drawn = 0;
 }
 
 int run_timer_stopped(const run_timer *t, const evoreg_result *r) {

@@ -83,6 +83,9 @@ typedef struct config_options {
  * and return 1; 0 if it is not one; -1 after a message if its value is bad. */
 int config_option(const char *command, int argc, char **argv, int *k, config_options *o);
 
+/* "--budget", ... */
+const char *config_option_name(config_option_id id);
+
 /* Which defaults a config starts from: the library's (register), or the
  * paper's protocol (bench): x, y in [0, W-1] x [0, H-1], s in
  * [0.2, 1.5], 1000 evaluations, no pixel budget, each method with the
@@ -92,11 +95,38 @@ typedef enum { DEFAULTS_LIBRARY, DEFAULTS_BENCH } config_defaults;
 /* config_make()'s `preprocess` when none is chosen: the defaults' own. */
 #define PREPROCESS_DEFAULT (-1)
 
+/* The pre-processing variant v runs with `preprocess` (an evoreg_preprocess
+ * or PREPROCESS_DEFAULT) from those defaults. */
+evoreg_preprocess config_runs(const variant *v, int preprocess, config_defaults defaults);
+
+/* Whether option id changes what variant v does when it runs pre-processing
+ * `runs` (config_runs()): the pyramid's options need the pyramid, each
+ * method's its method; the others apply to all. */
+int config_option_applies(config_option_id id, const variant *v, evoreg_preprocess runs);
+
+/* What option id applies to, for "--X applies to WHAT only": "the pyramid
+ * search", or the one method that reads it; NULL if every method does. */
+const char *config_option_scope(config_option_id id);
+
+/* 0 if every option given changes what v runs with `preprocess`; else
+ * EXIT_USAGE after "--X applies to --method M only" (or to the pyramid
+ * search), so that an option is never silently ignored. */
+int config_options_apply(const char *command, const variant *v, int preprocess,
+                         const config_options *o, config_defaults defaults);
+
 /* The config of variant v with pre-processing `preprocess` (an
  * evoreg_preprocess or PREPROCESS_DEFAULT) and the options applied,
  * validated by the library; the workspace it needs goes to *need. 0, or
- * EXIT_USAGE after a message naming the option or the template (tmpl_name)
- * at fault. */
+ * EXIT_USAGE with a one-line message in msg (no command, no newline)
+ * naming the option at fault, or the template and the scene (tmpl_name,
+ * scene_name; NULL: "the scene") when the template fits the scene at no
+ * allowed scale, with a hint when they look swapped. */
+int config_check(const variant *v, int preprocess, const config_options *o,
+                 config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl,
+                 const char *scene_name, const char *tmpl_name, evoreg_config *cfg, size_t *need,
+                 char *msg, size_t msg_size);
+
+/* config_check() with its message on stderr. */
 int config_make(const char *command, const variant *v, int preprocess, const config_options *o,
                 config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl,
                 const char *tmpl_name, evoreg_config *cfg, size_t *need);
@@ -116,19 +146,35 @@ int config_accepted(const variant *v, int preprocess, const config_options *o,
 
 /* --timeout SECONDS: a run's time limit, kept by the library's progress
  * callback (polled during every phase, so that a run stops within one
- * evaluation or 65536 pixel comparisons of its deadline). */
+ * evaluation or 65536 pixel comparisons of its deadline). The same callback
+ * draws a run's progress on stderr when asked (run_timer_show). Zero it
+ * before use. */
 typedef struct run_timer {
     double seconds;   /* the limit; 0: none */
     double deadline;  /* cli_seconds() at which the run stops */
+    /* Progress: shown when `show` is set, from a quarter of a second into
+     * the run, redrawn at most ten times a second. */
+    int show, drawn;
+    char label[160];  /* what runs, first on the line */
+    uint32_t budget;  /* the run's evaluations; UINT32_MAX: no bar */
+    double start, next_draw;
 } run_timer;
 
 /* If argv[*k] is --timeout, parse its value (a positive finite number,
  * advancing *k) and return 1; 0 if it is not; -1 after a message. */
 int timeout_option(const char *command, int argc, char **argv, int *k, run_timer *t);
 
-/* With a limit, make cfg stop its run t->seconds from now; without one,
- * leave cfg alone. */
+/* Draw the progress of the runs started after this on stderr (the caller
+ * decides: register does when stderr is a terminal), each line
+ * starting with label. */
+void run_timer_show(run_timer *t, const char *label);
+
+/* With a limit, make cfg stop its run t->seconds from now; with progress
+ * shown, have cfg's callback draw it; else leave cfg alone. */
 void run_timer_start(run_timer *t, evoreg_config *cfg);
+
+/* After a run: clear the progress line, if one was drawn. */
+void run_timer_end(run_timer *t);
 
 /* Restart the clock, for the next run of a config already started. */
 void run_timer_restart(run_timer *t);

@@ -3,8 +3,10 @@
 
 #include <errno.h>
 #include <signal.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -103,4 +105,17 @@ void out_abort(out_file *f) {
     if (f->stream != NULL) fclose(f->stream);
     unlink(f->temp_path);
     clear(f);
+}
+
+int out_check_name(const char *path, const char *ext, const char *format, char *err,
+                   size_t err_size) {
+    const char *slash = strrchr(path, '/');
+    const char *name = slash ? slash + 1 : path;
+    const char *dot = strrchr(name, '.');
+    /* A name without an extension claims no format; a leading dot is a
+     * hidden file's, not an extension. */
+    if (dot == NULL || dot == name || strcasecmp(dot + 1, ext) == 0) return 0;
+    snprintf(err, err_size, "%s: the file is written as %s, so its name must end in .%s", path,
+             format, ext);
+    return -1;
 }

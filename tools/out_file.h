@@ -25,4 +25,10 @@ int out_commit(out_file *f, char *err, size_t err_size);
 /* Close and remove the temporary file, if one is open. Safe to repeat. */
 void out_abort(out_file *f);
 
+/* Whether path may hold a file of that format: its name ends in .ext (any
+ * case) or has no extension; a name that claims another format (a PNG
+ * named out.jpg) is -1 with "PATH: reason" in err. */
+int out_check_name(const char *path, const char *ext, const char *format, char *err,
+                   size_t err_size);
+
 #endif

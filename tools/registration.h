@@ -1,0 +1,82 @@
+/* One registration of a template into a scene as `register` runs it: its
+ * options, the run, the verdict and the JSON object, for any command that
+ * registers (implemented in cmd_register.c). */
+#ifndef EVOREG_TOOL_REGISTRATION_H
+#define EVOREG_TOOL_REGISTRATION_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../include/evoreg.h"
+#include "image_io.h"
+#include "methods.h"
+
+/* The options of a registration, as given, then resolved. */
+typedef struct register_options {
+    config_options config;
+    run_timer timer;            /* --timeout, and the progress line */
+    const char *method;         /* --method; default "auto" */
+    const char *preset;         /* --preset; NULL: the method's own */
+    uint64_t seed;
+    int json, timing, accept_unreliable, has_max_error, method_given;
+    double max_error;
+    /* Set by register_options_resolve(). */
+    const variant *v;
+    int preprocess;  /* an evoreg_preprocess or PREPROCESS_DEFAULT */
+} register_options;
+
+void register_options_init(register_options *o);
+
+/* If argv[*k] is a registration option (every one of register's but
+ * --overlay), parse it (advancing *k) and return 1; 0 if it is not; -1
+ * after a message. */
+int register_option(const char *command, int argc, char **argv, int *k, register_options *o);
+
+/* Resolve the method variant and the pre-processing, and refuse any option
+ * that would not change the run: 0, or EXIT_USAGE after a message. */
+int register_options_resolve(const char *command, register_options *o);
+
+/* A workspace kept from run to run, grown when a run needs more. */
+typedef struct workspace {
+    void *data;
+    size_t size;
+} workspace;
+
+void workspace_free(workspace *ws);
+
+/* What one run gave. */
+typedef struct registration {
+    evoreg_config cfg;
+    evoreg_result result;
+    double seconds;  /* the run's time; < 0 unless --timing */
+} registration;
+
+/* Register tmpl into scene with o (the names are for messages): EXIT_OK
+ * with *out filled, or EXIT_USAGE (a config refused for these images) or
+ * EXIT_FAILED (out of memory, the library failed) with a one-line reason in
+ * msg (no command, no newline). */
+int register_run(register_options *o, const gray_image *scene, const gray_image *tmpl,
+                 const char *scene_name, const char *tmpl_name, workspace *ws, registration *out,
+                 char *msg, size_t msg_size);
+
+/* Whether a run is a match (exit 0): 0 if so; else 1 with the first reason
+ * it is not in msg, as register prints it ("no match: ...", "no reliable
+ * match (...)"); `brief` leaves out of the latter what the verdict line
+ * says already. */
+int register_no_match(const register_options *o, const registration *g, int brief, char *msg,
+                      size_t msg_size);
+
+/* A score as printed: the rival's -1 means the run had none. */
+void register_format_score(char *buf, size_t size, evoreg_real score);
+
+/* The JSON object of a run (one line). status and message, for a command
+ * that reports many runs, come after "template" (status NULL: neither;
+ * message NULL: null). */
+void register_print_json(const register_options *o, const char *scene_name,
+                         const char *tmpl_name, const char *status, const char *message,
+                         const gray_image *tmpl, const registration *g);
+
+/* The variant's label and what pre-processing it ran, as printed. */
+const char *register_preprocess_name(const register_options *o, const registration *g);
+
+#endif
