@@ -8,7 +8,7 @@
  * given; bench runs the paper's protocol and each configuration once; the
  * tool stands on its own (demo from any directory, options that do not
  * apply and misnamed outputs refused, swapped arguments named, --version
- * anywhere, progress on a terminal). */
+ * anywhere, progress on a terminal); batch is register for many pairs. */
 #define _XOPEN_SOURCE 700  /* realpath */
 #include <math.h>
 #include <setjmp.h>
@@ -77,6 +77,14 @@ static int run_in(const char *dir, const char *format, ...) {
     return status;
 }
 
+static int run_with_input(const char *input, const char *format, ...) {
+    va_list ap;
+    va_start(ap, format);
+    const int status = vrun(NULL, input, format, ap);
+    va_end(ap);
+    return status;
+}
+
 static int exists(const char *name) {
     char path[256];
     snprintf(path, sizeof path, "%s/%s", scratch, name);
@@ -128,8 +136,8 @@ static void help_matches_manual_and_readme(void **state) {
     fenced_block("../README.md", "## The tool", block, sizeof block);
     assert_string_equal(out, block);
     assert_non_null(strstr(out, "(77 R + 150 G + 29 B) >> 8"));
-    const char *commands[] = {"register", "synth", "bench", "demo"};
-    for (size_t k = 0; k < 4; ++k) {
+    const char *commands[] = {"register", "batch", "synth", "bench", "demo"};
+    for (size_t k = 0; k < 5; ++k) {
         char heading[64];
         snprintf(heading, sizeof heading, "### evoreg %s", commands[k]);
         assert_int_equal(run("%s --help", commands[k]), 0);
@@ -256,6 +264,14 @@ static const bad_case bad_cases[] = {
     {"bench --paper-case %s/small.png", "--crop: 109,117,85,69 is not inside the 64x64 scene"},
     {"bench --paper-case data/camera.png --png %s/nowhere/p.png", "--png: "},
     {"demo data/camera.png data/coins.png", "data/coins.png: unexpected argument"},
+    {"batch data/camera.png", "SCENE and a TEMPLATE at least, or --pairs FILE, are required"},
+    {"batch", "SCENE and a TEMPLATE at least, or --pairs FILE, are required"},
+    {"batch --pairs %s/missing.txt", "/missing.txt: cannot read: No such file"},
+    {"batch --pairs %s/junk.png data/camera.png data/coins.png", "give SCENE TEMPLATE... or --pairs FILE, not both"},
+    {"batch %s/missing.png data/coins.png", "missing.png: cannot read image: No such file"},
+    {"batch data/camera.png data/coins.png --budget 0", "--budget: '0' is not a whole number"},
+    {"batch data/camera.png data/coins.png --method newton", "unknown method 'newton'"},
+    {"batch data/camera.png data/coins.png --frobnicate", "--frobnicate: unknown option (see evoreg batch --help)"},
 };
 
 static void make_bad_files(void) {
@@ -808,6 +824,16 @@ static void bench_progress_bar_on_a_terminal(void **state) {
 
 /* ---- the tool on its own (issue 10) --------------------------------------- */
 
+/* One line on stderr, starting "evoreg COMMAND: " and holding part. */
+static void assert_error_line(const char *command, const char *part) {
+    char prefix[64];
+    snprintf(prefix, sizeof prefix, "evoreg %s: ", command);
+    const char *nl = strchr(err, '\n');
+    if (strncmp(err, prefix, strlen(prefix)) != 0 || nl == NULL || nl[1] != '\0' ||
+        strstr(err, part) == NULL)
+        fail_msg("stderr '%s': want one line '%s...' with '%s'", err, prefix, part);
+}
+
 typedef struct refusal {
     const char *args;     /* %s is the scratch folder */
     const char *command;  /* the command named on the line */
@@ -878,6 +904,8 @@ static void options_that_do_not_apply_are_refused(void **state) {
          "--preset constriction applies to --method swarm only (the method is auto)"},
         {"register data/camera.png data/coins.png --method genetic --preset keep-best", "register",
          "--preset keep-best applies to --method annealing only (the method is genetic)"},
+        {"batch data/camera.png data/coins.png --method genetic --swarm-size 5", "batch",
+         "--swarm-size applies to --method swarm only"},
         {"bench --paper-case data/camera.png --methods simplex,genetic --swarm-size 5", "bench",
          "--swarm-size applies to swarm only, which --methods leaves out"},
         {"bench --paper-case data/camera.png --methods simplex,swarm --min-side 8", "bench",
@@ -887,12 +915,14 @@ static void options_that_do_not_apply_are_refused(void **state) {
          "--t-start does not apply to annealing/t0 (its start temperature is 0)"},
         {"register data/camera.png data/coins.png --csv %s/x.csv", "register",
          "--csv applies to bench only (see evoreg register --help)"},
+        {"batch data/camera.png data/coins.png --overlay %s/o.png", "batch",
+         "--overlay applies to register only (see evoreg batch --help)"},
         {"bench --paper-case data/camera.png --json", "bench",
-         "--json applies to register and synth only (see evoreg bench --help)"},
+         "--json applies to register, batch and synth only (see evoreg bench --help)"},
         {"synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/t.png --budget 5", "synth",
-         "--budget applies to register and bench only (see evoreg synth --help)"},
+         "--budget applies to register, batch and bench only (see evoreg synth --help)"},
         {"demo --seed 3", "demo",
-         "--seed applies to register, synth and bench only (see evoreg demo --help)"},
+         "--seed applies to register, batch, synth and bench only (see evoreg demo --help)"},
         {"demo data/camera.png --methods all", "demo",
          "--methods applies to bench only (see evoreg demo --help)"},
     };
@@ -970,7 +1000,7 @@ static void swapped_scene_and_template_are_named(void **state) {
 static void version_after_any_command(void **state) {
     (void)state;
     const char *args[] = {"register --version", "register data/camera.png data/coins.png --version",
-                          "synth --version", "bench --paper-case x.png --version",
+                          "batch --version", "synth --version", "bench --paper-case x.png --version",
                           "demo --version", "register --budget 0 --version"};
     char expect[64];
     snprintf(expect, sizeof expect, "evoreg %d.%d.%d ", EVOREG_VERSION_MAJOR, EVOREG_VERSION_MINOR,
@@ -1022,6 +1052,143 @@ static void register_progress_on_a_terminal(void **state) {
     assert_string_equal(text, "");
 }
 
+/* The JSON object with batch's "status" and "message" taken out. */
+static void strip_status(char *line) {
+    char *at = strstr(line, ", \"status\": "), *end = strstr(line, ", \"method\": ");
+    assert_non_null(at);
+    assert_non_null(end);
+    memmove(at, end, strlen(end) + 1);
+}
+
+/* batch runs register on each pair: its JSON lines are register's objects
+ * (with "status" and "message"), templates of several sizes in turn in one
+ * workspace; a bad file is reported on its line and the batch goes on; the
+ * summary counts; exit status 2 for bad input, 1 for no match, else 0. */
+static void batch_is_register_for_each_pair(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/camera.png --crop 60,40,90,70 --upscale 1.6 -o %s/b1.png", scratch), 0);
+    assert_int_equal(run("synth data/camera.png --crop 10,20,40,30 --upscale 1.3 -o %s/b2.png", scratch), 0);
+    assert_int_equal(run("synth data/camera.png --crop 150,100,80,90 --upscale 0.8 -o %s/b3.png", scratch), 0);
+    const char *names[] = {"b1.png", "b2.png", "missing.png", "b3.png", "b1.png"};
+    enum { N = 5 };
+    assert_int_equal(run("batch data/camera.png %s/b1.png %s/b2.png %s/missing.png %s/b3.png "
+                         "%s/b1.png --json", scratch, scratch, scratch, scratch, scratch), 2);
+    assert_error_line("batch", "1 of 5 pairs not matched (0 no match, 1 bad input; see their lines)");
+    static char lines[sizeof out], single[sizeof out];
+    strcpy(lines, out);
+    char *line = lines;
+    for (int k = 0; k < N; ++k) {
+        char *end = strchr(line, '\n');
+        assert_non_null(end);
+        *end = '\0';
+        if (k == 2) {
+            char want[512];
+            snprintf(want, sizeof want, "{\"scene\": \"data/camera.png\", \"template\": "
+                     "\"%s/missing.png\", \"status\": \"bad input\", \"message\": \"%s/missing.png: "
+                     "cannot read image: No such file or directory\"}", scratch, scratch);
+            assert_string_equal(line, want);
+        } else {
+            assert_non_null(strstr(line, "\", \"status\": \"match\", \"message\": null, \"method\": "));
+            strip_status(line);
+            assert_int_equal(run("register data/camera.png %s/%s --json", scratch, names[k]), 0);
+            strcpy(single, out);
+            single[strlen(single) - 1] = '\0';
+            assert_string_equal(line, single);
+        }
+        line = end + 1;
+    }
+    assert_string_equal(line, "{\"pairs\": 5, \"matched\": 4, \"no_match\": 0, \"bad_input\": 1}\n");
+
+    /* Text: a line each, SCENE TEMPLATE first, then the summary. */
+    assert_int_equal(run("batch data/camera.png %s/b1.png %s/missing.png", scratch, scratch), 2);
+    char want[1024];
+    snprintf(want, sizeof want, "data/camera.png %s/b1.png: x=60 y=40 s=0.625 footprint 90x70 error ",
+             scratch);
+    assert_true(strncmp(out, want, strlen(want)) == 0);
+    assert_non_null(strstr(out, "; reliable (score "));
+    assert_non_null(strstr(out, ", settled); auto (pyramid): "));
+    snprintf(want, sizeof want, "\ndata/camera.png %s/missing.png: bad input: %s/missing.png: cannot "
+             "read image: No such file or directory\n2 pairs: 1 matched, 0 no match, 1 bad input\n",
+             scratch, scratch);
+    assert_non_null(strstr(out, want));
+
+    /* All matched: 0 and nothing on stderr; the same bytes twice, no time
+     * unless --timing. */
+    static char first[sizeof out];
+    assert_int_equal(run("batch data/camera.png %s/b1.png %s/b2.png", scratch, scratch), 0);
+    assert_string_equal(err, "");
+    strcpy(first, out);
+    assert_int_equal(run("batch data/camera.png %s/b1.png %s/b2.png", scratch, scratch), 0);
+    assert_string_equal(out, first);
+    assert_null(strstr(out, " ms"));
+    assert_int_equal(run("batch data/camera.png %s/b1.png %s/b2.png --timing", scratch, scratch), 0);
+    assert_non_null(strstr(out, " ms; the method "));
+    assert_non_null(strstr(out, "\n2 pairs: 2 matched, 0 no match, 0 bad input; "));
+    assert_int_equal(run("batch data/camera.png %s/b1.png --json --timing", scratch), 0);
+    assert_true(json_number(out, "seconds") > 0);
+
+    /* No match: 1, why at the end of its line; --accept-unreliable: 0. */
+    static unsigned char pgm[32 + 64 * 64];
+    const int head = snprintf((char *)pgm, 32, "P5\n64 64\n255\n");
+    uint64_t rng = 11;
+    for (int k = 0; k < 64 * 64; ++k) pgm[head + k] = (unsigned char)test_rand(&rng);
+    write_bytes("noise.pgm", pgm, (size_t)head + 64 * 64);
+    assert_int_equal(run("batch data/astronaut.png %s/noise.pgm", scratch), 1);
+    assert_non_null(strstr(out, "; not reliable (score "));
+    assert_non_null(strstr(out, "; no reliable match\n1 pair: 0 matched, 1 no match, 0 bad input\n"));
+    assert_error_line("batch", "1 of 1 pair not matched (1 no match, 0 bad input; see their lines)");
+    assert_int_equal(run("batch data/astronaut.png %s/noise.pgm --json", scratch), 1);
+    assert_non_null(strstr(out, "\"status\": \"no match\", \"message\": \"no reliable match (score "));
+    assert_int_equal(run("batch data/astronaut.png %s/noise.pgm --accept-unreliable", scratch), 0);
+    assert_string_equal(err, "");
+}
+
+/* --pairs FILE: pairs of any scenes, comments, blank lines, tabs and CRLF;
+ * the file checked whole before any run; - is standard input. */
+static void batch_pairs_file(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/camera.png --crop 60,40,90,70 --upscale 1.6 -o %s/b1.png", scratch), 0);
+    assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
+    char text[1024];
+    snprintf(text, sizeof text, "# scene template\n\ndata/camera.png %s/b1.png\r\n"
+             "  data/astronaut.png\t%s/paper.png  \ndata/camera.png %s/b1.png", scratch, scratch,
+             scratch);
+    write_bytes("pairs.txt", text, strlen(text));
+    assert_int_equal(run("batch --pairs %s/pairs.txt", scratch), 0);
+    char want[512];
+    snprintf(want, sizeof want, "data/camera.png %s/b1.png: x=60 y=40 ", scratch);
+    assert_true(strncmp(out, want, strlen(want)) == 0);
+    snprintf(want, sizeof want, "\ndata/astronaut.png %s/paper.png: x=109 y=117 s=0.5 ", scratch);
+    assert_non_null(strstr(out, want));
+    assert_non_null(strstr(out, "\n3 pairs: 3 matched, 0 no match, 0 bad input\n"));
+    static char first[sizeof out];
+    strcpy(first, out);
+    char input[256];
+    snprintf(input, sizeof input, "%s/pairs.txt", scratch);
+    assert_int_equal(run_with_input(input, "batch --pairs -"), 0);
+    assert_string_equal(out, first);
+    /* A scene that cannot be read is its pairs' bad input. */
+    snprintf(text, sizeof text, "%s/none.png %s/b1.png\ndata/camera.png %s/b1.png\n", scratch,
+             scratch, scratch);
+    write_bytes("pairs2.txt", text, strlen(text));
+    assert_int_equal(run("batch --pairs %s/pairs2.txt", scratch), 2);
+    snprintf(want, sizeof want, "%s/none.png %s/b1.png: bad input: %s/none.png: cannot read image: ",
+             scratch, scratch, scratch);
+    assert_true(strncmp(out, want, strlen(want)) == 0);
+    assert_non_null(strstr(out, "\n2 pairs: 1 matched, 0 no match, 1 bad input\n"));
+    /* Not a list of pairs: bad usage, nothing run. */
+    write_bytes("bad.txt", "data/camera.png a.png\n\ndata/camera.png a.png b.png\n", 50);
+    char message[512];
+    snprintf(message, sizeof message, "--pairs: %s/bad.txt:3: not a pair (SCENE TEMPLATE, "
+             "separated by blanks)", scratch);
+    const refusal bad[] = {{"batch --pairs %s/bad.txt", "batch", message}};
+    assert_refusals(bad, 1);
+    write_bytes("empty.txt", "# none\n\n", 8);
+    snprintf(message, sizeof message, "--pairs: %s/empty.txt lists no pair", scratch);
+    const refusal empty[] = {{"batch --pairs %s/empty.txt", "batch", message}};
+    assert_refusals(empty, 1);
+}
+
 int main(int argc, char **argv) {
     (void)argc;
     /* build/.../tests/test_tool_cli -> build/.../evoreg */
@@ -1061,6 +1228,8 @@ int main(int argc, char **argv) {
         cmocka_unit_test(swapped_scene_and_template_are_named),
         cmocka_unit_test(version_after_any_command),
         cmocka_unit_test(register_progress_on_a_terminal),
+        cmocka_unit_test(batch_is_register_for_each_pair),
+        cmocka_unit_test(batch_pairs_file),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
     char command[128];

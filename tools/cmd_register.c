@@ -1,6 +1,6 @@
 /* evoreg register SCENE TEMPLATE: one registration of two image files, its
  * verdict and the work it took; the exit status says whether to trust it.
- * Its parts are in registration.h, for any command that registers. */
+ * Its parts (registration.h) are batch's too. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -164,7 +164,7 @@ int register_run(register_options *o, const gray_image *scene, const gray_image 
                      tmpl_name, &g->cfg, &need, msg, msg_size) != 0)
         return EXIT_USAGE;
     g->cfg.seed = o->seed;
-    /* Grown only: runs of like sizes share one workspace. */
+    /* Grown only: a batch's pairs of like sizes run in the one workspace. */
     if (need > ws->size) {
         workspace_free(ws);
         if ((ws->data = malloc(need)) == NULL) {

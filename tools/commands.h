@@ -4,6 +4,7 @@
 #define EVOREG_TOOL_COMMANDS_H
 
 int cmd_register(int argc, char **argv);
+int cmd_batch(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_demo(int argc, char **argv);

@@ -9,6 +9,8 @@ const char help_overview[] =
     "                [--penalty C] [method options] [--max-error E]\n"
     "                [--accept-unreliable] [--json] [--timing]\n"
     "                [--timeout SECONDS] [--overlay OUT.png]\n"
+    "evoreg batch SCENE TEMPLATE... [register options]\n"
+    "evoreg batch --pairs FILE [register options]\n"
     "evoreg synth SCENE --crop X,Y,W,H --upscale F [--blur SIGMA] [--noise SIGMA]\n"
     "             [--vortex ANGLE[,RADIUS]] [--smudge LENGTH] [--stretch SX,SY]\n"
     "             [--seed N] -o TEMPLATE.png [--json]\n"
@@ -24,8 +26,8 @@ const char help_overview[] =
     "67108864 (8192 x 8192) in all, and 768 MiB of memory to decode.\n"
     "Output files are written whole or not at all.\n"
     "Exit status: 0 ok; 1 registration failed or no match (register: the verdict\n"
-    "is not reliable, the error is above --max-error, or --timeout stopped it);\n"
-    "2 bad usage or input.\n"
+    "is not reliable, the error is above --max-error, or --timeout stopped it;\n"
+    "batch: so for a pair); 2 bad usage or input (batch: a pair's too).\n"
     "'evoreg COMMAND --help' lists a command's options; the manual is\n"
     "tools/evoreg.1.md.\n";
 
@@ -85,6 +87,29 @@ static const char help_register[] =
     "with one line on stderr, the result still printed; 2 bad usage or input.\n"
     "A progress line is drawn on stderr when stderr is a terminal and the run\n"
     "takes more than a quarter of a second.\n";
+
+static const char help_batch[] =
+    "usage: evoreg batch SCENE TEMPLATE... [register options]\n"
+    "       evoreg batch --pairs FILE [register options]\n"
+    "Register each TEMPLATE into SCENE, or each pair FILE lists, one after the\n"
+    "other in one process, each as register does; print a line per pair, in\n"
+    "order, then a summary line. A scene is read once for a run of pairs that\n"
+    "share it.\n"
+    "  --pairs FILE           one pair a line: SCENE and TEMPLATE separated by\n"
+    "                         blanks (paths without blanks, relative to the\n"
+    "                         working directory); blank lines and lines starting\n"
+    "                         with # are skipped; - reads standard input\n"
+    "  --json                 one JSON object a line: register's fields, with\n"
+    "                         \"status\" and \"message\" after \"template\"; then the\n"
+    "                         summary as an object\n"
+    "  and every register option but --overlay, for each pair (--timeout: each\n"
+    "  pair's own)\n"
+    "A pair's line: SCENE TEMPLATE, then the pose, footprint and error, the\n"
+    "verdict and the work, and why it is no match if it is not a match. A pair\n"
+    "whose file cannot be read or whose config is refused has \"bad input:\n"
+    "REASON\" instead, and the batch goes on.\n"
+    "Exit status: 2 bad usage (before any pair runs) or a pair's bad input; else\n"
+    "1 if a pair is no match (as register exits 1); else 0.\n";
 
 static const char help_synth[] =
     "usage: evoreg synth SCENE --crop X,Y,W,H --upscale F [distortions] -o OUT.png\n"
@@ -156,30 +181,31 @@ static const char help_demo[] =
 static const struct {
     const char *option, *commands;
 } option_commands[] = {
-    {"--method", "register"},
-    {"--preset", "register"},
-    {"--max-error", "register"},
-    {"--accept-unreliable", "register"},
-    {"--timing", "register"},
+    {"--method", "register and batch"},
+    {"--preset", "register and batch"},
+    {"--max-error", "register and batch"},
+    {"--accept-unreliable", "register and batch"},
+    {"--timing", "register and batch"},
     {"--overlay", "register"},
-    {"--json", "register and synth"},
-    {"--seed", "register, synth and bench"},
-    {"--timeout", "register and bench"},
-    {"--preprocess", "register and bench"},
-    {"--budget", "register and bench"},
-    {"--pixel-budget", "register and bench"},
-    {"--scale-min", "register and bench"},
-    {"--scale-max", "register and bench"},
-    {"--bounds", "register and bench"},
-    {"--penalty", "register and bench"},
-    {"--min-side", "register and bench"},
-    {"--candidates", "register and bench"},
-    {"--scale-step", "register and bench"},
-    {"--grid-stride", "register and bench"},
-    {"--starts", "register and bench"},
-    {"--t-start", "register and bench"},
-    {"--population", "register and bench"},
-    {"--swarm-size", "register and bench"},
+    {"--pairs", "batch"},
+    {"--json", "register, batch and synth"},
+    {"--seed", "register, batch, synth and bench"},
+    {"--timeout", "register, batch and bench"},
+    {"--preprocess", "register, batch and bench"},
+    {"--budget", "register, batch and bench"},
+    {"--pixel-budget", "register, batch and bench"},
+    {"--scale-min", "register, batch and bench"},
+    {"--scale-max", "register, batch and bench"},
+    {"--bounds", "register, batch and bench"},
+    {"--penalty", "register, batch and bench"},
+    {"--min-side", "register, batch and bench"},
+    {"--candidates", "register, batch and bench"},
+    {"--scale-step", "register, batch and bench"},
+    {"--grid-stride", "register, batch and bench"},
+    {"--starts", "register, batch and bench"},
+    {"--t-start", "register, batch and bench"},
+    {"--population", "register, batch and bench"},
+    {"--swarm-size", "register, batch and bench"},
     {"--crop", "synth"},
     {"--upscale", "synth"},
     {"-o", "synth"},
@@ -206,6 +232,7 @@ const char *help_option_commands(const char *option) {
 
 const char *help_command(const char *command) {
     if (strcmp(command, "register") == 0) return help_register;
+    if (strcmp(command, "batch") == 0) return help_batch;
     if (strcmp(command, "synth") == 0) return help_synth;
     if (strcmp(command, "bench") == 0) return help_bench;
     if (strcmp(command, "demo") == 0) return help_demo;

@@ -10,7 +10,7 @@ extern const char help_overview[];
 /* The help of a command (`evoreg COMMAND --help`); NULL if unknown. */
 const char *help_command(const char *command);
 
-/* The commands that take option ("register and bench"); NULL if none. */
+/* The commands that take option ("register and batch"); NULL if none. */
 const char *help_option_commands(const char *option);
 
 #endif

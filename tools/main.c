@@ -16,6 +16,7 @@ typedef struct command {
 
 static const command commands[] = {
     {"register", cmd_register},
+    {"batch", cmd_batch},
     {"synth", cmd_synth},
     {"bench", cmd_bench},
     {"demo", cmd_demo},

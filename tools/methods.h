@@ -165,7 +165,7 @@ typedef struct run_timer {
 int timeout_option(const char *command, int argc, char **argv, int *k, run_timer *t);
 
 /* Draw the progress of the runs started after this on stderr (the caller
- * decides: register does when stderr is a terminal), each line
+ * decides: register and batch do when stderr is a terminal), each line
  * starting with label. */
 void run_timer_show(run_timer *t, const char *label);
 

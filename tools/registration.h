@@ -1,6 +1,6 @@
 /* One registration of a template into a scene as `register` runs it: its
- * options, the run, the verdict and the JSON object, for any command that
- * registers (implemented in cmd_register.c). */
+ * options, the run, the verdict and the JSON object; shared by `register`
+ * (one pair) and `batch` (many), implemented in cmd_register.c. */
 #ifndef EVOREG_TOOL_REGISTRATION_H
 #define EVOREG_TOOL_REGISTRATION_H
 
@@ -69,9 +69,8 @@ int register_no_match(const register_options *o, const registration *g, int brie
 /* A score as printed: the rival's -1 means the run had none. */
 void register_format_score(char *buf, size_t size, evoreg_real score);
 
-/* The JSON object of a run (one line). status and message, for a command
- * that reports many runs, come after "template" (status NULL: neither;
- * message NULL: null). */
+/* The JSON object of a run (one line). For batch, status and message come
+ * after "template" (status NULL: neither; message NULL: null). */
 void register_print_json(const register_options *o, const char *scene_name,
                          const char *tmpl_name, const char *status, const char *message,
                          const gray_image *tmpl, const registration *g);
