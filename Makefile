@@ -53,7 +53,7 @@ LIB_SO := $(BUILD)/$(LIB_NAME).so
 TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/methods.c tools/cmd_register.c \
                 tools/cmd_synth.c tools/cmd_bench.c tools/bench.c tools/image_io.c \
                 tools/image_check.c tools/out_file.c tools/paper_case.c tools/distort.c \
-                tools/plot.c tools/raster.c tools/font.c
+                tools/plot.c tools/raster.c tools/font.c tools/cmd_batch.c
 TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
 TOOL := $(BUILD)/evoreg
 
@@ -238,7 +238,7 @@ bench-exhaustive: $(BENCH) ## Cost of the exact exhaustive over the paper case's
 	$(Q)$(BENCH) tests/data/astronaut.png --exhaustive
 
 sanitize: ## Run the tests under AddressSanitizer and UndefinedBehaviorSanitizer
-	$(Q)$(MAKE) --no-print-directory test BUILD_ROOT=build/sanitize \
+	$(Q)$(MAKE) --no-print-directory test BUILD_ROOT=build/sanitize PYTHON_TESTS=no \
 	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  CXXFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  LDFLAGS="-fsanitize=address,undefined"
@@ -290,7 +290,9 @@ include tests/bench.mk
 include fuzz/fuzz.mk
 
 include python/python.mk
-# The Python tests run once per make test (the binding is the float build's).
-ifneq ($(MODE),fixed)
+# The Python tests run once per make test (the binding is the float build's),
+# not in the sanitizer build (an ASan library cannot load into python3).
+PYTHON_TESTS ?= yes
+ifeq ($(MODE)$(PYTHON_TESTS),floatyes)
 test: python-test
 endif

@@ -287,7 +287,9 @@ typedef int (*evoreg_progress_fn)(void *user, const evoreg_progress *progress);
  * comparisons; a grid larger than the allowance stops the run (raise the
  * factor or the budget). */
 typedef struct evoreg_simplex_config {
-    /* 1..16, at most the template's and the scene's short side; default:
+    /* 1..16 (also the step of the grid on the objective itself, when the
+     * simplex has no pre-processing); with the grid, at most the template's
+     * and the scene's short side; default:
      * template short side / 16, in [1, 4]. */
     uint32_t preprocess_factor;
     uint32_t preprocess_scales;  /* 1..32767; default 14 */
@@ -527,8 +529,9 @@ typedef struct evoreg_config {
  * EVOREG_LIMIT_CLOSED, or EVOREG_LIMIT_OPEN_LO / _OPEN_HI (that end
  * excluded). Not in the table: the scale limits and bounds (their own
  * statuses), pixel_budget (any value), genetic.population's 0 (derive it
- * from the budget), simplex.preprocess_* outside the grid pre-processing,
- * and exhaustive.scale_step's rule of fewer than 2^24 steps. */
+ * from the budget), simplex.preprocess_factor's bound by the images' sides
+ * with the grid pre-processing, and exhaustive.scale_step's rule of fewer
+ * than 2^24 steps. */
 #define EVOREG_LIMIT_INT 0
 #define EVOREG_LIMIT_REAL 1
 #define EVOREG_LIMIT_CLOSED 0

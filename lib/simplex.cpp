@@ -160,13 +160,15 @@ constexpr uint32_t kMaxPreprocessScales = 32767;  // a Q16.16 count
 
 evoreg_status check_simplex(const evoreg_config &c, const ImageSizes &z) {
     const evoreg_simplex_config &sx = c.simplex;
-    if (!api_positive_to(sx.tolerance_s, real(30000)) || sx.starts < 1 || sx.starts > EVOREG_MAX_STARTS)
+    // The grid's settings whatever the pre-processing: without the coarse
+    // images (NONE, or a pyramid stopped before its starts) the simplex
+    // walks the same grid on the objective itself.
+    if (!api_positive_to(sx.tolerance_s, real(30000)) || sx.starts < 1 ||
+        sx.starts > EVOREG_MAX_STARTS || sx.preprocess_factor < 1 || sx.preprocess_factor > 16 ||
+        sx.preprocess_scales < 1 || sx.preprocess_scales > kMaxPreprocessScales)
         return EVOREG_ERR_CONFIG;
     if (!uses_grid(c)) return EVOREG_OK;
     const int32_t f = int32_t(sx.preprocess_factor);
-    if (sx.preprocess_factor < 1 || sx.preprocess_factor > 16 || sx.preprocess_scales < 1 ||
-        sx.preprocess_scales > kMaxPreprocessScales)
-        return EVOREG_ERR_CONFIG;
     // Every reduced image keeps at least one pixel.
     if (z.tmpl_w < f || z.tmpl_h < f || z.scene_w < f || z.scene_h < f) return EVOREG_ERR_CONFIG;
     return EVOREG_OK;
