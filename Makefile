@@ -1,10 +1,11 @@
 # evoreg - every build from one Makefile. `make help` lists the targets.
-# Honours CC, CXX, CFLAGS, CXXFLAGS, LDFLAGS, PREFIX, DESTDIR; V=1 echoes
-# the commands.
+# Honours CC, CXX, CPPFLAGS, CFLAGS, CXXFLAGS, LDFLAGS, LDLIBS, PREFIX,
+# DESTDIR; V=1 echoes the commands.
 
 SHELL := /bin/bash
 
 VERSION := $(shell awk '/define EVOREG_VERSION_(MAJOR|MINOR|PATCH)/{v=v sep $$3; sep="."} END{print v}' include/evoreg.h)
+MAJOR   := $(firstword $(subst ., ,$(VERSION)))
 
 CC       ?= cc
 CXX      ?= c++
@@ -28,12 +29,25 @@ C_STD      := -std=c99
 MODE       ?= float
 BUILD_ROOT ?= build
 ifeq ($(MODE),fixed)
+# The exported names, and the C++ namespace's mangled prefix, of the mode.
+SYMBOL_PREFIX    := evoreg_q16_
+OTHER_PREFIX     := evoreg_q16_never_
+NAMESPACE        := evoreg_q16
+NAMESPACE_PREFIX := _Z(N|NK|L)?10evoreg_q16
+PC_NAME          := evoreg-q16
+PC_CFLAGS        := -DEVOREG_FIXED_POINT
 BUILD      := $(BUILD_ROOT)/fixed
 # The internal C++ namespace is renamed too, so that a program may link
 # both archives (the parity test does) without clashing.
 MODE_FLAGS := -DEVOREG_FIXED_POINT -Devoreg=evoreg_q16
 LIB_NAME   := libevoreg-q16
 else
+SYMBOL_PREFIX    := evoreg_
+OTHER_PREFIX     := evoreg_q16_
+NAMESPACE        := evoreg
+NAMESPACE_PREFIX := _Z(N|NK|L)?6evoreg
+PC_NAME          := evoreg
+PC_CFLAGS        :=
 BUILD      := $(BUILD_ROOT)/host
 MODE_FLAGS :=
 LIB_NAME   := libevoreg
@@ -48,7 +62,13 @@ endif
 include lib/sources.mk
 LIB_OBJECTS := $(LIB_SOURCES:%.cpp=$(BUILD)/%.o)
 LIB_A  := $(BUILD)/$(LIB_NAME).a
-LIB_SO := $(BUILD)/$(LIB_NAME).so
+# The shared library as a distribution installs it: the file carries the
+# version, the SONAME the major version, and the development name links to
+# it, in the build tree as in the install, so that a program linked with
+# -L$(BUILD) -l... runs against the tree.
+SONAME      := $(LIB_NAME).so.$(MAJOR)
+LIB_SO_FILE := $(LIB_NAME).so.$(VERSION)
+LIB_SO      := $(BUILD)/$(LIB_NAME).so
 
 TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/methods.c tools/cmd_register.c \
                 tools/cmd_synth.c tools/cmd_bench.c tools/bench.c tools/image_io.c \
@@ -70,12 +90,16 @@ TEST_LIBS  := -lcmocka -lstb -lm
 
 # Debian packages each goal needs; `deps-*` installs them when run as root.
 PACKAGES_TOOL := libstb-dev
-PACKAGES_TEST := libcmocka-dev libstb-dev libxml2-utils
+PACKAGES_TEST := libcmocka-dev libstb-dev libxml2-utils pkgconf
 
 .PHONY: check-mode-mismatch all lib lib-static tools test demo bench bench-instructions bench-exhaustive sanitize size install clean help \
         deps-tool deps-test check-symbols
 
-all: lib tools ## Build the library (static and shared) and the tool
+ifeq ($(MODE),fixed)
+all: lib ## Build the library (static and shared) and the tool (MODE=fixed: the library; the tool is float)
+else
+all: lib tools
+endif
 
 help: ## List the targets
 	@awk -F':.*## ' '/^[a-z-]+:.*## /{printf "  %-10s %s\n", $$1, $$2}' $(MAKEFILE_LIST)
@@ -89,24 +113,27 @@ tools: $(TOOL) ## Build the evoreg host tool
 $(BUILD)/lib/%.o: lib/%.cpp $(wildcard lib/*.h) include/evoreg.h
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX     $<")
-	$(Q)$(CXX) $(CXXFLAGS) $(LIB_FLAGS) $(MODE_FLAGS) $(WARNINGS) -c $< -o $@
+	$(Q)$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(LIB_FLAGS) $(MODE_FLAGS) $(WARNINGS) -c $< -o $@
 
 $(LIB_A): $(LIB_OBJECTS)
 	@$(if $(Q),echo "  AR      $@")
 	$(Q)rm -f $@ && $(AR) rcs $@ $^
 
-$(LIB_SO): $(LIB_OBJECTS)
+$(BUILD)/$(LIB_SO_FILE): $(LIB_OBJECTS)
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CXXFLAGS) $(LDFLAGS) -shared -Wl,-soname,libevoreg.so.0 $^ -lm -o $@
+	$(Q)$(CC) $(CXXFLAGS) $(LDFLAGS) -shared -Wl,-soname,$(SONAME) $^ $(LDLIBS) -o $@
+
+$(LIB_SO): $(BUILD)/$(LIB_SO_FILE)
+	$(Q)ln -sf $(LIB_SO_FILE) $(BUILD)/$(SONAME) && ln -sf $(SONAME) $@
 
 $(BUILD)/tools/%.o: tools/%.c $(wildcard tools/*.h) include/evoreg.h | deps-tool
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CC      $<")
-	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) $(PKG_CFLAGS) -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(C_STD) $(CFLAGS) $(WARNINGS) $(PKG_CFLAGS) -c $< -o $@
 
 $(TOOL): $(TOOL_OBJECTS) $(LIB_A)
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TOOL_LIBS) -o $@
+	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
 
 $(BUILD)/tests/%.o: tests/%.c $(wildcard tests/*.h) include/evoreg.h | deps-test
 	@mkdir -p $(@D)
@@ -183,11 +210,20 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/tests/support.o $(LIB_A)
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
 
 # A library object that needs the heap, exceptions or RTTI fails the build.
-check-symbols: $(LIB_A)
+check-symbols: $(LIB_A) $(LIB_SO)
 	@bad=$$(nm -C -u $(LIB_A) | awk '{print $$2}' | \
 	  grep -E '^(malloc|calloc|realloc|free|operator new|operator delete|__cxa_|__gxx_personality|_Unwind_|typeinfo)' | sort -u); \
 	if [ -n "$$bad" ]; then echo "libevoreg.a needs forbidden symbols: $$bad" >&2; exit 1; fi; \
 	echo "  CHECK   $(LIB_A): no heap, exception or RTTI symbols"
+	@bad=$$(nm -g --defined-only $(LIB_A) | awk 'NF == 3 {print $$3}' | \
+	  { grep -Ev '^($(SYMBOL_PREFIX)[a-z0-9_]+|$(NAMESPACE_PREFIX).*)$$' || true; } | sort -u; \
+	  nm -g --defined-only $(LIB_A) | awk 'NF == 3 {print $$3}' | { grep -E '^$(OTHER_PREFIX)' || true; }); \
+	if [ -n "$$bad" ]; then echo "$(LIB_A) defines symbols without the mode's prefix: $$bad" >&2; exit 1; fi; \
+	bad=$$(nm -D --defined-only $(LIB_SO) | awk 'NF == 3 && $$2 != "A" {print $$3}' | \
+	  { grep -Ev '^$(SYMBOL_PREFIX)[a-z0-9_]+$$' || true; } | sort -u; \
+	  nm -D --defined-only $(LIB_SO) | awk 'NF == 3 {print $$3}' | { grep -E '^$(OTHER_PREFIX)' || true; }); \
+	if [ -n "$$bad" ]; then echo "$(LIB_SO) exports symbols without the mode's prefix: $$bad" >&2; exit 1; fi; \
+	echo "  CHECK   every symbol $(SYMBOL_PREFIX)*, or in the $(NAMESPACE) namespace; the shared library exports only $(SYMBOL_PREFIX)*"
 
 # The fixed build runs the suites written for both modes, and the parity
 # test against the float build.
@@ -203,6 +239,7 @@ test: check-symbols $(RUN_TESTS) ## Build and run the CMocka tests, float build 
 	@set -e; for t in $(RUN_TESTS); do echo "  RUN     $$t"; (cd tests && ../$$t); done
 ifneq ($(MODE),fixed)
 	$(Q)$(MAKE) --no-print-directory MODE=fixed test
+	$(Q)$(MAKE) --no-print-directory check-install
 else
 	$(Q)$(MAKE) --no-print-directory MODE=fixed check-mode-mismatch
 endif
@@ -246,14 +283,76 @@ sanitize: ## Run the tests under AddressSanitizer and UndefinedBehaviorSanitizer
 size: $(LIB_A) ## Print the size of each library object
 	$(Q)size -t $(LIB_A)
 
-install: lib tools ## Install header, libraries and tool under $(DESTDIR)$(PREFIX)
-	install -d $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/bin
+# Install names are the mode's own (libevoreg* / libevoreg-q16*,
+# evoreg.pc / evoreg-q16.pc), so both modes install side by side; the
+# header is the same file, and the tool, the man page and the demo's images
+# come with the float build.
+PC_FILE      := $(BUILD)/$(PC_NAME).pc
+MAN_PAGE     := $(BUILD)/evoreg.1
+DATADIR      ?= $(PREFIX)/share/evoreg
+INSTALL_TOOL := $(BUILD)/install/evoreg
+DATA_FILES   := tests/data/astronaut.png tests/data/camera.png tests/data/coins.png \
+                tests/data/text.png tests/data/PROVENANCE.md
+
+.PHONY: install-always check-install
+install-always: ;
+$(PC_FILE): lib/evoreg.pc.in include/evoreg.h install-always
+	@mkdir -p $(@D)
+	$(Q)sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@NAME@|$(PC_NAME)|' -e 's|@MODE@|$(MODE)|' \
+	  -e 's|@VERSION@|$(VERSION)|' -e 's|@LIB@|$(patsubst lib%,%,$(LIB_NAME))|' \
+	  -e 's|@CFLAGS@|$(if $(PC_CFLAGS), $(PC_CFLAGS))|' $< > $@
+
+$(MAN_PAGE): tools/evoreg.1.md tools/md2man.awk include/evoreg.h
+	@mkdir -p $(@D)
+	$(Q)awk -v date="$$(date -u -r tools/evoreg.1.md +%Y-%m-%d)" -v version=$(VERSION) \
+	  -f tools/md2man.awk $< > $@
+
+# The installed tool finds the demo's images in DATADIR: only cmd_bench.o
+# differs from the tree's, rebuilt at each install since PREFIX may change.
+$(BUILD)/install/cmd_bench.o: tools/cmd_bench.c $(wildcard tools/*.h) include/evoreg.h \
+		install-always | deps-tool
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(CPPFLAGS) $(C_STD) $(CFLAGS) $(WARNINGS) $(PKG_CFLAGS) \
+	  -DEVOREG_DATA_DIR='"$(DATADIR)"' -c $< -o $@
+$(INSTALL_TOOL): $(filter-out $(BUILD)/tools/cmd_bench.o,$(TOOL_OBJECTS)) \
+		$(BUILD)/install/cmd_bench.o $(LIB_A)
+	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
+
+install: lib $(PC_FILE) $(if $(filter fixed,$(MODE)),,$(INSTALL_TOOL) $(MAN_PAGE)) ## Install header, libraries, pkg-config file, and (float) tool, man page and demo images under $(DESTDIR)$(PREFIX)
+	install -d $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/lib/pkgconfig
 	install -m 644 include/evoreg.h $(DESTDIR)$(PREFIX)/include/
 	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
-	install -m 755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/libevoreg.so.$(VERSION)
-	ln -sf libevoreg.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libevoreg.so.0
-	ln -sf libevoreg.so.0 $(DESTDIR)$(PREFIX)/lib/libevoreg.so
-	install -m 755 $(TOOL) $(DESTDIR)$(PREFIX)/bin/
+	install -m 755 $(BUILD)/$(LIB_SO_FILE) $(DESTDIR)$(PREFIX)/lib/
+	ln -sf $(LIB_SO_FILE) $(DESTDIR)$(PREFIX)/lib/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(PREFIX)/lib/$(LIB_NAME).so
+	install -m 644 $(PC_FILE) $(DESTDIR)$(PREFIX)/lib/pkgconfig/
+ifneq ($(MODE),fixed)
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(DATADIR)
+	install -m 755 $(INSTALL_TOOL) $(DESTDIR)$(PREFIX)/bin/evoreg
+	install -m 644 $(MAN_PAGE) $(DESTDIR)$(PREFIX)/share/man/man1/
+	install -m 644 $(DATA_FILES) $(DESTDIR)$(DATADIR)/
+endif
+
+# Both modes installed side by side into a temporary prefix; a user's
+# program built against each with pkg-config, shared and static, and run;
+# the installed tool run from elsewhere.
+check-install: | deps-test ## Install both modes into a temporary prefix and build and run a program against each
+	@set -e; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
+	$(MAKE) --no-print-directory -s MODE=float install PREFIX=$$tmp > /dev/null; \
+	$(MAKE) --no-print-directory -s MODE=fixed install PREFIX=$$tmp > /dev/null; \
+	export PKG_CONFIG_PATH=$$tmp/lib/pkgconfig; \
+	for pc in evoreg evoreg-q16; do \
+	  $(CC) $(C_STD) -Wall -Werror tests/install_check.c $$(pkg-config --cflags --libs $$pc) -o $$tmp/shared-$$pc; \
+	  LD_LIBRARY_PATH=$$tmp/lib $$tmp/shared-$$pc > /dev/null; \
+	  $(CC) $(C_STD) -Wall -Werror tests/install_check.c $$(pkg-config --cflags $$pc) \
+	    -Wl,-Bstatic $$(pkg-config --libs --static $$pc) -Wl,-Bdynamic -o $$tmp/static-$$pc; \
+	  if readelf -d $$tmp/static-$$pc | grep -q 'libevoreg'; then echo "static-$$pc needs a shared libevoreg" >&2; exit 1; fi; \
+	  $$tmp/static-$$pc > /dev/null; \
+	done; \
+	(cd / && $$tmp/bin/evoreg --version > /dev/null && $$tmp/bin/evoreg register $$tmp/share/evoreg/astronaut.png \
+	  $$tmp/share/evoreg/astronaut.png --accept-unreliable > /dev/null); \
+	grep -q '^\.TH EVOREG 1' $$tmp/share/man/man1/evoreg.1; \
+	echo "  CHECK   both modes installed side by side; pkg-config programs, shared and static, run; the tool runs from /"
 
 clean: ## Remove every build
 	rm -rf build
