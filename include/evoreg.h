@@ -225,6 +225,21 @@ typedef enum evoreg_method {
 /* The method's short name ("exhaustive", ...); NULL if unknown. */
 EVOREG_API const char *evoreg_method_name(evoreg_method method);
 
+/* Link what you use (firmware). A library compiled with EVOREG_METHODS
+ * defined to a comma-separated list of the constants above, e.g.
+ *     -DEVOREG_METHODS=EVOREG_METHOD_AUTO
+ *     -DEVOREG_METHODS=EVOREG_METHOD_AUTO,EVOREG_METHOD_SIMPLEX
+ * holds only those methods: the others are never referenced, so a program
+ * linked with -ffunction-sections -fdata-sections -Wl,--gc-sections carries
+ * none of their code (port/README.md gives the bytes). A method outside the
+ * set is refused like an unknown one, EVOREG_ERR_METHOD, by every entry
+ * point that takes a config; evoreg_config_init() fills only the built
+ * methods' settings (the others' are 0, but for simplex.tolerance_s, which
+ * annealing reads too) and sets the method to auto if it is built, else to
+ * the lowest-numbered method built. The define is read by the library's
+ * own sources only, not by this header: give it where the library is
+ * compiled. Default: every method (the host builds). */
+
 /* Why a registration stopped. X(name, number, description). */
 #define EVOREG_STOP_LIST(X)                                           \
     X(EVOREG_STOP_BUDGET, 0, "evaluation budget used up")             \
@@ -433,7 +448,8 @@ typedef struct evoreg_config {
      * library) is refused with EVOREG_ERR_CONFIG_SIZE. */
     uint32_t size;
 
-    /* The optimiser. Default EVOREG_METHOD_AUTO. */
+    /* The optimiser. Default EVOREG_METHOD_AUTO (in a library built with
+     * a method set without auto, the lowest-numbered method built). */
     evoreg_method method;
 
     /* Inclusive range of the footprint's top-left corner, in scene pixels,

@@ -130,9 +130,11 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (st == EVOREG_OK) st = check_dimensions(tmpl_w, tmpl_h);
     if (st != EVOREG_OK) return st;
 
-    evoreg_config c;
+    // Zeroed first: the settings of methods outside the build's set
+    // (EVOREG_METHODS) stay 0.
+    evoreg_config c = {};
     c.size = sizeof(evoreg_config);
-    c.method = EVOREG_METHOD_AUTO;
+    c.method = default_method();
     const int32_t short_side = tmpl_w < tmpl_h ? tmpl_w : tmpl_h;
     const real s_min = short_side <= 8 ? real(1) : real(8) / real_from_int(short_side);
     const real sx = real_from_int(scene_w) / real_from_int(tmpl_w);
@@ -150,12 +152,19 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     c.budget = 1000;
     c.seed = 1;
     c.cache_slots = 4;
-    // Each method's own settings, from its file.
+    // Each built method's own settings, from its file, in method order;
+    // through method_spec(), the one place that names the methods.
     const Footprint largest = footprint_of(tmpl_w, tmpl_h, s_max);
     const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h};
-    const MethodSpec *const specs[] = {&kExhaustiveSpec, &kSimplexSpec, &kAnnealingSpec,
-                                       &kGeneticSpec,    &kSwarmSpec,   &kAutoSpec};
-    for (const MethodSpec *spec : specs) spec->defaults(&c, sizes);
+    for (int32_t m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        const MethodSpec *spec = method_spec(static_cast<evoreg_method>(m));
+        if (spec != nullptr) spec->defaults(&c, sizes);
+    }
+    // The one setting a method reads from another's: annealing converges by
+    // the simplex's tolerance_s (evoreg.h). A set with annealing but not
+    // the simplex gives it the simplex's default (simplex.cpp) here.
+    if constexpr (method_built(EVOREG_METHOD_ANNEALING) && !method_built(EVOREG_METHOD_SIMPLEX))
+        c.simplex.tolerance_s = real_to_api(real(0.002));
 
     c.progress = nullptr;
     c.progress_user = nullptr;

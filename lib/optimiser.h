@@ -235,8 +235,44 @@ struct MethodSpec {
 extern const MethodSpec kExhaustiveSpec, kSimplexSpec, kAnnealingSpec, kGeneticSpec, kSwarmSpec,
     kAutoSpec;
 
-// The method's spec, or NULL if the method is unknown (any int is read
-// safely).
+// The methods this build of the library holds (evoreg.h, "Link what you
+// use"): EVOREG_METHODS, a comma-separated list of evoreg_method constants
+// given when the library is compiled, or every method. Only method_spec()
+// names a method's spec, so a method outside the set, and all it alone
+// calls, is left out of a firmware linked with --gc-sections. The port's
+// build (port/port.mk) recompiles, per method set, the library sources that
+// name EVOREG_METHODS, method_built or default_method.
+#ifdef EVOREG_METHODS
+inline constexpr evoreg_method kBuiltMethods[] = {EVOREG_METHODS};
+#else
+#define EVOREG_METHOD_BUILT_(name, number, text) name,
+inline constexpr evoreg_method kBuiltMethods[] = {EVOREG_METHOD_LIST(EVOREG_METHOD_BUILT_)};
+#undef EVOREG_METHOD_BUILT_
+#endif
+
+consteval bool method_built(int32_t method) {
+    for (const evoreg_method m : kBuiltMethods)
+        if (int32_t(m) == method) return true;
+    return false;
+}
+
+consteval bool built_methods_known() {
+    for (const evoreg_method m : kBuiltMethods)
+        if (int32_t(m) < 0 || int32_t(m) >= EVOREG_METHOD_COUNT_) return false;
+    return true;
+}
+static_assert(built_methods_known(), "EVOREG_METHODS lists evoreg_method constants only");
+
+// evoreg_config_init()'s method: auto if built, else the lowest-numbered
+// method built.
+consteval evoreg_method default_method() {
+    if (method_built(EVOREG_METHOD_AUTO)) return EVOREG_METHOD_AUTO;
+    for (int32_t m = 0;; ++m)
+        if (method_built(m)) return static_cast<evoreg_method>(m);
+}
+
+// The method's spec, or NULL if the method is unknown or not in this
+// build's set (any int is read safely).
 const MethodSpec *method_spec(const evoreg_method &method);
 
 // The optimiser of a method, or NULL if the method is unknown.

@@ -165,16 +165,23 @@ bool Run::evaluate_coarse(const real *x, value *fx) {
     return true;
 }
 
+// The one place that names every method: a method outside the build's set
+// (EVOREG_METHODS) is not referenced, so --gc-sections drops it.
 const MethodSpec *method_spec(const evoreg_method &method) {
+#define EVOREG_SPEC_CASE_(m, spec)                      \
+    case m:                                             \
+        if constexpr (method_built(m)) return &(spec); \
+        return nullptr;
     switch (enum_value(method)) {
-    case EVOREG_METHOD_EXHAUSTIVE: return &kExhaustiveSpec;
-    case EVOREG_METHOD_SIMPLEX: return &kSimplexSpec;
-    case EVOREG_METHOD_ANNEALING: return &kAnnealingSpec;
-    case EVOREG_METHOD_GENETIC: return &kGeneticSpec;
-    case EVOREG_METHOD_SWARM: return &kSwarmSpec;
-    case EVOREG_METHOD_AUTO: return &kAutoSpec;
+        EVOREG_SPEC_CASE_(EVOREG_METHOD_EXHAUSTIVE, kExhaustiveSpec)
+        EVOREG_SPEC_CASE_(EVOREG_METHOD_SIMPLEX, kSimplexSpec)
+        EVOREG_SPEC_CASE_(EVOREG_METHOD_ANNEALING, kAnnealingSpec)
+        EVOREG_SPEC_CASE_(EVOREG_METHOD_GENETIC, kGeneticSpec)
+        EVOREG_SPEC_CASE_(EVOREG_METHOD_SWARM, kSwarmSpec)
+        EVOREG_SPEC_CASE_(EVOREG_METHOD_AUTO, kAutoSpec)
     default: return nullptr;
     }
+#undef EVOREG_SPEC_CASE_
 }
 
 Optimiser optimiser_for(const evoreg_method &method) {

@@ -53,6 +53,57 @@ $$(PORT_ELF_$(1)): $$(PORT_TARGET_SOURCES:%.cpp=build/port/$(1)/%.o) build/port/
 endef
 $(foreach cpu,$(PORT_CPUS),$(eval $(call port_cpu,$(cpu))))
 
+# Link what you use (port/README.md): the library built with one method
+# (-DEVOREG_METHODS=...) and a firmware calling it, per method and core, for
+# the flash table of `make port`. Only the sources that name the method set
+# differ from the whole library's objects; the rest are shared.
+PORT_METHODS := auto exhaustive simplex annealing genetic swarm
+PORT_ENUM_auto := EVOREG_METHOD_AUTO
+PORT_ENUM_exhaustive := EVOREG_METHOD_EXHAUSTIVE
+PORT_ENUM_simplex := EVOREG_METHOD_SIMPLEX
+PORT_ENUM_annealing := EVOREG_METHOD_ANNEALING
+PORT_ENUM_genetic := EVOREG_METHOD_GENETIC
+PORT_ENUM_swarm := EVOREG_METHOD_SWARM
+PORT_SET_SOURCES := $(shell grep -lE 'EVOREG_METHODS|method_built|default_method' $(LIB_SOURCES))
+PORT_LINK = $(PORT_CXX) -mcpu=$(1) $(PORT_FLAGS) -nostdlib -T port/target/cm.ld -Wl,--gc-sections
+
+# $(1): core, $(2): method
+define port_set
+build/port/$(1)/only-$(2)/%.o: %.cpp $$(wildcard lib/*.h) include/evoreg.h | deps-port
+	@mkdir -p $$(@D)
+	@$$(if $$(Q),echo "  ARMCXX  $$< ($(1), $(2) only)")
+	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DEVOREG_METHODS=$$(PORT_ENUM_$(2)) -c $$< -o $$@
+
+build/port/$(1)/only-$(2)/libevoreg-q16.a: $$(filter-out $$(PORT_SET_SOURCES:%.cpp=build/port/$(1)/%.o),$$(PORT_LIB_OBJECTS_$(1))) \
+		$$(PORT_SET_SOURCES:%.cpp=build/port/$(1)/only-$(2)/%.o) FORCE_PORT
+	$$(Q)rm -f $$@ && $$(PORT_AR) rcs $$@ $$(filter %.o,$$^)
+
+build/port/$(1)/only-$(2)/flash_probe.o: port/tests/flash_probe.cpp include/evoreg.h port/target/semihost.h | deps-port
+	@mkdir -p $$(@D)
+	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DPROBE_METHOD=$$(PORT_ENUM_$(2)) -c $$< -o $$@
+
+build/port/$(1)/only-$(2)/flash_probe.elf: build/port/$(1)/port/target/startup.o build/port/$(1)/port/target/semihost.o \
+		build/port/$(1)/only-$(2)/flash_probe.o build/port/$(1)/only-$(2)/libevoreg-q16.a
+	@$$(if $$(Q),echo "  ARMLD   $$@")
+	$$(Q)$$(call PORT_LINK,$(1)) -Wl,-Map,$$@.map $$^ -lgcc -o $$@
+endef
+$(foreach cpu,$(PORT_CPUS),$(foreach m,$(PORT_METHODS),$(eval $(call port_set,$(cpu),$(m)))))
+
+# The whole library: a firmware calling every entry point.
+define port_all
+build/port/$(1)/flash_all.o: port/tests/flash_probe.cpp include/evoreg.h port/target/semihost.h | deps-port
+	@mkdir -p $$(@D)
+	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DPROBE_ALL -c $$< -o $$@
+
+build/port/$(1)/flash_all.elf: build/port/$(1)/port/target/startup.o build/port/$(1)/port/target/semihost.o \
+		build/port/$(1)/flash_all.o $$(PORT_LIB_$(1))
+	@$$(if $$(Q),echo "  ARMLD   $$@")
+	$$(Q)$$(call PORT_LINK,$(1)) -Wl,-Map,$$@.map $$^ -lgcc -o $$@
+endef
+$(foreach cpu,$(PORT_CPUS),$(eval $(call port_all,$(cpu))))
+PORT_PROBES := $(foreach cpu,$(PORT_CPUS),build/port/$(cpu)/flash_all.elf \
+                 $(foreach m,$(PORT_METHODS),build/port/$(cpu)/only-$(m)/flash_probe.elf))
+
 FORCE_PORT:
 
 PORT_BENCH := build/port/cortex-m4/target_bench.elf
@@ -66,7 +117,7 @@ port-bench: $(PORT_BENCH) ## Instructions per evaluation on Cortex-M4 (QEMU -ico
 
 .PHONY: port port-test port-bench deps-port FORCE_PORT
 
-port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) ## Cross-build for Cortex-M4 and M0, print the footprint, check symbols
+port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) $(PORT_PROBES) ## Cross-build for Cortex-M4 and M0, print the footprint (whole library and one method), check symbols
 	@set -e; for cpu in $(PORT_CPUS); do \
 	  dir=build/port/$$cpu; lib=$$dir/libevoreg-q16.a; \
 	  echo "== $$cpu: $$lib"; \
@@ -83,6 +134,26 @@ port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) ## Cross
 	  if [ -n "$$bad" ]; then echo "$$dir/target_tests.elf contains denied symbols: $$bad" >&2; exit 1; fi; \
 	  echo "  CHECK   test image: no heap, exception, libm, printf or soft-float symbols"; \
 	done
+	@set -e; share() { awk -f port/flash_share.awk $$1.map | cut -d' ' -f1; }; \
+	echo "== flash (bytes, -Os): the library's share of a firmware linked with --gc-sections"; \
+	echo "   (libgcc's helpers and the firmware's own code apart; port/README.md)"; \
+	printf '  %-48s %10s %10s\n' "" $(PORT_CPUS); \
+	printf '  %-48s' "archive, every section (nothing dropped)"; \
+	for cpu in $(PORT_CPUS); do printf ' %10s' $$($(PORT_SIZE) -t build/port/$$cpu/libevoreg-q16.a | tail -1 | awk '{print $$1 + $$2}'); done; echo; \
+	printf '  %-48s' "whole library: every entry point and method"; \
+	for cpu in $(PORT_CPUS); do printf ' %10s' $$(share build/port/$$cpu/flash_all.elf); done; echo; \
+	echo "  one method: -DEVOREG_METHODS=EVOREG_METHOD_<M>, a firmware calling"; \
+	echo "  evoreg_config_init, evoreg_workspace_size and evoreg_register:"; \
+	for m in $(PORT_METHODS); do \
+	  printf '  %-48s' "    $$m"; \
+	  for cpu in $(PORT_CPUS); do printf ' %10s' $$(share build/port/$$cpu/only-$$m/flash_probe.elf); done; echo; \
+	done; \
+	echo "  targets (issue 11, M4): whole library <= 12288, auto alone <= 6144"; \
+	for f in $(PORT_PROBES); do \
+	  bad=$$($(PORT_NM) $$f | awk '{print $$NF}' | grep -E $(PORT_DENIED) || true); \
+	  if [ -n "$$bad" ]; then echo "$$f contains denied symbols: $$bad" >&2; exit 1; fi; \
+	done; \
+	echo "  CHECK   flash probes: no heap, exception, libm, printf or soft-float symbols"
 
 port-test: port ## Run the on-target tests under QEMU (M4 on mps2-an386, M0 on microbit)
 	@set -e; for cpu in $(PORT_CPUS); do \
@@ -91,6 +162,12 @@ port-test: port ## Run the on-target tests under QEMU (M4 on mps2-an386, M0 on m
 	  timeout 120 $(PORT_QEMU) -M $$board -nographic -monitor none -serial none \
 	    -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi \
 	    -kernel build/port/$$cpu/target_tests.elf < /dev/null; \
+	  for m in $(PORT_METHODS); do \
+	    printf '  QEMU    %s: ' $$cpu; \
+	    timeout 120 $(PORT_QEMU) -M $$board -nographic -monitor none -serial none \
+	      -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi \
+	      -kernel build/port/$$cpu/only-$$m/flash_probe.elf < /dev/null; \
+	  done; \
 	done
 
 deps-port:
