@@ -209,18 +209,20 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/tests/support.o $(LIB_A)
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
 
-# A library object that needs the heap, exceptions or RTTI fails the build.
+# A library object that needs the heap, exceptions or RTTI fails the build;
+# so does a symbol without the mode's prefix (names beginning "__" are the
+# compiler's and sanitizers' own).
 check-symbols: $(LIB_A) $(LIB_SO)
 	@bad=$$(nm -C -u $(LIB_A) | awk '{print $$2}' | \
 	  grep -E '^(malloc|calloc|realloc|free|operator new|operator delete|__cxa_|__gxx_personality|_Unwind_|typeinfo)' | sort -u); \
 	if [ -n "$$bad" ]; then echo "libevoreg.a needs forbidden symbols: $$bad" >&2; exit 1; fi; \
 	echo "  CHECK   $(LIB_A): no heap, exception or RTTI symbols"
 	@bad=$$(nm -g --defined-only $(LIB_A) | awk 'NF == 3 {print $$3}' | \
-	  { grep -Ev '^($(SYMBOL_PREFIX)[a-z0-9_]+|$(NAMESPACE_PREFIX).*)$$' || true; } | sort -u; \
+	  { grep -Ev '^($(SYMBOL_PREFIX)[a-z0-9_]+|$(NAMESPACE_PREFIX).*|__.*)$$' || true; } | sort -u; \
 	  nm -g --defined-only $(LIB_A) | awk 'NF == 3 {print $$3}' | { grep -E '^$(OTHER_PREFIX)' || true; }); \
 	if [ -n "$$bad" ]; then echo "$(LIB_A) defines symbols without the mode's prefix: $$bad" >&2; exit 1; fi; \
 	bad=$$(nm -D --defined-only $(LIB_SO) | awk 'NF == 3 && $$2 != "A" {print $$3}' | \
-	  { grep -Ev '^$(SYMBOL_PREFIX)[a-z0-9_]+$$' || true; } | sort -u; \
+	  { grep -Ev '^($(SYMBOL_PREFIX)[a-z0-9_]+|__.*)$$' || true; } | sort -u; \
 	  nm -D --defined-only $(LIB_SO) | awk 'NF == 3 {print $$3}' | { grep -E '^$(OTHER_PREFIX)' || true; }); \
 	if [ -n "$$bad" ]; then echo "$(LIB_SO) exports symbols without the mode's prefix: $$bad" >&2; exit 1; fi; \
 	echo "  CHECK   every symbol $(SYMBOL_PREFIX)*, or in the $(NAMESPACE) namespace; the shared library exports only $(SYMBOL_PREFIX)*"
@@ -239,7 +241,9 @@ test: check-symbols $(RUN_TESTS) ## Build and run the CMocka tests, float build 
 	@set -e; for t in $(RUN_TESTS); do echo "  RUN     $$t"; (cd tests && ../$$t); done
 ifneq ($(MODE),fixed)
 	$(Q)$(MAKE) --no-print-directory MODE=fixed test
+ifneq ($(EXTRA_TESTS),no)
 	$(Q)$(MAKE) --no-print-directory check-install
+endif
 else
 	$(Q)$(MAKE) --no-print-directory MODE=fixed check-mode-mismatch
 endif
@@ -275,7 +279,7 @@ bench-exhaustive: $(BENCH) ## Cost of the exact exhaustive over the paper case's
 	$(Q)$(BENCH) tests/data/astronaut.png --exhaustive
 
 sanitize: ## Run the tests under AddressSanitizer and UndefinedBehaviorSanitizer
-	$(Q)$(MAKE) --no-print-directory test BUILD_ROOT=build/sanitize PYTHON_TESTS=no \
+	$(Q)$(MAKE) --no-print-directory test BUILD_ROOT=build/sanitize EXTRA_TESTS=no \
 	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  CXXFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  LDFLAGS="-fsanitize=address,undefined"
@@ -389,9 +393,10 @@ include tests/bench.mk
 include fuzz/fuzz.mk
 
 include python/python.mk
-# The Python tests run once per make test (the binding is the float build's),
-# not in the sanitizer build (an ASan library cannot load into python3).
-PYTHON_TESTS ?= yes
-ifeq ($(MODE)$(PYTHON_TESTS),floatyes)
+# The Python tests run once per make test (the binding is the float build's).
+# The sanitizer build skips them and the install check (EXTRA_TESTS=no): an
+# ASan library loads into neither python3 nor an uninstrumented program.
+EXTRA_TESTS ?= yes
+ifeq ($(MODE)$(EXTRA_TESTS),floatyes)
 test: python-test
 endif
