@@ -509,9 +509,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     const uint8_t b = u8(&rd);
     cfg.budget = b == 255 ? 0 : 1 + b % MAX_BUDGET;
     for (size_t k = 0; k < COUNT(kFields); ++k) mutate_field(&rd, &cfg, &kFields[k]);
-#ifdef FUZZ_AVOID_SIMPLEX_FACTOR_ZERO
-    if (cfg.simplex.preprocess_factor == 0) cfg.simplex.preprocess_factor = 1; /* the known bug (README) */
-#endif
     watch w = {&cfg, 0, u8(&rd), 0};
     if (with_callback) {
         cfg.progress = on_progress;

@@ -33,11 +33,9 @@
  * ssd() stepped its row pointers past the last row by a stride that a
  * one-row image may make huge (one_row_any_stride, under make sanitize). A
  * run stopped by the budget's coarse allowance before its first evaluation
- * is documented (evoreg_result.evaluations).
- *
- * KNOWN LIBRARY BUG, OPEN: simplex_grid_step_zero crashes the fixed build
- * (SIGFPE): the simplex without pre-processing steps its grid by an
- * unvalidated preprocess_factor of 0. */
+ * is documented (evoreg_result.evaluations). The simplex without
+ * pre-processing stepped its grid by an unchecked preprocess_factor of 0,
+ * SIGFPE in the fixed build (simplex_grid_step_zero; fixed in 75eed69). */
 #include <float.h>
 #include <limits.h>
 #include <math.h>
@@ -1208,17 +1206,16 @@ static void callback_stop_is_reported(void **state) {
 
 /* The simplex without the grid pre-processing (NONE, or a pyramid that left
  * no starts) walks its own grid over the box, every preprocess_factor px,
- * yet validation checks the factor for the grid pre-processing only. Fails
- * on main at 6591988 in the fixed build: factor 0 is a zero step, and
- * real_grid_count() (lib/numeric.h) divides by it: SIGFPE (make sanitize:
- * "division by zero"); the float build walks 2^24 points of one column.
- * fuzz/corpus/register/bug-q16-simplex-factor-zero is the fuzzer's case.
- * Any status will do; a crash will not. */
+ * so the grid's settings hold whatever the pre-processing. Before 75eed69
+ * they were checked for the grid pre-processing only, and in the fixed
+ * build factor 0 reached real_grid_count() (lib/numeric.h) as a zero
+ * divisor: SIGFPE. fuzz/corpus/register/bug-q16-simplex-factor-zero is the
+ * fuzzer's case. */
 static void simplex_grid_step_zero(void **state) {
     fixture *f = *state;
     char what[64];
-    const uint32_t factors[] = {0, 17, UINT32_MAX};
-    const uint32_t scales[] = {0, 14, 32768};
+    const uint32_t factors[] = {0, 1, 16, 17, UINT32_MAX};
+    const uint32_t scales[] = {0, 1, 14, 32767, 32768};
     for (size_t i = 0; i < COUNT(factors); ++i)
         for (size_t k = 0; k < COUNT(scales); ++k) {
             evoreg_config c = config_for(f, EVOREG_METHOD_SIMPLEX);
@@ -1227,7 +1224,8 @@ static void simplex_grid_step_zero(void **state) {
             c.simplex.preprocess_scales = scales[k];
             snprintf(what, sizeof what, "simplex, no pre-processing, factor %u, scales %u", factors[i],
                      scales[k]);
-            config_case(f, &c, ANY, what);
+            const int valid = factors[i] >= 1 && factors[i] <= 16 && scales[k] >= 1 && scales[k] <= 32767;
+            config_case(f, &c, valid ? MUST_OK : EVOREG_ERR_CONFIG, what);
         }
 }
 
