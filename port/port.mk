@@ -110,10 +110,62 @@ PORT_BENCH := build/port/cortex-m4/target_bench.elf
 $(PORT_BENCH): $(PORT_TARGET_SOURCES:%.cpp=build/port/cortex-m4/%.o) build/port/cortex-m4/port/tests/target_bench.o $(PORT_LIB_cortex-m4)
 	$(Q)$(PORT_CXX) -mcpu=cortex-m4 $(PORT_FLAGS) -nostdlib -T port/target/cm.ld -Wl,--gc-sections $^ -lgcc -o $@
 
-port-bench: $(PORT_BENCH) ## Instructions per evaluation on Cortex-M4 (QEMU -icount and SysTick)
-	@timeout 120 $(PORT_QEMU) -M $(PORT_BOARD_cortex-m4) -icount shift=0,sleep=off -nographic -monitor none \
-	  -serial none -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi \
-	  -kernel $(PORT_BENCH) < /dev/null
+# The whole registration (target_register.cpp): on the board, and on the
+# host against the fixed library for callgrind. The paper scene's bytes are
+# decoded from its PNG on the host.
+PORT_PAPER_RAW := build/port/paper_scene.raw
+build/port/host/paper_scene: port/tests/paper_scene.c | deps-tool
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(C_STD) -O2 $(WARNINGS) $(PKG_CFLAGS) $< -lstb -o $@
+$(PORT_PAPER_RAW): build/port/host/paper_scene tests/data/astronaut.png
+	$(Q)build/port/host/paper_scene tests/data/astronaut.png $@
+
+PORT_REGISTER := build/port/cortex-m4/target_register.elf
+PORT_REGISTER_HOST := build/port/host/target_register
+PORT_REGISTER_DEPS := port/tests/target_register.cpp port/examples/frame.h port/examples/part.h \
+                      include/evoreg.h port/runner.h $(PORT_PAPER_RAW)
+build/port/cortex-m4/port/tests/target_register.o: $(PORT_REGISTER_DEPS) | deps-port
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  ARMCXX  $< (cortex-m4)")
+	$(Q)$(PORT_CXX) -mcpu=cortex-m4 $(PORT_FLAGS) -DEVOREG_PAPER_SCENE='"$(PORT_PAPER_RAW)"' -c $< -o $@
+$(PORT_REGISTER): $(PORT_TARGET_SOURCES:%.cpp=build/port/cortex-m4/%.o) build/port/cortex-m4/port/tests/target_register.o $(PORT_LIB_cortex-m4)
+	@$(if $(Q),echo "  ARMLD   $@")
+	$(Q)$(call PORT_LINK,cortex-m4) $^ -lgcc -o $@
+
+# The host's fixed library, as make MODE=fixed builds it.
+ifeq ($(MODE),fixed)
+PORT_HOST_LIB := $(LIB_A)
+else
+PORT_HOST_LIB := $(BUILD_ROOT)/fixed/libevoreg-q16.a
+$(PORT_HOST_LIB): FORCE_PORT
+	$(Q)$(MAKE) --no-print-directory MODE=fixed lib-static
+endif
+$(PORT_REGISTER_HOST): $(PORT_REGISTER_DEPS) port/runner.cpp port/host_io.cpp $(PORT_HOST_LIB)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CXX     $@")
+	$(Q)$(CXX) -std=c++20 $(CXXFLAGS) -DEVOREG_FIXED_POINT -Devoreg=evoreg_q16 $(WARNINGS) \
+	  -DEVOREG_PAPER_SCENE='"$(PORT_PAPER_RAW)"' port/tests/target_register.cpp port/runner.cpp \
+	  port/host_io.cpp $(PORT_HOST_LIB) -o $@
+
+PORT_QEMU_M4_ICOUNT := timeout 300 $(PORT_QEMU) -M $(PORT_BOARD_cortex-m4) -icount shift=0,sleep=off -nographic \
+  -monitor none -serial none -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi
+
+port-bench: $(PORT_BENCH) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Instructions per evaluation and per whole registration on Cortex-M4 (QEMU -icount, SysTick) against the host (callgrind)
+	@$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_BENCH) < /dev/null
+	@set -e; echo "== a whole registration, auto (port/tests/target_register.cpp)"; \
+	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_REGISTER) < /dev/null | tee build/port/register-m4.txt; \
+	$(PORT_REGISTER_HOST) > build/port/register-host.txt; \
+	if ! diff <(grep ': pose' build/port/register-m4.txt) <(grep ': pose' build/port/register-host.txt); then \
+	  echo "the board's results differ from the host fixed build's" >&2; exit 1; fi; \
+	echo "  CHECK   the board's results equal the host fixed build's, bit for bit"; \
+	printf '  %-18s %16s %16s %8s\n' "" "cortex-m4 (qemu)" "x86-64 (callgrind)" "ratio"; \
+	for c in paper qqvga; do \
+	  m4=$$(grep -A2 "^$$c" build/port/register-m4.txt | awk '/instructions/{print $$2}'); \
+	  host=$$(valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect=evoreg_q16_register \
+	    $(PORT_REGISTER_HOST) $$c 2>&1 | awk '/Collected/{print $$4}'); \
+	  printf '  %-18s %16s %16s %8s\n' "$$c" $$m4 $$host $$(awk -v a=$$m4 -v b=$$host 'BEGIN{printf "%.2f", a / b}'); \
+	done; \
+	echo "  target (issue 11): the paper case <= 20000000 instructions on M4"
 
 .PHONY: port port-test port-bench deps-port FORCE_PORT
 

@@ -36,11 +36,16 @@ uint32_t stack_high_water(void) {
     semihost_exit(99);
 }
 
+// SysTick's interrupt, taken only by a firmware that enables it (the
+// whole-registration benchmark counts the timer's wraps): a weak default.
+__attribute__((weak)) void SysTick_Handler(void) {}
+
 __attribute__((section(".vectors"), used)) const void *const vectors[16] = {
     &__stack_top, reinterpret_cast<const void *>(Reset_Handler),
     reinterpret_cast<const void *>(Fault_Handler), reinterpret_cast<const void *>(Fault_Handler),
     reinterpret_cast<const void *>(Fault_Handler), reinterpret_cast<const void *>(Fault_Handler),
-    reinterpret_cast<const void *>(Fault_Handler),
+    reinterpret_cast<const void *>(Fault_Handler), nullptr, nullptr, nullptr, nullptr, nullptr,
+    nullptr, nullptr, nullptr, reinterpret_cast<const void *>(SysTick_Handler),
 };
 
 // Byte loops; this file is compiled with -fno-tree-loop-distribute-patterns

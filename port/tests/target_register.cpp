@@ -1,0 +1,216 @@
+// The cost of a whole registration with the default method (auto), on
+// Cortex-M4 under QEMU and on the host, from one source:
+//  - the paper case: the real one, tests/data/astronaut.png's 256x256
+//    scene (decoded on the host by paper_scene.c and included here as
+//    bytes in flash), the 85x69 region at (109, 117) upscaled to 170x138,
+//    the paper's protocol (x, y in [0, 255], s in [0.2, 1.5], budget 1000,
+//    no pixel budget), 4 cache slots: a 234 KB workspace, in mps2-an386's
+//    PSRAM (section .big);
+//  - a QQVGA frame: the example firmware's case (../examples/frame.h), a
+//    160x120 frame and the 40x30 part in flash, s in [0.5, 2], 2 cache
+//    slots, 16 pyramid candidates (the example's), the other settings
+//    config_init's.
+// Each case prints one line of results, which the host build prints too
+// (`make port-bench` compares them), and on the board its instructions
+// (QEMU -icount shift=0: one instruction per ns; SysTick at 25 MHz, so 40
+// instructions a tick, its wraps counted by its interrupt) and its peak
+// stack (the stack painted before the call). The host's instruction count
+// comes from callgrind over evoreg_q16_register (`make port-bench`): the
+// host binary takes the case's name.
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../../include/evoreg.h"
+#include "../examples/frame.h"
+#include "../runner.h"
+
+#ifndef EVOREG_PAPER_SCENE
+#error "define EVOREG_PAPER_SCENE: the path of the paper scene's raw bytes"
+#endif
+
+// The scene's 65,536 bytes, in read-only data (flash on the board).
+asm(".section .rodata.paper_scene,\"a\"\n"
+    ".balign 4\n"
+    ".global paper_scene\n"
+    "paper_scene:\n"
+    ".incbin \"" EVOREG_PAPER_SCENE "\"\n"
+    ".global paper_scene_end\n"
+    "paper_scene_end:\n"
+    ".previous\n");
+extern "C" const uint8_t paper_scene[], paper_scene_end[];
+
+#if defined(__arm__)
+#define BIG __attribute__((section(".big")))
+#else
+#define BIG
+#endif
+
+namespace {
+
+constexpr int32_t kPaper = 256, kPaperTmplW = 170, kPaperTmplH = 138;
+BIG uint8_t paper_tmpl[kPaperTmplW * kPaperTmplH];
+BIG alignas(16) uint8_t paper_workspace[300000];
+
+BIG uint8_t frame[FRAME_W * FRAME_H];
+// Sized at compile time by the header's macros: the cache at s_max = 2
+// (footprint 80x60) and the pyramid with 16 candidates.
+BIG alignas(16) uint8_t frame_workspace[EVOREG_WORKSPACE_SIZE(
+    EVOREG_CACHE_BYTES(80, 60, 2), EVOREG_PYRAMID_BYTES(FRAME_W, FRAME_H, PART_W, PART_H, 80, 60, 16))];
+
+#if defined(__arm__)
+volatile uint32_t *const syst_csr = reinterpret_cast<volatile uint32_t *>(0xE000E010);
+volatile uint32_t *const syst_rvr = reinterpret_cast<volatile uint32_t *>(0xE000E014);
+volatile uint32_t *const syst_cvr = reinterpret_cast<volatile uint32_t *>(0xE000E018);
+volatile uint32_t wraps = 0;
+
+uint64_t ticks() {
+    uint32_t w, v;
+    do {
+        w = wraps;
+        v = *syst_cvr;
+    } while (w != wraps);
+    return (uint64_t(w) << 24) + (0xFFFFFFu - v);
+}
+
+void start_clock() {
+    *syst_rvr = 0xFFFFFF;
+    *syst_cvr = 0;
+    *syst_csr = 7;  // enable, its interrupt, the processor clock
+    while (*syst_cvr == 0) {
+    }  // reloaded: counting down from 0xFFFFFF
+}
+
+extern "C" uint32_t __bss_end;
+extern "C" uint32_t stack_high_water(void);
+
+// Paints the free stack again (as the reset handler does), so that the
+// next stack_high_water() is this call's.
+__attribute__((noinline)) void repaint_stack() {
+    const uintptr_t sp = reinterpret_cast<uintptr_t>(__builtin_frame_address(0)) - 64;
+    for (uint32_t *p = &__bss_end; reinterpret_cast<uintptr_t>(p) < sp;) *p++ = 0xA5A5A5A5u;
+}
+#endif
+
+void write_line(const char *name, evoreg_status st, const evoreg_result &r) {
+    runner_write(name);
+    if (st != EVOREG_OK) {
+        runner_write(": FAILED, ");
+        runner_write(evoreg_status_string(st));
+        runner_write("\n");
+        return;
+    }
+    runner_write(": pose ");
+    runner::write_int(r.pose.x);
+    runner_write(" ");
+    runner::write_int(r.pose.y);
+    runner_write(" ");
+    runner::write_int(r.pose.s);
+    runner_write(" (Q16.16) error ");
+    runner::write_int(r.error);
+    runner_write(" evaluations ");
+    runner::write_int(r.evaluations);
+    runner_write(" pixels ");
+    runner::write_int(static_cast<int64_t>(r.pixel_comparisons));
+    runner_write(" reliable ");
+    runner::write_int(r.reliable);
+    runner_write("\n");
+}
+
+// Registers and reports; on the board, the instructions and the peak stack.
+evoreg_status run_case(const char *name, const evoreg_image &scene, const evoreg_image &tmpl,
+                       const evoreg_config &cfg, void *ws, size_t ws_size, const evoreg_pose &truth) {
+    size_t need = 0;
+    evoreg_status st = evoreg_workspace_size(&cfg, scene.width, scene.height, tmpl.width, tmpl.height, &need);
+    if (st == EVOREG_OK && need > ws_size) st = EVOREG_ERR_WORKSPACE;
+    evoreg_result r;
+#if defined(__arm__)
+    repaint_stack();
+    const uint64_t t0 = ticks();
+#endif
+    if (st == EVOREG_OK) st = evoreg_register(&scene, &tmpl, &cfg, ws, need, &r);
+#if defined(__arm__)
+    const uint64_t t1 = ticks();
+    const uint32_t stack = stack_high_water();
+#endif
+    write_line(name, st, r);
+    if (st != EVOREG_OK) return st;
+    evoreg_real d = 0;
+    evoreg_distance(tmpl.width, tmpl.height, r.pose, truth, &d);
+    runner_write("  workspace ");
+    runner::write_int(static_cast<int64_t>(need));
+    runner_write(" bytes; distance to the truth ");
+    runner::write_int(d * 100 / 65536);
+    runner_write("/100 px\n");
+#if defined(__arm__)
+    runner_write("  cortex-m4: ");
+    runner::write_int(static_cast<int64_t>((t1 - t0) * 40));
+    runner_write(" instructions, peak stack ");
+    runner::write_int(stack);
+    runner_write(" bytes\n");
+#endif
+    return d < EVOREG_REAL(1.0) ? EVOREG_OK : EVOREG_ERR_INTERNAL;
+}
+
+evoreg_status paper_case() {
+    if (paper_scene_end - paper_scene != kPaper * kPaper) return EVOREG_ERR_IMAGE_SIZE;
+    const evoreg_image scene = {paper_scene, kPaper, kPaper, kPaper};
+    const evoreg_image region = {paper_scene + 117 * kPaper + 109, 85, 69, kPaper};
+    evoreg_status st = evoreg_resample(&region, paper_tmpl, kPaperTmplW, kPaperTmplH, kPaperTmplW);
+    if (st != EVOREG_OK) return st;
+    const evoreg_image tmpl = {paper_tmpl, kPaperTmplW, kPaperTmplH, kPaperTmplW};
+    evoreg_config cfg;
+    st = evoreg_config_init(&cfg, kPaper, kPaper, kPaperTmplW, kPaperTmplH);
+    if (st != EVOREG_OK) return st;
+    cfg.x_min = 0, cfg.x_max = kPaper - 1, cfg.y_min = 0, cfg.y_max = kPaper - 1;
+    cfg.s_min = EVOREG_REAL(0.2), cfg.s_max = EVOREG_REAL(1.5);
+    cfg.budget = 1000;
+    cfg.pixel_budget = 0;
+    return run_case("paper case, auto", scene, tmpl, cfg, paper_workspace, sizeof paper_workspace,
+                    evoreg_pose{109, 117, EVOREG_REAL(0.5)});
+}
+
+evoreg_status qqvga_case() {
+    if (frame_fill(frame) != 0) return EVOREG_ERR_INTERNAL;
+    const evoreg_image scene = {frame, FRAME_W, FRAME_H, FRAME_W};
+    const evoreg_image tmpl = {part_pixels, PART_W, PART_H, PART_W};
+    evoreg_config cfg;
+    const evoreg_status st = evoreg_config_init(&cfg, FRAME_W, FRAME_H, PART_W, PART_H);
+    if (st != EVOREG_OK) return st;
+    cfg.s_min = EVOREG_REAL(0.5), cfg.s_max = EVOREG_REAL(2.0);
+    cfg.cache_slots = 2;
+    cfg.pyramid.candidates = EVOREG_MAX_CANDIDATES;  // the example's (find_part.c)
+    return run_case("qqvga frame, auto", scene, tmpl, cfg, frame_workspace, sizeof frame_workspace,
+                    evoreg_pose{PART_TRUE_X, PART_TRUE_Y, PART_TRUE_S});
+}
+
+bool same(const char *a, const char *b) {
+    while (*a != '\0' && *a == *b) ++a, ++b;
+    return *a == *b;
+}
+
+}  // namespace
+
+#if defined(__arm__)
+extern "C" void SysTick_Handler(void) { wraps = wraps + 1; }
+#endif
+
+// On the host: the case named by the first argument ("paper" or "qqvga"),
+// or both.
+int main(int argc, char **argv) {
+#if defined(__arm__)
+    start_clock();
+    // The clock's own check: a loop of a known 3 instructions an iteration.
+    const uint64_t c0 = ticks();
+    uint32_t n = 1000000;
+    asm volatile("1: subs %0, %0, #1\n nop\n bne 1b" : "+r"(n) : : "cc");
+    const uint64_t c1 = ticks();
+    runner_write("clock check: a 3,000,000-instruction loop measures ");
+    runner::write_int(static_cast<int64_t>((c1 - c0) * 40));
+    runner_write(" instructions\n");
+#endif
+    const char *only = argc > 1 && argv != nullptr ? argv[1] : "";
+    int failed = 0;
+    if (only[0] == '\0' || same(only, "paper")) failed += paper_case() != EVOREG_OK;
+    if (only[0] == '\0' || same(only, "qqvga")) failed += qqvga_case() != EVOREG_OK;
+    return failed;
+}
