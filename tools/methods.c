@@ -471,7 +471,9 @@ static void draw_progress(run_timer *t, const evoreg_progress *p, double now) {
         snprintf(work, sizeof work, "%u evaluations, best error %.6g", p->evaluations,
                  (double)p->best_error);
     if (t->seconds > 0) snprintf(limit, sizeof limit, " of %g", t->seconds);
-    snprintf(line, sizeof line, "%s: %s, %.1f%s s", t->label, work, now - t->start, limit);
+    /* Cut to 79 columns below anyway: a truncated line is fine. */
+    if (snprintf(line, sizeof line, "%s: %s, %.1f%s s", t->label, work, now - t->start, limit) < 0)
+        line[0] = '\0';
     fprintf(stderr, "\r%.79s\033[K", line);
     fflush(stderr);
     t->drawn = 1;
