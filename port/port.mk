@@ -104,6 +104,26 @@ $(foreach cpu,$(PORT_CPUS),$(eval $(call port_all,$(cpu))))
 PORT_PROBES := $(foreach cpu,$(PORT_CPUS),build/port/$(cpu)/flash_all.elf \
                  $(foreach m,$(PORT_METHODS),build/port/$(cpu)/only-$(m)/flash_probe.elf))
 
+# The example firmware (port/examples/): C, on Cortex-M4 with a 64 KB RAM
+# map, linked with the library built for auto alone; and the same source on
+# the host against the fixed library, whose output port-test compares.
+PORT_CC ?= arm-none-eabi-gcc
+PORT_CFLAGS := -mthumb -mfloat-abi=soft -Os -std=c99 -ffreestanding -ffunction-sections \
+               -fdata-sections -fstack-usage $(WARNINGS)
+PORT_EXAMPLE := build/port/cortex-m4/find_part.elf
+PORT_EXAMPLE_HOST := build/port/host/find_part
+PORT_EXAMPLE_HEADERS := $(wildcard port/examples/*.h) include/evoreg.h port/target/semihost.h
+build/port/cortex-m4/examples/%.o: port/examples/%.c $(PORT_EXAMPLE_HEADERS) | deps-port
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  ARMCC   $< (cortex-m4)")
+	$(Q)$(PORT_CC) -mcpu=cortex-m4 $(PORT_CFLAGS) -c $< -o $@
+$(PORT_EXAMPLE): build/port/cortex-m4/port/target/startup.o build/port/cortex-m4/port/target/semihost.o \
+		build/port/cortex-m4/examples/find_part.o build/port/cortex-m4/examples/board_qemu.o \
+		build/port/cortex-m4/only-auto/libevoreg-q16.a port/examples/example.ld
+	@$(if $(Q),echo "  ARMLD   $@")
+	$(Q)$(PORT_CXX) -mcpu=cortex-m4 $(PORT_FLAGS) -nostdlib -T port/examples/example.ld -Wl,--gc-sections \
+	  -Wl,-Map,$@.map -Wl,--print-memory-usage $(filter %.o %.a,$^) -lgcc -o $@ > $@.memory.txt
+
 FORCE_PORT:
 
 PORT_BENCH := build/port/cortex-m4/target_bench.elf
@@ -140,6 +160,12 @@ PORT_HOST_LIB := $(BUILD_ROOT)/fixed/libevoreg-q16.a
 $(PORT_HOST_LIB): FORCE_PORT
 	$(Q)$(MAKE) --no-print-directory MODE=fixed lib-static
 endif
+$(PORT_EXAMPLE_HOST): port/examples/find_part.c port/examples/board_host.c $(PORT_EXAMPLE_HEADERS) $(PORT_HOST_LIB)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CC      $@")
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) port/examples/find_part.c port/examples/board_host.c \
+	  $(PORT_HOST_LIB) -o $@
+
 $(PORT_REGISTER_HOST): $(PORT_REGISTER_DEPS) port/runner.cpp port/host_io.cpp $(PORT_HOST_LIB)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX     $@")
@@ -169,7 +195,7 @@ port-bench: $(PORT_BENCH) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Instructions
 
 .PHONY: port port-test port-bench deps-port FORCE_PORT
 
-port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) $(PORT_PROBES) ## Cross-build for Cortex-M4 and M0, print the footprint (whole library and one method), check symbols
+port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) $(PORT_PROBES) $(PORT_EXAMPLE) ## Cross-build for Cortex-M4 and M0, print the footprint (whole library and one method), check symbols
 	@set -e; for cpu in $(PORT_CPUS); do \
 	  dir=build/port/$$cpu; lib=$$dir/libevoreg-q16.a; \
 	  echo "== $$cpu: $$lib"; \
@@ -201,13 +227,16 @@ port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) $(PORT_P
 	  for cpu in $(PORT_CPUS); do printf ' %10s' $$(share build/port/$$cpu/only-$$m/flash_probe.elf); done; echo; \
 	done; \
 	echo "  targets (issue 11, M4): whole library <= 12288, auto alone <= 6144"; \
-	for f in $(PORT_PROBES); do \
+	echo "== the example firmware, $(PORT_EXAMPLE) (cortex-m4, auto alone, 64 KB RAM map)"; \
+	sed 's/^/  /' $(PORT_EXAMPLE).memory.txt | grep -E 'FLASH|RAM'; \
+	echo "  of its flash, the library's $$(share $(PORT_EXAMPLE)) bytes"; \
+	for f in $(PORT_PROBES) $(PORT_EXAMPLE); do \
 	  bad=$$($(PORT_NM) $$f | awk '{print $$NF}' | grep -E $(PORT_DENIED) || true); \
 	  if [ -n "$$bad" ]; then echo "$$f contains denied symbols: $$bad" >&2; exit 1; fi; \
 	done; \
-	echo "  CHECK   flash probes: no heap, exception, libm, printf or soft-float symbols"
+	echo "  CHECK   flash probes and example: no heap, exception, libm, printf or soft-float symbols"
 
-port-test: port ## Run the on-target tests under QEMU (M4 on mps2-an386, M0 on microbit)
+port-test: port $(PORT_EXAMPLE_HOST) ## Run the on-target tests, the one-method firmwares and the example firmware under QEMU (M4 on mps2-an386, M0 on microbit)
 	@set -e; for cpu in $(PORT_CPUS); do \
 	  case $$cpu in cortex-m4) board=$(PORT_BOARD_cortex-m4);; cortex-m0) board=$(PORT_BOARD_cortex-m0);; esac; \
 	  echo "  QEMU    $$cpu on $$board"; \
@@ -221,6 +250,14 @@ port-test: port ## Run the on-target tests under QEMU (M4 on mps2-an386, M0 on m
 	      -kernel build/port/$$cpu/only-$$m/flash_probe.elf < /dev/null; \
 	  done; \
 	done
+	@set -e; echo "  QEMU    the example firmware, port/examples/find_part.c (cortex-m4, -icount shift=0)"; \
+	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_EXAMPLE) < /dev/null > build/port/find_part-m4.txt || \
+	  { cat build/port/find_part-m4.txt; echo "the example firmware failed" >&2; exit 1; }; \
+	sed 's/^/    /' build/port/find_part-m4.txt; \
+	$(PORT_EXAMPLE_HOST) > build/port/find_part-host.txt; \
+	if ! diff <(grep -v '^evoreg_register:' build/port/find_part-m4.txt) build/port/find_part-host.txt; then \
+	  echo "the example firmware's output differs from the host fixed build's" >&2; exit 1; fi; \
+	echo "  CHECK   the example prints the host fixed build's pose, bit for bit"
 
 deps-port:
 	$(call need_packages,$(PACKAGES_PORT))
