@@ -1,7 +1,8 @@
 /* How fast a run stops: every method with every pre-processing it takes,
  * on a 4096^2 scene with a 2048^2 template cut from it (the issue's
  * large case), with budget 1, and with a callback that stops at its first
- * call. Prints the median wall time of --runs calls (default 5) each, the
+ * call. Prints the median wall and thread CPU times of --runs calls
+ * (default 5) each, the
  * workspace touched beforehand as a caller reusing it would. A benchmark,
  * not a test (make bench-stop). */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime */
@@ -12,11 +13,15 @@
 
 #include "../include/evoreg.h"
 
-static double now(void) {
+static double clock_s(clockid_t id) {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(id, &t);
     return (double)t.tv_sec + (double)t.tv_nsec * 1e-9;
 }
+/* Wall time, and the thread's CPU time: on this shared machine the second
+ * is the one to read when others run. */
+static double now(void) { return clock_s(CLOCK_MONOTONIC); }
+static double cpu_now(void) { return clock_s(CLOCK_THREAD_CPUTIME_ID); }
 
 static int stop_at_once(void *user, const evoreg_progress *p) {
     (void)p;
@@ -55,11 +60,11 @@ int main(int argc, char **argv) {
         {EVOREG_METHOD_AUTO, EVOREG_PREPROCESS_PYRAMID},
     };
     static const char *const kPre[] = {"none", "grid", "pyramid"};
-    printf("%-11s %-8s %12s %12s   (median ms of %d, 4096^2 scene, 2048^2 template)\n", "method",
-           "pre", "budget 1", "stop at once", runs);
+    printf("%-11s %-8s %16s %16s   (median ms wall / cpu of %d, 4096^2 scene, 2048^2 template)\n",
+           "method", "pre", "budget 1", "stop at once", runs);
     double worst = 0;
     for (size_t k = 0; k < sizeof kRuns / sizeof kRuns[0]; ++k) {
-        double median[2];
+        double median[2], median_cpu[2];
         for (int mode = 0; mode < 2; ++mode) {
             evoreg_config c;
             if (evoreg_config_init(&c, sw, sw, tw, tw) != EVOREG_OK) return 1;
@@ -75,23 +80,27 @@ int main(int argc, char **argv) {
                 return 1;
             }
             memset(ws, 1, need);
-            double times[101];
+            double times[101], cpu[101];
             for (int i = 0; i < runs; ++i) {
                 evoreg_result res;
-                const double t0 = now();
+                const double t0 = now(), c0 = cpu_now();
                 st = evoreg_register(&scene, &tmpl, &c, ws, need, &res);
+                cpu[i] = cpu_now() - c0;
                 times[i] = now() - t0;
                 if (st != EVOREG_OK) return 1;
             }
             qsort(times, (size_t)runs, sizeof times[0], by_value);
+            qsort(cpu, (size_t)runs, sizeof cpu[0], by_value);
             median[mode] = times[runs / 2] * 1e3;
-            if (median[mode] > worst) worst = median[mode];
+            median_cpu[mode] = cpu[runs / 2] * 1e3;
+            if (median_cpu[mode] > worst) worst = median_cpu[mode];
             free(ws);
         }
-        printf("%-11s %-8s %12.1f %12.1f\n", evoreg_method_name((evoreg_method)kRuns[k][0]),
-               kPre[kRuns[k][1]], median[0], median[1]);
+        printf("%-11s %-8s %7.1f / %6.1f %7.1f / %6.1f\n",
+               evoreg_method_name((evoreg_method)kRuns[k][0]), kPre[kRuns[k][1]], median[0],
+               median_cpu[0], median[1], median_cpu[1]);
     }
-    printf("slowest: %.1f ms\n", worst);
+    printf("slowest: %.1f ms of CPU\n", worst);
     free(s);
     free(t);
     return 0;
