@@ -34,8 +34,44 @@ struct Tap {
     uint8_t frac;
 };
 
-// The tap of destination index i (0 <= i < dst_len) on an axis of src_len.
-Tap axis_tap(int32_t i, int32_t src_len, int32_t dst_len);
+// The taps of destination indices 0, 1, 2, ... of an axis of dst_len from
+// one of src_len (both 1..EVOREG_MAX_DIMENSION), in turn: the formula above
+// without a division per tap. Its numerator (2i + 1) m 2^8 + n grows by
+// 2 m 2^8 a step, so the quotient and the remainder by 2n step exactly, in
+// 32 bits (m 2^9 < 2^24; remainders below 2^17).
+class AxisTaps {
+public:
+    AxisTaps(int32_t src_len, int32_t dst_len)
+        : den_(2u * static_cast<uint32_t>(dst_len)),
+          last_(static_cast<uint32_t>(src_len - 1) << kFracBits),
+          src_len_(static_cast<uint32_t>(src_len)) {
+        const uint32_t m8 = static_cast<uint32_t>(src_len) << kFracBits;
+        const uint32_t first = m8 + static_cast<uint32_t>(dst_len);
+        q_ = first / den_;
+        r_ = first % den_;
+        dq_ = (2u * m8) / den_;
+        dr_ = (2u * m8) % den_;
+    }
+
+    Tap next() {
+        constexpr uint32_t half = 1u << (kFracBits - 1);
+        uint32_t uq = q_ < half ? 0u : q_ - half;
+        if (uq > last_) uq = last_;
+        q_ += dq_;
+        r_ += dr_;
+        if (r_ >= den_) {
+            r_ -= den_;
+            ++q_;
+        }
+        const uint32_t i0 = uq >> kFracBits;
+        return Tap{static_cast<uint16_t>(i0), static_cast<uint8_t>(i0 + 1 < src_len_ ? 1 : 0),
+                   static_cast<uint8_t>(uq & ((1u << kFracBits) - 1))};
+    }
+
+private:
+    uint32_t den_, last_, src_len_;
+    uint32_t q_, r_, dq_, dr_;
+};
 
 // Resample all of src into dst (dst_w x dst_h, rows dst_stride apart).
 // Sizes are 1..EVOREG_MAX_DIMENSION; the caller has checked them.

@@ -8,8 +8,10 @@
 
 namespace evoreg {
 
-// sum over the w x h rectangle of (a - b)^2; w <= EVOREG_MAX_DIMENSION so a
-// row's sum fits 32 bits and the whole sum 64 bits.
+// sum over the w x h rectangle of (a - b)^2: rows summed in 32 bits (one
+// row, or on Cortex-M a chunk of rows of at most kMaxSweepArea pixels, half
+// that with the DSP extension), those sums in 64. Any w, h >= 0, rows
+// anywhere (no alignment needed): the same integer on every build.
 uint64_t ssd(const uint8_t *a, size_t a_stride, const uint8_t *b, size_t b_stride,
              int32_t w, int32_t h);
 
@@ -17,7 +19,7 @@ uint64_t ssd(const uint8_t *a, size_t a_stride, const uint8_t *b, size_t b_strid
 // positions of a row: acc[k] = sum over the rectangle at a + k. Swept
 // position-wise, so that a narrow template still fills the vector unit;
 // w * h <= kMaxSweepArea keeps each sum within 32 bits.
-constexpr uint64_t kMaxSweepArea = 66052;  // floor(2^32 / 255^2)
+constexpr uint64_t kMaxSweepArea = 66051;  // floor(2^32 / 255^2): 66052 * 255^2 > 2^32
 void ssd_sweep(const uint8_t *a, size_t a_stride, const uint8_t *t, int32_t w, int32_t h,
                int32_t count, uint32_t *acc);
 

@@ -219,6 +219,16 @@ static void evaluate_edge_cases(void **state) {
         {40, 36, EVOREG_REAL(0.02)},   /* 1 pixel footprint at the last scene pixel */
         {5, 5, EVOREG_REAL(1.75)},     /* s at s_max */
         {-2, -2, EVOREG_REAL(1.75)},
+        /* Footprints 1..9 and 13..19 wide at every alignment of the scene's
+         * rows (its stride, 45, is odd), inside and clipped left and right (the
+         * cached footprint's rows then start part way in): the SSD kernels'
+         * single pixels before and after their words and blocks. */
+        {1, 2, EVOREG_REAL(0.05)},  {2, 3, EVOREG_REAL(0.1)},   {3, 4, EVOREG_REAL(0.15)},
+        {4, 5, EVOREG_REAL(0.2)},   {5, 6, EVOREG_REAL(0.25)},  {6, 7, EVOREG_REAL(0.3)},
+        {7, 8, EVOREG_REAL(0.35)},  {8, 9, EVOREG_REAL(0.4)},   {9, 1, EVOREG_REAL(0.45)},
+        {-1, 2, EVOREG_REAL(0.45)}, {-3, 3, EVOREG_REAL(0.65)}, {-2, 0, EVOREG_REAL(0.7)},
+        {10, 11, EVOREG_REAL(0.75)}, {11, 12, EVOREG_REAL(0.8)}, {12, 13, EVOREG_REAL(0.85)},
+        {13, 14, EVOREG_REAL(0.9)}, {14, 15, EVOREG_REAL(0.95)}, {30, 3, EVOREG_REAL(0.55)},
     };
     for (size_t k = 0; k < sizeof poses / sizeof poses[0]; ++k)
         check_pose(&scene.view, &tmpl.view, &cfg, poses[k]);
