@@ -124,6 +124,15 @@ static const int kRuns[][2] = {
 };
 #define RUN_COUNT (sizeof kRuns / sizeof kRuns[0])
 
+/* The defaults for the sizes, with run k's method and pre-processing. */
+static evoreg_config run_config(size_t k, int32_t sw, int32_t sh, int32_t tw, int32_t th) {
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, sw, sh, tw, th));
+    c.method = (evoreg_method)kRuns[k][0];
+    c.preprocess = (evoreg_preprocess)kRuns[k][1];
+    return c;
+}
+
 /* A large case for its size: a 512^2 scene and a 256^2 template, so that
  * unbounded pre-processing would take seconds. */
 static void large_case(test_image *scene, test_image *tmpl) {
@@ -144,10 +153,7 @@ static void first_callback_stops_before_any_work(void **state) {
     test_image scene, tmpl;
     large_case(&scene, &tmpl);
     for (size_t k = 0; k < RUN_COUNT; ++k) {
-        evoreg_config c;
-        assert_ok(evoreg_config_init(&c, 512, 512, 256, 256));
-        c.method = (evoreg_method)kRuns[k][0];
-        c.preprocess = (evoreg_preprocess)kRuns[k][1];
+        evoreg_config c = run_config(k, 512, 512, 256, 256);
         int calls = 0;
         c.progress = stop_at_once;
         c.progress_user = &calls;
@@ -172,10 +178,7 @@ static void budget_one_bounds_all_work(void **state) {
     test_image scene, tmpl;
     large_case(&scene, &tmpl);
     for (size_t k = 0; k < RUN_COUNT; ++k) {
-        evoreg_config c;
-        assert_ok(evoreg_config_init(&c, 512, 512, 256, 256));
-        c.method = (evoreg_method)kRuns[k][0];
-        c.preprocess = (evoreg_preprocess)kRuns[k][1];
+        evoreg_config c = run_config(k, 512, 512, 256, 256);
         c.budget = 1;
         uint64_t pixels;
         const evoreg_result r = counted(&scene.view, &tmpl.view, &c, &pixels);
@@ -208,10 +211,7 @@ static void config_is_read_once(void **state) {
     test_image scene = image_load("astronaut.png");
     test_image tmpl = resized_crop(&scene.view, 60, 100, 40, 52, 70, 91);
     for (size_t k = 0; k < RUN_COUNT; ++k) {
-        evoreg_config c;
-        assert_ok(evoreg_config_init(&c, 256, 256, 70, 91));
-        c.method = (evoreg_method)kRuns[k][0];
-        c.preprocess = (evoreg_preprocess)kRuns[k][1];
+        evoreg_config c = run_config(k, 256, 256, 70, 91);
         c.budget = 200;
         const evoreg_result plain = register_ok(&scene.view, &tmpl.view, &c);
         evoreg_config changing = c;
