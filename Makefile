@@ -71,9 +71,11 @@ LIB_SO_FILE := $(LIB_NAME).so.$(VERSION)
 LIB_SO      := $(BUILD)/$(LIB_NAME).so
 
 TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/methods.c tools/cmd_register.c \
-                tools/cmd_synth.c tools/cmd_bench.c tools/bench.c tools/image_io.c \
-                tools/image_check.c tools/out_file.c tools/paper_case.c tools/distort.c \
-                tools/plot.c tools/raster.c tools/font.c tools/cmd_batch.c
+                tools/cmd_synth.c tools/cmd_bench.c tools/cmd_batch.c tools/bench.c \
+                tools/image_io.c tools/image_check.c tools/image_check_png.c \
+                tools/image_check_jpeg.c tools/image_check_bmp.c tools/image_check_pnm.c \
+                tools/out_file.c tools/paper_case.c tools/distort.c tools/plot.c tools/raster.c \
+                tools/font.c
 TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
 TOOL := $(BUILD)/evoreg
 

@@ -59,7 +59,8 @@ $(FUZZ_ROOT)/fuzz_register_q16: fuzz/fuzz_register.c include/evoreg.h $(FUZZ_LIB
 # rather than Debian's prebuilt libstb. Built only once fuzz/fuzz_image.c
 # exists. No -Werror here: stb's implementation is not warning-clean, and
 # the tool's own sources are held warning-free by the main build.
-FUZZ_IMAGE_SOURCES := fuzz/fuzz_image.c tools/image_io.c tools/image_check.c tools/out_file.c \
+FUZZ_IMAGE_SOURCES := fuzz/fuzz_image.c tools/image_io.c tools/image_check.c tools/image_check_png.c \
+                      tools/image_check_jpeg.c tools/image_check_bmp.c tools/image_check_pnm.c tools/out_file.c \
                       fuzz/stb_image_impl.c
 $(FUZZ_ROOT)/fuzz_image: $(FUZZ_IMAGE_SOURCES) $(wildcard tools/*.h) include/evoreg.h \
 		$(FUZZ_LIB_float) | deps-fuzz deps-tool
