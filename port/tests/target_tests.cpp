@@ -3,7 +3,9 @@
 // evaluation count must equal the values the host's fixed build produced
 // (stored below), so x86-64, Cortex-M4 and Cortex-M0 agree bit for bit.
 // Also: the workspace macros equal the function, and a workspace one
-// alignment short fails cleanly. Runs on the host too (make test), where
+// alignment short fails cleanly; and the SSD kernel (the assembly loops on
+// target) gives the objective's exact error at every row alignment (below,
+// ssd_at_every_alignment). Runs on the host too (make test), where
 // `target_tests --print` prints the table of expected values.
 #include <stddef.h>
 #include <stdint.h>
@@ -197,6 +199,164 @@ void too_small_workspace_fails() {
     }
 }
 
+// The SSD kernel at every alignment (lib/ssd.cpp's assembly on target: the
+// Thumb-2 DSP loop on M4, the Thumb-1 loop on M0; the plain loop on the
+// host), through evoreg_evaluate(): the scene's pixels start at offsets
+// 0..3 with strides of every residue mod 4, so its rows start at every
+// phase and step through the phases every way; the footprint is 1..64 wide
+// (and 20, 52, 64 wide resampled), its rows in the cache at every phase
+// through its width and the clipped poses (left, right, top, bottom,
+// corners, one pixel wide, wholly outside). Each error must equal the
+// objective's formula (evoreg.h) computed here byte by byte, in the fixed
+// build's formats: round(ssd * 2^16 / n_in) + penalty.raw * n_out in Q47.16,
+// with the footprint resampled by evoreg_resample(), the objective's rule.
+// No memory of its own (the M0 board's stack has about 200 bytes to spare):
+// its images and workspace are carved from `workspace`, which the other
+// tests leave free between calls.
+constexpr int32_t kAlignSceneW = 64, kAlignSceneH = 12, kAlignTmplMaxW = 64, kAlignTmplMaxH = 6;
+constexpr size_t kAlignEvalBytes = EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(64, 8, 1), 0);
+constexpr size_t kAlignRefBytes = 64 * 8;  // the footprint at its largest, 64x8
+constexpr size_t kAlignTmplBytes = size_t(kAlignTmplMaxW) * kAlignTmplMaxH;
+constexpr size_t kAlignSceneBytes = 3 + size_t(kAlignSceneH) * (kAlignSceneW + 3);
+constexpr size_t kAlignRound(size_t n) { return (n + 15) & ~size_t(15); }
+static_assert(kAlignRound(kAlignEvalBytes) + kAlignRound(kAlignRefBytes) + kAlignRound(kAlignTmplBytes) +
+                  kAlignSceneBytes <= sizeof workspace,
+              "the alignment test's buffers fit the workspace");
+
+struct AlignBuffers {
+    uint8_t *eval, *ref, *tmpl, *scene;
+};
+AlignBuffers align_buffers() {
+    AlignBuffers b;
+    b.eval = workspace;
+    b.ref = b.eval + kAlignRound(kAlignEvalBytes);
+    b.tmpl = b.ref + kAlignRound(kAlignRefBytes);
+    b.scene = b.tmpl + kAlignRound(kAlignTmplBytes);
+    return b;
+}
+
+uint32_t align_rng = 12345;
+// Bytes with both extremes common, so that |a - b| reaches 255 either way.
+uint8_t align_byte() {
+    align_rng = align_rng * 1664525u + 1013904223u;
+    const uint32_t r = align_rng >> 16;
+    switch (r & 7u) {
+    case 0: return 0;
+    case 1: return 255;
+    default: return static_cast<uint8_t>(r >> 3);
+    }
+}
+
+uint32_t align_cases = 0, align_failures = 0;
+
+// One footprint size: the template tw x th at scale s against the scene
+// views of every offset and stride residue, at the poses below.
+void align_case(const AlignBuffers &buf, int32_t tw, int32_t th, evoreg_real s) {
+    const evoreg_image t = {buf.tmpl, tw, th, size_t(tw)};
+    int32_t fw = 0, fh = 0;
+    CHECK_EQ(evoreg_footprint(tw, th, s, &fw, &fh), EVOREG_OK);
+    CHECK(size_t(fw) * size_t(fh) <= kAlignRefBytes);
+    if (size_t(fw) * size_t(fh) > kAlignRefBytes) return;
+    CHECK_EQ(evoreg_resample(&t, buf.ref, fw, fh, size_t(fw)), EVOREG_OK);
+    const int32_t sw = kAlignSceneW, sh = kAlignSceneH;
+    const int32_t poses[][2] = {
+        {0, 0}, {sw - fw, sh - fh}, {3, 1}, {1, sh - fh},                 // inside
+        {-1, 2}, {-3, -1}, {1 - fw, 0}, {-2, sh - fh + 1},                // left, corners, 1 wide
+        {sw - fw + 2, 1}, {sw - 1, sh - 2}, {sw - fw + 1, -fh + 1},      // right, bottom, top
+        {sw, 0}, {-fw, -fh}, {0, sh},                                     // outside
+    };
+    for (size_t off = 0; off < 4; ++off)
+        for (int32_t r = 0; r < 4; ++r) {
+            const size_t stride = size_t(sw + r);
+            const evoreg_image scene_view = {buf.scene + off, sw, sh, stride};
+            evoreg_config c;
+            if (evoreg_config_init(&c, sw, sh, tw, th) != EVOREG_OK) {
+                CHECK(false);
+                return;
+            }
+            c.method = EVOREG_METHOD_ANNEALING;
+            c.preprocess = EVOREG_PREPROCESS_NONE;
+            c.cache_slots = 1;
+            c.s_min = s < EVOREG_REAL(0.5) ? s : EVOREG_REAL(0.5);
+            c.s_max = s;
+            c.penalty = EVOREG_REAL(12.75);
+            size_t need = 0;
+            CHECK_EQ(evoreg_workspace_size(&c, sw, sh, tw, th, &need), EVOREG_OK);
+            CHECK(need <= kAlignEvalBytes);
+            if (need > kAlignEvalBytes) return;
+            for (const auto &p : poses) {
+                const int32_t x = p[0], y = p[1];
+                // The reference: the objective's formula, byte by byte.
+                uint64_t sum = 0, n_in = 0;
+                for (int32_t j = 0; j < fh; ++j)
+                    for (int32_t i = 0; i < fw; ++i) {
+                        const int32_t sx = x + i, sy = y + j;
+                        if (sx < 0 || sx >= sw || sy < 0 || sy >= sh) continue;
+                        const int32_t d = int32_t(scene_view.pixels[size_t(sy) * stride + size_t(sx)]) -
+                                          int32_t(buf.ref[size_t(j) * size_t(fw) + size_t(i)]);
+                        sum += uint64_t(d * d);
+                        ++n_in;
+                    }
+                const uint64_t n_out = uint64_t(fw) * uint64_t(fh) - n_in;
+                int64_t want = int64_t(c.penalty) * int64_t(n_out);
+                if (n_in != 0)
+                    want += int64_t(((sum / n_in) << 16) + (((sum % n_in) << 16) + n_in / 2) / n_in);
+                evoreg_evaluation e;
+                e.error = -1;
+                const evoreg_pose pose = {x, y, s};
+                const evoreg_status st =
+                    evoreg_evaluate(&scene_view, &t, &c, pose, buf.eval, kAlignEvalBytes, &e);
+                ++align_cases;
+                const bool ok = st == EVOREG_OK && e.error == want && e.fw == fw && e.fh == fh &&
+                                e.n_in == n_in && e.n_out == n_out;
+                if (ok) continue;
+                if (++align_failures <= 8) {
+                    runner_write("  ssd mismatch: template ");
+                    runner::write_int(tw);
+                    runner_write("x");
+                    runner::write_int(th);
+                    runner_write(" s ");
+                    runner::write_int(s);
+                    runner_write(", scene offset ");
+                    runner::write_int(int64_t(off));
+                    runner_write(" stride ");
+                    runner::write_int(int64_t(stride));
+                    runner_write(", pose (");
+                    runner::write_int(x);
+                    runner_write(", ");
+                    runner::write_int(y);
+                    runner_write("): status ");
+                    runner::write_int(st);
+                    runner_write(", error ");
+                    runner::write_int(e.error);
+                    runner_write(", want ");
+                    runner::write_int(want);
+                    runner_write("\n");
+                }
+            }
+        }
+}
+
+void ssd_at_every_alignment() {
+    const AlignBuffers buf = align_buffers();
+    align_cases = align_failures = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+        // Random bytes, then the extremes: a scene of 255 against a
+        // template of 0, every square 255^2.
+        for (size_t i = 0; i < kAlignSceneBytes; ++i) buf.scene[i] = pass == 0 ? align_byte() : 255;
+        for (size_t i = 0; i < kAlignTmplBytes; ++i) buf.tmpl[i] = pass == 0 ? align_byte() : 0;
+        // Every width 1..64 at scale 1, 4..6 rows (1 row at every seventh).
+        for (int32_t w = 1; w <= kAlignTmplMaxW; ++w)
+            align_case(buf, w, w % 7 == 0 ? 1 : 4 + w % 3, EVOREG_REAL(1.0));
+        // Resampled footprints: 40x5 to 20x3, 52x7 and 64x8.
+        align_case(buf, 40, 5, EVOREG_REAL(0.5));
+        align_case(buf, 40, 5, EVOREG_REAL(1.3));
+        align_case(buf, 40, 5, EVOREG_REAL(1.6));
+    }
+    CHECK_EQ(align_failures, 0u);
+    CHECK_EQ(align_cases, 2u * (64u + 3u) * 16u * 14u);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -206,5 +366,6 @@ int main(int argc, char **argv) {
     runner::run(simplex_finds_truth, "simplex_finds_truth");
     runner::run(workspace_macros_match_function, "workspace_macros_match_function");
     runner::run(too_small_workspace_fails, "too_small_workspace_fails");
+    runner::run(ssd_at_every_alignment, "ssd_at_every_alignment");
     return runner::finish();
 }
