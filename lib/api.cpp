@@ -21,27 +21,6 @@ evoreg_status check_inputs(const evoreg_image *scene, const evoreg_image *tmpl,
     return st;
 }
 
-// The bytes an image's pixels span: stride * (height - 1) + width (the
-// image has passed check_image(), so this fits).
-size_t span_of(const evoreg_image &image) {
-    return image.stride * size_t(image.height - 1) + size_t(image.width);
-}
-
-bool overlaps(const void *a, size_t a_size, const void *b, size_t b_size) {
-    const uintptr_t p = reinterpret_cast<uintptr_t>(a), q = reinterpret_cast<uintptr_t>(b);
-    return p < q + b_size && q < p + a_size;
-}
-
-// A workspace the run writes while it reads the images would change them
-// under it: refused, by address range (the workspace's whole size).
-evoreg_status check_apart(const evoreg_image &scene, const evoreg_image &tmpl, const void *workspace,
-                          size_t workspace_size) {
-    if (overlaps(workspace, workspace_size, scene.pixels, span_of(scene)) ||
-        overlaps(workspace, workspace_size, tmpl.pixels, span_of(tmpl)))
-        return EVOREG_ERR_OVERLAP;
-    return EVOREG_OK;
-}
-
 }  // namespace
 
 extern "C" {
@@ -117,9 +96,10 @@ evoreg_status evoreg_resample(const evoreg_image *src, uint8_t *dst, int32_t dst
     const evoreg_image out = {dst, dst_w, dst_h, dst_stride};
     st = check_image(&out);
     if (st != EVOREG_OK) return st;
-    if (overlaps(dst, span_of(out), src->pixels, span_of(*src))) return EVOREG_ERR_OVERLAP;
-    resample(ImageView{src->pixels, src->width, src->height, src->stride}, dst, dst_w, dst_h,
-             dst_stride);
+    const ImageView from{src->pixels, src->width, src->height, src->stride};
+    if (bytes_overlap(dst, ImageView{dst, dst_w, dst_h, dst_stride}.span(), from.pixels, from.span()))
+        return EVOREG_ERR_OVERLAP;
+    resample(from, dst, dst_w, dst_h, dst_stride);
     return EVOREG_OK;
 }
 
@@ -209,9 +189,7 @@ evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmp
         !position_ok(pose.x, pose.y))
         return EVOREG_ERR_POSE;
     Registration reg(*scene, *tmpl, c);
-    // Before carve() writes to it.
-    if (workspace != nullptr) st = check_apart(*scene, *tmpl, workspace, workspace_size);
-    if (st == EVOREG_OK) st = reg.carve(g, workspace, workspace_size, false);
+    st = reg.carve(g, workspace, workspace_size, false);
     if (st != EVOREG_OK) return st;
     const Evaluation e = reg.evaluate(pose.x, pose.y, s);
     out->error = value_to_api(e.error);
@@ -233,9 +211,7 @@ evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmp
     if (st == EVOREG_OK) st = check_inputs(scene, tmpl, &c, &g);
     if (st != EVOREG_OK) return st;
     Registration reg(*scene, *tmpl, c);
-    // Before carve() writes to it.
-    if (workspace != nullptr) st = check_apart(*scene, *tmpl, workspace, workspace_size);
-    if (st == EVOREG_OK) st = reg.carve(g, workspace, workspace_size, true);
+    st = reg.carve(g, workspace, workspace_size, true);
     if (st != EVOREG_OK) return st;
     return reg.run(result);
 }

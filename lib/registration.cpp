@@ -65,6 +65,12 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
 evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t workspace_size,
                                   bool for_run) {
     if (workspace == nullptr) return EVOREG_ERR_NULL;
+    // A workspace the run writes while it reads the images would change
+    // them under it: refused by address range (its whole size), before
+    // anything is written.
+    if (bytes_overlap(workspace, workspace_size, scene_.pixels, scene_.span()) ||
+        bytes_overlap(workspace, workspace_size, tmpl_.pixels, tmpl_.span()))
+        return EVOREG_ERR_OVERLAP;
     // The same size is required whether or not the method's part is used.
     if (workspace_size < g.workspace_bytes) return EVOREG_ERR_WORKSPACE;
     arena_ = Arena(workspace, workspace_size);
@@ -117,7 +123,7 @@ bool Registration::settled(Run &run, const evoreg_result &r) {
     };
     const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
         const Footprint f = footprint_of(tmpl_.width, tmpl_.height, qs);
-        if (!run.charge_extra(cost(qs))) return false;
+        if (!run.charge_extra(uint64_t(f.w) * uint64_t(f.h))) return false;
         *v = objective_.at(qx, qy, f.w, f.h).error;
         return true;
     };

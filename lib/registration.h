@@ -20,8 +20,9 @@ public:
     Registration(const evoreg_image &scene, const evoreg_image &tmpl, const evoreg_config &cfg);
 
     // Carves the workspace: the cache, and for a registration (`for_run`)
-    // the method's coarse images and scratch; EVOREG_ERR_WORKSPACE if it is
-    // smaller than evoreg_workspace_size() says.
+    // the method's coarse images and scratch; EVOREG_ERR_OVERLAP if it
+    // overlaps an image, EVOREG_ERR_WORKSPACE if it is smaller than
+    // evoreg_workspace_size() says.
     evoreg_status carve(const Geometry &geometry, void *workspace, size_t workspace_size,
                         bool for_run);
 
