@@ -26,7 +26,7 @@ bench-opencv: ## The user cases with OpenCV's matchTemplate for comparison (need
 
 # How fast a stopped run returns (budget 1; a callback that stops at once).
 BENCH_STOP := $(BUILD)/tests/bench_stop
-$(BENCH_STOP): tests/bench_stop.c include/evoreg.h $(LIB_A)
+$(BENCH_STOP): tests/bench_stop.c tests/method_runs.h include/evoreg.h $(LIB_A)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CC      $@")
 	$(Q)$(CC) $(C_STD) $(CFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(LDFLAGS) \

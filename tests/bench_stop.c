@@ -12,6 +12,7 @@
 #include <time.h>
 
 #include "../include/evoreg.h"
+#include "method_runs.h"
 
 static double clock_s(clockid_t id) {
     struct timespec t;
@@ -51,19 +52,11 @@ int main(int argc, char **argv) {
     }
     for (int32_t j = 0; j < tw; ++j) memcpy(t + (size_t)j * tw, s + (size_t)(j + 100) * sw + 100, tw);
     const evoreg_image scene = {s, sw, sw, sw}, tmpl = {t, tw, tw, tw};
-    static const int kRuns[][2] = {
-        {EVOREG_METHOD_EXHAUSTIVE, EVOREG_PREPROCESS_NONE}, {EVOREG_METHOD_SIMPLEX, EVOREG_PREPROCESS_NONE},
-        {EVOREG_METHOD_SIMPLEX, EVOREG_PREPROCESS_GRID},    {EVOREG_METHOD_SIMPLEX, EVOREG_PREPROCESS_PYRAMID},
-        {EVOREG_METHOD_ANNEALING, EVOREG_PREPROCESS_NONE},  {EVOREG_METHOD_ANNEALING, EVOREG_PREPROCESS_PYRAMID},
-        {EVOREG_METHOD_GENETIC, EVOREG_PREPROCESS_NONE},    {EVOREG_METHOD_GENETIC, EVOREG_PREPROCESS_PYRAMID},
-        {EVOREG_METHOD_SWARM, EVOREG_PREPROCESS_NONE},      {EVOREG_METHOD_SWARM, EVOREG_PREPROCESS_PYRAMID},
-        {EVOREG_METHOD_AUTO, EVOREG_PREPROCESS_PYRAMID},
-    };
     static const char *const kPre[] = {"none", "grid", "pyramid"};
     printf("%-11s %-8s %16s %16s   (median ms wall / cpu of %d, 4096^2 scene, 2048^2 template)\n",
            "method", "pre", "budget 1", "stop at once", runs);
     double worst = 0;
-    for (size_t k = 0; k < sizeof kRuns / sizeof kRuns[0]; ++k) {
+    for (size_t k = 0; k < RUN_COUNT; ++k) {
         double median[2], median_cpu[2];
         for (int mode = 0; mode < 2; ++mode) {
             evoreg_config c;

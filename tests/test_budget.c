@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "../include/evoreg.h"
+#include "method_runs.h"
 #include "support.h"
 
 static uint64_t compared;
@@ -112,17 +113,6 @@ static void evaluation_budget_bounds_full_resolution_work(void **state) {
     image_free(&tmpl);
     image_free(&scene);
 }
-
-/* Every method with every pre-processing it takes, as (method, preprocess). */
-static const int kRuns[][2] = {
-    {EVOREG_METHOD_EXHAUSTIVE, EVOREG_PREPROCESS_NONE}, {EVOREG_METHOD_SIMPLEX, EVOREG_PREPROCESS_NONE},
-    {EVOREG_METHOD_SIMPLEX, EVOREG_PREPROCESS_GRID},    {EVOREG_METHOD_SIMPLEX, EVOREG_PREPROCESS_PYRAMID},
-    {EVOREG_METHOD_ANNEALING, EVOREG_PREPROCESS_NONE},  {EVOREG_METHOD_ANNEALING, EVOREG_PREPROCESS_PYRAMID},
-    {EVOREG_METHOD_GENETIC, EVOREG_PREPROCESS_NONE},    {EVOREG_METHOD_GENETIC, EVOREG_PREPROCESS_PYRAMID},
-    {EVOREG_METHOD_SWARM, EVOREG_PREPROCESS_NONE},      {EVOREG_METHOD_SWARM, EVOREG_PREPROCESS_PYRAMID},
-    {EVOREG_METHOD_AUTO, EVOREG_PREPROCESS_PYRAMID},
-};
-#define RUN_COUNT (sizeof kRuns / sizeof kRuns[0])
 
 /* The defaults for the sizes, with run k's method and pre-processing. */
 static evoreg_config run_config(size_t k, int32_t sw, int32_t sh, int32_t tw, int32_t th) {
