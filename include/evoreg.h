@@ -530,6 +530,19 @@ typedef struct evoreg_config {
      * Default: 4096 per scene pixel; auto on a user's case uses about 150
      * (README), the simplex's grid on the paper's box about 1100. */
     uint64_t pixel_budget;
+
+    /* Most bytes the workspace may take; 0: no limit (the default). With a
+     * limit, evoreg_workspace_size() plans the run to fit it and reports
+     * at most the limit (so a static buffer of the limit's size will do):
+     * what the default keeps for speed (resampled footprints, the pyramid's
+     * finer levels) is kept while it fits and otherwise made a row at a
+     * time as it is read. The results are bit for bit the default's; only
+     * the time grows (README: about 16 KB for the paper's case, x? its
+     * instructions). EVOREG_ERR_WORKSPACE if not even the irreducible part
+     * fits: the size table, candidates and row buffers, room in the cache
+     * for the pyramid scans' small footprints, the method's scratch, the
+     * simplex grid's images; the exhaustive method streams nothing. */
+    uint64_t workspace_limit;
 } evoreg_config;
 
 /* The smallest config size a library accepts: this layout's, up to its

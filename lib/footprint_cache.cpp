@@ -22,6 +22,7 @@ bool FootprintCache::carve(Arena &arena, uint32_t slots, size_t max_area) {
     if (pool_ == nullptr) return false;
     // Offsets are 32-bit units: a larger pool keeps only its first 64 GiB.
     pool_units_ = pool_bytes / kAlign > UINT32_MAX ? UINT32_MAX : pool_bytes / kAlign;
+    max_area_ = max_area;
     next_record_ = 0;
     head_ = 0;
     last_hit_ = 0;
@@ -29,8 +30,8 @@ bool FootprintCache::carve(Arena &arena, uint32_t slots, size_t max_area) {
     return true;
 }
 
-const uint8_t *FootprintCache::get(const ImageView &tmpl, uint32_t tmpl_id, int32_t fw,
-                                   int32_t fh) {
+uint8_t *FootprintCache::find_or_place(uint32_t tmpl_id, int32_t fw, int32_t fh, bool *fill) {
+    *fill = false;
     const auto hit = [&](const CacheRecord &r) {
         return r.fw == fw && r.fh == fh && r.tmpl_id == tmpl_id;
     };
@@ -41,10 +42,10 @@ const uint8_t *FootprintCache::get(const ImageView &tmpl, uint32_t tmpl_id, int3
             last_hit_ = k;
             return pool_ + size_t(records_[k].offset) * kAlign;
         }
+    if (size_t(fw) * size_t(fh) > max_area_) return nullptr;
     // A miss: the next units of the ring (from the start if they would run
     // past its end), evicting every entry they overlap.
     const size_t units = round_up(size_t(fw) * size_t(fh)) / kAlign;
-    // carve() sized each slot for the largest footprint the run asks for.
     EVOREG_ASSERT(units <= pool_units_);
     if (head_ + units > pool_units_) head_ = 0;
     for (uint32_t k = 0; k < count_; ++k) {
@@ -58,9 +59,17 @@ const uint8_t *FootprintCache::get(const ImageView &tmpl, uint32_t tmpl_id, int3
     records_[k] = CacheRecord{fw, fh, tmpl_id, static_cast<uint32_t>(head_)};
     uint8_t *dst = pool_ + head_ * kAlign;
     head_ += units;
-    resample(tmpl, dst, fw, fh, static_cast<size_t>(fw));
     last_hit_ = k;
+    *fill = true;
     return dst;
+}
+
+const uint8_t *FootprintCache::get(const ImageView &tmpl, uint32_t tmpl_id, int32_t fw,
+                                   int32_t fh) {
+    bool fill;
+    uint8_t *p = find_or_place(tmpl_id, fw, fh, &fill);
+    if (fill) resample(tmpl, p, fw, fh, static_cast<size_t>(fw));
+    return p;
 }
 
 }  // namespace evoreg

@@ -40,14 +40,23 @@ public:
     // little room.
     bool carve(Arena &arena, uint32_t slots, size_t max_area);
 
-    // Template tmpl (known by tmpl_id) resampled to fw x fh (rows fw apart);
-    // fw * fh <= max_area. Valid until the next call.
+    // Template tmpl (known by tmpl_id) resampled to fw x fh (rows fw apart),
+    // valid until the next call; nullptr if fw * fh > max_area (a run with
+    // a workspace limit streams those a row at a time).
     const uint8_t *get(const ImageView &tmpl, uint32_t tmpl_id, int32_t fw, int32_t fh);
+
+    // get() in two steps, for a template whose pixels are made on request:
+    // the entry if present, else room for it to be filled (*fill true), or
+    // nullptr if it is too large.
+    uint8_t *find_or_place(uint32_t tmpl_id, int32_t fw, int32_t fh, bool *fill);
+
+    size_t max_area() const { return max_area_; }
 
 private:
     CacheRecord *records_ = nullptr;
     uint8_t *pool_ = nullptr;
     size_t pool_units_ = 0;   // pool size in 16-byte units
+    size_t max_area_ = 0;     // the largest entry
     uint32_t count_ = 0;      // records
     uint32_t next_record_ = 0;
     size_t head_ = 0;         // next free unit of the pool

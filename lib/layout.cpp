@@ -55,6 +55,7 @@ constexpr Field kFields[] = {
     EVOREG_FIELD_(evoreg_config, progress) EVOREG_FIELD_(evoreg_config, progress_user)
     EVOREG_FIELD_(evoreg_config, preprocess) EVOREG_FIELD_(evoreg_config, pyramid.min_side)
     EVOREG_FIELD_(evoreg_config, pyramid.candidates) EVOREG_FIELD_(evoreg_config, pixel_budget)
+    EVOREG_FIELD_(evoreg_config, workspace_limit)
     EVOREG_TYPE_(evoreg_result)
     EVOREG_FIELD_(evoreg_result, pose) EVOREG_FIELD_(evoreg_result, error)
     EVOREG_FIELD_(evoreg_result, fw) EVOREG_FIELD_(evoreg_result, fh)

@@ -24,6 +24,40 @@ struct Evaluation {
 Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
                            int32_t x, int32_t y, real penalty);
 
+// Where a fw x fh footprint at (x, y) meets the scene: footprint columns
+// [i0, i1) and rows [j0, j1), and its pixels inside and outside.
+struct Clip {
+    int32_t i0, i1, j0, j1;
+    uint64_t n_in, n_out;
+};
+Clip clip(int32_t scene_w, int32_t scene_h, int32_t fw, int32_t fh, int32_t x, int32_t y);
+
+// The objective's formula from the SSD over the pixels inside.
+value error_of(uint64_t sum, const Clip &c, real penalty);
+
+// A footprint's resampled template a row at a time: from the cache (rows fw
+// apart), or, for a footprint too large for it, each row resampled into
+// `room` (fw bytes) when asked for.
+class FootprintRows {
+public:
+    FootprintRows(const uint8_t *cached, const ImageView &tmpl, int32_t fw, int32_t fh,
+                  uint8_t *room)
+        : cached_(cached), tmpl_(tmpl), fw_(fw), fh_(fh), room_(room) {}
+
+    // Row j, valid at columns [i0, i1) until the next call.
+    const uint8_t *row(int32_t j, int32_t i0, int32_t i1);
+
+private:
+    const uint8_t *cached_;
+    ImageView tmpl_;
+    int32_t fw_, fh_;
+    uint8_t *room_;
+};
+
+// footprint_error() on a template given a row at a time.
+Evaluation footprint_error_rows(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh,
+                                int32_t x, int32_t y, real penalty);
+
 // True if a fw x fh footprint at (x, y) overlaps the scene.
 inline bool overlaps(const ImageView &scene, int32_t fw, int32_t fh, int32_t x, int32_t y) {
     return x < scene.width && y < scene.height && x + fw > 0 && y + fh > 0;
@@ -41,8 +75,15 @@ public:
         tmpl_ = tmpl;
     }
 
-    // |x|, |y| <= EVOREG_MAX_DIMENSION; the footprint fits the cache.
+    // fw_max bytes for the rows of footprints the cache cannot hold.
+    void set_row_room(uint8_t *room) { row_room_ = room; }
+
+    // |x|, |y| <= EVOREG_MAX_DIMENSION; the footprint within the one at
+    // s_max (cached, or streamed a row at a time when the cache is smaller).
     Evaluation at(int32_t x, int32_t y, int32_t fw, int32_t fh);
+
+    // The footprint's template rows, cached or streamed.
+    FootprintRows rows(int32_t fw, int32_t fh);
 
     const ImageView &tmpl() const { return tmpl_; }
 
@@ -52,6 +93,7 @@ private:
     uint32_t tmpl_id_;
     real penalty_;
     FootprintCache &cache_;
+    uint8_t *row_room_ = nullptr;
 };
 
 }  // namespace evoreg

@@ -2,7 +2,9 @@
 
 #include "box_filter.h"
 #include "footprint_sizes.h"
+#include "invariant.h"
 #include "objective.h"
+#include "resample.h"
 #include "ssd.h"
 
 namespace evoreg {
@@ -84,6 +86,60 @@ PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w
     return p;
 }
 
+namespace {
+
+// The coarsest level at which a footprint keeps min_side (home_level()).
+int home_of(Footprint f, int32_t levels, uint32_t min_side) {
+    int k = 0;
+    while (k < levels && discriminates(Footprint{at_level(f.w, k + 1), at_level(f.h, k + 1)}, min_side))
+        ++k;
+    return k == 0 && levels > 0 ? 1 : k;
+}
+
+// A local search's positions a side: +-kShift.
+constexpr int32_t kSpan = 2 * kShift + 1;
+
+}  // namespace
+
+PyramidNeeds PyramidSearch::needs(int32_t scene_w, int32_t scene_h, int32_t tmpl_w,
+                                  int32_t tmpl_h, real s_min, real s_max,
+                                  const evoreg_pyramid_config &cfg) {
+    PyramidNeeds n = {};
+    n.plan = plan(scene_w, scene_h, tmpl_w, tmpl_h, s_min, s_max, cfg.min_side);
+    n.tmpl_levels = template_levels(tmpl_w, tmpl_h);
+    n.scene_w = scene_w, n.scene_h = scene_h, n.tmpl_w = tmpl_w, n.tmpl_h = tmpl_h;
+    n.candidates = cfg.candidates;
+    FootprintSizes sizes(tmpl_w, tmpl_h, s_min, s_max);
+    Footprint f;
+    real s;
+    while (sizes.next(&f, &s)) {
+        const int k = home_of(f, n.plan.levels, cfg.min_side);
+        const Footprint at = {at_level(f.w, k), at_level(f.h, k)};
+        const size_t area = size_t(at.w) * size_t(at.h);
+        if (area > n.scan_area) n.scan_area = area;
+        if (at.h > n.scan_rows[k]) n.scan_rows[k] = at.h;
+        n.fw_max = f.w;
+    }
+    return n;
+}
+
+size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
+    const size_t scene = ImagePyramid::bytes(scene_w, scene_h, plan.levels, st.scene_from);
+    const size_t tmpl = ImagePyramid::bytes(tmpl_w, tmpl_h, tmpl_levels, st.tmpl_from);
+    if (scene == SIZE_MAX || tmpl == SIZE_MAX) return SIZE_MAX;
+    size_t total = scene + tmpl + size_t(plan.levels + 1) * round_up(size_t(candidates) * sizeof(Candidate)) +
+                   round_up(size_t(plan.sizes) * sizeof(Footprint)) + round_up(size_t(plan.sizes) * sizeof(real)) +
+                   round_up(size_t(scene_w) * sizeof(uint32_t));
+    if (!st.streams) return total;
+    size_t band = 0;
+    for (int k = 1; k <= plan.levels && k < st.scene_from; ++k) {
+        const size_t b = size_t(scan_rows[k]) * size_t(ImagePyramid::side(scene_w, k));
+        if (b > band) band = b;
+    }
+    return total + round_up(band) + kSpan * round_up(size_t(fw_max)) +
+           round_up(size_t(fw_max) + kSpan) + 2 * round_up(size_t(tmpl_w));
+}
+
 size_t PyramidSearch::bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
                             int32_t fw_max, int32_t fh_max, uint32_t candidates) {
     // The header's bound, so that its macro and evoreg_workspace_size()
@@ -92,8 +148,9 @@ size_t PyramidSearch::bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, in
 }
 
 bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCache &cache,
-                          const evoreg_pyramid_config &cfg, real s_min, real s_max,
-                          int32_t x_min, int32_t x_max, int32_t y_min, int32_t y_max) {
+                          const evoreg_pyramid_config &cfg, const PyramidStorage &storage,
+                          real s_min, real s_max, int32_t x_min, int32_t x_max, int32_t y_min,
+                          int32_t y_max) {
     images_ = &images;
     cache_ = &cache;
     min_side_ = cfg.min_side;
@@ -102,22 +159,9 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     plan_ = plan(images.scene.width, images.scene.height, images.tmpl.width, images.tmpl.height,
                  s_min, s_max, min_side_);
     tmpl_levels_ = template_levels(images.tmpl.width, images.tmpl.height);
-    scene_[0] = images.scene;
-    tmpl_[0] = images.tmpl;
-    for (int k = 1; k <= plan_.levels; ++k) {
-        const ImageView &up = scene_[k - 1];
-        uint8_t *p = arena.take_array<uint8_t>(size_t(up.width / 2) * size_t(up.height / 2));
-        if (p == nullptr) return false;
-        box_filter(up, 2, p);
-        scene_[k] = ImageView{p, up.width / 2, up.height / 2, size_t(up.width / 2)};
-    }
-    for (int k = 1; k <= tmpl_levels_; ++k) {
-        const ImageView &up = tmpl_[k - 1];
-        uint8_t *p = arena.take_array<uint8_t>(size_t(up.width / 2) * size_t(up.height / 2));
-        if (p == nullptr) return false;
-        box_filter(up, 2, p);
-        tmpl_[k] = ImageView{p, up.width / 2, up.height / 2, size_t(up.width / 2)};
-    }
+    if (!scene_.carve(arena, images.scene, plan_.levels, storage.scene_from) ||
+        !tmpl_.carve(arena, images.tmpl, tmpl_levels_, storage.tmpl_from))
+        return false;
     for (int b = 0; b <= plan_.levels; ++b) {
         bands_[b].items = arena.take_array<Candidate>(capacity_);
         bands_[b].capacity = capacity_;
@@ -132,6 +176,24 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
         return false;
     FootprintSizes sizes(images.tmpl.width, images.tmpl.height, s_min, s_max);
     for (uint32_t i = 0; i < plan_.sizes; ++i) sizes.next(&sizes_[i], &scales_[i]);
+    band_level_ = -1;
+    if (storage.streams) {
+        const PyramidNeeds n = needs(images.scene.width, images.scene.height, images.tmpl.width,
+                                     images.tmpl.height, s_min, s_max, cfg);
+        band_bytes_ = 0;
+        for (int k = 1; k <= plan_.levels && !scene_.stored(k); ++k) {
+            const size_t b = size_t(n.scan_rows[k]) * size_t(scene_.width(k));
+            if (b > band_bytes_) band_bytes_ = b;
+        }
+        const int32_t fw_max = plan_.sizes == 0 ? 1 : sizes_[plan_.sizes - 1].w;
+        tmpl_row_bytes_ = round_up(size_t(images.tmpl.width));
+        band_ = arena.take_array<uint8_t>(band_bytes_);
+        ring_ = arena.take_array<uint8_t>(kSpan * round_up(size_t(fw_max)));
+        segment_ = arena.take_array<uint8_t>(size_t(fw_max) + kSpan);
+        tmpl_rows_ = arena.take_array<uint8_t>(2 * tmpl_row_bytes_);
+        if (band_ == nullptr || ring_ == nullptr || segment_ == nullptr || tmpl_rows_ == nullptr)
+            return false;
+    }
     return true;
 }
 
@@ -148,19 +210,93 @@ int PyramidSearch::home_level(int32_t size) const {
     return k == 0 && plan_.levels > 0 ? 1 : k;
 }
 
-const uint8_t *PyramidSearch::level_template(int level, Footprint f) {
-    if (level == 0) return images_->resampled(images_->ctx, f.w, f.h);
-    // The finest template level no smaller than the footprint: resampling
-    // then shrinks by less than 2, which bilinear sampling does without
-    // skipping pixels.
+int PyramidSearch::template_level(int level, Footprint f) const {
+    // At level 0, the caller's template (the objective's); above, the
+    // finest template level no smaller than the footprint: resampling then
+    // shrinks by less than 2, which bilinear sampling does without skipping
+    // pixels.
     int t = 0;
-    while (t < tmpl_levels_ && tmpl_[t + 1].width >= f.w && tmpl_[t + 1].height >= f.h) ++t;
-    return cache_->get(tmpl_[t], kCoarseTemplateId + uint32_t(t), f.w, f.h);
+    while (level > 0 && t < tmpl_levels_ && tmpl_.width(t + 1) >= f.w && tmpl_.height(t + 1) >= f.h)
+        ++t;
+    return t;
 }
 
-value PyramidSearch::level_error(int level, const uint8_t *t, Footprint f, int32_t x,
-                                 int32_t y) const {
-    return footprint_error(scene_[level], t, f.w, f.h, x, y, images_->penalty).error;
+void PyramidSearch::template_row(int t, Footprint f, int32_t j, uint8_t *out) {
+    const Tap ty = AxisTaps(tmpl_.height(t), f.h, j).next();
+    const int32_t w = tmpl_.width(t);
+    const uint8_t *r0 = tmpl_.row(t, ty.i0, 0, w, tmpl_rows_);
+    const uint8_t *r1 = ty.step ? tmpl_.row(t, ty.i0 + 1, 0, w, tmpl_rows_ + tmpl_row_bytes_) : r0;
+    resample_span(r0, r1, ty, w, f.w, 0, f.w, out);
+}
+
+const uint8_t *PyramidSearch::level_template(int level, Footprint f) {
+    if (level == 0) return images_->resampled(images_->ctx, f.w, f.h);
+    const int t = template_level(level, f);
+    if (tmpl_.stored(t)) return cache_->get(tmpl_.view(t), kCoarseTemplateId + uint32_t(t), f.w, f.h);
+    bool fill;
+    uint8_t *p = cache_->find_or_place(kCoarseTemplateId + uint32_t(t), f.w, f.h, &fill);
+    if (fill)
+        for (int32_t j = 0; j < f.h; ++j) template_row(t, f, j, p + size_t(j) * size_t(f.w));
+    return p;
+}
+
+ImageView PyramidSearch::band(int level, int32_t first, int32_t count) {
+    const int32_t w = scene_.width(level);
+    if (count <= 0) return ImageView{band_, w, 0, size_t(w)};
+    // Rows kept from the last band of this level move to the top; only the
+    // new ones are made.
+    int32_t kept = 0;
+    if (band_level_ == level && first >= band_first_ && first < band_first_ + band_count_) {
+        kept = min32(band_first_ + band_count_ - first, count);
+        if (first > band_first_)
+            __builtin_memmove(band_, band_ + size_t(first - band_first_) * size_t(w),
+                              size_t(kept) * size_t(w));
+    }
+    EVOREG_ASSERT(size_t(count) * size_t(w) <= band_bytes_);
+    for (int32_t r = kept; r < count; ++r) {
+        uint8_t *out = band_ + size_t(r) * size_t(w);
+        const uint8_t *made = scene_.row(level, first + r, 0, w, out);
+        if (made != out) __builtin_memcpy(out, made, size_t(w));
+    }
+    band_level_ = level, band_first_ = first, band_count_ = count;
+    return ImageView{band_, w, count, size_t(w)};
+}
+
+void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, int32_t xa,
+                                    int32_t xb, int32_t ya, int32_t yb, value *errors) {
+    const int32_t w = scene_.width(level), h = scene_.height(level);
+    const int32_t nx = xb - xa + 1, ny = yb - ya + 1;
+    EVOREG_ASSERT(nx <= kSpan && ny <= kSpan);
+    uint64_t sums[kSpan * kSpan] = {};
+    const int tl = template_level(level, f);
+    const size_t ring_row = round_up(size_t(f.w));
+    // The scene rows any of the footprints covers, each made once; a
+    // template row j meets scene row r at y = r - j, so the rows live at r
+    // are r - yb .. r - ya: a ring of ny rows, each made once.
+    const int32_t r0 = max32(ya, 0), r1 = min32(yb + f.h, h);
+    const int32_t c0 = max32(xa, 0), c1 = min32(xb + f.w, w);
+    int32_t next_j = max32(0, r0 - yb);
+    for (int32_t r = r0; r < r1 && c1 > c0; ++r) {
+        const uint8_t *seg = scene_.row(level, r, c0, c1 - c0, segment_);  // column c0
+        for (; t == nullptr && next_j <= min32(r - ya, f.h - 1); ++next_j)
+            template_row(tl, f, next_j, ring_ + size_t(next_j % ny) * ring_row);
+        for (int32_t y = max32(ya, r - f.h + 1); y <= min32(yb, r); ++y) {
+            const int32_t j = r - y;
+            const uint8_t *trow = t != nullptr ? t + size_t(j) * size_t(f.w)
+                                               : ring_ + size_t(j % ny) * ring_row;
+            for (int32_t x = xa; x <= xb; ++x) {
+                const int32_t i0 = max32(0, -x), i1 = min32(f.w, w - x);
+                if (i1 > i0)
+                    sums[(y - ya) * nx + (x - xa)] +=
+                        ssd(seg + (x + i0 - c0), 0, trow + i0, 0, i1 - i0, 1);
+            }
+        }
+    }
+    for (int32_t y = ya; y <= yb; ++y)
+        for (int32_t x = xa; x <= xb; ++x) {
+            const int32_t k = (y - ya) * nx + (x - xa);
+            errors[k] = error_of(sums[k], clip(w, h, f.w, f.h, x, y), images_->penalty);
+        }
 }
 
 bool PyramidSearch::near(int32_t xa, int32_t ya, int32_t sa, int32_t xb, int32_t yb,
@@ -221,23 +357,33 @@ bool PyramidSearch::scan(Run &run, int level, CandidateList &l) {
         // the ones in between.
         if (scales_[size] < last_scale * kScanRatio) continue;
         last_scale = scales_[size];
+        // The scan's footprints are small: the planner keeps room for them
+        // in the cache.
         const uint8_t *t = level_template(level, f);
+        EVOREG_ASSERT(t != nullptr);
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
-        const ImageView &scene = scene_[level];
+        const int32_t width = scene_.width(level), height = scene_.height(level);
         // Positions whose footprint lies wholly inside the scene are swept
         // a row at a time; the others take the clipped formula.
-        const int32_t xi0 = max32(x0, 0), xi1 = min32(x1, scene.width - f.w);
+        const int32_t xi0 = max32(x0, 0), xi1 = min32(x1, width - f.w);
         const bool sweep = area <= kMaxSweepArea && xi1 >= xi0;
         for (int32_t y = y0; y <= y1; ++y) {
             if (!run.charge(nx * area)) return false;
             run.count_coarse(nx);
-            const bool row_inside = sweep && y >= 0 && y + f.h <= scene.height;
+            // The rows this y covers (a streamed level's made into a band;
+            // its row 0 is scene row `top`).
+            const int32_t top = scene_.stored(level) ? 0 : min32(max32(y, 0), height);
+            const ImageView scene = scene_.stored(level)
+                                        ? scene_.view(level)
+                                        : band(level, top, min32(y + f.h, height) - top);
+            const bool row_inside = sweep && y >= 0 && y + f.h <= height;
             if (row_inside)
-                ssd_sweep(scene.row(y) + xi0, scene.stride, t, f.w, f.h, xi1 - xi0 + 1, sums_);
+                ssd_sweep(scene.row(y - top) + xi0, scene.stride, t, f.w, f.h, xi1 - xi0 + 1, sums_);
             for (int32_t x = x0; x <= x1; ++x) {
                 const value e = row_inside && x >= xi0 && x <= xi1
                                     ? value_ratio(sums_[x - xi0], area)
-                                    : level_error(level, t, f, x, y);
+                                    : footprint_error(scene, t, f.w, f.h, x, y - top,
+                                                      images_->penalty).error;
                 if (l.count == l.capacity && !(e < l.items[l.count - 1].error)) continue;
                 offer(l, Candidate{x, y, size, e}, level);
             }
@@ -286,9 +432,14 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
         if (!run.charge(count * uint64_t(f.w) * uint64_t(f.h))) return false;
         run.count_coarse(count);
         const uint8_t *t = level_template(level, f);
+        const bool direct = t != nullptr && scene_.stored(level);
+        value streamed[kSpan * kSpan];
+        if (!direct) streamed_errors(level, f, t, xa, xb, ya, yb, streamed);
         for (int32_t y = ya; y <= yb; ++y)
             for (int32_t x = xa; x <= xb; ++x) {
-                const value e = level_error(level, t, f, x, y);
+                const value e = direct ? footprint_error(scene_.view(level), t, f.w, f.h, x, y,
+                                                         images_->penalty).error
+                                       : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
                 if (!have || e < best.error) best = Candidate{x, y, size, e}, have = true;
             }
     }

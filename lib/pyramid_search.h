@@ -29,14 +29,13 @@
 
 #include "../include/evoreg.h"
 #include "footprint_cache.h"
+#include "image_pyramid.h"
 #include "image_view.h"
 #include "numeric.h"
 #include "optimiser.h"
 #include "workspace.h"
 
 namespace evoreg {
-
-constexpr int kMaxLevels = 10;
 
 struct Candidate {
     int32_t x, y;  // at the candidate's current level
@@ -48,6 +47,26 @@ struct Candidate {
 struct PyramidPlan {
     int32_t levels;       // pyramid levels above 0 that hold images
     uint32_t sizes;       // distinct full-resolution footprints
+};
+
+// Which levels a search stores and whether it streams footprints the cache
+// cannot hold (a run with a workspace limit); by default it stores every
+// level and the cache holds every footprint.
+struct PyramidStorage {
+    int scene_from = 1;   // first stored scene level (above the last: none)
+    int tmpl_from = 1;    // first stored template level
+    bool streams = false; // carve the rows that streaming needs
+};
+
+// What a search with some storage takes (PyramidSearch::needs()).
+struct PyramidNeeds {
+    PyramidPlan plan;
+    int32_t tmpl_levels;
+    size_t scan_area;                     // largest scanned footprint: the cache must hold it
+    int32_t scan_rows[kMaxLevels + 1];    // tallest scanned footprint at each level
+    size_t bytes(const PyramidStorage &storage) const;  // exactly what carve() takes
+    int32_t scene_w, scene_h, tmpl_w, tmpl_h, fw_max;
+    uint32_t candidates;
 };
 
 // Best first, well separated, at most `capacity`.
@@ -65,10 +84,15 @@ public:
     static size_t bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
                         int32_t fw_max, int32_t fh_max, uint32_t candidates);
 
+    // The plan and the workspace of a search (a valid config), for any
+    // storage.
+    static PyramidNeeds needs(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
+                              real s_min, real s_max, const evoreg_pyramid_config &cfg);
+
     // Builds the pyramids and the size table in the arena; false if it is
     // too small.
     bool carve(Arena &arena, const ImageProblem &images, FootprintCache &cache,
-               const evoreg_pyramid_config &cfg,
+               const evoreg_pyramid_config &cfg, const PyramidStorage &storage,
                real s_min, real s_max, int32_t x_min, int32_t x_max, int32_t y_min,
                int32_t y_max);
 
@@ -90,8 +114,18 @@ public:
 private:
     Footprint level_size(int32_t size, int level) const;
     int home_level(int32_t size) const;
+    // The template resampled to a level's footprint, cached; nullptr if the
+    // cache cannot hold it (then streamed: template_row()).
     const uint8_t *level_template(int level, Footprint f);
-    value level_error(int level, const uint8_t *t, Footprint f, int32_t x, int32_t y) const;
+    // The template level a level's footprint is resampled from.
+    int template_level(int level, Footprint f) const;
+    void template_row(int t, Footprint f, int32_t j, uint8_t *out);
+    // Rows [first, first + count) of a streamed scene level, as an image.
+    ImageView band(int level, int32_t first, int32_t count);
+    // A local search's errors at [xa, xb] x [ya, yb] (at most 5 x 5) where
+    // the scene level or the template is streamed: each row made once.
+    void streamed_errors(int level, Footprint f, const uint8_t *t, int32_t xa, int32_t xb,
+                         int32_t ya, int32_t yb, value *errors);
     bool scan(Run &run, int level, CandidateList &l);
     bool local_search(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
                       int32_t last, int32_t shift, Candidate &c);
@@ -106,9 +140,19 @@ private:
 
     PyramidPlan plan_ = {0, 0};
     const ImageProblem *images_ = nullptr;
-    ImageView scene_[kMaxLevels + 1] = {};
-    ImageView tmpl_[kMaxLevels + 1] = {};
+    ImagePyramid scene_;
+    ImagePyramid tmpl_;
     int32_t tmpl_levels_ = 0;
+    // Streaming's rows: a band of scene rows for a scan, a local search's
+    // template rows and scene segment, two template-level rows.
+    uint8_t *band_ = nullptr;
+    size_t band_bytes_ = 0;
+    int band_level_ = -1;
+    int32_t band_first_ = 0, band_count_ = 0;
+    uint8_t *ring_ = nullptr;
+    uint8_t *segment_ = nullptr;
+    uint8_t *tmpl_rows_ = nullptr;
+    size_t tmpl_row_bytes_ = 0;
     Footprint *sizes_ = nullptr;
     real *scales_ = nullptr;
     FootprintCache *cache_ = nullptr;

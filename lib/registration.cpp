@@ -74,13 +74,23 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
     // The same size is required whether or not the method's part is used.
     if (workspace_size < g.workspace_bytes) return EVOREG_ERR_WORKSPACE;
     arena_ = Arena(workspace, workspace_size);
-    if (!cache_.carve(arena_, cfg_.cache_slots, size_t(g.fw_max) * size_t(g.fh_max)))
-        return EVOREG_ERR_WORKSPACE;
+    if (!cache_.carve(arena_, cfg_.cache_slots, g.cache_area)) return EVOREG_ERR_WORKSPACE;
+    if (g.streams) {
+        // Footprints the cache cannot hold are resampled a row at a time.
+        uint8_t *row = arena_.take_array<uint8_t>(size_t(g.fw_max));
+        if (row == nullptr) return EVOREG_ERR_WORKSPACE;
+        objective_.set_row_room(row);
+        coarse_objective_.set_row_room(row);
+    }
     if (!for_run) return EVOREG_OK;
     if (uses_pyramid(cfg_)) {
-        if (!pyramid_.carve(arena_, images_, cache_, cfg_.pyramid, real_from_api(cfg_.s_min),
-                            real_from_api(cfg_.s_max), cfg_.x_min, cfg_.x_max, cfg_.y_min,
-                            cfg_.y_max))
+        PyramidStorage storage;
+        storage.scene_from = g.scene_from;
+        storage.tmpl_from = g.tmpl_from;
+        storage.streams = g.streams;
+        if (!pyramid_.carve(arena_, images_, cache_, cfg_.pyramid, storage,
+                            real_from_api(cfg_.s_min), real_from_api(cfg_.s_max), cfg_.x_min,
+                            cfg_.x_max, cfg_.y_min, cfg_.y_max))
             return EVOREG_ERR_WORKSPACE;
         use_pyramid_ = true;
         images_.scales = pyramid_.scales();
@@ -165,8 +175,8 @@ void Registration::verdict(Run &run, evoreg_result *r) {
         r->error = value_to_api(value_worst());
         return;
     }
-    const real score = match_score(scene_, resampled(this, r->fw, r->fh), r->fw, r->fh,
-                                   r->pose.x, r->pose.y);
+    FootprintRows rows = objective_.rows(r->fw, r->fh);
+    const real score = match_score(scene_, rows, r->fw, r->fh, r->pose.x, r->pose.y);
     real rival = real(-1);
     if (use_pyramid_) {
         const int32_t best = footprint_index(*r);
@@ -174,7 +184,8 @@ void Registration::verdict(Run &run, evoreg_result *r) {
             const Candidate &c = pyramid_.candidate(i);
             if (best >= 0 && pyramid_.near(c.x, c.y, c.size, r->pose.x, r->pose.y, best)) continue;
             const Footprint f = pyramid_.footprint_of_size(c.size);
-            rival = match_score(scene_, resampled(this, f.w, f.h), f.w, f.h, c.x, c.y);
+            FootprintRows rival_rows = objective_.rows(f.w, f.h);
+            rival = match_score(scene_, rival_rows, f.w, f.h, c.x, c.y);
             break;
         }
     }

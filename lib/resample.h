@@ -41,16 +41,21 @@ struct Tap {
 // 32 bits (m 2^9 < 2^24; remainders below 2^17).
 class AxisTaps {
 public:
-    AxisTaps(int32_t src_len, int32_t dst_len)
+    // Starting at destination index `first` (0..dst_len - 1): the quotient
+    // and remainder stepped `first` times at once, in 32 bits (first * dr
+    // < 2^15 * 2^16).
+    AxisTaps(int32_t src_len, int32_t dst_len, int32_t first = 0)
         : den_(2u * static_cast<uint32_t>(dst_len)),
           last_(static_cast<uint32_t>(src_len - 1) << kFracBits),
           src_len_(static_cast<uint32_t>(src_len)) {
         const uint32_t m8 = static_cast<uint32_t>(src_len) << kFracBits;
-        const uint32_t first = m8 + static_cast<uint32_t>(dst_len);
-        q_ = first / den_;
-        r_ = first % den_;
+        const uint32_t start = m8 + static_cast<uint32_t>(dst_len);
         dq_ = (2u * m8) / den_;
         dr_ = (2u * m8) % den_;
+        const uint32_t k = static_cast<uint32_t>(first);
+        const uint32_t r = start % den_ + k * dr_;
+        q_ = start / den_ + k * dq_ + r / den_;
+        r_ = r % den_;
     }
 
     Tap next() {
@@ -77,6 +82,13 @@ private:
 // Sizes are 1..EVOREG_MAX_DIMENSION; the caller has checked them.
 void resample(const ImageView &src, uint8_t *dst, int32_t dst_w, int32_t dst_h,
               size_t dst_stride);
+
+// Columns [i0, i0 + n) of one destination row of a dst_w-wide resample from a
+// src_w-wide source, the row's source rows r0 and r1 (r1 == r0 at the last)
+// weighted by ty: the same pixels as resample() writes, for a template
+// streamed a row at a time. 0 <= i0 < i0 + n <= dst_w.
+void resample_span(const uint8_t *r0, const uint8_t *r1, Tap ty, int32_t src_w, int32_t dst_w,
+                   int32_t i0, int32_t n, uint8_t *out);
 
 }  // namespace evoreg
 

@@ -8,6 +8,7 @@ LIB_SOURCES := \
 	lib/exhaustive.cpp \
 	lib/footprint_cache.cpp \
 	lib/footprint_sizes.cpp \
+	lib/image_pyramid.cpp \
 	lib/genetic.cpp \
 	lib/grid.cpp \
 	lib/layout.cpp \
@@ -22,4 +23,5 @@ LIB_SOURCES := \
 	lib/ssd.cpp \
 	lib/swarm.cpp \
 	lib/validate.cpp \
-	lib/verdict.cpp
+	lib/verdict.cpp \
+	lib/workspace_plan.cpp

@@ -5,6 +5,7 @@
 #include "optimiser.h"
 #include "pyramid_search.h"
 #include "workspace.h"
+#include "workspace_plan.h"
 
 namespace evoreg {
 
@@ -136,6 +137,13 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     // exhaustive's integral image can be huge.
     if (cache > SIZE_MAX / 2 || out.optimiser_bytes > SIZE_MAX / 4) return EVOREG_ERR_TOO_LARGE;
     out.workspace_bytes = EVOREG_WORKSPACE_SIZE(cache, out.preprocess_bytes + out.optimiser_bytes);
+    out.cache_area = size_t(out.fw_max) * size_t(out.fh_max);
+    out.scene_from = out.tmpl_from = 1;
+    out.streams = false;
+    if (cfg->workspace_limit != 0) {
+        const evoreg_status fit = plan_within_limit(*cfg, sizes, &out);
+        if (fit != EVOREG_OK) return fit;
+    }
     *g = out;
     return EVOREG_OK;
 }

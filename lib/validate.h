@@ -18,6 +18,11 @@ struct Geometry {
     size_t preprocess_bytes;   // the pyramid, or the simplex's box-filtered images
     size_t optimiser_bytes;    // genetic, swarm: the population
     size_t workspace_bytes;    // what evoreg_workspace_size() reports
+    // The workspace's plan (workspace_plan.h): the cache's largest entry,
+    // the first stored pyramid levels, whether anything is streamed.
+    size_t cache_area;
+    int scene_from, tmpl_from;
+    bool streams;
 };
 
 // Whether a (valid) config's method runs the pyramid search, or the

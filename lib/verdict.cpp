@@ -12,7 +12,7 @@ int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 // Two passes in integers: the means (rounded), then the centred sums, each
 // below n * 255^2 <= 2^46, so nothing overflows; rounding the means changes
 // the covariance by at most n / 4, far below what the thresholds resolve.
-real match_score(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh, int32_t x,
+real match_score(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh, int32_t x,
                  int32_t y) {
     const int32_t i0 = max32(0, -x), i1 = min32(fw, scene.width - x);
     const int32_t j0 = max32(0, -y), j1 = min32(fh, scene.height - y);
@@ -20,13 +20,13 @@ real match_score(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t f
     const uint64_t n = uint64_t(i1 - i0) * uint64_t(j1 - j0);
     uint64_t sa = 0, st = 0;
     for (int32_t j = j0; j < j1; ++j) {
-        const uint8_t *a = scene.row(y + j) + x, *b = t + size_t(j) * size_t(fw);
+        const uint8_t *a = scene.row(y + j) + x, *b = t.row(j, i0, i1);
         for (int32_t i = i0; i < i1; ++i) sa += a[i], st += b[i];
     }
     const int32_t ma = int32_t((sa + n / 2) / n), mt = int32_t((st + n / 2) / n);
     int64_t cov = 0, va = 0, vt = 0;
     for (int32_t j = j0; j < j1; ++j) {
-        const uint8_t *a = scene.row(y + j) + x, *b = t + size_t(j) * size_t(fw);
+        const uint8_t *a = scene.row(y + j) + x, *b = t.row(j, i0, i1);
         for (int32_t i = i0; i < i1; ++i) {
             const int32_t da = int32_t(a[i]) - ma, dt = int32_t(b[i]) - mt;
             cov += da * dt;

@@ -30,6 +30,9 @@ constexpr size_t checked_area(size_t n, size_t m) {
     return (m != 0 && n > (SIZE_MAX - kAlign) / m) ? SIZE_MAX : round_up(n * m);
 }
 
+// a + b, or SIZE_MAX if that overflows.
+constexpr size_t add_sizes(size_t a, size_t b) { return a > SIZE_MAX - b ? SIZE_MAX : a + b; }
+
 class Arena {
 public:
     Arena(void *base, size_t size) : next_(0), size_(0), base_(nullptr) {

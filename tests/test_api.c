@@ -447,16 +447,20 @@ static void config_size_rule(void **state) {
     assert_int_equal(f->cfg.size, sizeof(evoreg_config));
     assert_true(EVOREG_CONFIG_SIZE_MIN <= sizeof(evoreg_config));
     const size_t exact = EVOREG_CONFIG_SIZE_MIN;
-    evoreg_config *small = malloc(exact);
-    assert_non_null(small);
-    memcpy(small, &f->cfg, exact);
-    small->size = (uint32_t)exact;
+    /* An older caller's config: the fields this library appended since
+     * (workspace_limit) are not there and take their defaults. */
+    unsigned char *bytes = malloc(exact);
+    assert_non_null(bytes);
+    memcpy(bytes, &f->cfg, exact);
+    const uint32_t exact_size = (uint32_t)exact;
+    memcpy(bytes + offsetof(evoreg_config, size), &exact_size, sizeof exact_size);
+    const evoreg_config *small = (const evoreg_config *)(void *)bytes;
     size_t need = 0;
     assert_ok(evoreg_workspace_size(small, 48, 40, 16, 12, &need));
     assert_int_equal(need, f->ws_size);
     evoreg_result r;
     assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, small, f->ws, f->ws_size, &r));
-    free(small);
+    free(bytes);
     const uint32_t bad[] = {0, (uint32_t)EVOREG_CONFIG_SIZE_MIN - 1, (uint32_t)sizeof(evoreg_config) + 1,
                             UINT32_MAX};
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {

@@ -146,13 +146,15 @@ void score_matches_reference(void **) {
             t[i] = k % 2 ? uint8_t(next(&seed)) : uint8_t(v / 2 + int(next(&seed) % 20));
         }
         const double want = score_reference(scene + y * 120 + x, 120, t, w, h);
-        const double got = double(match_score(sv, t, w, h, x, y));
+        FootprintRows rows(t, sv, w, h, nullptr);
+        const double got = double(match_score(sv, rows, w, h, x, y));
         assert_true(fabs(got - want) < 2e-3);
     }
     // Flat: 0; fully outside: 0.
     memset(t, 7, sizeof t);
-    assert_true(match_score(sv, t, 10, 10, 5, 5) == real(0));
-    assert_true(match_score(sv, t, 10, 10, 200, 5) == real(0));
+    FootprintRows flat(t, sv, 10, 10, nullptr);
+    assert_true(match_score(sv, flat, 10, 10, 5, 5) == real(0));
+    assert_true(match_score(sv, flat, 10, 10, 200, 5) == real(0));
 }
 
 // The float build's own log and exp (no libm) stay within 3 ulp of the

@@ -112,7 +112,8 @@ class Config(ctypes.Structure):
                 ("progress_user", ctypes.c_void_p),
                 ("preprocess", c_enum),
                 ("pyramid", PyramidConfig),
-                ("pixel_budget", ctypes.c_uint64)]
+                ("pixel_budget", ctypes.c_uint64),
+                ("workspace_limit", ctypes.c_uint64)]
 
 
 class Evaluation(ctypes.Structure):

@@ -26,6 +26,13 @@ def test_registers_the_astronaut_crop(astronaut, template):
     assert evoreg.distance(85, 69, r.pose, TRUTH) < 1
 
 
+def test_workspace_limit_gives_the_same_result(astronaut, template):
+    # A small workspace (config's workspace_limit) streams what the default
+    # keeps: the result is the same, field for field.
+    assert evoreg.register(astronaut, template, config={"workspace_limit": 16384}) == \
+        evoreg.register(astronaut, template)
+
+
 def test_result_is_frozen(astronaut, template):
     r = evoreg.register(astronaut, template)
     with pytest.raises(dataclasses.FrozenInstanceError):

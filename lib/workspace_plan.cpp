@@ -1,0 +1,66 @@
+#include "workspace_plan.h"
+
+#include "footprint_cache.h"
+#include "pyramid_search.h"
+#include "workspace.h"
+
+namespace evoreg {
+
+evoreg_status plan_within_limit(const evoreg_config &cfg, const ImageSizes &im, Geometry *g) {
+    const uint64_t limit = cfg.workspace_limit;
+    const size_t full_area = size_t(g->fw_max) * size_t(g->fh_max);
+    if (cfg.method == EVOREG_METHOD_EXHAUSTIVE)
+        return g->workspace_bytes <= limit ? EVOREG_OK : EVOREG_ERR_WORKSPACE;
+    const bool pyramid = uses_pyramid(cfg);
+    PyramidNeeds needs = {};
+    PyramidStorage st;
+    size_t min_area = 1;
+    if (pyramid) {
+        needs = PyramidSearch::needs(im.scene_w, im.scene_h, im.tmpl_w, im.tmpl_h,
+                                     real_from_api(cfg.s_min), real_from_api(cfg.s_max), cfg.pyramid);
+        st.scene_from = needs.plan.levels + 1;
+        st.tmpl_from = needs.tmpl_levels + 1;
+        if (needs.scan_area > min_area) min_area = needs.scan_area;
+    }
+    // The grid's images and the method's scratch stay as they are.
+    const size_t fixed = add_sizes(add_sizes(EVOREG_WORKSPACE_ALIGN - 1, pyramid ? 0 : g->preprocess_bytes),
+                             g->optimiser_bytes);
+    const auto total = [&](PyramidStorage s, size_t area) {
+        s.streams = area < full_area || (pyramid && (s.scene_from <= needs.plan.levels ||
+                                                     s.tmpl_from <= needs.tmpl_levels));
+        size_t t = add_sizes(fixed, FootprintCache::bytes(cfg.cache_slots, area));
+        if (s.streams) t = add_sizes(t, round_up(size_t(g->fw_max)));  // the objective's row
+        return pyramid ? add_sizes(t, needs.bytes(s)) : t;
+    };
+    if (total(st, min_area) > limit) return EVOREG_ERR_WORKSPACE;
+    const int top = needs.plan.levels > needs.tmpl_levels ? needs.plan.levels : needs.tmpl_levels;
+    for (int k = top; pyramid && k >= 1; --k) {
+        PyramidStorage s = st;
+        if (k <= needs.plan.levels && st.scene_from == k + 1) {
+            s.scene_from = k;
+            if (total(s, min_area) <= limit) st = s;
+        }
+        s = st;
+        if (k <= needs.tmpl_levels && st.tmpl_from == k + 1) {
+            s.tmpl_from = k;
+            if (total(s, min_area) <= limit) st = s;
+        }
+    }
+    // What is left, in 16-byte steps a slot, holds larger footprints.
+    const size_t step = size_t(limit - total(st, min_area)) / cfg.cache_slots / kAlign * kAlign;
+    size_t area = round_up(min_area);
+    area = area >= full_area || step >= full_area - area ? full_area : area + step;
+    g->cache_area = area;
+    g->scene_from = st.scene_from;
+    g->tmpl_from = st.tmpl_from;
+    g->streams = area < full_area || (pyramid && (st.scene_from <= needs.plan.levels ||
+                                                  st.tmpl_from <= needs.tmpl_levels));
+    g->workspace_bytes = total(st, area);
+    if (pyramid) {
+        st.streams = g->streams;
+        g->preprocess_bytes = needs.bytes(st);
+    }
+    return g->workspace_bytes <= limit ? EVOREG_OK : EVOREG_ERR_INTERNAL;
+}
+
+}  // namespace evoreg
