@@ -176,16 +176,27 @@ $(PORT_REGISTER_HOST): $(PORT_REGISTER_DEPS) port/runner.cpp port/host_io.cpp $(
 PORT_QEMU_M4_ICOUNT := timeout 300 $(PORT_QEMU) -M $(PORT_BOARD_cortex-m4) -icount shift=0,sleep=off -nographic \
   -monitor none -serial none -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi
 
-port-bench: $(PORT_BENCH) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Instructions per evaluation and per whole registration on Cortex-M4 (QEMU -icount, SysTick) against the host (callgrind)
-	@$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_BENCH) < /dev/null
-	@set -e; echo "== a whole registration, auto (port/tests/target_register.cpp)"; \
-	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_REGISTER) < /dev/null | tee build/port/register-m4.txt; \
+# The whole registrations on M4 against the host fixed build, and the paper
+# case in 16 KB against its default workspace: results bit for bit equal.
+PORT_REGISTER_CHECK = \
+	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_REGISTER) < /dev/null > build/port/register-m4.txt || \
+	  { cat build/port/register-m4.txt; echo "the registrations failed on the board" >&2; exit 1; }; \
 	$(PORT_REGISTER_HOST) > build/port/register-host.txt; \
 	if ! diff <(grep ': pose' build/port/register-m4.txt) <(grep ': pose' build/port/register-host.txt); then \
 	  echo "the board's results differ from the host fixed build's" >&2; exit 1; fi; \
-	echo "  CHECK   the board's results equal the host fixed build's, bit for bit"; \
+	echo "  CHECK   the board's registrations equal the host fixed build's, bit for bit"; \
+	if ! diff <(grep '^paper case.*: pose' build/port/register-m4.txt | sed 's/.*: pose//') \
+	          <(grep '^lowmem.*: pose' build/port/register-m4.txt | sed 's/.*: pose//'); then \
+	  echo "the 16 KB workspace's result differs from the default's" >&2; exit 1; fi; \
+	echo "  CHECK   the paper case in a 16 KB workspace: the default's result, bit for bit"
+
+port-bench: $(PORT_BENCH) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Instructions per evaluation and per whole registration on Cortex-M4 (QEMU -icount, SysTick) against the host (callgrind)
+	@$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_BENCH) < /dev/null
+	@set -e; echo "== a whole registration, auto (port/tests/target_register.cpp)"; \
+	$(PORT_REGISTER_CHECK); \
+	sed 's/^/    /' build/port/register-m4.txt; \
 	printf '  %-18s %16s %16s %8s\n' "" "cortex-m4 (qemu)" "x86-64 (callgrind)" "ratio"; \
-	for c in paper qqvga; do \
+	for c in paper lowmem qqvga; do \
 	  m4=$$(grep -A2 "^$$c" build/port/register-m4.txt | awk '/instructions/{print $$2}'); \
 	  host=$$(valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect=evoreg_q16_register \
 	    $(PORT_REGISTER_HOST) $$c 2>&1 | awk '/Collected/{print $$4}'); \
@@ -236,7 +247,7 @@ port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) $(PORT_P
 	done; \
 	echo "  CHECK   flash probes and example: no heap, exception, libm, printf or soft-float symbols"
 
-port-test: port $(PORT_EXAMPLE_HOST) ## Run the on-target tests, the one-method firmwares and the example firmware under QEMU (M4 on mps2-an386, M0 on microbit)
+port-test: port $(PORT_EXAMPLE_HOST) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Run the on-target tests, the one-method firmwares and the example firmware under QEMU (M4 on mps2-an386, M0 on microbit)
 	@set -e; for cpu in $(PORT_CPUS); do \
 	  case $$cpu in cortex-m4) board=$(PORT_BOARD_cortex-m4);; cortex-m0) board=$(PORT_BOARD_cortex-m0);; esac; \
 	  echo "  QEMU    $$cpu on $$board"; \
@@ -258,6 +269,8 @@ port-test: port $(PORT_EXAMPLE_HOST) ## Run the on-target tests, the one-method 
 	if ! diff <(grep -v '^evoreg_register:' build/port/find_part-m4.txt) build/port/find_part-host.txt; then \
 	  echo "the example firmware's output differs from the host fixed build's" >&2; exit 1; fi; \
 	echo "  CHECK   the example prints the host fixed build's pose, bit for bit"
+	@set -e; echo "  QEMU    whole registrations, port/tests/target_register.cpp (cortex-m4, -icount shift=0)"; \
+	$(PORT_REGISTER_CHECK)
 
 deps-port:
 	$(call need_packages,$(PACKAGES_PORT))

@@ -6,6 +6,9 @@
 //    the paper's protocol (x, y in [0, 255], s in [0.2, 1.5], budget 1000,
 //    no pixel budget), 4 cache slots: a 234 KB workspace, in mps2-an386's
 //    PSRAM (section .big);
+//  - the same paper case in a 16 KB workspace (config's workspace_limit,
+//    the buffer in PSRAM too, as this board has 16 KB of SRAM in all):
+//    the same result, bit for bit, at its cost;
 //  - a QQVGA frame: the example firmware's case (../examples/frame.h), a
 //    160x120 frame and the 40x30 part in flash, s in [0.5, 2], 2 cache
 //    slots, 16 pyramid candidates (the example's), the other settings
@@ -50,6 +53,8 @@ namespace {
 constexpr int32_t kPaper = 256, kPaperTmplW = 170, kPaperTmplH = 138;
 BIG uint8_t paper_tmpl[kPaperTmplW * kPaperTmplH];
 BIG alignas(16) uint8_t paper_workspace[300000];
+
+BIG alignas(16) uint8_t small_workspace[16384];
 
 BIG uint8_t frame[FRAME_W * FRAME_H];
 // Sized at compile time by the header's macros: the cache at s_max = 2
@@ -151,7 +156,7 @@ evoreg_status run_case(const char *name, const evoreg_image &scene, const evoreg
     return d < EVOREG_REAL(1.0) ? EVOREG_OK : EVOREG_ERR_INTERNAL;
 }
 
-evoreg_status paper_case() {
+evoreg_status paper_case(bool small) {
     if (paper_scene_end - paper_scene != kPaper * kPaper) return EVOREG_ERR_IMAGE_SIZE;
     const evoreg_image scene = {paper_scene, kPaper, kPaper, kPaper};
     const evoreg_image region = {paper_scene + 117 * kPaper + 109, 85, 69, kPaper};
@@ -165,8 +170,13 @@ evoreg_status paper_case() {
     cfg.s_min = EVOREG_REAL(0.2), cfg.s_max = EVOREG_REAL(1.5);
     cfg.budget = 1000;
     cfg.pixel_budget = 0;
-    return run_case("paper case, auto", scene, tmpl, cfg, paper_workspace, sizeof paper_workspace,
-                    evoreg_pose{109, 117, EVOREG_REAL(0.5)});
+    const evoreg_pose truth = {109, 117, EVOREG_REAL(0.5)};
+    if (!small)
+        return run_case("paper case, auto", scene, tmpl, cfg, paper_workspace,
+                        sizeof paper_workspace, truth);
+    cfg.workspace_limit = sizeof small_workspace;
+    return run_case("lowmem paper case, auto, 16 KB", scene, tmpl, cfg, small_workspace,
+                    sizeof small_workspace, truth);
 }
 
 evoreg_status qqvga_case() {
@@ -194,7 +204,8 @@ bool same(const char *a, const char *b) {
 extern "C" void SysTick_Handler(void) { wraps = wraps + 1; }
 #endif
 
-// On the host: the case named by the first argument ("paper" or "qqvga"),
+// On the host: the case named by the first argument ("paper", "lowmem" or
+// "qqvga"),
 // or both.
 int main(int argc, char **argv) {
 #if defined(__arm__)
@@ -210,7 +221,8 @@ int main(int argc, char **argv) {
 #endif
     const char *only = argc > 1 && argv != nullptr ? argv[1] : "";
     int failed = 0;
-    if (only[0] == '\0' || same(only, "paper")) failed += paper_case() != EVOREG_OK;
+    if (only[0] == '\0' || same(only, "paper")) failed += paper_case(false) != EVOREG_OK;
+    if (only[0] == '\0' || same(only, "lowmem")) failed += paper_case(true) != EVOREG_OK;
     if (only[0] == '\0' || same(only, "qqvga")) failed += qqvga_case() != EVOREG_OK;
     return failed;
 }
