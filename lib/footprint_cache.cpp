@@ -6,18 +6,19 @@
 
 namespace evoreg {
 
-size_t FootprintCache::bytes(uint32_t slots, size_t max_area) {
-    const size_t records = checked_area(size_t(slots) * kRecordsPerSlot, sizeof(CacheRecord));
+size_t FootprintCache::pool_for(uint32_t slots, size_t max_area) {
     const size_t pixels = checked_area(slots, round_up(max_area));
-    if (records == SIZE_MAX || pixels == SIZE_MAX || round_up(max_area) < max_area)
-        return SIZE_MAX;
-    return records > SIZE_MAX - pixels ? SIZE_MAX : records + pixels;
+    return round_up(max_area) < max_area ? SIZE_MAX : pixels;
 }
 
-bool FootprintCache::carve(Arena &arena, uint32_t slots, size_t max_area) {
+size_t FootprintCache::bytes(uint32_t slots, size_t pool_bytes) {
+    const size_t records = checked_area(size_t(slots) * kRecordsPerSlot, sizeof(CacheRecord));
+    return add_sizes(records, pool_bytes);
+}
+
+bool FootprintCache::carve(Arena &arena, uint32_t slots, size_t max_area, size_t pool_bytes) {
     count_ = slots * kRecordsPerSlot;
     records_ = arena.take_array<CacheRecord>(count_);
-    const size_t pool_bytes = checked_area(slots, round_up(max_area));
     pool_ = records_ == nullptr ? nullptr : arena.take_array<uint8_t>(pool_bytes);
     if (pool_ == nullptr) return false;
     // Offsets are 32-bit units: a larger pool keeps only its first 64 GiB.

@@ -32,13 +32,17 @@ struct CacheRecord {  // 16 bytes, as EVOREG_CACHE_BYTES() counts them
 
 class FootprintCache {
 public:
-    // Bytes carve() takes for `slots` slots of up to max_area pixels each
-    // (SIZE_MAX on overflow).
-    static size_t bytes(uint32_t slots, size_t max_area);
+    // The default pool: `slots` slots of max_area pixels each, rounded to
+    // 16 (SIZE_MAX on overflow).
+    static size_t pool_for(uint32_t slots, size_t max_area);
 
-    // Takes the records and the pool from the arena; false if it has too
-    // little room.
-    bool carve(Arena &arena, uint32_t slots, size_t max_area);
+    // Bytes carve() takes: the records of `slots` slots and the pool.
+    static size_t bytes(uint32_t slots, size_t pool_bytes);
+
+    // Takes the records and a pool of pool_bytes (a multiple of 16, at
+    // least round16(max_area)) from the arena, for entries of up to
+    // max_area pixels; false if it has too little room.
+    bool carve(Arena &arena, uint32_t slots, size_t max_area, size_t pool_bytes);
 
     // Template tmpl (known by tmpl_id) resampled to fw x fh (rows fw apart),
     // valid until the next call; nullptr if fw * fh > max_area (a run with

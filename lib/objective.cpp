@@ -44,8 +44,8 @@ const uint8_t *FootprintRows::row(int32_t j, int32_t i0, int32_t i1) {
     if (cached_ != nullptr) return cached_ + size_t(j) * size_t(fw_);
     const Tap ty = AxisTaps(tmpl_.height, fh_, j).next();
     const uint8_t *r0 = tmpl_.row(ty.i0);
-    resample_span(r0, r0 + (ty.step ? tmpl_.stride : 0), ty, tmpl_.width, fw_, i0, i1 - i0,
-                  room_ + i0);
+    resample_taps(r0, r0 + (ty.step ? tmpl_.stride : 0), ty, taps_->get(tmpl_.width, fw_) + i0,
+                  i1 - i0, room_ + i0);
     return room_;
 }
 
@@ -61,14 +61,14 @@ Evaluation footprint_error_rows(const ImageView &scene, FootprintRows &t, int32_
 }
 
 FootprintRows Objective::rows(int32_t fw, int32_t fh) {
-    return FootprintRows(cache_.get(tmpl_, tmpl_id_, fw, fh), tmpl_, fw, fh, row_room_);
+    return FootprintRows(cache_.get(tmpl_, tmpl_id_, fw, fh), tmpl_, fw, fh, row_room_, taps_);
 }
 
 Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
     if (!overlaps(scene_, fw, fh, x, y)) return footprint_error(scene_, nullptr, fw, fh, x, y, penalty_);
     const uint8_t *t = cache_.get(tmpl_, tmpl_id_, fw, fh);
     if (t != nullptr) return footprint_error(scene_, t, fw, fh, x, y, penalty_);
-    FootprintRows rows(nullptr, tmpl_, fw, fh, row_room_);
+    FootprintRows rows(nullptr, tmpl_, fw, fh, row_room_, taps_);
     return footprint_error_rows(scene_, rows, fw, fh, x, y, penalty_);
 }
 

@@ -9,6 +9,7 @@
 #include "footprint_cache.h"
 #include "image_view.h"
 #include "numeric.h"
+#include "resample.h"
 
 namespace evoreg {
 
@@ -41,8 +42,8 @@ value error_of(uint64_t sum, const Clip &c, real penalty);
 class FootprintRows {
 public:
     FootprintRows(const uint8_t *cached, const ImageView &tmpl, int32_t fw, int32_t fh,
-                  uint8_t *room)
-        : cached_(cached), tmpl_(tmpl), fw_(fw), fh_(fh), room_(room) {}
+                  uint8_t *room, ColumnTaps *taps)
+        : cached_(cached), tmpl_(tmpl), fw_(fw), fh_(fh), room_(room), taps_(taps) {}
 
     // Row j, valid at columns [i0, i1) until the next call.
     const uint8_t *row(int32_t j, int32_t i0, int32_t i1);
@@ -52,6 +53,7 @@ private:
     ImageView tmpl_;
     int32_t fw_, fh_;
     uint8_t *room_;
+    ColumnTaps *taps_;
 };
 
 // footprint_error() on a template given a row at a time.
@@ -75,8 +77,9 @@ public:
         tmpl_ = tmpl;
     }
 
-    // fw_max bytes for the rows of footprints the cache cannot hold.
-    void set_row_room(uint8_t *room) { row_room_ = room; }
+    // fw_max bytes for the rows of footprints the cache cannot hold, and
+    // their column taps.
+    void set_row_room(uint8_t *room, ColumnTaps *taps) { row_room_ = room, taps_ = taps; }
 
     // |x|, |y| <= EVOREG_MAX_DIMENSION; the footprint within the one at
     // s_max (cached, or streamed a row at a time when the cache is smaller).
@@ -94,6 +97,7 @@ private:
     real penalty_;
     FootprintCache &cache_;
     uint8_t *row_room_ = nullptr;
+    ColumnTaps *taps_ = nullptr;
 };
 
 }  // namespace evoreg

@@ -148,11 +148,12 @@ size_t PyramidSearch::bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, in
 }
 
 bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCache &cache,
-                          const evoreg_pyramid_config &cfg, const PyramidStorage &storage,
-                          real s_min, real s_max, int32_t x_min, int32_t x_max, int32_t y_min,
-                          int32_t y_max) {
+                          ColumnTaps *taps, const evoreg_pyramid_config &cfg,
+                          const PyramidStorage &storage, real s_min, real s_max, int32_t x_min,
+                          int32_t x_max, int32_t y_min, int32_t y_max) {
     images_ = &images;
     cache_ = &cache;
+    taps_ = taps;
     min_side_ = cfg.min_side;
     capacity_ = cfg.candidates;
     x_min_ = x_min, x_max_ = x_max, y_min_ = y_min, y_max_ = y_max;
@@ -226,7 +227,7 @@ void PyramidSearch::template_row(int t, Footprint f, int32_t j, uint8_t *out) {
     const int32_t w = tmpl_.width(t);
     const uint8_t *r0 = tmpl_.row(t, ty.i0, 0, w, tmpl_rows_);
     const uint8_t *r1 = ty.step ? tmpl_.row(t, ty.i0 + 1, 0, w, tmpl_rows_ + tmpl_row_bytes_) : r0;
-    resample_span(r0, r1, ty, w, f.w, 0, f.w, out);
+    resample_taps(r0, r1, ty, taps_->get(w, f.w), f.w, out);
 }
 
 const uint8_t *PyramidSearch::level_template(int level, Footprint f) {

@@ -33,6 +33,7 @@
 #include "image_view.h"
 #include "numeric.h"
 #include "optimiser.h"
+#include "resample.h"
 #include "workspace.h"
 
 namespace evoreg {
@@ -91,10 +92,10 @@ public:
 
     // Builds the pyramids and the size table in the arena; false if it is
     // too small.
-    bool carve(Arena &arena, const ImageProblem &images, FootprintCache &cache,
-               const evoreg_pyramid_config &cfg, const PyramidStorage &storage,
-               real s_min, real s_max, int32_t x_min, int32_t x_max, int32_t y_min,
-               int32_t y_max);
+    // taps: room for column taps when storage streams.
+    bool carve(Arena &arena, const ImageProblem &images, FootprintCache &cache, ColumnTaps *taps,
+               const evoreg_pyramid_config &cfg, const PyramidStorage &storage, real s_min,
+               real s_max, int32_t x_min, int32_t x_max, int32_t y_min, int32_t y_max);
 
     // Runs the search; the final candidates (level 0, exact errors, best
     // first, well separated) are in candidates(). False if the run stopped.
@@ -153,6 +154,7 @@ private:
     uint8_t *segment_ = nullptr;
     uint8_t *tmpl_rows_ = nullptr;
     size_t tmpl_row_bytes_ = 0;
+    ColumnTaps *taps_ = nullptr;
     Footprint *sizes_ = nullptr;
     real *scales_ = nullptr;
     FootprintCache *cache_ = nullptr;

@@ -74,13 +74,16 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
     // The same size is required whether or not the method's part is used.
     if (workspace_size < g.workspace_bytes) return EVOREG_ERR_WORKSPACE;
     arena_ = Arena(workspace, workspace_size);
-    if (!cache_.carve(arena_, cfg_.cache_slots, g.cache_area)) return EVOREG_ERR_WORKSPACE;
+    if (!cache_.carve(arena_, cfg_.cache_slots, g.cache_area, g.cache_pool))
+        return EVOREG_ERR_WORKSPACE;
     if (g.streams) {
         // Footprints the cache cannot hold are resampled a row at a time.
         uint8_t *row = arena_.take_array<uint8_t>(size_t(g.fw_max));
-        if (row == nullptr) return EVOREG_ERR_WORKSPACE;
-        objective_.set_row_room(row);
-        coarse_objective_.set_row_room(row);
+        Tap *taps = arena_.take_array<Tap>(size_t(g.fw_max));
+        if (row == nullptr || taps == nullptr) return EVOREG_ERR_WORKSPACE;
+        taps_.set_room(taps);
+        objective_.set_row_room(row, &taps_);
+        coarse_objective_.set_row_room(row, &taps_);
     }
     if (!for_run) return EVOREG_OK;
     if (uses_pyramid(cfg_)) {
@@ -88,7 +91,7 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
         storage.scene_from = g.scene_from;
         storage.tmpl_from = g.tmpl_from;
         storage.streams = g.streams;
-        if (!pyramid_.carve(arena_, images_, cache_, cfg_.pyramid, storage,
+        if (!pyramid_.carve(arena_, images_, cache_, &taps_, cfg_.pyramid, storage,
                             real_from_api(cfg_.s_min), real_from_api(cfg_.s_max), cfg_.x_min,
                             cfg_.x_max, cfg_.y_min, cfg_.y_max))
             return EVOREG_ERR_WORKSPACE;

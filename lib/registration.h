@@ -57,6 +57,7 @@ private:
     ImageView tmpl_;
     Arena arena_;
     FootprintCache cache_;
+    ColumnTaps taps_;  // of footprints streamed a row at a time
     Objective objective_;
     Objective coarse_objective_;
     int32_t coarse_factor_ = 1;

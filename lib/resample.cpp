@@ -23,17 +23,10 @@ __attribute__((noinline)) void resample_row(const uint8_t *r0, const uint8_t *r1
 
 }  // namespace
 
-void resample_span(const uint8_t *r0, const uint8_t *r1, Tap ty, int32_t src_w, int32_t dst_w,
-                   int32_t i0, int32_t n, uint8_t *out) {
-    constexpr int32_t kTile = 64;
+void resample_taps(const uint8_t *r0, const uint8_t *r1, Tap ty, const Tap *taps, int32_t n,
+                   uint8_t *out) {
     constexpr uint32_t kOne = 1u << kFracBits;
-    Tap cols[kTile];
-    AxisTaps col_taps(src_w, dst_w, i0);
-    for (int32_t done = 0; done < n; done += kTile) {
-        const int32_t m = n - done < kTile ? n - done : kTile;
-        for (int32_t k = 0; k < m; ++k) cols[k] = col_taps.next();
-        resample_row(r0, ty.step ? r1 : r0, kOne - ty.frac, ty.frac, cols, out + done, m);
-    }
+    if (n > 0) resample_row(r0, ty.step ? r1 : r0, kOne - ty.frac, ty.frac, taps, out, n);
 }
 
 // Columns are processed in tiles whose taps live on the stack: the taps are

@@ -83,12 +83,31 @@ private:
 void resample(const ImageView &src, uint8_t *dst, int32_t dst_w, int32_t dst_h,
               size_t dst_stride);
 
-// Columns [i0, i0 + n) of one destination row of a dst_w-wide resample from a
-// src_w-wide source, the row's source rows r0 and r1 (r1 == r0 at the last)
-// weighted by ty: the same pixels as resample() writes, for a template
-// streamed a row at a time. 0 <= i0 < i0 + n <= dst_w.
-void resample_span(const uint8_t *r0, const uint8_t *r1, Tap ty, int32_t src_w, int32_t dst_w,
-                   int32_t i0, int32_t n, uint8_t *out);
+// The column taps of a resample from src_w to dst_w, made once and kept
+// while those widths last: a streamed template's rows all share them.
+class ColumnTaps {
+public:
+    // Room for taps of widths up to max_w (max_w * sizeof(Tap) bytes).
+    void set_room(Tap *room) { taps_ = room; src_w_ = dst_w_ = 0; }
+    const Tap *get(int32_t src_w, int32_t dst_w) {
+        if (src_w != src_w_ || dst_w != dst_w_) {
+            AxisTaps t(src_w, dst_w);
+            for (int32_t i = 0; i < dst_w; ++i) taps_[i] = t.next();
+            src_w_ = src_w, dst_w_ = dst_w;
+        }
+        return taps_;
+    }
+
+private:
+    Tap *taps_ = nullptr;
+    int32_t src_w_ = 0, dst_w_ = 0;
+};
+
+// n pixels of one destination row, their column taps given, from source
+// rows r0 and r1 (r1 == r0 at the last) weighted by ty: the pixels
+// resample() writes there.
+void resample_taps(const uint8_t *r0, const uint8_t *r1, Tap ty, const Tap *taps, int32_t n,
+                   uint8_t *out);
 
 }  // namespace evoreg
 

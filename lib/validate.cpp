@@ -123,8 +123,9 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
         return EVOREG_ERR_TOO_LARGE;
     if (out.fw_min > scene_w || out.fh_min > scene_h) return EVOREG_ERR_NO_FIT;
 
-    const size_t cache = FootprintCache::bytes(cfg->cache_slots,
-                                               size_t(out.fw_max) * size_t(out.fh_max));
+    out.cache_area = size_t(out.fw_max) * size_t(out.fh_max);
+    out.cache_pool = FootprintCache::pool_for(cfg->cache_slots, out.cache_area);
+    const size_t cache = FootprintCache::bytes(cfg->cache_slots, out.cache_pool);
     out.preprocess_bytes = 0;
     if (uses_grid(*cfg))
         out.preprocess_bytes = EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h,
@@ -137,7 +138,6 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     // exhaustive's integral image can be huge.
     if (cache > SIZE_MAX / 2 || out.optimiser_bytes > SIZE_MAX / 4) return EVOREG_ERR_TOO_LARGE;
     out.workspace_bytes = EVOREG_WORKSPACE_SIZE(cache, out.preprocess_bytes + out.optimiser_bytes);
-    out.cache_area = size_t(out.fw_max) * size_t(out.fh_max);
     out.scene_from = out.tmpl_from = 1;
     out.streams = false;
     if (cfg->workspace_limit != 0) {

@@ -18,9 +18,10 @@ struct Geometry {
     size_t preprocess_bytes;   // the pyramid, or the simplex's box-filtered images
     size_t optimiser_bytes;    // genetic, swarm: the population
     size_t workspace_bytes;    // what evoreg_workspace_size() reports
-    // The workspace's plan (workspace_plan.h): the cache's largest entry,
-    // the first stored pyramid levels, whether anything is streamed.
-    size_t cache_area;
+    // The workspace's plan (workspace_plan.h): the cache's largest entry
+    // and its pool's bytes, the first stored pyramid levels, whether
+    // anything is streamed.
+    size_t cache_area, cache_pool;
     int scene_from, tmpl_from;
     bool streams;
 };

@@ -2,6 +2,7 @@
 
 #include "footprint_cache.h"
 #include "pyramid_search.h"
+#include "resample.h"
 #include "workspace.h"
 
 namespace evoreg {
@@ -25,37 +26,49 @@ evoreg_status plan_within_limit(const evoreg_config &cfg, const ImageSizes &im, 
     // The grid's images and the method's scratch stay as they are.
     const size_t fixed = add_sizes(add_sizes(EVOREG_WORKSPACE_ALIGN - 1, pyramid ? 0 : g->preprocess_bytes),
                              g->optimiser_bytes);
-    const auto total = [&](PyramidStorage s, size_t area) {
+    const size_t full_pool = g->cache_pool;
+    // The bytes of a plan: its storage, and a pool that holds entries of
+    // up to `area` pixels.
+    const auto total = [&](PyramidStorage s, size_t area, size_t pool) {
         s.streams = area < full_area || (pyramid && (s.scene_from <= needs.plan.levels ||
                                                      s.tmpl_from <= needs.tmpl_levels));
-        size_t t = add_sizes(fixed, FootprintCache::bytes(cfg.cache_slots, area));
-        if (s.streams) t = add_sizes(t, round_up(size_t(g->fw_max)));  // the objective's row
+        size_t t = add_sizes(fixed, FootprintCache::bytes(cfg.cache_slots, pool));
+        // The objective's row and its column taps.
+        if (s.streams)
+            t = add_sizes(t, round_up(size_t(g->fw_max)) + round_up(size_t(g->fw_max) * sizeof(Tap)));
         return pyramid ? add_sizes(t, needs.bytes(s)) : t;
     };
-    if (total(st, min_area) > limit) return EVOREG_ERR_WORKSPACE;
+    const size_t least_pool = round_up(min_area);
+    if (total(st, min_area, least_pool) > limit) return EVOREG_ERR_WORKSPACE;
+    // Levels take at most half of what is left, the pool the rest: both
+    // save work (callgrind on the paper case: levels first cost up to 1.4x
+    // at 20-24 KB, the pool first 1.4x at 32 KB).
+    const uint64_t level_limit = limit - (limit - total(st, min_area, least_pool)) / 2;
     const int top = needs.plan.levels > needs.tmpl_levels ? needs.plan.levels : needs.tmpl_levels;
     for (int k = top; pyramid && k >= 1; --k) {
         PyramidStorage s = st;
         if (k <= needs.plan.levels && st.scene_from == k + 1) {
             s.scene_from = k;
-            if (total(s, min_area) <= limit) st = s;
+            if (total(s, min_area, least_pool) <= level_limit) st = s;
         }
         s = st;
         if (k <= needs.tmpl_levels && st.tmpl_from == k + 1) {
             s.tmpl_from = k;
-            if (total(s, min_area) <= limit) st = s;
+            if (total(s, min_area, least_pool) <= level_limit) st = s;
         }
     }
-    // What is left, in 16-byte steps a slot, holds larger footprints.
-    const size_t step = size_t(limit - total(st, min_area)) / cfg.cache_slots / kAlign * kAlign;
-    size_t area = round_up(min_area);
-    area = area >= full_area || step >= full_area - area ? full_area : area + step;
+    // What is left grows the pool (a ring: it keeps the last footprints,
+    // however many fit), up to the default's.
+    const size_t spare = size_t(limit - total(st, min_area, least_pool)) / kAlign * kAlign;
+    const size_t pool = spare >= full_pool - least_pool ? full_pool : least_pool + spare;
+    const size_t area = pool >= full_area ? full_area : pool;
     g->cache_area = area;
+    g->cache_pool = pool;
     g->scene_from = st.scene_from;
     g->tmpl_from = st.tmpl_from;
     g->streams = area < full_area || (pyramid && (st.scene_from <= needs.plan.levels ||
                                                   st.tmpl_from <= needs.tmpl_levels));
-    g->workspace_bytes = total(st, area);
+    g->workspace_bytes = total(st, area, pool);
     if (pyramid) {
         st.streams = g->streams;
         g->preprocess_bytes = needs.bytes(st);

@@ -17,6 +17,9 @@ extern "C" {
 #include "../lib/footprint_cache.h"
 #include "../lib/numeric.h"
 #include "../lib/footprint_sizes.h"
+#include "../lib/box_filter.h"
+#include "../lib/image_pyramid.h"
+#include "../lib/objective.h"
 #include "../lib/resample.h"
 #include "../lib/verdict.h"
 #include "../lib/workspace.h"
@@ -103,7 +106,8 @@ void cache_returns_the_right_template(void **) {
     static unsigned char space[1 << 16];
     Arena arena(space, sizeof space);
     FootprintCache cache;
-    assert_true(cache.carve(arena, 2, size_t(max_w) * max_h));
+    assert_true(cache.carve(arena, 2, size_t(max_w) * max_h,
+                            FootprintCache::pool_for(2, size_t(max_w) * max_h)));
     static uint8_t expect[60 * 50];
     for (int k = 0; k < 3000; ++k) {
         // Mostly small sizes near each other, some large: evictions of
@@ -115,6 +119,87 @@ void cache_returns_the_right_template(void **) {
         const uint8_t *got = cache.get(t, id, fw, fh);
         resample(t, expect, fw, fh, size_t(fw));
         assert_memory_equal(got, expect, size_t(fw) * size_t(fh));
+    }
+}
+
+// A pool smaller than the largest footprint (a workspace limit): entries up
+// to its max_area come back right, larger ones are refused (nullptr), and
+// the refusal evicts nothing.
+void small_pool_refuses_large_footprints(void **) {
+    uint64_t seed = 5;
+    uint8_t tmpl[40 * 30];
+    for (auto &v : tmpl) v = uint8_t(next(&seed));
+    const ImageView t{tmpl, 40, 30, 40};
+    static unsigned char space[1 << 14];
+    Arena arena(space, sizeof space);
+    FootprintCache cache;
+    assert_true(cache.carve(arena, 4, 700, 704));
+    static uint8_t expect[80 * 60];
+    for (int k = 0; k < 2000; ++k) {
+        const int32_t fw = range(&seed, 1, 80), fh = range(&seed, 1, 60);
+        const uint8_t *got = cache.get(t, 0, fw, fh);
+        if (fw * fh > 700) {
+            assert_null(got);
+            continue;
+        }
+        resample(t, expect, fw, fh, size_t(fw));
+        assert_memory_equal(got, expect, size_t(fw) * size_t(fh));
+    }
+}
+
+// A template streamed a row at a time, any columns of any row, gives the
+// pixels resample() writes.
+void streamed_rows_equal_the_resample(void **) {
+    uint64_t seed = 9;
+    static uint8_t tmpl[90 * 70], whole[200 * 150], room[200];
+    static Tap taps[200];
+    ColumnTaps column_taps;
+    column_taps.set_room(taps);
+    for (auto &v : tmpl) v = uint8_t(next(&seed));
+    for (int k = 0; k < 300; ++k) {
+        const int32_t tw = range(&seed, 1, 90), th = range(&seed, 1, 70);
+        const ImageView t{tmpl, tw, th, 90};
+        const int32_t fw = range(&seed, 1, 200), fh = range(&seed, 1, 150);
+        resample(t, whole, fw, fh, size_t(fw));
+        FootprintRows rows(nullptr, t, fw, fh, room, &column_taps);
+        for (int n = 0; n < 8; ++n) {
+            const int32_t j = range(&seed, 0, fh - 1);
+            const int32_t i0 = range(&seed, 0, fw - 1), i1 = range(&seed, i0 + 1, fw);
+            const uint8_t *row = rows.row(j, i0, i1);
+            assert_memory_equal(row + i0, whole + size_t(j) * size_t(fw) + i0, size_t(i1 - i0));
+        }
+    }
+}
+
+// Every level of a pyramid, stored or streamed from any level on, equals
+// the 2x2 means taken level by level; odd sides included.
+void streamed_levels_equal_the_means(void **) {
+    uint64_t seed = 13;
+    static uint8_t image[131 * 97], levels[8][131 * 97], out[131];
+    for (auto &v : image) v = uint8_t(next(&seed));
+    const ImageView base{image, 131, 97, 131};
+    ImageView ref[8] = {base};
+    for (int k = 1; k < 6; ++k) {
+        box_filter(ref[k - 1], 2, levels[k]);
+        ref[k] = ImageView{levels[k], ref[k - 1].width / 2, ref[k - 1].height / 2,
+                           size_t(ref[k - 1].width / 2)};
+    }
+    for (int first = 1; first <= 6; ++first) {
+        static unsigned char space[1 << 15];
+        Arena arena(space, sizeof space);
+        ImagePyramid p;
+        assert_true(p.carve(arena, base, 5, first));
+        assert_true(sizeof space - arena.remaining() <= ImagePyramid::bytes(131, 97, 5, first) + 15);
+        for (int k = 1; k <= 5; ++k) {
+            assert_int_equal(p.width(k), ref[k].width);
+            assert_int_equal(p.height(k), ref[k].height);
+            assert_int_equal(p.stored(k), k >= first);
+            for (int32_t r = 0; r < ref[k].height; ++r) {
+                const int32_t c0 = range(&seed, 0, ref[k].width - 1);
+                const int32_t n = range(&seed, 1, ref[k].width - c0);
+                assert_memory_equal(p.row(k, r, c0, n, out), ref[k].row(r) + c0, size_t(n));
+            }
+        }
     }
 }
 
@@ -146,13 +231,13 @@ void score_matches_reference(void **) {
             t[i] = k % 2 ? uint8_t(next(&seed)) : uint8_t(v / 2 + int(next(&seed) % 20));
         }
         const double want = score_reference(scene + y * 120 + x, 120, t, w, h);
-        FootprintRows rows(t, sv, w, h, nullptr);
+        FootprintRows rows(t, sv, w, h, nullptr, nullptr);
         const double got = double(match_score(sv, rows, w, h, x, y));
         assert_true(fabs(got - want) < 2e-3);
     }
     // Flat: 0; fully outside: 0.
     memset(t, 7, sizeof t);
-    FootprintRows flat(t, sv, 10, 10, nullptr);
+    FootprintRows flat(t, sv, 10, 10, nullptr, nullptr);
     assert_true(match_score(sv, flat, 10, 10, 5, 5) == real(0));
     assert_true(match_score(sv, flat, 10, 10, 200, 5) == real(0));
 }
@@ -181,6 +266,9 @@ int main() {
         cmocka_unit_test(log_and_exp_without_libm),
         cmocka_unit_test(the_template_size_itself),
         cmocka_unit_test(cache_returns_the_right_template),
+        cmocka_unit_test(small_pool_refuses_large_footprints),
+        cmocka_unit_test(streamed_rows_equal_the_resample),
+        cmocka_unit_test(streamed_levels_equal_the_means),
         cmocka_unit_test(score_matches_reference),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

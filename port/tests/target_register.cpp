@@ -156,6 +156,9 @@ evoreg_status run_case(const char *name, const evoreg_image &scene, const evoreg
     return d < EVOREG_REAL(1.0) ? EVOREG_OK : EVOREG_ERR_INTERNAL;
 }
 
+// The lowmem case's limit (the host may take another from its command line).
+size_t small_limit = sizeof small_workspace;
+
 evoreg_status paper_case(bool small) {
     if (paper_scene_end - paper_scene != kPaper * kPaper) return EVOREG_ERR_IMAGE_SIZE;
     const evoreg_image scene = {paper_scene, kPaper, kPaper, kPaper};
@@ -174,9 +177,12 @@ evoreg_status paper_case(bool small) {
     if (!small)
         return run_case("paper case, auto", scene, tmpl, cfg, paper_workspace,
                         sizeof paper_workspace, truth);
-    cfg.workspace_limit = sizeof small_workspace;
-    return run_case("lowmem paper case, auto, 16 KB", scene, tmpl, cfg, small_workspace,
-                    sizeof small_workspace, truth);
+    cfg.workspace_limit = small_limit;
+    return run_case("lowmem paper case, auto, 16 KB", scene, tmpl, cfg,
+                    small_limit == sizeof small_workspace ? small_workspace : paper_workspace,
+                    small_limit == sizeof small_workspace ? sizeof small_workspace
+                                                          : sizeof paper_workspace,
+                    truth);
 }
 
 evoreg_status qqvga_case() {
@@ -220,6 +226,11 @@ int main(int argc, char **argv) {
     runner_write(" instructions\n");
 #endif
     const char *only = argc > 1 && argv != nullptr ? argv[1] : "";
+    // "lowmem BYTES": the paper case within another limit (the README's table).
+    if (argc > 2 && argv != nullptr) {
+        small_limit = 0;
+        for (const char *p = argv[2]; *p >= '0' && *p <= '9'; ++p) small_limit = small_limit * 10 + size_t(*p - '0');
+    }
     int failed = 0;
     if (only[0] == '\0' || same(only, "paper")) failed += paper_case(false) != EVOREG_OK;
     if (only[0] == '\0' || same(only, "lowmem")) failed += paper_case(true) != EVOREG_OK;
