@@ -9,7 +9,9 @@
  *   pre-processing, budget, then one selector byte per config field (below
  *   160: keep the default; else a near value, an edge value or raw bits),
  *   callback, workspace slack, misalignment and overlap, up to 3 poses, and the
- *   pixels from whatever remains (repeated, or a generator if none).
+ *   pixels from whatever remains (repeated, or a generator if none). Flag
+ *   bits 0x0400 and 0x0800 add runs with one cache slot and within a
+ *   workspace limit, each checked to give the same result.
  * fuzz/seeds_register.c writes the seed corpus in this layout. */
 #include <float.h>
 #include <math.h>
@@ -482,6 +484,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     const int bad_side = hostile >= 6 ? hostile - 5 : 0; /* 1: width, 2: height */
     const int with_callback = (flags & 0x0200) != 0;
     const int third_run = (flags & 0x0400) != 0;
+    const int within_limit = (flags & 0x0800) != 0;
 
     image scene = decode_image(&rd, on_tmpl ? 0 : bad_side);
     image tmpl = decode_image(&rd, on_tmpl ? bad_side : 0);
@@ -638,6 +641,26 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             CHECK(evoreg_register(&scene.view, &tmpl.view, &one, ws3, n, &again) == EVOREG_OK);
             check_same_result(&res, &again);
             free(ws3);
+        }
+        if (within_limit && cfg.size >= offsetof(evoreg_config, workspace_limit) + sizeof(uint64_t)) {
+            /* A workspace limit only costs time: at any limit that fits,
+             * at most the limit asked for, the same answer. */
+            evoreg_config lean = cfg;
+            lean.workspace_limit = 1 + (uint64_t)need * overlap_at / 255;
+            size_t n = 0;
+            const evoreg_status ls = evoreg_workspace_size(&lean, sw, sh, tw, th, &n);
+            CHECK(ls == EVOREG_OK || ls == EVOREG_ERR_WORKSPACE);
+            if (ls == EVOREG_OK) {
+                CHECK(n <= lean.workspace_limit);
+                uint8_t *ws4 = malloc(n);
+                if (ws4 == NULL) abort();
+                w.calls = 0;
+                memset(&again, SENTINEL, sizeof again);
+                CHECK(evoreg_register(&scene.view, &tmpl.view, &lean, ws4, n, &again) == EVOREG_OK);
+                check_same_result(&res, &again);
+                CHECK(w.calls == calls);
+                free(ws4);
+            }
         }
     }
 
