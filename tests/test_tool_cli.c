@@ -215,6 +215,10 @@ static const bad_case bad_cases[] = {
     {"register data/camera.png data/coins.png --penalty 40000", "--penalty: '40000' is not a number in [0, 30000]"},
     {"register data/camera.png data/coins.png --pixel-budget -1", "--pixel-budget: '-1' is not a whole number in 0..2^64-1"},
     {"register data/camera.png data/coins.png --pixel-budget 1e9", "--pixel-budget: '1e9' is not a whole number"},
+    {"register data/camera.png data/coins.png --workspace-limit -1", "--workspace-limit: '-1' is not a whole number in 0..2^64-1"},
+    {"register data/camera.png data/coins.png --workspace-limit 16k", "--workspace-limit: '16k' is not a whole number"},
+    {"register data/camera.png data/coins.png --workspace-limit 18446744073709551616", "--workspace-limit: '18446744073709551616' is not a whole number"},
+    {"register data/camera.png data/coins.png --workspace-limit", "--workspace-limit: missing value"},
     {"register data/camera.png data/coins.png --min-side 3", "--min-side: '3' is not a whole number in 4..64"},
     {"register data/camera.png data/coins.png --min-side 65", "--min-side: '65' is not a whole number in 4..64"},
     {"register data/camera.png data/coins.png --candidates 0", "--candidates: '0' is not a whole number in 1..16"},
@@ -257,6 +261,8 @@ static const bad_case bad_cases[] = {
     {"bench --paper-case data/camera.png --preprocess none,", "--preprocess: '' is not none, grid or pyramid"},
     {"bench --paper-case data/camera.png --min-side 100", "--min-side: '100' is not a whole number in 4..64"},
     {"bench --paper-case data/camera.png --pixel-budget x", "--pixel-budget: 'x' is not a whole number"},
+    {"bench --paper-case data/camera.png --workspace-limit x", "--workspace-limit: 'x' is not a whole number"},
+    {"batch data/camera.png data/coins.png --workspace-limit 1.5", "--workspace-limit: '1.5' is not a whole number"},
     {"bench data/camera.png data/coins.png", "give SCENE TEMPLATE --truth X,Y,S or --paper-case SCENE"},
     {"bench data/camera.png data/coins.png --truth 1,2", "--truth: '1,2' is not 3"},
     {"bench data/camera.png data/coins.png --truth 1,2,0.5 --blur 1", "apply to --paper-case only"},
@@ -503,6 +509,96 @@ static void register_output_tells_all_the_work(void **state) {
     assert_non_null(strstr(out, "\"pose\": null"));
 }
 
+/* out up to its last line, which must start with `last`, into head. */
+static void split_last_line(const char *last, char *head, size_t size) {
+    const size_t n = strlen(out);
+    assert_true(n > 0 && out[n - 1] == '\n' && n < size);
+    size_t at = n - 1;
+    while (at > 0 && out[at - 1] != '\n') --at;
+    if (strncmp(out + at, last, strlen(last)) != 0)
+        fail_msg("last line of '%s' does not start with '%s'", out, last);
+    memcpy(head, out, at);
+    head[at] = '\0';
+}
+
+/* --workspace-limit: the same registration in less memory. On each of the
+ * bundled images the paper's crop registers to the same pose, verdict and
+ * work with a 16 KB limit as without; the last line (JSON:
+ * workspace_bytes) tells the workspace taken, within the limit. A limit
+ * too small is bad input naming the smallest that fits, which then runs
+ * while one byte less does not; batch reports it as a pair's bad input. */
+static void register_workspace_limit_changes_only_the_memory(void **state) {
+    (void)state;
+    static char plain[sizeof out], limited[sizeof out];
+    const char *images[] = {"astronaut", "camera", "coins", "text"};
+    for (size_t k = 0; k < 4; ++k) {
+        assert_int_equal(run("synth data/%s.png --crop 109,117,85,69 --upscale 2 -o %s/wl.png",
+                             images[k], scratch), 0);
+        const int status = run("register data/%s.png %s/wl.png --accept-unreliable", images[k], scratch);
+        assert_int_equal(status, 0);
+        split_last_line("workspace: ", plain, sizeof plain);
+        const double unlimited = number_after(out, "\nworkspace: ");
+        assert_non_null(strstr(out, " bytes (no limit)\n"));
+        assert_int_equal(run("register data/%s.png %s/wl.png --accept-unreliable --workspace-limit 16384",
+                             images[k], scratch), status);
+        split_last_line("workspace: ", limited, sizeof limited);
+        assert_string_equal(limited, plain);
+        const double bytes = number_after(out, "\nworkspace: ");
+        assert_true(bytes > 0 && bytes <= 16384 && bytes < unlimited);
+        assert_non_null(strstr(out, " bytes (limit 16384)\n"));
+        if (k == 0) assert_non_null(strstr(plain, "x=109 y=117 s=0.5 footprint 85x69 "));
+        /* JSON says the same. */
+        assert_int_equal(run("register data/%s.png %s/wl.png --accept-unreliable --workspace-limit "
+                             "16384 --json", images[k], scratch), status);
+        assert_near(json_number(out, "workspace_bytes"), bytes, 0.5);
+        assert_int_equal((int)json_number(out, "workspace_limit"), 16384);
+        assert_int_equal(run("register data/%s.png %s/wl.png --accept-unreliable --json",
+                             images[k], scratch), status);
+        assert_near(json_number(out, "workspace_bytes"), unlimited, 0.5);
+        assert_int_equal((int)json_number(out, "workspace_limit"), 0);
+    }
+    /* The largest limit is no limit's result too. */
+    assert_int_equal(run("register data/text.png %s/wl.png --accept-unreliable "
+                         "--workspace-limit 18446744073709551615", scratch), 0);
+    split_last_line("workspace: ", limited, sizeof limited);
+    assert_string_equal(limited, plain);
+    assert_non_null(strstr(out, " bytes (limit 18446744073709551615)\n"));
+
+    /* Too small: exit 2, nothing on stdout, the smallest limit named. */
+    assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/wl.png", scratch), 0);
+    assert_int_equal(run("register data/astronaut.png %s/wl.png --workspace-limit 1000", scratch), 2);
+    assert_string_equal(out, "");
+    const char *part = "--workspace-limit 1000: too small; the smallest limit that fits auto "
+                       "(pyramid) on these images is ";
+    assert_one_line(part);
+    const double least = number_after(err, part);
+    assert_true(least > 1000 && least <= 16384);
+    assert_non_null(strstr(err, " bytes (with no limit it takes "));
+    assert_int_equal(run("register data/astronaut.png %s/wl.png --workspace-limit %.0f", scratch, least), 0);
+    assert_non_null(strstr(out, "x=109 y=117 s=0.5 footprint 85x69 "));
+    assert_int_equal(run("register data/astronaut.png %s/wl.png --workspace-limit %.0f --json",
+                         scratch, least), 0);
+    assert_true(json_number(out, "workspace_bytes") <= least);
+    assert_int_equal(run("register data/astronaut.png %s/wl.png --workspace-limit %.0f", scratch,
+                         least - 1), 2);
+    char want[256];
+    snprintf(want, sizeof want, "--workspace-limit %.0f: too small; the smallest limit that fits "
+             "auto (pyramid) on these images is %.0f bytes", least - 1, least);
+    assert_one_line(want);
+    /* The method's own least: the exhaustive streams nothing. */
+    assert_int_equal(run("register data/astronaut.png %s/wl.png --method exhaustive --bounds "
+                         "105,113,113,121 --scale-min 0.45 --scale-max 0.55 --workspace-limit 1000",
+                         scratch), 2);
+    assert_one_line("--workspace-limit 1000: too small; the smallest limit that fits exhaustive "
+                    "(none) on these images is ");
+    /* batch: each pair's bad input, the batch going on. */
+    assert_int_equal(run("batch data/astronaut.png %s/wl.png %s/wl.png --workspace-limit 1000",
+                         scratch, scratch), 2);
+    assert_non_null(strstr(out, "/wl.png: bad input: --workspace-limit 1000: too small; the "
+                                "smallest limit that fits auto (pyramid) on these images is "));
+    assert_non_null(strstr(out, "\n2 pairs: 0 matched, 0 no match, 2 bad input\n"));
+}
+
 /* ---- synth ---------------------------------------------------------------- */
 
 static int same_file(const char *a, const char *b) {
@@ -660,6 +756,52 @@ static void bench_paper_case_is_the_papers(void **state) {
     assert_true(atof(rows[1][coarse]) > 0);
     assert_string_equal(rows[1][evals], "300");
     assert_string_equal(rows[1][csv_column(rows, "reliable")], "1");
+}
+
+/* Row `label`'s line of bench's table without its last field (the time),
+ * into line. */
+static void bench_row_but_time(const char *label, char *line, size_t size) {
+    char start[64];
+    snprintf(start, sizeof start, "\n%s ", label);
+    const char *at = strstr(out, start);
+    if (at == NULL) fail_msg("no row %s in '%s'", label, out);
+    ++at;
+    const char *end = strchr(at, '\n');
+    assert_non_null(end);
+    while (end > at && end[-1] == ' ') --end;
+    while (end > at && end[-1] != ' ') --end;
+    while (end > at && end[-1] == ' ') --end;  /* the time's padding */
+    assert_true((size_t)(end - at) < size);
+    memcpy(line, at, (size_t)(end - at));
+    line[end - at] = '\0';
+}
+
+static void assert_error_line(const char *command, const char *part);
+
+/* --workspace-limit is every run's: the same success, histogram and work
+ * as without it; a limit too small for a row fails before any output. */
+static void bench_workspace_limit_gives_the_same_runs(void **state) {
+    (void)state;
+    char plain[512], limited[512];
+    assert_int_equal(run("bench --paper-case data/astronaut.png --methods auto --runs 3"), 0);
+    bench_row_but_time("auto", plain, sizeof plain);
+    assert_non_null(strstr(plain, " 100%  3 0 0 0 0 0 0 0 0 0 "));
+    assert_int_equal(run("bench --paper-case data/astronaut.png --methods auto --runs 3 "
+                         "--workspace-limit 16384"), 0);
+    bench_row_but_time("auto", limited, sizeof limited);
+    assert_string_equal(limited, plain);
+    assert_int_equal(run("bench --paper-case data/astronaut.png --methods simplex,swarm --runs 2 "
+                         "--budget 200"), 0);
+    bench_row_but_time("simplex", plain, sizeof plain);
+    assert_int_equal(run("bench --paper-case data/astronaut.png --methods simplex,swarm --runs 2 "
+                         "--budget 200 --workspace-limit 16384"), 0);
+    bench_row_but_time("simplex", limited, sizeof limited);
+    assert_string_equal(limited, plain);
+    assert_int_equal(run("bench --paper-case data/astronaut.png --methods auto --runs 3 "
+                         "--workspace-limit 1000"), 2);
+    assert_string_equal(out, "");
+    assert_error_line("bench", "--workspace-limit 1000: too small; the smallest limit that fits "
+                      "auto (pyramid) on these images is ");
 }
 
 /* SCENE TEMPLATE --truth gives what --paper-case gives for the same case. */
@@ -925,6 +1067,11 @@ static void options_that_do_not_apply_are_refused(void **state) {
          "--seed applies to register, batch, synth and bench only (see evoreg demo --help)"},
         {"demo data/camera.png --methods all", "demo",
          "--methods applies to bench only (see evoreg demo --help)"},
+        {"synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/t.png --workspace-limit 16384",
+         "synth", "--workspace-limit applies to register, batch and bench only (see evoreg synth "
+         "--help)"},
+        {"demo --workspace-limit 16384", "demo",
+         "--workspace-limit applies to register, batch and bench only (see evoreg demo --help)"},
     };
     assert_refusals(cases, sizeof cases / sizeof cases[0]);
     assert_no_file_like("t.png");
@@ -1213,6 +1360,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(register_overlay_json_and_no_match),
         cmocka_unit_test(register_exit_status_is_the_verdict),
         cmocka_unit_test(register_output_tells_all_the_work),
+        cmocka_unit_test(register_workspace_limit_changes_only_the_memory),
         cmocka_unit_test(register_output_is_deterministic),
         cmocka_unit_test(register_timeout_stops_the_run),
         cmocka_unit_test(config_errors_name_what_was_given),
@@ -1221,6 +1369,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(bench_runs_each_configuration_once),
         cmocka_unit_test(bench_paper_case_is_the_papers),
         cmocka_unit_test(bench_on_files_matches_paper_case),
+        cmocka_unit_test(bench_workspace_limit_gives_the_same_runs),
         cmocka_unit_test(bench_progress_bar_on_a_terminal),
         cmocka_unit_test(demo_default_scene_and_where_it_looked),
         cmocka_unit_test(options_that_do_not_apply_are_refused),

@@ -164,6 +164,7 @@ int register_run(register_options *o, const gray_image *scene, const gray_image 
                      tmpl_name, &g->cfg, &need, msg, msg_size) != 0)
         return EXIT_USAGE;
     g->cfg.seed = o->seed;
+    g->workspace_bytes = need;
     /* Grown only: a batch's pairs of like sizes run in the one workspace. */
     if (need > ws->size) {
         workspace_free(ws);
@@ -225,7 +226,7 @@ const char *register_preprocess_name(const register_options *o, const registrati
     return preprocess_name(variant_preprocess(o->v, g->cfg.preprocess));
 }
 
-/* register's four lines. */
+/* register's five lines. */
 static void print_text(const register_options *o, const registration *g) {
     const evoreg_result *r = &g->result;
     const evoreg_config *cfg = &g->cfg;
@@ -255,6 +256,11 @@ static void print_text(const register_options *o, const registration *g) {
     printf("pixel comparisons: %llu, %llu of them coarse (%s)\n",
            (unsigned long long)r->pixel_comparisons,
            (unsigned long long)r->preprocess_pixel_comparisons, pixel_budget);
+    if (cfg->workspace_limit == 0)
+        printf("workspace: %zu bytes (no limit)\n", g->workspace_bytes);
+    else
+        printf("workspace: %zu bytes (limit %llu)\n", g->workspace_bytes,
+               (unsigned long long)cfg->workspace_limit);
 }
 
 void register_print_json(const register_options *o, const char *scene_name,
@@ -295,11 +301,12 @@ void register_print_json(const register_options *o, const char *scene_name,
            r->reliable ? "true" : "false", EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_RIVAL_RATIO);
     printf("\"evaluations\": %u, \"budget\": %u, \"preprocess_evaluations\": %llu, "
            "\"pixel_comparisons\": %llu, \"preprocess_pixel_comparisons\": %llu, "
-           "\"pixel_budget\": %llu, ",
+           "\"pixel_budget\": %llu, \"workspace_bytes\": %zu, \"workspace_limit\": %llu, ",
            r->evaluations, cfg->budget, (unsigned long long)r->preprocess_evaluations,
            (unsigned long long)r->pixel_comparisons,
            (unsigned long long)r->preprocess_pixel_comparisons,
-           (unsigned long long)cfg->pixel_budget);
+           (unsigned long long)cfg->pixel_budget, g->workspace_bytes,
+           (unsigned long long)cfg->workspace_limit);
     if (timer->seconds > 0) printf("\"timeout\": %.9g, ", timer->seconds);
     else printf("\"timeout\": null, ");
     printf("\"restarts\": %u, \"stop\": ", r->restarts);

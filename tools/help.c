@@ -50,6 +50,10 @@ static const char help_register[] =
     "  --pixel-budget N       most pixel comparisons, coarse ones included,\n"
     "                         0..2^64-1, 0 no limit (default 4096 per SCENE\n"
     "                         pixel; exhaustive: no limit)\n"
+    "  --workspace-limit BYTES\n"
+    "                         most bytes of workspace the run may take,\n"
+    "                         0..2^64-1, 0 no limit (default); a smaller one\n"
+    "                         gives the same result, more slowly\n"
     "  --seed N               seed of the run, 0..2^64-1 (default 1)\n"
     "  --scale-min S          smallest scale (default: footprint's short side 8 px)\n"
     "  --scale-max S          largest scale (default: the footprint fits SCENE)\n"
@@ -158,6 +162,9 @@ static const char help_bench[] =
     "                      paper's is labelled METHOD/PREPROCESS\n"
     "  --budget N          evaluations per run (default 1000)\n"
     "  --pixel-budget N    pixel comparisons per run (default 0, no limit)\n"
+    "  --workspace-limit BYTES\n"
+    "                      most bytes of workspace per run (default 0, no\n"
+    "                      limit): the same results, more slowly\n"
     "  --timeout SECONDS   stop each run after SECONDS; a run stopped counts\n"
     "                      with its best pose so far\n"
     "  --scale-min S, --scale-max S, --bounds X0,Y0,X1,Y1, --penalty C and the\n"
@@ -194,6 +201,7 @@ static const struct {
     {"--preprocess", "register, batch and bench"},
     {"--budget", "register, batch and bench"},
     {"--pixel-budget", "register, batch and bench"},
+    {"--workspace-limit", "register, batch and bench"},
     {"--scale-min", "register, batch and bench"},
     {"--scale-max", "register, batch and bench"},
     {"--bounds", "register, batch and bench"},

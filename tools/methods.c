@@ -84,6 +84,7 @@ typedef struct option_spec {
 static const option_spec specs[OPT_COUNT] = {
     [OPT_BUDGET] = {"--budget", KIND_COUNT, 1, 4294967295.0},
     [OPT_PIXEL_BUDGET] = {"--pixel-budget", KIND_UINT64, 0, 0},
+    [OPT_WORKSPACE_LIMIT] = {"--workspace-limit", KIND_UINT64, 0, 0},
     [OPT_SCALE_MIN] = {"--scale-min", KIND_REAL, 1e-6, EVOREG_MAX_DIMENSION},
     [OPT_SCALE_MAX] = {"--scale-max", KIND_REAL, 1e-6, EVOREG_MAX_DIMENSION},
     [OPT_BOUNDS] = {"--bounds", KIND_BOUNDS, 0, 0},
@@ -214,7 +215,10 @@ int config_option(const char *command, int argc, char **argv, int *k, config_opt
         o->value[id] = (double)count;
         break;
     case KIND_REAL: rc = cli_double(command, opt, val, s->lo, s->hi, &o->value[id]); break;
-    case KIND_UINT64: rc = cli_uint64(command, opt, val, &o->pixel_budget); break;
+    case KIND_UINT64:
+        rc = cli_uint64(command, opt, val,
+                        id == OPT_WORKSPACE_LIMIT ? &o->workspace_limit : &o->pixel_budget);
+        break;
     case KIND_BOUNDS: rc = parse_bounds(command, opt, val, o); break;
     case KIND_PREPROCESS: rc = parse_preprocess(command, val, o); break;
     }
@@ -272,6 +276,7 @@ static evoreg_status build(const variant *v, int preprocess, const config_option
     if (preprocess != PREPROCESS_DEFAULT) cfg->preprocess = (evoreg_preprocess)preprocess;
     if (given(o, OPT_BUDGET)) cfg->budget = (uint32_t)o->value[OPT_BUDGET];
     if (given(o, OPT_PIXEL_BUDGET)) cfg->pixel_budget = o->pixel_budget;
+    if (given(o, OPT_WORKSPACE_LIMIT)) cfg->workspace_limit = o->workspace_limit;
     if (given(o, OPT_PENALTY)) cfg->penalty = (evoreg_real)o->value[OPT_PENALTY];
     if (given(o, OPT_MIN_SIDE)) cfg->pyramid.min_side = (uint32_t)o->value[OPT_MIN_SIDE];
     if (given(o, OPT_CANDIDATES)) cfg->pyramid.candidates = (uint32_t)o->value[OPT_CANDIDATES];
@@ -289,9 +294,45 @@ int config_accepted(const variant *v, int preprocess, const config_options *o,
                     config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl) {
     evoreg_config cfg;
     size_t need;
-    return build(v, preprocess, o, defaults, scene, tmpl, &cfg) == EVOREG_OK &&
-           evoreg_workspace_size(&cfg, scene->width, scene->height, tmpl->width, tmpl->height,
+    if (build(v, preprocess, o, defaults, scene, tmpl, &cfg) != EVOREG_OK) return 0;
+    cfg.workspace_limit = 0;
+    return evoreg_workspace_size(&cfg, scene->width, scene->height, tmpl->width, tmpl->height,
                                  &need) == EVOREG_OK;
+}
+
+/* Whether the library takes c with this workspace limit. */
+static int limit_fits(evoreg_config *c, const evoreg_image *scene, const evoreg_image *tmpl,
+                      uint64_t limit) {
+    size_t need;
+    c->workspace_limit = limit;
+    return evoreg_workspace_size(c, scene->width, scene->height, tmpl->width, tmpl->height,
+                                 &need) == EVOREG_OK;
+}
+
+uint64_t workspace_least(const evoreg_config *cfg, const evoreg_image *scene,
+                         const evoreg_image *tmpl, size_t *unlimited) {
+    evoreg_config c = *cfg;
+    size_t need;
+    c.workspace_limit = 0;
+    if (evoreg_workspace_size(&c, scene->width, scene->height, tmpl->width, tmpl->height,
+                              &need) != EVOREG_OK)
+        return 0;
+    *unlimited = need;
+    /* The planner fits the run in any limit from its least up, and the
+     * default's size is one (doubled until one passes, should a plan that
+     * streams ever take more): the least limit that passes. */
+    uint64_t lo = 1, hi = need > 0 ? need : 1;
+    while (!limit_fits(&c, scene, tmpl, hi)) {
+        if (hi > UINT64_MAX / 2) return 0;
+        lo = hi + 1;
+        hi *= 2;
+    }
+    while (lo < hi) {
+        const uint64_t mid = lo + (hi - lo) / 2;
+        if (limit_fits(&c, scene, tmpl, mid)) hi = mid;
+        else lo = mid + 1;
+    }
+    return lo;
 }
 
 /* The one choice that, left at its default, makes the library take the
@@ -347,7 +388,7 @@ static unsigned suspects(evoreg_status st) {
     case EVOREG_ERR_TOO_LARGE: return 1u << OPT_SCALE_MAX;
     default:
         return ~(1u << OPT_BOUNDS | 1u << OPT_SCALE_MIN | 1u << OPT_SCALE_MAX | 1u << OPT_BUDGET |
-                 1u << OPT_PIXEL_BUDGET) & ((1u << OPT_COUNT) - 1);
+                 1u << OPT_PIXEL_BUDGET | 1u << OPT_WORKSPACE_LIMIT) & ((1u << OPT_COUNT) - 1);
     }
 }
 
@@ -423,6 +464,18 @@ int config_check(const variant *v, int preprocess, const config_options *o,
         return EXIT_USAGE;
     }
     if (st == EVOREG_OK) return 0;
+    size_t unlimited = 0;
+    const uint64_t least = st == EVOREG_ERR_WORKSPACE && cfg->workspace_limit != 0
+                               ? workspace_least(cfg, scene, tmpl, &unlimited)
+                               : 0;
+    if (least != 0) {
+        snprintf(msg, msg_size, "--workspace-limit %llu: too small; the smallest limit that fits "
+                 "%s (%s) on these images is %llu bytes (with no limit it takes %zu)",
+                 (unsigned long long)cfg->workspace_limit, v->label,
+                 preprocess_name(variant_preprocess(v, cfg->preprocess)),
+                 (unsigned long long)least, unlimited);
+        return EXIT_USAGE;
+    }
     config_refusal(msg, msg_size, v, preprocess, o, defaults, scene, tmpl, cfg, st);
     return EXIT_USAGE;
 }

@@ -49,6 +49,7 @@ const char *preprocess_name(evoreg_preprocess p);
 typedef enum config_option_id {
     OPT_BUDGET,
     OPT_PIXEL_BUDGET,
+    OPT_WORKSPACE_LIMIT,
     OPT_SCALE_MIN,
     OPT_SCALE_MAX,
     OPT_BOUNDS,
@@ -73,6 +74,7 @@ typedef struct config_options {
     unsigned given;            /* 1u << OPT_* */
     double value[OPT_COUNT];   /* the counts and reals, by OPT_* */
     uint64_t pixel_budget;     /* --pixel-budget; 0: no limit */
+    uint64_t workspace_limit;  /* --workspace-limit; 0: no limit */
     int32_t bounds[4];         /* --bounds x0, y0, x1, y1 */
     /* --preprocess LIST: in the order given, no name twice. */
     int preprocess_count;
@@ -116,11 +118,13 @@ int config_options_apply(const char *command, const variant *v, int preprocess,
 
 /* The config of variant v with pre-processing `preprocess` (an
  * evoreg_preprocess or PREPROCESS_DEFAULT) and the options applied,
- * validated by the library; the workspace it needs goes to *need. 0, or
- * EXIT_USAGE with a one-line message in msg (no command, no newline)
- * naming the option at fault, or the template and the scene (tmpl_name,
- * scene_name; NULL: "the scene") when the template fits the scene at no
- * allowed scale, with a hint when they look swapped. */
+ * validated by the library; the workspace it needs goes to *need (within
+ * --workspace-limit if given). 0, or EXIT_USAGE with a one-line message in
+ * msg (no command, no newline) naming the option at fault, or the template
+ * and the scene (tmpl_name, scene_name; NULL: "the scene") when the
+ * template fits the scene at no allowed scale, with a hint when they look
+ * swapped; a --workspace-limit too small for the run is named with the
+ * smallest limit that fits (workspace_least()). */
 int config_check(const variant *v, int preprocess, const config_options *o,
                  config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl,
                  const char *scene_name, const char *tmpl_name, evoreg_config *cfg, size_t *need,
@@ -140,7 +144,18 @@ void config_refusal(char *buf, size_t size, const variant *v, int preprocess,
                     const config_options *o, config_defaults defaults, const evoreg_image *scene,
                     const evoreg_image *tmpl, const evoreg_config *cfg, evoreg_status st);
 
-/* Whether the library takes that config, silently. */
+/* The smallest workspace limit with which the library takes cfg (the
+ * least its planner can fit the run in), found by bisection over
+ * evoreg_workspace_size()'s status (monotone in the limit) between 1 and
+ * the workspace cfg takes with no limit, which goes to *unlimited; 0 if
+ * cfg is refused even with no limit. */
+uint64_t workspace_least(const evoreg_config *cfg, const evoreg_image *scene,
+                         const evoreg_image *tmpl, size_t *unlimited);
+
+/* Whether the library takes that config, silently; the workspace limit
+ * aside (a config refused only for it is taken here, so that config_check()
+ * reports the limit rather than a row being skipped or another option
+ * blamed). */
 int config_accepted(const variant *v, int preprocess, const config_options *o,
                     config_defaults defaults, const evoreg_image *scene, const evoreg_image *tmpl);
 

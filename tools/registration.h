@@ -49,6 +49,7 @@ typedef struct registration {
     evoreg_config cfg;
     evoreg_result result;
     double seconds;  /* the run's time; < 0 unless --timing */
+    size_t workspace_bytes;  /* the workspace the run took (its config's need) */
 } registration;
 
 /* Register tmpl into scene with o (the names are for messages): EXIT_OK
