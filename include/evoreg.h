@@ -537,11 +537,13 @@ typedef struct evoreg_config {
      * what the default keeps for speed (resampled footprints, the pyramid's
      * finer levels) is kept while it fits and otherwise made a row at a
      * time as it is read. The results are bit for bit the default's; only
-     * the time grows (README: about 16 KB for the paper's case, x? its
-     * instructions). EVOREG_ERR_WORKSPACE if not even the irreducible part
-     * fits: the size table, candidates and row buffers, room in the cache
-     * for the pyramid scans' small footprints, the method's scratch, the
-     * simplex grid's images; the exhaustive method streams nothing. */
+     * the time grows (README: the paper's case registers in 16 KB instead
+     * of 249 KB, at 2.4 times the default's instructions; in 24 KB at
+     * 1.4). EVOREG_ERR_WORKSPACE if not even the irreducible part fits:
+     * the size table, candidates and row buffers, room in the cache for the
+     * pyramid scans' small footprints, the method's scratch, the simplex
+     * grid's images (12.6 KB for the paper's case); the exhaustive method
+     * streams nothing. */
     uint64_t workspace_limit;
 } evoreg_config;
 

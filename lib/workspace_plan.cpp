@@ -29,9 +29,15 @@ evoreg_status plan_within_limit(const evoreg_config &cfg, const ImageSizes &im, 
     const size_t full_pool = g->cache_pool;
     // The bytes of a plan: its storage, and a pool that holds entries of
     // up to `area` pixels.
+    // Whether a plan streams anything: a footprint, or a level below the
+    // first stored one.
+    const auto streams = [&](const PyramidStorage &s, size_t area) {
+        return area < full_area ||
+               (pyramid && ((s.scene_from > 1 && needs.plan.levels >= 1) ||
+                            (s.tmpl_from > 1 && needs.tmpl_levels >= 1)));
+    };
     const auto total = [&](PyramidStorage s, size_t area, size_t pool) {
-        s.streams = area < full_area || (pyramid && (s.scene_from <= needs.plan.levels ||
-                                                     s.tmpl_from <= needs.tmpl_levels));
+        s.streams = streams(s, area);
         size_t t = add_sizes(fixed, FootprintCache::bytes(cfg.cache_slots, pool));
         // The objective's row and its column taps.
         if (s.streams)
@@ -66,8 +72,7 @@ evoreg_status plan_within_limit(const evoreg_config &cfg, const ImageSizes &im, 
     g->cache_pool = pool;
     g->scene_from = st.scene_from;
     g->tmpl_from = st.tmpl_from;
-    g->streams = area < full_area || (pyramid && (st.scene_from <= needs.plan.levels ||
-                                                  st.tmpl_from <= needs.tmpl_levels));
+    g->streams = streams(st, area);
     g->workspace_bytes = total(st, area, pool);
     if (pyramid) {
         st.streams = g->streams;

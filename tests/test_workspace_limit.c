@@ -64,9 +64,15 @@ static uint64_t smallest_limit(evoreg_config c, const evoreg_image *scene,
  * checks each result against the default's. */
 static void check_limits(const evoreg_config *base, const evoreg_image *scene,
                          const evoreg_image *tmpl, int steps) {
-    const evoreg_result want = register_ok(scene, tmpl, base);
-    const size_t full = workspace_for(base, scene, tmpl);
+    evoreg_config unlimited = *base;
+    unlimited.workspace_limit = 0;
+    const evoreg_result want = register_ok(scene, tmpl, &unlimited);
+    const size_t full = workspace_for(&unlimited, scene, tmpl);
     const uint64_t least = smallest_limit(*base, scene, tmpl);
+    /* A limit that holds everything plans what the default does. */
+    evoreg_config roomy = *base;
+    roomy.workspace_limit = UINT64_MAX;
+    assert_true(workspace_for(&roomy, scene, tmpl) <= full);
     for (int k = 0; k <= steps; ++k) {
         evoreg_config c = *base;
         c.workspace_limit = least + (full - least) * (uint64_t)k * (uint64_t)k /
