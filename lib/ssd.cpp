@@ -16,6 +16,9 @@ extern "C" void evoreg_pixel_hook(uint64_t pixels);
 //   other Cortex-M cores (M0/M0+/M3, no DSP): an assembly byte loop, 16
 //     pixels a pass, in Thumb-1 (the compiler's loop spills on M0);
 //   everything else (the host): a plain loop the compiler vectorises.
+// Likewise the sweep: on Cortex-M an assembly kernel of four positions a
+// pass (SSUB16/SMLAD on pairs of pixels with DSP, a window of four bytes in
+// Thumb-1), on the host a loop along the positions.
 #if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M' && defined(__ARM_FEATURE_SIMD32) && \
     defined(__ARM_FEATURE_DSP)
 #define EVOREG_SSD_DSP_ 1
@@ -157,6 +160,142 @@ __attribute__((naked, noinline, noclone)) uint32_t rows_ssd_dsp(const uint8_t * 
 #undef EVOREG_SSD_WORD_
 #undef EVOREG_SSD_PIXEL_
 
+// The sweep's kernel: four consecutive positions at once, their sums held in
+// r0-r3 over every row. The scene enters as halfword pairs G_q = (a[q],
+// a[q+2]) (UXTB16 of the word at q, ROR #8 of it gives G_{q+1}); position p
+// at template pixels i, i+2 is SSUB16 of G_{q+p} and T = (t[i], t[i+2]),
+// squared and added by SMLAD. A block of four template pixels (T0 = (t0,
+// t2), T1 = (t1, t3)) takes G_q .. G_{q+4}, each shared by two positions:
+// 26 instructions for 16 pixel comparisons. Then w & 3 pixels by the
+// halves alone (SMLABB/SMLATT). Nothing beyond position 3's last pixel
+// (q + 2 + (w & 3) after the blocks) is read: G_{q+4} comes from the word
+// at q + 3, ROR #8.
+//   r0-r3 the four sums, r4 the scene (one before the block's q), r5 the
+//   template, r6 blocks left, r7 T0, r8 T1, r9-r11 G's, r12 scratch,
+//   lr rows left.
+// The frame: [sp] a - 1 of the next group, [sp, #4] t, [sp, #8] acc,
+// [sp, #12] groups left, then r4-r11, lr, then the stack arguments
+// [sp, #52] h, [sp, #56] a_step = a_stride - 4 blocks, [sp, #60] blocks =
+// w >> 2 (>= 1), [sp, #64] tail = w & 3. The caller keeps h * w <= 33025,
+// so that SMLAD never overflows.
+#define EVOREG_SWEEP_SQ_(acc, g, tv, mac)   \
+    "ssub16 r12, " g ", " tv "\n\t"         \
+    mac "  " acc ", r12, r12, " acc "\n\t"
+__attribute__((naked, noinline, noclone)) void sweep_dsp(const uint8_t * /*a*/, const uint8_t * /*t*/,
+                                                          uint32_t * /*acc*/, int32_t /*groups*/,
+                                                          int32_t /*h*/, uint32_t /*a_step*/,
+                                                          int32_t /*blocks*/, int32_t /*tail*/) {
+    asm volatile(
+        "subs   r0, r0, #1\n\t"
+        "push   {r0-r11, lr}\n"
+        "40:\n\t"  // a group of four positions
+        "ldr    r4, [sp, #0]\n\t"
+        "ldr    r5, [sp, #4]\n\t"
+        "ldr    lr, [sp, #52]\n\t"
+        "movs   r0, #0\n\t"
+        "movs   r1, #0\n\t"
+        "movs   r2, #0\n\t"
+        "movs   r3, #0\n"
+        "41:\n\t"  // a row
+        "ldr    r9, [r4, #1]\n\t"
+        "uxtb16 r9, r9\n\t"  // G_q
+        "ldr    r6, [sp, #60]\n"
+        "42:\n\t"  // a block: G_q in r9
+        "ldr    r7, [r5], #4\n\t"
+        "uxtb16 r8, r7, ror #8\n\t"
+        "uxtb16 r7, r7\n\t"
+        "ssub16 r9, r9, r7\n\t"
+        "smlad  r0, r9, r9, r0\n\t"
+        "ldr    r10, [r4, #2]!\n\t"
+        "uxtb16 r10, r10\n\t"  // G_{q+1}
+        EVOREG_SWEEP_SQ_("r0", "r10", "r8", "smlad")
+        "ssub16 r10, r10, r7\n\t"
+        "smlad  r1, r10, r10, r1\n\t"
+        "ldr    r11, [r4, #1]\n\t"
+        "uxtb16 r9, r11\n\t"  // G_{q+2}
+        "uxtb16 r11, r11, ror #8\n\t"  // G_{q+3}
+        EVOREG_SWEEP_SQ_("r1", "r9", "r8", "smlad")
+        "ssub16 r9, r9, r7\n\t"
+        "smlad  r2, r9, r9, r2\n\t"
+        EVOREG_SWEEP_SQ_("r2", "r11", "r8", "smlad")
+        "ssub16 r11, r11, r7\n\t"
+        "smlad  r3, r11, r11, r3\n\t"
+        "ldr    r9, [r4, #2]!\n\t"
+        "uxtb16 r9, r9, ror #8\n\t"  // G_{q+4}, the next block's G_q
+        EVOREG_SWEEP_SQ_("r3", "r9", "r8", "smlad")
+        "subs   r6, r6, #1\n\t"
+        "bne    42b\n\t"
+        "ldr    r6, [sp, #64]\n\t"
+        "tbb    [pc, r6]\n"
+        "43:\n\t"
+        ".byte  (47f - 43b) / 2, (44f - 43b) / 2, (45f - 43b) / 2, (46f - 43b) / 2\n"
+        "44:\n\t"  // one pixel, t0: positions 0, 2 from G_q, 1, 3 from G_{q+1}
+        "ldrb   r7, [r5], #1\n\t"
+        "orr    r7, r7, r7, lsl #16\n\t"
+        EVOREG_SWEEP_SQ_("r0", "r9", "r7", "smlabb")
+        "smlatt r2, r12, r12, r2\n\t"
+        "ldr    r10, [r4, #1]\n\t"
+        "uxtb16 r10, r10, ror #8\n\t"
+        EVOREG_SWEEP_SQ_("r1", "r10", "r7", "smlabb")
+        "smlatt r3, r12, r12, r3\n\t"
+        "b      47f\n"
+        "45:\n\t"  // two pixels, t0 and t1 (each in both halves)
+        "ldrb   r7, [r5], #1\n\t"
+        "ldrb   r8, [r5], #1\n\t"
+        "orr    r7, r7, r7, lsl #16\n\t"
+        "orr    r8, r8, r8, lsl #16\n\t"
+        EVOREG_SWEEP_SQ_("r0", "r9", "r7", "smlabb")
+        "smlatt r2, r12, r12, r2\n\t"
+        "ldr    r11, [r4, #2]\n\t"
+        "uxtb16 r10, r11\n\t"  // G_{q+1}
+        "uxtb16 r11, r11, ror #8\n\t"  // G_{q+2}
+        EVOREG_SWEEP_SQ_("r1", "r10", "r7", "smlabb")
+        "smlatt r3, r12, r12, r3\n\t"
+        EVOREG_SWEEP_SQ_("r0", "r10", "r8", "smlabb")
+        "smlatt r2, r12, r12, r2\n\t"
+        EVOREG_SWEEP_SQ_("r1", "r11", "r8", "smlabb")
+        "smlatt r3, r12, r12, r3\n\t"
+        "b      47f\n"
+        "46:\n\t"  // three pixels: T0 = (t0, t2) as a block's, t1 in both halves
+        "ldrb   r7, [r5], #1\n\t"
+        "ldrb   r8, [r5], #1\n\t"
+        "ldrb   r12, [r5], #1\n\t"
+        "orr    r7, r7, r12, lsl #16\n\t"
+        "orr    r8, r8, r8, lsl #16\n\t"
+        EVOREG_SWEEP_SQ_("r0", "r9", "r7", "smlad")
+        "ldr    r10, [r4, #2]\n\t"
+        "uxtb16 r10, r10\n\t"  // G_{q+1}
+        EVOREG_SWEEP_SQ_("r1", "r10", "r7", "smlad")
+        EVOREG_SWEEP_SQ_("r0", "r10", "r8", "smlabb")
+        "smlatt r2, r12, r12, r2\n\t"
+        "ldr    r11, [r4, #3]\n\t"
+        "uxtb16 r9, r11\n\t"  // G_{q+2}
+        "uxtb16 r11, r11, ror #8\n\t"  // G_{q+3}
+        EVOREG_SWEEP_SQ_("r2", "r9", "r7", "smlad")
+        EVOREG_SWEEP_SQ_("r1", "r9", "r8", "smlabb")
+        "smlatt r3, r12, r12, r3\n\t"
+        EVOREG_SWEEP_SQ_("r3", "r11", "r7", "smlad")
+        "47:\n\t"  // the next row
+        "ldr    r6, [sp, #56]\n\t"
+        "add    r4, r4, r6\n\t"
+        "subs   lr, lr, #1\n\t"
+        "bne    41b\n\t"
+        "ldr    r6, [sp, #8]\n\t"
+        "stmia  r6!, {r0-r3}\n\t"
+        "str    r6, [sp, #8]\n\t"
+        "ldr    r6, [sp, #0]\n\t"
+        "adds   r6, r6, #4\n\t"
+        "str    r6, [sp, #0]\n\t"
+        "ldr    r6, [sp, #12]\n\t"
+        "subs   r6, r6, #1\n\t"
+        "str    r6, [sp, #12]\n\t"
+        "bne    40b\n\t"
+        "add    sp, sp, #16\n\t"
+        "pop    {r4-r11, pc}\n");
+}
+
+#undef EVOREG_SWEEP_SQ_
+
 #elif defined(EVOREG_SSD_THUMB_)
 
 // The plan of a call: w16 = w & ~15 pixels in blocks of 16, then w & 15
@@ -231,6 +370,128 @@ __attribute__((naked, noinline, noclone)) uint32_t rows_ssd_thumb(const uint8_t 
 #undef EVOREG_SSD_PIXELS4_
 #undef EVOREG_SSD_PIXEL_
 
+// The sweep's kernel: four consecutive positions at once, their sums in
+// r8-r11 over every row. A template pixel t[i] meets scene pixels a[i] ..
+// a[i + 3] (positions 0..3), a window of four bytes in r4-r7 that each pixel
+// moves on by one load into the register of the byte it drops; the pass of
+// four pixels is unrolled so that the window's registers rotate back. A row
+// enters the pass at slot (-w) & 3, both pointers moved back by as much,
+// after three loads fill that slot's window; nothing beyond position 3's
+// last pixel is read. 3.5 instructions a pixel comparison in the pass.
+//   r0 the scene, r1 the template, r2 t[i], r3 scratch, r4-r7 the window,
+//   r8-r11 the sums, r12 rows left, lr the template row's end.
+// The frame: [sp] a of the next group, [sp, #4] t, [sp, #8] acc, [sp, #12]
+// groups left, then r8-r11, r4-r7, lr, then the stack arguments [sp, #52]
+// h, [sp, #56] a_step = a_stride - w, [sp, #60] w (>= 4), [sp, #64] the
+// entry slot (-w) & 3.
+#define EVOREG_SWEEP_SQ_(ra, acc)     \
+    "subs   r3, " ra ", r2\n\t"       \
+    "muls   r3, r3, r3\n\t"           \
+    "add    " acc ", r3\n\t"
+#define EVOREG_SWEEP_SLOT_(k, k3, load, a0, a1, a2, a3)                                     \
+    "ldrb   r2, [r1, #" #k "]\n\t"                                                          \
+    "ldrb   " load ", [r0, #" #k3 "]\n\t"                                                   \
+    EVOREG_SWEEP_SQ_(a0, "r8") EVOREG_SWEEP_SQ_(a1, "r9") EVOREG_SWEEP_SQ_(a2, "r10")     \
+    EVOREG_SWEEP_SQ_(a3, "r11")
+__attribute__((naked, noinline, noclone)) void sweep_thumb(const uint8_t * /*a*/, const uint8_t * /*t*/,
+                                                            uint32_t * /*acc*/, int32_t /*groups*/,
+                                                            int32_t /*h*/, uint32_t /*a_step*/,
+                                                            int32_t /*w*/, uint32_t /*entry*/) {
+    asm volatile(
+        ".syntax unified\n\t"
+        "push   {r4-r7, lr}\n\t"
+        "mov    r4, r8\n\t"
+        "mov    r5, r9\n\t"
+        "mov    r6, r10\n\t"
+        "mov    r7, r11\n\t"
+        "push   {r4-r7}\n\t"
+        "push   {r0-r3}\n"
+        "50:\n\t"  // a group of four positions
+        "movs   r3, #0\n\t"
+        "mov    r8, r3\n\t"
+        "mov    r9, r3\n\t"
+        "mov    r10, r3\n\t"
+        "mov    r11, r3\n\t"
+        "ldr    r3, [sp, #52]\n\t"
+        "mov    r12, r3\n\t"
+        "ldr    r0, [sp, #0]\n\t"
+        "ldr    r1, [sp, #4]\n"
+        "51:\n\t"  // a row
+        "ldr    r3, [sp, #60]\n\t"
+        "adds   r3, r1, r3\n\t"
+        "mov    lr, r3\n\t"
+        "ldr    r3, [sp, #64]\n\t"
+        "subs   r0, r0, r3\n\t"
+        "subs   r1, r1, r3\n\t"
+        "lsls   r3, r3, #3\n\t"
+        "add    pc, r3\n\t"  // to 52f + 8 * entry (PC reads 4 ahead)
+        "nop\n"
+        "52:\n\t"  // the window of each slot, then into the pass
+        "ldrb   r4, [r0, #0]\n\t"
+        "ldrb   r5, [r0, #1]\n\t"
+        "ldrb   r6, [r0, #2]\n\t"
+        "b      53f\n\t"
+        "ldrb   r5, [r0, #1]\n\t"
+        "ldrb   r6, [r0, #2]\n\t"
+        "ldrb   r7, [r0, #3]\n\t"
+        "b      54f\n\t"
+        "ldrb   r6, [r0, #2]\n\t"
+        "ldrb   r7, [r0, #3]\n\t"
+        "ldrb   r4, [r0, #4]\n\t"
+        "b      55f\n\t"
+        "ldrb   r7, [r0, #3]\n\t"
+        "ldrb   r4, [r0, #4]\n\t"
+        "ldrb   r5, [r0, #5]\n\t"
+        "b      56f\n"
+        "53:\n\t" EVOREG_SWEEP_SLOT_(0, 3, "r7", "r4", "r5", "r6", "r7")
+        "54:\n\t" EVOREG_SWEEP_SLOT_(1, 4, "r4", "r5", "r6", "r7", "r4")
+        "55:\n\t" EVOREG_SWEEP_SLOT_(2, 5, "r5", "r6", "r7", "r4", "r5")
+        "56:\n\t" EVOREG_SWEEP_SLOT_(3, 6, "r6", "r7", "r4", "r5", "r6")
+        "adds   r0, #4\n\t"
+        "adds   r1, #4\n\t"
+        "cmp    r1, lr\n\t"
+        "bne    53b\n\t"
+        "ldr    r3, [sp, #56]\n\t"
+        "adds   r0, r0, r3\n\t"
+        "mov    r3, r12\n\t"
+        "subs   r3, #1\n\t"
+        "mov    r12, r3\n\t"
+        "bne    51b\n\t"
+        "ldr    r3, [sp, #8]\n\t"
+        "mov    r2, r8\n\t"
+        "str    r2, [r3, #0]\n\t"
+        "mov    r2, r9\n\t"
+        "str    r2, [r3, #4]\n\t"
+        "mov    r2, r10\n\t"
+        "str    r2, [r3, #8]\n\t"
+        "mov    r2, r11\n\t"
+        "str    r2, [r3, #12]\n\t"
+        "adds   r3, #16\n\t"
+        "str    r3, [sp, #8]\n\t"
+        "ldr    r3, [sp, #0]\n\t"
+        "adds   r3, #4\n\t"
+        "str    r3, [sp, #0]\n\t"
+        "ldr    r3, [sp, #12]\n\t"
+        "subs   r3, #1\n\t"
+        "str    r3, [sp, #12]\n\t"
+        "beq    57f\n\t"
+        "b      50b\n"  // beyond a conditional branch's reach
+        "57:\n\t"
+        "add    sp, #16\n\t"
+        "pop    {r4-r7}\n\t"
+        "mov    r8, r4\n\t"
+        "mov    r9, r5\n\t"
+        "mov    r10, r6\n\t"
+        "mov    r11, r7\n\t"
+        "pop    {r4-r7, pc}\n\t"
+        ".if (53b - 52b) != 32\n\t"
+        ".error \"evoreg ssd_sweep: a window is not 8 bytes\"\n\t"
+        ".endif\n");
+}
+
+#undef EVOREG_SWEEP_SLOT_
+#undef EVOREG_SWEEP_SQ_
+
 #else
 
 // A 32-bit row sum keeps the loop narrow enough for the host compiler to
@@ -297,6 +558,52 @@ uint64_t ssd(const uint8_t *a, size_t a_stride, const uint8_t *b, size_t b_strid
 
 void ssd_sweep(const uint8_t *a, size_t a_stride, const uint8_t *t, int32_t w, int32_t h,
                int32_t count, uint32_t *acc) {
+#if defined(EVOREG_SSD_DSP_) || defined(EVOREG_SSD_THUMB_)
+    // Four positions a pass. The count's remainder takes the rectangle
+    // kernel a position, or the last four positions again (their sums are
+    // stored, not added), whichever the instruction counts say is cheaper:
+    // per row about 21 + 2 w against 13 + 7 w on Cortex-M4, 14 + 5 w
+    // against 18 + 15 w on M0.
+#if defined(EVOREG_SSD_DSP_)
+    // Sums below 2^31 for SMLAD.
+    const bool fits = uint64_t(w) * uint32_t(h) <= 33025;
+    const int32_t one = 21 + 2 * w, four = 13 + 7 * w;
+#else
+    const bool fits = true;
+    const int32_t one = 14 + 5 * w, four = 18 + 15 * w;
+#endif
+    if (w >= 4 && h >= 1 && fits) {
+        const int32_t groups = count >> 2, rest = count & 3;
+        const bool again = groups > 0 && rest * (90 + h * one) > 20 + h * four;
+        EVOREG_COUNT_PIXELS_(uint64_t(w) * uint64_t(h) * uint64_t(again ? count : count - rest));
+#if defined(EVOREG_SSD_DSP_)
+        const int32_t blocks = w >> 2;
+        const uint32_t a_step = static_cast<uint32_t>(a_stride) - 4u * static_cast<uint32_t>(blocks);
+#define EVOREG_SWEEP_(a, acc, groups) sweep_dsp(a, t, acc, groups, h, a_step, blocks, w & 3)
+#else
+        const uint32_t a_step = static_cast<uint32_t>(a_stride) - static_cast<uint32_t>(w);
+        const uint32_t entry = static_cast<uint32_t>(-w) & 3u;
+#define EVOREG_SWEEP_(a, acc, groups) sweep_thumb(a, t, acc, groups, h, a_step, w, entry)
+#endif
+        if (groups > 0) EVOREG_SWEEP_(a, acc, groups);
+        if (again) {
+            EVOREG_SWEEP_(a + (count - 4), acc + (count - 4), 1);
+            return;
+        }
+#undef EVOREG_SWEEP_
+        for (int32_t k = count - rest; k < count; ++k)
+            acc[k] = static_cast<uint32_t>(ssd(a + k, a_stride, t, size_t(w), w, h));
+        return;
+    }
+#endif
+    // The loop below runs along the positions, which a short row of them
+    // (a local search's) leaves to the loop's overhead: the rectangle's
+    // kernel a position instead.
+    if (count < 8) {
+        for (int32_t k = 0; k < count; ++k)
+            acc[k] = static_cast<uint32_t>(ssd(a + k, a_stride, t, size_t(w), w, h));
+        return;
+    }
     EVOREG_COUNT_PIXELS_(uint64_t(w) * uint64_t(h) * uint64_t(count));
     for (int32_t k = 0; k < count; ++k) acc[k] = 0;
     for (int32_t j = 0; j < h; ++j) {

@@ -1,5 +1,6 @@
 // Instructions per evaluation on the board: the paper case's cached
-// evaluation at its truth (85x69 footprint), timed with SysTick under
+// evaluation at its truth (85x69 footprint), and the pyramid scan's row of
+// SSDs (ssd_sweep) at the paper case's coarse footprints; timed with SysTick under
 // QEMU's -icount shift=0, where one instruction takes 1 ns of virtual time
 // and SysTick ticks at 25 MHz (mps2-an386's system clock): instructions =
 // ticks * 40.
@@ -7,6 +8,7 @@
 
 #include "../../include/evoreg.h"
 #include "../../lib/registration.h"
+#include "../../lib/ssd.h"
 #include "../runner.h"
 
 namespace {
@@ -23,6 +25,7 @@ volatile uint32_t *const syst_cvr = reinterpret_cast<volatile uint32_t *>(0xE000
 uint32_t ticks() { return *syst_cvr; }  // counts down, 24 bits
 
 volatile int64_t sink;
+uint32_t sums[64];
 
 }  // namespace
 
@@ -56,5 +59,27 @@ int main(int, char **) {
     runner_write(" instructions per cached evaluation, 85x69 footprint = ");
     runner::write_int(instructions * 100 / (85 * 69));
     runner_write("/100 per pixel\n");
+    // The paper case's scans at level 2 (9x8 at 56 positions a row, 12x10
+    // at 53) and level 3 (7x6 at 26).
+    const int32_t sweeps[][3] = {{9, 8, 56}, {12, 10, 53}, {7, 6, 26}};
+    for (const auto &c : sweeps) {
+        const uint32_t s0 = ticks();
+        for (int k = 0; k < kRuns; ++k)
+            evoreg_q16::ssd_sweep(scene_pixels + 40 * kScene + 3, kScene, tmpl_pixels, c[0], c[1], c[2], sums);
+        const uint32_t s1 = ticks();
+        sink = sums[0];
+        const int64_t n = int64_t((s0 - s1) & 0xFFFFFF) * 40 / kRuns;
+        runner_write("  ssd_sweep ");
+        runner::write_int(c[0]);
+        runner_write("x");
+        runner::write_int(c[1]);
+        runner_write(" at ");
+        runner::write_int(c[2]);
+        runner_write(" positions: ");
+        runner::write_int(n);
+        runner_write(" instructions, ");
+        runner::write_int(n * 100 / (c[0] * c[1] * c[2]));
+        runner_write("/100 per footprint pixel\n");
+    }
     return 0;
 }

@@ -5,12 +5,14 @@
 // Also: the workspace macros equal the function, and a workspace one
 // alignment short fails cleanly; and the SSD kernel (the assembly loops on
 // target) gives the objective's exact error at every row alignment (below,
-// ssd_at_every_alignment). Runs on the host too (make test), where
+// ssd_at_every_alignment), and so does the pyramid scan's row of SSDs
+// (sweep_at_every_alignment). Runs on the host too (make test), where
 // `target_tests --print` prints the table of expected values.
 #include <stddef.h>
 #include <stdint.h>
 
 #include "../../include/evoreg.h"
+#include "../../lib/ssd.h"
 #include "../runner.h"
 
 namespace {
@@ -357,6 +359,67 @@ void ssd_at_every_alignment() {
     CHECK_EQ(align_cases, 2u * (64u + 3u) * 16u * 14u);
 }
 
+// ssd_sweep (the pyramid's scan; on target the assembly kernels, four
+// positions a pass) against the sum byte by byte at every scene phase and
+// stride residue: widths 1..40, 1..5 rows, 1..13 positions (every remainder
+// of four, taken either way), and the word past the last sum untouched.
+// (Its fallback for w * h > 33025 on Cortex-M4 needs more RAM than the M0's.)
+constexpr int32_t kSweepMaxW = 40, kSweepMaxCount = 13;
+void sweep_at_every_alignment() {
+    const AlignBuffers buf = align_buffers();
+    uint32_t cases = 0, failures = 0;
+    uint32_t sums[kSweepMaxCount + 1];
+    for (int pass = 0; pass < 2; ++pass) {
+        for (size_t i = 0; i < kAlignSceneBytes; ++i) buf.scene[i] = pass == 0 ? align_byte() : 255;
+        for (size_t i = 0; i < kAlignTmplBytes; ++i) buf.tmpl[i] = pass == 0 ? align_byte() : 0;
+        for (int32_t w = 1; w <= kSweepMaxW; ++w)
+            for (int32_t count = 1; count <= kSweepMaxCount; ++count) {
+                const int32_t h = 1 + (w + count) % 5;
+                for (size_t off = 0; off < 4; ++off)
+                    for (int32_t r = 0; r < 4; ++r) {
+                        const size_t stride = size_t(kAlignSceneW + r);
+                        const uint8_t *a = buf.scene + off + stride;  // from row 1
+                        for (auto &v : sums) v = 0xDEADBEEFu;
+                        evoreg_q16::ssd_sweep(a, stride, buf.tmpl, w, h, count, sums);
+                        bool ok = sums[count] == 0xDEADBEEFu;
+                        int32_t bad = -1;
+                        uint32_t want = 0;
+                        for (int32_t k = 0; k < count && ok; ++k) {
+                            want = 0;
+                            for (int32_t j = 0; j < h; ++j)
+                                for (int32_t i = 0; i < w; ++i) {
+                                    const int32_t d = int32_t(a[size_t(j) * stride + size_t(k + i)]) -
+                                                      int32_t(buf.tmpl[j * w + i]);
+                                    want += uint32_t(d * d);
+                                }
+                            if (sums[k] != want) ok = false, bad = k;
+                        }
+                        ++cases;
+                        if (ok || ++failures > 8) continue;
+                        runner_write("  ssd_sweep mismatch: ");
+                        runner::write_int(w);
+                        runner_write("x");
+                        runner::write_int(h);
+                        runner_write(" at ");
+                        runner::write_int(count);
+                        runner_write(" positions, scene offset ");
+                        runner::write_int(int64_t(off));
+                        runner_write(" stride ");
+                        runner::write_int(int64_t(stride));
+                        runner_write(": position ");
+                        runner::write_int(bad);
+                        runner_write(" sum ");
+                        runner::write_int(bad < 0 ? int64_t(sums[count]) : int64_t(sums[bad]));
+                        runner_write(", want ");
+                        runner::write_int(bad < 0 ? int64_t(0xDEADBEEFu) : int64_t(want));
+                        runner_write("\n");
+                    }
+            }
+    }
+    CHECK_EQ(failures, 0u);
+    CHECK_EQ(cases, 2u * uint32_t(kSweepMaxW) * uint32_t(kSweepMaxCount) * 16u);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -367,5 +430,6 @@ int main(int argc, char **argv) {
     runner::run(workspace_macros_match_function, "workspace_macros_match_function");
     runner::run(too_small_workspace_fails, "too_small_workspace_fails");
     runner::run(ssd_at_every_alignment, "ssd_at_every_alignment");
+    runner::run(sweep_at_every_alignment, "sweep_at_every_alignment");
     return runner::finish();
 }
