@@ -31,7 +31,10 @@ int evoreg_version(void) { return EVOREG_VERSION_NUMBER; }
 const char *evoreg_status_string(evoreg_status status) {
     switch (enum_value(status)) {
 #define EVOREG_STATUS_CASE_(name, number, text) \
-    case name: return text;
+    case name: {                                \
+        static constexpr char s[] = text;      \
+        return s;                               \
+    }
         EVOREG_STATUS_LIST(EVOREG_STATUS_CASE_)
 #undef EVOREG_STATUS_CASE_
     default: return "unknown status";
@@ -41,7 +44,10 @@ const char *evoreg_status_string(evoreg_status status) {
 const char *evoreg_method_name(evoreg_method method) {
     switch (enum_value(method)) {
 #define EVOREG_METHOD_CASE_(name, number, text) \
-    case name: return text;
+    case name: {                                \
+        static constexpr char s[] = text;      \
+        return s;                               \
+    }
         EVOREG_METHOD_LIST(EVOREG_METHOD_CASE_)
 #undef EVOREG_METHOD_CASE_
     default: return nullptr;
@@ -51,7 +57,10 @@ const char *evoreg_method_name(evoreg_method method) {
 const char *evoreg_stop_string(evoreg_stop stop) {
     switch (enum_value(stop)) {
 #define EVOREG_STOP_CASE_(name, number, text) \
-    case name: return text;
+    case name: {                              \
+        static constexpr char s[] = text;    \
+        return s;                             \
+    }
         EVOREG_STOP_LIST(EVOREG_STOP_CASE_)
 #undef EVOREG_STOP_CASE_
     default: return "unknown stop reason";

@@ -47,9 +47,11 @@ void halve(const ImageView &src, uint8_t *dst) {
 
 }  // namespace
 
+void box_halve(const ImageView &src, uint8_t *dst) { halve(src, dst); }
+
 void box_filter(const ImageView &src, int32_t factor, uint8_t *dst) {
     switch (factor) {
-    case 2: return halve(src, dst);
+    case 2: return box_halve(src, dst);
     case 3: return box_fixed<3>(src, dst);
     case 4: return box_fixed<4>(src, dst);
     default: break;

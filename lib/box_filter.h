@@ -14,6 +14,9 @@ namespace evoreg {
 // dst holds (src.width / factor) * (src.height / factor) bytes, rows
 // src.width / factor apart; 1 <= factor <= 16, both sides >= factor.
 void box_filter(const ImageView &src, int32_t factor, uint8_t *dst);
+// box_filter(src, 2, dst), the pyramid's levels: apart, so that a firmware
+// without the simplex's grid links none of the other factors' loops.
+void box_halve(const ImageView &src, uint8_t *dst);
 
 }  // namespace evoreg
 

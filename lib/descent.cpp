@@ -47,4 +47,21 @@ void window_from_limits(int32_t tmpl_w, int32_t tmpl_h, real s_min, real s_max, 
     }
 }
 
+Step descent_step(int32_t tmpl_w, int32_t tmpl_h, const int32_t bounds[4], const SizeWindow &w,
+                  int32_t *x, int32_t *y, real *s, value *fx, DescentEval eval, const void *ctx) {
+    int32_t bx = *x, by = *y;
+    real bs = *s;
+    bool moved = false;
+    const bool done = for_each_neighbour(tmpl_w, tmpl_h, bounds, w, *x, *y, *s,
+                                         [&](int32_t qx, int32_t qy, real qs) {
+                                             value v;
+                                             if (!eval(ctx, qx, qy, qs, &v)) return false;
+                                             if (v < *fx) *fx = v, bx = qx, by = qy, bs = qs, moved = true;
+                                             return true;
+                                         });
+    if (!done) return Step::kStopped;
+    *x = bx, *y = by, *s = bs;
+    return moved ? Step::kMoved : Step::kStayed;
+}
+
 }  // namespace evoreg

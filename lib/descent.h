@@ -60,24 +60,23 @@ bool for_each_neighbour(int32_t tmpl_w, int32_t tmpl_h, const int32_t bounds[4],
 }
 
 // One step from (x, y, s), whose value is *fx: every neighbour is given to
-// eval(x, y, s, &value), which returns false to stop; moves to the best one
-// better than *fx.
+// eval(ctx, x, y, s, &value), which returns false to stop; moves to the best
+// one better than *fx. One function for every caller (the polish, the
+// verdict): firmware carries the walk once.
+typedef bool (*DescentEval)(const void *ctx, int32_t x, int32_t y, real s, value *v);
+Step descent_step(int32_t tmpl_w, int32_t tmpl_h, const int32_t bounds[4], const SizeWindow &w,
+                  int32_t *x, int32_t *y, real *s, value *fx, DescentEval eval, const void *ctx);
+
+// The same with eval(x, y, s, &value) a callable.
 template <typename Eval>
 Step descent_step(int32_t tmpl_w, int32_t tmpl_h, const int32_t bounds[4], const SizeWindow &w,
-                  int32_t *x, int32_t *y, real *s, value *fx, Eval eval) {
-    int32_t bx = *x, by = *y;
-    real bs = *s;
-    bool moved = false;
-    const bool done = for_each_neighbour(tmpl_w, tmpl_h, bounds, w, *x, *y, *s,
-                                         [&](int32_t qx, int32_t qy, real qs) {
-                                             value v;
-                                             if (!eval(qx, qy, qs, &v)) return false;
-                                             if (v < *fx) *fx = v, bx = qx, by = qy, bs = qs, moved = true;
-                                             return true;
-                                         });
-    if (!done) return Step::kStopped;
-    *x = bx, *y = by, *s = bs;
-    return moved ? Step::kMoved : Step::kStayed;
+                  int32_t *x, int32_t *y, real *s, value *fx, const Eval &eval) {
+    return descent_step(
+        tmpl_w, tmpl_h, bounds, w, x, y, s, fx,
+        [](const void *ctx, int32_t qx, int32_t qy, real qs, value *v) {
+            return (*static_cast<const Eval *>(ctx))(qx, qy, qs, v);
+        },
+        &eval);
 }
 
 }  // namespace evoreg

@@ -36,7 +36,7 @@ bool ImagePyramid::carve(Arena &arena, const ImageView &base, int levels, int fi
         uint8_t *p = arena.take_array<uint8_t>(size_t(w) * size_t(h));
         if (p == nullptr) return false;
         if (stored(k - 1)) {
-            box_filter(level_[k - 1], 2, p);
+            box_halve(level_[k - 1], p);
         } else {
             for (int32_t r = 0; r < h; ++r) {
                 uint8_t *out = p + size_t(r) * size_t(w);

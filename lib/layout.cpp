@@ -2,79 +2,110 @@
 // that a binding in another language (python/) checks its own copy of the
 // structs against the library it loaded instead of trusting it.
 #include <stddef.h>
+#include <stdint.h>
 
 #include "../include/evoreg.h"
 
 namespace {
 
+// The table, once: TYPE(T) is the type itself, FIELD(T, f) one field.
+#define EVOREG_LAYOUT_FIELDS_(TYPE, FIELD) \
+    TYPE(evoreg_image) \
+    FIELD(evoreg_image, pixels) FIELD(evoreg_image, width) \
+    FIELD(evoreg_image, height) FIELD(evoreg_image, stride) \
+    TYPE(evoreg_pose) \
+    FIELD(evoreg_pose, x) FIELD(evoreg_pose, y) FIELD(evoreg_pose, s) \
+    TYPE(evoreg_progress) \
+    FIELD(evoreg_progress, evaluations) FIELD(evoreg_progress, best_error) \
+    FIELD(evoreg_progress, best_pose) \
+    TYPE(evoreg_evaluation) \
+    FIELD(evoreg_evaluation, error) FIELD(evoreg_evaluation, fw) \
+    FIELD(evoreg_evaluation, fh) FIELD(evoreg_evaluation, n_in) \
+    FIELD(evoreg_evaluation, n_out) \
+    TYPE(evoreg_config) \
+    FIELD(evoreg_config, size) FIELD(evoreg_config, method) \
+    FIELD(evoreg_config, x_min) FIELD(evoreg_config, x_max) \
+    FIELD(evoreg_config, y_min) FIELD(evoreg_config, y_max) \
+    FIELD(evoreg_config, s_min) FIELD(evoreg_config, s_max) \
+    FIELD(evoreg_config, penalty) FIELD(evoreg_config, budget) \
+    FIELD(evoreg_config, seed) FIELD(evoreg_config, cache_slots) \
+    FIELD(evoreg_config, grid_stride) FIELD(evoreg_config, scale_step) \
+    FIELD(evoreg_config, simplex.preprocess_factor) \
+    FIELD(evoreg_config, simplex.preprocess_scales) \
+    FIELD(evoreg_config, simplex.starts) FIELD(evoreg_config, simplex.tolerance_s) \
+    FIELD(evoreg_config, annealing.t_start) FIELD(evoreg_config, annealing.t_end) \
+    FIELD(evoreg_config, annealing.stall_iterations) \
+    FIELD(evoreg_config, annealing.restart) \
+    FIELD(evoreg_config, annealing.initial_step) \
+    FIELD(evoreg_config, genetic.population) FIELD(evoreg_config, genetic.crossovers) \
+    FIELD(evoreg_config, genetic.mutations) FIELD(evoreg_config, genetic.q) \
+    FIELD(evoreg_config, genetic.shape) \
+    FIELD(evoreg_config, swarm.size) FIELD(evoreg_config, swarm.neighbours) \
+    FIELD(evoreg_config, swarm.inertia) FIELD(evoreg_config, swarm.c_personal) \
+    FIELD(evoreg_config, swarm.c_neighbour) FIELD(evoreg_config, swarm.random_factors) \
+    FIELD(evoreg_config, swarm.initial_velocity) \
+    FIELD(evoreg_config, swarm.tolerance_s) \
+    FIELD(evoreg_config, progress) FIELD(evoreg_config, progress_user) \
+    FIELD(evoreg_config, preprocess) FIELD(evoreg_config, pyramid.min_side) \
+    FIELD(evoreg_config, pyramid.candidates) FIELD(evoreg_config, pixel_budget) \
+    FIELD(evoreg_config, workspace_limit) \
+    TYPE(evoreg_result) \
+    FIELD(evoreg_result, pose) FIELD(evoreg_result, error) \
+    FIELD(evoreg_result, fw) FIELD(evoreg_result, fh) \
+    FIELD(evoreg_result, evaluations) FIELD(evoreg_result, pixel_comparisons) \
+    FIELD(evoreg_result, preprocess_evaluations) \
+    FIELD(evoreg_result, preprocess_pixel_comparisons) \
+    FIELD(evoreg_result, restarts) FIELD(evoreg_result, stop) \
+    FIELD(evoreg_result, saturated) FIELD(evoreg_result, score) \
+    FIELD(evoreg_result, rival_score) FIELD(evoreg_result, settled) \
+    FIELD(evoreg_result, reliable)
+
+// Compact, for firmware's flash: a type's index in kTypeNames, its offset
+// and size in a byte each (static_asserts below), and the names apart, one
+// NUL-terminated string after the other in the table's order.
+#define EVOREG_LAYOUT_ID_(T) id_##T,
+#define EVOREG_LAYOUT_NONE_(T, f)
+enum TypeId : uint8_t { EVOREG_LAYOUT_FIELDS_(EVOREG_LAYOUT_ID_, EVOREG_LAYOUT_NONE_) kTypeCount };
+#define EVOREG_LAYOUT_TYPE_NAME_(T) #T "\0"
+constexpr char kTypeNames[] = EVOREG_LAYOUT_FIELDS_(EVOREG_LAYOUT_TYPE_NAME_, EVOREG_LAYOUT_NONE_);
+
+constexpr uint8_t kWhole = 0x80;  // the type itself, not a field
 struct Field {
-    const char *type;
-    const char *name;  // nullptr: the type itself
-    size_t offset, size;
+    uint8_t type;  // TypeId, | kWhole for the type itself
+    uint8_t offset, size;
 };
 
-#define EVOREG_TYPE_(T) {#T, nullptr, 0, sizeof(T)},
-#define EVOREG_FIELD_(T, f) {#T, #f, offsetof(T, f), sizeof(static_cast<T *>(nullptr)->f)},
+#define EVOREG_LAYOUT_TYPE_(T) {uint8_t(id_##T | kWhole), 0, uint8_t(sizeof(T))},
+#define EVOREG_LAYOUT_FIELD_(T, f) \
+    {id_##T, uint8_t(offsetof(T, f)), uint8_t(sizeof(static_cast<T *>(nullptr)->f))},
+constexpr Field kFields[] = {EVOREG_LAYOUT_FIELDS_(EVOREG_LAYOUT_TYPE_, EVOREG_LAYOUT_FIELD_)};
+#define EVOREG_LAYOUT_FIELD_NAME_(T, f) #f "\0"
+#define EVOREG_LAYOUT_EMPTY_(T) "\0"
+constexpr char kNames[] = EVOREG_LAYOUT_FIELDS_(EVOREG_LAYOUT_EMPTY_, EVOREG_LAYOUT_FIELD_NAME_);
 
-constexpr Field kFields[] = {
-    EVOREG_TYPE_(evoreg_image)
-    EVOREG_FIELD_(evoreg_image, pixels) EVOREG_FIELD_(evoreg_image, width)
-    EVOREG_FIELD_(evoreg_image, height) EVOREG_FIELD_(evoreg_image, stride)
-    EVOREG_TYPE_(evoreg_pose)
-    EVOREG_FIELD_(evoreg_pose, x) EVOREG_FIELD_(evoreg_pose, y) EVOREG_FIELD_(evoreg_pose, s)
-    EVOREG_TYPE_(evoreg_progress)
-    EVOREG_FIELD_(evoreg_progress, evaluations) EVOREG_FIELD_(evoreg_progress, best_error)
-    EVOREG_FIELD_(evoreg_progress, best_pose)
-    EVOREG_TYPE_(evoreg_evaluation)
-    EVOREG_FIELD_(evoreg_evaluation, error) EVOREG_FIELD_(evoreg_evaluation, fw)
-    EVOREG_FIELD_(evoreg_evaluation, fh) EVOREG_FIELD_(evoreg_evaluation, n_in)
-    EVOREG_FIELD_(evoreg_evaluation, n_out)
-    EVOREG_TYPE_(evoreg_config)
-    EVOREG_FIELD_(evoreg_config, size) EVOREG_FIELD_(evoreg_config, method)
-    EVOREG_FIELD_(evoreg_config, x_min) EVOREG_FIELD_(evoreg_config, x_max)
-    EVOREG_FIELD_(evoreg_config, y_min) EVOREG_FIELD_(evoreg_config, y_max)
-    EVOREG_FIELD_(evoreg_config, s_min) EVOREG_FIELD_(evoreg_config, s_max)
-    EVOREG_FIELD_(evoreg_config, penalty) EVOREG_FIELD_(evoreg_config, budget)
-    EVOREG_FIELD_(evoreg_config, seed) EVOREG_FIELD_(evoreg_config, cache_slots)
-    EVOREG_FIELD_(evoreg_config, grid_stride) EVOREG_FIELD_(evoreg_config, scale_step)
-    EVOREG_FIELD_(evoreg_config, simplex.preprocess_factor)
-    EVOREG_FIELD_(evoreg_config, simplex.preprocess_scales)
-    EVOREG_FIELD_(evoreg_config, simplex.starts) EVOREG_FIELD_(evoreg_config, simplex.tolerance_s)
-    EVOREG_FIELD_(evoreg_config, annealing.t_start) EVOREG_FIELD_(evoreg_config, annealing.t_end)
-    EVOREG_FIELD_(evoreg_config, annealing.stall_iterations)
-    EVOREG_FIELD_(evoreg_config, annealing.restart)
-    EVOREG_FIELD_(evoreg_config, annealing.initial_step)
-    EVOREG_FIELD_(evoreg_config, genetic.population) EVOREG_FIELD_(evoreg_config, genetic.crossovers)
-    EVOREG_FIELD_(evoreg_config, genetic.mutations) EVOREG_FIELD_(evoreg_config, genetic.q)
-    EVOREG_FIELD_(evoreg_config, genetic.shape)
-    EVOREG_FIELD_(evoreg_config, swarm.size) EVOREG_FIELD_(evoreg_config, swarm.neighbours)
-    EVOREG_FIELD_(evoreg_config, swarm.inertia) EVOREG_FIELD_(evoreg_config, swarm.c_personal)
-    EVOREG_FIELD_(evoreg_config, swarm.c_neighbour) EVOREG_FIELD_(evoreg_config, swarm.random_factors)
-    EVOREG_FIELD_(evoreg_config, swarm.initial_velocity)
-    EVOREG_FIELD_(evoreg_config, swarm.tolerance_s)
-    EVOREG_FIELD_(evoreg_config, progress) EVOREG_FIELD_(evoreg_config, progress_user)
-    EVOREG_FIELD_(evoreg_config, preprocess) EVOREG_FIELD_(evoreg_config, pyramid.min_side)
-    EVOREG_FIELD_(evoreg_config, pyramid.candidates) EVOREG_FIELD_(evoreg_config, pixel_budget)
-    EVOREG_FIELD_(evoreg_config, workspace_limit)
-    EVOREG_TYPE_(evoreg_result)
-    EVOREG_FIELD_(evoreg_result, pose) EVOREG_FIELD_(evoreg_result, error)
-    EVOREG_FIELD_(evoreg_result, fw) EVOREG_FIELD_(evoreg_result, fh)
-    EVOREG_FIELD_(evoreg_result, evaluations) EVOREG_FIELD_(evoreg_result, pixel_comparisons)
-    EVOREG_FIELD_(evoreg_result, preprocess_evaluations)
-    EVOREG_FIELD_(evoreg_result, preprocess_pixel_comparisons)
-    EVOREG_FIELD_(evoreg_result, restarts) EVOREG_FIELD_(evoreg_result, stop)
-    EVOREG_FIELD_(evoreg_result, saturated) EVOREG_FIELD_(evoreg_result, score)
-    EVOREG_FIELD_(evoreg_result, rival_score) EVOREG_FIELD_(evoreg_result, settled)
-    EVOREG_FIELD_(evoreg_result, reliable)
-};
+#define EVOREG_LAYOUT_FITS_(T) \
+    static_assert(sizeof(T) < 256, "evoreg_layout keeps offsets and sizes in a byte");
+EVOREG_LAYOUT_FIELDS_(EVOREG_LAYOUT_FITS_, EVOREG_LAYOUT_NONE_)
+static_assert(kTypeCount < kWhole, "type ids below the flag");
 
-#undef EVOREG_TYPE_
-#undef EVOREG_FIELD_
+#undef EVOREG_LAYOUT_ID_
+#undef EVOREG_LAYOUT_NONE_
+#undef EVOREG_LAYOUT_TYPE_NAME_
+#undef EVOREG_LAYOUT_TYPE_
+#undef EVOREG_LAYOUT_FIELD_
+#undef EVOREG_LAYOUT_FIELD_NAME_
+#undef EVOREG_LAYOUT_EMPTY_
+#undef EVOREG_LAYOUT_FITS_
+#undef EVOREG_LAYOUT_FIELDS_
 
 bool same(const char *a, const char *b) {
-    if (a == nullptr || b == nullptr) return a == b;
     while (*a != '\0' && *a == *b) ++a, ++b;
     return *a == *b;
+}
+
+const char *next_name(const char *s) {
+    while (*s != '\0') ++s;
+    return s + 1;
 }
 
 }  // namespace
@@ -82,11 +113,19 @@ bool same(const char *a, const char *b) {
 extern "C" evoreg_status evoreg_layout(const char *type, const char *field, size_t *offset,
                                        size_t *size) {
     if (type == nullptr || offset == nullptr || size == nullptr) return EVOREG_ERR_NULL;
-    for (const Field &f : kFields)
-        if (same(f.type, type) && same(f.name, field)) {
+    uint32_t id = 0;
+    const char *t = kTypeNames;
+    while (id < kTypeCount && !same(t, type)) ++id, t = next_name(t);
+    if (id == kTypeCount) return EVOREG_ERR_UNKNOWN_NAME;
+    const char *name = kNames;
+    for (const Field &f : kFields) {
+        if ((f.type & ~kWhole) == id &&
+            (field == nullptr ? (f.type & kWhole) != 0 : (f.type & kWhole) == 0 && same(name, field))) {
             *offset = f.offset;
             *size = f.size;
             return EVOREG_OK;
         }
+        name = next_name(name);
+    }
     return EVOREG_ERR_UNKNOWN_NAME;
 }

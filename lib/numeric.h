@@ -190,8 +190,10 @@ inline bool values_agree(value a, value b) {
 
 #else  // EVOREG_FIXED_POINT
 
+// v clamped to int32_t: v fits when its low word, sign-extended, is v.
 constexpr int32_t saturate32(int64_t v) {
-    return v > INT32_MAX ? INT32_MAX : (v < INT32_MIN ? INT32_MIN : static_cast<int32_t>(v));
+    const int32_t lo = static_cast<int32_t>(v);
+    return v == lo ? lo : (v < 0 ? INT32_MIN : INT32_MAX);
 }
 
 // Q16.16. Trivially constructible (the firmware startup runs no
@@ -209,9 +211,20 @@ struct Q16 {
     }
 };
 
-constexpr Q16 operator+(Q16 a, Q16 b) { return Q16::from_raw(saturate32(int64_t(a.raw) + b.raw)); }
-constexpr Q16 operator-(Q16 a, Q16 b) { return Q16::from_raw(saturate32(int64_t(a.raw) - b.raw)); }
-constexpr Q16 operator-(Q16 a) { return Q16::from_raw(saturate32(-int64_t(a.raw))); }
+// Saturating: an overflow goes the way of a's sign (for a + b both signs
+// agree; for a - b they differ). The same as saturating the 64-bit sum, in
+// 32-bit arithmetic.
+constexpr Q16 operator+(Q16 a, Q16 b) {
+    int32_t r;
+    if (__builtin_add_overflow(a.raw, b.raw, &r)) r = a.raw < 0 ? INT32_MIN : INT32_MAX;
+    return Q16::from_raw(r);
+}
+constexpr Q16 operator-(Q16 a, Q16 b) {
+    int32_t r;
+    if (__builtin_sub_overflow(a.raw, b.raw, &r)) r = a.raw < 0 ? INT32_MIN : INT32_MAX;
+    return Q16::from_raw(r);
+}
+constexpr Q16 operator-(Q16 a) { return Q16::from_raw(a.raw == INT32_MIN ? INT32_MAX : -a.raw); }
 // The 64-bit product, rounded to nearest (halves up).
 constexpr Q16 operator*(Q16 a, Q16 b) {
     return Q16::from_raw(saturate32((int64_t(a.raw) * b.raw + 0x8000) >> 16));
@@ -265,9 +278,22 @@ template <FixedPoint T> constexpr bool operator>=(T a, T b) { return a.raw >= b.
 typedef Q16 real;
 typedef Q47 value;
 
-// (uint32_t) shift: from_int of a negative stays defined.
-inline real real_from_int(int64_t v) {
-    const int64_t c = v > 32767 ? 32767 : (v < -32768 ? -32768 : v);
+// (uint32_t) shift: from_int of a negative stays defined. The clamp in the
+// argument's own width when it has at most 32 bits (one SSAT on Cortex-M4),
+// else in 64: the same result for every value.
+template <typename Int>
+inline real real_from_int(Int v) {
+    int32_t c;
+    if constexpr (sizeof(Int) <= sizeof(int32_t) && Int(-1) < Int(0)) {
+        const int32_t w = v;
+        c = w > 32767 ? 32767 : (w < -32768 ? -32768 : w);
+    } else if constexpr (sizeof(Int) <= sizeof(uint32_t)) {
+        const uint32_t w = v;
+        c = w > 32767u ? 32767 : static_cast<int32_t>(w);
+    } else {
+        const int64_t w = static_cast<int64_t>(v);
+        c = static_cast<int32_t>(w > 32767 ? 32767 : (w < -32768 ? -32768 : w));
+    }
     return Q16::from_raw(static_cast<int32_t>(static_cast<uint32_t>(c) << 16));
 }
 inline real real_from_api(evoreg_real v) { return Q16::from_raw(v); }
@@ -286,8 +312,9 @@ inline bool value_saturated(value v) { return v.raw == kQ47Max || v.raw == -kQ47
 inline value value_worst() { return Q47::from_raw(kQ47Max); }
 
 // num / den rounded to nearest, den > 0: 64-bit quotient and remainder, so
-// no intermediate overflows.
-inline uint64_t ratio_q16(uint64_t num, uint64_t den) {
+// no intermediate overflows. Not inlined: its two 64-bit divisions dwarf
+// a call, and each inlined copy cost firmware about 100 bytes of flash.
+__attribute__((noinline)) inline uint64_t ratio_q16(uint64_t num, uint64_t den) {
     const uint64_t q = num / den, r = num % den;
     return (q << 16) + ((r << 16) + den / 2) / den;  // r < den < 2^47 keeps r << 16 in range;
                                                      // callers' den (n_in, a budget) is far smaller

@@ -256,6 +256,14 @@ consteval bool method_built(int32_t method) {
     return false;
 }
 
+// Every method built runs the pyramid search (auto alone): a registration
+// then always has the pyramid's size table.
+consteval bool only_pyramid_methods() {
+    for (const evoreg_method m : kBuiltMethods)
+        if (m != EVOREG_METHOD_AUTO) return false;
+    return true;
+}
+
 consteval bool built_methods_known() {
     for (const evoreg_method m : kBuiltMethods)
         if (int32_t(m) < 0 || int32_t(m) >= EVOREG_METHOD_COUNT_) return false;

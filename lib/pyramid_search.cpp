@@ -1,6 +1,5 @@
 #include "pyramid_search.h"
 
-#include "box_filter.h"
 #include "footprint_sizes.h"
 #include "invariant.h"
 #include "objective.h"

@@ -55,11 +55,14 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     problem_.cost = problem_cost;
     images_ = ImageProblem{scene_, tmpl_, real_from_api(cfg.penalty), resampled, this, nullptr, 0};
     problem_.images = &images_;
-    coarse_problem_ = problem_;
-    coarse_problem_.f = coarse_f;
-    coarse_problem_.cost = coarse_cost;
-    coarse_problem_.equivalent = nullptr;
-    coarse_problem_.images = nullptr;
+    // The coarse twin serves the simplex's grid only (uses_grid()).
+    if constexpr (method_built(EVOREG_METHOD_SIMPLEX)) {
+        coarse_problem_ = problem_;
+        coarse_problem_.f = coarse_f;
+        coarse_problem_.cost = coarse_cost;
+        coarse_problem_.equivalent = nullptr;
+        coarse_problem_.images = nullptr;
+    }
 }
 
 evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t workspace_size,
@@ -99,7 +102,7 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
         images_.scales = pyramid_.scales();
         images_.scale_count = pyramid_.size_count();
     }
-    if (uses_grid(cfg_)) {
+    if (method_built(EVOREG_METHOD_SIMPLEX) && uses_grid(cfg_)) {
         const int32_t f = int32_t(cfg_.simplex.preprocess_factor);
         const ImageView s{nullptr, scene_.width / f, scene_.height / f, size_t(scene_.width / f)};
         const ImageView t{nullptr, tmpl_.width / f, tmpl_.height / f, size_t(tmpl_.width / f)};
@@ -116,7 +119,8 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
         problem_.coarse = &coarse_problem_;
     }
     if (arena_.remaining() < g.optimiser_bytes) return EVOREG_ERR_WORKSPACE;
-    if (cfg_.method == EVOREG_METHOD_ANNEALING) problem_.value_scale = twice_variance(tmpl_);
+    if (method_built(EVOREG_METHOD_ANNEALING) && cfg_.method == EVOREG_METHOD_ANNEALING)
+        problem_.value_scale = twice_variance(tmpl_);
     return EVOREG_OK;
 }
 
@@ -141,7 +145,8 @@ bool Registration::settled(Run &run, const evoreg_result &r) {
         return true;
     };
     const auto window = [&](real at, SizeWindow *w) {
-        if (use_pyramid_)
+        // With auto alone built, every registration has the pyramid.
+        if (only_pyramid_methods() || use_pyramid_)
             window_from_table(pyramid_.scales(), pyramid_.size_count(), at, w);
         else
             window_from_limits(tmpl_.width, tmpl_.height, real_from_api(cfg_.s_min),
@@ -290,8 +295,10 @@ void Registration::preprocess(Run &run) {
     run.set_starts(starts_, start_count_);
     // The stochastic methods search a region around the best candidate:
     // +-max(3, short side / 8) px and scales within 8%.
-    if (cfg_.method == EVOREG_METHOD_ANNEALING || cfg_.method == EVOREG_METHOD_GENETIC ||
-        cfg_.method == EVOREG_METHOD_SWARM) {
+    if ((method_built(EVOREG_METHOD_ANNEALING) || method_built(EVOREG_METHOD_GENETIC) ||
+         method_built(EVOREG_METHOD_SWARM)) &&
+        (cfg_.method == EVOREG_METHOD_ANNEALING || cfg_.method == EVOREG_METHOD_GENETIC ||
+         cfg_.method == EVOREG_METHOD_SWARM)) {
         const Footprint f = footprint_of(tmpl_.width, tmpl_.height, starts_[2]);
         const int32_t short_side = f.w < f.h ? f.w : f.h;
         const real r = real_from_int(short_side / 8 > 3 ? short_side / 8 : 3);

@@ -47,7 +47,7 @@ bool uses_pyramid(const evoreg_config &cfg) {
 }
 
 bool uses_grid(const evoreg_config &cfg) {
-    return enum_value(cfg.method) == EVOREG_METHOD_SIMPLEX &&
+    return method_built(EVOREG_METHOD_SIMPLEX) && enum_value(cfg.method) == EVOREG_METHOD_SIMPLEX &&
            enum_value(cfg.preprocess) == EVOREG_PREPROCESS_GRID;
 }
 
