@@ -16,9 +16,9 @@ extern "C" void evoreg_pixel_hook(uint64_t pixels);
 //   other Cortex-M cores (M0/M0+/M3, no DSP): an assembly byte loop, 16
 //     pixels a pass, in Thumb-1 (the compiler's loop spills on M0);
 //   everything else (the host): a plain loop the compiler vectorises.
-// Likewise the sweep: on Cortex-M an assembly kernel of four positions a
-// pass (SSUB16/SMLAD on pairs of pixels with DSP, a window of four bytes in
-// Thumb-1), on the host a loop along the positions.
+// Likewise the sweep: on Cortex-M an assembly kernel of several positions
+// a pass (five with SSUB16/SMLAD on pairs of pixels with DSP, four by a
+// window of scene bytes in Thumb-1), on the host a loop along the positions.
 #if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M' && defined(__ARM_FEATURE_SIMD32) && \
     defined(__ARM_FEATURE_DSP)
 #define EVOREG_SSD_DSP_ 1
@@ -160,24 +160,23 @@ __attribute__((naked, noinline, noclone)) uint32_t rows_ssd_dsp(const uint8_t * 
 #undef EVOREG_SSD_WORD_
 #undef EVOREG_SSD_PIXEL_
 
-// The sweep's kernel: four consecutive positions at once, their sums held in
-// r0-r3 over every row. The scene enters as halfword pairs G_q = (a[q],
-// a[q+2]) (UXTB16 of the word at q, ROR #8 of it gives G_{q+1}); position p
-// at template pixels i, i+2 is SSUB16 of G_{q+p} and T = (t[i], t[i+2]),
-// squared and added by SMLAD. A block of four template pixels (T0 = (t0,
-// t2), T1 = (t1, t3)) takes G_q .. G_{q+4}, each shared by two positions:
-// 26 instructions for 16 pixel comparisons. Then w & 3 pixels by the
-// halves alone (SMLABB/SMLATT). Nothing beyond position 3's last pixel
-// (q + 2 + (w & 3) after the blocks) is read: G_{q+4} comes from the word
-// at q + 3, ROR #8.
-//   r0-r3 the four sums, r4 the scene (one before the block's q), r5 the
-//   template, r6 blocks left, r7 T0, r8 T1, r9-r11 G's, r12 scratch,
-//   lr rows left.
+// The sweep's kernel: five consecutive positions at once, their sums held
+// in r0-r3 and lr over every row. The scene enters as halfword pairs G_q =
+// (a[q], a[q+2]) (UXTB16 of the word at q, ROR #8 of it gives G_{q+1});
+// position p at template pixels i, i+2 is SSUB16 of G_{q+p} and T = (t[i],
+// t[i+2]), squared and added by SMLAD. A block of four template pixels (T0 =
+// (t0, t2), T1 = (t1, t3)) takes G_q .. G_{q+5}, each shared by two
+// positions, and leaves G_{q+4}, G_{q+5} as the next block's G_q, G_{q+1}:
+// 30 instructions for 20 pixel comparisons. Then w & 3 pixels by the halves
+// alone (SMLABB/SMLATT). Nothing beyond position 4's last pixel (q + 3 +
+// (w & 3) after the blocks) is read.
+//   r0-r3, lr the five sums, r4 the scene (one before the block's q), r5
+//   the template, r6 blocks left, r7 T0, r8 T1, r9-r11 G's, r12 scratch.
 // The frame: [sp] a - 1 of the next group, [sp, #4] t, [sp, #8] acc,
-// [sp, #12] groups left, then r4-r11, lr, then the stack arguments
-// [sp, #52] h, [sp, #56] a_step = a_stride - 4 blocks, [sp, #60] blocks =
-// w >> 2 (>= 1), [sp, #64] tail = w & 3. The caller keeps h * w <= 33025,
-// so that SMLAD never overflows.
+// [sp, #12] groups left, then r4-r11, [sp, #48] rows left (r12's slot), lr,
+// then the stack arguments [sp, #56] h, [sp, #60] a_step = a_stride - 4
+// blocks, [sp, #64] blocks = w >> 2 (>= 1), [sp, #68] tail = w & 3. The
+// caller keeps h * w <= 33025, so that SMLAD never overflows.
 #define EVOREG_SWEEP_SQ_(acc, g, tv, mac)   \
     "ssub16 r12, " g ", " tv "\n\t"         \
     mac "  " acc ", r12, r12, " acc "\n\t"
@@ -187,31 +186,32 @@ __attribute__((naked, noinline, noclone)) void sweep_dsp(const uint8_t * /*a*/, 
                                                           int32_t /*blocks*/, int32_t /*tail*/) {
     asm volatile(
         "subs   r0, r0, #1\n\t"
-        "push   {r0-r11, lr}\n"
-        "40:\n\t"  // a group of four positions
+        "push   {r0-r12, lr}\n"
+        "40:\n\t"  // a group of five positions
         "ldr    r4, [sp, #0]\n\t"
         "ldr    r5, [sp, #4]\n\t"
-        "ldr    lr, [sp, #52]\n\t"
+        "ldr    r6, [sp, #56]\n\t"
+        "str    r6, [sp, #48]\n\t"
         "movs   r0, #0\n\t"
         "movs   r1, #0\n\t"
         "movs   r2, #0\n\t"
-        "movs   r3, #0\n"
+        "movs   r3, #0\n\t"
+        "mov    lr, r0\n"
         "41:\n\t"  // a row
-        "ldr    r9, [r4, #1]\n\t"
-        "uxtb16 r9, r9\n\t"  // G_q
-        "ldr    r6, [sp, #60]\n"
-        "42:\n\t"  // a block: G_q in r9
+        "ldr    r10, [r4, #1]\n\t"
+        "uxtb16 r9, r10\n\t"  // G_q
+        "uxtb16 r10, r10, ror #8\n\t"  // G_{q+1}
+        "ldr    r6, [sp, #64]\n"
+        "42:\n\t"  // a block: G_q in r9, G_{q+1} in r10
         "ldr    r7, [r5], #4\n\t"
         "uxtb16 r8, r7, ror #8\n\t"
         "uxtb16 r7, r7\n\t"
         "ssub16 r9, r9, r7\n\t"
         "smlad  r0, r9, r9, r0\n\t"
-        "ldr    r10, [r4, #2]!\n\t"
-        "uxtb16 r10, r10\n\t"  // G_{q+1}
         EVOREG_SWEEP_SQ_("r0", "r10", "r8", "smlad")
         "ssub16 r10, r10, r7\n\t"
         "smlad  r1, r10, r10, r1\n\t"
-        "ldr    r11, [r4, #1]\n\t"
+        "ldr    r11, [r4, #3]\n\t"
         "uxtb16 r9, r11\n\t"  // G_{q+2}
         "uxtb16 r11, r11, ror #8\n\t"  // G_{q+3}
         EVOREG_SWEEP_SQ_("r1", "r9", "r8", "smlad")
@@ -220,24 +220,29 @@ __attribute__((naked, noinline, noclone)) void sweep_dsp(const uint8_t * /*a*/, 
         EVOREG_SWEEP_SQ_("r2", "r11", "r8", "smlad")
         "ssub16 r11, r11, r7\n\t"
         "smlad  r3, r11, r11, r3\n\t"
-        "ldr    r9, [r4, #2]!\n\t"
-        "uxtb16 r9, r9, ror #8\n\t"  // G_{q+4}, the next block's G_q
+        "ldr    r9, [r4, #4]!\n\t"
+        "uxtb16 r9, r9, ror #8\n\t"  // G_{q+4}: the next G_q
         EVOREG_SWEEP_SQ_("r3", "r9", "r8", "smlad")
+        EVOREG_SWEEP_SQ_("lr", "r9", "r7", "smlad")
+        "ldr    r10, [r4, #1]\n\t"
+        "uxtb16 r10, r10, ror #8\n\t"  // G_{q+5}: the next G_{q+1}
+        EVOREG_SWEEP_SQ_("lr", "r10", "r8", "smlad")
         "subs   r6, r6, #1\n\t"
         "bne    42b\n\t"
-        "ldr    r6, [sp, #64]\n\t"
+        "ldr    r6, [sp, #68]\n\t"
         "tbb    [pc, r6]\n"
         "43:\n\t"
         ".byte  (47f - 43b) / 2, (44f - 43b) / 2, (45f - 43b) / 2, (46f - 43b) / 2\n"
-        "44:\n\t"  // one pixel, t0: positions 0, 2 from G_q, 1, 3 from G_{q+1}
+        "44:\n\t"  // one pixel, t0 in both halves
         "ldrb   r7, [r5], #1\n\t"
         "orr    r7, r7, r7, lsl #16\n\t"
         EVOREG_SWEEP_SQ_("r0", "r9", "r7", "smlabb")
         "smlatt r2, r12, r12, r2\n\t"
-        "ldr    r10, [r4, #1]\n\t"
-        "uxtb16 r10, r10, ror #8\n\t"
         EVOREG_SWEEP_SQ_("r1", "r10", "r7", "smlabb")
         "smlatt r3, r12, r12, r3\n\t"
+        "ldr    r11, [r4, #2]\n\t"
+        "uxtb16 r11, r11, ror #8\n\t"  // G_{q+2}
+        EVOREG_SWEEP_SQ_("lr", "r11", "r7", "smlatt")
         "b      47f\n"
         "45:\n\t"  // two pixels, t0 and t1 (each in both halves)
         "ldrb   r7, [r5], #1\n\t"
@@ -246,15 +251,17 @@ __attribute__((naked, noinline, noclone)) void sweep_dsp(const uint8_t * /*a*/, 
         "orr    r8, r8, r8, lsl #16\n\t"
         EVOREG_SWEEP_SQ_("r0", "r9", "r7", "smlabb")
         "smlatt r2, r12, r12, r2\n\t"
-        "ldr    r11, [r4, #2]\n\t"
-        "uxtb16 r10, r11\n\t"  // G_{q+1}
-        "uxtb16 r11, r11, ror #8\n\t"  // G_{q+2}
         EVOREG_SWEEP_SQ_("r1", "r10", "r7", "smlabb")
         "smlatt r3, r12, r12, r3\n\t"
         EVOREG_SWEEP_SQ_("r0", "r10", "r8", "smlabb")
         "smlatt r2, r12, r12, r2\n\t"
-        EVOREG_SWEEP_SQ_("r1", "r11", "r8", "smlabb")
+        "ldr    r11, [r4, #3]\n\t"
+        "uxtb16 r9, r11\n\t"  // G_{q+2}
+        "uxtb16 r11, r11, ror #8\n\t"  // G_{q+3}
+        EVOREG_SWEEP_SQ_("lr", "r9", "r7", "smlatt")
+        EVOREG_SWEEP_SQ_("r1", "r9", "r8", "smlabb")
         "smlatt r3, r12, r12, r3\n\t"
+        EVOREG_SWEEP_SQ_("lr", "r11", "r8", "smlatt")
         "b      47f\n"
         "46:\n\t"  // three pixels: T0 = (t0, t2) as a block's, t1 in both halves
         "ldrb   r7, [r5], #1\n\t"
@@ -263,8 +270,6 @@ __attribute__((naked, noinline, noclone)) void sweep_dsp(const uint8_t * /*a*/, 
         "orr    r7, r7, r12, lsl #16\n\t"
         "orr    r8, r8, r8, lsl #16\n\t"
         EVOREG_SWEEP_SQ_("r0", "r9", "r7", "smlad")
-        "ldr    r10, [r4, #2]\n\t"
-        "uxtb16 r10, r10\n\t"  // G_{q+1}
         EVOREG_SWEEP_SQ_("r1", "r10", "r7", "smlad")
         EVOREG_SWEEP_SQ_("r0", "r10", "r8", "smlabb")
         "smlatt r2, r12, r12, r2\n\t"
@@ -272,26 +277,32 @@ __attribute__((naked, noinline, noclone)) void sweep_dsp(const uint8_t * /*a*/, 
         "uxtb16 r9, r11\n\t"  // G_{q+2}
         "uxtb16 r11, r11, ror #8\n\t"  // G_{q+3}
         EVOREG_SWEEP_SQ_("r2", "r9", "r7", "smlad")
+        EVOREG_SWEEP_SQ_("r3", "r11", "r7", "smlad")
         EVOREG_SWEEP_SQ_("r1", "r9", "r8", "smlabb")
         "smlatt r3, r12, r12, r3\n\t"
-        EVOREG_SWEEP_SQ_("r3", "r11", "r7", "smlad")
+        EVOREG_SWEEP_SQ_("lr", "r11", "r8", "smlatt")
+        "ldr    r9, [r4, #4]\n\t"
+        "uxtb16 r9, r9, ror #8\n\t"  // G_{q+4}
+        EVOREG_SWEEP_SQ_("lr", "r9", "r7", "smlad")
         "47:\n\t"  // the next row
-        "ldr    r6, [sp, #56]\n\t"
+        "ldr    r6, [sp, #60]\n\t"
         "add    r4, r4, r6\n\t"
-        "subs   lr, lr, #1\n\t"
+        "ldr    r6, [sp, #48]\n\t"
+        "subs   r6, r6, #1\n\t"
+        "str    r6, [sp, #48]\n\t"
         "bne    41b\n\t"
         "ldr    r6, [sp, #8]\n\t"
-        "stmia  r6!, {r0-r3}\n\t"
+        "stmia  r6!, {r0-r3, lr}\n\t"
         "str    r6, [sp, #8]\n\t"
         "ldr    r6, [sp, #0]\n\t"
-        "adds   r6, r6, #4\n\t"
+        "adds   r6, r6, #5\n\t"
         "str    r6, [sp, #0]\n\t"
         "ldr    r6, [sp, #12]\n\t"
         "subs   r6, r6, #1\n\t"
         "str    r6, [sp, #12]\n\t"
         "bne    40b\n\t"
         "add    sp, sp, #16\n\t"
-        "pop    {r4-r11, pc}\n");
+        "pop    {r4-r12, pc}\n");
 }
 
 #undef EVOREG_SWEEP_SQ_
@@ -559,22 +570,24 @@ uint64_t ssd(const uint8_t *a, size_t a_stride, const uint8_t *b, size_t b_strid
 void ssd_sweep(const uint8_t *a, size_t a_stride, const uint8_t *t, int32_t w, int32_t h,
                int32_t count, uint32_t *acc) {
 #if defined(EVOREG_SSD_DSP_) || defined(EVOREG_SSD_THUMB_)
-    // Four positions a pass. The count's remainder takes the rectangle
-    // kernel a position, or the last four positions again (their sums are
-    // stored, not added), whichever the instruction counts say is cheaper:
-    // per row about 21 + 2 w against 13 + 7 w on Cortex-M4, 14 + 5 w
-    // against 18 + 15 w on M0.
+    // Five positions a pass on Cortex-M4, four on M0. The count's remainder
+    // takes the rectangle kernel a position, or the last group's positions
+    // again (their sums are stored, not added), whichever the instruction
+    // counts say is cheaper: per row about 21 + 2 w a position against
+    // 12 + 8 w a group on M4, 14 + 5 w against 18 + 15 w on M0.
 #if defined(EVOREG_SSD_DSP_)
+    constexpr int32_t kGroup = 5;
     // Sums below 2^31 for SMLAD.
     const bool fits = uint64_t(w) * uint32_t(h) <= 33025;
-    const int32_t one = 21 + 2 * w, four = 13 + 7 * w;
+    const int32_t one = 21 + 2 * w, group = 12 + 8 * w;
 #else
+    constexpr int32_t kGroup = 4;
     const bool fits = true;
-    const int32_t one = 14 + 5 * w, four = 18 + 15 * w;
+    const int32_t one = 14 + 5 * w, group = 18 + 15 * w;
 #endif
     if (w >= 4 && h >= 1 && fits) {
-        const int32_t groups = count >> 2, rest = count & 3;
-        const bool again = groups > 0 && rest * (90 + h * one) > 20 + h * four;
+        const int32_t groups = count / kGroup, rest = count - groups * kGroup;
+        const bool again = groups > 0 && rest * (90 + h * one) > 20 + h * group;
         EVOREG_COUNT_PIXELS_(uint64_t(w) * uint64_t(h) * uint64_t(again ? count : count - rest));
 #if defined(EVOREG_SSD_DSP_)
         const int32_t blocks = w >> 2;
@@ -587,7 +600,7 @@ void ssd_sweep(const uint8_t *a, size_t a_stride, const uint8_t *t, int32_t w, i
 #endif
         if (groups > 0) EVOREG_SWEEP_(a, acc, groups);
         if (again) {
-            EVOREG_SWEEP_(a + (count - 4), acc + (count - 4), 1);
+            EVOREG_SWEEP_(a + (count - kGroup), acc + (count - kGroup), 1);
             return;
         }
 #undef EVOREG_SWEEP_

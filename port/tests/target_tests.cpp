@@ -359,10 +359,11 @@ void ssd_at_every_alignment() {
     CHECK_EQ(align_cases, 2u * (64u + 3u) * 16u * 14u);
 }
 
-// ssd_sweep (the pyramid's scan; on target the assembly kernels, four
-// positions a pass) against the sum byte by byte at every scene phase and
-// stride residue: widths 1..40, 1..5 rows, 1..13 positions (every remainder
-// of four, taken either way), and the word past the last sum untouched.
+// ssd_sweep (the pyramid's scan; on target the assembly kernels, five
+// positions a pass on M4, four on M0) against the sum byte by byte at every
+// scene phase and stride residue: widths 1..40, 1..5 rows, 1..13 positions
+// (every remainder, taken either way), and the word past the last sum
+// untouched.
 // (Its fallback for w * h > 33025 on Cortex-M4 needs more RAM than the M0's.)
 constexpr int32_t kSweepMaxW = 40, kSweepMaxCount = 13;
 void sweep_at_every_alignment() {
