@@ -315,6 +315,16 @@ inline value value_worst() { return Q47::from_raw(kQ47Max); }
 // no intermediate overflows. Not inlined: its two 64-bit divisions dwarf
 // a call, and each inlined copy cost firmware about 100 bytes of flash.
 __attribute__((noinline)) inline uint64_t ratio_q16(uint64_t num, uint64_t den) {
+#if UINTPTR_MAX == 0xFFFFFFFFu
+    // The common case in 32-bit divisions (UDIV on Cortex-M3/M4; a 64-bit
+    // one is a library call): r < den <= 2^16 - 1 keeps (r << 16) + den / 2
+    // below 2^32. The same integer.
+    if ((num >> 32) == 0 && den <= 0xFFFFu) {
+        const uint32_t n = static_cast<uint32_t>(num), d = static_cast<uint32_t>(den);
+        const uint32_t q = n / d, r = n - q * d;
+        return (uint64_t(q) << 16) + (((r << 16) + (d >> 1)) / d);
+    }
+#endif
     const uint64_t q = num / den, r = num % den;
     return (q << 16) + ((r << 16) + den / 2) / den;  // r < den < 2^47 keeps r << 16 in range;
                                                      // callers' den (n_in, a budget) is far smaller

@@ -435,13 +435,24 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
         const bool direct = t != nullptr && scene_.stored(level);
         value streamed[kSpan * kSpan];
         if (!direct) streamed_errors(level, f, t, xa, xb, ya, yb, streamed);
-        for (int32_t y = ya; y <= yb; ++y)
+        // A row's positions wholly inside the scene swept at once (the
+        // scan's rule; ssd_sweep is the cheapest SSD on target from four
+        // positions on), the others by the clipped formula.
+        const ImageView sv = direct ? scene_.view(level) : ImageView{};
+        const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
+        const int32_t xi0 = max32(xa, 0), xi1 = min32(xb, sv.width - f.w);
+        for (int32_t y = ya; y <= yb; ++y) {
+            uint32_t sums[kSpan];
+            const bool swept = direct && area <= kMaxSweepArea && xi1 >= xi0 && y >= 0 &&
+                               y + f.h <= sv.height;
+            if (swept) ssd_sweep(sv.row(y) + xi0, sv.stride, t, f.w, f.h, xi1 - xi0 + 1, sums);
             for (int32_t x = xa; x <= xb; ++x) {
-                const value e = direct ? footprint_error(scene_.view(level), t, f.w, f.h, x, y,
-                                                         images_->penalty).error
-                                       : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
+                const value e = swept && x >= xi0 && x <= xi1 ? value_ratio(sums[x - xi0], area)
+                                : direct ? footprint_error(sv, t, f.w, f.h, x, y, images_->penalty).error
+                                         : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
                 if (!have || e < best.error) best = Candidate{x, y, size, e}, have = true;
             }
+        }
     }
     if (have) c = best;
     return true;
