@@ -19,8 +19,14 @@ size_t FootprintCache::bytes(uint32_t slots, size_t pool_bytes) {
 bool FootprintCache::carve(Arena &arena, uint32_t slots, size_t max_area, size_t pool_bytes) {
     count_ = slots * kRecordsPerSlot;
     records_ = arena.take_array<CacheRecord>(count_);
-    pool_ = records_ == nullptr ? nullptr : arena.take_array<uint8_t>(pool_bytes);
-    if (pool_ == nullptr) return false;
+    uint8_t *pool = records_ == nullptr ? nullptr : arena.take_array<uint8_t>(pool_bytes);
+    if (pool == nullptr) return false;
+    rebase(pool, pool_bytes, max_area);
+    return true;
+}
+
+void FootprintCache::rebase(uint8_t *pool, size_t pool_bytes, size_t max_area) {
+    pool_ = pool;
     // Offsets are 32-bit units: a larger pool keeps only its first 64 GiB.
     pool_units_ = pool_bytes / kAlign > UINT32_MAX ? UINT32_MAX : pool_bytes / kAlign;
     max_area_ = max_area;
@@ -28,7 +34,6 @@ bool FootprintCache::carve(Arena &arena, uint32_t slots, size_t max_area, size_t
     head_ = 0;
     last_hit_ = 0;
     for (uint32_t k = 0; k < count_; ++k) records_[k] = CacheRecord{0, 0, 0, 0};
-    return true;
 }
 
 uint8_t *FootprintCache::find_or_place(uint32_t tmpl_id, int32_t fw, int32_t fh, bool *fill) {

@@ -54,6 +54,12 @@ public:
     // nullptr if it is too large.
     uint8_t *find_or_place(uint32_t tmpl_id, int32_t fw, int32_t fh, bool *fill);
 
+    // Moves the cache to a larger pool (pool_bytes a multiple of 16, at
+    // 16-byte alignment), entries up to max_area: what it held is
+    // forgotten, and made again when asked for.
+    void rebase(uint8_t *pool, size_t pool_bytes, size_t max_area);
+
+    size_t pool_bytes() const { return pool_units_ * kAlign; }
     size_t max_area() const { return max_area_; }
 
 private:

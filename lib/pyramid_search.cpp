@@ -98,6 +98,10 @@ int home_of(Footprint f, int32_t levels, uint32_t min_side) {
 // A local search's positions a side: +-kShift.
 constexpr int32_t kSpan = 2 * kShift + 1;
 
+// The widest level a scan sweeps: level 1's when there are levels above 0
+// (home_level()).
+int32_t scan_width(int32_t scene_w, int32_t levels) { return levels > 0 ? scene_w >> 1 : scene_w; }
+
 }  // namespace
 
 PyramidNeeds PyramidSearch::needs(int32_t scene_w, int32_t scene_h, int32_t tmpl_w,
@@ -122,21 +126,26 @@ PyramidNeeds PyramidSearch::needs(int32_t scene_w, int32_t scene_h, int32_t tmpl
     return n;
 }
 
+size_t PyramidNeeds::band_bytes(const PyramidStorage &st) const {
+    size_t band = 0;
+    for (int k = 1; k <= plan.levels && k < st.scene_from; ++k) {
+        const size_t b = size_t(scan_rows[k]) * size_t(ImagePyramid::side(scene_w, k));
+        if (b > band) band = b;
+    }
+    return band;
+}
+
 size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
     const size_t scene = ImagePyramid::bytes(scene_w, scene_h, plan.levels, st.scene_from);
     const size_t tmpl = ImagePyramid::bytes(tmpl_w, tmpl_h, tmpl_levels, st.tmpl_from);
     if (scene == SIZE_MAX || tmpl == SIZE_MAX) return SIZE_MAX;
     size_t total = scene + tmpl + size_t(plan.levels + 1) * round_up(size_t(candidates) * sizeof(Candidate)) +
                    round_up(size_t(plan.sizes) * sizeof(Footprint)) + round_up(size_t(plan.sizes) * sizeof(real)) +
-                   round_up(size_t(scene_w) * sizeof(uint32_t));
+                   round_up(size_t(scan_width(scene_w, plan.levels)) * sizeof(uint32_t));
     if (!st.streams) return total;
-    size_t band = 0;
-    for (int k = 1; k <= plan.levels && k < st.scene_from; ++k) {
-        const size_t b = size_t(scan_rows[k]) * size_t(ImagePyramid::side(scene_w, k));
-        if (b > band) band = b;
-    }
-    return total + round_up(band) + kSpan * round_up(size_t(fw_max)) +
-           round_up(size_t(fw_max) + kSpan) + 2 * round_up(size_t(tmpl_w));
+    const size_t rows = kSpan * round_up(size_t(fw_max)) + size_t(fw_max) + kSpan;
+    const size_t band = band_bytes(st);
+    return total + round_up(band > rows ? band : rows) + 2 * round_up(size_t(tmpl_w));
 }
 
 size_t PyramidSearch::bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
@@ -159,6 +168,14 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     plan_ = plan(images.scene.width, images.scene.height, images.tmpl.width, images.tmpl.height,
                  s_min, s_max, min_side_);
     tmpl_levels_ = template_levels(images.tmpl.width, images.tmpl.height);
+    // The size table first: it outlives the search (the polish and the
+    // verdict read it); what follows serves the search alone (reusable()).
+    sizes_ = arena.take_array<Footprint>(plan_.sizes);
+    scales_ = arena.take_array<real>(plan_.sizes);
+    if (sizes_ == nullptr || scales_ == nullptr) return false;
+    FootprintSizes sizes(images.tmpl.width, images.tmpl.height, s_min, s_max);
+    for (uint32_t i = 0; i < plan_.sizes; ++i) sizes.next(&sizes_[i], &scales_[i]);
+    reuse_from_ = arena.used();
     if (!scene_.carve(arena, images.scene, plan_.levels, storage.scene_from) ||
         !tmpl_.carve(arena, images.tmpl, tmpl_levels_, storage.tmpl_from))
         return false;
@@ -169,32 +186,30 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
         if (bands_[b].items == nullptr) return false;
     }
     final_ = CandidateList{final_items_, 0, capacity_};
-    sizes_ = arena.take_array<Footprint>(plan_.sizes);
-    scales_ = arena.take_array<real>(plan_.sizes);
-    sums_ = arena.take_array<uint32_t>(size_t(images.scene.width));
-    if (sizes_ == nullptr || scales_ == nullptr || sums_ == nullptr)
-        return false;
-    FootprintSizes sizes(images.tmpl.width, images.tmpl.height, s_min, s_max);
-    for (uint32_t i = 0; i < plan_.sizes; ++i) sizes.next(&sizes_[i], &scales_[i]);
+    sums_ = arena.take_array<uint32_t>(size_t(scan_width(images.scene.width, plan_.levels)));
+    if (sums_ == nullptr) return false;
     band_level_ = -1;
     if (storage.streams) {
         const PyramidNeeds n = needs(images.scene.width, images.scene.height, images.tmpl.width,
                                      images.tmpl.height, s_min, s_max, cfg);
-        band_bytes_ = 0;
-        for (int k = 1; k <= plan_.levels && !scene_.stored(k); ++k) {
-            const size_t b = size_t(n.scan_rows[k]) * size_t(scene_.width(k));
-            if (b > band_bytes_) band_bytes_ = b;
-        }
-        const int32_t fw_max = plan_.sizes == 0 ? 1 : sizes_[plan_.sizes - 1].w;
+        band_bytes_ = n.band_bytes(storage);
+        const size_t rows = kSpan * round_up(size_t(n.fw_max));
         tmpl_row_bytes_ = round_up(size_t(images.tmpl.width));
-        band_ = arena.take_array<uint8_t>(band_bytes_);
-        ring_ = arena.take_array<uint8_t>(kSpan * round_up(size_t(fw_max)));
-        segment_ = arena.take_array<uint8_t>(size_t(fw_max) + kSpan);
+        // A scan's band and a local search's rows are never needed at once.
+        band_ = arena.take_array<uint8_t>(band_bytes_ > rows + n.fw_max + kSpan ? band_bytes_
+                                                                              : rows + n.fw_max + kSpan);
+        ring_ = band_;
+        segment_ = band_ == nullptr ? nullptr : band_ + rows;
         tmpl_rows_ = arena.take_array<uint8_t>(2 * tmpl_row_bytes_);
-        if (band_ == nullptr || ring_ == nullptr || segment_ == nullptr || tmpl_rows_ == nullptr)
-            return false;
+        if (band_ == nullptr || tmpl_rows_ == nullptr) return false;
     }
+    reuse_to_ = arena.used();
     return true;
+}
+
+void *PyramidSearch::reusable(Arena &arena, size_t *bytes) const {
+    *bytes = reuse_to_ - reuse_from_;
+    return arena.at(reuse_from_);
 }
 
 Footprint PyramidSearch::level_size(int32_t size, int level) const {
@@ -268,6 +283,7 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
     const int32_t nx = xb - xa + 1, ny = yb - ya + 1;
     EVOREG_ASSERT(nx <= kSpan && ny <= kSpan);
     uint64_t sums[kSpan * kSpan] = {};
+    band_level_ = -1;  // the ring and the segment take the band's room
     const int tl = template_level(level, f);
     const size_t ring_row = round_up(size_t(f.w));
     // The scene rows any of the footprints covers, each made once; a

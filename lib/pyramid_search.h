@@ -66,6 +66,7 @@ struct PyramidNeeds {
     size_t scan_area;                     // largest scanned footprint: the cache must hold it
     int32_t scan_rows[kMaxLevels + 1];    // tallest scanned footprint at each level
     size_t bytes(const PyramidStorage &storage) const;  // exactly what carve() takes
+    size_t band_bytes(const PyramidStorage &storage) const;  // a scan's band of streamed rows
     int32_t scene_w, scene_h, tmpl_w, tmpl_h, fw_max;
     uint32_t candidates;
 };
@@ -100,6 +101,10 @@ public:
     // Runs the search; the final candidates (level 0, exact errors, best
     // first, well separated) are in candidates(). False if the run stopped.
     bool search(Run &run);
+
+    // The workspace that served the search alone (levels, bands, rows),
+    // free once it has run: the registration's cache takes it over.
+    void *reusable(Arena &arena, size_t *bytes) const;
 
     uint32_t count() const { return final_.count; }
     const Candidate &candidate(uint32_t i) const { return final_.items[i]; }
@@ -155,6 +160,7 @@ private:
     uint8_t *tmpl_rows_ = nullptr;
     size_t tmpl_row_bytes_ = 0;
     ColumnTaps *taps_ = nullptr;
+    size_t reuse_from_ = 0, reuse_to_ = 0;  // arena offsets of reusable()
     Footprint *sizes_ = nullptr;
     real *scales_ = nullptr;
     FootprintCache *cache_ = nullptr;

@@ -79,6 +79,8 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
     arena_ = Arena(workspace, workspace_size);
     if (!cache_.carve(arena_, cfg_.cache_slots, g.cache_area, g.cache_pool))
         return EVOREG_ERR_WORKSPACE;
+    streams_ = g.streams;
+    full_area_ = size_t(g.fw_max) * size_t(g.fh_max);
     if (g.streams) {
         // Footprints the cache cannot hold are resampled a row at a time.
         uint8_t *row = arena_.take_array<uint8_t>(size_t(g.fw_max));
@@ -279,6 +281,14 @@ bool Registration::progress(void *ctx, uint32_t used, value best_f, const real *
 
 void Registration::preprocess(Run &run) {
     if (!pyramid_.search(run)) return;
+    // Under a workspace limit the search's levels and rows, free now, are
+    // worth more as cache for the polish and the verdict, which evaluate a
+    // few footprint sizes many times.
+    size_t bytes = 0;
+    void *region = pyramid_.reusable(arena_, &bytes);
+    if (streams_ && bytes > cache_.pool_bytes())
+        cache_.rebase(static_cast<uint8_t *>(region), bytes,
+                      bytes < full_area_ ? bytes : full_area_);
     // The candidates' exact errors are known; evaluating them through the
     // run makes them budgeted evaluations and candidates for the best.
     start_count_ = 0;

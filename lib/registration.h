@@ -58,6 +58,8 @@ private:
     Arena arena_;
     FootprintCache cache_;
     ColumnTaps taps_;  // of footprints streamed a row at a time
+    bool streams_ = false;  // under a workspace limit (workspace_plan.h)
+    size_t full_area_ = 0;  // the footprint at s_max
     Objective objective_;
     Objective coarse_objective_;
     int32_t coarse_factor_ = 1;

@@ -54,6 +54,9 @@ public:
     }
 
     size_t remaining() const { return size_ - next_; }
+    // Bytes taken so far, and the address of an offset among them.
+    size_t used() const { return next_; }
+    void *at(size_t offset) const { return base_ + offset; }
 
     template <typename T>
     T *take_array(size_t count) {

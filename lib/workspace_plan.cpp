@@ -46,21 +46,21 @@ evoreg_status plan_within_limit(const evoreg_config &cfg, const ImageSizes &im, 
     };
     const size_t least_pool = round_up(min_area);
     if (total(st, min_area, least_pool) > limit) return EVOREG_ERR_WORKSPACE;
-    // Levels take at most half of what is left, the pool the rest: both
-    // save work (callgrind on the paper case: levels first cost up to 1.4x
-    // at 20-24 KB, the pool first 1.4x at 32 KB).
-    const uint64_t level_limit = limit - (limit - total(st, min_area, least_pool)) / 2;
+    // Levels first: once the search has run, its room becomes the cache's
+    // (Registration::preprocess), so they cost the polish nothing
+    // (callgrind on the paper case: 3-10% fewer instructions than giving
+    // them half of what is left).
     const int top = needs.plan.levels > needs.tmpl_levels ? needs.plan.levels : needs.tmpl_levels;
     for (int k = top; pyramid && k >= 1; --k) {
         PyramidStorage s = st;
         if (k <= needs.plan.levels && st.scene_from == k + 1) {
             s.scene_from = k;
-            if (total(s, min_area, least_pool) <= level_limit) st = s;
+            if (total(s, min_area, least_pool) <= limit) st = s;
         }
         s = st;
         if (k <= needs.tmpl_levels && st.tmpl_from == k + 1) {
             s.tmpl_from = k;
-            if (total(s, min_area, least_pool) <= level_limit) st = s;
+            if (total(s, min_area, least_pool) <= limit) st = s;
         }
     }
     // What is left grows the pool (a ring: it keeps the last footprints,

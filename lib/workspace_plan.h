@@ -12,7 +12,9 @@
 //      level) while they fit; the others are made a row at a time from the
 //      level below when a search reads them;
 //   3. what is left holds resampled footprints; larger ones are resampled a
-//      row at a time as each evaluation reads them.
+//      row at a time as each evaluation reads them. Once the pyramid search
+//      has run, its levels and rows join the cache for the polish and the
+//      verdict.
 // The exhaustive method reads whole resampled templates: it streams
 // nothing, and a limit below its default workspace is refused.
 #ifndef EVOREG_WORKSPACE_PLAN_H
