@@ -538,12 +538,12 @@ typedef struct evoreg_config {
      * finer levels) is kept while it fits and otherwise made a row at a
      * time as it is read. The results are bit for bit the default's; only
      * the time grows (README: the paper's case registers in 16 KB instead
-     * of 249 KB, at 2.4 times the default's instructions; in 24 KB at
-     * 1.4). EVOREG_ERR_WORKSPACE if not even the irreducible part fits:
-     * the size table, candidates and row buffers, room in the cache for the
-     * pyramid scans' small footprints, the method's scratch, the simplex
-     * grid's images (12.6 KB for the paper's case); the exhaustive method
-     * streams nothing. */
+     * of 249 KB at 1.45 times the default's instructions on the host, in
+     * 64 KB at 1.13). EVOREG_ERR_WORKSPACE if not even the irreducible part
+     * fits: the size table, candidates and row buffers, room in the cache
+     * for the pyramid scans' small footprints, the method's scratch, the
+     * simplex grid's images (11.5 KB for the paper's case); the exhaustive
+     * method streams nothing. */
     uint64_t workspace_limit;
 } evoreg_config;
 
