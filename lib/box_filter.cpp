@@ -25,6 +25,83 @@ void box_fixed(const ImageView &src, uint8_t *dst) {
     }
 }
 
+#if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M' && defined(__ARM_FEATURE_SIMD32) && \
+    defined(__ARM_FEATURE_DSP)
+
+// The pyramid's 2x2 means on Cortex-M4/M7/M33 (the DSP extension): four
+// output pixels a pass from a word of each row, twice. UXTAB16 adds a
+// word's even and odd bytes to halfword lanes, so four of them sum each
+// pair of columns of both rows into a lane, starting from 2 in each (the
+// rounding): (a + b + c + d + 2) in 0..1022, no lane carries. The four
+// sums are put in lanes (0, 2) and (1, 3) (PKHBT, PKHTB), shifted by 2 to
+// their bytes and masked (AND with a shifted operand) and merged: 20
+// instructions for four pixels, the same integers. Reads exactly the 8 *
+// quads bytes of each row (unaligned LDR, which Cortex-M4 allows).
+//   r0 row a, r1 row b, r2 out, r3 passes left, r4 r5 words, r8 2 | 2 << 16,
+//   r9 0x00FF00FF, r10 0xFF00FF00, r12 lr sums.
+__attribute__((naked, noinline, noclone)) void halve_dsp(const uint8_t * /*a*/, const uint8_t * /*b*/,
+                                                          uint8_t * /*out*/, int32_t /*quads*/) {
+    asm volatile(
+        "push   {r4-r10, lr}\n\t"
+        "mov    r8, #0x00020002\n\t"
+        "mov    r9, #0x00FF00FF\n\t"
+        "mov    r10, #0xFF00FF00\n"
+        "1:\n\t"
+        "ldr    r4, [r0], #4\n\t"
+        "ldr    r5, [r1], #4\n\t"
+        "uxtab16 r12, r8, r4\n\t"
+        "uxtab16 r12, r12, r4, ror #8\n\t"
+        "uxtab16 r12, r12, r5\n\t"
+        "uxtab16 r12, r12, r5, ror #8\n\t"  // pixels 0, 1
+        "ldr    r4, [r0], #4\n\t"
+        "ldr    r5, [r1], #4\n\t"
+        "uxtab16 lr, r8, r4\n\t"
+        "uxtab16 lr, lr, r4, ror #8\n\t"
+        "uxtab16 lr, lr, r5\n\t"
+        "uxtab16 lr, lr, r5, ror #8\n\t"    // pixels 2, 3
+        "pkhbt  r4, r12, lr, lsl #16\n\t"   // 0, 2
+        "pkhtb  r5, lr, r12, asr #16\n\t"   // 1, 3
+        "and    r4, r9, r4, lsr #2\n\t"
+        "and    r5, r10, r5, lsl #6\n\t"
+        "orr    r4, r4, r5\n\t"
+        "str    r4, [r2], #4\n\t"
+        "subs   r3, r3, #1\n\t"
+        "bne    1b\n\t"
+        "pop    {r4-r10, pc}\n");
+}
+
+void halve(const ImageView &src, uint8_t *dst) {
+    const int32_t w = src.width / 2, h = src.height / 2, quads = w >> 2;
+    for (int32_t j = 0; j < h; ++j) {
+        const uint8_t *a = src.row(2 * j);
+        const uint8_t *b = src.row(2 * j + 1);
+        uint8_t *out = dst + size_t(j) * size_t(w);
+        if (quads > 0) halve_dsp(a, b, out, quads);
+        for (int32_t i = 4 * quads; i < w; ++i)
+            out[i] = uint8_t((a[2 * i] + a[2 * i + 1] + b[2 * i] + b[2 * i + 1] + 2) >> 2);
+    }
+}
+
+#elif defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
+
+// Other Cortex-M cores (M0/M0+/M3): the direct loop, a row out of line so
+// that it has the registers to itself: 16 instructions an output pixel on
+// M0 (the chunked loop below, which the host's compiler vectorises, takes
+// 36 there).
+__attribute__((noinline)) void halve_row(const uint8_t *a, const uint8_t *b, uint8_t *out,
+                                         int32_t w) {
+    for (int32_t i = 0; i < w; ++i, a += 2, b += 2)
+        out[i] = uint8_t((a[0] + a[1] + b[0] + b[1] + 2) >> 2);
+}
+
+void halve(const ImageView &src, uint8_t *dst) {
+    const int32_t w = src.width / 2, h = src.height / 2;
+    for (int32_t j = 0; j < h; ++j)
+        halve_row(src.row(2 * j), src.row(2 * j + 1), dst + size_t(j) * size_t(w), w);
+}
+
+#else
+
 // The pyramid's 2x2 means, the hot case: the two rows summed into a
 // 16-bit chunk, then its pairs, each loop contiguous, so the compiler
 // vectorises both (5 instructions a source pixel as box_fixed<2>, 1 here).
@@ -44,6 +121,8 @@ void halve(const ImageView &src, uint8_t *dst) {
         }
     }
 }
+
+#endif
 
 }  // namespace
 

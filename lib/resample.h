@@ -59,6 +59,16 @@ public:
     }
 
     Tap next() {
+        const uint32_t uq = next_position();
+        const uint32_t i0 = uq >> kFracBits;
+        return Tap{static_cast<uint16_t>(i0), static_cast<uint8_t>(i0 + 1 < src_len_ ? 1 : 0),
+                   static_cast<uint8_t>(uq & ((1u << kFracBits) - 1))};
+    }
+
+    // next() as the clamped position uq itself (i0 = uq >> 8, the weight
+    // uq & 255; the step 0 exactly when i0 is src_len - 1), always inlined:
+    // for the resampler's loops.
+    __attribute__((always_inline)) uint32_t next_position() {
         constexpr uint32_t half = 1u << (kFracBits - 1);
         uint32_t uq = q_ < half ? 0u : q_ - half;
         if (uq > last_) uq = last_;
@@ -68,14 +78,21 @@ public:
             r_ -= den_;
             ++q_;
         }
-        const uint32_t i0 = uq >> kFracBits;
-        return Tap{static_cast<uint16_t>(i0), static_cast<uint8_t>(i0 + 1 < src_len_ ? 1 : 0),
-                   static_cast<uint8_t>(uq & ((1u << kFracBits) - 1))};
+        return uq;
+    }
+
+    // For an assembly loop that steps the walk itself, as next_position()
+    // does: the object is the words q, r, dq, dr, den, last, src_len.
+    static constexpr bool words_in_order() {
+        return offsetof(AxisTaps, q_) == 0 && offsetof(AxisTaps, r_) == 4 &&
+               offsetof(AxisTaps, dq_) == 8 && offsetof(AxisTaps, dr_) == 12 &&
+               offsetof(AxisTaps, den_) == 16 && offsetof(AxisTaps, last_) == 20 &&
+               offsetof(AxisTaps, src_len_) == 24 && sizeof(AxisTaps) == 28;
     }
 
 private:
-    uint32_t den_, last_, src_len_;
     uint32_t q_, r_, dq_, dr_;
+    uint32_t den_, last_, src_len_;
 };
 
 // Resample all of src into dst (dst_w x dst_h, rows dst_stride apart).

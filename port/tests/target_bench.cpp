@@ -1,13 +1,19 @@
 // Instructions per evaluation on the board: the paper case's cached
-// evaluation at its truth (85x69 footprint), and the pyramid scan's row of
-// SSDs (ssd_sweep) at the paper case's coarse footprints; timed with SysTick under
-// QEMU's -icount shift=0, where one instruction takes 1 ns of virtual time
-// and SysTick ticks at 25 MHz (mps2-an386's system clock): instructions =
-// ticks * 40.
+// evaluation at its truth (85x69 footprint), the pyramid scan's row of
+// SSDs (ssd_sweep) at the paper case's coarse footprints, the resampler per
+// output pixel (whole footprints as the cache fills them, and rows as a
+// streamed footprint takes them) and the pyramid's 2x2 halving per output
+// pixel; timed with SysTick under QEMU's -icount shift=0, where one
+// instruction takes 1 ns of virtual time and SysTick ticks at 25 MHz
+// (mps2-an386's system clock): instructions = ticks * 40. `make port-bench`
+// builds it for Cortex-M4; built with -mcpu=cortex-m0 (and the M0 library)
+// it runs the Thumb-1 code on the same board, the M0's figures.
 #include <stdint.h>
 
 #include "../../include/evoreg.h"
+#include "../../lib/box_filter.h"
 #include "../../lib/registration.h"
+#include "../../lib/resample.h"
 #include "../../lib/ssd.h"
 #include "../runner.h"
 
@@ -26,6 +32,84 @@ uint32_t ticks() { return *syst_cvr; }  // counts down, 24 bits
 
 volatile int64_t sink;
 uint32_t sums[64];
+__attribute__((section(".big"))) uint8_t out_pixels[kScene * kScene];
+__attribute__((section(".big"))) evoreg_q16::Tap tap_room[kScene];
+
+// ": N instructions, N/100 per output pixel", after the case's name.
+void report(int64_t instructions, int64_t pixels) {
+    runner_write(": ");
+    runner::write_int(instructions);
+    runner_write(" instructions, ");
+    runner::write_int(instructions * 100 / pixels);
+    runner_write("/100 per output pixel\n");
+}
+
+// One size of whole resample (a cache fill): src_w x src_h of the scene to
+// dst_w x dst_h.
+void bench_resample(int32_t src_w, int32_t src_h, int32_t dst_w, int32_t dst_h) {
+    const evoreg_q16::ImageView src = {scene_pixels + 3 * kScene + 1, src_w, src_h, kScene};
+    constexpr int kRuns = 4;
+    const uint32_t t0 = ticks();
+    for (int k = 0; k < kRuns; ++k)
+        evoreg_q16::resample(src, out_pixels, dst_w, dst_h, size_t(dst_w));
+    const uint32_t t1 = ticks();
+    sink = out_pixels[dst_w * dst_h - 1];
+    const int64_t n = int64_t((t0 - t1) & 0xFFFFFF) * 40 / kRuns;
+    runner_write("  resample ");
+    runner::write_int(src_w);
+    runner_write("x");
+    runner::write_int(src_h);
+    runner_write(" -> ");
+    runner::write_int(dst_w);
+    runner_write("x");
+    runner::write_int(dst_h);
+    report(n, int64_t(dst_w) * dst_h);
+}
+
+// A streamed footprint's rows (resample_taps, the column taps made once):
+// every row of src_w x src_h to dst_w x dst_h.
+void bench_rows(int32_t src_w, int32_t src_h, int32_t dst_w, int32_t dst_h) {
+    evoreg_q16::ColumnTaps taps;
+    taps.set_room(tap_room);
+    const evoreg_q16::Tap *cols = taps.get(src_w, dst_w);
+    constexpr int kRuns = 4;
+    const uint32_t t0 = ticks();
+    for (int k = 0; k < kRuns; ++k) {
+        evoreg_q16::AxisTaps rows(src_h, dst_h);
+        for (int32_t j = 0; j < dst_h; ++j) {
+            const evoreg_q16::Tap ty = rows.next();
+            const uint8_t *r0 = scene_pixels + (3 + ty.i0) * kScene + 1;
+            evoreg_q16::resample_taps(r0, r0 + kScene, ty, cols, dst_w, out_pixels + j * dst_w);
+        }
+    }
+    const uint32_t t1 = ticks();
+    sink = out_pixels[dst_w * dst_h - 1];
+    const int64_t n = int64_t((t0 - t1) & 0xFFFFFF) * 40 / kRuns;
+    runner_write("  resample_taps rows ");
+    runner::write_int(src_w);
+    runner_write(" -> ");
+    runner::write_int(dst_w);
+    runner_write(", ");
+    runner::write_int(dst_h);
+    runner_write(" rows");
+    report(n, int64_t(dst_w) * dst_h);
+}
+
+// The pyramid's 2x2 means of a w x h view of the scene.
+void bench_halve(int32_t w, int32_t h) {
+    const evoreg_q16::ImageView src = {scene_pixels + 1, w, h, kScene};
+    constexpr int kRuns = 4;
+    const uint32_t t0 = ticks();
+    for (int k = 0; k < kRuns; ++k) evoreg_q16::box_halve(src, out_pixels);
+    const uint32_t t1 = ticks();
+    sink = out_pixels[0];
+    const int64_t n = int64_t((t0 - t1) & 0xFFFFFF) * 40 / kRuns;
+    runner_write("  box_halve ");
+    runner::write_int(w);
+    runner_write("x");
+    runner::write_int(h);
+    report(n, int64_t(w / 2) * (h / 2));
+}
 
 }  // namespace
 
@@ -54,7 +138,11 @@ int main(int, char **) {
     for (int k = 0; k < kRuns; ++k) sink = reg.evaluate(109, 117, evoreg_q16::real(0.5)).error.raw;
     const uint32_t t1 = ticks();
     const int64_t instructions = int64_t((t0 - t1) & 0xFFFFFF) * 40 / kRuns;
+#if defined(__ARM_FEATURE_DSP)
     runner_write("cortex-m4 (mps2-an386, qemu -icount shift=0): ");
+#else
+    runner_write("thumb-1 code, cortex-m0 build (on mps2-an386, qemu -icount shift=0): ");
+#endif
     runner::write_int(instructions);
     runner_write(" instructions per cached evaluation, 85x69 footprint = ");
     runner::write_int(instructions * 100 / (85 * 69));
@@ -81,5 +169,20 @@ int main(int, char **) {
         runner::write_int(n * 100 / (c[0] * c[1] * c[2]));
         runner_write("/100 per footprint pixel\n");
     }
+    // The paper case's resamples: the full template to its truth's
+    // footprint (2:1), a template level to a footprint a little smaller
+    // (85x69 -> 74x60, 42x34 -> 22x17), an upscale (the QQVGA part at 1.3),
+    // the smallest footprint from the full template (5:1); its streamed
+    // rows (the 16 KB run); the pyramid's halvings (odd sizes too).
+    bench_resample(170, 138, 85, 69);
+    bench_resample(85, 69, 74, 60);
+    bench_resample(42, 34, 22, 17);
+    bench_resample(40, 30, 52, 39);
+    bench_resample(170, 138, 35, 28);
+    bench_rows(170, 138, 85, 69);
+    bench_rows(170, 138, 35, 28);
+    bench_halve(256, 256);
+    bench_halve(85, 69);
+    bench_halve(21, 17);
     return 0;
 }

@@ -6,12 +6,17 @@
 // alignment short fails cleanly; and the SSD kernel (the assembly loops on
 // target) gives the objective's exact error at every row alignment (below,
 // ssd_at_every_alignment), and so does the pyramid scan's row of SSDs
-// (sweep_at_every_alignment). Runs on the host too (make test), where
-// `target_tests --print` prints the table of expected values.
+// (sweep_at_every_alignment); the resampler and the pyramid's 2x2 halving
+// (their assembly on target) give their rules' bytes at every size and
+// alignment (resample_at_every_alignment, halve_at_every_alignment). Runs
+// on the host too (make test), where `target_tests --print` prints the
+// table of expected values.
 #include <stddef.h>
 #include <stdint.h>
 
 #include "../../include/evoreg.h"
+#include "../../lib/box_filter.h"
+#include "../../lib/resample.h"
 #include "../../lib/ssd.h"
 #include "../runner.h"
 
@@ -20,16 +25,19 @@ namespace {
 constexpr int32_t kSceneW = 64, kSceneH = 64, kTmplW = 24, kTmplH = 20;
 constexpr int32_t kTruthX = 30, kTruthY = 25;  // region 12x10, upscaled by 2
 
-uint8_t scene_pixels[kSceneW * kSceneH];
-uint8_t tmpl_pixels[kTmplW * kTmplH];
-
 // Smooth blobs plus a little hash noise: structure at the coarse scale for
-// the pre-processing and texture at the fine one. Integer arithmetic only.
-void synthesise() {
-    static const int32_t blobs[][4] = {
+// the pre-processing and texture at the fine one. Integer arithmetic only,
+// at compile time: the scene is in flash, so that the boards' 16 KB of RAM
+// leave the stack room (the M0's test image had 200 bytes to spare).
+struct ScenePixels {
+    uint8_t p[kSceneW * kSceneH];
+};
+constexpr ScenePixels synthesise_scene() {
+    constexpr int32_t blobs[][4] = {
         // centre x, centre y, radius, amplitude
         {12, 14, 11, 90}, {40, 30, 9, -70}, {34, 28, 5, 60}, {52, 50, 13, 80}, {20, 48, 8, -60},
     };
+    ScenePixels s{};
     for (int32_t y = 0; y < kSceneH; ++y)
         for (int32_t x = 0; x < kSceneW; ++x) {
             int32_t v = 110 + x + y / 2;
@@ -40,8 +48,16 @@ void synthesise() {
             }
             const uint32_t h = (static_cast<uint32_t>(x) * 73856093u) ^ (static_cast<uint32_t>(y) * 19349663u);
             v += static_cast<int32_t>((h >> 7) % 17) - 8;
-            scene_pixels[y * kSceneW + x] = static_cast<uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
+            s.p[y * kSceneW + x] = static_cast<uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
         }
+    return s;
+}
+constexpr ScenePixels scene_data = synthesise_scene();
+const uint8_t *const scene_pixels = scene_data.p;
+uint8_t tmpl_pixels[kTmplW * kTmplH];
+
+// The template: the truth's region upscaled by the library's resampler.
+void synthesise() {
     const evoreg_image region = {scene_pixels + kTruthY * kSceneW + kTruthX, 12, 10, kSceneW};
     evoreg_resample(&region, tmpl_pixels, kTmplW, kTmplH, kTmplW);
 }
@@ -421,6 +437,240 @@ void sweep_at_every_alignment() {
     CHECK_EQ(cases, 2u * uint32_t(kSweepMaxW) * uint32_t(kSweepMaxCount) * 16u);
 }
 
+
+// The resampler (lib/resample.cpp: the DSP assembly on M4, the Thumb-1 loop
+// on M0, the plain loop on the host) against resample.h's rule computed
+// here byte by byte, with the 64-bit division it states: whole resamples
+// (resample(), as the cache fills a footprint and evoreg_resample() writes
+// one) and rows from column taps (resample_taps(), a streamed footprint's
+// rows, whole and in parts); every size 1..24 to 1..24 across (1..5 rows to
+// 1..4, so 1-pixel sides either way), then wider ones across the kernels'
+// tiles of 48 and groups of 4 (shrinks to 5:1, enlargements whose last
+// pixels take the last source column, wholly or from mid-tile); the source
+// at every row phase and stride residue, the destination at every phase
+// and with padded rows; random bytes with both extremes common, then all
+// 255 (every blend at its largest) and all 0. Every pixel must equal the
+// rule's, and no byte outside the destination's pixels may change. The
+// buffers are carved from `workspace`, as above.
+constexpr size_t kRsSrcBytes = 2048, kRsDstBytes = 1280;
+constexpr int32_t kRsMaxTaps = 300;
+static_assert(kRsSrcBytes + kRsDstBytes + kRsMaxTaps * sizeof(evoreg_q16::Tap) <= sizeof workspace,
+              "the resampler test's buffers fit the workspace");
+constexpr uint8_t kSentinel = 0xA7;
+
+uint32_t ref_position(int32_t i, int32_t n, int32_t m) {
+    const uint64_t num = uint64_t(2 * i + 1) * uint64_t(m) * 256u + uint64_t(n);
+    int64_t uq = int64_t(num / (2u * uint64_t(n))) - 128;
+    const int64_t last = int64_t(m - 1) * 256;
+    if (uq < 0) uq = 0;
+    if (uq > last) uq = last;
+    return uint32_t(uq);
+}
+
+struct RsCase {
+    const uint8_t *src;
+    size_t src_stride;
+    int32_t sw, sh, dw, dh;
+    size_t src_off, dst_off, dst_stride;
+
+    uint8_t pixel(int32_t i, int32_t j) const {
+        const uint32_t u = ref_position(i, dw, sw), v = ref_position(j, dh, sh);
+        const int32_t x0 = int32_t(u >> 8), y0 = int32_t(v >> 8);
+        const int32_t x1 = x0 + 1 < sw ? x0 + 1 : sw - 1, y1 = y0 + 1 < sh ? y0 + 1 : sh - 1;
+        const uint32_t fx = u & 255u, fy = v & 255u;
+        const uint8_t *r0 = src + size_t(y0) * src_stride, *r1 = src + size_t(y1) * src_stride;
+        const uint32_t sum = r0[x0] * (256 - fx) * (256 - fy) + r0[x1] * fx * (256 - fy) +
+                             r1[x0] * (256 - fx) * fy + r1[x1] * fx * fy;
+        return uint8_t((sum + 32768u) >> 16);
+    }
+};
+
+uint32_t rs_cases = 0, rs_failures = 0;
+
+void rs_mismatch(const char *what, const RsCase &c, int32_t i, int32_t j, int32_t got,
+                 int32_t want) {
+    if (++rs_failures > 8) return;
+    const int64_t v[] = {c.sw, c.sh, c.dw, c.dh, int64_t(c.src_off), int64_t(c.src_stride),
+                         int64_t(c.dst_off), int64_t(c.dst_stride), i, j, got, want};
+    const char *text[] = {" mismatch: ", "x", " -> ", "x", ", source offset ", " stride ",
+                          ", destination offset ", " stride ", ": byte (", ", ", ") ", ", want "};
+    runner_write("  ");
+    runner_write(what);
+    for (size_t k = 0; k < 12; ++k) {
+        runner_write(text[k]);
+        runner::write_int(v[k]);
+    }
+    runner_write("\n");
+}
+
+// One size at one alignment, both entry points; `k` picks which pixels of
+// each row resample_taps() makes.
+void rs_case(uint8_t *src_buf, uint8_t *dst_buf, evoreg_q16::Tap *room, const int32_t size[4],
+             size_t src_off, size_t src_pad, size_t dst_off, size_t dst_pad, uint32_t k) {
+    const int32_t sw = size[0], sh = size[1], dw = size[2], dh = size[3];
+    const RsCase c = {src_buf + src_off, size_t(sw) + src_pad, sw, sh, dw, dh,
+                      src_off, dst_off, size_t(dw) + dst_pad};
+    const size_t dst_bytes = dst_off + c.dst_stride * size_t(dh) + 4;
+    if (src_off + c.src_stride * size_t(sh) > kRsSrcBytes || dst_bytes > kRsDstBytes ||
+        dw > kRsMaxTaps) {
+        CHECK(false);
+        return;
+    }
+    uint8_t *dst = dst_buf + dst_off;
+    for (int pass = 0; pass < 2; ++pass) {
+        for (size_t b = 0; b < dst_bytes; ++b) dst_buf[b] = kSentinel;
+        // Row j's pixels [i0, i1): all of them for resample().
+        const auto range = [&](int32_t j, int32_t *i0, int32_t *i1) {
+            *i0 = 0, *i1 = dw;
+            if (pass == 0 || (k + uint32_t(j)) % 3 == 0) return;
+            *i0 = int32_t((k + 7u * uint32_t(j)) % uint32_t(dw));
+            *i1 = *i0 + 1 + int32_t((k + 5u * uint32_t(j)) % uint32_t(dw - *i0));
+        };
+        if (pass == 0) {
+            const evoreg_q16::ImageView view = {c.src, sw, sh, c.src_stride};
+            evoreg_q16::resample(view, dst, dw, dh, c.dst_stride);
+        } else {
+            evoreg_q16::ColumnTaps taps;
+            taps.set_room(room);
+            const evoreg_q16::Tap *cols = taps.get(sw, dw);
+            for (int32_t j = 0; j < dh; ++j) {
+                const evoreg_q16::Tap ty = evoreg_q16::AxisTaps(sh, dh, j).next();
+                const uint8_t *r0 = c.src + size_t(ty.i0) * c.src_stride;
+                const uint8_t *r1 = ty.step ? r0 + c.src_stride : r0;
+                int32_t i0, i1;
+                range(j, &i0, &i1);
+                uint8_t *out = dst + size_t(j) * c.dst_stride + size_t(i0);
+                evoreg_q16::resample_taps(r0, r1, ty, cols + i0, i1 - i0, out);
+            }
+        }
+        ++rs_cases;
+        for (size_t b = 0; b < dst_bytes; ++b) {
+            const int32_t j = b < dst_off ? -1 : int32_t((b - dst_off) / c.dst_stride);
+            const int32_t i = b < dst_off ? -1 : int32_t((b - dst_off) % c.dst_stride);
+            int32_t i0 = 0, i1 = 0;
+            if (j >= 0 && j < dh) range(j, &i0, &i1);
+            const int32_t want = i >= i0 && i < i1 ? c.pixel(i, j) : kSentinel;
+            if (dst_buf[b] == want) continue;
+            rs_mismatch(pass == 0 ? "resample" : "resample_taps", c, i, j, dst_buf[b], want);
+            break;
+        }
+    }
+}
+
+void fill_source(uint8_t *src_buf, int fill) {
+    for (size_t b = 0; b < kRsSrcBytes; ++b)
+        src_buf[b] = fill == 0 ? align_byte() : (fill == 1 ? 255 : 0);
+}
+
+void resample_at_every_alignment() {
+    uint8_t *src_buf = workspace;
+    uint8_t *dst_buf = src_buf + kRsSrcBytes;
+    evoreg_q16::Tap *room = reinterpret_cast<evoreg_q16::Tap *>(dst_buf + kRsDstBytes);
+    rs_cases = rs_failures = 0;
+    uint32_t expect = 0;
+    for (int fill = 0; fill < 3; ++fill) {
+        fill_source(src_buf, fill);
+        // Every size 1..24 to 1..24 across, the rows varying with it; each
+        // size at four of the 256 alignments (source offset and stride,
+        // destination offset and stride), all of them over the sizes.
+        for (int32_t sw = 1; sw <= 24; ++sw)
+            for (int32_t dw = 1; dw <= 24; ++dw)
+                for (uint32_t a = 0; a < 4; ++a) {
+                    const int32_t size[4] = {sw, 1 + (sw + 2 * dw) % 5, dw, 1 + (3 * sw + dw) % 4};
+                    const uint32_t k = uint32_t(sw * 24 + dw) * 4u + a;
+                    rs_case(src_buf, dst_buf, room, size, k & 3, (k >> 2) & 3, (k >> 4) & 3,
+                            (k >> 6) & 3, k);
+                    expect += 2;
+                }
+        // Wider: either side of a tile (48) and of its groups, 2:1 to 5:1,
+        // enlargements (the last tile wholly, or from mid-tile, of the last
+        // source column), 1-pixel sides, the paper case's sizes.
+        static const int16_t wide[][4] = {
+            {47, 2, 47, 3},   {48, 1, 48, 1},   {49, 2, 49, 2},   {96, 2, 48, 2},  {98, 3, 49, 2},
+            {100, 2, 50, 2},  {102, 2, 51, 3},  {190, 2, 95, 2},  {192, 2, 96, 1}, {194, 2, 97, 2},
+            {150, 2, 145, 2}, {300, 2, 100, 2}, {301, 3, 101, 2}, {600, 3, 120, 2},
+            {520, 2, 173, 2}, {40, 3, 97, 2},   {37, 2, 50, 3},   {45, 2, 98, 2},  {1, 2, 90, 3},
+            {2, 3, 150, 2},   {90, 2, 1, 2},    {127, 2, 260, 2}, {170, 3, 85, 3}, {85, 3, 74, 3},
+            {42, 4, 22, 3},   {40, 3, 52, 4},   {170, 2, 35, 2},  {255, 1, 254, 1}, {75, 7, 75, 4},
+            {33, 2, 99, 2},
+        };
+        for (const auto &w : wide)
+            for (uint32_t a = 0; a < 4; ++a) {
+                const int32_t size[4] = {w[0], w[1], w[2], w[3]};
+                const uint32_t k = uint32_t(w[0] + w[2]) * 5u + a * 0x55u;
+                rs_case(src_buf, dst_buf, room, size, a, (k >> 2) & 3, (a + 1) & 3, k & 3, k);
+                expect += 2;
+            }
+    }
+    CHECK_EQ(rs_failures, 0u);
+    CHECK_EQ(rs_cases, expect);
+}
+
+// The pyramid's 2x2 means (box_halve: on M4 the DSP loop) against
+// (a + b + c + d + 2) >> 2 byte by byte: widths 2..40 and wider across the
+// kernel's passes of 4, 2..7 rows (odd sides drop their last column and
+// row), the source at every phase and stride residue, the destination at
+// every phase; no byte outside the w/2 x h/2 output written.
+void halve_at_every_alignment() {
+    uint8_t *src_buf = workspace;
+    uint8_t *dst_buf = src_buf + kRsSrcBytes;
+    uint32_t cases = 0, failures = 0, expect = 0;
+    const auto one = [&](int32_t w, int32_t h, uint32_t k) {
+        const size_t src_off = k & 3, stride = size_t(w) + ((k >> 2) & 3), dst_off = (k >> 4) & 3;
+        const size_t out_bytes = size_t(w / 2) * size_t(h / 2), dst_bytes = dst_off + out_bytes + 4;
+        if (src_off + stride * size_t(h) > kRsSrcBytes || dst_bytes > kRsDstBytes) {
+            CHECK(false);
+            return;
+        }
+        for (size_t b = 0; b < dst_bytes; ++b) dst_buf[b] = kSentinel;
+        const uint8_t *src = src_buf + src_off;
+        const evoreg_q16::ImageView view = {src, w, h, stride};
+        evoreg_q16::box_halve(view, dst_buf + dst_off);
+        ++cases;
+        for (size_t b = 0; b < dst_bytes; ++b) {
+            int32_t want = kSentinel, i = -1, j = -1;
+            if (b >= dst_off && b < dst_off + out_bytes) {
+                i = int32_t((b - dst_off) % size_t(w / 2));
+                j = int32_t((b - dst_off) / size_t(w / 2));
+                const uint8_t *p = src + size_t(2 * j) * stride + size_t(2 * i);
+                want = (p[0] + p[1] + p[stride] + p[stride + 1] + 2) >> 2;
+            }
+            if (dst_buf[b] == want) continue;
+            if (++failures <= 8) {
+                const int64_t v[] = {w, h, int64_t(src_off), int64_t(stride), int64_t(dst_off),
+                                     i, j, dst_buf[b], want};
+                const char *text[] = {"  box_halve mismatch: ", "x", ", source offset ", " stride ",
+                                      ", destination offset ", ": byte (", ", ", ") ", ", want "};
+                for (size_t t = 0; t < 9; ++t) {
+                    runner_write(text[t]);
+                    runner::write_int(v[t]);
+                }
+                runner_write("\n");
+            }
+            break;
+        }
+    };
+    for (int fill = 0; fill < 3; ++fill) {
+        fill_source(src_buf, fill);
+        for (int32_t w = 2; w <= 40; ++w)
+            for (int32_t h = 2; h <= 7; ++h)
+                for (uint32_t a = 0; a < 4; ++a) {
+                    one(w, h, uint32_t(w * 7 + h) * 4u + a);
+                    ++expect;
+                }
+        static const int16_t wide[][2] = {{64, 2},  {65, 3},  {100, 2}, {127, 3},
+                                          {128, 2}, {129, 2}, {255, 3}, {256, 2},
+                                          {257, 2}, {511, 3}, {512, 2}, {170, 4}};
+        for (const auto &c : wide)
+            for (uint32_t a = 0; a < 16; ++a) {
+                one(c[0], c[1], a * 5u);
+                ++expect;
+            }
+    }
+    CHECK_EQ(failures, 0u);
+    CHECK_EQ(cases, expect);
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -432,5 +682,7 @@ int main(int argc, char **argv) {
     runner::run(too_small_workspace_fails, "too_small_workspace_fails");
     runner::run(ssd_at_every_alignment, "ssd_at_every_alignment");
     runner::run(sweep_at_every_alignment, "sweep_at_every_alignment");
+    runner::run(resample_at_every_alignment, "resample_at_every_alignment");
+    runner::run(halve_at_every_alignment, "halve_at_every_alignment");
     return runner::finish();
 }
