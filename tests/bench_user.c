@@ -198,6 +198,7 @@ typedef struct options {
     uint32_t budget;
     int pixel_budget_set;
     uint64_t pixel_budget;
+    uint64_t workspace_limit;
     unsigned groups;
     int check_misses;
     const char *csv;
@@ -207,6 +208,7 @@ typedef struct options {
 
 #define USAGE                                                                               \
     "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
+    "[--workspace-limit BYTES] " \
     "[--group user|paper|paper-bounds|sizes|all] [--check-misses] [--csv FILE] [--data DIR] [-v]"
 
 /* Bad usage: one line on stderr, exit 2. */
@@ -222,6 +224,7 @@ static void help_exit(void) {
            "  --seed N          seed of the cases (SplitMix64; default 1)\n"
            "  --method NAME     override the default method (evoreg_method_name)\n"
            "  --budget N        override cfg.budget; --pixel-budget N: cfg.pixel_budget\n"
+           "  --workspace-limit BYTES  cfg.workspace_limit (the same results, more slowly)\n"
            "  --group G         user, paper, paper-bounds, sizes or all (default)\n"
            "  --check-misses    run the exhaustive method on each failed user case\n"
            "  --csv FILE        one line per case; --data DIR: the images (tests/data)\n"
@@ -270,6 +273,8 @@ static void parse_options(int argc, char **argv, options *o) {
             o->seed = (uint64_t)parse_number(a, v, UINT64_MAX), ++i;
         } else if (strcmp(a, "--budget") == 0) {
             o->budget = (uint32_t)parse_number(a, v, UINT32_MAX), o->budget_set = 1, ++i;
+        } else if (strcmp(a, "--workspace-limit") == 0) {
+            o->workspace_limit = (uint64_t)parse_number(a, v, UINT64_MAX), ++i;
         } else if (strcmp(a, "--pixel-budget") == 0) {
             o->pixel_budget = (uint64_t)parse_number(a, v, UINT64_MAX), o->pixel_budget_set = 1, ++i;
         } else if (strcmp(a, "--csv") == 0) {
@@ -443,6 +448,7 @@ static evoreg_status make_config(const options *o, const bench_case *c, evoreg_c
     if (o->method_set) cfg->method = o->method;
     if (o->budget_set) cfg->budget = o->budget;
     if (o->pixel_budget_set) cfg->pixel_budget = o->pixel_budget;
+    cfg->workspace_limit = o->workspace_limit;
     if (c->paper_bounds) paper_bounds(cfg);
     if (c->set_seed) cfg->seed = c->seed;
     return EVOREG_OK;
@@ -1074,6 +1080,8 @@ int main(int argc, char **argv) {
     if (o.budget_set) printf("  budget %u evaluations\n", o.budget);
     if (o.pixel_budget_set)
         printf("  pixel budget %llu comparisons\n", (unsigned long long)o.pixel_budget);
+    if (o.workspace_limit != 0)
+        printf("  workspace limit %llu bytes\n", (unsigned long long)o.workspace_limit);
     if (method == EVOREG_METHOD_EXHAUSTIVE && !o.budget_set)
         printf("note: the exhaustive method stops at the default budget (1000 evaluations); "
                "--budget 4294967295 covers its whole grid\n");
