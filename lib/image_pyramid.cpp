@@ -38,11 +38,7 @@ bool ImagePyramid::carve(Arena &arena, const ImageView &base, int levels, int fi
         if (stored(k - 1)) {
             box_halve(level_[k - 1], p);
         } else {
-            for (int32_t r = 0; r < h; ++r) {
-                uint8_t *out = p + size_t(r) * size_t(w);
-                const uint8_t *made = row(k, r, 0, w, out);
-                if (made != out) __builtin_memcpy(out, made, size_t(w));
-            }
+            for (int32_t r = 0; r < h; ++r) copy_row(k, r, p + size_t(r) * size_t(w));
         }
         level_[k].pixels = p;
     }
@@ -59,6 +55,12 @@ const uint8_t *ImagePyramid::row(int level, int32_t r, int32_t c0, int32_t n, ui
     for (int32_t i = 0; i < n; ++i)
         out[i] = uint8_t((a[2 * i] + a[2 * i + 1] + b[2 * i] + b[2 * i + 1] + 2) >> 2);
     return out;
+}
+
+void ImagePyramid::copy_row(int level, int32_t r, uint8_t *out) {
+    const int32_t w = level_[level].width;
+    const uint8_t *made = row(level, r, 0, w, out);
+    if (made != out) __builtin_memcpy(out, made, size_t(w));
 }
 
 }  // namespace evoreg

@@ -41,6 +41,8 @@ public:
     // Pixels [c0, c0 + n) of row r of a level (in its bounds, n >= 1): in
     // the stored image, or made into out (n bytes).
     const uint8_t *row(int level, int32_t r, int32_t c0, int32_t n, uint8_t *out);
+    // All of row r of a level, written to out (its width in bytes).
+    void copy_row(int level, int32_t r, uint8_t *out);
 
 private:
     ImageView level_[kMaxLevels + 1] = {};

@@ -87,7 +87,10 @@ PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w
 
 namespace {
 
-// The coarsest level at which a footprint keeps min_side (home_level()).
+// The coarsest level at which a footprint keeps min_side. Level 0 is never
+// scanned whole when there is a level above it: the smallest footprints
+// are scanned at level 1 with fewer pixels, and their candidates
+// re-searched at full resolution like the others.
 int home_of(Footprint f, int32_t levels, uint32_t min_side) {
     int k = 0;
     while (k < levels && discriminates(Footprint{at_level(f.w, k + 1), at_level(f.h, k + 1)}, min_side))
@@ -97,6 +100,12 @@ int home_of(Footprint f, int32_t levels, uint32_t min_side) {
 
 // A local search's positions a side: +-kShift.
 constexpr int32_t kSpan = 2 * kShift + 1;
+
+// A local search's streamed rows: a ring of kSpan template rows and a scene
+// segment (+-kShift px around the footprint), at most fw_max wide.
+size_t local_rows_bytes(int32_t fw_max) {
+    return kSpan * round_up(size_t(fw_max)) + size_t(fw_max) + kSpan;
+}
 
 // The widest level a scan sweeps: level 1's when there are levels above 0
 // (home_level()).
@@ -143,7 +152,7 @@ size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
                    round_up(size_t(plan.sizes) * sizeof(Footprint)) + round_up(size_t(plan.sizes) * sizeof(real)) +
                    round_up(size_t(scan_width(scene_w, plan.levels)) * sizeof(uint32_t));
     if (!st.streams) return total;
-    const size_t rows = kSpan * round_up(size_t(fw_max)) + size_t(fw_max) + kSpan;
+    const size_t rows = local_rows_bytes(fw_max);
     const size_t band = band_bytes(st);
     return total + round_up(band > rows ? band : rows) + 2 * round_up(size_t(tmpl_w));
 }
@@ -193,13 +202,12 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
         const PyramidNeeds n = needs(images.scene.width, images.scene.height, images.tmpl.width,
                                      images.tmpl.height, s_min, s_max, cfg);
         band_bytes_ = n.band_bytes(storage);
-        const size_t rows = kSpan * round_up(size_t(n.fw_max));
+        const size_t rows = local_rows_bytes(n.fw_max);
         tmpl_row_bytes_ = round_up(size_t(images.tmpl.width));
         // A scan's band and a local search's rows are never needed at once.
-        band_ = arena.take_array<uint8_t>(band_bytes_ > rows + n.fw_max + kSpan ? band_bytes_
-                                                                              : rows + n.fw_max + kSpan);
+        band_ = arena.take_array<uint8_t>(band_bytes_ > rows ? band_bytes_ : rows);
         ring_ = band_;
-        segment_ = band_ == nullptr ? nullptr : band_ + rows;
+        segment_ = band_ == nullptr ? nullptr : band_ + kSpan * round_up(size_t(n.fw_max));
         tmpl_rows_ = arena.take_array<uint8_t>(2 * tmpl_row_bytes_);
         if (band_ == nullptr || tmpl_rows_ == nullptr) return false;
     }
@@ -217,12 +225,7 @@ Footprint PyramidSearch::level_size(int32_t size, int level) const {
 }
 
 int PyramidSearch::home_level(int32_t size) const {
-    int k = 0;
-    while (k < plan_.levels && discriminates(level_size(size, k + 1), min_side_)) ++k;
-    // Level 0 is never scanned whole when there is a level above it: the
-    // smallest footprints are scanned at level 1 with fewer pixels, and
-    // their candidates re-searched at full resolution like the others.
-    return k == 0 && plan_.levels > 0 ? 1 : k;
+    return home_of(sizes_[size], plan_.levels, min_side_);
 }
 
 int PyramidSearch::template_level(int level, Footprint f) const {
@@ -268,11 +271,7 @@ ImageView PyramidSearch::band(int level, int32_t first, int32_t count) {
                               size_t(kept) * size_t(w));
     }
     EVOREG_ASSERT(size_t(count) * size_t(w) <= band_bytes_);
-    for (int32_t r = kept; r < count; ++r) {
-        uint8_t *out = band_ + size_t(r) * size_t(w);
-        const uint8_t *made = scene_.row(level, first + r, 0, w, out);
-        if (made != out) __builtin_memcpy(out, made, size_t(w));
-    }
+    for (int32_t r = kept; r < count; ++r) scene_.copy_row(level, first + r, band_ + size_t(r) * size_t(w));
     band_level_ = level, band_first_ = first, band_count_ = count;
     return ImageView{band_, w, count, size_t(w)};
 }
