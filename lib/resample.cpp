@@ -321,24 +321,39 @@ __attribute__((noinline)) void resample_row(const uint8_t *r0, const uint8_t *r1
     } while (++taps != end);
 }
 
+#endif
 
+#if defined(EVOREG_RESAMPLE_DSP_) || defined(EVOREG_RESAMPLE_THUMB_)
+
+// One row of n pixels: the target's kernel for the taps before the last
+// source column's (inner of them), then that column's one value.
+void row_with_edge(const uint8_t *r0, const uint8_t *r1, uint32_t wy1, const Tap *taps,
+                   int32_t inner, int32_t n, uint8_t *out) {
+#if defined(EVOREG_RESAMPLE_DSP_)
+    if (inner > 0) row_taps_dsp(r0, r1, wy1, out, taps, inner);
+#else
+    if (inner > 0) row_thumb(r0, r1, wy1, out, taps, taps + inner);
+#endif
+    if (inner < n) {
+        const uint8_t edge = edge_pixel(r0, r1, wy1, taps[inner].i0);
+        for (int32_t k = inner; k < n; ++k) out[k] = edge;
+    }
+}
 
 #endif
 
 }  // namespace
 
-#if defined(EVOREG_RESAMPLE_DSP_)
+#if defined(EVOREG_RESAMPLE_DSP_) || defined(EVOREG_RESAMPLE_THUMB_)
 
 void resample_taps(const uint8_t *r0, const uint8_t *r1, Tap ty, const Tap *taps, int32_t n,
                    uint8_t *out) {
-    if (ty.step == 0) r1 = r0;
-    const int32_t inner = inner_taps(taps, n);
-    if (inner > 0) row_taps_dsp(r0, r1, ty.frac, out, taps, inner);
-    if (inner < n) {
-        const uint8_t edge = edge_pixel(r0, r1, ty.frac, taps[inner].i0);
-        for (int32_t k = inner; k < n; ++k) out[k] = edge;
-    }
+    row_with_edge(r0, ty.step == 0 ? r0 : r1, ty.frac, taps, inner_taps(taps, n), n, out);
 }
+
+#endif
+
+#if defined(EVOREG_RESAMPLE_DSP_)
 
 // Columns in tiles of kTile pixels, each tile's table made once for all
 // its rows (on the stack: 384 bytes, the direct loop's taps took 256).
@@ -383,17 +398,6 @@ void resample(const ImageView &src, uint8_t *dst, int32_t dst_w, int32_t dst_h,
 
 #elif defined(EVOREG_RESAMPLE_THUMB_)
 
-void resample_taps(const uint8_t *r0, const uint8_t *r1, Tap ty, const Tap *taps, int32_t n,
-                   uint8_t *out) {
-    if (ty.step == 0) r1 = r0;
-    const int32_t inner = inner_taps(taps, n);
-    if (inner > 0) row_thumb(r0, r1, ty.frac, out, taps, taps + inner);
-    if (inner < n) {
-        const uint8_t edge = edge_pixel(r0, r1, ty.frac, taps[inner].i0);
-        for (int32_t k = inner; k < n; ++k) out[k] = edge;
-    }
-}
-
 // Columns in tiles whose taps live on the stack, made once per tile.
 void resample(const ImageView &src, uint8_t *dst, int32_t dst_w, int32_t dst_h,
               size_t dst_stride) {
@@ -410,12 +414,7 @@ void resample(const ImageView &src, uint8_t *dst, int32_t dst_w, int32_t dst_h,
         for (int32_t j = 0; j < dst_h; ++j, out += dst_stride) {
             const uint32_t v = row_taps.next_position(), i0 = v >> kFracBits, wy1 = v & (kOne - 1);
             const uint8_t *r0 = src.row(int32_t(i0));
-            const uint8_t *r1 = i0 < last_row ? r0 + src.stride : r0;
-            if (inner > 0) row_thumb(r0, r1, wy1, out, cols, cols + inner);
-            if (inner < n) {
-                const uint8_t e = edge_pixel(r0, r1, wy1, cols[inner].i0);
-                for (int32_t k = inner; k < n; ++k) out[k] = e;
-            }
+            row_with_edge(r0, i0 < last_row ? r0 + src.stride : r0, wy1, cols, inner, n, out);
         }
     }
 }
