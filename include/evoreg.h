@@ -713,7 +713,9 @@ typedef struct evoreg_result {
      * largest value of evoreg_error and reliable is 0. */
     uint32_t evaluations;
     uint64_t pixel_comparisons;   /* sum of fw * fh over every evaluation at
-                                     every level, <= cfg->pixel_budget */
+                                     every level, <= cfg->pixel_budget; a pose
+                                     evaluated again is counted again, though
+                                     the library may answer it from memory */
     /* Work outside the budgeted evaluations: the pyramid's coarse levels,
      * the simplex grid's coarse evaluations, the exact exhaustive's bounds;
      * their count and their pixel comparisons (part of pixel_comparisons). */

@@ -66,10 +66,21 @@ FootprintRows Objective::rows(int32_t fw, int32_t fh) {
 
 Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
     if (!overlaps(scene_, fw, fh, x, y)) return footprint_error(scene_, nullptr, fw, fh, x, y, penalty_);
+    value known;
+    if (memo_ != nullptr && memo_->find(x, y, fw, fh, &known)) {
+        const Clip c = clip(scene_.width, scene_.height, fw, fh, x, y);
+        return Evaluation{known, fw, fh, c.n_in, c.n_out};
+    }
     const uint8_t *t = cache_.get(tmpl_, tmpl_id_, fw, fh);
-    if (t != nullptr) return footprint_error(scene_, t, fw, fh, x, y, penalty_);
-    FootprintRows rows(nullptr, tmpl_, fw, fh, row_room_, taps_);
-    return footprint_error_rows(scene_, rows, fw, fh, x, y, penalty_);
+    Evaluation e;
+    if (t != nullptr) {
+        e = footprint_error(scene_, t, fw, fh, x, y, penalty_);
+    } else {
+        FootprintRows rows(nullptr, tmpl_, fw, fh, row_room_, taps_);
+        e = footprint_error_rows(scene_, rows, fw, fh, x, y, penalty_);
+    }
+    if (memo_ != nullptr) memo_->insert(x, y, fw, fh, e.error);
+    return e;
 }
 
 }  // namespace evoreg

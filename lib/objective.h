@@ -6,6 +6,7 @@
 
 #include <stdint.h>
 
+#include "evaluation_memo.h"
 #include "footprint_cache.h"
 #include "image_view.h"
 #include "numeric.h"
@@ -75,7 +76,12 @@ public:
     void set_images(const ImageView &scene, const ImageView &tmpl) {
         scene_ = scene;
         tmpl_ = tmpl;
+        if (memo_ != nullptr) memo_->clear();
     }
+
+    // Remembers the errors it computes there, and answers repeated poses
+    // from it (evaluation_memo.h); nullptr: none.
+    void set_memo(EvaluationMemo *memo) { memo_ = memo; }
 
     // fw_max bytes for the rows of footprints the cache cannot hold, and
     // their column taps.
@@ -98,6 +104,7 @@ private:
     FootprintCache &cache_;
     uint8_t *row_room_ = nullptr;
     ColumnTaps *taps_ = nullptr;
+    EvaluationMemo *memo_ = nullptr;
 };
 
 }  // namespace evoreg

@@ -284,11 +284,20 @@ void Registration::preprocess(Run &run) {
     // Under a workspace limit the search's levels and rows, free now, are
     // worth more as cache for the polish and the verdict, which evaluate a
     // few footprint sizes many times.
+    // Both ask for the same poses again (evaluation_memo.h): the memo
+    // takes its part first, under a limit a quarter (callgrind, host fixed,
+    // the paper case: 3-11% fewer instructions than without a memo from
+    // 24 KB up, the same at 16 KB, where half would cost 43% more).
     size_t bytes = 0;
-    void *region = pyramid_.reusable(arena_, &bytes);
+    uint8_t *region = static_cast<uint8_t *>(pyramid_.reusable(arena_, &bytes));
+    const size_t memo_room = streams_ ? bytes / 4 : bytes;
+    memo_.attach(region, memo_room < EvaluationMemo::kMaxBytes ? memo_room : EvaluationMemo::kMaxBytes);
+    objective_.set_memo(&memo_);
+    const size_t memo_bytes = size_t(memo_.capacity()) * sizeof(MemoEntry);
+    region += memo_bytes;
+    bytes = (bytes - memo_bytes) / kAlign * kAlign;
     if (streams_ && bytes > cache_.pool_bytes())
-        cache_.rebase(static_cast<uint8_t *>(region), bytes,
-                      bytes < full_area_ ? bytes : full_area_);
+        cache_.rebase(region, bytes, bytes < full_area_ ? bytes : full_area_);
     // The candidates' exact errors are known; evaluating them through the
     // run makes them budgeted evaluations and candidates for the best.
     start_count_ = 0;

@@ -5,6 +5,7 @@ LIB_SOURCES := \
 	lib/block_bound.cpp \
 	lib/box_filter.cpp \
 	lib/descent.cpp \
+	lib/evaluation_memo.cpp \
 	lib/exhaustive.cpp \
 	lib/footprint_cache.cpp \
 	lib/footprint_sizes.cpp \

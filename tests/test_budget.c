@@ -114,6 +114,26 @@ static void evaluation_budget_bounds_full_resolution_work(void **state) {
     image_free(&scene);
 }
 
+/* A pose asked for again is charged again but compared once: auto's polish
+ * and verdict ask for many poses twice (the paper case: 199 of 447
+ * full-resolution evaluations), which the library answers from memory. */
+static void repeated_poses_are_not_compared_again(void **state) {
+    (void)state;
+    test_image scene = image_load("astronaut.png");
+    test_image tmpl = paper_template(&scene.view);
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
+    uint64_t pixels;
+    const evoreg_result r = counted(&scene.view, &tmpl.view, &c, &pixels);
+    const uint64_t full = r.pixel_comparisons - r.preprocess_pixel_comparisons;
+    print_message("full-resolution pixels: %llu charged, all work %llu of %llu\n",
+                  (unsigned long long)full, (unsigned long long)pixels,
+                  (unsigned long long)r.pixel_comparisons);
+    assert_true(pixels + full / 3 <= r.pixel_comparisons);
+    image_free(&tmpl);
+    image_free(&scene);
+}
+
 /* The defaults for the sizes, with run k's method and pre-processing. */
 static evoreg_config run_config(size_t k, int32_t sw, int32_t sh, int32_t tw, int32_t th) {
     evoreg_config c;
@@ -218,6 +238,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(pixel_budget_bounds_every_method),
         cmocka_unit_test(evaluation_budget_bounds_full_resolution_work),
+        cmocka_unit_test(repeated_poses_are_not_compared_again),
         cmocka_unit_test(first_callback_stops_before_any_work),
         cmocka_unit_test(budget_one_bounds_all_work),
         cmocka_unit_test(config_is_read_once),

@@ -1,0 +1,63 @@
+// Errors of full-resolution poses already evaluated, by pose and footprint.
+//
+// The objective is a pure function of (x, y, fw, fh), and the searches ask
+// for the same poses again: each step of the descent (descent.h) re-reads
+// most of the last step's neighbours, and the verdict's descent from the
+// result re-reads the polish's last step (the paper case: 199 of 447
+// evaluations). The memo answers those without comparing a pixel.
+//
+// It sits below the run's accounting: a remembered pose is still a budgeted
+// evaluation, charged its fw * fh, so a result never depends on what the
+// memo holds (nor on the workspace that holds it).
+//
+// An open-addressed table (linear probing) over a region of the workspace,
+// a power of two of entries up to kMaxEntries; it starts afresh once three
+// quarters are taken. Deterministic, and no entry is ever lost but by that.
+#ifndef EVOREG_EVALUATION_MEMO_H
+#define EVOREG_EVALUATION_MEMO_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "numeric.h"
+
+namespace evoreg {
+
+struct MemoEntry {
+    int32_t x, y, fw, fh;  // fw == 0: empty
+    value error;
+};
+
+class EvaluationMemo {
+public:
+    // A table larger than this buys nothing on the cases measured (the
+    // paper case asks for 263 poses in all).
+    static constexpr uint32_t kMaxEntries = 1024;
+    // Smaller than this, probing would cost more than it saves.
+    static constexpr uint32_t kMinEntries = 16;
+
+    // Bytes a table of kMaxEntries takes.
+    static constexpr size_t kMaxBytes = size_t(kMaxEntries) * sizeof(MemoEntry);
+
+    // Takes the largest table that fits `bytes` at `region` (aligned to
+    // 16), empty; none (every find() misses) if fewer than kMinEntries fit.
+    void attach(void *region, size_t bytes);
+    // Forgets everything (new images).
+    void clear();
+
+    bool find(int32_t x, int32_t y, int32_t fw, int32_t fh, value *error) const;
+    void insert(int32_t x, int32_t y, int32_t fw, int32_t fh, value error);
+
+    uint32_t capacity() const { return mask_ == 0 ? 0 : mask_ + 1; }
+
+private:
+    uint32_t home(int32_t x, int32_t y, int32_t fw, int32_t fh) const;
+
+    MemoEntry *entries_ = nullptr;
+    uint32_t mask_ = 0;  // capacity - 1, or 0 with no table
+    uint32_t count_ = 0;
+};
+
+}  // namespace evoreg
+
+#endif
