@@ -33,8 +33,10 @@ public:
     // A table larger than this buys nothing on the cases measured (the
     // paper case asks for 263 poses in all).
     static constexpr uint32_t kMaxEntries = 1024;
-    // Smaller than this, probing would cost more than it saves.
-    static constexpr uint32_t kMinEntries = 16;
+    // A descent step asks for up to 76 poses, the next step again for most
+    // of them: a smaller table, started afresh at three quarters, forgets
+    // them first (the paper case in 16 KB: 64 entries saved nothing).
+    static constexpr uint32_t kMinEntries = 128;
 
     // Bytes a table of kMaxEntries takes.
     static constexpr size_t kMaxBytes = size_t(kMaxEntries) * sizeof(MemoEntry);

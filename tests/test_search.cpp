@@ -174,7 +174,7 @@ void streamed_rows_equal_the_resample(void **) {
 
 // The memo against a list of everything it was told: whatever it answers
 // is what it was told for that pose, and between two of its fresh starts
-// it forgets nothing (a table of 64 entries starts afresh at 48). Too small
+// it forgets nothing (a table of 128 entries starts afresh at 96). Too small
 // a region gives no table; a larger one the largest power of two that fits.
 void memo_answers_what_it_was_told(void **) {
     alignas(16) static unsigned char region[EvaluationMemo::kMaxBytes + 64];
@@ -186,16 +186,16 @@ void memo_answers_what_it_was_told(void **) {
     assert_false(memo.find(1, 2, 3, 4, &v));
     memo.attach(region, sizeof region);
     assert_int_equal(memo.capacity(), EvaluationMemo::kMaxEntries);
-    memo.attach(region, 100 * sizeof(MemoEntry));
-    assert_int_equal(memo.capacity(), 64);
+    memo.attach(region, 200 * sizeof(MemoEntry));
+    assert_int_equal(memo.capacity(), 128);
     struct Told { int32_t x, y, fw, fh; value e; };
-    static Told told[48];
+    static Told told[96];
     uint32_t n = 0;
     uint64_t seed = 17;
     for (int k = 0; k < 5000; ++k) {
         // Poses close together, as a descent asks for them; negative
         // corners included.
-        const int32_t x = range(&seed, -3, 3), y = range(&seed, -3, 3);
+        const int32_t x = range(&seed, -4, 4), y = range(&seed, -4, 4);
         const int32_t fw = range(&seed, 1, 3), fh = range(&seed, 1, 2);
         uint32_t i = 0;
         while (i < n && !(told[i].x == x && told[i].y == y && told[i].fw == fw && told[i].fh == fh)) ++i;
@@ -207,7 +207,7 @@ void memo_answers_what_it_was_told(void **) {
             continue;
         }
         assert_false(found);
-        if (n == 48) n = 0;  // the memo starts afresh with this one
+        if (n == 96) n = 0;  // the memo starts afresh with this one
         const value e = value_from_real(real_from_int(range(&seed, 0, 30000)));
         memo.insert(x, y, fw, fh, e);
         told[n++] = Told{x, y, fw, fh, e};
