@@ -20,6 +20,9 @@
  *   sizes         scenes 256x256 (the four images), 1024x1024 and 1920x1080
  *                 (the four images tiled 2x2 into 512x512 and resized with
  *                 stb_image_resize); crops 24..200 px resized by [0.6, 3.0]
+ *   small         QQVGA (160x120) scenes, as a microcontroller's camera gives
+ *                 them: each image's middle 256x192 resized with
+ *                 stb_image_resize; crops 12..60 px resized by [0.6, 3.0]
  *
  * Success: |x - cx| <= 1, |y - cy| <= 1, |fw - w| <= 1, |fh - h| <= 1, with
  * (cx, cy) the crop's corner and w x h its size (the true footprint).
@@ -187,7 +190,7 @@ static void crop_evoreg(const image *src, int x, int y, int w, int h, int tw, in
 
 /* ---- Options ------------------------------------------------------------- */
 
-enum { G_USER = 1, G_PAPER = 2, G_PAPER_BOUNDS = 4, G_SIZES = 8, G_ALL = 15 };
+enum { G_USER = 1, G_PAPER = 2, G_PAPER_BOUNDS = 4, G_SIZES = 8, G_SMALL = 16, G_ALL = 31 };
 
 typedef struct options {
     long cases; /* -1: each group's default */
@@ -199,6 +202,7 @@ typedef struct options {
     int pixel_budget_set;
     uint64_t pixel_budget;
     uint64_t workspace_limit;
+    uint32_t candidates;  /* 0: the default */
     unsigned groups;
     int check_misses;
     const char *csv;
@@ -208,8 +212,8 @@ typedef struct options {
 
 #define USAGE                                                                               \
     "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
-    "[--workspace-limit BYTES] " \
-    "[--group user|paper|paper-bounds|sizes|all] [--check-misses] [--csv FILE] [--data DIR] [-v]"
+    "[--workspace-limit BYTES] [--candidates N] " \
+    "[--group user|paper|paper-bounds|sizes|small|all] [--check-misses] [--csv FILE] [--data DIR] [-v]"
 
 /* Bad usage: one line on stderr, exit 2. */
 static void usage_exit(const char *msg) {
@@ -220,12 +224,13 @@ static void usage_exit(const char *msg) {
 static void help_exit(void) {
     printf("%s\n"
            "  --cases N         cases per group (default: user 240, paper 50 seeds per row,\n"
-           "                    paper-bounds 100, sizes 40 per scene size)\n"
+           "                    paper-bounds 100, sizes 40 per scene size, small 240)\n"
            "  --seed N          seed of the cases (SplitMix64; default 1)\n"
            "  --method NAME     override the default method (evoreg_method_name)\n"
            "  --budget N        override cfg.budget; --pixel-budget N: cfg.pixel_budget\n"
            "  --workspace-limit BYTES  cfg.workspace_limit (the same results, more slowly)\n"
-           "  --group G         user, paper, paper-bounds, sizes or all (default)\n"
+           "  --candidates N    cfg.pyramid.candidates (pyramid candidates per band)\n"
+           "  --group G         user, paper, paper-bounds, sizes, small or all (default)\n"
            "  --check-misses    run the exhaustive method on each failed user case\n"
            "  --csv FILE        one line per case; --data DIR: the images (tests/data)\n"
            "  -v                one line per case\n",
@@ -273,6 +278,8 @@ static void parse_options(int argc, char **argv, options *o) {
             o->seed = (uint64_t)parse_number(a, v, UINT64_MAX), ++i;
         } else if (strcmp(a, "--budget") == 0) {
             o->budget = (uint32_t)parse_number(a, v, UINT32_MAX), o->budget_set = 1, ++i;
+        } else if (strcmp(a, "--candidates") == 0) {
+            o->candidates = (uint32_t)parse_number(a, v, UINT32_MAX), ++i;
         } else if (strcmp(a, "--workspace-limit") == 0) {
             o->workspace_limit = (uint64_t)parse_number(a, v, UINT64_MAX), ++i;
         } else if (strcmp(a, "--pixel-budget") == 0) {
@@ -302,8 +309,9 @@ static void parse_options(int argc, char **argv, options *o) {
             else if (strcmp(v, "paper") == 0) o->groups = G_PAPER;
             else if (strcmp(v, "paper-bounds") == 0) o->groups = G_PAPER_BOUNDS;
             else if (strcmp(v, "sizes") == 0) o->groups = G_SIZES;
+            else if (strcmp(v, "small") == 0) o->groups = G_SMALL;
             else if (strcmp(v, "all") == 0) o->groups = G_ALL;
-            else usage_exit("--group takes user, paper, paper-bounds, sizes or all");
+            else usage_exit("--group takes user, paper, paper-bounds, sizes, small or all");
             ++i;
         } else {
             char msg[128];
@@ -449,6 +457,7 @@ static evoreg_status make_config(const options *o, const bench_case *c, evoreg_c
     if (o->budget_set) cfg->budget = o->budget;
     if (o->pixel_budget_set) cfg->pixel_budget = o->pixel_budget;
     cfg->workspace_limit = o->workspace_limit;
+    if (o->candidates != 0) cfg->pyramid.candidates = o->candidates;
     if (c->paper_bounds) paper_bounds(cfg);
     if (c->set_seed) cfg->seed = c->seed;
     return EVOREG_OK;
@@ -873,40 +882,48 @@ static void run_and_push(const options *o, rowset *s, bench_case *c, FILE *csv) 
     image_free(&c->tmpl);
 }
 
-static void group_user(const options *o, const scenes *sc, FILE *csv) {
+/* n crops (default 240) of lo..hi px a side of the four scenes in turn,
+ * resized by [0.6, 3.0] with stb_image_resize and registered with the
+ * defaults: the user's case, at some scene size ("what" says which). */
+static void group_crops(const options *o, const char *name, const image *const scene[4], int lo,
+                        int hi, uint64_t salt, const char *what, FILE *csv) {
     const long n = o->cases > 0 ? o->cases : 240;
-    uint64_t rng = o->seed ^ 0x75736572ull; /* "user" */
+    uint64_t rng = o->seed ^ salt;
     rowset all, per[4];
-    rowset_init(&all, "user");
+    rowset_init(&all, name);
     for (int k = 0; k < 4; ++k) {
         char label[48];
-        snprintf(label, sizeof label, "  user %s", kNames[k]);
+        snprintf(label, sizeof label, "  %s %s", name, kNames[k]);
         rowset_init(&per[k], label);
     }
     const double t0 = now_s();
     for (long i = 0; i < n; ++i) {
         bench_case c;
-        random_case(&c, &rng, &sc->base[i % 4], 24, 120, 0.6, 3.0, 1);
+        random_case(&c, &rng, scene[i % 4], lo, hi, 0.6, 3.0, 1);
         c.exhaustive_check = 1;
         record r;
-        run_case(o, "user", &c, &r, csv);
+        run_case(o, name, &c, &r, csv);
         rowset_push(&all, &r);
         rowset_push(&per[i % 4], &r);
         image_free(&c.tmpl);
     }
     const double elapsed = now_s() - t0;
-    printf("\n== user: %ld crops 24..120 px a side of the four 256x256 images, resized by "
-           "[0.6, 3.0] with stb_image_resize; config defaults (%.1f s in all, %.1f s of it in "
-           "evoreg_register)\n",
-           n, elapsed, registering_s(&all, 1));
+    printf("\n== %s: %ld crops %d..%d px a side of %s, resized by [0.6, 3.0] with "
+           "stb_image_resize; config defaults (%.1f s in all, %.1f s of it in evoreg_register)\n",
+           name, n, lo, hi, what, elapsed, registering_s(&all, 1));
     print_header();
     print_row(&all);
     for (int k = 0; k < 4; ++k) print_row(&per[k]);
     print_errors(&all, 1);
-    print_misses(o, "user", &all, 1, 1);
-    print_thresholds("user", &all, 1);
+    print_misses(o, name, &all, 1, 1);
+    print_thresholds(name, &all, 1);
     rowset_free(&all);
     for (int k = 0; k < 4; ++k) rowset_free(&per[k]);
+}
+
+static void group_user(const options *o, const scenes *sc, FILE *csv) {
+    const image *const scene[4] = {&sc->base[0], &sc->base[1], &sc->base[2], &sc->base[3]};
+    group_crops(o, "user", scene, 24, 120, 0x75736572ull /* "user" */, "the four 256x256 images", csv);
 }
 
 static void group_paper(const options *o, const scenes *sc, FILE *csv) {
@@ -1044,6 +1061,29 @@ static void group_sizes(const options *o, scenes *sc, FILE *csv) {
     for (int b = 0; b < 3; ++b) rowset_free(&sets[b]);
 }
 
+/* QQVGA scenes: each image's middle 256x192 (4:3) resized to 160x120. */
+static void make_small_scenes(const scenes *sc, image small[4]) {
+    for (int k = 0; k < 4; ++k) {
+        const image *b = &sc->base[k];
+        const int w = b->w < 256 ? b->w : 256, h = b->h < 192 ? b->h : 192;
+        const uint8_t *from = b->px + (size_t)((b->h - h) / 2) * (size_t)b->w + (size_t)((b->w - w) / 2);
+        image_alloc(&small[k], 160, 120, kNames[k]);
+        if (!stbir_resize_uint8(from, w, h, b->w, small[k].px, 160, 120, 160, 1)) {
+            fprintf(stderr, "bench_user: stbir_resize_uint8 failed\n");
+            exit(2);
+        }
+    }
+}
+
+static void group_small(const options *o, const scenes *sc, FILE *csv) {
+    image small[4];
+    make_small_scenes(sc, small);
+    const image *const scene[4] = {&small[0], &small[1], &small[2], &small[3]};
+    group_crops(o, "small", scene, 12, 60, 0x736d616c6cull /* "small" */,
+                "the four images made QQVGA (middle 256x192 resized to 160x120)", csv);
+    for (int k = 0; k < 4; ++k) image_free(&small[k]);
+}
+
 /* ---- Main ---------------------------------------------------------------- */
 
 int main(int argc, char **argv) {
@@ -1082,6 +1122,7 @@ int main(int argc, char **argv) {
         printf("  pixel budget %llu comparisons\n", (unsigned long long)o.pixel_budget);
     if (o.workspace_limit != 0)
         printf("  workspace limit %llu bytes\n", (unsigned long long)o.workspace_limit);
+    if (o.candidates != 0) printf("  pyramid candidates %u per band\n", o.candidates);
     if (method == EVOREG_METHOD_EXHAUSTIVE && !o.budget_set)
         printf("note: the exhaustive method stops at the default budget (1000 evaluations); "
                "--budget 4294967295 covers its whole grid\n");
@@ -1098,6 +1139,7 @@ int main(int argc, char **argv) {
     if (o.groups & G_PAPER) group_paper(&o, &sc, csv);
     if (o.groups & G_PAPER_BOUNDS) group_paper_bounds(&o, &sc, csv);
     if (o.groups & G_SIZES) group_sizes(&o, &sc, csv);
+    if (o.groups & G_SMALL) group_small(&o, &sc, csv);
     printf("\nbench_user: %.1f s in all\n", now_s() - t0);
 
     if (csv != NULL && fclose(csv) != 0) {
