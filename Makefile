@@ -391,6 +391,9 @@ deps-test:
 include port/port.mk
 
 include tests/bench.mk
+# The user's-case benchmark is built with the tests (not run: it asserts nothing), so that it
+# keeps compiling against the header.
+test: $(BENCH_USER)
 
 include fuzz/fuzz.mk
 
