@@ -279,7 +279,9 @@ typedef struct evoreg_progress {
  * the first call the library reads the images once to carve the workspace
  * (the pyramid's levels, the grid's box filter; about 1 ms per 4
  * megapixels here). The callback may change anything of the caller's,
- * the config included: the library copies the config at entry. */
+ * the config included: the library copies the config at entry. Not the
+ * images' pixels: the run keeps what it has read of them (resampled
+ * templates, pyramid levels, the errors of poses it may be asked again). */
 typedef int (*evoreg_progress_fn)(void *user, const evoreg_progress *progress);
 
 /* Most starting points the simplex method refines. */

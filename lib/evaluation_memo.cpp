@@ -28,28 +28,29 @@ uint32_t EvaluationMemo::home(int32_t x, int32_t y, int32_t fw, int32_t fh) cons
     return h & mask_;
 }
 
+uint32_t EvaluationMemo::slot(int32_t x, int32_t y, int32_t fw, int32_t fh) const {
+    // At most three quarters full: an empty entry ends every probe.
+    uint32_t i = home(x, y, fw, fh);
+    for (;; i = (i + 1) & mask_) {
+        const MemoEntry &e = entries_[i];
+        if (e.fw == 0 || (e.x == x && e.y == y && e.fw == fw && e.fh == fh)) return i;
+    }
+}
+
 bool EvaluationMemo::find(int32_t x, int32_t y, int32_t fw, int32_t fh, value *error) const {
     if (mask_ == 0) return false;
-    // At most three quarters full: an empty entry ends every probe.
-    for (uint32_t i = home(x, y, fw, fh);; i = (i + 1) & mask_) {
-        const MemoEntry &e = entries_[i];
-        if (e.fw == 0) return false;
-        if (e.x == x && e.y == y && e.fw == fw && e.fh == fh) {
-            *error = e.error;
-            return true;
-        }
-    }
+    const MemoEntry &e = entries_[slot(x, y, fw, fh)];
+    if (e.fw == 0) return false;
+    *error = e.error;
+    return true;
 }
 
 void EvaluationMemo::insert(int32_t x, int32_t y, int32_t fw, int32_t fh, value error) {
     if (mask_ == 0 || fw <= 0) return;
     if (4 * (count_ + 1) > 3 * (mask_ + 1)) clear();
-    uint32_t i = home(x, y, fw, fh);
-    for (; entries_[i].fw != 0; i = (i + 1) & mask_) {
-        const MemoEntry &e = entries_[i];
-        if (e.x == x && e.y == y && e.fw == fw && e.fh == fh) return;
-    }
-    entries_[i] = MemoEntry{x, y, fw, fh, error};
+    MemoEntry &e = entries_[slot(x, y, fw, fh)];
+    if (e.fw != 0) return;  // known already
+    e = MemoEntry{x, y, fw, fh, error};
     ++count_;
 }
 

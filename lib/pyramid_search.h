@@ -103,7 +103,8 @@ public:
     bool search(Run &run);
 
     // The workspace that served the search alone (levels, bands, rows),
-    // free once it has run: the registration's cache takes it over.
+    // free once it has run: the registration's memo (and, under a
+    // workspace limit, its cache) takes it over.
     void *reusable(Arena &arena, size_t *bytes) const;
 
     uint32_t count() const { return final_.count; }

@@ -281,21 +281,24 @@ bool Registration::progress(void *ctx, uint32_t used, value best_f, const real *
 
 void Registration::preprocess(Run &run) {
     if (!pyramid_.search(run)) return;
-    // Under a workspace limit the search's levels and rows, free now, are
-    // worth more as cache for the polish and the verdict, which evaluate a
-    // few footprint sizes many times.
-    // Both ask for the same poses again (evaluation_memo.h): the memo
-    // takes its part first, under a limit a quarter (callgrind, host fixed,
-    // the paper case: 3-11% fewer instructions than without a memo from
-    // 24 KB up, the same at 16 KB, where half would cost 43% more).
+    // The search's levels and rows, free now, serve what follows: the
+    // polish, the method and the verdict ask for the same poses again
+    // (evaluation_memo.h), and under a workspace limit evaluate a few
+    // footprint sizes many times (cache). The memo takes its part first,
+    // under a limit a quarter (callgrind, host fixed, the paper case: 3-11%
+    // fewer instructions than without a memo from 24 KB up, the same at
+    // 16 KB, where half would cost 43% more).
     size_t bytes = 0;
     uint8_t *region = static_cast<uint8_t *>(pyramid_.reusable(arena_, &bytes));
-    const size_t memo_room = streams_ ? bytes / 4 : bytes;
-    memo_.attach(region, memo_room < EvaluationMemo::kMaxBytes ? memo_room : EvaluationMemo::kMaxBytes);
+    memo_.attach(region, streams_ ? bytes / 4 : bytes);
     objective_.set_memo(&memo_);
+    // A table is a power of two of at least kMinEntries entries: what
+    // follows it stays 16-byte aligned, a multiple of 16 long.
+    static_assert(EvaluationMemo::kMinEntries * sizeof(MemoEntry) % kAlign == 0,
+                  "the cache's pool follows the memo");
     const size_t memo_bytes = size_t(memo_.capacity()) * sizeof(MemoEntry);
     region += memo_bytes;
-    bytes = (bytes - memo_bytes) / kAlign * kAlign;
+    bytes -= memo_bytes;
     if (streams_ && bytes > cache_.pool_bytes())
         cache_.rebase(region, bytes, bytes < full_area_ ? bytes : full_area_);
     // The candidates' exact errors are known; evaluating them through the

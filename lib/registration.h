@@ -60,7 +60,7 @@ private:
     ColumnTaps taps_;  // of footprints streamed a row at a time
     bool streams_ = false;  // under a workspace limit (workspace_plan.h)
     size_t full_area_ = 0;  // the footprint at s_max
-    EvaluationMemo memo_;  // the polish's and the verdict's, once the search has run
+    EvaluationMemo memo_;  // once the search has run: the polish's, the method's, the verdict's
     Objective objective_;
     Objective coarse_objective_;
     int32_t coarse_factor_ = 1;

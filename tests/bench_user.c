@@ -279,7 +279,8 @@ static void parse_options(int argc, char **argv, options *o) {
         } else if (strcmp(a, "--budget") == 0) {
             o->budget = (uint32_t)parse_number(a, v, UINT32_MAX), o->budget_set = 1, ++i;
         } else if (strcmp(a, "--candidates") == 0) {
-            o->candidates = (uint32_t)parse_number(a, v, UINT32_MAX), ++i;
+            o->candidates = (uint32_t)parse_number(a, v, EVOREG_MAX_CANDIDATES), ++i;
+            if (o->candidates < 1) usage_exit("--candidates must be at least 1");
         } else if (strcmp(a, "--workspace-limit") == 0) {
             o->workspace_limit = (uint64_t)parse_number(a, v, UINT64_MAX), ++i;
         } else if (strcmp(a, "--pixel-budget") == 0) {

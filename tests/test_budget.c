@@ -115,21 +115,27 @@ static void evaluation_budget_bounds_full_resolution_work(void **state) {
 }
 
 /* A pose asked for again is charged again but compared once: auto's polish
- * and verdict ask for many poses twice (the paper case: 199 of 447
- * full-resolution evaluations), which the library answers from memory. */
+ * and verdict ask for many poses twice, which the library answers from
+ * memory. Within 16 KB the memo has no room: the same result,
+ * field for field, and the same charge, for many more pixels compared. */
 static void repeated_poses_are_not_compared_again(void **state) {
     (void)state;
     test_image scene = image_load("astronaut.png");
     test_image tmpl = paper_template(&scene.view);
     evoreg_config c;
     assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
-    uint64_t pixels;
+    uint64_t pixels, pixels_16k;
     const evoreg_result r = counted(&scene.view, &tmpl.view, &c, &pixels);
+    c.workspace_limit = 16384;
+    const evoreg_result r16 = counted(&scene.view, &tmpl.view, &c, &pixels_16k);
+    assert_same_result(&r, &r16);
     const uint64_t full = r.pixel_comparisons - r.preprocess_pixel_comparisons;
-    print_message("full-resolution pixels: %llu charged, all work %llu of %llu\n",
+    print_message("full-resolution pixels charged %llu; compared in all %llu, within 16 KB %llu, "
+                  "of %llu charged\n",
                   (unsigned long long)full, (unsigned long long)pixels,
-                  (unsigned long long)r.pixel_comparisons);
-    assert_true(pixels + full / 3 <= r.pixel_comparisons);
+                  (unsigned long long)pixels_16k, (unsigned long long)r.pixel_comparisons);
+    assert_true(pixels + full / 3 <= pixels_16k);
+    assert_true(pixels_16k <= r.pixel_comparisons);
     image_free(&tmpl);
     image_free(&scene);
 }

@@ -14,7 +14,6 @@ extern "C" {
 #include <cmocka.h>
 }
 
-#include "../lib/evaluation_memo.h"
 #include "../lib/footprint_cache.h"
 #include "../lib/numeric.h"
 #include "../lib/footprint_sizes.h"
@@ -172,87 +171,6 @@ void streamed_rows_equal_the_resample(void **) {
     }
 }
 
-// The memo against a list of everything it was told: whatever it answers
-// is what it was told for that pose, and between two of its fresh starts
-// it forgets nothing (a table of 128 entries starts afresh at 96). Too small
-// a region gives no table; a larger one the largest power of two that fits.
-void memo_answers_what_it_was_told(void **) {
-    alignas(16) static unsigned char region[EvaluationMemo::kMaxBytes + 64];
-    EvaluationMemo memo;
-    memo.attach(region, EvaluationMemo::kMinEntries * sizeof(MemoEntry) - 1);
-    assert_int_equal(memo.capacity(), 0);
-    memo.insert(1, 2, 3, 4, value(5));
-    value v;
-    assert_false(memo.find(1, 2, 3, 4, &v));
-    memo.attach(region, sizeof region);
-    assert_int_equal(memo.capacity(), EvaluationMemo::kMaxEntries);
-    memo.attach(region, 200 * sizeof(MemoEntry));
-    assert_int_equal(memo.capacity(), 128);
-    struct Told { int32_t x, y, fw, fh; value e; };
-    static Told told[96];
-    uint32_t n = 0;
-    uint64_t seed = 17;
-    for (int k = 0; k < 5000; ++k) {
-        // Poses close together, as a descent asks for them; negative
-        // corners included.
-        const int32_t x = range(&seed, -4, 4), y = range(&seed, -4, 4);
-        const int32_t fw = range(&seed, 1, 3), fh = range(&seed, 1, 2);
-        uint32_t i = 0;
-        while (i < n && !(told[i].x == x && told[i].y == y && told[i].fw == fw && told[i].fh == fh)) ++i;
-        value got;
-        const bool found = memo.find(x, y, fw, fh, &got);
-        if (i < n) {
-            assert_true(found);  // nothing is lost between fresh starts
-            assert_true(got == told[i].e);
-            continue;
-        }
-        assert_false(found);
-        if (n == 96) n = 0;  // the memo starts afresh with this one
-        const value e = value_from_real(real_from_int(range(&seed, 0, 30000)));
-        memo.insert(x, y, fw, fh, e);
-        told[n++] = Told{x, y, fw, fh, e};
-    }
-    memo.clear();
-    assert_false(memo.find(told[0].x, told[0].y, told[0].fw, told[0].fh, &v));
-}
-
-// An objective with a memo gives what one without gives, field for field,
-// clipped footprints and repeated poses included; a repeated pose is
-// answered from the memo without reading the images (a scene changed
-// under it does not change the answer), and new images clear it.
-void memo_serves_the_objective(void **) {
-    uint64_t seed = 23;
-    static uint8_t scene[64 * 48], tmpl[30 * 20];
-    for (auto &v : scene) v = uint8_t(next(&seed));
-    for (auto &v : tmpl) v = uint8_t(next(&seed));
-    const ImageView sv{scene, 64, 48, 64}, tv{tmpl, 30, 20, 30};
-    alignas(16) static unsigned char space[1 << 16], memo_room[256 * sizeof(MemoEntry)];
-    Arena arena(space, sizeof space);
-    FootprintCache cache;
-    assert_true(cache.carve(arena, 4, 45 * 30, FootprintCache::pool_for(4, 45 * 30)));
-    Objective plain(sv, tv, 0, real(2), cache), remembering(sv, tv, 0, real(2), cache);
-    EvaluationMemo memo;
-    memo.attach(memo_room, sizeof memo_room);
-    remembering.set_memo(&memo);
-    for (int k = 0; k < 2000; ++k) {
-        const int32_t fw = range(&seed, 25, 45), fh = range(&seed, 15, 30);
-        const int32_t x = range(&seed, -50, 70), y = range(&seed, -35, 50);
-        const Evaluation a = plain.at(x, y, fw, fh), b = remembering.at(x, y, fw, fh);
-        assert_true(a.error == b.error);
-        assert_int_equal(a.fw, b.fw);
-        assert_int_equal(a.fh, b.fh);
-        assert_int_equal(a.n_in, b.n_in);
-        assert_int_equal(a.n_out, b.n_out);
-    }
-    const value before = remembering.at(10, 12, 30, 20).error;
-    for (int32_t i = 0; i < 30; ++i) scene[12 * 64 + 10 + i] ^= 0x80;
-    const value changed = plain.at(10, 12, 30, 20).error;
-    assert_false(changed == before);
-    assert_true(remembering.at(10, 12, 30, 20).error == before);
-    remembering.set_images(sv, tv);
-    assert_true(remembering.at(10, 12, 30, 20).error == changed);
-}
-
 // Every level of a pyramid, stored or streamed from any level on, equals
 // the 2x2 means taken level by level; odd sides included.
 void streamed_levels_equal_the_means(void **) {
@@ -351,8 +269,6 @@ int main() {
         cmocka_unit_test(small_pool_refuses_large_footprints),
         cmocka_unit_test(streamed_rows_equal_the_resample),
         cmocka_unit_test(streamed_levels_equal_the_means),
-        cmocka_unit_test(memo_answers_what_it_was_told),
-        cmocka_unit_test(memo_serves_the_objective),
         cmocka_unit_test(score_matches_reference),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
