@@ -70,16 +70,11 @@ __attribute__((naked, noinline, noclone)) void halve_dsp(const uint8_t * /*a*/, 
         "pop    {r4-r10, pc}\n");
 }
 
-void halve(const ImageView &src, uint8_t *dst) {
-    const int32_t w = src.width / 2, h = src.height / 2, quads = w >> 2;
-    for (int32_t j = 0; j < h; ++j) {
-        const uint8_t *a = src.row(2 * j);
-        const uint8_t *b = src.row(2 * j + 1);
-        uint8_t *out = dst + size_t(j) * size_t(w);
-        if (quads > 0) halve_dsp(a, b, out, quads);
-        for (int32_t i = 4 * quads; i < w; ++i)
-            out[i] = uint8_t((a[2 * i] + a[2 * i + 1] + b[2 * i] + b[2 * i + 1] + 2) >> 2);
-    }
+void halve_row(const uint8_t *a, const uint8_t *b, uint8_t *out, int32_t w) {
+    const int32_t quads = w >> 2;
+    if (quads > 0) halve_dsp(a, b, out, quads);
+    for (int32_t i = 4 * quads; i < w; ++i)
+        out[i] = uint8_t((a[2 * i] + a[2 * i + 1] + b[2 * i] + b[2 * i + 1] + 2) >> 2);
 }
 
 #elif defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
@@ -94,39 +89,36 @@ __attribute__((noinline)) void halve_row(const uint8_t *a, const uint8_t *b, uin
         out[i] = uint8_t((a[0] + a[1] + b[0] + b[1] + 2) >> 2);
 }
 
+#else
+
+// The pyramid's 2x2 means, the hot case: the two rows summed into a
+// 16-bit chunk, then its pairs, each loop contiguous, so the compiler
+// vectorises both (5 instructions a source pixel as box_fixed<2>, 1 here).
+void halve_row(const uint8_t *a, const uint8_t *b, uint8_t *out, int32_t w) {
+    constexpr int32_t kChunk = 64;  // output pixels per chunk (256 bytes of stack)
+    uint16_t sums[2 * kChunk];
+    for (int32_t i0 = 0; i0 < w; i0 += kChunk) {
+        const int32_t n = w - i0 < kChunk ? w - i0 : kChunk;
+        for (int32_t k = 0; k < 2 * n; ++k) sums[k] = uint16_t(a[2 * i0 + k] + b[2 * i0 + k]);
+        for (int32_t i = 0; i < n; ++i) out[i0 + i] = uint8_t((sums[2 * i] + sums[2 * i + 1] + 2) >> 2);
+    }
+}
+
+#endif
+
 void halve(const ImageView &src, uint8_t *dst) {
     const int32_t w = src.width / 2, h = src.height / 2;
     for (int32_t j = 0; j < h; ++j)
         halve_row(src.row(2 * j), src.row(2 * j + 1), dst + size_t(j) * size_t(w), w);
 }
 
-#else
-
-// The pyramid's 2x2 means, the hot case: the two rows summed into a
-// 16-bit chunk, then its pairs, each loop contiguous, so the compiler
-// vectorises both (5 instructions a source pixel as box_fixed<2>, 1 here).
-void halve(const ImageView &src, uint8_t *dst) {
-    constexpr int32_t kChunk = 64;  // output pixels per chunk (256 bytes of stack)
-    const int32_t w = src.width / 2, h = src.height / 2;
-    uint16_t sums[2 * kChunk];
-    for (int32_t j = 0; j < h; ++j) {
-        const uint8_t *a = src.row(2 * j);
-        const uint8_t *b = src.row(2 * j + 1);
-        uint8_t *out = dst + size_t(j) * size_t(w);
-        for (int32_t i0 = 0; i0 < w; i0 += kChunk) {
-            const int32_t n = w - i0 < kChunk ? w - i0 : kChunk;
-            for (int32_t k = 0; k < 2 * n; ++k) sums[k] = uint16_t(a[2 * i0 + k] + b[2 * i0 + k]);
-            for (int32_t i = 0; i < n; ++i)
-                out[i0 + i] = uint8_t((sums[2 * i] + sums[2 * i + 1] + 2) >> 2);
-        }
-    }
-}
-
-#endif
-
 }  // namespace
 
 void box_halve(const ImageView &src, uint8_t *dst) { halve(src, dst); }
+
+void box_halve_row(const uint8_t *a, const uint8_t *b, uint8_t *out, int32_t w) {
+    halve_row(a, b, out, w);
+}
 
 void box_filter(const ImageView &src, int32_t factor, uint8_t *dst) {
     switch (factor) {

@@ -17,6 +17,9 @@ void box_filter(const ImageView &src, int32_t factor, uint8_t *dst);
 // box_filter(src, 2, dst), the pyramid's levels: apart, so that a firmware
 // without the simplex's grid links none of the other factors' loops.
 void box_halve(const ImageView &src, uint8_t *dst);
+// One row of it: out[i] the rounded mean of a[2i], a[2i+1], b[2i], b[2i+1],
+// i < w (a streamed pyramid level's rows).
+void box_halve_row(const uint8_t *a, const uint8_t *b, uint8_t *out, int32_t w);
 
 }  // namespace evoreg
 

@@ -52,8 +52,7 @@ const uint8_t *ImagePyramid::row(int level, int32_t r, int32_t c0, int32_t n, ui
     const size_t half = round_up(size_t(level_[level - 1].width));
     const uint8_t *a = row(level - 1, 2 * r, 2 * c0, 2 * n, room);
     const uint8_t *b = row(level - 1, 2 * r + 1, 2 * c0, 2 * n, room + half);
-    for (int32_t i = 0; i < n; ++i)
-        out[i] = uint8_t((a[2 * i] + a[2 * i + 1] + b[2 * i] + b[2 * i + 1] + 2) >> 2);
+    box_halve_row(a, b, out, n);
     return out;
 }
 

@@ -291,6 +291,10 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
     const int32_t r0 = max32(ya, 0), r1 = min32(yb + f.h, h);
     const int32_t c0 = max32(xa, 0), c1 = min32(xb + f.w, w);
     int32_t next_j = max32(0, r0 - yb);
+    // Positions whose row lies wholly inside the scene are swept at once
+    // (one template row: fw <= EVOREG_MAX_DIMENSION keeps it within
+    // kMaxSweepArea), the others by the clipped formula.
+    const int32_t xi0 = max32(xa, 0), xi1 = min32(xb, w - f.w);
     for (int32_t r = r0; r < r1 && c1 > c0; ++r) {
         const uint8_t *seg = scene_.row(level, r, c0, c1 - c0, segment_);  // column c0
         for (; t == nullptr && next_j <= min32(r - ya, f.h - 1); ++next_j)
@@ -299,11 +303,16 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
             const int32_t j = r - y;
             const uint8_t *trow = t != nullptr ? t + size_t(j) * size_t(f.w)
                                                : ring_ + size_t(j % ny) * ring_row;
+            uint64_t *row_sums = sums + (y - ya) * nx;  // from x = xa
+            uint32_t swept[kSpan];
+            if (xi1 >= xi0) {
+                ssd_sweep(seg + (xi0 - c0), size_t(f.w), trow, f.w, 1, xi1 - xi0 + 1, swept);
+                for (int32_t x = xi0; x <= xi1; ++x) row_sums[x - xa] += swept[x - xi0];
+            }
             for (int32_t x = xa; x <= xb; ++x) {
                 const int32_t i0 = max32(0, -x), i1 = min32(f.w, w - x);
-                if (i1 > i0)
-                    sums[(y - ya) * nx + (x - xa)] +=
-                        ssd(seg + (x + i0 - c0), 0, trow + i0, 0, i1 - i0, 1);
+                if (i1 > i0 && (x < xi0 || x > xi1))
+                    row_sums[x - xa] += ssd(seg + (x + i0 - c0), 0, trow + i0, 0, i1 - i0, 1);
             }
         }
     }

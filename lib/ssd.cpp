@@ -613,6 +613,15 @@ void ssd_sweep(const uint8_t *a, size_t a_stride, const uint8_t *t, int32_t w, i
     // (a local search's) leaves to the loop's overhead: the rectangle's
     // kernel a position instead.
     if (count < 8) {
+#if !defined(EVOREG_SSD_DSP_) && !defined(EVOREG_SSD_THUMB_)
+        // One row (a streamed local search's): the row kernel directly, a
+        // call fewer a position.
+        if (h == 1 && w > 0) {
+            EVOREG_COUNT_PIXELS_(uint64_t(w) * uint64_t(count));
+            for (int32_t k = 0; k < count; ++k) acc[k] = row_ssd(a + k, t, w);
+            return;
+        }
+#endif
         for (int32_t k = 0; k < count; ++k)
             acc[k] = static_cast<uint32_t>(ssd(a + k, a_stride, t, size_t(w), w, h));
         return;
