@@ -30,6 +30,16 @@ volatile uint32_t *const syst_cvr = reinterpret_cast<volatile uint32_t *>(0xE000
 
 uint32_t ticks() { return *syst_cvr; }  // counts down, 24 bits
 
+// Instructions per call of body(), over `runs` calls: SysTick's ticks, 40
+// instructions each.
+template <typename Body>
+int64_t instructions_per_run(int runs, const Body &body) {
+    const uint32_t t0 = ticks();
+    for (int k = 0; k < runs; ++k) body();
+    const uint32_t t1 = ticks();
+    return int64_t((t0 - t1) & 0xFFFFFF) * 40 / runs;
+}
+
 volatile int64_t sink;
 uint32_t sums[64];
 __attribute__((section(".big"))) uint8_t out_pixels[kScene * kScene];
@@ -48,13 +58,9 @@ void report(int64_t instructions, int64_t pixels) {
 // dst_w x dst_h.
 void bench_resample(int32_t src_w, int32_t src_h, int32_t dst_w, int32_t dst_h) {
     const evoreg_q16::ImageView src = {scene_pixels + 3 * kScene + 1, src_w, src_h, kScene};
-    constexpr int kRuns = 4;
-    const uint32_t t0 = ticks();
-    for (int k = 0; k < kRuns; ++k)
-        evoreg_q16::resample(src, out_pixels, dst_w, dst_h, size_t(dst_w));
-    const uint32_t t1 = ticks();
+    const int64_t n = instructions_per_run(
+        4, [&] { evoreg_q16::resample(src, out_pixels, dst_w, dst_h, size_t(dst_w)); });
     sink = out_pixels[dst_w * dst_h - 1];
-    const int64_t n = int64_t((t0 - t1) & 0xFFFFFF) * 40 / kRuns;
     runner_write("  resample ");
     runner::write_int(src_w);
     runner_write("x");
@@ -72,19 +78,15 @@ void bench_rows(int32_t src_w, int32_t src_h, int32_t dst_w, int32_t dst_h) {
     evoreg_q16::ColumnTaps taps;
     taps.set_room(tap_room);
     const evoreg_q16::Tap *cols = taps.get(src_w, dst_w);
-    constexpr int kRuns = 4;
-    const uint32_t t0 = ticks();
-    for (int k = 0; k < kRuns; ++k) {
+    const int64_t n = instructions_per_run(4, [&] {
         evoreg_q16::AxisTaps rows(src_h, dst_h);
         for (int32_t j = 0; j < dst_h; ++j) {
             const evoreg_q16::Tap ty = rows.next();
             const uint8_t *r0 = scene_pixels + (3 + ty.i0) * kScene + 1;
             evoreg_q16::resample_taps(r0, r0 + kScene, ty, cols, dst_w, out_pixels + j * dst_w);
         }
-    }
-    const uint32_t t1 = ticks();
+    });
     sink = out_pixels[dst_w * dst_h - 1];
-    const int64_t n = int64_t((t0 - t1) & 0xFFFFFF) * 40 / kRuns;
     runner_write("  resample_taps rows ");
     runner::write_int(src_w);
     runner_write(" -> ");
@@ -98,12 +100,8 @@ void bench_rows(int32_t src_w, int32_t src_h, int32_t dst_w, int32_t dst_h) {
 // The pyramid's 2x2 means of a w x h view of the scene.
 void bench_halve(int32_t w, int32_t h) {
     const evoreg_q16::ImageView src = {scene_pixels + 1, w, h, kScene};
-    constexpr int kRuns = 4;
-    const uint32_t t0 = ticks();
-    for (int k = 0; k < kRuns; ++k) evoreg_q16::box_halve(src, out_pixels);
-    const uint32_t t1 = ticks();
+    const int64_t n = instructions_per_run(4, [&] { evoreg_q16::box_halve(src, out_pixels); });
     sink = out_pixels[0];
-    const int64_t n = int64_t((t0 - t1) & 0xFFFFFF) * 40 / kRuns;
     runner_write("  box_halve ");
     runner::write_int(w);
     runner_write("x");
@@ -134,10 +132,8 @@ int main(int, char **) {
     *syst_cvr = 0;
     *syst_csr = 5;  // enable, processor clock
     constexpr int kRuns = 20;
-    const uint32_t t0 = ticks();
-    for (int k = 0; k < kRuns; ++k) sink = reg.evaluate(109, 117, evoreg_q16::real(0.5)).error.raw;
-    const uint32_t t1 = ticks();
-    const int64_t instructions = int64_t((t0 - t1) & 0xFFFFFF) * 40 / kRuns;
+    const int64_t instructions = instructions_per_run(
+        kRuns, [&] { sink = reg.evaluate(109, 117, evoreg_q16::real(0.5)).error.raw; });
 #if defined(__ARM_FEATURE_DSP)
     runner_write("cortex-m4 (mps2-an386, qemu -icount shift=0): ");
 #else
@@ -151,12 +147,10 @@ int main(int, char **) {
     // at 53) and level 3 (7x6 at 26).
     const int32_t sweeps[][3] = {{9, 8, 56}, {12, 10, 53}, {7, 6, 26}};
     for (const auto &c : sweeps) {
-        const uint32_t s0 = ticks();
-        for (int k = 0; k < kRuns; ++k)
+        const int64_t n = instructions_per_run(kRuns, [&] {
             evoreg_q16::ssd_sweep(scene_pixels + 40 * kScene + 3, kScene, tmpl_pixels, c[0], c[1], c[2], sums);
-        const uint32_t s1 = ticks();
+        });
         sink = sums[0];
-        const int64_t n = int64_t((s0 - s1) & 0xFFFFFF) * 40 / kRuns;
         runner_write("  ssd_sweep ");
         runner::write_int(c[0]);
         runner_write("x");
