@@ -426,7 +426,11 @@ typedef enum evoreg_preprocess {
  * footprint resampled from the template level nearest above it. The best
  * `candidates` poses that are well separated (footprint centres more than
  * half the smaller footprint's short side apart, or footprints differing by
- * more than a quarter) are carried down level by level, each re-searched at
+ * more than a quarter), and up to three times as many more while their
+ * error is within a band's margin of its best (the error that half a
+ * pixel's misalignment adds to its template at its home level: where the
+ * coarse level cannot tell them from the best), are carried down level by
+ * level, each re-searched at
  * the finer level over +-2 px and +-1 footprint px around where it lands;
  * at full resolution each candidate is evaluated with the objective itself.
  * Its coarse evaluations and pixel comparisons are counted in the result's
@@ -650,9 +654,12 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
 /* The pyramid search (an upper bound that evoreg_workspace_size() reports
  * as it is): both images' levels, the footprint-size table, the bands'
  * candidates and a row of sums. */
+/* A band's candidates on the way down: up to four times pyramid.candidates
+ * while they stay within the margin a coarse level cannot resolve. */
+#define EVOREG_PYRAMID_BAND_(candidates) (4u * (size_t)(candidates))
 #define EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates) \
     ((size_t)(scene_w) * (size_t)(scene_h) / 3u + (size_t)(tmpl_w) * (size_t)(tmpl_h) / 3u +   \
-     320u + 11u * EVOREG_ROUND_UP_((size_t)(candidates) * 24u) +                                \
+     320u + 12u * EVOREG_ROUND_UP_(EVOREG_PYRAMID_BAND_(candidates) * 24u) +                     \
      EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 8u) +                             \
      EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 4u) +                             \
      EVOREG_ROUND_UP_((size_t)(scene_w) * 4u))

@@ -16,7 +16,7 @@ int32_t abs32(int32_t a) { return a < 0 ? -a : a; }
 
 static_assert(sizeof(Candidate) <= 24, "EVOREG_PYRAMID_BYTES counts 24 bytes a candidate");
 static_assert(sizeof(Footprint) + sizeof(real) <= 12, "EVOREG_PYRAMID_BYTES counts 12 bytes a size");
-static_assert(kMaxLevels == 10, "EVOREG_PYRAMID_BYTES counts 11 bands and 320 bytes of rounding");
+static_assert(kMaxLevels == 10, "EVOREG_PYRAMID_BYTES counts 11 bands, a scratch list and 320 bytes of rounding");
 
 // Cache keys of the template levels (0 is the caller's template, 1 the
 // simplex grid's coarse one).
@@ -67,6 +67,31 @@ int32_t template_levels(int32_t tmpl_w, int32_t tmpl_h) {
     int32_t t = 0;
     while (t < kMaxLevels && (tmpl_w >> (t + 1)) >= 1 && (tmpl_h >> (t + 1)) >= 1) ++t;
     return t;
+}
+
+// The error half a pixel's shift in each axis adds to a perfect match at a
+// level: (gx / 2)^2 + (gy / 2)^2 on average, gx and gy the template's
+// differences between neighbours. A level's scan lands within half a pixel
+// of the truth, so a candidate whose error is within this of the best
+// cannot be told from it there.
+value misalignment(const uint8_t *t, Footprint f) {
+    uint64_t gx = 0, gy = 0;
+    for (int32_t j = 0; j < f.h; ++j) {
+        const uint8_t *r = t + size_t(j) * size_t(f.w);
+        for (int32_t i = 0; i + 1 < f.w; ++i) {
+            const int32_t d = int32_t(r[i + 1]) - int32_t(r[i]);
+            gx += uint64_t(d * d);
+        }
+        if (j + 1 < f.h)
+            for (int32_t i = 0; i < f.w; ++i) {
+                const int32_t d = int32_t(r[i + size_t(f.w)]) - int32_t(r[i]);
+                gy += uint64_t(d * d);
+            }
+    }
+    value m = value(0);
+    if (f.w > 1) m = m + value_ratio(gx, 4 * uint64_t(f.h) * uint64_t(f.w - 1));
+    if (f.h > 1) m = m + value_ratio(gy, 4 * uint64_t(f.w) * uint64_t(f.h - 1));
+    return m;
 }
 
 }  // namespace
@@ -148,7 +173,9 @@ size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
     const size_t scene = ImagePyramid::bytes(scene_w, scene_h, plan.levels, st.scene_from);
     const size_t tmpl = ImagePyramid::bytes(tmpl_w, tmpl_h, tmpl_levels, st.tmpl_from);
     if (scene == SIZE_MAX || tmpl == SIZE_MAX) return SIZE_MAX;
-    size_t total = scene + tmpl + size_t(plan.levels + 1) * round_up(size_t(candidates) * sizeof(Candidate)) +
+    size_t total = scene + tmpl +
+                   size_t(plan.levels + 2) *
+                       round_up(EVOREG_PYRAMID_BAND_(candidates) * sizeof(Candidate)) +
                    round_up(size_t(plan.sizes) * sizeof(Footprint)) + round_up(size_t(plan.sizes) * sizeof(real)) +
                    round_up(size_t(scan_width(scene_w, plan.levels)) * sizeof(uint32_t));
     if (!st.streams) return total;
@@ -188,12 +215,15 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     if (!scene_.carve(arena, images.scene, plan_.levels, storage.scene_from) ||
         !tmpl_.carve(arena, images.tmpl, tmpl_levels_, storage.tmpl_from))
         return false;
+    const uint32_t wide = uint32_t(EVOREG_PYRAMID_BAND_(capacity_));
     for (int b = 0; b <= plan_.levels; ++b) {
-        bands_[b].items = arena.take_array<Candidate>(capacity_);
-        bands_[b].capacity = capacity_;
+        bands_[b].items = arena.take_array<Candidate>(wide);
+        bands_[b].capacity = wide;
         bands_[b].count = 0;
         if (bands_[b].items == nullptr) return false;
     }
+    moved_ = arena.take_array<Candidate>(wide);
+    if (moved_ == nullptr) return false;
     final_ = CandidateList{final_items_, 0, capacity_};
     sums_ = arena.take_array<uint32_t>(size_t(scan_width(images.scene.width, plan_.levels)));
     if (sums_ == nullptr) return false;
@@ -385,6 +415,8 @@ bool PyramidSearch::scan(Run &run, int level, CandidateList &l) {
         // in the cache.
         const uint8_t *t = level_template(level, f);
         EVOREG_ASSERT(t != nullptr);
+        const value m = misalignment(t, f);
+        if (margin_[level] < m) margin_[level] = m;
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
         const int32_t width = scene_.width(level), height = scene_.height(level);
         // Positions whose footprint lies wholly inside the scene are swept
@@ -511,16 +543,27 @@ bool PyramidSearch::settle(Run &run, int level, Candidate &c) {
     return local_search(run, level, 2 * c.x + f.w, 2 * c.y + f.h, first, last, kShift, c);
 }
 
+uint32_t PyramidSearch::within_margin(const CandidateList &l, int band, uint32_t floor,
+                                      uint32_t cap) const {
+    uint32_t n = l.count < floor ? l.count : floor;
+    if (n == 0) return 0;
+    const value bound = l.items[0].error + margin_[band];
+    while (n < l.count && n < cap && !(bound < l.items[n].error)) ++n;
+    return n;
+}
+
 bool PyramidSearch::search(Run &run) {
-    for (int b = 0; b <= plan_.levels; ++b) bands_[b].count = 0;
-    Candidate moved[EVOREG_MAX_CANDIDATES];
+    for (int b = 0; b <= plan_.levels; ++b) bands_[b].count = 0, margin_[b] = value(0);
+    Candidate *moved = moved_;
     for (int level = plan_.levels; level >= 0; --level) {
         // The bands found above: each candidate re-searched here.
         for (int b = level + 1; b <= plan_.levels; ++b) {
             CandidateList &l = bands_[b];
             // Near full resolution, where footprints are largest, a band
             // carries only its best few.
-            const uint32_t n = level <= kThinLevel && l.count > kThinCount ? kThinCount : l.count;
+            const uint32_t n = level <= kThinLevel
+                                   ? within_margin(l, b, kThinCount, capacity_)
+                                   : within_margin(l, b, capacity_, l.capacity);
             for (uint32_t i = 0; i < n; ++i) {
                 moved[i] = l.items[i];
                 if (!descend(run, level, moved[i])) return false;
@@ -532,7 +575,7 @@ bool PyramidSearch::search(Run &run) {
         // size and position between the scanned sizes.
         CandidateList &l = bands_[level];
         if (!scan(run, level, l)) return false;
-        const uint32_t n = l.count;
+        const uint32_t n = within_margin(l, level, capacity_, l.capacity);
         for (uint32_t i = 0; i < n; ++i) {
             moved[i] = l.items[i];
             if (!settle(run, level, moved[i])) return false;

@@ -140,6 +140,9 @@ private:
     bool settle(Run &run, int level, Candidate &c);
     int32_t run_middle(int32_t size, int level, int runs) const;
     void offer(CandidateList &l, const Candidate &c, int level) const;
+    // How many of l's first candidates to carry on: at least `floor`, and
+    // up to `cap` while within the band's margin of its best.
+    uint32_t within_margin(const CandidateList &l, int band, uint32_t floor, uint32_t cap) const;
 
     // Plans the search for these sizes and settings (a valid config).
     static PyramidPlan plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
@@ -173,6 +176,10 @@ private:
     // candidates on the way down, so that small footprints, whose coarse
     // errors run lower, cannot crowd out large ones; they meet at level 0.
     CandidateList bands_[kMaxLevels + 1] = {};
+    // A band's margin: the most a half pixel's misalignment adds at its
+    // home level to any of its scanned footprints (misalignment()).
+    value margin_[kMaxLevels + 1] = {};
+    Candidate *moved_ = nullptr;  // a band's candidates as they are re-searched
     Candidate final_items_[EVOREG_MAX_CANDIDATES] = {};
     CandidateList final_ = {final_items_, 0, 0};
 };

@@ -61,6 +61,36 @@ static void finds_resized_crops(void **state) {
     assert_true(reliable_found >= found - 2);
 }
 
+/* A binary document: at coarse levels its text lines look alike, and a
+ * crop's truth, up to half a coarse pixel off, scores worse than other lines
+ * do; the pyramid keeps every candidate within the margin that
+ * misalignment can add (pyramid_search.cpp). Eight crops (x, y, w, h,
+ * resized to tw x th) that bench-user's user group on this image missed
+ * before the margin: all eight found with it. */
+static void finds_text_crops(void **state) {
+    (void)state;
+    static const int32_t cases[8][6] = {
+        {57, 13, 98, 34, 167, 58},   {87, 127, 33, 74, 82, 185}, {151, 95, 63, 106, 86, 145},
+        {91, 37, 36, 98, 44, 119},   {62, 36, 117, 82, 213, 149}, {132, 79, 35, 85, 48, 118},
+        {13, 34, 94, 51, 194, 105},  {124, 54, 82, 50, 246, 150},
+    };
+    test_image scene = image_load("kinds/256/bw_text.png");
+    int found = 0;
+    for (int k = 0; k < 8; ++k) {
+        const int32_t *c = cases[k];
+        test_image tmpl = foreign_resize(&scene.view, c[0], c[1], c[2], c[3], c[4], c[5]);
+        evoreg_config cfg;
+        assert_ok(evoreg_config_init(&cfg, 256, 256, c[4], c[5]));
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
+        found += abs_diff(r.pose.x, c[0]) <= 1 && abs_diff(r.pose.y, c[1]) <= 1 &&
+                 abs_diff(r.fw, c[2]) <= 1 && abs_diff(r.fh, c[3]) <= 1;
+        image_free(&tmpl);
+    }
+    image_free(&scene);
+    print_message("auto found %d of 8 crops of a document\n", found);
+    assert_true(found >= 7);
+}
+
 /* A template that is not in the scene is not a reliable match. */
 static void noise_is_not_reliable(void **state) {
     (void)state;
@@ -99,6 +129,7 @@ static void exact_crop_scores_one(void **state) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(finds_resized_crops),
+        cmocka_unit_test(finds_text_crops),
         cmocka_unit_test(noise_is_not_reliable),
         cmocka_unit_test(exact_crop_scores_one),
     };
