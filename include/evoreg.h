@@ -742,12 +742,13 @@ typedef struct evoreg_result {
     /* The verdict. score: the zero-mean normalised cross-correlation of the
      * scene under the footprint (pixels inside the scene) with the resampled
      * template, in [-1, 1], independent of contrast and brightness (0 if
-     * either is flat). rival_score: the same score at the best pyramid
-     * candidate well separated from the result (see evoreg_pyramid_config);
+     * either is flat). rival_score: the same score at the best-valued start
+     * (after the polish) or pyramid candidate well separated from the result
+     * (see evoreg_pyramid_config);
      * -1 if the run had none (no pyramid, or one candidate), so that any
      * score passes the rival test. settled: 1 if a discrete descent from
-     * the pose (the six footprint sizes either way, each centred, and +-1 px
-     * around the nearest; at most 8 steps, charged to pixel_budget only and
+     * the pose (the six footprint sizes either way, each at every corner
+     * within 1 px of the one that keeps the centre; at most 8 steps, charged to pixel_budget only and
      * counted in pixel_comparisons) ends within 1 px and 1 footprint px of
      * it; 0 if it moves further, if it does not fit the pixel budget or
      * twice the work the run did before it (not started when its first

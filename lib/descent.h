@@ -1,8 +1,9 @@
 // A discrete descent over positions and footprint sizes: the neighbours of
-// a pose are the next kSizeSteps footprint sizes either way, each at the
-// corner that keeps the footprint's centre, and for the nearest
-// kShiftedSteps sizes (the pose's own included) every corner +-1 px around
-// that one. The pre-processing's polish walks it through the run's
+// a pose are the next kSizeSteps footprint sizes either way, each at every
+// corner +-1 px around the one that keeps the footprint's centre (for the
+// nearest kShiftedSteps sizes: all of them; a silhouette's sharp edges make
+// the right size score well only at the right corner, so a size tried at
+// the centred corner alone is missed). The pre-processing's polish walks it through the run's
 // budgeted evaluations; the verdict walks it to see whether a result is
 // settled. The objective is a step function of the scale, so the
 // continuous simplex cannot promise such a local minimum.
@@ -17,7 +18,7 @@
 namespace evoreg {
 
 constexpr int32_t kSizeSteps = 6;
-constexpr int32_t kShiftedSteps = 3;
+constexpr int32_t kShiftedSteps = 6;
 
 // The scales of the sizes around one: scale[k] is the size k - kSizeSteps
 // away, where valid[k].

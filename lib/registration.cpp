@@ -189,14 +189,31 @@ void Registration::verdict(Run &run, evoreg_result *r) {
     const real score = match_score(scene_, rows, r->fw, r->fh, r->pose.x, r->pose.y);
     real rival = real(-1);
     if (use_pyramid_) {
+        // The rival: the best start well separated from the result, after
+        // the polish (a repeated pattern's copies are then as well aligned
+        // as the result), else the best pyramid candidate.
         const int32_t best = footprint_index(*r);
+        int32_t rx = 0, ry = 0;
+        Footprint rf = {0, 0};
+        value rv = value_worst();
+        const auto consider = [&](int32_t x, int32_t y, Footprint f, value v) {
+            const int32_t size = footprint_index_of(f);
+            if (best >= 0 && size >= 0 && pyramid_.near(x, y, size, r->pose.x, r->pose.y, best)) return;
+            if (!(v < rv)) return;
+            rx = x, ry = y, rf = f, rv = v;
+        };
+        for (uint32_t i = 0; i < start_count_; ++i) {
+            const real *x = starts_ + i * kMaxDim;
+            consider(real_round(x[0]), real_round(x[1]), footprint_of(tmpl_.width, tmpl_.height, x[2]),
+                     start_values_[i]);
+        }
         for (uint32_t i = 0; i < pyramid_.count(); ++i) {
             const Candidate &c = pyramid_.candidate(i);
-            if (best >= 0 && pyramid_.near(c.x, c.y, c.size, r->pose.x, r->pose.y, best)) continue;
-            const Footprint f = pyramid_.footprint_of_size(c.size);
-            FootprintRows rival_rows = objective_.rows(f.w, f.h);
-            rival = match_score(scene_, rival_rows, f.w, f.h, c.x, c.y);
-            break;
+            consider(c.x, c.y, pyramid_.footprint_of_size(c.size), c.error);
+        }
+        if (rf.w > 0) {
+            FootprintRows rival_rows = objective_.rows(rf.w, rf.h);
+            rival = match_score(scene_, rival_rows, rf.w, rf.h, rx, ry);
         }
     }
     // A run the callback stopped gets no more work.
@@ -213,13 +230,15 @@ void Registration::verdict(Run &run, evoreg_result *r) {
                   real(1) - rival >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score);
 }
 
-// The index of the result's footprint in the pyramid's size table, or -1.
-int32_t Registration::footprint_index(const evoreg_result &r) const {
-    for (uint32_t i = 0; i < pyramid_.size_count(); ++i) {
-        const Footprint f = pyramid_.footprint_of_size(int32_t(i));
-        if (f.w == r.fw && f.h == r.fh) return int32_t(i);
-    }
+// The index of a footprint in the pyramid's size table, or -1.
+int32_t Registration::footprint_index_of(Footprint f) const {
+    for (uint32_t i = 0; i < pyramid_.size_count(); ++i)
+        if (pyramid_.footprint_of_size(int32_t(i)) == f) return int32_t(i);
     return -1;
+}
+
+int32_t Registration::footprint_index(const evoreg_result &r) const {
+    return footprint_index_of(Footprint{r.fw, r.fh});
 }
 
 Evaluation Registration::evaluate(int32_t x, int32_t y, real s) {

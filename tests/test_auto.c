@@ -61,12 +61,32 @@ static void finds_resized_crops(void **state) {
     assert_true(reliable_found >= found - 2);
 }
 
+/* How many of n crops (x, y, w, h, resized to tw x th) of an image auto
+ * finds. */
+static int found_crops(const char *name, const int32_t (*cases)[6], int n) {
+    test_image scene = image_load(name);
+    int found = 0;
+    for (int k = 0; k < n; ++k) {
+        const int32_t *c = cases[k];
+        test_image tmpl = foreign_resize(&scene.view, c[0], c[1], c[2], c[3], c[4], c[5]);
+        evoreg_config cfg;
+        assert_ok(evoreg_config_init(&cfg, scene.view.width, scene.view.height, c[4], c[5]));
+        const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
+        found += abs_diff(r.pose.x, c[0]) <= 1 && abs_diff(r.pose.y, c[1]) <= 1 &&
+                 abs_diff(r.fw, c[2]) <= 1 && abs_diff(r.fh, c[3]) <= 1;
+        image_free(&tmpl);
+    }
+    image_free(&scene);
+    print_message("auto found %d of %d crops of %s\n", found, n, name);
+    return found;
+}
+
 /* A binary document: at coarse levels its text lines look alike, and a
  * crop's truth, up to half a coarse pixel off, scores worse than other lines
  * do; the pyramid keeps every candidate within the margin that
- * misalignment can add (pyramid_search.cpp). Eight crops (x, y, w, h,
- * resized to tw x th) that bench-user's user group on this image missed
- * before the margin: all eight found with it. */
+ * misalignment can add (pyramid_search.cpp). Eight crops that bench-user's
+ * user group on this image missed before the margin: all eight found with
+ * it. */
 static void finds_text_crops(void **state) {
     (void)state;
     static const int32_t cases[8][6] = {
@@ -74,21 +94,45 @@ static void finds_text_crops(void **state) {
         {91, 37, 36, 98, 44, 119},   {62, 36, 117, 82, 213, 149}, {132, 79, 35, 85, 48, 118},
         {13, 34, 94, 51, 194, 105},  {124, 54, 82, 50, 246, 150},
     };
-    test_image scene = image_load("kinds/256/bw_text.png");
-    int found = 0;
-    for (int k = 0; k < 8; ++k) {
-        const int32_t *c = cases[k];
-        test_image tmpl = foreign_resize(&scene.view, c[0], c[1], c[2], c[3], c[4], c[5]);
+    assert_true(found_crops("kinds/256/bw_text.png", cases, 8) >= 7);
+}
+
+/* A silhouette with flat interiors and sharp edges: the right footprint
+ * size scores well only at the right corner, +-1 px, so the descent tries
+ * every corner +-1 px at every size of its window (descent.h). Five crops
+ * missed with +-1 px at the nearest three sizes only, found with all. */
+static void finds_silhouette_crops(void **state) {
+    (void)state;
+    static const int32_t cases[5][6] = {
+        {23, 97, 69, 71, 53, 55},     {39, 26, 71, 103, 142, 206}, {46, 171, 110, 56, 125, 64},
+        {167, 173, 73, 46, 84, 53},   {111, 30, 118, 74, 276, 173},
+    };
+    assert_true(found_crops("kinds/256/phantom.png", cases, 5) >= 4);
+}
+
+/* A repeated pattern: every copy matches as well as the true one, so no
+ * pose of it is reliable (the rival is the best polished start elsewhere,
+ * as well aligned as the result). */
+static void repeated_pattern_is_not_reliable(void **state) {
+    (void)state;
+    test_image scene = image_random(256, 256, 256, 5);
+    for (int32_t y = 0; y < 256; ++y)
+        for (int32_t x = 0; x < 256; ++x)
+            scene.pixels[(size_t)y * 256 + (size_t)x] = ((x / 32 + y / 32) % 2) ? 200 : 40;
+    int reliable = 0;
+    static const int32_t crops[4][4] = {{40, 40, 90, 70}, {100, 20, 60, 100}, {10, 130, 110, 80},
+                                        {150, 150, 70, 70}};
+    for (int k = 0; k < 4; ++k) {
+        const int32_t *c = crops[k];
+        test_image tmpl = foreign_resize(&scene.view, c[0], c[1], c[2], c[3], c[2] * 3 / 2, c[3] * 3 / 2);
         evoreg_config cfg;
-        assert_ok(evoreg_config_init(&cfg, 256, 256, c[4], c[5]));
+        assert_ok(evoreg_config_init(&cfg, 256, 256, tmpl.view.width, tmpl.view.height));
         const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
-        found += abs_diff(r.pose.x, c[0]) <= 1 && abs_diff(r.pose.y, c[1]) <= 1 &&
-                 abs_diff(r.fw, c[2]) <= 1 && abs_diff(r.fh, c[3]) <= 1;
+        reliable += r.reliable != 0;
         image_free(&tmpl);
     }
     image_free(&scene);
-    print_message("auto found %d of 8 crops of a document\n", found);
-    assert_true(found >= 7);
+    assert_int_equal(reliable, 0);
 }
 
 /* A template that is not in the scene is not a reliable match. */
@@ -130,6 +174,8 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(finds_resized_crops),
         cmocka_unit_test(finds_text_crops),
+        cmocka_unit_test(finds_silhouette_crops),
+        cmocka_unit_test(repeated_pattern_is_not_reliable),
         cmocka_unit_test(noise_is_not_reliable),
         cmocka_unit_test(exact_crop_scores_one),
     };
