@@ -430,7 +430,14 @@ typedef enum evoreg_preprocess {
  * error is within a band's margin of its best (the error that half a
  * pixel's misalignment adds to its template at its home level: where the
  * coarse level cannot tell them from the best), are carried down level by
- * level, each re-searched at
+ * level. A size whose template at its home level is closer to noise than
+ * to a smooth image (neighbours correlating less than 1/2: a texture, a
+ * document) is scanned one level finer (never at full resolution); a band
+ * whose home level's list
+ * fills with candidates within its margin is crowded, and when the best
+ * candidate then scores below EVOREG_RELIABLE_SCORE the crowded bands are
+ * searched again one level finer, their candidates added to the first
+ * search's. Each candidate is re-searched at
  * the finer level over +-2 px and +-1 footprint px around where it lands;
  * at full resolution each candidate is evaluated with the objective itself.
  * Its coarse evaluations and pixel comparisons are counted in the result's

@@ -94,6 +94,25 @@ value misalignment(const uint8_t *t, Footprint f) {
     return m;
 }
 
+// Whether a level can locate a footprint's template: half a pixel's shift
+// must cost at most half its variance (misalignment() = variance x (1 -
+// the mean correlation of neighbours), so: neighbours correlate at least
+// 1/2). Below that the template is closer to noise than to a smooth image
+// at this level, and its scan ranks positions by chance.
+bool resolvable(const uint8_t *t, Footprint f) {
+    uint64_t sum = 0, squares = 0;
+    for (size_t i = 0; i < size_t(f.w) * size_t(f.h); ++i) {
+        sum += t[i];
+        squares += uint64_t(t[i]) * t[i];
+    }
+    const uint64_t n = uint64_t(f.w) * uint64_t(f.h);
+    // n^2 variance = n squares - sum^2 (exact in 64 bits: n <= 2^20 at a
+    // coarse level, squares < 2^36).
+    const uint64_t n2_var = n * squares - sum * sum;
+    const value m = misalignment(t, f);
+    return !(value_ratio(2 * n2_var, n * n) < m + m);
+}
+
 }  // namespace
 
 PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w,
@@ -150,11 +169,14 @@ PyramidNeeds PyramidSearch::needs(int32_t scene_w, int32_t scene_h, int32_t tmpl
     Footprint f;
     real s;
     while (sizes.next(&f, &s)) {
-        const int k = home_of(f, n.plan.levels, cfg.min_side);
-        const Footprint at = {at_level(f.w, k), at_level(f.h, k)};
-        const size_t area = size_t(at.w) * size_t(at.h);
-        if (area > n.scan_area) n.scan_area = area;
-        if (at.h > n.scan_rows[k]) n.scan_rows[k] = at.h;
+        const int home = home_of(f, n.plan.levels, cfg.min_side);
+        // Scanned at its home level, or one below (scan_level()).
+        for (int k = home; k >= home - 1 && k >= (home > 1 ? 1 : home); --k) {
+            const Footprint at = {at_level(f.w, k), at_level(f.h, k)};
+            const size_t area = size_t(at.w) * size_t(at.h);
+            if (area > n.scan_area) n.scan_area = area;
+            if (at.h > n.scan_rows[k]) n.scan_rows[k] = at.h;
+        }
         n.fw_max = f.w;
     }
     return n;
@@ -256,6 +278,15 @@ Footprint PyramidSearch::level_size(int32_t size, int level) const {
 
 int PyramidSearch::home_level(int32_t size) const {
     return home_of(sizes_[size], plan_.levels, min_side_);
+}
+
+int PyramidSearch::scan_level(int32_t size) {
+    const int home = home_level(size);
+    if (home <= 1) return home;
+    const Footprint f = level_size(size, home);
+    const uint8_t *t = level_template(home, f);
+    EVOREG_ASSERT(t != nullptr);
+    return resolvable(t, f) ? home : home - 1;
 }
 
 int PyramidSearch::template_level(int level, Footprint f) const {
@@ -393,7 +424,7 @@ void PyramidSearch::offer(CandidateList &l, const Candidate &c, int level) const
     ++l.count;
 }
 
-bool PyramidSearch::scan(Run &run, int level, CandidateList &l) {
+bool PyramidSearch::scan(Run &run, int level, int home, CandidateList &l, uint32_t *scanned) {
     const int32_t x0 = x_min_ >> level, x1 = x_max_ >> level;
     const int32_t y0 = y_min_ >> level, y1 = y_max_ >> level;
     const uint64_t nx = uint64_t(x1 - x0 + 1);
@@ -406,7 +437,10 @@ bool PyramidSearch::scan(Run &run, int level, CandidateList &l) {
         while (last + 1 < int32_t(plan_.sizes) && level_size(last + 1, level) == f) ++last;
         const int32_t size = first + (last - first) / 2;
         first = last + 1;
-        if (home_level(size) != level) continue;
+        if (home_level(size) != home) continue;
+        // Every size of a crowded band again one level down; else those
+        // its home level cannot resolve.
+        if (!(widen_ && level < home) && scan_level(size) != level) continue;
         // Sizes on a geometric grid: the local search after the scan tries
         // the ones in between.
         if (scales_[size] < last_scale * kScanRatio) continue;
@@ -416,7 +450,8 @@ bool PyramidSearch::scan(Run &run, int level, CandidateList &l) {
         const uint8_t *t = level_template(level, f);
         EVOREG_ASSERT(t != nullptr);
         const value m = misalignment(t, f);
-        if (margin_[level] < m) margin_[level] = m;
+        if (margin_[home] < m) margin_[home] = m;
+        ++*scanned;
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
         const int32_t width = scene_.width(level), height = scene_.height(level);
         // Positions whose footprint lies wholly inside the scene are swept
@@ -552,8 +587,18 @@ uint32_t PyramidSearch::within_margin(const CandidateList &l, int band, uint32_t
     return n;
 }
 
-bool PyramidSearch::search(Run &run) {
-    for (int b = 0; b <= plan_.levels; ++b) bands_[b].count = 0, margin_[b] = value(0);
+bool PyramidSearch::crowded() const {
+    for (int b = 0; b <= plan_.levels; ++b)
+        if (crowded_[b]) return true;
+    return false;
+}
+
+bool PyramidSearch::search(Run &run, bool widen) {
+    widen_ = widen;
+    for (int b = 0; b <= plan_.levels; ++b) {
+        bands_[b].count = 0, margin_[b] = value(0);
+        if (!widen) crowded_[b] = false;
+    }
     Candidate *moved = moved_;
     for (int level = plan_.levels; level >= 0; --level) {
         // The bands found above: each candidate re-searched here.
@@ -571,20 +616,32 @@ bool PyramidSearch::search(Run &run) {
             l.count = 0;
             for (uint32_t i = 0; i < n; ++i) offer(l, moved[i], level);
         }
-        // This level's own sizes, each candidate then settled on the best
-        // size and position between the scanned sizes.
-        CandidateList &l = bands_[level];
-        if (!scan(run, level, l)) return false;
-        const uint32_t n = within_margin(l, level, capacity_, l.capacity);
-        for (uint32_t i = 0; i < n; ++i) {
-            moved[i] = l.items[i];
-            if (!settle(run, level, moved[i])) return false;
+        // This level's own sizes, and the sizes of the band above that its
+        // level could not resolve (scan_level()), each candidate then
+        // settled on the best size and position between the scanned sizes.
+        for (int b = level; b <= level + 1 && b <= plan_.levels; ++b) {
+            // Widening, the crowded bands alone, one level down.
+            if (widen && !(b > level && crowded_[b])) continue;
+            CandidateList &l = bands_[b];
+            uint32_t scanned = 0;
+            if (!scan(run, level, b, l, &scanned)) return false;
+            if (b > level && scanned == 0) continue;
+            const uint32_t n = within_margin(l, b, capacity_, l.capacity);
+            // A band whose list is full of candidates the level cannot
+            // tell apart is crowded: a flat or repeated landscape, where
+            // the truth may be any of many more.
+            if (!widen && b == level) crowded_[b] = level > 1 && n == l.capacity;
+            for (uint32_t i = 0; i < n; ++i) {
+                moved[i] = l.items[i];
+                if (!settle(run, level, moved[i])) return false;
+            }
+            l.count = 0;
+            for (uint32_t i = 0; i < n; ++i) offer(l, moved[i], level);
         }
-        l.count = 0;
-        for (uint32_t i = 0; i < n; ++i) offer(l, moved[i], level);
     }
-    // At level 0 every error is the objective's: one list for all bands.
-    final_.count = 0;
+    // At level 0 every error is the objective's: one list for all bands
+    // (widening, the first search's with them).
+    if (!widen) final_.count = 0;
     for (int b = 0; b <= plan_.levels; ++b)
         for (uint32_t i = 0; i < bands_[b].count; ++i) offer(final_, bands_[b].items[i], 0);
     return true;

@@ -8,7 +8,11 @@
 // consecutive sizes that coincide at a level are one coarse size there.
 // The search then walks down: at each level the candidates from above are
 // re-searched over +-2 px and the neighbouring coarse sizes, merged with the
-// level's own scan, and the best well-separated ones kept. At level 0 the
+// level's own scan, and the best well-separated ones kept (more while
+// their errors are within the band's margin of its best). A size the home
+// level cannot resolve is scanned one level finer, and a crowded band is
+// searched again one level finer when the best is not sure (crowded()).
+// At level 0 the
 // error is the objective itself (the template comes from the registration's
 // footprint cache), so the final candidates carry exact errors.
 //
@@ -100,7 +104,13 @@ public:
 
     // Runs the search; the final candidates (level 0, exact errors, best
     // first, well separated) are in candidates(). False if the run stopped.
-    bool search(Run &run);
+    bool search(Run &run, bool widen = false);
+    // Whether the last search found a band crowded: its home level's list
+    // full of candidates within the band's margin (a flat or repeated
+    // landscape at that level). search(run, true) then scans those bands'
+    // sizes again one level down and adds their candidates to the first
+    // search's.
+    bool crowded() const;
 
     // The workspace that served the search alone (levels, bands, rows),
     // free once it has run: the registration's memo (and, under a
@@ -121,6 +131,10 @@ public:
 private:
     Footprint level_size(int32_t size, int level) const;
     int home_level(int32_t size) const;
+    // The level a size is scanned at: its home level, or the one below
+    // (never level 0) when its template there is not resolvable (a
+    // texture, a document: neighbours correlate less than 1/2).
+    int scan_level(int32_t size);
     // The template resampled to a level's footprint, cached; nullptr if the
     // cache cannot hold it (then streamed: template_row()).
     const uint8_t *level_template(int level, Footprint f);
@@ -133,7 +147,9 @@ private:
     // the scene level or the template is streamed: each row made once.
     void streamed_errors(int level, Footprint f, const uint8_t *t, int32_t xa, int32_t xb,
                          int32_t ya, int32_t yb, value *errors);
-    bool scan(Run &run, int level, CandidateList &l);
+    // Scans the sizes whose home level is `home` and whose scan_level() is
+    // `level` into l, counting them in *scanned.
+    bool scan(Run &run, int level, int home, CandidateList &l, uint32_t *scanned);
     bool local_search(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
                       int32_t last, int32_t shift, Candidate &c);
     bool descend(Run &run, int level, Candidate &c);
@@ -180,6 +196,10 @@ private:
     // home level to any of its scanned footprints (misalignment()).
     value margin_[kMaxLevels + 1] = {};
     Candidate *moved_ = nullptr;  // a band's candidates as they are re-searched
+    // A band whose home level's list filled with candidates within its
+    // margin (crowded()).
+    bool crowded_[kMaxLevels + 1] = {};
+    bool widen_ = false;
     Candidate final_items_[EVOREG_MAX_CANDIDATES] = {};
     CandidateList final_ = {final_items_, 0, 0};
 };

@@ -300,6 +300,16 @@ bool Registration::progress(void *ctx, uint32_t used, value best_f, const real *
 
 void Registration::preprocess(Run &run) {
     if (!pyramid_.search(run)) return;
+    // A best candidate the verdict would not call reliable, from a search
+    // that found a band crowded: search those bands one level finer.
+    if (pyramid_.count() > 0 && pyramid_.crowded()) {
+        const Candidate &c = pyramid_.candidate(0);
+        const Footprint f = pyramid_.footprint_of_size(c.size);
+        FootprintRows rows = objective_.rows(f.w, f.h);
+        if (match_score(scene_, rows, f.w, f.h, c.x, c.y) < real(EVOREG_RELIABLE_SCORE) &&
+            !pyramid_.search(run, true))
+            return;
+    }
     // The search's levels and rows, free now, serve what follows: the
     // polish, the method and the verdict ask for the same poses again
     // (evaluation_memo.h), and under a workspace limit evaluate a few

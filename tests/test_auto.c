@@ -97,6 +97,34 @@ static void finds_text_crops(void **state) {
     assert_true(found_crops("kinds/256/bw_text.png", cases, 8) >= 7);
 }
 
+/* A random texture: averaged over 2x2 blocks a few times it is flat, and a
+ * crop's coarse template is closer to noise than to a smooth image
+ * (neighbours correlate less than 1/2), so its sizes are scanned a level
+ * finer; where the list still fills with candidates the level cannot tell
+ * apart and the best does not score as reliable, those bands are searched
+ * again a level finer (pyramid_search.h). Four crops missed without both,
+ * found with them. */
+static void finds_texture_crops(void **state) {
+    (void)state;
+    static const int32_t cases[4][6] = {
+        {57, 13, 98, 34, 167, 58}, {142, 93, 86, 113, 89, 118}, {21, 66, 37, 56, 70, 106},
+        {132, 79, 35, 85, 48, 118},
+    };
+    assert_true(found_crops("kinds/256/grass.png", cases, 4) >= 3);
+}
+
+/* The document again: seven crops whose bands filled with near-equal
+ * candidates, found once those bands are searched a level finer. */
+static void finds_crowded_text_crops(void **state) {
+    (void)state;
+    static const int32_t cases[7][6] = {
+        {82, 133, 120, 24, 251, 50}, {26, 54, 109, 32, 323, 95}, {94, 181, 51, 32, 54, 34},
+        {17, 107, 60, 55, 58, 53},   {38, 0, 83, 109, 152, 199}, {15, 152, 77, 92, 125, 150},
+        {115, 71, 85, 50, 92, 54},
+    };
+    assert_true(found_crops("kinds/256/bw_text.png", cases, 7) >= 6);
+}
+
 /* A silhouette with flat interiors and sharp edges: the right footprint
  * size scores well only at the right corner, +-1 px, so the descent tries
  * every corner +-1 px at every size of its window (descent.h). Five crops
@@ -175,6 +203,8 @@ int main(void) {
         cmocka_unit_test(finds_resized_crops),
         cmocka_unit_test(finds_text_crops),
         cmocka_unit_test(finds_silhouette_crops),
+        cmocka_unit_test(finds_texture_crops),
+        cmocka_unit_test(finds_crowded_text_crops),
         cmocka_unit_test(repeated_pattern_is_not_reliable),
         cmocka_unit_test(noise_is_not_reliable),
         cmocka_unit_test(exact_crop_scores_one),
