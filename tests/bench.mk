@@ -1,11 +1,16 @@
-# bench-user and bench-opencv: benchmarks of "a user's case" (not tests).
+# bench-user, bench-kinds and bench-opencv: benchmarks of "a user's case" (not tests).
 # Included from the Makefile; uses its BUILD, LIB_A, CC, CFLAGS, Q, ...
 
 BENCH_USER := $(BUILD)/tests/bench_user
 # Extra arguments, e.g. make bench-user BENCH_USER_ARGS="--method simplex --cases 40"
 BENCH_USER_ARGS ?=
+# bench-kinds: the same program on images of other kinds (tests/data/kinds/), every failure
+# checked with the exhaustive method; extra arguments, e.g. BENCH_KINDS_ARGS="--cases 5", or
+# the exhaustive method itself: BENCH_KINDS_ARGS="--method exhaustive --budget 4294967295
+# --pixel-budget 0"
+BENCH_KINDS_ARGS ?=
 
-.PHONY: bench-user bench-opencv
+.PHONY: bench-user bench-kinds bench-opencv
 
 # C, against the public header only; the archive needs no libstdc++.
 $(BENCH_USER): tests/bench_user.c include/evoreg.h $(LIB_A) | deps-tool
@@ -16,6 +21,9 @@ $(BENCH_USER): tests/bench_user.c include/evoreg.h $(LIB_A) | deps-tool
 
 bench-user: $(BENCH_USER) ## Register user-like resized crops (and the paper case, scene sizes): success, time, verdict
 	$(Q)$(BENCH_USER) --group all $(BENCH_USER_ARGS)
+
+bench-kinds: $(BENCH_USER) ## User-like crops and whole-scene templates of other kinds of image (text, chessboard, textures, microscopy...): a table per image
+	$(Q)$(BENCH_USER) --group kinds,kinds-native,whole --check-misses $(BENCH_KINDS_ARGS)
 
 bench-opencv: ## The user cases with OpenCV's matchTemplate for comparison (needs libopencv-dev)
 	@if ! pkg-config --exists opencv4 2>/dev/null; then \

@@ -23,14 +23,30 @@
  *   small         QQVGA (160x120) scenes, as a microcontroller's camera gives
  *                 them: each image's middle 256x192 resized with
  *                 stb_image_resize; crops 12..60 px resized by [0.6, 3.0]
+ *   kinds         images of other kinds (DATA/kinds/256/: text, chessboard,
+ *                 textures, microscopy, medical, graphics, blur; 256x256):
+ *                 crops 24..120 px a side resized by [0.6, 3.0] with
+ *                 stb_image_resize, as in user; 30 per image
+ *   kinds-native  the same kinds at their own sizes (DATA/kinds/native/,
+ *                 102x102 to 550x660; see its PROVENANCE.md): crops 24..200
+ *                 px resized by [0.6, 3.0]; 15 per image
+ *   whole         templates the size of the scene: the whole scene as it is
+ *                 (the first case of each image: registering an image into
+ *                 itself), the whole scene resized by [0.6, 3.0], and crops
+ *                 of 90..100% of the scene's width and height, as they are
+ *                 or resized; every image above (the four, the 256x256 kinds
+ *                 and the native kinds); 7 per image
+ * --group takes one name, a comma-separated list of them, or all (the first
+ * five; the kinds groups take longer: make bench-kinds runs those three).
  *
  * Success: |x - cx| <= 1, |y - cy| <= 1, |fw - w| <= 1, |fh - h| <= 1, with
  * (cx, cy) the crop's corner and w x h its size (the true footprint).
  * Times: CLOCK_MONOTONIC around evoreg_register() alone, in this process
  * (and the thread's CPU time, a check on a busy machine); making the cases
  * is excluded. --cases N sets every group's count (user cases, paper seeds,
- * paper-bounds cases, cases per scene size); the cases are a prefix of the
- * default ones for the same --seed.
+ * paper-bounds cases, cases per scene size; cases per image in kinds,
+ * kinds-native and whole); the cases are a prefix of the default ones for
+ * the same --seed (per image in the kinds groups).
  *
  * Per group: success, time, pixel comparisons, evaluations; the verdict
  * (result.reliable) on the wrong and the right poses and the same rule with
@@ -38,6 +54,15 @@
  * the truth (one evoreg_evaluate), and with --check-misses (user group)
  * whether the exhaustive method's minimum, over every footprint size, is
  * itself off the truth (an objective miss) or on it (a search miss).
+ *
+ * The groups that crop images (user, small, kinds, kinds-native, whole)
+ * end with a table per image: cases, found, objective and search misses
+ * (--check-misses, which runs the exhaustive there on every failure), ties
+ * (wrong poses whose error equals the truth's), wrong poses with
+ * reliable == 1, right ones with reliable == 0, median and
+ * 95th-percentile thread CPU time and wall time. With --method exhaustive
+ * --budget 4294967295 --pixel-budget 0 the method is the check itself: its
+ * failures are objective misses without a second run.
  */
 #define _POSIX_C_SOURCE 199309L
 
@@ -177,6 +202,14 @@ static void crop_stbir(const image *src, int x, int y, int w, int h, int tw, int
     }
 }
 
+/* The crop (x, y, w, h) of src as it is. */
+static void crop_copy(const image *src, int x, int y, int w, int h, image *out) {
+    image_alloc(out, w, h, "template");
+    for (int j = 0; j < h; ++j)
+        memcpy(out->px + (size_t)j * (size_t)w,
+               src->px + (size_t)(y + j) * (size_t)src->w + (size_t)x, (size_t)w);
+}
+
 /* The crop resized to tw x th with the library's evoreg_resample(). */
 static void crop_evoreg(const image *src, int x, int y, int w, int h, int tw, int th, image *out) {
     image_alloc(out, tw, th, "template");
@@ -190,7 +223,25 @@ static void crop_evoreg(const image *src, int x, int y, int w, int h, int tw, in
 
 /* ---- Options ------------------------------------------------------------- */
 
-enum { G_USER = 1, G_PAPER = 2, G_PAPER_BOUNDS = 4, G_SIZES = 8, G_SMALL = 16, G_ALL = 31 };
+enum {
+    G_USER = 1,
+    G_PAPER = 2,
+    G_PAPER_BOUNDS = 4,
+    G_SIZES = 8,
+    G_SMALL = 16,
+    G_ALL = 31, /* the five above: --group all, the default */
+    G_KINDS = 32,
+    G_KINDS_NATIVE = 64,
+    G_WHOLE = 128
+};
+
+static const struct {
+    const char *name;
+    unsigned bits;
+} kGroups[] = {{"user", G_USER},   {"paper", G_PAPER},   {"paper-bounds", G_PAPER_BOUNDS},
+               {"sizes", G_SIZES}, {"small", G_SMALL},   {"kinds", G_KINDS},
+               {"kinds-native", G_KINDS_NATIVE},        {"whole", G_WHOLE},
+               {"all", G_ALL}};
 
 typedef struct options {
     long cases; /* -1: each group's default */
@@ -213,7 +264,7 @@ typedef struct options {
 #define USAGE                                                                               \
     "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
     "[--workspace-limit BYTES] [--candidates N] " \
-    "[--group user|paper|paper-bounds|sizes|small|all] [--check-misses] [--csv FILE] [--data DIR] [-v]"
+    "[--group G[,G...]] [--check-misses] [--csv FILE] [--data DIR] [-v]"
 
 /* Bad usage: one line on stderr, exit 2. */
 static void usage_exit(const char *msg) {
@@ -224,14 +275,17 @@ static void usage_exit(const char *msg) {
 static void help_exit(void) {
     printf("%s\n"
            "  --cases N         cases per group (default: user 240, paper 50 seeds per row,\n"
-           "                    paper-bounds 100, sizes 40 per scene size, small 240)\n"
+           "                    paper-bounds 100, sizes 40 per scene size, small 240;\n"
+           "                    per image: kinds 30, kinds-native 15, whole 7)\n"
            "  --seed N          seed of the cases (SplitMix64; default 1)\n"
            "  --method NAME     override the default method (evoreg_method_name)\n"
            "  --budget N        override cfg.budget; --pixel-budget N: cfg.pixel_budget\n"
            "  --workspace-limit BYTES  cfg.workspace_limit (the same results, more slowly)\n"
            "  --candidates N    cfg.pyramid.candidates (pyramid candidates per band)\n"
-           "  --group G         user, paper, paper-bounds, sizes, small or all (default)\n"
-           "  --check-misses    run the exhaustive method on each failed user case\n"
+           "  --group G[,G...]  user, paper, paper-bounds, sizes, small, kinds, kinds-native,\n"
+           "                    whole; all (default): the first five\n"
+           "  --check-misses    run the exhaustive method on each failed case of the groups\n"
+           "                    that crop (user, small, kinds, kinds-native, whole)\n"
            "  --csv FILE        one line per case; --data DIR: the images (tests/data)\n"
            "  -v                one line per case\n",
            USAGE);
@@ -306,13 +360,20 @@ static void parse_options(int argc, char **argv, options *o) {
             }
             o->method = (evoreg_method)k, o->method_set = 1, ++i;
         } else if (strcmp(a, "--group") == 0) {
-            if (strcmp(v, "user") == 0) o->groups = G_USER;
-            else if (strcmp(v, "paper") == 0) o->groups = G_PAPER;
-            else if (strcmp(v, "paper-bounds") == 0) o->groups = G_PAPER_BOUNDS;
-            else if (strcmp(v, "sizes") == 0) o->groups = G_SIZES;
-            else if (strcmp(v, "small") == 0) o->groups = G_SMALL;
-            else if (strcmp(v, "all") == 0) o->groups = G_ALL;
-            else usage_exit("--group takes user, paper, paper-bounds, sizes, small or all");
+            o->groups = 0;
+            for (const char *g = v; *g != '\0';) {
+                const size_t len = strcspn(g, ",");
+                size_t k = 0;
+                while (k < sizeof kGroups / sizeof *kGroups &&
+                       (strlen(kGroups[k].name) != len || strncmp(kGroups[k].name, g, len) != 0))
+                    ++k;
+                if (k == sizeof kGroups / sizeof *kGroups)
+                    usage_exit("--group takes user, paper, paper-bounds, sizes, small, kinds, "
+                               "kinds-native, whole or all, or a comma-separated list of them");
+                o->groups |= kGroups[k].bits;
+                g += len + (g[len] == ',');
+            }
+            if (o->groups == 0) usage_exit("--group needs a group");
             ++i;
         } else {
             char msg[128];
@@ -350,12 +411,18 @@ typedef struct record {
     /* --check-misses, failures only: 1 if the exhaustive minimum is off the
      * truth (an objective miss), 0 if on it, -1 not run or failed. */
     int objective_miss;
+    /* Failures only: 1 if the found pose's error equals the truth's (within
+     * 1e-5 of it: the objective cannot tell them apart, as on a periodic
+     * image), 0 if not, -1 unknown. */
+    int found_tie;
     /* Wrong poses only: 1 if far from the truth (separated from it as the
      * pyramid separates candidates: footprint centres more than half the
      * smaller footprint's short side apart, or sizes differing by more than
      * a quarter), 0 if near (off by a little). */
     int far;
     double own_score; /* the harness's own ZNCC at the found pose, NAN if none */
+    int x, y, fw, fh; /* the found pose's corner and footprint (status ok) */
+    double error;     /* its error, NAN if none */
 } record;
 
 typedef struct rowset {
@@ -461,17 +528,23 @@ static evoreg_status make_config(const options *o, const bench_case *c, evoreg_c
     if (o->candidates != 0) cfg->pyramid.candidates = o->candidates;
     if (c->paper_bounds) paper_bounds(cfg);
     if (c->set_seed) cfg->seed = c->seed;
+    /* HOOK(cfg.certify): evoreg_config has no `certify` field yet. When the
+     * header declares it, set it here from an option of its own (parsed in
+     * parse_options(), shown in help_exit() and in main()'s first line), and
+     * count what it certifies in print_kinds() (marked HOOK(cfg.certify)
+     * too). Nothing here may name the field before the header has it. */
     return EVOREG_OK;
 }
 
 /* Register the case; the exhaustive objective-miss check if asked. */
 static void run_case(const options *o, const char *group, bench_case *c, record *r, FILE *csv) {
     memset(r, 0, sizeof *r);
-    r->score = r->rival = r->own_score = NAN;
+    r->score = r->rival = r->own_score = r->error = NAN;
     r->reliable = -1;
     r->settled = -1;
     r->found_below_truth = -1;
     r->objective_miss = -1;
+    r->found_tie = -1;
 
     const evoreg_image scene = view_of(c->scene), tmpl = view_of(&c->tmpl);
     evoreg_config cfg;
@@ -495,6 +568,8 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
         if (!r->ok) r->far = separated(res.pose.x, res.pose.y, res.fw, res.fh, c->cx, c->cy, c->cw, c->ch);
         r->pixels = (double)res.pixel_comparisons;
         r->evals = (double)res.evaluations;
+        r->x = res.pose.x, r->y = res.pose.y, r->fw = res.fw, r->fh = res.fh;
+        r->error = EVOREG_ERROR_TO_DOUBLE(res.error);
 #ifdef EVOREG_RELIABLE_SCORE
         r->score = EVOREG_REAL_TO_DOUBLE(res.score);
         r->rival = EVOREG_REAL_TO_DOUBLE(res.rival_score);
@@ -509,13 +584,25 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     /* A failure: does the objective itself prefer the found pose? */
     double truth_error = NAN;
     int32_t tfw = -1, tfh = -1;
-    const evoreg_real ts = truth_scale(c->tmpl.w, c->tmpl.h, c->cw, c->ch, &tfw, &tfh);
+    evoreg_real ts = truth_scale(c->tmpl.w, c->tmpl.h, c->cw, c->ch, &tfw, &tfh);
+    /* A footprint the size of the scene may lie past s_max in the middle of
+     * its interval: evaluate it at the end of the box if that gives it. */
+    if (st == EVOREG_OK && tfw > 0 && (ts > cfg.s_max || ts < cfg.s_min)) {
+        const evoreg_real end = ts > cfg.s_max ? cfg.s_max : cfg.s_min;
+        int32_t ew = -1, eh = -1;
+        if (evoreg_footprint(c->tmpl.w, c->tmpl.h, end, &ew, &eh) == EVOREG_OK && ew == tfw &&
+            eh == tfh)
+            ts = end;
+    }
     if (st == EVOREG_OK && !r->ok && tfw > 0 && ts >= cfg.s_min && ts <= cfg.s_max) {
         evoreg_pose tp = {c->cx, c->cy, ts};
         evoreg_evaluation ev;
         if (evoreg_evaluate(&scene, &tmpl, &cfg, tp, ws, need, &ev) == EVOREG_OK) {
             truth_error = EVOREG_ERROR_TO_DOUBLE(ev.error);
-            r->found_below_truth = EVOREG_ERROR_TO_DOUBLE(res.error) < truth_error;
+            const double found_error = EVOREG_ERROR_TO_DOUBLE(res.error);
+            r->found_below_truth = found_error < truth_error;
+            r->found_tie = fabs(found_error - truth_error) <=
+                           1e-5 * (found_error > truth_error ? found_error : truth_error);
         }
     }
     free(ws);
@@ -525,7 +612,15 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     evoreg_result ex;
     memset(&ex, 0, sizeof ex);
     double ex_ms = NAN;
-    if (o->check_misses && c->exhaustive_check && st == EVOREG_OK && !r->ok) {
+    /* The method is that exhaustive already (the same box and footprints,
+     * no budget): its result is the minimum. */
+    const int exact = cfg.method == EVOREG_METHOD_EXHAUSTIVE && cfg.budget == UINT32_MAX &&
+                      cfg.pixel_budget == 0 && cfg.grid_stride == 1 && !c->paper_bounds;
+    if (o->check_misses && c->exhaustive_check && st == EVOREG_OK && !r->ok && exact) {
+        ex = res;
+        ex_ms = r->ms;
+        r->objective_miss = 1;
+    } else if (o->check_misses && c->exhaustive_check && st == EVOREG_OK && !r->ok) {
         evoreg_config ec;
         memset(&ec, 0, sizeof ec);
         evoreg_status es = evoreg_config_init(&ec, scene.width, scene.height, tmpl.width, tmpl.height);
@@ -581,7 +676,7 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     if (csv != NULL) {
         fprintf(csv,
                 "%s,%s,%d,%d,%d,%d,%d,%d,%.6f,%d,%d,%llu,%s,%d,%d,%d,%.6f,%d,%d,%d,%.4f,%.0f,%.0f,"
-                "%.6f,%.6f,%d,%.6f,%.6f,%.6f,%d,%d,%d,%d,%.6f,%.1f,%.4f,%d\n",
+                "%.6f,%.6f,%d,%.6f,%.6f,%.6f,%d,%d,%d,%d,%.6f,%.1f,%.4f,%d,%d\n",
                 group, c->image_name, c->scene->w, c->scene->h, c->cx, c->cy, c->cw, c->ch,
                 c->factor, c->tmpl.w, c->tmpl.h,
                 (unsigned long long)(c->set_seed ? c->seed : cfg.seed), mname, (int)st,
@@ -592,23 +687,26 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
                 st == EVOREG_OK ? EVOREG_ERROR_TO_DOUBLE(res.error) : NAN, truth_error,
                 r->found_below_truth, r->objective_miss, r->objective_miss >= 0 ? ex.pose.x : 0,
                 r->objective_miss >= 0 ? ex.pose.y : 0,
-                r->objective_miss >= 0 ? EVOREG_REAL_TO_DOUBLE(ex.pose.s) : 0.0, ex_ms, r->cpu_ms, r->settled);
+                r->objective_miss >= 0 ? EVOREG_REAL_TO_DOUBLE(ex.pose.s) : 0.0, ex_ms, r->cpu_ms,
+                r->settled, r->found_tie);
     }
 }
 
 /* ---- Reports ------------------------------------------------------------- */
 
 static void print_header(void) {
-    printf("%-22s %5s %4s %7s %8s %8s %8s %10s %10s %7s %8s %8s\n", "group", "cases", "err",
+    printf("%-32s %5s %4s %7s %8s %8s %8s %10s %10s %7s %8s %8s\n", "group", "cases", "err",
            "success", "med ms", "p95 ms", "med cpu", "med pixels", "p95 pixels", "med ev", "wrong",
            "right");
-    printf("%-22s %5s %4s %7s %8s %8s %8s %10s %10s %7s %8s %8s\n", "", "", "", "", "", "", "ms", "",
-           "", "", "flagged", "rejected");
+    printf("%-32s %5s %4s %7s %8s %8s %8s %10s %10s %7s %8s %8s\n", "", "", "", "", "", "", "ms",
+           "", "", "", "flagged", "rejected");
 }
 
 typedef struct summary {
-    size_t n, errors, ok, wrong, wrong_flagged, right_rejected, verdicts;
-    double med_ms, p95_ms, med_cpu, med_px, p95_px, med_ev;
+    size_t n, errors, ok, wrong, wrong_flagged, wrong_reliable, right_rejected, verdicts;
+    size_t objective_misses, search_misses; /* --check-misses */
+    size_t ties; /* wrong poses whose error equals the truth's */
+    double med_ms, p95_ms, med_cpu, p95_cpu, med_px, p95_px, med_ev;
 } summary;
 
 static summary summarise(const rowset *s) {
@@ -627,15 +725,20 @@ static summary summarise(const rowset *s) {
         ms[k] = r->ms, cpu[k] = r->cpu_ms, px[k] = r->pixels, ev[k] = r->evals, ++k;
         if (r->ok) ++m.ok;
         else ++m.wrong;
+        m.objective_misses += r->objective_miss == 1;
+        m.ties += r->found_tie == 1;
+        m.search_misses += r->objective_miss == 0;
         if (r->reliable >= 0) {
             ++m.verdicts;
             if (!r->ok && r->reliable == 0) ++m.wrong_flagged;
+            if (!r->ok && r->reliable == 1) ++m.wrong_reliable;
             if (r->ok && r->reliable == 0) ++m.right_rejected;
         }
     }
     m.med_ms = percentile(ms, k, 0.5);
     m.p95_ms = percentile(ms, k, 0.95);
     m.med_cpu = percentile(cpu, k, 0.5);
+    m.p95_cpu = percentile(cpu, k, 0.95);
     m.med_px = percentile(px, k, 0.5);
     m.p95_px = percentile(px, k, 0.95);
     m.med_ev = percentile(ev, k, 0.5);
@@ -651,7 +754,7 @@ static void print_row(const rowset *s) {
     if (m.verdicts > 0 && m.ok > 0) snprintf(rejected, sizeof rejected, "%.1f%%", pct(m.right_rejected, m.ok));
     if (m.verdicts > 0 && m.wrong == 0) snprintf(flagged, sizeof flagged, "-");
     if (m.verdicts > 0 && m.ok == 0) snprintf(rejected, sizeof rejected, "-");
-    printf("%-22s %5zu %4zu %6.1f%% %8.2f %8.2f %8.2f %10.3g %10.3g %7.0f %8s %8s\n", s->label,
+    printf("%-32s %5zu %4zu %6.1f%% %8.2f %8.2f %8.2f %10.3g %10.3g %7.0f %8s %8s\n", s->label,
            m.n, m.errors, pct(m.ok, m.n), m.med_ms, m.p95_ms, m.med_cpu, m.med_px, m.p95_px,
            m.med_ev, flagged, rejected);
 }
@@ -840,6 +943,49 @@ static void print_misses(const options *o, const char *label, rowset *sets, size
     }
 }
 
+/* One row of the table per image. */
+static void print_kind_row(const options *o, const char *name, const image *scene,
+                           const rowset *s) {
+    if (s->n == 0) return;
+    const summary m = summarise(s);
+    char size[24] = "", obj[16] = "-", search[16] = "-", wrong_rel[16] = "n/a",
+         right_rej[16] = "n/a";
+    if (scene != NULL) snprintf(size, sizeof size, "%dx%d", scene->w, scene->h);
+    if (o->check_misses) {
+        snprintf(obj, sizeof obj, "%zu", m.objective_misses);
+        snprintf(search, sizeof search, "%zu", m.search_misses);
+    }
+    if (m.verdicts > 0) {
+        snprintf(wrong_rel, sizeof wrong_rel, "%zu", m.wrong_reliable);
+        snprintf(right_rej, sizeof right_rej, "%zu", m.right_rejected);
+    }
+    printf("  %-16s %-9s %5zu %5zu %6.1f%% %6s %6s %5zu %8s %8s %8.2f %8.2f %8.2f %8.2f\n", name,
+           size, m.n, m.ok, pct(m.ok, m.n), obj, search, m.ties, wrong_rel, right_rej, m.med_cpu,
+           m.p95_cpu, m.med_ms, m.p95_ms);
+}
+
+/* Per image: cases, found, objective and search misses, the verdict on the
+ * wrong and the right poses, times; then the total. */
+static void print_kinds(const options *o, const char *group, const image *const *scene,
+                        const rowset *per, size_t nper, const rowset *all) {
+    printf("\n  %s, per image: found = success; objective miss: the exhaustive minimum is off "
+           "the truth, search miss: on it%s; tie: a wrong pose whose error equals the truth's "
+           "(within 1e-5; the objective cannot tell them apart); wrong reliable: wrong poses "
+           "with reliable == 1; right rejected: right poses with reliable == 0; times of "
+           "evoreg_register() in ms\n",
+           group, o->check_misses ? "" : " (--check-misses to count them)");
+    /* HOOK(cfg.certify): columns for what the certificate says (certified
+     * right, certified wrong) go here and in print_kind_row(), once the
+     * header declares the field (see make_config()). */
+    printf("  %-16s %-9s %5s %5s %7s %6s %6s %5s %8s %8s %8s %8s %8s %8s\n", "image", "size",
+           "cases", "found", "found%", "obj", "search", "tie", "wrong", "right", "cpu med",
+           "cpu p95", "wall med", "wall p95");
+    printf("  %-16s %-9s %5s %5s %7s %6s %6s %5s %8s %8s %8s %8s %8s %8s\n", "", "", "", "", "",
+           "miss", "miss", "", "reliable", "rejected", "", "", "", "");
+    for (size_t k = 0; k < nper; ++k) print_kind_row(o, scene[k]->name, scene[k], &per[k]);
+    print_kind_row(o, "total", NULL, all);
+}
+
 /* Seconds spent inside evoreg_register() over the rowsets. */
 static double registering_s(const rowset *sets, size_t nsets) {
     double ms = 0;
@@ -850,30 +996,50 @@ static double registering_s(const rowset *sets, size_t nsets) {
 
 /* ---- Groups -------------------------------------------------------------- */
 
+/* The kinds of image in DATA/kinds/256/ and DATA/kinds/native/ (each
+ * folder has every one; color.png is left out: it is colour patches). */
+#define N_KINDS 11
+static const char *const kKinds[N_KINDS] = {
+    "bw_text", "cell", "chessboard_GRAY", "clock_motion", "grass", "gravel",
+    "ihc", "logo", "microaneurysms", "phantom", "retina"};
+
 typedef struct scenes {
     image base[4]; /* astronaut, camera, coins, text */
     image big[2];  /* 1024x1024, 1920x1080 (the four tiled 2x2, resized) */
     int have_big;
+    image kind[N_KINDS];   /* DATA/kinds/256/ */
+    image native[N_KINDS]; /* DATA/kinds/native/ */
+    int have_kinds;
 } scenes;
 
 static const char *const kNames[4] = {"astronaut", "camera", "coins", "text"};
 
-/* A crop of (lo..hi) px a side inside the scene, resized by f in [flo, fhi]. */
-static void random_case(bench_case *c, uint64_t *rng, const image *scene, int lo, int hi,
-                        double flo, double fhi, int with_stbir) {
+/* A crop wlo..whi px wide and hlo..hhi px high inside the scene, resized by
+ * f in [flo, fhi]; f exactly 1 (flo == fhi == 1): the crop's pixels as
+ * they are. */
+static void sized_case(bench_case *c, uint64_t *rng, const image *scene, int wlo, int whi,
+                       int hlo, int hhi, double flo, double fhi, int with_stbir) {
     memset(c, 0, sizeof *c);
     c->scene = scene;
     c->image_name = scene->name;
-    c->cw = rng_int(rng, lo, hi < scene->w ? hi : scene->w);
-    c->ch = rng_int(rng, lo, hi < scene->h ? hi : scene->h);
+    c->cw = rng_int(rng, wlo, whi);
+    c->ch = rng_int(rng, hlo, hhi);
     c->cx = rng_int(rng, 0, scene->w - c->cw);
     c->cy = rng_int(rng, 0, scene->h - c->ch);
     c->factor = rng_range(rng, flo, fhi);
     int tw = (int)lround(c->cw * c->factor), th = (int)lround(c->ch * c->factor);
     if (tw < 1) tw = 1;
     if (th < 1) th = 1;
-    if (with_stbir) crop_stbir(scene, c->cx, c->cy, c->cw, c->ch, tw, th, &c->tmpl);
+    if (c->factor == 1.0) crop_copy(scene, c->cx, c->cy, c->cw, c->ch, &c->tmpl);
+    else if (with_stbir) crop_stbir(scene, c->cx, c->cy, c->cw, c->ch, tw, th, &c->tmpl);
     else crop_evoreg(scene, c->cx, c->cy, c->cw, c->ch, tw, th, &c->tmpl);
+}
+
+/* A crop of (lo..hi) px a side inside the scene, resized by f in [flo, fhi]. */
+static void random_case(bench_case *c, uint64_t *rng, const image *scene, int lo, int hi,
+                        double flo, double fhi, int with_stbir) {
+    sized_case(c, rng, scene, lo, hi < scene->w ? hi : scene->w, lo, hi < scene->h ? hi : scene->h,
+               flo, fhi, with_stbir);
 }
 
 static void run_and_push(const options *o, rowset *s, bench_case *c, FILE *csv) {
@@ -883,48 +1049,88 @@ static void run_and_push(const options *o, rowset *s, bench_case *c, FILE *csv) 
     image_free(&c->tmpl);
 }
 
-/* n crops (default 240) of lo..hi px a side of the four scenes in turn,
- * resized by [0.6, 3.0] with stb_image_resize and registered with the
- * defaults: the user's case, at some scene size ("what" says which). */
-static void group_crops(const options *o, const char *name, const image *const scene[4], int lo,
-                        int hi, uint64_t salt, const char *what, FILE *csv) {
-    const long n = o->cases > 0 ? o->cases : 240;
-    uint64_t rng = o->seed ^ salt;
-    rowset all, per[4];
-    rowset_init(&all, name);
-    for (int k = 0; k < 4; ++k) {
+/* A group whose cases are cut from several scenes: its rowset and one per
+ * scene (labelled by the image's name, and its size where two scenes of the
+ * group share a name). */
+typedef struct per_image {
+    const char *name;
+    const image *const *scene;
+    size_t nscenes;
+    rowset all, *per;
+    double t0;
+} per_image;
+
+static void per_image_init(per_image *g, const char *name, const image *const *scene,
+                           size_t nscenes) {
+    g->name = name;
+    g->scene = scene;
+    g->nscenes = nscenes;
+    rowset_init(&g->all, name);
+    g->per = xmalloc(nscenes * sizeof *g->per);
+    for (size_t k = 0; k < nscenes; ++k) {
+        int shared = 0;
+        for (size_t j = 0; j < nscenes; ++j)
+            shared |= j != k && strcmp(scene[j]->name, scene[k]->name) == 0;
         char label[48];
-        snprintf(label, sizeof label, "  %s %s", name, kNames[k]);
-        rowset_init(&per[k], label);
+        if (shared)
+            snprintf(label, sizeof label, "  %s %s %dx%d", name, scene[k]->name, scene[k]->w,
+                     scene[k]->h);
+        else
+            snprintf(label, sizeof label, "  %s %s", name, scene[k]->name);
+        rowset_init(&g->per[k], label);
     }
-    const double t0 = now_s();
+    g->t0 = now_s();
+}
+
+/* Register a case of scene k (exhaustive check allowed) and free its template. */
+static void per_image_run(const options *o, per_image *g, size_t k, bench_case *c, FILE *csv) {
+    c->exhaustive_check = 1;
+    record r;
+    run_case(o, g->name, c, &r, csv);
+    rowset_push(&g->all, &r);
+    rowset_push(&g->per[k], &r);
+    image_free(&c->tmpl);
+}
+
+/* The group's tables (after its "== ..." line), then free it. */
+static void per_image_report(const options *o, per_image *g) {
+    print_header();
+    print_row(&g->all);
+    for (size_t k = 0; k < g->nscenes; ++k) print_row(&g->per[k]);
+    print_errors(&g->all, 1);
+    print_misses(o, g->name, &g->all, 1, 1);
+    print_thresholds(g->name, &g->all, 1);
+    print_kinds(o, g->name, g->scene, g->per, g->nscenes, &g->all);
+    rowset_free(&g->all);
+    for (size_t k = 0; k < g->nscenes; ++k) rowset_free(&g->per[k]);
+    free(g->per);
+}
+
+/* n crops of lo..hi px a side of the scenes in turn, resized by [0.6, 3.0]
+ * with stb_image_resize and registered with the defaults: the user's case,
+ * at some scene size or on some kind of image ("what" says which). */
+static void group_crops(const options *o, const char *name, const image *const *scene,
+                        size_t nscenes, long n, int lo, int hi, uint64_t salt, const char *what,
+                        FILE *csv) {
+    uint64_t rng = o->seed ^ salt;
+    per_image g;
+    per_image_init(&g, name, scene, nscenes);
     for (long i = 0; i < n; ++i) {
         bench_case c;
-        random_case(&c, &rng, scene[i % 4], lo, hi, 0.6, 3.0, 1);
-        c.exhaustive_check = 1;
-        record r;
-        run_case(o, name, &c, &r, csv);
-        rowset_push(&all, &r);
-        rowset_push(&per[i % 4], &r);
-        image_free(&c.tmpl);
+        const size_t k = (size_t)i % nscenes;
+        random_case(&c, &rng, scene[k], lo, hi, 0.6, 3.0, 1);
+        per_image_run(o, &g, k, &c, csv);
     }
-    const double elapsed = now_s() - t0;
     printf("\n== %s: %ld crops %d..%d px a side of %s, resized by [0.6, 3.0] with "
            "stb_image_resize; config defaults (%.1f s in all, %.1f s of it in evoreg_register)\n",
-           name, n, lo, hi, what, elapsed, registering_s(&all, 1));
-    print_header();
-    print_row(&all);
-    for (int k = 0; k < 4; ++k) print_row(&per[k]);
-    print_errors(&all, 1);
-    print_misses(o, name, &all, 1, 1);
-    print_thresholds(name, &all, 1);
-    rowset_free(&all);
-    for (int k = 0; k < 4; ++k) rowset_free(&per[k]);
+           name, n, lo, hi, what, now_s() - g.t0, registering_s(&g.all, 1));
+    per_image_report(o, &g);
 }
 
 static void group_user(const options *o, const scenes *sc, FILE *csv) {
     const image *const scene[4] = {&sc->base[0], &sc->base[1], &sc->base[2], &sc->base[3]};
-    group_crops(o, "user", scene, 24, 120, 0x75736572ull /* "user" */, "the four 256x256 images", csv);
+    group_crops(o, "user", scene, 4, o->cases > 0 ? o->cases : 240, 24, 120,
+                0x75736572ull /* "user" */, "the four 256x256 images", csv);
 }
 
 static void group_paper(const options *o, const scenes *sc, FILE *csv) {
@@ -1080,9 +1286,83 @@ static void group_small(const options *o, const scenes *sc, FILE *csv) {
     image small[4];
     make_small_scenes(sc, small);
     const image *const scene[4] = {&small[0], &small[1], &small[2], &small[3]};
-    group_crops(o, "small", scene, 12, 60, 0x736d616c6cull /* "small" */,
+    group_crops(o, "small", scene, 4, o->cases > 0 ? o->cases : 240, 12, 60,
+                0x736d616c6cull /* "small" */,
                 "the four images made QQVGA (middle 256x192 resized to 160x120)", csv);
     for (int k = 0; k < 4; ++k) image_free(&small[k]);
+}
+
+static void load_kinds(scenes *sc, const char *data) {
+    if (sc->have_kinds) return;
+    char dir[4096];
+    for (int k = 0; k < N_KINDS; ++k) {
+        snprintf(dir, sizeof dir, "%s/kinds/256", data);
+        image_load(&sc->kind[k], dir, kKinds[k]);
+        snprintf(dir, sizeof dir, "%s/kinds/native", data);
+        image_load(&sc->native[k], dir, kKinds[k]);
+    }
+    sc->have_kinds = 1;
+}
+
+static void group_kinds(const options *o, scenes *sc, int native, FILE *csv) {
+    load_kinds(sc, o->data);
+    const image *scene[N_KINDS];
+    for (int k = 0; k < N_KINDS; ++k) scene[k] = native ? &sc->native[k] : &sc->kind[k];
+    const long per = o->cases > 0 ? o->cases : native ? 15 : 30;
+    if (native)
+        group_crops(o, "kinds-native", scene, N_KINDS, per * N_KINDS, 24, 200,
+                    0x6e6174697665ull /* "native" */,
+                    "the kinds of image at their own sizes (DATA/kinds/native)", csv);
+    else
+        group_crops(o, "kinds", scene, N_KINDS, per * N_KINDS, 24, 120,
+                    0x6b696e6473ull /* "kinds" */, "the 256x256 kinds of image (DATA/kinds/256)",
+                    csv);
+}
+
+/* Templates the size of the scene, 7 cases per image by default: case 0 the
+ * whole scene as it is; then in turn the whole scene resized by [0.6, 3.0],
+ * a crop of 90..100% of each side as it is, and such a crop resized. */
+static void group_whole(const options *o, scenes *sc, FILE *csv) {
+    load_kinds(sc, o->data);
+    enum { N_WHOLE = 4 + 2 * N_KINDS };
+    const image *scene[N_WHOLE];
+    for (int k = 0; k < 4; ++k) scene[k] = &sc->base[k];
+    for (int k = 0; k < N_KINDS; ++k) {
+        scene[4 + k] = &sc->kind[k];
+        scene[4 + N_KINDS + k] = &sc->native[k];
+    }
+    const long per = o->cases > 0 ? o->cases : 7;
+    uint64_t rng = o->seed ^ 0x77686f6c65ull; /* "whole" */
+    per_image g;
+    per_image_init(&g, "whole", scene, N_WHOLE);
+    for (long i = 0; i < per; ++i)
+        for (size_t k = 0; k < N_WHOLE; ++k) {
+            const image *im = scene[k];
+            const int crop = i > 0 && i % 3 != 1, resized = i % 3 != 2;
+            const int wlo = crop ? (int)ceil(0.9 * im->w) : im->w;
+            const int hlo = crop ? (int)ceil(0.9 * im->h) : im->h;
+            const double f = resized && i > 0 ? 0.6 : 1.0, fhi = resized && i > 0 ? 3.0 : 1.0;
+            bench_case c;
+            sized_case(&c, &rng, im, wlo, im->w, hlo, im->h, f, fhi, 1);
+            per_image_run(o, &g, k, &c, csv);
+        }
+    printf("\n== whole: templates the size of the scene, %ld per image of the four, the 256x256 "
+           "kinds and the native kinds: the whole scene as it is (the first), then in turn the "
+           "whole scene resized by [0.6, 3.0], a crop of 90..100%% of each side as it is, and one "
+           "resized (stb_image_resize); config defaults (%.1f s in all, %.1f s of it in "
+           "evoreg_register)\n",
+           per, now_s() - g.t0, registering_s(&g.all, 1));
+    /* Case 0 of each image: the scene registered into itself. */
+    size_t self = 0;
+    for (size_t k = 0; k < N_WHOLE; ++k) {
+        const record *r = &g.per[k].r[0];
+        self += r->status == EVOREG_OK && r->x == 0 && r->y == 0 && r->fw == scene[k]->w &&
+                r->fh == scene[k]->h && r->error == 0;
+    }
+    printf("  the scene as its own template (case 0): %zu of %d at (0, 0) with the scene's "
+           "footprint and error 0\n",
+           self, (int)N_WHOLE);
+    per_image_report(o, &g);
 }
 
 /* ---- Main ---------------------------------------------------------------- */
@@ -1105,7 +1385,8 @@ int main(int argc, char **argv) {
         fprintf(csv, "group,image,scene_w,scene_h,crop_x,crop_y,crop_w,crop_h,factor,tmpl_w,"
                      "tmpl_h,seed,method,status,x,y,s,fw,fh,ok,ms,evaluations,pixel_comparisons,"
                      "score,rival_score,reliable,own_score,error,truth_error,found_below_truth,"
-                     "objective_miss,exhaustive_x,exhaustive_y,exhaustive_s,exhaustive_ms,cpu_ms,settled\n");
+                     "objective_miss,exhaustive_x,exhaustive_y,exhaustive_s,exhaustive_ms,cpu_ms,"
+                     "settled,found_tie\n");
     }
 
     /* What the defaults are, for the record. */
@@ -1141,6 +1422,9 @@ int main(int argc, char **argv) {
     if (o.groups & G_PAPER_BOUNDS) group_paper_bounds(&o, &sc, csv);
     if (o.groups & G_SIZES) group_sizes(&o, &sc, csv);
     if (o.groups & G_SMALL) group_small(&o, &sc, csv);
+    if (o.groups & G_KINDS) group_kinds(&o, &sc, 0, csv);
+    if (o.groups & G_KINDS_NATIVE) group_kinds(&o, &sc, 1, csv);
+    if (o.groups & G_WHOLE) group_whole(&o, &sc, csv);
     printf("\nbench_user: %.1f s in all\n", now_s() - t0);
 
     if (csv != NULL && fclose(csv) != 0) {
@@ -1150,5 +1434,7 @@ int main(int argc, char **argv) {
     for (int k = 0; k < 4; ++k) image_free(&sc.base[k]);
     for (int b = 0; b < 2; ++b)
         if (sc.have_big) image_free(&sc.big[b]);
+    for (int k = 0; k < N_KINDS; ++k)
+        if (sc.have_kinds) image_free(&sc.kind[k]), image_free(&sc.native[k]);
     return 0;
 }
