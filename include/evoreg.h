@@ -432,9 +432,12 @@ typedef enum evoreg_preprocess {
  * coarse level cannot tell them from the best), are carried down level by
  * level. A size whose template at its home level is closer to noise than
  * to a smooth image (neighbours correlating less than 1/2: a texture, a
- * document) is scanned one level finer (never at full resolution); a band
- * whose home level's list
- * fills with candidates within its margin is crowded, and when the best
+ * document) is scanned one level finer (never at full resolution); a size
+ * that leaves its home level fewer than four positions inside the scene (a
+ * template nearly as large as the scene) is scanned again, at those inside,
+ * at the coarsest finer level with four, while that costs at most two
+ * scene-sized passes; a band whose home level's list fills with candidates
+ * within its margin is crowded, and when the best
  * candidate then scores below EVOREG_RELIABLE_SCORE the crowded bands are
  * searched again one level finer, their candidates added to the first
  * search's. Each candidate is re-searched at

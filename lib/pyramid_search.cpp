@@ -142,6 +142,33 @@ int home_of(Footprint f, int32_t levels, uint32_t min_side) {
     return k == 0 && levels > 0 ? 1 : k;
 }
 
+// With fewer positions than a 2 x 2 square a level cannot place a
+// footprint: every position lies at an end of its range, and a local search
+// from it reaches little of what the level below can tell apart.
+constexpr uint64_t kFewPositions = 4;
+
+// The level a footprint of home level `home` is placed at: finer while its
+// home level leaves it fewer than kFewPositions positions inside the scene
+// and the bounds (a template nearly as large as the scene: a position that
+// leaves pixels outside pays the penalty for each) and the finer scan costs
+// no more than two scene-sized passes; never level 0 when there is a level
+// above.
+int placed_level_of(Footprint f, int home, int32_t scene_w, int32_t scene_h, int32_t x_min,
+                    int32_t x_max, int32_t y_min, int32_t y_max) {
+    const uint64_t cap = 2 * uint64_t(scene_w) * uint64_t(scene_h);
+    const int32_t x_hi = min32(x_max, scene_w - f.w), y_hi = min32(y_max, scene_h - f.h);
+    const auto positions = [&](int k) {
+        const int32_t nx = x_hi >= x_min ? (x_hi >> k) - (x_min >> k) + 1 : 1;
+        const int32_t ny = y_hi >= y_min ? (y_hi >> k) - (y_min >> k) + 1 : 1;
+        return uint64_t(nx) * uint64_t(ny);
+    };
+    int k = home;
+    while (k > 1 && positions(k) < kFewPositions &&
+           positions(k - 1) * uint64_t(at_level(f.w, k - 1)) * uint64_t(at_level(f.h, k - 1)) <= cap)
+        --k;
+    return k;
+}
+
 // A local search's positions a side: +-kShift.
 constexpr int32_t kSpan = 2 * kShift + 1;
 
@@ -159,7 +186,8 @@ int32_t scan_width(int32_t scene_w, int32_t levels) { return levels > 0 ? scene_
 
 PyramidNeeds PyramidSearch::needs(int32_t scene_w, int32_t scene_h, int32_t tmpl_w,
                                   int32_t tmpl_h, real s_min, real s_max,
-                                  const evoreg_pyramid_config &cfg) {
+                                  const evoreg_pyramid_config &cfg, int32_t x_min, int32_t x_max,
+                                  int32_t y_min, int32_t y_max) {
     PyramidNeeds n = {};
     n.plan = plan(scene_w, scene_h, tmpl_w, tmpl_h, s_min, s_max, cfg.min_side);
     n.tmpl_levels = template_levels(tmpl_w, tmpl_h);
@@ -170,8 +198,11 @@ PyramidNeeds PyramidSearch::needs(int32_t scene_w, int32_t scene_h, int32_t tmpl
     real s;
     while (sizes.next(&f, &s)) {
         const int home = home_of(f, n.plan.levels, cfg.min_side);
-        // Scanned at its home level, or one below (scan_level()).
-        for (int k = home; k >= home - 1 && k >= (home > 1 ? 1 : home); --k) {
+        const int placed = placed_level_of(f, home, scene_w, scene_h, x_min, x_max, y_min, y_max);
+        // Scanned at its home level or one below (scan_level(), a crowded
+        // band), and at its placed level.
+        for (int k = home; k >= (home > 1 ? home - 1 : home) || k == placed; --k) {
+            if (k < home - 1 && k != placed) continue;
             const Footprint at = {at_level(f.w, k), at_level(f.h, k)};
             const size_t area = size_t(at.w) * size_t(at.h);
             if (area > n.scan_area) n.scan_area = area;
@@ -252,7 +283,8 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     band_level_ = -1;
     if (storage.streams) {
         const PyramidNeeds n = needs(images.scene.width, images.scene.height, images.tmpl.width,
-                                     images.tmpl.height, s_min, s_max, cfg);
+                                     images.tmpl.height, s_min, s_max, cfg, x_min, x_max, y_min,
+                                     y_max);
         band_bytes_ = n.band_bytes(storage);
         const size_t rows = local_rows_bytes(n.fw_max);
         tmpl_row_bytes_ = round_up(size_t(images.tmpl.width));
@@ -287,6 +319,11 @@ int PyramidSearch::scan_level(int32_t size) {
     const uint8_t *t = level_template(home, f);
     EVOREG_ASSERT(t != nullptr);
     return resolvable(t, f) ? home : home - 1;
+}
+
+int PyramidSearch::placed_level(int32_t size) const {
+    return placed_level_of(sizes_[size], home_level(size), images_->scene.width,
+                           images_->scene.height, x_min_, x_max_, y_min_, y_max_);
 }
 
 int PyramidSearch::template_level(int level, Footprint f) const {
@@ -427,7 +464,6 @@ void PyramidSearch::offer(CandidateList &l, const Candidate &c, int level) const
 bool PyramidSearch::scan(Run &run, int level, int home, CandidateList &l, uint32_t *scanned) {
     const int32_t x0 = x_min_ >> level, x1 = x_max_ >> level;
     const int32_t y0 = y_min_ >> level, y1 = y_max_ >> level;
-    const uint64_t nx = uint64_t(x1 - x0 + 1);
     real last_scale = real(0);
     for (int32_t first = 0; first < int32_t(plan_.sizes);) {
         // The run of sizes that coincide at this level; its middle stands
@@ -439,8 +475,11 @@ bool PyramidSearch::scan(Run &run, int level, int home, CandidateList &l, uint32
         first = last + 1;
         if (home_level(size) != home) continue;
         // Every size of a crowded band again one level down; else those
-        // its home level cannot resolve.
-        if (!(widen_ && level < home) && scan_level(size) != level) continue;
+        // its home level cannot resolve; and at its placed level a size
+        // that leaves a coarse level few positions, at those inside the
+        // scene (where it is cheap).
+        const bool inside_only = !widen_ && level < home && placed_level(size) == level;
+        if (!inside_only && !(widen_ && level < home) && scan_level(size) != level) continue;
         // Sizes on a geometric grid: the local search after the scan tries
         // the ones in between.
         if (scales_[size] < last_scale * kScanRatio) continue;
@@ -458,7 +497,12 @@ bool PyramidSearch::scan(Run &run, int level, int home, CandidateList &l, uint32
         // a row at a time; the others take the clipped formula.
         const int32_t xi0 = max32(x0, 0), xi1 = min32(x1, width - f.w);
         const bool sweep = area <= kMaxSweepArea && xi1 >= xi0;
-        for (int32_t y = y0; y <= y1; ++y) {
+        const int32_t ya = inside_only ? max32(y0, 0) : y0;
+        const int32_t yb = inside_only ? min32(y1, height - f.h) : y1;
+        const int32_t xa = inside_only ? xi0 : x0, xb = inside_only ? xi1 : x1;
+        if (xb < xa) continue;
+        const uint64_t nx = uint64_t(xb - xa + 1);
+        for (int32_t y = ya; y <= yb; ++y) {
             if (!run.charge(nx * area)) return false;
             run.count_coarse(nx);
             // The rows this y covers (a streamed level's made into a band;
@@ -470,7 +514,7 @@ bool PyramidSearch::scan(Run &run, int level, int home, CandidateList &l, uint32
             const bool row_inside = sweep && y >= 0 && y + f.h <= height;
             if (row_inside)
                 ssd_sweep(scene.row(y - top) + xi0, scene.stride, t, f.w, f.h, xi1 - xi0 + 1, sums_);
-            for (int32_t x = x0; x <= x1; ++x) {
+            for (int32_t x = xa; x <= xb; ++x) {
                 const value e = row_inside && x >= xi0 && x <= xi1
                                     ? value_ratio(sums_[x - xi0], area)
                                     : footprint_error(scene, t, f.w, f.h, x, y - top,
@@ -619,13 +663,13 @@ bool PyramidSearch::search(Run &run, bool widen) {
         // This level's own sizes, and the sizes of the band above that its
         // level could not resolve (scan_level()), each candidate then
         // settled on the best size and position between the scanned sizes.
-        for (int b = level; b <= level + 1 && b <= plan_.levels; ++b) {
+        for (int b = level; b <= plan_.levels; ++b) {
             // Widening, the crowded bands alone, one level down.
-            if (widen && !(b > level && crowded_[b])) continue;
+            if (widen && !(b == level + 1 && crowded_[b])) continue;
             CandidateList &l = bands_[b];
             uint32_t scanned = 0;
             if (!scan(run, level, b, l, &scanned)) return false;
-            if (b > level && scanned == 0) continue;
+            if (b != level && scanned == 0) continue;
             const uint32_t n = within_margin(l, b, capacity_, l.capacity);
             // A band whose list is full of candidates the level cannot
             // tell apart is crowded: a flat or repeated landscape, where

@@ -93,7 +93,8 @@ public:
     // The plan and the workspace of a search (a valid config), for any
     // storage.
     static PyramidNeeds needs(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
-                              real s_min, real s_max, const evoreg_pyramid_config &cfg);
+                              real s_min, real s_max, const evoreg_pyramid_config &cfg,
+                              int32_t x_min, int32_t x_max, int32_t y_min, int32_t y_max);
 
     // Builds the pyramids and the size table in the arena; false if it is
     // too small.
@@ -131,10 +132,16 @@ public:
 private:
     Footprint level_size(int32_t size, int level) const;
     int home_level(int32_t size) const;
-    // The level a size is scanned at: its home level, or the one below
-    // (never level 0) when its template there is not resolvable (a
-    // texture, a document: neighbours correlate less than 1/2).
+    // The level a size is scanned at: its home level (finer for a template
+    // nearly as large as the scene, which leaves a coarse level few
+    // positions), or the one below (never level 0) when its template there
+    // is not resolvable (a texture, a document: neighbours correlate less
+    // than 1/2).
     int scan_level(int32_t size);
+    // The level at which a size that leaves its home level few positions
+    // inside the scene is scanned too (placed_level() in the .cpp); its
+    // home level otherwise.
+    int placed_level(int32_t size) const;
     // The template resampled to a level's footprint, cached; nullptr if the
     // cache cannot hold it (then streamed: template_row()).
     const uint8_t *level_template(int level, Footprint f);

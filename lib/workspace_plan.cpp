@@ -18,7 +18,8 @@ evoreg_status plan_within_limit(const evoreg_config &cfg, const ImageSizes &im, 
     size_t min_area = 1;
     if (pyramid) {
         needs = PyramidSearch::needs(im.scene_w, im.scene_h, im.tmpl_w, im.tmpl_h,
-                                     real_from_api(cfg.s_min), real_from_api(cfg.s_max), cfg.pyramid);
+                                     real_from_api(cfg.s_min), real_from_api(cfg.s_max), cfg.pyramid,
+                                     cfg.x_min, cfg.x_max, cfg.y_min, cfg.y_max);
         st.scene_from = needs.plan.levels + 1;
         st.tmpl_from = needs.tmpl_levels + 1;
         if (needs.scan_area > min_area) min_area = needs.scan_area;

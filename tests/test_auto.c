@@ -125,6 +125,34 @@ static void finds_crowded_text_crops(void **state) {
     assert_true(found_crops("kinds/256/bw_text.png", cases, 7) >= 6);
 }
 
+/* A template nearly as large as the scene, an exact copy of it: found at
+ * its footprint with error 0 on textures and a document, where the coarse
+ * levels leave it fewer than four positions and show it as flat (its sizes
+ * are scanned again at the level where they have positions enough). */
+static void finds_whole_scene_templates(void **state) {
+    (void)state;
+    const char *names[3] = {"kinds/256/grass.png", "kinds/256/bw_text.png", "kinds/256/phantom.png"};
+    static const int32_t crops[3][4] = {{19, 11, 237, 242}, {0, 3, 250, 240}, {6, 0, 245, 256}};
+    int found = 0;
+    for (int im = 0; im < 3; ++im) {
+        test_image scene = image_load(names[im]);
+        for (int k = 0; k < 3; ++k) {
+            const int32_t *c = crops[k];
+            /* The crop itself, in the scene's pixels. */
+            const evoreg_image tmpl = {scene.view.pixels + (size_t)c[1] * scene.view.stride + (size_t)c[0],
+                                       c[2], c[3], scene.view.stride};
+            evoreg_config cfg;
+            assert_ok(evoreg_config_init(&cfg, 256, 256, c[2], c[3]));
+            const evoreg_result r = register_ok(&scene.view, &tmpl, &cfg);
+            found += r.pose.x == c[0] && r.pose.y == c[1] && r.fw == c[2] && r.fh == c[3] &&
+                     r.error == 0;
+        }
+        image_free(&scene);
+    }
+    print_message("auto found %d of 9 whole-scene templates exactly\n", found);
+    assert_int_equal(found, 9);
+}
+
 /* A silhouette with flat interiors and sharp edges: the right footprint
  * size scores well only at the right corner, +-1 px, so the descent tries
  * every corner +-1 px at every size of its window (descent.h). Five crops
@@ -205,6 +233,7 @@ int main(void) {
         cmocka_unit_test(finds_silhouette_crops),
         cmocka_unit_test(finds_texture_crops),
         cmocka_unit_test(finds_crowded_text_crops),
+        cmocka_unit_test(finds_whole_scene_templates),
         cmocka_unit_test(repeated_pattern_is_not_reliable),
         cmocka_unit_test(noise_is_not_reliable),
         cmocka_unit_test(exact_crop_scores_one),
