@@ -8,7 +8,10 @@
  * given; bench runs the paper's protocol and each configuration once; the
  * tool stands on its own (demo from any directory, options that do not
  * apply and misnamed outputs refused, swapped arguments named, --version
- * anywhere, progress on a terminal); batch is register for many pairs. */
+ * anywhere, progress on a terminal); batch is register for many pairs; and
+ * issue 17's papercuts: --budget holds on a 600x400 photo for every method,
+ * --seed and repeated options refused, notes on a swapped or flat input, an
+ * overlay that tells an unreliable match, progress as a fraction done. */
 #define _XOPEN_SOURCE 700  /* realpath */
 #include <math.h>
 #include <setjmp.h>
@@ -1072,6 +1075,18 @@ static void options_that_do_not_apply_are_refused(void **state) {
          "--help)"},
         {"demo --workspace-limit 16384", "demo",
          "--workspace-limit applies to register, batch and bench only (see evoreg demo --help)"},
+        {"register data/camera.png data/coins.png --seed 3", "register",
+         "--seed applies to --method annealing, genetic and swarm only (auto draws no random "
+         "numbers)"},
+        {"register data/camera.png data/coins.png --method exhaustive --seed 3", "register",
+         "--seed applies to --method annealing, genetic and swarm only (exhaustive draws no "
+         "random numbers)"},
+        {"register data/camera.png data/coins.png --method simplex --preprocess grid --seed 1",
+         "register", "--seed applies to --method annealing, genetic and swarm only (simplex "
+         "draws no random numbers)"},
+        {"batch data/camera.png data/coins.png --seed 3", "batch",
+         "--seed applies to --method annealing, genetic and swarm only (auto draws no random "
+         "numbers)"},
     };
     assert_refusals(cases, sizeof cases / sizeof cases[0]);
     assert_no_file_like("t.png");
@@ -1169,8 +1184,11 @@ static void on_a_terminal(const char *args, char *text, size_t size) {
 }
 
 /* register draws its progress on stderr when that is a terminal, once a run
- * has taken a quarter of a second (a bar when the budget bounds it), and
- * clears it before its last line; nothing when it is not a terminal. */
+ * has taken a quarter of a second: the fraction of the budget used (a bar,
+ * a percentage and the count); the exhaustive, which has no budget and
+ * whose walk the library's progress does not measure, says the fraction is
+ * unknown. It clears the line before its last; nothing is drawn when
+ * stderr is not a terminal. */
 static void register_progress_on_a_terminal(void **state) {
     (void)state;
     if (system("command -v script >/dev/null 2>&1") != 0) skip();
@@ -1182,14 +1200,24 @@ static void register_progress_on_a_terminal(void **state) {
     snprintf(args, sizeof args, "register %s/scene1k.png %s/paper.png --method exhaustive "
              "--timeout 0.6", scratch, scratch);
     on_a_terminal(args, text, sizeof text);
-    assert_non_null(strstr(text, "\rexhaustive: "));
-    assert_non_null(strstr(text, " of 0.6 s\033[K"));
+    assert_non_null(strstr(text, "\rexhaustive, "));
+    assert_non_null(strstr(text, " of 0.6 s: "));
+    assert_non_null(strstr(text, " fraction done unknown"));
     assert_non_null(strstr(text, "\r\033[Kevoreg register: no match: --timeout 0.6"));
     snprintf(args, sizeof args, "register %s/scene1k.png %s/paper.png --method annealing "
              "--preprocess none --budget 4000000000 --pixel-budget 0 --timeout 0.6", scratch, scratch);
     on_a_terminal(args, text, sizeof text);
-    assert_non_null(strstr(text, "\rannealing: ["));
-    assert_non_null(strstr(text, "/4000000000 evaluations, best error "));
+    const char *at = strstr(text, "\rannealing, ");
+    assert_non_null(at);
+    at = strstr(at, " s: [");
+    assert_non_null(at);
+    at = strchr(at, ']');
+    unsigned percent, used;
+    unsigned long long budget;
+    if (at == NULL || sscanf(at, "] %u%% %u/%llu evaluations", &percent, &used, &budget) != 3)
+        fail_msg("progress line '%.100s'", at ? at : text);
+    assert_true(used > 0 && budget == 4000000000ull);
+    assert_int_equal(percent, (unsigned)((unsigned long long)used * 100 / budget));
     /* Not a terminal: the one line only. */
     assert_int_equal(run("%s", args), 1);
     assert_one_line("no match: --timeout 0.6 stopped the run before the method finished");
@@ -1336,6 +1364,286 @@ static void batch_pairs_file(void **state) {
     assert_refusals(empty, 1);
 }
 
+/* ---- the tool's papercuts (issue 17, item 5) ------------------------------ */
+
+/* A 600x400 photograph (astronaut's 240x160 region at (8, 48) upscaled by
+ * 2.5) and a 120x96 template cut from it at (300, 150) and upscaled by 1.2,
+ * written once. */
+static void make_photo_case(void) {
+    if (exists("photo.png") && exists("photo_t.png")) return;
+    assert_int_equal(run("synth data/astronaut.png --crop 8,48,240,160 --upscale 2.5 -o %s/photo.png",
+                         scratch), 0);
+    assert_int_equal(run("synth %s/photo.png --crop 300,150,100,80 --upscale 1.2 -o %s/photo_t.png",
+                         scratch, scratch), 0);
+}
+
+/* --budget is evaluations at full resolution for every method and
+ * pre-processing at the defaults: on the 600x400 photograph each run
+ * evaluates at full resolution, within the budget. The simplex's grid at
+ * the library's default reduction (4) spent the budget's allowance for
+ * coarse work on the grid alone and evaluated nothing ("evaluation budget
+ * used up"); the tool raises the factor until its grid takes at most half
+ * that allowance (6 here, 8 for a budget of 300, 11 for 50; the library's 4 on
+ * the paper's case, and with no pixel budget). A budget too small for the
+ * pyramid's coarse work is said in so many words. */
+static void budgets_hold_on_a_600x400_photo(void **state) {
+    (void)state;
+    make_photo_case();
+    const char *runs[] = {"auto", "simplex", "simplex --preprocess grid", "simplex --preprocess none",
+                          "annealing", "annealing --preprocess none", "genetic",
+                          "genetic --preprocess none", "swarm", "swarm --preprocess none",
+                          "exhaustive"};
+    for (size_t k = 0; k < sizeof runs / sizeof runs[0]; ++k) {
+        const int status = run("register %s/photo.png %s/photo_t.png --method %s --json "
+                               "--accept-unreliable", scratch, scratch, runs[k]);
+        const double evaluations = status == 0 ? json_number(out, "evaluations") : 0;
+        if (status != 0 || !(evaluations >= 1) || evaluations > json_number(out, "budget"))
+            fail_msg("register --method %s on 600x400: status %d, %.0f evaluations; stdout '%.300s', "
+                     "stderr '%s'", runs[k], status, evaluations, out, err);
+    }
+    assert_int_equal(run("register %s/photo.png %s/photo_t.png --method simplex --preprocess grid "
+                         "--accept-unreliable", scratch, scratch), 0);
+    assert_true(strncmp(out, "x=", 2) == 0);
+    assert_non_null(strstr(out, "\nsimplex (grid): "));
+    assert_null(strstr(out, " 0 evaluations at full resolution"));
+    const struct {
+        const char *args;
+        int factor;
+    } grids[] = {
+        {"%s/photo.png %s/photo_t.png", 6},
+        {"%s/photo.png %s/photo_t.png --budget 300", 8},
+        {"%s/photo.png %s/photo_t.png --budget 50", 11},
+        {"%s/photo.png %s/photo_t.png --pixel-budget 0", 4},
+        {"data/astronaut.png %s/paper.png", 4},
+    };
+    assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
+    for (size_t k = 0; k < sizeof grids / sizeof grids[0]; ++k) {
+        char args[256];
+        if (k < 4) snprintf(args, sizeof args, grids[k].args, scratch, scratch);
+        else snprintf(args, sizeof args, grids[k].args, scratch);
+        const int status = run("register %s --method simplex --preprocess grid --json "
+                               "--accept-unreliable", args);
+        if (status != 0 || (int)json_number(out, "preprocess_factor") != grids[k].factor ||
+            !(json_number(out, "evaluations") >= 1))
+            fail_msg("register %s --method simplex --preprocess grid: status %d, '%.400s'", args,
+                     status, out);
+    }
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --json", scratch), 0);
+    assert_non_null(strstr(out, "\"preprocess\": \"pyramid\", \"preprocess_factor\": null, "));
+    /* A budget smaller than its coarse work: no pose, and why. */
+    assert_int_equal(run("register %s/photo.png %s/photo_t.png --budget 10", scratch, scratch), 1);
+    assert_true(strncmp(out, "no pose: ", 9) == 0);
+    assert_one_line("no match: the coarse work (");
+    assert_non_null(strstr(err, ") used up what the budget of 10 evaluations allows it (2^24 + 2 x 10 "
+                                "x 600x400 = 21577216 pixel comparisons, 128 more a coarse "
+                                "evaluation) before any evaluation at full resolution; raise "
+                                "--budget, or give --pixel-budget 0\n"));
+    assert_int_equal(run("register %s/photo.png %s/photo_t.png --budget 10 --pixel-budget 0 "
+                         "--accept-unreliable", scratch, scratch), 0);
+    assert_non_null(strstr(out, "auto (pyramid): 10 evaluations at full resolution (budget 10)"));
+}
+
+/* Whether two results are the same run's. */
+static int same_result(const evoreg_result *a, const evoreg_result *b) {
+    return a->pose.x == b->pose.x && a->pose.y == b->pose.y && a->pose.s == b->pose.s &&
+           a->error == b->error && a->evaluations == b->evaluations &&
+           a->pixel_comparisons == b->pixel_comparisons &&
+           a->preprocess_evaluations == b->preprocess_evaluations &&
+           a->restarts == b->restarts && a->stop == b->stop && a->score == b->score &&
+           a->rival_score == b->rival_score && a->settled == b->settled &&
+           a->reliable == b->reliable;
+}
+
+/* --seed is refused where it would change nothing, as any option is
+ * (options_that_do_not_apply_are_refused): auto, the simplex and the
+ * exhaustive draw no random numbers. The tool's rule (variant_reads_seed)
+ * is checked on the library itself: for every variant and pre-processing,
+ * two seeds give the same run exactly when the tool refuses the seed. */
+static void seed_matters_exactly_where_the_tool_takes_it(void **state) {
+    (void)state;
+    assert_int_equal(run("register data/camera.png data/coins.png --method annealing --preset t0 "
+                         "--seed 3 --accept-unreliable --budget 50"), 0);
+
+    int w, h, ch;
+    unsigned char *px = stbi_load("data/camera.png", &w, &h, &ch, 1);
+    assert_non_null(px);
+    const evoreg_image scene = {px, w, h, (size_t)w};
+    const evoreg_image tmpl = {px + 70 * w + 80, 60, 50, (size_t)w};
+    static unsigned char workspace[1 << 22];
+    for (size_t k = 0; k < variant_count; ++k) {
+        const variant *v = &variants[k];
+        for (int p = 0; p < PREPROCESS_KINDS; ++p) {
+            if (variant_preprocess(v, (evoreg_preprocess)p) != (evoreg_preprocess)p) continue;
+            if (p == EVOREG_PREPROCESS_GRID && v->method != EVOREG_METHOD_SIMPLEX) continue;
+            evoreg_result r[2];
+            for (int i = 0; i < 2; ++i) {
+                evoreg_config c;
+                size_t need;
+                assert_ok(evoreg_config_init(&c, w, h, 60, 50));
+                c.method = v->method;
+                c.preprocess = (evoreg_preprocess)p;
+                if (v->tweak != NULL) v->tweak(&c);
+                if (v->method == EVOREG_METHOD_EXHAUSTIVE) {
+                    c.x_min = 76, c.x_max = 84, c.y_min = 66, c.y_max = 74;
+                    c.s_min = EVOREG_REAL(0.9), c.s_max = EVOREG_REAL(1.1);
+                    c.budget = UINT32_MAX, c.pixel_budget = 0;
+                }
+                c.seed = i == 0 ? 1 : 0x9e3779b97f4a7c15ull;
+                assert_ok(evoreg_workspace_size(&c, w, h, 60, 50, &need));
+                assert_true(need <= sizeof workspace);
+                assert_ok(evoreg_register(&scene, &tmpl, &c, workspace, need, &r[i]));
+            }
+            if (same_result(&r[0], &r[1]) == variant_reads_seed(v))
+                fail_msg("%s (%s): two seeds give %s runs, but the tool %s --seed", v->label,
+                         preprocess_name((evoreg_preprocess)p),
+                         same_result(&r[0], &r[1]) ? "the same" : "different",
+                         variant_reads_seed(v) ? "takes" : "refuses");
+        }
+    }
+    stbi_image_free(px);
+}
+
+/* An option given twice is refused, in every command, rather than the last
+ * one silently kept; -o and --output are one option; only the distortions,
+ * which apply in turn, may repeat. */
+static void repeated_options_are_refused(void **state) {
+    (void)state;
+    static const refusal cases[] = {
+        {"register data/camera.png data/coins.png --method swarm --method genetic", "register",
+         "--method: given more than once (give each option once)"},
+        {"register data/camera.png data/coins.png --budget 10 --budget 20", "register",
+         "--budget: given more than once (give each option once)"},
+        {"register data/camera.png data/coins.png --json --json", "register",
+         "--json: given more than once (give each option once)"},
+        {"register data/camera.png data/coins.png --overlay %s/twice1.png --overlay %s/twice2.png",
+         "register", "--overlay: given more than once (give each option once)"},
+        {"register data/camera.png data/coins.png --preprocess none --preprocess grid", "register",
+         "--preprocess: given more than once (give each option once)"},
+        {"batch data/camera.png data/coins.png --timeout 1 --timeout 2", "batch",
+         "--timeout: given more than once (give each option once)"},
+        {"synth data/camera.png --crop 0,0,10,10 --crop 0,0,20,20 --upscale 2 -o %s/t.png",
+         "synth", "--crop: given more than once (give each option once)"},
+        {"synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/t.png --output %s/u.png",
+         "synth", "-o, --output: given more than once (give each option once)"},
+        {"bench --paper-case data/camera.png --runs 2 --runs 3", "bench",
+         "--runs: given more than once (give each option once)"},
+        {"bench --paper-case data/camera.png --seed 2 --seed 3", "bench",
+         "--seed: given more than once (give each option once)"},
+    };
+    assert_refusals(cases, sizeof cases / sizeof cases[0]);
+    assert_no_file_like("t.png");
+    assert_no_file_like("twice1.png");
+    assert_int_equal(run("synth data/camera.png --crop 50,60,70,80 --upscale 1.7 --blur 1 --blur 2 "
+                         "-o %s/twice.png", scratch), 0);
+    assert_int_equal(run("bench --paper-case data/astronaut.png --blur 1 --blur 1 --runs 1 --methods "
+                         "auto"), 0);
+}
+
+/* A poor match that the input explains gets one note on stderr, before the
+ * verdict's line: a template larger than the scene both ways that still
+ * fits at the smallest scale runs (no reliable match) and asks whether the
+ * two are swapped; a flat template matches anywhere equally. */
+static void inputs_that_explain_a_poor_match_are_noted(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/camera.png --crop 0,0,64,64 --upscale 1 -o %s/small.png", scratch), 0);
+    char want[512];
+    snprintf(want, sizeof want, "evoreg register: note: the template data/camera.png (256x256) is "
+             "larger than the scene %s/small.png (64x64) both ways; are SCENE and TEMPLATE "
+             "swapped?\n", scratch);
+    assert_int_equal(run("register %s/small.png data/camera.png --accept-unreliable", scratch), 0);
+    assert_string_equal(err, want);
+    assert_int_equal(run("register %s/small.png data/camera.png", scratch), 1);
+    assert_true(strncmp(err, want, strlen(want)) == 0);
+    assert_non_null(strstr(err + strlen(want), "evoreg register: no reliable match"));
+    /* Flat: every pixel 128. */
+    static unsigned char pgm[32 + 40 * 30];
+    const int head = snprintf((char *)pgm, 32, "P5\n40 30\n255\n");
+    memset(pgm + head, 128, 40 * 30);
+    write_bytes("flat.pgm", pgm, (size_t)head + 40 * 30);
+    snprintf(want, sizeof want, "evoreg register: note: the template %s/flat.pgm is flat (every "
+             "pixel 128): it matches anywhere equally\n", scratch);
+    assert_int_equal(run("register data/camera.png %s/flat.pgm --json --accept-unreliable", scratch), 0);
+    assert_string_equal(err, want);
+    assert_non_null(strstr(out, "\"reliable\": false"));
+    assert_int_equal(run("register data/camera.png %s/flat.pgm", scratch), 1);
+    assert_true(strncmp(err, want, strlen(want)) == 0);
+    /* batch notes it too; a plain pair has no note. */
+    assert_int_equal(run("batch data/camera.png %s/flat.pgm --accept-unreliable", scratch), 0);
+    snprintf(want, sizeof want, "evoreg batch: note: the template %s/flat.pgm is flat (every pixel "
+             "128): it matches anywhere equally\n", scratch);
+    assert_string_equal(err, want);
+    assert_int_equal(run("synth data/camera.png --crop 60,40,90,70 --upscale 1.6 -o %s/crop.png", scratch), 0);
+    assert_int_equal(run("register data/camera.png %s/crop.png", scratch), 0);
+    assert_string_equal(err, "");
+}
+
+/* The pixel (x, y) of a loaded RGB image as 0xRRGGBB. */
+static uint32_t rgb_at(const unsigned char *px, int w, int x, int y) {
+    const unsigned char *p = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
+    return (uint32_t)p[0] << 16 | (uint32_t)p[1] << 8 | p[2];
+}
+
+/* Whether the region [x0, x1) x [y0, y1) holds a pixel of colour rgb. */
+static int has_colour(const unsigned char *px, int w, int x0, int y0, int x1, int y1, uint32_t rgb) {
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x)
+            if (rgb_at(px, w, x, y) == rgb) return 1;
+    return 0;
+}
+
+/* --overlay draws a reliable match solid red and any other dashed yellow,
+ * with a legend in the outline's colour at the bottom left; where the file
+ * went is one line on stderr, standard output staying the JSON object. */
+static void overlay_tells_reliable_from_unreliable(void **state) {
+    (void)state;
+    char path[256], want[512];
+    int w, h, ch;
+    assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --overlay %s/good.png --json",
+                         scratch, scratch), 0);
+    snprintf(want, sizeof want, "evoreg register: wrote the overlay %s/good.png (solid red: reliable "
+             "match, score ", scratch);
+    assert_true(strncmp(err, want, strlen(want)) == 0);
+    assert_non_null(strchr(out, '\n'));
+    assert_int_equal(strchr(out, '\n')[1], '\0');
+    snprintf(path, sizeof path, "%s/good.png", scratch);
+    unsigned char *px = stbi_load(path, &w, &h, &ch, 3);
+    assert_non_null(px);
+    for (int x = 108; x < 108 + 87; ++x) assert_int_equal(rgb_at(px, w, x, 116), 0xff0000);
+    assert_int_equal(rgb_at(px, w, 0, h - 1), 0x000000);
+    assert_true(has_colour(px, w, 0, h - 11, 160, h, 0xff0000));
+    stbi_image_free(px);
+
+    /* Noise: not reliable, dashed yellow. */
+    static unsigned char pgm[32 + 64 * 64];
+    const int head = snprintf((char *)pgm, 32, "P5\n64 64\n255\n");
+    uint64_t rng = 11;
+    for (int k = 0; k < 64 * 64; ++k) pgm[head + k] = (unsigned char)test_rand(&rng);
+    write_bytes("noise.pgm", pgm, (size_t)head + 64 * 64);
+    assert_int_equal(run("register data/astronaut.png %s/noise.pgm --overlay %s/bad.png --json",
+                         scratch, scratch), 1);
+    snprintf(want, sizeof want, "evoreg register: wrote the overlay %s/bad.png (dashed yellow: not "
+             "reliable, score ", scratch);
+    assert_true(strncmp(err, want, strlen(want)) == 0);
+    assert_non_null(strstr(err, "\nevoreg register: no reliable match (score "));
+    const int x = (int)json_number(out, "x"), y = (int)json_number(out, "y");
+    const int fw = (int)json_number(out, "width");
+    assert_true(fw >= 8);
+    snprintf(path, sizeof path, "%s/bad.png", scratch);
+    px = stbi_load(path, &w, &h, &ch, 3);
+    assert_non_null(px);
+    if (x >= 1 && y >= 1) {
+        /* The top side from (x - 1, y - 1): 6 px drawn, then 4 left out
+         * (short of the right side, at x + fw - 1). */
+        for (int i = 0; i < 6; ++i) assert_int_equal(rgb_at(px, w, x - 1 + i, y - 1), 0xffff00);
+        for (int i = 6; i < 10 && i < fw; ++i)
+            assert_true(rgb_at(px, w, x - 1 + i, y - 1) != 0xffff00);
+    }
+    assert_false(has_colour(px, w, 0, 0, w, h, 0xff0000));
+    assert_true(has_colour(px, w, 0, 0, 160, 11, 0xffff00) || has_colour(px, w, 0, h - 11, 160, h, 0xffff00));
+    stbi_image_free(px);
+}
+
 int main(int argc, char **argv) {
     (void)argc;
     /* build/.../tests/test_tool_cli -> build/.../evoreg */
@@ -1379,6 +1687,11 @@ int main(int argc, char **argv) {
         cmocka_unit_test(register_progress_on_a_terminal),
         cmocka_unit_test(batch_is_register_for_each_pair),
         cmocka_unit_test(batch_pairs_file),
+        cmocka_unit_test(budgets_hold_on_a_600x400_photo),
+        cmocka_unit_test(seed_matters_exactly_where_the_tool_takes_it),
+        cmocka_unit_test(repeated_options_are_refused),
+        cmocka_unit_test(inputs_that_explain_a_poor_match_are_noted),
+        cmocka_unit_test(overlay_tells_reliable_from_unreliable),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
     char command[128];

@@ -29,6 +29,19 @@ int cli_unknown_option(const char *command, const char *option) {
     return cli_error(command, "%s: unknown option (see evoreg %s --help)", option, command);
 }
 
+int cli_once(const char *command, cli_seen *seen, const char *arg) {
+    if (arg[0] != '-' || arg[1] == '\0') return 0;
+    const char *name = strcmp(arg, "-o") == 0 ? "--output" : arg;
+    for (int i = 0; i < seen->count; ++i)
+        if (strcmp(seen->names[i], name) == 0)
+            return cli_error(command, "%s: given more than once (give each option once)",
+                             strcmp(name, "--output") == 0 ? "-o, --output" : arg);
+    /* More options than there are: an option not known, refused next. */
+    if (seen->count < (int)(sizeof seen->names / sizeof seen->names[0]))
+        seen->names[seen->count++] = name;
+    return 0;
+}
+
 const char *cli_value(const char *command, int argc, char **argv, int *k) {
     if (*k + 1 >= argc) {
         cli_error(command, "%s: missing value", argv[*k]);

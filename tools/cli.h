@@ -24,6 +24,21 @@ int cli_error(const char *command, const char *format, ...)
  * Returns EXIT_USAGE after the message. */
 int cli_unknown_option(const char *command, const char *option);
 
+/* The options a command line gave so far, so that one given twice is
+ * refused rather than the last silently kept. */
+typedef struct cli_seen {
+    const char *names[64];
+    int count;
+} cli_seen;
+
+/* Call with each argument a command's loop reaches (its options' values
+ * are skipped by then): 0 for a positional argument or an option given the
+ * first time (remembered), else EXIT_USAGE after "OPTION: given more than
+ * once". -o and --output are one option. A command whose option may be
+ * repeated (synth's and bench's distortions, applied in turn) handles it
+ * before calling this. */
+int cli_once(const char *command, cli_seen *seen, const char *arg);
+
 /* The value of option argv[*k] (argv[*k + 1]), advancing *k; NULL after a
  * message if it is missing. */
 const char *cli_value(const char *command, int argc, char **argv, int *k);

@@ -188,6 +188,9 @@ static pair_status run_pair(register_options *o, const pair *p, scene_cache *sce
         const int code = register_run(o, scene, &tmpl, p->scene, p->tmpl, ws, &g, msg, sizeof msg);
         ran = code == EXIT_OK;
         if (code == EXIT_FAILED) st = PAIR_NO_MATCH;
+        char note[512];
+        if (ran && register_note(scene, &tmpl, p->scene, p->tmpl, note, sizeof note))
+            cli_error(cmd, "%s", note);
         if (ran) st = register_no_match(o, &g, !o->json, msg, sizeof msg) ? PAIR_NO_MATCH : PAIR_MATCH;
     }
     if (o->json && ran)
@@ -208,8 +211,10 @@ int cmd_batch(int argc, char **argv) {
     pair_list pairs = {NULL, 0, 0, NULL};
     const char *pairs_path = NULL, *scene_path = NULL;
     int code = 0;
+    cli_seen seen = {{NULL}, 0};
     for (int k = 0; k < argc && code == 0; ++k) {
         const char *opt = argv[k];
+        if ((code = cli_once(cmd, &seen, opt)) != 0) break;
         const int used = register_option(cmd, argc, argv, &k, &o);
         if (used < 0) code = EXIT_USAGE;
         if (used != 0) continue;

@@ -245,10 +245,13 @@ int cmd_bench(int argc, char **argv) {
     double truth_v[3];
     run_timer timer;
     memset(&timer, 0, sizeof timer);
+    cli_seen seen = {{NULL}, 0};
     for (int k = 0; k < argc; ++k) {
         const char *opt = argv[k];
-        int used = config_option(cmd, argc, argv, &k, &opts);
-        if (used == 0) used = distortion_option(cmd, argc, argv, &k, &list);
+        /* Distortions may repeat; every other option is given once. */
+        int used = distortion_option(cmd, argc, argv, &k, &list);
+        if (used == 0 && cli_once(cmd, &seen, opt) != 0) return EXIT_USAGE;
+        if (used == 0) used = config_option(cmd, argc, argv, &k, &opts);
         if (used == 0) used = timeout_option(cmd, argc, argv, &k, &timer);
         if (used < 0) return EXIT_USAGE;
         if (used > 0) continue;

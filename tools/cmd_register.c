@@ -18,8 +18,38 @@
 
 static const char cmd[] = "register";
 
-/* The scene in colour with the footprint outlined (2 px, red, clipped); no
- * outline if no pose was evaluated. */
+/* The overlay's colours: a reliable match solid red, any other dashed
+ * yellow, so that the picture never passes an unreliable pose for one. */
+enum { OVERLAY_RELIABLE = 0xff0000, OVERLAY_UNRELIABLE = 0xffff00 };
+
+/* A side of the outline from (x, y), len px along x (horizontal) or y, 2 px
+ * across; dashed: 6 px drawn, 4 px left out, in turn. */
+static void outline_side(rgb_image *img, int x, int y, int len, int horizontal, int dashed,
+                         uint32_t rgb) {
+    const int on = dashed ? 6 : len, period = dashed ? 10 : len;
+    for (int at = 0; at < len; at += period) {
+        const int n = len - at < on ? len - at : on;
+        if (horizontal) raster_rect(img, x + at, y, n, 2, rgb);
+        else raster_rect(img, x, y + at, 2, n, rgb);
+    }
+}
+
+/* What the overlay shows, as its legend and register's line say it. */
+static void overlay_legend(const evoreg_result *r, char *buf, size_t size) {
+    if (r->evaluations == 0) snprintf(buf, size, "no pose evaluated");
+    else if (r->reliable) snprintf(buf, size, "reliable match, score %.4f", (double)r->score);
+    else snprintf(buf, size, "not reliable, score %.4f", (double)r->score);
+}
+
+/* Whether rectangles [x, x + w) x [y, y + h) meet. */
+static int rects_meet(int ax, int ay, int aw, int ah, int bx, int by, int bw, int bh) {
+    return ax < bx + bw && bx < ax + aw && ay < by + bh && by < ay + ah;
+}
+
+/* The scene in colour with the footprint outlined (2 px, clipped): solid
+ * red if the match is reliable, else dashed yellow; no outline if no pose
+ * was evaluated. A legend in the outline's colour on black says which, at
+ * the bottom left, or the top left if the footprint is there. */
 static int write_overlay(out_file *out, const gray_image *scene, const evoreg_result *r,
                          char *err, size_t err_size) {
     rgb_image img;
@@ -29,19 +59,56 @@ static int write_overlay(out_file *out, const gray_image *scene, const evoreg_re
     }
     const size_t n = (size_t)scene->width * (size_t)scene->height;
     for (size_t k = 0; k < n; ++k) memset(img.pixels + 3 * k, scene->pixels[k], 3);
-    const uint32_t red = 0xff0000;
+    const uint32_t colour = r->reliable ? OVERLAY_RELIABLE : OVERLAY_UNRELIABLE;
+    const int dashed = !r->reliable;
     const int x = r->pose.x, y = r->pose.y, w = r->fw, h = r->fh;
     if (r->evaluations > 0) {
-        raster_rect(&img, x - 1, y - 1, w + 2, 2, red);
-        raster_rect(&img, x - 1, y + h - 1, w + 2, 2, red);
-        raster_rect(&img, x - 1, y - 1, 2, h + 2, red);
-        raster_rect(&img, x + w - 1, y - 1, 2, h + 2, red);
+        outline_side(&img, x - 1, y - 1, w + 2, 1, dashed, colour);
+        outline_side(&img, x - 1, y + h - 1, w + 2, 1, dashed, colour);
+        outline_side(&img, x - 1, y - 1, h + 2, 0, dashed, colour);
+        outline_side(&img, x + w - 1, y - 1, h + 2, 0, dashed, colour);
     }
+    char legend[96];
+    overlay_legend(r, legend, sizeof legend);
+    const int scale = 1 + scene->width / 640, pad = 2 * scale;
+    const int box_w = raster_text_width(legend, scale) + 2 * pad, box_h = 7 * scale + 2 * pad;
+    int box_y = scene->height - box_h;
+    if (r->evaluations > 0 && rects_meet(0, box_y, box_w, box_h, x - 1, y - 1, w + 2, h + 2))
+        box_y = 0;
+    raster_rect(&img, 0, box_y, box_w, box_h, 0x000000);
+    raster_text(&img, pad, box_y + pad, scale, -1, 0, legend, colour);
     int rc = rgb_image_write_png_stream(out->stream, &img);
     rgb_image_free(&img);
     if (rc != 0) snprintf(err, err_size, "%s: PNG encoding failed", out->path);
     else rc = out_commit(out, err, err_size);
     return rc;
+}
+
+/* Whether every pixel of image is one gray level, *level. */
+static int flat(const gray_image *image, int *level) {
+    const size_t n = (size_t)image->width * (size_t)image->height;
+    for (size_t k = 1; k < n; ++k)
+        if (image->pixels[k] != image->pixels[0]) return 0;
+    *level = image->pixels[0];
+    return 1;
+}
+
+int register_note(const gray_image *scene, const gray_image *tmpl, const char *scene_name,
+                  const char *tmpl_name, char *msg, size_t msg_size) {
+    int level;
+    if (tmpl->width > scene->width && tmpl->height > scene->height)
+        snprintf(msg, msg_size, "note: the template %s (%dx%d) is larger than the scene %s "
+                 "(%dx%d) both ways; are SCENE and TEMPLATE swapped?", tmpl_name, tmpl->width,
+                 tmpl->height, scene_name, scene->width, scene->height);
+    else if (flat(tmpl, &level))
+        snprintf(msg, msg_size, "note: the template %s is flat (every pixel %d): it matches "
+                 "anywhere equally", tmpl_name, level);
+    else if (flat(scene, &level))
+        snprintf(msg, msg_size, "note: the scene %s is flat (every pixel %d): the template "
+                 "matches anywhere on it equally", scene_name, level);
+    else
+        return 0;
+    return 1;
 }
 
 void register_format_score(char *buf, size_t size, evoreg_real score) {
@@ -76,6 +143,7 @@ int register_option(const char *command, int argc, char **argv, int *k, register
         if ((val = cli_value(command, argc, argv, k)) == NULL ||
             cli_uint64(command, opt, val, &o->seed) != 0)
             return -1;
+        o->seed_given = 1;
     } else if (strcmp(opt, "--max-error") == 0) {
         if ((val = cli_value(command, argc, argv, k)) == NULL ||
             cli_double(command, opt, val, 0, 1e30, &o->max_error) != 0)
@@ -132,6 +200,11 @@ int register_options_resolve(const char *command, register_options *o) {
         o->v = variant_find(label, strlen(label));
         if (o->v == NULL) return refuse_preset(command, o);
     }
+    /* A seed that no random number reads would change nothing: refused
+     * like a method option of another method. */
+    if (o->seed_given && !variant_reads_seed(o->v))
+        return cli_error(command, "--seed applies to --method annealing, genetic and swarm only "
+                         "(%s draws no random numbers)", evoreg_method_name(o->v->method));
     const config_options *c = &o->config;
     if (c->preprocess_count > 1)
         return cli_error(command, "--preprocess: give one of none, grid, pyramid (a list is for "
@@ -165,6 +238,7 @@ int register_run(register_options *o, const gray_image *scene, const gray_image 
         return EXIT_USAGE;
     g->cfg.seed = o->seed;
     g->workspace_bytes = need;
+    g->scene_w = scene->width, g->scene_h = scene->height;
     /* Grown only: a batch's pairs of like sizes run in the one workspace. */
     if (need > ws->size) {
         workspace_free(ws);
@@ -198,9 +272,19 @@ int register_no_match(const register_options *o, const registration *g, int brie
     else if (r->evaluations == 0 && r->stop == EVOREG_STOP_PIXEL_BUDGET)
         snprintf(msg, msg_size, "no match: the pixel budget ran out before any evaluation at full "
                  "resolution (--pixel-budget %llu)", (unsigned long long)g->cfg.pixel_budget);
+    else if (r->evaluations == 0 && r->stop == EVOREG_STOP_BUDGET && g->cfg.pixel_budget != 0)
+        /* With a pixel budget the evaluation budget bounds the coarse work
+         * too (evoreg.h, budget): a budget too small for the scene's
+         * pre-processing spends that before any evaluation. */
+        snprintf(msg, msg_size, "no match: the coarse work (%llu coarse evaluations) used up what "
+                 "the budget of %u evaluations allows it (2^24 + 2 x %u x %dx%d = %llu pixel "
+                 "comparisons, 128 more a coarse evaluation) before any evaluation at full "
+                 "resolution; raise --budget, or give --pixel-budget 0",
+                 (unsigned long long)r->preprocess_evaluations, g->cfg.budget, g->cfg.budget,
+                 g->scene_w, g->scene_h,
+                 (unsigned long long)coarse_allowance(&g->cfg, g->scene_w, g->scene_h));
     else if (r->evaluations == 0)
-        /* Whatever else stopped the run first (a library's limit on the work
-         * outside evaluations): its own words. */
+        /* Whatever else stopped the run first: its own words. */
         snprintf(msg, msg_size, "no match: the run stopped before any evaluation at full "
                  "resolution: %s", evoreg_stop_string(r->stop));
     else if (run_timer_stopped(t, r))
@@ -285,6 +369,11 @@ void register_print_json(const register_options *o, const char *scene_name,
     cli_json_string(stdout, o->v->label);
     printf(", \"preprocess\": ");
     cli_json_string(stdout, register_preprocess_name(o, g));
+    /* The grid's reduction, which the tool chooses (methods.c, fit_grid). */
+    if (variant_preprocess(o->v, cfg->preprocess) == EVOREG_PREPROCESS_GRID)
+        printf(", \"preprocess_factor\": %u", cfg->simplex.preprocess_factor);
+    else
+        printf(", \"preprocess_factor\": null");
     /* Without an evaluation the library's pose is a placeholder: say none. */
     if (r->evaluations == 0)
         printf(", \"pose\": null, \"footprint\": null, \"centre\": null, \"effective_scale\": "
@@ -320,8 +409,10 @@ int cmd_register(int argc, char **argv) {
     register_options o;
     register_options_init(&o);
     int n_paths = 0;
+    cli_seen seen = {{NULL}, 0};
     for (int k = 0; k < argc; ++k) {
         const char *opt = argv[k];
+        if (cli_once(cmd, &seen, opt) != 0) return EXIT_USAGE;
         const int used = register_option(cmd, argc, argv, &k, &o);
         if (used < 0) return EXIT_USAGE;
         if (used > 0) continue;
@@ -364,12 +455,26 @@ int cmd_register(int argc, char **argv) {
     } else {
         if (o.json) register_print_json(&o, paths[0], paths[1], NULL, NULL, &tmpl, &g);
         else print_text(&o, &g);
-        /* One line on stderr for the first reason the match fails. */
+        /* On stderr: a note on the input, where the overlay went, and last
+         * one line for the first reason the match fails. */
+        if (register_note(&scene, &tmpl, paths[0], paths[1], err, sizeof err))
+            cli_error(cmd, "%s", err);
         if (overlay != NULL && write_overlay(&out, &scene, &g.result, err, sizeof err) != 0) {
             code = cli_error(cmd, "--overlay: %s", err);
-        } else if (register_no_match(&o, &g, 0, err, sizeof err)) {
-            cli_error(cmd, "%s", err);
-            code = EXIT_FAILED;
+        } else {
+            if (overlay != NULL) {
+                char legend[96];
+                overlay_legend(&g.result, legend, sizeof legend);
+                cli_error(cmd, "wrote the overlay %s (%s: %s)", overlay,
+                          g.result.evaluations == 0 ? "nothing drawn"
+                          : g.result.reliable       ? "solid red"
+                                                    : "dashed yellow",
+                          legend);
+            }
+            if (register_no_match(&o, &g, 0, err, sizeof err)) {
+                cli_error(cmd, "%s", err);
+                code = EXIT_FAILED;
+            }
         }
     }
     out_abort(&out);

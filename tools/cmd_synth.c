@@ -19,11 +19,14 @@ int cmd_synth(int argc, char **argv) {
     distortion_list list;
     list.count = 0;
     uint64_t seed = 1;
+    cli_seen seen = {{NULL}, 0};
     for (int k = 0; k < argc; ++k) {
         const char *opt = argv[k];
+        /* Distortions may repeat; every other option is given once. */
         const int used = distortion_option(cmd, argc, argv, &k, &list);
         if (used < 0) return EXIT_USAGE;
         if (used > 0) continue;
+        if (cli_once(cmd, &seen, opt) != 0) return EXIT_USAGE;
         if (strcmp(opt, "--crop") == 0) {
             double c[4];
             int n;

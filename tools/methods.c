@@ -55,6 +55,11 @@ int variant_reads_preprocess(const variant *v) {
     return v->method != EVOREG_METHOD_AUTO && v->method != EVOREG_METHOD_EXHAUSTIVE;
 }
 
+int variant_reads_seed(const variant *v) {
+    return v->method == EVOREG_METHOD_ANNEALING || v->method == EVOREG_METHOD_GENETIC ||
+           v->method == EVOREG_METHOD_SWARM;
+}
+
 evoreg_preprocess variant_preprocess(const variant *v, evoreg_preprocess p) {
     if (v->method == EVOREG_METHOD_AUTO) return EVOREG_PREPROCESS_PYRAMID;
     if (v->method == EVOREG_METHOD_EXHAUSTIVE) return EVOREG_PREPROCESS_NONE;
@@ -227,6 +232,66 @@ int config_option(const char *command, int argc, char **argv, int *k, config_opt
     return 1;
 }
 
+uint64_t coarse_allowance(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h) {
+    if (cfg->pixel_budget == 0) return 0;
+    return (1ull << 24) + 2ull * cfg->budget * (uint64_t)scene_w * (uint64_t)scene_h;
+}
+
+/* What the simplex's grid with reduction factor f takes of the budget's
+ * allowance for coarse work (evoreg.h: budget, evoreg_simplex_config):
+ * each coarse evaluation, at every f-th position of the bounds and each of
+ * preprocess_scales scales evenly over [s_min, s_max], its footprint's
+ * pixels (the template reduced f times, at that scale) and 128 units; more
+ * than limit once past it. An estimate in double of the library's float
+ * grid: the target below leaves it room. */
+static uint64_t grid_units(const evoreg_config *c, const evoreg_image *tmpl, int32_t f,
+                           uint64_t limit) {
+    const uint64_t nx = (uint64_t)(((int64_t)c->x_max - c->x_min) / f + 1);
+    const uint64_t ny = (uint64_t)(((int64_t)c->y_max - c->y_min) / f + 1);
+    const uint64_t positions = nx * ny;
+    const uint32_t n = c->simplex.preprocess_scales;
+    const double lo = (double)c->s_min, hi = (double)c->s_max;
+    uint64_t units = 0;
+    for (uint32_t k = 0; k < n; ++k) {
+        const double s = n == 1 ? (lo + hi) / 2 : lo + (hi - lo) * k / (n - 1);
+        int32_t fw, fh;
+        if (evoreg_footprint(tmpl->width / f, tmpl->height / f, (evoreg_real)s, &fw, &fh) !=
+            EVOREG_OK)
+            return limit + 1;
+        const uint64_t each = (uint64_t)fw * (uint64_t)fh + 128;
+        if (each > (limit - units) / positions) return limit + 1;
+        units += each * positions;
+    }
+    return units;
+}
+
+/* The simplex's grid, which the tool offers no option to size, made to
+ * leave --budget its meaning: with a pixel budget, the library bounds the
+ * coarse work by 2^24 + 2 x budget x scene pixels (evoreg.h), and its
+ * default reduction (the template's short side / 16, at most 4) ignores
+ * the scene and the scale range, so that a 120x96 template's grid over a
+ * 600x400 scene spent all of it and evaluated nothing. The factor is raised
+ * from the library's default (up to 16 and the images' short sides, the
+ * library's bounds) until the grid takes at most half of that allowance
+ * and half the pixel budget; with no pixel budget (the paper's protocol)
+ * nothing bounds the grid and the default stays. */
+static void fit_grid(evoreg_config *c, const evoreg_image *scene, const evoreg_image *tmpl) {
+    if (c->method != EVOREG_METHOD_SIMPLEX || c->preprocess != EVOREG_PREPROCESS_GRID ||
+        c->pixel_budget == 0 || c->x_min > c->x_max || c->y_min > c->y_max ||
+        !(c->s_min <= c->s_max) || c->simplex.preprocess_scales == 0)
+        return;
+    const int32_t tside = tmpl->width < tmpl->height ? tmpl->width : tmpl->height;
+    const int32_t sside = scene->width < scene->height ? scene->width : scene->height;
+    int32_t most = tside < sside ? tside : sside;
+    if (most > 16) most = 16;
+    const uint64_t allowance = coarse_allowance(c, scene->width, scene->height);
+    const uint64_t limit = (c->pixel_budget < allowance ? c->pixel_budget : allowance) / 2;
+    int32_t f = (int32_t)c->simplex.preprocess_factor;
+    if (f < 1) return;
+    while (f < most && grid_units(c, tmpl, f, limit) > limit) ++f;
+    c->simplex.preprocess_factor = (uint32_t)f;
+}
+
 /* The config, not yet validated: EVOREG_OK, or evoreg_config_init()'s
  * status for these image sizes. */
 static evoreg_status build(const variant *v, int preprocess, const config_options *o,
@@ -287,6 +352,7 @@ static evoreg_status build(const variant *v, int preprocess, const config_option
     if (given(o, OPT_POPULATION)) cfg->genetic.population = (uint32_t)o->value[OPT_POPULATION];
     if (given(o, OPT_SWARM_SIZE)) cfg->swarm.size = (uint32_t)o->value[OPT_SWARM_SIZE];
     if (given(o, OPT_STARTS)) cfg->simplex.starts = (uint32_t)o->value[OPT_STARTS];
+    fit_grid(cfg, scene, tmpl);
     return EVOREG_OK;
 }
 
@@ -506,26 +572,34 @@ int timeout_option(const char *command, int argc, char **argv, int *k, run_timer
     return 1;
 }
 
-/* The progress line: a bar of the evaluation budget when there is one (the
- * exhaustive's whole grid has none), the best error so far and the time;
- * cut to 79 columns, since a line that wraps cannot be redrawn in place. */
+/* The progress line: the time, then the fraction of the evaluation budget
+ * used, as a bar, a percentage and the count, when there is a budget, and
+ * the best error so far; cut to 79 columns, since a line that wraps cannot
+ * be redrawn in place. The exhaustive's whole grid has no budget, and the
+ * library's progress (evoreg_progress: evaluations, the best error and
+ * pose) tells nothing of how far its walk has gone, so that line says the
+ * fraction is unknown rather than guess it. */
 static void draw_progress(run_timer *t, const evoreg_progress *p, double now) {
     enum { WIDTH = 16 };
     char work[128], limit[48] = "", line[320];
-    const int fill = t->budget == UINT32_MAX ? 0
-                                             : (int)((uint64_t)p->evaluations * WIDTH / t->budget);
-    if (p->evaluations == 0)
+    const int budgeted = t->budget != UINT32_MAX;
+    const int fill = budgeted ? (int)((uint64_t)p->evaluations * WIDTH / t->budget) : 0;
+    const unsigned percent = budgeted ? (unsigned)((uint64_t)p->evaluations * 100 / t->budget) : 0;
+    if (p->evaluations == 0 && !budgeted)
+        snprintf(work, sizeof work, "no evaluation yet, fraction done unknown");
+    else if (p->evaluations == 0)
         snprintf(work, sizeof work, "coarse search, no evaluation yet");
-    else if (t->budget != UINT32_MAX)
-        snprintf(work, sizeof work, "[%.*s%*s] %u/%u evaluations, best error %.6g", fill,
-                 "################", WIDTH - fill, "", p->evaluations, t->budget,
+    else if (budgeted)
+        snprintf(work, sizeof work, "[%.*s%*s] %u%% %u/%u evaluations, best error %.6g", fill,
+                 "################", WIDTH - fill, "", percent, p->evaluations, t->budget,
                  (double)p->best_error);
     else
-        snprintf(work, sizeof work, "%u evaluations, best error %.6g", p->evaluations,
-                 (double)p->best_error);
+        snprintf(work, sizeof work, "%u evaluation%s, fraction done unknown, best error %.6g",
+                 p->evaluations, p->evaluations == 1 ? "" : "s", (double)p->best_error);
     if (t->seconds > 0) snprintf(limit, sizeof limit, " of %g", t->seconds);
-    /* Cut to 79 columns below anyway: a truncated line is fine. */
-    if (snprintf(line, sizeof line, "%s: %s, %.1f%s s", t->label, work, now - t->start, limit) < 0)
+    /* Cut to 79 columns below anyway: the time first, so that a cut takes
+     * the best error's last digits. */
+    if (snprintf(line, sizeof line, "%s, %.1f%s s: %s", t->label, now - t->start, limit, work) < 0)
         line[0] = '\0';
     fprintf(stderr, "\r%.79s\033[K", line);
     fflush(stderr);

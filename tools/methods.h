@@ -35,6 +35,12 @@ int variant_in_all(const variant *v);
  * search and exhaustive has none, whatever it says (evoreg.h). */
 int variant_reads_preprocess(const variant *v);
 
+/* Whether v's method draws random numbers, so that cfg.seed changes its
+ * run: annealing, genetic and swarm do; auto, simplex (Nelder-Mead at
+ * temperature 0 from deterministic starts) and exhaustive do not, whatever
+ * the seed (test_tool_cli checks it on the library). */
+int variant_reads_seed(const variant *v);
+
 /* The pre-processing v's method runs with cfg.preprocess = p. */
 evoreg_preprocess variant_preprocess(const variant *v, evoreg_preprocess p);
 
@@ -44,6 +50,12 @@ evoreg_preprocess paper_preprocess(evoreg_method method);
 
 /* "none", "grid", "pyramid"; "?" for anything else. */
 const char *preprocess_name(evoreg_preprocess p);
+
+/* What the library lets cfg's run spend on work outside evaluations on a
+ * scene_w x scene_h scene, in units of a pixel comparison (128 more for
+ * each coarse evaluation): 2^24 + 2 x budget x scene pixels with a pixel
+ * budget (evoreg.h, budget); 0, no bound, without one. */
+uint64_t coarse_allowance(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h);
 
 /* The config options, one bit each in config_options.given. */
 typedef enum config_option_id {

@@ -18,7 +18,7 @@ typedef struct register_options {
     const char *method;         /* --method; default "auto" */
     const char *preset;         /* --preset; NULL: the method's own */
     uint64_t seed;
-    int json, timing, accept_unreliable, has_max_error, method_given;
+    int json, timing, accept_unreliable, has_max_error, method_given, seed_given;
     double max_error;
     /* Set by register_options_resolve(). */
     const variant *v;
@@ -50,6 +50,7 @@ typedef struct registration {
     evoreg_result result;
     double seconds;  /* the run's time; < 0 unless --timing */
     size_t workspace_bytes;  /* the workspace the run took (its config's need) */
+    int32_t scene_w, scene_h;
 } registration;
 
 /* Register tmpl into scene with o (the names are for messages): EXIT_OK
@@ -66,6 +67,13 @@ int register_run(register_options *o, const gray_image *scene, const gray_image 
  * says already. */
 int register_no_match(const register_options *o, const registration *g, int brief, char *msg,
                       size_t msg_size);
+
+/* A note on the input that explains a poor match, one line into msg (no
+ * command, no newline): a template larger than the scene both ways (SCENE
+ * and TEMPLATE swapped?), else a flat template, else a flat scene (any
+ * pose then matches as well as any other). 0 if there is none. */
+int register_note(const gray_image *scene, const gray_image *tmpl, const char *scene_name,
+                  const char *tmpl_name, char *msg, size_t msg_size);
 
 /* A score as printed: the rival's -1 means the run had none. */
 void register_format_score(char *buf, size_t size, evoreg_real score);
