@@ -461,7 +461,8 @@ void PyramidSearch::offer(CandidateList &l, const Candidate &c, int level) const
     ++l.count;
 }
 
-bool PyramidSearch::scan(Run &run, int level, int home, CandidateList &l, uint32_t *scanned) {
+bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateList &l,
+                         uint32_t *scanned) {
     const int32_t x0 = x_min_ >> level, x1 = x_max_ >> level;
     const int32_t y0 = y_min_ >> level, y1 = y_max_ >> level;
     real last_scale = real(0);
@@ -478,11 +479,14 @@ bool PyramidSearch::scan(Run &run, int level, int home, CandidateList &l, uint32
         // its home level cannot resolve; and at its placed level a size
         // that leaves a coarse level few positions, at those inside the
         // scene (where it is cheap).
-        const bool inside_only = !widen_ && level < home && placed_level(size) == level;
-        if (!inside_only && !(widen_ && level < home) && scan_level(size) != level) continue;
+        const bool inside_only = placed;
+        if (placed ? !(level < home && placed_level(size) == level)
+                   : !(widen_ && level < home) && scan_level(size) != level)
+            continue;
         // Sizes on a geometric grid: the local search after the scan tries
-        // the ones in between.
-        if (scales_[size] < last_scale * kScanRatio) continue;
+        // the ones in between (a placed scan, of few positions, tries
+        // every size instead).
+        if (!placed && scales_[size] < last_scale * kScanRatio) continue;
         last_scale = scales_[size];
         // The scan's footprints are small: the planner keeps room for them
         // in the cache.
@@ -668,19 +672,22 @@ bool PyramidSearch::search(Run &run, bool widen) {
             if (widen && !(b == level + 1 && crowded_[b])) continue;
             CandidateList &l = bands_[b];
             uint32_t scanned = 0;
-            if (!scan(run, level, b, l, &scanned)) return false;
-            if (b != level && scanned == 0) continue;
+            if (!scan(run, level, b, false, l, &scanned)) return false;
             const uint32_t n = within_margin(l, b, capacity_, l.capacity);
             // A band whose list is full of candidates the level cannot
             // tell apart is crowded: a flat or repeated landscape, where
             // the truth may be any of many more.
             if (!widen && b == level) crowded_[b] = level > 1 && n == l.capacity;
-            for (uint32_t i = 0; i < n; ++i) {
-                moved[i] = l.items[i];
-                if (!settle(run, level, moved[i])) return false;
+            if (b == level || scanned > 0) {
+                for (uint32_t i = 0; i < n; ++i) {
+                    moved[i] = l.items[i];
+                    if (!settle(run, level, moved[i])) return false;
+                }
+                l.count = 0;
+                for (uint32_t i = 0; i < n; ++i) offer(l, moved[i], level);
             }
-            l.count = 0;
-            for (uint32_t i = 0; i < n; ++i) offer(l, moved[i], level);
+            // Sizes placed at this level, every one of them: no settling.
+            if (!widen && b > level && !scan(run, level, b, true, l, &scanned)) return false;
         }
     }
     // At level 0 every error is the objective's: one list for all bands

@@ -155,8 +155,9 @@ private:
     void streamed_errors(int level, Footprint f, const uint8_t *t, int32_t xa, int32_t xb,
                          int32_t ya, int32_t yb, value *errors);
     // Scans the sizes whose home level is `home` and whose scan_level() is
-    // `level` into l, counting them in *scanned.
-    bool scan(Run &run, int level, int home, CandidateList &l, uint32_t *scanned);
+    // `level` into l (placed: those whose placed_level() is, at every size
+    // and at the positions inside the scene), counting them in *scanned.
+    bool scan(Run &run, int level, int home, bool placed, CandidateList &l, uint32_t *scanned);
     bool local_search(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
                       int32_t last, int32_t shift, Candidate &c);
     bool descend(Run &run, int level, Candidate &c);
