@@ -3,6 +3,7 @@
 namespace evoreg {
 
 void window_from_table(const real *scales, uint32_t count, real s, SizeWindow *w) {
+    w->shifted = kSizeSteps;
     uint32_t lo = 0, hi = count - 1;
     while (lo < hi) {
         const uint32_t mid = lo + (hi - lo) / 2;
@@ -20,6 +21,7 @@ void window_from_table(const real *scales, uint32_t count, real s, SizeWindow *w
 void window_from_limits(int32_t tmpl_w, int32_t tmpl_h, real s_min, real s_max, real s,
                         SizeWindow *w) {
     const Footprint here = footprint_of(tmpl_w, tmpl_h, s);
+    w->shifted = kSizeSteps;
     for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) w->valid[k] = false, w->scale[k] = s;
     // A ring of the last kSizeSteps sizes before `here`, then the ones after.
     real before[kSizeSteps];

@@ -1,9 +1,10 @@
 // A discrete descent over positions and footprint sizes: the neighbours of
 // a pose are the next kSizeSteps footprint sizes either way, each at every
-// corner +-1 px around the one that keeps the footprint's centre (for the
-// nearest kShiftedSteps sizes: all of them; a silhouette's sharp edges make
-// the right size score well only at the right corner, so a size tried at
-// the centred corner alone is missed). The pre-processing's polish walks it through the run's
+// corner +-1 px around the one that keeps the footprint's centre (a
+// silhouette's sharp edges make the right size score well only at the
+// right corner, so a size tried at the centred corner alone is missed); in
+// a narrow step, only the nearest kShiftedSteps sizes at every corner, the
+// others at the centred one. The pre-processing's polish walks it through the run's
 // budgeted evaluations; the verdict walks it to see whether a result is
 // settled. The objective is a step function of the scale, so the
 // continuous simplex cannot promise such a local minimum.
@@ -18,13 +19,16 @@
 namespace evoreg {
 
 constexpr int32_t kSizeSteps = 6;
-constexpr int32_t kShiftedSteps = 6;
+constexpr int32_t kShiftedSteps = 3;
 
 // The scales of the sizes around one: scale[k] is the size k - kSizeSteps
-// away, where valid[k].
+// away, where valid[k]; the nearest `shifted` sizes either way are tried at
+// every corner +-1 px: kSizeSteps as the window_from_*() make it (a wide
+// step), kShiftedSteps in a narrow one.
 struct SizeWindow {
     real scale[2 * kSizeSteps + 1];
     bool valid[2 * kSizeSteps + 1];
+    int32_t shifted;
 };
 
 // From an ascending table of every size's scale, around the size whose
@@ -49,7 +53,7 @@ bool for_each_neighbour(int32_t tmpl_w, int32_t tmpl_h, const int32_t bounds[4],
         const int32_t away = k - kSizeSteps;
         const Footprint g = footprint_of(tmpl_w, tmpl_h, w.scale[k]);
         const int32_t cx = x + ((f.w - g.w) >> 1), cy = y + ((f.h - g.h) >> 1);
-        const int32_t r = away <= kShiftedSteps && -away <= kShiftedSteps ? 1 : 0;
+        const int32_t r = away <= w.shifted && -away <= w.shifted ? 1 : 0;
         for (int32_t qy = cy - r; qy <= cy + r; ++qy)
             for (int32_t qx = cx - r; qx <= cx + r; ++qx) {
                 if (away == 0 && qx == x && qy == y) continue;

@@ -34,6 +34,9 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) 
         for (;;) {
             SizeWindow w;
             window_from_table(im.scales, im.scale_count, scale, &w);
+            // The best start walks wide steps; the others, which serve
+            // the verdict as rivals, narrow ones.
+            if (k > 0) w.shifted = kShiftedSteps;
             const Step st = descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
             if (st == Step::kStopped) return false;
             if (st == Step::kStayed) break;
