@@ -263,7 +263,17 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     scales_ = arena.take_array<real>(plan_.sizes);
     if (sizes_ == nullptr || scales_ == nullptr) return false;
     FootprintSizes sizes(images.tmpl.width, images.tmpl.height, s_min, s_max);
-    for (uint32_t i = 0; i < plan_.sizes; ++i) sizes.next(&sizes_[i], &scales_[i]);
+    for (int b = 0; b <= kMaxLevels; ++b) sizes_first_[b] = int32_t(plan_.sizes), sizes_last_[b] = -1;
+    for (uint32_t i = 0; i < plan_.sizes; ++i) {
+        sizes.next(&sizes_[i], &scales_[i]);
+        const int b = home_of(sizes_[i], plan_.levels, min_side_);
+        EVOREG_ASSERT(i == 0 || b >= home_of(sizes_[i - 1], plan_.levels, min_side_));
+        if (sizes_first_[b] > int32_t(i)) sizes_first_[b] = int32_t(i);
+        sizes_last_[b] = int32_t(i);
+    }
+    // Empty bands below a band end where it starts (home_level()).
+    for (int b = 1; b <= plan_.levels; ++b)
+        if (sizes_last_[b] < 0) sizes_last_[b] = sizes_last_[b - 1];
     reuse_from_ = arena.used();
     if (!scene_.carve(arena, images.scene, plan_.levels, storage.scene_from) ||
         !tmpl_.carve(arena, images.tmpl, tmpl_levels_, storage.tmpl_from))
@@ -309,7 +319,9 @@ Footprint PyramidSearch::level_size(int32_t size, int level) const {
 }
 
 int PyramidSearch::home_level(int32_t size) const {
-    return home_of(sizes_[size], plan_.levels, min_side_);
+    int b = 0;
+    while (b < plan_.levels && size > sizes_last_[b]) ++b;
+    return b;
 }
 
 int PyramidSearch::scan_level(int32_t size) {
@@ -466,7 +478,12 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
     const int32_t x0 = x_min_ >> level, x1 = x_max_ >> level;
     const int32_t y0 = y_min_ >> level, y1 = y_max_ >> level;
     real last_scale = real(0);
-    for (int32_t first = 0; first < int32_t(plan_.sizes);) {
+    // The band's sizes are consecutive (home levels grow with the size):
+    // from the start of the run that holds its first.
+    if (sizes_first_[home] > sizes_last_[home]) return true;
+    int32_t first = sizes_first_[home];
+    while (first > 0 && level_size(first - 1, level) == level_size(first, level)) --first;
+    while (first <= sizes_last_[home]) {
         // The run of sizes that coincide at this level; its middle stands
         // for all of them.
         const Footprint f = level_size(first, level);

@@ -200,6 +200,10 @@ private:
     // candidates on the way down, so that small footprints, whose coarse
     // errors run lower, cannot crowd out large ones; they meet at level 0.
     CandidateList bands_[kMaxLevels + 1] = {};
+    // The sizes whose home level is b: [sizes_first_[b], sizes_last_[b]]
+    // (first > last: none).
+    int32_t sizes_first_[kMaxLevels + 1] = {};
+    int32_t sizes_last_[kMaxLevels + 1] = {};
     // A band's margin: the most a half pixel's misalignment adds at its
     // home level to any of its scanned footprints (misalignment()).
     value margin_[kMaxLevels + 1] = {};
