@@ -1,17 +1,10 @@
 #include "block_bound.h"
 
+#include "resample.h"
+
 namespace evoreg {
 
 namespace {
-
-int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
-int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
-
-// Blocks of a level along an axis of `len` pixels: at most spec.blocks, each
-// at least spec.min_side long, at least one.
-int32_t blocks_along(int32_t len, const BoundLevelSpec &spec) {
-    return max32(1, min32(spec.blocks, len / spec.min_side));
-}
 
 // Splits `len` into k parts at c[i] = i len / k, and gives each part the
 // weight W / width, W = b (b + 1) if both widths b = len / k and b + 1
@@ -40,7 +33,7 @@ void span_along(int32_t origin, const int32_t *c, int32_t count, int32_t limit, 
 size_t BlockBound::bytes(int32_t cover_w, int32_t cover_h) {
     const size_t integral =
         checked_area(size_t(cover_w + 1) * sizeof(uint32_t), size_t(cover_h + 1));
-    const size_t sums = round_up(kBoundTemplateSums * sizeof(uint32_t));
+    const size_t sums = round_up(kBoundSumsRoom * sizeof(uint32_t));
     return integral > SIZE_MAX - sums ? SIZE_MAX : integral + sums;
 }
 
@@ -49,17 +42,18 @@ bool BlockBound::carve(Arena &arena, int32_t x0, int32_t y0, int32_t w, int32_t 
     if (total == SIZE_MAX || arena.remaining() < total) return false;
     stride_ = size_t(w) + 1;
     integral_ = arena.take_array<uint32_t>(stride_ * (size_t(h) + 1));
-    sums_ = arena.take_array<uint32_t>(kBoundTemplateSums);
+    sums_ = arena.take_array<uint32_t>(kBoundSumsRoom);
     x0_ = x0, y0_ = y0;
     width_ = w;
     height_ = h;
-    // Row 0 and column 0 are zero; unsigned arithmetic wraps by definition,
-    // and only differences of blocks whose sum is below 2^32 are used.
-    for (size_t i = 0; i < stride_; ++i) integral_[i] = 0;
     return true;
 }
 
 void BlockBound::build_row(const ImageView &scene, int32_t j) {
+    // Row 0 and column 0 are zero; unsigned arithmetic wraps by definition,
+    // and only differences of blocks whose sum is below 2^32 are used.
+    if (j == 0)
+        for (size_t i = 0; i < stride_; ++i) integral_[i] = 0;
     const uint8_t *a = scene.row(y0_ + j) + x0_;
     const uint32_t *above = integral_ + size_t(j) * stride_;
     uint32_t *here = integral_ + size_t(j + 1) * stride_;
@@ -71,19 +65,36 @@ void BlockBound::build_row(const ImageView &scene, int32_t j) {
     }
 }
 
-uint64_t BlockBound::lay(int32_t fw, int32_t fh) {
+void BlockBound::lay(int32_t fw, int32_t fh) {
     uint32_t *sums = sums_;
-    uint64_t read = 0;
     fw_ = fw;
+    fh_ = fh;
+    const uint64_t area = uint64_t(fw) * uint64_t(fh);
+    whole_ok_ = 255 * area <= (uint64_t(1) << 30);
+    int mx = 0, my = 0, last_mx = 0, last_my = 0;
     for (int l = 0; l < kBoundLevelCount; ++l) {
         BlockGrid &g = grids_[l];
-        g.kx = blocks_along(fw, kBoundLevels[l]);
-        g.ky = blocks_along(fh, kBoundLevels[l]);
-        // A level equal to the one before adds nothing; one whose block sums
-        // could reach 2^32 cannot be read from the 32-bit integral image.
-        const bool repeat = l > 0 && g.kx == grids_[l - 1].kx && g.ky == grids_[l - 1].ky;
+        g.kx = g.ky = 0;
+        // Split the longer side of the blocks while both halves keep
+        // kMinBlockSide pixels: each level refines the one before.
+        while (mx + my < kBoundLevelExponents[l]) {
+            const bool can_x = mx < kMaxBlockExponent && (fw >> (mx + 1)) >= kMinBlockSide;
+            const bool can_y = my < kMaxBlockExponent && (fh >> (my + 1)) >= kMinBlockSide;
+            if (!can_x && !can_y) break;
+            if (can_x && (!can_y || (fw >> mx) >= (fh >> my)))
+                ++mx;
+            else
+                ++my;
+        }
+        // No more blocks than the level before (or than one): nothing new.
+        if (mx + my == 0 || (mx == last_mx && my == last_my)) continue;
+        last_mx = mx, last_my = my;
+        g.kx = 1 << mx;
+        g.ky = 1 << my;
+        // A level whose block sums could reach 2^32 cannot be read from the
+        // 32-bit integral image.
         const uint64_t largest = uint64_t(fw / g.kx + 1) * uint64_t(fh / g.ky + 1);
-        if (repeat || largest > UINT32_MAX / 255u) {
+        if (largest > UINT32_MAX / 255u) {
             g.kx = g.ky = 0;
             continue;
         }
@@ -96,27 +107,129 @@ uint64_t BlockBound::lay(int32_t fw, int32_t fh) {
         const uint64_t term = 65025 * largest;  // largest < 2^32 / 255
         g.saturate =
             g.denominator > UINT64_MAX / term || term * g.denominator > UINT64_MAX / blocks;
-        g.tmpl = sums;
-        sums += size_t(g.kx) * size_t(g.ky);
-        read += uint64_t(fw) * uint64_t(fh);
+        g.lo = sums;
+        g.hi = sums + blocks;
+        sums += 2 * size_t(blocks);
     }
-    return read;
 }
 
-void BlockBound::sum_template(const uint8_t *t) {
-    for (const BlockGrid &g : grids_) {
-        if (g.kx == 0) continue;
-        for (int32_t q = 0; q < g.ky; ++q) {
-            uint32_t *s = g.tmpl + size_t(q) * size_t(g.kx);
-            for (int32_t p = 0; p < g.kx; ++p) s[p] = 0;
-            // Below 2^32 each: the level is used only then.
-            for (int32_t j = g.cy[q]; j < g.cy[q + 1]; ++j) {
-                const uint8_t *row = t + size_t(j) * size_t(fw_);
-                for (int32_t p = 0; p < g.kx; ++p)
-                    for (int32_t i = g.cx[p]; i < g.cx[p + 1]; ++i) s[p] += row[i];
+namespace {
+
+// The interval [lo, hi] of a block's template sum from its sum of Y
+// (block_bound.h): n pixels, each t with Y - 32767 <= 65536 t <= Y + 32768
+// and t <= 255.
+void interval(uint64_t sum_y, uint64_t n, uint32_t *lo, uint32_t *hi) {
+    const uint64_t below = 32767 * n, above = 32768 * n;
+    const uint64_t l = sum_y > below ? (sum_y - below + 65535) >> 16 : 0;
+    uint64_t h = (sum_y + above) >> 16;
+    if (h > 255 * n) h = 255 * n;
+    *lo = uint32_t(l);
+    *hi = uint32_t(h);
+}
+
+// Source columns a chunk of the vertical pass spans (its weights live on
+// the stack).
+constexpr int32_t kColumnChunk = 128;
+
+}  // namespace
+
+uint64_t BlockBound::sum_template(const ImageView &tmpl) {
+    // The finest level used (every other is a union of its blocks), or the
+    // whole footprint.
+    int finest = -1;
+    for (int l = 0; l < kBoundLevelCount; ++l)
+        if (grids_[l].kx != 0) finest = l;
+    int32_t kx = 1, ky = 1;
+    const int32_t whole_x[2] = {0, fw_}, whole_y[2] = {0, fh_};
+    const int32_t *cx = whole_x, *cy = whole_y;
+    if (finest >= 0) {
+        kx = grids_[finest].kx, ky = grids_[finest].ky;
+        cx = grids_[finest].cx, cy = grids_[finest].cy;
+    }
+    const int32_t src_w = tmpl.width, src_h = tmpl.height;
+    uint64_t sum_y[kMaxBoundBlocks * 2] = {};  // finest levels hold at most 64 blocks
+    static_assert(kMaxBoundBlocks * 2 >= (1 << 6), "the finest level's blocks");
+    uint64_t work = 0;
+    uint32_t v[kColumnChunk + 1];
+    AxisTaps scan(src_w, fw_);
+    int32_t next_i = 0;
+    for (int32_t k0 = 0; k0 < src_w; k0 += kColumnChunk) {
+        const int32_t k1 = src_w - k0 < kColumnChunk ? src_w : k0 + kColumnChunk;
+        const int32_t len = (k1 < src_w ? k1 + 1 : src_w) - k0;  // with each tap's neighbour
+        // The footprint columns whose left tap falls in [k0, k1).
+        const int32_t i_begin = next_i;
+        while (next_i < fw_) {
+            AxisTaps peek = scan;
+            if (int32_t(peek.next().i0) >= k1) break;
+            scan = peek;
+            ++next_i;
+        }
+        const int32_t i_end = next_i;
+        if (i_begin == i_end) continue;
+        for (int32_t q = 0; q < ky; ++q) {
+            for (int32_t k = 0; k < len; ++k) v[k] = 0;
+            // The block row's footprint rows, those with the same source
+            // rows merged: v = their column sums of Y before the columns'
+            // weights (below 2^32: 255 * 256 * rows).
+            AxisTaps rows(src_h, fh_, cy[q]);
+            for (int32_t j = cy[q]; j < cy[q + 1];) {
+                const Tap t = rows.next();
+                uint32_t w0 = 256u - t.frac, w1 = t.frac;
+                for (++j; j < cy[q + 1]; ++j) {
+                    AxisTaps peek = rows;
+                    const Tap u = peek.next();
+                    if (u.i0 != t.i0 || u.step != t.step) break;
+                    rows = peek;
+                    w0 += 256u - u.frac;
+                    w1 += u.frac;
+                }
+                const uint8_t *r0 = tmpl.row(t.i0) + k0;
+                if (t.step == 0) {
+                    w0 += w1;
+                    for (int32_t k = 0; k < len; ++k) v[k] += w0 * r0[k];
+                    work += uint64_t(len);
+                } else {
+                    const uint8_t *r1 = r0 + tmpl.stride;
+                    for (int32_t k = 0; k < len; ++k) v[k] += w0 * r0[k] + w1 * r1[k];
+                    work += 2 * uint64_t(len);
+                }
             }
+            // Then the columns: each footprint column's two taps.
+            AxisTaps cols(src_w, fw_, i_begin);
+            int32_t p = 0;
+            while (cx[p + 1] <= i_begin) ++p;
+            uint64_t *row = sum_y + size_t(q) * size_t(kx);
+            for (int32_t i = i_begin; i < i_end; ++i) {
+                const Tap t = cols.next();
+                while (cx[p + 1] <= i) ++p;
+                const int32_t a = int32_t(t.i0) - k0;
+                row[p] += uint64_t(v[a]) * (256u - t.frac) + uint64_t(v[a + t.step]) * t.frac;
+            }
+            work += 2 * uint64_t(i_end - i_begin);
         }
     }
+    // The intervals: the finest level's, then the others' from its sums of Y.
+    uint64_t all = 0;
+    for (int32_t b = 0; b < kx * ky; ++b) all += sum_y[b];
+    uint32_t lo, hi;
+    interval(all, uint64_t(fw_) * uint64_t(fh_), &lo, &hi);
+    total_lo_ = lo, total_hi_ = hi;
+    for (int l = 0; l <= finest; ++l) {
+        const BlockGrid &g = grids_[l];
+        if (g.kx == 0) continue;
+        const int32_t rx = kx / g.kx, ry = ky / g.ky;
+        for (int32_t q = 0; q < g.ky; ++q)
+            for (int32_t p = 0; p < g.kx; ++p) {
+                uint64_t s = 0;
+                for (int32_t b = q * ry; b < (q + 1) * ry; ++b)
+                    for (int32_t a = p * rx; a < (p + 1) * rx; ++a)
+                        s += sum_y[size_t(b) * size_t(kx) + size_t(a)];
+                const uint64_t n = uint64_t(g.cx[p + 1] - g.cx[p]) * uint64_t(g.cy[q + 1] - g.cy[q]);
+                const size_t at = size_t(q) * size_t(g.kx) + size_t(p);
+                interval(s, n, &g.lo[at], &g.hi[at]);
+            }
+    }
+    return work;
 }
 
 BlockSpan BlockBound::inside(int level, int32_t x, int32_t y) const {
@@ -134,6 +247,20 @@ uint64_t BlockBound::numerator(int level, int32_t x, int32_t y, const BlockSpan 
     for (int32_t q = span.q0; q < span.q1; ++q)
         acc = block_bound_detail::saturating_add(acc, next_row(&r));
     return acc;
+}
+
+void BlockBound::row_filter(int32_t x0, int32_t y, int32_t count, uint32_t r,
+                            uint8_t *keep) const {
+    const uint32_t *top = integral_ + size_t(y - y0_) * stride_ + size_t(x0 - x0_);
+    const uint32_t *bottom = top + size_t(fh_) * stride_;
+    const uint32_t *top_right = top + fw_, *bottom_right = bottom + fw_;
+    // The sum a and lo, hi are below 2^30: kept where lo - r < a < hi + r,
+    // that is (a - lo + r - 1) mod 2^32 < hi - lo + 2r - 1 (1 <= r <= 2^30).
+    const uint32_t shift = r - 1u - total_lo_, span = total_hi_ - total_lo_ + 2u * r - 1u;
+    for (int32_t k = 0; k < count; ++k) {
+        const uint32_t sum = bottom_right[k] - top_right[k] - bottom[k] + top[k];
+        keep[k] = uint8_t(sum + shift < span);
+    }
 }
 
 }  // namespace evoreg

@@ -1,26 +1,53 @@
-// The exact exhaustive's lower bound (successive elimination): for disjoint
-// blocks B inside the footprint's part in the scene, Cauchy-Schwarz gives
+// The exact exhaustive's lower bounds of the SSD (successive elimination).
+//
+// For disjoint blocks B inside the footprint's part in the scene,
+// Cauchy-Schwarz gives
 //
 //     sum_B (sum_B a - sum_B t)^2 / |B|  <=  sum_B sum_{i in B} (a_i - t_i)^2
 //                                       <=  SSD over the pixels inside,
 //
 // a the scene, t the resampled template. The scene's block sums come from
-// an integral image, the template's are computed once per footprint size.
+// an integral image. The template's are not computed from t: resampling
+// every footprint size would cost more than all the bounds. The resampler
+// (resample.h) makes each pixel t = (Y + 2^15) >> 16 from an exact integer
+// Y, bilinear in the template's pixels, so
 //
-// A level is a grid of kx x ky blocks tiling the footprint: column p spans
-// [p fw / kx, (p + 1) fw / kx) (integer division), so widths are bw or
-// bw + 1 with bw = fw / kx, and likewise heights. To compare the bound with
-// exact integers, every term is brought to one denominator M = Wx * Wy,
-// Wx = bw (bw + 1) if both widths occur and bw otherwise (likewise Wy): a
-// block w x h weighs (Wx / w) (Wy / h), an integer, and
+//     (Y - 32767) / 65536  <=  t  <=  (Y + 32768) / 65536,
 //
-//     numerator = sum_B (Wx / w_B) (Wy / h_B) (sum_B a - sum_B t)^2,
+// and a block's sum of Y is separable: the template's rows weighted by the
+// row taps' weights summed over the block's rows, then the source columns
+// by the column taps' weights summed over its columns (sum_template()). A
+// block's template sum is thus known to lie in [lo, hi], hi - lo <= |B|,
+// and the bound takes dist(sum_B a, [lo, hi]) for |sum_B a - sum_B t|: a
+// little weaker, and exact. Only a position the bounds cannot skip needs t
+// itself (the registration's cache resamples it).
+//
+// Levels. Level l tiles the footprint with kx x ky blocks, kx = 2^mx and
+// ky = 2^my: column p spans [p fw / kx, (p + 1) fw / kx) (integer
+// division), so widths are bw or bw + 1 with bw = fw / kx, and likewise
+// heights. The exponents only grow from a level to the next, so that every
+// block of a level is a union of blocks of the next (p fw / kx = 2p fw / 2kx
+// exactly): the sums of Y are added up from the finest level's. The levels
+// hold 4, 16 and 64 blocks where the footprint allows (blocks at least
+// kMinBlockSide pixels a side, each split along the longer side of its
+// blocks). To compare a bound with exact integers, every term is brought to
+// one denominator M = Wx * Wy, Wx = bw (bw + 1) if both widths occur and bw
+// otherwise (likewise Wy): a block w x h weighs (Wx / w) (Wy / h), an
+// integer, and
+//
+//     numerator = sum_B (Wx / w_B) (Wy / h_B) dist(sum_B a, [lo_B, hi_B])^2,
 //     bound on the SSD = numerator / M.
+//
+// Before the levels, for footprints wholly inside the scene, the whole
+// footprint is one block: dist(sum a, [lo, hi])^2 / n <= SSD, tested on a
+// whole row of positions at once (row_filter()) as lo - r < sum a < hi + r
+// with r the least integer whose square reaches the pruned SSD times n: no
+// multiplication, a loop the compiler vectorises.
 //
 // A block that is not wholly inside the scene is left out, which keeps the
 // bound valid at positions partly outside.
 //
-// Integral image: (scene_w + 1) x (scene_h + 1) uint32_t, sums modulo 2^32.
+// Integral image: (cover_w + 1) x (cover_h + 1) uint32_t, sums modulo 2^32.
 // A block's sum is at most 255 (bw + 1)(bh + 1), so a level is used only
 // when that stays below 2^32; the four-corner difference is then exact
 // despite the wrap-around. Products and sums saturate at 2^64 - 1 instead
@@ -36,46 +63,24 @@
 
 namespace evoreg {
 
-// Levels, coarse to fine: at most `blocks` blocks a side, blocks at least
-// `min_side` pixels a side (fewer blocks on a short footprint); a level the
-// same as the one before is skipped. A level is read block row by block row
-// and stops as soon as it suffices, so most positions cost one block row of
-// the first level. Paper case (x, y in [0, 255], s in [0.2, 1.5]: 398
-// sizes, 26.1M positions), astronaut, with exhaustive.cpp's seeding; best of
-// 7 on this 2-core x86-64 (instructions: callgrind, the whole benchmark):
-//
-//   levels                   full evaluations  bound units  instructions  time
-//   {2, 8}, {16, 4}          29                6.0e7        2.6e9         0.155 s
-//   {2, 8}, {8, 4}           187               7.3e7        2.5e9         0.141 s
-//   {2, 8}, {4, 4}, {16, 4}  29                7.1e7        2.7e9         0.159 s
-//   {4, 4}, {16, 4}          29                7.5e7        3.1e9         0.181 s
-//   {4, 4}                   1891              1.4e8        2.8e9         0.156 s
-//   {16, 4}                  29                1.5e8        5.8e9         0.337 s
-//
-// {2, 8}, {8, 4} is a hair faster here; {2, 8}, {16, 4} is within 10%,
-// leaves 6x fewer full (budgeted) evaluations, and was the faster of the
-// two on whole-scene and mid-size crops.
-struct BoundLevelSpec {
-    int32_t blocks;
-    int32_t min_side;
-};
-constexpr BoundLevelSpec kBoundLevels[] = {{2, 8}, {16, 4}};
-constexpr int kBoundLevelCount = int(sizeof kBoundLevels / sizeof kBoundLevels[0]);
+// Blocks of the levels, 2^(sum of the exponents): 4, 16, 64.
+constexpr int kBoundLevelExponents[] = {2, 4, 6};
+constexpr int kBoundLevelCount = int(sizeof kBoundLevelExponents / sizeof kBoundLevelExponents[0]);
+constexpr int32_t kMinBlockSide = 2;
+constexpr int kMaxBlockExponent = 5;                       // 32 blocks a side at most
+constexpr int32_t kMaxBoundBlocks = 1 << kMaxBlockExponent;
 
-constexpr int32_t bound_max_blocks() {
-    int32_t m = 1;
-    for (const BoundLevelSpec &s : kBoundLevels) m = s.blocks > m ? s.blocks : m;
-    return m;
-}
-constexpr size_t bound_template_sums() {
+constexpr size_t bound_sums() {
     size_t n = 0;
-    for (const BoundLevelSpec &s : kBoundLevels) n += size_t(s.blocks) * size_t(s.blocks);
+    for (int e : kBoundLevelExponents) n += size_t(2) << e;
     return n;
 }
-constexpr int32_t kMaxBoundBlocks = bound_max_blocks();  // blocks a side, at most
-// Template block sums over all levels (kx * ky <= blocks^2 each): 260, so
-// 1040 bytes of scratch (exhaustive.h; EVOREG_EXHAUSTIVE_BYTES counts them).
-constexpr size_t kBoundTemplateSums = bound_template_sums();
+// The template's block sums over all levels, as [lo, hi] pairs: 168, in
+// room for 260 (1040 bytes, which exhaustive.h's formula and
+// EVOREG_EXHAUSTIVE_BYTES count).
+constexpr size_t kBoundSums = bound_sums();
+constexpr size_t kBoundSumsRoom = 260;
+static_assert(kBoundSums <= kBoundSumsRoom, "the levels' sums outgrow their room");
 
 // One level laid over the current footprint.
 struct BlockGrid {
@@ -86,7 +91,7 @@ struct BlockGrid {
     uint32_t wy[kMaxBoundBlocks];
     uint64_t denominator;                // M = Wx * Wy
     bool saturate;                       // the numerator might pass 2^64 - 1
-    uint32_t *tmpl;                      // the template's block sums, kx per row
+    uint32_t *lo, *hi;                   // the template's block sums lie in [lo, hi], kx per row
 };
 
 // The blocks [p0, p1) x [q0, q1) of a level that lie wholly in the scene.
@@ -108,18 +113,27 @@ public:
     // footprint partly off the scene has. False, taking nothing, if the
     // arena is too small.
     bool carve(Arena &arena, int32_t x0, int32_t y0, int32_t w, int32_t h);
+    // The integral image's bytes, free until build_row() is first called
+    // (room for work before the bound is built).
+    uint8_t *spare(size_t *bytes) const {
+        *bytes = stride_ * (size_t(height_) + 1) * sizeof(uint32_t);
+        return reinterpret_cast<uint8_t *>(integral_);
+    }
     // Builds row j of the integral image (w additions), rows in order from
     // 0 to h - 1, before any bound is used: the caller charges each.
     void build_row(const ImageView &scene, int32_t j);
     int32_t height() const { return height_; }
     int32_t width() const { return width_; }
+    int32_t x0() const { return x0_; }
+    int32_t y0() const { return y0_; }
 
-    // Lays the levels over a fw x fh footprint; returns the template pixels
-    // sum_template() will read (fw * fh per level used).
-    uint64_t lay(int32_t fw, int32_t fh);
-    // Sums the template t, resampled to the footprint of the last lay()
-    // (rows fw apart), over the levels' blocks.
-    void sum_template(const uint8_t *t);
+    // Lays the levels over a fw x fh footprint.
+    void lay(int32_t fw, int32_t fh);
+    // The template resampled to the footprint of the last lay(), summed
+    // over the levels' blocks and whole, as intervals (above), from the
+    // template itself. Returns the work: template pixels weighted and taps
+    // applied.
+    uint64_t sum_template(const ImageView &tmpl);
 
     const BlockGrid &grid(int level) const { return grids_[level]; }
 
@@ -144,13 +158,22 @@ public:
     void begin(int level, int32_t x, int32_t y, const BlockSpan &span, Rows *rows) const;
     uint64_t next_row(Rows *rows) const;
 
+    // The whole-footprint test on `count` consecutive positions x0 + k of
+    // row y, each footprint (of the last lay()) wholly inside the region:
+    // keep[k] = 1 where dist(sum a, [lo, hi]) < r (it may survive), else 0.
+    // Valid when whole_ok(): then sums and differences fit 32 bits.
+    bool whole_ok() const { return whole_ok_; }
+    void row_filter(int32_t x0, int32_t y, int32_t count, uint32_t r, uint8_t *keep) const;
+
 private:
     uint32_t *integral_ = nullptr;        // (width_ + 1) per row
     size_t stride_ = 0;
     int32_t x0_ = 0, y0_ = 0;             // the region's corner in the scene
     int32_t width_ = 0, height_ = 0;      // the region's size
-    int32_t fw_ = 0;
-    uint32_t *sums_ = nullptr;            // kBoundTemplateSums
+    int32_t fw_ = 0, fh_ = 0;
+    uint32_t total_lo_ = 0, total_hi_ = 0;
+    bool whole_ok_ = false;
+    uint32_t *sums_ = nullptr;            // kBoundSums
     BlockGrid grids_[kBoundLevelCount] = {};
 };
 
@@ -165,12 +188,12 @@ inline uint64_t saturating_mul(uint64_t a, uint64_t b) {
 }
 
 // One block row: columns c[0..n] of corner row `row` (offsets from c[0]),
-// `above` the strip sums down to the previous corner row (updated), t the
-// template's sums and w the column weights. The row's numerator share
-// before the row weight.
+// `above` the strip sums down to the previous corner row (updated), [lo,
+// hi] the template's sums and w the column weights. The row's numerator
+// share before the row weight.
 template <bool kSaturate>
 inline uint64_t row_sum(const uint32_t *row, const int32_t *c, int32_t n, uint32_t *above,
-                        const uint32_t *t, const uint32_t *w) {
+                        const uint32_t *lo, const uint32_t *hi, const uint32_t *w) {
     uint64_t acc = 0;
     uint32_t left = row[0];
     for (int32_t p = 0; p < n; ++p) {
@@ -179,7 +202,7 @@ inline uint64_t row_sum(const uint32_t *row, const int32_t *c, int32_t n, uint32
         left = right;
         const uint32_t block = strip - above[p];  // exact: the sum is below 2^32
         above[p] = strip;
-        const uint32_t d = block > t[p] ? block - t[p] : t[p] - block;
+        const uint32_t d = (block < lo[p] ? lo[p] - block : 0) + (block > hi[p] ? block - hi[p] : 0);
         const uint64_t d2 = uint64_t(d) * uint64_t(d);
         if (kSaturate)
             acc = saturating_add(acc, saturating_mul(d2, w[p]));
@@ -191,7 +214,7 @@ inline uint64_t row_sum(const uint32_t *row, const int32_t *c, int32_t n, uint32
 
 }  // namespace block_bound_detail
 
-// Inline: called for nearly every position, most of which one block row rejects.
+// Inline: called for every position the whole-footprint test keeps.
 inline void BlockBound::begin(int level, int32_t x, int32_t y, const BlockSpan &span,
                               Rows *r) const {
     const BlockGrid &g = grids_[level];
@@ -216,12 +239,13 @@ inline uint64_t BlockBound::next_row(Rows *r) const {
     const BlockGrid &g = *r->grid;
     const uint32_t *row = r->left + size_t(r->y + g.cy[r->q + 1]) * stride_;
     const int32_t *c = g.cx + r->p0;
-    const uint32_t *t = g.tmpl + size_t(r->q) * size_t(g.kx) + size_t(r->p0);
+    const size_t at = size_t(r->q) * size_t(g.kx) + size_t(r->p0);
     const uint32_t *w = g.wx + r->p0;
     const uint32_t wy = g.wy[r->q++];
     using namespace block_bound_detail;
-    if (g.saturate) return saturating_mul(row_sum<true>(row, c, r->n, r->above, t, w), wy);
-    return row_sum<false>(row, c, r->n, r->above, t, w) * wy;
+    if (g.saturate)
+        return saturating_mul(row_sum<true>(row, c, r->n, r->above, g.lo + at, g.hi + at, w), wy);
+    return row_sum<false>(row, c, r->n, r->above, g.lo + at, g.hi + at, w) * wy;
 }
 
 }  // namespace evoreg

@@ -1,4 +1,5 @@
-// The exhaustive method's scratch memory (the method itself is declared in
+// The exhaustive method's scratch memory, and certify(): the proof that a
+// pose is the objective's exact minimum (the method itself is declared in
 // optimiser.h with the others).
 #ifndef EVOREG_EXHAUSTIVE_H
 #define EVOREG_EXHAUSTIVE_H
@@ -6,7 +7,13 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "numeric.h"
+
 namespace evoreg {
+
+class Arena;
+class Run;
+struct ImageProblem;
 
 // The scene region a registration's footprints can cover: columns
 // [clamp(x_min), clamp(x_max + fw_max)) and the same for rows, clamped to
@@ -18,17 +25,62 @@ struct Cover {
 Cover exhaustive_cover(int32_t scene_w, int32_t scene_h, int32_t x_min, int32_t x_max,
                        int32_t y_min, int32_t y_max, int32_t fw_max, int32_t fh_max);
 
-// Bytes the exhaustive method takes from its scratch arena for a cover of
-// cover_w x cover_h (EVOREG_EXHAUSTIVE_BYTES); SIZE_MAX on overflow.
-// Scratch layout, each part rounded up to 16 bytes:
+// Bytes the exhaustive method (and certify()) takes from its scratch arena
+// for a cover of cover_w x cover_h (EVOREG_EXHAUSTIVE_BYTES); SIZE_MAX on
+// overflow. Scratch layout, each part rounded up to 16 bytes:
 //
 //   [ the cover's integral image: (cover_w + 1) * (cover_h + 1) uint32_t ]
 //   [ the template's block sums: 260 uint32_t                           ]
 //
-// that is round_up(4 (cover_w + 1)(cover_h + 1)) + 1040 (exhaustive.cpp
-// checks the constant at compile time). With less scratch the method still
-// finds the exact minimum, evaluating every position (no lower bound).
+// that is round_up(4 (cover_w + 1)(cover_h + 1)) + 1040 (block_bound.cpp
+// and exhaustive.cpp check the constant at compile time). Before the
+// integral image is built, the exhaustive method's coarse search uses its
+// bytes. With less scratch the method still finds the exact minimum,
+// evaluating every position the penalty does not exclude (no lower bound).
 size_t exhaustive_scratch_bytes(int32_t cover_w, int32_t cover_h);
+
+// A pose of the exhaustive's walk: position, footprint, and the walk's
+// scale for that footprint (any scale giving it may be passed in).
+struct ExactPose {
+    int32_t x, y;
+    int32_t fw, fh;
+    real s;
+};
+
+enum class Certificate {
+    kCertified,  // the incumbent is the exact minimum, first in walk order among equals
+    kImproved,   // `best` beats it (a lower error, or an equal one earlier in walk order)
+    kStopped,    // the budget, the callback or the unit limit stopped the proof
+};
+
+struct CertifyResult {
+    Certificate outcome;
+    // The least (error, walk order) the proof met: the incumbent when
+    // certified; what beat it when improved (then itself the exact minimum,
+    // the walk having finished with it); the best so far when stopped.
+    ExactPose best;
+    value error;
+    // Pre-processing units the proof bought (pixel comparisons and bound
+    // blocks, charged to the run).
+    uint64_t units;
+};
+
+// Whether any pose of the run's box (every footprint size between the
+// scale limits, every stride-th position from the lower bounds) has a lower
+// error than `incumbent`, or an equal one earlier in the exhaustive's walk
+// order (size ascending, then y, then x). `incumbent` must be a pose of
+// that walk and `error` its exact objective value (a pose outside the walk
+// is taken as no incumbent: the proof then finds the minimum from scratch).
+// images is the registration's (run.problem().images), the scratch at least
+// exhaustive_scratch_bytes() of the cover (with less, still exact, but it
+// evaluates every position). Every pose that becomes the best is evaluated
+// through the run (a budgeted evaluation, preferred on ties), so the run's
+// best is the answer; the bounds and the private SSDs are charged as
+// pre-processing. unit_limit > 0 stops the proof (kStopped, the run left
+// running) once it has bought that many units.
+CertifyResult certify(Run &run, const ImageProblem &images, Arena &scratch,
+                      const ExactPose &incumbent, value error, int32_t stride = 1,
+                      uint64_t unit_limit = 0);
 
 }  // namespace evoreg
 

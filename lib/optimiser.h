@@ -86,6 +86,10 @@ public:
     // evaluating nothing, once the budget is spent (stop = BUDGET) or the
     // progress callback has asked to stop (stop = CALLBACK).
     bool evaluate(const real *x, value *fx);
+    // evaluate(), except that x also becomes the best point when its value
+    // equals the best's: for a method that has proved x first among equal
+    // values in its own order (the exact exhaustive's walk order).
+    bool evaluate_preferred(const real *x, value *fx) { return evaluate(x, fx, true); }
 
     // Evaluate x on problem().coarse, outside the evaluation budget but
     // inside the pixel budget; false (nothing evaluated) once the run has
@@ -161,6 +165,7 @@ public:
     uint32_t restarts = 0;
 
 private:
+    bool evaluate(const real *x, value *fx, bool take_ties);
     bool refuse();
     bool afford(uint64_t pixels);
     bool afford_coarse(uint64_t pixels);

@@ -132,7 +132,9 @@ bool Run::charge(uint64_t pixels) {
     return true;
 }
 
-bool Run::evaluate(const real *x, value *fx) {
+bool Run::evaluate(const real *x, value *fx) { return evaluate(x, fx, false); }
+
+bool Run::evaluate(const real *x, value *fx, bool take_ties) {
     if (refuse()) return false;
     real p[kMaxDim];
     snap(x, p);
@@ -141,8 +143,9 @@ bool Run::evaluate(const real *x, value *fx) {
     EVOREG_ASSERT(pixel_budget_ == 0 || pixels_ <= pixel_budget_);
     const value f = problem_.f(problem_.ctx, p);
     if (value_saturated(f)) saturated_ = true;
-    // Strictly better only: the first of equal points stays best.
-    if (used_ == 0 || f < best_f_) {
+    // Strictly better only: the first of equal points stays best (unless
+    // the caller has proved this one first).
+    if (used_ == 0 || f < best_f_ || (take_ties && f == best_f_)) {
         best_f_ = f;
         for (int d = 0; d < problem_.dim; ++d) best_x_[d] = p[d];
     }

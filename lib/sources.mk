@@ -4,6 +4,8 @@ LIB_SOURCES := \
 	lib/api.cpp \
 	lib/block_bound.cpp \
 	lib/box_filter.cpp \
+	lib/certify.cpp \
+	lib/coarse_scan.cpp \
 	lib/descent.cpp \
 	lib/evaluation_memo.cpp \
 	lib/exhaustive.cpp \

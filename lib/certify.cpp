@@ -1,0 +1,415 @@
+#include "certify.h"
+
+#include "footprint_sizes.h"
+#include "invariant.h"
+#include "objective.h"
+#include "ssd.h"
+
+namespace evoreg {
+
+namespace {
+
+int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
+int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
+
+// The first position of the grid x0, x0 + stride, ... at or after v.
+int32_t grid_at_or_after(int32_t x0, int32_t stride, int32_t v) {
+    if (v <= x0) return x0;
+    const int64_t k = (int64_t(v) - x0 + stride - 1) / stride;
+    return int32_t(x0 + k * stride);
+}
+
+// Positions the whole-footprint test takes at once (its keep flags live on
+// the stack).
+constexpr int32_t kFilterChunk = 256;
+
+// Rows of an SSD between the checks of its partial sum: about 256 pixels.
+int32_t ssd_rows(int32_t w) { return w >= 256 ? 1 : 256 / w; }
+
+}  // namespace
+
+Certifier::Certifier(Run &run, const ImageProblem &images, int32_t stride)
+    : run_(run), im_(images), stride_(stride < 1 ? 1 : stride) {
+    const Problem &p = run.problem();
+    x_min_ = real_round(p.lower[0]);
+    x_max_ = real_round(p.upper[0]);
+    y_min_ = real_round(p.lower[1]);
+    y_max_ = real_round(p.upper[1]);
+    s_min_ = p.lower[2];
+    s_max_ = p.upper[2];
+    const Footprint f = footprint_of(images.tmpl.width, images.tmpl.height, s_max_);
+    cover_ = exhaustive_cover(images.scene.width, images.scene.height, x_min_, x_max_, y_min_,
+                              y_max_, f.w, f.h);
+}
+
+bool Certifier::carve(Arena &arena) {
+    pruning_ = bound_.carve(arena, cover_.x0, cover_.y0, cover_.w, cover_.h);
+    return pruning_;
+}
+
+uint8_t *Certifier::spare(size_t *bytes) const {
+    if (!pruning_ || built_) {
+        *bytes = 0;
+        return nullptr;
+    }
+    return bound_.spare(bytes);
+}
+
+bool Certifier::build() {
+    if (!pruning_ || built_) return true;
+    for (int32_t j = 0; j < bound_.height(); ++j) {
+        if (!spend(uint64_t(bound_.width()))) return false;
+        bound_.build_row(im_.scene, j);
+    }
+    built_ = true;
+    return true;
+}
+
+bool Certifier::buy(uint64_t units) {
+    const uint64_t need = units - credit_;
+    const uint64_t buy = need > kMeterChunk ? need : kMeterChunk;
+    if (unit_limit_ != 0 && (buy > unit_limit_ || bought_ > unit_limit_ - buy)) {
+        limit_reached_ = true;
+        return false;
+    }
+    if (!run_.charge(buy)) return false;
+    bought_ += buy;
+    credit_ = buy - need;
+    return true;
+}
+
+value Certifier::error_of(uint64_t ssd, uint64_t n_in, uint64_t n_out) const {
+    const value outside = value_penalty(im_.penalty, n_out);
+    return n_in == 0 ? outside : value_ratio(ssd, n_in) + outside;
+}
+
+bool Certifier::scale_of(int32_t fw, int32_t fh, real *s) const {
+    FootprintSizes sizes(im_.tmpl.width, im_.tmpl.height, s_min_, s_max_);
+    Footprint f;
+    real t;
+    while (sizes.next(&f, &t)) {
+        if (f.w == fw && f.h == fh) {
+            *s = t;
+            return true;
+        }
+        if (f.w > fw && f.h > fh) break;
+    }
+    return false;
+}
+
+bool Certifier::index_of(const ExactPose &pose, WalkIndex *index) const {
+    if (pose.x < x_min_ || pose.x > x_max_ || pose.y < y_min_ || pose.y > y_max_ ||
+        (pose.x - x_min_) % stride_ != 0 || (pose.y - y_min_) % stride_ != 0)
+        return false;
+    FootprintSizes sizes(im_.tmpl.width, im_.tmpl.height, s_min_, s_max_);
+    Footprint f;
+    real t;
+    for (uint32_t k = 0; sizes.next(&f, &t); ++k) {
+        if (f.w == pose.fw && f.h == pose.fh) {
+            *index = WalkIndex{k, pose.y, pose.x};
+            return true;
+        }
+        if (f.w > pose.fw && f.h > pose.fh) break;
+    }
+    return false;
+}
+
+void Certifier::offer_known(const ExactPose &pose, value error) {
+    WalkIndex idx;
+    if (!index_of(pose, &idx)) return;
+    if (have_best_ && !(error < best_e_ || (error == best_e_ && walk_before(idx, best_idx_))))
+        return;
+    have_best_ = true;
+    best_e_ = error;
+    best_idx_ = idx;
+    best_pose_ = pose;
+    real s;
+    if (scale_of(pose.fw, pose.fh, &s)) best_pose_.s = s;
+    invalidate();
+}
+
+// The least SSD a test skips for a footprint wholly inside: by bisection,
+// error_of being non-decreasing in the SSD.
+void Certifier::refresh(bool after, Limits *out) {
+    Limits &l = *out;
+    l = Limits{};
+    l.valid = true;
+    if (!have_best_) return;
+    const uint64_t n = uint64_t(fw_) * uint64_t(fh_);
+    uint64_t lo = 0, hi = 65025 * n;
+    if (!prunes(error_of(hi, n, 0), after)) return;
+    while (lo < hi) {
+        const uint64_t mid = lo + (hi - lo) / 2;
+        if (prunes(error_of(mid, n, 0), after))
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    l.reachable = true;
+    l.least = lo;
+    if (!pruning_) return;
+    // The whole footprint: (sum a - sum t)^2 / n >= least where
+    // |sum a - sum t| >= r, r the least integer with r^2 >= least * n
+    // (below 2^60: n <= 2^22 when whole_ok()).
+    if (bound_.whole_ok() && lo > 0) {
+        const uint64_t target = lo * n;
+        uint64_t r = isqrt64(target);
+        if (r * r < target) ++r;
+        if (r <= (uint64_t(1) << 30)) {
+            l.whole_ok = true;
+            l.r = uint32_t(r);
+        }
+    }
+    for (int k = 0; k < kBoundLevelCount; ++k) {
+        const BlockGrid &g = bound_.grid(k);
+        l.limit_ok[k] = g.kx != 0 && !__builtin_mul_overflow(lo, g.denominator, &l.limit[k]);
+    }
+    return;
+}
+
+bool Certifier::ensure_template() {
+    if (tmpl_ == nullptr) tmpl_ = im_.resampled(im_.ctx, fw_, fh_);
+    return tmpl_ != nullptr;
+}
+
+bool Certifier::ensure_sums() {
+    if (sums_ready_) return true;
+    // Charged after the fact (the work is known once done), before any
+    // bound uses the sums.
+    if (!spend(bound_.sum_template(im_.tmpl))) return false;
+    sums_ready_ = true;
+    return true;
+}
+
+// A new best (error e at (x, y) of the current size): kept, and evaluated
+// through the run. False if the run refused (it stopped).
+bool Certifier::offer(int32_t x, int32_t y, value e) {
+    const WalkIndex idx{k_, y, x};
+    if (have_best_ && !(e < best_e_ || (e == best_e_ && walk_before(idx, best_idx_))))
+        return true;
+    have_best_ = true;
+    best_e_ = e;
+    best_idx_ = idx;
+    best_pose_ = ExactPose{x, y, fw_, fh_, s_};
+    invalidate();
+    const real pose[3] = {real_from_int(x), real_from_int(y), s_};
+    value fx;
+    // The run may resample other sizes: this one's template is asked again.
+    tmpl_ = nullptr;
+    if (!run_.evaluate_preferred(pose, &fx)) return false;
+    EVOREG_ASSERT(fx == e);
+    return true;
+}
+
+bool Certifier::walk() {
+    if (!build()) return false;
+    FootprintSizes sizes(im_.tmpl.width, im_.tmpl.height, s_min_, s_max_);
+    Footprint f;
+    real s;
+    for (uint32_t k = 0; sizes.next(&f, &s); ++k)
+        if (!size_walk(k, f.w, f.h, s)) return false;
+    return true;
+}
+
+bool Certifier::size_walk(uint32_t index, int32_t fw, int32_t fh, real s) {
+    k_ = index;
+    fw_ = fw;
+    fh_ = fh;
+    s_ = s;
+    tmpl_ = nullptr;
+    sums_ready_ = false;
+    invalidate();
+    if (pruning_) bound_.lay(fw, fh);
+    const int32_t scene_w = im_.scene.width, scene_h = im_.scene.height;
+    const uint64_t area = uint64_t(fw) * uint64_t(fh);
+    const int32_t inside_hi = scene_w - fw;  // wholly inside: x in [0, inside_hi]
+    for (int32_t y = y_min_; y <= y_max_; y += stride_) {
+        const int32_t rows_in = max32(0, min32(fh, scene_h - y) - max32(0, -y));
+        if (rows_in < fh) {
+            // The row's fewest pixels outside: as many columns inside as
+            // the scene has. Below the scene they only grow with y.
+            const uint64_t most_in = uint64_t(min32(fw, scene_w)) * uint64_t(rows_in);
+            if (prunes(value_penalty(im_.penalty, area - most_in), false)) {
+                if (y > 0) break;
+                continue;
+            }
+        }
+        int32_t x = x_min_;
+        if (rows_in == fh && inside_hi >= 0) {
+            // Left of the scene, then wholly inside, then right of it.
+            const int32_t xa = grid_at_or_after(x_min_, stride_, 0);
+            const int32_t xb = min32(x_max_, inside_hi);
+            for (; x < xa && x <= x_max_; x += stride_)
+                if (!clipped(x, y)) return false;
+            if (xa <= xb) {
+                if (!row_inside(y, xa, xb)) return false;
+                x = grid_at_or_after(x_min_, stride_, xb + 1);
+            }
+        }
+        for (; x <= x_max_; x += stride_) {
+            // Right of the scene the pixels outside only grow with x.
+            if (x > 0 && x > inside_hi) {
+                const int32_t cols_in = max32(0, min32(fw, scene_w - x));
+                const uint64_t n_in = uint64_t(cols_in) * uint64_t(rows_in);
+                if (prunes(value_penalty(im_.penalty, area - n_in), false)) break;
+            }
+            if (!clipped(x, y)) return false;
+        }
+    }
+    return true;
+}
+
+// Positions xa, xa + stride, ..., up to xb of row y, each footprint wholly
+// inside the scene.
+bool Certifier::row_inside(int32_t y, int32_t xa, int32_t xb) {
+    if (!pruning_ || !have_best_) {
+        for (int32_t x = xa; x <= xb; x += stride_)
+            if (!position_inside(x, y, false)) return false;
+        return true;
+    }
+    for (int32_t x0 = xa; x0 <= xb;) {
+        const int32_t count = min32(kFilterChunk, xb - x0 + 1);
+        // Before the best in walk order the weaker test (ties may win).
+        const Limits &l = limits(after_best(x0, y));
+        if (l.reachable && l.least == 0) {  // every error is skipped
+            x0 = grid_at_or_after(xa, stride_, x0 + count);
+            continue;
+        }
+        if (l.reachable && l.whole_ok) {
+            if (!ensure_sums()) return false;
+            if (!spend(uint64_t(count))) return false;
+            uint8_t keep[kFilterChunk + 8];
+            bound_.row_filter(x0, y, count, l.r, keep);
+            for (int32_t k = count; k < count + 8; ++k) keep[k] = 0;
+            for (int32_t k8 = 0; k8 < count; k8 += 8) {
+                uint64_t word;
+                __builtin_memcpy(&word, keep + k8, 8);
+                if (word == 0) continue;
+                for (int32_t k = k8; k < k8 + 8 && k < count; ++k)
+                    if (keep[k] && k % stride_ == 0 && !position_inside(x0 + k, y, true))
+                        return false;
+            }
+        } else {
+            for (int32_t k = 0; k < count; k += stride_)
+                if (!position_inside(x0 + k, y, false)) return false;
+        }
+        x0 = grid_at_or_after(xa, stride_, x0 + count);
+    }
+    return true;
+}
+
+// One position wholly inside (`filtered`: it passed the whole-footprint
+// test, with limits at least as loose as the present ones).
+bool Certifier::position_inside(int32_t x, int32_t y, bool filtered) {
+    (void)filtered;
+    if (have_best_ && pruning_) {
+        const Limits &l = limits(after_best(x, y));
+        if (l.reachable) {
+            if (l.least == 0) return true;
+            if (!ensure_sums()) return false;
+            const Verdict v = cascade(x, y, l);
+            if (v == Verdict::kStop) return false;
+            if (v == Verdict::kSkip) return true;
+        }
+    }
+    return ssd_inside(x, y);
+}
+
+// The levels, each until it proves the position skipped.
+Certifier::Verdict Certifier::cascade(int32_t x, int32_t y, const Limits &l) {
+    for (int k = 0; k < kBoundLevelCount; ++k) {
+        if (!l.limit_ok[k]) continue;
+        const BlockGrid &g = bound_.grid(k);
+        BlockBound::Rows rows;
+        bound_.begin(k, x, y, BlockSpan{0, g.kx, 0, g.ky}, &rows);
+        uint64_t acc = 0;
+        for (int32_t q = 0; q < g.ky; ++q) {
+            if (!spend(uint64_t(g.kx))) return Verdict::kStop;
+            acc = block_bound_detail::saturating_add(acc, bound_.next_row(&rows));
+            if (acc >= l.limit[k]) return Verdict::kSkip;
+        }
+    }
+    return Verdict::kKeep;
+}
+
+// The SSD of a footprint wholly inside, row chunk by row chunk, stopping
+// once its partial sum reaches the least skipped SSD.
+bool Certifier::ssd_inside(int32_t x, int32_t y) {
+    const uint64_t n = uint64_t(fw_) * uint64_t(fh_);
+    bool bounded = false;
+    uint64_t least = 0;
+    if (have_best_) {
+        const Limits &l = limits(after_best(x, y));
+        bounded = l.reachable;
+        least = l.least;
+        if (bounded && least == 0) return true;
+    }
+    if (!ensure_template()) return false;
+    const int32_t chunk = ssd_rows(fw_);
+    uint64_t sum = 0;
+    for (int32_t j = 0; j < fh_; j += chunk) {
+        const int32_t rows = min32(chunk, fh_ - j);
+        if (!spend(uint64_t(rows) * uint64_t(fw_))) return false;
+        sum += ssd(im_.scene.row(y + j) + x, im_.scene.stride, tmpl_ + size_t(j) * size_t(fw_),
+                   size_t(fw_), fw_, rows);
+        if (bounded && sum >= least) return true;
+    }
+    run_.count_coarse(1);
+    return offer(x, y, error_of(sum, n, 0));
+}
+
+// A footprint partly (or wholly) outside the scene at (x, y).
+bool Certifier::clipped(int32_t x, int32_t y) {
+    const Clip c = clip(im_.scene.width, im_.scene.height, fw_, fh_, x, y);
+    const bool after = after_best(x, y);
+    // The SSD term is >= 0, and adding it cannot lower the sum.
+    if (prunes(value_penalty(im_.penalty, c.n_out), after)) return true;
+    if (c.n_in != 0 && have_best_ && pruning_) {
+        if (!ensure_sums()) return false;
+        for (int k = 0; k < kBoundLevelCount; ++k) {
+            const BlockGrid &g = bound_.grid(k);
+            if (g.kx == 0) continue;
+            const BlockSpan span = bound_.inside(k, x, y);
+            if (span.p1 == span.p0 || span.q1 == span.q0) continue;
+            if (!spend(span.count())) return false;
+            const uint64_t acc = bound_.numerator(k, x, y, span);
+            if (prunes(error_of(acc / g.denominator, c.n_in, c.n_out), after)) return true;
+        }
+    }
+    uint64_t sum = 0;
+    if (c.n_in != 0) {
+        if (!spend(c.n_in)) return false;
+        if (!ensure_template()) return false;
+        sum = ssd(im_.scene.row(y + c.j0) + (x + c.i0), im_.scene.stride,
+                  tmpl_ + size_t(c.j0) * size_t(fw_) + size_t(c.i0), size_t(fw_), c.i1 - c.i0,
+                  c.j1 - c.j0);
+    }
+    run_.count_coarse(1);
+    return offer(x, y, error_of(sum, c.n_in, c.n_out));
+}
+
+CertifyResult certify(Run &run, const ImageProblem &images, Arena &scratch,
+                      const ExactPose &incumbent, value error, int32_t stride,
+                      uint64_t unit_limit) {
+    Certifier c(run, images, stride);
+    c.carve(scratch);
+    c.set_unit_limit(unit_limit);
+    c.offer_known(incumbent, error);
+    WalkIndex start{0, 0, 0};
+    const bool known = c.index_of(incumbent, &start);
+    const bool done = c.walk();
+    CertifyResult r;
+    r.best = c.have_best() ? c.best() : incumbent;
+    r.error = c.have_best() ? c.best_error() : error;
+    r.units = c.units();
+    if (!done) {
+        r.outcome = Certificate::kStopped;
+    } else {
+        const WalkIndex b = c.best_index();
+        const bool same = known && b.size == start.size && b.x == start.x && b.y == start.y;
+        r.outcome = same ? Certificate::kCertified : Certificate::kImproved;
+    }
+    return r;
+}
+
+}  // namespace evoreg
