@@ -70,7 +70,7 @@ void BlockBound::lay(int32_t fw, int32_t fh) {
     fw_ = fw;
     fh_ = fh;
     const uint64_t area = uint64_t(fw) * uint64_t(fh);
-    whole_ok_ = 255 * area <= (uint64_t(1) << 30);
+    whole_ok_ = 255 * area <= (uint64_t(1) << 29);
     int mx = 0, my = 0, last_mx = 0, last_my = 0;
     for (int l = 0; l < kBoundLevelCount; ++l) {
         BlockGrid &g = grids_[l];
@@ -110,6 +110,28 @@ void BlockBound::lay(int32_t fw, int32_t fh) {
         g.lo = sums;
         g.hi = sums + blocks;
         sums += 2 * size_t(blocks);
+    }
+    // The row test's halves along the long side, where the finest level
+    // splits it (sum_template() gives their intervals).
+    int finest = -1;
+    for (int l = 0; l < kBoundLevelCount; ++l)
+        if (grids_[l].kx != 0) finest = l;
+    split_ = 0;
+    filter_weight_ = area;
+    if (finest >= 0) {
+        const BlockGrid &f = grids_[finest];
+        if (f.kx >= 2 && (fw >= fh || f.ky < 2)) {
+            split_ = 1;
+            split_at_ = f.cx[f.kx / 2];
+        } else if (f.ky >= 2) {
+            split_ = 2;
+            split_at_ = f.cy[f.ky / 2];
+        }
+    }
+    if (split_ != 0) {
+        const int32_t along = split_ == 1 ? fw : fh, across = split_ == 1 ? fh : fw;
+        const int32_t larger = split_at_ > along - split_at_ ? split_at_ : along - split_at_;
+        filter_weight_ = 2 * uint64_t(larger) * uint64_t(across);
     }
 }
 
@@ -184,15 +206,17 @@ uint64_t BlockBound::sum_template(const ImageView &tmpl) {
                     w1 += u.frac;
                 }
                 const uint8_t *r0 = tmpl.row(t.i0) + k0;
-                if (t.step == 0) {
-                    w0 += w1;
-                    for (int32_t k = 0; k < len; ++k) v[k] += w0 * r0[k];
-                    work += uint64_t(len);
+                const uint8_t *r1 = t.step == 0 ? r0 : r0 + tmpl.stride;
+                if (w0 + w1 <= 256u) {
+                    // One footprint row: its sum of Y below 2^16 a column,
+                    // 16-bit products (the vector unit's cheapest).
+                    const uint16_t a0 = uint16_t(w0), a1 = uint16_t(w1);
+                    for (int32_t k = 0; k < len; ++k)
+                        v[k] += uint16_t(a0 * r0[k] + a1 * r1[k]);
                 } else {
-                    const uint8_t *r1 = r0 + tmpl.stride;
                     for (int32_t k = 0; k < len; ++k) v[k] += w0 * r0[k] + w1 * r1[k];
-                    work += 2 * uint64_t(len);
                 }
+                work += (t.step == 0 ? 1 : 2) * uint64_t(len);
             }
             // Then the columns: each footprint column's two taps.
             AxisTaps cols(src_w, fw_, i_begin);
@@ -214,6 +238,15 @@ uint64_t BlockBound::sum_template(const ImageView &tmpl) {
     uint32_t lo, hi;
     interval(all, uint64_t(fw_) * uint64_t(fh_), &lo, &hi);
     total_lo_ = lo, total_hi_ = hi;
+    if (split_ != 0) {
+        uint64_t half[2] = {0, 0};
+        for (int32_t q = 0; q < ky; ++q)
+            for (int32_t p = 0; p < kx; ++p)
+                half[split_ == 1 ? (p >= kx / 2) : (q >= ky / 2)] += sum_y[size_t(q) * size_t(kx) + size_t(p)];
+        const int32_t along = split_ == 1 ? fw_ : fh_, across = split_ == 1 ? fh_ : fw_;
+        interval(half[0], uint64_t(split_at_) * uint64_t(across), &half_lo_[0], &half_hi_[0]);
+        interval(half[1], uint64_t(along - split_at_) * uint64_t(across), &half_lo_[1], &half_hi_[1]);
+    }
     for (int l = 0; l <= finest; ++l) {
         const BlockGrid &g = grids_[l];
         if (g.kx == 0) continue;
@@ -249,17 +282,56 @@ uint64_t BlockBound::numerator(int level, int32_t x, int32_t y, const BlockSpan 
     return acc;
 }
 
+namespace {
+
+// Twice a block sum's distance from [lo, hi]: max(|2 s - (lo + hi)| -
+// (hi - lo), 0), in 32-bit signed lanes (s, lo, hi <= 2^29).
+inline int32_t twice_distance(int32_t s, int32_t mid2, int32_t width) {
+    int32_t t = 2 * s - mid2;
+    t = (t < 0 ? -t : t) - width;
+    return t < 0 ? 0 : t;
+}
+
+}  // namespace
+
 void BlockBound::row_filter(int32_t x0, int32_t y, int32_t count, uint32_t r,
                             uint8_t *keep) const {
     const uint32_t *top = integral_ + size_t(y - y0_) * stride_ + size_t(x0 - x0_);
     const uint32_t *bottom = top + size_t(fh_) * stride_;
-    const uint32_t *top_right = top + fw_, *bottom_right = bottom + fw_;
-    // The sum a and lo, hi are below 2^30: kept where lo - r < a < hi + r,
-    // that is (a - lo + r - 1) mod 2^32 < hi - lo + 2r - 1 (1 <= r <= 2^30).
-    const uint32_t shift = r - 1u - total_lo_, span = total_hi_ - total_lo_ + 2u * r - 1u;
+    if (split_ == 0) {
+        const uint32_t *top_right = top + fw_, *bottom_right = bottom + fw_;
+        // The sum a and lo, hi are below 2^29: kept where lo - r < a < hi + r,
+        // that is (a - lo + r - 1) mod 2^32 < hi - lo + 2r - 1 (1 <= r <= 2^30).
+        const uint32_t shift = r - 1u - total_lo_, span = total_hi_ - total_lo_ + 2u * r - 1u;
+        for (int32_t k = 0; k < count; ++k) {
+            const uint32_t sum = bottom_right[k] - top_right[k] - bottom[k] + top[k];
+            keep[k] = uint8_t(sum + shift < span);
+        }
+        return;
+    }
+    // The halves: kept where d1 + d2 < r, doubled (2 r <= 2^31 - 2).
+    const int32_t mid0 = int32_t(half_lo_[0] + half_hi_[0]), width0 = int32_t(half_hi_[0] - half_lo_[0]);
+    const int32_t mid1 = int32_t(half_lo_[1] + half_hi_[1]), width1 = int32_t(half_hi_[1] - half_lo_[1]);
+    const int32_t limit = int32_t(2 * r);
+    if (split_ == 1) {
+        const int32_t c = split_at_, w = fw_;
+        for (int32_t k = 0; k < count; ++k) {
+            const uint32_t s0 = bottom[k + c] - top[k + c] - bottom[k] + top[k];
+            const uint32_t s1 = bottom[k + w] - top[k + w] - bottom[k + c] + top[k + c];
+            const int32_t d = twice_distance(int32_t(s0), mid0, width0) +
+                              twice_distance(int32_t(s1), mid1, width1);
+            keep[k] = uint8_t(d < limit);
+        }
+        return;
+    }
+    const uint32_t *middle = top + size_t(split_at_) * stride_;
+    const int32_t w = fw_;
     for (int32_t k = 0; k < count; ++k) {
-        const uint32_t sum = bottom_right[k] - top_right[k] - bottom[k] + top[k];
-        keep[k] = uint8_t(sum + shift < span);
+        const uint32_t s0 = middle[k + w] - top[k + w] - middle[k] + top[k];
+        const uint32_t s1 = bottom[k + w] - middle[k + w] - bottom[k] + middle[k];
+        const int32_t d = twice_distance(int32_t(s0), mid0, width0) +
+                          twice_distance(int32_t(s1), mid1, width1);
+        keep[k] = uint8_t(d < limit);
     }
 }
 

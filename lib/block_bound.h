@@ -158,11 +158,37 @@ public:
     void begin(int level, int32_t x, int32_t y, const BlockSpan &span, Rows *rows) const;
     uint64_t next_row(Rows *rows) const;
 
+    // The whole-footprint test on a tile of positions [x0, x1] x [y0, y1],
+    // every footprint wholly inside the region: each one's sum a lies
+    // between the sums over the tile's core (the pixels every footprint
+    // covers) and its union, so the tile is skipped whole when
+    // dist([core, union], [lo, hi]) >= r (r at least the whole footprint's
+    // test's: the halves' r is). Reads 2 boxes; valid when
+    // tile_ok(x1 - x0, y1 - y0).
+    bool tile_ok(int32_t dx, int32_t dy) const {
+        return whole_ok_ && 255 * (uint64_t(fw_) + dx) * (uint64_t(fh_) + dy) <= (uint64_t(1) << 31);
+    }
+    bool tile_skipped(int32_t x0, int32_t x1, int32_t y0, int32_t y1, uint32_t r) const;
+
+    // The numerator of a level of at most 4 blocks (the first), all of
+    // them, for a footprint wholly inside the region at (x, y): straight-
+    // line code, for the positions the whole-footprint test keeps. False
+    // (nothing computed) where the level needs the general path.
+    bool small_numerator(int level, int32_t x, int32_t y, uint64_t *out) const;
+
     // The whole-footprint test on `count` consecutive positions x0 + k of
     // row y, each footprint (of the last lay()) wholly inside the region:
     // keep[k] = 1 where dist(sum a, [lo, hi]) < r (it may survive), else 0.
     // Valid when whole_ok(): then sums and differences fit 32 bits.
     bool whole_ok() const { return whole_ok_; }
+    // Where the footprint's long side allows, the row test takes its two
+    // halves along it instead (blocks of the finest level): with d1, d2
+    // their distances and B the larger half's pixels,
+    //     SSD >= d1^2 / |B1| + d2^2 / |B2| >= (d1 + d2)^2 / (2 B),
+    // so a position is skipped where d1 + d2 >= r, r^2 >= 2 B least.
+    // filter_weight() is what multiplies the least SSD skipped under r^2:
+    // n for the whole footprint, 2 B for the halves.
+    uint64_t filter_weight() const { return filter_weight_; }
     void row_filter(int32_t x0, int32_t y, int32_t count, uint32_t r, uint8_t *keep) const;
 
 private:
@@ -173,6 +199,10 @@ private:
     int32_t fw_ = 0, fh_ = 0;
     uint32_t total_lo_ = 0, total_hi_ = 0;
     bool whole_ok_ = false;
+    int split_ = 0;                       // 0 none, 1 left | right at split_at_, 2 top / bottom
+    int32_t split_at_ = 0;
+    uint32_t half_lo_[2] = {}, half_hi_[2] = {};
+    uint64_t filter_weight_ = 0;
     uint32_t *sums_ = nullptr;            // kBoundSums
     BlockGrid grids_[kBoundLevelCount] = {};
 };
@@ -232,6 +262,60 @@ inline void BlockBound::begin(int level, int32_t x, int32_t y, const BlockSpan &
         const uint32_t right = row[c[p + 1] - c[0]];
         r->above[p] = right - left;
         left = right;
+    }
+}
+
+namespace block_bound_detail {
+
+template <int kX, int kY>
+inline uint64_t small_sum(const uint32_t *base, size_t stride, const BlockGrid &g) {
+    uint32_t c[kY + 1][kX + 1];
+    for (int q = 0; q <= kY; ++q) {
+        const uint32_t *row = base + size_t(g.cy[q]) * stride;
+        for (int p = 0; p <= kX; ++p) c[q][p] = row[g.cx[p]];
+    }
+    uint64_t acc = 0;
+    for (int q = 0; q < kY; ++q)
+        for (int p = 0; p < kX; ++p) {
+            const uint32_t block = c[q + 1][p + 1] - c[q][p + 1] - c[q + 1][p] + c[q][p];
+            const int b = q * kX + p;
+            const uint32_t d = (block < g.lo[b] ? g.lo[b] - block : 0) + (block > g.hi[b] ? block - g.hi[b] : 0);
+            acc += uint64_t(d) * uint64_t(d) * (uint64_t(g.wx[p]) * g.wy[q]);
+        }
+    return acc;
+}
+
+}  // namespace block_bound_detail
+
+inline bool BlockBound::tile_skipped(int32_t x0, int32_t x1, int32_t y0, int32_t y1,
+                                     uint32_t r) const {
+    const uint32_t *top = integral_ + size_t(y0 - y0_) * stride_ + size_t(x0 - x0_);
+    const int32_t dx = x1 - x0, dy = y1 - y0;
+    const uint32_t *bottom = top + size_t(fh_ + dy) * stride_;
+    const uint32_t whole = bottom[fw_ + dx] - top[fw_ + dx] - bottom[0] + top[0];
+    uint32_t core = 0;
+    if (dx < fw_ && dy < fh_) {
+        const uint32_t *ct = top + size_t(dy) * stride_ + size_t(dx);
+        const uint32_t *cb = top + size_t(fh_) * stride_ + size_t(dx);
+        const int32_t w = fw_ - dx;
+        core = cb[w] - ct[w] - cb[0] + ct[0];
+    }
+    const uint32_t d = (whole < total_lo_ ? total_lo_ - whole : 0) + (core > total_hi_ ? core - total_hi_ : 0);
+    return d >= r;
+}
+
+inline bool BlockBound::small_numerator(int level, int32_t x, int32_t y, uint64_t *out) const {
+    const BlockGrid &g = grids_[level];
+    if (g.saturate) return false;
+    const uint32_t *base = integral_ + size_t(y - y0_) * stride_ + size_t(x - x0_);
+    using namespace block_bound_detail;
+    switch (g.kx * 8 + g.ky) {
+    case 2 * 8 + 2: *out = small_sum<2, 2>(base, stride_, g); return true;
+    case 1 * 8 + 4: *out = small_sum<1, 4>(base, stride_, g); return true;
+    case 4 * 8 + 1: *out = small_sum<4, 1>(base, stride_, g); return true;
+    case 2 * 8 + 1: *out = small_sum<2, 1>(base, stride_, g); return true;
+    case 1 * 8 + 2: *out = small_sum<1, 2>(base, stride_, g); return true;
+    default: return false;
     }
 }
 

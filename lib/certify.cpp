@@ -22,6 +22,9 @@ int32_t grid_at_or_after(int32_t x0, int32_t stride, int32_t v) {
 // Positions the whole-footprint test takes at once (its keep flags live on
 // the stack).
 constexpr int32_t kFilterChunk = 256;
+// Rows of positions taken together, and a tile's columns.
+constexpr int32_t kBand = 8;
+constexpr int32_t kTile = 8;
 
 // Rows of an SSD between the checks of its partial sum: about 256 pixels.
 int32_t ssd_rows(int32_t w) { return w >= 256 ? 1 : 256 / w; }
@@ -148,11 +151,11 @@ void Certifier::refresh(bool after, Limits *out) {
     l.reachable = true;
     l.least = lo;
     if (!pruning_) return;
-    // The whole footprint: (sum a - sum t)^2 / n >= least where
-    // |sum a - sum t| >= r, r the least integer with r^2 >= least * n
-    // (below 2^60: n <= 2^22 when whole_ok()).
+    // The row test (the whole footprint, or its halves): skipped where the
+    // distance reaches r, the least integer with r^2 >= least * weight
+    // (below 2^62: weight <= 2n <= 2^22 when whole_ok()).
     if (bound_.whole_ok() && lo > 0) {
-        const uint64_t target = lo * n;
+        const uint64_t target = lo * bound_.filter_weight();
         uint64_t r = isqrt64(target);
         if (r * r < target) ++r;
         if (r <= (uint64_t(1) << 30)) {
@@ -223,7 +226,21 @@ bool Certifier::size_walk(uint32_t index, int32_t fw, int32_t fh, real s) {
     const int32_t scene_w = im_.scene.width, scene_h = im_.scene.height;
     const uint64_t area = uint64_t(fw) * uint64_t(fh);
     const int32_t inside_hi = scene_w - fw;  // wholly inside: x in [0, inside_hi]
-    for (int32_t y = y_min_; y <= y_max_; y += stride_) {
+    // Rows whose footprints lie wholly inside the scene vertically, taken
+    // kBand at a time (tiles of positions); the others one by one.
+    const int32_t yi0 = grid_at_or_after(y_min_, stride_, 0), yi1 = min32(y_max_, scene_h - fh);
+    const int32_t xa = grid_at_or_after(x_min_, stride_, 0), xb = min32(x_max_, inside_hi);
+    for (int32_t y = y_min_; y <= y_max_;) {
+        if (y >= yi0 && y <= yi1 && inside_hi >= 0) {
+            const int32_t ye = min32(yi1, y + (kBand - 1) * stride_);
+            for (int32_t r = y; r <= ye; r += stride_)
+                if (!row_outside(r, fh, true)) return false;
+            if (xa <= xb && !band_inside(y, ye, xa, xb)) return false;
+            for (int32_t r = y; r <= ye; r += stride_)
+                if (!row_outside(r, fh, false)) return false;
+            y = ye + stride_;
+            continue;
+        }
         const int32_t rows_in = max32(0, min32(fh, scene_h - y) - max32(0, -y));
         if (rows_in < fh) {
             // The row's fewest pixels outside: as many columns inside as
@@ -231,30 +248,105 @@ bool Certifier::size_walk(uint32_t index, int32_t fw, int32_t fh, real s) {
             const uint64_t most_in = uint64_t(min32(fw, scene_w)) * uint64_t(rows_in);
             if (prunes(value_penalty(im_.penalty, area - most_in), false)) {
                 if (y > 0) break;
+                y += stride_;
                 continue;
             }
         }
-        int32_t x = x_min_;
-        if (rows_in == fh && inside_hi >= 0) {
-            // Left of the scene, then wholly inside, then right of it.
-            const int32_t xa = grid_at_or_after(x_min_, stride_, 0);
-            const int32_t xb = min32(x_max_, inside_hi);
-            for (; x < xa && x <= x_max_; x += stride_)
-                if (!clipped(x, y)) return false;
-            if (xa <= xb) {
-                if (!row_inside(y, xa, xb)) return false;
-                x = grid_at_or_after(x_min_, stride_, xb + 1);
-            }
-        }
-        for (; x <= x_max_; x += stride_) {
-            // Right of the scene the pixels outside only grow with x.
-            if (x > 0 && x > inside_hi) {
-                const int32_t cols_in = max32(0, min32(fw, scene_w - x));
-                const uint64_t n_in = uint64_t(cols_in) * uint64_t(rows_in);
-                if (prunes(value_penalty(im_.penalty, area - n_in), false)) break;
-            }
+        if (!row_outside(y, rows_in, true) || !row_outside(y, rows_in, false)) return false;
+        y += stride_;
+    }
+    return true;
+}
+
+// The positions of row y whose footprints are not wholly inside the scene:
+// left of the wholly inside ones (`left`), or the rest (all of the row if
+// none is inside).
+bool Certifier::row_outside(int32_t y, int32_t rows_in, bool left) {
+    const int32_t scene_w = im_.scene.width;
+    const int32_t inside_hi = scene_w - fw_;
+    const uint64_t area = uint64_t(fw_) * uint64_t(fh_);
+    const bool some_inside = rows_in == fh_ && inside_hi >= 0 &&
+                             grid_at_or_after(x_min_, stride_, 0) <= min32(x_max_, inside_hi);
+    if (left) {
+        if (!some_inside) return true;
+        for (int32_t x = x_min_; x < 0 && x <= x_max_; x += stride_)
             if (!clipped(x, y)) return false;
+        return true;
+    }
+    int32_t x = some_inside ? grid_at_or_after(x_min_, stride_, inside_hi + 1) : x_min_;
+    for (; x <= x_max_; x += stride_) {
+        // Right of the scene the pixels outside only grow with x.
+        if (x > 0 && x > inside_hi) {
+            const int32_t cols_in = max32(0, min32(fw_, scene_w - x));
+            const uint64_t n_in = uint64_t(cols_in) * uint64_t(rows_in);
+            if (prunes(value_penalty(im_.penalty, area - n_in), false)) break;
         }
+        if (!clipped(x, y)) return false;
+    }
+    return true;
+}
+
+// Rows ya..yb (every stride-th), positions xa..xb wholly inside: at stride
+// 1 with a best to beat, tiles of kTile positions a side are tried whole
+// first, then each row's positions through the whole-footprint test.
+bool Certifier::band_inside(int32_t ya, int32_t yb, int32_t xa, int32_t xb) {
+    if (!pruning_ || !have_best_ || stride_ != 1) {
+        for (int32_t y = ya; y <= yb; y += stride_)
+            if (!row_inside(y, xa, xb)) return false;
+        return true;
+    }
+    for (int32_t x0 = xa; x0 <= xb; x0 += kFilterChunk) {
+        const int32_t count = min32(kFilterChunk, xb - x0 + 1);
+        // The weaker test unless the band's first position follows the best.
+        const Limits &l = limits(after_best(x0, ya));
+        if (l.reachable && l.least == 0) continue;  // every error is skipped
+        if (!l.reachable || !l.whole_ok) {
+            for (int32_t y = ya; y <= yb; ++y)
+                if (!row_inside(y, x0, x0 + count - 1)) return false;
+            continue;
+        }
+        if (!ensure_sums()) return false;
+        const uint32_t r = l.r;
+        // The tiles, then the runs of tiles not skipped, row by row.
+        constexpr int32_t kTiles = kFilterChunk / kTile;
+        bool skipped[kTiles];
+        const int32_t tiles = (count + kTile - 1) / kTile;
+        const bool tiled = bound_.tile_ok(kTile - 1, yb - ya);
+        if (tiled && !spend(2 * uint64_t(tiles))) return false;
+        for (int32_t t = 0; t < tiles; ++t)
+            skipped[t] = tiled && bound_.tile_skipped(x0 + t * kTile,
+                                                      min32(x0 + (t + 1) * kTile, x0 + count) - 1,
+                                                      ya, yb, r);
+        for (int32_t y = ya; y <= yb; ++y)
+            for (int32_t t = 0; t < tiles;) {
+                if (skipped[t]) {
+                    ++t;
+                    continue;
+                }
+                int32_t e = t + 1;
+                while (e < tiles && !skipped[e]) ++e;
+                const int32_t run0 = x0 + t * kTile, run1 = min32(x0 + e * kTile, x0 + count);
+                if (!filtered_run(y, run0, run1 - run0, r)) return false;
+                t = e;
+            }
+    }
+    return true;
+}
+
+// Positions x0 .. x0 + count - 1 of row y (count <= kFilterChunk, stride
+// 1) through the whole-footprint test with r (no tighter than the present
+// limits'), the ones it keeps through the levels and the SSD.
+bool Certifier::filtered_run(int32_t y, int32_t x0, int32_t count, uint32_t r) {
+    if (!spend(uint64_t(count))) return false;
+    uint8_t keep[kFilterChunk + 8];
+    bound_.row_filter(x0, y, count, r, keep);
+    for (int32_t k = count; k < count + 8; ++k) keep[k] = 0;
+    for (int32_t k8 = 0; k8 < count; k8 += 8) {
+        uint64_t word;
+        __builtin_memcpy(&word, keep + k8, 8);
+        if (word == 0) continue;
+        for (int32_t k = k8; k < k8 + 8 && k < count; ++k)
+            if (keep[k] && !position_inside(x0 + k, y, true)) return false;
     }
     return true;
 }
@@ -275,20 +367,16 @@ bool Certifier::row_inside(int32_t y, int32_t xa, int32_t xb) {
             x0 = grid_at_or_after(xa, stride_, x0 + count);
             continue;
         }
-        if (l.reachable && l.whole_ok) {
+        if (l.reachable && l.whole_ok && stride_ == 1) {
+            if (!ensure_sums()) return false;
+            if (!filtered_run(y, x0, count, l.r)) return false;
+        } else if (l.reachable && l.whole_ok) {
             if (!ensure_sums()) return false;
             if (!spend(uint64_t(count))) return false;
-            uint8_t keep[kFilterChunk + 8];
+            uint8_t keep[kFilterChunk];
             bound_.row_filter(x0, y, count, l.r, keep);
-            for (int32_t k = count; k < count + 8; ++k) keep[k] = 0;
-            for (int32_t k8 = 0; k8 < count; k8 += 8) {
-                uint64_t word;
-                __builtin_memcpy(&word, keep + k8, 8);
-                if (word == 0) continue;
-                for (int32_t k = k8; k < k8 + 8 && k < count; ++k)
-                    if (keep[k] && k % stride_ == 0 && !position_inside(x0 + k, y, true))
-                        return false;
-            }
+            for (int32_t k = 0; k < count; k += stride_)
+                if (keep[k] && !position_inside(x0 + k, y, true)) return false;
         } else {
             for (int32_t k = 0; k < count; k += stride_)
                 if (!position_inside(x0 + k, y, false)) return false;
@@ -320,6 +408,12 @@ Certifier::Verdict Certifier::cascade(int32_t x, int32_t y, const Limits &l) {
     for (int k = 0; k < kBoundLevelCount; ++k) {
         if (!l.limit_ok[k]) continue;
         const BlockGrid &g = bound_.grid(k);
+        uint64_t whole;
+        if (k == 0 && bound_.small_numerator(k, x, y, &whole)) {
+            if (!spend(uint64_t(g.kx) * uint64_t(g.ky))) return Verdict::kStop;
+            if (whole >= l.limit[k]) return Verdict::kSkip;
+            continue;
+        }
         BlockBound::Rows rows;
         bound_.begin(k, x, y, BlockSpan{0, g.kx, 0, g.ky}, &rows);
         uint64_t acc = 0;

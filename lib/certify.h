@@ -137,6 +137,9 @@ private:
     bool ensure_sums();
     bool size_walk(uint32_t index, int32_t fw, int32_t fh, real s);
     bool row_inside(int32_t y, int32_t xa, int32_t xb);
+    bool band_inside(int32_t ya, int32_t yb, int32_t xa, int32_t xb);
+    bool filtered_run(int32_t y, int32_t x0, int32_t count, uint32_t r);
+    bool row_outside(int32_t y, int32_t rows_in, bool left);
     bool position_inside(int32_t x, int32_t y, bool filtered);
     Verdict cascade(int32_t x, int32_t y, const Limits &l);
     bool ssd_inside(int32_t x, int32_t y);
