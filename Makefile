@@ -81,7 +81,7 @@ TOOL := $(BUILD)/evoreg
 
 TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_methods \
                 test_tool_synth test_tool_cli test_budget test_search test_auto test_hostile \
-                test_tool_image test_workspace_limit test_evaluation_memo
+                test_tool_image test_workspace_limit test_evaluation_memo test_certify
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
 BENCH := $(BUILD)/tests/bench_objective
@@ -232,7 +232,7 @@ check-symbols: $(LIB_A) $(LIB_SO)
 # The fixed build runs the suites written for both modes, and the parity
 # test against the float build.
 FIXED_TEST_NAMES := test_numeric test_objective test_api test_exhaustive test_budget test_auto test_parity \
-                    test_hostile test_workspace_limit test_evaluation_memo
+                    test_hostile test_workspace_limit test_evaluation_memo test_certify
 ifeq ($(MODE),fixed)
 RUN_TESTS := $(FIXED_TEST_NAMES:%=$(BUILD)/tests/%) $(BUILD)/port/target_tests
 else

@@ -151,7 +151,7 @@ void interval(uint64_t sum_y, uint64_t n, uint32_t *lo, uint32_t *hi) {
 
 // Source columns a chunk of the vertical pass spans (its weights live on
 // the stack).
-constexpr int32_t kColumnChunk = 128;
+constexpr int32_t kColumnChunk = 256;
 
 }  // namespace
 

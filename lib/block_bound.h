@@ -166,7 +166,7 @@ public:
     // test's: the halves' r is). Reads 2 boxes; valid when
     // tile_ok(x1 - x0, y1 - y0).
     bool tile_ok(int32_t dx, int32_t dy) const {
-        return whole_ok_ && 255 * (uint64_t(fw_) + dx) * (uint64_t(fh_) + dy) <= (uint64_t(1) << 31);
+        return whole_ok_ && 255 * (uint64_t(fw_) + dx) * (uint64_t(fh_) + dy) <= (uint64_t(1) << 31) && 4 * (uint64_t(dx) * fh_ + uint64_t(dy) * fw_) <= uint64_t(fw_) * fh_;
     }
     bool tile_skipped(int32_t x0, int32_t x1, int32_t y0, int32_t y1, uint32_t r) const;
 

@@ -188,12 +188,25 @@ bool Certifier::ensure_sums() {
 // through the run. False if the run refused (it stopped).
 bool Certifier::offer(int32_t x, int32_t y, value e) {
     const WalkIndex idx{k_, y, x};
+    if (rival_on_) {
+        const ExactPose &o = rival_of_;
+        const bool near = x - o.x <= 1 && o.x - x <= 1 && y - o.y <= 1 && o.y - y <= 1 &&
+                          fw_ - o.fw <= 1 && o.fw - fw_ <= 1 && fh_ - o.fh <= 1 && o.fh - fh_ <= 1;
+        if (!near && (!have_rival_ || e < rival_e_)) {
+            have_rival_ = true;
+            rival_e_ = e;
+            rival_pose_ = ExactPose{x, y, fw_, fh_, s_};
+            invalidate();
+        }
+    }
     if (have_best_ && !(e < best_e_ || (e == best_e_ && walk_before(idx, best_idx_))))
         return true;
     have_best_ = true;
     best_e_ = e;
     best_idx_ = idx;
     best_pose_ = ExactPose{x, y, fw_, fh_, s_};
+    // Rivals are an incumbent's: beaten, it has none to report.
+    rival_on_ = false;
     invalidate();
     const real pose[3] = {real_from_int(x), real_from_int(y), s_};
     value fx;
@@ -232,7 +245,8 @@ bool Certifier::size_walk(uint32_t index, int32_t fw, int32_t fh, real s) {
     const int32_t xa = grid_at_or_after(x_min_, stride_, 0), xb = min32(x_max_, inside_hi);
     for (int32_t y = y_min_; y <= y_max_;) {
         if (y >= yi0 && y <= yi1 && inside_hi >= 0) {
-            const int32_t ye = min32(yi1, y + (kBand - 1) * stride_);
+            // The band's last row on the grid.
+            const int32_t ye = y + (min32(yi1, y + (kBand - 1) * stride_) - y) / stride_ * stride_;
             for (int32_t r = y; r <= ye; r += stride_)
                 if (!row_outside(r, fh, true)) return false;
             if (xa <= xb && !band_inside(y, ye, xa, xb)) return false;
@@ -483,25 +497,35 @@ bool Certifier::clipped(int32_t x, int32_t y) {
 }
 
 CertifyResult certify(Run &run, const ImageProblem &images, Arena &scratch,
-                      const ExactPose &incumbent, value error, int32_t stride,
-                      uint64_t unit_limit) {
-    Certifier c(run, images, stride);
+                      const ExactPose &incumbent, value error, const CertifyOptions &options) {
+    Certifier c(run, images, options.stride);
     c.carve(scratch);
-    c.set_unit_limit(unit_limit);
+    c.set_unit_limit(options.unit_limit);
     c.offer_known(incumbent, error);
     WalkIndex start{0, 0, 0};
     const bool known = c.index_of(incumbent, &start);
+    if (known && options.rival_floor > error) c.track_rival(incumbent, options.rival_floor);
     const bool done = c.walk();
-    CertifyResult r;
+    CertifyResult r = {};
     r.best = c.have_best() ? c.best() : incumbent;
     r.error = c.have_best() ? c.best_error() : error;
     r.units = c.units();
+    r.rival_error = options.rival_floor;
+    r.rival = incumbent;
     if (!done) {
         r.outcome = Certificate::kStopped;
-    } else {
-        const WalkIndex b = c.best_index();
-        const bool same = known && b.size == start.size && b.x == start.x && b.y == start.y;
-        r.outcome = same ? Certificate::kCertified : Certificate::kImproved;
+        return r;
+    }
+    const WalkIndex b = c.best_index();
+    const bool same = known && b.size == start.size && b.x == start.x && b.y == start.y;
+    r.outcome = same ? Certificate::kCertified : Certificate::kImproved;
+    if (same && c.rival_tracked()) {
+        r.rival_checked = true;
+        r.rival_below_floor = c.have_rival();
+        if (r.rival_below_floor) {
+            r.rival_error = c.rival_error();
+            r.rival = c.rival();
+        }
     }
     return r;
 }

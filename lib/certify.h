@@ -90,6 +90,22 @@ public:
     // meter's limit was reached).
     bool walk();
 
+    // Tracks the best rival of `incumbent` (a pose of the walk): the least
+    // error of the poses more than 1 px or 1 footprint px from it, exactly
+    // if below `floor`; while the best stays the incumbent, every pose with
+    // an error below min(floor, the best rival so far) is evaluated. Once
+    // something beats the incumbent, rivals are no longer tracked.
+    void track_rival(const ExactPose &incumbent, value floor) {
+        rival_on_ = true;
+        rival_floor_ = floor;
+        rival_of_ = incumbent;
+        invalidate();
+    }
+    bool rival_tracked() const { return rival_on_; }
+    bool have_rival() const { return have_rival_ && rival_e_ < rival_floor_; }
+    value rival_error() const { return rival_e_; }
+    const ExactPose &rival() const { return rival_pose_; }
+
     // Stops the walk once its meter has bought `units` (0: no limit).
     void set_unit_limit(uint64_t units) { unit_limit_ = units; }
     bool limit_reached() const { return limit_reached_; }
@@ -123,7 +139,13 @@ private:
     }
     bool buy(uint64_t units);
     bool prunes(value bound, bool after) const {
-        return have_best_ && (bound > best_e_ || (after && bound >= best_e_));
+        if (!have_best_) return false;
+        // Tracking rivals, everything below their threshold is evaluated.
+        if (rival_on_) {
+            const value r = have_rival_ && rival_e_ < rival_floor_ ? rival_e_ : rival_floor_;
+            if (r > best_e_) return bound >= r;
+        }
+        return bound > best_e_ || (after && bound >= best_e_);
     }
     value error_of(uint64_t ssd, uint64_t n_in, uint64_t n_out) const;
     const Limits &limits(bool after) {
@@ -164,6 +186,10 @@ private:
 
     uint64_t credit_ = 0, bought_ = 0, unit_limit_ = 0;
     bool limit_reached_ = false;
+
+    bool rival_on_ = false, have_rival_ = false;
+    value rival_floor_ = value(0), rival_e_ = value(0);
+    ExactPose rival_of_ = {0, 0, 0, 0, real(0)}, rival_pose_ = {0, 0, 0, 0, real(0)};
 
     bool have_best_ = false;
     value best_e_ = value(0);

@@ -53,16 +53,33 @@ enum class Certificate {
     kStopped,    // the budget, the callback or the unit limit stopped the proof
 };
 
+struct CertifyOptions {
+    int32_t stride = 1;            // every stride-th position (the exhaustive's grid_stride)
+    uint64_t unit_limit = 0;       // > 0: stop (kStopped, the run left running) once the
+                                   // proof has bought this many units
+    value rival_floor = value(0);  // > the incumbent's error: also bound its best rival
+};
+
 struct CertifyResult {
     Certificate outcome;
     // The least (error, walk order) the proof met: the incumbent when
-    // certified; what beat it when improved (then itself the exact minimum,
-    // the walk having finished with it); the best so far when stopped.
+    // certified; what beat it when improved (then itself the exact minimum:
+    // the walk finished with it); the best so far when stopped.
     ExactPose best;
     value error;
     // Pre-processing units the proof bought (pixel comparisons and bound
     // blocks, charged to the run).
     uint64_t units;
+    // When certified with rival_floor above the incumbent's error: the
+    // rivals (poses more than 1 px from it, or whose footprint differs by
+    // more than 1 px on a side) were bounded. rival_below_floor: one has an
+    // error below the floor; then rival_error is the least such error,
+    // exactly, and rival its pose; else every rival's error is at least the
+    // floor (and rival_error is the floor).
+    bool rival_checked;
+    bool rival_below_floor;
+    value rival_error;
+    ExactPose rival;
 };
 
 // Whether any pose of the run's box (every footprint size between the
@@ -70,17 +87,19 @@ struct CertifyResult {
 // error than `incumbent`, or an equal one earlier in the exhaustive's walk
 // order (size ascending, then y, then x). `incumbent` must be a pose of
 // that walk and `error` its exact objective value (a pose outside the walk
-// is taken as no incumbent: the proof then finds the minimum from scratch).
-// images is the registration's (run.problem().images), the scratch at least
-// exhaustive_scratch_bytes() of the cover (with less, still exact, but it
-// evaluates every position). Every pose that becomes the best is evaluated
-// through the run (a budgeted evaluation, preferred on ties), so the run's
-// best is the answer; the bounds and the private SSDs are charged as
-// pre-processing. unit_limit > 0 stops the proof (kStopped, the run left
-// running) once it has bought that many units.
+// is taken as no incumbent: the proof then finds the minimum from scratch;
+// the outcome is then kImproved). images is the registration's
+// (run.problem().images), the scratch at least exhaustive_scratch_bytes()
+// of the cover (exhaustive_cover() of the run's box; with less, still
+// exact, but it evaluates every position the penalty does not exclude).
+// Every pose that becomes the best is evaluated through the run (a budgeted
+// evaluation, preferred on ties), so that the run's best is the answer; the
+// bounds and the private SSDs are charged as pre-processing. A refused
+// charge (the run's budgets, the callback) ends it with kStopped and the
+// run's stop reason set.
 CertifyResult certify(Run &run, const ImageProblem &images, Arena &scratch,
-                      const ExactPose &incumbent, value error, int32_t stride = 1,
-                      uint64_t unit_limit = 0);
+                      const ExactPose &incumbent, value error,
+                      const CertifyOptions &options = CertifyOptions());
 
 }  // namespace evoreg
 

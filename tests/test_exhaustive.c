@@ -97,6 +97,11 @@ static scan_result plain_scan(const evoreg_image *scene, const evoreg_image *tmp
 }
 
 static void assert_same_minimum(const evoreg_result *r, const scan_result *ref) {
+    if (memcmp(&r->error, &ref->error, sizeof r->error) != 0 || r->pose.x != ref->x ||
+        r->pose.y != ref->y || r->fw != ref->fw || r->fh != ref->fh)
+        print_message("found (%d, %d) %dx%d error %f; the plain scan's (%d, %d) %dx%d error %f\n",
+                      r->pose.x, r->pose.y, r->fw, r->fh, EVOREG_ERROR_TO_DOUBLE(r->error), ref->x,
+                      ref->y, ref->fw, ref->fh, EVOREG_ERROR_TO_DOUBLE(ref->error));
     assert_memory_equal(&r->error, &ref->error, sizeof r->error);
     assert_int_equal(r->pose.x, ref->x);
     assert_int_equal(r->pose.y, ref->y);
@@ -239,6 +244,93 @@ static void matches_plain_scan_random(void **state) {
         image_free(&scene);
     }
     for (int k = 0; k < 4; ++k) image_free(&photos[k]);
+}
+
+/* A synthetic w x h scene of one kind: 0 noise (a texture), 1 flat
+ * rectangles of three grey levels (stretches where every bound is blind,
+ * and ties), 2 stripes or a checkerboard (many poses alike), 3 a ramp with
+ * a little noise. */
+static test_image structured_scene(int kind, int32_t w, int32_t h, uint64_t *rng) {
+    test_image im = image_random(w, h, (size_t)w, test_rand(rng));
+    uint8_t *p = im.pixels;
+    if (kind == 1) {
+        static const uint8_t levels[3] = {40, 120, 200};
+        memset(p, 120, (size_t)w * (size_t)h);
+        const int32_t n = test_rand_range(rng, 2, 5);
+        for (int32_t r = 0; r < n; ++r) {
+            const int32_t x0 = test_rand_range(rng, 0, w - 2), y0 = test_rand_range(rng, 0, h - 2);
+            const int32_t x1 = test_rand_range(rng, x0 + 1, w), y1 = test_rand_range(rng, y0 + 1, h);
+            const uint8_t v = levels[test_rand_range(rng, 0, 2)];
+            for (int32_t y = y0; y < y1; ++y) memset(p + (size_t)y * (size_t)w + x0, v, (size_t)(x1 - x0));
+        }
+    } else if (kind == 2) {
+        const int32_t px = test_rand_range(rng, 2, 6), py = test_rand_range(rng, 2, 6);
+        const int checker = test_rand_range(rng, 0, 1);
+        for (int32_t y = 0; y < h; ++y)
+            for (int32_t x = 0; x < w; ++x) {
+                const int on = checker ? ((x / px) + (y / py)) & 1 : (x % px) < px / 2 + 1;
+                p[(size_t)y * (size_t)w + x] = (uint8_t)(on ? 210 : 45);
+            }
+    } else if (kind == 3) {
+        const int32_t gx = test_rand_range(rng, -6, 6), gy = test_rand_range(rng, -6, 6);
+        for (int32_t y = 0; y < h; ++y)
+            for (int32_t x = 0; x < w; ++x) {
+                int32_t v = 128 + gx * (x - w / 2) + gy * (y - h / 2) + test_rand_range(rng, -3, 3);
+                p[(size_t)y * (size_t)w + x] = (uint8_t)(v < 0 ? 0 : (v > 255 ? 255 : v));
+            }
+    }
+    return im;
+}
+
+/* Small synthetic scenes of every kind, the template a region resampled
+ * (at times brightened) or noise, random scale limits, bounds partly off
+ * the scene, penalties and strides: the plain scan's minimum, bit for bit. */
+static void matches_plain_scan_structured(void **state) {
+    (void)state;
+    static const double penalties[] = {0.0, 0.5, 4.0, 1000.0};
+    uint64_t rng = 4242;
+    int cases = 0;
+    for (int kind = 0; kind < 4; ++kind)
+        for (int k = 0; k < 8; ++k) {
+            const int32_t sw = test_rand_range(&rng, 18, 32), sh = test_rand_range(&rng, 18, 32);
+            test_image scene = structured_scene(kind, sw, sh, &rng);
+            const int32_t tw = test_rand_range(&rng, 3, 10), th = test_rand_range(&rng, 3, 10);
+            const int32_t rw = test_rand_range(&rng, 4, sw / 2), rh = test_rand_range(&rng, 4, sh / 2);
+            test_image tmpl = image_random(tw, th, (size_t)tw, test_rand(&rng));
+            if (k % 4 != 3) {
+                const int32_t rx = test_rand_range(&rng, 0, sw - rw), ry = test_rand_range(&rng, 0, sh - rh);
+                const evoreg_image region = {scene.pixels + (size_t)ry * (size_t)sw + (size_t)rx, rw,
+                                             rh, (size_t)sw};
+                assert_ok(evoreg_resample(&region, tmpl.pixels, tw, th, (size_t)tw));
+                const int32_t shift = k % 4 == 2 ? test_rand_range(&rng, 1, 20) : 0;
+                for (int32_t i = 0; i < tw * th; ++i)
+                    tmpl.pixels[i] = (uint8_t)(tmpl.pixels[i] + shift > 255 ? 255 : tmpl.pixels[i] + shift);
+            }
+            evoreg_config cfg;
+            assert_ok(evoreg_config_init(&cfg, sw, sh, tw, th));
+            cfg.method = EVOREG_METHOD_EXHAUSTIVE;
+            cfg.budget = UINT32_MAX;
+            cfg.pixel_budget = 0;
+            const double ratio = (double)rw / tw;
+            cfg.s_min = EVOREG_REAL(ratio * 0.75), cfg.s_max = EVOREG_REAL(ratio * 1.3);
+            int32_t fw, fh;
+            if (evoreg_footprint(tw, th, cfg.s_min, &fw, &fh) != EVOREG_OK || fw > sw || fh > sh) {
+                image_free(&tmpl);
+                image_free(&scene);
+                continue;
+            }
+            cfg.x_min = -test_rand_range(&rng, 0, 3), cfg.x_max = sw - fw + test_rand_range(&rng, 0, 3);
+            cfg.y_min = -test_rand_range(&rng, 0, 3), cfg.y_max = sh - fh + test_rand_range(&rng, 0, 3);
+            cfg.penalty = EVOREG_REAL(penalties[test_rand_range(&rng, 0, 3)]);
+            cfg.grid_stride = k % 5 == 4 ? 2 : 1;
+            const scan_result ref = plain_scan(&scene.view, &tmpl.view, &cfg);
+            const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
+            assert_same_minimum(&r, &ref);
+            ++cases;
+            image_free(&tmpl);
+            image_free(&scene);
+        }
+    assert_true(cases >= 24);
 }
 
 /* The minimum partly outside the scene: a template whose right 9 columns
@@ -398,7 +490,8 @@ static void tie_flat(void **state) {
     assert_int_equal(r.fw, 9);
     assert_int_equal(r.fh, 7);
     assert_error_near(r.error, 100.0, 0.0);
-    assert_int_equal(r.evaluations, 1);
+    /* The incumbent's search, then one pose: the first, which ties it. */
+    assert_true(r.evaluations <= 40);
     image_free(&tmpl);
     image_free(&scene);
 }
@@ -434,8 +527,11 @@ static uint32_t paper_sizes(const evoreg_config *cfg) {
     return n;
 }
 
-/* The truth, with full evaluations at most max_evaluations and fewer than
- * one in `factor` of the (footprint, position) pairs. */
+/* The truth, with budgeted evaluations (the incumbent's search and polish,
+ * and each pose the proof finds better) at most max_evaluations, and pixel
+ * comparisons (the incumbent's search, the bounds and the SSDs they leave)
+ * fewer than one in `factor` of a plain scan's (every pair at the true
+ * footprint's area). */
 static void finds_paper_truth(const char *image, const evoreg_config *cfg,
                               uint32_t max_evaluations, uint64_t factor) {
     test_image scene = image_load(image);
@@ -448,37 +544,39 @@ static void finds_paper_truth(const char *image, const evoreg_config *cfg,
     assert_int_equal(r.stop, EVOREG_STOP_COMPLETE);
     const uint64_t pairs = (uint64_t)paper_sizes(cfg) * (uint64_t)(cfg->x_max - cfg->x_min + 1) *
                            (uint64_t)(cfg->y_max - cfg->y_min + 1);
-    print_message("%s: %u full evaluations of %llu (footprint, position) pairs, "
+    print_message("%s: %u budgeted evaluations, %llu (footprint, position) pairs, "
                   "%llu pixel comparisons\n",
                   image, r.evaluations, (unsigned long long)pairs,
                   (unsigned long long)r.pixel_comparisons);
     assert_true(r.evaluations <= max_evaluations);
-    assert_true((uint64_t)r.evaluations * factor < pairs);
+    assert_true(r.pixel_comparisons * factor < pairs * 85u * 69u);
     image_free(&tmpl);
     image_free(&scene);
 }
 
-/* Measured: 4 (astronaut) and 6 (camera) full evaluations of 87,500 pairs. */
+/* Measured: 138 (astronaut) and 273 (camera) budgeted evaluations, 5.9 M
+ * and 6.5 M pixel comparisons against a plain scan's 513 M. */
 static void paper_case_astronaut(void **state) {
     (void)state;
     const evoreg_config cfg = paper_config();
-    finds_paper_truth("astronaut.png", &cfg, 50, 1000);
+    finds_paper_truth("astronaut.png", &cfg, 400, 40);
 }
 
 static void paper_case_camera(void **state) {
     (void)state;
     const evoreg_config cfg = paper_config();
-    finds_paper_truth("camera.png", &cfg, 50, 1000);
+    finds_paper_truth("camera.png", &cfg, 400, 40);
 }
 
 /* The benchmark's own bounds, x, y in [0, 255] and s in [0.2, 1.5]: 398
- * sizes, 26 million pairs, 29 full evaluations measured (0.15 s). */
+ * sizes, 26 million pairs; 140 budgeted evaluations and 32 M pixel
+ * comparisons measured (a plain scan's 153 G). */
 static void paper_case_full_bounds(void **state) {
     (void)state;
     evoreg_config cfg = paper_config();
     cfg.x_min = 0, cfg.x_max = 255, cfg.y_min = 0, cfg.y_max = 255;
     cfg.s_min = EVOREG_REAL(0.2), cfg.s_max = EVOREG_REAL(1.5);
-    finds_paper_truth("astronaut.png", &cfg, 300, 100000);
+    finds_paper_truth("astronaut.png", &cfg, 400, 1000);
 }
 
 /* ---- Cost, budgets, callback, determinism ------------------------------ */
@@ -646,6 +744,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(matches_plain_scan),
         cmocka_unit_test(matches_plain_scan_random),
+        cmocka_unit_test(matches_plain_scan_structured),
         cmocka_unit_test(minimum_partly_outside),
         cmocka_unit_test(template_is_the_scene),
         cmocka_unit_test(crop_254),

@@ -120,7 +120,7 @@ struct Expected {
 
 // Produced by the host's fixed build: `build/fixed/port/target_tests --print`.
 const Expected expected[] = {
-    {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 352802, 1},
+    {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 352802, 20},
     {EVOREG_METHOD_SIMPLEX, false, 30, 25, 33777, 352802, 115},
     {EVOREG_METHOD_ANNEALING, false, 32, 26, 25554, 6313301, 300},
     {EVOREG_METHOD_GENETIC, false, 11, 40, 24965, 39468146, 243},

@@ -1,0 +1,371 @@
+// certify() (lib/exhaustive.h), through the library's internals, in both
+// builds, against a plain scan of every footprint size at every position:
+// on small synthetic scenes (noise, flat regions, periodic patterns, smooth
+// ramps) it certifies the true minimum, finds it from any other pose of the
+// walk (the first in walk order among equal errors, the run's best then
+// that pose), reports the best rival exactly when asked, and stops when its
+// unit limit is reached.
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+extern "C" {
+#include <cmocka.h>
+
+#include "support.h"
+}
+
+#include "../lib/exhaustive.h"
+#include "../lib/footprint_cache.h"
+#include "../lib/footprint_sizes.h"
+#include "../lib/objective.h"
+#include "../lib/optimiser.h"
+#include "../lib/resample.h"
+#include "../lib/workspace.h"
+
+using namespace evoreg;
+
+namespace {
+
+enum Kind { kNoise, kFlat, kPeriodic, kSmooth, kKinds };
+const char *const kKindNames[kKinds] = {"noise", "flat", "periodic", "smooth"};
+
+struct Image {
+    uint8_t *px;
+    ImageView view;
+};
+
+Image make_image(int32_t w, int32_t h) {
+    Image im;
+    im.px = static_cast<uint8_t *>(malloc(size_t(w) * size_t(h)));
+    assert_non_null(im.px);
+    im.view = ImageView{im.px, w, h, size_t(w)};
+    return im;
+}
+
+// A scene of the kind: every pixel from the seed.
+Image make_scene(Kind kind, int32_t w, int32_t h, uint64_t *rng) {
+    Image im = make_image(w, h);
+    switch (kind) {
+    case kNoise:
+        for (int32_t i = 0; i < w * h; ++i) im.px[i] = uint8_t(test_rand(rng));
+        break;
+    case kFlat: {
+        // A few constant rectangles of three grey levels on a constant
+        // background: flat stretches where every bound is blind, and ties.
+        memset(im.px, 120, size_t(w) * size_t(h));
+        const uint8_t levels[3] = {40, 120, 200};
+        const int32_t n = test_rand_range(rng, 2, 5);
+        for (int32_t r = 0; r < n; ++r) {
+            const int32_t x0 = test_rand_range(rng, 0, w - 2), y0 = test_rand_range(rng, 0, h - 2);
+            const int32_t x1 = test_rand_range(rng, x0 + 1, w), y1 = test_rand_range(rng, y0 + 1, h);
+            const uint8_t v = levels[test_rand_range(rng, 0, 2)];
+            for (int32_t y = y0; y < y1; ++y)
+                for (int32_t x = x0; x < x1; ++x) im.px[y * w + x] = v;
+        }
+        break;
+    }
+    case kPeriodic: {
+        // Stripes or a checkerboard: many poses alike, one period apart.
+        const int32_t px = test_rand_range(rng, 2, 6), py = test_rand_range(rng, 2, 6);
+        const bool checker = test_rand_range(rng, 0, 1) == 1;
+        for (int32_t y = 0; y < h; ++y)
+            for (int32_t x = 0; x < w; ++x) {
+                const int32_t on = checker ? ((x / px) + (y / py)) & 1 : (x % px) < px / 2 + 1;
+                im.px[y * w + x] = uint8_t(on ? 210 : 45);
+            }
+        break;
+    }
+    case kSmooth:
+    default: {
+        // A ramp with a little noise.
+        const int32_t gx = test_rand_range(rng, -6, 6), gy = test_rand_range(rng, -6, 6);
+        for (int32_t y = 0; y < h; ++y)
+            for (int32_t x = 0; x < w; ++x) {
+                int32_t v = 128 + gx * (x - w / 2) + gy * (y - h / 2) + test_rand_range(rng, -3, 3);
+                im.px[y * w + x] = uint8_t(v < 0 ? 0 : (v > 255 ? 255 : v));
+            }
+        break;
+    }
+    }
+    return im;
+}
+
+// The registration's pieces for one scene and template: a footprint cache,
+// the ImageProblem, the Problem over the objective.
+struct Harness {
+    ImageView scene, tmpl;
+    real penalty;
+    FootprintCache cache;
+    uint8_t *cache_room;
+    ImageProblem im;
+    Problem p;
+
+    static const uint8_t *resampled(void *ctx, int32_t fw, int32_t fh) {
+        Harness *h = static_cast<Harness *>(ctx);
+        return h->cache.get(h->tmpl, 0, fw, fh);
+    }
+    static value f(void *ctx, const real *x) {
+        Harness *h = static_cast<Harness *>(ctx);
+        const Footprint fp = footprint_of(h->tmpl.width, h->tmpl.height, x[2]);
+        return footprint_error(h->scene, resampled(ctx, fp.w, fp.h), fp.w, fp.h, real_round(x[0]),
+                               real_round(x[1]), h->penalty)
+            .error;
+    }
+    static uint64_t cost(void *ctx, const real *x) {
+        Harness *h = static_cast<Harness *>(ctx);
+        const Footprint fp = footprint_of(h->tmpl.width, h->tmpl.height, x[2]);
+        return uint64_t(fp.w) * uint64_t(fp.h);
+    }
+};
+
+struct Case {
+    int32_t x_min, x_max, y_min, y_max, stride;
+    real s_min, s_max;
+};
+
+void setup(Harness *h, const ImageView &scene, const ImageView &tmpl, real penalty, const Case &c) {
+    h->scene = scene;
+    h->tmpl = tmpl;
+    h->penalty = penalty;
+    const Footprint largest = footprint_of(tmpl.width, tmpl.height, c.s_max);
+    const size_t area = size_t(largest.w) * size_t(largest.h);
+    const uint32_t slots = 64;
+    const size_t pool = FootprintCache::pool_for(slots, area);
+    const size_t bytes = FootprintCache::bytes(slots, pool) + kAlign;
+    h->cache_room = static_cast<uint8_t *>(malloc(bytes));
+    assert_non_null(h->cache_room);
+    Arena arena(h->cache_room, bytes);
+    assert_true(h->cache.carve(arena, slots, area, pool));
+    h->im = ImageProblem{scene, tmpl, penalty, Harness::resampled, h, nullptr, 0};
+    h->p = Problem{};
+    h->p.dim = 3;
+    h->p.lower[0] = real_from_int(c.x_min), h->p.upper[0] = real_from_int(c.x_max);
+    h->p.lower[1] = real_from_int(c.y_min), h->p.upper[1] = real_from_int(c.y_max);
+    h->p.lower[2] = c.s_min, h->p.upper[2] = c.s_max;
+    h->p.discrete[0] = h->p.discrete[1] = true;
+    h->p.discrete[2] = false;
+    h->p.f = Harness::f;
+    h->p.ctx = h;
+    h->p.value_scale = value(1);
+    h->p.cost = Harness::cost;
+    h->p.images = &h->im;
+}
+
+// One pose of the walk and its error.
+struct Pose {
+    ExactPose pose;
+    value error;
+    uint32_t size;
+};
+
+bool near(const ExactPose &a, const ExactPose &b) {
+    return abs(a.x - b.x) <= 1 && abs(a.y - b.y) <= 1 && abs(a.fw - b.fw) <= 1 &&
+           abs(a.fh - b.fh) <= 1;
+}
+
+// The plain scan: every size (the walk's scale for each), every stride-th
+// position; the first least error in walk order, the last pose with that
+// error, the best rival (poses not near the first), and up to `room`
+// poses of the walk sampled for incumbents.
+struct Scan {
+    Pose best, last_tie, rival;
+    bool have_rival;
+    Pose sample[16];
+    uint32_t samples;
+    uint64_t pairs;
+};
+
+Scan plain_scan(Harness *h, const Case &c, uint64_t *rng) {
+    Scan s = {};
+    bool have = false;
+    FootprintSizes sizes(h->tmpl.width, h->tmpl.height, c.s_min, c.s_max);
+    Footprint f;
+    real sc;
+    for (uint32_t k = 0; sizes.next(&f, &sc); ++k)
+        for (int32_t y = c.y_min; y <= c.y_max; y += c.stride)
+            for (int32_t x = c.x_min; x <= c.x_max; x += c.stride) {
+                const uint8_t *t = Harness::resampled(h, f.w, f.h);
+                const value e = footprint_error(h->scene, t, f.w, f.h, x, y, h->penalty).error;
+                const Pose here = {{x, y, f.w, f.h, sc}, e, k};
+                ++s.pairs;
+                if (!have || e < s.best.error) {
+                    s.best = s.last_tie = here;
+                    have = true;
+                } else if (e == s.best.error) {
+                    s.last_tie = here;
+                }
+                if (s.samples < 16 && test_rand_range(rng, 0, 400) == 0) s.sample[s.samples++] = here;
+            }
+    // The rival of the first minimum: a second pass, now that it is known.
+    FootprintSizes again(h->tmpl.width, h->tmpl.height, c.s_min, c.s_max);
+    for (uint32_t k = 0; again.next(&f, &sc); ++k)
+        for (int32_t y = c.y_min; y <= c.y_max; y += c.stride)
+            for (int32_t x = c.x_min; x <= c.x_max; x += c.stride) {
+                const ExactPose q = {x, y, f.w, f.h, sc};
+                if (near(q, s.best.pose)) continue;
+                const uint8_t *t = Harness::resampled(h, f.w, f.h);
+                const value e = footprint_error(h->scene, t, f.w, f.h, x, y, h->penalty).error;
+                if (!s.have_rival || e < s.rival.error) s.rival = Pose{q, e, k}, s.have_rival = true;
+            }
+    if (s.samples == 0) s.sample[s.samples++] = s.last_tie;
+    return s;
+}
+
+bool same_pose(const ExactPose &a, const ExactPose &b) {
+    return a.x == b.x && a.y == b.y && a.fw == b.fw && a.fh == b.fh;
+}
+
+size_t scratch_for(const Harness &h, const Case &c) {
+    const Footprint largest = footprint_of(h.tmpl.width, h.tmpl.height, c.s_max);
+    const Cover cover = exhaustive_cover(h.scene.width, h.scene.height, c.x_min, c.x_max, c.y_min,
+                                         c.y_max, largest.w, largest.h);
+    return exhaustive_scratch_bytes(cover.w, cover.h);
+}
+
+// certify() from `from` in a fresh run; checks what any outcome must hold.
+CertifyResult run_certify(Harness *h, const Case &c, const Pose &from, const CertifyOptions &o,
+                          size_t scratch_bytes, Run **out_run) {
+    alignas(16) static uint8_t room[1 << 16];
+    assert_true(scratch_bytes + kAlign <= sizeof room);
+    Arena scratch(room, scratch_bytes + kAlign);
+    Run *run = new Run(h->p, UINT32_MAX, 1, 0);
+    CertifyOptions options = o;
+    options.stride = c.stride;
+    const CertifyResult r = certify(*run, h->im, scratch, from.pose, from.error, options);
+    *out_run = run;
+    return r;
+}
+
+void check_case(Harness *h, const Case &c, uint64_t *rng, const char *what) {
+    const Scan s = plain_scan(h, c, rng);
+    const size_t bytes = scratch_for(*h, c);
+    Run *run = nullptr;
+    // From the minimum: certified, nothing evaluated through the run.
+    CertifyResult r = run_certify(h, c, s.best, CertifyOptions(), bytes, &run);
+    if (r.outcome != Certificate::kCertified || !same_pose(r.best, s.best.pose))
+        fail_msg("%s: the minimum (%d, %d) %dx%d not certified (outcome %d, best (%d, %d) %dx%d)",
+                 what, s.best.pose.x, s.best.pose.y, s.best.pose.fw, s.best.pose.fh,
+                 int(r.outcome), r.best.x, r.best.y, r.best.fw, r.best.fh);
+    assert_true(r.error == s.best.error);
+    assert_int_equal(run->used(), 0);
+    delete run;
+    // Without scratch: the same, every position evaluated.
+    r = run_certify(h, c, s.best, CertifyOptions(), 0, &run);
+    assert_int_equal(int(r.outcome), int(Certificate::kCertified));
+    delete run;
+    // From the last pose that ties it, and from sampled poses: the first
+    // minimum, which the run then holds.
+    for (uint32_t i = 0; i <= s.samples; ++i) {
+        const Pose &from = i == s.samples ? s.last_tie : s.sample[i];
+        r = run_certify(h, c, from, CertifyOptions(), bytes, &run);
+        const bool is_best = same_pose(from.pose, s.best.pose);
+        if (int(r.outcome) != int(is_best ? Certificate::kCertified : Certificate::kImproved) ||
+            !same_pose(r.best, s.best.pose) || !(r.error == s.best.error))
+            fail_msg("%s: from (%d, %d) %dx%d: outcome %d, best (%d, %d) %dx%d; the scan's "
+                     "(%d, %d) %dx%d",
+                     what, from.pose.x, from.pose.y, from.pose.fw, from.pose.fh, int(r.outcome),
+                     r.best.x, r.best.y, r.best.fw, r.best.fh, s.best.pose.x, s.best.pose.y,
+                     s.best.pose.fw, s.best.pose.fh);
+        if (!is_best) {
+            const Footprint f = footprint_of(h->tmpl.width, h->tmpl.height, run->best_x()[2]);
+            assert_int_equal(real_round(run->best_x()[0]), s.best.pose.x);
+            assert_int_equal(real_round(run->best_x()[1]), s.best.pose.y);
+            assert_int_equal(f.w, s.best.pose.fw);
+            assert_int_equal(f.h, s.best.pose.fh);
+            assert_true(run->best_f() == s.best.error);
+        }
+        delete run;
+    }
+    // The best rival, exactly, below a floor above it; none below a floor
+    // at or under it.
+    if (s.have_rival) {
+        CertifyOptions o;
+        o.rival_floor = s.rival.error + value(1);
+        r = run_certify(h, c, s.best, o, bytes, &run);
+        assert_int_equal(int(r.outcome), int(Certificate::kCertified));
+        assert_true(r.rival_checked);
+        assert_true(r.rival_below_floor);
+        assert_true(r.rival_error == s.rival.error);
+        assert_false(near(r.rival, s.best.pose));
+        delete run;
+        if (s.rival.error > s.best.error) {
+            o.rival_floor = s.rival.error;
+            r = run_certify(h, c, s.best, o, bytes, &run);
+            assert_true(r.rival_checked);
+            assert_false(r.rival_below_floor);
+            delete run;
+        }
+    }
+    // A unit limit far below the work: stopped, the run still running.
+    CertifyOptions o;
+    o.unit_limit = 1;
+    r = run_certify(h, c, s.sample[0], o, bytes, &run);
+    assert_int_equal(int(r.outcome), int(Certificate::kStopped));
+    assert_false(run->stopped());
+    delete run;
+}
+
+void certify_matches_plain_scan(void **) {
+    uint64_t rng = 1717;
+    const double penalties[] = {0.0, 0.5, 4.0, 1000.0};
+    int cases = 0;
+    for (int kind = 0; kind < kKinds; ++kind)
+        for (int k = 0; k < 12; ++k) {
+            const int32_t sw = test_rand_range(&rng, 16, 34), sh = test_rand_range(&rng, 16, 34);
+            Image scene = make_scene(Kind(kind), sw, sh, &rng);
+            // The template: a region of the scene resampled (an exact match at
+            // some size), brightened at times, or noise.
+            const int32_t tw = test_rand_range(&rng, 3, 10), th = test_rand_range(&rng, 3, 10);
+            const int32_t rw = test_rand_range(&rng, 4, sw / 2), rh = test_rand_range(&rng, 4, sh / 2);
+            Image tmpl = make_image(tw, th);
+            const bool noise = k % 4 == 3;
+            if (noise) {
+                for (int32_t i = 0; i < tw * th; ++i) tmpl.px[i] = uint8_t(test_rand(&rng));
+            } else {
+                const int32_t rx = test_rand_range(&rng, 0, sw - rw), ry = test_rand_range(&rng, 0, sh - rh);
+                const ImageView region{scene.px + ry * sw + rx, rw, rh, size_t(sw)};
+                resample(region, tmpl.px, tw, th, size_t(tw));
+                const int32_t shift = k % 4 == 2 ? test_rand_range(&rng, 1, 20) : 0;
+                for (int32_t i = 0; i < tw * th; ++i)
+                    tmpl.px[i] = uint8_t(tmpl.px[i] + shift > 255 ? 255 : tmpl.px[i] + shift);
+            }
+            const double ratio = double(rw) / tw;
+            Case c;
+            c.s_min = real_from_api(EVOREG_REAL(ratio * 0.75));
+            c.s_max = real_from_api(EVOREG_REAL(ratio * 1.3));
+            const Footprint small = footprint_of(tw, th, c.s_min);
+            if (small.w > sw || small.h > sh) {
+                free(scene.px), free(tmpl.px);
+                continue;
+            }
+            c.x_min = -test_rand_range(&rng, 0, 3), c.x_max = sw - small.w + test_rand_range(&rng, 0, 3);
+            c.y_min = -test_rand_range(&rng, 0, 3), c.y_max = sh - small.h + test_rand_range(&rng, 0, 3);
+            c.stride = k % 5 == 4 ? 2 : 1;
+            const real penalty = real_from_api(EVOREG_REAL(penalties[test_rand_range(&rng, 0, 3)]));
+            Harness h;
+            setup(&h, scene.view, tmpl.view, penalty, c);
+            char what[96];
+            snprintf(what, sizeof what, "%s case %d (%dx%d scene, %dx%d template)", kKindNames[kind],
+                     k, sw, sh, tw, th);
+            check_case(&h, c, &rng, what);
+            ++cases;
+            free(h.cache_room);
+            free(scene.px);
+            free(tmpl.px);
+        }
+    assert_true(cases >= 40);
+}
+
+}  // namespace
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(certify_matches_plain_scan),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
