@@ -6,8 +6,8 @@
 //                                     --toggle-collect (instructions)
 //   bench_objective SCENE --exhaustive   the exact exhaustive method over
 //                                     the benchmark bounds (x, y in [0, 255],
-//                                     s in [0.2, 1.5]): time, full
-//                                     evaluations, pruned positions
+//                                     s in [0.2, 1.5]): time, evaluations,
+//                                     pixel comparisons
 //   bench_objective SCENE --plain     the same footprints and positions, each
 //                                     one evaluated (no bound); ~25 s
 #include <stdio.h>
@@ -113,15 +113,17 @@ int main(int argc, char **argv) {
         evoreg_result r;
         const double t0 = now();
         evoreg_register(&scene, &tmpl, &cfg, ws, need, &r);
+        const double elapsed = now() - t0;
         printf("exhaustive paper case: pose (%d, %d, %.3f) %dx%d error %.3f, %s; %llu sizes, "
-               "%llu pairs: %u full evaluations, %llu pruned; %llu pixel comparisons, %llu of them "
-               "bounds and seeding (%llu seeding evaluations), %.3f s\n",
+               "%llu pairs: %u budgeted evaluations (the incumbent's search and polish, the poses "
+               "the proof finds better); %llu pixel comparisons, %llu of them pre-processing (the "
+               "pyramid search, the bounds and the SSDs they leave: %llu evaluations), %.3f s\n",
                r.pose.x, r.pose.y, EVOREG_REAL_TO_DOUBLE(r.pose.s), r.fw, r.fh,
                EVOREG_ERROR_TO_DOUBLE(r.error), evoreg_stop_string(r.stop),
                (unsigned long long)sizes, (unsigned long long)pairs, r.evaluations,
-               (unsigned long long)(pairs - r.evaluations), (unsigned long long)r.pixel_comparisons,
+               (unsigned long long)r.pixel_comparisons,
                (unsigned long long)r.preprocess_pixel_comparisons,
-               (unsigned long long)r.preprocess_evaluations, now() - t0);
+               (unsigned long long)r.preprocess_evaluations, elapsed);
         return 0;
     }
 
