@@ -111,6 +111,18 @@ void BlockBound::lay(int32_t fw, int32_t fh) {
         g.hi = sums + blocks;
         sums += 2 * size_t(blocks);
     }
+    // The first level's straight-line form.
+    small_ = 0;
+    const BlockGrid &g0 = grids_[0];
+    if (g0.kx != 0 && g0.kx * g0.ky <= 4 && !g0.saturate) {
+        small_ = g0.kx * 8 + g0.ky;
+        for (int32_t q = 0; q <= g0.ky; ++q)
+            for (int32_t p = 0; p <= g0.kx; ++p)
+                small_off_[q * (g0.kx + 1) + p] = size_t(g0.cy[q]) * stride_ + size_t(g0.cx[p]);
+        for (int32_t q = 0; q < g0.ky; ++q)
+            for (int32_t p = 0; p < g0.kx; ++p)
+                small_w_[q * g0.kx + p] = uint64_t(g0.wx[p]) * uint64_t(g0.wy[q]);
+    }
     // The row test's halves along the long side, where the finest level
     // splits it (sum_template() gives their intervals).
     int finest = -1;

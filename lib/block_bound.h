@@ -203,6 +203,11 @@ private:
     int32_t split_at_ = 0;
     uint32_t half_lo_[2] = {}, half_hi_[2] = {};
     uint64_t filter_weight_ = 0;
+    // The first level when it has at most 4 blocks and cannot saturate:
+    // kx * 8 + ky (0: the general path), corner offsets, block weights.
+    int small_ = 0;
+    size_t small_off_[10] = {};
+    uint64_t small_w_[4] = {};
     uint32_t *sums_ = nullptr;            // kBoundSums
     BlockGrid grids_[kBoundLevelCount] = {};
 };
@@ -215,6 +220,14 @@ inline uint64_t saturating_add(uint64_t a, uint64_t b) {
 inline uint64_t saturating_mul(uint64_t a, uint64_t b) {
     uint64_t p;
     return __builtin_mul_overflow(a, b, &p) ? UINT64_MAX : p;
+}
+
+// A block sum's distance from [lo, hi], without branches: half of
+// max(|2 s - lo - hi| - (hi - lo), 0), which is even.
+inline uint64_t distance(uint32_t s, uint32_t lo, uint32_t hi) {
+    int64_t t = 2 * int64_t(s) - int64_t(lo) - int64_t(hi);
+    t = (t < 0 ? -t : t) - (int64_t(hi) - int64_t(lo));
+    return uint64_t(t < 0 ? 0 : t) >> 1;
 }
 
 // One block row: columns c[0..n] of corner row `row` (offsets from c[0]),
@@ -232,8 +245,8 @@ inline uint64_t row_sum(const uint32_t *row, const int32_t *c, int32_t n, uint32
         left = right;
         const uint32_t block = strip - above[p];  // exact: the sum is below 2^32
         above[p] = strip;
-        const uint32_t d = (block < lo[p] ? lo[p] - block : 0) + (block > hi[p] ? block - hi[p] : 0);
-        const uint64_t d2 = uint64_t(d) * uint64_t(d);
+        const uint64_t d = distance(block, lo[p], hi[p]);
+        const uint64_t d2 = d * d;
         if (kSaturate)
             acc = saturating_add(acc, saturating_mul(d2, w[p]));
         else
@@ -267,20 +280,24 @@ inline void BlockBound::begin(int level, int32_t x, int32_t y, const BlockSpan &
 
 namespace block_bound_detail {
 
+// The first level's corners at offsets off[] from the footprint's corner
+// in the integral image ((kY + 1) rows of kX + 1), its blocks' weights
+// w[] = (Wx / w_p)(Wy / h_q) and sums' intervals.
 template <int kX, int kY>
-inline uint64_t small_sum(const uint32_t *base, size_t stride, const BlockGrid &g) {
-    uint32_t c[kY + 1][kX + 1];
-    for (int q = 0; q <= kY; ++q) {
-        const uint32_t *row = base + size_t(g.cy[q]) * stride;
-        for (int p = 0; p <= kX; ++p) c[q][p] = row[g.cx[p]];
-    }
+inline uint64_t small_sum(const uint32_t *base, const size_t *off, const uint64_t *w,
+                          const uint32_t *lo, const uint32_t *hi) {
+    uint32_t c[(kY + 1) * (kX + 1)];
+#pragma GCC unroll 10
+    for (int i = 0; i < (kY + 1) * (kX + 1); ++i) c[i] = base[off[i]];
     uint64_t acc = 0;
+#pragma GCC unroll 4
     for (int q = 0; q < kY; ++q)
+#pragma GCC unroll 4
         for (int p = 0; p < kX; ++p) {
-            const uint32_t block = c[q + 1][p + 1] - c[q][p + 1] - c[q + 1][p] + c[q][p];
-            const int b = q * kX + p;
-            const uint32_t d = (block < g.lo[b] ? g.lo[b] - block : 0) + (block > g.hi[b] ? block - g.hi[b] : 0);
-            acc += uint64_t(d) * uint64_t(d) * (uint64_t(g.wx[p]) * g.wy[q]);
+            const int a = q * (kX + 1) + p, b = q * kX + p;
+            const uint32_t block = c[a + kX + 2] - c[a + 1] - c[a + kX + 1] + c[a];
+            const uint64_t d = distance(block, lo[b], hi[b]);
+            acc += d * d * w[b];
         }
     return acc;
 }
@@ -305,16 +322,16 @@ inline bool BlockBound::tile_skipped(int32_t x0, int32_t x1, int32_t y0, int32_t
 }
 
 inline bool BlockBound::small_numerator(int level, int32_t x, int32_t y, uint64_t *out) const {
-    const BlockGrid &g = grids_[level];
-    if (g.saturate) return false;
+    if (level != 0 || small_ == 0) return false;
+    const BlockGrid &g = grids_[0];
     const uint32_t *base = integral_ + size_t(y - y0_) * stride_ + size_t(x - x0_);
     using namespace block_bound_detail;
-    switch (g.kx * 8 + g.ky) {
-    case 2 * 8 + 2: *out = small_sum<2, 2>(base, stride_, g); return true;
-    case 1 * 8 + 4: *out = small_sum<1, 4>(base, stride_, g); return true;
-    case 4 * 8 + 1: *out = small_sum<4, 1>(base, stride_, g); return true;
-    case 2 * 8 + 1: *out = small_sum<2, 1>(base, stride_, g); return true;
-    case 1 * 8 + 2: *out = small_sum<1, 2>(base, stride_, g); return true;
+    switch (small_) {
+    case 2 * 8 + 2: *out = small_sum<2, 2>(base, small_off_, small_w_, g.lo, g.hi); return true;
+    case 1 * 8 + 4: *out = small_sum<1, 4>(base, small_off_, small_w_, g.lo, g.hi); return true;
+    case 4 * 8 + 1: *out = small_sum<4, 1>(base, small_off_, small_w_, g.lo, g.hi); return true;
+    case 2 * 8 + 1: *out = small_sum<2, 1>(base, small_off_, small_w_, g.lo, g.hi); return true;
+    case 1 * 8 + 2: *out = small_sum<1, 2>(base, small_off_, small_w_, g.lo, g.hi); return true;
     default: return false;
     }
 }

@@ -355,12 +355,24 @@ bool Certifier::filtered_run(int32_t y, int32_t x0, int32_t count, uint32_t r) {
     uint8_t keep[kFilterChunk + 8];
     bound_.row_filter(x0, y, count, r, keep);
     for (int32_t k = count; k < count + 8; ++k) keep[k] = 0;
+    // The limits of the run's first position: the weaker if the best lies
+    // within the run, and kept while positions are only skipped (a new
+    // best only tightens them: looser ones stay sound).
+    const Limits *l = &limits(after_best(x0, y));
     for (int32_t k8 = 0; k8 < count; k8 += 8) {
         uint64_t word;
         __builtin_memcpy(&word, keep + k8, 8);
         if (word == 0) continue;
-        for (int32_t k = k8; k < k8 + 8 && k < count; ++k)
-            if (keep[k] && !position_inside(x0 + k, y, true)) return false;
+        for (int32_t k = k8; k < k8 + 8 && k < count; ++k) {
+            if (!keep[k]) continue;
+            if (l->reachable) {
+                const Verdict v = cascade(x0 + k, y, *l);
+                if (v == Verdict::kStop) return false;
+                if (v == Verdict::kSkip) continue;
+            }
+            if (!ssd_inside(x0 + k, y)) return false;
+            l = &limits(after_best(x0, y));
+        }
     }
     return true;
 }
