@@ -499,9 +499,11 @@ typedef struct evoreg_config {
      * each, every position of the bounds (y outer, x inner), and returns the
      * objective's exact global minimum, the first in that order among equal
      * errors; a lower bound from block sums (successive elimination) skips
-     * the positions it proves cannot win, so that it evaluates few. A
-     * private seed pass first evaluates every 4th position at every 2nd
-     * size (counted in preprocess_*). grid_stride: step between positions,
+     * the positions it proves cannot win, so that it evaluates few. First
+     * (at grid_stride 1) the pyramid search's candidates and a descent from
+     * the best give it an incumbent, as budgeted evaluations; the positions
+     * the bound does not skip are evaluated privately (counted in
+     * preprocess_*), and each new best again through the budget. grid_stride: step between positions,
      * 1..EVOREG_MAX_DIMENSION, default 1 (exact; larger is a coarser walk,
      * exact only over its own positions). scale_step: in (0, 30000], fewer
      * than 2^24 steps over [s_min, s_max], default 0.01; used only by the

@@ -68,6 +68,7 @@ void BlockBound::build_row(const ImageView &scene, int32_t j) {
 void BlockBound::lay(int32_t fw, int32_t fh) {
     uint32_t *sums = sums_;
     fw_ = fw;
+    whole_x_[1] = fw, whole_y_[1] = fh;
     fh_ = fh;
     const uint64_t area = uint64_t(fw) * uint64_t(fh);
     whole_ok_ = 255 * area <= (uint64_t(1) << 29);
@@ -167,22 +168,42 @@ constexpr int32_t kColumnChunk = 256;
 
 }  // namespace
 
+// The template's pixels and taps that sum_template() weighs, counted by
+// its own loops without reading a pixel (so that they are charged first).
+uint64_t BlockBound::template_work(const ImageView &tmpl) const {
+    return template_pass<false>(tmpl, nullptr);
+}
+
 uint64_t BlockBound::sum_template(const ImageView &tmpl) {
-    // The finest level used (every other is a union of its blocks), or the
-    // whole footprint.
+    uint64_t sum_y[kMaxBoundBlocks * 2] = {};  // finest levels hold at most 64 blocks
+    static_assert(kMaxBoundBlocks * 2 >= (1 << 6), "the finest level's blocks");
+    const uint64_t work = template_pass<true>(tmpl, sum_y);
+    finish_sums(sum_y);
+    return work;
+}
+
+// The finest level used (every other is a union of its blocks), or the
+// whole footprint as one block.
+void BlockBound::summing_grid(int32_t *kx, int32_t *ky, const int32_t **cx, const int32_t **cy) const {
     int finest = -1;
     for (int l = 0; l < kBoundLevelCount; ++l)
         if (grids_[l].kx != 0) finest = l;
-    int32_t kx = 1, ky = 1;
-    const int32_t whole_x[2] = {0, fw_}, whole_y[2] = {0, fh_};
-    const int32_t *cx = whole_x, *cy = whole_y;
-    if (finest >= 0) {
-        kx = grids_[finest].kx, ky = grids_[finest].ky;
-        cx = grids_[finest].cx, cy = grids_[finest].cy;
+    if (finest < 0) {
+        *kx = *ky = 1;
+        *cx = whole_x_, *cy = whole_y_;
+        return;
     }
+    *kx = grids_[finest].kx, *ky = grids_[finest].ky;
+    *cx = grids_[finest].cx, *cy = grids_[finest].cy;
+}
+
+// The sums of Y over the finest blocks (kSum), or only the work they take.
+template <bool kSum>
+uint64_t BlockBound::template_pass(const ImageView &tmpl, uint64_t *sum_y) const {
+    int32_t kx, ky;
+    const int32_t *cx, *cy;
+    summing_grid(&kx, &ky, &cx, &cy);
     const int32_t src_w = tmpl.width, src_h = tmpl.height;
-    uint64_t sum_y[kMaxBoundBlocks * 2] = {};  // finest levels hold at most 64 blocks
-    static_assert(kMaxBoundBlocks * 2 >= (1 << 6), "the finest level's blocks");
     uint64_t work = 0;
     uint32_t v[kColumnChunk + 1];
     AxisTaps scan(src_w, fw_);
@@ -201,7 +222,8 @@ uint64_t BlockBound::sum_template(const ImageView &tmpl) {
         const int32_t i_end = next_i;
         if (i_begin == i_end) continue;
         for (int32_t q = 0; q < ky; ++q) {
-            for (int32_t k = 0; k < len; ++k) v[k] = 0;
+            if (kSum)
+                for (int32_t k = 0; k < len; ++k) v[k] = 0;
             // The block row's footprint rows, those with the same source
             // rows merged: v = their column sums of Y before the columns'
             // weights (below 2^32: 255 * 256 * rows).
@@ -217,6 +239,8 @@ uint64_t BlockBound::sum_template(const ImageView &tmpl) {
                     w0 += 256u - u.frac;
                     w1 += u.frac;
                 }
+                work += (t.step == 0 ? 1 : 2) * uint64_t(len);
+                if (!kSum) continue;
                 const uint8_t *r0 = tmpl.row(t.i0) + k0;
                 const uint8_t *r1 = t.step == 0 ? r0 : r0 + tmpl.stride;
                 if (w0 + w1 <= 256u) {
@@ -228,9 +252,10 @@ uint64_t BlockBound::sum_template(const ImageView &tmpl) {
                 } else {
                     for (int32_t k = 0; k < len; ++k) v[k] += w0 * r0[k] + w1 * r1[k];
                 }
-                work += (t.step == 0 ? 1 : 2) * uint64_t(len);
             }
             // Then the columns: each footprint column's two taps.
+            work += 2 * uint64_t(i_end - i_begin);
+            if (!kSum) continue;
             AxisTaps cols(src_w, fw_, i_begin);
             int32_t p = 0;
             while (cx[p + 1] <= i_begin) ++p;
@@ -241,10 +266,21 @@ uint64_t BlockBound::sum_template(const ImageView &tmpl) {
                 const int32_t a = int32_t(t.i0) - k0;
                 row[p] += uint64_t(v[a]) * (256u - t.frac) + uint64_t(v[a + t.step]) * t.frac;
             }
-            work += 2 * uint64_t(i_end - i_begin);
         }
     }
-    // The intervals: the finest level's, then the others' from its sums of Y.
+    return work;
+}
+
+// The intervals from the finest blocks' sums of Y: the whole footprint's,
+// the halves', each level's.
+void BlockBound::finish_sums(const uint64_t *sum_y) {
+    int32_t kx, ky;
+    const int32_t *cx, *cy;
+    summing_grid(&kx, &ky, &cx, &cy);
+    (void)cx, (void)cy;
+    int finest = -1;
+    for (int l = 0; l < kBoundLevelCount; ++l)
+        if (grids_[l].kx != 0) finest = l;
     uint64_t all = 0;
     for (int32_t b = 0; b < kx * ky; ++b) all += sum_y[b];
     uint32_t lo, hi;
@@ -274,7 +310,6 @@ uint64_t BlockBound::sum_template(const ImageView &tmpl) {
                 interval(s, n, &g.lo[at], &g.hi[at]);
             }
     }
-    return work;
 }
 
 BlockSpan BlockBound::inside(int level, int32_t x, int32_t y) const {

@@ -134,6 +134,8 @@ public:
     // template itself. Returns the work: template pixels weighted and taps
     // applied.
     uint64_t sum_template(const ImageView &tmpl);
+    // What sum_template() will return, without doing it.
+    uint64_t template_work(const ImageView &tmpl) const;
 
     const BlockGrid &grid(int level) const { return grids_[level]; }
 
@@ -192,11 +194,17 @@ public:
     void row_filter(int32_t x0, int32_t y, int32_t count, uint32_t r, uint8_t *keep) const;
 
 private:
+    void summing_grid(int32_t *kx, int32_t *ky, const int32_t **cx, const int32_t **cy) const;
+    template <bool kSum>
+    uint64_t template_pass(const ImageView &tmpl, uint64_t *sum_y) const;
+    void finish_sums(const uint64_t *sum_y);
+
     uint32_t *integral_ = nullptr;        // (width_ + 1) per row
     size_t stride_ = 0;
     int32_t x0_ = 0, y0_ = 0;             // the region's corner in the scene
     int32_t width_ = 0, height_ = 0;      // the region's size
     int32_t fw_ = 0, fh_ = 0;
+    int32_t whole_x_[2] = {0, 0}, whole_y_[2] = {0, 0};  // the footprint as one block
     uint32_t total_lo_ = 0, total_hi_ = 0;
     bool whole_ok_ = false;
     int split_ = 0;                       // 0 none, 1 left | right at split_at_, 2 top / bottom

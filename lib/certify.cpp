@@ -177,9 +177,8 @@ bool Certifier::ensure_template() {
 
 bool Certifier::ensure_sums() {
     if (sums_ready_) return true;
-    // Charged after the fact (the work is known once done), before any
-    // bound uses the sums.
-    if (!spend(bound_.sum_template(im_.tmpl))) return false;
+    if (!spend(bound_.template_work(im_.tmpl))) return false;
+    bound_.sum_template(im_.tmpl);
     sums_ready_ = true;
     return true;
 }
@@ -215,6 +214,17 @@ bool Certifier::offer(int32_t x, int32_t y, value e) {
     if (!run_.evaluate_preferred(pose, &fx)) return false;
     EVOREG_ASSERT(fx == e);
     return true;
+}
+
+// A pose whose template the registration's cache cannot hold (a workspace
+// limit streams it): its error from the run's own evaluation, which
+// replaces the run's best only if lower (the run's best is never above the
+// walk's).
+bool Certifier::by_run(int32_t x, int32_t y) {
+    const real pose[3] = {real_from_int(x), real_from_int(y), s_};
+    value e;
+    if (!run_.evaluate(pose, &e)) return false;
+    return offer(x, y, e);
 }
 
 bool Certifier::walk() {
@@ -382,7 +392,7 @@ bool Certifier::filtered_run(int32_t y, int32_t x0, int32_t count, uint32_t r) {
 bool Certifier::row_inside(int32_t y, int32_t xa, int32_t xb) {
     if (!pruning_ || !have_best_) {
         for (int32_t x = xa; x <= xb; x += stride_)
-            if (!position_inside(x, y, false)) return false;
+            if (!position_inside(x, y)) return false;
         return true;
     }
     for (int32_t x0 = xa; x0 <= xb;) {
@@ -402,20 +412,18 @@ bool Certifier::row_inside(int32_t y, int32_t xa, int32_t xb) {
             uint8_t keep[kFilterChunk];
             bound_.row_filter(x0, y, count, l.r, keep);
             for (int32_t k = 0; k < count; k += stride_)
-                if (keep[k] && !position_inside(x0 + k, y, true)) return false;
+                if (keep[k] && !position_inside(x0 + k, y)) return false;
         } else {
             for (int32_t k = 0; k < count; k += stride_)
-                if (!position_inside(x0 + k, y, false)) return false;
+                if (!position_inside(x0 + k, y)) return false;
         }
         x0 = grid_at_or_after(xa, stride_, x0 + count);
     }
     return true;
 }
 
-// One position wholly inside (`filtered`: it passed the whole-footprint
-// test, with limits at least as loose as the present ones).
-bool Certifier::position_inside(int32_t x, int32_t y, bool filtered) {
-    (void)filtered;
+// One position wholly inside, through the levels and the SSD.
+bool Certifier::position_inside(int32_t x, int32_t y) {
     if (have_best_ && pruning_) {
         const Limits &l = limits(after_best(x, y));
         if (l.reachable) {
@@ -464,7 +472,7 @@ bool Certifier::ssd_inside(int32_t x, int32_t y) {
         least = l.least;
         if (bounded && least == 0) return true;
     }
-    if (!ensure_template()) return false;
+    if (!ensure_template()) return by_run(x, y);
     const int32_t chunk = ssd_rows(fw_);
     uint64_t sum = 0;
     for (int32_t j = 0; j < fh_; j += chunk) {
@@ -498,8 +506,8 @@ bool Certifier::clipped(int32_t x, int32_t y) {
     }
     uint64_t sum = 0;
     if (c.n_in != 0) {
+        if (!ensure_template()) return by_run(x, y);
         if (!spend(c.n_in)) return false;
-        if (!ensure_template()) return false;
         sum = ssd(im_.scene.row(y + c.j0) + (x + c.i0), im_.scene.stride,
                   tmpl_ + size_t(c.j0) * size_t(fw_) + size_t(c.i0), size_t(fw_), c.i1 - c.i0,
                   c.j1 - c.j0);

@@ -8,33 +8,41 @@
 // the bounds' lower ends. The best is the least (error, walk index): a pose
 // replaces it if its error is lower, or equal and it comes earlier in the
 // walk. A pose is skipped when a lower bound L of its error shows it cannot:
-// L > the best error, or L >= it and the pose comes after the best.
+// L > the best error, or L >= it and the pose comes after the best. While a
+// rival is tracked (track_rival()) the threshold is the rival's instead,
+// when higher: every pose below it is evaluated.
 //
 // Bounds (the build's own arithmetic, never above the error evaluate()
 // computes): the error is value_ratio(SSD, n_in) + value_penalty(c, n_out),
 // non-decreasing in the SSD for fixed n_in, n_out, so for a footprint
 // wholly inside the scene the least SSD T that a test skips is found once
 // per size and best by bisection, and every integer bound of the SSD is
-// compared with T: the whole footprint's sum on a row of positions at once
-// (block_bound.h), then each level block row by block row, stopping as soon
-// as one suffices, then the SSD itself row by row (partial sums are lower
-// bounds too). Partly outside: the penalty alone (whole rows at once, and
-// the rest of a row once the footprint leaves the scene's right side), then
-// the blocks wholly inside, then the SSD.
+// compared with T. For positions wholly inside, kBand rows at a time: large
+// footprints first by tiles of kTile x kBand positions (their sums' core
+// and union), then each row's positions at once by the footprint's two
+// halves (block_bound.h's row test), then each level block row by block row
+// (the first in straight-line code), stopping as soon as one suffices, then
+// the SSD itself row by row (partial sums are lower bounds too). Partly
+// outside: the penalty alone (whole rows at once, and the rest of a row once
+// the footprint leaves the scene's right side), then the blocks wholly
+// inside, then the SSD. Limits taken for a row's first position are kept
+// along it while positions are only skipped: a new best only lowers them.
 //
 // Evaluations are private (the objective's formula on the template the
 // registration caches: bit for bit what evaluate() gives) and charged to
 // the run as pre-processing work; each pose that becomes the best is also
 // evaluated through the run (Run::evaluate_preferred()), so that the run's
-// best follows the walk's.
+// best follows the walk's. A footprint the cache cannot hold (a workspace
+// limit) is evaluated through the run instead.
 //
 // Cost, charged before the work through a meter that buys kMeterChunk units
 // at a time (so a run is charged at most kMeterChunk - 1 units for work it
-// did not do): the integral image, its area; a size's template sums, fw *
-// fh, when first needed; the whole-footprint test one unit a position;
-// a level one unit per block it reads; an SSD its pixels. A refused charge
-// (pixel budget, the evaluation budget's allowance, or the callback) ends
-// the walk with the run's stop reason.
+// did not do): the integral image, its area; a size's template sums, the
+// template pixels and taps they weigh, when first needed (counted first);
+// the row test one unit a position,
+// a tile two; a level one unit per block it reads; an SSD its pixels. A
+// refused charge (pixel budget, the evaluation budget's allowance, or the
+// callback) ends the walk with the run's stop reason.
 #ifndef EVOREG_CERTIFY_H
 #define EVOREG_CERTIFY_H
 
@@ -162,11 +170,12 @@ private:
     bool band_inside(int32_t ya, int32_t yb, int32_t xa, int32_t xb);
     bool filtered_run(int32_t y, int32_t x0, int32_t count, uint32_t r);
     bool row_outside(int32_t y, int32_t rows_in, bool left);
-    bool position_inside(int32_t x, int32_t y, bool filtered);
+    bool position_inside(int32_t x, int32_t y);
     Verdict cascade(int32_t x, int32_t y, const Limits &l);
     bool ssd_inside(int32_t x, int32_t y);
     bool clipped(int32_t x, int32_t y);
     bool offer(int32_t x, int32_t y, value e);
+    bool by_run(int32_t x, int32_t y);
     bool after_best(int32_t x, int32_t y) const {
         return have_best_ && walk_before(best_idx_, WalkIndex{k_, y, x});
     }

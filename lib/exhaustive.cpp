@@ -1,54 +1,53 @@
 // The exhaustive method.
 //
-// On a registration (problem().images set) it is exact: it walks every
-// footprint size between the scale limits (FootprintSizes: no size is
-// skipped, each is evaluated at one scale that gives it; in the fixed build
-// a size that no Q16.16 scale gives does not exist for the objective
-// either) and every position of the bounds, the scale outermost and
-// ascending, then y, then x, and returns the objective's global minimum;
-// among equal errors, the first in that order. With grid_stride > 1 it walks
-// every grid_stride-th x and y from the lower bounds instead, and is exact
-// only over those positions.
+// On a registration (problem().images set) it is exact: it returns the
+// objective's global minimum over every footprint size between the scale
+// limits (FootprintSizes: no size is skipped, each is evaluated at one scale
+// that gives it; in the fixed build a size that no Q16.16 scale gives does
+// not exist for the objective either) and every position of the bounds;
+// among equal errors, the first in walk order (the scale outermost and
+// ascending, then y, then x). With grid_stride > 1 it takes every
+// grid_stride-th x and y from the lower bounds instead, and is exact only
+// over those positions.
 //
-// Successive elimination: a position is evaluated only if a lower bound of
-// its error could still beat the best. The error is value_ratio(SSD, n_in)
-// + value_penalty(c, n_out), non-decreasing in the SSD for fixed n_in, n_out
-// in both builds, so an integer lower bound L of the SSD (block_bound.h)
-// gives the error bound value_ratio(L, n_in) + value_penalty(c, n_out) in
-// the build's own arithmetic: never above the error evaluate() computes.
+// Two steps:
+//   1. An incumbent (coarse_scan.h, at grid_stride 1): the auto method's
+//      pyramid search, run in the integral image's bytes before the image
+//      is built, its candidates and the descent from the best through the
+//      run's budgeted evaluations. Proving the minimum costs far less from
+//      a good incumbent: every bound is compared with its error from the
+//      first size on (without one, the sizes below the true one, walked
+//      first, prune against a poor best).
+//   2. The proof (certify.h): every size and position, skipped where a
+//      lower bound of the error shows it cannot beat the best (or tie it
+//      earlier in walk order), evaluated privately otherwise; each pose
+//      that becomes the best is evaluated through the run too (preferred
+//      on ties, Run::evaluate_preferred()), so the run's best is the answer
+//      whatever order the poses were found in. certify() is the same step
+//      from any incumbent (exhaustive.h).
 //
-// First a seed: a sparse walk (every kSeedStride-th position of every
-// kSeedSizeStep-th size) pruning against its own best, then every position
-// and size within one sparse step of that best, each evaluated privately
-// (footprint_error(), the objective's formula on the cached template: bit
-// for bit what evaluate() returns). The seed is thus the error of a pose the
-// main walk visits. The main walk then skips a position whose bound is >=
-// the run's best so far (an equal error later in the walk would not replace
-// it: the Run keeps the first of equal values) or > the seed (the seed's own
-// pose, and any pose that ties it, still gets evaluated, so ties keep going
-// to the first in walk order). Without the seed the walk spends most of its
-// time at the sizes below the true one, pruning against a poor best
-// (figures at kSeedStride). The bound, in every pass:
-//   - Wholly inside the scene: the least SSD T that the test skips is found
-//     by bisection once per footprint size and best, and a level prunes when
-//     its numerator reaches T * M, read block row by block row and stopping
-//     as soon as it does.
-//   - Partly outside: the penalty alone is tried first (whole rows at once,
-//     and the rest of a row once the footprint leaves the scene's right
-//     side), then the blocks wholly inside give L.
+// The bounds (block_bound.h), in the build's own arithmetic: the error is
+// value_ratio(SSD, n_in) + value_penalty(c, n_out), non-decreasing in the
+// SSD for fixed n_in, n_out in both builds, so an integer lower bound L of
+// the SSD gives an error bound never above the error evaluate() computes.
+// The template's block sums are known as intervals from its own pixels (no
+// footprint is resampled for the bounds; the cache resamples those whose
+// SSD is needed).
 //
-// Cost, charged to the run before the work: the integral image
-// scene_w * scene_h pixels; a size's template block sums, when first needed
-// in a pass, fw * fh per level; a bound one unit per block it reads (the
-// first block row of the first level for a whole row of positions wholly
-// inside at once, the rest row by row); a seeding evaluation fw * fh
-// (counted as a pre-processing evaluation). Full evaluations cost fw * fh
-// through evaluate(). A refused charge (pixel budget spent, the evaluation
-// budget spent, or the callback stopped the run) ends the method with the
-// run's stop reason; the callback is polled as the charges accrue.
+// Cost, charged to the run as pre-processing before the work (certify.h):
+// the pyramid search's levels and coarse evaluations; the integral image,
+// its area; a size's template sums, the pixels and taps they weigh; the row
+// test one unit a position, a tile two, a level one per block it reads; a
+// private SSD its pixels (counted as a pre-processing evaluation when
+// whole). Budgeted: the incumbent's candidates and descent, and each new
+// best. A refused charge (pixel budget spent, the evaluation budget or its
+// allowance spent, or the callback stopped the run) ends the method with
+// the run's stop reason and the run's best so far; the callback is polled
+// as the charges accrue.
 //
 // Without the scratch for the integral image (exhaustive_scratch_bytes())
-// the method evaluates every position: the same answer, slower.
+// there is neither incumbent search nor bound: every position the penalty
+// does not exclude is evaluated, the same answer, slower.
 //
 // On other problems (the analytic tests) it walks a grid, the last axis
 // outermost: discrete axes step by grid_stride, continuous ones by
