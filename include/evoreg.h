@@ -669,9 +669,20 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
 /* A band's candidates on the way down: up to four times pyramid.candidates
  * while they stay within the margin a coarse level cannot resolve. */
 #define EVOREG_PYRAMID_BAND_(candidates) (4u * (size_t)(candidates))
+/* The candidate lists: a band per level and one more, two more than the
+ * levels, which a scene of short side n allows while n >> level keeps 4 px
+ * (the least min_side). */
+#define EVOREG_SHORT_(w, h) ((w) < (h) ? (w) : (h))
+#define EVOREG_PYRAMID_LISTS_(scene_w, scene_h)                                                \
+    (2u + (EVOREG_SHORT_(scene_w, scene_h) >= 8) + (EVOREG_SHORT_(scene_w, scene_h) >= 16) +   \
+     (EVOREG_SHORT_(scene_w, scene_h) >= 32) + (EVOREG_SHORT_(scene_w, scene_h) >= 64) +       \
+     (EVOREG_SHORT_(scene_w, scene_h) >= 128) + (EVOREG_SHORT_(scene_w, scene_h) >= 256) +     \
+     (EVOREG_SHORT_(scene_w, scene_h) >= 512) + (EVOREG_SHORT_(scene_w, scene_h) >= 1024) +    \
+     (EVOREG_SHORT_(scene_w, scene_h) >= 2048) + (EVOREG_SHORT_(scene_w, scene_h) >= 4096))
 #define EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates) \
     ((size_t)(scene_w) * (size_t)(scene_h) / 3u + (size_t)(tmpl_w) * (size_t)(tmpl_h) / 3u +   \
-     320u + 12u * EVOREG_ROUND_UP_(EVOREG_PYRAMID_BAND_(candidates) * 24u) +                     \
+     320u + EVOREG_PYRAMID_LISTS_(scene_w, scene_h) *                                           \
+                EVOREG_ROUND_UP_(EVOREG_PYRAMID_BAND_(candidates) * 16u) +                     \
      EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 8u) +                             \
      EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 4u) +                             \
      EVOREG_ROUND_UP_((size_t)(scene_w) * 4u))

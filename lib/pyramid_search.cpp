@@ -14,9 +14,9 @@ int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
 int32_t abs32(int32_t a) { return a < 0 ? -a : a; }
 
-static_assert(sizeof(Candidate) <= 24, "EVOREG_PYRAMID_BYTES counts 24 bytes a candidate");
+static_assert(sizeof(Candidate) <= 16, "EVOREG_PYRAMID_BYTES counts 16 bytes a candidate");
 static_assert(sizeof(Footprint) + sizeof(real) <= 12, "EVOREG_PYRAMID_BYTES counts 12 bytes a size");
-static_assert(kMaxLevels == 10, "EVOREG_PYRAMID_BYTES counts 11 bands, a scratch list and 320 bytes of rounding");
+static_assert(kMaxLevels == 10, "EVOREG_PYRAMID_LISTS_ counts up to 10 levels; EVOREG_PYRAMID_BYTES 320 bytes of rounding");
 
 // Cache keys of the template levels (0 is the caller's template, 1 the
 // simplex grid's coarse one).
@@ -541,7 +541,7 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
                                     : footprint_error(scene, t, f.w, f.h, x, y - top,
                                                       images_->penalty).error;
                 if (l.count == l.capacity && !(e < l.items[l.count - 1].error)) continue;
-                offer(l, Candidate{x, y, size, e}, level);
+                offer(l, candidate_at(x, y, size, e), level);
             }
         }
     }
@@ -606,7 +606,7 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
                 const value e = swept && x >= xi0 && x <= xi1 ? value_ratio(sums[x - xi0], area)
                                 : direct ? footprint_error(sv, t, f.w, f.h, x, y, images_->penalty).error
                                          : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
-                if (!have || e < best.error) best = Candidate{x, y, size, e}, have = true;
+                if (!have || e < best.error) best = candidate_at(x, y, size, e), have = true;
             }
         }
     }
@@ -623,8 +623,8 @@ bool PyramidSearch::descend(Run &run, int level, Candidate &c) {
     const int32_t below = run_middle(c.size, level, -runs), above = run_middle(c.size, level, runs);
     Candidate moved = c;
     // Where it lands if no position here is in the bounds: the worst error.
-    moved.x = min32(max32(2 * c.x, x_min_ >> level), x_max_ >> level);
-    moved.y = min32(max32(2 * c.y, y_min_ >> level), y_max_ >> level);
+    moved.x = int16_t(min32(max32(2 * c.x, x_min_ >> level), x_max_ >> level));
+    moved.y = int16_t(min32(max32(2 * c.y, y_min_ >> level), y_max_ >> level));
     moved.error = value_worst();
     if (!local_search(run, level, cx2, cy2, below >= 0 ? below : c.size, above >= 0 ? above : c.size,
                       level == 0 ? kShiftFull : kShift, moved))

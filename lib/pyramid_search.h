@@ -42,11 +42,17 @@
 
 namespace evoreg {
 
+// 16 bytes in either build: a firmware's bands hold many (positions within
+// +-EVOREG_MAX_DIMENSION, fewer than 2^16 sizes: fw_max + fh_max).
 struct Candidate {
-    int32_t x, y;  // at the candidate's current level
-    int32_t size;  // index into the footprint table (full resolution)
-    value error;   // at the current level
+    int16_t x, y;   // at the candidate's current level
+    uint16_t size;  // index into the footprint table (full resolution)
+    value error;    // at the current level
 };
+
+inline Candidate candidate_at(int32_t x, int32_t y, int32_t size, value error) {
+    return Candidate{int16_t(x), int16_t(y), uint16_t(size), error};
+}
 
 // The plan of a search: how many levels, and how many footprint sizes.
 struct PyramidPlan {
