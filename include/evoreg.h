@@ -563,6 +563,16 @@ typedef struct evoreg_config {
      * simplex grid's images (11.5 KB for the paper's case); the exhaustive
      * method streams nothing. */
     uint64_t workspace_limit;
+
+    /* 1: finish with a proof, within the budget, that the result is the
+     * objective's exact minimum over every footprint size between the scale
+     * limits and every position of the bounds (the exhaustive method's walk
+     * and lower bounds, pruning from the result; a better pose it meets
+     * becomes the result): the result's certified field. The workspace then
+     * holds the exhaustive's scratch too (EVOREG_EXHAUSTIVE_BYTES of its
+     * cover). 0 (the default): no proof. Read by every method but the
+     * exhaustive, which proves its answer whatever this says. */
+    int32_t certify;
 } evoreg_config;
 
 /* The smallest config size a library accepts: this layout's, up to its
@@ -593,6 +603,7 @@ typedef struct evoreg_config {
     X(pyramid.min_side, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 4, 64, EVOREG_LIMIT_CLOSED)      \
     X(pyramid.candidates, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, EVOREG_MAX_CANDIDATES,      \
       EVOREG_LIMIT_CLOSED)                                                                   \
+    X(certify, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_CLOSED)                 \
     X(grid_stride, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_INT, 1, EVOREG_MAX_DIMENSION,        \
       EVOREG_LIMIT_CLOSED)                                                                   \
     X(scale_step, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO) \
@@ -787,6 +798,16 @@ typedef struct evoreg_result {
     evoreg_real rival_score;
     int32_t settled;
     int32_t reliable;
+
+    /* 1 if the run proved the pose the objective's exact minimum over the
+     * whole search space (every footprint size between the scale limits,
+     * every position of the bounds; among equal errors the first in the
+     * exhaustive's walk order): the exhaustive method at grid_stride 1 when
+     * it completes, any other with cfg->certify when the proof finished
+     * within the budget; else 0. Written only for a caller whose config has
+     * the certify field (cfg->size): an older header's result ends before
+     * it. */
+    int32_t certified;
 } evoreg_result;
 
 /* The verdict's thresholds (see evoreg_result). */

@@ -39,6 +39,22 @@ private:
     bool done_ = false;
 };
 
+// Whether footprint a at corner (xa, ya) and b at (xb, yb) are the same
+// match (evoreg.h's "well separated", negated): sides within a quarter of
+// each other and centres within half the smaller short side.
+inline bool same_match(Footprint a, int32_t xa, int32_t ya, Footprint b, int32_t xb, int32_t yb) {
+    const auto abs32 = [](int32_t v) { return v < 0 ? -v : v; };
+    const auto max32 = [](int32_t p, int32_t q) { return p > q ? p : q; };
+    const auto min32 = [](int32_t p, int32_t q) { return p < q ? p : q; };
+    // Twice the centres, to stay in integers.
+    const int32_t dx = abs32((2 * xa + a.w) - (2 * xb + b.w));
+    const int32_t dy = abs32((2 * ya + a.h) - (2 * yb + b.h));
+    const int32_t short_side = min32(min32(a.w, a.h), min32(b.w, b.h));
+    const bool same_size = 4 * abs32(a.w - b.w) <= max32(a.w, b.w) &&
+                           4 * abs32(a.h - b.h) <= max32(a.h, b.h);
+    return same_size && dx <= short_side && dy <= short_side;
+}
+
 }  // namespace evoreg
 
 #endif

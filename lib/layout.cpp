@@ -48,7 +48,7 @@ namespace {
     FIELD(evoreg_config, progress) FIELD(evoreg_config, progress_user) \
     FIELD(evoreg_config, preprocess) FIELD(evoreg_config, pyramid.min_side) \
     FIELD(evoreg_config, pyramid.candidates) FIELD(evoreg_config, pixel_budget) \
-    FIELD(evoreg_config, workspace_limit) \
+    FIELD(evoreg_config, workspace_limit) FIELD(evoreg_config, certify) \
     TYPE(evoreg_result) \
     FIELD(evoreg_result, pose) FIELD(evoreg_result, error) \
     FIELD(evoreg_result, fw) FIELD(evoreg_result, fh) \
@@ -58,7 +58,7 @@ namespace {
     FIELD(evoreg_result, restarts) FIELD(evoreg_result, stop) \
     FIELD(evoreg_result, saturated) FIELD(evoreg_result, score) \
     FIELD(evoreg_result, rival_score) FIELD(evoreg_result, settled) \
-    FIELD(evoreg_result, reliable)
+    FIELD(evoreg_result, reliable) FIELD(evoreg_result, certified)
 
 // Compact, for firmware's flash: a type's index in kTypeNames, its offset
 // and size in a byte each (static_asserts below), and the names apart, one

@@ -11,6 +11,11 @@ namespace evoreg {
 namespace {
 
 constexpr uint32_t kPolished = 3;
+// A rival's walk: a copy of a repeated pattern aligns within a few steps;
+// one that walks on is climbing a valley towards another match (as a
+// footprint inside a silhouette grows to the whole), which a rival need not
+// reach.
+constexpr int kRivalSteps = 4;
 
 }  // namespace
 
@@ -31,7 +36,13 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) 
             const real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
             return run.evaluate(q, v);
         };
-        for (;;) {
+        for (int step = 0; k == 0 || step < kRivalSteps; ++step) {
+            // A rival that walks into the best start's match serves
+            // nothing more: it stops there.
+            if (k > 0 && same_match(footprint_of(im.tmpl.width, im.tmpl.height, scale), x, y,
+                                    footprint_of(im.tmpl.width, im.tmpl.height, starts[2]),
+                                    real_round(starts[0]), real_round(starts[1])))
+                break;
             SizeWindow w;
             window_from_table(im.scales, im.scale_count, scale, &w);
             // The best start walks wide steps; the others, which serve

@@ -12,7 +12,6 @@ namespace {
 
 int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
-int32_t abs32(int32_t a) { return a < 0 ? -a : a; }
 
 static_assert(sizeof(Candidate) <= 16, "EVOREG_PYRAMID_BYTES counts 16 bytes a candidate");
 static_assert(sizeof(Footprint) + sizeof(real) <= 12, "EVOREG_PYRAMID_BYTES counts 12 bytes a size");
@@ -435,14 +434,7 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
 
 bool PyramidSearch::near(int32_t xa, int32_t ya, int32_t sa, int32_t xb, int32_t yb,
                          int32_t sb) const {
-    const Footprint a = sizes_[sa], b = sizes_[sb];
-    // Twice the centres, to stay in integers.
-    const int32_t dx = abs32((2 * xa + a.w) - (2 * xb + b.w));
-    const int32_t dy = abs32((2 * ya + a.h) - (2 * yb + b.h));
-    const int32_t short_side = min32(min32(a.w, a.h), min32(b.w, b.h));
-    const bool same_size = 4 * abs32(a.w - b.w) <= max32(a.w, b.w) &&
-                           4 * abs32(a.h - b.h) <= max32(a.h, b.h);
-    return same_size && dx <= short_side && dy <= short_side;
+    return same_match(sizes_[sa], xa, ya, sizes_[sb], xb, yb);
 }
 
 void PyramidSearch::offer(CandidateList &l, const Candidate &c, int level) const {

@@ -2,6 +2,7 @@
 
 #include "box_filter.h"
 #include "descent.h"
+#include "exhaustive.h"
 #include "verdict.h"
 
 namespace evoreg {
@@ -376,6 +377,10 @@ evoreg_status Registration::run(evoreg_result *result) {
         const evoreg_status st = optimiser_for(cfg_.method)(run, cfg_, arena_);
         if (st != EVOREG_OK) return st;
     }
+    // The exhaustive's walk at stride 1 is its own proof.
+    bool certified = cfg_.method == EVOREG_METHOD_EXHAUSTIVE && run.used() > 0 &&
+                     run.stop == EVOREG_STOP_COMPLETE && cfg_.grid_stride == 1;
+    if (wants_proof(cfg_) && run.used() > 0 && !run.cancelled()) certified = prove(run);
 
     evoreg_result r;
     r.pose = pose_of(run.best_x());
@@ -391,8 +396,29 @@ evoreg_status Registration::run(evoreg_result *result) {
     r.stop = run.stop;
     r.saturated = run.saturated();
     verdict(run, &r);
-    *result = r;
+    r.certified = certified;
+    // A caller built against a header without `certify` has a result that
+    // ends before `certified`.
+    if (cfg_.size >= offsetof(evoreg_config, certify) + sizeof cfg_.certify)
+        *result = r;
+    else
+        __builtin_memcpy(result, &r, offsetof(evoreg_result, certified));
     return EVOREG_OK;
+}
+
+// The exhaustive's proof from the run's best (cfg.certify): true if it is
+// the exact minimum, or the proof met a better pose and finished with it
+// (the run's best now). A stopped proof leaves the run's stop reason; a
+// finished one, the method's.
+bool Registration::prove(Run &run) {
+    const real *b = run.best_x();
+    const Footprint f = footprint_of(tmpl_.width, tmpl_.height, b[2]);
+    const ExactPose incumbent = {real_round(b[0]), real_round(b[1]), f.w, f.h, b[2]};
+    const evoreg_stop method_stop = run.stop;
+    const CertifyResult c = certify(run, images_, arena_, incumbent, run.best_f());
+    if (c.outcome == Certificate::kStopped) return false;
+    run.stop = method_stop;
+    return true;
 }
 
 }  // namespace evoreg

@@ -46,6 +46,7 @@ private:
     // as starts (and, for the stochastic methods, as the region to search).
     void preprocess(Run &run);
     void verdict(Run &run, evoreg_result *r);
+    bool prove(Run &run);
     bool settled(Run &run, const evoreg_result &r);
     static constexpr int kSettleSteps = 8;
     // The index of the result's footprint (of a footprint) in the

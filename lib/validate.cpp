@@ -1,5 +1,6 @@
 #include "validate.h"
 
+#include "exhaustive.h"
 #include "footprint_cache.h"
 #include "numeric.h"
 #include "optimiser.h"
@@ -44,6 +45,10 @@ bool uses_pyramid(const evoreg_config &cfg) {
     case EVOREG_METHOD_SWARM: return enum_value(cfg.preprocess) == EVOREG_PREPROCESS_PYRAMID;
     default: return false;
     }
+}
+
+bool wants_proof(const evoreg_config &cfg) {
+    return cfg.certify != 0 && enum_value(cfg.method) != EVOREG_METHOD_EXHAUSTIVE;
 }
 
 bool uses_grid(const evoreg_config &cfg) {
@@ -110,6 +115,7 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (!api_finite_in(cfg->penalty, real(0), real(30000))) return EVOREG_ERR_CONFIG;
     if (cfg->budget == 0) return EVOREG_ERR_BUDGET;
     if (cfg->cache_slots == 0 || cfg->cache_slots > kMaxCacheSlots) return EVOREG_ERR_CONFIG;
+    if (cfg->certify != 0 && cfg->certify != 1) return EVOREG_ERR_CONFIG;
 
     Geometry out;
     const Footprint smallest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_min));
@@ -134,6 +140,14 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
         out.preprocess_bytes = PyramidSearch::bytes(scene_w, scene_h, tmpl_w, tmpl_h, out.fw_max,
                                                     out.fh_max, cfg->pyramid.candidates);
     out.optimiser_bytes = spec->scratch_bytes(*cfg, sizes);
+    // The proof's scratch, after the method's (Registration::run()).
+    if (wants_proof(*cfg)) {
+        const Cover k = exhaustive_cover(scene_w, scene_h, cfg->x_min, cfg->x_max, cfg->y_min,
+                                         cfg->y_max, largest.w, largest.h);
+        const size_t proof = exhaustive_scratch_bytes(k.w, k.h);
+        if (proof > SIZE_MAX / 4) return EVOREG_ERR_TOO_LARGE;
+        out.optimiser_bytes += proof;
+    }
     // Each term is below 2^32 * 48 or checked; only the cache and the
     // exhaustive's integral image can be huge.
     if (cache > SIZE_MAX / 2 || out.optimiser_bytes > SIZE_MAX / 4) return EVOREG_ERR_TOO_LARGE;

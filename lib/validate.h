@@ -30,6 +30,9 @@ struct Geometry {
 // simplex's grid.
 bool uses_pyramid(const evoreg_config &cfg);
 bool uses_grid(const evoreg_config &cfg);
+// Whether a (valid) config asks a method other than the exhaustive to
+// prove its result (cfg.certify).
+bool wants_proof(const evoreg_config &cfg);
 
 // Checks of config numbers, as the library reads them (float, or Q16.16).
 bool api_finite_in(evoreg_real v, real lo, real hi);  // finite, in [lo, hi]

@@ -191,6 +191,79 @@ static void repeated_pattern_is_not_reliable(void **state) {
     assert_int_equal(reliable, 0);
 }
 
+/* cfg.certify: auto finishes with the exhaustive's proof. On resized crops
+ * of two kinds of image a certified result is the exhaustive method's
+ * (every footprint at every position: the objective's exact minimum, first
+ * in walk order), pose and error bit for bit; without certify nothing is
+ * certified; a complete exhaustive walk is. Measured: 5 of 6 certified
+ * within the default budget (the sixth, a crop of camera's grass that auto
+ * misses, needs a proof of 3.9e8 comparisons, more than the budget's
+ * allowance of 1.5e8). */
+static void certify_proves_the_minimum(void **state) {
+    (void)state;
+    const char *names[2] = {"camera.png", "kinds/256/phantom.png"};
+    uint64_t rng = 99;
+    int certified = 0, cases = 0;
+    for (int im = 0; im < 2; ++im) {
+        test_image scene = image_load(names[im]);
+        for (int k = 0; k < 3; ++k, ++cases) {
+            const int32_t w = test_rand_range(&rng, 24, 80), h = test_rand_range(&rng, 24, 80);
+            const int32_t x = test_rand_range(&rng, 0, 256 - w), y = test_rand_range(&rng, 0, 256 - h);
+            const int32_t tw = w * 3 / 2, th = h * 3 / 2;
+            test_image tmpl = foreign_resize(&scene.view, x, y, w, h, tw, th);
+            evoreg_config cfg;
+            assert_ok(evoreg_config_init(&cfg, 256, 256, tw, th));
+            assert_int_equal(cfg.certify, 0);
+            const evoreg_result plain = register_ok(&scene.view, &tmpl.view, &cfg);
+            assert_int_equal(plain.certified, 0);
+            cfg.certify = 1;
+            const evoreg_result proved = register_ok(&scene.view, &tmpl.view, &cfg);
+            cfg.certify = 0;
+            cfg.method = EVOREG_METHOD_EXHAUSTIVE;
+            cfg.budget = UINT32_MAX, cfg.pixel_budget = 0;
+            const evoreg_result exact = register_ok(&scene.view, &tmpl.view, &cfg);
+            assert_int_equal(exact.certified, 1);
+            assert_true(proved.evaluations <= 1000);
+            if (proved.certified) {
+                ++certified;
+                assert_int_equal(proved.pose.x, exact.pose.x);
+                assert_int_equal(proved.pose.y, exact.pose.y);
+                assert_int_equal(proved.fw, exact.fw);
+                assert_int_equal(proved.fh, exact.fh);
+                assert_memory_equal(&proved.error, &exact.error, sizeof exact.error);
+            }
+            image_free(&tmpl);
+        }
+        image_free(&scene);
+    }
+    print_message("auto with certify: %d of %d certified\n", certified, cases);
+    assert_true(certified >= cases - 1);
+}
+
+/* A caller built against a header before `certify`: its config ends before
+ * the field, and so does its result, which the library must not write
+ * past. */
+static void older_callers_result_is_not_overrun(void **state) {
+    (void)state;
+    test_image scene = image_load("camera.png");
+    const evoreg_image tmpl = {scene.view.pixels + 60 * 256 + 70, 50, 40, 256};
+    evoreg_config cfg;
+    assert_ok(evoreg_config_init(&cfg, 256, 256, 50, 40));
+    cfg.size = (uint32_t)offsetof(evoreg_config, certify);
+    size_t n;
+    assert_ok(evoreg_workspace_size(&cfg, 256, 256, 50, 40, &n));
+    void *ws = malloc(n);
+    assert_non_null(ws);
+    evoreg_result r;
+    memset(&r, 0x5a, sizeof r);
+    assert_ok(evoreg_register(&scene.view, &tmpl, &cfg, ws, n, &r));
+    assert_int_equal(r.pose.x, 70);
+    assert_int_equal(r.pose.y, 60);
+    assert_int_equal(r.certified, 0x5a5a5a5a);
+    free(ws);
+    image_free(&scene);
+}
+
 /* A template that is not in the scene is not a reliable match. */
 static void noise_is_not_reliable(void **state) {
     (void)state;
@@ -234,6 +307,8 @@ int main(void) {
         cmocka_unit_test(finds_texture_crops),
         cmocka_unit_test(finds_crowded_text_crops),
         cmocka_unit_test(finds_whole_scene_templates),
+        cmocka_unit_test(certify_proves_the_minimum),
+        cmocka_unit_test(older_callers_result_is_not_overrun),
         cmocka_unit_test(repeated_pattern_is_not_reliable),
         cmocka_unit_test(noise_is_not_reliable),
         cmocka_unit_test(exact_crop_scores_one),

@@ -134,6 +134,8 @@ int register_option(const char *command, int argc, char **argv, int *k, register
         o->timing = 1;
     } else if (strcmp(opt, "--accept-unreliable") == 0) {
         o->accept_unreliable = 1;
+    } else if (strcmp(opt, "--certify") == 0) {
+        o->config.certify = 1;
     } else if (strcmp(opt, "--method") == 0) {
         if ((o->method = cli_value(command, argc, argv, k)) == NULL) return -1;
         o->method_given = 1;
@@ -205,6 +207,9 @@ int register_options_resolve(const char *command, register_options *o) {
     if (o->seed_given && !variant_reads_seed(o->v))
         return cli_error(command, "--seed applies to --method annealing, genetic and swarm only "
                          "(%s draws no random numbers)", evoreg_method_name(o->v->method));
+    if (o->config.certify && o->v->method == EVOREG_METHOD_EXHAUSTIVE)
+        return cli_error(command, "--certify applies to every method but exhaustive, which "
+                         "proves its answer whenever it completes");
     const config_options *c = &o->config;
     if (c->preprocess_count > 1)
         return cli_error(command, "--preprocess: give one of none, grid, pyramid (a list is for "
@@ -330,6 +335,11 @@ static void print_text(const register_options *o, const registration *g) {
            r->reliable ? "reliable" : "not reliable", (double)r->score, rival,
            r->settled ? "settled" : "not settled", EVOREG_RELIABLE_SCORE,
            EVOREG_RELIABLE_RIVAL_RATIO);
+    /* Asked for (--certify) or given (a complete exhaustive walk). */
+    if (cfg->certify || r->certified)
+        printf("proof: %s\n", r->certified ? "certified, the objective's exact minimum over every "
+                                             "footprint and position"
+                                           : "not finished within the budget");
     char ms[48] = "", limit[48] = "";
     if (g->seconds >= 0) snprintf(ms, sizeof ms, "%.2f ms; ", 1e3 * g->seconds);
     if (run_timer_stopped(&o->timer, r))
@@ -385,9 +395,10 @@ void register_print_json(const register_options *o, const char *scene_name,
                r->pose.x, r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy,
                (double)r->fw / tmpl->width, (double)r->fh / tmpl->height, (double)r->error);
     printf("\"score\": %.6f, \"rival_score\": %.6f, \"settled\": %s, \"reliable\": %s, "
-           "\"thresholds\": {\"score\": %g, \"rival_ratio\": %g}, ",
+           "\"certified\": %s, \"thresholds\": {\"score\": %g, \"rival_ratio\": %g}, ",
            (double)r->score, (double)r->rival_score, r->settled ? "true" : "false",
-           r->reliable ? "true" : "false", EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_RIVAL_RATIO);
+           r->reliable ? "true" : "false", r->certified ? "true" : "false",
+           EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_RIVAL_RATIO);
     printf("\"evaluations\": %u, \"budget\": %u, \"preprocess_evaluations\": %llu, "
            "\"pixel_comparisons\": %llu, \"preprocess_pixel_comparisons\": %llu, "
            "\"pixel_budget\": %llu, \"workspace_bytes\": %zu, \"workspace_limit\": %llu, ",

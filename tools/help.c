@@ -9,7 +9,7 @@ const char help_overview[] =
     "                [--penalty C] [method options] [--max-error E]\n"
     "                [--accept-unreliable] [--json] [--timing]\n"
     "                [--timeout SECONDS] [--workspace-limit BYTES]\n"
-    "                [--overlay OUT.png]\n"
+    "                [--certify] [--overlay OUT.png]\n"
     "evoreg batch SCENE TEMPLATE... [register options]\n"
     "evoreg batch --pairs FILE [register options]\n"
     "evoreg synth SCENE --crop X,Y,W,H --upscale F [--blur SIGMA] [--noise SIGMA]\n"
@@ -82,6 +82,9 @@ static const char help_register[] =
     "  --swarm-size N         swarm: particles, 1..65536 (default 20)\n"
     "  --max-error E          no match if the best error is above E\n"
     "  --accept-unreliable    exit 0 even if the verdict is not reliable\n"
+    "  --certify              finish with a proof, within the budget, that the pose\n"
+    "                         is the objective's exact minimum (not exhaustive,\n"
+    "                         whose complete walk is one)\n"
     "  --timeout SECONDS      stop the run after SECONDS (a positive number) and\n"
     "                         print its best result so far; exit status 1\n"
     "  --json                 print one JSON object instead of text\n"
@@ -205,6 +208,7 @@ static const struct {
     {"--preset", "register and batch"},
     {"--max-error", "register and batch"},
     {"--accept-unreliable", "register and batch"},
+    {"--certify", "register and batch"},
     {"--timing", "register and batch"},
     {"--overlay", "register"},
     {"--pairs", "batch"},

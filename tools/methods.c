@@ -347,6 +347,7 @@ static evoreg_status build(const variant *v, int preprocess, const config_option
     if (given(o, OPT_CANDIDATES)) cfg->pyramid.candidates = (uint32_t)o->value[OPT_CANDIDATES];
     if (given(o, OPT_SCALE_STEP)) cfg->scale_step = (evoreg_real)o->value[OPT_SCALE_STEP];
     if (given(o, OPT_GRID_STRIDE)) cfg->grid_stride = (int32_t)o->value[OPT_GRID_STRIDE];
+    if (o->certify) cfg->certify = 1;
     if (v->tweak != NULL) v->tweak(cfg);
     if (given(o, OPT_T_START)) cfg->annealing.t_start = (evoreg_real)o->value[OPT_T_START];
     if (given(o, OPT_POPULATION)) cfg->genetic.population = (uint32_t)o->value[OPT_POPULATION];

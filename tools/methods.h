@@ -91,6 +91,7 @@ typedef struct config_options {
     /* --preprocess LIST: in the order given, no name twice. */
     int preprocess_count;
     evoreg_preprocess preprocess[PREPROCESS_KINDS];
+    int certify;               /* --certify */
 } config_options;
 
 /* If argv[*k] is one of the config options, parse its value (advancing *k)

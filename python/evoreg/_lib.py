@@ -113,7 +113,8 @@ class Config(ctypes.Structure):
                 ("preprocess", c_enum),
                 ("pyramid", PyramidConfig),
                 ("pixel_budget", ctypes.c_uint64),
-                ("workspace_limit", ctypes.c_uint64)]
+                ("workspace_limit", ctypes.c_uint64),
+                ("certify", ctypes.c_int32)]
 
 
 class Evaluation(ctypes.Structure):
@@ -141,7 +142,8 @@ class Result(ctypes.Structure):
                 ("score", c_real),
                 ("rival_score", c_real),
                 ("settled", ctypes.c_int32),
-                ("reliable", ctypes.c_int32)]
+                ("reliable", ctypes.c_int32),
+                ("certified", ctypes.c_int32)]
 
 
 STRUCTS = (Image, Pose, Progress, Evaluation, Config, Result)
