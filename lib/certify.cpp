@@ -26,6 +26,22 @@ constexpr int32_t kFilterChunk = 256;
 constexpr int32_t kBand = 8;
 constexpr int32_t kTile = 8;
 
+// A finer level is tried on a size's first kLevelTrial positions that reach
+// it, and kept if it skips at least one in kLevelRate of them (where the
+// coarser ones fail, as on flat stretches, the finer ones mostly fail too,
+// and the SSD sweep is cheaper); nor is one of more than a block in
+// kBlockPixels footprint pixels used at all. Callgrind, the user group's
+// flat case 177: 3.01 G instructions without either, 1.83 G with; the
+// others within 0.1%.
+constexpr uint32_t kLevelTrial = 256;
+constexpr uint32_t kLevelRate = 2;
+constexpr uint64_t kBlockPixels = 8;
+
+// Neighbours whose SSDs are swept together: at most kSweep, at least
+// kSweepLeast (fewer go one by one).
+constexpr int32_t kSweep = 32;
+constexpr int32_t kSweepLeast = 4;
+
 // Rows of an SSD between the checks of its partial sum: about 256 pixels.
 int32_t ssd_rows(int32_t w) { return w >= 256 ? 1 : 256 / w; }
 
@@ -245,7 +261,16 @@ bool Certifier::size_walk(uint32_t index, int32_t fw, int32_t fh, real s) {
     tmpl_ = nullptr;
     sums_ready_ = false;
     invalidate();
-    if (pruning_) bound_.lay(fw, fh);
+    for (int k = 0; k < kBoundLevelCount; ++k) level_on_[k] = true, tried_[k] = skipped_[k] = 0;
+    if (pruning_) {
+        bound_.lay(fw, fh);
+        // A finer level of more than one block in kBlockPixels pixels costs
+        // about what the SSD it could save does.
+        for (int k = 1; k < kBoundLevelCount; ++k) {
+            const BlockGrid &g = bound_.grid(k);
+            level_on_[k] = uint64_t(g.kx) * uint64_t(g.ky) * kBlockPixels <= uint64_t(fw) * uint64_t(fh);
+        }
+    }
     const int32_t scene_w = im_.scene.width, scene_h = im_.scene.height;
     const uint64_t area = uint64_t(fw) * uint64_t(fh);
     const int32_t inside_hi = scene_w - fw;  // wholly inside: x in [0, inside_hi]
@@ -365,24 +390,89 @@ bool Certifier::filtered_run(int32_t y, int32_t x0, int32_t count, uint32_t r) {
     uint8_t keep[kFilterChunk + 8];
     bound_.row_filter(x0, y, count, r, keep);
     for (int32_t k = count; k < count + 8; ++k) keep[k] = 0;
-    // The limits of the run's first position: the weaker if the best lies
-    // within the run, and kept while positions are only skipped (a new
-    // best only tightens them: looser ones stay sound).
-    const Limits *l = &limits(after_best(x0, y));
+    // The levels with the limits of the run's first position: the weaker if
+    // the best lies within the run (a new best found later only tightens
+    // them: looser ones stay sound). What they leave is marked 2.
+    const Limits &l = limits(after_best(x0, y));
+    bool any = false;
     for (int32_t k8 = 0; k8 < count; k8 += 8) {
         uint64_t word;
         __builtin_memcpy(&word, keep + k8, 8);
         if (word == 0) continue;
         for (int32_t k = k8; k < k8 + 8 && k < count; ++k) {
             if (!keep[k]) continue;
-            if (l->reachable) {
-                const Verdict v = cascade(x0 + k, y, *l);
+            if (l.reachable) {
+                const Verdict v = cascade(x0 + k, y, l);
                 if (v == Verdict::kStop) return false;
-                if (v == Verdict::kSkip) continue;
+                if (v == Verdict::kSkip) {
+                    keep[k] = 0;
+                    continue;
+                }
             }
-            if (!ssd_inside(x0 + k, y)) return false;
-            l = &limits(after_best(x0, y));
+            keep[k] = 2;
+            any = true;
         }
+    }
+    if (!any) return true;
+    // Then the SSDs, runs of neighbours swept together.
+    for (int32_t k = 0; k < count;) {
+        if (keep[k] != 2) {
+            ++k;
+            continue;
+        }
+        int32_t e = k + 1;
+        while (e < count && e - k < kSweep && keep[e] == 2) ++e;
+        if (e - k >= kSweepLeast) {
+            if (!sweep_inside(x0 + k, e - k, y)) return false;
+        } else {
+            for (int32_t i = k; i < e; ++i)
+                if (!ssd_inside(x0 + i, y)) return false;
+        }
+        k = e;
+    }
+    return true;
+}
+
+// The SSDs of count <= kSweep neighbours of row y (footprints wholly
+// inside), row chunk by row chunk for all at once (ssd_sweep()), each
+// dropped once its partial sum reaches the least skipped SSD of the run's
+// first position (the weaker limit if the best lies within it).
+bool Certifier::sweep_inside(int32_t x0, int32_t count, int32_t y) {
+    if (!ensure_template()) {
+        for (int32_t k = 0; k < count; ++k)
+            if (!by_run(x0 + k, y)) return false;
+        return true;
+    }
+    const Limits &l = limits(after_best(x0, y));
+    const bool bounded = have_best_ && l.reachable;
+    const uint64_t least = l.least;
+    if (bounded && least == 0) return true;
+    const uint64_t n = uint64_t(fw_) * uint64_t(fh_);
+    uint64_t partial[kSweep] = {};
+    uint32_t acc[kSweep];
+    uint32_t alive = count >= 32 ? 0xFFFFFFFFu : (1u << count) - 1u;
+    static_assert(kSweep <= 32, "one bit a position");
+    // About 256 pixels a position between the checks, within the sweep's
+    // 32-bit sums.
+    int32_t chunk = fw_ >= 256 ? 1 : 256 / fw_;
+    if (uint64_t(chunk) * uint64_t(fw_) > kMaxSweepArea) chunk = int32_t(kMaxSweepArea / uint64_t(fw_));
+    const uint8_t *t = tmpl_;
+    for (int32_t j = 0; j < fh_ && alive != 0; j += chunk) {
+        const int32_t rows = min32(chunk, fh_ - j);
+        const int32_t a = __builtin_ctz(alive), b = 31 - __builtin_clz(alive);
+        if (!spend(uint64_t(rows) * uint64_t(fw_) * uint64_t(b - a + 1))) return false;
+        ssd_sweep(im_.scene.row(y + j) + x0 + a, im_.scene.stride, t + size_t(j) * size_t(fw_), fw_,
+                  rows, b - a + 1, acc);
+        for (int32_t k = a; k <= b; ++k) {
+            if (!(alive >> k & 1u)) continue;
+            partial[k] += acc[k - a];
+            if (bounded && partial[k] >= least) alive &= ~(1u << k);
+        }
+    }
+    for (int32_t k = 0; k < count; ++k) {
+        if (!(alive >> k & 1u)) continue;
+        run_.count_coarse(1);
+        if (!offer(x0 + k, y, error_of(partial[k], n, 0))) return false;
     }
     return true;
 }
@@ -440,8 +530,16 @@ bool Certifier::position_inside(int32_t x, int32_t y) {
 // The levels, each until it proves the position skipped.
 Certifier::Verdict Certifier::cascade(int32_t x, int32_t y, const Limits &l) {
     for (int k = 0; k < kBoundLevelCount; ++k) {
-        if (!l.limit_ok[k]) continue;
+        if (!l.limit_ok[k] || !level_on_[k]) continue;
         const BlockGrid &g = bound_.grid(k);
+        // A finer level that seldom skips what the coarser ones left costs
+        // more than the SSDs it saves: off for the rest of the size.
+        if (k > 0 && ++tried_[k] == kLevelTrial) {
+            if (skipped_[k] * kLevelRate < kLevelTrial) {
+                level_on_[k] = false;
+                continue;
+            }
+        }
         uint64_t whole;
         if (k == 0 && bound_.small_numerator(k, x, y, &whole)) {
             if (!spend(uint64_t(g.kx) * uint64_t(g.ky))) return Verdict::kStop;
@@ -454,7 +552,10 @@ Certifier::Verdict Certifier::cascade(int32_t x, int32_t y, const Limits &l) {
         for (int32_t q = 0; q < g.ky; ++q) {
             if (!spend(uint64_t(g.kx))) return Verdict::kStop;
             acc = block_bound_detail::saturating_add(acc, bound_.next_row(&rows));
-            if (acc >= l.limit[k]) return Verdict::kSkip;
+            if (acc >= l.limit[k]) {
+                ++skipped_[k];
+                return Verdict::kSkip;
+            }
         }
     }
     return Verdict::kKeep;

@@ -169,6 +169,7 @@ private:
     bool row_inside(int32_t y, int32_t xa, int32_t xb);
     bool band_inside(int32_t ya, int32_t yb, int32_t xa, int32_t xb);
     bool filtered_run(int32_t y, int32_t x0, int32_t count, uint32_t r);
+    bool sweep_inside(int32_t x0, int32_t count, int32_t y);
     bool row_outside(int32_t y, int32_t rows_in, bool left);
     bool position_inside(int32_t x, int32_t y);
     Verdict cascade(int32_t x, int32_t y, const Limits &l);
@@ -211,6 +212,8 @@ private:
     real s_ = real(0);
     const uint8_t *tmpl_ = nullptr;
     bool sums_ready_ = false;
+    bool level_on_[kBoundLevelCount] = {};
+    uint32_t tried_[kBoundLevelCount] = {}, skipped_[kBoundLevelCount] = {};
     Limits gt_, ge_;
 };
 
