@@ -17,10 +17,12 @@ PACKAGES_PORT := gcc-arm-none-eabi qemu-system-arm
 PORT_FLAGS := -mthumb -mfloat-abi=soft -Os -std=c++20 -ffreestanding -fno-exceptions -fno-rtti \
               -fno-threadsafe-statics -fno-use-cxa-atexit -ffunction-sections -fdata-sections \
               -fstack-usage -DEVOREG_FIXED_POINT -Devoreg=evoreg_q16 $(WARNINGS)
-# What the archive may need from outside: libgcc's integer helpers and the
+# What the archive may need from outside: libgcc's integer helpers (the
+# M0 has no count-leading-zeros instruction: __clzsi2, __ctzsi2) and the
 # three memory functions.
 PORT_ALLOWED := __aeabi_ldivmod __aeabi_uldivmod __aeabi_lmul __aeabi_idiv __aeabi_uidiv \
                 __aeabi_idivmod __aeabi_uidivmod __aeabi_llsl __aeabi_llsr __aeabi_lasr \
+                __clzsi2 __ctzsi2 \
                 __gnu_thumb1_case_uqi __gnu_thumb1_case_sqi __gnu_thumb1_case_uhi \
                 __gnu_thumb1_case_shi __gnu_thumb1_case_si memcpy memset memmove
 # What the linked test image must not contain: heap, exceptions, libm,

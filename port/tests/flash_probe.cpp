@@ -21,7 +21,7 @@ constexpr int32_t kTruthX = 20, kTruthY = 14;  // region 8x6, upscaled by 2
 
 uint8_t scene_pixels[kSceneW * kSceneH];
 uint8_t tmpl_pixels[kTmplW * kTmplH];
-alignas(16) uint8_t workspace[8192];
+alignas(16) uint8_t workspace[6144];
 
 void synthesise() {
     for (int32_t y = 0; y < kSceneH; ++y)
@@ -77,7 +77,9 @@ int main(int, char **) {
     synthesise();
     evoreg_result r;
     const evoreg_status st = register_with(PROBE_METHOD, &r);
-    int failed = st != EVOREG_OK;
+    // The truth, or something is wrong (a stack that outgrew the board's
+    // 16 KB of RAM once gave the exhaustive other poses from run to run).
+    int failed = st != EVOREG_OK || r.pose.x != kTruthX || r.pose.y != kTruthY;
     semihost_write("one-method firmware: ");
     semihost_write(evoreg_method_name(PROBE_METHOD));
     semihost_write(st == EVOREG_OK ? " registers" : " FAILED, status ");
