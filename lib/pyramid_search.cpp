@@ -527,14 +527,23 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
             const bool row_inside = sweep && y >= 0 && y + f.h <= height;
             if (row_inside)
                 ssd_sweep(scene.row(y - top) + xi0, scene.stride, t, f.w, f.h, xi1 - xi0 + 1, sums_);
+            // Only a row's local minima are offered: a position with a
+            // better neighbour 1 px away is near it, and would lose to it
+            // (offer()), at the cost of the list's near() tests.
+            const auto keep = [&](int32_t x, value e) {
+                if (l.count == l.capacity && !(e < l.items[l.count - 1].error)) return;
+                offer(l, candidate_at(x, y, size, e), level);
+            };
+            value before = value_worst(), here = value_worst();
             for (int32_t x = xa; x <= xb; ++x) {
                 const value e = row_inside && x >= xi0 && x <= xi1
                                     ? value_ratio(sums_[x - xi0], area)
                                     : footprint_error(scene, t, f.w, f.h, x, y - top,
                                                       images_->penalty).error;
-                if (l.count == l.capacity && !(e < l.items[l.count - 1].error)) continue;
-                offer(l, candidate_at(x, y, size, e), level);
+                if (x > xa && !(before < here) && !(e < here)) keep(x - 1, here);
+                before = here, here = e;
             }
+            if (!(before < here)) keep(xb, here);
         }
     }
     return true;
