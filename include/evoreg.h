@@ -571,7 +571,9 @@ typedef struct evoreg_config {
      * becomes the result): the result's certified field. The workspace then
      * holds the exhaustive's scratch too (EVOREG_EXHAUSTIVE_BYTES of its
      * cover). 0 (the default): no proof. Read by every method but the
-     * exhaustive, which proves its answer whatever this says. */
+     * exhaustive, which proves its answer whatever this says; a library
+     * built without the exhaustive (EVOREG_METHODS) has no proof and
+     * refuses 1 with EVOREG_ERR_CONFIG. */
     int32_t certify;
 } evoreg_config;
 

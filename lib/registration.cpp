@@ -380,7 +380,10 @@ evoreg_status Registration::run(evoreg_result *result) {
     // The exhaustive's walk at stride 1 is its own proof.
     bool certified = cfg_.method == EVOREG_METHOD_EXHAUSTIVE && run.used() > 0 &&
                      run.stop == EVOREG_STOP_COMPLETE && cfg_.grid_stride == 1;
-    if (wants_proof(cfg_) && run.used() > 0 && !run.cancelled()) certified = prove(run);
+    // The proof is the exhaustive's engine: a firmware without it carries
+    // none (validation refuses certify there).
+    if constexpr (method_built(EVOREG_METHOD_EXHAUSTIVE))
+        if (wants_proof(cfg_) && run.used() > 0 && !run.cancelled()) certified = prove(run);
 
     evoreg_result r;
     r.pose = pose_of(run.best_x());
@@ -411,6 +414,7 @@ evoreg_status Registration::run(evoreg_result *result) {
 // (the run's best now). A stopped proof leaves the run's stop reason; a
 // finished one, the method's.
 bool Registration::prove(Run &run) {
+    if constexpr (!method_built(EVOREG_METHOD_EXHAUSTIVE)) return false;
     const real *b = run.best_x();
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, b[2]);
     const ExactPose incumbent = {real_round(b[0]), real_round(b[1]), f.w, f.h, b[2]};

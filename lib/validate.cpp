@@ -115,7 +115,9 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (!api_finite_in(cfg->penalty, real(0), real(30000))) return EVOREG_ERR_CONFIG;
     if (cfg->budget == 0) return EVOREG_ERR_BUDGET;
     if (cfg->cache_slots == 0 || cfg->cache_slots > kMaxCacheSlots) return EVOREG_ERR_CONFIG;
-    if (cfg->certify != 0 && cfg->certify != 1) return EVOREG_ERR_CONFIG;
+    // The proof is the exhaustive's walk: a method set without it has none.
+    if (cfg->certify != 0 && (cfg->certify != 1 || !method_built(EVOREG_METHOD_EXHAUSTIVE)))
+        return EVOREG_ERR_CONFIG;
 
     Geometry out;
     const Footprint smallest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_min));
@@ -141,7 +143,7 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
                                                     out.fh_max, cfg->pyramid.candidates);
     out.optimiser_bytes = spec->scratch_bytes(*cfg, sizes);
     // The proof's scratch, after the method's (Registration::run()).
-    if (wants_proof(*cfg)) {
+    if (method_built(EVOREG_METHOD_EXHAUSTIVE) && wants_proof(*cfg)) {
         const Cover k = exhaustive_cover(scene_w, scene_h, cfg->x_min, cfg->x_max, cfg->y_min,
                                          cfg->y_max, largest.w, largest.h);
         const size_t proof = exhaustive_scratch_bytes(k.w, k.h);
