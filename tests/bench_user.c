@@ -256,6 +256,7 @@ typedef struct options {
     uint32_t candidates;  /* 0: the default */
     unsigned groups;
     int check_misses;
+    int certify;          /* --certify: cfg.certify = 1 */
     const char *csv;
     int verbose;
     const char *data;
@@ -264,7 +265,7 @@ typedef struct options {
 #define USAGE                                                                               \
     "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
     "[--workspace-limit BYTES] [--candidates N] " \
-    "[--group G[,G...]] [--check-misses] [--csv FILE] [--data DIR] [-v]"
+    "[--group G[,G...]] [--check-misses] [--certify] [--csv FILE] [--data DIR] [-v]"
 
 /* Bad usage: one line on stderr, exit 2. */
 static void usage_exit(const char *msg) {
@@ -284,6 +285,7 @@ static void help_exit(void) {
            "  --candidates N    cfg.pyramid.candidates (pyramid candidates per band)\n"
            "  --group G[,G...]  user, paper, paper-bounds, sizes, small, kinds, kinds-native,\n"
            "                    whole; all (default): the first five\n"
+           "  --certify         cfg.certify: auto finishes with the proof (result.certified)\n"
            "  --check-misses    run the exhaustive method on each failed case of the groups\n"
            "                    that crop (user, small, kinds, kinds-native, whole)\n"
            "  --csv FILE        one line per case; --data DIR: the images (tests/data)\n"
@@ -319,6 +321,8 @@ static void parse_options(int argc, char **argv, options *o) {
             o->verbose = 1;
         } else if (strcmp(a, "--check-misses") == 0) {
             o->check_misses = 1;
+        } else if (strcmp(a, "--certify") == 0) {
+            o->certify = 1;
         } else if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
             help_exit();
         } else if (v == NULL) {
@@ -405,6 +409,7 @@ typedef struct record {
     double score, rival; /* NAN if the header has no verdict */
     int reliable;        /* -1 if the header has no verdict */
     int settled;         /* -1 if the header has no result.settled */
+    int certified;       /* result.certified */
     /* Failures only: 1 if the found pose's error is below the truth's (the
      * objective prefers the wrong pose), 0 if not, -1 unknown. */
     int found_below_truth;
@@ -528,11 +533,7 @@ static evoreg_status make_config(const options *o, const bench_case *c, evoreg_c
     if (o->candidates != 0) cfg->pyramid.candidates = o->candidates;
     if (c->paper_bounds) paper_bounds(cfg);
     if (c->set_seed) cfg->seed = c->seed;
-    /* HOOK(cfg.certify): evoreg_config has no `certify` field yet. When the
-     * header declares it, set it here from an option of its own (parsed in
-     * parse_options(), shown in help_exit() and in main()'s first line), and
-     * count what it certifies in print_kinds() (marked HOOK(cfg.certify)
-     * too). Nothing here may name the field before the header has it. */
+    if (o->certify) cfg->certify = 1;
     return EVOREG_OK;
 }
 
@@ -574,6 +575,7 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
         r->score = EVOREG_REAL_TO_DOUBLE(res.score);
         r->rival = EVOREG_REAL_TO_DOUBLE(res.rival_score);
         r->reliable = res.reliable != 0;
+        r->certified = res.certified != 0;
 #endif
 #ifdef EVOREG_RELIABLE_RIVAL_RATIO /* came with result.settled */
         r->settled = res.settled != 0;
@@ -706,6 +708,7 @@ typedef struct summary {
     size_t n, errors, ok, wrong, wrong_flagged, wrong_reliable, right_rejected, verdicts;
     size_t objective_misses, search_misses; /* --check-misses */
     size_t ties; /* wrong poses whose error equals the truth's */
+    size_t certified, certified_wrong; /* result.certified, and of wrong poses */
     double med_ms, p95_ms, med_cpu, p95_cpu, med_px, p95_px, med_ev;
 } summary;
 
@@ -727,6 +730,8 @@ static summary summarise(const rowset *s) {
         else ++m.wrong;
         m.objective_misses += r->objective_miss == 1;
         m.ties += r->found_tie == 1;
+        m.certified += r->certified == 1;
+        m.certified_wrong += r->certified == 1 && !r->ok;
         m.search_misses += r->objective_miss == 0;
         if (r->reliable >= 0) {
             ++m.verdicts;
@@ -959,9 +964,11 @@ static void print_kind_row(const options *o, const char *name, const image *scen
         snprintf(wrong_rel, sizeof wrong_rel, "%zu", m.wrong_reliable);
         snprintf(right_rej, sizeof right_rej, "%zu", m.right_rejected);
     }
-    printf("  %-16s %-9s %5zu %5zu %6.1f%% %6s %6s %5zu %8s %8s %8.2f %8.2f %8.2f %8.2f\n", name,
+    char cert[24];
+    snprintf(cert, sizeof cert, "%zu (%zu)", m.certified, m.certified_wrong);
+    printf("  %-16s %-9s %5zu %5zu %6.1f%% %6s %6s %5zu %8s %8s %8.2f %8.2f %8.2f %8.2f %9s\n", name,
            size, m.n, m.ok, pct(m.ok, m.n), obj, search, m.ties, wrong_rel, right_rej, m.med_cpu,
-           m.p95_cpu, m.med_ms, m.p95_ms);
+           m.p95_cpu, m.med_ms, m.p95_ms, cert);
 }
 
 /* Per image: cases, found, objective and search misses, the verdict on the
@@ -974,14 +981,11 @@ static void print_kinds(const options *o, const char *group, const image *const 
            "with reliable == 1; right rejected: right poses with reliable == 0; times of "
            "evoreg_register() in ms\n",
            group, o->check_misses ? "" : " (--check-misses to count them)");
-    /* HOOK(cfg.certify): columns for what the certificate says (certified
-     * right, certified wrong) go here and in print_kind_row(), once the
-     * header declares the field (see make_config()). */
-    printf("  %-16s %-9s %5s %5s %7s %6s %6s %5s %8s %8s %8s %8s %8s %8s\n", "image", "size",
+    printf("  %-16s %-9s %5s %5s %7s %6s %6s %5s %8s %8s %8s %8s %8s %8s %9s\n", "image", "size",
            "cases", "found", "found%", "obj", "search", "tie", "wrong", "right", "cpu med",
-           "cpu p95", "wall med", "wall p95");
-    printf("  %-16s %-9s %5s %5s %7s %6s %6s %5s %8s %8s %8s %8s %8s %8s\n", "", "", "", "", "",
-           "miss", "miss", "", "reliable", "rejected", "", "", "", "");
+           "cpu p95", "wall med", "wall p95", "certified");
+    printf("  %-16s %-9s %5s %5s %7s %6s %6s %5s %8s %8s %8s %8s %8s %8s %9s\n", "", "", "", "", "",
+           "miss", "miss", "", "reliable", "rejected", "", "", "", "", "(wrong)");
     for (size_t k = 0; k < nper; ++k) print_kind_row(o, scene[k]->name, scene[k], &per[k]);
     print_kind_row(o, "total", NULL, all);
 }
@@ -1405,6 +1409,7 @@ int main(int argc, char **argv) {
     if (o.workspace_limit != 0)
         printf("  workspace limit %llu bytes\n", (unsigned long long)o.workspace_limit);
     if (o.candidates != 0) printf("  pyramid candidates %u per band\n", o.candidates);
+    if (o.certify) printf("  certify: auto finishes with the proof\n");
     if (method == EVOREG_METHOD_EXHAUSTIVE && !o.budget_set)
         printf("note: the exhaustive method stops at the default budget (1000 evaluations); "
                "--budget 4294967295 covers its whole grid\n");
