@@ -706,7 +706,7 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
 #endif
 #define EVOREG_POPULATION_BYTES(n) EVOREG_ROUND_UP_((size_t)(n) * EVOREG_AGENT_BYTES_)
 /* The exact exhaustive's integral image, over the scene region its
- * footprints can cover, and its template block sums:
+ * footprints can cover, its template block sums and its block grids:
  *   EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(scene_w, x_min, x_max, fw_max),
  *                           EVOREG_EXHAUSTIVE_COVER(scene_h, y_min, y_max, fh_max)) */
 #define EVOREG_CLAMP_(v, n) ((v) < 0 ? 0 : ((v) > (long long)(n) ? (long long)(n) : (v)))
@@ -714,7 +714,7 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
     (EVOREG_CLAMP_((long long)(hi) + (long long)(f_max), (scene_len)) - \
      EVOREG_CLAMP_((long long)(lo), (scene_len)))
 #define EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) \
-    (EVOREG_ROUND_UP_((size_t)((cover_w) + 1) * (size_t)((cover_h) + 1) * 4u) + 1040u)
+    (EVOREG_ROUND_UP_((size_t)((cover_w) + 1) * (size_t)((cover_h) + 1) * 4u) + 2720u)
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes) \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + (size_t)(cache_bytes) + (size_t)(scratch_bytes))
 

@@ -33,8 +33,11 @@ void span_along(int32_t origin, const int32_t *c, int32_t count, int32_t limit, 
 size_t BlockBound::bytes(int32_t cover_w, int32_t cover_h) {
     const size_t integral =
         checked_area(size_t(cover_w + 1) * sizeof(uint32_t), size_t(cover_h + 1));
-    const size_t sums = round_up(kBoundSumsRoom * sizeof(uint32_t));
-    return integral > SIZE_MAX - sums ? SIZE_MAX : integral + sums;
+    static_assert(round_up(kBoundSumsRoom * sizeof(uint32_t)) +
+                          round_up(kBoundLevelCount * sizeof(BlockGrid)) <=
+                      kBoundScratchRoom,
+                  "the sums and the grids outgrow their room");
+    return integral > SIZE_MAX - kBoundScratchRoom ? SIZE_MAX : integral + kBoundScratchRoom;
 }
 
 bool BlockBound::carve(Arena &arena, int32_t x0, int32_t y0, int32_t w, int32_t h) {
@@ -43,6 +46,8 @@ bool BlockBound::carve(Arena &arena, int32_t x0, int32_t y0, int32_t w, int32_t 
     stride_ = size_t(w) + 1;
     integral_ = arena.take_array<uint32_t>(stride_ * (size_t(h) + 1));
     sums_ = arena.take_array<uint32_t>(kBoundSumsRoom);
+    grids_ = arena.take_array<BlockGrid>(kBoundLevelCount);
+    for (int l = 0; l < kBoundLevelCount; ++l) grids_[l] = BlockGrid{};
     x0_ = x0, y0_ = y0;
     width_ = w;
     height_ = h;

@@ -76,8 +76,7 @@ constexpr size_t bound_sums() {
     return n;
 }
 // The template's block sums over all levels, as [lo, hi] pairs: 168, in
-// room for 260 (1040 bytes, which exhaustive.h's formula and
-// EVOREG_EXHAUSTIVE_BYTES count).
+// room for 260 (1040 bytes).
 constexpr size_t kBoundSums = bound_sums();
 constexpr size_t kBoundSumsRoom = 260;
 static_assert(kBoundSums <= kBoundSumsRoom, "the levels' sums outgrow their room");
@@ -99,6 +98,12 @@ struct BlockSpan {
     int32_t p0, p1, q0, q1;
     uint32_t count() const { return uint32_t(p1 - p0) * uint32_t(q1 - q0); }
 };
+
+// The sums and the levels' grids (BlockGrid, about 550 bytes each: off the
+// stack, which a Cortex-M0's 16 KB of RAM shares with the workspace), in
+// what exhaustive.h's formula and EVOREG_EXHAUSTIVE_BYTES count besides
+// the integral image.
+constexpr size_t kBoundScratchRoom = 2720;
 
 class BlockBound {
 public:
@@ -217,7 +222,7 @@ private:
     size_t small_off_[10] = {};
     uint64_t small_w_[4] = {};
     uint32_t *sums_ = nullptr;            // kBoundSums
-    BlockGrid grids_[kBoundLevelCount] = {};
+    BlockGrid *grids_ = nullptr;  // kBoundLevelCount of them, carved with the sums
 };
 
 namespace block_bound_detail {

@@ -103,7 +103,7 @@ void grid_walk(Run &run, const MethodSettings &settings) {
 }  // namespace
 
 // The constant of exhaustive.h's formula (and of EVOREG_EXHAUSTIVE_BYTES).
-static_assert(round_up(kBoundSumsRoom * sizeof(uint32_t)) == 1040,
+static_assert(kBoundScratchRoom == 2720,
               "the template block sums changed: update exhaustive.h and evoreg.h");
 
 namespace {

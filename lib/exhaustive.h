@@ -32,7 +32,8 @@ Cover exhaustive_cover(int32_t scene_w, int32_t scene_h, int32_t x_min, int32_t 
 //   [ the cover's integral image: (cover_w + 1) * (cover_h + 1) uint32_t ]
 //   [ the template's block sums: 260 uint32_t                           ]
 //
-// that is round_up(4 (cover_w + 1)(cover_h + 1)) + 1040 (block_bound.cpp
+// and the block levels' grids (3 BlockGrid), 2720 bytes with the sums:
+// that is round_up(4 (cover_w + 1)(cover_h + 1)) + 2720 (block_bound.cpp
 // and exhaustive.cpp check the constant at compile time). Before the
 // integral image is built, the exhaustive method's coarse search uses its
 // bytes. With less scratch the method still finds the exact minimum,
