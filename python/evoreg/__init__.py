@@ -148,6 +148,9 @@ class Result:
     stop_text: str                      # evoreg_stop_string()
     saturated: bool
     method: str
+    # The pose is proven the objective's exact minimum (config={"certify": 1},
+    # or a complete exhaustive walk; evoreg_result.certified).
+    certified: bool = False
 
     @classmethod
     def _from_c(cls, r, method):
@@ -161,7 +164,8 @@ class Result:
                    restarts=r.restarts, stop=stop,
                    stop_name=STOP_NAMES.get(stop, f"stop_{stop}"),
                    stop_text=_LIB.evoreg_stop_string(stop).decode(),
-                   saturated=bool(r.saturated), method=method)
+                   saturated=bool(r.saturated), method=method,
+                   certified=bool(r.certified))
 
 
 @dataclasses.dataclass(frozen=True)

@@ -26,6 +26,14 @@ def test_registers_the_astronaut_crop(astronaut, template):
     assert evoreg.distance(85, 69, r.pose, TRUTH) < 1
 
 
+def test_certify_proves_the_pose(astronaut, template):
+    # config={"certify": 1}: auto finishes with the exhaustive's proof.
+    assert evoreg.register(astronaut, template).certified is False
+    r = evoreg.register(astronaut, template, config={"certify": 1})
+    assert r.certified is True
+    assert r.pose == TRUTH
+
+
 def test_workspace_limit_gives_the_same_result(astronaut, template):
     # A small workspace (config's workspace_limit) streams what the default
     # keeps: the result is the same, field for field.
