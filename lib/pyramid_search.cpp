@@ -198,15 +198,17 @@ PyramidNeeds PyramidSearch::needs(int32_t scene_w, int32_t scene_h, int32_t tmpl
     while (sizes.next(&f, &s)) {
         const int home = home_of(f, n.plan.levels, cfg.min_side);
         const int placed = placed_level_of(f, home, scene_w, scene_h, x_min, x_max, y_min, y_max);
-        // Scanned at its home level or one below (scan_level(), a crowded
-        // band), and at its placed level.
-        for (int k = home; k >= (home > 1 ? home - 1 : home) || k == placed; --k) {
-            if (k < home - 1 && k != placed) continue;
+        // Scanned at its home level, one below (scan_level(), a crowded
+        // band) and at its placed level, which may lie further below.
+        const auto reserve = [&](int k) {
             const Footprint at = {at_level(f.w, k), at_level(f.h, k)};
             const size_t area = size_t(at.w) * size_t(at.h);
             if (area > n.scan_area) n.scan_area = area;
             if (at.h > n.scan_rows[k]) n.scan_rows[k] = at.h;
-        }
+        };
+        reserve(home);
+        if (home > 1) reserve(home - 1);
+        reserve(placed);
         n.fw_max = f.w;
     }
     return n;

@@ -109,6 +109,21 @@ static void paper_case_fits_16_kb(void **state) {
     image_free(&scene);
 }
 
+/* A template nearly as large as the scene: its largest sizes are scanned
+ * again several levels below their home (pyramid_search.cpp,
+ * placed_level_of()), where the cache under a limit must have room for
+ * them too. */
+static void scene_sized_template_matches_the_default(void **state) {
+    (void)state;
+    test_image scene = image_load("kinds/256/grass.png");
+    const evoreg_image tmpl = {scene.view.pixels + 5 * scene.view.stride + 8, 240, 245,
+                               scene.view.stride};
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 256, 256, 240, 245));
+    check_limits(&c, &scene.view, &tmpl, 3);
+    image_free(&scene);
+}
+
 /* Crops of a photo at scales 0.6..3, bounds that reach past the scene on
  * every side, every method with each of its pre-processings. */
 static void every_method_matches_the_default(void **state) {
@@ -225,6 +240,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(paper_case_fits_16_kb),
         cmocka_unit_test(every_method_matches_the_default),
+        cmocka_unit_test(scene_sized_template_matches_the_default),
         cmocka_unit_test(evaluate_streams_large_footprints),
         cmocka_unit_test(too_small_a_limit_is_refused),
     };
