@@ -490,7 +490,6 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
         // its home level cannot resolve; and at its placed level a size
         // that leaves a coarse level few positions, at those inside the
         // scene (where it is cheap).
-        const bool inside_only = placed;
         if (placed ? !(level < home && placed_level(size) == level)
                    : !(widen_ && level < home) && scan_level(size) != level)
             continue;
@@ -512,9 +511,9 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
         // a row at a time; the others take the clipped formula.
         const int32_t xi0 = max32(x0, 0), xi1 = min32(x1, width - f.w);
         const bool sweep = area <= kMaxSweepArea && xi1 >= xi0;
-        const int32_t ya = inside_only ? max32(y0, 0) : y0;
-        const int32_t yb = inside_only ? min32(y1, height - f.h) : y1;
-        const int32_t xa = inside_only ? xi0 : x0, xb = inside_only ? xi1 : x1;
+        const int32_t ya = placed ? max32(y0, 0) : y0;
+        const int32_t yb = placed ? min32(y1, height - f.h) : y1;
+        const int32_t xa = placed ? xi0 : x0, xb = placed ? xi1 : x1;
         if (xb < xa) continue;
         const uint64_t nx = uint64_t(xb - xa + 1);
         for (int32_t y = ya; y <= yb; ++y) {

@@ -193,13 +193,12 @@ void Registration::verdict(Run &run, evoreg_result *r) {
         // The rival: the best start well separated from the result, after
         // the polish (a repeated pattern's copies are then as well aligned
         // as the result), else the best pyramid candidate.
-        const int32_t best = footprint_index(*r);
+        const Footprint here = {r->fw, r->fh};
         int32_t rx = 0, ry = 0;
         Footprint rf = {0, 0};
         value rv = value_worst();
         const auto consider = [&](int32_t x, int32_t y, Footprint f, value v) {
-            const int32_t size = footprint_index_of(f);
-            if (best >= 0 && size >= 0 && pyramid_.near(x, y, size, r->pose.x, r->pose.y, best)) return;
+            if (same_match(f, x, y, here, r->pose.x, r->pose.y)) return;
             if (!(v < rv)) return;
             rx = x, ry = y, rf = f, rv = v;
         };
@@ -229,17 +228,6 @@ void Registration::verdict(Run &run, evoreg_result *r) {
     // would not).
     r->reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) &&
                   real(1) - rival >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score);
-}
-
-// The index of a footprint in the pyramid's size table, or -1.
-int32_t Registration::footprint_index_of(Footprint f) const {
-    for (uint32_t i = 0; i < pyramid_.size_count(); ++i)
-        if (pyramid_.footprint_of_size(int32_t(i)) == f) return int32_t(i);
-    return -1;
-}
-
-int32_t Registration::footprint_index(const evoreg_result &r) const {
-    return footprint_index_of(Footprint{r.fw, r.fh});
 }
 
 Evaluation Registration::evaluate(int32_t x, int32_t y, real s) {
@@ -380,10 +368,7 @@ evoreg_status Registration::run(evoreg_result *result) {
     // The exhaustive's walk at stride 1 is its own proof.
     bool certified = cfg_.method == EVOREG_METHOD_EXHAUSTIVE && run.used() > 0 &&
                      run.stop == EVOREG_STOP_COMPLETE && cfg_.grid_stride == 1;
-    // The proof is the exhaustive's engine: a firmware without it carries
-    // none (validation refuses certify there).
-    if constexpr (method_built(EVOREG_METHOD_EXHAUSTIVE))
-        if (wants_proof(cfg_) && run.used() > 0 && !run.cancelled()) certified = prove(run);
+    if (wants_proof(cfg_) && run.used() > 0 && !run.cancelled()) certified = prove(run);
 
     evoreg_result r;
     r.pose = pose_of(run.best_x());
@@ -412,7 +397,8 @@ evoreg_status Registration::run(evoreg_result *result) {
 // The exhaustive's proof from the run's best (cfg.certify): true if it is
 // the exact minimum, or the proof met a better pose and finished with it
 // (the run's best now). A stopped proof leaves the run's stop reason; a
-// finished one, the method's.
+// finished one, the method's. The proof is the exhaustive's engine: a
+// library without it carries none (validation refuses certify there).
 bool Registration::prove(Run &run) {
     if constexpr (!method_built(EVOREG_METHOD_EXHAUSTIVE)) return false;
     const real *b = run.best_x();

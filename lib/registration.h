@@ -49,10 +49,6 @@ private:
     bool prove(Run &run);
     bool settled(Run &run, const evoreg_result &r);
     static constexpr int kSettleSteps = 8;
-    // The index of the result's footprint (of a footprint) in the
-    // pyramid's size table, or -1.
-    int32_t footprint_index(const evoreg_result &r) const;
-    int32_t footprint_index_of(Footprint f) const;
 
     // A copy: the caller's config may change during the run (the callback
     // may do anything), the run reads this one.

@@ -192,6 +192,13 @@ static void matches_plain_scan(void **state) {
 /* Many small random cases: crops of the photographs at random places, the
  * template a random region (partly off the scene at times) resized and
  * brightened, random scale limits, bounds and penalties, grid strides 1..3. */
+/* Adds shift to every pixel of a template, clamped to 255. */
+static void brighten(test_image *t, int32_t shift) {
+    const size_t n = (size_t)t->view.width * (size_t)t->view.height;
+    for (size_t i = 0; i < n; ++i)
+        t->pixels[i] = (uint8_t)(t->pixels[i] + shift > 255 ? 255 : t->pixels[i] + shift);
+}
+
 static void matches_plain_scan_random(void **state) {
     (void)state;
     static const char *const images[] = {"astronaut.png", "camera.png", "coins.png", "text.png"};
@@ -218,9 +225,7 @@ static void matches_plain_scan_random(void **state) {
                                      rh, src->view.stride};
         test_image tmpl = image_random(tw, th, (size_t)tw, 2);
         assert_ok(evoreg_resample(&region, tmpl.pixels, tw, th, (size_t)tw));
-        const int32_t shift = test_rand_range(&rng, 0, 30);
-        for (int32_t i = 0; i < tw * th; ++i)
-            tmpl.pixels[i] = (uint8_t)(tmpl.pixels[i] + shift > 255 ? 255 : tmpl.pixels[i] + shift);
+        brighten(&tmpl, test_rand_range(&rng, 0, 30));
 
         evoreg_config cfg;
         assert_ok(evoreg_config_init(&cfg, sw, sh, tw, th));
@@ -302,9 +307,7 @@ static void matches_plain_scan_structured(void **state) {
                 const evoreg_image region = {scene.pixels + (size_t)ry * (size_t)sw + (size_t)rx, rw,
                                              rh, (size_t)sw};
                 assert_ok(evoreg_resample(&region, tmpl.pixels, tw, th, (size_t)tw));
-                const int32_t shift = k % 4 == 2 ? test_rand_range(&rng, 1, 20) : 0;
-                for (int32_t i = 0; i < tw * th; ++i)
-                    tmpl.pixels[i] = (uint8_t)(tmpl.pixels[i] + shift > 255 ? 255 : tmpl.pixels[i] + shift);
+                brighten(&tmpl, k % 4 == 2 ? test_rand_range(&rng, 1, 20) : 0);
             }
             evoreg_config cfg;
             assert_ok(evoreg_config_init(&cfg, sw, sh, tw, th));
