@@ -1,6 +1,5 @@
 #include "validate.h"
 
-#include "exhaustive.h"
 #include "footprint_cache.h"
 #include "numeric.h"
 #include "optimiser.h"
@@ -142,11 +141,10 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
         out.preprocess_bytes = PyramidSearch::bytes(scene_w, scene_h, tmpl_w, tmpl_h, out.fw_max,
                                                     out.fh_max, cfg->pyramid.candidates);
     out.optimiser_bytes = spec->scratch_bytes(*cfg, sizes);
-    // The proof's scratch, after the method's (Registration::run()).
+    // The proof's scratch (the exhaustive's own), after the method's
+    // (Registration::run()).
     if (method_built(EVOREG_METHOD_EXHAUSTIVE) && wants_proof(*cfg)) {
-        const Cover k = exhaustive_cover(scene_w, scene_h, cfg->x_min, cfg->x_max, cfg->y_min,
-                                         cfg->y_max, largest.w, largest.h);
-        const size_t proof = exhaustive_scratch_bytes(k.w, k.h);
+        const size_t proof = method_spec(EVOREG_METHOD_EXHAUSTIVE)->scratch_bytes(*cfg, sizes);
         if (proof > SIZE_MAX / 4) return EVOREG_ERR_TOO_LARGE;
         out.optimiser_bytes += proof;
     }
