@@ -786,7 +786,12 @@ typedef struct evoreg_result {
      * the pose (the six footprint sizes either way, each at every corner
      * within 1 px of the one that keeps the centre; at most 8 steps, charged to pixel_budget only and
      * counted in pixel_comparisons) ends within 1 px and 1 footprint px of
-     * it; 0 if it moves further, if it does not fit the pixel budget or
+     * it, and every pose just beyond that tolerance of the minimum it ends
+     * on (corner and footprint sides within 2 px of the minimum's, not all
+     * within 1) has an error at least EVOREG_SETTLED_RISE times the
+     * minimum's (else a near pose the objective rates almost as well may be
+     * the right one); 0 if it moves
+     * further or the objective rises less, if it does not fit the pixel budget or
      * twice the work the run did before it (not started when its first
      * step alone would not fit), or if the callback stopped the run: a pose
      * short of its minimum is not a converged match, and a verdict never
@@ -815,6 +820,10 @@ typedef struct evoreg_result {
 /* The verdict's thresholds (see evoreg_result). */
 #define EVOREG_RELIABLE_SCORE 0.8
 #define EVOREG_RELIABLE_RIVAL_RATIO 2.0
+/* The rise the objective must show just beyond a settled pose's tolerance
+ * (a quarter of the result's error: measured in the README against the
+ * right poses it rejects). */
+#define EVOREG_SETTLED_RISE 1.25
 
 /* Run cfg->method and write the best pose it evaluated to *result. */
 EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,

@@ -128,10 +128,13 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
 }
 
 // Whether the descent of descent.h from the result (at most kSettleSteps
-// steps) ends within 1 px and 1 footprint px of it: a pose short of its
-// minimum by more is not a converged match. Charged with charge_extra();
-// false if it does not fit, without starting when its first step alone
-// would not (a run of a few evaluations cannot afford a verdict).
+// steps) ends within 1 px and 1 footprint px of it, and the objective
+// rises beyond that tolerance (rises_beyond()): a pose short of its
+// minimum by more, or in a valley so shallow that a pose outside the
+// tolerance is nearly as good, is not a converged match. Charged with
+// charge_extra(); false if it does not fit, without starting when its
+// first step alone would not (a run of a few evaluations cannot afford a
+// verdict).
 bool Registration::settled(Run &run, const evoreg_result &r) {
     int32_t x = r.pose.x, y = r.pose.y;
     real s = real_from_api(r.pose.s);
@@ -171,7 +174,39 @@ bool Registration::settled(Run &run, const evoreg_result &r) {
     }
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, s);
     const auto off = [](int32_t a, int32_t b) { return a > b + 1 || b > a + 1; };
-    return !(off(x, r.pose.x) || off(y, r.pose.y) || off(f.w, r.fw) || off(f.h, r.fh));
+    if (off(x, r.pose.x) || off(y, r.pose.y) || off(f.w, r.fw) || off(f.h, r.fh)) return false;
+    window(s, &w);
+    return rises_beyond(x, y, f, fx, bounds, w, eval);
+}
+
+// Whether every pose just beyond the tolerance of a right answer around
+// the minimum the descent settled on (corner and footprint sides within
+// 2 px of its own, not all within 1) has an error at least
+// EVOREG_SETTLED_RISE times the minimum's. A near pose the objective rates
+// almost as well may be the right one: the minimum does not place the
+// match within the tolerance. The rise is asked of the objective, not of
+// the score, so that the evaluations are the run's own (the memo answers
+// those the descent made).
+template <typename Eval>
+bool Registration::rises_beyond(int32_t x, int32_t y, Footprint f, value error,
+                                const int32_t bounds[4], const SizeWindow &w, const Eval &eval) {
+    const value limit = value_times(error, real(EVOREG_SETTLED_RISE));
+    const auto abs32 = [](int32_t v) { return v < 0 ? -v : v; };
+    for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) {
+        if (!w.valid[k]) continue;
+        const Footprint g = footprint_of(tmpl_.width, tmpl_.height, w.scale[k]);
+        const int32_t dw = abs32(g.w - f.w), dh = abs32(g.h - f.h);
+        if (dw > 2 || dh > 2) continue;
+        const bool inner_size = dw <= 1 && dh <= 1;
+        for (int32_t qy = y - 2; qy <= y + 2; ++qy)
+            for (int32_t qx = x - 2; qx <= x + 2; ++qx) {
+                if (inner_size && abs32(qx - x) <= 1 && abs32(qy - y) <= 1) continue;
+                if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) continue;
+                value v;
+                if (!eval(qx, qy, w.scale[k], &v) || v < limit) return false;
+            }
+    }
+    return true;
 }
 
 // The score at the result and at the best candidate well separated from

@@ -6,6 +6,7 @@
 #define EVOREG_REGISTRATION_H
 
 #include "../include/evoreg.h"
+#include "descent.h"
 #include "footprint_cache.h"
 #include "objective.h"
 #include "optimiser.h"
@@ -48,6 +49,9 @@ private:
     void verdict(Run &run, evoreg_result *r);
     bool prove(Run &run);
     bool settled(Run &run, const evoreg_result &r);
+    template <typename Eval>
+    bool rises_beyond(int32_t x, int32_t y, Footprint f, value error, const int32_t bounds[4],
+                      const SizeWindow &w, const Eval &eval);
     static constexpr int kSettleSteps = 8;
 
     // A copy: the caller's config may change during the run (the callback

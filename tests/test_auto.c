@@ -2,6 +2,7 @@
  * of the bundled photos resized by another program's resampler (stb's), found
  * with no hints about scale; the verdict on right and wrong poses. The full
  * measurement is `make bench-user`; this is its floor. */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -264,6 +265,43 @@ static void older_callers_result_is_not_overrun(void **state) {
     image_free(&scene);
 }
 
+/* The scene is the template's pattern 30 grays brighter, so the error at
+ * the truth is 900; a smooth pattern (a 64 px sinusoid) changes by so
+ * little 2 px away that the objective there is under 1.25 times that: the
+ * objective does not place the pose within 1 px, and it is not settled
+ * although no neighbour is better. A random texture 30 grays brighter is. */
+static int32_t settled_at_offset(int smooth) {
+    enum { side = 256, tw = 64, th = 64, at = 96 };
+    test_image scene = image_random(side, side, side, 11);
+    for (int32_t y = 0; y < side; ++y)
+        for (int32_t x = 0; x < side; ++x) {
+            uint8_t *p = scene.pixels + (size_t)y * side + (size_t)x;
+            if (smooth) {
+                const double a = 2.0 * 3.14159265358979 / 64.0;
+                *p = (uint8_t)(128.0 + 60.0 * sin(a * x) * sin(a * y) + 0.5);
+            } else {
+                *p = (uint8_t)(*p * 200 / 255);
+            }
+        }
+    test_image tmpl = image_random(tw, th, tw, 1);
+    for (int32_t y = 0; y < th; ++y)
+        memcpy(tmpl.pixels + (size_t)y * tw, scene.pixels + (size_t)(at + y) * side + at, tw);
+    for (size_t i = 0; i < (size_t)side * side; ++i) scene.pixels[i] += 30;
+    evoreg_config cfg;
+    assert_ok(evoreg_config_init(&cfg, side, side, tw, th));
+    const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
+    assert_error_near(r.error, 900.0, 1.0);
+    image_free(&tmpl);
+    image_free(&scene);
+    return r.settled;
+}
+
+static void shallow_minimum_is_not_settled(void **state) {
+    (void)state;
+    assert_int_equal(settled_at_offset(1), 0);
+    assert_int_equal(settled_at_offset(0), 1);
+}
+
 /* A template that is not in the scene is not a reliable match. */
 static void noise_is_not_reliable(void **state) {
     (void)state;
@@ -311,6 +349,7 @@ int main(void) {
         cmocka_unit_test(older_callers_result_is_not_overrun),
         cmocka_unit_test(repeated_pattern_is_not_reliable),
         cmocka_unit_test(noise_is_not_reliable),
+        cmocka_unit_test(shallow_minimum_is_not_settled),
         cmocka_unit_test(exact_crop_scores_one),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -354,7 +354,9 @@ static double json_number(const char *json, const char *key) {
 
 /* synth then register, 20 seeded random crops of astronaut and camera
  * (sizes 40..110, upscale 1.2..3.0): the exhaustive method over narrowed
- * bounds finds the truth synth printed. */
+ * bounds finds the truth synth printed. (Its verdict is not asked: a walk
+ * this small leaves the verdict too little room, twice its own work, to
+ * look around the pose, and one of the 20 is then not settled.) */
 static void synth_register_round_trip(void **state) {
     (void)state;
     uint64_t rng = 2024;
@@ -371,7 +373,7 @@ static void synth_register_round_trip(void **state) {
         assert_int_equal((int)ty, y);
         assert_near(ts, 1.0 / f, 1e-6);
         assert_int_equal(run("register %s %s/rt.png --method exhaustive --bounds %d,%d,%d,%d "
-                             "--scale-min %.6f --scale-max %.6f --scale-step 0.0005 --json",
+                             "--scale-min %.6f --scale-max %.6f --scale-step 0.0005 --json --accept-unreliable",
                              image, scratch, x - 4, y - 4, x + 4, y + 4, ts - 0.03, ts + 0.03), 0);
         const evoreg_pose truth = {(int32_t)tx, (int32_t)ty, (float)ts};
         const evoreg_pose found = {(int32_t)json_number(out, "x"), (int32_t)json_number(out, "y"),

@@ -123,7 +123,8 @@ class Pose(typing.NamedTuple):
 class Verdict:
     """score: the normalised cross-correlation at the pose, in [-1, 1];
     rival_score: the same at the best well-separated rival (-1 if none);
-    settled: a local descent stays at the pose; reliable: settled, score
+    settled: a local descent stays at the pose and no pose 2 px off is
+    nearly as good; reliable: settled, score
     and the rival test passed (see evoreg_result in include/evoreg.h)."""
     score: float
     rival_score: float
