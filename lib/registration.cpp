@@ -145,10 +145,7 @@ bool Registration::settled(Run &run, const evoreg_result &r) {
         return uint64_t(f.w) * uint64_t(f.h);
     };
     const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
-        const Footprint f = footprint_of(tmpl_.width, tmpl_.height, qs);
-        if (!run.charge_extra(uint64_t(f.w) * uint64_t(f.h))) return false;
-        *v = objective_.at(qx, qy, f.w, f.h).error;
-        return true;
+        return extra_error(run, qx, qy, qs, v);
     };
     const auto window = [&](real at, SizeWindow *w) {
         // With auto alone built, every registration has the pyramid.
@@ -224,6 +221,7 @@ void Registration::verdict(Run &run, evoreg_result *r) {
     FootprintRows rows = objective_.rows(r->fw, r->fh);
     const real score = match_score(scene_, rows, r->fw, r->fh, r->pose.x, r->pose.y);
     real rival = real(-1);
+    value rival_error = value_worst();
     if (use_pyramid_) {
         // The rival: the best start well separated from the result, after
         // the polish (a repeated pattern's copies are then as well aligned
@@ -249,20 +247,91 @@ void Registration::verdict(Run &run, evoreg_result *r) {
         if (rf.w > 0) {
             FootprintRows rival_rows = objective_.rows(rf.w, rf.h);
             rival = match_score(scene_, rival_rows, rf.w, rf.h, rx, ry);
+            rival_error = rv;
         }
     }
     // A run the callback stopped gets no more work.
     const bool is_settled = !run.cancelled() && settled(run, *r);
-    r->pixel_comparisons = run.pixels();
-    r->score = real_to_api(score);
-    r->rival_score = real_to_api(rival);
-    r->settled = is_settled;
     // The rival's mismatch, 1 - rival, against the result's: a result no
     // clearer than a rival elsewhere is ambiguous (correlations of smooth
     // images crowd near 1, so a ratio separates them where a difference
     // would not).
-    r->reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) &&
-                  real(1) - rival >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score);
+    // A rival whose error ties the result's is as good a minimum, whatever
+    // the scores say (a repeated pattern's exact copy).
+    const value error = run.best_f();
+    const auto clear_of = [&](real other, value other_error) {
+        return real(1) - other >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score) &&
+               !values_agree(other_error, error);
+    };
+    bool reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) && clear_of(rival, rival_error);
+    // A repeated pattern's copies nearer than a well-separated rival: asked
+    // only where they could change the verdict.
+    if (reliable) {
+        value copy_error = value_worst();
+        const real copy = copy_score(run, *r, &copy_error);
+        if (copy > rival) rival = copy;
+        reliable = clear_of(copy, copy_error);
+    }
+    r->pixel_comparisons = run.pixels();
+    r->score = real_to_api(score);
+    r->rival_score = real_to_api(rival);
+    r->settled = is_settled;
+    r->reliable = reliable;
+}
+
+// The score at the best of the nearest copies of a repeated pattern
+// (nearest_copies() on a sparse grid, each then settled by a descent over
+// positions at the result's size), and its error in *error; -1 if there is
+// none, if each descent walks back within 2 px of the result, or if the
+// work does not fit (charge_extra()).
+real Registration::copy_score(Run &run, const evoreg_result &r, value *error) {
+    const int32_t bounds[4] = {cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max};
+    CopyOffsets copies;
+    {
+        FootprintRows rows = objective_.rows(r.fw, r.fh);
+        if (!run.charge_extra(copy_cost(r.fw, r.fh))) return real(-1);
+        nearest_copies(scene_, rows, r.fw, r.fh, r.pose.x, r.pose.y, bounds, &copies);
+    }
+    // Positions alone: a copy has the result's size.
+    SizeWindow w;
+    for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) w.valid[k] = false;
+    w.valid[kSizeSteps] = true;
+    w.shifted = 0;
+    const auto eval = [&](int32_t qx, int32_t qy, real qs, value *e) {
+        return extra_error(run, qx, qy, qs, e);
+    };
+    const auto abs32 = [](int32_t a) { return a < 0 ? -a : a; };
+    int32_t bx = 0, by = 0;
+    *error = value_worst();
+    for (int32_t c = 0; c < copies.count; ++c) {
+        real s = real_from_api(r.pose.s);
+        for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) w.scale[k] = s;
+        int32_t x = r.pose.x + copies.u[c], y = r.pose.y + copies.v[c];
+        value fx;
+        if (!extra_error(run, x, y, s, &fx)) break;
+        // The grid's offsets are step px apart: a copy lies within step / 2
+        // of one, a few steps more than that away only on a slope.
+        bool back = false;
+        Step st = Step::kMoved;
+        for (int32_t k = 0; k < copies.step + 2 && st == Step::kMoved && !back; ++k) {
+            st = descent_step(tmpl_.width, tmpl_.height, bounds, w, &x, &y, &s, &fx, eval);
+            back = abs32(x - r.pose.x) <= 2 && abs32(y - r.pose.y) <= 2;
+        }
+        if (st == Step::kStopped) break;
+        if (!back && fx < *error) *error = fx, bx = x, by = y;
+    }
+    if (!(*error < value_worst())) return real(-1);
+    FootprintRows rows = objective_.rows(r.fw, r.fh);
+    return match_score(scene_, rows, r.fw, r.fh, bx, by);
+}
+
+// The objective at a pose, charged as work outside the budget
+// (charge_extra()): the verdict's evaluations.
+bool Registration::extra_error(Run &run, int32_t x, int32_t y, real s, value *error) {
+    const Footprint f = footprint_of(tmpl_.width, tmpl_.height, s);
+    if (!run.charge_extra(uint64_t(f.w) * uint64_t(f.h))) return false;
+    *error = objective_.at(x, y, f.w, f.h).error;
+    return true;
 }
 
 Evaluation Registration::evaluate(int32_t x, int32_t y, real s) {

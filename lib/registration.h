@@ -49,6 +49,8 @@ private:
     void verdict(Run &run, evoreg_result *r);
     bool prove(Run &run);
     bool settled(Run &run, const evoreg_result &r);
+    real copy_score(Run &run, const evoreg_result &r, value *error);
+    bool extra_error(Run &run, int32_t x, int32_t y, real s, value *error);
     template <typename Eval>
     bool rises_beyond(int32_t x, int32_t y, Footprint f, value error, const int32_t bounds[4],
                       const SizeWindow &w, const Eval &eval);

@@ -302,6 +302,33 @@ static void shallow_minimum_is_not_settled(void **state) {
     assert_int_equal(settled_at_offset(0), 1);
 }
 
+/* Copies nearer than a well-separated rival: a random scene with a 140 px
+ * square tiled by one random 20 px tile, and a 100 px crop of the tiling.
+ * Every copy lies within half the template's side of the others (no
+ * pyramid candidate is one), and all match exactly: the verdict's copy scan
+ * finds one, which ties the result, so the result is not reliable. */
+static void near_copies_are_rivals(void **state) {
+    (void)state;
+    enum { side = 256, at = 60, tiled = 140, tile = 20, crop = 100 };
+    test_image scene = image_random(side, side, side, 21);
+    test_image t = image_random(tile, tile, tile, 22);
+    for (int32_t y = 0; y < tiled; ++y)
+        for (int32_t x = 0; x < tiled; ++x)
+            scene.pixels[(size_t)(at + y) * side + (size_t)(at + x)] = t.pixels[(y % tile) * tile + x % tile];
+    const evoreg_image tmpl = {scene.pixels + (size_t)(at + tile) * side + at + tile, crop, crop, side};
+    evoreg_config cfg;
+    assert_ok(evoreg_config_init(&cfg, side, side, crop, crop));
+    const evoreg_result r = register_ok(&scene.view, &tmpl, &cfg);
+    assert_true(r.error == 0);
+    assert_int_equal((r.pose.x - at) % tile, 0);
+    assert_int_equal((r.pose.y - at) % tile, 0);
+    assert_int_equal(r.settled, 1);
+    assert_true(r.rival_score > EVOREG_REAL(0.99));
+    assert_int_equal(r.reliable, 0);
+    image_free(&t);
+    image_free(&scene);
+}
+
 /* A template that is not in the scene is not a reliable match. */
 static void noise_is_not_reliable(void **state) {
     (void)state;
@@ -350,6 +377,7 @@ int main(void) {
         cmocka_unit_test(repeated_pattern_is_not_reliable),
         cmocka_unit_test(noise_is_not_reliable),
         cmocka_unit_test(shallow_minimum_is_not_settled),
+        cmocka_unit_test(near_copies_are_rivals),
         cmocka_unit_test(exact_crop_scores_one),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
