@@ -781,12 +781,15 @@ typedef struct evoreg_result {
      * either is flat). rival_score: the same score at the best-valued start
      * (after the polish) or pyramid candidate well separated from the result
      * (see evoreg_pyramid_config), or, where that leaves the result
-     * reliable, at a repeated pattern's nearest copy if it scores higher
-     * (nearer than well separated, more than 2 px away: the best of the
-     * three best local minima of the SSD on a sparse grid of about 64 of
-     * the footprint's pixels, over offsets up to half the short side, each
-     * settled by a descent over positions; charged like the settled test);
-     * -1 if the run had none, so that any
+     * reliable, at a rival that a scan at the result's footprint finds if
+     * it scores higher: without the pyramid's candidates, the best match
+     * well separated from the result anywhere in the bounds; and a repeated
+     * pattern's nearest copy (nearer than well separated, more than 2 px
+     * away). Each scan takes the best three local minima of the SSD on a
+     * sparse grid of about 64 of the footprint's pixels, at corners a step
+     * apart (the longest power-of-two shift at which the template still
+     * correlates 1/2 with itself), each settled by a descent over
+     * positions; charged like the settled test. -1 if the run had none, so that any
      * score passes the rival test. settled: 1 if a discrete descent from
      * the pose (the six footprint sizes either way, each at every corner
      * within 1 px of the one that keeps the centre; at most 8 steps, charged to pixel_budget only and
@@ -803,8 +806,9 @@ typedef struct evoreg_result {
      * costs more than twice its search. reliable: 1 if settled, score >=
      * EVOREG_RELIABLE_SCORE and the rival's mismatch is at least
      * EVOREG_RELIABLE_RIVAL_RATIO times the result's, 1 - rival_score >=
-     * ratio * (1 - score), and the rival's error does not tie the result's
-     * (to float precision: an exact copy), else 0 (measured in the README: on templates
+     * ratio * (1 - score), and the rival's error is above
+     * EVOREG_SETTLED_RISE times the result's (a repeated pattern's copies
+     * score alike near 1, where the ratio is noise), else 0 (measured in the README: on templates
      * resized by other software it flags 98% of the wrong poses of the
      * paper's methods and rejects 1.5% of the right ones). */
     evoreg_real score;

@@ -256,21 +256,42 @@ void Registration::verdict(Run &run, evoreg_result *r) {
     // clearer than a rival elsewhere is ambiguous (correlations of smooth
     // images crowd near 1, so a ratio separates them where a difference
     // would not).
-    // A rival whose error ties the result's is as good a minimum, whatever
-    // the scores say (a repeated pattern's exact copy).
-    const value error = run.best_f();
+    // A rival the objective rates almost as well as the result (within the
+    // rise settled() asks of the near poses; an exact copy of an exact
+    // match, error 0, ties it) is as good a minimum, whatever the scores
+    // say: a repeated pattern's copies score alike near 1, where their
+    // ratio is noise.
+    const value rival_limit = value_times(run.best_f(), real(EVOREG_SETTLED_RISE));
     const auto clear_of = [&](real other, value other_error) {
         return real(1) - other >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score) &&
-               !values_agree(other_error, error);
+               rival_limit < other_error;
     };
     bool reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) && clear_of(rival, rival_error);
-    // A repeated pattern's copies nearer than a well-separated rival: asked
-    // only where they could change the verdict.
+    // Rivals the run's candidates cannot show, asked only where they could
+    // change the verdict, each by a sampled scan (sampled_minima()) at the
+    // result's size: without candidates, the best match well separated from
+    // the result (same_match(): centres more than half the short side
+    // apart); and a repeated pattern's copies nearer than that, more than
+    // 2 px away; each at the template's rival_scan_step() (at most a
+    // quarter of the half side: nine offsets either way near).
+    const int32_t half = (r->fw < r->fh ? r->fw : r->fh) / 2;
+    int32_t step = 1;
     if (reliable) {
-        value copy_error = value_worst();
-        const real copy = copy_score(run, *r, &copy_error);
-        if (copy > rival) rival = copy;
-        reliable = clear_of(copy, copy_error);
+        FootprintRows t = objective_.rows(r->fw, r->fh);
+        step = rival_scan_step(t, r->fw, r->fh, half / 4 > 1 ? half / 4 : 1);
+    }
+    RivalScan scans[2];
+    int32_t n = 0;
+    if (!use_pyramid_) scans[n++] = RivalScan{{cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max}, step,
+                                              r->pose.x, r->pose.y, half};
+    if (half > 2)
+        scans[n++] = RivalScan{{r->pose.x - half, r->pose.y - half, r->pose.x + half, r->pose.y + half},
+                               step, r->pose.x, r->pose.y, 2};
+    for (int32_t k = 0; k < n && reliable; ++k) {
+        value other_error = value_worst();
+        const real other = scanned_rival(run, *r, scans[k], &other_error);
+        if (other > rival) rival = other;
+        reliable = clear_of(other, other_error);
     }
     r->pixel_comparisons = run.pixels();
     r->score = real_to_api(score);
@@ -279,22 +300,24 @@ void Registration::verdict(Run &run, evoreg_result *r) {
     r->reliable = reliable;
 }
 
-// The score at the best of the nearest copies of a repeated pattern
-// (nearest_copies() on a sparse grid, each then settled by a descent over
-// positions at the result's size), and its error in *error; -1 if there is
-// none, if each descent walks back within 2 px of the result, or if the
+// The score at the best rival a sampled scan finds (sampled_minima()),
+// each of its minima settled by a descent over positions at the result's
+// size, and its error in *error; -1 if there is none, if each descent
+// walks back into the scan's excluded box around the result, or if the
 // work does not fit (charge_extra()).
-real Registration::copy_score(Run &run, const evoreg_result &r, value *error) {
-    const int32_t bounds[4] = {cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max};
-    CopyOffsets copies;
+real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan,
+                                 value *error) {
+    SampledMinima minima;
     {
         FootprintRows rows = objective_.rows(r.fw, r.fh);
-        if (!run.charge_extra(copy_cost(r.fw, r.fh))) return real(-1);
-        nearest_copies(scene_, rows, r.fw, r.fh, r.pose.x, r.pose.y, bounds, &copies);
+        if (!run.charge_extra(rival_scan_cost(r.fw, r.fh, scan))) return real(-1);
+        sampled_minima(scene_, rows, r.fw, r.fh, scan, &minima);
     }
+    const int32_t bounds[4] = {cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max};
     // Positions alone: a copy has the result's size.
+    const real s = real_from_api(r.pose.s);
     SizeWindow w;
-    for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) w.valid[k] = false;
+    for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) w.valid[k] = false, w.scale[k] = s;
     w.valid[kSizeSteps] = true;
     w.shifted = 0;
     const auto eval = [&](int32_t qx, int32_t qy, real qs, value *e) {
@@ -303,19 +326,18 @@ real Registration::copy_score(Run &run, const evoreg_result &r, value *error) {
     const auto abs32 = [](int32_t a) { return a < 0 ? -a : a; };
     int32_t bx = 0, by = 0;
     *error = value_worst();
-    for (int32_t c = 0; c < copies.count; ++c) {
-        real s = real_from_api(r.pose.s);
-        for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) w.scale[k] = s;
-        int32_t x = r.pose.x + copies.u[c], y = r.pose.y + copies.v[c];
+    for (int32_t c = 0; c < minima.count; ++c) {
+        int32_t x = minima.x[c], y = minima.y[c];
+        real qs = s;
         value fx;
         if (!extra_error(run, x, y, s, &fx)) break;
-        // The grid's offsets are step px apart: a copy lies within step / 2
-        // of one, a few steps more than that away only on a slope.
+        // The grid's corners are step px apart: a minimum lies within
+        // step / 2 of one, a few steps more than that away only on a slope.
         bool back = false;
         Step st = Step::kMoved;
-        for (int32_t k = 0; k < copies.step + 2 && st == Step::kMoved && !back; ++k) {
-            st = descent_step(tmpl_.width, tmpl_.height, bounds, w, &x, &y, &s, &fx, eval);
-            back = abs32(x - r.pose.x) <= 2 && abs32(y - r.pose.y) <= 2;
+        for (int32_t k = 0; k < scan.step + 2 && st == Step::kMoved && !back; ++k) {
+            st = descent_step(tmpl_.width, tmpl_.height, bounds, w, &x, &y, &qs, &fx, eval);
+            back = abs32(x - scan.cx) <= scan.exclude && abs32(y - scan.cy) <= scan.exclude;
         }
         if (st == Step::kStopped) break;
         if (!back && fx < *error) *error = fx, bx = x, by = y;

@@ -12,6 +12,7 @@
 #include "optimiser.h"
 #include "pyramid_search.h"
 #include "validate.h"
+#include "verdict.h"
 
 namespace evoreg {
 
@@ -49,7 +50,7 @@ private:
     void verdict(Run &run, evoreg_result *r);
     bool prove(Run &run);
     bool settled(Run &run, const evoreg_result &r);
-    real copy_score(Run &run, const evoreg_result &r, value *error);
+    real scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan, value *error);
     bool extra_error(Run &run, int32_t x, int32_t y, real s, value *error);
     template <typename Eval>
     bool rises_beyond(int32_t x, int32_t y, Footprint f, value error, const int32_t bounds[4],

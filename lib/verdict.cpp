@@ -7,96 +7,37 @@ namespace {
 int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
 int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 
-// The copy scan's grid: samples every `every` px, gx x gy of them; offsets
-// `step` px apart, `reach / step` either way.
-struct CopyGrid {
-    int32_t every, gx, gy, reach, step, n;
+// The sample grid: every `every` px, gx x gy samples, centred at (ox, oy).
+struct SampleGrid {
+    int32_t every, gx, gy, ox, oy;
 };
 
-CopyGrid copy_grid(int32_t fw, int32_t fh) {
-    CopyGrid g;
-    const int32_t short_side = min32(fw, fh);
-    g.every = max32(1, short_side / 8);
+SampleGrid sample_grid(int32_t fw, int32_t fh) {
+    SampleGrid g;
+    g.every = max32(1, min32(fw, fh) / 8);
     for (;;) {
         g.gx = (fw + g.every - 1) / g.every, g.gy = (fh + g.every - 1) / g.every;
-        if (g.gx * g.gy <= kCopySamples) break;
+        if (g.gx * g.gy <= kRivalSamples) break;
         ++g.every;
     }
-    g.reach = short_side / 2;
-    g.step = max32(1, (2 * g.reach + kCopyColumns - 2) / (kCopyColumns - 1));
-    g.n = g.reach / g.step;
+    g.ox = (fw - 1 - (g.gx - 1) * g.every) / 2;
+    g.oy = (fh - 1 - (g.gy - 1) * g.every) / 2;
     return g;
 }
 
+// The scan's corners that keep the footprint inside the scene.
+struct ScanBox {
+    int32_t x0, y0, x1, y1;
+};
+
+ScanBox scan_box(int32_t fw, int32_t fh, const RivalScan &scan, int32_t scene_w, int32_t scene_h) {
+    ScanBox b;
+    b.x0 = max32(scan.region[0], 0), b.y0 = max32(scan.region[1], 0);
+    b.x1 = min32(scan.region[2], scene_w - fw), b.y1 = min32(scan.region[3], scene_h - fh);
+    return b;
+}
+
 }  // namespace
-
-uint64_t copy_cost(int32_t fw, int32_t fh) {
-    const CopyGrid g = copy_grid(fw, fh);
-    const uint64_t side = uint64_t(2 * g.n + 1);
-    return side * side * uint64_t(g.gx) * uint64_t(g.gy);
-}
-
-void nearest_copies(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh, int32_t x,
-                    int32_t y, const int32_t bounds[4], CopyOffsets *out) {
-    const CopyGrid g = copy_grid(fw, fh);
-    out->count = 0;
-    out->step = g.step;
-    // A copy must lie beyond the near poses the settled test asks (2 px).
-    if (g.reach < 3) return;
-    // The samples, centred in the footprint.
-    const int32_t ox = (fw - 1 - (g.gx - 1) * g.every) / 2, oy = (fh - 1 - (g.gy - 1) * g.every) / 2;
-    uint8_t samples[kCopySamples];
-    for (int32_t j = 0; j < g.gy; ++j) {
-        const uint8_t *row = t.row(oy + j * g.every, 0, fw);
-        for (int32_t i = 0; i < g.gx; ++i) samples[j * g.gx + i] = row[ox + i * g.every];
-    }
-    constexpr uint32_t kNone = UINT32_MAX;  // off the bounds or the scene
-    const auto sampled = [&](int32_t k, int32_t l) {
-        const int32_t px = x + k * g.step, py = y + l * g.step;
-        if (px < bounds[0] || py < bounds[1] || px > bounds[2] || py > bounds[3]) return kNone;
-        if (px < 0 || py < 0 || px + fw > scene.width || py + fh > scene.height) return kNone;
-        uint32_t sum = 0;  // below kCopySamples * 255^2 < 2^24
-        for (int32_t j = 0; j < g.gy; ++j) {
-            const uint8_t *a = scene.row(py + oy + j * g.every) + px + ox;
-            const uint8_t *b = samples + j * g.gx;
-            for (int32_t i = 0; i < g.gx; ++i) {
-                const int32_t d = int32_t(a[i * g.every]) - int32_t(b[i]);
-                sum += uint32_t(d * d);
-            }
-        }
-        return sum;
-    };
-    // Three rows of the scan at a time: row l is judged once l + 1 is in.
-    uint32_t rows[3][kCopyColumns];
-    const int32_t cols = 2 * g.n + 1;
-    uint32_t found[kCopies];
-    for (int32_t l = -g.n; l <= g.n; ++l) {
-        uint32_t *r = rows[(l + g.n) % 3];
-        for (int32_t k = -g.n; k <= g.n; ++k) r[k + g.n] = sampled(k, l);
-        const int32_t m = l - 1;  // the row judged now
-        if (m <= -g.n) continue;
-        const uint32_t *above = rows[(m - 1 + g.n) % 3], *mid = rows[(m + g.n) % 3];
-        for (int32_t k = 1; k + 1 < cols; ++k) {
-            const uint32_t e = mid[k];
-            if (e == kNone || (out->count == kCopies && !(e < found[kCopies - 1]))) continue;
-            const int32_t du = (k - g.n) * g.step, dv = m * g.step;
-            if (du >= -2 && du <= 2 && dv >= -2 && dv <= 2) continue;
-            // Below the neighbours before it in scan order, not above those
-            // after: a plateau's first position counts (a copy halfway
-            // between two offsets of the grid is one).
-            bool minimum = e < mid[k - 1] && !(mid[k + 1] < e);
-            for (int32_t d = -1; d <= 1 && minimum; ++d) minimum = e < above[k + d] && !(r[k + d] < e);
-            if (!minimum) continue;
-            // Into the list, best first.
-            int32_t at = out->count < kCopies ? out->count++ : kCopies - 1;
-            for (; at > 0 && e < found[at - 1]; --at) {
-                found[at] = found[at - 1];
-                out->u[at] = out->u[at - 1], out->v[at] = out->v[at - 1];
-            }
-            found[at] = e, out->u[at] = du, out->v[at] = dv;
-        }
-    }
-}
 
 // Two passes in integers: the means (rounded), then the centred sums, each
 // below n * 255^2 <= 2^46, so nothing overflows; rounding the means changes
@@ -134,6 +75,109 @@ real match_score(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t f
     const uint64_t num = uint64_t(cov < 0 ? -cov : cov);
     real r = real_ratio(num > den ? den : num, den);
     return cov < 0 ? real(0) - r : r;
+}
+
+uint64_t rival_scan_cost(int32_t fw, int32_t fh, const RivalScan &scan) {
+    const SampleGrid g = sample_grid(fw, fh);
+    const int64_t w = int64_t(scan.region[2]) - scan.region[0], h = int64_t(scan.region[3]) - scan.region[1];
+    if (w < 0 || h < 0) return 0;
+    const uint64_t nx = uint64_t(w / scan.step + 1), ny = uint64_t(h / scan.step + 1);
+    // Each position once, and each row-local minimum (at most every other
+    // position) its six neighbours off the row.
+    return 4 * nx * ny * uint64_t(g.gx) * uint64_t(g.gy);
+}
+
+int32_t rival_scan_step(FootprintRows &t, int32_t fw, int32_t fh, int32_t most) {
+    // Sums over pairs `shift` px apart along rows, in integers, on every
+    // k-th row so that they stay below 2^20 pairs (the products below 2^59).
+    const int32_t k = 1 + int32_t((uint64_t(fw) * uint64_t(fh)) >> 20);
+    // Whether r = 1 - msd / (2 var) >= 1/2, var over both sides of the
+    // pairs: msd <= var, i.e. 2n sum (a - b)^2 <= (2n sum of squares - sum^2).
+    const auto correlates = [&](int32_t shift) {
+        uint64_t s = 0, ss = 0, d2 = 0, n = 0;
+        for (int32_t j = 0; j < fh; j += k) {
+            const uint8_t *a = t.row(j, 0, fw);
+            for (int32_t i = 0; i + shift < fw; ++i) {
+                const uint64_t p = a[i], q = a[i + shift];
+                s += p + q;
+                ss += p * p + q * q;
+                d2 += (p - q) * (p - q);
+            }
+            n += uint64_t(fw - shift);
+        }
+        const uint64_t var_num = ss * 2 * n - s * s;
+        return var_num > 0 && 2 * n * d2 <= var_num;
+    };
+    int32_t step = 1;
+    while (2 * step <= most && 2 * step < fw && correlates(2 * step)) step *= 2;
+    return step;
+}
+
+void sampled_minima(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh,
+                    const RivalScan &scan, SampledMinima *out) {
+    out->count = 0;
+    const SampleGrid g = sample_grid(fw, fh);
+    const ScanBox b = scan_box(fw, fh, scan, scene.width, scene.height);
+    if (b.x1 < b.x0 || b.y1 < b.y0) return;
+    uint8_t samples[kRivalSamples];
+    for (int32_t j = 0; j < g.gy; ++j) {
+        const uint8_t *row = t.row(g.oy + j * g.every, 0, fw);
+        for (int32_t i = 0; i < g.gx; ++i) samples[j * g.gx + i] = row[g.ox + i * g.every];
+    }
+    const int32_t p = scan.step;
+    // Corners on the grid through the scan's centre (a repeated pattern's
+    // copies a multiple of the step away fall on it exactly); off the box,
+    // none: larger than any sum.
+    constexpr uint32_t kNone = UINT32_MAX;
+    const auto sampled = [&](int32_t x, int32_t y) {
+        if (x < b.x0 || y < b.y0 || x > b.x1 || y > b.y1) return kNone;
+        uint32_t sum = 0;  // below kRivalSamples * 255^2 < 2^25
+        for (int32_t j = 0; j < g.gy; ++j) {
+            const uint8_t *a = scene.row(y + g.oy + j * g.every) + x + g.ox;
+            const uint8_t *s = samples + j * g.gx;
+            for (int32_t i = 0; i < g.gx; ++i) {
+                const int32_t d = int32_t(a[i * g.every]) - int32_t(s[i]);
+                sum += uint32_t(d * d);
+            }
+        }
+        return sum;
+    };
+    const auto excluded = [&](int32_t x, int32_t y) {
+        const int32_t dx = x - scan.cx, dy = y - scan.cy;
+        return dx >= -scan.exclude && dx <= scan.exclude && dy >= -scan.exclude && dy <= scan.exclude;
+    };
+    uint32_t found[kRivals];
+    // The least corner of the grid at or above lo on each axis.
+    const auto first = [p](int32_t lo, int32_t centre) {
+        const int64_t k = (int64_t(centre) - lo) / p;  // rounded towards 0
+        int64_t c = int64_t(centre) - k * p;
+        if (c < lo) c += p;
+        return int32_t(c);
+    };
+    const int32_t xs = first(b.x0, scan.cx), ys = first(b.y0, scan.cy);
+    for (int32_t y = ys; y <= b.y1; y += p) {
+        uint32_t before = kNone, here = kNone;
+        for (int32_t x = xs; x <= b.x1 + p; x += p) {
+            const uint32_t next = sampled(x, y);
+            const int32_t hx = x - p;  // the position judged: below the one
+            // before it, not above the one after (a plateau's first counts)
+            if (here != kNone && here < before && !(next < here) && !excluded(hx, y) &&
+                (out->count < kRivals || here < found[kRivals - 1])) {
+                bool minimum = true;
+                for (int32_t d = -1; d <= 1 && minimum; ++d)
+                    minimum = here < sampled(hx + d * p, y - p) && !(sampled(hx + d * p, y + p) < here);
+                if (minimum) {
+                    int32_t at = out->count < kRivals ? out->count++ : kRivals - 1;
+                    for (; at > 0 && here < found[at - 1]; --at) {
+                        found[at] = found[at - 1];
+                        out->x[at] = out->x[at - 1], out->y[at] = out->y[at - 1];
+                    }
+                    found[at] = here, out->x[at] = hx, out->y[at] = y;
+                }
+            }
+            before = here, here = next;
+        }
+    }
 }
 
 }  // namespace evoreg

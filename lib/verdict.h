@@ -17,27 +17,35 @@ namespace evoreg {
 real match_score(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh, int32_t x,
                  int32_t y);
 
-// Where a repeated pattern's nearest copies may lie, nearer than a rival
-// well separated from the match at (x, y) (evoreg.h): the offsets, more
-// than 2 px and at most half the footprint's short side away, of the best
-// kCopies local minima of the SSD between the scene and t on a sparse grid
-// of at most kCopySamples of the footprint's pixels (every c-th, c from an
-// eighth of the short side up), over offsets `step` px apart (at most
-// kCopyColumns a side), at positions in bounds {x_min, y_min, x_max, y_max}
-// whose footprint lies inside the scene; best first (the grid's SSD only
-// ranks them: a scene's border or a copy between the grid's offsets shifts
-// it). copy_cost() bounds its pixel comparisons.
-constexpr int32_t kCopies = 3;
-constexpr int32_t kCopySamples = 256;
-constexpr int32_t kCopyColumns = 33;
-struct CopyOffsets {
-    int32_t u[kCopies], v[kCopies];
-    int32_t count;
+// Where a match's rivals may lie: the best kRivals local minima of the SSD
+// between the scene and t on a sparse grid of at most kRivalSamples of the
+// footprint's pixels (every c-th, c from an eighth of the short side up),
+// over the corners of `region` {x0, y0, x1, y1} `step` px apart whose
+// footprint lies inside the scene, leaving out those within `exclude` px of
+// (cx, cy) on both axes; best first. The sampled SSD only ranks them (a
+// scene's border or a minimum between the grid's corners shifts it): each
+// is to be settled by a descent. A row's local minima are checked against
+// the rows above and below as they would enter the list; rival_scan_cost()
+// bounds the pixel comparisons.
+constexpr int32_t kRivals = 3;
+constexpr int32_t kRivalSamples = 256;
+struct RivalScan {
+    int32_t region[4];
     int32_t step;
+    int32_t cx, cy, exclude;
 };
-uint64_t copy_cost(int32_t fw, int32_t fh);
-void nearest_copies(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh, int32_t x,
-                    int32_t y, const int32_t bounds[4], CopyOffsets *out);
+struct SampledMinima {
+    int32_t x[kRivals], y[kRivals];
+    int32_t count;
+};
+uint64_t rival_scan_cost(int32_t fw, int32_t fh, const RivalScan &scan);
+// A scan's step for t: the longest power-of-two shift up to `most` px at
+// which t still correlates at least 1/2 with itself along rows (each shift
+// measured, one pass over t): a match's valley is then wider than the
+// step, and a minimum between the grid's corners shows at the nearest.
+int32_t rival_scan_step(FootprintRows &t, int32_t fw, int32_t fh, int32_t most);
+void sampled_minima(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh,
+                    const RivalScan &scan, SampledMinima *out);
 
 }  // namespace evoreg
 
