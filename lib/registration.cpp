@@ -273,7 +273,7 @@ void Registration::verdict(Run &run, evoreg_result *r) {
     // the result (same_match(): centres more than half the short side
     // apart); and a repeated pattern's copies nearer than that, more than
     // 2 px away; each at the template's rival_scan_step() (at most a
-    // quarter of the half side: nine offsets either way near).
+    // quarter of the half side).
     const int32_t half = (r->fw < r->fh ? r->fw : r->fh) / 2;
     int32_t step = 1;
     if (reliable) {
@@ -284,9 +284,13 @@ void Registration::verdict(Run &run, evoreg_result *r) {
     int32_t n = 0;
     if (!use_pyramid_) scans[n++] = RivalScan{{cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max}, step,
                                               r->pose.x, r->pose.y, half};
+    // Near, at most 33 corners a side: its cost stays below a few
+    // evaluations' (a template that decorrelates within the coarser step
+    // has copies only as exact as its valley is wide).
+    const int32_t near_step = (2 * half + 31) / 32 > step ? (2 * half + 31) / 32 : step;
     if (half > 2)
         scans[n++] = RivalScan{{r->pose.x - half, r->pose.y - half, r->pose.x + half, r->pose.y + half},
-                               step, r->pose.x, r->pose.y, 2};
+                               near_step, r->pose.x, r->pose.y, 2};
     for (int32_t k = 0; k < n && reliable; ++k) {
         value other_error = value_worst();
         const real other = scanned_rival(run, *r, scans[k], &other_error);

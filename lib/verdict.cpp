@@ -82,9 +82,9 @@ uint64_t rival_scan_cost(int32_t fw, int32_t fh, const RivalScan &scan) {
     const int64_t w = int64_t(scan.region[2]) - scan.region[0], h = int64_t(scan.region[3]) - scan.region[1];
     if (w < 0 || h < 0) return 0;
     const uint64_t nx = uint64_t(w / scan.step + 1), ny = uint64_t(h / scan.step + 1);
-    // Each position once, and each row-local minimum (at most every other
-    // position) its six neighbours off the row.
-    return 4 * nx * ny * uint64_t(g.gx) * uint64_t(g.gy);
+    // Each position once, and at most one in six its six neighbours off
+    // the row (sampled_minima() stops checking there).
+    return 2 * nx * ny * uint64_t(g.gx) * uint64_t(g.gy);
 }
 
 int32_t rival_scan_step(FootprintRows &t, int32_t fw, int32_t fh, int32_t most) {
@@ -155,6 +155,8 @@ void sampled_minima(const ImageView &scene, FootprintRows &t, int32_t fw, int32_
         return int32_t(c);
     };
     const int32_t xs = first(b.x0, scan.cx), ys = first(b.y0, scan.cy);
+    // The positions the checks off the row may sample: as many as the scan's.
+    int64_t checks = (int64_t(b.x1 - xs) / p + 1) * (int64_t(b.y1 - ys) / p + 1);
     for (int32_t y = ys; y <= b.y1; y += p) {
         uint32_t before = kNone, here = kNone;
         for (int32_t x = xs; x <= b.x1 + p; x += p) {
@@ -162,7 +164,8 @@ void sampled_minima(const ImageView &scene, FootprintRows &t, int32_t fw, int32_
             const int32_t hx = x - p;  // the position judged: below the one
             // before it, not above the one after (a plateau's first counts)
             if (here != kNone && here < before && !(next < here) && !excluded(hx, y) &&
-                (out->count < kRivals || here < found[kRivals - 1])) {
+                (out->count < kRivals || here < found[kRivals - 1]) && checks >= 6) {
+                checks -= 6;
                 bool minimum = true;
                 for (int32_t d = -1; d <= 1 && minimum; ++d)
                     minimum = here < sampled(hx + d * p, y - p) && !(sampled(hx + d * p, y + p) < here);

@@ -302,19 +302,30 @@ static void shallow_minimum_is_not_settled(void **state) {
     assert_int_equal(settled_at_offset(0), 1);
 }
 
-/* Copies nearer than a well-separated rival: a random scene with a 140 px
- * square tiled by one random 20 px tile, and a 100 px crop of the tiling.
- * Every copy lies within half the template's side of the others (no
- * pyramid candidate is one), and all match exactly: the verdict's copy scan
- * finds one, which ties the result, so the result is not reliable. */
+/* Copies nearer than a well-separated rival: a random scene with a 147 px
+ * square tiled by one 21 px tile of smooth random texture (random values
+ * box-blurred 7 px, wrapping), and a 100 px crop of the tiling. Every copy
+ * lies within half the template's side of the others (no pyramid candidate
+ * is one), and all match exactly; the copies lie off the verdict's grid
+ * (every 4 px through the result), within its valley. The copy scan finds
+ * one, which ties the result, so the result is not reliable. */
 static void near_copies_are_rivals(void **state) {
     (void)state;
-    enum { side = 256, at = 60, tiled = 140, tile = 20, crop = 100 };
+    enum { side = 256, at = 60, tile = 21, tiled = 7 * tile, crop = 100, blur = 3 };
     test_image scene = image_random(side, side, side, 21);
-    test_image t = image_random(tile, tile, tile, 22);
+    test_image noise = image_random(tile, tile, tile, 22);
+    uint8_t t[tile * tile];
+    for (int32_t y = 0; y < tile; ++y)
+        for (int32_t x = 0; x < tile; ++x) {
+            int32_t sum = 0;
+            for (int32_t j = -blur; j <= blur; ++j)
+                for (int32_t i = -blur; i <= blur; ++i)
+                    sum += noise.pixels[((y + j + tile) % tile) * tile + (x + i + tile) % tile];
+            t[y * tile + x] = (uint8_t)(sum / ((2 * blur + 1) * (2 * blur + 1)));
+        }
     for (int32_t y = 0; y < tiled; ++y)
         for (int32_t x = 0; x < tiled; ++x)
-            scene.pixels[(size_t)(at + y) * side + (size_t)(at + x)] = t.pixels[(y % tile) * tile + x % tile];
+            scene.pixels[(size_t)(at + y) * side + (size_t)(at + x)] = t[(y % tile) * tile + x % tile];
     const evoreg_image tmpl = {scene.pixels + (size_t)(at + tile) * side + at + tile, crop, crop, side};
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, side, side, crop, crop));
@@ -325,7 +336,7 @@ static void near_copies_are_rivals(void **state) {
     assert_int_equal(r.settled, 1);
     assert_true(r.rival_score > EVOREG_REAL(0.99));
     assert_int_equal(r.reliable, 0);
-    image_free(&t);
+    image_free(&noise);
     image_free(&scene);
 }
 

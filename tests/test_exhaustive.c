@@ -472,6 +472,39 @@ static void tie_first_copy(void **state) {
     image_free(&scene);
 }
 
+/* The exhaustive has no candidates: its verdict scans the bounds for the
+ * best match well separated from the result. Two exact copies of a 40x30
+ * patch far apart in a photo: the other copy is the rival, a tie, and the
+ * result is not reliable; with one copy left, it is. */
+static void rival_is_the_other_copy(void **state) {
+    (void)state;
+    test_image scene = image_load("camera.png");
+    test_image tmpl = image_crop("astronaut.png", 100, 100, 40, 30);
+    const int32_t at[2][2] = {{30, 40}, {170, 150}};
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < 30; ++j)
+            memcpy(scene.pixels + (size_t)(at[k][1] + j) * 256 + at[k][0], tmpl.pixels + j * 40, 40);
+    evoreg_config cfg;
+    assert_ok(evoreg_config_init(&cfg, 256, 256, 40, 30));
+    cfg.method = EVOREG_METHOD_EXHAUSTIVE;
+    cfg.budget = UINT32_MAX;
+    cfg.pixel_budget = 0;
+    const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
+    assert_error_near(r.error, 0.0, 0.0);
+    assert_int_equal(r.pose.x, 30);
+    assert_int_equal(r.pose.y, 40);
+    assert_true(r.rival_score > EVOREG_REAL(0.99));
+    assert_int_equal(r.reliable, 0);
+    for (int j = 0; j < 30; ++j) memset(scene.pixels + (size_t)(40 + j) * 256 + 30, 0, 40);
+    const evoreg_result b = register_ok(&scene.view, &tmpl.view, &cfg);
+    assert_int_equal(b.pose.x, 170);
+    assert_int_equal(b.pose.y, 150);
+    assert_true(b.rival_score < EVOREG_REAL(0.9));
+    assert_int_equal(b.reliable, 1);
+    image_free(&tmpl);
+    image_free(&scene);
+}
+
 /* A flat scene and a flat template: every footprint wholly inside has the
  * same error, so the first position of the first (smallest) size wins. */
 static void tie_flat(void **state) {
@@ -755,6 +788,7 @@ int main(void) {
         cmocka_unit_test(size_between_grid_scales),
         cmocka_unit_test(tie_first_copy),
         cmocka_unit_test(tie_flat),
+        cmocka_unit_test(rival_is_the_other_copy),
         cmocka_unit_test(paper_case_astronaut),
         cmocka_unit_test(paper_case_camera),
         cmocka_unit_test(paper_case_full_bounds),
