@@ -809,8 +809,9 @@ typedef struct evoreg_result {
      * ratio * (1 - score), and the rival's error is above
      * EVOREG_SETTLED_RISE times the result's (a repeated pattern's copies
      * score alike near 1, where the ratio is noise), else 0 (measured in the README: on templates
-     * resized by other software it flags 98% of the wrong poses of the
-     * paper's methods and rejects 1.5% of the right ones). */
+     * resized by other software, every method at its defaults, 0-1.2% of
+     * the poses are wrong and reliable and 0.4-4.8% of the right ones are
+     * rejected, by kind of image). */
     evoreg_real score;
     evoreg_real rival_score;
     int32_t settled;
