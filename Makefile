@@ -112,7 +112,7 @@ lib-static: $(LIB_A)
 
 tools: $(TOOL) ## Build the evoreg host tool
 
-$(BUILD)/lib/%.o: lib/%.cpp $(wildcard lib/*.h) include/evoreg.h
+$(BUILD)/lib/%.o: lib/%.cpp $(LIB_HEADERS) include/evoreg.h
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX     $<")
 	$(Q)$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(LIB_FLAGS) $(MODE_FLAGS) $(WARNINGS) -c $< -o $@
@@ -142,7 +142,7 @@ $(BUILD)/tests/%.o: tests/%.c $(wildcard tests/*.h) include/evoreg.h | deps-test
 	@$(if $(Q),echo "  CC      $<")
 	$(Q)$(CC) $(C_STD) $(CFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
 
-$(BUILD)/tests/%.o: tests/%.cpp $(wildcard lib/*.h) include/evoreg.h | deps-test
+$(BUILD)/tests/%.o: tests/%.cpp $(LIB_HEADERS) include/evoreg.h | deps-test
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX     $<")
 	$(Q)$(CXX) -std=c++20 $(CXXFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
@@ -192,7 +192,7 @@ $(BENCH): $(BUILD)/tests/bench_objective.o $(LIB_A)
 # The budget test links the library built with a pixel-counting hook in its
 # SSD kernels (EVOREG_PIXEL_HOOK), to count the work the run does not see.
 HOOKED_OBJECTS := $(LIB_SOURCES:%.cpp=$(BUILD)/hooked/%.o)
-$(BUILD)/hooked/lib/%.o: lib/%.cpp $(wildcard lib/*.h) include/evoreg.h
+$(BUILD)/hooked/lib/%.o: lib/%.cpp $(LIB_HEADERS) include/evoreg.h
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX     $< (hooked)")
 	$(Q)$(CXX) $(CXXFLAGS) $(LIB_FLAGS) $(MODE_FLAGS) -DEVOREG_PIXEL_HOOK $(WARNINGS) -c $< -o $@

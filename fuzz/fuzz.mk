@@ -28,7 +28,7 @@ FUZZ_MODE_FLAGS_fixed := -DEVOREG_FIXED_POINT -Devoreg=evoreg_q16
 define fuzz_lib
 FUZZ_LIB_$(1) := $(FUZZ_ROOT)/$(1)/libevoreg.a
 
-$(FUZZ_ROOT)/$(1)/lib/%.o: lib/%.cpp $$(wildcard lib/*.h) include/evoreg.h | deps-fuzz
+$(FUZZ_ROOT)/$(1)/lib/%.o: lib/%.cpp $$(LIB_HEADERS) include/evoreg.h | deps-fuzz
 	@mkdir -p $$(@D)
 	@$$(if $$(Q),echo "  CLANG++ $$< (fuzz, $(1))")
 	$$(Q)$$(FUZZ_CXX) $$(FUZZ_OPT) $$(FUZZ_SAN) -fsanitize=fuzzer-no-link $$(LIB_FLAGS) \

@@ -1,30 +1,35 @@
-# The library's sources, listed once for every build that compiles them.
+# The library's sources, listed once for every build that compiles them,
+# a layer at a time from the ground up (lib/README.md).
 LIB_SOURCES := \
-	lib/annealing.cpp \
-	lib/api.cpp \
-	lib/block_bound.cpp \
-	lib/box_filter.cpp \
-	lib/certify.cpp \
-	lib/coarse_scan.cpp \
-	lib/descent.cpp \
-	lib/evaluation_memo.cpp \
-	lib/exhaustive.cpp \
-	lib/footprint_cache.cpp \
-	lib/footprint_sizes.cpp \
-	lib/image_pyramid.cpp \
-	lib/genetic.cpp \
-	lib/grid.cpp \
-	lib/layout.cpp \
-	lib/nelder_mead.cpp \
-	lib/objective.cpp \
-	lib/polish.cpp \
-	lib/pyramid_search.cpp \
-	lib/registration.cpp \
-	lib/resample.cpp \
-	lib/run.cpp \
-	lib/simplex.cpp \
-	lib/ssd.cpp \
-	lib/swarm.cpp \
-	lib/validate.cpp \
-	lib/verdict.cpp \
-	lib/workspace_plan.cpp
+	lib/common/footprint_sizes.cpp \
+	lib/kernels/box_filter.cpp \
+	lib/kernels/image_pyramid.cpp \
+	lib/kernels/resample.cpp \
+	lib/kernels/ssd.cpp \
+	lib/objective/block_bound.cpp \
+	lib/objective/evaluation_memo.cpp \
+	lib/objective/footprint_cache.cpp \
+	lib/objective/objective.cpp \
+	lib/objective/verdict.cpp \
+	lib/optim/descent.cpp \
+	lib/optim/grid.cpp \
+	lib/optim/nelder_mead.cpp \
+	lib/optim/run.cpp \
+	lib/methods/annealing.cpp \
+	lib/methods/certify.cpp \
+	lib/methods/coarse_scan.cpp \
+	lib/methods/exhaustive.cpp \
+	lib/methods/genetic.cpp \
+	lib/methods/polish.cpp \
+	lib/methods/pyramid_search.cpp \
+	lib/methods/simplex.cpp \
+	lib/methods/swarm.cpp \
+	lib/registration/registration.cpp \
+	lib/registration/validate.cpp \
+	lib/registration/workspace_plan.cpp \
+	lib/api/api.cpp \
+	lib/api/layout.cpp
+
+# Every header (and assembly fragment) the sources include: a change to
+# any rebuilds the library.
+LIB_HEADERS := $(wildcard lib/*/*.h lib/*/*/*.inc)

@@ -38,7 +38,7 @@ PORT_LIB_$(1) := build/port/$(1)/libevoreg-q16.a
 PORT_LIB_OBJECTS_$(1) := $$(LIB_SOURCES:%.cpp=build/port/$(1)/%.o)
 PORT_ELF_$(1) := build/port/$(1)/target_tests.elf
 
-build/port/$(1)/%.o: %.cpp $$(wildcard lib/*.h) include/evoreg.h port/runner.h port/target/semihost.h | deps-port
+build/port/$(1)/%.o: %.cpp $$(LIB_HEADERS) include/evoreg.h port/runner.h port/target/semihost.h | deps-port
 	@mkdir -p $$(@D)
 	@$$(if $$(Q),echo "  ARMCXX  $$< ($(1))")
 	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) \
@@ -71,7 +71,7 @@ PORT_LINK = $(PORT_CXX) -mcpu=$(1) $(PORT_FLAGS) -nostdlib -T port/target/cm.ld 
 
 # $(1): core, $(2): method
 define port_set
-build/port/$(1)/only-$(2)/%.o: %.cpp $$(wildcard lib/*.h) include/evoreg.h | deps-port
+build/port/$(1)/only-$(2)/%.o: %.cpp $$(LIB_HEADERS) include/evoreg.h | deps-port
 	@mkdir -p $$(@D)
 	@$$(if $$(Q),echo "  ARMCXX  $$< ($(1), $(2) only)")
 	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DEVOREG_METHODS=$$(PORT_ENUM_$(2)) -c $$< -o $$@
@@ -214,7 +214,7 @@ port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) $(PORT_P
 	  echo "== $$cpu: $$lib"; \
 	  $(PORT_SIZE) -t $$lib | tail -1 | awk '{printf "  archive text %s  data %s  bss %s (bytes)\n", $$1, $$2, $$3}'; \
 	  echo "  worst stack frames:"; \
-	  cat $$dir/lib/*.su | awk -F'\t' '{print $$2, $$1}' | sort -n | tail -3 | sed 's/^/    /'; \
+	  cat $$dir/lib/*/*.su | awk -F'\t' '{print $$2, $$1}' | sort -n | tail -3 | sed 's/^/    /'; \
 	  sed 's/^/  /' $$dir/memory.txt | grep -E 'FLASH|RAM'; \
 	  need=$$($(PORT_NM) -u $$lib | awk 'NF==2{print $$2}' | sort -u); \
 	  have=$$($(PORT_NM) --defined-only $$lib | awk 'NF==3{print $$3}' | sort -u); \

@@ -46,7 +46,7 @@ def version():
 
 def library_sources():
     need_repository()
-    names = re.findall(r"lib/[\w.-]+\.cpp", open(SOURCES_MK).read())
+    names = re.findall(r"lib/[\w./-]+\.cpp", open(SOURCES_MK).read())
     if not names:
         raise SystemExit(f"evoreg: no sources listed in {SOURCES_MK}")
     return [os.path.join(REPO, n) for n in names]

@@ -18,11 +18,11 @@
 #include <stb_image.h>
 
 #include "../include/evoreg.h"
-#include "../lib/exhaustive.h"
-#include "../lib/footprint_sizes.h"
-#include "../lib/objective.h"
-#include "../lib/registration.h"
-#include "../lib/resample.h"
+#include "../lib/methods/exhaustive.h"
+#include "../lib/common/footprint_sizes.h"
+#include "../lib/objective/objective.h"
+#include "../lib/registration/registration.h"
+#include "../lib/kernels/resample.h"
 
 namespace {
 

@@ -19,13 +19,13 @@ extern "C" {
 #include "support.h"
 }
 
-#include "../lib/exhaustive.h"
-#include "../lib/footprint_cache.h"
-#include "../lib/footprint_sizes.h"
-#include "../lib/objective.h"
-#include "../lib/optimiser.h"
-#include "../lib/resample.h"
-#include "../lib/workspace.h"
+#include "../lib/methods/exhaustive.h"
+#include "../lib/objective/footprint_cache.h"
+#include "../lib/common/footprint_sizes.h"
+#include "../lib/objective/objective.h"
+#include "../lib/optim/optimiser.h"
+#include "../lib/kernels/resample.h"
+#include "../lib/common/workspace.h"
 
 using namespace evoreg;
 

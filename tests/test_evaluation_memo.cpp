@@ -12,10 +12,10 @@ extern "C" {
 #include "support.h"
 }
 
-#include "../lib/evaluation_memo.h"
-#include "../lib/footprint_cache.h"
-#include "../lib/objective.h"
-#include "../lib/workspace.h"
+#include "../lib/objective/evaluation_memo.h"
+#include "../lib/objective/footprint_cache.h"
+#include "../lib/objective/objective.h"
+#include "../lib/common/workspace.h"
 
 using namespace evoreg;
 

@@ -12,8 +12,8 @@ extern "C" {
 #include <cmocka.h>
 }
 
-#include "../lib/numeric.h"
-#include "../lib/optimiser.h"
+#include "../lib/common/numeric.h"
+#include "../lib/optim/optimiser.h"
 
 #ifndef EVOREG_FIXED_POINT
 #error "test_numeric tests the fixed-point build"

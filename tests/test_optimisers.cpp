@@ -13,8 +13,8 @@ extern "C" {
 #include <cmocka.h>
 }
 
-#include "../lib/optimiser.h"
-#include "../lib/workspace.h"
+#include "../lib/optim/optimiser.h"
+#include "../lib/common/workspace.h"
 
 using namespace evoreg;
 

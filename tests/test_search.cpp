@@ -14,15 +14,15 @@ extern "C" {
 #include <cmocka.h>
 }
 
-#include "../lib/footprint_cache.h"
-#include "../lib/numeric.h"
-#include "../lib/footprint_sizes.h"
-#include "../lib/box_filter.h"
-#include "../lib/image_pyramid.h"
-#include "../lib/objective.h"
-#include "../lib/resample.h"
-#include "../lib/verdict.h"
-#include "../lib/workspace.h"
+#include "../lib/objective/footprint_cache.h"
+#include "../lib/common/numeric.h"
+#include "../lib/common/footprint_sizes.h"
+#include "../lib/kernels/box_filter.h"
+#include "../lib/kernels/image_pyramid.h"
+#include "../lib/objective/objective.h"
+#include "../lib/kernels/resample.h"
+#include "../lib/objective/verdict.h"
+#include "../lib/common/workspace.h"
 
 using namespace evoreg;
 

@@ -15,9 +15,9 @@
 #include <stdint.h>
 
 #include "../../include/evoreg.h"
-#include "../../lib/box_filter.h"
-#include "../../lib/resample.h"
-#include "../../lib/ssd.h"
+#include "../../lib/kernels/box_filter.h"
+#include "../../lib/kernels/resample.h"
+#include "../../lib/kernels/ssd.h"
 #include "../runner.h"
 
 namespace {

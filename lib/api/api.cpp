@@ -1,0 +1,228 @@
+// The extern "C" entry points: validate, then hand over to the C++ core.
+// Outputs are written only on EVOREG_OK.
+#include "../../include/evoreg.h"
+#include "../common/numeric.h"
+#include "../optim/optimiser.h"
+#include "../registration/registration.h"
+#include "../kernels/resample.h"
+#include "../registration/validate.h"
+
+using namespace evoreg;
+
+namespace {
+
+// Checks both images and the config, in that order.
+evoreg_status check_inputs(const evoreg_image *scene, const evoreg_image *tmpl,
+                           const evoreg_config *cfg, Geometry *g) {
+    evoreg_status st = check_image(scene);
+    if (st == EVOREG_OK) st = check_image(tmpl);
+    if (st == EVOREG_OK)
+        st = check_config(cfg, scene->width, scene->height, tmpl->width, tmpl->height, g);
+    return st;
+}
+
+}  // namespace
+
+extern "C" {
+
+int evoreg_version(void) { return EVOREG_VERSION_NUMBER; }
+
+// Enum arguments are read as ints (validate.h): a caller may pass any.
+const char *evoreg_status_string(evoreg_status status) {
+    switch (enum_value(status)) {
+#define EVOREG_STATUS_CASE_(name, number, text) \
+    case name: {                                \
+        static constexpr char s[] = text;      \
+        return s;                               \
+    }
+        EVOREG_STATUS_LIST(EVOREG_STATUS_CASE_)
+#undef EVOREG_STATUS_CASE_
+    default: return "unknown status";
+    }
+}
+
+const char *evoreg_method_name(evoreg_method method) {
+    switch (enum_value(method)) {
+#define EVOREG_METHOD_CASE_(name, number, text) \
+    case name: {                                \
+        static constexpr char s[] = text;      \
+        return s;                               \
+    }
+        EVOREG_METHOD_LIST(EVOREG_METHOD_CASE_)
+#undef EVOREG_METHOD_CASE_
+    default: return nullptr;
+    }
+}
+
+const char *evoreg_stop_string(evoreg_stop stop) {
+    switch (enum_value(stop)) {
+#define EVOREG_STOP_CASE_(name, number, text) \
+    case name: {                              \
+        static constexpr char s[] = text;    \
+        return s;                             \
+    }
+        EVOREG_STOP_LIST(EVOREG_STOP_CASE_)
+#undef EVOREG_STOP_CASE_
+    default: return "unknown stop reason";
+    }
+}
+
+evoreg_status evoreg_footprint(int32_t tmpl_w, int32_t tmpl_h, evoreg_real s, int32_t *fw,
+                               int32_t *fh) {
+    if (fw == nullptr || fh == nullptr) return EVOREG_ERR_NULL;
+    const evoreg_status st = check_dimensions(tmpl_w, tmpl_h);
+    if (st != EVOREG_OK) return st;
+    const real sr = real_from_api(s);
+    if (!real_is_finite(sr) || !(sr > real(0))) return EVOREG_ERR_POSE;
+    const Footprint f = footprint_of(tmpl_w, tmpl_h, sr);
+    if (f.w > EVOREG_MAX_DIMENSION || f.h > EVOREG_MAX_DIMENSION) return EVOREG_ERR_TOO_LARGE;
+    *fw = f.w;
+    *fh = f.h;
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_distance(int32_t tmpl_w, int32_t tmpl_h, evoreg_pose a, evoreg_pose b,
+                              evoreg_real *distance) {
+    if (distance == nullptr) return EVOREG_ERR_NULL;
+    int32_t aw, ah, bw, bh;
+    evoreg_status st = evoreg_footprint(tmpl_w, tmpl_h, a.s, &aw, &ah);
+    if (st == EVOREG_OK) st = evoreg_footprint(tmpl_w, tmpl_h, b.s, &bw, &bh);
+    if (st != EVOREG_OK) return st;
+    if (!position_ok(a.x, a.y) || !position_ok(b.x, b.y)) return EVOREG_ERR_POSE;
+    // Twice the centre, 2x + fw, is an integer: the halves stay exact.
+    const real dx = real_half_of((2 * int64_t(a.x) + aw) - (2 * int64_t(b.x) + bw));
+    const real dy = real_half_of((2 * int64_t(a.y) + ah) - (2 * int64_t(b.y) + bh));
+    const real ds = real_from_api(a.s) - real_from_api(b.s);
+    *distance = real_to_api(real_hypot3(dx, dy, ds));
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_resample(const evoreg_image *src, uint8_t *dst, int32_t dst_w,
+                              int32_t dst_h, size_t dst_stride) {
+    evoreg_status st = check_image(src);
+    if (st != EVOREG_OK) return st;
+    if (dst == nullptr) return EVOREG_ERR_NULL;
+    const evoreg_image out = {dst, dst_w, dst_h, dst_stride};
+    st = check_image(&out);
+    if (st != EVOREG_OK) return st;
+    const ImageView from{src->pixels, src->width, src->height, src->stride};
+    if (bytes_overlap(dst, ImageView{dst, dst_w, dst_h, dst_stride}.span(), from.pixels, from.span()))
+        return EVOREG_ERR_OVERLAP;
+    resample(from, dst, dst_w, dst_h, dst_stride);
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
+                                 int32_t tmpl_w, int32_t tmpl_h) {
+    if (cfg == nullptr) return EVOREG_ERR_NULL;
+    evoreg_status st = check_dimensions(scene_w, scene_h);
+    if (st == EVOREG_OK) st = check_dimensions(tmpl_w, tmpl_h);
+    if (st != EVOREG_OK) return st;
+
+    // Zeroed first: the settings of methods outside the build's set
+    // (EVOREG_METHODS) stay 0.
+    evoreg_config c = {};
+    c.size = sizeof(evoreg_config);
+    c.method = default_method();
+    const int32_t short_side = tmpl_w < tmpl_h ? tmpl_w : tmpl_h;
+    const real s_min = short_side <= 8 ? real(1) : real(8) / real_from_int(short_side);
+    const real sx = real_from_int(scene_w) / real_from_int(tmpl_w);
+    const real sy = real_from_int(scene_h) / real_from_int(tmpl_h);
+    const real s_max = sx < sy ? sx : sy;
+    const Footprint smallest = footprint_of(tmpl_w, tmpl_h, s_min);
+    if (s_max < s_min || smallest.w > scene_w || smallest.h > scene_h) return EVOREG_ERR_NO_FIT;
+    c.s_min = real_to_api(s_min);
+    c.s_max = real_to_api(s_max);
+    c.x_min = 0;
+    c.x_max = scene_w - smallest.w;
+    c.y_min = 0;
+    c.y_max = scene_h - smallest.h;
+    c.penalty = real_to_api(real(1000));
+    c.budget = 1000;
+    c.seed = 1;
+    c.cache_slots = 4;
+    // Each built method's own settings, from its file, in method order;
+    // through method_spec(), the one place that names the methods.
+    const Footprint largest = footprint_of(tmpl_w, tmpl_h, s_max);
+    const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h};
+    for (int32_t m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        const MethodSpec *spec = method_spec(static_cast<evoreg_method>(m));
+        if (spec != nullptr) spec->defaults(&c, sizes);
+    }
+    // The one setting a method reads from another's: annealing converges by
+    // the simplex's tolerance_s (evoreg.h). A set with annealing but not
+    // the simplex gives it the simplex's default (simplex.cpp) here.
+    if constexpr (method_built(EVOREG_METHOD_ANNEALING) && !method_built(EVOREG_METHOD_SIMPLEX))
+        c.simplex.tolerance_s = real_to_api(real(0.002));
+
+    c.progress = nullptr;
+    c.progress_user = nullptr;
+    c.preprocess = EVOREG_PREPROCESS_PYRAMID;
+    c.pyramid.min_side = 6;
+    c.pyramid.candidates = 4;
+    c.pixel_budget = uint64_t(4096) * uint64_t(scene_w) * uint64_t(scene_h);
+    *cfg = c;
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_swarm_set_preset(evoreg_swarm_config *swarm, evoreg_swarm_preset preset) {
+    if (swarm == nullptr) return EVOREG_ERR_NULL;
+    return swarm_apply_preset(swarm, preset) ? EVOREG_OK : EVOREG_ERR_CONFIG;
+}
+
+evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
+                                    int32_t tmpl_w, int32_t tmpl_h, size_t *size) {
+    if (size == nullptr) return EVOREG_ERR_NULL;
+    evoreg_config c;
+    evoreg_status st = copy_config(cfg, &c);
+    if (st == EVOREG_OK) st = check_dimensions(scene_w, scene_h);
+    if (st == EVOREG_OK) st = check_dimensions(tmpl_w, tmpl_h);
+    Geometry g;
+    if (st == EVOREG_OK) st = check_config(&c, scene_w, scene_h, tmpl_w, tmpl_h, &g);
+    if (st != EVOREG_OK) return st;
+    *size = g.workspace_bytes;
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmpl,
+                              const evoreg_config *cfg, evoreg_pose pose, void *workspace,
+                              size_t workspace_size, evoreg_evaluation *out) {
+    if (out == nullptr) return EVOREG_ERR_NULL;
+    evoreg_config c;
+    evoreg_status st = copy_config(cfg, &c);
+    Geometry g;
+    if (st == EVOREG_OK) st = check_inputs(scene, tmpl, &c, &g);
+    if (st != EVOREG_OK) return st;
+    const real s = real_from_api(pose.s);
+    if (!real_is_finite(s) || s < real_from_api(c.s_min) || s > real_from_api(c.s_max) ||
+        !position_ok(pose.x, pose.y))
+        return EVOREG_ERR_POSE;
+    Registration reg(*scene, *tmpl, c);
+    st = reg.carve(g, workspace, workspace_size, false);
+    if (st != EVOREG_OK) return st;
+    const Evaluation e = reg.evaluate(pose.x, pose.y, s);
+    out->error = value_to_api(e.error);
+    out->fw = e.fw;
+    out->fh = e.fh;
+    out->n_in = e.n_in;
+    out->n_out = e.n_out;
+    return EVOREG_OK;
+}
+
+evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,
+                              const evoreg_config *cfg, void *workspace, size_t workspace_size,
+                              evoreg_result *result) {
+    if (result == nullptr) return EVOREG_ERR_NULL;
+    // Read once: the callback may change the caller's config, or free it.
+    evoreg_config c;
+    evoreg_status st = copy_config(cfg, &c);
+    Geometry g;
+    if (st == EVOREG_OK) st = check_inputs(scene, tmpl, &c, &g);
+    if (st != EVOREG_OK) return st;
+    Registration reg(*scene, *tmpl, c);
+    st = reg.carve(g, workspace, workspace_size, true);
+    if (st != EVOREG_OK) return st;
+    return reg.run(result);
+}
+
+}  // extern "C"

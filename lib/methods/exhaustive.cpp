@@ -1,0 +1,183 @@
+// The exhaustive method.
+//
+// On a registration (problem().images set) it is exact: it returns the
+// objective's global minimum over every footprint size between the scale
+// limits (FootprintSizes: no size is skipped, each is evaluated at one scale
+// that gives it; in the fixed build a size that no Q16.16 scale gives does
+// not exist for the objective either) and every position of the bounds;
+// among equal errors, the first in walk order (the scale outermost and
+// ascending, then y, then x). With grid_stride > 1 it takes every
+// grid_stride-th x and y from the lower bounds instead, and is exact only
+// over those positions.
+//
+// Two steps:
+//   1. An incumbent (coarse_scan.h, at grid_stride 1): the auto method's
+//      pyramid search, run in the integral image's bytes before the image
+//      is built, its candidates and the descent from the best through the
+//      run's budgeted evaluations. Proving the minimum costs far less from
+//      a good incumbent: every bound is compared with its error from the
+//      first size on (without one, the sizes below the true one, walked
+//      first, prune against a poor best).
+//   2. The proof (certify.h): every size and position, skipped where a
+//      lower bound of the error shows it cannot beat the best (or tie it
+//      earlier in walk order), evaluated privately otherwise; each pose
+//      that becomes the best is evaluated through the run too (preferred
+//      on ties, Run::evaluate_preferred()), so the run's best is the answer
+//      whatever order the poses were found in. certify() is the same step
+//      from any incumbent (exhaustive.h).
+//
+// The bounds (block_bound.h), in the build's own arithmetic: the error is
+// value_ratio(SSD, n_in) + value_penalty(c, n_out), non-decreasing in the
+// SSD for fixed n_in, n_out in both builds, so an integer lower bound L of
+// the SSD gives an error bound never above the error evaluate() computes.
+// The template's block sums are known as intervals from its own pixels (no
+// footprint is resampled for the bounds; the cache resamples those whose
+// SSD is needed).
+//
+// Cost, charged to the run as pre-processing before the work (certify.h):
+// the pyramid search's levels and coarse evaluations; the integral image,
+// its area; a size's template sums, the pixels and taps they weigh; the row
+// test one unit a position, a tile two, a level one per block it reads; a
+// private SSD its pixels (counted as a pre-processing evaluation when
+// whole). Budgeted: the incumbent's candidates and descent, and each new
+// best. A refused charge (pixel budget spent, the evaluation budget or its
+// allowance spent, or the callback stopped the run) ends the method with
+// the run's stop reason and the run's best so far; the callback is polled
+// as the charges accrue.
+//
+// Without the scratch for the integral image (exhaustive_scratch_bytes())
+// there is neither incumbent search nor bound: every position the penalty
+// does not exclude is evaluated, the same answer, slower.
+//
+// On other problems (the analytic tests) it walks a grid, the last axis
+// outermost: discrete axes step by grid_stride, continuous ones by
+// scale_step, from the lower bound while <= the upper bound. A slice of the
+// outermost axis whose first point the problem calls equivalent to the
+// previous slice's is skipped whole.
+#include "exhaustive.h"
+#include "../registration/validate.h"
+
+#include "../objective/block_bound.h"
+#include "certify.h"
+#include "coarse_scan.h"
+#include "../common/footprint_sizes.h"
+#include "../optim/grid.h"
+#include "../objective/objective.h"
+#include "../optim/optimiser.h"
+
+namespace evoreg {
+
+namespace {
+
+void grid_walk(Run &run, const MethodSettings &settings) {
+    const Problem &p = run.problem();
+    const int outer = p.dim - 1;
+    Grid grid(p.dim);
+    for (int d = 0; d < p.dim; ++d)
+        grid.set_by_step(d, p.lower[d],
+                         p.discrete[d] ? real_from_int(settings.grid_stride)
+                                       : real_from_api(settings.scale_step),
+                         p.upper[d]);
+    real x[kMaxDim], start[kMaxDim], previous[kMaxDim];
+    bool have_previous = false;
+    for (int moved = outer; moved < p.dim;) {
+        grid.point(x);
+        if (moved >= outer) {  // the first point of a slice
+            run.snap(x, start);
+            const bool skip = have_previous && p.equivalent != nullptr &&
+                              p.equivalent(p.ctx, previous, start);
+            for (int d = 0; d < p.dim; ++d) previous[d] = start[d];
+            have_previous = true;
+            if (skip) {
+                moved = grid.advance(outer);
+                continue;
+            }
+        }
+        value fx;
+        if (!run.evaluate(x, &fx)) return;  // stop: BUDGET or CALLBACK
+        moved = grid.advance();
+    }
+    run.finish(EVOREG_STOP_COMPLETE);
+}
+
+}  // namespace
+
+// The constant of exhaustive.h's formula (and of EVOREG_EXHAUSTIVE_BYTES).
+static_assert(kBoundScratchRoom == 2720,
+              "the template block sums changed: update exhaustive.h and evoreg.h");
+
+namespace {
+
+int32_t clamp_to(int64_t v, int32_t n) { return v < 0 ? 0 : (v > n ? n : int32_t(v)); }
+
+}  // namespace
+
+Cover exhaustive_cover(int32_t scene_w, int32_t scene_h, int32_t x_min, int32_t x_max,
+                       int32_t y_min, int32_t y_max, int32_t fw_max, int32_t fh_max) {
+    Cover c;
+    c.x0 = clamp_to(x_min, scene_w);
+    c.y0 = clamp_to(y_min, scene_h);
+    c.w = clamp_to(int64_t(x_max) + fw_max, scene_w) - c.x0;
+    c.h = clamp_to(int64_t(y_max) + fh_max, scene_h) - c.y0;
+    return c;
+}
+
+size_t exhaustive_scratch_bytes(int32_t cover_w, int32_t cover_h) {
+    return BlockBound::bytes(cover_w, cover_h);
+}
+
+evoreg_status exhaustive(Run &run, const MethodSettings &settings, Arena &scratch) {
+    if (run.problem().images == nullptr) {
+        grid_walk(run, settings);
+        return EVOREG_OK;
+    }
+    const ImageProblem &im = *run.problem().images;
+    Certifier c(run, im, settings.grid_stride);
+    c.carve(scratch);
+    // The incumbent: a coarse search in the integral image's bytes, its
+    // best polished through the run (on the walk's grid only at stride 1).
+    size_t room = 0;
+    uint8_t *spare = c.spare(&room);
+    if (settings.grid_stride == 1 && spare != nullptr && !coarse_search(run, im, spare, room))
+        return EVOREG_OK;
+    if (run.used() > 0) {
+        const real *b = run.best_x();
+        const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, b[2]);
+        c.offer_known(ExactPose{real_round(b[0]), real_round(b[1]), f.w, f.h, b[2]}, run.best_f());
+    }
+    if (c.walk()) run.finish(EVOREG_STOP_COMPLETE);
+    return EVOREG_OK;
+}
+
+
+namespace {
+
+evoreg_status check_exhaustive(const evoreg_config &c, const ImageSizes &) {
+    if (c.grid_stride < 1 || c.grid_stride > EVOREG_MAX_DIMENSION ||
+        !api_positive_to(c.scale_step, real(30000)))
+        return EVOREG_ERR_CONFIG;
+    // The analytic problems' scale grid stays within kMaxGridCount points,
+    // counted the same way in both builds.
+    if (real_grid_count(real_from_api(c.s_min), real_from_api(c.scale_step),
+                        real_from_api(c.s_max)) >= kMaxGridCount)
+        return EVOREG_ERR_CONFIG;
+    return EVOREG_OK;
+}
+
+size_t exhaustive_scratch(const evoreg_config &c, const ImageSizes &z) {
+    const Cover k = exhaustive_cover(z.scene_w, z.scene_h, c.x_min, c.x_max, c.y_min, c.y_max,
+                                     z.fw_max, z.fh_max);
+    return exhaustive_scratch_bytes(k.w, k.h);
+}
+
+void exhaustive_defaults(evoreg_config *c, const ImageSizes &) {
+    c->grid_stride = 1;
+    c->scale_step = real_to_api(real(0.01));
+}
+
+}  // namespace
+
+const MethodSpec kExhaustiveSpec = {exhaustive, check_exhaustive, exhaustive_scratch,
+                                    exhaustive_defaults};
+
+}  // namespace evoreg

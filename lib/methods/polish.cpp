@@ -1,0 +1,93 @@
+// The pre-processing's last stage: the pyramid search (pyramid_search.h)
+// has evaluated its candidates at full resolution, each within a pixel or
+// two and a few footprint sizes of a minimum; the best few are polished by
+// the descent of descent.h, through the run's budgeted evaluations, until
+// no neighbour is better.
+#include "../optim/descent.h"
+#include "../optim/optimiser.h"
+
+namespace evoreg {
+
+namespace {
+
+constexpr uint32_t kPolished = 3;
+// A rival's walk: a copy of a repeated pattern aligns within a few steps;
+// one that walks on is climbing a valley towards another match (as a
+// footprint inside a silhouette grows to the whole), which a rival need not
+// reach.
+constexpr int kRivalSteps = 4;
+
+}  // namespace
+
+bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) {
+    const Problem &p = run.problem();
+    if (p.images == nullptr || p.images->scales == nullptr || p.images->scale_count == 0)
+        return true;
+    const ImageProblem &im = *p.images;
+    const int32_t bounds[4] = {real_round(p.lower[0]), real_round(p.lower[1]), real_round(p.upper[0]),
+                               real_round(p.upper[1])};
+    const uint32_t n = start_count < kPolished ? start_count : kPolished;
+    for (uint32_t k = 0; k < n; ++k) {
+        real *start = starts + k * kMaxDim;
+        int32_t x = real_round(start[0]), y = real_round(start[1]);
+        real scale = start[2];
+        value fx = values[k];
+        const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
+            const real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
+            return run.evaluate(q, v);
+        };
+        for (int step = 0; k == 0 || step < kRivalSteps; ++step) {
+            // A rival that walks into the best start's match serves
+            // nothing more: it stops there.
+            if (k > 0 && same_match(footprint_of(im.tmpl.width, im.tmpl.height, scale), x, y,
+                                    footprint_of(im.tmpl.width, im.tmpl.height, starts[2]),
+                                    real_round(starts[0]), real_round(starts[1])))
+                break;
+            SizeWindow w;
+            window_from_table(im.scales, im.scale_count, scale, &w);
+            // The best start walks wide steps; the others, which serve
+            // the verdict as rivals, narrow ones.
+            if (k > 0) w.shifted = kShiftedSteps;
+            const Step st = descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
+            if (st == Step::kStopped) return false;
+            if (st == Step::kStayed) break;
+        }
+        start[0] = real_from_int(x);
+        start[1] = real_from_int(y);
+        start[2] = scale;
+        values[k] = fx;
+    }
+    // Best first again: a polished start may have overtaken another.
+    for (uint32_t k = 1; k < n; ++k)
+        for (uint32_t j = k; j > 0 && values[j] < values[j - 1]; --j) {
+            for (int d = 0; d < kMaxDim; ++d) {
+                const real t = starts[j * kMaxDim + d];
+                starts[j * kMaxDim + d] = starts[(j - 1) * kMaxDim + d];
+                starts[(j - 1) * kMaxDim + d] = t;
+            }
+            const value t = values[j];
+            values[j] = values[j - 1];
+            values[j - 1] = t;
+        }
+    return true;
+}
+
+evoreg_status automatic(Run &run, const MethodSettings &, Arena &) {
+    // The pre-processing has found and polished the candidates: what is
+    // left of the budget is not needed.
+    run.finish(EVOREG_STOP_CONVERGED);
+    return EVOREG_OK;
+}
+
+namespace {
+
+evoreg_status check_auto(const evoreg_config &, const ImageSizes &) { return EVOREG_OK; }
+size_t auto_scratch(const evoreg_config &, const ImageSizes &) { return 0; }
+void auto_defaults(evoreg_config *, const ImageSizes &) {}
+
+}  // namespace
+
+// auto has no settings of its own: the pyramid's are the pre-processing's.
+const MethodSpec kAutoSpec = {automatic, check_auto, auto_scratch, auto_defaults};
+
+}  // namespace evoreg

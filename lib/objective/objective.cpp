@@ -1,0 +1,86 @@
+#include "objective.h"
+
+#include "../kernels/resample.h"
+#include "../kernels/ssd.h"
+
+namespace evoreg {
+
+namespace {
+
+int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
+int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
+
+}  // namespace
+
+Clip clip(int32_t scene_w, int32_t scene_h, int32_t fw, int32_t fh, int32_t x, int32_t y) {
+    // Inputs are bounded, so no product overflows.
+    Clip c;
+    c.i0 = max32(0, -x), c.i1 = min32(fw, scene_w - x);
+    c.j0 = max32(0, -y), c.j1 = min32(fh, scene_h - y);
+    c.n_in = (c.i1 > c.i0 && c.j1 > c.j0) ? uint64_t(c.i1 - c.i0) * uint64_t(c.j1 - c.j0) : 0;
+    c.n_out = uint64_t(fw) * uint64_t(fh) - c.n_in;
+    return c;
+}
+
+value error_of(uint64_t sum, const Clip &c, real penalty) {
+    const value outside = value_penalty(penalty, c.n_out);
+    return c.n_in == 0 ? outside : value_ratio(sum, c.n_in) + outside;
+}
+
+Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
+                           int32_t x, int32_t y, real penalty) {
+    // The part of the footprint [x, x+fw) x [y, y+fh) inside the scene, in
+    // footprint coordinates.
+    const Clip c = clip(scene.width, scene.height, fw, fh, x, y);
+    const uint64_t sum =
+        c.n_in == 0 ? 0
+                    : ssd(scene.row(y + c.j0) + (x + c.i0), scene.stride,
+                          t + static_cast<size_t>(c.j0) * size_t(fw) + c.i0, size_t(fw),
+                          c.i1 - c.i0, c.j1 - c.j0);
+    return Evaluation{error_of(sum, c, penalty), fw, fh, c.n_in, c.n_out};
+}
+
+const uint8_t *FootprintRows::row(int32_t j, int32_t i0, int32_t i1) {
+    if (cached_ != nullptr) return cached_ + size_t(j) * size_t(fw_);
+    const Tap ty = AxisTaps(tmpl_.height, fh_, j).next();
+    const uint8_t *r0 = tmpl_.row(ty.i0);
+    resample_taps(r0, r0 + (ty.step ? tmpl_.stride : 0), ty, taps_->get(tmpl_.width, fw_) + i0,
+                  i1 - i0, room_ + i0);
+    return room_;
+}
+
+Evaluation footprint_error_rows(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh,
+                                int32_t x, int32_t y, real penalty) {
+    const Clip c = clip(scene.width, scene.height, fw, fh, x, y);
+    uint64_t sum = 0;
+    if (c.n_in != 0)
+        for (int32_t j = c.j0; j < c.j1; ++j)
+            sum += ssd(scene.row(y + j) + (x + c.i0), 0, t.row(j, c.i0, c.i1) + c.i0, 0,
+                       c.i1 - c.i0, 1);
+    return Evaluation{error_of(sum, c, penalty), fw, fh, c.n_in, c.n_out};
+}
+
+FootprintRows Objective::rows(int32_t fw, int32_t fh) {
+    return FootprintRows(cache_.get(tmpl_, tmpl_id_, fw, fh), tmpl_, fw, fh, row_room_, taps_);
+}
+
+Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
+    if (!overlaps(scene_, fw, fh, x, y)) return footprint_error(scene_, nullptr, fw, fh, x, y, penalty_);
+    value known;
+    if (memo_ != nullptr && memo_->find(x, y, fw, fh, &known)) {
+        const Clip c = clip(scene_.width, scene_.height, fw, fh, x, y);
+        return Evaluation{known, fw, fh, c.n_in, c.n_out};
+    }
+    const uint8_t *t = cache_.get(tmpl_, tmpl_id_, fw, fh);
+    Evaluation e;
+    if (t != nullptr) {
+        e = footprint_error(scene_, t, fw, fh, x, y, penalty_);
+    } else {
+        FootprintRows rows(nullptr, tmpl_, fw, fh, row_room_, taps_);
+        e = footprint_error_rows(scene_, rows, fw, fh, x, y, penalty_);
+    }
+    if (memo_ != nullptr) memo_->insert(x, y, fw, fh, e.error);
+    return e;
+}
+
+}  // namespace evoreg

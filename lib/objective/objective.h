@@ -1,0 +1,112 @@
+// The registration objective (defined at the top of evoreg.h) at one pose:
+//     error = SSD(scene, resampled template) / n_in + c * n_out
+// over the footprint's pixels inside (n_in) and outside (n_out) the scene.
+#ifndef EVOREG_OBJECTIVE_H
+#define EVOREG_OBJECTIVE_H
+
+#include <stdint.h>
+
+#include "evaluation_memo.h"
+#include "footprint_cache.h"
+#include "../common/image_view.h"
+#include "../common/numeric.h"
+#include "../kernels/resample.h"
+
+namespace evoreg {
+
+struct Evaluation {
+    value error;
+    int32_t fw, fh;
+    uint64_t n_in, n_out;
+};
+
+// The objective's error for a footprint fw x fh at (x, y) of scene, the
+// template already resampled to it in t (rows fw apart; not read when the
+// footprint misses the scene): the one formula every level and method uses.
+Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
+                           int32_t x, int32_t y, real penalty);
+
+// Where a fw x fh footprint at (x, y) meets the scene: footprint columns
+// [i0, i1) and rows [j0, j1), and its pixels inside and outside.
+struct Clip {
+    int32_t i0, i1, j0, j1;
+    uint64_t n_in, n_out;
+};
+Clip clip(int32_t scene_w, int32_t scene_h, int32_t fw, int32_t fh, int32_t x, int32_t y);
+
+// The objective's formula from the SSD over the pixels inside.
+value error_of(uint64_t sum, const Clip &c, real penalty);
+
+// A footprint's resampled template a row at a time: from the cache (rows fw
+// apart), or, for a footprint too large for it, each row resampled into
+// `room` (fw bytes) when asked for.
+class FootprintRows {
+public:
+    FootprintRows(const uint8_t *cached, const ImageView &tmpl, int32_t fw, int32_t fh,
+                  uint8_t *room, ColumnTaps *taps)
+        : cached_(cached), tmpl_(tmpl), fw_(fw), fh_(fh), room_(room), taps_(taps) {}
+
+    // Row j, valid at columns [i0, i1) until the next call.
+    const uint8_t *row(int32_t j, int32_t i0, int32_t i1);
+
+private:
+    const uint8_t *cached_;
+    ImageView tmpl_;
+    int32_t fw_, fh_;
+    uint8_t *room_;
+    ColumnTaps *taps_;
+};
+
+// footprint_error() on a template given a row at a time.
+Evaluation footprint_error_rows(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh,
+                                int32_t x, int32_t y, real penalty);
+
+// True if a fw x fh footprint at (x, y) overlaps the scene.
+inline bool overlaps(const ImageView &scene, int32_t fw, int32_t fh, int32_t x, int32_t y) {
+    return x < scene.width && y < scene.height && x + fw > 0 && y + fh > 0;
+}
+
+class Objective {
+public:
+    // tmpl_id tells this objective's template from others in a shared cache.
+    Objective(const ImageView &scene, const ImageView &tmpl, uint32_t tmpl_id, real penalty,
+              FootprintCache &cache)
+        : scene_(scene), tmpl_(tmpl), tmpl_id_(tmpl_id), penalty_(penalty), cache_(cache) {}
+
+    void set_images(const ImageView &scene, const ImageView &tmpl) {
+        scene_ = scene;
+        tmpl_ = tmpl;
+        if (memo_ != nullptr) memo_->clear();
+    }
+
+    // Remembers the errors it computes there, and answers repeated poses
+    // from it (evaluation_memo.h); nullptr: none.
+    void set_memo(EvaluationMemo *memo) { memo_ = memo; }
+
+    // fw_max bytes for the rows of footprints the cache cannot hold, and
+    // their column taps.
+    void set_row_room(uint8_t *room, ColumnTaps *taps) { row_room_ = room, taps_ = taps; }
+
+    // |x|, |y| <= EVOREG_MAX_DIMENSION; the footprint within the one at
+    // s_max (cached, or streamed a row at a time when the cache is smaller).
+    Evaluation at(int32_t x, int32_t y, int32_t fw, int32_t fh);
+
+    // The footprint's template rows, cached or streamed.
+    FootprintRows rows(int32_t fw, int32_t fh);
+
+    const ImageView &tmpl() const { return tmpl_; }
+
+private:
+    ImageView scene_;
+    ImageView tmpl_;
+    uint32_t tmpl_id_;
+    real penalty_;
+    FootprintCache &cache_;
+    uint8_t *row_room_ = nullptr;
+    ColumnTaps *taps_ = nullptr;
+    EvaluationMemo *memo_ = nullptr;
+};
+
+}  // namespace evoreg
+
+#endif

@@ -1,0 +1,87 @@
+// The registration as an optimisation problem: the objective over the
+// caller's images, the footprint cache carved from the workspace, the
+// Problem (x, y discrete; s continuous) that the optimisers minimise, and
+// for the simplex its coarse twin over box-filtered images.
+#ifndef EVOREG_REGISTRATION_H
+#define EVOREG_REGISTRATION_H
+
+#include "../../include/evoreg.h"
+#include "../optim/descent.h"
+#include "../objective/footprint_cache.h"
+#include "../objective/objective.h"
+#include "../optim/optimiser.h"
+#include "../methods/pyramid_search.h"
+#include "validate.h"
+#include "../objective/verdict.h"
+
+namespace evoreg {
+
+class Registration {
+public:
+    // Inputs have passed check_image() and check_config().
+    Registration(const evoreg_image &scene, const evoreg_image &tmpl, const evoreg_config &cfg);
+
+    // Carves the workspace: the cache, and for a registration (`for_run`)
+    // the method's coarse images and scratch; EVOREG_ERR_OVERLAP if it
+    // overlaps an image, EVOREG_ERR_WORKSPACE if it is smaller than
+    // evoreg_workspace_size() says.
+    evoreg_status carve(const Geometry &geometry, void *workspace, size_t workspace_size,
+                        bool for_run);
+
+    // The objective at a pose with s inside the config's scale limits.
+    Evaluation evaluate(int32_t x, int32_t y, real s);
+
+    // Runs the configured method and fills *result; EVOREG_ERR_INTERNAL
+    // (nothing written) if the method's invariants failed.
+    evoreg_status run(evoreg_result *result);
+
+private:
+    static value problem_f(void *ctx, const real *x);
+    static value coarse_f(void *ctx, const real *x);
+    static bool problem_equivalent(void *ctx, const real *a, const real *b);
+    static uint64_t problem_cost(void *ctx, const real *x);
+    static uint64_t coarse_cost(void *ctx, const real *x);
+    static const uint8_t *resampled(void *ctx, int32_t fw, int32_t fh);
+    static bool progress(void *ctx, uint32_t used, value best_f, const real *best_x);
+    evoreg_pose pose_of(const real *x) const;
+    // The pyramid search, its candidates evaluated and handed to the method
+    // as starts (and, for the stochastic methods, as the region to search).
+    void preprocess(Run &run);
+    void verdict(Run &run, evoreg_result *r);
+    bool prove(Run &run);
+    bool settled(Run &run, const evoreg_result &r);
+    real scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan, value *error);
+    bool extra_error(Run &run, int32_t x, int32_t y, real s, value *error);
+    template <typename Eval>
+    bool rises_beyond(int32_t x, int32_t y, Footprint f, value error, const int32_t bounds[4],
+                      const SizeWindow &w, const Eval &eval);
+    static constexpr int kSettleSteps = 8;
+
+    // A copy: the caller's config may change during the run (the callback
+    // may do anything), the run reads this one.
+    const evoreg_config cfg_;
+    ImageView scene_;
+    ImageView tmpl_;
+    Arena arena_;
+    FootprintCache cache_;
+    ColumnTaps taps_;  // of footprints streamed a row at a time
+    bool streams_ = false;  // under a workspace limit (workspace_plan.h)
+    size_t full_area_ = 0;  // the footprint at s_max
+    EvaluationMemo memo_;  // once the search has run: the polish's, the method's, the verdict's
+    Objective objective_;
+    Objective coarse_objective_;
+    int32_t coarse_factor_ = 1;
+    int32_t coarse_tmpl_w_ = 1, coarse_tmpl_h_ = 1;
+    Problem problem_;
+    Problem coarse_problem_;
+    ImageProblem images_;
+    PyramidSearch pyramid_;
+    bool use_pyramid_ = false;
+    real starts_[EVOREG_MAX_CANDIDATES * kMaxDim] = {};
+    value start_values_[EVOREG_MAX_CANDIDATES] = {};
+    uint32_t start_count_ = 0;
+};
+
+}  // namespace evoreg
+
+#endif

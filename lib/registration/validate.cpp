@@ -1,0 +1,165 @@
+#include "validate.h"
+
+#include "../objective/footprint_cache.h"
+#include "../common/numeric.h"
+#include "../optim/optimiser.h"
+#include "../methods/pyramid_search.h"
+#include "../common/workspace.h"
+#include "workspace_plan.h"
+
+namespace evoreg {
+
+namespace {
+
+constexpr uint32_t kMaxCacheSlots = 1024;
+
+bool coordinate_ok(int32_t v) { return v >= -EVOREG_MAX_DIMENSION && v <= EVOREG_MAX_DIMENSION; }
+
+// The config's numbers as the library's: float, or Q16.16 raw integers.
+real R(evoreg_real v) { return real_from_api(v); }
+
+// The pre-processing's settings (shared by the methods that read them),
+// then the method's own (its MethodSpec's check).
+evoreg_status check_method(const evoreg_config &c, const MethodSpec &spec, const ImageSizes &sizes) {
+    const int32_t preprocess = enum_value(c.preprocess);
+    const bool reads_preprocess = c.method != EVOREG_METHOD_EXHAUSTIVE && c.method != EVOREG_METHOD_AUTO;
+    if (reads_preprocess && (preprocess < EVOREG_PREPROCESS_NONE || preprocess > EVOREG_PREPROCESS_PYRAMID ||
+                             (preprocess == EVOREG_PREPROCESS_GRID && c.method != EVOREG_METHOD_SIMPLEX)))
+        return EVOREG_ERR_CONFIG;
+    if (uses_pyramid(c) && (c.pyramid.min_side < 4 || c.pyramid.min_side > 64 ||
+                            c.pyramid.candidates < 1 || c.pyramid.candidates > EVOREG_MAX_CANDIDATES))
+        return EVOREG_ERR_CONFIG;
+    return spec.check(c, sizes);
+}
+
+}  // namespace
+
+// Read as ints: the method may not have been validated yet.
+bool uses_pyramid(const evoreg_config &cfg) {
+    switch (enum_value(cfg.method)) {
+    case EVOREG_METHOD_AUTO: return true;
+    case EVOREG_METHOD_SIMPLEX:
+    case EVOREG_METHOD_ANNEALING:
+    case EVOREG_METHOD_GENETIC:
+    case EVOREG_METHOD_SWARM: return enum_value(cfg.preprocess) == EVOREG_PREPROCESS_PYRAMID;
+    default: return false;
+    }
+}
+
+bool wants_proof(const evoreg_config &cfg) {
+    return cfg.certify != 0 && enum_value(cfg.method) != EVOREG_METHOD_EXHAUSTIVE;
+}
+
+bool uses_grid(const evoreg_config &cfg) {
+    return method_built(EVOREG_METHOD_SIMPLEX) && enum_value(cfg.method) == EVOREG_METHOD_SIMPLEX &&
+           enum_value(cfg.preprocess) == EVOREG_PREPROCESS_GRID;
+}
+
+bool api_finite_in(evoreg_real api, real lo, real hi) {
+    const real v = real_from_api(api);
+    return real_is_finite(v) && v >= lo && v <= hi;
+}
+bool api_positive(evoreg_real api) {
+    return real_is_finite(real_from_api(api)) && real_from_api(api) > real(0);
+}
+
+bool api_positive_to(evoreg_real api, real hi) {
+    return api_positive(api) && real_from_api(api) <= hi;
+}
+
+bool position_ok(int32_t x, int32_t y) { return coordinate_ok(x) && coordinate_ok(y); }
+
+evoreg_status check_dimensions(int32_t width, int32_t height) {
+    if (width <= 0 || height <= 0) return EVOREG_ERR_IMAGE_SIZE;
+    if (width > EVOREG_MAX_DIMENSION || height > EVOREG_MAX_DIMENSION) return EVOREG_ERR_TOO_LARGE;
+    return EVOREG_OK;
+}
+
+evoreg_status check_image(const evoreg_image *image) {
+    if (image == nullptr || image->pixels == nullptr) return EVOREG_ERR_NULL;
+    const evoreg_status st = check_dimensions(image->width, image->height);
+    if (st != EVOREG_OK) return st;
+    if (image->stride < static_cast<size_t>(image->width)) return EVOREG_ERR_STRIDE;
+    // The last pixel's offset, stride * (height - 1) + width - 1, must fit.
+    if (image->stride > (SIZE_MAX - size_t(image->width)) / size_t(image->height))
+        return EVOREG_ERR_TOO_LARGE;
+    return EVOREG_OK;
+}
+
+evoreg_status copy_config(const evoreg_config *cfg, evoreg_config *out) {
+    if (cfg == nullptr) return EVOREG_ERR_NULL;
+    uint32_t size;
+    __builtin_memcpy(&size, &cfg->size, sizeof size);
+    if (size < EVOREG_CONFIG_SIZE_MIN || size > sizeof(evoreg_config)) return EVOREG_ERR_CONFIG_SIZE;
+    // Every field of this layout is within EVOREG_CONFIG_SIZE_MIN: what
+    // lies past the caller's size is padding. A later layout fills the
+    // fields it appends from the defaults here.
+    evoreg_config c = {};
+    __builtin_memcpy(&c, cfg, size);
+    *out = c;
+    return EVOREG_OK;
+}
+
+evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
+                           int32_t tmpl_w, int32_t tmpl_h, Geometry *g) {
+    if (cfg == nullptr) return EVOREG_ERR_NULL;
+    const MethodSpec *spec = method_spec(cfg->method);
+    if (spec == nullptr) return EVOREG_ERR_METHOD;
+    if (!api_positive(cfg->s_min) || !real_is_finite(R(cfg->s_max)) || R(cfg->s_min) > R(cfg->s_max))
+        return EVOREG_ERR_SCALE;
+    if (cfg->x_min > cfg->x_max || cfg->y_min > cfg->y_max || !position_ok(cfg->x_min, cfg->y_min) ||
+        !position_ok(cfg->x_max, cfg->y_max) ||
+        cfg->x_max - cfg->x_min > EVOREG_MAX_DIMENSION || cfg->y_max - cfg->y_min > EVOREG_MAX_DIMENSION)
+        return EVOREG_ERR_BOUNDS;
+    if (!api_finite_in(cfg->penalty, real(0), real(30000))) return EVOREG_ERR_CONFIG;
+    if (cfg->budget == 0) return EVOREG_ERR_BUDGET;
+    if (cfg->cache_slots == 0 || cfg->cache_slots > kMaxCacheSlots) return EVOREG_ERR_CONFIG;
+    // The proof is the exhaustive's walk: a method set without it has none.
+    if (cfg->certify != 0 && (cfg->certify != 1 || !method_built(EVOREG_METHOD_EXHAUSTIVE)))
+        return EVOREG_ERR_CONFIG;
+
+    Geometry out;
+    const Footprint smallest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_min));
+    const Footprint largest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_max));
+    out.fw_min = smallest.w, out.fh_min = smallest.h;
+    out.fw_max = largest.w, out.fh_max = largest.h;
+    const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h};
+    const evoreg_status st = check_method(*cfg, *spec, sizes);
+    if (st != EVOREG_OK) return st;
+    if (out.fw_max > EVOREG_MAX_DIMENSION || out.fh_max > EVOREG_MAX_DIMENSION)
+        return EVOREG_ERR_TOO_LARGE;
+    if (out.fw_min > scene_w || out.fh_min > scene_h) return EVOREG_ERR_NO_FIT;
+
+    out.cache_area = size_t(out.fw_max) * size_t(out.fh_max);
+    out.cache_pool = FootprintCache::pool_for(cfg->cache_slots, out.cache_area);
+    const size_t cache = FootprintCache::bytes(cfg->cache_slots, out.cache_pool);
+    out.preprocess_bytes = 0;
+    if (uses_grid(*cfg))
+        out.preprocess_bytes = EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h,
+                                                       int32_t(cfg->simplex.preprocess_factor));
+    if (uses_pyramid(*cfg))
+        out.preprocess_bytes = PyramidSearch::bytes(scene_w, scene_h, tmpl_w, tmpl_h, out.fw_max,
+                                                    out.fh_max, cfg->pyramid.candidates);
+    out.optimiser_bytes = spec->scratch_bytes(*cfg, sizes);
+    // The proof's scratch (the exhaustive's own), after the method's
+    // (Registration::run()).
+    if (method_built(EVOREG_METHOD_EXHAUSTIVE) && wants_proof(*cfg)) {
+        const size_t proof = method_spec(EVOREG_METHOD_EXHAUSTIVE)->scratch_bytes(*cfg, sizes);
+        if (proof > SIZE_MAX / 4) return EVOREG_ERR_TOO_LARGE;
+        out.optimiser_bytes += proof;
+    }
+    // Each term is below 2^32 * 48 or checked; only the cache and the
+    // exhaustive's integral image can be huge.
+    if (cache > SIZE_MAX / 2 || out.optimiser_bytes > SIZE_MAX / 4) return EVOREG_ERR_TOO_LARGE;
+    out.workspace_bytes = EVOREG_WORKSPACE_SIZE(cache, out.preprocess_bytes + out.optimiser_bytes);
+    out.scene_from = out.tmpl_from = 1;
+    out.streams = false;
+    if (cfg->workspace_limit != 0) {
+        const evoreg_status fit = plan_within_limit(*cfg, sizes, &out);
+        if (fit != EVOREG_OK) return fit;
+    }
+    *g = out;
+    return EVOREG_OK;
+}
+
+}  // namespace evoreg
