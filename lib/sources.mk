@@ -15,7 +15,9 @@ LIB_SOURCES := \
 	lib/optim/grid.cpp \
 	lib/optim/nelder_mead.cpp \
 	lib/optim/run.cpp \
+	lib/optim/settings.cpp \
 	lib/methods/annealing.cpp \
+	lib/methods/auto.cpp \
 	lib/methods/certify.cpp \
 	lib/methods/coarse_scan.cpp \
 	lib/methods/exhaustive.cpp \

@@ -13,7 +13,7 @@
 // each in a random direction.
 #include "../optim/nelder_mead.h"
 #include "../optim/optimiser.h"
-#include "../registration/validate.h"
+#include "../optim/settings.h"
 
 namespace evoreg {
 

@@ -55,7 +55,7 @@
 // outermost axis whose first point the problem calls equivalent to the
 // previous slice's is skipped whole.
 #include "exhaustive.h"
-#include "../registration/validate.h"
+#include "../optim/settings.h"
 
 #include "../objective/block_bound.h"
 #include "certify.h"

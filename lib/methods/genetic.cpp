@@ -15,7 +15,7 @@
 // - a child whose snapped point equals its parent's keeps the parent's
 //   value without an evaluation.
 #include "../optim/optimiser.h"
-#include "../registration/validate.h"
+#include "../optim/settings.h"
 
 namespace evoreg {
 

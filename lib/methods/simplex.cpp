@@ -17,7 +17,7 @@
 #include "../optim/grid.h"
 #include "../optim/nelder_mead.h"
 #include "../optim/optimiser.h"
-#include "../registration/validate.h"
+#include "../optim/settings.h"
 
 namespace evoreg {
 

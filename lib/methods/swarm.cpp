@@ -5,7 +5,7 @@
 // particle moves. evoreg.h documents the initialisation, the walls and the
 // convergence test; the presets are set by evoreg_swarm_set_preset().
 #include "../optim/optimiser.h"
-#include "../registration/validate.h"
+#include "../optim/settings.h"
 
 namespace evoreg {
 

@@ -1,6 +1,6 @@
 #include "optimiser.h"
 #include "../common/invariant.h"
-#include "../registration/validate.h"
+#include "settings.h"
 
 namespace evoreg {
 

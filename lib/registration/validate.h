@@ -8,6 +8,7 @@
 
 #include "../../include/evoreg.h"
 #include "../common/numeric.h"
+#include "../optim/settings.h"
 
 namespace evoreg {
 
@@ -25,33 +26,6 @@ struct Geometry {
     int scene_from, tmpl_from;
     bool streams;
 };
-
-// Whether a (valid) config's method runs the pyramid search, or the
-// simplex's grid.
-bool uses_pyramid(const evoreg_config &cfg);
-bool uses_grid(const evoreg_config &cfg);
-// Whether a (valid) config asks a method other than the exhaustive to
-// prove its result (cfg.certify).
-bool wants_proof(const evoreg_config &cfg);
-
-// Checks of config numbers, as the library reads them (float, or Q16.16).
-bool api_finite_in(evoreg_real v, real lo, real hi);  // finite, in [lo, hi]
-bool api_positive(evoreg_real v);                     // finite, > 0
-bool api_positive_to(evoreg_real v, real hi);         // finite, in (0, hi]
-
-// The int stored in one of the header's enums. The header lets a caller
-// store any int there, which would be undefined behaviour to load as the
-// enum type: read its bytes as an int.
-template <typename Enum>
-int32_t enum_value(const Enum &e) {
-    static_assert(sizeof(Enum) == sizeof(int32_t), "the header's enums are ints");
-    int32_t v;
-    __builtin_memcpy(&v, &e, sizeof v);
-    return v;
-}
-
-// Generous caps that keep every count's arithmetic far from overflow.
-constexpr uint32_t kMaxCount = 1u << 16;
 
 evoreg_status check_dimensions(int32_t width, int32_t height);
 // A footprint corner within +-EVOREG_MAX_DIMENSION on both axes.
