@@ -95,7 +95,7 @@ PACKAGES_TOOL := libstb-dev
 PACKAGES_TEST := libcmocka-dev libstb-dev libxml2-utils pkgconf
 
 .PHONY: check-mode-mismatch all lib lib-static tools test demo bench bench-instructions bench-exhaustive sanitize size install clean help \
-        deps-tool deps-test check-symbols
+        deps-tool deps-test check-symbols check-layers
 
 ifeq ($(MODE),fixed)
 all: lib ## Build the library (static and shared) and the tool (MODE=fixed: the library; the tool is float)
@@ -229,6 +229,10 @@ check-symbols: $(LIB_A) $(LIB_SO)
 	if [ -n "$$bad" ]; then echo "$(LIB_SO) exports symbols without the mode's prefix: $$bad" >&2; exit 1; fi; \
 	echo "  CHECK   every symbol $(SYMBOL_PREFIX)*, or in the $(NAMESPACE) namespace; the shared library exports only $(SYMBOL_PREFIX)*"
 
+# An include across the layers of lib/README.md fails the build.
+check-layers: ## Check that every lib/ file includes only from its own layer and those below it
+	$(Q)sh lib/check_layers.sh
+
 # The fixed build runs the suites written for both modes, and the parity
 # test against the float build.
 FIXED_TEST_NAMES := test_numeric test_objective test_api test_exhaustive test_budget test_auto test_parity \
@@ -239,7 +243,7 @@ else
 RUN_TESTS := $(TEST_BINS)
 endif
 
-test: check-symbols $(RUN_TESTS) ## Build and run the CMocka tests, float build then fixed
+test: check-layers check-symbols $(RUN_TESTS) ## Build and run the CMocka tests, float build then fixed
 	@set -e; for t in $(RUN_TESTS); do echo "  RUN     $$t"; (cd tests && ../$$t); done
 ifneq ($(MODE),fixed)
 	$(Q)$(MAKE) --no-print-directory MODE=fixed test
