@@ -23,9 +23,7 @@ function resolve(dir, target,    n, i, parts, out, k, m) {
     return k
 }
 FNR == 1 { file = FILENAME; dir = file; sub(/\/[^\/]*$/, "", dir)
-           split(file, p, "/"); layer = p[2]
-           if (file != "lib/README.md" && (p[3] == "" || !(layer in known)))
-               fail(file ": in no layer of lib/README.md") }
+           split(file, p, "/"); layer = p[2] }
 file == "lib/README.md" {
     if ($0 ~ /^```layers/) { graph = 1; next }
     if (graph && $0 ~ /^```/) { graph = 0; close_graph(); next }
@@ -56,5 +54,11 @@ function close_graph(    changed, a, b, c, k, s) {
     if (q[2] == layer || (layer, q[2]) in on) next
     fail(file ":" FNR ": " layer "/ may not include " q[2] "/ (" t ")")
 }
-END { exit bad }
+END {
+    for (i = 2; i < ARGC; i++) {
+        split(ARGV[i], p, "/")
+        if (p[3] == "" || !(p[2] in known)) fail(ARGV[i] ": in no layer of lib/README.md")
+    }
+    exit bad
+}
 ' lib/README.md $files && echo "  CHECK   lib/ includes follow the layers of lib/README.md"
