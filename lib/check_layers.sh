@@ -27,6 +27,7 @@ FNR == 1 { file = FILENAME; dir = file; sub(/\/[^\/]*$/, "", dir)
 file == "lib/README.md" {
     if ($0 ~ /^```layers/) { graph = 1; next }
     if (graph && $0 ~ /^```/) { graph = 0; close_graph(); next }
+    if (graph) sub(/#.*/, "")
     if (graph && NF > 0) { known[$1] = 1; for (i = 2; i <= NF; i++) if ($i != "-") on[$1, $i] = 1 }
     next
 }

@@ -1,4 +1,4 @@
-// certify() (lib/exhaustive.h), through the library's internals, in both
+// certify() (lib/methods/exhaustive.h), through the library's internals, in both
 // builds, against a plain scan of every footprint size at every position:
 // on small synthetic scenes (noise, flat regions, periodic patterns, smooth
 // ramps) it certifies the true minimum, finds it from any other pose of the

@@ -1,4 +1,4 @@
-// The evaluation memo (lib/evaluation_memo.h), in both builds: it answers
+// The evaluation memo (lib/objective/evaluation_memo.h), in both builds: it answers
 // what it was told, forgets nothing between its fresh starts, and under an
 // objective gives what the objective computes, field for field.
 #include <setjmp.h>

@@ -647,7 +647,7 @@ static void images_at_the_limits(void **state) {
 
 /* One-row images accept any stride whose offsets fit, however large: no
  * second row is addressed. Fails under sanitizers on main at cbe545d:
- * ssd() (lib/ssd.cpp) steps its row pointers by the stride after the last
+ * ssd() (lib/kernels/ssd.cpp) steps its row pointers by the stride after the last
  * row too, pointer arithmetic that wraps (undefined behaviour) for these
  * strides: clang's UBSan reports SIZE_MAX - w, GCC's (make sanitize; it
  * reads the offset as signed) 2^63. Last in the list, since the report
@@ -1208,7 +1208,7 @@ static void callback_stop_is_reported(void **state) {
  * no starts) walks its own grid over the box, every preprocess_factor px,
  * so the grid's settings hold whatever the pre-processing. Before 75eed69
  * they were checked for the grid pre-processing only, and in the fixed
- * build factor 0 reached real_grid_count() (lib/numeric.h) as a zero
+ * build factor 0 reached real_grid_count() (lib/common/numeric.h) as a zero
  * divisor: SIGFPE. fuzz/corpus/register/bug-q16-simplex-factor-zero is the
  * fuzzer's case. */
 static void simplex_grid_step_zero(void **state) {

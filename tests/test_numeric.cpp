@@ -1,4 +1,4 @@
-// The fixed build's numeric layer (lib/numeric.h under EVOREG_FIXED_POINT):
+// The fixed build's numeric layer (lib/common/numeric.h under EVOREG_FIXED_POINT):
 // Q16.16 and Q47.16 helpers against a table of edge values and against
 // double, and saturation reported by the Run.
 #include <math.h>

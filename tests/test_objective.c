@@ -1,5 +1,5 @@
 /* evoreg_evaluate() and evoreg_resample() against a plain reference of
- * the objective's formula (evoreg.h, lib/resample.h), written here pixel by pixel without the library's
+ * the objective's formula (evoreg.h, lib/kernels/resample.h), written here pixel by pixel without the library's
  * tap tables, tiles, rectangle clipping or cache. */
 #include <setjmp.h>
 #include <stdarg.h>

@@ -1,5 +1,5 @@
 // The optimisers on analytic functions, through the library's internal
-// interface (lib/optimiser.h), without images: each reaches the known
+// interface (lib/optim/optimiser.h), without images: each reaches the known
 // minimum within a stated tolerance, never exceeds its budget, tracks the
 // best of every point it evaluated, and is deterministic.
 #include <math.h>

@@ -217,9 +217,10 @@ void too_small_workspace_fails() {
     }
 }
 
-// The SSD kernel at every alignment (lib/ssd.cpp's assembly on target: the
-// Thumb-2 DSP loop on M4, the Thumb-1 loop on M0; the plain loop on the
-// host), through evoreg_evaluate(): the scene's pixels start at offsets
+// The SSD kernel at every alignment (lib/kernels/ssd.cpp's assembly, in
+// lib/kernels/arm/, on target: the Thumb-2 DSP loop on M4, the Thumb-1 loop
+// on M0; the plain loop on the host), through evoreg_evaluate(): the
+// scene's pixels start at offsets
 // 0..3 with strides of every residue mod 4, so its rows start at every
 // phase and step through the phases every way; the footprint is 1..64 wide
 // (and 20, 52, 64 wide resampled), its rows in the cache at every phase
@@ -438,7 +439,7 @@ void sweep_at_every_alignment() {
 }
 
 
-// The resampler (lib/resample.cpp: the DSP assembly on M4, the Thumb-1 loop
+// The resampler (lib/kernels/resample.cpp: the DSP assembly on M4, the Thumb-1 loop
 // on M0, the plain loop on the host) against resample.h's rule computed
 // here byte by byte, with the 64-bit division it states: whole resamples
 // (resample(), as the cache fills a footprint and evoreg_resample() writes
