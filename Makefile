@@ -81,7 +81,8 @@ TOOL := $(BUILD)/evoreg
 
 TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_methods \
                 test_tool_synth test_tool_cli test_budget test_search test_auto test_hostile \
-                test_tool_image test_workspace_limit test_evaluation_memo test_certify
+                test_tool_image test_workspace_limit test_evaluation_memo test_certify \
+                test_config_size
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
 BENCH := $(BUILD)/tests/bench_objective
@@ -232,7 +233,8 @@ check-symbols: $(LIB_A) $(LIB_SO)
 # The fixed build runs the suites written for both modes, and the parity
 # test against the float build.
 FIXED_TEST_NAMES := test_numeric test_objective test_api test_exhaustive test_budget test_auto test_parity \
-                    test_hostile test_workspace_limit test_evaluation_memo test_certify
+                    test_hostile test_workspace_limit test_evaluation_memo test_certify \
+                    test_config_size
 ifeq ($(MODE),fixed)
 RUN_TESTS := $(FIXED_TEST_NAMES:%=$(BUILD)/tests/%) $(BUILD)/port/target_tests
 else
@@ -340,8 +342,9 @@ ifneq ($(MODE),fixed)
 endif
 
 # Both modes installed side by side into a temporary prefix; a user's
-# program built against each with pkg-config, shared and static, and run;
-# the installed tool run from elsewhere.
+# program built against each with pkg-config, shared (the stable API) and
+# static (with the header's static-linking section), and run; the
+# installed tool run from elsewhere.
 check-install: | deps-test ## Install both modes into a temporary prefix and build and run a program against each
 	@set -e; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
 	$(MAKE) --no-print-directory -s MODE=float install PREFIX=$$tmp > /dev/null; \
@@ -350,7 +353,7 @@ check-install: | deps-test ## Install both modes into a temporary prefix and bui
 	for pc in evoreg evoreg-q16; do \
 	  $(CC) $(C_STD) -Wall -Werror tests/install_check.c $$(pkg-config --cflags --libs $$pc) -o $$tmp/shared-$$pc; \
 	  LD_LIBRARY_PATH=$$tmp/lib $$tmp/shared-$$pc > /dev/null; \
-	  $(CC) $(C_STD) -Wall -Werror tests/install_check.c $$(pkg-config --cflags $$pc) \
+	  $(CC) $(C_STD) -Wall -Werror -DEVOREG_STATIC_LINKING_ONLY tests/install_check.c $$(pkg-config --cflags $$pc) \
 	    -Wl,-Bstatic $$(pkg-config --libs --static $$pc) -Wl,-Bdynamic -o $$tmp/static-$$pc; \
 	  if readelf -d $$tmp/static-$$pc | grep -q 'libevoreg'; then echo "static-$$pc needs a shared libevoreg" >&2; exit 1; fi; \
 	  $$tmp/static-$$pc > /dev/null; \

@@ -41,6 +41,13 @@
  * Errors: every entry point returns an evoreg_status. On any status other
  * than EVOREG_OK nothing is written through the output pointers.
  *
+ * Two parts: the stable API (everything up to "Static linking only"
+ * below), and a section that a program sees only if it defines
+ * EVOREG_STATIC_LINKING_ONLY before including this header: compile-time
+ * workspace sizes, the config's limits table and smallest size, facts of
+ * this version of the library that a program may rely on only when it is
+ * built with this header and linked with this version (statically).
+ *
  * Valid C99 and C++.
  */
 #ifndef EVOREG_H
@@ -277,11 +284,11 @@ typedef struct evoreg_progress {
  * result so far, before that work and with no verdict work (settled 0):
  * a stop costs at most 65536 comparisons, or one evaluation, more. Before
  * the first call the library reads the images once to carve the workspace
- * (the pyramid's levels, the grid's box filter; about 1 ms per 4
- * megapixels here). The callback may change anything of the caller's,
- * the config included: the library copies the config at entry. Not the
- * images' pixels: the run keeps what it has read of them (resampled
- * templates, pyramid levels, the errors of poses it may be asked again). */
+ * (the pyramid's levels, the grid's box filter). The callback may change
+ * anything of the caller's, the config included: the library copies the
+ * config at entry. Not the images' pixels: the run keeps what it has read
+ * of them (resampled templates, pyramid levels, the errors of poses it may
+ * be asked again). */
 typedef int (*evoreg_progress_fn)(void *user, const evoreg_progress *progress);
 
 /* Most starting points the simplex method refines. */
@@ -455,11 +462,12 @@ typedef struct evoreg_config {
     /* The config's size in bytes, as the caller's header declares it:
      * evoreg_config_init() sets it, and every entry point reads no more
      * than that of the config. The ABI rule: fields are only ever appended,
-     * never moved, resized or reused; a library accepts any size from
-     * EVOREG_CONFIG_SIZE_MIN (this layout, the first with the field) to its
-     * own sizeof(evoreg_config), and gives the fields a smaller config
-     * lacks (those a later version appended) their evoreg_config_init()
-     * defaults for the call's image sizes. Any other size (0: a config not
+     * never moved, resized or reused; a library accepts any size from that
+     * of the first layout with the field (up to pixel_budget:
+     * EVOREG_CONFIG_SIZE_MIN, static-linking section) to its own
+     * sizeof(evoreg_config), and gives the fields a smaller config lacks
+     * (those a later version appended) the values evoreg_config_init()
+     * gives them for the call's image sizes. Any other size (0: a config not
      * made by evoreg_config_init(); larger: a newer header than the
      * library) is refused with EVOREG_ERR_CONFIG_SIZE. */
     uint32_t size;
@@ -490,10 +498,10 @@ typedef struct evoreg_config {
      * evaluations too (coarse evaluations, the pyramid's levels, the
      * exhaustive's bounds) to 2^24 + budget * 2 * scene_w * scene_h units:
      * its pixel comparisons, and 128 for each step of it (a coarse
-     * evaluation, a row of bounds) (auto takes about 130 scene-sized passes in all on a
-     * 256^2 scene, the paper's grid 1.1 per evaluation of its budget); with
-     * pixel_budget 0, as in the paper, it counts evaluations only. Every method stops when it is spent (stop =
-     * EVOREG_STOP_BUDGET). */
+     * evaluation, a row of bounds); with pixel_budget 0, as in the paper,
+     * it counts evaluations only. Every method stops when it is spent
+     * (stop = EVOREG_STOP_BUDGET). What the methods use: see README,
+     * Measured. */
     uint32_t budget;
 
     /* Seed of the run's random number generator (PCG32): equal seeds and
@@ -545,8 +553,8 @@ typedef struct evoreg_config {
      * every level and stage) a registration may use; 0: no limit. It bounds
      * all the work, pre-processing included: a run stops (stop =
      * EVOREG_STOP_PIXEL_BUDGET) before an evaluation that would pass it.
-     * Default: 4096 per scene pixel; auto on a user's case uses about 150
-     * (README), the simplex's grid on the paper's box about 1100. */
+     * Default: 4096 per scene pixel (what the methods use: see README,
+     * Measured). */
     uint64_t pixel_budget;
 
     /* Most bytes the workspace may take; 0: no limit (the default). With a
@@ -555,12 +563,10 @@ typedef struct evoreg_config {
      * what the default keeps for speed (resampled footprints, the pyramid's
      * finer levels) is kept while it fits and otherwise made a row at a
      * time as it is read. The results are bit for bit the default's; only
-     * the time grows (README: the paper's case registers in 16 KB instead
-     * of 249 KB at 1.45 times the default's instructions on the host, in
-     * 64 KB at 1.13). EVOREG_ERR_WORKSPACE if not even the irreducible part
-     * fits: the size table, candidates and row buffers, room in the cache
-     * for the pyramid scans' small footprints, the method's scratch, the
-     * simplex grid's images (11.5 KB for the paper's case); the exhaustive
+     * the time grows (see README, Measured). EVOREG_ERR_WORKSPACE if not
+     * even the irreducible part fits: the size table, candidates and row
+     * buffers, room in the cache for the pyramid scans' small footprints,
+     * the method's scratch, the simplex grid's images; the exhaustive
      * method streams nothing. */
     uint64_t workspace_limit;
 
@@ -577,71 +583,6 @@ typedef struct evoreg_config {
     int32_t certify;
 } evoreg_config;
 
-/* The smallest config size a library accepts: this layout's, up to its
- * last field (see evoreg_config's size). */
-#define EVOREG_CONFIG_SIZE_MIN (offsetof(evoreg_config, pixel_budget) + sizeof(uint64_t))
-
-/* The range of every numeric config field that EVOREG_ERR_CONFIG guards, as
- * validation applies it (the field comments above say the same; a test
- * checks each row against the library, at and beyond both ends):
- *   X(field, method, kind, lo, hi, open)
- * method: the one that reads the field (its value matters only then);
- * kind: EVOREG_LIMIT_INT or EVOREG_LIMIT_REAL (an evoreg_real); open:
- * EVOREG_LIMIT_CLOSED, or EVOREG_LIMIT_OPEN_LO / _OPEN_HI (that end
- * excluded). Not in the table: the scale limits and bounds (their own
- * statuses), pixel_budget (any value), genetic.population's 0 (derive it
- * from the budget), simplex.preprocess_factor's bound by the images' sides
- * with the grid pre-processing, and exhaustive.scale_step's rule of fewer
- * than 2^24 steps. */
-#define EVOREG_LIMIT_INT 0
-#define EVOREG_LIMIT_REAL 1
-#define EVOREG_LIMIT_CLOSED 0
-#define EVOREG_LIMIT_OPEN_LO 1
-#define EVOREG_LIMIT_OPEN_HI 2
-#define EVOREG_CONFIG_LIMITS(X)                                                              \
-    X(penalty, EVOREG_METHOD_AUTO, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_CLOSED)           \
-    X(budget, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 4294967295.0, EVOREG_LIMIT_CLOSED)      \
-    X(cache_slots, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 1024, EVOREG_LIMIT_CLOSED)         \
-    X(pyramid.min_side, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 4, 64, EVOREG_LIMIT_CLOSED)      \
-    X(pyramid.candidates, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, EVOREG_MAX_CANDIDATES,      \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(certify, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_CLOSED)                 \
-    X(grid_stride, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_INT, 1, EVOREG_MAX_DIMENSION,        \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(scale_step, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO) \
-    X(simplex.preprocess_factor, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_INT, 1, 16,               \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(simplex.preprocess_scales, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_INT, 1, 32767,            \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(simplex.starts, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_INT, 1, EVOREG_MAX_STARTS,           \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(simplex.tolerance_s, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_REAL, 0, 30000,                 \
-      EVOREG_LIMIT_OPEN_LO)                                                                  \
-    X(annealing.t_start, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_REAL, 0, 30000,                 \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(annealing.t_end, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_REAL, 0, 1, EVOREG_LIMIT_OPEN_LO) \
-    X(annealing.stall_iterations, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_INT, 1, 4294967295.0,  \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(annealing.initial_step, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_REAL, 0, 1,                \
-      EVOREG_LIMIT_OPEN_LO)                                                                  \
-    X(genetic.population, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 2, 65535,                   \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(genetic.crossovers, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 0, 65536, EVOREG_LIMIT_CLOSED) \
-    X(genetic.mutations, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 0, 65536, EVOREG_LIMIT_CLOSED) \
-    X(genetic.q, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_REAL, 0, 1,                               \
-      EVOREG_LIMIT_OPEN_LO | EVOREG_LIMIT_OPEN_HI)                                           \
-    X(genetic.shape, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 1, 16, EVOREG_LIMIT_CLOSED)      \
-    X(swarm.size, EVOREG_METHOD_SWARM, EVOREG_LIMIT_INT, 1, 65536, EVOREG_LIMIT_CLOSED)        \
-    X(swarm.neighbours, EVOREG_METHOD_SWARM, EVOREG_LIMIT_INT, 1, 65536, EVOREG_LIMIT_CLOSED)  \
-    X(swarm.inertia, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, -30000, 30000, EVOREG_LIMIT_CLOSED) \
-    X(swarm.c_personal, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, -30000, 30000,                 \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(swarm.c_neighbour, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, -30000, 30000,                \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(swarm.random_factors, EVOREG_METHOD_SWARM, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_CLOSED)  \
-    X(swarm.initial_velocity, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, 0, 1, EVOREG_LIMIT_CLOSED) \
-    X(swarm.tolerance_s, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO)
-
 /* Fill *cfg with the defaults above for a scene_w x scene_h scene and a
  * tmpl_w x tmpl_h template. EVOREG_ERR_NO_FIT if even the smallest default
  * footprint is larger than the scene. */
@@ -650,77 +591,11 @@ EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w,
 
 /* ---- Workspace ---------------------------------------------------------- */
 
-/* Bytes of workspace a call needs, as integer constant expressions for a
- * static buffer:
- *
- *   EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw_max, fh_max, cache_slots),
- *                         scratch)
- *
- * where fw_max x fh_max is the footprint at s_max (evoreg_footprint()) and
- * scratch is what the method needs besides the footprint cache: its
- * pre-processing's bytes plus its own,
- *   pre-processing PYRAMID (and auto): EVOREG_PYRAMID_BYTES(scene_w, scene_h,
- *            tmpl_w, tmpl_h, fw_max, fh_max, pyramid.candidates)
- *   pre-processing GRID (simplex): EVOREG_PREPROCESS_BYTES(scene_w, scene_h,
- *            tmpl_w, tmpl_h, preprocess_factor)   (the box-filtered images)
- *   pre-processing NONE: 0
- *   own: genetic: EVOREG_POPULATION_BYTES(P)   swarm: EVOREG_POPULATION_BYTES(size)
- *        exhaustive: EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) (below)
- *        others: 0
- * evoreg_workspace_size() reports the same sum for the same values. */
-#define EVOREG_WORKSPACE_ALIGN 16
-#define EVOREG_ROUND_UP_(n) (((size_t)(n) + 15u) & ~(size_t)15u)
-#define EVOREG_CACHE_BYTES(fw_max, fh_max, cache_slots)    \
-    (EVOREG_ROUND_UP_((size_t)(cache_slots) * 128u) +     \
-     (size_t)(cache_slots) * EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max)))
-#define EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, factor)                 \
-    (EVOREG_ROUND_UP_((size_t)((scene_w) / (factor)) * (size_t)((scene_h) / (factor))) + \
-     EVOREG_ROUND_UP_((size_t)((tmpl_w) / (factor)) * (size_t)((tmpl_h) / (factor))))
-/* The pyramid search (an upper bound that evoreg_workspace_size() reports
- * as it is): both images' levels, the footprint-size table, the bands'
- * candidates and a row of sums. */
-/* A band's candidates on the way down: up to four times pyramid.candidates
- * while they stay within the margin a coarse level cannot resolve. */
-#define EVOREG_PYRAMID_BAND_(candidates) (4u * (size_t)(candidates))
-/* The candidate lists: a band per level and one more, two more than the
- * levels, which a scene of short side n allows while n >> level keeps 4 px
- * (the least min_side). */
-#define EVOREG_SHORT_(w, h) ((w) < (h) ? (w) : (h))
-#define EVOREG_PYRAMID_LISTS_(scene_w, scene_h)                                                \
-    (2u + (EVOREG_SHORT_(scene_w, scene_h) >= 8) + (EVOREG_SHORT_(scene_w, scene_h) >= 16) +   \
-     (EVOREG_SHORT_(scene_w, scene_h) >= 32) + (EVOREG_SHORT_(scene_w, scene_h) >= 64) +       \
-     (EVOREG_SHORT_(scene_w, scene_h) >= 128) + (EVOREG_SHORT_(scene_w, scene_h) >= 256) +     \
-     (EVOREG_SHORT_(scene_w, scene_h) >= 512) + (EVOREG_SHORT_(scene_w, scene_h) >= 1024) +    \
-     (EVOREG_SHORT_(scene_w, scene_h) >= 2048) + (EVOREG_SHORT_(scene_w, scene_h) >= 4096))
-#define EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates) \
-    ((size_t)(scene_w) * (size_t)(scene_h) / 3u + (size_t)(tmpl_w) * (size_t)(tmpl_h) / 3u +   \
-     320u + EVOREG_PYRAMID_LISTS_(scene_w, scene_h) *                                           \
-                EVOREG_ROUND_UP_(EVOREG_PYRAMID_BAND_(candidates) * 16u) +                     \
-     EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 8u) +                             \
-     EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 4u) +                             \
-     EVOREG_ROUND_UP_((size_t)(scene_w) * 4u))
-#ifdef EVOREG_FIXED_POINT
-#define EVOREG_AGENT_BYTES_ 64u  /* Q16.16 genes and a 64-bit error */
-#else
-#define EVOREG_AGENT_BYTES_ 48u
-#endif
-#define EVOREG_POPULATION_BYTES(n) EVOREG_ROUND_UP_((size_t)(n) * EVOREG_AGENT_BYTES_)
-/* The exact exhaustive's integral image, over the scene region its
- * footprints can cover, its template block sums and its block grids:
- *   EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(scene_w, x_min, x_max, fw_max),
- *                           EVOREG_EXHAUSTIVE_COVER(scene_h, y_min, y_max, fh_max)) */
-#define EVOREG_CLAMP_(v, n) ((v) < 0 ? 0 : ((v) > (long long)(n) ? (long long)(n) : (v)))
-#define EVOREG_EXHAUSTIVE_COVER(scene_len, lo, hi, f_max)                  \
-    (EVOREG_CLAMP_((long long)(hi) + (long long)(f_max), (scene_len)) - \
-     EVOREG_CLAMP_((long long)(lo), (scene_len)))
-#define EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) \
-    (EVOREG_ROUND_UP_((size_t)((cover_w) + 1) * (size_t)((cover_h) + 1) * 4u) + 2720u)
-#define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes) \
-    ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + (size_t)(cache_bytes) + (size_t)(scratch_bytes))
-
 /* Bytes of workspace evoreg_register() and evoreg_evaluate() need for this
  * config and these image sizes; the config is validated as they would. A
- * smaller workspace is refused with EVOREG_ERR_WORKSPACE. */
+ * smaller workspace is refused with EVOREG_ERR_WORKSPACE. (The same sums as
+ * compile-time constants, for a static buffer: EVOREG_WORKSPACE_SIZE in the
+ * static-linking section.) */
 EVOREG_API evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w,
                                     int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
                                     size_t *size);
@@ -808,10 +683,9 @@ typedef struct evoreg_result {
      * EVOREG_RELIABLE_RIVAL_RATIO times the result's, 1 - rival_score >=
      * ratio * (1 - score), and the rival's error is above
      * EVOREG_SETTLED_RISE times the result's (a repeated pattern's copies
-     * score alike near 1, where the ratio is noise), else 0 (measured in the README: on templates
-     * resized by other software, every method at its defaults, 0-1.2% of
-     * the poses are wrong and reliable and 0.4-4.8% of the right ones are
-     * rejected, by kind of image). */
+     * score alike near 1, where the ratio is noise), else 0. How often a
+     * reliable pose is wrong, and a right one rejected: see README,
+     * Measured ("The verdict"). */
     evoreg_real score;
     evoreg_real rival_score;
     int32_t settled;
@@ -831,9 +705,9 @@ typedef struct evoreg_result {
 /* The verdict's thresholds (see evoreg_result). */
 #define EVOREG_RELIABLE_SCORE 0.8
 #define EVOREG_RELIABLE_RIVAL_RATIO 2.0
-/* The rise the objective must show just beyond a settled pose's tolerance
- * (a quarter of the result's error: measured in the README against the
- * right poses it rejects). */
+/* The rise the objective must show just beyond a settled pose's tolerance:
+ * the result's error and a quarter more (its trade-off: see README,
+ * Measured, "The verdict"). */
 #define EVOREG_SETTLED_RISE 1.25
 
 /* Run cfg->method and write the best pose it evaluated to *result. */
@@ -856,3 +730,160 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
 #endif
 
 #endif /* EVOREG_H */
+
+/* ==== Static linking only ================================================
+ *
+ * What follows describes this version of the library: the workspace
+ * sizing macros, which count the bytes of its internal layout, the table
+ * of the config's limits as its validation applies them, and a detail of
+ * the config's layout (its smallest accepted size). A later library may
+ * need more workspace for the same call or take wider ranges, so a
+ * program that relies on them must be
+ * built with the header of the library it runs with: linked statically (a
+ * firmware's static workspace, tests that check the library against its
+ * own tables). Everything above is the stable API (evoreg_workspace_size()
+ * is the stable way to size a workspace). Define EVOREG_STATIC_LINKING_ONLY
+ * before including this header to see this section; it may be included
+ * again with the macro defined after an include without it. */
+#if defined(EVOREG_STATIC_LINKING_ONLY) && !defined(EVOREG_H_STATIC_LINKING_ONLY)
+#define EVOREG_H_STATIC_LINKING_ONLY
+
+/* ---- Workspace sizes ----------------------------------------------------- */
+
+/* Bytes of workspace a call needs, as integer constant expressions for a
+ * static buffer:
+ *
+ *   EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw_max, fh_max, cache_slots),
+ *                         scratch)
+ *
+ * where fw_max x fh_max is the footprint at s_max (evoreg_footprint()) and
+ * scratch is what the method needs besides the footprint cache: its
+ * pre-processing's bytes plus its own,
+ *   pre-processing PYRAMID (and auto): EVOREG_PYRAMID_BYTES(scene_w, scene_h,
+ *            tmpl_w, tmpl_h, fw_max, fh_max, pyramid.candidates)
+ *   pre-processing GRID (simplex): EVOREG_PREPROCESS_BYTES(scene_w, scene_h,
+ *            tmpl_w, tmpl_h, preprocess_factor)   (the box-filtered images)
+ *   pre-processing NONE: 0
+ *   own: genetic: EVOREG_POPULATION_BYTES(P)   swarm: EVOREG_POPULATION_BYTES(size)
+ *        exhaustive: EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) (below)
+ *        others: 0
+ * evoreg_workspace_size() reports the same sum for the same values. */
+#define EVOREG_WORKSPACE_ALIGN 16
+#define EVOREG_ROUND_UP_(n) (((size_t)(n) + 15u) & ~(size_t)15u)
+#define EVOREG_CACHE_BYTES(fw_max, fh_max, cache_slots)    \
+    (EVOREG_ROUND_UP_((size_t)(cache_slots) * 128u) +     \
+     (size_t)(cache_slots) * EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max)))
+#define EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, factor)                 \
+    (EVOREG_ROUND_UP_((size_t)((scene_w) / (factor)) * (size_t)((scene_h) / (factor))) + \
+     EVOREG_ROUND_UP_((size_t)((tmpl_w) / (factor)) * (size_t)((tmpl_h) / (factor))))
+/* The pyramid search (an upper bound that evoreg_workspace_size() reports
+ * as it is): both images' levels, the footprint-size table, the bands'
+ * candidates and a row of sums. */
+/* A band's candidates on the way down: up to four times pyramid.candidates
+ * while they stay within the margin a coarse level cannot resolve. */
+#define EVOREG_PYRAMID_BAND_(candidates) (4u * (size_t)(candidates))
+/* The candidate lists: a band per level and one more, two more than the
+ * levels, which a scene of short side n allows while n >> level keeps 4 px
+ * (the least min_side). */
+#define EVOREG_SHORT_(w, h) ((w) < (h) ? (w) : (h))
+#define EVOREG_PYRAMID_LISTS_(scene_w, scene_h)                                                \
+    (2u + (EVOREG_SHORT_(scene_w, scene_h) >= 8) + (EVOREG_SHORT_(scene_w, scene_h) >= 16) +   \
+     (EVOREG_SHORT_(scene_w, scene_h) >= 32) + (EVOREG_SHORT_(scene_w, scene_h) >= 64) +       \
+     (EVOREG_SHORT_(scene_w, scene_h) >= 128) + (EVOREG_SHORT_(scene_w, scene_h) >= 256) +     \
+     (EVOREG_SHORT_(scene_w, scene_h) >= 512) + (EVOREG_SHORT_(scene_w, scene_h) >= 1024) +    \
+     (EVOREG_SHORT_(scene_w, scene_h) >= 2048) + (EVOREG_SHORT_(scene_w, scene_h) >= 4096))
+#define EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates) \
+    ((size_t)(scene_w) * (size_t)(scene_h) / 3u + (size_t)(tmpl_w) * (size_t)(tmpl_h) / 3u +   \
+     320u + EVOREG_PYRAMID_LISTS_(scene_w, scene_h) *                                           \
+                EVOREG_ROUND_UP_(EVOREG_PYRAMID_BAND_(candidates) * 16u) +                     \
+     EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 8u) +                             \
+     EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 4u) +                             \
+     EVOREG_ROUND_UP_((size_t)(scene_w) * 4u))
+#ifdef EVOREG_FIXED_POINT
+#define EVOREG_AGENT_BYTES_ 64u  /* Q16.16 genes and a 64-bit error */
+#else
+#define EVOREG_AGENT_BYTES_ 48u
+#endif
+#define EVOREG_POPULATION_BYTES(n) EVOREG_ROUND_UP_((size_t)(n) * EVOREG_AGENT_BYTES_)
+/* The exact exhaustive's integral image, over the scene region its
+ * footprints can cover, its template block sums and its block grids:
+ *   EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(scene_w, x_min, x_max, fw_max),
+ *                           EVOREG_EXHAUSTIVE_COVER(scene_h, y_min, y_max, fh_max)) */
+#define EVOREG_CLAMP_(v, n) ((v) < 0 ? 0 : ((v) > (long long)(n) ? (long long)(n) : (v)))
+#define EVOREG_EXHAUSTIVE_COVER(scene_len, lo, hi, f_max)                  \
+    (EVOREG_CLAMP_((long long)(hi) + (long long)(f_max), (scene_len)) - \
+     EVOREG_CLAMP_((long long)(lo), (scene_len)))
+#define EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) \
+    (EVOREG_ROUND_UP_((size_t)((cover_w) + 1) * (size_t)((cover_h) + 1) * 4u) + 2720u)
+#define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes) \
+    ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + (size_t)(cache_bytes) + (size_t)(scratch_bytes))
+
+/* ---- The config ---------------------------------------------------------- */
+
+/* The smallest config size a library accepts: that of the first layout
+ * with the size field, which ended at pixel_budget (see evoreg_config's
+ * size). */
+#define EVOREG_CONFIG_SIZE_MIN (offsetof(evoreg_config, pixel_budget) + sizeof(uint64_t))
+
+/* The range of every numeric config field that EVOREG_ERR_CONFIG guards, as
+ * validation applies it (evoreg_config's field comments say the same; a test
+ * checks each row against the library, at and beyond both ends):
+ *   X(field, method, kind, lo, hi, open)
+ * method: the one that reads the field (its value matters only then);
+ * kind: EVOREG_LIMIT_INT or EVOREG_LIMIT_REAL (an evoreg_real); open:
+ * EVOREG_LIMIT_CLOSED, or EVOREG_LIMIT_OPEN_LO / _OPEN_HI (that end
+ * excluded). Not in the table: the scale limits and bounds (their own
+ * statuses), pixel_budget (any value), genetic.population's 0 (derive it
+ * from the budget), simplex.preprocess_factor's bound by the images' sides
+ * with the grid pre-processing, and exhaustive.scale_step's rule of fewer
+ * than 2^24 steps. */
+#define EVOREG_LIMIT_INT 0
+#define EVOREG_LIMIT_REAL 1
+#define EVOREG_LIMIT_CLOSED 0
+#define EVOREG_LIMIT_OPEN_LO 1
+#define EVOREG_LIMIT_OPEN_HI 2
+#define EVOREG_CONFIG_LIMITS(X)                                                              \
+    X(penalty, EVOREG_METHOD_AUTO, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_CLOSED)           \
+    X(budget, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 4294967295.0, EVOREG_LIMIT_CLOSED)      \
+    X(cache_slots, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 1024, EVOREG_LIMIT_CLOSED)         \
+    X(pyramid.min_side, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 4, 64, EVOREG_LIMIT_CLOSED)      \
+    X(pyramid.candidates, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, EVOREG_MAX_CANDIDATES,      \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(certify, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_CLOSED)                 \
+    X(grid_stride, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_INT, 1, EVOREG_MAX_DIMENSION,        \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(scale_step, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO) \
+    X(simplex.preprocess_factor, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_INT, 1, 16,               \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(simplex.preprocess_scales, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_INT, 1, 32767,            \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(simplex.starts, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_INT, 1, EVOREG_MAX_STARTS,           \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(simplex.tolerance_s, EVOREG_METHOD_SIMPLEX, EVOREG_LIMIT_REAL, 0, 30000,                 \
+      EVOREG_LIMIT_OPEN_LO)                                                                  \
+    X(annealing.t_start, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_REAL, 0, 30000,                 \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(annealing.t_end, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_REAL, 0, 1, EVOREG_LIMIT_OPEN_LO) \
+    X(annealing.stall_iterations, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_INT, 1, 4294967295.0,  \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(annealing.initial_step, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_REAL, 0, 1,                \
+      EVOREG_LIMIT_OPEN_LO)                                                                  \
+    X(genetic.population, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 2, 65535,                   \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(genetic.crossovers, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 0, 65536, EVOREG_LIMIT_CLOSED) \
+    X(genetic.mutations, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 0, 65536, EVOREG_LIMIT_CLOSED) \
+    X(genetic.q, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_REAL, 0, 1,                               \
+      EVOREG_LIMIT_OPEN_LO | EVOREG_LIMIT_OPEN_HI)                                           \
+    X(genetic.shape, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 1, 16, EVOREG_LIMIT_CLOSED)      \
+    X(swarm.size, EVOREG_METHOD_SWARM, EVOREG_LIMIT_INT, 1, 65536, EVOREG_LIMIT_CLOSED)        \
+    X(swarm.neighbours, EVOREG_METHOD_SWARM, EVOREG_LIMIT_INT, 1, 65536, EVOREG_LIMIT_CLOSED)  \
+    X(swarm.inertia, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, -30000, 30000, EVOREG_LIMIT_CLOSED) \
+    X(swarm.c_personal, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, -30000, 30000,                 \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(swarm.c_neighbour, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, -30000, 30000,                \
+      EVOREG_LIMIT_CLOSED)                                                                   \
+    X(swarm.random_factors, EVOREG_METHOD_SWARM, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_CLOSED)  \
+    X(swarm.initial_velocity, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, 0, 1, EVOREG_LIMIT_CLOSED) \
+    X(swarm.tolerance_s, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO)
+
+#endif /* EVOREG_STATIC_LINKING_ONLY */

@@ -11,17 +11,71 @@ using namespace evoreg;
 
 namespace {
 
-// Checks both images and the config, in that order.
+// Copies the caller's config into *c, checking its size, both images and
+// then the copy, in that order.
 evoreg_status check_inputs(const evoreg_image *scene, const evoreg_image *tmpl,
-                           const evoreg_config *cfg, Geometry *g) {
-    evoreg_status st = check_image(scene);
-    if (st == EVOREG_OK) st = check_image(tmpl);
+                           const evoreg_config *cfg, evoreg_config *c, Geometry *g) {
+    evoreg_status st = copy_config(cfg, scene, tmpl, c);
     if (st == EVOREG_OK)
-        st = check_config(cfg, scene->width, scene->height, tmpl->width, tmpl->height, g);
+        st = check_config(c, scene->width, scene->height, tmpl->width, tmpl->height, g);
     return st;
 }
 
 }  // namespace
+
+namespace evoreg {
+
+// evoreg_config_init()'s defaults, in one place: also what copy_config()
+// gives the fields past an older caller's config (validate.h).
+bool config_defaults(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
+                     evoreg_config *cfg) {
+    // Zeroed first: the settings of methods outside the build's set
+    // (EVOREG_METHODS) stay 0.
+    evoreg_config c = {};
+    c.size = sizeof(evoreg_config);
+    c.method = default_method();
+    const int32_t short_side = tmpl_w < tmpl_h ? tmpl_w : tmpl_h;
+    const real s_min = short_side <= 8 ? real(1) : real(8) / real_from_int(short_side);
+    const real sx = real_from_int(scene_w) / real_from_int(tmpl_w);
+    const real sy = real_from_int(scene_h) / real_from_int(tmpl_h);
+    const real s_max = sx < sy ? sx : sy;
+    const Footprint smallest = footprint_of(tmpl_w, tmpl_h, s_min);
+    const bool fits = !(s_max < s_min || smallest.w > scene_w || smallest.h > scene_h);
+    c.s_min = real_to_api(s_min);
+    c.s_max = real_to_api(s_max);
+    c.x_min = 0;
+    c.x_max = scene_w - smallest.w;
+    c.y_min = 0;
+    c.y_max = scene_h - smallest.h;
+    c.penalty = real_to_api(real(1000));
+    c.budget = 1000;
+    c.seed = 1;
+    c.cache_slots = 4;
+    // Each built method's own settings, from its file, in method order;
+    // through method_spec(), the one place that names the methods.
+    const Footprint largest = footprint_of(tmpl_w, tmpl_h, s_max);
+    const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h};
+    for (int32_t m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        const MethodSpec *spec = method_spec(static_cast<evoreg_method>(m));
+        if (spec != nullptr) spec->defaults(&c, sizes);
+    }
+    // The one setting a method reads from another's: annealing converges by
+    // the simplex's tolerance_s (evoreg.h). A set with annealing but not
+    // the simplex gives it the simplex's default (simplex.cpp) here.
+    if constexpr (method_built(EVOREG_METHOD_ANNEALING) && !method_built(EVOREG_METHOD_SIMPLEX))
+        c.simplex.tolerance_s = real_to_api(real(0.002));
+
+    c.progress = nullptr;
+    c.progress_user = nullptr;
+    c.preprocess = EVOREG_PREPROCESS_PYRAMID;
+    c.pyramid.min_side = 6;
+    c.pyramid.candidates = 4;
+    c.pixel_budget = uint64_t(4096) * uint64_t(scene_w) * uint64_t(scene_h);
+    *cfg = c;
+    return fits;
+}
+
+}  // namespace evoreg
 
 extern "C" {
 
@@ -118,49 +172,8 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     evoreg_status st = check_dimensions(scene_w, scene_h);
     if (st == EVOREG_OK) st = check_dimensions(tmpl_w, tmpl_h);
     if (st != EVOREG_OK) return st;
-
-    // Zeroed first: the settings of methods outside the build's set
-    // (EVOREG_METHODS) stay 0.
-    evoreg_config c = {};
-    c.size = sizeof(evoreg_config);
-    c.method = default_method();
-    const int32_t short_side = tmpl_w < tmpl_h ? tmpl_w : tmpl_h;
-    const real s_min = short_side <= 8 ? real(1) : real(8) / real_from_int(short_side);
-    const real sx = real_from_int(scene_w) / real_from_int(tmpl_w);
-    const real sy = real_from_int(scene_h) / real_from_int(tmpl_h);
-    const real s_max = sx < sy ? sx : sy;
-    const Footprint smallest = footprint_of(tmpl_w, tmpl_h, s_min);
-    if (s_max < s_min || smallest.w > scene_w || smallest.h > scene_h) return EVOREG_ERR_NO_FIT;
-    c.s_min = real_to_api(s_min);
-    c.s_max = real_to_api(s_max);
-    c.x_min = 0;
-    c.x_max = scene_w - smallest.w;
-    c.y_min = 0;
-    c.y_max = scene_h - smallest.h;
-    c.penalty = real_to_api(real(1000));
-    c.budget = 1000;
-    c.seed = 1;
-    c.cache_slots = 4;
-    // Each built method's own settings, from its file, in method order;
-    // through method_spec(), the one place that names the methods.
-    const Footprint largest = footprint_of(tmpl_w, tmpl_h, s_max);
-    const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h};
-    for (int32_t m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
-        const MethodSpec *spec = method_spec(static_cast<evoreg_method>(m));
-        if (spec != nullptr) spec->defaults(&c, sizes);
-    }
-    // The one setting a method reads from another's: annealing converges by
-    // the simplex's tolerance_s (evoreg.h). A set with annealing but not
-    // the simplex gives it the simplex's default (simplex.cpp) here.
-    if constexpr (method_built(EVOREG_METHOD_ANNEALING) && !method_built(EVOREG_METHOD_SIMPLEX))
-        c.simplex.tolerance_s = real_to_api(real(0.002));
-
-    c.progress = nullptr;
-    c.progress_user = nullptr;
-    c.preprocess = EVOREG_PREPROCESS_PYRAMID;
-    c.pyramid.min_side = 6;
-    c.pyramid.candidates = 4;
-    c.pixel_budget = uint64_t(4096) * uint64_t(scene_w) * uint64_t(scene_h);
+    evoreg_config c;
+    if (!config_defaults(scene_w, scene_h, tmpl_w, tmpl_h, &c)) return EVOREG_ERR_NO_FIT;
     *cfg = c;
     return EVOREG_OK;
 }
@@ -174,9 +187,7 @@ evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w, i
                                     int32_t tmpl_w, int32_t tmpl_h, size_t *size) {
     if (size == nullptr) return EVOREG_ERR_NULL;
     evoreg_config c;
-    evoreg_status st = copy_config(cfg, &c);
-    if (st == EVOREG_OK) st = check_dimensions(scene_w, scene_h);
-    if (st == EVOREG_OK) st = check_dimensions(tmpl_w, tmpl_h);
+    evoreg_status st = copy_config(cfg, scene_w, scene_h, tmpl_w, tmpl_h, &c);
     Geometry g;
     if (st == EVOREG_OK) st = check_config(&c, scene_w, scene_h, tmpl_w, tmpl_h, &g);
     if (st != EVOREG_OK) return st;
@@ -189,9 +200,8 @@ evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmp
                               size_t workspace_size, evoreg_evaluation *out) {
     if (out == nullptr) return EVOREG_ERR_NULL;
     evoreg_config c;
-    evoreg_status st = copy_config(cfg, &c);
     Geometry g;
-    if (st == EVOREG_OK) st = check_inputs(scene, tmpl, &c, &g);
+    evoreg_status st = check_inputs(scene, tmpl, cfg, &c, &g);
     if (st != EVOREG_OK) return st;
     const real s = real_from_api(pose.s);
     if (!real_is_finite(s) || s < real_from_api(c.s_min) || s > real_from_api(c.s_max) ||
@@ -215,9 +225,8 @@ evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmp
     if (result == nullptr) return EVOREG_ERR_NULL;
     // Read once: the callback may change the caller's config, or free it.
     evoreg_config c;
-    evoreg_status st = copy_config(cfg, &c);
     Geometry g;
-    if (st == EVOREG_OK) st = check_inputs(scene, tmpl, &c, &g);
+    evoreg_status st = check_inputs(scene, tmpl, cfg, &c, &g);
     if (st != EVOREG_OK) return st;
     Registration reg(*scene, *tmpl, c);
     st = reg.carve(g, workspace, workspace_size, true);

@@ -3,6 +3,10 @@
 // structs against the library it loaded instead of trusting it.
 #include <stddef.h>
 #include <stdint.h>
+// The library sees the whole header (numeric.h).
+#ifndef EVOREG_STATIC_LINKING_ONLY
+#define EVOREG_STATIC_LINKING_ONLY
+#endif
 
 #include "../include/evoreg.h"
 

@@ -17,6 +17,10 @@
 #define EVOREG_NUMERIC_H
 
 #include <stdint.h>
+// The library sees the whole header, its static-linking section too.
+#ifndef EVOREG_STATIC_LINKING_ONLY
+#define EVOREG_STATIC_LINKING_ONLY
+#endif
 
 #include "../include/evoreg.h"
 

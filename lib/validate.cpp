@@ -86,17 +86,49 @@ evoreg_status check_image(const evoreg_image *image) {
     return EVOREG_OK;
 }
 
-evoreg_status copy_config(const evoreg_config *cfg, evoreg_config *out) {
-    if (cfg == nullptr) return EVOREG_ERR_NULL;
-    uint32_t size;
-    __builtin_memcpy(&size, &cfg->size, sizeof size);
-    if (size < EVOREG_CONFIG_SIZE_MIN || size > sizeof(evoreg_config)) return EVOREG_ERR_CONFIG_SIZE;
-    // Every field of this layout is within EVOREG_CONFIG_SIZE_MIN: what
-    // lies past the caller's size is padding. A later layout fills the
-    // fields it appends from the defaults here.
-    evoreg_config c = {};
+void config_over_defaults(const evoreg_config *cfg, size_t size, int32_t scene_w, int32_t scene_h,
+                          int32_t tmpl_w, int32_t tmpl_h, evoreg_config *out) {
+    // What evoreg_config_init() sets for these images, the fields past the
+    // caller's size included (whether or not the defaults fit: the
+    // caller's own scale limits may), under the caller's bytes.
+    evoreg_config c;
+    config_defaults(scene_w, scene_h, tmpl_w, tmpl_h, &c);
     __builtin_memcpy(&c, cfg, size);
     *out = c;
+}
+
+namespace {
+
+// The caller's size field, if this library takes it (evoreg.h, the ABI
+// rule).
+evoreg_status config_size(const evoreg_config *cfg, uint32_t *size) {
+    if (cfg == nullptr) return EVOREG_ERR_NULL;
+    __builtin_memcpy(size, &cfg->size, sizeof *size);
+    if (*size < EVOREG_CONFIG_SIZE_MIN || *size > sizeof(evoreg_config)) return EVOREG_ERR_CONFIG_SIZE;
+    return EVOREG_OK;
+}
+
+}  // namespace
+
+evoreg_status copy_config(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
+                          int32_t tmpl_w, int32_t tmpl_h, evoreg_config *out) {
+    uint32_t size;
+    evoreg_status st = config_size(cfg, &size);
+    if (st == EVOREG_OK) st = check_dimensions(scene_w, scene_h);
+    if (st == EVOREG_OK) st = check_dimensions(tmpl_w, tmpl_h);
+    if (st != EVOREG_OK) return st;
+    config_over_defaults(cfg, size, scene_w, scene_h, tmpl_w, tmpl_h, out);
+    return EVOREG_OK;
+}
+
+evoreg_status copy_config(const evoreg_config *cfg, const evoreg_image *scene,
+                          const evoreg_image *tmpl, evoreg_config *out) {
+    uint32_t size;
+    evoreg_status st = config_size(cfg, &size);
+    if (st == EVOREG_OK) st = check_image(scene);
+    if (st == EVOREG_OK) st = check_image(tmpl);
+    if (st != EVOREG_OK) return st;
+    config_over_defaults(cfg, size, scene->width, scene->height, tmpl->width, tmpl->height, out);
     return EVOREG_OK;
 }
 

@@ -60,9 +60,29 @@ evoreg_status check_image(const evoreg_image *image);
 
 // Copies the caller's config into *out, reading no more than its size
 // field says (evoreg.h, the ABI rule): EVOREG_ERR_NULL, or
-// EVOREG_ERR_CONFIG_SIZE for a size this library does not take. Read once:
-// the run uses the copy, whatever the callback does to the caller's.
-evoreg_status copy_config(const evoreg_config *cfg, evoreg_config *out);
+// EVOREG_ERR_CONFIG_SIZE for a size this library does not take, checked
+// first; then the image sizes' own statuses (check_dimensions(), or
+// check_image() of scene then template). The fields past the caller's size
+// (those a later header appended) are what evoreg_config_init() sets for
+// these images. Read once: the run uses the copy, whatever the callback
+// does to the caller's.
+evoreg_status copy_config(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
+                          int32_t tmpl_w, int32_t tmpl_h, evoreg_config *out);
+evoreg_status copy_config(const evoreg_config *cfg, const evoreg_image *scene,
+                          const evoreg_image *tmpl, evoreg_config *out);
+
+// The copy itself, for any size up to sizeof(evoreg_config) and valid image
+// sizes: *out is config_defaults() for them with the first `size` bytes of
+// *cfg over it.
+void config_over_defaults(const evoreg_config *cfg, size_t size, int32_t scene_w, int32_t scene_h,
+                          int32_t tmpl_w, int32_t tmpl_h, evoreg_config *out);
+
+// evoreg_config_init()'s defaults for valid image sizes (api.cpp), the one
+// source of them: true if the smallest default footprint fits the scene
+// (else evoreg_config_init() refuses them with EVOREG_ERR_NO_FIT, and *cfg
+// still holds every default, the bounds then empty).
+bool config_defaults(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
+                     evoreg_config *cfg);
 
 // Checks cfg against the image sizes (which must already be valid) and
 // fills *geometry.

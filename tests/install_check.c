@@ -1,6 +1,10 @@
 /* Built against an installed evoreg with pkg-config (make check-install), as
  * a user's program would be: registers a template cut from a synthetic
- * scene and checks the pose. Exit 0 if found. */
+ * scene and checks the pose. Exit 0 if found. Linked with the shared
+ * library it uses the stable API only, a workspace of the size
+ * evoreg_workspace_size() gives; linked statically, make check-install
+ * defines EVOREG_STATIC_LINKING_ONLY and the workspace is a static buffer
+ * sized by the header's macros. */
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -21,10 +25,19 @@ int main(void) {
     size_t need = 0;
     evoreg_status st = evoreg_config_init(&cfg, W, H, TW, TH);
     if (st == EVOREG_OK) st = evoreg_workspace_size(&cfg, W, H, TW, TH, &need);
-    void *ws = st == EVOREG_OK ? malloc(need) : NULL;
     evoreg_result r;
+#ifdef EVOREG_STATIC_LINKING_ONLY
+    static uint8_t ws[EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(W, H, 4),
+                                            EVOREG_PYRAMID_BYTES(W, H, TW, TH, W, H, 4))];
+    int32_t fw = 0, fh = 0;
+    if (st == EVOREG_OK) st = evoreg_footprint(TW, TH, cfg.s_max, &fw, &fh);
+    if (st == EVOREG_OK && (fw != W || fh != H || need > sizeof ws)) st = EVOREG_ERR_WORKSPACE;
+    if (st == EVOREG_OK) st = evoreg_register(&s, &t, &cfg, ws, sizeof ws, &r);
+#else
+    void *ws = st == EVOREG_OK ? malloc(need) : NULL;
     if (ws != NULL) st = evoreg_register(&s, &t, &cfg, ws, need, &r);
     free(ws);
+#endif
     if (st != EVOREG_OK) {
         fprintf(stderr, "install_check: %s\n", evoreg_status_string(st));
         return 1;

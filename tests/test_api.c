@@ -1,5 +1,8 @@
 /* The API's contract: names and versions, defaults, workspace sizing, and a
  * specific status for every bad input the header lists, with nothing written. */
+/* The header's static-linking section: the workspace sizing macros, the
+ * limits table and the config's smallest size. */
+#define EVOREG_STATIC_LINKING_ONLY
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -461,6 +464,24 @@ static void config_size_rule(void **state) {
     evoreg_result r;
     assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, small, f->ws, f->ws_size, &r));
     free(bytes);
+    /* Nor is anything past its size read: a whole struct whose bytes past
+     * the size ask for what the library would refuse or plan otherwise (a
+     * 1-byte workspace limit, certify 7) registers as the defaults do, and
+     * its result is written up to `reliable` only. */
+    evoreg_config older = f->cfg;
+    older.size = exact_size;
+    older.workspace_limit = 1;
+    older.certify = 7;
+    need = 0;
+    assert_ok(evoreg_workspace_size(&older, 48, 40, 16, 12, &need));
+    assert_int_equal(need, f->ws_size);
+    evoreg_result full, old;
+    memset(&old, 0x5a, sizeof old);
+    assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, &f->cfg, f->ws, f->ws_size, &full));
+    assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, &older, f->ws, f->ws_size, &old));
+    assert_same_result(&old, &full);
+    assert_int_equal(old.reliable, full.reliable);
+    assert_int_equal(old.certified, 0x5a5a5a5a);
     const uint32_t bad[] = {0, (uint32_t)EVOREG_CONFIG_SIZE_MIN - 1, (uint32_t)sizeof(evoreg_config) + 1,
                             UINT32_MAX};
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {

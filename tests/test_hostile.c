@@ -36,6 +36,8 @@
  * is documented (evoreg_result.evaluations). The simplex without
  * pre-processing stepped its grid by an unchecked preprocess_factor of 0,
  * SIGFPE in the fixed build (simplex_grid_step_zero; fixed in 75eed69). */
+/* The header's static-linking section: EVOREG_CONFIG_SIZE_MIN and EVOREG_WORKSPACE_ALIGN. */
+#define EVOREG_STATIC_LINKING_ONLY
 #include <float.h>
 #include <limits.h>
 #include <math.h>

@@ -9,6 +9,9 @@
  * prints the same pose line bit for bit: `make port-test` compares them.
  * port/README.md walks through it. */
 #define EVOREG_FIXED_POINT /* the library's Q16.16 build: no floating point */
+/* A static workspace sized at compile time: the header's static-linking
+ * section, true of the library this firmware links. */
+#define EVOREG_STATIC_LINKING_ONLY
 #include "../../include/evoreg.h"
 
 #include "board.h"

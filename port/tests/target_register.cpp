@@ -20,6 +20,10 @@
 // stack (the stack painted before the call). The host's instruction count
 // comes from callgrind over evoreg_q16_register (`make port-bench`): the
 // host binary takes the case's name.
+
+// The static workspaces' sizes: the header's static-linking section.
+#define EVOREG_STATIC_LINKING_ONLY
+
 #include <stddef.h>
 #include <stdint.h>
 

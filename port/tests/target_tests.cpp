@@ -11,6 +11,10 @@
 // alignment (resample_at_every_alignment, halve_at_every_alignment). Runs
 // on the host too (make test), where `target_tests --print` prints the
 // table of expected values.
+
+// The static workspaces' sizes: the header's static-linking section.
+#define EVOREG_STATIC_LINKING_ONLY
+
 #include <stddef.h>
 #include <stdint.h>
 
