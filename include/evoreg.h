@@ -192,7 +192,7 @@ EVOREG_API evoreg_status evoreg_distance(int32_t tmpl_w, int32_t tmpl_h, evoreg_
                               evoreg_pose b, evoreg_real *distance);
 
 /* Resample a whole image to dst_w x dst_h with the objective's bilinear
- * pixel-centre rule (the objective's, lib/resample.h): the rule that the
+ * pixel-centre rule (the objective's, lib/kernels/resample.h): the rule that the
  * objective applies to the template, offered so that test cases can be
  * synthesised with it. dst must hold dst_stride * dst_h bytes. */
 EVOREG_API evoreg_status evoreg_resample(const evoreg_image *src, uint8_t *dst, int32_t dst_w,

@@ -21,7 +21,7 @@ extern "C" {
 #include "support.h"
 }
 
-#include "../lib/validate.h"
+#include "../lib/registration/validate.h"
 
 using namespace evoreg;
 
