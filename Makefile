@@ -1,12 +1,24 @@
-# evoreg - every build from one Makefile. `make help` lists the targets.
-# Honours CC, CXX, CPPFLAGS, CFLAGS, CXXFLAGS, LDFLAGS, LDLIBS, PREFIX,
-# DESTDIR; V=1 echoes the commands.
+# evoreg - every build from one Makefile. `make help` lists the targets and
+# the variables read from the command line: each target's `## ` comment on
+# its rule line, each variable's `## NAME text` line beside its definition
+# (`make check-help`, run by `make test`, fails on one left out).
 
 SHELL := /bin/bash
 
 VERSION := $(shell awk '/define EVOREG_VERSION_(MAJOR|MINOR|PATCH)/{v=v sep $$3; sep="."} END{print v}' include/evoreg.h)
 MAJOR   := $(firstword $(subst ., ,$(VERSION)))
 
+## CC          the C compiler (cc)
+## CXX         the C++ compiler (c++)
+## CPPFLAGS    extra preprocessor flags for the library and the tool
+## CFLAGS      C flags (-O2 -g); our own warnings are added whatever it is
+## CXXFLAGS    C++ flags (-O2 -g)
+## LDFLAGS     linker flags
+## LDLIBS      extra libraries for the shared library and the tool
+## AR          the archiver (ar)
+## PREFIX      install prefix (/usr/local)
+## DESTDIR     staging root prepended to PREFIX by make install
+## V           V=1 echoes the commands
 CC       ?= cc
 CXX      ?= c++
 CFLAGS   ?= -O2 -g
@@ -26,8 +38,17 @@ C_STD      := -std=c99
 
 # MODE=fixed builds the Q16.16 library (EVOREG_FIXED_POINT): no floating
 # point, symbols evoreg_q16_*, archive libevoreg-q16.a, in build/fixed.
+## MODE        float (default) or fixed: the Q16.16 build, in BUILD_ROOT/fixed
+## BUILD_ROOT  where every build goes (build); make clean removes it
+## DEPS        yes (default): check the goal's packages first (need_packages); no: skip
 MODE       ?= float
 BUILD_ROOT ?= build
+DEPS       ?= yes
+# Recursive makes: the packages were checked once, by the top-level make.
+SUBMAKE_FLAGS := --no-print-directory DEPS=no
+# Every object's dependency file (-include'd below): a header's change
+# rebuilds exactly the objects that include it.
+DEPFLAGS   := -MMD -MP
 ifeq ($(MODE),fixed)
 # The exported names, and the C++ namespace's mangled prefix, of the mode.
 SYMBOL_PREFIX    := evoreg_q16_
@@ -91,12 +112,13 @@ PKG_CFLAGS := -I/usr/include/stb
 TOOL_LIBS  := -lstb -lm
 TEST_LIBS  := -lcmocka -lstb -lm
 
-# Debian packages each goal needs; `deps-*` installs them when run as root.
-PACKAGES_TOOL := libstb-dev
-PACKAGES_TEST := libcmocka-dev libstb-dev libxml2-utils pkgconf
+# Debian packages each goal needs, each =what off Debian shows it is there
+# (mk/need_packages.sh); the DEPS step at the end of this file.
+PACKAGES_TOOL := libstb-dev=header:stb_image.h
+PACKAGES_TEST := libcmocka-dev=header:cmocka.h $(PACKAGES_TOOL) libxml2-utils=cmd:xmllint pkgconf=cmd:pkg-config
 
 .PHONY: check-mode-mismatch all lib lib-static tools test demo bench bench-instructions bench-exhaustive sanitize size install clean help \
-        deps-tool deps-test check-symbols check-layers
+        deps deps-tool deps-test check-symbols check-layers check-help
 
 ifeq ($(MODE),fixed)
 all: lib ## Build the library (static and shared) and the tool (MODE=fixed: the library; the tool is float)
@@ -104,19 +126,25 @@ else
 all: lib tools
 endif
 
-help: ## List the targets
-	@awk -F':.*## ' '/^[a-z-]+:.*## /{printf "  %-10s %s\n", $$1, $$2}' $(MAKEFILE_LIST)
+help: ## List the targets and the variables read from the command line
+	@awk -f mk/help.awk $(MAKEFILE_LIST)
+
+# Phony targets that are no user's: make check-help needs no help line for them.
+HELP_INTERNAL := FORCE FORCE_PORT install-always
+
+check-help: ## Check that make help names every target and every command-line variable of the Makefiles
+	$(Q)sh mk/check_help.sh $(MAKE)
 
 lib: $(LIB_A) $(LIB_SO) ## Build libevoreg.a and libevoreg.so (MODE=fixed: libevoreg-q16.*)
 
-lib-static: $(LIB_A)
+lib-static: $(LIB_A) ## Build only the static library
 
 tools: $(TOOL) ## Build the evoreg host tool
 
-$(BUILD)/lib/%.o: lib/%.cpp $(LIB_HEADERS) include/evoreg.h
+$(BUILD)/lib/%.o: lib/%.cpp
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX     $<")
-	$(Q)$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(LIB_FLAGS) $(MODE_FLAGS) $(WARNINGS) -c $< -o $@
+	$(Q)$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(LIB_FLAGS) $(MODE_FLAGS) $(WARNINGS) $(DEPFLAGS) -c $< -o $@
 
 $(LIB_A): $(LIB_OBJECTS)
 	@$(if $(Q),echo "  AR      $@")
@@ -129,24 +157,24 @@ $(BUILD)/$(LIB_SO_FILE): $(LIB_OBJECTS)
 $(LIB_SO): $(BUILD)/$(LIB_SO_FILE)
 	$(Q)ln -sf $(LIB_SO_FILE) $(BUILD)/$(SONAME) && ln -sf $(SONAME) $@
 
-$(BUILD)/tools/%.o: tools/%.c $(wildcard tools/*.h) include/evoreg.h | deps-tool
+$(BUILD)/tools/%.o: tools/%.c
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CC      $<")
-	$(Q)$(CC) $(CPPFLAGS) $(C_STD) $(CFLAGS) $(WARNINGS) $(PKG_CFLAGS) -c $< -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(C_STD) $(CFLAGS) $(WARNINGS) $(PKG_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 $(TOOL): $(TOOL_OBJECTS) $(LIB_A)
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
 
-$(BUILD)/tests/%.o: tests/%.c $(wildcard tests/*.h) include/evoreg.h | deps-test
+$(BUILD)/tests/%.o: tests/%.c
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CC      $<")
-	$(Q)$(CC) $(C_STD) $(CFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
-$(BUILD)/tests/%.o: tests/%.cpp $(LIB_HEADERS) include/evoreg.h | deps-test
+$(BUILD)/tests/%.o: tests/%.cpp
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX     $<")
-	$(Q)$(CXX) -std=c++20 $(CXXFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+	$(Q)$(CXX) -std=c++20 $(CXXFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 # The on-target tests, built for the host against the fixed library: the
 # same source and stored values as on the boards (make port-test).
@@ -159,30 +187,30 @@ $(BUILD)/port/target_tests: port/tests/target_tests.cpp port/runner.cpp port/hos
 
 # The parity test runs one registration source compiled in each mode, side
 # by side: the mode-tagged symbols let both archives link into one program.
-$(BUILD)/tests/parity_run_float.o: tests/parity_run.c include/evoreg.h | deps-test
+$(BUILD)/tests/parity_run_float.o: tests/parity_run.c
 	@mkdir -p $(@D)
-	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion -DPARITY_RUN=parity_run_float -c $< -o $@
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion -DPARITY_RUN=parity_run_float $(DEPFLAGS) -c $< -o $@
 
-$(BUILD)/tests/parity_run_fixed.o: tests/parity_run.c include/evoreg.h | deps-test
+$(BUILD)/tests/parity_run_fixed.o: tests/parity_run.c
 	@mkdir -p $(@D)
-	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion -DEVOREG_FIXED_POINT -DPARITY_RUN=parity_run_fixed -c $< -o $@
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion -DEVOREG_FIXED_POINT -DPARITY_RUN=parity_run_fixed $(DEPFLAGS) -c $< -o $@
 
-$(BUILD)/tests/test_parity.o: tests/test_parity.c $(wildcard tests/*.h) include/evoreg.h | deps-test
+$(BUILD)/tests/test_parity.o: tests/test_parity.c
 	@mkdir -p $(@D)
-	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 $(BUILD)/tests/test_parity: $(BUILD)/tests/test_parity.o $(BUILD)/tests/parity_run_float.o \
 		$(BUILD)/tests/parity_run_fixed.o $(BUILD)/tests/support_float.o $(LIB_A) $(FLOAT_LIB_A)
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
 
-$(BUILD)/tests/support_float.o: tests/support.c tests/support.h include/evoreg.h | deps-test
+$(BUILD)/tests/support_float.o: tests/support.c
 	@mkdir -p $(@D)
-	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) -c $< -o $@
+	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 ifeq ($(MODE),fixed)
 $(FLOAT_LIB_A): FORCE
-	$(Q)$(MAKE) --no-print-directory MODE=float lib-static
+	$(Q)$(MAKE) $(SUBMAKE_FLAGS) MODE=float lib-static
 FORCE:
 endif
 
@@ -193,10 +221,10 @@ $(BENCH): $(BUILD)/tests/bench_objective.o $(LIB_A)
 # The budget test links the library built with a pixel-counting hook in its
 # SSD kernels (EVOREG_PIXEL_HOOK), to count the work the run does not see.
 HOOKED_OBJECTS := $(LIB_SOURCES:%.cpp=$(BUILD)/hooked/%.o)
-$(BUILD)/hooked/lib/%.o: lib/%.cpp $(LIB_HEADERS) include/evoreg.h
+$(BUILD)/hooked/lib/%.o: lib/%.cpp
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX     $< (hooked)")
-	$(Q)$(CXX) $(CXXFLAGS) $(LIB_FLAGS) $(MODE_FLAGS) -DEVOREG_PIXEL_HOOK $(WARNINGS) -c $< -o $@
+	$(Q)$(CXX) $(CXXFLAGS) $(LIB_FLAGS) $(MODE_FLAGS) -DEVOREG_PIXEL_HOOK $(WARNINGS) $(DEPFLAGS) -c $< -o $@
 
 $(BUILD)/tests/test_budget: $(BUILD)/tests/test_budget.o $(BUILD)/tests/support.o $(HOOKED_OBJECTS)
 	@$(if $(Q),echo "  LD      $@")
@@ -215,7 +243,7 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/tests/support.o $(LIB_A)
 # A library object that needs the heap, exceptions or RTTI fails the build;
 # so does a symbol without the mode's prefix (names beginning "__" are the
 # compiler's and sanitizers' own).
-check-symbols: $(LIB_A) $(LIB_SO)
+check-symbols: $(LIB_A) $(LIB_SO) ## Check the archive for heap, exception or RTTI symbols, and every symbol for the mode's prefix
 	@bad=$$(nm -C -u $(LIB_A) | awk '{print $$2}' | \
 	  grep -E '^(malloc|calloc|realloc|free|operator new|operator delete|__cxa_|__gxx_personality|_Unwind_|typeinfo)' | sort -u); \
 	if [ -n "$$bad" ]; then echo "libevoreg.a needs forbidden symbols: $$bad" >&2; exit 1; fi; \
@@ -245,19 +273,21 @@ else
 RUN_TESTS := $(TEST_BINS)
 endif
 
-test: check-layers check-symbols $(RUN_TESTS) ## Build and run the CMocka tests, float build then fixed
-	@set -e; for t in $(RUN_TESTS); do echo "  RUN     $$t"; (cd tests && ../$$t); done
+test: check-help check-layers check-symbols $(RUN_TESTS) ## Build and run the CMocka tests, float build then fixed
+	@set -e; for t in $(abspath $(RUN_TESTS)); do echo "  RUN     $${t#$(CURDIR)/}"; (cd tests && $$t); done
 ifneq ($(MODE),fixed)
-	$(Q)$(MAKE) --no-print-directory MODE=fixed test
+	$(Q)$(MAKE) $(SUBMAKE_FLAGS) MODE=fixed test
 ifneq ($(EXTRA_TESTS),no)
-	$(Q)$(MAKE) --no-print-directory check-install
+	$(Q)$(MAKE) $(SUBMAKE_FLAGS) check-install
 endif
+	@echo "  PASSED  make test: $(words $(TEST_BINS)) float suites, $(words $(FIXED_TEST_NAMES)) fixed suites and the on-target tests;" \
+	  "make help, layers, symbols, mode mismatch$(if $(filter no,$(EXTRA_TESTS)),, and the Python tests and the install check) passed"
 else
-	$(Q)$(MAKE) --no-print-directory MODE=fixed check-mode-mismatch
+	$(Q)$(MAKE) $(SUBMAKE_FLAGS) MODE=fixed check-mode-mismatch
 endif
 
 # A caller built for one mode must not link with the other mode's archive.
-check-mode-mismatch: $(LIB_A) $(FLOAT_LIB_A)
+check-mode-mismatch: $(LIB_A) $(FLOAT_LIB_A) ## Check that a caller of one mode fails to link with the other mode's archive
 	@mkdir -p $(BUILD)/tests
 	@if $(CC) $(C_STD) $(CFLAGS) $(LDFLAGS) tests/mode_mismatch.c $(LIB_A) -lm -o $(BUILD)/tests/mismatch 2>/dev/null; then \
 	  echo "a float caller linked with $(LIB_A)" >&2; exit 1; fi
@@ -272,12 +302,12 @@ demo: $(TOOL) ## The paper's benchmark on the bundled astronaut image, 10 runs, 
 
 bench: $(BENCH) ## Time the objective (median ns per evaluation and per pixel); instructions with callgrind
 	$(Q)$(BENCH) tests/data/astronaut.png
-	$(Q)$(MAKE) --no-print-directory bench-instructions
-	$(Q)$(MAKE) --no-print-directory MODE=fixed bench-instructions
+	$(Q)$(MAKE) $(SUBMAKE_FLAGS) bench-instructions
+	$(Q)$(MAKE) $(SUBMAKE_FLAGS) MODE=fixed bench-instructions
 
 # Instructions per cached evaluation at the paper truth (85x69 footprint):
 # callgrind over 1000 calls of evaluate_many(), repeatable on a noisy machine.
-bench-instructions: $(BENCH)
+bench-instructions: $(BENCH) ## Instructions per cached evaluation at the paper truth (callgrind), this MODE only
 	@n=$$(valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect='evaluate_many*' \
 	    $(BENCH) tests/data/astronaut.png --count 1000 2>&1 | awk '/Collected/{print $$4}'); \
 	  echo "$(MODE) build, host: $$n instructions / 1000 evaluations = $$((n / 1000)) per evaluation," \
@@ -287,7 +317,7 @@ bench-exhaustive: $(BENCH) ## Cost of the exact exhaustive over the paper case's
 	$(Q)$(BENCH) tests/data/astronaut.png --exhaustive
 
 sanitize: ## Run the tests under AddressSanitizer and UndefinedBehaviorSanitizer
-	$(Q)$(MAKE) --no-print-directory test BUILD_ROOT=build/sanitize EXTRA_TESTS=no \
+	$(Q)$(MAKE) $(SUBMAKE_FLAGS) test BUILD_ROOT=$(BUILD_ROOT)/sanitize EXTRA_TESTS=no \
 	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  CXXFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  LDFLAGS="-fsanitize=address,undefined"
@@ -301,6 +331,7 @@ size: $(LIB_A) ## Print the size of each library object
 # come with the float build.
 PC_FILE      := $(BUILD)/$(PC_NAME).pc
 MAN_PAGE     := $(BUILD)/evoreg.1
+## DATADIR     where make install puts the demo's images (PREFIX/share/evoreg)
 DATADIR      ?= $(PREFIX)/share/evoreg
 INSTALL_TOOL := $(BUILD)/install/evoreg
 DATA_FILES   := tests/data/astronaut.png tests/data/camera.png tests/data/coins.png \
@@ -321,11 +352,10 @@ $(MAN_PAGE): tools/evoreg.1.md tools/md2man.awk include/evoreg.h
 
 # The installed tool finds the demo's images in DATADIR: only cmd_bench.o
 # differs from the tree's, rebuilt at each install since PREFIX may change.
-$(BUILD)/install/cmd_bench.o: tools/cmd_bench.c $(wildcard tools/*.h) include/evoreg.h \
-		install-always | deps-tool
+$(BUILD)/install/cmd_bench.o: tools/cmd_bench.c install-always
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(CPPFLAGS) $(C_STD) $(CFLAGS) $(WARNINGS) $(PKG_CFLAGS) \
-	  -DEVOREG_DATA_DIR='"$(DATADIR)"' -c $< -o $@
+	  -DEVOREG_DATA_DIR='"$(DATADIR)"' $(DEPFLAGS) -c $< -o $@
 $(INSTALL_TOOL): $(filter-out $(BUILD)/tools/cmd_bench.o,$(TOOL_OBJECTS)) \
 		$(BUILD)/install/cmd_bench.o $(LIB_A)
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
@@ -349,10 +379,10 @@ endif
 # program built against each with pkg-config, shared (the stable API) and
 # static (with the header's static-linking section), and run; the
 # installed tool run from elsewhere.
-check-install: | deps-test ## Install both modes into a temporary prefix and build and run a program against each
+check-install: ## Install both modes into a temporary prefix and build and run a program against each
 	@set -e; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
-	$(MAKE) --no-print-directory -s MODE=float install PREFIX=$$tmp > /dev/null; \
-	$(MAKE) --no-print-directory -s MODE=fixed install PREFIX=$$tmp > /dev/null; \
+	$(MAKE) $(SUBMAKE_FLAGS) -s MODE=float install PREFIX=$$tmp > /dev/null; \
+	$(MAKE) $(SUBMAKE_FLAGS) -s MODE=fixed install PREFIX=$$tmp > /dev/null; \
 	export PKG_CONFIG_PATH=$$tmp/lib/pkgconfig; \
 	for pc in evoreg evoreg-q16; do \
 	  $(CC) $(C_STD) -Wall -Werror tests/install_check.c $$(pkg-config --cflags --libs $$pc) -o $$tmp/shared-$$pc; \
@@ -367,33 +397,15 @@ check-install: | deps-test ## Install both modes into a temporary prefix and bui
 	grep -q '^\.TH EVOREG 1' $$tmp/share/man/man1/evoreg.1; \
 	echo "  CHECK   both modes installed side by side; pkg-config programs, shared and static, run; the tool runs from /"
 
-clean: ## Remove every build
-	rm -rf build
-
-# Install missing Debian packages as root; otherwise stop with the command.
-define need_packages
-	@missing=""; for p in $(1); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  if [ "$$(id -u)" = 0 ]; then \
-	    echo "  APT    $$missing"; \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
-	  else \
-	    echo "missing Debian packages:$$missing; run: sudo apt-get install -y --no-install-recommends$$missing" >&2; \
-	    exit 1; \
-	  fi; \
-	fi
-endef
-
-deps-tool:
-	$(call need_packages,$(PACKAGES_TOOL))
-
-deps-test:
-	$(call need_packages,$(PACKAGES_TEST))
+clean: ## Remove every build: BUILD_ROOT
+	rm -rf $(BUILD_ROOT)
 
 # Objects are precious to the static pattern: keep intermediate test objects.
 .SECONDARY:
+
+# The dependency files that the objects built so far left (DEPFLAGS): each
+# object depends on the headers it included last time it was compiled.
+-include $(shell find $(BUILD) $(BUILD_ROOT)/port $(BUILD_ROOT)/fuzz -name '*.d' 2>/dev/null)
 
 include port/port.mk
 
@@ -408,7 +420,36 @@ include python/python.mk
 # The Python tests run once per make test (the binding is the float build's).
 # The sanitizer build skips them and the install check (EXTRA_TESTS=no): an
 # ASan library loads into neither python3 nor an uninstrumented program.
+## EXTRA_TESTS yes (default): make test runs the Python tests and the install check too; no: not
 EXTRA_TESTS ?= yes
 ifeq ($(MODE)$(EXTRA_TESTS),floatyes)
 test: python-test
 endif
+
+# The DEPS step: the packages of the goals on the command line (`all` when
+# none), checked once, before any rule runs, by mk/need_packages.sh: on
+# Debian, missing packages are installed with apt-get as root, or the build
+# stops with the exact command; off Debian it looks for the headers and
+# tools themselves. Recursive makes get DEPS=no (SUBMAKE_FLAGS).
+DEPS_GOALS_TOOL   := all tools demo install bench-user bench-kinds test sanitize check-install \
+                     port-test port-bench fuzz fuzz-build fuzz-replay deps deps-tool
+DEPS_GOALS_TEST   := test sanitize check-install bench bench-instructions bench-exhaustive deps deps-test
+DEPS_GOALS_PYTHON := $(if $(filter floatyes,$(MODE)$(EXTRA_TESTS)),test) python-test deps deps-python
+DEPS_GOALS_PORT   := port port-test port-bench deps deps-port
+DEPS_GOALS_FUZZ   := fuzz fuzz-build fuzz-replay deps deps-fuzz
+ifeq ($(DEPS),yes)
+DEPS_NEEDED := $(sort $(foreach g,TOOL TEST PYTHON PORT FUZZ,$(if $(filter $(DEPS_GOALS_$(g)),$(or $(MAKECMDGOALS),all)),$(PACKAGES_$(g)))))
+ifneq ($(DEPS_NEEDED),)
+ifneq ($(shell CC='$(CC)' PKG_CFLAGS='$(PKG_CFLAGS)' PYTHON='$(PYTHON_FOR_TESTS)' FUZZ_CC='$(FUZZ_CC)' \
+               sh mk/need_packages.sh $(DEPS_NEEDED) && echo ok),ok)
+$(error the packages above are needed for: $(or $(MAKECMDGOALS),all))
+endif
+endif
+endif
+
+deps: ## Install (as root) or name the packages of every goal: deps-tool, deps-test, deps-python, deps-port, deps-fuzz
+deps-tool: ## The tool's packages (libstb-dev)
+deps-test: ## The tests' packages (libcmocka-dev, libstb-dev, libxml2-utils, pkgconf)
+deps deps-tool deps-test deps-python deps-port deps-fuzz:
+	@echo "  DEPS    $(if $(filter yes,$(DEPS)),the packages of $@ are installed,DEPS=$(DEPS): not checked)"
+

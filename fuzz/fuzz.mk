@@ -2,6 +2,10 @@
 # (fuzz/README.md). Included by the top-level Makefile; uses its
 # LIB_SOURCES, LIB_FLAGS, WARNINGS, C_STD, AR, Q and need_packages.
 
+## FUZZ_SECONDS  seconds each fuzz target runs in make fuzz (60)
+## FUZZ_CC       the fuzzers' C compiler (clang)
+## FUZZ_CXX      the fuzzers' C++ compiler (clang++)
+## FUZZ_CFLAGS   extra defines for the register fuzzers, e.g. a FUZZ_AVOID_* switch (rebuild with -B)
 FUZZ_CC      ?= clang
 FUZZ_CXX     ?= clang++
 FUZZ_SECONDS ?= 60
@@ -9,7 +13,7 @@ FUZZ_ROOT    := $(BUILD_ROOT)/fuzz
 # Debian's clang; libFuzzer's runtime (libclang_rt.fuzzer) is in the
 # compiler-rt package, only recommended by clang, and need_packages
 # installs without recommends.
-PACKAGES_FUZZ := clang libclang-rt-14-dev
+PACKAGES_FUZZ := clang=cmd:clang libclang-rt-14-dev=fuzzer
 
 FUZZ_OPT := -O1 -g -fno-omit-frame-pointer
 # Every sanitizer report aborts, so that libFuzzer counts it as a crash.
@@ -28,11 +32,11 @@ FUZZ_MODE_FLAGS_fixed := -DEVOREG_FIXED_POINT -Devoreg=evoreg_q16
 define fuzz_lib
 FUZZ_LIB_$(1) := $(FUZZ_ROOT)/$(1)/libevoreg.a
 
-$(FUZZ_ROOT)/$(1)/lib/%.o: lib/%.cpp $$(LIB_HEADERS) include/evoreg.h | deps-fuzz
+$(FUZZ_ROOT)/$(1)/lib/%.o: lib/%.cpp
 	@mkdir -p $$(@D)
 	@$$(if $$(Q),echo "  CLANG++ $$< (fuzz, $(1))")
 	$$(Q)$$(FUZZ_CXX) $$(FUZZ_OPT) $$(FUZZ_SAN) -fsanitize=fuzzer-no-link $$(LIB_FLAGS) \
-	  $$(FUZZ_MODE_FLAGS_$(1)) $$(WARNINGS) -c $$< -o $$@
+	  $$(FUZZ_MODE_FLAGS_$(1)) $$(WARNINGS) $$(DEPFLAGS) -c $$< -o $$@
 
 $(FUZZ_ROOT)/$(1)/libevoreg.a: $$(LIB_SOURCES:%.cpp=$(FUZZ_ROOT)/$(1)/%.o)
 	$$(Q)rm -f $$@ && $$(AR) rcs $$@ $$^
@@ -41,18 +45,18 @@ $(eval $(call fuzz_lib,float))
 $(eval $(call fuzz_lib,fixed))
 
 # One source, both modes: register, evaluate and the helpers.
-$(FUZZ_ROOT)/fuzz_register: fuzz/fuzz_register.c include/evoreg.h $(FUZZ_LIB_float) | deps-fuzz
+$(FUZZ_ROOT)/fuzz_register: fuzz/fuzz_register.c $(FUZZ_LIB_float)
 	@$(if $(Q),echo "  FUZZLD  $@")
 	@mkdir -p $(@D)
 	$(Q)$(FUZZ_CC) $(C_STD) $(FUZZ_OPT) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(WARNINGS) \
-	  -Wno-conversion $(FUZZ_CFLAGS) -c $< -o $@.o
+	  -Wno-conversion $(FUZZ_CFLAGS) $(DEPFLAGS) -MF $@.d -MT $@ -c $< -o $@.o
 	$(Q)$(FUZZ_CXX) $(FUZZ_OPT) $(FUZZ_SAN) -fsanitize=fuzzer $@.o $(FUZZ_LIB_float) -lm -o $@
 
-$(FUZZ_ROOT)/fuzz_register_q16: fuzz/fuzz_register.c include/evoreg.h $(FUZZ_LIB_fixed) | deps-fuzz
+$(FUZZ_ROOT)/fuzz_register_q16: fuzz/fuzz_register.c $(FUZZ_LIB_fixed)
 	@$(if $(Q),echo "  FUZZLD  $@")
 	@mkdir -p $(@D)
 	$(Q)$(FUZZ_CC) $(C_STD) $(FUZZ_OPT) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(WARNINGS) \
-	  -Wno-conversion $(FUZZ_MODE_FLAGS_fixed) $(FUZZ_CFLAGS) -c $< -o $@.o
+	  -Wno-conversion $(FUZZ_MODE_FLAGS_fixed) $(FUZZ_CFLAGS) $(DEPFLAGS) -MF $@.d -MT $@ -c $< -o $@.o
 	$(Q)$(FUZZ_CXX) $(FUZZ_OPT) $(FUZZ_SAN) -fsanitize=fuzzer $@.o $(FUZZ_LIB_fixed) -lm -o $@
 
 # The tool's image loader, with stb's decoder compiled in (and instrumented)
@@ -63,7 +67,7 @@ FUZZ_IMAGE_SOURCES := fuzz/fuzz_image.c tools/image_io.c tools/image_check.c too
                       tools/image_check_jpeg.c tools/image_check_bmp.c tools/image_check_pnm.c tools/out_file.c \
                       fuzz/stb_image_impl.c
 $(FUZZ_ROOT)/fuzz_image: $(FUZZ_IMAGE_SOURCES) $(wildcard tools/*.h) include/evoreg.h \
-		$(FUZZ_LIB_float) | deps-fuzz deps-tool
+		$(FUZZ_LIB_float)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  FUZZLD  $@")
 	$(Q)$(FUZZ_CXX) -x c $(C_STD) $(FUZZ_OPT) $(FUZZ_SAN) -fsanitize=fuzzer $(PKG_CFLAGS) \
@@ -76,6 +80,7 @@ FUZZ_TARGETS := fuzz_register:register fuzz_register_q16:register \
 
 .PHONY: fuzz fuzz-build fuzz-replay fuzz-seeds deps-fuzz
 
+fuzz-build: ## Build the fuzz targets without running them
 fuzz-build: $(foreach t,$(FUZZ_TARGETS),$(FUZZ_ROOT)/$(firstword $(subst :, ,$(t))))
 
 # Each target in turn with libFuzzer's flags $(1); a crash, a leak, a slow
@@ -103,10 +108,9 @@ fuzz-replay: fuzz-build ## Run every fuzz target once over its seeds (and inputs
 	$(call fuzz_run,-runs=0)
 
 # Rewrites fuzz/corpus/register/ from fuzz/seeds_register.c.
-fuzz-seeds:
+fuzz-seeds: ## Rewrite fuzz/corpus/register/ from fuzz/seeds_register.c
 	@mkdir -p $(FUZZ_ROOT) fuzz/corpus/register
 	$(Q)$(CC) $(C_STD) $(CFLAGS) $(WARNINGS) fuzz/seeds_register.c -o $(FUZZ_ROOT)/seeds_register
 	$(Q)$(FUZZ_ROOT)/seeds_register fuzz/corpus/register
 
-deps-fuzz:
-	$(call need_packages,$(PACKAGES_FUZZ))
+deps-fuzz: ## The fuzzers' packages (clang, libclang-rt-14-dev)

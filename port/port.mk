@@ -2,6 +2,12 @@
 # Debian's gcc-arm-none-eabi, its footprint and symbol checks, and the
 # on-target tests under qemu-system-arm. Included by the top-level Makefile.
 
+## PORT_CXX    the Cortex-M C++ cross compiler (arm-none-eabi-g++)
+## PORT_CC     the Cortex-M C cross compiler (arm-none-eabi-gcc)
+## PORT_AR     the cross archiver (arm-none-eabi-ar)
+## PORT_NM     the cross nm (arm-none-eabi-nm)
+## PORT_SIZE   the cross size (arm-none-eabi-size)
+## PORT_QEMU   the emulator of make port-test (qemu-system-arm)
 PORT_CXX    ?= arm-none-eabi-g++
 PORT_AR     ?= arm-none-eabi-ar
 PORT_NM     ?= arm-none-eabi-nm
@@ -10,7 +16,7 @@ PORT_QEMU   ?= qemu-system-arm
 PORT_CPUS   := cortex-m4 cortex-m0
 PORT_BOARD_cortex-m4 := mps2-an386
 PORT_BOARD_cortex-m0 := microbit
-PACKAGES_PORT := gcc-arm-none-eabi qemu-system-arm
+PACKAGES_PORT := gcc-arm-none-eabi=cmd:arm-none-eabi-gcc qemu-system-arm=cmd:qemu-system-arm
 
 # Soft-float even on an M4F, so that any float operation would show up as
 # an __aeabi_f*/d* call and fail the symbol check.
@@ -33,25 +39,25 @@ PORT_TARGET_SOURCES := port/target/startup.cpp port/target/semihost.cpp port/tar
                        port/runner.cpp
 
 define port_cpu
-PORT_DIR_$(1) := build/port/$(1)
-PORT_LIB_$(1) := build/port/$(1)/libevoreg-q16.a
-PORT_LIB_OBJECTS_$(1) := $$(LIB_SOURCES:%.cpp=build/port/$(1)/%.o)
-PORT_ELF_$(1) := build/port/$(1)/target_tests.elf
+PORT_DIR_$(1) := $(BUILD_ROOT)/port/$(1)
+PORT_LIB_$(1) := $(BUILD_ROOT)/port/$(1)/libevoreg-q16.a
+PORT_LIB_OBJECTS_$(1) := $$(LIB_SOURCES:%.cpp=$(BUILD_ROOT)/port/$(1)/%.o)
+PORT_ELF_$(1) := $(BUILD_ROOT)/port/$(1)/target_tests.elf
 
-build/port/$(1)/%.o: %.cpp $$(LIB_HEADERS) include/evoreg.h port/runner.h port/target/semihost.h | deps-port
+$(BUILD_ROOT)/port/$(1)/%.o: %.cpp
 	@mkdir -p $$(@D)
 	@$$(if $$(Q),echo "  ARMCXX  $$< ($(1))")
 	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) \
-	  $$(if $$(findstring startup,$$<),-fno-tree-loop-distribute-patterns) -c $$< -o $$@
+	  $$(if $$(findstring startup,$$<),-fno-tree-loop-distribute-patterns) $$(DEPFLAGS) -c $$< -o $$@
 
 # Re-archived every time, so that a deleted source leaves no stale object.
 $$(PORT_LIB_$(1)): $$(PORT_LIB_OBJECTS_$(1)) FORCE_PORT
 	$$(Q)rm -f $$@ && $$(PORT_AR) rcs $$@ $$(PORT_LIB_OBJECTS_$(1))
 
-$$(PORT_ELF_$(1)): $$(PORT_TARGET_SOURCES:%.cpp=build/port/$(1)/%.o) build/port/$(1)/port/tests/target_tests.o $$(PORT_LIB_$(1))
+$$(PORT_ELF_$(1)): $$(PORT_TARGET_SOURCES:%.cpp=$(BUILD_ROOT)/port/$(1)/%.o) $(BUILD_ROOT)/port/$(1)/port/tests/target_tests.o $$(PORT_LIB_$(1))
 	@$$(if $$(Q),echo "  ARMLD   $$@")
 	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -nostdlib -T port/target/cm.ld -Wl,--gc-sections \
-	  -Wl,--print-memory-usage $$^ -lgcc -o $$@ > build/port/$(1)/memory.txt
+	  -Wl,--print-memory-usage $$^ -lgcc -o $$@ > $(BUILD_ROOT)/port/$(1)/memory.txt
 endef
 $(foreach cpu,$(PORT_CPUS),$(eval $(call port_cpu,$(cpu))))
 
@@ -71,21 +77,21 @@ PORT_LINK = $(PORT_CXX) -mcpu=$(1) $(PORT_FLAGS) -nostdlib -T port/target/cm.ld 
 
 # $(1): core, $(2): method
 define port_set
-build/port/$(1)/only-$(2)/%.o: %.cpp $$(LIB_HEADERS) include/evoreg.h | deps-port
+$(BUILD_ROOT)/port/$(1)/only-$(2)/%.o: %.cpp
 	@mkdir -p $$(@D)
 	@$$(if $$(Q),echo "  ARMCXX  $$< ($(1), $(2) only)")
-	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DEVOREG_METHODS=$$(PORT_ENUM_$(2)) -c $$< -o $$@
+	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DEVOREG_METHODS=$$(PORT_ENUM_$(2)) $$(DEPFLAGS) -c $$< -o $$@
 
-build/port/$(1)/only-$(2)/libevoreg-q16.a: $$(filter-out $$(PORT_SET_SOURCES:%.cpp=build/port/$(1)/%.o),$$(PORT_LIB_OBJECTS_$(1))) \
-		$$(PORT_SET_SOURCES:%.cpp=build/port/$(1)/only-$(2)/%.o) FORCE_PORT
+$(BUILD_ROOT)/port/$(1)/only-$(2)/libevoreg-q16.a: $$(filter-out $$(PORT_SET_SOURCES:%.cpp=$(BUILD_ROOT)/port/$(1)/%.o),$$(PORT_LIB_OBJECTS_$(1))) \
+		$$(PORT_SET_SOURCES:%.cpp=$(BUILD_ROOT)/port/$(1)/only-$(2)/%.o) FORCE_PORT
 	$$(Q)rm -f $$@ && $$(PORT_AR) rcs $$@ $$(filter %.o,$$^)
 
-build/port/$(1)/only-$(2)/flash_probe.o: port/tests/flash_probe.cpp include/evoreg.h port/target/semihost.h | deps-port
+$(BUILD_ROOT)/port/$(1)/only-$(2)/flash_probe.o: port/tests/flash_probe.cpp
 	@mkdir -p $$(@D)
-	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DPROBE_METHOD=$$(PORT_ENUM_$(2)) -c $$< -o $$@
+	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DPROBE_METHOD=$$(PORT_ENUM_$(2)) $$(DEPFLAGS) -c $$< -o $$@
 
-build/port/$(1)/only-$(2)/flash_probe.elf: build/port/$(1)/port/target/startup.o build/port/$(1)/port/target/semihost.o \
-		build/port/$(1)/only-$(2)/flash_probe.o build/port/$(1)/only-$(2)/libevoreg-q16.a
+$(BUILD_ROOT)/port/$(1)/only-$(2)/flash_probe.elf: $(BUILD_ROOT)/port/$(1)/port/target/startup.o $(BUILD_ROOT)/port/$(1)/port/target/semihost.o \
+		$(BUILD_ROOT)/port/$(1)/only-$(2)/flash_probe.o $(BUILD_ROOT)/port/$(1)/only-$(2)/libevoreg-q16.a
 	@$$(if $$(Q),echo "  ARMLD   $$@")
 	$$(Q)$$(call PORT_LINK,$(1)) -Wl,-Map,$$@.map $$^ -lgcc -o $$@
 endef
@@ -93,18 +99,18 @@ $(foreach cpu,$(PORT_CPUS),$(foreach m,$(PORT_METHODS),$(eval $(call port_set,$(
 
 # The whole library: a firmware calling every entry point.
 define port_all
-build/port/$(1)/flash_all.o: port/tests/flash_probe.cpp include/evoreg.h port/target/semihost.h | deps-port
+$(BUILD_ROOT)/port/$(1)/flash_all.o: port/tests/flash_probe.cpp
 	@mkdir -p $$(@D)
-	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DPROBE_ALL -c $$< -o $$@
+	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DPROBE_ALL $$(DEPFLAGS) -c $$< -o $$@
 
-build/port/$(1)/flash_all.elf: build/port/$(1)/port/target/startup.o build/port/$(1)/port/target/semihost.o \
-		build/port/$(1)/flash_all.o $$(PORT_LIB_$(1))
+$(BUILD_ROOT)/port/$(1)/flash_all.elf: $(BUILD_ROOT)/port/$(1)/port/target/startup.o $(BUILD_ROOT)/port/$(1)/port/target/semihost.o \
+		$(BUILD_ROOT)/port/$(1)/flash_all.o $$(PORT_LIB_$(1))
 	@$$(if $$(Q),echo "  ARMLD   $$@")
 	$$(Q)$$(call PORT_LINK,$(1)) -Wl,-Map,$$@.map $$^ -lgcc -o $$@
 endef
 $(foreach cpu,$(PORT_CPUS),$(eval $(call port_all,$(cpu))))
-PORT_PROBES := $(foreach cpu,$(PORT_CPUS),build/port/$(cpu)/flash_all.elf \
-                 $(foreach m,$(PORT_METHODS),build/port/$(cpu)/only-$(m)/flash_probe.elf))
+PORT_PROBES := $(foreach cpu,$(PORT_CPUS),$(BUILD_ROOT)/port/$(cpu)/flash_all.elf \
+                 $(foreach m,$(PORT_METHODS),$(BUILD_ROOT)/port/$(cpu)/only-$(m)/flash_probe.elf))
 
 # The example firmware (port/examples/): C, on Cortex-M4 with a 64 KB RAM
 # map, linked with the library built for auto alone; and the same source on
@@ -112,45 +118,45 @@ PORT_PROBES := $(foreach cpu,$(PORT_CPUS),build/port/$(cpu)/flash_all.elf \
 PORT_CC ?= arm-none-eabi-gcc
 PORT_CFLAGS := -mthumb -mfloat-abi=soft -Os -std=c99 -ffreestanding -ffunction-sections \
                -fdata-sections -fstack-usage $(WARNINGS)
-PORT_EXAMPLE := build/port/cortex-m4/find_part.elf
-PORT_EXAMPLE_HOST := build/port/host/find_part
+PORT_EXAMPLE := $(BUILD_ROOT)/port/cortex-m4/find_part.elf
+PORT_EXAMPLE_HOST := $(BUILD_ROOT)/port/host/find_part
 PORT_EXAMPLE_HEADERS := $(wildcard port/examples/*.h) include/evoreg.h port/target/semihost.h
-build/port/cortex-m4/examples/%.o: port/examples/%.c $(PORT_EXAMPLE_HEADERS) | deps-port
+$(BUILD_ROOT)/port/cortex-m4/examples/%.o: port/examples/%.c
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  ARMCC   $< (cortex-m4)")
-	$(Q)$(PORT_CC) -mcpu=cortex-m4 $(PORT_CFLAGS) -c $< -o $@
-$(PORT_EXAMPLE): build/port/cortex-m4/port/target/startup.o build/port/cortex-m4/port/target/semihost.o \
-		build/port/cortex-m4/examples/find_part.o build/port/cortex-m4/examples/board_qemu.o \
-		build/port/cortex-m4/only-auto/libevoreg-q16.a port/examples/example.ld
+	$(Q)$(PORT_CC) -mcpu=cortex-m4 $(PORT_CFLAGS) $(DEPFLAGS) -c $< -o $@
+$(PORT_EXAMPLE): $(BUILD_ROOT)/port/cortex-m4/port/target/startup.o $(BUILD_ROOT)/port/cortex-m4/port/target/semihost.o \
+		$(BUILD_ROOT)/port/cortex-m4/examples/find_part.o $(BUILD_ROOT)/port/cortex-m4/examples/board_qemu.o \
+		$(BUILD_ROOT)/port/cortex-m4/only-auto/libevoreg-q16.a port/examples/example.ld
 	@$(if $(Q),echo "  ARMLD   $@")
 	$(Q)$(PORT_CXX) -mcpu=cortex-m4 $(PORT_FLAGS) -nostdlib -T port/examples/example.ld -Wl,--gc-sections \
 	  -Wl,-Map,$@.map -Wl,--print-memory-usage $(filter %.o %.a,$^) -lgcc -o $@ > $@.memory.txt
 
 FORCE_PORT:
 
-PORT_BENCH := build/port/cortex-m4/target_bench.elf
-$(PORT_BENCH): $(PORT_TARGET_SOURCES:%.cpp=build/port/cortex-m4/%.o) build/port/cortex-m4/port/tests/target_bench.o $(PORT_LIB_cortex-m4)
+PORT_BENCH := $(BUILD_ROOT)/port/cortex-m4/target_bench.elf
+$(PORT_BENCH): $(PORT_TARGET_SOURCES:%.cpp=$(BUILD_ROOT)/port/cortex-m4/%.o) $(BUILD_ROOT)/port/cortex-m4/port/tests/target_bench.o $(PORT_LIB_cortex-m4)
 	$(Q)$(PORT_CXX) -mcpu=cortex-m4 $(PORT_FLAGS) -nostdlib -T port/target/cm.ld -Wl,--gc-sections $^ -lgcc -o $@
 
 # The whole registration (target_register.cpp): on the board, and on the
 # host against the fixed library for callgrind. The paper scene's bytes are
 # decoded from its PNG on the host.
-PORT_PAPER_RAW := build/port/paper_scene.raw
-build/port/host/paper_scene: port/tests/paper_scene.c | deps-tool
+PORT_PAPER_RAW := $(BUILD_ROOT)/port/paper_scene.raw
+$(BUILD_ROOT)/port/host/paper_scene: port/tests/paper_scene.c
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(C_STD) -O2 $(WARNINGS) $(PKG_CFLAGS) $< -lstb -o $@
-$(PORT_PAPER_RAW): build/port/host/paper_scene tests/data/astronaut.png
-	$(Q)build/port/host/paper_scene tests/data/astronaut.png $@
+$(PORT_PAPER_RAW): $(BUILD_ROOT)/port/host/paper_scene tests/data/astronaut.png
+	$(Q)$(BUILD_ROOT)/port/host/paper_scene tests/data/astronaut.png $@
 
-PORT_REGISTER := build/port/cortex-m4/target_register.elf
-PORT_REGISTER_HOST := build/port/host/target_register
+PORT_REGISTER := $(BUILD_ROOT)/port/cortex-m4/target_register.elf
+PORT_REGISTER_HOST := $(BUILD_ROOT)/port/host/target_register
 PORT_REGISTER_DEPS := port/tests/target_register.cpp port/examples/frame.h port/examples/part.h \
                       include/evoreg.h port/runner.h $(PORT_PAPER_RAW)
-build/port/cortex-m4/port/tests/target_register.o: $(PORT_REGISTER_DEPS) | deps-port
+$(BUILD_ROOT)/port/cortex-m4/port/tests/target_register.o: $(PORT_REGISTER_DEPS)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  ARMCXX  $< (cortex-m4)")
-	$(Q)$(PORT_CXX) -mcpu=cortex-m4 $(PORT_FLAGS) -DEVOREG_PAPER_SCENE='"$(PORT_PAPER_RAW)"' -c $< -o $@
-$(PORT_REGISTER): $(PORT_TARGET_SOURCES:%.cpp=build/port/cortex-m4/%.o) build/port/cortex-m4/port/tests/target_register.o $(PORT_LIB_cortex-m4)
+	$(Q)$(PORT_CXX) -mcpu=cortex-m4 $(PORT_FLAGS) -DEVOREG_PAPER_SCENE='"$(PORT_PAPER_RAW)"' $(DEPFLAGS) -c $< -o $@
+$(PORT_REGISTER): $(PORT_TARGET_SOURCES:%.cpp=$(BUILD_ROOT)/port/cortex-m4/%.o) $(BUILD_ROOT)/port/cortex-m4/port/tests/target_register.o $(PORT_LIB_cortex-m4)
 	@$(if $(Q),echo "  ARMLD   $@")
 	$(Q)$(call PORT_LINK,cortex-m4) $^ -lgcc -o $@
 
@@ -160,7 +166,7 @@ PORT_HOST_LIB := $(LIB_A)
 else
 PORT_HOST_LIB := $(BUILD_ROOT)/fixed/libevoreg-q16.a
 $(PORT_HOST_LIB): FORCE_PORT
-	$(Q)$(MAKE) --no-print-directory MODE=fixed lib-static
+	$(Q)$(MAKE) $(SUBMAKE_FLAGS) MODE=fixed lib-static
 endif
 $(PORT_EXAMPLE_HOST): port/examples/find_part.c port/examples/board_host.c $(PORT_EXAMPLE_HEADERS) $(PORT_HOST_LIB)
 	@mkdir -p $(@D)
@@ -181,14 +187,14 @@ PORT_QEMU_M4_ICOUNT := timeout 300 $(PORT_QEMU) -M $(PORT_BOARD_cortex-m4) -icou
 # The whole registrations on M4 against the host fixed build, and the paper
 # case in 16 KB against its default workspace: results bit for bit equal.
 PORT_REGISTER_CHECK = \
-	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_REGISTER) < /dev/null > build/port/register-m4.txt || \
-	  { cat build/port/register-m4.txt; echo "the registrations failed on the board" >&2; exit 1; }; \
-	$(PORT_REGISTER_HOST) > build/port/register-host.txt; \
-	if ! diff <(grep ': pose' build/port/register-m4.txt) <(grep ': pose' build/port/register-host.txt); then \
+	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_REGISTER) < /dev/null > $(BUILD_ROOT)/port/register-m4.txt || \
+	  { cat $(BUILD_ROOT)/port/register-m4.txt; echo "the registrations failed on the board" >&2; exit 1; }; \
+	$(PORT_REGISTER_HOST) > $(BUILD_ROOT)/port/register-host.txt; \
+	if ! diff <(grep ': pose' $(BUILD_ROOT)/port/register-m4.txt) <(grep ': pose' $(BUILD_ROOT)/port/register-host.txt); then \
 	  echo "the board's results differ from the host fixed build's" >&2; exit 1; fi; \
 	echo "  CHECK   the board's registrations equal the host fixed build's, bit for bit"; \
-	if ! diff <(grep '^paper case.*: pose' build/port/register-m4.txt | sed 's/.*: pose//') \
-	          <(grep '^lowmem.*: pose' build/port/register-m4.txt | sed 's/.*: pose//'); then \
+	if ! diff <(grep '^paper case.*: pose' $(BUILD_ROOT)/port/register-m4.txt | sed 's/.*: pose//') \
+	          <(grep '^lowmem.*: pose' $(BUILD_ROOT)/port/register-m4.txt | sed 's/.*: pose//'); then \
 	  echo "the 16 KB workspace's result differs from the default's" >&2; exit 1; fi; \
 	echo "  CHECK   the paper case in a 16 KB workspace: the default's result, bit for bit"
 
@@ -196,10 +202,10 @@ port-bench: $(PORT_BENCH) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Instructions
 	@$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_BENCH) < /dev/null
 	@set -e; echo "== a whole registration, auto (port/tests/target_register.cpp)"; \
 	$(PORT_REGISTER_CHECK); \
-	sed 's/^/    /' build/port/register-m4.txt; \
+	sed 's/^/    /' $(BUILD_ROOT)/port/register-m4.txt; \
 	printf '  %-18s %16s %16s %8s\n' "" "cortex-m4 (qemu)" "x86-64 (callgrind)" "ratio"; \
 	for c in paper lowmem qqvga; do \
-	  m4=$$(grep -A2 "^$$c" build/port/register-m4.txt | awk '/instructions/{print $$2}'); \
+	  m4=$$(grep -A2 "^$$c" $(BUILD_ROOT)/port/register-m4.txt | awk '/instructions/{print $$2}'); \
 	  host=$$(valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect=evoreg_q16_register \
 	    $(PORT_REGISTER_HOST) $$c 2>&1 | awk '/Collected/{print $$4}'); \
 	  printf '  %-18s %16s %16s %8s\n' "$$c" $$m4 $$host $$(awk -v a=$$m4 -v b=$$host 'BEGIN{printf "%.2f", a / b}'); \
@@ -207,10 +213,11 @@ port-bench: $(PORT_BENCH) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Instructions
 	echo "  target (issue 11): the paper case <= 20000000 instructions on M4"
 
 .PHONY: port port-test port-bench deps-port FORCE_PORT
+deps-port: ## The firmware port's packages (gcc-arm-none-eabi, qemu-system-arm)
 
 port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) $(PORT_PROBES) $(PORT_EXAMPLE) ## Cross-build for Cortex-M4 and M0, print the footprint (whole library and one method), check symbols
 	@set -e; for cpu in $(PORT_CPUS); do \
-	  dir=build/port/$$cpu; lib=$$dir/libevoreg-q16.a; \
+	  dir=$(BUILD_ROOT)/port/$$cpu; lib=$$dir/libevoreg-q16.a; \
 	  echo "== $$cpu: $$lib"; \
 	  $(PORT_SIZE) -t $$lib | tail -1 | awk '{printf "  archive text %s  data %s  bss %s (bytes)\n", $$1, $$2, $$3}'; \
 	  echo "  worst stack frames:"; \
@@ -230,14 +237,14 @@ port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) $(PORT_P
 	echo "   (libgcc's helpers and the firmware's own code apart; port/README.md)"; \
 	printf '  %-48s %10s %10s\n' "" $(PORT_CPUS); \
 	printf '  %-48s' "archive, every section (nothing dropped)"; \
-	for cpu in $(PORT_CPUS); do printf ' %10s' $$($(PORT_SIZE) -t build/port/$$cpu/libevoreg-q16.a | tail -1 | awk '{print $$1 + $$2}'); done; echo; \
+	for cpu in $(PORT_CPUS); do printf ' %10s' $$($(PORT_SIZE) -t $(BUILD_ROOT)/port/$$cpu/libevoreg-q16.a | tail -1 | awk '{print $$1 + $$2}'); done; echo; \
 	printf '  %-48s' "whole library: every entry point and method"; \
-	for cpu in $(PORT_CPUS); do printf ' %10s' $$(share build/port/$$cpu/flash_all.elf); done; echo; \
+	for cpu in $(PORT_CPUS); do printf ' %10s' $$(share $(BUILD_ROOT)/port/$$cpu/flash_all.elf); done; echo; \
 	echo "  one method: -DEVOREG_METHODS=EVOREG_METHOD_<M>, a firmware calling"; \
 	echo "  evoreg_config_init, evoreg_workspace_size and evoreg_register:"; \
 	for m in $(PORT_METHODS); do \
 	  printf '  %-48s' "    $$m"; \
-	  for cpu in $(PORT_CPUS); do printf ' %10s' $$(share build/port/$$cpu/only-$$m/flash_probe.elf); done; echo; \
+	  for cpu in $(PORT_CPUS); do printf ' %10s' $$(share $(BUILD_ROOT)/port/$$cpu/only-$$m/flash_probe.elf); done; echo; \
 	done; \
 	echo "  targets (issue 11, M4): whole library <= 12288, auto alone <= 6144"; \
 	echo "== the example firmware, $(PORT_EXAMPLE) (cortex-m4, auto alone, 64 KB RAM map)"; \
@@ -255,24 +262,22 @@ port-test: port $(PORT_EXAMPLE_HOST) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## R
 	  echo "  QEMU    $$cpu on $$board"; \
 	  timeout 120 $(PORT_QEMU) -M $$board -nographic -monitor none -serial none \
 	    -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi \
-	    -kernel build/port/$$cpu/target_tests.elf < /dev/null; \
+	    -kernel $(BUILD_ROOT)/port/$$cpu/target_tests.elf < /dev/null; \
 	  for m in $(PORT_METHODS); do \
 	    printf '  QEMU    %s: ' $$cpu; \
 	    timeout 120 $(PORT_QEMU) -M $$board -nographic -monitor none -serial none \
 	      -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi \
-	      -kernel build/port/$$cpu/only-$$m/flash_probe.elf < /dev/null; \
+	      -kernel $(BUILD_ROOT)/port/$$cpu/only-$$m/flash_probe.elf < /dev/null; \
 	  done; \
 	done
 	@set -e; echo "  QEMU    the example firmware, port/examples/find_part.c (cortex-m4, -icount shift=0)"; \
-	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_EXAMPLE) < /dev/null > build/port/find_part-m4.txt || \
-	  { cat build/port/find_part-m4.txt; echo "the example firmware failed" >&2; exit 1; }; \
-	sed 's/^/    /' build/port/find_part-m4.txt; \
-	$(PORT_EXAMPLE_HOST) > build/port/find_part-host.txt; \
-	if ! diff <(grep -v '^evoreg_register:' build/port/find_part-m4.txt) build/port/find_part-host.txt; then \
+	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_EXAMPLE) < /dev/null > $(BUILD_ROOT)/port/find_part-m4.txt || \
+	  { cat $(BUILD_ROOT)/port/find_part-m4.txt; echo "the example firmware failed" >&2; exit 1; }; \
+	sed 's/^/    /' $(BUILD_ROOT)/port/find_part-m4.txt; \
+	$(PORT_EXAMPLE_HOST) > $(BUILD_ROOT)/port/find_part-host.txt; \
+	if ! diff <(grep -v '^evoreg_register:' $(BUILD_ROOT)/port/find_part-m4.txt) $(BUILD_ROOT)/port/find_part-host.txt; then \
 	  echo "the example firmware's output differs from the host fixed build's" >&2; exit 1; fi; \
 	echo "  CHECK   the example prints the host fixed build's pose, bit for bit"
 	@set -e; echo "  QEMU    whole registrations, port/tests/target_register.cpp (cortex-m4, -icount shift=0)"; \
 	$(PORT_REGISTER_CHECK)
 
-deps-port:
-	$(call need_packages,$(PACKAGES_PORT))

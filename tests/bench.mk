@@ -1,4 +1,4 @@
-# bench-user, bench-kinds and bench-opencv: benchmarks of "a user's case" (not tests).
+# bench-user, bench-kinds and bench-stop: benchmarks of "a user's case" (not tests).
 # Included from the Makefile; uses its BUILD, LIB_A, CC, CFLAGS, Q, ...
 
 BENCH_USER := $(BUILD)/tests/bench_user
@@ -9,15 +9,18 @@ BENCH_USER_ARGS ?=
 # the exhaustive method itself: BENCH_KINDS_ARGS="--method exhaustive --budget 4294967295
 # --pixel-budget 0"
 BENCH_KINDS_ARGS ?=
+## BENCH_USER_ARGS   extra arguments of make bench-user, e.g. "--method simplex --cases 40"
+## BENCH_KINDS_ARGS  extra arguments of make bench-kinds, e.g. "--cases 5"
+## BENCH_STOP_ARGS   extra arguments of make bench-stop
 
-.PHONY: bench-user bench-kinds bench-opencv
+.PHONY: bench-user bench-kinds
 
 # C, against the public header only; the archive needs no libstdc++.
-$(BENCH_USER): tests/bench_user.c include/evoreg.h $(LIB_A) | deps-tool
+$(BENCH_USER): tests/bench_user.c $(LIB_A)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CC      $@")
 	$(Q)$(CC) $(C_STD) $(CFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(PKG_CFLAGS) \
-	  $(LDFLAGS) tests/bench_user.c $(LIB_A) $(TOOL_LIBS) -o $@
+	  $(LDFLAGS) $(DEPFLAGS) -MF $@.d -MT $@ tests/bench_user.c $(LIB_A) $(TOOL_LIBS) -o $@
 
 bench-user: $(BENCH_USER) ## Register user-like resized crops (and the paper case, scene sizes): success, time, verdict
 	$(Q)$(BENCH_USER) --group all $(BENCH_USER_ARGS)
@@ -25,20 +28,13 @@ bench-user: $(BENCH_USER) ## Register user-like resized crops (and the paper cas
 bench-kinds: $(BENCH_USER) ## User-like crops and whole-scene templates of other kinds of image (text, chessboard, textures, microscopy...): a table per image
 	$(Q)$(BENCH_USER) --group kinds,kinds-native,whole --check-misses $(BENCH_KINDS_ARGS)
 
-bench-opencv: ## The user cases with OpenCV's matchTemplate for comparison (needs libopencv-dev)
-	@if ! pkg-config --exists opencv4 2>/dev/null; then \
-	  echo "libopencv-dev is not installed; run: sudo apt-get install libopencv-dev" >&2; exit 1; \
-	fi; \
-	echo "opencv4 $$(pkg-config --modversion opencv4) is installed, but the OpenCV comparison is not written yet" >&2; \
-	exit 1
-
 # How fast a stopped run returns (budget 1; a callback that stops at once).
 BENCH_STOP := $(BUILD)/tests/bench_stop
-$(BENCH_STOP): tests/bench_stop.c tests/method_runs.h include/evoreg.h $(LIB_A)
+$(BENCH_STOP): tests/bench_stop.c $(LIB_A)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CC      $@")
 	$(Q)$(CC) $(C_STD) $(CFLAGS) $(MODE_FLAGS) $(WARNINGS) -Wno-conversion $(LDFLAGS) \
-	  tests/bench_stop.c $(LIB_A) -lm -o $@
+	  $(DEPFLAGS) -MF $@.d -MT $@ tests/bench_stop.c $(LIB_A) -lm -o $@
 
 .PHONY: bench-stop
 bench-stop: $(BENCH_STOP) ## Median time to return with budget 1 or a callback that stops at once, 4096^2 scene, every method
