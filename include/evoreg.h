@@ -825,31 +825,43 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * size). */
 #define EVOREG_CONFIG_SIZE_MIN (offsetof(evoreg_config, pixel_budget) + sizeof(uint64_t))
 
-/* The range of every numeric config field that EVOREG_ERR_CONFIG guards, as
- * validation applies it (evoreg_config's field comments say the same; a test
- * checks each row against the library, at and beyond both ends):
- *   X(field, method, kind, lo, hi, open)
- * method: the one that reads the field (its value matters only then);
- * kind: EVOREG_LIMIT_INT or EVOREG_LIMIT_REAL (an evoreg_real); open:
- * EVOREG_LIMIT_CLOSED, or EVOREG_LIMIT_OPEN_LO / _OPEN_HI (that end
- * excluded). Not in the table: the scale limits and bounds (their own
- * statuses), pixel_budget (any value), genetic.population's 0 (derive it
- * from the budget), simplex.preprocess_factor's bound by the images' sides
- * with the grid pre-processing, and exhaustive.scale_step's rule of fewer
- * than 2^24 steps. */
+/* The range of every numeric config field that EVOREG_ERR_CONFIG guards (and
+ * the budget, EVOREG_ERR_BUDGET), as validation applies it: the library's
+ * one check of them expands this table (evoreg_config's field comments say
+ * the same; a test checks each row against the library, at and beyond both
+ * ends):
+ *   X(field, method, kind, lo, hi, flags)
+ * method: a method that reads the field (its value matters only then);
+ * kind: EVOREG_LIMIT_INT or EVOREG_LIMIT_REAL (an evoreg_real); flags:
+ * EVOREG_LIMIT_CLOSED, or any of
+ *   EVOREG_LIMIT_OPEN_LO / _OPEN_HI  that end excluded;
+ *   EVOREG_LIMIT_OR_ZERO  0 accepted as well (genetic.population's: derive
+ *                         it from the budget);
+ *   EVOREG_LIMIT_EVERY    read by every method (`method` is one of them);
+ *   EVOREG_LIMIT_PYRAMID  read by whatever runs the pyramid search (auto,
+ *                         or a method with EVOREG_PREPROCESS_PYRAMID).
+ * A row without EVERY or PYRAMID is read by its method alone. Not in the
+ * table: the scale limits and bounds (their own statuses), pixel_budget
+ * (any value), simplex.tolerance_s's reading by annealing too (its
+ * convergence), simplex.preprocess_factor's bound by the images' sides with
+ * the grid pre-processing, and exhaustive.scale_step's rule of fewer than
+ * 2^24 steps. */
 #define EVOREG_LIMIT_INT 0
 #define EVOREG_LIMIT_REAL 1
 #define EVOREG_LIMIT_CLOSED 0
 #define EVOREG_LIMIT_OPEN_LO 1
 #define EVOREG_LIMIT_OPEN_HI 2
+#define EVOREG_LIMIT_OR_ZERO 4
+#define EVOREG_LIMIT_EVERY 8
+#define EVOREG_LIMIT_PYRAMID 16
 #define EVOREG_CONFIG_LIMITS(X)                                                              \
-    X(penalty, EVOREG_METHOD_AUTO, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_CLOSED)           \
-    X(budget, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 4294967295.0, EVOREG_LIMIT_CLOSED)      \
-    X(cache_slots, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 1024, EVOREG_LIMIT_CLOSED)         \
-    X(pyramid.min_side, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 4, 64, EVOREG_LIMIT_CLOSED)      \
+    X(penalty, EVOREG_METHOD_AUTO, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_EVERY)           \
+    X(budget, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 4294967295.0, EVOREG_LIMIT_EVERY)      \
+    X(cache_slots, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 1024, EVOREG_LIMIT_EVERY)         \
+    X(pyramid.min_side, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 4, 64, EVOREG_LIMIT_PYRAMID)      \
     X(pyramid.candidates, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, EVOREG_MAX_CANDIDATES,      \
-      EVOREG_LIMIT_CLOSED)                                                                   \
-    X(certify, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_CLOSED)                 \
+      EVOREG_LIMIT_PYRAMID)                                                                   \
+    X(certify, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_EVERY)                 \
     X(grid_stride, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_INT, 1, EVOREG_MAX_DIMENSION,        \
       EVOREG_LIMIT_CLOSED)                                                                   \
     X(scale_step, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO) \
@@ -869,7 +881,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
     X(annealing.initial_step, EVOREG_METHOD_ANNEALING, EVOREG_LIMIT_REAL, 0, 1,                \
       EVOREG_LIMIT_OPEN_LO)                                                                  \
     X(genetic.population, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 2, 65535,                   \
-      EVOREG_LIMIT_CLOSED)                                                                   \
+      EVOREG_LIMIT_OR_ZERO)                                                                   \
     X(genetic.crossovers, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 0, 65536, EVOREG_LIMIT_CLOSED) \
     X(genetic.mutations, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_INT, 0, 65536, EVOREG_LIMIT_CLOSED) \
     X(genetic.q, EVOREG_METHOD_GENETIC, EVOREG_LIMIT_REAL, 0, 1,                               \

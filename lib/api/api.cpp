@@ -59,11 +59,6 @@ bool config_defaults(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t t
         const MethodSpec *spec = method_spec(static_cast<evoreg_method>(m));
         if (spec != nullptr) spec->defaults(&c, sizes);
     }
-    // The one setting a method reads from another's: annealing converges by
-    // the simplex's tolerance_s (evoreg.h). A set with annealing but not
-    // the simplex gives it the simplex's default (simplex.cpp) here.
-    if constexpr (method_built(EVOREG_METHOD_ANNEALING) && !method_built(EVOREG_METHOD_SIMPLEX))
-        c.simplex.tolerance_s = real_to_api(real(0.002));
 
     c.progress = nullptr;
     c.progress_user = nullptr;

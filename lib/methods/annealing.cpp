@@ -60,11 +60,11 @@ namespace {
 evoreg_status check_annealing(const evoreg_config &c, const ImageSizes &) {
     const evoreg_annealing_config &a = c.annealing;
     const int32_t restart = enum_value(a.restart);
-    // It converges as the simplex does: the simplex's tolerance_s.
+    // Its numbers are the table's (EVOREG_CONFIG_LIMITS). It converges as
+    // the simplex does: the simplex's tolerance_s, whose row is the
+    // simplex's.
     if (!api_positive_to(c.simplex.tolerance_s, real(30000)) ||
-        !api_finite_in(a.t_start, real(0), real(30000)) || !api_positive_to(a.t_end, real(1)) ||
-        a.stall_iterations < 1 || (restart != EVOREG_RESTART_FRESH && restart != EVOREG_RESTART_KEEP_BEST) ||
-        !api_positive_to(a.initial_step, real(1)))
+        (restart != EVOREG_RESTART_FRESH && restart != EVOREG_RESTART_KEEP_BEST))
         return EVOREG_ERR_CONFIG;
     return EVOREG_OK;
 }
@@ -77,10 +77,44 @@ void annealing_defaults(evoreg_config *c, const ImageSizes &) {
     c->annealing.stall_iterations = 10;
     c->annealing.restart = EVOREG_RESTART_FRESH;
     c->annealing.initial_step = real_to_api(real(0.2));
+    // The one setting it reads from another method's: the simplex's
+    // tolerance_s, at the simplex's default (simplex.cpp), for a set with
+    // annealing but not the simplex.
+    c->simplex.tolerance_s = real_to_api(real(0.002));
+}
+
+// Twice the variance of the template's pixels: the expected SSD between two
+// unrelated patches of its contrast, annealing's unit of temperature.
+value twice_variance(const ImageView &t) {
+    uint64_t sum = 0, squares = 0;
+    for (int32_t j = 0; j < t.height; ++j)
+        for (int32_t i = 0; i < t.width; ++i) {
+            const uint32_t v = t.row(j)[i];
+            sum += v;
+            squares += v * v;
+        }
+    const uint64_t n = uint64_t(t.width) * uint64_t(t.height);
+    const real mean = real_ratio(sum, n);  // <= 255
+    const value v = value_ratio(squares, n) - value_times(value_from_real(mean), mean);
+    return v > value(0) ? v + v : value(1);  // a flat template: any unit
 }
 
 }  // namespace
 
-const MethodSpec kAnnealingSpec = {annealing, check_annealing, annealing_scratch, annealing_defaults};
+const MethodSpec kAnnealingSpec = {
+    .run = annealing,
+    .check = check_annealing,
+    .scratch_bytes = annealing_scratch,
+    .defaults = annealing_defaults,
+    .reads_preprocess = true,
+    .preprocessings = kNoneOrPyramid,
+    .pyramid = PyramidUse::kWhenAsked,
+    .streams = true,
+    .near_starts = narrow_near_best_start,
+    .value_scale = twice_variance,
+    .certified = nullptr,
+    .prove = nullptr,
+    .grid_images = nullptr,
+};
 
 }  // namespace evoreg

@@ -20,6 +20,21 @@ void auto_defaults(evoreg_config *, const ImageSizes &) {}
 }  // namespace
 
 // auto has no settings of its own: the pyramid's are the pre-processing's.
-const MethodSpec kAutoSpec = {automatic, check_auto, auto_scratch, auto_defaults};
+// It ignores cfg.preprocess: it always runs the pyramid search.
+const MethodSpec kAutoSpec = {
+    .run = automatic,
+    .check = check_auto,
+    .scratch_bytes = auto_scratch,
+    .defaults = auto_defaults,
+    .reads_preprocess = false,
+    .preprocessings = 0,
+    .pyramid = PyramidUse::kAlways,
+    .streams = true,
+    .near_starts = nullptr,
+    .value_scale = nullptr,
+    .certified = nullptr,
+    .prove = nullptr,
+    .grid_images = nullptr,
+};
 
 }  // namespace evoreg

@@ -153,9 +153,7 @@ evoreg_status exhaustive(Run &run, const MethodSettings &settings, Arena &scratc
 namespace {
 
 evoreg_status check_exhaustive(const evoreg_config &c, const ImageSizes &) {
-    if (c.grid_stride < 1 || c.grid_stride > EVOREG_MAX_DIMENSION ||
-        !api_positive_to(c.scale_step, real(30000)))
-        return EVOREG_ERR_CONFIG;
+    // Its numbers are the table's (EVOREG_CONFIG_LIMITS), but this rule.
     // The analytic problems' scale grid stays within kMaxGridCount points,
     // counted the same way in both builds.
     if (real_grid_count(real_from_api(c.s_min), real_from_api(c.scale_step),
@@ -175,9 +173,45 @@ void exhaustive_defaults(evoreg_config *c, const ImageSizes &) {
     c->scale_step = real_to_api(real(0.01));
 }
 
+// Its walk at stride 1, complete, is its own proof.
+bool exhaustive_certified(const Run &run, const evoreg_config &c) {
+    return run.used() > 0 && run.stop == EVOREG_STOP_COMPLETE && c.grid_stride == 1;
+}
+
+// The proof of another method's result (cfg.certify): certify() from the
+// run's best. True if it is the exact minimum, or the proof met a better
+// pose and finished with it (the run's best now). A stopped proof leaves
+// the run's stop reason; a finished one, the method's.
+bool exhaustive_prove(Run &run, Arena &scratch) {
+    const ImageProblem &images = *run.problem().images;
+    const real *b = run.best_x();
+    const Footprint f = footprint_of(images.tmpl.width, images.tmpl.height, b[2]);
+    const ExactPose incumbent = {real_round(b[0]), real_round(b[1]), f.w, f.h, b[2]};
+    const evoreg_stop method_stop = run.stop;
+    const CertifyResult c = certify(run, images, scratch, incumbent, run.best_f());
+    if (c.outcome == Certificate::kStopped) return false;
+    run.stop = method_stop;
+    return true;
+}
+
 }  // namespace
 
-const MethodSpec kExhaustiveSpec = {exhaustive, check_exhaustive, exhaustive_scratch,
-                                    exhaustive_defaults};
+// It reads no pre-processing and searches the images whole (no streaming);
+// the library's prover.
+const MethodSpec kExhaustiveSpec = {
+    .run = exhaustive,
+    .check = check_exhaustive,
+    .scratch_bytes = exhaustive_scratch,
+    .defaults = exhaustive_defaults,
+    .reads_preprocess = false,
+    .preprocessings = 0,
+    .pyramid = PyramidUse::kNever,
+    .streams = false,
+    .near_starts = nullptr,
+    .value_scale = nullptr,
+    .certified = exhaustive_certified,
+    .prove = exhaustive_prove,
+    .grid_images = nullptr,
+};
 
 }  // namespace evoreg

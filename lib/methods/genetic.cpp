@@ -159,10 +159,9 @@ namespace {
 
 evoreg_status check_genetic(const evoreg_config &c, const ImageSizes &) {
     const evoreg_genetic_config &g = c.genetic;
-    if (g.population == 1 || g.population > kMaxCount - 1 || g.crossovers > kMaxCount ||
-        g.mutations > kMaxCount || !api_positive(g.q) || !(real_from_api(g.q) < real(1)) ||
-        g.shape < 1 || g.shape > 16)
-        return EVOREG_ERR_CONFIG;
+    // Its numbers are the table's (EVOREG_CONFIG_LIMITS), population's 0
+    // (derived from the budget) with them.
+    (void)g;
     return EVOREG_OK;
 }
 
@@ -194,6 +193,20 @@ void genetic_defaults(evoreg_config *c, const ImageSizes &) {
 
 }  // namespace
 
-const MethodSpec kGeneticSpec = {genetic, check_genetic, genetic_scratch, genetic_defaults};
+const MethodSpec kGeneticSpec = {
+    .run = genetic,
+    .check = check_genetic,
+    .scratch_bytes = genetic_scratch,
+    .defaults = genetic_defaults,
+    .reads_preprocess = true,
+    .preprocessings = kNoneOrPyramid,
+    .pyramid = PyramidUse::kWhenAsked,
+    .streams = true,
+    .near_starts = narrow_near_best_start,
+    .value_scale = nullptr,
+    .certified = nullptr,
+    .prove = nullptr,
+    .grid_images = nullptr,
+};
 
 }  // namespace evoreg

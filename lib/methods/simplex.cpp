@@ -14,6 +14,7 @@
 // vertices span less than 1 on discrete axes and tolerance_s on continuous
 // ones, or their values agree (NelderMead::converged), or the budget is
 // spent.
+#include "../kernels/box_filter.h"
 #include "../optim/grid.h"
 #include "../optim/nelder_mead.h"
 #include "../optim/optimiser.h"
@@ -153,20 +154,15 @@ evoreg_status simplex(Run &run, const MethodSettings &settings, Arena &) {
     return EVOREG_OK;
 }
 
-
 namespace {
-
-constexpr uint32_t kMaxPreprocessScales = 32767;  // a Q16.16 count
 
 evoreg_status check_simplex(const evoreg_config &c, const ImageSizes &z) {
     const evoreg_simplex_config &sx = c.simplex;
     // The grid's settings whatever the pre-processing: without the coarse
     // images (NONE, or a pyramid stopped before its starts) the simplex
-    // walks the same grid on the objective itself.
-    if (!api_positive_to(sx.tolerance_s, real(30000)) || sx.starts < 1 ||
-        sx.starts > EVOREG_MAX_STARTS || sx.preprocess_factor < 1 || sx.preprocess_factor > 16 ||
-        sx.preprocess_scales < 1 || sx.preprocess_scales > kMaxPreprocessScales)
-        return EVOREG_ERR_CONFIG;
+    // walks the same grid on the objective itself. Their numbers are the
+    // table's (EVOREG_CONFIG_LIMITS); its bound of preprocess_factor by the
+    // images' sides, with the grid, is not.
     if (!uses_grid(c)) return EVOREG_OK;
     const int32_t f = int32_t(sx.preprocess_factor);
     // Every reduced image keeps at least one pixel.
@@ -185,8 +181,38 @@ void simplex_defaults(evoreg_config *c, const ImageSizes &z) {
     c->simplex.tolerance_s = real_to_api(real(0.002));
 }
 
+// The grid's reduced images: scene and template box-filtered by `factor`.
+bool simplex_grid_images(Arena &arena, const ImageView &scene, const ImageView &tmpl, int32_t f,
+                         ImageView *scene_out, ImageView *tmpl_out) {
+    const ImageView s{nullptr, scene.width / f, scene.height / f, size_t(scene.width / f)};
+    const ImageView t{nullptr, tmpl.width / f, tmpl.height / f, size_t(tmpl.width / f)};
+    uint8_t *sp = arena.take_array<uint8_t>(size_t(s.width) * size_t(s.height));
+    uint8_t *tp = arena.take_array<uint8_t>(size_t(t.width) * size_t(t.height));
+    if (sp == nullptr || tp == nullptr) return false;
+    box_filter(scene, f, sp);
+    box_filter(tmpl, f, tp);
+    *scene_out = ImageView{sp, s.width, s.height, s.stride};
+    *tmpl_out = ImageView{tp, t.width, t.height, t.stride};
+    return true;
+}
+
 }  // namespace
 
-const MethodSpec kSimplexSpec = {simplex, check_simplex, simplex_scratch, simplex_defaults};
+// The one method with the grid pre-processing.
+const MethodSpec kSimplexSpec = {
+    .run = simplex,
+    .check = check_simplex,
+    .scratch_bytes = simplex_scratch,
+    .defaults = simplex_defaults,
+    .reads_preprocess = true,
+    .preprocessings = kNoneOrPyramid | preprocessing_bit(EVOREG_PREPROCESS_GRID),
+    .pyramid = PyramidUse::kWhenAsked,
+    .streams = true,
+    .near_starts = nullptr,
+    .value_scale = nullptr,
+    .certified = nullptr,
+    .prove = nullptr,
+    .grid_images = simplex_grid_images,
+};
 
 }  // namespace evoreg

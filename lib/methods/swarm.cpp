@@ -107,13 +107,8 @@ bool swarm_apply_preset(evoreg_swarm_config *swarm, evoreg_swarm_preset preset) 
 namespace {
 
 evoreg_status check_swarm(const evoreg_config &c, const ImageSizes &) {
-    const evoreg_swarm_config &w = c.swarm;
-    const real big = real(30000);
-    if (w.size < 1 || w.size > kMaxCount || w.neighbours < 1 || w.neighbours > kMaxCount ||
-        !api_finite_in(w.inertia, -big, big) || !api_finite_in(w.c_personal, -big, big) ||
-        !api_finite_in(w.c_neighbour, -big, big) || (w.random_factors != 0 && w.random_factors != 1) ||
-        !api_finite_in(w.initial_velocity, real(0), real(1)) || !api_positive_to(w.tolerance_s, real(30000)))
-        return EVOREG_ERR_CONFIG;
+    // Its numbers are all the table's (EVOREG_CONFIG_LIMITS).
+    (void)c;
     return EVOREG_OK;
 }
 
@@ -135,6 +130,20 @@ void swarm_defaults(evoreg_config *c, const ImageSizes &) {
 
 }  // namespace
 
-const MethodSpec kSwarmSpec = {swarm, check_swarm, swarm_scratch, swarm_defaults};
+const MethodSpec kSwarmSpec = {
+    .run = swarm,
+    .check = check_swarm,
+    .scratch_bytes = swarm_scratch,
+    .defaults = swarm_defaults,
+    .reads_preprocess = true,
+    .preprocessings = kNoneOrPyramid,
+    .pyramid = PyramidUse::kWhenAsked,
+    .streams = true,
+    .near_starts = narrow_near_best_start,
+    .value_scale = nullptr,
+    .certified = nullptr,
+    .prove = nullptr,
+    .grid_images = nullptr,
+};
 
 }  // namespace evoreg

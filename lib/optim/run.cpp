@@ -168,6 +168,18 @@ bool Run::evaluate_coarse(const real *x, value *fx) {
     return true;
 }
 
+// The stochastic methods search a region around the best start: +-max(3,
+// short side / 8) px and scales within 8%.
+void narrow_near_best_start(Run &run, int32_t tmpl_w, int32_t tmpl_h) {
+    const real *best = run.problem().starts;
+    const Footprint f = footprint_of(tmpl_w, tmpl_h, best[2]);
+    const int32_t short_side = f.w < f.h ? f.w : f.h;
+    const real r = real_from_int(short_side / 8 > 3 ? short_side / 8 : 3);
+    const real lower[3] = {best[0] - r, best[1] - r, best[2] * real(0.92)};
+    const real upper[3] = {best[0] + r, best[1] + r, best[2] * real(1.08)};
+    run.narrow(lower, upper);
+}
+
 // The one place that names every method: a method outside the build's set
 // (EVOREG_METHODS) is not referenced, so --gc-sections drops it.
 const MethodSpec *method_spec(const evoreg_method &method) {
@@ -190,6 +202,14 @@ const MethodSpec *method_spec(const evoreg_method &method) {
 Optimiser optimiser_for(const evoreg_method &method) {
     const MethodSpec *spec = method_spec(method);
     return spec == nullptr ? nullptr : spec->run;
+}
+
+const MethodSpec *prover_spec() {
+    for (const evoreg_method m : kBuiltMethods) {
+        const MethodSpec *spec = method_spec(m);
+        if (spec != nullptr && spec->prove != nullptr) return spec;
+    }
+    return nullptr;
 }
 
 }  // namespace evoreg

@@ -6,22 +6,20 @@ namespace evoreg {
 
 // Read as ints: the method may not have been validated yet.
 bool uses_pyramid(const evoreg_config &cfg) {
-    switch (enum_value(cfg.method)) {
-    case EVOREG_METHOD_AUTO: return true;
-    case EVOREG_METHOD_SIMPLEX:
-    case EVOREG_METHOD_ANNEALING:
-    case EVOREG_METHOD_GENETIC:
-    case EVOREG_METHOD_SWARM: return enum_value(cfg.preprocess) == EVOREG_PREPROCESS_PYRAMID;
-    default: return false;
-    }
+    const MethodSpec *spec = method_spec(cfg.method);
+    if (spec == nullptr || spec->pyramid == PyramidUse::kNever) return false;
+    return spec->pyramid == PyramidUse::kAlways ||
+           enum_value(cfg.preprocess) == EVOREG_PREPROCESS_PYRAMID;
 }
 
 bool wants_proof(const evoreg_config &cfg) {
-    return cfg.certify != 0 && enum_value(cfg.method) != EVOREG_METHOD_EXHAUSTIVE;
+    const MethodSpec *spec = method_spec(cfg.method);
+    return cfg.certify != 0 && spec != nullptr && spec->certified == nullptr;
 }
 
 bool uses_grid(const evoreg_config &cfg) {
-    return method_built(EVOREG_METHOD_SIMPLEX) && enum_value(cfg.method) == EVOREG_METHOD_SIMPLEX &&
+    const MethodSpec *spec = method_spec(cfg.method);
+    return spec != nullptr && spec->grid_images != nullptr && spec->reads_preprocess &&
            enum_value(cfg.preprocess) == EVOREG_PREPROCESS_GRID;
 }
 
@@ -36,5 +34,13 @@ bool api_positive(evoreg_real api) {
 bool api_positive_to(evoreg_real api, real hi) {
     return api_positive(api) && real_from_api(api) <= hi;
 }
+
+bool api_real_in(evoreg_real api, real lo, real hi, int open) {
+    const real v = real_from_api(api);
+    return real_is_finite(v) && ((open & EVOREG_LIMIT_OPEN_LO) != 0 ? v > lo : v >= lo) &&
+           ((open & EVOREG_LIMIT_OPEN_HI) != 0 ? v < hi : v <= hi);
+}
+
+bool count_in(uint32_t v, uint32_t lo, uint32_t hi) { return v >= lo && v <= hi; }
 
 }  // namespace evoreg

@@ -16,14 +16,18 @@ namespace evoreg {
 // simplex's grid.
 bool uses_pyramid(const evoreg_config &cfg);
 bool uses_grid(const evoreg_config &cfg);
-// Whether a (valid) config asks a method other than the exhaustive to
-// prove its result (cfg.certify).
+// Whether a (valid) config asks a method that does not prove its own
+// answer (MethodSpec::certified) to have it proved (cfg.certify). All three
+// ask the method's spec.
 bool wants_proof(const evoreg_config &cfg);
 
 // Checks of config numbers, as the library reads them (float, or Q16.16).
 bool api_finite_in(evoreg_real v, real lo, real hi);  // finite, in [lo, hi]
 bool api_positive(evoreg_real v);                     // finite, > 0
 bool api_positive_to(evoreg_real v, real hi);         // finite, in (0, hi]
+// finite, in [lo, hi], an end excluded by EVOREG_LIMIT_OPEN_LO / _OPEN_HI
+bool api_real_in(evoreg_real v, real lo, real hi, int open);
+bool count_in(uint32_t v, uint32_t lo, uint32_t hi);  // in [lo, hi]
 
 // The int stored in one of the header's enums. The header lets a caller
 // store any int there, which would be undefined behaviour to load as the

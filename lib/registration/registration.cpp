@@ -2,7 +2,6 @@
 
 #include "../kernels/box_filter.h"
 #include "../optim/descent.h"
-#include "../methods/exhaustive.h"
 #include "../objective/verdict.h"
 
 namespace evoreg {
@@ -11,22 +10,6 @@ namespace {
 
 ImageView view_of(const evoreg_image &image) {
     return ImageView{image.pixels, image.width, image.height, image.stride};
-}
-
-// Twice the variance of the template's pixels: the expected SSD between two
-// unrelated patches of its contrast, annealing's unit of temperature.
-value twice_variance(const ImageView &t) {
-    uint64_t sum = 0, squares = 0;
-    for (int32_t j = 0; j < t.height; ++j)
-        for (int32_t i = 0; i < t.width; ++i) {
-            const uint32_t v = t.row(j)[i];
-            sum += v;
-            squares += v * v;
-        }
-    const uint64_t n = uint64_t(t.width) * uint64_t(t.height);
-    const real mean = real_ratio(sum, n);  // <= 255
-    const value v = value_ratio(squares, n) - value_times(value_from_real(mean), mean);
-    return v > value(0) ? v + v : value(1);  // a flat template: any unit
 }
 
 }  // namespace
@@ -56,14 +39,6 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     problem_.cost = problem_cost;
     images_ = ImageProblem{scene_, tmpl_, real_from_api(cfg.penalty), resampled, this, nullptr, 0};
     problem_.images = &images_;
-    // The coarse twin serves the simplex's grid only (uses_grid()).
-    if constexpr (method_built(EVOREG_METHOD_SIMPLEX)) {
-        coarse_problem_ = problem_;
-        coarse_problem_.f = coarse_f;
-        coarse_problem_.cost = coarse_cost;
-        coarse_problem_.equivalent = nullptr;
-        coarse_problem_.images = nullptr;
-    }
 }
 
 evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t workspace_size,
@@ -105,25 +80,25 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
         images_.scales = pyramid_.scales();
         images_.scale_count = pyramid_.size_count();
     }
-    if (method_built(EVOREG_METHOD_SIMPLEX) && uses_grid(cfg_)) {
+    const MethodSpec &spec = *method_spec(cfg_.method);
+    if (uses_grid(cfg_)) {
         const int32_t f = int32_t(cfg_.simplex.preprocess_factor);
-        const ImageView s{nullptr, scene_.width / f, scene_.height / f, size_t(scene_.width / f)};
-        const ImageView t{nullptr, tmpl_.width / f, tmpl_.height / f, size_t(tmpl_.width / f)};
-        uint8_t *sp = arena_.take_array<uint8_t>(size_t(s.width) * size_t(s.height));
-        uint8_t *tp = arena_.take_array<uint8_t>(size_t(t.width) * size_t(t.height));
-        if (sp == nullptr || tp == nullptr) return EVOREG_ERR_WORKSPACE;
-        box_filter(scene_, f, sp);
-        box_filter(tmpl_, f, tp);
-        coarse_objective_.set_images(ImageView{sp, s.width, s.height, s.stride},
-                                     ImageView{tp, t.width, t.height, t.stride});
+        ImageView s, t;
+        if (!spec.grid_images(arena_, scene_, tmpl_, f, &s, &t)) return EVOREG_ERR_WORKSPACE;
+        coarse_objective_.set_images(s, t);
         coarse_factor_ = f;
         coarse_tmpl_w_ = t.width;
         coarse_tmpl_h_ = t.height;
+        // The coarse twin of the problem, for the grid.
+        coarse_problem_ = problem_;
+        coarse_problem_.f = coarse_f;
+        coarse_problem_.cost = coarse_cost;
+        coarse_problem_.equivalent = nullptr;
+        coarse_problem_.images = nullptr;
         problem_.coarse = &coarse_problem_;
     }
     if (arena_.remaining() < g.optimiser_bytes) return EVOREG_ERR_WORKSPACE;
-    if (method_built(EVOREG_METHOD_ANNEALING) && cfg_.method == EVOREG_METHOD_ANNEALING)
-        problem_.value_scale = twice_variance(tmpl_);
+    if (spec.value_scale != nullptr) problem_.value_scale = spec.value_scale(tmpl_);
     return EVOREG_OK;
 }
 
@@ -148,7 +123,8 @@ bool Registration::settled(Run &run, const evoreg_result &r) {
         return extra_error(run, qx, qy, qs, v);
     };
     const auto window = [&](real at, SizeWindow *w) {
-        // With auto alone built, every registration has the pyramid.
+        // With auto alone built, every registration has the pyramid (a test
+        // of method_built()'s set: port.mk rebuilds this file per set).
         if (only_pyramid_methods() || use_pyramid_)
             window_from_table(pyramid_.scales(), pyramid_.size_count(), at, w);
         else
@@ -463,19 +439,9 @@ void Registration::preprocess(Run &run) {
     }
     if (start_count_ == 0 || !polish_starts(run, starts_, start_values_, start_count_)) return;
     run.set_starts(starts_, start_count_);
-    // The stochastic methods search a region around the best candidate:
-    // +-max(3, short side / 8) px and scales within 8%.
-    if ((method_built(EVOREG_METHOD_ANNEALING) || method_built(EVOREG_METHOD_GENETIC) ||
-         method_built(EVOREG_METHOD_SWARM)) &&
-        (cfg_.method == EVOREG_METHOD_ANNEALING || cfg_.method == EVOREG_METHOD_GENETIC ||
-         cfg_.method == EVOREG_METHOD_SWARM)) {
-        const Footprint f = footprint_of(tmpl_.width, tmpl_.height, starts_[2]);
-        const int32_t short_side = f.w < f.h ? f.w : f.h;
-        const real r = real_from_int(short_side / 8 > 3 ? short_side / 8 : 3);
-        const real lower[3] = {starts_[0] - r, starts_[1] - r, starts_[2] * real(0.92)};
-        const real upper[3] = {starts_[0] + r, starts_[1] + r, starts_[2] * real(1.08)};
-        run.narrow(lower, upper);
-    }
+    // A method may search a region around the best start only.
+    const MethodSpec &spec = *method_spec(cfg_.method);
+    if (spec.near_starts != nullptr) spec.near_starts(run, tmpl_.width, tmpl_.height);
 }
 
 evoreg_status Registration::run(evoreg_result *result) {
@@ -495,10 +461,12 @@ evoreg_status Registration::run(evoreg_result *result) {
         const evoreg_status st = optimiser_for(cfg_.method)(run, cfg_, arena_);
         if (st != EVOREG_OK) return st;
     }
-    // The exhaustive's walk at stride 1 is its own proof.
-    bool certified = cfg_.method == EVOREG_METHOD_EXHAUSTIVE && run.used() > 0 &&
-                     run.stop == EVOREG_STOP_COMPLETE && cfg_.grid_stride == 1;
-    if (wants_proof(cfg_) && run.used() > 0 && !run.cancelled()) certified = prove(run);
+    // A method's own proof (the exhaustive's complete walk at stride 1), or
+    // the prover's.
+    const MethodSpec &spec = *method_spec(cfg_.method);
+    bool certified = spec.certified != nullptr && spec.certified(run, cfg_);
+    if (wants_proof(cfg_) && run.used() > 0 && !run.cancelled())
+        certified = prover_spec()->prove(run, arena_);
 
     evoreg_result r;
     r.pose = pose_of(run.best_x());
@@ -522,23 +490,6 @@ evoreg_status Registration::run(evoreg_result *result) {
     else
         __builtin_memcpy(result, &r, offsetof(evoreg_result, certified));
     return EVOREG_OK;
-}
-
-// The exhaustive's proof from the run's best (cfg.certify): true if it is
-// the exact minimum, or the proof met a better pose and finished with it
-// (the run's best now). A stopped proof leaves the run's stop reason; a
-// finished one, the method's. The proof is the exhaustive's engine: a
-// library without it carries none (validation refuses certify there).
-bool Registration::prove(Run &run) {
-    if constexpr (!method_built(EVOREG_METHOD_EXHAUSTIVE)) return false;
-    const real *b = run.best_x();
-    const Footprint f = footprint_of(tmpl_.width, tmpl_.height, b[2]);
-    const ExactPose incumbent = {real_round(b[0]), real_round(b[1]), f.w, f.h, b[2]};
-    const evoreg_stop method_stop = run.stop;
-    const CertifyResult c = certify(run, images_, arena_, incumbent, run.best_f());
-    if (c.outcome == Certificate::kStopped) return false;
-    run.stop = method_stop;
-    return true;
 }
 
 }  // namespace evoreg

@@ -45,10 +45,10 @@ private:
     static bool progress(void *ctx, uint32_t used, value best_f, const real *best_x);
     evoreg_pose pose_of(const real *x) const;
     // The pyramid search, its candidates evaluated and handed to the method
-    // as starts (and, for the stochastic methods, as the region to search).
+    // as starts (and, for a method with MethodSpec::near_starts, as the
+    // region to search).
     void preprocess(Run &run);
     void verdict(Run &run, evoreg_result *r);
-    bool prove(Run &run);
     bool settled(Run &run, const evoreg_result &r);
     real scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan, value *error);
     bool extra_error(Run &run, int32_t x, int32_t y, real s, value *error);

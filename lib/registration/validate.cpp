@@ -11,23 +11,66 @@ namespace evoreg {
 
 namespace {
 
-constexpr uint32_t kMaxCacheSlots = 1024;
-
 bool coordinate_ok(int32_t v) { return v >= -EVOREG_MAX_DIMENSION && v <= EVOREG_MAX_DIMENSION; }
 
 // The config's numbers as the library's: float, or Q16.16 raw integers.
 real R(evoreg_real v) { return real_from_api(v); }
 
-// The pre-processing's settings (shared by the methods that read them),
-// then the method's own (its MethodSpec's check).
+// One row of the header's table of ranges (EVOREG_CONFIG_LIMITS): whether
+// the config's method reads the field, then whether its value lies in the
+// row's range. The ends are template arguments, constants converted at
+// compile time (in the fixed build real(double) is consteval): no floating
+// point reaches the code. A row of a method outside the build's set
+// compiles to nothing.
+template <int32_t Method, int Flags>
+bool row_read(const evoreg_config &c, bool pyramid) {
+    if constexpr ((Flags & EVOREG_LIMIT_EVERY) != 0) {
+        return true;
+    } else if constexpr ((Flags & EVOREG_LIMIT_PYRAMID) != 0) {
+        return pyramid;
+    } else if constexpr (!method_built(Method)) {
+        return false;
+    } else {
+        return enum_value(c.method) == Method;
+    }
+}
+
+template <int Kind, int Flags, double Lo, double Hi, typename Field>
+bool row_holds(const Field &field) {
+    if constexpr (Kind == EVOREG_LIMIT_REAL) {
+        constexpr real lo = real(Lo), hi = real(Hi);
+        return api_real_in(field, lo, hi, Flags & (EVOREG_LIMIT_OPEN_LO | EVOREG_LIMIT_OPEN_HI));
+    } else {
+        static_assert(Lo >= 0 && Hi <= 4294967295.0 &&
+                          (Flags & (EVOREG_LIMIT_OPEN_LO | EVOREG_LIMIT_OPEN_HI)) == 0,
+                      "an int row is a closed range of uint32_t");
+        const uint32_t v = uint32_t(field);  // an int32_t below 0: above every hi
+        if ((Flags & EVOREG_LIMIT_OR_ZERO) != 0 && v == 0) return true;
+        return count_in(v, uint32_t(Lo), uint32_t(Hi));
+    }
+}
+
+// Every row, in the table's order: EVOREG_ERR_BUDGET for the budget, else
+// EVOREG_ERR_CONFIG.
+evoreg_status check_limits(const evoreg_config &c) {
+    const bool pyramid = uses_pyramid(c);
+#define EVOREG_LIMIT_CHECK_(field, method, kind, lo, hi, flags)                              \
+    if (row_read<method, flags>(c, pyramid) && !row_holds<kind, flags, double(lo), double(hi)>(c.field)) \
+        return offsetof(evoreg_config, field) == offsetof(evoreg_config, budget)             \
+                   ? EVOREG_ERR_BUDGET                                                       \
+                   : EVOREG_ERR_CONFIG;
+    EVOREG_CONFIG_LIMITS(EVOREG_LIMIT_CHECK_)
+#undef EVOREG_LIMIT_CHECK_
+    return EVOREG_OK;
+}
+
+// The pre-processing the method reads, if it reads one, then the method's
+// own rules (its MethodSpec's check).
 evoreg_status check_method(const evoreg_config &c, const MethodSpec &spec, const ImageSizes &sizes) {
     const int32_t preprocess = enum_value(c.preprocess);
-    const bool reads_preprocess = c.method != EVOREG_METHOD_EXHAUSTIVE && c.method != EVOREG_METHOD_AUTO;
-    if (reads_preprocess && (preprocess < EVOREG_PREPROCESS_NONE || preprocess > EVOREG_PREPROCESS_PYRAMID ||
-                             (preprocess == EVOREG_PREPROCESS_GRID && c.method != EVOREG_METHOD_SIMPLEX)))
-        return EVOREG_ERR_CONFIG;
-    if (uses_pyramid(c) && (c.pyramid.min_side < 4 || c.pyramid.min_side > 64 ||
-                            c.pyramid.candidates < 1 || c.pyramid.candidates > EVOREG_MAX_CANDIDATES))
+    if (spec.reads_preprocess &&
+        (preprocess < EVOREG_PREPROCESS_NONE || preprocess > EVOREG_PREPROCESS_PYRAMID ||
+         (spec.preprocessings & preprocessing_bit(preprocess)) == 0))
         return EVOREG_ERR_CONFIG;
     return spec.check(c, sizes);
 }
@@ -110,12 +153,11 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
         !position_ok(cfg->x_max, cfg->y_max) ||
         cfg->x_max - cfg->x_min > EVOREG_MAX_DIMENSION || cfg->y_max - cfg->y_min > EVOREG_MAX_DIMENSION)
         return EVOREG_ERR_BOUNDS;
-    if (!api_finite_in(cfg->penalty, real(0), real(30000))) return EVOREG_ERR_CONFIG;
-    if (cfg->budget == 0) return EVOREG_ERR_BUDGET;
-    if (cfg->cache_slots == 0 || cfg->cache_slots > kMaxCacheSlots) return EVOREG_ERR_CONFIG;
-    // The proof is the exhaustive's walk: a method set without it has none.
-    if (cfg->certify != 0 && (cfg->certify != 1 || !method_built(EVOREG_METHOD_EXHAUSTIVE)))
-        return EVOREG_ERR_CONFIG;
+    // The ranges of the numbers (the header's table), then a proof asked of
+    // a method set without a prover (the exhaustive's walk).
+    const evoreg_status limits = check_limits(*cfg);
+    if (limits != EVOREG_OK) return limits;
+    if (cfg->certify != 0 && prover_spec() == nullptr) return EVOREG_ERR_CONFIG;
 
     Geometry out;
     const Footprint smallest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_min));
@@ -133,17 +175,17 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     out.cache_pool = FootprintCache::pool_for(cfg->cache_slots, out.cache_area);
     const size_t cache = FootprintCache::bytes(cfg->cache_slots, out.cache_pool);
     out.preprocess_bytes = 0;
-    if (method_built(EVOREG_METHOD_SIMPLEX) && uses_grid(*cfg))
+    if (uses_grid(*cfg))
         out.preprocess_bytes = EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h,
                                                        int32_t(cfg->simplex.preprocess_factor));
     if (uses_pyramid(*cfg))
         out.preprocess_bytes = PyramidSearch::bytes(scene_w, scene_h, tmpl_w, tmpl_h, out.fw_max,
                                                     out.fh_max, cfg->pyramid.candidates);
     out.optimiser_bytes = spec->scratch_bytes(*cfg, sizes);
-    // The proof's scratch (the exhaustive's own), after the method's
+    // The proof's scratch (the prover's own), after the method's
     // (Registration::run()).
-    if (method_built(EVOREG_METHOD_EXHAUSTIVE) && wants_proof(*cfg)) {
-        const size_t proof = method_spec(EVOREG_METHOD_EXHAUSTIVE)->scratch_bytes(*cfg, sizes);
+    if (wants_proof(*cfg)) {
+        const size_t proof = prover_spec()->scratch_bytes(*cfg, sizes);
         if (proof > SIZE_MAX / 4) return EVOREG_ERR_TOO_LARGE;
         out.optimiser_bytes += proof;
     }
