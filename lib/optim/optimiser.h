@@ -311,6 +311,11 @@ consteval bool only_pyramid_methods() {
     return true;
 }
 
+// Whether a method that reads the grid pre-processing is built (the
+// simplex alone): without one, a firmware leaves out the grid's images and
+// the coarse twin of the problem.
+consteval bool grid_method_built() { return method_built(EVOREG_METHOD_SIMPLEX); }
+
 consteval bool built_methods_known() {
     for (const evoreg_method m : kBuiltMethods)
         if (int32_t(m) < 0 || int32_t(m) >= EVOREG_METHOD_COUNT_) return false;

@@ -81,7 +81,7 @@ evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t wor
         images_.scale_count = pyramid_.size_count();
     }
     const MethodSpec &spec = *method_spec(cfg_.method);
-    if (uses_grid(cfg_)) {
+    if (grid_method_built() && uses_grid(cfg_)) {
         const int32_t f = int32_t(cfg_.simplex.preprocess_factor);
         ImageView s, t;
         if (!spec.grid_images(arena_, scene_, tmpl_, f, &s, &t)) return EVOREG_ERR_WORKSPACE;

@@ -175,7 +175,7 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     out.cache_pool = FootprintCache::pool_for(cfg->cache_slots, out.cache_area);
     const size_t cache = FootprintCache::bytes(cfg->cache_slots, out.cache_pool);
     out.preprocess_bytes = 0;
-    if (uses_grid(*cfg))
+    if (grid_method_built() && uses_grid(*cfg))
         out.preprocess_bytes = EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h,
                                                        int32_t(cfg->simplex.preprocess_factor));
     if (uses_pyramid(*cfg))
