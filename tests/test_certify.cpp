@@ -4,7 +4,11 @@
 // ramps) it certifies the true minimum, finds it from any other pose of the
 // walk (the first in walk order among equal errors, the run's best then
 // that pose), reports the best rival exactly when asked, and stops when its
-// unit limit is reached.
+// unit limit is reached. And the one error function (lib/objective/error.h)
+// is what every path computes: its formula on hand-made sums, and the
+// objective (cached and streamed), the pyramid search's level-0 candidates
+// (stored and streamed levels) and certify() agreeing with it bit for bit,
+// on sums taken pixel by pixel here.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -20,6 +24,8 @@ extern "C" {
 }
 
 #include "../lib/methods/exhaustive.h"
+#include "../lib/methods/pyramid_search.h"
+#include "../lib/objective/error.h"
 #include "../lib/objective/footprint_cache.h"
 #include "../lib/common/footprint_sizes.h"
 #include "../lib/objective/objective.h"
@@ -361,10 +367,155 @@ void certify_matches_plain_scan(void **) {
     assert_true(cases >= 40);
 }
 
+// The error from sums as evoreg.h writes it: SSD / n_in + c * n_out.
+value formula(const FootprintSums &s, real penalty) {
+    const value outside = value_penalty(penalty, s.n_out);
+    return s.n_in == 0 ? outside : value_ratio(s.ssd, s.n_in) + outside;
+}
+
+FootprintSums sums(uint64_t n_in, uint64_t n_out, uint64_t ssd) {
+    FootprintSums s;
+    s.n_in = n_in, s.n_out = n_out, s.ssd = ssd;
+    return s;
+}
+
+void error_formula_on_hand_sums(void **) {
+    // Exact in both builds: quarters and halves.
+    assert_true(Error::error(sums(4, 0, 10), real(3)) == value_from_real(real(2.5)));
+    assert_true(Error::error(sums(4, 2, 10), real(3)) == value_from_real(real(8.5)));
+    assert_true(Error::error(sums(0, 9, 0), real(0.5)) == value_from_real(real(4.5)));
+    assert_true(Error::error(sums(1, 0, 0), real(7)) == value(0));
+    assert_true(Error::error(sums(8, 8, 16), real(0)) == value_from_real(real(2)));
+    assert_true(Error::least_error(6, real(0.5)) == value_from_real(real(3)));
+    // The formula, bit for bit, on random sums; the coarse levels' and the
+    // least error's relation to it.
+    uint64_t rng = 99;
+    const double penalties[] = {0.0, 0.25, 4.0, 1000.0, 30000.0};
+    for (int i = 0; i < 20000; ++i) {
+        const uint64_t n = uint64_t(test_rand_range(&rng, 1, 1 << 20));
+        const uint64_t n_in = i % 7 == 0 ? 0 : uint64_t(test_rand_range(&rng, 0, int32_t(n)));
+        const uint64_t n_out = i % 5 == 0 ? 0 : n - n_in;
+        if (n_in == 0 && n_out == 0) continue;
+        const uint64_t ssd = n_in == 0 ? 0 : (uint64_t(test_rand(&rng)) * 2654435761u) % (65025 * n_in + 1);
+        const real c = real_from_api(EVOREG_REAL(penalties[i % 5]));
+        const FootprintSums s = sums(n_in, n_out, ssd);
+        const value e = Error::error(s, c);
+        assert_true(e == formula(s, c));
+        assert_true(level_error(s, c, 0) == e);
+        assert_true(level_error(s, c, 3) == e);
+        assert_true(!(e < Error::least_error(n_out, c)));
+    }
+    static_assert(Error::kSsdBoundHolds, "the exhaustive's bounds are of the SSD");
+}
+
+// A pose's sums taken pixel by pixel, against the resampled template.
+FootprintSums sums_by_hand(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
+                           int32_t x, int32_t y) {
+    FootprintSums s;
+    for (int32_t j = 0; j < fh; ++j)
+        for (int32_t i = 0; i < fw; ++i) {
+            const int32_t sx = x + i, sy = y + j;
+            if (sx < 0 || sy < 0 || sx >= scene.width || sy >= scene.height) {
+                ++s.n_out;
+                continue;
+            }
+            ++s.n_in;
+            const int32_t d = int32_t(scene.row(sy)[sx]) - int32_t(t[j * fw + i]);
+            s.ssd += uint64_t(d * d);
+        }
+    return s;
+}
+
+value error_by_hand(Harness *h, int32_t x, int32_t y, int32_t fw, int32_t fh) {
+    const uint8_t *t = Harness::resampled(h, fw, fh);
+    assert_non_null(t);
+    return Error::error(sums_by_hand(h->scene, t, fw, fh, x, y), h->penalty);
+}
+
+void every_path_uses_the_error(void **) {
+    uint64_t rng = 4242;
+    const double penalties[] = {0.0, 0.5, 4.0, 1000.0};
+    for (int k = 0; k < 8; ++k) {
+        const int32_t sw = test_rand_range(&rng, 40, 56), sh = test_rand_range(&rng, 40, 56);
+        Image scene = make_scene(Kind(k % kKinds), sw, sh, &rng);
+        const int32_t tw = test_rand_range(&rng, 12, 20), th = test_rand_range(&rng, 12, 20);
+        Image tmpl = make_image(tw, th);
+        const int32_t rx = test_rand_range(&rng, 0, sw - 24), ry = test_rand_range(&rng, 0, sh - 24);
+        resample(ImageView{scene.px + ry * sw + rx, 24, 24, size_t(sw)}, tmpl.px, tw, th, size_t(tw));
+        Case c;
+        c.s_min = real_from_api(EVOREG_REAL(24.0 / tw * 0.8));
+        c.s_max = real_from_api(EVOREG_REAL(24.0 / tw * 1.25));
+        c.x_min = -6, c.x_max = sw - 10, c.y_min = -6, c.y_max = sh - 10, c.stride = 1;
+        const real penalty = real_from_api(EVOREG_REAL(penalties[k % 4]));
+        Harness h;
+        setup(&h, scene.view, tmpl.view, penalty, c);
+
+        // The objective, cached and streamed a row at a time, at poses
+        // inside, partly and wholly outside.
+        Objective obj(h.scene, h.tmpl, 0, penalty, h.cache);
+        uint8_t row_room[256];
+        Tap tap_room[256];
+        ColumnTaps taps;
+        taps.set_room(tap_room);
+        obj.set_row_room(row_room, &taps);
+        for (int i = 0; i < 400; ++i) {
+            const Footprint f = footprint_of(tw, th, real_lerp(c.s_min, c.s_max, real_from_api(EVOREG_REAL(test_rand_range(&rng, 0, 100) / 100.0))));
+            const int32_t x = test_rand_range(&rng, -f.w - 2, sw + 2), y = test_rand_range(&rng, -f.h - 2, sh + 2);
+            const value e = error_by_hand(&h, x, y, f.w, f.h);
+            assert_true(obj.at(x, y, f.w, f.h).error == e);
+            FootprintRows rows(nullptr, h.tmpl, f.w, f.h, row_room, &taps);
+            assert_true(footprint_error_rows(h.scene, rows, f.w, f.h, x, y, penalty).error == e);
+        }
+
+        // The pyramid search's final candidates (level 0, exact errors),
+        // with its levels stored and streamed.
+        for (int streamed = 0; streamed < 2; ++streamed) {
+            const evoreg_pyramid_config cfg = {4, 6};
+            PyramidStorage storage;
+            if (streamed) storage.scene_from = storage.tmpl_from = kMaxLevels + 1, storage.streams = true;
+            const PyramidNeeds needs = PyramidSearch::needs(sw, sh, tw, th, c.s_min, c.s_max, cfg,
+                                                            c.x_min, c.x_max, c.y_min, c.y_max);
+            assert_true(needs.plan.levels > 0);
+            const size_t bytes = needs.bytes(storage) + kAlign;
+            uint8_t *room = static_cast<uint8_t *>(malloc(bytes));
+            assert_non_null(room);
+            Arena arena(room, bytes);
+            PyramidSearch search;
+            assert_true(search.carve(arena, h.im, h.cache, &taps, cfg, storage, c.s_min, c.s_max,
+                                     c.x_min, c.x_max, c.y_min, c.y_max));
+            Run run(h.p, UINT32_MAX, 1, 0);
+            assert_true(search.search(run));
+            assert_true(search.count() > 0);
+            for (uint32_t i = 0; i < search.count(); ++i) {
+                const Candidate &cand = search.candidate(i);
+                const Footprint f = search.footprint_of_size(cand.size);
+                assert_true(cand.error == error_by_hand(&h, cand.x, cand.y, f.w, f.h));
+            }
+            free(room);
+        }
+
+        // certify() from a poor pose: its best, with the error by hand.
+        const Footprint f0 = footprint_of(tw, th, c.s_min);
+        const Pose from = {{c.x_min, c.y_min, f0.w, f0.h, c.s_min},
+                           error_by_hand(&h, c.x_min, c.y_min, f0.w, f0.h), 0};
+        Run *run = nullptr;
+        const CertifyResult r = run_certify(&h, c, from, CertifyOptions(), scratch_for(h, c), &run);
+        assert_int_equal(int(r.outcome), int(Certificate::kImproved));
+        assert_true(r.error == error_by_hand(&h, r.best.x, r.best.y, r.best.fw, r.best.fh));
+        assert_true(run->best_f() == r.error);
+        delete run;
+        free(h.cache_room);
+        free(scene.px);
+        free(tmpl.px);
+    }
+}
+
 }  // namespace
 
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(error_formula_on_hand_sums),
+        cmocka_unit_test(every_path_uses_the_error),
         cmocka_unit_test(certify_matches_plain_scan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

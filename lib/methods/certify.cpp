@@ -3,7 +3,8 @@
 #include "../common/footprint_sizes.h"
 #include "../common/invariant.h"
 #include "../objective/objective.h"
-#include "../kernels/ssd.h"
+#include "../kernels/sums.h"
+#include "../objective/error.h"
 
 namespace evoreg {
 
@@ -62,7 +63,9 @@ Certifier::Certifier(Run &run, const ImageProblem &images, int32_t stride)
 }
 
 bool Certifier::carve(Arena &arena) {
-    pruning_ = bound_.carve(arena, cover_.x0, cover_.y0, cover_.w, cover_.h);
+    // The bounds are of the SSD (block_bound.h): only an objective they
+    // hold for prunes by them.
+    pruning_ = Error::kSsdBoundHolds && bound_.carve(arena, cover_.x0, cover_.y0, cover_.w, cover_.h);
     return pruning_;
 }
 
@@ -97,9 +100,11 @@ bool Certifier::buy(uint64_t units) {
     return true;
 }
 
+// The objective's error (error.h) from the SSD and the counts.
 value Certifier::error_of(uint64_t ssd, uint64_t n_in, uint64_t n_out) const {
-    const value outside = value_penalty(im_.penalty, n_out);
-    return n_in == 0 ? outside : value_ratio(ssd, n_in) + outside;
+    FootprintSums s;
+    s.n_in = n_in, s.n_out = n_out, s.ssd = ssd;
+    return Error::error(s, im_.penalty);
 }
 
 bool Certifier::scale_of(int32_t fw, int32_t fh, real *s) const {
@@ -153,7 +158,9 @@ void Certifier::refresh(bool after, Limits *out) {
     Limits &l = *out;
     l = Limits{};
     l.valid = true;
-    if (!have_best_) return;
+    // The least skipped SSD, and the tests from it, need the error to be
+    // non-decreasing in the SSD (error.h).
+    if (!have_best_ || !Error::kSsdBoundHolds) return;
     const uint64_t n = uint64_t(fw_) * uint64_t(fh_);
     uint64_t lo = 0, hi = 65025 * n;
     if (!prunes(error_of(hi, n, 0), after)) return;
@@ -295,7 +302,7 @@ bool Certifier::size_walk(uint32_t index, int32_t fw, int32_t fh, real s) {
             // The row's fewest pixels outside: as many columns inside as
             // the scene has. Below the scene they only grow with y.
             const uint64_t most_in = uint64_t(min32(fw, scene_w)) * uint64_t(rows_in);
-            if (prunes(value_penalty(im_.penalty, area - most_in), false)) {
+            if (prunes(Error::least_error(area - most_in, im_.penalty), false)) {
                 if (y > 0) break;
                 y += stride_;
                 continue;
@@ -328,7 +335,7 @@ bool Certifier::row_outside(int32_t y, int32_t rows_in, bool left) {
         if (x > 0 && x > inside_hi) {
             const int32_t cols_in = max32(0, min32(fw_, scene_w - x));
             const uint64_t n_in = uint64_t(cols_in) * uint64_t(rows_in);
-            if (prunes(value_penalty(im_.penalty, area - n_in), false)) break;
+            if (prunes(Error::least_error(area - n_in, im_.penalty), false)) break;
         }
         if (!clipped(x, y)) return false;
     }
@@ -591,8 +598,8 @@ bool Certifier::ssd_inside(int32_t x, int32_t y) {
 bool Certifier::clipped(int32_t x, int32_t y) {
     const Clip c = clip(im_.scene.width, im_.scene.height, fw_, fh_, x, y);
     const bool after = after_best(x, y);
-    // The SSD term is >= 0, and adding it cannot lower the sum.
-    if (prunes(value_penalty(im_.penalty, c.n_out), after)) return true;
+    // No sums inside lower the error below the counts' least (error.h).
+    if (prunes(Error::least_error(c.n_out, im_.penalty), after)) return true;
     if (c.n_in != 0 && have_best_ && pruning_) {
         if (!ensure_sums()) return false;
         for (int k = 0; k < kBoundLevelCount; ++k) {
@@ -605,16 +612,16 @@ bool Certifier::clipped(int32_t x, int32_t y) {
             if (prunes(error_of(acc / g.denominator, c.n_in, c.n_out), after)) return true;
         }
     }
-    uint64_t sum = 0;
+    FootprintSums s = sums_of(c);
     if (c.n_in != 0) {
         if (!ensure_template()) return by_run(x, y);
         if (!spend(c.n_in)) return false;
-        sum = ssd(im_.scene.row(y + c.j0) + (x + c.i0), im_.scene.stride,
-                  tmpl_ + size_t(c.j0) * size_t(fw_) + size_t(c.i0), size_t(fw_), c.i1 - c.i0,
-                  c.j1 - c.j0);
+        add_sums(s, im_.scene.row(y + c.j0) + (x + c.i0), im_.scene.stride,
+                 tmpl_ + size_t(c.j0) * size_t(fw_) + size_t(c.i0), size_t(fw_), c.i1 - c.i0,
+                 c.j1 - c.j0);
     }
     run_.count_coarse(1);
-    return offer(x, y, error_of(sum, c.n_in, c.n_out));
+    return offer(x, y, Error::error(s, im_.penalty));
 }
 
 CertifyResult certify(Run &run, const ImageProblem &images, Arena &scratch,

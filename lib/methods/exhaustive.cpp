@@ -26,10 +26,12 @@
 //      whatever order the poses were found in. certify() is the same step
 //      from any incumbent (exhaustive.h).
 //
-// The bounds (block_bound.h), in the build's own arithmetic: the error is
-// value_ratio(SSD, n_in) + value_penalty(c, n_out), non-decreasing in the
-// SSD for fixed n_in, n_out in both builds, so an integer lower bound L of
-// the SSD gives an error bound never above the error evaluate() computes.
+// The bounds (block_bound.h), in the build's own arithmetic: the error
+// (Error::error(), objective/error.h) is, for an objective whose
+// kSsdBoundHolds says so, non-decreasing in the SSD for fixed n_in, n_out
+// in both builds, so an integer lower bound L of the SSD gives an error
+// bound never above the error evaluate() computes (for another objective
+// the proof evaluates every pose the penalty does not exclude).
 // The template's block sums are known as intervals from its own pixels (no
 // footprint is resampled for the bounds; the cache resamples those whose
 // SSD is needed).

@@ -4,7 +4,7 @@
 #include "../common/invariant.h"
 #include "../objective/objective.h"
 #include "../kernels/resample.h"
-#include "../kernels/ssd.h"
+#include "../kernels/sums.h"
 
 namespace evoreg {
 
@@ -392,7 +392,7 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
     const int32_t w = scene_.width(level), h = scene_.height(level);
     const int32_t nx = xb - xa + 1, ny = yb - ya + 1;
     EVOREG_ASSERT(nx <= kSpan && ny <= kSpan);
-    uint64_t sums[kSpan * kSpan] = {};
+    FootprintSums sums[kSpan * kSpan];  // each position's, its counts set last
     band_level_ = -1;  // the ring and the segment take the band's room
     const int tl = template_level(level, f);
     const size_t ring_row = round_up(size_t(f.w));
@@ -414,23 +414,25 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
             const int32_t j = r - y;
             const uint8_t *trow = t != nullptr ? t + size_t(j) * size_t(f.w)
                                                : ring_ + size_t(j % ny) * ring_row;
-            uint64_t *row_sums = sums + (y - ya) * nx;  // from x = xa
+            FootprintSums *row_sums = sums + (y - ya) * nx;  // from x = xa
             uint32_t swept[kSpan];
             if (xi1 >= xi0) {
                 ssd_sweep(seg + (xi0 - c0), size_t(f.w), trow, f.w, 1, xi1 - xi0 + 1, swept);
-                for (int32_t x = xi0; x <= xi1; ++x) row_sums[x - xa] += swept[x - xi0];
+                for (int32_t x = xi0; x <= xi1; ++x) row_sums[x - xa].ssd += swept[x - xi0];
             }
             for (int32_t x = xa; x <= xb; ++x) {
                 const int32_t i0 = max32(0, -x), i1 = min32(f.w, w - x);
                 if (i1 > i0 && (x < xi0 || x > xi1))
-                    row_sums[x - xa] += ssd(seg + (x + i0 - c0), 0, trow + i0, 0, i1 - i0, 1);
+                    add_sums(row_sums[x - xa], seg + (x + i0 - c0), 0, trow + i0, 0, i1 - i0, 1);
             }
         }
     }
     for (int32_t y = ya; y <= yb; ++y)
         for (int32_t x = xa; x <= xb; ++x) {
             const int32_t k = (y - ya) * nx + (x - xa);
-            errors[k] = error_of(sums[k], clip(w, h, f.w, f.h, x, y), images_->penalty);
+            const Clip c = clip(w, h, f.w, f.h, x, y);
+            sums[k].n_in = c.n_in, sums[k].n_out = c.n_out;
+            errors[k] = level_error(sums[k], images_->penalty, level);
         }
 }
 
@@ -537,10 +539,11 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
             };
             value before = value_worst(), here = value_worst();
             for (int32_t x = xa; x <= xb; ++x) {
-                const value e = row_inside && x >= xi0 && x <= xi1
-                                    ? value_ratio(sums_[x - xi0], area)
-                                    : footprint_error(scene, t, f.w, f.h, x, y - top,
-                                                      images_->penalty).error;
+                const value e =
+                    row_inside && x >= xi0 && x <= xi1
+                        ? level_error(inside_sums(area, sums_[x - xi0]), images_->penalty, level)
+                        : level_error(footprint_sums(scene, t, f.w, f.h, x, y - top),
+                                      images_->penalty, level);
                 if (x > xa && !(before < here) && !(e < here)) keep(x - 1, here);
                 before = here, here = e;
             }
@@ -605,9 +608,11 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
                                y + f.h <= sv.height;
             if (swept) ssd_sweep(sv.row(y) + xi0, sv.stride, t, f.w, f.h, xi1 - xi0 + 1, sums);
             for (int32_t x = xa; x <= xb; ++x) {
-                const value e = swept && x >= xi0 && x <= xi1 ? value_ratio(sums[x - xi0], area)
-                                : direct ? footprint_error(sv, t, f.w, f.h, x, y, images_->penalty).error
-                                         : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
+                const value e =
+                    swept && x >= xi0 && x <= xi1
+                        ? level_error(inside_sums(area, sums[x - xi0]), images_->penalty, level)
+                    : direct ? level_error(footprint_sums(sv, t, f.w, f.h, x, y), images_->penalty, level)
+                             : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
                 if (!have || e < best.error) best = candidate_at(x, y, size, e), have = true;
             }
         }

@@ -1,4 +1,7 @@
 // The exact exhaustive's lower bounds of the SSD (successive elimination).
+// They bound the error of an objective whose kSsdBoundHolds is set
+// (error.h: the error non-decreasing in the SSD); the proof (certify.cpp)
+// uses them for no other.
 //
 // For disjoint blocks B inside the footprint's part in the scene,
 // Cauchy-Schwarz gives

@@ -1,7 +1,7 @@
 #include "objective.h"
 
 #include "../kernels/resample.h"
-#include "../kernels/ssd.h"
+#include "../kernels/sums.h"
 
 namespace evoreg {
 
@@ -22,22 +22,23 @@ Clip clip(int32_t scene_w, int32_t scene_h, int32_t fw, int32_t fh, int32_t x, i
     return c;
 }
 
-value error_of(uint64_t sum, const Clip &c, real penalty) {
-    const value outside = value_penalty(penalty, c.n_out);
-    return c.n_in == 0 ? outside : value_ratio(sum, c.n_in) + outside;
+FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
+                             int32_t x, int32_t y) {
+    // The part of the footprint [x, x+fw) x [y, y+fh) inside the scene, in
+    // footprint coordinates.
+    const Clip c = clip(scene.width, scene.height, fw, fh, x, y);
+    FootprintSums s = sums_of(c);
+    if (c.n_in != 0)
+        add_sums(s, scene.row(y + c.j0) + (x + c.i0), scene.stride,
+                 t + static_cast<size_t>(c.j0) * size_t(fw) + c.i0, size_t(fw), c.i1 - c.i0,
+                 c.j1 - c.j0);
+    return s;
 }
 
 Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
                            int32_t x, int32_t y, real penalty) {
-    // The part of the footprint [x, x+fw) x [y, y+fh) inside the scene, in
-    // footprint coordinates.
-    const Clip c = clip(scene.width, scene.height, fw, fh, x, y);
-    const uint64_t sum =
-        c.n_in == 0 ? 0
-                    : ssd(scene.row(y + c.j0) + (x + c.i0), scene.stride,
-                          t + static_cast<size_t>(c.j0) * size_t(fw) + c.i0, size_t(fw),
-                          c.i1 - c.i0, c.j1 - c.j0);
-    return Evaluation{error_of(sum, c, penalty), fw, fh, c.n_in, c.n_out};
+    const FootprintSums s = footprint_sums(scene, t, fw, fh, x, y);
+    return Evaluation{Error::error(s, penalty), fw, fh, s.n_in, s.n_out};
 }
 
 const uint8_t *FootprintRows::row(int32_t j, int32_t i0, int32_t i1) {
@@ -52,12 +53,12 @@ const uint8_t *FootprintRows::row(int32_t j, int32_t i0, int32_t i1) {
 Evaluation footprint_error_rows(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh,
                                 int32_t x, int32_t y, real penalty) {
     const Clip c = clip(scene.width, scene.height, fw, fh, x, y);
-    uint64_t sum = 0;
+    FootprintSums s = sums_of(c);
     if (c.n_in != 0)
         for (int32_t j = c.j0; j < c.j1; ++j)
-            sum += ssd(scene.row(y + j) + (x + c.i0), 0, t.row(j, c.i0, c.i1) + c.i0, 0,
-                       c.i1 - c.i0, 1);
-    return Evaluation{error_of(sum, c, penalty), fw, fh, c.n_in, c.n_out};
+            add_sums(s, scene.row(y + j) + (x + c.i0), 0, t.row(j, c.i0, c.i1) + c.i0, 0,
+                     c.i1 - c.i0, 1);
+    return Evaluation{Error::error(s, penalty), fw, fh, s.n_in, s.n_out};
 }
 
 FootprintRows Objective::rows(int32_t fw, int32_t fh) {

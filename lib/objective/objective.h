@@ -1,11 +1,14 @@
 // The registration objective (defined at the top of evoreg.h) at one pose:
-//     error = SSD(scene, resampled template) / n_in + c * n_out
-// over the footprint's pixels inside (n_in) and outside (n_out) the scene.
+// the footprint clipped to the scene, the kernels' sums over it
+// (kernels/sums.h), and the error from those (error.h: Error::error(), for
+// SSD  SSD(scene, resampled template) / n_in + c * n_out  over the
+// footprint's pixels inside (n_in) and outside (n_out) the scene).
 #ifndef EVOREG_OBJECTIVE_H
 #define EVOREG_OBJECTIVE_H
 
 #include <stdint.h>
 
+#include "error.h"
 #include "evaluation_memo.h"
 #include "footprint_cache.h"
 #include "../common/image_view.h"
@@ -22,7 +25,7 @@ struct Evaluation {
 
 // The objective's error for a footprint fw x fh at (x, y) of scene, the
 // template already resampled to it in t (rows fw apart; not read when the
-// footprint misses the scene): the one formula every level and method uses.
+// footprint misses the scene): Error::error() on footprint_sums().
 Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
                            int32_t x, int32_t y, real penalty);
 
@@ -34,8 +37,18 @@ struct Clip {
 };
 Clip clip(int32_t scene_w, int32_t scene_h, int32_t fw, int32_t fh, int32_t x, int32_t y);
 
-// The objective's formula from the SSD over the pixels inside.
-value error_of(uint64_t sum, const Clip &c, real penalty);
+// The clip's counts, its sums still zero (for the kernels to add to).
+inline FootprintSums sums_of(const Clip &c) {
+    FootprintSums s;
+    s.n_in = c.n_in;
+    s.n_out = c.n_out;
+    return s;
+}
+
+// A footprint's sums: the clip's counts and the kernels' sums over the
+// pixels inside (t as in footprint_error()).
+FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
+                             int32_t x, int32_t y);
 
 // A footprint's resampled template a row at a time: from the cache (rows fw
 // apart), or, for a footprint too large for it, each row resampled into

@@ -1,0 +1,45 @@
+// What the kernels deliver to an objective: a footprint's pixel counts and
+// its sums over the pixels inside the scene (lib/objective/error.h turns
+// them into the error).
+#ifndef EVOREG_SUMS_H
+#define EVOREG_SUMS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ssd.h"
+
+namespace evoreg {
+
+// A footprint's pixels inside (n_in) and outside (n_out) the scene, and the
+// sums over those inside, a the scene's pixel and t the template's. Every
+// sum is exact, in integers: the same on every build. The SSD objective
+// reads n_in, n_out and ssd. A zero-mean objective adds its own fields here
+// (sum t, sum t^2, sum a, sum a^2, sum a*t), zero-initialised like these,
+// and add_sums() fills them: the callers, which name the fields they set,
+// stay as they are.
+struct FootprintSums {
+    uint64_t n_in = 0, n_out = 0;
+    uint64_t ssd = 0;  // sum (a - t)^2
+};
+
+// The sums of a w x h rectangle of the scene at a (rows a_stride apart)
+// against the template's at t (t_stride apart), added to s (the counts are
+// the caller's: the clip's).
+inline void add_sums(FootprintSums &s, const uint8_t *a, size_t a_stride, const uint8_t *t,
+                     size_t t_stride, int32_t w, int32_t h) {
+    s.ssd += ssd(a, a_stride, t, t_stride, w, h);
+}
+
+// The sums of a footprint wholly inside the scene (n pixels) whose SSD a
+// position-wise kernel (ssd_sweep()) gave.
+inline FootprintSums inside_sums(uint64_t n, uint64_t ssd_sum) {
+    FootprintSums s;
+    s.n_in = n;
+    s.ssd = ssd_sum;
+    return s;
+}
+
+}  // namespace evoreg
+
+#endif
