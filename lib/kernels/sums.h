@@ -26,14 +26,14 @@ struct FootprintSums {
 // The sums of a w x h rectangle of the scene at a (rows a_stride apart)
 // against the template's at t (t_stride apart), added to s (the counts are
 // the caller's: the clip's).
-inline void add_sums(FootprintSums &s, const uint8_t *a, size_t a_stride, const uint8_t *t,
+__attribute__((always_inline)) inline void add_sums(FootprintSums &s, const uint8_t *a, size_t a_stride, const uint8_t *t,
                      size_t t_stride, int32_t w, int32_t h) {
     s.ssd += ssd(a, a_stride, t, t_stride, w, h);
 }
 
 // The sums of a footprint wholly inside the scene (n pixels) whose SSD a
 // position-wise kernel (ssd_sweep()) gave.
-inline FootprintSums inside_sums(uint64_t n, uint64_t ssd_sum) {
+__attribute__((always_inline)) inline FootprintSums inside_sums(uint64_t n, uint64_t ssd_sum) {
     FootprintSums s;
     s.n_in = n;
     s.ssd = ssd_sum;

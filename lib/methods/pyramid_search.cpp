@@ -392,7 +392,9 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
     const int32_t w = scene_.width(level), h = scene_.height(level);
     const int32_t nx = xb - xa + 1, ny = yb - ya + 1;
     EVOREG_ASSERT(nx <= kSpan && ny <= kSpan);
-    FootprintSums sums[kSpan * kSpan];  // each position's, its counts set last
+    // Each position's SSD (the sweep's), its sums made at the end: a
+    // FootprintSums a position would triple this frame on target.
+    uint64_t sums[kSpan * kSpan] = {};
     band_level_ = -1;  // the ring and the segment take the band's room
     const int tl = template_level(level, f);
     const size_t ring_row = round_up(size_t(f.w));
@@ -414,25 +416,25 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
             const int32_t j = r - y;
             const uint8_t *trow = t != nullptr ? t + size_t(j) * size_t(f.w)
                                                : ring_ + size_t(j % ny) * ring_row;
-            FootprintSums *row_sums = sums + (y - ya) * nx;  // from x = xa
+            uint64_t *row_sums = sums + (y - ya) * nx;  // from x = xa
             uint32_t swept[kSpan];
             if (xi1 >= xi0) {
                 ssd_sweep(seg + (xi0 - c0), size_t(f.w), trow, f.w, 1, xi1 - xi0 + 1, swept);
-                for (int32_t x = xi0; x <= xi1; ++x) row_sums[x - xa].ssd += swept[x - xi0];
+                for (int32_t x = xi0; x <= xi1; ++x) row_sums[x - xa] += swept[x - xi0];
             }
             for (int32_t x = xa; x <= xb; ++x) {
                 const int32_t i0 = max32(0, -x), i1 = min32(f.w, w - x);
                 if (i1 > i0 && (x < xi0 || x > xi1))
-                    add_sums(row_sums[x - xa], seg + (x + i0 - c0), 0, trow + i0, 0, i1 - i0, 1);
+                    row_sums[x - xa] += ssd(seg + (x + i0 - c0), 0, trow + i0, 0, i1 - i0, 1);
             }
         }
     }
     for (int32_t y = ya; y <= yb; ++y)
         for (int32_t x = xa; x <= xb; ++x) {
             const int32_t k = (y - ya) * nx + (x - xa);
-            const Clip c = clip(w, h, f.w, f.h, x, y);
-            sums[k].n_in = c.n_in, sums[k].n_out = c.n_out;
-            errors[k] = level_error(sums[k], images_->penalty, level);
+            FootprintSums s = sums_of(clip(w, h, f.w, f.h, x, y));
+            s.ssd = sums[k];
+            errors[k] = level_error(s, images_->penalty, level);
         }
 }
 

@@ -31,7 +31,9 @@ struct SsdError {
     // 2x2 means, with the level's own n_in, n_out (coarse_error()).
     static constexpr bool kCoarseIsError = true;
 
-    static value error(const FootprintSums &s, real penalty) {
+    // Inlined always (-Os would not): a sweep's caller, n_out = 0, keeps
+    // the ratio alone in its loop.
+    __attribute__((always_inline)) static value error(const FootprintSums &s, real penalty) {
         // Wholly inside: c * 0 is +0 for a finite c >= 0 (validated), and
         // adding it changes no bit, in either build: the ratio alone, as
         // the sweeps' inner loops always had it.
@@ -40,7 +42,7 @@ struct SsdError {
         return s.n_in == 0 ? outside : value_ratio(s.ssd, s.n_in) + outside;
     }
     // The error at a coarse level of the pyramid search.
-    static value coarse_error(const FootprintSums &s, real penalty) { return error(s, penalty); }
+    __attribute__((always_inline)) static value coarse_error(const FootprintSums &s, real penalty) { return error(s, penalty); }
     // The least error of any footprint with n_out pixels outside (its SSD
     // term >= 0); non-increasing in n_in, so also over footprints with at
     // most n_in inside.
@@ -51,7 +53,7 @@ struct SsdError {
 using Error = SsdError;
 
 // The error of a pyramid level's footprint (level 0: the objective's).
-inline value level_error(const FootprintSums &s, real penalty, int level) {
+__attribute__((always_inline)) inline value level_error(const FootprintSums &s, real penalty, int level) {
     if constexpr (Error::kCoarseIsError) {
         (void)level;
         return Error::error(s, penalty);

@@ -38,7 +38,7 @@ struct Clip {
 Clip clip(int32_t scene_w, int32_t scene_h, int32_t fw, int32_t fh, int32_t x, int32_t y);
 
 // The clip's counts, its sums still zero (for the kernels to add to).
-inline FootprintSums sums_of(const Clip &c) {
+__attribute__((always_inline)) inline FootprintSums sums_of(const Clip &c) {
     FootprintSums s;
     s.n_in = c.n_in;
     s.n_out = c.n_out;
