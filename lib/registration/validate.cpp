@@ -22,31 +22,35 @@ real R(evoreg_real v) { return real_from_api(v); }
 // compile time (in the fixed build real(double) is consteval): no floating
 // point reaches the code. A row of a method outside the build's set
 // compiles to nothing.
-template <int32_t Method, int Flags>
+// Built: method_built(Method), asked where the row is expanded (a
+// consteval call on a template argument trips some compilers).
+template <int32_t Method, int Flags, bool Built>
 bool row_read(const evoreg_config &c, bool pyramid) {
     if constexpr ((Flags & EVOREG_LIMIT_EVERY) != 0) {
         return true;
     } else if constexpr ((Flags & EVOREG_LIMIT_PYRAMID) != 0) {
         return pyramid;
-    } else if constexpr (!method_built(Method)) {
+    } else if constexpr (!Built) {
         return false;
     } else {
         return enum_value(c.method) == Method;
     }
 }
 
-template <int Kind, int Flags, double Lo, double Hi, typename Field>
+// Ends: a class whose static low() and high() give the row's ends (a class,
+// not double template arguments, which not every compiler takes).
+template <int Kind, int Flags, typename Ends, typename Field>
 bool row_holds(const Field &field) {
     if constexpr (Kind == EVOREG_LIMIT_REAL) {
-        constexpr real lo = real(Lo), hi = real(Hi);
+        constexpr real lo = real(Ends::low()), hi = real(Ends::high());
         return api_real_in(field, lo, hi, Flags & (EVOREG_LIMIT_OPEN_LO | EVOREG_LIMIT_OPEN_HI));
     } else {
-        static_assert(Lo >= 0 && Hi <= 4294967295.0 &&
+        static_assert(Ends::low() >= 0 && Ends::high() <= 4294967295.0 &&
                           (Flags & (EVOREG_LIMIT_OPEN_LO | EVOREG_LIMIT_OPEN_HI)) == 0,
                       "an int row is a closed range of uint32_t");
         const uint32_t v = uint32_t(field);  // an int32_t below 0: above every hi
         if ((Flags & EVOREG_LIMIT_OR_ZERO) != 0 && v == 0) return true;
-        return count_in(v, uint32_t(Lo), uint32_t(Hi));
+        return count_in(v, uint32_t(Ends::low()), uint32_t(Ends::high()));
     }
 }
 
@@ -55,10 +59,17 @@ bool row_holds(const Field &field) {
 evoreg_status check_limits(const evoreg_config &c) {
     const bool pyramid = uses_pyramid(c);
 #define EVOREG_LIMIT_CHECK_(field, method, kind, lo, hi, flags)                              \
-    if (row_read<method, flags>(c, pyramid) && !row_holds<kind, flags, double(lo), double(hi)>(c.field)) \
-        return offsetof(evoreg_config, field) == offsetof(evoreg_config, budget)             \
-                   ? EVOREG_ERR_BUDGET                                                       \
-                   : EVOREG_ERR_CONFIG;
+    {                                                                                        \
+        struct Ends {                                                                        \
+            static constexpr double low() { return lo; }                                     \
+            static constexpr double high() { return hi; }                                    \
+        };                                                                                   \
+        if (row_read<method, flags, method_built(method)>(c, pyramid) &&                     \
+            !row_holds<kind, flags, Ends>(c.field))                                          \
+            return offsetof(evoreg_config, field) == offsetof(evoreg_config, budget)         \
+                       ? EVOREG_ERR_BUDGET                                                   \
+                       : EVOREG_ERR_CONFIG;                                                  \
+    }
     EVOREG_CONFIG_LIMITS(EVOREG_LIMIT_CHECK_)
 #undef EVOREG_LIMIT_CHECK_
     return EVOREG_OK;
