@@ -227,6 +227,10 @@ static const bad_case bad_cases[] = {
     {"register data/camera.png data/coins.png --candidates 0", "--candidates: '0' is not a whole number in 1..16"},
     {"register data/camera.png data/coins.png --candidates 17", "--candidates: '17' is not a whole number in 1..16"},
     {"register data/camera.png data/coins.png --population 1", "--population: '1' is not a whole number in 2..65535"},
+    /* The ranges of the library's table (EVOREG_CONFIG_LIMITS), an open end too. */
+    {"register data/camera.png data/coins.png --method exhaustive --scale-step 0", "--scale-step: '0' is not a number in (0, 30000]"},
+    {"register data/camera.png data/coins.png --method exhaustive --scale-step 40000", "--scale-step: '40000' is not a number in (0, 30000]"},
+    {"register data/camera.png data/coins.png --method annealing --t-start 30001", "--t-start: '30001' is not a number in [0, 30000]"},
     {"register data/camera.png data/coins.png --preprocess fast", "--preprocess: 'fast' is not none, grid or pyramid"},
     {"register data/camera.png data/coins.png --preprocess none,pyramid", "--preprocess: give one of none, grid, pyramid"},
     {"register data/camera.png data/coins.png --method swarm --preprocess grid", "--preprocess grid: the library refuses it for swarm (the grid is the simplex's"},

@@ -74,10 +74,16 @@ static const char *scan_double(const char *text, double *out) {
 
 int cli_double(const char *command, const char *option, const char *text, double lo, double hi,
                double *out) {
+    return cli_double_in(command, option, text, lo, hi, 0, 0, out);
+}
+
+int cli_double_in(const char *command, const char *option, const char *text, double lo, double hi,
+                  int open_lo, int open_hi, double *out) {
     double v;
     const char *end = scan_double(text, &v);
-    if (end == NULL || *end != '\0' || v < lo || v > hi)
-        return cli_error(command, "%s: '%s' is not a number in [%g, %g]", option, text, lo, hi);
+    if (end == NULL || *end != '\0' || (open_lo ? !(v > lo) : v < lo) || (open_hi ? !(v < hi) : v > hi))
+        return cli_error(command, "%s: '%s' is not a number in %s%g, %g%s", option, text,
+                         open_lo ? "(" : "[", lo, hi, open_hi ? ")" : "]");
     *out = v;
     return 0;
 }

@@ -49,6 +49,9 @@ int cli_long(const char *command, const char *option, const char *text, long lo,
              long *out);
 int cli_double(const char *command, const char *option, const char *text, double lo, double hi,
                double *out);
+/* The same, either end excluded where open_lo / open_hi say so. */
+int cli_double_in(const char *command, const char *option, const char *text, double lo, double hi,
+                  int open_lo, int open_hi, double *out);
 
 /* A comma-separated list of n_min..n_max finite numbers; writes *n.
  * 0, or EXIT_USAGE after a message. */

@@ -1,3 +1,4 @@
+#define EVOREG_STATIC_LINKING_ONLY /* the table of ranges */
 #include "methods.h"
 
 #include <errno.h>
@@ -78,32 +79,54 @@ const char *preprocess_name(evoreg_preprocess p) {
 
 typedef enum { KIND_COUNT, KIND_REAL, KIND_UINT64, KIND_BOUNDS, KIND_PREPROCESS } option_kind;
 
-/* Ranges are the library's (evoreg.h), so that a bad value gets the tool's
- * message naming its range rather than the library's generic status. */
+/* An option that sets a config field of the library's table of ranges
+ * (evoreg.h, EVOREG_CONFIG_LIMITS) takes its range and the method that reads
+ * it from there, so that a bad value gets the tool's message naming the
+ * library's range rather than its generic status; the others give theirs. */
 typedef struct option_spec {
     const char *name;
     option_kind kind;
-    double lo, hi;
+    const char *field;  /* the table's row, or NULL */
+    double lo, hi;      /* without a row */
 } option_spec;
 
 static const option_spec specs[OPT_COUNT] = {
-    [OPT_BUDGET] = {"--budget", KIND_COUNT, 1, 4294967295.0},
-    [OPT_PIXEL_BUDGET] = {"--pixel-budget", KIND_UINT64, 0, 0},
-    [OPT_WORKSPACE_LIMIT] = {"--workspace-limit", KIND_UINT64, 0, 0},
-    [OPT_SCALE_MIN] = {"--scale-min", KIND_REAL, 1e-6, EVOREG_MAX_DIMENSION},
-    [OPT_SCALE_MAX] = {"--scale-max", KIND_REAL, 1e-6, EVOREG_MAX_DIMENSION},
-    [OPT_BOUNDS] = {"--bounds", KIND_BOUNDS, 0, 0},
-    [OPT_PENALTY] = {"--penalty", KIND_REAL, 0, 30000},
-    [OPT_PREPROCESS] = {"--preprocess", KIND_PREPROCESS, 0, 0},
-    [OPT_MIN_SIDE] = {"--min-side", KIND_COUNT, 4, 64},
-    [OPT_CANDIDATES] = {"--candidates", KIND_COUNT, 1, EVOREG_MAX_CANDIDATES},
-    [OPT_SCALE_STEP] = {"--scale-step", KIND_REAL, 1e-6, 1e6},
-    [OPT_GRID_STRIDE] = {"--grid-stride", KIND_COUNT, 1, EVOREG_MAX_DIMENSION},
-    [OPT_STARTS] = {"--starts", KIND_COUNT, 1, EVOREG_MAX_STARTS},
-    [OPT_T_START] = {"--t-start", KIND_REAL, 0, 30000},
-    [OPT_POPULATION] = {"--population", KIND_COUNT, 2, 65535},
-    [OPT_SWARM_SIZE] = {"--swarm-size", KIND_COUNT, 1, 65536},
+    [OPT_BUDGET] = {"--budget", KIND_COUNT, "budget", 0, 0},
+    [OPT_PIXEL_BUDGET] = {"--pixel-budget", KIND_UINT64, NULL, 0, 0},
+    [OPT_WORKSPACE_LIMIT] = {"--workspace-limit", KIND_UINT64, NULL, 0, 0},
+    [OPT_SCALE_MIN] = {"--scale-min", KIND_REAL, NULL, 1e-6, EVOREG_MAX_DIMENSION},
+    [OPT_SCALE_MAX] = {"--scale-max", KIND_REAL, NULL, 1e-6, EVOREG_MAX_DIMENSION},
+    [OPT_BOUNDS] = {"--bounds", KIND_BOUNDS, NULL, 0, 0},
+    [OPT_PENALTY] = {"--penalty", KIND_REAL, "penalty", 0, 0},
+    [OPT_PREPROCESS] = {"--preprocess", KIND_PREPROCESS, NULL, 0, 0},
+    [OPT_MIN_SIDE] = {"--min-side", KIND_COUNT, "pyramid.min_side", 0, 0},
+    [OPT_CANDIDATES] = {"--candidates", KIND_COUNT, "pyramid.candidates", 0, 0},
+    [OPT_SCALE_STEP] = {"--scale-step", KIND_REAL, "scale_step", 0, 0},
+    [OPT_GRID_STRIDE] = {"--grid-stride", KIND_COUNT, "grid_stride", 0, 0},
+    [OPT_STARTS] = {"--starts", KIND_COUNT, "simplex.starts", 0, 0},
+    [OPT_T_START] = {"--t-start", KIND_REAL, "annealing.t_start", 0, 0},
+    [OPT_POPULATION] = {"--population", KIND_COUNT, "genetic.population", 0, 0},
+    [OPT_SWARM_SIZE] = {"--swarm-size", KIND_COUNT, "swarm.size", 0, 0},
 };
+
+typedef struct limit_row {
+    const char *field;
+    evoreg_method method;
+    double lo, hi;
+    int flags;
+} limit_row;
+
+#define LIMIT_ROW_(field, method, kind, lo, hi, flags) {#field, method, lo, hi, flags},
+static const limit_row limit_rows[] = {EVOREG_CONFIG_LIMITS(LIMIT_ROW_)};
+#undef LIMIT_ROW_
+
+/* The table's row of an option; NULL if it has none. */
+static const limit_row *option_row(config_option_id id) {
+    if (specs[id].field == NULL) return NULL;
+    for (size_t k = 0; k < sizeof limit_rows / sizeof limit_rows[0]; ++k)
+        if (strcmp(limit_rows[k].field, specs[id].field) == 0) return &limit_rows[k];
+    return NULL;
+}
 
 static int given(const config_options *o, config_option_id id) { return (o->given >> id) & 1u; }
 
@@ -116,21 +139,20 @@ evoreg_preprocess config_runs(const variant *v, int preprocess, config_defaults 
     return variant_preprocess(v, p);
 }
 
-/* The method that reads each method option (evoreg.h's EVOREG_CONFIG_LIMITS);
- * the pyramid's are read by whatever runs the pyramid. */
+/* The method that reads a method option (its row's method, unless every
+ * method or the pyramid reads it); the pyramid's are read by whatever runs
+ * the pyramid. */
 static int option_method(config_option_id id, evoreg_method *method) {
-    switch (id) {
-    case OPT_SCALE_STEP:
-    case OPT_GRID_STRIDE: *method = EVOREG_METHOD_EXHAUSTIVE; return 1;
-    case OPT_STARTS: *method = EVOREG_METHOD_SIMPLEX; return 1;
-    case OPT_T_START: *method = EVOREG_METHOD_ANNEALING; return 1;
-    case OPT_POPULATION: *method = EVOREG_METHOD_GENETIC; return 1;
-    case OPT_SWARM_SIZE: *method = EVOREG_METHOD_SWARM; return 1;
-    default: return 0;
-    }
+    const limit_row *row = option_row(id);
+    if (row == NULL || (row->flags & (EVOREG_LIMIT_EVERY | EVOREG_LIMIT_PYRAMID)) != 0) return 0;
+    *method = row->method;
+    return 1;
 }
 
-static int pyramid_option(config_option_id id) { return id == OPT_MIN_SIDE || id == OPT_CANDIDATES; }
+static int pyramid_option(config_option_id id) {
+    const limit_row *row = option_row(id);
+    return row != NULL && (row->flags & EVOREG_LIMIT_PYRAMID) != 0;
+}
 
 int config_option_applies(config_option_id id, const variant *v, evoreg_preprocess runs) {
     evoreg_method m;
@@ -212,14 +234,20 @@ int config_option(const char *command, int argc, char **argv, int *k, config_opt
     const option_spec *s = &specs[id];
     const char *val = cli_value(command, argc, argv, k);
     if (val == NULL) return -1;
+    const limit_row *row = option_row((config_option_id)id);
+    const double lo = row != NULL ? row->lo : s->lo, hi = row != NULL ? row->hi : s->hi;
     int rc = 0;
     long count;
     switch (s->kind) {
     case KIND_COUNT:
-        rc = cli_long(command, opt, val, (long)s->lo, (long)s->hi, &count);
+        rc = cli_long(command, opt, val, (long)lo, (long)hi, &count);
         o->value[id] = (double)count;
         break;
-    case KIND_REAL: rc = cli_double(command, opt, val, s->lo, s->hi, &o->value[id]); break;
+    case KIND_REAL:
+        rc = cli_double_in(command, opt, val, lo, hi,
+                           row != NULL && (row->flags & EVOREG_LIMIT_OPEN_LO) != 0,
+                           row != NULL && (row->flags & EVOREG_LIMIT_OPEN_HI) != 0, &o->value[id]);
+        break;
     case KIND_UINT64:
         rc = cli_uint64(command, opt, val,
                         id == OPT_WORKSPACE_LIMIT ? &o->workspace_limit : &o->pixel_budget);
