@@ -106,15 +106,11 @@ const MethodSpec kAnnealingSpec = {
     .check = check_annealing,
     .scratch_bytes = annealing_scratch,
     .defaults = annealing_defaults,
-    .reads_preprocess = true,
     .preprocessings = kNoneOrPyramid,
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
     .near_starts = narrow_near_best_start,
     .value_scale = twice_variance,
-    .certified = nullptr,
-    .prove = nullptr,
-    .grid_images = nullptr,
 };
 
 }  // namespace evoreg

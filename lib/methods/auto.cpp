@@ -26,15 +26,8 @@ const MethodSpec kAutoSpec = {
     .check = check_auto,
     .scratch_bytes = auto_scratch,
     .defaults = auto_defaults,
-    .reads_preprocess = false,
-    .preprocessings = 0,
     .pyramid = PyramidUse::kAlways,
     .streams = true,
-    .near_starts = nullptr,
-    .value_scale = nullptr,
-    .certified = nullptr,
-    .prove = nullptr,
-    .grid_images = nullptr,
 };
 
 }  // namespace evoreg

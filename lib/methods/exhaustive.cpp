@@ -205,15 +205,8 @@ const MethodSpec kExhaustiveSpec = {
     .check = check_exhaustive,
     .scratch_bytes = exhaustive_scratch,
     .defaults = exhaustive_defaults,
-    .reads_preprocess = false,
-    .preprocessings = 0,
-    .pyramid = PyramidUse::kNever,
-    .streams = false,
-    .near_starts = nullptr,
-    .value_scale = nullptr,
     .certified = exhaustive_certified,
     .prove = exhaustive_prove,
-    .grid_images = nullptr,
 };
 
 }  // namespace evoreg

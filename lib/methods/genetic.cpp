@@ -198,15 +198,10 @@ const MethodSpec kGeneticSpec = {
     .check = check_genetic,
     .scratch_bytes = genetic_scratch,
     .defaults = genetic_defaults,
-    .reads_preprocess = true,
     .preprocessings = kNoneOrPyramid,
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
     .near_starts = narrow_near_best_start,
-    .value_scale = nullptr,
-    .certified = nullptr,
-    .prove = nullptr,
-    .grid_images = nullptr,
 };
 
 }  // namespace evoreg

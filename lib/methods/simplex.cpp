@@ -204,14 +204,9 @@ const MethodSpec kSimplexSpec = {
     .check = check_simplex,
     .scratch_bytes = simplex_scratch,
     .defaults = simplex_defaults,
-    .reads_preprocess = true,
     .preprocessings = kNoneOrPyramid | preprocessing_bit(EVOREG_PREPROCESS_GRID),
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
-    .near_starts = nullptr,
-    .value_scale = nullptr,
-    .certified = nullptr,
-    .prove = nullptr,
     .grid_images = simplex_grid_images,
 };
 

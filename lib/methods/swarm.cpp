@@ -135,15 +135,10 @@ const MethodSpec kSwarmSpec = {
     .check = check_swarm,
     .scratch_bytes = swarm_scratch,
     .defaults = swarm_defaults,
-    .reads_preprocess = true,
     .preprocessings = kNoneOrPyramid,
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
     .near_starts = narrow_near_best_start,
-    .value_scale = nullptr,
-    .certified = nullptr,
-    .prove = nullptr,
-    .grid_images = nullptr,
 };
 
 }  // namespace evoreg

@@ -142,10 +142,6 @@ void sampled_minima(const ImageView &scene, FootprintRows &t, int32_t fw, int32_
         }
         return sum;
     };
-    const auto excluded = [&](int32_t x, int32_t y) {
-        const int32_t dx = x - scan.cx, dy = y - scan.cy;
-        return dx >= -scan.exclude && dx <= scan.exclude && dy >= -scan.exclude && dy <= scan.exclude;
-    };
     uint32_t found[kRivals];
     // The least corner of the grid at or above lo on each axis.
     const auto first = [p](int32_t lo, int32_t centre) {
@@ -163,7 +159,7 @@ void sampled_minima(const ImageView &scene, FootprintRows &t, int32_t fw, int32_
             const uint32_t next = sampled(x, y);
             const int32_t hx = x - p;  // the position judged: below the one
             // before it, not above the one after (a plateau's first counts)
-            if (here != kNone && here < before && !(next < here) && !excluded(hx, y) &&
+            if (here != kNone && here < before && !(next < here) && !scan.excludes(hx, y) &&
                 (out->count < kRivals || here < found[kRivals - 1]) && checks >= 6) {
                 checks -= 6;
                 bool minimum = true;

@@ -33,6 +33,10 @@ struct RivalScan {
     int32_t region[4];
     int32_t step;
     int32_t cx, cy, exclude;
+    // Whether a corner lies in the box left out around (cx, cy).
+    bool excludes(int32_t x, int32_t y) const {
+        return x - cx >= -exclude && x - cx <= exclude && y - cy >= -exclude && y - cy <= exclude;
+    }
 };
 struct SampledMinima {
     int32_t x[kRivals], y[kRivals];

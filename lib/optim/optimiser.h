@@ -245,32 +245,33 @@ struct MethodSpec {
     evoreg_status (*check)(const evoreg_config &cfg, const ImageSizes &sizes);
     size_t (*scratch_bytes)(const evoreg_config &cfg, const ImageSizes &sizes);
     void (*defaults)(evoreg_config *cfg, const ImageSizes &sizes);
-    // Whether it reads cfg.preprocess (else any value is ignored), and the
-    // pre-processings it accepts then: bit 1 << EVOREG_PREPROCESS_*.
-    bool reads_preprocess;
-    uint8_t preprocessings;
-    PyramidUse pyramid;
+    // The pre-processings it accepts, bit 1 << EVOREG_PREPROCESS_*; none
+    // (0): it does not read cfg.preprocess, and any value is ignored.
+    uint8_t preprocessings = 0;
+    PyramidUse pyramid = PyramidUse::kNever;
     // Whether its workspace may shrink under cfg.workspace_limit, streaming
     // footprints and pyramid levels (workspace_plan.h); else it takes its
     // whole size or nothing.
-    bool streams;
+    bool streams = false;
     // After the pre-processing's starts: shrinks the run's box to the
     // region it searches around the best (NULL: the whole box).
-    void (*near_starts)(Run &run, int32_t tmpl_w, int32_t tmpl_h);
+    void (*near_starts)(Run &run, int32_t tmpl_w, int32_t tmpl_h) = nullptr;
     // Problem::value_scale for a registration's template (NULL: 1).
-    value (*value_scale)(const ImageView &tmpl);
+    value (*value_scale)(const ImageView &tmpl) = nullptr;
     // Whether its own run proved its answer the exact minimum (NULL: it
     // proves nothing, and cfg.certify asks the prover for the proof).
-    bool (*certified)(const Run &run, const evoreg_config &cfg);
+    bool (*certified)(const Run &run, const evoreg_config &cfg) = nullptr;
     // The prover (the exhaustive's walk): proves the run's best the exact
     // minimum of run.problem().images, or finds the minimum; its scratch
     // is scratch_bytes(). False if the proof stopped (the run's stop).
-    bool (*prove)(Run &run, Arena &scratch);
+    bool (*prove)(Run &run, Arena &scratch) = nullptr;
     // The simplex's grid images: scene and template box-filtered by
     // `factor`, taken from the arena (NULL: no grid; then preprocessings
     // lacks EVOREG_PREPROCESS_GRID). False if they do not fit.
     bool (*grid_images)(Arena &arena, const ImageView &scene, const ImageView &tmpl,
-                        int32_t factor, ImageView *scene_out, ImageView *tmpl_out);
+                        int32_t factor, ImageView *scene_out, ImageView *tmpl_out) = nullptr;
+
+    bool reads_preprocess() const { return preprocessings != 0; }
 };
 
 constexpr uint8_t preprocessing_bit(int32_t p) { return uint8_t(1u << p); }

@@ -19,7 +19,7 @@ bool wants_proof(const evoreg_config &cfg) {
 
 bool uses_grid(const evoreg_config &cfg) {
     const MethodSpec *spec = method_spec(cfg.method);
-    return spec != nullptr && spec->grid_images != nullptr && spec->reads_preprocess &&
+    return spec != nullptr && spec->grid_images != nullptr && spec->reads_preprocess() &&
            enum_value(cfg.preprocess) == EVOREG_PREPROCESS_GRID;
 }
 

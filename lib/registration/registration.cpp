@@ -303,7 +303,6 @@ real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalSc
     const auto eval = [&](int32_t qx, int32_t qy, real qs, value *e) {
         return extra_error(run, qx, qy, qs, e);
     };
-    const auto abs32 = [](int32_t a) { return a < 0 ? -a : a; };
     int32_t bx = 0, by = 0;
     *error = value_worst();
     for (int32_t c = 0; c < minima.count; ++c) {
@@ -317,7 +316,7 @@ real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalSc
         Step st = Step::kMoved;
         for (int32_t k = 0; k < scan.step + 2 && st == Step::kMoved && !back; ++k) {
             st = descent_step(tmpl_.width, tmpl_.height, bounds, w, &x, &y, &qs, &fx, eval);
-            back = abs32(x - scan.cx) <= scan.exclude && abs32(y - scan.cy) <= scan.exclude;
+            back = scan.excludes(x, y);
         }
         if (st == Step::kStopped) break;
         if (!back && fx < *error) *error = fx, bx = x, by = y;

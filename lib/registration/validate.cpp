@@ -79,7 +79,7 @@ evoreg_status check_limits(const evoreg_config &c) {
 // own rules (its MethodSpec's check).
 evoreg_status check_method(const evoreg_config &c, const MethodSpec &spec, const ImageSizes &sizes) {
     const int32_t preprocess = enum_value(c.preprocess);
-    if (spec.reads_preprocess &&
+    if (spec.reads_preprocess() &&
         (preprocess < EVOREG_PREPROCESS_NONE || preprocess > EVOREG_PREPROCESS_PYRAMID ||
          (spec.preprocessings & preprocessing_bit(preprocess)) == 0))
         return EVOREG_ERR_CONFIG;
