@@ -815,8 +815,19 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
      EVOREG_CLAMP_((long long)(lo), (scene_len)))
 #define EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) \
     (EVOREG_ROUND_UP_((size_t)((cover_w) + 1) * (size_t)((cover_h) + 1) * 4u) + 2720u)
-#define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes) \
-    ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + (size_t)(cache_bytes) + (size_t)(scratch_bytes))
+/* The registration's own state (its images, settings, the pyramid's and the
+ * candidates' records), placed at the workspace's start rather than on the
+ * stack, so that a firmware's stack need not hold it: a bound of the
+ * library's struct for the build and the pointer size (static_assert in
+ * registration.cpp, within 64 bytes of it on the builds it is tested on). */
+#ifdef EVOREG_FIXED_POINT
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1528u + 152u * sizeof(void *))
+#else
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1352u + 152u * sizeof(void *))
+#endif
+#define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes)                         \
+    ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + EVOREG_STATE_BYTES + (size_t)(cache_bytes) + \
+     (size_t)(scratch_bytes))
 
 /* ---- The config ---------------------------------------------------------- */
 

@@ -185,7 +185,10 @@ PORT_QEMU_M4_ICOUNT := timeout 300 $(PORT_QEMU) -M $(PORT_BOARD_cortex-m4) -icou
   -monitor none -serial none -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi
 
 # The whole registrations on M4 against the host fixed build, and the paper
-# case in 16 KB against its default workspace: results bit for bit equal.
+# case in 16 KB (besides the state) against its default workspace: results bit for bit equal.
+# Issue 18's bound on a registration's stack (the state lives in the
+# workspace: EVOREG_STATE_BYTES).
+PORT_STACK_LIMIT := 3072
 PORT_REGISTER_CHECK = \
 	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_REGISTER) < /dev/null > $(BUILD_ROOT)/port/register-m4.txt || \
 	  { cat $(BUILD_ROOT)/port/register-m4.txt; echo "the registrations failed on the board" >&2; exit 1; }; \
@@ -195,8 +198,12 @@ PORT_REGISTER_CHECK = \
 	echo "  CHECK   the board's registrations equal the host fixed build's, bit for bit"; \
 	if ! diff <(grep '^paper case.*: pose' $(BUILD_ROOT)/port/register-m4.txt | sed 's/.*: pose//') \
 	          <(grep '^lowmem.*: pose' $(BUILD_ROOT)/port/register-m4.txt | sed 's/.*: pose//'); then \
-	  echo "the 16 KB workspace's result differs from the default's" >&2; exit 1; fi; \
-	echo "  CHECK   the paper case in a 16 KB workspace: the default's result, bit for bit"
+	  echo "the 16 KB (+ state) workspace's result differs from the default's" >&2; exit 1; fi; \
+	echo "  CHECK   the paper case in 16 KB + the state: the default's result, bit for bit"; \
+	peak=$$(awk '/peak stack/ {if ($$(NF - 1) > p) p = $$(NF - 1)} END {print p + 0}' $(BUILD_ROOT)/port/register-m4.txt); \
+	if [ "$$peak" -gt $(PORT_STACK_LIMIT) ]; then \
+	  echo "a registration's peak stack, $$peak B, is above $(PORT_STACK_LIMIT) B" >&2; exit 1; fi; \
+	echo "  CHECK   a whole registration's peak stack on M4: $$peak B (at most $(PORT_STACK_LIMIT) B)"
 
 port-bench: $(PORT_BENCH) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Instructions per evaluation and per whole registration on Cortex-M4 (QEMU -icount, SysTick) against the host (callgrind)
 	@$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_BENCH) < /dev/null
@@ -275,9 +282,11 @@ port-test: port $(PORT_EXAMPLE_HOST) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## R
 	  { cat $(BUILD_ROOT)/port/find_part-m4.txt; echo "the example firmware failed" >&2; exit 1; }; \
 	sed 's/^/    /' $(BUILD_ROOT)/port/find_part-m4.txt; \
 	$(PORT_EXAMPLE_HOST) > $(BUILD_ROOT)/port/find_part-host.txt; \
-	if ! diff <(grep -v '^evoreg_register:' $(BUILD_ROOT)/port/find_part-m4.txt) $(BUILD_ROOT)/port/find_part-host.txt; then \
+	unsized() { sed 's/, workspace [0-9]* bytes//' "$$1"; }; \
+	if ! diff <(grep -v '^evoreg_register:' $(BUILD_ROOT)/port/find_part-m4.txt | unsized /dev/stdin) \
+	          <(unsized $(BUILD_ROOT)/port/find_part-host.txt); then \
 	  echo "the example firmware's output differs from the host fixed build's" >&2; exit 1; fi; \
-	echo "  CHECK   the example prints the host fixed build's pose, bit for bit"
+	echo "  CHECK   the example prints the host fixed build's pose, bit for bit (the workspace's size apart: the state's pointers)"
 	@set -e; echo "  QEMU    whole registrations, port/tests/target_register.cpp (cortex-m4, -icount shift=0)"; \
 	$(PORT_REGISTER_CHECK)
 

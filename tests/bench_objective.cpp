@@ -160,8 +160,10 @@ int main(int argc, char **argv) {
 
     evoreg::Geometry g;
     evoreg::check_config(&cfg, 256, 256, 170, 138, &g);
-    evoreg::Registration reg(scene, tmpl, cfg);
-    reg.carve(g, ws, need, false);
+    evoreg::Registration *placed = nullptr;
+    if (evoreg::Registration::place(scene, tmpl, cfg, g, ws, need, false, &placed) != EVOREG_OK)
+        return 1;
+    evoreg::Registration &reg = *placed;
     if (argc > 3 && strcmp(argv[2], "--count") == 0) {
         evaluate_many(reg, atoi(argv[3]));
         return 0;

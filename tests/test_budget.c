@@ -13,6 +13,7 @@
 
 #include <cmocka.h>
 
+#define EVOREG_STATIC_LINKING_ONLY /* EVOREG_STATE_BYTES */
 #include "../include/evoreg.h"
 #include "method_runs.h"
 #include "support.h"
@@ -126,7 +127,7 @@ static void repeated_poses_are_not_compared_again(void **state) {
     assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
     uint64_t pixels, pixels_16k;
     const evoreg_result r = counted(&scene.view, &tmpl.view, &c, &pixels);
-    c.workspace_limit = 16384;
+    c.workspace_limit = 16384 + EVOREG_STATE_BYTES; /* 16 KB for the search */
     const evoreg_result r16 = counted(&scene.view, &tmpl.view, &c, &pixels_16k);
     assert_same_result(&r, &r16);
     const uint64_t full = r.pixel_comparisons - r.preprocess_pixel_comparisons;

@@ -532,7 +532,7 @@ static void split_last_line(const char *last, char *head, size_t size) {
 
 /* --workspace-limit: the same registration in less memory. On each of the
  * bundled images the paper's crop registers to the same pose, verdict and
- * work with a 16 KB limit as without; the last line (JSON:
+ * work with a 20 KB limit (16 KB and the registration's state) as without; the last line (JSON:
  * workspace_bytes) tells the workspace taken, within the limit. A limit
  * too small is bad input naming the smallest that fits, which then runs
  * while one byte less does not; batch reports it as a pair's bad input. */
@@ -548,19 +548,19 @@ static void register_workspace_limit_changes_only_the_memory(void **state) {
         split_last_line("workspace: ", plain, sizeof plain);
         const double unlimited = number_after(out, "\nworkspace: ");
         assert_non_null(strstr(out, " bytes (no limit)\n"));
-        assert_int_equal(run("register data/%s.png %s/wl.png --accept-unreliable --workspace-limit 16384",
+        assert_int_equal(run("register data/%s.png %s/wl.png --accept-unreliable --workspace-limit 20480",
                              images[k], scratch), status);
         split_last_line("workspace: ", limited, sizeof limited);
         assert_string_equal(limited, plain);
         const double bytes = number_after(out, "\nworkspace: ");
-        assert_true(bytes > 0 && bytes <= 16384 && bytes < unlimited);
-        assert_non_null(strstr(out, " bytes (limit 16384)\n"));
+        assert_true(bytes > 0 && bytes <= 20480 && bytes < unlimited);
+        assert_non_null(strstr(out, " bytes (limit 20480)\n"));
         if (k == 0) assert_non_null(strstr(plain, "x=109 y=117 s=0.5 footprint 85x69 "));
         /* JSON says the same. */
         assert_int_equal(run("register data/%s.png %s/wl.png --accept-unreliable --workspace-limit "
-                             "16384 --json", images[k], scratch), status);
+                             "20480 --json", images[k], scratch), status);
         assert_near(json_number(out, "workspace_bytes"), bytes, 0.5);
-        assert_int_equal((int)json_number(out, "workspace_limit"), 16384);
+        assert_int_equal((int)json_number(out, "workspace_limit"), 20480);
         assert_int_equal(run("register data/%s.png %s/wl.png --accept-unreliable --json",
                              images[k], scratch), status);
         assert_near(json_number(out, "workspace_bytes"), unlimited, 0.5);
@@ -581,7 +581,7 @@ static void register_workspace_limit_changes_only_the_memory(void **state) {
                        "(pyramid) on these images is ";
     assert_one_line(part);
     const double least = number_after(err, part);
-    assert_true(least > 1000 && least <= 16384);
+    assert_true(least > 1000 && least <= 20480);
     assert_non_null(strstr(err, " bytes (with no limit it takes "));
     assert_int_equal(run("register data/astronaut.png %s/wl.png --workspace-limit %.0f", scratch, least), 0);
     assert_non_null(strstr(out, "x=109 y=117 s=0.5 footprint 85x69 "));
@@ -796,14 +796,14 @@ static void bench_workspace_limit_gives_the_same_runs(void **state) {
     bench_row_but_time("auto", plain, sizeof plain);
     assert_non_null(strstr(plain, " 100%  3 0 0 0 0 0 0 0 0 0 "));
     assert_int_equal(run("bench --paper-case data/astronaut.png --methods auto --runs 3 "
-                         "--workspace-limit 16384"), 0);
+                         "--workspace-limit 20480"), 0);
     bench_row_but_time("auto", limited, sizeof limited);
     assert_string_equal(limited, plain);
     assert_int_equal(run("bench --paper-case data/astronaut.png --methods simplex,swarm --runs 2 "
                          "--budget 200"), 0);
     bench_row_but_time("simplex", plain, sizeof plain);
     assert_int_equal(run("bench --paper-case data/astronaut.png --methods simplex,swarm --runs 2 "
-                         "--budget 200 --workspace-limit 16384"), 0);
+                         "--budget 200 --workspace-limit 20480"), 0);
     bench_row_but_time("simplex", limited, sizeof limited);
     assert_string_equal(limited, plain);
     assert_int_equal(run("bench --paper-case data/astronaut.png --methods auto --runs 3 "

@@ -13,6 +13,7 @@
 
 #include <cmocka.h>
 
+#define EVOREG_STATIC_LINKING_ONLY /* EVOREG_STATE_BYTES */
 #include "../include/evoreg.h"
 #include "support.h"
 
@@ -95,8 +96,8 @@ static void paper_case_fits_16_kb(void **state) {
     c.s_min = EVOREG_REAL(0.2);
     c.s_max = EVOREG_REAL(1.5);
     const evoreg_result want = register_ok(&scene.view, &tmpl.view, &c);
-    c.workspace_limit = 16384;
-    assert_true(workspace_for(&c, &scene.view, &tmpl.view) <= 16384);
+    c.workspace_limit = 16384 + EVOREG_STATE_BYTES; /* 16 KB for the search */
+    assert_true(workspace_for(&c, &scene.view, &tmpl.view) <= 16384 + EVOREG_STATE_BYTES);
     const evoreg_result got = register_ok(&scene.view, &tmpl.view, &c);
     assert_identical(&got, &want);
     evoreg_config unlimited = c;
@@ -184,9 +185,9 @@ static void evaluate_streams_large_footprints(void **state) {
         evoreg_config l = c; /* the same workspace as its registration: no pyramid */
         l.method = EVOREG_METHOD_SIMPLEX;
         l.preprocess = EVOREG_PREPROCESS_NONE;
-        l.workspace_limit = 8192;
+        l.workspace_limit = 8192 + EVOREG_STATE_BYTES;
         n = workspace_for(&l, &scene.view, &tmpl.view);
-        assert_true(n <= 8192);
+        assert_true(n <= 8192 + EVOREG_STATE_BYTES);
         ws = malloc(n);
         assert_ok(evoreg_evaluate(&scene.view, &tmpl.view, &l, poses[k], ws, n, &got));
         free(ws);

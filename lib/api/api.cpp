@@ -202,10 +202,10 @@ evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmp
     if (!real_is_finite(s) || s < real_from_api(c.s_min) || s > real_from_api(c.s_max) ||
         !position_ok(pose.x, pose.y))
         return EVOREG_ERR_POSE;
-    Registration reg(*scene, *tmpl, c);
-    st = reg.carve(g, workspace, workspace_size, false);
+    Registration *reg = nullptr;
+    st = Registration::place(*scene, *tmpl, c, g, workspace, workspace_size, false, &reg);
     if (st != EVOREG_OK) return st;
-    const Evaluation e = reg.evaluate(pose.x, pose.y, s);
+    const Evaluation e = reg->evaluate(pose.x, pose.y, s);
     out->error = value_to_api(e.error);
     out->fw = e.fw;
     out->fh = e.fh;
@@ -223,10 +223,10 @@ evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmp
     Geometry g;
     evoreg_status st = check_inputs(scene, tmpl, cfg, &c, &g);
     if (st != EVOREG_OK) return st;
-    Registration reg(*scene, *tmpl, c);
-    st = reg.carve(g, workspace, workspace_size, true);
+    Registration *reg = nullptr;
+    st = Registration::place(*scene, *tmpl, c, g, workspace, workspace_size, true, &reg);
     if (st != EVOREG_OK) return st;
-    return reg.run(result);
+    return reg->run(result);
 }
 
 }  // extern "C"

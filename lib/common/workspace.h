@@ -3,6 +3,7 @@
 // Layout of a workspace, in the order the library carves it:
 //
 //   [ slack to the first 16-byte boundary                    ]  <= 15 bytes
+//   [ the registration's state (EVOREG_STATE_BYTES)          ]  rounded to 16
 //   [ footprint cache: cache_slots slot records (16 B each)  ]  rounded to 16
 //   [ slot 0 pixels: fw_max * fh_max bytes                   ]  rounded to 16
 //   [ ...                                                    ]
@@ -70,6 +71,17 @@ private:
     unsigned char *base_;
 };
 
+// The tag of the one placement new below: the registration's state is
+// constructed in the workspace (Registration::place), and <new> is not
+// among the headers the library includes.
+struct Placement {};
+
 }  // namespace evoreg
+
+// Always inlined, so that no operator new is ever a symbol of the archive.
+__attribute__((always_inline)) inline void *operator new(size_t, void *room,
+                                                         evoreg::Placement) noexcept {
+    return room;
+}
 
 #endif

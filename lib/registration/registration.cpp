@@ -14,12 +14,39 @@ ImageView view_of(const evoreg_image &image) {
 
 }  // namespace
 
+static_assert(sizeof(Registration) <= EVOREG_STATE_BYTES &&
+                  EVOREG_STATE_BYTES - sizeof(Registration) < 64,
+              "EVOREG_STATE_BYTES (evoreg.h) no longer bounds the Registration tightly");
+static_assert(__has_trivial_destructor(Registration), "placed, never destroyed");
+
+evoreg_status Registration::place(const evoreg_image &scene, const evoreg_image &tmpl,
+                                  const evoreg_config &cfg, const Geometry &g, void *workspace,
+                                  size_t workspace_size, bool for_run, Registration **out) {
+    if (workspace == nullptr) return EVOREG_ERR_NULL;
+    // A workspace the run writes while it reads the images would change
+    // them under it: refused by address range (its whole size), before
+    // anything is written.
+    const ImageView s = view_of(scene), t = view_of(tmpl);
+    if (bytes_overlap(workspace, workspace_size, s.pixels, s.span()) ||
+        bytes_overlap(workspace, workspace_size, t.pixels, t.span()))
+        return EVOREG_ERR_OVERLAP;
+    // The same size is required whether or not the method's part is used.
+    if (workspace_size < g.workspace_bytes) return EVOREG_ERR_WORKSPACE;
+    Arena arena(workspace, workspace_size);
+    void *room = arena.take(EVOREG_STATE_BYTES);
+    if (room == nullptr) return EVOREG_ERR_INTERNAL;
+    Registration *reg = new (room, Placement{}) Registration(scene, tmpl, cfg, arena);
+    const evoreg_status st = reg->carve(g, for_run);
+    if (st == EVOREG_OK) *out = reg;
+    return st;
+}
+
 Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
-                           const evoreg_config &cfg)
+                           const evoreg_config &cfg, const Arena &arena)
     : cfg_(cfg),
       scene_(view_of(scene)),
       tmpl_(view_of(tmpl)),
-      arena_(nullptr, 0),
+      arena_(arena),
       objective_(scene_, tmpl_, 0, real_from_api(cfg.penalty), cache_),
       coarse_objective_(scene_, tmpl_, 1, real_from_api(cfg.penalty), cache_) {
     problem_.dim = 3;
@@ -41,18 +68,7 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     problem_.images = &images_;
 }
 
-evoreg_status Registration::carve(const Geometry &g, void *workspace, size_t workspace_size,
-                                  bool for_run) {
-    if (workspace == nullptr) return EVOREG_ERR_NULL;
-    // A workspace the run writes while it reads the images would change
-    // them under it: refused by address range (its whole size), before
-    // anything is written.
-    if (bytes_overlap(workspace, workspace_size, scene_.pixels, scene_.span()) ||
-        bytes_overlap(workspace, workspace_size, tmpl_.pixels, tmpl_.span()))
-        return EVOREG_ERR_OVERLAP;
-    // The same size is required whether or not the method's part is used.
-    if (workspace_size < g.workspace_bytes) return EVOREG_ERR_WORKSPACE;
-    arena_ = Arena(workspace, workspace_size);
+evoreg_status Registration::carve(const Geometry &g, bool for_run) {
     if (!cache_.carve(arena_, cfg_.cache_slots, g.cache_area, g.cache_pool))
         return EVOREG_ERR_WORKSPACE;
     streams_ = g.streams;

@@ -18,15 +18,17 @@ namespace evoreg {
 
 class Registration {
 public:
-    // Inputs have passed check_image() and check_config().
-    Registration(const evoreg_image &scene, const evoreg_image &tmpl, const evoreg_config &cfg);
-
-    // Carves the workspace: the cache, and for a registration (`for_run`)
-    // the method's coarse images and scratch; EVOREG_ERR_OVERLAP if it
-    // overlaps an image, EVOREG_ERR_WORKSPACE if it is smaller than
-    // evoreg_workspace_size() says.
-    evoreg_status carve(const Geometry &geometry, void *workspace, size_t workspace_size,
-                        bool for_run);
+    // A registration placed at the workspace's start (EVOREG_STATE_BYTES:
+    // its state is the caller's memory, not the stack), the rest carved:
+    // the cache, and for a registration (`for_run`) the method's coarse
+    // images and scratch. EVOREG_ERR_OVERLAP if the workspace overlaps an
+    // image, EVOREG_ERR_WORKSPACE if it is smaller than
+    // evoreg_workspace_size() says; then nothing is written. Inputs have
+    // passed check_image() and check_config() (geometry: its Geometry).
+    static evoreg_status place(const evoreg_image &scene, const evoreg_image &tmpl,
+                               const evoreg_config &cfg, const Geometry &geometry,
+                               void *workspace, size_t workspace_size, bool for_run,
+                               Registration **out);
 
     // The objective at a pose with s inside the config's scale limits.
     Evaluation evaluate(int32_t x, int32_t y, real s);
@@ -36,6 +38,9 @@ public:
     evoreg_status run(evoreg_result *result);
 
 private:
+    Registration(const evoreg_image &scene, const evoreg_image &tmpl, const evoreg_config &cfg,
+                 const Arena &arena);
+    evoreg_status carve(const Geometry &geometry, bool for_run);
     static value problem_f(void *ctx, const real *x);
     static value coarse_f(void *ctx, const real *x);
     static bool problem_equivalent(void *ctx, const real *a, const real *b);

@@ -21,7 +21,8 @@ constexpr int32_t kTruthX = 20, kTruthY = 14;  // region 8x6, upscaled by 2
 
 uint8_t scene_pixels[kSceneW * kSceneH];
 uint8_t tmpl_pixels[kTmplW * kTmplH];
-alignas(16) uint8_t workspace[6144];
+// Room for every method, with the registration's state (EVOREG_STATE_BYTES).
+alignas(16) uint8_t workspace[8192];
 
 void synthesise() {
     for (int32_t y = 0; y < kSceneH; ++y)

@@ -124,8 +124,11 @@ int main(int, char **) {
     cfg.s_min = EVOREG_REAL(0.2), cfg.s_max = EVOREG_REAL(1.5);
     evoreg_q16::Geometry g;
     evoreg_q16::check_config(&cfg, kScene, kScene, kTmplW, kTmplH, &g);
-    evoreg_q16::Registration reg(scene, tmpl, cfg);
-    if (reg.carve(g, workspace, sizeof workspace, false) != EVOREG_OK) return 2;
+    evoreg_q16::Registration *placed = nullptr;
+    if (evoreg_q16::Registration::place(scene, tmpl, cfg, g, workspace, sizeof workspace, false,
+                                        &placed) != EVOREG_OK)
+        return 2;
+    evoreg_q16::Registration &reg = *placed;
     sink = reg.evaluate(109, 117, evoreg_q16::real(0.5)).error.raw;  // fill the cache
 
     *syst_rvr = 0xFFFFFF;

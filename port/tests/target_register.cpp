@@ -58,7 +58,9 @@ constexpr int32_t kPaper = 256, kPaperTmplW = 170, kPaperTmplH = 138;
 BIG uint8_t paper_tmpl[kPaperTmplW * kPaperTmplH];
 BIG alignas(16) uint8_t paper_workspace[300000];
 
-BIG alignas(16) uint8_t small_workspace[16384];
+// 16 KB for the search, besides the registration's own state (which before
+// issue 18 was on the stack): the same plan on the board and on the host.
+BIG alignas(16) uint8_t small_workspace[16384 + EVOREG_STATE_BYTES];
 
 BIG uint8_t frame[FRAME_W * FRAME_H];
 // Sized at compile time by the header's macros: the cache at s_max = 2
@@ -182,7 +184,7 @@ evoreg_status paper_case(bool small) {
         return run_case("paper case, auto", scene, tmpl, cfg, paper_workspace,
                         sizeof paper_workspace, truth);
     cfg.workspace_limit = small_limit;
-    return run_case("lowmem paper case, auto, 16 KB", scene, tmpl, cfg,
+    return run_case("lowmem paper case, auto, 16 KB + state", scene, tmpl, cfg,
                     small_limit == sizeof small_workspace ? small_workspace : paper_workspace,
                     small_limit == sizeof small_workspace ? sizeof small_workspace
                                                           : sizeof paper_workspace,

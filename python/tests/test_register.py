@@ -35,9 +35,10 @@ def test_certify_proves_the_pose(astronaut, template):
 
 
 def test_workspace_limit_gives_the_same_result(astronaut, template):
-    # A small workspace (config's workspace_limit) streams what the default
-    # keeps: the result is the same, field for field.
-    assert evoreg.register(astronaut, template, config={"workspace_limit": 16384}) == \
+    # A small workspace (config's workspace_limit: 16 KB for the search and
+    # 4 KB for the registration's state) streams what the default keeps:
+    # the result is the same, field for field.
+    assert evoreg.register(astronaut, template, config={"workspace_limit": 20480}) == \
         evoreg.register(astronaut, template)
 
 
