@@ -63,4 +63,46 @@ void assert_near_impl(double a, double b, double tolerance, const char *what, co
 #define assert_ok(status) assert_ok_impl((status), #status, __FILE__, __LINE__)
 void assert_ok_impl(evoreg_status status, const char *what, const char *file, int line);
 
+/* ---- The header's table of ranges (EVOREG_CONFIG_LIMITS) ---------------- */
+
+/* One row: the field, the method that reads it, its kind, ends and flags
+ * (EVOREG_LIMIT_*), as the table gives them. */
+typedef struct limit_row {
+    const char *name;
+    size_t offset; /* in evoreg_config */
+    int method, kind;
+    double lo, hi;
+    int flags;
+} limit_row;
+extern const limit_row limit_rows[];
+extern const size_t limit_row_count;
+
+/* A value of a row's field as its four bytes (each field of the table is a
+ * uint32_t, an int32_t or an evoreg_real), and whether the range holds it. */
+typedef struct limit_value {
+    uint32_t bits;
+    int inside;
+} limit_value;
+#define LIMIT_VALUES_MAX 10
+/* The values the tests of the table try: each end (or the value just inside
+ * an open one), the value just beyond it, 0 for OR_ZERO, and the extremes
+ * of the field's type. Returns how many it wrote. */
+size_t limit_values(const limit_row *row, limit_value out[LIMIT_VALUES_MAX]);
+void limit_set(evoreg_config *cfg, const limit_row *row, uint32_t bits);
+/* "name = value" for a failure's message. */
+void limit_describe(const limit_row *row, uint32_t bits, char *buf, size_t size);
+/* What the library returns for a value outside the row's range. */
+evoreg_status limit_refusal(const limit_row *row);
+/* Whether a run of `method` with `preprocess` reads the row's field, by
+ * its flags (a method's own checks may read more: see the hostile test). */
+int limit_read(const limit_row *row, int method, int preprocess);
+/* Sets cfg so that no rule outside the table refuses a value inside the
+ * row's range on the tests' images (those rules have cases of their own). */
+void limit_only(evoreg_config *cfg, const limit_row *row);
+
+/* The reals one step above and below v: the float's neighbour, or one
+ * Q16.16 step (none past the format's ends). */
+evoreg_real real_up(evoreg_real v);
+evoreg_real real_down(evoreg_real v);
+
 #endif

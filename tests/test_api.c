@@ -496,65 +496,37 @@ static void config_size_rule(void **state) {
 
 /* ---- The documented limits (EVOREG_CONFIG_LIMITS) ---------------------- */
 
-typedef struct limit_row {
-    const char *name;
-    int method, kind;
-    double lo, hi;
-    int open;
-    size_t offset;
-} limit_row;
-
-#define LIMIT_ROW_(field, method, kind, lo, hi, open) \
-    {#field, method, kind, lo, hi, open, offsetof(evoreg_config, field)},
-static const limit_row limit_rows[] = {EVOREG_CONFIG_LIMITS(LIMIT_ROW_)};
-
-/* The smallest step of a real near v, in this build's numbers. */
-static double real_step(double v) {
-#ifdef EVOREG_FIXED_POINT
-    (void)v;
-    return 1.0 / 65536.0;
-#else
-    return fabs((double)nextafterf((float)v, INFINITY) - v) + 1e-30;
-#endif
-}
-
-/* The status of evoreg_workspace_size() with one field set to v. */
-static evoreg_status with_value(const limit_row *row, double v) {
+/* The status of evoreg_workspace_size() with one field set, for the row's
+ * method (the simplex with its grid). */
+static evoreg_status with_value(const limit_row *row, uint32_t bits) {
     evoreg_config c;
     assert_ok(evoreg_config_init(&c, 64, 64, 32, 32));
     c.method = (evoreg_method)row->method;
     if (row->method == EVOREG_METHOD_SIMPLEX) c.preprocess = EVOREG_PREPROCESS_GRID;
-    unsigned char *field = (unsigned char *)&c + row->offset;
-    if (row->kind == EVOREG_LIMIT_REAL) {
-        const evoreg_real r = EVOREG_REAL(v);
-        memcpy(field, &r, sizeof r);
-    } else {
-        const uint32_t bits = (uint32_t)(int64_t)v;  /* int32 fields: the same bits */
-        memcpy(field, &bits, sizeof bits);
-    }
+    limit_only(&c, row);
+    limit_set(&c, row, bits);
     size_t need;
     return evoreg_workspace_size(&c, 64, 64, 32, 32, &need);
 }
 
 /* Every row of the header's table holds: its ends (or just inside an open
- * one) accepted, just beyond them refused. */
+ * one) accepted, just beyond them refused (test_hostile.c tries the same
+ * values through every entry point and method). */
 static void documented_limits_hold(void **state) {
     (void)state;
-    for (size_t k = 0; k < sizeof limit_rows / sizeof limit_rows[0]; ++k) {
+    char what[96];
+    for (size_t k = 0; k < limit_row_count; ++k) {
         const limit_row *row = &limit_rows[k];
-        const int real = row->kind == EVOREG_LIMIT_REAL;
-        const int open_lo = row->open & EVOREG_LIMIT_OPEN_LO, open_hi = row->open & EVOREG_LIMIT_OPEN_HI;
-        const double inside_lo = open_lo ? row->lo + 1.0 / 1024 : row->lo;
-        const double inside_hi = open_hi ? row->hi - 1.0 / 1024 : row->hi;
-        const double below = real ? (open_lo ? row->lo : row->lo - real_step(row->lo)) : row->lo - 1;
-        const double above = real ? (open_hi ? row->hi : row->hi + real_step(row->hi)) : row->hi + 1;
-        if (with_value(row, inside_lo) != EVOREG_OK || with_value(row, inside_hi) != EVOREG_OK)
-            fail_msg("%s: a documented end is refused", row->name);
-        /* An unsigned field has no value below 0, nor one above 2^32 - 1. */
-        if ((real || row->lo > 0) && with_value(row, below) == EVOREG_OK)
-            fail_msg("%s: %.9g, below the documented range, is accepted", row->name, below);
-        if ((real || row->hi < 4294967295.0) && with_value(row, above) == EVOREG_OK)
-            fail_msg("%s: %.9g, above the documented range, is accepted", row->name, above);
+        limit_value values[LIMIT_VALUES_MAX];
+        const size_t n = limit_values(row, values);
+        for (size_t v = 0; v < n; ++v) {
+            const evoreg_status st = with_value(row, values[v].bits);
+            limit_describe(row, values[v].bits, what, sizeof what);
+            if (values[v].inside && st != EVOREG_OK)
+                fail_msg("%s, inside the documented range, is refused (%d)", what, (int)st);
+            if (!values[v].inside && st != limit_refusal(row))
+                fail_msg("%s, outside the documented range, returns %d", what, (int)st);
+        }
     }
 }
 
@@ -578,7 +550,7 @@ static void layout_matches_the_header(void **state) {
     EXPECT_FIELD(evoreg_result, preprocess_pixel_comparisons)
 #undef EXPECT_FIELD
     /* Every field of the table of ranges, where the header puts it. */
-    for (size_t k = 0; k < sizeof limit_rows / sizeof limit_rows[0]; ++k) {
+    for (size_t k = 0; k < limit_row_count; ++k) {
         assert_ok(evoreg_layout("evoreg_config", limit_rows[k].name, &offset, &size));
         assert_int_equal(offset, limit_rows[k].offset);
     }

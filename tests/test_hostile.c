@@ -52,6 +52,7 @@
 #include <cmocka.h>
 
 #include "../include/evoreg.h"
+#include "method_runs.h"
 #include "support.h"
 
 #define SENTINEL 0xA5
@@ -88,17 +89,12 @@ static int documented(evoreg_status st) {
 
 static void set_enum(void *field, int32_t v) { memcpy(field, &v, sizeof v); }
 
-/* The reals one step above and below v (the float's neighbour, or one
- * Q16.16 step), and values no range admits. */
+/* Values no range admits, and the least and largest positive reals. */
 #ifdef EVOREG_FIXED_POINT
-static evoreg_real up(evoreg_real v) { return v == INT32_MAX ? v : v + 1; }
-static evoreg_real down(evoreg_real v) { return v == INT32_MIN ? v : v - 1; }
 static const evoreg_real kWildReals[] = {INT32_MIN, INT32_MAX, -1, 0, 1, INT32_MIN + 1};
 #define TINY ((evoreg_real)1)
 #define HUGE_REAL ((evoreg_real)INT32_MAX)
 #else
-static evoreg_real up(evoreg_real v) { return nextafterf(v, INFINITY); }
-static evoreg_real down(evoreg_real v) { return nextafterf(v, -INFINITY); }
 static const evoreg_real kWildReals[] = {NAN, -NAN, INFINITY, -INFINITY, 0.0f, -0.0f, -1.0f,
                                          FLT_MAX, -FLT_MAX, 1.4e-45f, 1e30f};
 #define TINY 1.4e-45f /* the least positive float (C99 has no FLT_TRUE_MIN) */
@@ -505,8 +501,8 @@ static void size_query_hostile(void **state) {
     assert_ok(evoreg_footprint(TW, TH, c.s_max, &fw, &fh));
     assert_int_equal(fw, EVOREG_MAX_DIMENSION);
     config_case(f, &c, MUST_OK, "s_max at the largest footprint");
-    c.s_max = up(c.s_max);
-    while (evoreg_footprint(TW, TH, c.s_max, &fw, &fh) == EVOREG_OK) c.s_max = up(c.s_max);
+    c.s_max = real_up(c.s_max);
+    while (evoreg_footprint(TW, TH, c.s_max, &fw, &fh) == EVOREG_OK) c.s_max = real_up(c.s_max);
     config_case(f, &c, EVOREG_ERR_TOO_LARGE, "s_max one step past the largest footprint");
 }
 
@@ -714,12 +710,46 @@ static void real_fields_wild(void **state) {
         }
 }
 
-/* Each field at the ends of its documented range and one step past them. */
+/* Every row of the header's table of ranges (EVOREG_CONFIG_LIMITS), on
+ * every run (method and pre-processing) and through every call that takes
+ * a config: the values support.c's limit_values() gives (each end or just
+ * inside an open one, just beyond each end, OR_ZERO's 0, the extremes of
+ * the field's type) accepted inside the range and refused outside it with
+ * the library's status where the run reads the field, every one accepted
+ * where it does not (the row's value matters only to its readers). Then, by
+ * hand, the rules the table does not hold. */
 static void fields_at_their_ranges(void **state) {
     fixture *f = *state;
     evoreg_config c;
+    char what[192], value[96];
+    for (size_t k = 0; k < limit_row_count; ++k) {
+        const limit_row *row = &limit_rows[k];
+        limit_value values[LIMIT_VALUES_MAX];
+        const size_t n = limit_values(row, values);
+        for (size_t r = 0; r < RUN_COUNT; ++r) {
+            const int method = kRuns[r][0], preprocess = kRuns[r][1];
+            /* Annealing reads the simplex's tolerance_s: a hand case below. */
+            if (row->offset == offsetof(evoreg_config, simplex.tolerance_s) &&
+                method == EVOREG_METHOD_ANNEALING)
+                continue;
+            const int read = limit_read(row, method, preprocess);
+            for (size_t v = 0; v < n; ++v) {
+                c = f->cfg;
+                c.method = (evoreg_method)method;
+                c.preprocess = (evoreg_preprocess)preprocess;
+                limit_only(&c, row);
+                limit_set(&c, row, values[v].bits);
+                limit_describe(row, values[v].bits, value, sizeof value);
+                snprintf(what, sizeof what, "%s, preprocess %d: %s (%s, %s)",
+                         evoreg_method_name((evoreg_method)method), preprocess, value,
+                         values[v].inside ? "inside" : "outside", read ? "read" : "not read");
+                config_case(f, &c, !read || values[v].inside ? MUST_OK : (int)limit_refusal(row),
+                            what);
+            }
+        }
+    }
+
     const int32_t M = EVOREG_MAX_DIMENSION;
-    char what[160];
 #define EDGE(method, change, expected)                                      \
     do {                                                                    \
         c = config_for(f, method);                                          \
@@ -729,7 +759,8 @@ static void fields_at_their_ranges(void **state) {
     } while (0)
     for (size_t m = 0; m < COUNT(kMethods); ++m) {
         const int meth = kMethods[m];
-        /* Bounds: |value| <= M, max - min <= M, min <= max. */
+        /* Not in the table, statuses of their own. Bounds: |value| <= M,
+         * max - min <= M, min <= max. */
         /* The grid over the widest box has more than 2^22 points: refused. */
         const int widest = meth == GRID_SIMPLEX ? ANY : MUST_OK;
         EDGE(meth, c.x_min = -M; c.x_max = 0, widest);
@@ -744,167 +775,64 @@ static void fields_at_their_ranges(void **state) {
         EDGE(meth, c.x_min = INT32_MAX; c.x_max = INT32_MIN, EVOREG_ERR_BOUNDS);
         /* Scales: 0 < s_min <= s_max, finite. */
         EDGE(meth, c.s_min = c.s_max, MUST_OK);
-        EDGE(meth, c.s_min = up(c.s_max), EVOREG_ERR_SCALE);
+        EDGE(meth, c.s_min = real_up(c.s_max), EVOREG_ERR_SCALE);
         EDGE(meth, c.s_min = EVOREG_REAL(0.0), EVOREG_ERR_SCALE);
         EDGE(meth, c.s_min = TINY, MUST_OK);
         EDGE(meth, c.s_min = TINY; c.s_max = TINY, MUST_OK);
-        EDGE(meth, c.s_min = down(EVOREG_REAL(0.0)), EVOREG_ERR_SCALE);
+        EDGE(meth, c.s_min = real_down(EVOREG_REAL(0.0)), EVOREG_ERR_SCALE);
         EDGE(meth, c.s_max = HUGE_REAL, MUST_FAIL); /* too large, or too many exhaustive steps */
-        /* The penalty: [0, 30000]. */
-        EDGE(meth, c.penalty = EVOREG_REAL(0.0), MUST_OK);
-        EDGE(meth, c.penalty = EVOREG_REAL(30000.0), MUST_OK);
-        EDGE(meth, c.penalty = up(EVOREG_REAL(30000.0)), EVOREG_ERR_CONFIG);
-        EDGE(meth, c.penalty = down(EVOREG_REAL(0.0)), EVOREG_ERR_CONFIG);
-        /* Budgets: evaluations >= 1 (the pixel budget bounds the time of
-         * the largest), any pixel budget, any seed. */
-        EDGE(meth, c.budget = 0, EVOREG_ERR_BUDGET);
-        EDGE(meth, c.budget = 1, MUST_OK);
-        EDGE(meth, c.budget = UINT32_MAX; c.pixel_budget = 200000, MUST_OK);
+        /* Not in the table, any value: the pixel budget and the seed. */
         EDGE(meth, c.pixel_budget = 0, MUST_OK);
         EDGE(meth, c.pixel_budget = 1, MUST_OK);
         EDGE(meth, c.pixel_budget = UINT64_MAX, MUST_OK);
         EDGE(meth, c.seed = 0, MUST_OK);
         EDGE(meth, c.seed = UINT64_MAX, MUST_OK);
-        /* The cache: 1..1024 slots. */
-        EDGE(meth, c.cache_slots = 1, MUST_OK);
-        EDGE(meth, c.cache_slots = 1024, MUST_OK);
-        EDGE(meth, c.cache_slots = 0, EVOREG_ERR_CONFIG);
-        EDGE(meth, c.cache_slots = 1025, EVOREG_ERR_CONFIG);
-        EDGE(meth, c.cache_slots = UINT32_MAX, EVOREG_ERR_CONFIG);
     }
     const int E = EVOREG_METHOD_EXHAUSTIVE, S = EVOREG_METHOD_SIMPLEX, G = GRID_SIMPLEX;
     const int A = EVOREG_METHOD_ANNEALING, GA = EVOREG_METHOD_GENETIC, W = EVOREG_METHOD_SWARM;
     const int AU = EVOREG_METHOD_AUTO;
-    /* Exhaustive: grid_stride 1..M; scale_step in (0, 30000], < 2^24 steps. */
-    EDGE(E, c.grid_stride = 1, MUST_OK);
-    EDGE(E, c.grid_stride = M, MUST_OK);
-    EDGE(E, c.grid_stride = 0, EVOREG_ERR_CONFIG);
-    EDGE(E, c.grid_stride = -1, EVOREG_ERR_CONFIG);
-    EDGE(E, c.grid_stride = M + 1, EVOREG_ERR_CONFIG);
-    EDGE(E, c.grid_stride = INT32_MIN, EVOREG_ERR_CONFIG);
-    EDGE(E, c.scale_step = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
-    EDGE(E, c.scale_step = down(EVOREG_REAL(0.0)), EVOREG_ERR_CONFIG);
+    /* Exhaustive: the table's (0, 30000] for scale_step, and a rule it does
+     * not hold, fewer than 2^24 steps over [s_min, s_max]. */
 #ifdef EVOREG_FIXED_POINT
     EDGE(E, c.scale_step = TINY, MUST_OK); /* 2^-16: 2^17 steps over [0.5, 2.5] */
 #else
     EDGE(E, c.scale_step = TINY, EVOREG_ERR_CONFIG); /* far more than 2^24 steps */
 #endif
-    EDGE(E, c.scale_step = EVOREG_REAL(30000.0), MUST_OK);
-    EDGE(E, c.scale_step = up(EVOREG_REAL(30000.0)), EVOREG_ERR_CONFIG);
-    EDGE(E, c.scale_step = HUGE_REAL, EVOREG_ERR_CONFIG);
-    /* Simplex: starts 1..8, tolerance_s in (0, 30000]; the grid's factor 1..16 within
-     * both images' short sides (here 16), scales 1..32767 (a grid over
-     * 2^22 points is refused). */
-    for (int k = 0; k < 2; ++k) {
-        const int meth = k ? G : S;
-        EDGE(meth, c.simplex.starts = 1, MUST_OK);
-        EDGE(meth, c.simplex.starts = EVOREG_MAX_STARTS, MUST_OK);
-        EDGE(meth, c.simplex.starts = 0, EVOREG_ERR_CONFIG);
-        EDGE(meth, c.simplex.starts = EVOREG_MAX_STARTS + 1, EVOREG_ERR_CONFIG);
-        EDGE(meth, c.simplex.starts = UINT32_MAX, EVOREG_ERR_CONFIG);
-        EDGE(meth, c.simplex.tolerance_s = TINY, MUST_OK);
-        EDGE(meth, c.simplex.tolerance_s = EVOREG_REAL(30000.0), MUST_OK);
-        EDGE(meth, c.simplex.tolerance_s = up(EVOREG_REAL(30000.0)), EVOREG_ERR_CONFIG);
-        EDGE(meth, c.simplex.tolerance_s = HUGE_REAL, EVOREG_ERR_CONFIG);
-        EDGE(meth, c.simplex.tolerance_s = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
-        EDGE(meth, c.simplex.tolerance_s = down(EVOREG_REAL(0.0)), EVOREG_ERR_CONFIG);
+    /* Annealing converges by the simplex's tolerance_s, (0, 30000], a rule
+     * of its own: the table's row is the simplex's. */
+    EDGE(A, c.simplex.tolerance_s = TINY, MUST_OK);
+    EDGE(A, c.simplex.tolerance_s = EVOREG_REAL(30000.0), MUST_OK);
+    EDGE(A, c.simplex.tolerance_s = real_up(EVOREG_REAL(30000.0)), EVOREG_ERR_CONFIG);
+    EDGE(A, c.simplex.tolerance_s = HUGE_REAL, EVOREG_ERR_CONFIG);
+    EDGE(A, c.simplex.tolerance_s = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
+    EDGE(A, c.simplex.tolerance_s = real_down(EVOREG_REAL(0.0)), EVOREG_ERR_CONFIG);
+    /* The grid's factor within the table's 1..16 is also bound by both
+     * images' short sides, with the grid only: 16 fits the fixture's
+     * template, not one a pixel narrower. */
+    c = config_for(f, G);
+    c.simplex.preprocess_factor = 16;
+    config_case(f, &c, MUST_OK, "grid factor 16, the template's side");
+    evoreg_image narrow = f->tmpl.view;
+    narrow.width = TW - 1;
+    const evoreg_pose pose = {0, 0, c.s_min};
+    size_t need;
+    for (int grid = 1; grid >= 0; --grid) {
+        c.preprocess = grid ? EVOREG_PREPROCESS_GRID : EVOREG_PREPROCESS_NONE;
+        const int expected = grid ? EVOREG_ERR_CONFIG : EVOREG_OK;
+        snprintf(what, sizeof what, "factor 16, a %d px template, preprocess %d", TW - 1,
+                 (int)c.preprocess);
+        expect(checked_size(&c, SW, SH, TW - 1, TH, &need, what), expected, what);
+        expect(checked_register(&f->scene.view, &narrow, &c, f->ws, WS_CAPACITY, what), expected,
+               what);
+        expect(checked_evaluate(&f->scene.view, &narrow, &c, pose, f->ws, WS_CAPACITY, what),
+               expected, what);
     }
-    EDGE(G, c.simplex.preprocess_factor = 1, MUST_OK);
-    EDGE(G, c.simplex.preprocess_factor = 16, MUST_OK);
-    EDGE(G, c.simplex.preprocess_factor = 0, EVOREG_ERR_CONFIG);
-    EDGE(G, c.simplex.preprocess_factor = 17, EVOREG_ERR_CONFIG);
-    EDGE(G, c.simplex.preprocess_factor = UINT32_MAX, EVOREG_ERR_CONFIG);
-    EDGE(G, c.simplex.preprocess_scales = 1, MUST_OK);
-    EDGE(G, c.simplex.preprocess_factor = 16; c.simplex.preprocess_scales = 32767, MUST_OK);
-    EDGE(G, c.simplex.preprocess_scales = 32767, ANY); /* a grid over 2^22 points */
-    EDGE(G, c.simplex.preprocess_scales = 0, EVOREG_ERR_CONFIG);
-    EDGE(G, c.simplex.preprocess_scales = 32768, EVOREG_ERR_CONFIG);
-    EDGE(G, c.simplex.preprocess_scales = UINT32_MAX, EVOREG_ERR_CONFIG);
-    /* Annealing: t_start [0, 30000], t_end (0, 1], stall >= 1, restart
-     * 0..1, initial_step (0, 1]. */
-    EDGE(A, c.annealing.t_start = EVOREG_REAL(0.0), MUST_OK);
-    EDGE(A, c.annealing.t_start = EVOREG_REAL(30000.0), MUST_OK);
-    EDGE(A, c.annealing.t_start = up(EVOREG_REAL(30000.0)), EVOREG_ERR_CONFIG);
-    EDGE(A, c.annealing.t_start = down(EVOREG_REAL(0.0)), EVOREG_ERR_CONFIG);
-    EDGE(A, c.annealing.t_end = TINY, MUST_OK);
-    EDGE(A, c.annealing.t_end = EVOREG_REAL(1.0), MUST_OK);
-    EDGE(A, c.annealing.t_end = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
-    EDGE(A, c.annealing.t_end = up(EVOREG_REAL(1.0)), EVOREG_ERR_CONFIG);
-    EDGE(A, c.annealing.stall_iterations = 1, MUST_OK);
-    EDGE(A, c.annealing.stall_iterations = UINT32_MAX, MUST_OK);
-    EDGE(A, c.annealing.stall_iterations = 0, EVOREG_ERR_CONFIG);
+    /* Enums, not in the table. Annealing's restart 0..1. */
     EDGE(A, c.annealing.restart = EVOREG_RESTART_KEEP_BEST, MUST_OK);
     EDGE(A, set_enum(&c.annealing.restart, 2), EVOREG_ERR_CONFIG);
     EDGE(A, set_enum(&c.annealing.restart, -1), EVOREG_ERR_CONFIG);      /* read as an int */
     EDGE(A, set_enum(&c.annealing.restart, INT32_MIN), EVOREG_ERR_CONFIG);
     EDGE(A, set_enum(&c.annealing.restart, INT32_MAX), EVOREG_ERR_CONFIG);
-    EDGE(A, c.annealing.initial_step = TINY, MUST_OK);
-    EDGE(A, c.annealing.initial_step = EVOREG_REAL(1.0), MUST_OK);
-    EDGE(A, c.annealing.initial_step = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
-    EDGE(A, c.annealing.initial_step = up(EVOREG_REAL(1.0)), EVOREG_ERR_CONFIG);
-    /* Genetic: population 0 or 2..65535, crossovers and mutations <= 65536,
-     * q in (0, 1), shape 1..16. */
-    EDGE(GA, c.genetic.population = 0, MUST_OK);
-    EDGE(GA, c.genetic.population = 2, MUST_OK);
-    EDGE(GA, c.genetic.population = 65535, MUST_OK);
-    EDGE(GA, c.genetic.population = 1, EVOREG_ERR_CONFIG);
-    EDGE(GA, c.genetic.population = 65536, EVOREG_ERR_CONFIG);
-    EDGE(GA, c.genetic.population = UINT32_MAX, EVOREG_ERR_CONFIG);
-    EDGE(GA, c.genetic.crossovers = 0; c.genetic.mutations = 0, MUST_OK);
-    EDGE(GA, c.genetic.crossovers = 65536; c.genetic.mutations = 65536, MUST_OK);
-    EDGE(GA, c.genetic.crossovers = 65537, EVOREG_ERR_CONFIG);
-    EDGE(GA, c.genetic.mutations = 65537, EVOREG_ERR_CONFIG);
-    EDGE(GA, c.genetic.mutations = UINT32_MAX, EVOREG_ERR_CONFIG);
-    EDGE(GA, c.genetic.q = TINY, MUST_OK);
-    EDGE(GA, c.genetic.q = down(EVOREG_REAL(1.0)), MUST_OK);
-    EDGE(GA, c.genetic.q = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
-    EDGE(GA, c.genetic.q = EVOREG_REAL(1.0), EVOREG_ERR_CONFIG);
-    EDGE(GA, c.genetic.shape = 1, MUST_OK);
-    EDGE(GA, c.genetic.shape = 16, MUST_OK);
-    EDGE(GA, c.genetic.shape = 0, EVOREG_ERR_CONFIG);
-    EDGE(GA, c.genetic.shape = 17, EVOREG_ERR_CONFIG);
-    /* Swarm: size and neighbours 1..65536, coefficients finite, random
-     * factors 0 or 1, initial velocity [0, 1], tolerance_s in (0, 30000]. */
-    EDGE(W, c.swarm.size = 1, MUST_OK);
-    EDGE(W, c.swarm.size = 65536, MUST_OK);
-    EDGE(W, c.swarm.size = 0, EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.size = 65537, EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.neighbours = 1, MUST_OK);
-    EDGE(W, c.swarm.neighbours = 65536, MUST_OK);
-    EDGE(W, c.swarm.neighbours = 0, EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.neighbours = 65537, EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.inertia = EVOREG_REAL(-30000.0); c.swarm.c_personal = EVOREG_REAL(30000.0), MUST_OK);
-    EDGE(W, c.swarm.c_neighbour = EVOREG_REAL(-30000.0), MUST_OK);
-    EDGE(W, c.swarm.inertia = up(EVOREG_REAL(30000.0)), EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.c_personal = down(EVOREG_REAL(-30000.0)), EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.c_neighbour = HUGE_REAL, EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.random_factors = 1, MUST_OK);
-    EDGE(W, c.swarm.random_factors = 2, EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.random_factors = -1, EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.random_factors = INT32_MIN, EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.initial_velocity = EVOREG_REAL(0.0), MUST_OK);
-    EDGE(W, c.swarm.initial_velocity = EVOREG_REAL(1.0), MUST_OK);
-    EDGE(W, c.swarm.initial_velocity = up(EVOREG_REAL(1.0)), EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.initial_velocity = down(EVOREG_REAL(0.0)), EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.tolerance_s = TINY, MUST_OK);
-    EDGE(W, c.swarm.tolerance_s = EVOREG_REAL(30000.0), MUST_OK);
-    EDGE(W, c.swarm.tolerance_s = up(EVOREG_REAL(30000.0)), EVOREG_ERR_CONFIG);
-    EDGE(W, c.swarm.tolerance_s = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
-    /* The pyramid (auto, and the other methods by default): min_side 4..64,
-     * candidates 1..16. */
-    const int pyramid_methods[] = {AU, S, A, GA, W};
-    for (size_t k = 0; k < COUNT(pyramid_methods); ++k) {
-        const int meth = pyramid_methods[k];
-        EDGE(meth, c.pyramid.min_side = 4, MUST_OK);
-        EDGE(meth, c.pyramid.min_side = 64, MUST_OK);
-        EDGE(meth, c.pyramid.min_side = 3, EVOREG_ERR_CONFIG);
-        EDGE(meth, c.pyramid.min_side = 65, EVOREG_ERR_CONFIG);
-        EDGE(meth, c.pyramid.candidates = 1, MUST_OK);
-        EDGE(meth, c.pyramid.candidates = EVOREG_MAX_CANDIDATES, MUST_OK);
-        EDGE(meth, c.pyramid.candidates = 0, EVOREG_ERR_CONFIG);
-        EDGE(meth, c.pyramid.candidates = EVOREG_MAX_CANDIDATES + 1, EVOREG_ERR_CONFIG);
-        EDGE(meth, c.pyramid.candidates = UINT32_MAX, EVOREG_ERR_CONFIG);
-    }
     /* The pre-processing: NONE and PYRAMID for the four methods, GRID for
      * the simplex only; ignored by exhaustive and auto. */
     const int preprocessed[] = {S, A, GA, W};
@@ -1271,7 +1199,7 @@ static void poses_hostile(void **state) {
     const int32_t good_xy[] = {0, -M, M, 1};
     const int32_t bad_xy[] = {-M - 1, M + 1, INT32_MIN, INT32_MAX};
     const evoreg_real good_s[] = {c->s_min, c->s_max};
-    const evoreg_real bad_s[] = {down(c->s_min), up(c->s_max), EVOREG_REAL(0.0), down(EVOREG_REAL(0.0)),
+    const evoreg_real bad_s[] = {real_down(c->s_min), real_up(c->s_max), EVOREG_REAL(0.0), real_down(EVOREG_REAL(0.0)),
                                  HUGE_REAL};
     char what[96];
     for (size_t i = 0; i < COUNT(good_xy); ++i)
