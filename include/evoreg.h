@@ -82,6 +82,7 @@ extern "C" {
 #define evoreg_evaluate evoreg_q16_evaluate
 #define evoreg_register evoreg_q16_register
 #define evoreg_layout evoreg_q16_layout
+#define evoreg_method_info evoreg_q16_method_info
 #endif
 
 /* ---- Version ----------------------------------------------------------- */
@@ -908,5 +909,48 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
     X(swarm.random_factors, EVOREG_METHOD_SWARM, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_CLOSED)  \
     X(swarm.initial_velocity, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, 0, 1, EVOREG_LIMIT_CLOSED) \
     X(swarm.tolerance_s, EVOREG_METHOD_SWARM, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO)
+
+/* ---- The methods' traits -------------------------------------------------- */
+
+/* What this library's registry says of a method (the same facts its
+ * validation and runs follow), so that a program offers each method's
+ * settings from the library rather than from a copy. The size rule is
+ * evoreg_config's: the caller sets size to sizeof(evoreg_method_traits) as
+ * its header declares it; fields are only ever appended; the library takes
+ * any size from EVOREG_METHOD_TRAITS_SIZE_MIN to its own and writes no
+ * byte past it. */
+#define EVOREG_PYRAMID_NEVER 0
+#define EVOREG_PYRAMID_WHEN_ASKED 1 /* with cfg.preprocess EVOREG_PREPROCESS_PYRAMID */
+#define EVOREG_PYRAMID_ALWAYS 2
+typedef struct evoreg_method_traits {
+    uint32_t size;
+    /* The cfg.preprocess values it accepts, bit 1u << EVOREG_PREPROCESS_*;
+     * 0: it does not read cfg.preprocess (any value is ignored). */
+    uint32_t preprocessings;
+    /* Whether it runs the pyramid search: EVOREG_PYRAMID_*. */
+    uint32_t pyramid;
+    /* 1 if it draws random numbers, so that cfg.seed changes its run; 0 if
+     * no seed changes it. */
+    uint32_t random;
+    /* 1 if its own complete run proves its pose the exact minimum
+     * (evoreg_result.certified, the exhaustive's walk at grid_stride 1):
+     * cfg.certify adds nothing to it. */
+    uint32_t proves;
+} evoreg_method_traits;
+
+#define EVOREG_METHOD_TRAITS_SIZE_MIN \
+    (offsetof(evoreg_method_traits, proves) + sizeof(uint32_t))
+
+/* The traits of method into *traits, whose size the caller has set.
+ * EVOREG_ERR_NULL; EVOREG_ERR_CONFIG_SIZE for a size this library does not
+ * take; EVOREG_ERR_METHOD for a method unknown or not in this build's set
+ * (EVOREG_METHODS). Nothing is written but on EVOREG_OK. */
+#ifdef __cplusplus
+extern "C" {
+#endif
+EVOREG_API evoreg_status evoreg_method_info(evoreg_method method, evoreg_method_traits *traits);
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* EVOREG_STATIC_LINKING_ONLY */

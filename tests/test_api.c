@@ -1,7 +1,7 @@
 /* The API's contract: names and versions, defaults, workspace sizing, and a
  * specific status for every bad input the header lists, with nothing written. */
 /* The header's static-linking section: the workspace sizing macros, the
- * limits table and the config's smallest size. */
+ * limits table, the config's smallest size and the methods' traits. */
 #define EVOREG_STATIC_LINKING_ONLY
 #include <math.h>
 #include <setjmp.h>
@@ -530,6 +530,95 @@ static void documented_limits_hold(void **state) {
     }
 }
 
+/* evoreg_method_info() against what the library does with each method:
+ * the pre-processings validation accepts (any, ignored, when it reads
+ * none), the pyramid in the workspace, a seed that changes the run, a run
+ * that proves its answer without cfg.certify; then its size rule (the
+ * config's: from EVOREG_METHOD_TRAITS_SIZE_MIN to its own, no byte written
+ * past it) and its errors, with nothing written. */
+static int same_run(const evoreg_result *a, const evoreg_result *b) {
+    return a->pose.x == b->pose.x && a->pose.y == b->pose.y && a->pose.s == b->pose.s &&
+           a->error == b->error && a->evaluations == b->evaluations &&
+           a->pixel_comparisons == b->pixel_comparisons;
+}
+
+static void method_info_is_what_the_library_does(void **state) {
+    (void)state;
+    test_image scene = image_random(48, 40, 48, 11), tmpl = image_random(16, 12, 16, 12);
+    int provers = 0;
+    for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        evoreg_method_traits t;
+        memset(&t, SENTINEL, sizeof t);
+        t.size = sizeof t;
+        assert_ok(evoreg_method_info((evoreg_method)m, &t));
+        assert_int_equal(t.size, sizeof t);
+        assert_true(t.pyramid <= EVOREG_PYRAMID_ALWAYS && t.random <= 1 && t.proves <= 1);
+        assert_int_equal(t.preprocessings >> 3, 0);
+        evoreg_config c;
+        assert_ok(evoreg_config_init(&c, 48, 40, 16, 12));
+        c.method = (evoreg_method)m;
+        c.budget = 60;
+        size_t need[4];
+        for (int p = 0; p < 4; ++p) {
+            c.preprocess = (evoreg_preprocess)p;
+            const int takes = t.preprocessings == 0 || (t.preprocessings >> p & 1u);
+            assert_int_equal(evoreg_workspace_size(&c, 48, 40, 16, 12, &need[p]),
+                             takes ? EVOREG_OK : EVOREG_ERR_CONFIG);
+        }
+        /* The pyramid's bytes: with cfg.preprocess pyramid only when asked. */
+        int32_t fw, fh;
+        assert_ok(evoreg_footprint(16, 12, c.s_max, &fw, &fh));
+        const size_t pyramid = EVOREG_PYRAMID_BYTES(48, 40, 16, 12, fw, fh, c.pyramid.candidates);
+        if (t.pyramid == EVOREG_PYRAMID_WHEN_ASKED)
+            assert_true(need[EVOREG_PREPROCESS_PYRAMID] >= need[EVOREG_PREPROCESS_NONE] + pyramid);
+        else
+            assert_int_equal(need[EVOREG_PREPROCESS_PYRAMID], need[EVOREG_PREPROCESS_NONE]);
+        if (t.pyramid == EVOREG_PYRAMID_ALWAYS) assert_true(need[EVOREG_PREPROCESS_NONE] >= pyramid);
+        /* Two seeds: different runs exactly for a method that draws random
+         * numbers (over the whole box: no pre-processing to narrow it). */
+        c.preprocess = EVOREG_PREPROCESS_NONE;
+        if (t.proves) c.budget = UINT32_MAX, c.pixel_budget = 0;
+        const evoreg_result a = register_ok(&scene.view, &tmpl.view, &c);
+        c.seed = 0x9e3779b97f4a7c15ull;
+        const evoreg_result b = register_ok(&scene.view, &tmpl.view, &c);
+        if ((!same_run(&a, &b)) != (int)t.random)
+            fail_msg("%s: two seeds give %s runs", evoreg_method_name((evoreg_method)m),
+                     t.random ? "the same" : "different");
+        /* Without cfg.certify, only a prover's own complete run is certified. */
+        assert_int_equal(a.certified, t.proves);
+        provers += (int)t.proves;
+    }
+    assert_int_equal(provers, 1);
+    image_free(&scene);
+    image_free(&tmpl);
+
+    /* The size rule and the errors: nothing written. */
+    unsigned char buf[sizeof(evoreg_method_traits) + 8];
+    evoreg_method_traits *t = (evoreg_method_traits *)(void *)buf;
+    const uint32_t bad_sizes[] = {0, (uint32_t)EVOREG_METHOD_TRAITS_SIZE_MIN - 1,
+                                  (uint32_t)sizeof(evoreg_method_traits) + 1};
+    for (size_t k = 0; k < sizeof bad_sizes / sizeof bad_sizes[0]; ++k) {
+        memset(buf, SENTINEL, sizeof buf);
+        memcpy(buf, &bad_sizes[k], sizeof bad_sizes[k]);
+        assert_int_equal(evoreg_method_info(EVOREG_METHOD_AUTO, t), EVOREG_ERR_CONFIG_SIZE);
+        assert_true(untouched(buf + sizeof(uint32_t), sizeof buf - sizeof(uint32_t)));
+    }
+    const int bad_methods[] = {-1, EVOREG_METHOD_COUNT_, 77, INT32_MIN};
+    for (size_t k = 0; k < sizeof bad_methods / sizeof bad_methods[0]; ++k) {
+        memset(buf, SENTINEL, sizeof buf);
+        t->size = sizeof *t;
+        assert_int_equal(evoreg_method_info((evoreg_method)bad_methods[k], t), EVOREG_ERR_METHOD);
+        assert_true(untouched(buf + sizeof(uint32_t), sizeof buf - sizeof(uint32_t)));
+    }
+    assert_int_equal(evoreg_method_info(EVOREG_METHOD_AUTO, NULL), EVOREG_ERR_NULL);
+    /* The smallest size taken, in a larger buffer: nothing past it written. */
+    memset(buf, SENTINEL, sizeof buf);
+    t->size = (uint32_t)EVOREG_METHOD_TRAITS_SIZE_MIN;
+    assert_ok(evoreg_method_info(EVOREG_METHOD_AUTO, t));
+    assert_true(untouched(buf + EVOREG_METHOD_TRAITS_SIZE_MIN,
+                          sizeof buf - EVOREG_METHOD_TRAITS_SIZE_MIN));
+}
+
 /* evoreg_layout() reports the layout this test was compiled with: for a
  * binding in another language, which cannot see the header. */
 static void layout_matches_the_header(void **state) {
@@ -630,6 +719,7 @@ int main(void) {
         cmocka_unit_test(documented_limits_hold),
         cmocka_unit_test_setup_teardown(config_size_rule, setup, teardown),
         cmocka_unit_test(layout_matches_the_header),
+        cmocka_unit_test(method_info_is_what_the_library_does),
         cmocka_unit_test_setup_teardown(overlapping_workspace_is_refused, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

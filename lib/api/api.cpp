@@ -214,6 +214,29 @@ evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmp
     return EVOREG_OK;
 }
 
+// From the method's spec (the registry that validation and runs follow),
+// written whole into a local first so that nothing is written on an error.
+evoreg_status evoreg_method_info(evoreg_method method, evoreg_method_traits *traits) {
+    if (traits == nullptr) return EVOREG_ERR_NULL;
+    uint32_t size;
+    __builtin_memcpy(&size, &traits->size, sizeof size);
+    if (size < EVOREG_METHOD_TRAITS_SIZE_MIN || size > sizeof(evoreg_method_traits))
+        return EVOREG_ERR_CONFIG_SIZE;
+    const MethodSpec *spec = method_spec(method);
+    if (spec == nullptr) return EVOREG_ERR_METHOD;
+    static_assert(uint32_t(PyramidUse::kNever) == EVOREG_PYRAMID_NEVER &&
+                  uint32_t(PyramidUse::kWhenAsked) == EVOREG_PYRAMID_WHEN_ASKED &&
+                  uint32_t(PyramidUse::kAlways) == EVOREG_PYRAMID_ALWAYS);
+    evoreg_method_traits t = {};
+    t.size = size;
+    t.preprocessings = spec->preprocessings;
+    t.pyramid = uint32_t(spec->pyramid);
+    t.random = spec->random ? 1u : 0u;
+    t.proves = spec->certified != nullptr ? 1u : 0u;
+    __builtin_memcpy(traits, &t, size);
+    return EVOREG_OK;
+}
+
 evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,
                               const evoreg_config *cfg, void *workspace, size_t workspace_size,
                               evoreg_result *result) {

@@ -109,6 +109,7 @@ const MethodSpec kAnnealingSpec = {
     .preprocessings = kNoneOrPyramid,
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
+    .random = true,
     .near_starts = narrow_near_best_start,
     .value_scale = twice_variance,
 };

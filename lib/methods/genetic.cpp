@@ -201,6 +201,7 @@ const MethodSpec kGeneticSpec = {
     .preprocessings = kNoneOrPyramid,
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
+    .random = true,
     .near_starts = narrow_near_best_start,
 };
 

@@ -138,6 +138,7 @@ const MethodSpec kSwarmSpec = {
     .preprocessings = kNoneOrPyramid,
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
+    .random = true,
     .near_starts = narrow_near_best_start,
 };
 

@@ -253,6 +253,9 @@ struct MethodSpec {
     // footprints and pyramid levels (workspace_plan.h); else it takes its
     // whole size or nothing.
     bool streams = false;
+    // Whether it draws random numbers (run.rng()), so that the seed changes
+    // its run: the library asks nothing of it, evoreg_method_info() tells.
+    bool random = false;
     // After the pre-processing's starts: shrinks the run's box to the
     // region it searches around the best (NULL: the whole box).
     void (*near_starts)(Run &run, int32_t tmpl_w, int32_t tmpl_h) = nullptr;
