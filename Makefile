@@ -91,7 +91,8 @@ SONAME      := $(LIB_NAME).so.$(MAJOR)
 LIB_SO_FILE := $(LIB_NAME).so.$(VERSION)
 LIB_SO      := $(BUILD)/$(LIB_NAME).so
 
-TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/methods.c tools/cmd_register.c \
+TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/variants.c tools/options.c \
+                tools/config_build.c tools/run_timer.c tools/cmd_register.c \
                 tools/cmd_synth.c tools/cmd_bench.c tools/cmd_batch.c tools/bench.c \
                 tools/image_io.c tools/image_check.c tools/image_check_png.c \
                 tools/image_check_jpeg.c tools/image_check_bmp.c tools/image_check_pnm.c \

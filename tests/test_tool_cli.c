@@ -29,7 +29,7 @@
 #include <stb_image.h>
 
 #include "../include/evoreg.h"
-#include "../tools/methods.h"
+#include "../tools/config_build.h"
 #include "support.h"
 
 static char tool[512];     /* the binary: ../evoreg beside this test's folder */
@@ -1478,8 +1478,10 @@ static void seed_matters_exactly_where_the_tool_takes_it(void **state) {
     const evoreg_image scene = {px, w, h, (size_t)w};
     const evoreg_image tmpl = {px + 70 * w + 80, 60, 50, (size_t)w};
     static unsigned char workspace[1 << 22];
-    for (size_t k = 0; k < variant_count; ++k) {
-        const variant *v = &variants[k];
+    size_t count;
+    const variant *table = variant_table(&count);
+    for (size_t k = 0; k < count; ++k) {
+        const variant *v = &table[k];
         for (int p = 0; p < PREPROCESS_KINDS; ++p) {
             if (variant_preprocess(v, (evoreg_preprocess)p) != (evoreg_preprocess)p) continue;
             if (p == EVOREG_PREPROCESS_GRID && v->method != EVOREG_METHOD_SIMPLEX) continue;

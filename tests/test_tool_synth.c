@@ -2,9 +2,10 @@
  * through the tool's own modules (the headers in tools/): crops that follow
  * the objective's rule, each distortion deterministic and measurable, the
  * paper case still found under mild distortion, plots that parse and
- * decode, bench's configs the paper's protocol, and a variant's other name
- * the same config. */
+ * decode, bench's configs the paper's protocol, a variant's other name
+ * the same config, and the method rows the library's own. */
 #define _POSIX_C_SOURCE 200809L
+#define EVOREG_STATIC_LINKING_ONLY /* evoreg_method_info() */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -22,7 +23,7 @@
 #include "../tools/distort.h"
 #include "../tools/font.h"
 #include "../tools/image_io.h"
-#include "../tools/methods.h"
+#include "../tools/config_build.h"
 #include "../tools/paper_case.h"
 #include "../tools/plot.h"
 #include "../tools/raster.h"
@@ -462,8 +463,10 @@ static void other_names_are_the_same_config(void **state) {
     config_options none;
     memset(&none, 0, sizeof none);
     int others = 0;
-    for (size_t k = 0; k < variant_count; ++k) {
-        const variant *v = &variants[k];
+    size_t count;
+    const variant *table = variant_table(&count);
+    for (size_t k = 0; k < count; ++k) {
+        const variant *v = &table[k];
         if (v->same_as == NULL) continue;
         ++others;
         assert_false(variant_in_all(v));
@@ -477,11 +480,60 @@ static void other_names_are_the_same_config(void **state) {
         assert_memory_equal(&a.simplex, &b.simplex, sizeof a.simplex);
     }
     assert_int_equal(others, 2);
-    assert_string_equal(variants[0].label, "auto");
-    assert_int_equal(variants[variant_count - 1].method, EVOREG_METHOD_EXHAUSTIVE);
-    assert_false(variant_in_all(&variants[variant_count - 1]));
+    assert_string_equal(table[0].label, "auto");
+    assert_int_equal(table[count - 1].method, EVOREG_METHOD_EXHAUSTIVE);
+    assert_false(variant_in_all(&table[count - 1]));
     gray_image_free(&t);
     gray_image_free(&scene);
+}
+
+/* The tool's method rows are the library's list (EVOREG_METHOD_LIST): one
+ * plain row a method, labelled with its name, the default (auto) first and
+ * the prover (exhaustive) last, each preset after its method's row; and what
+ * the tool says a method reads is what evoreg_method_info() says of it. */
+static void method_rows_are_the_library_list(void **state) {
+    (void)state;
+    size_t count;
+    const variant *table = variant_table(&count);
+    for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        const variant *v = find(evoreg_method_name((evoreg_method)m));
+        assert_int_equal(v->method, m);
+        assert_null(v->tweak);
+        evoreg_method_traits t;
+        t.size = sizeof t;
+        assert_ok(evoreg_method_info((evoreg_method)m, &t));
+        assert_int_equal(variant_reads_preprocess(v), t.preprocessings != 0);
+        assert_int_equal(variant_reads_seed(v), t.random);
+        assert_int_equal(variant_proves(v), t.proves);
+        assert_int_equal(variant_in_all(v), !t.proves);
+        for (int p = 0; p < PREPROCESS_KINDS; ++p) {
+            assert_int_equal(method_accepts((evoreg_method)m, (evoreg_preprocess)p),
+                             t.preprocessings >> p & 1u);
+            const evoreg_preprocess runs = variant_preprocess(v, (evoreg_preprocess)p);
+            if (t.preprocessings != 0) assert_int_equal(runs, p);
+            else assert_int_equal(runs, t.pyramid == EVOREG_PYRAMID_ALWAYS ? EVOREG_PREPROCESS_PYRAMID
+                                                                           : EVOREG_PREPROCESS_NONE);
+        }
+    }
+    size_t plain = 0;
+    const variant *method = NULL;
+    for (size_t k = 0; k < count; ++k) {
+        if (table[k].tweak == NULL) {
+            method = &table[k];
+            ++plain;
+            continue;
+        }
+        assert_non_null(method);
+        assert_int_equal(table[k].method, method->method);
+        const size_t n = strlen(method->label);
+        assert_int_equal(strncmp(table[k].label, method->label, n), 0);
+        assert_int_equal(table[k].label[n], '/');
+    }
+    assert_int_equal(plain, EVOREG_METHOD_COUNT_);
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 64, 64, 16, 16));
+    assert_int_equal(table[0].method, c.method);
+    assert_true(variant_proves(method));
 }
 
 int main(void) {
@@ -497,6 +549,7 @@ int main(void) {
         cmocka_unit_test(plots_parse_and_decode),
         cmocka_unit_test(bench_configs_are_the_papers),
         cmocka_unit_test(other_names_are_the_same_config),
+        cmocka_unit_test(method_rows_are_the_library_list),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,10 +10,11 @@
 #include "commands.h"
 #include "distort.h"
 #include "image_io.h"
-#include "methods.h"
+#include "config_build.h"
 #include "out_file.h"
 #include "paper_case.h"
 #include "plot.h"
+#include "run_timer.h"
 
 /* Where demo finds its default scene: the source tree's test images for a
  * build in the tree (run from its top), the installed copies for a build
@@ -137,13 +138,15 @@ static void after_run(void *user, int done, int runs) {
     fflush(stderr);
 }
 
-/* The --methods list into chosen[] (room for variant_count), each variant
+/* The --methods list into chosen[] (room for the variant table), each variant
  * once however it is named: 0, or EXIT_USAGE after a message. */
 static int parse_methods(const char *text, const variant **chosen, size_t *n) {
     *n = 0;
     if (text == NULL || strcmp(text, "all") == 0) {
-        for (size_t k = 0; k < variant_count; ++k)
-            if (variant_in_all(&variants[k])) chosen[(*n)++] = &variants[k];
+        size_t count;
+        const variant *table = variant_table(&count);
+        for (size_t k = 0; k < count; ++k)
+            if (variant_in_all(&table[k])) chosen[(*n)++] = &table[k];
         return 0;
     }
     for (const char *p = text;;) {
@@ -212,19 +215,20 @@ static int options_apply(const bench_row *rows, size_t n_rows, const config_opti
         const config_option_id id = (config_option_id)i;
         const char *scope = config_option_scope(id);
         if (!(o->given >> i & 1u) || scope == NULL) continue;
-        int applies = 0, method_runs = 0;
+        int applies = 0;
+        const variant *method_row = NULL;  /* a row of the method that reads it */
         for (size_t k = 0; k < n_rows; ++k) {
             const evoreg_preprocess runs = config_runs(rows[k].v, rows[k].preprocess, DEFAULTS_BENCH);
             applies |= config_option_applies(id, rows[k].v, runs);
-            method_runs |= strcmp(evoreg_method_name(rows[k].v->method), scope) == 0;
+            if (strcmp(evoreg_method_name(rows[k].v->method), scope) == 0) method_row = rows[k].v;
         }
         if (applies) continue;
         if (id == OPT_MIN_SIDE || id == OPT_CANDIDATES)
             return cli_error("bench", "%s applies to the pyramid search only, which no row runs "
                              "(auto does, and --preprocess pyramid)", config_option_name(id));
-        if (method_runs)  /* annealing/t0 only */
-            return cli_error("bench", "%s does not apply to annealing/t0 (its start temperature "
-                             "is 0)", config_option_name(id));
+        if (method_row != NULL && method_row->fixes != NULL)  /* a preset that sets it */
+            return cli_error("bench", "%s does not apply to %s (%s)", config_option_name(id),
+                             method_row->label, method_row->fixes_why);
         return cli_error("bench", "%s applies to %s only, which --methods leaves out",
                          config_option_name(id), scope);
     }
@@ -299,8 +303,9 @@ int cmd_bench(int argc, char **argv) {
                               "template with evoreg synth");
     enum { MAX_VARIANTS = 32, MAX_ROWS = MAX_VARIANTS * PREPROCESS_KINDS };
     const variant *chosen[MAX_VARIANTS];
-    size_t n = 0;
-    if (variant_count > MAX_VARIANTS) return cli_error(cmd, "internal: too many method variants");
+    size_t n = 0, variants;
+    variant_table(&variants);
+    if (variants > MAX_VARIANTS) return cli_error(cmd, "internal: too many method variants");
     if (parse_methods(methods, chosen, &n) != 0) return EXIT_USAGE;
 
     char err[512];

@@ -11,7 +11,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "image_io.h"
-#include "methods.h"
+#include "config_build.h"
 #include "out_file.h"
 #include "raster.h"
 #include "registration.h"
@@ -161,12 +161,13 @@ int register_option(const char *command, int argc, char **argv, int *k, register
  * between; 0 if it has none. */
 static int list_presets(const char *method, char *buf, size_t size) {
     const size_t n = strlen(method);
-    size_t at = 0;
+    size_t at = 0, count;
+    const variant *table = variant_table(&count);
     buf[0] = '\0';
-    for (size_t k = 0; k < variant_count; ++k)
-        if (strncmp(variants[k].label, method, n) == 0 && variants[k].label[n] == '/' && at < size)
+    for (size_t k = 0; k < count; ++k)
+        if (strncmp(table[k].label, method, n) == 0 && table[k].label[n] == '/' && at < size)
             at += (size_t)snprintf(buf + at, size - at, "%s%s", at ? ", " : "",
-                                   variants[k].label + n + 1);
+                                   table[k].label + n + 1);
     return at > 0;
 }
 
@@ -174,21 +175,39 @@ static int list_presets(const char *method, char *buf, size_t size) {
  * the presets there are. */
 static int refuse_preset(const char *command, const register_options *o) {
     char list[160];
-    for (size_t k = 0; k < variant_count; ++k) {
-        const char *slash = strchr(variants[k].label, '/');
+    size_t count;
+    const variant *table = variant_table(&count);
+    for (size_t k = 0; k < count; ++k) {
+        const char *slash = strchr(table[k].label, '/');
         if (slash == NULL || strcmp(slash + 1, o->preset) != 0) continue;
         return cli_error(command, "--preset %s applies to --method %.*s only (the method is %s)",
-                         o->preset, (int)(slash - variants[k].label), variants[k].label,
-                         o->method);
+                         o->preset, (int)(slash - table[k].label), table[k].label, o->method);
     }
     if (list_presets(o->method, list, sizeof list))
         return cli_error(command, "--preset %s: not a preset of %s (%s)", o->preset, o->method,
                          list);
-    char swarm[80];
-    list_presets("annealing", list, sizeof list);
-    list_presets("swarm", swarm, sizeof swarm);
-    return cli_error(command, "--preset %s: unknown preset (annealing: %s; swarm: %s)", o->preset,
-                     list, swarm);
+    char all[320] = "";
+    size_t at = 0;
+    for (size_t k = 0; k < count; ++k)
+        if (table[k].tweak == NULL && list_presets(table[k].label, list, sizeof list) &&
+            at < sizeof all)
+            at += (size_t)snprintf(all + at, sizeof all - at, "%s%s: %s", at ? "; " : "",
+                                   table[k].label, list);
+    return cli_error(command, "--preset %s: unknown preset (%s)", o->preset, all);
+}
+
+/* The methods that draw random numbers, "a, b and c", into buf. */
+static void seeded_methods(char *buf, size_t size) {
+    size_t count, n = 0, at = 0;
+    const variant *table = variant_table(&count);
+    for (size_t k = 0; k < count; ++k) n += table[k].tweak == NULL && variant_reads_seed(&table[k]);
+    buf[0] = '\0';
+    for (size_t k = 0, i = 0; k < count && at < size; ++k) {
+        if (table[k].tweak != NULL || !variant_reads_seed(&table[k])) continue;
+        ++i;
+        at += (size_t)snprintf(buf + at, size - at, "%s%s", i == 1 ? "" : i == n ? " and " : ", ",
+                               table[k].label);
+    }
 }
 
 int register_options_resolve(const char *command, register_options *o) {
@@ -204,12 +223,15 @@ int register_options_resolve(const char *command, register_options *o) {
     }
     /* A seed that no random number reads would change nothing: refused
      * like a method option of another method. */
-    if (o->seed_given && !variant_reads_seed(o->v))
-        return cli_error(command, "--seed applies to --method annealing, genetic and swarm only "
-                         "(%s draws no random numbers)", evoreg_method_name(o->v->method));
-    if (o->config.certify && o->v->method == EVOREG_METHOD_EXHAUSTIVE)
-        return cli_error(command, "--certify applies to every method but exhaustive, which "
-                         "proves its answer whenever it completes");
+    if (o->seed_given && !variant_reads_seed(o->v)) {
+        char seeded[128];
+        seeded_methods(seeded, sizeof seeded);
+        return cli_error(command, "--seed applies to --method %s only (%s draws no random "
+                         "numbers)", seeded, evoreg_method_name(o->v->method));
+    }
+    if (o->config.certify && variant_proves(o->v))
+        return cli_error(command, "--certify applies to every method but %s, which proves its "
+                         "answer whenever it completes", evoreg_method_name(o->v->method));
     const config_options *c = &o->config;
     if (c->preprocess_count > 1)
         return cli_error(command, "--preprocess: give one of none, grid, pyramid (a list is for "
@@ -218,12 +240,13 @@ int register_options_resolve(const char *command, register_options *o) {
     /* Auto and exhaustive do not read the choice: refuse one they would not
      * follow rather than ignore it. */
     const evoreg_preprocess p = (evoreg_preprocess)o->preprocess;
-    if (o->preprocess != PREPROCESS_DEFAULT && !variant_reads_preprocess(o->v) &&
-        variant_preprocess(o->v, p) != p)
-        return cli_error(command, "--preprocess %s: %s", preprocess_name(p),
-                         o->v->method == EVOREG_METHOD_AUTO
-                             ? "auto always starts with the pyramid search"
-                             : "exhaustive has no pre-processing (it searches the whole grid)");
+    const evoreg_preprocess runs = variant_preprocess(o->v, p);
+    if (o->preprocess != PREPROCESS_DEFAULT && !variant_reads_preprocess(o->v) && runs != p)
+        return cli_error(command, "--preprocess %s: %s %s", preprocess_name(p),
+                         evoreg_method_name(o->v->method),
+                         runs == EVOREG_PREPROCESS_PYRAMID
+                             ? "always starts with the pyramid search"
+                             : "has no pre-processing (it searches the whole grid)");
     return config_options_apply(command, o->v, o->preprocess, c, DEFAULTS_LIBRARY);
 }
 
@@ -379,7 +402,7 @@ void register_print_json(const register_options *o, const char *scene_name,
     cli_json_string(stdout, o->v->label);
     printf(", \"preprocess\": ");
     cli_json_string(stdout, register_preprocess_name(o, g));
-    /* The grid's reduction, which the tool chooses (methods.c, fit_grid). */
+    /* The grid's reduction, which the tool chooses (config_build.c, fit_grid). */
     if (variant_preprocess(o->v, cfg->preprocess) == EVOREG_PREPROCESS_GRID)
         printf(", \"preprocess_factor\": %u", cfg->simplex.preprocess_factor);
     else

@@ -9,7 +9,9 @@
 
 #include "../include/evoreg.h"
 #include "image_io.h"
-#include "methods.h"
+#include "options.h"
+#include "run_timer.h"
+#include "variants.h"
 
 /* The options of a registration, as given, then resolved. */
 typedef struct register_options {
