@@ -67,8 +67,8 @@ static void add_method(size_t k) {
     }
 }
 
-/* Rank 0 the default method, 2 the provers, 1 the others: the default is
- * what `register` runs, and the reference is left out of `all`, after it. */
+/* Rank 0 the default method (what `register` runs), 2 the provers (the
+ * reference, which `all` leaves out), 1 the others. */
 static int rank(size_t k, int default_method) {
     if ((int)methods[k].method == default_method) return 0;
     return traits[k].proves ? 2 : 1;
