@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#define EVOREG_STATIC_LINKING_ONLY /* evoreg_method_info */
 #include "../../include/evoreg.h"
 #include "../target/semihost.h"
 
@@ -135,6 +136,9 @@ int main(int, char **) {
     sum += evoreg_status_string(static_cast<evoreg_status>(probe_input))[0];
     sum += evoreg_stop_string(static_cast<evoreg_stop>(probe_input))[0];
     sum += evoreg_method_name(method) != nullptr;
+    evoreg_method_traits traits = {};
+    traits.size = sizeof traits;
+    sum += evoreg_method_info(method, &traits);
     sum += evoreg_footprint(kTmplW, kTmplH, EVOREG_REAL(0.5), &fw, &fh);
     sum += evoreg_distance(kTmplW, kTmplH, evoreg_pose{1, 2, EVOREG_REAL(0.5)},
                            evoreg_pose{probe_input, 2, EVOREG_REAL(0.5)}, &d);
