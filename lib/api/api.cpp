@@ -2,7 +2,8 @@
 // Outputs are written only on EVOREG_OK.
 #include "../../include/evoreg.h"
 #include "../common/numeric.h"
-#include "../optim/optimiser.h"
+#include "../optim/method_spec.h"
+#include "../methods/swarm.h"
 #include "../registration/registration.h"
 #include "../kernels/resample.h"
 #include "../registration/validate.h"

@@ -12,7 +12,7 @@
 // [0.5, 1] x initial_step of each axis' range (at least 1 on discrete axes),
 // each in a random direction.
 #include "../optim/nelder_mead.h"
-#include "../optim/optimiser.h"
+#include "../optim/method_spec.h"
 #include "../optim/settings.h"
 
 namespace evoreg {
@@ -34,7 +34,7 @@ bool random_start(Run &run, NelderMead &nm, const evoreg_annealing_config &cfg, 
 
 }  // namespace
 
-evoreg_status annealing(Run &run, const MethodSettings &settings, Arena &) {
+static evoreg_status annealing(Run &run, const MethodSettings &settings, Arena &) {
     const Problem &p = run.problem();
     const evoreg_annealing_config &cfg = settings.annealing;
     real tolerance[kMaxDim];

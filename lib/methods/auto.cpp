@@ -1,10 +1,10 @@
 // The auto method: the registration's pre-processing (the pyramid search,
 // pyramid_search.h, then the polish, polish.cpp) has done all its work.
-#include "../optim/optimiser.h"
+#include "../optim/method_spec.h"
 
 namespace evoreg {
 
-evoreg_status automatic(Run &run, const MethodSettings &, Arena &) {
+static evoreg_status automatic(Run &run, const MethodSettings &, Arena &) {
     // The pre-processing has found and polished the candidates: what is
     // left of the budget is not needed.
     run.finish(EVOREG_STOP_CONVERGED);

@@ -65,7 +65,7 @@
 #include "../common/footprint_sizes.h"
 #include "../optim/grid.h"
 #include "../objective/objective.h"
-#include "../optim/optimiser.h"
+#include "../optim/method_spec.h"
 
 namespace evoreg {
 
@@ -128,7 +128,7 @@ size_t exhaustive_scratch_bytes(int32_t cover_w, int32_t cover_h) {
     return BlockBound::bytes(cover_w, cover_h);
 }
 
-evoreg_status exhaustive(Run &run, const MethodSettings &settings, Arena &scratch) {
+static evoreg_status exhaustive(Run &run, const MethodSettings &settings, Arena &scratch) {
     if (run.problem().images == nullptr) {
         grid_walk(run, settings);
         return EVOREG_OK;

@@ -14,7 +14,7 @@
 //   after the initial population;
 // - a child whose snapped point equals its parent's keeps the parent's
 //   value without an evaluation.
-#include "../optim/optimiser.h"
+#include "../optim/method_spec.h"
 #include "../optim/settings.h"
 
 namespace evoreg {
@@ -65,13 +65,14 @@ real integer_power(real v, uint32_t b) {
 
 }  // namespace
 
-uint32_t genetic_population(const MethodSettings &s) {
+// The population size P for these settings.
+static uint32_t genetic_population(const MethodSettings &s) {
     if (s.genetic.population != 0) return s.genetic.population;
     const uint32_t p = s.budget / 10;
     return p < 10 ? 10 : (p > 80 ? 80 : p);
 }
 
-evoreg_status genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
+static evoreg_status genetic(Run &run, const MethodSettings &settings, Arena &scratch) {
     const Problem &p = run.problem();
     const evoreg_genetic_config &cfg = settings.genetic;
     const uint32_t n = genetic_population(settings);

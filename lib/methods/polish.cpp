@@ -4,7 +4,7 @@
 // the descent of descent.h, through the run's budgeted evaluations, until
 // no neighbour is better.
 #include "../optim/descent.h"
-#include "../optim/optimiser.h"
+#include "polish.h"
 
 namespace evoreg {
 

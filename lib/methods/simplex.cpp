@@ -17,7 +17,7 @@
 #include "../kernels/box_filter.h"
 #include "../optim/grid.h"
 #include "../optim/nelder_mead.h"
-#include "../optim/optimiser.h"
+#include "../optim/method_spec.h"
 #include "../optim/settings.h"
 
 namespace evoreg {
@@ -106,7 +106,7 @@ void refine_starts(Run &run, const evoreg_simplex_config &cfg) {
 
 }  // namespace
 
-evoreg_status simplex(Run &run, const MethodSettings &settings, Arena &) {
+static evoreg_status simplex(Run &run, const MethodSettings &settings, Arena &) {
     const Problem &p = run.problem();
     const evoreg_simplex_config &cfg = settings.simplex;
     if (p.start_count > 0) {

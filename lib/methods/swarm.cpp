@@ -4,7 +4,9 @@
 // synchronous: the neighbourhood bests of an iteration are chosen before any
 // particle moves. evoreg.h documents the initialisation, the walls and the
 // convergence test; the presets are set by evoreg_swarm_set_preset().
-#include "../optim/optimiser.h"
+#include "swarm.h"
+
+#include "../optim/method_spec.h"
 #include "../optim/settings.h"
 
 namespace evoreg {
@@ -21,7 +23,7 @@ struct Particle {
 
 }  // namespace
 
-evoreg_status swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
+static evoreg_status swarm(Run &run, const MethodSettings &settings, Arena &scratch) {
     const Problem &p = run.problem();
     const evoreg_swarm_config &cfg = settings.swarm;
     const uint32_t n = cfg.size;

@@ -1,4 +1,4 @@
-#include "optimiser.h"
+#include "method_spec.h"
 #include "../common/invariant.h"
 #include "settings.h"
 

@@ -1,6 +1,6 @@
 #include "settings.h"
 
-#include "optimiser.h"
+#include "method_spec.h"
 
 namespace evoreg {
 

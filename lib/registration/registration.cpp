@@ -3,6 +3,7 @@
 #include "../kernels/box_filter.h"
 #include "../optim/descent.h"
 #include "../objective/verdict.h"
+#include "../methods/polish.h"
 
 namespace evoreg {
 

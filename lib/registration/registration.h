@@ -9,7 +9,7 @@
 #include "../optim/descent.h"
 #include "../objective/footprint_cache.h"
 #include "../objective/objective.h"
-#include "../optim/optimiser.h"
+#include "../optim/method_spec.h"
 #include "../methods/pyramid_search.h"
 #include "validate.h"
 #include "../objective/verdict.h"

@@ -2,7 +2,7 @@
 
 #include "../objective/footprint_cache.h"
 #include "../common/numeric.h"
-#include "../optim/optimiser.h"
+#include "../optim/method_spec.h"
 #include "../methods/pyramid_search.h"
 #include "../common/workspace.h"
 #include "workspace_plan.h"

@@ -21,7 +21,7 @@
 #define EVOREG_WORKSPACE_PLAN_H
 
 #include "../../include/evoreg.h"
-#include "../optim/optimiser.h"
+#include "../optim/method_spec.h"
 #include "validate.h"
 
 namespace evoreg {
