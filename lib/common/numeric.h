@@ -451,7 +451,9 @@ struct Footprint {
     int32_t w, h;
     bool operator==(const Footprint &o) const { return w == o.w && h == o.h; }
 };
-inline Footprint footprint_of(int32_t w, int32_t h, real s) {
+// Not inlined: called a few times an evaluation, never a pixel, from some
+// thirty places; each inlined copy cost firmware about 20 bytes.
+__attribute__((noinline)) inline Footprint footprint_of(int32_t w, int32_t h, real s) {
     return Footprint{real_scaled_len(w, s), real_scaled_len(h, s)};
 }
 

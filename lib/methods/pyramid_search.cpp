@@ -112,6 +112,12 @@ bool resolvable(const uint8_t *t, Footprint f) {
     return !(value_ratio(2 * n2_var, n * n) < m + m);
 }
 
+// level_error() out of line, for the positions off the sweeps' path
+// (clipped footprints, streamed rows): one copy, not one a caller.
+__attribute__((noinline)) value error_of(const FootprintSums &s, real penalty, int level) {
+    return level_error(s, penalty, level);
+}
+
 }  // namespace
 
 PyramidPlan PyramidSearch::plan(int32_t scene_w, int32_t scene_h, int32_t tmpl_w,
@@ -434,7 +440,7 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
             const int32_t k = (y - ya) * nx + (x - xa);
             FootprintSums s = sums_of(clip(w, h, f.w, f.h, x, y));
             s.ssd = sums[k];
-            errors[k] = level_error(s, images_->penalty, level);
+            errors[k] = error_of(s, images_->penalty, level);
         }
 }
 
@@ -544,8 +550,8 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
                 const value e =
                     row_inside && x >= xi0 && x <= xi1
                         ? level_error(inside_sums(area, sums_[x - xi0]), images_->penalty, level)
-                        : level_error(footprint_sums(scene, t, f.w, f.h, x, y - top),
-                                      images_->penalty, level);
+                        : error_of(footprint_sums(scene, t, f.w, f.h, x, y - top),
+                                   images_->penalty, level);
                 if (x > xa && !(before < here) && !(e < here)) keep(x - 1, here);
                 before = here, here = e;
             }
@@ -613,7 +619,7 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
                 const value e =
                     swept && x >= xi0 && x <= xi1
                         ? level_error(inside_sums(area, sums[x - xi0]), images_->penalty, level)
-                    : direct ? level_error(footprint_sums(sv, t, f.w, f.h, x, y), images_->penalty, level)
+                    : direct ? error_of(footprint_sums(sv, t, f.w, f.h, x, y), images_->penalty, level)
                              : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
                 if (!have || e < best.error) best = candidate_at(x, y, size, e), have = true;
             }
