@@ -229,8 +229,10 @@ constexpr Q16 operator-(Q16 a, Q16 b) {
     return Q16::from_raw(r);
 }
 constexpr Q16 operator-(Q16 a) { return Q16::from_raw(a.raw == INT32_MIN ? INT32_MAX : -a.raw); }
-// The 64-bit product, rounded to nearest (halves up).
-constexpr Q16 operator*(Q16 a, Q16 b) {
+// The 64-bit product, rounded to nearest (halves up). Not inlined, nor
+// Q47's sum and difference or value_times(): none is in a pixel loop, and
+// their inlined copies cost firmware 400 bytes (auto alone, M4).
+__attribute__((noinline)) constexpr Q16 operator*(Q16 a, Q16 b) {
     return Q16::from_raw(saturate32((int64_t(a.raw) * b.raw + 0x8000) >> 16));
 }
 // a / b rounded to nearest (halves away from zero); b = 0 saturates.
@@ -264,8 +266,8 @@ constexpr int64_t kQ47Max = int64_t(1) << 62;  // saturation bound, well inside 
 constexpr int64_t saturate47(int64_t v) { return v > kQ47Max ? kQ47Max : (v < -kQ47Max ? -kQ47Max : v); }
 
 // Operands are within +-2^62, so sums and differences cannot wrap.
-constexpr Q47 operator+(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw + b.raw)); }
-constexpr Q47 operator-(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw - b.raw)); }
+__attribute__((noinline)) constexpr Q47 operator+(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw + b.raw)); }
+__attribute__((noinline)) constexpr Q47 operator-(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw - b.raw)); }
 constexpr Q47 operator-(Q47 a) { return Q47::from_raw(-a.raw); }
 
 // Two numbers of one format compare as their raw integers (one set of
@@ -355,7 +357,7 @@ inline real real_lerp(real lo, real hi, real t) {
 }
 inline real real_half_of(int64_t n) { return Q16::from_raw(saturate32(n * 32768)); }
 // v * r through 64 bits: v = hi * 2^16 + lo, so hi * r and lo * r each fit.
-inline value value_times(value v, real r) {
+__attribute__((noinline)) inline value value_times(value v, real r) {
     const int64_t hi = v.raw >> 16, lo = v.raw & 0xFFFF;
     int64_t high;
     if (__builtin_mul_overflow(hi, int64_t(r.raw), &high)) return Q47::from_raw((hi < 0) != (r.raw < 0) ? -kQ47Max : kQ47Max);

@@ -210,8 +210,7 @@ void Registration::verdict(Run &run, evoreg_result *r) {
         r->error = value_to_api(value_worst());
         return;
     }
-    FootprintRows rows = objective_.rows(r->fw, r->fh);
-    const real score = match_score(scene_, rows, r->fw, r->fh, r->pose.x, r->pose.y);
+    const real score = score_at(r->pose.x, r->pose.y, r->fw, r->fh);
     real rival = real(-1);
     value rival_error = value_worst();
     if (use_pyramid_) {
@@ -237,8 +236,7 @@ void Registration::verdict(Run &run, evoreg_result *r) {
             consider(c.x, c.y, pyramid_.footprint_of_size(c.size), c.error);
         }
         if (rf.w > 0) {
-            FootprintRows rival_rows = objective_.rows(rf.w, rf.h);
-            rival = match_score(scene_, rival_rows, rf.w, rf.h, rx, ry);
+            rival = score_at(rx, ry, rf.w, rf.h);
             rival_error = rv;
         }
     }
@@ -338,8 +336,12 @@ real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalSc
         if (!back && fx < *error) *error = fx, bx = x, by = y;
     }
     if (!(*error < value_worst())) return real(-1);
-    FootprintRows rows = objective_.rows(r.fw, r.fh);
-    return match_score(scene_, rows, r.fw, r.fh, bx, by);
+    return score_at(bx, by, r.fw, r.fh);
+}
+
+real Registration::score_at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
+    FootprintRows rows = objective_.rows(fw, fh);
+    return match_score(scene_, rows, fw, fh, x, y);
 }
 
 // The objective at a pose, charged as work outside the budget
@@ -415,8 +417,7 @@ void Registration::preprocess(Run &run) {
     if (pyramid_.count() > 0 && pyramid_.crowded()) {
         const Candidate &c = pyramid_.candidate(0);
         const Footprint f = pyramid_.footprint_of_size(c.size);
-        FootprintRows rows = objective_.rows(f.w, f.h);
-        if (match_score(scene_, rows, f.w, f.h, c.x, c.y) < real(EVOREG_RELIABLE_SCORE) &&
+        if (score_at(c.x, c.y, f.w, f.h) < real(EVOREG_RELIABLE_SCORE) &&
             !pyramid_.search(run, true))
             return;
     }

@@ -57,6 +57,8 @@ private:
     bool settled(Run &run, const evoreg_result &r);
     real scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan, value *error);
     bool extra_error(Run &run, int32_t x, int32_t y, real s, value *error);
+    // match_score() of a fw x fh footprint at (x, y).
+    real score_at(int32_t x, int32_t y, int32_t fw, int32_t fh);
     template <typename Eval>
     bool rises_beyond(int32_t x, int32_t y, Footprint f, value error, const int32_t bounds[4],
                       const SizeWindow &w, const Eval &eval);
