@@ -218,7 +218,7 @@ private:
     // margin (crowded()).
     bool crowded_[kMaxLevels + 1] = {};
     bool widen_ = false;
-    Candidate final_items_[EVOREG_MAX_CANDIDATES] = {};
+    Candidate final_items_[EVOREG_MAX_CANDIDATES];  // the first final_.count set
     CandidateList final_ = {final_items_, 0, 0};
 };
 

@@ -149,11 +149,18 @@ bool Registration::settled(Run &run, const evoreg_result &r) {
     };
     SizeWindow w;
     window(s, &w);
+    // The first step's pixels: a step that only counts its neighbours'
+    // (each found no better, so it stays), the walk the descent's own.
     uint64_t first_step = 0;
-    for_each_neighbour(tmpl_.width, tmpl_.height, bounds, w, x, y, s, [&](int32_t, int32_t, real qs) {
-        first_step += cost(qs);
-        return true;
-    });
+    int32_t qx = x, qy = y;
+    real qs = s;
+    value none = value_worst();
+    descent_step(tmpl_.width, tmpl_.height, bounds, w, &qx, &qy, &qs, &none,
+                 [&](int32_t, int32_t, real at, value *v) {
+                     first_step += cost(at);
+                     *v = value_worst();
+                     return true;
+                 });
     if (first_step > run.extra_room()) return false;
     for (int step = 0; step < kSettleSteps; ++step) {
         if (step > 0) window(s, &w);

@@ -84,8 +84,9 @@ private:
     ImageProblem images_;
     PyramidSearch pyramid_;
     bool use_pyramid_ = false;
-    real starts_[EVOREG_MAX_CANDIDATES * kMaxDim] = {};
-    value start_values_[EVOREG_MAX_CANDIDATES] = {};
+    // The first start_count_ are set: the constructor need not clear them.
+    real starts_[EVOREG_MAX_CANDIDATES * kMaxDim];
+    value start_values_[EVOREG_MAX_CANDIDATES];
     uint32_t start_count_ = 0;
 };
 
