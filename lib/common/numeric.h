@@ -235,8 +235,9 @@ constexpr Q16 operator-(Q16 a) { return Q16::from_raw(a.raw == INT32_MIN ? INT32
 __attribute__((noinline)) constexpr Q16 operator*(Q16 a, Q16 b) {
     return Q16::from_raw(saturate32((int64_t(a.raw) * b.raw + 0x8000) >> 16));
 }
-// a / b rounded to nearest (halves away from zero); b = 0 saturates.
-constexpr Q16 operator/(Q16 a, Q16 b) {
+// a / b rounded to nearest (halves away from zero); b = 0 saturates. Not
+// inlined: its 64-bit division dwarfs a call.
+__attribute__((noinline)) constexpr Q16 operator/(Q16 a, Q16 b) {
     if (b.raw == 0) return Q16::from_raw(a.raw < 0 ? INT32_MIN : INT32_MAX);
     const int64_t num = int64_t(a.raw) * 65536;
     const int64_t den = b.raw;

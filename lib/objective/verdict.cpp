@@ -79,7 +79,9 @@ real match_score(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t f
 
 uint64_t rival_scan_cost(int32_t fw, int32_t fh, const RivalScan &scan) {
     const SampleGrid g = sample_grid(fw, fh);
-    const int64_t w = int64_t(scan.region[2]) - scan.region[0], h = int64_t(scan.region[3]) - scan.region[1];
+    // Corners lie within +-(EVOREG_MAX_DIMENSION + half a footprint): their
+    // differences and quotients are exact in 32 bits (no 64-bit division).
+    const int32_t w = scan.region[2] - scan.region[0], h = scan.region[3] - scan.region[1];
     if (w < 0 || h < 0) return 0;
     const uint64_t nx = uint64_t(w / scan.step + 1), ny = uint64_t(h / scan.step + 1);
     // Each position once, and at most one in six its six neighbours off
@@ -145,14 +147,14 @@ void sampled_minima(const ImageView &scene, FootprintRows &t, int32_t fw, int32_
     uint32_t found[kRivals];
     // The least corner of the grid at or above lo on each axis.
     const auto first = [p](int32_t lo, int32_t centre) {
-        const int64_t k = (int64_t(centre) - lo) / p;  // rounded towards 0
-        int64_t c = int64_t(centre) - k * p;
+        // In 32 bits, as in rival_scan_cost().
+        int32_t c = centre - (centre - lo) / p * p;  // the quotient rounded towards 0
         if (c < lo) c += p;
-        return int32_t(c);
+        return c;
     };
     const int32_t xs = first(b.x0, scan.cx), ys = first(b.y0, scan.cy);
     // The positions the checks off the row may sample: as many as the scan's.
-    int64_t checks = (int64_t(b.x1 - xs) / p + 1) * (int64_t(b.y1 - ys) / p + 1);
+    int64_t checks = int64_t((b.x1 - xs) / p + 1) * ((b.y1 - ys) / p + 1);
     for (int32_t y = ys; y <= b.y1; y += p) {
         uint32_t before = kNone, here = kNone;
         for (int32_t x = xs; x <= b.x1 + p; x += p) {

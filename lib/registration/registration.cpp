@@ -43,12 +43,12 @@ evoreg_status Registration::place(const evoreg_image &scene, const evoreg_image 
 
 Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
                            const evoreg_config &cfg, const Arena &arena)
-    : cfg_(cfg),
-      scene_(view_of(scene)),
+    : scene_(view_of(scene)),
       tmpl_(view_of(tmpl)),
       arena_(arena),
       objective_(scene_, tmpl_, 0, real_from_api(cfg.penalty), cache_),
-      coarse_objective_(scene_, tmpl_, 1, real_from_api(cfg.penalty), cache_) {
+      coarse_objective_(scene_, tmpl_, 1, real_from_api(cfg.penalty), cache_),
+      cfg_(cfg) {
     problem_.dim = 3;
     problem_.lower[0] = real_from_int(cfg.x_min);
     problem_.upper[0] = real_from_int(cfg.x_max);

@@ -64,9 +64,6 @@ private:
                       const SizeWindow &w, const Eval &eval);
     static constexpr int kSettleSteps = 8;
 
-    // A copy: the caller's config may change during the run (the callback
-    // may do anything), the run reads this one.
-    const evoreg_config cfg_;
     ImageView scene_;
     ImageView tmpl_;
     Arena arena_;
@@ -88,6 +85,10 @@ private:
     real starts_[EVOREG_MAX_CANDIDATES * kMaxDim];
     value start_values_[EVOREG_MAX_CANDIDATES];
     uint32_t start_count_ = 0;
+    // A copy: the caller's config may change during the run (the callback
+    // may do anything), the run reads this one. Last: the constructor's
+    // stores to the members above reach them with shorter offsets (M0).
+    const evoreg_config cfg_;
 };
 
 }  // namespace evoreg
