@@ -230,8 +230,9 @@ constexpr Q16 operator-(Q16 a, Q16 b) {
 }
 constexpr Q16 operator-(Q16 a) { return Q16::from_raw(a.raw == INT32_MIN ? INT32_MAX : -a.raw); }
 // The 64-bit product, rounded to nearest (halves up). Not inlined, nor
-// Q47's sum and difference or value_times(): none is in a pixel loop, and
-// their inlined copies cost firmware 400 bytes (auto alone, M4).
+// Q47's sum and difference, value_times() or value_penalty(): none is in a
+// pixel loop, and their inlined copies cost firmware about 330 bytes (auto
+// alone, M4).
 __attribute__((noinline)) constexpr Q16 operator*(Q16 a, Q16 b) {
     return Q16::from_raw(saturate32((int64_t(a.raw) * b.raw + 0x8000) >> 16));
 }
@@ -287,9 +288,11 @@ typedef Q47 value;
 
 // (uint32_t) shift: from_int of a negative stays defined. The clamp in the
 // argument's own width when it has at most 32 bits (one SSAT on Cortex-M4),
-// else in 64: the same result for every value.
+// else in 64: the same result for every value. Not inlined: none of its
+// some twenty callers is a pixel loop, and their copies cost firmware 150
+// bytes (auto alone, M4).
 template <typename Int>
-inline real real_from_int(Int v) {
+__attribute__((noinline)) inline real real_from_int(Int v) {
     int32_t c;
     if constexpr (sizeof(Int) <= sizeof(int32_t) && Int(-1) < Int(0)) {
         const int32_t w = v;
@@ -364,7 +367,7 @@ __attribute__((noinline)) inline value value_times(value v, real r) {
     if (__builtin_mul_overflow(hi, int64_t(r.raw), &high)) return Q47::from_raw((hi < 0) != (r.raw < 0) ? -kQ47Max : kQ47Max);
     return Q47::from_raw(saturate47(high + ((lo * r.raw + 0x8000) >> 16)));
 }
-inline value value_penalty(real c, uint64_t n) {
+__attribute__((noinline)) inline value value_penalty(real c, uint64_t n) {
     // c >= 0 is validated; n < 2^31 and c.raw < 2^31 keep the product in 62 bits.
     return Q47::from_raw(saturate47(int64_t(c.raw) * int64_t(n)));
 }
