@@ -61,11 +61,17 @@ public:
 
     template <typename T>
     T *take_array(size_t count) {
-        if (count > SIZE_MAX / sizeof(T)) return nullptr;
-        return static_cast<T *>(take(count * sizeof(T)));
+        return static_cast<T *>(take_items(count, sizeof(T)));
     }
 
 private:
+    // take() of count items of `size` bytes; nullptr if the product
+    // overflows. Out of line: two dozen callers, none in a loop.
+    __attribute__((noinline)) void *take_items(size_t count, size_t size) {
+        size_t n;
+        return __builtin_mul_overflow(count, size, &n) ? nullptr : take(n);
+    }
+
     size_t next_;
     size_t size_;
     unsigned char *base_;
