@@ -229,12 +229,16 @@ constexpr Q16 operator-(Q16 a, Q16 b) {
     return Q16::from_raw(r);
 }
 constexpr Q16 operator-(Q16 a) { return Q16::from_raw(a.raw == INT32_MIN ? INT32_MAX : -a.raw); }
-// The 64-bit product, rounded to nearest (halves up).
-constexpr Q16 operator*(Q16 a, Q16 b) {
+// The 64-bit product, rounded to nearest (halves up). Not inlined, nor
+// Q47's sum and difference, value_times() or value_penalty(): none is in a
+// pixel loop, and their inlined copies cost firmware about 330 bytes (auto
+// alone, M4).
+__attribute__((noinline)) constexpr Q16 operator*(Q16 a, Q16 b) {
     return Q16::from_raw(saturate32((int64_t(a.raw) * b.raw + 0x8000) >> 16));
 }
-// a / b rounded to nearest (halves away from zero); b = 0 saturates.
-constexpr Q16 operator/(Q16 a, Q16 b) {
+// a / b rounded to nearest (halves away from zero); b = 0 saturates. Not
+// inlined: its 64-bit division dwarfs a call.
+__attribute__((noinline)) constexpr Q16 operator/(Q16 a, Q16 b) {
     if (b.raw == 0) return Q16::from_raw(a.raw < 0 ? INT32_MIN : INT32_MAX);
     const int64_t num = int64_t(a.raw) * 65536;
     const int64_t den = b.raw;
@@ -264,8 +268,8 @@ constexpr int64_t kQ47Max = int64_t(1) << 62;  // saturation bound, well inside 
 constexpr int64_t saturate47(int64_t v) { return v > kQ47Max ? kQ47Max : (v < -kQ47Max ? -kQ47Max : v); }
 
 // Operands are within +-2^62, so sums and differences cannot wrap.
-constexpr Q47 operator+(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw + b.raw)); }
-constexpr Q47 operator-(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw - b.raw)); }
+__attribute__((noinline)) constexpr Q47 operator+(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw + b.raw)); }
+__attribute__((noinline)) constexpr Q47 operator-(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw - b.raw)); }
 constexpr Q47 operator-(Q47 a) { return Q47::from_raw(-a.raw); }
 
 // Two numbers of one format compare as their raw integers (one set of
@@ -284,9 +288,11 @@ typedef Q47 value;
 
 // (uint32_t) shift: from_int of a negative stays defined. The clamp in the
 // argument's own width when it has at most 32 bits (one SSAT on Cortex-M4),
-// else in 64: the same result for every value.
+// else in 64: the same result for every value. Not inlined: none of its
+// some twenty callers is a pixel loop, and their copies cost firmware 150
+// bytes (auto alone, M4).
 template <typename Int>
-inline real real_from_int(Int v) {
+__attribute__((noinline)) inline real real_from_int(Int v) {
     int32_t c;
     if constexpr (sizeof(Int) <= sizeof(int32_t) && Int(-1) < Int(0)) {
         const int32_t w = v;
@@ -355,13 +361,13 @@ inline real real_lerp(real lo, real hi, real t) {
 }
 inline real real_half_of(int64_t n) { return Q16::from_raw(saturate32(n * 32768)); }
 // v * r through 64 bits: v = hi * 2^16 + lo, so hi * r and lo * r each fit.
-inline value value_times(value v, real r) {
+__attribute__((noinline)) inline value value_times(value v, real r) {
     const int64_t hi = v.raw >> 16, lo = v.raw & 0xFFFF;
     int64_t high;
     if (__builtin_mul_overflow(hi, int64_t(r.raw), &high)) return Q47::from_raw((hi < 0) != (r.raw < 0) ? -kQ47Max : kQ47Max);
     return Q47::from_raw(saturate47(high + ((lo * r.raw + 0x8000) >> 16)));
 }
-inline value value_penalty(real c, uint64_t n) {
+__attribute__((noinline)) inline value value_penalty(real c, uint64_t n) {
     // c >= 0 is validated; n < 2^31 and c.raw < 2^31 keep the product in 62 bits.
     return Q47::from_raw(saturate47(int64_t(c.raw) * int64_t(n)));
 }
@@ -451,7 +457,9 @@ struct Footprint {
     int32_t w, h;
     bool operator==(const Footprint &o) const { return w == o.w && h == o.h; }
 };
-inline Footprint footprint_of(int32_t w, int32_t h, real s) {
+// Not inlined: called a few times an evaluation, never a pixel, from some
+// thirty places; each inlined copy cost firmware about 20 bytes.
+__attribute__((noinline)) inline Footprint footprint_of(int32_t w, int32_t h, real s) {
     return Footprint{real_scaled_len(w, s), real_scaled_len(h, s)};
 }
 

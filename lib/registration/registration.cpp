@@ -44,12 +44,12 @@ evoreg_status Registration::place(const evoreg_image &scene, const evoreg_image 
 
 Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
                            const evoreg_config &cfg, const Arena &arena)
-    : cfg_(cfg),
-      scene_(view_of(scene)),
+    : scene_(view_of(scene)),
       tmpl_(view_of(tmpl)),
       arena_(arena),
       objective_(scene_, tmpl_, 0, real_from_api(cfg.penalty), cache_),
-      coarse_objective_(scene_, tmpl_, 1, real_from_api(cfg.penalty), cache_) {
+      coarse_objective_(scene_, tmpl_, 1, real_from_api(cfg.penalty), cache_),
+      cfg_(cfg) {
     problem_.dim = 3;
     problem_.lower[0] = real_from_int(cfg.x_min);
     problem_.upper[0] = real_from_int(cfg.x_max);
@@ -150,11 +150,18 @@ bool Registration::settled(Run &run, const evoreg_result &r) {
     };
     SizeWindow w;
     window(s, &w);
+    // The first step's pixels: a step that only counts its neighbours'
+    // (each found no better, so it stays), the walk the descent's own.
     uint64_t first_step = 0;
-    for_each_neighbour(tmpl_.width, tmpl_.height, bounds, w, x, y, s, [&](int32_t, int32_t, real qs) {
-        first_step += cost(qs);
-        return true;
-    });
+    int32_t qx = x, qy = y;
+    real qs = s;
+    value none = value_worst();
+    descent_step(tmpl_.width, tmpl_.height, bounds, w, &qx, &qy, &qs, &none,
+                 [&](int32_t, int32_t, real at, value *v) {
+                     first_step += cost(at);
+                     *v = value_worst();
+                     return true;
+                 });
     if (first_step > run.extra_room()) return false;
     for (int step = 0; step < kSettleSteps; ++step) {
         if (step > 0) window(s, &w);
@@ -211,8 +218,7 @@ void Registration::verdict(Run &run, evoreg_result *r) {
         r->error = value_to_api(value_worst());
         return;
     }
-    FootprintRows rows = objective_.rows(r->fw, r->fh);
-    const real score = match_score(scene_, rows, r->fw, r->fh, r->pose.x, r->pose.y);
+    const real score = score_at(r->pose.x, r->pose.y, r->fw, r->fh);
     real rival = real(-1);
     value rival_error = value_worst();
     if (use_pyramid_) {
@@ -238,8 +244,7 @@ void Registration::verdict(Run &run, evoreg_result *r) {
             consider(c.x, c.y, pyramid_.footprint_of_size(c.size), c.error);
         }
         if (rf.w > 0) {
-            FootprintRows rival_rows = objective_.rows(rf.w, rf.h);
-            rival = match_score(scene_, rival_rows, rf.w, rf.h, rx, ry);
+            rival = score_at(rx, ry, rf.w, rf.h);
             rival_error = rv;
         }
     }
@@ -339,8 +344,12 @@ real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalSc
         if (!back && fx < *error) *error = fx, bx = x, by = y;
     }
     if (!(*error < value_worst())) return real(-1);
-    FootprintRows rows = objective_.rows(r.fw, r.fh);
-    return match_score(scene_, rows, r.fw, r.fh, bx, by);
+    return score_at(bx, by, r.fw, r.fh);
+}
+
+real Registration::score_at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
+    FootprintRows rows = objective_.rows(fw, fh);
+    return match_score(scene_, rows, fw, fh, x, y);
 }
 
 // The objective at a pose, charged as work outside the budget
@@ -416,8 +425,7 @@ void Registration::preprocess(Run &run) {
     if (pyramid_.count() > 0 && pyramid_.crowded()) {
         const Candidate &c = pyramid_.candidate(0);
         const Footprint f = pyramid_.footprint_of_size(c.size);
-        FootprintRows rows = objective_.rows(f.w, f.h);
-        if (match_score(scene_, rows, f.w, f.h, c.x, c.y) < real(EVOREG_RELIABLE_SCORE) &&
+        if (score_at(c.x, c.y, f.w, f.h) < real(EVOREG_RELIABLE_SCORE) &&
             !pyramid_.search(run, true))
             return;
     }

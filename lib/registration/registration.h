@@ -57,14 +57,13 @@ private:
     bool settled(Run &run, const evoreg_result &r);
     real scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan, value *error);
     bool extra_error(Run &run, int32_t x, int32_t y, real s, value *error);
+    // match_score() of a fw x fh footprint at (x, y).
+    real score_at(int32_t x, int32_t y, int32_t fw, int32_t fh);
     template <typename Eval>
     bool rises_beyond(int32_t x, int32_t y, Footprint f, value error, const int32_t bounds[4],
                       const SizeWindow &w, const Eval &eval);
     static constexpr int kSettleSteps = 8;
 
-    // A copy: the caller's config may change during the run (the callback
-    // may do anything), the run reads this one.
-    const evoreg_config cfg_;
     ImageView scene_;
     ImageView tmpl_;
     Arena arena_;
@@ -82,9 +81,14 @@ private:
     ImageProblem images_;
     PyramidSearch pyramid_;
     bool use_pyramid_ = false;
-    real starts_[EVOREG_MAX_CANDIDATES * kMaxDim] = {};
-    value start_values_[EVOREG_MAX_CANDIDATES] = {};
+    // The first start_count_ are set: the constructor need not clear them.
+    real starts_[EVOREG_MAX_CANDIDATES * kMaxDim];
+    value start_values_[EVOREG_MAX_CANDIDATES];
     uint32_t start_count_ = 0;
+    // A copy: the caller's config may change during the run (the callback
+    // may do anything), the run reads this one. Last: the constructor's
+    // stores to the members above reach them with shorter offsets (M0).
+    const evoreg_config cfg_;
 };
 
 }  // namespace evoreg
