@@ -1,0 +1,253 @@
+// The verdict of a registration (Registration::verdict): the score at the
+// result and at its rivals, whether the result is settled, and the work
+// they take, charged outside the budget (Run::charge_extra()).
+#include "registration.h"
+
+#include "../optim/descent.h"
+#include "../objective/verdict.h"
+
+namespace evoreg {
+
+// Whether the descent of descent.h from the result (at most kSettleSteps
+// steps) ends within 1 px and 1 footprint px of it, and the objective
+// rises beyond that tolerance (rises_beyond()): a pose short of its
+// minimum by more, or in a valley so shallow that a pose outside the
+// tolerance is nearly as good, is not a converged match. Charged with
+// charge_extra(); false if it does not fit, without starting when its
+// first step alone would not (a run of a few evaluations cannot afford a
+// verdict).
+bool Registration::settled(Run &run, const evoreg_result &r) {
+    int32_t x = r.pose.x, y = r.pose.y;
+    real s = real_from_api(r.pose.s);
+    value fx = run.best_f();  // the result's error
+    const int32_t bounds[4] = {cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max};
+    const auto cost = [&](real qs) {
+        const Footprint f = footprint_of(tmpl_.width, tmpl_.height, qs);
+        return uint64_t(f.w) * uint64_t(f.h);
+    };
+    const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
+        return extra_error(run, qx, qy, qs, v);
+    };
+    const auto window = [&](real at, SizeWindow *w) {
+        // With auto alone built, every registration has the pyramid (a test
+        // of method_built()'s set: port.mk rebuilds this file per set).
+        if (only_pyramid_methods() || use_pyramid_)
+            window_from_table(pyramid_.scales(), pyramid_.size_count(), at, w);
+        else
+            window_from_limits(tmpl_.width, tmpl_.height, real_from_api(cfg_.s_min),
+                               real_from_api(cfg_.s_max), at, w);
+    };
+    SizeWindow w;
+    window(s, &w);
+    // The first step's pixels: a step that only counts its neighbours'
+    // (each found no better, so it stays), the walk the descent's own.
+    uint64_t first_step = 0;
+    int32_t qx = x, qy = y;
+    real qs = s;
+    value none = value_worst();
+    descent_step(tmpl_.width, tmpl_.height, bounds, w, &qx, &qy, &qs, &none,
+                 [&](int32_t, int32_t, real at, value *v) {
+                     first_step += cost(at);
+                     *v = value_worst();
+                     return true;
+                 });
+    if (first_step > run.extra_room()) return false;
+    for (int step = 0; step < kSettleSteps; ++step) {
+        if (step > 0) window(s, &w);
+        const Step st = descent_step(tmpl_.width, tmpl_.height, bounds, w, &x, &y, &s, &fx, eval);
+        if (st == Step::kStopped) return false;
+        if (st == Step::kStayed) break;
+    }
+    const Footprint f = footprint_of(tmpl_.width, tmpl_.height, s);
+    const auto off = [](int32_t a, int32_t b) { return a > b + 1 || b > a + 1; };
+    if (off(x, r.pose.x) || off(y, r.pose.y) || off(f.w, r.fw) || off(f.h, r.fh)) return false;
+    window(s, &w);
+    return rises_beyond(x, y, f, fx, bounds, w, eval);
+}
+
+// Whether every pose just beyond the tolerance of a right answer around
+// the minimum the descent settled on (corner and footprint sides within
+// 2 px of its own, not all within 1) has an error at least
+// EVOREG_SETTLED_RISE times the minimum's. A near pose the objective rates
+// almost as well may be the right one: the minimum does not place the
+// match within the tolerance. The rise is asked of the objective, not of
+// the score, so that the evaluations are the run's own (the memo answers
+// those the descent made).
+template <typename Eval>
+bool Registration::rises_beyond(int32_t x, int32_t y, Footprint f, value error,
+                                const int32_t bounds[4], const SizeWindow &w, const Eval &eval) {
+    const value limit = value_times(error, real(EVOREG_SETTLED_RISE));
+    const auto abs32 = [](int32_t v) { return v < 0 ? -v : v; };
+    for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) {
+        if (!w.valid[k]) continue;
+        const Footprint g = footprint_of(tmpl_.width, tmpl_.height, w.scale[k]);
+        const int32_t dw = abs32(g.w - f.w), dh = abs32(g.h - f.h);
+        if (dw > 2 || dh > 2) continue;
+        const bool inner_size = dw <= 1 && dh <= 1;
+        for (int32_t qy = y - 2; qy <= y + 2; ++qy)
+            for (int32_t qx = x - 2; qx <= x + 2; ++qx) {
+                if (inner_size && abs32(qx - x) <= 1 && abs32(qy - y) <= 1) continue;
+                if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) continue;
+                value v;
+                if (!eval(qx, qy, w.scale[k], &v) || v < limit) return false;
+            }
+    }
+    return true;
+}
+
+// The score at the result and at the best candidate well separated from
+// it, and whether the result is settled.
+void Registration::verdict(Run &run, evoreg_result *r) {
+    r->score = real_to_api(real(0));
+    r->rival_score = real_to_api(real(-1));
+    r->settled = 0;
+    r->reliable = 0;
+    if (run.used() == 0) {
+        // Nothing fitted the budget: no pose was evaluated.
+        r->error = value_to_api(value_worst());
+        return;
+    }
+    const real score = score_at(r->pose.x, r->pose.y, r->fw, r->fh);
+    real rival = real(-1);
+    value rival_error = value_worst();
+    if (use_pyramid_) {
+        // The rival: the best start well separated from the result, after
+        // the polish (a repeated pattern's copies are then as well aligned
+        // as the result), else the best pyramid candidate.
+        const Footprint here = {r->fw, r->fh};
+        int32_t rx = 0, ry = 0;
+        Footprint rf = {0, 0};
+        value rv = value_worst();
+        const auto consider = [&](int32_t x, int32_t y, Footprint f, value v) {
+            if (same_match(f, x, y, here, r->pose.x, r->pose.y)) return;
+            if (!(v < rv)) return;
+            rx = x, ry = y, rf = f, rv = v;
+        };
+        for (uint32_t i = 0; i < start_count_; ++i) {
+            const real *x = starts_ + i * kMaxDim;
+            consider(real_round(x[0]), real_round(x[1]), footprint_of(tmpl_.width, tmpl_.height, x[2]),
+                     start_values_[i]);
+        }
+        for (uint32_t i = 0; i < pyramid_.count(); ++i) {
+            const Candidate &c = pyramid_.candidate(i);
+            consider(c.x, c.y, pyramid_.footprint_of_size(c.size), c.error);
+        }
+        if (rf.w > 0) {
+            rival = score_at(rx, ry, rf.w, rf.h);
+            rival_error = rv;
+        }
+    }
+    // A run the callback stopped gets no more work.
+    const bool is_settled = !run.cancelled() && settled(run, *r);
+    // The rival's mismatch, 1 - rival, against the result's: a result no
+    // clearer than a rival elsewhere is ambiguous (correlations of smooth
+    // images crowd near 1, so a ratio separates them where a difference
+    // would not).
+    // A rival the objective rates almost as well as the result (within the
+    // rise settled() asks of the near poses; an exact copy of an exact
+    // match, error 0, ties it) is as good a minimum, whatever the scores
+    // say: a repeated pattern's copies score alike near 1, where their
+    // ratio is noise.
+    const value rival_limit = value_times(run.best_f(), real(EVOREG_SETTLED_RISE));
+    const auto clear_of = [&](real other, value other_error) {
+        return real(1) - other >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score) &&
+               rival_limit < other_error;
+    };
+    bool reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) && clear_of(rival, rival_error);
+    // Rivals the run's candidates cannot show, asked only where they could
+    // change the verdict, each by a sampled scan (sampled_minima()) at the
+    // result's size: without candidates, the best match well separated from
+    // the result (same_match(): centres more than half the short side
+    // apart); and a repeated pattern's copies nearer than that, more than
+    // 2 px away; each at the template's rival_scan_step() (at most a
+    // quarter of the half side).
+    const int32_t half = (r->fw < r->fh ? r->fw : r->fh) / 2;
+    int32_t step = 1;
+    if (reliable) {
+        FootprintRows t = objective_.rows(r->fw, r->fh);
+        step = rival_scan_step(t, r->fw, r->fh, half / 4 > 1 ? half / 4 : 1);
+    }
+    RivalScan scans[2];
+    int32_t n = 0;
+    if (!use_pyramid_) scans[n++] = RivalScan{{cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max}, step,
+                                              r->pose.x, r->pose.y, half};
+    // Near, at most 33 corners a side: its cost stays below a few
+    // evaluations' (a template that decorrelates within the coarser step
+    // has copies only as exact as its valley is wide).
+    const int32_t near_step = (2 * half + 31) / 32 > step ? (2 * half + 31) / 32 : step;
+    if (half > 2)
+        scans[n++] = RivalScan{{r->pose.x - half, r->pose.y - half, r->pose.x + half, r->pose.y + half},
+                               near_step, r->pose.x, r->pose.y, 2};
+    for (int32_t k = 0; k < n && reliable; ++k) {
+        value other_error = value_worst();
+        const real other = scanned_rival(run, *r, scans[k], &other_error);
+        if (other > rival) rival = other;
+        reliable = clear_of(other, other_error);
+    }
+    r->pixel_comparisons = run.pixels();
+    r->score = real_to_api(score);
+    r->rival_score = real_to_api(rival);
+    r->settled = is_settled;
+    r->reliable = reliable;
+}
+
+// The score at the best rival a sampled scan finds (sampled_minima()),
+// each of its minima settled by a descent over positions at the result's
+// size, and its error in *error; -1 if there is none, if each descent
+// walks back into the scan's excluded box around the result, or if the
+// work does not fit (charge_extra()).
+real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan,
+                                 value *error) {
+    SampledMinima minima;
+    {
+        FootprintRows rows = objective_.rows(r.fw, r.fh);
+        if (!run.charge_extra(rival_scan_cost(r.fw, r.fh, scan))) return real(-1);
+        sampled_minima(scene_, rows, r.fw, r.fh, scan, &minima);
+    }
+    const int32_t bounds[4] = {cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max};
+    // Positions alone: a copy has the result's size.
+    const real s = real_from_api(r.pose.s);
+    SizeWindow w;
+    for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) w.valid[k] = false, w.scale[k] = s;
+    w.valid[kSizeSteps] = true;
+    w.shifted = 0;
+    const auto eval = [&](int32_t qx, int32_t qy, real qs, value *e) {
+        return extra_error(run, qx, qy, qs, e);
+    };
+    int32_t bx = 0, by = 0;
+    *error = value_worst();
+    for (int32_t c = 0; c < minima.count; ++c) {
+        int32_t x = minima.x[c], y = minima.y[c];
+        real qs = s;
+        value fx;
+        if (!extra_error(run, x, y, s, &fx)) break;
+        // The grid's corners are step px apart: a minimum lies within
+        // step / 2 of one, a few steps more than that away only on a slope.
+        bool back = false;
+        Step st = Step::kMoved;
+        for (int32_t k = 0; k < scan.step + 2 && st == Step::kMoved && !back; ++k) {
+            st = descent_step(tmpl_.width, tmpl_.height, bounds, w, &x, &y, &qs, &fx, eval);
+            back = scan.excludes(x, y);
+        }
+        if (st == Step::kStopped) break;
+        if (!back && fx < *error) *error = fx, bx = x, by = y;
+    }
+    if (!(*error < value_worst())) return real(-1);
+    return score_at(bx, by, r.fw, r.fh);
+}
+
+real Registration::score_at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
+    FootprintRows rows = objective_.rows(fw, fh);
+    return match_score(scene_, rows, fw, fh, x, y);
+}
+
+// The objective at a pose, charged as work outside the budget
+// (charge_extra()): the verdict's evaluations.
+bool Registration::extra_error(Run &run, int32_t x, int32_t y, real s, value *error) {
+    const Footprint f = footprint_of(tmpl_.width, tmpl_.height, s);
+    if (!run.charge_extra(uint64_t(f.w) * uint64_t(f.h))) return false;
+    *error = objective_.at(x, y, f.w, f.h).error;
+    return true;
+}
+
+}  // namespace evoreg
