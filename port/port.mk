@@ -253,7 +253,7 @@ port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) $(PORT_P
 	  printf '  %-48s' "    $$m"; \
 	  for cpu in $(PORT_CPUS); do printf ' %10s' $$(share $(BUILD_ROOT)/port/$$cpu/only-$$m/flash_probe.elf); done; echo; \
 	done; \
-	echo "  targets (issue 11, M4): whole library <= 12288, auto alone <= 6144"; \
+	echo "  targets (issue 18): whole library <= 32768 on M4, auto alone <= 16384 on M4 and M0 (issue 11's, 12288 and 6144, were older)"; \
 	echo "== the example firmware, $(PORT_EXAMPLE) (cortex-m4, auto alone, 64 KB RAM map)"; \
 	sed 's/^/  /' $(PORT_EXAMPLE).memory.txt | grep -E 'FLASH|RAM'; \
 	echo "  of its flash, the library's $$(share $(PORT_EXAMPLE)) bytes"; \
