@@ -117,8 +117,8 @@ TEST_LIBS  := -lcmocka -lstb -lm
 PACKAGES_TOOL := libstb-dev=header:stb_image.h
 PACKAGES_TEST := libcmocka-dev=header:cmocka.h $(PACKAGES_TOOL) libxml2-utils=cmd:xmllint pkgconf=cmd:pkg-config
 
-.PHONY: check-mode-mismatch all lib lib-static tools test demo bench bench-instructions bench-exhaustive sanitize size install clean help \
-        deps deps-tool deps-test check-symbols check-layers check-help
+.PHONY: check-mode-mismatch all lib lib-static tools test demo bench bench-instructions bench-exhaustive sanitize coverage size install clean help \
+        deps deps-tool deps-test deps-coverage check-symbols check-layers check-help
 
 ifeq ($(MODE),fixed)
 all: lib ## Build the library (static and shared) and the tool (MODE=fixed: the library; the tool is float)
@@ -243,17 +243,26 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/tests/support.o $(LIB_A)
 # A library object that needs the heap, exceptions or RTTI fails the build;
 # so does a symbol without the mode's prefix (names beginning "__" are the
 # compiler's and sanitizers' own).
+# A --coverage build (make coverage) may also define what gcov brings: the
+# shared library carries libgcov, which exports mangle_path besides its
+# __gcov_* names, and -O0 emits the lambdas of the namespace's inline
+# functions out of line as local entities (_ZZN6evoreg...).
+ifneq ($(filter --coverage,$(CXXFLAGS)),)
+SYMBOLS_ALLOWED := |mangle_path|$(patsubst _Z%,_ZZ?%,$(NAMESPACE_PREFIX)).*
+else
+SYMBOLS_ALLOWED :=
+endif
 check-symbols: $(LIB_A) $(LIB_SO) ## Check the archive for heap, exception or RTTI symbols, and every symbol for the mode's prefix
 	@bad=$$(nm -C -u $(LIB_A) | awk '{print $$2}' | \
 	  grep -E '^(malloc|calloc|realloc|free|operator new|operator delete|__cxa_|__gxx_personality|_Unwind_|typeinfo)' | sort -u); \
 	if [ -n "$$bad" ]; then echo "libevoreg.a needs forbidden symbols: $$bad" >&2; exit 1; fi; \
 	echo "  CHECK   $(LIB_A): no heap, exception or RTTI symbols"
 	@bad=$$(nm -g --defined-only $(LIB_A) | awk 'NF == 3 {print $$3}' | \
-	  { grep -Ev '^($(SYMBOL_PREFIX)[a-z0-9_]+|$(NAMESPACE_PREFIX).*|__.*)$$' || true; } | sort -u; \
+	  { grep -Ev '^($(SYMBOL_PREFIX)[a-z0-9_]+|$(NAMESPACE_PREFIX).*|__.*$(SYMBOLS_ALLOWED))$$' || true; } | sort -u; \
 	  nm -g --defined-only $(LIB_A) | awk 'NF == 3 {print $$3}' | { grep -E '^$(OTHER_PREFIX)' || true; }); \
 	if [ -n "$$bad" ]; then echo "$(LIB_A) defines symbols without the mode's prefix: $$bad" >&2; exit 1; fi; \
 	bad=$$(nm -D --defined-only $(LIB_SO) | awk 'NF == 3 && $$2 != "A" {print $$3}' | \
-	  { grep -Ev '^($(SYMBOL_PREFIX)[a-z0-9_]+|__.*)$$' || true; } | sort -u; \
+	  { grep -Ev '^($(SYMBOL_PREFIX)[a-z0-9_]+|__.*$(SYMBOLS_ALLOWED))$$' || true; } | sort -u; \
 	  nm -D --defined-only $(LIB_SO) | awk 'NF == 3 {print $$3}' | { grep -E '^$(OTHER_PREFIX)' || true; }); \
 	if [ -n "$$bad" ]; then echo "$(LIB_SO) exports symbols without the mode's prefix: $$bad" >&2; exit 1; fi; \
 	echo "  CHECK   every symbol $(SYMBOL_PREFIX)*, or in the $(NAMESPACE) namespace; the shared library exports only $(SYMBOL_PREFIX)*"
@@ -321,6 +330,32 @@ sanitize: ## Run the tests under AddressSanitizer and UndefinedBehaviorSanitizer
 	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  CXXFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
 	  LDFLAGS="-fsanitize=address,undefined"
+
+# Coverage: the suites of make test (float, then fixed with the parity and
+# on-target tests, the tool's tests) built -O0 --coverage in their own
+# BUILD_ROOT, each run's counts afresh; gcovr then sums lib/ per build (a
+# build dir holds every object that compiled lib/: the archive's, the
+# budget test's hooked copy, the tests' use of lib/ headers) and tools/.
+# Branches exclude those GCC adds for exceptions and those on lines with no
+# source code of their own (gcovr's two options below).
+COVERAGE_ROOT  := $(BUILD_ROOT)/coverage
+COVERAGE_FLAGS := -O0 -g --coverage
+GCOVR_FLAGS    := --root . --exclude-throw-branches --exclude-unreachable-branches
+PACKAGES_COVERAGE := gcovr=cmd:gcovr
+
+coverage: ## Line and branch coverage by the tests of lib/ (float, fixed) and tools/ (gcovr); reports in BUILD_ROOT/coverage/report
+	$(Q)find $(COVERAGE_ROOT) -name '*.gcda' -delete 2>/dev/null || true
+	$(Q)$(MAKE) $(SUBMAKE_FLAGS) test BUILD_ROOT=$(COVERAGE_ROOT) EXTRA_TESTS=no \
+	  CFLAGS="$(COVERAGE_FLAGS)" CXXFLAGS="$(COVERAGE_FLAGS)" LDFLAGS="--coverage"
+	$(Q)rm -rf $(COVERAGE_ROOT)/report && mkdir -p $(COVERAGE_ROOT)/report/lib-float $(COVERAGE_ROOT)/report/lib-fixed $(COVERAGE_ROOT)/report/tools
+	$(Q)set -e; for set in lib-float:lib/:host lib-fixed:lib/:fixed tools:tools/:host; do \
+	  IFS=: read name filter dir <<< "$$set"; \
+	  gcovr $(GCOVR_FLAGS) --filter '$(CURDIR)/'$$filter --csv $(COVERAGE_ROOT)/report/$$name.csv \
+	    --html-details $(COVERAGE_ROOT)/report/$$name/index.html $(COVERAGE_ROOT)/$$dir; \
+	done
+	$(Q)awk -f mk/coverage_table.awk $(COVERAGE_ROOT)/report/lib-float.csv $(COVERAGE_ROOT)/report/lib-fixed.csv \
+	  $(COVERAGE_ROOT)/report/tools.csv | tee $(COVERAGE_ROOT)/report/summary.txt
+	@echo "  REPORT  $(COVERAGE_ROOT)/report/summary.txt; line by line: $(COVERAGE_ROOT)/report/{lib-float,lib-fixed,tools}/index.html"
 
 size: $(LIB_A) ## Print the size of each library object
 	$(Q)size -t $(LIB_A)
@@ -431,14 +466,15 @@ endif
 # Debian, missing packages are installed with apt-get as root, or the build
 # stops with the exact command; off Debian it looks for the headers and
 # tools themselves. Recursive makes get DEPS=no (SUBMAKE_FLAGS).
-DEPS_GOALS_TOOL   := all tools demo install bench-user bench-kinds test sanitize check-install \
+DEPS_GOALS_TOOL   := all tools demo install bench-user bench-kinds test sanitize coverage check-install \
                      port-test port-bench fuzz fuzz-build fuzz-replay deps deps-tool
-DEPS_GOALS_TEST   := test sanitize check-install bench bench-instructions bench-exhaustive deps deps-test
+DEPS_GOALS_TEST   := test sanitize coverage check-install bench bench-instructions bench-exhaustive deps deps-test
 DEPS_GOALS_PYTHON := $(if $(filter floatyes,$(MODE)$(EXTRA_TESTS)),test) python-test deps deps-python
 DEPS_GOALS_PORT   := port port-test port-bench deps deps-port
 DEPS_GOALS_FUZZ   := fuzz fuzz-build fuzz-replay deps deps-fuzz
+DEPS_GOALS_COVERAGE := coverage deps deps-coverage
 ifeq ($(DEPS),yes)
-DEPS_NEEDED := $(sort $(foreach g,TOOL TEST PYTHON PORT FUZZ,$(if $(filter $(DEPS_GOALS_$(g)),$(or $(MAKECMDGOALS),all)),$(PACKAGES_$(g)))))
+DEPS_NEEDED := $(sort $(foreach g,TOOL TEST PYTHON PORT FUZZ COVERAGE,$(if $(filter $(DEPS_GOALS_$(g)),$(or $(MAKECMDGOALS),all)),$(PACKAGES_$(g)))))
 ifneq ($(DEPS_NEEDED),)
 ifneq ($(shell CC='$(CC)' PKG_CFLAGS='$(PKG_CFLAGS)' PYTHON='$(PYTHON_FOR_TESTS)' FUZZ_CC='$(FUZZ_CC)' \
                sh mk/need_packages.sh $(DEPS_NEEDED) && echo ok),ok)
@@ -447,9 +483,10 @@ endif
 endif
 endif
 
-deps: ## Install (as root) or name the packages of every goal: deps-tool, deps-test, deps-python, deps-port, deps-fuzz
+deps: ## Install (as root) or name the packages of every goal: deps-tool, deps-test, deps-python, deps-port, deps-fuzz, deps-coverage
 deps-tool: ## The tool's packages (libstb-dev)
 deps-test: ## The tests' packages (libcmocka-dev, libstb-dev, libxml2-utils, pkgconf)
-deps deps-tool deps-test deps-python deps-port deps-fuzz:
+deps-coverage: ## make coverage's own package (gcovr)
+deps deps-tool deps-test deps-python deps-port deps-fuzz deps-coverage:
 	@echo "  DEPS    $(if $(filter yes,$(DEPS)),the packages of $@ are installed,DEPS=$(DEPS): not checked)"
 
