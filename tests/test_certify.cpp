@@ -23,6 +23,7 @@ extern "C" {
 #include "support.h"
 }
 
+#include "../lib/methods/certify.h"
 #include "../lib/methods/exhaustive.h"
 #include "../lib/methods/pyramid_search.h"
 #include "../lib/objective/error.h"
@@ -233,18 +234,112 @@ size_t scratch_for(const Harness &h, const Case &c) {
     return exhaustive_scratch_bytes(cover.w, cover.h);
 }
 
-// certify() from `from` in a fresh run; checks what any outcome must hold.
+// certify() from `from` in a fresh run (pixel_budget 0: none) on the
+// harness's images, or on `images` when given.
 CertifyResult run_certify(Harness *h, const Case &c, const Pose &from, const CertifyOptions &o,
-                          size_t scratch_bytes, Run **out_run) {
+                          size_t scratch_bytes, Run **out_run, uint64_t pixel_budget = 0,
+                          const ImageProblem *images = nullptr) {
     alignas(16) static uint8_t room[1 << 16];
     assert_true(scratch_bytes + kAlign <= sizeof room);
     Arena scratch(room, scratch_bytes + kAlign);
-    Run *run = new Run(h->p, UINT32_MAX, 1, 0);
+    Run *run = new Run(h->p, UINT32_MAX, 1, pixel_budget);
     CertifyOptions options = o;
     options.stride = c.stride;
-    const CertifyResult r = certify(*run, h->im, scratch, from.pose, from.error, options);
+    const CertifyResult r = certify(*run, images != nullptr ? *images : h->im, scratch, from.pose,
+                                    from.error, options);
     *out_run = run;
     return r;
+}
+
+// Whether a pose is one of the walk's: in the box, on the stride, a size
+// of the walk.
+bool in_walk(const Harness &h, const Case &c, const ExactPose &q) {
+    if (q.x < c.x_min || q.x > c.x_max || q.y < c.y_min || q.y > c.y_max ||
+        (q.x - c.x_min) % c.stride != 0 || (q.y - c.y_min) % c.stride != 0)
+        return false;
+    FootprintSizes sizes(h.tmpl.width, h.tmpl.height, c.s_min, c.s_max);
+    Footprint f;
+    real sc;
+    while (sizes.next(&f, &sc))
+        if (f.w == q.fw && f.h == q.fh) return true;
+    return false;
+}
+
+// A pose outside the walk is no incumbent, whatever error it is given: the
+// proof finds the minimum from scratch (kImproved), and the run holds it.
+void check_outside_incumbents(Harness *h, const Case &c, const Scan &s, size_t bytes) {
+    const ExactPose m = s.best.pose;
+    const ExactPose outside[] = {
+        {c.x_min - 1, m.y, m.fw, m.fh, m.s}, {c.x_max + 1, m.y, m.fw, m.fh, m.s},
+        {m.x, c.y_min - 1, m.fw, m.fh, m.s}, {m.x, c.y_max + 1, m.fw, m.fh, m.s},
+        {m.x + 1, m.y, m.fw, m.fh, m.s},     {m.x, m.y + 1, m.fw, m.fh, m.s},
+        {m.x, m.y, 0, 0, m.s},               {m.x, m.y, m.fw + 1000, m.fh + 1000, m.s},
+    };
+    int tried = 0;
+    for (const ExactPose &q : outside) {
+        if (in_walk(*h, c, q)) continue;
+        Run *run = nullptr;
+        const CertifyResult r = run_certify(h, c, Pose{q, value(0), 0}, CertifyOptions(), bytes, &run);
+        assert_int_equal(int(r.outcome), int(Certificate::kImproved));
+        assert_true(same_pose(r.best, s.best.pose));
+        assert_true(r.error == s.best.error);
+        assert_true(run->best_f() == s.best.error);
+        delete run;
+        ++tried;
+    }
+    assert_true(tried >= 6);
+}
+
+// A template the registration's cache cannot hold (a workspace limit
+// streams it): the positions the bounds keep are evaluated through the
+// run, to the same answers.
+const uint8_t *no_template(void *, int32_t, int32_t) { return nullptr; }
+
+void check_refused_template(Harness *h, const Case &c, const Scan &s, size_t bytes) {
+    ImageProblem refusing = h->im;
+    refusing.resampled = no_template;
+    Run *run = nullptr;
+    CertifyResult r = run_certify(h, c, s.best, CertifyOptions(), bytes, &run, 0, &refusing);
+    assert_int_equal(int(r.outcome), int(Certificate::kCertified));
+    assert_true(same_pose(r.best, s.best.pose));
+    delete run;
+    r = run_certify(h, c, s.sample[0], CertifyOptions(), bytes, &run, 0, &refusing);
+    const bool is_best = same_pose(s.sample[0].pose, s.best.pose);
+    assert_int_equal(int(r.outcome), int(is_best ? Certificate::kCertified : Certificate::kImproved));
+    assert_true(same_pose(r.best, s.best.pose));
+    assert_true(r.error == s.best.error);
+    if (!is_best) assert_true(run->best_f() == s.best.error);
+    delete run;
+}
+
+// Every unit limit short of the units the proof bought stops it (kStopped,
+// the run left running, no more bought than the limit), and those units
+// suffice; a pixel budget short of the run's stops the run itself.
+void check_stops(Harness *h, const Case &c, const Scan &s, size_t bytes) {
+    Run *run = nullptr;
+    const CertifyResult full = run_certify(h, c, s.sample[0], CertifyOptions(), bytes, &run);
+    const uint64_t pixels = run->pixels();
+    delete run;
+    CertifyOptions o;
+    for (o.unit_limit = kMeterChunk; o.unit_limit < full.units; o.unit_limit += kMeterChunk) {
+        const CertifyResult r = run_certify(h, c, s.sample[0], o, bytes, &run);
+        assert_int_equal(int(r.outcome), int(Certificate::kStopped));
+        assert_true(r.units <= o.unit_limit);
+        assert_false(run->stopped());
+        delete run;
+    }
+    o.unit_limit = full.units;
+    CertifyResult r = run_certify(h, c, s.sample[0], o, bytes, &run);
+    assert_int_equal(int(r.outcome), int(full.outcome));
+    assert_true(same_pose(r.best, full.best));
+    delete run;
+    for (uint64_t budget = 1; budget < pixels; budget = budget * 3 + 1) {
+        r = run_certify(h, c, s.sample[0], CertifyOptions(), bytes, &run, budget);
+        assert_int_equal(int(r.outcome), int(Certificate::kStopped));
+        assert_true(run->stopped());
+        assert_true(run->pixels() <= budget);
+        delete run;
+    }
 }
 
 void check_case(Harness *h, const Case &c, uint64_t *rng, const char *what) {
@@ -314,6 +409,9 @@ void check_case(Harness *h, const Case &c, uint64_t *rng, const char *what) {
     assert_int_equal(int(r.outcome), int(Certificate::kStopped));
     assert_false(run->stopped());
     delete run;
+    check_outside_incumbents(h, c, s, bytes);
+    check_refused_template(h, c, s, bytes);
+    check_stops(h, c, s, bytes);
 }
 
 void certify_matches_plain_scan(void **) {
