@@ -286,6 +286,21 @@ void progress_can_stop(void **) {
     }
 }
 
+// The swarm stops once a whole iteration moved every particle by less than
+// its tolerances (0.5 px in x, y; tolerance_s in s): CONVERGED, within the
+// budget, at the sphere's minimum.
+void swarm_stops_converged(void **) {
+    evoreg_config s = settings_for(EVOREG_METHOD_SWARM, 100000);
+    evoreg_swarm_set_preset(&s.swarm, EVOREG_SWARM_CONSTRICTION);
+    s.swarm.tolerance_s = real(0.05);
+    const Outcome o = optimise(functions[0], s);
+    check_bookkeeping(o, s.budget);
+    assert_int_equal(o.stop, EVOREG_STOP_CONVERGED);
+    assert_true(o.used < s.budget);
+    assert_true(o.best_x[0] == 3 && o.best_x[1] == -2);
+    assert_true(fabsf(o.best_x[2] - real(0.7)) <= real(0.05));
+}
+
 // A method whose scratch is missing says so: an internal failure is a
 // status, never an OK with nothing evaluated.
 void missing_scratch_is_an_error(void **) {
@@ -326,6 +341,7 @@ int main(void) {
         cmocka_unit_test(same_seed_same_result),
         cmocka_unit_test(different_seed_different_trajectory),
         cmocka_unit_test(progress_can_stop),
+        cmocka_unit_test(swarm_stops_converged),
         cmocka_unit_test(missing_scratch_is_an_error),
         cmocka_unit_test(rng_is_pcg32),
     };
