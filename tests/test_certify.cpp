@@ -414,12 +414,13 @@ void check_case(Harness *h, const Case &c, uint64_t *rng, const char *what) {
     check_stops(h, c, s, bytes);
 }
 
-void certify_matches_plain_scan(void **) {
-    uint64_t rng = 1717;
-    const double penalties[] = {0.0, 0.5, 4.0, 1000.0};
+// check_case() on `per_kind` cases of each kind from the seed, each with
+// one of the penalties; returns how many were run.
+int check_cases(uint64_t seed, int per_kind, const double *penalties, int penalty_count) {
+    uint64_t rng = seed;
     int cases = 0;
     for (int kind = 0; kind < kKinds; ++kind)
-        for (int k = 0; k < 12; ++k) {
+        for (int k = 0; k < per_kind; ++k) {
             const int32_t sw = test_rand_range(&rng, 16, 34), sh = test_rand_range(&rng, 16, 34);
             Image scene = make_scene(Kind(kind), sw, sh, &rng);
             // The template: a region of the scene resampled (an exact match at
@@ -450,7 +451,7 @@ void certify_matches_plain_scan(void **) {
             c.x_min = -test_rand_range(&rng, 0, 3), c.x_max = sw - small.w + test_rand_range(&rng, 0, 3);
             c.y_min = -test_rand_range(&rng, 0, 3), c.y_max = sh - small.h + test_rand_range(&rng, 0, 3);
             c.stride = k % 5 == 4 ? 2 : 1;
-            const real penalty = real_from_api(EVOREG_REAL(penalties[test_rand_range(&rng, 0, 3)]));
+            const real penalty = real_from_api(EVOREG_REAL(penalties[test_rand_range(&rng, 0, penalty_count - 1)]));
             Harness h;
             setup(&h, scene.view, tmpl.view, penalty, c);
             char what[96];
@@ -462,7 +463,20 @@ void certify_matches_plain_scan(void **) {
             free(scene.px);
             free(tmpl.px);
         }
-    assert_true(cases >= 40);
+    return cases;
+}
+
+void certify_matches_plain_scan(void **) {
+    const double penalties[] = {0.0, 0.5, 4.0, 1000.0};
+    assert_true(check_cases(1717, 12, penalties, 4) >= 40);
+}
+
+// The largest penalty: from no incumbent, the walk's first poses (partly
+// outside) have errors above any pose wholly inside, so the first inside
+// rows are walked with no bound that prunes.
+void certify_at_the_largest_penalty(void **) {
+    const double penalty = 30000.0;
+    assert_true(check_cases(2026, 5, &penalty, 1) >= 12);
 }
 
 // The error from sums as evoreg.h writes it: SSD / n_in + c * n_out.
@@ -615,6 +629,7 @@ int main(void) {
         cmocka_unit_test(error_formula_on_hand_sums),
         cmocka_unit_test(every_path_uses_the_error),
         cmocka_unit_test(certify_matches_plain_scan),
+        cmocka_unit_test(certify_at_the_largest_penalty),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
