@@ -1,8 +1,8 @@
 // The exhaustive method on a problem without images (lib/optim/optimiser.h),
 // in both builds: its grid walk evaluates every point of the box once, the
 // scale outermost, keeps the first least value, skips a slice whose first
-// point the problem calls equivalent to the previous slice's, and stops at
-// the budget. (test_optimisers holds the other methods to their minima in
+// point the problem calls equivalent to the previous slice's, stops at the
+// budget, and walks only the box a run was narrowed to. (test_optimisers holds the other methods to their minima in
 // the float build; these values are exact in both.)
 #include <setjmp.h>
 #include <stdarg.h>
@@ -60,8 +60,10 @@ struct Outcome {
     evoreg_stop stop;
 };
 
-// The exhaustive over x in [-2, 4], y in [-3, 1], s in [1, 2] by 0.25.
-Outcome walk(Walk *w, int32_t stride, uint32_t budget, bool equivalent) {
+// The exhaustive over x in [-2, 4], y in [-3, 1], s in [1, 2] by 0.25,
+// the run's box first narrowed to [lo, hi] when they are given.
+Outcome walk(Walk *w, int32_t stride, uint32_t budget, bool equivalent,
+             const real *lo = nullptr, const real *hi = nullptr) {
     memset(w, 0, sizeof *w);
     w->slice_starts_ok = true;
     Problem p = Problem();
@@ -81,6 +83,7 @@ Outcome walk(Walk *w, int32_t stride, uint32_t budget, bool equivalent) {
     c.grid_stride = stride;
     c.scale_step = EVOREG_REAL(0.25);
     Run run(p, budget, 1);
+    if (lo != nullptr) run.narrow(lo, hi);
     alignas(16) static unsigned char room[1024];
     Arena scratch(room, sizeof room);
     assert_int_equal(optimiser_for(c.method)(run, c, scratch), EVOREG_OK);
@@ -159,6 +162,29 @@ void stops_at_the_budget(void **) {
     assert_true(o.best_f == value_from_real(real_from_int(3)));
 }
 
+// Run::narrow(): the box becomes its intersection with the region given,
+// discrete bounds rounded inwards, and the walk covers only that; an empty
+// intersection (no integer in x) leaves the box as it was.
+void narrowed_box_is_walked(void **) {
+    const real lo[kMaxDim] = {real(-1.5), real(-2.4), real(1.25)};
+    const real hi[kMaxDim] = {real(2.5), real(0.6), real(1.75)};
+    Walk w;
+    Outcome o = walk(&w, 1, 100000, false, lo, hi);
+    assert_int_equal(o.used, 4 * 3 * 3);  // x -1..2, y -2..0, s 1.25..1.75
+    for (int k = 0; k < w.count; ++k) {
+        const real want[kMaxDim] = {real_from_int(-1 + k % 4), real_from_int(-2 + k / 4 % 3),
+                                    real(1.25) + real(0.25) * real_from_int(k / 12)};
+        assert_point(w.seen[k], want);
+    }
+    const real least[kMaxDim] = {real_from_int(2), real_from_int(-2), real(1.5)};
+    assert_point(o.best, least);
+    assert_true(o.best_f == value_from_real(real_from_int(1)));
+    const real empty_lo[kMaxDim] = {real(0.25), real(-3), real(1)};
+    const real empty_hi[kMaxDim] = {real(0.75), real(1), real(2)};
+    o = walk(&w, 1, 100000, false, empty_lo, empty_hi);
+    assert_int_equal(o.used, 7 * 5 * 5);
+}
+
 }  // namespace
 
 int main(void) {
@@ -166,6 +192,7 @@ int main(void) {
         cmocka_unit_test(walks_every_point_once),
         cmocka_unit_test(skips_equivalent_slices),
         cmocka_unit_test(stops_at_the_budget),
+        cmocka_unit_test(narrowed_box_is_walked),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
