@@ -255,6 +255,9 @@ static void bad_configs(void **state) {
     EXPECT(c.y_max = c.y_min - 1, EVOREG_ERR_BOUNDS);
     EXPECT(c.x_min = -EVOREG_MAX_DIMENSION - 1, EVOREG_ERR_BOUNDS);
     EXPECT(c.y_max = INT32_MAX, EVOREG_ERR_BOUNDS);
+    /* Each end in range, the span past EVOREG_MAX_DIMENSION. */
+    EXPECT(c.x_min = -EVOREG_MAX_DIMENSION; c.x_max = 1, EVOREG_ERR_BOUNDS);
+    EXPECT(c.y_min = -EVOREG_MAX_DIMENSION; c.y_max = 1, EVOREG_ERR_BOUNDS);
     EXPECT(c.s_min = EVOREG_REAL(0.0), EVOREG_ERR_SCALE);
     EXPECT(c.s_min = EVOREG_REAL(-0.5), EVOREG_ERR_SCALE);
     EXPECT(c.s_min = c.s_max + EVOREG_REAL(0.5), EVOREG_ERR_SCALE); /* inverted */

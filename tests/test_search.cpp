@@ -235,6 +235,21 @@ void score_matches_reference(void **) {
         const double got = double(match_score(sv, rows, w, h, x, y));
         assert_true(fabs(got - want) < 2e-3);
     }
+    // Footprints whose centred sums pass 2^31 (the score then divides by
+    // the product of the roots): 0/255 noise, 400 x 400, against itself
+    // dimmed plus noise, and against its negative.
+    static uint8_t big[400 * 400], near_copy[400 * 400];
+    for (auto &v : big) v = next(&seed) & 1 ? 255 : 0;
+    for (int i = 0; i < 400 * 400; ++i)
+        near_copy[i] = uint8_t(big[i] ? 200 + next(&seed) % 50 : next(&seed) % 50);
+    const ImageView bv{big, 400, 400, 400};
+    FootprintRows copy_rows(near_copy, bv, 400, 400, nullptr, nullptr);
+    const double want = score_reference(big, 400, near_copy, 400, 400);
+    assert_true(want > 0.9);
+    assert_true(fabs(double(match_score(bv, copy_rows, 400, 400, 0, 0)) - want) < 2e-3);
+    for (int i = 0; i < 400 * 400; ++i) near_copy[i] = uint8_t(255 - big[i]);
+    FootprintRows negative_rows(near_copy, bv, 400, 400, nullptr, nullptr);
+    assert_true(fabs(double(match_score(bv, negative_rows, 400, 400, 0, 0)) + 1) < 2e-3);
     // Flat: 0; fully outside: 0.
     memset(t, 7, sizeof t);
     FootprintRows flat(t, sv, 10, 10, nullptr, nullptr);
