@@ -87,6 +87,18 @@ static void names_and_version(void **state) {
         for (int b = a + 1; b < EVOREG_STATUS_COUNT_; ++b)
             assert_string_not_equal(evoreg_status_string((evoreg_status)a),
                                     evoreg_status_string((evoreg_status)b));
+    assert_string_equal(evoreg_method_name(EVOREG_METHOD_AUTO), "auto");
+    /* Every listed stop reason, and every method, has its own text. */
+    for (int a = 0; a < EVOREG_STOP_COUNT_; ++a) {
+        assert_string_not_equal(evoreg_stop_string((evoreg_stop)a), "unknown stop reason");
+        for (int b = a + 1; b < EVOREG_STOP_COUNT_; ++b)
+            assert_string_not_equal(evoreg_stop_string((evoreg_stop)a), evoreg_stop_string((evoreg_stop)b));
+    }
+    for (int a = 0; a < EVOREG_METHOD_COUNT_; ++a) {
+        assert_non_null(evoreg_method_name((evoreg_method)a));
+        for (int b = a + 1; b < EVOREG_METHOD_COUNT_; ++b)
+            assert_string_not_equal(evoreg_method_name((evoreg_method)a), evoreg_method_name((evoreg_method)b));
+    }
 }
 
 static void config_defaults(void **state) {

@@ -239,7 +239,7 @@ size_t scratch_for(const Harness &h, const Case &c) {
 CertifyResult run_certify(Harness *h, const Case &c, const Pose &from, const CertifyOptions &o,
                           size_t scratch_bytes, Run **out_run, uint64_t pixel_budget = 0,
                           const ImageProblem *images = nullptr) {
-    alignas(16) static uint8_t room[1 << 16];
+    alignas(16) static uint8_t room[1 << 20];
     assert_true(scratch_bytes + kAlign <= sizeof room);
     Arena scratch(room, scratch_bytes + kAlign);
     Run *run = new Run(h->p, UINT32_MAX, 1, pixel_budget);
@@ -471,6 +471,37 @@ void certify_matches_plain_scan(void **) {
     assert_true(check_cases(1717, 12, penalties, 4) >= 40);
 }
 
+// A footprint of 420 x 420: its first level's block terms could pass 2^64,
+// so its sums saturate (block_bound.h); the proof is still exact.
+void certify_large_footprints(void **) {
+    uint64_t rng = 4242;
+    Image scene = make_scene(kSmooth, 440, 440, &rng);
+    for (int32_t i = 0; i < 440 * 440; ++i) scene.px[i] = uint8_t(scene.px[i] ^ (test_rand(&rng) & 15));
+    Image tmpl = make_image(105, 105);
+    const ImageView region{scene.px + 10 * 440 + 10, 420, 420, 440};
+    resample(region, tmpl.px, 105, 105, 105);
+    Case c;
+    c.x_min = 0, c.x_max = 20, c.y_min = 0, c.y_max = 20, c.stride = 1;
+    c.s_min = c.s_max = real(4);
+    Harness h;
+    setup(&h, scene.view, tmpl.view, real(4), c);
+    const Scan s = plain_scan(&h, c, &rng);
+    assert_int_equal(s.best.pose.fw, 420);
+    Run *run = nullptr;
+    CertifyResult r = run_certify(&h, c, s.best, CertifyOptions(), scratch_for(h, c), &run);
+    assert_int_equal(int(r.outcome), int(Certificate::kCertified));
+    assert_true(r.error == s.best.error);
+    delete run;
+    const Pose from = s.sample[0];
+    r = run_certify(&h, c, from, CertifyOptions(), scratch_for(h, c), &run);
+    assert_true(same_pose(r.best, s.best.pose));
+    assert_true(r.error == s.best.error);
+    delete run;
+    free(h.cache_room);
+    free(scene.px);
+    free(tmpl.px);
+}
+
 // The largest penalty: from no incumbent, the walk's first poses (partly
 // outside) have errors above any pose wholly inside, so the first inside
 // rows are walked with no bound that prunes.
@@ -630,6 +661,7 @@ int main(void) {
         cmocka_unit_test(every_path_uses_the_error),
         cmocka_unit_test(certify_matches_plain_scan),
         cmocka_unit_test(certify_at_the_largest_penalty),
+        cmocka_unit_test(certify_large_footprints),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
