@@ -471,22 +471,24 @@ void certify_matches_plain_scan(void **) {
     assert_true(check_cases(1717, 12, penalties, 4) >= 40);
 }
 
-// A footprint of 420 x 420: its first level's block terms could pass 2^64,
-// so its sums saturate (block_bound.h); the proof is still exact.
+// A footprint of 421 x 421: its first level's blocks of two widths (210 and
+// 211 px) put its terms' bound past 2^64, so its sums saturate
+// (block_bound.h); the proof is still exact.
 void certify_large_footprints(void **) {
     uint64_t rng = 4242;
-    Image scene = make_scene(kSmooth, 440, 440, &rng);
-    for (int32_t i = 0; i < 440 * 440; ++i) scene.px[i] = uint8_t(scene.px[i] ^ (test_rand(&rng) & 15));
+    Image scene = make_scene(kSmooth, 444, 444, &rng);
+    for (int32_t i = 0; i < 444 * 444; ++i) scene.px[i] = uint8_t(scene.px[i] ^ (test_rand(&rng) & 15));
     Image tmpl = make_image(105, 105);
-    const ImageView region{scene.px + 10 * 440 + 10, 420, 420, 440};
+    const ImageView region{scene.px + 10 * 444 + 10, 421, 421, 444};
     resample(region, tmpl.px, 105, 105, 105);
     Case c;
     c.x_min = 0, c.x_max = 20, c.y_min = 0, c.y_max = 20, c.stride = 1;
-    c.s_min = c.s_max = real(4);
+    c.s_min = c.s_max = real(4.01);
     Harness h;
     setup(&h, scene.view, tmpl.view, real(4), c);
     const Scan s = plain_scan(&h, c, &rng);
-    assert_int_equal(s.best.pose.fw, 420);
+    assert_int_equal(s.best.pose.fw, 421);
+    assert_int_equal(s.best.pose.fh, 421);
     Run *run = nullptr;
     CertifyResult r = run_certify(&h, c, s.best, CertifyOptions(), scratch_for(h, c), &run);
     assert_int_equal(int(r.outcome), int(Certificate::kCertified));
