@@ -67,6 +67,19 @@ void memo_answers_what_it_was_told(void **) {
     }
     memo.clear();
     assert_false(memo.find(told[0].x, told[0].y, told[0].fw, told[0].fh, &v));
+    // A pose told twice keeps the first answer; no width (the mark of an
+    // empty entry) is never kept; no region gives no table, whatever its
+    // size.
+    memo.insert(2, 3, 4, 5, value(7));
+    memo.insert(2, 3, 4, 5, value(9));
+    assert_true(memo.find(2, 3, 4, 5, &v));
+    assert_true(v == value(7));
+    memo.insert(2, 3, 0, 5, value(1));
+    assert_false(memo.find(2, 3, 0, 5, &v));
+    memo.attach(nullptr, sizeof region);
+    assert_int_equal(memo.capacity(), 0);
+    assert_false(memo.find(2, 3, 4, 5, &v));
+    memo.clear();
 }
 
 void assert_same_evaluation(const Evaluation &a, const Evaluation &b) {

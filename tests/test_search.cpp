@@ -270,7 +270,15 @@ void log_and_exp_without_libm(void **) {
         assert_true(fabs((double)evoreg::real_exp(v) - exact) <= 2.5e-7 * exact);
     }
     assert_true(evoreg::real_exp(-100.0f) == 0.0f);
+    assert_true(evoreg::real_exp(100.0f) > 1e38f);  // past float's range: infinity
     assert_true(evoreg::real_log(0.0f) < -1e38f);
+    // The integer logarithm both builds use for annealing's noise: within
+    // 2^-15 of ln over Q16.16's whole positive range.
+    for (double v = 1; v < 2147483647.0; v *= 1.0007) {
+        const int32_t raw = (int32_t)v;
+        const double got = evoreg::log_q16(raw) / 65536.0, exact = log(raw / 65536.0);
+        assert_true(fabs(got - exact) <= 1.0 / 32768);
+    }
 }
 
 }  // namespace
