@@ -2,7 +2,8 @@
 // whose every point costs 10 pixel comparisons: the pixel budget and the
 // coarse allowance stop it for good once passed, work after the search is
 // held to twice the work before it, coarse evaluations are counted apart,
-// and only a preferred evaluation takes an equal value as the best.
+// only a preferred evaluation takes an equal value as the best; and the
+// swarm ends it CONVERGED.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -13,6 +14,7 @@ extern "C" {
 }
 
 #include "../lib/optim/optimiser.h"
+#include "../lib/common/workspace.h"
 
 using namespace evoreg;
 
@@ -139,6 +141,25 @@ void only_preferred_takes_ties(void **) {
     assert_true(run.best_f() == value_from_real(real_from_int(2)));
 }
 
+// The swarm on |x| with the constriction preset: it stops CONVERGED once
+// an iteration moves every particle by under half a pixel, well within its
+// budget, at the minimum.
+void swarm_converges(void **) {
+    const Problem p = line();
+    evoreg_config c;
+    evoreg_config_init(&c, 64, 64, 16, 16);
+    c.method = EVOREG_METHOD_SWARM;
+    evoreg_swarm_set_preset(&c.swarm, EVOREG_SWARM_CONSTRICTION);
+    Run run(p, 100000, 3);
+    alignas(16) static unsigned char room[1 << 14];
+    Arena scratch(room, sizeof room);
+    assert_int_equal(optimiser_for(c.method)(run, c, scratch), EVOREG_OK);
+    assert_int_equal(run.stop, EVOREG_STOP_CONVERGED);
+    assert_true(run.used() < 100000);
+    assert_true(run.best_x()[0] == real_from_int(0));
+    assert_true(run.best_f() == value(0));
+}
+
 }  // namespace
 
 int main(void) {
@@ -148,6 +169,7 @@ int main(void) {
         cmocka_unit_test(extra_work_is_twice_the_search_at_most),
         cmocka_unit_test(coarse_evaluations_are_counted_apart),
         cmocka_unit_test(only_preferred_takes_ties),
+        cmocka_unit_test(swarm_converges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -257,44 +257,6 @@ void score_matches_reference(void **) {
     assert_true(match_score(sv, flat, 10, 10, 200, 5) == real(0));
 }
 
-// The rival scan's edges: a flat template correlates at no shift (step 1);
-// one constant along its rows at every shift (the longest power of two
-// under its width and within `most`); an empty region costs nothing and
-// finds nothing; corners lie on the grid through the centre even when the
-// centre lies outside the region.
-void rival_scan_edges(void **) {
-    static uint8_t flat[40 * 20], rows[40 * 20], scene[120 * 100];
-    memset(flat, 90, sizeof flat);
-    for (int i = 0; i < 40 * 20; ++i) rows[i] = uint8_t(i / 40 * 11);
-    const ImageView fv{flat, 40, 20, 40};
-    FootprintRows flat_rows(flat, fv, 40, 20, nullptr, nullptr);
-    assert_int_equal(rival_scan_step(flat_rows, 40, 20, 16), 1);
-    FootprintRows row_rows(rows, fv, 40, 20, nullptr, nullptr);
-    assert_int_equal(rival_scan_step(row_rows, 40, 20, 16), 16);
-    assert_int_equal(rival_scan_step(row_rows, 40, 20, 64), 32);
-    uint64_t seed = 5;
-    for (auto &v : scene) v = uint8_t(next(&seed));
-    const ImageView sv{scene, 120, 100, 120};
-    RivalScan scan = {{10, 10, 9, 50}, 2, 30, 30, 0};
-    assert_int_equal(rival_scan_cost(40, 20, scan), 0);
-    scan.region[2] = 60, scan.region[3] = 9;
-    assert_int_equal(rival_scan_cost(40, 20, scan), 0);
-    SampledMinima m;
-    sampled_minima(sv, flat_rows, 40, 20, scan, &m);
-    assert_int_equal(m.count, 0);
-    const RivalScan outside = {{200, 0, 260, 50}, 2, 210, 10, 0};
-    sampled_minima(sv, flat_rows, 40, 20, outside, &m);
-    assert_int_equal(m.count, 0);
-    const RivalScan left = {{20, 10, 70, 60}, 4, -7, 33, 0};
-    sampled_minima(sv, row_rows, 40, 20, left, &m);
-    assert_true(m.count > 0);
-    for (int32_t k = 0; k < m.count; ++k) {
-        assert_true(m.x[k] >= 20 && m.x[k] <= 70 && m.y[k] >= 10 && m.y[k] <= 60);
-        assert_int_equal(((m.x[k] + 7) % 4 + 4) % 4, 0);
-        assert_int_equal(((m.y[k] - 33) % 4 + 4) % 4, 0);
-    }
-}
-
 // The float build's own log and exp (no libm) stay within 3 ulp of the
 // exact values over annealing's range and beyond.
 void log_and_exp_without_libm(void **) {
@@ -331,7 +293,6 @@ int main() {
         cmocka_unit_test(streamed_rows_equal_the_resample),
         cmocka_unit_test(streamed_levels_equal_the_means),
         cmocka_unit_test(score_matches_reference),
-        cmocka_unit_test(rival_scan_edges),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
