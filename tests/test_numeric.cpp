@@ -120,6 +120,15 @@ void log_exp_sqrt(void **) {
     }
     assert_int_equal(real_exp(real(0)).raw, kOne);
     assert_int_equal(real_exp(real(11)).raw, INT32_MAX);
+    assert_int_equal(real_exp(real(-18)).raw, 0);  // below 2^-16.4: 0
+    // The last two raw values below the saturation take 2^15 (the series
+    // shifted left); ln 2 as 45426 / 2^16 is 1.4e-6 short, so 2^k e^r is
+    // that much too large per power of two: 2.1e-5 here, and the result
+    // saturates.
+    for (int32_t raw = 681390; raw <= 681391; ++raw) {
+        const double exact = exp(raw / 65536.0);
+        assert_true(fabs(real_exp(q(raw)).raw / 65536.0 - exact) <= 2.2e-5 * exact);
+    }
     assert_int_equal(real_hypot3(real(3), real(4), real(0)).raw, 5 * kOne);
     assert_int_equal(real_hypot3(real(0), real(0), real(0)).raw, 0);
     assert_true(fabs(real_hypot3(real(1), real(1), real(1)).raw / 65536.0 - sqrt(3.0)) <= 2.0 / 65536);
@@ -141,6 +150,22 @@ void q47_values(void **) {
     assert_true(value_saturated(value_times(Q47::from_raw(int64_t(1) << 61), real(30000))));
     assert_true(values_agree(value(1000), value(1000)));
     assert_false(values_agree(value(1000), value(1001)));
+    // Negative values, and differences past 2^44 (never "agreeing").
+    assert_true(values_agree(value(-1000), value(-1000)));
+    assert_false(values_agree(value(-1000), value(1000)));
+    assert_false(values_agree(Q47::from_raw(int64_t(1) << 60), Q47::from_raw(int64_t(1) << 59)));
+    assert_true(value_abs(value(-7)) == value(7));
+    assert_true(-value(5) == value(-5));
+    // Sums saturate at +-2^62 either way; so do products whose high part
+    // overflows, by the product's sign.
+    const value most = Q47::from_raw(int64_t(1) << 62);
+    assert_true(value_saturated(most + most));
+    assert_true(value_saturated(-most - most));
+    assert_true((-most - most).raw == -(int64_t(1) << 62));
+    assert_true(value_times(most, real(-30000)).raw == -(int64_t(1) << 62));
+    // Ratios past Q16.16's range saturate; a footprint side past int32 too.
+    assert_int_equal(real_ratio(uint64_t(1) << 40, 1).raw, INT32_MAX);
+    assert_int_equal(real_scaled_len(100000, real(30000)), INT32_MAX);
 }
 
 // A value that reaches its limit is reported by the Run.
