@@ -306,6 +306,22 @@ static void bad_configs(void **state) {
     EXPECT(GRID_SIMPLEX; c.simplex.preprocess_factor = 0, EVOREG_ERR_CONFIG);
     EXPECT(GRID_SIMPLEX; c.simplex.preprocess_factor = 17, EVOREG_ERR_CONFIG);
     EXPECT(GRID_SIMPLEX; c.simplex.preprocess_factor = 13, EVOREG_ERR_CONFIG); /* template 12 px high */
+    /* The factor against the scene's sides too, and the template's width. */
+    c = f->cfg;
+    c.method = EVOREG_METHOD_SIMPLEX;
+    c.preprocess = EVOREG_PREPROCESS_GRID;
+    c.simplex.preprocess_factor = 11;
+    c.s_min = EVOREG_REAL(0.25);
+    c.s_max = EVOREG_REAL(0.5);
+    c.x_min = c.y_min = 0;
+    c.x_max = c.y_max = 1;
+    {
+        size_t n = 0;
+        assert_int_equal(evoreg_workspace_size(&c, 10, 40, 16, 12, &n), EVOREG_ERR_CONFIG);
+        assert_int_equal(evoreg_workspace_size(&c, 40, 10, 16, 12, &n), EVOREG_ERR_CONFIG);
+        assert_int_equal(evoreg_workspace_size(&c, 40, 40, 10, 12, &n), EVOREG_ERR_CONFIG);
+        assert_ok(evoreg_workspace_size(&c, 40, 40, 16, 12, &n));
+    }
     EXPECT(GRID_SIMPLEX; c.simplex.preprocess_scales = 0, EVOREG_ERR_CONFIG);
     EXPECT(GRID_SIMPLEX; c.simplex.starts = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_SIMPLEX; c.simplex.starts = 0, EVOREG_ERR_CONFIG);

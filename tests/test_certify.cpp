@@ -288,6 +288,18 @@ void check_outside_incumbents(Harness *h, const Case &c, const Scan &s, size_t b
         ++tried;
     }
     assert_true(tried >= 6);
+    // Stopped before it met any pose: the result is the pose and error it
+    // was given.
+    const ExactPose q = outside[0];
+    CertifyOptions o;
+    o.unit_limit = 1;
+    Run *run = nullptr;
+    const CertifyResult r = run_certify(h, c, Pose{q, value(3), 0}, o, bytes, &run);
+    assert_int_equal(int(r.outcome), int(Certificate::kStopped));
+    assert_true(same_pose(r.best, q));
+    assert_true(r.error == value(3));
+    assert_int_equal(run->used(), 0);
+    delete run;
 }
 
 // A template the registration's cache cannot hold (a workspace limit
