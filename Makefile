@@ -103,7 +103,7 @@ TOOL := $(BUILD)/evoreg
 TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_methods \
                 test_tool_synth test_tool_cli test_budget test_search test_auto test_hostile \
                 test_tool_image test_workspace_limit test_evaluation_memo test_certify \
-                test_config_size test_grid_walk test_arena test_run test_verdict
+                test_config_size test_grid_walk test_arena test_run test_verdict test_box_filter
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
 BENCH := $(BUILD)/tests/bench_objective
@@ -275,7 +275,7 @@ check-layers: ## Check that every lib/ file includes only from its own layer and
 # test against the float build.
 FIXED_TEST_NAMES := test_numeric test_objective test_api test_exhaustive test_budget test_auto test_parity \
                     test_hostile test_workspace_limit test_evaluation_memo test_certify \
-                    test_config_size test_grid_walk test_arena test_run test_verdict
+                    test_config_size test_grid_walk test_arena test_run test_verdict test_box_filter
 ifeq ($(MODE),fixed)
 RUN_TESTS := $(FIXED_TEST_NAMES:%=$(BUILD)/tests/%) $(BUILD)/port/target_tests
 else

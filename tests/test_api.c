@@ -295,6 +295,9 @@ static void bad_configs(void **state) {
     /* The exhaustive's own settings, checked for it only. */
     EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.grid_stride = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.scale_step = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
+    /* A scale grid of 2^24 points or more (checked before the footprint's fit). */
+    EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.s_max = EVOREG_REAL(300.0);
+           c.scale_step = EVOREG_REAL(0.00001), EVOREG_ERR_CONFIG);
 #ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.scale_step = NAN, EVOREG_ERR_CONFIG);
 #endif
