@@ -87,6 +87,18 @@ static void names_and_version(void **state) {
         for (int b = a + 1; b < EVOREG_STATUS_COUNT_; ++b)
             assert_string_not_equal(evoreg_status_string((evoreg_status)a),
                                     evoreg_status_string((evoreg_status)b));
+    assert_string_equal(evoreg_method_name(EVOREG_METHOD_AUTO), "auto");
+    /* Every listed stop reason, and every method, has its own text. */
+    for (int a = 0; a < EVOREG_STOP_COUNT_; ++a) {
+        assert_string_not_equal(evoreg_stop_string((evoreg_stop)a), "unknown stop reason");
+        for (int b = a + 1; b < EVOREG_STOP_COUNT_; ++b)
+            assert_string_not_equal(evoreg_stop_string((evoreg_stop)a), evoreg_stop_string((evoreg_stop)b));
+    }
+    for (int a = 0; a < EVOREG_METHOD_COUNT_; ++a) {
+        assert_non_null(evoreg_method_name((evoreg_method)a));
+        for (int b = a + 1; b < EVOREG_METHOD_COUNT_; ++b)
+            assert_string_not_equal(evoreg_method_name((evoreg_method)a), evoreg_method_name((evoreg_method)b));
+    }
 }
 
 static void config_defaults(void **state) {
@@ -255,6 +267,9 @@ static void bad_configs(void **state) {
     EXPECT(c.y_max = c.y_min - 1, EVOREG_ERR_BOUNDS);
     EXPECT(c.x_min = -EVOREG_MAX_DIMENSION - 1, EVOREG_ERR_BOUNDS);
     EXPECT(c.y_max = INT32_MAX, EVOREG_ERR_BOUNDS);
+    /* Each end in range, the span past EVOREG_MAX_DIMENSION. */
+    EXPECT(c.x_min = -EVOREG_MAX_DIMENSION; c.x_max = 1, EVOREG_ERR_BOUNDS);
+    EXPECT(c.y_min = -EVOREG_MAX_DIMENSION; c.y_max = 1, EVOREG_ERR_BOUNDS);
     EXPECT(c.s_min = EVOREG_REAL(0.0), EVOREG_ERR_SCALE);
     EXPECT(c.s_min = EVOREG_REAL(-0.5), EVOREG_ERR_SCALE);
     EXPECT(c.s_min = c.s_max + EVOREG_REAL(0.5), EVOREG_ERR_SCALE); /* inverted */
@@ -280,6 +295,9 @@ static void bad_configs(void **state) {
     /* The exhaustive's own settings, checked for it only. */
     EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.grid_stride = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.scale_step = EVOREG_REAL(0.0), EVOREG_ERR_CONFIG);
+    /* A scale grid of 2^24 points or more (checked before the footprint's fit). */
+    EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.s_max = EVOREG_REAL(300.0);
+           c.scale_step = EVOREG_REAL(0.00001), EVOREG_ERR_CONFIG);
 #ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.scale_step = NAN, EVOREG_ERR_CONFIG);
 #endif
@@ -291,6 +309,22 @@ static void bad_configs(void **state) {
     EXPECT(GRID_SIMPLEX; c.simplex.preprocess_factor = 0, EVOREG_ERR_CONFIG);
     EXPECT(GRID_SIMPLEX; c.simplex.preprocess_factor = 17, EVOREG_ERR_CONFIG);
     EXPECT(GRID_SIMPLEX; c.simplex.preprocess_factor = 13, EVOREG_ERR_CONFIG); /* template 12 px high */
+    /* The factor against the scene's sides too, and the template's width. */
+    c = f->cfg;
+    c.method = EVOREG_METHOD_SIMPLEX;
+    c.preprocess = EVOREG_PREPROCESS_GRID;
+    c.simplex.preprocess_factor = 11;
+    c.s_min = EVOREG_REAL(0.25);
+    c.s_max = EVOREG_REAL(0.5);
+    c.x_min = c.y_min = 0;
+    c.x_max = c.y_max = 1;
+    {
+        size_t n = 0;
+        assert_int_equal(evoreg_workspace_size(&c, 10, 40, 16, 12, &n), EVOREG_ERR_CONFIG);
+        assert_int_equal(evoreg_workspace_size(&c, 40, 10, 16, 12, &n), EVOREG_ERR_CONFIG);
+        assert_int_equal(evoreg_workspace_size(&c, 40, 40, 10, 12, &n), EVOREG_ERR_CONFIG);
+        assert_ok(evoreg_workspace_size(&c, 40, 40, 16, 12, &n));
+    }
     EXPECT(GRID_SIMPLEX; c.simplex.preprocess_scales = 0, EVOREG_ERR_CONFIG);
     EXPECT(GRID_SIMPLEX; c.simplex.starts = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.method = EVOREG_METHOD_SIMPLEX; c.simplex.starts = 0, EVOREG_ERR_CONFIG);

@@ -235,6 +235,21 @@ void score_matches_reference(void **) {
         const double got = double(match_score(sv, rows, w, h, x, y));
         assert_true(fabs(got - want) < 2e-3);
     }
+    // Footprints whose centred sums pass 2^31 (the score then divides by
+    // the product of the roots): 0/255 noise, 400 x 400, against itself
+    // dimmed plus noise, and against its negative.
+    static uint8_t big[400 * 400], near_copy[400 * 400];
+    for (auto &v : big) v = next(&seed) & 1 ? 255 : 0;
+    for (int i = 0; i < 400 * 400; ++i)
+        near_copy[i] = uint8_t(big[i] ? 200 + next(&seed) % 50 : next(&seed) % 50);
+    const ImageView bv{big, 400, 400, 400};
+    FootprintRows copy_rows(near_copy, bv, 400, 400, nullptr, nullptr);
+    const double want = score_reference(big, 400, near_copy, 400, 400);
+    assert_true(want > 0.9);
+    assert_true(fabs(double(match_score(bv, copy_rows, 400, 400, 0, 0)) - want) < 2e-3);
+    for (int i = 0; i < 400 * 400; ++i) near_copy[i] = uint8_t(255 - big[i]);
+    FootprintRows negative_rows(near_copy, bv, 400, 400, nullptr, nullptr);
+    assert_true(fabs(double(match_score(bv, negative_rows, 400, 400, 0, 0)) + 1) < 2e-3);
     // Flat: 0; fully outside: 0.
     memset(t, 7, sizeof t);
     FootprintRows flat(t, sv, 10, 10, nullptr, nullptr);
@@ -255,7 +270,15 @@ void log_and_exp_without_libm(void **) {
         assert_true(fabs((double)evoreg::real_exp(v) - exact) <= 2.5e-7 * exact);
     }
     assert_true(evoreg::real_exp(-100.0f) == 0.0f);
+    assert_true(evoreg::real_exp(100.0f) > 1e38f);  // past float's range: infinity
     assert_true(evoreg::real_log(0.0f) < -1e38f);
+    // The integer logarithm both builds use for annealing's noise: within
+    // 2^-15 of ln over Q16.16's whole positive range.
+    for (double v = 1; v < 2147483647.0; v *= 1.0007) {
+        const int32_t raw = (int32_t)v;
+        const double got = evoreg::log_q16(raw) / 65536.0, exact = log(raw / 65536.0);
+        assert_true(fabs(got - exact) <= 1.0 / 32768);
+    }
 }
 
 }  // namespace
