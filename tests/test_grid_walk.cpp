@@ -14,7 +14,7 @@ extern "C" {
 #include <cmocka.h>
 }
 
-#include "../lib/optim/optimiser.h"
+#include "../lib/optim/method_spec.h"
 #include "../lib/common/workspace.h"
 
 using namespace evoreg;

@@ -157,12 +157,19 @@ void q47_values(void **) {
     assert_true(value_abs(value(-7)) == value(7));
     assert_true(-value(5) == value(-5));
     // Sums saturate at +-2^62 either way; so do products whose high part
-    // overflows, by the product's sign. (Not most + most: 2^63 wraps
-    // int64_t before saturate47() sees it.)
+    // overflows, by the product's sign. Two saturated values too, whose
+    // exact sum (2^63) int64_t cannot hold (make sanitize checks that no
+    // sum wraps), and their agreement.
     const value most = Q47::from_raw(int64_t(1) << 62);
     assert_true((most + value(1)).raw == int64_t(1) << 62);
     assert_true((-most - value(1)).raw == -(int64_t(1) << 62));
-    assert_true(value_saturated(-most - most));
+    assert_true((most + most).raw == int64_t(1) << 62);
+    assert_true((most - (-most)).raw == int64_t(1) << 62);
+    assert_true((-most - most).raw == -(int64_t(1) << 62));
+    assert_true(((-most) - most + (-most)).raw == -(int64_t(1) << 62));
+    assert_true(values_agree(value_worst(), value_worst()));
+    assert_true(values_agree(most, most - value(1)));
+    assert_false(values_agree(most, -most));
     assert_true(value_times(most, real(-30000)).raw == -(int64_t(1) << 62));
     // Ratios past Q16.16's range saturate; a footprint side past int32 too.
     assert_int_equal(real_ratio(uint64_t(1) << 40, 1).raw, INT32_MAX);

@@ -267,9 +267,20 @@ struct Q47 {
 constexpr int64_t kQ47Max = int64_t(1) << 62;  // saturation bound, well inside int64_t
 constexpr int64_t saturate47(int64_t v) { return v > kQ47Max ? kQ47Max : (v < -kQ47Max ? -kQ47Max : v); }
 
-// Operands are within +-2^62, so sums and differences cannot wrap.
-__attribute__((noinline)) constexpr Q47 operator+(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw + b.raw)); }
-__attribute__((noinline)) constexpr Q47 operator-(Q47 a, Q47 b) { return Q47::from_raw(saturate47(a.raw - b.raw)); }
+// Operands are within +-2^62, so only two saturated ones can pass int64_t
+// (2^62 + 2^62 = 2^63): that sum saturates by its sign, as saturate47()
+// would the exact one.
+__attribute__((noinline)) constexpr Q47 operator+(Q47 a, Q47 b) {
+    int64_t sum = 0;
+    if (__builtin_add_overflow(a.raw, b.raw, &sum)) sum = a.raw > 0 ? kQ47Max : -kQ47Max;
+    return Q47::from_raw(saturate47(sum));
+}
+__attribute__((noinline)) constexpr Q47 operator-(Q47 a, Q47 b) {
+    int64_t difference = 0;
+    if (__builtin_sub_overflow(a.raw, b.raw, &difference))
+        difference = a.raw > 0 ? kQ47Max : -kQ47Max;
+    return Q47::from_raw(saturate47(difference));
+}
 constexpr Q47 operator-(Q47 a) { return Q47::from_raw(-a.raw); }
 
 // Two numbers of one format compare as their raw integers (one set of
@@ -431,7 +442,9 @@ inline real real_hypot3(real a, real b, real c) {
 // 2 |a - b| * 10^5 < |a| + |b|: the float build's test, in integers.
 inline bool values_agree(value a, value b) {
     const int64_t d = (a - b).raw < 0 ? -(a - b).raw : (a - b).raw;
-    const int64_t s = value_abs(a).raw + value_abs(b).raw;
+    // Saturated at 2^62 (two values at their bound would pass int64_t),
+    // which d * 200000 <= 2^44 * 200000 stays below: the same answer.
+    const int64_t s = (value_abs(a) + value_abs(b)).raw;
     return d == 0 || (d <= (int64_t(1) << 44) && d * 200000 < s);
 }
 

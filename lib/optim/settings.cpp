@@ -23,10 +23,6 @@ bool uses_grid(const evoreg_config &cfg) {
            enum_value(cfg.preprocess) == EVOREG_PREPROCESS_GRID;
 }
 
-bool api_finite_in(evoreg_real api, real lo, real hi) {
-    const real v = real_from_api(api);
-    return real_is_finite(v) && v >= lo && v <= hi;
-}
 bool api_positive(evoreg_real api) {
     return real_is_finite(real_from_api(api)) && real_from_api(api) > real(0);
 }

@@ -22,7 +22,6 @@ bool uses_grid(const evoreg_config &cfg);
 bool wants_proof(const evoreg_config &cfg);
 
 // Checks of config numbers, as the library reads them (float, or Q16.16).
-bool api_finite_in(evoreg_real v, real lo, real hi);  // finite, in [lo, hi]
 bool api_positive(evoreg_real v);                     // finite, > 0
 bool api_positive_to(evoreg_real v, real hi);         // finite, in (0, hi]
 // finite, in [lo, hi], an end excluded by EVOREG_LIMIT_OPEN_LO / _OPEN_HI
