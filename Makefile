@@ -54,7 +54,7 @@ ifeq ($(MODE),fixed)
 SYMBOL_PREFIX    := evoreg_q16_
 OTHER_PREFIX     := evoreg_q16_never_
 NAMESPACE        := evoreg_q16
-NAMESPACE_PREFIX := _Z(N|NK|L)?10evoreg_q16
+NAMESPACE_PREFIX := _ZZ?(N|NK|L)?10evoreg_q16
 PC_NAME          := evoreg-q16
 PC_CFLAGS        := -DEVOREG_FIXED_POINT
 BUILD      := $(BUILD_ROOT)/fixed
@@ -66,7 +66,7 @@ else
 SYMBOL_PREFIX    := evoreg_
 OTHER_PREFIX     := evoreg_q16_
 NAMESPACE        := evoreg
-NAMESPACE_PREFIX := _Z(N|NK|L)?6evoreg
+NAMESPACE_PREFIX := _ZZ?(N|NK|L)?6evoreg
 PC_NAME          := evoreg
 PC_CFLAGS        :=
 BUILD      := $(BUILD_ROOT)/host
@@ -244,12 +244,13 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/tests/support.o $(LIB_A)
 # A library object that needs the heap, exceptions or RTTI fails the build;
 # so does a symbol without the mode's prefix (names beginning "__" are the
 # compiler's and sanitizers' own).
-# A --coverage build (make coverage) may also define what gcov brings: the
+# The namespace's names include its local entities (_ZZN6evoreg...: the
+# lambdas of its inline functions, which -O0 emits out of line). A
+# --coverage build (make coverage) may also define what gcov brings: the
 # shared library carries libgcov, which exports mangle_path besides its
-# __gcov_* names, and -O0 emits the lambdas of the namespace's inline
-# functions out of line as local entities (_ZZN6evoreg...).
+# __gcov_* names.
 ifneq ($(filter --coverage,$(CXXFLAGS)),)
-SYMBOLS_ALLOWED := |mangle_path|$(patsubst _Z%,_ZZ?%,$(NAMESPACE_PREFIX)).*
+SYMBOLS_ALLOWED := |mangle_path
 else
 SYMBOLS_ALLOWED :=
 endif
