@@ -304,6 +304,18 @@ static void bad_configs(void **state) {
     EXPECT(c.method = EVOREG_METHOD_ANNEALING; c.annealing.restart = (evoreg_restart)-1, EVOREG_ERR_CONFIG);
     EXPECT(c.s_max = EVOREG_REAL(5000.0), EVOREG_ERR_TOO_LARGE);  /* footprint side > max */
     EXPECT(c.s_min = EVOREG_REAL(3.5); c.s_max = EVOREG_REAL(4.0), EVOREG_ERR_NO_FIT); /* 56 px > 48 */
+    /* Too tall or too high only: the template's height against the limit
+     * and against the scene's, its width within both. */
+    {
+        size_t n = 12345;
+        c = f->cfg;
+        c.s_min = EVOREG_REAL(1.0);
+        c.s_max = EVOREG_REAL(40.0); /* 2 x 1000 at 40: 80 x 40000 */
+        assert_int_equal(evoreg_workspace_size(&c, 100, 100, 2, 1000, &n), EVOREG_ERR_TOO_LARGE);
+        c = f->cfg; /* 16 x 12 at s_min 2/3: 11 x 8, in a scene 7 px high */
+        assert_int_equal(evoreg_workspace_size(&c, 48, 7, 16, 12, &n), EVOREG_ERR_NO_FIT);
+        assert_int_equal(n, 12345);
+    }
     /* Each method's own parameters. */
 #define GRID_SIMPLEX c.method = EVOREG_METHOD_SIMPLEX; c.preprocess = EVOREG_PREPROCESS_GRID
     EXPECT(GRID_SIMPLEX; c.simplex.preprocess_factor = 0, EVOREG_ERR_CONFIG);
@@ -404,12 +416,18 @@ static void bad_helpers(void **state) {
 #endif
     assert_int_equal(evoreg_footprint(5, 5, EVOREG_REAL(-1.0), &fw, &fh), EVOREG_ERR_POSE);
     assert_int_equal(evoreg_footprint(5, 5, EVOREG_REAL(1e9), &fw, &fh), EVOREG_ERR_TOO_LARGE);
+    /* Too tall only: 1 x 1000 at 40 is 40 x 40000. */
+    assert_int_equal(evoreg_footprint(1, 1000, EVOREG_REAL(40.0), &fw, &fh), EVOREG_ERR_TOO_LARGE);
     assert_int_equal(evoreg_footprint(5, 5, EVOREG_REAL(1.0), NULL, &fh), EVOREG_ERR_NULL);
     assert_int_equal(fw, 7);
     assert_int_equal(fh, 7);
     evoreg_real d = EVOREG_REAL(3.0);
     evoreg_pose a = {0, 0, EVOREG_REAL(1.0)}, bad = {0, 0, EVOREG_REAL(-1.0)};
     assert_int_equal(evoreg_distance(5, 5, a, bad, &d), EVOREG_ERR_POSE);
+    /* A valid first pose, the second's corner out of range. */
+    const evoreg_pose far = {EVOREG_MAX_DIMENSION + 1, 0, EVOREG_REAL(1.0)};
+    assert_int_equal(evoreg_distance(5, 5, a, far, &d), EVOREG_ERR_POSE);
+    assert_int_equal(evoreg_distance(5, 5, far, a, &d), EVOREG_ERR_POSE);
     assert_int_equal(evoreg_distance(5, 5, a, a, NULL), EVOREG_ERR_NULL);
     assert_real_near(d, 3.0, 0.0);
     uint8_t src_px[4] = {1, 2, 3, 4}, dst[16];
@@ -689,6 +707,7 @@ static void layout_matches_the_header(void **state) {
     assert_int_equal(evoreg_layout("evoreg_config", "swarm", &offset, &size), EVOREG_ERR_UNKNOWN_NAME);
     assert_int_equal(evoreg_layout(NULL, NULL, &offset, &size), EVOREG_ERR_NULL);
     assert_int_equal(evoreg_layout("evoreg_pose", "x", NULL, &size), EVOREG_ERR_NULL);
+    assert_int_equal(evoreg_layout("evoreg_pose", "x", &offset, NULL), EVOREG_ERR_NULL);
     assert_int_equal(offset, 7);
     assert_int_equal(size, 7);
 }
