@@ -237,6 +237,56 @@ static void too_small_a_limit_is_refused(void **state) {
     image_free(&scene);
 }
 
+/* Every limit from the smallest to past the default's size, in fine steps:
+ * each is planned within itself (evoreg_workspace_size() only, no run), a
+ * limit that fits stays fitting above; a few of them are registered and
+ * match the default. Cases whose plans keep the cache's whole pool and
+ * still stream a level of one image (a scene much larger than the
+ * footprints; a template level larger than the pool, one cache slot), a
+ * template of one pixel, whose scans compare single pixels, and one of
+ * 4 x 4 px scaled up to 16 times, which has fewer levels than the scene. */
+static void every_limit_between_is_planned_within_it(void **state) {
+    (void)state;
+    test_image scene = image_load("camera.png");
+    static const struct {
+        int32_t x, y, w, h;
+        int32_t s_max_tenths; /* 0: the default */
+        uint32_t cache_slots;
+    } cases[] = {
+        {100, 80, 40, 40, 0, 4},
+        {60, 30, 64, 64, 5, 1},
+        {20, 90, 48, 36, 10, 1},
+        {120, 130, 1, 1, 10, 4},
+        {100, 100, 4, 4, 160, 4}, /* up to 64 x 64: more scene levels than template levels */
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        const evoreg_image tmpl = {scene.view.pixels + (size_t)cases[k].y * scene.view.stride +
+                                       (size_t)cases[k].x,
+                                   cases[k].w, cases[k].h, scene.view.stride};
+        evoreg_config c;
+        assert_ok(evoreg_config_init(&c, 256, 256, tmpl.width, tmpl.height));
+        if (cases[k].s_max_tenths != 0) {
+            c.s_max = EVOREG_REAL(0.1) * cases[k].s_max_tenths;
+            if (c.s_min > c.s_max) c.s_min = c.s_max;
+        }
+        c.cache_slots = cases[k].cache_slots;
+        c.budget = 200;
+        const size_t full = workspace_for(&c, &scene.view, &tmpl);
+        const uint64_t least = smallest_limit(c, &scene.view, &tmpl);
+        assert_true(least <= full);
+        const uint64_t step = (full - least) / 1500 > 16 ? (full - least) / 1500 : 16;
+        for (uint64_t limit = least; limit <= full + 64; limit += step) {
+            c.workspace_limit = limit;
+            size_t n = 0;
+            assert_ok(evoreg_workspace_size(&c, 256, 256, tmpl.width, tmpl.height, &n));
+            assert_true(n <= limit);
+        }
+        c.workspace_limit = 0;
+        check_limits(&c, &scene.view, &tmpl, 2);
+    }
+    image_free(&scene);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(paper_case_fits_16_kb),
@@ -244,6 +294,7 @@ int main(void) {
         cmocka_unit_test(scene_sized_template_matches_the_default),
         cmocka_unit_test(evaluate_streams_large_footprints),
         cmocka_unit_test(too_small_a_limit_is_refused),
+        cmocka_unit_test(every_limit_between_is_planned_within_it),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
