@@ -212,6 +212,87 @@ static void budget_one_bounds_all_work(void **state) {
     image_free(&scene);
 }
 
+static int stop_at_call(void *user, const evoreg_progress *p) {
+    (void)p;
+    int *calls = user; /* calls[0]: made so far, calls[1]: the one that stops */
+    return ++calls[0] >= calls[1];
+}
+
+/* Stops that land at every step of a run asked for a proof (cfg.certify):
+ * the pixel budget from one pixel short of the first evaluation (the
+ * pyramid's search done, its first candidate unaffordable) up to the
+ * whole run's, and the callback
+ * at its 2nd call onwards (after the first evaluation). Each stops the
+ * run there: within the budget, uncertified unless it ran to the end, and
+ * a callback's stop is the callback's. */
+static void stops_at_each_step_of_a_proof(void **state) {
+    (void)state;
+    test_image scene = image_load("astronaut.png");
+    test_image tmpl = resized_crop(&scene.view, 60, 100, 40, 52, 70, 91);
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 256, 256, 70, 91));
+    c.certify = 1;
+    uint64_t pixels;
+    const evoreg_result whole = counted(&scene.view, &tmpl.view, &c, &pixels);
+    assert_true(whole.evaluations > 10);
+    /* The least pixel budget that affords an evaluation, by bisection: one
+     * pixel less, the search runs and its first candidate does not. */
+    uint64_t lo = 1, hi = whole.pixel_comparisons;
+    while (hi - lo > 1) {
+        evoreg_config b = c;
+        b.pixel_budget = lo + (hi - lo) / 2;
+        if (counted(&scene.view, &tmpl.view, &b, &pixels).evaluations > 0)
+            hi = b.pixel_budget;
+        else
+            lo = b.pixel_budget;
+    }
+    int pixel_stops = 0, early = 0;
+    for (int k = -1; k <= 40; ++k) {
+        evoreg_config b = c;
+        b.pixel_budget = k < 0 ? lo : hi + (whole.pixel_comparisons - hi) * (uint64_t)k / 40;
+        const evoreg_result r = counted(&scene.view, &tmpl.view, &b, &pixels);
+        assert_true(pixels <= r.pixel_comparisons);
+        assert_true(r.pixel_comparisons <= b.pixel_budget);
+        if (k < 0) {
+            assert_int_equal(r.evaluations, 0);
+            assert_int_equal(r.stop, EVOREG_STOP_PIXEL_BUDGET);
+        }
+        if (k == 0) assert_true(r.evaluations > 0);
+        if (r.stop == EVOREG_STOP_PIXEL_BUDGET) {
+            ++pixel_stops;
+            assert_true(r.evaluations <= whole.evaluations);
+        }
+        if (r.evaluations == 0) {
+            ++early;
+            assert_int_equal(r.certified, 0);
+            assert_int_equal(r.reliable, 0);
+        }
+    }
+    assert_true(pixel_stops >= 30);
+    assert_true(early >= 1);
+    int callback_stops = 0;
+    for (int n = 2; n < 100000; n = n * 3 / 2 + 1) {
+        int calls[2] = {0, n};
+        evoreg_config b = c;
+        b.progress = stop_at_call;
+        b.progress_user = calls;
+        const evoreg_result r = counted(&scene.view, &tmpl.view, &b, &pixels);
+        assert_true(pixels <= r.pixel_comparisons);
+        if (r.stop != EVOREG_STOP_CALLBACK) {
+            assert_true(calls[0] < n); /* it ran to the end */
+            assert_int_equal(r.certified, whole.certified);
+            break;
+        }
+        ++callback_stops;
+        assert_int_equal(calls[0], n);
+        assert_int_equal(r.certified, 0);
+        assert_true(r.evaluations <= whole.evaluations);
+    }
+    assert_true(callback_stops >= 5);
+    image_free(&tmpl);
+    image_free(&scene);
+}
+
 /* The library reads the config once: a callback that wipes the caller's
  * config (the callback pointer included) changes nothing of the run. */
 static evoreg_config *wiped;
@@ -248,6 +329,7 @@ int main(void) {
         cmocka_unit_test(repeated_poses_are_not_compared_again),
         cmocka_unit_test(first_callback_stops_before_any_work),
         cmocka_unit_test(budget_one_bounds_all_work),
+        cmocka_unit_test(stops_at_each_step_of_a_proof),
         cmocka_unit_test(config_is_read_once),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
