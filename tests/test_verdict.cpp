@@ -77,12 +77,36 @@ void rival_scan_edges(void **) {
     }
 }
 
+// The score's other edges: a flat template or a flat scene under the
+// footprint scores 0; a scene of low contrast (centred sum below 2^31)
+// against a template of high contrast (above it), a linear copy of it,
+// scores 1 (the centred sums' roots taken apart: 2000 and 50800).
+void score_of_flat_and_unequal_sides(void **) {
+    static uint8_t noise[400 * 400], low[400 * 400], flat[400 * 400];
+    for (int i = 0; i < 400 * 400; ++i) {  // a checkerboard: means exact
+        noise[i] = (i / 400 + i % 400) & 1 ? 254 : 0;
+        low[i] = uint8_t(noise[i] ? 110 : 100);
+    }
+    memset(flat, 90, sizeof flat);
+    const ImageView nv{noise, 400, 400, 400}, lv{low, 400, 400, 400}, fv{flat, 400, 400, 400};
+    FootprintRows flat_rows(flat, fv, 400, 400, nullptr, nullptr);
+    assert_true(match_score(nv, flat_rows, 400, 400, 0, 0) == real(0));
+    FootprintRows noise_rows(noise, nv, 400, 400, nullptr, nullptr);
+    assert_true(match_score(fv, noise_rows, 400, 400, 0, 0) == real(0));
+    const real same = match_score(lv, noise_rows, 400, 400, 0, 0);
+    assert_true(same > real(0.999) && same <= real(1));
+    FootprintRows low_rows(low, lv, 400, 400, nullptr, nullptr);
+    const real mirrored = match_score(nv, low_rows, 400, 400, 0, 0);
+    assert_true(mirrored > real(0.999) && mirrored <= real(1));
+}
+
 }  // namespace
 
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(score_of_large_footprints),
         cmocka_unit_test(rival_scan_edges),
+        cmocka_unit_test(score_of_flat_and_unequal_sides),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
