@@ -104,7 +104,8 @@ TOOL := $(BUILD)/evoreg
 TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_methods \
                 test_tool_synth test_tool_cli test_budget test_search test_auto test_hostile \
                 test_tool_image test_workspace_limit test_evaluation_memo test_certify \
-                test_config_size test_grid_walk test_arena test_run test_verdict test_box_filter
+                test_config_size test_grid_walk test_arena test_run test_verdict test_box_filter \
+                test_kernels
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
 BENCH := $(BUILD)/tests/bench_objective
@@ -276,7 +277,8 @@ check-layers: ## Check that every lib/ file includes only from its own layer and
 # test against the float build.
 FIXED_TEST_NAMES := test_numeric test_objective test_api test_exhaustive test_budget test_auto test_parity \
                     test_hostile test_workspace_limit test_evaluation_memo test_certify \
-                    test_config_size test_grid_walk test_arena test_run test_verdict test_box_filter
+                    test_config_size test_grid_walk test_arena test_run test_verdict test_box_filter \
+                    test_kernels
 ifeq ($(MODE),fixed)
 RUN_TESTS := $(FIXED_TEST_NAMES:%=$(BUILD)/tests/%) $(BUILD)/port/target_tests
 else
