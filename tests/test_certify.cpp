@@ -345,7 +345,7 @@ void check_stops(Harness *h, const Case &c, const Scan &s, size_t bytes) {
     assert_int_equal(int(r.outcome), int(full.outcome));
     assert_true(same_pose(r.best, full.best));
     delete run;
-    for (uint64_t budget = 1; budget < pixels; budget = budget * 3 + 1) {
+    for (uint64_t budget = 1; budget < pixels; budget += budget / 4 + 1) {
         r = run_certify(h, c, s.sample[0], CertifyOptions(), bytes, &run, budget);
         assert_int_equal(int(r.outcome), int(Certificate::kStopped));
         assert_true(run->stopped());
