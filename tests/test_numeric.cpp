@@ -67,6 +67,7 @@ void q16_edge_table(void **) {
     assert_int_equal((-q(INT32_MIN)).raw, INT32_MAX);
     assert_true(real_saturated(q(INT32_MAX) + q(1)));
     assert_true(real_saturated(q(INT32_MIN) - q(1)));
+    assert_int_equal((q(INT32_MAX) - q(-kOne)).raw, INT32_MAX);  // a difference past the top
     assert_false(real_saturated(q(INT32_MAX - 1)));
 }
 
@@ -167,6 +168,8 @@ void q47_values(void **) {
     assert_true((most - (-most)).raw == int64_t(1) << 62);
     assert_true((-most - most).raw == -(int64_t(1) << 62));
     assert_true(((-most) - most + (-most)).raw == -(int64_t(1) << 62));
+    assert_true(value_saturated(most) && value_saturated(-most));
+    assert_false(value_saturated(most - value(1)));
     assert_true(values_agree(value_worst(), value_worst()));
     assert_true(values_agree(most, most - value(1)));
     assert_false(values_agree(most, -most));
