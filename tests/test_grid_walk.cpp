@@ -8,6 +8,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <math.h>
 #include <string.h>
 
 extern "C" {
@@ -185,6 +186,47 @@ void narrowed_box_is_walked(void **) {
     assert_int_equal(o.used, 7 * 5 * 5);
 }
 
+real just_below(real v) {
+#ifdef EVOREG_FIXED_POINT
+    return real::from_raw(v.raw - 1);
+#else
+    return nextafterf(v, 0.0f);
+#endif
+}
+
+// real_grid_count(): how many k >= 0 have lower + step * k <= upper in this
+// build's arithmetic, whichever way the division's estimate rounds (thirds
+// and their multiples, upper on the last point's sum or just below it),
+// counted here one k at a time; in the float build capped at kMaxGridCount
+// for a span of more steps. And value_abs().
+void grid_count_is_exact(void **) {
+    int32_t checked = 0;
+    for (int32_t den = 3; den <= 30; den += 3)
+        for (int32_t a = 1; a <= 12; ++a)
+            for (int32_t b = 1; b <= 7; ++b)
+                for (int32_t m = 0; m <= 9; ++m) {
+                    const real lower = real_from_int(a) / real_from_int(den);
+                    const real step = real_from_int(b) / real_from_int(den);
+                    const real on = lower + real_times_count(step, uint32_t(m));
+                    // The last point's sum itself, and the number just below it.
+                    const real uppers[2] = {on, just_below(on)};
+                    for (const real upper : uppers) {
+                        if (upper < lower) continue;
+                        uint32_t want = 0;
+                        while (lower + real_times_count(step, want) <= upper) ++want;
+                        assert_int_equal(real_grid_count(lower, step, upper), want);
+                        assert_true(want >= 1 && want <= uint32_t(m) + 1);
+                        ++checked;
+                    }
+                }
+    assert_true(checked > 10 * 12 * 7 * 10);
+#ifndef EVOREG_FIXED_POINT /* the cap; Q16.16's steps of 2^-16 stay within it by validation */
+    assert_int_equal(real_grid_count(real(0), real(1e-5), real(30000)), kMaxGridCount);
+#endif
+    assert_true(value_abs(value(-7)) == value(7));
+    assert_true(value_abs(value(7)) == value(7));
+}
+
 }  // namespace
 
 int main(void) {
@@ -193,6 +235,7 @@ int main(void) {
         cmocka_unit_test(skips_equivalent_slices),
         cmocka_unit_test(stops_at_the_budget),
         cmocka_unit_test(narrowed_box_is_walked),
+        cmocka_unit_test(grid_count_is_exact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
