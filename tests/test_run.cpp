@@ -1,6 +1,7 @@
 // A Run's accounting (lib/optim/optimiser.h), in both builds, on a problem
 // whose every point costs 10 pixel comparisons: the pixel budget and the
-// coarse allowance stop it for good once passed, work after the search is
+// coarse allowance stop it for good once passed (coarse evaluations too,
+// and after the callback's stop), work after the search is
 // held to twice the work before it, coarse evaluations are counted apart,
 // only a preferred evaluation takes an equal value as the best; and the
 // swarm ends it CONVERGED.
@@ -100,6 +101,8 @@ void extra_work_is_twice_the_search_at_most(void **) {
 // The coarse twin: f + 100, costing 10 too.
 value shifted(void *, const real *x) { return value_from_real(real_abs(x[0]) + real_from_int(100)); }
 
+bool stop_asked(void *, uint32_t, value, const real *) { return true; }
+
 void coarse_evaluations_are_counted_apart(void **) {
     Problem p = line();
     value f;
@@ -125,6 +128,29 @@ void coarse_evaluations_are_counted_apart(void **) {
     assert_false(run.evaluate_coarse(x, &f));  // 50 > 45
     assert_int_equal(run.stop, EVOREG_STOP_PIXEL_BUDGET);
     assert_int_equal(run.coarse_used(), 1);
+    // Each stop is final for coarse evaluations too: the pixel budget's
+    // (a coarse point of 10 would still fit 45), the coarse allowance's,
+    // the callback's. Nothing more is counted.
+    const uint64_t spent = run.pixels();
+    assert_false(run.evaluate_coarse(x, &f));
+    assert_int_equal(run.pixels(), spent);
+    assert_int_equal(run.coarse_used(), 1);
+    Run allowance(p, 10, 1);
+    allowance.set_coarse_allowance(200);
+    assert_true(allowance.evaluate_coarse(x, &f));  // 10 + 128 units
+    assert_false(allowance.evaluate_coarse(x, &f)); // + 138 passes 200
+    assert_int_equal(allowance.stop, EVOREG_STOP_BUDGET);
+    assert_false(allowance.evaluate_coarse(x, &f));
+    assert_int_equal(allowance.coarse_used(), 1);
+    assert_int_equal(allowance.coarse_pixels(), 10);
+    Run cancelled(p, 10, 1);
+    cancelled.set_progress(stop_asked, nullptr);
+    assert_false(at(cancelled, 0, &f));  // asked before any work: stopped there
+    assert_int_equal(cancelled.stop, EVOREG_STOP_CALLBACK);
+    assert_int_equal(cancelled.used(), 0);
+    assert_false(cancelled.evaluate_coarse(x, &f));
+    assert_int_equal(cancelled.coarse_used(), 0);
+    assert_int_equal(cancelled.coarse_pixels(), 0);
 }
 
 void only_preferred_takes_ties(void **) {
