@@ -8,6 +8,7 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <math.h>
 #include <stdint.h>
 
 extern "C" {
@@ -151,6 +152,50 @@ void coarse_evaluations_are_counted_apart(void **) {
     assert_false(cancelled.evaluate_coarse(x, &f));
     assert_int_equal(cancelled.coarse_used(), 0);
     assert_int_equal(cancelled.coarse_pixels(), 0);
+    // A coarse twin without a cost function costs no pixels.
+    Problem free_twin = twin;
+    free_twin.cost = nullptr;
+    p.coarse = &free_twin;
+    Run uncosted(p, 10, 1, 45);
+    assert_true(uncosted.evaluate_coarse(x, &f));
+    assert_true(f == value_from_real(real_from_int(101)));
+    assert_int_equal(uncosted.coarse_used(), 1);
+    assert_int_equal(uncosted.coarse_pixels(), 0);
+}
+
+value saturated_value(void *, const real *) {
+#ifdef EVOREG_FIXED_POINT
+    return Q47::from_raw(int64_t(1) << 62);
+#else
+    return value(HUGE_VAL);
+#endif
+}
+
+// A saturated coordinate (infinite, or Q16.16's bound) is clamped into the
+// box and evaluated there, and the run reports the saturation; a
+// saturated value too.
+void saturated_coordinates_are_reported(void **) {
+    const Problem p = line();
+    Run run(p, 10, 1);
+    value f;
+    assert_true(at(run, 3, &f));
+    assert_false(run.saturated());
+#ifdef EVOREG_FIXED_POINT
+    const real big[1] = {real::from_raw(INT32_MAX)};
+#else
+    const real big[1] = {HUGE_VALF};
+#endif
+    assert_true(run.evaluate(big, &f));
+    assert_true(f == value_from_real(real_from_int(5)));  // clamped to the upper bound
+    assert_true(run.saturated());
+    assert_int_equal(run.used(), 2);
+    // So is a saturated value (infinite, or Q47's bound).
+    Problem q = line();
+    q.f = saturated_value;
+    Run valued(q, 10, 1);
+    assert_true(at(valued, 1, &f));
+    assert_true(value_saturated(f));
+    assert_true(valued.saturated());
 }
 
 void only_preferred_takes_ties(void **) {
@@ -195,6 +240,7 @@ int main(void) {
         cmocka_unit_test(extra_work_is_twice_the_search_at_most),
         cmocka_unit_test(coarse_evaluations_are_counted_apart),
         cmocka_unit_test(only_preferred_takes_ties),
+        cmocka_unit_test(saturated_coordinates_are_reported),
         cmocka_unit_test(swarm_converges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
