@@ -3,8 +3,9 @@
 // coarse allowance stop it for good once passed (coarse evaluations too,
 // and after the callback's stop), work after the search is
 // held to twice the work before it, coarse evaluations are counted apart,
-// only a preferred evaluation takes an equal value as the best; and the
-// swarm ends it CONVERGED.
+// only a preferred evaluation takes an equal value as the best; the
+// swarm ends it CONVERGED, and it and the genetic method refuse scratch too
+// small for their populations.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -231,6 +232,35 @@ void swarm_converges(void **) {
     assert_true(run.best_f() == value(0));
 }
 
+// The swarm and the genetic method given less scratch than their
+// populations take (evoreg_workspace_size() never does): each refuses
+// (EVOREG_ERR_INTERNAL) before any evaluation, at every size up to the
+// first that holds them all; that one runs.
+void too_little_scratch_is_refused(void **) {
+    const Problem p = line();
+    const evoreg_method methods[2] = {EVOREG_METHOD_SWARM, EVOREG_METHOD_GENETIC};
+    alignas(16) static unsigned char room[1 << 16];
+    for (const evoreg_method m : methods) {
+        evoreg_config c;
+        evoreg_config_init(&c, 64, 64, 16, 16);
+        c.method = m;
+        size_t size = 0;
+        for (;; size += 16) {
+            assert_true(size <= sizeof room);
+            Run run(p, 200, 1);
+            Arena scratch(room, size);
+            const evoreg_status st = optimiser_for(c.method)(run, c, scratch);
+            if (st == EVOREG_OK) {
+                assert_true(run.used() > 0);
+                break;
+            }
+            assert_int_equal(st, EVOREG_ERR_INTERNAL);
+            assert_int_equal(run.used(), 0);
+        }
+        assert_true(size > 0);
+    }
+}
+
 }  // namespace
 
 int main(void) {
@@ -242,6 +272,7 @@ int main(void) {
         cmocka_unit_test(only_preferred_takes_ties),
         cmocka_unit_test(saturated_coordinates_are_reported),
         cmocka_unit_test(swarm_converges),
+        cmocka_unit_test(too_little_scratch_is_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
