@@ -1,12 +1,15 @@
 // A Run's accounting (lib/optim/optimiser.h), in both builds, on a problem
 // whose every point costs 10 pixel comparisons: the pixel budget and the
-// coarse allowance stop it for good once passed, work after the search is
+// coarse allowance stop it for good once passed (coarse evaluations too,
+// and after the callback's stop), work after the search is
 // held to twice the work before it, coarse evaluations are counted apart,
-// only a preferred evaluation takes an equal value as the best; and the
-// swarm ends it CONVERGED.
+// only a preferred evaluation takes an equal value as the best; the
+// swarm ends it CONVERGED, and it and the genetic method refuse scratch too
+// small for their populations.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <math.h>
 #include <stdint.h>
 
 extern "C" {
@@ -100,6 +103,8 @@ void extra_work_is_twice_the_search_at_most(void **) {
 // The coarse twin: f + 100, costing 10 too.
 value shifted(void *, const real *x) { return value_from_real(real_abs(x[0]) + real_from_int(100)); }
 
+bool stop_asked(void *, uint32_t, value, const real *) { return true; }
+
 void coarse_evaluations_are_counted_apart(void **) {
     Problem p = line();
     value f;
@@ -125,6 +130,73 @@ void coarse_evaluations_are_counted_apart(void **) {
     assert_false(run.evaluate_coarse(x, &f));  // 50 > 45
     assert_int_equal(run.stop, EVOREG_STOP_PIXEL_BUDGET);
     assert_int_equal(run.coarse_used(), 1);
+    // Each stop is final for coarse evaluations too: the pixel budget's
+    // (a coarse point of 10 would still fit 45), the coarse allowance's,
+    // the callback's. Nothing more is counted.
+    const uint64_t spent = run.pixels();
+    assert_false(run.evaluate_coarse(x, &f));
+    assert_int_equal(run.pixels(), spent);
+    assert_int_equal(run.coarse_used(), 1);
+    Run allowance(p, 10, 1);
+    allowance.set_coarse_allowance(200);
+    assert_true(allowance.evaluate_coarse(x, &f));  // 10 + 128 units
+    assert_false(allowance.evaluate_coarse(x, &f)); // + 138 passes 200
+    assert_int_equal(allowance.stop, EVOREG_STOP_BUDGET);
+    assert_false(allowance.evaluate_coarse(x, &f));
+    assert_int_equal(allowance.coarse_used(), 1);
+    assert_int_equal(allowance.coarse_pixels(), 10);
+    Run cancelled(p, 10, 1);
+    cancelled.set_progress(stop_asked, nullptr);
+    assert_false(at(cancelled, 0, &f));  // asked before any work: stopped there
+    assert_int_equal(cancelled.stop, EVOREG_STOP_CALLBACK);
+    assert_int_equal(cancelled.used(), 0);
+    assert_false(cancelled.evaluate_coarse(x, &f));
+    assert_int_equal(cancelled.coarse_used(), 0);
+    assert_int_equal(cancelled.coarse_pixels(), 0);
+    // A coarse twin without a cost function costs no pixels.
+    Problem free_twin = twin;
+    free_twin.cost = nullptr;
+    p.coarse = &free_twin;
+    Run uncosted(p, 10, 1, 45);
+    assert_true(uncosted.evaluate_coarse(x, &f));
+    assert_true(f == value_from_real(real_from_int(101)));
+    assert_int_equal(uncosted.coarse_used(), 1);
+    assert_int_equal(uncosted.coarse_pixels(), 0);
+}
+
+value saturated_value(void *, const real *) {
+#ifdef EVOREG_FIXED_POINT
+    return Q47::from_raw(int64_t(1) << 62);
+#else
+    return value(HUGE_VAL);
+#endif
+}
+
+// A saturated coordinate (infinite, or Q16.16's bound) is clamped into the
+// box and evaluated there, and the run reports the saturation; a
+// saturated value too.
+void saturated_coordinates_are_reported(void **) {
+    const Problem p = line();
+    Run run(p, 10, 1);
+    value f;
+    assert_true(at(run, 3, &f));
+    assert_false(run.saturated());
+#ifdef EVOREG_FIXED_POINT
+    const real big[1] = {real::from_raw(INT32_MAX)};
+#else
+    const real big[1] = {HUGE_VALF};
+#endif
+    assert_true(run.evaluate(big, &f));
+    assert_true(f == value_from_real(real_from_int(5)));  // clamped to the upper bound
+    assert_true(run.saturated());
+    assert_int_equal(run.used(), 2);
+    // So is a saturated value (infinite, or Q47's bound).
+    Problem q = line();
+    q.f = saturated_value;
+    Run valued(q, 10, 1);
+    assert_true(at(valued, 1, &f));
+    assert_true(value_saturated(f));
+    assert_true(valued.saturated());
 }
 
 void only_preferred_takes_ties(void **) {
@@ -160,6 +232,35 @@ void swarm_converges(void **) {
     assert_true(run.best_f() == value(0));
 }
 
+// The swarm and the genetic method given less scratch than their
+// populations take (evoreg_workspace_size() never does): each refuses
+// (EVOREG_ERR_INTERNAL) before any evaluation, at every size up to the
+// first that holds them all; that one runs.
+void too_little_scratch_is_refused(void **) {
+    const Problem p = line();
+    const evoreg_method methods[2] = {EVOREG_METHOD_SWARM, EVOREG_METHOD_GENETIC};
+    alignas(16) static unsigned char room[1 << 16];
+    for (const evoreg_method m : methods) {
+        evoreg_config c;
+        evoreg_config_init(&c, 64, 64, 16, 16);
+        c.method = m;
+        size_t size = 0;
+        for (;; size += 16) {
+            assert_true(size <= sizeof room);
+            Run run(p, 200, 1);
+            Arena scratch(room, size);
+            const evoreg_status st = optimiser_for(c.method)(run, c, scratch);
+            if (st == EVOREG_OK) {
+                assert_true(run.used() > 0);
+                break;
+            }
+            assert_int_equal(st, EVOREG_ERR_INTERNAL);
+            assert_int_equal(run.used(), 0);
+        }
+        assert_true(size > 0);
+    }
+}
+
 }  // namespace
 
 int main(void) {
@@ -169,7 +270,9 @@ int main(void) {
         cmocka_unit_test(extra_work_is_twice_the_search_at_most),
         cmocka_unit_test(coarse_evaluations_are_counted_apart),
         cmocka_unit_test(only_preferred_takes_ties),
+        cmocka_unit_test(saturated_coordinates_are_reported),
         cmocka_unit_test(swarm_converges),
+        cmocka_unit_test(too_little_scratch_is_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
