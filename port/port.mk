@@ -217,7 +217,7 @@ port-bench: $(PORT_BENCH) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Instructions
 	    $(PORT_REGISTER_HOST) $$c 2>&1 | awk '/Collected/{print $$4}'); \
 	  printf '  %-18s %16s %16s %8s\n' "$$c" $$m4 $$host $$(awk -v a=$$m4 -v b=$$host 'BEGIN{printf "%.2f", a / b}'); \
 	done; \
-	echo "  target (issue 11): the paper case <= 20000000 instructions on M4"
+	echo "  target (issue 11): the paper case <= 20000000 instructions on M4 (missed)"
 
 .PHONY: port port-test port-bench deps-port FORCE_PORT
 deps-port: ## The firmware port's packages (gcc-arm-none-eabi, qemu-system-arm)
