@@ -206,9 +206,8 @@ int limit_read(const limit_row *row, int method, int preprocess) {
 }
 
 void limit_only(evoreg_config *cfg, const limit_row *row) {
-    /* Fewer than 2^24 steps over [s_min, s_max], counted as the points
-     * s_min + k * step up to s_max: a single scale, and the least, which
-     * the float's least step still leaves (it would never leave 1). */
+    /* Fewer than 2^24 steps over [s_min, s_max]: a single scale has one
+     * point whatever the step. */
     if (row->offset == offsetof(evoreg_config, scale_step))
-        cfg->s_min = cfg->s_max = real_up(EVOREG_REAL(0.0));
+        cfg->s_min = cfg->s_max = EVOREG_REAL(1.0);
 }

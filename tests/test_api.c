@@ -298,6 +298,18 @@ static void bad_configs(void **state) {
     /* A scale grid of 2^24 points or more (checked before the footprint's fit). */
     EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.s_max = EVOREG_REAL(300.0);
            c.scale_step = EVOREG_REAL(0.00001), EVOREG_ERR_CONFIG);
+    /* A single scale is one point, whatever the step: even one below the
+     * scale's float spacing, which adds nothing to it. */
+    {
+        evoreg_config one = f->cfg;
+        one.method = EVOREG_METHOD_EXHAUSTIVE;
+        one.s_min = one.s_max = EVOREG_REAL(1.0);
+        one.scale_step = real_up(EVOREG_REAL(0.0));
+        size_t n = 0;
+        assert_ok(evoreg_workspace_size(&one, 48, 40, 16, 12, &n));
+        one.scale_step = EVOREG_REAL(0.0);
+        assert_int_equal(evoreg_workspace_size(&one, 48, 40, 16, 12, &n), EVOREG_ERR_CONFIG);
+    }
 #ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.method = EVOREG_METHOD_EXHAUSTIVE; c.scale_step = NAN, EVOREG_ERR_CONFIG);
 #endif

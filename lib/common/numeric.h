@@ -124,6 +124,9 @@ inline real real_times_count(real step, uint32_t k) { return step * static_cast<
 // lower <= upper, at most kMaxGridCount by validation): an estimate, then
 // corrected by the very sums the grid will compute.
 inline uint32_t real_grid_count(real lower, real step, real upper) {
+    // One scale whatever the step: a step below lower's float spacing would
+    // otherwise count lower itself again and again.
+    if (!(upper > lower)) return 1;
     const real span = (upper - lower) / step;
     uint32_t n = span < real(kMaxGridCount) ? static_cast<uint32_t>(span) + 1u : kMaxGridCount;
     while (n > 1 && lower + real_times_count(step, n - 1) > upper) --n;
