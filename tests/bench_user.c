@@ -243,6 +243,13 @@ static const struct {
                {"kinds-native", G_KINDS_NATIVE},        {"whole", G_WHOLE},
                {"all", G_ALL}};
 
+/* --change (change_template(), below): what another picture does to a
+ * template. */
+typedef enum { CHANGE_NONE, CHANGE_CONTRAST, CHANGE_GAMMA, CHANGE_NOISE, CHANGE_BLUR } change_kind;
+static const char *const kChangeNames[] = {"none", "contrast", "gamma", "noise", "blur"};
+#define CHANGE_KINDS (sizeof kChangeNames / sizeof kChangeNames[0])
+static change_kind template_change = CHANGE_NONE;
+
 typedef struct options {
     long cases; /* -1: each group's default */
     uint64_t seed;
@@ -265,7 +272,7 @@ typedef struct options {
 #define USAGE                                                                               \
     "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
     "[--workspace-limit BYTES] [--candidates N] " \
-    "[--group G[,G...]] [--check-misses] [--certify] [--csv FILE] [--data DIR] [-v]"
+    "[--group G[,G...]] [--change C] [--check-misses] [--certify] [--csv FILE] [--data DIR] [-v]"
 
 /* Bad usage: one line on stderr, exit 2. */
 static void usage_exit(const char *msg) {
@@ -286,6 +293,9 @@ static void help_exit(void) {
            "  --group G[,G...]  user, paper, paper-bounds, sizes, small, kinds, kinds-native,\n"
            "                    whole; all (default): the first five\n"
            "  --certify         cfg.certify: auto finishes with the proof (result.certified)\n"
+           "  --change C        the cropping groups' templates changed after the resize, as\n"
+           "                    another picture would: none (default), contrast (0.6..0.8 t\n"
+           "                    + 20..40), gamma (0.6 or 1.6), noise (sigma 8), blur (sigma 1)\n"
            "  --check-misses    run the exhaustive method on each failed case of the groups\n"
            "                    that crop (user, small, kinds, kinds-native, whole)\n"
            "  --csv FILE        one line per case; --data DIR: the images (tests/data)\n"
@@ -345,6 +355,11 @@ static void parse_options(int argc, char **argv, options *o) {
             o->pixel_budget = (uint64_t)parse_number(a, v, UINT64_MAX), o->pixel_budget_set = 1, ++i;
         } else if (strcmp(a, "--csv") == 0) {
             o->csv = v, ++i;
+        } else if (strcmp(a, "--change") == 0) {
+            size_t k = 0;
+            while (k < CHANGE_KINDS && (v == NULL || strcmp(kChangeNames[k], v) != 0)) ++k;
+            if (k == CHANGE_KINDS) usage_exit("--change takes none, contrast, gamma, noise or blur");
+            template_change = (change_kind)k, ++i;
         } else if (strcmp(a, "--data") == 0) {
             o->data = v, ++i;
         } else if (strcmp(a, "--method") == 0) {
@@ -1018,6 +1033,60 @@ typedef struct scenes {
 
 static const char *const kNames[4] = {"astronaut", "camera", "coins", "text"};
 
+/* --change: what another picture does to a template, applied after the
+ * resize (issue 19's table): none; contrast and brightness, 0.6..0.8 t +
+ * 20..40; gamma 0.6 or 1.6; Gaussian noise, sigma 8; Gaussian blur, sigma 1.
+ * Its draws come from the crop's own numbers, so that the cases are the
+ * crops of the unchanged run (change_kind, above options). */
+static uint8_t clamp_gray(double v) { return v <= 0 ? 0 : (v >= 255 ? 255 : (uint8_t)lround(v)); }
+
+/* One pass of the separable Gaussian (sigma 1, radius 3, edges clamped)
+ * from src to dst along x (dx 1) or y (dx 0). */
+static void blur_pass(const uint8_t *src, uint8_t *dst, int w, int h, int along_x) {
+    static const double k[4] = {0.39905, 0.24203, 0.05400, 0.00443}; /* e^(-d^2/2), summing to 1 */
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            double sum = k[0] * src[(size_t)y * (size_t)w + (size_t)x];
+            for (int d = 1; d <= 3; ++d)
+                for (int sgn = -1; sgn <= 1; sgn += 2) {
+                    int xx = along_x ? x + sgn * d : x, yy = along_x ? y : y + sgn * d;
+                    xx = xx < 0 ? 0 : (xx >= w ? w - 1 : xx);
+                    yy = yy < 0 ? 0 : (yy >= h ? h - 1 : yy);
+                    sum += k[d] * src[(size_t)yy * (size_t)w + (size_t)xx];
+                }
+            dst[(size_t)y * (size_t)w + (size_t)x] = clamp_gray(sum);
+        }
+}
+
+static void change_template(bench_case *c) {
+    if (template_change == CHANGE_NONE) return;
+    uint64_t rng = ((uint64_t)c->cx << 48) ^ ((uint64_t)c->cy << 32) ^ ((uint64_t)c->cw << 16) ^
+                   (uint64_t)c->ch ^ (uint64_t)llround(c->factor * 1e9);
+    image *t = &c->tmpl;
+    const size_t n = (size_t)t->w * (size_t)t->h;
+    if (template_change == CHANGE_CONTRAST) {
+        const double a = rng_range(&rng, 0.6, 0.8), b = rng_range(&rng, 20, 40);
+        for (size_t i = 0; i < n; ++i) t->px[i] = clamp_gray(a * t->px[i] + b);
+    } else if (template_change == CHANGE_GAMMA) {
+        const double g = rng_next(&rng) & 1 ? 1.6 : 0.6;
+        for (size_t i = 0; i < n; ++i) t->px[i] = clamp_gray(255 * pow(t->px[i] / 255.0, g));
+    } else if (template_change == CHANGE_NOISE) {
+        for (size_t i = 0; i < n; ++i) { /* Box-Muller */
+            const double u = 1 - rng_unit(&rng), v = rng_unit(&rng);
+            t->px[i] = clamp_gray(t->px[i] + 8 * sqrt(-2 * log(u)) * cos(6.283185307179586 * v));
+        }
+    } else {
+        uint8_t *tmp = malloc(n);
+        if (tmp == NULL) {
+            fprintf(stderr, "bench_user: out of memory\n");
+            exit(1);
+        }
+        blur_pass(t->px, tmp, t->w, t->h, 1);
+        blur_pass(tmp, t->px, t->w, t->h, 0);
+        free(tmp);
+    }
+}
+
 /* A crop wlo..whi px wide and hlo..hhi px high inside the scene, resized by
  * f in [flo, fhi]; f exactly 1 (flo == fhi == 1): the crop's pixels as
  * they are. */
@@ -1037,6 +1106,7 @@ static void sized_case(bench_case *c, uint64_t *rng, const image *scene, int wlo
     if (c->factor == 1.0) crop_copy(scene, c->cx, c->cy, c->cw, c->ch, &c->tmpl);
     else if (with_stbir) crop_stbir(scene, c->cx, c->cy, c->cw, c->ch, tw, th, &c->tmpl);
     else crop_evoreg(scene, c->cx, c->cy, c->cw, c->ch, tw, th, &c->tmpl);
+    change_template(c);
 }
 
 /* A crop of (lo..hi) px a side inside the scene, resized by f in [flo, fhi]. */
@@ -1408,6 +1478,8 @@ int main(int argc, char **argv) {
         printf("  pixel budget %llu comparisons\n", (unsigned long long)o.pixel_budget);
     if (o.workspace_limit != 0)
         printf("  workspace limit %llu bytes\n", (unsigned long long)o.workspace_limit);
+    if (template_change != CHANGE_NONE)
+        printf("  templates changed after the resize: %s\n", kChangeNames[template_change]);
     if (o.candidates != 0) printf("  pyramid candidates %u per band\n", o.candidates);
     if (o.certify) printf("  certify: auto finishes with the proof\n");
     if (method == EVOREG_METHOD_EXHAUSTIVE && !o.budget_set)
