@@ -77,45 +77,35 @@ extern "C" {
 
 int evoreg_version(void) { return EVOREG_VERSION_NUMBER; }
 
-// Enum arguments are read as ints (validate.h): a caller may pass any.
+// Enum arguments are read as ints (validate.h): a caller may pass any. One
+// case of the header's X(name, number, text) lists, for each of them.
+#define EVOREG_TEXT_CASE_(name, number, text) \
+    case name: {                              \
+        static constexpr char s[] = text;    \
+        return s;                             \
+    }
+
 const char *evoreg_status_string(evoreg_status status) {
     switch (enum_value(status)) {
-#define EVOREG_STATUS_CASE_(name, number, text) \
-    case name: {                                \
-        static constexpr char s[] = text;      \
-        return s;                               \
-    }
-        EVOREG_STATUS_LIST(EVOREG_STATUS_CASE_)
-#undef EVOREG_STATUS_CASE_
+        EVOREG_STATUS_LIST(EVOREG_TEXT_CASE_)
     default: return "unknown status";
     }
 }
 
 const char *evoreg_method_name(evoreg_method method) {
     switch (enum_value(method)) {
-#define EVOREG_METHOD_CASE_(name, number, text) \
-    case name: {                                \
-        static constexpr char s[] = text;      \
-        return s;                               \
-    }
-        EVOREG_METHOD_LIST(EVOREG_METHOD_CASE_)
-#undef EVOREG_METHOD_CASE_
+        EVOREG_METHOD_LIST(EVOREG_TEXT_CASE_)
     default: return nullptr;
     }
 }
 
 const char *evoreg_stop_string(evoreg_stop stop) {
     switch (enum_value(stop)) {
-#define EVOREG_STOP_CASE_(name, number, text) \
-    case name: {                              \
-        static constexpr char s[] = text;    \
-        return s;                             \
-    }
-        EVOREG_STOP_LIST(EVOREG_STOP_CASE_)
-#undef EVOREG_STOP_CASE_
+        EVOREG_STOP_LIST(EVOREG_TEXT_CASE_)
     default: return "unknown stop reason";
     }
 }
+#undef EVOREG_TEXT_CASE_
 
 evoreg_status evoreg_footprint(int32_t tmpl_w, int32_t tmpl_h, evoreg_real s, int32_t *fw,
                                int32_t *fh) {
