@@ -25,10 +25,11 @@ evoreg_status plan_within_limit(const evoreg_config &cfg, const ImageSizes &im, 
         st.tmpl_from = needs.tmpl_levels + 1;
         if (needs.scan_area > min_area) min_area = needs.scan_area;
     }
-    // The grid's images and the method's scratch stay as they are.
-    const size_t fixed = add_sizes(add_sizes(EVOREG_WORKSPACE_ALIGN - 1 + EVOREG_STATE_BYTES,
+    // The grid's images and the method's scratch stay as they are; the
+    // alignment slack and the state are EVOREG_WORKSPACE_SIZE's own terms.
+    const size_t fixed = add_sizes(add_sizes(EVOREG_WORKSPACE_SIZE(0, 0),
                                              pyramid ? 0 : g->preprocess_bytes),
-                             g->optimiser_bytes);
+                                   g->optimiser_bytes);
     const size_t full_pool = g->cache_pool;
     // The bytes of a plan: its storage, and a pool that holds entries of
     // up to `area` pixels.
