@@ -10,7 +10,19 @@
  * where Ts is the template resampled to the footprint size
  * (fw, fh) = (max(1, round(W*s)), max(1, round(H*s))), n_in the footprint
  * pixels inside the scene and n_out those outside. If n_in == 0 the error is
- * c * n_out. A perfect match is 0.
+ * c * n_out. A perfect match is 0. That is the paper's objective,
+ * EVOREG_OBJECTIVE_SSD; cfg.objective may choose instead
+ * EVOREG_OBJECTIVE_ZNCC, for a template from another picture (other
+ * exposure, contrast, tone curve):
+ *
+ *     error(p) = 2 v_T (1 - r)  +  c * n_out
+ *
+ * r the zero-mean normalised cross-correlation of the scene and Ts over the
+ * footprint's pixels inside the scene (0 if either is flat there), v_T the
+ * template's own variance: the mean squared difference of the two after
+ * each is brought to the template's own mean and variance, so that the
+ * error keeps the SSD's units and c its meaning; unchanged by any
+ * brightness and positive contrast change of either image.
  *
  * Usage (the default method, auto, needs no hint about the scale); every
  * call's status is checked, and nothing is read from an output after an
@@ -83,6 +95,7 @@ extern "C" {
 #define evoreg_register evoreg_q16_register
 #define evoreg_layout evoreg_q16_layout
 #define evoreg_method_info evoreg_q16_method_info
+#define evoreg_objective_name evoreg_q16_objective_name
 #endif
 
 /* ---- Version ----------------------------------------------------------- */
@@ -247,6 +260,33 @@ EVOREG_API const char *evoreg_method_name(evoreg_method method);
  * the lowest-numbered method built. The define is read by the library's
  * own sources only, not by this header: give it where the library is
  * compiled. Default: every method (the host builds). */
+
+/* ---- Objectives -------------------------------------------------------- */
+
+/* The objective a registration minimises (see the top of this header).
+ * X(name, number, short name). */
+#define EVOREG_OBJECTIVE_LIST(X)         \
+    X(EVOREG_OBJECTIVE_SSD, 0, "ssd")    \
+    X(EVOREG_OBJECTIVE_ZNCC, 1, "zncc")
+
+typedef enum evoreg_objective {
+#define EVOREG_OBJECTIVE_ENUM_(name, number, text) name = number,
+    EVOREG_OBJECTIVE_LIST(EVOREG_OBJECTIVE_ENUM_)
+#undef EVOREG_OBJECTIVE_ENUM_
+    EVOREG_OBJECTIVE_COUNT_,
+    EVOREG_OBJECTIVE_MAX_ = 0x7fffffff /* any int is a value of the type */
+} evoreg_objective;
+
+/* The objective's short name ("ssd", "zncc"); NULL if unknown. */
+EVOREG_API const char *evoreg_objective_name(evoreg_objective objective);
+
+/* As with the methods, a library compiled with EVOREG_OBJECTIVES defined to
+ * a comma-separated list of the constants above (e.g.
+ * -DEVOREG_OBJECTIVES=EVOREG_OBJECTIVE_SSD) holds only those objectives: a
+ * firmware that needs one carries no code of the other. An objective
+ * outside the set is refused with EVOREG_ERR_CONFIG; evoreg_config_init()
+ * chooses the default if it is built, else the lowest-numbered one built.
+ * Default: every objective. */
 
 /* Why a registration stopped. X(name, number, description). */
 #define EVOREG_STOP_LIST(X)                                           \
@@ -582,6 +622,14 @@ typedef struct evoreg_config {
      * built without the exhaustive (EVOREG_METHODS) has no proof and
      * refuses 1 with EVOREG_ERR_CONFIG. */
     int32_t certify;
+
+    /* The objective (see the top of this header): EVOREG_OBJECTIVE_SSD, the
+     * paper's, or EVOREG_OBJECTIVE_ZNCC, for a template from another
+     * picture; read by every method, the pyramid search and the verdict.
+     * The exact exhaustive's lower bounds hold for SSD alone: with ZNCC it
+     * (and certify) evaluates every pose the penalty does not exclude.
+     * Default EVOREG_OBJECTIVE_SSD. */
+    evoreg_objective objective;
 } evoreg_config;
 
 /* Fill *cfg with the defaults above for a scene_w x scene_h scene and a
@@ -822,9 +870,9 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * library's struct for the build and the pointer size (static_assert in
  * registration.cpp, within 64 bytes of it on the builds it is tested on). */
 #ifdef EVOREG_FIXED_POINT
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1528u + 152u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1592u + 152u * sizeof(void *))
 #else
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1352u + 152u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1400u + 152u * sizeof(void *))
 #endif
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes)                         \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + EVOREG_STATE_BYTES + (size_t)(cache_bytes) + \

@@ -4,9 +4,11 @@ LIB_SOURCES := \
 	lib/common/footprint_sizes.cpp \
 	lib/kernels/box_filter.cpp \
 	lib/kernels/image_pyramid.cpp \
+	lib/kernels/moments.cpp \
 	lib/kernels/resample.cpp \
 	lib/kernels/ssd.cpp \
 	lib/objective/block_bound.cpp \
+	lib/objective/error.cpp \
 	lib/objective/evaluation_memo.cpp \
 	lib/objective/footprint_cache.cpp \
 	lib/objective/objective.cpp \

@@ -145,7 +145,7 @@ int main(int argc, char **argv) {
             for (int32_t y = 0; y <= 255; ++y)
                 for (int32_t x = 0; x <= 255; ++x) {
                     const evoreg::value e =
-                        evoreg::footprint_error(sv, t, f.w, f.h, x, y, evoreg::real(1000)).error;
+                        evoreg::footprint_error(sv, t, f.w, f.h, x, y, evoreg::ssd_terms(evoreg::real(1000))).error;
                     pixels += uint64_t(f.w) * uint64_t(f.h);
                     if (e < best) best = e, bx = x, by = y, best_f = f;
                 }

@@ -254,6 +254,8 @@ typedef struct options {
     long cases; /* -1: each group's default */
     uint64_t seed;
     int method_set;
+    int objective_set;
+    evoreg_objective objective;
     evoreg_method method;
     int budget_set;
     uint32_t budget;
@@ -272,7 +274,7 @@ typedef struct options {
 #define USAGE                                                                               \
     "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
     "[--workspace-limit BYTES] [--candidates N] " \
-    "[--group G[,G...]] [--change C] [--check-misses] [--certify] [--csv FILE] [--data DIR] [-v]"
+    "[--group G[,G...]] [--change C] [--objective O] [--check-misses] [--certify] [--csv FILE] [--data DIR] [-v]"
 
 /* Bad usage: one line on stderr, exit 2. */
 static void usage_exit(const char *msg) {
@@ -293,6 +295,7 @@ static void help_exit(void) {
            "  --group G[,G...]  user, paper, paper-bounds, sizes, small, kinds, kinds-native,\n"
            "                    whole; all (default): the first five\n"
            "  --certify         cfg.certify: auto finishes with the proof (result.certified)\n"
+           "  --objective O     override the default objective (ssd, zncc)\n"
            "  --change C        the cropping groups' templates changed after the resize, as\n"
            "                    another picture would: none (default), contrast (0.6..0.8 t\n"
            "                    + 20..40), gamma (0.6 or 1.6), noise (sigma 8), blur (sigma 1)\n"
@@ -362,6 +365,11 @@ static void parse_options(int argc, char **argv, options *o) {
             template_change = (change_kind)k, ++i;
         } else if (strcmp(a, "--data") == 0) {
             o->data = v, ++i;
+        } else if (strcmp(a, "--objective") == 0) {
+            int k = 0;
+            while (k < EVOREG_OBJECTIVE_COUNT_ && strcmp(evoreg_objective_name((evoreg_objective)k), v) != 0) ++k;
+            if (k == EVOREG_OBJECTIVE_COUNT_) usage_exit("--objective takes ssd or zncc");
+            o->objective = (evoreg_objective)k, o->objective_set = 1, ++i;
         } else if (strcmp(a, "--method") == 0) {
             int k;
             for (k = 0; k < 16; ++k) {
@@ -542,6 +550,7 @@ static evoreg_status make_config(const options *o, const bench_case *c, evoreg_c
         evoreg_config_init(cfg, c->scene->w, c->scene->h, c->tmpl.w, c->tmpl.h);
     if (st != EVOREG_OK) return st;
     if (o->method_set) cfg->method = o->method;
+    if (o->objective_set) cfg->objective = o->objective;
     if (o->budget_set) cfg->budget = o->budget;
     if (o->pixel_budget_set) cfg->pixel_budget = o->pixel_budget;
     cfg->workspace_limit = o->workspace_limit;

@@ -120,7 +120,7 @@ struct Harness {
         Harness *h = static_cast<Harness *>(ctx);
         const Footprint fp = footprint_of(h->tmpl.width, h->tmpl.height, x[2]);
         return footprint_error(h->scene, resampled(ctx, fp.w, fp.h), fp.w, fp.h, real_round(x[0]),
-                               real_round(x[1]), h->penalty)
+                               real_round(x[1]), ssd_terms(h->penalty))
             .error;
     }
     static uint64_t cost(void *ctx, const real *x) {
@@ -148,7 +148,7 @@ void setup(Harness *h, const ImageView &scene, const ImageView &tmpl, real penal
     assert_non_null(h->cache_room);
     Arena arena(h->cache_room, bytes);
     assert_true(h->cache.carve(arena, slots, area, pool));
-    h->im = ImageProblem{scene, tmpl, penalty, Harness::resampled, h, nullptr, 0};
+    h->im = ImageProblem{scene, tmpl, ssd_terms(penalty), Harness::resampled, h, nullptr, 0};
     h->p = Problem{};
     h->p.dim = 3;
     h->p.lower[0] = real_from_int(c.x_min), h->p.upper[0] = real_from_int(c.x_max);
@@ -197,7 +197,7 @@ Scan plain_scan(Harness *h, const Case &c, uint64_t *rng) {
         for (int32_t y = c.y_min; y <= c.y_max; y += c.stride)
             for (int32_t x = c.x_min; x <= c.x_max; x += c.stride) {
                 const uint8_t *t = Harness::resampled(h, f.w, f.h);
-                const value e = footprint_error(h->scene, t, f.w, f.h, x, y, h->penalty).error;
+                const value e = footprint_error(h->scene, t, f.w, f.h, x, y, ssd_terms(h->penalty)).error;
                 const Pose here = {{x, y, f.w, f.h, sc}, e, k};
                 ++s.pairs;
                 if (!have || e < s.best.error) {
@@ -216,7 +216,7 @@ Scan plain_scan(Harness *h, const Case &c, uint64_t *rng) {
                 const ExactPose q = {x, y, f.w, f.h, sc};
                 if (near(q, s.best.pose)) continue;
                 const uint8_t *t = Harness::resampled(h, f.w, f.h);
-                const value e = footprint_error(h->scene, t, f.w, f.h, x, y, h->penalty).error;
+                const value e = footprint_error(h->scene, t, f.w, f.h, x, y, ssd_terms(h->penalty)).error;
                 if (!s.have_rival || e < s.rival.error) s.rival = Pose{q, e, k}, s.have_rival = true;
             }
     if (s.samples == 0) s.sample[s.samples++] = s.last_tie;
@@ -538,12 +538,12 @@ FootprintSums sums(uint64_t n_in, uint64_t n_out, uint64_t ssd) {
 
 void error_formula_on_hand_sums(void **) {
     // Exact in both builds: quarters and halves.
-    assert_true(Error::error(sums(4, 0, 10), real(3)) == value_from_real(real(2.5)));
-    assert_true(Error::error(sums(4, 2, 10), real(3)) == value_from_real(real(8.5)));
-    assert_true(Error::error(sums(0, 9, 0), real(0.5)) == value_from_real(real(4.5)));
-    assert_true(Error::error(sums(1, 0, 0), real(7)) == value(0));
-    assert_true(Error::error(sums(8, 8, 16), real(0)) == value_from_real(real(2)));
-    assert_true(Error::least_error(6, real(0.5)) == value_from_real(real(3)));
+    assert_true(Error::error(sums(4, 0, 10), ssd_terms(real(3))) == value_from_real(real(2.5)));
+    assert_true(Error::error(sums(4, 2, 10), ssd_terms(real(3))) == value_from_real(real(8.5)));
+    assert_true(Error::error(sums(0, 9, 0), ssd_terms(real(0.5))) == value_from_real(real(4.5)));
+    assert_true(Error::error(sums(1, 0, 0), ssd_terms(real(7))) == value(0));
+    assert_true(Error::error(sums(8, 8, 16), ssd_terms(real(0))) == value_from_real(real(2)));
+    assert_true(Error::least_error(6, ssd_terms(real(0.5))) == value_from_real(real(3)));
     // The formula, bit for bit, on random sums; the coarse levels' and the
     // least error's relation to it.
     uint64_t rng = 99;
@@ -556,13 +556,13 @@ void error_formula_on_hand_sums(void **) {
         const uint64_t ssd = n_in == 0 ? 0 : (uint64_t(test_rand(&rng)) * 2654435761u) % (65025 * n_in + 1);
         const real c = real_from_api(EVOREG_REAL(penalties[i % 5]));
         const FootprintSums s = sums(n_in, n_out, ssd);
-        const value e = Error::error(s, c);
+        const value e = Error::error(s, ssd_terms(c));
         assert_true(e == formula(s, c));
-        assert_true(level_error(s, c, 0) == e);
-        assert_true(level_error(s, c, 3) == e);
-        assert_true(!(e < Error::least_error(n_out, c)));
+        assert_true(level_error(s, ssd_terms(c), 0) == e);
+        assert_true(level_error(s, ssd_terms(c), 3) == e);
+        assert_true(!(e < Error::least_error(n_out, ssd_terms(c))));
     }
-    static_assert(Error::kSsdBoundHolds, "the exhaustive's bounds are of the SSD");
+    assert_true(Error::ssd_bound_holds(ssd_terms(real(0))));  // the exhaustive's bounds are of the SSD
 }
 
 // A pose's sums taken pixel by pixel, against the resampled template.
@@ -586,7 +586,7 @@ FootprintSums sums_by_hand(const ImageView &scene, const uint8_t *t, int32_t fw,
 value error_by_hand(Harness *h, int32_t x, int32_t y, int32_t fw, int32_t fh) {
     const uint8_t *t = Harness::resampled(h, fw, fh);
     assert_non_null(t);
-    return Error::error(sums_by_hand(h->scene, t, fw, fh, x, y), h->penalty);
+    return Error::error(sums_by_hand(h->scene, t, fw, fh, x, y), ssd_terms(h->penalty));
 }
 
 void every_path_uses_the_error(void **) {
@@ -609,7 +609,7 @@ void every_path_uses_the_error(void **) {
 
         // The objective, cached and streamed a row at a time, at poses
         // inside, partly and wholly outside.
-        Objective obj(h.scene, h.tmpl, 0, penalty, h.cache);
+        Objective obj(h.scene, h.tmpl, 0, ssd_terms(penalty), h.cache);
         uint8_t row_room[256];
         Tap tap_room[256];
         ColumnTaps taps;
@@ -621,7 +621,7 @@ void every_path_uses_the_error(void **) {
             const value e = error_by_hand(&h, x, y, f.w, f.h);
             assert_true(obj.at(x, y, f.w, f.h).error == e);
             FootprintRows rows(nullptr, h.tmpl, f.w, f.h, row_room, &taps);
-            assert_true(footprint_error_rows(h.scene, rows, f.w, f.h, x, y, penalty).error == e);
+            assert_true(footprint_error_rows(h.scene, rows, f.w, f.h, x, y, ssd_terms(penalty)).error == e);
         }
 
         // The pyramid search's final candidates (level 0, exact errors),

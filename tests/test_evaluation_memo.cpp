@@ -105,7 +105,7 @@ void memo_serves_the_objective(void **) {
     Arena arena(space, sizeof space);
     FootprintCache cache;
     assert_true(cache.carve(arena, 4, 45 * 30, FootprintCache::pool_for(4, 45 * 30)));
-    Objective plain(sv, tv, 0, real(2), cache), remembering(sv, tv, 0, real(2), cache);
+    Objective plain(sv, tv, 0, ssd_terms(real(2)), cache), remembering(sv, tv, 0, ssd_terms(real(2)), cache);
     EvaluationMemo memo;
     memo.attach(memo_room, sizeof memo_room);
     remembering.set_memo(&memo);
@@ -130,7 +130,7 @@ void memo_serves_the_objective(void **) {
     const Evaluation changed = plain.at(10, 12, 30, 20);
     assert_false(changed.error == before.error);
     assert_same_evaluation(remembering.at(10, 12, 30, 20), before);
-    remembering.set_images(sv, tv);
+    remembering.set_images(sv, tv, ssd_terms(real(2)));
     assert_same_evaluation(remembering.at(10, 12, 30, 20), changed);
 }
 

@@ -67,6 +67,7 @@ bool config_defaults(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t t
     c.pyramid.min_side = 6;
     c.pyramid.candidates = 4;
     c.pixel_budget = uint64_t(4096) * uint64_t(scene_w) * uint64_t(scene_h);
+    c.objective = default_objective();
     *cfg = c;
     return fits;
 }
@@ -95,6 +96,13 @@ const char *evoreg_status_string(evoreg_status status) {
 const char *evoreg_method_name(evoreg_method method) {
     switch (enum_value(method)) {
         EVOREG_METHOD_LIST(EVOREG_TEXT_CASE_)
+    default: return nullptr;
+    }
+}
+
+const char *evoreg_objective_name(evoreg_objective objective) {
+    switch (enum_value(objective)) {
+        EVOREG_OBJECTIVE_LIST(EVOREG_TEXT_CASE_)
     default: return nullptr;
     }
 }

@@ -117,6 +117,16 @@ inline real real_lerp(real lo, real hi, real t) { return lo + (hi - lo) * t; }
 // n / 2 for an integer n, e.g. a difference of doubled centres.
 inline real real_half_of(int64_t n) { return static_cast<real>(n) * real(0.5); }
 inline value value_penalty(real c, uint64_t n) { return c * static_cast<real>(n); }
+// scale * (1 - r), r = at / sqrt(aa * tt) a correlation from its centred
+// sums (aa, tt < 2^62, |at| <= sqrt(aa * tt)); r = 0 if either side is
+// flat (aa or tt 0). The zero-mean objective's error (objective/error.h).
+inline value value_mismatch(value scale, int64_t at, uint64_t aa, uint64_t tt) {
+    if (aa == 0 || tt == 0) return scale;
+    real r = static_cast<real>(at) / __builtin_sqrtf(static_cast<real>(aa) * static_cast<real>(tt));
+    if (r > real(1)) r = real(1);
+    if (r < real(-1)) r = real(-1);
+    return scale * (real(1) - r);
+}
 // step * k, the k-th grid offset.
 inline real real_times_count(real step, uint32_t k) { return step * static_cast<real>(k); }
 
@@ -384,6 +394,21 @@ __attribute__((noinline)) inline value value_times(value v, real r) {
 __attribute__((noinline)) inline value value_penalty(real c, uint64_t n) {
     // c >= 0 is validated; n < 2^31 and c.raw < 2^31 keep the product in 62 bits.
     return Q47::from_raw(saturate47(int64_t(c.raw) * int64_t(n)));
+}
+// The float build's, in integers: each side brought to [2^60, 2^62) by an
+// even shift, so that its root lies in [2^30, 2^31) and the product of the
+// roots keeps 60 bits; r in Q30; scale * (1 - r) through 62 bits (scale
+// <= 2 * 255^2 / 4 < 2^15, 1 - r <= 2).
+__attribute__((noinline)) inline value value_mismatch(value scale, int64_t at, uint64_t aa, uint64_t tt) {
+    if (aa == 0 || tt == 0) return scale;
+    const int ka = (__builtin_clzll(aa) - 2) / 2, kt = (__builtin_clzll(tt) - 2) / 2;
+    const uint64_t den = isqrt64(aa << (2 * ka)) * isqrt64(tt << (2 * kt));
+    // |at| 2^(ka + kt) <= sqrt(aa 2^2ka tt 2^2kt) < 2^62: fits.
+    const uint64_t magnitude = uint64_t(at < 0 ? -at : at) << (ka + kt);
+    uint64_t r = magnitude / (den >> 30);
+    if (r > (uint64_t(1) << 30)) r = uint64_t(1) << 30;
+    const int64_t m = (int64_t(1) << 30) - (at < 0 ? -int64_t(r) : int64_t(r));
+    return Q47::from_raw(saturate47((scale.raw * m + (int64_t(1) << 29)) >> 30));
 }
 inline real real_times_count(real step, uint32_t k) {
     return Q16::from_raw(saturate32(int64_t(step.raw) * int64_t(k)));

@@ -1,14 +1,6 @@
 #include "ssd.h"
 
-// Test builds only (make test's budget test): every pixel the kernels
-// compare is reported, so that a test can count the work independently of
-// the run's own accounting. The library proper has no hook.
-#ifdef EVOREG_PIXEL_HOOK
-extern "C" void evoreg_pixel_hook(uint64_t pixels);
-#define EVOREG_COUNT_PIXELS_(n) evoreg_pixel_hook(n)
-#else
-#define EVOREG_COUNT_PIXELS_(n) ((void)0)
-#endif
+#include "pixel_hook.h"
 
 // Three versions of the rectangle SSD, one integer result:
 //   Cortex-M4/M7/M33 (the DSP extension): the assembly kernel of

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "moments.h"
 #include "ssd.h"
 
 namespace evoreg {
@@ -14,21 +15,27 @@ namespace evoreg {
 // A footprint's pixels inside (n_in) and outside (n_out) the scene, and the
 // sums over those inside, a the scene's pixel and t the template's. Every
 // sum is exact, in integers: the same on every build. The SSD objective
-// reads n_in, n_out and ssd. A zero-mean objective adds its own fields here
-// (sum t, sum t^2, sum a, sum a^2, sum a*t), zero-initialised like these,
-// and add_sums() fills them: the callers, which name the fields they set,
-// stay as they are.
+// reads n_in, n_out and ssd; the zero-mean one sa, saa, st, stt besides
+// (sum a, a^2, t, t^2; sum a t = (saa + stt - ssd) / 2), which the kernels
+// fill only when asked (add_sums()'s moments), else leave 0.
 struct FootprintSums {
     uint64_t n_in = 0, n_out = 0;
     uint64_t ssd = 0;  // sum (a - t)^2
+    uint64_t sa = 0, saa = 0, st = 0, stt = 0;
 };
 
 // The sums of a w x h rectangle of the scene at a (rows a_stride apart)
 // against the template's at t (t_stride apart), added to s (the counts are
-// the caller's: the clip's).
+// the caller's: the clip's); the moments too if asked.
 __attribute__((always_inline)) inline void add_sums(FootprintSums &s, const uint8_t *a, size_t a_stride, const uint8_t *t,
-                     size_t t_stride, int32_t w, int32_t h) {
-    s.ssd += ssd(a, a_stride, t, t_stride, w, h);
+                     size_t t_stride, int32_t w, int32_t h, bool moments) {
+    if (!moments) {
+        s.ssd += ssd(a, a_stride, t, t_stride, w, h);
+        return;
+    }
+    PatchMoments m = {s.sa, s.saa, s.st, s.stt, s.ssd};
+    add_moments(a, a_stride, t, t_stride, w, h, &m);
+    s.sa = m.sa, s.saa = m.saa, s.st = m.st, s.stt = m.stt, s.ssd = m.ssd;
 }
 
 // The sums of a footprint wholly inside the scene (n pixels) whose SSD a
@@ -39,6 +46,20 @@ __attribute__((always_inline)) inline FootprintSums inside_sums(uint64_t n, uint
     s.ssd = ssd_sum;
     return s;
 }
+
+// The same with the moments: the scene window's (window_sums()) and the
+// template's whole-footprint sums (tmpl.st, tmpl.stt).
+__attribute__((always_inline)) inline FootprintSums inside_moments(uint64_t n, uint64_t ssd_sum, uint64_t sa,
+                                                                   uint64_t saa, const FootprintSums &tmpl) {
+    FootprintSums s;
+    s.n_in = n;
+    s.ssd = ssd_sum;
+    s.sa = sa, s.saa = saa, s.st = tmpl.st, s.stt = tmpl.stt;
+    return s;
+}
+
+// A footprint template's own sums (st, stt) over its n pixels.
+FootprintSums template_sums(const uint8_t *t, size_t n);
 
 }  // namespace evoreg
 

@@ -68,28 +68,38 @@ int32_t template_levels(int32_t tmpl_w, int32_t tmpl_h) {
     return t;
 }
 
+// The sums of squared differences of horizontal (gx) and vertical (gy)
+// neighbours.
+struct Neighbours {
+    uint64_t gx = 0, gy = 0;
+};
+Neighbours neighbours(const uint8_t *t, Footprint f) {
+    Neighbours g;
+    for (int32_t j = 0; j < f.h; ++j) {
+        const uint8_t *r = t + size_t(j) * size_t(f.w);
+        for (int32_t i = 0; i + 1 < f.w; ++i) {
+            const int32_t d = int32_t(r[i + 1]) - int32_t(r[i]);
+            g.gx += uint64_t(d * d);
+        }
+        if (j + 1 < f.h)
+            for (int32_t i = 0; i < f.w; ++i) {
+                const int32_t d = int32_t(r[i + size_t(f.w)]) - int32_t(r[i]);
+                g.gy += uint64_t(d * d);
+            }
+    }
+    return g;
+}
+
 // The error half a pixel's shift in each axis adds to a perfect match at a
 // level: (gx / 2)^2 + (gy / 2)^2 on average, gx and gy the template's
 // differences between neighbours. A level's scan lands within half a pixel
 // of the truth, so a candidate whose error is within this of the best
 // cannot be told from it there.
 value misalignment(const uint8_t *t, Footprint f) {
-    uint64_t gx = 0, gy = 0;
-    for (int32_t j = 0; j < f.h; ++j) {
-        const uint8_t *r = t + size_t(j) * size_t(f.w);
-        for (int32_t i = 0; i + 1 < f.w; ++i) {
-            const int32_t d = int32_t(r[i + 1]) - int32_t(r[i]);
-            gx += uint64_t(d * d);
-        }
-        if (j + 1 < f.h)
-            for (int32_t i = 0; i < f.w; ++i) {
-                const int32_t d = int32_t(r[i + size_t(f.w)]) - int32_t(r[i]);
-                gy += uint64_t(d * d);
-            }
-    }
+    const Neighbours g = neighbours(t, f);
     value m = value(0);
-    if (f.w > 1) m = m + value_ratio(gx, 4 * uint64_t(f.h) * uint64_t(f.w - 1));
-    if (f.h > 1) m = m + value_ratio(gy, 4 * uint64_t(f.w) * uint64_t(f.h - 1));
+    if (f.w > 1) m = m + value_ratio(g.gx, 4 * uint64_t(f.h) * uint64_t(f.w - 1));
+    if (f.h > 1) m = m + value_ratio(g.gy, 4 * uint64_t(f.w) * uint64_t(f.h - 1));
     return m;
 }
 
@@ -114,8 +124,27 @@ bool resolvable(const uint8_t *t, Footprint f) {
 
 // level_error() out of line, for the positions off the sweeps' path
 // (clipped footprints, streamed rows): one copy, not one a caller.
-__attribute__((noinline)) value error_of(const FootprintSums &s, real penalty, int level) {
-    return level_error(s, penalty, level);
+__attribute__((noinline)) value error_of(const FootprintSums &s, const ErrorTerms &terms, int level) {
+    return level_error(s, terms, level);
+}
+
+// A band's margin for the run's objective: misalignment() for SSD; for the
+// zero-mean objective the same shift's cost in its units, scale (1 - r)
+// with 1 - r = misalignment / (2 variance) of the level's template (the
+// correlation of a template with itself half a pixel off), at most 2.
+value band_margin(const uint8_t *t, Footprint f, const ErrorTerms &terms) {
+    if (!terms.zero_mean()) return misalignment(t, f);
+    const uint64_t n = uint64_t(f.w) * uint64_t(f.h);
+    const FootprintSums ts = template_sums(t, size_t(n));
+    // misalignment() again, as a real (each half below 255^2 / 4).
+    const Neighbours g = neighbours(t, f);
+    real half = real(0);
+    if (f.w > 1) half += real_ratio(g.gx, 4 * uint64_t(f.h) * uint64_t(f.w - 1));
+    if (f.h > 1) half += real_ratio(g.gy, 4 * uint64_t(f.w) * uint64_t(f.h - 1));
+    // n^2 variance, exact: n <= 2^20 at a scanned level, stt < 2^36.
+    const real variance = real_ratio(n * ts.stt - ts.st * ts.st, n * n);
+    const real fraction = variance > real(0) ? half / (variance + variance) : real(2);
+    return value_times(terms.scale, fraction < real(2) ? fraction : real(2));
 }
 
 }  // namespace
@@ -295,7 +324,8 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     moved_ = arena.take_array<Candidate>(wide);
     if (moved_ == nullptr) return false;
     final_ = CandidateList{final_items_, 0, capacity_};
-    sums_ = arena.take_array<uint32_t>(size_t(scan_width(images.scene.width, plan_.levels)));
+    sums_count_ = scan_width(images.scene.width, plan_.levels);
+    sums_ = arena.take_array<uint32_t>(size_t(sums_count_));
     if (sums_ == nullptr) return false;
     band_level_ = -1;
     if (storage.streams) {
@@ -393,14 +423,17 @@ ImageView PyramidSearch::band(int level, int32_t first, int32_t count) {
     return ImageView{band_, w, count, size_t(w)};
 }
 
+template <bool kMoments>
 void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, int32_t xa,
                                     int32_t xb, int32_t ya, int32_t yb, value *errors) {
     const int32_t w = scene_.width(level), h = scene_.height(level);
     const int32_t nx = xb - xa + 1, ny = yb - ya + 1;
     EVOREG_ASSERT(nx <= kSpan && ny <= kSpan);
     // Each position's SSD (the sweep's), its sums made at the end: a
-    // FootprintSums a position would triple this frame on target.
+    // FootprintSums a position would triple this frame on target. The
+    // zero-mean objective's moments (kMoments) are added a row at a time.
     uint64_t sums[kSpan * kSpan] = {};
+    PatchMoments moments[kMoments ? kSpan * kSpan : 1] = {};
     band_level_ = -1;  // the ring and the segment take the band's room
     const int tl = template_level(level, f);
     const size_t ring_row = round_up(size_t(f.w));
@@ -424,6 +457,15 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
                                                : ring_ + size_t(j % ny) * ring_row;
             uint64_t *row_sums = sums + (y - ya) * nx;  // from x = xa
             uint32_t swept[kSpan];
+            if (kMoments) {
+                for (int32_t x = xa; x <= xb; ++x) {
+                    const int32_t i0 = max32(0, -x), i1 = min32(f.w, w - x);
+                    if (i1 > i0)
+                        add_moments(seg + (x + i0 - c0), 0, trow + i0, 0, i1 - i0, 1,
+                                    &moments[(y - ya) * nx + (x - xa)]);
+                }
+                continue;
+            }
             if (xi1 >= xi0) {
                 ssd_sweep(seg + (xi0 - c0), size_t(f.w), trow, f.w, 1, xi1 - xi0 + 1, swept);
                 for (int32_t x = xi0; x <= xi1; ++x) row_sums[x - xa] += swept[x - xi0];
@@ -440,7 +482,11 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
             const int32_t k = (y - ya) * nx + (x - xa);
             FootprintSums s = sums_of(clip(w, h, f.w, f.h, x, y));
             s.ssd = sums[k];
-            errors[k] = error_of(s, images_->penalty, level);
+            if (kMoments) {
+                const PatchMoments &m = moments[k];
+                s.ssd = m.ssd, s.sa = m.sa, s.saa = m.saa, s.st = m.st, s.stt = m.stt;
+            }
+            errors[k] = error_of(s, images_->terms, level);
         }
 }
 
@@ -512,7 +558,8 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
         // in the cache.
         const uint8_t *t = level_template(level, f);
         EVOREG_ASSERT(t != nullptr);
-        const value m = misalignment(t, f);
+        const ErrorTerms &terms = images_->terms;
+        const value m = band_margin(t, f, terms);
         if (margin_[home] < m) margin_[home] = m;
         ++*scanned;
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
@@ -520,7 +567,12 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
         // Positions whose footprint lies wholly inside the scene are swept
         // a row at a time; the others take the clipped formula.
         const int32_t xi0 = max32(x0, 0), xi1 = min32(x1, width - f.w);
-        const bool sweep = area <= kMaxSweepArea && xi1 >= xi0;
+        // The zero-mean objective sweeps a chunk of positions at a time:
+        // its SSDs, window sums and window squares in the row's thirds.
+        const bool moments = Error::moments(terms);
+        const int32_t chunk = moments ? sums_count_ / 3 : xi1 - xi0 + 1;
+        const bool sweep = area <= kMaxSweepArea && xi1 >= xi0 && chunk > 0;
+        const FootprintSums tsums = moments ? template_sums(t, size_t(area)) : FootprintSums{};
         const int32_t ya = placed ? max32(y0, 0) : y0;
         const int32_t yb = placed ? min32(y1, height - f.h) : y1;
         const int32_t xa = placed ? xi0 : x0, xb = placed ? xi1 : x1;
@@ -536,7 +588,7 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
                                         ? scene_.view(level)
                                         : band(level, top, min32(y + f.h, height) - top);
             const bool row_inside = sweep && y >= 0 && y + f.h <= height;
-            if (row_inside)
+            if (row_inside && !moments)
                 ssd_sweep(scene.row(y - top) + xi0, scene.stride, t, f.w, f.h, xi1 - xi0 + 1, sums_);
             // Only a row's local minima are offered: a position with a
             // better neighbour 1 px away is near it, and would lose to it
@@ -547,11 +599,22 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
             };
             value before = value_worst(), here = value_worst();
             for (int32_t x = xa; x <= xb; ++x) {
-                const value e =
-                    row_inside && x >= xi0 && x <= xi1
-                        ? level_error(inside_sums(area, sums_[x - xi0]), images_->penalty, level)
-                        : error_of(footprint_sums(scene, t, f.w, f.h, x, y - top),
-                                   images_->penalty, level);
+                value e;
+                if (row_inside && x >= xi0 && x <= xi1 && moments) {
+                    const int32_t k = (x - xi0) % chunk;
+                    if (k == 0) {
+                        const uint8_t *a = scene.row(y - top) + x;
+                        const int32_t count = min32(chunk, xi1 - x + 1);
+                        ssd_sweep(a, scene.stride, t, f.w, f.h, count, sums_);
+                        window_sums(a, scene.stride, f.w, f.h, count, sums_ + chunk, sums_ + 2 * chunk);
+                    }
+                    e = level_error(inside_moments(area, sums_[k], sums_[chunk + k], sums_[2 * chunk + k], tsums),
+                                    terms, level);
+                } else if (row_inside && x >= xi0 && x <= xi1) {
+                    e = level_error(inside_sums(area, sums_[x - xi0]), terms, level);
+                } else {
+                    e = error_of(footprint_sums(scene, t, f.w, f.h, x, y - top, moments), terms, level);
+                }
                 if (x > xa && !(before < here) && !(e < here)) keep(x - 1, here);
                 before = here, here = e;
             }
@@ -603,7 +666,12 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
         const uint8_t *t = level_template(level, f);
         const bool direct = t != nullptr && scene_.stored(level);
         value streamed[kSpan * kSpan];
-        if (!direct) streamed_errors(level, f, t, xa, xb, ya, yb, streamed);
+        const ErrorTerms &terms = images_->terms;
+        const bool moments = Error::moments(terms);
+        if (!direct && moments) streamed_errors<true>(level, f, t, xa, xb, ya, yb, streamed);
+        if (!direct && !moments) streamed_errors<false>(level, f, t, xa, xb, ya, yb, streamed);
+        const FootprintSums tsums =
+            direct && moments ? template_sums(t, size_t(f.w) * size_t(f.h)) : FootprintSums{};
         // A row's positions wholly inside the scene swept at once (the
         // scan's rule; ssd_sweep is the cheapest SSD on target from four
         // positions on), the others by the clipped formula.
@@ -611,15 +679,19 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
         const int32_t xi0 = max32(xa, 0), xi1 = min32(xb, sv.width - f.w);
         for (int32_t y = ya; y <= yb; ++y) {
-            uint32_t sums[kSpan];
+            uint32_t sums[kSpan], sa[kSpan], saa[kSpan];
             const bool swept = direct && area <= kMaxSweepArea && xi1 >= xi0 && y >= 0 &&
                                y + f.h <= sv.height;
             if (swept) ssd_sweep(sv.row(y) + xi0, sv.stride, t, f.w, f.h, xi1 - xi0 + 1, sums);
+            if (swept && moments) window_sums(sv.row(y) + xi0, sv.stride, f.w, f.h, xi1 - xi0 + 1, sa, saa);
             for (int32_t x = xa; x <= xb; ++x) {
+                const int32_t k = x - xi0;
                 const value e =
                     swept && x >= xi0 && x <= xi1
-                        ? level_error(inside_sums(area, sums[x - xi0]), images_->penalty, level)
-                    : direct ? error_of(footprint_sums(sv, t, f.w, f.h, x, y), images_->penalty, level)
+                        ? level_error(moments ? inside_moments(area, sums[k], sa[k], saa[k], tsums)
+                                              : inside_sums(area, sums[k]),
+                                      terms, level)
+                    : direct ? error_of(footprint_sums(sv, t, f.w, f.h, x, y, moments), terms, level)
                              : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
                 if (!have || e < best.error) best = candidate_at(x, y, size, e), have = true;
             }

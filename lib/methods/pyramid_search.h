@@ -158,6 +158,7 @@ private:
     ImageView band(int level, int32_t first, int32_t count);
     // A local search's errors at [xa, xb] x [ya, yb] (at most 5 x 5) where
     // the scene level or the template is streamed: each row made once.
+    template <bool kMoments>
     void streamed_errors(int level, Footprint f, const uint8_t *t, int32_t xa, int32_t xb,
                          int32_t ya, int32_t yb, value *errors);
     // Scans the sizes whose home level is `home` and whose scan_level() is
@@ -199,6 +200,7 @@ private:
     real *scales_ = nullptr;
     FootprintCache *cache_ = nullptr;
     uint32_t *sums_ = nullptr;  // a row of swept SSDs, one per scene column
+    int32_t sums_count_ = 0;
     uint32_t min_side_ = 8;
     uint32_t capacity_ = 8;
     int32_t x_min_ = 0, x_max_ = 0, y_min_ = 0, y_max_ = 0;

@@ -1,36 +1,25 @@
 // The objective's error from a footprint's sums (kernels/sums.h): one
-// function an objective kind, and what the searches may assume of it. The
+// struct an objective kind, and what the searches may assume of it. The
 // objective (objective.cpp), the pyramid search's levels and the
-// exhaustive's proof all call Error::error() on the kernels' sums.
-//
-// Adding a kind (issue 19's zero-mean one): a struct like SsdError below
-// (its error() and coarse_error() from the sums, its traits), the sums it
-// reads added to FootprintSums and add_sums(), and Error naming it (or a
-// choice between kinds where Error is used).
+// exhaustive's proof all call Error::error() on the kernels' sums, with the
+// run's ErrorTerms (common/objective_set.h): the penalty, and which
+// objective.
 #ifndef EVOREG_ERROR_H
 #define EVOREG_ERROR_H
 
 #include <stdint.h>
 
+#include "../common/image_view.h"
 #include "../common/numeric.h"
+#include "../common/objective_set.h"
 #include "../kernels/sums.h"
 
 namespace evoreg {
 
-// The registration objective of evoreg.h:
+// The paper's objective, EVOREG_OBJECTIVE_SSD of evoreg.h:
 //     error = SSD / n_in + c * n_out
 // (c the penalty, c * n_out alone when no pixel is inside).
 struct SsdError {
-    // The exhaustive's lower bounds (block_bound.h, of the SSD over the
-    // pixels inside) hold for it: the error is non-decreasing in the SSD
-    // for fixed n_in, n_out in both builds, so an integer lower bound L of
-    // the SSD gives error(L) <= the error; and least_error() is never above
-    // it. A kind without this flag is proved by evaluating every pose.
-    static constexpr bool kSsdBoundHolds = true;
-    // The pyramid's coarse levels rank by the same formula over the level's
-    // 2x2 means, with the level's own n_in, n_out (coarse_error()).
-    static constexpr bool kCoarseIsError = true;
-
     // Inlined always (-Os would not): a sweep's caller, n_out = 0, keeps
     // the ratio alone in its loop.
     __attribute__((always_inline)) static value error(const FootprintSums &s, real penalty) {
@@ -41,25 +30,61 @@ struct SsdError {
         const value outside = value_penalty(penalty, s.n_out);
         return s.n_in == 0 ? outside : value_ratio(s.ssd, s.n_in) + outside;
     }
-    // The error at a coarse level of the pyramid search.
-    __attribute__((always_inline)) static value coarse_error(const FootprintSums &s, real penalty) { return error(s, penalty); }
-    // The least error of any footprint with n_out pixels outside (its SSD
-    // term >= 0); non-increasing in n_in, so also over footprints with at
-    // most n_in inside.
-    static value least_error(uint64_t n_out, real penalty) { return value_penalty(penalty, n_out); }
 };
 
-// The objective every path evaluates.
-using Error = SsdError;
+// The zero-mean objective, EVOREG_OBJECTIVE_ZNCC:
+//     error = scale * (1 - r) + c * n_out,   scale = 2 v_T
+// r the correlation of the footprint's pixels inside the scene (0 when
+// either side is flat there), from the sums in integers: n times the
+// centred sums, exact (centred()), then value_mismatch() in the build's
+// numbers.
+struct ZeroMeanError {
+    // n sum a^2 - (sum a)^2, n sum t^2 - (sum t)^2 and n sum a t - sum a
+    // sum t, each scaled down by the same power of two to below 2^62 (the
+    // correlation is their ratio, so unchanged).
+    struct Centred {
+        uint64_t aa, tt;
+        int64_t at;
+    };
+    static Centred centred(const FootprintSums &s);
+    static value error(const FootprintSums &s, const ErrorTerms &terms);
+};
 
-// The error of a pyramid level's footprint (level 0: the objective's).
-__attribute__((always_inline)) inline value level_error(const FootprintSums &s, real penalty, int level) {
-    if constexpr (Error::kCoarseIsError) {
-        (void)level;
-        return Error::error(s, penalty);
-    } else {
-        return level == 0 ? Error::error(s, penalty) : Error::coarse_error(s, penalty);
+// The objective every path evaluates: the run's, from its terms.
+struct Error {
+    __attribute__((always_inline)) static value error(const FootprintSums &s, const ErrorTerms &terms) {
+        if (terms.zero_mean()) return ZeroMeanError::error(s, terms);
+        return SsdError::error(s, terms.penalty);
     }
+    // Whether the exhaustive's lower bounds (block_bound.h, of the SSD over
+    // the pixels inside) hold: for SSD the error is non-decreasing in the
+    // SSD for fixed n_in, n_out in both builds, so an integer lower bound L
+    // of the SSD gives error(L) <= the error. Without them the proof
+    // evaluates every pose the penalty does not exclude.
+    static bool ssd_bound_holds(const ErrorTerms &terms) { return !terms.zero_mean(); }
+    // Whether the kernels must deliver the moments (FootprintSums).
+    static bool moments(const ErrorTerms &terms) { return terms.zero_mean(); }
+    // The least error of any footprint with n_out pixels outside (both
+    // objectives' terms inside are >= 0); non-increasing in n_in, so also
+    // over footprints with at most n_in inside.
+    static value least_error(uint64_t n_out, const ErrorTerms &terms) {
+        return value_penalty(terms.penalty, n_out);
+    }
+};
+
+// A run's terms for `objective` (an evoreg_objective built: validated)
+// and the penalty: the zero-mean scale from the template's own pixels,
+// 2 sum (t - m)^2 / n with m the rounded mean (two passes in integers,
+// below n 255^2; rounding the mean adds at most 1/4 to the variance).
+ErrorTerms error_terms(const ImageView &tmpl, int32_t objective, real penalty);
+
+// The error of a pyramid level's footprint (level 0: the objective's): the
+// same formula over the level's 2x2 means, with the level's own counts and,
+// for the zero-mean objective, the template's own scale (the correlation
+// needs no other).
+__attribute__((always_inline)) inline value level_error(const FootprintSums &s, const ErrorTerms &terms, int level) {
+    (void)level;
+    return Error::error(s, terms);
 }
 
 }  // namespace evoreg

@@ -23,7 +23,7 @@ Clip clip(int32_t scene_w, int32_t scene_h, int32_t fw, int32_t fh, int32_t x, i
 }
 
 FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
-                             int32_t x, int32_t y) {
+                             int32_t x, int32_t y, bool moments) {
     // The part of the footprint [x, x+fw) x [y, y+fh) inside the scene, in
     // footprint coordinates.
     const Clip c = clip(scene.width, scene.height, fw, fh, x, y);
@@ -31,14 +31,14 @@ FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t f
     if (c.n_in != 0)
         add_sums(s, scene.row(y + c.j0) + (x + c.i0), scene.stride,
                  t + static_cast<size_t>(c.j0) * size_t(fw) + c.i0, size_t(fw), c.i1 - c.i0,
-                 c.j1 - c.j0);
+                 c.j1 - c.j0, moments);
     return s;
 }
 
 Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
-                           int32_t x, int32_t y, real penalty) {
-    const FootprintSums s = footprint_sums(scene, t, fw, fh, x, y);
-    return Evaluation{Error::error(s, penalty), fw, fh, s.n_in, s.n_out};
+                           int32_t x, int32_t y, const ErrorTerms &terms) {
+    const FootprintSums s = footprint_sums(scene, t, fw, fh, x, y, Error::moments(terms));
+    return Evaluation{Error::error(s, terms), fw, fh, s.n_in, s.n_out};
 }
 
 const uint8_t *FootprintRows::row(int32_t j, int32_t i0, int32_t i1) {
@@ -51,14 +51,14 @@ const uint8_t *FootprintRows::row(int32_t j, int32_t i0, int32_t i1) {
 }
 
 Evaluation footprint_error_rows(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh,
-                                int32_t x, int32_t y, real penalty) {
+                                int32_t x, int32_t y, const ErrorTerms &terms) {
     const Clip c = clip(scene.width, scene.height, fw, fh, x, y);
     FootprintSums s = sums_of(c);
     if (c.n_in != 0)
         for (int32_t j = c.j0; j < c.j1; ++j)
             add_sums(s, scene.row(y + j) + (x + c.i0), 0, t.row(j, c.i0, c.i1) + c.i0, 0,
-                     c.i1 - c.i0, 1);
-    return Evaluation{Error::error(s, penalty), fw, fh, s.n_in, s.n_out};
+                     c.i1 - c.i0, 1, Error::moments(terms));
+    return Evaluation{Error::error(s, terms), fw, fh, s.n_in, s.n_out};
 }
 
 FootprintRows Objective::rows(int32_t fw, int32_t fh) {
@@ -66,7 +66,7 @@ FootprintRows Objective::rows(int32_t fw, int32_t fh) {
 }
 
 Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
-    if (!overlaps(scene_, fw, fh, x, y)) return footprint_error(scene_, nullptr, fw, fh, x, y, penalty_);
+    if (!overlaps(scene_, fw, fh, x, y)) return footprint_error(scene_, nullptr, fw, fh, x, y, terms_);
     value known;
     if (memo_ != nullptr && memo_->find(x, y, fw, fh, &known)) {
         const Clip c = clip(scene_.width, scene_.height, fw, fh, x, y);
@@ -75,10 +75,10 @@ Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
     const uint8_t *t = cache_.get(tmpl_, tmpl_id_, fw, fh);
     Evaluation e;
     if (t != nullptr) {
-        e = footprint_error(scene_, t, fw, fh, x, y, penalty_);
+        e = footprint_error(scene_, t, fw, fh, x, y, terms_);
     } else {
         FootprintRows rows(nullptr, tmpl_, fw, fh, row_room_, taps_);
-        e = footprint_error_rows(scene_, rows, fw, fh, x, y, penalty_);
+        e = footprint_error_rows(scene_, rows, fw, fh, x, y, terms_);
     }
     if (memo_ != nullptr) memo_->insert(x, y, fw, fh, e.error);
     return e;

@@ -27,7 +27,7 @@ struct Evaluation {
 // template already resampled to it in t (rows fw apart; not read when the
 // footprint misses the scene): Error::error() on footprint_sums().
 Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
-                           int32_t x, int32_t y, real penalty);
+                           int32_t x, int32_t y, const ErrorTerms &terms);
 
 // Where a fw x fh footprint at (x, y) meets the scene: footprint columns
 // [i0, i1) and rows [j0, j1), and its pixels inside and outside.
@@ -46,9 +46,9 @@ __attribute__((always_inline)) inline FootprintSums sums_of(const Clip &c) {
 }
 
 // A footprint's sums: the clip's counts and the kernels' sums over the
-// pixels inside (t as in footprint_error()).
+// pixels inside (t as in footprint_error()), the moments too if asked.
 FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
-                             int32_t x, int32_t y);
+                             int32_t x, int32_t y, bool moments);
 
 // A footprint's resampled template a row at a time: from the cache (rows fw
 // apart), or, for a footprint too large for it, each row resampled into
@@ -72,7 +72,7 @@ private:
 
 // footprint_error() on a template given a row at a time.
 Evaluation footprint_error_rows(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh,
-                                int32_t x, int32_t y, real penalty);
+                                int32_t x, int32_t y, const ErrorTerms &terms);
 
 // True if a fw x fh footprint at (x, y) overlaps the scene.
 inline bool overlaps(const ImageView &scene, int32_t fw, int32_t fh, int32_t x, int32_t y) {
@@ -82,13 +82,16 @@ inline bool overlaps(const ImageView &scene, int32_t fw, int32_t fh, int32_t x, 
 class Objective {
 public:
     // tmpl_id tells this objective's template from others in a shared cache.
-    Objective(const ImageView &scene, const ImageView &tmpl, uint32_t tmpl_id, real penalty,
-              FootprintCache &cache)
-        : scene_(scene), tmpl_(tmpl), tmpl_id_(tmpl_id), penalty_(penalty), cache_(cache) {}
+    Objective(const ImageView &scene, const ImageView &tmpl, uint32_t tmpl_id,
+              const ErrorTerms &terms, FootprintCache &cache)
+        : scene_(scene), tmpl_(tmpl), tmpl_id_(tmpl_id), terms_(terms), cache_(cache) {}
 
-    void set_images(const ImageView &scene, const ImageView &tmpl) {
+    // The images and their error terms (the zero-mean scale is the
+    // template's own).
+    void set_images(const ImageView &scene, const ImageView &tmpl, const ErrorTerms &terms) {
         scene_ = scene;
         tmpl_ = tmpl;
+        terms_ = terms;
         if (memo_ != nullptr) memo_->clear();
     }
 
@@ -113,7 +116,7 @@ private:
     ImageView scene_;
     ImageView tmpl_;
     uint32_t tmpl_id_;
-    real penalty_;
+    ErrorTerms terms_;
     FootprintCache &cache_;
     uint8_t *row_room_ = nullptr;
     ColumnTaps *taps_ = nullptr;

@@ -15,6 +15,7 @@
 #include "../../include/evoreg.h"
 #include "../common/image_view.h"
 #include "../common/numeric.h"
+#include "../common/objective_set.h"
 #include "../common/rng.h"
 #include "../common/workspace.h"
 
@@ -27,7 +28,7 @@ constexpr int kMaxDim = 3;
 // Coordinates are the Problem's: x, y, s.
 struct ImageProblem {
     ImageView scene, tmpl;
-    real penalty;
+    ErrorTerms terms;  // the objective's (penalty, which objective)
     // The template resampled to fw x fh by the objective's rule (rows fw
     // apart), valid until the next call; fw x fh within the footprint at
     // the upper scale bound.

@@ -45,8 +45,9 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     : scene_(view_of(scene)),
       tmpl_(view_of(tmpl)),
       arena_(arena),
-      objective_(scene_, tmpl_, 0, real_from_api(cfg.penalty), cache_),
-      coarse_objective_(scene_, tmpl_, 1, real_from_api(cfg.penalty), cache_),
+      terms_(error_terms(tmpl_, cfg.objective, real_from_api(cfg.penalty))),
+      objective_(scene_, tmpl_, 0, terms_, cache_),
+      coarse_objective_(scene_, tmpl_, 1, terms_, cache_),
       cfg_(cfg) {
     problem_.dim = 3;
     problem_.lower[0] = real_from_int(cfg.x_min);
@@ -63,7 +64,7 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     problem_.value_scale = value(1);
     problem_.coarse = nullptr;
     problem_.cost = problem_cost;
-    images_ = ImageProblem{scene_, tmpl_, real_from_api(cfg.penalty), resampled, this, nullptr, 0};
+    images_ = ImageProblem{scene_, tmpl_, terms_, resampled, this, nullptr, 0};
     problem_.images = &images_;
 }
 
@@ -100,7 +101,7 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
         const int32_t f = int32_t(cfg_.simplex.preprocess_factor);
         ImageView s, t;
         if (!spec.grid_images(arena_, scene_, tmpl_, f, &s, &t)) return EVOREG_ERR_WORKSPACE;
-        coarse_objective_.set_images(s, t);
+        coarse_objective_.set_images(s, t, terms_);
         coarse_factor_ = f;
         coarse_tmpl_w_ = t.width;
         coarse_tmpl_h_ = t.height;

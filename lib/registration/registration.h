@@ -72,6 +72,7 @@ private:
     bool streams_ = false;  // under a workspace limit (workspace_plan.h)
     size_t full_area_ = 0;  // the footprint at s_max
     EvaluationMemo memo_;  // once the search has run: the polish's, the method's, the verdict's
+    ErrorTerms terms_;     // the objective's: before the objectives, which copy them
     Objective objective_;
     Objective coarse_objective_;
     int32_t coarse_factor_ = 1;

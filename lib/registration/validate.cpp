@@ -169,6 +169,7 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     const evoreg_status limits = check_limits(*cfg);
     if (limits != EVOREG_OK) return limits;
     if (cfg->certify != 0 && prover_spec() == nullptr) return EVOREG_ERR_CONFIG;
+    if (!objective_in_build(enum_value(cfg->objective))) return EVOREG_ERR_CONFIG;
 
     Geometry out;
     const Footprint smallest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_min));

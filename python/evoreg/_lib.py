@@ -114,7 +114,8 @@ class Config(ctypes.Structure):
                 ("pyramid", PyramidConfig),
                 ("pixel_budget", ctypes.c_uint64),
                 ("workspace_limit", ctypes.c_uint64),
-                ("certify", ctypes.c_int32)]
+                ("certify", ctypes.c_int32),
+                ("objective", c_enum)]
 
 
 class Evaluation(ctypes.Structure):

@@ -1,0 +1,67 @@
+// The objectives this build of the library holds (evoreg.h, "Objectives"),
+// as compile-time facts, and what an objective's error reads besides a
+// footprint's sums. Read where a build without an objective must leave its
+// code out (if constexpr), so that an SSD-only firmware carries none of the
+// zero-mean objective's.
+#ifndef EVOREG_OBJECTIVE_SET_H
+#define EVOREG_OBJECTIVE_SET_H
+
+#include "numeric.h"
+
+namespace evoreg {
+
+// EVOREG_OBJECTIVES, a comma-separated list of evoreg_objective constants
+// given when the library is compiled, or every objective.
+#ifdef EVOREG_OBJECTIVES
+inline constexpr evoreg_objective kBuiltObjectives[] = {EVOREG_OBJECTIVES};
+#else
+#define EVOREG_OBJECTIVE_BUILT_(name, number, text) name,
+inline constexpr evoreg_objective kBuiltObjectives[] = {EVOREG_OBJECTIVE_LIST(EVOREG_OBJECTIVE_BUILT_)};
+#undef EVOREG_OBJECTIVE_BUILT_
+#endif
+
+consteval bool objective_built(int32_t objective) {
+    for (const evoreg_objective o : kBuiltObjectives)
+        if (int32_t(o) == objective) return true;
+    return false;
+}
+
+consteval bool built_objectives_known() {
+    for (const evoreg_objective o : kBuiltObjectives)
+        if (int32_t(o) < 0 || int32_t(o) >= EVOREG_OBJECTIVE_COUNT_) return false;
+    return true;
+}
+static_assert(built_objectives_known(), "EVOREG_OBJECTIVES lists evoreg_objective constants only");
+
+// Whether a config's objective (read as an int) is one this build holds.
+inline bool objective_in_build(int32_t objective) {
+    for (const evoreg_objective o : kBuiltObjectives)
+        if (int32_t(o) == objective) return true;
+    return false;
+}
+
+// evoreg_config_init()'s objective: SSD if built, else the lowest built.
+consteval evoreg_objective default_objective() {
+    if (objective_built(EVOREG_OBJECTIVE_SSD)) return EVOREG_OBJECTIVE_SSD;
+    for (int32_t o = 0;; ++o)
+        if (objective_built(o)) return static_cast<evoreg_objective>(o);
+}
+
+// Whether the zero-mean objective's code is built at all.
+inline constexpr bool kZeroMeanBuilt = objective_built(EVOREG_OBJECTIVE_ZNCC);
+
+// What an objective's error reads besides a footprint's sums: the penalty
+// c, and for the zero-mean objective its scale 2 v_T (twice the template's
+// own variance). zero_mean() is a constant false in a build without it.
+struct ErrorTerms {
+    value scale;
+    real penalty;
+    bool zero_mean_flag;
+    bool zero_mean() const { return kZeroMeanBuilt && zero_mean_flag; }
+};
+
+inline ErrorTerms ssd_terms(real penalty) { return ErrorTerms{value(0), penalty, false}; }
+
+}  // namespace evoreg
+
+#endif

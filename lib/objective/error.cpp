@@ -1,0 +1,91 @@
+#include "error.h"
+
+namespace evoreg {
+
+namespace {
+
+// 128-bit products and differences in 64-bit halves, for footprints above
+// 2^24 pixels (whose n sum a^2 can pass 64 bits): exact, the same on every
+// build.
+struct Wide {
+    uint64_t hi, lo;
+};
+
+Wide times(uint64_t a, uint64_t b) {
+    const uint64_t a0 = a & 0xFFFFFFFFu, a1 = a >> 32, b0 = b & 0xFFFFFFFFu, b1 = b >> 32;
+    const uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    const uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFu) + (p10 & 0xFFFFFFFFu);
+    return Wide{p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32), (mid << 32) | (p00 & 0xFFFFFFFFu)};
+}
+
+bool below(Wide a, Wide b) { return a.hi < b.hi || (a.hi == b.hi && a.lo < b.lo); }
+
+Wide minus(Wide a, Wide b) { return Wide{a.hi - b.hi - (a.lo < b.lo ? 1u : 0u), a.lo - b.lo}; }
+
+int bit_length(Wide v) {
+    if (v.hi != 0) return 128 - __builtin_clzll(v.hi);
+    return v.lo == 0 ? 0 : 64 - __builtin_clzll(v.lo);
+}
+
+uint64_t shifted(Wide v, int k) {
+    if (k == 0) return v.lo;
+    if (k >= 64) return v.hi >> (k - 64);
+    return (v.lo >> k) | (v.hi << (64 - k));
+}
+
+}  // namespace
+
+ZeroMeanError::Centred ZeroMeanError::centred(const FootprintSums &s) {
+    const uint64_t n = s.n_in;
+    const uint64_t sat = (s.saa + s.stt - s.ssd) / 2;  // exact: the sum of a t
+    Centred c;
+    if (n <= (uint64_t(1) << 24)) {
+        // n sum a^2 <= n^2 255^2 < 2^64, (sum a)^2 <= (255 n)^2 < 2^64, and
+        // each centred sum is below n^2 255^2 / 4 < 2^62: exact in 64 bits
+        // (the cross term's difference modulo 2^64, then signed).
+        c.aa = n * s.saa - s.sa * s.sa;
+        c.tt = n * s.stt - s.st * s.st;
+        c.at = static_cast<int64_t>(n * sat - s.sa * s.st);
+        return c;
+    }
+    const Wide aa = minus(times(n, s.saa), times(s.sa, s.sa));
+    const Wide tt = minus(times(n, s.stt), times(s.st, s.st));
+    const Wide p = times(n, sat), q = times(s.sa, s.st);
+    const bool negative = below(p, q);
+    const Wide at = negative ? minus(q, p) : minus(p, q);
+    const int most = bit_length(aa) > bit_length(tt) ? bit_length(aa) : bit_length(tt);
+    const int k = most > 62 ? most - 62 : 0;  // |at| <= max(aa, tt): it fits too
+    c.aa = shifted(aa, k), c.tt = shifted(tt, k);
+    const uint64_t m = shifted(at, k);
+    c.at = negative ? -static_cast<int64_t>(m) : static_cast<int64_t>(m);
+    return c;
+}
+
+value ZeroMeanError::error(const FootprintSums &s, const ErrorTerms &terms) {
+    const value outside = value_penalty(terms.penalty, s.n_out);
+    if (s.n_in == 0) return outside;
+    const Centred c = centred(s);
+    const value inside = value_mismatch(terms.scale, c.at, c.aa, c.tt);
+    return s.n_out == 0 ? inside : inside + outside;
+}
+
+ErrorTerms error_terms(const ImageView &tmpl, int32_t objective, real penalty) {
+    ErrorTerms terms = ssd_terms(penalty);
+    if (!kZeroMeanBuilt || objective != EVOREG_OBJECTIVE_ZNCC) return terms;
+    terms.zero_mean_flag = true;
+    const uint64_t n = uint64_t(tmpl.width) * uint64_t(tmpl.height);
+    uint64_t sum = 0;
+    for (int32_t j = 0; j < tmpl.height; ++j)
+        for (int32_t i = 0; i < tmpl.width; ++i) sum += tmpl.row(j)[i];
+    const int32_t mean = int32_t((sum + n / 2) / n);
+    uint64_t squares = 0;
+    for (int32_t j = 0; j < tmpl.height; ++j)
+        for (int32_t i = 0; i < tmpl.width; ++i) {
+            const int32_t d = int32_t(tmpl.row(j)[i]) - mean;
+            squares += uint64_t(d * d);
+        }
+    terms.scale = value_ratio(2 * squares, n);
+    return terms;
+}
+
+}  // namespace evoreg
