@@ -809,7 +809,8 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * scratch is what the method needs besides the footprint cache: its
  * pre-processing's bytes plus its own,
  *   pre-processing PYRAMID (and auto): EVOREG_PYRAMID_BYTES(scene_w, scene_h,
- *            tmpl_w, tmpl_h, fw_max, fh_max, pyramid.candidates)
+ *            tmpl_w, tmpl_h, fw_max, fh_max, pyramid.candidates), plus
+ *            EVOREG_ZNCC_BYTES(scene_w) with the ZNCC objective
  *   pre-processing GRID (simplex): EVOREG_PREPROCESS_BYTES(scene_w, scene_h,
  *            tmpl_w, tmpl_h, preprocess_factor)   (the box-filtered images)
  *   pre-processing NONE: 0
@@ -848,6 +849,10 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
      EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 8u) +                             \
      EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 4u) +                             \
      EVOREG_ROUND_UP_((size_t)(scene_w) * 4u))
+/* With cfg.objective EVOREG_OBJECTIVE_ZNCC the pyramid search (pre-processing
+ * PYRAMID and auto) adds its rows of prefix sums:
+ *   EVOREG_ZNCC_BYTES(scene_w) */
+#define EVOREG_ZNCC_BYTES(scene_w) (EVOREG_ROUND_UP_(((size_t)(scene_w) + 1u) * 24u) + 64u)
 #ifdef EVOREG_FIXED_POINT
 #define EVOREG_AGENT_BYTES_ 64u  /* Q16.16 genes and a 64-bit error */
 #else
@@ -870,9 +875,9 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * library's struct for the build and the pointer size (static_assert in
  * registration.cpp, within 64 bytes of it on the builds it is tested on). */
 #ifdef EVOREG_FIXED_POINT
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1592u + 152u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1640u + 152u * sizeof(void *))
 #else
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1400u + 152u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1464u + 152u * sizeof(void *))
 #endif
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes)                         \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + EVOREG_STATE_BYTES + (size_t)(cache_bytes) + \

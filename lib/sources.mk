@@ -6,6 +6,7 @@ LIB_SOURCES := \
 	lib/kernels/image_pyramid.cpp \
 	lib/kernels/moments.cpp \
 	lib/kernels/resample.cpp \
+	lib/kernels/scan_moments.cpp \
 	lib/kernels/ssd.cpp \
 	lib/objective/block_bound.cpp \
 	lib/objective/error.cpp \

@@ -122,7 +122,9 @@ inline value value_penalty(real c, uint64_t n) { return c * static_cast<real>(n)
 // flat (aa or tt 0). The zero-mean objective's error (objective/error.h).
 inline value value_mismatch(value scale, int64_t at, uint64_t aa, uint64_t tt) {
     if (aa == 0 || tt == 0) return scale;
-    real r = static_cast<real>(at) / __builtin_sqrtf(static_cast<real>(aa) * static_cast<real>(tt));
+    // Through int64_t (both below 2^62): a signed conversion is one instruction.
+    const real a = static_cast<real>(static_cast<int64_t>(aa)), t = static_cast<real>(static_cast<int64_t>(tt));
+    real r = static_cast<real>(at) / __builtin_sqrtf(a * t);
     if (r > real(1)) r = real(1);
     if (r < real(-1)) r = real(-1);
     return scale * (real(1) - r);

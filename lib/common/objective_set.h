@@ -50,6 +50,11 @@ consteval evoreg_objective default_objective() {
 // Whether the zero-mean objective's code is built at all.
 inline constexpr bool kZeroMeanBuilt = objective_built(EVOREG_OBJECTIVE_ZNCC);
 
+// Whether a (validated) config asks for the zero-mean objective.
+inline bool zero_mean_objective(const evoreg_config &cfg) {
+    return kZeroMeanBuilt && cfg.objective == EVOREG_OBJECTIVE_ZNCC;
+}
+
 // What an objective's error reads besides a footprint's sums: the penalty
 // c, and for the zero-mean objective its scale 2 v_T (twice the template's
 // own variance). zero_mean() is a constant false in a build without it.

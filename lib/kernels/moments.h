@@ -18,12 +18,27 @@ struct PatchMoments {
 };
 void add_moments(const uint8_t *a, size_t a_stride, const uint8_t *t, size_t t_stride, int32_t w,
                  int32_t h, PatchMoments *out);
+// The same but the template's own sums (st, stt left as they are): for a
+// footprint whose template sums are known already.
+void add_scene_moments(const uint8_t *a, size_t a_stride, const uint8_t *t, size_t t_stride,
+                       int32_t w, int32_t h, PatchMoments *out);
 
-// The sums of a and a^2 over the w x h windows at `count` consecutive
-// positions of a row (window k starts at a + k), w * h <= kMaxSweepArea
-// (ssd.h) so that each fits 32 bits: a running sum along each row.
-void window_sums(const uint8_t *a, size_t a_stride, int32_t w, int32_t h, int32_t count,
-                 uint32_t *sa, uint32_t *saa);
+// The sum of a w x h rectangle's pixels and of their squares, added to
+// *sum and *squares (rows in 32 bits, as add_moments()).
+void add_box_sums(const uint8_t *a, size_t a_stride, int32_t w, int32_t h, uint64_t *sum,
+                  uint64_t *squares);
+
+// Windows' sums by columns: the sums of a and a^2 down each of `columns`
+// columns over `rows` rows (set), moved down a row (the row leaving, the
+// row entering), and the w-wide windows' sums over them at `count`
+// positions (count + w - 1 <= columns). Each column's sums below 2^32 (rows
+// * 255^2 < 2^32) keep them exact modulo 2^32.
+void column_sums(const uint8_t *a, size_t a_stride, int32_t columns, int32_t rows, uint32_t *ca,
+                 uint32_t *caa);
+void move_columns(const uint8_t *leaving, const uint8_t *entering, int32_t columns, uint32_t *ca,
+                  uint32_t *caa);
+void column_windows(const uint32_t *ca, const uint32_t *caa, int32_t w, int32_t count,
+                    uint64_t *sa, uint64_t *saa);
 
 }  // namespace evoreg
 

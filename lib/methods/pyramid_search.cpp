@@ -4,6 +4,7 @@
 #include "../common/invariant.h"
 #include "../objective/objective.h"
 #include "../kernels/resample.h"
+#include "../kernels/scan_moments.h"
 #include "../kernels/sums.h"
 
 namespace evoreg {
@@ -267,6 +268,9 @@ size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
                        round_up(EVOREG_PYRAMID_BAND_(candidates) * sizeof(Candidate)) +
                    round_up(size_t(plan.sizes) * sizeof(Footprint)) + round_up(size_t(plan.sizes) * sizeof(real)) +
                    round_up(size_t(scan_width(scene_w, plan.levels)) * sizeof(uint32_t));
+    if (st.zero_mean)
+        total += round_up(sizeof(ScanMoments)) +
+                 round_up(ScanMoments::entries_of(scan_width(scene_w, plan.levels)) * sizeof(uint32_t));
     if (!st.streams) return total;
     const size_t rows = local_rows_bytes(fw_max);
     const size_t band = band_bytes(st);
@@ -274,10 +278,11 @@ size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
 }
 
 size_t PyramidSearch::bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
-                            int32_t fw_max, int32_t fh_max, uint32_t candidates) {
+                            int32_t fw_max, int32_t fh_max, uint32_t candidates, bool zero_mean) {
     // The header's bound, so that its macro and evoreg_workspace_size()
     // agree; carve() takes at most this (see the header's terms).
-    return EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates);
+    return EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates) +
+           (zero_mean ? EVOREG_ZNCC_BYTES(scene_w) : 0);
 }
 
 bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCache &cache,
@@ -327,6 +332,15 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     sums_count_ = scan_width(images.scene.width, plan_.levels);
     sums_ = arena.take_array<uint32_t>(size_t(sums_count_));
     if (sums_ == nullptr) return false;
+    if (storage.zero_mean) {
+        // Placed in the workspace, as its rows: a registration's state (an
+        // SSD firmware's too) carries a pointer alone.
+        void *record = arena.take(sizeof(ScanMoments));
+        uint32_t *room = arena.take_array<uint32_t>(ScanMoments::entries_of(sums_count_));
+        if (record == nullptr || room == nullptr) return false;
+        scan_moments_ = new (record, Placement{}) ScanMoments;
+        scan_moments_->attach(room, sums_count_);
+    }
     band_level_ = -1;
     if (storage.streams) {
         const PyramidNeeds n = needs(images.scene.width, images.scene.height, images.tmpl.width,
@@ -567,12 +581,13 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
         // Positions whose footprint lies wholly inside the scene are swept
         // a row at a time; the others take the clipped formula.
         const int32_t xi0 = max32(x0, 0), xi1 = min32(x1, width - f.w);
-        // The zero-mean objective sweeps a chunk of positions at a time:
-        // its SSDs, window sums and window squares in the row's thirds.
+        const bool sweep = area <= kMaxSweepArea && xi1 >= xi0;
+        // The zero-mean objective's sums at each position from prefix sums
+        // (ScanMoments), within 32 bits as the sweep's; a larger footprint
+        // takes the kernels' moments position by position.
         const bool moments = Error::moments(terms);
-        const int32_t chunk = moments ? sums_count_ / 3 : xi1 - xi0 + 1;
-        const bool sweep = area <= kMaxSweepArea && xi1 >= xi0 && chunk > 0;
-        const FootprintSums tsums = moments ? template_sums(t, size_t(area)) : FootprintSums{};
+        const bool prefixed = moments && area <= kMaxSweepArea && scan_moments_ != nullptr;
+        if (prefixed) scan_moments_->start(t, f.w, f.h);
         const int32_t ya = placed ? max32(y0, 0) : y0;
         const int32_t yb = placed ? min32(y1, height - f.h) : y1;
         const int32_t xa = placed ? xi0 : x0, xb = placed ? xi1 : x1;
@@ -588,8 +603,9 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
                                         ? scene_.view(level)
                                         : band(level, top, min32(y + f.h, height) - top);
             const bool row_inside = sweep && y >= 0 && y + f.h <= height;
-            if (row_inside && !moments)
+            if (row_inside)
                 ssd_sweep(scene.row(y - top) + xi0, scene.stride, t, f.w, f.h, xi1 - xi0 + 1, sums_);
+            if (prefixed) scan_moments_->row(scene, top, width, height, y, scene_.stored(level));
             // Only a row's local minima are offered: a position with a
             // better neighbour 1 px away is near it, and would lose to it
             // (offer()), at the cost of the list's near() tests.
@@ -599,18 +615,15 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
             };
             value before = value_worst(), here = value_worst();
             for (int32_t x = xa; x <= xb; ++x) {
+                const bool swept = row_inside && x >= xi0 && x <= xi1;
                 value e;
-                if (row_inside && x >= xi0 && x <= xi1 && moments) {
-                    const int32_t k = (x - xi0) % chunk;
-                    if (k == 0) {
-                        const uint8_t *a = scene.row(y - top) + x;
-                        const int32_t count = min32(chunk, xi1 - x + 1);
-                        ssd_sweep(a, scene.stride, t, f.w, f.h, count, sums_);
-                        window_sums(a, scene.stride, f.w, f.h, count, sums_ + chunk, sums_ + 2 * chunk);
-                    }
-                    e = level_error(inside_moments(area, sums_[k], sums_[chunk + k], sums_[2 * chunk + k], tsums),
-                                    terms, level);
-                } else if (row_inside && x >= xi0 && x <= xi1) {
+                if (prefixed) {
+                    // The SSD as SSD's path has it, the moments added.
+                    FootprintSums s = swept ? inside_sums(area, sums_[x - xi0])
+                                            : footprint_sums(scene, t, f.w, f.h, x, y - top, false);
+                    scan_moments_->add_at(x, &s);
+                    e = error_of(s, terms, level);
+                } else if (swept) {
                     e = level_error(inside_sums(area, sums_[x - xi0]), terms, level);
                 } else {
                     e = error_of(footprint_sums(scene, t, f.w, f.h, x, y - top, moments), terms, level);
@@ -678,12 +691,31 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
         const ImageView sv = direct ? scene_.view(level) : ImageView{};
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
         const int32_t xi0 = max32(xa, 0), xi1 = min32(xb, sv.width - f.w);
+        const int32_t span = xi1 - xi0 + 1, columns = span + f.w - 1;
+        size_t room_entries = 0;
+        uint32_t *room = scan_moments_ != nullptr ? scan_moments_->room(&room_entries) : nullptr;
+        int32_t columns_at = ya - 2;  // the row the column sums start at (none yet)
         for (int32_t y = ya; y <= yb; ++y) {
-            uint32_t sums[kSpan], sa[kSpan], saa[kSpan];
+            uint32_t sums[kSpan];
+            uint64_t sa[kSpan] = {}, saa[kSpan] = {};
             const bool swept = direct && area <= kMaxSweepArea && xi1 >= xi0 && y >= 0 &&
                                y + f.h <= sv.height;
             if (swept) ssd_sweep(sv.row(y) + xi0, sv.stride, t, f.w, f.h, xi1 - xi0 + 1, sums);
-            if (swept && moments) window_sums(sv.row(y) + xi0, sv.stride, f.w, f.h, xi1 - xi0 + 1, sa, saa);
+            // The windows' sums by columns, moved down a row from the
+            // last swept row's, in the scans' prefix rows (free here) when
+            // they hold them; else one by one.
+            if (swept && moments && 2 * size_t(columns) <= room_entries) {
+                if (columns_at != y - 1)
+                    column_sums(sv.row(y) + xi0, sv.stride, columns, f.h, room, room + columns);
+                else
+                    move_columns(sv.row(y - 1) + xi0, sv.row(y - 1 + f.h) + xi0, columns, room,
+                                 room + columns);
+                columns_at = y;
+                column_windows(room, room + columns, f.w, span, sa, saa);
+            } else {
+                for (int32_t x = xi0; swept && moments && x <= xi1; ++x)
+                    add_box_sums(sv.row(y) + x, sv.stride, f.w, f.h, &sa[x - xi0], &saa[x - xi0]);
+            }
             for (int32_t x = xa; x <= xb; ++x) {
                 const int32_t k = x - xi0;
                 const value e =

@@ -38,6 +38,7 @@
 #include "../common/numeric.h"
 #include "../optim/optimiser.h"
 #include "../kernels/resample.h"
+#include "../kernels/scan_moments.h"
 #include "../common/workspace.h"
 
 namespace evoreg {
@@ -67,6 +68,7 @@ struct PyramidStorage {
     int scene_from = 1;   // first stored scene level (above the last: none)
     int tmpl_from = 1;    // first stored template level
     bool streams = false; // carve the rows that streaming needs
+    bool zero_mean = false;  // the zero-mean objective's prefix rows (ScanMoments)
 };
 
 // What a search with some storage takes (PyramidSearch::needs()).
@@ -93,8 +95,9 @@ public:
     // What evoreg_workspace_size() counts (EVOREG_PYRAMID_BYTES): a bound
     // on what carve() takes, term by term (levels, bands, size table, sums).
     // It needs no plan: the sizes enter only through fw_max + fh_max.
+    // The zero-mean objective adds EVOREG_ZNCC_BYTES(scene_w).
     static size_t bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
-                        int32_t fw_max, int32_t fh_max, uint32_t candidates);
+                        int32_t fw_max, int32_t fh_max, uint32_t candidates, bool zero_mean);
 
     // The plan and the workspace of a search (a valid config), for any
     // storage.
@@ -201,6 +204,7 @@ private:
     FootprintCache *cache_ = nullptr;
     uint32_t *sums_ = nullptr;  // a row of swept SSDs, one per scene column
     int32_t sums_count_ = 0;
+    ScanMoments *scan_moments_ = nullptr;  // the zero-mean objective's (storage.zero_mean)
     uint32_t min_side_ = 8;
     uint32_t capacity_ = 8;
     int32_t x_min_ = 0, x_max_ = 0, y_min_ = 0, y_max_ = 0;

@@ -65,6 +65,19 @@ FootprintRows Objective::rows(int32_t fw, int32_t fh) {
     return FootprintRows(cache_.get(tmpl_, tmpl_id_, fw, fh), tmpl_, fw, fh, row_room_, taps_);
 }
 
+Evaluation Objective::inside_moments(const uint8_t *t, int32_t x, int32_t y, int32_t fw, int32_t fh) {
+    if (sums_fw_ != fw || sums_fh_ != fh) {
+        const FootprintSums own = template_sums(t, size_t(fw) * size_t(fh));
+        sums_fw_ = fw, sums_fh_ = fh, tmpl_st_ = own.st, tmpl_stt_ = own.stt;
+    }
+    PatchMoments m = {0, 0, tmpl_st_, tmpl_stt_, 0};
+    add_scene_moments(scene_.row(y) + x, scene_.stride, t, size_t(fw), fw, fh, &m);
+    FootprintSums s;
+    s.n_in = uint64_t(fw) * uint64_t(fh);
+    s.ssd = m.ssd, s.sa = m.sa, s.saa = m.saa, s.st = m.st, s.stt = m.stt;
+    return Evaluation{Error::error(s, terms_), fw, fh, s.n_in, 0};
+}
+
 Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
     if (!overlaps(scene_, fw, fh, x, y)) return footprint_error(scene_, nullptr, fw, fh, x, y, terms_);
     value known;
@@ -74,7 +87,10 @@ Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
     }
     const uint8_t *t = cache_.get(tmpl_, tmpl_id_, fw, fh);
     Evaluation e;
-    if (t != nullptr) {
+    if (t != nullptr && Error::moments(terms_) && x >= 0 && y >= 0 && x + fw <= scene_.width &&
+        y + fh <= scene_.height) {
+        e = inside_moments(t, x, y, fw, fh);
+    } else if (t != nullptr) {
         e = footprint_error(scene_, t, fw, fh, x, y, terms_);
     } else {
         FootprintRows rows(nullptr, tmpl_, fw, fh, row_room_, taps_);

@@ -92,6 +92,7 @@ public:
         scene_ = scene;
         tmpl_ = tmpl;
         terms_ = terms;
+        sums_fw_ = 0;
         if (memo_ != nullptr) memo_->clear();
     }
 
@@ -113,9 +114,15 @@ public:
     const ImageView &tmpl() const { return tmpl_; }
 
 private:
+    // The zero-mean objective's footprint wholly inside: the scene's sums
+    // with the resampled template's own, remembered for the last size.
+    Evaluation inside_moments(const uint8_t *t, int32_t x, int32_t y, int32_t fw, int32_t fh);
+
     ImageView scene_;
     ImageView tmpl_;
     uint32_t tmpl_id_;
+    int32_t sums_fw_ = 0, sums_fh_ = 0;  // the size tmpl_st_, tmpl_stt_ are of (0: none)
+    uint64_t tmpl_st_ = 0, tmpl_stt_ = 0;
     ErrorTerms terms_;
     FootprintCache &cache_;
     uint8_t *row_room_ = nullptr;

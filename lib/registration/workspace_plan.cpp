@@ -16,6 +16,7 @@ evoreg_status plan_within_limit(const evoreg_config &cfg, const ImageSizes &im, 
     const bool pyramid = uses_pyramid(cfg);
     PyramidNeeds needs = {};
     PyramidStorage st;
+    st.zero_mean = zero_mean_objective(cfg);
     size_t min_area = 1;
     if (pyramid) {
         needs = PyramidSearch::needs(im.scene_w, im.scene_h, im.tmpl_w, im.tmpl_h,
