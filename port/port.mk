@@ -65,14 +65,20 @@ $(foreach cpu,$(PORT_CPUS),$(eval $(call port_cpu,$(cpu))))
 # (-DEVOREG_METHODS=...) and a firmware calling it, per method and core, for
 # the flash table of `make port`. Only the sources that name the method set
 # differ from the whole library's objects; the rest are shared.
-PORT_METHODS := auto exhaustive simplex annealing genetic swarm
+# Each with the paper's objective alone (-DEVOREG_OBJECTIVES), and auto with
+# the zero-mean one alone (auto-zncc).
+PORT_METHODS := auto exhaustive simplex annealing genetic swarm auto-zncc
 PORT_ENUM_auto := EVOREG_METHOD_AUTO
+PORT_ENUM_auto-zncc := EVOREG_METHOD_AUTO
 PORT_ENUM_exhaustive := EVOREG_METHOD_EXHAUSTIVE
 PORT_ENUM_simplex := EVOREG_METHOD_SIMPLEX
 PORT_ENUM_annealing := EVOREG_METHOD_ANNEALING
 PORT_ENUM_genetic := EVOREG_METHOD_GENETIC
 PORT_ENUM_swarm := EVOREG_METHOD_SWARM
-PORT_SET_SOURCES := $(shell grep -lE 'EVOREG_METHODS|method_built|default_method' $(LIB_SOURCES))
+PORT_OBJECTIVE = $(if $(filter %-zncc,$(1)),EVOREG_OBJECTIVE_ZNCC,EVOREG_OBJECTIVE_SSD)
+# The sources that name a method or objective set, or ask the run's
+# objective (whose code an SSD-only build leaves out).
+PORT_SET_SOURCES := $(shell grep -lE 'EVOREG_METHODS|method_built|default_method|objective_built|default_objective|objective_in_build|zero_mean|Error::' $(LIB_SOURCES))
 PORT_LINK = $(PORT_CXX) -mcpu=$(1) $(PORT_FLAGS) -nostdlib -T port/target/cm.ld -Wl,--gc-sections
 
 # $(1): core, $(2): method
@@ -80,7 +86,8 @@ define port_set
 $(BUILD_ROOT)/port/$(1)/only-$(2)/%.o: %.cpp
 	@mkdir -p $$(@D)
 	@$$(if $$(Q),echo "  ARMCXX  $$< ($(1), $(2) only)")
-	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DEVOREG_METHODS=$$(PORT_ENUM_$(2)) $$(DEPFLAGS) -c $$< -o $$@
+	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DEVOREG_METHODS=$$(PORT_ENUM_$(2)) \
+	  -DEVOREG_OBJECTIVES=$$(call PORT_OBJECTIVE,$(2)) $$(DEPFLAGS) -c $$< -o $$@
 
 $(BUILD_ROOT)/port/$(1)/only-$(2)/libevoreg-q16.a: $$(filter-out $$(PORT_SET_SOURCES:%.cpp=$(BUILD_ROOT)/port/$(1)/%.o),$$(PORT_LIB_OBJECTS_$(1))) \
 		$$(PORT_SET_SOURCES:%.cpp=$(BUILD_ROOT)/port/$(1)/only-$(2)/%.o) FORCE_PORT
@@ -200,6 +207,10 @@ PORT_REGISTER_CHECK = \
 	          <(grep '^lowmem.*: pose' $(BUILD_ROOT)/port/register-m4.txt | sed 's/.*: pose//'); then \
 	  echo "the 16 KB (+ state) workspace's result differs from the default's" >&2; exit 1; fi; \
 	echo "  CHECK   the paper case in 16 KB + the state: the default's result, bit for bit"; \
+	if ! diff <(grep '^zncc paper case.*: pose' $(BUILD_ROOT)/port/register-m4.txt | sed 's/.*: pose//') \
+	          <(grep '^zncc lowmem.*: pose' $(BUILD_ROOT)/port/register-m4.txt | sed 's/.*: pose//'); then \
+	  echo "the zero-mean objective's 16 KB (+ state + rows) result differs from the default's" >&2; exit 1; fi; \
+	echo "  CHECK   the zncc paper case in 16 KB + the state + its rows: the default's result, bit for bit"; \
 	peak=$$(awk '/peak stack/ {if ($$(NF - 1) > p) p = $$(NF - 1)} END {print p + 0}' $(BUILD_ROOT)/port/register-m4.txt); \
 	if [ "$$peak" -gt $(PORT_STACK_LIMIT) ]; then \
 	  echo "a registration's peak stack, $$peak B, is above $(PORT_STACK_LIMIT) B" >&2; exit 1; fi; \

@@ -107,6 +107,7 @@ Image make_scene(Kind kind, int32_t w, int32_t h, uint64_t *rng) {
 struct Harness {
     ImageView scene, tmpl;
     real penalty;
+    ErrorTerms terms;  // the problem's (ImageProblem points at them)
     FootprintCache cache;
     uint8_t *cache_room;
     ImageProblem im;
@@ -148,7 +149,8 @@ void setup(Harness *h, const ImageView &scene, const ImageView &tmpl, real penal
     assert_non_null(h->cache_room);
     Arena arena(h->cache_room, bytes);
     assert_true(h->cache.carve(arena, slots, area, pool));
-    h->im = ImageProblem{scene, tmpl, ssd_terms(penalty), Harness::resampled, h, nullptr, 0};
+    h->terms = ssd_terms(penalty);
+    h->im = ImageProblem{scene, tmpl, &h->terms, Harness::resampled, h, nullptr, 0};
     h->p = Problem{};
     h->p.dim = 3;
     h->p.lower[0] = real_from_int(c.x_min), h->p.upper[0] = real_from_int(c.x_max);
@@ -609,7 +611,7 @@ void every_path_uses_the_error(void **) {
 
         // The objective, cached and streamed a row at a time, at poses
         // inside, partly and wholly outside.
-        Objective obj(h.scene, h.tmpl, 0, ssd_terms(penalty), h.cache);
+        Objective obj(h.scene, h.tmpl, 0, h.terms, h.cache);
         uint8_t row_room[256];
         Tap tap_room[256];
         ColumnTaps taps;

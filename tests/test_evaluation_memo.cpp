@@ -105,7 +105,8 @@ void memo_serves_the_objective(void **) {
     Arena arena(space, sizeof space);
     FootprintCache cache;
     assert_true(cache.carve(arena, 4, 45 * 30, FootprintCache::pool_for(4, 45 * 30)));
-    Objective plain(sv, tv, 0, ssd_terms(real(2)), cache), remembering(sv, tv, 0, ssd_terms(real(2)), cache);
+    const ErrorTerms terms = ssd_terms(real(2));
+    Objective plain(sv, tv, 0, terms, cache), remembering(sv, tv, 0, terms, cache);
     EvaluationMemo memo;
     memo.attach(memo_room, sizeof memo_room);
     remembering.set_memo(&memo);
@@ -130,7 +131,7 @@ void memo_serves_the_objective(void **) {
     const Evaluation changed = plain.at(10, 12, 30, 20);
     assert_false(changed.error == before.error);
     assert_same_evaluation(remembering.at(10, 12, 30, 20), before);
-    remembering.set_images(sv, tv, ssd_terms(real(2)));
+    remembering.set_images(sv, tv);
     assert_same_evaluation(remembering.at(10, 12, 30, 20), changed);
 }
 

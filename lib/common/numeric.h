@@ -65,6 +65,15 @@ inline uint64_t isqrt64(uint64_t n) {
     return root;
 }
 
+// The bits of v (0 for 0), by halving: no count-leading-zeros, which
+// Cortex-M0 lacks (a library call there).
+inline int bit_length64(uint64_t v) {
+    int n = 0;
+    for (int shift = 32; shift > 0; shift >>= 1)
+        if (v >> shift) v >>= shift, n += shift;
+    return n + int(v);
+}
+
 // Most points of a grid axis (validated; the fixed build's Q16.16 holds fewer).
 constexpr uint32_t kMaxGridCount = 1u << 24;
 
@@ -403,7 +412,7 @@ __attribute__((noinline)) inline value value_penalty(real c, uint64_t n) {
 // <= 2 * 255^2 / 4 < 2^15, 1 - r <= 2).
 __attribute__((noinline)) inline value value_mismatch(value scale, int64_t at, uint64_t aa, uint64_t tt) {
     if (aa == 0 || tt == 0) return scale;
-    const int ka = (__builtin_clzll(aa) - 2) / 2, kt = (__builtin_clzll(tt) - 2) / 2;
+    const int ka = (62 - bit_length64(aa)) / 2, kt = (62 - bit_length64(tt)) / 2;
     const uint64_t den = isqrt64(aa << (2 * ka)) * isqrt64(tt << (2 * kt));
     // |at| 2^(ka + kt) <= sqrt(aa 2^2ka tt 2^2kt) < 2^62: fits.
     const uint64_t magnitude = uint64_t(at < 0 ? -at : at) << (ka + kt);

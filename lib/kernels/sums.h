@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "../common/objective_set.h"
 #include "moments.h"
 #include "ssd.h"
 
@@ -29,7 +30,8 @@ struct FootprintSums {
 // the caller's: the clip's); the moments too if asked.
 __attribute__((always_inline)) inline void add_sums(FootprintSums &s, const uint8_t *a, size_t a_stride, const uint8_t *t,
                      size_t t_stride, int32_t w, int32_t h, bool moments) {
-    if (!moments) {
+    // A build without the zero-mean objective has no moments to deliver.
+    if (!kZeroMeanBuilt || !moments) {
         s.ssd += ssd(a, a_stride, t, t_stride, w, h);
         return;
     }

@@ -65,7 +65,7 @@ Certifier::Certifier(Run &run, const ImageProblem &images, int32_t stride)
 bool Certifier::carve(Arena &arena) {
     // The bounds are of the SSD (block_bound.h): only an objective they
     // hold for prunes by them.
-    pruning_ = Error::ssd_bound_holds(im_.terms) && bound_.carve(arena, cover_.x0, cover_.y0, cover_.w, cover_.h);
+    pruning_ = Error::ssd_bound_holds(*im_.terms) && bound_.carve(arena, cover_.x0, cover_.y0, cover_.w, cover_.h);
     return pruning_;
 }
 
@@ -105,7 +105,7 @@ bool Certifier::buy(uint64_t units) {
 value Certifier::error_of(uint64_t ssd, uint64_t n_in, uint64_t n_out) const {
     FootprintSums s;
     s.n_in = n_in, s.n_out = n_out, s.ssd = ssd;
-    return SsdError::error(s, im_.terms.penalty);
+    return SsdError::error(s, im_.terms->penalty);
 }
 
 bool Certifier::scale_of(int32_t fw, int32_t fh, real *s) const {
@@ -161,7 +161,7 @@ void Certifier::refresh(bool after, Limits *out) {
     l.valid = true;
     // The least skipped SSD, and the tests from it, need the error to be
     // non-decreasing in the SSD (error.h).
-    if (!have_best_ || !Error::ssd_bound_holds(im_.terms)) return;
+    if (!have_best_ || !Error::ssd_bound_holds(*im_.terms)) return;
     const uint64_t n = uint64_t(fw_) * uint64_t(fh_);
     uint64_t lo = 0, hi = 65025 * n;
     if (!prunes(error_of(hi, n, 0), after)) return;
@@ -303,7 +303,7 @@ bool Certifier::size_walk(uint32_t index, int32_t fw, int32_t fh, real s) {
             // The row's fewest pixels outside: as many columns inside as
             // the scene has. Below the scene they only grow with y.
             const uint64_t most_in = uint64_t(min32(fw, scene_w)) * uint64_t(rows_in);
-            if (prunes(Error::least_error(area - most_in, im_.terms), false)) {
+            if (prunes(Error::least_error(area - most_in, *im_.terms), false)) {
                 if (y > 0) break;
                 y += stride_;
                 continue;
@@ -336,7 +336,7 @@ bool Certifier::row_outside(int32_t y, int32_t rows_in, bool left) {
         if (x > 0 && x > inside_hi) {
             const int32_t cols_in = max32(0, min32(fw_, scene_w - x));
             const uint64_t n_in = uint64_t(cols_in) * uint64_t(rows_in);
-            if (prunes(Error::least_error(area - n_in, im_.terms), false)) break;
+            if (prunes(Error::least_error(area - n_in, *im_.terms), false)) break;
         }
         if (!clipped(x, y)) return false;
     }
@@ -573,7 +573,7 @@ Certifier::Verdict Certifier::cascade(int32_t x, int32_t y, const Limits &l) {
 // once its partial sum reaches the least skipped SSD.
 bool Certifier::ssd_inside(int32_t x, int32_t y) {
     // The zero-mean objective's sums: the general path's kernel.
-    if (Error::moments(im_.terms)) return clipped(x, y);
+    if (Error::moments(*im_.terms)) return clipped(x, y);
     const uint64_t n = uint64_t(fw_) * uint64_t(fh_);
     bool bounded = false;
     uint64_t least = 0;
@@ -602,7 +602,7 @@ bool Certifier::clipped(int32_t x, int32_t y) {
     const Clip c = clip(im_.scene.width, im_.scene.height, fw_, fh_, x, y);
     const bool after = after_best(x, y);
     // No sums inside lower the error below the counts' least (error.h).
-    if (prunes(Error::least_error(c.n_out, im_.terms), after)) return true;
+    if (prunes(Error::least_error(c.n_out, *im_.terms), after)) return true;
     if (c.n_in != 0 && have_best_ && pruning_) {
         if (!ensure_sums()) return false;
         for (int k = 0; k < kBoundLevelCount; ++k) {
@@ -621,10 +621,10 @@ bool Certifier::clipped(int32_t x, int32_t y) {
         if (!spend(c.n_in)) return false;
         add_sums(s, im_.scene.row(y + c.j0) + (x + c.i0), im_.scene.stride,
                  tmpl_ + size_t(c.j0) * size_t(fw_) + size_t(c.i0), size_t(fw_), c.i1 - c.i0,
-                 c.j1 - c.j0, Error::moments(im_.terms));
+                 c.j1 - c.j0, Error::moments(*im_.terms));
     }
     run_.count_coarse(1);
-    return offer(x, y, Error::error(s, im_.terms));
+    return offer(x, y, Error::error(s, *im_.terms));
 }
 
 CertifyResult certify(Run &run, const ImageProblem &images, Arena &scratch,

@@ -15,7 +15,7 @@ bool coarse_search(Run &run, const ImageProblem &images, uint8_t *room, size_t r
     const int32_t tw = images.tmpl.width, th = images.tmpl.height;
     const evoreg_pyramid_config cfg = {kCoarseMinSide, kCoarseCandidates};
     PyramidStorage storage;
-    storage.zero_mean = images.terms.zero_mean();
+    storage.zero_mean = images.terms->zero_mean();
     const PyramidNeeds needs =
         PyramidSearch::needs(images.scene.width, images.scene.height, tw, th, s_min, s_max, cfg,
                              bounds[0], bounds[2], bounds[1], bounds[3]);

@@ -268,7 +268,7 @@ size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
                        round_up(EVOREG_PYRAMID_BAND_(candidates) * sizeof(Candidate)) +
                    round_up(size_t(plan.sizes) * sizeof(Footprint)) + round_up(size_t(plan.sizes) * sizeof(real)) +
                    round_up(size_t(scan_width(scene_w, plan.levels)) * sizeof(uint32_t));
-    if (st.zero_mean)
+    if (kZeroMeanBuilt && st.zero_mean)
         total += round_up(sizeof(ScanMoments)) +
                  round_up(ScanMoments::entries_of(scan_width(scene_w, plan.levels)) * sizeof(uint32_t));
     if (!st.streams) return total;
@@ -332,7 +332,7 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     sums_count_ = scan_width(images.scene.width, plan_.levels);
     sums_ = arena.take_array<uint32_t>(size_t(sums_count_));
     if (sums_ == nullptr) return false;
-    if (storage.zero_mean) {
+    if (kZeroMeanBuilt && storage.zero_mean) {
         // Placed in the workspace, as its rows: a registration's state (an
         // SSD firmware's too) carries a pointer alone.
         void *record = arena.take(sizeof(ScanMoments));
@@ -500,7 +500,7 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
                 const PatchMoments &m = moments[k];
                 s.ssd = m.ssd, s.sa = m.sa, s.saa = m.saa, s.st = m.st, s.stt = m.stt;
             }
-            errors[k] = error_of(s, images_->terms, level);
+            errors[k] = error_of(s, *images_->terms, level);
         }
 }
 
@@ -572,7 +572,7 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
         // in the cache.
         const uint8_t *t = level_template(level, f);
         EVOREG_ASSERT(t != nullptr);
-        const ErrorTerms &terms = images_->terms;
+        const ErrorTerms &terms = *images_->terms;
         const value m = band_margin(t, f, terms);
         if (margin_[home] < m) margin_[home] = m;
         ++*scanned;
@@ -679,7 +679,7 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
         const uint8_t *t = level_template(level, f);
         const bool direct = t != nullptr && scene_.stored(level);
         value streamed[kSpan * kSpan];
-        const ErrorTerms &terms = images_->terms;
+        const ErrorTerms &terms = *images_->terms;
         const bool moments = Error::moments(terms);
         if (!direct && moments) streamed_errors<true>(level, f, t, xa, xb, ya, yb, streamed);
         if (!direct && !moments) streamed_errors<false>(level, f, t, xa, xb, ya, yb, streamed);
@@ -693,7 +693,7 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
         const int32_t xi0 = max32(xa, 0), xi1 = min32(xb, sv.width - f.w);
         const int32_t span = xi1 - xi0 + 1, columns = span + f.w - 1;
         size_t room_entries = 0;
-        uint32_t *room = scan_moments_ != nullptr ? scan_moments_->room(&room_entries) : nullptr;
+        uint32_t *room = moments && scan_moments_ != nullptr ? scan_moments_->room(&room_entries) : nullptr;
         int32_t columns_at = ya - 2;  // the row the column sums start at (none yet)
         for (int32_t y = ya; y <= yb; ++y) {
             uint32_t sums[kSpan];

@@ -22,10 +22,7 @@ bool below(Wide a, Wide b) { return a.hi < b.hi || (a.hi == b.hi && a.lo < b.lo)
 
 Wide minus(Wide a, Wide b) { return Wide{a.hi - b.hi - (a.lo < b.lo ? 1u : 0u), a.lo - b.lo}; }
 
-int bit_length(Wide v) {
-    if (v.hi != 0) return 128 - __builtin_clzll(v.hi);
-    return v.lo == 0 ? 0 : 64 - __builtin_clzll(v.lo);
-}
+int bit_length(Wide v) { return v.hi != 0 ? 64 + bit_length64(v.hi) : bit_length64(v.lo); }
 
 uint64_t shifted(Wide v, int k) {
     if (k == 0) return v.lo;

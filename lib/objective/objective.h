@@ -81,17 +81,15 @@ inline bool overlaps(const ImageView &scene, int32_t fw, int32_t fh, int32_t x, 
 
 class Objective {
 public:
-    // tmpl_id tells this objective's template from others in a shared cache.
+    // tmpl_id tells this objective's template from others in a shared
+    // cache; terms must outlive the objective.
     Objective(const ImageView &scene, const ImageView &tmpl, uint32_t tmpl_id,
               const ErrorTerms &terms, FootprintCache &cache)
         : scene_(scene), tmpl_(tmpl), tmpl_id_(tmpl_id), terms_(terms), cache_(cache) {}
 
-    // The images and their error terms (the zero-mean scale is the
-    // template's own).
-    void set_images(const ImageView &scene, const ImageView &tmpl, const ErrorTerms &terms) {
+    void set_images(const ImageView &scene, const ImageView &tmpl) {
         scene_ = scene;
         tmpl_ = tmpl;
-        terms_ = terms;
         sums_fw_ = 0;
         if (memo_ != nullptr) memo_->clear();
     }
@@ -123,7 +121,7 @@ private:
     uint32_t tmpl_id_;
     int32_t sums_fw_ = 0, sums_fh_ = 0;  // the size tmpl_st_, tmpl_stt_ are of (0: none)
     uint64_t tmpl_st_ = 0, tmpl_stt_ = 0;
-    ErrorTerms terms_;
+    const ErrorTerms &terms_;  // the registration's (it outlives this)
     FootprintCache &cache_;
     uint8_t *row_room_ = nullptr;
     ColumnTaps *taps_ = nullptr;

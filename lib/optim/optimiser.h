@@ -28,7 +28,7 @@ constexpr int kMaxDim = 3;
 // Coordinates are the Problem's: x, y, s.
 struct ImageProblem {
     ImageView scene, tmpl;
-    ErrorTerms terms;  // the objective's (penalty, which objective)
+    const ErrorTerms *terms;  // the objective's (penalty, which objective)
     // The template resampled to fw x fh by the objective's rule (rows fw
     // apart), valid until the next call; fw x fh within the footprint at
     // the upper scale bound.

@@ -64,7 +64,7 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     problem_.value_scale = value(1);
     problem_.coarse = nullptr;
     problem_.cost = problem_cost;
-    images_ = ImageProblem{scene_, tmpl_, terms_, resampled, this, nullptr, 0};
+    images_ = ImageProblem{scene_, tmpl_, &terms_, resampled, this, nullptr, 0};
     problem_.images = &images_;
 }
 
@@ -102,7 +102,7 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
         const int32_t f = int32_t(cfg_.simplex.preprocess_factor);
         ImageView s, t;
         if (!spec.grid_images(arena_, scene_, tmpl_, f, &s, &t)) return EVOREG_ERR_WORKSPACE;
-        coarse_objective_.set_images(s, t, terms_);
+        coarse_objective_.set_images(s, t);
         coarse_factor_ = f;
         coarse_tmpl_w_ = t.width;
         coarse_tmpl_h_ = t.height;

@@ -9,6 +9,10 @@
 //  - the same paper case in a 16 KB workspace (config's workspace_limit,
 //    the buffer in PSRAM too, as this board has 16 KB of SRAM in all):
 //    the same result, bit for bit, at its cost;
+//  - the paper case with its template through a tone curve (another
+//    picture's), the zero-mean objective (cfg.objective ZNCC), in the
+//    default workspace and in 16 KB + the state + its prefix rows
+//    (EVOREG_ZNCC_BYTES): again the same result, bit for bit;
 //  - a QQVGA frame: the example firmware's case (../examples/frame.h), a
 //    160x120 frame and the 40x30 part in flash, s in [0.5, 2], 2 cache
 //    slots, 16 pyramid candidates (the example's), the other settings
@@ -60,7 +64,8 @@ BIG alignas(16) uint8_t paper_workspace[300000];
 
 // 16 KB for the search, besides the registration's own state (which before
 // issue 18 was on the stack): the same plan on the board and on the host.
-BIG alignas(16) uint8_t small_workspace[16384 + EVOREG_STATE_BYTES];
+// The zero-mean objective's case takes its prefix rows besides.
+BIG alignas(16) uint8_t small_workspace[16384 + EVOREG_STATE_BYTES + EVOREG_ZNCC_BYTES(256)];
 
 BIG uint8_t frame[FRAME_W * FRAME_H];
 // Sized at compile time by the header's macros: the cache at s_max = 2
@@ -163,14 +168,22 @@ evoreg_status run_case(const char *name, const evoreg_image &scene, const evoreg
 }
 
 // The lowmem case's limit (the host may take another from its command line).
-size_t small_limit = sizeof small_workspace;
+size_t small_limit = 16384 + EVOREG_STATE_BYTES;
 
-evoreg_status paper_case(bool small) {
+// The template from another picture, for the zero-mean objective: the paper
+// case's template through a tone curve and a contrast and brightness change
+// (integers: the same bytes on every build), 40 + 0.7 t^2 / 255.
+void tone_curve(uint8_t *t, size_t n) {
+    for (size_t i = 0; i < n; ++i) t[i] = uint8_t(40 + uint32_t(t[i]) * t[i] * 7 / (255 * 10));
+}
+
+evoreg_status paper_case(bool small, bool zncc) {
     if (paper_scene_end - paper_scene != kPaper * kPaper) return EVOREG_ERR_IMAGE_SIZE;
     const evoreg_image scene = {paper_scene, kPaper, kPaper, kPaper};
     const evoreg_image region = {paper_scene + 117 * kPaper + 109, 85, 69, kPaper};
     evoreg_status st = evoreg_resample(&region, paper_tmpl, kPaperTmplW, kPaperTmplH, kPaperTmplW);
     if (st != EVOREG_OK) return st;
+    if (zncc) tone_curve(paper_tmpl, sizeof paper_tmpl);
     const evoreg_image tmpl = {paper_tmpl, kPaperTmplW, kPaperTmplH, kPaperTmplW};
     evoreg_config cfg;
     st = evoreg_config_init(&cfg, kPaper, kPaper, kPaperTmplW, kPaperTmplH);
@@ -180,15 +193,17 @@ evoreg_status paper_case(bool small) {
     cfg.budget = 1000;
     cfg.pixel_budget = 0;
     const evoreg_pose truth = {109, 117, EVOREG_REAL(0.5)};
+    if (zncc) cfg.objective = EVOREG_OBJECTIVE_ZNCC;
     if (!small)
-        return run_case("paper case, auto", scene, tmpl, cfg, paper_workspace,
-                        sizeof paper_workspace, truth);
-    cfg.workspace_limit = small_limit;
-    return run_case("lowmem paper case, auto, 16 KB + state", scene, tmpl, cfg,
-                    small_limit == sizeof small_workspace ? small_workspace : paper_workspace,
-                    small_limit == sizeof small_workspace ? sizeof small_workspace
-                                                          : sizeof paper_workspace,
-                    truth);
+        return run_case(zncc ? "zncc paper case, tone curve, auto" : "paper case, auto", scene, tmpl,
+                        cfg, paper_workspace, sizeof paper_workspace, truth);
+    const size_t limit = small_limit + (zncc ? EVOREG_ZNCC_BYTES(kPaper) : 0);
+    cfg.workspace_limit = limit;
+    const bool fits = limit <= sizeof small_workspace;
+    return run_case(zncc ? "zncc lowmem paper case, tone curve, auto, 16 KB + state + rows"
+                         : "lowmem paper case, auto, 16 KB + state",
+                    scene, tmpl, cfg, fits ? small_workspace : paper_workspace,
+                    fits ? sizeof small_workspace : sizeof paper_workspace, truth);
 }
 
 evoreg_status qqvga_case() {
@@ -216,9 +231,8 @@ bool same(const char *a, const char *b) {
 extern "C" void SysTick_Handler(void) { wraps = wraps + 1; }
 #endif
 
-// On the host: the case named by the first argument ("paper", "lowmem" or
-// "qqvga"),
-// or both.
+// On the host: the case named by the first argument ("paper", "lowmem",
+// "zncc", "znccmem" or "qqvga"), or every one.
 int main(int argc, char **argv) {
 #if defined(__arm__)
     start_clock();
@@ -238,8 +252,10 @@ int main(int argc, char **argv) {
         for (const char *p = argv[2]; *p >= '0' && *p <= '9'; ++p) small_limit = small_limit * 10 + size_t(*p - '0');
     }
     int failed = 0;
-    if (only[0] == '\0' || same(only, "paper")) failed += paper_case(false) != EVOREG_OK;
-    if (only[0] == '\0' || same(only, "lowmem")) failed += paper_case(true) != EVOREG_OK;
+    if (only[0] == '\0' || same(only, "paper")) failed += paper_case(false, false) != EVOREG_OK;
+    if (only[0] == '\0' || same(only, "lowmem")) failed += paper_case(true, false) != EVOREG_OK;
+    if (only[0] == '\0' || same(only, "zncc")) failed += paper_case(false, true) != EVOREG_OK;
+    if (only[0] == '\0' || same(only, "znccmem")) failed += paper_case(true, true) != EVOREG_OK;
     if (only[0] == '\0' || same(only, "qqvga")) failed += qqvga_case() != EVOREG_OK;
     return failed;
 }

@@ -1,5 +1,6 @@
 // The fixed-point library on target: a 64x64 scene and a 24x20 template,
-// synthesised in code, registered by every method; pose, error and
+// synthesised in code, registered by every method (and by four with the
+// zero-mean objective); pose, error and
 // evaluation count must equal the values the host's fixed build produced
 // (stored below), so x86-64, Cortex-M4 and Cortex-M0 agree bit for bit.
 // Also: the workspace macros equal the function, and a workspace one
@@ -74,8 +75,8 @@ constexpr uint32_t kBudget = 300;
 
 // The largest method scratch: the pyramid and a population, or the
 // simplex's grid at factor 1.
-constexpr size_t kPyramidScratch =
-    EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, kTmplW, kTmplH, 4) + EVOREG_POPULATION_BYTES(30);
+constexpr size_t kPyramidScratch = EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, kTmplW, kTmplH, 4) +
+                                   EVOREG_ZNCC_BYTES(kSceneW) + EVOREG_POPULATION_BYTES(30);
 constexpr size_t kGridScratch = EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, 1);
 // The exhaustive's window (below): +-4 px around the truth, footprints up to
 // 0.6 of the template.
@@ -90,10 +91,12 @@ alignas(16) uint8_t workspace[EVOREG_WORKSPACE_SIZE(
 
 // The paper's pre-processing (the simplex's grid, none for the others)
 // unless `pyramid`.
-evoreg_config config_for(evoreg_method method, bool pyramid = false) {
+evoreg_config config_for(evoreg_method method, bool pyramid = false,
+                         evoreg_objective objective = EVOREG_OBJECTIVE_SSD) {
     evoreg_config c;
     evoreg_config_init(&c, kSceneW, kSceneH, kTmplW, kTmplH);
     c.method = method;
+    c.objective = objective;
     c.preprocess = pyramid ? EVOREG_PREPROCESS_PYRAMID
                            : (method == EVOREG_METHOD_SIMPLEX ? EVOREG_PREPROCESS_GRID : EVOREG_PREPROCESS_NONE);
     c.x_min = 0, c.x_max = kSceneW - 1, c.y_min = 0, c.y_max = kSceneH - 1;
@@ -120,20 +123,25 @@ struct Expected {
     evoreg_real s;
     evoreg_error error;
     uint32_t evaluations;
+    evoreg_objective objective;  // SSD unless named
 };
 
 // Produced by the host's fixed build: `build/fixed/port/target_tests --print`.
 const Expected expected[] = {
-    {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 352802, 20},
-    {EVOREG_METHOD_SIMPLEX, false, 30, 25, 33777, 352802, 115},
-    {EVOREG_METHOD_ANNEALING, false, 32, 26, 25554, 6313301, 300},
-    {EVOREG_METHOD_GENETIC, false, 11, 40, 24965, 39468146, 243},
-    {EVOREG_METHOD_SWARM, false, 30, 25, 31166, 3070659, 300},
-    {EVOREG_METHOD_AUTO, true, 30, 25, 32768, 352802, 273},
-    {EVOREG_METHOD_SIMPLEX, true, 30, 25, 32768, 352802, 300},
-    {EVOREG_METHOD_ANNEALING, true, 30, 25, 32768, 352802, 300},
-    {EVOREG_METHOD_GENETIC, true, 30, 25, 32768, 352802, 300},
-    {EVOREG_METHOD_SWARM, true, 30, 25, 32768, 352802, 300},
+    {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 352802, 20, EVOREG_OBJECTIVE_SSD},
+    {EVOREG_METHOD_SIMPLEX, false, 30, 25, 33777, 352802, 115, EVOREG_OBJECTIVE_SSD},
+    {EVOREG_METHOD_ANNEALING, false, 32, 26, 25554, 6313301, 300, EVOREG_OBJECTIVE_SSD},
+    {EVOREG_METHOD_GENETIC, false, 11, 40, 24965, 39468146, 243, EVOREG_OBJECTIVE_SSD},
+    {EVOREG_METHOD_SWARM, false, 30, 25, 31166, 3070659, 300, EVOREG_OBJECTIVE_SSD},
+    {EVOREG_METHOD_AUTO, true, 30, 25, 32768, 352802, 273, EVOREG_OBJECTIVE_SSD},
+    {EVOREG_METHOD_SIMPLEX, true, 30, 25, 32768, 352802, 300, EVOREG_OBJECTIVE_SSD},
+    {EVOREG_METHOD_ANNEALING, true, 30, 25, 32768, 352802, 300, EVOREG_OBJECTIVE_SSD},
+    {EVOREG_METHOD_GENETIC, true, 30, 25, 32768, 352802, 300, EVOREG_OBJECTIVE_SSD},
+    {EVOREG_METHOD_SWARM, true, 30, 25, 32768, 352802, 300, EVOREG_OBJECTIVE_SSD},
+    {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 316512, 19, EVOREG_OBJECTIVE_ZNCC},
+    {EVOREG_METHOD_SIMPLEX, false, 30, 25, 33777, 316512, 97, EVOREG_OBJECTIVE_ZNCC},
+    {EVOREG_METHOD_AUTO, true, 30, 25, 32768, 316512, 300, EVOREG_OBJECTIVE_ZNCC},
+    {EVOREG_METHOD_SWARM, true, 30, 25, 32768, 316512, 300, EVOREG_OBJECTIVE_ZNCC},
 };
 
 bool print_table = false;
@@ -141,7 +149,7 @@ bool print_table = false;
 void registers_like_the_host() {
     if (print_table) runner_write("--- expected values ---\n");
     for (const Expected &e : expected) {
-        const evoreg_config c = config_for(e.method, e.pyramid);
+        const evoreg_config c = config_for(e.method, e.pyramid, e.objective);
         evoreg_result r;
         const evoreg_status st = evoreg_register(&scene, &tmpl, &c, workspace, sizeof workspace, &r);
         CHECK_EQ(st, EVOREG_OK);
@@ -160,7 +168,7 @@ void registers_like_the_host() {
             runner::write_int(r.error);
             runner_write(", ");
             runner::write_int(r.evaluations);
-            runner_write("},\n");
+            runner_write(e.objective == EVOREG_OBJECTIVE_ZNCC ? ", EVOREG_OBJECTIVE_ZNCC},\n" : ", EVOREG_OBJECTIVE_SSD},\n");
             continue;
         }
         CHECK_EQ(r.pose.x, e.x);
@@ -183,16 +191,19 @@ void simplex_finds_truth() {
 }
 
 void workspace_macros_match_function() {
+    for (int zncc = 0; zncc < 2; ++zncc)
     for (int pyramid = 0; pyramid < 2; ++pyramid)
     for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
-        const evoreg_config c = config_for(static_cast<evoreg_method>(m), pyramid != 0);
+        const evoreg_config c = config_for(static_cast<evoreg_method>(m), pyramid != 0,
+                                           zncc ? EVOREG_OBJECTIVE_ZNCC : EVOREG_OBJECTIVE_SSD);
         int32_t fw = 0, fh = 0;
         CHECK_EQ(evoreg_footprint(kTmplW, kTmplH, c.s_max, &fw, &fh), EVOREG_OK);
         size_t scratch = 0;
         if (m == EVOREG_METHOD_SIMPLEX && !pyramid)
             scratch = EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, c.simplex.preprocess_factor);
         if ((pyramid && m != EVOREG_METHOD_EXHAUSTIVE) || m == EVOREG_METHOD_AUTO)
-            scratch = EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, fw, fh, c.pyramid.candidates);
+            scratch = EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, fw, fh, c.pyramid.candidates) +
+                      (zncc ? EVOREG_ZNCC_BYTES(kSceneW) : 0);
         if (m == EVOREG_METHOD_GENETIC) scratch += EVOREG_POPULATION_BYTES(kBudget / 10);
         if (m == EVOREG_METHOD_SWARM) scratch += EVOREG_POPULATION_BYTES(c.swarm.size);
         if (m == EVOREG_METHOD_EXHAUSTIVE)
