@@ -11,7 +11,9 @@
  * anywhere, progress on a terminal); batch is register for many pairs; and
  * issue 17's papercuts: --budget holds on a 600x400 photo for every method,
  * --seed and repeated options refused, notes on a swapped or flat input, an
- * overlay that tells an unreliable match, progress as a fraction done. */
+ * overlay that tells an unreliable match, progress as a fraction done; and
+ * --objective, said in every output, finding a template of another
+ * contrast that the default SSD does not. */
 #define _XOPEN_SOURCE 700  /* realpath */
 #include <math.h>
 #include <setjmp.h>
@@ -101,6 +103,17 @@ static void assert_no_file_like(const char *prefix) {
     if (system(command) == 0) fail_msg("a file %s* was left in %s", prefix, scratch);
 }
 
+/* The scratch folder's image `name`, `channels` bytes a pixel, its size in
+ * *w and *h; free it with stbi_image_free(). */
+static unsigned char *load_image(const char *name, int channels, int *w, int *h) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s", scratch, name);
+    int ch;
+    unsigned char *px = stbi_load(path, w, h, &ch, channels);
+    if (px == NULL) fail_msg("%s: %s", path, stbi_failure_reason());
+    return px;
+}
+
 static void write_bytes(const char *name, const void *data, size_t n) {
     char path[256];
     snprintf(path, sizeof path, "%s/%s", scratch, name);
@@ -150,7 +163,14 @@ static void help_matches_manual_and_readme(void **state) {
     }
 }
 
-/* The pyramid defaults register's help states are evoreg_config_init's. */
+/* The library's objectives, by its list (the tool takes their names from it). */
+#define OBJECTIVE_ROW_(name, number, text) name,
+static const evoreg_objective objectives[] = {EVOREG_OBJECTIVE_LIST(OBJECTIVE_ROW_)};
+#undef OBJECTIVE_ROW_
+enum { OBJECTIVES = sizeof objectives / sizeof objectives[0] };
+
+/* The pyramid defaults register's help states are evoreg_config_init's;
+ * so are its objective's, and it names every objective of the library. */
 static void help_states_the_library_defaults(void **state) {
     (void)state;
     evoreg_config c;
@@ -171,6 +191,15 @@ static void help_states_the_library_defaults(void **state) {
     snprintf(want, sizeof want, "at the match) >= %g, the\nrival's mismatch (1 - its score; the best "
              "candidate elsewhere) at least %g\n", EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_RIVAL_RATIO);
     if (strstr(out, want) == NULL) fail_msg("register --help lacks '%s'", want);
+    snprintf(want, sizeof want, "--objective NAME       what the run minimises: %s (default)",
+             evoreg_objective_name(c.objective));
+    const char *objective = strstr(out, want), *next = objective ? strstr(objective, "\n  --") : NULL;
+    if (objective == NULL || next == NULL) fail_msg("register --help lacks '%s'", want);
+    for (size_t k = 0; k < OBJECTIVES; ++k) {
+        snprintf(want, sizeof want, " %s", evoreg_objective_name(objectives[k]));
+        const char *at = strstr(objective, want);
+        if (at == NULL || at > next) fail_msg("register --help's --objective lacks '%s'", want);
+    }
 }
 
 static void version_is_the_headers(void **state) {
@@ -396,11 +425,8 @@ static void register_overlay_json_and_no_match(void **state) {
     assert_non_null(strstr(out, "truth x=109 y=117 s=0.5 footprint 85x69 centre (151.5, 151.5)"));
     assert_int_equal(run("register data/astronaut.png %s/paper.png --overlay %s/overlay.png", scratch, scratch), 0);
     assert_non_null(strstr(out, "x=109 y=117"));
-    char path[256];
-    snprintf(path, sizeof path, "%s/overlay.png", scratch);
-    int w, h, ch;
-    unsigned char *px = stbi_load(path, &w, &h, &ch, 3);
-    assert_non_null(px);
+    int w, h;
+    unsigned char *px = load_image("overlay.png", 3, &w, &h);
     assert_int_equal(w, 256);
     assert_int_equal(h, 256);
     const unsigned char *corner = px + 3 * (117 * 256 + 109);  /* the outline's top-left */
@@ -410,7 +436,8 @@ static void register_overlay_json_and_no_match(void **state) {
     assert_int_equal(run("register data/astronaut.png %s/paper.png --json --method genetic --seed 3", scratch), 0);
     assert_int_equal(out[0], '{');
     assert_near(json_number(out, "evaluations"), 1000, 1000);
-    assert_non_null(strstr(out, "\"method\": \"genetic\", \"preprocess\": \"pyramid\""));
+    assert_non_null(
+        strstr(out, "\"method\": \"genetic\", \"objective\": \"ssd\", \"preprocess\": \"pyramid\""));
     assert_non_null(strstr(out, "\"reliable\": true"));
     assert_int_equal(run("register data/astronaut.png %s/paper.png --max-error 0", scratch), 1);
     assert_non_null(strstr(err, "no match: the best error"));
@@ -435,7 +462,7 @@ static void register_exit_status_is_the_verdict(void **state) {
     assert_string_equal(err, "");
     assert_non_null(strstr(out, "x=60 y=40 "));
     assert_non_null(strstr(out, "\nverdict: reliable, score "));
-    assert_non_null(strstr(out, "\nauto (pyramid): "));
+    assert_non_null(strstr(out, "\nauto (pyramid, objective ssd): "));
     assert_int_equal(run("register data/camera.png %s/crop.png --json", scratch), 0);
     assert_true(json_number(out, "score") >= EVOREG_RELIABLE_SCORE);
     assert_true(1 - json_number(out, "rival_score") >=
@@ -485,7 +512,8 @@ static void register_output_tells_all_the_work(void **state) {
     (void)state;
     assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
     assert_int_equal(run("register data/astronaut.png %s/paper.png --budget 10", scratch), 0);
-    assert_non_null(strstr(out, "auto (pyramid): 10 evaluations at full resolution (budget 10) and "));
+    assert_non_null(strstr(out, "auto (pyramid, objective ssd): 10 evaluations at full resolution "
+                                "(budget 10) and "));
     assert_true(number_after(out, "(budget 10) and ") > 0);
     const char *line = strstr(out, "\npixel comparisons: ");
     assert_non_null(line);
@@ -507,7 +535,7 @@ static void register_output_tells_all_the_work(void **state) {
     assert_int_equal((int)json_number(out, "pixel_budget"), 0);
     assert_int_equal(run("register data/astronaut.png %s/paper.png --method swarm --preprocess none "
                          "--accept-unreliable", scratch), 0);
-    assert_non_null(strstr(out, "swarm (none): "));
+    assert_non_null(strstr(out, "swarm (none, objective ssd): "));
     assert_non_null(strstr(out, " and 0 coarse; "));
     /* Nothing affordable at full resolution. */
     assert_int_equal(run("register data/astronaut.png %s/paper.png --pixel-budget 1000 --accept-unreliable", scratch), 1);
@@ -648,10 +676,8 @@ static void bench_writes_csv_svg_png(void **state) {
     char command[256];
     snprintf(command, sizeof command, "xmllint --noout %s/b.svg", scratch);
     assert_int_equal(system(command), 0);
-    snprintf(path, sizeof path, "%s/b.png", scratch);
-    int w, h, ch;
-    unsigned char *px = stbi_load(path, &w, &h, &ch, 3);
-    assert_non_null(px);
+    int w, h;
+    unsigned char *px = load_image("b.png", 3, &w, &h);
     assert_int_equal(w, 20 + 300 * 2);
     assert_int_equal(h, 50 + 290);
     stbi_image_free(px);
@@ -1289,7 +1315,7 @@ static void batch_is_register_for_each_pair(void **state) {
              scratch);
     assert_true(strncmp(out, want, strlen(want)) == 0);
     assert_non_null(strstr(out, "; reliable (score "));
-    assert_non_null(strstr(out, ", settled); auto (pyramid): "));
+    assert_non_null(strstr(out, ", settled); auto (pyramid, objective ssd): "));
     snprintf(want, sizeof want, "\ndata/camera.png %s/missing.png: bad input: %s/missing.png: cannot "
              "read image: No such file or directory\n2 pairs: 1 matched, 0 no match, 1 bad input\n",
              scratch, scratch);
@@ -1412,7 +1438,7 @@ static void budgets_hold_on_a_600x400_photo(void **state) {
     assert_int_equal(run("register %s/photo.png %s/photo_t.png --method simplex --preprocess grid "
                          "--accept-unreliable", scratch, scratch), 0);
     assert_true(strncmp(out, "x=", 2) == 0);
-    assert_non_null(strstr(out, "\nsimplex (grid): "));
+    assert_non_null(strstr(out, "\nsimplex (grid, objective ssd): "));
     assert_null(strstr(out, " 0 evaluations at full resolution"));
     const struct {
         const char *args;
@@ -1448,7 +1474,8 @@ static void budgets_hold_on_a_600x400_photo(void **state) {
                                 "--budget, or give --pixel-budget 0\n"));
     assert_int_equal(run("register %s/photo.png %s/photo_t.png --budget 10 --pixel-budget 0 "
                          "--accept-unreliable", scratch, scratch), 0);
-    assert_non_null(strstr(out, "auto (pyramid): 10 evaluations at full resolution (budget 10)"));
+    assert_non_null(strstr(out, "auto (pyramid, objective ssd): 10 evaluations at full resolution "
+                                "(budget 10)"));
 }
 
 /* Whether two results are the same run's. */
@@ -1606,8 +1633,8 @@ static int has_colour(const unsigned char *px, int w, int x0, int y0, int x1, in
  * went is one line on stderr, standard output staying the JSON object. */
 static void overlay_tells_reliable_from_unreliable(void **state) {
     (void)state;
-    char path[256], want[512];
-    int w, h, ch;
+    char want[512];
+    int w, h;
     assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
     assert_int_equal(run("register data/astronaut.png %s/paper.png --overlay %s/good.png --json",
                          scratch, scratch), 0);
@@ -1616,9 +1643,7 @@ static void overlay_tells_reliable_from_unreliable(void **state) {
     assert_true(strncmp(err, want, strlen(want)) == 0);
     assert_non_null(strchr(out, '\n'));
     assert_int_equal(strchr(out, '\n')[1], '\0');
-    snprintf(path, sizeof path, "%s/good.png", scratch);
-    unsigned char *px = stbi_load(path, &w, &h, &ch, 3);
-    assert_non_null(px);
+    unsigned char *px = load_image("good.png", 3, &w, &h);
     for (int x = 108; x < 108 + 87; ++x) assert_int_equal(rgb_at(px, w, x, 116), 0xff0000);
     assert_int_equal(rgb_at(px, w, 0, h - 1), 0x000000);
     assert_true(has_colour(px, w, 0, h - 11, 160, h, 0xff0000));
@@ -1639,9 +1664,7 @@ static void overlay_tells_reliable_from_unreliable(void **state) {
     const int x = (int)json_number(out, "x"), y = (int)json_number(out, "y");
     const int fw = (int)json_number(out, "width");
     assert_true(fw >= 8);
-    snprintf(path, sizeof path, "%s/bad.png", scratch);
-    px = stbi_load(path, &w, &h, &ch, 3);
-    assert_non_null(px);
+    px = load_image("bad.png", 3, &w, &h);
     if (x >= 1 && y >= 1) {
         /* The top side from (x - 1, y - 1): 6 px drawn, then 4 left out
          * (short of the right side, at x + fw - 1). */
@@ -1652,6 +1675,136 @@ static void overlay_tells_reliable_from_unreliable(void **state) {
     assert_false(has_colour(px, w, 0, 0, w, h, 0xff0000));
     assert_true(has_colour(px, w, 0, 0, 160, 11, 0xffff00) || has_colour(px, w, 0, h - 11, 160, h, 0xffff00));
     stbi_image_free(px);
+}
+
+/* ---- --objective ---------------------------------------------------------- */
+
+/* The objectives' names as the tool lists them, "ssd or zncc". */
+static void objective_names(char *buf, size_t size) {
+    size_t at = 0;
+    buf[0] = '\0';
+    for (size_t k = 0; k < OBJECTIVES && at < size; ++k)
+        at += (size_t)snprintf(buf + at, size - at, "%s%s",
+                               k == 0 ? "" : k + 1 == OBJECTIVES ? " or " : ", ",
+                               evoreg_objective_name(objectives[k]));
+}
+
+/* --objective takes each of the library's names and every output says
+ * which ran: register's method line and JSON (the default's when it is not
+ * given), batch's lines, bench's first line (only when given: the paper's
+ * protocol is the default's). A name the library lacks is bad usage naming
+ * those it has, for every command that takes the option; the commands that
+ * build no config refuse it as another command's. */
+static void objective_is_chosen_and_reported(void **state) {
+    (void)state;
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
+    const char *dflt = evoreg_objective_name(c.objective);
+    assert_non_null(dflt);
+    char want[256];
+    assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
+    assert_int_equal(run("register data/astronaut.png %s/paper.png", scratch), 0);
+    snprintf(want, sizeof want, "\nauto (pyramid, objective %s): ", dflt);
+    assert_non_null(strstr(out, want));
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --json", scratch), 0);
+    snprintf(want, sizeof want, "\"method\": \"auto\", \"objective\": \"%s\", \"preprocess\": ", dflt);
+    assert_non_null(strstr(out, want));
+    for (size_t k = 0; k < OBJECTIVES; ++k) {
+        const char *name = evoreg_objective_name(objectives[k]);
+        assert_int_equal(run("register data/astronaut.png %s/paper.png --objective %s", scratch, name), 0);
+        assert_non_null(strstr(out, "x=109 y=117 s=0.5 footprint 85x69 "));
+        snprintf(want, sizeof want, "\nauto (pyramid, objective %s): ", name);
+        assert_non_null(strstr(out, want));
+        assert_int_equal(run("register data/astronaut.png %s/paper.png --objective %s --json",
+                             scratch, name), 0);
+        snprintf(want, sizeof want, "\"method\": \"auto\", \"objective\": \"%s\", ", name);
+        assert_non_null(strstr(out, want));
+    }
+    assert_int_equal(run("batch data/astronaut.png %s/paper.png --objective zncc", scratch), 0);
+    assert_non_null(strstr(out, ", settled); auto (pyramid, objective zncc): "));
+    assert_int_equal(run("batch data/astronaut.png %s/paper.png --objective zncc --json", scratch), 0);
+    assert_non_null(strstr(out, "\"method\": \"auto\", \"objective\": \"zncc\", "));
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 1 --methods auto,simplex "
+                         "--objective zncc"), 0);
+    const char *first = "paper case on data/astronaut.png, 1 runs, objective zncc; template ";
+    assert_true(strncmp(out, first, strlen(first)) == 0);
+    assert_int_equal(run("bench --paper-case data/astronaut.png --runs 1 --methods auto"), 0);
+    assert_null(strstr(out, "objective"));
+
+    char names[128], bad[4][256];
+    objective_names(names, sizeof names);
+    snprintf(bad[0], sizeof bad[0], "--objective: 'ncc' is not %s", names);
+    snprintf(bad[1], sizeof bad[1], "--objective: 'ZNCC' is not %s", names);
+    snprintf(bad[2], sizeof bad[2], "--objective: '' is not %s", names);
+    const refusal cases[] = {
+        {"register data/camera.png data/coins.png --objective ncc", "register", bad[0]},
+        {"register data/camera.png data/coins.png --objective ZNCC", "register", bad[1]},
+        {"register data/camera.png data/coins.png --objective ''", "register", bad[2]},
+        {"batch data/camera.png data/coins.png --objective ncc", "batch", bad[0]},
+        {"bench --paper-case data/camera.png --objective ncc", "bench", bad[0]},
+        {"register data/camera.png data/coins.png --objective", "register",
+         "--objective: missing value"},
+        {"register data/camera.png data/coins.png --objective zncc --objective ssd", "register",
+         "--objective: given more than once (give each option once)"},
+        {"synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/t.png --objective zncc", "synth",
+         "--objective applies to register, batch and bench only (see evoreg synth --help)"},
+        {"demo --objective zncc", "demo",
+         "--objective applies to register, batch and bench only (see evoreg demo --help)"},
+    };
+    assert_refusals(cases, sizeof cases / sizeof cases[0]);
+    assert_no_file_like("t.png");
+}
+
+/* A template from another exposure: the crop's gray levels made 0.6 t + 30
+ * (less contrast, brighter). --objective zncc, blind to both, finds it at
+ * the crop's pose, reliable. To the default SSD the change is a mismatch
+ * of its own: its exact minimum (the exhaustive's, certified) lies away
+ * from the crop, below its error at the crop's pose, so that no SSD search can
+ * return the truth as its best; auto's run with it is no reliable match.
+ * (Where that run lands is the search's, not asserted.) */
+static void zncc_finds_a_template_of_another_contrast(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/astronaut.png --crop 60,40,90,70 --upscale 1.6 -o %s/crop.png",
+                         scratch), 0);
+    int w, h;
+    unsigned char *px = load_image("crop.png", 1, &w, &h);
+    assert_int_equal(w, 144);
+    assert_int_equal(h, 112);
+    static unsigned char pgm[32 + 144 * 112];
+    const int head = snprintf((char *)pgm, 32, "P5\n%d %d\n255\n", w, h);
+    for (int k = 0; k < w * h; ++k) pgm[head + k] = (unsigned char)(0.6 * px[k] + 30 + 0.5);
+    stbi_image_free(px);
+    write_bytes("contrast.pgm", pgm, (size_t)head + (size_t)(w * h));
+    const evoreg_pose truth = {60, 40, 0.625f};
+
+    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm --objective zncc --json",
+                         scratch), 0);
+    assert_non_null(strstr(out, "\"objective\": \"zncc\", "));
+    assert_non_null(strstr(out, "\"pose\": {\"x\": 60, \"y\": 40, "));
+    assert_non_null(strstr(out, "\"footprint\": {\"width\": 90, \"height\": 70}"));
+    assert_non_null(strstr(out, "\"reliable\": true"));
+
+    /* The SSD at the crop's pose, then its exact minimum. */
+    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm --method exhaustive --bounds "
+                         "60,40,60,40 --scale-min 0.625 --scale-max 0.625 --json "
+                         "--accept-unreliable", scratch), 0);
+    assert_non_null(strstr(out, "\"objective\": \"ssd\", "));
+    assert_non_null(strstr(out, "\"footprint\": {\"width\": 90, \"height\": 70}"));
+    const double at_truth = json_number(out, "error");
+    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm --method exhaustive --json "
+                         "--accept-unreliable", scratch), 0);
+    assert_non_null(strstr(out, "\"certified\": true"));
+    const evoreg_pose found = {(int32_t)json_number(out, "x"), (int32_t)json_number(out, "y"),
+                               (float)json_number(out, "s")};
+    float d;
+    assert_ok(evoreg_distance(w, h, found, truth, &d));
+    if (!(d >= 1) || !(json_number(out, "error") < at_truth))
+        fail_msg("the SSD's exact minimum (%d, %d, %.4f), error %g, d = %.1f; at the crop's pose "
+                 "%g", found.x, found.y, (double)found.s, json_number(out, "error"), (double)d,
+                 at_truth);
+    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm", scratch), 1);
+    assert_non_null(strstr(out, "\nauto (pyramid, objective ssd): "));
+    assert_one_line("no reliable match (score ");
 }
 
 int main(int argc, char **argv) {
@@ -1702,6 +1855,8 @@ int main(int argc, char **argv) {
         cmocka_unit_test(repeated_options_are_refused),
         cmocka_unit_test(inputs_that_explain_a_poor_match_are_noted),
         cmocka_unit_test(overlay_tells_reliable_from_unreliable),
+        cmocka_unit_test(objective_is_chosen_and_reported),
+        cmocka_unit_test(zncc_finds_a_template_of_another_contrast),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
     char command[128];

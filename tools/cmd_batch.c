@@ -115,7 +115,7 @@ static void print_text(const register_options *o, const pair *p, pair_status st,
         return;
     }
     const evoreg_result *r = &g->result;
-    char rival[32], ms[48] = "", limit[48] = "";
+    char rival[32], ms[48] = "", limit[48] = "", ran[96];
     register_format_score(rival, sizeof rival, r->rival_score);
     if (r->evaluations == 0)
         printf("no pose");
@@ -125,11 +125,11 @@ static void print_text(const register_options *o, const pair *p, pair_status st,
     if (g->seconds >= 0) snprintf(ms, sizeof ms, "%.2f ms; ", 1e3 * g->seconds);
     if (run_timer_stopped(&o->timer, r))
         snprintf(limit, sizeof limit, " (--timeout %g)", o->timer.seconds);
-    printf("; %s (score %.4f, rival %s, %s); %s (%s): %u evaluations and %llu coarse; %s%s%s",
+    register_format_run(ran, sizeof ran, o, g);
+    printf("; %s (score %.4f, rival %s, %s); %s: %u evaluations and %llu coarse; %s%s%s",
            r->reliable ? "reliable" : "not reliable", (double)r->score, rival,
-           r->settled ? "settled" : "not settled", o->v->label, register_preprocess_name(o, g),
-           r->evaluations, (unsigned long long)r->preprocess_evaluations, ms,
-           stop_string(&o->timer, r), limit);
+           r->settled ? "settled" : "not settled", ran, r->evaluations,
+           (unsigned long long)r->preprocess_evaluations, ms, stop_string(&o->timer, r), limit);
     if (st == PAIR_NO_MATCH) printf("; %s", msg);
     printf("\n");
 }

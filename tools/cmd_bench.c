@@ -357,6 +357,12 @@ int cmd_bench(int argc, char **argv) {
     if (code == 0 && records == NULL) code = cli_error(cmd, "out of memory");
     char title[160];
     snprintf(title, sizeof title, "%s%s, %ld runs", paper ? "paper case on " : "", scene_name, runs);
+    /* An objective given is in the title, as a distortion is. */
+    if (config_option_given(&opts, OPT_OBJECTIVE)) {
+        const size_t at = strlen(title);
+        snprintf(title + at, sizeof title - at, ", objective %s",
+                 evoreg_objective_name(opts.objective));
+    }
     for (int k = 0; k < list.count; ++k) {
         char what[64];
         distortion_describe(&list.items[k], what, sizeof what);

@@ -338,6 +338,17 @@ const char *register_preprocess_name(const register_options *o, const registrati
     return preprocess_name(variant_preprocess(o->v, g->cfg.preprocess));
 }
 
+const char *register_objective_name(const registration *g) {
+    const char *name = evoreg_objective_name(g->cfg.objective);
+    return name != NULL ? name : "?";
+}
+
+void register_format_run(char *buf, size_t size, const register_options *o,
+                         const registration *g) {
+    snprintf(buf, size, "%s (%s, objective %s)", o->v->label, register_preprocess_name(o, g),
+             register_objective_name(g));
+}
+
 /* register's five lines. */
 static void print_text(const register_options *o, const registration *g) {
     const evoreg_result *r = &g->result;
@@ -363,13 +374,14 @@ static void print_text(const register_options *o, const registration *g) {
         printf("proof: %s\n", r->certified ? "certified, the objective's exact minimum over every "
                                              "footprint and position"
                                            : "not finished within the budget");
-    char ms[48] = "", limit[48] = "";
+    char ms[48] = "", limit[48] = "", ran[96];
     if (g->seconds >= 0) snprintf(ms, sizeof ms, "%.2f ms; ", 1e3 * g->seconds);
     if (run_timer_stopped(&o->timer, r))
         snprintf(limit, sizeof limit, " (--timeout %g)", o->timer.seconds);
-    printf("%s (%s): %u evaluations at full resolution (budget %u) and %llu coarse; %s%s%s\n",
-           o->v->label, register_preprocess_name(o, g), r->evaluations, cfg->budget,
-           (unsigned long long)r->preprocess_evaluations, ms, stop_string(&o->timer, r), limit);
+    register_format_run(ran, sizeof ran, o, g);
+    printf("%s: %u evaluations at full resolution (budget %u) and %llu coarse; %s%s%s\n", ran,
+           r->evaluations, cfg->budget, (unsigned long long)r->preprocess_evaluations, ms,
+           stop_string(&o->timer, r), limit);
     printf("pixel comparisons: %llu, %llu of them coarse (%s)\n",
            (unsigned long long)r->pixel_comparisons,
            (unsigned long long)r->preprocess_pixel_comparisons, pixel_budget);
@@ -400,6 +412,8 @@ void register_print_json(const register_options *o, const char *scene_name,
     }
     printf(", \"method\": ");
     cli_json_string(stdout, o->v->label);
+    printf(", \"objective\": ");
+    cli_json_string(stdout, register_objective_name(g));
     printf(", \"preprocess\": ");
     cli_json_string(stdout, register_preprocess_name(o, g));
     /* The grid's reduction, which the tool chooses (config_build.c, fit_grid). */

@@ -118,6 +118,7 @@ static evoreg_status build(const variant *v, int preprocess, const config_option
     if (given(o, OPT_PIXEL_BUDGET)) cfg->pixel_budget = o->pixel_budget;
     if (given(o, OPT_WORKSPACE_LIMIT)) cfg->workspace_limit = o->workspace_limit;
     if (given(o, OPT_PENALTY)) cfg->penalty = (evoreg_real)o->value[OPT_PENALTY];
+    if (given(o, OPT_OBJECTIVE)) cfg->objective = o->objective;
     if (given(o, OPT_MIN_SIDE)) cfg->pyramid.min_side = (uint32_t)o->value[OPT_MIN_SIDE];
     if (given(o, OPT_CANDIDATES)) cfg->pyramid.candidates = (uint32_t)o->value[OPT_CANDIDATES];
     if (given(o, OPT_SCALE_STEP)) cfg->scale_step = (evoreg_real)o->value[OPT_SCALE_STEP];

@@ -6,8 +6,8 @@ const char help_overview[] =
     "evoreg register SCENE TEMPLATE [--method NAME] [--preset NAME]\n"
     "                [--preprocess NAME] [--budget N] [--pixel-budget N] [--seed N]\n"
     "                [--scale-min S] [--scale-max S] [--bounds X0,Y0,X1,Y1]\n"
-    "                [--penalty C] [method options] [--max-error E]\n"
-    "                [--accept-unreliable] [--json] [--timing]\n"
+    "                [--penalty C] [--objective NAME] [method options]\n"
+    "                [--max-error E] [--accept-unreliable] [--json] [--timing]\n"
     "                [--timeout SECONDS] [--workspace-limit BYTES]\n"
     "                [--certify] [--overlay OUT.png]\n"
     "evoreg batch SCENE TEMPLATE... [register options]\n"
@@ -68,6 +68,10 @@ static const char help_register[] =
     "                         where the smallest footprint lies inside SCENE)\n"
     "  --penalty C            error per footprint pixel outside SCENE, 0..30000\n"
     "                         (default 1000)\n"
+    "  --objective NAME       what the run minimises: ssd (default), the mean\n"
+    "                         squared difference (the paper's), or zncc, its\n"
+    "                         zero-mean normalised form, blind to brightness and\n"
+    "                         contrast (for a template from another picture)\n"
     "  --min-side N           pyramid: shortest footprint side searched at a\n"
     "                         coarse level, 4..64 (default 6)\n"
     "  --candidates N         pyramid: poses carried from level to level, 1..16\n"
@@ -184,9 +188,10 @@ static const char help_bench[] =
     "                      limit): the same results, more slowly\n"
     "  --timeout SECONDS   stop each run after SECONDS; a run stopped counts\n"
     "                      with its best pose so far\n"
-    "  --scale-min S, --scale-max S, --bounds X0,Y0,X1,Y1, --penalty C and the\n"
-    "                      method options of register; default bounds x, y in\n"
-    "                      [0, W-1] x [0, H-1], s in [0.2, 1.5]\n"
+    "  --scale-min S, --scale-max S, --bounds X0,Y0,X1,Y1, --penalty C,\n"
+    "                      --objective NAME and the method options of\n"
+    "                      register; default bounds x, y in [0, W-1] x\n"
+    "                      [0, H-1], s in [0.2, 1.5]\n"
     "  --csv OUT.csv       every run, one line each\n"
     "  --svg OUT.svg       the histograms side by side (the paper's Figure 5)\n"
     "  --png OUT.png       the same as a PNG, 300x290 px a panel, 4 to a row\n"
@@ -224,6 +229,7 @@ static const struct {
     {"--scale-max", "register, batch and bench"},
     {"--bounds", "register, batch and bench"},
     {"--penalty", "register, batch and bench"},
+    {"--objective", "register, batch and bench"},
     {"--min-side", "register, batch and bench"},
     {"--candidates", "register, batch and bench"},
     {"--scale-step", "register, batch and bench"},

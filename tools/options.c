@@ -1,11 +1,19 @@
 #define EVOREG_STATIC_LINKING_ONLY /* the table of ranges */
 #include "options.h"
 
+#include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 
-typedef enum { KIND_COUNT, KIND_REAL, KIND_UINT64, KIND_BOUNDS, KIND_PREPROCESS } option_kind;
+typedef enum {
+    KIND_COUNT,
+    KIND_REAL,
+    KIND_UINT64,
+    KIND_BOUNDS,
+    KIND_PREPROCESS,
+    KIND_OBJECTIVE
+} option_kind;
 
 /* An option that sets a config field of the library's table of ranges
  * (evoreg.h, EVOREG_CONFIG_LIMITS) takes its range and the method that reads
@@ -26,6 +34,7 @@ static const option_spec specs[OPT_COUNT] = {
     [OPT_SCALE_MAX] = {"--scale-max", KIND_REAL, NULL, 1e-6, EVOREG_MAX_DIMENSION},
     [OPT_BOUNDS] = {"--bounds", KIND_BOUNDS, NULL, 0, 0},
     [OPT_PENALTY] = {"--penalty", KIND_REAL, "penalty", 0, 0},
+    [OPT_OBJECTIVE] = {"--objective", KIND_OBJECTIVE, NULL, 0, 0},
     [OPT_PREPROCESS] = {"--preprocess", KIND_PREPROCESS, NULL, 0, 0},
     [OPT_MIN_SIDE] = {"--min-side", KIND_COUNT, "pyramid.min_side", 0, 0},
     [OPT_CANDIDATES] = {"--candidates", KIND_COUNT, "pyramid.candidates", 0, 0},
@@ -142,6 +151,30 @@ static int parse_preprocess(const char *command, const char *val, config_options
     }
 }
 
+/* The library's objectives, by its list: names from evoreg_objective_name(),
+ * so that one the library adds needs no copy here. */
+#define OBJECTIVE_ROW_(name, number, text) name,
+static const evoreg_objective objectives[] = {EVOREG_OBJECTIVE_LIST(OBJECTIVE_ROW_)};
+#undef OBJECTIVE_ROW_
+#define OBJECTIVE_COUNT (sizeof objectives / sizeof objectives[0])
+
+/* --objective NAME: one of the list's names; a bad one is told them all. */
+static int parse_objective(const char *command, const char *val, config_options *o) {
+    char names[256] = "";
+    size_t at = 0;
+    for (size_t k = 0; k < OBJECTIVE_COUNT; ++k) {
+        const char *name = evoreg_objective_name(objectives[k]);
+        if (name != NULL && strcmp(name, val) == 0) {
+            o->objective = objectives[k];
+            return 0;
+        }
+        if (name != NULL && at < sizeof names)
+            at += (size_t)snprintf(names + at, sizeof names - at, "%s%s",
+                                   at == 0 ? "" : k + 1 == OBJECTIVE_COUNT ? " or " : ", ", name);
+    }
+    return cli_error(command, "--objective: '%s' is not %s", val, names);
+}
+
 static int parse_bounds(const char *command, const char *opt, const char *val, config_options *o) {
     double b[4];
     int n;
@@ -186,6 +219,7 @@ int config_option(const char *command, int argc, char **argv, int *k, config_opt
         break;
     case KIND_BOUNDS: rc = parse_bounds(command, opt, val, o); break;
     case KIND_PREPROCESS: rc = parse_preprocess(command, val, o); break;
+    case KIND_OBJECTIVE: rc = parse_objective(command, val, o); break;
     }
     if (rc != 0) return -1;
     o->given |= 1u << id;

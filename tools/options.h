@@ -18,6 +18,7 @@ typedef enum config_option_id {
     OPT_SCALE_MAX,
     OPT_BOUNDS,
     OPT_PENALTY,
+    OPT_OBJECTIVE,
     OPT_PREPROCESS,
     OPT_MIN_SIDE,
     OPT_CANDIDATES,
@@ -41,6 +42,7 @@ typedef struct config_options {
     /* --preprocess LIST: in the order given, no name twice. */
     int preprocess_count;
     evoreg_preprocess preprocess[PREPROCESS_KINDS];
+    evoreg_objective objective;  /* --objective */
     int certify;               /* --certify */
 } config_options;
 

@@ -86,7 +86,15 @@ void register_print_json(const register_options *o, const char *scene_name,
                          const char *tmpl_name, const char *status, const char *message,
                          const gray_image *tmpl, const registration *g);
 
-/* The variant's label and what pre-processing it ran, as printed. */
+/* What pre-processing the variant ran, as printed. */
 const char *register_preprocess_name(const register_options *o, const registration *g);
+
+/* The objective the run minimised, by the library's name ("ssd", "zncc"). */
+const char *register_objective_name(const registration *g);
+
+/* What ran, as the text lines say it: the variant's label, then its
+ * pre-processing and objective, "auto (pyramid, objective ssd)". */
+void register_format_run(char *buf, size_t size, const register_options *o,
+                         const registration *g);
 
 #endif
