@@ -26,8 +26,8 @@ _INT32_MAX = 2**31 - 1
 MAX_DIMENSION = 32767  # EVOREG_MAX_DIMENSION: the largest image or footprint side
 
 __all__ = ["register", "evaluate", "footprint", "resample", "distance", "version",
-           "Error", "Pose", "Verdict", "Result", "Evaluation", "METHODS", "PREPROCESS",
-           "CONFIG_FIELDS", "library_path"]
+           "Error", "Pose", "Verdict", "Result", "Evaluation", "METHODS", "OBJECTIVES",
+           "PREPROCESS", "CONFIG_FIELDS", "library_path"]
 
 
 # ---- Statuses and errors ----------------------------------------------------
@@ -77,17 +77,19 @@ def _check(status, function):
 
 # ---- Names of the enums --------------------------------------------------------
 
-def _method_names():
+def _names(name_of):
     names = {}
     for number in range(64):
-        name = _LIB.evoreg_method_name(number)
+        name = name_of(number)
         if name is not None:
             names[name.decode()] = number
     return names
 
 
-METHODS = _method_names()  # {"exhaustive": 0, ..., "auto": 5}, from evoreg_method_name
+METHODS = _names(_LIB.evoreg_method_name)  # {"exhaustive": 0, ..., "auto": 5}
 _METHOD_BY_NUMBER = {v: k for k, v in METHODS.items()}
+OBJECTIVES = _names(_LIB.evoreg_objective_name)  # {"ssd": 0, "zncc": 1}
+_OBJECTIVE_BY_NUMBER = {v: k for k, v in OBJECTIVES.items()}
 PREPROCESS = {"none": 0, "grid": 1, "pyramid": 2}           # evoreg_preprocess
 RESTARTS = {"fresh": 0, "keep_best": 1}                     # evoreg_restart
 SWARM_PRESETS = {"paper": 0, "constriction": 1}             # evoreg_swarm_preset
@@ -95,7 +97,8 @@ SWARM_PRESETS = {"paper": 0, "constriction": 1}             # evoreg_swarm_prese
 STOP_NAMES = {0: "budget", 1: "complete", 2: "converged", 3: "callback", 4: "pixel_budget"}
 globals().update({"STOP_" + name.upper(): number for number, name in STOP_NAMES.items()})
 # Config fields whose value may be given by name.
-_ENUM_FIELDS = {"method": METHODS, "preprocess": PREPROCESS, "annealing.restart": RESTARTS}
+_ENUM_FIELDS = {"method": METHODS, "preprocess": PREPROCESS, "annealing.restart": RESTARTS,
+                "objective": OBJECTIVES}
 
 
 def _enum_number(table, value, what):
@@ -149,12 +152,13 @@ class Result:
     stop_text: str                      # evoreg_stop_string()
     saturated: bool
     method: str
+    objective: str                      # what the run minimised, "ssd" or "zncc"
     # The pose is proven the objective's exact minimum (config={"certify": 1},
     # or a complete exhaustive walk; evoreg_result.certified).
     certified: bool = False
 
     @classmethod
-    def _from_c(cls, r, method):
+    def _from_c(cls, r, method, objective):
         stop = int(r.stop)
         return cls(pose=Pose(r.pose.x, r.pose.y, r.pose.s), footprint=(r.fw, r.fh),
                    error=r.error,
@@ -165,7 +169,7 @@ class Result:
                    restarts=r.restarts, stop=stop,
                    stop_name=STOP_NAMES.get(stop, f"stop_{stop}"),
                    stop_text=_LIB.evoreg_stop_string(stop).decode(),
-                   saturated=bool(r.saturated), method=method,
+                   saturated=bool(r.saturated), method=method, objective=objective,
                    certified=bool(r.certified))
 
 
@@ -269,7 +273,7 @@ def _set_field(cfg, name, value):
 
 def _config(scene, tmpl, method="auto", preprocess=None, scale_min=None, scale_max=None,
             bounds=None, budget=None, pixel_budget=None, seed=None, penalty=None,
-            swarm_preset=None, config=None):
+            swarm_preset=None, objective=None, config=None):
     """evoreg_config_init() for the images, then the keywords, then config."""
     cfg = _lib.Config()
     _check(_LIB.evoreg_config_init(_lib.ctypes.byref(cfg), scene.width, scene.height,
@@ -277,9 +281,11 @@ def _config(scene, tmpl, method="auto", preprocess=None, scale_min=None, scale_m
     assert cfg.size == _lib.ctypes.sizeof(_lib.Config)  # the layout check made it so
     fields = {"method": _enum_number(METHODS, method, "method")}  # field: value
     keyword = {"method": "method"}                                 # field: its keyword
-    if preprocess is not None:
-        fields["preprocess"] = _enum_number(PREPROCESS, preprocess, "preprocess")
-        keyword["preprocess"] = "preprocess"
+    for name, table, value in (("preprocess", PREPROCESS, preprocess),
+                               ("objective", OBJECTIVES, objective)):
+        if value is not None:
+            fields[name] = _enum_number(table, value, name)
+            keyword[name] = name
     if swarm_preset is not None:
         _check(_LIB.evoreg_swarm_set_preset(
             _lib.ctypes.byref(cfg.swarm),
@@ -326,7 +332,7 @@ def _workspace(cfg, scene, tmpl):
 
 def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
              scale_max=None, bounds=None, budget=None, pixel_budget=None, seed=None,
-             penalty=None, swarm_preset=None, config=None, progress=None):
+             penalty=None, swarm_preset=None, objective=None, config=None, progress=None):
     """Register `template` into `scene` (2-D uint8 arrays) and return a Result.
 
     method: "auto" (default), "simplex", "annealing", "genetic", "swarm" or
@@ -335,7 +341,9 @@ def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
     (x_min, x_max, y_min, y_max), the footprint's top-left corner. budget:
     most evaluations; pixel_budget: most pixel comparisons (0: no limit);
     seed; penalty: the error per footprint pixel off the scene.
-    swarm_preset: "paper" or "constriction". config: any other field of
+    swarm_preset: "paper" or "constriction". objective: "ssd" or "zncc"
+    (evoreg.OBJECTIVES; default evoreg_config_init()'s, the paper's "ssd"),
+    Result.objective says which ran. config: any other field of
     evoreg_config by its C name, e.g. {"swarm.inertia": 0.7, "cache_slots": 8}
     (enum fields take names too). Unset values keep evoreg_config_init()'s
     defaults for the images' sizes.
@@ -347,7 +355,7 @@ def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
     s_img, s_keep = _image(scene, "scene")
     t_img, t_keep = _image(template, "template")
     cfg = _config(s_img, t_img, method, preprocess, scale_min, scale_max, bounds, budget,
-                  pixel_budget, seed, penalty, swarm_preset, config)
+                  pixel_budget, seed, penalty, swarm_preset, objective, config)
     raised = []
     callback = None
     if progress is not None:
@@ -376,14 +384,16 @@ def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
     if raised:
         raise raised[0]
     _check(st, "evoreg_register")
-    return Result._from_c(out, _METHOD_BY_NUMBER.get(cfg.method, str(cfg.method)))
+    return Result._from_c(out, _METHOD_BY_NUMBER.get(cfg.method, str(cfg.method)),
+                          _OBJECTIVE_BY_NUMBER.get(cfg.objective, str(cfg.objective)))
 
 
 def evaluate(scene, template, pose, *, scale_min=None, scale_max=None, penalty=None,
-             config=None):
+             objective=None, config=None):
     """The objective at pose (x, y, s): an Evaluation (error, footprint,
     n_in, n_out). s must lie within the scale limits (by default
-    evoreg_config_init()'s for the images, else evoreg.Error ERR_POSE)."""
+    evoreg_config_init()'s for the images, else evoreg.Error ERR_POSE).
+    objective: "ssd" or "zncc", as for register()."""
     s_img, s_keep = _image(scene, "scene")
     t_img, t_keep = _image(template, "template")
     try:
@@ -392,7 +402,7 @@ def evaluate(scene, template, pose, *, scale_min=None, scale_max=None, penalty=N
         raise ValueError(f"pose must be (x, y, s), got {pose!r}") from None
     p = _lib.Pose(_int32(x, "pose x"), _int32(y, "pose y"), _real(s, "pose s"))
     cfg = _config(s_img, t_img, scale_min=scale_min, scale_max=scale_max, penalty=penalty,
-                  config=config)
+                  objective=objective, config=config)
     workspace, size = _workspace(cfg, s_img, t_img)
     out = _lib.Evaluation()
     st = _LIB.evoreg_evaluate(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),

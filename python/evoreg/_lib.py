@@ -268,6 +268,7 @@ def load(path=None, structs=STRUCTS):
     _prototype(lib, "evoreg_version", ctypes.c_int, [])
     _prototype(lib, "evoreg_status_string", ctypes.c_char_p, [ctypes.c_int])
     _prototype(lib, "evoreg_method_name", ctypes.c_char_p, [ctypes.c_int])
+    _prototype(lib, "evoreg_objective_name", ctypes.c_char_p, [ctypes.c_int])
     _prototype(lib, "evoreg_stop_string", ctypes.c_char_p, [ctypes.c_int])
     _prototype(lib, "evoreg_footprint", st, [i32, i32, c_real, P(i32), P(i32)])
     _prototype(lib, "evoreg_distance", st, [i32, i32, Pose, Pose, P(c_real)])

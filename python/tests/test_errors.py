@@ -210,12 +210,13 @@ def test_status_table_matches_the_header_and_library():
         assert getattr(evoreg, name[len("EVOREG_"):]) == number
 
 
-def test_stop_and_method_tables_match_the_header():
+def test_stop_method_and_objective_tables_match_the_header():
     rows = header_list("EVOREG_STOP_LIST")
     assert {n: name[len("EVOREG_STOP_"):].lower() for name, n, _ in rows} == evoreg.STOP_NAMES
     for _, number, desc in rows:
         assert evoreg._LIB.evoreg_stop_string(number).decode() == desc
     assert {desc: n for _, n, desc in header_list("EVOREG_METHOD_LIST")} == evoreg.METHODS
+    assert {desc: n for _, n, desc in header_list("EVOREG_OBJECTIVE_LIST")} == evoreg.OBJECTIVES
 
 
 def test_enum_tables_match_the_header():
