@@ -113,6 +113,7 @@ inline real real_ratio(uint64_t num, uint64_t den) {
 inline value value_ratio(uint64_t num, uint64_t den) { return real_ratio(num, den); }
 
 inline value value_from_real(real v) { return v; }
+inline real real_from_value(value v) { return v; }
 inline value value_times(value v, real r) { return v * r; }
 // The mean of n values, n >= 1: in the fixed build the sum is taken in 64
 // bits, so coordinates near the range's end cannot overflow it.
@@ -384,6 +385,8 @@ inline value value_ratio(uint64_t num, uint64_t den) {
 }
 
 inline value value_from_real(real v) { return Q47::from_raw(v.raw); }
+// v within Q16.16's range (else saturated).
+inline real real_from_value(value v) { return Q16::from_raw(saturate32(v.raw)); }
 inline real real_mean(const real *v, int n) {
     int64_t sum = 0;
     for (int i = 0; i < n; ++i) sum += v[i].raw;

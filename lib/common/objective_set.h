@@ -57,15 +57,28 @@ inline bool zero_mean_objective(const evoreg_config &cfg) {
 
 // What an objective's error reads besides a footprint's sums: the penalty
 // c, and for the zero-mean objective its scale 2 v_T (twice the template's
-// own variance). zero_mean() is a constant false in a build without it.
-struct ErrorTerms {
-    value scale;
-    real penalty;
-    bool zero_mean_flag;
+// own variance). In a build without it, zero_mean() is a constant false
+// and the terms the penalty alone.
+template <bool kBuilt> struct ZeroMeanTerms {
+    value scale = value(0);
+    bool zero_mean_flag = false;
+    void set_zero_mean(value s) { scale = s, zero_mean_flag = true; }
+};
+template <> struct ZeroMeanTerms<false> {
+    static constexpr value scale = value(0);
+    static constexpr bool zero_mean_flag = false;
+    void set_zero_mean(value) {}
+};
+struct ErrorTerms : ZeroMeanTerms<kZeroMeanBuilt> {
+    real penalty = real(0);
     bool zero_mean() const { return kZeroMeanBuilt && zero_mean_flag; }
 };
 
-inline ErrorTerms ssd_terms(real penalty) { return ErrorTerms{value(0), penalty, false}; }
+inline ErrorTerms ssd_terms(real penalty) {
+    ErrorTerms t;
+    t.penalty = penalty;
+    return t;
+}
 
 }  // namespace evoreg
 

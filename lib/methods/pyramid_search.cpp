@@ -69,38 +69,28 @@ int32_t template_levels(int32_t tmpl_w, int32_t tmpl_h) {
     return t;
 }
 
-// The sums of squared differences of horizontal (gx) and vertical (gy)
-// neighbours.
-struct Neighbours {
-    uint64_t gx = 0, gy = 0;
-};
-Neighbours neighbours(const uint8_t *t, Footprint f) {
-    Neighbours g;
-    for (int32_t j = 0; j < f.h; ++j) {
-        const uint8_t *r = t + size_t(j) * size_t(f.w);
-        for (int32_t i = 0; i + 1 < f.w; ++i) {
-            const int32_t d = int32_t(r[i + 1]) - int32_t(r[i]);
-            g.gx += uint64_t(d * d);
-        }
-        if (j + 1 < f.h)
-            for (int32_t i = 0; i < f.w; ++i) {
-                const int32_t d = int32_t(r[i + size_t(f.w)]) - int32_t(r[i]);
-                g.gy += uint64_t(d * d);
-            }
-    }
-    return g;
-}
-
 // The error half a pixel's shift in each axis adds to a perfect match at a
 // level: (gx / 2)^2 + (gy / 2)^2 on average, gx and gy the template's
 // differences between neighbours. A level's scan lands within half a pixel
 // of the truth, so a candidate whose error is within this of the best
 // cannot be told from it there.
 value misalignment(const uint8_t *t, Footprint f) {
-    const Neighbours g = neighbours(t, f);
+    uint64_t gx = 0, gy = 0;
+    for (int32_t j = 0; j < f.h; ++j) {
+        const uint8_t *r = t + size_t(j) * size_t(f.w);
+        for (int32_t i = 0; i + 1 < f.w; ++i) {
+            const int32_t d = int32_t(r[i + 1]) - int32_t(r[i]);
+            gx += uint64_t(d * d);
+        }
+        if (j + 1 < f.h)
+            for (int32_t i = 0; i < f.w; ++i) {
+                const int32_t d = int32_t(r[i + size_t(f.w)]) - int32_t(r[i]);
+                gy += uint64_t(d * d);
+            }
+    }
     value m = value(0);
-    if (f.w > 1) m = m + value_ratio(g.gx, 4 * uint64_t(f.h) * uint64_t(f.w - 1));
-    if (f.h > 1) m = m + value_ratio(g.gy, 4 * uint64_t(f.w) * uint64_t(f.h - 1));
+    if (f.w > 1) m = m + value_ratio(gx, 4 * uint64_t(f.h) * uint64_t(f.w - 1));
+    if (f.h > 1) m = m + value_ratio(gy, 4 * uint64_t(f.w) * uint64_t(f.h - 1));
     return m;
 }
 
@@ -137,11 +127,8 @@ value band_margin(const uint8_t *t, Footprint f, const ErrorTerms &terms) {
     if (!terms.zero_mean()) return misalignment(t, f);
     const uint64_t n = uint64_t(f.w) * uint64_t(f.h);
     const FootprintSums ts = template_sums(t, size_t(n));
-    // misalignment() again, as a real (each half below 255^2 / 4).
-    const Neighbours g = neighbours(t, f);
-    real half = real(0);
-    if (f.w > 1) half += real_ratio(g.gx, 4 * uint64_t(f.h) * uint64_t(f.w - 1));
-    if (f.h > 1) half += real_ratio(g.gy, 4 * uint64_t(f.w) * uint64_t(f.h - 1));
+    // Below 2 * 255^2 / 4: a real holds it.
+    const real half = real_from_value(misalignment(t, f));
     // n^2 variance, exact: n <= 2^20 at a scanned level, stt < 2^36.
     const real variance = real_ratio(n * ts.stt - ts.st * ts.st, n * n);
     const real fraction = variance > real(0) ? half / (variance + variance) : real(2);
@@ -278,11 +265,10 @@ size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
 }
 
 size_t PyramidSearch::bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
-                            int32_t fw_max, int32_t fh_max, uint32_t candidates, bool zero_mean) {
+                            int32_t fw_max, int32_t fh_max, uint32_t candidates) {
     // The header's bound, so that its macro and evoreg_workspace_size()
     // agree; carve() takes at most this (see the header's terms).
-    return EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates) +
-           (zero_mean ? EVOREG_ZNCC_BYTES(scene_w) : 0);
+    return EVOREG_PYRAMID_BYTES(scene_w, scene_h, tmpl_w, tmpl_h, fw_max, fh_max, candidates);
 }
 
 bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCache &cache,
@@ -447,7 +433,9 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
     // FootprintSums a position would triple this frame on target. The
     // zero-mean objective's moments (kMoments) are added a row at a time.
     uint64_t sums[kSpan * kSpan] = {};
-    PatchMoments moments[kMoments ? kSpan * kSpan : 1] = {};
+    PatchMoments moments[kMoments ? kSpan * kSpan : 1];
+    if constexpr (kMoments)
+        for (PatchMoments &m : moments) m = PatchMoments{0, 0, 0, 0, 0};
     band_level_ = -1;  // the ring and the segment take the band's room
     const int tl = template_level(level, f);
     const size_t ring_row = round_up(size_t(f.w));
@@ -697,7 +685,7 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
         int32_t columns_at = ya - 2;  // the row the column sums start at (none yet)
         for (int32_t y = ya; y <= yb; ++y) {
             uint32_t sums[kSpan];
-            uint64_t sa[kSpan] = {}, saa[kSpan] = {};
+            uint64_t sa[kSpan], saa[kSpan];  // the zero-mean objective's (set below)
             const bool swept = direct && area <= kMaxSweepArea && xi1 >= xi0 && y >= 0 &&
                                y + f.h <= sv.height;
             if (swept) ssd_sweep(sv.row(y) + xi0, sv.stride, t, f.w, f.h, xi1 - xi0 + 1, sums);
@@ -713,6 +701,7 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
                 columns_at = y;
                 column_windows(room, room + columns, f.w, span, sa, saa);
             } else {
+                for (int32_t x = xi0; swept && moments && x <= xi1; ++x) sa[x - xi0] = saa[x - xi0] = 0;
                 for (int32_t x = xi0; swept && moments && x <= xi1; ++x)
                     add_box_sums(sv.row(y) + x, sv.stride, f.w, f.h, &sa[x - xi0], &saa[x - xi0]);
             }

@@ -95,9 +95,9 @@ public:
     // What evoreg_workspace_size() counts (EVOREG_PYRAMID_BYTES): a bound
     // on what carve() takes, term by term (levels, bands, size table, sums).
     // It needs no plan: the sizes enter only through fw_max + fh_max.
-    // The zero-mean objective adds EVOREG_ZNCC_BYTES(scene_w).
+    // (The zero-mean objective adds EVOREG_ZNCC_BYTES(scene_w): its caller.)
     static size_t bytes(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t tmpl_h,
-                        int32_t fw_max, int32_t fh_max, uint32_t candidates, bool zero_mean);
+                        int32_t fw_max, int32_t fh_max, uint32_t candidates);
 
     // The plan and the workspace of a search (a valid config), for any
     // storage.

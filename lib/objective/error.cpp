@@ -66,10 +66,7 @@ value ZeroMeanError::error(const FootprintSums &s, const ErrorTerms &terms) {
     return s.n_out == 0 ? inside : inside + outside;
 }
 
-ErrorTerms error_terms(const ImageView &tmpl, int32_t objective, real penalty) {
-    ErrorTerms terms = ssd_terms(penalty);
-    if (!kZeroMeanBuilt || objective != EVOREG_OBJECTIVE_ZNCC) return terms;
-    terms.zero_mean_flag = true;
+value template_scale(const ImageView &tmpl) {
     const uint64_t n = uint64_t(tmpl.width) * uint64_t(tmpl.height);
     uint64_t sum = 0;
     for (int32_t j = 0; j < tmpl.height; ++j)
@@ -81,8 +78,7 @@ ErrorTerms error_terms(const ImageView &tmpl, int32_t objective, real penalty) {
             const int32_t d = int32_t(tmpl.row(j)[i]) - mean;
             squares += uint64_t(d * d);
         }
-    terms.scale = value_ratio(2 * squares, n);
-    return terms;
+    return value_ratio(2 * squares, n);
 }
 
 }  // namespace evoreg

@@ -76,7 +76,12 @@ struct Error {
 // and the penalty: the zero-mean scale from the template's own pixels,
 // 2 sum (t - m)^2 / n with m the rounded mean (two passes in integers,
 // below n 255^2; rounding the mean adds at most 1/4 to the variance).
-ErrorTerms error_terms(const ImageView &tmpl, int32_t objective, real penalty);
+value template_scale(const ImageView &tmpl);
+inline ErrorTerms error_terms(const ImageView &tmpl, int32_t objective, real penalty) {
+    ErrorTerms terms = ssd_terms(penalty);
+    if (kZeroMeanBuilt && objective == EVOREG_OBJECTIVE_ZNCC) terms.set_zero_mean(template_scale(tmpl));
+    return terms;
+}
 
 // The error of a pyramid level's footprint (level 0: the objective's): the
 // same formula over the level's 2x2 means, with the level's own counts and,

@@ -66,11 +66,11 @@ FootprintRows Objective::rows(int32_t fw, int32_t fh) {
 }
 
 Evaluation Objective::inside_moments(const uint8_t *t, int32_t x, int32_t y, int32_t fw, int32_t fh) {
-    if (sums_fw_ != fw || sums_fh_ != fh) {
+    if (!tmpl_sums_.of(fw, fh)) {
         const FootprintSums own = template_sums(t, size_t(fw) * size_t(fh));
-        sums_fw_ = fw, sums_fh_ = fh, tmpl_st_ = own.st, tmpl_stt_ = own.stt;
+        tmpl_sums_.set(fw, fh, own.st, own.stt);
     }
-    PatchMoments m = {0, 0, tmpl_st_, tmpl_stt_, 0};
+    PatchMoments m = {0, 0, tmpl_sums_.st, tmpl_sums_.stt, 0};
     add_scene_moments(scene_.row(y) + x, scene_.stride, t, size_t(fw), fw, fh, &m);
     FootprintSums s;
     s.n_in = uint64_t(fw) * uint64_t(fh);

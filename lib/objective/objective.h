@@ -79,6 +79,22 @@ inline bool overlaps(const ImageView &scene, int32_t fw, int32_t fh, int32_t x, 
     return x < scene.width && y < scene.height && x + fw > 0 && y + fh > 0;
 }
 
+// A resampled template's own sums, remembered for the size they are of
+// (fw 0: none); empty in a build without the zero-mean objective.
+template <bool kBuilt> struct TemplateSums {
+    int32_t fw = 0, fh = 0;
+    uint64_t st = 0, stt = 0;
+    bool of(int32_t w, int32_t h) const { return fw == w && fh == h; }
+    void set(int32_t w, int32_t h, uint64_t s, uint64_t ss) { fw = w, fh = h, st = s, stt = ss; }
+    void clear() { fw = 0; }
+};
+template <> struct TemplateSums<false> {
+    bool of(int32_t, int32_t) const { return false; }
+    void set(int32_t, int32_t, uint64_t, uint64_t) {}
+    void clear() {}
+    static constexpr uint64_t st = 0, stt = 0;
+};
+
 class Objective {
 public:
     // tmpl_id tells this objective's template from others in a shared
@@ -90,7 +106,7 @@ public:
     void set_images(const ImageView &scene, const ImageView &tmpl) {
         scene_ = scene;
         tmpl_ = tmpl;
-        sums_fw_ = 0;
+        tmpl_sums_.clear();
         if (memo_ != nullptr) memo_->clear();
     }
 
@@ -119,8 +135,7 @@ private:
     ImageView scene_;
     ImageView tmpl_;
     uint32_t tmpl_id_;
-    int32_t sums_fw_ = 0, sums_fh_ = 0;  // the size tmpl_st_, tmpl_stt_ are of (0: none)
-    uint64_t tmpl_st_ = 0, tmpl_stt_ = 0;
+    [[no_unique_address]] TemplateSums<kZeroMeanBuilt> tmpl_sums_;
     const ErrorTerms &terms_;  // the registration's (it outlives this)
     FootprintCache &cache_;
     uint8_t *row_room_ = nullptr;

@@ -13,8 +13,10 @@ ImageView view_of(const evoreg_image &image) {
 
 }  // namespace
 
+// Tight for a build with every objective; a build without the zero-mean
+// one holds less (the objectives' template sums).
 static_assert(sizeof(Registration) <= EVOREG_STATE_BYTES &&
-                  EVOREG_STATE_BYTES - sizeof(Registration) < 64,
+                  (!kZeroMeanBuilt || EVOREG_STATE_BYTES - sizeof(Registration) < 64),
               "EVOREG_STATE_BYTES (evoreg.h) no longer bounds the Registration tightly");
 static_assert(__has_trivial_destructor(Registration), "placed, never destroyed");
 

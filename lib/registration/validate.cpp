@@ -192,8 +192,8 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
                                                        int32_t(cfg->simplex.preprocess_factor));
     if (uses_pyramid(*cfg))
         out.preprocess_bytes = PyramidSearch::bytes(scene_w, scene_h, tmpl_w, tmpl_h, out.fw_max,
-                                                    out.fh_max, cfg->pyramid.candidates,
-                                                    zero_mean_objective(*cfg));
+                                                    out.fh_max, cfg->pyramid.candidates) +
+                               (zero_mean_objective(*cfg) ? EVOREG_ZNCC_BYTES(scene_w) : 0);
     out.optimiser_bytes = spec->scratch_bytes(*cfg, sizes);
     // The proof's scratch (the prover's own), after the method's
     // (Registration::run()).
