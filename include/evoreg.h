@@ -21,8 +21,10 @@
  * footprint's pixels inside the scene (0 if either is flat there), v_T the
  * template's own variance: the mean squared difference of the two after
  * each is brought to the template's own mean and variance, so that the
- * error keeps the SSD's units and c its meaning; unchanged by any
- * brightness and positive contrast change of either image.
+ * error keeps the SSD's units and c its meaning. Brightness and positive
+ * contrast changes of the scene, and brightness changes of the template,
+ * leave it unchanged; a contrast change g of the template scales v_T, and
+ * the error inside the scene, by g^2 (r, and the pose, stay the same).
  *
  * Usage (the default method, auto, needs no hint about the scale); every
  * call's status is checked, and nothing is read from an output after an
@@ -852,7 +854,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
 /* With cfg.objective EVOREG_OBJECTIVE_ZNCC the pyramid search (pre-processing
  * PYRAMID and auto) adds its rows of prefix sums:
  *   EVOREG_ZNCC_BYTES(scene_w) */
-#define EVOREG_ZNCC_BYTES(scene_w) (EVOREG_ROUND_UP_(((size_t)(scene_w) + 1u) * 24u) + 64u)
+#define EVOREG_ZNCC_BYTES(scene_w) (EVOREG_ROUND_UP_(((size_t)(scene_w) + 1u) * 24u) + 1072u)
 #ifdef EVOREG_FIXED_POINT
 #define EVOREG_AGENT_BYTES_ 64u  /* Q16.16 genes and a 64-bit error */
 #else

@@ -410,16 +410,18 @@ __attribute__((noinline)) inline value value_penalty(real c, uint64_t n) {
     return Q47::from_raw(saturate47(int64_t(c.raw) * int64_t(n)));
 }
 // The float build's, in integers: each side brought to [2^60, 2^62) by an
-// even shift, so that its root lies in [2^30, 2^31) and the product of the
-// roots keeps 60 bits; r in Q30; scale * (1 - r) through 62 bits (scale
-// <= 2 * 255^2 / 4 < 2^15, 1 - r <= 2).
+// even shift and its top 31 bits kept, so that their product lies in
+// [2^58, 2^62) and one root of it, in [2^29, 2^31), is sqrt(aa tt) to 29
+// bits; r in Q30; scale * (1 - r) through 62 bits (scale <= 2 * 255^2 / 4
+// < 2^15, 1 - r <= 2).
 __attribute__((noinline)) inline value value_mismatch(value scale, int64_t at, uint64_t aa, uint64_t tt) {
     if (aa == 0 || tt == 0) return scale;
     const int ka = (62 - bit_length64(aa)) / 2, kt = (62 - bit_length64(tt)) / 2;
-    const uint64_t den = isqrt64(aa << (2 * ka)) * isqrt64(tt << (2 * kt));
-    // |at| 2^(ka + kt) <= sqrt(aa 2^2ka tt 2^2kt) < 2^62: fits.
-    const uint64_t magnitude = uint64_t(at < 0 ? -at : at) << (ka + kt);
-    uint64_t r = magnitude / (den >> 30);
+    const uint64_t den = isqrt64(((aa << (2 * ka)) >> 31) * ((tt << (2 * kt)) >> 31));
+    // |at| 2^(ka + kt) <= sqrt(aa 2^2ka tt 2^2kt) < 2^62, so its top bits
+    // below 2^31 (the root's scale) and the quotient's dividend below 2^61.
+    const uint64_t magnitude = (uint64_t(at < 0 ? -at : at) << (ka + kt)) >> 31;
+    uint64_t r = den == 0 ? 0 : (magnitude << 30) / den;
     if (r > (uint64_t(1) << 30)) r = uint64_t(1) << 30;
     const int64_t m = (int64_t(1) << 30) - (at < 0 ? -int64_t(r) : int64_t(r));
     return Q47::from_raw(saturate47((scale.raw * m + (int64_t(1) << 29)) >> 30));

@@ -18,7 +18,13 @@ class ScanMoments {
 public:
     // The uint32_t entries room must hold for a scene level width w.
     static size_t entries_of(int32_t width) { return 6 * (size_t(width) + 1); }
-    void attach(uint32_t *room, int32_t width) { room_ = room, capacity_ = width; }
+    // The local searches' streamed positions' moments, kPatches of them,
+    // in the workspace too (a frame of them would pass a firmware's stack).
+    static constexpr size_t kPatches = 25;
+    void attach(uint32_t *room, int32_t width, PatchMoments *patches) {
+        room_ = room, capacity_ = width, patches_ = patches;
+    }
+    PatchMoments *patches() const { return patches_; }
     bool attached() const { return room_ != nullptr; }
 
     // A footprint's template t (fw x fh, rows fw apart; fw * fh <=
@@ -54,6 +60,7 @@ private:
     void template_rows(int32_t j0, int32_t j1);
 
     uint32_t *room_ = nullptr;
+    PatchMoments *patches_ = nullptr;
     int32_t capacity_ = 0;
     const uint8_t *t_ = nullptr;
     int32_t fw_ = 0, fh_ = 0, width_ = 0;

@@ -113,10 +113,11 @@ bool resolvable(const uint8_t *t, Footprint f) {
     return !(value_ratio(2 * n2_var, n * n) < m + m);
 }
 
-// level_error() out of line, for the positions off the sweeps' path
+// known_error() out of line, for the positions off the sweeps' path
 // (clipped footprints, streamed rows): one copy, not one a caller.
-__attribute__((noinline)) value error_of(const FootprintSums &s, const ErrorTerms &terms, int level) {
-    return level_error(s, terms, level);
+template <bool kMoments>
+__attribute__((noinline)) value error_of(const FootprintSums &s, const ErrorTerms &terms) {
+    return known_error<kMoments>(s, terms);
 }
 
 // A band's margin for the run's objective: misalignment() for SSD; for the
@@ -125,13 +126,10 @@ __attribute__((noinline)) value error_of(const FootprintSums &s, const ErrorTerm
 // correlation of a template with itself half a pixel off), at most 2.
 value band_margin(const uint8_t *t, Footprint f, const ErrorTerms &terms) {
     if (!terms.zero_mean()) return misalignment(t, f);
-    const uint64_t n = uint64_t(f.w) * uint64_t(f.h);
-    const FootprintSums ts = template_sums(t, size_t(n));
-    // Below 2 * 255^2 / 4: a real holds it.
+    // Both below 2 * 255^2 / 4: reals hold them.
     const real half = real_from_value(misalignment(t, f));
-    // n^2 variance, exact: n <= 2^20 at a scanned level, stt < 2^36.
-    const real variance = real_ratio(n * ts.stt - ts.st * ts.st, n * n);
-    const real fraction = variance > real(0) ? half / (variance + variance) : real(2);
+    const real twice_variance = real_from_value(template_scale(ImageView{t, f.w, f.h, size_t(f.w)}));
+    const real fraction = twice_variance > real(0) ? half / twice_variance : real(2);
     return value_times(terms.scale, fraction < real(2) ? fraction : real(2));
 }
 
@@ -257,7 +255,8 @@ size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
                    round_up(size_t(scan_width(scene_w, plan.levels)) * sizeof(uint32_t));
     if (kZeroMeanBuilt && st.zero_mean)
         total += round_up(sizeof(ScanMoments)) +
-                 round_up(ScanMoments::entries_of(scan_width(scene_w, plan.levels)) * sizeof(uint32_t));
+                 round_up(ScanMoments::entries_of(scan_width(scene_w, plan.levels)) * sizeof(uint32_t)) +
+                 round_up(ScanMoments::kPatches * sizeof(PatchMoments));
     if (!st.streams) return total;
     const size_t rows = local_rows_bytes(fw_max);
     const size_t band = band_bytes(st);
@@ -323,9 +322,10 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
         // SSD firmware's too) carries a pointer alone.
         void *record = arena.take(sizeof(ScanMoments));
         uint32_t *room = arena.take_array<uint32_t>(ScanMoments::entries_of(sums_count_));
-        if (record == nullptr || room == nullptr) return false;
+        PatchMoments *patches = arena.take_array<PatchMoments>(ScanMoments::kPatches);
+        if (record == nullptr || room == nullptr || patches == nullptr) return false;
         scan_moments_ = new (record, Placement{}) ScanMoments;
-        scan_moments_->attach(room, sums_count_);
+        scan_moments_->attach(room, sums_count_, patches);
     }
     band_level_ = -1;
     if (storage.streams) {
@@ -433,9 +433,12 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
     // FootprintSums a position would triple this frame on target. The
     // zero-mean objective's moments (kMoments) are added a row at a time.
     uint64_t sums[kSpan * kSpan] = {};
-    PatchMoments moments[kMoments ? kSpan * kSpan : 1];
-    if constexpr (kMoments)
-        for (PatchMoments &m : moments) m = PatchMoments{0, 0, 0, 0, 0};
+    static_assert(kSpan * kSpan <= ScanMoments::kPatches, "the positions' moments fit their room");
+    PatchMoments *moments = nullptr;
+    if constexpr (kMoments) {
+        moments = scan_moments_->patches();
+        for (int32_t k = 0; k < kSpan * kSpan; ++k) moments[k] = PatchMoments{0, 0, 0, 0, 0};
+    }
     band_level_ = -1;  // the ring and the segment take the band's room
     const int tl = template_level(level, f);
     const size_t ring_row = round_up(size_t(f.w));
@@ -459,7 +462,7 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
                                                : ring_ + size_t(j % ny) * ring_row;
             uint64_t *row_sums = sums + (y - ya) * nx;  // from x = xa
             uint32_t swept[kSpan];
-            if (kMoments) {
+            if constexpr (kMoments) {
                 for (int32_t x = xa; x <= xb; ++x) {
                     const int32_t i0 = max32(0, -x), i1 = min32(f.w, w - x);
                     if (i1 > i0)
@@ -484,11 +487,11 @@ void PyramidSearch::streamed_errors(int level, Footprint f, const uint8_t *t, in
             const int32_t k = (y - ya) * nx + (x - xa);
             FootprintSums s = sums_of(clip(w, h, f.w, f.h, x, y));
             s.ssd = sums[k];
-            if (kMoments) {
+            if constexpr (kMoments) {
                 const PatchMoments &m = moments[k];
                 s.ssd = m.ssd, s.sa = m.sa, s.saa = m.saa, s.st = m.st, s.stt = m.stt;
             }
-            errors[k] = error_of(s, *images_->terms, level);
+            errors[k] = error_of<kMoments>(s, *images_->terms);
         }
 }
 
@@ -527,6 +530,13 @@ void PyramidSearch::offer(CandidateList &l, const Candidate &c, int level) const
 
 bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateList &l,
                          uint32_t *scanned) {
+    if (Error::moments(*images_->terms)) return scan_with<true>(run, level, home, placed, l, scanned);
+    return scan_with<false>(run, level, home, placed, l, scanned);
+}
+
+template <bool kMoments>
+bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, CandidateList &l,
+                              uint32_t *scanned) {
     const int32_t x0 = x_min_ >> level, x1 = x_max_ >> level;
     const int32_t y0 = y_min_ >> level, y1 = y_max_ >> level;
     real last_scale = real(0);
@@ -573,8 +583,7 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
         // The zero-mean objective's sums at each position from prefix sums
         // (ScanMoments), within 32 bits as the sweep's; a larger footprint
         // takes the kernels' moments position by position.
-        const bool moments = Error::moments(terms);
-        const bool prefixed = moments && area <= kMaxSweepArea && scan_moments_ != nullptr;
+        const bool prefixed = kMoments && area <= kMaxSweepArea && scan_moments_ != nullptr;
         if (prefixed) scan_moments_->start(t, f.w, f.h);
         const int32_t ya = placed ? max32(y0, 0) : y0;
         const int32_t yb = placed ? min32(y1, height - f.h) : y1;
@@ -605,16 +614,16 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
             for (int32_t x = xa; x <= xb; ++x) {
                 const bool swept = row_inside && x >= xi0 && x <= xi1;
                 value e;
-                if (prefixed) {
+                if (kMoments && prefixed) {
                     // The SSD as SSD's path has it, the moments added.
                     FootprintSums s = swept ? inside_sums(area, sums_[x - xi0])
                                             : footprint_sums(scene, t, f.w, f.h, x, y - top, false);
                     scan_moments_->add_at(x, &s);
-                    e = error_of(s, terms, level);
+                    e = error_of<kMoments>(s, terms);
                 } else if (swept) {
-                    e = level_error(inside_sums(area, sums_[x - xi0]), terms, level);
+                    e = known_error<kMoments>(inside_sums(area, sums_[x - xi0]), terms);
                 } else {
-                    e = error_of(footprint_sums(scene, t, f.w, f.h, x, y - top, moments), terms, level);
+                    e = error_of<kMoments>(footprint_sums(scene, t, f.w, f.h, x, y - top, kMoments), terms);
                 }
                 if (x > xa && !(before < here) && !(e < here)) keep(x - 1, here);
                 before = here, here = e;
@@ -649,6 +658,14 @@ int32_t PyramidSearch::run_middle(int32_t size, int level, int runs) const {
 
 bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
                                  int32_t last, int32_t shift, Candidate &c) {
+    if (Error::moments(*images_->terms))
+        return local_search_with<true>(run, level, cx2, cy2, first, last, shift, c);
+    return local_search_with<false>(run, level, cx2, cy2, first, last, shift, c);
+}
+
+template <bool kMoments>
+bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
+                                      int32_t last, int32_t shift, Candidate &c) {
     Candidate best = c;
     bool have = false;
     const int32_t x_lo = x_min_ >> level, x_hi = x_max_ >> level;
@@ -668,52 +685,59 @@ bool PyramidSearch::local_search(Run &run, int level, int32_t cx2, int32_t cy2, 
         const bool direct = t != nullptr && scene_.stored(level);
         value streamed[kSpan * kSpan];
         const ErrorTerms &terms = *images_->terms;
-        const bool moments = Error::moments(terms);
-        if (!direct && moments) streamed_errors<true>(level, f, t, xa, xb, ya, yb, streamed);
-        if (!direct && !moments) streamed_errors<false>(level, f, t, xa, xb, ya, yb, streamed);
-        const FootprintSums tsums =
-            direct && moments ? template_sums(t, size_t(f.w) * size_t(f.h)) : FootprintSums{};
+        if (!direct) streamed_errors<kMoments>(level, f, t, xa, xb, ya, yb, streamed);
         // A row's positions wholly inside the scene swept at once (the
         // scan's rule; ssd_sweep is the cheapest SSD on target from four
         // positions on), the others by the clipped formula.
         const ImageView sv = direct ? scene_.view(level) : ImageView{};
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
         const int32_t xi0 = max32(xa, 0), xi1 = min32(xb, sv.width - f.w);
-        const int32_t span = xi1 - xi0 + 1, columns = span + f.w - 1;
+        // The zero-mean objective's: the template's own sums, and the
+        // windows' column sums (moved down a row from the last swept row's)
+        // in the scans' prefix rows, free here, when they hold them.
+        FootprintSums tsums;
+        int32_t span = 0, columns = 0, columns_at = ya - 2;
         size_t room_entries = 0;
-        uint32_t *room = moments && scan_moments_ != nullptr ? scan_moments_->room(&room_entries) : nullptr;
-        int32_t columns_at = ya - 2;  // the row the column sums start at (none yet)
+        uint32_t *room = nullptr;
+        if constexpr (kMoments) {
+            if (direct) tsums = template_sums(t, size_t(f.w) * size_t(f.h));
+            span = xi1 - xi0 + 1, columns = span + f.w - 1;
+            if (scan_moments_ != nullptr) room = scan_moments_->room(&room_entries);
+        }
         for (int32_t y = ya; y <= yb; ++y) {
             uint32_t sums[kSpan];
-            uint64_t sa[kSpan], saa[kSpan];  // the zero-mean objective's (set below)
+            uint64_t sa[kMoments ? kSpan : 1], saa[kMoments ? kSpan : 1];
             const bool swept = direct && area <= kMaxSweepArea && xi1 >= xi0 && y >= 0 &&
                                y + f.h <= sv.height;
             if (swept) ssd_sweep(sv.row(y) + xi0, sv.stride, t, f.w, f.h, xi1 - xi0 + 1, sums);
-            // The windows' sums by columns, moved down a row from the
-            // last swept row's, in the scans' prefix rows (free here) when
-            // they hold them; else one by one.
-            if (swept && moments && 2 * size_t(columns) <= room_entries) {
-                if (columns_at != y - 1)
-                    column_sums(sv.row(y) + xi0, sv.stride, columns, f.h, room, room + columns);
-                else
-                    move_columns(sv.row(y - 1) + xi0, sv.row(y - 1 + f.h) + xi0, columns, room,
-                                 room + columns);
-                columns_at = y;
-                column_windows(room, room + columns, f.w, span, sa, saa);
-            } else {
-                for (int32_t x = xi0; swept && moments && x <= xi1; ++x) sa[x - xi0] = saa[x - xi0] = 0;
-                for (int32_t x = xi0; swept && moments && x <= xi1; ++x)
-                    add_box_sums(sv.row(y) + x, sv.stride, f.w, f.h, &sa[x - xi0], &saa[x - xi0]);
+            if constexpr (kMoments) {
+                if (swept && 2 * size_t(columns) <= room_entries) {
+                    if (columns_at != y - 1)
+                        column_sums(sv.row(y) + xi0, sv.stride, columns, f.h, room, room + columns);
+                    else
+                        move_columns(sv.row(y - 1) + xi0, sv.row(y - 1 + f.h) + xi0, columns, room,
+                                     room + columns);
+                    columns_at = y;
+                    column_windows(room, room + columns, f.w, span, sa, saa);
+                } else if (swept) {
+                    for (int32_t x = xi0; x <= xi1; ++x) {
+                        sa[x - xi0] = saa[x - xi0] = 0;
+                        add_box_sums(sv.row(y) + x, sv.stride, f.w, f.h, &sa[x - xi0], &saa[x - xi0]);
+                    }
+                }
             }
             for (int32_t x = xa; x <= xb; ++x) {
                 const int32_t k = x - xi0;
-                const value e =
-                    swept && x >= xi0 && x <= xi1
-                        ? level_error(moments ? inside_moments(area, sums[k], sa[k], saa[k], tsums)
-                                              : inside_sums(area, sums[k]),
-                                      terms, level)
-                    : direct ? error_of(footprint_sums(sv, t, f.w, f.h, x, y, moments), terms, level)
-                             : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
+                value e;
+                if (swept && x >= xi0 && x <= xi1) {
+                    if constexpr (kMoments)
+                        e = known_error<true>(inside_moments(area, sums[k], sa[k], saa[k], tsums), terms);
+                    else
+                        e = known_error<false>(inside_sums(area, sums[k]), terms);
+                } else {
+                    e = direct ? error_of<kMoments>(footprint_sums(sv, t, f.w, f.h, x, y, kMoments), terms)
+                               : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
+                }
                 if (!have || e < best.error) best = candidate_at(x, y, size, e), have = true;
             }
         }

@@ -168,6 +168,13 @@ private:
     // `level` into l (placed: those whose placed_level() is, at every size
     // and at the positions inside the scene), counting them in *scanned.
     bool scan(Run &run, int level, int home, bool placed, CandidateList &l, uint32_t *scanned);
+    // scan() and local_search() for the run's objective (kMoments: the
+    // zero-mean one), each loop holding its own formula alone.
+    template <bool kMoments>
+    bool scan_with(Run &run, int level, int home, bool placed, CandidateList &l, uint32_t *scanned);
+    template <bool kMoments>
+    bool local_search_with(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
+                           int32_t last, int32_t shift, Candidate &c);
     bool local_search(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
                       int32_t last, int32_t shift, Candidate &c);
     bool descend(Run &run, int level, Candidate &c);
