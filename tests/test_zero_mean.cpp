@@ -1,6 +1,6 @@
 // The zero-mean objective, EVOREG_OBJECTIVE_ZNCC (evoreg.h's top comment),
 // in both builds:
-//   - its kernels (lib/kernels/moments.h): add_moments() and window_sums()
+//   - its kernels (lib/kernels/moments.h): add_moments() and the windows' sums by columns
 //     against plain loops on random rectangles and strides, at the widest
 //     rows and the largest window they are given (kMaxSweepArea);
 //   - its exact centred sums (ZeroMeanError::centred()) against 128-bit
@@ -275,28 +275,39 @@ void add_moments_matches_loops(void **) {
     }
 }
 
-// window_sums() writes, for each of count windows w x h starting one pixel
-// apart, the sum and the sum of squares of its pixels, exactly (a running
-// sum whose differences wrap modulo 2^32), and nothing past count; at
-// w * h == kMaxSweepArea, every pixel 255, sum a^2 = 66051 * 255^2 =
-// 2^32 - 1021 fits still.
-void check_windows(const uint8_t *img, size_t stride, int32_t w, int32_t h, int32_t count) {
-    std::vector<uint32_t> sa(size_t(count) + 1, 0xA5A5A5A5u), saa(size_t(count) + 1, 0x5A5A5A5Au);
-    window_sums(img, stride, w, h, count, sa.data(), saa.data());
-    for (int32_t k = 0; k < count; ++k) {
-        uint64_t s = 0, ss = 0;
-        for (int32_t j = 0; j < h; ++j)
-            for (int32_t i = 0; i < w; ++i) {
-                const uint64_t p = img[size_t(j) * stride + size_t(k + i)];
-                s += p, ss += p * p;
-            }
-        if (sa[size_t(k)] != s || saa[size_t(k)] != ss)
-            fail_msg("window_sums %dx%d, stride %zu, window %d of %d: %u %u, by hand %llu %llu", w,
-                     h, stride, k, count, sa[size_t(k)], saa[size_t(k)], (unsigned long long)s,
-                     (unsigned long long)ss);
+// The windows' sums by columns (column_sums(), move_columns(),
+// column_windows()): for each of count windows w x h starting one pixel
+// apart, the sum and the sum of squares of its pixels, exactly (column sums
+// whose differences wrap modulo 2^32), and nothing past count; then moved
+// down a row at a time, `below` times (img holds h + below rows). At w * h
+// == kMaxSweepArea, every pixel 255, sum a^2 = 66051 * 255^2 = 2^32 - 1021
+// fits still.
+void check_windows(const uint8_t *img, size_t stride, int32_t w, int32_t h, int32_t count,
+                   int32_t below) {
+    const int32_t columns = count + w - 1;
+    std::vector<uint32_t> ca(static_cast<size_t>(columns)), caa(static_cast<size_t>(columns));
+    column_sums(img, stride, columns, h, ca.data(), caa.data());
+    for (int32_t row = 0; row <= below; ++row) {
+        if (row > 0)
+            move_columns(img + size_t(row - 1) * stride, img + size_t(row - 1 + h) * stride, columns,
+                         ca.data(), caa.data());
+        std::vector<uint64_t> sa(size_t(count) + 1, 0xA5A5A5A5u), saa(size_t(count) + 1, 0x5A5A5A5Au);
+        column_windows(ca.data(), caa.data(), w, count, sa.data(), saa.data());
+        for (int32_t k = 0; k < count; ++k) {
+            uint64_t s = 0, ss = 0;
+            for (int32_t j = 0; j < h; ++j)
+                for (int32_t i = 0; i < w; ++i) {
+                    const uint64_t p = img[size_t(row + j) * stride + size_t(k + i)];
+                    s += p, ss += p * p;
+                }
+            if (sa[size_t(k)] != s || saa[size_t(k)] != ss)
+                fail_msg("windows %dx%d, stride %zu, row %d, window %d of %d: %llu %llu, by hand %llu %llu",
+                         w, h, stride, row, k, count, (unsigned long long)sa[size_t(k)],
+                         (unsigned long long)saa[size_t(k)], (unsigned long long)s, (unsigned long long)ss);
+        }
+        assert_int_equal(sa[size_t(count)], 0xA5A5A5A5u);
+        assert_int_equal(saa[size_t(count)], 0x5A5A5A5Au);
     }
-    assert_int_equal(sa[size_t(count)], 0xA5A5A5A5u);
-    assert_int_equal(saa[size_t(count)], 0x5A5A5A5Au);
 }
 
 void window_sums_matches_loops(void **) {
@@ -305,9 +316,9 @@ void window_sums_matches_loops(void **) {
         const int32_t w = test_rand_range(&rng, 1, 48), h = test_rand_range(&rng, 1, 16);
         const int32_t count = k < 20 ? 1 : test_rand_range(&rng, 1, 60);
         const size_t stride = size_t(w + count - 1 + test_rand_range(&rng, 0, 7));
-        std::vector<uint8_t> img(stride * size_t(h));
+        std::vector<uint8_t> img(stride * size_t(h + 3));
         fill(img.data(), img.size(), &rng, k % 2);  // 0/255 pixels: the widest running differences
-        check_windows(img.data(), stride, w, h, count);
+        check_windows(img.data(), stride, w, h, count, 3);
     }
     // w * h == kMaxSweepArea = 66051 = 9 * 41 * 179, three shapes, every
     // pixel 255 (the 32-bit sums' largest) and at random.
@@ -319,14 +330,16 @@ void window_sums_matches_loops(void **) {
         for (int pass = 0; pass < 2; ++pass) {
             const int32_t count = pass == 0 ? 1 : 6;
             const size_t stride = size_t(sh[0] + count - 1 + 3);
-            std::vector<uint8_t> img(stride * size_t(sh[1]));
+            std::vector<uint8_t> img(stride * size_t(sh[1] + 1));
             fill(img.data(), img.size(), &rng, pass == 0 ? 2 : 0);
-            check_windows(img.data(), stride, sh[0], sh[1], count);
+            check_windows(img.data(), stride, sh[0], sh[1], count, 1);
             if (pass == 0) {
-                uint32_t sa = 0, saa = 0;
-                window_sums(img.data(), stride, sh[0], sh[1], 1, &sa, &saa);
-                assert_int_equal(saa, uint32_t(kMaxSweepArea * 65025u));
-                assert_int_equal(sa, uint32_t(kMaxSweepArea * 255u));
+                std::vector<uint32_t> ca(static_cast<size_t>(sh[0])), caa(static_cast<size_t>(sh[0]));
+                uint64_t sa = 0, saa = 0;
+                column_sums(img.data(), stride, sh[0], sh[1], ca.data(), caa.data());
+                column_windows(ca.data(), caa.data(), sh[0], 1, &sa, &saa);
+                assert_int_equal(saa, uint64_t(kMaxSweepArea) * 65025u);
+                assert_int_equal(sa, uint64_t(kMaxSweepArea) * 255u);
             }
         }
 }
@@ -597,7 +610,8 @@ void error_on_hand_sums(void **) {
     for (size_t i = 0; i < 100; ++i) a[i] = uint8_t(i), t[i] = 31;
     uint64_t sat;
     const FootprintSums flat_t = pattern_sums(a.data(), t.data(), 100, 1, 0, &sat);
-    const ErrorTerms terms{value_of(123.25), real_of(2.0), true};
+    ErrorTerms terms = ssd_terms(real_of(2.0));
+    terms.set_zero_mean(value_of(123.25));
     assert_true(ZeroMeanError::error(flat_t, terms) == value_of(123.25));
 }
 
