@@ -291,7 +291,7 @@ void check_windows(const uint8_t *img, size_t stride, int32_t w, int32_t h, int3
         if (row > 0)
             move_columns(img + size_t(row - 1) * stride, img + size_t(row - 1 + h) * stride, columns,
                          ca.data(), caa.data());
-        std::vector<uint64_t> sa(size_t(count) + 1, 0xA5A5A5A5u), saa(size_t(count) + 1, 0x5A5A5A5Au);
+        std::vector<uint32_t> sa(size_t(count) + 1, 0xA5A5A5A5u), saa(size_t(count) + 1, 0x5A5A5A5Au);
         column_windows(ca.data(), caa.data(), w, count, sa.data(), saa.data());
         for (int32_t k = 0; k < count; ++k) {
             uint64_t s = 0, ss = 0;
@@ -335,11 +335,11 @@ void window_sums_matches_loops(void **) {
             check_windows(img.data(), stride, sh[0], sh[1], count, 1);
             if (pass == 0) {
                 std::vector<uint32_t> ca(static_cast<size_t>(sh[0])), caa(static_cast<size_t>(sh[0]));
-                uint64_t sa = 0, saa = 0;
+                uint32_t sa = 0, saa = 0;
                 column_sums(img.data(), stride, sh[0], sh[1], ca.data(), caa.data());
                 column_windows(ca.data(), caa.data(), sh[0], 1, &sa, &saa);
-                assert_int_equal(saa, uint64_t(kMaxSweepArea) * 65025u);
-                assert_int_equal(sa, uint64_t(kMaxSweepArea) * 255u);
+                assert_int_equal(saa, uint32_t(kMaxSweepArea * 65025u));
+                assert_int_equal(sa, uint32_t(kMaxSweepArea * 255u));
             }
         }
 }

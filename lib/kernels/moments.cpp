@@ -57,7 +57,7 @@ void move_columns(const uint8_t *leaving, const uint8_t *entering, int32_t colum
 }
 
 void column_windows(const uint32_t *ca, const uint32_t *caa, int32_t w, int32_t count,
-                    uint64_t *sa, uint64_t *saa) {
+                    uint32_t *sa, uint32_t *saa) {
     uint32_t s = 0, ss = 0;
     for (int32_t i = 0; i < w; ++i) s += ca[i], ss += caa[i];
     for (int32_t k = 0;; ++k) {

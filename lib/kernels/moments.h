@@ -38,7 +38,7 @@ void column_sums(const uint8_t *a, size_t a_stride, int32_t columns, int32_t row
 void move_columns(const uint8_t *leaving, const uint8_t *entering, int32_t columns, uint32_t *ca,
                   uint32_t *caa);
 void column_windows(const uint32_t *ca, const uint32_t *caa, int32_t w, int32_t count,
-                    uint64_t *sa, uint64_t *saa);
+                    uint32_t *sa, uint32_t *saa);
 
 }  // namespace evoreg
 

@@ -19,7 +19,8 @@ public:
     // The uint32_t entries room must hold for a scene level width w.
     static size_t entries_of(int32_t width) { return 6 * (size_t(width) + 1); }
     // The local searches' streamed positions' moments, kPatches of them,
-    // in the workspace too (a frame of them would pass a firmware's stack).
+    // in the workspace too (a frame of them would pass a firmware's stack);
+    // carved by a run that streams (a workspace limit's plan counts them).
     static constexpr size_t kPatches = 25;
     void attach(uint32_t *room, int32_t width, PatchMoments *patches) {
         room_ = room, capacity_ = width, patches_ = patches;

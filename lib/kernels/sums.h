@@ -49,17 +49,6 @@ __attribute__((always_inline)) inline FootprintSums inside_sums(uint64_t n, uint
     return s;
 }
 
-// The same with the moments: the scene window's (window_sums()) and the
-// template's whole-footprint sums (tmpl.st, tmpl.stt).
-__attribute__((always_inline)) inline FootprintSums inside_moments(uint64_t n, uint64_t ssd_sum, uint64_t sa,
-                                                                   uint64_t saa, const FootprintSums &tmpl) {
-    FootprintSums s;
-    s.n_in = n;
-    s.ssd = ssd_sum;
-    s.sa = sa, s.saa = saa, s.st = tmpl.st, s.stt = tmpl.stt;
-    return s;
-}
-
 // A footprint template's own sums (st, stt) over its n pixels.
 FootprintSums template_sums(const uint8_t *t, size_t n);
 

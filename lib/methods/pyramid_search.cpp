@@ -120,6 +120,15 @@ __attribute__((noinline)) value error_of(const FootprintSums &s, const ErrorTerm
     return known_error<kMoments>(s, terms);
 }
 
+// The zero-mean error of a swept position from its sums, its record made
+// here (not in the local search's frame: a firmware's stack).
+__attribute__((noinline)) value swept_moments_error(uint64_t area, uint32_t ssd, uint32_t sa, uint32_t saa,
+                                                    const uint64_t tsums[2], const ErrorTerms &terms) {
+    FootprintSums s;
+    s.n_in = area, s.ssd = ssd, s.sa = sa, s.saa = saa, s.st = tsums[0], s.stt = tsums[1];
+    return ZeroMeanError::error(s, terms);
+}
+
 // A band's margin for the run's objective: misalignment() for SSD; for the
 // zero-mean objective the same shift's cost in its units, scale (1 - r)
 // with 1 - r = misalignment / (2 variance) of the level's template (the
@@ -256,7 +265,7 @@ size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
     if (kZeroMeanBuilt && st.zero_mean)
         total += round_up(sizeof(ScanMoments)) +
                  round_up(ScanMoments::entries_of(scan_width(scene_w, plan.levels)) * sizeof(uint32_t)) +
-                 round_up(ScanMoments::kPatches * sizeof(PatchMoments));
+                 (st.streams ? round_up(ScanMoments::kPatches * sizeof(PatchMoments)) : 0);
     if (!st.streams) return total;
     const size_t rows = local_rows_bytes(fw_max);
     const size_t band = band_bytes(st);
@@ -322,8 +331,9 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
         // SSD firmware's too) carries a pointer alone.
         void *record = arena.take(sizeof(ScanMoments));
         uint32_t *room = arena.take_array<uint32_t>(ScanMoments::entries_of(sums_count_));
-        PatchMoments *patches = arena.take_array<PatchMoments>(ScanMoments::kPatches);
-        if (record == nullptr || room == nullptr || patches == nullptr) return false;
+        // A streamed local search's positions' moments (streamed_errors()).
+        PatchMoments *patches = storage.streams ? arena.take_array<PatchMoments>(ScanMoments::kPatches) : nullptr;
+        if (record == nullptr || room == nullptr || (storage.streams && patches == nullptr)) return false;
         scan_moments_ = new (record, Placement{}) ScanMoments;
         scan_moments_->attach(room, sums_count_, patches);
     }
@@ -695,18 +705,22 @@ bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t 
         // The zero-mean objective's: the template's own sums, and the
         // windows' column sums (moved down a row from the last swept row's)
         // in the scans' prefix rows, free here, when they hold them.
-        FootprintSums tsums;
+        uint64_t tsums[2] = {0, 0};
         int32_t span = 0, columns = 0, columns_at = ya - 2;
         size_t room_entries = 0;
         uint32_t *room = nullptr;
         if constexpr (kMoments) {
-            if (direct) tsums = template_sums(t, size_t(f.w) * size_t(f.h));
+            if (direct) {
+                const FootprintSums own = template_sums(t, size_t(f.w) * size_t(f.h));
+                tsums[0] = own.st, tsums[1] = own.stt;
+            }
             span = xi1 - xi0 + 1, columns = span + f.w - 1;
             if (scan_moments_ != nullptr) room = scan_moments_->room(&room_entries);
         }
         for (int32_t y = ya; y <= yb; ++y) {
             uint32_t sums[kSpan];
-            uint64_t sa[kMoments ? kSpan : 1], saa[kMoments ? kSpan : 1];
+            // Within 32 bits: a swept footprint's area is at most kMaxSweepArea.
+            uint32_t sa[kMoments ? kSpan : 1], saa[kMoments ? kSpan : 1];
             const bool swept = direct && area <= kMaxSweepArea && xi1 >= xi0 && y >= 0 &&
                                y + f.h <= sv.height;
             if (swept) ssd_sweep(sv.row(y) + xi0, sv.stride, t, f.w, f.h, xi1 - xi0 + 1, sums);
@@ -721,8 +735,9 @@ bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t 
                     column_windows(room, room + columns, f.w, span, sa, saa);
                 } else if (swept) {
                     for (int32_t x = xi0; x <= xi1; ++x) {
-                        sa[x - xi0] = saa[x - xi0] = 0;
-                        add_box_sums(sv.row(y) + x, sv.stride, f.w, f.h, &sa[x - xi0], &saa[x - xi0]);
+                        uint64_t s = 0, ss = 0;
+                        add_box_sums(sv.row(y) + x, sv.stride, f.w, f.h, &s, &ss);
+                        sa[x - xi0] = uint32_t(s), saa[x - xi0] = uint32_t(ss);
                     }
                 }
             }
@@ -731,7 +746,7 @@ bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t 
                 value e;
                 if (swept && x >= xi0 && x <= xi1) {
                     if constexpr (kMoments)
-                        e = known_error<true>(inside_moments(area, sums[k], sa[k], saa[k], tsums), terms);
+                        e = swept_moments_error(area, sums[k], sa[k], saa[k], tsums, terms);
                     else
                         e = known_error<false>(inside_sums(area, sums[k]), terms);
                 } else {
