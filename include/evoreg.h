@@ -287,7 +287,7 @@ EVOREG_API const char *evoreg_objective_name(evoreg_objective objective);
  * -DEVOREG_OBJECTIVES=EVOREG_OBJECTIVE_SSD) holds only those objectives: a
  * firmware that needs one carries no code of the other. An objective
  * outside the set is refused with EVOREG_ERR_CONFIG; evoreg_config_init()
- * chooses the default if it is built, else the lowest-numbered one built.
+ * chooses ZNCC if it is built, else SSD.
  * Default: every objective. */
 
 /* Why a registration stopped. X(name, number, description). */
@@ -630,7 +630,11 @@ typedef struct evoreg_config {
      * picture; read by every method, the pyramid search and the verdict.
      * The exact exhaustive's lower bounds hold for SSD alone: with ZNCC it
      * (and certify) evaluates every pose the penalty does not exclude.
-     * Default EVOREG_OBJECTIVE_SSD. */
+     * Default EVOREG_OBJECTIVE_ZNCC, which found more of a user's templates
+     * with and without another picture's changes (README, "A template from
+     * another picture"); the paper's experiment sets SSD. A config from a
+     * header without this field (its size ends before it) runs SSD, as the
+     * library it was built for did. */
     evoreg_objective objective;
 } evoreg_config;
 

@@ -537,7 +537,9 @@ static int separated(int ax, int ay, int aw, int ah, int bx, int by, int bw, int
     return sqrt(dx * dx + dy * dy) > half || w_far || h_far;
 }
 
+/* The paper's protocol: its bounds and its objective. */
 static void paper_bounds(evoreg_config *cfg) {
+    cfg->objective = EVOREG_OBJECTIVE_SSD;
     cfg->x_min = cfg->y_min = 0;
     cfg->x_max = cfg->y_max = 255;
     cfg->s_min = EVOREG_REAL(0.2);

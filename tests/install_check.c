@@ -27,8 +27,10 @@ int main(void) {
     if (st == EVOREG_OK) st = evoreg_workspace_size(&cfg, W, H, TW, TH, &need);
     evoreg_result r;
 #ifdef EVOREG_STATIC_LINKING_ONLY
+    /* The default, auto with ZNCC: the pyramid and its rows. */
     static uint8_t ws[EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(W, H, 4),
-                                            EVOREG_PYRAMID_BYTES(W, H, TW, TH, W, H, 4))];
+                                            EVOREG_PYRAMID_BYTES(W, H, TW, TH, W, H, 4) +
+                                                EVOREG_ZNCC_BYTES(W))];
     int32_t fw = 0, fh = 0;
     if (st == EVOREG_OK) st = evoreg_footprint(TW, TH, cfg.s_max, &fw, &fh);
     if (st == EVOREG_OK && (fw != W || fh != H || need > sizeof ws)) st = EVOREG_ERR_WORKSPACE;

@@ -154,7 +154,8 @@ static void config_defaults(void **state) {
 
 /* The macros are integer constant expressions, equal to the function. */
 static uint8_t static_workspace[EVOREG_WORKSPACE_SIZE(
-    EVOREG_CACHE_BYTES(255, 207, 4), EVOREG_PYRAMID_BYTES(256, 256, 170, 138, 255, 207, 4))];
+    EVOREG_CACHE_BYTES(255, 207, 4),
+    EVOREG_PYRAMID_BYTES(256, 256, 170, 138, 255, 207, 4) + EVOREG_ZNCC_BYTES(256))];
 
 static void workspace_macro_matches_function(void **state) {
     (void)state;
@@ -164,11 +165,13 @@ static void workspace_macro_matches_function(void **state) {
         {31, 7, 3, 5, 2},        {100, 100, 1, 1, 1},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k)
-        for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        for (int m = 0; m < 2 * EVOREG_METHOD_COUNT_; ++m) {
             const int32_t sw = cases[k][0], sh = cases[k][1], tw = cases[k][2], th = cases[k][3];
             evoreg_config c;
             assert_ok(evoreg_config_init(&c, sw, sh, tw, th));
-            c.method = (evoreg_method)m;
+            /* Each method with each objective (the default, ZNCC, first). */
+            if (m >= EVOREG_METHOD_COUNT_) c.objective = EVOREG_OBJECTIVE_SSD;
+            c.method = (evoreg_method)(m % EVOREG_METHOD_COUNT_);
             c.cache_slots = (uint32_t)cases[k][4];
             c.genetic.population = k == 2 ? 33 : 0; /* 0: derived from the budget, 100 */
             c.swarm.size = 17;
@@ -182,7 +185,8 @@ static void workspace_macro_matches_function(void **state) {
             if (c.method != EVOREG_METHOD_EXHAUSTIVE)
                 scratch = c.preprocess == EVOREG_PREPROCESS_GRID
                               ? EVOREG_PREPROCESS_BYTES(sw, sh, tw, th, f)
-                              : EVOREG_PYRAMID_BYTES(sw, sh, tw, th, fw, fh, c.pyramid.candidates);
+                              : EVOREG_PYRAMID_BYTES(sw, sh, tw, th, fw, fh, c.pyramid.candidates) +
+                                    (c.objective == EVOREG_OBJECTIVE_ZNCC ? EVOREG_ZNCC_BYTES(sw) : 0);
             if (c.method == EVOREG_METHOD_GENETIC)
                 scratch += EVOREG_POPULATION_BYTES(k == 2 ? 33 : 80); /* budget 1000 / 10, at most 80 */
             if (c.method == EVOREG_METHOD_SWARM) scratch += EVOREG_POPULATION_BYTES(17);
@@ -515,7 +519,13 @@ static void config_size_rule(void **state) {
     assert_true(EVOREG_CONFIG_SIZE_MIN <= sizeof(evoreg_config));
     const size_t exact = EVOREG_CONFIG_SIZE_MIN;
     /* An older caller's config: the fields this library appended since
-     * (workspace_limit) are not there and take their defaults. */
+     * (workspace_limit) are not there and take their defaults, but the
+     * objective the paper's, SSD, as that caller's library computed. */
+    evoreg_config as_ssd = f->cfg;
+    as_ssd.objective = EVOREG_OBJECTIVE_SSD;
+    size_t ssd_need = 0;
+    assert_ok(evoreg_workspace_size(&as_ssd, 48, 40, 16, 12, &ssd_need));
+    assert_true(ssd_need < f->ws_size); /* without ZNCC's rows */
     unsigned char *bytes = malloc(exact);
     assert_non_null(bytes);
     memcpy(bytes, &f->cfg, exact);
@@ -524,7 +534,7 @@ static void config_size_rule(void **state) {
     const evoreg_config *small = (const evoreg_config *)(void *)bytes;
     size_t need = 0;
     assert_ok(evoreg_workspace_size(small, 48, 40, 16, 12, &need));
-    assert_int_equal(need, f->ws_size);
+    assert_int_equal(need, ssd_need);
     evoreg_result r;
     assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, small, f->ws, f->ws_size, &r));
     free(bytes);
@@ -538,10 +548,10 @@ static void config_size_rule(void **state) {
     older.certify = 7;
     need = 0;
     assert_ok(evoreg_workspace_size(&older, 48, 40, 16, 12, &need));
-    assert_int_equal(need, f->ws_size);
+    assert_int_equal(need, ssd_need);
     evoreg_result full, old;
     memset(&old, 0x5a, sizeof old);
-    assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, &f->cfg, f->ws, f->ws_size, &full));
+    assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, &as_ssd, f->ws, f->ws_size, &full));
     assert_ok(evoreg_register(&f->scene.view, &f->tmpl.view, &older, f->ws, f->ws_size, &old));
     assert_same_result(&old, &full);
     assert_int_equal(old.reliable, full.reliable);

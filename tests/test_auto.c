@@ -214,6 +214,7 @@ static void certify_proves_the_minimum(void **state) {
             test_image tmpl = foreign_resize(&scene.view, x, y, w, h, tw, th);
             evoreg_config cfg;
             assert_ok(evoreg_config_init(&cfg, 256, 256, tw, th));
+            cfg.objective = EVOREG_OBJECTIVE_SSD; /* the proof's bounds are of the SSD */
             assert_int_equal(cfg.certify, 0);
             const evoreg_result plain = register_ok(&scene.view, &tmpl.view, &cfg);
             assert_int_equal(plain.certified, 0);
@@ -289,6 +290,7 @@ static int32_t settled_at_offset(int smooth) {
     for (size_t i = 0; i < (size_t)side * side; ++i) scene.pixels[i] += 30;
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, side, side, tw, th));
+    cfg.objective = EVOREG_OBJECTIVE_SSD; /* whose minimum the brightness makes shallow */
     const evoreg_result r = register_ok(&scene.view, &tmpl.view, &cfg);
     assert_error_near(r.error, 900.0, 1.0);
     image_free(&tmpl);

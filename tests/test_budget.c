@@ -62,6 +62,7 @@ static void pixel_budget_bounds_every_method(void **state) {
                     if (m == EVOREG_METHOD_EXHAUSTIVE) {
                         if (p > 0) continue;  /* it has no pre-processing */
                         c.budget = 20000;     /* bounded by the pixels, or this */
+                        c.objective = EVOREG_OBJECTIVE_SSD; /* whose bounds prune */
                     }
                     if (p == EVOREG_PREPROCESS_GRID && m != EVOREG_METHOD_SIMPLEX) continue;
                     if (m == EVOREG_METHOD_AUTO && p != EVOREG_PREPROCESS_PYRAMID) continue;
@@ -100,6 +101,7 @@ static void evaluation_budget_bounds_full_resolution_work(void **state) {
         assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
         c.method = (evoreg_method)m;
         c.budget = 10;
+        if (c.method == EVOREG_METHOD_EXHAUSTIVE) c.objective = EVOREG_OBJECTIVE_SSD; /* its bounds */
         uint64_t pixels;
         const evoreg_result r = counted(&scene.view, &tmpl.view, &c, &pixels);
         assert_true(r.evaluations <= 10);
@@ -125,6 +127,7 @@ static void repeated_poses_are_not_compared_again(void **state) {
     test_image tmpl = paper_template(&scene.view);
     evoreg_config c;
     assert_ok(evoreg_config_init(&c, 256, 256, 170, 138));
+    c.objective = EVOREG_OBJECTIVE_SSD; /* 16 KB holds SSD's search (ZNCC adds its rows) */
     uint64_t pixels, pixels_16k;
     const evoreg_result r = counted(&scene.view, &tmpl.view, &c, &pixels);
     c.workspace_limit = 16384 + EVOREG_STATE_BYTES; /* 16 KB for the search */
@@ -147,6 +150,7 @@ static evoreg_config run_config(size_t k, int32_t sw, int32_t sh, int32_t tw, in
     assert_ok(evoreg_config_init(&c, sw, sh, tw, th));
     c.method = (evoreg_method)kRuns[k][0];
     c.preprocess = (evoreg_preprocess)kRuns[k][1];
+    if (c.method == EVOREG_METHOD_EXHAUSTIVE) c.objective = EVOREG_OBJECTIVE_SSD; /* its bounds */
     return c;
 }
 
@@ -232,6 +236,7 @@ static void stops_at_each_step_of_a_proof(void **state) {
     evoreg_config c;
     assert_ok(evoreg_config_init(&c, 256, 256, 70, 91));
     c.certify = 1;
+    c.objective = EVOREG_OBJECTIVE_SSD; /* the proof's bounds are of the SSD */
     uint64_t pixels;
     const evoreg_result whole = counted(&scene.view, &tmpl.view, &c, &pixels);
     assert_true(whole.evaluations > 10);

@@ -3,7 +3,8 @@
  * plain scan through evoreg_evaluate()), the first in walk order (scale
  * ascending, then y, then x) among equal errors; its lower bound prunes
  * most positions; it respects the budgets and the callback, and is
- * deterministic. */
+ * deterministic. With the paper's objective, SSD, set on every config: its
+ * lower bounds are of the SSD (ZNCC's exhaustive: test_zero_mean.cpp). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -170,6 +171,7 @@ static void matches_plain_scan(void **state) {
                               : image_random(c->tw, c->th, (size_t)c->tw, 78);
         evoreg_config cfg;
         assert_ok(evoreg_config_init(&cfg, c->scene_w, c->scene_h, c->tw, c->th));
+        cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
         cfg.method = EVOREG_METHOD_EXHAUSTIVE;
         cfg.budget = UINT32_MAX;
         cfg.pixel_budget = 0;
@@ -229,6 +231,7 @@ static void matches_plain_scan_random(void **state) {
 
         evoreg_config cfg;
         assert_ok(evoreg_config_init(&cfg, sw, sh, tw, th));
+        cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
         cfg.method = EVOREG_METHOD_EXHAUSTIVE;
         cfg.budget = UINT32_MAX;
         cfg.pixel_budget = 0;
@@ -311,6 +314,7 @@ static void matches_plain_scan_structured(void **state) {
             }
             evoreg_config cfg;
             assert_ok(evoreg_config_init(&cfg, sw, sh, tw, th));
+            cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
             cfg.method = EVOREG_METHOD_EXHAUSTIVE;
             cfg.budget = UINT32_MAX;
             cfg.pixel_budget = 0;
@@ -352,6 +356,7 @@ static void minimum_partly_outside(void **state) {
         }
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 40, 36, 12, 10));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
@@ -376,6 +381,7 @@ static void template_is_the_scene(void **state) {
     test_image scene = image_load("camera.png");
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 256, 256, 256, 256));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
@@ -397,6 +403,7 @@ static void crop_254(void **state) {
     test_image tmpl = image_crop("astronaut.png", 1, 2, 254, 254);
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 256, 256, 254, 254));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
@@ -424,6 +431,7 @@ static void size_between_grid_scales(void **state) {
         memcpy(scene.pixels + (size_t)(30 + j) * 128 + 20, patch + j * 86, 86);
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 128, 128, 170, 138));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
@@ -454,6 +462,7 @@ static void tie_first_copy(void **state) {
     }
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 48, 40, 16, 12));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
@@ -486,6 +495,7 @@ static void rival_is_the_other_copy(void **state) {
             memcpy(scene.pixels + (size_t)(at[k][1] + j) * 256 + at[k][0], tmpl.pixels + j * 40, 40);
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 256, 256, 40, 30));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
@@ -515,6 +525,7 @@ static void tie_flat(void **state) {
     memset(tmpl.pixels, 90, 9 * 7);
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 30, 26, 9, 7));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.budget = UINT32_MAX;
     cfg.pixel_budget = 0;
@@ -539,6 +550,7 @@ static void tie_flat(void **state) {
 static evoreg_config paper_config(void) {
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 256, 256, 170, 138));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.x_min = PAPER_X - 12, cfg.x_max = PAPER_X + 12;
     cfg.y_min = PAPER_Y - 12, cfg.y_max = PAPER_Y + 12;
@@ -628,6 +640,7 @@ static void exact_crop_and_cost(void **state) {
     const evoreg_image tmpl = {crop, 9, 7, 9};
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 40, 30, 9, 7));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.s_min = EVOREG_REAL(1.0), cfg.s_max = EVOREG_REAL(1.0);
     cfg.budget = UINT32_MAX;
@@ -658,6 +671,7 @@ static void each_size_once(void **state) {
     test_image tmpl = image_random(3, 3, 3, 4);
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 12, 12, 3, 3));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_EXHAUSTIVE;
     cfg.s_min = EVOREG_REAL(1.0), cfg.s_max = EVOREG_REAL(1.3);
     cfg.x_min = 0, cfg.x_max = 4, cfg.y_min = 0, cfg.y_max = 4;

@@ -30,6 +30,7 @@ static evoreg_config paper_config(evoreg_method method) {
     evoreg_config c = bounded_config(method);
     c.preprocess = method == EVOREG_METHOD_SIMPLEX ? EVOREG_PREPROCESS_GRID : EVOREG_PREPROCESS_NONE;
     c.pixel_budget = 0;
+    c.objective = EVOREG_OBJECTIVE_SSD; /* the paper's */
     return c;
 }
 

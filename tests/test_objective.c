@@ -1,6 +1,7 @@
 /* evoreg_evaluate() and evoreg_resample() against a plain reference of
  * the objective's formula (evoreg.h, lib/kernels/resample.h), written here pixel by pixel without the library's
- * tap tables, tiles, rectangle clipping or cache. */
+ * tap tables, tiles, rectangle clipping or cache. The paper's objective,
+ * SSD, set on every config (the default is ZNCC: test_zero_mean.cpp). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -103,6 +104,7 @@ static evoreg_config wide_config(const evoreg_image *scene, const evoreg_image *
                                  evoreg_real s_min, evoreg_real s_max) {
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, scene->width, scene->height, 1, 1));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     (void)tmpl;
     cfg.s_min = s_min;
     cfg.s_max = s_max;
@@ -245,6 +247,7 @@ static void evaluate_paper_truth(void **state) {
     test_image tmpl = paper_template(&scene.view);
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 256, 256, 170, 138));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     size_t n = workspace_for(&cfg, &scene.view, &tmpl.view);
     void *ws = malloc(n);
     evoreg_evaluation at_truth, e;
@@ -312,6 +315,7 @@ static void registers_far_along_the_scene(void **state) {
     const evoreg_image tmpl = {px, 20, 20, 20};
     evoreg_config cfg;
     assert_ok(evoreg_config_init(&cfg, 12000, 40, 20, 20));
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective (file comment) */
     cfg.method = EVOREG_METHOD_SIMPLEX;
     cfg.preprocess = EVOREG_PREPROCESS_GRID;
     cfg.x_min = 9000, cfg.x_max = 11000, cfg.y_min = 0, cfg.y_max = 20;

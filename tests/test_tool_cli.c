@@ -405,7 +405,7 @@ static void synth_register_round_trip(void **state) {
         assert_int_equal((int)tx, x);
         assert_int_equal((int)ty, y);
         assert_near(ts, 1.0 / f, 1e-6);
-        assert_int_equal(run("register %s %s/rt.png --method exhaustive --bounds %d,%d,%d,%d "
+        assert_int_equal(run("register %s %s/rt.png --method exhaustive --objective ssd --bounds %d,%d,%d,%d "
                              "--scale-min %.6f --scale-max %.6f --scale-step 0.0005 --json --accept-unreliable",
                              image, scratch, x - 4, y - 4, x + 4, y + 4, ts - 0.03, ts + 0.03), 0);
         const evoreg_pose truth = {(int32_t)tx, (int32_t)ty, (float)ts};
@@ -437,7 +437,7 @@ static void register_overlay_json_and_no_match(void **state) {
     assert_int_equal(out[0], '{');
     assert_near(json_number(out, "evaluations"), 1000, 1000);
     assert_non_null(
-        strstr(out, "\"method\": \"genetic\", \"objective\": \"ssd\", \"preprocess\": \"pyramid\""));
+        strstr(out, "\"method\": \"genetic\", \"objective\": \"zncc\", \"preprocess\": \"pyramid\""));
     assert_non_null(strstr(out, "\"reliable\": true"));
     assert_int_equal(run("register data/astronaut.png %s/paper.png --max-error 0", scratch), 1);
     assert_non_null(strstr(err, "no match: the best error"));
@@ -462,7 +462,7 @@ static void register_exit_status_is_the_verdict(void **state) {
     assert_string_equal(err, "");
     assert_non_null(strstr(out, "x=60 y=40 "));
     assert_non_null(strstr(out, "\nverdict: reliable, score "));
-    assert_non_null(strstr(out, "\nauto (pyramid, objective ssd): "));
+    assert_non_null(strstr(out, "\nauto (pyramid, objective zncc): "));
     assert_int_equal(run("register data/camera.png %s/crop.png --json", scratch), 0);
     assert_true(json_number(out, "score") >= EVOREG_RELIABLE_SCORE);
     assert_true(1 - json_number(out, "rival_score") >=
@@ -512,7 +512,7 @@ static void register_output_tells_all_the_work(void **state) {
     (void)state;
     assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
     assert_int_equal(run("register data/astronaut.png %s/paper.png --budget 10", scratch), 0);
-    assert_non_null(strstr(out, "auto (pyramid, objective ssd): 10 evaluations at full resolution "
+    assert_non_null(strstr(out, "auto (pyramid, objective zncc): 10 evaluations at full resolution "
                                 "(budget 10) and "));
     assert_true(number_after(out, "(budget 10) and ") > 0);
     const char *line = strstr(out, "\npixel comparisons: ");
@@ -527,15 +527,15 @@ static void register_output_tells_all_the_work(void **state) {
     assert_true(json_number(out, "preprocess_pixel_comparisons") > 0);
     assert_true(json_number(out, "pixel_comparisons") > json_number(out, "preprocess_pixel_comparisons"));
     assert_near(json_number(out, "pixel_budget"), 4096.0 * 256 * 256, 0.5);
-    /* The paper's simplex: its coarse grid, no pixel budget. */
+    /* The paper's simplex: its coarse grid, no pixel budget, its objective. */
     assert_int_equal(run("register data/astronaut.png %s/paper.png --method simplex --preprocess grid "
-                         "--pixel-budget 0 --json", scratch), 0);
+                         "--pixel-budget 0 --objective ssd --json", scratch), 0);
     assert_non_null(strstr(out, "\"preprocess\": \"grid\""));
     assert_true(json_number(out, "preprocess_evaluations") > 0);
     assert_int_equal((int)json_number(out, "pixel_budget"), 0);
     assert_int_equal(run("register data/astronaut.png %s/paper.png --method swarm --preprocess none "
                          "--accept-unreliable", scratch), 0);
-    assert_non_null(strstr(out, "swarm (none, objective ssd): "));
+    assert_non_null(strstr(out, "swarm (none, objective zncc): "));
     assert_non_null(strstr(out, " and 0 coarse; "));
     /* Nothing affordable at full resolution. */
     assert_int_equal(run("register data/astronaut.png %s/paper.png --pixel-budget 1000 --accept-unreliable", scratch), 1);
@@ -559,8 +559,9 @@ static void split_last_line(const char *last, char *head, size_t size) {
 }
 
 /* --workspace-limit: the same registration in less memory. On each of the
- * bundled images the paper's crop registers to the same pose, verdict and
- * work with a 20 KB limit (16 KB and the registration's state) as without; the last line (JSON:
+ * bundled images the paper's crop registers (the SSD objective, whose
+ * search alone fits 16 KB) to the same pose, verdict and work with a 20 KB
+ * limit (16 KB and the registration's state) as without; the last line (JSON:
  * workspace_bytes) tells the workspace taken, within the limit. A limit
  * too small is bad input naming the smallest that fits, which then runs
  * while one byte less does not; batch reports it as a pair's bad input. */
@@ -571,12 +572,12 @@ static void register_workspace_limit_changes_only_the_memory(void **state) {
     for (size_t k = 0; k < 4; ++k) {
         assert_int_equal(run("synth data/%s.png --crop 109,117,85,69 --upscale 2 -o %s/wl.png",
                              images[k], scratch), 0);
-        const int status = run("register data/%s.png %s/wl.png --accept-unreliable", images[k], scratch);
+        const int status = run("register data/%s.png %s/wl.png --objective ssd --accept-unreliable", images[k], scratch);
         assert_int_equal(status, 0);
         split_last_line("workspace: ", plain, sizeof plain);
         const double unlimited = number_after(out, "\nworkspace: ");
         assert_non_null(strstr(out, " bytes (no limit)\n"));
-        assert_int_equal(run("register data/%s.png %s/wl.png --accept-unreliable --workspace-limit 20480",
+        assert_int_equal(run("register data/%s.png %s/wl.png --objective ssd --accept-unreliable --workspace-limit 20480",
                              images[k], scratch), status);
         split_last_line("workspace: ", limited, sizeof limited);
         assert_string_equal(limited, plain);
@@ -585,17 +586,17 @@ static void register_workspace_limit_changes_only_the_memory(void **state) {
         assert_non_null(strstr(out, " bytes (limit 20480)\n"));
         if (k == 0) assert_non_null(strstr(plain, "x=109 y=117 s=0.5 footprint 85x69 "));
         /* JSON says the same. */
-        assert_int_equal(run("register data/%s.png %s/wl.png --accept-unreliable --workspace-limit "
+        assert_int_equal(run("register data/%s.png %s/wl.png --objective ssd --accept-unreliable --workspace-limit "
                              "20480 --json", images[k], scratch), status);
         assert_near(json_number(out, "workspace_bytes"), bytes, 0.5);
         assert_int_equal((int)json_number(out, "workspace_limit"), 20480);
-        assert_int_equal(run("register data/%s.png %s/wl.png --accept-unreliable --json",
+        assert_int_equal(run("register data/%s.png %s/wl.png --objective ssd --accept-unreliable --json",
                              images[k], scratch), status);
         assert_near(json_number(out, "workspace_bytes"), unlimited, 0.5);
         assert_int_equal((int)json_number(out, "workspace_limit"), 0);
     }
     /* The largest limit is no limit's result too. */
-    assert_int_equal(run("register data/text.png %s/wl.png --accept-unreliable "
+    assert_int_equal(run("register data/text.png %s/wl.png --objective ssd --accept-unreliable "
                          "--workspace-limit 18446744073709551615", scratch), 0);
     split_last_line("workspace: ", limited, sizeof limited);
     assert_string_equal(limited, plain);
@@ -603,7 +604,7 @@ static void register_workspace_limit_changes_only_the_memory(void **state) {
 
     /* Too small: exit 2, nothing on stdout, the smallest limit named. */
     assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/wl.png", scratch), 0);
-    assert_int_equal(run("register data/astronaut.png %s/wl.png --workspace-limit 1000", scratch), 2);
+    assert_int_equal(run("register data/astronaut.png %s/wl.png --objective ssd --workspace-limit 1000", scratch), 2);
     assert_string_equal(out, "");
     const char *part = "--workspace-limit 1000: too small; the smallest limit that fits auto "
                        "(pyramid) on these images is ";
@@ -611,25 +612,25 @@ static void register_workspace_limit_changes_only_the_memory(void **state) {
     const double least = number_after(err, part);
     assert_true(least > 1000 && least <= 20480);
     assert_non_null(strstr(err, " bytes (with no limit it takes "));
-    assert_int_equal(run("register data/astronaut.png %s/wl.png --workspace-limit %.0f", scratch, least), 0);
+    assert_int_equal(run("register data/astronaut.png %s/wl.png --objective ssd --workspace-limit %.0f", scratch, least), 0);
     assert_non_null(strstr(out, "x=109 y=117 s=0.5 footprint 85x69 "));
-    assert_int_equal(run("register data/astronaut.png %s/wl.png --workspace-limit %.0f --json",
+    assert_int_equal(run("register data/astronaut.png %s/wl.png --objective ssd --workspace-limit %.0f --json",
                          scratch, least), 0);
     assert_true(json_number(out, "workspace_bytes") <= least);
-    assert_int_equal(run("register data/astronaut.png %s/wl.png --workspace-limit %.0f", scratch,
+    assert_int_equal(run("register data/astronaut.png %s/wl.png --objective ssd --workspace-limit %.0f", scratch,
                          least - 1), 2);
     char want[256];
     snprintf(want, sizeof want, "--workspace-limit %.0f: too small; the smallest limit that fits "
              "auto (pyramid) on these images is %.0f bytes", least - 1, least);
     assert_one_line(want);
     /* The method's own least: the exhaustive streams nothing. */
-    assert_int_equal(run("register data/astronaut.png %s/wl.png --method exhaustive --bounds "
+    assert_int_equal(run("register data/astronaut.png %s/wl.png --objective ssd --method exhaustive --bounds "
                          "105,113,113,121 --scale-min 0.45 --scale-max 0.55 --workspace-limit 1000",
                          scratch), 2);
     assert_one_line("--workspace-limit 1000: too small; the smallest limit that fits exhaustive "
                     "(none) on these images is ");
     /* batch: each pair's bad input, the batch going on. */
-    assert_int_equal(run("batch data/astronaut.png %s/wl.png %s/wl.png --workspace-limit 1000",
+    assert_int_equal(run("batch data/astronaut.png %s/wl.png %s/wl.png --objective ssd --workspace-limit 1000",
                          scratch, scratch), 2);
     assert_non_null(strstr(out, "/wl.png: bad input: --workspace-limit 1000: too small; the "
                                 "smallest limit that fits auto (pyramid) on these images is "));
@@ -906,7 +907,7 @@ static void register_timeout_stops_the_run(void **state) {
     assert_int_equal(run("synth data/camera.png --crop 0,0,256,256 --upscale 4 -o %s/scene1k.png", scratch), 0);
     assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
     double t0 = now();
-    assert_int_equal(run("register %s/scene1k.png %s/paper.png --method exhaustive --timeout 0.05",
+    assert_int_equal(run("register %s/scene1k.png %s/paper.png --method exhaustive --objective ssd --timeout 0.05",
                          scratch, scratch), 1);
     assert_true(now() - t0 < 5);
     assert_non_null(strstr(out, "; time limit used up (--timeout 0.05)\n"));
@@ -950,7 +951,7 @@ static void config_errors_name_what_was_given(void **state) {
     (void)state;
     /* The exhaustive's scale grid: fewer than 2^24 steps (evoreg.h). */
     assert_int_equal(run("synth data/camera.png --crop 100,100,8,8 --upscale 1 -o %s/t8.png", scratch), 0);
-    assert_int_equal(run("register data/camera.png %s/t8.png --method exhaustive --scale-step 0.000001",
+    assert_int_equal(run("register data/camera.png %s/t8.png --method exhaustive --objective ssd --scale-step 0.000001",
                          scratch), 2);
     assert_string_equal(out, "");
     assert_one_line("--scale-step: a step of 1e-06 makes 31000000 scale steps over [1, 32]; the "
@@ -1128,7 +1129,7 @@ static void options_that_do_not_apply_are_refused(void **state) {
      * options with the pyramid, an option some bench row reads. */
     assert_int_equal(run("register data/camera.png data/coins.png --method swarm --preset "
                          "constriction --swarm-size 5 --min-side 8 --candidates 2 "
-                         "--accept-unreliable --budget 50"), 0);
+                         "--accept-unreliable --budget 200"), 0);
     assert_int_equal(run("bench --paper-case data/astronaut.png --runs 1 --methods genetic,swarm "
                          "--swarm-size 5 --budget 50"), 0);
 }
@@ -1231,7 +1232,7 @@ static void register_progress_on_a_terminal(void **state) {
     assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
     static char text[1 << 16];
     char args[512];
-    snprintf(args, sizeof args, "register %s/scene1k.png %s/paper.png --method exhaustive "
+    snprintf(args, sizeof args, "register %s/scene1k.png %s/paper.png --method exhaustive --objective ssd "
              "--timeout 0.6", scratch, scratch);
     on_a_terminal(args, text, sizeof text);
     assert_non_null(strstr(text, "\rexhaustive, "));
@@ -1315,7 +1316,7 @@ static void batch_is_register_for_each_pair(void **state) {
              scratch);
     assert_true(strncmp(out, want, strlen(want)) == 0);
     assert_non_null(strstr(out, "; reliable (score "));
-    assert_non_null(strstr(out, ", settled); auto (pyramid, objective ssd): "));
+    assert_non_null(strstr(out, ", settled); auto (pyramid, objective zncc): "));
     snprintf(want, sizeof want, "\ndata/camera.png %s/missing.png: bad input: %s/missing.png: cannot "
              "read image: No such file or directory\n2 pairs: 1 matched, 0 no match, 1 bad input\n",
              scratch, scratch);
@@ -1426,7 +1427,7 @@ static void budgets_hold_on_a_600x400_photo(void **state) {
     const char *runs[] = {"auto", "simplex", "simplex --preprocess grid", "simplex --preprocess none",
                           "annealing", "annealing --preprocess none", "genetic",
                           "genetic --preprocess none", "swarm", "swarm --preprocess none",
-                          "exhaustive"};
+                          "exhaustive --objective ssd"};
     for (size_t k = 0; k < sizeof runs / sizeof runs[0]; ++k) {
         const int status = run("register %s/photo.png %s/photo_t.png --method %s --json "
                                "--accept-unreliable", scratch, scratch, runs[k]);
@@ -1438,7 +1439,7 @@ static void budgets_hold_on_a_600x400_photo(void **state) {
     assert_int_equal(run("register %s/photo.png %s/photo_t.png --method simplex --preprocess grid "
                          "--accept-unreliable", scratch, scratch), 0);
     assert_true(strncmp(out, "x=", 2) == 0);
-    assert_non_null(strstr(out, "\nsimplex (grid, objective ssd): "));
+    assert_non_null(strstr(out, "\nsimplex (grid, objective zncc): "));
     assert_null(strstr(out, " 0 evaluations at full resolution"));
     const struct {
         const char *args;
@@ -1474,7 +1475,7 @@ static void budgets_hold_on_a_600x400_photo(void **state) {
                                 "--budget, or give --pixel-budget 0\n"));
     assert_int_equal(run("register %s/photo.png %s/photo_t.png --budget 10 --pixel-budget 0 "
                          "--accept-unreliable", scratch, scratch), 0);
-    assert_non_null(strstr(out, "auto (pyramid, objective ssd): 10 evaluations at full resolution "
+    assert_non_null(strstr(out, "auto (pyramid, objective zncc): 10 evaluations at full resolution "
                                 "(budget 10)"));
 }
 
@@ -1497,7 +1498,7 @@ static int same_result(const evoreg_result *a, const evoreg_result *b) {
 static void seed_matters_exactly_where_the_tool_takes_it(void **state) {
     (void)state;
     assert_int_equal(run("register data/camera.png data/coins.png --method annealing --preset t0 "
-                         "--seed 3 --accept-unreliable --budget 50"), 0);
+                         "--seed 3 --accept-unreliable --budget 200"), 0);
 
     int w, h, ch;
     unsigned char *px = stbi_load("data/camera.png", &w, &h, &ch, 1);
@@ -1785,13 +1786,13 @@ static void zncc_finds_a_template_of_another_contrast(void **state) {
     assert_non_null(strstr(out, "\"reliable\": true"));
 
     /* The SSD at the crop's pose, then its exact minimum. */
-    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm --method exhaustive --bounds "
+    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm --method exhaustive --objective ssd --bounds "
                          "60,40,60,40 --scale-min 0.625 --scale-max 0.625 --json "
                          "--accept-unreliable", scratch), 0);
     assert_non_null(strstr(out, "\"objective\": \"ssd\", "));
     assert_non_null(strstr(out, "\"footprint\": {\"width\": 90, \"height\": 70}"));
     const double at_truth = json_number(out, "error");
-    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm --method exhaustive --json "
+    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm --method exhaustive --objective ssd --json "
                          "--accept-unreliable", scratch), 0);
     assert_non_null(strstr(out, "\"certified\": true"));
     const evoreg_pose found = {(int32_t)json_number(out, "x"), (int32_t)json_number(out, "y"),
@@ -1802,9 +1803,12 @@ static void zncc_finds_a_template_of_another_contrast(void **state) {
         fail_msg("the SSD's exact minimum (%d, %d, %.4f), error %g, d = %.1f; at the crop's pose "
                  "%g", found.x, found.y, (double)found.s, json_number(out, "error"), (double)d,
                  at_truth);
-    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm", scratch), 1);
+    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm --objective ssd", scratch), 1);
     assert_non_null(strstr(out, "\nauto (pyramid, objective ssd): "));
     assert_one_line("no reliable match (score ");
+    /* The default, ZNCC, finds it. */
+    assert_int_equal(run("register data/astronaut.png %s/contrast.pgm", scratch), 0);
+    assert_non_null(strstr(out, "\nauto (pyramid, objective zncc): "));
 }
 
 int main(int argc, char **argv) {

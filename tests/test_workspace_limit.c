@@ -95,6 +95,7 @@ static void paper_case_fits_16_kb(void **state) {
     c.x_max = c.y_max = 255;
     c.s_min = EVOREG_REAL(0.2);
     c.s_max = EVOREG_REAL(1.5);
+    c.objective = EVOREG_OBJECTIVE_SSD; /* the paper's (ZNCC adds its rows) */
     const evoreg_result want = register_ok(&scene.view, &tmpl.view, &c);
     c.workspace_limit = 16384 + EVOREG_STATE_BYTES; /* 16 KB for the search */
     assert_true(workspace_for(&c, &scene.view, &tmpl.view) <= 16384 + EVOREG_STATE_BYTES);

@@ -747,7 +747,7 @@ double api_tolerance(const Reference &r) {
 evoreg_config zncc_config(const evoreg_image &scene, const evoreg_image &tmpl) {
     evoreg_config c;
     assert_ok(evoreg_config_init(&c, scene.width, scene.height, tmpl.width, tmpl.height));
-    assert_int_equal(c.objective, EVOREG_OBJECTIVE_SSD);  // the default
+    assert_int_equal(c.objective, EVOREG_OBJECTIVE_ZNCC);  // the default
     c.objective = EVOREG_OBJECTIVE_ZNCC;
     return c;
 }
@@ -1117,7 +1117,8 @@ void exhaustive_and_certify_match_brute_force(void **) {
 // The objective's names; an objective that is not one (past the list,
 // negative) refused with EVOREG_ERR_CONFIG by every entry point that takes
 // a config, nothing written; a config too short to hold the field gets
-// the default, SSD, whatever lies past its size.
+// SSD (what its library computed; the default is ZNCC), whatever lies past
+// its size.
 void objective_field_is_checked(void **) {
     assert_string_equal(evoreg_objective_name(EVOREG_OBJECTIVE_SSD), "ssd");
     assert_string_equal(evoreg_objective_name(EVOREG_OBJECTIVE_ZNCC), "zncc");

@@ -96,6 +96,7 @@ static evoreg_status build(const variant *v, int preprocess, const config_option
         cfg->budget = 1000;
         cfg->pixel_budget = 0;
         cfg->preprocess = paper_preprocess(v->method);
+        cfg->objective = EVOREG_OBJECTIVE_SSD;  /* the paper's objective */
     }
     if (given(o, OPT_SCALE_MIN)) cfg->s_min = (evoreg_real)o->value[OPT_SCALE_MIN];
     if (given(o, OPT_SCALE_MAX)) cfg->s_max = (evoreg_real)o->value[OPT_SCALE_MAX];

@@ -40,9 +40,11 @@ inline bool objective_in_build(int32_t objective) {
     return false;
 }
 
-// evoreg_config_init()'s objective: SSD if built, else the lowest built.
+// evoreg_config_init()'s objective: the zero-mean one if built (what found
+// more of a user's templates, README "A template from another picture"),
+// else the lowest built.
 consteval evoreg_objective default_objective() {
-    if (objective_built(EVOREG_OBJECTIVE_SSD)) return EVOREG_OBJECTIVE_SSD;
+    if (objective_built(EVOREG_OBJECTIVE_ZNCC)) return EVOREG_OBJECTIVE_ZNCC;
     for (int32_t o = 0;; ++o)
         if (objective_built(o)) return static_cast<evoreg_objective>(o);
 }

@@ -114,6 +114,9 @@ void config_over_defaults(const evoreg_config *cfg, size_t size, int32_t scene_w
     // caller's own scale limits may), under the caller's bytes.
     evoreg_config c;
     config_defaults(scene_w, scene_h, tmpl_w, tmpl_h, &c);
+    // But the objective: a caller built before it was a field gets what its
+    // library computed, the paper's (and its workspace, without ZNCC's rows).
+    if (size < offsetof(evoreg_config, objective) + sizeof c.objective) c.objective = EVOREG_OBJECTIVE_SSD;
     __builtin_memcpy(&c, cfg, size);
     *out = c;
 }

@@ -88,6 +88,9 @@ int main(void) {
     cfg.s_max = S_MAX;
     cfg.cache_slots = CACHE_SLOTS;
     cfg.pyramid.candidates = CANDIDATES;
+    /* The part's template was taken by this camera: the paper's objective
+     * (SSD), about a third of the zero-mean one's cost on target. */
+    cfg.objective = EVOREG_OBJECTIVE_SSD;
 
     /* The static buffer's macros and the library agree. */
     st = evoreg_footprint(PART_W, PART_H, S_MAX, &fw, &fh);

@@ -193,7 +193,8 @@ evoreg_status paper_case(bool small, bool zncc) {
     cfg.budget = 1000;
     cfg.pixel_budget = 0;
     const evoreg_pose truth = {109, 117, EVOREG_REAL(0.5)};
-    if (zncc) cfg.objective = EVOREG_OBJECTIVE_ZNCC;
+    // The paper's objective, but for the tone-curve case.
+    cfg.objective = zncc ? EVOREG_OBJECTIVE_ZNCC : EVOREG_OBJECTIVE_SSD;
     if (!small)
         return run_case(zncc ? "zncc paper case, tone curve, auto" : "paper case, auto", scene, tmpl,
                         cfg, paper_workspace, sizeof paper_workspace, truth);
@@ -215,6 +216,7 @@ evoreg_status qqvga_case() {
     if (st != EVOREG_OK) return st;
     cfg.s_min = EVOREG_REAL(0.5), cfg.s_max = EVOREG_REAL(2.0);
     cfg.cache_slots = 2;
+    cfg.objective = EVOREG_OBJECTIVE_SSD;  // the example's (find_part.c)
     cfg.pyramid.candidates = EVOREG_MAX_CANDIDATES;  // the example's (find_part.c)
     return run_case("qqvga frame, auto", scene, tmpl, cfg, frame_workspace, sizeof frame_workspace,
                     evoreg_pose{PART_TRUE_X, PART_TRUE_Y, PART_TRUE_S});

@@ -319,6 +319,7 @@ void align_case(const AlignBuffers &buf, int32_t tw, int32_t th, evoreg_real s) 
             c.method = EVOREG_METHOD_ANNEALING;
             c.preprocess = EVOREG_PREPROCESS_NONE;
             c.cache_slots = 1;
+            c.objective = EVOREG_OBJECTIVE_SSD;  // the SSD kernel's error, checked by hand
             c.s_min = s < EVOREG_REAL(0.5) ? s : EVOREG_REAL(0.5);
             c.s_max = s;
             c.penalty = EVOREG_REAL(12.75);

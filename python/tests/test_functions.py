@@ -37,13 +37,18 @@ def test_resample_halves_by_2x2_means_at_pixel_centres():
 def test_evaluate_known_values():
     scene = np.full((50, 60), 100, dtype=np.uint8)
     tmpl = np.full((10, 10), 110, dtype=np.uint8)
-    inside = evoreg.evaluate(scene, tmpl, (5, 5, 1.0))
+    # The paper's objective: the mean SSD.
+    inside = evoreg.evaluate(scene, tmpl, (5, 5, 1.0), objective="ssd")
     assert inside == evoreg.Evaluation(100.0, (10, 10), 100, 0)
     # 3 columns off the left edge: mean SSD over the 70 inside + 1000 per outside pixel.
-    off = evoreg.evaluate(scene, tmpl, (-3, 0, 1.0))
+    off = evoreg.evaluate(scene, tmpl, (-3, 0, 1.0), objective="ssd")
     assert off == evoreg.Evaluation(100.0 + 1000 * 30, (10, 10), 70, 30)
-    assert evoreg.evaluate(scene, tmpl, (-3, 0, 1.0), penalty=2.0).error == 100.0 + 2 * 30
-    assert evoreg.evaluate(scene, scene[:10, :10], (20, 20, 1.0)).error == 0
+    assert evoreg.evaluate(scene, tmpl, (-3, 0, 1.0), penalty=2.0, objective="ssd").error == 100.0 + 2 * 30
+    assert evoreg.evaluate(scene, scene[:10, :10], (20, 20, 1.0), objective="ssd").error == 0
+    # The default, ZNCC: both flat, no correlation (r = 0), and the flat
+    # template's variance 0: 2 v_T (1 - r) = 0; the penalty as SSD's.
+    assert evoreg.evaluate(scene, tmpl, (5, 5, 1.0)).error == 0
+    assert evoreg.evaluate(scene, tmpl, (-3, 0, 1.0)).error == 1000 * 30
 
 
 def test_evaluate_agrees_with_register(astronaut, template):

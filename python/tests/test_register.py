@@ -28,8 +28,10 @@ def test_registers_the_astronaut_crop(astronaut, template):
 
 def test_certify_proves_the_pose(astronaut, template):
     # config={"certify": 1}: auto finishes with the exhaustive's proof.
-    assert evoreg.register(astronaut, template).certified is False
-    r = evoreg.register(astronaut, template, config={"certify": 1})
+    # With the SSD objective, whose lower bounds the proof prunes with (the
+    # default ZNCC has none: it evaluates every pose).
+    assert evoreg.register(astronaut, template, objective="ssd").certified is False
+    r = evoreg.register(astronaut, template, objective="ssd", config={"certify": 1})
     assert r.certified is True
     assert r.pose == TRUTH
 
@@ -38,7 +40,10 @@ def test_workspace_limit_gives_the_same_result(astronaut, template):
     # A small workspace (config's workspace_limit: 16 KB for the search and
     # 4 KB for the registration's state) streams what the default keeps:
     # the result is the same, field for field.
-    assert evoreg.register(astronaut, template, config={"workspace_limit": 20480}) == \
+    assert evoreg.register(astronaut, template, objective="ssd", config={"workspace_limit": 20480}) == \
+        evoreg.register(astronaut, template, objective="ssd")
+    # The default, ZNCC, takes its rows of prefix sums besides (EVOREG_ZNCC_BYTES(256)).
+    assert evoreg.register(astronaut, template, config={"workspace_limit": 20480 + 7296}) == \
         evoreg.register(astronaut, template)
 
 
@@ -130,7 +135,10 @@ def test_config_may_set_fields_whose_keyword_is_unused(astronaut, template):
 
 
 def test_preprocess_by_name(astronaut, template):
-    r = evoreg.register(astronaut, template, "simplex", preprocess="grid")
+    # The paper's method with the paper's objective (with ZNCC the grid's
+    # coarse minima miss this template: README, "A template from another
+    # picture").
+    r = evoreg.register(astronaut, template, "simplex", preprocess="grid", objective="ssd")
     assert r.preprocess_evaluations > 0
     assert evoreg.distance(85, 69, r.pose, TRUTH) < 1
     r = evoreg.register(astronaut, template, "simplex", preprocess="none", budget=50)

@@ -5,7 +5,8 @@ import evoreg
 from conftest import TRUTH
 
 # About 0.3 s of library work: long enough to see the threads overlap.
-HEAVY = dict(method="exhaustive", budget=100000)
+# The exhaustive with the SSD objective (its lower bounds prune; ZNCC has none).
+HEAVY = dict(method="exhaustive", budget=100000, objective="ssd")
 
 
 def test_two_threads_match_sequential_results(astronaut, template):
