@@ -95,6 +95,7 @@ extern "C" {
 #define evoreg_workspace_size evoreg_q16_workspace_size
 #define evoreg_evaluate evoreg_q16_evaluate
 #define evoreg_register evoreg_q16_register
+#define evoreg_register_all evoreg_q16_register_all
 #define evoreg_layout evoreg_q16_layout
 #define evoreg_method_info evoreg_q16_method_info
 #define evoreg_objective_name evoreg_q16_objective_name
@@ -132,7 +133,8 @@ EVOREG_API int evoreg_version(void);
     X(EVOREG_ERR_OVERLAP, 13, "the workspace overlaps an input image")               \
     X(EVOREG_ERR_INTERNAL, 14, "internal error: a library invariant failed (a bug)")  \
     X(EVOREG_ERR_CONFIG_SIZE, 15, "the config's size field is not one this library takes (set it with evoreg_config_init)") \
-    X(EVOREG_ERR_UNKNOWN_NAME, 16, "no such public type or field")
+    X(EVOREG_ERR_UNKNOWN_NAME, 16, "no such public type or field")                    \
+    X(EVOREG_ERR_CAPACITY, 17, "the results' capacity is 0 or above EVOREG_MAX_CANDIDATES")
 
 typedef enum evoreg_status {
 #define EVOREG_STATUS_ENUM_(name, number, text) name = number,
@@ -632,6 +634,12 @@ typedef struct evoreg_config {
      * (and certify) evaluates every pose the penalty does not exclude.
      * Default EVOREG_OBJECTIVE_SSD. */
     evoreg_objective objective;
+
+    /* evoreg_register_all() returns no match whose score (evoreg_result)
+     * is below it, and ends its list at the first such match; in [-1, 1].
+     * Default 0: a pose that correlates with the template no better than
+     * chance is no instance of it. evoreg_register() does not read it. */
+    evoreg_real min_score;
 } evoreg_config;
 
 /* Fill *cfg with the defaults above for a scene_w x scene_h scene and a
@@ -765,6 +773,54 @@ typedef struct evoreg_result {
 EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,
                               const evoreg_config *cfg, void *workspace,
                               size_t workspace_size, evoreg_result *result);
+
+/* ---- Every instance ---------------------------------------------------- */
+
+/* The matches of a template that occurs more than once in the scene (a
+ * board with three identical chips): up to `capacity` of them, 1..
+ * EVOREG_MAX_CANDIDATES, into results[0 .. *count). results[0] is
+ * evoreg_register()'s result for the same inputs, bit for bit. The others
+ * come from the pyramid search's final candidates (evoreg_pyramid_config;
+ * at most cfg->pyramid.candidates of them, default 4: raise it to ask for
+ * more): each candidate that is not results[0]'s match is polished by the
+ * descent of the registration's own polish (wide steps, until no neighbour
+ * is better) in a run of its own, within the config's budget and
+ * pixel_budget, and those polished are taken best error first, each unless
+ * it is the same match as one taken before it, results[0] included. Two
+ * poses are the same match when their footprints' sides are within a
+ * quarter of each other and their centres within half the smaller short
+ * side of each other on both axes (the pyramid's "well separated",
+ * negated), so that no two matches returned are the same match. A
+ * registration that does not run the pyramid search (the exhaustive,
+ * cfg->preprocess NONE or GRID) returns its one result.
+ *
+ * Each further match carries its own pose, error, fw, fh and verdict, the
+ * verdict of evoreg_register() at its pose in a run of its own (its
+ * polish again, then the verdict, within the config's budgets), but for
+ * the rival: the best candidate well separated from this match and from
+ * every match before it (results[0]'s rival is well separated from
+ * results[0] alone, as evoreg_register()'s). So reliable says that a
+ * match stands clear of every pose after it: where copies score alike,
+ * only the last of them may be reliable; judge copies by their score. Its
+ * evaluations, pixel_comparisons and preprocess_* count that run alone,
+ * its restarts are 0, stop and saturated are that run's, certified is 0.
+ * The call's further work (polishing candidates not returned) is counted
+ * in no result.
+ *
+ * The list ends early at the first match whose score is below
+ * cfg->min_score (results[0] too: then *count is 0), when the candidates
+ * run out, or when a run stops before its polish ends (the budget, the
+ * pixel budget or the callback; a callback's stop ends the call). The
+ * workspace is evoreg_register()'s (evoreg_workspace_size()); no memory
+ * besides. Deterministic, as evoreg_register(). EVOREG_ERR_NULL if results
+ * or count is NULL, EVOREG_ERR_CAPACITY for a capacity outside 1..
+ * EVOREG_MAX_CANDIDATES, then evoreg_register()'s statuses; on any status
+ * but EVOREG_OK nothing is written, and on EVOREG_OK only results[0 ..
+ * *count) and *count. */
+EVOREG_API evoreg_status evoreg_register_all(const evoreg_image *scene, const evoreg_image *tmpl,
+                                             const evoreg_config *cfg, void *workspace,
+                                             size_t workspace_size, evoreg_result *results,
+                                             uint32_t capacity, uint32_t *count);
 
 /* ---- Layout ------------------------------------------------------------ */
 
@@ -929,6 +985,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
     X(pyramid.candidates, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, EVOREG_MAX_CANDIDATES,      \
       EVOREG_LIMIT_PYRAMID)                                                                   \
     X(certify, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_EVERY)                 \
+    X(min_score, EVOREG_METHOD_AUTO, EVOREG_LIMIT_REAL, -1, 1, EVOREG_LIMIT_EVERY)             \
     X(grid_stride, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_INT, 1, EVOREG_MAX_DIMENSION,        \
       EVOREG_LIMIT_CLOSED)                                                                   \
     X(scale_step, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO) \

@@ -30,6 +30,7 @@ LIB_SOURCES := \
 	lib/methods/simplex.cpp \
 	lib/methods/swarm.cpp \
 	lib/registration/registration.cpp \
+	lib/registration/registration_instances.cpp \
 	lib/registration/registration_verdict.cpp \
 	lib/registration/validate.cpp \
 	lib/registration/workspace_plan.cpp \

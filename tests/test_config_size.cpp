@@ -49,6 +49,7 @@ const Field kFields[] = {
     FIELD(swarm.tolerance_s)
     FIELD(progress) FIELD(progress_user) FIELD(preprocess) FIELD(pyramid.min_side)
     FIELD(pyramid.candidates) FIELD(pixel_budget) FIELD(workspace_limit) FIELD(certify)
+    FIELD(objective) FIELD(min_score)
 };
 #undef FIELD
 constexpr size_t kFieldCount = sizeof kFields / sizeof kFields[0];

@@ -22,6 +22,18 @@ evoreg_status check_inputs(const evoreg_image *scene, const evoreg_image *tmpl,
     return st;
 }
 
+// A registration's inputs checked and its state placed in the workspace,
+// for a run. The config is read once: the callback may change the
+// caller's, or free it.
+evoreg_status placed(const evoreg_image *scene, const evoreg_image *tmpl, const evoreg_config *cfg,
+                     void *workspace, size_t workspace_size, Registration **reg) {
+    evoreg_config c;
+    Geometry g;
+    const evoreg_status st = check_inputs(scene, tmpl, cfg, &c, &g);
+    if (st != EVOREG_OK) return st;
+    return Registration::place(*scene, *tmpl, c, g, workspace, workspace_size, true, reg);
+}
+
 }  // namespace
 
 namespace evoreg {
@@ -68,6 +80,7 @@ bool config_defaults(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t t
     c.pyramid.candidates = 4;
     c.pixel_budget = uint64_t(4096) * uint64_t(scene_w) * uint64_t(scene_h);
     c.objective = default_objective();
+    c.min_score = real_to_api(real(0));
     *cfg = c;
     return fits;
 }
@@ -240,15 +253,23 @@ evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmp
                               const evoreg_config *cfg, void *workspace, size_t workspace_size,
                               evoreg_result *result) {
     if (result == nullptr) return EVOREG_ERR_NULL;
-    // Read once: the callback may change the caller's config, or free it.
-    evoreg_config c;
-    Geometry g;
-    evoreg_status st = check_inputs(scene, tmpl, cfg, &c, &g);
-    if (st != EVOREG_OK) return st;
     Registration *reg = nullptr;
-    st = Registration::place(*scene, *tmpl, c, g, workspace, workspace_size, true, &reg);
+    const evoreg_status st = placed(scene, tmpl, cfg, workspace, workspace_size, &reg);
     if (st != EVOREG_OK) return st;
     return reg->run(result);
+}
+
+// evoreg_register()'s checks and run, then the further matches
+// (registration_instances.cpp); its own checks first.
+evoreg_status evoreg_register_all(const evoreg_image *scene, const evoreg_image *tmpl,
+                                  const evoreg_config *cfg, void *workspace, size_t workspace_size,
+                                  evoreg_result *results, uint32_t capacity, uint32_t *count) {
+    if (results == nullptr || count == nullptr) return EVOREG_ERR_NULL;
+    if (capacity == 0 || capacity > EVOREG_MAX_CANDIDATES) return EVOREG_ERR_CAPACITY;
+    Registration *reg = nullptr;
+    const evoreg_status st = placed(scene, tmpl, cfg, workspace, workspace_size, &reg);
+    if (st != EVOREG_OK) return st;
+    return reg->run_all(results, capacity, count);
 }
 
 }  // extern "C"

@@ -53,7 +53,7 @@ namespace {
     FIELD(evoreg_config, preprocess) FIELD(evoreg_config, pyramid.min_side) \
     FIELD(evoreg_config, pyramid.candidates) FIELD(evoreg_config, pixel_budget) \
     FIELD(evoreg_config, workspace_limit) FIELD(evoreg_config, certify) \
-    FIELD(evoreg_config, objective) \
+    FIELD(evoreg_config, objective) FIELD(evoreg_config, min_score) \
     TYPE(evoreg_result) \
     FIELD(evoreg_result, pose) FIELD(evoreg_result, error) \
     FIELD(evoreg_result, fw) FIELD(evoreg_result, fh) \

@@ -36,6 +36,9 @@ public:
     // Runs the configured method and fills *result; EVOREG_ERR_INTERNAL
     // (nothing written) if the method's invariants failed.
     evoreg_status run(evoreg_result *result);
+    // run() into results[0], then the further matches of
+    // evoreg_register_all() (registration_instances.cpp); *count set.
+    evoreg_status run_all(evoreg_result *results, uint32_t capacity, uint32_t *count);
 
 private:
     Registration(const evoreg_image &scene, const evoreg_image &tmpl, const evoreg_config &cfg,
@@ -54,6 +57,13 @@ private:
     // region to search).
     void preprocess(Run &run);
     void verdict(Run &run, evoreg_result *r);
+    // A further match's verdict: its rival well separated from the
+    // `before` matches too.
+    void verdict_among(Run &run, evoreg_result *r, const evoreg_result *before, uint32_t count);
+    template <bool kAmong>
+    void judge(Run &run, evoreg_result *r, const evoreg_result *before, uint32_t count);
+    // A further match: candidate i polished in `run`, its pose in *r.
+    bool polish_candidate(Run &run, uint32_t i, evoreg_result *r);
     bool settled(Run &run, const evoreg_result &r);
     real scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan, value *error);
     bool extra_error(Run &run, int32_t x, int32_t y, real s, value *error);

@@ -96,8 +96,13 @@ bool Registration::rises_beyond(int32_t x, int32_t y, Footprint f, value error,
 }
 
 // The score at the result and at the best candidate well separated from
-// it, and whether the result is settled.
-void Registration::verdict(Run &run, evoreg_result *r) {
+// it (kAmong: and from each of the `before` matches), and whether the
+// result is settled. Inlined in its two callers, so that verdict()'s code
+// is what it was before the matches.
+template <bool kAmong>
+__attribute__((always_inline)) inline void Registration::judge(Run &run, evoreg_result *r,
+                                                               const evoreg_result *before,
+                                                               uint32_t count) {
     r->score = real_to_api(real(0));
     r->rival_score = real_to_api(real(-1));
     r->settled = 0;
@@ -120,6 +125,11 @@ void Registration::verdict(Run &run, evoreg_result *r) {
         value rv = value_worst();
         const auto consider = [&](int32_t x, int32_t y, Footprint f, value v) {
             if (same_match(f, x, y, here, r->pose.x, r->pose.y)) return;
+            if constexpr (kAmong)
+                for (uint32_t k = 0; k < count; ++k)
+                    if (same_match(f, x, y, {before[k].fw, before[k].fh}, before[k].pose.x,
+                                   before[k].pose.y))
+                        return;
             if (!(v < rv)) return;
             rx = x, ry = y, rf = f, rv = v;
         };
@@ -189,6 +199,17 @@ void Registration::verdict(Run &run, evoreg_result *r) {
     r->rival_score = real_to_api(rival);
     r->settled = is_settled;
     r->reliable = reliable;
+}
+
+// A registration's verdict.
+void Registration::verdict(Run &run, evoreg_result *r) { judge<false>(run, r, nullptr, 0); }
+
+// The same for a further match of evoreg_register_all(), its rival well
+// separated from the matches before it too. Its own instance of judge(),
+// which a firmware that never asks drops with it.
+void Registration::verdict_among(Run &run, evoreg_result *r, const evoreg_result *before,
+                                 uint32_t count) {
+    judge<true>(run, r, before, count);
 }
 
 // The score at the best rival a sampled scan finds (sampled_minima()),

@@ -1,0 +1,295 @@
+/* Every instance (evoreg_register_all): a scene with several pasted copies
+ * of a textured patch, each at its own size, all found; the first match
+ * evoreg_register()'s, bit for bit; no two matches the same match; the
+ * minimum score; the capacity; bad arguments. Both builds. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "../include/evoreg.h"
+#include "support.h"
+
+#define MAX_COPIES 5
+
+/* A scene (coins.png) with `copies` copies of a 40x32 patch of camera.png
+ * pasted, each resampled (evoreg_resample) to its own size, in a row of
+ * cells that keep them apart; the template is the patch itself. */
+typedef struct pasted {
+    test_image scene, tmpl;
+    int32_t copies;
+    int32_t x[MAX_COPIES], y[MAX_COPIES], w[MAX_COPIES], h[MAX_COPIES];
+} pasted;
+
+/* Sizes of the copies, hundredths of the patch: within 0.6..1.5 of each
+ * other, none the patch's own. */
+static const int32_t kSizes[MAX_COPIES] = {90, 120, 75, 135, 105};
+
+static pasted paste_copies(int32_t copies) {
+    pasted p;
+    p.copies = copies;
+    p.scene = image_load("coins.png");
+    test_image camera = image_load("camera.png");
+    const int32_t pw = 40, ph = 32;
+    p.tmpl.pixels = malloc((size_t)pw * ph);
+    assert_non_null(p.tmpl.pixels);
+    for (int32_t j = 0; j < ph; ++j)
+        memcpy(p.tmpl.pixels + (size_t)j * pw,
+               camera.view.pixels + (size_t)(70 + j) * camera.view.stride + 110, (size_t)pw);
+    p.tmpl.view = (evoreg_image){p.tmpl.pixels, pw, ph, (size_t)pw};
+    image_free(&camera);
+    uint8_t copy[64 * 64];
+    for (int32_t k = 0; k < copies; ++k) {
+        const int32_t w = (pw * kSizes[k] + 50) / 100, h = (ph * kSizes[k] + 50) / 100;
+        assert_ok(evoreg_resample(&p.tmpl.view, copy, w, h, (size_t)w));
+        /* Cells of 64 px in a 4 x 3 grid: (k % 3, k / 3), with an offset. */
+        const int32_t x = 8 + 82 * (k % 3) + 3 * k, y = 12 + 120 * (k / 3) + 5 * k;
+        for (int32_t j = 0; j < h; ++j)
+            memcpy(p.scene.pixels + (size_t)(y + j) * p.scene.view.stride + x, copy + (size_t)j * w,
+                   (size_t)w);
+        p.x[k] = x, p.y[k] = y, p.w[k] = w, p.h[k] = h;
+    }
+    return p;
+}
+
+static void pasted_free(pasted *p) {
+    image_free(&p->scene);
+    image_free(&p->tmpl);
+}
+
+static int32_t abs32(int32_t v) { return v < 0 ? -v : v; }
+
+/* evoreg.h's "same match": sides within a quarter of each other, centres
+ * within half the smaller short side on both axes. */
+static int same_match(const evoreg_result *a, const evoreg_result *b) {
+    const int32_t dx = abs32((2 * a->pose.x + a->fw) - (2 * b->pose.x + b->fw));
+    const int32_t dy = abs32((2 * a->pose.y + a->fh) - (2 * b->pose.y + b->fh));
+    int32_t short_side = a->fw;
+    if (a->fh < short_side) short_side = a->fh;
+    if (b->fw < short_side) short_side = b->fw;
+    if (b->fh < short_side) short_side = b->fh;
+    const int32_t mw = a->fw > b->fw ? a->fw : b->fw, mh = a->fh > b->fh ? a->fh : b->fh;
+    return 4 * abs32(a->fw - b->fw) <= mw && 4 * abs32(a->fh - b->fh) <= mh && dx <= short_side &&
+           dy <= short_side;
+}
+
+/* No two of results[0 .. count) the same match. */
+static void assert_apart(const evoreg_result *results, uint32_t count) {
+    for (uint32_t i = 0; i < count; ++i)
+        for (uint32_t j = 0; j < i; ++j) assert_false(same_match(&results[i], &results[j]));
+}
+
+/* Copy k among results[0 .. count): corner and footprint within 1 px. */
+static int found(const pasted *p, int32_t k, const evoreg_result *results, uint32_t count) {
+    for (uint32_t i = 0; i < count; ++i)
+        if (abs32(results[i].pose.x - p->x[k]) <= 1 && abs32(results[i].pose.y - p->y[k]) <= 1 &&
+            abs32(results[i].fw - p->w[k]) <= 1 && abs32(results[i].fh - p->h[k]) <= 1)
+            return 1;
+    return 0;
+}
+
+/* Every field, the numbers bit for bit (not the padding). */
+static void assert_identical(const evoreg_result *a, const evoreg_result *b) {
+    assert_same_result(a, b);
+    assert_int_equal(a->fw, b->fw);
+    assert_int_equal(a->fh, b->fh);
+    assert_int_equal(a->preprocess_pixel_comparisons, b->preprocess_pixel_comparisons);
+    assert_int_equal(a->saturated, b->saturated);
+    assert_memory_equal(&a->score, &b->score, sizeof a->score);
+    assert_memory_equal(&a->rival_score, &b->rival_score, sizeof a->rival_score);
+    assert_int_equal(a->settled, b->settled);
+    assert_int_equal(a->reliable, b->reliable);
+    assert_int_equal(a->certified, b->certified);
+}
+
+static evoreg_config config_for(const pasted *p, uint32_t candidates) {
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, p->scene.view.width, p->scene.view.height,
+                                 p->tmpl.view.width, p->tmpl.view.height));
+    c.pyramid.candidates = candidates;
+    return c;
+}
+
+/* evoreg_register_all with a workspace of the reported size; its status. */
+static evoreg_status register_all(const pasted *p, const evoreg_config *c, evoreg_result *results,
+                                  uint32_t capacity, uint32_t *count) {
+    size_t n;
+    assert_ok(evoreg_workspace_size(c, p->scene.view.width, p->scene.view.height,
+                                    p->tmpl.view.width, p->tmpl.view.height, &n));
+    void *ws = malloc(n);
+    assert_non_null(ws);
+    const evoreg_status st =
+        evoreg_register_all(&p->scene.view, &p->tmpl.view, c, ws, n, results, capacity, count);
+    free(ws);
+    return st;
+}
+
+/* 2..5 copies, asked for as many (the pyramid carrying one more): each
+ * found, the first evoreg_register()'s, none the same match as another,
+ * best error first after the first, each within the budgets. */
+static void finds_every_copy(void **state) {
+    (void)state;
+    for (int32_t copies = 2; copies <= MAX_COPIES; ++copies) {
+        pasted p = paste_copies(copies);
+        const evoreg_config c = config_for(&p, (uint32_t)copies + 1);
+        evoreg_result results[EVOREG_MAX_CANDIDATES];
+        uint32_t count = 0;
+        assert_ok(register_all(&p, &c, results, (uint32_t)copies, &count));
+        assert_int_equal(count, copies);
+        for (int32_t k = 0; k < copies; ++k) {
+            if (!found(&p, k, results, count))
+                fail_msg("%d copies: copy %d (%d, %d, %dx%d) not found", copies, k, p.x[k], p.y[k],
+                         p.w[k], p.h[k]);
+        }
+        const evoreg_result single = register_ok(&p.scene.view, &p.tmpl.view, &c);
+        assert_identical(&results[0], &single);
+        for (uint32_t i = 0; i < count; ++i) {
+            assert_true(results[i].evaluations <= c.budget);
+            assert_true(results[i].pixel_comparisons <= c.pixel_budget);
+            assert_true(results[i].score >= c.min_score);
+            assert_true(i < 2 || !(results[i].error < results[i - 1].error));
+        }
+        assert_apart(results, count);
+        pasted_free(&p);
+    }
+}
+
+/* More matches asked than copies: the rest are well separated from the
+ * copies and from each other (the suppression), and the copies come first. */
+static void suppression_keeps_matches_apart(void **state) {
+    (void)state;
+    pasted p = paste_copies(3);
+    evoreg_config c = config_for(&p, 8);
+    c.min_score = EVOREG_REAL(-1);
+    evoreg_result results[EVOREG_MAX_CANDIDATES];
+    uint32_t count = 0;
+    assert_ok(register_all(&p, &c, results, 8, &count));
+    assert_true(count > 3);
+    for (int32_t k = 0; k < 3; ++k) assert_true(found(&p, k, results, 3));
+    assert_apart(results, count);
+    pasted_free(&p);
+}
+
+/* A minimum score between the copies' and the rest's ends the list at the
+ * copies; one above every score returns nothing; the order is the same as
+ * without it. */
+static void min_score_stops_early(void **state) {
+    (void)state;
+    pasted p = paste_copies(2);
+    evoreg_config c = config_for(&p, 6);
+    c.min_score = EVOREG_REAL(-1);
+    evoreg_result all[EVOREG_MAX_CANDIDATES], some[EVOREG_MAX_CANDIDATES];
+    uint32_t n_all = 0, n_some = 0;
+    assert_ok(register_all(&p, &c, all, 6, &n_all));
+    assert_true(n_all > 2);
+    assert_true(all[1].score >= EVOREG_REAL(0.9) && all[2].score < EVOREG_REAL(0.9));
+    c.min_score = EVOREG_REAL(0.9);
+    assert_ok(register_all(&p, &c, some, 6, &n_some));
+    assert_int_equal(n_some, 2);
+    for (uint32_t i = 0; i < n_some; ++i) assert_identical(&some[i], &all[i]);
+    /* Above results[0]'s score: nothing, and nothing written. */
+    c.min_score = EVOREG_REAL(1);
+    memset(some, 0xab, sizeof some);
+    const evoreg_result untouched = some[0];
+    assert_ok(register_all(&p, &c, some, 6, &n_some));
+    if (all[0].score < EVOREG_REAL(1)) {
+        assert_int_equal(n_some, 0);
+        assert_memory_equal(&some[0], &untouched, sizeof untouched);
+    }
+    pasted_free(&p);
+}
+
+/* Capacity 1: evoreg_register()'s result alone; a method without the
+ * pyramid search returns its one result too; equal calls equal results. */
+static void capacity_one_and_other_methods(void **state) {
+    (void)state;
+    pasted p = paste_copies(3);
+    evoreg_config c = config_for(&p, 4);
+    evoreg_result results[EVOREG_MAX_CANDIDATES], again[EVOREG_MAX_CANDIDATES];
+    uint32_t count = 0, count_again = 0;
+    assert_ok(register_all(&p, &c, results, 1, &count));
+    assert_int_equal(count, 1);
+    const evoreg_result single = register_ok(&p.scene.view, &p.tmpl.view, &c);
+    assert_identical(&results[0], &single);
+    /* Deterministic. */
+    assert_ok(register_all(&p, &c, results, 4, &count));
+    assert_ok(register_all(&p, &c, again, 4, &count_again));
+    assert_int_equal(count, count_again);
+    for (uint32_t i = 0; i < count; ++i) assert_identical(&results[i], &again[i]);
+    /* Simplex on its grid (no pyramid): one. */
+    c.method = EVOREG_METHOD_SIMPLEX;
+    c.preprocess = EVOREG_PREPROCESS_GRID;
+    c.budget = 200;
+    assert_ok(register_all(&p, &c, results, 4, &count));
+    assert_int_equal(count, 1);
+    const evoreg_result simplex = register_ok(&p.scene.view, &p.tmpl.view, &c);
+    assert_identical(&results[0], &simplex);
+    /* Simplex after the pyramid: further matches too, the first its own. */
+    c.preprocess = EVOREG_PREPROCESS_PYRAMID;
+    assert_ok(register_all(&p, &c, results, 3, &count));
+    assert_true(count > 1);
+    const evoreg_result refined = register_ok(&p.scene.view, &p.tmpl.view, &c);
+    assert_identical(&results[0], &refined);
+    pasted_free(&p);
+}
+
+/* NULL pointers, a capacity outside 1..EVOREG_MAX_CANDIDATES, a minimum
+ * score outside [-1, 1], a small workspace: each its status, nothing
+ * written. */
+static void bad_arguments_write_nothing(void **state) {
+    (void)state;
+    pasted p = paste_copies(2);
+    evoreg_config c = config_for(&p, 4);
+    size_t n;
+    assert_ok(evoreg_workspace_size(&c, p.scene.view.width, p.scene.view.height, p.tmpl.view.width,
+                                    p.tmpl.view.height, &n));
+    void *ws = malloc(n);
+    assert_non_null(ws);
+    evoreg_result results[EVOREG_MAX_CANDIDATES + 1], before[EVOREG_MAX_CANDIDATES + 1];
+    memset(results, 0xab, sizeof results);
+    memcpy(before, results, sizeof before);
+    uint32_t count = 77;
+    const evoreg_image *s = &p.scene.view, *t = &p.tmpl.view;
+    assert_int_equal(evoreg_register_all(s, t, &c, ws, n, NULL, 2, &count), EVOREG_ERR_NULL);
+    assert_int_equal(evoreg_register_all(s, t, &c, ws, n, results, 2, NULL), EVOREG_ERR_NULL);
+    assert_int_equal(evoreg_register_all(NULL, t, &c, ws, n, results, 2, &count), EVOREG_ERR_NULL);
+    assert_int_equal(evoreg_register_all(s, NULL, &c, ws, n, results, 2, &count), EVOREG_ERR_NULL);
+    assert_int_equal(evoreg_register_all(s, t, NULL, ws, n, results, 2, &count), EVOREG_ERR_NULL);
+    assert_int_equal(evoreg_register_all(s, t, &c, NULL, n, results, 2, &count), EVOREG_ERR_NULL);
+    assert_int_equal(evoreg_register_all(s, t, &c, ws, n, results, 0, &count), EVOREG_ERR_CAPACITY);
+    assert_int_equal(evoreg_register_all(s, t, &c, ws, n, results, EVOREG_MAX_CANDIDATES + 1, &count),
+                     EVOREG_ERR_CAPACITY);
+    assert_int_equal(evoreg_register_all(s, t, &c, ws, n - 1, results, 2, &count),
+                     EVOREG_ERR_WORKSPACE);
+    c.min_score = EVOREG_REAL(1.5);
+    assert_int_equal(evoreg_register_all(s, t, &c, ws, n, results, 2, &count), EVOREG_ERR_CONFIG);
+    c.min_score = EVOREG_REAL(-1.5);
+    assert_int_equal(evoreg_register_all(s, t, &c, ws, n, results, 2, &count), EVOREG_ERR_CONFIG);
+    assert_int_equal(count, 77);
+    assert_memory_equal(results, before, sizeof results);
+    assert_string_equal(evoreg_status_string(EVOREG_ERR_CAPACITY),
+                        "the results' capacity is 0 or above EVOREG_MAX_CANDIDATES");
+    /* The largest capacity is taken; only results[0 .. count) written. */
+    c.min_score = EVOREG_REAL(0);
+    assert_ok(evoreg_register_all(s, t, &c, ws, n, results, EVOREG_MAX_CANDIDATES, &count));
+    assert_true(count >= 1 && count <= 4);
+    assert_memory_equal(&results[count], &before[count],
+                        sizeof(evoreg_result) * (EVOREG_MAX_CANDIDATES + 1 - count));
+    free(ws);
+    pasted_free(&p);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(finds_every_copy),
+        cmocka_unit_test(suppression_keeps_matches_apart),
+        cmocka_unit_test(min_score_stops_early),
+        cmocka_unit_test(capacity_one_and_other_methods),
+        cmocka_unit_test(bad_arguments_write_nothing),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
