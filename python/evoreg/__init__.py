@@ -25,9 +25,9 @@ _LIB, library_path = _lib.load()
 _INT32_MAX = 2**31 - 1
 MAX_DIMENSION = 32767  # EVOREG_MAX_DIMENSION: the largest image or footprint side
 
-__all__ = ["register", "evaluate", "footprint", "resample", "distance", "version",
+__all__ = ["register", "register_all", "evaluate", "footprint", "resample", "distance", "version",
            "Error", "Pose", "Verdict", "Result", "Evaluation", "METHODS", "OBJECTIVES",
-           "PREPROCESS", "CONFIG_FIELDS", "library_path"]
+           "PREPROCESS", "CONFIG_FIELDS", "MAX_MATCHES", "library_path"]
 
 
 # ---- Statuses and errors ----------------------------------------------------
@@ -39,7 +39,7 @@ STATUS_NAMES = {
     7: "EVOREG_ERR_CONFIG", 8: "EVOREG_ERR_BUDGET", 9: "EVOREG_ERR_NO_FIT",
     10: "EVOREG_ERR_WORKSPACE", 11: "EVOREG_ERR_METHOD", 12: "EVOREG_ERR_POSE",
     13: "EVOREG_ERR_OVERLAP", 14: "EVOREG_ERR_INTERNAL", 15: "EVOREG_ERR_CONFIG_SIZE",
-    16: "EVOREG_ERR_UNKNOWN_NAME",
+    16: "EVOREG_ERR_UNKNOWN_NAME", 17: "EVOREG_ERR_CAPACITY",
 }
 # evoreg.OK, evoreg.ERR_CONFIG, ...: the numbers, to compare Error.status with.
 globals().update({name[len("EVOREG_"):]: number for number, name in STATUS_NAMES.items()})
@@ -352,6 +352,51 @@ def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
     called as the run goes; a true return stops it (stop_name "callback").
     An exception raised by it stops the run and is re-raised here.
     """
+    return _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budget,
+                pixel_budget, seed, penalty, swarm_preset, objective, config, progress)[0]
+
+
+MAX_MATCHES = 16  # EVOREG_MAX_CANDIDATES: the most matches register_all() returns
+
+
+def register_all(scene, template, matches=4, method="auto", *, min_score=None,
+                 preprocess=None, scale_min=None, scale_max=None, bounds=None, budget=None,
+                 pixel_budget=None, seed=None, penalty=None, swarm_preset=None, objective=None,
+                 config=None, progress=None):
+    """Every instance of `template` in `scene` (evoreg_register_all): a list
+    of up to `matches` (1..MAX_MATCHES) Results, the first register()'s for
+    the same arguments, the others from the pyramid search's candidates,
+    best error first, no two the same match (evoreg.h, "Every instance").
+
+    min_score: no match scoring below it is returned, and the list ends at
+    the first that does (default 0; in [-1, 1]). The pyramid carries at
+    least `matches` candidates (config "pyramid.candidates" raised to it
+    unless given). A method without the pyramid search returns one match.
+    The other arguments are register()'s.
+    """
+    if isinstance(matches, bool) or not isinstance(matches, numbers.Integral):
+        raise TypeError(f"matches must be an int, got {type(matches).__name__}")
+    if not 1 <= matches <= MAX_MATCHES:
+        raise ValueError(f"matches must be in 1..{MAX_MATCHES}, got {matches}")
+    if config is not None and not hasattr(config, "items"):
+        raise TypeError("config must be a mapping of C field names to values, "
+                        f"got {type(config).__name__}")
+    if min_score is not None:
+        if config is not None and "min_score" in config:
+            raise ValueError("config field 'min_score' is set by the argument min_score=; "
+                             "set it there only")
+        config = {**(config or {}), "min_score": min_score}
+    if config is None or "pyramid.candidates" not in config:
+        config = {**(config or {}), "pyramid.candidates": max(matches, 4)}
+    return _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budget,
+                pixel_budget, seed, penalty, swarm_preset, objective, config, progress,
+                matches)
+
+
+def _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budget,
+         pixel_budget, seed, penalty, swarm_preset, objective, config, progress,
+         matches=None):
+    """register()'s call (matches None: evoreg_register) or register_all()'s."""
     s_img, s_keep = _image(scene, "scene")
     t_img, t_keep = _image(template, "template")
     cfg = _config(s_img, t_img, method, preprocess, scale_min, scale_max, bounds, budget,
@@ -375,17 +420,25 @@ def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
         callback = _lib.ProgressFn(trampoline)
         cfg.progress = callback
     workspace, size = _workspace(cfg, s_img, t_img)
-    out = _lib.Result()
+    out = (_lib.Result * (matches or 1))()
+    count = _lib.ctypes.c_uint32(1)
     # The GIL is released for the call; the callback takes it back.
-    st = _LIB.evoreg_register(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),
-                              _lib.ctypes.byref(cfg), workspace.ctypes.data, size,
-                              _lib.ctypes.byref(out))
+    if matches is None:
+        name = "evoreg_register"
+        st = _LIB.evoreg_register(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),
+                                  _lib.ctypes.byref(cfg), workspace.ctypes.data, size, out)
+    else:
+        name = "evoreg_register_all"
+        st = _LIB.evoreg_register_all(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),
+                                      _lib.ctypes.byref(cfg), workspace.ctypes.data, size, out,
+                                      matches, _lib.ctypes.byref(count))
     del s_keep, t_keep, workspace, callback
     if raised:
         raise raised[0]
-    _check(st, "evoreg_register")
-    return Result._from_c(out, _METHOD_BY_NUMBER.get(cfg.method, str(cfg.method)),
-                          _OBJECTIVE_BY_NUMBER.get(cfg.objective, str(cfg.objective)))
+    _check(st, name)
+    method_name = _METHOD_BY_NUMBER.get(cfg.method, str(cfg.method))
+    objective_name = _OBJECTIVE_BY_NUMBER.get(cfg.objective, str(cfg.objective))
+    return [Result._from_c(out[k], method_name, objective_name) for k in range(count.value)]
 
 
 def evaluate(scene, template, pose, *, scale_min=None, scale_max=None, penalty=None,

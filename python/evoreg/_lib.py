@@ -115,7 +115,8 @@ class Config(ctypes.Structure):
                 ("pixel_budget", ctypes.c_uint64),
                 ("workspace_limit", ctypes.c_uint64),
                 ("certify", ctypes.c_int32),
-                ("objective", c_enum)]
+                ("objective", c_enum),
+                ("min_score", c_real)]
 
 
 class Evaluation(ctypes.Structure):
@@ -280,4 +281,7 @@ def load(path=None, structs=STRUCTS):
                [P(Image), P(Image), P(Config), Pose, ctypes.c_void_p, sz, P(Evaluation)])
     _prototype(lib, "evoreg_register", st,
                [P(Image), P(Image), P(Config), ctypes.c_void_p, sz, P(Result)])
+    _prototype(lib, "evoreg_register_all", st,
+               [P(Image), P(Image), P(Config), ctypes.c_void_p, sz, P(Result), ctypes.c_uint32,
+                P(ctypes.c_uint32)])
     return lib, path
