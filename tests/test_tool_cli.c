@@ -123,6 +123,16 @@ static void write_bytes(const char *name, const void *data, size_t n) {
     fclose(f);
 }
 
+/* The scratch folder's `name`: a side x side binary PGM of uniform random
+ * gray levels from `seed`. */
+static void write_noise(const char *name, int side, uint64_t seed) {
+    static unsigned char pgm[32 + 64 * 64];
+    assert_true(side <= 64);
+    const int head = snprintf((char *)pgm, 32, "P5\n%d %d\n255\n", side, side);
+    for (int k = 0; k < side * side; ++k) pgm[head + k] = (unsigned char)test_rand(&seed);
+    write_bytes(name, pgm, (size_t)head + (size_t)(side * side));
+}
+
 /* The first fenced block after the line `heading` in file. */
 static void fenced_block(const char *file, const char *heading, char *block, size_t size) {
     static char text[1 << 17];
@@ -470,11 +480,7 @@ static void register_exit_status_is_the_verdict(void **state) {
     assert_non_null(strstr(out, "\"settled\": true"));
 
     /* Noise: 64x64 uniform random gray levels, as a binary PGM. */
-    static unsigned char pgm[32 + 64 * 64];
-    const int head = snprintf((char *)pgm, 32, "P5\n64 64\n255\n");
-    uint64_t rng = 11;
-    for (int k = 0; k < 64 * 64; ++k) pgm[head + k] = (unsigned char)test_rand(&rng);
-    write_bytes("noise.pgm", pgm, (size_t)head + 64 * 64);
+    write_noise("noise.pgm", 64, 11);
     assert_int_equal(run("register data/astronaut.png %s/noise.pgm", scratch), 1);
     assert_one_line("no reliable match (score ");
     char want[128];
@@ -1337,11 +1343,7 @@ static void batch_is_register_for_each_pair(void **state) {
     assert_true(json_number(out, "seconds") > 0);
 
     /* No match: 1, why at the end of its line; --accept-unreliable: 0. */
-    static unsigned char pgm[32 + 64 * 64];
-    const int head = snprintf((char *)pgm, 32, "P5\n64 64\n255\n");
-    uint64_t rng = 11;
-    for (int k = 0; k < 64 * 64; ++k) pgm[head + k] = (unsigned char)test_rand(&rng);
-    write_bytes("noise.pgm", pgm, (size_t)head + 64 * 64);
+    write_noise("noise.pgm", 64, 11);
     assert_int_equal(run("batch data/astronaut.png %s/noise.pgm", scratch), 1);
     assert_non_null(strstr(out, "; not reliable (score "));
     assert_non_null(strstr(out, "; no reliable match\n1 pair: 0 matched, 1 no match, 0 bad input\n"));
@@ -1650,11 +1652,7 @@ static void overlay_tells_reliable_from_unreliable(void **state) {
     stbi_image_free(px);
 
     /* Noise: not reliable, dashed yellow. */
-    static unsigned char pgm[32 + 64 * 64];
-    const int head = snprintf((char *)pgm, 32, "P5\n64 64\n255\n");
-    uint64_t rng = 11;
-    for (int k = 0; k < 64 * 64; ++k) pgm[head + k] = (unsigned char)test_rand(&rng);
-    write_bytes("noise.pgm", pgm, (size_t)head + 64 * 64);
+    write_noise("noise.pgm", 64, 11);
     assert_int_equal(run("register data/astronaut.png %s/noise.pgm --overlay %s/bad.png --json",
                          scratch, scratch), 1);
     snprintf(want, sizeof want, "evoreg register: wrote the overlay %s/bad.png (dashed yellow: not "
@@ -1807,6 +1805,105 @@ static void zncc_finds_a_template_of_another_contrast(void **state) {
     assert_one_line("no reliable match (score ");
 }
 
+/* ---- --matches ------------------------------------------------------------ */
+
+/* A 40x32 patch of camera.png pasted three times, each resampled to its
+ * own size, into astronaut.png turned upside down: the scene and the
+ * patch as PGM files, the copies' corners in x[], y[]. */
+static void make_copies_case(int32_t x[3], int32_t y[3]) {
+    test_image camera = image_load("camera.png"), astronaut = image_load("astronaut.png");
+    static unsigned char scene[32 + 256 * 256], patch[32 + 40 * 32];
+    const int sh = snprintf((char *)scene, 32, "P5\n256 256\n255\n");
+    const int ph = snprintf((char *)patch, 32, "P5\n40 32\n255\n");
+    for (int32_t j = 0; j < 256; ++j)
+        for (int32_t i = 0; i < 256; ++i)
+            scene[sh + j * 256 + i] = astronaut.view.pixels[(255 - j) * astronaut.view.stride + 255 - i];
+    for (int32_t j = 0; j < 32; ++j)
+        memcpy(patch + ph + j * 40, camera.view.pixels + (70 + j) * camera.view.stride + 110, 40);
+    const evoreg_image p = {patch + ph, 40, 32, 40};
+    const int32_t sizes[3] = {90, 120, 75};
+    uint8_t copy[64 * 64];
+    for (int k = 0; k < 3; ++k) {
+        const int32_t w = (40 * sizes[k] + 50) / 100, h = (32 * sizes[k] + 50) / 100;
+        assert_ok(evoreg_resample(&p, copy, w, h, (size_t)w));
+        x[k] = 8 + 85 * k, y[k] = 12 + 5 * k;
+        for (int32_t j = 0; j < h; ++j)
+            memcpy(scene + sh + (y[k] + j) * 256 + x[k], copy + j * w, (size_t)w);
+    }
+    write_bytes("copies.pgm", scene, (size_t)sh + 256 * 256);
+    write_bytes("patch.pgm", patch, (size_t)ph + 40 * 32);
+    image_free(&camera);
+    image_free(&astronaut);
+}
+
+/* --matches K lists every copy, in text and in JSON's "matches", the top
+ * level the first match's; --overlay outlines each; --min-score ends the
+ * list, and none above it is no match; bad values are refused. */
+static void matches_lists_every_copy(void **state) {
+    (void)state;
+    int32_t x[3], y[3];
+    make_copies_case(x, y);
+    assert_int_equal(run("register %s/copies.pgm %s/patch.pgm --matches 3 --accept-unreliable "
+                         "--overlay %s/copies.png", scratch, scratch, scratch), 0);
+    const char *list = strstr(out, "\nmatches: 3 of 3 asked (min score 0; the first is the match above)\n");
+    assert_non_null(list);
+    char want[96];
+    for (int k = 0; k < 3; ++k) {
+        snprintf(want, sizeof want, ": x=%d y=%d s=", x[k], y[k]);
+        assert_non_null(strstr(list, want));
+    }
+    assert_non_null(strstr(list, "\nmatch 3: "));
+    int w, h;
+    unsigned char *px = load_image("copies.png", 3, &w, &h);
+    for (int k = 0; k < 3; ++k) {
+        const uint32_t c = rgb_at(px, w, x[k] - 1, y[k] - 1);
+        assert_true(c == 0xff0000 || c == 0xffff00);
+    }
+    stbi_image_free(px);
+
+    assert_int_equal(run("register %s/copies.pgm %s/patch.pgm --matches 3 --accept-unreliable --json",
+                         scratch, scratch), 0);
+    const char *matches = strstr(out, "\"matches\": [{\"pose\": {\"x\": ");
+    assert_non_null(matches);
+    /* The top level is the first match. */
+    char first[64];
+    snprintf(first, sizeof first, "{\"pose\": {\"x\": %d, ", (int)json_number(out, "x"));
+    assert_true(strncmp(strchr(matches, '{'), first, strlen(first)) == 0);
+    for (int k = 0; k < 3; ++k) {
+        snprintf(want, sizeof want, "{\"pose\": {\"x\": %d, \"y\": %d, ", x[k], y[k]);
+        assert_non_null(strstr(matches, want));
+    }
+    assert_non_null(strstr(matches, "\"footprint\": {\"width\": "));
+    assert_non_null(strstr(matches, "\"error\": "));
+    assert_non_null(strstr(matches, "\"score\": "));
+    assert_non_null(strstr(matches, "\"reliable\": "));
+
+    /* Six asked, only the copies score 0.9. */
+    assert_int_equal(run("register %s/copies.pgm %s/patch.pgm --matches 6 --min-score 0.9 "
+                         "--accept-unreliable", scratch, scratch), 0);
+    assert_non_null(strstr(out, "\nmatches: 3 of 6 asked (min score 0.9;"));
+    /* A template of noise scores below 0.9 everywhere: no match. */
+    write_noise("noise24.pgm", 24, 5);
+    assert_int_equal(run("register %s/copies.pgm %s/noise24.pgm --matches 2 --min-score 0.9",
+                         scratch, scratch), 1);
+    assert_true(strncmp(out, "no pose: none scores at least --min-score 0.9\n", 46) == 0);
+    assert_non_null(strstr(err, "no match: the best pose scores below --min-score 0.9"));
+    assert_int_equal(run("register %s/copies.pgm %s/noise24.pgm --matches 2 --min-score 0.9 --json",
+                         scratch, scratch), 1);
+    assert_non_null(strstr(out, "\"pose\": null"));
+    assert_non_null(strstr(out, "\"matches\": []"));
+
+    const refusal cases[] = {
+        {"register a b --matches 0", "register", "--matches: '0' is not a whole number in 1..16"},
+        {"register a b --matches 17", "register", "--matches: '17' is not a whole number in 1..16"},
+        {"register a b --matches 2 --min-score 1.5", "register",
+         "--min-score: '1.5' is not a number in [-1, 1]"},
+        {"register a b --min-score 0.5", "register", "--min-score applies with --matches K only"},
+        {"batch a b --matches 2", "batch", "--matches applies to register only (see evoreg batch --help)"},
+    };
+    assert_refusals(cases, sizeof cases / sizeof cases[0]);
+}
+
 int main(int argc, char **argv) {
     (void)argc;
     /* build/.../tests/test_tool_cli -> build/.../evoreg */
@@ -1857,6 +1954,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(overlay_tells_reliable_from_unreliable),
         cmocka_unit_test(objective_is_chosen_and_reported),
         cmocka_unit_test(zncc_finds_a_template_of_another_contrast),
+        cmocka_unit_test(matches_lists_every_copy),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
     char command[128];

@@ -50,8 +50,23 @@ static int rects_meet(int ax, int ay, int aw, int ah, int bx, int by, int bw, in
  * red if the match is reliable, else dashed yellow; no outline if no pose
  * was evaluated. A legend in the outline's colour on black says which, at
  * the bottom left, or the top left if the footprint is there. */
-static int write_overlay(out_file *out, const gray_image *scene, const evoreg_result *r,
+/* The footprint of r outlined in its colour: solid red if reliable, else
+ * dashed yellow. */
+static void outline_match(rgb_image *img, const evoreg_result *r) {
+    const uint32_t colour = r->reliable ? OVERLAY_RELIABLE : OVERLAY_UNRELIABLE;
+    const int dashed = !r->reliable;
+    const int x = r->pose.x, y = r->pose.y, w = r->fw, h = r->fh;
+    outline_side(img, x - 1, y - 1, w + 2, 1, dashed, colour);
+    outline_side(img, x - 1, y + h - 1, w + 2, 1, dashed, colour);
+    outline_side(img, x - 1, y - 1, h + 2, 0, dashed, colour);
+    outline_side(img, x + w - 1, y - 1, h + 2, 0, dashed, colour);
+}
+
+/* The overlay of g: its result's, or with --matches every match's
+ * outline (the legend the first's). */
+static int write_overlay(out_file *out, const gray_image *scene, const registration *g,
                          char *err, size_t err_size) {
+    const evoreg_result *r = &g->result;
     rgb_image img;
     if (rgb_image_alloc(&img, scene->width, scene->height) != 0) {
         snprintf(err, err_size, "%s: out of memory", out->path);
@@ -60,14 +75,9 @@ static int write_overlay(out_file *out, const gray_image *scene, const evoreg_re
     const size_t n = (size_t)scene->width * (size_t)scene->height;
     for (size_t k = 0; k < n; ++k) memset(img.pixels + 3 * k, scene->pixels[k], 3);
     const uint32_t colour = r->reliable ? OVERLAY_RELIABLE : OVERLAY_UNRELIABLE;
-    const int dashed = !r->reliable;
     const int x = r->pose.x, y = r->pose.y, w = r->fw, h = r->fh;
-    if (r->evaluations > 0) {
-        outline_side(&img, x - 1, y - 1, w + 2, 1, dashed, colour);
-        outline_side(&img, x - 1, y + h - 1, w + 2, 1, dashed, colour);
-        outline_side(&img, x - 1, y - 1, h + 2, 0, dashed, colour);
-        outline_side(&img, x + w - 1, y - 1, h + 2, 0, dashed, colour);
-    }
+    for (uint32_t k = 1; k < g->match_count; ++k) outline_match(&img, &g->matches[k]);
+    if (r->evaluations > 0) outline_match(&img, r);
     char legend[96];
     overlay_legend(r, legend, sizeof legend);
     const int scale = 1 + scene->width / 640, pad = 2 * scale;
@@ -265,6 +275,20 @@ int register_run(register_options *o, const gray_image *scene, const gray_image 
                      tmpl_name, &g->cfg, &need, msg, msg_size) != 0)
         return EXIT_USAGE;
     g->cfg.seed = o->seed;
+    if (o->matches > 0) {
+        /* The further matches are the pyramid's candidates: it carries at
+         * least as many as asked, unless --candidates says how many. */
+        if (!config_option_given(&o->config, OPT_CANDIDATES) &&
+            g->cfg.pyramid.candidates < o->matches)
+            g->cfg.pyramid.candidates = o->matches;
+        if (o->min_score_given) g->cfg.min_score = (evoreg_real)o->min_score;
+        const evoreg_status st = evoreg_workspace_size(&g->cfg, scene->width, scene->height,
+                                                       tmpl->width, tmpl->height, &need);
+        if (st != EVOREG_OK) {
+            snprintf(msg, msg_size, "%s", evoreg_status_string(st));
+            return EXIT_USAGE;
+        }
+    }
     g->workspace_bytes = need;
     g->scene_w = scene->width, g->scene_h = scene->height;
     /* Grown only: a batch's pairs of like sizes run in the one workspace. */
@@ -278,7 +302,18 @@ int register_run(register_options *o, const gray_image *scene, const gray_image 
     }
     const double t0 = cli_seconds();
     run_timer_start(&o->timer, &g->cfg);
-    const evoreg_status st = evoreg_register(&sv, &tv, &g->cfg, ws->data, ws->size, &g->result);
+    evoreg_status st;
+    g->match_count = 0;
+    if (o->matches == 0) {
+        st = evoreg_register(&sv, &tv, &g->cfg, ws->data, ws->size, &g->result);
+    } else {
+        st = evoreg_register_all(&sv, &tv, &g->cfg, ws->data, ws->size, g->matches, o->matches,
+                                 &g->match_count);
+        /* None scored --min-score: no pose to print, as when none was
+         * evaluated. */
+        if (st == EVOREG_OK && g->match_count > 0) g->result = g->matches[0];
+        else if (st == EVOREG_OK) memset(&g->result, 0, sizeof g->result);
+    }
     g->seconds = o->timing ? cli_seconds() - t0 : -1;
     run_timer_end(&o->timer);
     if (st != EVOREG_OK) {
@@ -294,7 +329,10 @@ int register_no_match(const register_options *o, const registration *g, int brie
     const run_timer *t = &o->timer;
     char rival[32];
     register_format_score(rival, sizeof rival, r->rival_score);
-    if (r->evaluations == 0 && run_timer_stopped(t, r))
+    if (o->matches > 0 && g->match_count == 0)
+        snprintf(msg, msg_size, "no match: the best pose scores below --min-score %g",
+                 o->min_score);
+    else if (r->evaluations == 0 && run_timer_stopped(t, r))
         snprintf(msg, msg_size, "no match: --timeout %g stopped the run before any evaluation at "
                  "full resolution", t->seconds);
     else if (r->evaluations == 0 && r->stop == EVOREG_STOP_PIXEL_BUDGET)
@@ -359,7 +397,9 @@ static void print_text(const register_options *o, const registration *g) {
     if (cfg->pixel_budget == 0) snprintf(pixel_budget, sizeof pixel_budget, "no budget");
     else snprintf(pixel_budget, sizeof pixel_budget, "budget %llu",
                   (unsigned long long)cfg->pixel_budget);
-    if (r->evaluations == 0)
+    if (o->matches > 0 && g->match_count == 0)
+        printf("no pose: none scores at least --min-score %g\n", (double)cfg->min_score);
+    else if (r->evaluations == 0)
         printf("no pose: nothing was evaluated at full resolution\n");
     else
         printf("x=%d y=%d s=%.6g footprint %dx%d centre (%.1f, %.1f) error %.6g\n", r->pose.x,
@@ -390,6 +430,16 @@ static void print_text(const register_options *o, const registration *g) {
     else
         printf("workspace: %zu bytes (limit %llu)\n", g->workspace_bytes,
                (unsigned long long)cfg->workspace_limit);
+    if (o->matches == 0) return;
+    printf("matches: %u of %u asked (min score %g; the first is the match above)\n",
+           g->match_count, o->matches, (double)cfg->min_score);
+    for (uint32_t k = 0; k < g->match_count; ++k) {
+        const evoreg_result *m = &g->matches[k];
+        printf("match %u: x=%d y=%d s=%.6g footprint %dx%d centre (%.1f, %.1f) error %.6g, "
+               "score %.4f, %s\n", k + 1, m->pose.x, m->pose.y, (double)m->pose.s, m->fw, m->fh,
+               m->pose.x + 0.5 * m->fw, m->pose.y + 0.5 * m->fh, (double)m->error,
+               (double)m->score, m->reliable ? "reliable" : "not reliable");
+    }
 }
 
 void register_print_json(const register_options *o, const char *scene_name,
@@ -449,6 +499,20 @@ void register_print_json(const register_options *o, const char *scene_name,
     printf("\"restarts\": %u, \"stop\": ", r->restarts);
     cli_json_string(stdout, stop_string(timer, r));
     if (g->seconds >= 0) printf(", \"seconds\": %.6f", g->seconds);
+    if (o->matches > 0) {
+        /* Each match's pose, footprint, error, score and reliable, as the
+         * top level's (the first match's). */
+        printf(", \"min_score\": %g, \"matches\": [", (double)cfg->min_score);
+        for (uint32_t k = 0; k < g->match_count; ++k) {
+            const evoreg_result *m = &g->matches[k];
+            printf("%s{\"pose\": {\"x\": %d, \"y\": %d, \"s\": %.9g}, \"footprint\": "
+                   "{\"width\": %d, \"height\": %d}, \"error\": %.9g, \"score\": %.6f, "
+                   "\"reliable\": %s}", k ? ", " : "", m->pose.x, m->pose.y, (double)m->pose.s,
+                   m->fw, m->fh, (double)m->error, (double)m->score,
+                   m->reliable ? "true" : "false");
+        }
+        printf("]");
+    }
     printf("}\n");
 }
 
@@ -464,8 +528,20 @@ int cmd_register(int argc, char **argv) {
         const int used = register_option(cmd, argc, argv, &k, &o);
         if (used < 0) return EXIT_USAGE;
         if (used > 0) continue;
+        const char *val;
         if (strcmp(opt, "--overlay") == 0) {
             if ((overlay = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
+        } else if (strcmp(opt, "--matches") == 0) {
+            long n;
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL ||
+                cli_long(cmd, opt, val, 1, EVOREG_MAX_CANDIDATES, &n) != 0)
+                return EXIT_USAGE;
+            o.matches = (uint32_t)n;
+        } else if (strcmp(opt, "--min-score") == 0) {
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL ||
+                cli_double(cmd, opt, val, -1, 1, &o.min_score) != 0)
+                return EXIT_USAGE;
+            o.min_score_given = 1;
         } else if (opt[0] == '-' && opt[1] != '\0') {
             return cli_unknown_option(cmd, opt);
         } else if (n_paths == 2) {
@@ -475,6 +551,8 @@ int cmd_register(int argc, char **argv) {
         }
     }
     if (n_paths < 2) return cli_error(cmd, "SCENE and TEMPLATE are required (see evoreg register --help)");
+    if (o.min_score_given && o.matches == 0)
+        return cli_error(cmd, "--min-score applies with --matches K only");
     if (register_options_resolve(cmd, &o) != 0) return EXIT_USAGE;
 
     char err[512];
@@ -507,7 +585,7 @@ int cmd_register(int argc, char **argv) {
          * one line for the first reason the match fails. */
         if (register_note(&scene, &tmpl, paths[0], paths[1], err, sizeof err))
             cli_error(cmd, "%s", err);
-        if (overlay != NULL && write_overlay(&out, &scene, &g.result, err, sizeof err) != 0) {
+        if (overlay != NULL && write_overlay(&out, &scene, &g, err, sizeof err) != 0) {
             code = cli_error(cmd, "--overlay: %s", err);
         } else {
             if (overlay != NULL) {

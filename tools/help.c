@@ -9,7 +9,7 @@ const char help_overview[] =
     "                [--penalty C] [--objective NAME] [method options]\n"
     "                [--max-error E] [--accept-unreliable] [--json] [--timing]\n"
     "                [--timeout SECONDS] [--workspace-limit BYTES]\n"
-    "                [--certify] [--overlay OUT.png]\n"
+    "                [--certify] [--overlay OUT.png] [--matches K [--min-score S]]\n"
     "evoreg batch SCENE TEMPLATE... [register options]\n"
     "evoreg batch --pairs FILE [register options]\n"
     "evoreg synth SCENE --crop X,Y,W,H --upscale F [--blur SIGMA] [--noise SIGMA]\n"
@@ -97,7 +97,14 @@ static const char help_register[] =
     "  --overlay OUT.png      write SCENE with the found footprint drawn, solid red\n"
     "                         if reliable, else dashed yellow, and a legend;\n"
     "                         where it went is one line on stderr\n"
-    "A method option applies to its method only (--min-side and --candidates to\n"
+    "  --matches K            every instance: up to K matches, 1..16, best error\n"
+    "                         first, none the same match as another (the first is\n"
+    "                         the match above; the others from the pyramid's\n"
+    "                         candidates, --candidates raised to K unless given),\n"
+    "                         listed after the work; --json's \"matches\", and\n"
+    "                         --overlay draws each; the exit status is the first's\n"
+    "  --min-score S          with --matches: no match scoring below S, -1..1\n"
+    "                         (default 0); none: exit status 1\n"    "A method option applies to its method only (--min-side and --candidates to\n"
     "the pyramid search, --seed to the methods that draw random numbers): one\n"
     "that would change nothing is refused, and so is an option given twice.\n"
     "Reliable: score (the normalised cross-correlation at the match) >= 0.8, the\n"
@@ -126,8 +133,8 @@ static const char help_batch[] =
     "  --json                 one JSON object a line: register's fields, with\n"
     "                         \"status\" and \"message\" after \"template\"; then the\n"
     "                         summary as an object\n"
-    "  and every register option but --overlay, for each pair (--timeout: each\n"
-    "  pair's own)\n"
+    "  and every register option but --overlay, --matches and --min-score, for\n"
+    "  each pair (--timeout: each pair's own)\n"
     "A pair's line: SCENE TEMPLATE, then the pose, footprint and error, the\n"
     "verdict and the work, and why it is no match if it is not a match. A pair\n"
     "whose file cannot be read or whose config is refused has \"bad input:\n"
@@ -217,6 +224,8 @@ static const struct {
     {"--certify", "register and batch"},
     {"--timing", "register and batch"},
     {"--overlay", "register"},
+    {"--matches", "register"},
+    {"--min-score", "register"},
     {"--pairs", "batch"},
     {"--json", "register, batch and synth"},
     {"--seed", "register, batch, synth and bench"},

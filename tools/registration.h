@@ -22,6 +22,11 @@ typedef struct register_options {
     uint64_t seed;
     int json, timing, accept_unreliable, has_max_error, method_given, seed_given;
     double max_error;
+    /* register's --matches K (0: one registration, evoreg_register) and
+     * --min-score S (evoreg_register_all). */
+    uint32_t matches;
+    int min_score_given;
+    double min_score;
     /* Set by register_options_resolve(). */
     const variant *v;
     int preprocess;  /* an evoreg_preprocess or PREPROCESS_DEFAULT */
@@ -49,7 +54,10 @@ void workspace_free(workspace *ws);
 /* What one run gave. */
 typedef struct registration {
     evoreg_config cfg;
-    evoreg_result result;
+    evoreg_result result;  /* with --matches, the first match (zeroed if none) */
+    /* With --matches: matches[0 .. match_count), result the first. */
+    evoreg_result matches[EVOREG_MAX_CANDIDATES];
+    uint32_t match_count;
     double seconds;  /* the run's time; < 0 unless --timing */
     size_t workspace_bytes;  /* the workspace the run took (its config's need) */
     int32_t scene_w, scene_h;
