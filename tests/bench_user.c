@@ -36,6 +36,10 @@
  *                 of 90..100% of the scene's width and height, as they are
  *                 or resized; every image above (the four, the 256x256 kinds
  *                 and the native kinds); 7 per image
+ *   instances     every instance (evoreg_register_all): a crop of one of the
+ *                 four images pasted 2..5 times at sizes 0.67..1.5 of each
+ *                 other into another; how often all K copies are the top K
+ *                 matches, and the time; 120 scenes
  * --group takes one name, a comma-separated list of them, or all (the first
  * five; the kinds groups take longer: make bench-kinds runs those three).
  *
@@ -232,7 +236,8 @@ enum {
     G_ALL = 31, /* the five above: --group all, the default */
     G_KINDS = 32,
     G_KINDS_NATIVE = 64,
-    G_WHOLE = 128
+    G_WHOLE = 128,
+    G_INSTANCES = 256
 };
 
 static const struct {
@@ -241,7 +246,7 @@ static const struct {
 } kGroups[] = {{"user", G_USER},   {"paper", G_PAPER},   {"paper-bounds", G_PAPER_BOUNDS},
                {"sizes", G_SIZES}, {"small", G_SMALL},   {"kinds", G_KINDS},
                {"kinds-native", G_KINDS_NATIVE},        {"whole", G_WHOLE},
-               {"all", G_ALL}};
+               {"instances", G_INSTANCES},              {"all", G_ALL}};
 
 /* --change (change_template(), below): what another picture does to a
  * template. */
@@ -293,7 +298,7 @@ static void help_exit(void) {
            "  --workspace-limit BYTES  cfg.workspace_limit (the same results, more slowly)\n"
            "  --candidates N    cfg.pyramid.candidates (pyramid candidates per band)\n"
            "  --group G[,G...]  user, paper, paper-bounds, sizes, small, kinds, kinds-native,\n"
-           "                    whole; all (default): the first five\n"
+           "                    whole, instances; all (default): the first five\n"
            "  --certify         cfg.certify: auto finishes with the proof (result.certified)\n"
            "  --objective O     override the default objective (ssd, zncc)\n"
            "  --change C        the cropping groups' templates changed after the resize, as\n"
@@ -396,7 +401,8 @@ static void parse_options(int argc, char **argv, options *o) {
                     ++k;
                 if (k == sizeof kGroups / sizeof *kGroups)
                     usage_exit("--group takes user, paper, paper-bounds, sizes, small, kinds, "
-                               "kinds-native, whole or all, or a comma-separated list of them");
+                               "kinds-native, whole, instances or all, or a comma-separated list "
+                               "of them");
                 o->groups |= kGroups[k].bits;
                 g += len + (g[len] == ',');
             }
@@ -1450,6 +1456,121 @@ static void group_whole(const options *o, scenes *sc, FILE *csv) {
 
 /* ---- Main ---------------------------------------------------------------- */
 
+/* ---- instances: every copy of an object (evoreg_register_all) ------------ */
+
+/* Whether rectangles [x, x + w) x [y, y + h), grown by 4 px, meet. */
+static int rects_near(int ax, int ay, int aw, int ah, int bx, int by, int bw, int bh) {
+    return ax < bx + bw + 4 && bx < ax + aw + 4 && ay < by + bh + 4 && by < ay + ah + 4;
+}
+
+enum { MAX_COPIES = 5 };
+
+/* n cases: a crop of 24..48 px a side of one image (the template, as cut,
+ * or as --change makes it) pasted 2..5 times into another, each copy
+ * resized with stb_image_resize to g * u of the crop, g in [0.7, 1.0] and u
+ * in [1, 1.5] a copy (so the copies are 0.67..1.5 of each other), 4 px
+ * apart at least; evoreg_register_all with capacity K = the copies pasted
+ * (the pyramid carrying at least K). All found: each copy within 1 px of
+ * corner and footprint of one of the K matches. */
+static void group_instances(const options *o, const scenes *sc) {
+    const long n = o->cases > 0 ? o->cases : 120;
+    uint64_t rng = o->seed ^ 0x696e7374ull; /* "inst" */
+    long all_found[MAX_COPIES + 1] = {0}, cases[MAX_COPIES + 1] = {0};
+    long copies_found = 0, copies_pasted = 0, errors = 0, first_reliable = 0;
+    double *ms = xmalloc((size_t)n * sizeof *ms);
+    const double t0 = now_s();
+    for (long i = 0; i < n; ++i) {
+        const int from = rng_int(&rng, 0, 3), into = (from + rng_int(&rng, 1, 3)) % 4;
+        const image *obj = &sc->base[from];
+        image scene;
+        image_alloc(&scene, sc->base[into].w, sc->base[into].h, sc->base[into].name);
+        memcpy(scene.px, sc->base[into].px, (size_t)scene.w * (size_t)scene.h);
+        bench_case c;
+        memset(&c, 0, sizeof c);
+        c.scene = &scene;
+        c.cw = rng_int(&rng, 24, 48), c.ch = rng_int(&rng, 24, 48);
+        c.cx = rng_int(&rng, 0, obj->w - c.cw), c.cy = rng_int(&rng, 0, obj->h - c.ch);
+        c.factor = 1.0;
+        crop_copy(obj, c.cx, c.cy, c.cw, c.ch, &c.tmpl);
+        change_template(&c);
+        const int k_copies = rng_int(&rng, 2, MAX_COPIES);
+        const double g = rng_range(&rng, 0.7, 1.0);
+        int x[MAX_COPIES], y[MAX_COPIES], w[MAX_COPIES], h[MAX_COPIES];
+        for (int k = 0; k < k_copies; ++k) {
+            const double f = g * rng_range(&rng, 1.0, 1.5);
+            w[k] = (int)lround(c.cw * f), h[k] = (int)lround(c.ch * f);
+            for (int tries = 0;; ++tries) {
+                x[k] = rng_int(&rng, 0, scene.w - w[k]), y[k] = rng_int(&rng, 0, scene.h - h[k]);
+                int clear = 1;
+                for (int j = 0; j < k && clear; ++j)
+                    clear = !rects_near(x[k], y[k], w[k], h[k], x[j], y[j], w[j], h[j]);
+                if (clear) break;
+                if (tries == 10000) {
+                    fprintf(stderr, "bench_user: no room for copy %d\n", k);
+                    exit(1);
+                }
+            }
+            image copy;
+            crop_stbir(obj, c.cx, c.cy, c.cw, c.ch, w[k], h[k], &copy);
+            for (int j = 0; j < h[k]; ++j)
+                memcpy(scene.px + (size_t)(y[k] + j) * (size_t)scene.w + (size_t)x[k],
+                       copy.px + (size_t)j * (size_t)w[k], (size_t)w[k]);
+            image_free(&copy);
+        }
+        evoreg_config cfg;
+        evoreg_result res[MAX_COPIES];
+        uint32_t count = 0;
+        const evoreg_image sv = view_of(&scene), tv = view_of(&c.tmpl);
+        size_t need = 0;
+        evoreg_status st = make_config(o, &c, &cfg);
+        if (st == EVOREG_OK && o->candidates == 0 && cfg.pyramid.candidates < (uint32_t)k_copies)
+            cfg.pyramid.candidates = (uint32_t)k_copies;
+        if (st == EVOREG_OK) st = evoreg_workspace_size(&cfg, sv.width, sv.height, tv.width, tv.height, &need);
+        ms[i] = NAN;
+        if (st == EVOREG_OK) {
+            void *ws = xmalloc(need);
+            const double t = now_s();
+            st = evoreg_register_all(&sv, &tv, &cfg, ws, need, res, (uint32_t)k_copies, &count);
+            ms[i] = 1e3 * (now_s() - t);
+            free(ws);
+        }
+        int found = 0;
+        for (int k = 0; k < k_copies && st == EVOREG_OK; ++k) {
+            int hit = 0;
+            for (uint32_t m = 0; m < count && !hit; ++m)
+                hit = abs(res[m].pose.x - x[k]) <= 1 && abs(res[m].pose.y - y[k]) <= 1 &&
+                      abs(res[m].fw - w[k]) <= 1 && abs(res[m].fh - h[k]) <= 1;
+            found += hit;
+        }
+        errors += st != EVOREG_OK;
+        first_reliable += st == EVOREG_OK && count > 0 && res[0].reliable;
+        cases[k_copies]++, all_found[k_copies] += found == k_copies;
+        copies_found += found, copies_pasted += k_copies;
+        if (o->verbose)
+            printf("  case %ld: %s %dx%d at (%d, %d) into %s, %d copies, %d found, %u matches, "
+                   "%.1f ms\n", i, obj->name, c.cw, c.ch, c.cx, c.cy, scene.name, k_copies, found,
+                   count, ms[i]);
+        image_free(&c.tmpl);
+        image_free(&scene);
+    }
+    long total_all = 0;
+    for (int k = 2; k <= MAX_COPIES; ++k) total_all += all_found[k];
+    printf("\n== instances: %ld scenes, a crop of 24..48 px a side of one of the four images "
+           "pasted 2..5 times into another, each copy resized with stb_image_resize to "
+           "[0.7, 1.5] of the crop (0.67..1.5 of each other); evoreg_register_all with K = the "
+           "copies pasted (%.1f s in all)\n", n, now_s() - t0);
+    printf("  all copies in the top K: %ld of %ld (%.1f%%); copies found %ld of %ld (%.1f%%); "
+           "err %ld; first match reliable %ld\n", total_all, n, pct((size_t)total_all, (size_t)n),
+           copies_found, copies_pasted, pct((size_t)copies_found, (size_t)copies_pasted), errors,
+           first_reliable);
+    for (int k = 2; k <= MAX_COPIES; ++k)
+        printf("  K = %d: all found %ld of %ld (%.1f%%)\n", k, all_found[k], cases[k],
+               pct((size_t)all_found[k], (size_t)cases[k]));
+    printf("  time per call: median %.2f ms, p95 %.2f ms\n", percentile(ms, (size_t)n, 0.5),
+           percentile(ms, (size_t)n, 0.95));
+    free(ms);
+}
+
 int main(int argc, char **argv) {
     options o;
     parse_options(argc, argv, &o);
@@ -1511,6 +1632,7 @@ int main(int argc, char **argv) {
     if (o.groups & G_KINDS) group_kinds(&o, &sc, 0, csv);
     if (o.groups & G_KINDS_NATIVE) group_kinds(&o, &sc, 1, csv);
     if (o.groups & G_WHOLE) group_whole(&o, &sc, csv);
+    if (o.groups & G_INSTANCES) group_instances(&o, &sc);
     printf("\nbench_user: %.1f s in all\n", now_s() - t0);
 
     if (csv != NULL && fclose(csv) != 0) {
