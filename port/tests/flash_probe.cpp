@@ -150,6 +150,9 @@ int main(int, char **) {
     sum += evoreg_evaluate(&scene, &tmpl, &c, evoreg_pose{1, 2, EVOREG_REAL(0.5)}, workspace,
                            sizeof workspace, &e);
     sum += evoreg_register(&scene, &tmpl, &c, workspace, sizeof workspace, &r);
+    evoreg_result matches[2];
+    uint32_t count = 0;
+    sum += evoreg_register_all(&scene, &tmpl, &c, workspace, sizeof workspace, matches, 2, &count);
     return sum;
 }
 #endif
