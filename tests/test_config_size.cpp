@@ -104,6 +104,14 @@ void defaults_are_config_init_s(void **) {
 // byte of every field, and past every field's start below
 // EVOREG_CONFIG_SIZE_MIN some default is non-zero (the pixel budget at
 // least), so a copy that zero-filled the tail fails here.
+// The defaults a config of `size` bytes gets: evoreg_config_init()'s, but
+// SSD for a config from before the objective (what its library computed).
+evoreg_config defaults_for(const evoreg_config &d, size_t size) {
+    evoreg_config c = d;
+    if (size < offsetof(evoreg_config, objective) + sizeof c.objective) c.objective = EVOREG_OBJECTIVE_SSD;
+    return c;
+}
+
 void tail_past_the_size_is_the_defaults(void **) {
     const int32_t sw = 256, sh = 200, tw = 50, th = 40;
     evoreg_config d;
@@ -117,16 +125,17 @@ void tail_past_the_size_is_the_defaults(void **) {
         evoreg_config out;
         memset(&out, 0, sizeof out);
         config_over_defaults(&caller, size, sw, sh, tw, th, &out);
+        const evoreg_config ds = defaults_for(d, size);
         size_t nonzero_defaults_past = 0;
         bool field_start = false;
         for (const Field &f : kFields) {
             field_start |= f.offset == size;
             for (size_t b = f.offset; b < f.offset + f.size; ++b) {
-                const unsigned char want = b < size ? cb[b] : bytes_of(d)[b];
+                const unsigned char want = b < size ? cb[b] : bytes_of(ds)[b];
                 if (bytes_of(out)[b] != want)
                     fail_msg("size %zu: byte %zu of %s is 0x%02x, not 0x%02x", size, b - f.offset,
                              f.name, bytes_of(out)[b], want);
-                nonzero_defaults_past += b >= size && bytes_of(d)[b] != 0;
+                nonzero_defaults_past += b >= size && bytes_of(ds)[b] != 0;
             }
         }
         if (field_start && size < EVOREG_CONFIG_SIZE_MIN) assert_true(nonzero_defaults_past > 0);
@@ -165,9 +174,10 @@ void copy_reads_up_to_the_size(void **) {
         assert_int_equal(out.size, size);
         assert_int_equal(out.budget, 77);
         assert_int_equal(out.pixel_budget, uint64_t(4096) * 300 * 300);
+        const evoreg_config ds = defaults_for(d, size);
         for (const Field &f : kFields)
             for (size_t b = f.offset; b < f.offset + f.size; ++b)
-                assert_int_equal(bytes_of(out)[b], b < size ? cb[b] : bytes_of(d)[b]);
+                assert_int_equal(bytes_of(out)[b], b < size ? cb[b] : bytes_of(ds)[b]);
         if (size == sizeof(evoreg_config)) {
             assert_int_equal(out.workspace_limit, 1);
             assert_int_equal(out.certify, 7);
