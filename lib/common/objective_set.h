@@ -6,6 +6,7 @@
 #ifndef EVOREG_OBJECTIVE_SET_H
 #define EVOREG_OBJECTIVE_SET_H
 
+#include "build_set.h"
 #include "numeric.h"
 
 namespace evoreg {
@@ -20,25 +21,12 @@ inline constexpr evoreg_objective kBuiltObjectives[] = {EVOREG_OBJECTIVE_LIST(EV
 #undef EVOREG_OBJECTIVE_BUILT_
 #endif
 
-consteval bool objective_built(int32_t objective) {
-    for (const evoreg_objective o : kBuiltObjectives)
-        if (int32_t(o) == objective) return true;
-    return false;
-}
-
-consteval bool built_objectives_known() {
-    for (const evoreg_objective o : kBuiltObjectives)
-        if (int32_t(o) < 0 || int32_t(o) >= EVOREG_OBJECTIVE_COUNT_) return false;
-    return true;
-}
-static_assert(built_objectives_known(), "EVOREG_OBJECTIVES lists evoreg_objective constants only");
+consteval bool objective_built(int32_t objective) { return set_holds(kBuiltObjectives, objective); }
+static_assert(set_within(kBuiltObjectives, EVOREG_OBJECTIVE_COUNT_),
+              "EVOREG_OBJECTIVES lists evoreg_objective constants only");
 
 // Whether a config's objective (read as an int) is one this build holds.
-inline bool objective_in_build(int32_t objective) {
-    for (const evoreg_objective o : kBuiltObjectives)
-        if (int32_t(o) == objective) return true;
-    return false;
-}
+inline bool objective_in_build(int32_t objective) { return set_holds(kBuiltObjectives, objective); }
 
 // evoreg_config_init()'s objective: the zero-mean one if built (what found
 // more of a user's templates, README "A template from another picture"),

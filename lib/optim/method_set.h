@@ -6,6 +6,7 @@
 #define EVOREG_METHOD_SET_H
 
 #include "../../include/evoreg.h"
+#include "../common/build_set.h"
 
 namespace evoreg {
 
@@ -24,11 +25,7 @@ inline constexpr evoreg_method kBuiltMethods[] = {EVOREG_METHOD_LIST(EVOREG_METH
 #undef EVOREG_METHOD_BUILT_
 #endif
 
-consteval bool method_built(int32_t method) {
-    for (const evoreg_method m : kBuiltMethods)
-        if (int32_t(m) == method) return true;
-    return false;
-}
+consteval bool method_built(int32_t method) { return set_holds(kBuiltMethods, method); }
 
 // Every method built runs the pyramid search (auto alone): a registration
 // then always has the pyramid's size table.
@@ -43,12 +40,8 @@ consteval bool only_pyramid_methods() {
 // the coarse twin of the problem.
 consteval bool grid_method_built() { return method_built(EVOREG_METHOD_SIMPLEX); }
 
-consteval bool built_methods_known() {
-    for (const evoreg_method m : kBuiltMethods)
-        if (int32_t(m) < 0 || int32_t(m) >= EVOREG_METHOD_COUNT_) return false;
-    return true;
-}
-static_assert(built_methods_known(), "EVOREG_METHODS lists evoreg_method constants only");
+static_assert(set_within(kBuiltMethods, EVOREG_METHOD_COUNT_),
+              "EVOREG_METHODS lists evoreg_method constants only");
 
 // evoreg_config_init()'s method: auto if built, else the lowest-numbered
 // method built.
