@@ -326,8 +326,9 @@ static int on_progress(void *user, const evoreg_progress *p) {
     return stop;
 }
 
-/* The objective by its formula, from evoreg_resample(): error within the
- * build's rounding, the pixel counts exactly. */
+/* The objective by its formula (the config's: SSD or ZNCC), from
+ * evoreg_resample(): error within the build's rounding, the pixel counts
+ * exactly. */
 static void check_against_formula(const evoreg_image *scene, const evoreg_image *tmpl,
                                   const evoreg_config *cfg, evoreg_pose pose,
                                   const evoreg_evaluation *e) {
@@ -337,20 +338,52 @@ static void check_against_formula(const evoreg_image *scene, const evoreg_image 
     if (t == NULL) abort();
     CHECK(evoreg_resample(tmpl, t, fw, fh, (size_t)fw) == EVOREG_OK);
     uint64_t ssd = 0, n_in = 0;
+    double sa = 0, saa = 0, st = 0, stt = 0, sat = 0;
     for (int32_t j = 0; j < fh; ++j)
         for (int32_t i = 0; i < fw; ++i) {
             const int64_t sx = (int64_t)pose.x + i, sy = (int64_t)pose.y + j;
             if (sx < 0 || sy < 0 || sx >= scene->width || sy >= scene->height) continue;
-            const int d = scene->pixels[(size_t)sy * scene->stride + (size_t)sx] - t[(size_t)j * (size_t)fw + (size_t)i];
-            ssd += (uint64_t)(d * d);
+            const int a = scene->pixels[(size_t)sy * scene->stride + (size_t)sx];
+            const int b = t[(size_t)j * (size_t)fw + (size_t)i];
+            ssd += (uint64_t)((a - b) * (a - b));
+            sa += a, saa += (double)(a * a), st += b, stt += (double)(b * b), sat += (double)(a * b);
             ++n_in;
         }
     free(t);
     const uint64_t n_out = (uint64_t)fw * (uint64_t)fh - n_in;
     CHECK(e->n_in == n_in && e->n_out == n_out);
     const double c = EVOREG_REAL_TO_DOUBLE(cfg->penalty);
-    const double want = (n_in ? (double)ssd / (double)n_in : 0.0) + c * (double)n_out;
     const double got = EVOREG_ERROR_TO_DOUBLE(e->error);
+    if (cfg->objective == EVOREG_OBJECTIVE_ZNCC) {
+        /* 2 v_T (1 - r) + c n_out: v_T the template's own variance about
+         * its rounded mean (as the library takes it), r 0 where a side is
+         * flat. The sums are exact in doubles here (below 2^53). */
+        const size_t tn = (size_t)tmpl->width * (size_t)tmpl->height;
+        uint64_t sum = 0, squares = 0;
+        for (int32_t j = 0; j < tmpl->height; ++j)
+            for (int32_t i = 0; i < tmpl->width; ++i) sum += tmpl->pixels[(size_t)j * tmpl->stride + (size_t)i];
+        const int64_t mean = (int64_t)((sum + tn / 2) / tn);
+        for (int32_t j = 0; j < tmpl->height; ++j)
+            for (int32_t i = 0; i < tmpl->width; ++i) {
+                const int64_t d = tmpl->pixels[(size_t)j * tmpl->stride + (size_t)i] - mean;
+                squares += (uint64_t)(d * d);
+            }
+        const double scale = 2.0 * (double)squares / (double)tn, n = (double)n_in;
+        const double aa = n * saa - sa * sa, tt = n * stt - st * st, at = n * sat - sa * st;
+        double r = aa > 0 && tt > 0 ? at / sqrt(aa * tt) : 0.0;
+        if (r > 1) r = 1;
+        if (r < -1) r = -1;
+        const double want = (n_in ? scale * (1 - r) : 0.0) + c * (double)n_out;
+#ifdef EVOREG_FIXED_POINT
+        /* r to 2^-28, the scale and the result to 2^-16. */
+        CHECK(fabs(got - want) <= 1e-8 * scale + 1e-9 * want + 8.0 / 65536.0);
+#else
+        /* r in float from exact sums: a few float steps of scale. */
+        CHECK(fabs(got - want) <= 1e-5 * scale + 1e-6 * want + 1e-4);
+#endif
+        return;
+    }
+    const double want = (n_in ? (double)ssd / (double)n_in : 0.0) + c * (double)n_out;
 #ifdef EVOREG_FIXED_POINT
     CHECK(fabs(got - want) <= 1e-9 * want + 4.0 / 65536.0);
 #else

@@ -914,7 +914,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
 /* With cfg.objective EVOREG_OBJECTIVE_ZNCC the pyramid search (pre-processing
  * PYRAMID and auto) adds its rows of prefix sums:
  *   EVOREG_ZNCC_BYTES(scene_w) */
-#define EVOREG_ZNCC_BYTES(scene_w) (EVOREG_ROUND_UP_(((size_t)(scene_w) + 1u) * 24u) + 64u)
+#define EVOREG_ZNCC_BYTES(scene_w) (EVOREG_ROUND_UP_(((size_t)(scene_w) + 2u) * 24u) + 64u)
 #ifdef EVOREG_FIXED_POINT
 #define EVOREG_AGENT_BYTES_ 64u  /* Q16.16 genes and a 64-bit error */
 #else

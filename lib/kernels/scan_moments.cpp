@@ -1,5 +1,7 @@
 #include "scan_moments.h"
 
+#include "../common/invariant.h"
+
 namespace evoreg {
 
 namespace {
@@ -10,9 +12,10 @@ int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 }  // namespace
 
 // room_: columns of a and a^2 (width + 1 each), their prefix sums (width +
-// 1 each), the template's prefix sums of t and t^2 (fw + 1 <= width + 1
+// 1 each), the template's prefix sums of t and t^2 (fw + 1 <= width + 2
 // each).
 void ScanMoments::start(const uint8_t *t, int32_t fw, int32_t fh) {
+    EVOREG_ASSERT(fw <= capacity_ + 1);
     t_ = t, fw_ = fw, fh_ = fh;
     j0_ = j1_ = -1;
     last_y_ = -1;
@@ -29,7 +32,7 @@ void ScanMoments::add_row(const ImageView &view, int32_t r, bool add) {  // view
 }
 
 void ScanMoments::template_rows(int32_t j0, int32_t j1) {
-    uint32_t *ta = room_ + 4 * (size_t(capacity_) + 1), *taa = room_ + 5 * (size_t(capacity_) + 1);
+    uint32_t *ta = room_ + 4 * (size_t(capacity_) + 1), *taa = ta + size_t(capacity_) + 2;
     ta[0] = taa[0] = 0;
     for (int32_t i = 0; i < fw_; ++i) {
         uint32_t s = 0, ss = 0;
@@ -44,6 +47,7 @@ void ScanMoments::template_rows(int32_t j0, int32_t j1) {
 
 void ScanMoments::row(const ImageView &view, int32_t top, int32_t width, int32_t height, int32_t y,
                       bool follows) {
+    EVOREG_ASSERT(width <= capacity_);
     const int32_t r0 = min32(max32(y, 0), height), r1 = max32(min32(y + fh_, height), r0);
     uint32_t *ca = room_, *caa = room_ + capacity_ + 1;
     if (follows && width == width_ && y == last_y_ + 1) {

@@ -17,7 +17,9 @@ namespace evoreg {
 class ScanMoments {
 public:
     // The uint32_t entries room must hold for a scene level width w.
-    static size_t entries_of(int32_t width) { return 6 * (size_t(width) + 1); }
+    // The scene's four rows of width + 1, the template's two of width + 2
+    // (a level's footprint may be one pixel wider than the level).
+    static size_t entries_of(int32_t width) { return 6 * size_t(width) + 8; }
     // The local searches' streamed positions' moments, kPatches of them,
     // in the workspace too (a frame of them would pass a firmware's stack);
     // carved by a run that streams (a workspace limit's plan counts them).
@@ -26,6 +28,10 @@ public:
         room_ = room, capacity_ = width, patches_ = patches;
     }
     PatchMoments *patches() const { return patches_; }
+    // Whether its template rows hold a footprint fw wide (at most one pixel
+    // wider than the level: a wider one, of a scale beyond the scene's, is
+    // taken position by position).
+    bool holds(int32_t fw) const { return fw <= capacity_ + 1; }
     bool attached() const { return room_ != nullptr; }
 
     // A footprint's template t (fw x fh, rows fw apart; fw * fh <=
@@ -46,7 +52,7 @@ public:
         const int32_t i0 = x < 0 ? -x : 0, i1 = fw_ < width_ - x ? fw_ : width_ - x;
         if (i1 <= i0 || r1_ <= r0_) return;
         const size_t n = size_t(capacity_) + 1;
-        const uint32_t *pa = room_ + 2 * n, *paa = room_ + 3 * n, *ta = room_ + 4 * n, *taa = room_ + 5 * n;
+        const uint32_t *pa = room_ + 2 * n, *paa = room_ + 3 * n, *ta = room_ + 4 * n, *taa = ta + n + 1;
         s->sa += pa[x + i1] - pa[x + i0], s->saa += paa[x + i1] - paa[x + i0];
         s->st += ta[i1] - ta[i0], s->stt += taa[i1] - taa[i0];
     }

@@ -593,7 +593,8 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
         // The zero-mean objective's sums at each position from prefix sums
         // (ScanMoments), within 32 bits as the sweep's; a larger footprint
         // takes the kernels' moments position by position.
-        const bool prefixed = kMoments && area <= kMaxSweepArea && scan_moments_ != nullptr;
+        const bool prefixed = kMoments && area <= kMaxSweepArea && scan_moments_ != nullptr &&
+                              scan_moments_->holds(f.w);
         if (prefixed) scan_moments_->start(t, f.w, f.h);
         const int32_t ya = placed ? max32(y0, 0) : y0;
         const int32_t yb = placed ? min32(y1, height - f.h) : y1;
