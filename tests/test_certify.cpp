@@ -560,8 +560,8 @@ void error_formula_on_hand_sums(void **) {
         const FootprintSums s = sums(n_in, n_out, ssd);
         const value e = Error::error(s, ssd_terms(c));
         assert_true(e == formula(s, c));
-        assert_true(level_error(s, ssd_terms(c), 0) == e);
-        assert_true(level_error(s, ssd_terms(c), 3) == e);
+        // The pyramid's levels: the same formula (its SSD loops' instance).
+        assert_true(known_error<false>(s, ssd_terms(c)) == e);
         assert_true(!(e < Error::least_error(n_out, ssd_terms(c))));
     }
     assert_true(Error::ssd_bound_holds(ssd_terms(real(0))));  // the exhaustive's bounds are of the SSD

@@ -11,9 +11,6 @@ int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 
 }  // namespace
 
-// room_: columns of a and a^2 (width + 1 each), their prefix sums (width +
-// 1 each), the template's prefix sums of t and t^2 (fw + 1 <= width + 2
-// each).
 void ScanMoments::start(const uint8_t *t, int32_t fw, int32_t fh) {
     EVOREG_ASSERT(fw <= capacity_ + 1);
     t_ = t, fw_ = fw, fh_ = fh;
@@ -23,7 +20,7 @@ void ScanMoments::start(const uint8_t *t, int32_t fw, int32_t fh) {
 }
 
 void ScanMoments::add_row(const ImageView &view, int32_t r, bool add) {  // view's row r
-    uint32_t *ca = room_, *caa = room_ + capacity_ + 1;
+    uint32_t *ca = part(kColumns), *caa = part(kColumns2);
     const uint8_t *p = view.row(r);
     if (add)
         for (int32_t c = 0; c < width_; ++c) ca[c] += p[c], caa[c] += uint32_t(p[c]) * p[c];
@@ -32,7 +29,7 @@ void ScanMoments::add_row(const ImageView &view, int32_t r, bool add) {  // view
 }
 
 void ScanMoments::template_rows(int32_t j0, int32_t j1) {
-    uint32_t *ta = room_ + 4 * (size_t(capacity_) + 1), *taa = ta + size_t(capacity_) + 2;
+    uint32_t *ta = part(kTemplate), *taa = part(kTemplate2);
     ta[0] = taa[0] = 0;
     for (int32_t i = 0; i < fw_; ++i) {
         uint32_t s = 0, ss = 0;
@@ -49,7 +46,7 @@ void ScanMoments::row(const ImageView &view, int32_t top, int32_t width, int32_t
                       bool follows) {
     EVOREG_ASSERT(width <= capacity_);
     const int32_t r0 = min32(max32(y, 0), height), r1 = max32(min32(y + fh_, height), r0);
-    uint32_t *ca = room_, *caa = room_ + capacity_ + 1;
+    uint32_t *ca = part(kColumns), *caa = part(kColumns2);
     if (follows && width == width_ && y == last_y_ + 1) {
         // Each end moves by a row at most.
         for (int32_t r = r0_; r < r0; ++r) add_row(view, r - top, false);
@@ -60,12 +57,11 @@ void ScanMoments::row(const ImageView &view, int32_t top, int32_t width, int32_t
         for (int32_t r = r0; r < r1; ++r) add_row(view, r - top, true);
     }
     r0_ = r0, r1_ = r1, last_y_ = y;
-    uint32_t *pa = room_ + 2 * (size_t(capacity_) + 1), *paa = room_ + 3 * (size_t(capacity_) + 1);
+    uint32_t *pa = part(kPrefix), *paa = part(kPrefix2);
     pa[0] = paa[0] = 0;
     for (int32_t c = 0; c < width; ++c) pa[c + 1] = pa[c] + ca[c], paa[c + 1] = paa[c] + caa[c];
     const int32_t j0 = r0 - y, j1 = r1 - y;
     if (j0 != j0_ || j1 != j1_) template_rows(j0, j1);
 }
-
 
 }  // namespace evoreg

@@ -32,7 +32,6 @@ public:
     // wider than the level: a wider one, of a scale beyond the scene's, is
     // taken position by position).
     bool holds(int32_t fw) const { return fw <= capacity_ + 1; }
-    bool attached() const { return room_ != nullptr; }
 
     // A footprint's template t (fw x fh, rows fw apart; fw * fh <=
     // kMaxSweepArea, so that every sum below fits 32 bits: they are kept
@@ -51,8 +50,7 @@ public:
     void add_at(int32_t x, FootprintSums *s) const {
         const int32_t i0 = x < 0 ? -x : 0, i1 = fw_ < width_ - x ? fw_ : width_ - x;
         if (i1 <= i0 || r1_ <= r0_) return;
-        const size_t n = size_t(capacity_) + 1;
-        const uint32_t *pa = room_ + 2 * n, *paa = room_ + 3 * n, *ta = room_ + 4 * n, *taa = ta + n + 1;
+        const uint32_t *pa = part(kPrefix), *paa = part(kPrefix2), *ta = part(kTemplate), *taa = part(kTemplate2);
         s->sa += pa[x + i1] - pa[x + i0], s->saa += paa[x + i1] - paa[x + i0];
         s->st += ta[i1] - ta[i0], s->stt += taa[i1] - taa[i0];
     }
@@ -63,6 +61,14 @@ public:
     }
 
 private:
+    // The room's rows: the scene's columns of a and a^2 and their prefix
+    // sums (width + 1 each), the template's prefix sums of t and t^2
+    // (width + 2 each: entries_of()).
+    enum Part { kColumns, kColumns2, kPrefix, kPrefix2, kTemplate, kTemplate2 };
+    uint32_t *part(Part p) const {
+        const size_t n = size_t(capacity_) + 1;
+        return room_ + size_t(p) * n + (p == kTemplate2 ? 1 : 0);
+    }
     void add_row(const ImageView &view, int32_t r, bool add);
     void template_rows(int32_t j0, int32_t j1);
 

@@ -100,6 +100,8 @@ value misalignment(const uint8_t *t, Footprint f) {
 // 1/2). Below that the template is closer to noise than to a smooth image
 // at this level, and its scan ranks positions by chance.
 bool resolvable(const uint8_t *t, Footprint f) {
+    // template_sums()'s loop, written here: calling it would link
+    // moments.cpp into an SSD-only firmware (+48 B).
     uint64_t sum = 0, squares = 0;
     for (size_t i = 0; i < size_t(f.w) * size_t(f.h); ++i) {
         sum += t[i];

@@ -84,22 +84,15 @@ inline ErrorTerms error_terms(const ImageView &tmpl, int32_t objective, real pen
 }
 
 // The error for a search instantiated for its objective (kMoments: the
-// zero-mean one), so that an SSD loop holds SSD's formula alone.
+// zero-mean one), so that an SSD loop holds SSD's formula alone. A pyramid
+// level's footprint takes the same formula over the level's 2x2 means, with
+// the level's own counts (and, for ZNCC, the template's own scale).
 template <bool kMoments>
 __attribute__((always_inline)) inline value known_error(const FootprintSums &s, const ErrorTerms &terms) {
     if constexpr (kMoments)
         return ZeroMeanError::error(s, terms);
     else
         return SsdError::error(s, terms.penalty);
-}
-
-// The error of a pyramid level's footprint (level 0: the objective's): the
-// same formula over the level's 2x2 means, with the level's own counts and,
-// for the zero-mean objective, the template's own scale (the correlation
-// needs no other).
-__attribute__((always_inline)) inline value level_error(const FootprintSums &s, const ErrorTerms &terms, int level) {
-    (void)level;
-    return Error::error(s, terms);
 }
 
 }  // namespace evoreg
