@@ -134,7 +134,8 @@ EVOREG_API int evoreg_version(void);
     X(EVOREG_ERR_INTERNAL, 14, "internal error: a library invariant failed (a bug)")  \
     X(EVOREG_ERR_CONFIG_SIZE, 15, "the config's size field is not one this library takes (set it with evoreg_config_init)") \
     X(EVOREG_ERR_UNKNOWN_NAME, 16, "no such public type or field")                    \
-    X(EVOREG_ERR_CAPACITY, 17, "the results' capacity is 0 or above EVOREG_MAX_CANDIDATES")
+    X(EVOREG_ERR_CAPACITY, 17, "the results' capacity is 0 or above EVOREG_MAX_CANDIDATES") \
+    X(EVOREG_ERR_MASK, 18, "the template mask is not the template's size or counts no pixel")
 
 typedef enum evoreg_status {
 #define EVOREG_STATUS_ENUM_(name, number, text) name = number,
@@ -644,6 +645,27 @@ typedef struct evoreg_config {
      * Default 0: a pose that correlates with the template no better than
      * chance is no instance of it. evoreg_register() does not read it. */
     evoreg_real min_score;
+
+    /* Which template pixels count: mask.pixels NULL (the default) for all
+     * of them, else an image of the template's width and height (its own
+     * stride) whose nonzero pixels count. The objective, the pyramid
+     * search, the exhaustive and the verdict then read only the footprint
+     * pixels that count: footprint pixel (i, j) counts when every template
+     * pixel its bilinear sample weighs (evoreg_resample()'s rule: one, two
+     * or four) counts, so that no pixel that does not count (an occluder,
+     * a background) enters a sum; the error's n_in and n_out are the
+     * counting pixels inside and outside the scene. A pyramid level's
+     * template pixel counts when all four below it count. A mask that
+     * counts every pixel runs as none (the same results, bit for bit).
+     * EVOREG_ERR_MASK for a mask of another size, a stride below its width
+     * or one that counts no pixel. A run with a mask keeps its resampled
+     * footprints' masks beside them (the cache's bytes twice: see
+     * EVOREG_MASK_CACHE_BYTES) and the template levels' masks, and streams
+     * nothing (a workspace_limit below its default workspace is refused);
+     * the pyramid scans footprint by footprint, and the exhaustive has no
+     * lower bound (it evaluates every pose). The mask's pixels must stay
+     * valid and unchanged during the call, as the images'. */
+    evoreg_image mask;
 } evoreg_config;
 
 /* Fill *cfg with the defaults above for a scene_w x scene_h scene and a
@@ -911,6 +933,19 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
      EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 8u) +                             \
      EVOREG_ROUND_UP_(((size_t)(fw_max) + (size_t)(fh_max)) * 4u) +                             \
      EVOREG_ROUND_UP_((size_t)(scene_w) * 4u))
+/* With cfg.mask the cache keeps each footprint's mask beside it, in place
+ * of EVOREG_CACHE_BYTES:
+ *   EVOREG_MASK_CACHE_BYTES(fw_max, fh_max, cache_slots)
+ * and the pyramid search (pre-processing PYRAMID and auto) adds the
+ * template levels' masks: EVOREG_MASK_LEVEL_BYTES(tmpl_w, tmpl_h), */
+#define EVOREG_MASK_CACHE_BYTES(fw_max, fh_max, cache_slots) \
+    EVOREG_CACHE_BYTES(fw_max, 2u * (size_t)(fh_max), cache_slots)
+#define EVOREG_MASK_LEVEL_BYTES(tmpl_w, tmpl_h) \
+    ((size_t)(tmpl_w) * (size_t)(tmpl_h) / 3u + 176u)
+/* and the simplex's grid (pre-processing GRID) its coarse template's mask:
+ * EVOREG_MASK_GRID_BYTES(tmpl_w, tmpl_h, preprocess_factor). */
+#define EVOREG_MASK_GRID_BYTES(tmpl_w, tmpl_h, factor) \
+    EVOREG_ROUND_UP_((size_t)((tmpl_w) / (factor)) * (size_t)((tmpl_h) / (factor)))
 /* With cfg.objective EVOREG_OBJECTIVE_ZNCC the pyramid search (pre-processing
  * PYRAMID and auto) adds its rows of prefix sums:
  *   EVOREG_ZNCC_BYTES(scene_w) */
@@ -937,9 +972,9 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * library's struct for the build and the pointer size (static_assert in
  * registration.cpp, within 64 bytes of it on the builds it is tested on). */
 #ifdef EVOREG_FIXED_POINT
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1640u + 152u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1672u + 162u * sizeof(void *))
 #else
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1464u + 152u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1480u + 162u * sizeof(void *))
 #endif
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes)                         \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + EVOREG_STATE_BYTES + (size_t)(cache_bytes) + \

@@ -4,6 +4,7 @@ LIB_SOURCES := \
 	lib/common/footprint_sizes.cpp \
 	lib/kernels/box_filter.cpp \
 	lib/kernels/image_pyramid.cpp \
+	lib/kernels/mask.cpp \
 	lib/kernels/moments.cpp \
 	lib/kernels/resample.cpp \
 	lib/kernels/scan_moments.cpp \

@@ -150,7 +150,7 @@ void setup(Harness *h, const ImageView &scene, const ImageView &tmpl, real penal
     Arena arena(h->cache_room, bytes);
     assert_true(h->cache.carve(arena, slots, area, pool));
     h->terms = ssd_terms(penalty);
-    h->im = ImageProblem{scene, tmpl, &h->terms, Harness::resampled, h, nullptr, 0};
+    h->im = ImageProblem{scene, tmpl, &h->terms, Harness::resampled, h, nullptr, 0, nullptr};
     h->p = Problem{};
     h->p.dim = 3;
     h->p.lower[0] = real_from_int(c.x_min), h->p.upper[0] = real_from_int(c.x_max);

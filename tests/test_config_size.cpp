@@ -50,6 +50,7 @@ const Field kFields[] = {
     FIELD(progress) FIELD(progress_user) FIELD(preprocess) FIELD(pyramid.min_side)
     FIELD(pyramid.candidates) FIELD(pixel_budget) FIELD(workspace_limit) FIELD(certify)
     FIELD(objective) FIELD(min_score)
+    FIELD(mask.pixels) FIELD(mask.width) FIELD(mask.height) FIELD(mask.stride)
 };
 #undef FIELD
 constexpr size_t kFieldCount = sizeof kFields / sizeof kFields[0];

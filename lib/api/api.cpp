@@ -81,6 +81,7 @@ bool config_defaults(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t t
     c.pixel_budget = uint64_t(4096) * uint64_t(scene_w) * uint64_t(scene_h);
     c.objective = default_objective();
     c.min_score = real_to_api(real(0));
+    c.mask = evoreg_image{nullptr, 0, 0, 0};
     *cfg = c;
     return fits;
 }

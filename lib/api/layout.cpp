@@ -54,6 +54,9 @@ namespace {
     FIELD(evoreg_config, pyramid.candidates) FIELD(evoreg_config, pixel_budget) \
     FIELD(evoreg_config, workspace_limit) FIELD(evoreg_config, certify) \
     FIELD(evoreg_config, objective) FIELD(evoreg_config, min_score) \
+    FIELD(evoreg_config, mask) FIELD(evoreg_config, mask.pixels) \
+    FIELD(evoreg_config, mask.width) FIELD(evoreg_config, mask.height) \
+    FIELD(evoreg_config, mask.stride) \
     TYPE(evoreg_result) \
     FIELD(evoreg_result, pose) FIELD(evoreg_result, error) \
     FIELD(evoreg_result, fw) FIELD(evoreg_result, fh) \

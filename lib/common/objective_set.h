@@ -61,6 +61,10 @@ template <> struct ZeroMeanTerms<false> {
 };
 struct ErrorTerms : ZeroMeanTerms<kZeroMeanBuilt> {
     real penalty = real(0);
+    // Whether the template has a mask (evoreg_config's mask): each
+    // resampled footprint's mask then follows its pixels, and the sums and
+    // counts are over the pixels that count.
+    bool masked = false;
     bool zero_mean() const { return kZeroMeanBuilt && zero_mean_flag; }
 };
 

@@ -446,6 +446,11 @@ bool Certifier::filtered_run(int32_t y, int32_t x0, int32_t count, uint32_t r) {
 // dropped once its partial sum reaches the least skipped SSD of the run's
 // first position (the weaker limit if the best lies within it).
 bool Certifier::sweep_inside(int32_t x0, int32_t count, int32_t y) {
+    if (im_.terms->masked) {
+        for (int32_t k = 0; k < count; ++k)
+            if (!clipped(x0 + k, y)) return false;
+        return true;
+    }
     if (!ensure_template()) {
         for (int32_t k = 0; k < count; ++k)
             if (!by_run(x0 + k, y)) return false;
@@ -572,8 +577,9 @@ Certifier::Verdict Certifier::cascade(int32_t x, int32_t y, const Limits &l) {
 // The SSD of a footprint wholly inside, row chunk by row chunk, stopping
 // once its partial sum reaches the least skipped SSD.
 bool Certifier::ssd_inside(int32_t x, int32_t y) {
-    // The zero-mean objective's sums: the general path's kernel.
-    if (Error::moments(*im_.terms)) return clipped(x, y);
+    // The zero-mean objective's sums, and a mask's: the general path's
+    // kernel.
+    if (Error::moments(*im_.terms) || im_.terms->masked) return clipped(x, y);
     const uint64_t n = uint64_t(fw_) * uint64_t(fh_);
     bool bounded = false;
     uint64_t least = 0;
@@ -614,6 +620,15 @@ bool Certifier::clipped(int32_t x, int32_t y) {
             const uint64_t acc = bound_.numerator(k, x, y, span);
             if (prunes(error_of(acc / g.denominator, c.n_in, c.n_out), after)) return true;
         }
+    }
+    if (im_.terms->masked) {
+        // Its counts are the mask's (so no count-based prune above:
+        // least_error() is 0).
+        if (!ensure_template()) return by_run(x, y);
+        if (!spend(uint64_t(fw_) * uint64_t(fh_))) return false;
+        run_.count_coarse(1);
+        return offer(x, y, Error::error(footprint_sums(im_.scene, tmpl_, fw_, fh_, x, y, true, true),
+                                        *im_.terms));
     }
     FootprintSums s = sums_of(c);
     if (c.n_in != 0) {

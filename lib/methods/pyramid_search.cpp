@@ -1,5 +1,7 @@
 #include "pyramid_search.h"
 
+#include "../kernels/mask.h"
+
 #include "../common/footprint_sizes.h"
 #include "../common/invariant.h"
 #include "../objective/objective.h"
@@ -315,6 +317,17 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     if (!scene_.carve(arena, images.scene, plan_.levels, storage.scene_from) ||
         !tmpl_.carve(arena, images.tmpl, tmpl_levels_, storage.tmpl_from))
         return false;
+    if (images.terms->masked) {
+        // Each level's: the pixels all four of whose below count.
+        EVOREG_ASSERT(storage.tmpl_from <= 1 && storage.scene_from <= 1 && !storage.streams);
+        size_t bytes = 0;
+        for (int t = 1; t <= tmpl_levels_; ++t)
+            bytes += round_up(size_t(tmpl_.width(t)) * size_t(tmpl_.height(t)));
+        masks_ = arena.take_array<uint8_t>(bytes);
+        if (masks_ == nullptr && bytes != 0) return false;
+        for (int t = 1; t <= tmpl_levels_; ++t)
+            mask_halve(mask_view(t - 1), mask_level(t));
+    }
     const uint32_t wide = uint32_t(EVOREG_PYRAMID_BAND_(capacity_));
     for (int b = 0; b <= plan_.levels; ++b) {
         bands_[b].items = arena.take_array<Candidate>(wide);
@@ -406,10 +419,26 @@ void PyramidSearch::template_row(int t, Footprint f, int32_t j, uint8_t *out) {
     resample_taps(r0, r1, ty, taps_->get(w, f.w), f.w, out);
 }
 
+uint8_t *PyramidSearch::mask_level(int t) const {
+    size_t at = 0;
+    for (int k = 1; k < t; ++k) at += round_up(size_t(tmpl_.width(k)) * size_t(tmpl_.height(k)));
+    return masks_ + at;
+}
+
+ImageView PyramidSearch::mask_view(int t) const {
+    if (t == 0) return *images_->mask;
+    return ImageView{mask_level(t), tmpl_.width(t), tmpl_.height(t), size_t(tmpl_.width(t))};
+}
+
 const uint8_t *PyramidSearch::level_template(int level, Footprint f) {
     if (level == 0) return images_->resampled(images_->ctx, f.w, f.h);
     const int t = template_level(level, f);
-    if (tmpl_.stored(t)) return cache_->get(tmpl_.view(t), kCoarseTemplateId + uint32_t(t), f.w, f.h);
+    if (tmpl_.stored(t)) {
+        if (!images_->terms->masked)
+            return cache_->get(tmpl_.view(t), kCoarseTemplateId + uint32_t(t), f.w, f.h);
+        const ImageView m = mask_view(t);
+        return cache_->get(tmpl_.view(t), kCoarseTemplateId + uint32_t(t), f.w, f.h, &m);
+    }
     bool fill;
     uint8_t *p = cache_->find_or_place(kCoarseTemplateId + uint32_t(t), f.w, f.h, &fill);
     if (fill)
@@ -591,12 +620,15 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
         // Positions whose footprint lies wholly inside the scene are swept
         // a row at a time; the others take the clipped formula.
         const int32_t xi0 = max32(x0, 0), xi1 = min32(x1, width - f.w);
-        const bool sweep = area <= kMaxSweepArea && xi1 >= xi0;
+        // A masked run's footprints take the masked sums position by
+        // position.
+        const bool masked = terms.masked;
+        const bool sweep = !masked && area <= kMaxSweepArea && xi1 >= xi0;
         // The zero-mean objective's sums at each position from prefix sums
         // (ScanMoments), within 32 bits as the sweep's; a larger footprint
         // takes the kernels' moments position by position.
-        const bool prefixed = kMoments && area <= kMaxSweepArea && scan_moments_ != nullptr &&
-                              scan_moments_->holds(f.w);
+        const bool prefixed = kMoments && !masked && area <= kMaxSweepArea &&
+                              scan_moments_ != nullptr && scan_moments_->holds(f.w);
         if (prefixed) scan_moments_->start(t, f.w, f.h);
         const int32_t ya = placed ? max32(y0, 0) : y0;
         const int32_t yb = placed ? min32(y1, height - f.h) : y1;
@@ -636,7 +668,8 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
                 } else if (swept) {
                     e = known_error<kMoments>(inside_sums(area, sums_[x - xi0]), terms);
                 } else {
-                    e = error_of<kMoments>(footprint_sums(scene, t, f.w, f.h, x, y - top, kMoments), terms);
+                    e = error_of<kMoments>(
+                        footprint_sums(scene, t, f.w, f.h, x, y - top, kMoments, masked), terms);
                 }
                 if (x > xa && !(before < here) && !(e < here)) keep(x - 1, here);
                 before = here, here = e;
@@ -698,6 +731,10 @@ bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t 
         const bool direct = t != nullptr && scene_.stored(level);
         value streamed[kSpan * kSpan];
         const ErrorTerms &terms = *images_->terms;
+        // A masked run streams nothing, and takes the masked sums position
+        // by position.
+        const bool masked = terms.masked;
+        EVOREG_ASSERT(direct || !masked);
         if (!direct) streamed_errors<kMoments>(level, f, t, xa, xb, ya, yb, streamed);
         // A row's positions wholly inside the scene swept at once (the
         // scan's rule; ssd_sweep is the cheapest SSD on target from four
@@ -724,8 +761,8 @@ bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t 
             uint32_t sums[kSpan];
             // Within 32 bits: a swept footprint's area is at most kMaxSweepArea.
             uint32_t sa[kMoments ? kSpan : 1], saa[kMoments ? kSpan : 1];
-            const bool swept = direct && area <= kMaxSweepArea && xi1 >= xi0 && y >= 0 &&
-                               y + f.h <= sv.height;
+            const bool swept = direct && !masked && area <= kMaxSweepArea && xi1 >= xi0 &&
+                               y >= 0 && y + f.h <= sv.height;
             if (swept) ssd_sweep(sv.row(y) + xi0, sv.stride, t, f.w, f.h, xi1 - xi0 + 1, sums);
             if constexpr (kMoments) {
                 if (swept && 2 * size_t(columns) <= room_entries) {
@@ -753,7 +790,8 @@ bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t 
                     else
                         e = known_error<false>(inside_sums(area, sums[k]), terms);
                 } else {
-                    e = direct ? error_of<kMoments>(footprint_sums(sv, t, f.w, f.h, x, y, kMoments), terms)
+                    e = direct ? error_of<kMoments>(
+                                     footprint_sums(sv, t, f.w, f.h, x, y, kMoments, masked), terms)
                                : streamed[(y - ya) * (xb - xa + 1) + (x - xa)];
                 }
                 if (!have || e < best.error) best = candidate_at(x, y, size, e), have = true;

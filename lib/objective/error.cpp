@@ -59,6 +59,7 @@ ZeroMeanError::Centred ZeroMeanError::centred(const FootprintSums &s) {
 }
 
 value ZeroMeanError::error(const FootprintSums &s, const ErrorTerms &terms) {
+    if (s.n_in == 0 && s.n_out == 0) return value_worst();
     const value outside = value_penalty(terms.penalty, s.n_out);
     if (s.n_in == 0) return outside;
     const Centred c = centred(s);
@@ -66,15 +67,18 @@ value ZeroMeanError::error(const FootprintSums &s, const ErrorTerms &terms) {
     return s.n_out == 0 ? inside : inside + outside;
 }
 
-value template_scale(const ImageView &tmpl) {
-    const uint64_t n = uint64_t(tmpl.width) * uint64_t(tmpl.height);
-    uint64_t sum = 0;
+value template_scale(const ImageView &tmpl, const ImageView *mask) {
+    const auto counts = [&](int32_t i, int32_t j) { return mask == nullptr || mask->row(j)[i] != 0; };
+    uint64_t n = 0, sum = 0;
     for (int32_t j = 0; j < tmpl.height; ++j)
-        for (int32_t i = 0; i < tmpl.width; ++i) sum += tmpl.row(j)[i];
+        for (int32_t i = 0; i < tmpl.width; ++i)
+            if (counts(i, j)) sum += tmpl.row(j)[i], ++n;
+    if (n == 0) return value(0);
     const int32_t mean = int32_t((sum + n / 2) / n);
     uint64_t squares = 0;
     for (int32_t j = 0; j < tmpl.height; ++j)
         for (int32_t i = 0; i < tmpl.width; ++i) {
+            if (!counts(i, j)) continue;
             const int32_t d = int32_t(tmpl.row(j)[i]) - mean;
             squares += uint64_t(d * d);
         }

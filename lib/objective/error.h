@@ -18,7 +18,9 @@ namespace evoreg {
 
 // The paper's objective, EVOREG_OBJECTIVE_SSD of evoreg.h:
 //     error = SSD / n_in + c * n_out
-// (c the penalty, c * n_out alone when no pixel is inside).
+// (c the penalty, c * n_out alone when no pixel is inside). Both objectives
+// give a footprint with no pixel at all (a mask that counts none of its
+// pixels) the worst error: it shows nothing to match.
 struct SsdError {
     // Inlined always (-Os would not): a sweep's caller, n_out = 0, keeps
     // the ratio alone in its loop.
@@ -26,7 +28,7 @@ struct SsdError {
         // Wholly inside: c * 0 is +0 for a finite c >= 0 (validated), and
         // adding it changes no bit, in either build: the ratio alone, as
         // the sweeps' inner loops always had it.
-        if (s.n_out == 0) return value_ratio(s.ssd, s.n_in);
+        if (s.n_out == 0) return s.n_in == 0 ? value_worst() : value_ratio(s.ssd, s.n_in);
         const value outside = value_penalty(penalty, s.n_out);
         return s.n_in == 0 ? outside : value_ratio(s.ssd, s.n_in) + outside;
     }
@@ -61,14 +63,17 @@ struct Error {
     // SSD for fixed n_in, n_out in both builds, so an integer lower bound L
     // of the SSD gives error(L) <= the error. Without them the proof
     // evaluates every pose the penalty does not exclude.
-    static bool ssd_bound_holds(const ErrorTerms &terms) { return !terms.zero_mean(); }
+    // A mask's bounds would be over the pixels that count: none are built.
+    static bool ssd_bound_holds(const ErrorTerms &terms) { return !terms.zero_mean() && !terms.masked; }
     // Whether the kernels must deliver the moments (FootprintSums).
     static bool moments(const ErrorTerms &terms) { return terms.zero_mean(); }
     // The least error of any footprint with n_out pixels outside (both
     // objectives' terms inside are >= 0); non-increasing in n_in, so also
-    // over footprints with at most n_in inside.
+    // over footprints with at most n_in inside. With a mask the clip's
+    // n_out bounds nothing (its pixels outside may all be ones that do not
+    // count): 0.
     static value least_error(uint64_t n_out, const ErrorTerms &terms) {
-        return value_penalty(terms.penalty, n_out);
+        return value_penalty(terms.penalty, terms.masked ? 0 : n_out);
     }
 };
 
@@ -76,10 +81,14 @@ struct Error {
 // and the penalty: the zero-mean scale from the template's own pixels,
 // 2 sum (t - m)^2 / n with m the rounded mean (two passes in integers,
 // below n 255^2; rounding the mean adds at most 1/4 to the variance).
-value template_scale(const ImageView &tmpl);
-inline ErrorTerms error_terms(const ImageView &tmpl, int32_t objective, real penalty) {
+// With a mask (nullptr: none), over the pixels it counts, and the terms
+// say the run is masked.
+value template_scale(const ImageView &tmpl, const ImageView *mask = nullptr);
+inline ErrorTerms error_terms(const ImageView &tmpl, int32_t objective, real penalty,
+                              const ImageView *mask = nullptr) {
     ErrorTerms terms = ssd_terms(penalty);
-    if (kZeroMeanBuilt && objective == EVOREG_OBJECTIVE_ZNCC) terms.set_zero_mean(template_scale(tmpl));
+    if (kZeroMeanBuilt && objective == EVOREG_OBJECTIVE_ZNCC) terms.set_zero_mean(template_scale(tmpl, mask));
+    terms.masked = mask != nullptr;
     return terms;
 }
 

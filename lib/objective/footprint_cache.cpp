@@ -2,13 +2,15 @@
 
 #include "../common/invariant.h"
 
+#include "../kernels/mask.h"
 #include "../kernels/resample.h"
 
 namespace evoreg {
 
-size_t FootprintCache::pool_for(uint32_t slots, size_t max_area) {
-    const size_t pixels = checked_area(slots, round_up(max_area));
-    return round_up(max_area) < max_area ? SIZE_MAX : pixels;
+size_t FootprintCache::pool_for(uint32_t slots, size_t max_area, uint32_t planes) {
+    const size_t entry = checked_area(planes, max_area);
+    const size_t pixels = checked_area(slots, round_up(entry));
+    return entry == SIZE_MAX || round_up(entry) < entry ? SIZE_MAX : pixels;
 }
 
 size_t FootprintCache::bytes(uint32_t slots, size_t pool_bytes) {
@@ -51,13 +53,14 @@ uint8_t *FootprintCache::find_or_place(uint32_t tmpl_id, int32_t fw, int32_t fh,
     if (size_t(fw) * size_t(fh) > max_area_) return nullptr;
     // A miss: the next units of the ring (from the start if they would run
     // past its end), evicting every entry they overlap.
-    const size_t units = round_up(size_t(fw) * size_t(fh)) / kAlign;
+    const size_t units = round_up(size_t(planes_) * size_t(fw) * size_t(fh)) / kAlign;
     EVOREG_ASSERT(units <= pool_units_);
     if (head_ + units > pool_units_) head_ = 0;
     for (uint32_t k = 0; k < count_; ++k) {
         CacheRecord &r = records_[k];
         if (r.fw == 0) continue;
-        const size_t start = r.offset, end = start + round_up(size_t(r.fw) * size_t(r.fh)) / kAlign;
+        const size_t start = r.offset,
+                     end = start + round_up(size_t(planes_) * size_t(r.fw) * size_t(r.fh)) / kAlign;
         if (start < head_ + units && head_ < end) r = CacheRecord{0, 0, 0, 0};
     }
     const uint32_t k = next_record_;
@@ -71,10 +74,15 @@ uint8_t *FootprintCache::find_or_place(uint32_t tmpl_id, int32_t fw, int32_t fh,
 }
 
 const uint8_t *FootprintCache::get(const ImageView &tmpl, uint32_t tmpl_id, int32_t fw,
-                                   int32_t fh) {
+                                   int32_t fh, const ImageView *mask) {
+    EVOREG_ASSERT((mask != nullptr) == (planes_ == 2));
     bool fill;
     uint8_t *p = find_or_place(tmpl_id, fw, fh, &fill);
-    if (fill) resample(tmpl, p, fw, fh, static_cast<size_t>(fw));
+    if (fill) {
+        resample(tmpl, p, fw, fh, static_cast<size_t>(fw));
+        if (mask != nullptr)
+            resample_mask(*mask, p + size_t(fw) * size_t(fh), fw, fh, static_cast<size_t>(fw));
+    }
     return p;
 }
 

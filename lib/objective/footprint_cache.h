@@ -32,9 +32,9 @@ struct CacheRecord {  // 16 bytes, as EVOREG_CACHE_BYTES() counts them
 
 class FootprintCache {
 public:
-    // The default pool: `slots` slots of max_area pixels each, rounded to
-    // 16 (SIZE_MAX on overflow).
-    static size_t pool_for(uint32_t slots, size_t max_area);
+    // The default pool: `slots` slots of max_area pixels each, `planes`
+    // bytes a pixel (2 with a mask), rounded to 16 (SIZE_MAX on overflow).
+    static size_t pool_for(uint32_t slots, size_t max_area, uint32_t planes = 1);
 
     // Bytes carve() takes: the records of `slots` slots and the pool.
     static size_t bytes(uint32_t slots, size_t pool_bytes);
@@ -46,8 +46,11 @@ public:
 
     // Template tmpl (known by tmpl_id) resampled to fw x fh (rows fw apart),
     // valid until the next call; nullptr if fw * fh > max_area (a run with
-    // a workspace limit streams those a row at a time).
-    const uint8_t *get(const ImageView &tmpl, uint32_t tmpl_id, int32_t fw, int32_t fh);
+    // a workspace limit streams those a row at a time). With a mask (a
+    // cache of two planes) its resampled mask follows the pixels, fw * fh
+    // bytes on (kernels/mask.h).
+    const uint8_t *get(const ImageView &tmpl, uint32_t tmpl_id, int32_t fw, int32_t fh,
+                       const ImageView *mask = nullptr);
 
     // get() in two steps, for a template whose pixels are made on request:
     // the entry if present, else room for it to be filled (*fill true), or
@@ -60,6 +63,10 @@ public:
     void rebase(uint8_t *pool, size_t pool_bytes, size_t max_area);
 
     size_t pool_bytes() const { return pool_units_ * kAlign; }
+    // Bytes an entry takes a pixel: 1, or 2 when each holds its mask too
+    // (set before carve(); a masked run's every template has a mask).
+    void set_planes(uint32_t planes) { planes_ = planes; }
+    uint32_t planes() const { return planes_; }
     size_t max_area() const { return max_area_; }
 
 private:
@@ -67,6 +74,7 @@ private:
     uint8_t *pool_ = nullptr;
     size_t pool_units_ = 0;   // pool size in 16-byte units
     size_t max_area_ = 0;     // the largest entry
+    uint32_t planes_ = 1;     // bytes an entry takes a pixel
     uint32_t count_ = 0;      // records
     uint32_t next_record_ = 0;
     size_t head_ = 0;         // next free unit of the pool

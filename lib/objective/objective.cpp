@@ -1,5 +1,7 @@
 #include "objective.h"
 
+#include "../common/invariant.h"
+#include "../kernels/mask.h"
 #include "../kernels/resample.h"
 #include "../kernels/sums.h"
 
@@ -23,10 +25,22 @@ Clip clip(int32_t scene_w, int32_t scene_h, int32_t fw, int32_t fh, int32_t x, i
 }
 
 FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
-                             int32_t x, int32_t y, bool moments) {
+                             int32_t x, int32_t y, bool moments, bool masked) {
     // The part of the footprint [x, x+fw) x [y, y+fh) inside the scene, in
     // footprint coordinates.
     const Clip c = clip(scene.width, scene.height, fw, fh, x, y);
+    if (masked) {
+        // The counting pixels inside, and those outside: the mask's count
+        // less those inside (none outside when the clip has none).
+        FootprintSums s;
+        const uint8_t *m = t + size_t(fw) * size_t(fh);
+        const size_t at = size_t(c.j0) * size_t(fw) + size_t(c.i0);
+        if (c.n_in != 0)
+            add_masked_sums(s, scene.row(y + c.j0) + (x + c.i0), scene.stride, t + at, m + at,
+                            size_t(fw), c.i1 - c.i0, c.j1 - c.j0);
+        if (c.n_out != 0) s.n_out = mask_count(m, size_t(fw), fw, fh) - s.n_in;
+        return s;
+    }
     FootprintSums s = sums_of(c);
     if (c.n_in != 0)
         add_sums(s, scene.row(y + c.j0) + (x + c.i0), scene.stride,
@@ -37,7 +51,7 @@ FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t f
 
 Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
                            int32_t x, int32_t y, const ErrorTerms &terms) {
-    const FootprintSums s = footprint_sums(scene, t, fw, fh, x, y, Error::moments(terms));
+    const FootprintSums s = footprint_sums(scene, t, fw, fh, x, y, Error::moments(terms), terms.masked);
     return Evaluation{Error::error(s, terms), fw, fh, s.n_in, s.n_out};
 }
 
@@ -62,7 +76,10 @@ Evaluation footprint_error_rows(const ImageView &scene, FootprintRows &t, int32_
 }
 
 FootprintRows Objective::rows(int32_t fw, int32_t fh) {
-    return FootprintRows(cache_.get(tmpl_, tmpl_id_, fw, fh), tmpl_, fw, fh, row_room_, taps_);
+    const uint8_t *t = cache_.get(tmpl_, tmpl_id_, fw, fh, mask_);
+    FootprintRows r(t, tmpl_, fw, fh, row_room_, taps_);
+    if (mask_ != nullptr) r.set_mask(t + size_t(fw) * size_t(fh));
+    return r;
 }
 
 Evaluation Objective::inside_moments(const uint8_t *t, int32_t x, int32_t y, int32_t fw, int32_t fh) {
@@ -79,6 +96,13 @@ Evaluation Objective::inside_moments(const uint8_t *t, int32_t x, int32_t y, int
 }
 
 Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
+    if (mask_ != nullptr) {
+        // Cached always (a masked run streams nothing); its mask counts
+        // the pixels outside even when none is inside.
+        const uint8_t *t = cache_.get(tmpl_, tmpl_id_, fw, fh, mask_);
+        EVOREG_ASSERT(t != nullptr);
+        return footprint_error(scene_, t, fw, fh, x, y, terms_);
+    }
     if (!overlaps(scene_, fw, fh, x, y)) return footprint_error(scene_, nullptr, fw, fh, x, y, terms_);
     value known;
     if (memo_ != nullptr && memo_->find(x, y, fw, fh, &known)) {

@@ -26,6 +26,7 @@ struct Evaluation {
 // The objective's error for a footprint fw x fh at (x, y) of scene, the
 // template already resampled to it in t (rows fw apart; not read when the
 // footprint misses the scene): Error::error() on footprint_sums().
+// With terms.masked, t's mask follows its pixels (footprint_sums()).
 Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
                            int32_t x, int32_t y, const ErrorTerms &terms);
 
@@ -47,8 +48,11 @@ __attribute__((always_inline)) inline FootprintSums sums_of(const Clip &c) {
 
 // A footprint's sums: the clip's counts and the kernels' sums over the
 // pixels inside (t as in footprint_error()), the moments too if asked.
+// masked: t's mask follows its pixels (footprint_cache.h), and the counts
+// and sums are over the pixels it counts (all the moments then); t is read
+// even when the footprint misses the scene (its mask's count).
 FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
-                             int32_t x, int32_t y, bool moments);
+                             int32_t x, int32_t y, bool moments, bool masked = false);
 
 // A footprint's resampled template a row at a time: from the cache (rows fw
 // apart), or, for a footprint too large for it, each row resampled into
@@ -61,6 +65,13 @@ public:
 
     // Row j, valid at columns [i0, i1) until the next call.
     const uint8_t *row(int32_t j, int32_t i0, int32_t i1);
+    // Row j of the footprint's mask (1: the pixel counts), or nullptr when
+    // the template has none (every pixel counts). A masked run's
+    // footprints are always cached (it streams nothing).
+    const uint8_t *mask_row(int32_t j) const {
+        return mask_ == nullptr ? nullptr : mask_ + size_t(j) * size_t(fw_);
+    }
+    void set_mask(const uint8_t *mask) { mask_ = mask; }
 
 private:
     const uint8_t *cached_;
@@ -68,6 +79,7 @@ private:
     int32_t fw_, fh_;
     uint8_t *room_;
     ColumnTaps *taps_;
+    const uint8_t *mask_ = nullptr;
 };
 
 // footprint_error() on a template given a row at a time.
@@ -102,6 +114,9 @@ public:
     Objective(const ImageView &scene, const ImageView &tmpl, uint32_t tmpl_id,
               const ErrorTerms &terms, FootprintCache &cache)
         : scene_(scene), tmpl_(tmpl), tmpl_id_(tmpl_id), terms_(terms), cache_(cache) {}
+
+    // The template's mask (terms.masked; it must outlive the objective).
+    void set_mask(const ImageView *mask) { mask_ = mask; }
 
     void set_images(const ImageView &scene, const ImageView &tmpl) {
         scene_ = scene;
@@ -141,6 +156,7 @@ private:
     uint8_t *row_room_ = nullptr;
     ColumnTaps *taps_ = nullptr;
     EvaluationMemo *memo_ = nullptr;
+    const ImageView *mask_ = nullptr;
 };
 
 }  // namespace evoreg

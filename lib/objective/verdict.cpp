@@ -47,17 +47,24 @@ real match_score(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t f
     const int32_t i0 = max32(0, -x), i1 = min32(fw, scene.width - x);
     const int32_t j0 = max32(0, -y), j1 = min32(fh, scene.height - y);
     if (i1 <= i0 || j1 <= j0) return real(0);
-    const uint64_t n = uint64_t(i1 - i0) * uint64_t(j1 - j0);
-    uint64_t sa = 0, st = 0;
+    // Over the pixels that count (a mask's; all of them without one).
+    const auto counts = [&](int32_t j, int32_t i) {
+        const uint8_t *m = t.mask_row(j);
+        return m == nullptr || m[i] != 0;
+    };
+    uint64_t n = 0, sa = 0, st = 0;
     for (int32_t j = j0; j < j1; ++j) {
         const uint8_t *a = scene.row(y + j) + x, *b = t.row(j, i0, i1);
-        for (int32_t i = i0; i < i1; ++i) sa += a[i], st += b[i];
+        for (int32_t i = i0; i < i1; ++i)
+            if (counts(j, i)) sa += a[i], st += b[i], ++n;
     }
+    if (n == 0) return real(0);
     const int32_t ma = int32_t((sa + n / 2) / n), mt = int32_t((st + n / 2) / n);
     int64_t cov = 0, va = 0, vt = 0;
     for (int32_t j = j0; j < j1; ++j) {
         const uint8_t *a = scene.row(y + j) + x, *b = t.row(j, i0, i1);
         for (int32_t i = i0; i < i1; ++i) {
+            if (!counts(j, i)) continue;
             const int32_t da = int32_t(a[i]) - ma, dt = int32_t(b[i]) - mt;
             cov += da * dt;
             va += da * da;
@@ -122,9 +129,16 @@ void sampled_minima(const ImageView &scene, FootprintRows &t, int32_t fw, int32_
     const ScanBox b = scan_box(fw, fh, scan, scene.width, scene.height);
     if (b.x1 < b.x0 || b.y1 < b.y0) return;
     uint8_t samples[kRivalSamples];
+    // A sample the mask does not count weighs 0 (its difference is not
+    // summed).
+    uint8_t weights[kRivalSamples];
     for (int32_t j = 0; j < g.gy; ++j) {
         const uint8_t *row = t.row(g.oy + j * g.every, 0, fw);
-        for (int32_t i = 0; i < g.gx; ++i) samples[j * g.gx + i] = row[g.ox + i * g.every];
+        const uint8_t *m = t.mask_row(g.oy + j * g.every);
+        for (int32_t i = 0; i < g.gx; ++i) {
+            samples[j * g.gx + i] = row[g.ox + i * g.every];
+            weights[j * g.gx + i] = m == nullptr || m[g.ox + i * g.every] != 0;
+        }
     }
     const int32_t p = scan.step;
     // Corners on the grid through the scan's centre (a repeated pattern's
@@ -136,10 +150,10 @@ void sampled_minima(const ImageView &scene, FootprintRows &t, int32_t fw, int32_
         uint32_t sum = 0;  // below kRivalSamples * 255^2 < 2^25
         for (int32_t j = 0; j < g.gy; ++j) {
             const uint8_t *a = scene.row(y + g.oy + j * g.every) + x + g.ox;
-            const uint8_t *s = samples + j * g.gx;
+            const uint8_t *s = samples + j * g.gx, *wt = weights + j * g.gx;
             for (int32_t i = 0; i < g.gx; ++i) {
                 const int32_t d = int32_t(a[i * g.every]) - int32_t(s[i]);
-                sum += uint32_t(d * d);
+                sum += uint32_t(d * d) * wt[i];
             }
         }
         return sum;

@@ -1,6 +1,8 @@
 #include "registration.h"
 
+#include "../common/invariant.h"
 #include "../kernels/box_filter.h"
+#include "../kernels/mask.h"
 #include "../methods/polish.h"
 
 namespace evoreg {
@@ -9,6 +11,16 @@ namespace {
 
 ImageView view_of(const evoreg_image &image) {
     return ImageView{image.pixels, image.width, image.height, image.stride};
+}
+
+// The config's mask, or none (pixels nullptr) if it has none or counts
+// every pixel (validated: the template's size, counting some).
+ImageView mask_of(const evoreg_config &cfg) {
+    const evoreg_image &m = cfg.mask;
+    if (m.pixels == nullptr) return ImageView{nullptr, 0, 0, 0};
+    const ImageView v = view_of(m);
+    const uint64_t all = uint64_t(v.width) * uint64_t(v.height);
+    return mask_count(v.pixels, v.stride, v.width, v.height) == all ? ImageView{nullptr, 0, 0, 0} : v;
 }
 
 }  // namespace
@@ -28,8 +40,10 @@ evoreg_status Registration::place(const evoreg_image &scene, const evoreg_image 
     // them under it: refused by address range (its whole size), before
     // anything is written.
     const ImageView s = view_of(scene), t = view_of(tmpl);
+    const ImageView m = view_of(cfg.mask);
     if (bytes_overlap(workspace, workspace_size, s.pixels, s.span()) ||
-        bytes_overlap(workspace, workspace_size, t.pixels, t.span()))
+        bytes_overlap(workspace, workspace_size, t.pixels, t.span()) ||
+        (m.pixels != nullptr && bytes_overlap(workspace, workspace_size, m.pixels, m.span())))
         return EVOREG_ERR_OVERLAP;
     // The same size is required whether or not the method's part is used.
     if (workspace_size < g.workspace_bytes) return EVOREG_ERR_WORKSPACE;
@@ -46,8 +60,10 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
                            const evoreg_config &cfg, const Arena &arena)
     : scene_(view_of(scene)),
       tmpl_(view_of(tmpl)),
+      mask_(mask_of(cfg)),
+      coarse_mask_{nullptr, 0, 0, 0},
       arena_(arena),
-      terms_(error_terms(tmpl_, cfg.objective, real_from_api(cfg.penalty))),
+      terms_(error_terms(tmpl_, cfg.objective, real_from_api(cfg.penalty), mask())),
       objective_(scene_, tmpl_, 0, terms_, cache_),
       coarse_objective_(scene_, tmpl_, 1, terms_, cache_),
       cfg_(cfg) {
@@ -66,11 +82,16 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     problem_.value_scale = value(1);
     problem_.coarse = nullptr;
     problem_.cost = problem_cost;
-    images_ = ImageProblem{scene_, tmpl_, &terms_, resampled, this, nullptr, 0};
+    images_ = ImageProblem{scene_, tmpl_, &terms_, resampled, this, nullptr, 0, mask()};
     problem_.images = &images_;
+    objective_.set_mask(mask());
 }
 
 evoreg_status Registration::carve(const Geometry &g, bool for_run) {
+    // A masked run's every footprint keeps its mask beside it (and streams
+    // nothing: the plan refuses a limit that would).
+    EVOREG_ASSERT(mask() == nullptr || !g.streams);
+    cache_.set_planes(mask() != nullptr ? 2 : 1);
     if (!cache_.carve(arena_, cfg_.cache_slots, g.cache_area, g.cache_pool))
         return EVOREG_ERR_WORKSPACE;
     streams_ = g.streams;
@@ -105,6 +126,14 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
         ImageView s, t;
         if (!spec.grid_images(arena_, scene_, tmpl_, f, &s, &t)) return EVOREG_ERR_WORKSPACE;
         coarse_objective_.set_images(s, t);
+        if (mask() != nullptr) {
+            // Its mask: the blocks whose every pixel counts.
+            uint8_t *m = arena_.take_array<uint8_t>(size_t(t.width) * size_t(t.height));
+            if (m == nullptr) return EVOREG_ERR_WORKSPACE;
+            mask_shrink(mask_, f, m);
+            coarse_mask_ = ImageView{m, t.width, t.height, size_t(t.width)};
+            coarse_objective_.set_mask(&coarse_mask_);
+        }
         coarse_factor_ = f;
         coarse_tmpl_w_ = t.width;
         coarse_tmpl_h_ = t.height;
@@ -145,7 +174,7 @@ uint64_t Registration::coarse_cost(void *ctx, const real *x) {
 
 const uint8_t *Registration::resampled(void *ctx, int32_t fw, int32_t fh) {
     Registration &r = *static_cast<Registration *>(ctx);
-    return r.cache_.get(r.tmpl_, 0, fw, fh);
+    return r.cache_.get(r.tmpl_, 0, fw, fh, r.mask());
 }
 
 value Registration::coarse_f(void *ctx, const real *x) {

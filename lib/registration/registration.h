@@ -76,6 +76,10 @@ private:
 
     ImageView scene_;
     ImageView tmpl_;
+    // The template's mask (pixels nullptr: none, or one that counts every
+    // pixel, which runs as none); before the terms, which read it.
+    ImageView mask_;
+    ImageView coarse_mask_;  // the simplex grid's, when both are used
     Arena arena_;
     FootprintCache cache_;
     ColumnTaps taps_;  // of footprints streamed a row at a time
@@ -90,6 +94,7 @@ private:
     Problem problem_;
     Problem coarse_problem_;
     ImageProblem images_;
+    const ImageView *mask() const { return mask_.pixels != nullptr ? &mask_ : nullptr; }
     PyramidSearch pyramid_;
     bool use_pyramid_ = false;
     // The first start_count_ are set: the constructor need not clear them.

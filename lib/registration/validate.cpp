@@ -1,6 +1,7 @@
 #include "validate.h"
 
 #include "../objective/footprint_cache.h"
+#include "../kernels/mask.h"
 #include "../common/numeric.h"
 #include "../optim/method_spec.h"
 #include "../methods/pyramid_search.h"
@@ -96,6 +97,15 @@ evoreg_status check_dimensions(int32_t width, int32_t height) {
     return EVOREG_OK;
 }
 
+evoreg_status check_mask(const evoreg_image &mask, int32_t tmpl_w, int32_t tmpl_h) {
+    if (mask.pixels == nullptr) return EVOREG_OK;
+    if (mask.width != tmpl_w || mask.height != tmpl_h || mask.stride < size_t(mask.width) ||
+        mask.stride > (SIZE_MAX - size_t(mask.width)) / size_t(mask.height))
+        return EVOREG_ERR_MASK;
+    return mask_count(mask.pixels, mask.stride, mask.width, mask.height) == 0 ? EVOREG_ERR_MASK
+                                                                              : EVOREG_OK;
+}
+
 evoreg_status check_image(const evoreg_image *image) {
     if (image == nullptr || image->pixels == nullptr) return EVOREG_ERR_NULL;
     const evoreg_status st = check_dimensions(image->width, image->height);
@@ -173,6 +183,9 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (limits != EVOREG_OK) return limits;
     if (cfg->certify != 0 && prover_spec() == nullptr) return EVOREG_ERR_CONFIG;
     if (!objective_in_build(enum_value(cfg->objective))) return EVOREG_ERR_CONFIG;
+    const evoreg_status mask = check_mask(cfg->mask, tmpl_w, tmpl_h);
+    if (mask != EVOREG_OK) return mask;
+    const bool masked = cfg->mask.pixels != nullptr;
 
     Geometry out;
     const Footprint smallest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_min));
@@ -187,16 +200,20 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (out.fw_min > scene_w || out.fh_min > scene_h) return EVOREG_ERR_NO_FIT;
 
     out.cache_area = size_t(out.fw_max) * size_t(out.fh_max);
-    out.cache_pool = FootprintCache::pool_for(cfg->cache_slots, out.cache_area);
+    out.cache_pool = FootprintCache::pool_for(cfg->cache_slots, out.cache_area, masked ? 2 : 1);
     const size_t cache = FootprintCache::bytes(cfg->cache_slots, out.cache_pool);
     out.preprocess_bytes = 0;
     if (grid_method_built() && uses_grid(*cfg))
         out.preprocess_bytes = EVOREG_PREPROCESS_BYTES(scene_w, scene_h, tmpl_w, tmpl_h,
-                                                       int32_t(cfg->simplex.preprocess_factor));
+                                                       int32_t(cfg->simplex.preprocess_factor)) +
+                               (masked ? EVOREG_MASK_GRID_BYTES(tmpl_w, tmpl_h,
+                                                                int32_t(cfg->simplex.preprocess_factor))
+                                       : 0);
     if (uses_pyramid(*cfg))
         out.preprocess_bytes = PyramidSearch::bytes(scene_w, scene_h, tmpl_w, tmpl_h, out.fw_max,
                                                     out.fh_max, cfg->pyramid.candidates) +
-                               (zero_mean_objective(*cfg) ? EVOREG_ZNCC_BYTES(scene_w) : 0);
+                               (zero_mean_objective(*cfg) ? EVOREG_ZNCC_BYTES(scene_w) : 0) +
+                               (masked ? EVOREG_MASK_LEVEL_BYTES(tmpl_w, tmpl_h) : 0);
     out.optimiser_bytes = spec->scratch_bytes(*cfg, sizes);
     // The proof's scratch (the prover's own), after the method's
     // (Registration::run()).

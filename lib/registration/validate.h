@@ -31,6 +31,10 @@ evoreg_status check_dimensions(int32_t width, int32_t height);
 // A footprint corner within +-EVOREG_MAX_DIMENSION on both axes.
 bool position_ok(int32_t x, int32_t y);
 evoreg_status check_image(const evoreg_image *image);
+// A config's mask (evoreg_config's mask): none, or the template's size with
+// a stride at least its width and a pixel that counts; else
+// EVOREG_ERR_MASK. Reads its pixels.
+evoreg_status check_mask(const evoreg_image &mask, int32_t tmpl_w, int32_t tmpl_h);
 
 // Copies the caller's config into *out, reading no more than its size
 // field says (evoreg.h, the ABI rule): EVOREG_ERR_NULL, or

@@ -10,8 +10,9 @@ namespace evoreg {
 evoreg_status plan_within_limit(const evoreg_config &cfg, const ImageSizes &im, Geometry *g) {
     const uint64_t limit = cfg.workspace_limit;
     const size_t full_area = size_t(g->fw_max) * size_t(g->fh_max);
-    // A method that streams nothing takes its whole workspace or none.
-    if (!method_spec(cfg.method)->streams)
+    // A method that streams nothing takes its whole workspace or none, as
+    // does a masked run (its footprints' masks are cached, never streamed).
+    if (!method_spec(cfg.method)->streams || cfg.mask.pixels != nullptr)
         return g->workspace_bytes <= limit ? EVOREG_OK : EVOREG_ERR_WORKSPACE;
     const bool pyramid = uses_pyramid(cfg);
     PyramidNeeds needs = {};

@@ -39,7 +39,7 @@ STATUS_NAMES = {
     7: "EVOREG_ERR_CONFIG", 8: "EVOREG_ERR_BUDGET", 9: "EVOREG_ERR_NO_FIT",
     10: "EVOREG_ERR_WORKSPACE", 11: "EVOREG_ERR_METHOD", 12: "EVOREG_ERR_POSE",
     13: "EVOREG_ERR_OVERLAP", 14: "EVOREG_ERR_INTERNAL", 15: "EVOREG_ERR_CONFIG_SIZE",
-    16: "EVOREG_ERR_UNKNOWN_NAME", 17: "EVOREG_ERR_CAPACITY",
+    16: "EVOREG_ERR_UNKNOWN_NAME", 17: "EVOREG_ERR_CAPACITY", 18: "EVOREG_ERR_MASK",
 }
 # evoreg.OK, evoreg.ERR_CONFIG, ...: the numbers, to compare Error.status with.
 globals().update({name[len("EVOREG_"):]: number for number, name in STATUS_NAMES.items()})

@@ -116,7 +116,8 @@ class Config(ctypes.Structure):
                 ("workspace_limit", ctypes.c_uint64),
                 ("certify", ctypes.c_int32),
                 ("objective", c_enum),
-                ("min_score", c_real)]
+                ("min_score", c_real),
+                ("mask", Image)]
 
 
 class Evaluation(ctypes.Structure):

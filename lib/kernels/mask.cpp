@@ -1,0 +1,66 @@
+#include "mask.h"
+
+#include "resample.h"
+
+namespace evoreg {
+
+void resample_mask(const ImageView &mask, uint8_t *dst, int32_t dst_w, int32_t dst_h,
+                   size_t dst_stride) {
+    AxisTaps rows(mask.height, dst_h);
+    for (int32_t j = 0; j < dst_h; ++j) {
+        const Tap ty = rows.next();
+        const uint8_t *r0 = mask.row(ty.i0);
+        const uint8_t *r1 = ty.frac != 0 && ty.step != 0 ? r0 + mask.stride : r0;
+        AxisTaps columns(mask.width, dst_w);
+        uint8_t *out = dst + size_t(j) * dst_stride;
+        for (int32_t i = 0; i < dst_w; ++i) {
+            const Tap tx = columns.next();
+            const int32_t c0 = tx.i0, c1 = tx.i0 + (tx.frac != 0 && tx.step != 0 ? 1 : 0);
+            out[i] = uint8_t(r0[c0] != 0 && r0[c1] != 0 && r1[c0] != 0 && r1[c1] != 0);
+        }
+    }
+}
+
+void mask_shrink(const ImageView &mask, int32_t factor, uint8_t *dst) {
+    const int32_t w = mask.width / factor, h = mask.height / factor;
+    for (int32_t j = 0; j < h; ++j)
+        for (int32_t i = 0; i < w; ++i) {
+            uint8_t all = 1;
+            for (int32_t q = 0; q < factor && all; ++q) {
+                const uint8_t *r = mask.row(j * factor + q) + size_t(i) * size_t(factor);
+                for (int32_t p = 0; p < factor; ++p) all &= uint8_t(r[p] != 0);
+            }
+            dst[size_t(j) * size_t(w) + size_t(i)] = all;
+        }
+}
+
+void mask_halve(const ImageView &mask, uint8_t *dst) { mask_shrink(mask, 2, dst); }
+
+uint64_t mask_count(const uint8_t *m, size_t stride, int32_t w, int32_t h) {
+    uint64_t n = 0;
+    for (int32_t j = 0; j < h; ++j) {
+        const uint8_t *r = m + size_t(j) * stride;
+        for (int32_t i = 0; i < w; ++i) n += r[i] != 0;
+    }
+    return n;
+}
+
+void add_masked_sums(FootprintSums &s, const uint8_t *a, size_t a_stride, const uint8_t *t,
+                     const uint8_t *m, size_t t_stride, int32_t w, int32_t h) {
+    for (int32_t j = 0; j < h; ++j) {
+        const uint8_t *ar = a + size_t(j) * a_stride;
+        const uint8_t *tr = t + size_t(j) * t_stride, *mr = m + size_t(j) * t_stride;
+        // A row's sums in 32 bits: at most EVOREG_MAX_DIMENSION (2^15)
+        // pixels of 255^2 < 2^16 each.
+        uint32_t n = 0, sa = 0, saa = 0, st = 0, stt = 0, ssd = 0;
+        for (int32_t i = 0; i < w; ++i) {
+            if (mr[i] == 0) continue;
+            const uint32_t p = ar[i], q = tr[i];
+            const int32_t d = int32_t(p) - int32_t(q);
+            n += 1, sa += p, saa += p * p, st += q, stt += q * q, ssd += uint32_t(d * d);
+        }
+        s.n_in += n, s.sa += sa, s.saa += saa, s.st += st, s.stt += stt, s.ssd += ssd;
+    }
+}
+
+}  // namespace evoreg
