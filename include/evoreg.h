@@ -655,7 +655,9 @@ typedef struct evoreg_config {
      * or four) counts, so that no pixel that does not count (an occluder,
      * a background) enters a sum; the error's n_in and n_out are the
      * counting pixels inside and outside the scene. A pyramid level's
-     * template pixel counts when all four below it count. A mask that
+     * template pixel counts when two or more of the four below it count,
+     * and is then their mean (as the simplex grid's coarse template pixel
+     * counts when every pixel of its block counts). A mask that
      * counts every pixel runs as none (the same results, bit for bit).
      * EVOREG_ERR_MASK for a mask of another size, a stride below its width
      * or one that counts no pixel. A run with a mask keeps its resampled

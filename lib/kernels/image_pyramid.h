@@ -35,6 +35,9 @@ public:
     bool stored(int level) const { return level == 0 || level >= first_stored_; }
     // A stored level's pixels.
     const ImageView &view(int level) const { return level_[level]; }
+    // A stored level k >= 1's own bytes, for a masked template's levels,
+    // which take the means of the pixels that count (kernels/mask.h).
+    uint8_t *stored_pixels(int level) { return const_cast<uint8_t *>(level_[level].pixels); }
     int32_t width(int level) const { return level_[level].width; }
     int32_t height(int level) const { return level_[level].height; }
 

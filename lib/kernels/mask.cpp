@@ -34,7 +34,21 @@ void mask_shrink(const ImageView &mask, int32_t factor, uint8_t *dst) {
         }
 }
 
-void mask_halve(const ImageView &mask, uint8_t *dst) { mask_shrink(mask, 2, dst); }
+void masked_halve(const ImageView &tmpl, const ImageView &mask, uint8_t *pixels, uint8_t *dst) {
+    const int32_t w = mask.width / 2, h = mask.height / 2;
+    for (int32_t j = 0; j < h; ++j)
+        for (int32_t i = 0; i < w; ++i) {
+            const size_t at = size_t(j) * size_t(w) + size_t(i);
+            uint32_t n = 0, sum = 0;
+            for (int32_t q = 0; q < 2; ++q)
+                for (int32_t p = 0; p < 2; ++p)
+                    if (mask.row(2 * j + q)[2 * i + p] != 0)
+                        ++n, sum += tmpl.row(2 * j + q)[2 * i + p];
+            dst[at] = uint8_t(n >= 2);
+            // Halves up, as box_filter() rounds.
+            if (n >= 2) pixels[at] = uint8_t((2 * sum + n) / (2 * n));
+        }
+}
 
 uint64_t mask_count(const uint8_t *m, size_t stride, int32_t w, int32_t h) {
     uint64_t n = 0;

@@ -20,9 +20,12 @@ namespace evoreg {
 void resample_mask(const ImageView &mask, uint8_t *dst, int32_t dst_w, int32_t dst_h,
                    size_t dst_stride);
 
-// The next pyramid level's mask (floor of each side, rows (w / 2) apart):
-// 1 where all four pixels below count.
-void mask_halve(const ImageView &mask, uint8_t *dst);
+// The next pyramid level of a masked template (floor of each side, rows
+// w / 2 apart): a pixel counts (dst 1) where at least two of the four below
+// count, and its value (in pixels, which holds box_halve()'s means) is
+// then the rounded mean of those that count, so that no pixel that does
+// not count enters it; else dst 0 and the box mean stays.
+void masked_halve(const ImageView &tmpl, const ImageView &mask, uint8_t *pixels, uint8_t *dst);
 
 // The simplex grid's coarse mask (box_filter()'s blocks): 1 where every
 // pixel of the factor x factor block counts.

@@ -83,17 +83,19 @@ void annealing_defaults(evoreg_config *c, const ImageSizes &) {
     c->simplex.tolerance_s = real_to_api(real(0.002));
 }
 
-// Twice the variance of the template's pixels: the expected SSD between two
-// unrelated patches of its contrast, annealing's unit of temperature.
-value twice_variance(const ImageView &t) {
-    uint64_t sum = 0, squares = 0;
+// Twice the variance of the template's pixels (those its mask counts): the
+// expected SSD between two unrelated patches of its contrast, annealing's
+// unit of temperature. A mask counts some pixel (validated).
+value twice_variance(const ImageView &t, const ImageView *mask) {
+    uint64_t sum = 0, squares = 0, n = 0;
     for (int32_t j = 0; j < t.height; ++j)
         for (int32_t i = 0; i < t.width; ++i) {
+            if (mask != nullptr && mask->row(j)[i] == 0) continue;
             const uint32_t v = t.row(j)[i];
             sum += v;
             squares += v * v;
+            ++n;
         }
-    const uint64_t n = uint64_t(t.width) * uint64_t(t.height);
     const real mean = real_ratio(sum, n);  // <= 255
     const value v = value_ratio(squares, n) - value_times(value_from_real(mean), mean);
     return v > value(0) ? v + v : value(1);  // a flat template: any unit

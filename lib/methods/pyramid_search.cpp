@@ -76,45 +76,53 @@ int32_t template_levels(int32_t tmpl_w, int32_t tmpl_h) {
 // differences between neighbours. A level's scan lands within half a pixel
 // of the truth, so a candidate whose error is within this of the best
 // cannot be told from it there.
-value misalignment(const uint8_t *t, Footprint f) {
-    uint64_t gx = 0, gy = 0;
+// With a mask m (f's, rows f.w apart; nullptr: none), over the neighbours
+// that both count.
+value misalignment(const uint8_t *t, Footprint f, const uint8_t *m = nullptr) {
+    uint64_t gx = 0, gy = 0, nx = 0, ny = 0;
+    const auto both = [&](size_t a, size_t b) { return m == nullptr || (m[a] != 0 && m[b] != 0); };
     for (int32_t j = 0; j < f.h; ++j) {
-        const uint8_t *r = t + size_t(j) * size_t(f.w);
+        const size_t r = size_t(j) * size_t(f.w);
         for (int32_t i = 0; i + 1 < f.w; ++i) {
-            const int32_t d = int32_t(r[i + 1]) - int32_t(r[i]);
-            gx += uint64_t(d * d);
+            if (!both(r + i, r + i + 1)) continue;
+            const int32_t d = int32_t(t[r + i + 1]) - int32_t(t[r + i]);
+            gx += uint64_t(d * d), ++nx;
         }
         if (j + 1 < f.h)
             for (int32_t i = 0; i < f.w; ++i) {
-                const int32_t d = int32_t(r[i + size_t(f.w)]) - int32_t(r[i]);
-                gy += uint64_t(d * d);
+                if (!both(r + i, r + i + size_t(f.w))) continue;
+                const int32_t d = int32_t(t[r + i + size_t(f.w)]) - int32_t(t[r + i]);
+                gy += uint64_t(d * d), ++ny;
             }
     }
-    value m = value(0);
-    if (f.w > 1) m = m + value_ratio(gx, 4 * uint64_t(f.h) * uint64_t(f.w - 1));
-    if (f.h > 1) m = m + value_ratio(gy, 4 * uint64_t(f.w) * uint64_t(f.h - 1));
-    return m;
+    value v = value(0);
+    if (nx != 0) v = v + value_ratio(gx, 4 * nx);
+    if (ny != 0) v = v + value_ratio(gy, 4 * ny);
+    return v;
 }
 
 // Whether a level can locate a footprint's template: half a pixel's shift
 // must cost at most half its variance (misalignment() = variance x (1 -
 // the mean correlation of neighbours), so: neighbours correlate at least
 // 1/2). Below that the template is closer to noise than to a smooth image
-// at this level, and its scan ranks positions by chance.
-bool resolvable(const uint8_t *t, Footprint f) {
+// at this level, and its scan ranks positions by chance. With a mask m,
+// over the pixels it counts.
+bool resolvable(const uint8_t *t, Footprint f, const uint8_t *m = nullptr) {
     // template_sums()'s loop, written here: calling it would link
     // moments.cpp into an SSD-only firmware (+48 B).
-    uint64_t sum = 0, squares = 0;
+    uint64_t sum = 0, squares = 0, n = 0;
     for (size_t i = 0; i < size_t(f.w) * size_t(f.h); ++i) {
+        if (m != nullptr && m[i] == 0) continue;
         sum += t[i];
         squares += uint64_t(t[i]) * t[i];
+        ++n;
     }
-    const uint64_t n = uint64_t(f.w) * uint64_t(f.h);
+    if (n == 0) return false;
     // n^2 variance = n squares - sum^2 (exact in 64 bits: n <= 2^20 at a
     // coarse level, squares < 2^36).
     const uint64_t n2_var = n * squares - sum * sum;
-    const value m = misalignment(t, f);
-    return !(value_ratio(2 * n2_var, n * n) < m + m);
+    const value v = misalignment(t, f, m);
+    return !(value_ratio(2 * n2_var, n * n) < v + v);
 }
 
 // known_error() out of line, for the positions off the sweeps' path
@@ -138,10 +146,14 @@ __attribute__((noinline)) value swept_moments_error(uint64_t area, uint32_t ssd,
 // with 1 - r = misalignment / (2 variance) of the level's template (the
 // correlation of a template with itself half a pixel off), at most 2.
 value band_margin(const uint8_t *t, Footprint f, const ErrorTerms &terms) {
-    if (!terms.zero_mean()) return misalignment(t, f);
+    // A masked run's template: over the pixels its mask counts.
+    const uint8_t *m = terms.masked ? t + size_t(f.w) * size_t(f.h) : nullptr;
+    if (!terms.zero_mean()) return misalignment(t, f, m);
     // Both below 2 * 255^2 / 4: reals hold them.
-    const real half = real_from_value(misalignment(t, f));
-    const real twice_variance = real_from_value(template_scale(ImageView{t, f.w, f.h, size_t(f.w)}));
+    const real half = real_from_value(misalignment(t, f, m));
+    const ImageView mask{m, f.w, f.h, size_t(f.w)};
+    const real twice_variance =
+        real_from_value(template_scale(ImageView{t, f.w, f.h, size_t(f.w)}, m != nullptr ? &mask : nullptr));
     const real fraction = twice_variance > real(0) ? half / twice_variance : real(2);
     return value_times(terms.scale, fraction < real(2) ? fraction : real(2));
 }
@@ -318,15 +330,16 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
         !tmpl_.carve(arena, images.tmpl, tmpl_levels_, storage.tmpl_from))
         return false;
     if (images.terms->masked) {
-        // Each level's: the pixels all four of whose below count.
+        // Each level's mask, and its pixels the means of those that count.
         EVOREG_ASSERT(storage.tmpl_from <= 1 && storage.scene_from <= 1 && !storage.streams);
         size_t bytes = 0;
         for (int t = 1; t <= tmpl_levels_; ++t)
             bytes += round_up(size_t(tmpl_.width(t)) * size_t(tmpl_.height(t)));
         masks_ = arena.take_array<uint8_t>(bytes);
         if (masks_ == nullptr && bytes != 0) return false;
+        // Levels in turn, each from the one below as remade.
         for (int t = 1; t <= tmpl_levels_; ++t)
-            mask_halve(mask_view(t - 1), mask_level(t));
+            masked_halve(tmpl_.view(t - 1), mask_view(t - 1), tmpl_.stored_pixels(t), mask_level(t));
     }
     const uint32_t wide = uint32_t(EVOREG_PYRAMID_BAND_(capacity_));
     for (int b = 0; b <= plan_.levels; ++b) {
@@ -392,7 +405,8 @@ int PyramidSearch::scan_level(int32_t size) {
     const Footprint f = level_size(size, home);
     const uint8_t *t = level_template(home, f);
     EVOREG_ASSERT(t != nullptr);
-    return resolvable(t, f) ? home : home - 1;
+    const uint8_t *m = images_->terms->masked ? t + size_t(f.w) * size_t(f.h) : nullptr;
+    return resolvable(t, f, m) ? home : home - 1;
 }
 
 int PyramidSearch::placed_level(int32_t size) const {

@@ -105,14 +105,16 @@ int32_t rival_scan_step(FootprintRows &t, int32_t fw, int32_t fh, int32_t most) 
     const auto correlates = [&](int32_t shift) {
         uint64_t s = 0, ss = 0, d2 = 0, n = 0;
         for (int32_t j = 0; j < fh; j += k) {
-            const uint8_t *a = t.row(j, 0, fw);
+            const uint8_t *a = t.row(j, 0, fw), *m = t.mask_row(j);
             for (int32_t i = 0; i + shift < fw; ++i) {
+                // Pairs that both count (a mask's).
+                if (m != nullptr && (m[i] == 0 || m[i + shift] == 0)) continue;
                 const uint64_t p = a[i], q = a[i + shift];
                 s += p + q;
                 ss += p * p + q * q;
                 d2 += (p - q) * (p - q);
+                ++n;
             }
-            n += uint64_t(fw - shift);
         }
         const uint64_t var_num = ss * 2 * n - s * s;
         return var_num > 0 && 2 * n * d2 <= var_num;

@@ -53,8 +53,9 @@ struct MethodSpec {
     // After the pre-processing's starts: shrinks the run's box to the
     // region it searches around the best (NULL: the whole box).
     void (*near_starts)(Run &run, int32_t tmpl_w, int32_t tmpl_h) = nullptr;
-    // Problem::value_scale for a registration's template (NULL: 1).
-    value (*value_scale)(const ImageView &tmpl) = nullptr;
+    // Problem::value_scale for a registration's template, over the pixels
+    // its mask counts (mask nullptr: all; NULL: 1).
+    value (*value_scale)(const ImageView &tmpl, const ImageView *mask) = nullptr;
     // Whether its own run proved its answer the exact minimum (NULL: it
     // proves nothing, and cfg.certify asks the prover for the proof).
     bool (*certified)(const Run &run, const evoreg_config &cfg) = nullptr;

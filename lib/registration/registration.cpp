@@ -146,7 +146,7 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
         problem_.coarse = &coarse_problem_;
     }
     if (arena_.remaining() < g.optimiser_bytes) return EVOREG_ERR_WORKSPACE;
-    if (spec.value_scale != nullptr) problem_.value_scale = spec.value_scale(tmpl_);
+    if (spec.value_scale != nullptr) problem_.value_scale = spec.value_scale(tmpl_, mask());
     return EVOREG_OK;
 }
 
