@@ -235,10 +235,40 @@ def _walk_fields(struct, prefix=""):
 
 
 # Config fields settable through config={...}: every field of evoreg_config
-# by its C name ("budget", "swarm.inertia"), save those the binding owns.
+# by its C name ("budget", "swarm.inertia"), save those the binding owns and
+# the mask (an image: the argument mask=, never config; its fields would be
+# "mask.pixels", a raw pointer, and so on).
 _OWNED = {"size", "progress", "progress_user"}
-CONFIG_FIELDS = {name: ctype for name, ctype in _walk_fields(_lib.Config) if name not in _OWNED}
+CONFIG_FIELDS = {name: ctype for name, ctype in _walk_fields(_lib.Config)
+                 if name not in _OWNED and name.split(".")[0] != "mask"}
 _UNSIGNED = {_lib.ctypes.c_uint32: 32, _lib.ctypes.c_uint64: 64}
+
+
+def _mask(mask, tmpl):
+    """The evoreg_image for the mask= argument and the array it points into
+    (keep it alive for the call): mask.pixels NULL for None, else a 2-D
+    bool or integer array-like of the template's (height, width) whose
+    nonzero elements count. A uint8 array is passed as _image() passes an
+    image (its rows in place when they are contiguous); any other dtype
+    becomes a new uint8 array of `mask != 0` (contiguous once _image() has
+    it). The shape is checked
+    here, before the library is called; a mask that counts no pixel is left
+    to the library (evoreg.Error ERR_MASK)."""
+    if mask is None:
+        return _lib.Image(None, 0, 0, 0), None
+    a = mask if isinstance(mask, np.ndarray) else np.asarray(mask)
+    if a.dtype.kind not in "biu":
+        raise TypeError(f"mask must be an array of bool or integers (nonzero counts), "
+                        f"got dtype {a.dtype}"
+                        + ("" if isinstance(mask, np.ndarray) else
+                           f" (from {type(mask).__name__})"))
+    shape = (tmpl.height, tmpl.width)
+    if a.shape != shape:
+        raise ValueError(f"mask has shape {a.shape}, the template {shape}: the mask must be "
+                         "the template's (height, width)")
+    if a.dtype != np.uint8:
+        a = np.not_equal(a, 0).view(np.uint8)  # a new array of 0 and 1
+    return _image(a, "mask")
 
 
 def _set_field(cfg, name, value):
@@ -273,8 +303,9 @@ def _set_field(cfg, name, value):
 
 def _config(scene, tmpl, method="auto", preprocess=None, scale_min=None, scale_max=None,
             bounds=None, budget=None, pixel_budget=None, seed=None, penalty=None,
-            swarm_preset=None, objective=None, config=None):
-    """evoreg_config_init() for the images, then the keywords, then config."""
+            swarm_preset=None, objective=None, config=None, mask=None):
+    """evoreg_config_init() for the images, then the keywords, then config;
+    mask: the evoreg_image of _mask() (None: evoreg_config_init()'s, none)."""
     cfg = _lib.Config()
     _check(_LIB.evoreg_config_init(_lib.ctypes.byref(cfg), scene.width, scene.height,
                                    tmpl.width, tmpl.height), "evoreg_config_init")
@@ -311,12 +342,18 @@ def _config(scene, tmpl, method="auto", preprocess=None, scale_min=None, scale_m
             raise TypeError("config must be a mapping of C field names to values, "
                             f"got {type(config).__name__}")
         for name, value in config.items():
+            if isinstance(name, str) and name.split(".")[0] == "mask":
+                raise ValueError(f"config field {name!r} is set by the argument mask= (an "
+                                 "array of the template's shape, nonzero counts); set it "
+                                 "there, not in config")
             if name in keyword:
                 raise ValueError(f"config field {name!r} is set by the argument "
                                  f"{keyword[name]}=; set it there only")
             fields[name] = value
     for name, value in fields.items():
         _set_field(cfg, name, value)
+    if mask is not None:
+        cfg.mask = mask
     return cfg
 
 
@@ -332,7 +369,8 @@ def _workspace(cfg, scene, tmpl):
 
 def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
              scale_max=None, bounds=None, budget=None, pixel_budget=None, seed=None,
-             penalty=None, swarm_preset=None, objective=None, config=None, progress=None):
+             penalty=None, swarm_preset=None, objective=None, mask=None, config=None,
+             progress=None):
     """Register `template` into `scene` (2-D uint8 arrays) and return a Result.
 
     method: "auto" (default), "simplex", "annealing", "genetic", "swarm" or
@@ -343,7 +381,15 @@ def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
     seed; penalty: the error per footprint pixel off the scene.
     swarm_preset: "paper" or "constriction". objective: "ssd" or "zncc"
     (evoreg.OBJECTIVES; default evoreg_config_init()'s, the paper's "ssd"),
-    Result.objective says which ran. config: any other field of
+    Result.objective says which ran. mask: which template pixels count, a
+    2-D bool or integer array-like of the template's shape whose nonzero
+    elements count (an occluder's or a background's pixels 0), None (the
+    default) for all; the objective, the search and the verdict then read
+    only the footprint pixels that count (include/evoreg.h, the mask
+    field). A mask of another shape raises ValueError naming both shapes,
+    before the library is called; one with no nonzero element evoreg.Error
+    ERR_MASK (from the library); an all-nonzero mask gives the results of
+    none. config: any other field of
     evoreg_config by its C name, e.g. {"swarm.inertia": 0.7, "cache_slots": 8}
     (enum fields take names too). Unset values keep evoreg_config_init()'s
     defaults for the images' sizes.
@@ -353,7 +399,8 @@ def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
     An exception raised by it stops the run and is re-raised here.
     """
     return _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budget,
-                pixel_budget, seed, penalty, swarm_preset, objective, config, progress)[0]
+                pixel_budget, seed, penalty, swarm_preset, objective, mask, config,
+                progress)[0]
 
 
 MAX_MATCHES = 16  # EVOREG_MAX_CANDIDATES: the most matches register_all() returns
@@ -362,7 +409,7 @@ MAX_MATCHES = 16  # EVOREG_MAX_CANDIDATES: the most matches register_all() retur
 def register_all(scene, template, matches=4, method="auto", *, min_score=None,
                  preprocess=None, scale_min=None, scale_max=None, bounds=None, budget=None,
                  pixel_budget=None, seed=None, penalty=None, swarm_preset=None, objective=None,
-                 config=None, progress=None):
+                 mask=None, config=None, progress=None):
     """Every instance of `template` in `scene` (evoreg_register_all): a list
     of up to `matches` (1..MAX_MATCHES) Results, the first register()'s for
     the same arguments, the others from the pyramid search's candidates,
@@ -372,7 +419,8 @@ def register_all(scene, template, matches=4, method="auto", *, min_score=None,
     the first that does (default 0; in [-1, 1]). The pyramid carries at
     least `matches` candidates (config "pyramid.candidates" raised to it
     unless given). A method without the pyramid search returns one match.
-    The other arguments are register()'s.
+    The other arguments are register()'s, mask= too (every match's error
+    and score read only the pixels that count).
     """
     if isinstance(matches, bool) or not isinstance(matches, numbers.Integral):
         raise TypeError(f"matches must be an int, got {type(matches).__name__}")
@@ -389,18 +437,19 @@ def register_all(scene, template, matches=4, method="auto", *, min_score=None,
     if config is None or "pyramid.candidates" not in config:
         config = {**(config or {}), "pyramid.candidates": max(matches, 4)}
     return _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budget,
-                pixel_budget, seed, penalty, swarm_preset, objective, config, progress,
+                pixel_budget, seed, penalty, swarm_preset, objective, mask, config, progress,
                 matches)
 
 
 def _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budget,
-         pixel_budget, seed, penalty, swarm_preset, objective, config, progress,
+         pixel_budget, seed, penalty, swarm_preset, objective, mask, config, progress,
          matches=None):
     """register()'s call (matches None: evoreg_register) or register_all()'s."""
     s_img, s_keep = _image(scene, "scene")
     t_img, t_keep = _image(template, "template")
+    m_img, m_keep = _mask(mask, t_img)
     cfg = _config(s_img, t_img, method, preprocess, scale_min, scale_max, bounds, budget,
-                  pixel_budget, seed, penalty, swarm_preset, objective, config)
+                  pixel_budget, seed, penalty, swarm_preset, objective, config, m_img)
     raised = []
     callback = None
     if progress is not None:
@@ -432,7 +481,7 @@ def _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budg
         st = _LIB.evoreg_register_all(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),
                                       _lib.ctypes.byref(cfg), workspace.ctypes.data, size, out,
                                       matches, _lib.ctypes.byref(count))
-    del s_keep, t_keep, workspace, callback
+    del s_keep, t_keep, m_keep, workspace, callback
     if raised:
         raise raised[0]
     _check(st, name)
@@ -442,26 +491,30 @@ def _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budg
 
 
 def evaluate(scene, template, pose, *, scale_min=None, scale_max=None, penalty=None,
-             objective=None, config=None):
+             objective=None, mask=None, config=None):
     """The objective at pose (x, y, s): an Evaluation (error, footprint,
     n_in, n_out). s must lie within the scale limits (by default
     evoreg_config_init()'s for the images, else evoreg.Error ERR_POSE).
-    objective: "ssd" or "zncc", as for register()."""
+    objective: "ssd" or "zncc", and mask, as for register(); with a mask
+    the error reads only the footprint pixels that count, and n_in, n_out
+    count those alone (at scale 1 the mask's nonzero pixels inside and
+    outside the scene)."""
     s_img, s_keep = _image(scene, "scene")
     t_img, t_keep = _image(template, "template")
+    m_img, m_keep = _mask(mask, t_img)
     try:
         x, y, s = pose
     except (TypeError, ValueError):
         raise ValueError(f"pose must be (x, y, s), got {pose!r}") from None
     p = _lib.Pose(_int32(x, "pose x"), _int32(y, "pose y"), _real(s, "pose s"))
     cfg = _config(s_img, t_img, scale_min=scale_min, scale_max=scale_max, penalty=penalty,
-                  objective=objective, config=config)
+                  objective=objective, config=config, mask=m_img)
     workspace, size = _workspace(cfg, s_img, t_img)
     out = _lib.Evaluation()
     st = _LIB.evoreg_evaluate(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),
                               _lib.ctypes.byref(cfg), p, workspace.ctypes.data, size,
                               _lib.ctypes.byref(out))
-    del s_keep, t_keep, workspace
+    del s_keep, t_keep, m_keep, workspace
     _check(st, "evoreg_evaluate")
     return Evaluation(out.error, (out.fw, out.fh), out.n_in, out.n_out)
 
