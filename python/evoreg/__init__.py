@@ -380,7 +380,7 @@ def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
     most evaluations; pixel_budget: most pixel comparisons (0: no limit);
     seed; penalty: the error per footprint pixel off the scene.
     swarm_preset: "paper" or "constriction". objective: "ssd" or "zncc"
-    (evoreg.OBJECTIVES; default evoreg_config_init()'s, the paper's "ssd"),
+    (evoreg.OBJECTIVES; default evoreg_config_init()'s, "zncc" where built),
     Result.objective says which ran. mask: which template pixels count, a
     2-D bool or integer array-like of the template's shape whose nonzero
     elements count (an occluder's or a background's pixels 0), None (the
