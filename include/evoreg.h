@@ -666,7 +666,10 @@ typedef struct evoreg_config {
      * nothing (a workspace_limit below its default workspace is refused);
      * the pyramid scans footprint by footprint, and the exhaustive has no
      * lower bound (it evaluates every pose). The mask's pixels must stay
-     * valid and unchanged during the call, as the images'. */
+     * valid and unchanged during the call, as the images'. A library
+     * compiled with EVOREG_MASKS defined 0 (a firmware that never masks
+     * its template carries no mask code) refuses a mask with
+     * EVOREG_ERR_CONFIG. */
     evoreg_image mask;
 } evoreg_config;
 

@@ -45,6 +45,14 @@ inline bool zero_mean_objective(const evoreg_config &cfg) {
     return kZeroMeanBuilt && cfg.objective == EVOREG_OBJECTIVE_ZNCC;
 }
 
+// Whether the template mask's code is built (EVOREG_MASKS, 1 unless
+// defined 0): a firmware that never masks its template carries none of it,
+// and its library refuses a mask with EVOREG_ERR_CONFIG.
+#ifndef EVOREG_MASKS
+#define EVOREG_MASKS 1
+#endif
+inline constexpr bool kMaskBuilt = EVOREG_MASKS != 0;
+
 // What an objective's error reads besides a footprint's sums: the penalty
 // c, and for the zero-mean objective its scale 2 v_T (twice the template's
 // own variance). In a build without it, zero_mean() is a constant false
@@ -63,8 +71,10 @@ struct ErrorTerms : ZeroMeanTerms<kZeroMeanBuilt> {
     real penalty = real(0);
     // Whether the template has a mask (evoreg_config's mask): each
     // resampled footprint's mask then follows its pixels, and the sums and
-    // counts are over the pixels that count.
-    bool masked = false;
+    // counts are over the pixels that count. A constant false in a build
+    // without masks.
+    bool mask_flag = false;
+    bool masked() const { return kMaskBuilt && mask_flag; }
     bool zero_mean() const { return kZeroMeanBuilt && zero_mean_flag; }
 };
 

@@ -90,7 +90,7 @@ value twice_variance(const ImageView &t, const ImageView *mask) {
     uint64_t sum = 0, squares = 0, n = 0;
     for (int32_t j = 0; j < t.height; ++j)
         for (int32_t i = 0; i < t.width; ++i) {
-            if (mask != nullptr && mask->row(j)[i] == 0) continue;
+            if (kMaskBuilt && mask != nullptr && mask->row(j)[i] == 0) continue;
             const uint32_t v = t.row(j)[i];
             sum += v;
             squares += v * v;

@@ -446,7 +446,7 @@ bool Certifier::filtered_run(int32_t y, int32_t x0, int32_t count, uint32_t r) {
 // dropped once its partial sum reaches the least skipped SSD of the run's
 // first position (the weaker limit if the best lies within it).
 bool Certifier::sweep_inside(int32_t x0, int32_t count, int32_t y) {
-    if (im_.terms->masked) {
+    if (im_.terms->masked()) {
         for (int32_t k = 0; k < count; ++k)
             if (!clipped(x0 + k, y)) return false;
         return true;
@@ -579,7 +579,7 @@ Certifier::Verdict Certifier::cascade(int32_t x, int32_t y, const Limits &l) {
 bool Certifier::ssd_inside(int32_t x, int32_t y) {
     // The zero-mean objective's sums, and a mask's: the general path's
     // kernel.
-    if (Error::moments(*im_.terms) || im_.terms->masked) return clipped(x, y);
+    if (Error::moments(*im_.terms) || im_.terms->masked()) return clipped(x, y);
     const uint64_t n = uint64_t(fw_) * uint64_t(fh_);
     bool bounded = false;
     uint64_t least = 0;
@@ -621,7 +621,7 @@ bool Certifier::clipped(int32_t x, int32_t y) {
             if (prunes(error_of(acc / g.denominator, c.n_in, c.n_out), after)) return true;
         }
     }
-    if (im_.terms->masked) {
+    if (im_.terms->masked()) {
         // Its counts are the mask's (so no count-based prune above:
         // least_error() is 0).
         if (!ensure_template()) return by_run(x, y);

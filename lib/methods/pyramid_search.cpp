@@ -80,7 +80,9 @@ int32_t template_levels(int32_t tmpl_w, int32_t tmpl_h) {
 // that both count.
 value misalignment(const uint8_t *t, Footprint f, const uint8_t *m = nullptr) {
     uint64_t gx = 0, gy = 0, nx = 0, ny = 0;
-    const auto both = [&](size_t a, size_t b) { return m == nullptr || (m[a] != 0 && m[b] != 0); };
+    const auto both = [&](size_t a, size_t b) {
+        return !kMaskBuilt || m == nullptr || (m[a] != 0 && m[b] != 0);
+    };
     for (int32_t j = 0; j < f.h; ++j) {
         const size_t r = size_t(j) * size_t(f.w);
         for (int32_t i = 0; i + 1 < f.w; ++i) {
@@ -112,7 +114,7 @@ bool resolvable(const uint8_t *t, Footprint f, const uint8_t *m = nullptr) {
     // moments.cpp into an SSD-only firmware (+48 B).
     uint64_t sum = 0, squares = 0, n = 0;
     for (size_t i = 0; i < size_t(f.w) * size_t(f.h); ++i) {
-        if (m != nullptr && m[i] == 0) continue;
+        if (kMaskBuilt && m != nullptr && m[i] == 0) continue;
         sum += t[i];
         squares += uint64_t(t[i]) * t[i];
         ++n;
@@ -147,7 +149,7 @@ __attribute__((noinline)) value swept_moments_error(uint64_t area, uint32_t ssd,
 // correlation of a template with itself half a pixel off), at most 2.
 value band_margin(const uint8_t *t, Footprint f, const ErrorTerms &terms) {
     // A masked run's template: over the pixels its mask counts.
-    const uint8_t *m = terms.masked ? t + size_t(f.w) * size_t(f.h) : nullptr;
+    const uint8_t *m = terms.masked() ? t + size_t(f.w) * size_t(f.h) : nullptr;
     if (!terms.zero_mean()) return misalignment(t, f, m);
     // Both below 2 * 255^2 / 4: reals hold them.
     const real half = real_from_value(misalignment(t, f, m));
@@ -329,7 +331,7 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     if (!scene_.carve(arena, images.scene, plan_.levels, storage.scene_from) ||
         !tmpl_.carve(arena, images.tmpl, tmpl_levels_, storage.tmpl_from))
         return false;
-    if (images.terms->masked) {
+    if (images.terms->masked()) {
         // Each level's mask, and its pixels the means of those that count.
         EVOREG_ASSERT(storage.tmpl_from <= 1 && storage.scene_from <= 1 && !storage.streams);
         size_t bytes = 0;
@@ -405,7 +407,7 @@ int PyramidSearch::scan_level(int32_t size) {
     const Footprint f = level_size(size, home);
     const uint8_t *t = level_template(home, f);
     EVOREG_ASSERT(t != nullptr);
-    const uint8_t *m = images_->terms->masked ? t + size_t(f.w) * size_t(f.h) : nullptr;
+    const uint8_t *m = images_->terms->masked() ? t + size_t(f.w) * size_t(f.h) : nullptr;
     return resolvable(t, f, m) ? home : home - 1;
 }
 
@@ -448,7 +450,7 @@ const uint8_t *PyramidSearch::level_template(int level, Footprint f) {
     if (level == 0) return images_->resampled(images_->ctx, f.w, f.h);
     const int t = template_level(level, f);
     if (tmpl_.stored(t)) {
-        if (!images_->terms->masked)
+        if (!images_->terms->masked())
             return cache_->get(tmpl_.view(t), kCoarseTemplateId + uint32_t(t), f.w, f.h);
         const ImageView m = mask_view(t);
         return cache_->get(tmpl_.view(t), kCoarseTemplateId + uint32_t(t), f.w, f.h, &m);
@@ -636,7 +638,7 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
         const int32_t xi0 = max32(x0, 0), xi1 = min32(x1, width - f.w);
         // A masked run's footprints take the masked sums position by
         // position.
-        const bool masked = terms.masked;
+        const bool masked = terms.masked();
         const bool sweep = !masked && area <= kMaxSweepArea && xi1 >= xi0;
         // The zero-mean objective's sums at each position from prefix sums
         // (ScanMoments), within 32 bits as the sweep's; a larger footprint
@@ -747,7 +749,7 @@ bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t 
         const ErrorTerms &terms = *images_->terms;
         // A masked run streams nothing, and takes the masked sums position
         // by position.
-        const bool masked = terms.masked;
+        const bool masked = terms.masked();
         EVOREG_ASSERT(direct || !masked);
         if (!direct) streamed_errors<kMoments>(level, f, t, xa, xb, ya, yb, streamed);
         // A row's positions wholly inside the scene swept at once (the

@@ -68,7 +68,9 @@ value ZeroMeanError::error(const FootprintSums &s, const ErrorTerms &terms) {
 }
 
 value template_scale(const ImageView &tmpl, const ImageView *mask) {
-    const auto counts = [&](int32_t i, int32_t j) { return mask == nullptr || mask->row(j)[i] != 0; };
+    const auto counts = [&](int32_t i, int32_t j) {
+        return !kMaskBuilt || mask == nullptr || mask->row(j)[i] != 0;
+    };
     uint64_t n = 0, sum = 0;
     for (int32_t j = 0; j < tmpl.height; ++j)
         for (int32_t i = 0; i < tmpl.width; ++i)

@@ -64,7 +64,7 @@ struct Error {
     // of the SSD gives error(L) <= the error. Without them the proof
     // evaluates every pose the penalty does not exclude.
     // A mask's bounds would be over the pixels that count: none are built.
-    static bool ssd_bound_holds(const ErrorTerms &terms) { return !terms.zero_mean() && !terms.masked; }
+    static bool ssd_bound_holds(const ErrorTerms &terms) { return !terms.zero_mean() && !terms.masked(); }
     // Whether the kernels must deliver the moments (FootprintSums).
     static bool moments(const ErrorTerms &terms) { return terms.zero_mean(); }
     // The least error of any footprint with n_out pixels outside (both
@@ -73,7 +73,7 @@ struct Error {
     // n_out bounds nothing (its pixels outside may all be ones that do not
     // count): 0.
     static value least_error(uint64_t n_out, const ErrorTerms &terms) {
-        return value_penalty(terms.penalty, terms.masked ? 0 : n_out);
+        return value_penalty(terms.penalty, terms.masked() ? 0 : n_out);
     }
 };
 
@@ -88,7 +88,7 @@ inline ErrorTerms error_terms(const ImageView &tmpl, int32_t objective, real pen
                               const ImageView *mask = nullptr) {
     ErrorTerms terms = ssd_terms(penalty);
     if (kZeroMeanBuilt && objective == EVOREG_OBJECTIVE_ZNCC) terms.set_zero_mean(template_scale(tmpl, mask));
-    terms.masked = mask != nullptr;
+    terms.mask_flag = mask != nullptr;
     return terms;
 }
 

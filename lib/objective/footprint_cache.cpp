@@ -80,7 +80,7 @@ const uint8_t *FootprintCache::get(const ImageView &tmpl, uint32_t tmpl_id, int3
     uint8_t *p = find_or_place(tmpl_id, fw, fh, &fill);
     if (fill) {
         resample(tmpl, p, fw, fh, static_cast<size_t>(fw));
-        if (mask != nullptr)
+        if (kMaskBuilt && mask != nullptr)
             resample_mask(*mask, p + size_t(fw) * size_t(fh), fw, fh, static_cast<size_t>(fw));
     }
     return p;

@@ -29,7 +29,7 @@ FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t f
     // The part of the footprint [x, x+fw) x [y, y+fh) inside the scene, in
     // footprint coordinates.
     const Clip c = clip(scene.width, scene.height, fw, fh, x, y);
-    if (masked) {
+    if (kMaskBuilt && masked) {
         // The counting pixels inside, and those outside: the mask's count
         // less those inside (none outside when the clip has none).
         FootprintSums s;
@@ -51,7 +51,7 @@ FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t f
 
 Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
                            int32_t x, int32_t y, const ErrorTerms &terms) {
-    const FootprintSums s = footprint_sums(scene, t, fw, fh, x, y, Error::moments(terms), terms.masked);
+    const FootprintSums s = footprint_sums(scene, t, fw, fh, x, y, Error::moments(terms), terms.masked());
     return Evaluation{Error::error(s, terms), fw, fh, s.n_in, s.n_out};
 }
 
@@ -78,7 +78,7 @@ Evaluation footprint_error_rows(const ImageView &scene, FootprintRows &t, int32_
 FootprintRows Objective::rows(int32_t fw, int32_t fh) {
     const uint8_t *t = cache_.get(tmpl_, tmpl_id_, fw, fh, mask_);
     FootprintRows r(t, tmpl_, fw, fh, row_room_, taps_);
-    if (mask_ != nullptr) r.set_mask(t + size_t(fw) * size_t(fh));
+    if (kMaskBuilt && mask_ != nullptr) r.set_mask(t + size_t(fw) * size_t(fh));
     return r;
 }
 
@@ -96,7 +96,7 @@ Evaluation Objective::inside_moments(const uint8_t *t, int32_t x, int32_t y, int
 }
 
 Evaluation Objective::at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
-    if (mask_ != nullptr) {
+    if (kMaskBuilt && mask_ != nullptr) {
         // Cached always (a masked run streams nothing); its mask counts
         // the pixels outside even when none is inside.
         const uint8_t *t = cache_.get(tmpl_, tmpl_id_, fw, fh, mask_);

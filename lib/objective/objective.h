@@ -26,7 +26,7 @@ struct Evaluation {
 // The objective's error for a footprint fw x fh at (x, y) of scene, the
 // template already resampled to it in t (rows fw apart; not read when the
 // footprint misses the scene): Error::error() on footprint_sums().
-// With terms.masked, t's mask follows its pixels (footprint_sums()).
+// With terms.masked(), t's mask follows its pixels (footprint_sums()).
 Evaluation footprint_error(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
                            int32_t x, int32_t y, const ErrorTerms &terms);
 
@@ -69,7 +69,7 @@ public:
     // the template has none (every pixel counts). A masked run's
     // footprints are always cached (it streams nothing).
     const uint8_t *mask_row(int32_t j) const {
-        return mask_ == nullptr ? nullptr : mask_ + size_t(j) * size_t(fw_);
+        return !kMaskBuilt || mask_ == nullptr ? nullptr : mask_ + size_t(j) * size_t(fw_);
     }
     void set_mask(const uint8_t *mask) { mask_ = mask; }
 
@@ -115,7 +115,7 @@ public:
               const ErrorTerms &terms, FootprintCache &cache)
         : scene_(scene), tmpl_(tmpl), tmpl_id_(tmpl_id), terms_(terms), cache_(cache) {}
 
-    // The template's mask (terms.masked; it must outlive the objective).
+    // The template's mask (terms.masked(); it must outlive the objective).
     void set_mask(const ImageView *mask) { mask_ = mask; }
 
     void set_images(const ImageView &scene, const ImageView &tmpl) {

@@ -38,7 +38,7 @@ struct ImageProblem {
     // the scale limits, ascending (NULL otherwise).
     const real *scales;
     uint32_t scale_count;
-    // The template's mask when terms->masked (nullptr else): resampled()
+    // The template's mask when terms->masked() (nullptr else): resampled()
     // gives each footprint's mask after its pixels.
     const ImageView *mask;
 };

@@ -17,7 +17,7 @@ ImageView view_of(const evoreg_image &image) {
 // every pixel (validated: the template's size, counting some).
 ImageView mask_of(const evoreg_config &cfg) {
     const evoreg_image &m = cfg.mask;
-    if (m.pixels == nullptr) return ImageView{nullptr, 0, 0, 0};
+    if (!kMaskBuilt || m.pixels == nullptr) return ImageView{nullptr, 0, 0, 0};
     const ImageView v = view_of(m);
     const uint64_t all = uint64_t(v.width) * uint64_t(v.height);
     return mask_count(v.pixels, v.stride, v.width, v.height) == all ? ImageView{nullptr, 0, 0, 0} : v;
@@ -126,7 +126,7 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
         ImageView s, t;
         if (!spec.grid_images(arena_, scene_, tmpl_, f, &s, &t)) return EVOREG_ERR_WORKSPACE;
         coarse_objective_.set_images(s, t);
-        if (mask() != nullptr) {
+        if (kMaskBuilt && mask() != nullptr) {
             // Its mask: the blocks whose every pixel counts.
             uint8_t *m = arena_.take_array<uint8_t>(size_t(t.width) * size_t(t.height));
             if (m == nullptr) return EVOREG_ERR_WORKSPACE;

@@ -94,7 +94,7 @@ private:
     Problem problem_;
     Problem coarse_problem_;
     ImageProblem images_;
-    const ImageView *mask() const { return mask_.pixels != nullptr ? &mask_ : nullptr; }
+    const ImageView *mask() const { return kMaskBuilt && mask_.pixels != nullptr ? &mask_ : nullptr; }
     PyramidSearch pyramid_;
     bool use_pyramid_ = false;
     // The first start_count_ are set: the constructor need not clear them.

@@ -99,6 +99,7 @@ evoreg_status check_dimensions(int32_t width, int32_t height) {
 
 evoreg_status check_mask(const evoreg_image &mask, int32_t tmpl_w, int32_t tmpl_h) {
     if (mask.pixels == nullptr) return EVOREG_OK;
+    if (!kMaskBuilt) return EVOREG_ERR_CONFIG;
     if (mask.width != tmpl_w || mask.height != tmpl_h || mask.stride < size_t(mask.width) ||
         mask.stride > (SIZE_MAX - size_t(mask.width)) / size_t(mask.height))
         return EVOREG_ERR_MASK;
@@ -185,7 +186,7 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (!objective_in_build(enum_value(cfg->objective))) return EVOREG_ERR_CONFIG;
     const evoreg_status mask = check_mask(cfg->mask, tmpl_w, tmpl_h);
     if (mask != EVOREG_OK) return mask;
-    const bool masked = cfg->mask.pixels != nullptr;
+    const bool masked = kMaskBuilt && cfg->mask.pixels != nullptr;
 
     Geometry out;
     const Footprint smallest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_min));

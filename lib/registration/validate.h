@@ -33,7 +33,8 @@ bool position_ok(int32_t x, int32_t y);
 evoreg_status check_image(const evoreg_image *image);
 // A config's mask (evoreg_config's mask): none, or the template's size with
 // a stride at least its width and a pixel that counts; else
-// EVOREG_ERR_MASK. Reads its pixels.
+// EVOREG_ERR_MASK (EVOREG_ERR_CONFIG for any mask in a build without masks,
+// EVOREG_MASKS 0). Reads its pixels.
 evoreg_status check_mask(const evoreg_image &mask, int32_t tmpl_w, int32_t tmpl_h);
 
 // Copies the caller's config into *out, reading no more than its size

@@ -1,6 +1,8 @@
 // The fixed-point library on target: a 64x64 scene and a 24x20 template,
 // synthesised in code, registered by every method (and by four with the
-// zero-mean objective: three, within the M0's RAM); pose, error and
+// zero-mean objective: three, within the M0's RAM; and with a sixth of the
+// template occluded and masked: the simplex's grid, auto with either
+// objective); pose, error and
 // evaluation count must equal the values the host's fixed build produced
 // (stored below), so x86-64, Cortex-M4 and Cortex-M0 agree bit for bit.
 // Also: the workspace macros equal the function, and a workspace one
@@ -61,14 +63,33 @@ constexpr ScenePixels scene_data = synthesise_scene();
 const uint8_t *const scene_pixels = scene_data.p;
 uint8_t tmpl_pixels[kTmplW * kTmplH];
 
+// The masked rows' template: its top-left 10x8 (a sixth of it) inverted, as
+// an occluder would change it, and the mask that leaves those pixels out.
+constexpr int32_t kHiddenW = 10, kHiddenH = 8;
+struct MaskPixels {
+    uint8_t p[kTmplW * kTmplH];
+};
+constexpr MaskPixels synthesise_mask() {
+    MaskPixels m{};
+    for (int32_t y = 0; y < kTmplH; ++y)
+        for (int32_t x = 0; x < kTmplW; ++x) m.p[y * kTmplW + x] = x < kHiddenW && y < kHiddenH ? 0 : 255;
+    return m;
+}
+constexpr MaskPixels mask_data = synthesise_mask();
+uint8_t occluded_pixels[kTmplW * kTmplH];
+
 // The template: the truth's region upscaled by the library's resampler.
 void synthesise() {
     const evoreg_image region = {scene_pixels + kTruthY * kSceneW + kTruthX, 12, 10, kSceneW};
     evoreg_resample(&region, tmpl_pixels, kTmplW, kTmplH, kTmplW);
+    for (int32_t k = 0; k < kTmplW * kTmplH; ++k)
+        occluded_pixels[k] = mask_data.p[k] != 0 ? tmpl_pixels[k] : uint8_t(255 - tmpl_pixels[k]);
 }
 
 const evoreg_image scene = {scene_pixels, kSceneW, kSceneH, kSceneW};
 const evoreg_image tmpl = {tmpl_pixels, kTmplW, kTmplH, kTmplW};
+const evoreg_image occluded = {occluded_pixels, kTmplW, kTmplH, kTmplW};
+const evoreg_image mask = {mask_data.p, kTmplW, kTmplH, kTmplW};
 
 constexpr uint32_t kSlots = 2;
 constexpr uint32_t kBudget = 300;
@@ -78,9 +99,13 @@ constexpr uint32_t kBudget = 300;
 // The zero-mean objective's rows go with the pyramid alone (auto): the
 // M0's 16 KB hold no more.
 constexpr size_t kMax2(size_t a, size_t b) { return a > b ? a : b; }
+// The masked rows add the template levels' masks (and the grid's) and the
+// cache's masks.
 constexpr size_t kPyramidScratch = EVOREG_PYRAMID_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, kTmplW, kTmplH, 4) +
-                                   kMax2(EVOREG_ZNCC_BYTES(kSceneW), EVOREG_POPULATION_BYTES(30));
-constexpr size_t kGridScratch = EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, 1);
+                                   kMax2(EVOREG_ZNCC_BYTES(kSceneW) + EVOREG_MASK_LEVEL_BYTES(kTmplW, kTmplH),
+                                         EVOREG_POPULATION_BYTES(30));
+constexpr size_t kGridScratch =
+    EVOREG_PREPROCESS_BYTES(kSceneW, kSceneH, kTmplW, kTmplH, 1) + EVOREG_MASK_GRID_BYTES(kTmplW, kTmplH, 1);
 // The exhaustive's window (below): +-4 px around the truth, footprints up to
 // 0.6 of the template.
 constexpr int32_t kWindow = 4;
@@ -88,7 +113,7 @@ constexpr size_t kExhaustiveScratch =
     EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(kSceneW, kTruthX - kWindow, kTruthX + kWindow, kTmplW),
                             EVOREG_EXHAUSTIVE_COVER(kSceneH, kTruthY - kWindow, kTruthY + kWindow, kTmplH));
 alignas(16) uint8_t workspace[EVOREG_WORKSPACE_SIZE(
-    EVOREG_CACHE_BYTES(kTmplW, kTmplH, kSlots),
+    EVOREG_MASK_CACHE_BYTES(kTmplW, kTmplH, kSlots),
     kMax2(kExhaustiveScratch, kMax2(kPyramidScratch, kGridScratch)))];
 
 // The paper's pre-processing (the simplex's grid, none for the others)
@@ -126,6 +151,7 @@ struct Expected {
     evoreg_error error;
     uint32_t evaluations;
     evoreg_objective objective;  // SSD unless named
+    bool masked = false;  // the occluded template and its mask
 };
 
 // Produced by the host's fixed build: `build/fixed/port/target_tests --print`.
@@ -143,6 +169,9 @@ const Expected expected[] = {
     {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 316512, 19, EVOREG_OBJECTIVE_ZNCC},
     {EVOREG_METHOD_SIMPLEX, false, 30, 25, 33777, 316512, 97, EVOREG_OBJECTIVE_ZNCC},
     {EVOREG_METHOD_AUTO, true, 30, 25, 32768, 316512, 300, EVOREG_OBJECTIVE_ZNCC},
+    {EVOREG_METHOD_SIMPLEX, false, 30, 25, 33777, 359137, 85, EVOREG_OBJECTIVE_SSD, true},
+    {EVOREG_METHOD_AUTO, true, 30, 25, 32768, 359137, 274, EVOREG_OBJECTIVE_SSD, true},
+    {EVOREG_METHOD_AUTO, true, 30, 25, 32768, 315355, 300, EVOREG_OBJECTIVE_ZNCC, true},
 };
 
 bool print_table = false;
@@ -150,9 +179,11 @@ bool print_table = false;
 void registers_like_the_host() {
     if (print_table) runner_write("--- expected values ---\n");
     for (const Expected &e : expected) {
-        const evoreg_config c = config_for(e.method, e.pyramid, e.objective);
+        evoreg_config c = config_for(e.method, e.pyramid, e.objective);
+        if (e.masked) c.mask = mask;
         evoreg_result r;
-        const evoreg_status st = evoreg_register(&scene, &tmpl, &c, workspace, sizeof workspace, &r);
+        const evoreg_status st =
+            evoreg_register(&scene, e.masked ? &occluded : &tmpl, &c, workspace, sizeof workspace, &r);
         CHECK_EQ(st, EVOREG_OK);
         if (st != EVOREG_OK) continue;
         CHECK_EQ(r.saturated, 0);
@@ -173,7 +204,8 @@ void registers_like_the_host() {
             runner::write_int(r.error);
             runner_write(", ");
             runner::write_int(r.evaluations);
-            runner_write(e.objective == EVOREG_OBJECTIVE_ZNCC ? ", EVOREG_OBJECTIVE_ZNCC},\n" : ", EVOREG_OBJECTIVE_SSD},\n");
+            runner_write(e.objective == EVOREG_OBJECTIVE_ZNCC ? ", EVOREG_OBJECTIVE_ZNCC" : ", EVOREG_OBJECTIVE_SSD");
+            runner_write(e.masked ? ", true},\n" : "},\n");
             if (print_table) continue;
         }
         CHECK_EQ(r.pose.x, e.x);
