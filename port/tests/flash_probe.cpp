@@ -3,8 +3,9 @@
 //  - PROBE_METHOD=EVOREG_METHOD_x, linked with a library built with
 //    -DEVOREG_METHODS=EVOREG_METHOD_x: a firmware that calls one method, as
 //    the integration guide does (config_init, workspace_size, register).
-//    `make port-test` runs it: the method registers a small scene, and every
-//    other method is refused with EVOREG_ERR_METHOD.
+//    `make port-test` runs it: the method registers a small scene, every
+//    other method is refused with EVOREG_ERR_METHOD, and a template mask
+//    (the library is built without it) with EVOREG_ERR_CONFIG.
 //  - PROBE_ALL, linked with the whole library: every entry point of the
 //    header is called, with the method read at run time, so nothing the
 //    library can do is left out (built, not run).
@@ -114,7 +115,14 @@ int main(int, char **) {
         semihost_write("; annealing lacks the simplex's tolerance_s default");
         failed = 1;
     }
-    semihost_write(failed ? "\n" : "; the 5 others refused (EVOREG_ERR_METHOD)\n");
+    // Built without the template mask (-DEVOREG_MASKS=0): a mask refused.
+    c.mask = tmpl;
+    size_t need = 0;
+    if (evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &need) != EVOREG_ERR_CONFIG) {
+        semihost_write("; a mask not refused");
+        failed = 1;
+    }
+    semihost_write(failed ? "\n" : "; the 5 others refused (EVOREG_ERR_METHOD), a mask too (EVOREG_ERR_CONFIG)\n");
     return failed;
 }
 #endif
