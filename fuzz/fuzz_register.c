@@ -11,7 +11,9 @@
  *   callback, workspace slack, misalignment and overlap, up to 3 poses, and the
  *   pixels from whatever remains (repeated, or a generator if none). Flag
  *   bits 0x0400 and 0x0800 add runs with one cache slot and within a
- *   workspace limit, each checked to give the same result.
+ *   workspace limit, each checked to give the same result; bit 0x1000 a
+ *   template mask (a selector byte after the poses: none counting, a wrong
+ *   size or stride, else one of that density of zeros).
  * fuzz/seeds_register.c writes the seed corpus in this layout. */
 #include <float.h>
 #include <math.h>
@@ -326,23 +328,57 @@ static int on_progress(void *user, const evoreg_progress *p) {
     return stop;
 }
 
+/* The mask the library reads (the config's when its size holds it and it
+ * is valid), NULL if none: the oracle's. */
+static const evoreg_image *oracle_mask;
+
+/* One axis of the resampling rule (evoreg.h): destination i of n from m
+ * source pixels weighs source *i0, and *i1 (= *i0 + 1) when its fraction is
+ * nonzero and there is a next pixel (else *i1 = *i0). */
+static void weighed(int32_t i, int32_t n, int32_t m, int32_t *i0, int32_t *i1) {
+    int64_t uq = ((int64_t)(2 * i + 1) * m * 256 + n) / (2 * (int64_t)n) - 128;
+    if (uq < 0) uq = 0;
+    if (uq > (int64_t)(m - 1) * 256) uq = (int64_t)(m - 1) * 256;
+    *i0 = (int32_t)(uq >> 8);
+    *i1 = (uq & 255) != 0 && *i0 + 1 < m ? *i0 + 1 : *i0;
+}
+
+static int mask_at(const evoreg_image *m, int32_t x, int32_t y) {
+    return m->pixels[(size_t)y * m->stride + (size_t)x] != 0;
+}
+
+/* Whether footprint pixel (i, j) of fw x fh counts: every template pixel
+ * its sample weighs counts. */
+static int counts(const evoreg_image *m, int32_t i, int32_t j, int32_t fw, int32_t fh) {
+    if (m == NULL) return 1;
+    int32_t x0, x1, y0, y1;
+    weighed(i, fw, m->width, &x0, &x1);
+    weighed(j, fh, m->height, &y0, &y1);
+    return mask_at(m, x0, y0) && mask_at(m, x1, y0) && mask_at(m, x0, y1) && mask_at(m, x1, y1);
+}
+
 /* The objective by its formula (the config's: SSD or ZNCC), from
- * evoreg_resample(): error within the build's rounding, the pixel counts
- * exactly. */
+ * evoreg_resample(), over the pixels the mask counts: error within the
+ * build's rounding, the pixel counts exactly. */
 static void check_against_formula(const evoreg_image *scene, const evoreg_image *tmpl,
                                   const evoreg_config *cfg, evoreg_pose pose,
                                   const evoreg_evaluation *e) {
     const int32_t fw = e->fw, fh = e->fh;
     if ((uint64_t)fw * (uint64_t)fh > MAX_ORACLE_PIXELS) return;
+    const evoreg_image *mask = oracle_mask;
     uint8_t *t = malloc((size_t)fw * (size_t)fh);
     if (t == NULL) abort();
     CHECK(evoreg_resample(tmpl, t, fw, fh, (size_t)fw) == EVOREG_OK);
-    uint64_t ssd = 0, n_in = 0;
+    uint64_t ssd = 0, n_in = 0, n_out = 0;
     double sa = 0, saa = 0, st = 0, stt = 0, sat = 0;
     for (int32_t j = 0; j < fh; ++j)
         for (int32_t i = 0; i < fw; ++i) {
+            if (!counts(mask, i, j, fw, fh)) continue;
             const int64_t sx = (int64_t)pose.x + i, sy = (int64_t)pose.y + j;
-            if (sx < 0 || sy < 0 || sx >= scene->width || sy >= scene->height) continue;
+            if (sx < 0 || sy < 0 || sx >= scene->width || sy >= scene->height) {
+                ++n_out;
+                continue;
+            }
             const int a = scene->pixels[(size_t)sy * scene->stride + (size_t)sx];
             const int b = t[(size_t)j * (size_t)fw + (size_t)i];
             ssd += (uint64_t)((a - b) * (a - b));
@@ -350,7 +386,6 @@ static void check_against_formula(const evoreg_image *scene, const evoreg_image 
             ++n_in;
         }
     free(t);
-    const uint64_t n_out = (uint64_t)fw * (uint64_t)fh - n_in;
     CHECK(e->n_in == n_in && e->n_out == n_out);
     const double c = EVOREG_REAL_TO_DOUBLE(cfg->penalty);
     const double got = EVOREG_ERROR_TO_DOUBLE(e->error);
@@ -358,13 +393,15 @@ static void check_against_formula(const evoreg_image *scene, const evoreg_image 
         /* 2 v_T (1 - r) + c n_out: v_T the template's own variance about
          * its rounded mean (as the library takes it), r 0 where a side is
          * flat. The sums are exact in doubles here (below 2^53). */
-        const size_t tn = (size_t)tmpl->width * (size_t)tmpl->height;
+        size_t tn = 0;
         uint64_t sum = 0, squares = 0;
         for (int32_t j = 0; j < tmpl->height; ++j)
-            for (int32_t i = 0; i < tmpl->width; ++i) sum += tmpl->pixels[(size_t)j * tmpl->stride + (size_t)i];
+            for (int32_t i = 0; i < tmpl->width; ++i)
+                if (mask == NULL || mask_at(mask, i, j)) sum += tmpl->pixels[(size_t)j * tmpl->stride + (size_t)i], ++tn;
         const int64_t mean = (int64_t)((sum + tn / 2) / tn);
         for (int32_t j = 0; j < tmpl->height; ++j)
             for (int32_t i = 0; i < tmpl->width; ++i) {
+                if (mask != NULL && !mask_at(mask, i, j)) continue;
                 const int64_t d = tmpl->pixels[(size_t)j * tmpl->stride + (size_t)i] - mean;
                 squares += (uint64_t)(d * d);
             }
@@ -373,7 +410,9 @@ static void check_against_formula(const evoreg_image *scene, const evoreg_image 
         double r = aa > 0 && tt > 0 ? at / sqrt(aa * tt) : 0.0;
         if (r > 1) r = 1;
         if (r < -1) r = -1;
-        const double want = (n_in ? scale * (1 - r) : 0.0) + c * (double)n_out;
+        const double want = n_in + n_out == 0 ? -1.0 : (n_in ? scale * (1 - r) : 0.0) + c * (double)n_out;
+        /* No pixel counts: the worst error, as SSD's below. */
+        if (want < 0) return;
 #ifdef EVOREG_FIXED_POINT
         /* r to 2^-28, the scale and the result to 2^-16. */
         CHECK(fabs(got - want) <= 1e-8 * scale + 1e-9 * want + 8.0 / 65536.0);
@@ -383,6 +422,8 @@ static void check_against_formula(const evoreg_image *scene, const evoreg_image 
 #endif
         return;
     }
+    /* A footprint none of whose pixels counts has the worst error. */
+    if (n_in + n_out == 0) return;
     const double want = (n_in ? (double)ssd / (double)n_in : 0.0) + c * (double)n_out;
 #ifdef EVOREG_FIXED_POINT
     CHECK(fabs(got - want) <= 1e-9 * want + 4.0 / 65536.0);
@@ -452,7 +493,8 @@ static void evaluate_once(const evoreg_image *scene, const evoreg_image *tmpl,
     int32_t fw = -1, fh = -1;
     CHECK(evoreg_footprint(tmpl->width, tmpl->height, pose.s, &fw, &fh) == EVOREG_OK);
     CHECK(e.fw == fw && e.fh == fh);
-    CHECK(e.n_in + e.n_out == (uint64_t)fw * (uint64_t)fh);
+    CHECK(oracle_mask != NULL ? e.n_in + e.n_out <= (uint64_t)fw * (uint64_t)fh
+                              : e.n_in + e.n_out == (uint64_t)fw * (uint64_t)fh);
     CHECK(error_ok(e.error));
     memset(&again, SENTINEL, sizeof again);
     CHECK(evoreg_evaluate(scene, tmpl, cfg, pose, ws, ws_size, &again) == EVOREG_OK);
@@ -518,6 +560,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     const int with_callback = (flags & 0x0200) != 0;
     const int third_run = (flags & 0x0400) != 0;
     const int within_limit = (flags & 0x0800) != 0;
+    const int with_mask = (flags & 0x1000) != 0;
 
     image scene = decode_image(&rd, on_tmpl ? 0 : bad_side);
     image tmpl = decode_image(&rd, on_tmpl ? bad_side : 0);
@@ -561,6 +604,33 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         rd.p += pose_len[k];
         rd.n -= pose_len[k];
     }
+    /* The mask: its selector byte, then its bytes from the template's
+     * size (a wrong one now and then), zeros as dense as the selector says. */
+    const uint8_t mask_sel = with_mask ? u8(&rd) : 0;
+    image mask_im = {NULL, NULL, 0, {NULL, 0, 0, 0}, 0};
+    int mask_valid = 0;
+    if (with_mask && tw >= 1 && th >= 1 && tw <= MAX_SIDE && th <= MAX_SIDE) {
+        const int32_t mw = tw + (mask_sel % 16 == 1), mh = th;
+        const size_t stride = mask_sel % 16 == 2 && mw > 1 ? (size_t)mw - 1 : (size_t)mw + mask_sel % 3;
+        mask_im.bytes = stride * (size_t)(mh - 1) + (size_t)mw;
+        mask_im.pixels = mask_im.at = malloc(mask_im.bytes);
+        if (mask_im.pixels == NULL) abort();
+        uint32_t state = 0x85EBCA6Bu ^ mask_sel;
+        int any = 0;
+        for (size_t k = 0; k < mask_im.bytes; ++k) {
+            state = state * 1664525u + 1013904223u;
+            mask_im.pixels[k] = mask_sel % 16 == 0 ? 0 : (uint8_t)((state >> 24) % 8 < mask_sel / 32 ? 0 : 1 + (state >> 16) % 255);
+        }
+        for (int32_t y = 0; y < mh; ++y)
+            for (int32_t x = 0; x < mw; ++x) any |= mask_im.pixels[(size_t)y * stride + (size_t)x] != 0;
+        mask_im.view = (evoreg_image){mask_im.pixels, mw, mh, stride};
+        mask_valid = mw == tw && stride >= (size_t)mw && any;
+        cfg.mask = mask_im.view;
+    }
+    oracle_mask = mask_valid && cfg.size >= offsetof(evoreg_config, mask) + sizeof cfg.mask ? &mask_im.view : NULL;
+    uint8_t *mask_copy = mask_im.bytes ? malloc(mask_im.bytes) : NULL;
+    if (mask_im.bytes && mask_copy == NULL) abort();
+    if (mask_copy != NULL) memcpy(mask_copy, mask_im.pixels, mask_im.bytes);
     fill_pixels(&scene, rd.p, rd.n, 0);
     fill_pixels(&tmpl, rd.p, rd.n, 7919);
     uint8_t *scene_copy = malloc(scene.bytes), *tmpl_copy = malloc(tmpl.bytes);
@@ -714,7 +784,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         else CHECK(real_finite(d) && d >= 0);
     }
     CHECK(same(scene.at, scene_copy, scene.bytes) && same(tmpl.at, tmpl_copy, tmpl.bytes));
+    if (mask_copy != NULL) CHECK(same(mask_im.pixels, mask_copy, mask_im.bytes));
 
+    free(mask_copy);
+    free(mask_im.pixels);
     free(ws_block);
     free(cfg_buf);
     free(scene_copy);

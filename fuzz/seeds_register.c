@@ -21,6 +21,7 @@ typedef struct seed {
     uint8_t stop_at, slack, misalign, overlap_at;
     uint8_t poses;
     uint8_t pose[3][16]; /* per axis x, y, s: an op byte and its argument bytes */
+    uint8_t mask_sel;    /* with flags_hi 0x10: the template mask's selector */
 } seed;
 
 static void write_seed(const char *dir, const seed *s) {
@@ -41,6 +42,7 @@ static void write_seed(const char *dir, const seed *s) {
     for (int k = 0; k < s->poses; ++k) {
         for (int b = 0; b < 16; ++b) PUT(s->pose[k][b]);
     }
+    if (s->flags_hi & 0x10) PUT(s->mask_sel);
     /* Pixels: a smooth ramp with a bright square, so that the scene has
      * structure for the template (read from the same bytes) to match. */
     for (int k = 0; k < 256; ++k) PUT((k * 7 + (k / 16 > 4 && k / 16 < 9 && k % 16 > 4 && k % 16 < 9) * 120) & 0xff);
@@ -111,6 +113,19 @@ int main(int argc, char **argv) {
     /* Scale limits set directly: [0.5, 2]. */
     s = base, s.name = "scales-half-to-two", s.method = 3;
     s.field_op[S_MIN] = 160, s.field_arg[S_MIN] = 16, s.field_op[S_MAX] = 160, s.field_arg[S_MAX] = 64;
+    write_seed(dir, &s);
+    /* A template mask: every method with a quarter of the pixels left out,
+     * one that counts none, one a pixel too wide. */
+    static char mask_names[6][32];
+    for (int m = 0; m < 6; ++m) {
+        s = base;
+        snprintf(mask_names[m], sizeof mask_names[m], "mask-%s", methods[m]);
+        s.name = mask_names[m], s.method = (uint8_t)m, s.flags_hi = 0x10, s.mask_sel = 64 + 3;
+        write_seed(dir, &s);
+    }
+    s = base, s.name = "mask-counts-none", s.flags_hi = 0x10, s.mask_sel = 16;
+    write_seed(dir, &s);
+    s = base, s.name = "mask-too-wide", s.flags_hi = 0x10, s.mask_sel = 17;
     write_seed(dir, &s);
     /* Bounds past the scene: the penalty applies. */
     s = base, s.name = "bounds-outside", s.method = 4;

@@ -106,7 +106,8 @@ void defaults_are_config_init_s(void **) {
 // EVOREG_CONFIG_SIZE_MIN some default is non-zero (the pixel budget at
 // least), so a copy that zero-filled the tail fails here.
 // The defaults a config of `size` bytes gets: evoreg_config_init()'s, but
-// SSD for a config from before the objective (what its library computed).
+// SSD for a config from before the objective (what its library computed);
+// a size that ends inside the mask gets none (below).
 evoreg_config defaults_for(const evoreg_config &d, size_t size) {
     evoreg_config c = d;
     if (size < offsetof(evoreg_config, objective) + sizeof c.objective) c.objective = EVOREG_OBJECTIVE_SSD;
@@ -132,7 +133,11 @@ void tail_past_the_size_is_the_defaults(void **) {
         for (const Field &f : kFields) {
             field_start |= f.offset == size;
             for (size_t b = f.offset; b < f.offset + f.size; ++b) {
-                const unsigned char want = b < size ? cb[b] : bytes_of(ds)[b];
+                // The mask is the caller's whole or not at all (no part of
+                // a pointer).
+                const size_t mask_at = offsetof(evoreg_config, mask), mask_end = mask_at + sizeof(evoreg_image);
+                const bool callers = b < size && !(b >= mask_at && b < mask_end && size < mask_end);
+                const unsigned char want = callers ? cb[b] : bytes_of(ds)[b];
                 if (bytes_of(out)[b] != want)
                     fail_msg("size %zu: byte %zu of %s is 0x%02x, not 0x%02x", size, b - f.offset,
                              f.name, bytes_of(out)[b], want);

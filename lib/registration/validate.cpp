@@ -128,7 +128,11 @@ void config_over_defaults(const evoreg_config *cfg, size_t size, int32_t scene_w
     // But the objective: a caller built before it was a field gets what its
     // library computed, the paper's (and its workspace, without ZNCC's rows).
     if (size < offsetof(evoreg_config, objective) + sizeof c.objective) c.objective = EVOREG_OBJECTIVE_SSD;
+    const evoreg_image no_mask = c.mask;
     __builtin_memcpy(&c, cfg, size);
+    // A size that ends inside the mask would leave part of a pointer the
+    // caller's: none unless the caller's holds the whole of it.
+    if (size < offsetof(evoreg_config, mask) + sizeof c.mask) c.mask = no_mask;
     *out = c;
 }
 
