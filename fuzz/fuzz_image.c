@@ -1,5 +1,6 @@
 /* libFuzzer target for the tool's image loader: any bytes through
- * gray_image_load_memory(), the checks and then stb_image's decoder, which
+ * gray_image_load_memory() and gray_image_load_memory_alpha() (a PNG's
+ * gray and alpha), the checks and then stb_image's decoder, which
  * fuzz/stb_image_impl.c compiles in with the sanitizers. An input must be
  * refused with a one-line message or load with a size of at least 1x1; the
  * decode limit (TOOL_MAX_DECODE_BYTES) keeps every input under the
@@ -19,19 +20,35 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 extern volatile unsigned fuzz_image_sink; /* keeps the pixel sum */
 volatile unsigned fuzz_image_sink;
 
+/* Every pixel was written: touch them all (MSan and valgrind see it). */
+static void touch(const gray_image *image) {
+    unsigned sum = 0;
+    for (size_t k = 0; k < (size_t)image->width * (size_t)image->height; ++k)
+        sum += image->pixels[k];
+    fuzz_image_sink = sum;
+    if (image->width < 1 || image->height < 1) abort();
+}
+
+/* Loaded as gray, then with its alpha (a PNG's: the decode to two channels). */
 static void load(const uint8_t *data, size_t size) {
-    gray_image image;
+    gray_image image, alpha;
     char err[512];
-    if (gray_image_load_memory(data, size, "input", &image, err, sizeof err) == 0) {
-        /* Every pixel was written: touch them all (MSan and valgrind see it). */
-        unsigned sum = 0;
-        for (size_t k = 0; k < (size_t)image.width * (size_t)image.height; ++k)
-            sum += image.pixels[k];
-        fuzz_image_sink = sum;
-        if (image.width < 1 || image.height < 1) abort();
-        gray_image_free(&image);
-    } else if (err[0] == '\0' || strchr(err, '\n') != NULL) {
-        abort(); /* a refusal is one line */
+    for (int with_alpha = 0; with_alpha < 2; ++with_alpha) {
+        const int rc =
+            with_alpha
+                ? gray_image_load_memory_alpha(data, size, "input", &image, &alpha, err, sizeof err)
+                : gray_image_load_memory(data, size, "input", &image, err, sizeof err);
+        if (rc == 0) {
+            touch(&image);
+            gray_image_free(&image);
+            if (with_alpha && alpha.pixels != NULL) {
+                if (alpha.width != image.width || alpha.height != image.height) abort();
+                touch(&alpha);
+                gray_image_free(&alpha);
+            }
+        } else if (err[0] == '\0' || strchr(err, '\n') != NULL) {
+            abort(); /* a refusal is one line */
+        }
     }
 }
 

@@ -4,9 +4,11 @@
  * refused by its signature; every truncation of every valid file is
  * refused; zero-size images, the JPEG Huffman overflow, 16-bit PPMs and
  * zlib bombs are refused with their reasons; the memory limit is told in
- * MiB. stb_image's implementation is compiled into this test (from Debian's
- * header, fuzz/stb_image_impl.c) so that `make sanitize` runs an
- * instrumented decoder on every prefix and bit flip of the valid files. */
+ * MiB; a PNG's alpha, asked for, is kept beside the same gray, and goes
+ * through the same checks. stb_image's implementation is compiled into
+ * this test (from Debian's header, fuzz/stb_image_impl.c) so that `make
+ * sanitize` runs an instrumented decoder on every prefix and bit flip of
+ * the valid files. */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -56,6 +58,15 @@ static const valid_file valid[] = {
 };
 #define VALID_COUNT (sizeof valid / sizeof valid[0])
 
+/* The valid files with alpha: PNG colour types 4 and 6, and tRNS. */
+static int has_alpha(const char *name) {
+    static const char *const names[] = {"gray_alpha8.png", "rgba8.png", "rgba16.png",
+                                        "palette4.png", "trns_gray.png"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k)
+        if (strcmp(name, names[k]) == 0) return 1;
+    return 0;
+}
+
 static uint8_t *read_all(const char *path, size_t *size) {
     FILE *f = fopen(path, "rb");
     if (f == NULL) fail_msg("cannot open %s", path);
@@ -85,8 +96,41 @@ static void assert_refused(const char *path, const char *want) {
         fail_msg("%s: message '%s'; want one line naming the file with '%s'", path, err, want);
 }
 
+/* gray_image_load_alpha() of valid file `name`: the gray gray_image_load()
+ * gave (gray), and for a PNG with alpha that alpha, stb_image's second
+ * channel of two, transparent somewhere; none for any other file (a BMP's
+ * alpha too: the template mask is a PNG's). */
+static void assert_alpha_beside(const char *path, const char *name, const gray_image *gray) {
+    gray_image img, alpha;
+    char err[512];
+    if (gray_image_load_alpha(path, &img, &alpha, err, sizeof err) != 0) fail_msg("%s", err);
+    const size_t n = (size_t)gray->width * (size_t)gray->height;
+    assert_int_equal(img.width, gray->width);
+    assert_int_equal(img.height, gray->height);
+    assert_memory_equal(img.pixels, gray->pixels, n);
+    if (!has_alpha(name)) {
+        if (alpha.pixels != NULL) fail_msg("%s: an alpha it does not have", name);
+    } else {
+        if (alpha.pixels == NULL) fail_msg("%s: its alpha is lost", name);
+        assert_int_equal(alpha.width, img.width);
+        assert_int_equal(alpha.height, img.height);
+        int w, h, c;
+        unsigned char *ga = stbi_load(path, &w, &h, &c, 2);
+        assert_non_null(ga);
+        size_t transparent = 0;
+        for (size_t k = 0; k < n; ++k) {
+            assert_int_equal(alpha.pixels[k], ga[2 * k + 1]);
+            transparent += alpha.pixels[k] < 255;
+        }
+        assert_true(transparent > 0);
+        stbi_image_free(ga);
+    }
+    gray_image_free(&alpha);
+    gray_image_free(&img);
+}
+
 /* Each accepted format and variant loads at its size, pixel for pixel what
- * stb_image makes of it. */
+ * stb_image makes of it; with its alpha (a PNG's) as well. */
 static void accepted_formats_load(void **state) {
     (void)state;
     NO_HANG();
@@ -102,6 +146,7 @@ static void accepted_formats_load(void **state) {
         assert_non_null(ref);
         assert_memory_equal(ref, img.pixels, (size_t)w * (size_t)h);
         stbi_image_free(ref);
+        assert_alpha_beside(path, valid[k].name, &img);
         gray_image_free(&img);
     }
     gray_image img;
@@ -152,8 +197,9 @@ static void other_formats_are_refused_by_signature(void **state) {
     }
 }
 
-/* Every prefix of every valid file is refused: the payload its header
- * declares must be there, chunk by chunk, segment by segment, row by row.
+/* Every prefix of every valid file is refused, with its alpha asked for
+ * too: the payload its header declares must be there, chunk by chunk,
+ * segment by segment, row by row.
  * The reviewer's cases: a 54-byte BMP header claiming 64x64, and an
  * 8192x8192 PNG header without data (refused before any allocation). */
 static void truncated_files_are_refused(void **state) {
@@ -165,8 +211,10 @@ static void truncated_files_are_refused(void **state) {
         size_t n;
         uint8_t *data = read_all(path, &n);
         for (size_t cut = 0; cut < n; ++cut) {
-            gray_image img;
-            if (gray_image_load_memory(data, cut, valid[k].name, &img, err, sizeof err) == 0)
+            gray_image img, alpha;
+            if (gray_image_load_memory(data, cut, valid[k].name, &img, err, sizeof err) == 0 ||
+                gray_image_load_memory_alpha(data, cut, valid[k].name, &img, &alpha, err,
+                                             sizeof err) == 0)
                 fail_msg("%s cut to %zu of %zu bytes loaded", valid[k].name, cut, n);
             assert_true(strncmp(err, valid[k].name, strlen(valid[k].name)) == 0);
         }
@@ -310,10 +358,11 @@ static void memory_bound_is_told_in_mib(void **state) {
     assert_refused(path, "MiB, more than the tool's limit of 768 MiB");
 }
 
-/* Every prefix and a third of the single-bit flips of every valid file:
+/* Every prefix and a third of the single-bit flips of every valid file,
+ * loaded as gray and (a PNG's decode to two channels) with its alpha:
  * under `make sanitize` stb_image runs instrumented, so any read or write
  * out of bounds, or undefined behaviour, fails here. An input that loads
- * has the size it declares. */
+ * has the size it declares, its alpha too. */
 static void flips_never_crash(void **state) {
     (void)state;
     NO_HANG();
@@ -326,9 +375,17 @@ static void flips_never_crash(void **state) {
         for (size_t at = 0; at < n; ++at)
             for (int bit = at % 3; bit < 8; bit += 3) {
                 data[at] ^= (uint8_t)(1 << bit);
-                gray_image img;
+                gray_image img, alpha;
                 if (gray_image_load_memory(data, n, valid[k].name, &img, err, sizeof err) == 0) {
                     assert_true(img.width >= 1 && img.height >= 1);
+                    gray_image_free(&img);
+                }
+                if (gray_image_load_memory_alpha(data, n, valid[k].name, &img, &alpha, err,
+                                                 sizeof err) == 0) {
+                    assert_true(img.width >= 1 && img.height >= 1);
+                    assert_true(alpha.pixels == NULL ||
+                                (alpha.width == img.width && alpha.height == img.height));
+                    gray_image_free(&alpha);
                     gray_image_free(&img);
                 }
                 data[at] ^= (uint8_t)(1 << bit);

@@ -30,6 +30,7 @@ typedef enum image_verdict {
 typedef struct image_limits {
     int64_t max_side, max_pixels;
     uint64_t max_bytes; /* the file's bytes plus every buffer the check and stb_image allocate */
+    int alpha;          /* nonzero: an image with alpha (facts->alpha) is decoded with it */
 } image_limits;
 
 /* What the checks found; filled as far as they got. */
@@ -37,13 +38,16 @@ typedef struct image_facts {
     image_format format;
     int64_t width, height;
     char kind[48]; /* "16-bit RGBA PNG", "progressive JPEG", ... for messages */
+    int alpha;     /* a PNG with an alpha channel or transparency (tRNS): its pixels have alpha */
     uint64_t
         decode_bytes; /* upper bound of the heap a check or decode holds at once, file excluded */
 } image_facts;
 
 /* Check the size bytes at data. IMAGE_OK means stb_image's
- * stbi_load_from_memory(data, size, ..., 1) may decode it, within
- * limits->max_bytes counting the size bytes themselves. Otherwise why holds
+ * stbi_load_from_memory(data, size, ..., n) may decode it, n 2 (gray and
+ * alpha) if limits->alpha and facts->alpha, else 1, within
+ * limits->max_bytes counting the size bytes themselves and, with alpha,
+ * the caller's split of the two channels into planes (3 bytes a pixel). Otherwise why holds
  * the reason (for IMAGE_FOREIGN the format's name when the signature is
  * known, else an empty string). */
 image_verdict image_check(const uint8_t *data, size_t size, const image_limits *limits,

@@ -161,13 +161,15 @@ static image_verdict png_chunks(const uint8_t *d, size_t n, const image_facts *f
     return IMAGE_OK;
 }
 
-/* The most stb_image holds at once decoding to one channel (stbi__do_png):
- * its IDAT buffer, the inflated rows (first sized for a non-interlaced
- * image, doubled if short), the image at the file's depth and channels (plus
- * the de-interlacing pass, the palette expansion), then the conversions to
- * one channel and to 8 bits. The check's own pass inflates into a buffer of
- * the exact size. */
-static uint64_t png_decode_bytes(uint64_t w, uint64_t h, const png_facts *p) {
+/* The most stb_image holds at once decoding to req channels (stbi__do_png;
+ * 1, or 2 for gray and alpha): its IDAT buffer, the inflated rows (first
+ * sized for a non-interlaced image, doubled if short), the image at the
+ * file's depth and channels (plus the de-interlacing pass, the palette
+ * expansion), then the conversions to req channels and to 8 bits; with
+ * alpha, the caller's planes after (the decoded pixels and the alpha
+ * plane, image_io.c). The check's own pass inflates into a buffer of the
+ * exact size. */
+static uint64_t png_decode_bytes(uint64_t w, uint64_t h, const png_facts *p, uint64_t req) {
     const uint64_t pixels = w * h, bytes = p->depth == 16 ? 2 : 1;
     const uint64_t out_n = p->channels + (p->trns && !p->palette ? 1 : 0);
     const uint64_t out = pixels * out_n * bytes;
@@ -182,8 +184,11 @@ static uint64_t png_decode_bytes(uint64_t w, uint64_t h, const png_facts *p) {
     const uint64_t pal_n = p->trns ? 4 : 3;
     if (p->palette) image = max_u64(image, out + pixels * pal_n);
     const uint64_t final_n = p->palette ? pal_n : out_n;
-    uint64_t convert = pixels * final_n * bytes + pixels * bytes;
-    if (bytes == 2) convert = max_u64(convert, pixels * 2 + pixels);
+    /* stb_image converts only to other channels; with alpha the caller
+     * then holds the decoded pixels and the alpha plane. */
+    uint64_t convert = final_n == req ? 0 : pixels * final_n * bytes + pixels * req * bytes;
+    if (bytes == 2) convert = max_u64(convert, pixels * req * 2 + pixels * req);
+    if (req == 2) convert = max_u64(convert, pixels * 3);
     uint64_t stb = p->idata_peak;
     stb = max_u64(stb, p->idata_cap + zpeak);
     stb = max_u64(stb, zcap + image);
@@ -249,8 +254,12 @@ image_verdict png_check(const uint8_t *d, size_t n, const image_limits *lim, ima
     if (v == IMAGE_OK) v = png_chunks(d, n, f, &p, r);
     if (v == IMAGE_OK && (p.idat_bytes > INT_MAX || p.filtered >= INT_MAX))
         v = IMAGE_TOO_MUCH_MEMORY; /* past stb_image's int sizes */
+    /* Colour types 4 and 6 carry alpha; tRNS gives the others one. */
+    f->alpha = p.color == 4 || p.color == 6 || p.trns;
     if (v == IMAGE_OK)
-        v = gate_memory(f, n, lim, png_decode_bytes((uint64_t)f->width, (uint64_t)f->height, &p));
+        v = gate_memory(f, n, lim,
+                        png_decode_bytes((uint64_t)f->width, (uint64_t)f->height, &p,
+                                         lim->alpha && f->alpha ? 2 : 1));
     if (v == IMAGE_OK) v = png_inflate(d, n, &p, r);
     return v;
 }

@@ -81,12 +81,27 @@ static void refusal(image_verdict v, const image_facts *f, size_t size, const ch
     }
 }
 
-int gray_image_load_memory(const uint8_t *data, size_t size, const char *name, gray_image *image,
-                           char *err, size_t err_size) {
+/* Gray and alpha interleaved (stb_image's two channels) into the gray
+ * plane, in place (each pixel moves down; the buffer is not shrunk, so the
+ * peak stays the decode's), and an alpha plane; 0, or -1 without memory. */
+static int split_alpha(uint8_t *px, int32_t w, int32_t h, gray_image *alpha) {
+    const size_t n = (size_t)w * (size_t)h;
+    if (gray_image_alloc(alpha, w, h) != 0) return -1;
+    for (size_t k = 0; k < n; ++k) alpha->pixels[k] = px[2 * k + 1];
+    for (size_t k = 0; k < n; ++k) px[k] = px[2 * k];
+    return 0;
+}
+
+/* gray_image_load_memory(), with the image's alpha into *alpha if alpha is
+ * not NULL (pixels NULL if it has none). */
+static int load_memory(const uint8_t *data, size_t size, const char *name, gray_image *image,
+                       gray_image *alpha, char *err, size_t err_size) {
     image->pixels = NULL;
     image->width = image->height = 0;
+    if (alpha != NULL) *alpha = *image;
     const image_limits limits = {EVOREG_MAX_DIMENSION, TOOL_MAX_PIXELS,
-                                 TOOL_MAX_DECODE_BYTES < INT_MAX ? TOOL_MAX_DECODE_BYTES : INT_MAX};
+                                 TOOL_MAX_DECODE_BYTES < INT_MAX ? TOOL_MAX_DECODE_BYTES : INT_MAX,
+                                 alpha != NULL};
     image_facts facts;
     char why[256];
     const image_verdict v = image_check(data, size, &limits, &facts, why, sizeof why);
@@ -94,8 +109,11 @@ int gray_image_load_memory(const uint8_t *data, size_t size, const char *name, g
         refusal(v, &facts, size, why, name, err, err_size);
         return -1;
     }
+    /* Gray, or gray and alpha: stb_image converts the gray alike either way. */
+    const int with_alpha = alpha != NULL && facts.alpha;
     int w = 0, h = 0, channels = 0;
-    unsigned char *px = stbi_load_from_memory(data, (int)size, &w, &h, &channels, 1);
+    unsigned char *px =
+        stbi_load_from_memory(data, (int)size, &w, &h, &channels, with_alpha ? 2 : 1);
     if (px == NULL) {
         snprintf(err, err_size, "%s: corrupt or truncated image: %s", name, stbi_failure_reason());
         return -1;
@@ -106,10 +124,25 @@ int gray_image_load_memory(const uint8_t *data, size_t size, const char *name, g
         stbi_image_free(px);
         return -1;
     }
+    if (with_alpha && split_alpha(px, w, h, alpha) != 0) {
+        snprintf(err, err_size, "%s: out of memory for the image's alpha", name);
+        stbi_image_free(px);
+        return -1;
+    }
     image->pixels = px;
     image->width = w;
     image->height = h;
     return 0;
+}
+
+int gray_image_load_memory(const uint8_t *data, size_t size, const char *name, gray_image *image,
+                           char *err, size_t err_size) {
+    return load_memory(data, size, name, image, NULL, err, err_size);
+}
+
+int gray_image_load_memory_alpha(const uint8_t *data, size_t size, const char *name,
+                                 gray_image *image, gray_image *alpha, char *err, size_t err_size) {
+    return load_memory(data, size, name, image, alpha, err, err_size);
 }
 
 /* The whole file, up to the decode limit (which bounds the file too: the
@@ -146,9 +179,11 @@ static uint8_t *read_file(FILE *f, const char *path, size_t first, size_t *size,
     return buf;
 }
 
-int gray_image_load(const char *path, gray_image *image, char *err, size_t err_size) {
+static int load_file(const char *path, gray_image *image, gray_image *alpha, char *err,
+                     size_t err_size) {
     image->pixels = NULL;
     image->width = image->height = 0;
+    if (alpha != NULL) *alpha = *image;
     struct stat st;
     if (stat(path, &st) != 0) {
         snprintf(err, err_size, "%s: cannot read image: %s", path, strerror(errno));
@@ -174,9 +209,18 @@ int gray_image_load(const char *path, gray_image *image, char *err, size_t err_s
                               err, err_size);
     fclose(f);
     if (data == NULL) return -1;
-    const int status = gray_image_load_memory(data, size, path, image, err, err_size);
+    const int status = load_memory(data, size, path, image, alpha, err, err_size);
     free(data);
     return status;
+}
+
+int gray_image_load(const char *path, gray_image *image, char *err, size_t err_size) {
+    return load_file(path, image, NULL, err, err_size);
+}
+
+int gray_image_load_alpha(const char *path, gray_image *image, gray_image *alpha, char *err,
+                          size_t err_size) {
+    return load_file(path, image, alpha, err, err_size);
 }
 
 static void write_to_stream(void *context, void *data, int size) {

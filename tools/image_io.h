@@ -48,15 +48,16 @@ int gray_image_alloc(gray_image *image, int32_t width, int32_t height);
 int rgb_image_alloc(rgb_image *image, int32_t width, int32_t height);
 
 /* Load an image as 8-bit gray, converted by stb_image: (77 R + 150 G +
- * 29 B) >> 8, alpha dropped. Accepted: PNG (any bit depth, colour type and
- * interlacing), JPEG (baseline and progressive Huffman-coded, 8-bit, 1, 3
- * or 4 components), BMP (uncompressed or bit fields, 1 to 32 bits per
- * pixel) and binary PGM/PPM (P5, P6) of maximum value 255. Anything else is
- * refused by its first bytes, before stb_image sees it; so is a file whose
- * header is unsound, whose data is cut short or malformed (PNG chunk
- * lengths and CRCs, inflated size and Adler-32; every JPEG segment, table
- * and scan's entropy-coded data; BMP and PNM sizes), that has no pixels,
- * that is too large (TOOL_MAX_PIXELS) or whose decode would need more than
+ * 29 B) >> 8, alpha dropped (gray_image_load_alpha() keeps it). Accepted:
+ * PNG (any bit depth, colour type and interlacing), JPEG (baseline and
+ * progressive Huffman-coded, 8-bit, 1, 3 or 4 components), BMP
+ * (uncompressed or bit fields, 1 to 32 bits per pixel) and binary PGM/PPM
+ * (P5, P6) of maximum value 255. Anything else is refused by its first
+ * bytes, before stb_image sees it; so is a file whose header is unsound,
+ * whose data is cut short or malformed (PNG chunk lengths and CRCs,
+ * inflated size and Adler-32; every JPEG segment, table and scan's
+ * entropy-coded data; BMP and PNM sizes), that has no pixels, that is too
+ * large (TOOL_MAX_PIXELS) or whose decode would need more than
  * TOOL_MAX_DECODE_BYTES. On failure returns -1, leaves image empty and
  * writes a one-line reason, naming the file, to err. */
 int gray_image_load(const char *path, gray_image *image, char *err, size_t err_size);
@@ -65,6 +66,17 @@ int gray_image_load(const char *path, gray_image *image, char *err, size_t err_s
  * calls this); name stands for the file in messages. */
 int gray_image_load_memory(const uint8_t *data, size_t size, const char *name, gray_image *image,
                            char *err, size_t err_size);
+
+/* gray_image_load() and gray_image_load_memory() that also keep the
+ * image's alpha, when it has one (a PNG with an alpha channel, colour type
+ * 4 or 6, or with transparency, tRNS), in *alpha, an image of its size
+ * (free it too); alpha->pixels NULL when it has none. The gray pixels are
+ * the same bytes as without alpha (stb_image's conversion to gray and alpha
+ * computes the gray alike), and the decode limit counts the alpha. */
+int gray_image_load_alpha(const char *path, gray_image *image, gray_image *alpha, char *err,
+                          size_t err_size);
+int gray_image_load_memory_alpha(const uint8_t *data, size_t size, const char *name,
+                                 gray_image *image, gray_image *alpha, char *err, size_t err_size);
 
 /* Write a PNG through a temporary file renamed into place (out_file.h):
  * either the whole file appears or nothing does. 0, or -1 with a reason. */
