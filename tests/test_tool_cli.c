@@ -13,7 +13,9 @@
  * --seed and repeated options refused, notes on a swapped or flat input, an
  * overlay that tells an unreliable match, progress as a fraction done; and
  * --objective, said in every output, finding a template of another
- * contrast that the default SSD does not. */
+ * contrast that the default SSD does not; and the template mask, --mask
+ * FILE or a PNG template's alpha, said in every output, finding an
+ * occluded template that no mask does not. */
 #define _XOPEN_SOURCE 700  /* realpath */
 #include <math.h>
 #include <setjmp.h>
@@ -29,6 +31,7 @@
 
 #include <cmocka.h>
 #include <stb_image.h>
+#include <stb_image_write.h>
 
 #include "../include/evoreg.h"
 #include "../tools/config_build.h"
@@ -1908,6 +1911,245 @@ static void matches_lists_every_copy(void **state) {
     assert_refusals(cases, sizeof cases / sizeof cases[0]);
 }
 
+/* ---- the template mask ---------------------------------------------------- */
+
+/* The scratch folder's PNG `name`, channels bytes a pixel. */
+static void write_png(const char *name, int w, int h, int channels, const unsigned char *px) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/%s", scratch, name);
+    if (!stbi_write_png(path, w, h, channels, px, w * channels)) fail_msg("cannot write %s", path);
+}
+
+enum { OCC_W = 144, OCC_H = 112 };
+static const evoreg_pose occluded_truth = {60, 40, 0.625f};
+/* Each template with alpha and its twin without: gray and RGBA. */
+static const char *const occluded_twins[2][2] = {{"occluded.png", "occluded_gray.png"},
+                                                  {"occluded_rgba.png", "occluded_rgb.png"}};
+
+/* synth's template of astronaut's 90x70 crop at (60, 40), 144x112, its
+ * right 30% (43 columns) covered by a black and white checkerboard of 6 px
+ * squares, unlike anything in the scene: occluded.png gray and alpha (0
+ * over the checkerboard, 255 elsewhere), occluded_gray.png its gray alone,
+ * occluded_mask.pgm its alpha as a gray file, occluded_full.png its gray
+ * with alpha 255 everywhere; occluded_rgba.png and occluded_rgb.png the
+ * same tinted (each channel its own function of the gray), with and
+ * without that alpha. */
+static void make_occluded_case(void) {
+    assert_int_equal(run("synth data/astronaut.png --crop 60,40,90,70 --upscale 1.6 -o %s/occ.png",
+                         scratch), 0);
+    int w, h;
+    unsigned char *px = load_image("occ.png", 1, &w, &h);
+    assert_int_equal(w, OCC_W);
+    assert_int_equal(h, OCC_H);
+    static unsigned char gray[OCC_W * OCC_H], ga[2 * OCC_W * OCC_H], full[2 * OCC_W * OCC_H],
+        rgba[4 * OCC_W * OCC_H], rgb[3 * OCC_W * OCC_H], pgm[32 + OCC_W * OCC_H];
+    const int head = snprintf((char *)pgm, 32, "P5\n%d %d\n255\n", w, h);
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            const int k = j * w + i, covered = i >= w - 43;
+            const unsigned char v = covered ? ((i / 6 + j / 6) % 2 ? 255 : 0) : px[k];
+            const unsigned char a = covered ? 0 : 255;
+            const unsigned char c[3] = {v, (unsigned char)(255 - v / 2), (unsigned char)(v / 3)};
+            gray[k] = v, ga[2 * k] = full[2 * k] = v, ga[2 * k + 1] = a, full[2 * k + 1] = 255;
+            pgm[head + k] = a;
+            memcpy(rgb + 3 * k, c, 3), memcpy(rgba + 4 * k, c, 3), rgba[4 * k + 3] = a;
+        }
+    stbi_image_free(px);
+    write_png("occluded.png", w, h, 2, ga);
+    write_png("occluded_gray.png", w, h, 1, gray);
+    write_png("occluded_full.png", w, h, 2, full);
+    write_png("occluded_rgba.png", w, h, 4, rgba);
+    write_png("occluded_rgb.png", w, h, 3, rgb);
+    write_bytes("occluded_mask.pgm", pgm, (size_t)head + (size_t)(w * h));
+}
+
+/* The JSON object in out from the field key on. */
+static const char *json_from(const char *key) {
+    char pattern[64];
+    snprintf(pattern, sizeof pattern, "\"%s\": ", key);
+    const char *at = strstr(out, pattern);
+    if (at == NULL) fail_msg("no %s in %s", key, out);
+    return at;
+}
+
+/* For each pair of twins (occluded_twins): register's JSON of twin
+ * which[0] (0 with alpha, 1 without) with options opts[0] (%s: the scratch
+ * folder), its "mask" masks[0], and of twin which[1] with opts[1] and
+ * masks[1], both exit status 0, print the same from field `from` on. */
+static void assert_twins_alike(const int which[2], const char *const opts[2],
+                               const char *const masks[2], const char *from) {
+    static char before[sizeof out];
+    for (int k = 0; k < 2; ++k)
+        for (int i = 0; i < 2; ++i) {
+            char tail[128], mask[64];
+            snprintf(tail, sizeof tail, opts[i], scratch);
+            assert_int_equal(run("register data/astronaut.png %s/%s %s --json --accept-unreliable",
+                                 scratch, occluded_twins[k][which[i]], tail), 0);
+            snprintf(mask, sizeof mask, "\"mask\": \"%s\", \"pose\": ", masks[i]);
+            if (strstr(out, mask) == NULL) fail_msg("no '%s' in %s", mask, out);
+            if (i == 0) strcpy(before, json_from(from));
+            else if (strcmp(json_from(from), before) != 0)
+                fail_msg("%s %s, then %s %s:\n%s\n%s", occluded_twins[k][which[0]], opts[0],
+                         occluded_twins[k][which[1]], tail, before, json_from(from));
+        }
+}
+
+/* A mask of another size than the template's is bad input naming both
+ * sizes, for register and for a batch's pair (which is then bad input on
+ * its line, the others run); so is a mask, given or the alpha, that counts
+ * no pixel; --mask and --no-mask together, an unreadable mask and the
+ * commands that read no template refuse them. */
+static void mask_of_another_size_is_refused(void **state) {
+    (void)state;
+    make_occluded_case();
+    static unsigned char zero[32 + OCC_W * OCC_H], clear[2 * OCC_W * OCC_H];
+    const int head = snprintf((char *)zero, 32, "P5\n%d %d\n255\n", OCC_W, OCC_H);
+    write_bytes("zero.pgm", zero, (size_t)head + OCC_W * OCC_H);
+    for (int k = 0; k < OCC_W * OCC_H; ++k) clear[2 * k] = (unsigned char)(k * 7);
+    write_png("clear.png", OCC_W, OCC_H, 2, clear);
+    char size[512], none[256], alpha[256];
+    snprintf(size, sizeof size, "--mask data/coins.png is 256x256 and the template "
+             "%s/occluded_gray.png is 144x112: the mask must be the template's size", scratch);
+    snprintf(none, sizeof none, "--mask %s/zero.pgm is 0 everywhere: it counts no pixel of the "
+             "template", scratch);
+    snprintf(alpha, sizeof alpha, "%s/clear.png: its alpha, the template's mask, is 0 "
+             "everywhere: it counts no pixel (--no-mask ignores it)", scratch);
+    const refusal cases[] = {
+        {"register data/astronaut.png %s/occluded_gray.png --mask data/coins.png", "register",
+         size},
+        {"register data/astronaut.png %s/occluded.png --mask %s/zero.pgm", "register", none},
+        {"register data/astronaut.png %s/clear.png", "register", alpha},
+        {"register data/astronaut.png %s/occluded.png --mask %s/occluded_mask.pgm --no-mask",
+         "register", "--mask and --no-mask: give one (--mask FILE counts its nonzero pixels; "
+         "--no-mask counts every pixel)"},
+        {"register data/astronaut.png %s/occluded.png --mask %s/missing.pgm", "register",
+         "--mask: /"},
+        {"register data/astronaut.png data/coins.png --mask", "register", "--mask: missing value"},
+        {"register data/astronaut.png data/coins.png --no-mask --no-mask", "register",
+         "--no-mask: given more than once (give each option once)"},
+        {"batch data/astronaut.png %s/occluded.png --mask %s/missing.pgm", "batch", "--mask: /"},
+        {"bench --paper-case data/astronaut.png --mask %s/occluded_mask.pgm", "bench",
+         "--mask applies to register and batch only (see evoreg bench --help)"},
+        {"synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/t.png --no-mask", "synth",
+         "--no-mask applies to register and batch only (see evoreg synth --help)"},
+    };
+    /* The unreadable mask's line names it (its path is the scratch folder's). */
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        if (strcmp(cases[k].message, "--mask: /") != 0) {
+            assert_refusals(&cases[k], 1);
+            continue;
+        }
+        assert_int_equal(run(cases[k].args, scratch, scratch), 2);
+        assert_string_equal(out, "");
+        assert_error_line(cases[k].command, "/missing.pgm: cannot read image: No such file");
+    }
+    assert_no_file_like("t.png");
+    /* With --no-mask the clear alpha is no mask: the template runs. */
+    assert_int_equal(run("register data/astronaut.png %s/clear.png --no-mask --accept-unreliable",
+                         scratch), 0);
+
+    /* batch: the pair whose template is not the mask's size is bad input on its line. */
+    assert_int_equal(run("batch data/astronaut.png %s/occluded_gray.png data/coins.png --mask "
+                         "%s/occluded_mask.pgm", scratch, scratch), 2);
+    char want[512];
+    snprintf(want, sizeof want, "\ndata/astronaut.png data/coins.png: bad input: --mask "
+             "%s/occluded_mask.pgm is 144x112 and the template data/coins.png is 256x256: the mask "
+             "must be the template's size\n", scratch);
+    assert_non_null(strstr(out, want));
+    assert_non_null(strstr(out, ", mask file): "));
+    assert_non_null(strstr(out, "2 pairs: 1 matched, 0 no match, 1 bad input\n"));
+}
+
+/* A PNG template's alpha is its mask: the run is, field for field, the
+ * run of its gray with that alpha written as a gray file and given as
+ * --mask, for a gray+alpha PNG and for RGBA (its gray stb_image's, as
+ * without alpha); what ran says which mask, in text, JSON and batch. */
+static void alpha_masks_as_the_same_gray_file_does(void **state) {
+    (void)state;
+    make_occluded_case();
+    const int which[2] = {0, 1};
+    const char *const opts[2] = {"", "--mask %s/occluded_mask.pgm"};
+    const char *const masks[2] = {"alpha", "file"};
+    assert_twins_alike(which, opts, masks, "pose");
+    assert_non_null(strstr(out, "\"preprocess_factor\": null, \"mask\": \"file\", \"pose\": "));
+    assert_int_equal(run("register data/astronaut.png %s/occluded.png", scratch), 0);
+    assert_non_null(strstr(out, "\nauto (pyramid, objective zncc, mask alpha): "));
+    assert_int_equal(run("register data/astronaut.png %s/occluded_gray.png --mask "
+                         "%s/occluded_mask.pgm", scratch, scratch), 0);
+    assert_non_null(strstr(out, "\nauto (pyramid, objective zncc, mask file): "));
+    assert_int_equal(run("batch data/astronaut.png %s/occluded.png %s/occluded_gray.png", scratch,
+                         scratch), 1);
+    assert_non_null(strstr(out, "occluded.png: x=60 y=40 s=0.625 footprint 90x70 "));
+    assert_non_null(strstr(out, "; auto (pyramid, objective zncc, mask alpha): "));
+    assert_non_null(strstr(out, "; auto (pyramid, objective zncc): "));
+}
+
+/* --no-mask is the template without its alpha, byte for byte but its name;
+ * so is a template without alpha, "mask": "none". An alpha 255 everywhere
+ * is passed as the mask, which the library runs as none: the same pose,
+ * verdict and work as the gray file's (only the workspace, which keeps
+ * room for the footprints' masks, grows). */
+static void no_mask_is_the_template_without_alpha(void **state) {
+    (void)state;
+    make_occluded_case();
+    const int which[2] = {1, 0};
+    const char *const opts[2] = {"", "--no-mask"}, *const masks[2] = {"none", "none"};
+    assert_twins_alike(which, opts, masks, "method");
+    assert_int_equal(run("register data/astronaut.png %s/occluded_full.png --json "
+                         "--accept-unreliable", scratch), 0);
+    assert_non_null(strstr(out, "\"mask\": \"alpha\", \"pose\": "));
+    const size_t work = (size_t)(json_from("workspace_bytes") - json_from("pose"));
+    static char full[sizeof out];
+    strcpy(full, json_from("pose"));
+    const double bytes = json_number(out, "workspace_bytes");
+    assert_int_equal(run("register data/astronaut.png %s/occluded_gray.png --json "
+                         "--accept-unreliable", scratch), 0);
+    assert_int_equal((size_t)(json_from("workspace_bytes") - json_from("pose")), work);
+    assert_memory_equal(json_from("pose"), full, work);
+    assert_string_equal(json_from("workspace_limit"), strstr(full, "\"workspace_limit\": "));
+    assert_true(bytes > json_number(out, "workspace_bytes"));
+}
+
+/* The occluded template (30% of it a checkerboard the scene does not
+ * have): with its mask, the alpha or the gray file, it is found at its
+ * crop's pose, reliable. Without, the checkerboard's mismatch makes the
+ * crop's pose no minimum: the run lands elsewhere, at an error below the
+ * error at the crop's pose (the exhaustive's there), and is no reliable
+ * match. */
+static void mask_finds_an_occluded_template(void **state) {
+    (void)state;
+    make_occluded_case();
+    const char *masked[] = {"%s/occluded.png", "%s/occluded_gray.png --mask %s/occluded_mask.pgm"};
+    for (int k = 0; k < 2; ++k) {
+        char args[256];
+        snprintf(args, sizeof args, "register data/astronaut.png %s --json", masked[k]);
+        assert_int_equal(run(args, scratch, scratch), 0);
+        const evoreg_pose found = {(int32_t)json_number(out, "x"), (int32_t)json_number(out, "y"),
+                                   (float)json_number(out, "s")};
+        float d;
+        assert_ok(evoreg_distance(OCC_W, OCC_H, found, occluded_truth, &d));
+        if (!(d < 1)) fail_msg("masked (%s): found (%d, %d, %.4f), d = %.2f", masked[k], found.x,
+                               found.y, (double)found.s, (double)d);
+        assert_non_null(strstr(out, "\"reliable\": true"));
+    }
+    assert_int_equal(run("register data/astronaut.png %s/occluded_gray.png --method exhaustive "
+                         "--bounds 60,40,60,40 --scale-min 0.625 --scale-max 0.625 --json "
+                         "--accept-unreliable", scratch), 0);
+    assert_non_null(strstr(out, "\"footprint\": {\"width\": 90, \"height\": 70}"));
+    const double at_truth = json_number(out, "error");
+    assert_int_equal(run("register data/astronaut.png %s/occluded_gray.png --json", scratch), 1);
+    assert_non_null(strstr(out, "\"mask\": \"none\", "));
+    assert_non_null(strstr(out, "\"reliable\": false"));
+    assert_one_line("no reliable match (score ");
+    const evoreg_pose found = {(int32_t)json_number(out, "x"), (int32_t)json_number(out, "y"),
+                               (float)json_number(out, "s")};
+    float d;
+    assert_ok(evoreg_distance(OCC_W, OCC_H, found, occluded_truth, &d));
+    if (!(d >= 1) || !(json_number(out, "error") < at_truth))
+        fail_msg("no mask: found (%d, %d, %.4f), error %g, d = %.1f; at the crop's pose %g",
+                 found.x, found.y, (double)found.s, json_number(out, "error"), (double)d, at_truth);
+}
+
 int main(int argc, char **argv) {
     (void)argc;
     /* build/.../tests/test_tool_cli -> build/.../evoreg */
@@ -1959,6 +2201,10 @@ int main(int argc, char **argv) {
         cmocka_unit_test(objective_is_chosen_and_reported),
         cmocka_unit_test(zncc_finds_a_template_of_another_contrast),
         cmocka_unit_test(matches_lists_every_copy),
+        cmocka_unit_test(mask_of_another_size_is_refused),
+        cmocka_unit_test(alpha_masks_as_the_same_gray_file_does),
+        cmocka_unit_test(no_mask_is_the_template_without_alpha),
+        cmocka_unit_test(mask_finds_an_occluded_template),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
     char command[128];

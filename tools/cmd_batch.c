@@ -180,12 +180,13 @@ static pair_status run_pair(register_options *o, const pair *p, scene_cache *sce
     pair_status st = PAIR_BAD_INPUT;
     registration g;
     int ran = 0;
-    gray_image tmpl = {NULL, 0, 0};
+    gray_image tmpl = {NULL, 0, 0}, alpha = {NULL, 0, 0};
     const gray_image *scene = scene_for(scenes, p->scene);
     if (scene == NULL) {
         snprintf(msg, sizeof msg, "%s", scenes->err);
-    } else if (gray_image_load(p->tmpl, &tmpl, msg, sizeof msg) == 0) {
-        const int code = register_run(o, scene, &tmpl, p->scene, p->tmpl, ws, &g, msg, sizeof msg);
+    } else if (register_load_template(o, p->tmpl, &tmpl, &alpha, msg, sizeof msg) == 0) {
+        const int code =
+            register_run(o, scene, &tmpl, &alpha, p->scene, p->tmpl, ws, &g, msg, sizeof msg);
         ran = code == EXIT_OK;
         if (code == EXIT_FAILED) st = PAIR_NO_MATCH;
         char note[512];
@@ -201,6 +202,7 @@ static pair_status run_pair(register_options *o, const pair *p, scene_cache *sce
     else
         print_text(o, p, st, ran ? &g : NULL, msg);
     fflush(stdout);
+    gray_image_free(&alpha);
     gray_image_free(&tmpl);
     return st;
 }
@@ -282,6 +284,7 @@ int cmd_batch(int argc, char **argv) {
         code = counts[PAIR_BAD_INPUT] ? EXIT_USAGE : counts[PAIR_NO_MATCH] ? EXIT_FAILED : EXIT_OK;
     }
     if (scenes.loaded) gray_image_free(&scenes.image);
+    register_options_free(&o);
     free(pairs.items);
     free(pairs.text);
     return code;

@@ -133,6 +133,8 @@ void register_options_init(register_options *o) {
     o->preprocess = PREPROCESS_DEFAULT;
 }
 
+void register_options_free(register_options *o) { gray_image_free(&o->mask); }
+
 int register_option(const char *command, int argc, char **argv, int *k, register_options *o) {
     const char *opt = argv[*k], *val;
     int used = config_option(command, argc, argv, k, &o->config);
@@ -156,6 +158,10 @@ int register_option(const char *command, int argc, char **argv, int *k, register
             cli_uint64(command, opt, val, &o->seed) != 0)
             return -1;
         o->seed_given = 1;
+    } else if (strcmp(opt, "--mask") == 0) {
+        if ((o->mask_path = cli_value(command, argc, argv, k)) == NULL) return -1;
+    } else if (strcmp(opt, "--no-mask") == 0) {
+        o->no_mask = 1;
     } else if (strcmp(opt, "--max-error") == 0) {
         if ((val = cli_value(command, argc, argv, k)) == NULL ||
             cli_double(command, opt, val, 0, 1e30, &o->max_error) != 0)
@@ -257,7 +263,70 @@ int register_options_resolve(const char *command, register_options *o) {
                          runs == EVOREG_PREPROCESS_PYRAMID
                              ? "always starts with the pyramid search"
                              : "has no pre-processing (it searches the whole grid)");
-    return config_options_apply(command, o->v, o->preprocess, c, DEFAULTS_LIBRARY);
+    if (o->mask_path != NULL && o->no_mask)
+        return cli_error(command, "--mask and --no-mask: give one (--mask FILE counts its nonzero "
+                         "pixels; --no-mask counts every pixel)");
+    const int code = config_options_apply(command, o->v, o->preprocess, c, DEFAULTS_LIBRARY);
+    if (code != 0 || o->mask_path == NULL) return code;
+    /* Read once, here: a batch's every template is masked by it. */
+    char err[512];
+    if (gray_image_load(o->mask_path, &o->mask, err, sizeof err) != 0)
+        return cli_error(command, "--mask: %s", err);
+    return 0;
+}
+
+int register_load_template(const register_options *o, const char *path, gray_image *tmpl,
+                           gray_image *alpha, char *msg, size_t msg_size) {
+    /* --mask replaces the alpha and --no-mask ignores it: neither reads it. */
+    if (o->mask_path != NULL || o->no_mask) {
+        alpha->pixels = NULL;
+        return gray_image_load(path, tmpl, msg, msg_size);
+    }
+    return gray_image_load_alpha(path, tmpl, alpha, msg, msg_size);
+}
+
+/* Whether some pixel of image is nonzero. */
+static int counts_some(const evoreg_image *image) {
+    const size_t n = (size_t)image->width * (size_t)image->height;
+    for (size_t k = 0; k < n; ++k)
+        if (image->pixels[k] != 0) return 1;
+    return 0;
+}
+
+/* The mask of the run (pixels NULL: none) and which it is, into g->mask:
+ * 0, or EXIT_USAGE with the reason in msg for a mask of another size than
+ * the template's or that counts no pixel (the library's EVOREG_ERR_MASK,
+ * said with the sizes and files). */
+static int choose_mask(const register_options *o, const gray_image *tmpl, const gray_image *alpha,
+                       const char *tmpl_name, evoreg_image *mask, registration *g, char *msg,
+                       size_t msg_size) {
+    const evoreg_image none = {NULL, 0, 0, 0};
+    *mask = none;
+    g->mask = "none";
+    if (o->mask_path != NULL) {
+        *mask = gray_image_view(&o->mask);
+        g->mask = "file";
+        if (mask->width != tmpl->width || mask->height != tmpl->height) {
+            snprintf(msg, msg_size, "--mask %s is %dx%d and the template %s is %dx%d: the mask "
+                     "must be the template's size", o->mask_path, mask->width, mask->height,
+                     tmpl_name, tmpl->width, tmpl->height);
+            return EXIT_USAGE;
+        }
+        if (!counts_some(mask)) {
+            snprintf(msg, msg_size, "--mask %s is 0 everywhere: it counts no pixel of the "
+                     "template", o->mask_path);
+            return EXIT_USAGE;
+        }
+    } else if (alpha != NULL && alpha->pixels != NULL) {
+        *mask = gray_image_view(alpha);
+        g->mask = "alpha";
+        if (!counts_some(mask)) {
+            snprintf(msg, msg_size, "%s: its alpha, the template's mask, is 0 everywhere: it "
+                     "counts no pixel (--no-mask ignores it)", tmpl_name);
+            return EXIT_USAGE;
+        }
+    }
+    return 0;
 }
 
 void workspace_free(workspace *ws) {
@@ -267,12 +336,15 @@ void workspace_free(workspace *ws) {
 }
 
 int register_run(register_options *o, const gray_image *scene, const gray_image *tmpl,
-                 const char *scene_name, const char *tmpl_name, workspace *ws, registration *g,
-                 char *msg, size_t msg_size) {
+                 const gray_image *alpha, const char *scene_name, const char *tmpl_name,
+                 workspace *ws, registration *g, char *msg, size_t msg_size) {
     const evoreg_image sv = gray_image_view(scene), tv = gray_image_view(tmpl);
+    /* The options with this template's mask. */
+    config_options c = o->config;
+    if (choose_mask(o, tmpl, alpha, tmpl_name, &c.mask, g, msg, msg_size) != 0) return EXIT_USAGE;
     size_t need = 0;
-    if (config_check(o->v, o->preprocess, &o->config, DEFAULTS_LIBRARY, &sv, &tv, scene_name,
-                     tmpl_name, &g->cfg, &need, msg, msg_size) != 0)
+    if (config_check(o->v, o->preprocess, &c, DEFAULTS_LIBRARY, &sv, &tv, scene_name, tmpl_name,
+                     &g->cfg, &need, msg, msg_size) != 0)
         return EXIT_USAGE;
     g->cfg.seed = o->seed;
     if (o->matches > 0) {
@@ -383,8 +455,10 @@ const char *register_objective_name(const registration *g) {
 
 void register_format_run(char *buf, size_t size, const register_options *o,
                          const registration *g) {
-    snprintf(buf, size, "%s (%s, objective %s)", o->v->label, register_preprocess_name(o, g),
-             register_objective_name(g));
+    /* A mask is named only when there is one: most runs have none. */
+    const int masked = strcmp(g->mask, "none") != 0;
+    snprintf(buf, size, "%s (%s, objective %s%s%s)", o->v->label, register_preprocess_name(o, g),
+             register_objective_name(g), masked ? ", mask " : "", masked ? g->mask : "");
 }
 
 /* register's five lines. */
@@ -471,6 +545,8 @@ void register_print_json(const register_options *o, const char *scene_name,
         printf(", \"preprocess_factor\": %u", cfg->simplex.preprocess_factor);
     else
         printf(", \"preprocess_factor\": null");
+    printf(", \"mask\": ");
+    cli_json_string(stdout, g->mask);
     /* Without an evaluation the library's pose is a placeholder: say none. */
     if (r->evaluations == 0)
         printf(", \"pose\": null, \"footprint\": null, \"centre\": null, \"effective_scale\": "
@@ -556,26 +632,30 @@ int cmd_register(int argc, char **argv) {
     if (register_options_resolve(cmd, &o) != 0) return EXIT_USAGE;
 
     char err[512];
-    if (overlay != NULL && out_check_name(overlay, "png", "PNG", err, sizeof err) != 0)
-        return cli_error(cmd, "--overlay: %s", err);
     /* Opened first, so that an unwritable path fails before any work. */
     out_file out = {NULL, NULL, NULL};
-    if (overlay != NULL && out_open(&out, overlay, err, sizeof err) != 0)
+    if (overlay != NULL && (out_check_name(overlay, "png", "PNG", err, sizeof err) != 0 ||
+                            out_open(&out, overlay, err, sizeof err) != 0)) {
+        register_options_free(&o);
         return cli_error(cmd, "--overlay: %s", err);
-    gray_image scene, tmpl;
+    }
+    gray_image scene, tmpl, alpha;
     if (gray_image_load(paths[0], &scene, err, sizeof err) != 0) {
         out_abort(&out);
+        register_options_free(&o);
         return cli_error(cmd, "%s", err);
     }
-    if (gray_image_load(paths[1], &tmpl, err, sizeof err) != 0) {
+    if (register_load_template(&o, paths[1], &tmpl, &alpha, err, sizeof err) != 0) {
         out_abort(&out);
         gray_image_free(&scene);
+        register_options_free(&o);
         return cli_error(cmd, "%s", err);
     }
     if (isatty(STDERR_FILENO)) run_timer_show(&o.timer, o.v->label);
     workspace ws = {NULL, 0};
     registration g;
-    int code = register_run(&o, &scene, &tmpl, paths[0], paths[1], &ws, &g, err, sizeof err);
+    int code = register_run(&o, &scene, &tmpl, &alpha, paths[0], paths[1], &ws, &g, err,
+                            sizeof err);
     if (code != EXIT_OK) {
         cli_error(cmd, "%s", err);
     } else {
@@ -605,7 +685,9 @@ int cmd_register(int argc, char **argv) {
     }
     out_abort(&out);
     workspace_free(&ws);
+    gray_image_free(&alpha);
     gray_image_free(&tmpl);
     gray_image_free(&scene);
+    register_options_free(&o);
     return code;
 }

@@ -125,6 +125,7 @@ static evoreg_status build(const variant *v, int preprocess, const config_option
     if (given(o, OPT_SCALE_STEP)) cfg->scale_step = (evoreg_real)o->value[OPT_SCALE_STEP];
     if (given(o, OPT_GRID_STRIDE)) cfg->grid_stride = (int32_t)o->value[OPT_GRID_STRIDE];
     if (o->certify) cfg->certify = 1;
+    cfg->mask = o->mask;
     if (v->tweak != NULL) v->tweak(cfg);
     if (given(o, OPT_T_START)) cfg->annealing.t_start = (evoreg_real)o->value[OPT_T_START];
     if (given(o, OPT_POPULATION)) cfg->genetic.population = (uint32_t)o->value[OPT_POPULATION];
@@ -314,10 +315,11 @@ int config_check(const variant *v, int preprocess, const config_options *o,
                                : 0;
     if (least != 0) {
         snprintf(msg, msg_size, "--workspace-limit %llu: too small; the smallest limit that fits "
-                 "%s (%s) on these images is %llu bytes (with no limit it takes %zu)",
+                 "%s (%s) on these images is %llu bytes (with no limit it takes %zu%s)",
                  (unsigned long long)cfg->workspace_limit, v->label,
                  preprocess_name(variant_preprocess(v, cfg->preprocess)),
-                 (unsigned long long)least, unlimited);
+                 (unsigned long long)least, unlimited,
+                 cfg->mask.pixels != NULL ? "; a run with a mask streams nothing" : "");
         return EXIT_USAGE;
     }
     config_refusal(msg, msg_size, v, preprocess, o, defaults, scene, tmpl, cfg, st);

@@ -72,6 +72,11 @@ static const char help_register[] =
     "                         squared difference normalised to zero mean, blind\n"
     "                         to brightness and contrast (a template from another\n"
     "                         picture), or ssd, the paper's (bench's protocol)\n"
+    "  --mask FILE            count only the template pixels where FILE, a gray\n"
+    "                         image of TEMPLATE's size (colour converted as\n"
+    "                         TEMPLATE), is nonzero; default: a PNG TEMPLATE's\n"
+    "                         alpha, if it has one (nonzero alpha counts)\n"
+    "  --no-mask              count every template pixel, its alpha ignored\n"
     "  --min-side N           pyramid: shortest footprint side searched at a\n"
     "                         coarse level, 4..64 (default 6)\n"
     "  --candidates N         pyramid: poses carried from level to level, 1..16\n"
@@ -115,6 +120,8 @@ static const char help_register[] =
     "the error above --max-error, stopped by --timeout or registration failed,\n"
     "with one line on stderr, the result still printed; 2 bad usage or input.\n"
     "A template larger than SCENE both ways, or flat, is noted on stderr.\n"
+    "The line of what ran names a mask, if the run had one: mask alpha or mask\n"
+    "file (--json's \"mask\": alpha, file or none).\n"
     "A progress line is drawn on stderr when stderr is a terminal and the run\n"
     "takes more than a quarter of a second: the share of --budget used so far\n"
     "(exhaustive without --budget: evaluations, fraction done unknown).\n";
@@ -134,7 +141,8 @@ static const char help_batch[] =
     "                         \"status\" and \"message\" after \"template\"; then the\n"
     "                         summary as an object\n"
     "  and every register option but --overlay, --matches and --min-score, for\n"
-    "  each pair (--timeout: each pair's own)\n"
+    "  each pair (--timeout: each pair's own; --mask FILE: the one mask of every\n"
+    "  template, each of FILE's size; by default each template's own alpha)\n"
     "A pair's line: SCENE TEMPLATE, then the pose, footprint and error, the\n"
     "verdict and the work, and why it is no match if it is not a match. A pair\n"
     "whose file cannot be read or whose config is refused has \"bad input:\n"
@@ -223,6 +231,8 @@ static const struct {
     {"--accept-unreliable", "register and batch"},
     {"--certify", "register and batch"},
     {"--timing", "register and batch"},
+    {"--mask", "register and batch"},
+    {"--no-mask", "register and batch"},
     {"--overlay", "register"},
     {"--matches", "register"},
     {"--min-score", "register"},

@@ -44,6 +44,9 @@ typedef struct config_options {
     evoreg_preprocess preprocess[PREPROCESS_KINDS];
     evoreg_objective objective;  /* --objective */
     int certify;               /* --certify */
+    /* The template's mask (register's --mask or the template's alpha, set
+     * per template); pixels NULL: none. */
+    evoreg_image mask;
 } config_options;
 
 /* If argv[*k] is one of the config options, parse its value (advancing *k)

@@ -27,20 +27,29 @@ typedef struct register_options {
     uint32_t matches;
     int min_score_given;
     double min_score;
+    /* --mask FILE or --no-mask; neither: a template's alpha, if it has
+     * one, is its mask. */
+    const char *mask_path;
+    int no_mask;
     /* Set by register_options_resolve(). */
     const variant *v;
     int preprocess;  /* an evoreg_preprocess or PREPROCESS_DEFAULT */
+    gray_image mask; /* --mask's image (pixels NULL without it) */
 } register_options;
 
 void register_options_init(register_options *o);
+
+/* Free what register_options_resolve() read (--mask's image). */
+void register_options_free(register_options *o);
 
 /* If argv[*k] is a registration option (every one of register's but
  * --overlay), parse it (advancing *k) and return 1; 0 if it is not; -1
  * after a message. */
 int register_option(const char *command, int argc, char **argv, int *k, register_options *o);
 
-/* Resolve the method variant and the pre-processing, and refuse any option
- * that would not change the run: 0, or EXIT_USAGE after a message. */
+/* Resolve the method variant and the pre-processing, refuse any option
+ * that would not change the run, and read --mask's image: 0, or EXIT_USAGE
+ * after a message. */
 int register_options_resolve(const char *command, register_options *o);
 
 /* A workspace kept from run to run, grown when a run needs more. */
@@ -61,15 +70,25 @@ typedef struct registration {
     double seconds;  /* the run's time; < 0 unless --timing */
     size_t workspace_bytes;  /* the workspace the run took (its config's need) */
     int32_t scene_w, scene_h;
+    const char *mask;  /* which mask the run counted by: "none", "alpha" or "file" */
 } registration;
 
-/* Register tmpl into scene with o (the names are for messages): EXIT_OK
- * with *out filled, or EXIT_USAGE (a config refused for these images) or
- * EXIT_FAILED (out of memory, the library failed) with a one-line reason in
- * msg (no command, no newline). */
+/* Read TEMPLATE at path as o asks: with its alpha (alpha->pixels NULL if
+ * it has none) unless --mask or --no-mask says to leave it. 0, or -1 with
+ * the reason, naming the file, in msg. Free both. */
+int register_load_template(const register_options *o, const char *path, gray_image *tmpl,
+                           gray_image *alpha, char *msg, size_t msg_size);
+
+/* Register tmpl into scene with o (the names are for messages), counting
+ * the template pixels --mask's image, else the template's alpha (NULL or
+ * pixels NULL: none), marks nonzero: EXIT_OK with *out filled, or
+ * EXIT_USAGE (a config refused for these images, a mask of another size
+ * than the template's or that counts no pixel) or EXIT_FAILED (out of
+ * memory, the library failed) with a one-line reason in msg (no command,
+ * no newline). */
 int register_run(register_options *o, const gray_image *scene, const gray_image *tmpl,
-                 const char *scene_name, const char *tmpl_name, workspace *ws, registration *out,
-                 char *msg, size_t msg_size);
+                 const gray_image *alpha, const char *scene_name, const char *tmpl_name,
+                 workspace *ws, registration *out, char *msg, size_t msg_size);
 
 /* Whether a run is a match (exit 0): 0 if so; else 1 with the first reason
  * it is not in msg, as register prints it ("no match: ...", "no reliable
@@ -101,7 +120,8 @@ const char *register_preprocess_name(const register_options *o, const registrati
 const char *register_objective_name(const registration *g);
 
 /* What ran, as the text lines say it: the variant's label, then its
- * pre-processing and objective, "auto (pyramid, objective ssd)". */
+ * pre-processing and objective, and its mask if it had one, "auto (pyramid,
+ * objective ssd)", "auto (pyramid, objective zncc, mask alpha)". */
 void register_format_run(char *buf, size_t size, const register_options *o,
                          const registration *g);
 
