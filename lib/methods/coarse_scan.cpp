@@ -16,6 +16,9 @@ bool coarse_search(Run &run, const ImageProblem &images, uint8_t *room, size_t r
     const evoreg_pyramid_config cfg = {kCoarseMinSide, kCoarseCandidates};
     PyramidStorage storage;
     storage.zero_mean = images.terms->zero_mean();
+    // A masked run's coarse templates keep their masks (and its levels').
+    storage.masked = images.terms->masked();
+    const uint32_t planes = storage.masked ? 2 : 1;
     const PyramidNeeds needs =
         PyramidSearch::needs(images.scene.width, images.scene.height, tw, th, s_min, s_max, cfg,
                              bounds[0], bounds[2], bounds[1], bounds[3]);
@@ -24,7 +27,7 @@ bool coarse_search(Run &run, const ImageProblem &images, uint8_t *room, size_t r
     const Footprint largest = footprint_of(tw, th, s_max);
     const size_t area = size_t((largest.w + 1) >> 1) * size_t((largest.h + 1) >> 1);
     const uint32_t slots = 4;
-    const size_t pool = FootprintCache::pool_for(slots, area);
+    const size_t pool = FootprintCache::pool_for(slots, area, planes);
     const size_t cache_bytes = pool == SIZE_MAX ? SIZE_MAX : FootprintCache::bytes(slots, pool);
     const size_t search_bytes = needs.bytes(storage);
     if (needs.plan.levels == 0 || cache_bytes == SIZE_MAX || search_bytes == SIZE_MAX ||
@@ -32,6 +35,7 @@ bool coarse_search(Run &run, const ImageProblem &images, uint8_t *room, size_t r
         return true;
     Arena arena(room, room_bytes);
     FootprintCache cache;
+    cache.set_planes(planes);
     PyramidSearch search;
     if (!cache.carve(arena, slots, area, pool) ||
         !search.carve(arena, images, cache, nullptr, cfg, storage, s_min, s_max, bounds[0],

@@ -284,6 +284,9 @@ size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
         total += round_up(sizeof(ScanMoments)) +
                  round_up(ScanMoments::entries_of(scan_width(scene_w, plan.levels)) * sizeof(uint32_t)) +
                  (st.streams ? round_up(ScanMoments::kPatches * sizeof(PatchMoments)) : 0);
+    if (kMaskBuilt && st.masked)
+        for (int t = 1; t <= tmpl_levels; ++t)
+            total += round_up(size_t(ImagePyramid::side(tmpl_w, t)) * size_t(ImagePyramid::side(tmpl_h, t)));
     if (!st.streams) return total;
     const size_t rows = local_rows_bytes(fw_max);
     const size_t band = band_bytes(st);
@@ -333,7 +336,7 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
         return false;
     if (images.terms->masked()) {
         // Each level's mask, and its pixels the means of those that count.
-        EVOREG_ASSERT(storage.tmpl_from <= 1 && storage.scene_from <= 1 && !storage.streams);
+        EVOREG_ASSERT(storage.masked && storage.tmpl_from <= 1 && storage.scene_from <= 1 && !storage.streams);
         size_t bytes = 0;
         for (int t = 1; t <= tmpl_levels_; ++t)
             bytes += round_up(size_t(tmpl_.width(t)) * size_t(tmpl_.height(t)));

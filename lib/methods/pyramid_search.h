@@ -69,6 +69,7 @@ struct PyramidStorage {
     int tmpl_from = 1;    // first stored template level
     bool streams = false; // carve the rows that streaming needs
     bool zero_mean = false;  // the zero-mean objective's prefix rows (ScanMoments)
+    bool masked = false;     // the template levels' masks (a masked run stores every level)
 };
 
 // What a search with some storage takes (PyramidSearch::needs()).

@@ -112,6 +112,7 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
         storage.tmpl_from = g.tmpl_from;
         storage.streams = g.streams;
         storage.zero_mean = terms_.zero_mean();
+        storage.masked = terms_.masked();
         if (!pyramid_.carve(arena_, images_, cache_, &taps_, cfg_.pyramid, storage,
                             real_from_api(cfg_.s_min), real_from_api(cfg_.s_max), cfg_.x_min,
                             cfg_.x_max, cfg_.y_min, cfg_.y_max))
