@@ -194,12 +194,18 @@ void masked_sums_match_loops(void **) {
         std::vector<uint8_t> a(as * size_t(h) + 1), t(ts * size_t(h) + 1), m(ts * size_t(h) + 1);
         for (auto &b : a) b = uint8_t(test_rand(&rng));
         for (auto &b : t) b = k == 0 ? 255 : uint8_t(test_rand(&rng));
-        for (auto &b : m) b = uint8_t(test_rand_range(&rng, 0, 3) != 0);
+        for (auto &b : m) b = test_rand_range(&rng, 0, 3) != 0 ? uint8_t(1 + test_rand_range(&rng, 0, 254)) : 0;
         if (k == 0)
             for (auto &b : a) b = 0;
         FootprintSums s;
         s.n_in = 3, s.ssd = 5;  // added to
-        add_masked_sums(s, a.data(), as, t.data(), m.data(), ts, w, h);
+        add_masked_sums(s, a.data(), as, t.data(), m.data(), ts, w, h, true);
+        // Without the moments: the counts and the SSD alone.
+        FootprintSums bare;
+        add_masked_sums(bare, a.data(), as, t.data(), m.data(), ts, w, h, false);
+        assert_int_equal(bare.n_in + 3, s.n_in);
+        assert_int_equal(bare.ssd + 5, s.ssd);
+        assert_true(bare.sa == 0 && bare.saa == 0 && bare.st == 0 && bare.stt == 0);
         uint64_t n = 3, ssd = 5, sa = 0, saa = 0, st = 0, stt = 0;
         for (int32_t j = 0; j < h; ++j)
             for (int32_t i = 0; i < w; ++i) {

@@ -59,22 +59,38 @@ uint64_t mask_count(const uint8_t *m, size_t stride, int32_t w, int32_t h) {
     return n;
 }
 
-void add_masked_sums(FootprintSums &s, const uint8_t *a, size_t a_stride, const uint8_t *t,
+namespace {
+
+// A row's sums in 32 bits (at most EVOREG_MAX_DIMENSION = 2^15 pixels of
+// 255^2 < 2^16 each), without branches, so that the compiler vectorises
+// it: a pixel that does not count is 0 on both sides and adds nothing. The
+// moments only if asked (kMoments).
+template <bool kMoments>
+void add_masked_rows(FootprintSums &s, const uint8_t *a, size_t a_stride, const uint8_t *t,
                      const uint8_t *m, size_t t_stride, int32_t w, int32_t h) {
     for (int32_t j = 0; j < h; ++j) {
         const uint8_t *ar = a + size_t(j) * a_stride;
         const uint8_t *tr = t + size_t(j) * t_stride, *mr = m + size_t(j) * t_stride;
-        // A row's sums in 32 bits: at most EVOREG_MAX_DIMENSION (2^15)
-        // pixels of 255^2 < 2^16 each.
         uint32_t n = 0, sa = 0, saa = 0, st = 0, stt = 0, ssd = 0;
         for (int32_t i = 0; i < w; ++i) {
-            if (mr[i] == 0) continue;
-            const uint32_t p = ar[i], q = tr[i];
+            const uint32_t k = mr[i] != 0, p = ar[i] * k, q = tr[i] * k;
             const int32_t d = int32_t(p) - int32_t(q);
-            n += 1, sa += p, saa += p * p, st += q, stt += q * q, ssd += uint32_t(d * d);
+            n += k, ssd += uint32_t(d * d);
+            if constexpr (kMoments) sa += p, saa += p * p, st += q, stt += q * q;
         }
-        s.n_in += n, s.sa += sa, s.saa += saa, s.st += st, s.stt += stt, s.ssd += ssd;
+        s.n_in += n, s.ssd += ssd;
+        if constexpr (kMoments) s.sa += sa, s.saa += saa, s.st += st, s.stt += stt;
     }
+}
+
+}  // namespace
+
+void add_masked_sums(FootprintSums &s, const uint8_t *a, size_t a_stride, const uint8_t *t,
+                     const uint8_t *m, size_t t_stride, int32_t w, int32_t h, bool moments) {
+    if (moments)
+        add_masked_rows<true>(s, a, a_stride, t, m, t_stride, w, h);
+    else
+        add_masked_rows<false>(s, a, a_stride, t, m, t_stride, w, h);
 }
 
 }  // namespace evoreg

@@ -35,11 +35,11 @@ void mask_shrink(const ImageView &mask, int32_t factor, uint8_t *dst);
 uint64_t mask_count(const uint8_t *m, size_t stride, int32_t w, int32_t h);
 
 // The sums of a w x h rectangle of the scene at a against the template at
-// t over the pixels whose mask m (t's rows and stride) counts: each adds
-// 1 to s.n_in and its terms to the SSD and the moments (all of them: the
-// objective's and the verdict's).
+// t over the pixels whose mask m (t's rows and stride) counts: each adds 1
+// to s.n_in and its term to the SSD, and to the moments if asked
+// (add_sums()'s).
 void add_masked_sums(FootprintSums &s, const uint8_t *a, size_t a_stride, const uint8_t *t,
-                     const uint8_t *m, size_t t_stride, int32_t w, int32_t h);
+                     const uint8_t *m, size_t t_stride, int32_t w, int32_t h, bool moments);
 
 }  // namespace evoreg
 

@@ -627,7 +627,7 @@ bool Certifier::clipped(int32_t x, int32_t y) {
         if (!ensure_template()) return by_run(x, y);
         if (!spend(uint64_t(fw_) * uint64_t(fh_))) return false;
         run_.count_coarse(1);
-        return offer(x, y, Error::error(footprint_sums(im_.scene, tmpl_, fw_, fh_, x, y, true, true),
+        return offer(x, y, Error::error(footprint_sums(im_.scene, tmpl_, fw_, fh_, x, y, Error::moments(*im_.terms), true),
                                         *im_.terms));
     }
     FootprintSums s = sums_of(c);

@@ -37,7 +37,7 @@ FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t f
         const size_t at = size_t(c.j0) * size_t(fw) + size_t(c.i0);
         if (c.n_in != 0)
             add_masked_sums(s, scene.row(y + c.j0) + (x + c.i0), scene.stride, t + at, m + at,
-                            size_t(fw), c.i1 - c.i0, c.j1 - c.j0);
+                            size_t(fw), c.i1 - c.i0, c.j1 - c.j0, moments);
         if (c.n_out != 0) s.n_out = mask_count(m, size_t(fw), fw, fh) - s.n_in;
         return s;
     }

@@ -49,7 +49,7 @@ __attribute__((always_inline)) inline FootprintSums sums_of(const Clip &c) {
 // A footprint's sums: the clip's counts and the kernels' sums over the
 // pixels inside (t as in footprint_error()), the moments too if asked.
 // masked: t's mask follows its pixels (footprint_cache.h), and the counts
-// and sums are over the pixels it counts (all the moments then); t is read
+// and sums are over the pixels it counts; t is read
 // even when the footprint misses the scene (its mask's count).
 FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t fw, int32_t fh,
                              int32_t x, int32_t y, bool moments, bool masked = false);
