@@ -652,6 +652,82 @@ void workspace_macros_count_the_mask(void **) {
     }
 }
 
+
+// (Review) A mask whose only counting pixel is isolated: at any scale but 1
+// every footprint pixel's bilinear sample weighs a pixel that does not
+// count, so every footprint counts nothing and every error is the worst.
+// A pose whose error is the worst is no match: not settled, in either
+// build (the fixed build's value_times(value_worst(), 1.25) saturates to
+// value_worst(), so rises_beyond()'s `v < limit` never holds and the
+// plateau is called settled; the float build says 0).
+void nothing_counted_is_not_settled(void **) {
+    test_image camera = image_load("camera.png");
+    const Pixels scene = crop(camera.view, 40, 40, 120, 100);
+    const Pixels tmpl = crop(scene.view, 30, 30, 40, 30);
+    Pixels mask = blank(40, 30, 40, 0);
+    mask.px[15 * 40 + 20] = 1;
+    const int methods[2][2] = {{EVOREG_METHOD_AUTO, EVOREG_PREPROCESS_PYRAMID},
+                               {EVOREG_METHOD_SIMPLEX, EVOREG_PREPROCESS_NONE}};
+    for (const auto &m : methods) {
+        evoreg_config c = config_for(scene.view, tmpl.view, EVOREG_OBJECTIVE_SSD);
+        c.method = evoreg_method(m[0]);
+        c.preprocess = evoreg_preprocess(m[1]);
+        c.s_min = EVOREG_REAL(0.7);
+        c.s_max = EVOREG_REAL(0.9);
+        c.mask = mask.view;
+        const evoreg_result r = run(scene.view, tmpl.view, c);
+        assert_true(r.evaluations > 0);
+        assert_int_equal(r.settled, 0);
+        assert_int_equal(r.reliable, 0);
+    }
+    image_free(&camera);
+}
+
+// (Review) A mask that counts every pixel runs as none (evoreg.h): its
+// workspace and its workspace limits too. It takes the masked workspace
+// (the cache twice, the levels' masks) and refuses any limit below it,
+// where the same run without the mask streams within the limit; the
+// tool's default (a PNG template's alpha is its mask) makes every opaque
+// RGBA template such a mask.
+void full_mask_workspace_is_no_masks(void **) {
+    test_image camera = image_load("camera.png");
+    const Occluded o = occluded_case(camera.view, 4);
+    Pixels full = blank(30, 25, 30, 255);
+    evoreg_config c = config_for(o.scene.view, o.tmpl.view, EVOREG_OBJECTIVE_SSD);
+    evoreg_config masked = c;
+    masked.mask = full.view;
+    size_t a = 0, b = 0;
+    assert_ok(evoreg_workspace_size(&c, 96, 80, 30, 25, &a));
+    assert_ok(evoreg_workspace_size(&masked, 96, 80, 30, 25, &b));
+    assert_int_equal(b, a);
+    c.workspace_limit = masked.workspace_limit = a * 3 / 4;
+    assert_ok(evoreg_workspace_size(&c, 96, 80, 30, 25, &a));
+    assert_ok(evoreg_workspace_size(&masked, 96, 80, 30, 25, &b));
+    assert_int_equal(b, a);
+    image_free(&camera);
+}
+
+
+// (Review) A mask of one row: at scale 1 its footprints count the row, at
+// other scales (the pyramid's levels, the polish's neighbours) most count
+// nothing, whose error is value_worst(). auto finds the template, reliable,
+// in both builds; but the fixed build's value_worst() is its saturation
+// bound (kQ47Max, value_saturated()), so Run::evaluate() reports the run
+// saturated ("less trustworthy") where the float build does not.
+void zero_count_footprints_do_not_saturate(void **) {
+    test_image camera = image_load("camera.png");
+    const Pixels scene = crop(camera.view, 40, 40, 120, 100);
+    const Pixels tmpl = crop(scene.view, 30, 30, 40, 30);
+    Pixels mask = blank(40, 30, 40, 0);
+    for (int32_t i = 0; i < 40; ++i) mask.px[15 * 40 + size_t(i)] = 1;
+    evoreg_config c = config_for(scene.view, tmpl.view, EVOREG_OBJECTIVE_SSD);
+    c.mask = mask.view;
+    const evoreg_result r = run(scene.view, tmpl.view, c);
+    assert_true(r.pose.x == 30 && r.pose.y == 30 && r.fw == 40 && r.fh == 30 && r.reliable == 1);
+    assert_int_equal(r.saturated, 0);
+    image_free(&camera);
+}
+
 }  // namespace
 
 int main(void) {
@@ -666,6 +742,9 @@ int main(void) {
         cmocka_unit_test(exhaustive_matches_brute_force),
         cmocka_unit_test(mask_is_checked),
         cmocka_unit_test(workspace_macros_count_the_mask),
+        cmocka_unit_test(nothing_counted_is_not_settled),
+        cmocka_unit_test(full_mask_workspace_is_no_masks),
+        cmocka_unit_test(zero_count_footprints_do_not_saturate),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
