@@ -332,7 +332,7 @@ bench-exhaustive: $(BENCH) ## Cost of the exact exhaustive over the paper case's
 sanitize: ## Run the tests under AddressSanitizer and UndefinedBehaviorSanitizer
 	$(Q)$(MAKE) $(SUBMAKE_FLAGS) test BUILD_ROOT=$(BUILD_ROOT)/sanitize EXTRA_TESTS=no \
 	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
-	  CXXFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
+	  CXXFLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -DEVOREG_CHECKED" \
 	  LDFLAGS="-fsanitize=address,undefined"
 
 # Coverage: the suites of make test (float, then fixed with the parity and

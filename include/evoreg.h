@@ -658,9 +658,14 @@ typedef struct evoreg_config {
      * template pixel counts when two or more of the four below it count,
      * and is then their mean (as the simplex grid's coarse template pixel
      * counts when every pixel of its block counts). A mask that
-     * counts every pixel runs as none (the same results, bit for bit).
-     * EVOREG_ERR_MASK for a mask of another size, a stride below its width
-     * or one that counts no pixel. A run with a mask keeps its resampled
+     * counts every pixel runs as none (the same results and workspace, bit
+     * for bit). EVOREG_ERR_MASK for a mask of another size, a stride below
+     * its width or one that counts no pixel. Away from scale 1 a footprint
+     * pixel weighs two template pixels a side, so a mask's parts thinner
+     * than two pixels (a line, a checkerboard, scattered pixels) count
+     * nowhere: a footprint none of whose pixels counts has an error worse
+     * than any other (it matches nothing) and is never settled, so the
+     * verdict is not reliable. A run with a mask keeps its resampled
      * footprints' masks beside them (the cache's bytes twice: see
      * EVOREG_MASK_CACHE_BYTES) and the template levels' masks, and streams
      * nothing (a workspace_limit below its default workspace is refused);

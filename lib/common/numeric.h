@@ -104,6 +104,10 @@ inline bool real_saturated(real v) { return !real_is_finite(v); }
 inline bool value_saturated(value v) { return !real_is_finite(v); }
 // Worse than any error the objective can return (at most 65025 + 30000 * 2^30).
 inline value value_worst() { return value(1e30); }
+// The error of a footprint with no pixel to compare (a mask that counts none
+// of its pixels): worse than any error of pixels, better than value_worst()
+// (no pose), and not saturated.
+inline value value_unmatched() { return value(1e29); }
 
 // num / den, den > 0. The integer quotient is exact; only the remainder's
 // fraction is rounded, so large sums keep precision.
@@ -356,6 +360,7 @@ inline bool real_is_finite(real) { return true; }
 inline bool real_saturated(real v) { return v.raw == INT32_MAX || v.raw == INT32_MIN; }
 inline bool value_saturated(value v) { return v.raw == kQ47Max || v.raw == -kQ47Max; }
 inline value value_worst() { return Q47::from_raw(kQ47Max); }
+inline value value_unmatched() { return Q47::from_raw(kQ47Max - 1); }
 
 // num / den rounded to nearest, den > 0: 64-bit quotient and remainder, so
 // no intermediate overflows. Not inlined: its two 64-bit divisions dwarf

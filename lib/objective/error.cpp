@@ -59,7 +59,7 @@ ZeroMeanError::Centred ZeroMeanError::centred(const FootprintSums &s) {
 }
 
 value ZeroMeanError::error(const FootprintSums &s, const ErrorTerms &terms) {
-    if (s.n_in == 0 && s.n_out == 0) return value_worst();
+    if (s.n_in == 0 && s.n_out == 0) return value_unmatched();
     const value outside = value_penalty(terms.penalty, s.n_out);
     if (s.n_in == 0) return outside;
     const Centred c = centred(s);

@@ -20,7 +20,8 @@ namespace evoreg {
 //     error = SSD / n_in + c * n_out
 // (c the penalty, c * n_out alone when no pixel is inside). Both objectives
 // give a footprint with no pixel at all (a mask that counts none of its
-// pixels) the worst error: it shows nothing to match.
+// pixels) value_unmatched(), worse than any error of pixels: it shows
+// nothing to match.
 struct SsdError {
     // Inlined always (-Os would not): a sweep's caller, n_out = 0, keeps
     // the ratio alone in its loop.
@@ -28,7 +29,7 @@ struct SsdError {
         // Wholly inside: c * 0 is +0 for a finite c >= 0 (validated), and
         // adding it changes no bit, in either build: the ratio alone, as
         // the sweeps' inner loops always had it.
-        if (s.n_out == 0) return s.n_in == 0 ? value_worst() : value_ratio(s.ssd, s.n_in);
+        if (s.n_out == 0) return s.n_in == 0 ? value_unmatched() : value_ratio(s.ssd, s.n_in);
         const value outside = value_penalty(penalty, s.n_out);
         return s.n_in == 0 ? outside : value_ratio(s.ssd, s.n_in) + outside;
     }

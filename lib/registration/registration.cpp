@@ -16,11 +16,7 @@ ImageView view_of(const evoreg_image &image) {
 // The config's mask, or none (pixels nullptr) if it has none or counts
 // every pixel (validated: the template's size, counting some).
 ImageView mask_of(const evoreg_config &cfg) {
-    const evoreg_image &m = cfg.mask;
-    if (!kMaskBuilt || m.pixels == nullptr) return ImageView{nullptr, 0, 0, 0};
-    const ImageView v = view_of(m);
-    const uint64_t all = uint64_t(v.width) * uint64_t(v.height);
-    return mask_count(v.pixels, v.stride, v.width, v.height) == all ? ImageView{nullptr, 0, 0, 0} : v;
+    return masks_pixels(cfg) ? view_of(cfg.mask) : ImageView{nullptr, 0, 0, 0};
 }
 
 }  // namespace

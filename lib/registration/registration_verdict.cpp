@@ -20,6 +20,9 @@ bool Registration::settled(Run &run, const evoreg_result &r) {
     int32_t x = r.pose.x, y = r.pose.y;
     real s = real_from_api(r.pose.s);
     value fx = run.best_f();  // the result's error
+    // A footprint with nothing to compare (a mask that counts none of its
+    // pixels) settles nothing.
+    if (!(fx < value_unmatched())) return false;
     const int32_t bounds[4] = {cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max};
     const auto cost = [&](real qs) {
         const Footprint f = footprint_of(tmpl_.width, tmpl_.height, qs);

@@ -107,6 +107,12 @@ evoreg_status check_mask(const evoreg_image &mask, int32_t tmpl_w, int32_t tmpl_
                                                                               : EVOREG_OK;
 }
 
+bool masks_pixels(const evoreg_config &cfg) {
+    const evoreg_image &m = cfg.mask;
+    if (!kMaskBuilt || m.pixels == nullptr) return false;
+    return mask_count(m.pixels, m.stride, m.width, m.height) < uint64_t(m.width) * uint64_t(m.height);
+}
+
 evoreg_status check_image(const evoreg_image *image) {
     if (image == nullptr || image->pixels == nullptr) return EVOREG_ERR_NULL;
     const evoreg_status st = check_dimensions(image->width, image->height);
@@ -190,7 +196,7 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (!objective_in_build(enum_value(cfg->objective))) return EVOREG_ERR_CONFIG;
     const evoreg_status mask = check_mask(cfg->mask, tmpl_w, tmpl_h);
     if (mask != EVOREG_OK) return mask;
-    const bool masked = kMaskBuilt && cfg->mask.pixels != nullptr;
+    const bool masked = masks_pixels(*cfg);
 
     Geometry out;
     const Footprint smallest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_min));

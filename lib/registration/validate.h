@@ -36,6 +36,9 @@ evoreg_status check_image(const evoreg_image *image);
 // EVOREG_ERR_MASK (EVOREG_ERR_CONFIG for any mask in a build without masks,
 // EVOREG_MASKS 0). Reads its pixels.
 evoreg_status check_mask(const evoreg_image &mask, int32_t tmpl_w, int32_t tmpl_h);
+// Whether a (checked) config's mask leaves some template pixel out: a mask
+// that counts every pixel runs, and is sized, as none. Reads its pixels.
+bool masks_pixels(const evoreg_config &cfg);
 
 // Copies the caller's config into *out, reading no more than its size
 // field says (evoreg.h, the ABI rule): EVOREG_ERR_NULL, or
