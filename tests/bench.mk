@@ -12,8 +12,10 @@ BENCH_KINDS_ARGS ?=
 ## BENCH_USER_ARGS   extra arguments of make bench-user, e.g. "--method simplex --cases 40"
 ## BENCH_KINDS_ARGS  extra arguments of make bench-kinds, e.g. "--cases 5"
 ## BENCH_STOP_ARGS   extra arguments of make bench-stop
+## BENCH_OCCLUSION_ARGS  extra arguments of make bench-occlusion, e.g. "--objective ssd"
+BENCH_OCCLUSION_ARGS ?=
 
-.PHONY: bench-user bench-kinds
+.PHONY: bench-user bench-kinds bench-occlusion
 
 # C, against the public header only; the archive needs no libstdc++.
 $(BENCH_USER): tests/bench_user.c $(LIB_A)
@@ -27,6 +29,9 @@ bench-user: $(BENCH_USER) ## Register user-like resized crops (and the paper cas
 
 bench-kinds: $(BENCH_USER) ## User-like crops and whole-scene templates of other kinds of image (text, chessboard, textures, microscopy...): a table per image
 	$(Q)$(BENCH_USER) --group kinds,kinds-native,whole --check-misses $(BENCH_KINDS_ARGS)
+
+bench-occlusion: $(BENCH_USER) ## User and kinds crops with 30% of the template replaced, registered without and with its mask
+	$(Q)$(BENCH_USER) --group occlusion,occlusion-kinds $(BENCH_OCCLUSION_ARGS)
 
 # How fast a stopped run returns (budget 1; a callback that stops at once).
 BENCH_STOP := $(BUILD)/tests/bench_stop

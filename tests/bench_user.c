@@ -40,8 +40,23 @@
  *                 four images pasted 2..5 times at sizes 0.67..1.5 of each
  *                 other into another; how often all K copies are the top K
  *                 matches, and the time; 120 scenes
+ *   occlusion     the user group's crops (the same ones for the same --seed),
+ *                 each with 30% of its pixels (--occlude F) replaced by
+ *                 another of the four images: one rectangle at a random
+ *                 place, aspect 0.5..2, the first round(F w h) of its pixels
+ *                 in raster order (exactly that many), filled from a random
+ *                 place of the other image (resized with stb_image_resize
+ *                 only where the rectangle is larger than it), after
+ *                 --change; each case registered twice, without cfg.mask
+ *                 and with the mask that counts exactly the pixels not
+ *                 replaced, reported as two groups (occlusion,
+ *                 occlusion+mask), then side by side with the ratio of
+ *                 their times (make bench-occlusion)
+ *   occlusion-kinds  the same on the kinds group's crops (DATA/kinds/256/),
+ *                 the occluder from another kind of image; 30 per image
  * --group takes one name, a comma-separated list of them, or all (the first
- * five; the kinds groups take longer: make bench-kinds runs those three).
+ * five; the kinds groups take longer: make bench-kinds runs those three;
+ * make bench-occlusion the occlusion groups).
  *
  * Success: |x - cx| <= 1, |y - cy| <= 1, |fw - w| <= 1, |fh - h| <= 1, with
  * (cx, cy) the crop's corner and w x h its size (the true footprint).
@@ -56,11 +71,14 @@
  * (result.reliable) on the wrong and the right poses and the same rule with
  * other thresholds; for each wrong pose whether the objective prefers it to
  * the truth (one evoreg_evaluate), and with --check-misses (user group)
- * whether the exhaustive method's minimum, over every footprint size, is
- * itself off the truth (an objective miss) or on it (a search miss).
+ * whether the exhaustive method's minimum, over every footprint size, with
+ * the run's objective and mask, is itself off the truth (an objective miss)
+ * or on it (a search miss). With a mask the exhaustive has no lower bound
+ * and evaluates every pose (minutes a case at 256x256): --skip-masked-check
+ * leaves the occlusion groups' masked runs out of it.
  *
- * The groups that crop images (user, small, kinds, kinds-native, whole)
- * end with a table per image: cases, found, objective and search misses
+ * The groups that crop images (user, small, kinds, kinds-native, whole,
+ * occlusion, occlusion-kinds) end with a table per image: cases, found, objective and search misses
  * (--check-misses, which runs the exhaustive there on every failure), ties
  * (wrong poses whose error equals the truth's), wrong poses with
  * reliable == 1, right ones with reliable == 0, median and
@@ -237,7 +255,9 @@ enum {
     G_KINDS = 32,
     G_KINDS_NATIVE = 64,
     G_WHOLE = 128,
-    G_INSTANCES = 256
+    G_INSTANCES = 256,
+    G_OCCLUSION = 512,
+    G_OCCLUSION_KINDS = 1024
 };
 
 static const struct {
@@ -246,7 +266,8 @@ static const struct {
 } kGroups[] = {{"user", G_USER},   {"paper", G_PAPER},   {"paper-bounds", G_PAPER_BOUNDS},
                {"sizes", G_SIZES}, {"small", G_SMALL},   {"kinds", G_KINDS},
                {"kinds-native", G_KINDS_NATIVE},        {"whole", G_WHOLE},
-               {"instances", G_INSTANCES},              {"all", G_ALL}};
+               {"instances", G_INSTANCES},              {"occlusion", G_OCCLUSION},
+               {"occlusion-kinds", G_OCCLUSION_KINDS},  {"all", G_ALL}};
 
 /* --change (change_template(), below): what another picture does to a
  * template. */
@@ -254,6 +275,10 @@ typedef enum { CHANGE_NONE, CHANGE_CONTRAST, CHANGE_GAMMA, CHANGE_NOISE, CHANGE_
 static const char *const kChangeNames[] = {"none", "contrast", "gamma", "noise", "blur"};
 #define CHANGE_KINDS (sizeof kChangeNames / sizeof kChangeNames[0])
 static change_kind template_change = CHANGE_NONE;
+
+/* --occlude F: the fraction of the template's pixels the occlusion groups
+ * replace. */
+static double occlude_fraction = 0.3;
 
 typedef struct options {
     long cases; /* -1: each group's default */
@@ -270,6 +295,7 @@ typedef struct options {
     uint32_t candidates;  /* 0: the default */
     unsigned groups;
     int check_misses;
+    int skip_masked_check; /* --skip-masked-check */
     int certify;          /* --certify: cfg.certify = 1 */
     const char *csv;
     int verbose;
@@ -279,7 +305,8 @@ typedef struct options {
 #define USAGE                                                                               \
     "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
     "[--workspace-limit BYTES] [--candidates N] " \
-    "[--group G[,G...]] [--change C] [--objective O] [--check-misses] [--certify] [--csv FILE] [--data DIR] [-v]"
+    "[--group G[,G...]] [--change C] [--objective O] [--occlude F] [--check-misses] " \
+    "[--skip-masked-check] [--certify] [--csv FILE] [--data DIR] [-v]"
 
 /* Bad usage: one line on stderr, exit 2. */
 static void usage_exit(const char *msg) {
@@ -290,22 +317,29 @@ static void usage_exit(const char *msg) {
 static void help_exit(void) {
     printf("%s\n"
            "  --cases N         cases per group (default: user 240, paper 50 seeds per row,\n"
-           "                    paper-bounds 100, sizes 40 per scene size, small 240;\n"
-           "                    per image: kinds 30, kinds-native 15, whole 7)\n"
+           "                    paper-bounds 100, sizes 40 per scene size, small 240,\n"
+           "                    occlusion 240; per image: kinds 30, kinds-native 15, whole 7,\n"
+           "                    occlusion-kinds 30)\n"
            "  --seed N          seed of the cases (SplitMix64; default 1)\n"
            "  --method NAME     override the default method (evoreg_method_name)\n"
            "  --budget N        override cfg.budget; --pixel-budget N: cfg.pixel_budget\n"
            "  --workspace-limit BYTES  cfg.workspace_limit (the same results, more slowly)\n"
            "  --candidates N    cfg.pyramid.candidates (pyramid candidates per band)\n"
            "  --group G[,G...]  user, paper, paper-bounds, sizes, small, kinds, kinds-native,\n"
-           "                    whole, instances; all (default): the first five\n"
+           "                    whole, instances, occlusion, occlusion-kinds; all (default):\n"
+           "                    the first five\n"
            "  --certify         cfg.certify: auto finishes with the proof (result.certified)\n"
            "  --objective O     override the default objective (ssd, zncc)\n"
            "  --change C        the cropping groups' templates changed after the resize, as\n"
            "                    another picture would: none (default), contrast (0.6..0.8 t\n"
            "                    + 20..40), gamma (0.6 or 1.6), noise (sigma 8), blur (sigma 1)\n"
+           "  --occlude F       the occlusion groups' fraction of template pixels replaced\n"
+           "                    (0 < F < 1; default 0.3)\n"
            "  --check-misses    run the exhaustive method on each failed case of the groups\n"
-           "                    that crop (user, small, kinds, kinds-native, whole)\n"
+           "                    that crop (user, small, kinds, kinds-native, whole,\n"
+           "                    occlusion, occlusion-kinds; with the run's objective and mask)\n"
+           "  --skip-masked-check  with --check-misses, not on the masked runs (with a mask\n"
+           "                    the exhaustive has no lower bound: every pose, minutes a case)\n"
            "  --csv FILE        one line per case; --data DIR: the images (tests/data)\n"
            "  -v                one line per case\n",
            USAGE);
@@ -339,6 +373,8 @@ static void parse_options(int argc, char **argv, options *o) {
             o->verbose = 1;
         } else if (strcmp(a, "--check-misses") == 0) {
             o->check_misses = 1;
+        } else if (strcmp(a, "--skip-masked-check") == 0) {
+            o->skip_masked_check = 1;
         } else if (strcmp(a, "--certify") == 0) {
             o->certify = 1;
         } else if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
@@ -368,6 +404,12 @@ static void parse_options(int argc, char **argv, options *o) {
             while (k < CHANGE_KINDS && (v == NULL || strcmp(kChangeNames[k], v) != 0)) ++k;
             if (k == CHANGE_KINDS) usage_exit("--change takes none, contrast, gamma, noise or blur");
             template_change = (change_kind)k, ++i;
+        } else if (strcmp(a, "--occlude") == 0) {
+            char *end = NULL;
+            occlude_fraction = strtod(v, &end);
+            if (end == v || *end != '\0' || !(occlude_fraction > 0 && occlude_fraction < 1))
+                usage_exit("--occlude takes a fraction F, 0 < F < 1");
+            ++i;
         } else if (strcmp(a, "--data") == 0) {
             o->data = v, ++i;
         } else if (strcmp(a, "--objective") == 0) {
@@ -401,8 +443,8 @@ static void parse_options(int argc, char **argv, options *o) {
                     ++k;
                 if (k == sizeof kGroups / sizeof *kGroups)
                     usage_exit("--group takes user, paper, paper-bounds, sizes, small, kinds, "
-                               "kinds-native, whole, instances or all, or a comma-separated list "
-                               "of them");
+                               "kinds-native, whole, instances, occlusion, occlusion-kinds or "
+                               "all, or a comma-separated list of them");
                 o->groups |= kGroups[k].bits;
                 g += len + (g[len] == ',');
             }
@@ -428,6 +470,7 @@ typedef struct bench_case {
     int set_seed;       /* cfg.seed = seed */
     uint64_t seed;
     int exhaustive_check; /* --check-misses applies (user group) */
+    const image *mask;    /* cfg.mask (not owned); NULL: none */
 } bench_case;
 
 typedef struct record {
@@ -497,10 +540,45 @@ static evoreg_real truth_scale(int tw, int th, int w, int h, int32_t *fw, int32_
     return rs;
 }
 
+/* The source pixels evoreg_resample() weighs for destination index i of
+ * dst_len along an axis of src_len (its documented bilinear rule, in its
+ * 8 fractional bits: the position round(256 (i + 1/2) src_len / dst_len) -
+ * 128, clamped to [0, 256 (src_len - 1)]): *i0, and *i1 = *i0 + 1 when the
+ * second weighs anything, else *i0. */
+static void resample_taps(int src_len, int dst_len, int i, int *i0, int *i1) {
+    const uint64_t m8 = (uint64_t)src_len << 8, d = (uint64_t)dst_len;
+    const uint64_t q = (m8 * (2u * (uint64_t)i + 1u) + d) / (2u * d);
+    uint64_t u = q < 128u ? 0u : q - 128u;
+    if (u > ((uint64_t)(src_len - 1) << 8)) u = (uint64_t)(src_len - 1) << 8;
+    *i0 = (int)(u >> 8);
+    *i1 = *i0 + ((u & 255u) != 0 && *i0 + 1 < src_len);
+}
+
+/* The template mask at a fw x fh footprint, as the header defines it: a
+ * footprint pixel counts when every template pixel its sample weighs
+ * counts. */
+static uint8_t *footprint_mask(const image *mask, int fw, int fh) {
+    uint8_t *m = xmalloc((size_t)fw * (size_t)fh);
+    for (int j = 0; j < fh; ++j) {
+        int j0, j1;
+        resample_taps(mask->h, fh, j, &j0, &j1);
+        const uint8_t *r0 = mask->px + (size_t)j0 * (size_t)mask->w;
+        const uint8_t *r1 = mask->px + (size_t)j1 * (size_t)mask->w;
+        for (int i = 0; i < fw; ++i) {
+            int i0, i1;
+            resample_taps(mask->w, fw, i, &i0, &i1);
+            m[(size_t)j * (size_t)fw + (size_t)i] = r0[i0] && r0[i1] && r1[i0] && r1[i1];
+        }
+    }
+    return m;
+}
+
 /* The zero-mean normalised cross-correlation of the scene under the
- * footprint (pixels inside the scene) with the template resampled by
- * evoreg_resample(): the harness's own reading of result.score. */
-static double own_zncc(const image *scene, const image *tmpl, int x, int y, int fw, int fh) {
+ * footprint (pixels inside the scene; with a mask, those that count) with
+ * the template resampled by evoreg_resample(): the harness's own reading of
+ * result.score. */
+static double own_zncc(const image *scene, const image *tmpl, const image *mask, int x, int y,
+                       int fw, int fh) {
     if (fw < 1 || fh < 1) return NAN;
     uint8_t *t = xmalloc((size_t)fw * (size_t)fh);
     evoreg_image tv = view_of(tmpl);
@@ -508,6 +586,7 @@ static double own_zncc(const image *scene, const image *tmpl, int x, int y, int 
         free(t);
         return NAN;
     }
+    uint8_t *m = mask != NULL ? footprint_mask(mask, fw, fh) : NULL;
     double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, n = 0;
     for (int j = 0; j < fh; ++j) {
         const int yy = y + j;
@@ -515,12 +594,14 @@ static double own_zncc(const image *scene, const image *tmpl, int x, int y, int 
         for (int i = 0; i < fw; ++i) {
             const int xx = x + i;
             if (xx < 0 || xx >= scene->w) continue;
+            if (m != NULL && !m[(size_t)j * (size_t)fw + (size_t)i]) continue;
             const double a = scene->px[(size_t)yy * (size_t)scene->w + (size_t)xx];
             const double b = t[(size_t)j * (size_t)fw + (size_t)i];
             sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b, n += 1;
         }
     }
     free(t);
+    free(m);
     if (n == 0) return 0;
     const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cov = sab - sa * sb / n;
     if (va <= 0 || vb <= 0) return 0;
@@ -566,6 +647,7 @@ static evoreg_status make_config(const options *o, const bench_case *c, evoreg_c
     if (c->paper_bounds) paper_bounds(cfg);
     if (c->set_seed) cfg->seed = c->seed;
     if (o->certify) cfg->certify = 1;
+    if (c->mask != NULL) cfg->mask = view_of(c->mask);
     return EVOREG_OK;
 }
 
@@ -612,7 +694,8 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
 #ifdef EVOREG_RELIABLE_RIVAL_RATIO /* came with result.settled */
         r->settled = res.settled != 0;
 #endif
-        r->own_score = own_zncc(c->scene, &c->tmpl, res.pose.x, res.pose.y, res.fw, res.fh);
+        r->own_score =
+            own_zncc(c->scene, &c->tmpl, c->mask, res.pose.x, res.pose.y, res.fw, res.fh);
     }
 
     /* A failure: does the objective itself prefer the found pose? */
@@ -660,6 +743,10 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
         evoreg_status es = evoreg_config_init(&ec, scene.width, scene.height, tmpl.width, tmpl.height);
         if (es == EVOREG_OK) {
             ec.method = EVOREG_METHOD_EXHAUSTIVE;
+            /* The run's objective and mask: the minimum of the objective
+             * the run was asked to minimise. */
+            ec.objective = cfg.objective;
+            ec.mask = cfg.mask;
             ec.budget = UINT32_MAX;
             ec.pixel_budget = 0;
             const int long_side = tmpl.width > tmpl.height ? tmpl.width : tmpl.height;
@@ -1456,6 +1543,168 @@ static void group_whole(const options *o, scenes *sc, FILE *csv) {
     per_image_report(o, &g);
 }
 
+/* ---- occlusion: a part of the template replaced, without and with its mask */
+
+/* The occluder's draws come from the crop's own numbers (as --change's), so
+ * that the crops are the user's and the kinds' groups' for the same seed. */
+static uint64_t crop_hash(const bench_case *c, uint64_t salt) {
+    uint64_t h = salt ^ ((uint64_t)c->cx << 48) ^ ((uint64_t)c->cy << 32) ^
+                 ((uint64_t)c->cw << 16) ^ (uint64_t)c->ch ^ (uint64_t)llround(c->factor * 1e9);
+    (void)rng_next(&h);
+    return h;
+}
+
+/* Replace round(occlude_fraction * w * h) pixels of c's template (exactly
+ * that many) with pixels of source: one rectangle of aspect 0.5..2 at a
+ * random place, its first pixels in raster order (from its top or from its
+ * bottom), the last row partial; its content a crop of source at a random
+ * place, resized with stb_image_resize only where the rectangle is larger
+ * than source. Writes the mask that counts the pixels not replaced (255;
+ * 0 where replaced) and returns the pixels replaced. */
+static size_t occlude_template(bench_case *c, const image *source, uint64_t *rng, image *mask) {
+    image *t = &c->tmpl;
+    const size_t n = (size_t)t->w * (size_t)t->h;
+    long target = lround(occlude_fraction * (double)n);
+    if (target < 1) target = 1;
+    if ((size_t)target > n - 1) target = (long)n - 1; /* one pixel at least counts */
+    image_alloc(mask, t->w, t->h, "mask");
+    memset(mask->px, 255, n);
+    if (target < 1) return 0;
+    const double aspect = exp(rng_range(rng, log(0.5), log(2.0))); /* width / height */
+    long rw = lround(sqrt((double)target * aspect));
+    if (rw < 1) rw = 1;
+    if (rw > t->w) rw = t->w;
+    long rh = (target + rw - 1) / rw;
+    if (rh > t->h) rh = t->h, rw = (target + rh - 1) / rh; /* rw <= w: target < w h */
+    const int x0 = rng_int(rng, 0, t->w - (int)rw), y0 = rng_int(rng, 0, t->h - (int)rh);
+    const int from_bottom = (int)(rng_next(rng) & 1);
+    const int sw = rw < source->w ? (int)rw : source->w, sh = rh < source->h ? (int)rh : source->h;
+    const int sx = rng_int(rng, 0, source->w - sw), sy = rng_int(rng, 0, source->h - sh);
+    image patch;
+    if (sw == rw && sh == rh) crop_copy(source, sx, sy, sw, sh, &patch);
+    else crop_stbir(source, sx, sy, sw, sh, (int)rw, (int)rh, &patch);
+    for (long p = 0; p < target; ++p) {
+        const long row = from_bottom ? rh - 1 - p / rw : p / rw, col = p % rw;
+        const size_t at = (size_t)(y0 + row) * (size_t)t->w + (size_t)(x0 + col);
+        t->px[at] = patch.px[(size_t)row * (size_t)rw + (size_t)col];
+        mask->px[at] = 0;
+    }
+    image_free(&patch);
+    return (size_t)target;
+}
+
+/* The occlusion groups: group_crops()'s n crops (the same rng and salt: the
+ * same crops), each occluded by another of the scenes and registered
+ * without the mask (group "name") and with it ("name+mask"); the two
+ * groups' tables, then the two side by side and the time ratio. */
+static void group_occlusion(const options *o, const char *name, const image *const *scene,
+                            size_t nscenes, long n, int lo, int hi, uint64_t salt,
+                            const char *what, FILE *csv) {
+    uint64_t rng = o->seed ^ salt;
+    char masked_name[48];
+    snprintf(masked_name, sizeof masked_name, "%s+mask", name);
+    per_image g[2];
+    per_image_init(&g[0], name, scene, nscenes);
+    per_image_init(&g[1], masked_name, scene, nscenes);
+    double *ratio = xmalloc((size_t)n * sizeof *ratio);
+    size_t nratio = 0, replaced = 0, pixels = 0;
+    double frac_lo = 1, frac_hi = 0;
+    for (long i = 0; i < n; ++i) {
+        bench_case c;
+        const size_t k = (size_t)i % nscenes;
+        random_case(&c, &rng, scene[k], lo, hi, 0.6, 3.0, 1);
+        uint64_t orng = crop_hash(&c, o->seed ^ 0x6f63636c756465ull /* "occlude" */);
+        const size_t from = (k + (size_t)rng_int(&orng, 1, (int)nscenes - 1)) % nscenes;
+        image mask;
+        const size_t r = occlude_template(&c, scene[from], &orng, &mask);
+        const size_t np = (size_t)c.tmpl.w * (size_t)c.tmpl.h;
+        replaced += r, pixels += np;
+        const double f = (double)r / (double)np;
+        if (f < frac_lo) frac_lo = f;
+        if (f > frac_hi) frac_hi = f;
+        record rec[2];
+        for (int m = 0; m < 2; ++m) {
+            c.mask = m ? &mask : NULL;
+            c.exhaustive_check = !(m && o->skip_masked_check);
+            run_case(o, g[m].name, &c, &rec[m], csv);
+            rowset_push(&g[m].all, &rec[m]);
+            rowset_push(&g[m].per[k], &rec[m]);
+        }
+        if (rec[0].status == EVOREG_OK && rec[1].status == EVOREG_OK && rec[0].ms > 0)
+            ratio[nratio++] = rec[1].ms / rec[0].ms;
+        image_free(&mask);
+        image_free(&c.tmpl);
+    }
+    printf("\n== %s: %ld crops %d..%d px a side of %s, resized by [0.6, 3.0] with "
+           "stb_image_resize (the crops of the group without occlusion), %.0f%% of each "
+           "template's pixels (%.2f..%.2f%%, %zu of %zu in all) replaced by one rectangle from "
+           "another image; registered without the mask (%s) and with the mask of the pixels not "
+           "replaced (%s); config defaults otherwise (%.1f s in all, %.1f s of it in "
+           "evoreg_register)\n",
+           name, n, lo, hi, what, 100 * occlude_fraction, 100 * frac_lo, 100 * frac_hi, replaced,
+           pixels, name, masked_name, now_s() - g[0].t0,
+           registering_s(&g[0].all, 1) + registering_s(&g[1].all, 1));
+    const summary m0 = summarise(&g[0].all), m1 = summarise(&g[1].all);
+    /* per_image_report() frees the rowsets: what the side-by-side table needs first. */
+    size_t below[2] = {0, 0};
+    for (int m = 0; m < 2; ++m)
+        for (size_t i = 0; i < g[m].all.n; ++i) below[m] += g[m].all.r[i].found_below_truth == 1;
+    const char *label[2] = {"without the mask", "with the mask"};
+    /* The masked runs' reports as without --check-misses when it skips them. */
+    options checked[2] = {*o, *o};
+    if (o->skip_masked_check) checked[1].check_misses = 0;
+    for (int m = 0; m < 2; ++m) {
+        printf("\n-- %s, %s%s\n", g[m].name, label[m],
+               o->check_misses && !checked[m].check_misses
+                   ? " (--skip-masked-check: no exhaustive check on its failures)"
+                   : "");
+        per_image_report(&checked[m], &g[m]);
+    }
+    printf("\n  %s, without and with the mask: found = success; below truth: wrong poses whose "
+           "error is below the truth's (the objective prefers them: objective misses without "
+           "the exhaustive); objective / search misses by the exhaustive with the run's "
+           "objective and mask%s; times of evoreg_register() in ms\n",
+           name, o->check_misses ? "" : " (--check-misses to count them)");
+    printf("  %-22s %5s %5s %7s %6s %6s %6s %8s %8s %8s %8s %8s %8s\n", "run", "cases", "found",
+           "found%", "below", "obj", "search", "wrong", "right", "wall med", "wall p95",
+           "cpu med", "cpu p95");
+    printf("  %-22s %5s %5s %7s %6s %6s %6s %8s %8s\n", "", "", "", "", "truth", "miss", "miss",
+           "reliable", "rejected");
+    for (int m = 0; m < 2; ++m) {
+        const summary *s = m ? &m1 : &m0;
+        char obj[16] = "-", search[16] = "-";
+        if (checked[m].check_misses) {
+            snprintf(obj, sizeof obj, "%zu", s->objective_misses);
+            snprintf(search, sizeof search, "%zu", s->search_misses);
+        }
+        printf("  %-22s %5zu %5zu %6.1f%% %6zu %6s %6s %8zu %8zu %8.2f %8.2f %8.2f %8.2f\n",
+               m ? masked_name : name, s->n, s->ok, pct(s->ok, s->n), below[m], obj, search, s->wrong_reliable,
+               s->right_rejected, s->med_ms, s->p95_ms, s->med_cpu, s->p95_cpu);
+    }
+    printf("  time with the mask / without: medians %.2f (wall), %.2f (cpu); per case: median "
+           "%.2f, p95 %.2f of %zu\n",
+           m1.med_ms / m0.med_ms, m1.med_cpu / m0.med_cpu, percentile(ratio, nratio, 0.5),
+           percentile(ratio, nratio, 0.95), nratio);
+    free(ratio);
+}
+
+static void group_occlusion_user(const options *o, const scenes *sc, FILE *csv) {
+    const image *const scene[4] = {&sc->base[0], &sc->base[1], &sc->base[2], &sc->base[3]};
+    group_occlusion(o, "occlusion", scene, 4, o->cases > 0 ? o->cases : 240, 24, 120,
+                    0x75736572ull /* "user": the user group's crops */, "the four 256x256 images",
+                    csv);
+}
+
+static void group_occlusion_kinds(const options *o, scenes *sc, FILE *csv) {
+    load_kinds(sc, o->data);
+    const image *scene[N_KINDS];
+    for (int k = 0; k < N_KINDS; ++k) scene[k] = &sc->kind[k];
+    const long per = o->cases > 0 ? o->cases : 30;
+    group_occlusion(o, "occlusion-kinds", scene, N_KINDS, per * N_KINDS, 24, 120,
+                    0x6b696e6473ull /* "kinds": the kinds group's crops */,
+                    "the 256x256 kinds of image (DATA/kinds/256)", csv);
+}
+
 /* ---- Main ---------------------------------------------------------------- */
 
 /* ---- instances: every copy of an object (evoreg_register_all) ------------ */
@@ -1612,6 +1861,9 @@ int main(int argc, char **argv) {
         printf("  workspace limit %llu bytes\n", (unsigned long long)o.workspace_limit);
     if (template_change != CHANGE_NONE)
         printf("  templates changed after the resize: %s\n", kChangeNames[template_change]);
+    if (o.groups & (G_OCCLUSION | G_OCCLUSION_KINDS))
+        printf("  occlusion groups: %.0f%% of each template's pixels replaced\n",
+               100 * occlude_fraction);
     if (o.candidates != 0) printf("  pyramid candidates %u per band\n", o.candidates);
     if (o.certify) printf("  certify: auto finishes with the proof\n");
     if (method == EVOREG_METHOD_EXHAUSTIVE && !o.budget_set)
@@ -1635,6 +1887,8 @@ int main(int argc, char **argv) {
     if (o.groups & G_KINDS_NATIVE) group_kinds(&o, &sc, 1, csv);
     if (o.groups & G_WHOLE) group_whole(&o, &sc, csv);
     if (o.groups & G_INSTANCES) group_instances(&o, &sc);
+    if (o.groups & G_OCCLUSION) group_occlusion_user(&o, &sc, csv);
+    if (o.groups & G_OCCLUSION_KINDS) group_occlusion_kinds(&o, &sc, csv);
     printf("\nbench_user: %.1f s in all\n", now_s() - t0);
 
     if (csv != NULL && fclose(csv) != 0) {
