@@ -2086,9 +2086,9 @@ static void alpha_masks_as_the_same_gray_file_does(void **state) {
 
 /* --no-mask is the template without its alpha, byte for byte but its name;
  * so is a template without alpha, "mask": "none". An alpha 255 everywhere
- * is passed as the mask, which the library runs as none: the same pose,
- * verdict and work as the gray file's (only the workspace, which keeps
- * room for the footprints' masks, grows). */
+ * is passed as the mask, which the library runs, and sizes, as none: the
+ * same pose, verdict, work and workspace as the gray file's (an opaque PNG
+ * keeps the limits a gray one takes). */
 static void no_mask_is_the_template_without_alpha(void **state) {
     (void)state;
     make_occluded_case();
@@ -2107,7 +2107,9 @@ static void no_mask_is_the_template_without_alpha(void **state) {
     assert_int_equal((size_t)(json_from("workspace_bytes") - json_from("pose")), work);
     assert_memory_equal(json_from("pose"), full, work);
     assert_string_equal(json_from("workspace_limit"), strstr(full, "\"workspace_limit\": "));
-    assert_true(bytes > json_number(out, "workspace_bytes"));
+    assert_true(bytes == json_number(out, "workspace_bytes"));
+    assert_int_equal(run("register data/astronaut.png %s/occluded_full.png --json "
+                         "--accept-unreliable --workspace-limit %.0f", scratch, bytes * 3 / 4), 0);
 }
 
 /* The occluded template (30% of it a checkerboard the scene does not
