@@ -446,11 +446,6 @@ bool Certifier::filtered_run(int32_t y, int32_t x0, int32_t count, uint32_t r) {
 // dropped once its partial sum reaches the least skipped SSD of the run's
 // first position (the weaker limit if the best lies within it).
 bool Certifier::sweep_inside(int32_t x0, int32_t count, int32_t y) {
-    if (im_.terms->masked()) {
-        for (int32_t k = 0; k < count; ++k)
-            if (!clipped(x0 + k, y)) return false;
-        return true;
-    }
     if (!ensure_template()) {
         for (int32_t k = 0; k < count; ++k)
             if (!by_run(x0 + k, y)) return false;

@@ -41,6 +41,15 @@ constexpr int kDescendRunsFull = 0;
 constexpr real kScanRatio = real(1.26);
 
 // A length at level k: halves round up, at least 1 (the footprint rule).
+// Where template level t's mask starts in a masked run's room: levels 1 ..
+// t - 1 before it, each rounded up to 16 bytes (t = levels + 1: the room).
+size_t mask_offset(int32_t tmpl_w, int32_t tmpl_h, int t) {
+    size_t at = 0;
+    for (int k = 1; k < t; ++k)
+        at += round_up(size_t(ImagePyramid::side(tmpl_w, k)) * size_t(ImagePyramid::side(tmpl_h, k)));
+    return at;
+}
+
 int32_t at_level(int32_t len, int level) {
     const int32_t v = level == 0 ? len : (len + (1 << (level - 1))) >> level;
     return v < 1 ? 1 : v;
@@ -284,9 +293,7 @@ size_t PyramidNeeds::bytes(const PyramidStorage &st) const {
         total += round_up(sizeof(ScanMoments)) +
                  round_up(ScanMoments::entries_of(scan_width(scene_w, plan.levels)) * sizeof(uint32_t)) +
                  (st.streams ? round_up(ScanMoments::kPatches * sizeof(PatchMoments)) : 0);
-    if (kMaskBuilt && st.masked)
-        for (int t = 1; t <= tmpl_levels; ++t)
-            total += round_up(size_t(ImagePyramid::side(tmpl_w, t)) * size_t(ImagePyramid::side(tmpl_h, t)));
+    if (kMaskBuilt && st.masked) total += mask_offset(tmpl_w, tmpl_h, tmpl_levels + 1);
     if (!st.streams) return total;
     const size_t rows = local_rows_bytes(fw_max);
     const size_t band = band_bytes(st);
@@ -337,9 +344,7 @@ bool PyramidSearch::carve(Arena &arena, const ImageProblem &images, FootprintCac
     if (images.terms->masked()) {
         // Each level's mask, and its pixels the means of those that count.
         EVOREG_ASSERT(storage.masked && storage.tmpl_from <= 1 && storage.scene_from <= 1 && !storage.streams);
-        size_t bytes = 0;
-        for (int t = 1; t <= tmpl_levels_; ++t)
-            bytes += round_up(size_t(tmpl_.width(t)) * size_t(tmpl_.height(t)));
+        const size_t bytes = mask_offset(images.tmpl.width, images.tmpl.height, tmpl_levels_ + 1);
         masks_ = arena.take_array<uint8_t>(bytes);
         if (masks_ == nullptr && bytes != 0) return false;
         // Levels in turn, each from the one below as remade.
@@ -439,9 +444,7 @@ void PyramidSearch::template_row(int t, Footprint f, int32_t j, uint8_t *out) {
 }
 
 uint8_t *PyramidSearch::mask_level(int t) const {
-    size_t at = 0;
-    for (int k = 1; k < t; ++k) at += round_up(size_t(tmpl_.width(k)) * size_t(tmpl_.height(k)));
-    return masks_ + at;
+    return masks_ + mask_offset(tmpl_.width(0), tmpl_.height(0), t);
 }
 
 ImageView PyramidSearch::mask_view(int t) const {

@@ -215,7 +215,7 @@ private:
     ScanMoments *scan_moments_ = nullptr;  // the zero-mean objective's (storage.zero_mean)
     // A masked run's template levels' masks, levels 1.. (each its level's
     // width and height; rows its width apart): every level stored.
-    uint8_t *masks_ = nullptr;  // levels 1.. in turn, each rounded up to 16 bytes
+    uint8_t *masks_ = nullptr;  // levels 1.. in turn (mask_offset())
     uint8_t *mask_level(int t) const;  // level t >= 1's
     ImageView mask_view(int t) const;  // level t's, 0 the caller's
     uint32_t min_side_ = 8;
