@@ -631,8 +631,9 @@ typedef struct evoreg_config {
     /* The objective (see the top of this header): EVOREG_OBJECTIVE_SSD, the
      * paper's, or EVOREG_OBJECTIVE_ZNCC, for a template from another
      * picture; read by every method, the pyramid search and the verdict.
-     * The exact exhaustive's lower bounds hold for SSD alone: with ZNCC it
-     * (and certify) evaluates every pose the penalty does not exclude.
+     * The exact exhaustive (and certify) prunes by each objective's own
+     * lower bound: SSD's block sums, ZNCC's bound of the correlation by
+     * block regression (EVOREG_EXHAUSTIVE_ZNCC_BYTES of scratch).
      * Default EVOREG_OBJECTIVE_ZNCC, which found more of a user's templates
      * with and without another picture's changes (README, "A template from
      * another picture"); the paper's experiment sets SSD. A config from a
@@ -976,6 +977,11 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
      EVOREG_CLAMP_((long long)(lo), (scene_len)))
 #define EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) \
     (EVOREG_ROUND_UP_((size_t)((cover_w) + 1) * (size_t)((cover_h) + 1) * 4u) + 2720u)
+/* With the zero-mean objective (EVOREG_OBJECTIVE_ZNCC) and no mask, its
+ * bound's two integral images and its template block terms instead:
+ *   EVOREG_EXHAUSTIVE_ZNCC_BYTES(cover_w, cover_h), the same covers */
+#define EVOREG_EXHAUSTIVE_ZNCC_BYTES(cover_w, cover_h) \
+    (EVOREG_ROUND_UP_((size_t)((cover_w) + 1) * (size_t)((cover_h) + 1) * 8u) + 672u)
 /* The registration's own state (its images, settings, the pyramid's and the
  * candidates' records), placed at the workspace's start rather than on the
  * stack, so that a firmware's stack need not hold it: a bound of the

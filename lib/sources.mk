@@ -15,6 +15,7 @@ LIB_SOURCES := \
 	lib/objective/footprint_cache.cpp \
 	lib/objective/objective.cpp \
 	lib/objective/verdict.cpp \
+	lib/objective/zero_mean_bound.cpp \
 	lib/optim/descent.cpp \
 	lib/optim/grid.cpp \
 	lib/optim/nelder_mead.cpp \

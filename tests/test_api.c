@@ -191,8 +191,11 @@ static void workspace_macro_matches_function(void **state) {
                 scratch += EVOREG_POPULATION_BYTES(k == 2 ? 33 : 80); /* budget 1000 / 10, at most 80 */
             if (c.method == EVOREG_METHOD_SWARM) scratch += EVOREG_POPULATION_BYTES(17);
             if (c.method == EVOREG_METHOD_EXHAUSTIVE)
-                scratch = EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(sw, c.x_min, c.x_max, fw),
-                                                  EVOREG_EXHAUSTIVE_COVER(sh, c.y_min, c.y_max, fh));
+                scratch = c.objective == EVOREG_OBJECTIVE_ZNCC
+                              ? EVOREG_EXHAUSTIVE_ZNCC_BYTES(EVOREG_EXHAUSTIVE_COVER(sw, c.x_min, c.x_max, fw),
+                                                             EVOREG_EXHAUSTIVE_COVER(sh, c.y_min, c.y_max, fh))
+                              : EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(sw, c.x_min, c.x_max, fw),
+                                                        EVOREG_EXHAUSTIVE_COVER(sh, c.y_min, c.y_max, fh));
             size_t n;
             assert_ok(evoreg_workspace_size(&c, sw, sh, tw, th, &n));
             assert_int_equal(n, EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw, fh, c.cache_slots), scratch));

@@ -27,6 +27,7 @@ extern "C" {
 #include "../lib/methods/exhaustive.h"
 #include "../lib/methods/pyramid_search.h"
 #include "../lib/objective/error.h"
+#include "../lib/objective/zero_mean_bound.h"
 #include "../lib/objective/footprint_cache.h"
 #include "../lib/common/footprint_sizes.h"
 #include "../lib/objective/objective.h"
@@ -121,7 +122,7 @@ struct Harness {
         Harness *h = static_cast<Harness *>(ctx);
         const Footprint fp = footprint_of(h->tmpl.width, h->tmpl.height, x[2]);
         return footprint_error(h->scene, resampled(ctx, fp.w, fp.h), fp.w, fp.h, real_round(x[0]),
-                               real_round(x[1]), ssd_terms(h->penalty))
+                               real_round(x[1]), h->terms)
             .error;
     }
     static uint64_t cost(void *ctx, const real *x) {
@@ -136,7 +137,9 @@ struct Case {
     real s_min, s_max;
 };
 
-void setup(Harness *h, const ImageView &scene, const ImageView &tmpl, real penalty, const Case &c) {
+// The objective: the paper's (SSD) or the zero-mean one.
+void setup(Harness *h, const ImageView &scene, const ImageView &tmpl, real penalty, const Case &c,
+           int32_t objective = EVOREG_OBJECTIVE_SSD) {
     h->scene = scene;
     h->tmpl = tmpl;
     h->penalty = penalty;
@@ -149,7 +152,7 @@ void setup(Harness *h, const ImageView &scene, const ImageView &tmpl, real penal
     assert_non_null(h->cache_room);
     Arena arena(h->cache_room, bytes);
     assert_true(h->cache.carve(arena, slots, area, pool));
-    h->terms = ssd_terms(penalty);
+    h->terms = error_terms(tmpl, objective, penalty);
     h->im = ImageProblem{scene, tmpl, &h->terms, Harness::resampled, h, nullptr, 0, nullptr};
     h->p = Problem{};
     h->p.dim = 3;
@@ -199,7 +202,7 @@ Scan plain_scan(Harness *h, const Case &c, uint64_t *rng) {
         for (int32_t y = c.y_min; y <= c.y_max; y += c.stride)
             for (int32_t x = c.x_min; x <= c.x_max; x += c.stride) {
                 const uint8_t *t = Harness::resampled(h, f.w, f.h);
-                const value e = footprint_error(h->scene, t, f.w, f.h, x, y, ssd_terms(h->penalty)).error;
+                const value e = footprint_error(h->scene, t, f.w, f.h, x, y, h->terms).error;
                 const Pose here = {{x, y, f.w, f.h, sc}, e, k};
                 ++s.pairs;
                 if (!have || e < s.best.error) {
@@ -218,7 +221,7 @@ Scan plain_scan(Harness *h, const Case &c, uint64_t *rng) {
                 const ExactPose q = {x, y, f.w, f.h, sc};
                 if (near(q, s.best.pose)) continue;
                 const uint8_t *t = Harness::resampled(h, f.w, f.h);
-                const value e = footprint_error(h->scene, t, f.w, f.h, x, y, ssd_terms(h->penalty)).error;
+                const value e = footprint_error(h->scene, t, f.w, f.h, x, y, h->terms).error;
                 if (!s.have_rival || e < s.rival.error) s.rival = Pose{q, e, k}, s.have_rival = true;
             }
     if (s.samples == 0) s.sample[s.samples++] = s.last_tie;
@@ -233,6 +236,7 @@ size_t scratch_for(const Harness &h, const Case &c) {
     const Footprint largest = footprint_of(h.tmpl.width, h.tmpl.height, c.s_max);
     const Cover cover = exhaustive_cover(h.scene.width, h.scene.height, c.x_min, c.x_max, c.y_min,
                                          c.y_max, largest.w, largest.h);
+    if (Error::zero_mean_bound_holds(h.terms)) return ZeroMeanBound::bytes(cover.w, cover.h);
     return exhaustive_scratch_bytes(cover.w, cover.h);
 }
 
@@ -429,8 +433,9 @@ void check_case(Harness *h, const Case &c, uint64_t *rng, const char *what) {
 }
 
 // check_case() on `per_kind` cases of each kind from the seed, each with
-// one of the penalties; returns how many were run.
-int check_cases(uint64_t seed, int per_kind, const double *penalties, int penalty_count) {
+// one of the penalties, for the objective; returns how many were run.
+int check_cases(uint64_t seed, int per_kind, const double *penalties, int penalty_count,
+                int32_t objective = EVOREG_OBJECTIVE_SSD) {
     uint64_t rng = seed;
     int cases = 0;
     for (int kind = 0; kind < kKinds; ++kind)
@@ -467,7 +472,7 @@ int check_cases(uint64_t seed, int per_kind, const double *penalties, int penalt
             c.stride = k % 5 == 4 ? 2 : 1;
             const real penalty = real_from_api(EVOREG_REAL(penalties[test_rand_range(&rng, 0, penalty_count - 1)]));
             Harness h;
-            setup(&h, scene.view, tmpl.view, penalty, c);
+            setup(&h, scene.view, tmpl.view, penalty, c, objective);
             char what[96];
             snprintf(what, sizeof what, "%s case %d (%dx%d scene, %dx%d template)", kKindNames[kind],
                      k, sw, sh, tw, th);
@@ -483,6 +488,102 @@ int check_cases(uint64_t seed, int per_kind, const double *penalties, int penalt
 void certify_matches_plain_scan(void **) {
     const double penalties[] = {0.0, 0.5, 4.0, 1000.0};
     assert_true(check_cases(1717, 12, penalties, 4) >= 40);
+}
+
+// The same on the zero-mean objective, whose proof prunes by its own
+// bound (zero_mean_bound.h) where no mask is set.
+void certify_zero_mean_matches_plain_scan(void **) {
+    const double penalties[] = {0.0, 0.5, 4.0, 1000.0};
+    assert_true(check_cases(1818, 12, penalties, 4, EVOREG_OBJECTIVE_ZNCC) >= 40);
+}
+
+// The zero-mean bound against the error itself, on crops of a photo and on
+// synthetic scenes of every kind, at every size between the scale limits
+// and every position wholly inside: its aa and tt are the footprint's
+// centred sums exactly; with the threshold at a pose's own error, no level
+// claims that error is above it (so a valid bound); and with the threshold
+// at the size's least error, the levels skip most of a photo's positions
+// (a bound with teeth: without it the proof evaluates every pose).
+void zero_mean_bound_never_above_the_error(void **) {
+    test_image camera = image_load("camera.png");
+    uint64_t rng = 515;
+    uint64_t tested = 0, photo_positions = 0, photo_skipped = 0;
+    for (int k = 0; k < 2 + kKinds; ++k) {
+        const bool photo = k < 2;
+        const int32_t sw = test_rand_range(&rng, 40, 64), sh = test_rand_range(&rng, 40, 64);
+        Image scene = make_image(sw, sh);
+        if (photo) {
+            const int32_t x0 = 40 + 60 * k, y0 = 50 + 30 * k;
+            for (int32_t y = 0; y < sh; ++y)
+                memcpy(scene.px + y * sw, camera.view.pixels + size_t(y0 + y) * camera.view.stride + x0, size_t(sw));
+        } else {
+            free(scene.px);
+            scene = make_scene(Kind(k - 2), sw, sh, &rng);
+        }
+        const int32_t rw = test_rand_range(&rng, 12, sw / 2), rh = test_rand_range(&rng, 12, sh / 2);
+        const int32_t rx = test_rand_range(&rng, 0, sw - rw), ry = test_rand_range(&rng, 0, sh - rh);
+        const int32_t tw = test_rand_range(&rng, 8, 20), th = test_rand_range(&rng, 8, 20);
+        Image tmpl = make_image(tw, th);
+        resample(ImageView{scene.px + ry * sw + rx, rw, rh, size_t(sw)}, tmpl.px, tw, th, size_t(tw));
+        for (int32_t i = 0; i < tw * th; ++i) tmpl.px[i] = uint8_t(tmpl.px[i] * 3 / 4 + 20);
+        const ErrorTerms terms = error_terms(tmpl.view, EVOREG_OBJECTIVE_ZNCC, real(1000));
+        const size_t bytes = ZeroMeanBound::bytes(sw, sh) + kAlign;
+        uint8_t *room = static_cast<uint8_t *>(malloc(bytes));
+        Arena arena(room, bytes);
+        ZeroMeanBound b;
+        assert_true(b.carve(arena, 0, 0, sw, sh));
+        for (int32_t j = 0; j < sh; ++j) b.build_row(scene.view, j);
+        const double ratio = double(rw) / tw;
+        FootprintSizes sizes(tw, th, real_from_api(EVOREG_REAL(ratio * 0.8)),
+                             real_from_api(EVOREG_REAL(ratio * 1.25)));
+        Footprint f;
+        real sc;
+        uint8_t t[64 * 64];
+        while (sizes.next(&f, &sc)) {
+            if (f.w > sw || f.h > sh || !b.lay(f.w, f.h)) continue;
+            resample(tmpl.view, t, f.w, f.h, size_t(f.w));
+            assert_int_equal(b.set_template(t), b.template_work());
+            value least = value_worst();
+            for (int32_t y = 0; y + f.h <= sh; ++y)
+                for (int32_t x = 0; x + f.w <= sw; ++x) {
+                    const value e = footprint_error(scene.view, t, f.w, f.h, x, y, terms).error;
+                    const ZeroMeanError::Centred c =
+                        ZeroMeanError::centred(footprint_sums(scene.view, t, f.w, f.h, x, y, true));
+                    assert_true(b.centred_scene(x, y) == c.aa);
+                    assert_true(b.tt() == c.tt);
+                    if (e < least) least = e;
+                    if (c.aa == 0 || c.tt == 0) continue;
+                    const uint64_t theta = ZeroMeanError::correlation_limit(e, terms);
+                    for (int l = 0; l < kZeroMeanLevels; ++l) {
+                        if (b.blocks(l) == 0) continue;
+                        if (b.below(l, x, y, c.aa, theta))
+                            fail_msg("case %d, %dx%d at (%d, %d): level %d claims an error above its own %g",
+                                     k, f.w, f.h, x, y, l, double(value_q16(e, false)) / 65536.0);
+                        ++tested;
+                    }
+                }
+            if (!photo) continue;
+            const uint64_t theta = ZeroMeanError::correlation_limit(least, terms);
+            for (int32_t y = 0; y + f.h <= sh; ++y)
+                for (int32_t x = 0; x + f.w <= sw; ++x) {
+                    const uint64_t aa = b.centred_scene(x, y);
+                    bool skipped = false;
+                    for (int l = 0; l < kZeroMeanLevels && !skipped && aa != 0; ++l)
+                        skipped = b.blocks(l) != 0 && b.below(l, x, y, aa, theta);
+                    ++photo_positions;
+                    photo_skipped += skipped;
+                }
+        }
+        free(room);
+        free(scene.px);
+        free(tmpl.px);
+    }
+    image_free(&camera);
+    print_message("zero-mean bound: %llu level tests; %llu of %llu photo positions skipped\n",
+                  (unsigned long long)tested, (unsigned long long)photo_skipped,
+                  (unsigned long long)photo_positions);
+    assert_true(tested > 20000);
+    assert_true(photo_skipped * 2 > photo_positions);
 }
 
 // A footprint of 421 x 421: its first level's blocks of two widths (210 and
@@ -676,6 +777,8 @@ int main(void) {
         cmocka_unit_test(error_formula_on_hand_sums),
         cmocka_unit_test(every_path_uses_the_error),
         cmocka_unit_test(certify_matches_plain_scan),
+        cmocka_unit_test(certify_zero_mean_matches_plain_scan),
+        cmocka_unit_test(zero_mean_bound_never_above_the_error),
         cmocka_unit_test(certify_at_the_largest_penalty),
         cmocka_unit_test(certify_large_footprints),
     };

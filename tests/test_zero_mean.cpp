@@ -1031,9 +1031,6 @@ int scale_for(const evoreg_image &t, int32_t a, int32_t b, const evoreg_config &
 struct Minimum {
     evoreg_error error;
     int32_t x, y, fw, fh;
-    // (footprint, position) pairs whose penalty alone, c n_out, is below
-    // the minimum: those no proof may skip without evaluating them.
-    uint64_t open;
 };
 
 // Every footprint size between the scale limits, ascending, at every
@@ -1043,9 +1040,8 @@ Minimum brute_force(const evoreg_image &scene, const evoreg_image &tmpl, const e
     int32_t a0, b0, a1, b1;
     assert_ok(evoreg_footprint(tmpl.width, tmpl.height, c.s_min, &a0, &b0));
     assert_ok(evoreg_footprint(tmpl.width, tmpl.height, c.s_max, &a1, &b1));
-    Minimum best = {0, 0, 0, 0, 0, 0};
+    Minimum best = {0, 0, 0, 0, 0};
     bool have = false;
-    std::vector<uint64_t> outside;
     for (int32_t a = a0; a <= a1; ++a)
         for (int32_t b = b0; b <= b1; ++b) {
             evoreg_real s;
@@ -1054,18 +1050,13 @@ Minimum brute_force(const evoreg_image &scene, const evoreg_image &tmpl, const e
                 for (int32_t x = c.x_min; x <= c.x_max; ++x) {
                     const evoreg_evaluation e = ev.at(scene, tmpl, c, evoreg_pose{x, y, s});
                     if (!have || e.error < best.error)
-                        best = Minimum{e.error, x, y, a, b, 0}, have = true;
-                    outside.push_back(e.n_out);
+                        best = Minimum{e.error, x, y, a, b}, have = true;
                 }
         }
-    const double c_penalty = EVOREG_REAL_TO_DOUBLE(c.penalty),
-                 least = EVOREG_ERROR_TO_DOUBLE(best.error);
-    for (const uint64_t n_out : outside) best.open += c_penalty * double(n_out) < least;
     return best;
 }
 
-// The result is the minimum, certified; no SSD bound prunes a zero-mean
-// run: every open pair was evaluated (privately or through the budget).
+// The result is the minimum, certified.
 void assert_minimum(const evoreg_result &r, const Minimum &m) {
     if (r.pose.x != m.x || r.pose.y != m.y || r.fw != m.fw || r.fh != m.fh ||
         memcmp(&r.error, &m.error, sizeof m.error) != 0)
@@ -1073,15 +1064,13 @@ void assert_minimum(const evoreg_result &r, const Minimum &m) {
                  r.pose.y, r.fw, r.fh, EVOREG_ERROR_TO_DOUBLE(r.error), m.x, m.y, m.fw, m.fh,
                  EVOREG_ERROR_TO_DOUBLE(m.error));
     assert_int_equal(r.certified, 1);
-    assert_true(r.preprocess_evaluations + r.evaluations >= m.open);
 }
 
 // A small scene and a template cut from it and changed (gain and offset,
 // gamma), under penalties 1000, 40 and 0: the exhaustive method, and auto
 // with certify, return exactly the minimum of a scan of every footprint
 // and position through evoreg_evaluate(), which is the truth; bounds reach
-// past the scene. Without the SSD's bounds every pose the penalty does not
-// exclude is evaluated (under penalty 0, every pose: 14520).
+// past the scene (the proof prunes by the zero-mean bound, test_certify.cpp).
 void exhaustive_and_certify_match_brute_force(void **) {
     test_image camera = image_load("camera.png");
     const Pixels scene = crop(camera.view, 100, 70, 44, 38);

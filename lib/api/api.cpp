@@ -67,7 +67,7 @@ bool config_defaults(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t t
     // Each built method's own settings, from its file, in method order;
     // through method_spec(), the one place that names the methods.
     const Footprint largest = footprint_of(tmpl_w, tmpl_h, s_max);
-    const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h};
+    const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h, false};
     for (int32_t m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
         const MethodSpec *spec = method_spec(static_cast<evoreg_method>(m));
         if (spec != nullptr) spec->defaults(&c, sizes);

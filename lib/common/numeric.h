@@ -143,6 +143,18 @@ inline value value_mismatch(value scale, int64_t at, uint64_t aa, uint64_t tt) {
     if (r < real(-1)) r = real(-1);
     return scale * (real(1) - r);
 }
+// v in units of 2^-16, rounded up or down, clamped to +-2^46 (the
+// zero-mean bound's thresholds, objective/zero_mean_bound.h).
+inline int64_t value_q16(value v, bool up) {
+    const float x = v * 65536.0f;  // exact: a power of two
+    if (!(x < 7.0e13f)) return int64_t(1) << 46;
+    if (x < -7.0e13f) return -(int64_t(1) << 46);
+    // Exact as a float: below 2^24 an integer is, above it x is one.
+    int64_t t = static_cast<int64_t>(x);
+    if (up && static_cast<float>(t) < x) ++t;
+    if (!up && static_cast<float>(t) > x) --t;
+    return t;
+}
 // step * k, the k-th grid offset.
 inline real real_times_count(real step, uint32_t k) { return step * static_cast<real>(k); }
 
@@ -431,6 +443,8 @@ __attribute__((noinline)) inline value value_mismatch(value scale, int64_t at, u
     const int64_t m = (int64_t(1) << 30) - (at < 0 ? -int64_t(r) : int64_t(r));
     return Q47::from_raw(saturate47((scale.raw * m + (int64_t(1) << 29)) >> 30));
 }
+// v in units of 2^-16: its own raw value, exact.
+inline int64_t value_q16(value v, bool) { return v.raw; }
 inline real real_times_count(real step, uint32_t k) {
     return Q16::from_raw(saturate32(int64_t(step.raw) * int64_t(k)));
 }

@@ -66,19 +66,32 @@ bool Certifier::carve(Arena &arena) {
     // The bounds are of the SSD (block_bound.h): only an objective they
     // hold for prunes by them.
     pruning_ = Error::ssd_bound_holds(*im_.terms) && bound_.carve(arena, cover_.x0, cover_.y0, cover_.w, cover_.h);
-    return pruning_;
+    // (kZeroMeanBuilt first: a firmware without the objective drops the
+    // bound's code.)
+    zero_mean_ = kZeroMeanBuilt && Error::zero_mean_bound_holds(*im_.terms) &&
+                 zero_bound_.carve(arena, cover_.x0, cover_.y0, cover_.w, cover_.h);
+    return pruning_ || zero_mean_;
 }
 
 uint8_t *Certifier::spare(size_t *bytes) const {
-    if (!pruning_ || built_) {
+    if (built_ || !(pruning_ || zero_mean_)) {
         *bytes = 0;
         return nullptr;
     }
-    return bound_.spare(bytes);
+    return kZeroMeanBuilt && zero_mean_ ? zero_bound_.spare(bytes) : bound_.spare(bytes);
 }
 
 bool Certifier::build() {
-    if (!pruning_ || built_) return true;
+    if (built_) return true;
+    if (kZeroMeanBuilt && zero_mean_) {
+        for (int32_t j = 0; j < zero_bound_.height(); ++j) {
+            if (!spend(2 * uint64_t(zero_bound_.width()))) return false;
+            zero_bound_.build_row(im_.scene, j);
+        }
+        built_ = true;
+        return true;
+    }
+    if (!pruning_) return true;
     for (int32_t j = 0; j < bound_.height(); ++j) {
         if (!spend(uint64_t(bound_.width()))) return false;
         bound_.build_row(im_.scene, j);
@@ -270,6 +283,15 @@ bool Certifier::size_walk(uint32_t index, int32_t fw, int32_t fh, real s) {
     sums_ready_ = false;
     invalidate();
     for (int k = 0; k < kBoundLevelCount; ++k) level_on_[k] = true, tried_[k] = skipped_[k] = 0;
+    zero_sized_ = zero_template_ = false;
+    if (kZeroMeanBuilt && zero_mean_) {
+        zero_sized_ = zero_bound_.lay(fw, fh);
+        // As the SSD's levels: a finer one of more than a block in
+        // kBlockPixels pixels is off.
+        for (int k = 0; k < kZeroMeanLevels; ++k)
+            level_on_[k] = zero_bound_.blocks(k) != 0 &&
+                           (k == 0 || uint64_t(zero_bound_.blocks(k)) * kBlockPixels <= uint64_t(fw) * uint64_t(fh));
+    }
     if (pruning_) {
         bound_.lay(fw, fh);
         // A finer level of more than one block in kBlockPixels pixels costs
@@ -520,8 +542,14 @@ bool Certifier::row_inside(int32_t y, int32_t xa, int32_t xb) {
     return true;
 }
 
-// One position wholly inside, through the levels and the SSD.
+// One position wholly inside, through the levels and the SSD (or the
+// zero-mean objective's levels and its error).
 bool Certifier::position_inside(int32_t x, int32_t y) {
+    if (kZeroMeanBuilt && have_best_ && zero_sized_) {
+        const Verdict v = zero_mean_cascade(x, y);
+        if (v == Verdict::kStop) return false;
+        if (v == Verdict::kSkip) return true;
+    }
     if (have_best_ && pruning_) {
         const Limits &l = limits(after_best(x, y));
         if (l.reachable) {
@@ -564,6 +592,45 @@ Certifier::Verdict Certifier::cascade(int32_t x, int32_t y, const Limits &l) {
                 ++skipped_[k];
                 return Verdict::kSkip;
             }
+        }
+    }
+    return Verdict::kKeep;
+}
+
+static_assert(kZeroMeanLevels <= kBoundLevelCount, "the levels' switches and counts are shared");
+
+// The zero-mean bound's levels at a footprint wholly inside (its size
+// laid), each until one proves the position skipped.
+Certifier::Verdict Certifier::zero_mean_cascade(int32_t x, int32_t y) {
+    if (!zero_template_) {
+        if (!ensure_template()) return Verdict::kKeep;
+        if (!spend(zero_bound_.template_work())) return Verdict::kStop;
+        zero_bound_.set_template(tmpl_);
+        zero_template_ = true;
+    }
+    // A flat side has the error `scale` exactly (error.h).
+    const value flat = im_.terms->scale;
+    if (zero_bound_.tt() == 0) return prunes(flat, after_best(x, y)) ? Verdict::kSkip : Verdict::kKeep;
+    if (!theta_valid_) {
+        theta_ = ZeroMeanError::correlation_limit(prune_threshold(), *im_.terms);
+        theta_valid_ = true;
+    }
+    if (!spend(8)) return Verdict::kStop;
+    const uint64_t aa = zero_bound_.centred_scene(x, y);
+    if (aa == 0) return prunes(flat, after_best(x, y)) ? Verdict::kSkip : Verdict::kKeep;
+    if (theta_ == 0) return Verdict::kKeep;
+    for (int k = 0; k < kZeroMeanLevels; ++k) {
+        if (!level_on_[k]) continue;
+        // As the SSD's: a finer level that seldom skips what the coarser
+        // one left is off for the rest of the size.
+        if (k > 0 && ++tried_[k] == kLevelTrial && skipped_[k] * kLevelRate < kLevelTrial) {
+            level_on_[k] = false;
+            continue;
+        }
+        if (!spend(uint64_t(zero_bound_.blocks(k)))) return Verdict::kStop;
+        if (zero_bound_.below(k, x, y, aa, theta_)) {
+            ++skipped_[k];
+            return Verdict::kSkip;
         }
     }
     return Verdict::kKeep;

@@ -27,6 +27,14 @@
 // the footprint leaves the scene's right side), then the blocks wholly
 // inside, then the SSD. Limits taken for a row's first position are kept
 // along it while positions are only skipped: a new best only lowers them.
+// The zero-mean objective (no mask): for a footprint wholly inside, the
+// scene's centred sum aa from two integral images, then zero_mean_bound.h's
+// levels (2x2, 4x4, 8x8 blocks), each until one shows the correlation below
+// the limit under which the error as computed passes the threshold
+// (ZeroMeanError::correlation_limit(), once per threshold; a strict margin,
+// so that no tie is skipped); then the error. Partly outside: the penalty
+// alone, then the error. Charged: aa 8 units, a level one per block, the
+// template's block terms the pixels they read.
 //
 // Evaluations are private (the objective's formula on the template the
 // registration caches: bit for bit what evaluate() gives) and charged to
@@ -49,6 +57,7 @@
 #include <stdint.h>
 
 #include "../objective/block_bound.h"
+#include "../objective/zero_mean_bound.h"
 #include "exhaustive.h"
 #include "../common/numeric.h"
 #include "../optim/optimiser.h"
@@ -78,7 +87,7 @@ public:
     // of the cover); without them the walk still proves its answer, by
     // evaluating every position the penalty does not exclude.
     bool carve(Arena &arena);
-    bool has_bounds() const { return pruning_; }
+    bool has_bounds() const { return pruning_ || zero_mean_; }
     // The integral image's bytes, free for other work until build().
     uint8_t *spare(size_t *bytes) const;
     // The integral image, charged row by row; false if the run stopped.
@@ -173,6 +182,15 @@ private:
     bool row_outside(int32_t y, int32_t rows_in, bool left);
     bool position_inside(int32_t x, int32_t y);
     Verdict cascade(int32_t x, int32_t y, const Limits &l);
+    Verdict zero_mean_cascade(int32_t x, int32_t y);
+    // The error above which prunes() skips whatever the walk order.
+    value prune_threshold() const {
+        if (rival_on_) {
+            const value r = have_rival_ && rival_e_ < rival_floor_ ? rival_e_ : rival_floor_;
+            if (r > best_e_) return r;
+        }
+        return best_e_;
+    }
     bool ssd_inside(int32_t x, int32_t y);
     bool clipped(int32_t x, int32_t y);
     bool offer(int32_t x, int32_t y, value e);
@@ -182,6 +200,7 @@ private:
     }
     void invalidate() {
         gt_.valid = ge_.valid = false;
+        theta_valid_ = false;
     }
 
     Run &run_;
@@ -192,6 +211,13 @@ private:
     Cover cover_;
     BlockBound bound_;
     bool pruning_ = false;
+    // The zero-mean objective's bound (zero_mean_bound.h) instead: carved,
+    // laid over the size being walked, its template terms set, and the
+    // correlation limit of the present threshold.
+    ZeroMeanBound zero_bound_;
+    bool zero_mean_ = false, zero_sized_ = false, zero_template_ = false;
+    bool theta_valid_ = false;
+    uint64_t theta_ = 0;
     bool built_ = false;
 
     uint64_t credit_ = 0, bought_ = 0, unit_limit_ = 0;

@@ -30,11 +30,17 @@
 // (Error::error(), objective/error.h) is, for an objective whose
 // kSsdBoundHolds says so, non-decreasing in the SSD for fixed n_in, n_out
 // in both builds, so an integer lower bound L of the SSD gives an error
-// bound never above the error evaluate() computes (for another objective
-// the proof evaluates every pose the penalty does not exclude).
+// bound never above the error evaluate() computes.
 // The template's block sums are known as intervals from its own pixels (no
 // footprint is resampled for the bounds; the cache resamples those whose
-// SSD is needed).
+// SSD is needed). The zero-mean objective (without a mask) has its own
+// bound (zero_mean_bound.h): an upper bound of the correlation of a
+// footprint wholly inside, from the scene's block sums and the resampled
+// template's, compared with the correlation below which the error as
+// computed passes the best's (ZeroMeanError::correlation_limit()), in
+// integers in both builds; its scratch is two integral images (a, a^2:
+// EVOREG_EXHAUSTIVE_ZNCC_BYTES). With a mask the proof evaluates every
+// pose the penalty does not exclude.
 //
 // Cost, charged to the run as pre-processing before the work (certify.h):
 // the pyramid search's levels and coarse evaluations; the integral image,
@@ -60,6 +66,7 @@
 #include "../optim/settings.h"
 
 #include "../objective/block_bound.h"
+#include "../objective/zero_mean_bound.h"
 #include "certify.h"
 #include "coarse_scan.h"
 #include "../common/footprint_sizes.h"
@@ -167,6 +174,10 @@ evoreg_status check_exhaustive(const evoreg_config &c, const ImageSizes &) {
 size_t exhaustive_scratch(const evoreg_config &c, const ImageSizes &z) {
     const Cover k = exhaustive_cover(z.scene_w, z.scene_h, c.x_min, c.x_max, c.y_min, c.y_max,
                                      z.fw_max, z.fh_max);
+    // The zero-mean objective's bound without a mask: its own two integral
+    // images (EVOREG_EXHAUSTIVE_ZNCC_BYTES).
+    if (zero_mean_objective(c) && !z.masked)
+        return ZeroMeanBound::bytes(k.w, k.h);
     return exhaustive_scratch_bytes(k.w, k.h);
 }
 

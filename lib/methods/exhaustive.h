@@ -38,6 +38,9 @@ Cover exhaustive_cover(int32_t scene_w, int32_t scene_h, int32_t x_min, int32_t 
 // integral image is built, the exhaustive method's coarse search uses its
 // bytes. With less scratch the method still finds the exact minimum,
 // evaluating every position the penalty does not exclude (no lower bound).
+// The zero-mean objective without a mask takes ZeroMeanBound::bytes() of
+// the cover instead (EVOREG_EXHAUSTIVE_ZNCC_BYTES: two integral images and
+// 672 bytes of block terms).
 size_t exhaustive_scratch_bytes(int32_t cover_w, int32_t cover_h);
 
 // A pose of the exhaustive's walk: position, footprint, and the walk's

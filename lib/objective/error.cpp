@@ -1,36 +1,8 @@
 #include "error.h"
 
+#include "../common/wide.h"
+
 namespace evoreg {
-
-namespace {
-
-// 128-bit products and differences in 64-bit halves, for footprints above
-// 2^24 pixels (whose n sum a^2 can pass 64 bits): exact, the same on every
-// build.
-struct Wide {
-    uint64_t hi, lo;
-};
-
-Wide times(uint64_t a, uint64_t b) {
-    const uint64_t a0 = a & 0xFFFFFFFFu, a1 = a >> 32, b0 = b & 0xFFFFFFFFu, b1 = b >> 32;
-    const uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
-    const uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFu) + (p10 & 0xFFFFFFFFu);
-    return Wide{p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32), (mid << 32) | (p00 & 0xFFFFFFFFu)};
-}
-
-bool below(Wide a, Wide b) { return a.hi < b.hi || (a.hi == b.hi && a.lo < b.lo); }
-
-Wide minus(Wide a, Wide b) { return Wide{a.hi - b.hi - (a.lo < b.lo ? 1u : 0u), a.lo - b.lo}; }
-
-int bit_length(Wide v) { return v.hi != 0 ? 64 + bit_length64(v.hi) : bit_length64(v.lo); }
-
-uint64_t shifted(Wide v, int k) {
-    if (k == 0) return v.lo;
-    if (k >= 64) return v.hi >> (k - 64);
-    return (v.lo >> k) | (v.hi << (64 - k));
-}
-
-}  // namespace
 
 ZeroMeanError::Centred ZeroMeanError::centred(const FootprintSums &s) {
     const uint64_t n = s.n_in;
@@ -45,15 +17,15 @@ ZeroMeanError::Centred ZeroMeanError::centred(const FootprintSums &s) {
         c.at = static_cast<int64_t>(n * sat - s.sa * s.st);
         return c;
     }
-    const Wide aa = minus(times(n, s.saa), times(s.sa, s.sa));
-    const Wide tt = minus(times(n, s.stt), times(s.st, s.st));
-    const Wide p = times(n, sat), q = times(s.sa, s.st);
-    const bool negative = below(p, q);
-    const Wide at = negative ? minus(q, p) : minus(p, q);
-    const int most = bit_length(aa) > bit_length(tt) ? bit_length(aa) : bit_length(tt);
+    const Wide aa = wide_minus(wide_times(n, s.saa), wide_times(s.sa, s.sa));
+    const Wide tt = wide_minus(wide_times(n, s.stt), wide_times(s.st, s.st));
+    const Wide p = wide_times(n, sat), q = wide_times(s.sa, s.st);
+    const bool negative = wide_below(p, q);
+    const Wide at = negative ? wide_minus(q, p) : wide_minus(p, q);
+    const int most = wide_bit_length(aa) > wide_bit_length(tt) ? wide_bit_length(aa) : wide_bit_length(tt);
     const int k = most > 62 ? most - 62 : 0;  // |at| <= max(aa, tt): it fits too
-    c.aa = shifted(aa, k), c.tt = shifted(tt, k);
-    const uint64_t m = shifted(at, k);
+    c.aa = wide_shifted(aa, k), c.tt = wide_shifted(tt, k);
+    const uint64_t m = wide_shifted(at, k);
     c.at = negative ? -static_cast<int64_t>(m) : static_cast<int64_t>(m);
     return c;
 }
@@ -65,6 +37,19 @@ value ZeroMeanError::error(const FootprintSums &s, const ErrorTerms &terms) {
     const Centred c = centred(s);
     const value inside = value_mismatch(terms.scale, c.at, c.aa, c.tt);
     return s.n_out == 0 ? inside : inside + outside;
+}
+
+uint64_t ZeroMeanError::correlation_limit(value threshold, const ErrorTerms &terms) {
+    // In units of 2^-16: the scale rounded down, the threshold up, so that
+    // rho = num / s16 lies below 1 - (threshold + margin) / scale.
+    const int64_t s16 = value_q16(terms.scale, false), t16 = value_q16(threshold, true);
+    if (s16 <= 0) return 0;
+    const int64_t margin = (s16 >> 18) + 5;
+    const int64_t num = s16 - t16 - margin;
+    if (num <= 0) return 0;
+    // floor(rho^2 2^32) < 2^32 (num < s16 <= 2^31).
+    const uint64_t n2 = uint64_t(num) * uint64_t(num), d2 = uint64_t(s16) * uint64_t(s16);
+    return wide_divided(wide_times(n2, uint64_t(1) << 32), d2, false);
 }
 
 value template_scale(const ImageView &tmpl, const ImageView *mask) {

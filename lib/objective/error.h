@@ -51,6 +51,15 @@ struct ZeroMeanError {
     };
     static Centred centred(const FootprintSums &s);
     static value error(const FootprintSums &s, const ErrorTerms &terms);
+    // For the exhaustive's bound (zero_mean_bound.h): theta, a Q32
+    // fraction, such that a footprint wholly inside the scene whose
+    // correlation has max(r, 0)^2 < theta / 2^32 has an error above
+    // `threshold` as error() computes it, in either build; 0 if no
+    // correlation >= 0 gives that. error() is within scale 2^-20 + 2^-16
+    // of scale (1 - r) (float: nine roundings of 2^-24; fixed: a root and
+    // a ratio to 2^-27, and the Q16 rounding): the margin taken is four
+    // times that.
+    static uint64_t correlation_limit(value threshold, const ErrorTerms &terms);
 };
 
 // The objective every path evaluates: the run's, from its terms.
@@ -62,10 +71,14 @@ struct Error {
     // Whether the exhaustive's lower bounds (block_bound.h, of the SSD over
     // the pixels inside) hold: for SSD the error is non-decreasing in the
     // SSD for fixed n_in, n_out in both builds, so an integer lower bound L
-    // of the SSD gives error(L) <= the error. Without them the proof
+    // of the SSD gives error(L) <= the error. The zero-mean objective has
+    // its own (zero_mean_bound_holds()); without either the proof
     // evaluates every pose the penalty does not exclude.
     // A mask's bounds would be over the pixels that count: none are built.
     static bool ssd_bound_holds(const ErrorTerms &terms) { return !terms.zero_mean() && !terms.masked(); }
+    // Whether the zero-mean bound (zero_mean_bound.h) holds: the
+    // zero-mean objective's, over every pixel inside (no mask).
+    static bool zero_mean_bound_holds(const ErrorTerms &terms) { return terms.zero_mean() && !terms.masked(); }
     // Whether the kernels must deliver the moments (FootprintSums).
     static bool moments(const ErrorTerms &terms) { return terms.zero_mean(); }
     // The least error of any footprint with n_out pixels outside (both

@@ -17,6 +17,7 @@ namespace evoreg {
 struct ImageSizes {
     int32_t scene_w, scene_h, tmpl_w, tmpl_h;
     int32_t fw_max, fh_max;  // the footprint at s_max
+    bool masked;             // a template mask that leaves some pixel out
 };
 
 // How a method uses the pyramid search: never, when cfg.preprocess asks

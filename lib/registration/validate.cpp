@@ -203,7 +203,7 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     const Footprint largest = footprint_of(tmpl_w, tmpl_h, R(cfg->s_max));
     out.fw_min = smallest.w, out.fh_min = smallest.h;
     out.fw_max = largest.w, out.fh_max = largest.h;
-    const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h};
+    const ImageSizes sizes = {scene_w, scene_h, tmpl_w, tmpl_h, largest.w, largest.h, masked};
     const evoreg_status st = check_method(*cfg, *spec, sizes);
     if (st != EVOREG_OK) return st;
     if (out.fw_max > EVOREG_MAX_DIMENSION || out.fh_max > EVOREG_MAX_DIMENSION)

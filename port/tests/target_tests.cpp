@@ -109,9 +109,14 @@ constexpr size_t kGridScratch =
 // The exhaustive's window (below): +-4 px around the truth, footprints up to
 // 0.6 of the template.
 constexpr int32_t kWindow = 4;
-constexpr size_t kExhaustiveScratch =
-    EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(kSceneW, kTruthX - kWindow, kTruthX + kWindow, kTmplW),
-                            EVOREG_EXHAUSTIVE_COVER(kSceneH, kTruthY - kWindow, kTruthY + kWindow, kTmplH));
+// Its covers: the window and the footprint at s_max = 0.6 (14 x 12).
+constexpr int32_t kExhaustiveFw = 14, kExhaustiveFh = 12;
+constexpr long long kExhaustiveCoverW =
+    EVOREG_EXHAUSTIVE_COVER(kSceneW, kTruthX - kWindow, kTruthX + kWindow, kExhaustiveFw);
+constexpr long long kExhaustiveCoverH =
+    EVOREG_EXHAUSTIVE_COVER(kSceneH, kTruthY - kWindow, kTruthY + kWindow, kExhaustiveFh);
+constexpr size_t kExhaustiveScratch = kMax2(EVOREG_EXHAUSTIVE_BYTES(kExhaustiveCoverW, kExhaustiveCoverH),
+                                            EVOREG_EXHAUSTIVE_ZNCC_BYTES(kExhaustiveCoverW, kExhaustiveCoverH));
 alignas(16) uint8_t workspace[EVOREG_WORKSPACE_SIZE(
     EVOREG_MASK_CACHE_BYTES(kTmplW, kTmplH, kSlots),
     kMax2(kExhaustiveScratch, kMax2(kPyramidScratch, kGridScratch)))];
@@ -166,7 +171,7 @@ const Expected expected[] = {
     {EVOREG_METHOD_ANNEALING, true, 30, 25, 32768, 352802, 300, EVOREG_OBJECTIVE_SSD},
     {EVOREG_METHOD_GENETIC, true, 30, 25, 32768, 352802, 300, EVOREG_OBJECTIVE_SSD},
     {EVOREG_METHOD_SWARM, true, 30, 25, 32768, 352802, 300, EVOREG_OBJECTIVE_SSD},
-    {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 316512, 19, EVOREG_OBJECTIVE_ZNCC},
+    {EVOREG_METHOD_EXHAUSTIVE, false, 30, 25, 32768, 316512, 161, EVOREG_OBJECTIVE_ZNCC},
     {EVOREG_METHOD_SIMPLEX, false, 30, 25, 33777, 316512, 97, EVOREG_OBJECTIVE_ZNCC},
     {EVOREG_METHOD_AUTO, true, 30, 25, 32768, 316512, 300, EVOREG_OBJECTIVE_ZNCC},
     {EVOREG_METHOD_SIMPLEX, false, 30, 25, 33777, 359137, 85, EVOREG_OBJECTIVE_SSD, true},
@@ -244,8 +249,10 @@ void workspace_macros_match_function() {
         if (m == EVOREG_METHOD_GENETIC) scratch += EVOREG_POPULATION_BYTES(kBudget / 10);
         if (m == EVOREG_METHOD_SWARM) scratch += EVOREG_POPULATION_BYTES(c.swarm.size);
         if (m == EVOREG_METHOD_EXHAUSTIVE)
-            scratch = EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(kSceneW, c.x_min, c.x_max, fw),
-                                              EVOREG_EXHAUSTIVE_COVER(kSceneH, c.y_min, c.y_max, fh));
+            scratch = zncc ? EVOREG_EXHAUSTIVE_ZNCC_BYTES(EVOREG_EXHAUSTIVE_COVER(kSceneW, c.x_min, c.x_max, fw),
+                                                          EVOREG_EXHAUSTIVE_COVER(kSceneH, c.y_min, c.y_max, fh))
+                           : EVOREG_EXHAUSTIVE_BYTES(EVOREG_EXHAUSTIVE_COVER(kSceneW, c.x_min, c.x_max, fw),
+                                                     EVOREG_EXHAUSTIVE_COVER(kSceneH, c.y_min, c.y_max, fh));
         size_t n = 0;
         CHECK_EQ(evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &n), EVOREG_OK);
         CHECK_EQ(n, EVOREG_WORKSPACE_SIZE(EVOREG_CACHE_BYTES(fw, fh, c.cache_slots), scratch));
