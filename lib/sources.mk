@@ -9,6 +9,7 @@ LIB_SOURCES := \
 	lib/kernels/resample.cpp \
 	lib/kernels/scan_moments.cpp \
 	lib/kernels/ssd.cpp \
+	lib/kernels/turned.cpp \
 	lib/objective/block_bound.cpp \
 	lib/objective/error.cpp \
 	lib/objective/evaluation_memo.cpp \

@@ -1,0 +1,102 @@
+#include "turned.h"
+
+namespace evoreg {
+
+namespace {
+
+// A footprint's half-pixel coordinates at the box corner's pixel, and
+// their steps a pixel right and a pixel down (Q30).
+struct Walk {
+    int64_t u, v;               // U, V at the first pixel of the row
+    int64_t du_x, dv_x;         // a pixel right: D_x + 2
+    int64_t du_y, dv_y;         // a pixel down: D_y + 2
+    int64_t fw30, fh30;         // the half-open limits
+};
+
+Walk walk_from(int32_t fw, int32_t fh, Turn t, int32_t i, int32_t j) {
+    const int64_t dx = 2 * int64_t(i) + 1 - fw, dy = 2 * int64_t(j) + 1 - fh;
+    Walk w;
+    w.u = int64_t(t.cos) * dx + int64_t(t.sin) * dy;
+    w.v = -int64_t(t.sin) * dx + int64_t(t.cos) * dy;
+    w.du_x = 2 * int64_t(t.cos), w.dv_x = -2 * int64_t(t.sin);
+    w.du_y = 2 * int64_t(t.sin), w.dv_y = 2 * int64_t(t.cos);
+    w.fw30 = int64_t(fw) << 30, w.fh30 = int64_t(fh) << 30;
+    return w;
+}
+
+bool inside(const Walk &w, int64_t u, int64_t v) {
+    return u >= -w.fw30 && u < w.fw30 && v >= -w.fh30 && v < w.fh30;
+}
+
+// resample.h's clamped source position from the footprint coordinate
+// P = U + n (Q30, >= 0), m source pixels, n footprint pixels.
+uint32_t source_position(int64_t p30, int32_t m, int32_t n) {
+    const uint64_t p16 = uint64_t(p30) >> 14;
+    const uint64_t q = (p16 * (uint64_t(m) << 8) + (uint64_t(n) << 16)) / (uint64_t(n) << 17);
+    const uint64_t last = uint64_t(m - 1) << 8;
+    const uint64_t uq = q < 128 ? 0 : q - 128;
+    return uint32_t(uq > last ? last : uq);
+}
+
+}  // namespace
+
+TurnedBox turned_box(int32_t fw, int32_t fh, Turn t) {
+    // The turned rectangle's half extents in half pixels, rounded up, and
+    // the columns and rows they can reach (one more each way), then the
+    // least box of the pixels inside.
+    const int64_t ac = t.cos < 0 ? -int64_t(t.cos) : t.cos, as = t.sin < 0 ? -int64_t(t.sin) : t.sin;
+    const int64_t one = int64_t(1) << 30;
+    const int64_t ex = (ac * fw + as * fh + one - 1) >> 30, ey = (as * fw + ac * fh + one - 1) >> 30;
+    const int32_t i0 = int32_t((fw - 1 - ex) / 2 - 1), i1 = int32_t((fw - 1 + ex) / 2 + 1);
+    const int32_t j0 = int32_t((fh - 1 - ey) / 2 - 1), j1 = int32_t((fh - 1 + ey) / 2 + 1);
+    int32_t lo_i = i1 + 1, hi_i = i0 - 1, lo_j = j1 + 1, hi_j = j0 - 1;
+    Walk w = walk_from(fw, fh, t, i0, j0);
+    for (int32_t j = j0; j <= j1; ++j, w.u += w.du_y, w.v += w.dv_y) {
+        int64_t u = w.u, v = w.v;
+        for (int32_t i = i0; i <= i1; ++i, u += w.du_x, v += w.dv_x) {
+            if (!inside(w, u, v)) continue;
+            if (i < lo_i) lo_i = i;
+            if (i > hi_i) hi_i = i;
+            if (j < lo_j) lo_j = j;
+            if (j > hi_j) hi_j = j;
+        }
+    }
+    return TurnedBox{lo_i, lo_j, hi_i - lo_i + 1, hi_j - lo_j + 1};
+}
+
+uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
+                         Turn t, const TurnedBox &box, uint8_t *out) {
+    const size_t area = size_t(box.w) * size_t(box.h);
+    uint8_t *pixels = out, *counts = out + area;
+    const int32_t m = tmpl.width, mh = tmpl.height;
+    uint64_t n = 0;
+    Walk w = walk_from(fw, fh, t, box.ox, box.oy);
+    for (int32_t j = 0; j < box.h; ++j, w.u += w.du_y, w.v += w.dv_y) {
+        int64_t u = w.u, v = w.v;
+        uint8_t *row = pixels + size_t(j) * size_t(box.w), *row_mask = counts + size_t(j) * size_t(box.w);
+        for (int32_t i = 0; i < box.w; ++i, u += w.du_x, v += w.dv_x) {
+            row[i] = 0, row_mask[i] = 0;
+            if (!inside(w, u, v)) continue;
+            const uint32_t xq = source_position(u + w.fw30, m, fw);
+            const uint32_t yq = source_position(v + w.fh30, mh, fh);
+            const int32_t x0 = int32_t(xq >> 8), y0 = int32_t(yq >> 8);
+            const uint32_t fx = xq & 255u, fy = yq & 255u;
+            const int32_t sx = x0 + 1 < m ? 1 : 0;
+            const uint8_t *r0 = tmpl.row(y0), *r1 = y0 + 1 < mh ? r0 + tmpl.stride : r0;
+            if (mask != nullptr) {
+                // mask.h's rule: every template pixel the sample weighs counts.
+                const uint8_t *m0 = mask->row(y0), *m1 = fy != 0 && y0 + 1 < mh ? m0 + mask->stride : m0;
+                const int32_t c1 = x0 + (fx != 0 ? sx : 0);
+                if (!(m0[x0] != 0 && m0[c1] != 0 && m1[x0] != 0 && m1[c1] != 0)) continue;
+            }
+            const uint32_t p = uint32_t(r0[x0]) * (256u - fx) * (256u - fy) + uint32_t(r0[x0 + sx]) * fx * (256u - fy) +
+                               uint32_t(r1[x0]) * (256u - fx) * fy + uint32_t(r1[x0 + sx]) * fx * fy;
+            row[i] = uint8_t((p + (1u << 15)) >> 16);
+            row_mask[i] = 1;
+            ++n;
+        }
+    }
+    return n;
+}
+
+}  // namespace evoreg

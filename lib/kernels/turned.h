@@ -1,0 +1,57 @@
+// A footprint turned about its centre (issue 20's convention, evoreg.h):
+// the template scaled to fw x fh as today and turned by the angle, a
+// template pixel at offset (u, v) from the template's centre lying in the
+// scene at the footprint's centre + s R(angle) (u, v), R(a) = [[cos a,
+// -sin a], [sin a, cos a]] in pixel axes (x right, y down: positive angles
+// turn clockwise on screen). The footprint's pixels are the scene pixels
+// whose centres lie in the turned fw x fh rectangle; each takes the
+// template's bilinear sample at its place in the unturned footprint, by
+// resample.h's rule in the footprint's own axes. In integers in every
+// build, from the angle's Q30 cosine and sine (common/angle.h).
+//
+// In half-pixel units from the footprint's centre, a scene pixel at
+// offset (i, j) from the unturned footprint's corner (x, y) is at
+// D = (2i + 1 - fw, 2j + 1 - fh), and at
+//
+//     U = cos Dx + sin Dy,   V = -sin Dx + cos Dy      (Q30)
+//
+// in the unturned footprint: inside when -fw <= U < fw and -fh <= V < fh
+// (half-open: at angle 0, exactly columns 0..fw-1 and rows 0..fh-1). Its
+// source position along x is, as resample.h's with 2i + 1 replaced by the
+// footprint coordinate P = U + fw (Q30, taken to Q16 by a floor shift),
+//
+//     uq = floor((P m 2^8 + n 2^16) / (2 n 2^16)) - 2^7, clamped to [0, (m - 1) 2^8],
+//
+// m the template's width and n = fw (likewise y), so that at angle 0 the
+// turned footprint is resample()'s, bit for bit.
+#ifndef EVOREG_TURNED_H
+#define EVOREG_TURNED_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../common/angle.h"
+#include "../common/image_view.h"
+
+namespace evoreg {
+
+// The scene pixels of a turned footprint: the least box that holds them,
+// at offset (ox, oy) from the unturned footprint's corner, w x h.
+struct TurnedBox {
+    int32_t ox, oy, w, h;
+};
+
+// The box of a fw x fh footprint turned by t (sides 1..EVOREG_MAX_DIMENSION).
+TurnedBox turned_box(int32_t fw, int32_t fh, Turn t);
+
+// The turned footprint over its box: out holds box.w * box.h pixels, rows
+// box.w apart, then as many mask bytes: 1 where the pixel's centre lies in
+// the turned footprint and, with a template mask (mask not nullptr),
+// every template pixel its sample weighs counts (mask.h's rule), else 0
+// (and the pixel 0). Returns the pixels whose mask is 1.
+uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
+                         Turn t, const TurnedBox &box, uint8_t *out);
+
+}  // namespace evoreg
+
+#endif

@@ -1,0 +1,195 @@
+// The turned footprint (issue 20's rotation: lib/common/angle.h,
+// lib/kernels/turned.h), in both builds, which share its integers: the
+// angle's cosine and sine against the C library's within 2 units of 2^-30,
+// exact at quarter turns; at angle 0 the turned footprint is resample()'s
+// (and resample_mask()'s) bit for bit, its box the footprint; at any angle
+// its pixels are, against a reference in doubles, the pixels whose centres
+// lie in the turned rectangle (but for centres within 1e-6 px of its edge)
+// with the template's bilinear sample there (within one gray level), its
+// box the least one, its count the pixels' area within the perimeter; a
+// quarter turn of a square footprint moves resample()'s pixels, exactly.
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <vector>
+
+extern "C" {
+#include <cmocka.h>
+
+#include "support.h"
+}
+
+#include "../lib/common/angle.h"
+#include "../lib/kernels/mask.h"
+#include "../lib/kernels/resample.h"
+#include "../lib/kernels/turned.h"
+
+using namespace evoreg;
+
+namespace {
+
+constexpr double kOne30 = 1073741824.0;
+
+void cosine_and_sine(void **) {
+    double worst = 0;
+    for (int64_t a = -720 * 65536LL; a <= 720 * 65536LL; a += 977) {
+        const Turn t = turn_of(a);
+        const double rad = double(a) / 65536.0 * M_PI / 180.0;
+        worst = fmax(worst, fabs(t.cos - cos(rad) * kOne30));
+        worst = fmax(worst, fabs(t.sin - sin(rad) * kOne30));
+        // Periodic in 360 degrees, odd and even as sine and cosine are.
+        const Turn p = turn_of(a + 360 * 65536LL), n = turn_of(-a);
+        assert_true(p.cos == t.cos && p.sin == t.sin);
+        assert_true(n.cos == t.cos && n.sin == -t.sin);
+    }
+    assert_true(worst <= 2.0);
+    const int32_t quarter[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+    for (int q = -8; q <= 8; ++q) {
+        const Turn t = turn_of(q * kQuarterQ16);
+        const int k = ((q % 4) + 4) % 4;
+        assert_int_equal(t.cos, quarter[k][0] * kTurnOne);
+        assert_int_equal(t.sin, quarter[k][1] * kTurnOne);
+    }
+}
+
+struct Template {
+    std::vector<uint8_t> px, mask;
+    ImageView view, mask_view;
+};
+
+Template make_template(int32_t w, int32_t h, uint64_t *rng) {
+    Template t;
+    t.px.resize(size_t(w) * size_t(h));
+    t.mask.resize(t.px.size());
+    for (auto &v : t.px) v = uint8_t(test_rand(rng));
+    for (auto &v : t.mask) v = uint8_t(test_rand_range(rng, 0, 5) != 0);
+    t.view = ImageView{t.px.data(), w, h, size_t(w)};
+    t.mask_view = ImageView{t.mask.data(), w, h, size_t(w)};
+    return t;
+}
+
+void angle_zero_is_resample(void **) {
+    uint64_t rng = 2020;
+    for (int k = 0; k < 60; ++k) {
+        const int32_t tw = test_rand_range(&rng, 1, 40), th = test_rand_range(&rng, 1, 40);
+        const int32_t fw = test_rand_range(&rng, 1, 90), fh = test_rand_range(&rng, 1, 90);
+        const Template t = make_template(tw, th, &rng);
+        const TurnedBox b = turned_box(fw, fh, turn_of(0));
+        assert_true(b.ox == 0 && b.oy == 0 && b.w == fw && b.h == fh);
+        const size_t area = size_t(fw) * size_t(fh);
+        std::vector<uint8_t> turned(2 * area), plain(area), plain_mask(area);
+        resample(t.view, plain.data(), fw, fh, size_t(fw));
+        assert_int_equal(turned_resample(t.view, nullptr, fw, fh, turn_of(0), b, turned.data()), area);
+        assert_memory_equal(turned.data(), plain.data(), area);
+        for (size_t i = 0; i < area; ++i) assert_int_equal(turned[area + i], 1);
+        // With a template mask: resample_mask()'s, the pixels it leaves out 0.
+        resample_mask(t.mask_view, plain_mask.data(), fw, fh, size_t(fw));
+        turned_resample(t.view, &t.mask_view, fw, fh, turn_of(0), b, turned.data());
+        for (size_t i = 0; i < area; ++i) {
+            assert_int_equal(turned[area + i], plain_mask[i]);
+            assert_int_equal(turned[i], plain_mask[i] ? plain[i] : 0);
+        }
+    }
+}
+
+// resample.h's rule in doubles at a footprint coordinate p (pixels from
+// the footprint's left edge; (i + 0.5) at angle 0), m source pixels, n
+// footprint pixels: the source position in 1/256.
+double source_position(double p, int32_t m, int32_t n) {
+    double uq = floor(p * 2.0 * m * 256.0 / (2.0 * n) + 0.5) - 128.0;
+    return fmin(fmax(uq, 0.0), (m - 1) * 256.0);
+}
+
+void turned_matches_doubles(void **) {
+    uint64_t rng = 77;
+    uint64_t compared = 0, edge = 0;
+    for (int k = 0; k < 80; ++k) {
+        const int32_t tw = test_rand_range(&rng, 2, 30), th = test_rand_range(&rng, 2, 30);
+        const int32_t fw = test_rand_range(&rng, 1, 70), fh = test_rand_range(&rng, 1, 70);
+        const int64_t a16 = int64_t(test_rand(&rng) % (720u << 16)) - (360 << 16);
+        const Template t = make_template(tw, th, &rng);
+        const Turn turn = turn_of(a16);
+        const TurnedBox b = turned_box(fw, fh, turn);
+        std::vector<uint8_t> out(2 * size_t(b.w) * size_t(b.h));
+        const uint64_t n = turned_resample(t.view, nullptr, fw, fh, turn, b, out.data());
+        const double rad = double(a16) / 65536.0 * M_PI / 180.0, c = cos(rad), s = sin(rad);
+        // Every pixel of a margin around the box: the box holds all those
+        // inside, and each of its rows and columns one at least.
+        const int32_t margin = 3;
+        std::vector<int> row_hit(size_t(b.h), 0), col_hit(size_t(b.w), 0);
+        for (int32_t j = b.oy - margin; j < b.oy + b.h + margin; ++j)
+            for (int32_t i = b.ox - margin; i < b.ox + b.w + margin; ++i) {
+                const double dx = i + 0.5 - fw / 2.0, dy = j + 0.5 - fh / 2.0;
+                const double u = c * dx + s * dy, v = -s * dx + c * dy;
+                const double gap = fmin(fmin(fabs(u - fw / 2.0), fabs(u + fw / 2.0)),
+                                        fmin(fabs(v - fh / 2.0), fabs(v + fh / 2.0)));
+                const bool in = u >= -fw / 2.0 && u < fw / 2.0 && v >= -fh / 2.0 && v < fh / 2.0;
+                const bool in_box = i >= b.ox && i < b.ox + b.w && j >= b.oy && j < b.oy + b.h;
+                const size_t at = in_box ? size_t(j - b.oy) * size_t(b.w) + size_t(i - b.ox) : 0;
+                const bool got = in_box && out[size_t(b.w) * size_t(b.h) + at] != 0;
+                if (gap < 1e-6) {
+                    ++edge;
+                    continue;
+                }
+                if (in != got)
+                    fail_msg("case %d: %dx%d turned %.4f deg, pixel (%d, %d): inside %d, got %d", k, fw,
+                             fh, double(a16) / 65536.0, i, j, int(in), int(got));
+                if (!in) continue;
+                row_hit[size_t(j - b.oy)] = col_hit[size_t(i - b.ox)] = 1;
+                const double xq = source_position(u + fw / 2.0, tw, fw), yq = source_position(v + fh / 2.0, th, fh);
+                const int32_t x0 = int32_t(xq) >> 8, y0 = int32_t(yq) >> 8;
+                const double fx = fmod(xq, 256.0) / 256.0, fy = fmod(yq, 256.0) / 256.0;
+                const int32_t x1 = x0 + 1 < tw ? x0 + 1 : x0, y1 = y0 + 1 < th ? y0 + 1 : y0;
+                const double want = t.px[y0 * tw + x0] * (1 - fx) * (1 - fy) + t.px[y0 * tw + x1] * fx * (1 - fy) +
+                                    t.px[y1 * tw + x0] * (1 - fx) * fy + t.px[y1 * tw + x1] * fx * fy;
+                // The Q16 footprint coordinate may round the 1/256 position
+                // down by one step: a gray level at most.
+                if (fabs(out[at] - want) > 1.0 + 255.0 / 256.0)
+                    fail_msg("case %d: pixel (%d, %d) is %d, the reference %.2f", k, i, j, out[at], want);
+                ++compared;
+            }
+        for (int32_t j = 0; j < b.h; ++j) assert_int_equal(row_hit[size_t(j)], 1);
+        for (int32_t i = 0; i < b.w; ++i) assert_int_equal(col_hit[size_t(i)], 1);
+        // The pixels' area: fw fh within the perimeter's pixels.
+        assert_true(fabs(double(n) - double(fw) * fh) <= 2.0 * (fw + fh) + 4.0);
+    }
+    assert_true(compared > 50000);
+    assert_true(edge * 1000 < compared);
+}
+
+// A quarter turn (clockwise on screen) of a square footprint: template
+// pixel (col i, row j) of resample()'s goes to (fw - 1 - j, i).
+void quarter_turn_moves_pixels(void **) {
+    uint64_t rng = 9;
+    for (int k = 0; k < 20; ++k) {
+        const int32_t tw = test_rand_range(&rng, 1, 30), th = test_rand_range(&rng, 1, 30);
+        const int32_t f = test_rand_range(&rng, 1, 50);
+        const Template t = make_template(tw, th, &rng);
+        std::vector<uint8_t> plain(size_t(f) * size_t(f)), turned(2 * plain.size());
+        resample(t.view, plain.data(), f, f, size_t(f));
+        const Turn q = turn_of(kQuarterQ16);
+        const TurnedBox b = turned_box(f, f, q);
+        assert_true(b.ox == 0 && b.oy == 0 && b.w == f && b.h == f);
+        assert_int_equal(turned_resample(t.view, nullptr, f, f, q, b, turned.data()), plain.size());
+        for (int32_t j = 0; j < f; ++j)
+            for (int32_t i = 0; i < f; ++i)
+                assert_int_equal(turned[size_t(i) * size_t(f) + size_t(f - 1 - j)], plain[size_t(j) * size_t(f) + size_t(i)]);
+    }
+}
+
+}  // namespace
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(cosine_and_sine),
+        cmocka_unit_test(angle_zero_is_resample),
+        cmocka_unit_test(turned_matches_doubles),
+        cmocka_unit_test(quarter_turn_moves_pixels),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
