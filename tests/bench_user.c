@@ -39,7 +39,10 @@
  *   instances     every instance (evoreg_register_all): a crop of one of the
  *                 four images pasted 2..5 times at sizes 0.67..1.5 of each
  *                 other into another; how often all K copies are the top K
- *                 matches, and the time; 120 scenes
+ *                 matches, and the time; 120 scenes; each copy missed
+ *                 counted by what the matches make of it (a smaller match
+ *                 inside it, one overlapping it, none on it; -v: each, with
+ *                 the objective's error at the copy)
  *   occlusion     the user group's crops (the same ones for the same --seed),
  *                 each with 30% of its pixels (--occlude F) replaced by
  *                 another of the four images: one rectangle at a random
@@ -1716,6 +1719,37 @@ static int rects_near(int ax, int ay, int aw, int ah, int bx, int by, int bw, in
 
 enum { MAX_COPIES = 5 };
 
+/* Whether a match is copy (x, y, w, h) within the success tolerance. */
+static int on_copy(const evoreg_result *m, int x, int y, int w, int h) {
+    return abs(m->pose.x - x) <= 1 && abs(m->pose.y - y) <= 1 && abs(m->fw - w) <= 1 &&
+           abs(m->fh - h) <= 1;
+}
+
+/* What became of a missed copy: a match whose footprint lies inside it
+ * (its centre in the copy, smaller on both sides: a part of the copy), one
+ * that overlaps it otherwise, or none on it. */
+enum miss_kind { MISS_INSIDE, MISS_OVERLAP, MISS_NONE, MISS_KINDS };
+static const char *const kMissNames[MISS_KINDS] = {"a smaller match inside it",
+                                                   "a match overlapping it", "no match on it"};
+
+static enum miss_kind miss_of(const evoreg_result *res, uint32_t count, int x, int y, int w, int h,
+                              uint32_t *which) {
+    enum miss_kind kind = MISS_NONE;
+    for (uint32_t m = 0; m < count; ++m) {
+        const int cx2 = 2 * res[m].pose.x + res[m].fw, cy2 = 2 * res[m].pose.y + res[m].fh;
+        const int inside = cx2 > 2 * x && cx2 < 2 * (x + w) && cy2 > 2 * y && cy2 < 2 * (y + h) &&
+                           res[m].fw <= w && res[m].fh <= h;
+        const int overlaps = res[m].pose.x < x + w && x < res[m].pose.x + res[m].fw &&
+                             res[m].pose.y < y + h && y < res[m].pose.y + res[m].fh;
+        if (inside) {
+            *which = m;
+            return MISS_INSIDE;
+        }
+        if (overlaps && kind == MISS_NONE) kind = MISS_OVERLAP, *which = m;
+    }
+    return kind;
+}
+
 /* n cases: a crop of 24..48 px a side of one image (the template, as cut,
  * or as --change makes it) pasted 2..5 times into another, each copy
  * resized with stb_image_resize to g * u of the crop, g in [0.7, 1.0] and u
@@ -1728,6 +1762,7 @@ static void group_instances(const options *o, const scenes *sc) {
     uint64_t rng = o->seed ^ 0x696e7374ull; /* "inst" */
     long all_found[MAX_COPIES + 1] = {0}, cases[MAX_COPIES + 1] = {0};
     long copies_found = 0, copies_pasted = 0, errors = 0, first_reliable = 0;
+    long misses[MISS_KINDS] = {0};
     double *ms = xmalloc((size_t)n * sizeof *ms);
     const double t0 = now_s();
     for (long i = 0; i < n; ++i) {
@@ -1747,8 +1782,10 @@ static void group_instances(const options *o, const scenes *sc) {
         const int k_copies = rng_int(&rng, 2, MAX_COPIES);
         const double g = rng_range(&rng, 0.7, 1.0);
         int x[MAX_COPIES], y[MAX_COPIES], w[MAX_COPIES], h[MAX_COPIES];
+        double scale[MAX_COPIES];
         for (int k = 0; k < k_copies; ++k) {
             const double f = g * rng_range(&rng, 1.0, 1.5);
+            scale[k] = f;
             w[k] = (int)lround(c.cw * f), h[k] = (int)lround(c.ch * f);
             for (int tries = 0;; ++tries) {
                 x[k] = rng_int(&rng, 0, scene.w - w[k]), y[k] = rng_int(&rng, 0, scene.h - h[k]);
@@ -1785,13 +1822,10 @@ static void group_instances(const options *o, const scenes *sc) {
             ms[i] = 1e3 * (now_s() - t);
             free(ws);
         }
-        int found = 0;
+        int found = 0, hit[MAX_COPIES] = {0};
         for (int k = 0; k < k_copies && st == EVOREG_OK; ++k) {
-            int hit = 0;
-            for (uint32_t m = 0; m < count && !hit; ++m)
-                hit = abs(res[m].pose.x - x[k]) <= 1 && abs(res[m].pose.y - y[k]) <= 1 &&
-                      abs(res[m].fw - w[k]) <= 1 && abs(res[m].fh - h[k]) <= 1;
-            found += hit;
+            for (uint32_t m = 0; m < count && !hit[k]; ++m) hit[k] = on_copy(&res[m], x[k], y[k], w[k], h[k]);
+            found += hit[k];
         }
         errors += st != EVOREG_OK;
         first_reliable += st == EVOREG_OK && count > 0 && res[0].reliable;
@@ -1801,6 +1835,30 @@ static void group_instances(const options *o, const scenes *sc) {
             printf("  case %ld: %s %dx%d at (%d, %d) into %s, %d copies, %d found, %u matches, "
                    "%.1f ms\n", i, obj->name, c.cw, c.ch, c.cx, c.cy, scene.name, k_copies, found,
                    count, ms[i]);
+        /* Each missed copy: the objective at it (one evoreg_evaluate at
+         * its pose), and the match on it, if any. */
+        for (int k = 0; k < k_copies && st == EVOREG_OK && found < k_copies; ++k) {
+            if (hit[k]) continue;
+            uint32_t which = 0;
+            const enum miss_kind kind = miss_of(res, count, x[k], y[k], w[k], h[k], &which);
+            misses[kind]++;
+            if (!o->verbose) continue;
+            evoreg_evaluation ev;
+            const evoreg_pose pose = {x[k], y[k], (evoreg_real)scale[k]};
+            void *ws = xmalloc(need);
+            const evoreg_status es = evoreg_evaluate(&sv, &tv, &cfg, pose, ws, need, &ev);
+            free(ws);
+            printf("    missed copy %d at (%d, %d) %dx%d, error there %s%g", k, x[k], y[k], w[k], h[k],
+                   es == EVOREG_OK ? "" : "(not evaluated) ",
+                   es == EVOREG_OK ? EVOREG_ERROR_TO_DOUBLE(ev.error) : 0.0);
+            if (es == EVOREG_OK && (ev.fw != w[k] || ev.fh != h[k])) printf(" (as %dx%d)", ev.fw, ev.fh);
+            printf(": %s", kMissNames[kind]);
+            if (kind != MISS_NONE)
+                printf(" (match %u: (%d, %d) %dx%d, error %g, score %.4f)", which, res[which].pose.x,
+                       res[which].pose.y, res[which].fw, res[which].fh,
+                       EVOREG_ERROR_TO_DOUBLE(res[which].error), EVOREG_REAL_TO_DOUBLE(res[which].score));
+            printf("\n");
+        }
         image_free(&c.tmpl);
         image_free(&scene);
     }
@@ -1817,6 +1875,9 @@ static void group_instances(const options *o, const scenes *sc) {
     for (int k = 2; k <= MAX_COPIES; ++k)
         printf("  K = %d: all found %ld of %ld (%.1f%%)\n", k, all_found[k], cases[k],
                pct((size_t)all_found[k], (size_t)cases[k]));
+    printf("  copies missed: %ld with %s, %ld with %s, %ld with %s (-v: each)\n", misses[MISS_INSIDE],
+           kMissNames[MISS_INSIDE], misses[MISS_OVERLAP], kMissNames[MISS_OVERLAP], misses[MISS_NONE],
+           kMissNames[MISS_NONE]);
     printf("  time per call: median %.2f ms, p95 %.2f ms\n", percentile(ms, (size_t)n, 0.5),
            percentile(ms, (size_t)n, 0.95));
     free(ms);
