@@ -821,7 +821,14 @@ EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg
  * more): each candidate that is not results[0]'s match is polished by the
  * descent of the registration's own polish (wide steps, until no neighbour
  * is better) in a run of its own, within the config's budget and
- * pixel_budget, and those polished are taken best error first, each unless
+ * pixel_budget; a candidate may lie inside a copy rather than on it (a
+ * smaller footprint matching part of it), so the footprints up to twice its
+ * sides that contain the polished one are then scanned (a sampled
+ * comparison on a grid of their positions, at every other size; the best
+ * few judged by the objective, the best descended over positions: work
+ * charged to the pixel budget, outside the evaluation budget, as the
+ * pyramid's), and the pose found polished in turn if it errs less. Those
+ * polished are taken best error first, each unless
  * it is the same match as one taken before it, results[0] included. Two
  * poses are the same match when their footprints' sides are within a
  * quarter of each other and their centres within half the smaller short
@@ -839,9 +846,11 @@ EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg
  * match stands clear of every pose after it: where copies score alike,
  * only the last of them may be reliable; judge copies by their score. Its
  * evaluations, pixel_comparisons and preprocess_* count that run alone,
- * its restarts are 0, stop and saturated are that run's, certified is 0.
- * The call's further work (polishing candidates not returned) is counted
- * in no result.
+ * its restarts are 0, stop and saturated are that run's, certified is 0
+ * (that run polishes the candidate and the pose its scan found again, and
+ * does not repeat the scan). The call's further work (polishing and
+ * scanning around every candidate, those not returned too) is counted in
+ * no result.
  *
  * The list ends early at the first match whose score is below
  * cfg->min_score (results[0] too: then *count is 0), when the candidates

@@ -1,7 +1,8 @@
 /* Every instance (evoreg_register_all): a scene with several pasted copies
- * of a textured patch, each at its own size, all found; the first match
- * evoreg_register()'s, bit for bit; no two matches the same match; the
- * minimum score; the capacity; bad arguments. Both builds. */
+ * of a textured patch, each at its own size, all found, also where the
+ * pyramid search leaves a candidate inside a copy (and with a mask); the
+ * first match evoreg_register()'s, bit for bit; no two matches the same
+ * match; the minimum score; the capacity; bad arguments. Both builds. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -48,6 +49,35 @@ static pasted paste_copies(int32_t copies) {
         assert_ok(evoreg_resample(&p.tmpl.view, copy, w, h, (size_t)w));
         /* Cells of 64 px in a 4 x 3 grid: (k % 3, k / 3), with an offset. */
         const int32_t x = 8 + 82 * (k % 3) + 3 * k, y = 12 + 120 * (k / 3) + 5 * k;
+        for (int32_t j = 0; j < h; ++j)
+            memcpy(p.scene.pixels + (size_t)(y + j) * p.scene.view.stride + x, copy + (size_t)j * w,
+                   (size_t)w);
+        p.x[k] = x, p.y[k] = y, p.w[k] = w, p.h[k] = h;
+    }
+    return p;
+}
+
+/* A scene `into` with `copies` copies of the cw x ch patch of `from` at
+ * (cx, cy), copy k resampled to boxes[k][2] x boxes[k][3] and pasted at
+ * (boxes[k][0], boxes[k][1]); the template is the patch itself. */
+static pasted paste_at(const char *into, const char *from, int32_t cx, int32_t cy, int32_t cw,
+                       int32_t ch, int32_t copies, const int32_t boxes[][4]) {
+    pasted p;
+    p.copies = copies;
+    p.scene = image_load(into);
+    test_image source = image_load(from);
+    p.tmpl.pixels = malloc((size_t)cw * ch);
+    assert_non_null(p.tmpl.pixels);
+    for (int32_t j = 0; j < ch; ++j)
+        memcpy(p.tmpl.pixels + (size_t)j * cw,
+               source.view.pixels + (size_t)(cy + j) * source.view.stride + cx, (size_t)cw);
+    p.tmpl.view = (evoreg_image){p.tmpl.pixels, cw, ch, (size_t)cw};
+    image_free(&source);
+    uint8_t copy[64 * 64];
+    for (int32_t k = 0; k < copies; ++k) {
+        const int32_t x = boxes[k][0], y = boxes[k][1], w = boxes[k][2], h = boxes[k][3];
+        assert_true(w <= 64 && h <= 64);
+        assert_ok(evoreg_resample(&p.tmpl.view, copy, w, h, (size_t)w));
         for (int32_t j = 0; j < h; ++j)
             memcpy(p.scene.pixels + (size_t)(y + j) * p.scene.view.stride + x, copy + (size_t)j * w,
                    (size_t)w);
@@ -156,6 +186,76 @@ static void finds_every_copy(void **state) {
         assert_apart(results, count);
         pasted_free(&p);
     }
+}
+
+/* Scenes of bench_user --group instances (cases 41 and 113, the copies
+ * resampled with evoreg_resample()) where the pyramid search leaves a
+ * candidate inside a copy rather than on it, 1.1-1.4 times smaller and on
+ * one of its edges, which the polish alone does not grow (it found 1 and
+ * 2 of the 4 copies): each copy found, with either objective, the first
+ * evoreg_register()'s, none the same match as another, best error first
+ * after the first. */
+static const int32_t kCopies41[4][4] = {
+    {196, 7, 37, 26}, {129, 89, 39, 28}, {65, 71, 44, 31}, {175, 132, 42, 30}};
+static const int32_t kCopies113[4][4] = {
+    {71, 84, 33, 39}, {95, 15, 31, 36}, {43, 173, 34, 41}, {108, 83, 33, 38}};
+
+static pasted paste_scene(int32_t which) {
+    return which == 0 ? paste_at("coins.png", "camera.png", 129, 28, 41, 29, 4, kCopies41)
+                      : paste_at("coins.png", "astronaut.png", 27, 34, 28, 33, 4, kCopies113);
+}
+
+static void grows_parts_into_their_copies(void **state) {
+    (void)state;
+    for (int32_t which = 0; which < 2; ++which)
+        for (int32_t ssd = 0; ssd <= 1; ++ssd) {
+            pasted p = paste_scene(which);
+            evoreg_config c = config_for(&p, 4);
+            if (ssd) c.objective = EVOREG_OBJECTIVE_SSD;
+            evoreg_result results[EVOREG_MAX_CANDIDATES];
+            uint32_t count = 0;
+            assert_ok(register_all(&p, &c, results, 4, &count));
+            assert_int_equal(count, 4);
+            for (int32_t k = 0; k < 4; ++k)
+                if (!found(&p, k, results, count))
+                    fail_msg("scene %d (%s): copy %d (%d, %d, %dx%d) not found", which,
+                             ssd ? "SSD" : "ZNCC", k, p.x[k], p.y[k], p.w[k], p.h[k]);
+            const evoreg_result single = register_ok(&p.scene.view, &p.tmpl.view, &c);
+            assert_identical(&results[0], &single);
+            for (uint32_t i = 0; i < count; ++i) {
+                assert_true(results[i].evaluations <= c.budget);
+                assert_true(results[i].pixel_comparisons <= c.pixel_budget);
+                assert_true(i < 2 || !(results[i].error < results[i - 1].error));
+            }
+            assert_apart(results, count);
+            pasted_free(&p);
+        }
+}
+
+/* The same with a mask (every fifth diagonal band of 5 x 4 blocks left
+ * out) and SSD: the rescan samples only the pixels that count; the copies
+ * the unmasked run finds after the first are found (the polish alone found
+ * one), the first evoreg_register()'s. */
+static void grows_parts_with_a_mask(void **state) {
+    (void)state;
+    pasted p = paste_scene(0);
+    uint8_t mask[41 * 29];
+    for (int32_t j = 0; j < 29; ++j)
+        for (int32_t i = 0; i < 41; ++i) mask[j * 41 + i] = (i / 5 + j / 4) % 5 != 0;
+    evoreg_config c = config_for(&p, 4);
+    c.objective = EVOREG_OBJECTIVE_SSD;
+    c.mask = (evoreg_image){mask, 41, 29, 41};
+    evoreg_result results[EVOREG_MAX_CANDIDATES];
+    uint32_t count = 0;
+    assert_ok(register_all(&p, &c, results, 4, &count));
+    assert_int_equal(count, 4);
+    for (int32_t k = 0; k < 3; ++k)
+        if (!found(&p, k, results, count))
+            fail_msg("masked: copy %d (%d, %d, %dx%d) not found", k, p.x[k], p.y[k], p.w[k], p.h[k]);
+    const evoreg_result single = register_ok(&p.scene.view, &p.tmpl.view, &c);
+    assert_identical(&results[0], &single);
+    assert_apart(results, count);
+    pasted_free(&p);
 }
 
 /* More matches asked than copies: the rest are well separated from the
@@ -286,6 +386,8 @@ static void bad_arguments_write_nothing(void **state) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(finds_every_copy),
+        cmocka_unit_test(grows_parts_into_their_copies),
+        cmocka_unit_test(grows_parts_with_a_mask),
         cmocka_unit_test(suppression_keeps_matches_apart),
         cmocka_unit_test(min_score_stops_early),
         cmocka_unit_test(capacity_one_and_other_methods),

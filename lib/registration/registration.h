@@ -62,8 +62,14 @@ private:
     void verdict_among(Run &run, evoreg_result *r, const evoreg_result *before, uint32_t count);
     template <bool kAmong>
     void judge(Run &run, evoreg_result *r, const evoreg_result *before, uint32_t count);
-    // A further match: candidate i polished in `run`, its pose in *r.
-    bool polish_candidate(Run &run, uint32_t i, evoreg_result *r);
+    // A further match: candidate i polished in `run`, and grown into the
+    // instance it lies inside (rescan()), its pose in *r; with `known`, that
+    // pose polished in place of the rescan (registration_instances.cpp).
+    bool polish_candidate(Run &run, uint32_t i, const real *known, evoreg_result *r);
+    // The best footprint up to twice a polished candidate's sides that
+    // contains it, scanned at full resolution: its pose in out, its error
+    // in *out_v (value_worst(): none).
+    bool rescan(Run &run, const real *x, real *out, value *out_v);
     bool settled(Run &run, const evoreg_result &r);
     real scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan, value *error);
     bool extra_error(Run &run, int32_t x, int32_t y, real s, value *error);
