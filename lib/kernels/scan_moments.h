@@ -54,6 +54,19 @@ public:
         s->sa += pa[x + i1] - pa[x + i0], s->saa += paa[x + i1] - paa[x + i0];
         s->st += ta[i1] - ta[i0], s->stt += taa[i1] - taa[i0];
     }
+    // add_at() of a position whose footprint lies wholly inside the rows
+    // and the columns of the last row() (0 <= x, x + fw <= width, the
+    // rows fh): the scene's sums alone, the template's being whole_template().
+    __attribute__((always_inline)) void scene_at(int32_t x, uint32_t *sa, uint32_t *saa) const {
+        const uint32_t *pa = part(kPrefix), *paa = part(kPrefix2);
+        *sa = pa[x + fw_] - pa[x], *saa = paa[x + fw_] - paa[x];
+    }
+    // The template's sums over all its rows and columns (after a row()
+    // whose rows are all inside).
+    void whole_template(uint64_t *st, uint64_t *stt) const {
+        const uint32_t *ta = part(kTemplate), *taa = part(kTemplate2);
+        *st = ta[fw_] - ta[0], *stt = taa[fw_] - taa[0];
+    }
     // The room, free between scans (a local search's scratch).
     uint32_t *room(size_t *entries) const {
         *entries = entries_of(capacity_);

@@ -136,6 +136,10 @@ bool resolvable(const uint8_t *t, Footprint f, const uint8_t *m = nullptr) {
     return !(value_ratio(2 * n2_var, n * n) < v + v);
 }
 
+// A scan's zero-mean errors made before they are walked, 64 bytes of them
+// at a time (prefixed_row()).
+constexpr int32_t kErrorChunk = int32_t(64 / sizeof(value));
+
 // known_error() out of line, for the positions off the sweeps' path
 // (clipped footprints, streamed rows): one copy, not one a caller.
 template <bool kMoments>
@@ -597,6 +601,40 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
     return scan_with<false>(run, level, home, placed, l, scanned);
 }
 
+template <typename Walk>
+void PyramidSearch::prefixed_row(const ImageView &scene, const uint8_t *t, Footprint f, int32_t y,
+                                 int32_t top, int32_t xa, int32_t xb, int32_t xi0, int32_t xi1,
+                                 const Walk &walk) {
+    // The zero-mean errors of a chunk of positions first, then walked in
+    // order: their divisions and roots, independent of each other, overlap
+    // (a walk's branches on each error would wait for each in turn). The
+    // swept positions (xi0 .. xi1; none when xi0 > xi1) take the sweep's
+    // SSD, the prefix sums of the scene's and the whole template's.
+    const ErrorTerms &terms = *images_->terms;
+    const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
+    uint64_t st = 0, stt = 0;
+    if (xi0 <= xi1) scan_moments_->whole_template(&st, &stt);
+    value errors[kErrorChunk];
+    for (int32_t from = xa; from <= xb; from += kErrorChunk) {
+        const int32_t n = min32(kErrorChunk, xb - from + 1);
+        for (int32_t k = 0; k < n; ++k) {
+            const int32_t x = from + k;
+            if (x >= xi0 && x <= xi1) {
+                FootprintSums s = inside_sums(area, sums_[x - xi0]);
+                uint32_t sa, saa;
+                scan_moments_->scene_at(x, &sa, &saa);
+                s.sa = sa, s.saa = saa, s.st = st, s.stt = stt;
+                errors[k] = ZeroMeanError::inside_error(s, terms);
+            } else {
+                FootprintSums s = footprint_sums(scene, t, f.w, f.h, x, y - top, false);
+                scan_moments_->add_at(x, &s);
+                errors[k] = error_of<true>(s, terms);
+            }
+        }
+        for (int32_t k = 0; k < n; ++k) walk(from + k, errors[k]);
+    }
+}
+
 template <bool kMoments>
 bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, CandidateList &l,
                               uint32_t *scanned) {
@@ -678,23 +716,27 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
                 offer(l, candidate_at(x, y, size, e), level);
             };
             value before = value_worst(), here = value_worst();
+            const auto walk = [&](int32_t x, value e) {
+                if (x > xa && !(before < here) && !(e < here)) keep(x - 1, here);
+                before = here, here = e;
+            };
+            if constexpr (kMoments) {
+                if (prefixed) {
+                    prefixed_row(scene, t, f, y, top, xa, xb, row_inside ? xi0 : xb + 1, xi1, walk);
+                    if (!(before < here)) keep(xb, here);
+                    continue;
+                }
+            }
             for (int32_t x = xa; x <= xb; ++x) {
                 const bool swept = row_inside && x >= xi0 && x <= xi1;
                 value e;
-                if (kMoments && prefixed) {
-                    // The SSD as SSD's path has it, the moments added.
-                    FootprintSums s = swept ? inside_sums(area, sums_[x - xi0])
-                                            : footprint_sums(scene, t, f.w, f.h, x, y - top, false);
-                    scan_moments_->add_at(x, &s);
-                    e = error_of<kMoments>(s, terms);
-                } else if (swept) {
+                if (swept) {
                     e = known_error<kMoments>(inside_sums(area, sums_[x - xi0]), terms);
                 } else {
                     e = error_of<kMoments>(
                         footprint_sums(scene, t, f.w, f.h, x, y - top, kMoments, masked), terms);
                 }
-                if (x > xa && !(before < here) && !(e < here)) keep(x - 1, here);
-                before = here, here = e;
+                walk(x, e);
             }
             if (!(before < here)) keep(xb, here);
         }

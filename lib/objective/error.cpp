@@ -32,19 +32,12 @@ uint64_t shifted(Wide v, int k) {
 
 }  // namespace
 
-ZeroMeanError::Centred ZeroMeanError::centred(const FootprintSums &s) {
+ZeroMeanError::Centred ZeroMeanError::centred_wide(const FootprintSums &s) {
+    // Above 2^24 pixels: the products in 128 bits, the centred sums scaled
+    // down together to below 2^62.
     const uint64_t n = s.n_in;
     const uint64_t sat = (s.saa + s.stt - s.ssd) / 2;  // exact: the sum of a t
     Centred c;
-    if (n <= (uint64_t(1) << 24)) {
-        // n sum a^2 <= n^2 255^2 < 2^64, (sum a)^2 <= (255 n)^2 < 2^64, and
-        // each centred sum is below n^2 255^2 / 4 < 2^62: exact in 64 bits
-        // (the cross term's difference modulo 2^64, then signed).
-        c.aa = n * s.saa - s.sa * s.sa;
-        c.tt = n * s.stt - s.st * s.st;
-        c.at = static_cast<int64_t>(n * sat - s.sa * s.st);
-        return c;
-    }
     const Wide aa = minus(times(n, s.saa), times(s.sa, s.sa));
     const Wide tt = minus(times(n, s.stt), times(s.st, s.st));
     const Wide p = times(n, sat), q = times(s.sa, s.st);
