@@ -601,10 +601,17 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
     return scan_with<false>(run, level, home, placed, l, scanned);
 }
 
-template <typename Walk>
-void PyramidSearch::prefixed_row(const ImageView &scene, const uint8_t *t, Footprint f, int32_t y,
-                                 int32_t top, int32_t xa, int32_t xb, int32_t xi0, int32_t xi1,
-                                 const Walk &walk) {
+value PyramidSearch::clipped_prefixed_error(const ImageView &scene, const uint8_t *t, Footprint f,
+                                           int32_t x, int32_t y) const {
+    // The SSD as SSD's path has it, the moments added.
+    FootprintSums s = footprint_sums(scene, t, f.w, f.h, x, y, false);
+    scan_moments_->add_at(x, &s);
+    return known_error<true>(s, *images_->terms);
+}
+
+void PyramidSearch::prefixed_row(CandidateList &l, int level, int32_t size, const ImageView &scene,
+                                 const uint8_t *t, Footprint f, int32_t y, int32_t top, int32_t xa,
+                                 int32_t xb, int32_t xi0, int32_t xi1) {
     // The zero-mean errors of a chunk of positions first, then walked in
     // order: their divisions and roots, independent of each other, overlap
     // (a walk's branches on each error would wait for each in turn). The
@@ -614,6 +621,17 @@ void PyramidSearch::prefixed_row(const ImageView &scene, const uint8_t *t, Footp
     const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
     uint64_t st = 0, stt = 0;
     if (xi0 <= xi1) scan_moments_->whole_template(&st, &stt);
+    // The walk: a row's local minima offered, as scan_with()'s walk, each
+    // test made whole before its one branch (rarely taken: a minimum the
+    // list admits): open, or the error the list's last must beat.
+    bool open = l.count < l.capacity;
+    value bar = open ? value(0) : l.items[l.count - 1].error;
+    const auto admit = [&](int32_t x, value e) {
+        offer(l, candidate_at(x, y, size, e), level);
+        open = l.count < l.capacity;
+        bar = open ? value(0) : l.items[l.count - 1].error;
+    };
+    value before = value_worst(), here = value_worst();
     value errors[kErrorChunk];
     for (int32_t from = xa; from <= xb; from += kErrorChunk) {
         const int32_t n = min32(kErrorChunk, xb - from + 1);
@@ -626,13 +644,17 @@ void PyramidSearch::prefixed_row(const ImageView &scene, const uint8_t *t, Footp
                 s.sa = sa, s.saa = saa, s.st = st, s.stt = stt;
                 errors[k] = ZeroMeanError::inside_error(s, terms);
             } else {
-                FootprintSums s = footprint_sums(scene, t, f.w, f.h, x, y - top, false);
-                scan_moments_->add_at(x, &s);
-                errors[k] = error_of<true>(s, terms);
+                errors[k] = clipped_prefixed_error(scene, t, f, x, y - top);
             }
         }
-        for (int32_t k = 0; k < n; ++k) walk(from + k, errors[k]);
+        for (int32_t k = 0; k < n; ++k) {
+            const value e = errors[k];
+            const bool minimum = (from + k > xa) & !(before < here) & !(e < here) & (open | (here < bar));
+            if (minimum) admit(from + k - 1, here);
+            before = here, here = e;
+        }
     }
+    if (!(before < here) && (open || here < bar)) admit(xb, here);
 }
 
 template <bool kMoments>
@@ -722,8 +744,7 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
             };
             if constexpr (kMoments) {
                 if (prefixed) {
-                    prefixed_row(scene, t, f, y, top, xa, xb, row_inside ? xi0 : xb + 1, xi1, walk);
-                    if (!(before < here)) keep(xb, here);
+                    prefixed_row(l, level, size, scene, t, f, y, top, xa, xb, row_inside ? xi0 : xb + 1, xi1);
                     continue;
                 }
             }
