@@ -69,7 +69,15 @@ void column_windows(const uint32_t *ca, const uint32_t *caa, int32_t w, int32_t 
 
 FootprintSums template_sums(const uint8_t *t, size_t n) {
     FootprintSums s;
-    for (size_t i = 0; i < n; ++i) s.st += t[i], s.stt += uint64_t(t[i]) * t[i];
+    // 32-bit sums of 65536 pixels at a time (65536 * 255^2 < 2^32), which
+    // vectorise as add_box_sums()'s rows.
+    constexpr size_t kChunk = 65536;
+    for (size_t i = 0; i < n; i += kChunk) {
+        const size_t m = n - i < kChunk ? n - i : kChunk;
+        uint32_t sum = 0, squares = 0;
+        for (size_t k = 0; k < m; ++k) sum += t[i + k], squares += uint32_t(t[i + k]) * t[i + k];
+        s.st += sum, s.stt += squares;
+    }
     return s;
 }
 

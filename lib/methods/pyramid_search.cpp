@@ -153,7 +153,7 @@ __attribute__((noinline)) value swept_moments_error(uint64_t area, uint32_t ssd,
                                                     const uint64_t tsums[2], const ErrorTerms &terms) {
     FootprintSums s;
     s.n_in = area, s.ssd = ssd, s.sa = sa, s.saa = saa, s.st = tsums[0], s.stt = tsums[1];
-    return ZeroMeanError::error(s, terms);
+    return ZeroMeanError::inside_error(s, terms);
 }
 
 // A band's margin for the run's objective: misalignment() for SSD; for the
@@ -866,12 +866,21 @@ bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t 
                     }
                 }
             }
+            // The zero-mean errors of the swept positions first, each
+            // independent of the others (their divisions and roots
+            // overlap), then taken in order.
+            value swept_errors[kMoments ? kSpan : 1];
+            if constexpr (kMoments) {
+                if (swept)
+                    for (int32_t k = 0; k <= xi1 - xi0; ++k)
+                        swept_errors[k] = swept_moments_error(area, sums[k], sa[k], saa[k], tsums, terms);
+            }
             for (int32_t x = xa; x <= xb; ++x) {
                 const int32_t k = x - xi0;
                 value e;
                 if (swept && x >= xi0 && x <= xi1) {
                     if constexpr (kMoments)
-                        e = swept_moments_error(area, sums[k], sa[k], saa[k], tsums, terms);
+                        e = swept_errors[k];
                     else
                         e = known_error<false>(inside_sums(area, sums[k]), terms);
                 } else {
