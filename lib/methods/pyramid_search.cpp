@@ -153,7 +153,7 @@ __attribute__((noinline)) value swept_moments_error(uint64_t area, uint32_t ssd,
                                                     const uint64_t tsums[2], const ErrorTerms &terms) {
     FootprintSums s;
     s.n_in = area, s.ssd = ssd, s.sa = sa, s.saa = saa, s.st = tsums[0], s.stt = tsums[1];
-    return ZeroMeanError::inside_error(s, terms);
+    return ZeroMeanError::error(s, terms);
 }
 
 // A band's margin for the run's objective: misalignment() for SSD; for the
@@ -601,26 +601,34 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
     return scan_with<false>(run, level, home, placed, l, scanned);
 }
 
-value PyramidSearch::clipped_prefixed_error(const ImageView &scene, const uint8_t *t, Footprint f,
-                                           int32_t x, int32_t y) const {
-    // The SSD as SSD's path has it, the moments added.
-    FootprintSums s = footprint_sums(scene, t, f.w, f.h, x, y, false);
-    scan_moments_->add_at(x, &s);
-    return known_error<true>(s, *images_->terms);
+value PyramidSearch::zero_mean_error_at(const ImageView &scene, const uint8_t *t, Footprint f,
+                                       int32_t x, int32_t y, const uint32_t *swept,
+                                       bool prefixed) const {
+    const ErrorTerms &terms = *images_->terms;
+    if (prefixed) {
+        // Clipped (the prefixed row takes its swept positions inline): the
+        // SSD as SSD's path has it, the moments added.
+        FootprintSums s = footprint_sums(scene, t, f.w, f.h, x, y, false);
+        scan_moments_->add_at(x, &s);
+        return known_error<true>(s, terms);
+    }
+    if (swept != nullptr) return known_error<true>(inside_sums(uint64_t(f.w) * uint64_t(f.h), *swept), terms);
+    return known_error<true>(footprint_sums(scene, t, f.w, f.h, x, y, true, terms.masked()), terms);
 }
 
-void PyramidSearch::prefixed_row(CandidateList &l, int level, int32_t size, const ImageView &scene,
-                                 const uint8_t *t, Footprint f, int32_t y, int32_t top, int32_t xa,
-                                 int32_t xb, int32_t xi0, int32_t xi1) {
-    // The zero-mean errors of a chunk of positions first, then walked in
-    // order: their divisions and roots, independent of each other, overlap
-    // (a walk's branches on each error would wait for each in turn). The
-    // swept positions (xi0 .. xi1; none when xi0 > xi1) take the sweep's
-    // SSD, the prefix sums of the scene's and the whole template's.
+void PyramidSearch::zero_mean_row(CandidateList &l, int level, int32_t size, const ImageView &scene,
+                                  const uint8_t *t, Footprint f, int32_t y, int32_t top, int32_t xa,
+                                  int32_t xb, int32_t xi0, int32_t xi1, bool prefixed) {
+    // The errors of a chunk of positions first, then walked in order: their
+    // divisions and roots, independent of each other, overlap (a walk's
+    // branches on each error would wait for each in turn). With the prefix
+    // sums (prefixed), the swept positions (xi0 .. xi1; none when xi0 >
+    // xi1) take the sweep's SSD, the scene's prefix sums and the whole
+    // template's, inline.
     const ErrorTerms &terms = *images_->terms;
     const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
     uint64_t st = 0, stt = 0;
-    if (xi0 <= xi1) scan_moments_->whole_template(&st, &stt);
+    if (prefixed && xi0 <= xi1) scan_moments_->whole_template(&st, &stt);
     // The walk: a row's local minima offered, as scan_with()'s walk, each
     // test made whole before its one branch (rarely taken: a minimum the
     // list admits): open, or the error the list's last must beat.
@@ -637,14 +645,15 @@ void PyramidSearch::prefixed_row(CandidateList &l, int level, int32_t size, cons
         const int32_t n = min32(kErrorChunk, xb - from + 1);
         for (int32_t k = 0; k < n; ++k) {
             const int32_t x = from + k;
-            if (x >= xi0 && x <= xi1) {
+            const bool swept = x >= xi0 && x <= xi1;
+            if (prefixed && swept) {
                 FootprintSums s = inside_sums(area, sums_[x - xi0]);
                 uint32_t sa, saa;
                 scan_moments_->scene_at(x, &sa, &saa);
                 s.sa = sa, s.saa = saa, s.st = st, s.stt = stt;
-                errors[k] = ZeroMeanError::inside_error(s, terms);
+                errors[k] = ZeroMeanError::small_inside_error(s, terms);
             } else {
-                errors[k] = clipped_prefixed_error(scene, t, f, x, y - top);
+                errors[k] = zero_mean_error_at(scene, t, f, x, y - top, swept ? &sums_[x - xi0] : nullptr, prefixed);
             }
         }
         for (int32_t k = 0; k < n; ++k) {
@@ -732,22 +741,18 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
             if (prefixed) scan_moments_->row(scene, top, width, height, y, scene_.stored(level));
             // Only a row's local minima are offered: a position with a
             // better neighbour 1 px away is near it, and would lose to it
-            // (offer()), at the cost of the list's near() tests.
+            // (offer()), at the cost of the list's near() tests. The
+            // zero-mean objective's rows: zero_mean_row(), the same walk.
+            if constexpr (kMoments) {
+                zero_mean_row(l, level, size, scene, t, f, y, top, xa, xb, row_inside ? xi0 : xb + 1,
+                              xi1, prefixed);
+                continue;
+            }
             const auto keep = [&](int32_t x, value e) {
                 if (l.count == l.capacity && !(e < l.items[l.count - 1].error)) return;
                 offer(l, candidate_at(x, y, size, e), level);
             };
             value before = value_worst(), here = value_worst();
-            const auto walk = [&](int32_t x, value e) {
-                if (x > xa && !(before < here) && !(e < here)) keep(x - 1, here);
-                before = here, here = e;
-            };
-            if constexpr (kMoments) {
-                if (prefixed) {
-                    prefixed_row(l, level, size, scene, t, f, y, top, xa, xb, row_inside ? xi0 : xb + 1, xi1);
-                    continue;
-                }
-            }
             for (int32_t x = xa; x <= xb; ++x) {
                 const bool swept = row_inside && x >= xi0 && x <= xi1;
                 value e;
@@ -757,7 +762,8 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
                     e = error_of<kMoments>(
                         footprint_sums(scene, t, f.w, f.h, x, y - top, kMoments, masked), terms);
                 }
-                walk(x, e);
+                if (x > xa && !(before < here) && !(e < here)) keep(x - 1, here);
+                before = here, here = e;
             }
             if (!(before < here)) keep(xb, here);
         }

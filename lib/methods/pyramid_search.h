@@ -174,15 +174,17 @@ private:
     template <bool kMoments>
     bool scan_with(Run &run, int level, int home, bool placed, CandidateList &l, uint32_t *scanned);
     // A zero-mean scan's row of positions xa .. xb at level row y (the
-    // scene's rows from `top`) from the sweep's SSDs and the prefix sums
-    // (those at xi0 .. xi1 swept), its local minima offered to l as
-    // scan_with()'s walk offers them.
-    void prefixed_row(CandidateList &l, int level, int32_t size, const ImageView &scene,
-                      const uint8_t *t, Footprint f, int32_t y, int32_t top, int32_t xa, int32_t xb,
-                      int32_t xi0, int32_t xi1);
-    // Its error at a position not swept (the footprint clipped).
-    __attribute__((noinline)) value clipped_prefixed_error(const ImageView &scene, const uint8_t *t,
-                                                           Footprint f, int32_t x, int32_t y) const;
+    // scene's rows from `top`), those at xi0 .. xi1 swept (the sweep's SSDs
+    // in sums_), with the prefix sums (prefixed) or the kernels' moments;
+    // its local minima offered to l as scan_with()'s walk offers them.
+    void zero_mean_row(CandidateList &l, int level, int32_t size, const ImageView &scene,
+                       const uint8_t *t, Footprint f, int32_t y, int32_t top, int32_t xa, int32_t xb,
+                       int32_t xi0, int32_t xi1, bool prefixed);
+    // Its error at a position it does not take inline: clipped, or without
+    // the prefix sums (swept: the sweep's SSD, else nullptr).
+    __attribute__((noinline)) value zero_mean_error_at(const ImageView &scene, const uint8_t *t,
+                                                       Footprint f, int32_t x, int32_t y,
+                                                       const uint32_t *swept, bool prefixed) const;
     template <bool kMoments>
     bool local_search_with(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
                            int32_t last, int32_t shift, Candidate &c);

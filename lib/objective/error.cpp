@@ -32,10 +32,11 @@ uint64_t shifted(Wide v, int k) {
 
 }  // namespace
 
-ZeroMeanError::Centred ZeroMeanError::centred_wide(const FootprintSums &s) {
-    // Above 2^24 pixels: the products in 128 bits, the centred sums scaled
-    // down together to below 2^62.
+ZeroMeanError::Centred ZeroMeanError::centred(const FootprintSums &s) {
     const uint64_t n = s.n_in;
+    if (n <= (uint64_t(1) << 24)) return centred_small(s);
+    // Above: the products in 128 bits, the centred sums scaled down
+    // together to below 2^62.
     const uint64_t sat = (s.saa + s.stt - s.ssd) / 2;  // exact: the sum of a t
     Centred c;
     const Wide aa = minus(times(n, s.saa), times(s.sa, s.sa));

@@ -49,14 +49,14 @@ struct ZeroMeanError {
         uint64_t aa, tt;
         int64_t at;
     };
-    // Inline where n <= 2^24 (every footprint of the pyramid's levels and
-    // of a scene up to 4096 x 4096), the 128-bit case out of line.
-    __attribute__((always_inline)) static Centred centred(const FootprintSums &s) {
-        const uint64_t n = s.n_in;
-        if (n > (uint64_t(1) << 24)) return centred_wide(s);
+    static Centred centred(const FootprintSums &s);
+    // centred() where n <= 2^24 (every footprint of the pyramid's levels),
+    // inline for a scan's loop; centred() itself takes this case first.
+    __attribute__((always_inline)) static Centred centred_small(const FootprintSums &s) {
         // n sum a^2 <= n^2 255^2 < 2^64, (sum a)^2 <= (255 n)^2 < 2^64, and
         // each centred sum is below n^2 255^2 / 4 < 2^62: exact in 64 bits
         // (the cross term's difference modulo 2^64, then signed).
+        const uint64_t n = s.n_in;
         const uint64_t sat = (s.saa + s.stt - s.ssd) / 2;  // exact: the sum of a t
         Centred c;
         c.aa = n * s.saa - s.sa * s.sa;
@@ -64,12 +64,12 @@ struct ZeroMeanError {
         c.at = static_cast<int64_t>(n * sat - s.sa * s.st);
         return c;
     }
-    static Centred centred_wide(const FootprintSums &s);
     static value error(const FootprintSums &s, const ErrorTerms &terms);
-    // error() of a footprint wholly inside the scene (n_out 0, n_in > 0),
-    // inline: a scan's loop over its positions.
-    __attribute__((always_inline)) static value inside_error(const FootprintSums &s, const ErrorTerms &terms) {
-        const Centred c = centred(s);
+    // error() of a footprint wholly inside the scene (n_out 0) of 1 to
+    // 2^24 pixels, inline: a scan's loop over its positions.
+    __attribute__((always_inline)) static value small_inside_error(const FootprintSums &s,
+                                                                   const ErrorTerms &terms) {
+        const Centred c = centred_small(s);
         return value_mismatch(terms.scale, c.at, c.aa, c.tt);
     }
 };
