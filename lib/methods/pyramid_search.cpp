@@ -137,7 +137,7 @@ bool resolvable(const uint8_t *t, Footprint f, const uint8_t *m = nullptr) {
 }
 
 // A scan's zero-mean errors made before they are walked, 64 bytes of them
-// at a time (prefixed_row()).
+// at a time (zero_mean_row()).
 constexpr int32_t kErrorChunk = int32_t(64 / sizeof(value));
 
 // known_error() out of line, for the positions off the sweeps' path
@@ -612,7 +612,8 @@ value PyramidSearch::zero_mean_error_at(const ImageView &scene, const uint8_t *t
         scan_moments_->add_at(x, &s);
         return known_error<true>(s, terms);
     }
-    if (swept != nullptr) return known_error<true>(inside_sums(uint64_t(f.w) * uint64_t(f.h), *swept), terms);
+    if (swept != nullptr)
+        return known_error<true>(inside_sums(uint64_t(f.w) * uint64_t(f.h), *swept), terms);
     return known_error<true>(footprint_sums(scene, t, f.w, f.h, x, y, true, terms.masked()), terms);
 }
 
@@ -653,12 +654,14 @@ void PyramidSearch::zero_mean_row(CandidateList &l, int level, int32_t size, con
                 s.sa = sa, s.saa = saa, s.st = st, s.stt = stt;
                 errors[k] = ZeroMeanError::small_inside_error(s, terms);
             } else {
-                errors[k] = zero_mean_error_at(scene, t, f, x, y - top, swept ? &sums_[x - xi0] : nullptr, prefixed);
+                errors[k] = zero_mean_error_at(scene, t, f, x, y - top,
+                                               swept ? &sums_[x - xi0] : nullptr, prefixed);
             }
         }
         for (int32_t k = 0; k < n; ++k) {
             const value e = errors[k];
-            const bool minimum = (from + k > xa) & !(before < here) & !(e < here) & (open | (here < bar));
+            const bool minimum =
+                (from + k > xa) & !(before < here) & !(e < here) & (open | (here < bar));
             if (minimum) admit(from + k - 1, here);
             before = here, here = e;
         }
@@ -744,8 +747,8 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
             // (offer()), at the cost of the list's near() tests. The
             // zero-mean objective's rows: zero_mean_row(), the same walk.
             if constexpr (kMoments) {
-                zero_mean_row(l, level, size, scene, t, f, y, top, xa, xb, row_inside ? xi0 : xb + 1,
-                              xi1, prefixed);
+                zero_mean_row(l, level, size, scene, t, f, y, top, xa, xb,
+                              row_inside ? xi0 : xb + 1, xi1, prefixed);
                 continue;
             }
             const auto keep = [&](int32_t x, value e) {
@@ -879,7 +882,8 @@ bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t 
             if constexpr (kMoments) {
                 if (swept)
                     for (int32_t k = 0; k <= xi1 - xi0; ++k)
-                        swept_errors[k] = swept_moments_error(area, sums[k], sa[k], saa[k], tsums, terms);
+                        swept_errors[k] =
+                            swept_moments_error(area, sums[k], sa[k], saa[k], tsums, terms);
             }
             for (int32_t x = xa; x <= xb; ++x) {
                 const int32_t k = x - xi0;
