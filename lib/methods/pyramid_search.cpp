@@ -136,6 +136,10 @@ bool resolvable(const uint8_t *t, Footprint f, const uint8_t *m = nullptr) {
     return !(value_ratio(2 * n2_var, n * n) < v + v);
 }
 
+// A scan's zero-mean errors made before they are walked, 64 bytes of them
+// at a time (zero_mean_row()).
+constexpr int32_t kErrorChunk = int32_t(64 / sizeof(value));
+
 // known_error() out of line, for the positions off the sweeps' path
 // (clipped footprints, streamed rows): one copy, not one a caller.
 template <bool kMoments>
@@ -597,6 +601,74 @@ bool PyramidSearch::scan(Run &run, int level, int home, bool placed, CandidateLi
     return scan_with<false>(run, level, home, placed, l, scanned);
 }
 
+value PyramidSearch::zero_mean_error_at(const ImageView &scene, const uint8_t *t, Footprint f,
+                                       int32_t x, int32_t y, const uint32_t *swept,
+                                       bool prefixed) const {
+    const ErrorTerms &terms = *images_->terms;
+    if (prefixed) {
+        // Clipped (the prefixed row takes its swept positions inline): the
+        // SSD as SSD's path has it, the moments added.
+        FootprintSums s = footprint_sums(scene, t, f.w, f.h, x, y, false);
+        scan_moments_->add_at(x, &s);
+        return known_error<true>(s, terms);
+    }
+    if (swept != nullptr)
+        return known_error<true>(inside_sums(uint64_t(f.w) * uint64_t(f.h), *swept), terms);
+    return known_error<true>(footprint_sums(scene, t, f.w, f.h, x, y, true, terms.masked()), terms);
+}
+
+void PyramidSearch::zero_mean_row(CandidateList &l, int level, int32_t size, const ImageView &scene,
+                                  const uint8_t *t, Footprint f, int32_t y, int32_t top, int32_t xa,
+                                  int32_t xb, int32_t xi0, int32_t xi1, bool prefixed) {
+    // The errors of a chunk of positions first, then walked in order: their
+    // divisions and roots, independent of each other, overlap (a walk's
+    // branches on each error would wait for each in turn). With the prefix
+    // sums (prefixed), the swept positions (xi0 .. xi1; none when xi0 >
+    // xi1) take the sweep's SSD, the scene's prefix sums and the whole
+    // template's, inline.
+    const ErrorTerms &terms = *images_->terms;
+    const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
+    uint64_t st = 0, stt = 0;
+    if (prefixed && xi0 <= xi1) scan_moments_->whole_template(&st, &stt);
+    // The walk: a row's local minima offered, as scan_with()'s walk, each
+    // test made whole before its one branch (rarely taken: a minimum the
+    // list admits): open, or the error the list's last must beat.
+    bool open = l.count < l.capacity;
+    value bar = open ? value(0) : l.items[l.count - 1].error;
+    const auto admit = [&](int32_t x, value e) {
+        offer(l, candidate_at(x, y, size, e), level);
+        open = l.count < l.capacity;
+        bar = open ? value(0) : l.items[l.count - 1].error;
+    };
+    value before = value_worst(), here = value_worst();
+    value errors[kErrorChunk];
+    for (int32_t from = xa; from <= xb; from += kErrorChunk) {
+        const int32_t n = min32(kErrorChunk, xb - from + 1);
+        for (int32_t k = 0; k < n; ++k) {
+            const int32_t x = from + k;
+            const bool swept = x >= xi0 && x <= xi1;
+            if (prefixed && swept) {
+                FootprintSums s = inside_sums(area, sums_[x - xi0]);
+                uint32_t sa, saa;
+                scan_moments_->scene_at(x, &sa, &saa);
+                s.sa = sa, s.saa = saa, s.st = st, s.stt = stt;
+                errors[k] = ZeroMeanError::small_inside_error(s, terms);
+            } else {
+                errors[k] = zero_mean_error_at(scene, t, f, x, y - top,
+                                               swept ? &sums_[x - xi0] : nullptr, prefixed);
+            }
+        }
+        for (int32_t k = 0; k < n; ++k) {
+            const value e = errors[k];
+            const bool minimum =
+                (from + k > xa) & !(before < here) & !(e < here) & (open | (here < bar));
+            if (minimum) admit(from + k - 1, here);
+            before = here, here = e;
+        }
+    }
+    if (!(before < here) && (open || here < bar)) admit(xb, here);
+}
+
 template <bool kMoments>
 bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, CandidateList &l,
                               uint32_t *scanned) {
@@ -672,7 +744,13 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
             if (prefixed) scan_moments_->row(scene, top, width, height, y, scene_.stored(level));
             // Only a row's local minima are offered: a position with a
             // better neighbour 1 px away is near it, and would lose to it
-            // (offer()), at the cost of the list's near() tests.
+            // (offer()), at the cost of the list's near() tests. The
+            // zero-mean objective's rows: zero_mean_row(), the same walk.
+            if constexpr (kMoments) {
+                zero_mean_row(l, level, size, scene, t, f, y, top, xa, xb,
+                              row_inside ? xi0 : xb + 1, xi1, prefixed);
+                continue;
+            }
             const auto keep = [&](int32_t x, value e) {
                 if (l.count == l.capacity && !(e < l.items[l.count - 1].error)) return;
                 offer(l, candidate_at(x, y, size, e), level);
@@ -681,13 +759,7 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
             for (int32_t x = xa; x <= xb; ++x) {
                 const bool swept = row_inside && x >= xi0 && x <= xi1;
                 value e;
-                if (kMoments && prefixed) {
-                    // The SSD as SSD's path has it, the moments added.
-                    FootprintSums s = swept ? inside_sums(area, sums_[x - xi0])
-                                            : footprint_sums(scene, t, f.w, f.h, x, y - top, false);
-                    scan_moments_->add_at(x, &s);
-                    e = error_of<kMoments>(s, terms);
-                } else if (swept) {
+                if (swept) {
                     e = known_error<kMoments>(inside_sums(area, sums_[x - xi0]), terms);
                 } else {
                     e = error_of<kMoments>(
@@ -803,12 +875,22 @@ bool PyramidSearch::local_search_with(Run &run, int level, int32_t cx2, int32_t 
                     }
                 }
             }
+            // The zero-mean errors of the swept positions first, each
+            // independent of the others (their divisions and roots
+            // overlap), then taken in order.
+            value swept_errors[kMoments ? kSpan : 1];
+            if constexpr (kMoments) {
+                if (swept)
+                    for (int32_t k = 0; k <= xi1 - xi0; ++k)
+                        swept_errors[k] =
+                            swept_moments_error(area, sums[k], sa[k], saa[k], tsums, terms);
+            }
             for (int32_t x = xa; x <= xb; ++x) {
                 const int32_t k = x - xi0;
                 value e;
                 if (swept && x >= xi0 && x <= xi1) {
                     if constexpr (kMoments)
-                        e = swept_moments_error(area, sums[k], sa[k], saa[k], tsums, terms);
+                        e = swept_errors[k];
                     else
                         e = known_error<false>(inside_sums(area, sums[k]), terms);
                 } else {

@@ -6,17 +6,11 @@ namespace evoreg {
 
 ZeroMeanError::Centred ZeroMeanError::centred(const FootprintSums &s) {
     const uint64_t n = s.n_in;
+    if (n <= (uint64_t(1) << 24)) return centred_small(s);
+    // Above: the products in 128 bits, the centred sums scaled down
+    // together to below 2^62.
     const uint64_t sat = (s.saa + s.stt - s.ssd) / 2;  // exact: the sum of a t
     Centred c;
-    if (n <= (uint64_t(1) << 24)) {
-        // n sum a^2 <= n^2 255^2 < 2^64, (sum a)^2 <= (255 n)^2 < 2^64, and
-        // each centred sum is below n^2 255^2 / 4 < 2^62: exact in 64 bits
-        // (the cross term's difference modulo 2^64, then signed).
-        c.aa = n * s.saa - s.sa * s.sa;
-        c.tt = n * s.stt - s.st * s.st;
-        c.at = static_cast<int64_t>(n * sat - s.sa * s.st);
-        return c;
-    }
     const Wide aa = wide_minus(wide_times(n, s.saa), wide_times(s.sa, s.sa));
     const Wide tt = wide_minus(wide_times(n, s.stt), wide_times(s.st, s.st));
     const Wide p = wide_times(n, sat), q = wide_times(s.sa, s.st);

@@ -50,6 +50,20 @@ struct ZeroMeanError {
         int64_t at;
     };
     static Centred centred(const FootprintSums &s);
+    // centred() where n <= 2^24 (every footprint of the pyramid's levels),
+    // inline for a scan's loop; centred() itself takes this case first.
+    __attribute__((always_inline)) static Centred centred_small(const FootprintSums &s) {
+        // n sum a^2 <= n^2 255^2 < 2^64, (sum a)^2 <= (255 n)^2 < 2^64, and
+        // each centred sum is below n^2 255^2 / 4 < 2^62: exact in 64 bits
+        // (the cross term's difference modulo 2^64, then signed).
+        const uint64_t n = s.n_in;
+        const uint64_t sat = (s.saa + s.stt - s.ssd) / 2;  // exact: the sum of a t
+        Centred c;
+        c.aa = n * s.saa - s.sa * s.sa;
+        c.tt = n * s.stt - s.st * s.st;
+        c.at = static_cast<int64_t>(n * sat - s.sa * s.st);
+        return c;
+    }
     static value error(const FootprintSums &s, const ErrorTerms &terms);
     // For the exhaustive's bound (zero_mean_bound.h): theta, a Q32
     // fraction, such that a footprint wholly inside the scene whose
@@ -60,6 +74,13 @@ struct ZeroMeanError {
     // a ratio to 2^-27, and the Q16 rounding): the margin taken is four
     // times that.
     static uint64_t correlation_limit(value threshold, const ErrorTerms &terms);
+    // error() of a footprint wholly inside the scene (n_out 0) of 1 to
+    // 2^24 pixels, inline: a scan's loop over its positions.
+    __attribute__((always_inline)) static value small_inside_error(const FootprintSums &s,
+                                                                   const ErrorTerms &terms) {
+        const Centred c = centred_small(s);
+        return value_mismatch(terms.scale, c.at, c.aa, c.tt);
+    }
 };
 
 // The objective every path evaluates: the run's, from its terms.
