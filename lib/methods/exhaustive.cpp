@@ -135,26 +135,48 @@ size_t exhaustive_scratch_bytes(int32_t cover_w, int32_t cover_h) {
     return BlockBound::bytes(cover_w, cover_h);
 }
 
+namespace {
+
+// The integral images' bytes the proof will carve from `scratch` (taken
+// from a copy of it: nothing is carved), free for the incumbent's search
+// until they are built; nullptr if the proof has no bounds. Not inlined,
+// nor the proof below, so that no certifier is on the stack while the
+// coarse search runs (a Cortex-M0's 16 KB hold the workspace too).
+__attribute__((noinline)) uint8_t *incumbent_room(Run &run, const ImageProblem &im, int32_t stride,
+                                                  Arena probe, size_t *room) {
+    Certifier c(run, im, stride);
+    c.carve(probe);
+    return c.spare(room);
+}
+
+// The proof from the run's best (if any) over every size and position.
+__attribute__((noinline)) bool prove_best(Run &run, const ImageProblem &im, int32_t stride,
+                                          Arena &scratch) {
+    Certifier c(run, im, stride);
+    c.carve(scratch);
+    if (run.used() > 0) {
+        const real *b = run.best_x();
+        const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, b[2]);
+        c.offer_known(ExactPose{real_round(b[0]), real_round(b[1]), f.w, f.h, b[2]}, run.best_f());
+    }
+    return c.walk();
+}
+
+}  // namespace
+
 static evoreg_status exhaustive(Run &run, const MethodSettings &settings, Arena &scratch) {
     if (run.problem().images == nullptr) {
         grid_walk(run, settings);
         return EVOREG_OK;
     }
     const ImageProblem &im = *run.problem().images;
-    Certifier c(run, im, settings.grid_stride);
-    c.carve(scratch);
     // The incumbent: a coarse search in the integral image's bytes, its
     // best polished through the run (on the walk's grid only at stride 1).
     size_t room = 0;
-    uint8_t *spare = c.spare(&room);
+    uint8_t *spare = incumbent_room(run, im, settings.grid_stride, scratch, &room);
     if (settings.grid_stride == 1 && spare != nullptr && !coarse_search(run, im, spare, room))
         return EVOREG_OK;
-    if (run.used() > 0) {
-        const real *b = run.best_x();
-        const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, b[2]);
-        c.offer_known(ExactPose{real_round(b[0]), real_round(b[1]), f.w, f.h, b[2]}, run.best_f());
-    }
-    if (c.walk()) run.finish(EVOREG_STOP_COMPLETE);
+    if (prove_best(run, im, settings.grid_stride, scratch)) run.finish(EVOREG_STOP_COMPLETE);
     return EVOREG_OK;
 }
 
