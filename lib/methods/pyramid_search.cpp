@@ -660,9 +660,10 @@ void PyramidSearch::zero_mean_row(CandidateList &l, int level, int32_t size, con
         }
         for (int32_t k = 0; k < n; ++k) {
             const value e = errors[k];
-            const bool minimum =
-                (from + k > xa) & !(before < here) & !(e < here) & (open | (here < bar));
-            if (minimum) admit(from + k - 1, here);
+            // One branch: the tests combined as integers, none skipped.
+            const int minimum = int(from + k > xa) & int(!(before < here)) & int(!(e < here)) &
+                                (int(open) | int(here < bar));
+            if (minimum != 0) admit(from + k - 1, here);
             before = here, here = e;
         }
     }
