@@ -158,10 +158,8 @@ private:
     bool prunes(value bound, bool after) const {
         if (!have_best_) return false;
         // Tracking rivals, everything below their threshold is evaluated.
-        if (rival_on_) {
-            const value r = have_rival_ && rival_e_ < rival_floor_ ? rival_e_ : rival_floor_;
-            if (r > best_e_) return bound >= r;
-        }
+        const value t = prune_threshold();
+        if (t > best_e_) return bound >= t;
         return bound > best_e_ || (after && bound >= best_e_);
     }
     value error_of(uint64_t ssd, uint64_t n_in, uint64_t n_out) const;
@@ -183,7 +181,8 @@ private:
     bool position_inside(int32_t x, int32_t y);
     Verdict cascade(int32_t x, int32_t y, const Limits &l);
     Verdict zero_mean_cascade(int32_t x, int32_t y);
-    // The error above which prunes() skips whatever the walk order.
+    // The error above which prunes() skips whatever the walk order: the
+    // best's, or a tracked rival's threshold when higher.
     value prune_threshold() const {
         if (rival_on_) {
             const value r = have_rival_ && rival_e_ < rival_floor_ ? rival_e_ : rival_floor_;

@@ -137,6 +137,14 @@ size_t exhaustive_scratch_bytes(int32_t cover_w, int32_t cover_h) {
 
 namespace {
 
+// The run's best as a pose of the walk (the walk's own scale is looked up
+// by the certifier).
+ExactPose best_pose(const Run &run, const ImageProblem &im) {
+    const real *b = run.best_x();
+    const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, b[2]);
+    return ExactPose{real_round(b[0]), real_round(b[1]), f.w, f.h, b[2]};
+}
+
 // The integral images' bytes the proof will carve from `scratch` (taken
 // from a copy of it: nothing is carved), free for the incumbent's search
 // until they are built; nullptr if the proof has no bounds. Not inlined,
@@ -154,11 +162,7 @@ __attribute__((noinline)) bool prove_best(Run &run, const ImageProblem &im, int3
                                           Arena &scratch) {
     Certifier c(run, im, stride);
     c.carve(scratch);
-    if (run.used() > 0) {
-        const real *b = run.best_x();
-        const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, b[2]);
-        c.offer_known(ExactPose{real_round(b[0]), real_round(b[1]), f.w, f.h, b[2]}, run.best_f());
-    }
+    if (run.used() > 0) c.offer_known(best_pose(run, im), run.best_f());
     return c.walk();
 }
 
@@ -219,9 +223,7 @@ bool exhaustive_certified(const Run &run, const evoreg_config &c) {
 // the run's stop reason; a finished one, the method's.
 bool exhaustive_prove(Run &run, Arena &scratch) {
     const ImageProblem &images = *run.problem().images;
-    const real *b = run.best_x();
-    const Footprint f = footprint_of(images.tmpl.width, images.tmpl.height, b[2]);
-    const ExactPose incumbent = {real_round(b[0]), real_round(b[1]), f.w, f.h, b[2]};
+    const ExactPose incumbent = best_pose(run, images);
     const evoreg_stop method_stop = run.stop;
     const CertifyResult c = certify(run, images, scratch, incumbent, run.best_f());
     if (c.outcome == Certificate::kStopped) return false;

@@ -40,7 +40,6 @@ constexpr int kDescendRunsFull = 0;
 // octave); the local search then tries those in between.
 constexpr real kScanRatio = real(1.26);
 
-// A length at level k: halves round up, at least 1 (the footprint rule).
 // Where template level t's mask starts in a masked run's room: levels 1 ..
 // t - 1 before it, each rounded up to 16 bytes (t = levels + 1: the room).
 size_t mask_offset(int32_t tmpl_w, int32_t tmpl_h, int t) {
@@ -50,6 +49,7 @@ size_t mask_offset(int32_t tmpl_w, int32_t tmpl_h, int t) {
     return at;
 }
 
+// A length at level k: halves round up, at least 1 (the footprint rule).
 int32_t at_level(int32_t len, int level) {
     const int32_t v = level == 0 ? len : (len + (1 << (level - 1))) >> level;
     return v < 1 ? 1 : v;
