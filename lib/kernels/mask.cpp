@@ -9,15 +9,9 @@ void resample_mask(const ImageView &mask, uint8_t *dst, int32_t dst_w, int32_t d
     AxisTaps rows(mask.height, dst_h);
     for (int32_t j = 0; j < dst_h; ++j) {
         const Tap ty = rows.next();
-        const uint8_t *r0 = mask.row(ty.i0);
-        const uint8_t *r1 = ty.frac != 0 && ty.step != 0 ? r0 + mask.stride : r0;
         AxisTaps columns(mask.width, dst_w);
         uint8_t *out = dst + size_t(j) * dst_stride;
-        for (int32_t i = 0; i < dst_w; ++i) {
-            const Tap tx = columns.next();
-            const int32_t c0 = tx.i0, c1 = tx.i0 + (tx.frac != 0 && tx.step != 0 ? 1 : 0);
-            out[i] = uint8_t(r0[c0] != 0 && r0[c1] != 0 && r1[c0] != 0 && r1[c1] != 0);
-        }
+        for (int32_t i = 0; i < dst_w; ++i) out[i] = uint8_t(sample_counts(mask, columns.next(), ty));
     }
 }
 

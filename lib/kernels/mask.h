@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "../common/image_view.h"
+#include "resample.h"
 #include "sums.h"
 
 namespace evoreg {
@@ -19,6 +20,12 @@ namespace evoreg {
 // is nonzero in mask, else 0; rows dst_stride apart.
 void resample_mask(const ImageView &mask, uint8_t *dst, int32_t dst_w, int32_t dst_h,
                    size_t dst_stride);
+// That rule for one sample, its taps given.
+inline bool sample_counts(const ImageView &mask, Tap tx, Tap ty) {
+    const uint8_t *m0 = mask.row(ty.i0), *m1 = ty.frac != 0 && ty.step != 0 ? m0 + mask.stride : m0;
+    const int32_t c0 = tx.i0, c1 = tx.i0 + (tx.frac != 0 && tx.step != 0 ? 1 : 0);
+    return m0[c0] != 0 && m0[c1] != 0 && m1[c0] != 0 && m1[c1] != 0;
+}
 
 // The next pyramid level of a masked template (floor of each side, rows
 // w / 2 apart): a pixel counts (dst 1) where at least two of the four below

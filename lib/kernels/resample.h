@@ -95,6 +95,16 @@ private:
     uint32_t den_, last_, src_len_;
 };
 
+// One destination pixel by the rule above, its taps given: the value
+// resample() writes there (for a pixel sampled alone: a turned
+// footprint's, a sparse grid's).
+inline uint8_t bilinear_sample(const ImageView &src, Tap tx, Tap ty) {
+    const uint8_t *r0 = src.row(ty.i0), *r1 = ty.step != 0 ? r0 + src.stride : r0;
+    const uint32_t a = tx.i0, b = a + tx.step, wb = tx.frac, wa = 256u - wb;
+    const uint32_t top = r0[a] * wa + r0[b] * wb, bottom = r1[a] * wa + r1[b] * wb;
+    return static_cast<uint8_t>((top * (256u - ty.frac) + bottom * ty.frac + (1u << 15)) >> 16);
+}
+
 // Resample all of src into dst (dst_w x dst_h, rows dst_stride apart).
 // Sizes are 1..EVOREG_MAX_DIMENSION; the caller has checked them.
 void resample(const ImageView &src, uint8_t *dst, int32_t dst_w, int32_t dst_h,

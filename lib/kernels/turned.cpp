@@ -1,5 +1,8 @@
 #include "turned.h"
 
+#include "mask.h"
+#include "resample.h"
+
 namespace evoreg {
 
 namespace {
@@ -36,6 +39,12 @@ uint32_t source_position(int64_t p30, int32_t m, int32_t n) {
     const uint64_t last = uint64_t(m - 1) << 8;
     const uint64_t uq = q < 128 ? 0 : q - 128;
     return uint32_t(uq > last ? last : uq);
+}
+
+// The tap of a clamped source position uq on an axis of m pixels.
+Tap tap_at(uint32_t uq, int32_t m) {
+    const uint32_t i0 = uq >> 8;
+    return Tap{uint16_t(i0), uint8_t(i0 + 1 < uint32_t(m) ? 1 : 0), uint8_t(uq & 255u)};
 }
 
 }  // namespace
@@ -77,21 +86,11 @@ uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t f
         for (int32_t i = 0; i < box.w; ++i, u += w.du_x, v += w.dv_x) {
             row[i] = 0, row_mask[i] = 0;
             if (!inside(w, u, v)) continue;
-            const uint32_t xq = source_position(u + w.fw30, m, fw);
-            const uint32_t yq = source_position(v + w.fh30, mh, fh);
-            const int32_t x0 = int32_t(xq >> 8), y0 = int32_t(yq >> 8);
-            const uint32_t fx = xq & 255u, fy = yq & 255u;
-            const int32_t sx = x0 + 1 < m ? 1 : 0;
-            const uint8_t *r0 = tmpl.row(y0), *r1 = y0 + 1 < mh ? r0 + tmpl.stride : r0;
-            if (mask != nullptr) {
-                // mask.h's rule: every template pixel the sample weighs counts.
-                const uint8_t *m0 = mask->row(y0), *m1 = fy != 0 && y0 + 1 < mh ? m0 + mask->stride : m0;
-                const int32_t c1 = x0 + (fx != 0 ? sx : 0);
-                if (!(m0[x0] != 0 && m0[c1] != 0 && m1[x0] != 0 && m1[c1] != 0)) continue;
-            }
-            const uint32_t p = uint32_t(r0[x0]) * (256u - fx) * (256u - fy) + uint32_t(r0[x0 + sx]) * fx * (256u - fy) +
-                               uint32_t(r1[x0]) * (256u - fx) * fy + uint32_t(r1[x0 + sx]) * fx * fy;
-            row[i] = uint8_t((p + (1u << 15)) >> 16);
+            const Tap tx = tap_at(source_position(u + w.fw30, m, fw), m);
+            const Tap ty = tap_at(source_position(v + w.fh30, mh, fh), mh);
+            // mask.h's rule: every template pixel the sample weighs counts.
+            if (mask != nullptr && !sample_counts(*mask, tx, ty)) continue;
+            row[i] = bilinear_sample(tmpl, tx, ty);
             row_mask[i] = 1;
             ++n;
         }

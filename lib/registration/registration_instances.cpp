@@ -6,6 +6,7 @@
 // calls evoreg_register() alone drops all of it.
 #include "registration.h"
 
+#include "../kernels/mask.h"
 #include "../kernels/resample.h"
 #include "../methods/polish.h"
 #include "../optim/descent.h"
@@ -53,35 +54,15 @@ struct Sampled {
         ox = (fw - 1 - (gx - 1) * every) / 2, oy = (fh - 1 - (gy - 1) * every) / 2;
         n = st = stt = 0;
         for (int32_t j = 0; j < gy; ++j) {
-            const Tap ty = tap(tmpl.height, fh, oy + j * every);
-            const uint8_t *r0 = tmpl.row(ty.i0), *r1 = tmpl.row(ty.i0 + ty.step);
+            const Tap ty = AxisTaps(tmpl.height, fh, oy + j * every).next();
             for (int32_t i = 0; i < gx; ++i) {
-                const Tap tx = tap(tmpl.width, fw, ox + i * every);
+                const Tap tx = AxisTaps(tmpl.width, fw, ox + i * every).next();
                 const int32_t k = j * gx + i;
-                const uint32_t fx = tx.frac, fy = ty.frac, a = tx.i0, b = tx.i0 + tx.step;
-                t[k] = uint8_t((r0[a] * (256 - fx) * (256 - fy) + r0[b] * fx * (256 - fy) +
-                                r1[a] * (256 - fx) * fy + r1[b] * fx * fy + (1u << 15)) >>
-                               16);
-                counts[k] = 1;
-                if (kMaskBuilt && mask != nullptr) {
-                    const uint8_t *m0 = mask->row(ty.i0), *m1 = mask->row(ty.i0 + ty.step);
-                    const bool right = fx != 0 && b != a, below = fy != 0 && m1 != m0;
-                    counts[k] = m0[a] != 0 && (!right || m0[b] != 0) && (!below || m1[a] != 0) &&
-                                (!right || !below || m1[b] != 0);
-                }
+                t[k] = bilinear_sample(tmpl, tx, ty);
+                counts[k] = !kMaskBuilt || mask == nullptr || sample_counts(*mask, tx, ty);
                 n += counts[k], st += counts[k] * t[k], stt += counts[k] * uint64_t(t[k]) * t[k];
             }
         }
-    }
-    // Destination index i's tap on an axis of n from one of m (AxisTaps'
-    // formula, directly).
-    static Tap tap(int32_t m, int32_t n, int32_t i) {
-        uint64_t q = (uint64_t(2 * i + 1) * uint64_t(m) * 256u + uint64_t(n)) / (2u * uint64_t(n));
-        q = q < 128 ? 0 : q - 128;
-        const uint64_t last = uint64_t(m - 1) * 256u;
-        if (q > last) q = last;
-        const uint32_t i0 = uint32_t(q >> 8);
-        return Tap{uint16_t(i0), uint8_t(i0 + 1 < uint32_t(m) ? 1 : 0), uint8_t(q & 255)};
     }
     uint64_t samples() const { return uint64_t(gx) * uint64_t(gy); }
     // At corner (x, y) of a footprint inside the scene.
