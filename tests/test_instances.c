@@ -7,6 +7,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -205,6 +206,18 @@ static pasted paste_scene(int32_t which) {
                       : paste_at("coins.png", "astronaut.png", 27, 34, 28, 33, 4, kCopies113);
 }
 
+/* Copies 0 .. copies - 1 of p each among the matches, the first match
+ * evoreg_register()'s, none the same match as another. */
+static void assert_copies_found(const pasted *p, const evoreg_config *c, int32_t copies,
+                                const evoreg_result *results, uint32_t count, const char *what) {
+    for (int32_t k = 0; k < copies; ++k)
+        if (!found(p, k, results, count))
+            fail_msg("%s: copy %d (%d, %d, %dx%d) not found", what, k, p->x[k], p->y[k], p->w[k], p->h[k]);
+    const evoreg_result single = register_ok(&p->scene.view, &p->tmpl.view, c);
+    assert_identical(&results[0], &single);
+    assert_apart(results, count);
+}
+
 static void grows_parts_into_their_copies(void **state) {
     (void)state;
     for (int32_t which = 0; which < 2; ++which)
@@ -216,18 +229,14 @@ static void grows_parts_into_their_copies(void **state) {
             uint32_t count = 0;
             assert_ok(register_all(&p, &c, results, 4, &count));
             assert_int_equal(count, 4);
-            for (int32_t k = 0; k < 4; ++k)
-                if (!found(&p, k, results, count))
-                    fail_msg("scene %d (%s): copy %d (%d, %d, %dx%d) not found", which,
-                             ssd ? "SSD" : "ZNCC", k, p.x[k], p.y[k], p.w[k], p.h[k]);
-            const evoreg_result single = register_ok(&p.scene.view, &p.tmpl.view, &c);
-            assert_identical(&results[0], &single);
+            char what[32];
+            snprintf(what, sizeof what, "scene %d (%s)", which, ssd ? "SSD" : "ZNCC");
+            assert_copies_found(&p, &c, 4, results, count, what);
             for (uint32_t i = 0; i < count; ++i) {
                 assert_true(results[i].evaluations <= c.budget);
                 assert_true(results[i].pixel_comparisons <= c.pixel_budget);
                 assert_true(i < 2 || !(results[i].error < results[i - 1].error));
             }
-            assert_apart(results, count);
             pasted_free(&p);
         }
 }
@@ -249,12 +258,7 @@ static void grows_parts_with_a_mask(void **state) {
     uint32_t count = 0;
     assert_ok(register_all(&p, &c, results, 4, &count));
     assert_int_equal(count, 4);
-    for (int32_t k = 0; k < 3; ++k)
-        if (!found(&p, k, results, count))
-            fail_msg("masked: copy %d (%d, %d, %dx%d) not found", k, p.x[k], p.y[k], p.w[k], p.h[k]);
-    const evoreg_result single = register_ok(&p.scene.view, &p.tmpl.view, &c);
-    assert_identical(&results[0], &single);
-    assert_apart(results, count);
+    assert_copies_found(&p, &c, 3, results, count, "masked");
     pasted_free(&p);
 }
 
