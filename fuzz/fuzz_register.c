@@ -389,7 +389,11 @@ static void check_against_formula(const evoreg_image *scene, const evoreg_image 
     CHECK(e->n_in == n_in && e->n_out == n_out);
     const double c = EVOREG_REAL_TO_DOUBLE(cfg->penalty);
     const double got = EVOREG_ERROR_TO_DOUBLE(e->error);
-    if (cfg->objective == EVOREG_OBJECTIVE_ZNCC) {
+    /* cfg holds only its size's bytes: a config that ends before the
+     * objective gets the paper's SSD, as the library reads it. */
+    const int zncc = cfg->size >= offsetof(evoreg_config, objective) + sizeof cfg->objective &&
+                     cfg->objective == EVOREG_OBJECTIVE_ZNCC;
+    if (zncc) {
         /* 2 v_T (1 - r) + c n_out: v_T the template's own variance about
          * its rounded mean (as the library takes it), r 0 where a side is
          * flat. The sums are exact in doubles here (below 2^53). */
