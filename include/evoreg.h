@@ -197,6 +197,30 @@ typedef struct evoreg_pose {
     evoreg_real s;
 } evoreg_pose;
 
+/* A pose with rotation (cfg.angle_min, angle_max): (x, y, s) as
+ * evoreg_pose, and the footprint turned about its centre by `angle`
+ * degrees. The convention: a template pixel at offset (u, v) from the
+ * template's centre (pixel centres, x right, y down) lies in the scene at
+ * the footprint's centre + s R(angle) (u, v), R(a) = [[cos a, -sin a],
+ * [sin a, cos a]] in those pixel axes, so that positive angles turn
+ * clockwise on screen. The footprint's centre is (x + fw/2, y + fh/2): x, y
+ * stay the unturned footprint's top-left corner, and angle 0 is
+ * evoreg_pose's footprint exactly. The footprint's pixels are the scene
+ * pixels whose centres lie in the turned fw x fh rectangle (half-open),
+ * each comparing the template's bilinear sample at its place in the
+ * unturned footprint (evoreg_resample()'s rule in the footprint's axes);
+ * those outside the scene are n_out. The angle's cosine and sine are
+ * integer (Q30) in every build, from the angle rounded to 2^-16 degree, so
+ * that both builds turn a footprint alike. (A separate type, so that
+ * evoreg_pose, passed by value, keeps its layout for callers built
+ * against earlier headers.) */
+typedef struct evoreg_turned_pose {
+    int32_t x;
+    int32_t y;
+    evoreg_real s;
+    evoreg_real angle; /* degrees, finite, within [cfg.angle_min, cfg.angle_max] */
+} evoreg_turned_pose;
+
 /* Footprint of a W x H template at scale s: max(1, round(W*s)) by
  * max(1, round(H*s)), rounding halves up. Writes *fw and *fh.
  * EVOREG_ERR_POSE if s is not finite or not positive; EVOREG_ERR_TOO_LARGE if
@@ -677,6 +701,28 @@ typedef struct evoreg_config {
      * its template carries no mask code) refuses a mask with
      * EVOREG_ERR_CONFIG. */
     evoreg_image mask;
+
+    /* The footprint's angle (evoreg_turned_pose's convention), in degrees:
+     * an inclusive range, -180 <= angle_min <= angle_max <= 180, finite;
+     * [-180, 180] for any turn. Default [0, 0]: no rotation, the paper's
+     * three-parameter search, with today's results and speed bit for bit.
+     * With a range other than [0, 0], every search runs over (x, y, s,
+     * angle): auto's pyramid search tries the angles at each level by the
+     * footprint's radius there (a step that moves its rim about a pixel)
+     * after ranking positions and sizes by a comparison no turn changes
+     * (the means of rings about the footprint's centre), then polishes in
+     * four dimensions; the simplex, annealing, genetic and swarm methods
+     * search the angle as a fourth continuous coordinate (the simplex five
+     * vertices). The result's angle, centre_x and centre_y say where it is.
+     * Not built yet with rotation, and refused with EVOREG_ERR_CONFIG: the
+     * exhaustive method and certify (their walk and bounds are of unturned
+     * footprints), the simplex's grid pre-processing. evoreg_register_all()
+     * with rotation returns its first match alone. A library compiled with
+     * EVOREG_ROTATION defined 0 (a firmware that never turns its template)
+     * refuses any range but [0, 0] with EVOREG_ERR_CONFIG. A config from a
+     * header without these fields (its size ends before angle_max) runs
+     * without rotation. */
+    evoreg_real angle_min, angle_max;
 } evoreg_config;
 
 /* Fill *cfg with the defaults above for a scene_w x scene_h scene and a
@@ -713,6 +759,19 @@ EVOREG_API evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg
                               const evoreg_config *cfg, evoreg_pose pose,
                               void *workspace, size_t workspace_size,
                               evoreg_evaluation *out);
+
+/* The objective at a turned pose (evoreg_turned_pose): as
+ * evoreg_evaluate(), the footprint turned by pose.angle, which must lie in
+ * [cfg->angle_min, cfg->angle_max] (else EVOREG_ERR_POSE); fw and fh are
+ * the unturned footprint's size, n_in and n_out the turned footprint's
+ * pixels (which for angles other than multiples of 90 degrees are not fw
+ * * fh). At angle 0 it equals evoreg_evaluate() bit for bit. A library
+ * built with EVOREG_ROTATION 0 takes angle 0 alone. */
+EVOREG_API evoreg_status evoreg_evaluate_turned(const evoreg_image *scene,
+                                                const evoreg_image *tmpl,
+                                                const evoreg_config *cfg,
+                                                evoreg_turned_pose pose, void *workspace,
+                                                size_t workspace_size, evoreg_evaluation *out);
 
 /* ---- Registration ------------------------------------------------------- */
 
@@ -796,6 +855,14 @@ typedef struct evoreg_result {
      * the certify field (cfg->size): an older header's result ends before
      * it. */
     int32_t certified;
+
+    /* The pose's angle in degrees (0 without rotation) and the footprint's
+     * centre in scene pixel coordinates, (x + fw/2, y + fh/2), the point
+     * it is turned about (evoreg_turned_pose). Written only for a caller
+     * whose config has angle_max (cfg->size): an older header's result
+     * ends before them. */
+    evoreg_real angle;
+    evoreg_real centre_x, centre_y;
 } evoreg_result;
 
 /* The verdict's thresholds (see evoreg_result). */
@@ -921,6 +988,10 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  *   own: genetic: EVOREG_POPULATION_BYTES(P)   swarm: EVOREG_POPULATION_BYTES(size)
  *        exhaustive: EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) (below)
  *        others: 0
+ *   with rotation (an angle range other than [0, 0]): plus
+ *        EVOREG_TURNED_BYTES(fw_max, fh_max) (a turned footprint's pixels
+ *        and mask over its box), and with auto EVOREG_TURNED_SEARCH_BYTES(
+ *        scene_w, scene_h, fw_max, fh_max, pyramid.candidates)
  * evoreg_workspace_size() reports the same sum for the same values. */
 #define EVOREG_WORKSPACE_ALIGN 16
 #define EVOREG_ROUND_UP_(n) (((size_t)(n) + 15u) & ~(size_t)15u)
@@ -999,7 +1070,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
 #ifdef EVOREG_FIXED_POINT
 #define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1672u + 162u * sizeof(void *))
 #else
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1480u + 162u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1496u + 162u * sizeof(void *))
 #endif
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes)                         \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + EVOREG_STATE_BYTES + (size_t)(cache_bytes) + \
@@ -1028,7 +1099,8 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  *   EVOREG_LIMIT_PYRAMID  read by whatever runs the pyramid search (auto,
  *                         or a method with EVOREG_PREPROCESS_PYRAMID).
  * A row without EVERY or PYRAMID is read by its method alone. Not in the
- * table: the scale limits and bounds (their own statuses), pixel_budget
+ * table: angle_min <= angle_max (EVOREG_ERR_CONFIG), the scale limits and
+ * bounds (their own statuses), pixel_budget
  * (any value), simplex.tolerance_s's reading by annealing too (its
  * convergence), simplex.preprocess_factor's bound by the images' sides with
  * the grid pre-processing, and exhaustive.scale_step's rule of fewer than
@@ -1050,6 +1122,8 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
       EVOREG_LIMIT_PYRAMID)                                                                   \
     X(certify, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 0, 1, EVOREG_LIMIT_EVERY)                 \
     X(min_score, EVOREG_METHOD_AUTO, EVOREG_LIMIT_REAL, -1, 1, EVOREG_LIMIT_EVERY)             \
+    X(angle_min, EVOREG_METHOD_AUTO, EVOREG_LIMIT_REAL, -180, 180, EVOREG_LIMIT_EVERY)         \
+    X(angle_max, EVOREG_METHOD_AUTO, EVOREG_LIMIT_REAL, -180, 180, EVOREG_LIMIT_EVERY)         \
     X(grid_stride, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_INT, 1, EVOREG_MAX_DIMENSION,        \
       EVOREG_LIMIT_CLOSED)                                                                   \
     X(scale_step, EVOREG_METHOD_EXHAUSTIVE, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_OPEN_LO) \
