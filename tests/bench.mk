@@ -1,4 +1,4 @@
-# bench-user, bench-kinds and bench-stop: benchmarks of "a user's case" (not tests).
+# bench-user, bench-kinds, bench-occlusion, bench-rotation and bench-stop: benchmarks of "a user's case" (not tests).
 # Included from the Makefile; uses its BUILD, LIB_A, CC, CFLAGS, Q, ...
 
 BENCH_USER := $(BUILD)/tests/bench_user
@@ -14,8 +14,10 @@ BENCH_KINDS_ARGS ?=
 ## BENCH_STOP_ARGS   extra arguments of make bench-stop
 ## BENCH_OCCLUSION_ARGS  extra arguments of make bench-occlusion, e.g. "--objective ssd"
 BENCH_OCCLUSION_ARGS ?=
+## BENCH_ROTATION_ARGS  extra arguments of make bench-rotation, e.g. "--cases 40" or "--angles 0,0"
+BENCH_ROTATION_ARGS ?=
 
-.PHONY: bench-user bench-kinds bench-occlusion
+.PHONY: bench-user bench-kinds bench-occlusion bench-rotation
 
 # C, against the public header only; the archive needs no libstdc++.
 $(BENCH_USER): tests/bench_user.c $(LIB_A)
@@ -32,6 +34,10 @@ bench-kinds: $(BENCH_USER) ## User-like crops and whole-scene templates of other
 
 bench-occlusion: $(BENCH_USER) ## User and kinds crops with 30% of the template replaced, registered without and with its mask
 	$(Q)$(BENCH_USER) --group occlusion,occlusion-kinds $(BENCH_OCCLUSION_ARGS)
+
+# Each failure checked by evoreg_evaluate_turned() at the truth (one evaluation: cheap).
+bench-rotation: $(BENCH_USER) ## User and kinds crops turned by any angle (and by up to 10 degrees), searched with rotation
+	$(Q)$(BENCH_USER) --group rotated,rotated-small,rotated-kinds --check-misses $(BENCH_ROTATION_ARGS)
 
 # How fast a stopped run returns (budget 1; a callback that stops at once).
 BENCH_STOP := $(BUILD)/tests/bench_stop

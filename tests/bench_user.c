@@ -57,17 +57,36 @@
  *                 their times (make bench-occlusion)
  *   occlusion-kinds  the same on the kinds group's crops (DATA/kinds/256/),
  *                 the occluder from another kind of image; 30 per image
+ *   rotated       the user group's crops (the same ones for the same --seed),
+ *                 each template turned by an angle uniform in [-180, 180)
+ *                 (drawn from the crop's own numbers and --seed) about the
+ *                 true footprint's centre and drawn into the scene with this
+ *                 program's own resampler (draw_turned(): 4x4 supersampled
+ *                 bicubic, not the library's bilinear); registered with
+ *                 cfg.angle_min, angle_max = -180, 180
+ *   rotated-small the same with angles uniform in [-10, 10], cfg [-10, 10]
+ *   rotated-kinds as rotated on the kinds group's crops; 30 per image
  * --group takes one name, a comma-separated list of them, or all (the first
  * five; the kinds groups take longer: make bench-kinds runs those three;
- * make bench-occlusion the occlusion groups).
+ * make bench-occlusion the occlusion groups, make bench-rotation the rotated
+ * ones). --angles MIN,MAX sets cfg.angle_min, angle_max of every group (the
+ * rotated groups' own range, else [0, 0], by default).
  *
  * Success: |x - cx| <= 1, |y - cy| <= 1, |fw - w| <= 1, |fh - h| <= 1, with
- * (cx, cy) the crop's corner and w x h its size (the true footprint).
+ * (cx, cy) the crop's corner and w x h its size (the true footprint), and
+ * the result's angle within 1 degree of the truth's (0 but in the rotated
+ * groups). The rotated groups judge the centre instead of the corner: the
+ * result's footprint centre (x + fw/2, y + fh/2) within 1 px (Euclidean) of
+ * the truth's, the angle within 1 degree (modulo 360), fw and fh within 1
+ * px. Their truth is placed where the crop was, moved inward by the least
+ * whole pixels that keep the turned footprint in the scene and its corner
+ * in the default bounds (a truth past the scene's edge would pay the
+ * penalty).
  * Times: CLOCK_MONOTONIC around evoreg_register() alone, in this process
  * (and the thread's CPU time, a check on a busy machine); making the cases
  * is excluded. --cases N sets every group's count (user cases, paper seeds,
  * paper-bounds cases, cases per scene size; cases per image in kinds,
- * kinds-native and whole); the cases are a prefix of the default ones for
+ * kinds-native, whole, occlusion-kinds and rotated-kinds); the cases are a prefix of the default ones for
  * the same --seed (per image in the kinds groups).
  *
  * Per group: success, time, pixel comparisons, evaluations; the verdict
@@ -76,13 +95,17 @@
  * the truth (one evoreg_evaluate), and with --check-misses (user group)
  * whether the exhaustive method's minimum, over every footprint size, with
  * the run's objective and mask, is itself off the truth (an objective miss)
- * or on it (a search miss). With a mask the exhaustive has no lower bound
+ * or on it (a search miss); in the rotated groups (the exhaustive does not
+ * turn) whether evoreg_evaluate_turned() at the true pose is not below the
+ * found pose's error (an objective miss: its minimum is elsewhere) or is
+ * (a search miss). With a mask the exhaustive has no lower bound
  * and evaluates every pose (minutes a case at 256x256): --skip-masked-check
  * leaves the occlusion groups' masked runs out of it.
  *
  * The groups that crop images (user, small, kinds, kinds-native, whole,
- * occlusion, occlusion-kinds) end with a table per image: cases, found, objective and search misses
- * (--check-misses, which runs the exhaustive there on every failure), ties
+ * occlusion, occlusion-kinds, the rotated ones) end with a table per
+ * image: cases, found, objective and search misses (--check-misses, which
+ * runs the exhaustive there, or the truth's evaluation, on every failure), ties
  * (wrong poses whose error equals the truth's), wrong poses with
  * reliable == 1, right ones with reliable == 0, median and
  * 95th-percentile thread CPU time and wall time. With --method exhaustive
@@ -260,7 +283,11 @@ enum {
     G_WHOLE = 128,
     G_INSTANCES = 256,
     G_OCCLUSION = 512,
-    G_OCCLUSION_KINDS = 1024
+    G_OCCLUSION_KINDS = 1024,
+    G_ROTATED = 2048,
+    G_ROTATED_SMALL = 4096,
+    G_ROTATED_KINDS = 8192,
+    G_ROTATED_ANY = G_ROTATED | G_ROTATED_SMALL | G_ROTATED_KINDS
 };
 
 static const struct {
@@ -270,7 +297,9 @@ static const struct {
                {"sizes", G_SIZES}, {"small", G_SMALL},   {"kinds", G_KINDS},
                {"kinds-native", G_KINDS_NATIVE},        {"whole", G_WHOLE},
                {"instances", G_INSTANCES},              {"occlusion", G_OCCLUSION},
-               {"occlusion-kinds", G_OCCLUSION_KINDS},  {"all", G_ALL}};
+               {"occlusion-kinds", G_OCCLUSION_KINDS},  {"rotated", G_ROTATED},
+               {"rotated-small", G_ROTATED_SMALL},      {"rotated-kinds", G_ROTATED_KINDS},
+               {"all", G_ALL}};
 
 /* --change (change_template(), below): what another picture does to a
  * template. */
@@ -282,6 +311,10 @@ static change_kind template_change = CHANGE_NONE;
 /* --occlude F: the fraction of the template's pixels the occlusion groups
  * replace. */
 static double occlude_fraction = 0.3;
+
+/* The CSV's rotation columns, when a rotated group runs (without one the
+ * file is as it was before them). */
+static int csv_rotation = 0;
 
 typedef struct options {
     long cases; /* -1: each group's default */
@@ -300,6 +333,8 @@ typedef struct options {
     int check_misses;
     int skip_masked_check; /* --skip-masked-check */
     int certify;          /* --certify: cfg.certify = 1 */
+    int angles_set;       /* --angles MIN,MAX */
+    double angle_min, angle_max;
     const char *csv;
     int verbose;
     const char *data;
@@ -308,7 +343,8 @@ typedef struct options {
 #define USAGE                                                                               \
     "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
     "[--workspace-limit BYTES] [--candidates N] " \
-    "[--group G[,G...]] [--change C] [--objective O] [--occlude F] [--check-misses] " \
+    "[--group G[,G...]] [--change C] [--objective O] [--occlude F] [--angles MIN,MAX] " \
+    "[--check-misses] " \
     "[--skip-masked-check] [--certify] [--csv FILE] [--data DIR] [-v]"
 
 /* Bad usage: one line on stderr, exit 2. */
@@ -321,16 +357,17 @@ static void help_exit(void) {
     printf("%s\n"
            "  --cases N         cases per group (default: user 240, paper 50 seeds per row,\n"
            "                    paper-bounds 100, sizes 40 per scene size, small 240,\n"
-           "                    occlusion 240; per image: kinds 30, kinds-native 15, whole 7,\n"
-           "                    occlusion-kinds 30)\n"
+           "                    occlusion 240, rotated and rotated-small 240; per image:\n"
+           "                    kinds 30, kinds-native 15, whole 7, occlusion-kinds 30,\n"
+           "                    rotated-kinds 30)\n"
            "  --seed N          seed of the cases (SplitMix64; default 1)\n"
            "  --method NAME     override the default method (evoreg_method_name)\n"
            "  --budget N        override cfg.budget; --pixel-budget N: cfg.pixel_budget\n"
            "  --workspace-limit BYTES  cfg.workspace_limit (the same results, more slowly)\n"
            "  --candidates N    cfg.pyramid.candidates (pyramid candidates per band)\n"
            "  --group G[,G...]  user, paper, paper-bounds, sizes, small, kinds, kinds-native,\n"
-           "                    whole, instances, occlusion, occlusion-kinds; all (default):\n"
-           "                    the first five\n"
+           "                    whole, instances, occlusion, occlusion-kinds, rotated,\n"
+           "                    rotated-small, rotated-kinds; all (default): the first five\n"
            "  --certify         cfg.certify: auto finishes with the proof (result.certified)\n"
            "  --objective O     override the default objective (ssd, zncc)\n"
            "  --change C        the cropping groups' templates changed after the resize, as\n"
@@ -338,9 +375,13 @@ static void help_exit(void) {
            "                    + 20..40), gamma (0.6 or 1.6), noise (sigma 8), blur (sigma 1)\n"
            "  --occlude F       the occlusion groups' fraction of template pixels replaced\n"
            "                    (0 < F < 1; default 0.3)\n"
+           "  --angles MIN,MAX  cfg.angle_min, angle_max (degrees) of every group (default:\n"
+           "                    rotated, rotated-kinds -180,180; rotated-small -10,10; the\n"
+           "                    others 0,0)\n"
            "  --check-misses    run the exhaustive method on each failed case of the groups\n"
            "                    that crop (user, small, kinds, kinds-native, whole,\n"
-           "                    occlusion, occlusion-kinds; with the run's objective and mask)\n"
+           "                    occlusion, occlusion-kinds; with the run's objective and mask);\n"
+           "                    the rotated groups: evoreg_evaluate_turned() at the truth\n"
            "  --skip-masked-check  with --check-misses, not on the masked runs (with a mask\n"
            "                    the exhaustive has no lower bound: every pose, minutes a case)\n"
            "  --csv FILE        one line per case; --data DIR: the images (tests/data)\n"
@@ -413,6 +454,14 @@ static void parse_options(int argc, char **argv, options *o) {
             if (end == v || *end != '\0' || !(occlude_fraction > 0 && occlude_fraction < 1))
                 usage_exit("--occlude takes a fraction F, 0 < F < 1");
             ++i;
+        } else if (strcmp(a, "--angles") == 0) {
+            char *end = NULL, *end2 = NULL;
+            o->angle_min = strtod(v, &end);
+            if (end != v && *end == ',') o->angle_max = strtod(end + 1, &end2);
+            if (end == v || *end != ',' || end2 == end + 1 || *end2 != '\0' ||
+                !(o->angle_min >= -180 && o->angle_min <= o->angle_max && o->angle_max <= 180))
+                usage_exit("--angles takes MIN,MAX in degrees, -180 <= MIN <= MAX <= 180");
+            o->angles_set = 1, ++i;
         } else if (strcmp(a, "--data") == 0) {
             o->data = v, ++i;
         } else if (strcmp(a, "--objective") == 0) {
@@ -446,8 +495,9 @@ static void parse_options(int argc, char **argv, options *o) {
                     ++k;
                 if (k == sizeof kGroups / sizeof *kGroups)
                     usage_exit("--group takes user, paper, paper-bounds, sizes, small, kinds, "
-                               "kinds-native, whole, instances, occlusion, occlusion-kinds or "
-                               "all, or a comma-separated list of them");
+                               "kinds-native, whole, instances, occlusion, occlusion-kinds, "
+                               "rotated, rotated-small, rotated-kinds or all, or a "
+                               "comma-separated list of them");
                 o->groups |= kGroups[k].bits;
                 g += len + (g[len] == ',');
             }
@@ -474,6 +524,13 @@ typedef struct bench_case {
     uint64_t seed;
     int exhaustive_check; /* --check-misses applies (user group) */
     const image *mask;    /* cfg.mask (not owned); NULL: none */
+    /* The rotated groups: the template drawn turned by `angle` degrees
+     * about the true footprint's centre, (cx, cy) moved by (moved_x,
+     * moved_y) from where the crop was cut; registered with the angles
+     * [angle_lo, angle_hi]. */
+    int turned;
+    double angle, angle_lo, angle_hi;
+    int moved_x, moved_y;
 } bench_case;
 
 typedef struct record {
@@ -503,7 +560,14 @@ typedef struct record {
     double own_score; /* the harness's own ZNCC at the found pose, NAN if none */
     int x, y, fw, fh; /* the found pose's corner and footprint (status ok) */
     double error;     /* its error, NAN if none */
+    /* Status ok: the result's angle, centre_x and centre_y as it writes
+     * them; the distance of (x + fw/2, y + fh/2) from the true centre, and
+     * the angle's from the true one (degrees, modulo 360). */
+    double angle, centre_x, centre_y, centre_off, angle_off;
+    int off; /* status ok: what is off the truth, OFF_* bits */
 } record;
+
+enum { OFF_CENTRE = 1, OFF_SIZE = 2, OFF_ANGLE = 4 };
 
 typedef struct rowset {
     char label[48];
@@ -576,6 +640,26 @@ static uint8_t *footprint_mask(const image *mask, int fw, int fh) {
     return m;
 }
 
+/* The sums of a zero-mean normalised cross-correlation of scene pixels a
+ * with template samples b. */
+typedef struct zncc_sums {
+    double sa, sb, saa, sbb, sab, n;
+} zncc_sums;
+
+static void zncc_add(zncc_sums *z, double a, double b) {
+    z->sa += a, z->sb += b, z->saa += a * a, z->sbb += b * b, z->sab += a * b, z->n += 1;
+}
+
+/* 0 with no pixel or either side flat, as the library's score. */
+static double zncc_of(const zncc_sums *z) {
+    if (z->n == 0) return 0;
+    const double n = z->n;
+    const double va = z->saa - z->sa * z->sa / n, vb = z->sbb - z->sb * z->sb / n,
+                 cov = z->sab - z->sa * z->sb / n;
+    if (va <= 0 || vb <= 0) return 0;
+    return cov / sqrt(va * vb);
+}
+
 /* The zero-mean normalised cross-correlation of the scene under the
  * footprint (pixels inside the scene; with a mask, those that count) with
  * the template resampled by evoreg_resample(): the harness's own reading of
@@ -590,7 +674,7 @@ static double own_zncc(const image *scene, const image *tmpl, const image *mask,
         return NAN;
     }
     uint8_t *m = mask != NULL ? footprint_mask(mask, fw, fh) : NULL;
-    double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, n = 0;
+    zncc_sums z = {0, 0, 0, 0, 0, 0};
     for (int j = 0; j < fh; ++j) {
         const int yy = y + j;
         if (yy < 0 || yy >= scene->h) continue;
@@ -598,22 +682,123 @@ static double own_zncc(const image *scene, const image *tmpl, const image *mask,
             const int xx = x + i;
             if (xx < 0 || xx >= scene->w) continue;
             if (m != NULL && !m[(size_t)j * (size_t)fw + (size_t)i]) continue;
-            const double a = scene->px[(size_t)yy * (size_t)scene->w + (size_t)xx];
-            const double b = t[(size_t)j * (size_t)fw + (size_t)i];
-            sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b, n += 1;
+            zncc_add(&z, scene->px[(size_t)yy * (size_t)scene->w + (size_t)xx],
+                     t[(size_t)j * (size_t)fw + (size_t)i]);
         }
     }
     free(t);
     free(m);
-    if (n == 0) return 0;
-    const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cov = sab - sa * sb / n;
-    if (va <= 0 || vb <= 0) return 0;
-    return cov / sqrt(va * vb);
+    return zncc_of(&z);
 }
 
-static int pose_ok(const bench_case *c, int x, int y, int fw, int fh) {
-    return abs(x - c->cx) <= 1 && abs(y - c->cy) <= 1 && abs(fw - c->cw) <= 1 &&
-           abs(fh - c->ch) <= 1;
+/* ---- Turned footprints (evoreg_turned_pose's convention) ----------------- */
+
+/* The map from a scene point to the template point it shows, for a fw x fh
+ * footprint with corner (x, y) turned by an angle about its centre;
+ * continuous coordinates, pixel i spanning [i, i + 1). In double: the
+ * harness's own reading, not the library's Q30 one. */
+typedef struct turn {
+    double cx, cy;       /* the footprint's centre in the scene */
+    double cos_a, sin_a;
+    double fw, fh;       /* the unturned footprint */
+    double kx, ky;       /* template pixels per footprint pixel on each axis */
+} turn;
+
+static turn turn_of(double x, double y, int fw, int fh, int tw, int th, double angle) {
+    const double a = angle * (3.14159265358979323846 / 180);
+    turn t = {x + 0.5 * fw, y + 0.5 * fh, cos(a), sin(a), fw, fh, (double)tw / fw, (double)th / fh};
+    return t;
+}
+
+/* The template point (tx, ty) that scene point (px, py) shows: the offset
+ * from the centre turned back, R(-angle), into the footprint's axes, then
+ * scaled. 1 if the point lies in the turned footprint (half-open). */
+static int turn_point(const turn *t, double px, double py, double *tx, double *ty) {
+    const double dx = px - t->cx, dy = py - t->cy;
+    const double u = t->cos_a * dx + t->sin_a * dy + 0.5 * t->fw;
+    const double v = -t->sin_a * dx + t->cos_a * dy + 0.5 * t->fh;
+    *tx = u * t->kx, *ty = v * t->ky;
+    return u >= 0 && u < t->fw && v >= 0 && v < t->fh;
+}
+
+/* Half the sides of the turned footprint's bounding box. */
+static void turn_extent(const turn *t, double *ex, double *ey) {
+    const double c = fabs(t->cos_a), s = fabs(t->sin_a);
+    *ex = 0.5 * (t->fw * c + t->fh * s), *ey = 0.5 * (t->fw * s + t->fh * c);
+}
+
+/* The scene pixels [*x0, *x1) x [*y0, *y1) that hold every pixel of the
+ * turned footprint inside a w x h scene. */
+static void turn_box(const turn *t, int w, int h, int *x0, int *x1, int *y0, int *y1) {
+    double ex, ey;
+    turn_extent(t, &ex, &ey);
+    *x0 = (int)floor(t->cx - ex), *x1 = (int)ceil(t->cx + ex) + 1;
+    *y0 = (int)floor(t->cy - ey), *y1 = (int)ceil(t->cy + ey) + 1;
+    if (*x0 < 0) *x0 = 0;
+    if (*y0 < 0) *y0 = 0;
+    if (*x1 > w) *x1 = w;
+    if (*y1 > h) *y1 = h;
+}
+
+/* The template's bilinear sample at continuous point (tx, ty), pixel
+ * centres clamped to the template (evoreg_resample()'s rule, in double). */
+static double bilinear_at(const image *im, double tx, double ty) {
+    double x = tx - 0.5, y = ty - 0.5;
+    x = x < 0 ? 0 : (x > im->w - 1 ? im->w - 1 : x);
+    y = y < 0 ? 0 : (y > im->h - 1 ? im->h - 1 : y);
+    const int x0 = (int)x, y0 = (int)y;
+    const int x1 = x0 + 1 < im->w ? x0 + 1 : x0, y1 = y0 + 1 < im->h ? y0 + 1 : y0;
+    const double fx = x - x0, fy = y - y0;
+    const uint8_t *r0 = im->px + (size_t)y0 * (size_t)im->w, *r1 = im->px + (size_t)y1 * (size_t)im->w;
+    return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x1]);
+}
+
+/* own_zncc() at a turned pose (no mask: the rotated groups have none): the
+ * scene pixels whose centres lie in the turned footprint, each with the
+ * template's bilinear sample at its place. */
+static double own_zncc_turned(const image *scene, const image *tmpl, int x, int y, int fw, int fh,
+                              double angle) {
+    if (fw < 1 || fh < 1) return NAN;
+    const turn t = turn_of(x, y, fw, fh, tmpl->w, tmpl->h, angle);
+    int x0, x1, y0, y1;
+    turn_box(&t, scene->w, scene->h, &x0, &x1, &y0, &y1);
+    zncc_sums z = {0, 0, 0, 0, 0, 0};
+    for (int yy = y0; yy < y1; ++yy)
+        for (int xx = x0; xx < x1; ++xx) {
+            double tx, ty;
+            if (turn_point(&t, xx + 0.5, yy + 0.5, &tx, &ty))
+                zncc_add(&z, scene->px[(size_t)yy * (size_t)scene->w + (size_t)xx],
+                         bilinear_at(tmpl, tx, ty));
+        }
+    return zncc_of(&z);
+}
+
+/* |a - b| in degrees, modulo 360: in [0, 180]. */
+static double angle_apart(double a, double b) {
+    double d = fmod(a - b, 360.0);
+    if (d > 180) d -= 360;
+    else if (d < -180) d += 360;
+    return fabs(d);
+}
+
+/* The distance of a footprint's centre from the truth's. */
+static double centre_apart(const bench_case *c, int x, int y, int fw, int fh) {
+    const double dx = (x + 0.5 * fw) - (c->cx + 0.5 * c->cw), dy = (y + 0.5 * fh) - (c->cy + 0.5 * c->ch);
+    return sqrt(dx * dx + dy * dy);
+}
+
+/* What of a pose is off the truth (the top of the file), OFF_* bits: a
+ * turned footprint's corner moves with its size and angle, so the rotated
+ * groups judge its centre. */
+static int pose_off(const bench_case *c, int x, int y, int fw, int fh, double angle) {
+    const int centre = c->turned ? centre_apart(c, x, y, fw, fh) > 1
+                                 : abs(x - c->cx) > 1 || abs(y - c->cy) > 1;
+    return (centre ? OFF_CENTRE : 0) | (abs(fw - c->cw) > 1 || abs(fh - c->ch) > 1 ? OFF_SIZE : 0) |
+           (angle_apart(angle, c->angle) > 1 ? OFF_ANGLE : 0);
+}
+
+static int pose_ok(const bench_case *c, int x, int y, int fw, int fh, double angle) {
+    return pose_off(c, x, y, fw, fh, angle) == 0;
 }
 
 /* Two footprints are well separated (evoreg_pyramid_config's rule). */
@@ -651,6 +836,9 @@ static evoreg_status make_config(const options *o, const bench_case *c, evoreg_c
     if (c->set_seed) cfg->seed = c->seed;
     if (o->certify) cfg->certify = 1;
     if (c->mask != NULL) cfg->mask = view_of(c->mask);
+    if (c->turned) cfg->angle_min = EVOREG_REAL(c->angle_lo), cfg->angle_max = EVOREG_REAL(c->angle_hi);
+    if (o->angles_set)
+        cfg->angle_min = EVOREG_REAL(o->angle_min), cfg->angle_max = EVOREG_REAL(o->angle_max);
     return EVOREG_OK;
 }
 
@@ -663,6 +851,7 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     r->found_below_truth = -1;
     r->objective_miss = -1;
     r->found_tie = -1;
+    r->angle = r->centre_x = r->centre_y = r->centre_off = r->angle_off = NAN;
 
     const evoreg_image scene = view_of(c->scene), tmpl = view_of(&c->tmpl);
     evoreg_config cfg;
@@ -682,7 +871,13 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     }
     r->status = st;
     if (st == EVOREG_OK) {
-        r->ok = pose_ok(c, res.pose.x, res.pose.y, res.fw, res.fh);
+        r->angle = EVOREG_REAL_TO_DOUBLE(res.angle);
+        r->centre_x = EVOREG_REAL_TO_DOUBLE(res.centre_x);
+        r->centre_y = EVOREG_REAL_TO_DOUBLE(res.centre_y);
+        r->centre_off = centre_apart(c, res.pose.x, res.pose.y, res.fw, res.fh);
+        r->angle_off = angle_apart(r->angle, c->angle);
+        r->off = pose_off(c, res.pose.x, res.pose.y, res.fw, res.fh, r->angle);
+        r->ok = r->off == 0;
         if (!r->ok) r->far = separated(res.pose.x, res.pose.y, res.fw, res.fh, c->cx, c->cy, c->cw, c->ch);
         r->pixels = (double)res.pixel_comparisons;
         r->evals = (double)res.evaluations;
@@ -698,7 +893,8 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
         r->settled = res.settled != 0;
 #endif
         r->own_score =
-            own_zncc(c->scene, &c->tmpl, c->mask, res.pose.x, res.pose.y, res.fw, res.fh);
+            c->turned ? own_zncc_turned(c->scene, &c->tmpl, res.pose.x, res.pose.y, res.fw, res.fh, r->angle)
+                      : own_zncc(c->scene, &c->tmpl, c->mask, res.pose.x, res.pose.y, res.fw, res.fh);
     }
 
     /* A failure: does the objective itself prefer the found pose? */
@@ -716,8 +912,14 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     }
     if (st == EVOREG_OK && !r->ok && tfw > 0 && ts >= cfg.s_min && ts <= cfg.s_max) {
         evoreg_pose tp = {c->cx, c->cy, ts};
+        const evoreg_turned_pose turned = {c->cx, c->cy, ts, EVOREG_REAL(c->angle)};
         evoreg_evaluation ev;
-        if (evoreg_evaluate(&scene, &tmpl, &cfg, tp, ws, need, &ev) == EVOREG_OK) {
+        /* The truth's angle outside the run's range (--angles) is refused:
+         * not evaluated. */
+        const evoreg_status es =
+            c->turned ? evoreg_evaluate_turned(&scene, &tmpl, &cfg, turned, ws, need, &ev)
+                      : evoreg_evaluate(&scene, &tmpl, &cfg, tp, ws, need, &ev);
+        if (es == EVOREG_OK) {
             truth_error = EVOREG_ERROR_TO_DOUBLE(ev.error);
             const double found_error = EVOREG_ERROR_TO_DOUBLE(res.error);
             r->found_below_truth = found_error < truth_error;
@@ -736,7 +938,12 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
      * no budget): its result is the minimum. */
     const int exact = cfg.method == EVOREG_METHOD_EXHAUSTIVE && cfg.budget == UINT32_MAX &&
                       cfg.pixel_budget == 0 && cfg.grid_stride == 1 && !c->paper_bounds;
-    if (o->check_misses && c->exhaustive_check && st == EVOREG_OK && !r->ok && exact) {
+    if (c->turned) {
+        /* The exhaustive does not turn: the truth's own error decides. Not
+         * below the found pose's, the objective's minimum is elsewhere. */
+        if (o->check_misses && c->exhaustive_check && r->found_below_truth >= 0)
+            r->objective_miss = !(truth_error < r->error);
+    } else if (o->check_misses && c->exhaustive_check && st == EVOREG_OK && !r->ok && exact) {
         ex = res;
         ex_ms = r->ms;
         r->objective_miss = 1;
@@ -766,7 +973,7 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
             }
         }
         if (es == EVOREG_OK)
-            r->objective_miss = !pose_ok(c, ex.pose.x, ex.pose.y, ex.fw, ex.fh);
+            r->objective_miss = !pose_ok(c, ex.pose.x, ex.pose.y, ex.fw, ex.fh, EVOREG_REAL_TO_DOUBLE(ex.angle));
         else
             fprintf(stderr, "bench_user: exhaustive check failed: %s\n", evoreg_status_string(es));
     }
@@ -774,21 +981,28 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     const char *mname = evoreg_method_name(o->method_set ? o->method : cfg.method);
     if (mname == NULL) mname = "?";
     if (o->verbose) {
+        char turn_text[96] = "";
+        if (c->turned)
+            snprintf(turn_text, sizeof turn_text, " angle %.2f (truth %.2f, off %.2f; centre off %.2f px)",
+                     r->angle, c->angle, r->angle_off, r->centre_off);
         if (st == EVOREG_OK)
             printf("  %-14s %-9s crop %3dx%-3d at (%3d,%3d) f %.3f tmpl %3dx%-3d truth (%d,%d) %dx%d"
-                   "  found (%d,%d) %dx%d s %.4f  %s  score %.3f rival %.3f%s  %.2f ms%s",
+                   "  found (%d,%d) %dx%d s %.4f%s  %s  score %.3f rival %.3f%s  %.2f ms%s",
                    group, c->image_name, c->cw, c->ch, c->cx, c->cy, c->factor, c->tmpl.w,
                    c->tmpl.h, c->cx, c->cy, c->cw, c->ch, res.pose.x, res.pose.y, res.fw, res.fh,
-                   EVOREG_REAL_TO_DOUBLE(res.pose.s), r->ok ? "ok  " : "MISS", r->score, r->rival,
+                   EVOREG_REAL_TO_DOUBLE(res.pose.s), turn_text, r->ok ? "ok  " : "MISS", r->score, r->rival,
                    r->reliable == 1   ? " reliable"
                    : r->reliable == 0 ? (r->settled == 0 ? " unreliable (unsettled)" : " unreliable")
                                       : "",
                    r->ms,
-                   r->objective_miss == 1   ? "  [objective miss: exhaustive finds"
-                   : r->objective_miss == 0 ? "  [search miss: exhaustive finds"
+                   r->objective_miss == 1   ? "  [objective miss:"
+                   : r->objective_miss == 0 ? "  [search miss:"
                                             : "");
-        if (st == EVOREG_OK && r->objective_miss >= 0)
-            printf(" (%d,%d) %dx%d in %.0f ms]\n", ex.pose.x, ex.pose.y, ex.fw, ex.fh, ex_ms);
+        if (st == EVOREG_OK && r->objective_miss >= 0 && c->turned)
+            printf(" the truth's error %g, the found pose's %g]\n", truth_error, r->error);
+        else if (st == EVOREG_OK && r->objective_miss >= 0)
+            printf(" exhaustive finds (%d,%d) %dx%d in %.0f ms]\n", ex.pose.x, ex.pose.y, ex.fw,
+                   ex.fh, ex_ms);
         else if (st == EVOREG_OK)
             printf("\n");
         else
@@ -800,7 +1014,7 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     if (csv != NULL) {
         fprintf(csv,
                 "%s,%s,%d,%d,%d,%d,%d,%d,%.6f,%d,%d,%llu,%s,%d,%d,%d,%.6f,%d,%d,%d,%.4f,%.0f,%.0f,"
-                "%.6f,%.6f,%d,%.6f,%.6f,%.6f,%d,%d,%d,%d,%.6f,%.1f,%.4f,%d,%d\n",
+                "%.6f,%.6f,%d,%.6f,%.6f,%.6f,%d,%d,%d,%d,%.6f,%.1f,%.4f,%d,%d",
                 group, c->image_name, c->scene->w, c->scene->h, c->cx, c->cy, c->cw, c->ch,
                 c->factor, c->tmpl.w, c->tmpl.h,
                 (unsigned long long)(c->set_seed ? c->seed : cfg.seed), mname, (int)st,
@@ -813,6 +1027,11 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
                 r->objective_miss >= 0 ? ex.pose.y : 0,
                 r->objective_miss >= 0 ? EVOREG_REAL_TO_DOUBLE(ex.pose.s) : 0.0, ex_ms, r->cpu_ms,
                 r->settled, r->found_tie);
+        if (csv_rotation)
+            fprintf(csv, ",%.4f,%.4f,%.1f,%.1f,%.4f,%.4f,%.4f,%.4f,%d,%d", c->angle, r->angle,
+                    c->cx + 0.5 * c->cw, c->cy + 0.5 * c->ch, r->centre_x, r->centre_y,
+                    r->centre_off, r->angle_off, c->moved_x, c->moved_y);
+        fputc('\n', csv);
     }
 }
 
@@ -1038,10 +1257,14 @@ static void print_thresholds(const char *label, rowset *sets, size_t nsets) {
 #endif
 }
 
+/* What --check-misses runs on a group's failures: nothing, the exhaustive
+ * method, or (the rotated groups) the truth's own evaluation. */
+enum { CHECK_NONE, CHECK_EXHAUSTIVE, CHECK_TRUTH };
+
 /* Failures: the cheap check (found error below the truth's) and, with
- * --check-misses, the exhaustive one. */
+ * --check-misses, the exhaustive one (or the truth's). */
 static void print_misses(const options *o, const char *label, rowset *sets, size_t nsets,
-                         int exhaustive_group) {
+                         int check) {
     size_t n = 0, ok = 0, failed = 0, below = 0, known = 0, checked = 0, misses = 0;
     for (size_t g = 0; g < nsets; ++g)
         for (size_t i = 0; i < sets[g].n; ++i) {
@@ -1057,16 +1280,25 @@ static void print_misses(const options *o, const char *label, rowset *sets, size
     printf("  misses, %s: %zu wrong poses; %zu of %zu evaluated have an error below the truth's "
            "(the objective prefers them)\n",
            label, failed, below, known);
-    if (exhaustive_group && o->check_misses) {
+    if (check == CHECK_TRUTH && o->check_misses) {
+        printf("    the truth (evoreg_evaluate_turned at its corner, scale and angle): %zu of %zu "
+               "checked are objective misses (its error not below the found pose's: the "
+               "objective's minimum is elsewhere), %zu search misses\n",
+               misses, checked, checked - misses);
+        if (checked == failed)
+            printf("    success where the objective's minimum is not elsewhere: %zu / %zu = %.1f%%\n",
+                   ok, n - misses, pct(ok, n - misses));
+    } else if (check == CHECK_EXHAUSTIVE && o->check_misses) {
         printf("    exhaustive (every footprint, default box): %zu of %zu checked are objective "
                "misses (its minimum is off the truth), %zu search misses\n",
                misses, checked, checked - misses);
         if (checked == failed)
             printf("    success where the objective's minimum is on the truth: %zu / %zu = %.1f%%\n",
                    ok, n - misses, pct(ok, n - misses));
-    } else if (exhaustive_group) {
-        printf("    (--check-misses runs the exhaustive method on each to separate objective "
-               "misses from search misses)\n");
+    } else if (check != CHECK_NONE) {
+        printf("    (--check-misses runs %s on each to separate objective misses from search "
+               "misses)\n",
+               check == CHECK_TRUTH ? "evoreg_evaluate_turned at the truth" : "the exhaustive method");
     }
 }
 
@@ -1096,13 +1328,16 @@ static void print_kind_row(const options *o, const char *name, const image *scen
 /* Per image: cases, found, objective and search misses, the verdict on the
  * wrong and the right poses, times; then the total. */
 static void print_kinds(const options *o, const char *group, const image *const *scene,
-                        const rowset *per, size_t nper, const rowset *all) {
-    printf("\n  %s, per image: found = success; objective miss: the exhaustive minimum is off "
-           "the truth, search miss: on it%s; tie: a wrong pose whose error equals the truth's "
+                        const rowset *per, size_t nper, const rowset *all, int check) {
+    printf("\n  %s, per image: found = success; objective miss: %s%s; tie: a wrong pose whose error equals the truth's "
            "(within 1e-5; the objective cannot tell them apart); wrong reliable: wrong poses "
            "with reliable == 1; right rejected: right poses with reliable == 0; times of "
            "evoreg_register() in ms\n",
-           group, o->check_misses ? "" : " (--check-misses to count them)");
+           group,
+           check == CHECK_TRUTH ? "the truth's error is not below the found pose's, search "
+                                  "miss: it is"
+                                : "the exhaustive minimum is off the truth, search miss: on it",
+           o->check_misses ? "" : " (--check-misses to count them)");
     printf("  %-16s %-9s %5s %5s %7s %6s %6s %5s %8s %8s %8s %8s %8s %8s %9s\n", "image", "size",
            "cases", "found", "found%", "obj", "search", "tie", "wrong", "right", "cpu med",
            "cpu p95", "wall med", "wall p95", "certified");
@@ -1239,6 +1474,7 @@ typedef struct per_image {
     size_t nscenes;
     rowset all, *per;
     double t0;
+    int turned; /* the rotated groups: --check-misses evaluates the truth */
 } per_image;
 
 static void per_image_init(per_image *g, const char *name, const image *const *scene,
@@ -1246,6 +1482,7 @@ static void per_image_init(per_image *g, const char *name, const image *const *s
     g->name = name;
     g->scene = scene;
     g->nscenes = nscenes;
+    g->turned = 0;
     rowset_init(&g->all, name);
     g->per = xmalloc(nscenes * sizeof *g->per);
     for (size_t k = 0; k < nscenes; ++k) {
@@ -1279,9 +1516,10 @@ static void per_image_report(const options *o, per_image *g) {
     print_row(&g->all);
     for (size_t k = 0; k < g->nscenes; ++k) print_row(&g->per[k]);
     print_errors(&g->all, 1);
-    print_misses(o, g->name, &g->all, 1, 1);
+    const int check = g->turned ? CHECK_TRUTH : CHECK_EXHAUSTIVE;
+    print_misses(o, g->name, &g->all, 1, check);
     print_thresholds(g->name, &g->all, 1);
-    print_kinds(o, g->name, g->scene, g->per, g->nscenes, &g->all);
+    print_kinds(o, g->name, g->scene, g->per, g->nscenes, &g->all, check);
     rowset_free(&g->all);
     for (size_t k = 0; k < g->nscenes; ++k) rowset_free(&g->per[k]);
     free(g->per);
@@ -1346,7 +1584,7 @@ static void group_paper(const options *o, const scenes *sc, FILE *csv) {
     print_header();
     for (int k = 0; k < 4; ++k) print_row(&sets[k]);
     print_errors(sets, 4);
-    print_misses(o, "paper", sets, 4, 0);
+    print_misses(o, "paper", sets, 4, CHECK_NONE);
     print_thresholds("paper, all four rows", sets, 4);
     for (int k = 0; k < 4; ++k) rowset_free(&sets[k]);
 }
@@ -1371,7 +1609,7 @@ static void group_paper_bounds(const options *o, const scenes *sc, FILE *csv) {
     print_header();
     print_row(&s);
     print_errors(&s, 1);
-    print_misses(o, "paper-bounds", &s, 1, 0);
+    print_misses(o, "paper-bounds", &s, 1, CHECK_NONE);
     print_thresholds("paper-bounds", &s, 1);
     rowset_free(&s);
 }
@@ -1443,7 +1681,7 @@ static void group_sizes(const options *o, scenes *sc, FILE *csv) {
                m[b].n, pct(m[b].ok, m[b].n), m[b].med_ms, m[b].p95_ms, m[b].med_cpu, m[b].med_px,
                m[b].med_ms / m[0].med_ms, m[b].med_cpu / m[0].med_cpu, pixels[b] / pixels[0]);
     for (int b = 0; b < 3; ++b) {
-        print_misses(o, labels[b], &sets[b], 1, 0);
+        print_misses(o, labels[b], &sets[b], 1, CHECK_NONE);
         print_thresholds(labels[b], &sets[b], 1);
     }
     for (int b = 0; b < 3; ++b) rowset_free(&sets[b]);
@@ -1708,6 +1946,172 @@ static void group_occlusion_kinds(const options *o, scenes *sc, FILE *csv) {
                     "the 256x256 kinds of image (DATA/kinds/256)", csv);
 }
 
+/* ---- rotated: templates turned by an angle -------------------------------- */
+
+/* Keys' cubic convolution weight (a = -1/2, Catmull-Rom) at distance d. */
+static double keys_weight(double d) {
+    d = fabs(d);
+    if (d < 1) return (1.5 * d - 2.5) * d * d + 1;
+    if (d < 2) return ((-0.5 * d + 2.5) * d - 4) * d + 2;
+    return 0;
+}
+
+/* The template's bicubic sample at continuous point (tx, ty), its taps
+ * clamped to the template. */
+static double bicubic_at(const image *im, double tx, double ty) {
+    const double x = tx - 0.5, y = ty - 0.5;
+    const int ix = (int)floor(x), iy = (int)floor(y);
+    double sum = 0;
+    for (int j = -1; j <= 2; ++j) {
+        int yy = iy + j;
+        yy = yy < 0 ? 0 : (yy >= im->h ? im->h - 1 : yy);
+        double row = 0;
+        for (int i = -1; i <= 2; ++i) {
+            int xx = ix + i;
+            xx = xx < 0 ? 0 : (xx >= im->w ? im->w - 1 : xx);
+            row += keys_weight(x - (ix + i)) * im->px[(size_t)yy * (size_t)im->w + (size_t)xx];
+        }
+        sum += keys_weight(y - (iy + j)) * row;
+    }
+    return sum;
+}
+
+/* Draws c's template into *out, a copy of its scene, turned by c->angle
+ * about the true footprint's centre: each scene pixel whose centre lies in
+ * the turned footprint gets the mean of 4x4 bicubic samples of the template
+ * over the pixel (an area average, as a camera's; not the library's one
+ * bilinear sample at the pixel's centre), the others keep the scene. The
+ * case's scene becomes *out. */
+static void draw_turned(bench_case *c, image *out) {
+    image_alloc(out, c->scene->w, c->scene->h, c->scene->name);
+    memcpy(out->px, c->scene->px, (size_t)out->w * (size_t)out->h);
+    const turn t = turn_of(c->cx, c->cy, c->cw, c->ch, c->tmpl.w, c->tmpl.h, c->angle);
+    int x0, x1, y0, y1;
+    turn_box(&t, out->w, out->h, &x0, &x1, &y0, &y1);
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+            double tx, ty, sum = 0;
+            if (!turn_point(&t, x + 0.5, y + 0.5, &tx, &ty)) continue;
+            for (int j = 0; j < 4; ++j)
+                for (int i = 0; i < 4; ++i) {
+                    (void)turn_point(&t, x + (i + 0.5) / 4, y + (j + 0.5) / 4, &tx, &ty);
+                    sum += bicubic_at(&c->tmpl, tx, ty);
+                }
+            out->px[(size_t)y * (size_t)out->w + (size_t)x] = clamp_gray(sum / 16);
+        }
+    c->scene = out;
+}
+
+/* Moves c's true corner, where the crop was, inward by the least whole
+ * pixels that keep its footprint turned by c->angle inside the scene (a
+ * truth past the edge pays the penalty) and the corner at x, y >= 0 (the
+ * default bounds); 1 if it had to move. */
+static int place_turned(bench_case *c) {
+    const turn t = turn_of(c->cx, c->cy, c->cw, c->ch, c->tmpl.w, c->tmpl.h, c->angle);
+    double ex, ey;
+    turn_extent(&t, &ex, &ey);
+    /* 1e-9: a box that just fits, with the rounding of cos and sin. */
+    int xlo = (int)ceil(ex - 0.5 * c->cw - 1e-9), ylo = (int)ceil(ey - 0.5 * c->ch - 1e-9);
+    const int xhi = (int)floor(c->scene->w - ex - 0.5 * c->cw + 1e-9);
+    const int yhi = (int)floor(c->scene->h - ey - 0.5 * c->ch + 1e-9);
+    if (xlo < 0) xlo = 0;
+    if (ylo < 0) ylo = 0;
+    if (xlo > xhi || ylo > yhi) {
+        fprintf(stderr, "bench_user: a %dx%d footprint turned by %.2f does not fit the scene\n",
+                c->cw, c->ch, c->angle);
+        exit(2);
+    }
+    const int x = c->cx < xlo ? xlo : (c->cx > xhi ? xhi : c->cx);
+    const int y = c->cy < ylo ? ylo : (c->cy > yhi ? yhi : c->cy);
+    c->moved_x = x - c->cx, c->moved_y = y - c->cy;
+    c->cx = x, c->cy = y;
+    return c->moved_x != 0 || c->moved_y != 0;
+}
+
+/* The rotated groups: group_crops()'s n crops (the same rng and salt: the
+ * same crops and templates), each turned by an angle uniform in [lo, hi)
+ * (from the crop's own numbers and --seed), drawn into its scene and
+ * registered with the angles [lo, hi]; the tables of group_crops(), then
+ * what the wrong poses got wrong. */
+static void group_turned(const options *o, const char *name, const image *const *scene,
+                         size_t nscenes, long n, int lo, int hi, uint64_t salt, double alo,
+                         double ahi, const char *what, FILE *csv) {
+    uint64_t rng = o->seed ^ salt;
+    per_image g;
+    per_image_init(&g, name, scene, nscenes);
+    g.turned = 1;
+    size_t moved = 0;
+    int moved_most = 0;
+    for (long i = 0; i < n; ++i) {
+        bench_case c;
+        const size_t k = (size_t)i % nscenes;
+        random_case(&c, &rng, scene[k], lo, hi, 0.6, 3.0, 1);
+        uint64_t arng = crop_hash(&c, o->seed ^ 0x726f74617465ull /* "rotate" */);
+        c.turned = 1;
+        c.angle = rng_range(&arng, alo, ahi);
+        c.angle_lo = alo, c.angle_hi = ahi;
+        moved += (size_t)place_turned(&c);
+        const int by = abs(c.moved_x) > abs(c.moved_y) ? abs(c.moved_x) : abs(c.moved_y);
+        if (by > moved_most) moved_most = by;
+        image placed;
+        draw_turned(&c, &placed);
+        per_image_run(o, &g, k, &c, csv);
+        image_free(&placed);
+    }
+    printf("\n== %s: %ld crops %d..%d px a side of %s, resized by [0.6, 3.0] with "
+           "stb_image_resize (the crops of the group without rotation), each turned by an angle "
+           "uniform in [%g, %g) about the true footprint's centre and drawn into the scene (4x4 "
+           "supersampled bicubic; the scene kept outside the turned footprint), %zu moved "
+           "inward (by %d px at most) to keep it in the scene; cfg angles [%g, %g]%s (%.1f s in "
+           "all, %.1f s of it in evoreg_register)\n",
+           name, n, lo, hi, what, alo, ahi, moved, moved_most,
+           o->angles_set ? o->angle_min : alo, o->angles_set ? o->angle_max : ahi,
+           o->angles_set ? " (--angles)" : "", now_s() - g.t0, registering_s(&g.all, 1));
+    /* What the wrong poses got wrong, and the result's centre against its
+     * definition, before per_image_report() frees the rowsets. */
+    size_t off[OFF_ANGLE + 1] = {0}, quarter = 0, half = 0, results = 0, agree = 0, nfound = 0;
+    double *found_off = xmalloc((g.all.n + 1) * sizeof *found_off);
+    for (size_t i = 0; i < g.all.n; ++i) {
+        const record *r = &g.all.r[i];
+        if (r->status != EVOREG_OK) continue;
+        ++results;
+        agree += r->centre_x == r->x + 0.5 * r->fw && r->centre_y == r->y + 0.5 * r->fh;
+        if (r->ok) found_off[nfound++] = r->angle_off;
+        if (r->ok) continue;
+        /* The first of centre, footprint, angle that is off. */
+        const int what_off = r->off & OFF_CENTRE ? OFF_CENTRE : r->off & OFF_SIZE ? OFF_SIZE : OFF_ANGLE;
+        ++off[what_off];
+        if (what_off == OFF_ANGLE) quarter += fabs(r->angle_off - 90) <= 1, half += r->angle_off >= 179;
+    }
+    printf("  wrong poses: %zu with the centre off (more than 1 px), %zu with the centre right and "
+           "the footprint off, %zu with the angle alone off (%zu by a half turn, %zu by a quarter, "
+           "within 1 degree: a symmetry of the template)\n",
+           off[OFF_CENTRE], off[OFF_SIZE], off[OFF_ANGLE], half, quarter);
+    printf("  angle error of the poses found: median %.3f, p95 %.3f degrees; result.centre_x, "
+           "centre_y equal (x + fw/2, y + fh/2) in %zu of %zu results\n",
+           percentile(found_off, nfound, 0.5), percentile(found_off, nfound, 0.95), agree, results);
+    if (agree != results)
+        printf("  WARNING: the result's centre does not look filled in as documented\n");
+    free(found_off);
+    per_image_report(o, &g);
+}
+
+/* rotated and rotated-small on the user group's crops, rotated-kinds on
+ * the kinds group's (their salts: the same crops). */
+static void group_rotated(const options *o, scenes *sc, unsigned which, FILE *csv) {
+    const int kinds = which == G_ROTATED_KINDS;
+    const size_t nscenes = kinds ? N_KINDS : 4;
+    const image *scene[N_KINDS];
+    if (kinds) load_kinds(sc, o->data);
+    for (size_t k = 0; k < nscenes; ++k) scene[k] = kinds ? &sc->kind[k] : &sc->base[k];
+    const long n = kinds ? (o->cases > 0 ? o->cases : 30) * N_KINDS : o->cases > 0 ? o->cases : 240;
+    const double a = which == G_ROTATED_SMALL ? 10 : 180;
+    group_turned(o, kinds ? "rotated-kinds" : a < 180 ? "rotated-small" : "rotated", scene, nscenes,
+                 n, 24, 120, kinds ? 0x6b696e6473ull /* "kinds" */ : 0x75736572ull /* "user" */,
+                 -a, a, kinds ? "the 256x256 kinds of image (DATA/kinds/256)" : "the four 256x256 images",
+                 csv);
+}
+
 /* ---- Main ---------------------------------------------------------------- */
 
 /* ---- instances: every copy of an object (evoreg_register_all) ------------ */
@@ -1902,7 +2306,14 @@ int main(int argc, char **argv) {
                      "tmpl_h,seed,method,status,x,y,s,fw,fh,ok,ms,evaluations,pixel_comparisons,"
                      "score,rival_score,reliable,own_score,error,truth_error,found_below_truth,"
                      "objective_miss,exhaustive_x,exhaustive_y,exhaustive_s,exhaustive_ms,cpu_ms,"
-                     "settled,found_tie\n");
+                     "settled,found_tie");
+        /* crop_x, crop_y: the true corner (in the rotated groups moved by
+         * moved_x, moved_y from where the crop was cut). */
+        csv_rotation = (o.groups & G_ROTATED_ANY) != 0;
+        if (csv_rotation)
+            fprintf(csv, ",true_angle,angle,true_centre_x,true_centre_y,centre_x,centre_y,"
+                         "centre_off,angle_off,moved_x,moved_y");
+        fputc('\n', csv);
     }
 
     /* What the defaults are, for the record. */
@@ -1927,6 +2338,7 @@ int main(int argc, char **argv) {
                100 * occlude_fraction);
     if (o.candidates != 0) printf("  pyramid candidates %u per band\n", o.candidates);
     if (o.certify) printf("  certify: auto finishes with the proof\n");
+    if (o.angles_set) printf("  angles [%g, %g] (--angles)\n", o.angle_min, o.angle_max);
     if (method == EVOREG_METHOD_EXHAUSTIVE && !o.budget_set)
         printf("note: the exhaustive method stops at the default budget (1000 evaluations); "
                "--budget 4294967295 covers its whole grid\n");
@@ -1937,6 +2349,9 @@ int main(int argc, char **argv) {
            "that returned a status other than ok (counted as failures)\n");
     printf("wrong flagged: wrong poses with reliable == 0; right rejected: right poses with "
            "reliable == 0\n");
+    if (o.groups & G_ROTATED_ANY)
+        printf("rotated groups: success is the footprint's centre within 1 px (Euclidean) of the "
+               "truth's, the angle within 1 degree, |fw - w| <= 1, |fh - h| <= 1\n");
 
     const double t0 = now_s();
     if (o.groups & G_USER) group_user(&o, &sc, csv);
@@ -1950,6 +2365,9 @@ int main(int argc, char **argv) {
     if (o.groups & G_INSTANCES) group_instances(&o, &sc);
     if (o.groups & G_OCCLUSION) group_occlusion_user(&o, &sc, csv);
     if (o.groups & G_OCCLUSION_KINDS) group_occlusion_kinds(&o, &sc, csv);
+    if (o.groups & G_ROTATED) group_rotated(&o, &sc, G_ROTATED, csv);
+    if (o.groups & G_ROTATED_SMALL) group_rotated(&o, &sc, G_ROTATED_SMALL, csv);
+    if (o.groups & G_ROTATED_KINDS) group_rotated(&o, &sc, G_ROTATED_KINDS, csv);
     printf("\nbench_user: %.1f s in all\n", now_s() - t0);
 
     if (csv != NULL && fclose(csv) != 0) {
