@@ -1011,6 +1011,17 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * levels, which a scene of short side n allows while n >> level keeps 4 px
  * (the least min_side). */
 #define EVOREG_SHORT_(w, h) ((w) < (h) ? (w) : (h))
+/* With rotation: a turned footprint's pixels and mask over its box, and
+ * auto's turned search's ring map, score rows and lists (the bound
+ * evoreg_workspace_size() reports). */
+#define EVOREG_TURNED_BYTES(fw_max, fh_max)                                              \
+    EVOREG_ROUND_UP_(2u * (((size_t)(fw_max) + (size_t)(fh_max)) *                       \
+                               ((size_t)(fw_max) + (size_t)(fh_max)) / 2u +              \
+                           3u * ((size_t)(fw_max) + (size_t)(fh_max)) + 9u))
+#define EVOREG_TURNED_SEARCH_BYTES(scene_w, fw_max, fh_max)                              \
+    (EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max)) +                             \
+     EVOREG_ROUND_UP_(3u * (size_t)(scene_w) * sizeof(evoreg_error)) + 128u * 24u +     \
+     (88u + 16u) * 24u)
 #define EVOREG_PYRAMID_LISTS_(scene_w, scene_h)                                                \
     (2u + (EVOREG_SHORT_(scene_w, scene_h) >= 8) + (EVOREG_SHORT_(scene_w, scene_h) >= 16) +   \
      (EVOREG_SHORT_(scene_w, scene_h) >= 32) + (EVOREG_SHORT_(scene_w, scene_h) >= 64) +       \
@@ -1041,10 +1052,15 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * PYRAMID and auto) adds its rows of prefix sums:
  *   EVOREG_ZNCC_BYTES(scene_w) */
 #define EVOREG_ZNCC_BYTES(scene_w) (EVOREG_ROUND_UP_(((size_t)(scene_w) + 2u) * 24u) + 64u)
+/* A swarm's particle: three points of four coordinates (three in a
+ * library built with EVOREG_ROTATION 0, which a program linking it must
+ * define too), an error and an index. */
 #ifdef EVOREG_FIXED_POINT
 #define EVOREG_AGENT_BYTES_ 64u  /* Q16.16 genes and a 64-bit error */
-#else
+#elif defined(EVOREG_ROTATION) && EVOREG_ROTATION == 0
 #define EVOREG_AGENT_BYTES_ 48u
+#else
+#define EVOREG_AGENT_BYTES_ 56u
 #endif
 #define EVOREG_POPULATION_BYTES(n) EVOREG_ROUND_UP_((size_t)(n) * EVOREG_AGENT_BYTES_)
 /* The exact exhaustive's integral image, over the scene region its
@@ -1068,9 +1084,9 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * library's struct for the build and the pointer size (static_assert in
  * registration.cpp, within 64 bytes of it on the builds it is tested on). */
 #ifdef EVOREG_FIXED_POINT
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1672u + 162u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1928u + 172u * sizeof(void *))
 #else
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1496u + 162u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1744u + 172u * sizeof(void *))
 #endif
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes)                         \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + EVOREG_STATE_BYTES + (size_t)(cache_bytes) + \

@@ -15,6 +15,7 @@ LIB_SOURCES := \
 	lib/objective/evaluation_memo.cpp \
 	lib/objective/footprint_cache.cpp \
 	lib/objective/objective.cpp \
+	lib/objective/turned_objective.cpp \
 	lib/objective/verdict.cpp \
 	lib/objective/zero_mean_bound.cpp \
 	lib/optim/descent.cpp \
@@ -32,6 +33,7 @@ LIB_SOURCES := \
 	lib/methods/pyramid_search.cpp \
 	lib/methods/simplex.cpp \
 	lib/methods/swarm.cpp \
+	lib/methods/turned_search.cpp \
 	lib/registration/registration.cpp \
 	lib/registration/registration_instances.cpp \
 	lib/registration/registration_verdict.cpp \

@@ -82,6 +82,7 @@ bool config_defaults(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t t
     c.objective = default_objective();
     c.min_score = real_to_api(real(0));
     c.mask = evoreg_image{nullptr, 0, 0, 0};
+    c.angle_min = c.angle_max = real_to_api(real(0));
     *cfg = c;
     return fits;
 }
@@ -203,28 +204,52 @@ evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w, i
     return EVOREG_OK;
 }
 
-evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmpl,
-                              const evoreg_config *cfg, evoreg_pose pose, void *workspace,
-                              size_t workspace_size, evoreg_evaluation *out) {
+namespace {
+
+// evoreg_evaluate() and evoreg_evaluate_turned(): the pose (the angle in
+// degrees, 0 for an unturned one) checked against the config's limits.
+evoreg_status evaluate_pose(const evoreg_image *scene, const evoreg_image *tmpl,
+                            const evoreg_config *cfg, const evoreg_turned_pose &pose,
+                            void *workspace, size_t workspace_size, evoreg_evaluation *out) {
     if (out == nullptr) return EVOREG_ERR_NULL;
     evoreg_config c;
     Geometry g;
     evoreg_status st = check_inputs(scene, tmpl, cfg, &c, &g);
     if (st != EVOREG_OK) return st;
-    const real s = real_from_api(pose.s);
+    const real s = real_from_api(pose.s), a = real_from_api(pose.angle);
     if (!real_is_finite(s) || s < real_from_api(c.s_min) || s > real_from_api(c.s_max) ||
         !position_ok(pose.x, pose.y))
+        return EVOREG_ERR_POSE;
+    // Within the config's range (in a build without rotation, [0, 0]).
+    if (!real_is_finite(a) || (a != real(0) && !kRotationBuilt) || a < real_from_api(c.angle_min) ||
+        a > real_from_api(c.angle_max))
         return EVOREG_ERR_POSE;
     Registration *reg = nullptr;
     st = Registration::place(*scene, *tmpl, c, g, workspace, workspace_size, false, &reg);
     if (st != EVOREG_OK) return st;
-    const Evaluation e = reg->evaluate(pose.x, pose.y, s);
+    const Evaluation e = reg->evaluate(pose.x, pose.y, s, angle_q16(a));
     out->error = value_to_api(e.error);
     out->fw = e.fw;
     out->fh = e.fh;
     out->n_in = e.n_in;
     out->n_out = e.n_out;
     return EVOREG_OK;
+}
+
+}  // namespace
+
+evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmpl,
+                              const evoreg_config *cfg, evoreg_pose pose, void *workspace,
+                              size_t workspace_size, evoreg_evaluation *out) {
+    const evoreg_turned_pose p = {pose.x, pose.y, pose.s, real_to_api(real(0))};
+    return evaluate_pose(scene, tmpl, cfg, p, workspace, workspace_size, out);
+}
+
+evoreg_status evoreg_evaluate_turned(const evoreg_image *scene, const evoreg_image *tmpl,
+                                     const evoreg_config *cfg, evoreg_turned_pose pose,
+                                     void *workspace, size_t workspace_size,
+                                     evoreg_evaluation *out) {
+    return evaluate_pose(scene, tmpl, cfg, pose, workspace, workspace_size, out);
 }
 
 // From the method's spec (the registry that validation and runs follow),

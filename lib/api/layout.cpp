@@ -57,6 +57,7 @@ namespace {
     FIELD(evoreg_config, mask) FIELD(evoreg_config, mask.pixels) \
     FIELD(evoreg_config, mask.width) FIELD(evoreg_config, mask.height) \
     FIELD(evoreg_config, mask.stride) \
+    FIELD(evoreg_config, angle_min) FIELD(evoreg_config, angle_max) \
     TYPE(evoreg_result) \
     FIELD(evoreg_result, pose) FIELD(evoreg_result, error) \
     FIELD(evoreg_result, fw) FIELD(evoreg_result, fh) \
@@ -66,7 +67,12 @@ namespace {
     FIELD(evoreg_result, restarts) FIELD(evoreg_result, stop) \
     FIELD(evoreg_result, saturated) FIELD(evoreg_result, score) \
     FIELD(evoreg_result, rival_score) FIELD(evoreg_result, settled) \
-    FIELD(evoreg_result, reliable) FIELD(evoreg_result, certified)
+    FIELD(evoreg_result, reliable) FIELD(evoreg_result, certified) \
+    FIELD(evoreg_result, angle) FIELD(evoreg_result, centre_x) \
+    FIELD(evoreg_result, centre_y) \
+    TYPE(evoreg_turned_pose) \
+    FIELD(evoreg_turned_pose, x) FIELD(evoreg_turned_pose, y) \
+    FIELD(evoreg_turned_pose, s) FIELD(evoreg_turned_pose, angle)
 
 // Compact, for firmware's flash: a type's index in kTypeNames, its offset
 // and size in a byte each (static_asserts below), and the names apart, one

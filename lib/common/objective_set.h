@@ -53,6 +53,22 @@ inline bool zero_mean_objective(const evoreg_config &cfg) {
 #endif
 inline constexpr bool kMaskBuilt = EVOREG_MASKS != 0;
 
+// Whether rotation's code is built (EVOREG_ROTATION, 1 unless defined 0): a
+// firmware that never turns its template carries none of it, and its
+// library refuses an angle range other than [0, 0] with EVOREG_ERR_CONFIG.
+// A turned footprint is a masked one over its box (kernels/turned.h), so
+// rotation keeps the masked sums even in a build without template masks.
+#ifndef EVOREG_ROTATION
+#define EVOREG_ROTATION 1
+#endif
+inline constexpr bool kRotationBuilt = EVOREG_ROTATION != 0;
+inline constexpr bool kMaskedSumsBuilt = kMaskBuilt || kRotationBuilt;
+
+// Whether a config asks for an angle range other than [0, 0] (whatever the
+// build), and whether a (validated) config's run turns its footprint.
+inline bool asks_rotation(const evoreg_config &cfg) { return cfg.angle_min != 0 || cfg.angle_max != 0; }
+inline bool turns(const evoreg_config &cfg) { return kRotationBuilt && asks_rotation(cfg); }
+
 // What an objective's error reads besides a footprint's sums: the penalty
 // c, and for the zero-mean objective its scale 2 v_T (twice the template's
 // own variance). In a build without it, zero_mean() is a constant false
@@ -74,7 +90,7 @@ struct ErrorTerms : ZeroMeanTerms<kZeroMeanBuilt> {
     // counts are over the pixels that count. A constant false in a build
     // without masks.
     bool mask_flag = false;
-    bool masked() const { return kMaskBuilt && mask_flag; }
+    bool masked() const { return kMaskedSumsBuilt && mask_flag; }
     bool zero_mean() const { return kZeroMeanBuilt && zero_mean_flag; }
 };
 

@@ -111,6 +111,7 @@ const MethodSpec kAnnealingSpec = {
     .preprocessings = kNoneOrPyramid,
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
+    .turns = true,
     .random = true,
     .near_starts = narrow_near_best_start,
     .value_scale = twice_variance,

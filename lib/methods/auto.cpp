@@ -28,6 +28,7 @@ const MethodSpec kAutoSpec = {
     .defaults = auto_defaults,
     .pyramid = PyramidUse::kAlways,
     .streams = true,
+    .turns = true,
 };
 
 }  // namespace evoreg

@@ -202,6 +202,7 @@ const MethodSpec kGeneticSpec = {
     .preprocessings = kNoneOrPyramid,
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
+    .turns = true,
     .random = true,
     .near_starts = narrow_near_best_start,
 };

@@ -6,6 +6,8 @@
 #include "../optim/descent.h"
 #include "polish.h"
 
+#include "../objective/turned_objective.h"
+
 namespace evoreg {
 
 namespace {
@@ -18,6 +20,73 @@ constexpr uint32_t kPolished = 3;
 constexpr int kRivalSteps = 4;
 
 }  // namespace
+
+namespace {
+
+// Best first again: a polished start may have overtaken another.
+void sort_starts(real *starts, value *values, uint32_t n) {
+    for (uint32_t k = 1; k < n; ++k)
+        for (uint32_t j = k; j > 0 && values[j] < values[j - 1]; --j) {
+            for (int d = 0; d < kMaxDim; ++d) {
+                const real t = starts[j * kMaxDim + d];
+                starts[j * kMaxDim + d] = starts[(j - 1) * kMaxDim + d];
+                starts[(j - 1) * kMaxDim + d] = t;
+            }
+            const value t = values[j];
+            values[j] = values[j - 1];
+            values[j - 1] = t;
+        }
+}
+
+}  // namespace
+
+bool polish_turned_starts(Run &run, real *starts, value *values, uint32_t start_count) {
+    const Problem &p = run.problem();
+    if (p.dim < 4 || p.images == nullptr || p.images->scales == nullptr || p.images->scale_count == 0)
+        return true;
+    const ImageProblem &im = *p.images;
+    const int32_t bounds[4] = {real_round(p.lower[0]), real_round(p.lower[1]), real_round(p.upper[0]),
+                               real_round(p.upper[1])};
+    const uint32_t n = start_count < kPolished ? start_count : kPolished;
+    for (uint32_t k = 0; k < n; ++k) {
+        real *start = starts + k * kMaxDim;
+        int32_t x = real_round(start[0]), y = real_round(start[1]);
+        real scale = start[2], angle = start[kAngle];
+        value fx = values[k];
+        const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
+            real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
+            q[kAngle] = angle;
+            return run.evaluate(q, v);
+        };
+        for (int round = 0; k == 0 || round < kRivalSteps; ++round) {
+            SizeWindow w;
+            window_from_table(im.scales, im.scale_count, scale, &w);
+            if (k > 0) w.shifted = kShiftedSteps;
+            const Step st = descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
+            if (st == Step::kStopped) return false;
+            bool moved = st == Step::kMoved;
+            // The rim's pixel at this footprint: 360 / pi over its diagonal.
+            const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, scale);
+            real unit = real_ratio(1145916, 10000 * uint64_t(diagonal_of(f)));
+            for (int halving = 0; halving < 3 && !moved; ++halving, unit = unit * real(0.5))
+                for (int sign = -1; sign <= 1 && !moved; sign += 2) {
+                    real q[kMaxDim] = {real_from_int(x), real_from_int(y), scale};
+                    q[kAngle] = sign < 0 ? angle - unit : angle + unit;
+                    value v;
+                    if (!run.evaluate(q, &v)) return false;
+                    if (v < fx) angle = q[kAngle], fx = v, moved = true;
+                }
+            if (!moved) break;
+        }
+        start[0] = real_from_int(x);
+        start[1] = real_from_int(y);
+        start[2] = scale;
+        start[kAngle] = angle;
+        values[k] = fx;
+    }
+    sort_starts(starts, values, n);
+    return true;
+}
 
 bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) {
     const Problem &p = run.problem();
@@ -57,18 +126,7 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) 
         start[2] = scale;
         values[k] = fx;
     }
-    // Best first again: a polished start may have overtaken another.
-    for (uint32_t k = 1; k < n; ++k)
-        for (uint32_t j = k; j > 0 && values[j] < values[j - 1]; --j) {
-            for (int d = 0; d < kMaxDim; ++d) {
-                const real t = starts[j * kMaxDim + d];
-                starts[j * kMaxDim + d] = starts[(j - 1) * kMaxDim + d];
-                starts[(j - 1) * kMaxDim + d] = t;
-            }
-            const value t = values[j];
-            values[j] = values[j - 1];
-            values[j - 1] = t;
-        }
+    sort_starts(starts, values, n);
     return true;
 }
 

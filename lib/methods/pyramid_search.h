@@ -140,6 +140,9 @@ public:
     bool near(int32_t xa, int32_t ya, int32_t sa, int32_t xb, int32_t yb, int32_t sb) const;
 
 private:
+    // The turned search (turned_search.h) reads the same levels, size
+    // table and bands.
+    friend class TurnedSearch;
     Footprint level_size(int32_t size, int level) const;
     int home_level(int32_t size) const;
     // The level a size is scanned at: its home level (finer for a template

@@ -85,7 +85,8 @@ private:
 namespace {
 
 // Nelder-Mead from each pre-processing start in turn, best first, with a
-// simplex of 2 px and 2% of the scale: the starts are already close.
+// simplex of 2 px, 2% of the scale (and two of the angle's units: the rim
+// two pixels): the starts are already close.
 void refine_starts(Run &run, const evoreg_simplex_config &cfg) {
     const Problem &p = run.problem();
     real tolerance[kMaxDim];
@@ -95,7 +96,8 @@ void refine_starts(Run &run, const evoreg_simplex_config &cfg) {
     for (uint32_t s = 0; s < n; ++s) {
         const real *x = p.starts + s * kMaxDim;
         real step[kMaxDim];
-        for (int d = 0; d < p.dim; ++d) step[d] = p.discrete[d] ? real(2) : x[d] * real(0.02);
+        for (int d = 0; d < p.dim; ++d)
+            step[d] = p.discrete[d] ? real(2) : p.unit[d] != real(0) ? real(2) * p.unit[d] : x[d] * real(0.02);
         if (s > 0) ++run.restarts;
         if (!nm.start(x, step)) return;
         while (!nm.converged(tolerance))
@@ -207,6 +209,7 @@ const MethodSpec kSimplexSpec = {
     .preprocessings = kNoneOrPyramid | preprocessing_bit(EVOREG_PREPROCESS_GRID),
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
+    .turns = true,
     .grid_images = simplex_grid_images,
 };
 

@@ -140,6 +140,7 @@ const MethodSpec kSwarmSpec = {
     .preprocessings = kNoneOrPyramid,
     .pyramid = PyramidUse::kWhenAsked,
     .streams = true,
+    .turns = true,
     .random = true,
     .near_starts = narrow_near_best_start,
 };

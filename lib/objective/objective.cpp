@@ -29,7 +29,7 @@ FootprintSums footprint_sums(const ImageView &scene, const uint8_t *t, int32_t f
     // The part of the footprint [x, x+fw) x [y, y+fh) inside the scene, in
     // footprint coordinates.
     const Clip c = clip(scene.width, scene.height, fw, fh, x, y);
-    if (kMaskBuilt && masked) {
+    if (kMaskedSumsBuilt && masked) {
         // The counting pixels inside, and those outside: the mask's count
         // less those inside (none outside when the clip has none).
         FootprintSums s;

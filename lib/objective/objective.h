@@ -69,7 +69,7 @@ public:
     // the template has none (every pixel counts). A masked run's
     // footprints are always cached (it streams nothing).
     const uint8_t *mask_row(int32_t j) const {
-        return !kMaskBuilt || mask_ == nullptr ? nullptr : mask_ + size_t(j) * size_t(fw_);
+        return !kMaskedSumsBuilt || mask_ == nullptr ? nullptr : mask_ + size_t(j) * size_t(fw_);
     }
     void set_mask(const uint8_t *mask) { mask_ = mask; }
 

@@ -48,6 +48,9 @@ struct MethodSpec {
     // footprints and pyramid levels (workspace_plan.h); else it takes its
     // whole size or nothing.
     bool streams = false;
+    // Whether it searches the angle too (a config with rotation for a
+    // method without is refused).
+    bool turns = false;
     // Whether it draws random numbers (run.rng()), so that the seed changes
     // its run: the library asks nothing of it, evoreg_method_info() tells.
     bool random = false;
@@ -95,7 +98,7 @@ const MethodSpec *prover_spec();
 
 // The region the stochastic methods search around the pre-processing's
 // best start (their MethodSpec::near_starts): +-max(3, short side / 8) px
-// and scales within 8%.
+// and scales within 8% (the angle within four of its units).
 void narrow_near_best_start(Run &run, int32_t tmpl_w, int32_t tmpl_h);
 
 }  // namespace evoreg

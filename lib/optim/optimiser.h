@@ -21,7 +21,11 @@
 
 namespace evoreg {
 
-constexpr int kMaxDim = 3;
+// x, y, s, and with rotation built the angle.
+constexpr int kMaxDim = kRotationBuilt ? 4 : 3;
+// The angle's coordinate (with rotation built; code that reads it runs
+// only then).
+constexpr int kAngle = kMaxDim - 1;
 
 // The images behind a registration Problem, for the methods that search
 // them directly (the exact exhaustive's lower bound, the pyramid search).
@@ -48,6 +52,11 @@ struct Problem {
     real lower[kMaxDim];          // inclusive box; integers where discrete
     real upper[kMaxDim];
     bool discrete[kMaxDim];       // rounded to the nearest integer
+    // A continuous axis's own step (the angle's: the turn that moves the
+    // footprint's rim a pixel), which the methods scale their steps and
+    // tolerances by; 0 (the scale's): steps in proportion to the
+    // coordinate, tolerances as the method's settings give them.
+    real unit[kMaxDim] = {};
     value (*f)(void *ctx, const real *x);
     // Optional: true if f is known to be equal at two snapped points, so
     // that a method may skip the second (NULL: never).
@@ -210,7 +219,8 @@ typedef evoreg_config MethodSettings;
 typedef evoreg_status (*Optimiser)(Run &run, const MethodSettings &settings, Arena &scratch);
 
 // Per-axis tolerances: `on_discrete` on discrete axes, `on_continuous` on
-// the others.
+// the others, and on an axis with a unit half the unit times on_discrete
+// (the rim within half the discrete tolerance).
 void axis_tolerances(const Problem &p, real on_discrete, real on_continuous, real *out);
 
 }  // namespace evoreg

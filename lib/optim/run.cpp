@@ -46,7 +46,10 @@ void Run::snap(const real *x, real *out) {
 }
 
 void axis_tolerances(const Problem &p, real on_discrete, real on_continuous, real *out) {
-    for (int d = 0; d < p.dim; ++d) out[d] = p.discrete[d] ? on_discrete : on_continuous;
+    for (int d = 0; d < p.dim; ++d)
+        out[d] = p.discrete[d] ? on_discrete
+                 : p.unit[d] != real(0) ? p.unit[d] * on_discrete * real(0.5)
+                                        : on_continuous;
 }
 
 bool Run::refuse() {
@@ -175,8 +178,13 @@ void narrow_near_best_start(Run &run, int32_t tmpl_w, int32_t tmpl_h) {
     const Footprint f = footprint_of(tmpl_w, tmpl_h, best[2]);
     const int32_t short_side = f.w < f.h ? f.w : f.h;
     const real r = real_from_int(short_side / 8 > 3 ? short_side / 8 : 3);
-    const real lower[3] = {best[0] - r, best[1] - r, best[2] * real(0.92)};
-    const real upper[3] = {best[0] + r, best[1] + r, best[2] * real(1.08)};
+    real lower[kMaxDim] = {best[0] - r, best[1] - r, best[2] * real(0.92)};
+    real upper[kMaxDim] = {best[0] + r, best[1] + r, best[2] * real(1.08)};
+    // With the angle: four of its units (the rim four pixels) either way.
+    if (kRotationBuilt && run.problem().dim > kAngle) {
+        const real a = run.problem().unit[kAngle] * real(4);
+        lower[kAngle] = best[kAngle] - a, upper[kAngle] = best[kAngle] + a;
+    }
     run.narrow(lower, upper);
 }
 

@@ -4,6 +4,7 @@
 #include "../kernels/box_filter.h"
 #include "../kernels/mask.h"
 #include "../methods/polish.h"
+#include "../common/footprint_sizes.h"
 
 namespace evoreg {
 
@@ -78,6 +79,17 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
     problem_.value_scale = value(1);
     problem_.coarse = nullptr;
     problem_.cost = problem_cost;
+    if (turns(cfg)) {
+        // The angle, continuous; its unit the turn that moves the rim of the
+        // largest footprint a pixel: 360 / pi over its diagonal, degrees.
+        const Footprint f = footprint_of(tmpl_.width, tmpl_.height, real_from_api(cfg.s_max));
+        problem_.dim = kAngle + 1;
+        problem_.lower[kAngle] = real_from_api(cfg.angle_min);
+        problem_.upper[kAngle] = real_from_api(cfg.angle_max);
+        problem_.discrete[kAngle] = false;
+        problem_.unit[kAngle] = real_ratio(1145916, 10000 * uint64_t(diagonal_of(f)));
+        turns_ = true;
+    }
     images_ = ImageProblem{scene_, tmpl_, &terms_, resampled, this, nullptr, 0, mask()};
     problem_.images = &images_;
     objective_.set_mask(mask());
@@ -92,6 +104,12 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
         return EVOREG_ERR_WORKSPACE;
     streams_ = g.streams;
     full_area_ = size_t(g.fw_max) * size_t(g.fh_max);
+    if (turns_) {
+        const size_t room = turned_room_bytes(g.fw_max, g.fh_max);
+        uint8_t *bytes = arena_.take_array<uint8_t>(room);
+        if (bytes == nullptr) return EVOREG_ERR_WORKSPACE;
+        turned_.set(bytes, room);
+    }
     if (g.streams) {
         // Footprints the cache cannot hold are resampled a row at a time.
         uint8_t *row = arena_.take_array<uint8_t>(size_t(g.fw_max));
@@ -116,6 +134,10 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
         use_pyramid_ = true;
         images_.scales = pyramid_.scales();
         images_.scale_count = pyramid_.size_count();
+        if (turns_ && !turned_search_.carve(arena_, pyramid_, images_, turned_,
+                                            real_from_api(cfg_.angle_min),
+                                            real_from_api(cfg_.angle_max), cfg_.pyramid.candidates))
+            return EVOREG_ERR_WORKSPACE;
     }
     const MethodSpec &spec = *method_spec(cfg_.method);
     if (grid_method_built() && uses_grid(cfg_)) {
@@ -147,17 +169,25 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
     return EVOREG_OK;
 }
 
-Evaluation Registration::evaluate(int32_t x, int32_t y, real s) {
+Evaluation Registration::evaluate(int32_t x, int32_t y, real s, int32_t angle) {
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, s);
+    if (kRotationBuilt && angle != 0)
+        return turned_error(scene_, tmpl_, mask(), f.w, f.h, x, y, angle, terms_, turned_);
     return objective_.at(x, y, f.w, f.h);
+}
+
+int32_t Registration::angle_of(const real *x) const {
+    return kRotationBuilt && turns_ ? angle_q16(x[kAngle]) : 0;
 }
 
 value Registration::problem_f(void *ctx, const real *x) {
     // Run::evaluate() has snapped x: x[0], x[1] are integers in the bounds.
-    return static_cast<Registration *>(ctx)->evaluate(real_round(x[0]), real_round(x[1]), x[2]).error;
+    Registration &r = *static_cast<Registration *>(ctx);
+    return r.evaluate(real_round(x[0]), real_round(x[1]), x[2], r.angle_of(x)).error;
 }
 
 uint64_t Registration::problem_cost(void *ctx, const real *x) {
+    // A turned footprint's box: about its area, and at most twice.
     const ImageView &t = static_cast<Registration *>(ctx)->tmpl_;
     const Footprint f = footprint_of(t.width, t.height, x[2]);
     return uint64_t(f.w) * uint64_t(f.h);
@@ -182,8 +212,9 @@ value Registration::coarse_f(void *ctx, const real *x) {
 }
 
 bool Registration::problem_equivalent(void *ctx, const real *a, const real *b) {
-    const ImageView &t = static_cast<Registration *>(ctx)->tmpl_;
-    return a[0] == b[0] && a[1] == b[1] &&
+    const Registration &r = *static_cast<Registration *>(ctx);
+    const ImageView &t = r.tmpl_;
+    return a[0] == b[0] && a[1] == b[1] && r.angle_of(a) == r.angle_of(b) &&
            footprint_of(t.width, t.height, a[2]) == footprint_of(t.width, t.height, b[2]);
 }
 
@@ -195,6 +226,26 @@ evoreg_pose Registration::pose_of(const real *x) const {
     return pose;
 }
 
+void Registration::set_turn(const real *x, evoreg_result *r) const {
+    // x nullptr: a further match of evoreg_register_all(), unturned.
+    r->angle = real_to_api(turns_ && x != nullptr ? x[kAngle] : real(0));
+    r->centre_x = real_to_api(real_half_of(2 * int64_t(r->pose.x) + r->fw));
+    r->centre_y = real_to_api(real_half_of(2 * int64_t(r->pose.y) + r->fh));
+}
+
+size_t Registration::result_bytes() const {
+    // A caller built against a header without `certify` has a result that
+    // ends before `certified`, one without the angle range before `angle`.
+    if (cfg_.size >= offsetof(evoreg_config, angle_max) + sizeof cfg_.angle_max) return sizeof(evoreg_result);
+    if (cfg_.size >= offsetof(evoreg_config, certify) + sizeof cfg_.certify)
+        return offsetof(evoreg_result, angle);
+    return offsetof(evoreg_result, certified);
+}
+
+void Registration::write_result(const evoreg_result &r, evoreg_result *out) const {
+    __builtin_memcpy(out, &r, result_bytes());
+}
+
 bool Registration::progress(void *ctx, uint32_t used, value best_f, const real *best_x) {
     const Registration &r = *static_cast<Registration *>(ctx);
     evoreg_progress p;
@@ -204,7 +255,30 @@ bool Registration::progress(void *ctx, uint32_t used, value best_f, const real *
     return r.cfg_.progress(r.cfg_.progress_user, &p) != 0;
 }
 
+void Registration::preprocess_turned(Run &run) {
+    if (!turned_search_.search(run)) return;
+    start_count_ = 0;
+    for (uint32_t i = 0; i < turned_search_.count(); ++i) {
+        const TurnedCandidate &c = turned_search_.candidate(i);
+        real *x = starts_ + start_count_ * kMaxDim;
+        x[0] = real_from_int(c.x);
+        x[1] = real_from_int(c.y);
+        x[2] = pyramid_.scale_of(c.size);
+        x[kAngle] = real_from_api(angle_to_api(c.angle));
+        if (!run.evaluate(x, &start_values_[start_count_])) break;
+        ++start_count_;
+    }
+    if (start_count_ == 0 || !polish_turned_starts(run, starts_, start_values_, start_count_)) return;
+    run.set_starts(starts_, start_count_);
+    const MethodSpec &spec = *method_spec(cfg_.method);
+    if (spec.near_starts != nullptr) spec.near_starts(run, tmpl_.width, tmpl_.height);
+}
+
 void Registration::preprocess(Run &run) {
+    if (kRotationBuilt && turns_) {
+        preprocess_turned(run);
+        return;
+    }
     if (!pyramid_.search(run)) return;
     // A best candidate the verdict would not call reliable, from a search
     // that found a band crowded: search those bands one level finer.
@@ -293,12 +367,8 @@ evoreg_status Registration::run(evoreg_result *result) {
     r.saturated = run.saturated();
     verdict(run, &r);
     r.certified = certified;
-    // A caller built against a header without `certify` has a result that
-    // ends before `certified`.
-    if (cfg_.size >= offsetof(evoreg_config, certify) + sizeof cfg_.certify)
-        *result = r;
-    else
-        __builtin_memcpy(result, &r, offsetof(evoreg_result, certified));
+    set_turn(run.best_x(), &r);
+    write_result(r, result);
     return EVOREG_OK;
 }
 

@@ -9,12 +9,22 @@
 #include "../optim/descent.h"
 #include "../objective/footprint_cache.h"
 #include "../objective/objective.h"
+#include "../objective/turned_objective.h"
 #include "../optim/method_spec.h"
 #include "../methods/pyramid_search.h"
+#include "../methods/turned_search.h"
 #include "validate.h"
 #include "../objective/verdict.h"
 
 namespace evoreg {
+
+// A match's pose: its footprint, as the suppression compares it, and its
+// scale, where the run that judges it polishes it again.
+struct Placed {
+    int32_t x, y;
+    Footprint f;
+    real s;
+};
 
 class Registration {
 public:
@@ -30,8 +40,10 @@ public:
                                void *workspace, size_t workspace_size, bool for_run,
                                Registration **out);
 
-    // The objective at a pose with s inside the config's scale limits.
-    Evaluation evaluate(int32_t x, int32_t y, real s);
+    // The objective at a pose with s inside the config's scale limits (and
+    // with rotation the angle, Q16.16 degrees, inside its range; 0: the
+    // unturned footprint).
+    Evaluation evaluate(int32_t x, int32_t y, real s, int32_t angle = 0);
 
     // Runs the configured method and fills *result; EVOREG_ERR_INTERNAL
     // (nothing written) if the method's invariants failed.
@@ -52,16 +64,31 @@ private:
     static const uint8_t *resampled(void *ctx, int32_t fw, int32_t fh);
     static bool progress(void *ctx, uint32_t used, value best_f, const real *best_x);
     evoreg_pose pose_of(const real *x) const;
+    // A point's angle, Q16.16 degrees (0 without rotation).
+    int32_t angle_of(const real *x) const;
+    // The result's angle (x's) and footprint centre (its pose and size).
+    void set_turn(const real *x, evoreg_result *r) const;
+    // r into the caller's result, as far as the caller's header has it
+    // (result_bytes()).
+    void write_result(const evoreg_result &r, evoreg_result *out) const;
+    size_t result_bytes() const;
     // The pyramid search, its candidates evaluated and handed to the method
     // as starts (and, for a method with MethodSpec::near_starts, as the
     // region to search).
     void preprocess(Run &run);
+    // With rotation: the turned search's candidates in place of the
+    // pyramid's, polished over the angle too.
+    void preprocess_turned(Run &run);
     void verdict(Run &run, evoreg_result *r);
+    // With rotation (registration_verdict.cpp).
+    void verdict_turned(Run &run, evoreg_result *r);
+    // match_score() of a footprint turned by angle (Q16.16 degrees).
+    real turned_score(int32_t x, int32_t y, Footprint f, int32_t angle);
     // A further match's verdict: its rival well separated from the
     // `before` matches too.
-    void verdict_among(Run &run, evoreg_result *r, const evoreg_result *before, uint32_t count);
+    void verdict_among(Run &run, evoreg_result *r, const Placed *before, uint32_t count);
     template <bool kAmong>
-    void judge(Run &run, evoreg_result *r, const evoreg_result *before, uint32_t count);
+    void judge(Run &run, evoreg_result *r, const Placed *before, uint32_t count);
     // A further match: candidate i polished in `run`, and grown into the
     // instance it lies inside (rescan()), its pose in *r; with `known`, that
     // pose polished in place of the rescan (registration_instances.cpp).
@@ -101,7 +128,11 @@ private:
     Problem coarse_problem_;
     ImageProblem images_;
     const ImageView *mask() const { return kMaskBuilt && mask_.pixels != nullptr ? &mask_ : nullptr; }
+    // A turned footprint's pixels and mask (with rotation: turns()).
+    TurnedRoom turned_;
+    bool turns_ = false;
     PyramidSearch pyramid_;
+    TurnedSearch turned_search_;
     bool use_pyramid_ = false;
     // The first start_count_ are set: the constructor need not clear them.
     real starts_[EVOREG_MAX_CANDIDATES * kMaxDim];

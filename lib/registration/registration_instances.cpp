@@ -15,14 +15,6 @@ namespace evoreg {
 
 namespace {
 
-// A polished candidate's pose: its footprint, as the suppression compares
-// it, and its scale, where the run that judges it polishes it again.
-struct Placed {
-    int32_t x, y;
-    Footprint f;
-    real s;
-};
-
 // At most this many template pixels a sampled comparison reads, as the
 // verdict's rival scan (kRivalSamples).
 constexpr int32_t kSamples = kRivalSamples;
@@ -96,12 +88,14 @@ struct Sampled {
 };
 
 // Whether p is the same match as one of matches[0 .. count).
-bool among(const evoreg_result *matches, uint32_t count, const Placed &p) {
+bool among(const Placed *matches, uint32_t count, const Placed &p) {
     for (uint32_t k = 0; k < count; ++k)
-        if (same_match(p.f, p.x, p.y, {matches[k].fw, matches[k].fh}, matches[k].pose.x,
-                       matches[k].pose.y))
-            return true;
+        if (same_match(p.f, p.x, p.y, matches[k].f, matches[k].x, matches[k].y)) return true;
     return false;
+}
+
+Placed placed_of(const evoreg_result &r) {
+    return Placed{r.pose.x, r.pose.y, {r.fw, r.fh}, real_from_api(r.pose.s)};
 }
 
 }  // namespace
@@ -258,9 +252,15 @@ evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, u
     const real min_score = real_from_api(cfg_.min_score);
     *count = 0;
     if (real_from_api(first.score) < min_score) return EVOREG_OK;
-    results[0] = first;
+    // The caller's array holds results of the size its header gives them
+    // (write_result()); the matches taken so far, as placed.
+    uint8_t *out = reinterpret_cast<uint8_t *>(results);
+    const size_t stride = result_bytes();
+    Placed taken[EVOREG_MAX_CANDIDATES];
+    __builtin_memcpy(out, &first, stride);
+    taken[0] = placed_of(first);
     *count = 1;
-    if (capacity == 1 || !use_pyramid_ || first.evaluations == 0 ||
+    if (capacity == 1 || !use_pyramid_ || turns_ || first.evaluations == 0 ||
         first.stop == EVOREG_STOP_CALLBACK)
         return EVOREG_OK;
     // A candidate polished in a run of its own (the config's budgets, the
@@ -282,7 +282,7 @@ evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, u
         r->preprocess_pixel_comparisons = run.coarse_pixels();
         r->restarts = 0;
         r->stop = run.stop;
-        verdict_among(run, r, results, *count);
+        verdict_among(run, r, taken, *count);
         r->saturated = run.saturated();
         r->certified = 0;
         return Done::kPolished;
@@ -301,7 +301,7 @@ evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, u
         if (done == Done::kCancelled) return EVOREG_OK;
         if (done == Done::kStopped) continue;
         errors[i] = r.error;
-        placed[i] = Placed{r.pose.x, r.pose.y, {r.fw, r.fh}, real_from_api(r.pose.s)};
+        placed[i] = placed_of(r);
         // Best error first, the candidates' order among equal errors.
         uint32_t at = n++;
         while (at > 0 && errors[i] < errors[order[at - 1]]) {
@@ -317,11 +317,13 @@ evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, u
     // draw on, as evoreg_register()'s has.
     for (uint32_t k = 0; k < n && *count < capacity; ++k) {
         const uint32_t i = order[k];
-        if (among(results, *count, placed[i])) continue;
+        if (among(taken, *count, placed[i])) continue;
         evoreg_result r = {};
         if (attempt(i, &r, true) != Done::kPolished) return EVOREG_OK;
         if (real_from_api(r.score) < min_score) return EVOREG_OK;
-        results[(*count)++] = r;
+        set_turn(nullptr, &r);
+        __builtin_memcpy(out + size_t(*count) * stride, &r, stride);
+        taken[(*count)++] = placed_of(r);
     }
     return EVOREG_OK;
 }

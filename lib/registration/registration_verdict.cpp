@@ -104,7 +104,7 @@ bool Registration::rises_beyond(int32_t x, int32_t y, Footprint f, value error,
 // is what it was before the matches.
 template <bool kAmong>
 __attribute__((always_inline)) inline void Registration::judge(Run &run, evoreg_result *r,
-                                                               const evoreg_result *before,
+                                                               const Placed *before,
                                                                uint32_t count) {
     r->score = real_to_api(real(0));
     r->rival_score = real_to_api(real(-1));
@@ -130,8 +130,7 @@ __attribute__((always_inline)) inline void Registration::judge(Run &run, evoreg_
             if (same_match(f, x, y, here, r->pose.x, r->pose.y)) return;
             if constexpr (kAmong)
                 for (uint32_t k = 0; k < count; ++k)
-                    if (same_match(f, x, y, {before[k].fw, before[k].fh}, before[k].pose.x,
-                                   before[k].pose.y))
+                    if (same_match(f, x, y, before[k].f, before[k].x, before[k].y))
                         return;
             if (!(v < rv)) return;
             rx = x, ry = y, rf = f, rv = v;
@@ -205,12 +204,100 @@ __attribute__((always_inline)) inline void Registration::judge(Run &run, evoreg_
 }
 
 // A registration's verdict.
-void Registration::verdict(Run &run, evoreg_result *r) { judge<false>(run, r, nullptr, 0); }
+void Registration::verdict(Run &run, evoreg_result *r) {
+    if (kRotationBuilt && turns_)
+        verdict_turned(run, r);
+    else
+        judge<false>(run, r, nullptr, 0);
+}
+
+real Registration::turned_score(int32_t x, int32_t y, Footprint f, int32_t angle) {
+    TurnedBox box;
+    const uint8_t *t = turned_.get(tmpl_, mask(), f.w, f.h, angle, &box);
+    if (t == nullptr) return real(0);
+    FootprintRows rows(t, tmpl_, box.w, box.h, nullptr, nullptr);
+    rows.set_mask(t + size_t(box.w) * size_t(box.h));
+    return match_score(scene_, rows, box.w, box.h, x + box.ox, y + box.oy);
+}
+
+// With rotation: the score over the turned footprint; settled if no pose a
+// pixel away (or at the next angle step, the turn that moves the rim a
+// pixel) is better and every pose two pixels away (or two angle steps)
+// errs at least EVOREG_SETTLED_RISE times as much, charged as the
+// verdict's work (charge_extra()); the rival, the best start or turned
+// candidate well separated from the result; reliable as the unturned
+// verdict's rule says.
+void Registration::verdict_turned(Run &run, evoreg_result *r) {
+    r->score = real_to_api(real(0));
+    r->rival_score = real_to_api(real(-1));
+    r->settled = 0;
+    r->reliable = 0;
+    if (run.used() == 0) {
+        r->error = value_to_api(value_worst());
+        return;
+    }
+    const real *best = run.best_x();
+    const int32_t angle = angle_of(best);
+    const Footprint here = {r->fw, r->fh};
+    const real score = turned_score(r->pose.x, r->pose.y, here, angle);
+    // The rival.
+    real rival = real(-1);
+    value rival_error = value_worst();
+    for (uint32_t i = 0; i < start_count_; ++i) {
+        const real *x = starts_ + i * kMaxDim;
+        const Footprint f = footprint_of(tmpl_.width, tmpl_.height, x[2]);
+        if (same_match(f, real_round(x[0]), real_round(x[1]), here, r->pose.x, r->pose.y)) continue;
+        if (!(start_values_[i] < rival_error)) continue;
+        rival_error = start_values_[i];
+        rival = turned_score(real_round(x[0]), real_round(x[1]), f, angle_of(x));
+    }
+    for (uint32_t i = 0; i < turned_search_.count(); ++i) {
+        const TurnedCandidate &c = turned_search_.candidate(i);
+        const Footprint f = pyramid_.footprint_of_size(c.size);
+        if (same_match(f, c.x, c.y, here, r->pose.x, r->pose.y) || !(c.error < rival_error)) continue;
+        rival_error = c.error;
+        rival = turned_score(c.x, c.y, f, c.angle);
+    }
+    // Settled.
+    const value e = run.best_f();
+    const value rise = value_times(e, real(EVOREG_SETTLED_RISE));
+    const int32_t unit = angle_q16(real_ratio(1145916, 10000 * uint64_t(diagonal_of(here))));
+    const real lo = real_from_api(cfg_.angle_min), hi = real_from_api(cfg_.angle_max);
+    bool is_settled = !run.cancelled();
+    const auto check = [&](int32_t dx, int32_t dy, int32_t turns_away) {
+        if (!is_settled) return;
+        const int32_t a = angle + turns_away * unit;
+        if (angle_to_real(a) < lo || angle_to_real(a) > hi) return;
+        const int32_t qx = r->pose.x + dx, qy = r->pose.y + dy;
+        if (qx < cfg_.x_min || qy < cfg_.y_min || qx > cfg_.x_max || qy > cfg_.y_max) return;
+        if (!run.charge_extra(uint64_t(here.w) * uint64_t(here.h) * 2)) {
+            is_settled = false;
+            return;
+        }
+        const value v = turned_error(scene_, tmpl_, mask(), here.w, here.h, qx, qy, a, terms_, turned_).error;
+        const bool far = dx * dx > 1 || dy * dy > 1 || turns_away * turns_away > 1;
+        if (far ? v < rise : v < e) is_settled = false;
+    };
+    for (int32_t dy = -2; dy <= 2; ++dy)
+        for (int32_t dx = -2; dx <= 2; ++dx)
+            if (dx != 0 || dy != 0) check(dx, dy, 0);
+    for (int32_t t = -2; t <= 2; ++t)
+        if (t != 0) check(0, 0, t);
+    const value rival_limit = value_times(e, real(EVOREG_SETTLED_RISE));
+    const bool reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) &&
+                          real(1) - rival >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score) &&
+                          rival_limit < rival_error;
+    r->pixel_comparisons = run.pixels();
+    r->score = real_to_api(score);
+    r->rival_score = real_to_api(rival);
+    r->settled = is_settled;
+    r->reliable = reliable;
+}
 
 // The same for a further match of evoreg_register_all(), its rival well
 // separated from the matches before it too. Its own instance of judge(),
 // which a firmware that never asks drops with it.
-void Registration::verdict_among(Run &run, evoreg_result *r, const evoreg_result *before,
+void Registration::verdict_among(Run &run, evoreg_result *r, const Placed *before,
                                  uint32_t count) {
     judge<true>(run, r, before, count);
 }

@@ -5,6 +5,8 @@
 #include "../common/numeric.h"
 #include "../optim/method_spec.h"
 #include "../methods/pyramid_search.h"
+#include "../methods/turned_search.h"
+#include "../objective/turned_objective.h"
 #include "../common/workspace.h"
 #include "workspace_plan.h"
 
@@ -177,6 +179,17 @@ evoreg_status copy_config(const evoreg_config *cfg, const evoreg_image *scene,
     return EVOREG_OK;
 }
 
+namespace {
+
+// With rotation: the turned footprint's room, and with the pyramid the
+// turned search's scratch.
+size_t turned_bytes(const evoreg_config &cfg, const ImageSizes &z) {
+    const size_t room = round_up(turned_room_bytes(z.fw_max, z.fh_max));
+    return uses_pyramid(cfg) ? room + TurnedSearch::bytes(cfg, z) : room;
+}
+
+}  // namespace
+
 evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
                            int32_t tmpl_w, int32_t tmpl_h, Geometry *g) {
     if (cfg == nullptr) return EVOREG_ERR_NULL;
@@ -194,6 +207,13 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (limits != EVOREG_OK) return limits;
     if (cfg->certify != 0 && prover_spec() == nullptr) return EVOREG_ERR_CONFIG;
     if (!objective_in_build(enum_value(cfg->objective))) return EVOREG_ERR_CONFIG;
+    // Rotation: a range, in a build that has it, for a method that searches
+    // the angle, with neither a proof nor the grid (their walks are of
+    // unturned footprints).
+    if (R(cfg->angle_min) > R(cfg->angle_max)) return EVOREG_ERR_CONFIG;
+    if (asks_rotation(*cfg) &&
+        (!kRotationBuilt || !spec->turns || wants_proof(*cfg) || (grid_method_built() && uses_grid(*cfg))))
+        return EVOREG_ERR_CONFIG;
     const evoreg_status mask = check_mask(cfg->mask, tmpl_w, tmpl_h);
     if (mask != EVOREG_OK) return mask;
     const bool masked = masks_pixels(*cfg);
@@ -226,6 +246,7 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
                                (zero_mean_objective(*cfg) ? EVOREG_ZNCC_BYTES(scene_w) : 0) +
                                (masked ? EVOREG_MASK_LEVEL_BYTES(tmpl_w, tmpl_h) : 0);
     out.optimiser_bytes = spec->scratch_bytes(*cfg, sizes);
+    out.turned_bytes = turns(*cfg) ? turned_bytes(*cfg, sizes) : 0;
     // The proof's scratch (the prover's own), after the method's
     // (Registration::run()).
     if (wants_proof(*cfg)) {
@@ -236,7 +257,8 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     // Each term is below 2^32 * 48 or checked; only the cache and the
     // exhaustive's integral image can be huge.
     if (cache > SIZE_MAX / 2 || out.optimiser_bytes > SIZE_MAX / 4) return EVOREG_ERR_TOO_LARGE;
-    out.workspace_bytes = EVOREG_WORKSPACE_SIZE(cache, out.preprocess_bytes + out.optimiser_bytes);
+    out.workspace_bytes =
+        EVOREG_WORKSPACE_SIZE(cache, out.preprocess_bytes + out.optimiser_bytes + out.turned_bytes);
     out.scene_from = out.tmpl_from = 1;
     out.streams = false;
     if (cfg->workspace_limit != 0) {

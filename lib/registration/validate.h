@@ -18,6 +18,7 @@ struct Geometry {
     int32_t fw_max, fh_max;    // footprint at s_max
     size_t preprocess_bytes;   // the pyramid, or the simplex's box-filtered images
     size_t optimiser_bytes;    // genetic, swarm: the population
+    size_t turned_bytes;       // with rotation: a turned footprint's room (and auto's search)
     size_t workspace_bytes;    // what evoreg_workspace_size() reports
     // The workspace's plan (workspace_plan.h): the cache's largest entry
     // and its pool's bytes, the first stored pyramid levels, whether

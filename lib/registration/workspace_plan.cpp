@@ -11,8 +11,9 @@ evoreg_status plan_within_limit(const evoreg_config &cfg, const ImageSizes &im, 
     const uint64_t limit = cfg.workspace_limit;
     const size_t full_area = size_t(g->fw_max) * size_t(g->fh_max);
     // A method that streams nothing takes its whole workspace or none, as
-    // does a masked run (its footprints' masks are cached, never streamed).
-    if (!method_spec(cfg.method)->streams || masks_pixels(cfg))
+    // does a masked run (its footprints' masks are cached, never streamed)
+    // and a turned one (its search reads every level).
+    if (!method_spec(cfg.method)->streams || masks_pixels(cfg) || turns(cfg))
         return g->workspace_bytes <= limit ? EVOREG_OK : EVOREG_ERR_WORKSPACE;
     const bool pyramid = uses_pyramid(cfg);
     PyramidNeeds needs = {};

@@ -1,0 +1,339 @@
+#include "turned_search.h"
+
+#include "../common/footprint_sizes.h"
+#include "../common/invariant.h"
+#include "../objective/error.h"
+
+namespace evoreg {
+
+namespace {
+
+constexpr uint8_t kNoRing = 255;
+constexpr int32_t kMaxRings = 254;
+// A descent's steps at a level: a candidate from the level above is within
+// about a pixel, a size and an angle step of its minimum there.
+constexpr int kClimbSteps = 6;
+// 360 / pi degrees in Q16.16: the turn (degrees) that moves the rim of a
+// footprint of diagonal d a pixel is this over d.
+constexpr int64_t kRimTurnQ16 = 7509932;
+constexpr int64_t kFullTurnQ16 = int64_t(360) << 16;
+
+uint32_t isqrt(uint64_t v) {
+    uint64_t r = 0, bit = uint64_t(1) << 62;
+    while (bit > v) bit >>= 2;
+    while (bit != 0) {
+        if (v >= r + bit) {
+            v -= r + bit;
+            r = (r >> 1) + bit;
+        } else {
+            r >>= 1;
+        }
+        bit >>= 2;
+    }
+    return uint32_t(r);
+}
+
+// The ring of each pixel of a w x h footprint (rows w apart): floor(d / 2g)
+// for d its centre's distance from the footprint's centre in half pixels,
+// inside the inscribed circle (d < the short side), g the rings' width
+// (more than one pixel only for a footprint of more than kMaxRings rings);
+// kNoRing outside. Returns the rings' count.
+int32_t ring_map(int32_t w, int32_t h, uint8_t *rings) {
+    const int64_t r = w < h ? w : h;
+    const int64_t g = (r + 2 * kMaxRings - 1) / (2 * kMaxRings);
+    for (int32_t j = 0; j < h; ++j)
+        for (int32_t i = 0; i < w; ++i) {
+            const int64_t dx = 2 * int64_t(i) + 1 - w, dy = 2 * int64_t(j) + 1 - h;
+            const uint64_t d2 = uint64_t(dx * dx + dy * dy);
+            rings[size_t(j) * size_t(w) + size_t(i)] =
+                d2 < uint64_t(r * r) ? uint8_t(isqrt(d2) / uint32_t(2 * g)) : kNoRing;
+        }
+    return int32_t((r - 1) / (2 * g) + 1);
+}
+
+// The rings' sums of a w x h patch (rows stride apart).
+void ring_sums(const uint8_t *p, size_t stride, const uint8_t *rings, int32_t w, int32_t h,
+               uint32_t *sums) {
+    for (int32_t j = 0; j < h; ++j, p += stride) {
+        const uint8_t *rr = rings + size_t(j) * size_t(w);
+        for (int32_t i = 0; i < w; ++i) sums[rr[i]] += p[i];
+    }
+}
+
+// The rank's comparison of the scene's ring means with the template's,
+// means in Q8 and weighted by the rings' pixels: the SSD of the means over
+// the pixels, or the zero-mean objective's mismatch of their correlation.
+value ring_error(const uint32_t *scene, const uint32_t *tmpl, const uint32_t *counts, int32_t n,
+                 const ErrorTerms &terms) {
+    int64_t ms[kMaxRings], mt[kMaxRings];
+    uint64_t total = 0;
+    int64_t sum_s = 0, sum_t = 0;
+    for (int32_t k = 0; k < n; ++k) {
+        const uint32_t c = counts[k] == 0 ? 1 : counts[k];
+        ms[k] = (int64_t(scene[k]) << 8) / c, mt[k] = (int64_t(tmpl[k]) << 8) / c;
+        total += counts[k];
+        sum_s += ms[k] * counts[k], sum_t += mt[k] * counts[k];
+    }
+    if (total == 0) return value_unmatched();
+    if (!Error::moments(terms)) {
+        uint64_t ssd = 0;
+        for (int32_t k = 0; k < n; ++k) {
+            const int64_t d = ms[k] - mt[k];
+            ssd += uint64_t(d * d) * counts[k];
+        }
+        return value_ratio(ssd, total << 16);
+    }
+    const int64_t mean_s = sum_s / int64_t(total), mean_t = sum_t / int64_t(total);
+    uint64_t aa = 0, tt = 0;
+    int64_t at = 0;
+    for (int32_t k = 0; k < n; ++k) {
+        const int64_t ds = ms[k] - mean_s, dt = mt[k] - mean_t;
+        aa += uint64_t(ds * ds) * counts[k], tt += uint64_t(dt * dt) * counts[k];
+        at += ds * dt * int64_t(counts[k]);
+    }
+    return value_mismatch(terms.scale, at, aa, tt);
+}
+
+}  // namespace
+
+static_assert(sizeof(TurnedCandidate) <= 24 && sizeof(value) == sizeof(evoreg_error) &&
+                  TurnedSearch::kRanked == 128 &&
+                  TurnedSearch::kKept * (kMaxLevels + 1) + EVOREG_MAX_CANDIDATES == 88 + 16,
+              "EVOREG_TURNED_SEARCH_BYTES (evoreg.h) counts these");
+
+size_t TurnedSearch::bytes(int32_t scene_w, int32_t fw_max, int32_t fh_max) {
+    return EVOREG_TURNED_SEARCH_BYTES(scene_w, fw_max, fh_max);
+}
+
+bool TurnedSearch::carve(Arena &arena, PyramidSearch &pyramid, const ImageProblem &images,
+                         TurnedRoom &room, real angle_min, real angle_max, uint32_t capacity) {
+    pyramid_ = &pyramid;
+    images_ = &images;
+    room_ = &room;
+    angle_min_ = angle_q16(angle_min), angle_max_ = angle_q16(angle_max);
+    full_turn_ = int64_t(angle_max_) - angle_min_ >= kFullTurnQ16;
+    capacity_ = capacity < EVOREG_MAX_CANDIDATES ? capacity : EVOREG_MAX_CANDIDATES;
+    const Footprint largest = pyramid.footprint_of_size(int32_t(pyramid.size_count()) - 1);
+    rings_ = arena.take_array<uint8_t>(size_t(largest.w) * size_t(largest.h));
+    scores_width_ = images.scene.width;
+    scores_ = arena.take_array<value>(3 * size_t(scores_width_));
+    ranked_ = arena.take_array<TurnedCandidate>(kRanked);
+    bands_ = arena.take_array<TurnedCandidate>(kKept * (kMaxLevels + 1) + EVOREG_MAX_CANDIDATES);
+    final_ = bands_ + kKept * (kMaxLevels + 1);
+    return rings_ != nullptr && scores_ != nullptr && ranked_ != nullptr && bands_ != nullptr;
+}
+
+int32_t TurnedSearch::angle_step(int level, int32_t size) const {
+    const Footprint f = pyramid_->level_size(size, level);
+    const uint32_t d = isqrt(uint64_t(f.w) * uint64_t(f.w) + uint64_t(f.h) * uint64_t(f.h)) + 1;
+    const int64_t step = kRimTurnQ16 / d;
+    return int32_t(step < 1 ? 1 : step);
+}
+
+int32_t TurnedSearch::within_range(int64_t a) const {
+    if (full_turn_) {
+        while (a > angle_max_) a -= kFullTurnQ16;
+        while (a < angle_min_) a += kFullTurnQ16;
+    }
+    return int32_t(a < angle_min_ ? angle_min_ : a > angle_max_ ? angle_max_ : a);
+}
+
+void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity,
+                         const TurnedCandidate &c, int level) const {
+    const Footprint f = pyramid_->level_size(c.size, level);
+    // The same match as one listed: the better stays.
+    for (uint32_t k = 0; k < *count; ++k) {
+        if (!same_match(f, c.x, c.y, pyramid_->level_size(list[k].size, level), list[k].x, list[k].y))
+            continue;
+        if (!(c.error < list[k].error)) return;
+        for (uint32_t j = k; j + 1 < *count; ++j) list[j] = list[j + 1];
+        --*count;
+        break;
+    }
+    if (*count == capacity && !(c.error < list[capacity - 1].error)) return;
+    uint32_t at = *count < capacity ? (*count)++ : capacity - 1;
+    while (at > 0 && c.error < list[at - 1].error) {
+        list[at] = list[at - 1];
+        --at;
+    }
+    list[at] = c;
+}
+
+bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
+    const ImageView &scene = pyramid_->scene_.view(level);
+    const ErrorTerms &terms = *images_->terms;
+    ranked_count_ = 0;
+    Footprint previous = {0, 0};
+    for (int32_t size = first; size <= last; ++size) {
+        const Footprint f = pyramid_->level_size(size, level);
+        // Consecutive sizes that coincide at the level are one there.
+        if (f == previous) continue;
+        previous = f;
+        const int32_t x0 = pyramid_->x_min_ >> level < 0 ? 0 : pyramid_->x_min_ >> level;
+        const int32_t y0 = pyramid_->y_min_ >> level < 0 ? 0 : pyramid_->y_min_ >> level;
+        const int32_t x1 = (pyramid_->x_max_ >> level) < scene.width - f.w ? pyramid_->x_max_ >> level
+                                                                           : scene.width - f.w;
+        const int32_t y1 = (pyramid_->y_max_ >> level) < scene.height - f.h ? pyramid_->y_max_ >> level
+                                                                             : scene.height - f.h;
+        if (x1 < x0 || y1 < y0) continue;
+        // The template's rings, unturned.
+        const int32_t n = ring_map(f.w, f.h, rings_);
+        const int t = pyramid_->template_level(level, f);
+        const ImageView mask = terms.masked() ? pyramid_->mask_view(t) : ImageView{};
+        TurnedBox box;
+        const uint8_t *tp = room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr,
+                                       f.w, f.h, 0, &box);
+        EVOREG_ASSERT(tp != nullptr && box.w == f.w && box.h == f.h);
+        if (tp == nullptr) return false;
+        uint32_t tsum[kMaxRings + 1] = {}, counts[kMaxRings + 1] = {};
+        ring_sums(tp, size_t(f.w), rings_, f.w, f.h, tsum);
+        for (size_t k = 0; k < size_t(f.w) * size_t(f.h); ++k) ++counts[rings_[k] == kNoRing ? kMaxRings : rings_[k]];
+        const int32_t width = x1 - x0 + 1;
+        EVOREG_ASSERT(width <= scores_width_);
+        const auto row_of = [&](int32_t y) { return scores_ + size_t(y % 3) * size_t(scores_width_); };
+        // Row y - 1's local minima over positions (no neighbour lower), once
+        // row y is known (y > y1: none below).
+        const auto offer_minima = [&](int32_t y) {
+            const value *mid = row_of(y - 1);
+            for (int32_t i = 0; i < width; ++i) {
+                bool minimum = true;
+                for (int32_t r = y - 2; r <= y && minimum; ++r) {
+                    if (r < y0 || r > y1) continue;
+                    const value *row = row_of(r);
+                    for (int32_t k = i - 1; k <= i + 1 && minimum; ++k)
+                        if (k >= 0 && k < width && (r != y - 1 || k != i) && row[k] < mid[i]) minimum = false;
+                }
+                if (minimum) offer(ranked_, &ranked_count_, kRanked, {x0 + i, y - 1, size, 0, mid[i]}, level);
+            }
+        };
+        const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
+        for (int32_t y = y0; y <= y1; ++y) {
+            if (!run.charge(uint64_t(width) * area)) return false;
+            run.count_coarse(uint64_t(width));
+            value *row = row_of(y);
+            for (int32_t i = 0; i < width; ++i) {
+                uint32_t sums[kMaxRings + 1] = {};
+                ring_sums(scene.row(y) + (x0 + i), scene.stride, rings_, f.w, f.h, sums);
+                row[i] = ring_error(sums, tsum, counts, n, terms);
+            }
+            if (y > y0) offer_minima(y);
+        }
+        offer_minima(y1 + 1);
+    }
+    return true;
+}
+
+bool TurnedSearch::error_at(Run &run, int level, const TurnedCandidate &c, value *error) {
+    const ErrorTerms &terms = *images_->terms;
+    const Footprint f = pyramid_->level_size(c.size, level);
+    const int t = pyramid_->template_level(level, f);
+    const ImageView mask = terms.masked() ? pyramid_->mask_view(t) : ImageView{};
+    TurnedBox box;
+    const uint8_t *tp = room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr, f.w,
+                                   f.h, c.angle, &box);
+    EVOREG_ASSERT(tp != nullptr);
+    if (tp == nullptr) return false;
+    if (!run.charge(uint64_t(box.w) * uint64_t(box.h))) return false;
+    run.count_coarse(1);
+    const FootprintSums s = footprint_sums(pyramid_->scene_.view(level), tp, box.w, box.h,
+                                           c.x + box.ox, c.y + box.oy, Error::moments(terms), true);
+    *error = Error::error(s, terms);
+    return true;
+}
+
+bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *kept_count) {
+    // By size, so that each size's turned templates are made once an angle.
+    for (uint32_t k = 1; k < ranked_count_; ++k)
+        for (uint32_t j = k; j > 0 && ranked_[j].size < ranked_[j - 1].size; --j) {
+            const TurnedCandidate t = ranked_[j];
+            ranked_[j] = ranked_[j - 1];
+            ranked_[j - 1] = t;
+        }
+    for (uint32_t a = 0; a < ranked_count_;) {
+        uint32_t b = a;
+        while (b < ranked_count_ && ranked_[b].size == ranked_[a].size) ++b;
+        const int64_t step = angle_step(level, ranked_[a].size);
+        const int64_t range = full_turn_ ? kFullTurnQ16 : int64_t(angle_max_) - angle_min_;
+        // Angles a step or less apart over the range, its ends included
+        // (one end of a full turn: the other is the same angle).
+        const int64_t gaps = (range + step - 1) / step;
+        const int64_t count = full_turn_ ? gaps : gaps + 1;
+        for (int64_t i = 0; i < count; ++i) {
+            TurnedCandidate c = ranked_[a];
+            c.angle = within_range(angle_min_ + (gaps == 0 ? 0 : range * i / gaps));
+            for (uint32_t k = a; k < b; ++k) {
+                c.x = ranked_[k].x, c.y = ranked_[k].y;
+                if (!error_at(run, level, c, &c.error)) return false;
+                offer(kept, kept_count, kKept, c, level);
+            }
+        }
+        a = b;
+    }
+    return true;
+}
+
+bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c) {
+    if (!error_at(run, level, c, &c.error)) return false;
+    const int32_t sizes = int32_t(pyramid_->size_count());
+    const auto size_at = [&](int32_t s) { return pyramid_->level_size(s, level); };
+    for (int step = 0; step < kClimbSteps; ++step) {
+        const Footprint f = size_at(c.size);
+        // The next size either way that differs at this level.
+        int32_t around[3] = {-1, c.size, -1};
+        for (int32_t s = c.size - 1; s >= 0; --s)
+            if (!(size_at(s) == f)) {
+                around[0] = s;
+                break;
+            }
+        for (int32_t s = c.size + 1; s < sizes; ++s)
+            if (!(size_at(s) == f)) {
+                around[2] = s;
+                break;
+            }
+        const int32_t da = angle_step(level, c.size);
+        TurnedCandidate best = c;
+        for (const int32_t s : around) {
+            if (s < 0) continue;
+            const Footprint g = size_at(s);
+            // The corner that keeps the centre, as the descent's.
+            const int32_t cx = c.x + ((f.w - g.w) >> 1), cy = c.y + ((f.h - g.h) >> 1);
+            for (int32_t turn = -1; turn <= 1; ++turn) {
+                TurnedCandidate q = c;
+                q.size = s;
+                q.angle = within_range(int64_t(c.angle) + int64_t(turn) * da);
+                if (turn != 0 && q.angle == c.angle) continue;
+                for (int32_t dy = -1; dy <= 1; ++dy)
+                    for (int32_t dx = -1; dx <= 1; ++dx) {
+                        q.x = cx + dx, q.y = cy + dy;
+                        if (s == c.size && q.angle == c.angle && q.x == c.x && q.y == c.y) continue;
+                        if (!error_at(run, level, q, &q.error)) return false;
+                        if (q.error < best.error) best = q;
+                    }
+            }
+        }
+        if (!(best.error < c.error)) break;
+        c = best;
+    }
+    return true;
+}
+
+bool TurnedSearch::search(Run &run) {
+    count_ = 0;
+    const int levels = pyramid_->plan_.levels;
+    for (int b = 0; b <= levels; ++b) {
+        const int32_t first = pyramid_->sizes_first_[b], last = pyramid_->sizes_last_[b];
+        TurnedCandidate *kept = bands_ + size_t(b) * kKept;
+        band_count_[b] = 0;
+        if (first > last) continue;
+        if (!rank(run, b, first, last) || !turn(run, b, kept, &band_count_[b])) return false;
+        for (int level = b; level >= 0; --level)
+            for (uint32_t k = 0; k < band_count_[b]; ++k) {
+                if (level < b) kept[k].x *= 2, kept[k].y *= 2;
+                if (!descend(run, level, kept[k])) return false;
+            }
+        for (uint32_t k = 0; k < band_count_[b]; ++k) offer(final_, &count_, capacity_, kept[k], 0);
+    }
+    return true;
+}
+
+}  // namespace evoreg

@@ -1,0 +1,112 @@
+// The pyramid search with rotation (cfg.angle_min, angle_max): auto's
+// search, and every method's pre-processing, over (x, y, s, angle).
+//
+// It reads the pyramid search's levels and size table (pyramid_search.h:
+// each footprint size has a home level, the coarsest at which it keeps
+// min_side pixels) and works band by band, a band the sizes of one home:
+//  1. Rank. At the home level every position at which the footprint lies
+//     inside the scene is compared with the template by the means of rings
+//     one pixel wide about the footprint's centre, within its inscribed
+//     circle: a turn about the centre moves pixels along their rings, so
+//     the comparison needs no angle. The rings' means are compared as the
+//     objective compares pixels (SSD of the means, or their zero-mean
+//     correlation, weighted by the rings' pixels). The local minima over
+//     positions, the best kRanked of the band, go on.
+//  2. Turn. Each ranked position is evaluated with the footprint turned by
+//     every angle of the range a step apart that moves the footprint's rim
+//     about a pixel at that level (360 / pi over its diagonal, degrees);
+//     the best well-separated kKept go on.
+//  3. Descend. Level by level to the scene itself, each candidate's corner
+//     doubled, then a descent over its 80 neighbours (a pixel, the next
+//     footprint size at that level and the level's angle step either way),
+//     the angle step halving with each level as the footprint's rim
+//     doubles.
+// At level 0 the errors are the objective's own (turned_error()); the
+// bands' candidates meet there, best first, well separated. Every
+// evaluation is charged to the run's pixel budget as a coarse one, as the
+// pyramid's are.
+#ifndef EVOREG_TURNED_SEARCH_H
+#define EVOREG_TURNED_SEARCH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../../include/evoreg.h"
+#include "../objective/turned_objective.h"
+#include "../optim/method_spec.h"
+#include "../optim/optimiser.h"
+#include "pyramid_search.h"
+
+namespace evoreg {
+
+struct TurnedCandidate {
+    int32_t x, y;   // the unturned footprint's corner at the current level
+    int32_t size;   // index into the pyramid's footprint table
+    int32_t angle;  // Q16.16 degrees
+    value error;    // at the current level
+};
+
+class TurnedSearch {
+public:
+    // Ranked positions a band turns, and candidates a band keeps.
+    static constexpr uint32_t kRanked = 128;
+    static constexpr uint32_t kKept = 8;
+
+    // Scratch beyond the pyramid's (EVOREG_TURNED_SEARCH_BYTES): the rank's
+    // ring map and rows of scores, the ranked list, the bands' candidates
+    // and the final ones.
+    static size_t bytes(int32_t scene_w, int32_t fw_max, int32_t fh_max);
+    static size_t bytes(const evoreg_config &, const ImageSizes &sizes) {
+        return bytes(sizes.scene_w, sizes.fw_max, sizes.fh_max);
+    }
+
+    // After the pyramid's carve(): its levels and sizes, the registration's
+    // room for turned footprints, the angle range (degrees), the final
+    // list's capacity. False if the arena is too small.
+    bool carve(Arena &arena, PyramidSearch &pyramid, const ImageProblem &images, TurnedRoom &room,
+               real angle_min, real angle_max, uint32_t capacity);
+
+    // Runs the search; the final candidates (level 0, exact errors, best
+    // first, well separated) are candidate(0 .. count()). False if the run
+    // stopped.
+    bool search(Run &run);
+    uint32_t count() const { return count_; }
+    const TurnedCandidate &candidate(uint32_t i) const { return final_[i]; }
+
+private:
+    // Ranks band b's sizes at its home level into ranked_.
+    bool rank(Run &run, int level, int32_t first, int32_t last);
+    // Turns ranked_ into the band's kept candidates.
+    bool turn(Run &run, int level, TurnedCandidate *kept, uint32_t *kept_count);
+    // One descent at a level from c (in place).
+    bool descend(Run &run, int level, TurnedCandidate &c);
+    // The error of candidate c's pose at a level; false if the run stopped.
+    bool error_at(Run &run, int level, const TurnedCandidate &c, value *error);
+    // The angle step at a level for a size (Q16.16 degrees, >= 1).
+    int32_t angle_step(int level, int32_t size) const;
+    // The angle moved into the range (wrapped round on a full turn).
+    int32_t within_range(int64_t angle) const;
+    // Offers c to a best-first list of well-separated candidates.
+    void offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity, const TurnedCandidate &c,
+               int level) const;
+
+    PyramidSearch *pyramid_ = nullptr;
+    const ImageProblem *images_ = nullptr;
+    TurnedRoom *room_ = nullptr;
+    int32_t angle_min_ = 0, angle_max_ = 0;  // Q16.16 degrees
+    bool full_turn_ = false;
+    uint8_t *rings_ = nullptr;  // a footprint's ring of each pixel (kNoRing: none)
+    value *scores_ = nullptr;   // three rows of rank scores
+    int32_t scores_width_ = 0;
+    TurnedCandidate *ranked_ = nullptr;
+    uint32_t ranked_count_ = 0;
+    TurnedCandidate *bands_ = nullptr;  // kKept a band
+    uint32_t band_count_[kMaxLevels + 1] = {};
+    TurnedCandidate *final_ = nullptr;  // capacity_
+    uint32_t count_ = 0;
+    uint32_t capacity_ = 1;
+};
+
+}  // namespace evoreg
+
+#endif

@@ -1,0 +1,64 @@
+#include "turned_objective.h"
+
+#include "../common/invariant.h"
+
+namespace evoreg {
+
+int32_t angle_q16(real degrees) {
+#ifdef EVOREG_FIXED_POINT
+    return degrees.raw;
+#else
+    const double q = double(degrees) * 65536.0;
+    return int32_t(q < 0 ? q - 0.5 : q + 0.5);
+#endif
+}
+
+int32_t diagonal_of(Footprint f) {
+    const uint64_t d2 = uint64_t(f.w) * uint64_t(f.w) + uint64_t(f.h) * uint64_t(f.h);
+    uint64_t d = 1;
+    while (d * d < d2) ++d;  // at most 2^15 * 1.5 steps, rarely taken more than a few hundred
+    return int32_t(d);
+}
+
+evoreg_real angle_to_api(int32_t q16) {
+#ifdef EVOREG_FIXED_POINT
+    return q16;
+#else
+    return evoreg_real(double(q16) / 65536.0);
+#endif
+}
+
+size_t turned_room_bytes(int32_t fw_max, int32_t fh_max) {
+    // Box sides |c| fw + |s| fh and |s| fw + |c| fh, each rounded up and one
+    // more pixel either way: the product is at most (fw + fh)^2 / 2 + 3
+    // (fw + fh) + 9 (with sin 2a <= 1); two planes (EVOREG_TURNED_BYTES).
+    return EVOREG_TURNED_BYTES(fw_max, fh_max);
+}
+
+const uint8_t *TurnedRoom::get(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
+                               int32_t angle, TurnedBox *box) {
+    if (fw_ != fw || fh_ != fh || angle_ != angle || tmpl_ != tmpl.pixels) {
+        const Turn t = turn_of(angle);
+        const TurnedBox b = turned_box(fw, fh, t);
+        if (2 * size_t(b.w) * size_t(b.h) > size_) return nullptr;
+        turned_resample(tmpl, mask, fw, fh, t, b, bytes_);
+        tmpl_ = tmpl.pixels, fw_ = fw, fh_ = fh, angle_ = angle, box_ = b;
+    }
+    *box = box_;
+    return bytes_;
+}
+
+Evaluation turned_error(const ImageView &scene, const ImageView &tmpl, const ImageView *mask,
+                        int32_t fw, int32_t fh, int32_t x, int32_t y, int32_t angle,
+                        const ErrorTerms &terms, TurnedRoom &room) {
+    TurnedBox box;
+    const uint8_t *t = room.get(tmpl, mask, fw, fh, angle, &box);
+    // The room is sized for the largest footprint (turned_room_bytes()).
+    EVOREG_ASSERT(t != nullptr);
+    if (t == nullptr) return Evaluation{value_unmatched(), fw, fh, 0, 0};
+    const FootprintSums s =
+        footprint_sums(scene, t, box.w, box.h, x + box.ox, y + box.oy, Error::moments(terms), true);
+    return Evaluation{Error::error(s, terms), fw, fh, s.n_in, s.n_out};
+}
+
+}  // namespace evoreg

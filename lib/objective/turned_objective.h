@@ -1,0 +1,69 @@
+// The objective at a turned pose (evoreg_turned_pose): the turned
+// footprint (kernels/turned.h) is a masked footprint over its box, so its
+// error is footprint_sums()' masked sums at the box's corner and
+// Error::error() on them; the pixels outside the scene are the box mask's
+// ones outside it. The turned template is made into a room of its own and
+// kept there for the next evaluation of the same template, size and angle
+// (a descent over positions asks for it again and again).
+#ifndef EVOREG_TURNED_OBJECTIVE_H
+#define EVOREG_TURNED_OBJECTIVE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "error.h"
+#include "objective.h"
+#include "../common/image_view.h"
+#include "../common/numeric.h"
+#include "../kernels/turned.h"
+
+namespace evoreg {
+
+// An angle in degrees as Q16.16 degrees, the one form the trigonometry
+// reads (common/angle.h): the fixed build's raw value, the float build's
+// rounded to the nearest 2^-16 (halves away from zero), so that both
+// builds turn a footprint alike.
+int32_t angle_q16(real degrees);
+// Q16.16 degrees back in the API's numbers and the library's (exact in
+// both builds).
+evoreg_real angle_to_api(int32_t q16);
+inline real angle_to_real(int32_t q16) { return real_from_api(angle_to_api(q16)); }
+
+// Bytes of a room for any turned footprint up to fw_max x fh_max: its
+// pixels and mask over the largest box (the turned rectangle's box is at
+// most (fw + fh)^2 / 2 pixels, plus its rounded rim): EVOREG_TURNED_BYTES.
+size_t turned_room_bytes(int32_t fw_max, int32_t fh_max);
+
+// A footprint's diagonal in pixels, rounded up: the turn of 360 / pi over
+// it (degrees) moves its rim about a pixel.
+int32_t diagonal_of(Footprint f);
+
+class TurnedRoom {
+public:
+    void set(uint8_t *bytes, size_t size) { bytes_ = bytes, size_ = size, fw_ = 0; }
+    // The template (with its mask, nullptr: none) turned onto a fw x fh
+    // footprint by angle (Q16.16 degrees): its box, and the box's pixels
+    // then mask (turned_resample()); nullptr if the room is too small.
+    const uint8_t *get(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
+                       int32_t angle, TurnedBox *box);
+    void forget() { fw_ = 0; }
+
+private:
+    uint8_t *bytes_ = nullptr;
+    size_t size_ = 0;
+    const uint8_t *tmpl_ = nullptr;  // what it holds: template, size, angle
+    int32_t fw_ = 0, fh_ = 0, angle_ = 0;
+    TurnedBox box_ = {0, 0, 0, 0};
+};
+
+// The objective of the fw x fh footprint at corner (x, y) turned by angle:
+// fw, fh as given, n_in and n_out the turned footprint's counting pixels.
+// terms: the run's (the error reads the sums alone, which for a turned
+// footprint are always the masked ones).
+Evaluation turned_error(const ImageView &scene, const ImageView &tmpl, const ImageView *mask,
+                        int32_t fw, int32_t fh, int32_t x, int32_t y, int32_t angle,
+                        const ErrorTerms &terms, TurnedRoom &room);
+
+}  // namespace evoreg
+
+#endif
