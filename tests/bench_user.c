@@ -755,7 +755,10 @@ static double bilinear_at(const image *im, double tx, double ty) {
 
 /* own_zncc() at a turned pose (no mask: the rotated groups have none): the
  * scene pixels whose centres lie in the turned footprint, each with the
- * template's bilinear sample at its place. */
+ * template's bilinear sample at its place rounded to a pixel, as the
+ * library's footprint holds it (and evoreg_resample()'s, which own_zncc()
+ * reads): on a nearly flat footprint the rounding moves the ZNCC by
+ * hundredths. */
 static double own_zncc_turned(const image *scene, const image *tmpl, int x, int y, int fw, int fh,
                               double angle) {
     if (fw < 1 || fh < 1) return NAN;
@@ -768,7 +771,7 @@ static double own_zncc_turned(const image *scene, const image *tmpl, int x, int 
             double tx, ty;
             if (turn_point(&t, xx + 0.5, yy + 0.5, &tx, &ty))
                 zncc_add(&z, scene->px[(size_t)yy * (size_t)scene->w + (size_t)xx],
-                         bilinear_at(tmpl, tx, ty));
+                         floor(bilinear_at(tmpl, tx, ty) + 0.5));
         }
     return zncc_of(&z);
 }
