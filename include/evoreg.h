@@ -94,6 +94,7 @@ extern "C" {
 #define evoreg_config_init evoreg_q16_config_init
 #define evoreg_workspace_size evoreg_q16_workspace_size
 #define evoreg_evaluate evoreg_q16_evaluate
+#define evoreg_evaluate_turned evoreg_q16_evaluate_turned
 #define evoreg_register evoreg_q16_register
 #define evoreg_register_all evoreg_q16_register_all
 #define evoreg_layout evoreg_q16_layout
@@ -761,8 +762,10 @@ EVOREG_API evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg
                               evoreg_evaluation *out);
 
 /* The objective at a turned pose (evoreg_turned_pose): as
- * evoreg_evaluate(), the footprint turned by pose.angle, which must lie in
- * [cfg->angle_min, cfg->angle_max] (else EVOREG_ERR_POSE); fw and fh are
+ * evoreg_evaluate(), the footprint turned by pose.angle, which must be 0 or
+ * lie in [cfg->angle_min, cfg->angle_max] (else EVOREG_ERR_POSE: the
+ * workspace holds a turned footprint only for a config with a range;
+ * evoreg_evaluate() is angle 0 whatever the range); fw and fh are
  * the unturned footprint's size, n_in and n_out the turned footprint's
  * pixels (which for angles other than multiples of 90 degrees are not fw
  * * fh). At angle 0 it equals evoreg_evaluate() bit for bit. A library
@@ -1202,6 +1205,10 @@ typedef struct evoreg_method_traits {
      * (evoreg_result.certified, the exhaustive's walk at grid_stride 1):
      * cfg.certify adds nothing to it. */
     uint32_t proves;
+    /* 1 if it searches the angle too (an angle range other than [0, 0]:
+     * its pre-processings other than the grid); 0 if it refuses a range
+     * (and always in a library built with EVOREG_ROTATION 0). */
+    uint32_t turns;
 } evoreg_method_traits;
 
 #define EVOREG_METHOD_TRAITS_SIZE_MIN \

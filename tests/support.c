@@ -210,4 +210,8 @@ void limit_only(evoreg_config *cfg, const limit_row *row) {
      * point whatever the step. */
     if (row->offset == offsetof(evoreg_config, scale_step))
         cfg->s_min = cfg->s_max = EVOREG_REAL(1.0);
+    /* The angle's range holds whichever end the row sets: the other end
+     * at its own limit. */
+    if (row->offset == offsetof(evoreg_config, angle_min)) cfg->angle_max = EVOREG_REAL(180.0);
+    if (row->offset == offsetof(evoreg_config, angle_max)) cfg->angle_min = EVOREG_REAL(-180.0);
 }

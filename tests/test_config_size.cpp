@@ -51,6 +51,7 @@ const Field kFields[] = {
     FIELD(pyramid.candidates) FIELD(pixel_budget) FIELD(workspace_limit) FIELD(certify)
     FIELD(objective) FIELD(min_score)
     FIELD(mask.pixels) FIELD(mask.width) FIELD(mask.height) FIELD(mask.stride)
+    FIELD(angle_min) FIELD(angle_max)
 };
 #undef FIELD
 constexpr size_t kFieldCount = sizeof kFields / sizeof kFields[0];

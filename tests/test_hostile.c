@@ -733,6 +733,12 @@ static void fields_at_their_ranges(void **state) {
                 method == EVOREG_METHOD_ANNEALING)
                 continue;
             const int read = limit_read(row, method, preprocess);
+            /* A run that cannot turn refuses any angle range but [0, 0]:
+             * a hand case below. */
+            const int angle_row = row->offset == offsetof(evoreg_config, angle_min) ||
+                                  row->offset == offsetof(evoreg_config, angle_max);
+            if (angle_row && (method == EVOREG_METHOD_EXHAUSTIVE || preprocess == EVOREG_PREPROCESS_GRID))
+                continue;
             for (size_t v = 0; v < n; ++v) {
                 c = f->cfg;
                 c.method = (evoreg_method)method;
@@ -781,6 +787,17 @@ static void fields_at_their_ranges(void **state) {
         EDGE(meth, c.s_min = TINY; c.s_max = TINY, MUST_OK);
         EDGE(meth, c.s_min = real_down(EVOREG_REAL(0.0)), EVOREG_ERR_SCALE);
         EDGE(meth, c.s_max = HUGE_REAL, MUST_FAIL); /* too large, or too many exhaustive steps */
+        /* Angles: min <= max (not in the table); a range but [0, 0] only
+         * where the method turns (not the exhaustive, not the grid), never
+         * with certify. */
+        const int turns = meth != EVOREG_METHOD_EXHAUSTIVE && meth != GRID_SIMPLEX;
+        EDGE(meth, c.angle_min = EVOREG_REAL(10.0); c.angle_max = EVOREG_REAL(-10.0), EVOREG_ERR_CONFIG);
+        EDGE(meth, c.angle_min = EVOREG_REAL(-180.0); c.angle_max = EVOREG_REAL(180.0),
+             turns ? MUST_OK : EVOREG_ERR_CONFIG);
+        EDGE(meth, c.angle_min = c.angle_max = EVOREG_REAL(30.0), turns ? MUST_OK : EVOREG_ERR_CONFIG);
+        EDGE(meth, c.angle_min = EVOREG_REAL(-5.0); c.angle_max = EVOREG_REAL(5.0); c.certify = 1,
+             EVOREG_ERR_CONFIG);
+        EDGE(meth, c.angle_min = c.angle_max = EVOREG_REAL(0.0), MUST_OK);
         /* Not in the table, any value: the pixel budget and the seed. */
         EDGE(meth, c.pixel_budget = 0, MUST_OK);
         EDGE(meth, c.pixel_budget = 1, MUST_OK);

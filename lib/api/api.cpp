@@ -87,6 +87,38 @@ bool config_defaults(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t t
     return fits;
 }
 
+// evoreg_evaluate() and evoreg_evaluate_turned(): the pose (the angle in
+// degrees, 0 for an unturned one) checked against the config's limits.
+evoreg_status evaluate_pose(const evoreg_image *scene, const evoreg_image *tmpl,
+                            const evoreg_config *cfg, const evoreg_turned_pose &pose,
+                            void *workspace, size_t workspace_size, evoreg_evaluation *out) {
+    if (out == nullptr) return EVOREG_ERR_NULL;
+    evoreg_config c;
+    Geometry g;
+    evoreg_status st = check_inputs(scene, tmpl, cfg, &c, &g);
+    if (st != EVOREG_OK) return st;
+    const real s = real_from_api(pose.s), a = real_from_api(pose.angle);
+    if (!real_is_finite(s) || s < real_from_api(c.s_min) || s > real_from_api(c.s_max) ||
+        !position_ok(pose.x, pose.y))
+        return EVOREG_ERR_POSE;
+    // 0 (the unturned footprint, whatever the range), else within the
+    // config's range (in a build without rotation, none).
+    if (!real_is_finite(a) ||
+        (a != real(0) && (!kRotationBuilt || a < real_from_api(c.angle_min) || a > real_from_api(c.angle_max))))
+        return EVOREG_ERR_POSE;
+    Registration *reg = nullptr;
+    st = Registration::place(*scene, *tmpl, c, g, workspace, workspace_size, false, &reg);
+    if (st != EVOREG_OK) return st;
+    const Evaluation e = reg->evaluate(pose.x, pose.y, s, angle_q16(a));
+    out->error = value_to_api(e.error);
+    out->fw = e.fw;
+    out->fh = e.fh;
+    out->n_in = e.n_in;
+    out->n_out = e.n_out;
+    return EVOREG_OK;
+}
+
+
 }  // namespace evoreg
 
 extern "C" {
@@ -204,52 +236,19 @@ evoreg_status evoreg_workspace_size(const evoreg_config *cfg, int32_t scene_w, i
     return EVOREG_OK;
 }
 
-namespace {
-
-// evoreg_evaluate() and evoreg_evaluate_turned(): the pose (the angle in
-// degrees, 0 for an unturned one) checked against the config's limits.
-evoreg_status evaluate_pose(const evoreg_image *scene, const evoreg_image *tmpl,
-                            const evoreg_config *cfg, const evoreg_turned_pose &pose,
-                            void *workspace, size_t workspace_size, evoreg_evaluation *out) {
-    if (out == nullptr) return EVOREG_ERR_NULL;
-    evoreg_config c;
-    Geometry g;
-    evoreg_status st = check_inputs(scene, tmpl, cfg, &c, &g);
-    if (st != EVOREG_OK) return st;
-    const real s = real_from_api(pose.s), a = real_from_api(pose.angle);
-    if (!real_is_finite(s) || s < real_from_api(c.s_min) || s > real_from_api(c.s_max) ||
-        !position_ok(pose.x, pose.y))
-        return EVOREG_ERR_POSE;
-    // Within the config's range (in a build without rotation, [0, 0]).
-    if (!real_is_finite(a) || (a != real(0) && !kRotationBuilt) || a < real_from_api(c.angle_min) ||
-        a > real_from_api(c.angle_max))
-        return EVOREG_ERR_POSE;
-    Registration *reg = nullptr;
-    st = Registration::place(*scene, *tmpl, c, g, workspace, workspace_size, false, &reg);
-    if (st != EVOREG_OK) return st;
-    const Evaluation e = reg->evaluate(pose.x, pose.y, s, angle_q16(a));
-    out->error = value_to_api(e.error);
-    out->fw = e.fw;
-    out->fh = e.fh;
-    out->n_in = e.n_in;
-    out->n_out = e.n_out;
-    return EVOREG_OK;
-}
-
-}  // namespace
 
 evoreg_status evoreg_evaluate(const evoreg_image *scene, const evoreg_image *tmpl,
                               const evoreg_config *cfg, evoreg_pose pose, void *workspace,
                               size_t workspace_size, evoreg_evaluation *out) {
     const evoreg_turned_pose p = {pose.x, pose.y, pose.s, real_to_api(real(0))};
-    return evaluate_pose(scene, tmpl, cfg, p, workspace, workspace_size, out);
+    return evoreg::evaluate_pose(scene, tmpl, cfg, p, workspace, workspace_size, out);
 }
 
 evoreg_status evoreg_evaluate_turned(const evoreg_image *scene, const evoreg_image *tmpl,
                                      const evoreg_config *cfg, evoreg_turned_pose pose,
                                      void *workspace, size_t workspace_size,
                                      evoreg_evaluation *out) {
-    return evaluate_pose(scene, tmpl, cfg, pose, workspace, workspace_size, out);
+    return evoreg::evaluate_pose(scene, tmpl, cfg, pose, workspace, workspace_size, out);
 }
 
 // From the method's spec (the registry that validation and runs follow),
@@ -271,6 +270,7 @@ evoreg_status evoreg_method_info(evoreg_method method, evoreg_method_traits *tra
     t.pyramid = uint32_t(spec->pyramid);
     t.random = spec->random ? 1u : 0u;
     t.proves = spec->certified != nullptr ? 1u : 0u;
+    t.turns = kRotationBuilt && spec->turns ? 1u : 0u;
     __builtin_memcpy(traits, &t, size);
     return EVOREG_OK;
 }

@@ -27,15 +27,47 @@ Walk walk_from(int32_t fw, int32_t fh, Turn t, int32_t i, int32_t j) {
     return w;
 }
 
-bool inside(const Walk &w, int64_t u, int64_t v) {
-    return u >= -w.fw30 && u < w.fw30 && v >= -w.fh30 && v < w.fh30;
+// floor(a / b) and ceil(a / b) for b > 0.
+int64_t floor_div(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+int64_t ceil_div(int64_t a, int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
+
+// Narrows [*lo, *hi] to the i for which lo_limit <= t + i d < hi_limit.
+void narrow_to(int64_t t, int64_t d, int64_t lo_limit, int64_t hi_limit, int64_t *lo, int64_t *hi) {
+    if (d == 0) {
+        if (t < lo_limit || t >= hi_limit) *lo = 1, *hi = 0;
+        return;
+    }
+    // t + i d >= lo_limit and t + i d <= hi_limit - 1.
+    int64_t a, b;
+    if (d > 0) {
+        a = ceil_div(lo_limit - t, d), b = floor_div(hi_limit - 1 - t, d);
+    } else {
+        a = ceil_div(t - (hi_limit - 1), -d), b = floor_div(t - lo_limit, -d);
+    }
+    if (a > *lo) *lo = a;
+    if (b < *hi) *hi = b;
 }
+
+// The columns i in [0, n) of a row starting at (u, v) whose pixels lie
+// inside the turned footprint (the half-open test of turned.h), exactly:
+// [*i0, *i1), empty when *i0 >= *i1.
+void row_span(const Walk &w, int64_t u, int64_t v, int32_t n, int32_t *i0, int32_t *i1) {
+    int64_t lo = 0, hi = n - 1;
+    narrow_to(u, w.du_x, -w.fw30, w.fw30, &lo, &hi);
+    narrow_to(v, w.dv_x, -w.fh30, w.fh30, &lo, &hi);
+    *i0 = int32_t(lo);
+    *i1 = hi < lo ? int32_t(lo) : int32_t(hi + 1);
+}
+
 
 // resample.h's clamped source position from the footprint coordinate
 // P = U + n (Q30, >= 0), m source pixels, n footprint pixels.
 uint32_t source_position(int64_t p30, int32_t m, int32_t n) {
     const uint64_t p16 = uint64_t(p30) >> 14;
-    const uint64_t q = (p16 * (uint64_t(m) << 8) + (uint64_t(n) << 16)) / (uint64_t(n) << 17);
+    // floor(A / (n 2^17)) as floor(floor(A / 2^17) / n): a 32-bit division
+    // where the dividend fits, else a 64-bit one; the same integer.
+    const uint64_t a = (p16 * (uint64_t(m) << 8) + (uint64_t(n) << 16)) >> 17;
+    const uint64_t q = a <= 0xFFFFFFFFu ? uint64_t(uint32_t(a) / uint32_t(n)) : a / uint64_t(n);
     const uint64_t last = uint64_t(m - 1) << 8;
     const uint64_t uq = q < 128 ? 0 : q - 128;
     return uint32_t(uq > last ? last : uq);
@@ -61,14 +93,13 @@ TurnedBox turned_box(int32_t fw, int32_t fh, Turn t) {
     int32_t lo_i = i1 + 1, hi_i = i0 - 1, lo_j = j1 + 1, hi_j = j0 - 1;
     Walk w = walk_from(fw, fh, t, i0, j0);
     for (int32_t j = j0; j <= j1; ++j, w.u += w.du_y, w.v += w.dv_y) {
-        int64_t u = w.u, v = w.v;
-        for (int32_t i = i0; i <= i1; ++i, u += w.du_x, v += w.dv_x) {
-            if (!inside(w, u, v)) continue;
-            if (i < lo_i) lo_i = i;
-            if (i > hi_i) hi_i = i;
-            if (j < lo_j) lo_j = j;
-            if (j > hi_j) hi_j = j;
-        }
+        int32_t a, b;
+        row_span(w, w.u, w.v, i1 - i0 + 1, &a, &b);
+        if (a >= b) continue;
+        if (i0 + a < lo_i) lo_i = i0 + a;
+        if (i0 + b - 1 > hi_i) hi_i = i0 + b - 1;
+        if (j < lo_j) lo_j = j;
+        hi_j = j;
     }
     return TurnedBox{lo_i, lo_j, hi_i - lo_i + 1, hi_j - lo_j + 1};
 }
@@ -81,11 +112,12 @@ uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t f
     uint64_t n = 0;
     Walk w = walk_from(fw, fh, t, box.ox, box.oy);
     for (int32_t j = 0; j < box.h; ++j, w.u += w.du_y, w.v += w.dv_y) {
-        int64_t u = w.u, v = w.v;
         uint8_t *row = pixels + size_t(j) * size_t(box.w), *row_mask = counts + size_t(j) * size_t(box.w);
-        for (int32_t i = 0; i < box.w; ++i, u += w.du_x, v += w.dv_x) {
-            row[i] = 0, row_mask[i] = 0;
-            if (!inside(w, u, v)) continue;
+        for (int32_t i = 0; i < box.w; ++i) row[i] = 0, row_mask[i] = 0;
+        int32_t a, b;
+        row_span(w, w.u, w.v, box.w, &a, &b);
+        int64_t u = w.u + int64_t(a) * w.du_x, v = w.v + int64_t(a) * w.dv_x;
+        for (int32_t i = a; i < b; ++i, u += w.du_x, v += w.dv_x) {
             const Tap tx = tap_at(source_position(u + w.fw30, m, fw), m);
             const Tap ty = tap_at(source_position(v + w.fh30, mh, fh), mh);
             // mask.h's rule: every template pixel the sample weighs counts.

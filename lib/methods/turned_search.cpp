@@ -8,8 +8,10 @@ namespace evoreg {
 
 namespace {
 
-constexpr uint8_t kNoRing = 255;
+// A footprint's rings are at most kMaxRings - 1 (ring_map()); a pixel
+// outside them adds to the slot kNoRing, which nothing reads.
 constexpr int32_t kMaxRings = 254;
+constexpr uint8_t kNoRing = kMaxRings;
 // A descent's steps at a level: a candidate from the level above is within
 // about a pixel, a size and an angle step of its minimum there.
 constexpr int kClimbSteps = 6;
@@ -17,6 +19,15 @@ constexpr int kClimbSteps = 6;
 // footprint of diagonal d a pixel is this over d.
 constexpr int64_t kRimTurnQ16 = 7509932;
 constexpr int64_t kFullTurnQ16 = int64_t(360) << 16;
+
+void sort_by_error(TurnedCandidate *list, uint32_t n) {
+    for (uint32_t k = 1; k < n; ++k)
+        for (uint32_t j = k; j > 0 && list[j].error < list[j - 1].error; --j) {
+            const TurnedCandidate t = list[j];
+            list[j] = list[j - 1];
+            list[j - 1] = t;
+        }
+}
 
 uint32_t isqrt(uint64_t v) {
     uint64_t r = 0, bit = uint64_t(1) << 62;
@@ -60,39 +71,55 @@ void ring_sums(const uint8_t *p, size_t stride, const uint8_t *rings, int32_t w,
     }
 }
 
-// The rank's comparison of the scene's ring means with the template's,
-// means in Q8 and weighted by the rings' pixels: the SSD of the means over
-// the pixels, or the zero-mean objective's mismatch of their correlation.
-value ring_error(const uint32_t *scene, const uint32_t *tmpl, const uint32_t *counts, int32_t n,
-                 const ErrorTerms &terms) {
-    int64_t ms[kMaxRings], mt[kMaxRings];
-    uint64_t total = 0;
-    int64_t sum_s = 0, sum_t = 0;
-    for (int32_t k = 0; k < n; ++k) {
-        const uint32_t c = counts[k] == 0 ? 1 : counts[k];
-        ms[k] = (int64_t(scene[k]) << 8) / c, mt[k] = (int64_t(tmpl[k]) << 8) / c;
-        total += counts[k];
-        sum_s += ms[k] * counts[k], sum_t += mt[k] * counts[k];
-    }
-    if (total == 0) return value_unmatched();
-    if (!Error::moments(terms)) {
-        uint64_t ssd = 0;
+// The rank's comparison of the scene's ring means with the template's, the
+// means in Q8 (a ring's sum times its count's Q24 reciprocal) and weighted
+// by the rings' pixels: the SSD of the means over the pixels, or the
+// zero-mean objective's mismatch of their correlation. The template's
+// side is made once a footprint size (set()).
+struct RingProfile {
+    int32_t n = 0;
+    uint32_t counts[kMaxRings + 1] = {};
+    uint32_t inverse[kMaxRings] = {};  // round(2^24 / count)
+    int64_t mt[kMaxRings] = {};        // the template's means (Q8), centred when zero-mean
+    uint64_t total = 0, tt = 0;
+
+    void set(const uint32_t *tsum, int32_t rings, bool zero_mean) {
+        n = rings, total = 0, tt = 0;
+        int64_t sum_t = 0;
         for (int32_t k = 0; k < n; ++k) {
-            const int64_t d = ms[k] - mt[k];
-            ssd += uint64_t(d * d) * counts[k];
+            const uint32_t c = counts[k] == 0 ? 1 : counts[k];
+            inverse[k] = uint32_t(((uint64_t(1) << 24) + c / 2) / c);
+            mt[k] = (int64_t(tsum[k]) * inverse[k]) >> 16;
+            total += counts[k], sum_t += mt[k] * counts[k];
         }
-        return value_ratio(ssd, total << 16);
+        if (!zero_mean || total == 0) return;
+        const int64_t mean_t = sum_t / int64_t(total);
+        for (int32_t k = 0; k < n; ++k) mt[k] -= mean_t, tt += uint64_t(mt[k] * mt[k]) * counts[k];
     }
-    const int64_t mean_s = sum_s / int64_t(total), mean_t = sum_t / int64_t(total);
-    uint64_t aa = 0, tt = 0;
-    int64_t at = 0;
-    for (int32_t k = 0; k < n; ++k) {
-        const int64_t ds = ms[k] - mean_s, dt = mt[k] - mean_t;
-        aa += uint64_t(ds * ds) * counts[k], tt += uint64_t(dt * dt) * counts[k];
-        at += ds * dt * int64_t(counts[k]);
+
+    value error(const uint32_t *scene, const ErrorTerms &terms) const {
+        if (total == 0) return value_unmatched();
+        int64_t ms[kMaxRings];
+        int64_t sum_s = 0;
+        for (int32_t k = 0; k < n; ++k) ms[k] = (int64_t(scene[k]) * inverse[k]) >> 16, sum_s += ms[k] * counts[k];
+        if (!Error::moments(terms)) {
+            uint64_t ssd = 0;
+            for (int32_t k = 0; k < n; ++k) {
+                const int64_t d = ms[k] - mt[k];
+                ssd += uint64_t(d * d) * counts[k];
+            }
+            return value_ratio(ssd, total << 16);
+        }
+        const int64_t mean_s = sum_s / int64_t(total);
+        uint64_t aa = 0;
+        int64_t at = 0;
+        for (int32_t k = 0; k < n; ++k) {
+            const int64_t ds = ms[k] - mean_s;
+            aa += uint64_t(ds * ds) * counts[k], at += ds * mt[k] * int64_t(counts[k]);
+        }
+        return value_mismatch(terms.scale, at, aa, tt);
     }
-    return value_mismatch(terms.scale, at, aa, tt);
-}
+};
 
 }  // namespace
 
@@ -140,6 +167,9 @@ int32_t TurnedSearch::within_range(int64_t a) const {
 
 void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity,
                          const TurnedCandidate &c, int level) const {
+    // A full list's last is better than c: c enters nowhere, nor displaces
+    // a match of its own (which errs less).
+    if (*count == capacity && !(c.error < list[capacity - 1].error)) return;
     const Footprint f = pyramid_->level_size(c.size, level);
     // The same match as one listed: the better stays.
     for (uint32_t k = 0; k < *count; ++k) {
@@ -185,9 +215,11 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
                                        f.w, f.h, 0, &box);
         EVOREG_ASSERT(tp != nullptr && box.w == f.w && box.h == f.h);
         if (tp == nullptr) return false;
-        uint32_t tsum[kMaxRings + 1] = {}, counts[kMaxRings + 1] = {};
+        uint32_t tsum[kMaxRings + 1] = {};
         ring_sums(tp, size_t(f.w), rings_, f.w, f.h, tsum);
-        for (size_t k = 0; k < size_t(f.w) * size_t(f.h); ++k) ++counts[rings_[k] == kNoRing ? kMaxRings : rings_[k]];
+        RingProfile profile;
+        for (size_t k = 0; k < size_t(f.w) * size_t(f.h); ++k) ++profile.counts[rings_[k]];
+        profile.set(tsum, n, Error::moments(terms));
         const int32_t width = x1 - x0 + 1;
         EVOREG_ASSERT(width <= scores_width_);
         const auto row_of = [&](int32_t y) { return scores_ + size_t(y % 3) * size_t(scores_width_); };
@@ -196,6 +228,7 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
         const auto offer_minima = [&](int32_t y) {
             const value *mid = row_of(y - 1);
             for (int32_t i = 0; i < width; ++i) {
+                if (ranked_count_ == kRanked && !(mid[i] < ranked_[kRanked - 1].error)) continue;
                 bool minimum = true;
                 for (int32_t r = y - 2; r <= y && minimum; ++r) {
                     if (r < y0 || r > y1) continue;
@@ -211,10 +244,12 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
             if (!run.charge(uint64_t(width) * area)) return false;
             run.count_coarse(uint64_t(width));
             value *row = row_of(y);
+            uint32_t sums[kMaxRings + 1];
             for (int32_t i = 0; i < width; ++i) {
-                uint32_t sums[kMaxRings + 1] = {};
+                for (int32_t k = 0; k < n; ++k) sums[k] = 0;
+                sums[kNoRing] = 0;
                 ring_sums(scene.row(y) + (x0 + i), scene.stride, rings_, f.w, f.h, sums);
-                row[i] = ring_error(sums, tsum, counts, n, terms);
+                row[i] = profile.error(sums, terms);
             }
             if (y > y0) offer_minima(y);
         }
@@ -255,19 +290,77 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
         const int64_t step = angle_step(level, ranked_[a].size);
         const int64_t range = full_turn_ ? kFullTurnQ16 : int64_t(angle_max_) - angle_min_;
         // Angles a step or less apart over the range, its ends included
-        // (one end of a full turn: the other is the same angle).
+        // (one end of a full turn: the other is the same angle); each
+        // ranked position's best in its angle and error.
         const int64_t gaps = (range + step - 1) / step;
         const int64_t count = full_turn_ ? gaps : gaps + 1;
+        for (uint32_t k = a; k < b; ++k) ranked_[k].error = value_worst();
         for (int64_t i = 0; i < count; ++i) {
             TurnedCandidate c = ranked_[a];
             c.angle = within_range(angle_min_ + (gaps == 0 ? 0 : range * i / gaps));
             for (uint32_t k = a; k < b; ++k) {
                 c.x = ranked_[k].x, c.y = ranked_[k].y;
                 if (!error_at(run, level, c, &c.error)) return false;
-                offer(kept, kept_count, kKept, c, level);
+                if (c.error < ranked_[k].error) ranked_[k].angle = c.angle, ranked_[k].error = c.error;
+            }
+        }
+        // The rank's minimum may lie a pixel off the turned footprint's,
+        // and its best angle a step off: around each, the corners a pixel
+        // away at that angle and a step either way.
+        for (uint32_t k = a; k < b; ++k) {
+            offer(kept, kept_count, kKept, ranked_[k], level);
+            for (int32_t turn = -1; turn <= 1; ++turn) {
+                TurnedCandidate c = ranked_[k];
+                c.angle = within_range(int64_t(ranked_[k].angle) + turn * step);
+                for (int32_t n = 0; n < 9; ++n) {
+                    c.x = ranked_[k].x + n % 3 - 1, c.y = ranked_[k].y + n / 3 - 1;
+                    if (n == 4 && c.angle == ranked_[k].angle) continue;
+                    if (!error_at(run, level, c, &c.error)) return false;
+                    offer(kept, kept_count, kKept, c, level);
+                }
             }
         }
         a = b;
+    }
+    return true;
+}
+
+bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
+    if (!error_at(run, level, c, &c.error)) return false;
+    const int32_t sizes = int32_t(pyramid_->size_count());
+    for (int step = 0; step < 2 * kClimbSteps; ++step) {
+        TurnedCandidate best = c;
+        // The eight corners a pixel away (one turned template).
+        for (int32_t n = 0; n < 9; ++n) {
+            TurnedCandidate q = c;
+            q.x = c.x + n % 3 - 1, q.y = c.y + n / 3 - 1;
+            if (n == 4) continue;
+            if (!error_at(run, level, q, &q.error)) return false;
+            if (q.error < best.error) best = q;
+        }
+        // The next size either way that differs at this level, at the
+        // corner that keeps the centre, and the angle a step either way.
+        const Footprint f = pyramid_->level_size(c.size, level);
+        for (int32_t dir = -1; dir <= 1; dir += 2) {
+            int32_t s = c.size + dir;
+            while (s >= 0 && s < sizes && pyramid_->level_size(s, level) == f) s += dir;
+            if (s < 0 || s >= sizes) continue;
+            const Footprint g = pyramid_->level_size(s, level);
+            TurnedCandidate q = c;
+            q.size = s, q.x = c.x + ((f.w - g.w) >> 1), q.y = c.y + ((f.h - g.h) >> 1);
+            if (!error_at(run, level, q, &q.error)) return false;
+            if (q.error < best.error) best = q;
+        }
+        const int32_t da = angle_step(level, c.size);
+        for (int32_t dir = -1; dir <= 1; dir += 2) {
+            TurnedCandidate q = c;
+            q.angle = within_range(int64_t(c.angle) + int64_t(dir) * da);
+            if (q.angle == c.angle) continue;
+            if (!error_at(run, level, q, &q.error)) return false;
+            if (q.error < best.error) best = q;
+        }
+        if (!(best.error < c.error)) break;
+        c = best;
     }
     return true;
 }
@@ -325,12 +418,21 @@ bool TurnedSearch::search(Run &run) {
         TurnedCandidate *kept = bands_ + size_t(b) * kKept;
         band_count_[b] = 0;
         if (first > last) continue;
-        if (!rank(run, b, first, last) || !turn(run, b, kept, &band_count_[b])) return false;
-        for (int level = b; level >= 0; --level)
+        if (!rank(run, b, first, last)) return false;
+        if (!turn(run, b, kept, &band_count_[b])) return false;
+        // At the home level every neighbour; below, an axis at a time, the
+        // candidates best first again after each level and the best
+        // kCarried carried on (the finer a level, the surer its errors).
+        for (uint32_t k = 0; k < band_count_[b]; ++k)
+            if (!descend(run, b, kept[k])) return false;
+        for (int level = b - 1; level >= 0; --level) {
             for (uint32_t k = 0; k < band_count_[b]; ++k) {
-                if (level < b) kept[k].x *= 2, kept[k].y *= 2;
-                if (!descend(run, level, kept[k])) return false;
+                kept[k].x *= 2, kept[k].y *= 2;
+                if (!refine(run, level, kept[k])) return false;
             }
+            sort_by_error(kept, band_count_[b]);
+            if (band_count_[b] > kCarried) band_count_[b] = kCarried;
+        }
         for (uint32_t k = 0; k < band_count_[b]; ++k) offer(final_, &count_, capacity_, kept[k], 0);
     }
     return true;

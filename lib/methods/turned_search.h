@@ -51,6 +51,8 @@ public:
     // Ranked positions a band turns, and candidates a band keeps.
     static constexpr uint32_t kRanked = 128;
     static constexpr uint32_t kKept = 8;
+    // Candidates a band carries on below its home level, each level.
+    static constexpr uint32_t kCarried = 4;
 
     // Scratch beyond the pyramid's (EVOREG_TURNED_SEARCH_BYTES): the rank's
     // ring map and rows of scores, the ranked list, the bands' candidates
@@ -78,8 +80,11 @@ private:
     bool rank(Run &run, int level, int32_t first, int32_t last);
     // Turns ranked_ into the band's kept candidates.
     bool turn(Run &run, int level, TurnedCandidate *kept, uint32_t *kept_count);
-    // One descent at a level from c (in place).
+    // One descent at a level from c (in place): over its 80 neighbours
+    // (descend()), or an axis at a time (refine(): the corners a pixel
+    // away, the next sizes, the angle a step either way).
     bool descend(Run &run, int level, TurnedCandidate &c);
+    bool refine(Run &run, int level, TurnedCandidate &c);
     // The error of candidate c's pose at a level; false if the run stopped.
     bool error_at(Run &run, int level, const TurnedCandidate &c, value *error);
     // The angle step at a level for a size (Q16.16 degrees, >= 1).
