@@ -273,6 +273,23 @@ static const bad_case bad_cases[] = {
     {"register data/camera.png data/coins.png --method exhaustive --scale-step 0", "--scale-step: '0' is not a number in (0, 30000]"},
     {"register data/camera.png data/coins.png --method exhaustive --scale-step 40000", "--scale-step: '40000' is not a number in (0, 30000]"},
     {"register data/camera.png data/coins.png --method annealing --t-start 30001", "--t-start: '30001' is not a number in [0, 30000]"},
+    /* --angles MIN,MAX: two finite numbers, each in its row of the table
+     * (angle_min's, angle_max's), MIN <= MAX; the one line gives the rule. */
+    {"register data/camera.png data/coins.png --angles 30", "--angles: '30' is not two finite numbers (MIN,MAX in degrees, -180 <= MIN <= MAX <= 180; -180,180 for any turn)"},
+    {"register data/camera.png data/coins.png --angles 1,2,3", "--angles: '1,2,3' is not two finite numbers"},
+    {"register data/camera.png data/coins.png --angles nan,0", "--angles: 'nan,0' is not two finite numbers"},
+    {"register data/camera.png data/coins.png --angles 0,inf", "--angles: '0,inf' is not two finite numbers"},
+    {"register data/camera.png data/coins.png --angles 0,1e999", "--angles: '0,1e999' is not two finite numbers"},
+    {"register data/camera.png data/coins.png --angles 10x,20", "--angles: '10x,20' is not two finite numbers"},
+    {"register data/camera.png data/coins.png --angles -180.5,0", "--angles: '-180.5,0': MIN -180.5 is outside [-180, 180] (MIN,MAX in degrees"},
+    {"register data/camera.png data/coins.png --angles 0,181", "--angles: '0,181': MAX 181 is outside [-180, 180]"},
+    {"register data/camera.png data/coins.png --angles 10,-10", "--angles: '10,-10' is inverted, MIN 10 above MAX -10 (MIN,MAX in degrees, -180 <= MIN <= MAX <= 180; -180,180 for any turn)"},
+    {"register data/camera.png data/coins.png --angles", "--angles: missing value"},
+    {"batch data/camera.png data/coins.png --angles 5,1", "--angles: '5,1' is inverted"},
+    {"synth data/camera.png --crop 100,100,20,20 --upscale 2 --angle 180.5 -o %s/t.png", "--angle: '180.5' is not a number in [-180, 180]"},
+    {"synth data/camera.png --crop 100,100,20,20 --upscale 2 --angle nan -o %s/t.png", "--angle: 'nan' is not a number in [-180, 180]"},
+    {"synth data/camera.png --crop 100,100,20,20 --upscale 2 --angle -o %s/t.png", "--angle: '-o' is not a number"},
+    {"synth data/camera.png --crop 0,0,60,50 --upscale 1.5 --angle 30 -o %s/t.png", "--crop: 0,0,60,50 turned by 30 degrees (--angle) reaches [-8.5, 68.5] x [-11.7, 61.7], not inside the 256x256 scene"},
     {"register data/camera.png data/coins.png --preprocess fast", "--preprocess: 'fast' is not none, grid or pyramid"},
     {"register data/camera.png data/coins.png --preprocess none,pyramid", "--preprocess: give one of none, grid, pyramid"},
     {"register data/camera.png data/coins.png --method swarm --preprocess grid", "--preprocess grid: the library refuses it for swarm (the grid is the simplex's"},
@@ -1122,6 +1139,16 @@ static void options_that_do_not_apply_are_refused(void **state) {
         {"register data/camera.png data/coins.png --seed 3", "register",
          "--seed applies to --method annealing, genetic and swarm only (auto draws no random "
          "numbers)"},
+        /* Rotation is register's and batch's (bench's cases have no angle),
+         * the turned case synth's. */
+        {"bench --paper-case data/camera.png --angles -180,180", "bench",
+         "--angles applies to register and batch only (see evoreg bench --help)"},
+        {"synth data/camera.png --crop 0,0,10,10 --upscale 2 -o %s/t.png --angles 0,1", "synth",
+         "--angles applies to register and batch only (see evoreg synth --help)"},
+        {"demo --angles -180,180", "demo",
+         "--angles applies to register and batch only (see evoreg demo --help)"},
+        {"register data/camera.png data/coins.png --angle 30", "register",
+         "--angle applies to synth only (see evoreg register --help)"},
         {"register data/camera.png data/coins.png --method exhaustive --seed 3", "register",
          "--seed applies to --method annealing, genetic and swarm only (exhaustive draws no "
          "random numbers)"},
@@ -1572,6 +1599,10 @@ static void repeated_options_are_refused(void **state) {
          "--runs: given more than once (give each option once)"},
         {"bench --paper-case data/camera.png --seed 2 --seed 3", "bench",
          "--seed: given more than once (give each option once)"},
+        {"register data/camera.png data/coins.png --angles 0,1 --angles 0,2", "register",
+         "--angles: given more than once (give each option once)"},
+        {"synth data/camera.png --crop 50,50,10,10 --angle 1 --upscale 2 --angle 2 -o %s/t.png",
+         "synth", "--angle: given more than once (give each option once)"},
     };
     assert_refusals(cases, sizeof cases / sizeof cases[0]);
     assert_no_file_like("t.png");
@@ -2152,6 +2183,133 @@ static void mask_finds_an_occluded_template(void **state) {
                  found.x, found.y, (double)found.s, json_number(out, "error"), (double)d, at_truth);
 }
 
+/* ---- rotation (issue 20) ------------------------------------------------- */
+
+/* The first line of out, into line. */
+static void first_line(char *line, size_t size) {
+    const size_t n = strcspn(out, "\n");
+    assert_true(n < size);
+    memcpy(line, out, n);
+    line[n] = '\0';
+}
+
+/* That text starts with prefix. */
+static void assert_starts(const char *text, const char *prefix) {
+    if (strncmp(text, prefix, strlen(prefix)) != 0)
+        fail_msg("'%.300s' does not start with '%s'", text, prefix);
+}
+
+/* Without --angles, and with --angles 0,0 (the default), every output is
+ * what it was before rotation but for JSON's new fields: "angles" [0, 0]
+ * after "timeout", and the pose's "angle" 0, "centre" [x, y] (the point it
+ * turns about) and "size" [width, height] after s, the top level's fields
+ * as they were; each match's pose likewise. With --angles the text's pose
+ * gives angle= after s, the line of what ran the range, batch's line the
+ * angle and the centre, JSON the range. */
+static void angles_in_every_output(void **state) {
+    (void)state;
+    static char text[sizeof out], json[sizeof out], line[1024];
+    assert_int_equal(run("synth data/astronaut.png --crop 109,117,85,69 --upscale 2 -o %s/paper.png", scratch), 0);
+    assert_int_equal(run("register data/astronaut.png %s/paper.png", scratch), 0);
+    strcpy(text, out);
+    first_line(line, sizeof line);
+    assert_starts(line, "x=109 y=117 s=0.5 footprint 85x69 centre (151.5, 151.5) error ");
+    assert_null(strstr(out, "angle"));
+    assert_non_null(strstr(out, "\nauto (pyramid, objective zncc): "));
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --angles 0,0", scratch), 0);
+    assert_string_equal(out, text);
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --json", scratch), 0);
+    strcpy(json, out);
+    assert_non_null(strstr(out, "\"timeout\": null, \"angles\": [0, 0], \"restarts\": "));
+    assert_non_null(strstr(out, "\"mask\": \"none\", \"pose\": {\"x\": 109, "
+                                "\"y\": 117, \"s\": 0.5, \"angle\": 0, \"centre\": [151.5, 151.5], "
+                                "\"size\": [85, 69]}, \"footprint\": {\"width\": 85, \"height\": 69}, "
+                                "\"centre\": {\"x\": 151.5, \"y\": 151.5}, \"effective_scale\": "
+                                "{\"x\": 0.5, \"y\": 0.5}, \"error\": "));
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --json --angles 0,0", scratch), 0);
+    assert_string_equal(out, json);
+    /* No pose: null, as before; the range all the same. */
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --pixel-budget 1000 --json", scratch), 1);
+    assert_non_null(strstr(out, "\"mask\": \"none\", \"pose\": null, \"footprint\": null, "));
+    assert_non_null(strstr(out, "\"angles\": [0, 0], "));
+    /* Every match's pose. */
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --matches 2 --json "
+                         "--accept-unreliable", scratch), 0);
+    assert_non_null(strstr(out, "\"matches\": [{\"pose\": {\"x\": 109, \"y\": 117, \"s\": 0.5, "
+                                "\"angle\": 0, \"centre\": [151.5, 151.5], \"size\": [85, 69]}, "
+                                "\"footprint\": {\"width\": 85, \"height\": 69}, \"error\": "));
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --matches 2 --accept-unreliable",
+                         scratch), 0);
+    assert_non_null(strstr(out, "\nmatch 1: x=109 y=117 s=0.5 footprint 85x69 centre (151.5, 151.5) "
+                                "error "));
+    assert_null(strstr(out, "angle"));
+    assert_int_equal(run("batch data/astronaut.png %s/paper.png", scratch), 0);
+    snprintf(line, sizeof line, "data/astronaut.png %s/paper.png: x=109 y=117 s=0.5 footprint 85x69 "
+             "error ", scratch);
+    assert_starts(out, line);
+    assert_null(strstr(out, "angle"));
+
+    /* Asked to turn: the angle said (the untuned case's, about 0). */
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --angles -5,5", scratch), 0);
+    first_line(line, sizeof line);
+    assert_starts(line, "x=109 y=117 s=0.5 angle=");
+    assert_true(fabs(number_after(line, " angle=")) < 1);
+    assert_non_null(strstr(line, " footprint 85x69 centre (151.5, 151.5) error "));
+    assert_non_null(strstr(out, "\nauto (pyramid, objective zncc, angles -5,5): "));
+    assert_int_equal(run("register data/astronaut.png %s/paper.png --angles -5,5 --json", scratch), 0);
+    assert_non_null(strstr(out, "\"angles\": [-5, 5], "));
+    assert_non_null(strstr(out, "\"pose\": {\"x\": 109, \"y\": 117, "));
+    assert_true(fabs(json_number(out, "angle")) < 1);
+    assert_int_equal(run("batch data/astronaut.png %s/paper.png --angles -5,5", scratch), 0);
+    snprintf(line, sizeof line, "data/astronaut.png %s/paper.png: x=109 y=117 s=0.5 angle=", scratch);
+    assert_starts(out, line);
+    assert_non_null(strstr(out, " footprint 85x69 centre (151.5, 151.5) error "));
+    assert_non_null(strstr(out, "; auto (pyramid, objective zncc, angles -5,5): "));
+}
+
+/* synth --angle DEG writes the truth's angle: the text's truth line after
+ * s, and instead of bench's --truth, register's --angles (bench takes no
+ * turned case); JSON's truth.angle, 0 without --angle; --angle 0 the same
+ * template as none. */
+static void synth_angle_is_the_truth(void **state) {
+    (void)state;
+    assert_int_equal(run("synth data/astronaut.png --crop 100,100,60,50 --upscale 1.5 --angle 30 "
+                         "-o %s/turned.png", scratch), 0);
+    char want[512];
+    snprintf(want, sizeof want, "%s/turned.png: 90x75 template; truth x=100 y=100 s=0.666666687 "
+             "angle=30 footprint 60x50 centre (130.0, 125.0)\nregister with: --angles MIN,MAX around "
+             "30 (bench takes no turned case)\n", scratch);
+    assert_string_equal(out, want);
+    assert_int_equal(run("synth data/astronaut.png --crop 100,100,60,50 --upscale 1.5 --angle -12.5 "
+                         "-o %s/turned.png --json", scratch), 0);
+    assert_non_null(strstr(out, "\"truth\": {\"x\": 100, \"y\": 100, \"s\": 0.666666687, "
+                                "\"angle\": -12.5}, \"footprint\": {\"width\": 60, \"height\": 50}, "
+                                "\"centre\": {\"x\": 130.0, \"y\": 125.0}, "));
+    assert_int_equal(run("synth data/astronaut.png --crop 100,100,60,50 --upscale 1.5 -o %s/flat.png "
+                         "--json", scratch), 0);
+    assert_non_null(strstr(out, "\"truth\": {\"x\": 100, \"y\": 100, \"s\": 0.666666687, "
+                                "\"angle\": 0}, "));
+    assert_int_equal(run("synth data/astronaut.png --crop 100,100,60,50 --upscale 1.5 -o %s/flat.png",
+                         scratch), 0);
+    assert_null(strstr(out, "angle"));
+    assert_non_null(strstr(out, "\nbench with: --truth 100,100,0.666666687\n"));
+    assert_int_equal(run("synth data/astronaut.png --crop 100,100,60,50 --upscale 1.5 --angle 0 "
+                         "-o %s/zero.png", scratch), 0);
+    assert_non_null(strstr(out, " s=0.666666687 angle=0 footprint 60x50 "));
+    int w0, h0, w1, h1, w2, h2;
+    unsigned char *flat = load_image("flat.png", 1, &w0, &h0), *zero = load_image("zero.png", 1, &w1, &h1);
+    unsigned char *turned = load_image("turned.png", 1, &w2, &h2);
+    assert_int_equal(w0, w1);
+    assert_int_equal(h0, h1);
+    assert_memory_equal(flat, zero, (size_t)w0 * (size_t)h0);
+    assert_int_equal(w2, w0);
+    assert_int_equal(h2, h0);
+    assert_memory_not_equal(flat, turned, (size_t)w0 * (size_t)h0);
+    stbi_image_free(flat);
+    stbi_image_free(zero);
+    stbi_image_free(turned);
+}
+
 int main(int argc, char **argv) {
     (void)argc;
     /* build/.../tests/test_tool_cli -> build/.../evoreg */
@@ -2207,6 +2365,8 @@ int main(int argc, char **argv) {
         cmocka_unit_test(alpha_masks_as_the_same_gray_file_does),
         cmocka_unit_test(no_mask_is_the_template_without_alpha),
         cmocka_unit_test(mask_finds_an_occluded_template),
+        cmocka_unit_test(angles_in_every_output),
+        cmocka_unit_test(synth_angle_is_the_truth),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
     char command[128];

@@ -68,6 +68,7 @@ static void crops_follow_the_objective_rule(void **state) {
     uint64_t rng = 7;
     for (int k = 0; k < 10; ++k) {
         crop_spec spec;
+        spec.angle = 0;
         spec.width = test_rand_range(&rng, 40, 110), spec.height = test_rand_range(&rng, 40, 110);
         spec.x = test_rand_range(&rng, 0, 256 - spec.width);
         spec.y = test_rand_range(&rng, 0, 256 - spec.height);
@@ -99,17 +100,120 @@ static void crops_follow_the_objective_rule(void **state) {
 static void crops_outside_the_scene_fail(void **state) {
     (void)state;
     gray_image scene = load("camera.png");
-    const crop_spec bad[] = {{200, 0, 100, 50, 2.0}, {-1, 0, 10, 10, 2.0}, {0, 0, 0, 10, 2.0},
-                             {0, 0, 10, 10, 0.0},    {0, 0, 10, 10, 1e6}};
+    /* The --crop ones first (the last turned out of the scene), then the
+     * --upscale ones (the last turned). */
+    const crop_spec bad[] = {{200, 0, 100, 50, 2.0, 0}, {-1, 0, 10, 10, 2.0, 0},
+                             {0, 0, 0, 10, 2.0, 0},     {0, 0, 60, 50, 1.5, 30},
+                             {0, 0, 10, 10, 0.0, 0},    {0, 0, 10, 10, 1e6, 0},
+                             {100, 100, 10, 10, 1e6, -45}};
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
         gray_image t = {NULL, 0, 0};
         evoreg_pose truth;
         char err[256] = "";
         assert_int_equal(synth_case(&scene, &bad[k], NULL, 1, &t, &truth, err, sizeof err), -1);
-        assert_non_null(strstr(err, k < 3 ? "--crop" : "--upscale"));
+        assert_non_null(strstr(err, k < 4 ? "--crop" : "--upscale"));
         assert_null(t.pixels);
     }
     gray_image_free(&scene);
+}
+
+/* A turned crop (issue 20's convention: a positive angle turns clockwise
+ * on screen): by 90 degrees a square region's template at upscale 1 is the
+ * region turned a quarter, pixel for pixel (its top-left the region's
+ * top-right: T(i, j) = S(x + w - 1 - j, y + i)), by 180 any region's is it
+ * upside down (T(i, j) = S(x + w - 1 - i, y + h - 1 - j)); the truth is the
+ * region's (x, y, 1/F) at any angle, its angle the spec's; a turned region
+ * that leaves the scene fails, naming --angle; and angle 0 is the unturned
+ * crop. */
+static void turned_crops_follow_the_convention(void **state) {
+    (void)state;
+    gray_image scene = load("camera.png");
+    const uint8_t *px = scene.pixels;
+    char err[256];
+    gray_image t;
+    evoreg_pose truth;
+    const crop_spec quarter = {40, 60, 50, 50, 1.0, 90.0};
+    assert_int_equal(synth_case(&scene, &quarter, NULL, 1, &t, &truth, err, sizeof err), 0);
+    assert_int_equal(t.width, 50);
+    assert_int_equal(t.height, 50);
+    for (int j = 0; j < 50; ++j)
+        for (int i = 0; i < 50; ++i)
+            if (t.pixels[j * 50 + i] != px[(60 + i) * 256 + 40 + 49 - j])
+                fail_msg("90 degrees: T(%d, %d) = %d, want S(%d, %d) = %d", i, j,
+                         t.pixels[j * 50 + i], 89 - j, 60 + i, px[(60 + i) * 256 + 89 - j]);
+    assert_int_equal(truth.x, 40);
+    assert_int_equal(truth.y, 60);
+    assert_near(truth.s, 1.0, 1e-6);
+    gray_image_free(&t);
+    const crop_spec half = {30, 20, 70, 40, 1.0, 180.0};
+    assert_int_equal(synth_case(&scene, &half, NULL, 1, &t, &truth, err, sizeof err), 0);
+    for (int j = 0; j < 40; ++j)
+        for (int i = 0; i < 70; ++i)
+            assert_int_equal(t.pixels[j * 70 + i], px[(20 + 39 - j) * 256 + 30 + 69 - i]);
+    gray_image_free(&t);
+    /* Upscaled and turned by 30 degrees: the size and the truth the unturned
+     * crop's; the pixels not. */
+    crop_spec spec = {100, 100, 60, 50, 1.5, 30.0};
+    gray_image flat;
+    evoreg_pose flat_truth;
+    assert_int_equal(synth_case(&scene, &spec, NULL, 1, &t, &truth, err, sizeof err), 0);
+    spec.angle = 0;
+    assert_int_equal(synth_case(&scene, &spec, NULL, 1, &flat, &flat_truth, err, sizeof err), 0);
+    assert_int_equal(t.width, flat.width);
+    assert_int_equal(t.height, flat.height);
+    assert_int_equal(truth.x, flat_truth.x);
+    assert_int_equal(truth.y, flat_truth.y);
+    assert_true(truth.s == flat_truth.s);
+    assert_true(mean_abs_diff(&t, &flat) > 5);
+    gray_image_free(&t);
+    gray_image_free(&flat);
+    /* Inside unturned, not turned: refused with the reach of the turn. */
+    const crop_spec corner = {0, 0, 60, 50, 1.5, 30.0};
+    t.pixels = NULL;
+    assert_int_equal(synth_case(&scene, &corner, NULL, 1, &t, &truth, err, sizeof err), -1);
+    assert_non_null(strstr(err, "--crop: 0,0,60,50 turned by 30 degrees (--angle) reaches "));
+    assert_null(t.pixels);
+    gray_image_free(&scene);
+}
+
+/* raster_line() on an axis is the outline raster_rect() draws, 2 px across
+ * the edge (so that the overlay's turned footprint is outlined as its
+ * unturned one is); dashed, 6 px on and 4 off from its start, as the
+ * overlay's unturned dashes; a diagonal one stays within a pixel and a half
+ * of its segment. */
+static void lines_are_outlines(void **state) {
+    (void)state;
+    rgb_image a, b;
+    assert_int_equal(rgb_image_alloc(&a, 64, 48), 0);
+    assert_int_equal(rgb_image_alloc(&b, 64, 48), 0);
+    raster_fill(&a, 0), raster_fill(&b, 0);
+    raster_line(&a, 10, 12, 40, 12, 1, 1, 0xff0000);
+    raster_line(&a, 50, 5, 50, 30, 1, 1, 0xff0000);
+    raster_rect(&b, 9, 11, 32, 2, 0xff0000);
+    raster_rect(&b, 49, 4, 2, 27, 0xff0000);
+    assert_memory_equal(a.pixels, b.pixels, (size_t)64 * 48 * 3);
+    raster_fill(&a, 0);
+    raster_line(&a, 10, 20, 40, 20, 6, 10, 0xff0000);
+    for (int x = 0; x < 64; ++x) {
+        const int on = a.pixels[3 * (19 * 64 + x)] == 0xff;
+        const int want = x >= 9 && x <= 40 && (x - 9) % 10 < 6;
+        if (on != want) fail_msg("dashed at x = %d: %d, want %d", x, on, want);
+    }
+    raster_fill(&a, 0);
+    raster_line(&a, 5.3, 4.1, 55.7, 41.9, 1, 1, 0xffffff);
+    int drawn = 0;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) {
+            if (a.pixels[3 * (y * 64 + x)] == 0) continue;
+            ++drawn;
+            /* The pixel's centre from the line, across it. */
+            const double dx = 55.7 - 5.3, dy = 41.9 - 4.1;
+            const double d = fabs((x + 0.5 - 5.3) * dy - (y + 0.5 - 4.1) * dx) / hypot(dx, dy);
+            if (d > 1.5) fail_msg("pixel (%d, %d) is %.2f px off the line", x, y, d);
+        }
+    assert_true(drawn > 2 * 60);
+    rgb_image_free(&a);
+    rgb_image_free(&b);
 }
 
 /* Every distortion at two strengths: repeatable to the byte, a measurable
@@ -540,6 +644,8 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(crops_follow_the_objective_rule),
         cmocka_unit_test(crops_outside_the_scene_fail),
+        cmocka_unit_test(turned_crops_follow_the_convention),
+        cmocka_unit_test(lines_are_outlines),
         cmocka_unit_test(distortions_are_deterministic_and_measurable),
         cmocka_unit_test(distortions_do_what_they_say),
         cmocka_unit_test(stretch_moves_the_truth),

@@ -88,20 +88,24 @@ int cli_double_in(const char *command, const char *option, const char *text, dou
     return 0;
 }
 
-int cli_doubles(const char *command, const char *option, const char *text, int n_min, int n_max,
-                double *out, int *n) {
+int cli_scan_doubles(const char *text, int n_min, int n_max, double *out, int *n) {
     int count = 0;
     for (const char *p = text;; ++p) {
         const char *end = count < n_max ? scan_double(p, &out[count]) : NULL;
-        if (end == NULL) break;
+        if (end == NULL) return -1;
         ++count;
         p = end;
         if (*p == '\0') {
-            if (count < n_min) break;
+            if (count < n_min) return -1;
             *n = count;
             return 0;
         }
     }
+}
+
+int cli_doubles(const char *command, const char *option, const char *text, int n_min, int n_max,
+                double *out, int *n) {
+    if (cli_scan_doubles(text, n_min, n_max, out, n) == 0) return 0;
     if (n_min == n_max)
         return cli_error(command, "%s: '%s' is not %d comma-separated numbers", option, text,
                          n_min);

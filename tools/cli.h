@@ -54,7 +54,10 @@ int cli_double_in(const char *command, const char *option, const char *text, dou
                   int open_lo, int open_hi, double *out);
 
 /* A comma-separated list of n_min..n_max finite numbers; writes *n.
- * 0, or EXIT_USAGE after a message. */
+ * 0, or -1 (no message: the caller words it). */
+int cli_scan_doubles(const char *text, int n_min, int n_max, double *out, int *n);
+
+/* The same, 0, or EXIT_USAGE after a message. */
 int cli_doubles(const char *command, const char *option, const char *text, int n_min, int n_max,
                 double *out, int *n);
 

@@ -115,13 +115,12 @@ static void print_text(const register_options *o, const pair *p, pair_status st,
         return;
     }
     const evoreg_result *r = &g->result;
-    char rival[32], ms[48] = "", limit[48] = "", ran[96];
+    char rival[32], ms[48] = "", limit[48] = "", ran[160], pose[160];
     register_format_score(rival, sizeof rival, r->rival_score);
-    if (r->evaluations == 0)
-        printf("no pose");
-    else
-        printf("x=%d y=%d s=%.6g footprint %dx%d error %.6g", r->pose.x, r->pose.y,
-               (double)r->pose.s, r->fw, r->fh, (double)r->error);
+    /* A turned footprint's place is its centre, the point it turns about. */
+    register_format_pose(pose, sizeof pose, g, r, register_turns(g));
+    if (r->evaluations == 0) printf("no pose");
+    else printf("%s error %.6g", pose, (double)r->error);
     if (g->seconds >= 0) snprintf(ms, sizeof ms, "%.2f ms; ", 1e3 * g->seconds);
     if (run_timer_stopped(&o->timer, r))
         snprintf(limit, sizeof limit, " (--timeout %g)", o->timer.seconds);

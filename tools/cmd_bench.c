@@ -255,6 +255,9 @@ int cmd_bench(int argc, char **argv) {
         /* Distortions may repeat; every other option is given once. */
         int used = distortion_option(cmd, argc, argv, &k, &list);
         if (used == 0 && cli_once(cmd, &seen, opt) != 0) return EXIT_USAGE;
+        /* The paper's cases, truth and distance have no angle: rotation is
+         * register's and batch's. */
+        if (used == 0 && strcmp(opt, "--angles") == 0) return cli_unknown_option(cmd, opt);
         if (used == 0) used = config_option(cmd, argc, argv, &k, &opts);
         if (used == 0) used = timeout_option(cmd, argc, argv, &k, &timer);
         if (used < 0) return EXIT_USAGE;

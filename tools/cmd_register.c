@@ -46,15 +46,53 @@ static int rects_meet(int ax, int ay, int aw, int ah, int bx, int by, int bw, in
     return ax < bx + bw && bx < ax + aw && ay < by + bh && by < ay + ah;
 }
 
-/* The scene in colour with the footprint outlined (2 px, clipped): solid
- * red if the match is reliable, else dashed yellow; no outline if no pose
- * was evaluated. A legend in the outline's colour on black says which, at
- * the bottom left, or the top left if the footprint is there. */
-/* The footprint of r outlined in its colour: solid red if reliable, else
- * dashed yellow. */
+/* The corners of r's footprint turned by its angle about its centre
+ * (evoreg_turned_pose's convention: centre + R(angle) (u, v), positive
+ * angles clockwise on screen), in pixel-edge coordinates: the unturned
+ * footprint's top-left, top-right, bottom-right and bottom-left. */
+static void turned_corners(const evoreg_result *r, double cx[4], double cy[4]) {
+    static const double pi = 3.14159265358979323846;
+    static const double du[4] = {-0.5, 0.5, 0.5, -0.5}, dv[4] = {-0.5, -0.5, 0.5, 0.5};
+    const double a = (double)r->angle * pi / 180, c = cos(a), s = sin(a);
+    const double x0 = r->pose.x + 0.5 * r->fw, y0 = r->pose.y + 0.5 * r->fh;
+    for (int k = 0; k < 4; ++k) {
+        const double u = du[k] * r->fw, v = dv[k] * r->fh;
+        cx[k] = x0 + c * u - s * v;
+        cy[k] = y0 + s * u + c * v;
+    }
+}
+
+/* The box [*x, *x + *w) x [*y, *y + *h) the outline of r covers. */
+static void outline_box(const evoreg_result *r, int *x, int *y, int *w, int *h) {
+    if ((double)r->angle == 0) {
+        *x = r->pose.x - 1, *y = r->pose.y - 1, *w = r->fw + 2, *h = r->fh + 2;
+        return;
+    }
+    double cx[4], cy[4];
+    turned_corners(r, cx, cy);
+    double x0 = cx[0], x1 = cx[0], y0 = cy[0], y1 = cy[0];
+    for (int k = 1; k < 4; ++k) {
+        x0 = fmin(x0, cx[k]), x1 = fmax(x1, cx[k]);
+        y0 = fmin(y0, cy[k]), y1 = fmax(y1, cy[k]);
+    }
+    *x = (int)floor(x0) - 1, *y = (int)floor(y0) - 1;
+    *w = (int)ceil(x1) + 1 - *x, *h = (int)ceil(y1) + 1 - *y;
+}
+
+/* The footprint of r outlined (2 px, clipped) in its colour: solid red if
+ * reliable, else dashed yellow; turned by its angle, four lines between its
+ * turned corners. */
 static void outline_match(rgb_image *img, const evoreg_result *r) {
     const uint32_t colour = r->reliable ? OVERLAY_RELIABLE : OVERLAY_UNRELIABLE;
     const int dashed = !r->reliable;
+    if ((double)r->angle != 0) {
+        double cx[4], cy[4];
+        turned_corners(r, cx, cy);
+        for (int k = 0; k < 4; ++k)
+            raster_line(img, cx[k], cy[k], cx[(k + 1) % 4], cy[(k + 1) % 4], dashed ? 6 : 1,
+                        dashed ? 10 : 1, colour);
+        return;
+    }
     const int x = r->pose.x, y = r->pose.y, w = r->fw, h = r->fh;
     outline_side(img, x - 1, y - 1, w + 2, 1, dashed, colour);
     outline_side(img, x - 1, y + h - 1, w + 2, 1, dashed, colour);
@@ -62,8 +100,10 @@ static void outline_match(rgb_image *img, const evoreg_result *r) {
     outline_side(img, x + w - 1, y - 1, h + 2, 0, dashed, colour);
 }
 
-/* The overlay of g: its result's, or with --matches every match's
- * outline (the legend the first's). */
+/* The overlay of g, the scene in gray with its result's outline, or with
+ * --matches every match's; no outline if no pose was evaluated. A legend in
+ * the first's colour on black says which, at the bottom left, or the top
+ * left if the footprint is there. */
 static int write_overlay(out_file *out, const gray_image *scene, const registration *g,
                          char *err, size_t err_size) {
     const evoreg_result *r = &g->result;
@@ -75,7 +115,8 @@ static int write_overlay(out_file *out, const gray_image *scene, const registrat
     const size_t n = (size_t)scene->width * (size_t)scene->height;
     for (size_t k = 0; k < n; ++k) memset(img.pixels + 3 * k, scene->pixels[k], 3);
     const uint32_t colour = r->reliable ? OVERLAY_RELIABLE : OVERLAY_UNRELIABLE;
-    const int x = r->pose.x, y = r->pose.y, w = r->fw, h = r->fh;
+    int x, y, w, h;
+    outline_box(r, &x, &y, &w, &h);
     for (uint32_t k = 1; k < g->match_count; ++k) outline_match(&img, &g->matches[k]);
     if (r->evaluations > 0) outline_match(&img, r);
     char legend[96];
@@ -83,7 +124,7 @@ static int write_overlay(out_file *out, const gray_image *scene, const registrat
     const int scale = 1 + scene->width / 640, pad = 2 * scale;
     const int box_w = raster_text_width(legend, scale) + 2 * pad, box_h = 7 * scale + 2 * pad;
     int box_y = scene->height - box_h;
-    if (r->evaluations > 0 && rects_meet(0, box_y, box_w, box_h, x - 1, y - 1, w + 2, h + 2))
+    if (r->evaluations > 0 && rects_meet(0, box_y, box_w, box_h, x, y, w, h))
         box_y = 0;
     raster_rect(&img, 0, box_y, box_w, box_h, 0x000000);
     raster_text(&img, pad, box_y + pad, scale, -1, 0, legend, colour);
@@ -376,6 +417,10 @@ int register_run(register_options *o, const gray_image *scene, const gray_image 
     run_timer_start(&o->timer, &g->cfg);
     evoreg_status st;
     g->match_count = 0;
+    /* Zeroed first: a library older than the header leaves the fields it
+     * does not know (the angle, the centre) unwritten. */
+    memset(&g->result, 0, sizeof g->result);
+    memset(g->matches, 0, sizeof g->matches);
     if (o->matches == 0) {
         st = evoreg_register(&sv, &tv, &g->cfg, ws->data, ws->size, &g->result);
     } else {
@@ -455,18 +500,46 @@ const char *register_objective_name(const registration *g) {
 
 void register_format_run(char *buf, size_t size, const register_options *o,
                          const registration *g) {
-    /* A mask is named only when there is one: most runs have none. */
+    /* A mask and the angles are named only when there are: most runs have
+     * neither. */
     const int masked = strcmp(g->mask, "none") != 0;
-    snprintf(buf, size, "%s (%s, objective %s%s%s)", o->v->label, register_preprocess_name(o, g),
-             register_objective_name(g), masked ? ", mask " : "", masked ? g->mask : "");
+    char angles[64] = "";
+    if (register_turns(g))
+        snprintf(angles, sizeof angles, ", angles %g,%g", (double)g->cfg.angle_min,
+                 (double)g->cfg.angle_max);
+    snprintf(buf, size, "%s (%s, objective %s%s%s%s)", o->v->label, register_preprocess_name(o, g),
+             register_objective_name(g), masked ? ", mask " : "", masked ? g->mask : "", angles);
+}
+
+int register_turns(const registration *g) {
+    return (double)g->cfg.angle_min != 0 || (double)g->cfg.angle_max != 0;
+}
+
+void register_format_pose(char *buf, size_t size, const registration *g, const evoreg_result *r,
+                          int centre) {
+    char angle[48] = "", at[64] = "";
+    if (register_turns(g)) snprintf(angle, sizeof angle, " angle=%.6g", (double)r->angle);
+    if (centre)
+        snprintf(at, sizeof at, " centre (%.1f, %.1f)", r->pose.x + 0.5 * r->fw,
+                 r->pose.y + 0.5 * r->fh);
+    snprintf(buf, size, "x=%d y=%d s=%.6g%s footprint %dx%d%s", r->pose.x, r->pose.y,
+             (double)r->pose.s, angle, r->fw, r->fh, at);
+}
+
+/* "pose": its x, y and s, its angle (0 without rotation), the centre the
+ * footprint is turned about, (x + fw/2, y + fh/2), and the footprint's
+ * (unturned) size: the turned footprint whole. */
+static void print_json_pose(const evoreg_result *r) {
+    printf("\"pose\": {\"x\": %d, \"y\": %d, \"s\": %.9g, \"angle\": %.9g, \"centre\": [%.1f, "
+           "%.1f], \"size\": [%d, %d]}", r->pose.x, r->pose.y, (double)r->pose.s,
+           (double)r->angle, r->pose.x + 0.5 * r->fw, r->pose.y + 0.5 * r->fh, r->fw, r->fh);
 }
 
 /* register's five lines. */
 static void print_text(const register_options *o, const registration *g) {
     const evoreg_result *r = &g->result;
     const evoreg_config *cfg = &g->cfg;
-    const double cx = r->pose.x + 0.5 * r->fw, cy = r->pose.y + 0.5 * r->fh;
-    char rival[32], pixel_budget[48];
+    char rival[32], pixel_budget[48], pose[160];
     register_format_score(rival, sizeof rival, r->rival_score);
     if (cfg->pixel_budget == 0) snprintf(pixel_budget, sizeof pixel_budget, "no budget");
     else snprintf(pixel_budget, sizeof pixel_budget, "budget %llu",
@@ -475,9 +548,10 @@ static void print_text(const register_options *o, const registration *g) {
         printf("no pose: none scores at least --min-score %g\n", (double)cfg->min_score);
     else if (r->evaluations == 0)
         printf("no pose: nothing was evaluated at full resolution\n");
-    else
-        printf("x=%d y=%d s=%.6g footprint %dx%d centre (%.1f, %.1f) error %.6g\n", r->pose.x,
-               r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy, (double)r->error);
+    else {
+        register_format_pose(pose, sizeof pose, g, r, 1);
+        printf("%s error %.6g\n", pose, (double)r->error);
+    }
     printf("verdict: %s, score %.4f, rival %s, %s (thresholds: score >= %g, "
            "1 - rival >= %g (1 - score), settled)\n",
            r->reliable ? "reliable" : "not reliable", (double)r->score, rival,
@@ -488,7 +562,7 @@ static void print_text(const register_options *o, const registration *g) {
         printf("proof: %s\n", r->certified ? "certified, the objective's exact minimum over every "
                                              "footprint and position"
                                            : "not finished within the budget");
-    char ms[48] = "", limit[48] = "", ran[96];
+    char ms[48] = "", limit[48] = "", ran[160];
     if (g->seconds >= 0) snprintf(ms, sizeof ms, "%.2f ms; ", 1e3 * g->seconds);
     if (run_timer_stopped(&o->timer, r))
         snprintf(limit, sizeof limit, " (--timeout %g)", o->timer.seconds);
@@ -509,9 +583,8 @@ static void print_text(const register_options *o, const registration *g) {
            g->match_count, o->matches, (double)cfg->min_score);
     for (uint32_t k = 0; k < g->match_count; ++k) {
         const evoreg_result *m = &g->matches[k];
-        printf("match %u: x=%d y=%d s=%.6g footprint %dx%d centre (%.1f, %.1f) error %.6g, "
-               "score %.4f, %s\n", k + 1, m->pose.x, m->pose.y, (double)m->pose.s, m->fw, m->fh,
-               m->pose.x + 0.5 * m->fw, m->pose.y + 0.5 * m->fh, (double)m->error,
+        register_format_pose(pose, sizeof pose, g, m, 1);
+        printf("match %u: %s error %.6g, score %.4f, %s\n", k + 1, pose, (double)m->error,
                (double)m->score, m->reliable ? "reliable" : "not reliable");
     }
 }
@@ -522,7 +595,6 @@ void register_print_json(const register_options *o, const char *scene_name,
     const evoreg_result *r = &g->result;
     const evoreg_config *cfg = &g->cfg;
     const run_timer *timer = &o->timer;
-    const double cx = r->pose.x + 0.5 * r->fw, cy = r->pose.y + 0.5 * r->fh;
     printf("{\"scene\": ");
     cli_json_string(stdout, scene_name);
     printf(", \"template\": ");
@@ -548,15 +620,17 @@ void register_print_json(const register_options *o, const char *scene_name,
     printf(", \"mask\": ");
     cli_json_string(stdout, g->mask);
     /* Without an evaluation the library's pose is a placeholder: say none. */
-    if (r->evaluations == 0)
+    if (r->evaluations == 0) {
         printf(", \"pose\": null, \"footprint\": null, \"centre\": null, \"effective_scale\": "
                "null, \"error\": null, ");
-    else
-        printf(", \"pose\": {\"x\": %d, \"y\": %d, \"s\": %.9g}, \"footprint\": {\"width\": "
-               "%d, \"height\": %d}, \"centre\": {\"x\": %.1f, \"y\": %.1f}, "
-               "\"effective_scale\": {\"x\": %.9g, \"y\": %.9g}, \"error\": %.9g, ",
-               r->pose.x, r->pose.y, (double)r->pose.s, r->fw, r->fh, cx, cy,
+    } else {
+        printf(", ");
+        print_json_pose(r);
+        printf(", \"footprint\": {\"width\": %d, \"height\": %d}, \"centre\": {\"x\": %.1f, "
+               "\"y\": %.1f}, \"effective_scale\": {\"x\": %.9g, \"y\": %.9g}, \"error\": %.9g, ",
+               r->fw, r->fh, r->pose.x + 0.5 * r->fw, r->pose.y + 0.5 * r->fh,
                (double)r->fw / tmpl->width, (double)r->fh / tmpl->height, (double)r->error);
+    }
     printf("\"score\": %.6f, \"rival_score\": %.6f, \"settled\": %s, \"reliable\": %s, "
            "\"certified\": %s, \"thresholds\": {\"score\": %g, \"rival_ratio\": %g}, ",
            (double)r->score, (double)r->rival_score, r->settled ? "true" : "false",
@@ -572,6 +646,9 @@ void register_print_json(const register_options *o, const char *scene_name,
            (unsigned long long)cfg->workspace_limit);
     if (timer->seconds > 0) printf("\"timeout\": %.9g, ", timer->seconds);
     else printf("\"timeout\": null, ");
+    /* The turns searched (--angles; [0, 0] none), after what bounded the
+     * run, so that the fields before stay as they were. */
+    printf("\"angles\": [%g, %g], ", (double)cfg->angle_min, (double)cfg->angle_max);
     printf("\"restarts\": %u, \"stop\": ", r->restarts);
     cli_json_string(stdout, stop_string(timer, r));
     if (g->seconds >= 0) printf(", \"seconds\": %.6f", g->seconds);
@@ -581,11 +658,11 @@ void register_print_json(const register_options *o, const char *scene_name,
         printf(", \"min_score\": %g, \"matches\": [", (double)cfg->min_score);
         for (uint32_t k = 0; k < g->match_count; ++k) {
             const evoreg_result *m = &g->matches[k];
-            printf("%s{\"pose\": {\"x\": %d, \"y\": %d, \"s\": %.9g}, \"footprint\": "
-                   "{\"width\": %d, \"height\": %d}, \"error\": %.9g, \"score\": %.6f, "
-                   "\"reliable\": %s}", k ? ", " : "", m->pose.x, m->pose.y, (double)m->pose.s,
-                   m->fw, m->fh, (double)m->error, (double)m->score,
-                   m->reliable ? "true" : "false");
+            printf("%s{", k ? ", " : "");
+            print_json_pose(m);
+            printf(", \"footprint\": {\"width\": %d, \"height\": %d}, \"error\": %.9g, "
+                   "\"score\": %.6f, \"reliable\": %s}", m->fw, m->fh, (double)m->error,
+                   (double)m->score, m->reliable ? "true" : "false");
         }
         printf("]");
     }

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "distort.h"
 #include "image_io.h"
+#include "options.h"
 #include "out_file.h"
 #include "paper_case.h"
 
@@ -15,7 +16,8 @@ static const char cmd[] = "synth";
 int cmd_synth(int argc, char **argv) {
     const char *scene_path = NULL, *out_path = NULL, *val;
     crop_spec spec;
-    int has_crop = 0, has_upscale = 0, json = 0;
+    spec.angle = 0;
+    int has_crop = 0, has_upscale = 0, has_angle = 0, json = 0;
     distortion_list list;
     list.count = 0;
     uint64_t seed = 1;
@@ -45,6 +47,14 @@ int cmd_synth(int argc, char **argv) {
                 cli_double(cmd, opt, val, 1e-3, 1e3, &spec.upscale) != 0)
                 return EXIT_USAGE;
             has_upscale = 1;
+        } else if (strcmp(opt, "--angle") == 0) {
+            /* The angles register searches (the library's table of ranges). */
+            double lo, hi;
+            config_angle_limits(&lo, &hi);
+            if ((val = cli_value(cmd, argc, argv, &k)) == NULL ||
+                cli_double(cmd, opt, val, lo, hi, &spec.angle) != 0)
+                return EXIT_USAGE;
+            has_angle = 1;
         } else if (strcmp(opt, "--seed") == 0) {
             if ((val = cli_value(cmd, argc, argv, &k)) == NULL || cli_uint64(cmd, opt, val, &seed) != 0)
                 return EXIT_USAGE;
@@ -82,17 +92,26 @@ int cmd_synth(int argc, char **argv) {
     }
     const double cx = truth.x + 0.5 * fw, cy = truth.y + 0.5 * fh;
     if (json) {
+        /* The truth's angle always (0 unturned); the centre is the point
+         * the footprint turns about. */
         printf("{\"template\": ");
         cli_json_string(stdout, out_path);
-        printf(", \"width\": %d, \"height\": %d, \"truth\": {\"x\": %d, \"y\": %d, \"s\": %.9g}, "
-               "\"footprint\": {\"width\": %d, \"height\": %d}, \"centre\": {\"x\": %.1f, "
-               "\"y\": %.1f}, \"seed\": %llu, \"distortions\": [",
-               tmpl.width, tmpl.height, truth.x, truth.y, (double)truth.s, fw, fh, cx, cy,
-               (unsigned long long)seed);
+        printf(", \"width\": %d, \"height\": %d, \"truth\": {\"x\": %d, \"y\": %d, \"s\": %.9g, "
+               "\"angle\": %.9g}, \"footprint\": {\"width\": %d, \"height\": %d}, \"centre\": "
+               "{\"x\": %.1f, \"y\": %.1f}, \"seed\": %llu, \"distortions\": [",
+               tmpl.width, tmpl.height, truth.x, truth.y, (double)truth.s, spec.angle, fw, fh, cx,
+               cy, (unsigned long long)seed);
     } else {
-        printf("%s: %dx%d template; truth x=%d y=%d s=%.9g footprint %dx%d centre (%.1f, %.1f)\n",
-               out_path, tmpl.width, tmpl.height, truth.x, truth.y, (double)truth.s, fw, fh, cx, cy);
-        printf("bench with: --truth %d,%d,%.9g\n", truth.x, truth.y, (double)truth.s);
+        char angle[48] = "";
+        if (has_angle) snprintf(angle, sizeof angle, " angle=%.9g", spec.angle);
+        printf("%s: %dx%d template; truth x=%d y=%d s=%.9g%s footprint %dx%d centre (%.1f, %.1f)\n",
+               out_path, tmpl.width, tmpl.height, truth.x, truth.y, (double)truth.s, angle, fw, fh,
+               cx, cy);
+        /* bench's truth and distance have no angle: a turned case is
+         * register's, with --angles. */
+        if (spec.angle == 0) printf("bench with: --truth %d,%d,%.9g\n", truth.x, truth.y, (double)truth.s);
+        else printf("register with: --angles MIN,MAX around %.9g (bench takes no turned case)\n",
+                    spec.angle);
     }
     for (int k = 0; k < list.count; ++k) {
         char what[64];

@@ -118,6 +118,10 @@ static evoreg_status build(const variant *v, int preprocess, const config_option
     if (given(o, OPT_BUDGET)) cfg->budget = (uint32_t)o->value[OPT_BUDGET];
     if (given(o, OPT_PIXEL_BUDGET)) cfg->pixel_budget = o->pixel_budget;
     if (given(o, OPT_WORKSPACE_LIMIT)) cfg->workspace_limit = o->workspace_limit;
+    if (given(o, OPT_ANGLES)) {
+        cfg->angle_min = (evoreg_real)o->angles[0];
+        cfg->angle_max = (evoreg_real)o->angles[1];
+    }
     if (given(o, OPT_PENALTY)) cfg->penalty = (evoreg_real)o->value[OPT_PENALTY];
     if (given(o, OPT_OBJECTIVE)) cfg->objective = o->objective;
     if (given(o, OPT_MIN_SIDE)) cfg->pyramid.min_side = (uint32_t)o->value[OPT_MIN_SIDE];
@@ -200,8 +204,8 @@ static int blame(const variant *v, int preprocess, const config_options *o,
 /* A refusal in plain words, from a limit evoreg.h documents, into buf; 0
  * if none of them explains it (the library's status then has to do). Only
  * limits that name their field: a guess at a general one would mislead. */
-static int explain(const evoreg_config *c, const evoreg_image *scene, const evoreg_image *tmpl,
-                   char *buf, size_t size) {
+static int explain(const variant *v, const evoreg_config *c, const evoreg_image *scene,
+                   const evoreg_image *tmpl, char *buf, size_t size) {
     const uint32_t f = c->simplex.preprocess_factor;
     const int32_t side = scene->width < scene->height ? scene->width : scene->height;
     const int32_t tside = tmpl->width < tmpl->height ? tmpl->width : tmpl->height;
@@ -209,6 +213,23 @@ static int explain(const evoreg_config *c, const evoreg_image *scene, const evor
         f >= 1 && f <= 16 && (int64_t)f > (side < tside ? side : tside)) {
         snprintf(buf, size, "the simplex's coarse grid reduces the images %u times, more than "
                  "the scene's or the template's short side", f);
+        return 1;
+    }
+    /* What the library does not turn yet (evoreg.h, angle_min), and the way out. */
+    const char *unturned = NULL, *instead = NULL;
+    if (variant_proves(v)) {
+        unturned = "the exhaustive method (its walk is of unturned footprints)";
+        instead = "another --method";
+    } else if (c->certify) {
+        unturned = "--certify (its bounds are of unturned footprints)";
+        instead = "no --certify";
+    } else if (c->preprocess == EVOREG_PREPROCESS_GRID && method_accepts(c->method, c->preprocess)) {
+        unturned = "the simplex's coarse grid";
+        instead = "--preprocess pyramid or none";
+    }
+    if ((c->angle_min != 0 || c->angle_max != 0) && unturned != NULL) {
+        snprintf(buf, size, "the library does not turn the footprint with %s; give %s, or no "
+                 "--angles", unturned, instead);
         return 1;
     }
     if (config_option_read_by(OPT_SCALE_STEP, c->method) && c->scale_step > 0) {
@@ -242,7 +263,7 @@ void config_refusal(char *buf, size_t size, const variant *v, int preprocess,
                     const evoreg_image *tmpl, const evoreg_config *cfg, evoreg_status st) {
     char why[320];
     /* The limits explain() knows are all EVOREG_ERR_CONFIG's. */
-    const int explained = st == EVOREG_ERR_CONFIG && explain(cfg, scene, tmpl, why, sizeof why);
+    const int explained = st == EVOREG_ERR_CONFIG && explain(v, cfg, scene, tmpl, why, sizeof why);
     const char *reason = explained ? why : evoreg_status_string(st);
     const int id = blame(v, preprocess, o, defaults, scene, tmpl);
     if (id == OPT_PREPROCESS) {

@@ -11,6 +11,7 @@ typedef enum {
     KIND_REAL,
     KIND_UINT64,
     KIND_BOUNDS,
+    KIND_ANGLES,
     KIND_PREPROCESS,
     KIND_OBJECTIVE
 } option_kind;
@@ -33,6 +34,8 @@ static const option_spec specs[OPT_COUNT] = {
     [OPT_SCALE_MIN] = {"--scale-min", KIND_REAL, NULL, 1e-6, EVOREG_MAX_DIMENSION},
     [OPT_SCALE_MAX] = {"--scale-max", KIND_REAL, NULL, 1e-6, EVOREG_MAX_DIMENSION},
     [OPT_BOUNDS] = {"--bounds", KIND_BOUNDS, NULL, 0, 0},
+    /* Two rows, angle_min's for MIN and angle_max's for MAX (parse_angles). */
+    [OPT_ANGLES] = {"--angles", KIND_ANGLES, "angle_min", 0, 0},
     [OPT_PENALTY] = {"--penalty", KIND_REAL, "penalty", 0, 0},
     [OPT_OBJECTIVE] = {"--objective", KIND_OBJECTIVE, NULL, 0, 0},
     [OPT_PREPROCESS] = {"--preprocess", KIND_PREPROCESS, NULL, 0, 0},
@@ -57,12 +60,20 @@ typedef struct limit_row {
 static const limit_row limit_rows[] = {EVOREG_CONFIG_LIMITS(LIMIT_ROW_)};
 #undef LIMIT_ROW_
 
-/* The table's row of an option; NULL if it has none. */
-static const limit_row *option_row(config_option_id id) {
-    if (specs[id].field == NULL) return NULL;
-    for (size_t k = 0; k < sizeof limit_rows / sizeof limit_rows[0]; ++k)
-        if (strcmp(limit_rows[k].field, specs[id].field) == 0) return &limit_rows[k];
+/* The table's row of a field; NULL if it has none. */
+static const limit_row *field_row(const char *field) {
+    for (size_t k = 0; field != NULL && k < sizeof limit_rows / sizeof limit_rows[0]; ++k)
+        if (strcmp(limit_rows[k].field, field) == 0) return &limit_rows[k];
     return NULL;
+}
+
+/* The table's row of an option; NULL if it has none. */
+static const limit_row *option_row(config_option_id id) { return field_row(specs[id].field); }
+
+void config_angle_limits(double *lo, double *hi) {
+    const limit_row *min = field_row("angle_min"), *max = field_row("angle_max");
+    *lo = min != NULL ? min->lo : 0;
+    *hi = max != NULL ? max->hi : 0;
 }
 
 int config_option_given(const config_options *o, config_option_id id) {
@@ -190,6 +201,27 @@ static int parse_bounds(const char *command, const char *opt, const char *val, c
     return 0;
 }
 
+/* --angles MIN,MAX: MIN in angle_min's row's range, MAX in angle_max's (the
+ * header has both), and MIN <= MAX (the library's rule beside the table). */
+static int parse_angles(const char *command, const char *opt, const char *val, config_options *o) {
+    const limit_row *rows[2] = {field_row("angle_min"), field_row("angle_max")};
+    if (rows[0] == NULL || rows[1] == NULL) return cli_error(command, "%s: internal: no range", opt);
+    char rule[128];
+    snprintf(rule, sizeof rule, "MIN,MAX in degrees, %g <= MIN <= MAX <= %g; %g,%g for any turn",
+             rows[0]->lo, rows[1]->hi, rows[0]->lo, rows[1]->hi);
+    int n;
+    if (cli_scan_doubles(val, 2, 2, o->angles, &n) != 0)
+        return cli_error(command, "%s: '%s' is not two finite numbers (%s)", opt, val, rule);
+    for (int i = 0; i < 2; ++i)
+        if (o->angles[i] < rows[i]->lo || o->angles[i] > rows[i]->hi)
+            return cli_error(command, "%s: '%s': %s %g is outside [%g, %g] (%s)", opt, val,
+                             i == 0 ? "MIN" : "MAX", o->angles[i], rows[i]->lo, rows[i]->hi, rule);
+    if (o->angles[0] > o->angles[1])
+        return cli_error(command, "%s: '%s' is inverted, MIN %g above MAX %g (%s)", opt, val,
+                         o->angles[0], o->angles[1], rule);
+    return 0;
+}
+
 int config_option(const char *command, int argc, char **argv, int *k, config_options *o) {
     const char *opt = argv[*k];
     int id = -1;
@@ -218,6 +250,7 @@ int config_option(const char *command, int argc, char **argv, int *k, config_opt
                         id == OPT_WORKSPACE_LIMIT ? &o->workspace_limit : &o->pixel_budget);
         break;
     case KIND_BOUNDS: rc = parse_bounds(command, opt, val, o); break;
+    case KIND_ANGLES: rc = parse_angles(command, opt, val, o); break;
     case KIND_PREPROCESS: rc = parse_preprocess(command, val, o); break;
     case KIND_OBJECTIVE: rc = parse_objective(command, val, o); break;
     }

@@ -17,6 +17,7 @@ typedef enum config_option_id {
     OPT_SCALE_MIN,
     OPT_SCALE_MAX,
     OPT_BOUNDS,
+    OPT_ANGLES,
     OPT_PENALTY,
     OPT_OBJECTIVE,
     OPT_PREPROCESS,
@@ -39,6 +40,7 @@ typedef struct config_options {
     uint64_t pixel_budget;     /* --pixel-budget; 0: no limit */
     uint64_t workspace_limit;  /* --workspace-limit; 0: no limit */
     int32_t bounds[4];         /* --bounds x0, y0, x1, y1 */
+    double angles[2];          /* --angles MIN,MAX: cfg.angle_min, angle_max, degrees */
     /* --preprocess LIST: in the order given, no name twice. */
     int preprocess_count;
     evoreg_preprocess preprocess[PREPROCESS_KINDS];
@@ -52,6 +54,10 @@ typedef struct config_options {
 /* If argv[*k] is one of the config options, parse its value (advancing *k)
  * and return 1; 0 if it is not one; -1 after a message if its value is bad. */
 int config_option(const char *command, int argc, char **argv, int *k, config_options *o);
+
+/* The angles the library searches, in degrees: angle_min's lowest and
+ * angle_max's highest in its table of ranges (-180, 180). */
+void config_angle_limits(double *lo, double *hi);
 
 /* Whether option id was given. */
 int config_option_given(const config_options *o, config_option_id id);

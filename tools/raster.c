@@ -1,5 +1,6 @@
 #include "raster.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "font.h"
@@ -13,6 +14,21 @@ void raster_rect(rgb_image *img, int x, int y, int w, int h, uint32_t rgb) {
             uint8_t *p = img->pixels + 3 * ((size_t)py * (size_t)img->width + (size_t)px);
             p[0] = (uint8_t)(rgb >> 16), p[1] = (uint8_t)(rgb >> 8), p[2] = (uint8_t)rgb;
         }
+}
+
+void raster_line(rgb_image *img, double x0, double y0, double x1, double y1, double on,
+                 double period, uint32_t rgb) {
+    const double length = hypot(x1 - x0, y1 - y0);
+    /* Half-pixel steps: the 2 px squares leave no gap. A dash's squares
+     * reach 1.5 px past its last step, so that on an axis a dash covers
+     * `on` pixels, as raster_rect()'s would. */
+    const int steps = (int)ceil(2 * length);
+    for (int k = 0; k <= steps; ++k) {
+        const double t = steps > 0 ? (double)k / steps : 0, along = t * length;
+        if (on < period && fmod(along, period) >= on - 1.5) continue;
+        const double x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
+        raster_rect(img, (int)floor(x + 0.5) - 1, (int)floor(y + 0.5) - 1, 2, 2, rgb);
+    }
 }
 
 void raster_fill(rgb_image *img, uint32_t rgb) { raster_rect(img, 0, 0, img->width, img->height, rgb); }

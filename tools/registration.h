@@ -119,9 +119,20 @@ const char *register_preprocess_name(const register_options *o, const registrati
 /* The objective the run minimised, by the library's name ("ssd", "zncc"). */
 const char *register_objective_name(const registration *g);
 
+/* Whether g's run searched turned footprints (an angle range other than
+ * [0, 0], --angles): its text then gives the angle. */
+int register_turns(const registration *g);
+
+/* A pose as the text lines say it: "x=X y=Y s=S footprint WxH", with
+ * " angle=A" after s if the run turned (register_turns()), and with
+ * `centre` " centre (CX, CY)" after the footprint. */
+void register_format_pose(char *buf, size_t size, const registration *g, const evoreg_result *r,
+                          int centre);
+
 /* What ran, as the text lines say it: the variant's label, then its
- * pre-processing and objective, and its mask if it had one, "auto (pyramid,
- * objective ssd)", "auto (pyramid, objective zncc, mask alpha)". */
+ * pre-processing and objective, its mask if it had one and its angles if
+ * it turned, "auto (pyramid, objective ssd)", "auto (pyramid, objective
+ * zncc, mask alpha, angles -180,180)". */
 void register_format_run(char *buf, size_t size, const register_options *o,
                          const registration *g);
 
