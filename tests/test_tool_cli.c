@@ -15,7 +15,11 @@
  * --objective, said in every output, finding a template of another
  * contrast that the default SSD does not; and the template mask, --mask
  * FILE or a PNG template's alpha, said in every output, finding an
- * occluded template that no mask does not. */
+ * occluded template that no mask does not; and issue 20's rotation:
+ * --angles parsed against the library's table, said in every output (none
+ * changed without it but for JSON's new fields), refused where the library
+ * does not turn, synth --angle's turned case found within 1 and 1 degree
+ * and outlined turned. */
 #define _XOPEN_SOURCE 700  /* realpath */
 #include <math.h>
 #include <setjmp.h>
@@ -2310,6 +2314,117 @@ static void synth_angle_is_the_truth(void **state) {
     stbi_image_free(turned);
 }
 
+/* The two numbers of the array after "key": [ in json. */
+static void json_pair(const char *json, const char *key, double *a, double *b) {
+    char pattern[64];
+    snprintf(pattern, sizeof pattern, "\"%s\": [", key);
+    const char *at = strstr(json, pattern);
+    if (at == NULL) fail_msg("no %s [...] in %s", key, json);
+    char *end;
+    *a = strtod(at + strlen(pattern), &end);
+    if (strncmp(end, ", ", 2) != 0) fail_msg("%s: not two numbers in %s", key, at);
+    *b = strtod(end + 2, NULL);
+}
+
+/* Turned cases (synth --angle) of both images, the paper's region among
+ * them, at angles of every quadrant: register --angles -180,180 finds each
+ * within 1 (evoreg_distance() of x, y, s) and 1 degree, reliable, its
+ * pose's centre (x + fw/2, y + fh/2) and size the footprint's; batch finds
+ * it alike. The overlay outlines the first turned: red at its four turned
+ * corners (centre + R(angle) (+-fw/2, +-fh/2)), none at the unturned
+ * footprint's corner; --matches gives it alone (the library's
+ * evoreg_register_all() with a turn). */
+static void turned_cases_are_found(void **state) {
+    (void)state;
+    static const struct {
+        const char *image;
+        int x, y, w, h;
+        double upscale, angle;
+    } cases[] = {
+        {"astronaut", 109, 117, 85, 69, 2.0, 30},  {"camera", 60, 40, 90, 70, 1.6, -45},
+        {"camera", 80, 80, 80, 80, 1.25, 150},     {"astronaut", 60, 60, 100, 90, 1.0, 90},
+        {"camera", 60, 40, 90, 70, 1.6, -120},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        assert_int_equal(run("synth data/%s.png --crop %d,%d,%d,%d --upscale %g --angle %g -o "
+                             "%s/turned.png --json", cases[k].image, cases[k].x, cases[k].y,
+                             cases[k].w, cases[k].h, cases[k].upscale, cases[k].angle, scratch), 0);
+        const int tw = (int)json_number(out, "width"), th = (int)json_number(out, "height");
+        const evoreg_pose truth = {(int32_t)json_number(out, "x"), (int32_t)json_number(out, "y"),
+                                   (float)json_number(out, "s")};
+        assert_true(json_number(out, "angle") == cases[k].angle);
+        assert_int_equal(run("register data/%s.png %s/turned.png --angles -180,180 --json",
+                             cases[k].image, scratch), 0);
+        const evoreg_pose found = {(int32_t)json_number(out, "x"), (int32_t)json_number(out, "y"),
+                                   (float)json_number(out, "s")};
+        const double angle = json_number(out, "angle");
+        float d;
+        assert_ok(evoreg_distance(tw, th, found, truth, &d));
+        const double off = fabs(remainder(angle - cases[k].angle, 360));
+        if (!(d < 1.0f) || !(off < 1))
+            fail_msg("%s %d,%d,%d,%d x %g turned %g: found (%d, %d, %.4f) angle %.3f: d = %.2f, "
+                     "%.2f degrees off", cases[k].image, cases[k].x, cases[k].y, cases[k].w,
+                     cases[k].h, cases[k].upscale, cases[k].angle, found.x, found.y,
+                     (double)found.s, angle, (double)d, off);
+        double cx, cy, fw, fh;
+        json_pair(out, "centre", &cx, &cy);
+        json_pair(out, "size", &fw, &fh);
+        assert_true(fw == json_number(out, "width") && fh == json_number(out, "height"));
+        assert_true(cx == found.x + fw / 2 && cy == found.y + fh / 2);
+        assert_non_null(strstr(out, "\"reliable\": true"));
+        assert_non_null(strstr(out, "\"angles\": [-180, 180], "));
+        if (k > 0) continue;
+
+        assert_int_equal(run("batch data/%s.png %s/turned.png --angles -180,180", cases[k].image,
+                             scratch), 0);
+        char want[256];
+        snprintf(want, sizeof want, ": x=%d y=%d s=%.6g angle=%.6g footprint %.0fx%.0f centre "
+                 "(%.1f, %.1f) error ", found.x, found.y, (double)found.s, angle, fw, fh, cx, cy);
+        assert_non_null(strstr(out, want));
+        assert_int_equal(run("register data/%s.png %s/turned.png --angles -180,180 --matches 3 "
+                             "--overlay %s/turned-overlay.png", cases[k].image, scratch, scratch), 0);
+        assert_non_null(strstr(out, "\nmatches: 1 of 3 asked "));
+        int w, h;
+        unsigned char *px = load_image("turned-overlay.png", 3, &w, &h);
+        const double a = angle * acos(-1.0) / 180, c = cos(a), s = sin(a);
+        for (int corner = 0; corner < 4; ++corner) {
+            const double u = (corner == 1 || corner == 2 ? 0.5 : -0.5) * fw;
+            const double v = (corner >= 2 ? 0.5 : -0.5) * fh;
+            const int x = (int)floor(cx + c * u - s * v), y = (int)floor(cy + s * u + c * v);
+            if (!has_colour(px, w, x - 1, y - 1, x + 2, y + 2, 0xff0000))
+                fail_msg("no red at the turned corner %d, (%d, %d)", corner, x, y);
+        }
+        assert_false(has_colour(px, w, found.x - 2, found.y - 2, found.x + 2, found.y + 2, 0xff0000));
+        stbi_image_free(px);
+    }
+}
+
+/* What the library does not turn yet is refused before any work, naming
+ * --angles (or --preprocess grid, the one option that, left out, lets the
+ * run turn) and the way out; batch reports it as each pair's bad input. */
+static void unturned_methods_refuse_angles(void **state) {
+    (void)state;
+    static const refusal cases[] = {
+        {"register data/camera.png data/coins.png --method exhaustive --angles -10,10", "register",
+         "--angles: the library does not turn the footprint with the exhaustive method (its walk "
+         "is of unturned footprints); give another --method, or no --angles"},
+        {"register data/camera.png data/coins.png --certify --angles -10,10", "register",
+         "--angles: the library does not turn the footprint with --certify (its bounds are of "
+         "unturned footprints); give no --certify, or no --angles"},
+        {"register data/camera.png data/coins.png --method simplex --preprocess grid --angles 0,5",
+         "register", "--preprocess grid: the library does not turn the footprint with the "
+         "simplex's coarse grid; give --preprocess pyramid or none, or no --angles"},
+    };
+    assert_refusals(cases, sizeof cases / sizeof cases[0]);
+    assert_int_equal(run("batch data/camera.png data/coins.png --method exhaustive --angles -1,1"), 2);
+    assert_non_null(strstr(out, "data/camera.png data/coins.png: bad input: --angles: the library "
+                                "does not turn the footprint with the exhaustive method"));
+    /* The methods that turn run. */
+    assert_int_equal(run("register data/camera.png data/coins.png --method swarm --preprocess none "
+                         "--angles -10,10 --accept-unreliable --budget 100"), 0);
+    assert_non_null(strstr(out, "swarm (none, objective zncc, angles -10,10): "));
+}
+
 int main(int argc, char **argv) {
     (void)argc;
     /* build/.../tests/test_tool_cli -> build/.../evoreg */
@@ -2367,6 +2482,8 @@ int main(int argc, char **argv) {
         cmocka_unit_test(mask_finds_an_occluded_template),
         cmocka_unit_test(angles_in_every_output),
         cmocka_unit_test(synth_angle_is_the_truth),
+        cmocka_unit_test(turned_cases_are_found),
+        cmocka_unit_test(unturned_methods_refuse_angles),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
     char command[128];

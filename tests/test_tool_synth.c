@@ -1,7 +1,9 @@
 /* The tool's synthesis, distortions, plots and method configs, in-process
  * through the tool's own modules (the headers in tools/): crops that follow
  * the objective's rule, each distortion deterministic and measurable, the
- * paper case still found under mild distortion, plots that parse and
+ * paper case still found under mild distortion, turned crops by the
+ * header's convention and the library's turned footprint, the overlay's
+ * lines the outlines' rectangles, plots that parse and
  * decode, bench's configs the paper's protocol, a variant's other name
  * the same config, and the method rows the library's own. */
 #define _POSIX_C_SOURCE 200809L
@@ -174,6 +176,55 @@ static void turned_crops_follow_the_convention(void **state) {
     assert_non_null(strstr(err, "--crop: 0,0,60,50 turned by 30 degrees (--angle) reaches "));
     assert_null(t.pixels);
     gray_image_free(&scene);
+}
+
+/* The objective (the default's, any turn allowed) at a turned pose. */
+static float turned_error_at(const evoreg_image *scene, const evoreg_image *tmpl,
+                             evoreg_turned_pose pose) {
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, scene->width, scene->height, tmpl->width, tmpl->height));
+    c.angle_min = -180, c.angle_max = 180;
+    size_t n;
+    assert_ok(evoreg_workspace_size(&c, scene->width, scene->height, tmpl->width, tmpl->height, &n));
+    void *ws = malloc(n);
+    assert_non_null(ws);
+    evoreg_evaluation e;
+    assert_ok(evoreg_evaluate_turned(scene, tmpl, &c, pose, ws, n, &e));
+    free(ws);
+    return e.error;
+}
+
+/* A turned crop is what the library's turned footprint reads (both by
+ * evoreg.h's convention): on both images the paper's region turned by 30
+ * degrees fits the library's turned objective at its truth and angle far
+ * better than a degree or two, or a pixel, away, or unturned. */
+static void turned_crops_are_the_librarys_turned_footprint(void **state) {
+    (void)state;
+    const char *images[] = {"astronaut.png", "camera.png"};
+    for (size_t i = 0; i < 2; ++i) {
+        gray_image scene = load(images[i]);
+        crop_spec spec = paper_crop;
+        spec.angle = 30;
+        gray_image t;
+        evoreg_pose p;
+        char err[256];
+        assert_int_equal(synth_case(&scene, &spec, NULL, 1, &t, &p, err, sizeof err), 0);
+        const evoreg_image sv = gray_image_view(&scene), tv = gray_image_view(&t);
+        const evoreg_turned_pose truth = {p.x, p.y, p.s, 30};
+        const float at = turned_error_at(&sv, &tv, truth);
+        const evoreg_turned_pose near[] = {{p.x, p.y, p.s, 28}, {p.x, p.y, p.s, 32},
+                                           {p.x, p.y, p.s, 0},  {p.x + 1, p.y, p.s, 30},
+                                           {p.x, p.y - 1, p.s, 30}};
+        for (size_t k = 0; k < sizeof near / sizeof near[0]; ++k) {
+            const float there = turned_error_at(&sv, &tv, near[k]);
+            if (!(there > 2 * at))
+                fail_msg("%s: error %g at the truth, %g at (%d, %d, %g, %g)", images[i],
+                         (double)at, (double)there, near[k].x, near[k].y, (double)near[k].s,
+                         (double)near[k].angle);
+        }
+        gray_image_free(&t);
+        gray_image_free(&scene);
+    }
 }
 
 /* raster_line() on an axis is the outline raster_rect() draws, 2 px across
@@ -645,6 +696,7 @@ int main(void) {
         cmocka_unit_test(crops_follow_the_objective_rule),
         cmocka_unit_test(crops_outside_the_scene_fail),
         cmocka_unit_test(turned_crops_follow_the_convention),
+        cmocka_unit_test(turned_crops_are_the_librarys_turned_footprint),
         cmocka_unit_test(lines_are_outlines),
         cmocka_unit_test(distortions_are_deterministic_and_measurable),
         cmocka_unit_test(distortions_do_what_they_say),

@@ -511,6 +511,9 @@ void register_format_run(char *buf, size_t size, const register_options *o,
              register_objective_name(g), masked ? ", mask " : "", masked ? g->mask : "", angles);
 }
 
+/* r's angle as printed, in degrees (-0 as 0). */
+static double register_angle(const evoreg_result *r) { return (double)r->angle + 0.0; }
+
 int register_turns(const registration *g) {
     return (double)g->cfg.angle_min != 0 || (double)g->cfg.angle_max != 0;
 }
@@ -518,7 +521,7 @@ int register_turns(const registration *g) {
 void register_format_pose(char *buf, size_t size, const registration *g, const evoreg_result *r,
                           int centre) {
     char angle[48] = "", at[64] = "";
-    if (register_turns(g)) snprintf(angle, sizeof angle, " angle=%.6g", (double)r->angle);
+    if (register_turns(g)) snprintf(angle, sizeof angle, " angle=%.6g", register_angle(r));
     if (centre)
         snprintf(at, sizeof at, " centre (%.1f, %.1f)", r->pose.x + 0.5 * r->fw,
                  r->pose.y + 0.5 * r->fh);
@@ -532,7 +535,7 @@ void register_format_pose(char *buf, size_t size, const registration *g, const e
 static void print_json_pose(const evoreg_result *r) {
     printf("\"pose\": {\"x\": %d, \"y\": %d, \"s\": %.9g, \"angle\": %.9g, \"centre\": [%.1f, "
            "%.1f], \"size\": [%d, %d]}", r->pose.x, r->pose.y, (double)r->pose.s,
-           (double)r->angle, r->pose.x + 0.5 * r->fw, r->pose.y + 0.5 * r->fh, r->fw, r->fh);
+           register_angle(r), r->pose.x + 0.5 * r->fw, r->pose.y + 0.5 * r->fh, r->fw, r->fh);
 }
 
 /* register's five lines. */
