@@ -165,16 +165,26 @@ int32_t TurnedSearch::within_range(int64_t a) const {
     return int32_t(a < angle_min_ ? angle_min_ : a > angle_max_ ? angle_max_ : a);
 }
 
+bool TurnedSearch::same_place(const TurnedCandidate &a, const TurnedCandidate &b, int level,
+                              int32_t apart) const {
+    const Footprint f = pyramid_->level_size(a.size, level), g = pyramid_->level_size(b.size, level);
+    if (apart == 0) return same_match(f, a.x, a.y, g, b.x, b.y);
+    // Centres (doubled) within `apart` pixels, sides within a quarter.
+    const auto abs32 = [](int32_t v) { return v < 0 ? -v : v; };
+    const auto max32 = [](int32_t p, int32_t q) { return p > q ? p : q; };
+    return abs32((2 * a.x + f.w) - (2 * b.x + g.w)) <= 2 * apart &&
+           abs32((2 * a.y + f.h) - (2 * b.y + g.h)) <= 2 * apart &&
+           4 * abs32(f.w - g.w) <= max32(f.w, g.w) && 4 * abs32(f.h - g.h) <= max32(f.h, g.h);
+}
+
 void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity,
-                         const TurnedCandidate &c, int level) const {
+                         const TurnedCandidate &c, int level, int32_t apart) const {
     // A full list's last is better than c: c enters nowhere, nor displaces
     // a match of its own (which errs less).
     if (*count == capacity && !(c.error < list[capacity - 1].error)) return;
-    const Footprint f = pyramid_->level_size(c.size, level);
-    // The same match as one listed: the better stays.
+    // The same place as one listed: the better stays.
     for (uint32_t k = 0; k < *count; ++k) {
-        if (!same_match(f, c.x, c.y, pyramid_->level_size(list[k].size, level), list[k].x, list[k].y))
-            continue;
+        if (!same_place(c, list[k], level, apart)) continue;
         if (!(c.error < list[k].error)) return;
         for (uint32_t j = k; j + 1 < *count; ++j) list[j] = list[j + 1];
         --*count;
@@ -236,7 +246,7 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
                     for (int32_t k = i - 1; k <= i + 1 && minimum; ++k)
                         if (k >= 0 && k < width && (r != y - 1 || k != i) && row[k] < mid[i]) minimum = false;
                 }
-                if (minimum) offer(ranked_, &ranked_count_, kRanked, {x0 + i, y - 1, size, 0, mid[i]}, level);
+                if (minimum) offer(ranked_, &ranked_count_, kRanked, {x0 + i, y - 1, size, 0, mid[i]}, level, 1);
             }
         };
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
@@ -308,7 +318,7 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
         // and its best angle a step off: around each, the corners a pixel
         // away at that angle and a step either way.
         for (uint32_t k = a; k < b; ++k) {
-            offer(kept, kept_count, kKept, ranked_[k], level);
+            offer(kept, kept_count, kKept, ranked_[k], level, kKeptApart);
             for (int32_t turn = -1; turn <= 1; ++turn) {
                 TurnedCandidate c = ranked_[k];
                 c.angle = within_range(int64_t(ranked_[k].angle) + turn * step);
@@ -316,7 +326,7 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
                     c.x = ranked_[k].x + n % 3 - 1, c.y = ranked_[k].y + n / 3 - 1;
                     if (n == 4 && c.angle == ranked_[k].angle) continue;
                     if (!error_at(run, level, c, &c.error)) return false;
-                    offer(kept, kept_count, kKept, c, level);
+                    offer(kept, kept_count, kKept, c, level, kKeptApart);
                 }
             }
         }
@@ -433,7 +443,7 @@ bool TurnedSearch::search(Run &run) {
             sort_by_error(kept, band_count_[b]);
             if (band_count_[b] > kCarried) band_count_[b] = kCarried;
         }
-        for (uint32_t k = 0; k < band_count_[b]; ++k) offer(final_, &count_, capacity_, kept[k], 0);
+        for (uint32_t k = 0; k < band_count_[b]; ++k) offer(final_, &count_, capacity_, kept[k], 0, 0);
     }
     return true;
 }

@@ -51,6 +51,8 @@ public:
     // Ranked positions a band turns, and candidates a band keeps.
     static constexpr uint32_t kRanked = 128;
     static constexpr uint32_t kKept = 8;
+    // The turn's kept candidates are 2 level pixels apart at least.
+    static constexpr int32_t kKeptApart = 2;
     // Candidates a band carries on below its home level, each level.
     static constexpr uint32_t kCarried = 4;
 
@@ -91,9 +93,14 @@ private:
     int32_t angle_step(int level, int32_t size) const;
     // The angle moved into the range (wrapped round on a full turn).
     int32_t within_range(int64_t angle) const;
-    // Offers c to a best-first list of well-separated candidates.
+    // Offers c to a best-first list in which no two are the same place:
+    // apart 0, the same match (well separated, evoreg.h); else centres
+    // within `apart` pixels of the level and sides within a quarter (the
+    // rank's and the turn's lists, where a better blob nearby must not
+    // hide a match).
     void offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity, const TurnedCandidate &c,
-               int level) const;
+               int level, int32_t apart) const;
+    bool same_place(const TurnedCandidate &a, const TurnedCandidate &b, int level, int32_t apart) const;
 
     PyramidSearch *pyramid_ = nullptr;
     const ImageProblem *images_ = nullptr;
