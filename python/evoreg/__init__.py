@@ -1,10 +1,13 @@
 """evoreg: register a template image into a scene (translation x, y and
-scale s), a ctypes binding of the C library libevoreg (include/evoreg.h).
+scale s, and with angles= a rotation), a ctypes binding of the C library
+libevoreg (include/evoreg.h).
 
     import evoreg
     r = evoreg.register(scene, template)          # 2-D uint8 numpy arrays
     if r.verdict.reliable:
         print(r.pose.x, r.pose.y, r.pose.s, r.footprint)
+    r = evoreg.register(scene, template, angles=(-180, 180))   # any turn
+    print(r.pose.angle, r.centre)
 
 Every library status other than EVOREG_OK raises evoreg.Error; wrong
 arguments raise TypeError or ValueError before the library is called. The
@@ -13,6 +16,7 @@ back), so registrations in several threads run in parallel.
 """
 
 import dataclasses
+import math
 import numbers
 import operator
 import typing
@@ -114,12 +118,76 @@ def _enum_number(table, value, what):
 
 # ---- Results -------------------------------------------------------------------
 
-class Pose(typing.NamedTuple):
-    """Where the template sits: (x, y) the scene position of its footprint's
-    top-left corner, s its scale."""
+class _PoseItems(typing.NamedTuple):
     x: int
     y: int
     s: float
+
+
+class Pose(_PoseItems):
+    """Where the template sits: (x, y) the scene position of its footprint's
+    top-left corner (the unturned footprint's), s its scale; and angle, the
+    footprint's turn about its centre in degrees (evoreg_turned_pose's
+    convention: positive angles turn clockwise on screen, y down): 0.0
+    without rotation, None where the library does not say (the pose a
+    progress callback gets in a run with rotation: evoreg_progress has no
+    angle).
+
+    A named tuple of three items (x, y, s), as before rotation: unpacking,
+    indexing and len() are unchanged, and angle is an attribute beside the
+    items. A Pose equals another Pose when their items and angles are
+    equal, and a plain tuple (x, y, s) when its angle is 0."""
+
+    def __new__(cls, x, y, s, angle=0.0):
+        self = super().__new__(cls, x, y, s)
+        object.__setattr__(self, "_angle", None if angle is None else float(angle))
+        return self
+
+    @property
+    def angle(self):
+        return self.__dict__.get("_angle", 0.0)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"Pose is immutable: cannot set {name!r}")
+
+    def __delattr__(self, name):
+        raise AttributeError(f"Pose is immutable: cannot delete {name!r}")
+
+    def __eq__(self, other):
+        if isinstance(other, Pose):
+            return tuple.__eq__(self, other) and self.angle == other.angle
+        if isinstance(other, tuple):
+            return self.angle == 0 and tuple.__eq__(self, other)
+        return NotImplemented
+
+    def __ne__(self, other):
+        eq = self.__eq__(other)
+        return eq if eq is NotImplemented else not eq
+
+    def __hash__(self):
+        # Equal to a plain tuple's hash where it equals a plain tuple.
+        return tuple.__hash__(self) if self.angle == 0 else hash((tuple(self), self.angle))
+
+    def __repr__(self):
+        return f"Pose(x={self.x!r}, y={self.y!r}, s={self.s!r}, angle={self.angle!r})"
+
+    def __getnewargs__(self):  # pickle and copy keep the angle
+        return (self.x, self.y, self.s, self.angle)
+
+    @classmethod
+    def _make(cls, iterable):
+        return cls(*iterable)
+
+    def _replace(self, **changes):
+        fields = self._asdict()
+        unknown = set(changes) - set(fields)
+        if unknown:
+            raise ValueError(f"Got unexpected field names: {sorted(unknown)!r}")
+        fields.update(changes)
+        return type(self)(**fields)
+
+    def _asdict(self):
+        return {"x": self.x, "y": self.y, "s": self.s, "angle": self.angle}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -156,11 +224,14 @@ class Result:
     # The pose is proven the objective's exact minimum (config={"certify": 1},
     # or a complete exhaustive walk; evoreg_result.certified).
     certified: bool = False
+    # The footprint's centre in scene pixels, (x + fw/2, y + fh/2): the point
+    # it is turned about by pose.angle (evoreg_result's centre_x, centre_y).
+    centre: typing.Optional[typing.Tuple[float, float]] = None
 
     @classmethod
     def _from_c(cls, r, method, objective):
         stop = int(r.stop)
-        return cls(pose=Pose(r.pose.x, r.pose.y, r.pose.s), footprint=(r.fw, r.fh),
+        return cls(pose=Pose(r.pose.x, r.pose.y, r.pose.s, r.angle), footprint=(r.fw, r.fh),
                    error=r.error,
                    verdict=Verdict(r.score, r.rival_score, bool(r.settled), bool(r.reliable)),
                    evaluations=r.evaluations, pixel_comparisons=r.pixel_comparisons,
@@ -170,7 +241,7 @@ class Result:
                    stop_name=STOP_NAMES.get(stop, f"stop_{stop}"),
                    stop_text=_LIB.evoreg_stop_string(stop).decode(),
                    saturated=bool(r.saturated), method=method, objective=objective,
-                   certified=bool(r.certified))
+                   certified=bool(r.certified), centre=(r.centre_x, r.centre_y))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -183,6 +254,37 @@ class Evaluation:
 
 
 # ---- Arguments -------------------------------------------------------------------
+
+ANGLE_LIMIT = 180.0  # cfg.angle_min and angle_max lie in [-180, 180] degrees
+
+
+def _angles(angles):
+    """(angle_min, angle_max) of the angles= argument: two finite real
+    numbers of degrees in [-180, 180], min <= max."""
+    usage = "angles must be (min, max), two numbers of degrees in [-180, 180]"
+    if isinstance(angles, (str, bytes)):
+        raise TypeError(f"{usage}, got {type(angles).__name__} {angles!r}")
+    try:
+        items = tuple(angles)
+    except TypeError:
+        raise TypeError(f"{usage}, got {type(angles).__name__}") from None
+    if len(items) != 2:
+        raise ValueError(f"{usage}, got {len(items)} values: {angles!r}")
+    out = []
+    for name, value in zip(("min", "max"), items):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise TypeError(f"angles' {name} must be a real number of degrees, "
+                            f"got {type(value).__name__}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise ValueError(f"angles' {name} must be finite, got {value}")
+        if not -ANGLE_LIMIT <= value <= ANGLE_LIMIT:
+            raise ValueError(f"angles' {name} = {value} degrees is outside [-180, 180]")
+        out.append(value)
+    if out[0] > out[1]:
+        raise ValueError(f"angles = ({out[0]}, {out[1]}): min must not exceed max")
+    return tuple(out)
+
 
 def _int32(value, what):
     try:
@@ -303,9 +405,10 @@ def _set_field(cfg, name, value):
 
 def _config(scene, tmpl, method="auto", preprocess=None, scale_min=None, scale_max=None,
             bounds=None, budget=None, pixel_budget=None, seed=None, penalty=None,
-            swarm_preset=None, objective=None, config=None, mask=None):
+            swarm_preset=None, objective=None, config=None, mask=None, angles=None):
     """evoreg_config_init() for the images, then the keywords, then config;
-    mask: the evoreg_image of _mask() (None: evoreg_config_init()'s, none)."""
+    mask: the evoreg_image of _mask() (None: evoreg_config_init()'s, none);
+    angles: (angle_min, angle_max) (None: evoreg_config_init()'s, [0, 0])."""
     cfg = _lib.Config()
     _check(_LIB.evoreg_config_init(_lib.ctypes.byref(cfg), scene.width, scene.height,
                                    tmpl.width, tmpl.height), "evoreg_config_init")
@@ -337,6 +440,9 @@ def _config(scene, tmpl, method="auto", preprocess=None, scale_min=None, scale_m
                              f"{bounds!r}") from None
         fields.update(x_min=x_min, x_max=x_max, y_min=y_min, y_max=y_max)
         keyword.update(dict.fromkeys(("x_min", "x_max", "y_min", "y_max"), "bounds"))
+    if angles is not None:
+        fields["angle_min"], fields["angle_max"] = _angles(angles)
+        keyword.update(angle_min="angles", angle_max="angles")
     if config is not None:
         if not hasattr(config, "items"):
             raise TypeError("config must be a mapping of C field names to values, "
@@ -369,8 +475,8 @@ def _workspace(cfg, scene, tmpl):
 
 def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
              scale_max=None, bounds=None, budget=None, pixel_budget=None, seed=None,
-             penalty=None, swarm_preset=None, objective=None, mask=None, config=None,
-             progress=None):
+             penalty=None, swarm_preset=None, objective=None, mask=None, angles=None,
+             config=None, progress=None):
     """Register `template` into `scene` (2-D uint8 arrays) and return a Result.
 
     method: "auto" (default), "simplex", "annealing", "genetic", "swarm" or
@@ -389,18 +495,28 @@ def register(scene, template, method="auto", *, preprocess=None, scale_min=None,
     field). A mask of another shape raises ValueError naming both shapes,
     before the library is called; one with no nonzero element evoreg.Error
     ERR_MASK (from the library); an all-nonzero mask gives the results of
-    none. config: any other field of
-    evoreg_config by its C name, e.g. {"swarm.inertia": 0.7, "cache_slots": 8}
-    (enum fields take names too). Unset values keep evoreg_config_init()'s
-    defaults for the images' sizes.
+    none. angles: (min, max), the range of the footprint's turn in degrees,
+    -180 <= min <= max <= 180 (cfg.angle_min, angle_max; positive angles
+    turn clockwise on screen, y down); None (the default) for [0, 0], no
+    rotation; (-180, 180) for any turn. The result's pose.angle says the
+    turn found, its centre the point turned about (include/evoreg.h,
+    evoreg_turned_pose). Anything but two finite numbers in that order and
+    range raises TypeError or ValueError before the library is called. With
+    rotation the library refuses (evoreg.Error ERR_CONFIG) the exhaustive
+    method, certify and the simplex's grid pre-processing. config: any other
+    field of evoreg_config by its C name, e.g. {"swarm.inertia": 0.7,
+    "cache_slots": 8} (enum fields take names too). Unset values keep
+    evoreg_config_init()'s defaults for the images' sizes.
 
     progress: a callable progress(evaluations, best_error, best_pose) -> bool
     called as the run goes; a true return stops it (stop_name "callback").
-    An exception raised by it stops the run and is re-raised here.
+    An exception raised by it stops the run and is re-raised here. Its
+    best_pose's angle is 0.0 without rotation and None with it (the
+    library's progress carries no angle).
     """
     return _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budget,
                 pixel_budget, seed, penalty, swarm_preset, objective, mask, config,
-                progress)[0]
+                progress, angles=angles)[0]
 
 
 MAX_MATCHES = 16  # EVOREG_MAX_CANDIDATES: the most matches register_all() returns
@@ -409,7 +525,7 @@ MAX_MATCHES = 16  # EVOREG_MAX_CANDIDATES: the most matches register_all() retur
 def register_all(scene, template, matches=4, method="auto", *, min_score=None,
                  preprocess=None, scale_min=None, scale_max=None, bounds=None, budget=None,
                  pixel_budget=None, seed=None, penalty=None, swarm_preset=None, objective=None,
-                 mask=None, config=None, progress=None):
+                 mask=None, angles=None, config=None, progress=None):
     """Every instance of `template` in `scene` (evoreg_register_all): a list
     of up to `matches` (1..MAX_MATCHES) Results, the first register()'s for
     the same arguments, the others from the pyramid search's candidates,
@@ -420,7 +536,8 @@ def register_all(scene, template, matches=4, method="auto", *, min_score=None,
     least `matches` candidates (config "pyramid.candidates" raised to it
     unless given). A method without the pyramid search returns one match.
     The other arguments are register()'s, mask= too (every match's error
-    and score read only the pixels that count).
+    and score read only the pixels that count), and angles= (with rotation
+    the library returns the first match alone).
     """
     if isinstance(matches, bool) or not isinstance(matches, numbers.Integral):
         raise TypeError(f"matches must be an int, got {type(matches).__name__}")
@@ -438,18 +555,21 @@ def register_all(scene, template, matches=4, method="auto", *, min_score=None,
         config = {**(config or {}), "pyramid.candidates": max(matches, 4)}
     return _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budget,
                 pixel_budget, seed, penalty, swarm_preset, objective, mask, config, progress,
-                matches)
+                matches, angles=angles)
 
 
 def _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budget,
          pixel_budget, seed, penalty, swarm_preset, objective, mask, config, progress,
-         matches=None):
+         matches=None, angles=None):
     """register()'s call (matches None: evoreg_register) or register_all()'s."""
     s_img, s_keep = _image(scene, "scene")
     t_img, t_keep = _image(template, "template")
     m_img, m_keep = _mask(mask, t_img)
     cfg = _config(s_img, t_img, method, preprocess, scale_min, scale_max, bounds, budget,
-                  pixel_budget, seed, penalty, swarm_preset, objective, config, m_img)
+                  pixel_budget, seed, penalty, swarm_preset, objective, config, m_img,
+                  angles)
+    # evoreg_progress has no angle: known (0) only in a run without rotation.
+    progress_angle = 0.0 if cfg.angle_min == 0 and cfg.angle_max == 0 else None
     raised = []
     callback = None
     if progress is not None:
@@ -461,7 +581,7 @@ def _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budg
                 return 1
             try:
                 pr = p.contents
-                pose = Pose(pr.best_pose.x, pr.best_pose.y, pr.best_pose.s)
+                pose = Pose(pr.best_pose.x, pr.best_pose.y, pr.best_pose.s, progress_angle)
                 return 1 if progress(pr.evaluations, pr.best_error, pose) else 0
             except BaseException as e:  # KeyboardInterrupt too: stop, re-raise below
                 raised.append(e)
@@ -490,15 +610,25 @@ def _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budg
     return [Result._from_c(out[k], method_name, objective_name) for k in range(count.value)]
 
 
-def evaluate(scene, template, pose, *, scale_min=None, scale_max=None, penalty=None,
-             objective=None, mask=None, config=None):
+def evaluate(scene, template, pose, *, angle=None, angles=None, scale_min=None,
+             scale_max=None, penalty=None, objective=None, mask=None, config=None):
     """The objective at pose (x, y, s): an Evaluation (error, footprint,
     n_in, n_out). s must lie within the scale limits (by default
     evoreg_config_init()'s for the images, else evoreg.Error ERR_POSE).
     objective: "ssd" or "zncc", and mask, as for register(); with a mask
     the error reads only the footprint pixels that count, and n_in, n_out
     count those alone (at scale 1 the mask's nonzero pixels inside and
-    outside the scene)."""
+    outside the scene).
+
+    angle: the footprint turned about its centre by `angle` degrees
+    (evoreg_evaluate_turned; positive clockwise on screen, y down); a Pose
+    whose angle is not 0 (a result's) gives its own, and angle= then must
+    agree with it. Without an angle, evoreg_evaluate; angle 0 gives its
+    results exactly. footprint stays the unturned (fw, fh); n_in and n_out
+    count the turned footprint's pixels. The angle must lie within angles
+    (register()'s argument), which without angles= or a config angle_min,
+    angle_max is [-180, 180] for an angle other than 0, else [0, 0];
+    outside it (or not finite) evoreg.Error ERR_POSE."""
     s_img, s_keep = _image(scene, "scene")
     t_img, t_keep = _image(template, "template")
     m_img, m_keep = _mask(mask, t_img)
@@ -506,16 +636,36 @@ def evaluate(scene, template, pose, *, scale_min=None, scale_max=None, penalty=N
         x, y, s = pose
     except (TypeError, ValueError):
         raise ValueError(f"pose must be (x, y, s), got {pose!r}") from None
-    p = _lib.Pose(_int32(x, "pose x"), _int32(y, "pose y"), _real(s, "pose s"))
+    x, y, s = _int32(x, "pose x"), _int32(y, "pose y"), _real(s, "pose s")
+    pose_angle = pose.angle if isinstance(pose, Pose) else None
+    if angle is not None:
+        angle = _real(angle, "angle")
+        if pose_angle is not None and pose_angle != 0 and pose_angle != angle:
+            raise ValueError(f"angle={angle} and the pose's own angle {pose_angle} differ: "
+                             "give one of them")
+    elif pose_angle is not None and pose_angle != 0:
+        angle = pose_angle
+    if (angles is None and angle is not None and angle != 0 and
+            not (hasattr(config, "keys") and
+                 {"angle_min", "angle_max"} & set(config.keys()))):
+        angles = (-ANGLE_LIMIT, ANGLE_LIMIT)
     cfg = _config(s_img, t_img, scale_min=scale_min, scale_max=scale_max, penalty=penalty,
-                  objective=objective, config=config, mask=m_img)
+                  objective=objective, config=config, mask=m_img, angles=angles)
     workspace, size = _workspace(cfg, s_img, t_img)
     out = _lib.Evaluation()
-    st = _LIB.evoreg_evaluate(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),
-                              _lib.ctypes.byref(cfg), p, workspace.ctypes.data, size,
-                              _lib.ctypes.byref(out))
+    if angle is None:
+        name = "evoreg_evaluate"
+        st = _LIB.evoreg_evaluate(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),
+                                  _lib.ctypes.byref(cfg), _lib.Pose(x, y, s),
+                                  workspace.ctypes.data, size, _lib.ctypes.byref(out))
+    else:
+        name = "evoreg_evaluate_turned"
+        st = _LIB.evoreg_evaluate_turned(_lib.ctypes.byref(s_img), _lib.ctypes.byref(t_img),
+                                         _lib.ctypes.byref(cfg),
+                                         _lib.TurnedPose(x, y, s, angle),
+                                         workspace.ctypes.data, size, _lib.ctypes.byref(out))
     del s_keep, t_keep, m_keep, workspace
-    _check(st, "evoreg_evaluate")
+    _check(st, name)
     return Evaluation(out.error, (out.fw, out.fh), out.n_in, out.n_out)
 
 
@@ -531,7 +681,8 @@ def footprint(width, height, s):
 
 def distance(width, height, a, b):
     """The benchmark's distance between poses a and b (x, y, s) of a
-    width x height template; a registration succeeds when it is < 1."""
+    width x height template; a registration succeeds when it is < 1. A
+    Pose's angle does not enter it (evoreg_distance)."""
     poses = []
     for name, p in (("a", a), ("b", b)):
         try:

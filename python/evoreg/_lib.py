@@ -38,6 +38,17 @@ class Pose(ctypes.Structure):
                 ("s", c_real)]
 
 
+class TurnedPose(ctypes.Structure):
+    """evoreg_turned_pose: a pose with rotation, angle in degrees (the
+    footprint turned about its centre, clockwise on screen for positive
+    angles); evoreg_evaluate_turned() takes it by value."""
+    _evoreg_type_ = "evoreg_turned_pose"
+    _fields_ = [("x", ctypes.c_int32),
+                ("y", ctypes.c_int32),
+                ("s", c_real),
+                ("angle", c_real)]
+
+
 class Progress(ctypes.Structure):
     _evoreg_type_ = "evoreg_progress"
     _fields_ = [("evaluations", ctypes.c_uint32),
@@ -117,7 +128,9 @@ class Config(ctypes.Structure):
                 ("certify", ctypes.c_int32),
                 ("objective", c_enum),
                 ("min_score", c_real),
-                ("mask", Image)]
+                ("mask", Image),
+                ("angle_min", c_real),
+                ("angle_max", c_real)]
 
 
 class Evaluation(ctypes.Structure):
@@ -146,10 +159,13 @@ class Result(ctypes.Structure):
                 ("rival_score", c_real),
                 ("settled", ctypes.c_int32),
                 ("reliable", ctypes.c_int32),
-                ("certified", ctypes.c_int32)]
+                ("certified", ctypes.c_int32),
+                ("angle", c_real),
+                ("centre_x", c_real),
+                ("centre_y", c_real)]
 
 
-STRUCTS = (Image, Pose, Progress, Evaluation, Config, Result)
+STRUCTS = (Image, Pose, TurnedPose, Progress, Evaluation, Config, Result)
 
 
 # ---- The layout check ------------------------------------------------------
@@ -280,6 +296,9 @@ def load(path=None, structs=STRUCTS):
     _prototype(lib, "evoreg_workspace_size", st, [P(Config), i32, i32, i32, i32, P(sz)])
     _prototype(lib, "evoreg_evaluate", st,
                [P(Image), P(Image), P(Config), Pose, ctypes.c_void_p, sz, P(Evaluation)])
+    _prototype(lib, "evoreg_evaluate_turned", st,
+               [P(Image), P(Image), P(Config), TurnedPose, ctypes.c_void_p, sz,
+                P(Evaluation)])
     _prototype(lib, "evoreg_register", st,
                [P(Image), P(Image), P(Config), ctypes.c_void_p, sz, P(Result)])
     _prototype(lib, "evoreg_register_all", st,
