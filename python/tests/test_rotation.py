@@ -241,7 +241,7 @@ def test_a_quarter_turn_turns_clockwise_on_screen():
     assert evoreg.evaluate(scene, tmpl, (x, y, 1.0), objective="ssd").error > 1000
 
 
-@pytest.mark.parametrize("s", [2.0, 1.5])
+@pytest.mark.parametrize("s", [2.0, 1.5, 1.25, 0.75])
 def test_evaluate_turned_by_a_quarter_at_other_scales(astronaut, template, s):
     # Away from scale 1 the turned footprint samples the template by the
     # footprint's own axes while the numpy-turned template's footprint
@@ -250,6 +250,7 @@ def test_evaluate_turned_by_a_quarter_at_other_scales(astronaut, template, s):
     h, w = template.shape
     fw, fh = evoreg.footprint(w, h, s)
     x, y = (80, 60) if s == 2.0 else (90, 70)
+    assert (fw - fh) % 2 == 0
     tx, ty = quarter_turn_pose(x, y, fw, fh)
     want = evoreg.evaluate(astronaut, clockwise(template), (tx, ty, s), objective="ssd")
     got = evoreg.evaluate(astronaut, template, (x, y, s), angle=90, objective="ssd")
@@ -258,6 +259,19 @@ def test_evaluate_turned_by_a_quarter_at_other_scales(astronaut, template, s):
     # Per pixel (a - b)^2 against (a - b - d)^2 with |d| <= 1: the mean moves
     # by at most 2 * mean|a - b| + 1 <= 2 sqrt(error) + 1.
     assert abs(got.error - want.error) <= 2 * math.sqrt(want.error) + 1
+
+
+@pytest.mark.parametrize("angle", [30, 45, -60, 135])
+def test_a_turned_footprint_counts_its_turned_pixels(astronaut, template, angle):
+    # Off the quarter turns the turned footprint's pixels are those whose
+    # centres lie in the turned fw x fh rectangle: about fw * fh of them,
+    # within its rim; wholly inside the scene here.
+    e = evoreg.evaluate(astronaut, template, (80, 60, 1.0), angle=angle)
+    assert e.footprint == (85, 69) and e.n_out == 0
+    assert abs(e.n_in - 85 * 69) <= 2 * (85 + 69)
+    # Near the scene's corner part of it lies outside, penalised.
+    e = evoreg.evaluate(astronaut, template, (-30, -20, 1.0), angle=angle)
+    assert e.n_out > 0 and abs(e.n_in + e.n_out - 85 * 69) <= 2 * (85 + 69)
 
 
 def test_evaluate_takes_a_pose_s_angle():
