@@ -710,8 +710,8 @@ typedef struct evoreg_config {
      * With a range other than [0, 0], every search runs over (x, y, s,
      * angle): auto's pyramid search tries the angles at each level by the
      * footprint's radius there (a step that moves its rim about a pixel)
-     * after ranking positions and sizes by a comparison no turn changes
-     * (the means of rings about the footprint's centre), then polishes in
+     * after ranking positions and sizes by a bound no turn beats (the
+     * means and spreads of rings about the footprint's centre), then polishes in
      * four dimensions; the simplex, annealing, genetic and swarm methods
      * search the angle as a fourth continuous coordinate (the simplex five
      * vertices). The result's angle, centre_x and centre_y say where it is.
@@ -1023,6 +1023,8 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
                            3u * ((size_t)(fw_max) + (size_t)(fh_max)) + 9u))
 #define EVOREG_TURNED_SEARCH_BYTES(scene_w, fw_max, fh_max)                              \
     (EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max)) +                             \
+     EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max) * sizeof(size_t)) + 144u +     \
+     32u * 16u * 12u +                                                                   \
      EVOREG_ROUND_UP_(3u * (size_t)(scene_w) * sizeof(evoreg_error)) + 128u * 24u +     \
      (88u + 16u) * 24u)
 #define EVOREG_PYRAMID_LISTS_(scene_w, scene_h)                                                \
@@ -1087,9 +1089,9 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * library's struct for the build and the pointer size (static_assert in
  * registration.cpp, within 64 bytes of it on the builds it is tested on). */
 #ifdef EVOREG_FIXED_POINT
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1928u + 172u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1928u + 176u * sizeof(void *))
 #else
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1744u + 172u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1744u + 176u * sizeof(void *))
 #endif
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes)                         \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + EVOREG_STATE_BYTES + (size_t)(cache_bytes) + \

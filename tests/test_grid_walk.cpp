@@ -105,8 +105,9 @@ void point_of(int k, int32_t stride, real *x) {
     x[2] = real_from_int(1) + real(0.25) * real_from_int(k / (nx * ny));
 }
 
+// The walk's three coordinates (a build with rotation has a fourth, unused).
 void assert_point(const real *got, const real *want) {
-    for (int d = 0; d < kMaxDim; ++d) assert_true(got[d] == want[d]);
+    for (int d = 0; d < 3; ++d) assert_true(got[d] == want[d]);
 }
 
 void walks_every_point_once(void **) {

@@ -18,6 +18,9 @@ constexpr uint32_t kPolished = 3;
 // footprint inside a silhouette grows to the whole), which a rival need not
 // reach.
 constexpr int kRivalSteps = 4;
+// The best turned start's rounds: far more than a polish from the turned
+// search takes (a few), a bound on a walk that would not end.
+constexpr int kBestRounds = 64;
 
 }  // namespace
 
@@ -58,25 +61,49 @@ bool polish_turned_starts(Run &run, real *starts, value *values, uint32_t start_
             q[kAngle] = angle;
             return run.evaluate(q, v);
         };
-        for (int round = 0; k == 0 || round < kRivalSteps; ++round) {
+        // The cheap moves first, each taken while it is better: the nearest
+        // poses an axis at a time (the corners a pixel away, the next size
+        // either way at the corner that keeps the centre, the angle by the
+        // turn that moves the rim a pixel), then that turn halved twice;
+        // only where none is better, a step of the descent over positions
+        // and sizes (a hundred or so evaluations).
+        for (int round = 0; round < (k == 0 ? kBestRounds : kRivalSteps); ++round) {
+            const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, scale);
             SizeWindow w;
             window_from_table(im.scales, im.scale_count, scale, &w);
+            // The rim's pixel at this footprint: 360 / pi over its diagonal.
+            real unit = real_ratio(1145916, 10000 * uint64_t(diagonal_of(f)));
+            int32_t bx = x, by = y;
+            real bs = scale, ba = angle;
+            value bv = fx;
+            const auto consider = [&](int32_t qx, int32_t qy, real qs, real qa) {
+                if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) return true;
+                real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
+                q[kAngle] = qa;
+                value v;
+                if (!run.evaluate(q, &v)) return false;
+                if (v < bv) bx = qx, by = qy, bs = qs, ba = qa, bv = v;
+                return true;
+            };
+            for (int32_t c = 0; c < 9; ++c)
+                if (c != 4 && !consider(x + c % 3 - 1, y + c / 3 - 1, scale, angle)) return false;
+            for (int32_t side = -1; side <= 1; side += 2) {
+                if (!w.valid[kSizeSteps + side]) continue;
+                const real gs = w.scale[kSizeSteps + side];
+                const Footprint g = footprint_of(im.tmpl.width, im.tmpl.height, gs);
+                if (!consider(x + ((f.w - g.w) >> 1), y + ((f.h - g.h) >> 1), gs, angle)) return false;
+            }
+            for (int halving = 0; halving < 3 && !(bv < fx); ++halving, unit = unit * real(0.5))
+                for (int sign = -1; sign <= 1; sign += 2)
+                    if (!consider(x, y, scale, sign < 0 ? angle - unit : angle + unit)) return false;
+            if (bv < fx) {
+                x = bx, y = by, scale = bs, angle = ba, fx = bv;
+                continue;
+            }
             if (k > 0) w.shifted = kShiftedSteps;
             const Step st = descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
             if (st == Step::kStopped) return false;
-            bool moved = st == Step::kMoved;
-            // The rim's pixel at this footprint: 360 / pi over its diagonal.
-            const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, scale);
-            real unit = real_ratio(1145916, 10000 * uint64_t(diagonal_of(f)));
-            for (int halving = 0; halving < 3 && !moved; ++halving, unit = unit * real(0.5))
-                for (int sign = -1; sign <= 1 && !moved; sign += 2) {
-                    real q[kMaxDim] = {real_from_int(x), real_from_int(y), scale};
-                    q[kAngle] = sign < 0 ? angle - unit : angle + unit;
-                    value v;
-                    if (!run.evaluate(q, &v)) return false;
-                    if (v < fx) angle = q[kAngle], fx = v, moved = true;
-                }
-            if (!moved) break;
+            if (st == Step::kStayed) break;
         }
         start[0] = real_from_int(x);
         start[1] = real_from_int(y);

@@ -10,11 +10,14 @@ namespace {
 
 // A footprint's rings are at most kMaxRings - 1 (ring_map()); a pixel
 // outside them adds to the slot kNoRing, which nothing reads.
-constexpr int32_t kMaxRings = 254;
+constexpr int32_t kMaxRings = 32;
 constexpr uint8_t kNoRing = kMaxRings;
 // A descent's steps at a level: a candidate from the level above is within
 // about a pixel, a size and an angle step of its minimum there.
 constexpr int kClimbSteps = 6;
+// The rank's grid step (2, every other position, found 9 points fewer of
+// the user set turned; kept for what it documents, and 1).
+constexpr int32_t kRankStride = 1;
 // 360 / pi degrees in Q16.16: the turn (degrees) that moves the rim of a
 // footprint of diagonal d a pixel is this over d.
 constexpr int64_t kRimTurnQ16 = 7509932;
@@ -30,8 +33,9 @@ void sort_by_error(TurnedCandidate *list, uint32_t n) {
 }
 
 uint32_t isqrt(uint64_t v) {
-    uint64_t r = 0, bit = uint64_t(1) << 62;
-    while (bit > v) bit >>= 2;
+    if (v == 0) return 0;
+    // The highest power of four at most v, then a bit of the root a step.
+    uint64_t r = 0, bit = uint64_t(1) << ((63 - __builtin_clzll(v)) & ~1);
     while (bit != 0) {
         if (v >= r + bit) {
             v -= r + bit;
@@ -62,51 +66,79 @@ int32_t ring_map(int32_t w, int32_t h, uint8_t *rings) {
     return int32_t((r - 1) / (2 * g) + 1);
 }
 
-// The rings' sums of a w x h patch (rows stride apart).
+// The rings' sums and sums of squares of a w x h patch (rows stride
+// apart), into sums[2 * ring] and sums[2 * ring + 1].
 void ring_sums(const uint8_t *p, size_t stride, const uint8_t *rings, int32_t w, int32_t h,
-               uint32_t *sums) {
+               uint64_t *sums) {
     for (int32_t j = 0; j < h; ++j, p += stride) {
         const uint8_t *rr = rings + size_t(j) * size_t(w);
-        for (int32_t i = 0; i < w; ++i) sums[rr[i]] += p[i];
+        for (int32_t i = 0; i < w; ++i) {
+            uint64_t *at = sums + 2 * size_t(rr[i]);
+            at[0] += p[i], at[1] += uint32_t(p[i]) * p[i];
+        }
     }
 }
 
-// The rank's comparison of the scene's ring means with the template's, the
-// means in Q8 (a ring's sum times its count's Q24 reciprocal) and weighted
-// by the rings' pixels: the SSD of the means over the pixels, or the
-// zero-mean objective's mismatch of their correlation. The template's
-// side is made once a footprint size (set()).
+// The rank's comparison of the scene with the template by their rings: each
+// ring's mean m and spread (standard deviation) d, in Q8, a ring's sums
+// times its count's Q24 reciprocal. A turn about the centre moves pixels
+// along their rings, and any pairing of a ring's n pixels with another set
+// of n differs by at least n ((m - m')^2 + (d - d')^2) in squares: so
+//   SSD: sum_k n_k ((m_k - m'_k)^2 + (d_k - d'_k)^2) / n
+// is at most the turned footprint's SSD over the rings' pixels, and for the
+// zero-mean objective, with m centred on the disc's mean,
+//   rho = sum_k n_k (m_k m'_k + d_k d'_k) / sqrt(sum_k n_k (m_k^2 + d_k^2) ...)
+// is at least its correlation (the scene's and template's centred sums of
+// squares are the sums under the root): the objective's error at rho is a
+// bound no turn beats, up to resampling. The template's side is made once
+// a footprint size (set()).
 struct RingProfile {
     int32_t n = 0;
     uint32_t counts[kMaxRings + 1] = {};
     uint32_t inverse[kMaxRings] = {};  // round(2^24 / count)
     int64_t mt[kMaxRings] = {};        // the template's means (Q8), centred when zero-mean
+    int64_t dt[kMaxRings] = {};        // its spreads (Q8)
     uint64_t total = 0, tt = 0;
 
-    void set(const uint32_t *tsum, int32_t rings, bool zero_mean) {
+    // A ring's mean and spread (Q8) from its sum and sum of squares.
+    void moments(int32_t k, uint64_t sum, uint64_t sum_sq, int64_t *m, int64_t *d) const {
+        // Sums below 2^42 (a ring of at most 2^26 pixels): the products fit.
+        *m = (int64_t(sum) * inverse[k]) >> 16;
+        const int64_t squares = int64_t((sum_sq >> 4) * inverse[k] >> 4);  // Q16
+        const int64_t v = squares - *m * *m;
+        *d = v > 0 ? int64_t(isqrt(uint64_t(v))) : 0;
+    }
+
+    void set(const uint64_t *tsums, int32_t rings, bool zero_mean) {
         n = rings, total = 0, tt = 0;
         int64_t sum_t = 0;
         for (int32_t k = 0; k < n; ++k) {
             const uint32_t c = counts[k] == 0 ? 1 : counts[k];
             inverse[k] = uint32_t(((uint64_t(1) << 24) + c / 2) / c);
-            mt[k] = (int64_t(tsum[k]) * inverse[k]) >> 16;
+            moments(k, tsums[2 * k], tsums[2 * k + 1], &mt[k], &dt[k]);
             total += counts[k], sum_t += mt[k] * counts[k];
         }
         if (!zero_mean || total == 0) return;
         const int64_t mean_t = sum_t / int64_t(total);
-        for (int32_t k = 0; k < n; ++k) mt[k] -= mean_t, tt += uint64_t(mt[k] * mt[k]) * counts[k];
+        for (int32_t k = 0; k < n; ++k)
+            mt[k] -= mean_t, tt += uint64_t(mt[k] * mt[k] + dt[k] * dt[k]) * counts[k];
     }
 
-    value error(const uint32_t *scene, const ErrorTerms &terms) const {
+    // The scene's rings' sums and sums of squares, ring k's at [k * stride].
+    value error(const uint32_t *sums, const uint64_t *squares, size_t stride,
+                const ErrorTerms &terms) const {
         if (total == 0) return value_unmatched();
-        int64_t ms[kMaxRings];
+        int64_t ms[kMaxRings], ds[kMaxRings];
         int64_t sum_s = 0;
-        for (int32_t k = 0; k < n; ++k) ms[k] = (int64_t(scene[k]) * inverse[k]) >> 16, sum_s += ms[k] * counts[k];
+        for (int32_t k = 0; k < n; ++k) {
+            moments(k, sums[size_t(k) * stride], squares[size_t(k) * stride], &ms[k], &ds[k]);
+            sum_s += ms[k] * counts[k];
+        }
         if (!Error::moments(terms)) {
             uint64_t ssd = 0;
             for (int32_t k = 0; k < n; ++k) {
-                const int64_t d = ms[k] - mt[k];
-                ssd += uint64_t(d * d) * counts[k];
+                const int64_t a = ms[k] - mt[k], b = ds[k] - dt[k];
+                ssd += uint64_t(a * a + b * b) * counts[k];
             }
             return value_ratio(ssd, total << 16);
         }
@@ -114,8 +146,9 @@ struct RingProfile {
         uint64_t aa = 0;
         int64_t at = 0;
         for (int32_t k = 0; k < n; ++k) {
-            const int64_t ds = ms[k] - mean_s;
-            aa += uint64_t(ds * ds) * counts[k], at += ds * mt[k] * int64_t(counts[k]);
+            const int64_t a = ms[k] - mean_s;
+            aa += uint64_t(a * a + ds[k] * ds[k]) * counts[k];
+            at += (a * mt[k] + ds[k] * dt[k]) * int64_t(counts[k]);
         }
         return value_mismatch(terms.scale, at, aa, tt);
     }
@@ -123,7 +156,7 @@ struct RingProfile {
 
 }  // namespace
 
-static_assert(sizeof(TurnedCandidate) <= 24 && sizeof(value) == sizeof(evoreg_error) &&
+static_assert(TurnedSearch::kBatch == 16 && kMaxRings == 32 && sizeof(TurnedCandidate) <= 24 && sizeof(value) == sizeof(evoreg_error) &&
                   TurnedSearch::kRanked == 128 &&
                   TurnedSearch::kKept * (kMaxLevels + 1) + EVOREG_MAX_CANDIDATES == 88 + 16,
               "EVOREG_TURNED_SEARCH_BYTES (evoreg.h) counts these");
@@ -142,6 +175,12 @@ bool TurnedSearch::carve(Arena &arena, PyramidSearch &pyramid, const ImageProble
     capacity_ = capacity < EVOREG_MAX_CANDIDATES ? capacity : EVOREG_MAX_CANDIDATES;
     const Footprint largest = pyramid.footprint_of_size(int32_t(pyramid.size_count()) - 1);
     rings_ = arena.take_array<uint8_t>(size_t(largest.w) * size_t(largest.h));
+    offsets_ = arena.take_array<size_t>(size_t(largest.w) * size_t(largest.h));
+    ring_starts_ = arena.take_array<uint32_t>(kMaxRings + 1);
+    batch_ = arena.take_array<uint32_t>(size_t(kMaxRings) * kBatch);
+    batch_squares_ = arena.take_array<uint64_t>(size_t(kMaxRings) * kBatch);
+    if (offsets_ == nullptr || ring_starts_ == nullptr || batch_ == nullptr || batch_squares_ == nullptr)
+        return false;
     scores_width_ = images.scene.width;
     scores_ = arena.take_array<value>(3 * size_t(scores_width_));
     ranked_ = arena.take_array<TurnedCandidate>(kRanked);
@@ -199,6 +238,28 @@ void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capaci
     list[at] = c;
 }
 
+template <int32_t kWidth>
+void TurnedSearch::batch_sums(const uint8_t *at, int32_t rings, const uint32_t *starts, int32_t count) {
+    // kWidth positions at once (the compiler's vectors), or one at a time
+    // for a row's last few.
+    for (int32_t k = 0; k < rings; ++k) {
+        uint32_t *sum = batch_ + size_t(k) * kBatch;
+        uint64_t *sq = batch_squares_ + size_t(k) * kBatch;
+        for (int32_t t0 = 0; t0 < count; t0 += kWidth) {
+            uint32_t s[kWidth] = {};
+            uint64_t q[kWidth] = {};
+            for (uint32_t o = starts[k]; o < starts[k + 1]; ++o) {
+                const uint8_t *p = at + offsets_[o] + size_t(t0) * kRankStride;
+                for (int32_t t = 0; t < kWidth; ++t) {
+                    const uint32_t v = p[size_t(t) * kRankStride];
+                    s[t] += v, q[t] += v * v;
+                }
+            }
+            for (int32_t t = 0; t < kWidth; ++t) sum[t0 + t] = s[t], sq[t0 + t] = q[t];
+        }
+    }
+}
+
 bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
     const ImageView &scene = pyramid_->scene_.view(level);
     const ErrorTerms &terms = *images_->terms;
@@ -225,45 +286,64 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
                                        f.w, f.h, 0, &box);
         EVOREG_ASSERT(tp != nullptr && box.w == f.w && box.h == f.h);
         if (tp == nullptr) return false;
-        uint32_t tsum[kMaxRings + 1] = {};
+        uint64_t tsum[2 * (kMaxRings + 1)] = {};
         ring_sums(tp, size_t(f.w), rings_, f.w, f.h, tsum);
         RingProfile profile;
         for (size_t k = 0; k < size_t(f.w) * size_t(f.h); ++k) ++profile.counts[rings_[k]];
         profile.set(tsum, n, Error::moments(terms));
-        const int32_t width = x1 - x0 + 1;
+        // Every position (kRankStride), its local minima over the grid.
+        const int32_t width = (x1 - x0) / kRankStride + 1, rows = (y1 - y0) / kRankStride + 1;
         EVOREG_ASSERT(width <= scores_width_);
-        const auto row_of = [&](int32_t y) { return scores_ + size_t(y % 3) * size_t(scores_width_); };
-        // Row y - 1's local minima over positions (no neighbour lower), once
-        // row y is known (y > y1: none below).
-        const auto offer_minima = [&](int32_t y) {
-            const value *mid = row_of(y - 1);
+        const auto row_of = [&](int32_t r) { return scores_ + size_t(r % 3) * size_t(scores_width_); };
+        // Grid row r - 1's local minima (no neighbour lower), once row r is
+        // known (r == rows: none below).
+        const auto offer_minima = [&](int32_t r) {
+            const value *mid = row_of(r - 1);
             for (int32_t i = 0; i < width; ++i) {
                 if (ranked_count_ == kRanked && !(mid[i] < ranked_[kRanked - 1].error)) continue;
                 bool minimum = true;
-                for (int32_t r = y - 2; r <= y && minimum; ++r) {
-                    if (r < y0 || r > y1) continue;
-                    const value *row = row_of(r);
+                for (int32_t q = r - 2; q <= r && minimum; ++q) {
+                    if (q < 0 || q >= rows) continue;
+                    const value *row = row_of(q);
                     for (int32_t k = i - 1; k <= i + 1 && minimum; ++k)
-                        if (k >= 0 && k < width && (r != y - 1 || k != i) && row[k] < mid[i]) minimum = false;
+                        if (k >= 0 && k < width && (q != r - 1 || k != i) && row[k] < mid[i]) minimum = false;
                 }
-                if (minimum) offer(ranked_, &ranked_count_, kRanked, {x0 + i, y - 1, size, 0, mid[i]}, level, 1);
+                if (minimum)
+                    offer(ranked_, &ranked_count_, kRanked,
+                          {x0 + kRankStride * i, y0 + kRankStride * (r - 1), size, 0, mid[i]}, level, 1);
             }
         };
+        // The disc's pixels as offsets in the scene, ring by ring, so that
+        // kBatch positions of a row add each pixel at once.
+        uint32_t *starts = ring_starts_;
+        for (int32_t k = 0; k <= n; ++k) starts[k] = 0;
+        for (int32_t k = 0; k < n; ++k) starts[k + 1] = starts[k] + profile.counts[k];
+        for (int32_t j = 0; j < f.h; ++j)
+            for (int32_t i = 0; i < f.w; ++i) {
+                const uint8_t ring = rings_[size_t(j) * size_t(f.w) + size_t(i)];
+                if (ring != kNoRing) offsets_[starts[ring]++] = size_t(j) * scene.stride + size_t(i);
+            }
+        for (int32_t k = n; k > 0; --k) starts[k] = starts[k - 1];
+        starts[0] = 0;
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
-        for (int32_t y = y0; y <= y1; ++y) {
+        for (int32_t r = 0; r < rows; ++r) {
             if (!run.charge(uint64_t(width) * area)) return false;
             run.count_coarse(uint64_t(width));
-            value *row = row_of(y);
-            uint32_t sums[kMaxRings + 1];
-            for (int32_t i = 0; i < width; ++i) {
-                for (int32_t k = 0; k < n; ++k) sums[k] = 0;
-                sums[kNoRing] = 0;
-                ring_sums(scene.row(y) + (x0 + i), scene.stride, rings_, f.w, f.h, sums);
-                row[i] = profile.error(sums, terms);
+            value *row = row_of(r);
+            const uint8_t *line = scene.row(y0 + kRankStride * r) + x0;
+            for (int32_t i0 = 0; i0 < width; i0 += kBatch) {
+                const int32_t nb = width - i0 < kBatch ? width - i0 : kBatch;
+                const uint8_t *at = line + size_t(i0) * kRankStride;
+                if (nb == kBatch)
+                    batch_sums<kBatch>(at, n, starts, kBatch);
+                else
+                    batch_sums<1>(at, n, starts, nb);
+                for (int32_t b = 0; b < nb; ++b)
+                    row[i0 + b] = profile.error(batch_ + b, batch_squares_ + b, kBatch, terms);
             }
-            if (y > y0) offer_minima(y);
+            if (r > 0) offer_minima(r);
         }
-        offer_minima(y1 + 1);
+        offer_minima(rows);
     }
     return true;
 }
@@ -419,6 +499,7 @@ bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c) {
     }
     return true;
 }
+
 
 bool TurnedSearch::search(Run &run) {
     count_ = 0;

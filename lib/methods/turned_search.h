@@ -5,13 +5,16 @@
 // each footprint size has a home level, the coarsest at which it keeps
 // min_side pixels) and works band by band, a band the sizes of one home:
 //  1. Rank. At the home level every position at which the footprint lies
-//     inside the scene is compared with the template by the means of rings
-//     one pixel wide about the footprint's centre, within its inscribed
-//     circle: a turn about the centre moves pixels along their rings, so
-//     the comparison needs no angle. The rings' means are compared as the
-//     objective compares pixels (SSD of the means, or their zero-mean
-//     correlation, weighted by the rings' pixels). The local minima over
-//     positions, the best kRanked of the band, go on.
+//     inside the scene is compared with the template by rings one pixel
+//     wide about the footprint's centre, within its inscribed circle: a
+//     turn about the centre moves pixels along their rings, so the
+//     comparison needs no angle. Each ring's mean and spread bound what any
+//     turn can do (the SSD of two sets of n values is at least n times the
+//     squared differences of their means and of their spreads), and the
+//     objective's error at that bound ranks the positions (RingProfile in
+//     the .cpp). The local minima over positions, the best kRanked of the
+//     band, go on. (The means alone found 21 points fewer of the user set
+//     turned.)
 //  2. Turn. Each ranked position is evaluated with the footprint turned by
 //     every angle of the range a step apart that moves the footprint's rim
 //     about a pixel at that level (360 / pi over its diagonal, degrees);
@@ -107,7 +110,18 @@ private:
     TurnedRoom *room_ = nullptr;
     int32_t angle_min_ = 0, angle_max_ = 0;  // Q16.16 degrees
     bool full_turn_ = false;
-    uint8_t *rings_ = nullptr;  // a footprint's ring of each pixel (kNoRing: none)
+    // The rank's: kBatch positions of a row compared at once.
+public:
+    static constexpr int32_t kBatch = 16;
+
+private:
+    template <int32_t kWidth>
+    void batch_sums(const uint8_t *at, int32_t rings, const uint32_t *starts, int32_t count);
+    uint8_t *rings_ = nullptr;    // a footprint's ring of each pixel (kNoRing: none)
+    size_t *offsets_ = nullptr;   // its disc's pixels in the scene, ring by ring
+    uint32_t *ring_starts_ = nullptr;
+    uint32_t *batch_ = nullptr;          // kBatch sums a ring
+    uint64_t *batch_squares_ = nullptr;  // and sums of squares
     value *scores_ = nullptr;   // three rows of rank scores
     int32_t scores_width_ = 0;
     TurnedCandidate *ranked_ = nullptr;
