@@ -24,9 +24,6 @@ constexpr int kBestRounds = 64;
 
 }  // namespace
 
-namespace {
-
-// Best first again: a polished start may have overtaken another.
 void sort_starts(real *starts, value *values, uint32_t n) {
     for (uint32_t k = 1; k < n; ++k)
         for (uint32_t j = k; j > 0 && values[j] < values[j - 1]; --j) {
@@ -40,8 +37,6 @@ void sort_starts(real *starts, value *values, uint32_t n) {
             values[j - 1] = t;
         }
 }
-
-}  // namespace
 
 bool polish_turned_starts(Run &run, real *starts, value *values, uint32_t start_count) {
     const Problem &p = run.problem();

@@ -16,6 +16,10 @@ namespace evoreg {
 // with its scales (else it does nothing). False if the run stopped.
 bool polish_starts(Run &run, real *starts, value *values, uint32_t count);
 
+// The first n starts sorted best first (a polished start may have overtaken
+// another; equal values keep their order).
+void sort_starts(real *starts, value *values, uint32_t n);
+
 // The same for a problem with the angle (its fourth coordinate, degrees):
 // the descent over positions and sizes at the start's angle, then the angle
 // a step either way (the turn that moves the footprint's rim a pixel, half

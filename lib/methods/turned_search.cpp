@@ -15,6 +15,10 @@ constexpr uint8_t kNoRing = kMaxRings;
 // A descent's steps at a level: a candidate from the level above is within
 // about a pixel, a size and an angle step of its minimum there.
 constexpr int kClimbSteps = 6;
+// Below the home level, the best kCoupled of a band's candidates also
+// descend over all 80 neighbours (a turn with a shift or a size: the
+// valleys an axis at a time stalls in).
+constexpr uint32_t kCoupled = 2;
 // The rank's grid step (2, every other position, found 9 points fewer of
 // the user set turned; kept for what it documents, and 1).
 constexpr int32_t kRankStride = 1;
@@ -157,8 +161,8 @@ struct RingProfile {
 }  // namespace
 
 static_assert(TurnedSearch::kBatch == 16 && kMaxRings == 32 && sizeof(TurnedCandidate) <= 24 && sizeof(value) == sizeof(evoreg_error) &&
-                  TurnedSearch::kRanked == 128 &&
-                  TurnedSearch::kKept * (kMaxLevels + 1) + EVOREG_MAX_CANDIDATES == 88 + 16,
+                  TurnedSearch::kRanked == 256 &&
+                  TurnedSearch::kKept * (kMaxLevels + 1) + EVOREG_MAX_CANDIDATES == 176 + 16,
               "EVOREG_TURNED_SEARCH_BYTES (evoreg.h) counts these");
 
 size_t TurnedSearch::bytes(int32_t scene_w, int32_t fw_max, int32_t fh_max) {
@@ -501,6 +505,7 @@ bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c) {
 }
 
 
+
 bool TurnedSearch::search(Run &run) {
     count_ = 0;
     const int levels = pyramid_->plan_.levels;
@@ -511,9 +516,10 @@ bool TurnedSearch::search(Run &run) {
         if (first > last) continue;
         if (!rank(run, b, first, last)) return false;
         if (!turn(run, b, kept, &band_count_[b])) return false;
-        // At the home level every neighbour; below, an axis at a time, the
-        // candidates best first again after each level and the best
-        // kCarried carried on (the finer a level, the surer its errors).
+        // At the home level every neighbour; below, an axis at a time (and
+        // the best kCoupled every neighbour again), the candidates best
+        // first after each level and the best kCarried carried on (the
+        // finer a level, the surer its errors).
         for (uint32_t k = 0; k < band_count_[b]; ++k)
             if (!descend(run, b, kept[k])) return false;
         for (int level = b - 1; level >= 0; --level) {
@@ -521,6 +527,9 @@ bool TurnedSearch::search(Run &run) {
                 kept[k].x *= 2, kept[k].y *= 2;
                 if (!refine(run, level, kept[k])) return false;
             }
+            sort_by_error(kept, band_count_[b]);
+            for (uint32_t k = 0; k < band_count_[b] && k < kCoupled; ++k)
+                if (!descend(run, level, kept[k])) return false;
             sort_by_error(kept, band_count_[b]);
             if (band_count_[b] > kCarried) band_count_[b] = kCarried;
         }

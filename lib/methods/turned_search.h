@@ -52,12 +52,12 @@ struct TurnedCandidate {
 class TurnedSearch {
 public:
     // Ranked positions a band turns, and candidates a band keeps.
-    static constexpr uint32_t kRanked = 128;
-    static constexpr uint32_t kKept = 8;
+    static constexpr uint32_t kRanked = 256;
+    static constexpr uint32_t kKept = 16;
     // The turn's kept candidates are 2 level pixels apart at least.
     static constexpr int32_t kKeptApart = 2;
     // Candidates a band carries on below its home level, each level.
-    static constexpr uint32_t kCarried = 4;
+    static constexpr uint32_t kCarried = 8;
 
     // Scratch beyond the pyramid's (EVOREG_TURNED_SEARCH_BYTES): the rank's
     // ring map and rows of scores, the ranked list, the bands' candidates

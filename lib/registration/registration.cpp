@@ -4,6 +4,7 @@
 #include "../kernels/box_filter.h"
 #include "../kernels/mask.h"
 #include "../methods/polish.h"
+#include "../optim/nelder_mead.h"
 #include "../common/footprint_sizes.h"
 
 namespace evoreg {
@@ -255,20 +256,113 @@ bool Registration::progress(void *ctx, uint32_t used, value best_f, const real *
     return r.cfg_.progress(r.cfg_.progress_user, &p) != 0;
 }
 
-void Registration::preprocess_turned(Run &run) {
-    if (!turned_search_.search(run)) return;
-    start_count_ = 0;
-    for (uint32_t i = 0; i < turned_search_.count(); ++i) {
+real Registration::table_scale(real s) const {
+    SizeWindow w;
+    window_from_table(pyramid_.scales(), pyramid_.size_count(), s, &w);
+    const real t = w.scale[kSizeSteps];
+    return footprint_of(tmpl_.width, tmpl_.height, t) == footprint_of(tmpl_.width, tmpl_.height, s) ? t : s;
+}
+
+bool Registration::small_turns() const {
+    // Within kSmallTurn of 0 both ways, a home-level footprint's rim
+    // (radius about 8 px at a short side under 2 min_side) moves at most two
+    // of its pixels: the unturned search still finds the place.
+    const real limit = real(kSmallTurn);
+    return real_from_api(cfg_.angle_min) >= -limit && real_from_api(cfg_.angle_max) <= limit;
+}
+
+real *Registration::start_at(int32_t x, int32_t y, int32_t size) {
+    real *p = starts_ + start_count_ * kMaxDim;
+    p[0] = real_from_int(x);
+    p[1] = real_from_int(y);
+    p[2] = pyramid_.scale_of(size);
+    return p;
+}
+
+bool Registration::unturned_starts(Run &run) {
+    // The unturned pyramid's candidates, each at its best angle of the range
+    // a rim's pixel apart.
+    if (!pyramid_.search(run)) return false;
+    const real lo = real_from_api(cfg_.angle_min), hi = real_from_api(cfg_.angle_max);
+    for (uint32_t i = 0; i < pyramid_.count() && start_count_ < EVOREG_MAX_CANDIDATES; ++i) {
+        const Candidate &c = pyramid_.candidate(i);
+        real *x = start_at(c.x, c.y, c.size);
+        const real unit = real_ratio(1145916, 10000 * uint64_t(diagonal_of(pyramid_.footprint_of_size(c.size))));
+        value best = value_worst();
+        real best_angle = lo;
+        for (real a = lo;; a = a + unit) {
+            if (a > hi) a = hi;
+            x[kAngle] = a;
+            value v;
+            if (!run.evaluate(x, &v)) return false;
+            if (v < best) best = v, best_angle = a;
+            if (!(a < hi)) break;
+        }
+        x[kAngle] = best_angle;
+        start_values_[start_count_++] = best;
+    }
+    return true;
+}
+
+bool Registration::turned_starts(Run &run) {
+    if (!turned_search_.search(run)) return false;
+    for (uint32_t i = 0; i < turned_search_.count() && start_count_ < EVOREG_MAX_CANDIDATES; ++i) {
         const TurnedCandidate &c = turned_search_.candidate(i);
-        real *x = starts_ + start_count_ * kMaxDim;
-        x[0] = real_from_int(c.x);
-        x[1] = real_from_int(c.y);
-        x[2] = pyramid_.scale_of(c.size);
+        real *x = start_at(c.x, c.y, c.size);
         x[kAngle] = real_from_api(angle_to_api(c.angle));
-        if (!run.evaluate(x, &start_values_[start_count_])) break;
+        if (!run.evaluate(x, &start_values_[start_count_])) return false;
         ++start_count_;
     }
-    if (start_count_ == 0 || !polish_turned_starts(run, starts_, start_values_, start_count_)) return;
+    return true;
+}
+
+bool Registration::polish_turned(Run &run) {
+    // Best first, polished; then a Nelder-Mead simplex from the best (its
+    // five vertices follow a valley the polish's moves, an axis or a turn
+    // at a time, would stall in), polished again where it gained.
+    sort_starts(starts_, start_values_, start_count_);
+    if (start_count_ == 0 || !polish_turned_starts(run, starts_, start_values_, start_count_)) return false;
+    const Problem &p = run.problem();
+    const Footprint f = footprint_of(tmpl_.width, tmpl_.height, starts_[2]);
+    real step[kMaxDim], tolerance[kMaxDim];
+    step[0] = step[1] = real(2);
+    step[2] = starts_[2] * real(0.02);
+    step[kAngle] = real(2) * real_ratio(1145916, 10000 * uint64_t(diagonal_of(f)));
+    axis_tolerances(p, real(1), real_from_api(cfg_.simplex.tolerance_s), tolerance);
+    NelderMead nm(run);
+    if (!nm.start(starts_, step)) return false;
+    while (!nm.converged(tolerance))
+        if (!nm.iterate(value(0))) return false;
+    if (!(run.best_f() < start_values_[0])) return true;
+    for (int d = 0; d < p.dim; ++d) starts_[d] = run.best_x()[d];
+    start_values_[0] = run.best_f();
+    return polish_turned_starts(run, starts_, start_values_, 1);
+}
+
+bool Registration::clear_best() {
+    // The verdict's score and rival rules (evoreg.h) on the polished starts.
+    const Footprint here = footprint_of(tmpl_.width, tmpl_.height, starts_[2]);
+    const int32_t x = real_round(starts_[0]), y = real_round(starts_[1]);
+    const real score = turned_score(x, y, here, angle_of(starts_));
+    if (score < real(EVOREG_RELIABLE_SCORE)) return false;
+    for (uint32_t i = 1; i < start_count_; ++i) {
+        const real *q = starts_ + i * kMaxDim;
+        const Footprint f = footprint_of(tmpl_.width, tmpl_.height, q[2]);
+        if (same_match(f, real_round(q[0]), real_round(q[1]), here, x, y)) continue;
+        const real rival = turned_score(real_round(q[0]), real_round(q[1]), f, angle_of(q));
+        return real(1) - rival >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score);
+    }
+    return true;
+}
+
+void Registration::preprocess_turned(Run &run) {
+    // Small turns: the unturned search's places turned, and where the best
+    // is not clear of its rivals by the verdict's rules, the turned search
+    // as for any range, its candidates beside them.
+    start_count_ = 0;
+    bool ok = small_turns() ? unturned_starts(run) && polish_turned(run) : true;
+    if (ok && (!small_turns() || !clear_best())) ok = turned_starts(run) && polish_turned(run);
+    if (!ok || start_count_ == 0) return;
     run.set_starts(starts_, start_count_);
     const MethodSpec &spec = *method_spec(cfg_.method);
     if (spec.near_starts != nullptr) spec.near_starts(run, tmpl_.width, tmpl_.height);
@@ -354,6 +448,10 @@ evoreg_status Registration::run(evoreg_result *result) {
 
     evoreg_result r;
     r.pose = pose_of(run.best_x());
+    // A turned run's simplex moves the scale within a footprint's interval:
+    // the result names the footprint by the size table's scale for it (the
+    // same footprint, so the same error), as an unturned run's polish does.
+    if (turns_ && use_pyramid_) r.pose.s = real_to_api(table_scale(run.best_x()[2]));
     r.error = value_to_api(run.best_f());
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, run.best_x()[2]);
     r.fw = f.w;

@@ -79,6 +79,24 @@ private:
     // With rotation: the turned search's candidates in place of the
     // pyramid's, polished over the angle too.
     void preprocess_turned(Run &run);
+    // Whether the angle range lies within kSmallTurn degrees of 0: then the
+    // unturned pyramid search finds the places and each is turned.
+    bool small_turns() const;
+    // The size table's scale of s's footprint (s if the table has none).
+    real table_scale(real s) const;
+    // Starts from the unturned pyramid (each at its best angle), or from the
+    // turned search, added to starts_; false if the run stopped.
+    bool unturned_starts(Run &run);
+    // The next start's place: corner and the size table's scale.
+    real *start_at(int32_t x, int32_t y, int32_t size);
+    bool turned_starts(Run &run);
+    // The starts sorted and polished over the angle too, then a simplex
+    // from the best; false if the run stopped.
+    bool polish_turned(Run &run);
+    // Whether the best start scores as reliable and clear of the best start
+    // well separated from it (the verdict's score and rival rules).
+    bool clear_best();
+    static constexpr double kSmallTurn = 15.0;
     void verdict(Run &run, evoreg_result *r);
     // With rotation (registration_verdict.cpp).
     void verdict_turned(Run &run, evoreg_result *r);
