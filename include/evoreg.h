@@ -1023,7 +1023,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
                            3u * ((size_t)(fw_max) + (size_t)(fh_max)) + 9u))
 #define EVOREG_TURNED_SEARCH_BYTES(scene_w, fw_max, fh_max)                              \
     (EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max)) +                             \
-     EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max) * sizeof(size_t)) + 144u +     \
+     EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max) * sizeof(size_t)) + 144u + 1856u + \
      32u * 16u * 12u +                                                                   \
      EVOREG_ROUND_UP_(3u * (size_t)(scene_w) * sizeof(evoreg_error)) + 256u * 24u +     \
      (176u + 16u) * 24u)
@@ -1057,13 +1057,10 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * PYRAMID and auto) adds its rows of prefix sums:
  *   EVOREG_ZNCC_BYTES(scene_w) */
 #define EVOREG_ZNCC_BYTES(scene_w) (EVOREG_ROUND_UP_(((size_t)(scene_w) + 2u) * 24u) + 64u)
-/* A swarm's particle: three points of four coordinates (three in a
- * library built with EVOREG_ROTATION 0, which a program linking it must
- * define too), an error and an index. */
+/* A swarm's particle: three points of four coordinates (x, y, s, angle),
+ * an error and an index. */
 #ifdef EVOREG_FIXED_POINT
 #define EVOREG_AGENT_BYTES_ 64u  /* Q16.16 genes and a 64-bit error */
-#elif defined(EVOREG_ROTATION) && EVOREG_ROTATION == 0
-#define EVOREG_AGENT_BYTES_ 48u
 #else
 #define EVOREG_AGENT_BYTES_ 56u
 #endif
@@ -1089,9 +1086,9 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * library's struct for the build and the pointer size (static_assert in
  * registration.cpp, within 64 bytes of it on the builds it is tested on). */
 #ifdef EVOREG_FIXED_POINT
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1928u + 176u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1928u + 177u * sizeof(void *))
 #else
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1744u + 176u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1744u + 177u * sizeof(void *))
 #endif
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes)                         \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + EVOREG_STATE_BYTES + (size_t)(cache_bytes) + \

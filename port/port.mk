@@ -67,7 +67,7 @@ $(foreach cpu,$(PORT_CPUS),$(eval $(call port_cpu,$(cpu))))
 # differ from the whole library's objects; the rest are shared.
 # Each with the paper's objective alone (-DEVOREG_OBJECTIVES), and auto with
 # the zero-mean one alone (auto-zncc); none with the template mask
-# (-DEVOREG_MASKS=0).
+# (-DEVOREG_MASKS=0) or rotation (-DEVOREG_ROTATION=0).
 PORT_METHODS := auto exhaustive simplex annealing genetic swarm auto-zncc
 PORT_ENUM_auto := EVOREG_METHOD_AUTO
 PORT_ENUM_auto-zncc := EVOREG_METHOD_AUTO
@@ -79,7 +79,7 @@ PORT_ENUM_swarm := EVOREG_METHOD_SWARM
 PORT_OBJECTIVE = $(if $(filter %-zncc,$(1)),EVOREG_OBJECTIVE_ZNCC,EVOREG_OBJECTIVE_SSD)
 # The sources that name a method or objective set, or ask the run's
 # objective (whose code an SSD-only build leaves out).
-PORT_SET_SOURCES := $(shell grep -lE 'EVOREG_METHODS|method_built|default_method|objective_built|default_objective|objective_in_build|zero_mean|Error::|kMaskBuilt|masked' $(LIB_SOURCES))
+PORT_SET_SOURCES := $(shell grep -lE 'EVOREG_METHODS|method_built|default_method|objective_built|default_objective|objective_in_build|zero_mean|Error::|kMaskBuilt|masked|kRotationBuilt|kMaskedSumsBuilt|turns' $(LIB_SOURCES))
 PORT_LINK = $(PORT_CXX) -mcpu=$(1) $(PORT_FLAGS) -nostdlib -T port/target/cm.ld -Wl,--gc-sections
 
 # $(1): core, $(2): method
@@ -88,7 +88,7 @@ $(BUILD_ROOT)/port/$(1)/only-$(2)/%.o: %.cpp
 	@mkdir -p $$(@D)
 	@$$(if $$(Q),echo "  ARMCXX  $$< ($(1), $(2) only)")
 	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DEVOREG_METHODS=$$(PORT_ENUM_$(2)) \
-	  -DEVOREG_OBJECTIVES=$$(call PORT_OBJECTIVE,$(2)) -DEVOREG_MASKS=0 $$(DEPFLAGS) -c $$< -o $$@
+	  -DEVOREG_OBJECTIVES=$$(call PORT_OBJECTIVE,$(2)) -DEVOREG_MASKS=0 -DEVOREG_ROTATION=0 $$(DEPFLAGS) -c $$< -o $$@
 
 $(BUILD_ROOT)/port/$(1)/only-$(2)/libevoreg-q16.a: $$(filter-out $$(PORT_SET_SOURCES:%.cpp=$(BUILD_ROOT)/port/$(1)/%.o),$$(PORT_LIB_OBJECTS_$(1))) \
 		$$(PORT_SET_SOURCES:%.cpp=$(BUILD_ROOT)/port/$(1)/only-$(2)/%.o) FORCE_PORT

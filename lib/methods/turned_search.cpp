@@ -37,9 +37,10 @@ void sort_by_error(TurnedCandidate *list, uint32_t n) {
 }
 
 uint32_t isqrt(uint64_t v) {
-    if (v == 0) return 0;
-    // The highest power of four at most v, then a bit of the root a step.
-    uint64_t r = 0, bit = uint64_t(1) << ((63 - __builtin_clzll(v)) & ~1);
+    // The highest power of four at most v (from 2^30 below 2^32: a scene's
+    // sums), then a bit of the root a step.
+    uint64_t r = 0, bit = (v >> 32) != 0 ? uint64_t(1) << 62 : uint64_t(1) << 30;
+    while (bit > v) bit >>= 2;
     while (bit != 0) {
         if (v >= r + bit) {
             v -= r + bit;
@@ -83,6 +84,8 @@ void ring_sums(const uint8_t *p, size_t stride, const uint8_t *rings, int32_t w,
     }
 }
 
+}  // namespace
+
 // The rank's comparison of the scene with the template by their rings: each
 // ring's mean m and spread (standard deviation) d, in Q8, a ring's sums
 // times its count's Q24 reciprocal. A turn about the centre moves pixels
@@ -96,13 +99,21 @@ void ring_sums(const uint8_t *p, size_t stride, const uint8_t *rings, int32_t w,
 // squares are the sums under the root): the objective's error at rho is a
 // bound no turn beats, up to resampling. The template's side is made once
 // a footprint size (set()).
+// In the workspace (1.6 KB: no firmware's stack need hold it).
 struct RingProfile {
-    int32_t n = 0;
-    uint32_t counts[kMaxRings + 1] = {};
-    uint32_t inverse[kMaxRings] = {};  // round(2^24 / count)
-    int64_t mt[kMaxRings] = {};        // the template's means (Q8), centred when zero-mean
-    int64_t dt[kMaxRings] = {};        // its spreads (Q8)
-    uint64_t total = 0, tt = 0;
+    int32_t n;
+    uint32_t counts[kMaxRings + 1];
+    uint32_t inverse[kMaxRings];  // round(2^24 / count)
+    int64_t mt[kMaxRings];        // the template's means (Q8), centred when zero-mean
+    int64_t dt[kMaxRings];        // its spreads (Q8)
+    uint64_t total, tt;
+    uint64_t tsums[2 * (kMaxRings + 1)];  // the template's rings' sums (ring_sums())
+    int64_t ms[kMaxRings], ds[kMaxRings];  // error()'s of the scene
+
+    void reset() {
+        for (uint32_t &c : counts) c = 0;
+        for (uint64_t &t : tsums) t = 0;
+    }
 
     // A ring's mean and spread (Q8) from its sum and sum of squares.
     void moments(int32_t k, uint64_t sum, uint64_t sum_sq, int64_t *m, int64_t *d) const {
@@ -113,7 +124,8 @@ struct RingProfile {
         *d = v > 0 ? int64_t(isqrt(uint64_t(v))) : 0;
     }
 
-    void set(const uint64_t *tsums, int32_t rings, bool zero_mean) {
+    // From counts and tsums.
+    void set(int32_t rings, bool zero_mean) {
         n = rings, total = 0, tt = 0;
         int64_t sum_t = 0;
         for (int32_t k = 0; k < n; ++k) {
@@ -129,10 +141,8 @@ struct RingProfile {
     }
 
     // The scene's rings' sums and sums of squares, ring k's at [k * stride].
-    value error(const uint32_t *sums, const uint64_t *squares, size_t stride,
-                const ErrorTerms &terms) const {
+    value error(const uint32_t *sums, const uint64_t *squares, size_t stride, const ErrorTerms &terms) {
         if (total == 0) return value_unmatched();
-        int64_t ms[kMaxRings], ds[kMaxRings];
         int64_t sum_s = 0;
         for (int32_t k = 0; k < n; ++k) {
             moments(k, sums[size_t(k) * stride], squares[size_t(k) * stride], &ms[k], &ds[k]);
@@ -158,9 +168,8 @@ struct RingProfile {
     }
 };
 
-}  // namespace
 
-static_assert(TurnedSearch::kBatch == 16 && kMaxRings == 32 && sizeof(TurnedCandidate) <= 24 && sizeof(value) == sizeof(evoreg_error) &&
+static_assert(sizeof(RingProfile) <= 1856 && TurnedSearch::kBatch == 16 && kMaxRings == 32 && sizeof(TurnedCandidate) <= 24 && sizeof(value) == sizeof(evoreg_error) &&
                   TurnedSearch::kRanked == 256 &&
                   TurnedSearch::kKept * (kMaxLevels + 1) + EVOREG_MAX_CANDIDATES == 176 + 16,
               "EVOREG_TURNED_SEARCH_BYTES (evoreg.h) counts these");
@@ -183,6 +192,8 @@ bool TurnedSearch::carve(Arena &arena, PyramidSearch &pyramid, const ImageProble
     ring_starts_ = arena.take_array<uint32_t>(kMaxRings + 1);
     batch_ = arena.take_array<uint32_t>(size_t(kMaxRings) * kBatch);
     batch_squares_ = arena.take_array<uint64_t>(size_t(kMaxRings) * kBatch);
+    profile_ = arena.take_array<RingProfile>(1);
+    if (profile_ == nullptr) return false;
     if (offsets_ == nullptr || ring_starts_ == nullptr || batch_ == nullptr || batch_squares_ == nullptr)
         return false;
     scores_width_ = images.scene.width;
@@ -290,11 +301,11 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
                                        f.w, f.h, 0, &box);
         EVOREG_ASSERT(tp != nullptr && box.w == f.w && box.h == f.h);
         if (tp == nullptr) return false;
-        uint64_t tsum[2 * (kMaxRings + 1)] = {};
-        ring_sums(tp, size_t(f.w), rings_, f.w, f.h, tsum);
-        RingProfile profile;
+        RingProfile &profile = *profile_;
+        profile.reset();
+        ring_sums(tp, size_t(f.w), rings_, f.w, f.h, profile.tsums);
         for (size_t k = 0; k < size_t(f.w) * size_t(f.h); ++k) ++profile.counts[rings_[k]];
-        profile.set(tsum, n, Error::moments(terms));
+        profile.set(n, Error::moments(terms));
         // Every position (kRankStride), its local minima over the grid.
         const int32_t width = (x1 - x0) / kRankStride + 1, rows = (y1 - y0) / kRankStride + 1;
         EVOREG_ASSERT(width <= scores_width_);

@@ -42,6 +42,8 @@
 
 namespace evoreg {
 
+struct RingProfile;  // the rank's template rings (turned_search.cpp)
+
 struct TurnedCandidate {
     int32_t x, y;   // the unturned footprint's corner at the current level
     int32_t size;   // index into the pyramid's footprint table
@@ -122,6 +124,7 @@ private:
     uint32_t *ring_starts_ = nullptr;
     uint32_t *batch_ = nullptr;          // kBatch sums a ring
     uint64_t *batch_squares_ = nullptr;  // and sums of squares
+    RingProfile *profile_ = nullptr;
     value *scores_ = nullptr;   // three rows of rank scores
     int32_t scores_width_ = 0;
     TurnedCandidate *ranked_ = nullptr;

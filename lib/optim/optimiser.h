@@ -21,11 +21,12 @@
 
 namespace evoreg {
 
-// x, y, s, and with rotation built the angle.
-constexpr int kMaxDim = kRotationBuilt ? 4 : 3;
-// The angle's coordinate (with rotation built; code that reads it runs
-// only then).
-constexpr int kAngle = kMaxDim - 1;
+// x, y, s and the angle, in every build: a library built without rotation
+// (EVOREG_ROTATION 0) lays out its structs as the one with it, so that the
+// objects compiled either way link together (port/port.mk's one-method
+// firmware), and only leaves the angle's code out.
+constexpr int kMaxDim = 4;
+constexpr int kAngle = 3;
 
 // The images behind a registration Problem, for the methods that search
 // them directly (the exact exhaustive's lower bound, the pyramid search).

@@ -105,7 +105,7 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
         return EVOREG_ERR_WORKSPACE;
     streams_ = g.streams;
     full_area_ = size_t(g.fw_max) * size_t(g.fh_max);
-    if (turns_) {
+    if (turning()) {
         const size_t room = turned_room_bytes(g.fw_max, g.fh_max);
         uint8_t *bytes = arena_.take_array<uint8_t>(room);
         if (bytes == nullptr) return EVOREG_ERR_WORKSPACE;
@@ -135,7 +135,7 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
         use_pyramid_ = true;
         images_.scales = pyramid_.scales();
         images_.scale_count = pyramid_.size_count();
-        if (turns_ && !turned_search_.carve(arena_, pyramid_, images_, turned_,
+        if (turning() && !turned_search_.carve(arena_, pyramid_, images_, turned_,
                                             real_from_api(cfg_.angle_min),
                                             real_from_api(cfg_.angle_max), cfg_.pyramid.candidates))
             return EVOREG_ERR_WORKSPACE;
@@ -178,7 +178,7 @@ Evaluation Registration::evaluate(int32_t x, int32_t y, real s, int32_t angle) {
 }
 
 int32_t Registration::angle_of(const real *x) const {
-    return kRotationBuilt && turns_ ? angle_q16(x[kAngle]) : 0;
+    return turning() ? angle_q16(x[kAngle]) : 0;
 }
 
 value Registration::problem_f(void *ctx, const real *x) {
@@ -229,7 +229,7 @@ evoreg_pose Registration::pose_of(const real *x) const {
 
 void Registration::set_turn(const real *x, evoreg_result *r) const {
     // x nullptr: a further match of evoreg_register_all(), unturned.
-    r->angle = real_to_api(turns_ && x != nullptr ? x[kAngle] : real(0));
+    r->angle = real_to_api(turning() && x != nullptr ? x[kAngle] : real(0));
     r->centre_x = real_to_api(real_half_of(2 * int64_t(r->pose.x) + r->fw));
     r->centre_y = real_to_api(real_half_of(2 * int64_t(r->pose.y) + r->fh));
 }
@@ -369,7 +369,7 @@ void Registration::preprocess_turned(Run &run) {
 }
 
 void Registration::preprocess(Run &run) {
-    if (kRotationBuilt && turns_) {
+    if (turning()) {
         preprocess_turned(run);
         return;
     }
@@ -451,7 +451,7 @@ evoreg_status Registration::run(evoreg_result *result) {
     // A turned run's simplex moves the scale within a footprint's interval:
     // the result names the footprint by the size table's scale for it (the
     // same footprint, so the same error), as an unturned run's polish does.
-    if (turns_ && use_pyramid_) r.pose.s = real_to_api(table_scale(run.best_x()[2]));
+    if (turning() && use_pyramid_) r.pose.s = real_to_api(table_scale(run.best_x()[2]));
     r.error = value_to_api(run.best_f());
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, run.best_x()[2]);
     r.fw = f.w;

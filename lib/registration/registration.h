@@ -149,6 +149,9 @@ private:
     // A turned footprint's pixels and mask (with rotation: turns()).
     TurnedRoom turned_;
     bool turns_ = false;
+    // Whether this run turns its footprint: a constant false in a build
+    // without rotation, so that none of its code is linked.
+    bool turning() const { return kRotationBuilt && turns_; }
     PyramidSearch pyramid_;
     TurnedSearch turned_search_;
     bool use_pyramid_ = false;

@@ -260,7 +260,7 @@ evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, u
     __builtin_memcpy(out, &first, stride);
     taken[0] = placed_of(first);
     *count = 1;
-    if (capacity == 1 || !use_pyramid_ || turns_ || first.evaluations == 0 ||
+    if (capacity == 1 || !use_pyramid_ || turning() || first.evaluations == 0 ||
         first.stop == EVOREG_STOP_CALLBACK)
         return EVOREG_OK;
     // A candidate polished in a run of its own (the config's budgets, the

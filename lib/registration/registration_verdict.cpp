@@ -205,7 +205,7 @@ __attribute__((always_inline)) inline void Registration::judge(Run &run, evoreg_
 
 // A registration's verdict.
 void Registration::verdict(Run &run, evoreg_result *r) {
-    if (kRotationBuilt && turns_)
+    if (turning())
         verdict_turned(run, r);
     else
         judge<false>(run, r, nullptr, 0);
