@@ -35,7 +35,10 @@
  * run stopped by the budget's coarse allowance before its first evaluation
  * is documented (evoreg_result.evaluations). The simplex without
  * pre-processing stepped its grid by an unchecked preprocess_factor of 0,
- * SIGFPE in the fixed build (simplex_grid_step_zero; fixed in 75eed69). */
+ * SIGFPE in the fixed build (simplex_grid_step_zero; fixed in 75eed69).
+ * The pyramid's test of each footprint size was work outside the budget's
+ * allowance, seconds for footprints far larger than the scene
+ * (pyramid_size_tests_within_allowance). */
 /* The header's static-linking section: EVOREG_CONFIG_SIZE_MIN and EVOREG_WORKSPACE_ALIGN. */
 #define EVOREG_STATIC_LINKING_ONLY
 #include <float.h>
@@ -48,6 +51,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <cmocka.h>
 
@@ -1188,6 +1192,38 @@ static void no_evaluation_only_by_pixels_or_callback(void **state) {
     assert_true(r.preprocess_pixel_comparisons <= ((uint64_t)1 << 24) + 2u * SW * SH + 1000u * 128u);
 }
 
+/* The header: with a pixel budget, the budget bounds the work outside
+ * evaluations too, "the pyramid's levels" among it, to 2^24 + budget * 2 *
+ * scene pixels units. Fails on main at fed5359: the pyramid tests every
+ * footprint size of a band for resolvability (its template resampled at
+ * the size's home level, then read twice) before it skips the size, and
+ * none of that was charged. With footprints far larger than the scene (an
+ * s_max far past the default) the top level cannot shrink them: 32 x 24
+ * scene, 8 x 6 template, s_max 512, so up to 1024 x 768 at level 2 for each
+ * of some 7000 sizes, 7 s of CPU at -O2 for one position, however small the
+ * budget. Now charged (Run::charge_reads()), the run stops by the
+ * allowance in some 60 ms. fuzz/corpus/register/bug-pyramid-size-
+ * tests-outside-allowance (and -float) are the fuzzer's cases. */
+static void pyramid_size_tests_within_allowance(void **state) {
+    (void)state;
+    test_image scene = image_random(32, 24, 32, 21), tmpl = image_random(8, 6, 8, 22);
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 32, 24, 8, 6));
+    c.budget = 1;
+    c.s_max = EVOREG_REAL(512.0);
+    c.x_max = c.x_min, c.y_max = c.y_min; /* one position: no scan reaches the allowance */
+    c.cache_slots = 1;                    /* a 12 MB workspace */
+    c.pixel_budget = UINT64_MAX;          /* so that the allowance, not it, bounds the run */
+    const clock_t start = clock();
+    const evoreg_result r = register_ok(&scene.view, &tmpl.view, &c);
+    const double seconds = (double)(clock() - start) / CLOCKS_PER_SEC;
+    check_result(&c, &r, "footprints far larger than the scene");
+    /* 0.06 s at -O2, 0.2 s at -O0 --coverage. */
+    if (seconds > 1.0) fail_msg("%.2f s of CPU for a budget of 1: work outside the allowance", seconds);
+    image_free(&tmpl);
+    image_free(&scene);
+}
+
 /* ---- Poses ------------------------------------------------------------------------------------------- */
 
 static void poses_hostile(void **state) {
@@ -1249,6 +1285,7 @@ int main(void) {
         cmocka_unit_test_setup_teardown(callback_stop_is_reported, setup, teardown),
         cmocka_unit_test_setup_teardown(simplex_grid_step_zero, setup, teardown),
         cmocka_unit_test_setup_teardown(no_evaluation_only_by_pixels_or_callback, setup, teardown),
+        cmocka_unit_test(pyramid_size_tests_within_allowance),
         cmocka_unit_test_setup_teardown(poses_hostile, setup, teardown),
         cmocka_unit_test_setup_teardown(workspace_overlaps_images, setup, teardown),
         cmocka_unit_test_setup_teardown(callback_wrecks_config, setup, teardown),

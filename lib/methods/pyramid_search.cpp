@@ -413,14 +413,20 @@ int PyramidSearch::home_level(int32_t size) const {
     return b;
 }
 
-int PyramidSearch::scan_level(int32_t size) {
+bool PyramidSearch::scan_level(Run &run, int32_t size, int *level) {
     const int home = home_level(size);
-    if (home <= 1) return home;
+    *level = home;
+    if (home <= 1) return true;
     const Footprint f = level_size(size, home);
+    // Work outside evaluations, as a scan's: every size of a band is
+    // tested, and a footprint far larger than the scene (scales far past
+    // the default s_max) is large even at the top level.
+    if (!run.charge_reads(uint64_t(f.w) * uint64_t(f.h))) return false;
     const uint8_t *t = level_template(home, f);
     EVOREG_ASSERT(t != nullptr);
     const uint8_t *m = images_->terms->masked() ? t + size_t(f.w) * size_t(f.h) : nullptr;
-    return resolvable(t, f, m) ? home : home - 1;
+    if (!resolvable(t, f, m)) *level = home - 1;
+    return true;
 }
 
 int PyramidSearch::placed_level(int32_t size) const {
@@ -690,17 +696,22 @@ bool PyramidSearch::scan_with(Run &run, int level, int home, bool placed, Candid
         const int32_t size = first + (last - first) / 2;
         first = last + 1;
         if (home_level(size) != home) continue;
+        // Sizes on a geometric grid: the local search after the scan tries
+        // the ones in between (a placed scan, of few positions, tries
+        // every size instead). Skipped before scan_level()'s test, which
+        // costs a size's template.
+        if (!placed && scales_[size] < last_scale * kScanRatio) continue;
         // Every size of a crowded band again one level down; else those
         // its home level cannot resolve; and at its placed level a size
         // that leaves a coarse level few positions, at those inside the
         // scene (where it is cheap).
-        if (placed ? !(level < home && placed_level(size) == level)
-                   : !(widen_ && level < home) && scan_level(size) != level)
-            continue;
-        // Sizes on a geometric grid: the local search after the scan tries
-        // the ones in between (a placed scan, of few positions, tries
-        // every size instead).
-        if (!placed && scales_[size] < last_scale * kScanRatio) continue;
+        if (placed) {
+            if (!(level < home && placed_level(size) == level)) continue;
+        } else if (!(widen_ && level < home)) {
+            int at;
+            if (!scan_level(run, size, &at)) return false;
+            if (at != level) continue;
+        }
         last_scale = scales_[size];
         // The scan's footprints are small: the planner keeps room for them
         // in the cache.

@@ -146,8 +146,10 @@ private:
     // nearly as large as the scene, which leaves a coarse level few
     // positions), or the one below (never level 0) when its template there
     // is not resolvable (a texture, a document: neighbours correlate less
-    // than 1/2).
-    int scan_level(int32_t size);
+    // than 1/2), into *level. The test reads the size's template at its
+    // home level, charged to the run (Run::charge_reads()): false, nothing
+    // tested, once the run refuses it.
+    bool scan_level(Run &run, int32_t size, int *level);
     // The level at which a size that leaves its home level few positions
     // inside the scene is scanned too (placed_level() in the .cpp); its
     // home level otherwise.

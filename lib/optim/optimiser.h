@@ -113,6 +113,12 @@ public:
     // or the run has been stopped; calls the progress callback at least
     // every 2^16 charged pixels.
     bool charge(uint64_t pixels);
+    // Work outside evaluate() that compares no pixels (the pyramid search's
+    // test of a size's template): `pixels` read and kChargeUnits, against
+    // the coarse allowance alone (no pixel budget, no pixel counts, no
+    // callback). False, charging nothing, if they would pass it (stop =
+    // BUDGET) or the run has been stopped.
+    bool charge_reads(uint64_t pixels);
     // Work after the search (the verdict's): against the pixel budget, and
     // at most twice the work the run did before it, so that a spent
     // evaluation budget still lets the result be checked but a short run
@@ -173,6 +179,7 @@ private:
     bool refuse();
     bool afford(uint64_t pixels);
     bool afford_coarse(uint64_t pixels);
+    bool allowance_holds(uint64_t units);
     bool may_start(uint64_t pixels);
     void ask();
     static constexpr uint64_t kPollPixels = uint64_t(1) << 16;

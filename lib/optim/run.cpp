@@ -83,17 +83,24 @@ bool Run::afford(uint64_t pixels) {
 // than in pixels.
 bool Run::afford_coarse(uint64_t pixels) {
     if (coarse_allowance_ != 0) {
-        const uint64_t units = pixels + kChargeUnits;
-        if (units < pixels || units > coarse_allowance_ || coarse_units_ > coarse_allowance_ - units) {
-            coarse_spent_ = true;
-            stop = EVOREG_STOP_BUDGET;
-            return false;
-        }
+        if (!allowance_holds(pixels)) return false;
         if (!afford(pixels)) return false;
-        coarse_units_ += units;
+        coarse_units_ += pixels + kChargeUnits;
         return true;
     }
     return afford(pixels);
+}
+
+// Whether `pixels` and a charge's kChargeUnits fit what is left of the
+// coarse allowance (set); else it is spent, stop = BUDGET.
+bool Run::allowance_holds(uint64_t pixels) {
+    const uint64_t units = pixels + kChargeUnits;
+    if (units < pixels || units > coarse_allowance_ || coarse_units_ > coarse_allowance_ - units) {
+        coarse_spent_ = true;
+        stop = EVOREG_STOP_BUDGET;
+        return false;
+    }
+    return true;
 }
 
 uint64_t Run::extra_room() const {
@@ -129,6 +136,14 @@ bool Run::may_start(uint64_t pixels) {
 bool Run::charge(uint64_t pixels) {
     if (refuse() || !may_start(pixels) || !afford_coarse(pixels)) return false;
     coarse_pixels_ += pixels;
+    return true;
+}
+
+bool Run::charge_reads(uint64_t pixels) {
+    if (refuse()) return false;
+    if (coarse_allowance_ == 0) return true;
+    if (!allowance_holds(pixels)) return false;
+    coarse_units_ += pixels + kChargeUnits;
     return true;
 }
 
