@@ -193,6 +193,15 @@ static int32_t decode_enum(reader *r, int32_t count) {
     return k < 128 ? (int32_t)(uint32_t)kEdgeInts[k % COUNT(kEdgeInts)] : i32_of(u32(r));
 }
 
+/* Whether a config's box or largest footprint is past 4 times the scene's
+ * sides (the defaults keep both within them). */
+static int past_scene_scale(const evoreg_config *cfg, int32_t sw, int32_t sh, int32_t tw, int32_t th) {
+    const int64_t w = 4 * (int64_t)sw, h = 4 * (int64_t)sh;
+    if ((int64_t)cfg->x_max - cfg->x_min >= w || (int64_t)cfg->y_max - cfg->y_min >= h) return 1;
+    int32_t fw, fh;
+    return evoreg_footprint(tw, th, cfg->s_max, &fw, &fh) == EVOREG_OK && (fw > w || fh > h);
+}
+
 /* ---- Images --------------------------------------------------------------- */
 
 typedef struct image {
@@ -592,6 +601,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     const uint8_t b = u8(&rd);
     cfg.budget = b == 255 ? 0 : 1 + b % MAX_BUDGET;
     for (size_t k = 0; k < COUNT(kFields); ++k) mutate_field(&rd, &cfg, &kFields[k]);
+    /* Without a pixel budget the library bounds no work outside evaluations
+     * (evoreg.h, budget: it counts evaluations only), and that work grows
+     * with the box and the footprints: such a run is kept to the scene's
+     * scale, and past it gets a pixel budget no run reaches, so the
+     * budget's allowance bounds it (harness-unbudgeted-past-scene). */
+    if (cfg.pixel_budget == 0 && past_scene_scale(&cfg, sw, sh, tw, th)) cfg.pixel_budget = (uint64_t)1 << 40;
     watch w = {&cfg, 0, u8(&rd), 0};
     if (with_callback) {
         cfg.progress = on_progress;
