@@ -222,8 +222,9 @@ real Registration::turned_score(int32_t x, int32_t y, Footprint f, int32_t angle
 
 // With rotation: the score over the turned footprint; settled if no pose a
 // pixel away (or at the next angle step, the turn that moves the rim a
-// pixel) is better and every pose two pixels away (or two angle steps)
-// errs at least EVOREG_SETTLED_RISE times as much, charged as the
+// pixel, or the next footprint size) is better and every pose two pixels
+// away (two angle steps, two sizes) errs at least EVOREG_SETTLED_RISE
+// times as much, charged as the
 // verdict's work (charge_extra()); the rival, the best start or turned
 // candidate well separated from the result; reliable as the unturned
 // verdict's rule says.
@@ -264,25 +265,36 @@ void Registration::verdict_turned(Run &run, evoreg_result *r) {
     const int32_t unit = angle_q16(real_ratio(1145916, 10000 * uint64_t(diagonal_of(here))));
     const real lo = real_from_api(cfg_.angle_min), hi = real_from_api(cfg_.angle_max);
     bool is_settled = !run.cancelled();
-    const auto check = [&](int32_t dx, int32_t dy, int32_t turns_away) {
+    // A pose `away` steps off (1: none may be better; 2: none may come
+    // within the rise): a corner, an angle step, or a size of the table at
+    // the corner that keeps the centre.
+    const auto check = [&](int32_t dx, int32_t dy, int32_t turns_away, Footprint f, int32_t away) {
         if (!is_settled) return;
         const int32_t a = angle + turns_away * unit;
         if (angle_to_real(a) < lo || angle_to_real(a) > hi) return;
-        const int32_t qx = r->pose.x + dx, qy = r->pose.y + dy;
+        const int32_t qx = r->pose.x + dx + ((here.w - f.w) >> 1), qy = r->pose.y + dy + ((here.h - f.h) >> 1);
         if (qx < cfg_.x_min || qy < cfg_.y_min || qx > cfg_.x_max || qy > cfg_.y_max) return;
-        if (!run.charge_extra(uint64_t(here.w) * uint64_t(here.h) * 2)) {
+        if (!run.charge_extra(uint64_t(f.w) * uint64_t(f.h) * 2)) {
             is_settled = false;
             return;
         }
-        const value v = turned_error(scene_, tmpl_, mask(), here.w, here.h, qx, qy, a, terms_, turned_).error;
-        const bool far = dx * dx > 1 || dy * dy > 1 || turns_away * turns_away > 1;
-        if (far ? v < rise : v < e) is_settled = false;
+        const value v = turned_error(scene_, tmpl_, mask(), f.w, f.h, qx, qy, a, terms_, turned_).error;
+        if (away > 1 ? v < rise : v < e) is_settled = false;
     };
+    const auto apart = [](int32_t a, int32_t b) { return a * a > b * b ? a : b; };
     for (int32_t dy = -2; dy <= 2; ++dy)
         for (int32_t dx = -2; dx <= 2; ++dx)
-            if (dx != 0 || dy != 0) check(dx, dy, 0);
+            if (dx != 0 || dy != 0) check(dx, dy, 0, here, apart(dx < 0 ? -dx : dx, dy < 0 ? -dy : dy));
     for (int32_t t = -2; t <= 2; ++t)
-        if (t != 0) check(0, 0, t);
+        if (t != 0) check(0, 0, t, here, t < 0 ? -t : t);
+    if (use_pyramid_) {
+        SizeWindow w;
+        window_from_table(pyramid_.scales(), pyramid_.size_count(), real_from_api(r->pose.s), &w);
+        for (int32_t k = -2; k <= 2; ++k)
+            if (k != 0 && w.valid[kSizeSteps + k])
+                check(0, 0, 0, footprint_of(tmpl_.width, tmpl_.height, w.scale[kSizeSteps + k]),
+                      k < 0 ? -k : k);
+    }
     const value rival_limit = value_times(e, real(EVOREG_SETTLED_RISE));
     const bool reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) &&
                           real(1) - rival >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score) &&
