@@ -38,106 +38,88 @@ void sort_starts(real *starts, value *values, uint32_t n) {
         }
 }
 
-bool polish_turned_starts(Run &run, real *starts, value *values, uint32_t start_count) {
-    const Problem &p = run.problem();
-    if (p.dim < 4 || p.images == nullptr || p.images->scales == nullptr || p.images->scale_count == 0)
+namespace {
+
+// A turned start's cheap moves, each taken while it is better: the nearest
+// poses an axis at a time (the corners a pixel away, the next size either
+// way at the corner that keeps the centre, the angle by the turn that moves
+// the rim a pixel), then that turn halved twice. *moved: one was better.
+// False if the run stopped.
+bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const SizeWindow &w,
+                int32_t *x, int32_t *y, real *scale, real *angle, value *fx, bool *moved) {
+    const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, *scale);
+    real unit = rim_turn(f);
+    int32_t bx = *x, by = *y;
+    real bs = *scale, ba = *angle;
+    value bv = *fx;
+    const auto consider = [&](int32_t qx, int32_t qy, real qs, real qa) {
+        if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) return true;
+        real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
+        q[kAngle] = qa;
+        value v;
+        if (!run.evaluate(q, &v)) return false;
+        if (v < bv) bx = qx, by = qy, bs = qs, ba = qa, bv = v;
         return true;
-    const ImageProblem &im = *p.images;
-    const int32_t bounds[4] = {real_round(p.lower[0]), real_round(p.lower[1]), real_round(p.upper[0]),
-                               real_round(p.upper[1])};
-    const uint32_t n = start_count < kPolished ? start_count : kPolished;
-    for (uint32_t k = 0; k < n; ++k) {
-        real *start = starts + k * kMaxDim;
-        int32_t x = real_round(start[0]), y = real_round(start[1]);
-        real scale = start[2], angle = start[kAngle];
-        value fx = values[k];
-        const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
-            real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
-            q[kAngle] = angle;
-            return run.evaluate(q, v);
-        };
-        // The cheap moves first, each taken while it is better: the nearest
-        // poses an axis at a time (the corners a pixel away, the next size
-        // either way at the corner that keeps the centre, the angle by the
-        // turn that moves the rim a pixel), then that turn halved twice;
-        // only where none is better, a step of the descent over positions
-        // and sizes (a hundred or so evaluations).
-        for (int round = 0; round < (k == 0 ? kBestRounds : kRivalSteps); ++round) {
-            const Footprint f = footprint_of(im.tmpl.width, im.tmpl.height, scale);
-            SizeWindow w;
-            window_from_table(im.scales, im.scale_count, scale, &w);
-            // The rim's pixel at this footprint: 360 / pi over its diagonal.
-            real unit = real_ratio(1145916, 10000 * uint64_t(diagonal_of(f)));
-            int32_t bx = x, by = y;
-            real bs = scale, ba = angle;
-            value bv = fx;
-            const auto consider = [&](int32_t qx, int32_t qy, real qs, real qa) {
-                if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) return true;
-                real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
-                q[kAngle] = qa;
-                value v;
-                if (!run.evaluate(q, &v)) return false;
-                if (v < bv) bx = qx, by = qy, bs = qs, ba = qa, bv = v;
-                return true;
-            };
-            for (int32_t c = 0; c < 9; ++c)
-                if (c != 4 && !consider(x + c % 3 - 1, y + c / 3 - 1, scale, angle)) return false;
-            for (int32_t side = -1; side <= 1; side += 2) {
-                if (!w.valid[kSizeSteps + side]) continue;
-                const real gs = w.scale[kSizeSteps + side];
-                const Footprint g = footprint_of(im.tmpl.width, im.tmpl.height, gs);
-                if (!consider(x + ((f.w - g.w) >> 1), y + ((f.h - g.h) >> 1), gs, angle)) return false;
-            }
-            for (int halving = 0; halving < 3 && !(bv < fx); ++halving, unit = unit * real(0.5))
-                for (int sign = -1; sign <= 1; sign += 2)
-                    if (!consider(x, y, scale, sign < 0 ? angle - unit : angle + unit)) return false;
-            if (bv < fx) {
-                x = bx, y = by, scale = bs, angle = ba, fx = bv;
-                continue;
-            }
-            if (k > 0) w.shifted = kShiftedSteps;
-            const Step st = descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
-            if (st == Step::kStopped) return false;
-            if (st == Step::kStayed) break;
-        }
-        start[0] = real_from_int(x);
-        start[1] = real_from_int(y);
-        start[2] = scale;
-        start[kAngle] = angle;
-        values[k] = fx;
+    };
+    for (int32_t c = 0; c < 9; ++c)
+        if (c != 4 && !consider(*x + c % 3 - 1, *y + c / 3 - 1, *scale, *angle)) return false;
+    for (int32_t side = -1; side <= 1; side += 2) {
+        if (!w.valid[kSizeSteps + side]) continue;
+        const real gs = w.scale[kSizeSteps + side];
+        const Footprint g = footprint_of(im.tmpl.width, im.tmpl.height, gs);
+        if (!consider(*x + ((f.w - g.w) >> 1), *y + ((f.h - g.h) >> 1), gs, *angle)) return false;
     }
-    sort_starts(starts, values, n);
+    for (int halving = 0; halving < 3 && !(bv < *fx); ++halving, unit = unit * real(0.5))
+        for (int sign = -1; sign <= 1; sign += 2)
+            if (!consider(*x, *y, *scale, sign < 0 ? *angle - unit : *angle + unit)) return false;
+    *moved = bv < *fx;
+    if (*moved) *x = bx, *y = by, *scale = bs, *angle = ba, *fx = bv;
     return true;
 }
+
+}  // namespace
 
 bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) {
     const Problem &p = run.problem();
     if (p.images == nullptr || p.images->scales == nullptr || p.images->scale_count == 0)
         return true;
     const ImageProblem &im = *p.images;
+    const bool turned = kRotationBuilt && p.dim > kAngle;
     const int32_t bounds[4] = {real_round(p.lower[0]), real_round(p.lower[1]), real_round(p.upper[0]),
                                real_round(p.upper[1])};
     const uint32_t n = start_count < kPolished ? start_count : kPolished;
     for (uint32_t k = 0; k < n; ++k) {
         real *start = starts + k * kMaxDim;
         int32_t x = real_round(start[0]), y = real_round(start[1]);
-        real scale = start[2];
+        real scale = start[2], angle = turned ? start[kAngle] : real(0);
         value fx = values[k];
         const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
-            const real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
+            real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
+            q[kAngle] = angle;
             return run.evaluate(q, v);
         };
-        for (int step = 0; k == 0 || step < kRivalSteps; ++step) {
-            // A rival that walks into the best start's match serves
-            // nothing more: it stops there.
-            if (k > 0 && same_match(footprint_of(im.tmpl.width, im.tmpl.height, scale), x, y,
-                                    footprint_of(im.tmpl.width, im.tmpl.height, starts[2]),
-                                    real_round(starts[0]), real_round(starts[1])))
+        // The best start walks until it stays (a turned one at most
+        // kBestRounds); the others, which serve the verdict as rivals, a
+        // few steps.
+        for (int step = 0; k == 0 ? (!turned || step < kBestRounds) : step < kRivalSteps; ++step) {
+            // An unturned rival that walks into the best start's match
+            // serves nothing more: it stops there.
+            if (!turned && k > 0 &&
+                same_match(footprint_of(im.tmpl.width, im.tmpl.height, scale), x, y,
+                           footprint_of(im.tmpl.width, im.tmpl.height, starts[2]),
+                           real_round(starts[0]), real_round(starts[1])))
                 break;
             SizeWindow w;
             window_from_table(im.scales, im.scale_count, scale, &w);
-            // The best start walks wide steps; the others, which serve
-            // the verdict as rivals, narrow ones.
+            // A turned start's cheap moves first; only where none is
+            // better, a step of the descent over positions and sizes (a
+            // hundred or so evaluations).
+            if (turned) {
+                bool moved = false;
+                if (!near_turns(run, im, bounds, w, &x, &y, &scale, &angle, &fx, &moved)) return false;
+                if (moved) continue;
+            }
+            // The best start walks wide steps; the others narrow ones.
             if (k > 0) w.shifted = kShiftedSteps;
             const Step st = descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
             if (st == Step::kStopped) return false;
@@ -146,6 +128,7 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) 
         start[0] = real_from_int(x);
         start[1] = real_from_int(y);
         start[2] = scale;
+        if (turned) start[kAngle] = angle;
         values[k] = fx;
     }
     sort_starts(starts, values, n);
