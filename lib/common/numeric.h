@@ -51,7 +51,9 @@ inline int32_t log_q16(int32_t v) {
 
 // floor(sqrt(n)), bit by bit: integers only, the same in both builds.
 inline uint64_t isqrt64(uint64_t n) {
-    uint64_t root = 0, bit = uint64_t(1) << 62;
+    // From the highest power of four at most n (2^30 down below 2^32, where
+    // most of the library's arguments lie).
+    uint64_t root = 0, bit = (n >> 32) != 0 ? uint64_t(1) << 62 : uint64_t(1) << 30;
     while (bit > n) bit >>= 2;
     while (bit != 0) {
         if (n >= root + bit) {

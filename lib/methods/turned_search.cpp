@@ -19,9 +19,6 @@ constexpr int kClimbSteps = 6;
 // descend over all 80 neighbours (a turn with a shift or a size: the
 // valleys an axis at a time stalls in).
 constexpr uint32_t kCoupled = 2;
-// The rank's grid step (2, every other position, found 9 points fewer of
-// the user set turned; kept for what it documents, and 1).
-constexpr int32_t kRankStride = 1;
 // 360 / pi degrees in Q16.16: the turn (degrees) that moves the rim of a
 // footprint of diagonal d a pixel is this over d.
 constexpr int64_t kRimTurnQ16 = 7509932;
@@ -34,23 +31,6 @@ void sort_by_error(TurnedCandidate *list, uint32_t n) {
             list[j] = list[j - 1];
             list[j - 1] = t;
         }
-}
-
-uint32_t isqrt(uint64_t v) {
-    // The highest power of four at most v (from 2^30 below 2^32: a scene's
-    // sums), then a bit of the root a step.
-    uint64_t r = 0, bit = (v >> 32) != 0 ? uint64_t(1) << 62 : uint64_t(1) << 30;
-    while (bit > v) bit >>= 2;
-    while (bit != 0) {
-        if (v >= r + bit) {
-            v -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
-        bit >>= 2;
-    }
-    return uint32_t(r);
 }
 
 // The ring of each pixel of a w x h footprint (rows w apart): floor(d / 2g)
@@ -66,7 +46,7 @@ int32_t ring_map(int32_t w, int32_t h, uint8_t *rings) {
             const int64_t dx = 2 * int64_t(i) + 1 - w, dy = 2 * int64_t(j) + 1 - h;
             const uint64_t d2 = uint64_t(dx * dx + dy * dy);
             rings[size_t(j) * size_t(w) + size_t(i)] =
-                d2 < uint64_t(r * r) ? uint8_t(isqrt(d2) / uint32_t(2 * g)) : kNoRing;
+                d2 < uint64_t(r * r) ? uint8_t(isqrt64(d2) / uint32_t(2 * g)) : kNoRing;
         }
     return int32_t((r - 1) / (2 * g) + 1);
 }
@@ -121,7 +101,7 @@ struct RingProfile {
         *m = (int64_t(sum) * inverse[k]) >> 16;
         const int64_t squares = int64_t((sum_sq >> 4) * inverse[k] >> 4);  // Q16
         const int64_t v = squares - *m * *m;
-        *d = v > 0 ? int64_t(isqrt(uint64_t(v))) : 0;
+        *d = v > 0 ? int64_t(isqrt64(uint64_t(v))) : 0;
     }
 
     // From counts and tsums.
@@ -206,8 +186,8 @@ bool TurnedSearch::carve(Arena &arena, PyramidSearch &pyramid, const ImageProble
 
 int32_t TurnedSearch::angle_step(int level, int32_t size) const {
     const Footprint f = pyramid_->level_size(size, level);
-    const uint32_t d = isqrt(uint64_t(f.w) * uint64_t(f.w) + uint64_t(f.h) * uint64_t(f.h)) + 1;
-    const int64_t step = kRimTurnQ16 / d;
+    const uint64_t d = isqrt64(uint64_t(f.w) * uint64_t(f.w) + uint64_t(f.h) * uint64_t(f.h)) + 1;
+    const int64_t step = kRimTurnQ16 / int64_t(d);
     return int32_t(step < 1 ? 1 : step);
 }
 
@@ -264,9 +244,9 @@ void TurnedSearch::batch_sums(const uint8_t *at, int32_t rings, const uint32_t *
             uint32_t s[kWidth] = {};
             uint64_t q[kWidth] = {};
             for (uint32_t o = starts[k]; o < starts[k + 1]; ++o) {
-                const uint8_t *p = at + offsets_[o] + size_t(t0) * kRankStride;
+                const uint8_t *p = at + offsets_[o] + size_t(t0);
                 for (int32_t t = 0; t < kWidth; ++t) {
-                    const uint32_t v = p[size_t(t) * kRankStride];
+                    const uint32_t v = p[t];
                     s[t] += v, q[t] += v * v;
                 }
             }
@@ -306,8 +286,8 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
         ring_sums(tp, size_t(f.w), rings_, f.w, f.h, profile.tsums);
         for (size_t k = 0; k < size_t(f.w) * size_t(f.h); ++k) ++profile.counts[rings_[k]];
         profile.set(n, Error::moments(terms));
-        // Every position (kRankStride), its local minima over the grid.
-        const int32_t width = (x1 - x0) / kRankStride + 1, rows = (y1 - y0) / kRankStride + 1;
+        // Every position, its local minima over them.
+        const int32_t width = x1 - x0 + 1, rows = y1 - y0 + 1;
         EVOREG_ASSERT(width <= scores_width_);
         const auto row_of = [&](int32_t r) { return scores_ + size_t(r % 3) * size_t(scores_width_); };
         // Grid row r - 1's local minima (no neighbour lower), once row r is
@@ -325,7 +305,7 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
                 }
                 if (minimum)
                     offer(ranked_, &ranked_count_, kRanked,
-                          {x0 + kRankStride * i, y0 + kRankStride * (r - 1), size, 0, mid[i]}, level, 1);
+                          {x0 + i, y0 + r - 1, size, 0, mid[i]}, level, 1);
             }
         };
         // The disc's pixels as offsets in the scene, ring by ring, so that
@@ -345,10 +325,10 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
             if (!run.charge(uint64_t(width) * area)) return false;
             run.count_coarse(uint64_t(width));
             value *row = row_of(r);
-            const uint8_t *line = scene.row(y0 + kRankStride * r) + x0;
+            const uint8_t *line = scene.row(y0 + r) + x0;
             for (int32_t i0 = 0; i0 < width; i0 += kBatch) {
                 const int32_t nb = width - i0 < kBatch ? width - i0 : kBatch;
-                const uint8_t *at = line + size_t(i0) * kRankStride;
+                const uint8_t *at = line + i0;
                 if (nb == kBatch)
                     batch_sums<kBatch>(at, n, starts, kBatch);
                 else
@@ -430,9 +410,16 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
     return true;
 }
 
+int32_t TurnedSearch::next_size(int level, int32_t size, int32_t dir) const {
+    const int32_t sizes = int32_t(pyramid_->size_count());
+    const Footprint f = pyramid_->level_size(size, level);
+    int32_t s = size + dir;
+    while (s >= 0 && s < sizes && pyramid_->level_size(s, level) == f) s += dir;
+    return s < 0 || s >= sizes ? -1 : s;
+}
+
 bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
     if (!error_at(run, level, c, &c.error)) return false;
-    const int32_t sizes = int32_t(pyramid_->size_count());
     for (int step = 0; step < 2 * kClimbSteps; ++step) {
         TurnedCandidate best = c;
         // The eight corners a pixel away (one turned template).
@@ -447,9 +434,8 @@ bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
         // corner that keeps the centre, and the angle a step either way.
         const Footprint f = pyramid_->level_size(c.size, level);
         for (int32_t dir = -1; dir <= 1; dir += 2) {
-            int32_t s = c.size + dir;
-            while (s >= 0 && s < sizes && pyramid_->level_size(s, level) == f) s += dir;
-            if (s < 0 || s >= sizes) continue;
+            const int32_t s = next_size(level, c.size, dir);
+            if (s < 0) continue;
             const Footprint g = pyramid_->level_size(s, level);
             TurnedCandidate q = c;
             q.size = s, q.x = c.x + ((f.w - g.w) >> 1), q.y = c.y + ((f.h - g.h) >> 1);
@@ -472,22 +458,11 @@ bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
 
 bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c) {
     if (!error_at(run, level, c, &c.error)) return false;
-    const int32_t sizes = int32_t(pyramid_->size_count());
     const auto size_at = [&](int32_t s) { return pyramid_->level_size(s, level); };
     for (int step = 0; step < kClimbSteps; ++step) {
         const Footprint f = size_at(c.size);
         // The next size either way that differs at this level.
-        int32_t around[3] = {-1, c.size, -1};
-        for (int32_t s = c.size - 1; s >= 0; --s)
-            if (!(size_at(s) == f)) {
-                around[0] = s;
-                break;
-            }
-        for (int32_t s = c.size + 1; s < sizes; ++s)
-            if (!(size_at(s) == f)) {
-                around[2] = s;
-                break;
-            }
+        const int32_t around[3] = {next_size(level, c.size, -1), c.size, next_size(level, c.size, 1)};
         const int32_t da = angle_step(level, c.size);
         TurnedCandidate best = c;
         for (const int32_t s : around) {

@@ -14,7 +14,7 @@
 //     objective's error at that bound ranks the positions (RingProfile in
 //     the .cpp). The local minima over positions, the best kRanked of the
 //     band, go on. (The means alone found 21 points fewer of the user set
-//     turned.)
+//     turned; ranking every other position, 9 fewer.)
 //  2. Turn. Each ranked position is evaluated with the footprint turned by
 //     every angle of the range a step apart that moves the footprint's rim
 //     about a pixel at that level (360 / pi over its diagonal, degrees);
@@ -92,6 +92,9 @@ private:
     // away, the next sizes, the angle a step either way).
     bool descend(Run &run, int level, TurnedCandidate &c);
     bool refine(Run &run, int level, TurnedCandidate &c);
+    // The next size from `size` in direction dir (-1, 1) whose footprint
+    // differs at the level; -1 if none.
+    int32_t next_size(int level, int32_t size, int32_t dir) const;
     // The error of candidate c's pose at a level; false if the run stopped.
     bool error_at(Run &run, int level, const TurnedCandidate &c, value *error);
     // The angle step at a level for a size (Q16.16 degrees, >= 1).

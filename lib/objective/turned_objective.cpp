@@ -15,10 +15,11 @@ int32_t angle_q16(real degrees) {
 
 int32_t diagonal_of(Footprint f) {
     const uint64_t d2 = uint64_t(f.w) * uint64_t(f.w) + uint64_t(f.h) * uint64_t(f.h);
-    uint64_t d = 1;
-    while (d * d < d2) ++d;  // at most 2^15 * 1.5 steps, rarely taken more than a few hundred
-    return int32_t(d);
+    const uint64_t d = isqrt64(d2);
+    return int32_t(d * d < d2 ? d + 1 : d);
 }
+
+real rim_turn(Footprint f) { return real_ratio(1145916, 10000 * uint64_t(diagonal_of(f))); }
 
 evoreg_real angle_to_api(int32_t q16) {
 #ifdef EVOREG_FIXED_POINT

@@ -37,6 +37,9 @@ size_t turned_room_bytes(int32_t fw_max, int32_t fh_max);
 // A footprint's diagonal in pixels, rounded up: the turn of 360 / pi over
 // it (degrees) moves its rim about a pixel.
 int32_t diagonal_of(Footprint f);
+// That turn, 360 / pi over the diagonal, in degrees: the angle's step at a
+// footprint (the methods', the polish's, the verdict's).
+real rim_turn(Footprint f);
 
 class TurnedRoom {
 public:

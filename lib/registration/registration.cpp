@@ -88,7 +88,7 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
         problem_.lower[kAngle] = real_from_api(cfg.angle_min);
         problem_.upper[kAngle] = real_from_api(cfg.angle_max);
         problem_.discrete[kAngle] = false;
-        problem_.unit[kAngle] = real_ratio(1145916, 10000 * uint64_t(diagonal_of(f)));
+        problem_.unit[kAngle] = rim_turn(f);
         turns_ = true;
     }
     images_ = ImageProblem{scene_, tmpl_, &terms_, resampled, this, nullptr, 0, mask()};
@@ -188,7 +188,8 @@ value Registration::problem_f(void *ctx, const real *x) {
 }
 
 uint64_t Registration::problem_cost(void *ctx, const real *x) {
-    // A turned footprint's box: about its area, and at most twice.
+    // The footprint's area, turned or not (a turned one counts about as
+    // many pixels, over a box of up to twice as many).
     const ImageView &t = static_cast<Registration *>(ctx)->tmpl_;
     const Footprint f = footprint_of(t.width, t.height, x[2]);
     return uint64_t(f.w) * uint64_t(f.h);
@@ -287,7 +288,7 @@ bool Registration::unturned_starts(Run &run) {
     for (uint32_t i = 0; i < pyramid_.count() && start_count_ < EVOREG_MAX_CANDIDATES; ++i) {
         const Candidate &c = pyramid_.candidate(i);
         real *x = start_at(c.x, c.y, c.size);
-        const real unit = real_ratio(1145916, 10000 * uint64_t(diagonal_of(pyramid_.footprint_of_size(c.size))));
+        const real unit = rim_turn(pyramid_.footprint_of_size(c.size));
         value best = value_worst();
         real best_angle = lo;
         for (real a = lo;; a = a + unit) {
@@ -321,13 +322,13 @@ bool Registration::polish_turned(Run &run) {
     // five vertices follow a valley the polish's moves, an axis or a turn
     // at a time, would stall in), polished again where it gained.
     sort_starts(starts_, start_values_, start_count_);
-    if (start_count_ == 0 || !polish_turned_starts(run, starts_, start_values_, start_count_)) return false;
+    if (start_count_ == 0 || !polish_starts(run, starts_, start_values_, start_count_)) return false;
     const Problem &p = run.problem();
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, starts_[2]);
     real step[kMaxDim], tolerance[kMaxDim];
     step[0] = step[1] = real(2);
     step[2] = starts_[2] * real(0.02);
-    step[kAngle] = real(2) * real_ratio(1145916, 10000 * uint64_t(diagonal_of(f)));
+    step[kAngle] = real(2) * rim_turn(f);
     axis_tolerances(p, real(1), real_from_api(cfg_.simplex.tolerance_s), tolerance);
     NelderMead nm(run);
     if (!nm.start(starts_, step)) return false;
@@ -336,7 +337,7 @@ bool Registration::polish_turned(Run &run) {
     if (!(run.best_f() < start_values_[0])) return true;
     for (int d = 0; d < p.dim; ++d) starts_[d] = run.best_x()[d];
     start_values_[0] = run.best_f();
-    return polish_turned_starts(run, starts_, start_values_, 1);
+    return polish_starts(run, starts_, start_values_, 1);
 }
 
 bool Registration::clear_best() {
@@ -408,10 +409,7 @@ void Registration::preprocess(Run &run) {
     start_count_ = 0;
     for (uint32_t i = 0; i < pyramid_.count(); ++i) {
         const Candidate &c = pyramid_.candidate(i);
-        real *x = starts_ + start_count_ * kMaxDim;
-        x[0] = real_from_int(c.x);
-        x[1] = real_from_int(c.y);
-        x[2] = pyramid_.scale_of(c.size);
+        real *x = start_at(c.x, c.y, c.size);
         if (!run.evaluate(x, &start_values_[start_count_])) break;
         ++start_count_;
     }

@@ -98,6 +98,7 @@ private:
     bool clear_best();
     static constexpr double kSmallTurn = 15.0;
     void verdict(Run &run, evoreg_result *r);
+    bool verdict_begins(const Run &run, evoreg_result *r) const;
     // With rotation (registration_verdict.cpp).
     void verdict_turned(Run &run, evoreg_result *r);
     // match_score() of a footprint turned by angle (Q16.16 degrees).

@@ -98,6 +98,18 @@ bool Registration::rises_beyond(int32_t x, int32_t y, Footprint f, value error,
     return true;
 }
 
+// The verdict's fields at their "nothing known" values; false (and the
+// error the worst) if no pose was evaluated, nothing fitting the budget.
+bool Registration::verdict_begins(const Run &run, evoreg_result *r) const {
+    r->score = real_to_api(real(0));
+    r->rival_score = real_to_api(real(-1));
+    r->settled = 0;
+    r->reliable = 0;
+    if (run.used() != 0) return true;
+    r->error = value_to_api(value_worst());
+    return false;
+}
+
 // The score at the result and at the best candidate well separated from
 // it (kAmong: and from each of the `before` matches), and whether the
 // result is settled. Inlined in its two callers, so that verdict()'s code
@@ -106,15 +118,7 @@ template <bool kAmong>
 __attribute__((always_inline)) inline void Registration::judge(Run &run, evoreg_result *r,
                                                                const Placed *before,
                                                                uint32_t count) {
-    r->score = real_to_api(real(0));
-    r->rival_score = real_to_api(real(-1));
-    r->settled = 0;
-    r->reliable = 0;
-    if (run.used() == 0) {
-        // Nothing fitted the budget: no pose was evaluated.
-        r->error = value_to_api(value_worst());
-        return;
-    }
+    if (!verdict_begins(run, r)) return;
     const real score = score_at(r->pose.x, r->pose.y, r->fw, r->fh);
     real rival = real(-1);
     value rival_error = value_worst();
@@ -229,14 +233,7 @@ real Registration::turned_score(int32_t x, int32_t y, Footprint f, int32_t angle
 // candidate well separated from the result; reliable as the unturned
 // verdict's rule says.
 void Registration::verdict_turned(Run &run, evoreg_result *r) {
-    r->score = real_to_api(real(0));
-    r->rival_score = real_to_api(real(-1));
-    r->settled = 0;
-    r->reliable = 0;
-    if (run.used() == 0) {
-        r->error = value_to_api(value_worst());
-        return;
-    }
+    if (!verdict_begins(run, r)) return;
     const real *best = run.best_x();
     const int32_t angle = angle_of(best);
     const Footprint here = {r->fw, r->fh};
@@ -262,7 +259,7 @@ void Registration::verdict_turned(Run &run, evoreg_result *r) {
     // Settled.
     const value e = run.best_f();
     const value rise = value_times(e, real(EVOREG_SETTLED_RISE));
-    const int32_t unit = angle_q16(real_ratio(1145916, 10000 * uint64_t(diagonal_of(here))));
+    const int32_t unit = angle_q16(rim_turn(here));
     const real lo = real_from_api(cfg_.angle_min), hi = real_from_api(cfg_.angle_max);
     bool is_settled = !run.cancelled();
     // A pose `away` steps off (1: none may be better; 2: none may come
