@@ -77,9 +77,44 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
     return true;
 }
 
+// Where the best turned start stays: the angle half and a quarter of the
+// rim's pixel turn either way, each with a step of the descent over
+// positions and sizes at that angle, the best taken if better than *fx.
+// An axis at a time (near_turns()) and the descent at a fixed angle both
+// stay where the size and the angle are off together: a footprint grown at
+// the wrong angle moves its far ends off the pattern, one turned at the
+// wrong size too. *moved: one was better. False if the run stopped.
+template <class Eval>
+bool coupled_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], int32_t *x, int32_t *y,
+                   real *scale, real *angle, value *fx, bool *moved, Eval &&eval_at) {
+    const real unit = rim_turn(footprint_of(im.tmpl.width, im.tmpl.height, *scale));
+    const real turns[4] = {unit * real(0.5), -(unit * real(0.5)), unit * real(0.25), -(unit * real(0.25))};
+    int32_t bx = *x, by = *y;
+    real bs = *scale, ba = *angle;
+    value bv = *fx;
+    for (const real turn : turns) {
+        const real qa = *angle + turn;
+        int32_t qx = *x, qy = *y;
+        real qs = *scale;
+        value qv;
+        real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
+        q[kAngle] = qa;
+        if (!run.evaluate(q, &qv)) return false;
+        SizeWindow w;
+        window_from_table(im.scales, im.scale_count, qs, &w);
+        const auto eval = [&](int32_t ex, int32_t ey, real es, value *v) { return eval_at(ex, ey, es, qa, v); };
+        if (descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &qx, &qy, &qs, &qv, eval) == Step::kStopped)
+            return false;
+        if (qv < bv) bx = qx, by = qy, bs = qs, ba = qa, bv = qv;
+    }
+    *moved = bv < *fx;
+    if (*moved) *x = bx, *y = by, *scale = bs, *angle = ba, *fx = bv;
+    return true;
+}
+
 }  // namespace
 
-bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) {
+bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, bool coupled) {
     const Problem &p = run.problem();
     if (p.images == nullptr || p.images->scales == nullptr || p.images->scale_count == 0)
         return true;
@@ -93,11 +128,13 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) 
         int32_t x = real_round(start[0]), y = real_round(start[1]);
         real scale = start[2], angle = turned ? start[kAngle] : real(0);
         value fx = values[k];
-        const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
+        const auto eval_at = [&](int32_t qx, int32_t qy, real qs, real qa, value *v) {
             real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
-            q[kAngle] = angle;
+            q[kAngle] = qa;
             return run.evaluate(q, v);
         };
+        const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) { return eval_at(qx, qy, qs, angle, v); };
+        bool coupled_tried = !coupled;  // coupled_turns() stayed (or not asked)
         // The best start walks until it stays (a turned one at most
         // kBestRounds); the others, which serve the verdict as rivals, a
         // few steps.
@@ -123,7 +160,14 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count) 
             if (k > 0) w.shifted = kShiftedSteps;
             const Step st = descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
             if (st == Step::kStopped) return false;
-            if (st == Step::kStayed) break;
+            if (st == Step::kStayed) {
+                bool moved = false;
+                if (turned && k == 0 && !coupled_tried &&
+                    !coupled_turns(run, im, bounds, &x, &y, &scale, &angle, &fx, &moved, eval_at))
+                    return false;
+                coupled_tried = !moved;
+                if (!moved) break;
+            }
         }
         start[0] = real_from_int(x);
         start[1] = real_from_int(y);

@@ -17,8 +17,14 @@ namespace evoreg {
 // problem with the angle (its fourth coordinate, degrees), each step first
 // tries the nearest poses an axis at a time and the angle a step either way
 // (the turn that moves the footprint's rim a pixel, half of it, a quarter),
-// and takes the descent's step only where none of them is better.
-bool polish_starts(Run &run, real *starts, value *values, uint32_t count);
+// and takes the descent's step only where none of them is better. With
+// `coupled`, where the best turned start stays it also tries the angle and
+// the size together (a turn of a half and a quarter of that step either
+// way, each with the descent's step at it), walking on where one is
+// better: about 500 evaluations each time, so a caller asks it where no
+// decision on the starts is still to come (a budgeted run spends them
+// there, not before).
+bool polish_starts(Run &run, real *starts, value *values, uint32_t count, bool coupled = false);
 
 // The first n starts sorted best first (a polished start may have overtaken
 // another; equal values keep their order).

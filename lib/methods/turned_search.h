@@ -53,9 +53,12 @@ struct TurnedCandidate {
 
 class TurnedSearch {
 public:
-    // Ranked positions a band turns, and candidates a band keeps.
+    // Ranked positions a band turns, and candidates a band keeps: a
+    // quarter of them, for at the home level a footprint of min_side
+    // pixels turned scores blobs about as well as the truth (16 kept found
+    // 9 fewer of the user set turned, 206 -> 197 of 240, for 11% less time).
     static constexpr uint32_t kRanked = 256;
-    static constexpr uint32_t kKept = 16;
+    static constexpr uint32_t kKept = 64;
     // The turn's kept candidates are 2 level pixels apart at least.
     static constexpr int32_t kKeptApart = 2;
     // Candidates a band carries on below its home level, each level.

@@ -317,12 +317,12 @@ bool Registration::turned_starts(Run &run) {
     return true;
 }
 
-bool Registration::polish_turned(Run &run) {
+bool Registration::polish_turned(Run &run, bool coupled) {
     // Best first, polished; then a Nelder-Mead simplex from the best (its
     // five vertices follow a valley the polish's moves, an axis or a turn
     // at a time, would stall in), polished again where it gained.
     sort_starts(starts_, start_values_, start_count_);
-    if (start_count_ == 0 || !polish_starts(run, starts_, start_values_, start_count_)) return false;
+    if (start_count_ == 0 || !polish_starts(run, starts_, start_values_, start_count_, coupled)) return false;
     const Problem &p = run.problem();
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, starts_[2]);
     real step[kMaxDim], tolerance[kMaxDim];
@@ -337,7 +337,7 @@ bool Registration::polish_turned(Run &run) {
     if (!(run.best_f() < start_values_[0])) return true;
     for (int d = 0; d < p.dim; ++d) starts_[d] = run.best_x()[d];
     start_values_[0] = run.best_f();
-    return polish_starts(run, starts_, start_values_, 1);
+    return polish_starts(run, starts_, start_values_, 1, coupled);
 }
 
 bool Registration::clear_best() {
@@ -359,10 +359,14 @@ bool Registration::clear_best() {
 void Registration::preprocess_turned(Run &run) {
     // Small turns: the unturned search's places turned, and where the best
     // is not clear of its rivals by the verdict's rules, the turned search
-    // as for any range, its candidates beside them.
+    // as for any range, its candidates beside them. The polish's coupled
+    // moves (polish.h) on the turned search's starts, and on the unturned
+    // ones only after clear_best() has judged them.
     start_count_ = 0;
-    bool ok = small_turns() ? unturned_starts(run) && polish_turned(run) : true;
-    if (ok && (!small_turns() || !clear_best())) ok = turned_starts(run) && polish_turned(run);
+    bool ok = small_turns() ? unturned_starts(run) && polish_turned(run, false) : true;
+    bool searched = false;
+    if (ok && (!small_turns() || !clear_best())) ok = turned_starts(run) && polish_turned(run, true), searched = true;
+    if (ok && !searched) ok = polish_starts(run, starts_, start_values_, 1, true);
     if (!ok || start_count_ == 0) return;
     run.set_starts(starts_, start_count_);
     const MethodSpec &spec = *method_spec(cfg_.method);

@@ -92,7 +92,7 @@ private:
     bool turned_starts(Run &run);
     // The starts sorted and polished over the angle too, then a simplex
     // from the best; false if the run stopped.
-    bool polish_turned(Run &run);
+    bool polish_turned(Run &run, bool coupled);
     // Whether the best start scores as reliable and clear of the best start
     // well separated from it (the verdict's score and rival rules).
     bool clear_best();
