@@ -875,6 +875,18 @@ typedef struct evoreg_result {
  * the result's error and a quarter more (its trade-off: see README,
  * Measured, "The verdict"). */
 #define EVOREG_SETTLED_RISE 1.25
+/* The score threshold in the build's own numbers (an evoreg_real: float,
+ * or Q16.16 in the fixed build), the value the library compares a score
+ * with: res.score >= EVOREG_RELIABLE_SCORE_REAL holds in either build
+ * exactly when the verdict's score test passes. (res.score >=
+ * EVOREG_RELIABLE_SCORE, a double, is right in the float build alone: in
+ * the fixed build it compares the raw integer.) The ratio and the rise are
+ * pure numbers, right as they are in either build:
+ *     EVOREG_REAL(1) - res.rival_score >=
+ *         EVOREG_RELIABLE_RIVAL_RATIO * (EVOREG_REAL(1) - res.score)
+ * To print a result's numbers in either build, convert them:
+ * EVOREG_REAL_TO_DOUBLE(res.score), EVOREG_ERROR_TO_DOUBLE(res.error). */
+#define EVOREG_RELIABLE_SCORE_REAL EVOREG_REAL(EVOREG_RELIABLE_SCORE)
 
 /* Run cfg->method and write the best pose it evaluated to *result. */
 EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg_image *tmpl,

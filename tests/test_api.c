@@ -8,6 +8,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -783,6 +784,68 @@ static void overlapping_workspace_is_refused(void **state) {
     free(block);
 }
 
+/* The verdict's score threshold in the build's own numbers: a result's
+ * score compares with EVOREG_RELIABLE_SCORE_REAL in either build, as the
+ * library compares it (EVOREG_RELIABLE_SCORE is a double: against the
+ * fixed build's Q16.16 score it would compare the raw integer), and the
+ * ratio and the rise, pure numbers, compare as they are; a result's
+ * numbers print alike in both builds through the header's conversions. */
+static void verdict_thresholds_in_the_builds_numbers(void **state) {
+    (void)state;
+    const evoreg_real threshold = EVOREG_RELIABLE_SCORE_REAL;
+    /* Within half the format's step of the double (float: 2^-24 relative). */
+    assert_near(EVOREG_REAL_TO_DOUBLE(threshold), EVOREG_RELIABLE_SCORE, 1.0 / 131072);
+#ifdef EVOREG_FIXED_POINT
+    assert_int_equal(threshold, 52429); /* 0.8 * 2^16 = 52428.8, rounded */
+#else
+    assert_true(threshold == 0.8f);
+#endif
+    enum { W = 96, H = 80, TW = 24, TH = 20, X = 37, Y = 29 };
+    test_image scene = image_random(W, H, W, 3), noise = image_random(TW, TH, TW, 4);
+    static uint8_t crop[TW * TH];
+    for (int y = 0; y < TH; ++y)
+        for (int x = 0; x < TW; ++x) crop[y * TW + x] = scene.pixels[(y + Y) * W + x + X];
+    const evoreg_image tmpl = {crop, TW, TH, TW};
+    evoreg_config cfg;
+    assert_ok(evoreg_config_init(&cfg, W, H, TW, TH));
+    /* The crop itself: found exactly, reliable, and every clause of the
+     * verdict holds as the header writes it. */
+    const evoreg_result found = register_ok(&scene.view, &tmpl, &cfg);
+    assert_int_equal(found.reliable, 1);
+    assert_true(found.score >= EVOREG_RELIABLE_SCORE_REAL);
+    assert_true(EVOREG_REAL(1) - found.rival_score >=
+                EVOREG_RELIABLE_RIVAL_RATIO * (EVOREG_REAL(1) - found.score));
+    char text[64];
+    snprintf(text, sizeof text, "error=%.2f score %.3f", EVOREG_ERROR_TO_DOUBLE(found.error),
+             EVOREG_REAL_TO_DOUBLE(found.score));
+    assert_string_equal(text, "error=0.00 score 1.000");
+    /* Noise that is nowhere in the scene: its best score is below the
+     * threshold, and the verdict is not reliable. */
+    const evoreg_result lost = register_ok(&scene.view, &noise.view, &cfg);
+    assert_true(lost.score < EVOREG_RELIABLE_SCORE_REAL);
+    assert_true(EVOREG_REAL_TO_DOUBLE(lost.score) < EVOREG_RELIABLE_SCORE);
+    assert_int_equal(lost.reliable, 0);
+    /* An error of a known value prints as it is in both builds: SSD of a
+     * flat 13 against a flat 10, 9 a pixel. */
+    static uint8_t tens[W * H], thirteens[TW * TH];
+    memset(tens, 10, sizeof tens);
+    memset(thirteens, 13, sizeof thirteens);
+    const evoreg_image flat_scene = {tens, W, H, W}, flat_tmpl = {thirteens, TW, TH, TW};
+    cfg.objective = EVOREG_OBJECTIVE_SSD;
+    size_t need = 0;
+    assert_ok(evoreg_workspace_size(&cfg, W, H, TW, TH, &need));
+    void *ws = malloc(need);
+    assert_non_null(ws);
+    evoreg_evaluation e;
+    const evoreg_pose at = {X, Y, EVOREG_REAL(1)};
+    assert_ok(evoreg_evaluate(&flat_scene, &flat_tmpl, &cfg, at, ws, need, &e));
+    free(ws);
+    snprintf(text, sizeof text, "error=%.2f", EVOREG_ERROR_TO_DOUBLE(e.error));
+    assert_string_equal(text, "error=9.00");
+    image_free(&scene);
+    image_free(&noise);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(names_and_version),
@@ -799,6 +862,7 @@ int main(void) {
         cmocka_unit_test(layout_matches_the_header),
         cmocka_unit_test(method_info_is_what_the_library_does),
         cmocka_unit_test_setup_teardown(overlapping_workspace_is_refused, setup, teardown),
+        cmocka_unit_test(verdict_thresholds_in_the_builds_numbers),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
