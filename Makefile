@@ -118,9 +118,11 @@ TEST_LIBS  := -lcmocka -lstb -lm
 # (mk/need_packages.sh); the DEPS step at the end of this file.
 PACKAGES_TOOL := libstb-dev=header:stb_image.h
 PACKAGES_TEST := libcmocka-dev=header:cmocka.h $(PACKAGES_TOOL) libxml2-utils=cmd:xmllint pkgconf=cmd:pkg-config
+# make check-install (and make test, which runs it) builds a CMake project too.
+PACKAGES_CHECK_INSTALL := cmake=cmd:cmake
 
 .PHONY: check-mode-mismatch all lib lib-static tools test demo bench bench-instructions bench-exhaustive sanitize coverage size install clean help \
-        deps deps-tool deps-test deps-coverage check-symbols check-layers check-help
+        deps deps-tool deps-test deps-coverage deps-check-install check-symbols check-layers check-help
 
 ifeq ($(MODE),fixed)
 all: lib ## Build the library (static and shared) and the tool (MODE=fixed: the library; the tool is float)
@@ -366,15 +368,23 @@ size: $(LIB_A) ## Print the size of each library object
 
 # Install names are the mode's own (libevoreg* / libevoreg-q16*,
 # evoreg.pc / evoreg-q16.pc), so both modes install side by side; the
-# header is the same file, and the tool, the man page and the demo's images
-# come with the float build.
+# header, the specification and the CMake package (one config for both
+# modes: it looks for each mode's libraries beside it) are the same files,
+# and the tool, the man page and the demo's images come with the float
+# build.
 PC_FILE      := $(BUILD)/$(PC_NAME).pc
 MAN_PAGE     := $(BUILD)/evoreg.1
 ## DATADIR     where make install puts the demo's images (PREFIX/share/evoreg)
 DATADIR      ?= $(PREFIX)/share/evoreg
+## DOCDIR      where make install puts the specification, doc/spec.md (PREFIX/share/doc/evoreg)
+DOCDIR       ?= $(PREFIX)/share/doc/evoreg
 INSTALL_TOOL := $(BUILD)/install/evoreg
 DATA_FILES   := tests/data/astronaut.png tests/data/camera.png tests/data/coins.png \
                 tests/data/text.png tests/data/PROVENANCE.md
+CMAKE_FILES  := $(BUILD)/cmake/evoregConfig.cmake $(BUILD)/cmake/evoregConfigVersion.cmake
+# The pointer size the libraries are built for, which the CMake package's
+# version file checks (evaluated only when that file is made).
+POINTER_BYTES = $(shell printf '__SIZEOF_POINTER__\n' | $(CC) $(CPPFLAGS) $(CFLAGS) -E -P -x c -)
 
 .PHONY: install-always check-install
 install-always: ;
@@ -383,6 +393,11 @@ $(PC_FILE): lib/evoreg.pc.in include/evoreg.h install-always
 	$(Q)sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@NAME@|$(PC_NAME)|' -e 's|@MODE@|$(MODE)|' \
 	  -e 's|@VERSION@|$(VERSION)|' -e 's|@LIB@|$(patsubst lib%,%,$(LIB_NAME))|' \
 	  -e 's|@CFLAGS@|$(if $(PC_CFLAGS), $(PC_CFLAGS))|' $< > $@
+
+$(BUILD)/cmake/%.cmake: cmake/%.cmake.in include/evoreg.h
+	@mkdir -p $(@D)
+	$(Q)sed -e 's|@VERSION@|$(VERSION)|g' -e 's|@MAJOR@|$(MAJOR)|g' \
+	  -e 's|@SIZEOF_VOID_P@|$(POINTER_BYTES)|g' $< > $@
 
 $(MAN_PAGE): tools/evoreg.1.md tools/md2man.awk include/evoreg.h
 	@mkdir -p $(@D)
@@ -399,14 +414,17 @@ $(INSTALL_TOOL): $(filter-out $(BUILD)/tools/cmd_bench.o,$(TOOL_OBJECTS)) \
 		$(BUILD)/install/cmd_bench.o $(LIB_A)
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TOOL_LIBS) $(LDLIBS) -o $@
 
-install: lib $(PC_FILE) $(if $(filter fixed,$(MODE)),,$(INSTALL_TOOL) $(MAN_PAGE)) ## Install header, libraries, pkg-config file, and (float) tool, man page and demo images under $(DESTDIR)$(PREFIX)
-	install -d $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/lib/pkgconfig
+install: lib $(PC_FILE) $(CMAKE_FILES) $(if $(filter fixed,$(MODE)),,$(INSTALL_TOOL) $(MAN_PAGE)) ## Install header, libraries, pkg-config file, CMake package, specification, and (float) tool, man page and demo images under $(DESTDIR)$(PREFIX)
+	install -d $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+	  $(DESTDIR)$(PREFIX)/lib/cmake/evoreg $(DESTDIR)$(DOCDIR)
 	install -m 644 include/evoreg.h $(DESTDIR)$(PREFIX)/include/
 	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
 	install -m 755 $(BUILD)/$(LIB_SO_FILE) $(DESTDIR)$(PREFIX)/lib/
 	ln -sf $(LIB_SO_FILE) $(DESTDIR)$(PREFIX)/lib/$(SONAME)
 	ln -sf $(SONAME) $(DESTDIR)$(PREFIX)/lib/$(LIB_NAME).so
 	install -m 644 $(PC_FILE) $(DESTDIR)$(PREFIX)/lib/pkgconfig/
+	install -m 644 $(CMAKE_FILES) $(DESTDIR)$(PREFIX)/lib/cmake/evoreg/
+	install -m 644 doc/spec.md $(DESTDIR)$(DOCDIR)/
 ifneq ($(MODE),fixed)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(DATADIR)
 	install -m 755 $(INSTALL_TOOL) $(DESTDIR)$(PREFIX)/bin/evoreg
@@ -414,27 +432,75 @@ ifneq ($(MODE),fixed)
 	install -m 644 $(DATA_FILES) $(DESTDIR)$(DATADIR)/
 endif
 
-# Both modes installed side by side into a temporary prefix; a user's
-# program built against each with pkg-config, shared (the stable API) and
-# static (with the header's static-linking section), and run; the
-# installed tool run from elsewhere.
-check-install: ## Install both modes into a temporary prefix and build and run a program against each
-	@set -e; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
-	$(MAKE) $(SUBMAKE_FLAGS) -s MODE=float install PREFIX=$$tmp > /dev/null; \
-	$(MAKE) $(SUBMAKE_FLAGS) -s MODE=fixed install PREFIX=$$tmp > /dev/null; \
-	export PKG_CONFIG_PATH=$$tmp/lib/pkgconfig; \
+# Both modes installed side by side into a temporary prefix, then:
+# - a user's program built against each with pkg-config and run, shared
+#   (the stable API; found by LD_LIBRARY_PATH, and by an rpath as the
+#   README says) and static (the header's static-linking section), the
+#   static one linked with -nodefaultlibs and libc and libgcc alone: the
+#   .pc's empty Libs.private is right, no libstdc++ or libm needed;
+# - the README's C example compiled in each mode, warnings as errors (its
+#   printf's formats), and run;
+# - the installed tool run from /, and what is installed naming installed
+#   things: --help and the man page `man evoreg`, not a source path, and
+#   no URL in the .pc files (evoreg has none);
+# - the prefix moved whole, and a CMake project (cmake/check) built against
+#   its package, every imported target of each mode, and run; the default
+#   target shared, static with evoreg_USE_STATIC_LIBS; a later major
+#   version asked for refused.
+CHECK_PROGRAM := tests/install_check.c
+check-install: ## Install both modes into a temporary prefix; build and run programs against each by pkg-config and by CMake, and the README's example
+	@command -v cmake > /dev/null || { echo "make check-install needs cmake, not on PATH: install it" \
+	  "(Debian: sudo apt-get install -y --no-install-recommends cmake; as root, make deps-check-install)" >&2; exit 1; }
+	@set -e; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; prefix=$$tmp/prefix; \
+	$(MAKE) $(SUBMAKE_FLAGS) -s MODE=float install PREFIX=$$prefix > /dev/null; \
+	$(MAKE) $(SUBMAKE_FLAGS) -s MODE=fixed install PREFIX=$$prefix > /dev/null; \
+	export PKG_CONFIG_PATH=$$prefix/lib/pkgconfig; \
+	awk -f tests/readme_example.awk README.md > $$tmp/readme_example.c; \
 	for pc in evoreg evoreg-q16; do \
-	  $(CC) $(C_STD) -Wall -Werror tests/install_check.c $$(pkg-config --cflags --libs $$pc) -o $$tmp/shared-$$pc; \
-	  LD_LIBRARY_PATH=$$tmp/lib $$tmp/shared-$$pc > /dev/null; \
-	  $(CC) $(C_STD) -Wall -Werror -DEVOREG_STATIC_LINKING_ONLY tests/install_check.c $$(pkg-config --cflags $$pc) \
-	    -Wl,-Bstatic $$(pkg-config --libs --static $$pc) -Wl,-Bdynamic -o $$tmp/static-$$pc; \
+	  $(CC) $(C_STD) -Wall -Werror $(CHECK_PROGRAM) $$(pkg-config --cflags --libs $$pc) -o $$tmp/shared-$$pc; \
+	  LD_LIBRARY_PATH=$$prefix/lib $$tmp/shared-$$pc > /dev/null; \
+	  $(CC) $(C_STD) -Wall -Werror $(CHECK_PROGRAM) $$(pkg-config --cflags --libs $$pc) \
+	    -Wl,-rpath,$$(pkg-config --variable=libdir $$pc) -o $$tmp/rpath-$$pc; \
+	  env -u LD_LIBRARY_PATH $$tmp/rpath-$$pc > /dev/null; \
+	  $(CC) $(C_STD) -Wall -Werror -DEVOREG_STATIC_LINKING_ONLY $(CHECK_PROGRAM) $$(pkg-config --cflags $$pc) \
+	    -nodefaultlibs -Wl,-Bstatic $$(pkg-config --libs --static $$pc) -Wl,-Bdynamic -lc -lgcc -o $$tmp/static-$$pc; \
 	  if readelf -d $$tmp/static-$$pc | grep -q 'libevoreg'; then echo "static-$$pc needs a shared libevoreg" >&2; exit 1; fi; \
 	  $$tmp/static-$$pc > /dev/null; \
+	  $(CC) $(C_STD) -Wall -Wextra -Werror $$tmp/readme_example.c tests/readme_example_main.c $$(pkg-config --cflags $$pc) \
+	    -Wl,-Bstatic $$(pkg-config --libs --static $$pc) -Wl,-Bdynamic -o $$tmp/readme-$$pc; \
+	  $$tmp/readme-$$pc > $$tmp/readme-$$pc.out; \
+	  grep -qE '^x=109 y=117 footprint 85x69 error=[0-9]+\.[0-9]{2} score (0|1)\.[0-9]{3} ' $$tmp/readme-$$pc.out || \
+	    { echo "the README's example, $$pc: $$(cat $$tmp/readme-$$pc.out)" >&2; exit 1; }; \
 	done; \
-	(cd / && $$tmp/bin/evoreg --version > /dev/null && $$tmp/bin/evoreg register $$tmp/share/evoreg/astronaut.png \
-	  $$tmp/share/evoreg/astronaut.png --accept-unreliable > /dev/null); \
-	grep -q '^\.TH EVOREG 1' $$tmp/share/man/man1/evoreg.1; \
-	echo "  CHECK   both modes installed side by side; pkg-config programs, shared and static, run; the tool runs from /"
+	(cd / && $$prefix/bin/evoreg --version > /dev/null && $$prefix/bin/evoreg register $$prefix/share/evoreg/astronaut.png \
+	  $$prefix/share/evoreg/astronaut.png --accept-unreliable > /dev/null); \
+	grep -q '^\.TH EVOREG 1' $$prefix/share/man/man1/evoreg.1; \
+	$$prefix/bin/evoreg --help | grep -q 'man evoreg'; \
+	grep -q 'man evoreg' $$prefix/share/man/man1/evoreg.1; \
+	if grep -n 'evoreg\.1\.md' $$prefix/share/man/man1/evoreg.1 || $$prefix/bin/evoreg --help | grep 'evoreg\.1\.md'; then \
+	  echo "the installed manual or --help names the manual's source" >&2; exit 1; fi; \
+	if grep -n '^URL' $$prefix/lib/pkgconfig/*.pc; then echo "a .pc file names a URL" >&2; exit 1; fi; \
+	test -f $$prefix/share/doc/evoreg/spec.md; \
+	mv $$prefix $$tmp/moved; \
+	for kind in default static; do \
+	  CC='$(CC)' cmake -S cmake/check -B $$tmp/cmake-$$kind -DCMAKE_PREFIX_PATH=$$tmp/moved \
+	    -DEVOREG_CHECK_SOURCE=$(CURDIR)/$(CHECK_PROGRAM) $$([ $$kind = static ] && echo -Devoreg_USE_STATIC_LIBS=ON) \
+	    > $$tmp/cmake-$$kind.log 2>&1 || { cat $$tmp/cmake-$$kind.log >&2; exit 1; }; \
+	  cmake --build $$tmp/cmake-$$kind >> $$tmp/cmake-$$kind.log 2>&1 || { cat $$tmp/cmake-$$kind.log >&2; exit 1; }; \
+	  for t in evoreg evoreg-shared evoreg-static evoreg-q16 evoreg-q16-shared evoreg-q16-static; do \
+	    program=$$tmp/cmake-$$kind/check-$$t; env -u LD_LIBRARY_PATH $$program > /dev/null; \
+	    case $$kind/$$t in *-static|static/evoreg|static/evoreg-q16) want=no;; *) want=yes;; esac; \
+	    if readelf -d $$program | grep -q 'NEEDED.*libevoreg'; then has=yes; else has=no; fi; \
+	    [ $$has = $$want ] || { echo "cmake: check-$$t ($$kind) links a shared libevoreg: $$has, expected $$want" >&2; exit 1; }; \
+	  done; \
+	done; \
+	if CC='$(CC)' cmake -S cmake/check -B $$tmp/cmake-later -DCMAKE_PREFIX_PATH=$$tmp/moved \
+	    -DEVOREG_CHECK_SOURCE=$(CURDIR)/$(CHECK_PROGRAM) -DEVOREG_CHECK_VERSION=$$(($(MAJOR) + 1)).0 > $$tmp/cmake-later.log 2>&1; then \
+	  echo "cmake: find_package(evoreg $$(($(MAJOR) + 1)).0) accepted version $(VERSION)" >&2; exit 1; fi; \
+	tr -s ' \n' '  ' < $$tmp/cmake-later.log | grep -q 'compatible with requested version' || \
+	  { cat $$tmp/cmake-later.log >&2; exit 1; }; \
+	echo "  CHECK   both modes installed side by side; pkg-config programs, shared and static (libc and libgcc alone)," \
+	  "and the README's example run; the tool runs from / and names man evoreg; the CMake package, moved, builds and runs every target"
 
 clean: ## Remove every build: BUILD_ROOT
 	rm -rf $(BUILD_ROOT)
@@ -477,8 +543,9 @@ DEPS_GOALS_PYTHON := $(if $(filter floatyes,$(MODE)$(EXTRA_TESTS)),test) python-
 DEPS_GOALS_PORT   := port port-test port-bench deps deps-port
 DEPS_GOALS_FUZZ   := fuzz fuzz-build fuzz-replay deps deps-fuzz
 DEPS_GOALS_COVERAGE := coverage deps deps-coverage
+DEPS_GOALS_CHECK_INSTALL := $(if $(filter floatyes,$(MODE)$(EXTRA_TESTS)),test) check-install deps deps-check-install
 ifeq ($(DEPS),yes)
-DEPS_NEEDED := $(sort $(foreach g,TOOL TEST PYTHON PORT FUZZ COVERAGE,$(if $(filter $(DEPS_GOALS_$(g)),$(or $(MAKECMDGOALS),all)),$(PACKAGES_$(g)))))
+DEPS_NEEDED := $(sort $(foreach g,TOOL TEST PYTHON PORT FUZZ COVERAGE CHECK_INSTALL,$(if $(filter $(DEPS_GOALS_$(g)),$(or $(MAKECMDGOALS),all)),$(PACKAGES_$(g)))))
 ifneq ($(DEPS_NEEDED),)
 ifneq ($(shell CC='$(CC)' PKG_CFLAGS='$(PKG_CFLAGS)' PYTHON='$(PYTHON_FOR_TESTS)' FUZZ_CC='$(FUZZ_CC)' \
                sh mk/need_packages.sh $(DEPS_NEEDED) && echo ok),ok)
@@ -487,10 +554,11 @@ endif
 endif
 endif
 
-deps: ## Install (as root) or name the packages of every goal: deps-tool, deps-test, deps-python, deps-port, deps-fuzz, deps-coverage
+deps: ## Install (as root) or name the packages of every goal: deps-tool, deps-test, deps-python, deps-port, deps-fuzz, deps-coverage, deps-check-install
 deps-tool: ## The tool's packages (libstb-dev)
 deps-test: ## The tests' packages (libcmocka-dev, libstb-dev, libxml2-utils, pkgconf)
 deps-coverage: ## make coverage's own package (gcovr)
-deps deps-tool deps-test deps-python deps-port deps-fuzz deps-coverage:
+deps-check-install: ## make check-install's own package (cmake), which make test needs too
+deps deps-tool deps-test deps-python deps-port deps-fuzz deps-coverage deps-check-install:
 	@echo "  DEPS    $(if $(filter yes,$(DEPS)),the packages of $@ are installed,DEPS=$(DEPS): not checked)"
 

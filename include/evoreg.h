@@ -62,6 +62,11 @@
  * this version of the library that a program may rely on only when it is
  * built with this header and linked with this version (statically).
  *
+ * The specification (the objectives and the mask, the resampling rule,
+ * the footprint and the distance, the rotation convention, the verdict,
+ * the benchmark protocols): doc/spec.md in the source, installed as
+ * share/doc/evoreg/spec.md under the install prefix.
+ *
  * Valid C99 and C++.
  */
 #ifndef EVOREG_H

@@ -32,8 +32,7 @@ const char help_overview[] =
     "Exit status: 0 ok; 1 registration failed or no match (register: the verdict\n"
     "is not reliable, the error is above --max-error, or --timeout stopped it;\n"
     "batch: so for a pair); 2 bad usage or input (batch: a pair's too).\n"
-    "'evoreg COMMAND --help' lists a command's options; the manual is\n"
-    "tools/evoreg.1.md.\n";
+    "'evoreg COMMAND --help' lists a command's options; the manual: man evoreg.\n";
 
 static const char help_register[] =
     "usage: evoreg register SCENE TEMPLATE [options]\n"
