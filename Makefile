@@ -470,7 +470,7 @@ endif
 # Debian, missing packages are installed with apt-get as root, or the build
 # stops with the exact command; off Debian it looks for the headers and
 # tools themselves. Recursive makes get DEPS=no (SUBMAKE_FLAGS).
-DEPS_GOALS_TOOL   := all tools demo install bench-user bench-kinds test sanitize coverage check-install \
+DEPS_GOALS_TOOL   := all tools demo install bench-user bench-kinds test python-test sanitize coverage check-install \
                      port-test port-bench fuzz fuzz-build fuzz-replay deps deps-tool
 DEPS_GOALS_TEST   := test sanitize coverage check-install bench bench-instructions bench-exhaustive deps deps-test
 DEPS_GOALS_PYTHON := $(if $(filter floatyes,$(MODE)$(EXTRA_TESTS)),test) python-test deps deps-python

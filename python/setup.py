@@ -116,8 +116,10 @@ setup(
     long_description=open(os.path.join(HERE, "README.md")).read(),
     long_description_content_type="text/markdown",
     packages=["evoreg"],
+    # PEP 561: the package's annotations are its type hints.
+    package_data={"evoreg": ["py.typed"]},
     python_requires=">=3.8",
-    install_requires=["numpy"],
+    install_requires=["numpy>=1.20"],   # numpy.typing
     distclass=BinaryDistribution,
     cmdclass=cmdclass,
     zip_safe=False,

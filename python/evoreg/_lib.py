@@ -9,6 +9,10 @@ Q16.16 build exports evoreg_q16_* and so fails the load with ImportError.
 import ctypes
 import ctypes.util
 import os
+from typing import Any, Callable, List, Optional, Sequence, Tuple
+
+# layout(type, field) -> (status, offset, size); field None: the struct itself.
+Layout = Callable[[str, Optional[str]], Tuple[int, int, int]]
 
 ENV_VAR = "EVOREG_LIBRARY"
 BUNDLED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "libevoreg.so")
@@ -168,14 +172,30 @@ class Result(ctypes.Structure):
 STRUCTS = (Image, Pose, TurnedPose, Progress, Evaluation, Config, Result)
 
 
+class MethodTraits(ctypes.Structure):
+    """The leading fields of evoreg_method_traits, up to
+    EVOREG_METHOD_TRAITS_SIZE_MIN: what evoreg_method_info() of any library
+    with it writes (the size rule is the config's: fields are only
+    appended, the caller says how many bytes it has). Not in STRUCTS:
+    evoreg_layout() does not know it, and the size field is the check."""
+    _fields_ = [("size", ctypes.c_uint32),
+                ("preprocessings", ctypes.c_uint32),  # bit 1 << EVOREG_PREPROCESS_*; 0: ignored
+                ("pyramid", ctypes.c_uint32),         # EVOREG_PYRAMID_NEVER, _WHEN_ASKED, _ALWAYS
+                ("random", ctypes.c_uint32),
+                ("proves", ctypes.c_uint32)]
+
+
+PYRAMID_ALWAYS = 2  # EVOREG_PYRAMID_ALWAYS
+
+
 # ---- The layout check ------------------------------------------------------
 
-def declared_fields(struct, prefix=""):
+def declared_fields(struct: Any, prefix: str = "") -> List[Tuple[str, int, int]]:
     """(dotted name, offset, size) of every field of a ctypes struct class,
     descending into nested structs that evoreg_layout() does not know as
     types of their own (the config's simplex, swarm, ...), whose fields it
     names "swarm.inertia"."""
-    out = []
+    out: List[Tuple[str, int, int]] = []
     for name, ctype in struct._fields_:
         descriptor = getattr(struct, name)
         dotted = prefix + name
@@ -189,7 +209,7 @@ def declared_fields(struct, prefix=""):
     return out
 
 
-def layout_mismatches(layout, structs=STRUCTS):
+def layout_mismatches(layout: Layout, structs: Sequence[Any] = STRUCTS) -> List[str]:
     """Compare the structs' sizes and every declared field's offset and size
     with layout(type, field) -> (status, offset, size), field None meaning
     the struct itself. Returns a list of messages, empty if all agree."""
@@ -214,14 +234,14 @@ def layout_mismatches(layout, structs=STRUCTS):
     return problems
 
 
-def library_layout(lib):
+def library_layout(lib: ctypes.CDLL) -> Layout:
     """A layout(type, field) function over the library's evoreg_layout()."""
     fn = lib.evoreg_layout
     fn.restype = ctypes.c_int
     fn.argtypes = [ctypes.c_char_p, ctypes.c_char_p,
                    ctypes.POINTER(ctypes.c_size_t), ctypes.POINTER(ctypes.c_size_t)]
 
-    def layout(type_name, field):
+    def layout(type_name: str, field: Optional[str]) -> Tuple[int, int, int]:
         offset, size = ctypes.c_size_t(), ctypes.c_size_t()
         st = fn(type_name.encode(), None if field is None else field.encode(),
                 ctypes.byref(offset), ctypes.byref(size))
@@ -229,7 +249,7 @@ def library_layout(lib):
     return layout
 
 
-def check_layout(lib, path, structs=STRUCTS):
+def check_layout(lib: ctypes.CDLL, path: str, structs: Sequence[Any] = STRUCTS) -> None:
     """Raise ImportError naming every struct and field on which the binding
     and the library at `path` disagree."""
     problems = layout_mismatches(library_layout(lib), structs)
@@ -241,7 +261,7 @@ def check_layout(lib, path, structs=STRUCTS):
 
 # ---- Finding and loading the library --------------------------------------
 
-def find_library():
+def find_library() -> Tuple[str, str]:
     """(path or name, how it was found): EVOREG_LIBRARY, else the copy
     bundled into the package at install time, else the system's."""
     env = os.environ.get(ENV_VAR)
@@ -257,7 +277,7 @@ def find_library():
                       "the library on the system (make install)")
 
 
-def _prototype(lib, name, restype, argtypes):
+def _prototype(lib: ctypes.CDLL, name: str, restype: Any, argtypes: List[Any]) -> Any:
     try:
         fn = getattr(lib, name)
     except AttributeError:
@@ -268,7 +288,8 @@ def _prototype(lib, name, restype, argtypes):
     return fn
 
 
-def load(path=None, structs=STRUCTS):
+def load(path: Optional[str] = None,
+         structs: Sequence[Any] = STRUCTS) -> Tuple[ctypes.CDLL, str]:
     """Load the library (from `path`, else find_library()), declare its
     functions and check its structs. Returns (CDLL, path)."""
     how = "argument"
@@ -292,6 +313,7 @@ def load(path=None, structs=STRUCTS):
     _prototype(lib, "evoreg_distance", st, [i32, i32, Pose, Pose, P(c_real)])
     _prototype(lib, "evoreg_resample", st, [P(Image), ctypes.c_void_p, i32, i32, sz])
     _prototype(lib, "evoreg_swarm_set_preset", st, [P(SwarmConfig), ctypes.c_int])
+    _prototype(lib, "evoreg_method_info", st, [c_enum, P(MethodTraits)])
     _prototype(lib, "evoreg_config_init", st, [P(Config), i32, i32, i32, i32])
     _prototype(lib, "evoreg_workspace_size", st, [P(Config), i32, i32, i32, i32, P(sz)])
     _prototype(lib, "evoreg_evaluate", st,

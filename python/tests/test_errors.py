@@ -21,8 +21,10 @@ def scene_and_template():
 @pytest.mark.parametrize("dtype", [np.float64, np.int16, np.int8, np.uint16, bool])
 def test_wrong_dtype_is_a_type_error(dtype):
     scene, tmpl = scene_and_template()
-    with pytest.raises(TypeError, match=r"scene must be a 2-D numpy array of dtype uint8"):
+    with pytest.raises(TypeError, match=r"scene must be an array of dtype uint8, got dtype"):
         evoreg.register(scene.astype(dtype), tmpl)
+    with pytest.raises(TypeError, match=r"scene must be an array of dtype uint8"):
+        evoreg.register(np.dstack([scene] * 3).astype(dtype), tmpl)
     with pytest.raises(TypeError, match=r"template must be .* uint8, got dtype"):
         evoreg.register(scene, tmpl.astype(dtype))
 
@@ -35,10 +37,12 @@ def test_non_arrays():
         evoreg.register(scene, None)
 
 
-@pytest.mark.parametrize("shape", [(64, 80, 3), (5120,), (2, 2, 2, 2), ()])
-def test_not_2d_is_a_value_error(shape):
+@pytest.mark.parametrize("shape", [(64, 80, 5), (64, 80, 0), (5120,), (2, 2, 2, 2), ()])
+def test_neither_2d_nor_channels_is_a_value_error(shape):
     _, tmpl = scene_and_template()
-    with pytest.raises(ValueError, match=r"scene must be 2-D \(height, width\), got"):
+    with pytest.raises(ValueError, match=r"scene must be 2-D \(height, width\), or \(height, "
+                                         r"width, C\) with C = 1 \(gray\), 2 \(gray, alpha\), 3 "
+                                         r"\(R, G, B\) or 4 \(R, G, B, alpha\); got"):
         evoreg.register(np.zeros(shape, dtype=np.uint8), tmpl)
 
 
@@ -94,14 +98,15 @@ def test_values_that_do_not_fit_their_c_type():
         evoreg.register(scene, tmpl, budget=10.5)
     with pytest.raises(TypeError, match="'penalty' must be a real number, got str"):
         evoreg.register(scene, tmpl, penalty="high")
-    with pytest.raises(ValueError, match=r"bounds must be \(x_min, x_max, y_min, y_max\)"):
+    with pytest.raises(TypeError, match=r"bounds must be evoreg.Bounds\(x0, y0, x1, y1\)"):
         evoreg.register(scene, tmpl, bounds=(0, 10))
     with pytest.raises(ValueError, match="'budget' is set by the argument budget=; set it"):
         evoreg.register(scene, tmpl, budget=10, config={"budget": 20})
     with pytest.raises(ValueError, match="'method' is set by the argument method="):
         evoreg.register(scene, tmpl, config={"method": "swarm"})
     with pytest.raises(ValueError, match="'x_max' is set by the argument bounds="):
-        evoreg.register(scene, tmpl, bounds=(0, 1, 0, 1), config={"x_max": 3})
+        evoreg.register(scene, tmpl, bounds=evoreg.Bounds(0, 0, 1, 1),
+                        config={"x_max": 3})
     with pytest.raises(TypeError, match="progress must be callable"):
         evoreg.register(scene, tmpl, progress=3)
 
@@ -154,10 +159,11 @@ def test_other_statuses():
     expect_error(evoreg.ERR_BUDGET, evoreg.register, scene, tmpl, budget=0)
     expect_error(evoreg.ERR_SCALE, evoreg.register, scene, tmpl, scale_min=1.0, scale_max=0.5)
     expect_error(evoreg.ERR_SCALE, evoreg.register, scene, tmpl, scale_min=-1.0)
-    expect_error(evoreg.ERR_BOUNDS, evoreg.register, scene, tmpl, bounds=(10, 0, 0, 10))
+    expect_error(evoreg.ERR_BOUNDS, evoreg.register, scene, tmpl,
+                 bounds=evoreg.Bounds(x_min=10, x_max=0, y_min=0, y_max=10))
     expect_error(evoreg.ERR_SCALE, evoreg.register, scene, tmpl, config={"s_min": math.nan})
     expect_error(evoreg.ERR_BOUNDS, evoreg.register, scene, tmpl,
-                 bounds=(-30000, 30000, 0, 1))
+                 bounds=evoreg.Bounds(-30000, 0, 30000, 1))
     expect_error(evoreg.ERR_TOO_LARGE, evoreg.register, np.zeros((2, 33000), np.uint8),
                  tmpl[:2, :2])
     expect_error(evoreg.ERR_POSE, evoreg.evaluate, scene, tmpl, (0, 0, 5.0))

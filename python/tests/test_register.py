@@ -63,7 +63,8 @@ def test_every_method_by_name(astronaut, template, method):
 
 
 def test_exhaustive_within_bounds(astronaut, template):
-    r = evoreg.register(astronaut, template, "exhaustive", bounds=(70, 90, 50, 70),
+    r = evoreg.register(astronaut, template, "exhaustive",
+                        bounds=evoreg.Bounds(70, 50, 90, 70),
                         scale_min=1.9, scale_max=2.1, budget=100000)
     assert r.pose[:2] == TRUTH[:2] and r.footprint == (170, 138)
     assert r.stop_name == "complete"
@@ -93,7 +94,8 @@ def test_budget_and_pixel_budget_stop_the_run(astronaut, template):
 
 
 def test_bounds_and_scale_limits_are_kept(astronaut, template):
-    r = evoreg.register(astronaut, template, "swarm", bounds=(0, 20, 100, 120),
+    r = evoreg.register(astronaut, template, "swarm",
+                        bounds=dict(x_min=0, x_max=20, y_min=100, y_max=120),
                         scale_min=0.5, scale_max=0.8)
     assert 0 <= r.pose.x <= 20 and 100 <= r.pose.y <= 120
     assert 0.5 <= r.pose.s <= 0.8
@@ -103,7 +105,8 @@ def test_keywords_and_config_fields_reach_the_config(astronaut, template):
     s_img, _ = evoreg._image(astronaut, "scene")
     t_img, _ = evoreg._image(template, "template")
     cfg = evoreg._config(s_img, t_img, "swarm", preprocess="none", scale_min=1.5,
-                         scale_max=2.5, bounds=(1, 2, 3, 4), budget=123, pixel_budget=0,
+                         scale_max=2.5, bounds=evoreg.Bounds(1, 3, 2, 4), budget=123,
+                         pixel_budget=0,
                          seed=2**64 - 1, penalty=7.5, swarm_preset="constriction",
                          config={"swarm.inertia": 0.7, "cache_slots": 9,
                                  "annealing.restart": "keep_best", "genetic.q": 0.25})

@@ -359,7 +359,9 @@ def test_an_unturned_result_has_angle_zero_and_its_centre(astronaut, template):
     r = evoreg.register(astronaut, template)
     assert r.pose == TRUTH and r.pose.angle == 0.0
     assert r.centre == (80 + 170 / 2, 60 + 138 / 2)
-    assert "angle=0.0" in repr(r) and "centre=(165.0, 129.0)" in repr(r)
+    assert "angle=0.0" in repr(r.pose) and r.centre == (165.0, 129.0)
+    # The tool's line: no angle= in a run without rotation.
+    assert repr(r).startswith("x=80 y=60 s=2 footprint 170x138 centre (165.0, 129.0) error")
 
 
 # ---- register(angles=...) -------------------------------------------------------------
