@@ -1011,7 +1011,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  *   with rotation (an angle range other than [0, 0]): plus
  *        EVOREG_TURNED_BYTES(fw_max, fh_max) (a turned footprint's pixels
  *        and mask over its box), and with auto EVOREG_TURNED_SEARCH_BYTES(
- *        scene_w, scene_h, fw_max, fh_max, pyramid.candidates)
+ *        scene_w, fw_max, fh_max)
  * evoreg_workspace_size() reports the same sum for the same values. */
 #define EVOREG_WORKSPACE_ALIGN 16
 #define EVOREG_ROUND_UP_(n) (((size_t)(n) + 15u) & ~(size_t)15u)
@@ -1031,19 +1031,21 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * levels, which a scene of short side n allows while n >> level keeps 4 px
  * (the least min_side). */
 #define EVOREG_SHORT_(w, h) ((w) < (h) ? (w) : (h))
-/* With rotation: a turned footprint's pixels and mask over its box, and
- * auto's turned search's ring map, score rows and lists (the bound
- * evoreg_workspace_size() reports). */
+/* With rotation: a turned footprint's pixels and mask over its box (and a
+ * 64-byte record), and auto's turned search's ring map, score rows and
+ * lists and eight more turned footprints of up to half the size (a
+ * descent's step turns the template by three angles at three sizes; the
+ * bound evoreg_workspace_size() reports). */
 #define EVOREG_TURNED_BYTES(fw_max, fh_max)                                              \
-    EVOREG_ROUND_UP_(2u * (((size_t)(fw_max) + (size_t)(fh_max)) *                       \
-                               ((size_t)(fw_max) + (size_t)(fh_max)) / 2u +              \
-                           3u * ((size_t)(fw_max) + (size_t)(fh_max)) + 9u))
+    (64u + EVOREG_ROUND_UP_(2u * (((size_t)(fw_max) + (size_t)(fh_max)) *                 \
+                                     ((size_t)(fw_max) + (size_t)(fh_max)) / 2u +        \
+                                 3u * ((size_t)(fw_max) + (size_t)(fh_max)) + 9u)))
 #define EVOREG_TURNED_SEARCH_BYTES(scene_w, fw_max, fh_max)                              \
     (EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max)) +                             \
      EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max) * sizeof(size_t)) + 144u + 1856u + \
      32u * 16u * 12u +                                                                   \
      EVOREG_ROUND_UP_(3u * (size_t)(scene_w) * sizeof(evoreg_error)) + 256u * 24u +     \
-     (704u + 16u) * 24u)
+     (704u + 16u) * 24u + 8u * EVOREG_TURNED_BYTES(((fw_max) + 1u) / 2u, ((fh_max) + 1u) / 2u))
 #define EVOREG_PYRAMID_LISTS_(scene_w, scene_h)                                                \
     (2u + (EVOREG_SHORT_(scene_w, scene_h) >= 8) + (EVOREG_SHORT_(scene_w, scene_h) >= 16) +   \
      (EVOREG_SHORT_(scene_w, scene_h) >= 32) + (EVOREG_SHORT_(scene_w, scene_h) >= 64) +       \

@@ -151,8 +151,13 @@ struct RingProfile {
 
 static_assert(sizeof(RingProfile) <= 1856 && TurnedSearch::kBatch == 16 && kMaxRings == 32 && sizeof(TurnedCandidate) <= 24 && sizeof(value) == sizeof(evoreg_error) &&
                   TurnedSearch::kRanked == 256 &&
-                  TurnedSearch::kKept * (kMaxLevels + 1) + EVOREG_MAX_CANDIDATES == 704 + 16,
+                  TurnedSearch::kKept * (kMaxLevels + 1) + EVOREG_MAX_CANDIDATES == 704 + 16 &&
+                  TurnedSearch::kRooms == 8 + 1,
               "EVOREG_TURNED_SEARCH_BYTES (evoreg.h) counts these");
+
+size_t TurnedSearch::room_bytes(int32_t fw_max, int32_t fh_max) {
+    return EVOREG_TURNED_BYTES((fw_max + 1) / 2, (fh_max + 1) / 2);
+}
 
 size_t TurnedSearch::bytes(int32_t scene_w, int32_t fw_max, int32_t fh_max) {
     return EVOREG_TURNED_SEARCH_BYTES(scene_w, fw_max, fh_max);

@@ -63,10 +63,17 @@ public:
     static constexpr int32_t kKeptApart = 2;
     // Candidates a band carries on below its home level, each level.
     static constexpr uint32_t kCarried = 8;
+    // Turned templates the registration's room keeps for the search: a
+    // descent's step asks for three sizes at three angles. All but the
+    // first hold footprints up to half the largest, rounded up
+    // (room_bytes(): EVOREG_TURNED_BYTES of those).
+    static constexpr uint32_t kRooms = 9;
+    static size_t room_bytes(int32_t fw_max, int32_t fh_max);
 
     // Scratch beyond the pyramid's (EVOREG_TURNED_SEARCH_BYTES): the rank's
     // ring map and rows of scores, the ranked list, the bands' candidates
-    // and the final ones.
+    // and the final ones; and kRooms - 1 turned footprints more, which
+    // the registration's room holds (carve() takes none of them).
     static size_t bytes(int32_t scene_w, int32_t fw_max, int32_t fh_max);
     static size_t bytes(const evoreg_config &, const ImageSizes &sizes) {
         return bytes(sizes.scene_w, sizes.fw_max, sizes.fh_max);

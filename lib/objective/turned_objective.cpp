@@ -32,21 +32,47 @@ evoreg_real angle_to_api(int32_t q16) {
 size_t turned_room_bytes(int32_t fw_max, int32_t fh_max) {
     // Box sides |c| fw + |s| fh and |s| fw + |c| fh, each rounded up and one
     // more pixel either way: the product is at most (fw + fh)^2 / 2 + 3
-    // (fw + fh) + 9 (with sin 2a <= 1); two planes (EVOREG_TURNED_BYTES).
+    // (fw + fh) + 9 (with sin 2a <= 1); two planes, and the slot's record
+    // (EVOREG_TURNED_BYTES).
     return EVOREG_TURNED_BYTES(fw_max, fh_max);
+}
+
+static_assert(sizeof(TurnedRoom::Slot) <= kTurnedRecordBytes && kTurnedRecordBytes % 16 == 0,
+              "EVOREG_TURNED_BYTES (evoreg.h) counts a slot's record in 64 bytes");
+
+void TurnedRoom::set(Slot *slots, uint8_t *bytes, size_t first_bytes, size_t other_bytes, uint32_t count) {
+    slots_ = slots, count_ = count, clock_ = 0;
+    for (uint32_t k = 0; k < count; ++k)
+        slots[k] = Slot{nullptr, k == 0 ? bytes : bytes + first_bytes + (k - 1) * other_bytes,
+                        k == 0 ? first_bytes : other_bytes, 0, 0, 0, 0, {0, 0, 0, 0}};
+}
+
+void TurnedRoom::forget() {
+    for (uint32_t k = 0; k < count_; ++k) slots_[k].fw = 0;
 }
 
 const uint8_t *TurnedRoom::get(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
                                int32_t angle, TurnedBox *box) {
-    if (fw_ != fw || fh_ != fh || angle_ != angle || tmpl_ != tmpl.pixels) {
-        const Turn t = turn_of(angle);
-        const TurnedBox b = turned_box(fw, fh, t);
-        if (2 * size_t(b.w) * size_t(b.h) > size_) return nullptr;
-        turned_resample(tmpl, mask, fw, fh, t, b, bytes_);
-        tmpl_ = tmpl.pixels, fw_ = fw, fh_ = fh, angle_ = angle, box_ = b;
+    for (uint32_t k = 0; k < count_; ++k) {
+        Slot &q = slots_[k];
+        if (q.fw == fw && q.fh == fh && q.angle == angle && q.tmpl == tmpl.pixels) {
+            q.used = ++clock_;
+            *box = q.box;
+            return q.bytes;
+        }
     }
-    *box = box_;
-    return bytes_;
+    const Turn t = turn_of(angle);
+    const TurnedBox b = turned_box(fw, fh, t);
+    const size_t need = 2 * size_t(b.w) * size_t(b.h);
+    Slot *slot = nullptr;
+    for (uint32_t k = 0; k < count_; ++k)
+        if (slots_[k].capacity >= need && (slot == nullptr || slots_[k].used < slot->used)) slot = &slots_[k];
+    if (slot == nullptr) return nullptr;
+    turned_resample(tmpl, mask, fw, fh, t, b, slot->bytes);
+    slot->tmpl = tmpl.pixels, slot->fw = fw, slot->fh = fh, slot->angle = angle, slot->box = b;
+    slot->used = ++clock_;
+    *box = b;
+    return slot->bytes;
 }
 
 Evaluation turned_error(const ImageView &scene, const ImageView &tmpl, const ImageView *mask,

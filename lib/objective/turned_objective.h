@@ -29,10 +29,12 @@ int32_t angle_q16(real degrees);
 evoreg_real angle_to_api(int32_t q16);
 inline real angle_to_real(int32_t q16) { return real_from_api(angle_to_api(q16)); }
 
-// Bytes of a room for any turned footprint up to fw_max x fh_max: its
-// pixels and mask over the largest box (the turned rectangle's box is at
-// most (fw + fh)^2 / 2 pixels, plus its rounded rim): EVOREG_TURNED_BYTES.
+// Bytes of a room for one turned footprint up to fw_max x fh_max: its
+// record (kTurnedRecordBytes) and its pixels and mask over the largest box
+// (the turned rectangle's box is at most (fw + fh)^2 / 2 pixels, plus its
+// rounded rim): EVOREG_TURNED_BYTES.
 size_t turned_room_bytes(int32_t fw_max, int32_t fh_max);
+constexpr size_t kTurnedRecordBytes = 64;
 
 // A footprint's diagonal in pixels, rounded up: the turn of 360 / pi over
 // it (degrees) moves its rim about a pixel.
@@ -41,22 +43,36 @@ int32_t diagonal_of(Footprint f);
 // footprint (the methods', the polish's, the verdict's).
 real rim_turn(Footprint f);
 
+// The last few turned templates made, each in a slot of its own: a
+// descent's step asks for nine (three sizes, three angles) and the next
+// step for most of them again. The least recently used slot is made anew.
 class TurnedRoom {
 public:
-    void set(uint8_t *bytes, size_t size) { bytes_ = bytes, size_ = size, fw_ = 0; }
+    struct Slot {
+        const uint8_t *tmpl;  // what it holds: template, size, angle (fw 0: nothing)
+        uint8_t *bytes;
+        size_t capacity;      // bytes at `bytes`
+        uint64_t used;        // when last asked for
+        int32_t fw, fh, angle;
+        TurnedBox box;
+    };
+    // count slots: the first with first_bytes of pixels, the others with
+    // other_bytes each, after it.
+    void set(Slot *slots, uint8_t *bytes, size_t first_bytes, size_t other_bytes, uint32_t count);
     // The template (with its mask, nullptr: none) turned onto a fw x fh
     // footprint by angle (Q16.16 degrees): its box, and the box's pixels
-    // then mask (turned_resample()); nullptr if the room is too small.
+    // then mask (turned_resample()), valid until count() other turned
+    // templates are asked for; nullptr if no slot is large enough. The
+    // least recently used slot that holds it is made anew.
     const uint8_t *get(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
                        int32_t angle, TurnedBox *box);
-    void forget() { fw_ = 0; }
+    void forget();
+    uint32_t count() const { return count_; }
 
 private:
-    uint8_t *bytes_ = nullptr;
-    size_t size_ = 0;
-    const uint8_t *tmpl_ = nullptr;  // what it holds: template, size, angle
-    int32_t fw_ = 0, fh_ = 0, angle_ = 0;
-    TurnedBox box_ = {0, 0, 0, 0};
+    Slot *slots_ = nullptr;
+    uint32_t count_ = 0;
+    uint64_t clock_ = 0;
 };
 
 // The objective of the fw x fh footprint at corner (x, y) turned by angle:

@@ -106,10 +106,17 @@ evoreg_status Registration::carve(const Geometry &g, bool for_run) {
     streams_ = g.streams;
     full_area_ = size_t(g.fw_max) * size_t(g.fh_max);
     if (turning()) {
-        const size_t room = turned_room_bytes(g.fw_max, g.fh_max);
-        uint8_t *bytes = arena_.take_array<uint8_t>(room);
-        if (bytes == nullptr) return EVOREG_ERR_WORKSPACE;
-        turned_.set(bytes, room);
+        // A slot for the last turned template; the turned search's descents
+        // keep kRooms - 1 more, each as large as a footprint of half the
+        // size (the levels below the scene, where most of its work is;
+        // validate.cpp's turned_bytes()).
+        const uint32_t slots = uses_pyramid(cfg_) ? TurnedSearch::kRooms : 1;
+        const size_t first = turned_room_bytes(g.fw_max, g.fh_max) - kTurnedRecordBytes;
+        const size_t other = TurnedSearch::room_bytes(g.fw_max, g.fh_max) - kTurnedRecordBytes;
+        TurnedRoom::Slot *records = arena_.take_array<TurnedRoom::Slot>(slots);
+        uint8_t *bytes = arena_.take_array<uint8_t>(first + size_t(slots - 1) * other);
+        if (records == nullptr || bytes == nullptr) return EVOREG_ERR_WORKSPACE;
+        turned_.set(records, bytes, first, other, slots);
     }
     if (g.streams) {
         // Footprints the cache cannot hold are resampled a row at a time.
