@@ -97,7 +97,7 @@ TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/variants.c tools/opt
                 tools/image_io.c tools/image_check.c tools/image_check_png.c \
                 tools/image_check_jpeg.c tools/image_check_bmp.c tools/image_check_pnm.c \
                 tools/out_file.c tools/paper_case.c tools/distort.c tools/plot.c tools/raster.c \
-                tools/font.c
+                tools/font.c tools/outline.c tools/fft.c tools/score_map.c tools/score_map_draw.c
 TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
 TOOL := $(BUILD)/evoreg
 
@@ -105,7 +105,7 @@ TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_met
                 test_tool_synth test_tool_cli test_budget test_search test_auto test_hostile \
                 test_tool_image test_workspace_limit test_evaluation_memo test_certify \
                 test_config_size test_grid_walk test_arena test_run test_verdict test_box_filter \
-                test_kernels test_zero_mean test_instances test_mask test_turn
+                test_kernels test_zero_mean test_instances test_mask test_turn test_tool_score_map
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
 BENCH := $(BUILD)/tests/bench_objective
@@ -234,6 +234,7 @@ $(BUILD)/tests/test_budget: $(BUILD)/tests/test_budget.o $(BUILD)/tests/support.
 
 # The tool's tests link its objects (all but main) and run the tool itself.
 $(BUILD)/tests/test_tool%: $(BUILD)/tests/test_tool%.o $(BUILD)/tests/support.o \
+                           $(BUILD)/tests/tool_support.o \
                            $(filter-out $(BUILD)/tools/main.o,$(TOOL_OBJECTS)) $(LIB_A) | $(TOOL)
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $(filter-out $(TOOL),$^) $(TEST_LIBS) -o $@

@@ -40,51 +40,12 @@
 #include "../include/evoreg.h"
 #include "../tools/config_build.h"
 #include "support.h"
-
-static char tool[512];     /* the binary: ../evoreg beside this test's folder */
-static char scratch[64];   /* a temporary folder for this run's files */
-static char out[1 << 16], err[1 << 16];
-
-static void read_text(const char *path, char *buf, size_t size) {
-    FILE *f = fopen(path, "rb");
-    size_t n = 0;
-    if (f != NULL) {
-        n = fread(buf, 1, size - 1, f);
-        fclose(f);
-    }
-    buf[n] = '\0';
-}
-
-/* Run the tool in folder dir (NULL: this one) with standard input from
- * file input (NULL: /dev/null) and the arguments (a shell word list);
- * stdout and stderr go to out and err; the exit status is returned. */
-static int vrun(const char *dir, const char *input, const char *format, va_list ap) {
-    char args[4096], command[8192];
-    vsnprintf(args, sizeof args, format, ap);
-    snprintf(command, sizeof command, "%s%s%s%s %s >%s/out 2>%s/err <%s", dir ? "cd " : "",
-             dir ? dir : "", dir ? " && " : "", tool, args, scratch, scratch,
-             input ? input : "/dev/null");
-    const int status = system(command);
-    char path[128];
-    snprintf(path, sizeof path, "%s/out", scratch);
-    read_text(path, out, sizeof out);
-    snprintf(path, sizeof path, "%s/err", scratch);
-    read_text(path, err, sizeof err);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-static int run(const char *format, ...) {
-    va_list ap;
-    va_start(ap, format);
-    const int status = vrun(NULL, NULL, format, ap);
-    va_end(ap);
-    return status;
-}
+#include "tool_support.h"
 
 static int run_in(const char *dir, const char *format, ...) {
     va_list ap;
     va_start(ap, format);
-    const int status = vrun(dir, NULL, format, ap);
+    const int status = tool_vrun(dir, NULL, format, ap);
     va_end(ap);
     return status;
 }
@@ -92,15 +53,9 @@ static int run_in(const char *dir, const char *format, ...) {
 static int run_with_input(const char *input, const char *format, ...) {
     va_list ap;
     va_start(ap, format);
-    const int status = vrun(NULL, input, format, ap);
+    const int status = tool_vrun(NULL, input, format, ap);
     va_end(ap);
     return status;
-}
-
-static int exists(const char *name) {
-    char path[256];
-    snprintf(path, sizeof path, "%s/%s", scratch, name);
-    return access(path, F_OK) == 0;
 }
 
 /* No file in the scratch folder whose name starts with prefix. */
@@ -108,26 +63,6 @@ static void assert_no_file_like(const char *prefix) {
     char command[256];
     snprintf(command, sizeof command, "ls %s | grep -q '^%s'", scratch, prefix);
     if (system(command) == 0) fail_msg("a file %s* was left in %s", prefix, scratch);
-}
-
-/* The scratch folder's image `name`, `channels` bytes a pixel, its size in
- * *w and *h; free it with stbi_image_free(). */
-static unsigned char *load_image(const char *name, int channels, int *w, int *h) {
-    char path[256];
-    snprintf(path, sizeof path, "%s/%s", scratch, name);
-    int ch;
-    unsigned char *px = stbi_load(path, w, h, &ch, channels);
-    if (px == NULL) fail_msg("%s: %s", path, stbi_failure_reason());
-    return px;
-}
-
-static void write_bytes(const char *name, const void *data, size_t n) {
-    char path[256];
-    snprintf(path, sizeof path, "%s/%s", scratch, name);
-    FILE *f = fopen(path, "wb");
-    assert_non_null(f);
-    assert_int_equal(fwrite(data, 1, n, f), n);
-    fclose(f);
 }
 
 /* The scratch folder's `name`: a side x side binary PGM of uniform random
@@ -409,15 +344,6 @@ static void failures_leave_no_files(void **state) {
 }
 
 /* ---- register ------------------------------------------------------------- */
-
-/* Crude field reader for the tool's one-line JSON: the number after "key": . */
-static double json_number(const char *json, const char *key) {
-    char pattern[64];
-    snprintf(pattern, sizeof pattern, "\"%s\": ", key);
-    const char *at = strstr(json, pattern);
-    if (at == NULL) fail_msg("no %s in %s", key, json);
-    return strtod(at + strlen(pattern), NULL);
-}
 
 /* synth then register, 20 seeded random crops of astronaut and camera
  * (sizes 40..110, upscale 1.2..3.0): the exhaustive method over narrowed
@@ -1655,12 +1581,6 @@ static void inputs_that_explain_a_poor_match_are_noted(void **state) {
     assert_string_equal(err, "");
 }
 
-/* The pixel (x, y) of a loaded RGB image as 0xRRGGBB. */
-static uint32_t rgb_at(const unsigned char *px, int w, int x, int y) {
-    const unsigned char *p = px + 3 * ((size_t)y * (size_t)w + (size_t)x);
-    return (uint32_t)p[0] << 16 | (uint32_t)p[1] << 8 | p[2];
-}
-
 /* Whether the region [x0, x1) x [y0, y1) holds a pixel of colour rgb. */
 static int has_colour(const unsigned char *px, int w, int x0, int y0, int x1, int y1, uint32_t rgb) {
     for (int y = y0; y < y1; ++y)
@@ -2427,18 +2347,7 @@ static void unturned_methods_refuse_angles(void **state) {
 
 int main(int argc, char **argv) {
     (void)argc;
-    /* build/.../tests/test_tool_cli -> build/.../evoreg */
-    snprintf(tool, sizeof tool, "%s", argv[0]);
-    char *slash = strrchr(tool, '/');
-    if (slash == NULL) return fprintf(stderr, "run me by my path\n"), 1;
-    strcpy(slash, "/../evoreg");
-    /* Absolute, so that the tool runs from any folder (run_in). */
-    char *absolute = realpath(tool, NULL);
-    if (absolute == NULL) return perror(tool), 1;
-    snprintf(tool, sizeof tool, "%s", absolute);
-    free(absolute);
-    strcpy(scratch, "/tmp/evoreg-cli-XXXXXX");
-    if (mkdtemp(scratch) == NULL) return perror("mkdtemp"), 1;
+    if (tool_run_setup(argv[0], "/tmp/evoreg-cli-XXXXXX") != 0) return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(help_matches_manual_and_readme),
         cmocka_unit_test(help_states_the_library_defaults),
@@ -2486,8 +2395,6 @@ int main(int argc, char **argv) {
         cmocka_unit_test(unturned_methods_refuse_angles),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
-    char command[128];
-    snprintf(command, sizeof command, "rm -rf %s", scratch);
-    if (system(command) != 0) fprintf(stderr, "could not remove %s\n", scratch);
+    tool_run_cleanup();
     return failed;
 }

@@ -13,8 +13,10 @@
 #include "image_io.h"
 #include "config_build.h"
 #include "out_file.h"
+#include "outline.h"
 #include "raster.h"
 #include "registration.h"
+#include "score_map.h"
 
 static const char cmd[] = "register";
 
@@ -22,90 +24,38 @@ static const char cmd[] = "register";
  * yellow, so that the picture never passes an unreliable pose for one. */
 enum { OVERLAY_RELIABLE = 0xff0000, OVERLAY_UNRELIABLE = 0xffff00 };
 
-/* A side of the outline from (x, y), len px along x (horizontal) or y, 2 px
- * across; dashed: 6 px drawn, 4 px left out, in turn. */
-static void outline_side(rgb_image *img, int x, int y, int len, int horizontal, int dashed,
-                         uint32_t rgb) {
-    const int on = dashed ? 6 : len, period = dashed ? 10 : len;
-    for (int at = 0; at < len; at += period) {
-        const int n = len - at < on ? len - at : on;
-        if (horizontal) raster_rect(img, x + at, y, n, 2, rgb);
-        else raster_rect(img, x, y + at, 2, n, rgb);
-    }
-}
-
-/* What the overlay shows, as its legend and register's line say it. */
-static void overlay_legend(const evoreg_result *r, char *buf, size_t size) {
+/* What the overlay shows, as its legend and register's line say it; with
+ * a rival found (rivals not NULL), its score after the match's. */
+static void overlay_legend(const evoreg_result *r, const score_map *rivals, char *buf,
+                           size_t size) {
+    char rival[48] = "";
+    if (rivals != NULL && rivals->rival.score != SCORE_MAP_NONE)
+        snprintf(rival, sizeof rival, "; rival %.4f (magenta)", rivals->rival.score);
     if (r->evaluations == 0) snprintf(buf, size, "no pose evaluated");
-    else if (r->reliable) snprintf(buf, size, "reliable match, score %.4f", (double)r->score);
-    else snprintf(buf, size, "not reliable, score %.4f", (double)r->score);
+    else if (r->reliable) snprintf(buf, size, "reliable match, score %.4f%s", (double)r->score, rival);
+    else snprintf(buf, size, "not reliable, score %.4f%s", (double)r->score, rival);
 }
 
-/* Whether rectangles [x, x + w) x [y, y + h) meet. */
-static int rects_meet(int ax, int ay, int aw, int ah, int bx, int by, int bw, int bh) {
-    return ax < bx + bw && bx < ax + aw && ay < by + bh && by < ay + ah;
-}
-
-/* The corners of r's footprint turned by its angle about its centre
- * (evoreg_turned_pose's convention: centre + R(angle) (u, v), positive
- * angles clockwise on screen), in pixel-edge coordinates: the unturned
- * footprint's top-left, top-right, bottom-right and bottom-left. */
-static void turned_corners(const evoreg_result *r, double cx[4], double cy[4]) {
-    static const double pi = 3.14159265358979323846;
-    static const double du[4] = {-0.5, 0.5, 0.5, -0.5}, dv[4] = {-0.5, -0.5, 0.5, 0.5};
-    const double a = (double)r->angle * pi / 180, c = cos(a), s = sin(a);
-    const double x0 = r->pose.x + 0.5 * r->fw, y0 = r->pose.y + 0.5 * r->fh;
-    for (int k = 0; k < 4; ++k) {
-        const double u = du[k] * r->fw, v = dv[k] * r->fh;
-        cx[k] = x0 + c * u - s * v;
-        cy[k] = y0 + s * u + c * v;
-    }
-}
-
-/* The box [*x, *x + *w) x [*y, *y + *h) the outline of r covers. */
-static void outline_box(const evoreg_result *r, int *x, int *y, int *w, int *h) {
-    if ((double)r->angle == 0) {
-        *x = r->pose.x - 1, *y = r->pose.y - 1, *w = r->fw + 2, *h = r->fh + 2;
-        return;
-    }
-    double cx[4], cy[4];
-    turned_corners(r, cx, cy);
-    double x0 = cx[0], x1 = cx[0], y0 = cy[0], y1 = cy[0];
-    for (int k = 1; k < 4; ++k) {
-        x0 = fmin(x0, cx[k]), x1 = fmax(x1, cx[k]);
-        y0 = fmin(y0, cy[k]), y1 = fmax(y1, cy[k]);
-    }
-    *x = (int)floor(x0) - 1, *y = (int)floor(y0) - 1;
-    *w = (int)ceil(x1) + 1 - *x, *h = (int)ceil(y1) + 1 - *y;
+/* r's footprint as outlined. */
+static outline outline_of(const evoreg_result *r) {
+    const outline o = {r->pose.x, r->pose.y, r->fw, r->fh, (double)r->angle};
+    return o;
 }
 
 /* The footprint of r outlined (2 px, clipped) in its colour: solid red if
- * reliable, else dashed yellow; turned by its angle, four lines between its
- * turned corners. */
+ * reliable, else dashed yellow; turned by its angle. */
 static void outline_match(rgb_image *img, const evoreg_result *r) {
-    const uint32_t colour = r->reliable ? OVERLAY_RELIABLE : OVERLAY_UNRELIABLE;
-    const int dashed = !r->reliable;
-    if ((double)r->angle != 0) {
-        double cx[4], cy[4];
-        turned_corners(r, cx, cy);
-        for (int k = 0; k < 4; ++k)
-            raster_line(img, cx[k], cy[k], cx[(k + 1) % 4], cy[(k + 1) % 4], dashed ? 6 : 1,
-                        dashed ? 10 : 1, colour);
-        return;
-    }
-    const int x = r->pose.x, y = r->pose.y, w = r->fw, h = r->fh;
-    outline_side(img, x - 1, y - 1, w + 2, 1, dashed, colour);
-    outline_side(img, x - 1, y + h - 1, w + 2, 1, dashed, colour);
-    outline_side(img, x - 1, y - 1, h + 2, 0, dashed, colour);
-    outline_side(img, x + w - 1, y - 1, h + 2, 0, dashed, colour);
+    const outline o = outline_of(r);
+    outline_draw(img, &o, !r->reliable, r->reliable ? OVERLAY_RELIABLE : OVERLAY_UNRELIABLE);
 }
 
 /* The overlay of g, the scene in gray with its result's outline, or with
- * --matches every match's; no outline if no pose was evaluated. A legend in
- * the first's colour on black says which, at the bottom left, or the top
- * left if the footprint is there. */
+ * --matches every match's; no outline if no pose was evaluated; the rival
+ * (rivals not NULL: its score map's) dashed magenta. A legend in the
+ * first's colour on black says which, at the bottom left, or the top left
+ * if the footprint is there. */
 static int write_overlay(out_file *out, const gray_image *scene, const registration *g,
-                         char *err, size_t err_size) {
+                         const score_map *rivals, char *err, size_t err_size) {
     const evoreg_result *r = &g->result;
     rgb_image img;
     if (rgb_image_alloc(&img, scene->width, scene->height) != 0) {
@@ -116,11 +66,17 @@ static int write_overlay(out_file *out, const gray_image *scene, const registrat
     for (size_t k = 0; k < n; ++k) memset(img.pixels + 3 * k, scene->pixels[k], 3);
     const uint32_t colour = r->reliable ? OVERLAY_RELIABLE : OVERLAY_UNRELIABLE;
     int x, y, w, h;
-    outline_box(r, &x, &y, &w, &h);
+    const outline o = outline_of(r);
+    outline_box(&o, &x, &y, &w, &h);
+    if (rivals != NULL && rivals->rival.score != SCORE_MAP_NONE) {
+        const score_map_pose *p = &rivals->rival;
+        const outline rival = {p->x, p->y, p->fw, p->fh, 0};
+        outline_draw(&img, &rival, 1, SCORE_MAP_RIVAL);
+    }
     for (uint32_t k = 1; k < g->match_count; ++k) outline_match(&img, &g->matches[k]);
     if (r->evaluations > 0) outline_match(&img, r);
-    char legend[96];
-    overlay_legend(r, legend, sizeof legend);
+    char legend[128];
+    overlay_legend(r, rivals, legend, sizeof legend);
     const int scale = 1 + scene->width / 640, pad = 2 * scale;
     const int box_w = raster_text_width(legend, scale) + 2 * pad, box_h = 7 * scale + 2 * pad;
     int box_y = scene->height - box_h;
@@ -672,8 +628,125 @@ void register_print_json(const register_options *o, const char *scene_name,
     printf("}\n");
 }
 
+/* The matches the pictures mark: --matches' list, else the result; none
+ * if no pose was evaluated. */
+static const evoreg_result *marked_matches(const registration *g, uint32_t *count) {
+    if (g->match_count > 0) {
+        *count = g->match_count;
+        return g->matches;
+    }
+    *count = g->result.evaluations > 0 ? 1 : 0;
+    return &g->result;
+}
+
+/* Why the overlay marks no rival (NULL: it does): the tool's scan
+ * correlates unturned footprints over every template pixel. */
+static const char *no_rival_why(const registration *g) {
+    if (g->result.evaluations == 0) return NULL;
+    if (register_turns(g)) return "the rival's scan is of unturned footprints, not --angles";
+    if (strcmp(g->mask, "none") != 0) return "the rival's scan counts every template pixel, not a mask";
+    return NULL;
+}
+
+/* The score map of g's run: every footprint size between its scale
+ * limits, or (every_size 0, the overlay's rival alone) the match's. 0, or
+ * -1 with the reason in err. */
+static int scan_scores(const gray_image *scene, const gray_image *tmpl, const registration *g,
+                       int every_size, score_map *m, char *err, size_t err_size) {
+    const evoreg_config *c = &g->cfg;
+    score_map_request q;
+    q.s_min = every_size ? (double)c->s_min : (double)g->result.pose.s;
+    q.s_max = every_size ? (double)c->s_max : (double)g->result.pose.s;
+    q.bounds[0] = c->x_min, q.bounds[1] = c->y_min, q.bounds[2] = c->x_max, q.bounds[3] = c->y_max;
+    q.matches = marked_matches(g, &q.match_count);
+    q.max_work = SCORE_MAP_MAX_WORK;
+    return score_map_compute(scene, tmpl, &q, m, err, err_size);
+}
+
+/* --score-map: the map drawn and committed to out, its legend joined by
+ * "; " into line. 0, or -1 with the reason in err. */
+static int write_score_map(out_file *out, const score_map *m, const gray_image *scene,
+                           const registration *g, char *line, size_t line_size, char *err,
+                           size_t err_size) {
+    uint32_t count;
+    const evoreg_result *matches = marked_matches(g, &count);
+    score_map_legend items;
+    const int n = score_map_describe(m, matches, count, items);
+    size_t at = 0;
+    line[0] = '\0';
+    for (int k = 0; k < n && at < line_size; ++k)
+        at += (size_t)snprintf(line + at, line_size - at, "%s%s", k ? "; " : "", items[k]);
+    rgb_image img;
+    if (score_map_render(m, scene->width, scene->height, matches, count, items, n, &img) != 0) {
+        snprintf(err, err_size, "%s: out of memory", out->path);
+        return -1;
+    }
+    int rc = rgb_image_write_png_stream(out->stream, &img);
+    rgb_image_free(&img);
+    if (rc != 0) snprintf(err, err_size, "%s: PNG encoding failed", out->path);
+    else rc = out_commit(out, err, err_size);
+    return rc;
+}
+
+/* register's pictures after a run: the score map (--score-map map_path
+ * into map_out), then the overlay (--overlay overlay into overlay_out),
+ * each with a line on stderr; the rival they mark from the map, or for the
+ * overlay alone from a scan at the match's footprint. EXIT_OK, or
+ * EXIT_USAGE after a message. */
+static int write_pictures(const char *map_path, out_file *map_out, const char *overlay,
+                          out_file *overlay_out, const gray_image *scene, const gray_image *tmpl,
+                          const registration *g) {
+    char err[512], scan_err[512];
+    score_map m = {0};
+    const char *why = no_rival_why(g);
+    int have_map = 0;
+    if (map_path != NULL || (overlay != NULL && why == NULL && g->result.evaluations > 0)) {
+        if (scan_scores(scene, tmpl, g, map_path != NULL, &m, scan_err, sizeof scan_err) == 0)
+            have_map = 1;
+        else if (map_path != NULL)
+            return cli_error(cmd, "--score-map: %s", scan_err);
+        else
+            why = scan_err; /* the overlay without its rival */
+    }
+    if (map_path != NULL) {
+        static char line[SCORE_MAP_LEGEND_ITEMS * SCORE_MAP_LEGEND_CHARS];
+        if (write_score_map(map_out, &m, scene, g, line, sizeof line, err, sizeof err) != 0) {
+            score_map_free(&m);
+            return cli_error(cmd, "--score-map: %s", err);
+        }
+        cli_error(cmd, "wrote the score map %s (%s)", map_path, line);
+    }
+    if (overlay != NULL) {
+        const score_map *rivals = have_map && why == NULL ? &m : NULL;
+        if (write_overlay(overlay_out, scene, g, rivals, err, sizeof err) != 0) {
+            score_map_free(&m);
+            return cli_error(cmd, "--overlay: %s", err);
+        }
+        char legend[128];
+        overlay_legend(&g->result, rivals, legend, sizeof legend);
+        cli_error(cmd, "wrote the overlay %s (%s: %s%s%s)", overlay,
+                  g->result.evaluations == 0 ? "nothing drawn"
+                  : g->result.reliable       ? "solid red"
+                                             : "dashed yellow",
+                  legend, why ? "; no rival marked: " : "", why ? why : "");
+    }
+    score_map_free(&m);
+    return EXIT_OK;
+}
+
+/* --score-map's refusals before any work: the map correlates unturned
+ * footprints over every template pixel. 0, or EXIT_USAGE. */
+static int refuse_for_map(const register_options *o) {
+    const double *a = o->config.angles;
+    if (config_option_given(&o->config, OPT_ANGLES) && (a[0] != 0 || a[1] != 0))
+        return cli_error(cmd, "--score-map: the map is of unturned footprints; not with --angles");
+    if (o->mask_path != NULL)
+        return cli_error(cmd, "--score-map: the map counts every template pixel; not with --mask");
+    return 0;
+}
+
 int cmd_register(int argc, char **argv) {
-    const char *paths[2] = {NULL, NULL}, *overlay = NULL;
+    const char *paths[2] = {NULL, NULL}, *overlay = NULL, *map_path = NULL;
     register_options o;
     register_options_init(&o);
     int n_paths = 0;
@@ -687,6 +760,8 @@ int cmd_register(int argc, char **argv) {
         const char *val;
         if (strcmp(opt, "--overlay") == 0) {
             if ((overlay = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
+        } else if (strcmp(opt, "--score-map") == 0) {
+            if ((map_path = cli_value(cmd, argc, argv, &k)) == NULL) return EXIT_USAGE;
         } else if (strcmp(opt, "--matches") == 0) {
             long n;
             if ((val = cli_value(cmd, argc, argv, &k)) == NULL ||
@@ -709,61 +784,64 @@ int cmd_register(int argc, char **argv) {
     if (n_paths < 2) return cli_error(cmd, "SCENE and TEMPLATE are required (see evoreg register --help)");
     if (o.min_score_given && o.matches == 0)
         return cli_error(cmd, "--min-score applies with --matches K only");
+    if (map_path != NULL && refuse_for_map(&o) != 0) return EXIT_USAGE;
     if (register_options_resolve(cmd, &o) != 0) return EXIT_USAGE;
 
     char err[512];
     /* Opened first, so that an unwritable path fails before any work. */
-    out_file out = {NULL, NULL, NULL};
+    out_file out = {NULL, NULL, NULL}, map_out = {NULL, NULL, NULL};
     if (overlay != NULL && (out_check_name(overlay, "png", "PNG", err, sizeof err) != 0 ||
                             out_open(&out, overlay, err, sizeof err) != 0)) {
         register_options_free(&o);
         return cli_error(cmd, "--overlay: %s", err);
     }
+    if (map_path != NULL && (out_check_name(map_path, "png", "PNG", err, sizeof err) != 0 ||
+                             out_open(&map_out, map_path, err, sizeof err) != 0)) {
+        out_abort(&out);
+        register_options_free(&o);
+        return cli_error(cmd, "--score-map: %s", err);
+    }
     gray_image scene, tmpl, alpha;
     if (gray_image_load(paths[0], &scene, err, sizeof err) != 0) {
         out_abort(&out);
+        out_abort(&map_out);
         register_options_free(&o);
         return cli_error(cmd, "%s", err);
     }
     if (register_load_template(&o, paths[1], &tmpl, &alpha, err, sizeof err) != 0) {
         out_abort(&out);
+        out_abort(&map_out);
         gray_image_free(&scene);
         register_options_free(&o);
         return cli_error(cmd, "%s", err);
     }
-    if (isatty(STDERR_FILENO)) run_timer_show(&o.timer, o.v->label);
+    int code = EXIT_OK;
+    if (map_path != NULL && alpha.pixels != NULL)
+        code = cli_error(cmd, "--score-map: the map counts every template pixel, and %s's alpha "
+                         "masks the run; give --no-mask", paths[1]);
+    if (code == EXIT_OK && isatty(STDERR_FILENO)) run_timer_show(&o.timer, o.v->label);
     workspace ws = {NULL, 0};
     registration g;
-    int code = register_run(&o, &scene, &tmpl, &alpha, paths[0], paths[1], &ws, &g, err,
+    if (code == EXIT_OK) {
+        code = register_run(&o, &scene, &tmpl, &alpha, paths[0], paths[1], &ws, &g, err,
                             sizeof err);
-    if (code != EXIT_OK) {
-        cli_error(cmd, "%s", err);
-    } else {
+        if (code != EXIT_OK) cli_error(cmd, "%s", err);
+    }
+    if (code == EXIT_OK) {
         if (o.json) register_print_json(&o, paths[0], paths[1], NULL, NULL, &tmpl, &g);
         else print_text(&o, &g);
-        /* On stderr: a note on the input, where the overlay went, and last
+        /* On stderr: a note on the input, where the pictures went, and last
          * one line for the first reason the match fails. */
         if (register_note(&scene, &tmpl, paths[0], paths[1], err, sizeof err))
             cli_error(cmd, "%s", err);
-        if (overlay != NULL && write_overlay(&out, &scene, &g, err, sizeof err) != 0) {
-            code = cli_error(cmd, "--overlay: %s", err);
-        } else {
-            if (overlay != NULL) {
-                char legend[96];
-                overlay_legend(&g.result, legend, sizeof legend);
-                cli_error(cmd, "wrote the overlay %s (%s: %s)", overlay,
-                          g.result.evaluations == 0 ? "nothing drawn"
-                          : g.result.reliable       ? "solid red"
-                                                    : "dashed yellow",
-                          legend);
-            }
-            if (register_no_match(&o, &g, 0, err, sizeof err)) {
-                cli_error(cmd, "%s", err);
-                code = EXIT_FAILED;
-            }
+        code = write_pictures(map_path, &map_out, overlay, &out, &scene, &tmpl, &g);
+        if (code == EXIT_OK && register_no_match(&o, &g, 0, err, sizeof err)) {
+            cli_error(cmd, "%s", err);
+            code = EXIT_FAILED;
         }
     }
     out_abort(&out);
+    out_abort(&map_out);
     workspace_free(&ws);
     gray_image_free(&alpha);
     gray_image_free(&tmpl);

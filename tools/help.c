@@ -11,6 +11,7 @@ const char help_overview[] =
     "                [--json] [--timing] [--timeout SECONDS]\n"
     "                [--workspace-limit BYTES] [--certify] [--overlay OUT.png]\n"
     "                [--matches K [--min-score S]] [--mask FILE | --no-mask]\n"
+    "                [--score-map OUT.png]\n"
     "evoreg batch SCENE TEMPLATE... [register options]\n"
     "evoreg batch --pairs FILE [register options]\n"
     "evoreg synth SCENE --crop X,Y,W,H --upscale F [--angle DEG] [--blur SIGMA]\n"
@@ -109,8 +110,17 @@ static const char help_register[] =
     "                         print equal bytes)\n"
     "  --overlay OUT.png      write SCENE with the found footprint drawn (turned by\n"
     "                         its angle), solid red if reliable, else dashed\n"
-    "                         yellow, and a legend; where it went is one line on\n"
-    "                         stderr\n"
+    "                         yellow, the rival dashed magenta (the best ZNCC at\n"
+    "                         the match's size well separated from it; with\n"
+    "                         --score-map the map's), and a legend; where it\n"
+    "                         went is one line on stderr\n"
+    "  --score-map OUT.png    write the score map: at each footprint centre the\n"
+    "                         best ZNCC of every footprint size between the scale\n"
+    "                         limits wholly inside SCENE (a coarser level if that\n"
+    "                         is too much work, as its legend says), coloured, a\n"
+    "                         scale bar below; the match white, the rival dashed\n"
+    "                         magenta; one line on stderr; not with --angles or a\n"
+    "                         mask\n"
     "  --matches K            every instance: up to K matches, 1..16, best error\n"
     "                         first, none the same match as another (the first is\n"
     "                         the match above; the others from the pyramid's\n"
@@ -153,9 +163,10 @@ static const char help_batch[] =
     "  --json                 one JSON object a line: register's fields, with\n"
     "                         \"status\" and \"message\" after \"template\"; then the\n"
     "                         summary as an object\n"
-    "  and every register option but --overlay, --matches and --min-score, for\n"
-    "  each pair (--timeout: each pair's own; --mask FILE: the one mask of every\n"
-    "  template, each of FILE's size; by default each template's own alpha)\n"
+    "  and every register option but --overlay, --score-map, --matches and\n"
+    "  --min-score, for each pair (--timeout: each pair's own; --mask FILE: the\n"
+    "  one mask of every template, each of FILE's size; by default each\n"
+    "  template's own alpha)\n"
     "A pair's line: SCENE TEMPLATE, then the pose, footprint and error (with\n"
     "--angles the angle and centre too), the verdict and the work, and why it is\n"
     "no match if it is not a match. A pair whose file cannot be read or whose\n"
@@ -251,6 +262,7 @@ static const struct {
     {"--mask", "register and batch"},
     {"--no-mask", "register and batch"},
     {"--overlay", "register"},
+    {"--score-map", "register"},
     {"--matches", "register"},
     {"--min-score", "register"},
     {"--pairs", "batch"},
