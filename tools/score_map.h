@@ -77,7 +77,7 @@ void score_map_free(score_map *m);
 /* The legend's items, each a sentence (the picture wraps them to its
  * width; register's stderr line joins them with "; "). */
 #define SCORE_MAP_LEGEND_ITEMS 5
-#define SCORE_MAP_LEGEND_CHARS 256
+#define SCORE_MAP_LEGEND_CHARS 512
 typedef char score_map_legend[SCORE_MAP_LEGEND_ITEMS][SCORE_MAP_LEGEND_CHARS];
 
 /* What the map shows and marks, into items: the score and the footprints
