@@ -234,8 +234,11 @@ $(BUILD)/tests/test_budget: $(BUILD)/tests/test_budget.o $(BUILD)/tests/support.
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
 
-# The tool's tests link its objects (all but main) and run the tool itself.
-$(BUILD)/tests/test_tool%: $(BUILD)/tests/test_tool%.o $(BUILD)/tests/support.o \
+# The tool's tests link its objects (all but main) and run the tool itself
+# (a static pattern rule: an implicit one lost to the rule below while
+# tool_support.o did not exist yet).
+TOOL_TEST_BINS := $(filter $(BUILD)/tests/test_tool_%,$(TEST_BINS))
+$(TOOL_TEST_BINS): $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/tests/support.o \
                            $(BUILD)/tests/tool_support.o \
                            $(filter-out $(BUILD)/tools/main.o,$(TOOL_OBJECTS)) $(LIB_A) | $(TOOL)
 	@$(if $(Q),echo "  LD      $@")
