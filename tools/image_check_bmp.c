@@ -30,14 +30,17 @@ image_verdict bmp_check(const uint8_t *d, size_t n, const image_limits *lim, ima
     if (planes != 1) return say(r, IMAGE_CORRUPT, "a BMP with %u planes", (unsigned)planes);
     if (bpp != 1 && bpp != 4 && bpp != 8 && bpp != 16 && bpp != 24 && bpp != 32)
         return say(r, IMAGE_UNSUPPORTED, "a BMP of %u bits per pixel", (unsigned)bpp);
+    /* ImageMagick's convert writes a gray (8-bit palette) BMP RLE-compressed
+     * unless told otherwise: the way out, said where the user meets it. */
+    static const char rewrite[] = "convert IN.bmp -compress none OUT.bmp, or save it as PNG";
     if (compress == 1 || compress == 2)
         return say(r, IMAGE_UNSUPPORTED,
-                   "an RLE-compressed BMP (stb_image reads uncompressed ones)");
+                   "an RLE-compressed BMP (stb_image reads uncompressed ones; ImageMagick "
+                   "writes gray BMPs so by default: %s)", rewrite);
     if (compress != 0 && compress != 3)
         return say(r, IMAGE_UNSUPPORTED,
-                   "a BMP with compression %lu (stb_image reads "
-                   "uncompressed ones)",
-                   (unsigned long)compress);
+                   "a BMP with compression %lu (stb_image reads uncompressed ones: %s)",
+                   (unsigned long)compress, rewrite);
     if (compress == 3 && bpp != 16 && bpp != 32)
         return say(r, IMAGE_CORRUPT, "a %u-bit BMP with bit fields", (unsigned)bpp);
     if (hsz == 12 && bpp < 24)

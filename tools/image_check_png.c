@@ -9,15 +9,16 @@
 
 #include "image_formats.h"
 
-static uint32_t crc_table[256];
-
+/* The table is made for each chunk (2048 steps, a few microseconds): a
+ * static one filled on first use is a data race once batch loads images
+ * on several threads, one thread reading entries another has not written. */
 static uint32_t crc32_of(const uint8_t *p, size_t n) {
-    if (crc_table[1] == 0)
-        for (uint32_t k = 0; k < 256; ++k) {
-            uint32_t c = k;
-            for (int b = 0; b < 8; ++b) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-            crc_table[k] = c;
-        }
+    uint32_t crc_table[256];
+    for (uint32_t k = 0; k < 256; ++k) {
+        uint32_t c = k;
+        for (int b = 0; b < 8; ++b) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+        crc_table[k] = c;
+    }
     uint32_t c = 0xFFFFFFFFu;
     for (size_t k = 0; k < n; ++k) c = crc_table[(c ^ p[k]) & 0xFF] ^ (c >> 8);
     return c ^ 0xFFFFFFFFu;
