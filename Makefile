@@ -97,7 +97,7 @@ TOOL_SOURCES := tools/main.c tools/cli.c tools/help.c tools/variants.c tools/opt
                 tools/image_io.c tools/image_check.c tools/image_check_png.c \
                 tools/image_check_jpeg.c tools/image_check_bmp.c tools/image_check_pnm.c \
                 tools/out_file.c tools/paper_case.c tools/distort.c tools/plot.c tools/raster.c \
-                tools/font.c
+                tools/font.c tools/pairs_file.c tools/json_line.c tools/ordered_pool.c
 TOOL_OBJECTS := $(TOOL_SOURCES:%.c=$(BUILD)/%.o)
 TOOL := $(BUILD)/evoreg
 
@@ -105,14 +105,15 @@ TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_met
                 test_tool_synth test_tool_cli test_budget test_search test_auto test_hostile \
                 test_tool_image test_workspace_limit test_evaluation_memo test_certify \
                 test_config_size test_grid_walk test_arena test_run test_verdict test_box_filter \
-                test_kernels test_zero_mean test_instances test_mask test_turn
+                test_kernels test_zero_mean test_instances test_mask test_turn test_tool_batch
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
 BENCH := $(BUILD)/tests/bench_objective
 
 PKG_CFLAGS := -I/usr/include/stb
-TOOL_LIBS  := -lstb -lm
-TEST_LIBS  := -lcmocka -lstb -lm
+# -pthread: batch's worker threads (tools/ordered_pool.c); the tool's tests link its objects.
+TOOL_LIBS  := -lstb -lm -pthread
+TEST_LIBS  := -lcmocka -lstb -lm -pthread
 
 # Debian packages each goal needs, each =what off Debian shows it is there
 # (mk/need_packages.sh); the DEPS step at the end of this file.
@@ -232,7 +233,9 @@ $(BUILD)/tests/test_budget: $(BUILD)/tests/test_budget.o $(BUILD)/tests/support.
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CXX) $(CXXFLAGS) $(LDFLAGS) $^ $(TEST_LIBS) -o $@
 
-# The tool's tests link its objects (all but main) and run the tool itself.
+# The tool's tests link its objects (all but main) and run the tool itself;
+# test_tool_batch runs it through the harness tests/tool_test.c.
+$(BUILD)/tests/test_tool_batch: $(BUILD)/tests/tool_test.o
 $(BUILD)/tests/test_tool%: $(BUILD)/tests/test_tool%.o $(BUILD)/tests/support.o \
                            $(filter-out $(BUILD)/tools/main.o,$(TOOL_OBJECTS)) $(LIB_A) | $(TOOL)
 	@$(if $(Q),echo "  LD      $@")

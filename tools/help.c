@@ -140,16 +140,26 @@ static const char help_register[] =
     "(exhaustive without --budget: evaluations, fraction done unknown).\n";
 
 static const char help_batch[] =
-    "usage: evoreg batch SCENE TEMPLATE... [register options]\n"
-    "       evoreg batch --pairs FILE [register options]\n"
-    "Register each TEMPLATE into SCENE, or each pair FILE lists, one after the\n"
-    "other in one process, each as register does; print a line per pair, in\n"
-    "order, then a summary line. A scene is read once for a run of pairs that\n"
-    "share it.\n"
-    "  --pairs FILE           one pair a line: SCENE and TEMPLATE separated by\n"
-    "                         blanks (paths without blanks, relative to the\n"
-    "                         working directory); blank lines and lines starting\n"
-    "                         with # are skipped; - reads standard input\n"
+    "usage: evoreg batch SCENE TEMPLATE... [-j N] [register options]\n"
+    "       evoreg batch --pairs FILE [-j N] [register options]\n"
+    "Register each TEMPLATE into SCENE, or each pair FILE lists, each as register\n"
+    "does, N at a time on threads of their own; print a line per pair, in order,\n"
+    "then a summary line (with --timing the time, the pairs a second and the\n"
+    "threads): the same bytes for any N but the times. A scene is read once for\n"
+    "a run of pairs that share it.\n"
+    "  -j N                   threads, 1..256, a workspace each (default: the\n"
+    "                         cores online, at most one a pair)\n"
+    "  --pairs FILE           one pair a line (paths relative to the working\n"
+    "                         directory; blank lines and lines starting with #\n"
+    "                         skipped; - reads standard input), as FILE's name\n"
+    "                         says or else its first pair: SCENE TEMPLATE\n"
+    "                         separated by blanks (.txt; paths without blanks),\n"
+    "                         CSV scene,template[,option=value...] (.csv, or a\n"
+    "                         comma), or JSON lines {\"scene\": SCENE, \"template\":\n"
+    "                         TEMPLATE, \"option\": value...} (.jsonl, .ndjson,\n"
+    "                         .json, or '{'); a pair's options are register's\n"
+    "                         (budget=500, \"angles\": [-5, 5], true a flag),\n"
+    "                         over the command line's\n"
     "  --json                 one JSON object a line: register's fields, with\n"
     "                         \"status\" and \"message\" after \"template\"; then the\n"
     "                         summary as an object\n"
@@ -160,6 +170,7 @@ static const char help_batch[] =
     "--angles the angle and centre too), the verdict and the work, and why it is\n"
     "no match if it is not a match. A pair whose file cannot be read or whose\n"
     "config is refused has \"bad input: REASON\" instead, and the batch goes on.\n"
+    "On a terminal a bar on stderr counts the pairs done.\n"
     "Exit status: 2 bad usage (before any pair runs) or a pair's bad input; else\n"
     "1 if a pair is no match (as register exits 1); else 0.\n";
 
@@ -254,6 +265,7 @@ static const struct {
     {"--matches", "register"},
     {"--min-score", "register"},
     {"--pairs", "batch"},
+    {"-j", "batch"},
     {"--json", "register, batch and synth"},
     {"--seed", "register, batch, synth and bench"},
     {"--timeout", "register, batch and bench"},
