@@ -85,7 +85,7 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
 // the wrong angle moves its far ends off the pattern, one turned at the
 // wrong size too. *moved: one was better. False if the run stopped.
 template <class Eval>
-bool coupled_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], int32_t *x, int32_t *y,
+bool coupled_turns(const ImageProblem &im, const int32_t bounds[4], int32_t *x, int32_t *y,
                    real *scale, real *angle, value *fx, bool *moved, Eval &&eval_at) {
     const real unit = rim_turn(footprint_of(im.tmpl.width, im.tmpl.height, *scale));
     const real turns[4] = {unit * real(0.5), -(unit * real(0.5)), unit * real(0.25), -(unit * real(0.25))};
@@ -97,9 +97,7 @@ bool coupled_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], in
         int32_t qx = *x, qy = *y;
         real qs = *scale;
         value qv;
-        real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
-        q[kAngle] = qa;
-        if (!run.evaluate(q, &qv)) return false;
+        if (!eval_at(qx, qy, qs, qa, &qv)) return false;
         SizeWindow w;
         window_from_table(im.scales, im.scale_count, qs, &w);
         const auto eval = [&](int32_t ex, int32_t ey, real es, value *v) { return eval_at(ex, ey, es, qa, v); };
@@ -163,7 +161,7 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, 
             if (st == Step::kStayed) {
                 bool moved = false;
                 if (turned && k == 0 && !coupled_tried &&
-                    !coupled_turns(run, im, bounds, &x, &y, &scale, &angle, &fx, &moved, eval_at))
+                    !coupled_turns(im, bounds, &x, &y, &scale, &angle, &fx, &moved, eval_at))
                     return false;
                 coupled_tried = !moved;
                 if (!moved) break;

@@ -47,10 +47,6 @@ void TurnedRoom::set(Slot *slots, uint8_t *bytes, size_t first_bytes, size_t oth
                         k == 0 ? first_bytes : other_bytes, 0, 0, 0, 0, {0, 0, 0, 0}};
 }
 
-void TurnedRoom::forget() {
-    for (uint32_t k = 0; k < count_; ++k) slots_[k].fw = 0;
-}
-
 const uint8_t *TurnedRoom::get(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
                                int32_t angle, TurnedBox *box) {
     for (uint32_t k = 0; k < count_; ++k) {

@@ -61,13 +61,12 @@ public:
     void set(Slot *slots, uint8_t *bytes, size_t first_bytes, size_t other_bytes, uint32_t count);
     // The template (with its mask, nullptr: none) turned onto a fw x fh
     // footprint by angle (Q16.16 degrees): its box, and the box's pixels
-    // then mask (turned_resample()), valid until count() other turned
-    // templates are asked for; nullptr if no slot is large enough. The
-    // least recently used slot that holds it is made anew.
+    // then mask (turned_resample()), valid until as many other turned
+    // templates as there are slots are asked for; nullptr if no slot is
+    // large enough. The least recently used slot that holds it is made
+    // anew.
     const uint8_t *get(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
                        int32_t angle, TurnedBox *box);
-    void forget();
-    uint32_t count() const { return count_; }
 
 private:
     Slot *slots_ = nullptr;

@@ -371,9 +371,10 @@ void Registration::preprocess_turned(Run &run) {
     // ones only after clear_best() has judged them.
     start_count_ = 0;
     bool ok = small_turns() ? unturned_starts(run) && polish_turned(run, false) : true;
-    bool searched = false;
-    if (ok && (!small_turns() || !clear_best())) ok = turned_starts(run) && polish_turned(run, true), searched = true;
-    if (ok && !searched) ok = polish_starts(run, starts_, start_values_, 1, true);
+    if (ok && (!small_turns() || !clear_best()))
+        ok = turned_starts(run) && polish_turned(run, true);
+    else if (ok)
+        ok = polish_starts(run, starts_, start_values_, 1, true);
     if (!ok || start_count_ == 0) return;
     run.set_starts(starts_, start_count_);
     const MethodSpec &spec = *method_spec(cfg_.method);
