@@ -24,7 +24,7 @@
 /* The scratch folder's file `name`, with text. */
 static void write_file(const char *name, const char *text) {
     char path[256];
-    snprintf(path, sizeof path, "%s/%s", tool_scratch, name);
+    snprintf(path, sizeof path, "%s/%s", scratch, name);
     FILE *f = fopen(path, "wb");
     assert_non_null(f);
     assert_int_equal(fputs(text, f) >= 0, 1);
@@ -42,7 +42,7 @@ static void write_pairs(const char *name, const char *text) {
  * rest, nothing went to stdout and the status was 2. */
 static void assert_bad_line(int status, const char *file, const char *rest) {
     char want[1024];
-    snprintf(want, sizeof want, "evoreg batch: --pairs: %s/%s:%s\n", tool_scratch, file, rest);
+    snprintf(want, sizeof want, "evoreg batch: --pairs: %s/%s:%s\n", scratch, file, rest);
     if (status != 2 || strcmp(tool_err, want) != 0 || tool_out[0] != '\0')
         fail_msg("status %d, stderr '%s', stdout '%.80s'; want 2 and '%s'", status, tool_err,
                  tool_out, want);
@@ -133,7 +133,7 @@ static int make_templates(void **state) {
         pgm[head + k] = (char)(s >> 56);
     }
     char path[256];
-    snprintf(path, sizeof path, "%s/noise.pgm", tool_scratch);
+    snprintf(path, sizeof path, "%s/noise.pgm", scratch);
     FILE *f = fopen(path, "wb");
     if (f == NULL || fwrite(pgm, 1, (size_t)head + 64 * 64, f) != (size_t)head + 64 * 64) return -1;
     fclose(f);
@@ -142,7 +142,7 @@ static int make_templates(void **state) {
     const int mhead = snprintf(mask, 32, "P5\n144 112\n255\n");
     for (int y = 0; y < 112; ++y)
         for (int x = 0; x < 144; ++x) mask[mhead + y * 144 + x] = (char)(x < 72 ? 255 : 0);
-    snprintf(path, sizeof path, "%s/half.pgm", tool_scratch);
+    snprintf(path, sizeof path, "%s/half.pgm", scratch);
     f = fopen(path, "wb");
     if (f == NULL || fwrite(mask, 1, (size_t)mhead + 144 * 112, f) != (size_t)mhead + 144 * 112)
         return -1;
@@ -348,7 +348,7 @@ static void format_by_name_or_content(void **state) {
         /* Standard input: by content alone. */
         if (strstr(files[k].name, ".list") == NULL) continue;
         char input[256];
-        snprintf(input, sizeof input, "%s/%s", tool_scratch, files[k].name);
+        snprintf(input, sizeof input, "%s/%s", scratch, files[k].name);
         assert_int_equal(tool_run(input, "batch --pairs -"), 0);
         assert_string_equal(tool_out, want);
     }
@@ -442,7 +442,7 @@ static void bad_lines_name_file_and_line(void **state) {
         snprintf(message, sizeof message, "3: %s", rest);
         const int status = tool_run(NULL, "batch --pairs %%S/%s -j 2", cases[k].name);
         char want[1024];
-        snprintf(want, sizeof want, "evoreg batch: --pairs: %s/%s:%s", tool_scratch, cases[k].name,
+        snprintf(want, sizeof want, "evoreg batch: --pairs: %s/%s:%s", scratch, cases[k].name,
                  message);
         if (status != 2 || strncmp(tool_err, want, strlen(want)) != 0 ||
             strchr(tool_err, '\n')[1] != '\0' || tool_out[0] != '\0')
@@ -452,7 +452,7 @@ static void bad_lines_name_file_and_line(void **state) {
     /* Standard input is named as such. */
     write_pairs("bad.list", "data/camera.png,%S/c1.png\ndata/camera.png\n");
     char input[256];
-    snprintf(input, sizeof input, "%s/bad.list", tool_scratch);
+    snprintf(input, sizeof input, "%s/bad.list", scratch);
     assert_int_equal(tool_run(input, "batch --pairs -"), 2);
     assert_string_equal(tool_err,
                         "evoreg batch: --pairs: standard input:2: not a pair (CSV: "
@@ -461,7 +461,7 @@ static void bad_lines_name_file_and_line(void **state) {
     write_pairs("none.csv", "scene,template\n# none\n");
     assert_int_equal(tool_run(NULL, "batch --pairs %%S/none.csv"), 2);
     char want[512];
-    snprintf(want, sizeof want, "evoreg batch: --pairs: %s/none.csv lists no pair\n", tool_scratch);
+    snprintf(want, sizeof want, "evoreg batch: --pairs: %s/none.csv lists no pair\n", scratch);
     assert_string_equal(tool_err, want);
 }
 
@@ -492,14 +492,14 @@ static void progress_bar_on_a_terminal_only(void **state) {
     write_pairs("ten.csv", ten_pairs_csv);
     for (int j = 1; j <= 2; ++j) {
         char command[1024], path[256];
-        snprintf(path, sizeof path, "%s/tty", tool_scratch);
+        snprintf(path, sizeof path, "%s/tty", scratch);
         snprintf(
             command, sizeof command,
             "cd . && script -qec '%s batch --pairs %s/ten.csv -j %d >/dev/null' /dev/null >%s 2>&1",
-            tool_path, tool_scratch, j, path);
+            tool, scratch, j, path);
         if (system(command) == -1) fail_msg("script failed");
         static char text[1 << 16];
-        tool_slurp(path, text, sizeof text);
+        read_text(path, text, sizeof text);
         if (strstr(text, "] 10/10 pairs") == NULL || strstr(text, "] 1/10 pairs") == NULL)
             fail_msg("-j %d: no pairs bar in '%.300s'", j, text);
         /* The pair's own notes and the count at the end, as off a terminal. */
@@ -565,7 +565,7 @@ static void rle_bmp_refusal_names_the_fix(void **state) {
 
 int main(int argc, char **argv) {
     (void)argc;
-    if (tool_test_begin(argv[0], "evoreg-batch") != 0) return 1;
+    if (tool_run_setup(argv[0], "/tmp/evoreg-batch-XXXXXX") != 0) return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(workers_print_what_one_prints),
         cmocka_unit_test(j_takes_a_count_of_threads),
@@ -578,6 +578,6 @@ int main(int argc, char **argv) {
         cmocka_unit_test(rle_bmp_refusal_names_the_fix),
     };
     const int failed = cmocka_run_group_tests(tests, make_templates, NULL);
-    tool_test_end();
+    tool_run_cleanup();
     return failed;
 }
