@@ -1,4 +1,4 @@
-# bench-user, bench-kinds, bench-occlusion, bench-rotation and bench-stop: benchmarks of "a user's case" (not tests).
+# bench-user, bench-kinds, bench-occlusion, bench-rotation, bench-stereo and bench-stop: benchmarks of "a user's case" (not tests).
 # Included from the Makefile; uses its BUILD, LIB_A, CC, CFLAGS, Q, ...
 
 BENCH_USER := $(BUILD)/tests/bench_user
@@ -16,8 +16,10 @@ BENCH_KINDS_ARGS ?=
 BENCH_OCCLUSION_ARGS ?=
 ## BENCH_ROTATION_ARGS  extra arguments of make bench-rotation, e.g. "--cases 40" or "--angles 0,0"
 BENCH_ROTATION_ARGS ?=
+## BENCH_STEREO_ARGS  extra arguments of make bench-stereo, e.g. "--objective ssd" or "--change gamma"
+BENCH_STEREO_ARGS ?=
 
-.PHONY: bench-user bench-kinds bench-occlusion bench-rotation
+.PHONY: bench-user bench-kinds bench-occlusion bench-rotation bench-stereo
 
 # C, against the public header only; the archive needs no libstdc++.
 $(BENCH_USER): tests/bench_user.c $(LIB_A)
@@ -38,6 +40,12 @@ bench-occlusion: $(BENCH_USER) ## User and kinds crops with 30% of the template 
 # Each failure checked by evoreg_evaluate_turned() at the truth (one evaluation: cheap).
 bench-rotation: $(BENCH_USER) ## User and kinds crops turned by any angle (and by up to 10 degrees), searched with rotation
 	$(Q)$(BENCH_USER) --group rotated,rotated-small,rotated-kinds --check-misses $(BENCH_ROTATION_ARGS)
+
+# A real second picture (tests/data/stereo/): crops on a surface facing the cameras, then on
+# slanted surfaces too (disparities within 3 px), whose other view is the crop stretched.
+bench-stereo: $(BENCH_USER) ## Crops of one view of a rectified stereo pair looked for in the other (a real second picture)
+	$(Q)$(BENCH_USER) --group stereo --check-misses $(BENCH_STEREO_ARGS)
+	$(Q)$(BENCH_USER) --group stereo --stereo-spread 3 --check-misses $(BENCH_STEREO_ARGS)
 
 # How fast a stopped run returns (budget 1; a callback that stops at once).
 BENCH_STOP := $(BUILD)/tests/bench_stop

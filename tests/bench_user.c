@@ -66,6 +66,15 @@
  *                 cfg.angle_min, angle_max = -180, 180
  *   rotated-small the same with angles uniform in [-10, 10], cfg [-10, 10]
  *   rotated-kinds as rotated on the kinds group's crops; 30 per image
+ *   stereo        a real second picture: the Middlebury 2003 stereo pairs
+ *                 (DATA/stereo/, teddy and cones, 450x375, rectified; see its
+ *                 PROVENANCE.md): a crop 24..120 px a side of the left view
+ *                 on one surface facing the cameras (every pixel's true
+ *                 disparity known, within a pixel of the right view's for
+ *                 the same point, and all within one pixel of each other),
+ *                 resized by [0.6, 3.0] with stb_image_resize, looked for
+ *                 in the right view; the truth is the crop moved left by its
+ *                 mean disparity, rounded; 120 per pair
  * --group takes one name, a comma-separated list of them, or all (the first
  * five; the kinds groups take longer: make bench-kinds runs those three;
  * make bench-occlusion the occlusion groups, make bench-rotation the rotated
@@ -86,7 +95,7 @@
  * (and the thread's CPU time, a check on a busy machine); making the cases
  * is excluded. --cases N sets every group's count (user cases, paper seeds,
  * paper-bounds cases, cases per scene size; cases per image in kinds,
- * kinds-native, whole, occlusion-kinds and rotated-kinds); the cases are a prefix of the default ones for
+ * kinds-native, whole, occlusion-kinds and rotated-kinds; per pair in stereo); the cases are a prefix of the default ones for
  * the same --seed (per image in the kinds groups).
  *
  * Per group: success, time, pixel comparisons, evaluations; the verdict
@@ -287,7 +296,8 @@ enum {
     G_ROTATED = 2048,
     G_ROTATED_SMALL = 4096,
     G_ROTATED_KINDS = 8192,
-    G_ROTATED_ANY = G_ROTATED | G_ROTATED_SMALL | G_ROTATED_KINDS
+    G_ROTATED_ANY = G_ROTATED | G_ROTATED_SMALL | G_ROTATED_KINDS,
+    G_STEREO = 16384
 };
 
 static const struct {
@@ -299,7 +309,7 @@ static const struct {
                {"instances", G_INSTANCES},              {"occlusion", G_OCCLUSION},
                {"occlusion-kinds", G_OCCLUSION_KINDS},  {"rotated", G_ROTATED},
                {"rotated-small", G_ROTATED_SMALL},      {"rotated-kinds", G_ROTATED_KINDS},
-               {"all", G_ALL}};
+               {"stereo", G_STEREO},                    {"all", G_ALL}};
 
 /* --change (change_template(), below): what another picture does to a
  * template. */
@@ -311,6 +321,11 @@ static change_kind template_change = CHANGE_NONE;
 /* --occlude F: the fraction of the template's pixels the occlusion groups
  * replace. */
 static double occlude_fraction = 0.3;
+
+/* --stereo-spread D: how far apart (px) the true disparities of a stereo
+ * crop may be; 1, the default, is one surface facing the cameras, more lets
+ * in slanted ones, whose other view is no longer the crop moved. */
+static double stereo_spread = 1.0;
 
 /* The CSV's rotation columns, when a rotated group runs (without one the
  * file is as it was before them). */
@@ -344,6 +359,7 @@ typedef struct options {
     "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
     "[--workspace-limit BYTES] [--candidates N] " \
     "[--group G[,G...]] [--change C] [--objective O] [--occlude F] [--angles MIN,MAX] " \
+    "[--stereo-spread D] " \
     "[--check-misses] " \
     "[--skip-masked-check] [--certify] [--csv FILE] [--data DIR] [-v]"
 
@@ -359,7 +375,7 @@ static void help_exit(void) {
            "                    paper-bounds 100, sizes 40 per scene size, small 240,\n"
            "                    occlusion 240, rotated and rotated-small 240; per image:\n"
            "                    kinds 30, kinds-native 15, whole 7, occlusion-kinds 30,\n"
-           "                    rotated-kinds 30)\n"
+           "                    rotated-kinds 30, stereo 120 per pair)\n"
            "  --seed N          seed of the cases (SplitMix64; default 1)\n"
            "  --method NAME     override the default method (evoreg_method_name)\n"
            "  --budget N        override cfg.budget; --pixel-budget N: cfg.pixel_budget\n"
@@ -367,7 +383,8 @@ static void help_exit(void) {
            "  --candidates N    cfg.pyramid.candidates (pyramid candidates per band)\n"
            "  --group G[,G...]  user, paper, paper-bounds, sizes, small, kinds, kinds-native,\n"
            "                    whole, instances, occlusion, occlusion-kinds, rotated,\n"
-           "                    rotated-small, rotated-kinds; all (default): the first five\n"
+           "                    rotated-small, rotated-kinds, stereo; all (default): the\n"
+           "                    first five\n"
            "  --certify         cfg.certify: auto finishes with the proof (result.certified)\n"
            "  --objective O     override the default objective (ssd, zncc)\n"
            "  --change C        the cropping groups' templates changed after the resize, as\n"
@@ -375,6 +392,8 @@ static void help_exit(void) {
            "                    + 20..40), gamma (0.6 or 1.6), noise (sigma 8), blur (sigma 1)\n"
            "  --occlude F       the occlusion groups' fraction of template pixels replaced\n"
            "                    (0 < F < 1; default 0.3)\n"
+           "  --stereo-spread D the stereo group's crops' true disparities within D px of\n"
+           "                    each other (default 1: a surface facing the cameras)\n"
            "  --angles MIN,MAX  cfg.angle_min, angle_max (degrees) of every group (default:\n"
            "                    rotated, rotated-kinds -180,180; rotated-small -10,10; the\n"
            "                    others 0,0)\n"
@@ -454,6 +473,12 @@ static void parse_options(int argc, char **argv, options *o) {
             if (end == v || *end != '\0' || !(occlude_fraction > 0 && occlude_fraction < 1))
                 usage_exit("--occlude takes a fraction F, 0 < F < 1");
             ++i;
+        } else if (strcmp(a, "--stereo-spread") == 0) {
+            char *end = NULL;
+            stereo_spread = strtod(v, &end);
+            if (end == v || *end != '\0' || !(stereo_spread >= 0 && stereo_spread <= 63))
+                usage_exit("--stereo-spread takes pixels D, 0 <= D <= 63");
+            ++i;
         } else if (strcmp(a, "--angles") == 0) {
             char *end = NULL, *end2 = NULL;
             o->angle_min = strtod(v, &end);
@@ -496,7 +521,7 @@ static void parse_options(int argc, char **argv, options *o) {
                 if (k == sizeof kGroups / sizeof *kGroups)
                     usage_exit("--group takes user, paper, paper-bounds, sizes, small, kinds, "
                                "kinds-native, whole, instances, occlusion, occlusion-kinds, "
-                               "rotated, rotated-small, rotated-kinds or all, or a "
+                               "rotated, rotated-small, rotated-kinds, stereo or all, or a "
                                "comma-separated list of them");
                 o->groups |= kGroups[k].bits;
                 g += len + (g[len] == ',');
@@ -2290,6 +2315,117 @@ static void group_instances(const options *o, const scenes *sc) {
     free(ms);
 }
 
+/* ---- A real second picture: rectified stereo pairs ------------------------ */
+
+enum { N_STEREO = 2 };
+static const char *const kStereo[N_STEREO] = {"teddy", "cones"};
+
+typedef struct stereo_pair {
+    image left, right;           /* the two views; the right one is the scene */
+    image disp_left, disp_right; /* true disparities, quarter pixels, 0 unknown */
+} stereo_pair;
+
+static uint8_t pixel_at(const image *im, int x, int y) {
+    return im->px[(size_t)y * (size_t)im->w + (size_t)x];
+}
+
+/* Whether the crop (x, y, w, h) of the left view lies on one surface facing
+ * the cameras, seen in both views: every pixel's disparity known, the right
+ * view's disparity at the same point within a pixel of it (not occluded
+ * there), and all of them within one pixel of each other (--stereo-spread),
+ * so that the whole crop moves by the same whole pixel give or take half of
+ * one. Then
+ * *shift is the mean disparity rounded and the moved crop is in the scene. */
+static int stereo_surface(const stereo_pair *p, int x, int y, int w, int h, int *shift) {
+    int lo = 255, hi = 0;
+    double sum = 0;
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            const int d = pixel_at(&p->disp_left, x + i, y + j);
+            const int xr = x + i - (d + 2) / 4;
+            if (d == 0 || xr < 0) return 0;
+            const int dr = pixel_at(&p->disp_right, xr, y + j);
+            if (dr == 0 || abs(dr - d) > 4) return 0;
+            lo = d < lo ? d : lo;
+            hi = d > hi ? d : hi;
+            sum += d;
+        }
+    if (hi - lo > (int)lround(4 * stereo_spread)) return 0;
+    *shift = (int)lround(sum / (4.0 * w * h));
+    return x - *shift >= 0;
+}
+
+/* A crop of the left view lo..hi px a side on one surface (stereo_surface),
+ * resized by [0.6, 3.0] with stb_image_resize: its size drawn first, then
+ * up to 400 places for it; a size with none is drawn again. 0 if no crop
+ * of any size was found in 1000 sizes. */
+static int stereo_case(bench_case *c, uint64_t *rng, const stereo_pair *p, int lo, int hi) {
+    for (int sizes = 0; sizes < 1000; ++sizes) {
+        const int w = rng_int(rng, lo, hi), h = rng_int(rng, lo, hi);
+        for (int tries = 0; tries < 400; ++tries) {
+            const int x = rng_int(rng, 0, p->left.w - w), y = rng_int(rng, 0, p->left.h - h);
+            int shift = 0;
+            if (!stereo_surface(p, x, y, w, h, &shift)) continue;
+            memset(c, 0, sizeof *c);
+            c->scene = &p->right;
+            c->image_name = p->right.name;
+            c->cx = x - shift, c->cy = y, c->cw = w, c->ch = h;
+            c->factor = rng_range(rng, 0.6, 3.0);
+            int tw = (int)lround(w * c->factor), th = (int)lround(h * c->factor);
+            crop_stbir(&p->left, x, y, w, h, tw < 1 ? 1 : tw, th < 1 ? 1 : th, &c->tmpl);
+            change_template(c);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static void stereo_load(stereo_pair *p, const char *data, const char *name) {
+    char dir[4096], file[64];
+    snprintf(dir, sizeof dir, "%s/stereo", data);
+    snprintf(file, sizeof file, "%s-left", name);
+    image_load(&p->left, dir, file);
+    snprintf(file, sizeof file, "%s-right", name);
+    image_load(&p->right, dir, file);
+    snprintf(file, sizeof file, "%s-disp-left", name);
+    image_load(&p->disp_left, dir, file);
+    snprintf(file, sizeof file, "%s-disp-right", name);
+    image_load(&p->disp_right, dir, file);
+    snprintf(p->right.name, sizeof p->right.name, "%s", name);
+}
+
+static void group_stereo(const options *o, FILE *csv) {
+    stereo_pair pair[N_STEREO];
+    const image *scene[N_STEREO];
+    for (int k = 0; k < N_STEREO; ++k) {
+        stereo_load(&pair[k], o->data, kStereo[k]);
+        scene[k] = &pair[k].right;
+    }
+    const long per = o->cases > 0 ? o->cases : 120;
+    uint64_t rng = o->seed ^ 0x73746572656full; /* "stereo" */
+    per_image g;
+    per_image_init(&g, "stereo", scene, N_STEREO);
+    long made = 0, side_sum = 0;
+    for (long i = 0; i < per * N_STEREO; ++i) {
+        bench_case c;
+        const size_t k = (size_t)i % N_STEREO;
+        if (!stereo_case(&c, &rng, &pair[k], 24, 120)) continue;
+        ++made, side_sum += c.cw + c.ch;
+        per_image_run(o, &g, k, &c, csv);
+    }
+    printf("\n== stereo: %ld crops 24..120 px a side of the left views of %s and %s on one "
+           "surface (mean side %.0f px), resized by [0.6, 3.0] with stb_image_resize, looked "
+           "for in the right views; config defaults (%.1f s in all, %.1f s of it in "
+           "evoreg_register)\n",
+           made, kStereo[0], kStereo[1], made > 0 ? (double)side_sum / (2.0 * (double)made) : 0.0,
+           now_s() - g.t0, registering_s(&g.all, 1));
+    per_image_report(o, &g);
+    for (int k = 0; k < N_STEREO; ++k) {
+        image_free(&pair[k].left), image_free(&pair[k].right);
+        image_free(&pair[k].disp_left), image_free(&pair[k].disp_right);
+    }
+}
+
 int main(int argc, char **argv) {
     options o;
     parse_options(argc, argv, &o);
@@ -2371,6 +2507,7 @@ int main(int argc, char **argv) {
     if (o.groups & G_ROTATED) group_rotated(&o, &sc, G_ROTATED, csv);
     if (o.groups & G_ROTATED_SMALL) group_rotated(&o, &sc, G_ROTATED_SMALL, csv);
     if (o.groups & G_ROTATED_KINDS) group_rotated(&o, &sc, G_ROTATED_KINDS, csv);
+    if (o.groups & G_STEREO) group_stereo(&o, csv);
     printf("\nbench_user: %.1f s in all\n", now_s() - t0);
 
     if (csv != NULL && fclose(csv) != 0) {
