@@ -342,6 +342,30 @@ static void near_copies_are_rivals(void **state) {
     image_free(&scene);
 }
 
+/* A smooth template pasted twice: camera.png's sky (20, 30, 40x32) copied
+ * to (150, 160). The result is one copy; the other, whose match the
+ * pyramid carries as a smaller footprint inside it (its coarse levels
+ * blur a smooth copy's border into its surround), ties it: not reliable. */
+static void smooth_copy_is_a_rival(void **state) {
+    (void)state;
+    test_image scene = image_load("camera.png");
+    enum { sx = 20, sy = 30, w = 40, h = 32, dx = 150, dy = 160 };
+    uint8_t t[w * h];
+    for (int32_t y = 0; y < h; ++y)
+        memcpy(t + y * w, scene.pixels + (size_t)(sy + y) * 256 + sx, w);
+    for (int32_t y = 0; y < h; ++y)
+        memcpy(scene.pixels + (size_t)(dy + y) * 256 + dx, t + y * w, w);
+    const evoreg_image tmpl = {t, w, h, w};
+    evoreg_config cfg;
+    assert_ok(evoreg_config_init(&cfg, 256, 256, w, h));
+    const evoreg_result r = register_ok(&scene.view, &tmpl, &cfg);
+    assert_true(r.error == 0);
+    assert_true((r.pose.x == sx && r.pose.y == sy) || (r.pose.x == dx && r.pose.y == dy));
+    assert_true(r.rival_score > EVOREG_REAL(0.99));
+    assert_int_equal(r.reliable, 0);
+    image_free(&scene);
+}
+
 /* A template that is not in the scene is not a reliable match. */
 static void noise_is_not_reliable(void **state) {
     (void)state;
@@ -391,6 +415,7 @@ int main(void) {
         cmocka_unit_test(noise_is_not_reliable),
         cmocka_unit_test(shallow_minimum_is_not_settled),
         cmocka_unit_test(near_copies_are_rivals),
+        cmocka_unit_test(smooth_copy_is_a_rival),
         cmocka_unit_test(exact_crop_scores_one),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -118,6 +118,8 @@ private:
     bool rescan(Run &run, const real *x, real *out, value *out_v);
     bool settled(Run &run, const evoreg_result &r);
     real scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan, value *error);
+    bool descended_rival(Run &run, const evoreg_result &r, const RivalScan &scan, int32_t steps,
+                         int32_t *x, int32_t *y, value *fx);
     bool extra_error(Run &run, int32_t x, int32_t y, real s, value *error);
     // match_score() of a fw x fh footprint at (x, y).
     real score_at(int32_t x, int32_t y, int32_t fw, int32_t fh);

@@ -120,23 +120,27 @@ __attribute__((always_inline)) inline void Registration::judge(Run &run, evoreg_
                                                                uint32_t count) {
     if (!verdict_begins(run, r)) return;
     const real score = score_at(r->pose.x, r->pose.y, r->fw, r->fh);
+    // Whether a match is well separated from the result (and kAmong: from
+    // each of the `before` matches).
+    const Footprint here = {r->fw, r->fh};
+    const auto elsewhere = [&](int32_t x, int32_t y, Footprint f) {
+        if (same_match(f, x, y, here, r->pose.x, r->pose.y)) return false;
+        if constexpr (kAmong)
+            for (uint32_t k = 0; k < count; ++k)
+                if (same_match(f, x, y, before[k].f, before[k].x, before[k].y)) return false;
+        return true;
+    };
     real rival = real(-1);
     value rival_error = value_worst();
     if (use_pyramid_) {
         // The rival: the best start well separated from the result, after
         // the polish (a repeated pattern's copies are then as well aligned
         // as the result), else the best pyramid candidate.
-        const Footprint here = {r->fw, r->fh};
         int32_t rx = 0, ry = 0;
         Footprint rf = {0, 0};
         value rv = value_worst();
         const auto consider = [&](int32_t x, int32_t y, Footprint f, value v) {
-            if (same_match(f, x, y, here, r->pose.x, r->pose.y)) return;
-            if constexpr (kAmong)
-                for (uint32_t k = 0; k < count; ++k)
-                    if (same_match(f, x, y, before[k].f, before[k].x, before[k].y))
-                        return;
-            if (!(v < rv)) return;
+            if (!elsewhere(x, y, f) || !(v < rv)) return;
             rx = x, ry = y, rf = f, rv = v;
         };
         for (uint32_t i = 0; i < start_count_; ++i) {
@@ -197,6 +201,33 @@ __attribute__((always_inline)) inline void Registration::judge(Run &run, evoreg_
     for (int32_t k = 0; k < n && reliable; ++k) {
         value other_error = value_worst();
         const real other = scanned_rival(run, *r, scans[k], &other_error);
+        if (other > rival) rival = other;
+        reliable = clear_of(other, other_error);
+    }
+    // A copy that the polished starts show only as a smaller match inside
+    // it (the coarse levels blur a smooth copy's border into its
+    // surround, and favour a footprint within it): from the corner that
+    // centres the result's size on each smaller start well separated from
+    // the result, a descent over positions at that size (a copy has the
+    // result's size), out of the result's own valley (the box of half its
+    // short side around its corner).
+    for (uint32_t i = 0; i < start_count_ && reliable && half > 2; ++i) {
+        const real *x = starts_ + i * kMaxDim;
+        const Footprint f = footprint_of(tmpl_.width, tmpl_.height, x[2]);
+        const int32_t sx = real_round(x[0]), sy = real_round(x[1]);
+        if (!(f.w < r->fw && f.h < r->fh) || !elsewhere(sx, sy, f)) continue;
+        int32_t cx = sx + (f.w - r->fw) / 2, cy = sy + (f.h - r->fh) / 2;
+        // A start inside a copy lies within half the sides' difference of
+        // the corner that centres it (and 2 px of polish).
+        const int32_t dw = r->fw - f.w, dh = r->fh - f.h;
+        const int32_t steps = (dw > dh ? dw : dh) / 2 + 2;
+        const RivalScan valley{{0, 0, 0, 0}, 1, r->pose.x, r->pose.y, half};  // its box alone
+        value other_error = value_worst();
+        if (!descended_rival(run, *r, valley, steps < half ? steps : half, &cx, &cy, &other_error)) {
+            if (!(other_error < value_worst())) break;  // the work does not fit
+            continue;
+        }
+        const real other = score_at(cx, cy, r->fw, r->fh);
         if (other > rival) rival = other;
         reliable = clear_of(other, other_error);
     }
@@ -312,10 +343,10 @@ void Registration::verdict_among(Run &run, evoreg_result *r, const Placed *befor
 }
 
 // The score at the best rival a sampled scan finds (sampled_minima()),
-// each of its minima settled by a descent over positions at the result's
-// size, and its error in *error; -1 if there is none, if each descent
-// walks back into the scan's excluded box around the result, or if the
-// work does not fit (charge_extra()).
+// each of its minima settled by descended_rival(), and its error in
+// *error; -1 if there is none, if each descent walks back into the scan's
+// excluded box around the result, or if the work does not fit
+// (charge_extra()).
 real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan,
                                  value *error) {
     SampledMinima minima;
@@ -324,8 +355,30 @@ real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalSc
         if (!run.charge_extra(rival_scan_cost(r.fw, r.fh, scan))) return real(-1);
         sampled_minima(scene_, rows, r.fw, r.fh, scan, &minima);
     }
+    int32_t bx = 0, by = 0;
+    *error = value_worst();
+    for (int32_t c = 0; c < minima.count; ++c) {
+        // The grid's corners are step px apart: a minimum lies within
+        // step / 2 of one, a few steps more than that away only on a slope.
+        int32_t x = minima.x[c], y = minima.y[c];
+        value fx;
+        if (!descended_rival(run, r, scan, scan.step + 2, &x, &y, &fx)) {
+            if (!(fx < value_worst())) break;  // the work does not fit
+            continue;
+        }
+        if (fx < *error) *error = fx, bx = x, by = y;
+    }
+    if (!(*error < value_worst())) return real(-1);
+    return score_at(bx, by, r.fw, r.fh);
+}
+
+// From corner (*x, *y), a descent over positions alone at the result's
+// size, at most `steps` steps: where it ends in *x, *y, its error in *fx.
+// False if it walks into the scan's excluded box around the result, or
+// (*fx then value_worst()) if the work does not fit (charge_extra()).
+bool Registration::descended_rival(Run &run, const evoreg_result &r, const RivalScan &scan,
+                                   int32_t steps, int32_t *x, int32_t *y, value *fx) {
     const int32_t bounds[4] = {cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max};
-    // Positions alone: a copy has the result's size.
     const real s = real_from_api(r.pose.s);
     SizeWindow w;
     for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) w.valid[k] = false, w.scale[k] = s;
@@ -334,26 +387,16 @@ real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalSc
     const auto eval = [&](int32_t qx, int32_t qy, real qs, value *e) {
         return extra_error(run, qx, qy, qs, e);
     };
-    int32_t bx = 0, by = 0;
-    *error = value_worst();
-    for (int32_t c = 0; c < minima.count; ++c) {
-        int32_t x = minima.x[c], y = minima.y[c];
-        real qs = s;
-        value fx;
-        if (!extra_error(run, x, y, s, &fx)) break;
-        // The grid's corners are step px apart: a minimum lies within
-        // step / 2 of one, a few steps more than that away only on a slope.
-        bool back = false;
-        Step st = Step::kMoved;
-        for (int32_t k = 0; k < scan.step + 2 && st == Step::kMoved && !back; ++k) {
-            st = descent_step(tmpl_.width, tmpl_.height, bounds, w, &x, &y, &qs, &fx, eval);
-            back = scan.excludes(x, y);
-        }
-        if (st == Step::kStopped) break;
-        if (!back && fx < *error) *error = fx, bx = x, by = y;
+    *fx = value_worst();
+    if (!extra_error(run, *x, *y, s, fx)) return *fx = value_worst(), false;
+    real qs = s;
+    Step st = Step::kMoved;
+    for (int32_t k = 0; k < steps && st == Step::kMoved; ++k) {
+        st = descent_step(tmpl_.width, tmpl_.height, bounds, w, x, y, &qs, fx, eval);
+        if (scan.excludes(*x, *y)) return false;
     }
-    if (!(*error < value_worst())) return real(-1);
-    return score_at(bx, by, r.fw, r.fh);
+    if (st == Step::kStopped) return *fx = value_worst(), false;
+    return true;
 }
 
 real Registration::score_at(int32_t x, int32_t y, int32_t fw, int32_t fh) {
