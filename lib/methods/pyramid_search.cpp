@@ -962,7 +962,8 @@ bool PyramidSearch::crowded() const {
     return false;
 }
 
-bool PyramidSearch::search(Run &run, bool widen) {
+template <bool kEvery>
+bool PyramidSearch::search_as(Run &run, bool widen) {
     widen_ = widen;
     for (int b = 0; b <= plan_.levels; ++b) {
         bands_[b].count = 0, margin_[b] = value(0);
@@ -975,9 +976,10 @@ bool PyramidSearch::search(Run &run, bool widen) {
             CandidateList &l = bands_[b];
             // Near full resolution, where footprints are largest, a band
             // carries only its best few.
-            const uint32_t n = level <= kThinLevel
-                                   ? within_margin(l, b, kThinCount, capacity_)
-                                   : within_margin(l, b, capacity_, l.capacity);
+            // Every instance: each band's whole list, to level 0.
+            const uint32_t n = kEvery               ? l.count
+                               : level <= kThinLevel ? within_margin(l, b, kThinCount, capacity_)
+                                                     : within_margin(l, b, capacity_, l.capacity);
             for (uint32_t i = 0; i < n; ++i) {
                 moved[i] = l.items[i];
                 if (!descend(run, level, moved[i])) return false;
@@ -994,11 +996,11 @@ bool PyramidSearch::search(Run &run, bool widen) {
             CandidateList &l = bands_[b];
             uint32_t scanned = 0;
             if (!scan(run, level, b, false, l, &scanned)) return false;
-            const uint32_t n = within_margin(l, b, capacity_, l.capacity);
+            const uint32_t n = kEvery ? l.count : within_margin(l, b, capacity_, l.capacity);
             // A band whose list is full of candidates the level cannot
             // tell apart is crowded: a flat or repeated landscape, where
             // the truth may be any of many more.
-            if (!widen && b == level) crowded_[b] = level > 1 && n == l.capacity;
+            if (!kEvery && !widen && b == level) crowded_[b] = level > 1 && n == l.capacity;
             if (b == level || scanned > 0) {
                 for (uint32_t i = 0; i < n; ++i) {
                     moved[i] = l.items[i];
@@ -1014,9 +1016,15 @@ bool PyramidSearch::search(Run &run, bool widen) {
     // At level 0 every error is the objective's: one list for all bands
     // (widening, the first search's with them).
     if (!widen) final_.count = 0;
+    if constexpr (kEvery) final_.capacity = EVOREG_MAX_CANDIDATES;
     for (int b = 0; b <= plan_.levels; ++b)
         for (uint32_t i = 0; i < bands_[b].count; ++i) offer(final_, bands_[b].items[i], 0);
+    if constexpr (kEvery) final_.capacity = capacity_;
     return true;
 }
+
+bool PyramidSearch::search(Run &run, bool widen) { return search_as<false>(run, widen); }
+
+bool PyramidSearch::search_every(Run &run) { return search_as<true>(run, false); }
 
 }  // namespace evoreg

@@ -116,6 +116,16 @@ public:
     // Runs the search; the final candidates (level 0, exact errors, best
     // first, well separated) are in candidates(). False if the run stopped.
     bool search(Run &run, bool widen = false);
+    // evoreg_register_all()'s search for every instance of the template:
+    // search()'s scans, but each band carries its whole list (its
+    // EVOREG_PYRAMID_BAND_ local minima, well separated) to level 0, where
+    // the objective's exact errors rank them, and the final list holds up
+    // to EVOREG_MAX_CANDIDATES. search() keeps only the best few a band
+    // from the coarse levels on, whose errors rank one match well but not
+    // several: a copy at a size between the scanned ones errs there as
+    // much as clutter does. Called only by registration_instances.cpp: a
+    // firmware that does not call evoreg_register_all() drops it.
+    bool search_every(Run &run);
     // Whether the last search found a band crowded: its home level's list
     // full of candidates within the band's margin (a flat or repeated
     // landscape at that level). search(run, true) then scans those bands'
@@ -195,6 +205,8 @@ private:
                            int32_t last, int32_t shift, Candidate &c);
     bool local_search(Run &run, int level, int32_t cx2, int32_t cy2, int32_t first,
                       int32_t last, int32_t shift, Candidate &c);
+    template <bool kEvery>
+    bool search_as(Run &run, bool widen);
     bool descend(Run &run, int level, Candidate &c);
     bool settle(Run &run, int level, Candidate &c);
     int32_t run_middle(int32_t size, int level, int runs) const;

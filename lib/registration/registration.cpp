@@ -432,8 +432,7 @@ void Registration::preprocess(Run &run) {
     if (spec.near_starts != nullptr) spec.near_starts(run, tmpl_.width, tmpl_.height);
 }
 
-evoreg_status Registration::run(evoreg_result *result) {
-    Run run(problem_, cfg_.budget, cfg_.seed, cfg_.pixel_budget);
+void Registration::budget_run(Run &run) {
     // With a pixel budget the evaluation budget bounds the work outside
     // evaluations too: 2^24 comparisons (a few milliseconds, enough for
     // the pyramid on a 256^2 scene) and two scene-sized passes per budgeted
@@ -444,6 +443,11 @@ evoreg_status Registration::run(evoreg_result *result) {
                                                            uint64_t(scene_.width) *
                                                            uint64_t(scene_.height));
     if (cfg_.progress != nullptr) run.set_progress(progress, this);
+}
+
+evoreg_status Registration::run(evoreg_result *result) {
+    Run run(problem_, cfg_.budget, cfg_.seed, cfg_.pixel_budget);
+    budget_run(run);
     if (use_pyramid_) preprocess(run);
     if (!run.stopped()) {
         const evoreg_status st = optimiser_for(cfg_.method)(run, cfg_, arena_);

@@ -48,6 +48,9 @@ public:
     // Runs the configured method and fills *result; EVOREG_ERR_INTERNAL
     // (nothing written) if the method's invariants failed.
     evoreg_status run(evoreg_result *result);
+    // A run's allowance for work outside evaluations and its callback, as
+    // run() sets them.
+    void budget_run(Run &run);
     // run() into results[0], then the further matches of
     // evoreg_register_all() (registration_instances.cpp); *count set.
     evoreg_status run_all(evoreg_result *results, uint32_t capacity, uint32_t *count);
@@ -111,7 +114,7 @@ private:
     // A further match: candidate i polished in `run`, and grown into the
     // instance it lies inside (rescan()), its pose in *r; with `known`, that
     // pose polished in place of the rescan (registration_instances.cpp).
-    bool polish_candidate(Run &run, uint32_t i, const real *known, evoreg_result *r);
+    bool polish_candidate(Run &run, const Candidate &c, const real *known, evoreg_result *r);
     // The best footprint up to twice a polished candidate's sides that
     // contains it, scanned at full resolution: its pose in out, its error
     // in *out_v (value_worst(): none).

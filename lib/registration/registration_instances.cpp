@@ -87,6 +87,25 @@ struct Sampled {
     }
 };
 
+// Candidate c (level 0: its exact error) into the list of `count` (at
+// most EVOREG_MAX_CANDIDATES), best error first, well separated, as the
+// pyramid's lists are kept (PyramidSearch::offer() at level 0).
+void merge(const PyramidSearch &pyramid, Candidate *list, uint32_t *count, const Candidate &c) {
+    const auto near_c = [&](const Candidate &o) { return pyramid.near(c.x, c.y, c.size, o.x, o.y, o.size); };
+    uint32_t n = *count;
+    if (n == EVOREG_MAX_CANDIDATES && !(c.error < list[n - 1].error)) return;
+    for (uint32_t i = 0; i < n; ++i)
+        if (near_c(list[i]) && !(c.error < list[i].error)) return;
+    uint32_t kept = 0;
+    for (uint32_t i = 0; i < n; ++i)
+        if (!near_c(list[i])) list[kept++] = list[i];
+    n = kept < EVOREG_MAX_CANDIDATES ? kept : EVOREG_MAX_CANDIDATES - 1;
+    uint32_t at = n;
+    for (; at > 0 && c.error < list[at - 1].error; --at) list[at] = list[at - 1];
+    list[at] = c;
+    *count = n + 1;
+}
+
 // Whether p is the same match as one of matches[0 .. count).
 bool among(const Placed *matches, uint32_t count, const Placed &p) {
     for (uint32_t k = 0; k < count; ++k)
@@ -107,8 +126,7 @@ Placed placed_of(const evoreg_result &r) {
 // pose an earlier call for the same candidate returned), that pose is
 // polished in place of the rescan: the same result, without its work.
 // False if the run stopped first.
-bool Registration::polish_candidate(Run &run, uint32_t i, const real *known, evoreg_result *r) {
-    const Candidate &c = pyramid_.candidate(i);
+bool Registration::polish_candidate(Run &run, const Candidate &c, const real *known, evoreg_result *r) {
     real x[kMaxDim] = {real_from_int(c.x), real_from_int(c.y), pyramid_.scale_of(c.size)};
     value v;
     if (!run.evaluate(x, &v) || !polish_starts(run, x, &v, 1)) return false;
@@ -246,6 +264,19 @@ bool Registration::rescan(Run &run, const real *x, real *out, value *out_v) {
 }
 
 evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, uint32_t *count) {
+    // The further matches' candidates: the search for every instance
+    // (PyramidSearch::search_every()), in a run of its own (the config's
+    // budgets, the callback) before the registration, whose memo then
+    // takes the pyramid's levels over; then the registration's own final
+    // candidates merged in. A run that stops leaves the list as it got.
+    Candidate found[EVOREG_MAX_CANDIDATES];
+    uint32_t found_count = 0;
+    if (capacity > 1 && use_pyramid_ && !turning()) {
+        Run run(problem_, cfg_.budget, cfg_.seed, cfg_.pixel_budget);
+        budget_run(run);
+        if (pyramid_.search_every(run))
+            for (uint32_t i = 0; i < pyramid_.count(); ++i) found[found_count++] = pyramid_.candidate(i);
+    }
     evoreg_result first = {};
     const evoreg_status st = run(&first);
     if (st != EVOREG_OK) return st;
@@ -274,7 +305,7 @@ evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, u
         if (judge)
             known[0] = real_from_int(placed[i].x), known[1] = real_from_int(placed[i].y),
             known[2] = placed[i].s;
-        if (!polish_candidate(run, i, judge ? known : nullptr, r))
+        if (!polish_candidate(run, found[i], judge ? known : nullptr, r))
             return run.cancelled() ? Done::kCancelled : Done::kStopped;
         if (!judge) return Done::kPolished;
         r->evaluations = run.used();
@@ -291,9 +322,10 @@ evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, u
     // order of their polished errors.
     uint32_t order[EVOREG_MAX_CANDIDATES];
     evoreg_error errors[EVOREG_MAX_CANDIDATES];
+    for (uint32_t i = 0; i < pyramid_.count(); ++i) merge(pyramid_, found, &found_count, pyramid_.candidate(i));
     uint32_t n = 0;
-    for (uint32_t i = 0; i < pyramid_.count(); ++i) {
-        const Candidate &c = pyramid_.candidate(i);
+    for (uint32_t i = 0; i < found_count; ++i) {
+        const Candidate &c = found[i];
         const Footprint f = pyramid_.footprint_of_size(c.size);
         if (same_match(f, c.x, c.y, {first.fw, first.fh}, first.pose.x, first.pose.y)) continue;
         evoreg_result r;
