@@ -2242,6 +2242,11 @@ static void group_instances(const options *o, const scenes *sc) {
             printf("  case %ld: %s %dx%d at (%d, %d) into %s, %d copies, %d found, %u matches, "
                    "%.1f ms\n", i, obj->name, c.cw, c.ch, c.cx, c.cy, scene.name, k_copies, found,
                    count, ms[i]);
+        if (o->verbose) {
+            printf("    copies:");
+            for (int k = 0; k < k_copies; ++k) printf(" (%d, %d) %dx%d", x[k], y[k], w[k], h[k]);
+            printf("\n");
+        }
         /* Each missed copy: the objective at it (one evoreg_evaluate at
          * its pose), and the match on it, if any. */
         for (int k = 0; k < k_copies && st == EVOREG_OK && found < k_copies; ++k) {

@@ -241,6 +241,40 @@ static void grows_parts_into_their_copies(void **state) {
         }
 }
 
+/* Scenes of bench_user --group instances (seed 1, cases 27 and 93, the
+ * copies resampled with evoreg_resample()) where copies at sizes between
+ * the pyramid's scanned ones err at its coarse levels as much as the
+ * clutter does, so that the registration's search, which carries a band's
+ * best few, drops them before full resolution (it found 3 of the 5 and 3
+ * of the 4 copies): the search for every instance carries each band's
+ * whole list to full resolution, where the objective ranks the copies
+ * first. Each copy found, with either objective, the first
+ * evoreg_register()'s, none the same match as another. */
+static const int32_t kCopies27[5][4] = {
+    {157, 114, 29, 39}, {190, 151, 31, 40}, {117, 154, 30, 39}, {179, 205, 30, 39}, {190, 37, 32, 42}};
+static const int32_t kCopies93[4][4] = {{4, 115, 33, 37}, {29, 16, 38, 44}, {71, 181, 36, 41}, {207, 115, 42, 48}};
+
+static void carries_every_copy_down(void **state) {
+    (void)state;
+    for (int32_t which = 0; which < 2; ++which)
+        for (int32_t ssd = 0; ssd <= 1; ++ssd) {
+            pasted p = which == 0 ? paste_at("coins.png", "text.png", 52, 9, 32, 42, 5, kCopies27)
+                                  : paste_at("coins.png", "camera.png", 168, 10, 34, 39, 4, kCopies93);
+            evoreg_config c = config_for(&p, (uint32_t)p.copies);
+            if (c.pyramid.candidates < 4) c.pyramid.candidates = 4;
+            if (ssd) c.objective = EVOREG_OBJECTIVE_SSD;
+            evoreg_result results[EVOREG_MAX_CANDIDATES];
+            uint32_t count = 0;
+            assert_ok(register_all(&p, &c, results, (uint32_t)p.copies, &count));
+            assert_int_equal(count, p.copies);
+            char what[32];
+            snprintf(what, sizeof what, "case %d (%s)", which == 0 ? 27 : 93, ssd ? "SSD" : "ZNCC");
+            assert_copies_found(&p, &c, p.copies, results, count, what);
+            for (uint32_t i = 2; i < count; ++i) assert_false(results[i].error < results[i - 1].error);
+            pasted_free(&p);
+        }
+}
+
 /* The same with a mask (every fifth diagonal band of 5 x 4 blocks left
  * out) and SSD: the rescan samples only the pixels that count; the copies
  * the unmasked run finds after the first are found (the polish alone found
@@ -380,7 +414,7 @@ static void bad_arguments_write_nothing(void **state) {
     /* The largest capacity is taken; only results[0 .. count) written. */
     c.min_score = EVOREG_REAL(0);
     assert_ok(evoreg_register_all(s, t, &c, ws, n, results, EVOREG_MAX_CANDIDATES, &count));
-    assert_true(count >= 1 && count <= 4);
+    assert_true(count >= 1 && count <= EVOREG_MAX_CANDIDATES);
     assert_memory_equal(&results[count], &before[count],
                         sizeof(evoreg_result) * (EVOREG_MAX_CANDIDATES + 1 - count));
     free(ws);
@@ -391,6 +425,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(finds_every_copy),
         cmocka_unit_test(grows_parts_into_their_copies),
+        cmocka_unit_test(carries_every_copy_down),
         cmocka_unit_test(grows_parts_with_a_mask),
         cmocka_unit_test(suppression_keeps_matches_apart),
         cmocka_unit_test(min_score_stops_early),
