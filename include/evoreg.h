@@ -904,9 +904,18 @@ EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg
  * board with three identical chips): up to `capacity` of them, 1..
  * EVOREG_MAX_CANDIDATES, into results[0 .. *count). results[0] is
  * evoreg_register()'s result for the same inputs, bit for bit. The others
- * come from the pyramid search's final candidates (evoreg_pyramid_config;
- * at most cfg->pyramid.candidates of them, default 4: raise it to ask for
- * more): each candidate that is not results[0]'s match is polished by the
+ * come from a search for every instance, run before the registration in a
+ * run of its own (the config's budget, pixel_budget and callback; its work
+ * is counted in no result): the pyramid search's scans
+ * (evoreg_pyramid_config), each band then carrying every candidate its
+ * list keeps (4 x cfg->pyramid.candidates local minima, well separated:
+ * raise candidates to carry more) down to full resolution, where the
+ * objective ranks them, rather than the best few the registration's
+ * search carries (its coarse errors rank one match well, not several: a
+ * copy at a size between the scanned ones errs there as much as clutter
+ * does). Its best EVOREG_MAX_CANDIDATES well separated, with the
+ * registration's own final candidates merged in, are the further matches'
+ * candidates: each that is not results[0]'s match is polished by the
  * descent of the registration's own polish (wide steps, until no neighbour
  * is better) in a run of its own, within the config's budget and
  * pixel_budget; a candidate may lie inside a copy rather than on it (a
@@ -936,14 +945,16 @@ EVOREG_API evoreg_status evoreg_register(const evoreg_image *scene, const evoreg
  * evaluations, pixel_comparisons and preprocess_* count that run alone,
  * its restarts are 0, stop and saturated are that run's, certified is 0
  * (that run polishes the candidate and the pose its scan found again, and
- * does not repeat the scan). The call's further work (polishing and
- * scanning around every candidate, those not returned too) is counted in
- * no result.
+ * does not repeat the scan). The call's further work (the search for
+ * every instance, polishing and scanning around every candidate, those not
+ * returned too) is counted in no result; with capacity 1 there is none.
  *
  * The list ends early at the first match whose score is below
  * cfg->min_score (results[0] too: then *count is 0), when the candidates
  * run out, or when a run stops before its polish ends (the budget, the
- * pixel budget or the callback; a callback's stop ends the call). The
+ * pixel budget or the callback; a callback's stop ends the call; where the
+ * search for every instance stops, the registration's own candidates are
+ * the further matches', and the registration runs as evoreg_register()). The
  * workspace is evoreg_register()'s (evoreg_workspace_size()); no memory
  * besides. Deterministic, as evoreg_register(). EVOREG_ERR_NULL if results
  * or count is NULL, EVOREG_ERR_CAPACITY for a capacity outside 1..

@@ -962,8 +962,10 @@ bool PyramidSearch::crowded() const {
     return false;
 }
 
+// Inlined in its two callers, so that search()'s code is what it was
+// before search_every().
 template <bool kEvery>
-bool PyramidSearch::search_as(Run &run, bool widen) {
+__attribute__((always_inline)) inline bool PyramidSearch::search_as(Run &run, bool widen) {
     widen_ = widen;
     for (int b = 0; b <= plan_.levels; ++b) {
         bands_[b].count = 0, margin_[b] = value(0);

@@ -1,6 +1,7 @@
 // Every instance (evoreg_register_all() in evoreg.h): the registration's
-// result, then further matches from the pyramid search's final candidates,
-// each polished (and grown into the instance it may lie inside: rescan())
+// result, then further matches from the search for every instance's final
+// candidates (PyramidSearch::search_every()) and the registration's, each
+// polished (and grown into the instance it may lie inside: rescan())
 // and judged in a run of its own, so that the first result is
 // evoreg_register()'s whatever follows. A file of its own: a firmware that
 // calls evoreg_register() alone drops all of it.
@@ -267,8 +268,9 @@ evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, u
     // The further matches' candidates: the search for every instance
     // (PyramidSearch::search_every()), in a run of its own (the config's
     // budgets, the callback) before the registration, whose memo then
-    // takes the pyramid's levels over; then the registration's own final
-    // candidates merged in. A run that stops leaves the list as it got.
+    // takes the pyramid's levels over (the registration's results do not
+    // depend on what the search left in the footprint cache). A search
+    // that stops adds none (its final list is made at its end).
     Candidate found[EVOREG_MAX_CANDIDATES];
     uint32_t found_count = 0;
     if (capacity > 1 && use_pyramid_ && !turning()) {
@@ -318,11 +320,13 @@ evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, u
         r->certified = 0;
         return Done::kPolished;
     };
+    // The registration's own final candidates merged in (where the search
+    // for every instance stopped, or did not run, they are all there is).
+    for (uint32_t i = 0; i < pyramid_.count(); ++i) merge(pyramid_, found, &found_count, pyramid_.candidate(i));
     // Every candidate that is not results[0]'s match polished, for the
     // order of their polished errors.
     uint32_t order[EVOREG_MAX_CANDIDATES];
     evoreg_error errors[EVOREG_MAX_CANDIDATES];
-    for (uint32_t i = 0; i < pyramid_.count(); ++i) merge(pyramid_, found, &found_count, pyramid_.candidate(i));
     uint32_t n = 0;
     for (uint32_t i = 0; i < found_count; ++i) {
         const Candidate &c = found[i];

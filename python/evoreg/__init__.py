@@ -915,8 +915,10 @@ def register_all(scene: ImageLike, template: ImageLike, matches: int = 4,
                  progress: Optional[ProgressCallback] = None) -> List[Result]:
     """Every instance of `template` in `scene` (evoreg_register_all): a list
     of up to `matches` (1..MAX_MATCHES) Results, the first register()'s for
-    the same arguments, the others from the pyramid search's candidates,
-    best error first, no two the same match (evoreg.h, "Every instance").
+    the same arguments, the others from a search for every instance (the
+    pyramid search's, each band's candidates carried to full resolution)
+    and the registration's candidates, best error first, no two the same
+    match (evoreg.h, "Every instance").
 
     min_score: no match scoring below it is returned, and the list ends at
     the first that does (default 0; in [-1, 1]). The pyramid carries at
