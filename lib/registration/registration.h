@@ -48,9 +48,6 @@ public:
     // Runs the configured method and fills *result; EVOREG_ERR_INTERNAL
     // (nothing written) if the method's invariants failed.
     evoreg_status run(evoreg_result *result);
-    // A run's allowance for work outside evaluations and its callback, as
-    // run() sets them.
-    void budget_run(Run &run);
     // run() into results[0], then the further matches of
     // evoreg_register_all() (registration_instances.cpp); *count set.
     evoreg_status run_all(evoreg_result *results, uint32_t capacity, uint32_t *count);
@@ -66,6 +63,9 @@ private:
     static uint64_t coarse_cost(void *ctx, const real *x);
     static const uint8_t *resampled(void *ctx, int32_t fw, int32_t fh);
     static bool progress(void *ctx, uint32_t used, value best_f, const real *best_x);
+    // A run's allowance for work outside evaluations and its callback, as
+    // run() sets them (run_all()'s search for every instance has the same).
+    void budget_run(Run &run);
     evoreg_pose pose_of(const real *x) const;
     // A point's angle, Q16.16 degrees (0 without rotation).
     int32_t angle_of(const real *x) const;
