@@ -432,19 +432,6 @@ void Registration::preprocess(Run &run) {
     if (spec.near_starts != nullptr) spec.near_starts(run, tmpl_.width, tmpl_.height);
 }
 
-void Registration::budget_run(Run &run) {
-    // With a pixel budget the evaluation budget bounds the work outside
-    // evaluations too: 2^24 comparisons (a few milliseconds, enough for
-    // the pyramid on a 256^2 scene) and two scene-sized passes per budgeted
-    // evaluation (the paper's grid takes 1.1 per). Without one, as in the
-    // paper, it counts evaluations only.
-    if (cfg_.pixel_budget != 0)
-        run.set_coarse_allowance((uint64_t(1) << 24) + uint64_t(cfg_.budget) * 2u *
-                                                           uint64_t(scene_.width) *
-                                                           uint64_t(scene_.height));
-    if (cfg_.progress != nullptr) run.set_progress(progress, this);
-}
-
 evoreg_status Registration::run(evoreg_result *result) {
     Run run(problem_, cfg_.budget, cfg_.seed, cfg_.pixel_budget);
     budget_run(run);

@@ -169,6 +169,21 @@ private:
     const evoreg_config cfg_;
 };
 
+// Inlined in run(), so that its code is what it was before run_all() took
+// the same settings for its search for every instance.
+__attribute__((always_inline)) inline void Registration::budget_run(Run &run) {
+    // With a pixel budget the evaluation budget bounds the work outside
+    // evaluations too: 2^24 comparisons (a few milliseconds, enough for
+    // the pyramid on a 256^2 scene) and two scene-sized passes per budgeted
+    // evaluation (the paper's grid takes 1.1 per). Without one, as in the
+    // paper, it counts evaluations only.
+    if (cfg_.pixel_budget != 0)
+        run.set_coarse_allowance((uint64_t(1) << 24) + uint64_t(cfg_.budget) * 2u *
+                                                           uint64_t(scene_.width) *
+                                                           uint64_t(scene_.height));
+    if (cfg_.progress != nullptr) run.set_progress(progress, this);
+}
+
 }  // namespace evoreg
 
 #endif
