@@ -434,16 +434,7 @@ void Registration::preprocess(Run &run) {
 
 evoreg_status Registration::run(evoreg_result *result) {
     Run run(problem_, cfg_.budget, cfg_.seed, cfg_.pixel_budget);
-    // With a pixel budget the evaluation budget bounds the work outside
-    // evaluations too: 2^24 comparisons (a few milliseconds, enough for
-    // the pyramid on a 256^2 scene) and two scene-sized passes per budgeted
-    // evaluation (the paper's grid takes 1.1 per). Without one, as in the
-    // paper, it counts evaluations only.
-    if (cfg_.pixel_budget != 0)
-        run.set_coarse_allowance((uint64_t(1) << 24) + uint64_t(cfg_.budget) * 2u *
-                                                           uint64_t(scene_.width) *
-                                                           uint64_t(scene_.height));
-    if (cfg_.progress != nullptr) run.set_progress(progress, this);
+    budget_run(run);
     if (use_pyramid_) preprocess(run);
     if (!run.stopped()) {
         const evoreg_status st = optimiser_for(cfg_.method)(run, cfg_, arena_);

@@ -63,6 +63,9 @@ private:
     static uint64_t coarse_cost(void *ctx, const real *x);
     static const uint8_t *resampled(void *ctx, int32_t fw, int32_t fh);
     static bool progress(void *ctx, uint32_t used, value best_f, const real *best_x);
+    // A run's allowance for work outside evaluations and its callback, as
+    // run() sets them (run_all()'s search for every instance has the same).
+    void budget_run(Run &run);
     evoreg_pose pose_of(const real *x) const;
     // A point's angle, Q16.16 degrees (0 without rotation).
     int32_t angle_of(const real *x) const;
@@ -111,7 +114,7 @@ private:
     // A further match: candidate i polished in `run`, and grown into the
     // instance it lies inside (rescan()), its pose in *r; with `known`, that
     // pose polished in place of the rescan (registration_instances.cpp).
-    bool polish_candidate(Run &run, uint32_t i, const real *known, evoreg_result *r);
+    bool polish_candidate(Run &run, const Candidate &c, const real *known, evoreg_result *r);
     // The best footprint up to twice a polished candidate's sides that
     // contains it, scanned at full resolution: its pose in out, its error
     // in *out_v (value_worst(): none).
@@ -167,6 +170,21 @@ private:
     // stores to the members above reach them with shorter offsets (M0).
     const evoreg_config cfg_;
 };
+
+// Inlined in run(), so that its code is what it was before run_all() took
+// the same settings for its search for every instance.
+__attribute__((always_inline)) inline void Registration::budget_run(Run &run) {
+    // With a pixel budget the evaluation budget bounds the work outside
+    // evaluations too: 2^24 comparisons (a few milliseconds, enough for
+    // the pyramid on a 256^2 scene) and two scene-sized passes per budgeted
+    // evaluation (the paper's grid takes 1.1 per). Without one, as in the
+    // paper, it counts evaluations only.
+    if (cfg_.pixel_budget != 0)
+        run.set_coarse_allowance((uint64_t(1) << 24) + uint64_t(cfg_.budget) * 2u *
+                                                           uint64_t(scene_.width) *
+                                                           uint64_t(scene_.height));
+    if (cfg_.progress != nullptr) run.set_progress(progress, this);
+}
 
 }  // namespace evoreg
 
