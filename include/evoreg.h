@@ -1010,7 +1010,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  *        others: 0
  *   with rotation (an angle range other than [0, 0]): plus
  *        EVOREG_TURNED_BYTES(fw_max, fh_max) (a turned footprint's pixels
- *        and mask over its box), and with auto EVOREG_TURNED_SEARCH_BYTES(
+ *        and mask over its box, its rows' spans), and with auto EVOREG_TURNED_SEARCH_BYTES(
  *        scene_w, fw_max, fh_max)
  * evoreg_workspace_size() reports the same sum for the same values. */
 #define EVOREG_WORKSPACE_ALIGN 16
@@ -1031,15 +1031,17 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * levels, which a scene of short side n allows while n >> level keeps 4 px
  * (the least min_side). */
 #define EVOREG_SHORT_(w, h) ((w) < (h) ? (w) : (h))
-/* With rotation: a turned footprint's pixels and mask over its box (and a
- * 64-byte record), and auto's turned search's ring map, score rows and
- * lists and eight more turned footprints of up to half the size (a
+/* With rotation: a turned footprint's pixels and mask over its box, its
+ * rows' spans (8 bytes a row) and a 128-byte record, and auto's turned
+ * search's ring map, score rows and lists and eight more turned
+ * footprints of up to half the size (a
  * descent's step turns the template by three angles at three sizes; the
  * bound evoreg_workspace_size() reports). */
 #define EVOREG_TURNED_BYTES(fw_max, fh_max)                                              \
-    (64u + EVOREG_ROUND_UP_(2u * (((size_t)(fw_max) + (size_t)(fh_max)) *                 \
-                                     ((size_t)(fw_max) + (size_t)(fh_max)) / 2u +        \
-                                 3u * ((size_t)(fw_max) + (size_t)(fh_max)) + 9u)))
+    (128u + EVOREG_ROUND_UP_(2u * (((size_t)(fw_max) + (size_t)(fh_max)) *                \
+                                      ((size_t)(fw_max) + (size_t)(fh_max)) / 2u +       \
+                                  3u * ((size_t)(fw_max) + (size_t)(fh_max)) + 9u)) +    \
+     EVOREG_ROUND_UP_(8u * ((size_t)(fw_max) + (size_t)(fh_max) + 4u)))
 #define EVOREG_TURNED_SEARCH_BYTES(scene_w, fw_max, fh_max)                              \
     (EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max)) +                             \
      EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max) * sizeof(size_t)) + 144u + 1856u + \

@@ -7,7 +7,9 @@
 // lie in the turned rectangle (but for centres within 1e-6 px of its edge)
 // with the template's bilinear sample there (within one gray level), its
 // box the least one, its count the pixels' area within the perimeter; a
-// quarter turn of a square footprint moves resample()'s pixels, exactly.
+// quarter turn of a square footprint moves resample()'s pixels, exactly;
+// its rows' spans and totals bound its mask and sum its pixels, and
+// turned_sums() from them are footprint_sums()' masked sums, exactly.
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -28,6 +30,7 @@ extern "C" {
 #include "../lib/kernels/mask.h"
 #include "../lib/kernels/resample.h"
 #include "../lib/kernels/turned.h"
+#include "../lib/objective/objective.h"
 
 using namespace evoreg;
 
@@ -182,6 +185,66 @@ void quarter_turn_moves_pixels(void **) {
     }
 }
 
+// turned_resample()'s spans and totals, and turned_sums() from them: each
+// row's mask within its span (all of it without a template mask), the
+// totals the mask's count and the sums of the pixels it keeps, and at
+// positions inside the scene, across each of its edges and outside it the
+// sums footprint_sums() makes of the box's pixels and mask, field by field.
+void turned_sums_are_masked_sums(void **) {
+    uint64_t rng = 4242;
+    for (int k = 0; k < 120; ++k) {
+        const int32_t tw = test_rand_range(&rng, 1, 30), th = test_rand_range(&rng, 1, 30);
+        const int32_t fw = test_rand_range(&rng, 1, 60), fh = test_rand_range(&rng, 1, 60);
+        const int64_t a16 = int64_t(test_rand(&rng) % (720u << 16)) - (360 << 16);
+        const bool masked = k % 3 == 0;
+        const Template t = make_template(tw, th, &rng);
+        const Turn turn = turn_of(k % 10 == 1 ? 0 : a16);
+        const TurnedBox b = turned_box(fw, fh, turn);
+        const size_t area = size_t(b.w) * size_t(b.h);
+        std::vector<uint8_t> out(2 * area);
+        std::vector<TurnedSpan> spans(size_t(b.h));
+        TurnedTotals totals;
+        const uint64_t n = turned_resample(t.view, masked ? &t.mask_view : nullptr, fw, fh, turn, b,
+                                           out.data(), spans.data(), &totals);
+        uint64_t count = 0, st = 0, stt = 0;
+        for (int32_t j = 0; j < b.h; ++j) {
+            const TurnedSpan sp = spans[size_t(j)];
+            assert_true(0 <= sp.i0 && sp.i0 <= sp.i1 && sp.i1 <= b.w);
+            for (int32_t i = 0; i < b.w; ++i) {
+                const size_t at = size_t(j) * size_t(b.w) + size_t(i);
+                const bool in_span = i >= sp.i0 && i < sp.i1;
+                if (out[area + at] != 0) {
+                    assert_true(in_span);
+                    ++count, st += out[at], stt += uint64_t(out[at]) * out[at];
+                } else {
+                    assert_true(masked || !in_span);
+                    assert_int_equal(out[at], 0);
+                }
+            }
+        }
+        assert_true(n == count && totals.n == count && totals.st == st && totals.stt == stt);
+        const TurnedFootprint f = {b, out.data(), spans.data(), totals, masked};
+        const int32_t sw = test_rand_range(&rng, 1, 90), sh = test_rand_range(&rng, 1, 90);
+        std::vector<uint8_t> scene_px(size_t(sw) * size_t(sh));
+        for (auto &v : scene_px) v = uint8_t(test_rand(&rng));
+        const ImageView scene = {scene_px.data(), sw, sh, size_t(sw)};
+        for (int p = 0; p < 40; ++p) {
+            const int32_t x = test_rand_range(&rng, -b.w - 2, sw + 2);
+            const int32_t y = test_rand_range(&rng, -b.h - 2, sh + 2);
+            for (int moments = 0; moments < 2; ++moments) {
+                const FootprintSums want = footprint_sums(scene, out.data(), b.w, b.h, x, y, moments != 0, true);
+                const FootprintSums got = turned_sums(scene, f, x, y, moments != 0);
+                if (got.n_in != want.n_in || got.n_out != want.n_out || got.ssd != want.ssd ||
+                    got.sa != want.sa || got.saa != want.saa || got.st != want.st || got.stt != want.stt)
+                    fail_msg("case %d: %dx%d box in %dx%d at (%d, %d), moments %d: n_in %llu / %llu, "
+                             "ssd %llu / %llu", k, b.w, b.h, sw, sh, x, y, moments,
+                             (unsigned long long)got.n_in, (unsigned long long)want.n_in,
+                             (unsigned long long)got.ssd, (unsigned long long)want.ssd);
+            }
+        }
+    }
+}
+
 }  // namespace
 
 int main(void) {
@@ -190,6 +253,7 @@ int main(void) {
         cmocka_unit_test(angle_zero_is_resample),
         cmocka_unit_test(turned_matches_doubles),
         cmocka_unit_test(quarter_turn_moves_pixels),
+        cmocka_unit_test(turned_sums_are_masked_sums),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

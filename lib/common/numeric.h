@@ -50,19 +50,18 @@ inline int32_t log_q16(int32_t v) {
 }
 
 // floor(sqrt(n)), bit by bit: integers only, the same in both builds.
+// Without branches in the loop (a digit taken or not by a mask): the
+// rank's spreads (turned_search.cpp) take a root at every ring and
+// position, where a branch a digit was mispredicted about half the time.
+// From 2^30 down below 2^32 (where most of the library's arguments lie);
+// a digit above n's highest is not taken, as before the root's first.
 inline uint64_t isqrt64(uint64_t n) {
-    // From the highest power of four at most n (2^30 down below 2^32, where
-    // most of the library's arguments lie).
-    uint64_t root = 0, bit = (n >> 32) != 0 ? uint64_t(1) << 62 : uint64_t(1) << 30;
-    while (bit > n) bit >>= 2;
-    while (bit != 0) {
-        if (n >= root + bit) {
-            n -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
+    uint64_t root = 0;
+    for (uint64_t bit = (n >> 32) != 0 ? uint64_t(1) << 62 : uint64_t(1) << 30; bit != 0; bit >>= 2) {
+        const uint64_t trial = root + bit;
+        const uint64_t take = uint64_t(0) - uint64_t(n >= trial);
+        n -= trial & take;
+        root = (root >> 1) + (bit & take);
     }
     return root;
 }

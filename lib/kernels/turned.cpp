@@ -79,6 +79,62 @@ Tap tap_at(uint32_t uq, int32_t m) {
     return Tap{uint16_t(i0), uint8_t(i0 + 1 < uint32_t(m) ? 1 : 0), uint8_t(uq & 255u)};
 }
 
+// A span's sums of the scene's pixels a against the template's t (mask m:
+// kMasked), len of them, added to s: the SSD, the scene's side of the
+// moments if asked, and the template's side (the count, and its moments if
+// asked) only where the box leaves the scene (kTemplate). 32-bit row sums,
+// as add_masked_sums()' (a row of at most 2^16 pixels of 255^2 each, below
+// 2^32); without branches, so that the compiler vectorises them. A pixel
+// that does not count is 0 in t, and its scene pixel is taken as 0.
+template <bool kMoments, bool kMasked, bool kTemplate>
+void add_span(FootprintSums &s, const uint8_t *a, const uint8_t *t, const uint8_t *m, int32_t len) {
+    uint32_t n = 0, sa = 0, saa = 0, st = 0, stt = 0, ssd = 0;
+    for (int32_t i = 0; i < len; ++i) {
+        const uint32_t k = kMasked ? uint32_t(m[i] != 0) : 1u, p = kMasked ? a[i] * k : a[i], q = t[i];
+        const int32_t d = int32_t(p) - int32_t(q);
+        ssd += uint32_t(d * d);
+        if constexpr (kMoments) sa += p, saa += p * p;
+        if constexpr (kTemplate && kMasked) n += k;
+        if constexpr (kTemplate && kMoments) st += q, stt += q * q;
+    }
+    s.ssd += ssd;
+    if constexpr (kMoments) s.sa += sa, s.saa += saa;
+    if constexpr (kTemplate) s.n_in += kMasked ? n : uint32_t(len);
+    if constexpr (kTemplate && kMoments) s.st += st, s.stt += stt;
+}
+
+// turned_sums() over the box's rows [j0, j1) and columns [c0, c1) (those
+// inside the scene), the box's corner at (x, y).
+template <bool kMoments, bool kMasked, bool kTemplate>
+void add_spans(FootprintSums &s, const ImageView &scene, const TurnedFootprint &f, int32_t x,
+               int32_t y, int32_t j0, int32_t j1, int32_t c0, int32_t c1) {
+    const size_t w = size_t(f.box.w);
+    const uint8_t *mask = f.pixels + w * size_t(f.box.h);
+    for (int32_t j = j0; j < j1; ++j) {
+        const int32_t i0 = f.spans[j].i0 > c0 ? f.spans[j].i0 : c0;
+        const int32_t i1 = f.spans[j].i1 < c1 ? f.spans[j].i1 : c1;
+        if (i0 >= i1) continue;
+        const size_t at = size_t(j) * w + size_t(i0);
+        add_span<kMoments, kMasked, kTemplate>(s, scene.row(y + j) + (x + i0), f.pixels + at, mask + at,
+                                               i1 - i0);
+    }
+}
+
+template <bool kMoments, bool kMasked>
+void add_turned(FootprintSums &s, const ImageView &scene, const TurnedFootprint &f, int32_t x, int32_t y) {
+    const TurnedBox &b = f.box;
+    if (x >= 0 && y >= 0 && x <= scene.width - b.w && y <= scene.height - b.h) {
+        // Wholly inside: the template's side is the footprint's own.
+        s.n_in = f.totals.n;
+        if constexpr (kMoments) s.st = f.totals.st, s.stt = f.totals.stt;
+        add_spans<kMoments, kMasked, false>(s, scene, f, x, y, 0, b.h, 0, b.w);
+        return;
+    }
+    const int32_t j0 = y < 0 ? -y : 0, j1 = y > scene.height - b.h ? scene.height - y : b.h;
+    const int32_t c0 = x < 0 ? -x : 0, c1 = x > scene.width - b.w ? scene.width - x : b.w;
+    if (j0 < j1 && c0 < c1) add_spans<kMoments, kMasked, true>(s, scene, f, x, y, j0, j1, c0, c1);
+}
+
 }  // namespace
 
 TurnedBox turned_box(int32_t fw, int32_t fh, Turn t) {
@@ -105,29 +161,54 @@ TurnedBox turned_box(int32_t fw, int32_t fh, Turn t) {
 }
 
 uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
-                         Turn t, const TurnedBox &box, uint8_t *out) {
+                         Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans,
+                         TurnedTotals *totals) {
     const size_t area = size_t(box.w) * size_t(box.h);
     uint8_t *pixels = out, *counts = out + area;
     const int32_t m = tmpl.width, mh = tmpl.height;
-    uint64_t n = 0;
+    uint64_t n = 0, st = 0, stt = 0;
+    __builtin_memset(out, 0, 2 * area);
     Walk w = walk_from(fw, fh, t, box.ox, box.oy);
     for (int32_t j = 0; j < box.h; ++j, w.u += w.du_y, w.v += w.dv_y) {
         uint8_t *row = pixels + size_t(j) * size_t(box.w), *row_mask = counts + size_t(j) * size_t(box.w);
-        for (int32_t i = 0; i < box.w; ++i) row[i] = 0, row_mask[i] = 0;
         int32_t a, b;
         row_span(w, w.u, w.v, box.w, &a, &b);
+        if (spans != nullptr) spans[j] = TurnedSpan{a, b};
+        if (a >= b) continue;
         int64_t u = w.u + int64_t(a) * w.du_x, v = w.v + int64_t(a) * w.dv_x;
+        uint32_t row_sum = 0, row_squares = 0;  // below 2^32: at most 2^16 pixels of 255^2
         for (int32_t i = a; i < b; ++i, u += w.du_x, v += w.dv_x) {
             const Tap tx = tap_at(source_position(u + w.fw30, m, fw), m);
             const Tap ty = tap_at(source_position(v + w.fh30, mh, fh), mh);
             // mask.h's rule: every template pixel the sample weighs counts.
             if (mask != nullptr && !sample_counts(*mask, tx, ty)) continue;
-            row[i] = bilinear_sample(tmpl, tx, ty);
+            const uint8_t p = bilinear_sample(tmpl, tx, ty);
+            row[i] = p;
             row_mask[i] = 1;
-            ++n;
+            ++n, row_sum += p, row_squares += uint32_t(p) * p;
         }
+        st += row_sum, stt += row_squares;
     }
+    if (totals != nullptr) *totals = TurnedTotals{n, st, stt};
     return n;
+}
+
+FootprintSums turned_sums(const ImageView &scene, const TurnedFootprint &f, int32_t x, int32_t y,
+                          bool moments) {
+    FootprintSums s;
+    if (moments) {
+        if (f.masked)
+            add_turned<true, true>(s, scene, f, x, y);
+        else
+            add_turned<true, false>(s, scene, f, x, y);
+    } else {
+        if (f.masked)
+            add_turned<false, true>(s, scene, f, x, y);
+        else
+            add_turned<false, false>(s, scene, f, x, y);
+    }
+    s.n_out = f.totals.n - s.n_in;
+    return s;
 }
 
 }  // namespace evoreg

@@ -32,6 +32,7 @@
 
 #include "../common/angle.h"
 #include "../common/image_view.h"
+#include "sums.h"
 
 namespace evoreg {
 
@@ -44,13 +45,50 @@ struct TurnedBox {
 // The box of a fw x fh footprint turned by t (sides 1..EVOREG_MAX_DIMENSION).
 TurnedBox turned_box(int32_t fw, int32_t fh, Turn t);
 
+// A row of a turned footprint's box: the columns [i0, i1) whose pixels'
+// centres lie in the turned rectangle (i0 == i1: none). The rectangle is
+// convex, so they are one run a row.
+struct TurnedSpan {
+    int32_t i0, i1;
+};
+
+// The template's side of a turned footprint: its pixels that count, their
+// sum and their sum of squares (what footprint_sums() would add at every
+// position where the box lies wholly inside the scene).
+struct TurnedTotals {
+    uint64_t n, st, stt;
+};
+
 // The turned footprint over its box: out holds box.w * box.h pixels, rows
 // box.w apart, then as many mask bytes: 1 where the pixel's centre lies in
 // the turned footprint and, with a template mask (mask not nullptr),
 // every template pixel its sample weighs counts (mask.h's rule), else 0
-// (and the pixel 0). Returns the pixels whose mask is 1.
+// (and the pixel 0). Returns the pixels whose mask is 1. With spans (not
+// nullptr, box.h of them) each row's span, with totals the template's
+// side over the pixels whose mask is 1.
 uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
-                         Turn t, const TurnedBox &box, uint8_t *out);
+                         Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans = nullptr,
+                         TurnedTotals *totals = nullptr);
+
+// A turned footprint as made once and read at many positions: its box,
+// its pixels then mask over the box (turned_resample()'s out), its rows'
+// spans and its totals; masked when a template mask may leave a pixel of
+// a span out (else every pixel of a span counts).
+struct TurnedFootprint {
+    TurnedBox box;
+    const uint8_t *pixels;
+    const TurnedSpan *spans;
+    TurnedTotals totals;
+    bool masked;
+};
+
+// The sums of turned footprint f with its box's corner at (x, y) in the
+// scene, the moments if asked: footprint_sums()' masked sums of its
+// pixels and mask plane there (objective.h), exactly, from the spans
+// alone, and with the template's side from f.totals where the box lies
+// wholly inside the scene.
+FootprintSums turned_sums(const ImageView &scene, const TurnedFootprint &f, int32_t x, int32_t y,
+                          bool moments);
 
 }  // namespace evoreg
 

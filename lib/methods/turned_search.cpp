@@ -281,11 +281,11 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
         const int32_t n = ring_map(f.w, f.h, rings_);
         const int t = pyramid_->template_level(level, f);
         const ImageView mask = terms.masked() ? pyramid_->mask_view(t) : ImageView{};
-        TurnedBox box;
-        const uint8_t *tp = room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr,
-                                       f.w, f.h, 0, &box);
-        EVOREG_ASSERT(tp != nullptr && box.w == f.w && box.h == f.h);
-        if (tp == nullptr) return false;
+        const TurnedFootprint *turned =
+            room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr, f.w, f.h, 0);
+        EVOREG_ASSERT(turned != nullptr && turned->box.w == f.w && turned->box.h == f.h);
+        if (turned == nullptr) return false;
+        const uint8_t *tp = turned->pixels;
         RingProfile &profile = *profile_;
         profile.reset();
         ring_sums(tp, size_t(f.w), rings_, f.w, f.h, profile.tsums);
@@ -353,15 +353,15 @@ bool TurnedSearch::error_at(Run &run, int level, const TurnedCandidate &c, value
     const Footprint f = pyramid_->level_size(c.size, level);
     const int t = pyramid_->template_level(level, f);
     const ImageView mask = terms.masked() ? pyramid_->mask_view(t) : ImageView{};
-    TurnedBox box;
-    const uint8_t *tp = room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr, f.w,
-                                   f.h, c.angle, &box);
+    const TurnedFootprint *tp =
+        room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr, f.w, f.h, c.angle);
     EVOREG_ASSERT(tp != nullptr);
     if (tp == nullptr) return false;
+    const TurnedBox &box = tp->box;
     if (!run.charge(uint64_t(box.w) * uint64_t(box.h))) return false;
     run.count_coarse(1);
-    const FootprintSums s = footprint_sums(pyramid_->scene_.view(level), tp, box.w, box.h,
-                                           c.x + box.ox, c.y + box.oy, Error::moments(terms), true);
+    const FootprintSums s = turned_sums(pyramid_->scene_.view(level), *tp, c.x + box.ox,
+                                        c.y + box.oy, Error::moments(terms));
     *error = Error::error(s, terms);
     return true;
 }

@@ -32,55 +32,64 @@ evoreg_real angle_to_api(int32_t q16) {
 size_t turned_room_bytes(int32_t fw_max, int32_t fh_max) {
     // Box sides |c| fw + |s| fh and |s| fw + |c| fh, each rounded up and one
     // more pixel either way: the product is at most (fw + fh)^2 / 2 + 3
-    // (fw + fh) + 9 (with sin 2a <= 1); two planes, and the slot's record
-    // (EVOREG_TURNED_BYTES).
+    // (fw + fh) + 9 (with sin 2a <= 1); two planes, a span a row (fw + fh +
+    // 4 rows at most: |s| fw + |c| fh <= fw + fh, rounded up, and its rim),
+    // and the slot's record (EVOREG_TURNED_BYTES).
     return EVOREG_TURNED_BYTES(fw_max, fh_max);
 }
 
 static_assert(sizeof(TurnedRoom::Slot) <= kTurnedRecordBytes && kTurnedRecordBytes % 16 == 0,
-              "EVOREG_TURNED_BYTES (evoreg.h) counts a slot's record in 64 bytes");
+              "EVOREG_TURNED_BYTES (evoreg.h) counts a slot's record in 128 bytes");
+static_assert(sizeof(TurnedSpan) == 8, "EVOREG_TURNED_BYTES (evoreg.h) counts 8 bytes a span");
+
+size_t TurnedRoom::need(const TurnedBox &b) {
+    // The planes' bytes rounded up to 8 (within EVOREG_TURNED_BYTES' round
+    // up to 16), then the spans.
+    const size_t planes = 2 * size_t(b.w) * size_t(b.h);
+    return ((planes + 7) & ~size_t(7)) + sizeof(TurnedSpan) * size_t(b.h);
+}
 
 void TurnedRoom::set(Slot *slots, uint8_t *bytes, size_t first_bytes, size_t other_bytes, uint32_t count) {
     slots_ = slots, count_ = count, clock_ = 0;
     for (uint32_t k = 0; k < count; ++k)
         slots[k] = Slot{nullptr, k == 0 ? bytes : bytes + first_bytes + (k - 1) * other_bytes,
-                        k == 0 ? first_bytes : other_bytes, 0, 0, 0, 0, {0, 0, 0, 0}};
+                        k == 0 ? first_bytes : other_bytes, 0, 0, 0, 0, TurnedFootprint{}};
 }
 
-const uint8_t *TurnedRoom::get(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
-                               int32_t angle, TurnedBox *box) {
+const TurnedFootprint *TurnedRoom::get(const ImageView &tmpl, const ImageView *mask, int32_t fw,
+                                       int32_t fh, int32_t angle) {
     for (uint32_t k = 0; k < count_; ++k) {
         Slot &q = slots_[k];
         if (q.fw == fw && q.fh == fh && q.angle == angle && q.tmpl == tmpl.pixels) {
             q.used = ++clock_;
-            *box = q.box;
-            return q.bytes;
+            return &q.made;
         }
     }
     const Turn t = turn_of(angle);
     const TurnedBox b = turned_box(fw, fh, t);
-    const size_t need = 2 * size_t(b.w) * size_t(b.h);
+    const size_t bytes = need(b);
     Slot *slot = nullptr;
     for (uint32_t k = 0; k < count_; ++k)
-        if (slots_[k].capacity >= need && (slot == nullptr || slots_[k].used < slot->used)) slot = &slots_[k];
+        if (slots_[k].capacity >= bytes && (slot == nullptr || slots_[k].used < slot->used)) slot = &slots_[k];
     if (slot == nullptr) return nullptr;
-    turned_resample(tmpl, mask, fw, fh, t, b, slot->bytes);
-    slot->tmpl = tmpl.pixels, slot->fw = fw, slot->fh = fh, slot->angle = angle, slot->box = b;
+    // The spans after the planes, 8-byte aligned (the slot's bytes are 16).
+    TurnedSpan *spans = reinterpret_cast<TurnedSpan *>(slot->bytes + (bytes - sizeof(TurnedSpan) * size_t(b.h)));
+    TurnedTotals totals;
+    turned_resample(tmpl, mask, fw, fh, t, b, slot->bytes, spans, &totals);
+    slot->tmpl = tmpl.pixels, slot->fw = fw, slot->fh = fh, slot->angle = angle;
+    slot->made = TurnedFootprint{b, slot->bytes, spans, totals, mask != nullptr};
     slot->used = ++clock_;
-    *box = b;
-    return slot->bytes;
+    return &slot->made;
 }
 
 Evaluation turned_error(const ImageView &scene, const ImageView &tmpl, const ImageView *mask,
                         int32_t fw, int32_t fh, int32_t x, int32_t y, int32_t angle,
                         const ErrorTerms &terms, TurnedRoom &room) {
-    TurnedBox box;
-    const uint8_t *t = room.get(tmpl, mask, fw, fh, angle, &box);
+    const TurnedFootprint *t = room.get(tmpl, mask, fw, fh, angle);
     // The room is sized for the largest footprint (turned_room_bytes()).
     EVOREG_ASSERT(t != nullptr);
     if (t == nullptr) return Evaluation{value_unmatched(), fw, fh, 0, 0};
-    const FootprintSums s =
-        footprint_sums(scene, t, box.w, box.h, x + box.ox, y + box.oy, Error::moments(terms), true);
+    const FootprintSums s = turned_sums(scene, *t, x + t->box.ox, y + t->box.oy, Error::moments(terms));
     return Evaluation{Error::error(s, terms), fw, fh, s.n_in, s.n_out};
 }
 

@@ -1,10 +1,12 @@
 // The objective at a turned pose (evoreg_turned_pose): the turned
 // footprint (kernels/turned.h) is a masked footprint over its box, so its
-// error is footprint_sums()' masked sums at the box's corner and
-// Error::error() on them; the pixels outside the scene are the box mask's
-// ones outside it. The turned template is made into a room of its own and
-// kept there for the next evaluation of the same template, size and angle
-// (a descent over positions asks for it again and again).
+// error is footprint_sums()' masked sums at the box's corner (as
+// turned_sums() makes them, from the rows' spans) and Error::error() on
+// them; the pixels outside the scene are the box mask's ones outside it.
+// The turned template is made into a room of its own, with its spans and
+// its own sums, and kept there for the next evaluation of the same
+// template, size and angle (a descent over positions asks for it again
+// and again).
 #ifndef EVOREG_TURNED_OBJECTIVE_H
 #define EVOREG_TURNED_OBJECTIVE_H
 
@@ -30,11 +32,12 @@ evoreg_real angle_to_api(int32_t q16);
 inline real angle_to_real(int32_t q16) { return real_from_api(angle_to_api(q16)); }
 
 // Bytes of a room for one turned footprint up to fw_max x fh_max: its
-// record (kTurnedRecordBytes) and its pixels and mask over the largest box
+// record (kTurnedRecordBytes), its pixels and mask over the largest box
 // (the turned rectangle's box is at most (fw + fh)^2 / 2 pixels, plus its
-// rounded rim): EVOREG_TURNED_BYTES.
+// rounded rim), and its rows' spans (at most fw + fh + 4 rows):
+// EVOREG_TURNED_BYTES.
 size_t turned_room_bytes(int32_t fw_max, int32_t fh_max);
-constexpr size_t kTurnedRecordBytes = 64;
+constexpr size_t kTurnedRecordBytes = 128;
 
 // A footprint's diagonal in pixels, rounded up: the turn of 360 / pi over
 // it (degrees) moves its rim about a pixel.
@@ -54,19 +57,22 @@ public:
         size_t capacity;      // bytes at `bytes`
         uint64_t used;        // when last asked for
         int32_t fw, fh, angle;
-        TurnedBox box;
+        TurnedFootprint made;  // its box, pixels and mask, spans, totals
     };
     // count slots: the first with first_bytes of pixels, the others with
     // other_bytes each, after it.
     void set(Slot *slots, uint8_t *bytes, size_t first_bytes, size_t other_bytes, uint32_t count);
+    // The bytes a slot needs for a turned footprint of box b: its pixels
+    // and mask, then (8-byte aligned) its rows' spans.
+    static size_t need(const TurnedBox &b);
     // The template (with its mask, nullptr: none) turned onto a fw x fh
-    // footprint by angle (Q16.16 degrees): its box, and the box's pixels
-    // then mask (turned_resample()), valid until as many other turned
-    // templates as there are slots are asked for; nullptr if no slot is
-    // large enough. The least recently used slot that holds it is made
-    // anew.
-    const uint8_t *get(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
-                       int32_t angle, TurnedBox *box);
+    // footprint by angle (Q16.16 degrees): its box, the box's pixels then
+    // mask (turned_resample()), its spans and totals, valid until as many
+    // other turned templates as there are slots are asked for; nullptr if
+    // no slot is large enough. The least recently used slot that holds it
+    // is made anew.
+    const TurnedFootprint *get(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
+                               int32_t angle);
 
 private:
     Slot *slots_ = nullptr;

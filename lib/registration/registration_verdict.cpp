@@ -216,9 +216,10 @@ void Registration::verdict(Run &run, evoreg_result *r) {
 }
 
 real Registration::turned_score(int32_t x, int32_t y, Footprint f, int32_t angle) {
-    TurnedBox box;
-    const uint8_t *t = turned_.get(tmpl_, mask(), f.w, f.h, angle, &box);
-    if (t == nullptr) return real(0);
+    const TurnedFootprint *turned = turned_.get(tmpl_, mask(), f.w, f.h, angle);
+    if (turned == nullptr) return real(0);
+    const TurnedBox &box = turned->box;
+    const uint8_t *t = turned->pixels;
     FootprintRows rows(t, tmpl_, box.w, box.h, nullptr, nullptr);
     rows.set_mask(t + size_t(box.w) * size_t(box.h));
     return match_score(scene_, rows, box.w, box.h, x + box.ox, y + box.oy);
