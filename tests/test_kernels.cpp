@@ -1,7 +1,8 @@
 // The SSD and resampling kernels (lib/kernels/ssd.h, resample.h) at the
 // edges the registrations never give them, in both builds: an empty
 // rectangle sums to 0 and reads nothing, a sweep of an empty one-row
-// template gives 0 at every position, a row of no pixels writes nothing.
+// template gives 0 at every position, a row of no pixels writes nothing;
+// and isqrt64(), which the kernels' callers share, is floor(sqrt(n)).
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -14,6 +15,7 @@ extern "C" {
 #include "support.h"
 }
 
+#include "../lib/common/numeric.h"
 #include "../lib/kernels/resample.h"
 #include "../lib/kernels/ssd.h"
 
@@ -62,12 +64,41 @@ void empty_resampled_row(void **) {
     for (int k = 0; k < 4; ++k) assert_int_equal(out[k], r0[k]);
 }
 
+// isqrt64() (the same integer in both builds, the float build's from the
+// FPU's root; the rank's spreads and the zero-mean objective's roots): floor(sqrt(n)) at either side of every
+// root's edges (k^2 - 1, k^2, k^2 + 2k), about every power of two, and at
+// random values of every bit length.
+void isqrt64_is_floor(void **) {
+    const auto check = [](uint64_t n) {
+        const uint64_t r = isqrt64(n);
+        const unsigned __int128 lo = (unsigned __int128)r * r, hi = (unsigned __int128)(r + 1) * (r + 1);
+        if (!(lo <= n && n < hi)) fail_msg("isqrt64(%llu) = %llu", (unsigned long long)n, (unsigned long long)r);
+    };
+    const uint64_t roots[] = {0, 1, 2, 3, 15, 16, 255, 256, 65535, 65536, 46340, 46341,
+                              2147483647u, 2147483648u, 4294967295u};
+    for (const uint64_t k : roots) {
+        check(k * k), check(k * k + 2 * k);
+        if (k > 0) check(k * k - 1);
+    }
+    for (int b = 0; b < 64; ++b) {
+        const uint64_t p = uint64_t(1) << b;
+        check(p), check(p - 1), check(p + 1);
+    }
+    check(UINT64_MAX);
+    uint64_t x = 0x9E3779B97F4A7C15u;
+    for (int k = 0; k < 200000; ++k) {
+        x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+        check(x >> (k % 64));
+    }
+}
+
 }  // namespace
 
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(empty_rectangles),
         cmocka_unit_test(empty_resampled_row),
+        cmocka_unit_test(isqrt64_is_floor),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

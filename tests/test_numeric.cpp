@@ -137,34 +137,6 @@ void log_exp_sqrt(void **) {
     assert_int_equal(isqrt64(UINT64_MAX), 4294967295u);
 }
 
-// isqrt64() (integers, the same in both builds; the rank's spreads and
-// the zero-mean objective's roots): floor(sqrt(n)) at either side of every
-// root's edges (k^2 - 1, k^2, k^2 + 2k), about every power of two, and at
-// random values of every bit length.
-void isqrt64_is_floor(void **) {
-    const auto check = [](uint64_t n) {
-        const uint64_t r = isqrt64(n);
-        const unsigned __int128 lo = (unsigned __int128)r * r, hi = (unsigned __int128)(r + 1) * (r + 1);
-        if (!(lo <= n && n < hi)) fail_msg("isqrt64(%llu) = %llu", (unsigned long long)n, (unsigned long long)r);
-    };
-    const uint64_t roots[] = {0, 1, 2, 3, 15, 16, 255, 256, 65535, 65536, 46340, 46341,
-                              2147483647u, 2147483648u, 4294967295u};
-    for (const uint64_t k : roots) {
-        check(k * k), check(k * k + 2 * k);
-        if (k > 0) check(k * k - 1);
-    }
-    for (int b = 0; b < 64; ++b) {
-        const uint64_t p = uint64_t(1) << b;
-        check(p), check(p - 1), check(p + 1);
-    }
-    check(UINT64_MAX);
-    uint64_t x = 0x9E3779B97F4A7C15u;
-    for (int k = 0; k < 200000; ++k) {
-        x ^= x << 13, x ^= x >> 7, x ^= x << 17;
-        check(x >> (k % 64));
-    }
-}
-
 void q47_values(void **) {
     // The error's range: 65025 plus c * n_out, c = 1000, n_out up to 2^30.
     const value big = value_penalty(real(1000), uint64_t(1) << 30) + value_ratio(65025, 1);
@@ -236,7 +208,6 @@ int main(void) {
         cmocka_unit_test(q16_edge_table),        cmocka_unit_test(q16_literals_and_conversions),
         cmocka_unit_test(q16_against_double),    cmocka_unit_test(log_exp_sqrt),
         cmocka_unit_test(q47_values),            cmocka_unit_test(run_reports_saturation),
-        cmocka_unit_test(isqrt64_is_floor),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

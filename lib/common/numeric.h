@@ -49,13 +49,19 @@ inline int32_t log_q16(int32_t v) {
     return static_cast<int32_t>((q30 + (int64_t(1) << 13)) >> 14);
 }
 
-// floor(sqrt(n)), bit by bit: integers only, the same in both builds.
-// Without branches in the loop (a digit taken or not by a mask): the
-// rank's spreads (turned_search.cpp) take a root at every ring and
-// position, where a branch a digit was mispredicted about half the time.
-// From 2^30 down below 2^32 (where most of the library's arguments lie);
-// a digit above n's highest is not taken, as before the root's first.
+// floor(sqrt(n)), the same integer in both builds. The fixed build's bit
+// by bit, in integers, without branches in the loop (a digit taken or not
+// by a mask: the rank's spreads, turned_search.cpp, take a root at every
+// ring and position, where a branch a digit was mispredicted about half
+// the time), from 2^30 down below 2^32 (where most of the library's
+// arguments lie; a digit above n's highest is not taken). The float
+// build's from the FPU's root (an instruction: -fno-math-errno, as
+// real_hypot3()), 8 times faster: n in double and its correctly rounded
+// root are within 2^-52 of sqrt(n) relatively, less than 10^-6 for n <
+// 2^64, so its floor is the integer's or one either side, which one
+// product each way tells.
 inline uint64_t isqrt64(uint64_t n) {
+#ifdef EVOREG_FIXED_POINT
     uint64_t root = 0;
     for (uint64_t bit = (n >> 32) != 0 ? uint64_t(1) << 62 : uint64_t(1) << 30; bit != 0; bit >>= 2) {
         const uint64_t trial = root + bit;
@@ -64,6 +70,16 @@ inline uint64_t isqrt64(uint64_t n) {
         root = (root >> 1) + (bit & take);
     }
     return root;
+#else
+    constexpr uint64_t kMaxRoot = 0xFFFFFFFFu;  // floor(sqrt(2^64 - 1))
+    uint64_t root = static_cast<uint64_t>(__builtin_sqrt(static_cast<double>(n)));
+    if (root > kMaxRoot) root = kMaxRoot;
+    if (root * root > n)
+        --root;
+    else if (root < kMaxRoot && (root + 1) * (root + 1) <= n)
+        ++root;
+    return root;
+#endif
 }
 
 // The bits of v (0 for 0), by halving: no count-leading-zeros, which

@@ -60,18 +60,40 @@ void row_span(const Walk &w, int64_t u, int64_t v, int32_t n, int32_t *i0, int32
 }
 
 
-// resample.h's clamped source position from the footprint coordinate
-// P = U + n (Q30, >= 0), m source pixels, n footprint pixels.
-uint32_t source_position(int64_t p30, int32_t m, int32_t n) {
-    const uint64_t p16 = uint64_t(p30) >> 14;
-    // floor(A / (n 2^17)) as floor(floor(A / 2^17) / n): a 32-bit division
-    // where the dividend fits, else a 64-bit one; the same integer.
-    const uint64_t a = (p16 * (uint64_t(m) << 8) + (uint64_t(n) << 16)) >> 17;
-    const uint64_t q = a <= 0xFFFFFFFFu ? uint64_t(uint32_t(a) / uint32_t(n)) : a / uint64_t(n);
-    const uint64_t last = uint64_t(m - 1) << 8;
-    const uint64_t uq = q < 128 ? 0 : q - 128;
-    return uint32_t(uq > last ? last : uq);
-}
+// resample.h's clamped source positions along an axis of m source
+// pixels and n footprint pixels, from the footprint coordinate P = U + n
+// (Q30, >= 0): with p16 = floor(P / 2^14),
+//
+//     uq = floor(a / n) - 2^7, a = floor((p16 m 2^8 + n 2^16) / 2^17),
+//
+// clamped to [0, (m - 1) 2^8] (floor(a / n) is floor((p16 m 2^8 + n 2^16)
+// / (n 2^17)), turned.h's). The division by n is a multiplication by r =
+// ceil(2^32 / n) where a < 2^32: a r / 2^32 lies in [a / n, a / n + 1),
+// so its floor is floor(a / n) or one more, which the product with n
+// tells; the same integer as a division, in fewer cycles.
+class SourceAxis {
+public:
+    SourceAxis(int32_t m, int32_t n)
+        : m8_(uint64_t(m) << 8), n16_(uint64_t(n) << 16),
+          recip_(((uint64_t(1) << 32) + uint64_t(n) - 1) / uint64_t(n)), last_(uint64_t(m - 1) << 8),
+          n_(uint64_t(n)) {}
+    uint32_t at(int64_t p30) const {
+        const uint64_t p16 = uint64_t(p30) >> 14;
+        const uint64_t a = (p16 * m8_ + n16_) >> 17;
+        uint64_t q;
+        if (a <= 0xFFFFFFFFu) {
+            q = (a * recip_) >> 32;
+            q -= q * n_ > a ? 1 : 0;
+        } else {
+            q = a / n_;
+        }
+        const uint64_t uq = q < 128 ? 0 : q - 128;
+        return uint32_t(uq > last_ ? last_ : uq);
+    }
+
+private:
+    uint64_t m8_, n16_, recip_, last_, n_;
+};
 
 // The tap of a clamped source position uq on an axis of m pixels.
 Tap tap_at(uint32_t uq, int32_t m) {
@@ -168,6 +190,7 @@ uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t f
     const int32_t m = tmpl.width, mh = tmpl.height;
     uint64_t n = 0, st = 0, stt = 0;
     __builtin_memset(out, 0, 2 * area);
+    const SourceAxis xs(m, fw), ys(mh, fh);
     Walk w = walk_from(fw, fh, t, box.ox, box.oy);
     for (int32_t j = 0; j < box.h; ++j, w.u += w.du_y, w.v += w.dv_y) {
         uint8_t *row = pixels + size_t(j) * size_t(box.w), *row_mask = counts + size_t(j) * size_t(box.w);
@@ -175,19 +198,26 @@ uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t f
         row_span(w, w.u, w.v, box.w, &a, &b);
         if (spans != nullptr) spans[j] = TurnedSpan{a, b};
         if (a >= b) continue;
-        int64_t u = w.u + int64_t(a) * w.du_x, v = w.v + int64_t(a) * w.dv_x;
-        uint32_t row_sum = 0, row_squares = 0;  // below 2^32: at most 2^16 pixels of 255^2
-        for (int32_t i = a; i < b; ++i, u += w.du_x, v += w.dv_x) {
-            const Tap tx = tap_at(source_position(u + w.fw30, m, fw), m);
-            const Tap ty = tap_at(source_position(v + w.fh30, mh, fh), mh);
-            // mask.h's rule: every template pixel the sample weighs counts.
-            if (mask != nullptr && !sample_counts(*mask, tx, ty)) continue;
-            const uint8_t p = bilinear_sample(tmpl, tx, ty);
-            row[i] = p;
-            row_mask[i] = 1;
-            ++n, row_sum += p, row_squares += uint32_t(p) * p;
+        int64_t u = w.u + int64_t(a) * w.du_x + w.fw30, v = w.v + int64_t(a) * w.dv_x + w.fh30;
+        if (mask == nullptr) {
+            for (int32_t i = a; i < b; ++i, u += w.du_x, v += w.dv_x) {
+                row[i] = bilinear_sample(tmpl, tap_at(xs.at(u), m), tap_at(ys.at(v), mh));
+                row_mask[i] = 1;
+            }
+        } else {
+            for (int32_t i = a; i < b; ++i, u += w.du_x, v += w.dv_x) {
+                const Tap tx = tap_at(xs.at(u), m), ty = tap_at(ys.at(v), mh);
+                // mask.h's rule: every template pixel the sample weighs counts.
+                if (!sample_counts(*mask, tx, ty)) continue;
+                row[i] = bilinear_sample(tmpl, tx, ty);
+                row_mask[i] = 1;
+            }
         }
-        st += row_sum, stt += row_squares;
+        // The row's totals, a pass of their own (a pixel left out is 0 in
+        // both planes): below 2^32, at most 2^16 pixels of 255^2.
+        uint32_t row_n = 0, row_sum = 0, row_squares = 0;
+        for (int32_t i = a; i < b; ++i) row_n += row_mask[i], row_sum += row[i], row_squares += uint32_t(row[i]) * row[i];
+        n += row_n, st += row_sum, stt += row_squares;
     }
     if (totals != nullptr) *totals = TurnedTotals{n, st, stt};
     return n;
