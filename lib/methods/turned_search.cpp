@@ -204,9 +204,9 @@ int32_t TurnedSearch::within_range(int64_t a) const {
     return int32_t(a < angle_min_ ? angle_min_ : a > angle_max_ ? angle_max_ : a);
 }
 
-bool TurnedSearch::same_place(const TurnedCandidate &a, const TurnedCandidate &b, int level,
-                              int32_t apart) const {
-    const Footprint f = pyramid_->level_size(a.size, level), g = pyramid_->level_size(b.size, level);
+bool TurnedSearch::same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b,
+                              int level, int32_t apart) const {
+    const Footprint g = pyramid_->level_size(b.size, level);
     if (apart == 0) return same_match(f, a.x, a.y, g, b.x, b.y);
     // Centres (doubled) within `apart` pixels, sides within a quarter.
     const auto abs32 = [](int32_t v) { return v < 0 ? -v : v; };
@@ -222,8 +222,9 @@ void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capaci
     // a match of its own (which errs less).
     if (*count == capacity && !(c.error < list[capacity - 1].error)) return;
     // The same place as one listed: the better stays.
+    const Footprint f = pyramid_->level_size(c.size, level);  // c's, once
     for (uint32_t k = 0; k < *count; ++k) {
-        if (!same_place(c, list[k], level, apart)) continue;
+        if (!same_place(c, f, list[k], level, apart)) continue;
         if (!(c.error < list[k].error)) return;
         for (uint32_t j = k; j + 1 < *count; ++j) list[j] = list[j + 1];
         --*count;

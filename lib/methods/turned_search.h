@@ -118,7 +118,9 @@ private:
     // hide a match).
     void offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity, const TurnedCandidate &c,
                int level, int32_t apart) const;
-    bool same_place(const TurnedCandidate &a, const TurnedCandidate &b, int level, int32_t apart) const;
+    // (f: a's footprint at the level.)
+    bool same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b, int level,
+                    int32_t apart) const;
 
     PyramidSearch *pyramid_ = nullptr;
     const ImageProblem *images_ = nullptr;
