@@ -65,14 +65,17 @@ void empty_resampled_row(void **) {
 }
 
 // isqrt64() (the same integer in both builds, the float build's from the
-// FPU's root; the rank's spreads and the zero-mean objective's roots): floor(sqrt(n)) at either side of every
-// root's edges (k^2 - 1, k^2, k^2 + 2k), about every power of two, and at
-// random values of every bit length.
+// FPU's root; the rank's spreads and the zero-mean objective's roots):
+// floor(sqrt(n)) at either side of every root's edges (k^2 - 1, k^2,
+// k^2 + 2k), about every power of two, and at random values of every bit
+// length.
 void isqrt64_is_floor(void **) {
     const auto check = [](uint64_t n) {
         const uint64_t r = isqrt64(n);
-        const unsigned __int128 lo = (unsigned __int128)r * r, hi = (unsigned __int128)(r + 1) * (r + 1);
-        if (!(lo <= n && n < hi)) fail_msg("isqrt64(%llu) = %llu", (unsigned long long)n, (unsigned long long)r);
+        const unsigned __int128 lo = (unsigned __int128)r * r,
+                                hi = (unsigned __int128)(r + 1) * (r + 1);
+        if (!(lo <= n && n < hi))
+            fail_msg("isqrt64(%llu) = %llu", (unsigned long long)n, (unsigned long long)r);
     };
     const uint64_t roots[] = {0, 1, 2, 3, 15, 16, 255, 256, 65535, 65536, 46340, 46341,
                               2147483647u, 2147483648u, 4294967295u};

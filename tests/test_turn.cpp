@@ -232,14 +232,18 @@ void turned_sums_are_masked_sums(void **) {
             const int32_t x = test_rand_range(&rng, -b.w - 2, sw + 2);
             const int32_t y = test_rand_range(&rng, -b.h - 2, sh + 2);
             for (int moments = 0; moments < 2; ++moments) {
-                const FootprintSums want = footprint_sums(scene, out.data(), b.w, b.h, x, y, moments != 0, true);
+                const FootprintSums want =
+                    footprint_sums(scene, out.data(), b.w, b.h, x, y, moments != 0, true);
                 const FootprintSums got = turned_sums(scene, f, x, y, moments != 0);
                 if (got.n_in != want.n_in || got.n_out != want.n_out || got.ssd != want.ssd ||
-                    got.sa != want.sa || got.saa != want.saa || got.st != want.st || got.stt != want.stt)
-                    fail_msg("case %d: %dx%d box in %dx%d at (%d, %d), moments %d: n_in %llu / %llu, "
-                             "ssd %llu / %llu", k, b.w, b.h, sw, sh, x, y, moments,
-                             (unsigned long long)got.n_in, (unsigned long long)want.n_in,
-                             (unsigned long long)got.ssd, (unsigned long long)want.ssd);
+                    got.sa != want.sa || got.saa != want.saa || got.st != want.st ||
+                    got.stt != want.stt)
+                    fail_msg(
+                        "case %d: %dx%d box in %dx%d at (%d, %d), moments %d: n_in %llu / %llu, "
+                        "ssd %llu / %llu",
+                        k, b.w, b.h, sw, sh, x, y, moments, (unsigned long long)got.n_in,
+                        (unsigned long long)want.n_in, (unsigned long long)got.ssd,
+                        (unsigned long long)want.ssd);
             }
         }
     }

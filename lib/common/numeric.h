@@ -63,7 +63,8 @@ inline int32_t log_q16(int32_t v) {
 inline uint64_t isqrt64(uint64_t n) {
 #ifdef EVOREG_FIXED_POINT
     uint64_t root = 0;
-    for (uint64_t bit = (n >> 32) != 0 ? uint64_t(1) << 62 : uint64_t(1) << 30; bit != 0; bit >>= 2) {
+    for (uint64_t bit = (n >> 32) != 0 ? uint64_t(1) << 62 : uint64_t(1) << 30; bit != 0;
+         bit >>= 2) {
         const uint64_t trial = root + bit;
         const uint64_t take = uint64_t(0) - uint64_t(n >= trial);
         n -= trial & take;

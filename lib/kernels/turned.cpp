@@ -74,8 +74,10 @@ void row_span(const Walk &w, int64_t u, int64_t v, int32_t n, int32_t *i0, int32
 class SourceAxis {
 public:
     SourceAxis(int32_t m, int32_t n)
-        : m8_(uint64_t(m) << 8), n16_(uint64_t(n) << 16),
-          recip_(((uint64_t(1) << 32) + uint64_t(n) - 1) / uint64_t(n)), last_(uint64_t(m - 1) << 8),
+        : m8_(uint64_t(m) << 8),
+          n16_(uint64_t(n) << 16),
+          recip_(((uint64_t(1) << 32) + uint64_t(n) - 1) / uint64_t(n)),
+          last_(uint64_t(m - 1) << 8),
           n_(uint64_t(n)) {}
     uint32_t at(int64_t p30) const {
         const uint64_t p16 = uint64_t(p30) >> 14;
@@ -112,7 +114,8 @@ template <bool kMoments, bool kMasked, bool kTemplate>
 void add_span(FootprintSums &s, const uint8_t *a, const uint8_t *t, const uint8_t *m, int32_t len) {
     uint32_t n = 0, sa = 0, saa = 0, st = 0, stt = 0, ssd = 0;
     for (int32_t i = 0; i < len; ++i) {
-        const uint32_t k = kMasked ? uint32_t(m[i] != 0) : 1u, p = kMasked ? a[i] * k : a[i], q = t[i];
+        const uint32_t k = kMasked ? uint32_t(m[i] != 0) : 1u;
+        const uint32_t p = kMasked ? a[i] * k : a[i], q = t[i];
         const int32_t d = int32_t(p) - int32_t(q);
         ssd += uint32_t(d * d);
         if constexpr (kMoments) sa += p, saa += p * p;
@@ -137,13 +140,14 @@ void add_spans(FootprintSums &s, const ImageView &scene, const TurnedFootprint &
         const int32_t i1 = f.spans[j].i1 < c1 ? f.spans[j].i1 : c1;
         if (i0 >= i1) continue;
         const size_t at = size_t(j) * w + size_t(i0);
-        add_span<kMoments, kMasked, kTemplate>(s, scene.row(y + j) + (x + i0), f.pixels + at, mask + at,
-                                               i1 - i0);
+        add_span<kMoments, kMasked, kTemplate>(s, scene.row(y + j) + (x + i0), f.pixels + at,
+                                               mask + at, i1 - i0);
     }
 }
 
 template <bool kMoments, bool kMasked>
-void add_turned(FootprintSums &s, const ImageView &scene, const TurnedFootprint &f, int32_t x, int32_t y) {
+void add_turned(FootprintSums &s, const ImageView &scene, const TurnedFootprint &f, int32_t x,
+                int32_t y) {
     const TurnedBox &b = f.box;
     if (x >= 0 && y >= 0 && x <= scene.width - b.w && y <= scene.height - b.h) {
         // Wholly inside: the template's side is the footprint's own.
@@ -216,7 +220,8 @@ uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t f
         // The row's totals, a pass of their own (a pixel left out is 0 in
         // both planes): below 2^32, at most 2^16 pixels of 255^2.
         uint32_t row_n = 0, row_sum = 0, row_squares = 0;
-        for (int32_t i = a; i < b; ++i) row_n += row_mask[i], row_sum += row[i], row_squares += uint32_t(row[i]) * row[i];
+        for (int32_t i = a; i < b; ++i)
+            row_n += row_mask[i], row_sum += row[i], row_squares += uint32_t(row[i]) * row[i];
         n += row_n, st += row_sum, stt += row_squares;
     }
     if (totals != nullptr) *totals = TurnedTotals{n, st, stt};

@@ -70,10 +70,12 @@ const TurnedFootprint *TurnedRoom::get(const ImageView &tmpl, const ImageView *m
     const size_t bytes = need(b);
     Slot *slot = nullptr;
     for (uint32_t k = 0; k < count_; ++k)
-        if (slots_[k].capacity >= bytes && (slot == nullptr || slots_[k].used < slot->used)) slot = &slots_[k];
+        if (slots_[k].capacity >= bytes && (slot == nullptr || slots_[k].used < slot->used))
+            slot = &slots_[k];
     if (slot == nullptr) return nullptr;
     // The spans after the planes, 8-byte aligned (the slot's bytes are 16).
-    TurnedSpan *spans = reinterpret_cast<TurnedSpan *>(slot->bytes + (bytes - sizeof(TurnedSpan) * size_t(b.h)));
+    TurnedSpan *spans =
+        reinterpret_cast<TurnedSpan *>(slot->bytes + (bytes - sizeof(TurnedSpan) * size_t(b.h)));
     TurnedTotals totals;
     turned_resample(tmpl, mask, fw, fh, t, b, slot->bytes, spans, &totals);
     slot->tmpl = tmpl.pixels, slot->fw = fw, slot->fh = fh, slot->angle = angle;
@@ -89,7 +91,8 @@ Evaluation turned_error(const ImageView &scene, const ImageView &tmpl, const Ima
     // The room is sized for the largest footprint (turned_room_bytes()).
     EVOREG_ASSERT(t != nullptr);
     if (t == nullptr) return Evaluation{value_unmatched(), fw, fh, 0, 0};
-    const FootprintSums s = turned_sums(scene, *t, x + t->box.ox, y + t->box.oy, Error::moments(terms));
+    const FootprintSums s =
+        turned_sums(scene, *t, x + t->box.ox, y + t->box.oy, Error::moments(terms));
     return Evaluation{Error::error(s, terms), fw, fh, s.n_in, s.n_out};
 }
 
