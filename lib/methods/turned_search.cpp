@@ -204,9 +204,9 @@ int32_t TurnedSearch::within_range(int64_t a) const {
     return int32_t(a < angle_min_ ? angle_min_ : a > angle_max_ ? angle_max_ : a);
 }
 
-bool TurnedSearch::same_place(const TurnedCandidate &a, const TurnedCandidate &b, int level,
-                              int32_t apart) const {
-    const Footprint f = pyramid_->level_size(a.size, level), g = pyramid_->level_size(b.size, level);
+bool TurnedSearch::same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b,
+                              int level, int32_t apart) const {
+    const Footprint g = pyramid_->level_size(b.size, level);
     if (apart == 0) return same_match(f, a.x, a.y, g, b.x, b.y);
     // Centres (doubled) within `apart` pixels, sides within a quarter.
     const auto abs32 = [](int32_t v) { return v < 0 ? -v : v; };
@@ -222,8 +222,9 @@ void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capaci
     // a match of its own (which errs less).
     if (*count == capacity && !(c.error < list[capacity - 1].error)) return;
     // The same place as one listed: the better stays.
+    const Footprint f = pyramid_->level_size(c.size, level);  // c's, once
     for (uint32_t k = 0; k < *count; ++k) {
-        if (!same_place(c, list[k], level, apart)) continue;
+        if (!same_place(c, f, list[k], level, apart)) continue;
         if (!(c.error < list[k].error)) return;
         for (uint32_t j = k; j + 1 < *count; ++j) list[j] = list[j + 1];
         --*count;
@@ -281,11 +282,11 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
         const int32_t n = ring_map(f.w, f.h, rings_);
         const int t = pyramid_->template_level(level, f);
         const ImageView mask = terms.masked() ? pyramid_->mask_view(t) : ImageView{};
-        TurnedBox box;
-        const uint8_t *tp = room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr,
-                                       f.w, f.h, 0, &box);
-        EVOREG_ASSERT(tp != nullptr && box.w == f.w && box.h == f.h);
-        if (tp == nullptr) return false;
+        const TurnedFootprint *turned =
+            room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr, f.w, f.h, 0);
+        EVOREG_ASSERT(turned != nullptr && turned->box.w == f.w && turned->box.h == f.h);
+        if (turned == nullptr) return false;
+        const uint8_t *tp = turned->pixels;
         RingProfile &profile = *profile_;
         profile.reset();
         ring_sums(tp, size_t(f.w), rings_, f.w, f.h, profile.tsums);
@@ -353,15 +354,15 @@ bool TurnedSearch::error_at(Run &run, int level, const TurnedCandidate &c, value
     const Footprint f = pyramid_->level_size(c.size, level);
     const int t = pyramid_->template_level(level, f);
     const ImageView mask = terms.masked() ? pyramid_->mask_view(t) : ImageView{};
-    TurnedBox box;
-    const uint8_t *tp = room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr, f.w,
-                                   f.h, c.angle, &box);
+    const TurnedFootprint *tp =
+        room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr, f.w, f.h, c.angle);
     EVOREG_ASSERT(tp != nullptr);
     if (tp == nullptr) return false;
+    const TurnedBox &box = tp->box;
     if (!run.charge(uint64_t(box.w) * uint64_t(box.h))) return false;
     run.count_coarse(1);
-    const FootprintSums s = footprint_sums(pyramid_->scene_.view(level), tp, box.w, box.h,
-                                           c.x + box.ox, c.y + box.oy, Error::moments(terms), true);
+    const FootprintSums s = turned_sums(pyramid_->scene_.view(level), *tp, c.x + box.ox,
+                                        c.y + box.oy, Error::moments(terms));
     *error = Error::error(s, terms);
     return true;
 }
