@@ -1058,7 +1058,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
      EVOREG_ROUND_UP_((size_t)(fw_max) * (size_t)(fh_max) * sizeof(size_t)) + 144u + 1856u + \
      32u * 16u * 12u +                                                                   \
      EVOREG_ROUND_UP_(3u * (size_t)(scene_w) * sizeof(evoreg_error)) + 256u * 24u +     \
-     (704u + 16u) * 24u + 8u * EVOREG_TURNED_BYTES(((fw_max) + 1u) / 2u, ((fh_max) + 1u) / 2u))
+     (128u + 16u) * 24u + 8u * EVOREG_TURNED_BYTES(((fw_max) + 1u) / 2u, ((fh_max) + 1u) / 2u))
 #define EVOREG_PYRAMID_LISTS_(scene_w, scene_h)                                                \
     (2u + (EVOREG_SHORT_(scene_w, scene_h) >= 8) + (EVOREG_SHORT_(scene_w, scene_h) >= 16) +   \
      (EVOREG_SHORT_(scene_w, scene_h) >= 32) + (EVOREG_SHORT_(scene_w, scene_h) >= 64) +       \

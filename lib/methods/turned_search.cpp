@@ -151,7 +151,7 @@ struct RingProfile {
 
 static_assert(sizeof(RingProfile) <= 1856 && TurnedSearch::kBatch == 16 && kMaxRings == 32 && sizeof(TurnedCandidate) <= 24 && sizeof(value) == sizeof(evoreg_error) &&
                   TurnedSearch::kRanked == 256 &&
-                  TurnedSearch::kKept * (kMaxLevels + 1) + EVOREG_MAX_CANDIDATES == 704 + 16 &&
+                  TurnedSearch::kKept + EVOREG_MAX_CANDIDATES == 128 + 16 &&
                   TurnedSearch::kRooms == 8 + 1,
               "EVOREG_TURNED_SEARCH_BYTES (evoreg.h) counts these");
 
@@ -184,8 +184,8 @@ bool TurnedSearch::carve(Arena &arena, PyramidSearch &pyramid, const ImageProble
     scores_width_ = images.scene.width;
     scores_ = arena.take_array<value>(3 * size_t(scores_width_));
     ranked_ = arena.take_array<TurnedCandidate>(kRanked);
-    bands_ = arena.take_array<TurnedCandidate>(kKept * (kMaxLevels + 1) + EVOREG_MAX_CANDIDATES);
-    final_ = bands_ + kKept * (kMaxLevels + 1);
+    bands_ = arena.take_array<TurnedCandidate>(kKept + EVOREG_MAX_CANDIDATES);
+    final_ = bands_ + kKept;
     return rings_ != nullptr && scores_ != nullptr && ranked_ != nullptr && bands_ != nullptr;
 }
 
@@ -204,16 +204,22 @@ int32_t TurnedSearch::within_range(int64_t a) const {
     return int32_t(a < angle_min_ ? angle_min_ : a > angle_max_ ? angle_max_ : a);
 }
 
-bool TurnedSearch::same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b,
-                              int level, int32_t apart) const {
+int TurnedSearch::same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b,
+                             int level, int32_t apart) const {
     const Footprint g = pyramid_->level_size(b.size, level);
-    if (apart == 0) return same_match(f, a.x, a.y, g, b.x, b.y);
+    if (apart == 0) return same_match(f, a.x, a.y, g, b.x, b.y) ? 2 : 0;
     // Centres (doubled) within `apart` pixels, sides within a quarter.
     const auto abs32 = [](int32_t v) { return v < 0 ? -v : v; };
     const auto max32 = [](int32_t p, int32_t q) { return p > q ? p : q; };
-    return abs32((2 * a.x + f.w) - (2 * b.x + g.w)) <= 2 * apart &&
-           abs32((2 * a.y + f.h) - (2 * b.y + g.h)) <= 2 * apart &&
-           4 * abs32(f.w - g.w) <= max32(f.w, g.w) && 4 * abs32(f.h - g.h) <= max32(f.h, g.h);
+    if (!(abs32((2 * a.x + f.w) - (2 * b.x + g.w)) <= 2 * apart &&
+          abs32((2 * a.y + f.h) - (2 * b.y + g.h)) <= 2 * apart &&
+          4 * abs32(f.w - g.w) <= max32(f.w, g.w) && 4 * abs32(f.h - g.h) <= max32(f.h, g.h)))
+        return 0;
+    // Angles within `apart` of a's steps at the level (round a full turn).
+    int64_t d = int64_t(a.angle) - b.angle;
+    if (d < 0) d = -d;
+    if (full_turn_ && d > kFullTurnQ16 / 2) d = kFullTurnQ16 - d;
+    return d <= int64_t(apart) * angle_step(level, a.size) ? 2 : 1;
 }
 
 void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity,
@@ -221,14 +227,24 @@ void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capaci
     // A full list's last is better than c: c enters nowhere, nor displaces
     // a match of its own (which errs less).
     if (*count == capacity && !(c.error < list[capacity - 1].error)) return;
-    // The same place as one listed: the better stays.
+    // The same place and angle as one listed: the better stays. A place's
+    // other angles: at most kAnglesAPlace, the best.
     const Footprint f = pyramid_->level_size(c.size, level);  // c's, once
+    uint32_t at_place = 0, worst = 0;
+    bool twin = false;
     for (uint32_t k = 0; k < *count; ++k) {
-        if (!same_place(c, f, list[k], level, apart)) continue;
-        if (!(c.error < list[k].error)) return;
-        for (uint32_t j = k; j + 1 < *count; ++j) list[j] = list[j + 1];
+        const int same = same_place(c, f, list[k], level, apart);
+        if (same == 0) continue;
+        if (same == 2) {
+            twin = true, worst = k;
+            break;
+        }
+        ++at_place, worst = k;  // best first: the last is the worst
+    }
+    if (twin || at_place >= kAnglesAPlace) {
+        if (!(c.error < list[worst].error)) return;
+        for (uint32_t j = worst; j + 1 < *count; ++j) list[j] = list[j + 1];
         --*count;
-        break;
     }
     if (*count == capacity && !(c.error < list[capacity - 1].error)) return;
     uint32_t at = *count < capacity ? (*count)++ : capacity - 1;
@@ -237,6 +253,17 @@ void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capaci
         --at;
     }
     list[at] = c;
+}
+
+uint32_t TurnedSearch::separate(TurnedCandidate *list, uint32_t count, int level) const {
+    uint32_t n = 0;
+    for (uint32_t k = 0; k < count; ++k) {
+        const Footprint f = pyramid_->level_size(list[k].size, level);
+        bool twin = false;
+        for (uint32_t j = 0; j < n && !twin; ++j) twin = same_place(list[k], f, list[j], level, kKeptApart) == 2;
+        if (!twin) list[n++] = list[k];
+    }
+    return n;
 }
 
 template <int32_t kWidth>
@@ -375,43 +402,52 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
             ranked_[j] = ranked_[j - 1];
             ranked_[j - 1] = t;
         }
+    // Every ranked position at every angle is offered, not only each
+    // position's best angle: at the home level a footprint of a few pixels
+    // often errs less at a wrong angle than at its own, and the descents
+    // below move the angle a step at a time, so one angle a place lost the
+    // truth where the place itself was ranked (in 9 of the user set's
+    // turned misses). The list tells apart the angles of a place
+    // (same_place()), at most kAnglesAPlace of them.
     for (uint32_t a = 0; a < ranked_count_;) {
         uint32_t b = a;
         while (b < ranked_count_ && ranked_[b].size == ranked_[a].size) ++b;
         const int64_t step = angle_step(level, ranked_[a].size);
         const int64_t range = full_turn_ ? kFullTurnQ16 : int64_t(angle_max_) - angle_min_;
         // Angles a step or less apart over the range, its ends included
-        // (one end of a full turn: the other is the same angle); each
-        // ranked position's best in its angle and error.
+        // (one end of a full turn: the other is the same angle).
         const int64_t gaps = (range + step - 1) / step;
         const int64_t count = full_turn_ ? gaps : gaps + 1;
-        for (uint32_t k = a; k < b; ++k) ranked_[k].error = value_worst();
         for (int64_t i = 0; i < count; ++i) {
             TurnedCandidate c = ranked_[a];
             c.angle = within_range(angle_min_ + (gaps == 0 ? 0 : range * i / gaps));
             for (uint32_t k = a; k < b; ++k) {
                 c.x = ranked_[k].x, c.y = ranked_[k].y;
                 if (!error_at(run, level, c, &c.error)) return false;
-                if (c.error < ranked_[k].error) ranked_[k].angle = c.angle, ranked_[k].error = c.error;
-            }
-        }
-        // The rank's minimum may lie a pixel off the turned footprint's,
-        // and its best angle a step off: around each, the corners a pixel
-        // away at that angle and a step either way.
-        for (uint32_t k = a; k < b; ++k) {
-            offer(kept, kept_count, kKept, ranked_[k], level, kKeptApart);
-            for (int32_t turn = -1; turn <= 1; ++turn) {
-                TurnedCandidate c = ranked_[k];
-                c.angle = within_range(int64_t(ranked_[k].angle) + turn * step);
-                for (int32_t n = 0; n < 9; ++n) {
-                    c.x = ranked_[k].x + n % 3 - 1, c.y = ranked_[k].y + n / 3 - 1;
-                    if (n == 4 && c.angle == ranked_[k].angle) continue;
-                    if (!error_at(run, level, c, &c.error)) return false;
-                    offer(kept, kept_count, kKept, c, level, kKeptApart);
-                }
+                offer(kept, kept_count, kKept, c, level, kKeptApart);
             }
         }
         a = b;
+    }
+    // The rank's minimum may lie a pixel off the turned footprint's, and
+    // the sweep's angle a step off: around each kept candidate (the ranked
+    // list, done with, holds them meanwhile), the corners a pixel away at
+    // its angle and a step either way.
+    const uint32_t seeds = *kept_count;
+    static_assert(kKept <= kRanked, "the ranked list holds the kept candidates");
+    for (uint32_t k = 0; k < seeds; ++k) ranked_[k] = kept[k];
+    for (uint32_t k = 0; k < seeds; ++k) {
+        const int64_t step = angle_step(level, ranked_[k].size);
+        for (int32_t turn = -1; turn <= 1; ++turn) {
+            TurnedCandidate c = ranked_[k];
+            c.angle = within_range(int64_t(ranked_[k].angle) + turn * step);
+            for (int32_t n = 0; n < 9; ++n) {
+                c.x = ranked_[k].x + n % 3 - 1, c.y = ranked_[k].y + n / 3 - 1;
+                if (n == 4 && c.angle == ranked_[k].angle) continue;
+                if (!error_at(run, level, c, &c.error)) return false;
+                offer(kept, kept_count, kKept, c, level, kKeptApart);
+            }
+        }
     }
     return true;
 }
@@ -503,7 +539,9 @@ bool TurnedSearch::search(Run &run) {
     const int levels = pyramid_->plan_.levels;
     for (int b = 0; b <= levels; ++b) {
         const int32_t first = pyramid_->sizes_first_[b], last = pyramid_->sizes_last_[b];
-        TurnedCandidate *kept = bands_ + size_t(b) * kKept;
+        // One band at a time: its candidates are in the final list before
+        // the next band's turn.
+        TurnedCandidate *kept = bands_;
         band_count_[b] = 0;
         if (first > last) continue;
         if (!rank(run, b, first, last)) return false;
@@ -523,6 +561,7 @@ bool TurnedSearch::search(Run &run) {
             for (uint32_t k = 0; k < band_count_[b] && k < kCoupled; ++k)
                 if (!descend(run, level, kept[k])) return false;
             sort_by_error(kept, band_count_[b]);
+            band_count_[b] = separate(kept, band_count_[b], level);
             if (band_count_[b] > kCarried) band_count_[b] = kCarried;
         }
         for (uint32_t k = 0; k < band_count_[b]; ++k) offer(final_, &count_, capacity_, kept[k], 0, 0);

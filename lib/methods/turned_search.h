@@ -58,9 +58,12 @@ public:
     // pixels turned scores blobs about as well as the truth (16 kept found
     // 9 fewer of the user set turned, 206 -> 197 of 240, for 11% less time).
     static constexpr uint32_t kRanked = 256;
-    static constexpr uint32_t kKept = 64;
+    static constexpr uint32_t kKept = 128;
     // The turn's kept candidates are 2 level pixels apart at least.
     static constexpr int32_t kKeptApart = 2;
+    // Angles of one place a list keeps (more than kKeptApart angle steps
+    // apart).
+    static constexpr uint32_t kAnglesAPlace = 3;
     // Candidates a band carries on below its home level, each level.
     static constexpr uint32_t kCarried = 8;
     // Turned templates the registration's room keeps for the search: a
@@ -118,9 +121,16 @@ private:
     // hide a match).
     void offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity, const TurnedCandidate &c,
                int level, int32_t apart) const;
+    // A best-first list without the later of each two that are the same
+    // place and angle (same_place() 2, kKeptApart): descents from two
+    // near candidates meet, and two copies of one would take a carried
+    // place from another. Returns the count left.
+    uint32_t separate(TurnedCandidate *list, uint32_t count, int level) const;
     // (f: a's footprint at the level.)
-    bool same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b, int level,
-                    int32_t apart) const;
+    // 0: another place; 1: the same place at another angle (more than
+    // `apart` angle steps away); 2: the same.
+    int same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b, int level,
+                   int32_t apart) const;
 
     PyramidSearch *pyramid_ = nullptr;
     const ImageProblem *images_ = nullptr;
