@@ -562,7 +562,11 @@ bool TurnedSearch::search(Run &run) {
                 if (!descend(run, level, kept[k])) return false;
             sort_by_error(kept, band_count_[b]);
             band_count_[b] = separate(kept, band_count_[b], level);
-            if (band_count_[b] > kCarried) band_count_[b] = kCarried;
+            // A quarter of them go on (the next level's errors cost four
+            // times the pixels: each level evaluates about what the one
+            // above did), at least kCarried.
+            const uint32_t carried = band_count_[b] / 4 > kCarried ? band_count_[b] / 4 : kCarried;
+            if (band_count_[b] > carried) band_count_[b] = carried;
         }
         for (uint32_t k = 0; k < band_count_[b]; ++k) offer(final_, &count_, capacity_, kept[k], 0, 0);
     }
