@@ -457,6 +457,44 @@ static void mild_distortions_still_register(void **state) {
     }
 }
 
+/* Any turn (angles [-180, 180]) finds turned crops that the turned search
+ * lost before it kept several angles a place (issue 20): camera's at 23.4
+ * degrees was found 4 px off at a smaller size and called reliable; coins'
+ * at -137.3 degrees 45 px away. The centre within 1 px, the angle within 1
+ * degree, as bench_user's rotated groups judge. */
+static void any_turn_finds_turned_crops(void **state) {
+    (void)state;
+    const struct {
+        const char *image;
+        crop_spec spec;
+    } cases[] = {{"camera.png", {135, 178, 58, 34, 1.99, 23.4}},
+                 {"coins.png", {128, 83, 26, 44, 1.96, -137.3}}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        gray_image scene = load(cases[k].image);
+        const evoreg_image sv = gray_image_view(&scene);
+        char err[256];
+        gray_image t;
+        evoreg_pose truth;
+        assert_int_equal(synth_case(&scene, &cases[k].spec, NULL, 1, &t, &truth, err, sizeof err), 0);
+        const evoreg_image tv = gray_image_view(&t);
+        evoreg_config c;
+        assert_ok(evoreg_config_init(&c, sv.width, sv.height, t.width, t.height));
+        c.angle_min = EVOREG_REAL(-180.0), c.angle_max = EVOREG_REAL(180.0);
+        const evoreg_result r = register_ok(&sv, &tv, &c);
+        const double cx = cases[k].spec.x + 0.5 * cases[k].spec.width;
+        const double cy = cases[k].spec.y + 0.5 * cases[k].spec.height;
+        double off = fabs((double)r.angle - cases[k].spec.angle);
+        if (off > 180) off = 360 - off;
+        print_message("%-10s centre (%.1f, %.1f), truth (%.1f, %.1f); angle %.2f, truth %.2f\n",
+                      cases[k].image, (double)r.centre_x, (double)r.centre_y, cx, cy,
+                      (double)r.angle, cases[k].spec.angle);
+        assert_true(hypot((double)r.centre_x - cx, (double)r.centre_y - cy) <= 1.0);
+        assert_true(off <= 1.0);
+        gray_image_free(&t);
+        gray_image_free(&scene);
+    }
+}
+
 /* Every character the plots draw has a glyph of its own, and text lands
  * where the glyph says. */
 static void font_covers_the_plots(void **state) {
@@ -703,6 +741,7 @@ int main(void) {
         cmocka_unit_test(stretch_moves_the_truth),
         cmocka_unit_test(list_items_have_their_own_streams),
         cmocka_unit_test(mild_distortions_still_register),
+        cmocka_unit_test(any_turn_finds_turned_crops),
         cmocka_unit_test(font_covers_the_plots),
         cmocka_unit_test(plots_parse_and_decode),
         cmocka_unit_test(bench_configs_are_the_papers),
