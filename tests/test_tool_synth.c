@@ -475,7 +475,8 @@ static void any_turn_finds_turned_crops(void **state) {
         char err[256];
         gray_image t;
         evoreg_pose truth;
-        assert_int_equal(synth_case(&scene, &cases[k].spec, NULL, 1, &t, &truth, err, sizeof err), 0);
+        assert_int_equal(synth_case(&scene, &cases[k].spec, NULL, 1, &t, &truth, err, sizeof err),
+                         0);
         const evoreg_image tv = gray_image_view(&t);
         evoreg_config c;
         assert_ok(evoreg_config_init(&c, sv.width, sv.height, t.width, t.height));

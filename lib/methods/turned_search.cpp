@@ -148,8 +148,8 @@ struct RingProfile {
     }
 };
 
-
-static_assert(sizeof(RingProfile) <= 1856 && TurnedSearch::kBatch == 16 && kMaxRings == 32 && sizeof(TurnedCandidate) <= 24 && sizeof(value) == sizeof(evoreg_error) &&
+static_assert(sizeof(RingProfile) <= 1856 && TurnedSearch::kBatch == 16 && kMaxRings == 32 &&
+                  sizeof(TurnedCandidate) <= 24 && sizeof(value) == sizeof(evoreg_error) &&
                   TurnedSearch::kRanked == 256 &&
                   TurnedSearch::kKept + EVOREG_MAX_CANDIDATES == 128 + 16 &&
                   TurnedSearch::kRooms == 8 + 1,
@@ -260,7 +260,8 @@ uint32_t TurnedSearch::separate(TurnedCandidate *list, uint32_t count, int level
     for (uint32_t k = 0; k < count; ++k) {
         const Footprint f = pyramid_->level_size(list[k].size, level);
         bool twin = false;
-        for (uint32_t j = 0; j < n && !twin; ++j) twin = same_place(list[k], f, list[j], level, kKeptApart) == 2;
+        for (uint32_t j = 0; j < n && !twin; ++j)
+            twin = same_place(list[k], f, list[j], level, kKeptApart) == 2;
         if (!twin) list[n++] = list[k];
     }
     return n;

@@ -17,13 +17,25 @@
 //     turned; ranking every other position, 9 fewer.)
 //  2. Turn. Each ranked position is evaluated with the footprint turned by
 //     every angle of the range a step apart that moves the footprint's rim
-//     about a pixel at that level (360 / pi over its diagonal, degrees);
-//     the best well-separated kKept go on.
-//  3. Descend. Level by level to the scene itself, each candidate's corner
-//     doubled, then a descent over its 80 neighbours (a pixel, the next
-//     footprint size at that level and the level's angle step either way),
-//     the angle step halving with each level as the footprint's rim
-//     doubles.
+//     about a pixel at that level (360 / pi over its diagonal, degrees),
+//     and each of those offered to the band's list of kKept, in which two
+//     are the same candidate only at the same place and angle (offer()):
+//     a place keeps up to kAnglesAPlace angles, for at the home level a
+//     footprint of a few pixels often errs less at a wrong angle than at
+//     its own, and the descents below move the angle a step at a time.
+//     Then around each kept candidate the corners a pixel away, at its
+//     angle and a step either way.
+//  3. Descend. At the home level a descent over each candidate's 80
+//     neighbours (a pixel, the next footprint size at that level and the
+//     level's angle step either way); then level by level to the scene
+//     itself, each candidate's corner doubled and refined an axis at a
+//     time, the angle step halving with each level as the footprint's rim
+//     doubles. After each level the list, best first, drops the later of
+//     two at the same place and angle (descents from near candidates meet)
+//     and carries a quarter on, at least kCarried: the next level's
+//     errors cost four times the pixels, so each level evaluates about
+//     what the one above did, and the coarser levels, whose errors are the
+//     less sure, carry the more.
 // At level 0 the errors are the objective's own (turned_error()); the
 // bands' candidates meet there, best first, well separated. Every
 // evaluation is charged to the run's pixel budget as a coarse one, as the
@@ -53,10 +65,12 @@ struct TurnedCandidate {
 
 class TurnedSearch {
 public:
-    // Ranked positions a band turns, and candidates a band keeps: a
-    // quarter of them, for at the home level a footprint of min_side
-    // pixels turned scores blobs about as well as the truth (16 kept found
-    // 9 fewer of the user set turned, 206 -> 197 of 240, for 11% less time).
+    // Ranked positions a band turns, and candidates a band keeps: half of
+    // them, for at the home level a footprint of min_side pixels turned
+    // scores blobs about as well as the truth (16 kept found 9 fewer of the
+    // user set turned than 64, 206 -> 197 of 240; with several angles a
+    // place, 128 found 223 where 64 found 213). One band's list at a time:
+    // its candidates are in the final list before the next band turns.
     static constexpr uint32_t kRanked = 256;
     static constexpr uint32_t kKept = 128;
     // The turn's kept candidates are 2 level pixels apart at least.
@@ -64,7 +78,8 @@ public:
     // Angles of one place a list keeps (more than kKeptApart angle steps
     // apart).
     static constexpr uint32_t kAnglesAPlace = 3;
-    // Candidates a band carries on below its home level, each level.
+    // Candidates a band carries on below its home level, each level, at
+    // least (a quarter of the level's, if more).
     static constexpr uint32_t kCarried = 8;
     // Turned templates the registration's room keeps for the search: a
     // descent's step asks for three sizes at three angles. All but the
@@ -74,7 +89,7 @@ public:
     static size_t room_bytes(int32_t fw_max, int32_t fh_max);
 
     // Scratch beyond the pyramid's (EVOREG_TURNED_SEARCH_BYTES): the rank's
-    // ring map and rows of scores, the ranked list, the bands' candidates
+    // ring map and rows of scores, the ranked list, the band's candidates
     // and the final ones; and kRooms - 1 turned footprints more, which
     // the registration's room holds (carve() takes none of them).
     static size_t bytes(int32_t scene_w, int32_t fw_max, int32_t fh_max);
@@ -114,11 +129,12 @@ private:
     int32_t angle_step(int level, int32_t size) const;
     // The angle moved into the range (wrapped round on a full turn).
     int32_t within_range(int64_t angle) const;
-    // Offers c to a best-first list in which no two are the same place:
-    // apart 0, the same match (well separated, evoreg.h); else centres
-    // within `apart` pixels of the level and sides within a quarter (the
-    // rank's and the turn's lists, where a better blob nearby must not
-    // hide a match).
+    // Offers c to a best-first list in which no two are the same: apart 0,
+    // the same match (well separated, evoreg.h); else centres within
+    // `apart` pixels of the level, sides within a quarter and angles within
+    // `apart` angle steps (the rank's and the turn's lists, where a better
+    // blob nearby must not hide a match), and at most kAnglesAPlace angles
+    // of one place (the best).
     void offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity, const TurnedCandidate &c,
                int level, int32_t apart) const;
     // A best-first list without the later of each two that are the same
@@ -126,9 +142,9 @@ private:
     // near candidates meet, and two copies of one would take a carried
     // place from another. Returns the count left.
     uint32_t separate(TurnedCandidate *list, uint32_t count, int level) const;
-    // (f: a's footprint at the level.)
     // 0: another place; 1: the same place at another angle (more than
-    // `apart` angle steps away); 2: the same.
+    // `apart` angle steps away); 2: the same. (f: a's footprint at the
+    // level.)
     int same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b, int level,
                    int32_t apart) const;
 
@@ -154,7 +170,7 @@ private:
     int32_t scores_width_ = 0;
     TurnedCandidate *ranked_ = nullptr;
     uint32_t ranked_count_ = 0;
-    TurnedCandidate *bands_ = nullptr;  // kKept a band
+    TurnedCandidate *bands_ = nullptr;  // kKept: the band's list
     uint32_t band_count_[kMaxLevels + 1] = {};
     TurnedCandidate *final_ = nullptr;  // capacity_
     uint32_t count_ = 0;
