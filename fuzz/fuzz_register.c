@@ -398,10 +398,17 @@ static void check_against_formula(const evoreg_image *scene, const evoreg_image 
     CHECK(e->n_in == n_in && e->n_out == n_out);
     const double c = EVOREG_REAL_TO_DOUBLE(cfg->penalty);
     const double got = EVOREG_ERROR_TO_DOUBLE(e->error);
-    /* cfg holds only its size's bytes: a config that ends before the
-     * objective gets the paper's SSD, as the library reads it. */
-    const int zncc = cfg->size >= offsetof(evoreg_config, objective) + sizeof cfg->objective &&
-                     cfg->objective == EVOREG_OBJECTIVE_ZNCC;
+    /* cfg holds only its size's bytes: the library reads the objective as
+     * the paper's SSD under the caller's bytes below its size (every field
+     * byte by byte but the mask: test_config_size), so a config that ends
+     * before the objective gets SSD, and one that ends inside it SSD's
+     * high bytes under the caller's low ones. */
+    evoreg_objective objective = EVOREG_OBJECTIVE_SSD;
+    const size_t objective_at = offsetof(evoreg_config, objective);
+    if (cfg->size > objective_at)
+        memcpy(&objective, (const unsigned char *)cfg + objective_at,
+               cfg->size - objective_at < sizeof objective ? cfg->size - objective_at : sizeof objective);
+    const int zncc = objective == EVOREG_OBJECTIVE_ZNCC;
     if (zncc) {
         /* 2 v_T (1 - r) + c n_out: v_T the template's own variance about
          * its rounded mean (as the library takes it), r 0 where a side is
