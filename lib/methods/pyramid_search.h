@@ -148,6 +148,11 @@ public:
 
     // True if two full-resolution poses are the same match (see evoreg.h).
     bool near(int32_t xa, int32_t ya, int32_t sa, int32_t xb, int32_t yb, int32_t sb) const;
+    // Candidate c of `level` into l, best error first and well separated:
+    // dropped if a near one is as good, else in place of every near one
+    // (and of the worst when l is full). Every list of the search is kept
+    // so, and evoreg_register_all()'s merge of two searches' lists.
+    void offer(CandidateList &l, const Candidate &c, int level) const;
 
 private:
     // The turned search (turned_search.h) reads the same levels, size
@@ -210,7 +215,6 @@ private:
     bool descend(Run &run, int level, Candidate &c);
     bool settle(Run &run, int level, Candidate &c);
     int32_t run_middle(int32_t size, int level, int runs) const;
-    void offer(CandidateList &l, const Candidate &c, int level) const;
     // How many of l's first candidates to carry on: at least `floor`, and
     // up to `cap` while within the band's margin of its best.
     uint32_t within_margin(const CandidateList &l, int band, uint32_t floor, uint32_t cap) const;

@@ -88,25 +88,6 @@ struct Sampled {
     }
 };
 
-// Candidate c (level 0: its exact error) into the list of `count` (at
-// most EVOREG_MAX_CANDIDATES), best error first, well separated, as the
-// pyramid's lists are kept (PyramidSearch::offer() at level 0).
-void merge(const PyramidSearch &pyramid, Candidate *list, uint32_t *count, const Candidate &c) {
-    const auto near_c = [&](const Candidate &o) { return pyramid.near(c.x, c.y, c.size, o.x, o.y, o.size); };
-    uint32_t n = *count;
-    if (n == EVOREG_MAX_CANDIDATES && !(c.error < list[n - 1].error)) return;
-    for (uint32_t i = 0; i < n; ++i)
-        if (near_c(list[i]) && !(c.error < list[i].error)) return;
-    uint32_t kept = 0;
-    for (uint32_t i = 0; i < n; ++i)
-        if (!near_c(list[i])) list[kept++] = list[i];
-    n = kept < EVOREG_MAX_CANDIDATES ? kept : EVOREG_MAX_CANDIDATES - 1;
-    uint32_t at = n;
-    for (; at > 0 && c.error < list[at - 1].error; --at) list[at] = list[at - 1];
-    list[at] = c;
-    *count = n + 1;
-}
-
 // Whether p is the same match as one of matches[0 .. count).
 bool among(const Placed *matches, uint32_t count, const Placed &p) {
     for (uint32_t k = 0; k < count; ++k)
@@ -322,7 +303,9 @@ evoreg_status Registration::run_all(evoreg_result *results, uint32_t capacity, u
     };
     // The registration's own final candidates merged in (where the search
     // for every instance stopped, or did not run, they are all there is).
-    for (uint32_t i = 0; i < pyramid_.count(); ++i) merge(pyramid_, found, &found_count, pyramid_.candidate(i));
+    CandidateList merged = {found, found_count, EVOREG_MAX_CANDIDATES};
+    for (uint32_t i = 0; i < pyramid_.count(); ++i) pyramid_.offer(merged, pyramid_.candidate(i), 0);
+    found_count = merged.count;
     // Every candidate that is not results[0]'s match polished, for the
     // order of their polished errors.
     uint32_t order[EVOREG_MAX_CANDIDATES];
