@@ -157,16 +157,22 @@ $(PORT_PAPER_RAW): $(BUILD_ROOT)/port/host/paper_scene tests/data/astronaut.png
 	$(Q)$(BUILD_ROOT)/port/host/paper_scene tests/data/astronaut.png $@
 
 PORT_REGISTER := $(BUILD_ROOT)/port/cortex-m4/target_register.elf
+# The same source and the M0's library (Thumb-1), run on the M4 board (its
+# PSRAM holds the workspaces; Thumb-1 code runs on a Cortex-M4 as it is).
+PORT_REGISTER_M0 := $(BUILD_ROOT)/port/cortex-m0/target_register.elf
 PORT_REGISTER_HOST := $(BUILD_ROOT)/port/host/target_register
 PORT_REGISTER_DEPS := port/tests/target_register.cpp port/examples/frame.h port/examples/part.h \
                       include/evoreg.h port/runner.h $(PORT_PAPER_RAW)
-$(BUILD_ROOT)/port/cortex-m4/port/tests/target_register.o: $(PORT_REGISTER_DEPS)
-	@mkdir -p $(@D)
-	@$(if $(Q),echo "  ARMCXX  $< (cortex-m4)")
-	$(Q)$(PORT_CXX) -mcpu=cortex-m4 $(PORT_FLAGS) -DEVOREG_PAPER_SCENE='"$(PORT_PAPER_RAW)"' $(DEPFLAGS) -c $< -o $@
-$(PORT_REGISTER): $(PORT_TARGET_SOURCES:%.cpp=$(BUILD_ROOT)/port/cortex-m4/%.o) $(BUILD_ROOT)/port/cortex-m4/port/tests/target_register.o $(PORT_LIB_cortex-m4)
-	@$(if $(Q),echo "  ARMLD   $@")
-	$(Q)$(call PORT_LINK,cortex-m4) $^ -lgcc -o $@
+define port_register
+$(BUILD_ROOT)/port/$(1)/port/tests/target_register.o: $(PORT_REGISTER_DEPS)
+	@mkdir -p $$(@D)
+	@$$(if $$(Q),echo "  ARMCXX  $$< ($(1))")
+	$$(Q)$$(PORT_CXX) -mcpu=$(1) $$(PORT_FLAGS) -DEVOREG_PAPER_SCENE='"$$(PORT_PAPER_RAW)"' $$(DEPFLAGS) -c $$< -o $$@
+$(BUILD_ROOT)/port/$(1)/target_register.elf: $$(PORT_TARGET_SOURCES:%.cpp=$(BUILD_ROOT)/port/$(1)/%.o) $(BUILD_ROOT)/port/$(1)/port/tests/target_register.o $$(PORT_LIB_$(1))
+	@$$(if $$(Q),echo "  ARMLD   $$@")
+	$$(Q)$$(call PORT_LINK,$(1)) $$^ -lgcc -o $$@
+endef
+$(foreach cpu,$(PORT_CPUS),$(eval $(call port_register,$(cpu))))
 
 # The host's fixed library, as make MODE=fixed builds it.
 ifeq ($(MODE),fixed)
@@ -192,18 +198,28 @@ $(PORT_REGISTER_HOST): $(PORT_REGISTER_DEPS) port/runner.cpp port/host_io.cpp $(
 PORT_QEMU_M4_ICOUNT := timeout 300 $(PORT_QEMU) -M $(PORT_BOARD_cortex-m4) -icount shift=0,sleep=off -nographic \
   -monitor none -serial none -chardev stdio,id=semi -semihosting-config enable=on,target=native,chardev=semi
 
-# The whole registrations on M4 against the host fixed build, and the paper
-# case in 16 KB (besides the state) against its default workspace: results bit for bit equal.
+# The whole registrations on M4, and with the M0's code (Thumb-1) on the
+# same board, against the host fixed build, and the paper case in 16 KB
+# (besides the state) against its default workspace: results bit for bit equal.
+# The turned cases' lines (the QQVGA part turned, an angle range) are among
+# the ': pose' lines diffed; besides, both must be there with an angle other
+# than 0 (PORT_LIB_<cpu> is built with rotation: a library without it would
+# refuse their ranges, EVOREG_ERR_CONFIG).
 # Issue 18's bound on a registration's stack (the state lives in the
 # workspace: EVOREG_STATE_BYTES).
 PORT_STACK_LIMIT := 3072
 PORT_REGISTER_CHECK = \
 	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_REGISTER) < /dev/null > $(BUILD_ROOT)/port/register-m4.txt || \
 	  { cat $(BUILD_ROOT)/port/register-m4.txt; echo "the registrations failed on the board" >&2; exit 1; }; \
+	$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_REGISTER_M0) < /dev/null > $(BUILD_ROOT)/port/register-m0.txt || \
+	  { cat $(BUILD_ROOT)/port/register-m0.txt; echo "the registrations failed on the board (cortex-m0 code)" >&2; exit 1; }; \
 	$(PORT_REGISTER_HOST) > $(BUILD_ROOT)/port/register-host.txt; \
 	if ! diff <(grep ': pose' $(BUILD_ROOT)/port/register-m4.txt) <(grep ': pose' $(BUILD_ROOT)/port/register-host.txt); then \
 	  echo "the board's results differ from the host fixed build's" >&2; exit 1; fi; \
 	echo "  CHECK   the board's registrations equal the host fixed build's, bit for bit"; \
+	if ! diff <(grep ': pose' $(BUILD_ROOT)/port/register-m0.txt) <(grep ': pose' $(BUILD_ROOT)/port/register-host.txt); then \
+	  echo "the board's results with the M0's code (Thumb-1) differ from the host fixed build's" >&2; exit 1; fi; \
+	echo "  CHECK   the same with the M0's code (Thumb-1, on the M4 board): the host fixed build's, bit for bit"; \
 	if ! diff <(grep '^paper case.*: pose' $(BUILD_ROOT)/port/register-m4.txt | sed 's/.*: pose//') \
 	          <(grep '^lowmem.*: pose' $(BUILD_ROOT)/port/register-m4.txt | sed 's/.*: pose//'); then \
 	  echo "the 16 KB (+ state) workspace's result differs from the default's" >&2; exit 1; fi; \
@@ -212,18 +228,26 @@ PORT_REGISTER_CHECK = \
 	          <(grep '^zncc lowmem.*: pose' $(BUILD_ROOT)/port/register-m4.txt | sed 's/.*: pose//'); then \
 	  echo "the zero-mean objective's 16 KB (+ state + rows) result differs from the default's" >&2; exit 1; fi; \
 	echo "  CHECK   the zncc paper case in 16 KB + the state + its rows: the default's result, bit for bit"; \
-	peak=$$(awk '/peak stack/ {if ($$(NF - 1) > p) p = $$(NF - 1)} END {print p + 0}' $(BUILD_ROOT)/port/register-m4.txt); \
-	if [ "$$peak" -gt $(PORT_STACK_LIMIT) ]; then \
-	  echo "a registration's peak stack, $$peak B, is above $(PORT_STACK_LIMIT) B" >&2; exit 1; fi; \
-	echo "  CHECK   a whole registration's peak stack on M4: $$peak B (at most $(PORT_STACK_LIMIT) B)"
+	turned=$$(grep -E '^(turned|small-turn) .*: pose -?[0-9]+ -?[0-9]+ -?[0-9]+ angle -?[0-9]+ ' $(BUILD_ROOT)/port/register-m4.txt | \
+	  sed -E 's/.*: pose -?[0-9]+ -?[0-9]+ -?[0-9]+ angle (-?[0-9]+) .*/\1/'); \
+	if [ "$$(echo $$turned | wc -w)" -ne 2 ]; then \
+	  echo "the board did not print both turned registrations with their angle: $$turned" >&2; exit 1; fi; \
+	for a in $$turned; do if [ "$$a" -eq 0 ]; then \
+	  echo "a turned registration's angle is 0 on the board (rotation not built?)" >&2; exit 1; fi; done; \
+	echo "  CHECK   the turned registrations (any turn; within 10 degrees) on M4 and with the M0's code: the host fixed build's, bit for bit, angle included ($$(echo $$turned | sed 's/ / and /') / 65536 degree)"; \
+	peak() { awk '/peak stack/ {if ($$(NF - 1) > p) p = $$(NF - 1)} END {print p + 0}' "$$1"; }; \
+	m4=$$(peak $(BUILD_ROOT)/port/register-m4.txt); m0=$$(peak $(BUILD_ROOT)/port/register-m0.txt); \
+	if [ "$$m4" -gt $(PORT_STACK_LIMIT) ] || [ "$$m0" -gt $(PORT_STACK_LIMIT) ]; then \
+	  echo "a registration's peak stack, $$m4 B on M4 and $$m0 B with the M0's code, is above $(PORT_STACK_LIMIT) B" >&2; exit 1; fi; \
+	echo "  CHECK   a whole registration's peak stack: $$m4 B on M4, $$m0 B with the M0's code (at most $(PORT_STACK_LIMIT) B)"
 
-port-bench: $(PORT_BENCH) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Instructions per evaluation and per whole registration on Cortex-M4 (QEMU -icount, SysTick) against the host (callgrind)
+port-bench: $(PORT_BENCH) $(PORT_REGISTER) $(PORT_REGISTER_M0) $(PORT_REGISTER_HOST) ## Instructions per evaluation and per whole registration on Cortex-M4 (QEMU -icount, SysTick) against the host (callgrind)
 	@$(PORT_QEMU_M4_ICOUNT) -kernel $(PORT_BENCH) < /dev/null
 	@set -e; echo "== a whole registration, auto (port/tests/target_register.cpp)"; \
 	$(PORT_REGISTER_CHECK); \
 	sed 's/^/    /' $(BUILD_ROOT)/port/register-m4.txt; \
 	printf '  %-18s %16s %16s %8s\n' "" "cortex-m4 (qemu)" "x86-64 (callgrind)" "ratio"; \
-	for c in paper lowmem qqvga; do \
+	for c in paper lowmem qqvga turned small-turn; do \
 	  m4=$$(grep -A2 "^$$c" $(BUILD_ROOT)/port/register-m4.txt | awk '/instructions/{print $$2}'); \
 	  host=$$(valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect=evoreg_q16_register \
 	    $(PORT_REGISTER_HOST) $$c 2>&1 | awk '/Collected/{print $$4}'); \
@@ -275,7 +299,7 @@ port: $(foreach cpu,$(PORT_CPUS),$(PORT_LIB_$(cpu)) $(PORT_ELF_$(cpu))) $(PORT_P
 	done; \
 	echo "  CHECK   flash probes and example: no heap, exception, libm, printf or soft-float symbols"
 
-port-test: port $(PORT_EXAMPLE_HOST) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## Run the on-target tests, the one-method firmwares and the example firmware under QEMU (M4 on mps2-an386, M0 on microbit)
+port-test: port $(PORT_EXAMPLE_HOST) $(PORT_REGISTER) $(PORT_REGISTER_M0) $(PORT_REGISTER_HOST) ## Run the on-target tests, the one-method firmwares, the example firmware and the whole registrations (turned ones too; M4 and the M0's code) under QEMU (M4 on mps2-an386, M0 on microbit)
 	@set -e; for cpu in $(PORT_CPUS); do \
 	  case $$cpu in cortex-m4) board=$(PORT_BOARD_cortex-m4);; cortex-m0) board=$(PORT_BOARD_cortex-m0);; esac; \
 	  echo "  QEMU    $$cpu on $$board"; \
@@ -299,6 +323,6 @@ port-test: port $(PORT_EXAMPLE_HOST) $(PORT_REGISTER) $(PORT_REGISTER_HOST) ## R
 	          <(unsized $(BUILD_ROOT)/port/find_part-host.txt); then \
 	  echo "the example firmware's output differs from the host fixed build's" >&2; exit 1; fi; \
 	echo "  CHECK   the example prints the host fixed build's pose, bit for bit (the workspace's size apart: the state's pointers)"
-	@set -e; echo "  QEMU    whole registrations, port/tests/target_register.cpp (cortex-m4, -icount shift=0)"; \
+	@set -e; echo "  QEMU    whole registrations, port/tests/target_register.cpp (cortex-m4, and the M0's code on the same board; -icount shift=0)"; \
 	$(PORT_REGISTER_CHECK)
 
