@@ -108,6 +108,60 @@ double source_position(double p, int32_t m, int32_t n) {
     return fmin(fmax(uq, 0.0), (m - 1) * 256.0);
 }
 
+// turned_resample() of template t (tw x th) onto fw x fh turned by a16
+// (Q16.16 degrees) against the rule in doubles: every pixel of a margin
+// around the box in or out as the turned rectangle says (those within
+// 1e-6 of its edge counted in *edge, not judged), each inside within a
+// gray level of the bilinear sample; *compared counts them. Returns the
+// pixels turned_resample() counted.
+uint64_t check_against_doubles(const Template &t, int32_t tw, int32_t th, int32_t fw, int32_t fh,
+                               int64_t a16, int k, uint64_t *compared, uint64_t *edge) {
+    const Turn turn = turn_of(a16);
+    const TurnedBox b = turned_box(fw, fh, turn);
+    std::vector<uint8_t> out(2 * size_t(b.w) * size_t(b.h));
+    const uint64_t n = turned_resample(t.view, nullptr, fw, fh, turn, b, out.data());
+    const double rad = double(a16) / 65536.0 * M_PI / 180.0, c = cos(rad), s = sin(rad);
+    // Every pixel of a margin around the box: the box holds all those
+    // inside, and each of its rows and columns one at least.
+    const int32_t margin = 3;
+    std::vector<int> row_hit(size_t(b.h), 0), col_hit(size_t(b.w), 0);
+    for (int32_t j = b.oy - margin; j < b.oy + b.h + margin; ++j)
+        for (int32_t i = b.ox - margin; i < b.ox + b.w + margin; ++i) {
+            const double dx = i + 0.5 - fw / 2.0, dy = j + 0.5 - fh / 2.0;
+            const double u = c * dx + s * dy, v = -s * dx + c * dy;
+            const double gap = fmin(fmin(fabs(u - fw / 2.0), fabs(u + fw / 2.0)),
+                                    fmin(fabs(v - fh / 2.0), fabs(v + fh / 2.0)));
+            const bool in = u >= -fw / 2.0 && u < fw / 2.0 && v >= -fh / 2.0 && v < fh / 2.0;
+            const bool in_box = i >= b.ox && i < b.ox + b.w && j >= b.oy && j < b.oy + b.h;
+            const size_t at = in_box ? size_t(j - b.oy) * size_t(b.w) + size_t(i - b.ox) : 0;
+            const bool got = in_box && out[size_t(b.w) * size_t(b.h) + at] != 0;
+            if (gap < 1e-6) {
+                ++*edge;
+                continue;
+            }
+            if (in != got)
+                fail_msg("case %d: %dx%d turned %.4f deg, pixel (%d, %d): inside %d, got %d", k, fw, fh,
+                         double(a16) / 65536.0, i, j, int(in), int(got));
+            if (!in) continue;
+            row_hit[size_t(j - b.oy)] = col_hit[size_t(i - b.ox)] = 1;
+            const double xq = source_position(u + fw / 2.0, tw, fw), yq = source_position(v + fh / 2.0, th, fh);
+            const int32_t x0 = int32_t(xq) >> 8, y0 = int32_t(yq) >> 8;
+            const double fx = fmod(xq, 256.0) / 256.0, fy = fmod(yq, 256.0) / 256.0;
+            const int32_t x1 = x0 + 1 < tw ? x0 + 1 : x0, y1 = y0 + 1 < th ? y0 + 1 : y0;
+            const auto px = [&](int32_t x, int32_t y) { return double(t.px[size_t(y) * size_t(tw) + size_t(x)]); };
+            const double want = px(x0, y0) * (1 - fx) * (1 - fy) + px(x1, y0) * fx * (1 - fy) +
+                                px(x0, y1) * (1 - fx) * fy + px(x1, y1) * fx * fy;
+            // The Q32 walk may put the 1/256 position a step off the
+            // doubles' where they round at a step: a gray level at most.
+            if (fabs(out[at] - want) > 1.0 + 255.0 / 256.0)
+                fail_msg("case %d: pixel (%d, %d) is %d, the reference %.2f", k, i, j, out[at], want);
+            ++*compared;
+        }
+    for (int32_t j = 0; j < b.h; ++j) assert_int_equal(row_hit[size_t(j)], 1);
+    for (int32_t i = 0; i < b.w; ++i) assert_int_equal(col_hit[size_t(i)], 1);
+    return n;
+}
+
 void turned_matches_doubles(void **) {
     uint64_t rng = 77;
     uint64_t compared = 0, edge = 0;
@@ -116,53 +170,28 @@ void turned_matches_doubles(void **) {
         const int32_t fw = test_rand_range(&rng, 1, 70), fh = test_rand_range(&rng, 1, 70);
         const int64_t a16 = int64_t(test_rand(&rng) % (720u << 16)) - (360 << 16);
         const Template t = make_template(tw, th, &rng);
-        const Turn turn = turn_of(a16);
-        const TurnedBox b = turned_box(fw, fh, turn);
-        std::vector<uint8_t> out(2 * size_t(b.w) * size_t(b.h));
-        const uint64_t n = turned_resample(t.view, nullptr, fw, fh, turn, b, out.data());
-        const double rad = double(a16) / 65536.0 * M_PI / 180.0, c = cos(rad), s = sin(rad);
-        // Every pixel of a margin around the box: the box holds all those
-        // inside, and each of its rows and columns one at least.
-        const int32_t margin = 3;
-        std::vector<int> row_hit(size_t(b.h), 0), col_hit(size_t(b.w), 0);
-        for (int32_t j = b.oy - margin; j < b.oy + b.h + margin; ++j)
-            for (int32_t i = b.ox - margin; i < b.ox + b.w + margin; ++i) {
-                const double dx = i + 0.5 - fw / 2.0, dy = j + 0.5 - fh / 2.0;
-                const double u = c * dx + s * dy, v = -s * dx + c * dy;
-                const double gap = fmin(fmin(fabs(u - fw / 2.0), fabs(u + fw / 2.0)),
-                                        fmin(fabs(v - fh / 2.0), fabs(v + fh / 2.0)));
-                const bool in = u >= -fw / 2.0 && u < fw / 2.0 && v >= -fh / 2.0 && v < fh / 2.0;
-                const bool in_box = i >= b.ox && i < b.ox + b.w && j >= b.oy && j < b.oy + b.h;
-                const size_t at = in_box ? size_t(j - b.oy) * size_t(b.w) + size_t(i - b.ox) : 0;
-                const bool got = in_box && out[size_t(b.w) * size_t(b.h) + at] != 0;
-                if (gap < 1e-6) {
-                    ++edge;
-                    continue;
-                }
-                if (in != got)
-                    fail_msg("case %d: %dx%d turned %.4f deg, pixel (%d, %d): inside %d, got %d", k, fw,
-                             fh, double(a16) / 65536.0, i, j, int(in), int(got));
-                if (!in) continue;
-                row_hit[size_t(j - b.oy)] = col_hit[size_t(i - b.ox)] = 1;
-                const double xq = source_position(u + fw / 2.0, tw, fw), yq = source_position(v + fh / 2.0, th, fh);
-                const int32_t x0 = int32_t(xq) >> 8, y0 = int32_t(yq) >> 8;
-                const double fx = fmod(xq, 256.0) / 256.0, fy = fmod(yq, 256.0) / 256.0;
-                const int32_t x1 = x0 + 1 < tw ? x0 + 1 : x0, y1 = y0 + 1 < th ? y0 + 1 : y0;
-                const double want = t.px[y0 * tw + x0] * (1 - fx) * (1 - fy) + t.px[y0 * tw + x1] * fx * (1 - fy) +
-                                    t.px[y1 * tw + x0] * (1 - fx) * fy + t.px[y1 * tw + x1] * fx * fy;
-                // The Q16 footprint coordinate may round the 1/256 position
-                // down by one step: a gray level at most.
-                if (fabs(out[at] - want) > 1.0 + 255.0 / 256.0)
-                    fail_msg("case %d: pixel (%d, %d) is %d, the reference %.2f", k, i, j, out[at], want);
-                ++compared;
-            }
-        for (int32_t j = 0; j < b.h; ++j) assert_int_equal(row_hit[size_t(j)], 1);
-        for (int32_t i = 0; i < b.w; ++i) assert_int_equal(col_hit[size_t(i)], 1);
+        const uint64_t n = check_against_doubles(t, tw, th, fw, fh, a16, k, &compared, &edge);
         // The pixels' area: fw fh within the perimeter's pixels.
         assert_true(fabs(double(n) - double(fw) * fh) <= 2.0 * (fw + fh) + 4.0);
     }
     assert_true(compared > 50000);
     assert_true(edge * 1000 < compared);
+}
+
+// Sides far past any scene of the benchmarks, where a row's first source
+// position (footprint coordinate times the template's width) passes 2^63
+// and is taken in 128 bits: the same rule as for small ones.
+void large_turned_matches_doubles(void **) {
+    uint64_t rng = 4242;
+    uint64_t compared = 0, edge = 0;
+    const int32_t sides[][4] = {{20000, 3, 20000, 4}, {3, 20000, 5, 30000}, {32767, 2, 32767, 2}};
+    for (int k = 0; k < 3; ++k) {
+        const int32_t tw = sides[k][0], th = sides[k][1], fw = sides[k][2], fh = sides[k][3];
+        const Template t = make_template(tw, th, &rng);
+        for (const int64_t a16 : {int64_t(0), int64_t(19661), int64_t(-45875)})  // 0, 0.3, -0.7 degrees
+            check_against_doubles(t, tw, th, fw, fh, a16, k, &compared, &edge);
+    }
+    assert_true(compared > 100000);
 }
 
 // A quarter turn (clockwise on screen) of a square footprint: template
@@ -256,6 +285,7 @@ int main(void) {
         cmocka_unit_test(cosine_and_sine),
         cmocka_unit_test(angle_zero_is_resample),
         cmocka_unit_test(turned_matches_doubles),
+        cmocka_unit_test(large_turned_matches_doubles),
         cmocka_unit_test(quarter_turn_moves_pixels),
         cmocka_unit_test(turned_sums_are_masked_sums),
     };

@@ -2,6 +2,7 @@
 
 #include "mask.h"
 #include "resample.h"
+#include "../common/wide.h"
 
 namespace evoreg {
 
@@ -60,41 +61,53 @@ void row_span(const Walk &w, int64_t u, int64_t v, int32_t n, int32_t *i0, int32
 }
 
 
-// resample.h's clamped source positions along an axis of m source
-// pixels and n footprint pixels, from the footprint coordinate P = U + n
-// (Q30, >= 0): with p16 = floor(P / 2^14),
-//
-//     uq = floor(a / n) - 2^7, a = floor((p16 m 2^8 + n 2^16) / 2^17),
-//
-// clamped to [0, (m - 1) 2^8] (floor(a / n) is floor((p16 m 2^8 + n 2^16)
-// / (n 2^17)), turned.h's). The division by n is a multiplication by r =
-// ceil(2^32 / n) where a < 2^32: a r / 2^32 lies in [a / n, a / n + 1),
-// so its floor is floor(a / n) or one more, which the product with n
-// tells; the same integer as a division, in fewer cycles.
-class SourceAxis {
+// The source positions of a row's pixels along one axis (turned.h's
+// rule): X, the position in 1/256 of a source pixel in Q32, at the row's
+// first pixel from its footprint coordinate P, then a step dX a pixel,
+// both rounded up, so that X lies in [E, E + (1 + i) 2^-32) for E the
+// exact position of the row's pixel i. Where E's denominator is at most
+// 2n < 2^16 (a turn by a multiple of 90 degrees) that is E's own floor
+// (i <= n), resample()'s, bit for bit; an add a pixel, where the floor
+// of a division per pixel took three times the instructions.
+class SourceRow {
 public:
-    SourceAxis(int32_t m, int32_t n)
-        : m8_(uint64_t(m) << 8),
-          n16_(uint64_t(n) << 16),
-          recip_(((uint64_t(1) << 32) + uint64_t(n) - 1) / uint64_t(n)),
-          last_(uint64_t(m - 1) << 8),
-          n_(uint64_t(n)) {}
-    uint32_t at(int64_t p30) const {
-        const uint64_t p16 = uint64_t(p30) >> 14;
-        const uint64_t a = (p16 * m8_ + n16_) >> 17;
+    // m source pixels onto n footprint pixels (1..EVOREG_MAX_DIMENSION), P
+    // stepping by dp (Q30, either sign) a pixel.
+    SourceRow(int32_t m, int32_t n, int64_t dp)
+        : m9_(uint64_t(m) << 9), n_(n), last_(int64_t(m - 1) << 8) {
+        // |dp| m 2^9 < 2^33 2^24.
+        step_ = ceil_div(dp * int64_t(m9_), n_);
+    }
+
+    // Starts at a pixel of footprint coordinate p30 (0 <= p30 < 2n 2^30):
+    // X = ceil((P m 2^9 + n 2^31) / n) - 2^39, the position
+    // floor(P m 2^8 / (n 2^31) + 1/2) - 2^7 in Q32 (turned.h).
+    void start(int64_t p30) {
+        const uint64_t p = uint64_t(p30), half = uint64_t(n_) << 31, n = uint64_t(n_);
         uint64_t q;
-        if (a <= 0xFFFFFFFFu) {
-            q = (a * recip_) >> 32;
-            q -= q * n_ > a ? 1 : 0;
+        if (bit_length64(p) + bit_length64(m9_) <= 63) {
+            const uint64_t num = p * m9_ + half;  // below 2^63 + 2^46
+            q = num / n + (num % n != 0 ? 1u : 0u);
         } else {
-            q = a / n_;
+            const Wide prod = wide_times(p, m9_);
+            const uint64_t lo = prod.lo + half;
+            q = wide_divided(Wide{prod.hi + (lo < half ? 1u : 0u), lo}, n, true);
         }
-        const uint64_t uq = q < 128 ? 0 : q - 128;
-        return uint32_t(uq > last_ ? last_ : uq);
+        x_ = int64_t(q) - (int64_t(1) << 39);
+    }
+
+    // The clamped position (in 1/256, [0, (m - 1) 2^8]) of the current
+    // pixel, then X steps to the next.
+    __attribute__((always_inline)) uint32_t next() {
+        const int64_t uq = x_ >> 32;
+        x_ += step_;
+        return uint32_t(uq < 0 ? 0 : uq > last_ ? last_ : uq);
     }
 
 private:
-    uint64_t m8_, n16_, recip_, last_, n_;
+    uint64_t m9_;
+    int64_t n_, last_;
+    int64_t step_ = 0, x_ = 0;
 };
 
 // The tap of a clamped source position uq on an axis of m pixels.
@@ -194,23 +207,24 @@ uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t f
     const int32_t m = tmpl.width, mh = tmpl.height;
     uint64_t n = 0, st = 0, stt = 0;
     __builtin_memset(out, 0, 2 * area);
-    const SourceAxis xs(m, fw), ys(mh, fh);
     Walk w = walk_from(fw, fh, t, box.ox, box.oy);
+    SourceRow xs(m, fw, w.du_x), ys(mh, fh, w.dv_x);
     for (int32_t j = 0; j < box.h; ++j, w.u += w.du_y, w.v += w.dv_y) {
         uint8_t *row = pixels + size_t(j) * size_t(box.w), *row_mask = counts + size_t(j) * size_t(box.w);
         int32_t a, b;
         row_span(w, w.u, w.v, box.w, &a, &b);
         if (spans != nullptr) spans[j] = TurnedSpan{a, b};
         if (a >= b) continue;
-        int64_t u = w.u + int64_t(a) * w.du_x + w.fw30, v = w.v + int64_t(a) * w.dv_x + w.fh30;
+        xs.start(w.u + int64_t(a) * w.du_x + w.fw30);
+        ys.start(w.v + int64_t(a) * w.dv_x + w.fh30);
         if (mask == nullptr) {
-            for (int32_t i = a; i < b; ++i, u += w.du_x, v += w.dv_x) {
-                row[i] = bilinear_sample(tmpl, tap_at(xs.at(u), m), tap_at(ys.at(v), mh));
+            for (int32_t i = a; i < b; ++i) {
+                row[i] = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
                 row_mask[i] = 1;
             }
         } else {
-            for (int32_t i = a; i < b; ++i, u += w.du_x, v += w.dv_x) {
-                const Tap tx = tap_at(xs.at(u), m), ty = tap_at(ys.at(v), mh);
+            for (int32_t i = a; i < b; ++i) {
+                const Tap tx = tap_at(xs.next(), m), ty = tap_at(ys.next(), mh);
                 // mask.h's rule: every template pixel the sample weighs counts.
                 if (!sample_counts(*mask, tx, ty)) continue;
                 row[i] = bilinear_sample(tmpl, tx, ty);

@@ -17,12 +17,18 @@
 //
 // in the unturned footprint: inside when -fw <= U < fw and -fh <= V < fh
 // (half-open: at angle 0, exactly columns 0..fw-1 and rows 0..fh-1). Its
-// source position along x is, as resample.h's with 2i + 1 replaced by the
-// footprint coordinate P = U + fw (Q30, taken to Q16 by a floor shift),
+// source position along x, as resample.h's with 2i + 1 replaced by the
+// footprint coordinate P = U + fw (Q30), is in 1/256 of a source pixel
 //
-//     uq = floor((P m 2^8 + n 2^16) / (2 n 2^16)) - 2^7, clamped to [0, (m - 1) 2^8],
+//     uq = floor(X / 2^32), clamped to [0, (m - 1) 2^8],
 //
-// m the template's width and n = fw (likewise y), so that at angle 0 the
+// m the template's width and n = fw (likewise y), where X is, at a row's
+// first pixel inside, ceil((P m 2^9 + n 2^31) / n) - 2^39, exactly (the
+// exact position P m 2^8 / (n 2^31) + 1/2 - 2^7 in Q32, rounded up), and
+// grows a pixel right by ceil(dP m 2^9 / n), dP the step of P: a walk
+// that lies within (1 + i) 2^-32 above the exact position at the row's
+// i-th pixel, and so has its floor wherever the exact position is a
+// multiple of 1 / 2n (a turn by a multiple of 90 degrees): there the
 // turned footprint is resample()'s, bit for bit.
 #ifndef EVOREG_TURNED_H
 #define EVOREG_TURNED_H
