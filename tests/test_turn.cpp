@@ -31,6 +31,7 @@ extern "C" {
 #include "../lib/kernels/resample.h"
 #include "../lib/kernels/turned.h"
 #include "../lib/objective/objective.h"
+#include "../lib/objective/turned_objective.h"
 
 using namespace evoreg;
 
@@ -194,6 +195,56 @@ void large_turned_matches_doubles(void **) {
     assert_true(compared > 100000);
 }
 
+// TurnedRoom::lend(): scratch lent to a room of two slots holds three
+// more, so that the first of five turned templates asked for in turn is
+// still there (the same footprint, not made anew) where two slots alone
+// made it again; every footprint the room returns, lent or not, and after
+// give_back(), is turned_resample()'s.
+void room_keeps_lent_slots(void **) {
+    uint64_t rng = 31;
+    const Template t = make_template(20, 14, &rng);
+    const int32_t fw = 30, fh = 21;
+    const size_t own = turned_room_bytes(fw, fh) - kTurnedRecordBytes;
+    alignas(16) static uint8_t bytes[2 * 4096], scratch[3 * (4096 + 128) + 16];
+    assert_true(2 * own <= sizeof bytes);
+    TurnedRoom::Slot slots[2];
+    const auto same_as_made = [&](const TurnedFootprint *f, int32_t angle) {
+        const Turn turn = turn_of(angle);
+        const TurnedBox b = turned_box(fw, fh, turn);
+        std::vector<uint8_t> want(2 * size_t(b.w) * size_t(b.h));
+        turned_resample(t.view, nullptr, fw, fh, turn, b, want.data());
+        assert_true(f != nullptr && f->box.w == b.w && f->box.h == b.h);
+        assert_memory_equal(f->pixels, want.data(), want.size());
+    };
+    const int32_t angles[5] = {3 << 16, 17 << 16, -40 << 16, 101 << 16, -150 << 16};
+    for (int lent = 0; lent <= 1; ++lent) {
+        TurnedRoom room;
+        room.set(slots, bytes, own, own, 2);
+        if (lent) room.lend(scratch, sizeof scratch);
+        const TurnedFootprint *first = room.get(t.view, nullptr, fw, fh, angles[0]);
+        same_as_made(first, angles[0]);
+        for (int k = 1; k < 5; ++k) same_as_made(room.get(t.view, nullptr, fw, fh, angles[k]), angles[k]);
+        const TurnedFootprint *again = room.get(t.view, nullptr, fw, fh, angles[0]);
+        same_as_made(again, angles[0]);
+        if (lent)
+            assert_ptr_equal(again, first);
+        else
+            assert_ptr_not_equal(again, first);
+        room.give_back();
+        for (int k = 0; k < 5; ++k) same_as_made(room.get(t.view, nullptr, fw, fh, angles[k]), angles[k]);
+    }
+    // Scratch too small for a slot lends nothing: the room is as it was.
+    TurnedRoom room;
+    room.set(slots, bytes, own, own, 2);
+    room.lend(scratch, 2 * sizeof(TurnedRoom::Slot) + 16);
+    const TurnedFootprint *first = room.get(t.view, nullptr, fw, fh, angles[0]);
+    for (int k = 1; k < 3; ++k) room.get(t.view, nullptr, fw, fh, angles[k]);
+    const TurnedFootprint *again = room.get(t.view, nullptr, fw, fh, angles[0]);
+    assert_ptr_not_equal(again, first);
+    same_as_made(again, angles[0]);
+    room.give_back();
+}
+
 // A quarter turn (clockwise on screen) of a square footprint: template
 // pixel (col i, row j) of resample()'s goes to (fw - 1 - j, i).
 void quarter_turn_moves_pixels(void **) {
@@ -287,6 +338,7 @@ int main(void) {
         cmocka_unit_test(turned_matches_doubles),
         cmocka_unit_test(large_turned_matches_doubles),
         cmocka_unit_test(quarter_turn_moves_pixels),
+        cmocka_unit_test(room_keeps_lent_slots),
         cmocka_unit_test(turned_sums_are_masked_sums),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

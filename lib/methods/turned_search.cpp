@@ -172,6 +172,7 @@ bool TurnedSearch::carve(Arena &arena, PyramidSearch &pyramid, const ImageProble
     full_turn_ = int64_t(angle_max_) - angle_min_ >= kFullTurnQ16;
     capacity_ = capacity < EVOREG_MAX_CANDIDATES ? capacity : EVOREG_MAX_CANDIDATES;
     const Footprint largest = pyramid.footprint_of_size(int32_t(pyramid.size_count()) - 1);
+    const size_t from = arena.used();
     rings_ = arena.take_array<uint8_t>(size_t(largest.w) * size_t(largest.h));
     offsets_ = arena.take_array<size_t>(size_t(largest.w) * size_t(largest.h));
     ring_starts_ = arena.take_array<uint32_t>(kMaxRings + 1);
@@ -184,6 +185,9 @@ bool TurnedSearch::carve(Arena &arena, PyramidSearch &pyramid, const ImageProble
     scores_width_ = images.scene.width;
     scores_ = arena.take_array<value>(3 * size_t(scores_width_));
     ranked_ = arena.take_array<TurnedCandidate>(kRanked);
+    // What search() alone reads, from the ring map to the ranked list.
+    scratch_ = static_cast<uint8_t *>(arena.at(from));
+    scratch_bytes_ = arena.used() - from;
     bands_ = arena.take_array<TurnedCandidate>(kKept + EVOREG_MAX_CANDIDATES);
     final_ = bands_ + kKept;
     return rings_ != nullptr && scores_ != nullptr && ranked_ != nullptr && bands_ != nullptr;
@@ -543,33 +547,33 @@ bool TurnedSearch::search(Run &run) {
         // One band at a time: its candidates are in the final list before
         // the next band's turn.
         TurnedCandidate *kept = bands_;
-        band_count_[b] = 0;
+        uint32_t kept_count = 0;
         if (first > last) continue;
         if (!rank(run, b, first, last)) return false;
-        if (!turn(run, b, kept, &band_count_[b])) return false;
+        if (!turn(run, b, kept, &kept_count)) return false;
         // At the home level every neighbour; below, an axis at a time (and
         // the best kCoupled every neighbour again), the candidates best
         // first after each level and the best kCarried carried on (the
         // finer a level, the surer its errors).
-        for (uint32_t k = 0; k < band_count_[b]; ++k)
+        for (uint32_t k = 0; k < kept_count; ++k)
             if (!descend(run, b, kept[k])) return false;
         for (int level = b - 1; level >= 0; --level) {
-            for (uint32_t k = 0; k < band_count_[b]; ++k) {
+            for (uint32_t k = 0; k < kept_count; ++k) {
                 kept[k].x *= 2, kept[k].y *= 2;
                 if (!refine(run, level, kept[k])) return false;
             }
-            sort_by_error(kept, band_count_[b]);
-            for (uint32_t k = 0; k < band_count_[b] && k < kCoupled; ++k)
+            sort_by_error(kept, kept_count);
+            for (uint32_t k = 0; k < kept_count && k < kCoupled; ++k)
                 if (!descend(run, level, kept[k])) return false;
-            sort_by_error(kept, band_count_[b]);
-            band_count_[b] = separate(kept, band_count_[b], level);
+            sort_by_error(kept, kept_count);
+            kept_count = separate(kept, kept_count, level);
             // A quarter of them go on (the next level's errors cost four
             // times the pixels: each level evaluates about what the one
             // above did), at least kCarried.
-            const uint32_t carried = band_count_[b] / 4 > kCarried ? band_count_[b] / 4 : kCarried;
-            if (band_count_[b] > carried) band_count_[b] = carried;
+            const uint32_t carried = kept_count / 4 > kCarried ? kept_count / 4 : kCarried;
+            if (kept_count > carried) kept_count = carried;
         }
-        for (uint32_t k = 0; k < band_count_[b]; ++k) offer(final_, &count_, capacity_, kept[k], 0, 0);
+        for (uint32_t k = 0; k < kept_count; ++k) offer(final_, &count_, capacity_, kept[k], 0, 0);
     }
     return true;
 }

@@ -108,6 +108,14 @@ public:
     // stopped.
     bool search(Run &run);
     uint32_t count() const { return count_; }
+    // The scratch search() makes anew each time (its rank's ring map and
+    // offsets, rows of scores and ranked list): free outside it, for the
+    // turned room's slots while the starts are polished (TurnedRoom::lend()).
+    // The final candidates are not in it.
+    uint8_t *scratch(size_t *bytes) const {
+        *bytes = scratch_bytes_;
+        return scratch_;
+    }
     const TurnedCandidate &candidate(uint32_t i) const { return final_[i]; }
 
 private:
@@ -171,8 +179,9 @@ private:
     TurnedCandidate *ranked_ = nullptr;
     uint32_t ranked_count_ = 0;
     TurnedCandidate *bands_ = nullptr;  // kKept: the band's list
-    uint32_t band_count_[kMaxLevels + 1] = {};
     TurnedCandidate *final_ = nullptr;  // capacity_
+    uint8_t *scratch_ = nullptr;
+    size_t scratch_bytes_ = 0;
     uint32_t count_ = 0;
     uint32_t capacity_ = 1;
 };

@@ -56,6 +56,32 @@ void TurnedRoom::set(Slot *slots, uint8_t *bytes, size_t first_bytes, size_t oth
                         k == 0 ? first_bytes : other_bytes, 0, 0, 0, 0, TurnedFootprint{}};
 }
 
+void TurnedRoom::lend(uint8_t *scratch, size_t bytes) {
+    EVOREG_ASSERT(own_ == nullptr);
+    if (own_ != nullptr || count_ < 2) return;
+    // Every slot's record first (the room's own copied), then the new
+    // slots' bytes from the next multiple of 16.
+    const size_t other = slots_[1].capacity, own = size_t(count_) * sizeof(Slot) + 15;
+    if (bytes <= own) return;
+    const size_t extra = (bytes - own) / (other + sizeof(Slot));
+    if (extra == 0) return;
+    const size_t records = count_ + extra;
+    Slot *all = reinterpret_cast<Slot *>(scratch);
+    uint8_t *at = scratch + ((records * sizeof(Slot) + 15) & ~size_t(15));
+    for (uint32_t k = 0; k < count_; ++k) all[k] = slots_[k];
+    for (size_t k = count_; k < records; ++k, at += other)
+        all[k] = Slot{nullptr, at, other, 0, 0, 0, 0, TurnedFootprint{}};
+    own_ = slots_, own_count_ = count_;
+    slots_ = all, count_ = uint32_t(records);
+}
+
+void TurnedRoom::give_back() {
+    if (own_ == nullptr) return;
+    for (uint32_t k = 0; k < own_count_; ++k) own_[k] = slots_[k];
+    slots_ = own_, count_ = own_count_;
+    own_ = nullptr;
+}
+
 const TurnedFootprint *TurnedRoom::get(const ImageView &tmpl, const ImageView *mask, int32_t fw,
                                        int32_t fh, int32_t angle) {
     for (uint32_t k = 0; k < count_; ++k) {

@@ -49,6 +49,9 @@ real rim_turn(Footprint f);
 // The last few turned templates made, each in a slot of its own: a
 // descent's step asks for nine (three sizes, three angles) and the next
 // step for most of them again. The least recently used slot is made anew.
+// While the starts are polished the room borrows the turned search's
+// scratch for more slots (lend()): the polish's descent asks for thirteen
+// sizes at an angle in turn.
 class TurnedRoom {
 public:
     struct Slot {
@@ -74,10 +77,22 @@ public:
     const TurnedFootprint *get(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
                                int32_t angle);
 
+    // Scratch lent to the room for a while (16-byte aligned): as many more
+    // slots as fit, each with the other slots' bytes, their records there
+    // too. A polish's descent over positions and sizes asks for 13 sizes at
+    // an angle in turn, which the least recently used of 9 slots would all
+    // make anew at the next step. give_back() returns to the room's own
+    // slots (as they are then); no pointer get() returned may be held
+    // across either.
+    void lend(uint8_t *scratch, size_t bytes);
+    void give_back();
+
 private:
     Slot *slots_ = nullptr;
     uint32_t count_ = 0;
     uint64_t clock_ = 0;
+    Slot *own_ = nullptr;  // the room's own slots while scratch is lent
+    uint32_t own_count_ = 0;
 };
 
 // The objective of the fw x fh footprint at corner (x, y) turned by angle:

@@ -329,7 +329,7 @@ bool Registration::polish_turned(Run &run, bool coupled) {
     // five vertices follow a valley the polish's moves, an axis or a turn
     // at a time, would stall in), polished again where it gained.
     sort_starts(starts_, start_values_, start_count_);
-    if (start_count_ == 0 || !polish_starts(run, starts_, start_values_, start_count_, coupled)) return false;
+    if (start_count_ == 0 || !polish_lent(run, start_count_, coupled)) return false;
     const Problem &p = run.problem();
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, starts_[2]);
     real step[kMaxDim], tolerance[kMaxDim];
@@ -344,7 +344,18 @@ bool Registration::polish_turned(Run &run, bool coupled) {
     if (!(run.best_f() < start_values_[0])) return true;
     for (int d = 0; d < p.dim; ++d) starts_[d] = run.best_x()[d];
     start_values_[0] = run.best_f();
-    return polish_starts(run, starts_, start_values_, 1, coupled);
+    return polish_lent(run, 1, coupled);
+}
+
+bool Registration::polish_lent(Run &run, uint32_t count, bool coupled) {
+    // The turned search's scratch, free between its runs, as more slots
+    // for the turned templates the polish asks for (TurnedRoom::lend()).
+    size_t bytes = 0;
+    uint8_t *scratch = use_pyramid_ ? turned_search_.scratch(&bytes) : nullptr;
+    if (scratch != nullptr) turned_.lend(scratch, bytes);
+    const bool ok = polish_starts(run, starts_, start_values_, count, coupled);
+    turned_.give_back();
+    return ok;
 }
 
 bool Registration::clear_best() {
@@ -374,7 +385,7 @@ void Registration::preprocess_turned(Run &run) {
     if (ok && (!small_turns() || !clear_best()))
         ok = turned_starts(run) && polish_turned(run, true);
     else if (ok)
-        ok = polish_starts(run, starts_, start_values_, 1, true);
+        ok = polish_lent(run, 1, true);
     if (!ok || start_count_ == 0) return;
     run.set_starts(starts_, start_count_);
     const MethodSpec &spec = *method_spec(cfg_.method);

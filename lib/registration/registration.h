@@ -96,6 +96,9 @@ private:
     // The starts sorted and polished over the angle too, then a simplex
     // from the best; false if the run stopped.
     bool polish_turned(Run &run, bool coupled);
+    // polish_starts() on the first count starts, the turned room lent the
+    // turned search's scratch meanwhile.
+    bool polish_lent(Run &run, uint32_t count, bool coupled);
     // Whether the best start scores as reliable and clear of the best start
     // well separated from it (the verdict's score and rival rules).
     bool clear_best();
