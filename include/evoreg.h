@@ -344,11 +344,23 @@ EVOREG_API const char *evoreg_stop_string(evoreg_stop stop);
 
 /* ---- Configuration ------------------------------------------------------ */
 
-/* Progress of a registration, passed to the optional callback. */
+/* Progress of a registration, passed to the optional callback. Only the
+ * library makes one (a caller reads the struct it is passed and never
+ * allocates one), so it may grow at its end: fields are only ever
+ * appended, never moved, resized or reused, and a callback built against
+ * an earlier header reads the fields it knows where they were. A program
+ * that may run with an earlier shared library reads a field only if that
+ * library's evoreg_layout() knows it (best_angle: appended with rotation). */
 typedef struct evoreg_progress {
     uint32_t evaluations;    /* budgeted evaluations so far */
     evoreg_error best_error; /* the best error so far */
     evoreg_pose best_pose;   /* where it was found */
+    /* Its angle in degrees, as evoreg_result's angle: 0 without rotation
+     * (a range [0, 0]), else within [cfg.angle_min, cfg.angle_max] (a
+     * fixed angle [a, a], a != 0, gives a). Once a pose has been evaluated,
+     * evoreg_evaluate_turned() with the run's config at best_pose turned
+     * by best_angle gives best_error, in either build. */
+    evoreg_real best_angle;
 } evoreg_progress;
 
 /* Called after every budgeted evaluation, and before any work (an

@@ -1,5 +1,6 @@
-/* The API's contract: names and versions, defaults, workspace sizing, and a
- * specific status for every bad input the header lists, with nothing written. */
+/* The API's contract: names and versions, defaults, workspace sizing, a
+ * specific status for every bad input the header lists, with nothing
+ * written, and the progress a callback is shown (its best pose's angle). */
 /* The header's static-linking section: the workspace sizing macros, the
  * limits table, the config's smallest size and the methods' traits. */
 #define EVOREG_STATIC_LINKING_ONLY
@@ -709,6 +710,7 @@ static void layout_matches_the_header(void **state) {
     EXPECT_FIELD(evoreg_image, stride)
     EXPECT_FIELD(evoreg_pose, s)
     EXPECT_FIELD(evoreg_progress, best_pose)
+    EXPECT_FIELD(evoreg_progress, best_angle)
     EXPECT_FIELD(evoreg_evaluation, n_out)
     EXPECT_FIELD(evoreg_config, size)
     EXPECT_FIELD(evoreg_config, progress_user)
@@ -782,6 +784,154 @@ static void overlapping_workspace_is_refused(void **state) {
     assert_int_equal(px[8], 56);
     assert_ok(evoreg_resample(&src, px + 16, 4, 4, 4));
     free(block);
+}
+
+/* ---- The progress's pose and angle (evoreg_progress.best_angle) ---------- */
+
+/* What a callback saw: each best it was shown after an evaluation (in
+ * order, a change of the best at a time), the last call, and the calls
+ * whose angle was not 0. */
+#define SEEN_MAX 512
+typedef struct seen_progress {
+    evoreg_progress best[SEEN_MAX];
+    size_t count;
+    int overflow;
+    uint32_t calls, turned_calls;
+    evoreg_progress last;
+} seen_progress;
+
+static int same_best(const evoreg_progress *a, const evoreg_progress *b) {
+    return a->best_pose.x == b->best_pose.x && a->best_pose.y == b->best_pose.y &&
+           memcmp(&a->best_pose.s, &b->best_pose.s, sizeof a->best_pose.s) == 0 &&
+           memcmp(&a->best_angle, &b->best_angle, sizeof a->best_angle) == 0 &&
+           memcmp(&a->best_error, &b->best_error, sizeof a->best_error) == 0;
+}
+
+static int see_progress(void *user, const evoreg_progress *p) {
+    seen_progress *s = user;
+    if (p->evaluations > 0 && (s->count == 0 || !same_best(&s->best[s->count - 1], p))) {
+        if (s->count < SEEN_MAX)
+            s->best[s->count++] = *p;
+        else
+            s->overflow = 1;
+    }
+    ++s->calls;
+    if (p->best_angle != EVOREG_REAL(0)) ++s->turned_calls;
+    s->last = *p;
+    return 0;
+}
+
+/* cfg's run on the images with see_progress watching: every best it was
+ * shown is evoreg_evaluate_turned()'s error at its pose and angle, bit for
+ * bit, and the last is the result's pose, angle and error. */
+static evoreg_result register_seen(const evoreg_image *scene, const evoreg_image *tmpl,
+                                   evoreg_config cfg, seen_progress *s) {
+    memset(s, 0, sizeof *s);
+    cfg.progress = see_progress;
+    cfg.progress_user = s;
+    const evoreg_result r = register_ok(scene, tmpl, &cfg);
+    assert_true(s->count > 0);
+    assert_false(s->overflow);
+    size_t need;
+    assert_ok(
+        evoreg_workspace_size(&cfg, scene->width, scene->height, tmpl->width, tmpl->height, &need));
+    void *ws = malloc(need);
+    assert_non_null(ws);
+    for (size_t k = 0; k < s->count; ++k) {
+        const evoreg_progress *p = &s->best[k];
+        const evoreg_turned_pose at = {p->best_pose.x, p->best_pose.y, p->best_pose.s,
+                                       p->best_angle};
+        evoreg_evaluation e;
+        assert_ok(evoreg_evaluate_turned(scene, tmpl, &cfg, at, ws, need, &e));
+        assert_memory_equal(&e.error, &p->best_error, sizeof e.error);
+    }
+    free(ws);
+    assert_int_equal(s->last.best_pose.x, r.pose.x);
+    assert_int_equal(s->last.best_pose.y, r.pose.y);
+    /* (A turned run's result names the footprint by the size table's
+     * scale for it, evoreg_register(): the same footprint.) */
+    int32_t fw, fh;
+    assert_ok(evoreg_footprint(tmpl->width, tmpl->height, s->last.best_pose.s, &fw, &fh));
+    assert_int_equal(fw, r.fw);
+    assert_int_equal(fh, r.fh);
+    assert_memory_equal(&s->last.best_angle, &r.angle, sizeof r.angle);
+    assert_memory_equal(&s->last.best_error, &r.error, sizeof r.error);
+    return r;
+}
+
+/* The template turned a quarter counter-clockwise as printed (numpy's
+ * rot90): the footprint turned by +90 degrees (clockwise on screen) finds
+ * it on its region. */
+static test_image quarter_turned(const test_image *t) {
+    const int32_t w = t->view.width, h = t->view.height;
+    uint8_t *px = malloc((size_t)w * (size_t)h);
+    assert_non_null(px);
+    for (int32_t y = 0; y < w; ++y)
+        for (int32_t x = 0; x < h; ++x)
+            px[(size_t)y * (size_t)h + (size_t)x] =
+                t->view.pixels[(size_t)x * t->view.stride + (size_t)(w - 1 - y)];
+    test_image out = {px, {px, h, w, (size_t)h}};
+    return out;
+}
+
+/* The progress says the best pose's angle: in a turned run the best so far
+ * at the angle evoreg_evaluate_turned() gives its error at, ending on the
+ * result's turn (+90 degrees); every method that turns, and a fixed angle
+ * ([90, 90]); 0 in every call of an unturned run. */
+static void progress_carries_the_best_angle(void **state) {
+    (void)state;
+    test_image scene = image_load("astronaut.png");
+    test_image upright = paper_template(&scene.view);
+    test_image turned = quarter_turned(&upright);
+    const int32_t sw = scene.view.width, sh = scene.view.height;
+    const int32_t tw = turned.view.width, th = turned.view.height;
+    seen_progress *s = malloc(sizeof *s);
+    assert_non_null(s);
+    evoreg_config c;
+    /* Unturned: every call's angle is 0. */
+    assert_ok(evoreg_config_init(&c, sw, sh, upright.view.width, upright.view.height));
+    evoreg_result r = register_seen(&scene.view, &upright.view, c, s);
+    assert_int_equal(s->turned_calls, 0);
+    assert_int_equal(r.pose.x, PAPER_X);
+    assert_int_equal(r.pose.y, PAPER_Y);
+    /* Any turn, by auto: the best ends at +90 degrees, the result's turn. */
+    assert_ok(evoreg_config_init(&c, sw, sh, tw, th));
+    c.angle_min = EVOREG_REAL(-180.0);
+    c.angle_max = EVOREG_REAL(180.0);
+    r = register_seen(&scene.view, &turned.view, c, s);
+    assert_real_near(r.angle, 90.0, 1.0);
+    assert_real_near(s->last.best_angle, 90.0, 1.0);
+    assert_real_near(r.centre_x, PAPER_X + 85 / 2.0, 1.0);
+    assert_real_near(r.centre_y, PAPER_Y + 69 / 2.0, 1.0);
+    /* A fixed angle: every call's is it. */
+    c.angle_min = c.angle_max = EVOREG_REAL(90.0);
+    r = register_seen(&scene.view, &turned.view, c, s);
+    assert_int_equal(s->turned_calls, s->calls);
+    for (size_t k = 0; k < s->count; ++k) assert_true(s->best[k].best_angle == EVOREG_REAL(90.0));
+    assert_real_near(r.centre_x, PAPER_X + 85 / 2.0, 1.0);
+    assert_real_near(r.centre_y, PAPER_Y + 69 / 2.0, 1.0);
+    /* Every method that turns, at its default budget, over a range that
+     * holds the turn. */
+    for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
+        evoreg_method_traits t;
+        t.size = sizeof t;
+        assert_ok(evoreg_method_info((evoreg_method)m, &t));
+        if (!t.turns) continue;
+        assert_ok(evoreg_config_init(&c, sw, sh, tw, th));
+        c.method = (evoreg_method)m;
+        /* Without pre-processing where it takes none, so that the method's
+         * own moves (the angle a continuous coordinate) make the bests. */
+        if (t.preprocessings >> EVOREG_PREPROCESS_NONE & 1u) c.preprocess = EVOREG_PREPROCESS_NONE;
+        c.angle_min = EVOREG_REAL(60.0);
+        c.angle_max = EVOREG_REAL(120.0);
+        r = register_seen(&scene.view, &turned.view, c, s);
+        assert_int_equal(s->turned_calls, s->calls);
+        assert_true(r.evaluations > 0);
+    }
+    free(s);
+    image_free(&turned);
+    image_free(&upright);
+    image_free(&scene);
 }
 
 /* The verdict's score threshold in the build's own numbers: a result's
@@ -863,6 +1013,7 @@ int main(void) {
         cmocka_unit_test(method_info_is_what_the_library_does),
         cmocka_unit_test_setup_teardown(overlapping_workspace_is_refused, setup, teardown),
         cmocka_unit_test(verdict_thresholds_in_the_builds_numbers),
+        cmocka_unit_test(progress_carries_the_best_angle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

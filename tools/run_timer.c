@@ -28,9 +28,10 @@ int timeout_option(const char *command, int argc, char **argv, int *k, run_timer
  * used, as a bar, a percentage and the count, when there is a budget, and
  * the best error so far; cut to 79 columns, since a line that wraps cannot
  * be redrawn in place. The exhaustive's whole grid has no budget, and the
- * library's progress (evoreg_progress: evaluations, the best error and
- * pose) tells nothing of how far its walk has gone, so that line says the
- * fraction is unknown rather than guess it. */
+ * library's progress (evoreg_progress: evaluations, the best error, its
+ * pose and angle) tells nothing of how far its walk has gone, so that line
+ * says the fraction is unknown rather than guess it. The line draws no
+ * pose, so no angle either. */
 static void draw_progress(run_timer *t, const evoreg_progress *p, double now) {
     enum { WIDTH = 16 };
     char work[128], limit[48] = "", line[320];

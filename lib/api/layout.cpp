@@ -21,7 +21,7 @@ namespace {
     FIELD(evoreg_pose, x) FIELD(evoreg_pose, y) FIELD(evoreg_pose, s) \
     TYPE(evoreg_progress) \
     FIELD(evoreg_progress, evaluations) FIELD(evoreg_progress, best_error) \
-    FIELD(evoreg_progress, best_pose) \
+    FIELD(evoreg_progress, best_pose) FIELD(evoreg_progress, best_angle) \
     TYPE(evoreg_evaluation) \
     FIELD(evoreg_evaluation, error) FIELD(evoreg_evaluation, fw) \
     FIELD(evoreg_evaluation, fh) FIELD(evoreg_evaluation, n_in) \

@@ -235,9 +235,13 @@ evoreg_pose Registration::pose_of(const real *x) const {
     return pose;
 }
 
+evoreg_real Registration::api_angle_of(const real *x) const {
+    return real_to_api(turning() && x != nullptr ? x[kAngle] : real(0));
+}
+
 void Registration::set_turn(const real *x, evoreg_result *r) const {
     // x nullptr: a further match of evoreg_register_all(), unturned.
-    r->angle = real_to_api(turning() && x != nullptr ? x[kAngle] : real(0));
+    r->angle = api_angle_of(x);
     r->centre_x = real_to_api(real_half_of(2 * int64_t(r->pose.x) + r->fw));
     r->centre_y = real_to_api(real_half_of(2 * int64_t(r->pose.y) + r->fh));
 }
@@ -261,6 +265,7 @@ bool Registration::progress(void *ctx, uint32_t used, value best_f, const real *
     p.evaluations = used;
     p.best_error = value_to_api(best_f);
     p.best_pose = r.pose_of(best_x);
+    p.best_angle = r.api_angle_of(best_x);
     return r.cfg_.progress(r.cfg_.progress_user, &p) != 0;
 }
 

@@ -69,6 +69,9 @@ private:
     evoreg_pose pose_of(const real *x) const;
     // A point's angle, Q16.16 degrees (0 without rotation).
     int32_t angle_of(const real *x) const;
+    // x's angle as the API gives it (the result's, the progress's), in
+    // degrees; 0 without rotation or with x nullptr.
+    evoreg_real api_angle_of(const real *x) const;
     // The result's angle (x's) and footprint centre (its pose and size).
     void set_turn(const real *x, evoreg_result *r) const;
     // r into the caller's result, as far as the caller's header has it

@@ -212,9 +212,10 @@ class Pose(_PoseItems):
     top-left corner (the unturned footprint's), s its scale; and angle, the
     footprint's turn about its centre in degrees (evoreg_turned_pose's
     convention: positive angles turn clockwise on screen, y down): 0.0
-    without rotation, None where the library does not say (the pose a
-    progress callback gets in a run with rotation: evoreg_progress has no
-    angle).
+    without rotation. Every Pose the binding makes has its angle, a
+    progress callback's best_pose too (evoreg_progress's best_angle); one
+    made with angle None is a pose whose angle is not known (evaluate()
+    turns it by its angle= alone).
 
     A named tuple of three items (x, y, s), as before rotation: unpacking,
     indexing and len() are unchanged, and angle is an attribute beside the
@@ -891,8 +892,10 @@ def register(scene: ImageLike, template: ImageLike, method: str = "auto", *,
     progress: a callable progress(evaluations, best_error, best_pose) -> bool
     called as the run goes; a true return stops it (stop_name "callback").
     An exception raised by it stops the run and is re-raised here. Its
-    best_pose's angle is 0.0 without rotation and None with it (the
-    library's progress carries no angle).
+    best_pose carries the best pose's angle (evoreg_progress's
+    best_angle): 0.0 without rotation, with it the turn at which the best
+    so far lies, so that evaluate() at best_pose (with the run's objective
+    and mask) gives best_error again.
     """
     return _run(scene, template, method, preprocess, scale_min, scale_max, bounds, budget,
                 pixel_budget, seed, penalty, swarm_preset, objective, mask, config,
@@ -956,8 +959,6 @@ def _run(scene: Any, template: Any, method: Any, preprocess: Any, scale_min: Any
     cfg = _config(images.scene, images.template, method, preprocess, scale_min, scale_max,
                   bounds, budget, pixel_budget, seed, penalty, swarm_preset, objective, config,
                   images.mask, angles)
-    # evoreg_progress has no angle: known (0) only in a run without rotation.
-    progress_angle = 0.0 if cfg.angle_min == 0 and cfg.angle_max == 0 else None
     raised: List[BaseException] = []
     callback = None
     if progress is not None:
@@ -969,7 +970,7 @@ def _run(scene: Any, template: Any, method: Any, preprocess: Any, scale_min: Any
                 return 1
             try:
                 pr = p.contents
-                pose = Pose(pr.best_pose.x, pr.best_pose.y, pr.best_pose.s, progress_angle)
+                pose = Pose(pr.best_pose.x, pr.best_pose.y, pr.best_pose.s, pr.best_angle)
                 return 1 if progress(pr.evaluations, pr.best_error, pose) else 0
             except BaseException as e:  # KeyboardInterrupt too: stop, re-raise below
                 raised.append(e)

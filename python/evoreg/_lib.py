@@ -57,7 +57,8 @@ class Progress(ctypes.Structure):
     _evoreg_type_ = "evoreg_progress"
     _fields_ = [("evaluations", ctypes.c_uint32),
                 ("best_error", c_error),
-                ("best_pose", Pose)]
+                ("best_pose", Pose),
+                ("best_angle", c_real)]
 
 
 # int (*)(void *user, const evoreg_progress *progress)

@@ -39,7 +39,8 @@ def test_the_new_fields_match_the_library():
     layout = _lib.library_layout(evoreg._LIB)
     for struct, names in ((_lib.Config, ("angle_min", "angle_max")),
                           (_lib.Result, ("angle", "centre_x", "centre_y")),
-                          (_lib.TurnedPose, ("x", "y", "s", "angle"))):
+                          (_lib.TurnedPose, ("x", "y", "s", "angle")),
+                          (_lib.Progress, ("best_angle",))):
         declared = {n: (o, s) for n, o, s in _lib.declared_fields(struct)}
         for name in names:
             st, offset, size = layout(struct._evoreg_type_, name)
@@ -66,6 +67,8 @@ def test_the_new_fields_are_appended():
     for name in ("x", "y", "s"):
         assert getattr(_lib.TurnedPose, name).offset == getattr(_lib.Pose, name).offset
     assert _lib.TurnedPose.angle.offset == _lib.ctypes.sizeof(_lib.Pose)
+    assert [n for n, _ in _lib.Progress._fields_][-2:] == ["best_pose", "best_angle"]
+    assert _lib.Progress.best_angle.offset == end(_lib.Progress, "best_pose")
     assert _lib.TurnedPose in _lib.STRUCTS
 
 
@@ -414,10 +417,22 @@ def test_progress_poses_with_rotation(astronaut, template):
     seen = []
 
     def progress(evaluations, best_error, best_pose):
-        seen.append(best_pose)
+        seen.append((evaluations, best_error, best_pose))
         return False
     evoreg.register(astronaut, template, budget=30, progress=progress)
-    assert seen and all(p.angle == 0.0 for p in seen)
+    assert seen and all(p.angle == 0.0 for _, _, p in seen)
+    # With rotation the best pose's angle (evoreg_progress's best_angle):
+    # each best error is the objective's at its pose turned by it, and the
+    # last is the result's turn, +90 degrees.
     seen.clear()
-    evoreg.register(astronaut, template, budget=30, angles=(-180, 180), progress=progress)
-    assert seen and all(p.angle is None for p in seen)
+    turned = np.rot90(template, 1)
+    r = evoreg.register(astronaut, turned, angles=(-180, 180), progress=progress)
+    assert seen and all(isinstance(p.angle, float) for _, _, p in seen)
+    bests = {(e, p) for n, e, p in seen if n > 0}
+    assert any(p.angle != 0 for _, p in bests)
+    for error, pose in bests:
+        assert evoreg.evaluate(astronaut, turned, pose).error == error, pose
+    last = seen[-1][2]
+    assert (last.x, last.y, last.angle) == (r.pose.x, r.pose.y, r.pose.angle)
+    assert seen[-1][1] == r.error
+    assert abs(angle_difference(last.angle, 90)) <= 1
