@@ -1130,7 +1130,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * library's struct for the build and the pointer size (static_assert in
  * registration.cpp, within 64 bytes of it on the builds it is tested on). */
 #ifdef EVOREG_FIXED_POINT
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1896u + 177u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1880u + 177u * sizeof(void *))
 #else
 #define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1744u + 177u * sizeof(void *))
 #endif
