@@ -589,7 +589,9 @@ typedef struct evoreg_config {
      * evaluation, a row of bounds); with pixel_budget 0, as in the paper,
      * it counts evaluations only. Every method stops when it is spent
      * (stop = EVOREG_STOP_BUDGET). What the methods use: see README,
-     * Measured. */
+     * Measured; auto with an angle range spends all of 1000 in most runs
+     * (its four-parameter polish), and finds more with 2000 (README,
+     * Turned templates). */
     uint32_t budget;
 
     /* Seed of the run's random number generator (PCG32): equal seeds and
