@@ -884,7 +884,9 @@ def register(scene: ImageLike, template: ImageLike, method: str = "auto", *,
     two finite numbers in that order and range raises TypeError or
     ValueError before the library is called. With rotation the library
     refuses (evoreg.Error ERR_CONFIG) the exhaustive method, certify and
-    the simplex's grid pre-processing. config: any other field of
+    the simplex's grid pre-processing; a turned run spends all of the
+    default budget (1000) in most cases, and budget=2000 finds more
+    (README, Turned templates). config: any other field of
     evoreg_config by its C name, e.g. {"swarm.inertia": 0.7,
     "cache_slots": 8} (enum fields take names too). Unset values keep
     evoreg_config_init()'s defaults for the images' sizes.
