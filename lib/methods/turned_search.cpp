@@ -188,9 +188,9 @@ bool TurnedSearch::carve(Arena &arena, PyramidSearch &pyramid, const ImageProble
     // What search() alone reads, from the ring map to the ranked list.
     scratch_ = static_cast<uint8_t *>(arena.at(from));
     scratch_bytes_ = arena.used() - from;
-    bands_ = arena.take_array<TurnedCandidate>(kKept + EVOREG_MAX_CANDIDATES);
-    final_ = bands_ + kKept;
-    return rings_ != nullptr && scores_ != nullptr && ranked_ != nullptr && bands_ != nullptr;
+    kept_ = arena.take_array<TurnedCandidate>(kKept + EVOREG_MAX_CANDIDATES);
+    final_ = kept_ + kKept;
+    return rings_ != nullptr && scores_ != nullptr && ranked_ != nullptr && kept_ != nullptr;
 }
 
 int32_t TurnedSearch::angle_step(int level, int32_t size) const {
@@ -546,34 +546,33 @@ bool TurnedSearch::search(Run &run) {
         const int32_t first = pyramid_->sizes_first_[b], last = pyramid_->sizes_last_[b];
         // One band at a time: its candidates are in the final list before
         // the next band's turn.
-        TurnedCandidate *kept = bands_;
         uint32_t kept_count = 0;
         if (first > last) continue;
         if (!rank(run, b, first, last)) return false;
-        if (!turn(run, b, kept, &kept_count)) return false;
+        if (!turn(run, b, kept_, &kept_count)) return false;
         // At the home level every neighbour; below, an axis at a time (and
         // the best kCoupled every neighbour again), the candidates best
         // first after each level and the best kCarried carried on (the
         // finer a level, the surer its errors).
         for (uint32_t k = 0; k < kept_count; ++k)
-            if (!descend(run, b, kept[k])) return false;
+            if (!descend(run, b, kept_[k])) return false;
         for (int level = b - 1; level >= 0; --level) {
             for (uint32_t k = 0; k < kept_count; ++k) {
-                kept[k].x *= 2, kept[k].y *= 2;
-                if (!refine(run, level, kept[k])) return false;
+                kept_[k].x *= 2, kept_[k].y *= 2;
+                if (!refine(run, level, kept_[k])) return false;
             }
-            sort_by_error(kept, kept_count);
+            sort_by_error(kept_, kept_count);
             for (uint32_t k = 0; k < kept_count && k < kCoupled; ++k)
-                if (!descend(run, level, kept[k])) return false;
-            sort_by_error(kept, kept_count);
-            kept_count = separate(kept, kept_count, level);
+                if (!descend(run, level, kept_[k])) return false;
+            sort_by_error(kept_, kept_count);
+            kept_count = separate(kept_, kept_count, level);
             // A quarter of them go on (the next level's errors cost four
             // times the pixels: each level evaluates about what the one
             // above did), at least kCarried.
             const uint32_t carried = kept_count / 4 > kCarried ? kept_count / 4 : kCarried;
             if (kept_count > carried) kept_count = carried;
         }
-        for (uint32_t k = 0; k < kept_count; ++k) offer(final_, &count_, capacity_, kept[k], 0, 0);
+        for (uint32_t k = 0; k < kept_count; ++k) offer(final_, &count_, capacity_, kept_[k], 0, 0);
     }
     return true;
 }

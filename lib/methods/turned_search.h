@@ -178,7 +178,7 @@ private:
     int32_t scores_width_ = 0;
     TurnedCandidate *ranked_ = nullptr;
     uint32_t ranked_count_ = 0;
-    TurnedCandidate *bands_ = nullptr;  // kKept: the band's list
+    TurnedCandidate *kept_ = nullptr;   // kKept: the list of the band being searched
     TurnedCandidate *final_ = nullptr;  // capacity_
     uint8_t *scratch_ = nullptr;
     size_t scratch_bytes_ = 0;

@@ -49,11 +49,20 @@ size_t TurnedRoom::need(const TurnedBox &b) {
     return ((planes + 7) & ~size_t(7)) + sizeof(TurnedSpan) * size_t(b.h);
 }
 
+namespace {
+
+// A slot holding nothing, its bytes at `bytes`.
+TurnedRoom::Slot empty_slot(uint8_t *bytes, size_t capacity) {
+    return TurnedRoom::Slot{nullptr, bytes, capacity, 0, 0, 0, 0, TurnedFootprint{}};
+}
+
+}  // namespace
+
 void TurnedRoom::set(Slot *slots, uint8_t *bytes, size_t first_bytes, size_t other_bytes, uint32_t count) {
     slots_ = slots, count_ = count, clock_ = 0;
     for (uint32_t k = 0; k < count; ++k)
-        slots[k] = Slot{nullptr, k == 0 ? bytes : bytes + first_bytes + (k - 1) * other_bytes,
-                        k == 0 ? first_bytes : other_bytes, 0, 0, 0, 0, TurnedFootprint{}};
+        slots[k] = k == 0 ? empty_slot(bytes, first_bytes)
+                          : empty_slot(bytes + first_bytes + (k - 1) * other_bytes, other_bytes);
 }
 
 void TurnedRoom::lend(uint8_t *scratch, size_t bytes) {
@@ -61,16 +70,13 @@ void TurnedRoom::lend(uint8_t *scratch, size_t bytes) {
     if (own_ != nullptr || count_ < 2) return;
     // Every slot's record first (the room's own copied), then the new
     // slots' bytes from the next multiple of 16.
-    const size_t other = slots_[1].capacity, own = size_t(count_) * sizeof(Slot) + 15;
-    if (bytes <= own) return;
-    const size_t extra = (bytes - own) / (other + sizeof(Slot));
-    if (extra == 0) return;
-    const size_t records = count_ + extra;
+    const size_t other = slots_[1].capacity, head = size_t(count_) * sizeof(Slot) + 15;
+    if (bytes < head + sizeof(Slot) + other) return;
+    const size_t records = count_ + (bytes - head) / (sizeof(Slot) + other);
     Slot *all = reinterpret_cast<Slot *>(scratch);
     uint8_t *at = scratch + ((records * sizeof(Slot) + 15) & ~size_t(15));
     for (uint32_t k = 0; k < count_; ++k) all[k] = slots_[k];
-    for (size_t k = count_; k < records; ++k, at += other)
-        all[k] = Slot{nullptr, at, other, 0, 0, 0, 0, TurnedFootprint{}};
+    for (size_t k = count_; k < records; ++k, at += other) all[k] = empty_slot(at, other);
     own_ = slots_, own_count_ = count_;
     slots_ = all, count_ = uint32_t(records);
 }
