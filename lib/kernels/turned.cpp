@@ -74,7 +74,8 @@ public:
     // m source pixels onto n footprint pixels (1..EVOREG_MAX_DIMENSION), P
     // stepping by dp (Q30, either sign) a pixel.
     SourceRow(int32_t m, int32_t n, int64_t dp)
-        : m9_(uint64_t(m) << 9), n_(n), last_(int64_t(m - 1) << 8) {
+        : m9_(uint64_t(m) << 9), narrow_(((uint64_t(1) << 63) - 1) / m9_), n_(n),
+          last_(int64_t(m - 1) << 8) {
         // |dp| m 2^9 < 2^33 2^24.
         step_ = ceil_div(dp * int64_t(m9_), n_);
     }
@@ -85,7 +86,7 @@ public:
     void start(int64_t p30) {
         const uint64_t p = uint64_t(p30), half = uint64_t(n_) << 31, n = uint64_t(n_);
         uint64_t q;
-        if (bit_length64(p) + bit_length64(m9_) <= 63) {
+        if (p <= narrow_) {
             const uint64_t num = p * m9_ + half;  // below 2^63 + 2^46
             q = num / n + (num % n != 0 ? 1u : 0u);
         } else {
@@ -104,8 +105,19 @@ public:
         return uint32_t(uq < 0 ? 0 : uq > last_ ? last_ : uq);
     }
 
+    // Narrows [*lo, *hi] (pixels from the current one) to those whose
+    // position needs no clamp and weighs two source pixels, 0 <= uq <
+    // (m - 1) 2^8: X is linear along the row, so they are one run.
+    void narrow_to_interior(int64_t *lo, int64_t *hi) const {
+        narrow_to(x_, step_, 0, last_ << 32, lo, hi);
+    }
+    int64_t position() const { return x_; }
+    int64_t step() const { return step_; }
+    void skip(int64_t pixels) { x_ += pixels * step_; }
+
 private:
     uint64_t m9_;
+    uint64_t narrow_;  // the largest P whose P m 2^9 is below 2^63
     int64_t n_, last_;
     int64_t step_ = 0, x_ = 0;
 };
@@ -114,6 +126,26 @@ private:
 Tap tap_at(uint32_t uq, int32_t m) {
     const uint32_t i0 = uq >> 8;
     return Tap{uint16_t(i0), uint8_t(i0 + 1 < uint32_t(m) ? 1 : 0), uint8_t(uq & 255u)};
+}
+
+// count pixels of a row from xs's and ys's current positions, each
+// interior on both axes (SourceRow::narrow_to_interior()): resample.h's
+// bilinear sample with both taps' second pixel, as tap_at() gives them
+// there. The walks are left at the pixel after them.
+void interior_samples(const ImageView &tmpl, SourceRow &xs, SourceRow &ys, uint8_t *out,
+                      int32_t count) {
+    int64_t x = xs.position(), y = ys.position();
+    const int64_t dx = xs.step(), dy = ys.step();
+    const size_t stride = tmpl.stride;
+    for (int32_t i = 0; i < count; ++i, x += dx, y += dy) {
+        const uint32_t ux = uint32_t(x >> 32), uy = uint32_t(y >> 32);
+        const uint8_t *r0 = tmpl.row(int32_t(uy >> 8)) + (ux >> 8), *r1 = r0 + stride;
+        const uint32_t wb = ux & 255u, wa = 256u - wb, fy = uy & 255u;
+        const uint32_t top = r0[0] * wa + r0[1] * wb, bottom = r1[0] * wa + r1[1] * wb;
+        out[i] = uint8_t((top * (256u - fy) + bottom * fy + (1u << 15)) >> 16);
+    }
+    xs.skip(count);
+    ys.skip(count);
 }
 
 // A span's sums of the scene's pixels a against the template's t (mask m:
@@ -218,10 +250,19 @@ uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t f
         xs.start(w.u + int64_t(a) * w.du_x + w.fw30);
         ys.start(w.v + int64_t(a) * w.dv_x + w.fh30);
         if (mask == nullptr) {
-            for (int32_t i = a; i < b; ++i) {
+            // The run of pixels whose taps are interior on both axes
+            // (most of them) without the clamps and tap_at()'s tests,
+            // bit for bit the pixels before and after it.
+            int64_t lo = 0, hi = int64_t(b - a) - 1;
+            xs.narrow_to_interior(&lo, &hi);
+            ys.narrow_to_interior(&lo, &hi);
+            const int32_t p = lo <= hi ? a + int32_t(lo) : b, q = lo <= hi ? a + int32_t(hi) + 1 : b;
+            for (int32_t i = a; i < p; ++i)
                 row[i] = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
-                row_mask[i] = 1;
-            }
+            interior_samples(tmpl, xs, ys, row + p, q - p);
+            for (int32_t i = q; i < b; ++i)
+                row[i] = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
+            __builtin_memset(row_mask + a, 1, size_t(b - a));
         } else {
             for (int32_t i = a; i < b; ++i) {
                 const Tap tx = tap_at(xs.next(), m), ty = tap_at(ys.next(), mh);
