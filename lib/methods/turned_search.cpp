@@ -465,74 +465,107 @@ int32_t TurnedSearch::next_size(int level, int32_t size, int32_t dir) const {
     return s < 0 || s >= sizes ? -1 : s;
 }
 
+// The poses a step of refine() or descend() evaluates around a centre:
+// the next sizes either way that differ at the level, at the corners that
+// keep the centre, the angle a step either way, and the corners a pixel
+// from those, every combination (descend()) or an axis at a time
+// (refine()). Each that a step evaluated erred at least as much as the
+// best of them, the next step's centre, so none can be better than it:
+// the next step skips them, and moves as it would have.
+struct TurnedSearch::Around {
+    int32_t sizes[3];      // smaller, the centre's, larger (-1: none)
+    int32_t cx[3], cy[3];  // their corners
+    int32_t angles[3];     // a step less, the centre's, a step more
+    bool every;
+
+    bool holds(const TurnedCandidate &q) const {
+        for (int i = 0; i < 3; ++i) {
+            if (sizes[i] < 0 || sizes[i] != q.size) continue;
+            const int32_t dx = q.x - cx[i], dy = q.y - cy[i];
+            const bool corner = dx == 0 && dy == 0, near = dx >= -1 && dx <= 1 && dy >= -1 && dy <= 1;
+            for (int t = 0; t < 3; ++t)
+                if (angles[t] == q.angle && (every || (i == 1 && t == 1) ? near : (i == 1 || t == 1) && corner))
+                    return true;
+        }
+        return false;
+    }
+};
+
+TurnedSearch::Around TurnedSearch::around(int level, const TurnedCandidate &c, bool every) const {
+    Around a;
+    const Footprint f = pyramid_->level_size(c.size, level);
+    a.sizes[0] = next_size(level, c.size, -1), a.sizes[1] = c.size, a.sizes[2] = next_size(level, c.size, 1);
+    for (int i = 0; i < 3; ++i) {
+        const Footprint g = a.sizes[i] < 0 ? f : pyramid_->level_size(a.sizes[i], level);
+        a.cx[i] = c.x + ((f.w - g.w) >> 1), a.cy[i] = c.y + ((f.h - g.h) >> 1);
+    }
+    const int32_t da = angle_step(level, c.size);
+    for (int t = 0; t < 3; ++t) a.angles[t] = within_range(int64_t(c.angle) + int64_t(t - 1) * da);
+    a.every = every;
+    return a;
+}
+
 bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
     if (!error_at(run, level, c, &c.error)) return false;
+    Around done = {{-1, -1, -1}, {}, {}, {}, false};  // the last step's poses (none yet)
     for (int step = 0; step < 2 * kClimbSteps; ++step) {
+        const Around a = around(level, c, false);
         TurnedCandidate best = c;
+        const auto consider = [&](TurnedCandidate q) {
+            if (done.holds(q)) return true;
+            if (!error_at(run, level, q, &q.error)) return false;
+            if (q.error < best.error) best = q;
+            return true;
+        };
         // The eight corners a pixel away (one turned template).
         for (int32_t n = 0; n < 9; ++n) {
             TurnedCandidate q = c;
             q.x = c.x + n % 3 - 1, q.y = c.y + n / 3 - 1;
-            if (n == 4) continue;
-            if (!error_at(run, level, q, &q.error)) return false;
-            if (q.error < best.error) best = q;
+            if (n != 4 && !consider(q)) return false;
         }
         // The next size either way that differs at this level, at the
         // corner that keeps the centre, and the angle a step either way.
-        const Footprint f = pyramid_->level_size(c.size, level);
-        for (int32_t dir = -1; dir <= 1; dir += 2) {
-            const int32_t s = next_size(level, c.size, dir);
-            if (s < 0) continue;
-            const Footprint g = pyramid_->level_size(s, level);
+        for (int i = 0; i < 3; i += 2) {
             TurnedCandidate q = c;
-            q.size = s, q.x = c.x + ((f.w - g.w) >> 1), q.y = c.y + ((f.h - g.h) >> 1);
-            if (!error_at(run, level, q, &q.error)) return false;
-            if (q.error < best.error) best = q;
+            q.size = a.sizes[i], q.x = a.cx[i], q.y = a.cy[i];
+            if (q.size >= 0 && !consider(q)) return false;
         }
-        const int32_t da = angle_step(level, c.size);
-        for (int32_t dir = -1; dir <= 1; dir += 2) {
+        for (int t = 0; t < 3; t += 2) {
             TurnedCandidate q = c;
-            q.angle = within_range(int64_t(c.angle) + int64_t(dir) * da);
-            if (q.angle == c.angle) continue;
-            if (!error_at(run, level, q, &q.error)) return false;
-            if (q.error < best.error) best = q;
+            q.angle = a.angles[t];
+            if (q.angle != c.angle && !consider(q)) return false;
         }
         if (!(best.error < c.error)) break;
-        c = best;
+        c = best, done = a;
     }
     return true;
 }
 
 bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c) {
-    if (!error_at(run, level, c, &c.error)) return false;
-    const auto size_at = [&](int32_t s) { return pyramid_->level_size(s, level); };
+    // c.error is already its error at this level (turn()'s or refine()'s).
+    Around done = {{-1, -1, -1}, {}, {}, {}, false};  // the last step's poses (none yet)
     for (int step = 0; step < kClimbSteps; ++step) {
-        const Footprint f = size_at(c.size);
-        // The next size either way that differs at this level.
-        const int32_t around[3] = {next_size(level, c.size, -1), c.size, next_size(level, c.size, 1)};
-        const int32_t da = angle_step(level, c.size);
+        const Around a = around(level, c, true);
         TurnedCandidate best = c;
-        for (const int32_t s : around) {
-            if (s < 0) continue;
-            const Footprint g = size_at(s);
-            // The corner that keeps the centre, as the descent's.
-            const int32_t cx = c.x + ((f.w - g.w) >> 1), cy = c.y + ((f.h - g.h) >> 1);
-            for (int32_t turn = -1; turn <= 1; ++turn) {
+        for (int i = 0; i < 3; ++i) {
+            if (a.sizes[i] < 0) continue;
+            for (int t = 0; t < 3; ++t) {
                 TurnedCandidate q = c;
-                q.size = s;
-                q.angle = within_range(int64_t(c.angle) + int64_t(turn) * da);
-                if (turn != 0 && q.angle == c.angle) continue;
+                q.size = a.sizes[i];
+                q.angle = a.angles[t];
+                if (t != 1 && q.angle == c.angle) continue;
                 for (int32_t dy = -1; dy <= 1; ++dy)
                     for (int32_t dx = -1; dx <= 1; ++dx) {
-                        q.x = cx + dx, q.y = cy + dy;
-                        if (s == c.size && q.angle == c.angle && q.x == c.x && q.y == c.y) continue;
+                        q.x = a.cx[i] + dx, q.y = a.cy[i] + dy;
+                        if (q.size == c.size && q.angle == c.angle && q.x == c.x && q.y == c.y) continue;
+                        if (done.holds(q)) continue;
                         if (!error_at(run, level, q, &q.error)) return false;
                         if (q.error < best.error) best = q;
                     }
             }
         }
         if (!(best.error < c.error)) break;
-        c = best;
+        c = best, done = a;
     }
     return true;
 }

@@ -128,6 +128,9 @@ private:
     // away, the next sizes, the angle a step either way).
     bool descend(Run &run, int level, TurnedCandidate &c);
     bool refine(Run &run, int level, TurnedCandidate &c);
+    // The poses a step of either evaluates around c (turned_search.cpp).
+    struct Around;
+    Around around(int level, const TurnedCandidate &c, bool every) const;
     // The next size from `size` in direction dir (-1, 1) whose footprint
     // differs at the level; -1 if none.
     int32_t next_size(int level, int32_t size, int32_t dir) const;
