@@ -105,11 +105,11 @@ public:
         return uint32_t(uq < 0 ? 0 : uq > last_ ? last_ : uq);
     }
 
-    // Narrows [*lo, *hi] (pixels from the current one) to those whose
-    // position needs no clamp and weighs two source pixels, 0 <= uq <
-    // (m - 1) 2^8: X is linear along the row, so they are one run.
-    void narrow_to_interior(int64_t *lo, int64_t *hi) const {
-        narrow_to(x_, step_, 0, last_ << 32, lo, hi);
+    // Whether the pixel `ahead` pixels from the current one has a position
+    // that needs no clamp and weighs two source pixels, 0 <= uq < (m - 1)
+    // 2^8. X is linear along the row, so those pixels are one run.
+    bool interior(int64_t ahead) const {
+        return uint64_t(x_ + ahead * step_) < uint64_t(last_) << 32;
     }
     int64_t position() const { return x_; }
     int64_t step() const { return step_; }
@@ -129,7 +129,7 @@ Tap tap_at(uint32_t uq, int32_t m) {
 }
 
 // count pixels of a row from xs's and ys's current positions, each
-// interior on both axes (SourceRow::narrow_to_interior()): resample.h's
+// interior on both axes (SourceRow::interior()): resample.h's
 // bilinear sample with both taps' second pixel, as tap_at() gives them
 // there. The walks are left at the pixel after them.
 void interior_samples(const ImageView &tmpl, SourceRow &xs, SourceRow &ys, uint8_t *out,
@@ -140,9 +140,12 @@ void interior_samples(const ImageView &tmpl, SourceRow &xs, SourceRow &ys, uint8
     for (int32_t i = 0; i < count; ++i, x += dx, y += dy) {
         const uint32_t ux = uint32_t(x >> 32), uy = uint32_t(y >> 32);
         const uint8_t *r0 = tmpl.row(int32_t(uy >> 8)) + (ux >> 8), *r1 = r0 + stride;
-        const uint32_t wb = ux & 255u, wa = 256u - wb, fy = uy & 255u;
-        const uint32_t top = r0[0] * wa + r0[1] * wb, bottom = r1[0] * wa + r1[1] * wb;
-        out[i] = uint8_t((top * (256u - fy) + bottom * fy + (1u << 15)) >> 16);
+        // p (256 - f) + q f as 256 p + f (q - p): one product a blend, the
+        // same integers.
+        const int32_t fx = int32_t(ux & 255u), fy = int32_t(uy & 255u);
+        const int32_t top = (int32_t(r0[0]) << 8) + fx * (int32_t(r0[1]) - int32_t(r0[0]));
+        const int32_t bottom = (int32_t(r1[0]) << 8) + fx * (int32_t(r1[1]) - int32_t(r1[0]));
+        out[i] = uint8_t(uint32_t((top << 8) + fy * (bottom - top) + (1 << 15)) >> 16);
     }
     xs.skip(count);
     ys.skip(count);
@@ -252,13 +255,15 @@ uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t f
         if (mask == nullptr) {
             // The run of pixels whose taps are interior on both axes
             // (most of them) without the clamps and tap_at()'s tests,
-            // bit for bit the pixels before and after it.
-            int64_t lo = 0, hi = int64_t(b - a) - 1;
-            xs.narrow_to_interior(&lo, &hi);
-            ys.narrow_to_interior(&lo, &hi);
-            const int32_t p = lo <= hi ? a + int32_t(lo) : b, q = lo <= hi ? a + int32_t(hi) + 1 : b;
-            for (int32_t i = a; i < p; ++i)
-                row[i] = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
+            // bit for bit the pixels before and after it: the run's ends
+            // found by peeling the row's (both tests are of a linear walk,
+            // so what lies between two interior pixels is interior).
+            int32_t p = a;
+            while (p < b && !(xs.interior(0) && ys.interior(0))) {
+                row[p++] = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
+            }
+            int32_t q = b;
+            while (q > p && !(xs.interior(q - 1 - p) && ys.interior(q - 1 - p))) --q;
             interior_samples(tmpl, xs, ys, row + p, q - p);
             for (int32_t i = q; i < b; ++i)
                 row[i] = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));

@@ -210,11 +210,18 @@ int32_t TurnedSearch::within_range(int64_t a) const {
 
 int TurnedSearch::same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b,
                              int level, int32_t apart) const {
+    const auto abs32 = [](int32_t v) { return v < 0 ? -v : v; };
+    const auto max32 = [](int32_t p, int32_t q) { return p > q ? p : q; };
+    // Sides within a quarter of the longer put g.w within f.w / 3 of f.w,
+    // and the centres within `apart` then put the corners within apart +
+    // f.w / 6: farther corners are another place, whatever b's size (most
+    // of a list, told apart without its footprint).
+    if (apart > 0 && (6 * int64_t(abs32(a.x - b.x)) > 6 * int64_t(apart) + f.w ||
+                      6 * int64_t(abs32(a.y - b.y)) > 6 * int64_t(apart) + f.h))
+        return 0;
     const Footprint g = pyramid_->level_size(b.size, level);
     if (apart == 0) return same_match(f, a.x, a.y, g, b.x, b.y) ? 2 : 0;
     // Centres (doubled) within `apart` pixels, sides within a quarter.
-    const auto abs32 = [](int32_t v) { return v < 0 ? -v : v; };
-    const auto max32 = [](int32_t p, int32_t q) { return p > q ? p : q; };
     if (!(abs32((2 * a.x + f.w) - (2 * b.x + g.w)) <= 2 * apart &&
           abs32((2 * a.y + f.h) - (2 * b.y + g.h)) <= 2 * apart &&
           4 * abs32(f.w - g.w) <= max32(f.w, g.w) && 4 * abs32(f.h - g.h) <= max32(f.h, g.h)))
