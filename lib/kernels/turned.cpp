@@ -49,15 +49,22 @@ void narrow_to(int64_t t, int64_t d, int64_t lo_limit, int64_t hi_limit, int64_t
     if (b < *hi) *hi = b;
 }
 
-// The columns i in [0, n) of a row starting at (u, v) whose pixels lie
-// inside the turned footprint (the half-open test of turned.h), exactly:
-// [*i0, *i1), empty when *i0 >= *i1.
-void row_span(const Walk &w, int64_t u, int64_t v, int32_t n, int32_t *i0, int32_t *i1) {
+// The pixels k in [0, n) of a line of pixels from (u, v), (du, dv) apart,
+// whose centres lie inside the turned footprint (the half-open test of
+// turned.h), exactly: [*k0, *k1), empty when *k0 >= *k1 (one run: the
+// footprint is convex).
+void line_span(const Walk &w, int64_t u, int64_t v, int64_t du, int64_t dv, int32_t n, int32_t *k0,
+               int32_t *k1) {
     int64_t lo = 0, hi = n - 1;
-    narrow_to(u, w.du_x, -w.fw30, w.fw30, &lo, &hi);
-    narrow_to(v, w.dv_x, -w.fh30, w.fh30, &lo, &hi);
-    *i0 = int32_t(lo);
-    *i1 = hi < lo ? int32_t(lo) : int32_t(hi + 1);
+    narrow_to(u, du, -w.fw30, w.fw30, &lo, &hi);
+    narrow_to(v, dv, -w.fh30, w.fh30, &lo, &hi);
+    *k0 = int32_t(lo);
+    *k1 = hi < lo ? int32_t(lo) : int32_t(hi + 1);
+}
+
+// A row's span: its columns [*i0, *i1) inside, the row starting at (u, v).
+void row_span(const Walk &w, int64_t u, int64_t v, int32_t n, int32_t *i0, int32_t *i1) {
+    line_span(w, u, v, w.du_x, w.dv_x, n, i0, i1);
 }
 
 
@@ -214,23 +221,31 @@ void add_turned(FootprintSums &s, const ImageView &scene, const TurnedFootprint 
 TurnedBox turned_box(int32_t fw, int32_t fh, Turn t) {
     // The turned rectangle's half extents in half pixels, rounded up, and
     // the columns and rows they can reach (one more each way), then the
-    // least box of the pixels inside.
+    // least box of the pixels inside: its first and last rows and columns
+    // with a pixel inside, a line or two from those ends (the rectangle
+    // reaches them within a pixel).
     const int64_t ac = t.cos < 0 ? -int64_t(t.cos) : t.cos, as = t.sin < 0 ? -int64_t(t.sin) : t.sin;
     const int64_t one = int64_t(1) << 30;
     const int64_t ex = (ac * fw + as * fh + one - 1) >> 30, ey = (as * fw + ac * fh + one - 1) >> 30;
     const int32_t i0 = int32_t((fw - 1 - ex) / 2 - 1), i1 = int32_t((fw - 1 + ex) / 2 + 1);
     const int32_t j0 = int32_t((fh - 1 - ey) / 2 - 1), j1 = int32_t((fh - 1 + ey) / 2 + 1);
-    int32_t lo_i = i1 + 1, hi_i = i0 - 1, lo_j = j1 + 1, hi_j = j0 - 1;
-    Walk w = walk_from(fw, fh, t, i0, j0);
-    for (int32_t j = j0; j <= j1; ++j, w.u += w.du_y, w.v += w.dv_y) {
+    const Walk w = walk_from(fw, fh, t, i0, j0);
+    const auto row_has = [&](int32_t j) {
         int32_t a, b;
-        row_span(w, w.u, w.v, i1 - i0 + 1, &a, &b);
-        if (a >= b) continue;
-        if (i0 + a < lo_i) lo_i = i0 + a;
-        if (i0 + b - 1 > hi_i) hi_i = i0 + b - 1;
-        if (j < lo_j) lo_j = j;
-        hi_j = j;
-    }
+        row_span(w, w.u + (j - j0) * w.du_y, w.v + (j - j0) * w.dv_y, i1 - i0 + 1, &a, &b);
+        return a < b;
+    };
+    const auto column_has = [&](int32_t i) {
+        int32_t a, b;
+        line_span(w, w.u + (i - i0) * w.du_x, w.v + (i - i0) * w.dv_x, w.du_y, w.dv_y, j1 - j0 + 1, &a, &b);
+        return a < b;
+    };
+    // The centre's pixel lies inside at every angle: none of these passes it.
+    int32_t lo_j = j0, hi_j = j1, lo_i = i0, hi_i = i1;
+    while (lo_j < j1 && !row_has(lo_j)) ++lo_j;
+    while (hi_j > lo_j && !row_has(hi_j)) --hi_j;
+    while (lo_i < i1 && !column_has(lo_i)) ++lo_i;
+    while (hi_i > lo_i && !column_has(hi_i)) --hi_i;
     return TurnedBox{lo_i, lo_j, hi_i - lo_i + 1, hi_j - lo_j + 1};
 }
 
