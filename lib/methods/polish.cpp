@@ -112,7 +112,8 @@ bool coupled_turns(const ImageProblem &im, const int32_t bounds[4], int32_t *x, 
 
 }  // namespace
 
-bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, bool coupled) {
+bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, bool coupled,
+                   bool *best_stays) {
     const Problem &p = run.problem();
     if (p.images == nullptr || p.images->scales == nullptr || p.images->scale_count == 0)
         return true;
@@ -121,6 +122,7 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, 
     const int32_t bounds[4] = {real_round(p.lower[0]), real_round(p.lower[1]), real_round(p.upper[0]),
                                real_round(p.upper[1])};
     const uint32_t n = start_count < kPolished ? start_count : kPolished;
+    bool first_stays = false;
     for (uint32_t k = 0; k < n; ++k) {
         real *start = starts + k * kMaxDim;
         int32_t x = real_round(start[0]), y = real_round(start[1]);
@@ -133,6 +135,9 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, 
         };
         const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) { return eval_at(qx, qy, qs, angle, v); };
         bool coupled_tried = !coupled;  // coupled_turns() stayed (or not asked)
+        // A first start the last polish left where it stays: its cheap moves
+        // and its descent would evaluate the same poses and stay again.
+        bool stays = k == 0 && best_stays != nullptr && *best_stays;
         // The best start walks until it stays (a turned one at most
         // kBestRounds); the others, which serve the verdict as rivals, a
         // few steps.
@@ -144,35 +149,42 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, 
                            footprint_of(im.tmpl.width, im.tmpl.height, starts[2]),
                            real_round(starts[0]), real_round(starts[1])))
                 break;
-            SizeWindow w;
-            window_from_table(im.scales, im.scale_count, scale, &w);
-            // A turned start's cheap moves first; only where none is
-            // better, a step of the descent over positions and sizes (a
-            // hundred or so evaluations).
-            if (turned) {
-                bool moved = false;
-                if (!near_turns(run, im, bounds, w, &x, &y, &scale, &angle, &fx, &moved)) return false;
-                if (moved) continue;
+            if (!stays) {
+                SizeWindow w;
+                window_from_table(im.scales, im.scale_count, scale, &w);
+                // A turned start's cheap moves first; only where none is
+                // better, a step of the descent over positions and sizes (a
+                // hundred or so evaluations).
+                if (turned) {
+                    bool moved = false;
+                    if (!near_turns(run, im, bounds, w, &x, &y, &scale, &angle, &fx, &moved)) return false;
+                    if (moved) continue;
+                }
+                // The best start walks wide steps; the others narrow ones.
+                if (k > 0) w.shifted = kShiftedSteps;
+                const Step st = descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
+                if (st == Step::kStopped) return false;
+                if (st != Step::kStayed) continue;
             }
-            // The best start walks wide steps; the others narrow ones.
-            if (k > 0) w.shifted = kShiftedSteps;
-            const Step st = descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
-            if (st == Step::kStopped) return false;
-            if (st == Step::kStayed) {
-                bool moved = false;
-                if (turned && k == 0 && !coupled_tried &&
-                    !coupled_turns(im, bounds, &x, &y, &scale, &angle, &fx, &moved, eval_at))
-                    return false;
-                coupled_tried = !moved;
-                if (!moved) break;
-            }
+            // It stays: the coupled moves once, walking on if they gain.
+            bool moved = false;
+            if (turned && k == 0 && !coupled_tried &&
+                !coupled_turns(im, bounds, &x, &y, &scale, &angle, &fx, &moved, eval_at))
+                return false;
+            coupled_tried = !moved;
+            stays = !moved;
+            if (!moved) break;
         }
+        if (k == 0) first_stays = stays;
         start[0] = real_from_int(x);
         start[1] = real_from_int(y);
         start[2] = scale;
         if (turned) start[kAngle] = angle;
         values[k] = fx;
     }
+    // The first start stays first unless another now errs less.
+    for (uint32_t k = 1; k < n && first_stays; ++k) first_stays = !(values[k] < values[0]);
+    if (best_stays != nullptr) *best_stays = first_stays;
     sort_starts(starts, values, n);
     return true;
 }

@@ -24,7 +24,12 @@ namespace evoreg {
 // better: about 500 evaluations each time, so a caller asks it where no
 // decision on the starts is still to come (a budgeted run spends them
 // there, not before).
-bool polish_starts(Run &run, real *starts, value *values, uint32_t count, bool coupled = false);
+// With best_stays (not nullptr): on entry, whether the first start is
+// known to stay under the cheap moves and the descent (the last polish
+// left it there), so that its walk begins with what follows them; on
+// return, whether the first start after the sort stays so.
+bool polish_starts(Run &run, real *starts, value *values, uint32_t count, bool coupled = false,
+                   bool *best_stays = nullptr);
 
 // The first n starts sorted best first (a polished start may have overtaken
 // another; equal values keep their order).

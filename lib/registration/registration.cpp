@@ -329,12 +329,13 @@ bool Registration::turned_starts(Run &run) {
     return true;
 }
 
-bool Registration::polish_turned(Run &run, bool coupled) {
+bool Registration::polish_turned(Run &run, bool coupled, bool *best_stays) {
     // Best first, polished; then a Nelder-Mead simplex from the best (its
     // five vertices follow a valley the polish's moves, an axis or a turn
     // at a time, would stall in), polished again where it gained.
     sort_starts(starts_, start_values_, start_count_);
-    if (start_count_ == 0 || !polish_lent(run, start_count_, coupled)) return false;
+    *best_stays = false;
+    if (start_count_ == 0 || !polish_lent(run, start_count_, coupled, best_stays)) return false;
     const Problem &p = run.problem();
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, starts_[2]);
     real step[kMaxDim], tolerance[kMaxDim];
@@ -349,16 +350,17 @@ bool Registration::polish_turned(Run &run, bool coupled) {
     if (!(run.best_f() < start_values_[0])) return true;
     for (int d = 0; d < p.dim; ++d) starts_[d] = run.best_x()[d];
     start_values_[0] = run.best_f();
-    return polish_lent(run, 1, coupled);
+    *best_stays = false;
+    return polish_lent(run, 1, coupled, best_stays);
 }
 
-bool Registration::polish_lent(Run &run, uint32_t count, bool coupled) {
+bool Registration::polish_lent(Run &run, uint32_t count, bool coupled, bool *best_stays) {
     // The turned search's scratch, free between its runs, as more slots
     // for the turned templates the polish asks for (TurnedRoom::lend()).
     size_t bytes = 0;
     uint8_t *scratch = use_pyramid_ ? turned_search_.scratch(&bytes) : nullptr;
     if (scratch != nullptr) turned_.lend(scratch, bytes);
-    const bool ok = polish_starts(run, starts_, start_values_, count, coupled);
+    const bool ok = polish_starts(run, starts_, start_values_, count, coupled, best_stays);
     turned_.give_back();
     return ok;
 }
@@ -386,11 +388,12 @@ void Registration::preprocess_turned(Run &run) {
     // moves (polish.h) on the turned search's starts, and on the unturned
     // ones only after clear_best() has judged them.
     start_count_ = 0;
-    bool ok = small_turns() ? unturned_starts(run) && polish_turned(run, false) : true;
+    bool stays = false;  // the best start stays under the polish's moves
+    bool ok = small_turns() ? unturned_starts(run) && polish_turned(run, false, &stays) : true;
     if (ok && (!small_turns() || !clear_best()))
-        ok = turned_starts(run) && polish_turned(run, true);
+        ok = turned_starts(run) && polish_turned(run, true, &stays);
     else if (ok)
-        ok = polish_lent(run, 1, true);
+        ok = polish_lent(run, 1, true, &stays);
     if (!ok || start_count_ == 0) return;
     run.set_starts(starts_, start_count_);
     const MethodSpec &spec = *method_spec(cfg_.method);

@@ -97,11 +97,12 @@ private:
     real *start_at(int32_t x, int32_t y, int32_t size);
     bool turned_starts(Run &run);
     // The starts sorted and polished over the angle too, then a simplex
-    // from the best; false if the run stopped.
-    bool polish_turned(Run &run, bool coupled);
+    // from the best; false if the run stopped. *best_stays: whether the best
+    // start as left stays under the polish's moves (polish_starts()).
+    bool polish_turned(Run &run, bool coupled, bool *best_stays);
     // polish_starts() on the first count starts, the turned room lent the
-    // turned search's scratch meanwhile.
-    bool polish_lent(Run &run, uint32_t count, bool coupled);
+    // turned search's scratch meanwhile; best_stays as polish_starts()'.
+    bool polish_lent(Run &run, uint32_t count, bool coupled, bool *best_stays);
     // Whether the best start scores as reliable and clear of the best start
     // well separated from it (the verdict's score and rival rules).
     bool clear_best();
