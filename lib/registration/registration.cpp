@@ -65,6 +65,10 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
       objective_(scene_, tmpl_, 0, terms_, cache_),
       coarse_objective_(scene_, tmpl_, 1, terms_, cache_),
       cfg_(cfg) {
+    if constexpr (kRotationBuilt) {
+        new (&turned_, Placement{}) TurnedRoom();
+        new (&turned_search_, Placement{}) TurnedSearch();
+    }
     problem_.dim = 3;
     problem_.lower[0] = real_from_int(cfg.x_min);
     problem_.upper[0] = real_from_int(cfg.x_max);

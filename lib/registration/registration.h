@@ -158,14 +158,21 @@ private:
     Problem coarse_problem_;
     ImageProblem images_;
     const ImageView *mask() const { return kMaskBuilt && mask_.pixels != nullptr ? &mask_ : nullptr; }
-    // A turned footprint's pixels and mask (with rotation: turns()).
-    TurnedRoom turned_;
+    // A turned footprint's pixels and mask (with rotation: turns()). It and
+    // the turned search are constructed in a build with rotation alone
+    // (variant members: a build without never uses them, and their initial
+    // values would be all the constructor's code of them).
+    union {
+        TurnedRoom turned_;
+    };
     bool turns_ = false;
     // Whether this run turns its footprint: a constant false in a build
     // without rotation, so that none of its code is linked.
     bool turning() const { return kRotationBuilt && turns_; }
     PyramidSearch pyramid_;
-    TurnedSearch turned_search_;
+    union {
+        TurnedSearch turned_search_;
+    };
     bool use_pyramid_ = false;
     // The first start_count_ are set: the constructor need not clear them.
     real starts_[EVOREG_MAX_CANDIDATES * kMaxDim];
