@@ -78,8 +78,9 @@ PORT_ENUM_genetic := EVOREG_METHOD_GENETIC
 PORT_ENUM_swarm := EVOREG_METHOD_SWARM
 PORT_OBJECTIVE = $(if $(filter %-zncc,$(1)),EVOREG_OBJECTIVE_ZNCC,EVOREG_OBJECTIVE_SSD)
 # The sources that name a method or objective set, or ask the run's
-# objective (whose code an SSD-only build leaves out).
-PORT_SET_SOURCES := $(shell grep -lE 'EVOREG_METHODS|method_built|default_method|objective_built|default_objective|objective_in_build|zero_mean|Error::|kMaskBuilt|masked|kRotationBuilt|kMaskedSumsBuilt|turns' $(LIB_SOURCES))
+# objective (whose code an SSD-only build leaves out), or read a
+# footprint's mask rows (mask_row(): none without masks and rotation).
+PORT_SET_SOURCES := $(shell grep -lE 'EVOREG_METHODS|method_built|default_method|objective_built|default_objective|objective_in_build|zero_mean|Error::|kMaskBuilt|masked|kRotationBuilt|kMaskedSumsBuilt|turns|mask_row' $(LIB_SOURCES))
 PORT_LINK = $(PORT_CXX) -mcpu=$(1) $(PORT_FLAGS) -nostdlib -T port/target/cm.ld -Wl,--gc-sections
 
 # $(1): core, $(2): method
