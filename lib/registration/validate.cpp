@@ -57,6 +57,15 @@ bool row_holds(const Field &field) {
     }
 }
 
+// Whether the row of the field at this offset is checked: in a build
+// without rotation the angles' are not, for check_config() refuses any
+// range but [0, 0] there, with the status the rows give (EVOREG_ERR_CONFIG,
+// as does every row after them and every check between).
+constexpr bool row_checked(size_t offset) {
+    return kRotationBuilt ||
+           (offset != offsetof(evoreg_config, angle_min) && offset != offsetof(evoreg_config, angle_max));
+}
+
 // Every row, in the table's order: EVOREG_ERR_BUDGET for the budget, else
 // EVOREG_ERR_CONFIG.
 evoreg_status check_limits(const evoreg_config &c) {
@@ -67,7 +76,8 @@ evoreg_status check_limits(const evoreg_config &c) {
             static constexpr double low() { return lo; }                                     \
             static constexpr double high() { return hi; }                                    \
         };                                                                                   \
-        if (row_read<method, flags, method_built(method)>(c, pyramid) &&                     \
+        if (row_checked(offsetof(evoreg_config, field)) &&                                   \
+            row_read<method, flags, method_built(method)>(c, pyramid) &&                     \
             !row_holds<kind, flags, Ends>(c.field))                                          \
             return offsetof(evoreg_config, field) == offsetof(evoreg_config, budget)         \
                        ? EVOREG_ERR_BUDGET                                                   \
@@ -209,8 +219,9 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (!objective_in_build(enum_value(cfg->objective))) return EVOREG_ERR_CONFIG;
     // Rotation: a range, in a build that has it, for a method that searches
     // the angle, with neither a proof nor the grid (their walks are of
-    // unturned footprints).
-    if (R(cfg->angle_min) > R(cfg->angle_max)) return EVOREG_ERR_CONFIG;
+    // unturned footprints). Without it, any range but [0, 0] (check_limits()
+    // has not read the angles); one that is not a range is not [0, 0].
+    if (kRotationBuilt && R(cfg->angle_min) > R(cfg->angle_max)) return EVOREG_ERR_CONFIG;
     if (asks_rotation(*cfg) &&
         (!kRotationBuilt || !spec->turns || wants_proof(*cfg) || (grid_method_built() && uses_grid(*cfg))))
         return EVOREG_ERR_CONFIG;

@@ -5,7 +5,9 @@
 //    the integration guide does (config_init, workspace_size, register).
 //    `make port-test` runs it: the method registers a small scene, every
 //    other method is refused with EVOREG_ERR_METHOD, and a template mask
-//    (the library is built without it) with EVOREG_ERR_CONFIG.
+//    or an angle range other than [0, 0] (the library is built without
+//    either) with EVOREG_ERR_CONFIG; the result's angle is 0 and its centre
+//    the footprint's.
 //  - PROBE_ALL, linked with the whole library: every entry point of the
 //    header is called, with the method read at run time, so nothing the
 //    library can do is left out (built, not run).
@@ -93,6 +95,12 @@ int main(int, char **) {
         semihost_write(", ");
         write_int(r.pose.y);
         semihost_write(")");
+        // Without rotation too: angle 0, the unturned footprint's centre.
+        if (r.angle != 0 || r.centre_x != (2 * r.pose.x + r.fw) * (EVOREG_REAL(1) / 2) ||
+            r.centre_y != (2 * r.pose.y + r.fh) * (EVOREG_REAL(1) / 2)) {
+            semihost_write("; the result's angle or centre wrong");
+            failed = 1;
+        }
     }
     // Every other method is outside the set, refused.
     for (int m = 0; m < EVOREG_METHOD_COUNT_; ++m) {
@@ -122,7 +130,21 @@ int main(int, char **) {
         semihost_write("; a mask not refused");
         failed = 1;
     }
-    semihost_write(failed ? "\n" : "; the 5 others refused (EVOREG_ERR_METHOD), a mask too (EVOREG_ERR_CONFIG)\n");
+    // Built without rotation (-DEVOREG_ROTATION=0): any angle range but
+    // [0, 0] refused, within the header's limits or not, a range or not.
+    c.mask = evoreg_image{nullptr, 0, 0, 0};
+    const evoreg_real ranges[][2] = {{0, EVOREG_REAL(10)}, {EVOREG_REAL(-10), EVOREG_REAL(-10)},
+                                     {EVOREG_REAL(10), 0}, {EVOREG_REAL(-200), 0}};
+    for (const auto &range : ranges) {
+        c.angle_min = range[0], c.angle_max = range[1];
+        if (evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &need) != EVOREG_ERR_CONFIG) {
+            semihost_write("; an angle range not refused");
+            failed = 1;
+        }
+    }
+    semihost_write(failed ? "\n"
+                          : "; the 5 others refused (EVOREG_ERR_METHOD), a mask and angle ranges too "
+                            "(EVOREG_ERR_CONFIG)\n");
     return failed;
 }
 #endif
