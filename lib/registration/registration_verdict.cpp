@@ -100,7 +100,10 @@ bool Registration::rises_beyond(int32_t x, int32_t y, Footprint f, value error,
 
 // The verdict's fields at their "nothing known" values; false (and the
 // error the worst) if no pose was evaluated, nothing fitting the budget.
-bool Registration::verdict_begins(const Run &run, evoreg_result *r) const {
+// Inlined, as it was before the turned verdict shared it: a firmware
+// without rotation has no call of it but judge()'s.
+__attribute__((always_inline)) inline bool Registration::verdict_begins(const Run &run,
+                                                                        evoreg_result *r) const {
     r->score = real_to_api(real(0));
     r->rival_score = real_to_api(real(-1));
     r->settled = 0;
