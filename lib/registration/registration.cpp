@@ -21,6 +21,12 @@ ImageView mask_of(const evoreg_config &cfg) {
     return masks_pixels(cfg) ? view_of(cfg.mask) : ImageView{nullptr, 0, 0, 0};
 }
 
+// The centre of a footprint's side from its corner, as the API gives it
+// (out of line: one copy for both axes).
+__attribute__((noinline)) evoreg_real centre_of(int32_t corner, int32_t side) {
+    return real_to_api(real_half_of(2 * int64_t(corner) + side));
+}
+
 }  // namespace
 
 // Tight for a build with every objective; a build without the zero-mean
@@ -246,8 +252,8 @@ evoreg_real Registration::api_angle_of(const real *x) const {
 void Registration::set_turn(const real *x, evoreg_result *r) const {
     // x nullptr: a further match of evoreg_register_all(), unturned.
     r->angle = api_angle_of(x);
-    r->centre_x = real_to_api(real_half_of(2 * int64_t(r->pose.x) + r->fw));
-    r->centre_y = real_to_api(real_half_of(2 * int64_t(r->pose.y) + r->fh));
+    r->centre_x = centre_of(r->pose.x, r->fw);
+    r->centre_y = centre_of(r->pose.y, r->fh);
 }
 
 size_t Registration::result_bytes() const {
