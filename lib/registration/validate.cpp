@@ -62,8 +62,8 @@ bool row_holds(const Field &field) {
 // range but [0, 0] there, with the status the rows give (EVOREG_ERR_CONFIG,
 // as does every row after them and every check between).
 constexpr bool row_checked(size_t offset) {
-    return kRotationBuilt ||
-           (offset != offsetof(evoreg_config, angle_min) && offset != offsetof(evoreg_config, angle_max));
+    return kRotationBuilt || (offset != offsetof(evoreg_config, angle_min) &&
+                              offset != offsetof(evoreg_config, angle_max));
 }
 
 // Every row, in the table's order: EVOREG_ERR_BUDGET for the budget, else

@@ -133,18 +133,22 @@ int main(int, char **) {
     // Built without rotation (-DEVOREG_ROTATION=0): any angle range but
     // [0, 0] refused, within the header's limits or not, a range or not.
     c.mask = evoreg_image{nullptr, 0, 0, 0};
-    const evoreg_real ranges[][2] = {{0, EVOREG_REAL(10)}, {EVOREG_REAL(-10), EVOREG_REAL(-10)},
-                                     {EVOREG_REAL(10), 0}, {EVOREG_REAL(-200), 0}};
+    const evoreg_real ranges[][2] = {{0, EVOREG_REAL(10)},
+                                     {EVOREG_REAL(-10), EVOREG_REAL(-10)},
+                                     {EVOREG_REAL(10), 0},
+                                     {EVOREG_REAL(-200), 0}};
     for (const auto &range : ranges) {
         c.angle_min = range[0], c.angle_max = range[1];
-        if (evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &need) != EVOREG_ERR_CONFIG) {
+        if (evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &need) !=
+            EVOREG_ERR_CONFIG) {
             semihost_write("; an angle range not refused");
             failed = 1;
         }
     }
-    semihost_write(failed ? "\n"
-                          : "; the 5 others refused (EVOREG_ERR_METHOD), a mask and angle ranges too "
-                            "(EVOREG_ERR_CONFIG)\n");
+    semihost_write(failed
+                       ? "\n"
+                       : "; the 5 others refused (EVOREG_ERR_METHOD), a mask and angle ranges too "
+                         "(EVOREG_ERR_CONFIG)\n");
     return failed;
 }
 #endif
