@@ -97,7 +97,9 @@ void refine_starts(Run &run, const evoreg_simplex_config &cfg) {
         const real *x = p.starts + s * kMaxDim;
         real step[kMaxDim];
         for (int d = 0; d < p.dim; ++d)
-            step[d] = p.discrete[d] ? real(2) : p.unit[d] != real(0) ? real(2) * p.unit[d] : x[d] * real(0.02);
+            step[d] = p.discrete[d]                            ? real(2)
+                      : kRotationBuilt && p.unit[d] != real(0) ? real(2) * p.unit[d]
+                                                               : x[d] * real(0.02);
         if (s > 0) ++run.restarts;
         if (!nm.start(x, step)) return;
         while (!nm.converged(tolerance))

@@ -46,10 +46,11 @@ void Run::snap(const real *x, real *out) {
 }
 
 void axis_tolerances(const Problem &p, real on_discrete, real on_continuous, real *out) {
+    // Only the angle has a unit: none is read in a build without rotation.
     for (int d = 0; d < p.dim; ++d)
-        out[d] = p.discrete[d] ? on_discrete
-                 : p.unit[d] != real(0) ? p.unit[d] * on_discrete * real(0.5)
-                                        : on_continuous;
+        out[d] = p.discrete[d]                            ? on_discrete
+                 : kRotationBuilt && p.unit[d] != real(0) ? p.unit[d] * on_discrete * real(0.5)
+                                                          : on_continuous;
 }
 
 bool Run::refuse() {
