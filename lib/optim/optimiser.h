@@ -28,6 +28,20 @@ namespace evoreg {
 constexpr int kMaxDim = 4;
 constexpr int kAngle = 3;
 
+// Problem::unit, an axis's own step for each axis. Only the angle has one:
+// a build without rotation reads none (kRotationBuilt guards each reader)
+// and leaves them unset, so that the problems it makes carry no stores of
+// them; with rotation they start at 0.
+struct AxisUnits {
+    real of[kMaxDim];
+    AxisUnits() {
+        if constexpr (kRotationBuilt)
+            for (real &u : of) u = real(0);
+    }
+    real &operator[](int d) { return of[d]; }
+    const real &operator[](int d) const { return of[d]; }
+};
+
 // The images behind a registration Problem, for the methods that search
 // them directly (the exact exhaustive's lower bound, the pyramid search).
 // Coordinates are the Problem's: x, y, s.
@@ -56,8 +70,9 @@ struct Problem {
     // A continuous axis's own step (the angle's: the turn that moves the
     // footprint's rim a pixel), which the methods scale their steps and
     // tolerances by; 0 (the scale's): steps in proportion to the
-    // coordinate, tolerances as the method's settings give them.
-    real unit[kMaxDim] = {};
+    // coordinate, tolerances as the method's settings give them (unset and
+    // unread without rotation: AxisUnits).
+    AxisUnits unit;
     value (*f)(void *ctx, const real *x);
     // Optional: true if f is known to be equal at two snapped points, so
     // that a method may skip the second (NULL: never).
