@@ -97,6 +97,7 @@ extern "C" {
 #define evoreg_stop_string evoreg_q16_stop_string
 #define evoreg_swarm_set_preset evoreg_q16_swarm_set_preset
 #define evoreg_config_init evoreg_q16_config_init
+#define evoreg_budget evoreg_q16_budget
 #define evoreg_workspace_size evoreg_q16_workspace_size
 #define evoreg_evaluate evoreg_q16_evaluate
 #define evoreg_evaluate_turned evoreg_q16_evaluate_turned
@@ -581,17 +582,19 @@ typedef struct evoreg_config {
      * [0, 30000]. Default 1000. */
     evoreg_real penalty;
 
-    /* Most objective evaluations a registration may use, >= 1. Default 1000.
-     * With a pixel_budget (the default), it bounds the work outside
-     * evaluations too (coarse evaluations, the pyramid's levels, the
-     * exhaustive's bounds) to 2^24 + budget * 2 * scene_w * scene_h units:
-     * its pixel comparisons, and 128 for each step of it (a coarse
-     * evaluation, a row of bounds); with pixel_budget 0, as in the paper,
-     * it counts evaluations only. Every method stops when it is spent
-     * (stop = EVOREG_STOP_BUDGET). What the methods use: see README,
-     * Measured; auto with an angle range spends all of 1000 in most runs
-     * (its four-parameter polish), and finds more with 2000 (README,
-     * Turned templates). */
+    /* Most objective evaluations a registration may use, or 0 (the
+     * default) for the library's choice, evoreg_budget(): EVOREG_BUDGET
+     * (1000, the paper's) without an angle range, EVOREG_TURNED_BUDGET
+     * (4000) with one, whose four-parameter polish the paper's budget cuts
+     * short in most runs (README, Turned templates). (0 was refused with
+     * EVOREG_ERR_BUDGET before; no budget is refused now.) With a
+     * pixel_budget (the default), it bounds the work outside evaluations
+     * too (coarse evaluations, the pyramid's levels, the exhaustive's
+     * bounds) to 2^24 + budget * 2 * scene_w * scene_h units: its pixel
+     * comparisons, and 128 for each step of it (a coarse evaluation, a row
+     * of bounds); with pixel_budget 0, as in the paper, it counts
+     * evaluations only. Every method stops when it is spent (stop =
+     * EVOREG_STOP_BUDGET). What the methods use: see README, Measured. */
     uint32_t budget;
 
     /* Seed of the run's random number generator (PCG32): equal seeds and
@@ -750,6 +753,18 @@ typedef struct evoreg_config {
  * footprint is larger than the scene. */
 EVOREG_API evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
                                  int32_t tmpl_w, int32_t tmpl_h);
+
+/* The library's choices of cfg.budget 0: the paper's budget for the
+ * three-parameter search, and one for a search over the angle too, which
+ * 2 of the 1,290 turned runs of the README's benchmarks reach. */
+#define EVOREG_BUDGET 1000u
+#define EVOREG_TURNED_BUDGET 4000u
+
+/* The evaluation budget a registration with this config uses: cfg.budget,
+ * or where it is 0 the library's choice (EVOREG_TURNED_BUDGET with an
+ * angle range other than [0, 0], else EVOREG_BUDGET). 0 if cfg is NULL or
+ * its size field is not one this library takes. */
+EVOREG_API uint32_t evoreg_budget(const evoreg_config *cfg);
 
 /* ---- Workspace ---------------------------------------------------------- */
 
@@ -1148,7 +1163,8 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
 #define EVOREG_CONFIG_SIZE_MIN (offsetof(evoreg_config, pixel_budget) + sizeof(uint64_t))
 
 /* The range of every numeric config field that EVOREG_ERR_CONFIG guards (and
- * the budget, EVOREG_ERR_BUDGET), as validation applies it: the library's
+ * the budget, EVOREG_ERR_BUDGET, whose row now refuses no value), as
+ * validation applies it: the library's
  * one check of them expands this table (evoreg_config's field comments say
  * the same; a test checks each row against the library, at and beyond both
  * ends):
@@ -1158,7 +1174,7 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * EVOREG_LIMIT_CLOSED, or any of
  *   EVOREG_LIMIT_OPEN_LO / _OPEN_HI  that end excluded;
  *   EVOREG_LIMIT_OR_ZERO  0 accepted as well (genetic.population's: derive
- *                         it from the budget);
+ *                         it from the budget; the budget's: the library's);
  *   EVOREG_LIMIT_EVERY    read by every method (`method` is one of them);
  *   EVOREG_LIMIT_PYRAMID  read by whatever runs the pyramid search (auto,
  *                         or a method with EVOREG_PREPROCESS_PYRAMID).
@@ -1179,7 +1195,8 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
 #define EVOREG_LIMIT_PYRAMID 16
 #define EVOREG_CONFIG_LIMITS(X)                                                              \
     X(penalty, EVOREG_METHOD_AUTO, EVOREG_LIMIT_REAL, 0, 30000, EVOREG_LIMIT_EVERY)           \
-    X(budget, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 4294967295.0, EVOREG_LIMIT_EVERY)      \
+    X(budget, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 4294967295.0,                           \
+      EVOREG_LIMIT_EVERY | EVOREG_LIMIT_OR_ZERO)                                              \
     X(cache_slots, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, 1024, EVOREG_LIMIT_EVERY)         \
     X(pyramid.min_side, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 4, 64, EVOREG_LIMIT_PYRAMID)      \
     X(pyramid.candidates, EVOREG_METHOD_AUTO, EVOREG_LIMIT_INT, 1, EVOREG_MAX_CANDIDATES,      \

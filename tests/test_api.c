@@ -132,7 +132,7 @@ static void config_defaults(void **state) {
     assert_int_equal(c.swarm.random_factors, 1);
     assert_int_equal(evoreg_swarm_set_preset(&c.swarm, (evoreg_swarm_preset)9), EVOREG_ERR_CONFIG);
     assert_int_equal(evoreg_swarm_set_preset(NULL, EVOREG_SWARM_PAPER), EVOREG_ERR_NULL);
-    assert_int_equal(c.budget, 1000);
+    assert_int_equal(c.budget, 0); /* the library's: 1000 without an angle range */
     assert_real_near(c.penalty, 1000.0, 0.0);
     assert_real_near(c.s_min, 8.0 / 138.0, 1e-7);      /* short side 8 px */
     assert_real_near(c.s_max, 256.0 / 170.0, 1e-6);    /* fits the scene */
@@ -298,7 +298,7 @@ static void bad_configs(void **state) {
 #ifndef EVOREG_FIXED_POINT /* no NaN or infinity in Q16.16 */
     EXPECT(c.penalty = INFINITY, EVOREG_ERR_CONFIG);
 #endif
-    EXPECT(c.budget = 0, EVOREG_ERR_BUDGET);
+    /* (budget 0 is the library's choice: zero_budget_is_the_librarys_choice) */
     EXPECT(c.cache_slots = 0, EVOREG_ERR_CONFIG);
     EXPECT(c.cache_slots = 100000, EVOREG_ERR_CONFIG);
     /* The exhaustive's own settings, checked for it only. */
@@ -874,6 +874,51 @@ static test_image quarter_turned(const test_image *t) {
     return out;
 }
 
+/* Budget 0, evoreg_config_init()'s: the library's choice (evoreg_budget()),
+ * EVOREG_BUDGET for the three-parameter search and EVOREG_TURNED_BUDGET
+ * with an angle range, each run bit for bit the run with that budget
+ * given; the turned run uses more than the paper's budget, so that the
+ * choice is not the paper's for it. */
+static void zero_budget_is_the_librarys_choice(void **state) {
+    (void)state;
+    test_image scene = image_load("astronaut.png");
+    test_image upright = paper_template(&scene.view);
+    test_image turned = quarter_turned(&upright);
+    evoreg_config c;
+    assert_ok(evoreg_config_init(&c, 256, 256, upright.view.width, upright.view.height));
+    assert_int_equal(c.budget, 0);
+    assert_int_equal(evoreg_budget(&c), EVOREG_BUDGET);
+    evoreg_config given = c;
+    given.budget = EVOREG_BUDGET;
+    evoreg_result chosen = register_ok(&scene.view, &upright.view, &c);
+    evoreg_result explicit_ = register_ok(&scene.view, &upright.view, &given);
+    assert_same_result(&chosen, &explicit_);
+
+    assert_ok(evoreg_config_init(&c, 256, 256, turned.view.width, turned.view.height));
+    c.angle_min = EVOREG_REAL(-180.0), c.angle_max = EVOREG_REAL(180.0);
+    assert_int_equal(evoreg_budget(&c), EVOREG_TURNED_BUDGET);
+    given = c;
+    given.budget = EVOREG_TURNED_BUDGET;
+    chosen = register_ok(&scene.view, &turned.view, &c);
+    explicit_ = register_ok(&scene.view, &turned.view, &given);
+    assert_same_result(&chosen, &explicit_);
+    assert_true(chosen.evaluations > EVOREG_BUDGET);
+    given.budget = EVOREG_BUDGET;
+    const evoreg_result paper = register_ok(&scene.view, &turned.view, &given);
+    assert_true(paper.evaluations <= EVOREG_BUDGET);
+
+    /* A budget given is the budget; no config, or one of a size this
+     * library does not take, has none. */
+    c.budget = 7;
+    assert_int_equal(evoreg_budget(&c), 7);
+    assert_int_equal(evoreg_budget(NULL), 0);
+    c.size = 3;
+    assert_int_equal(evoreg_budget(&c), 0);
+    image_free(&turned);
+    image_free(&upright);
+    image_free(&scene);
+}
+
 /* The progress says the best pose's angle: in a turned run the best so far
  * at the angle evoreg_evaluate_turned() gives its error at, ending on the
  * result's turn (+90 degrees); every method that turns, and a fixed angle
@@ -1014,6 +1059,7 @@ int main(void) {
         cmocka_unit_test_setup_teardown(overlapping_workspace_is_refused, setup, teardown),
         cmocka_unit_test(verdict_thresholds_in_the_builds_numbers),
         cmocka_unit_test(progress_carries_the_best_angle),
+        cmocka_unit_test(zero_budget_is_the_librarys_choice),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

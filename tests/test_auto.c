@@ -50,7 +50,7 @@ static void finds_resized_crops(void **state) {
                            abs_diff(r.fw, w) <= 1 && abs_diff(r.fh, h) <= 1;
             found += ok;
             reliable_found += ok && r.reliable;
-            assert_true(r.evaluations <= c.budget);
+            assert_true(r.evaluations <= evoreg_budget(&c));
             assert_true(r.pixel_comparisons <= c.pixel_budget);
             image_free(&tmpl);
         }

@@ -71,7 +71,7 @@ static void pixel_budget_bounds_every_method(void **state) {
                     const evoreg_result r = counted(&scene.view, tmpl, &c, &pixels);
                     assert_true(pixels <= r.pixel_comparisons);
                     if (c.pixel_budget != 0) assert_true(r.pixel_comparisons <= c.pixel_budget);
-                    assert_true(r.evaluations <= c.budget);
+                    assert_true(r.evaluations <= evoreg_budget(&c));
                     assert_true(r.preprocess_pixel_comparisons <= r.pixel_comparisons);
                     if (r.stop == EVOREG_STOP_PIXEL_BUDGET) {
                         ++stopped_by_pixels;

@@ -129,6 +129,12 @@ void tail_past_the_size_is_the_defaults(void **) {
         memset(&out, 0, sizeof out);
         config_over_defaults(&caller, size, sw, sh, tw, th, &out);
         const evoreg_config ds = defaults_for(d, size);
+        // What the copy holds: the caller's bytes over the defaults, and a
+        // budget of 0 (the defaults' where the size ends before it) the
+        // library's choice for the copy's angle range (validate.h).
+        evoreg_config expect = ds;
+        memcpy(&expect, &caller, size);
+        expect.budget = budget_of(expect);
         size_t nonzero_defaults_past = 0;
         bool field_start = false;
         for (const Field &f : kFields) {
@@ -138,7 +144,9 @@ void tail_past_the_size_is_the_defaults(void **) {
                 // a pointer).
                 const size_t mask_at = offsetof(evoreg_config, mask), mask_end = mask_at + sizeof(evoreg_image);
                 const bool callers = b < size && !(b >= mask_at && b < mask_end && size < mask_end);
-                const unsigned char want = callers ? cb[b] : bytes_of(ds)[b];
+                const bool budget = b >= offsetof(evoreg_config, budget) &&
+                                    b < offsetof(evoreg_config, budget) + sizeof expect.budget;
+                const unsigned char want = budget ? bytes_of(expect)[b] : callers ? cb[b] : bytes_of(ds)[b];
                 if (bytes_of(out)[b] != want)
                     fail_msg("size %zu: byte %zu of %s is 0x%02x, not 0x%02x", size, b - f.offset,
                              f.name, bytes_of(out)[b], want);

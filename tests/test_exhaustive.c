@@ -704,7 +704,7 @@ static void budget_is_respected(void **state) {
     const uint64_t for_bounds = coarse > floor ? (coarse - floor + pass - 1) / pass : 0;
     const uint32_t least =
         full.evaluations > for_bounds ? full.evaluations : (uint32_t)for_bounds;
-    assert_true(least < cfg.budget);
+    assert_true(least < evoreg_budget(&cfg));
     const uint32_t budgets[] = {1, 2, 3, 10, least - 1, least, least + 1};
     for (size_t k = 0; k < sizeof budgets / sizeof budgets[0]; ++k) {
         cfg.budget = budgets[k];

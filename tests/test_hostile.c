@@ -172,7 +172,7 @@ static void check_result(const evoreg_config *c, const evoreg_result *r, const c
     int32_t stop;
     memcpy(&stop, &r->stop, sizeof stop);
     CHECK(stop >= EVOREG_STOP_BUDGET && stop <= EVOREG_STOP_PIXEL_BUDGET, what);
-    CHECK(r->evaluations <= c->budget, what);
+    CHECK(r->evaluations <= evoreg_budget(c), what);
     if (c->pixel_budget != 0) CHECK(r->pixel_comparisons <= c->pixel_budget, what);
     if (r->evaluations == 0) {
         /* Why: no_evaluation_only_by_pixels_or_callback. */
@@ -1002,7 +1002,7 @@ static int on_progress(void *user, const evoreg_progress *p) {
     watch *w = user;
     ++w->calls;
     /* What it is shown is within the budget of the config passed in. */
-    if (p == NULL || p->evaluations > w->saved.budget) {
+    if (p == NULL || p->evaluations > evoreg_budget(&w->saved)) {
         w->calls = UINT32_MAX;
         return 1;
     }

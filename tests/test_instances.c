@@ -179,7 +179,7 @@ static void finds_every_copy(void **state) {
         const evoreg_result single = register_ok(&p.scene.view, &p.tmpl.view, &c);
         assert_identical(&results[0], &single);
         for (uint32_t i = 0; i < count; ++i) {
-            assert_true(results[i].evaluations <= c.budget);
+            assert_true(results[i].evaluations <= evoreg_budget(&c));
             assert_true(results[i].pixel_comparisons <= c.pixel_budget);
             assert_true(results[i].score >= c.min_score);
             assert_true(i < 2 || !(results[i].error < results[i - 1].error));
@@ -233,7 +233,7 @@ static void grows_parts_into_their_copies(void **state) {
             snprintf(what, sizeof what, "scene %d (%s)", which, ssd ? "SSD" : "ZNCC");
             assert_copies_found(&p, &c, 4, results, count, what);
             for (uint32_t i = 0; i < count; ++i) {
-                assert_true(results[i].evaluations <= c.budget);
+                assert_true(results[i].evaluations <= evoreg_budget(&c));
                 assert_true(results[i].pixel_comparisons <= c.pixel_budget);
                 assert_true(i < 2 || !(results[i].error < results[i - 1].error));
             }

@@ -43,7 +43,7 @@ static int successes(const char *image, evoreg_config c) {
     for (uint64_t seed = 1; seed <= 50; ++seed) {
         c.seed = seed;
         const evoreg_result r = register_ok(&scene.view, &tmpl.view, &c);
-        assert_true(r.evaluations <= c.budget);
+        assert_true(r.evaluations <= evoreg_budget(&c));
         float d;
         assert_ok(evoreg_distance(170, 138, r.pose, truth, &d));
         ok += d < 1.0f;
@@ -109,7 +109,7 @@ static void simplex_reports_preprocessing(void **state) {
     assert_int_equal(r.preprocess_evaluations, 64 * 64 * 14);
     assert_true(r.preprocess_pixel_comparisons > 0);
     assert_true(r.pixel_comparisons > r.preprocess_pixel_comparisons);
-    assert_true(r.evaluations <= c.budget);
+    assert_true(r.evaluations <= evoreg_budget(&c));
     assert_true(r.restarts <= c.simplex.starts - 1);
     image_free(&tmpl);
     image_free(&scene);

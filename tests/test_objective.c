@@ -324,7 +324,7 @@ static void registers_far_along_the_scene(void **state) {
     assert_int_equal(r.pose.x, 10000);
     assert_int_equal(r.pose.y, 10);
     assert_int_equal(r.fw, 20);
-    assert_true(r.evaluations < cfg.budget);
+    assert_true(r.evaluations < evoreg_budget(&cfg));
     assert_int_equal(r.saturated, 0);
     free(px);
     image_free(&scene);

@@ -629,7 +629,7 @@ static void bench_configs_are_the_papers(void **state) {
     const evoreg_config r = make("simplex", PREPROCESS_DEFAULT, &none, DEFAULTS_LIBRARY, &sv, &tv);
     assert_int_equal(r.preprocess, lib.preprocess);
     assert_true(r.pixel_budget == lib.pixel_budget);
-    assert_int_equal(r.budget, lib.budget);
+    assert_int_equal(r.budget, evoreg_budget(&lib)); /* the library's choice, made explicit */
     const evoreg_config e = make("exhaustive", PREPROCESS_DEFAULT, &none, DEFAULTS_LIBRARY, &sv, &tv);
     assert_int_equal(e.budget, UINT32_MAX);
     assert_true(e.pixel_budget == 0);

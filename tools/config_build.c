@@ -135,6 +135,10 @@ static evoreg_status build(const variant *v, int preprocess, const config_option
     if (given(o, OPT_POPULATION)) cfg->genetic.population = (uint32_t)o->value[OPT_POPULATION];
     if (given(o, OPT_SWARM_SIZE)) cfg->swarm.size = (uint32_t)o->value[OPT_SWARM_SIZE];
     if (given(o, OPT_STARTS)) cfg->simplex.starts = (uint32_t)o->value[OPT_STARTS];
+    /* Without --budget the library's choice (evoreg_budget(): 1000, 4000
+     * with --angles), made explicit: what the tool prints and what the grid
+     * is fitted to are the budget the run uses. */
+    cfg->budget = evoreg_budget(cfg);
     fit_grid(cfg, scene, tmpl);
     return EVOREG_OK;
 }

@@ -61,7 +61,7 @@ bool config_defaults(int32_t scene_w, int32_t scene_h, int32_t tmpl_w, int32_t t
     c.y_min = 0;
     c.y_max = scene_h - smallest.h;
     c.penalty = real_to_api(real(1000));
-    c.budget = 1000;
+    c.budget = 0;  // the library's: evoreg_budget()
     c.seed = 1;
     c.cache_slots = 4;
     // Each built method's own settings, from its file, in method order;
@@ -217,6 +217,16 @@ evoreg_status evoreg_config_init(evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (!config_defaults(scene_w, scene_h, tmpl_w, tmpl_h, &c)) return EVOREG_ERR_NO_FIT;
     *cfg = c;
     return EVOREG_OK;
+}
+
+uint32_t evoreg_budget(const evoreg_config *cfg) {
+    // The caller's bytes over zeros: a config from a header without the
+    // angle range has none.
+    uint32_t size;
+    if (config_size(cfg, &size) != EVOREG_OK) return 0;
+    evoreg_config c = {};
+    __builtin_memcpy(&c, cfg, size);
+    return budget_of(c);
 }
 
 evoreg_status evoreg_swarm_set_preset(evoreg_swarm_config *swarm, evoreg_swarm_preset preset) {

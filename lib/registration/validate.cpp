@@ -151,21 +151,23 @@ void config_over_defaults(const evoreg_config *cfg, size_t size, int32_t scene_w
     // A size that ends inside the mask would leave part of a pointer the
     // caller's: none unless the caller's holds the whole of it.
     if (size < offsetof(evoreg_config, mask) + sizeof c.mask) c.mask = no_mask;
+    // Budget 0: the library's, once here, so that every reader of the copy
+    // (the run, the methods' sizes, the coarse work's allowance) sees it.
+    c.budget = budget_of(c);
     *out = c;
 }
 
-namespace {
+uint32_t budget_of(const evoreg_config &cfg) {
+    if (cfg.budget != 0) return cfg.budget;
+    return asks_rotation(cfg) ? EVOREG_TURNED_BUDGET : EVOREG_BUDGET;
+}
 
-// The caller's size field, if this library takes it (evoreg.h, the ABI
-// rule).
 evoreg_status config_size(const evoreg_config *cfg, uint32_t *size) {
     if (cfg == nullptr) return EVOREG_ERR_NULL;
     __builtin_memcpy(size, &cfg->size, sizeof *size);
     if (*size < EVOREG_CONFIG_SIZE_MIN || *size > sizeof(evoreg_config)) return EVOREG_ERR_CONFIG_SIZE;
     return EVOREG_OK;
 }
-
-}  // namespace
 
 evoreg_status copy_config(const evoreg_config *cfg, int32_t scene_w, int32_t scene_h,
                           int32_t tmpl_w, int32_t tmpl_h, evoreg_config *out) {

@@ -54,6 +54,15 @@ evoreg_status copy_config(const evoreg_config *cfg, int32_t scene_w, int32_t sce
 evoreg_status copy_config(const evoreg_config *cfg, const evoreg_image *scene,
                           const evoreg_image *tmpl, evoreg_config *out);
 
+// The caller's size field, if this library takes it (evoreg.h, the ABI
+// rule): EVOREG_ERR_NULL, EVOREG_ERR_CONFIG_SIZE or EVOREG_OK.
+evoreg_status config_size(const evoreg_config *cfg, uint32_t *size);
+
+// The evaluation budget a run of cfg uses (evoreg_budget()): its own, or
+// for 0 the library's choice, EVOREG_TURNED_BUDGET with an angle range,
+// else EVOREG_BUDGET. The copy above has it in its budget.
+uint32_t budget_of(const evoreg_config &cfg);
+
 // The copy itself, for any size up to sizeof(evoreg_config) and valid image
 // sizes: *out is config_defaults() for them with the first `size` bytes of
 // *cfg over it.

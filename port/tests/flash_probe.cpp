@@ -179,6 +179,7 @@ int main(int, char **) {
     sum += evoreg_layout("evoreg_config", probe_input ? "budget" : nullptr, &offset, &size);
     sum += evoreg_config_init(&c, kSceneW, kSceneH, kTmplW, kTmplH);
     c.method = method;
+    sum += evoreg_budget(&c);
     sum += evoreg_swarm_set_preset(&c.swarm, static_cast<evoreg_swarm_preset>(probe_input & 1));
     sum += evoreg_workspace_size(&c, kSceneW, kSceneH, kTmplW, kTmplH, &size);
     sum += evoreg_evaluate(&scene, &tmpl, &c, evoreg_pose{1, 2, EVOREG_REAL(0.5)}, workspace,

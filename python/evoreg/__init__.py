@@ -299,7 +299,7 @@ class Run:
     """What a run was given and took, beside what it found: the parts of
     `evoreg register`'s text that a Result's other fields do not tell."""
     preprocess: str                  # the pre-processing that ran: "pyramid", "grid", "none"
-    budget: int                      # most evaluations at full resolution (cfg.budget)
+    budget: int                      # most evaluations at full resolution (evoreg_budget())
     pixel_budget: int                # most pixel comparisons, 0 none (cfg.pixel_budget)
     angles: Tuple[float, float]      # the turns searched, degrees (cfg.angle_min, angle_max)
     mask: str                        # "none", "alpha" (the template's), "array" (mask=)
@@ -884,9 +884,9 @@ def register(scene: ImageLike, template: ImageLike, method: str = "auto", *,
     two finite numbers in that order and range raises TypeError or
     ValueError before the library is called. With rotation the library
     refuses (evoreg.Error ERR_CONFIG) the exhaustive method, certify and
-    the simplex's grid pre-processing; a turned run spends all of the
-    default budget (1000) in most cases, and budget=2000 finds more
-    (README, Turned templates). config: any other field of
+    the simplex's grid pre-processing; the default budget (None: the
+    library's, evoreg_budget()) is 4000 evaluations with rotation, 1000
+    without (README, Turned templates). config: any other field of
     evoreg_config by its C name, e.g. {"swarm.inertia": 0.7,
     "cache_slots": 8} (enum fields take names too). Unset values keep
     evoreg_config_init()'s defaults for the images' sizes.
@@ -998,7 +998,8 @@ def _run(scene: Any, template: Any, method: Any, preprocess: Any, scale_min: Any
     _check(st, name)
     method_name = _METHOD_BY_NUMBER.get(cfg.method, str(cfg.method))
     objective_name = _OBJECTIVE_BY_NUMBER.get(cfg.objective, str(cfg.objective))
-    run = Run(preprocess=_preprocess_run(cfg.method, cfg.preprocess), budget=cfg.budget,
+    run = Run(preprocess=_preprocess_run(cfg.method, cfg.preprocess),
+              budget=_LIB.evoreg_budget(ctypes.byref(cfg)),
               pixel_budget=cfg.pixel_budget, angles=(cfg.angle_min, cfg.angle_max),
               mask=mask_source, certify=bool(cfg.certify), workspace=size,
               workspace_limit=cfg.workspace_limit)

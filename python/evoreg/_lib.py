@@ -316,6 +316,7 @@ def load(path: Optional[str] = None,
     _prototype(lib, "evoreg_swarm_set_preset", st, [P(SwarmConfig), ctypes.c_int])
     _prototype(lib, "evoreg_method_info", st, [c_enum, P(MethodTraits)])
     _prototype(lib, "evoreg_config_init", st, [P(Config), i32, i32, i32, i32])
+    _prototype(lib, "evoreg_budget", ctypes.c_uint32, [P(Config)])
     _prototype(lib, "evoreg_workspace_size", st, [P(Config), i32, i32, i32, i32, P(sz)])
     _prototype(lib, "evoreg_evaluate", st,
                [P(Image), P(Image), P(Config), Pose, ctypes.c_void_p, sz, P(Evaluation)])

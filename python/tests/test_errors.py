@@ -156,7 +156,6 @@ def test_method_specific_config_out_of_range():
 
 def test_other_statuses():
     scene, tmpl = scene_and_template()
-    expect_error(evoreg.ERR_BUDGET, evoreg.register, scene, tmpl, budget=0)
     expect_error(evoreg.ERR_SCALE, evoreg.register, scene, tmpl, scale_min=1.0, scale_max=0.5)
     expect_error(evoreg.ERR_SCALE, evoreg.register, scene, tmpl, scale_min=-1.0)
     expect_error(evoreg.ERR_BOUNDS, evoreg.register, scene, tmpl,

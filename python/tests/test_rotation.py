@@ -96,6 +96,18 @@ def test_the_default_is_no_rotation():
     assert (cfg.angle_min, cfg.angle_max) == (0.0, 0.0)
 
 
+def test_the_default_budget_is_the_librarys_choice():
+    # budget None leaves evoreg_config_init()'s 0, the library's choice
+    # (evoreg_budget()): the paper's 1000 unturned, 4000 with an angle
+    # range; a budget given is the budget.
+    assert config_of().budget == 0
+    scene, tmpl = images()
+    assert evoreg.register(scene, tmpl).run.budget == 1000
+    assert evoreg.register(scene, tmpl, angles=(-10, 10)).run.budget == 4000
+    assert evoreg.register(scene, tmpl, angles=(-10, 10), budget=50).run.budget == 50
+    assert evoreg.register(scene, tmpl, budget=0).run.budget == 1000
+
+
 @pytest.mark.parametrize("angles, expected", [
     ((-180, 180), (-180.0, 180.0)),
     ([-12.5, 30], (-12.5, 30.0)),
