@@ -137,7 +137,7 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, 
         bool coupled_tried = !coupled;  // coupled_turns() stayed (or not asked)
         // A first start the last polish left where it stays: its cheap moves
         // and its descent would evaluate the same poses and stay again.
-        bool stays = k == 0 && best_stays != nullptr && *best_stays;
+        bool stays = turned && k == 0 && best_stays != nullptr && *best_stays;
         // The best start walks until it stays (a turned one at most
         // kBestRounds); the others, which serve the verdict as rivals, a
         // few steps.
@@ -172,8 +172,11 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, 
                 !coupled_turns(im, bounds, &x, &y, &scale, &angle, &fx, &moved, eval_at))
                 return false;
             coupled_tried = !moved;
-            stays = !moved;
-            if (!moved) break;
+            if (!moved) {
+                stays = turned;  // (only a turned polish is asked)
+                break;
+            }
+            stays = false;
         }
         if (k == 0) first_stays = stays;
         start[0] = real_from_int(x);
@@ -183,8 +186,10 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, 
         values[k] = fx;
     }
     // The first start stays first unless another now errs less.
-    for (uint32_t k = 1; k < n && first_stays; ++k) first_stays = !(values[k] < values[0]);
-    if (best_stays != nullptr) *best_stays = first_stays;
+    if (best_stays != nullptr) {
+        for (uint32_t k = 1; k < n && first_stays; ++k) first_stays = !(values[k] < values[0]);
+        *best_stays = first_stays;
+    }
     sort_starts(starts, values, n);
     return true;
 }

@@ -159,7 +159,8 @@ void config_over_defaults(const evoreg_config *cfg, size_t size, int32_t scene_w
 
 uint32_t budget_of(const evoreg_config &cfg) {
     if (cfg.budget != 0) return cfg.budget;
-    return asks_rotation(cfg) ? EVOREG_TURNED_BUDGET : EVOREG_BUDGET;
+    // (A build without rotation refuses an angle range: its budget is moot.)
+    return kRotationBuilt && asks_rotation(cfg) ? EVOREG_TURNED_BUDGET : EVOREG_BUDGET;
 }
 
 evoreg_status config_size(const evoreg_config *cfg, uint32_t *size) {
