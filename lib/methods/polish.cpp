@@ -77,9 +77,10 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
     return true;
 }
 
-// Where the best turned start stays: the angle half and a quarter of the
-// rim's pixel turn either way, each with a step of the descent over
-// positions and sizes at that angle, the best taken if better than *fx.
+// Where the best turned start stays: the angle a half, a quarter and the
+// whole of the rim's pixel turn either way (the whole one, as near_turns()
+// tries it alone), each with a step of the descent over positions and
+// sizes at that angle, the best taken if better than *fx.
 // An axis at a time (near_turns()) and the descent at a fixed angle both
 // stay where the size and the angle are off together: a footprint grown at
 // the wrong angle moves its far ends off the pattern, one turned at the
@@ -88,7 +89,7 @@ template <class Eval>
 bool coupled_turns(const ImageProblem &im, const int32_t bounds[4], int32_t *x, int32_t *y,
                    real *scale, real *angle, value *fx, bool *moved, Eval &&eval_at) {
     const real unit = rim_turn(footprint_of(im.tmpl.width, im.tmpl.height, *scale));
-    const real turns[4] = {unit * real(0.5), -(unit * real(0.5)), unit * real(0.25), -(unit * real(0.25))};
+    const real turns[6] = {unit * real(0.5), -(unit * real(0.5)), unit * real(0.25), -(unit * real(0.25)), unit, -unit};
     int32_t bx = *x, by = *y;
     real bs = *scale, ba = *angle;
     value bv = *fx;

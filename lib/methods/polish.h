@@ -19,9 +19,9 @@ namespace evoreg {
 // (the turn that moves the footprint's rim a pixel, half of it, a quarter),
 // and takes the descent's step only where none of them is better. With
 // `coupled`, where the best turned start stays it also tries the angle and
-// the size together (a turn of a half and a quarter of that step either
-// way, each with the descent's step at it), walking on where one is
-// better: about 500 evaluations each time, so a caller asks it where no
+// the size together (a turn of a half, a quarter and the whole of that
+// step either way, each with the descent's step at it), walking on where
+// one is better: about 700 evaluations each time, so a caller asks it where no
 // decision on the starts is still to come (a budgeted run spends them
 // there, not before).
 // With best_stays (not nullptr): on entry, whether the first start is
