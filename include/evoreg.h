@@ -666,7 +666,11 @@ typedef struct evoreg_config {
      * and lower bounds, pruning from the result; a better pose it meets
      * becomes the result): the result's certified field. The workspace then
      * holds the exhaustive's scratch too (EVOREG_EXHAUSTIVE_BYTES of its
-     * cover). 0 (the default): no proof. Read by every method but the
+     * cover). With rotation the proof is the exhaustive's turned walk
+     * (angle_min, angle_max): over every size, every angle of its grid and
+     * every position, from the result, which it proves no worse than any
+     * of those poses (the grid's angles, not the continuous angle;
+     * EVOREG_EXHAUSTIVE_TURNED_BYTES of scratch). 0 (the default): no proof. Read by every method but the
      * exhaustive, which proves its answer whatever this says; a library
      * built without the exhaustive (EVOREG_METHODS) has no proof and
      * refuses 1 with EVOREG_ERR_CONFIG. */
@@ -734,9 +738,22 @@ typedef struct evoreg_config {
      * four dimensions; the simplex, annealing, genetic and swarm methods
      * search the angle as a fourth continuous coordinate (the simplex five
      * vertices). The result's angle, centre_x and centre_y say where it is.
-     * Not built yet with rotation, and refused with EVOREG_ERR_CONFIG: the
-     * exhaustive method and certify (their walk and bounds are of unturned
-     * footprints), the simplex's grid pre-processing. evoreg_register_all()
+     * The exhaustive method (and certify) walks a grid of angles: for each
+     * footprint size f, lo + k step while <= hi, and hi (unless hi - lo is
+     * a full turn), step = max(1, floor(3754936 / diagonal)) in Q16.16
+     * degrees (the turn that moves the rim, half the diagonal from the
+     * centre, at most half a pixel; lo, hi the range's ends in Q16.16), so
+     * its proof covers those angles, not the continuous angle. Its
+     * incumbent is auto's turned search and polish (run first, as auto's
+     * pre-processing; their pose may lie off the grid), and the result is
+     * the least (error, walk order: size, angle, y, x) of the grid's poses,
+     * unless that incumbent's error is strictly lower. The SSD objective
+     * without a mask prunes by block bounds of each turned footprint;
+     * with ZNCC or a mask every pose of the grid is evaluated. Its scratch
+     * is EVOREG_EXHAUSTIVE_TURNED_BYTES. The cost grows with the angles
+     * (about 570 for a 64 px footprint over [-180, 180]): README, Rotation.
+     * Refused with rotation (EVOREG_ERR_CONFIG): the simplex's grid
+     * pre-processing. evoreg_register_all()
      * with rotation returns its first match alone. A library compiled with
      * EVOREG_ROTATION defined 0 (a firmware that never turns its template)
      * refuses any range but [0, 0] with EVOREG_ERR_CONFIG. A config from a
@@ -1031,7 +1048,10 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  *            tmpl_w, tmpl_h, preprocess_factor)   (the box-filtered images)
  *   pre-processing NONE: 0
  *   own: genetic: EVOREG_POPULATION_BYTES(P)   swarm: EVOREG_POPULATION_BYTES(size)
- *        exhaustive: EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) (below)
+ *        exhaustive: EVOREG_EXHAUSTIVE_BYTES(cover_w, cover_h) (below); with
+ *          rotation EVOREG_EXHAUSTIVE_TURNED_BYTES(scene_w, scene_h, fw_max,
+ *          fh_max) instead, and the auto method's pyramid and turned
+ *          search (its incumbent), as auto's
  *        others: 0
  *   with rotation (an angle range other than [0, 0]): plus
  *        EVOREG_TURNED_BYTES(fw_max, fh_max) (a turned footprint's pixels
@@ -1126,6 +1146,18 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  *   EVOREG_EXHAUSTIVE_ZNCC_BYTES(cover_w, cover_h), the same covers */
 #define EVOREG_EXHAUSTIVE_ZNCC_BYTES(cover_w, cover_h) \
     (EVOREG_ROUND_UP_((size_t)((cover_w) + 1) * (size_t)((cover_h) + 1) * 8u) + 672u)
+/* With rotation (an angle range other than [0, 0]), the turned walk's
+ * instead, whatever the objective: the whole scene's integral image, one
+ * turned footprint of the largest size (EVOREG_TURNED_BYTES) and its
+ * blocks (16 bytes each, fewer than a third of the largest box's pixels):
+ *   EVOREG_EXHAUSTIVE_TURNED_BYTES(scene_w, scene_h, fw_max, fh_max) */
+#define EVOREG_TURNED_BOX_(fw, fh)                                                  \
+    (((size_t)(fw) + (size_t)(fh)) * ((size_t)(fw) + (size_t)(fh)) / 2u +            \
+     3u * ((size_t)(fw) + (size_t)(fh)) + 9u)
+#define EVOREG_EXHAUSTIVE_TURNED_BYTES(scene_w, scene_h, fw_max, fh_max)                \
+    (EVOREG_ROUND_UP_((size_t)((scene_w) + 1) * (size_t)((scene_h) + 1) * 4u) +          \
+     EVOREG_TURNED_BYTES(fw_max, fh_max) +                                                \
+     EVOREG_ROUND_UP_(16u * (EVOREG_TURNED_BOX_(fw_max, fh_max) / 3u + 3u)))
 /* The registration's own state (its images, settings, the pyramid's and the
  * candidates' records), placed at the workspace's start rather than on the
  * stack, so that a firmware's stack need not hold it: a bound of the

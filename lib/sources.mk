@@ -33,6 +33,7 @@ LIB_SOURCES := \
 	lib/methods/pyramid_search.cpp \
 	lib/methods/simplex.cpp \
 	lib/methods/swarm.cpp \
+	lib/methods/turned_proof.cpp \
 	lib/methods/turned_search.cpp \
 	lib/registration/registration.cpp \
 	lib/registration/registration_instances.cpp \

@@ -350,6 +350,7 @@ typedef struct options {
     int certify;          /* --certify: cfg.certify = 1 */
     int angles_set;       /* --angles MIN,MAX */
     double angle_min, angle_max;
+    double scale_window;  /* --scale-window F; 0: the config's scale range */
     const char *csv;
     int verbose;
     const char *data;
@@ -359,6 +360,7 @@ typedef struct options {
     "usage: bench_user [--cases N] [--seed N] [--method NAME] [--budget N] [--pixel-budget N] " \
     "[--workspace-limit BYTES] [--candidates N] " \
     "[--group G[,G...]] [--change C] [--objective O] [--occlude F] [--angles MIN,MAX] " \
+    "[--scale-window F] " \
     "[--stereo-spread D] " \
     "[--check-misses] " \
     "[--skip-masked-check] [--certify] [--csv FILE] [--data DIR] [-v]"
@@ -397,6 +399,8 @@ static void help_exit(void) {
            "  --angles MIN,MAX  cfg.angle_min, angle_max (degrees) of every group (default:\n"
            "                    rotated, rotated-kinds -180,180; rotated-small -10,10; the\n"
            "                    others 0,0)\n"
+           "  --scale-window F  cfg.s_min, s_max = the true scale times 1 - F, 1 + F\n"
+           "                    (0 < F < 1; default: the config's range)\n"
            "  --check-misses    run the exhaustive method on each failed case of the groups\n"
            "                    that crop (user, small, kinds, kinds-native, whole,\n"
            "                    occlusion, occlusion-kinds; with the run's objective and mask);\n"
@@ -478,6 +482,12 @@ static void parse_options(int argc, char **argv, options *o) {
             stereo_spread = strtod(v, &end);
             if (end == v || *end != '\0' || !(stereo_spread >= 0 && stereo_spread <= 63))
                 usage_exit("--stereo-spread takes pixels D, 0 <= D <= 63");
+            ++i;
+        } else if (strcmp(a, "--scale-window") == 0) {
+            char *end = NULL;
+            o->scale_window = strtod(v, &end);
+            if (end == v || *end != '\0' || !(o->scale_window > 0 && o->scale_window < 1))
+                usage_exit("--scale-window takes F, 0 < F < 1");
             ++i;
         } else if (strcmp(a, "--angles") == 0) {
             char *end = NULL, *end2 = NULL;
@@ -867,6 +877,11 @@ static evoreg_status make_config(const options *o, const bench_case *c, evoreg_c
     if (c->turned) cfg->angle_min = EVOREG_REAL(c->angle_lo), cfg->angle_max = EVOREG_REAL(c->angle_hi);
     if (o->angles_set)
         cfg->angle_min = EVOREG_REAL(o->angle_min), cfg->angle_max = EVOREG_REAL(o->angle_max);
+    if (o->scale_window > 0) {
+        const double truth = (double)c->cw / c->tmpl.w;
+        cfg->s_min = EVOREG_REAL(truth * (1 - o->scale_window));
+        cfg->s_max = EVOREG_REAL(truth * (1 + o->scale_window));
+    }
     return EVOREG_OK;
 }
 

@@ -792,15 +792,15 @@ static void fields_at_their_ranges(void **state) {
         EDGE(meth, c.s_min = real_down(EVOREG_REAL(0.0)), EVOREG_ERR_SCALE);
         EDGE(meth, c.s_max = HUGE_REAL, MUST_FAIL); /* too large, or too many exhaustive steps */
         /* Angles: min <= max (not in the table); a range but [0, 0] only
-         * where the method turns (not the exhaustive, not the grid), never
-         * with certify. */
-        const int turns = meth != EVOREG_METHOD_EXHAUSTIVE && meth != GRID_SIMPLEX;
+         * where the method turns (not the grid), with certify too (the
+         * exhaustive's turned walk proves it). */
+        const int turns = meth != GRID_SIMPLEX;
         EDGE(meth, c.angle_min = EVOREG_REAL(10.0); c.angle_max = EVOREG_REAL(-10.0), EVOREG_ERR_CONFIG);
         EDGE(meth, c.angle_min = EVOREG_REAL(-180.0); c.angle_max = EVOREG_REAL(180.0),
              turns ? MUST_OK : EVOREG_ERR_CONFIG);
         EDGE(meth, c.angle_min = c.angle_max = EVOREG_REAL(30.0), turns ? MUST_OK : EVOREG_ERR_CONFIG);
         EDGE(meth, c.angle_min = EVOREG_REAL(-5.0); c.angle_max = EVOREG_REAL(5.0); c.certify = 1,
-             EVOREG_ERR_CONFIG);
+             turns ? MUST_OK : EVOREG_ERR_CONFIG);
         EDGE(meth, c.angle_min = c.angle_max = EVOREG_REAL(0.0), MUST_OK);
         /* Not in the table, any value: the pixel budget and the seed. */
         EDGE(meth, c.pixel_budget = 0, MUST_OK);

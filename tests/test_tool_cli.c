@@ -2322,27 +2322,25 @@ static void turned_cases_are_found(void **state) {
 /* What the library does not turn yet is refused before any work, naming
  * --angles (or --preprocess grid, the one option that, left out, lets the
  * run turn) and the way out; batch reports it as each pair's bad input. */
-static void unturned_methods_refuse_angles(void **state) {
+static void only_the_grid_refuses_angles(void **state) {
     (void)state;
     static const refusal cases[] = {
-        {"register data/camera.png data/coins.png --method exhaustive --angles -10,10", "register",
-         "--angles: the library does not turn the footprint with the exhaustive method (its walk "
-         "is of unturned footprints); give another --method, or no --angles"},
-        {"register data/camera.png data/coins.png --certify --angles -10,10", "register",
-         "--angles: the library does not turn the footprint with --certify (its bounds are of "
-         "unturned footprints); give no --certify, or no --angles"},
         {"register data/camera.png data/coins.png --method simplex --preprocess grid --angles 0,5",
          "register", "--preprocess grid: the library does not turn the footprint with the "
          "simplex's coarse grid; give --preprocess pyramid or none, or no --angles"},
     };
     assert_refusals(cases, sizeof cases / sizeof cases[0]);
-    assert_int_equal(run("batch data/camera.png data/coins.png --method exhaustive --angles -1,1"), 2);
-    assert_non_null(strstr(out, "data/camera.png data/coins.png: bad input: --angles: the library "
-                                "does not turn the footprint with the exhaustive method"));
-    /* The methods that turn run. */
+    /* The methods that turn run, the exhaustive and --certify among them
+     * (here stopped by the budget before their walk). */
     assert_int_equal(run("register data/camera.png data/coins.png --method swarm --preprocess none "
                          "--angles -10,10 --accept-unreliable --budget 100"), 0);
     assert_non_null(strstr(out, "swarm (none, objective zncc, angles -10,10): "));
+    assert_int_equal(run("register data/camera.png data/coins.png --method exhaustive --angles -10,10 "
+                         "--accept-unreliable --budget 1"), 0);
+    assert_non_null(strstr(out, "exhaustive (none, objective zncc, angles -10,10): "));
+    assert_int_equal(run("register data/camera.png data/coins.png --certify --angles -10,10 "
+                         "--accept-unreliable --budget 1"), 0);
+    assert_non_null(strstr(out, "proof: not finished within the budget"));
 }
 
 int main(int argc, char **argv) {
@@ -2392,7 +2390,7 @@ int main(int argc, char **argv) {
         cmocka_unit_test(angles_in_every_output),
         cmocka_unit_test(synth_angle_is_the_truth),
         cmocka_unit_test(turned_cases_are_found),
-        cmocka_unit_test(unturned_methods_refuse_angles),
+        cmocka_unit_test(only_the_grid_refuses_angles),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
     tool_run_cleanup();

@@ -204,7 +204,7 @@ static int blame(const variant *v, int preprocess, const config_options *o,
 /* A refusal in plain words, from a limit evoreg.h documents, into buf; 0
  * if none of them explains it (the library's status then has to do). Only
  * limits that name their field: a guess at a general one would mislead. */
-static int explain(const variant *v, const evoreg_config *c, const evoreg_image *scene,
+static int explain(const evoreg_config *c, const evoreg_image *scene,
                    const evoreg_image *tmpl, char *buf, size_t size) {
     const uint32_t f = c->simplex.preprocess_factor;
     const int32_t side = scene->width < scene->height ? scene->width : scene->height;
@@ -215,15 +215,9 @@ static int explain(const variant *v, const evoreg_config *c, const evoreg_image 
                  "the scene's or the template's short side", f);
         return 1;
     }
-    /* What the library does not turn yet (evoreg.h, angle_min), and the way out. */
+    /* What the library does not turn (evoreg.h, angle_min), and the way out. */
     const char *unturned = NULL, *instead = NULL;
-    if (variant_proves(v)) {
-        unturned = "the exhaustive method (its walk is of unturned footprints)";
-        instead = "another --method";
-    } else if (c->certify) {
-        unturned = "--certify (its bounds are of unturned footprints)";
-        instead = "no --certify";
-    } else if (c->preprocess == EVOREG_PREPROCESS_GRID && method_accepts(c->method, c->preprocess)) {
+    if (c->preprocess == EVOREG_PREPROCESS_GRID && method_accepts(c->method, c->preprocess)) {
         unturned = "the simplex's coarse grid";
         instead = "--preprocess pyramid or none";
     }
@@ -263,7 +257,7 @@ void config_refusal(char *buf, size_t size, const variant *v, int preprocess,
                     const evoreg_image *tmpl, const evoreg_config *cfg, evoreg_status st) {
     char why[320];
     /* The limits explain() knows are all EVOREG_ERR_CONFIG's. */
-    const int explained = st == EVOREG_ERR_CONFIG && explain(v, cfg, scene, tmpl, why, sizeof why);
+    const int explained = st == EVOREG_ERR_CONFIG && explain(cfg, scene, tmpl, why, sizeof why);
     const char *reason = explained ? why : evoreg_status_string(st);
     const int id = blame(v, preprocess, o, defaults, scene, tmpl);
     if (id == OPT_PREPROCESS) {

@@ -50,13 +50,9 @@ int32_t ssd_rows(int32_t w) { return w >= 256 ? 1 : 256 / w; }
 
 Certifier::Certifier(Run &run, const ImageProblem &images, int32_t stride)
     : run_(run), im_(images), stride_(stride < 1 ? 1 : stride) {
-    const Problem &p = run.problem();
-    x_min_ = real_round(p.lower[0]);
-    x_max_ = real_round(p.upper[0]);
-    y_min_ = real_round(p.lower[1]);
-    y_max_ = real_round(p.upper[1]);
-    s_min_ = p.lower[2];
-    s_max_ = p.upper[2];
+    const WalkBox b = walk_box(run.problem());
+    x_min_ = b.x_min, x_max_ = b.x_max, y_min_ = b.y_min, y_max_ = b.y_max;
+    s_min_ = b.s_min, s_max_ = b.s_max;
     const Footprint f = footprint_of(images.tmpl.width, images.tmpl.height, s_max_);
     cover_ = exhaustive_cover(images.scene.width, images.scene.height, x_min_, x_max_, y_min_,
                               y_max_, f.w, f.h);

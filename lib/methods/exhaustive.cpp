@@ -57,6 +57,11 @@
 // there is neither incumbent search nor bound: every position the penalty
 // does not exclude is evaluated, the same answer, slower.
 //
+// With rotation (a registration whose problem has the angle axis) the
+// incumbent is auto's turned search and polish, which the registration
+// runs first (MethodSpec::pyramid_when_turned), and the walk is
+// turned_proof.h's: every size, every angle of its grid, every position.
+//
 // On other problems (the analytic tests) it walks a grid, the last axis
 // outermost: discrete axes step by grid_stride, continuous ones by
 // scale_step, from the lower bound while <= the upper bound. A slice of the
@@ -69,6 +74,7 @@
 #include "../objective/zero_mean_bound.h"
 #include "certify.h"
 #include "coarse_scan.h"
+#include "turned_proof.h"
 #include "../common/footprint_sizes.h"
 #include "../optim/grid.h"
 #include "../objective/objective.h"
@@ -131,6 +137,11 @@ Cover exhaustive_cover(int32_t scene_w, int32_t scene_h, int32_t x_min, int32_t 
     return c;
 }
 
+WalkBox walk_box(const Problem &p) {
+    return WalkBox{real_round(p.lower[0]), real_round(p.upper[0]), real_round(p.lower[1]),
+                   real_round(p.upper[1]),  p.lower[2],             p.upper[2]};
+}
+
 size_t exhaustive_scratch_bytes(int32_t cover_w, int32_t cover_h) {
     return BlockBound::bytes(cover_w, cover_h);
 }
@@ -168,12 +179,29 @@ __attribute__((noinline)) bool prove_best(Run &run, const ImageProblem &im, int3
 
 }  // namespace
 
+namespace {
+
+// A registration that turns its footprint (the angle the problem's last
+// axis); a constant false in a build without rotation, which then links no
+// turned walk.
+bool turned_problem(const Problem &p) {
+    return kRotationBuilt && p.images != nullptr && p.dim == kAngle + 1;
+}
+
+}  // namespace
+
 static evoreg_status exhaustive(Run &run, const MethodSettings &settings, Arena &scratch) {
     if (run.problem().images == nullptr) {
         grid_walk(run, settings);
         return EVOREG_OK;
     }
     const ImageProblem &im = *run.problem().images;
+    // With rotation the incumbent is the turned search's and polish's (run
+    // before the method: pyramid_when_turned), the walk turned_proof.h's.
+    if (turned_problem(run.problem())) {
+        if (prove_turned(run, im, scratch, settings.grid_stride)) run.finish(EVOREG_STOP_COMPLETE);
+        return EVOREG_OK;
+    }
     // The incumbent: a coarse search in the integral image's bytes, its
     // best polished through the run (on the walk's grid only at stride 1).
     size_t room = 0;
@@ -198,6 +226,8 @@ evoreg_status check_exhaustive(const evoreg_config &c, const ImageSizes &) {
 }
 
 size_t exhaustive_scratch(const evoreg_config &c, const ImageSizes &z) {
+    // With rotation: the turned walk's (EVOREG_EXHAUSTIVE_TURNED_BYTES).
+    if (turns(c)) return turned_proof_bytes(z.scene_w, z.scene_h, z.fw_max, z.fh_max);
     const Cover k = exhaustive_cover(z.scene_w, z.scene_h, c.x_min, c.x_max, c.y_min, c.y_max,
                                      z.fw_max, z.fh_max);
     // The zero-mean objective's bound without a mask: its own two integral
@@ -223,6 +253,12 @@ bool exhaustive_certified(const Run &run, const evoreg_config &c) {
 // the run's stop reason; a finished one, the method's.
 bool exhaustive_prove(Run &run, Arena &scratch) {
     const ImageProblem &images = *run.problem().images;
+    if (turned_problem(run.problem())) {
+        const evoreg_stop method_stop = run.stop;
+        if (!prove_turned(run, images, scratch, 1)) return false;
+        run.stop = method_stop;
+        return true;
+    }
     const ExactPose incumbent = best_pose(run, images);
     const evoreg_stop method_stop = run.stop;
     const CertifyResult c = certify(run, images, scratch, incumbent, run.best_f());
@@ -240,6 +276,8 @@ const MethodSpec kExhaustiveSpec = {
     .check = check_exhaustive,
     .scratch_bytes = exhaustive_scratch,
     .defaults = exhaustive_defaults,
+    .turns = true,
+    .pyramid_when_turned = true,
     .certified = exhaustive_certified,
     .prove = exhaustive_prove,
 };

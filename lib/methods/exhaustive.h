@@ -43,6 +43,15 @@ Cover exhaustive_cover(int32_t scene_w, int32_t scene_h, int32_t x_min, int32_t 
 // 672 bytes of block terms).
 size_t exhaustive_scratch_bytes(int32_t cover_w, int32_t cover_h);
 
+// The box a walk covers: a registration's bounds and scale limits (its
+// Problem's first three axes).
+struct Problem;
+struct WalkBox {
+    int32_t x_min, x_max, y_min, y_max;
+    real s_min, s_max;
+};
+WalkBox walk_box(const Problem &p);
+
 // A pose of the exhaustive's walk: position, footprint, and the walk's
 // scale for that footprint (any scale giving it may be passed in).
 struct ExactPose {

@@ -51,6 +51,10 @@ struct MethodSpec {
     // Whether it searches the angle too (a config with rotation for a
     // method without is refused).
     bool turns = false;
+    // Whether, with rotation, it runs the pyramid (the auto method's turned
+    // search and polish) whatever `pyramid` says: the exhaustive's
+    // incumbent before its walk.
+    bool pyramid_when_turned = false;
     // Whether it draws random numbers (run.rng()), so that the seed changes
     // its run: the library asks nothing of it, evoreg_method_info() tells.
     bool random = false;

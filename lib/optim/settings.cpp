@@ -1,13 +1,16 @@
 #include "settings.h"
 
 #include "method_spec.h"
+#include "../common/objective_set.h"
 
 namespace evoreg {
 
 // Read as ints: the method may not have been validated yet.
 bool uses_pyramid(const evoreg_config &cfg) {
     const MethodSpec *spec = method_spec(cfg.method);
-    if (spec == nullptr || spec->pyramid == PyramidUse::kNever) return false;
+    if (spec == nullptr) return false;
+    if (spec->pyramid_when_turned && turns(cfg)) return true;
+    if (spec->pyramid == PyramidUse::kNever) return false;
     return spec->pyramid == PyramidUse::kAlways ||
            enum_value(cfg.preprocess) == EVOREG_PREPROCESS_PYRAMID;
 }

@@ -208,11 +208,12 @@ evoreg_status check_config(const evoreg_config *cfg, int32_t scene_w, int32_t sc
     if (cfg->certify != 0 && prover_spec() == nullptr) return EVOREG_ERR_CONFIG;
     if (!objective_in_build(enum_value(cfg->objective))) return EVOREG_ERR_CONFIG;
     // Rotation: a range, in a build that has it, for a method that searches
-    // the angle, with neither a proof nor the grid (their walks are of
-    // unturned footprints).
+    // the angle, with a prover that does if a proof is asked, and without
+    // the grid (its walk is of unturned footprints).
     if (R(cfg->angle_min) > R(cfg->angle_max)) return EVOREG_ERR_CONFIG;
     if (asks_rotation(*cfg) &&
-        (!kRotationBuilt || !spec->turns || wants_proof(*cfg) || (grid_method_built() && uses_grid(*cfg))))
+        (!kRotationBuilt || !spec->turns || (wants_proof(*cfg) && !prover_spec()->turns) ||
+         (grid_method_built() && uses_grid(*cfg))))
         return EVOREG_ERR_CONFIG;
     const evoreg_status mask = check_mask(cfg->mask, tmpl_w, tmpl_h);
     if (mask != EVOREG_OK) return mask;

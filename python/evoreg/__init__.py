@@ -883,8 +883,10 @@ def register(scene: ImageLike, template: ImageLike, method: str = "auto", *,
     point turned about (include/evoreg.h, evoreg_turned_pose). Anything but
     two finite numbers in that order and range raises TypeError or
     ValueError before the library is called. With rotation the library
-    refuses (evoreg.Error ERR_CONFIG) the exhaustive method, certify and
-    the simplex's grid pre-processing; a turned run spends all of the
+    refuses (evoreg.Error ERR_CONFIG) the simplex's grid pre-processing;
+    the exhaustive method and certify prove over a grid of angles (a step
+    that moves the rim at most half a pixel), not the continuous angle,
+    slowly (README, Rotation); a turned run spends all of the
     default budget (1000) in most cases, and budget=2000 finds more
     (README, Turned templates). config: any other field of
     evoreg_config by its C name, e.g. {"swarm.inertia": 0.7,

@@ -166,16 +166,18 @@ def test_the_library_checks_config_angles():
         assert e.value.status == evoreg.ERR_CONFIG, config
 
 
-def test_the_library_refuses_what_rotation_does_not_build_yet():
-    # include/evoreg.h: the exhaustive method, certify and the simplex's grid
-    # pre-processing are refused with a range other than [0, 0].
+def test_the_library_refuses_what_rotation_does_not_build():
+    # include/evoreg.h: the simplex's grid pre-processing is refused with a
+    # range other than [0, 0]; the exhaustive method and certify run (their
+    # proof over an angle grid; here stopped by the budget before it).
     scene, tmpl = images()
-    for kw in ({"method": "exhaustive"}, {"config": {"certify": 1}},
-               {"method": "simplex", "preprocess": "grid"}):
-        with pytest.raises(evoreg.Error) as e:
-            evoreg.register(scene, tmpl, angles=(-180, 180), **kw)
-        assert e.value.status == evoreg.ERR_CONFIG, kw
-        evoreg.register(scene, tmpl, angles=(0, 0), budget=50, **kw)  # no rotation: runs
+    kw = {"method": "simplex", "preprocess": "grid"}
+    with pytest.raises(evoreg.Error) as e:
+        evoreg.register(scene, tmpl, angles=(-180, 180), **kw)
+    assert e.value.status == evoreg.ERR_CONFIG, kw
+    evoreg.register(scene, tmpl, angles=(0, 0), budget=50, **kw)  # no rotation: runs
+    for kw in ({"method": "exhaustive"}, {"config": {"certify": 1}}):
+        evoreg.register(scene, tmpl, angles=(-180, 180), budget=1, **kw)
 
 
 # ---- evaluate(angle=...) --------------------------------------------------------------

@@ -1,0 +1,466 @@
+#include "turned_proof.h"
+
+#include "../common/footprint_sizes.h"
+#include "exhaustive.h"
+#include "../common/invariant.h"
+#include "../objective/error.h"
+#include "../objective/turned_objective.h"
+
+namespace evoreg {
+
+namespace {
+
+constexpr int32_t kFullTurnQ16 = 360 * 65536;
+// 180 / pi * 65536, rounded down: the turn (Q16.16 degrees) over which a
+// point a pixel from the centre moves a pixel, so over the diagonal it
+// moves the rim, half the diagonal out, half a pixel.
+constexpr int64_t kRadianQ16 = 3754936;
+constexpr uint64_t kMeterChunk = 4096;
+constexpr int kLevels = 3;
+
+// One block of a level: its corner in the box (dx, dy), that corner's
+// offset in the integral image from the box's corner, the template's sum
+// over it.
+struct Block {
+    int32_t dx, dy;
+    uint32_t offset;
+    uint32_t tsum;
+};
+
+// The blocks the levels can hold over the largest box of a turned
+// footprint up to fw x fh (EVOREG_TURNED_BOX_, EVOREG_TURNED_BYTES' plane):
+// fewer than a third of its pixels (sides at least 2, each level's blocks a
+// quarter of the one before's at most).
+constexpr size_t block_capacity(int32_t fw, int32_t fh) { return EVOREG_TURNED_BOX_(fw, fh) / 3 + kLevels; }
+
+int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
+int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
+
+// A pose's place in the walk.
+struct TurnedIndex {
+    uint32_t size, angle;
+    int32_t y, x;
+};
+bool walk_before(const TurnedIndex &a, const TurnedIndex &b) {
+    if (a.size != b.size) return a.size < b.size;
+    if (a.angle != b.angle) return a.angle < b.angle;
+    if (a.y != b.y) return a.y < b.y;
+    return a.x < b.x;
+}
+
+class TurnedWalk {
+public:
+    TurnedWalk(Run &run, const ImageProblem &im, int32_t stride);
+    bool carve(Arena &arena);
+    void offer_incumbent();
+    bool walk();
+    TurnedProofCount count = {0, 0, 0};
+
+private:
+    bool spend(uint64_t units) {
+        if (units <= credit_) {
+            credit_ -= units;
+            return true;
+        }
+        const uint64_t buy = units - credit_ > kMeterChunk ? units - credit_ : kMeterChunk;
+        if (!run_.charge(buy)) return false;
+        credit_ = credit_ + buy - units;
+        return true;
+    }
+    value error_of(uint64_t ssd, uint64_t n_in, uint64_t n_out) const {
+        FootprintSums s;
+        s.n_in = n_in, s.n_out = n_out, s.ssd = ssd;
+        return SsdError::error(s, im_.terms->penalty);
+    }
+    bool after_best(const TurnedIndex &i) const { return best_indexed_ && walk_before(best_idx_, i); }
+    bool prunes(value bound, bool after) const {
+        return have_best_ && (bound > best_e_ || (after && bound >= best_e_));
+    }
+    bool build_integral();
+    bool angle_walk(int32_t angle);
+    void lay_blocks();
+    // The least SSD of a box wholly inside that prunes (false: none does).
+    bool least_pruned(bool after, uint64_t *least);
+    bool pose(int32_t x, int32_t y, bool *row_done);
+    enum class RowSkip { kNone, kRow, kRest, kStop };
+    RowSkip row_skip(int32_t y);
+    // kSkipRow: this pose and the rest of its row (their penalty alone
+    // passes the best's).
+    enum class Verdict { kSkip, kSkipRow, kKeep, kStop };
+    Verdict inside_verdict(int32_t bx, int32_t by, bool after);
+    Verdict clipped_verdict(int32_t bx, int32_t by, bool after);
+    bool offer(int32_t x, int32_t y, value e);
+
+    Run &run_;
+    const ImageProblem &im_;
+    const int32_t stride_;
+    int32_t x_min_, x_max_, y_min_, y_max_, lo_, hi_;
+    real s_min_, s_max_;
+    uint64_t credit_ = 0;
+
+    TurnedRoom room_;
+    uint32_t *integral_ = nullptr;  // (scene_w + 1) per row, scene_h + 1 rows
+    size_t istride_ = 0;
+    Block *blocks_ = nullptr;
+    size_t block_room_ = 0;
+    bool bounded_ = false;
+
+    bool have_best_ = false, best_indexed_ = false;
+    value best_e_ = value(0);
+    TurnedIndex best_idx_ = {0, 0, 0, 0};
+
+    // The size and angle being walked, its footprint and levels.
+    uint32_t size_k_ = 0, angle_k_ = 0;
+    Footprint f_ = {0, 0};
+    real s_ = real(0);
+    int32_t angle_ = 0;
+    AngleGrid grid_ = {0, 0, 1, 0};
+    const TurnedFootprint *made_ = nullptr;
+    int level_count_ = 0;
+    int32_t side_[kLevels] = {};
+    uint32_t first_[kLevels + 1] = {};
+    // The least SSD a box wholly inside prunes at, before and after the
+    // best in walk order (valid until the best or the angle changes).
+    bool limits_valid_ = false;
+    bool limit_ok_[2] = {};
+    uint64_t limit_[2] = {};
+};
+
+TurnedWalk::TurnedWalk(Run &run, const ImageProblem &im, int32_t stride)
+    : run_(run), im_(im), stride_(stride < 1 ? 1 : stride) {
+    const WalkBox b = walk_box(run.problem());
+    x_min_ = b.x_min, x_max_ = b.x_max, y_min_ = b.y_min, y_max_ = b.y_max;
+    s_min_ = b.s_min, s_max_ = b.s_max;
+    angle_range_q16(run.problem().lower[kAngle], run.problem().upper[kAngle], &lo_, &hi_);
+}
+
+bool TurnedWalk::carve(Arena &arena) {
+    const Footprint f = footprint_of(im_.tmpl.width, im_.tmpl.height, s_max_);
+    TurnedRoom::Slot *slot = arena.take_array<TurnedRoom::Slot>(1);
+    const size_t bytes = turned_room_bytes(f.w, f.h) - kTurnedRecordBytes;
+    uint8_t *pixels = arena.take_array<uint8_t>(bytes);
+    if (slot == nullptr || pixels == nullptr) return false;
+    room_.set(slot, pixels, bytes, 0, 1);
+    // The bound's parts: without them every pose is evaluated.
+    if (!Error::ssd_bound_holds(*im_.terms) || im_.mask != nullptr) return true;
+    istride_ = size_t(im_.scene.width) + 1;
+    integral_ = arena.take_array<uint32_t>(istride_ * (size_t(im_.scene.height) + 1));
+    block_room_ = block_capacity(f.w, f.h);
+    blocks_ = arena.take_array<Block>(block_room_);
+    bounded_ = integral_ != nullptr && blocks_ != nullptr;
+    return true;
+}
+
+bool TurnedWalk::build_integral() {
+    if (!bounded_) return true;
+    const ImageView &a = im_.scene;
+    for (size_t i = 0; i < istride_; ++i) integral_[i] = 0;
+    for (int32_t j = 0; j < a.height; ++j) {
+        if (!spend(uint64_t(a.width))) return false;
+        const uint8_t *row = a.pixels + size_t(j) * a.stride;
+        uint32_t *above = integral_ + size_t(j) * istride_, *here = above + istride_;
+        uint32_t run = 0;
+        here[0] = 0;
+        for (int32_t i = 0; i < a.width; ++i) {
+            run += row[i];
+            here[i + 1] = above[i + 1] + run;
+        }
+    }
+    return true;
+}
+
+// The run's best as the incumbent: its error the threshold, and, when it is
+// a pose of the grid, its walk index for ties.
+void TurnedWalk::offer_incumbent() {
+    if (run_.used() == 0) return;
+    const real *b = run_.best_x();
+    have_best_ = true;
+    best_e_ = run_.best_f();
+    const int32_t x = real_round(b[0]), y = real_round(b[1]), a = angle_q16(b[kAngle]);
+    if ((x - x_min_) % stride_ != 0 || (y - y_min_) % stride_ != 0) return;
+    const Footprint want = footprint_of(im_.tmpl.width, im_.tmpl.height, b[2]);
+    FootprintSizes sizes(im_.tmpl.width, im_.tmpl.height, s_min_, s_max_);
+    Footprint f;
+    real s;
+    for (uint32_t k = 0; sizes.next(&f, &s); ++k) {
+        if (!(f == want)) continue;
+        const AngleGrid g = angle_grid(lo_, hi_, f);
+        for (uint32_t i = 0; i < g.count; ++i)
+            if (g.at(i) == a) {
+                best_indexed_ = true;
+                best_idx_ = TurnedIndex{k, i, y, x};
+                return;
+            }
+        return;
+    }
+}
+
+bool TurnedWalk::walk() {
+    if (!build_integral()) return false;
+    FootprintSizes sizes(im_.tmpl.width, im_.tmpl.height, s_min_, s_max_);
+    for (size_k_ = 0; sizes.next(&f_, &s_); ++size_k_) {
+        grid_ = angle_grid(lo_, hi_, f_);
+        for (angle_k_ = 0; angle_k_ < grid_.count; ++angle_k_)
+            if (!angle_walk(grid_.at(angle_k_))) return false;
+    }
+    return true;
+}
+
+bool TurnedWalk::angle_walk(int32_t angle) {
+    angle_ = angle;
+    // The turned footprint, made once here (the exact evaluations find it in
+    // the room).
+    const Turn t = turn_of(angle);
+    const TurnedBox box = turned_box(f_.w, f_.h, t);
+    if (!spend(uint64_t(box.w) * uint64_t(box.h))) return false;
+    made_ = room_.get(im_.tmpl, im_.mask, f_.w, f_.h, angle);
+    EVOREG_ASSERT(made_ != nullptr);
+    if (made_ == nullptr) return false;
+    level_count_ = 0;
+    if (bounded_) {
+        if (!spend(uint64_t(box.w) * uint64_t(box.h) * 2)) return false;
+        lay_blocks();
+    }
+    limits_valid_ = false;
+    const uint64_t row_poses = uint64_t((x_max_ - x_min_) / stride_) + 1;
+    for (int32_t y = y_min_; y <= y_max_; y += stride_) {
+        const RowSkip skip = row_skip(y);
+        if (skip == RowSkip::kStop) return false;
+        if (skip != RowSkip::kNone) {
+            // The row's poses (and with kRest every row below) skipped.
+            const uint64_t rows = skip == RowSkip::kRest ? uint64_t((y_max_ - y) / stride_) + 1 : 1;
+            count.poses += rows * row_poses, count.pruned += rows * row_poses;
+            if (skip == RowSkip::kRest) break;
+            continue;
+        }
+        for (int32_t x = x_min_; x <= x_max_; x += stride_) {
+            bool row_done = false;
+            if (!pose(x, y, &row_done)) return false;
+            if (row_done) {
+                const uint64_t rest = uint64_t((x_max_ - x) / stride_);
+                count.poses += rest, count.pruned += rest;
+                break;
+            }
+        }
+    }
+    return true;
+}
+
+// A row whose box reaches above or below the scene: its most pixels inside
+// are its rows' spans inside the scene vertically, whole. If the penalty of
+// the rest passes the best's (strictly, whatever the walk order), the row
+// is skipped; below the scene, with the box's top inside, the rows after
+// it lose more pixels, and are skipped too.
+TurnedWalk::RowSkip TurnedWalk::row_skip(int32_t y) {
+    const TurnedFootprint &m = *made_;
+    const int32_t by = y + m.box.oy, h = im_.scene.height;
+    if (!bounded_ || !have_best_ || (by >= 0 && by + m.box.h <= h)) return RowSkip::kNone;
+    if (!spend(uint64_t(m.box.h))) return RowSkip::kStop;
+    uint64_t most_in = 0;
+    for (int32_t j = max32(0, -by); j < m.box.h && by + j < h; ++j)
+        most_in += uint64_t(m.spans[j].i1 - m.spans[j].i0);
+    if (!prunes(error_of(0, most_in, m.totals.n - most_in), false)) return RowSkip::kNone;
+    return by >= 0 ? RowSkip::kRest : RowSkip::kRow;
+}
+
+// The levels' blocks over the box: sides c, c/2, c/4 (at least 2), c the
+// largest power of two up to a quarter of the footprint's short side. In
+// each band of b rows the blocks run from the band's greatest span start,
+// side by side, while they end within its least span end: every pixel in
+// the footprint (no template mask: a span's pixels all count).
+void TurnedWalk::lay_blocks() {
+    const TurnedFootprint &m = *made_;
+    int32_t c = 2;
+    while (c * 2 <= min32(f_.w, f_.h) / 4) c *= 2;
+    uint32_t used = 0;
+    for (int level = 0; level < kLevels && c >= 2; ++level, c /= 2) {
+        first_[level] = used;
+        for (int32_t j = 0; j + c <= m.box.h; j += c) {
+            int32_t i0 = m.spans[j].i0, i1 = m.spans[j].i1;
+            for (int32_t r = 1; r < c; ++r)
+                i0 = max32(i0, m.spans[j + r].i0), i1 = min32(i1, m.spans[j + r].i1);
+            for (int32_t i = i0; i + c <= i1 && used < block_room_; i += c) {
+                uint32_t sum = 0;
+                for (int32_t r = 0; r < c; ++r) {
+                    const uint8_t *p = m.pixels + size_t(j + r) * size_t(m.box.w) + size_t(i);
+                    for (int32_t q = 0; q < c; ++q) sum += p[q];
+                }
+                blocks_[used++] = Block{i, j, uint32_t(size_t(j) * istride_ + size_t(i)), sum};
+            }
+        }
+        side_[level] = c;
+        if (used > first_[level]) ++level_count_;
+        else break;
+        first_[level + 1] = used;
+    }
+}
+
+bool TurnedWalk::least_pruned(bool after, uint64_t *least) {
+    if (!limits_valid_) {
+        const uint64_t n = made_->totals.n;
+        for (int k = 0; k < 2; ++k) {
+            uint64_t lo = 0, hi = 65025 * n;
+            limit_ok_[k] = have_best_ && n > 0 && prunes(error_of(hi, n, 0), k == 1);
+            if (!limit_ok_[k]) continue;
+            while (lo < hi) {
+                const uint64_t mid = lo + (hi - lo) / 2;
+                if (prunes(error_of(mid, n, 0), k == 1)) hi = mid;
+                else lo = mid + 1;
+            }
+            limit_[k] = lo;
+        }
+        limits_valid_ = true;
+    }
+    *least = limit_[after ? 1 : 0];
+    return limit_ok_[after ? 1 : 0];
+}
+
+// A box wholly inside at corner (bx, by): a level prunes once its partial
+// sum reaches the least pruned SSD times the blocks' area.
+TurnedWalk::Verdict TurnedWalk::inside_verdict(int32_t bx, int32_t by, bool after) {
+    uint64_t least;
+    if (!least_pruned(after, &least)) return Verdict::kKeep;
+    if (least == 0) return Verdict::kSkip;
+    const uint32_t *base = integral_ + size_t(by) * istride_ + size_t(bx);
+    for (int level = 0; level < level_count_; ++level) {
+        const size_t b = size_t(side_[level]), down = b * istride_;
+        uint64_t limit;
+        if (__builtin_mul_overflow(least, uint64_t(b * b), &limit)) continue;
+        const uint32_t first = first_[level], last = first_[level + 1];
+        if (!spend(last - first)) return Verdict::kStop;
+        uint64_t acc = 0;
+        for (uint32_t k = first; k < last; ++k) {
+            const uint32_t *q = base + blocks_[k].offset;
+            const int64_t d = int64_t(q[down + b] - q[b] - q[down] + q[0]) - int64_t(blocks_[k].tsum);
+            acc += uint64_t(d * d);
+            if (acc >= limit) return Verdict::kSkip;
+        }
+    }
+    return Verdict::kKeep;
+}
+
+// A box partly outside: its counts from the spans, the penalty alone, then
+// each level over its blocks wholly inside the scene.
+TurnedWalk::Verdict TurnedWalk::clipped_verdict(int32_t bx, int32_t by, bool after) {
+    const TurnedFootprint &m = *made_;
+    const int32_t w = im_.scene.width, h = im_.scene.height;
+    if (!spend(uint64_t(m.box.h))) return Verdict::kStop;
+    uint64_t n_in = 0;
+    for (int32_t j = max32(0, -by); j < m.box.h && by + j < h; ++j) {
+        const int32_t i0 = max32(m.spans[j].i0, -bx), i1 = min32(m.spans[j].i1, w - bx);
+        if (i1 > i0) n_in += uint64_t(i1 - i0);
+    }
+    const uint64_t n_out = m.totals.n - n_in;
+    // With the box's left side inside, the poses right of this one lose
+    // columns to the scene's right side: n_out only grows, and the penalty
+    // alone with it (after the best a pose stays after it).
+    if (prunes(error_of(0, n_in, n_out), after)) return bx >= 0 ? Verdict::kSkipRow : Verdict::kSkip;
+    if (n_in == 0) return Verdict::kKeep;
+    for (int level = 0; level < level_count_; ++level) {
+        const int32_t b = side_[level];
+        const uint32_t first = first_[level], last = first_[level + 1];
+        if (!spend(last - first)) return Verdict::kStop;
+        uint64_t acc = 0;
+        for (uint32_t k = first; k < last; ++k) {
+            const int32_t x0 = bx + blocks_[k].dx, y0 = by + blocks_[k].dy;
+            if (x0 < 0 || y0 < 0 || x0 + b > w || y0 + b > h) continue;
+            const uint32_t *q = integral_ + size_t(y0) * istride_ + size_t(x0);
+            const size_t down = size_t(b) * istride_;
+            const int64_t d = int64_t(q[down + b] - q[b] - q[down] + q[0]) - int64_t(blocks_[k].tsum);
+            acc += uint64_t(d * d);
+        }
+        if (prunes(error_of(acc / (uint64_t(b) * uint64_t(b)), n_in, n_out), after))
+            return Verdict::kSkip;
+    }
+    return Verdict::kKeep;
+}
+
+// Pose (x, y) at the present size and angle: skipped if a bound shows it,
+// else evaluated; false if the run stopped. *row_done: the bound skips the
+// rest of the row too.
+bool TurnedWalk::pose(int32_t x, int32_t y, bool *row_done) {
+    ++count.poses;
+    const TurnedIndex idx{size_k_, angle_k_, y, x};
+    const bool after = after_best(idx);
+    if (bounded_ && have_best_) {
+        const int32_t bx = x + made_->box.ox, by = y + made_->box.oy;
+        const bool inside = bx >= 0 && by >= 0 && bx + made_->box.w <= im_.scene.width &&
+                            by + made_->box.h <= im_.scene.height;
+        const Verdict v = inside ? inside_verdict(bx, by, after) : clipped_verdict(bx, by, after);
+        if (v == Verdict::kStop) return false;
+        if (v == Verdict::kSkip || v == Verdict::kSkipRow) {
+            ++count.pruned;
+            *row_done = v == Verdict::kSkipRow;
+            return true;
+        }
+    }
+    if (!spend(made_->totals.n)) return false;
+    ++count.evaluated;
+    run_.count_coarse(1);
+    const Evaluation e = turned_error(im_.scene, im_.tmpl, im_.mask, f_.w, f_.h, x, y, angle_,
+                                      *im_.terms, room_);
+    return offer(x, y, e.error);
+}
+
+// A new best (least error, then walk order) kept and evaluated through the
+// run, which takes it on a tie; false if the run refused (it stopped).
+bool TurnedWalk::offer(int32_t x, int32_t y, value e) {
+    const TurnedIndex idx{size_k_, angle_k_, y, x};
+    if (have_best_ && !(e < best_e_ || (e == best_e_ && (!best_indexed_ || walk_before(idx, best_idx_)))))
+        return true;
+    have_best_ = best_indexed_ = true;
+    best_e_ = e;
+    best_idx_ = idx;
+    limits_valid_ = false;
+    const real pose[kAngle + 1] = {real_from_int(x), real_from_int(y), s_, angle_to_real(angle_)};
+    value fx;
+    if (!run_.evaluate_preferred(pose, &fx)) return false;
+    EVOREG_ASSERT(fx == e);
+    return true;
+}
+
+}  // namespace
+
+AngleGrid angle_grid(int32_t lo, int32_t hi, Footprint f) {
+    const int64_t step = kRadianQ16 / diagonal_of(f);
+    AngleGrid g{lo, hi, int32_t(step < 1 ? 1 : step), 0};
+    const int64_t span = int64_t(hi) - lo;
+    if (span == kFullTurnQ16) {
+        // hi is lo's turn: lo + k step < hi.
+        g.count = uint32_t((span + g.step - 1) / g.step);
+        return g;
+    }
+    g.count = uint32_t(span / g.step + 1 + (span % g.step != 0));
+    return g;
+}
+
+void angle_range_q16(real lower, real upper, int32_t *lo, int32_t *hi) {
+    int32_t a = angle_q16(lower), b = angle_q16(upper);
+    if (angle_to_real(a) < lower) ++a;
+    if (angle_to_real(b) > upper) --b;
+    if (a > b) a = b = angle_q16(lower);
+    *lo = a, *hi = b;
+}
+
+size_t turned_proof_bytes(int32_t scene_w, int32_t scene_h, int32_t fw_max, int32_t fh_max) {
+    return EVOREG_EXHAUSTIVE_TURNED_BYTES(scene_w, scene_h, fw_max, fh_max);
+}
+
+// What carve() takes, as the header's macro counts it.
+static_assert(sizeof(Block) == 16 && kLevels == 3,
+              "EVOREG_EXHAUSTIVE_TURNED_BYTES (evoreg.h) counts 16 bytes a block, 3 levels");
+static_assert(EVOREG_EXHAUSTIVE_TURNED_BYTES(9, 7, 5, 4) ==
+                  round_up(4 * 10 * 8) + EVOREG_TURNED_BYTES(5, 4) + round_up(16 * block_capacity(5, 4)),
+              "EVOREG_EXHAUSTIVE_TURNED_BYTES (evoreg.h) is carve()'s sum");
+
+bool prove_turned(Run &run, const ImageProblem &images, Arena &scratch, int32_t stride,
+                  TurnedProofCount *count) {
+    TurnedWalk w(run, images, stride);
+    if (!w.carve(scratch)) return false;
+    w.offer_incumbent();
+    const bool done = w.walk();
+    if (count != nullptr) *count = w.count;
+    return done;
+}
+
+}  // namespace evoreg
