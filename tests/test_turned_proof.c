@@ -7,7 +7,8 @@
  * scenes with a template drawn turned into them, the exhaustive's result
  * is that least pose, or a pose off the grid (the pre-processing's) with a
  * strictly lower error; it is certified; its SSD bound skipped most poses
- * (its pixel comparisons are below what evaluating every pose takes); the
+ * (its exact evaluations, beyond the auto method's pre-processing, are
+ * under a tenth of the grid's poses); the
  * zero-mean objective (no bound) agrees too; cfg.certify = 1 on a turned
  * auto run certifies it and ends no worse; the workspace asked for
  * suffices and one 16 bytes smaller is refused; both builds find the same

@@ -1,0 +1,214 @@
+// prove_turned() (lib/methods/turned_proof.h) through the library's
+// internals, in both builds, on a Run of its own (no pre-processing): from
+// no incumbent, and from a poor one, the walk finds the least (error, walk
+// index: size, angle, y, x) of a plain scan of the same grid (every size,
+// the angles lo + k step and hi, step = max(1, floor(3754936 / diagonal)),
+// every position) through turned_error(), and the run's best is that pose;
+// with SSD its bound skips most poses, with ZNCC none; every pose is walked.
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+extern "C" {
+#include <cmocka.h>
+
+#include "support.h"
+}
+
+#include "../lib/common/footprint_sizes.h"
+#include "../lib/common/workspace.h"
+#include "../lib/methods/turned_proof.h"
+#include "../lib/objective/error.h"
+#include "../lib/objective/turned_objective.h"
+#include "../lib/optim/optimiser.h"
+
+using namespace evoreg;
+
+namespace {
+
+// A scene of smoothed noise (gray levels 0..range) and a template cut from
+// it, a little changed (its best pose on the grid is the scan's to say); a
+// low range makes many poses' errors close, where a bound that passed the
+// SSD would skip the least.
+struct Images {
+    uint8_t scene[36 * 28];
+    uint8_t tmpl[7 * 6];
+    ImageView s, t;
+};
+
+void make_images(Images *im, uint64_t seed, int32_t range) {
+    uint64_t rng = seed;
+    uint8_t noise[36 * 28];
+    for (uint8_t &p : noise) p = uint8_t(test_rand_range(&rng, 0, range));
+    for (int32_t y = 0; y < 28; ++y)
+        for (int32_t x = 0; x < 36; ++x) {
+            int sum = 0, n = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int32_t u = x + dx, v = y + dy;
+                    if (u < 0 || v < 0 || u >= 36 || v >= 28) continue;
+                    sum += noise[v * 36 + u], ++n;
+                }
+            im->scene[y * 36 + x] = uint8_t(sum / n);
+        }
+    const int32_t x0 = test_rand_range(&rng, 4, 24), y0 = test_rand_range(&rng, 4, 18);
+    for (int32_t j = 0; j < 6; ++j)
+        for (int32_t i = 0; i < 7; ++i)
+            im->tmpl[j * 7 + i] = uint8_t(im->scene[(y0 + j) * 36 + x0 + i] ^ (test_rand_range(&rng, 0, 3)));
+    im->s = ImageView{im->scene, 36, 28, 36};
+    im->t = ImageView{im->tmpl, 7, 6, 7};
+}
+
+struct Harness {
+    Images im;
+    ErrorTerms terms;
+    ImageProblem images;
+    Problem p;
+    TurnedRoom room;
+    TurnedRoom::Slot slot;
+    alignas(16) uint8_t room_bytes[1 << 14];
+
+    static value f(void *ctx, const real *x) {
+        Harness *h = static_cast<Harness *>(ctx);
+        const Footprint fp = footprint_of(7, 6, x[2]);
+        return turned_error(h->im.s, h->im.t, nullptr, fp.w, fp.h, real_round(x[0]),
+                            real_round(x[1]), angle_q16(x[kAngle]), h->terms, h->room)
+            .error;
+    }
+    static uint64_t cost(void *ctx, const real *x) {
+        (void)ctx;
+        const Footprint fp = footprint_of(7, 6, x[2]);
+        return uint64_t(fp.w) * uint64_t(fp.h);
+    }
+};
+
+void setup(Harness *h, uint64_t seed, int32_t objective, real s_min, real s_max, int32_t a_min,
+           int32_t a_max, int32_t range = 255) {
+    make_images(&h->im, seed, range);
+    h->terms = error_terms(h->im.t, objective, real(1000));
+    h->images = ImageProblem{h->im.s, h->im.t, &h->terms, nullptr, h, nullptr, 0, nullptr};
+    h->room.set(&h->slot, h->room_bytes, sizeof h->room_bytes, 0, 1);
+    h->p = Problem{};
+    h->p.dim = kAngle + 1;
+    h->p.lower[0] = real_from_int(-3), h->p.upper[0] = real_from_int(32);
+    h->p.lower[1] = real_from_int(-3), h->p.upper[1] = real_from_int(24);
+    h->p.lower[2] = s_min, h->p.upper[2] = s_max;
+    h->p.lower[kAngle] = angle_to_real(a_min), h->p.upper[kAngle] = angle_to_real(a_max);
+    h->p.discrete[0] = h->p.discrete[1] = true;
+    h->p.f = Harness::f;
+    h->p.ctx = h;
+    h->p.value_scale = value(1);
+    h->p.cost = Harness::cost;
+    h->p.images = &h->images;
+}
+
+int32_t diagonal(int32_t w, int32_t h) {
+    int64_t d = 0;
+    while (d * d < int64_t(w) * w + int64_t(h) * h) ++d;
+    return int32_t(d);
+}
+
+struct Best {
+    value error;
+    int32_t x, y, fw, fh, angle;
+    uint64_t poses;
+};
+
+// The plain scan, its grid written out here.
+Best scan(Harness *h, real s_min, real s_max, int32_t lo, int32_t hi) {
+    Best b = {value(0), 0, 0, 0, 0, 0, 0};
+    bool have = false;
+    FootprintSizes sizes(7, 6, s_min, s_max);
+    Footprint f;
+    real s;
+    while (sizes.next(&f, &s)) {
+        const int32_t step = 3754936 / diagonal(f.w, f.h) < 1 ? 1 : 3754936 / diagonal(f.w, f.h);
+        const bool full = int64_t(hi) - lo == 360 * 65536;
+        int32_t angles[2048];
+        uint32_t n = 0;
+        for (int64_t a = lo; a <= hi && !(full && a == hi); a += step) angles[n++] = int32_t(a);
+        if (!full && angles[n - 1] != hi) angles[n++] = hi;
+        for (uint32_t k = 0; k < n; ++k)
+            for (int32_t y = -3; y <= 24; ++y)
+                for (int32_t x = -3; x <= 32; ++x) {
+                    const value e = turned_error(h->im.s, h->im.t, nullptr, f.w, f.h, x, y,
+                                                 angles[k], h->terms, h->room)
+                                        .error;
+                    ++b.poses;
+                    if (!have || e < b.error) b = Best{e, x, y, f.w, f.h, angles[k], b.poses}, have = true;
+                }
+    }
+    return b;
+}
+
+// prove_turned() in a fresh run, from `from` (evaluated through the run
+// first) unless nullptr; the run's best against the scan.
+void walk_and_check(Harness *h, real s_min, real s_max, int32_t lo, int32_t hi, const real *from,
+                    TurnedProofCount *count) {
+    const Best b = scan(h, s_min, s_max, lo, hi);
+    const size_t bytes = turned_proof_bytes(36, 28, footprint_of(7, 6, s_max).w,
+                                            footprint_of(7, 6, s_max).h) + 64;
+    uint8_t *scratch = static_cast<uint8_t *>(malloc(bytes));
+    Arena arena(scratch, bytes);
+    Run run(h->p, UINT32_MAX, 1, 0);
+    if (from != nullptr) {
+        value v;
+        assert_true(run.evaluate(from, &v));
+        assert_true(v > b.error);  // a poor incumbent
+    }
+    assert_true(prove_turned(run, h->images, arena, 1, count));
+    assert_true(run.best_f() == b.error);
+    const real *x = run.best_x();
+    assert_int_equal(real_round(x[0]), b.x);
+    assert_int_equal(real_round(x[1]), b.y);
+    assert_int_equal(footprint_of(7, 6, x[2]).w, b.fw);
+    assert_int_equal(footprint_of(7, 6, x[2]).h, b.fh);
+    assert_int_equal(angle_q16(x[kAngle]), b.angle);
+    assert_true(count->poses == b.poses);
+    assert_true(count->pruned + count->evaluated == count->poses);
+    free(scratch);
+}
+
+constexpr int32_t kDeg = 65536;
+
+void ssd_walk_finds_the_scans_least(void **) {
+    const int32_t ranges[3][2] = {{-30 * kDeg, 30 * kDeg}, {-180 * kDeg, 180 * kDeg}, {5 * kDeg, 5 * kDeg}};
+    uint64_t pruned = 0, poses = 0;
+    for (uint64_t seed = 1; seed <= 6; ++seed)
+        for (const auto &r : ranges) {
+            Harness *h = new Harness;
+            setup(h, seed, EVOREG_OBJECTIVE_SSD, real(0.9), real(1.15), r[0], r[1], seed <= 3 ? 255 : 12);
+            TurnedProofCount c;
+            walk_and_check(h, real(0.9), real(1.15), r[0], r[1], nullptr, &c);
+            pruned += c.pruned, poses += c.poses;
+            // From a poor incumbent (the far corner, the range's first angle).
+            const real poor[kAngle + 1] = {real_from_int(32), real_from_int(24), real(1), angle_to_real(r[0])};
+            walk_and_check(h, real(0.9), real(1.15), r[0], r[1], poor, &c);
+            pruned += c.pruned, poses += c.poses;
+            delete h;
+        }
+    // The bound skipped most of them.
+    assert_true(pruned * 2 > poses);
+}
+
+void zero_mean_walk_evaluates_every_pose(void **) {
+    Harness *h = new Harness;
+    setup(h, 7, EVOREG_OBJECTIVE_ZNCC, real(1), real(1), -20 * kDeg, 20 * kDeg);
+    TurnedProofCount c;
+    walk_and_check(h, real(1), real(1), -20 * kDeg, 20 * kDeg, nullptr, &c);
+    assert_true(c.pruned == 0 && c.evaluated == c.poses);
+    delete h;
+}
+
+}  // namespace
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(ssd_walk_finds_the_scans_least),
+        cmocka_unit_test(zero_mean_walk_evaluates_every_pose),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
