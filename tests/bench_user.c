@@ -104,8 +104,8 @@
  * the truth (one evoreg_evaluate), and with --check-misses (user group)
  * whether the exhaustive method's minimum, over every footprint size, with
  * the run's objective and mask, is itself off the truth (an objective miss)
- * or on it (a search miss); in the rotated groups (the exhaustive does not
- * turn) whether evoreg_evaluate_turned() at the true pose is not below the
+ * or on it (a search miss); in the rotated groups (the exhaustive's walk
+ * covers an angle grid, not the truth's angle) whether evoreg_evaluate_turned() at the true pose is not below the
  * found pose's error (an objective miss: its minimum is elsewhere) or is
  * (a search miss). With a mask the exhaustive has no lower bound
  * and evaluates every pose (minutes a case at 256x256): --skip-masked-check
@@ -982,8 +982,10 @@ static void run_case(const options *o, const char *group, bench_case *c, record 
     const int exact = cfg.method == EVOREG_METHOD_EXHAUSTIVE && cfg.budget == UINT32_MAX &&
                       cfg.pixel_budget == 0 && cfg.grid_stride == 1 && !c->paper_bounds;
     if (c->turned) {
-        /* The exhaustive does not turn: the truth's own error decides. Not
-         * below the found pose's, the objective's minimum is elsewhere. */
+        /* The exhaustive's turned walk covers an angle grid, not the
+         * truth's angle (and costs minutes a case): the truth's own error
+         * decides. Not below the found pose's, the objective's minimum is
+         * elsewhere. */
         if (o->check_misses && c->exhaustive_check && r->found_below_truth >= 0)
             r->objective_miss = !(truth_error < r->error);
     } else if (o->check_misses && c->exhaustive_check && st == EVOREG_OK && !r->ok && exact) {
