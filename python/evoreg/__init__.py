@@ -883,10 +883,12 @@ def register(scene: ImageLike, template: ImageLike, method: str = "auto", *,
     point turned about (include/evoreg.h, evoreg_turned_pose). Anything but
     two finite numbers in that order and range raises TypeError or
     ValueError before the library is called. With rotation the library
-    refuses (evoreg.Error ERR_CONFIG) the exhaustive method, certify and
-    the simplex's grid pre-processing; the default budget (None: the
-    library's, evoreg_budget()) is 4000 evaluations with rotation, 1000
-    without (README, Turned templates). config: any other field of
+    refuses (evoreg.Error ERR_CONFIG) the simplex's grid pre-processing;
+    the exhaustive method and certify prove over a grid of angles (a step
+    that moves the rim at most half a pixel), not the continuous angle,
+    slowly (README, Rotation); the default budget (None: the library's,
+    evoreg_budget()) is 4000 evaluations with rotation, 1000 without
+    (README, Turned templates). config: any other field of
     evoreg_config by its C name, e.g. {"swarm.inertia": 0.7,
     "cache_slots": 8} (enum fields take names too). Unset values keep
     evoreg_config_init()'s defaults for the images' sizes.
