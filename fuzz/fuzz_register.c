@@ -324,7 +324,7 @@ typedef struct watch {
 static int on_progress(void *user, const evoreg_progress *p) {
     watch *w = user;
     CHECK(p != NULL);
-    CHECK(p->evaluations <= w->cfg->budget);
+    CHECK(p->evaluations <= evoreg_budget(w->cfg));
     if (p->evaluations > 0) {
         CHECK(error_ok(p->best_error));
         CHECK(p->best_pose.x >= w->cfg->x_min && p->best_pose.x <= w->cfg->x_max);
@@ -525,7 +525,7 @@ static void evaluate_once(const evoreg_image *scene, const evoreg_image *tmpl,
 static void check_result(const evoreg_image *scene, const evoreg_image *tmpl,
                          const evoreg_config *cfg, const evoreg_result *r, void *ws,
                          size_t ws_size) {
-    CHECK(r->evaluations <= cfg->budget);
+    CHECK(r->evaluations <= evoreg_budget(cfg));
     const int32_t stop = enum_int(&r->stop);
     CHECK(stop >= EVOREG_STOP_BUDGET && stop <= EVOREG_STOP_PIXEL_BUDGET);
     if (cfg->pixel_budget != 0) CHECK(r->pixel_comparisons <= cfg->pixel_budget);
@@ -537,7 +537,7 @@ static void check_result(const evoreg_image *scene, const evoreg_image *tmpl,
     /* With a pixel budget, the budget bounds the coarse work too. */
     if (cfg->pixel_budget != 0)
         CHECK(r->preprocess_pixel_comparisons <=
-              ((uint64_t)1 << 24) + (uint64_t)cfg->budget * 2u * (uint64_t)scene->width * (uint64_t)scene->height);
+              ((uint64_t)1 << 24) + (uint64_t)evoreg_budget(cfg) * 2u * (uint64_t)scene->width * (uint64_t)scene->height);
     if (r->evaluations == 0) {
         /* Only the pixel budget, the budget's allowance for coarse work or
          * the callback can stop a run before its first evaluation; then the
@@ -606,7 +606,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     memcpy(&cfg.method, &method, sizeof method);
     memcpy(&cfg.preprocess, &preprocess, sizeof preprocess);
     const uint8_t b = u8(&rd);
-    cfg.budget = b == 255 ? 0 : 1 + b % MAX_BUDGET;
+    cfg.budget = b == 255 ? 0 : 1 + b % MAX_BUDGET; /* 0: the library's choice */
     for (size_t k = 0; k < COUNT(kFields); ++k) mutate_field(&rd, &cfg, &kFields[k]);
     /* Without a pixel budget the library bounds no work outside evaluations
      * (evoreg.h, budget: it counts evaluations only), and that work grows
