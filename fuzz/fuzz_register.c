@@ -27,7 +27,7 @@
 
 #define SENTINEL 0xA5
 #define MAX_SIDE 64          /* image sides 1..64: an input runs in milliseconds */
-#define MAX_BUDGET 63        /* evaluations; 0 appears too (EVOREG_ERR_BUDGET) */
+#define MAX_BUDGET 63        /* evaluations; 0 appears too (the library's choice) */
 #define MAX_WORKSPACE (32u << 20)
 #define MAX_ORACLE_PIXELS (1u << 20)
 
