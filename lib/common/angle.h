@@ -13,6 +13,7 @@ namespace evoreg {
 
 constexpr int32_t kTurnOne = int32_t(1) << 30;     // 1 in Q30
 constexpr int64_t kQuarterQ16 = int64_t(90) << 16;  // 90 degrees in Q16.16
+constexpr int64_t kFullTurnQ16 = 4 * kQuarterQ16;   // 360 degrees
 
 struct Turn {
     int32_t cos, sin;  // Q30
@@ -43,9 +44,8 @@ constexpr Turn first_octant(int64_t r) {
 
 // The cosine and sine of `degrees_q16` (any value: taken modulo 360).
 constexpr Turn turn_of(int64_t degrees_q16) {
-    const int64_t full = 4 * kQuarterQ16;
-    int64_t a = degrees_q16 % full;
-    if (a < 0) a += full;
+    int64_t a = degrees_q16 % kFullTurnQ16;
+    if (a < 0) a += kFullTurnQ16;
     const int64_t quadrant = a / kQuarterQ16, r = a - quadrant * kQuarterQ16;
     Turn t = angle_detail::first_octant(r <= kQuarterQ16 / 2 ? r : kQuarterQ16 - r);
     if (r > kQuarterQ16 / 2) t = Turn{t.sin, t.cos};

@@ -49,7 +49,7 @@ int32_t ssd_rows(int32_t w) { return w >= 256 ? 1 : 256 / w; }
 }  // namespace
 
 Certifier::Certifier(Run &run, const ImageProblem &images, int32_t stride)
-    : run_(run), im_(images), stride_(stride < 1 ? 1 : stride) {
+    : run_(run), im_(images), stride_(stride < 1 ? 1 : stride), meter_(run) {
     const WalkBox b = walk_box(run.problem());
     x_min_ = b.x_min, x_max_ = b.x_max, y_min_ = b.y_min, y_max_ = b.y_max;
     s_min_ = b.s_min, s_max_ = b.s_max;
@@ -96,25 +96,10 @@ bool Certifier::build() {
     return true;
 }
 
-bool Certifier::buy(uint64_t units) {
-    const uint64_t need = units - credit_;
-    const uint64_t buy = need > kMeterChunk ? need : kMeterChunk;
-    if (unit_limit_ != 0 && (buy > unit_limit_ || bought_ > unit_limit_ - buy)) {
-        limit_reached_ = true;
-        return false;
-    }
-    if (!run_.charge(buy)) return false;
-    bought_ += buy;
-    credit_ = buy - need;
-    return true;
-}
-
 // The objective's error (error.h) from the SSD and the counts: the SSD
 // objective's alone (the bounds and the SSD paths run for it only).
 value Certifier::error_of(uint64_t ssd, uint64_t n_in, uint64_t n_out) const {
-    FootprintSums s;
-    s.n_in = n_in, s.n_out = n_out, s.ssd = ssd;
-    return SsdError::error(s, im_.terms->penalty);
+    return SsdError::of_counts(ssd, n_in, n_out, im_.terms->penalty);
 }
 
 bool Certifier::scale_of(int32_t fw, int32_t fh, real *s) const {

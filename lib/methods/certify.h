@@ -58,6 +58,7 @@
 
 #include "../objective/block_bound.h"
 #include "../objective/zero_mean_bound.h"
+#include "charge_meter.h"
 #include "exhaustive.h"
 #include "../common/numeric.h"
 #include "../optim/optimiser.h"
@@ -75,8 +76,6 @@ inline bool walk_before(const WalkIndex &a, const WalkIndex &b) {
     if (a.y != b.y) return a.y < b.y;
     return a.x < b.x;
 }
-
-constexpr uint64_t kMeterChunk = 4096;
 
 class Certifier {
 public:
@@ -124,8 +123,8 @@ public:
     const ExactPose &rival() const { return rival_pose_; }
 
     // Stops the walk once its meter has bought `units` (0: no limit).
-    void set_unit_limit(uint64_t units) { unit_limit_ = units; }
-    bool limit_reached() const { return limit_reached_; }
+    void set_unit_limit(uint64_t units) { meter_.set_limit(units); }
+    bool limit_reached() const { return meter_.limit_reached(); }
 
     bool have_best() const { return have_best_; }
     const ExactPose &best() const { return best_pose_; }
@@ -133,7 +132,7 @@ public:
     WalkIndex best_index() const { return best_idx_; }
 
     // Bought units so far.
-    uint64_t units() const { return bought_; }
+    uint64_t units() const { return meter_.bought(); }
 
 private:
     struct Limits {
@@ -147,14 +146,7 @@ private:
     };
 
     // Charges units of work before it is done: false if refused.
-    bool spend(uint64_t units) {
-        if (units <= credit_) {
-            credit_ -= units;
-            return true;
-        }
-        return buy(units);
-    }
-    bool buy(uint64_t units);
+    bool spend(uint64_t units) { return meter_.spend(units); }
     bool prunes(value bound, bool after) const {
         if (!have_best_) return false;
         // Tracking rivals, everything below their threshold is evaluated.
@@ -219,8 +211,7 @@ private:
     uint64_t theta_ = 0;
     bool built_ = false;
 
-    uint64_t credit_ = 0, bought_ = 0, unit_limit_ = 0;
-    bool limit_reached_ = false;
+    ChargeMeter meter_;
 
     bool rival_on_ = false, have_rival_ = false;
     value rival_floor_ = value(0), rival_e_ = value(0);

@@ -253,16 +253,13 @@ bool exhaustive_certified(const Run &run, const evoreg_config &c) {
 // the run's stop reason; a finished one, the method's.
 bool exhaustive_prove(Run &run, Arena &scratch) {
     const ImageProblem &images = *run.problem().images;
-    if (turned_problem(run.problem())) {
-        const evoreg_stop method_stop = run.stop;
-        if (!prove_turned(run, images, scratch, 1)) return false;
-        run.stop = method_stop;
-        return true;
-    }
-    const ExactPose incumbent = best_pose(run, images);
     const evoreg_stop method_stop = run.stop;
-    const CertifyResult c = certify(run, images, scratch, incumbent, run.best_f());
-    if (c.outcome == Certificate::kStopped) return false;
+    if (turned_problem(run.problem())) {
+        if (!prove_turned(run, images, scratch, 1)) return false;
+    } else if (certify(run, images, scratch, best_pose(run, images), run.best_f()).outcome ==
+               Certificate::kStopped) {
+        return false;
+    }
     run.stop = method_stop;
     return true;
 }

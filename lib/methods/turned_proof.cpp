@@ -1,6 +1,7 @@
 #include "turned_proof.h"
 
 #include "../common/footprint_sizes.h"
+#include "charge_meter.h"
 #include "exhaustive.h"
 #include "../common/invariant.h"
 #include "../objective/error.h"
@@ -10,12 +11,10 @@ namespace evoreg {
 
 namespace {
 
-constexpr int32_t kFullTurnQ16 = 360 * 65536;
 // 180 / pi * 65536, rounded down: the turn (Q16.16 degrees) over which a
 // point a pixel from the centre moves a pixel, so over the diagonal it
 // moves the rim, half the diagonal out, half a pixel.
 constexpr int64_t kRadianQ16 = 3754936;
-constexpr uint64_t kMeterChunk = 4096;
 constexpr int kLevels = 3;
 
 // One block of a level: its corner in the box (dx, dy), that corner's
@@ -57,20 +56,9 @@ public:
     TurnedProofCount count = {0, 0, 0};
 
 private:
-    bool spend(uint64_t units) {
-        if (units <= credit_) {
-            credit_ -= units;
-            return true;
-        }
-        const uint64_t buy = units - credit_ > kMeterChunk ? units - credit_ : kMeterChunk;
-        if (!run_.charge(buy)) return false;
-        credit_ = credit_ + buy - units;
-        return true;
-    }
+    bool spend(uint64_t units) { return meter_.spend(units); }
     value error_of(uint64_t ssd, uint64_t n_in, uint64_t n_out) const {
-        FootprintSums s;
-        s.n_in = n_in, s.n_out = n_out, s.ssd = ssd;
-        return SsdError::error(s, im_.terms->penalty);
+        return SsdError::of_counts(ssd, n_in, n_out, im_.terms->penalty);
     }
     bool after_best(const TurnedIndex &i) const { return best_indexed_ && walk_before(best_idx_, i); }
     bool prunes(value bound, bool after) const {
@@ -96,7 +84,7 @@ private:
     const int32_t stride_;
     int32_t x_min_, x_max_, y_min_, y_max_, lo_, hi_;
     real s_min_, s_max_;
-    uint64_t credit_ = 0;
+    ChargeMeter meter_;
 
     TurnedRoom room_;
     uint32_t *integral_ = nullptr;  // (scene_w + 1) per row, scene_h + 1 rows
@@ -127,7 +115,7 @@ private:
 };
 
 TurnedWalk::TurnedWalk(Run &run, const ImageProblem &im, int32_t stride)
-    : run_(run), im_(im), stride_(stride < 1 ? 1 : stride) {
+    : run_(run), im_(im), stride_(stride < 1 ? 1 : stride), meter_(run) {
     const WalkBox b = walk_box(run.problem());
     x_min_ = b.x_min, x_max_ = b.x_max, y_min_ = b.y_min, y_max_ = b.y_max;
     s_min_ = b.s_min, s_max_ = b.s_max;

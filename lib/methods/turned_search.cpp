@@ -22,7 +22,6 @@ constexpr uint32_t kCoupled = 2;
 // 360 / pi degrees in Q16.16: the turn (degrees) that moves the rim of a
 // footprint of diagonal d a pixel is this over d.
 constexpr int64_t kRimTurnQ16 = 7509932;
-constexpr int64_t kFullTurnQ16 = int64_t(360) << 16;
 
 void sort_by_error(TurnedCandidate *list, uint32_t n) {
     for (uint32_t k = 1; k < n; ++k)

@@ -33,6 +33,12 @@ struct SsdError {
         const value outside = value_penalty(penalty, s.n_out);
         return s.n_in == 0 ? outside : value_ratio(s.ssd, s.n_in) + outside;
     }
+    // The same from an SSD and the counts alone (the proofs' bounds).
+    static value of_counts(uint64_t ssd, uint64_t n_in, uint64_t n_out, real penalty) {
+        FootprintSums s;
+        s.n_in = n_in, s.n_out = n_out, s.ssd = ssd;
+        return error(s, penalty);
+    }
 };
 
 // The zero-mean objective, EVOREG_OBJECTIVE_ZNCC:
