@@ -2,7 +2,8 @@
 # The include rule of lib/ (make check-layers, run by make test): a file
 # includes only from its own layer, from the layers below it in the graph of
 # lib/README.md (the block that opens with ```layers, read here), and the
-# public header; of the system's headers, <stdint.h> and <stddef.h> alone.
+# public header; of the system's headers, <stdint.h> and <stddef.h> alone
+# (and the compiler's <immintrin.h>, <emmintrin.h> in kernels/).
 # Fails naming every include that breaks the rule.
 cd "$(dirname "$0")/.." || exit 1
 files=$(find lib -name '*.h' -o -name '*.cpp' -o -name '*.inc' | LC_ALL=C sort)
@@ -44,7 +45,9 @@ function close_graph(    changed, a, b, c, k, s) {
     line = $0
     if (match(line, /<[^>]*>/)) {
         h = substr(line, RSTART + 1, RLENGTH - 2)
-        if (h != "stdint.h" && h != "stddef.h") fail(file ":" FNR ": <" h ">: lib/ includes no system header but <stdint.h>, <stddef.h>")
+        # The compiler'"'"'s intrinsics (no library behind them) for the kernels'"'"' vector code.
+        if ((h == "immintrin.h" || h == "emmintrin.h") && layer == "kernels") next
+        if (h != "stdint.h" && h != "stddef.h") fail(file ":" FNR ": <" h ">: lib/ includes no system header but <stdint.h>, <stddef.h> (and <immintrin.h>, <emmintrin.h> in kernels/)")
         next
     }
     if (!match(line, /"[^"]*"/)) next

@@ -17,6 +17,8 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <vector>
 
@@ -98,6 +100,66 @@ void angle_zero_is_resample(void **) {
             assert_int_equal(turned[area + i], plain_mask[i]);
             assert_int_equal(turned[i], plain_mask[i] ? plain[i] : 0);
         }
+    }
+}
+
+// Bytes that end just before a page that may not be read (Linux): a
+// vector kernel that reads past them faults.
+struct GuardedBytes {
+    uint8_t *map = nullptr, *bytes = nullptr;
+    size_t mapped = 0;
+    explicit GuardedBytes(size_t n) {
+        const size_t page = size_t(sysconf(_SC_PAGESIZE));
+        mapped = (n + page - 1) / page * page + page;
+        map = static_cast<uint8_t *>(mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
+        assert_true(map != MAP_FAILED);
+        assert_int_equal(mprotect(map + mapped - page, page, PROT_NONE), 0);
+        bytes = map + (mapped - page - n);
+    }
+    ~GuardedBytes() { munmap(map, mapped); }
+    GuardedBytes(const GuardedBytes &) = delete;
+    GuardedBytes &operator=(const GuardedBytes &) = delete;
+};
+
+// A template of random pixels whose last one ends a GuardedBytes.
+struct GuardedTemplate {
+    GuardedBytes buffer;
+    ImageView view;
+    GuardedTemplate(int32_t w, int32_t h, size_t stride, uint64_t *rng)
+        : buffer((size_t(h) - 1) * stride + size_t(w)) {
+        for (size_t i = 0; i < (size_t(h) - 1) * stride + size_t(w); ++i) buffer.bytes[i] = uint8_t(test_rand(rng));
+        view = ImageView{buffer.bytes, w, h, stride};
+    }
+};
+
+// turned_resample() with the CPU's vector code (AVX2 on an x86-64 CPU that
+// has it) is turned_resample_scalar(), the loop every other build runs,
+// byte for byte, with its spans, totals and count: templates from 2 x 2
+// (the vectors' reach past a tap's pair at the last rows and columns) to
+// 90 x 90, strides with padding, at any angle and size, reading nothing
+// past the template's last pixel.
+void vectors_are_the_loop(void **) {
+    uint64_t rng = 4040;
+    for (int k = 0; k < 300; ++k) {
+        const int32_t tw = test_rand_range(&rng, 2, 90), th = test_rand_range(&rng, 2, 90);
+        const size_t stride = size_t(tw) + size_t(k % 3 == 0 ? test_rand_range(&rng, 0, 7) : 0);
+        const GuardedTemplate t(tw, th, stride, &rng);
+        const int32_t fw = test_rand_range(&rng, 1, 200), fh = test_rand_range(&rng, 1, 200);
+        const Turn turn = turn_of(int64_t(test_rand_range(&rng, -180 * 65536, 180 * 65536)));
+        const TurnedBox b = turned_box(fw, fh, turn);
+        const size_t area = size_t(b.w) * size_t(b.h);
+        std::vector<uint8_t> fast(2 * area), slow(2 * area);
+        std::vector<TurnedSpan> fast_spans(size_t(b.h)), slow_spans(size_t(b.h));
+        TurnedTotals ft, st;
+        const uint64_t nf = turned_resample(t.view, nullptr, fw, fh, turn, b, fast.data(), fast_spans.data(), &ft);
+        const uint64_t ns = turned_resample_scalar(t.view, nullptr, fw, fh, turn, b, slow.data(), slow_spans.data(), &st);
+        assert_int_equal(nf, ns);
+        assert_memory_equal(fast.data(), slow.data(), fast.size());
+        for (size_t j = 0; j < size_t(b.h); ++j) {
+            assert_int_equal(fast_spans[j].i0, slow_spans[j].i0);
+            assert_int_equal(fast_spans[j].i1, slow_spans[j].i1);
+        }
+        assert_true(ft.n == st.n && ft.st == st.st && ft.stt == st.stt);
     }
 }
 
@@ -281,11 +343,14 @@ void turned_sums_are_masked_sums(void **) {
         const Turn turn = turn_of(k % 10 == 1 ? 0 : a16);
         const TurnedBox b = turned_box(fw, fh, turn);
         const size_t area = size_t(b.w) * size_t(b.h);
-        std::vector<uint8_t> out(2 * area);
+        // The planes and the scene end before a page that may not be read:
+        // the kernels' vectors read nothing past either.
+        GuardedBytes planes(2 * area);
+        uint8_t *const out = planes.bytes;
         std::vector<TurnedSpan> spans(size_t(b.h));
         TurnedTotals totals;
         const uint64_t n = turned_resample(t.view, masked ? &t.mask_view : nullptr, fw, fh, turn, b,
-                                           out.data(), spans.data(), &totals);
+                                           out, spans.data(), &totals);
         uint64_t count = 0, st = 0, stt = 0;
         for (int32_t j = 0; j < b.h; ++j) {
             const TurnedSpan sp = spans[size_t(j)];
@@ -303,17 +368,17 @@ void turned_sums_are_masked_sums(void **) {
             }
         }
         assert_true(n == count && totals.n == count && totals.st == st && totals.stt == stt);
-        const TurnedFootprint f = {b, out.data(), spans.data(), totals, masked};
+        const TurnedFootprint f = {b, out, spans.data(), totals, masked};
         const int32_t sw = test_rand_range(&rng, 1, 90), sh = test_rand_range(&rng, 1, 90);
-        std::vector<uint8_t> scene_px(size_t(sw) * size_t(sh));
-        for (auto &v : scene_px) v = uint8_t(test_rand(&rng));
-        const ImageView scene = {scene_px.data(), sw, sh, size_t(sw)};
+        GuardedBytes scene_px(size_t(sw) * size_t(sh));
+        for (size_t i = 0; i < size_t(sw) * size_t(sh); ++i) scene_px.bytes[i] = uint8_t(test_rand(&rng));
+        const ImageView scene = {scene_px.bytes, sw, sh, size_t(sw)};
         for (int p = 0; p < 40; ++p) {
             const int32_t x = test_rand_range(&rng, -b.w - 2, sw + 2);
             const int32_t y = test_rand_range(&rng, -b.h - 2, sh + 2);
             for (int moments = 0; moments < 2; ++moments) {
                 const FootprintSums want =
-                    footprint_sums(scene, out.data(), b.w, b.h, x, y, moments != 0, true);
+                    footprint_sums(scene, out, b.w, b.h, x, y, moments != 0, true);
                 const FootprintSums got = turned_sums(scene, f, x, y, moments != 0);
                 if (got.n_in != want.n_in || got.n_out != want.n_out || got.ssd != want.ssd ||
                     got.sa != want.sa || got.saa != want.saa || got.st != want.st ||
@@ -337,6 +402,7 @@ int main(void) {
         cmocka_unit_test(angle_zero_is_resample),
         cmocka_unit_test(turned_matches_doubles),
         cmocka_unit_test(large_turned_matches_doubles),
+        cmocka_unit_test(vectors_are_the_loop),
         cmocka_unit_test(quarter_turn_moves_pixels),
         cmocka_unit_test(room_keeps_lent_slots),
         cmocka_unit_test(turned_sums_are_masked_sums),

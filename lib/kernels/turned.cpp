@@ -4,6 +4,19 @@
 #include "resample.h"
 #include "../common/wide.h"
 
+// The interior run's samples eight at a time on x86-64 CPUs with AVX2,
+// chosen at run time (x86/turned_avx2.inc); the same integers as the loop
+// every other build runs.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define EVOREG_TURNED_AVX2_ 1
+#include <immintrin.h>
+#endif
+// A span's sums sixteen pixels at once on x86-64 (x86/turned_sums_sse2.inc).
+#if defined(__x86_64__) && defined(__SSE2__)
+#define EVOREG_TURNED_SSE2_ 1
+#include <emmintrin.h>
+#endif
+
 namespace evoreg {
 
 namespace {
@@ -135,16 +148,29 @@ Tap tap_at(uint32_t uq, int32_t m) {
     return Tap{uint16_t(i0), uint8_t(i0 + 1 < uint32_t(m) ? 1 : 0), uint8_t(uq & 255u)};
 }
 
+#if defined(EVOREG_TURNED_AVX2_)
+#include "x86/turned_avx2.inc"
+#endif
+
 // count pixels of a row from xs's and ys's current positions, each
 // interior on both axes (SourceRow::interior()): resample.h's
 // bilinear sample with both taps' second pixel, as tap_at() gives them
 // there. The walks are left at the pixel after them.
 void interior_samples(const ImageView &tmpl, SourceRow &xs, SourceRow &ys, uint8_t *out,
-                      int32_t count) {
+                      int32_t count, bool vectors) {
     int64_t x = xs.position(), y = ys.position();
     const int64_t dx = xs.step(), dy = ys.step();
     const size_t stride = tmpl.stride;
-    for (int32_t i = 0; i < count; ++i, x += dx, y += dy) {
+    int32_t i = 0;
+#if defined(EVOREG_TURNED_AVX2_)
+    if (vectors && cpu_has_avx2()) {
+        i = interior_samples_avx2(tmpl, x, y, dx, dy, out, count);
+        x += int64_t(i) * dx, y += int64_t(i) * dy;
+    }
+#else
+    (void)vectors;
+#endif
+    for (; i < count; ++i, x += dx, y += dy) {
         const uint32_t ux = uint32_t(x >> 32), uy = uint32_t(y >> 32);
         const uint8_t *r0 = tmpl.row(int32_t(uy >> 8)) + (ux >> 8), *r1 = r0 + stride;
         // p (256 - f) + q f as 256 p + f (q - p): one product a blend, the
@@ -183,20 +209,33 @@ void add_span(FootprintSums &s, const uint8_t *a, const uint8_t *t, const uint8_
     if constexpr (kTemplate && kMoments) s.st += st, s.stt += stt;
 }
 
+#if defined(EVOREG_TURNED_SSE2_)
+#include "x86/turned_sums_sse2.inc"
+#endif
+
 // turned_sums() over the box's rows [j0, j1) and columns [c0, c1) (those
 // inside the scene), the box's corner at (x, y).
 template <bool kMoments, bool kMasked, bool kTemplate>
 void add_spans(FootprintSums &s, const ImageView &scene, const TurnedFootprint &f, int32_t x,
                int32_t y, int32_t j0, int32_t j1, int32_t c0, int32_t c1) {
-    const size_t w = size_t(f.box.w);
-    const uint8_t *mask = f.pixels + w * size_t(f.box.h);
+    const size_t w = size_t(f.box.w), area = w * size_t(f.box.h);
+    const uint8_t *mask = f.pixels + area;
     for (int32_t j = j0; j < j1; ++j) {
         const int32_t i0 = f.spans[j].i0 > c0 ? f.spans[j].i0 : c0;
         const int32_t i1 = f.spans[j].i1 < c1 ? f.spans[j].i1 : c1;
         if (i0 >= i1) continue;
         const size_t at = size_t(j) * w + size_t(i0);
-        add_span<kMoments, kMasked, kTemplate>(s, scene.row(y + j) + (x + i0), f.pixels + at,
-                                               mask + at, i1 - i0);
+        const uint8_t *a = scene.row(y + j) + (x + i0);
+#if defined(EVOREG_TURNED_SSE2_)
+        // The bytes readable from the span's first: the scene's to its last
+        // pixel, the footprint's to its mask plane's end (its own, masked).
+        int64_t room = (y + j + 1 < scene.height ? int64_t(scene.stride) : 0) + scene.width - (x + i0);
+        const int64_t planes = int64_t(kMasked ? area - at : 2 * area - at);
+        if (planes < room) room = planes;
+        if (add_span_sse2<kMoments, kMasked, kTemplate>(s, a, f.pixels + at, mask + at, i1 - i0, room))
+            continue;
+#endif
+        add_span<kMoments, kMasked, kTemplate>(s, a, f.pixels + at, mask + at, i1 - i0);
     }
 }
 
@@ -249,9 +288,11 @@ TurnedBox turned_box(int32_t fw, int32_t fh, Turn t) {
     return TurnedBox{lo_i, lo_j, hi_i - lo_i + 1, hi_j - lo_j + 1};
 }
 
-uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
-                         Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans,
-                         TurnedTotals *totals) {
+namespace {
+
+uint64_t resample_turned(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh, Turn t,
+                         const TurnedBox &box, uint8_t *out, TurnedSpan *spans, TurnedTotals *totals,
+                         bool vectors) {
     const size_t area = size_t(box.w) * size_t(box.h);
     uint8_t *pixels = out, *counts = out + area;
     const int32_t m = tmpl.width, mh = tmpl.height;
@@ -279,7 +320,7 @@ uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t f
             }
             int32_t q = b;
             while (q > p && !(xs.interior(q - 1 - p) && ys.interior(q - 1 - p))) --q;
-            interior_samples(tmpl, xs, ys, row + p, q - p);
+            interior_samples(tmpl, xs, ys, row + p, q - p, vectors);
             for (int32_t i = q; i < b; ++i)
                 row[i] = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
             __builtin_memset(row_mask + a, 1, size_t(b - a));
@@ -301,6 +342,20 @@ uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t f
     }
     if (totals != nullptr) *totals = TurnedTotals{n, st, stt};
     return n;
+}
+
+}  // namespace
+
+uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
+                         Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans,
+                         TurnedTotals *totals) {
+    return resample_turned(tmpl, mask, fw, fh, t, box, out, spans, totals, true);
+}
+
+uint64_t turned_resample_scalar(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
+                                Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans,
+                                TurnedTotals *totals) {
+    return resample_turned(tmpl, mask, fw, fh, t, box, out, spans, totals, false);
 }
 
 FootprintSums turned_sums(const ImageView &scene, const TurnedFootprint &f, int32_t x, int32_t y,

@@ -75,6 +75,11 @@ struct TurnedTotals {
 uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
                          Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans = nullptr,
                          TurnedTotals *totals = nullptr);
+// The same without the CPU's vector code (what a build without it runs):
+// for the tests that hold the two alike, byte for byte.
+uint64_t turned_resample_scalar(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
+                                Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans = nullptr,
+                                TurnedTotals *totals = nullptr);
 
 // A turned footprint as made once and read at many positions: its box,
 // its pixels then mask over the box (turned_resample()'s out), its rows'

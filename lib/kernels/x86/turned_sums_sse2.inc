@@ -1,0 +1,80 @@
+// A turned footprint's span sums on x86-64 (SSE2, which every x86-64 CPU
+// has): sixteen pixels at once, and a span's last few as sixteen with the
+// lanes past its end cleared where sixteen bytes may be read there, where
+// the compiler's loop left them to one pixel at a time (at the pyramid's
+// coarse levels most spans are shorter than sixteen). The same sums as
+// add_span()'s loop: integers, added in 32-bit lanes (a span's at most 2^16
+// pixels of 255^2 stay below 2^31 a lane) and 64-bit ones.
+// A part of turned.cpp, included there inside namespace evoreg's anonymous
+// namespace when EVOREG_TURNED_SSE2_ is defined (after <emmintrin.h>); not
+// a header of its own.
+
+// The four 32-bit lanes' sum, and the two 64-bit lanes'.
+inline uint32_t lanes32(__m128i v) {
+    v = _mm_add_epi32(v, _mm_shuffle_epi32(v, 0x4E));
+    v = _mm_add_epi32(v, _mm_shuffle_epi32(v, 0xB1));
+    return uint32_t(_mm_cvtsi128_si32(v));
+}
+inline uint64_t lanes64(__m128i v) {
+    return uint64_t(_mm_cvtsi128_si64(v)) + uint64_t(_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v)));
+}
+
+// add_span()'s sums of len pixels, `room` bytes readable from a, t (and m)
+// on. Returns false, adding nothing, where the vectors would leave more
+// than the loop does (a span too short to fill a vector and no room to
+// read one).
+template <bool kMoments, bool kMasked, bool kTemplate>
+bool add_span_sse2(FootprintSums &s, const uint8_t *a, const uint8_t *t, const uint8_t *m, int32_t len,
+                   int64_t room) {
+    const int32_t whole = len & ~15, rest = len - whole;
+    const bool tail = rest != 0 && int64_t(whole) + 16 <= room;
+    if (whole == 0 && !tail) return false;
+    const __m128i zero = _mm_setzero_si128();
+    __m128i ssd = zero, sa = zero, saa = zero, st = zero, stt = zero, n = zero;
+    const auto block = [&](int32_t i, __m128i live) {
+        __m128i va = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i *>(a + i)), live);
+        const __m128i vt = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i *>(t + i)), live);
+        if constexpr (kMasked) {
+            const __m128i vm = _mm_loadu_si128(reinterpret_cast<const __m128i *>(m + i));
+            const __m128i counts = _mm_andnot_si128(_mm_cmpeq_epi8(vm, zero), live);
+            va = _mm_and_si128(va, counts);
+            if constexpr (kTemplate) n = _mm_add_epi64(n, _mm_sad_epu8(_mm_and_si128(counts, _mm_set1_epi8(1)), zero));
+        }
+        const __m128i a0 = _mm_unpacklo_epi8(va, zero), a1 = _mm_unpackhi_epi8(va, zero);
+        const __m128i t0 = _mm_unpacklo_epi8(vt, zero), t1 = _mm_unpackhi_epi8(vt, zero);
+        const __m128i d0 = _mm_sub_epi16(a0, t0), d1 = _mm_sub_epi16(a1, t1);
+        ssd = _mm_add_epi32(ssd, _mm_add_epi32(_mm_madd_epi16(d0, d0), _mm_madd_epi16(d1, d1)));
+        if constexpr (kMoments) {
+            sa = _mm_add_epi64(sa, _mm_sad_epu8(va, zero));
+            saa = _mm_add_epi32(saa, _mm_add_epi32(_mm_madd_epi16(a0, a0), _mm_madd_epi16(a1, a1)));
+        }
+        if constexpr (kTemplate && kMoments) {
+            st = _mm_add_epi64(st, _mm_sad_epu8(vt, zero));
+            stt = _mm_add_epi32(stt, _mm_add_epi32(_mm_madd_epi16(t0, t0), _mm_madd_epi16(t1, t1)));
+        }
+    };
+    const __m128i all = _mm_set1_epi8(-1);
+    for (int32_t i = 0; i < whole; i += 16) block(i, all);
+    int32_t done = whole;
+    if (tail) {
+        const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        block(whole, _mm_cmpgt_epi8(_mm_set1_epi8(char(rest)), lane));
+        done = len;
+    }
+    uint32_t ssd_rest = 0, sa_rest = 0, saa_rest = 0, st_rest = 0, stt_rest = 0, n_rest = 0;
+    for (int32_t i = done; i < len; ++i) {
+        const uint32_t k = kMasked ? uint32_t(m[i] != 0) : 1u;
+        const uint32_t p = kMasked ? a[i] * k : a[i], q = t[i];
+        const int32_t d = int32_t(p) - int32_t(q);
+        ssd_rest += uint32_t(d * d);
+        if constexpr (kMoments) sa_rest += p, saa_rest += p * p;
+        if constexpr (kTemplate && kMasked) n_rest += k;
+        if constexpr (kTemplate && kMoments) st_rest += q, stt_rest += q * q;
+    }
+    s.ssd += lanes32(ssd) + ssd_rest;
+    if constexpr (kMoments) s.sa += uint32_t(lanes64(sa)) + sa_rest, s.saa += lanes32(saa) + saa_rest;
+    if constexpr (kTemplate) s.n_in += kMasked ? uint32_t(lanes64(n)) + n_rest : uint32_t(len);
+    if constexpr (kTemplate && kMoments)
+        s.st += uint32_t(lanes64(st)) + st_rest, s.stt += lanes32(stt) + stt_rest;
+    return true;
+}
