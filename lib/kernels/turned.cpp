@@ -155,21 +155,23 @@ Tap tap_at(uint32_t uq, int32_t m) {
 // count pixels of a row from xs's and ys's current positions, each
 // interior on both axes (SourceRow::interior()): resample.h's
 // bilinear sample with both taps' second pixel, as tap_at() gives them
-// there. The walks are left at the pixel after them.
+// there, their sum and sum of squares added to *sum and *squares. The
+// walks are left at the pixel after them.
 void interior_samples(const ImageView &tmpl, SourceRow &xs, SourceRow &ys, uint8_t *out,
-                      int32_t count, bool vectors) {
+                      int32_t count, bool vectors, uint32_t *sum, uint32_t *squares) {
     int64_t x = xs.position(), y = ys.position();
     const int64_t dx = xs.step(), dy = ys.step();
     const size_t stride = tmpl.stride;
     int32_t i = 0;
 #if defined(EVOREG_TURNED_AVX2_)
     if (vectors && cpu_has_avx2()) {
-        i = interior_samples_avx2(tmpl, x, y, dx, dy, out, count);
+        i = interior_samples_avx2(tmpl, x, y, dx, dy, out, count, sum, squares);
         x += int64_t(i) * dx, y += int64_t(i) * dy;
     }
 #else
     (void)vectors;
 #endif
+    uint32_t s = 0, q = 0;
     for (; i < count; ++i, x += dx, y += dy) {
         const uint32_t ux = uint32_t(x >> 32), uy = uint32_t(y >> 32);
         const uint8_t *r0 = tmpl.row(int32_t(uy >> 8)) + (ux >> 8), *r1 = r0 + stride;
@@ -178,8 +180,11 @@ void interior_samples(const ImageView &tmpl, SourceRow &xs, SourceRow &ys, uint8
         const int32_t fx = int32_t(ux & 255u), fy = int32_t(uy & 255u);
         const int32_t top = (int32_t(r0[0]) << 8) + fx * (int32_t(r0[1]) - int32_t(r0[0]));
         const int32_t bottom = (int32_t(r1[0]) << 8) + fx * (int32_t(r1[1]) - int32_t(r1[0]));
-        out[i] = uint8_t(uint32_t((top << 8) + fy * (bottom - top) + (1 << 15)) >> 16);
+        const uint32_t v = uint32_t((top << 8) + fy * (bottom - top) + (1 << 15)) >> 16;
+        out[i] = uint8_t(v);
+        s += v, q += v * v;
     }
+    *sum += s, *squares += q;
     xs.skip(count);
     ys.skip(count);
 }
@@ -313,28 +318,34 @@ uint64_t resample_turned(const ImageView &tmpl, const ImageView *mask, int32_t f
             // (most of them) without the clamps and tap_at()'s tests,
             // bit for bit the pixels before and after it: the run's ends
             // found by peeling the row's (both tests are of a linear walk,
-            // so what lies between two interior pixels is interior).
+            // so what lies between two interior pixels is interior). Every
+            // pixel counts: the row's totals are summed as they are made
+            // (below 2^32, at most 2^16 pixels of 255^2).
+            uint32_t row_sum = 0, row_squares = 0;
+            const auto edge = [&](int32_t i) {
+                const uint32_t v = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
+                row[i] = uint8_t(v);
+                row_sum += v, row_squares += v * v;
+            };
             int32_t p = a;
-            while (p < b && !(xs.interior(0) && ys.interior(0))) {
-                row[p++] = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
-            }
+            while (p < b && !(xs.interior(0) && ys.interior(0))) edge(p++);
             int32_t q = b;
             while (q > p && !(xs.interior(q - 1 - p) && ys.interior(q - 1 - p))) --q;
-            interior_samples(tmpl, xs, ys, row + p, q - p, vectors);
-            for (int32_t i = q; i < b; ++i)
-                row[i] = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
+            interior_samples(tmpl, xs, ys, row + p, q - p, vectors, &row_sum, &row_squares);
+            for (int32_t i = q; i < b; ++i) edge(i);
             __builtin_memset(row_mask + a, 1, size_t(b - a));
-        } else {
-            for (int32_t i = a; i < b; ++i) {
-                const Tap tx = tap_at(xs.next(), m), ty = tap_at(ys.next(), mh);
-                // mask.h's rule: every template pixel the sample weighs counts.
-                if (!sample_counts(*mask, tx, ty)) continue;
-                row[i] = bilinear_sample(tmpl, tx, ty);
-                row_mask[i] = 1;
-            }
+            n += uint64_t(b - a), st += row_sum, stt += row_squares;
+            continue;
         }
-        // The row's totals, a pass of their own (a pixel left out is 0 in
-        // both planes): below 2^32, at most 2^16 pixels of 255^2.
+        for (int32_t i = a; i < b; ++i) {
+            const Tap tx = tap_at(xs.next(), m), ty = tap_at(ys.next(), mh);
+            // mask.h's rule: every template pixel the sample weighs counts.
+            if (!sample_counts(*mask, tx, ty)) continue;
+            row[i] = bilinear_sample(tmpl, tx, ty);
+            row_mask[i] = 1;
+        }
+        // With a mask, the row's totals a pass of their own (a pixel left
+        // out is 0 in both planes).
         uint32_t row_n = 0, row_sum = 0, row_squares = 0;
         for (int32_t i = a; i < b; ++i)
             row_n += row_mask[i], row_sum += row[i], row_squares += uint32_t(row[i]) * row[i];

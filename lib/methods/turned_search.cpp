@@ -349,7 +349,7 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
                 }
                 if (minimum)
                     offer(ranked_, &ranked_count_, kRanked,
-                          {x0 + i, y0 + r - 1, size, 0, mid[i], kKnownNone}, level, 1);
+                          {x0 + i, y0 + r - 1, size, 0, mid[i]}, level, 1);
             }
         };
         // The disc's pixels as offsets in the scene, ring by ring, so that
@@ -444,31 +444,21 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
     // the sweep's angle a step off: around each kept candidate (the ranked
     // list, done with, holds them meanwhile), the corners a pixel away at
     // its angle and a step either way.
-    // A seed that errs no more than any of those knows them (kKnownTurn):
-    // its descent need not evaluate them again.
     const uint32_t seeds = *kept_count;
     static_assert(kKept <= kRanked, "the ranked list holds the kept candidates");
     for (uint32_t k = 0; k < seeds; ++k) ranked_[k] = kept[k];
     for (uint32_t k = 0; k < seeds; ++k) {
-        const TurnedCandidate &seed = ranked_[k];
-        const int64_t step = angle_step(level, seed.size);
-        bool least = true;
+        const int64_t step = angle_step(level, ranked_[k].size);
         for (int32_t turn = -1; turn <= 1; ++turn) {
-            TurnedCandidate c = seed;
-            c.angle = within_range(int64_t(seed.angle) + turn * step);
+            TurnedCandidate c = ranked_[k];
+            c.angle = within_range(int64_t(ranked_[k].angle) + turn * step);
             for (int32_t n = 0; n < 9; ++n) {
-                c.x = seed.x + n % 3 - 1, c.y = seed.y + n / 3 - 1;
-                if (n == 4 && c.angle == seed.angle) continue;
+                c.x = ranked_[k].x + n % 3 - 1, c.y = ranked_[k].y + n / 3 - 1;
+                if (n == 4 && c.angle == ranked_[k].angle) continue;
                 if (!error_at(run, level, c, &c.error)) return false;
-                if (c.error < seed.error) least = false;
                 offer(kept, kept_count, kKept, c, level, kKeptApart);
             }
         }
-        if (!least) continue;
-        for (uint32_t j = 0; j < *kept_count; ++j)
-            if (kept[j].x == seed.x && kept[j].y == seed.y && kept[j].size == seed.size &&
-                kept[j].angle == seed.angle)
-                kept[j].known = kKnownTurn;
     }
     return true;
 }
@@ -522,7 +512,6 @@ TurnedSearch::Around TurnedSearch::around(int level, const TurnedCandidate &c, b
 }
 
 bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
-    c.known = kKnownNone;
     if (!error_at(run, level, c, &c.error)) return false;
     Around done = {{-1, -1, -1}, {}, {}, {}, false};  // the last step's poses (none yet)
     for (int step = 0; step < 2 * kClimbSteps; ++step) {
@@ -552,25 +541,15 @@ bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
             q.angle = a.angles[t];
             if (q.angle != c.angle && !consider(q)) return false;
         }
-        if (!(best.error < c.error)) {
-            c.known = kKnownAxes;  // every pose of a, each erring no less
-            break;
-        }
+        if (!(best.error < c.error)) break;
         c = best, done = a;
     }
     return true;
 }
 
 bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c) {
-    // c.error is already its error at this level (turn()'s or refine()'s);
-    // the poses it knows are the first step's done.
+    // c.error is already its error at this level (turn()'s or refine()'s).
     Around done = {{-1, -1, -1}, {}, {}, {}, false};  // the last step's poses (none yet)
-    if (c.known == kKnownAxes) done = around(level, c, false);
-    if (c.known == kKnownTurn) {
-        done = around(level, c, true);
-        done.sizes[0] = done.sizes[2] = -1;  // its own size alone
-    }
-    c.known = kKnownNone;
     for (int step = 0; step < kClimbSteps; ++step) {
         const Around a = around(level, c, true);
         TurnedCandidate best = c;
@@ -618,7 +597,7 @@ bool TurnedSearch::search(Run &run) {
             if (!descend(run, b, kept_[k])) return false;
         for (int level = b - 1; level >= 0; --level) {
             for (uint32_t k = 0; k < kept_count; ++k) {
-                kept_[k].x *= 2, kept_[k].y *= 2, kept_[k].known = kKnownNone;
+                kept_[k].x *= 2, kept_[k].y *= 2;
                 if (!refine(run, level, kept_[k])) return false;
             }
             sort_by_error(kept_, kept_count);

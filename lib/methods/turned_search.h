@@ -61,14 +61,7 @@ struct TurnedCandidate {
     int32_t size;   // index into the pyramid's footprint table
     int32_t angle;  // Q16.16 degrees
     value error;    // at the current level
-    // The poses about it evaluated at the current level, each erring no
-    // less (descend() does not evaluate them again): kKnownNone, or the
-    // turn's corners at its angle and a step either way (kKnownTurn), or
-    // the poses an axis at a time of refine() (kKnownAxes). Any copy moved
-    // elsewhere knows none.
-    int32_t known;
 };
-constexpr int32_t kKnownNone = 0, kKnownTurn = 1, kKnownAxes = 2;
 
 class TurnedSearch {
 public:
@@ -131,9 +124,8 @@ private:
     // Turns ranked_ into the band's kept candidates.
     bool turn(Run &run, int level, TurnedCandidate *kept, uint32_t *kept_count);
     // One descent at a level from c (in place): over its 80 neighbours
-    // (descend(), skipping those c.known), or an axis at a time (refine():
-    // the corners a pixel away, the next sizes, the angle a step either
-    // way; where it stays, c.known = kKnownAxes).
+    // (descend()), or an axis at a time (refine(): the corners a pixel
+    // away, the next sizes, the angle a step either way).
     bool descend(Run &run, int level, TurnedCandidate &c);
     bool refine(Run &run, int level, TurnedCandidate &c);
     // The poses a step of either evaluates around c (turned_search.cpp).

@@ -21,9 +21,18 @@ __attribute__((target("avx2"))) inline __m256i high_halves(__m256i a, __m256i b)
     return _mm256_inserti128_si256(_mm256_castsi128_si256(lo), hi, 1);
 }
 
+// The eight 32-bit lanes' sum.
+__attribute__((target("avx2"))) inline uint32_t lanes_total(__m256i v) {
+    __m128i h = _mm_add_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+    h = _mm_add_epi32(h, _mm_shuffle_epi32(h, 0x4E));
+    h = _mm_add_epi32(h, _mm_shuffle_epi32(h, 0xB1));
+    return uint32_t(_mm_cvtsi128_si32(h));
+}
+
 // Samples the first pixels of an interior run of count, eight at a time,
-// from positions x, y stepping dx, dy (interior_samples()'s walk); returns
-// how many it wrote (a multiple of 8), leaving the rest to the scalar loop.
+// from positions x, y stepping dx, dy (interior_samples()'s walk), adding
+// their sum and sum of squares to *sum and *squares; returns how many it
+// wrote (a multiple of 8), leaving the rest to the scalar loop.
 // A gather reads four bytes from each tap's first column, two past the
 // pair it uses: so a group is taken only where those stay inside the
 // template's rows, the bottom taps above its last row or two columns or
@@ -31,7 +40,8 @@ __attribute__((target("avx2"))) inline __m256i high_halves(__m256i a, __m256i b)
 // the run, so the group's first and last pixels bound them).
 __attribute__((target("avx2"))) int32_t interior_samples_avx2(const ImageView &tmpl, int64_t x, int64_t y,
                                                               int64_t dx, int64_t dy, uint8_t *out,
-                                                              int32_t count) {
+                                                              int32_t count, uint32_t *sum,
+                                                              uint32_t *squares) {
     const int32_t m = tmpl.width, mh = tmpl.height;
     // The gathers' offsets are 32-bit.
     if (uint64_t(tmpl.stride) * uint64_t(mh) >= (uint64_t(1) << 31)) return 0;
@@ -52,6 +62,7 @@ __attribute__((target("avx2"))) int32_t interior_samples_avx2(const ImageView &t
         return (ri + 2 < mh && rj + 2 < mh) || (ci + 3 < m && cj + 3 < m);
     };
     int32_t done = 0;
+    __m256i sums = _mm256_setzero_si256(), sq = _mm256_setzero_si256();  // below 2^29 a lane
     for (; done + 8 <= count; done += 8) {
         if (!safe(done, done + 7)) break;
         const __m256i ux = high_halves(xa, xb), uy = high_halves(ya, yb);
@@ -69,6 +80,7 @@ __attribute__((target("avx2"))) int32_t interior_samples_avx2(const ImageView &t
             _mm256_add_epi32(_mm256_add_epi32(_mm256_slli_epi32(top, 8), _mm256_mullo_epi32(fy, _mm256_sub_epi32(bottom, top))),
                              half),
             16);
+        sums = _mm256_add_epi32(sums, v), sq = _mm256_add_epi32(sq, _mm256_mullo_epi32(v, v));
         const __m256i packed = _mm256_shuffle_epi8(v, first_byte);
         const uint32_t lo = uint32_t(_mm_cvtsi128_si32(_mm256_castsi256_si128(packed)));
         const uint32_t hi = uint32_t(_mm_cvtsi128_si32(_mm256_extracti128_si256(packed, 1)));
@@ -77,5 +89,6 @@ __attribute__((target("avx2"))) int32_t interior_samples_avx2(const ImageView &t
         xa = _mm256_add_epi64(xa, step8x), xb = _mm256_add_epi64(xb, step8x);
         ya = _mm256_add_epi64(ya, step8y), yb = _mm256_add_epi64(yb, step8y);
     }
+    *sum += lanes_total(sums), *squares += lanes_total(sq);
     return done;
 }
