@@ -322,7 +322,7 @@ uint64_t resample_turned(const ImageView &tmpl, const ImageView *mask, int32_t f
             // pixel counts: the row's totals are summed as they are made
             // (below 2^32, at most 2^16 pixels of 255^2).
             uint32_t row_sum = 0, row_squares = 0;
-            const auto edge = [&](int32_t i) {
+            const auto edge = [&](int32_t i) __attribute__((always_inline)) {
                 const uint32_t v = bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
                 row[i] = uint8_t(v);
                 row_sum += v, row_squares += v * v;

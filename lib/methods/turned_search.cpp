@@ -240,9 +240,14 @@ void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capaci
     // The same place and angle as one listed: the better stays. A place's
     // other angles: at most kAnglesAPlace, the best.
     const Footprint f = pyramid_->level_size(c.size, level);  // c's, once
+    // same_place()'s first test, here where the list is scanned: corners
+    // farther than these are another place.
+    const int64_t reach_x = 6 * int64_t(apart) + f.w, reach_y = 6 * int64_t(apart) + f.h;
     uint32_t at_place = 0, worst = 0;
     bool twin = false;
     for (uint32_t k = 0; k < *count; ++k) {
+        const int64_t dx = int64_t(c.x) - list[k].x, dy = int64_t(c.y) - list[k].y;
+        if (apart > 0 && (6 * (dx < 0 ? -dx : dx) > reach_x || 6 * (dy < 0 ? -dy : dy) > reach_y)) continue;
         const int same = same_place(c, f, list[k], level, apart);
         if (same == 0) continue;
         if (same == 2) {
@@ -277,16 +282,17 @@ uint32_t TurnedSearch::separate(TurnedCandidate *list, uint32_t count, int level
     return n;
 }
 
-template <int32_t kWidth>
+template <int32_t kWidth, typename Square>
 void TurnedSearch::batch_sums(const uint8_t *at, int32_t rings, const uint32_t *starts, int32_t count) {
     // kWidth positions at once (the compiler's vectors), or one at a time
-    // for a row's last few.
+    // for a row's last few; a ring's squares in Square (32 bits where no
+    // ring has more than 2^32 / 255^2 pixels: twice the lanes a vector).
     for (int32_t k = 0; k < rings; ++k) {
         uint32_t *sum = batch_ + size_t(k) * kBatch;
         uint64_t *sq = batch_squares_ + size_t(k) * kBatch;
         for (int32_t t0 = 0; t0 < count; t0 += kWidth) {
             uint32_t s[kWidth] = {};
-            uint64_t q[kWidth] = {};
+            Square q[kWidth] = {};
             for (uint32_t o = starts[k]; o < starts[k + 1]; ++o) {
                 const uint8_t *p = at + offsets_[o] + size_t(t0);
                 for (int32_t t = 0; t < kWidth; ++t) {
@@ -365,6 +371,9 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
         for (int32_t k = n; k > 0; --k) starts[k] = starts[k - 1];
         starts[0] = 0;
         const uint64_t area = uint64_t(f.w) * uint64_t(f.h);
+        uint32_t most = 0;  // the largest ring's pixels
+        for (int32_t k = 0; k < n; ++k) most = profile.counts[k] > most ? profile.counts[k] : most;
+        const bool narrow_squares = uint64_t(most) * 255u * 255u < (uint64_t(1) << 32);
         for (int32_t r = 0; r < rows; ++r) {
             if (!run.charge(uint64_t(width) * area)) return false;
             run.count_coarse(uint64_t(width));
@@ -373,10 +382,12 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
             for (int32_t i0 = 0; i0 < width; i0 += kBatch) {
                 const int32_t nb = width - i0 < kBatch ? width - i0 : kBatch;
                 const uint8_t *at = line + i0;
-                if (nb == kBatch)
-                    batch_sums<kBatch>(at, n, starts, kBatch);
+                if (nb == kBatch && narrow_squares)
+                    batch_sums<kBatch, uint32_t>(at, n, starts, kBatch);
+                else if (nb == kBatch)
+                    batch_sums<kBatch, uint64_t>(at, n, starts, kBatch);
                 else
-                    batch_sums<1>(at, n, starts, nb);
+                    batch_sums<1, uint64_t>(at, n, starts, nb);
                 for (int32_t b = 0; b < nb; ++b)
                     row[i0 + b] = profile.error(batch_ + b, batch_squares_ + b, kBatch, terms);
             }

@@ -169,7 +169,7 @@ public:
     static constexpr int32_t kBatch = 16;
 
 private:
-    template <int32_t kWidth>
+    template <int32_t kWidth, typename Square>
     void batch_sums(const uint8_t *at, int32_t rings, const uint32_t *starts, int32_t count);
     uint8_t *rings_ = nullptr;    // a footprint's ring of each pixel (kNoRing: none)
     size_t *offsets_ = nullptr;   // its disc's pixels in the scene, ring by ring

@@ -29,10 +29,11 @@ __attribute__((target("avx2"))) inline uint32_t lanes_total(__m256i v) {
     return uint32_t(_mm_cvtsi128_si32(h));
 }
 
-// Samples the first pixels of an interior run of count, eight at a time,
-// from positions x, y stepping dx, dy (interior_samples()'s walk), adding
-// their sum and sum of squares to *sum and *squares; returns how many it
-// wrote (a multiple of 8), leaving the rest to the scalar loop.
+// Samples the first pixels of an interior run of count, eight at a time
+// (the last group's lanes past the run neither read nor written), from
+// positions x, y stepping dx, dy (interior_samples()'s walk), adding their
+// sum and sum of squares to *sum and *squares; returns how many it wrote,
+// leaving the rest to the scalar loop.
 // A gather reads four bytes from each tap's first column, two past the
 // pair it uses: so a group is taken only where those stay inside the
 // template's rows, the bottom taps above its last row or two columns or
@@ -61,16 +62,20 @@ __attribute__((target("avx2"))) int32_t interior_samples_avx2(const ImageView &t
         const int64_t ci = (x + i * dx) >> 40, cj = (x + j * dx) >> 40;
         return (ri + 2 < mh && rj + 2 < mh) || (ci + 3 < m && cj + 3 < m);
     };
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), zero = _mm256_setzero_si256();
     int32_t done = 0;
-    __m256i sums = _mm256_setzero_si256(), sq = _mm256_setzero_si256();  // below 2^29 a lane
-    for (; done + 8 <= count; done += 8) {
-        if (!safe(done, done + 7)) break;
+    __m256i sums = zero, sq = zero;  // below 2^29 a lane
+    while (done < count) {
+        const int32_t live = count - done < 8 ? count - done : 8;
+        if (!safe(done, done + live - 1)) break;
+        // A lane past the run gathers nothing: its pixel is 0, its sums too.
+        const __m256i on = _mm256_cmpgt_epi32(_mm256_set1_epi32(live), lane);
         const __m256i ux = high_halves(xa, xb), uy = high_halves(ya, yb);
         const __m256i fx = _mm256_and_si256(ux, bytes), fy = _mm256_and_si256(uy, bytes);
         const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(uy, 8), rows),
                                             _mm256_srli_epi32(ux, 8));
-        const __m256i r0 = _mm256_i32gather_epi32(reinterpret_cast<const int *>(base), at, 1);
-        const __m256i r1 = _mm256_i32gather_epi32(reinterpret_cast<const int *>(base + stride), at, 1);
+        const __m256i r0 = _mm256_mask_i32gather_epi32(zero, reinterpret_cast<const int *>(base), at, on, 1);
+        const __m256i r1 = _mm256_mask_i32gather_epi32(zero, reinterpret_cast<const int *>(base + stride), at, on, 1);
         const __m256i p0 = _mm256_and_si256(r0, bytes), q0 = _mm256_and_si256(_mm256_srli_epi32(r0, 8), bytes);
         const __m256i p1 = _mm256_and_si256(r1, bytes), q1 = _mm256_and_si256(_mm256_srli_epi32(r1, 8), bytes);
         const __m256i top = _mm256_add_epi32(_mm256_slli_epi32(p0, 8), _mm256_mullo_epi32(fx, _mm256_sub_epi32(q0, p0)));
@@ -82,10 +87,13 @@ __attribute__((target("avx2"))) int32_t interior_samples_avx2(const ImageView &t
             16);
         sums = _mm256_add_epi32(sums, v), sq = _mm256_add_epi32(sq, _mm256_mullo_epi32(v, v));
         const __m256i packed = _mm256_shuffle_epi8(v, first_byte);
-        const uint32_t lo = uint32_t(_mm_cvtsi128_si32(_mm256_castsi256_si128(packed)));
-        const uint32_t hi = uint32_t(_mm_cvtsi128_si32(_mm256_extracti128_si256(packed, 1)));
-        __builtin_memcpy(out + done, &lo, 4);
-        __builtin_memcpy(out + done + 4, &hi, 4);
+        const uint64_t eight = uint64_t(uint32_t(_mm_cvtsi128_si32(_mm256_castsi256_si128(packed)))) |
+                               uint64_t(uint32_t(_mm_cvtsi128_si32(_mm256_extracti128_si256(packed, 1)))) << 32;
+        if (live == 8)
+            __builtin_memcpy(out + done, &eight, 8);
+        else
+            for (int32_t k = 0; k < live; ++k) out[done + k] = uint8_t(eight >> (8 * k));
+        done += live;
         xa = _mm256_add_epi64(xa, step8x), xb = _mm256_add_epi64(xb, step8x);
         ya = _mm256_add_epi64(ya, step8y), yb = _mm256_add_epi64(yb, step8y);
     }
