@@ -398,22 +398,32 @@ bool TurnedSearch::rank(Run &run, int level, int32_t first, int32_t last) {
     return true;
 }
 
-bool TurnedSearch::error_at(Run &run, int level, const TurnedCandidate &c, value *error) {
+const TurnedFootprint *TurnedSearch::turned_at(int level, int32_t size, int32_t angle) {
     const ErrorTerms &terms = *images_->terms;
-    const Footprint f = pyramid_->level_size(c.size, level);
+    const Footprint f = pyramid_->level_size(size, level);
     const int t = pyramid_->template_level(level, f);
     const ImageView mask = terms.masked() ? pyramid_->mask_view(t) : ImageView{};
     const TurnedFootprint *tp =
-        room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr, f.w, f.h, c.angle);
+        room_->get(pyramid_->tmpl_.view(t), terms.masked() ? &mask : nullptr, f.w, f.h, angle);
     EVOREG_ASSERT(tp != nullptr);
+    return tp;
+}
+
+bool TurnedSearch::error_with(Run &run, int level, const TurnedFootprint *tp, int32_t x, int32_t y,
+                              value *error) {
     if (tp == nullptr) return false;
+    const ErrorTerms &terms = *images_->terms;
     const TurnedBox &box = tp->box;
     if (!run.charge(uint64_t(box.w) * uint64_t(box.h))) return false;
     run.count_coarse(1);
-    const FootprintSums s = turned_sums(pyramid_->scene_.view(level), *tp, c.x + box.ox,
-                                        c.y + box.oy, Error::moments(terms));
+    const FootprintSums s =
+        turned_sums(pyramid_->scene_.view(level), *tp, x + box.ox, y + box.oy, Error::moments(terms));
     *error = Error::error(s, terms);
     return true;
+}
+
+bool TurnedSearch::error_at(Run &run, int level, const TurnedCandidate &c, value *error) {
+    return error_with(run, level, turned_at(level, c.size, c.angle), c.x, c.y, error);
 }
 
 bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *kept_count) {
@@ -443,9 +453,12 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
         for (int64_t i = 0; i < count; ++i) {
             TurnedCandidate c = ranked_[a];
             c.angle = within_range(angle_min_ + (gaps == 0 ? 0 : range * i / gaps));
+            // One turned template for the size's positions (offer() asks
+            // the room for none).
+            const TurnedFootprint *tp = turned_at(level, c.size, c.angle);
             for (uint32_t k = a; k < b; ++k) {
                 c.x = ranked_[k].x, c.y = ranked_[k].y;
-                if (!error_at(run, level, c, &c.error)) return false;
+                if (!error_with(run, level, tp, c.x, c.y, &c.error)) return false;
                 offer(kept, kept_count, kKept, c, level, kKeptApart);
             }
         }
@@ -534,11 +547,16 @@ bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
             if (q.error < best.error) best = q;
             return true;
         };
-        // The eight corners a pixel away (one turned template).
+        // The eight corners a pixel away (one turned template, asked for
+        // once).
+        const TurnedFootprint *tp = nullptr;
         for (int32_t n = 0; n < 9; ++n) {
             TurnedCandidate q = c;
             q.x = c.x + n % 3 - 1, q.y = c.y + n / 3 - 1;
-            if (n != 4 && !consider(q)) return false;
+            if (n == 4 || done.holds(q)) continue;
+            if (tp == nullptr) tp = turned_at(level, q.size, q.angle);
+            if (!error_with(run, level, tp, q.x, q.y, &q.error)) return false;
+            if (q.error < best.error) best = q;
         }
         // The next size either way that differs at this level, at the
         // corner that keeps the centre, and the angle a step either way.
@@ -571,12 +589,14 @@ bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c) {
                 q.size = a.sizes[i];
                 q.angle = a.angles[t];
                 if (t != 1 && q.angle == c.angle) continue;
+                const TurnedFootprint *tp = nullptr;  // asked for at the first pose evaluated
                 for (int32_t dy = -1; dy <= 1; ++dy)
                     for (int32_t dx = -1; dx <= 1; ++dx) {
                         q.x = a.cx[i] + dx, q.y = a.cy[i] + dy;
                         if (q.size == c.size && q.angle == c.angle && q.x == c.x && q.y == c.y) continue;
                         if (done.holds(q)) continue;
-                        if (!error_at(run, level, q, &q.error)) return false;
+                        if (tp == nullptr) tp = turned_at(level, q.size, q.angle);
+                        if (!error_with(run, level, tp, q.x, q.y, &q.error)) return false;
                         if (q.error < best.error) best = q;
                     }
             }

@@ -136,6 +136,11 @@ private:
     int32_t next_size(int level, int32_t size, int32_t dir) const;
     // The error of candidate c's pose at a level; false if the run stopped.
     bool error_at(Run &run, int level, const TurnedCandidate &c, value *error);
+    // Its two halves: the turned template of a size and angle at a level
+    // (valid until the room is asked for kRooms others), and its error
+    // with the unturned corner at (x, y).
+    const TurnedFootprint *turned_at(int level, int32_t size, int32_t angle);
+    bool error_with(Run &run, int level, const TurnedFootprint *tp, int32_t x, int32_t y, value *error);
     // The angle step at a level for a size (Q16.16 degrees, >= 1).
     int32_t angle_step(int level, int32_t size) const;
     // The angle moved into the range (wrapped round on a full turn).
