@@ -12,6 +12,9 @@ namespace {
 // outside them adds to the slot kNoRing, which nothing reads.
 constexpr int32_t kMaxRings = 32;
 constexpr uint8_t kNoRing = kMaxRings;
+// A descent's steps at a level: a candidate from the level above is within
+// about a pixel, a size and an angle step of its minimum there.
+constexpr int kClimbSteps = 6;
 // Below the home level, the best kCoupled of a band's candidates also
 // descend over all 80 neighbours (a turn with a shift or a size: the
 // valleys an axis at a time stalls in).
@@ -499,17 +502,24 @@ int32_t TurnedSearch::next_size(int level, int32_t size, int32_t dir) const {
 // (refine()). Each that a step evaluated erred at least as much as the
 // best of them, the next step's centre, so none can be better than it:
 // the next step skips them, and moves as it would have.
-bool TurnedSearch::Around::holds(const TurnedCandidate &q) const {
-    for (int i = 0; i < 3; ++i) {
-        if (sizes[i] < 0 || sizes[i] != q.size) continue;
-        const int32_t dx = q.x - cx[i], dy = q.y - cy[i];
-        const bool corner = dx == 0 && dy == 0, near = dx >= -1 && dx <= 1 && dy >= -1 && dy <= 1;
-        for (int t = 0; t < 3; ++t)
-            if (angles[t] == q.angle && (every || (i == 1 && t == 1) ? near : (i == 1 || t == 1) && corner))
-                return true;
+struct TurnedSearch::Around {
+    int32_t sizes[3];      // smaller, the centre's, larger (-1: none)
+    int32_t cx[3], cy[3];  // their corners
+    int32_t angles[3];     // a step less, the centre's, a step more
+    bool every;
+
+    bool holds(const TurnedCandidate &q) const {
+        for (int i = 0; i < 3; ++i) {
+            if (sizes[i] < 0 || sizes[i] != q.size) continue;
+            const int32_t dx = q.x - cx[i], dy = q.y - cy[i];
+            const bool corner = dx == 0 && dy == 0, near = dx >= -1 && dx <= 1 && dy >= -1 && dy <= 1;
+            for (int t = 0; t < 3; ++t)
+                if (angles[t] == q.angle && (every || (i == 1 && t == 1) ? near : (i == 1 || t == 1) && corner))
+                    return true;
+        }
+        return false;
     }
-    return false;
-}
+};
 
 TurnedSearch::Around TurnedSearch::around(int level, const TurnedCandidate &c, bool every) const {
     Around a;
@@ -525,9 +535,9 @@ TurnedSearch::Around TurnedSearch::around(int level, const TurnedCandidate &c, b
     return a;
 }
 
-bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c, bool known, Around *stayed) {
-    if (!known && !error_at(run, level, c, &c.error)) return false;
-    Around done = kNoPoses;  // the last step's poses (none yet)
+bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
+    if (!error_at(run, level, c, &c.error)) return false;
+    Around done = {{-1, -1, -1}, {}, {}, {}, false};  // the last step's poses (none yet)
     for (int step = 0; step < 2 * kClimbSteps; ++step) {
         const Around a = around(level, c, false);
         TurnedCandidate best = c;
@@ -560,33 +570,16 @@ bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c, bool known, A
             q.angle = a.angles[t];
             if (q.angle != c.angle && !consider(q)) return false;
         }
-        if (!(best.error < c.error)) {
-            if (stayed != nullptr) *stayed = a;
-            break;
-        }
+        if (!(best.error < c.error)) break;
         c = best, done = a;
     }
     return true;
 }
 
-bool TurnedSearch::settle(Run &run, int level, TurnedCandidate &c) {
-    // c.error is already its error at this level (turn()'s).
-    for (int round = 0; round < kClimbSteps; ++round) {
-        Around stayed = kNoPoses;
-        if (!refine(run, level, c, true, &stayed)) return false;
-        if (stayed.sizes[1] < 0) break;  // refine() walked its limit
-        bool moved = false;
-        if (!descend(run, level, c, 1, stayed, &moved)) return false;
-        if (!moved) break;
-    }
-    return true;
-}
-
-bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c, int steps, Around done, bool *moved) {
-    // c.error is already its error at this level (turn()'s or refine()'s);
-    // done: poses about it known to err no less.
-    if (moved != nullptr) *moved = false;
-    for (int step = 0; step < steps; ++step) {
+bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c) {
+    // c.error is already its error at this level (turn()'s or refine()'s).
+    Around done = {{-1, -1, -1}, {}, {}, {}, false};  // the last step's poses (none yet)
+    for (int step = 0; step < kClimbSteps; ++step) {
         const Around a = around(level, c, true);
         TurnedCandidate best = c;
         for (int i = 0; i < 3; ++i) {
@@ -610,7 +603,6 @@ bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c, int steps, A
         }
         if (!(best.error < c.error)) break;
         c = best, done = a;
-        if (moved != nullptr) *moved = true;
     }
     return true;
 }
@@ -633,11 +625,11 @@ bool TurnedSearch::search(Run &run) {
         // first after each level and the best kCarried carried on (the
         // finer a level, the surer its errors).
         for (uint32_t k = 0; k < kept_count; ++k)
-            if (!settle(run, b, kept_[k])) return false;
+            if (!descend(run, b, kept_[k])) return false;
         for (int level = b - 1; level >= 0; --level) {
             for (uint32_t k = 0; k < kept_count; ++k) {
                 kept_[k].x *= 2, kept_[k].y *= 2;
-                if (!refine(run, level, kept_[k], false, nullptr)) return false;
+                if (!refine(run, level, kept_[k])) return false;
             }
             sort_by_error(kept_, kept_count);
             for (uint32_t k = 0; k < kept_count && k < kCoupled; ++k)

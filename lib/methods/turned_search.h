@@ -25,12 +25,11 @@
 //     its own, and the descents below move the angle a step at a time.
 //     Then around each kept candidate the corners a pixel away, at its
 //     angle and a step either way.
-//  3. Descend. At the home level a descent from each candidate until none
-//     of its 80 neighbours (a pixel, the next footprint size at that level
-//     and the level's angle step either way) errs less, an axis at a time
-//     and over the 80 only where those stay (settle()); then level by
-//     level to the scene itself, each candidate's corner doubled and
-//     refined an axis at a time, the angle step halving with each level as the footprint's rim
+//  3. Descend. At the home level a descent over each candidate's 80
+//     neighbours (a pixel, the next footprint size at that level and the
+//     level's angle step either way); then level by level to the scene
+//     itself, each candidate's corner doubled and refined an axis at a
+//     time, the angle step halving with each level as the footprint's rim
 //     doubles. After each level the list, best first, drops the later of
 //     two at the same place and angle (descents from near candidates meet)
 //     and carries a quarter on, at least kCarried: the next level's
@@ -124,32 +123,13 @@ private:
     bool rank(Run &run, int level, int32_t first, int32_t last);
     // Turns ranked_ into the band's kept candidates.
     bool turn(Run &run, int level, TurnedCandidate *kept, uint32_t *kept_count);
-    // The poses a step of descend() or refine() evaluates around c
-    // (around(), turned_search.cpp), each erring at least as much as the
-    // best of them, the next step's centre, which skips them.
-    struct Around {
-        int32_t sizes[3];      // smaller, the centre's, larger (-1: none)
-        int32_t cx[3], cy[3];  // their corners
-        int32_t angles[3];     // a step less, the centre's, a step more
-        bool every;            // every combination, or an axis at a time
-        bool holds(const TurnedCandidate &q) const;
-    };
-    static constexpr Around kNoPoses = {{-1, -1, -1}, {}, {}, {}, false};
-    // A descent's steps at a level: a candidate from the level above is
-    // within about a pixel, a size and an angle step of its minimum there.
-    static constexpr int kClimbSteps = 6;
-    // Descents at a level from c (in place), c.error known: over its 80
-    // neighbours at most `steps` steps, the first skipping `done` (those
-    // known to err no less), *moved if one was better (descend()); an axis
-    // at a time (refine(): the corners a pixel away, the next sizes, the
-    // angle a step either way; c.error evaluated first unless known), the
-    // poses of the step where it stays in *stayed; and the two in turn
-    // (settle(): the axis moves, then the 80 where they stay, until no
-    // neighbour is better, as descend() ends, for fewer evaluations).
-    bool descend(Run &run, int level, TurnedCandidate &c, int steps = kClimbSteps,
-                 Around done = kNoPoses, bool *moved = nullptr);
-    bool refine(Run &run, int level, TurnedCandidate &c, bool known, Around *stayed);
-    bool settle(Run &run, int level, TurnedCandidate &c);
+    // One descent at a level from c (in place): over its 80 neighbours
+    // (descend()), or an axis at a time (refine(): the corners a pixel
+    // away, the next sizes, the angle a step either way).
+    bool descend(Run &run, int level, TurnedCandidate &c);
+    bool refine(Run &run, int level, TurnedCandidate &c);
+    // The poses a step of either evaluates around c (turned_search.cpp).
+    struct Around;
     Around around(int level, const TurnedCandidate &c, bool every) const;
     // The next size from `size` in direction dir (-1, 1) whose footprint
     // differs at the level; -1 if none.
