@@ -133,8 +133,8 @@ struct GuardedTemplate {
 };
 
 // turned_resample() with the CPU's vector code (AVX2 on an x86-64 CPU that
-// has it) is turned_resample_scalar(), the loop every other build runs,
-// byte for byte, with its spans, totals and count: templates from 2 x 2
+// has it) is its loop without it (vectors false), which every other build
+// runs, byte for byte, with its spans, totals and count: templates from 2 x 2
 // (the vectors' reach past a tap's pair at the last rows and columns) to
 // 90 x 90, strides with padding, at any angle and size, reading nothing
 // past the template's last pixel.
@@ -152,7 +152,7 @@ void vectors_are_the_loop(void **) {
         std::vector<TurnedSpan> fast_spans(size_t(b.h)), slow_spans(size_t(b.h));
         TurnedTotals ft, st;
         const uint64_t nf = turned_resample(t.view, nullptr, fw, fh, turn, b, fast.data(), fast_spans.data(), &ft);
-        const uint64_t ns = turned_resample_scalar(t.view, nullptr, fw, fh, turn, b, slow.data(), slow_spans.data(), &st);
+        const uint64_t ns = turned_resample(t.view, nullptr, fw, fh, turn, b, slow.data(), slow_spans.data(), &st, false);
         assert_int_equal(nf, ns);
         assert_memory_equal(fast.data(), slow.data(), fast.size());
         for (size_t j = 0; j < size_t(b.h); ++j) {

@@ -293,11 +293,9 @@ TurnedBox turned_box(int32_t fw, int32_t fh, Turn t) {
     return TurnedBox{lo_i, lo_j, hi_i - lo_i + 1, hi_j - lo_j + 1};
 }
 
-namespace {
-
-uint64_t resample_turned(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh, Turn t,
-                         const TurnedBox &box, uint8_t *out, TurnedSpan *spans, TurnedTotals *totals,
-                         bool vectors) {
+uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
+                         Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans,
+                         TurnedTotals *totals, bool vectors) {
     const size_t area = size_t(box.w) * size_t(box.h);
     uint8_t *pixels = out, *counts = out + area;
     const int32_t m = tmpl.width, mh = tmpl.height;
@@ -353,20 +351,6 @@ uint64_t resample_turned(const ImageView &tmpl, const ImageView *mask, int32_t f
     }
     if (totals != nullptr) *totals = TurnedTotals{n, st, stt};
     return n;
-}
-
-}  // namespace
-
-uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
-                         Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans,
-                         TurnedTotals *totals) {
-    return resample_turned(tmpl, mask, fw, fh, t, box, out, spans, totals, true);
-}
-
-uint64_t turned_resample_scalar(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
-                                Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans,
-                                TurnedTotals *totals) {
-    return resample_turned(tmpl, mask, fw, fh, t, box, out, spans, totals, false);
 }
 
 FootprintSums turned_sums(const ImageView &scene, const TurnedFootprint &f, int32_t x, int32_t y,

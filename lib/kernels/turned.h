@@ -71,15 +71,12 @@ struct TurnedTotals {
 // every template pixel its sample weighs counts (mask.h's rule), else 0
 // (and the pixel 0). Returns the pixels whose mask is 1. With spans (not
 // nullptr, box.h of them) each row's span, with totals the template's
-// side over the pixels whose mask is 1.
+// side over the pixels whose mask is 1. vectors false: without the CPU's
+// vector code (what a build without it runs), for the tests that hold the
+// two alike, byte for byte.
 uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
                          Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans = nullptr,
-                         TurnedTotals *totals = nullptr);
-// The same without the CPU's vector code (what a build without it runs):
-// for the tests that hold the two alike, byte for byte.
-uint64_t turned_resample_scalar(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
-                                Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans = nullptr,
-                                TurnedTotals *totals = nullptr);
+                         TurnedTotals *totals = nullptr, bool vectors = true);
 
 // A turned footprint as made once and read at many positions: its box,
 // its pixels then mask over the box (turned_resample()'s out), its rows'

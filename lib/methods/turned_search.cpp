@@ -242,11 +242,12 @@ void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capaci
     const Footprint f = pyramid_->level_size(c.size, level);  // c's, once
     // same_place()'s first test, here where the list is scanned: corners
     // farther than these are another place.
-    const int64_t reach_x = 6 * int64_t(apart) + f.w, reach_y = 6 * int64_t(apart) + f.h;
+    // (Corners and sides below 2^16 at a level, apart at most 2: in 32 bits.)
+    const int32_t reach_x = 6 * apart + f.w, reach_y = 6 * apart + f.h;
     uint32_t at_place = 0, worst = 0;
     bool twin = false;
     for (uint32_t k = 0; k < *count; ++k) {
-        const int64_t dx = int64_t(c.x) - list[k].x, dy = int64_t(c.y) - list[k].y;
+        const int32_t dx = c.x - list[k].x, dy = c.y - list[k].y;
         if (apart > 0 && (6 * (dx < 0 ? -dx : dx) > reach_x || 6 * (dy < 0 ? -dy : dy) > reach_y)) continue;
         const int same = same_place(c, f, list[k], level, apart);
         if (same == 0) continue;
