@@ -225,6 +225,9 @@ void add_spans(FootprintSums &s, const ImageView &scene, const TurnedFootprint &
                int32_t y, int32_t j0, int32_t j1, int32_t c0, int32_t c1) {
     const size_t w = size_t(f.box.w), area = w * size_t(f.box.h);
     const uint8_t *mask = f.pixels + area;
+#if defined(EVOREG_TURNED_SSE2_)
+    SpanLanes lanes;
+#endif
     for (int32_t j = j0; j < j1; ++j) {
         const int32_t i0 = f.spans[j].i0 > c0 ? f.spans[j].i0 : c0;
         const int32_t i1 = f.spans[j].i1 < c1 ? f.spans[j].i1 : c1;
@@ -237,11 +240,14 @@ void add_spans(FootprintSums &s, const ImageView &scene, const TurnedFootprint &
         int64_t room = (y + j + 1 < scene.height ? int64_t(scene.stride) : 0) + scene.width - (x + i0);
         const int64_t planes = int64_t(kMasked ? area - at : 2 * area - at);
         if (planes < room) room = planes;
-        if (add_span_sse2<kMoments, kMasked, kTemplate>(s, a, f.pixels + at, mask + at, i1 - i0, room))
+        if (add_span_sse2<kMoments, kMasked, kTemplate>(lanes, s, a, f.pixels + at, mask + at, i1 - i0, room))
             continue;
 #endif
         add_span<kMoments, kMasked, kTemplate>(s, a, f.pixels + at, mask + at, i1 - i0);
     }
+#if defined(EVOREG_TURNED_SSE2_)
+    lanes.flush(s);
+#endif
 }
 
 template <bool kMoments, bool kMasked>

@@ -3,8 +3,7 @@
 // lanes past its end cleared where sixteen bytes may be read there, where
 // the compiler's loop left them to one pixel at a time (at the pyramid's
 // coarse levels most spans are shorter than sixteen). The same sums as
-// add_span()'s loop: integers, added in 32-bit lanes (a span's at most 2^16
-// pixels of 255^2 stay below 2^31 a lane) and 64-bit ones.
+// add_span()'s loop: integers, added in 32-bit lanes and 64-bit ones.
 // A part of turned.cpp, included there inside namespace evoreg's anonymous
 // namespace when EVOREG_TURNED_SSE2_ is defined (after <emmintrin.h>); not
 // a header of its own.
@@ -19,18 +18,39 @@ inline uint64_t lanes64(__m128i v) {
     return uint64_t(_mm_cvtsi128_si64(v)) + uint64_t(_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v)));
 }
 
+// The vectors' sums over a footprint's spans, added to the footprint's
+// sums once at its end (flush()) rather than once a span: the SSD's and
+// squares' 32-bit lanes gain at most 4 x 255^2 a block of sixteen, so they
+// are emptied every kBlocks blocks, below 2^32; the sums' 64-bit lanes
+// (_mm_sad_epu8()'s) cannot fill.
+struct SpanLanes {
+    static constexpr uint32_t kBlocks = 16000;
+    __m128i ssd = _mm_setzero_si128(), sa = _mm_setzero_si128(), saa = _mm_setzero_si128();
+    __m128i st = _mm_setzero_si128(), stt = _mm_setzero_si128(), n = _mm_setzero_si128();
+    uint32_t blocks = 0;
+
+    void flush(FootprintSums &s) {
+        s.ssd += lanes32(ssd), s.sa += lanes64(sa), s.saa += lanes32(saa);
+        s.st += lanes64(st), s.stt += lanes32(stt), s.n_in += lanes64(n);
+        *this = SpanLanes();
+    }
+};
+
 // add_span()'s sums of len pixels, `room` bytes readable from a, t (and m)
-// on. Returns false, adding nothing, where the vectors would leave more
-// than the loop does (a span too short to fill a vector and no room to
-// read one).
+// on, into the lanes (the template's count of an unmasked span and the
+// few pixels the vectors leave, into s). Returns false, adding nothing,
+// where the vectors would leave more than the loop does (a span too short
+// to fill a vector and no room to read one).
 template <bool kMoments, bool kMasked, bool kTemplate>
-bool add_span_sse2(FootprintSums &s, const uint8_t *a, const uint8_t *t, const uint8_t *m, int32_t len,
-                   int64_t room) {
+bool add_span_sse2(SpanLanes &lanes, FootprintSums &s, const uint8_t *a, const uint8_t *t, const uint8_t *m,
+                   int32_t len, int64_t room) {
     const int32_t whole = len & ~15, rest = len - whole;
     const bool tail = rest != 0 && int64_t(whole) + 16 <= room;
     if (whole == 0 && !tail) return false;
+    if (lanes.blocks + uint32_t(len / 16 + 1) > SpanLanes::kBlocks) lanes.flush(s);
+    lanes.blocks += uint32_t(len / 16 + 1);
     const __m128i zero = _mm_setzero_si128();
-    __m128i ssd = zero, sa = zero, saa = zero, st = zero, stt = zero, n = zero;
+    __m128i ssd = lanes.ssd, sa = lanes.sa, saa = lanes.saa, st = lanes.st, stt = lanes.stt, n = lanes.n;
     const auto block = [&](int32_t i, __m128i live) {
         __m128i va = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i *>(a + i)), live);
         const __m128i vt = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i *>(t + i)), live);
@@ -61,6 +81,7 @@ bool add_span_sse2(FootprintSums &s, const uint8_t *a, const uint8_t *t, const u
         block(whole, _mm_cmpgt_epi8(_mm_set1_epi8(char(rest)), lane));
         done = len;
     }
+    lanes.ssd = ssd, lanes.sa = sa, lanes.saa = saa, lanes.st = st, lanes.stt = stt, lanes.n = n;
     uint32_t ssd_rest = 0, sa_rest = 0, saa_rest = 0, st_rest = 0, stt_rest = 0, n_rest = 0;
     for (int32_t i = done; i < len; ++i) {
         const uint32_t k = kMasked ? uint32_t(m[i] != 0) : 1u;
@@ -71,10 +92,9 @@ bool add_span_sse2(FootprintSums &s, const uint8_t *a, const uint8_t *t, const u
         if constexpr (kTemplate && kMasked) n_rest += k;
         if constexpr (kTemplate && kMoments) st_rest += q, stt_rest += q * q;
     }
-    s.ssd += lanes32(ssd) + ssd_rest;
-    if constexpr (kMoments) s.sa += uint32_t(lanes64(sa)) + sa_rest, s.saa += lanes32(saa) + saa_rest;
-    if constexpr (kTemplate) s.n_in += kMasked ? uint32_t(lanes64(n)) + n_rest : uint32_t(len);
-    if constexpr (kTemplate && kMoments)
-        s.st += uint32_t(lanes64(st)) + st_rest, s.stt += lanes32(stt) + stt_rest;
+    s.ssd += ssd_rest;
+    if constexpr (kMoments) s.sa += sa_rest, s.saa += saa_rest;
+    if constexpr (kTemplate) s.n_in += kMasked ? n_rest : uint32_t(len);
+    if constexpr (kTemplate && kMoments) s.st += st_rest, s.stt += stt_rest;
     return true;
 }
