@@ -542,34 +542,36 @@ bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
     for (int step = 0; step < 2 * kClimbSteps; ++step) {
         const Around a = around(level, c, false);
         TurnedCandidate best = c;
-        const auto consider = [&](TurnedCandidate q) {
+        // q, unless the last step evaluated it, with *tp: its turned
+        // template, asked of the room at the first pose that needs it.
+        const auto consider = [&](TurnedCandidate q, const TurnedFootprint **tp) {
             if (done.holds(q)) return true;
-            if (!error_at(run, level, q, &q.error)) return false;
+            if (*tp == nullptr) *tp = turned_at(level, q.size, q.angle);
+            if (!error_with(run, level, *tp, q.x, q.y, &q.error)) return false;
             if (q.error < best.error) best = q;
             return true;
         };
-        // The eight corners a pixel away (one turned template, asked for
-        // once).
-        const TurnedFootprint *tp = nullptr;
+        // The eight corners a pixel away (one turned template).
+        const TurnedFootprint *corners = nullptr;
         for (int32_t n = 0; n < 9; ++n) {
             TurnedCandidate q = c;
             q.x = c.x + n % 3 - 1, q.y = c.y + n / 3 - 1;
-            if (n == 4 || done.holds(q)) continue;
-            if (tp == nullptr) tp = turned_at(level, q.size, q.angle);
-            if (!error_with(run, level, tp, q.x, q.y, &q.error)) return false;
-            if (q.error < best.error) best = q;
+            if (n != 4 && !consider(q, &corners)) return false;
         }
         // The next size either way that differs at this level, at the
-        // corner that keeps the centre, and the angle a step either way.
+        // corner that keeps the centre, and the angle a step either way
+        // (a turned template each).
         for (int i = 0; i < 3; i += 2) {
             TurnedCandidate q = c;
             q.size = a.sizes[i], q.x = a.cx[i], q.y = a.cy[i];
-            if (q.size >= 0 && !consider(q)) return false;
+            const TurnedFootprint *own = nullptr;
+            if (q.size >= 0 && !consider(q, &own)) return false;
         }
         for (int t = 0; t < 3; t += 2) {
             TurnedCandidate q = c;
             q.angle = a.angles[t];
-            if (q.angle != c.angle && !consider(q)) return false;
+            const TurnedFootprint *own = nullptr;
+            if (q.angle != c.angle && !consider(q, &own)) return false;
         }
         if (!(best.error < c.error)) break;
         c = best, done = a;

@@ -38,7 +38,7 @@ struct SpanLanes {
 
 // add_span()'s sums of len pixels, `room` bytes readable from a, t (and m)
 // on, into the lanes (the template's count of an unmasked span and the
-// few pixels the vectors leave, into s). Returns false, adding nothing,
+// few pixels the vectors leave, add_span()'s, into s). Returns false, adding nothing,
 // where the vectors would leave more than the loop does (a span too short
 // to fill a vector and no room to read one).
 template <bool kMoments, bool kMasked, bool kTemplate>
@@ -82,19 +82,9 @@ bool add_span_sse2(SpanLanes &lanes, FootprintSums &s, const uint8_t *a, const u
         done = len;
     }
     lanes.ssd = ssd, lanes.sa = sa, lanes.saa = saa, lanes.st = st, lanes.stt = stt, lanes.n = n;
-    uint32_t ssd_rest = 0, sa_rest = 0, saa_rest = 0, st_rest = 0, stt_rest = 0, n_rest = 0;
-    for (int32_t i = done; i < len; ++i) {
-        const uint32_t k = kMasked ? uint32_t(m[i] != 0) : 1u;
-        const uint32_t p = kMasked ? a[i] * k : a[i], q = t[i];
-        const int32_t d = int32_t(p) - int32_t(q);
-        ssd_rest += uint32_t(d * d);
-        if constexpr (kMoments) sa_rest += p, saa_rest += p * p;
-        if constexpr (kTemplate && kMasked) n_rest += k;
-        if constexpr (kTemplate && kMoments) st_rest += q, stt_rest += q * q;
-    }
-    s.ssd += ssd_rest;
-    if constexpr (kMoments) s.sa += sa_rest, s.saa += saa_rest;
-    if constexpr (kTemplate) s.n_in += kMasked ? n_rest : uint32_t(len);
-    if constexpr (kTemplate && kMoments) s.st += st_rest, s.stt += stt_rest;
+    // An unmasked span's count is its length; the pixels the vectors left,
+    // add_span()'s.
+    if constexpr (kTemplate && !kMasked) s.n_in += uint32_t(done);
+    if (done < len) add_span<kMoments, kMasked, kTemplate>(s, a + done, t + done, m + done, len - done);
     return true;
 }
