@@ -9,7 +9,8 @@
 // box the least one, its count the pixels' area within the perimeter; a
 // quarter turn of a square footprint moves resample()'s pixels, exactly;
 // its rows' spans and totals bound its mask and sum its pixels, and
-// turned_sums() from them are footprint_sums()' masked sums, exactly.
+// turned_sums() from them are footprint_sums()' masked sums, exactly; the
+// turned room keeps templates in lent scratch, in sets when it is large.
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -257,6 +258,16 @@ void large_turned_matches_doubles(void **) {
     assert_true(compared > 100000);
 }
 
+// f, a room's turned template of t on fw x fh at angle, is turned_resample()'s.
+void assert_made(const Template &t, const TurnedFootprint *f, int32_t fw, int32_t fh, int32_t angle) {
+    const Turn turn = turn_of(angle);
+    const TurnedBox b = turned_box(fw, fh, turn);
+    std::vector<uint8_t> want(2 * size_t(b.w) * size_t(b.h));
+    turned_resample(t.view, nullptr, fw, fh, turn, b, want.data());
+    assert_true(f != nullptr && f->box.w == b.w && f->box.h == b.h);
+    assert_memory_equal(f->pixels, want.data(), want.size());
+}
+
 // TurnedRoom::lend(): scratch lent to a room of two slots holds three
 // more, so that the first of five turned templates asked for in turn is
 // still there (the same footprint, not made anew) where two slots alone
@@ -270,14 +281,7 @@ void room_keeps_lent_slots(void **) {
     alignas(16) static uint8_t bytes[2 * 4096], scratch[3 * (4096 + 128) + 16];
     assert_true(2 * own <= sizeof bytes);
     TurnedRoom::Slot slots[2];
-    const auto same_as_made = [&](const TurnedFootprint *f, int32_t angle) {
-        const Turn turn = turn_of(angle);
-        const TurnedBox b = turned_box(fw, fh, turn);
-        std::vector<uint8_t> want(2 * size_t(b.w) * size_t(b.h));
-        turned_resample(t.view, nullptr, fw, fh, turn, b, want.data());
-        assert_true(f != nullptr && f->box.w == b.w && f->box.h == b.h);
-        assert_memory_equal(f->pixels, want.data(), want.size());
-    };
+    const auto same_as_made = [&](const TurnedFootprint *f, int32_t angle) { assert_made(t, f, fw, fh, angle); };
     const int32_t angles[5] = {3 << 16, 17 << 16, -40 << 16, 101 << 16, -150 << 16};
     for (int lent = 0; lent <= 1; ++lent) {
         TurnedRoom room;
@@ -305,6 +309,54 @@ void room_keeps_lent_slots(void **) {
     assert_ptr_not_equal(again, first);
     same_as_made(again, angles[0]);
     room.give_back();
+}
+
+// Scratch lent in sets (more than TurnedRoom::kWays slots of slot_bytes):
+// sixteen small templates asked for in turn are all kept, each found again
+// where it was made, though the room's own two slots would keep two; one
+// too large for the lent slots is made in the room's own, and found there
+// again after the small ones; every footprint is turned_resample()'s, lent
+// or after give_back().
+void room_lends_sets(void **) {
+    uint64_t rng = 57;
+    const Template t = make_template(20, 14, &rng);
+    const int32_t big_w = 30, big_h = 21, small_w = 6, small_h = 5;
+    const size_t own = turned_room_bytes(big_w, big_h) - kTurnedRecordBytes;
+    const size_t small = turned_room_bytes(small_w, small_h) - kTurnedRecordBytes;
+    // 32 KB: about 70 small slots (sets of kWays), or 9 of the own slots' size.
+    alignas(16) static uint8_t bytes[2 * 4096], scratch[1 << 15];
+    assert_true(2 * own <= sizeof bytes);
+    TurnedRoom::Slot slots[2];
+    TurnedRoom room;
+    room.set(slots, bytes, own, own, 2);
+    room.lend(scratch, sizeof scratch, small);
+    const auto same_as_made = [&](const TurnedFootprint *f, int32_t fw, int32_t fh, int32_t angle) {
+        assert_made(t, f, fw, fh, angle);
+    };
+    const auto in_scratch = [&](const TurnedFootprint *f) {
+        return f->pixels >= scratch && f->pixels < scratch + sizeof scratch;
+    };
+    const int32_t big_angle = 23 << 16;
+    const TurnedFootprint *big = room.get(t.view, nullptr, big_w, big_h, big_angle);
+    same_as_made(big, big_w, big_h, big_angle);
+    assert_false(in_scratch(big));
+    const TurnedFootprint *made[TurnedRoom::kWays];
+    for (uint32_t k = 0; k < TurnedRoom::kWays; ++k) {
+        const int32_t angle = int32_t(k * 7 + 1) << 16;
+        made[k] = room.get(t.view, nullptr, small_w, small_h, angle);
+        same_as_made(made[k], small_w, small_h, angle);
+        assert_true(in_scratch(made[k]));
+    }
+    for (uint32_t k = 0; k < TurnedRoom::kWays; ++k)
+        assert_ptr_equal(room.get(t.view, nullptr, small_w, small_h, int32_t(k * 7 + 1) << 16), made[k]);
+    assert_ptr_equal(room.get(t.view, nullptr, big_w, big_h, big_angle), big);
+    room.give_back();
+    for (uint32_t k = 0; k < TurnedRoom::kWays; k += 5) {
+        const int32_t angle = int32_t(k * 7 + 1) << 16;
+        const TurnedFootprint *f = room.get(t.view, nullptr, small_w, small_h, angle);
+        same_as_made(f, small_w, small_h, angle);
+        assert_false(in_scratch(f));
+    }
 }
 
 // A quarter turn (clockwise on screen) of a square footprint: template
@@ -405,6 +457,7 @@ int main(void) {
         cmocka_unit_test(vectors_are_the_loop),
         cmocka_unit_test(quarter_turn_moves_pixels),
         cmocka_unit_test(room_keeps_lent_slots),
+        cmocka_unit_test(room_lends_sets),
         cmocka_unit_test(turned_sums_are_masked_sums),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

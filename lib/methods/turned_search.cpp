@@ -612,7 +612,38 @@ bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c) {
 
 
 
+void TurnedSearch::lend_room(int level, int32_t largest) {
+    // The rank's scratch, free until the next band's rank but for the
+    // ranked list (which turn() reads): the band's sweep and descents ask
+    // for thousands of small turned templates, many of them again, which
+    // the room's nine slots would make anew.
+    room_->give_back();
+    const Footprint f = pyramid_->level_size(largest, level);
+    room_->lend(scratch_, size_t(reinterpret_cast<uint8_t *>(ranked_) - scratch_),
+                turned_room_bytes(f.w, f.h) - kTurnedRecordBytes);
+}
+
+const uint8_t *TurnedSearch::visit_order(uint32_t count) {
+    // A byte an index, in the ranked list's bytes (done with once turn()
+    // has run).
+    static_assert(kKept <= 256 && kKept <= kRanked * sizeof(TurnedCandidate), "the ranked list holds the order");
+    uint8_t *order = reinterpret_cast<uint8_t *>(ranked_);
+    for (uint32_t k = 0; k < count; ++k) order[k] = uint8_t(k);
+    for (uint32_t k = 1; k < count; ++k)
+        for (uint32_t j = k; j > 0; --j) {
+            const TurnedCandidate &p = kept_[order[j - 1]], &q = kept_[order[j]];
+            if (!(q.size < p.size || (q.size == p.size && q.angle < p.angle))) break;
+            const uint8_t t = order[j];
+            order[j] = order[j - 1], order[j - 1] = t;
+        }
+    return order;
+}
+
 bool TurnedSearch::search(Run &run) {
+    struct Lent {
+        TurnedRoom *room;
+        ~Lent() { room->give_back(); }
+    } lent{room_};
     count_ = 0;
     const int levels = pyramid_->plan_.levels;
     for (int b = 0; b <= levels; ++b) {
@@ -622,18 +653,24 @@ bool TurnedSearch::search(Run &run) {
         uint32_t kept_count = 0;
         if (first > last) continue;
         if (!rank(run, b, first, last)) return false;
+        lend_room(b, last);
         if (!turn(run, b, kept_, &kept_count)) return false;
         // At the home level every neighbour; below, an axis at a time (and
         // the best kCoupled every neighbour again), the candidates best
         // first after each level and the best kCarried carried on (the
-        // finer a level, the surer its errors).
+        // finer a level, the surer its errors). Each candidate's descents
+        // are its own (none reads another), taken by size and angle so that
+        // those that start alike share their first steps' turned templates;
+        // the list keeps its order.
+        const uint8_t *order = visit_order(kept_count);
         for (uint32_t k = 0; k < kept_count; ++k)
-            if (!descend(run, b, kept_[k])) return false;
+            if (!descend(run, b, kept_[order[k]])) return false;
         for (int level = b - 1; level >= 0; --level) {
-            for (uint32_t k = 0; k < kept_count; ++k) {
-                kept_[k].x *= 2, kept_[k].y *= 2;
-                if (!refine(run, level, kept_[k])) return false;
-            }
+            lend_room(level, last);
+            for (uint32_t k = 0; k < kept_count; ++k) kept_[k].x *= 2, kept_[k].y *= 2;
+            order = visit_order(kept_count);
+            for (uint32_t k = 0; k < kept_count; ++k)
+                if (!refine(run, level, kept_[order[k]])) return false;
             sort_by_error(kept_, kept_count);
             for (uint32_t k = 0; k < kept_count && k < kCoupled; ++k)
                 if (!descend(run, level, kept_[k])) return false;
@@ -645,6 +682,7 @@ bool TurnedSearch::search(Run &run) {
             const uint32_t carried = kept_count / 4 > kCarried ? kept_count / 4 : kCarried;
             if (kept_count > carried) kept_count = carried;
         }
+        room_->give_back();
         for (uint32_t k = 0; k < kept_count; ++k) offer(final_, &count_, capacity_, kept_[k], 0, 0);
     }
     return true;

@@ -110,8 +110,9 @@ public:
     uint32_t count() const { return count_; }
     // The scratch search() makes anew each time (its rank's ring map and
     // offsets, rows of scores and ranked list): free outside it, for the
-    // turned room's slots while the starts are polished (TurnedRoom::lend()).
-    // The final candidates are not in it.
+    // turned room's slots while the starts are polished (TurnedRoom::lend()),
+    // as search() lends it (but the ranked list) between a band's rank and
+    // the next's. The final candidates are not in it.
     uint8_t *scratch(size_t *bytes) const {
         *bytes = scratch_bytes_;
         return scratch_;
@@ -128,6 +129,13 @@ private:
     // away, the next sizes, the angle a step either way).
     bool descend(Run &run, int level, TurnedCandidate &c);
     bool refine(Run &run, int level, TurnedCandidate &c);
+    // The rank's scratch lent to the room, as slots for turned templates of
+    // the sizes up to `largest` at a level (given back before the next
+    // band's rank, and however search() ends).
+    void lend_room(int level, int32_t largest);
+    // The first count kept candidates' indices by size, then angle (ties
+    // in their order).
+    const uint8_t *visit_order(uint32_t count);
     // The poses a step of either evaluates around c (turned_search.cpp).
     struct Around;
     Around around(int level, const TurnedCandidate &c, bool every) const;

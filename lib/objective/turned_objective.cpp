@@ -65,14 +65,19 @@ void TurnedRoom::set(Slot *slots, uint8_t *bytes, size_t first_bytes, size_t oth
                           : empty_slot(bytes + first_bytes + (k - 1) * other_bytes, other_bytes);
 }
 
-void TurnedRoom::lend(uint8_t *scratch, size_t bytes) {
+void TurnedRoom::lend(uint8_t *scratch, size_t bytes, size_t slot_bytes) {
     EVOREG_ASSERT(own_ == nullptr);
     if (own_ != nullptr || count_ < 2) return;
     // Every slot's record first (the room's own copied), then the new
     // slots' bytes from the next multiple of 16.
-    const size_t other = slots_[1].capacity, head = size_t(count_) * sizeof(Slot) + 15;
+    const size_t other = slot_bytes != 0 ? (slot_bytes + 15) & ~size_t(15) : slots_[1].capacity;
+    const size_t head = size_t(count_) * sizeof(Slot) + 15;
     if (bytes < head + sizeof(Slot) + other) return;
-    const size_t records = count_ + (bytes - head) / (sizeof(Slot) + other);
+    size_t lent = (bytes - head) / (sizeof(Slot) + other);
+    // More than kWays: sets of kWays (the few past the last set unused).
+    const size_t ways = lent < kWays ? lent : kWays;
+    lent -= lent % ways;
+    const size_t records = count_ + lent;
     Slot *all = reinterpret_cast<Slot *>(scratch);
     uint8_t *at = scratch + ((records * sizeof(Slot) + 15) & ~size_t(15));
     for (uint32_t k = 0; k < count_; ++k) all[k] = slots_[k];
@@ -88,9 +93,37 @@ void TurnedRoom::give_back() {
     own_ = nullptr;
 }
 
+inline TurnedRoom::Range TurnedRoom::range_of(const uint8_t *tmpl, int32_t fw, int32_t fh, int32_t angle) const {
+    // Every slot, or with more than kWays slots lent (a multiple of it)
+    // the room's own and the key's set.
+    const uint32_t lent = own_ != nullptr ? count_ - own_count_ : 0;
+    if (lent <= kWays) return Range{count_, count_, count_};
+    uint32_t h = uint32_t(reinterpret_cast<uintptr_t>(tmpl) >> 4) * 0x9E3779B1u + uint32_t(fw) * 0x85EBCA77u +
+                 uint32_t(fh) * 0xC2B2AE3Du + uint32_t(angle) * 0x27D4EB2Fu;
+    h ^= h >> 15;
+    // (Fewer than 2^16 sets: the set's index in 32 bits.)
+    const uint32_t first = own_count_ + (((h >> 16) * (lent / kWays)) >> 16) * kWays;
+    return Range{own_count_, first, first + kWays};
+}
+
+inline TurnedRoom::Slot *TurnedRoom::oldest(const Range &r, size_t bytes) {
+    // The least recently used slot large enough: of the set, else of the
+    // room's own.
+    Slot *slot = nullptr;
+    const auto older = [&](Slot &q) {
+        if (q.capacity >= bytes && (slot == nullptr || q.used < slot->used)) slot = &q;
+    };
+    for (uint32_t k = r.first; k < r.end; ++k) older(slots_[k]);
+    if (slot == nullptr)
+        for (uint32_t k = 0; k < r.own; ++k) older(slots_[k]);
+    return slot;
+}
+
 const TurnedFootprint *TurnedRoom::get(const ImageView &tmpl, const ImageView *mask, int32_t fw,
                                        int32_t fh, int32_t angle) {
-    for (uint32_t k = 0; k < count_; ++k) {
+    // The room's own slots, then the key's set (range_of()).
+    const Range r = range_of(tmpl.pixels, fw, fh, angle);
+    for (uint32_t k = 0; k < r.end; k = k + 1 == r.own ? r.first : k + 1) {
         Slot &q = slots_[k];
         if (q.fw == fw && q.fh == fh && q.angle == angle && q.tmpl == tmpl.pixels) {
             q.used = ++clock_;
@@ -100,18 +133,16 @@ const TurnedFootprint *TurnedRoom::get(const ImageView &tmpl, const ImageView *m
     const Turn t = turn_of(angle);
     const TurnedBox b = turned_box(fw, fh, t);
     const size_t bytes = need(b);
-    Slot *slot = nullptr;
-    for (uint32_t k = 0; k < count_; ++k)
-        if (slots_[k].capacity >= bytes && (slot == nullptr || slots_[k].used < slot->used))
-            slot = &slots_[k];
+    Slot *slot = oldest(r, bytes);
     if (slot == nullptr) return nullptr;
     // The spans after the planes, 8-byte aligned (the slot's bytes are 16).
     TurnedSpan *spans =
         reinterpret_cast<TurnedSpan *>(slot->bytes + (bytes - sizeof(TurnedSpan) * size_t(b.h)));
-    TurnedTotals totals;
-    turned_resample(tmpl, mask, fw, fh, t, b, slot->bytes, spans, &totals);
+    // (Its totals made in place: the M0's peak stack runs through here.)
+    turned_resample(tmpl, mask, fw, fh, t, b, slot->bytes, spans, &slot->made.totals);
     slot->tmpl = tmpl.pixels, slot->fw = fw, slot->fh = fh, slot->angle = angle;
-    slot->made = TurnedFootprint{b, slot->bytes, spans, totals, mask != nullptr};
+    slot->made.box = b, slot->made.pixels = slot->bytes, slot->made.spans = spans;
+    slot->made.masked = mask != nullptr;
     slot->used = ++clock_;
     return &slot->made;
 }

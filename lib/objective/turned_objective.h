@@ -78,16 +78,30 @@ public:
                                int32_t angle);
 
     // Scratch lent to the room for a while (16-byte aligned): as many more
-    // slots as fit, each with the other slots' bytes, their records there
-    // too. A polish's descent over positions and sizes asks for 13 sizes at
-    // an angle in turn, which the least recently used of 9 slots would all
-    // make anew at the next step. give_back() returns to the room's own
-    // slots (as they are then); no pointer get() returned may be held
-    // across either.
-    void lend(uint8_t *scratch, size_t bytes);
+    // slots as fit, each with slot_bytes (0: the other slots' bytes), their
+    // records there too. A polish's descent over positions and sizes asks
+    // for 13 sizes at an angle in turn, which the least recently used of 9
+    // slots would all make anew at the next step. More than kWays lent
+    // slots are sets of kWays, a template's set chosen by its template,
+    // size and angle, so that a lookup reads the room's own slots and one
+    // set (the turned search lends its scratch for hundreds of small
+    // templates); one is made in its set's least recently used slot, or in
+    // the room's own if too large for it. give_back() returns to the
+    // room's own slots (as they are then); no pointer get() returned may
+    // be held across either.
+    static constexpr uint32_t kWays = 16;
+    void lend(uint8_t *scratch, size_t bytes, size_t slot_bytes = 0);
     void give_back();
 
 private:
+    // The slots a template may be in and be made in: the room's own [0,
+    // own) and its set [first, end) (every slot: own = first = end =
+    // count_).
+    struct Range {
+        uint32_t own, first, end;
+    };
+    Range range_of(const uint8_t *tmpl, int32_t fw, int32_t fh, int32_t angle) const;
+    Slot *oldest(const Range &r, size_t bytes);
     Slot *slots_ = nullptr;
     uint32_t count_ = 0;
     uint64_t clock_ = 0;
