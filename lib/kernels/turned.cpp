@@ -164,7 +164,9 @@ void interior_samples(const ImageView &tmpl, SourceRow &xs, SourceRow &ys, uint8
     const size_t stride = tmpl.stride;
     int32_t i = 0;
 #if defined(EVOREG_TURNED_AVX2_)
-    if (vectors && cpu_has_avx2()) {
+    // A run shorter than a group of eight (most rows of a coarse level's
+    // footprint) costs the vectors' set-up more than the loop's pixels.
+    if (vectors && count >= 8 && cpu_has_avx2()) {
         i = interior_samples_avx2(tmpl, x, y, dx, dy, out, count, sum, squares);
         x += int64_t(i) * dx, y += int64_t(i) * dy;
     }
