@@ -342,16 +342,10 @@ bool Registration::turned_starts(Run &run) {
 bool Registration::polish_turned(Run &run, bool coupled, bool *best_stays) {
     // Best first, polished; then a Nelder-Mead simplex from the best (its
     // five vertices follow a valley the polish's moves, an axis or a turn
-    // at a time, would stall in), polished again where it gained. Not
-    // after small turns' first polish (not coupled), which judges the
-    // unturned search's places: the coupled moves that follow it on the
-    // best, or the turned search's polish, follow the valleys (without the
-    // simplex there rotated-small's seeds 1-4 found 0, 1, 1 and 0 more,
-    // 0.4-0.6 ms sooner).
+    // at a time, would stall in), polished again where it gained.
     sort_starts(starts_, start_values_, start_count_);
     *best_stays = false;
     if (start_count_ == 0 || !polish_lent(run, start_count_, coupled, best_stays)) return false;
-    if (!coupled) return true;
     const Problem &p = run.problem();
     const Footprint f = footprint_of(tmpl_.width, tmpl_.height, starts_[2]);
     real step[kMaxDim], tolerance[kMaxDim];

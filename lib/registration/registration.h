@@ -96,10 +96,9 @@ private:
     // The next start's place: corner and the size table's scale.
     real *start_at(int32_t x, int32_t y, int32_t size);
     bool turned_starts(Run &run);
-    // The starts sorted and polished over the angle too, then (coupled) a
-    // simplex from the best; false if the run stopped. *best_stays: whether
-    // the best start as left stays under the polish's moves
-    // (polish_starts()).
+    // The starts sorted and polished over the angle too, then a simplex
+    // from the best; false if the run stopped. *best_stays: whether the best
+    // start as left stays under the polish's moves (polish_starts()).
     bool polish_turned(Run &run, bool coupled, bool *best_stays);
     // polish_starts() on the first count starts, the turned room lent the
     // turned search's scratch meanwhile; best_stays as polish_starts()'.
