@@ -330,31 +330,28 @@ void room_lends_sets(void **) {
     TurnedRoom room;
     room.set(slots, bytes, own, own, 2);
     room.lend(scratch, sizeof scratch, small);
-    const auto same_as_made = [&](const TurnedFootprint *f, int32_t fw, int32_t fh, int32_t angle) {
-        assert_made(t, f, fw, fh, angle);
-    };
     const auto in_scratch = [&](const TurnedFootprint *f) {
         return f->pixels >= scratch && f->pixels < scratch + sizeof scratch;
     };
+    // The small templates' angles: 1, 8, 15, ... degrees.
+    const auto small_angle = [](uint32_t k) { return int32_t(k * 7 + 1) << 16; };
     const int32_t big_angle = 23 << 16;
     const TurnedFootprint *big = room.get(t.view, nullptr, big_w, big_h, big_angle);
-    same_as_made(big, big_w, big_h, big_angle);
+    assert_made(t, big, big_w, big_h, big_angle);
     assert_false(in_scratch(big));
     const TurnedFootprint *made[TurnedRoom::kWays];
     for (uint32_t k = 0; k < TurnedRoom::kWays; ++k) {
-        const int32_t angle = int32_t(k * 7 + 1) << 16;
-        made[k] = room.get(t.view, nullptr, small_w, small_h, angle);
-        same_as_made(made[k], small_w, small_h, angle);
+        made[k] = room.get(t.view, nullptr, small_w, small_h, small_angle(k));
+        assert_made(t, made[k], small_w, small_h, small_angle(k));
         assert_true(in_scratch(made[k]));
     }
     for (uint32_t k = 0; k < TurnedRoom::kWays; ++k)
-        assert_ptr_equal(room.get(t.view, nullptr, small_w, small_h, int32_t(k * 7 + 1) << 16), made[k]);
+        assert_ptr_equal(room.get(t.view, nullptr, small_w, small_h, small_angle(k)), made[k]);
     assert_ptr_equal(room.get(t.view, nullptr, big_w, big_h, big_angle), big);
     room.give_back();
     for (uint32_t k = 0; k < TurnedRoom::kWays; k += 5) {
-        const int32_t angle = int32_t(k * 7 + 1) << 16;
-        const TurnedFootprint *f = room.get(t.view, nullptr, small_w, small_h, angle);
-        same_as_made(f, small_w, small_h, angle);
+        const TurnedFootprint *f = room.get(t.view, nullptr, small_w, small_h, small_angle(k));
+        assert_made(t, f, small_w, small_h, small_angle(k));
         assert_false(in_scratch(f));
     }
 }
