@@ -9,8 +9,8 @@
 // box the least one, its count the pixels' area within the perimeter; a
 // quarter turn of a square footprint moves resample()'s pixels, exactly;
 // its rows' spans and totals bound its mask and sum its pixels, and
-// turned_sums() from them are footprint_sums()' masked sums, exactly; the
-// turned room keeps templates in lent scratch, in sets when it is large.
+// turned_sums() from them are footprint_sums()' masked sums, exactly, and
+// turned_sums_around()'s nine corners each turned_sums()'; the turned room keeps templates in lent scratch, in sets when it is large.
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -380,7 +380,8 @@ void quarter_turn_moves_pixels(void **) {
 // row's mask within its span (all of it without a template mask), the
 // totals the mask's count and the sums of the pixels it keeps, and at
 // positions inside the scene, across each of its edges and outside it the
-// sums footprint_sums() makes of the box's pixels and mask, field by field.
+// sums footprint_sums() makes of the box's pixels and mask, field by field;
+// turned_sums_around() there turned_sums() at each of the nine corners.
 void turned_sums_are_masked_sums(void **) {
     uint64_t rng = 4242;
     for (int k = 0; k < 120; ++k) {
@@ -438,6 +439,20 @@ void turned_sums_are_masked_sums(void **) {
                         k, b.w, b.h, sw, sh, x, y, moments, (unsigned long long)got.n_in,
                         (unsigned long long)want.n_in, (unsigned long long)got.ssd,
                         (unsigned long long)want.ssd);
+                // The nine corners around at once: each corner's own sums.
+                FootprintSums around[9];
+                turned_sums_around(scene, f, x, y, moments != 0, around);
+                for (int32_t c = 0; c < 9; ++c) {
+                    const FootprintSums one = turned_sums(scene, f, x + c % 3 - 1, y + c / 3 - 1, moments != 0);
+                    const FootprintSums &a = around[c];
+                    if (a.n_in != one.n_in || a.n_out != one.n_out || a.ssd != one.ssd || a.sa != one.sa ||
+                        a.saa != one.saa || a.st != one.st || a.stt != one.stt)
+                        fail_msg("case %d: %dx%d box in %dx%d around (%d, %d), corner %d, moments %d: ssd "
+                                 "%llu / %llu, saa %llu / %llu",
+                                 k, b.w, b.h, sw, sh, x, y, c, moments, (unsigned long long)a.ssd,
+                                 (unsigned long long)one.ssd, (unsigned long long)a.saa,
+                                 (unsigned long long)one.saa);
+                }
             }
         }
     }

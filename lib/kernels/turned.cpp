@@ -379,4 +379,33 @@ FootprintSums turned_sums(const ImageView &scene, const TurnedFootprint &f, int3
     return s;
 }
 
+void turned_sums_around(const ImageView &scene, const TurnedFootprint &f, int32_t x, int32_t y,
+                        bool moments, FootprintSums sums[9]) {
+    const TurnedBox &b = f.box;
+    if (f.masked || x < 1 || y < 1 || x > scene.width - b.w - 1 || y > scene.height - b.h - 1) {
+        for (int32_t k = 0; k < 9; ++k) sums[k] = turned_sums(scene, f, x + k % 3 - 1, y + k / 3 - 1, moments);
+        return;
+    }
+    // Every box wholly inside: the template's side is the footprint's own.
+    for (int32_t k = 0; k < 9; ++k) {
+        sums[k] = FootprintSums();
+        sums[k].n_in = f.totals.n;
+        if (moments) sums[k].st = f.totals.st, sums[k].stt = f.totals.stt;
+    }
+#if defined(EVOREG_TURNED_SSE2_)
+    if (moments)
+        add_spans_around_sse2<true>(sums, scene, f, x, y);
+    else
+        add_spans_around_sse2<false>(sums, scene, f, x, y);
+#else
+    for (int32_t k = 0; k < 9; ++k) {
+        const int32_t cx = x + k % 3 - 1, cy = y + k / 3 - 1;
+        if (moments)
+            add_spans<true, false, false>(sums[k], scene, f, cx, cy, 0, b.h, 0, b.w);
+        else
+            add_spans<false, false, false>(sums[k], scene, f, cx, cy, 0, b.h, 0, b.w);
+    }
+#endif
+}
+
 }  // namespace evoreg

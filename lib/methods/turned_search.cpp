@@ -423,6 +423,25 @@ bool TurnedSearch::error_with(Run &run, int level, const TurnedFootprint *tp, in
     return true;
 }
 
+bool TurnedSearch::best_around(Run &run, int level, const TurnedFootprint *tp, TurnedCandidate *c) {
+    if (tp == nullptr) return false;
+    const ErrorTerms &terms = *images_->terms;
+    const TurnedBox &box = tp->box;
+    if (!run.charge(9 * uint64_t(box.w) * uint64_t(box.h))) return false;
+    run.count_coarse(9);
+    FootprintSums sums[9];
+    turned_sums_around(pyramid_->scene_.view(level), *tp, c->x + box.ox, c->y + box.oy,
+                       Error::moments(terms), sums);
+    // The least error; of equal ones the first in rows, top left first.
+    const int32_t x = c->x, y = c->y;
+    c->error = value_worst();
+    for (int32_t k = 0; k < 9; ++k) {
+        const value e = Error::error(sums[k], terms);
+        if (e < c->error) c->error = e, c->x = x + k % 3 - 1, c->y = y + k / 3 - 1;
+    }
+    return true;
+}
+
 bool TurnedSearch::error_at(Run &run, int level, const TurnedCandidate &c, value *error) {
     return error_with(run, level, turned_at(level, c.size, c.angle), c.x, c.y, error);
 }
@@ -441,7 +460,9 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
     // below move the angle a step at a time, so one angle a place lost the
     // truth where the place itself was ranked (in 9 of the user set's
     // turned misses). The list tells apart the angles of a place
-    // (same_place()), at most kAnglesAPlace of them.
+    // (same_place()), at most kAnglesAPlace of them. Each at the best of
+    // its corner and the eight around it (best_around()): the nine are one
+    // place to the list, which would keep the best of them anyway.
     for (uint32_t a = 0; a < ranked_count_;) {
         uint32_t b = a;
         while (b < ranked_count_ && ranked_[b].size == ranked_[a].size) ++b;
@@ -459,7 +480,7 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
             const TurnedFootprint *tp = turned_at(level, c.size, c.angle);
             for (uint32_t k = a; k < b; ++k) {
                 c.x = ranked_[k].x, c.y = ranked_[k].y;
-                if (!error_with(run, level, tp, c.x, c.y, &c.error)) return false;
+                if (!best_around(run, level, tp, &c)) return false;
                 offer(kept, kept_count, kKept, c, level, kKeptApart);
             }
         }

@@ -18,7 +18,13 @@
 //  2. Turn. Each ranked position is evaluated with the footprint turned by
 //     every angle of the range a step apart that moves the footprint's rim
 //     about a pixel at that level (360 / pi over its diagonal, degrees),
-//     and each of those offered to the band's list of kKept, in which two
+//     at its corner and the eight a pixel around it, the least of the nine
+//     (the rings' best centre may lie a level pixel from the turned
+//     footprint's: at a footprint of a few pixels that pixel costs the
+//     truth more than a wrong angle or blob elsewhere does; the sweep at
+//     the ranked corner alone lost the truth the rank had found in more
+//     than a third of the turned sets' misses), and each of those offered
+//     to the band's list of kKept, in which two
 //     are the same candidate only at the same place and angle (offer()):
 //     a place keeps up to kAnglesAPlace angles, for at the home level a
 //     footprint of a few pixels often errs less at a wrong angle than at
@@ -149,6 +155,11 @@ private:
     // with the unturned corner at (x, y).
     const TurnedFootprint *turned_at(int level, int32_t size, int32_t angle);
     bool error_with(Run &run, int level, const TurnedFootprint *tp, int32_t x, int32_t y, value *error);
+    // Moves c (of tp's size and angle) to the corner of least error among
+    // its own and the eight a pixel around it (of equal ones the first in
+    // rows), with that error; the nine charged as nine evaluations. False
+    // if the run stopped.
+    bool best_around(Run &run, int level, const TurnedFootprint *tp, TurnedCandidate *c);
     // The angle step at a level for a size (Q16.16 degrees, >= 1).
     int32_t angle_step(int level, int32_t size) const;
     // The angle moved into the range (wrapped round on a full turn).

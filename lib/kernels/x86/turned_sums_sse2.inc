@@ -88,3 +88,66 @@ bool add_span_sse2(SpanLanes &lanes, FootprintSums &s, const uint8_t *a, const u
     if (done < len) add_span<kMoments, kMasked, kTemplate>(s, a + done, t + done, m + done, len - done);
     return true;
 }
+
+// turned_sums_around()'s sums with every box inside the scene and no mask:
+// a row's span in blocks of sixteen (its last block's lanes past the span
+// cleared, as add_span_sse2()'s), each block of template pixels loaded once
+// for the nine corners' scene pixels, which lie a pixel apart; a row that
+// has no room for its last block at the bottom-right corner (the least of
+// the nine: the scene's last row, the footprint's last) by add_span()'s
+// loop. The same sums exactly.
+template <bool kMoments>
+void add_spans_around_sse2(FootprintSums sums[9], const ImageView &scene, const TurnedFootprint &f,
+                           int32_t x, int32_t y) {
+    const size_t w = size_t(f.box.w), area = w * size_t(f.box.h), stride = scene.stride;
+    const __m128i zero = _mm_setzero_si128(), all = _mm_set1_epi8(-1);
+    const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    __m128i ssd[9], sa[9], saa[9];
+    for (int32_t k = 0; k < 9; ++k) ssd[k] = sa[k] = saa[k] = zero;
+    uint32_t blocks = 0;  // each corner's, SpanLanes' bound
+    const auto flush = [&] {
+        for (int32_t k = 0; k < 9; ++k) {
+            sums[k].ssd += lanes32(ssd[k]), sums[k].sa += lanes64(sa[k]), sums[k].saa += lanes32(saa[k]);
+            ssd[k] = sa[k] = saa[k] = zero;
+        }
+        blocks = 0;
+    };
+    for (int32_t j = 0; j < f.box.h; ++j) {
+        const int32_t i0 = f.spans[j].i0, len = f.spans[j].i1 - i0;
+        if (len <= 0) continue;
+        const size_t at = size_t(j) * w + size_t(i0);
+        const uint8_t *t = f.pixels + at;
+        // Corner k's pixels at a + (k / 3) stride + k % 3.
+        const uint8_t *a = scene.row(y + j - 1) + (x + i0 - 1);
+        const int32_t far_x = x + i0 + 1, far_y = y + j + 1;
+        int64_t room = (far_y + 1 < scene.height ? int64_t(stride) : 0) + scene.width - far_x;
+        if (int64_t(2 * area - at) < room) room = int64_t(2 * area - at);
+        if ((len & 15) != 0 && int64_t(len & ~15) + 16 > room) {
+            for (int32_t k = 0; k < 9; ++k)
+                add_span<kMoments, false, false>(sums[k], a + size_t(k / 3) * stride + size_t(k % 3), t, nullptr, len);
+            continue;
+        }
+        if (blocks + uint32_t(len / 16 + 1) > SpanLanes::kBlocks) flush();
+        blocks += uint32_t(len / 16 + 1);
+        for (int32_t i = 0; i < len; i += 16) {
+            const __m128i live = len - i >= 16 ? all : _mm_cmpgt_epi8(_mm_set1_epi8(char(len - i)), lane);
+            const __m128i vt = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i *>(t + i)), live);
+            const __m128i t0 = _mm_unpacklo_epi8(vt, zero), t1 = _mm_unpackhi_epi8(vt, zero);
+            // Unrolled: the nine corners' lanes in registers, their offsets
+            // constants.
+#pragma GCC unroll 9
+            for (int32_t k = 0; k < 9; ++k) {
+                const uint8_t *p = a + size_t(k / 3) * stride + size_t(k % 3) + size_t(i);
+                const __m128i va = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i *>(p)), live);
+                const __m128i a0 = _mm_unpacklo_epi8(va, zero), a1 = _mm_unpackhi_epi8(va, zero);
+                const __m128i d0 = _mm_sub_epi16(a0, t0), d1 = _mm_sub_epi16(a1, t1);
+                ssd[k] = _mm_add_epi32(ssd[k], _mm_add_epi32(_mm_madd_epi16(d0, d0), _mm_madd_epi16(d1, d1)));
+                if constexpr (kMoments) {
+                    sa[k] = _mm_add_epi64(sa[k], _mm_sad_epu8(va, zero));
+                    saa[k] = _mm_add_epi32(saa[k], _mm_add_epi32(_mm_madd_epi16(a0, a0), _mm_madd_epi16(a1, a1)));
+                }
+            }
+        }
+    }
+    flush();
+}
