@@ -492,10 +492,11 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
         }
         a = b;
     }
-    // The rank's minimum may lie a pixel off the turned footprint's, and
-    // the sweep's angle a step off: around each kept candidate (the ranked
-    // list, done with, holds them meanwhile), the corners a pixel away at
-    // its angle and a step either way.
+    // The sweep's best corner may lie a pixel off the turned footprint's
+    // at the angle between two of its steps: around each kept candidate
+    // (the ranked list, done with, holds them meanwhile), the corners a
+    // pixel away at its angle and a step either way, each angle's best
+    // offered (best_around(), as the sweep's).
     const uint32_t seeds = *kept_count;
     static_assert(kKept <= kRanked, "the ranked list holds the kept candidates");
     for (uint32_t k = 0; k < seeds; ++k) ranked_[k] = kept[k];
@@ -504,12 +505,8 @@ bool TurnedSearch::turn(Run &run, int level, TurnedCandidate *kept, uint32_t *ke
         for (int32_t turn = -1; turn <= 1; ++turn) {
             TurnedCandidate c = ranked_[k];
             c.angle = within_range(int64_t(ranked_[k].angle) + turn * step);
-            for (int32_t n = 0; n < 9; ++n) {
-                c.x = ranked_[k].x + n % 3 - 1, c.y = ranked_[k].y + n / 3 - 1;
-                if (n == 4 && c.angle == ranked_[k].angle) continue;
-                if (!error_at(run, level, c, &c.error)) return false;
-                offer(kept, kept_count, kKept, c, level, kKeptApart);
-            }
+            if (!best_around(run, level, turned_at(level, c.size, c.angle), &c)) return false;
+            offer(kept, kept_count, kKept, c, level, kKeptApart);
         }
     }
     return true;

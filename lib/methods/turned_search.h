@@ -30,7 +30,7 @@
 //     footprint of a few pixels often errs less at a wrong angle than at
 //     its own, and the descents below move the angle a step at a time.
 //     Then around each kept candidate the corners a pixel away, at its
-//     angle and a step either way.
+//     angle and a step either way (each angle's best offered).
 //  3. Descend. At the home level a descent over each candidate's 80
 //     neighbours (a pixel, the next footprint size at that level and the
 //     level's angle step either way); then level by level to the scene
