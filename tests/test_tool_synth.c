@@ -462,8 +462,11 @@ static void mild_distortions_still_register(void **state) {
  * degrees was found 4 px off at a smaller size and called reliable; coins'
  * at -137.3 degrees 45 px away; and two it lost before its sweep tried the
  * corners around each ranked place: coins' at 12.9 degrees (another coin,
- * 100 px away) and camera's at 20.9 (a 9 x 8 blob). The centre within 1
- * px, the angle within 1 degree, as bench_user's rotated groups judge. */
+ * 100 px away) and camera's at 20.9 (a 9 x 8 blob); and two it lost while
+ * its lists took footprints at one place and angle whose sides differ by
+ * up to a quarter for one candidate: coins' at -102.9 degrees and camera's
+ * at 154.5. The centre within 1 px, the angle within 1 degree, as
+ * bench_user's rotated groups judge. */
 static void any_turn_finds_turned_crops(void **state) {
     (void)state;
     const struct {
@@ -472,7 +475,9 @@ static void any_turn_finds_turned_crops(void **state) {
     } cases[] = {{"camera.png", {135, 178, 58, 34, 1.99, 23.4}},
                  {"coins.png", {128, 83, 26, 44, 1.96, -137.3}},
                  {"coins.png", {166, 12, 33, 49, 0.89, 12.9}},
-                 {"camera.png", {10, 171, 55, 50, 0.89, 20.9}}};
+                 {"camera.png", {10, 171, 55, 50, 0.89, 20.9}},
+                 {"coins.png", {115, 120, 34, 31, 1.13, -102.9}},
+                 {"camera.png", {192, 149, 26, 53, 1.26, 154.5}}};
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         gray_image scene = load(cases[k].image);
         const evoreg_image sv = gray_image_view(&scene);

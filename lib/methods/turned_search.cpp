@@ -235,7 +235,9 @@ int TurnedSearch::same_place(const TurnedCandidate &a, Footprint f, const Turned
     int64_t d = int64_t(a.angle) - b.angle;
     if (d < 0) d = -d;
     if (full_turn_ && d > kFullTurnQ16 / 2) d = kFullTurnQ16 - d;
-    return d <= int64_t(apart) * angle_step(level, a.size) ? 2 : 1;
+    // The same size: sides within an eighth.
+    const bool sized = 8 * abs32(f.w - g.w) <= max32(f.w, g.w) && 8 * abs32(f.h - g.h) <= max32(f.h, g.h);
+    return d <= int64_t(apart) * angle_step(level, a.size) && sized ? 2 : 1;
 }
 
 void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity,
@@ -243,8 +245,8 @@ void TurnedSearch::offer(TurnedCandidate *list, uint32_t *count, uint32_t capaci
     // A full list's last is better than c: c enters nowhere, nor displaces
     // a match of its own (which errs less).
     if (*count == capacity && !(c.error < list[capacity - 1].error)) return;
-    // The same place and angle as one listed: the better stays. A place's
-    // other angles: at most kAnglesAPlace, the best.
+    // The same place, size and angle as one listed: the better stays. A place's
+    // other angles and sizes: at most kAnglesAPlace, the best.
     const Footprint f = pyramid_->level_size(c.size, level);  // c's, once
     // same_place()'s first test, here where the list is scanned: corners
     // farther than these are another place.

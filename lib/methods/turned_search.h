@@ -25,8 +25,9 @@
 //     the ranked corner alone lost the truth the rank had found in more
 //     than a third of the turned sets' misses), and each of those offered
 //     to the band's list of kKept, in which two
-//     are the same candidate only at the same place and angle (offer()):
-//     a place keeps up to kAnglesAPlace angles, for at the home level a
+//     are the same candidate only at the same place, size and angle
+//     (offer()): a place keeps up to kAnglesAPlace angles or sizes (sides
+//     more than an eighth apart), for at the home level a
 //     footprint of a few pixels often errs less at a wrong angle than at
 //     its own, and the descents below move the angle a step at a time.
 //     Then around each kept candidate the corners a pixel away, at its
@@ -81,8 +82,8 @@ public:
     static constexpr uint32_t kKept = 128;
     // The turn's kept candidates are 2 level pixels apart at least.
     static constexpr int32_t kKeptApart = 2;
-    // Angles of one place a list keeps (more than kKeptApart angle steps
-    // apart).
+    // Variants of one place a list keeps (angles more than kKeptApart angle
+    // steps apart, or sides more than an eighth apart).
     static constexpr uint32_t kAnglesAPlace = 3;
     // Candidates a band carries on below its home level, each level, at
     // least (a quarter of the level's, if more).
@@ -166,10 +167,11 @@ private:
     int32_t within_range(int64_t angle) const;
     // Offers c to a best-first list in which no two are the same: apart 0,
     // the same match (well separated, evoreg.h); else centres within
-    // `apart` pixels of the level, sides within a quarter and angles within
+    // `apart` pixels of the level, sides within an eighth and angles within
     // `apart` angle steps (the rank's and the turn's lists, where a better
-    // blob nearby must not hide a match), and at most kAnglesAPlace angles
-    // of one place (the best).
+    // blob nearby must not hide a match), and at most kAnglesAPlace
+    // variants of one place (sides within a quarter: other angles and
+    // sizes; the best).
     void offer(TurnedCandidate *list, uint32_t *count, uint32_t capacity, const TurnedCandidate &c,
                int level, int32_t apart) const;
     // A best-first list without the later of each two that are the same
@@ -178,8 +180,10 @@ private:
     // place from another. Returns the count left.
     uint32_t separate(TurnedCandidate *list, uint32_t count, int level) const;
     // 0: another place; 1: the same place at another angle (more than
-    // `apart` angle steps away); 2: the same. (f: a's footprint at the
-    // level.)
+    // `apart` angle steps away) or size (sides more than an eighth apart,
+    // within a quarter: at a coarse level an error tells such sizes apart
+    // no better than it does a smaller footprint inside a larger one); 2:
+    // the same. (f: a's footprint at the level.)
     int same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b, int level,
                    int32_t apart) const;
 
