@@ -20,10 +20,10 @@ constexpr int kClimbSteps = 6;
 // valleys an axis at a time stalls in).
 constexpr uint32_t kCoupled = 2;
 // A step's nine corners at one size and angle are evaluated at once
-// (best_around()) where at least this many of them are new to the step:
-// the nine at once cost about what three or four evaluated alone do
-// (callgrind, the rotated group); c itself and the last step's poses, which
-// err no less than c, move nothing when evaluated again.
+// (step_corners(): best_around()) where at least this many of them are new
+// to the step: the nine at once cost about what three or four evaluated
+// alone do (callgrind, the rotated group); c itself and the last step's
+// poses, which err no less than c, move nothing when evaluated again.
 constexpr int32_t kFreshBatch = 4;
 // 360 / pi degrees in Q16.16: the turn (degrees) that moves the rim of a
 // footprint of diagonal d a pixel is this over d.
@@ -546,14 +546,16 @@ struct TurnedSearch::Around {
         }
         return false;
     }
+    static bool own(const TurnedCandidate &q, const TurnedCandidate &c) {
+        return q.size == c.size && q.angle == c.angle && q.x == c.x && q.y == c.y;
+    }
     // Of the nine corners around (x, y) at q's size and angle, those a step
-    // from c still has to evaluate: neither c nor held.
+    // from c still has to evaluate: neither c's own nor held.
     int32_t fresh(TurnedCandidate q, int32_t x, int32_t y, const TurnedCandidate &c) const {
         int32_t count = 0;
         for (int32_t n = 0; n < 9; ++n) {
             q.x = x + n % 3 - 1, q.y = y + n / 3 - 1;
-            const bool own = q.size == c.size && q.angle == c.angle && q.x == c.x && q.y == c.y;
-            count += !own && !holds(q);
+            count += !own(q, c) && !holds(q);
         }
         return count;
     }
@@ -573,6 +575,25 @@ TurnedSearch::Around TurnedSearch::around(int level, const TurnedCandidate &c, b
     return a;
 }
 
+bool TurnedSearch::step_corners(Run &run, int level, TurnedCandidate q, int32_t x, int32_t y,
+                                const TurnedCandidate &c, const Around &done, TurnedCandidate *best) {
+    if (done.fresh(q, x, y, c) >= kFreshBatch) {
+        q.x = x, q.y = y;
+        if (!best_around(run, level, turned_at(level, q.size, q.angle), &q)) return false;
+        if (q.error < best->error) *best = q;
+        return true;
+    }
+    const TurnedFootprint *tp = nullptr;  // asked for at the first pose evaluated
+    for (int32_t n = 0; n < 9; ++n) {
+        q.x = x + n % 3 - 1, q.y = y + n / 3 - 1;
+        if (Around::own(q, c) || done.holds(q)) continue;
+        if (tp == nullptr) tp = turned_at(level, q.size, q.angle);
+        if (!error_with(run, level, tp, q.x, q.y, &q.error)) return false;
+        if (q.error < best->error) *best = q;
+    }
+    return true;
+}
+
 bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
     if (!error_at(run, level, c, &c.error)) return false;
     Around done = {{-1, -1, -1}, {}, {}, {}, false};  // the last step's poses (none yet)
@@ -588,20 +609,8 @@ bool TurnedSearch::refine(Run &run, int level, TurnedCandidate &c) {
             if (q.error < best.error) best = q;
             return true;
         };
-        // The eight corners a pixel away (one turned template), the nine at
-        // once where enough are new.
-        if (done.fresh(c, c.x, c.y, c) >= kFreshBatch) {
-            TurnedCandidate q = c;
-            if (!best_around(run, level, turned_at(level, q.size, q.angle), &q)) return false;
-            if (q.error < best.error) best = q;
-        } else {
-            const TurnedFootprint *corners = nullptr;
-            for (int32_t n = 0; n < 9; ++n) {
-                TurnedCandidate q = c;
-                q.x = c.x + n % 3 - 1, q.y = c.y + n / 3 - 1;
-                if (n != 4 && !consider(q, &corners)) return false;
-            }
-        }
+        // The eight corners a pixel away (one turned template).
+        if (!step_corners(run, level, c, c.x, c.y, c, done, &best)) return false;
         // The next size either way that differs at this level, at the
         // corner that keeps the centre, and the angle a step either way
         // (a turned template each).
@@ -636,23 +645,7 @@ bool TurnedSearch::descend(Run &run, int level, TurnedCandidate &c) {
                 q.size = a.sizes[i];
                 q.angle = a.angles[t];
                 if (t != 1 && q.angle == c.angle) continue;
-                // The nine corners at once where enough are new.
-                if (done.fresh(q, a.cx[i], a.cy[i], c) >= kFreshBatch) {
-                    q.x = a.cx[i], q.y = a.cy[i];
-                    if (!best_around(run, level, turned_at(level, q.size, q.angle), &q)) return false;
-                    if (q.error < best.error) best = q;
-                    continue;
-                }
-                const TurnedFootprint *tp = nullptr;  // asked for at the first pose evaluated
-                for (int32_t dy = -1; dy <= 1; ++dy)
-                    for (int32_t dx = -1; dx <= 1; ++dx) {
-                        q.x = a.cx[i] + dx, q.y = a.cy[i] + dy;
-                        if (q.size == c.size && q.angle == c.angle && q.x == c.x && q.y == c.y) continue;
-                        if (done.holds(q)) continue;
-                        if (tp == nullptr) tp = turned_at(level, q.size, q.angle);
-                        if (!error_with(run, level, tp, q.x, q.y, &q.error)) return false;
-                        if (q.error < best.error) best = q;
-                    }
+                if (!step_corners(run, level, q, a.cx[i], a.cy[i], c, done, &best)) return false;
             }
         }
         if (!(best.error < c.error)) break;

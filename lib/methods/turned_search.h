@@ -24,12 +24,12 @@
 //     truth more than a wrong angle or blob elsewhere does; the sweep at
 //     the ranked corner alone lost the truth the rank had found in more
 //     than a third of the turned sets' misses), and each of those offered
-//     to the band's list of kKept, in which two
-//     are the same candidate only at the same place, size and angle
-//     (offer()): a place keeps up to kAnglesAPlace angles or sizes (sides
-//     more than an eighth apart), for at the home level a
-//     footprint of a few pixels often errs less at a wrong angle than at
-//     its own, and the descents below move the angle a step at a time.
+//     to the band's list of kKept, in which two are the same candidate
+//     only at the same place, size and angle (offer()): a place keeps up
+//     to kAnglesAPlace angles or sizes (sides more than an eighth apart),
+//     for at the home level a footprint of a few pixels often errs less at
+//     a wrong angle than at its own, and the descents below move the angle
+//     a step at a time.
 //     Then around each kept candidate the corners a pixel away, at its
 //     angle and a step either way (each angle's best offered).
 //  3. Descend. At the home level a descent over each candidate's 80
@@ -161,6 +161,12 @@ private:
     // rows), with that error; the nine charged as nine evaluations. False
     // if the run stopped.
     bool best_around(Run &run, int level, const TurnedFootprint *tp, TurnedCandidate *c);
+    // A step's corners around (x, y) at q's size and angle, but c's own and
+    // those the last step evaluated (done), into *best where one errs less
+    // than it: the nine at once (best_around()) where kFreshBatch or more
+    // of them are new, else one by one. False if the run stopped.
+    bool step_corners(Run &run, int level, TurnedCandidate q, int32_t x, int32_t y,
+                      const TurnedCandidate &c, const Around &done, TurnedCandidate *best);
     // The angle step at a level for a size (Q16.16 degrees, >= 1).
     int32_t angle_step(int level, int32_t size) const;
     // The angle moved into the range (wrapped round on a full turn).
