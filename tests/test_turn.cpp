@@ -10,7 +10,8 @@
 // quarter turn of a square footprint moves resample()'s pixels, exactly;
 // its rows' spans and totals bound its mask and sum its pixels, and
 // turned_sums() from them are footprint_sums()' masked sums, exactly, and
-// turned_sums_around()'s nine corners each turned_sums()'; the turned room keeps templates in lent scratch, in sets when it is large.
+// turned_sums_around()'s nine corners each turned_sums()'; the turned room
+// keeps templates in lent scratch, in sets when it is large.
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -382,6 +383,11 @@ void quarter_turn_moves_pixels(void **) {
 // positions inside the scene, across each of its edges and outside it the
 // sums footprint_sums() makes of the box's pixels and mask, field by field;
 // turned_sums_around() there turned_sums() at each of the nine corners.
+bool same_sums(const FootprintSums &a, const FootprintSums &b) {
+    return a.n_in == b.n_in && a.n_out == b.n_out && a.ssd == b.ssd && a.sa == b.sa && a.saa == b.saa &&
+           a.st == b.st && a.stt == b.stt;
+}
+
 void turned_sums_are_masked_sums(void **) {
     uint64_t rng = 4242;
     for (int k = 0; k < 120; ++k) {
@@ -430,9 +436,7 @@ void turned_sums_are_masked_sums(void **) {
                 const FootprintSums want =
                     footprint_sums(scene, out, b.w, b.h, x, y, moments != 0, true);
                 const FootprintSums got = turned_sums(scene, f, x, y, moments != 0);
-                if (got.n_in != want.n_in || got.n_out != want.n_out || got.ssd != want.ssd ||
-                    got.sa != want.sa || got.saa != want.saa || got.st != want.st ||
-                    got.stt != want.stt)
+                if (!same_sums(got, want))
                     fail_msg(
                         "case %d: %dx%d box in %dx%d at (%d, %d), moments %d: n_in %llu / %llu, "
                         "ssd %llu / %llu",
@@ -445,8 +449,7 @@ void turned_sums_are_masked_sums(void **) {
                 for (int32_t c = 0; c < 9; ++c) {
                     const FootprintSums one = turned_sums(scene, f, x + c % 3 - 1, y + c / 3 - 1, moments != 0);
                     const FootprintSums &a = around[c];
-                    if (a.n_in != one.n_in || a.n_out != one.n_out || a.ssd != one.ssd || a.sa != one.sa ||
-                        a.saa != one.saa || a.st != one.st || a.stt != one.stt)
+                    if (!same_sums(a, one))
                         fail_msg("case %d: %dx%d box in %dx%d around (%d, %d), corner %d, moments %d: ssd "
                                  "%llu / %llu, saa %llu / %llu",
                                  k, b.w, b.h, sw, sh, x, y, c, moments, (unsigned long long)a.ssd,

@@ -100,9 +100,9 @@ FootprintSums turned_sums(const ImageView &scene, const TurnedFootprint &f, int3
 
 // turned_sums() at the nine corners (x + k % 3 - 1, y + k / 3 - 1), into
 // sums[k], the same sums exactly: where all nine boxes lie inside the
-// scene and no mask leaves pixels out (the turned search's sweep, at the
-// corners around each ranked place), each row's span and template pixels
-// read once for the nine.
+// scene and no mask leaves pixels out, each row's span and template pixels
+// read once for the nine (the turned search's sweep at the corners around
+// each ranked place, and its steps' corners).
 void turned_sums_around(const ImageView &scene, const TurnedFootprint &f, int32_t x, int32_t y,
                         bool moments, FootprintSums sums[9]);
 

@@ -18,6 +18,23 @@ inline uint64_t lanes64(__m128i v) {
     return uint64_t(_mm_cvtsi128_si64(v)) + uint64_t(_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v)));
 }
 
+// A block of sixteen scene pixels va (the lanes that do not count cleared)
+// against the template's, unpacked to 16 bits (t0, t1): the SSD's squares
+// added to ssd, and with kMoments the scene's sum (64-bit lanes) and its
+// squares to sa and saa.
+template <bool kMoments>
+__attribute__((always_inline)) inline void add_scene_block(__m128i va, __m128i t0, __m128i t1, __m128i &ssd,
+                                                           __m128i &sa, __m128i &saa) {
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i a0 = _mm_unpacklo_epi8(va, zero), a1 = _mm_unpackhi_epi8(va, zero);
+    const __m128i d0 = _mm_sub_epi16(a0, t0), d1 = _mm_sub_epi16(a1, t1);
+    ssd = _mm_add_epi32(ssd, _mm_add_epi32(_mm_madd_epi16(d0, d0), _mm_madd_epi16(d1, d1)));
+    if constexpr (kMoments) {
+        sa = _mm_add_epi64(sa, _mm_sad_epu8(va, zero));
+        saa = _mm_add_epi32(saa, _mm_add_epi32(_mm_madd_epi16(a0, a0), _mm_madd_epi16(a1, a1)));
+    }
+}
+
 // The vectors' sums over a footprint's spans, added to the footprint's
 // sums once at its end (flush()) rather than once a span: the SSD's and
 // squares' 32-bit lanes gain at most 4 x 255^2 a block of sixteen, so they
@@ -60,14 +77,8 @@ bool add_span_sse2(SpanLanes &lanes, FootprintSums &s, const uint8_t *a, const u
             va = _mm_and_si128(va, counts);
             if constexpr (kTemplate) n = _mm_add_epi64(n, _mm_sad_epu8(_mm_and_si128(counts, _mm_set1_epi8(1)), zero));
         }
-        const __m128i a0 = _mm_unpacklo_epi8(va, zero), a1 = _mm_unpackhi_epi8(va, zero);
         const __m128i t0 = _mm_unpacklo_epi8(vt, zero), t1 = _mm_unpackhi_epi8(vt, zero);
-        const __m128i d0 = _mm_sub_epi16(a0, t0), d1 = _mm_sub_epi16(a1, t1);
-        ssd = _mm_add_epi32(ssd, _mm_add_epi32(_mm_madd_epi16(d0, d0), _mm_madd_epi16(d1, d1)));
-        if constexpr (kMoments) {
-            sa = _mm_add_epi64(sa, _mm_sad_epu8(va, zero));
-            saa = _mm_add_epi32(saa, _mm_add_epi32(_mm_madd_epi16(a0, a0), _mm_madd_epi16(a1, a1)));
-        }
+        add_scene_block<kMoments>(va, t0, t1, ssd, sa, saa);
         if constexpr (kTemplate && kMoments) {
             st = _mm_add_epi64(st, _mm_sad_epu8(vt, zero));
             stt = _mm_add_epi32(stt, _mm_add_epi32(_mm_madd_epi16(t0, t0), _mm_madd_epi16(t1, t1)));
@@ -139,13 +150,7 @@ void add_spans_around_sse2(FootprintSums sums[9], const ImageView &scene, const 
             for (int32_t k = 0; k < 9; ++k) {
                 const uint8_t *p = a + size_t(k / 3) * stride + size_t(k % 3) + size_t(i);
                 const __m128i va = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i *>(p)), live);
-                const __m128i a0 = _mm_unpacklo_epi8(va, zero), a1 = _mm_unpackhi_epi8(va, zero);
-                const __m128i d0 = _mm_sub_epi16(a0, t0), d1 = _mm_sub_epi16(a1, t1);
-                ssd[k] = _mm_add_epi32(ssd[k], _mm_add_epi32(_mm_madd_epi16(d0, d0), _mm_madd_epi16(d1, d1)));
-                if constexpr (kMoments) {
-                    sa[k] = _mm_add_epi64(sa[k], _mm_sad_epu8(va, zero));
-                    saa[k] = _mm_add_epi32(saa[k], _mm_add_epi32(_mm_madd_epi16(a0, a0), _mm_madd_epi16(a1, a1)));
-                }
+                add_scene_block<kMoments>(va, t0, t1, ssd[k], sa[k], saa[k]);
             }
         }
     }
