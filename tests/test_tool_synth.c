@@ -505,6 +505,40 @@ static void any_turn_finds_turned_crops(void **state) {
     }
 }
 
+/* A turned template with copies at its own angle is not reliable: crops
+ * of the chessboard (kinds/256), each turned as `evoreg synth --angle`
+ * turns it, lie again at their angle wherever the board repeats (a square
+ * pair's period away), so whichever copy the search returns, the verdict
+ * must see another nearly as good. Three crops whose copies the turned
+ * search's few candidates did not hold, whose verdict called them reliable
+ * before its scans at the result's angle (each fails without them, tried).
+ * The rival's score within 0.001 of the result's: a copy, not a blob. */
+static void turned_copies_are_not_reliable(void **state) {
+    (void)state;
+    const crop_spec crops[] = {
+        {7, 119, 71, 63, 1.73, -90.3}, {28, 95, 33, 40, 1.36, -91.2}, {118, 27, 46, 79, 1.51, 101.2}};
+    gray_image scene = load("kinds/256/chessboard_GRAY.png");
+    const evoreg_image sv = gray_image_view(&scene);
+    for (size_t k = 0; k < sizeof crops / sizeof crops[0]; ++k) {
+        char err[256];
+        gray_image t;
+        evoreg_pose truth;
+        assert_int_equal(synth_case(&scene, &crops[k], NULL, 1, &t, &truth, err, sizeof err), 0);
+        const evoreg_image tv = gray_image_view(&t);
+        evoreg_config c;
+        assert_ok(evoreg_config_init(&c, sv.width, sv.height, t.width, t.height));
+        c.angle_min = EVOREG_REAL(-180.0), c.angle_max = EVOREG_REAL(180.0);
+        const evoreg_result r = register_ok(&sv, &tv, &c);
+        print_message("crop %zu: score %.6f, rival %.6f, reliable %d\n", k, (double)r.score,
+                      (double)r.rival_score, r.reliable);
+        assert_true(r.score >= EVOREG_RELIABLE_SCORE_REAL);
+        assert_false(r.reliable);
+        assert_true((double)r.rival_score >= (double)r.score - 0.001);
+        gray_image_free(&t);
+    }
+    gray_image_free(&scene);
+}
+
 /* Every character the plots draw has a glyph of its own, and text lands
  * where the glyph says. */
 static void font_covers_the_plots(void **state) {
@@ -752,6 +786,7 @@ int main(void) {
         cmocka_unit_test(list_items_have_their_own_streams),
         cmocka_unit_test(mild_distortions_still_register),
         cmocka_unit_test(any_turn_finds_turned_crops),
+        cmocka_unit_test(turned_copies_are_not_reliable),
         cmocka_unit_test(font_covers_the_plots),
         cmocka_unit_test(plots_parse_and_decode),
         cmocka_unit_test(bench_configs_are_the_papers),

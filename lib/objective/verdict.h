@@ -34,7 +34,7 @@ struct RivalScan {
     int32_t step;
     int32_t cx, cy, exclude;
     // Whether a corner lies in the box left out around (cx, cy).
-    bool excludes(int32_t x, int32_t y) const {
+    __attribute__((always_inline)) bool excludes(int32_t x, int32_t y) const {
         return x - cx >= -exclude && x - cx <= exclude && y - cy >= -exclude && y - cy <= exclude;
     }
 };

@@ -127,7 +127,11 @@ private:
     // in *out_v (value_worst(): none).
     bool rescan(Run &run, const real *x, real *out, value *out_v);
     bool settled(Run &run, const evoreg_result &r);
+    // The rival a verdict's scan finds, and the descent that settles each
+    // (kTurned: at the result's size and angle; registration_verdict.cpp).
+    template <bool kTurned>
     real scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan, value *error);
+    template <bool kTurned>
     bool descended_rival(Run &run, const evoreg_result &r, const RivalScan &scan, int32_t steps,
                          int32_t *x, int32_t *y, value *fx);
     bool extra_error(Run &run, int32_t x, int32_t y, real s, value *error);

@@ -203,7 +203,7 @@ __attribute__((always_inline)) inline void Registration::judge(Run &run, evoreg_
                                near_step, r->pose.x, r->pose.y, 2};
     for (int32_t k = 0; k < n && reliable; ++k) {
         value other_error = value_worst();
-        const real other = scanned_rival(run, *r, scans[k], &other_error);
+        const real other = scanned_rival<false>(run, *r, scans[k], &other_error);
         if (other > rival) rival = other;
         reliable = clear_of(other, other_error);
     }
@@ -226,7 +226,7 @@ __attribute__((always_inline)) inline void Registration::judge(Run &run, evoreg_
         const int32_t steps = (dw > dh ? dw : dh) / 2 + 2;
         const RivalScan valley{{0, 0, 0, 0}, 1, r->pose.x, r->pose.y, half};  // its box alone
         value other_error = value_worst();
-        if (!descended_rival(run, *r, valley, steps < half ? steps : half, &cx, &cy, &other_error)) {
+        if (!descended_rival<false>(run, *r, valley, steps < half ? steps : half, &cx, &cy, &other_error)) {
             if (!(other_error < value_worst())) break;  // the work does not fit
             continue;
         }
@@ -328,9 +328,37 @@ void Registration::verdict_turned(Run &run, evoreg_result *r) {
                       k < 0 ? -k : k);
     }
     const value rival_limit = value_times(e, real(EVOREG_SETTLED_RISE));
-    const bool reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) &&
-                          real(1) - rival >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score) &&
-                          rival_limit < rival_error;
+    const auto clear_of = [&](real other, value other_error) {
+        return real(1) - other >= real(EVOREG_RELIABLE_RIVAL_RATIO) * (real(1) - score) &&
+               rival_limit < other_error;
+    };
+    bool reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) && clear_of(rival, rival_error);
+    // Rivals the turned candidates cannot show, asked only where they could
+    // change the verdict, by the unturned verdict's sampled scans at the
+    // result's size and angle (a repeated pattern's copies lie at it):
+    // the best match well separated from the result anywhere, for the
+    // turned search's few candidates (its bands' descents meet at a few
+    // places) hold no copy of it; and copies nearer than that, more than
+    // 2 px away. (Not one function with judge()'s: shared, the scans cost
+    // an auto-only firmware 8-46 B.)
+    const TurnedFootprint *t = reliable ? turned_.get(tmpl_, mask(), r->fw, r->fh, angle) : nullptr;
+    if (t != nullptr) {
+        const int32_t half = (r->fw < r->fh ? r->fw : r->fh) / 2;
+        FootprintRows rows(t->pixels, tmpl_, t->box.w, t->box.h, nullptr, nullptr);
+        rows.set_mask(t->pixels + size_t(t->box.w) * size_t(t->box.h));
+        const int32_t step = rival_scan_step(rows, t->box.w, t->box.h, half / 4 > 1 ? half / 4 : 1);
+        const int32_t near_step = (2 * half + 31) / 32 > step ? (2 * half + 31) / 32 : step;
+        const RivalScan scans[2] = {
+            {{cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max}, step, r->pose.x, r->pose.y, half},
+            {{r->pose.x - half, r->pose.y - half, r->pose.x + half, r->pose.y + half}, near_step, r->pose.x,
+             r->pose.y, 2}};
+        for (int32_t k = 0; k < (half > 2 ? 2 : 1) && reliable; ++k) {
+            value other_error = value_worst();
+            const real other = scanned_rival<true>(run, *r, scans[k], &other_error);
+            if (other > rival) rival = other;
+            reliable = clear_of(other, other_error);
+        }
+    }
     r->pixel_comparisons = run.pixels();
     r->score = real_to_api(score);
     r->rival_score = real_to_api(rival);
@@ -346,15 +374,43 @@ void Registration::verdict_among(Run &run, evoreg_result *r, const Placed *befor
     judge<true>(run, r, before, count);
 }
 
+namespace {
+
+// a if kTurned, else b (two callables of different types).
+template <bool kTurned, typename A, typename B>
+const auto &either(const A &a, const B &b) {
+    if constexpr (kTurned)
+        return a;
+    else
+        return b;
+}
+
+}  // namespace
+
 // The score at the best rival a sampled scan finds (sampled_minima()),
 // each of its minima settled by descended_rival(), and its error in
 // *error; -1 if there is none, if each descent walks back into the scan's
 // excluded box around the result, or if the work does not fit
-// (charge_extra()).
-real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan,
-                                 value *error) {
+// (charge_extra()). kTurned: at the result's size and angle (the run's
+// best), over the turned footprint's box (its pixels outside the turned
+// rectangle weigh nothing); the scan's corners are the unturned
+// footprint's, as the result's.
+template <bool kTurned>
+real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalScan &scan, value *error) {
     SampledMinima minima;
-    {
+    int32_t ox = 0, oy = 0;  // the scanned box's corner from the footprint's
+    if constexpr (kTurned) {
+        const TurnedFootprint *t = turned_.get(tmpl_, mask(), r.fw, r.fh, angle_of(run.best_x()));
+        if (t == nullptr) return real(-1);
+        const TurnedBox &box = t->box;
+        ox = box.ox, oy = box.oy;
+        const RivalScan at_box{{scan.region[0] + ox, scan.region[1] + oy, scan.region[2] + ox, scan.region[3] + oy},
+                               scan.step, scan.cx + ox, scan.cy + oy, scan.exclude};
+        FootprintRows rows(t->pixels, tmpl_, box.w, box.h, nullptr, nullptr);
+        rows.set_mask(t->pixels + size_t(box.w) * size_t(box.h));
+        if (!run.charge_extra(rival_scan_cost(box.w, box.h, at_box))) return real(-1);
+        sampled_minima(scene_, rows, box.w, box.h, at_box, &minima);
+    } else {
         FootprintRows rows = objective_.rows(r.fw, r.fh);
         if (!run.charge_extra(rival_scan_cost(r.fw, r.fh, scan))) return real(-1);
         sampled_minima(scene_, rows, r.fw, r.fh, scan, &minima);
@@ -364,35 +420,43 @@ real Registration::scanned_rival(Run &run, const evoreg_result &r, const RivalSc
     for (int32_t c = 0; c < minima.count; ++c) {
         // The grid's corners are step px apart: a minimum lies within
         // step / 2 of one, a few steps more than that away only on a slope.
-        int32_t x = minima.x[c], y = minima.y[c];
+        int32_t x = minima.x[c] - ox, y = minima.y[c] - oy;
         value fx;
-        if (!descended_rival(run, r, scan, scan.step + 2, &x, &y, &fx)) {
+        if (!descended_rival<kTurned>(run, r, scan, scan.step + 2, &x, &y, &fx)) {
             if (!(fx < value_worst())) break;  // the work does not fit
             continue;
         }
         if (fx < *error) *error = fx, bx = x, by = y;
     }
     if (!(*error < value_worst())) return real(-1);
+    if constexpr (kTurned) return turned_score(bx, by, Footprint{r.fw, r.fh}, angle_of(run.best_x()));
     return score_at(bx, by, r.fw, r.fh);
 }
 
 // From corner (*x, *y), a descent over positions alone at the result's
-// size, at most `steps` steps: where it ends in *x, *y, its error in *fx.
-// False if it walks into the scan's excluded box around the result, or
-// (*fx then value_worst()) if the work does not fit (charge_extra()).
-bool Registration::descended_rival(Run &run, const evoreg_result &r, const RivalScan &scan,
-                                   int32_t steps, int32_t *x, int32_t *y, value *fx) {
+// size (kTurned: and angle), at most `steps` steps: where it ends in
+// *x, *y, its error in *fx. False if it walks into the scan's excluded box
+// around the result, or (*fx then value_worst()) if the work does not fit
+// (charge_extra()).
+template <bool kTurned>
+bool Registration::descended_rival(Run &run, const evoreg_result &r, const RivalScan &scan, int32_t steps,
+                                   int32_t *x, int32_t *y, value *fx) {
     const int32_t bounds[4] = {cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max};
     const real s = real_from_api(r.pose.s);
     SizeWindow w;
     for (int32_t k = 0; k <= 2 * kSizeSteps; ++k) w.valid[k] = false, w.scale[k] = s;
     w.valid[kSizeSteps] = true;
     w.shifted = 0;
-    const auto eval = [&](int32_t qx, int32_t qy, real qs, value *e) {
-        return extra_error(run, qx, qy, qs, e);
+    // The result's footprint (and angle) at every corner: qs is s, one size.
+    const auto turned = [&](int32_t qx, int32_t qy, real, value *e) {
+        if (!run.charge_extra(uint64_t(r.fw) * uint64_t(r.fh))) return false;
+        *e = turned_error(scene_, tmpl_, mask(), r.fw, r.fh, qx, qy, angle_of(run.best_x()), terms_, turned_).error;
+        return true;
     };
+    const auto unturned = [&](int32_t qx, int32_t qy, real qs, value *e) { return extra_error(run, qx, qy, qs, e); };
+    const auto &eval = either<kTurned>(turned, unturned);
     *fx = value_worst();
-    if (!extra_error(run, *x, *y, s, fx)) return *fx = value_worst(), false;
+    if (!eval(*x, *y, s, fx)) return *fx = value_worst(), false;
     real qs = s;
     Step st = Step::kMoved;
     for (int32_t k = 0; k < steps && st == Step::kMoved; ++k) {
