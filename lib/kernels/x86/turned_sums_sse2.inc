@@ -106,21 +106,36 @@ bool add_span_sse2(SpanLanes &lanes, FootprintSums &s, const uint8_t *a, const u
 // for the nine corners' scene pixels, which lie a pixel apart; a row that
 // has no room for its last block at the bottom-right corner (the least of
 // the nine: the scene's last row, the footprint's last) by add_span()'s
-// loop. The same sums exactly.
+// loop. Each corner's SSD from its cross term, sum (a - t)^2 = sum a^2 -
+// 2 sum a t + sum t^2, and the scene's moments of each row of three corners
+// from its middle one's, the left's and right's spans a pixel either way
+// (one pixel in and one out at each end): per block one product a corner
+// and the moments once a row of corners, where each corner's own SSD and
+// moments took three. The same sums exactly (integers).
 template <bool kMoments>
 void add_spans_around_sse2(FootprintSums sums[9], const ImageView &scene, const TurnedFootprint &f,
                            int32_t x, int32_t y) {
     const size_t w = size_t(f.box.w), area = w * size_t(f.box.h), stride = scene.stride;
     const __m128i zero = _mm_setzero_si128(), all = _mm_set1_epi8(-1);
     const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    __m128i ssd[9], sa[9], saa[9];
-    for (int32_t k = 0; k < 9; ++k) ssd[k] = sa[k] = saa[k] = zero;
-    uint32_t blocks = 0;  // each corner's, SpanLanes' bound
+    // 32-bit lanes for the cross terms and squares (SpanLanes' bound),
+    // 64-bit ones for the sums; the left and right corners' moments as the
+    // middle's plus `shift`.
+    __m128i cross[9], sa[3], saa[3], tt = zero;
+    for (int32_t k = 0; k < 9; ++k) cross[k] = zero;
+    for (int32_t r = 0; r < 3; ++r) sa[r] = saa[r] = zero;
+    int64_t shift_a[9] = {}, shift_aa[9] = {};
+    uint32_t blocks = 0;
     const auto flush = [&] {
+        const uint64_t t2 = lanes32(tt);
         for (int32_t k = 0; k < 9; ++k) {
-            sums[k].ssd += lanes32(ssd[k]), sums[k].sa += lanes64(sa[k]), sums[k].saa += lanes32(saa[k]);
-            ssd[k] = sa[k] = saa[k] = zero;
+            const uint64_t a2 = lanes32(saa[k / 3]) + uint64_t(shift_aa[k]);
+            sums[k].ssd += a2 - 2 * uint64_t(lanes32(cross[k])) + t2;
+            if constexpr (kMoments) sums[k].sa += lanes64(sa[k / 3]) + uint64_t(shift_a[k]), sums[k].saa += a2;
+            cross[k] = zero, shift_a[k] = shift_aa[k] = 0;
         }
+        for (int32_t r = 0; r < 3; ++r) sa[r] = saa[r] = zero;
+        tt = zero;
         blocks = 0;
     };
     for (int32_t j = 0; j < f.box.h; ++j) {
@@ -144,14 +159,29 @@ void add_spans_around_sse2(FootprintSums sums[9], const ImageView &scene, const 
             const __m128i live = len - i >= 16 ? all : _mm_cmpgt_epi8(_mm_set1_epi8(char(len - i)), lane);
             const __m128i vt = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i *>(t + i)), live);
             const __m128i t0 = _mm_unpacklo_epi8(vt, zero), t1 = _mm_unpackhi_epi8(vt, zero);
-            // Unrolled: the nine corners' lanes in registers, their offsets
+            tt = _mm_add_epi32(tt, _mm_add_epi32(_mm_madd_epi16(t0, t0), _mm_madd_epi16(t1, t1)));
+            // Unrolled: the corners' lanes in registers, their offsets
             // constants.
 #pragma GCC unroll 9
             for (int32_t k = 0; k < 9; ++k) {
                 const uint8_t *p = a + size_t(k / 3) * stride + size_t(k % 3) + size_t(i);
                 const __m128i va = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i *>(p)), live);
-                add_scene_block<kMoments>(va, t0, t1, ssd[k], sa[k], saa[k]);
+                const __m128i a0 = _mm_unpacklo_epi8(va, zero), a1 = _mm_unpackhi_epi8(va, zero);
+                cross[k] = _mm_add_epi32(cross[k], _mm_add_epi32(_mm_madd_epi16(a0, t0), _mm_madd_epi16(a1, t1)));
+                if (k % 3 == 1) {
+                    sa[k / 3] = _mm_add_epi64(sa[k / 3], _mm_sad_epu8(va, zero));
+                    saa[k / 3] =
+                        _mm_add_epi32(saa[k / 3], _mm_add_epi32(_mm_madd_epi16(a0, a0), _mm_madd_epi16(a1, a1)));
+                }
             }
+        }
+        // A row's left corner's span is the middle's with a[0] in and
+        // a[len] out, the right's with a[len + 1] in and a[1] out.
+        for (int32_t r = 0; r < 3; ++r) {
+            const uint8_t *p = a + size_t(r) * stride;
+            const int64_t first = p[0], second = p[1], last = p[len], after = p[len + 1];
+            shift_a[3 * r] += first - last, shift_aa[3 * r] += first * first - last * last;
+            shift_a[3 * r + 2] += after - second, shift_aa[3 * r + 2] += after * after - second * second;
         }
     }
     flush();
