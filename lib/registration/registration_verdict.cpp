@@ -333,26 +333,30 @@ void Registration::verdict_turned(Run &run, evoreg_result *r) {
                rival_limit < other_error;
     };
     bool reliable = is_settled && score >= real(EVOREG_RELIABLE_SCORE) && clear_of(rival, rival_error);
-    // Rivals the turned candidates cannot show, asked only where they could
-    // change the verdict, by the unturned verdict's sampled scans at the
-    // result's size and angle (a repeated pattern's copies lie at it):
-    // the best match well separated from the result anywhere, for the
-    // turned search's few candidates (its bands' descents meet at a few
-    // places) hold no copy of it; and copies nearer than that, more than
-    // 2 px away. (Not one function with judge()'s: shared, the scans cost
-    // an auto-only firmware 8-46 B.)
+    // Rivals the candidates cannot show, asked only where they could change
+    // the verdict, by the unturned verdict's sampled scans at the result's
+    // size and angle (a repeated pattern's copies lie at it): where the
+    // turned search gave the starts, the best match well separated from the
+    // result anywhere, for its few candidates (its bands' descents meet at a
+    // few places) hold no copy of it (the unturned search's, small turns'
+    // starts, come from every position, as the unturned verdict trusts);
+    // and copies nearer than that, more than 2 px away. (Not one function
+    // with judge()'s: shared, the scans cost an auto-only firmware 8-46 B.)
     const TurnedFootprint *t = reliable ? turned_.get(tmpl_, mask(), r->fw, r->fh, angle) : nullptr;
     if (t != nullptr) {
         const int32_t half = (r->fw < r->fh ? r->fw : r->fh) / 2;
         FootprintRows rows(t->pixels, tmpl_, t->box.w, t->box.h, nullptr, nullptr);
         rows.set_mask(t->pixels + size_t(t->box.w) * size_t(t->box.h));
         const int32_t step = rival_scan_step(rows, t->box.w, t->box.h, half / 4 > 1 ? half / 4 : 1);
+        RivalScan scans[2];
+        int32_t n = 0;
+        if (turned_search_.count() > 0)
+            scans[n++] = RivalScan{{cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max}, step, r->pose.x, r->pose.y, half};
         const int32_t near_step = (2 * half + 31) / 32 > step ? (2 * half + 31) / 32 : step;
-        const RivalScan scans[2] = {
-            {{cfg_.x_min, cfg_.y_min, cfg_.x_max, cfg_.y_max}, step, r->pose.x, r->pose.y, half},
-            {{r->pose.x - half, r->pose.y - half, r->pose.x + half, r->pose.y + half}, near_step, r->pose.x,
-             r->pose.y, 2}};
-        for (int32_t k = 0; k < (half > 2 ? 2 : 1) && reliable; ++k) {
+        if (half > 2)
+            scans[n++] = RivalScan{{r->pose.x - half, r->pose.y - half, r->pose.x + half, r->pose.y + half},
+                                   near_step, r->pose.x, r->pose.y, 2};
+        for (int32_t k = 0; k < n && reliable; ++k) {
             value other_error = value_worst();
             const real other = scanned_rival<true>(run, *r, scans[k], &other_error);
             if (other > rival) rival = other;
