@@ -866,10 +866,12 @@ typedef struct evoreg_result {
      * (after the polish) or pyramid candidate well separated from the result
      * (see evoreg_pyramid_config), or, where that leaves the result
      * reliable, at a rival that a scan at the result's footprint finds if
-     * it scores higher: without the pyramid's candidates, the best match
-     * well separated from the result anywhere in the bounds; and a repeated
-     * pattern's nearest copy (nearer than well separated, more than 2 px
-     * away). Each scan takes the best three local minima of the SSD on a
+     * it scores higher: without the pyramid's candidates (with an angle
+     * range: where the turned search, whose final candidates are few, gave
+     * the starts), the best match well separated from the result anywhere
+     * in the bounds; and a repeated pattern's nearest copy (nearer than
+     * well separated, more than 2 px away). With an angle range each scan
+     * is at the result's footprint turned by its angle. Each scan takes the best three local minima of the SSD on a
      * sparse grid of about 64 of the footprint's pixels, at corners a step
      * apart (the longest power-of-two shift at which the template still
      * correlates 1/2 with itself), each settled by a descent over
