@@ -461,6 +461,57 @@ void turned_sums_are_masked_sums(void **) {
     }
 }
 
+// turned_sums() and turned_sums_around() on footprints whose boxes hold
+// more than the 16,000 blocks of sixteen a vector lane may add before it is
+// emptied (SpanLanes::kBlocks), over a bright scene, whose squares fill
+// 2^32 within 66,000 pixels: each corner's sums footprint_sums()' exactly,
+// with every box inside the scene (the nine corners' kernel) and at its
+// sides (nine single passes). (The lanes' sum in 32 bits, which both
+// kernels had, gave the squares modulo 2^32 here.)
+void sums_of_large_footprints(void **) {
+    uint64_t rng = 777;
+    const Template t = make_template(37, 29, &rng);
+    const int32_t sw = 820, sh = 700;
+    std::vector<uint8_t> scene_px(size_t(sw) * size_t(sh));
+    for (auto &v : scene_px) v = uint8_t(test_rand_range(&rng, 200, 255));
+    const ImageView scene = {scene_px.data(), sw, sh, size_t(sw)};
+    const int64_t angles[] = {0, 30 << 16, -(135 << 16) + 4321};
+    for (int64_t a16 : angles) {
+        const Turn turn = turn_of(a16);
+        const int32_t fw = 600, fh = 420;
+        const TurnedBox b = turned_box(fw, fh, turn);
+        const size_t area = size_t(b.w) * size_t(b.h);
+        std::vector<uint8_t> out(2 * area + 16);
+        std::vector<TurnedSpan> spans(size_t(b.h));
+        TurnedTotals totals;
+        turned_resample(t.view, nullptr, fw, fh, turn, b, out.data(), spans.data(), &totals);
+        // Enough blocks for a flush at each corner: every span at least one.
+        assert_true(uint64_t(b.h) + totals.n / 16 > 16000);
+        const TurnedFootprint f = {b, out.data(), spans.data(), totals, false};
+        const int32_t xs[] = {1, (sw - b.w) / 2, 0}, ys[] = {1, (sh - b.h) / 2, sh - b.h};
+        for (int p = 0; p < 3; ++p) {
+            if (xs[p] > sw - b.w - 1 || ys[p] > sh - b.h) continue;
+            for (int moments = 0; moments < 2; ++moments) {
+                FootprintSums around[9];
+                turned_sums_around(scene, f, xs[p], ys[p], moments != 0, around);
+                for (int32_t c = 0; c < 9; ++c) {
+                    const int32_t x = xs[p] + c % 3 - 1, y = ys[p] + c / 3 - 1;
+                    const FootprintSums one = turned_sums(scene, f, x, y, moments != 0);
+                    assert_true(same_sums(one, footprint_sums(scene, out.data(), b.w, b.h, x, y, moments != 0, true)));
+                    if (!same_sums(around[c], one))
+                        fail_msg("angle %lld, %dx%d box at (%d, %d), corner %d, moments %d: ssd %llu / %llu, saa %llu / "
+                                 "%llu, sa %llu / %llu, n %llu / %llu",
+                                 (long long)a16, b.w, b.h, xs[p], ys[p], c, moments, (unsigned long long)around[c].ssd,
+                                 (unsigned long long)one.ssd, (unsigned long long)around[c].saa,
+                                 (unsigned long long)one.saa, (unsigned long long)around[c].sa,
+                                 (unsigned long long)one.sa, (unsigned long long)around[c].n_in,
+                                 (unsigned long long)one.n_in);
+                }
+            }
+        }
+    }
+}
+
 }  // namespace
 
 int main(void) {
@@ -474,6 +525,7 @@ int main(void) {
         cmocka_unit_test(room_keeps_lent_slots),
         cmocka_unit_test(room_lends_sets),
         cmocka_unit_test(turned_sums_are_masked_sums),
+        cmocka_unit_test(sums_of_large_footprints),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

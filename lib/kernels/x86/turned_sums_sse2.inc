@@ -8,14 +8,15 @@
 // namespace when EVOREG_TURNED_SSE2_ is defined (after <emmintrin.h>); not
 // a header of its own.
 
-// The four 32-bit lanes' sum, and the two 64-bit lanes'.
-inline uint32_t lanes32(__m128i v) {
-    v = _mm_add_epi32(v, _mm_shuffle_epi32(v, 0x4E));
-    v = _mm_add_epi32(v, _mm_shuffle_epi32(v, 0xB1));
-    return uint32_t(_mm_cvtsi128_si32(v));
-}
+// The two 64-bit lanes' sum, and the four 32-bit lanes' in 64 bits (each
+// lane below 2^32, their sum not: a footprint of 66,000 pixels of 255
+// between two flushes fills 2^32 with its squares).
 inline uint64_t lanes64(__m128i v) {
     return uint64_t(_mm_cvtsi128_si64(v)) + uint64_t(_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v)));
+}
+inline uint64_t lanes32(__m128i v) {
+    const __m128i zero = _mm_setzero_si128();
+    return lanes64(_mm_add_epi64(_mm_unpacklo_epi32(v, zero), _mm_unpackhi_epi32(v, zero)));
 }
 
 // A block of sixteen scene pixels va (the lanes that do not count cleared)
@@ -130,7 +131,7 @@ void add_spans_around_sse2(FootprintSums sums[9], const ImageView &scene, const 
         const uint64_t t2 = lanes32(tt);
         for (int32_t k = 0; k < 9; ++k) {
             const uint64_t a2 = lanes32(saa[k / 3]) + uint64_t(shift_aa[k]);
-            sums[k].ssd += a2 - 2 * uint64_t(lanes32(cross[k])) + t2;
+            sums[k].ssd += a2 - 2 * lanes32(cross[k]) + t2;
             if constexpr (kMoments) sums[k].sa += lanes64(sa[k / 3]) + uint64_t(shift_a[k]), sums[k].saa += a2;
             cross[k] = zero, shift_a[k] = shift_aa[k] = 0;
         }
