@@ -106,7 +106,8 @@ TEST_NAMES   := test_objective test_api test_exhaustive test_optimisers test_met
                 test_tool_synth test_tool_cli test_budget test_search test_auto test_hostile \
                 test_tool_image test_workspace_limit test_evaluation_memo test_certify \
                 test_config_size test_grid_walk test_arena test_run test_verdict test_box_filter \
-                test_kernels test_zero_mean test_instances test_mask test_turn test_turned_proof test_turned_walk test_tool_score_map \
+                test_kernels test_zero_mean test_instances test_mask test_turn test_turned_proof test_turned_walk test_polish \
+                test_tool_score_map \
                 test_tool_batch
 TEST_SUPPORT := tests/support.c
 TEST_BINS    := $(TEST_NAMES:%=$(BUILD)/tests/%)
@@ -290,7 +291,8 @@ check-layers: ## Check that every lib/ file includes only from its own layer and
 FIXED_TEST_NAMES := test_numeric test_objective test_api test_exhaustive test_budget test_auto test_parity \
                     test_hostile test_workspace_limit test_evaluation_memo test_certify \
                     test_config_size test_grid_walk test_arena test_run test_verdict test_box_filter \
-                    test_kernels test_zero_mean test_instances test_mask test_turn test_turned_proof test_turned_walk
+                    test_kernels test_zero_mean test_instances test_mask test_turn test_turned_proof test_turned_walk \
+                    test_polish
 ifeq ($(MODE),fixed)
 RUN_TESTS := $(FIXED_TEST_NAMES:%=$(BUILD)/tests/%) $(BUILD)/port/target_tests
 else

@@ -1181,9 +1181,9 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
  * library's struct for the build and the pointer size (static_assert in
  * registration.cpp, within 64 bytes of it on the builds it is tested on). */
 #ifdef EVOREG_FIXED_POINT
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1880u + 177u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1872u + 180u * sizeof(void *))
 #else
-#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1744u + 177u * sizeof(void *))
+#define EVOREG_STATE_BYTES EVOREG_ROUND_UP_(1720u + 180u * sizeof(void *))
 #endif
 #define EVOREG_WORKSPACE_SIZE(cache_bytes, scratch_bytes)                         \
     ((size_t)EVOREG_WORKSPACE_ALIGN - 1u + EVOREG_STATE_BYTES + (size_t)(cache_bytes) + \

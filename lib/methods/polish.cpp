@@ -13,6 +13,13 @@ namespace evoreg {
 namespace {
 
 constexpr uint32_t kPolished = 3;
+// The coupled moves' turns (coupled_turns()), in the rim's pixels
+// (rim_turn()), and the fine moves' (fine_turns()).
+constexpr real kCoupledTurns[6] = {real(0.5), real(-0.5), real(0.25), real(-0.25), real(1), real(-1)};
+constexpr real kFineTurns[6] = {real(0.0625), real(-0.0625), real(0.125), real(-0.125), real(0.1875), real(-0.1875)};
+// The fine moves' walk: a bound on it (each of its steps gains; two or
+// three is the most the turned sets take).
+constexpr int kFineRounds = 4;
 // A rival's walk: a copy of a repeated pattern aligns within a few steps;
 // one that walks on is climbing a valley towards another match (as a
 // footprint inside a silhouette grows to the whole), which a rival need not
@@ -40,6 +47,18 @@ void sort_starts(real *starts, value *values, uint32_t n) {
 
 namespace {
 
+// descent_step() at angle a, each size's corners at once
+// (Run::evaluate_around()): one walk for every turned caller.
+Step turned_step(Run &run, const ImageProblem &im, const int32_t bounds[4], const SizeWindow &w, real a,
+                 int32_t *x, int32_t *y, real *s, value *fx) {
+    const auto around = [&](int32_t cx, int32_t cy, real qs, uint32_t skip, value *v) {
+        real q[kMaxDim] = {real_from_int(cx), real_from_int(cy), qs};
+        q[kAngle] = a;
+        return run.evaluate_around(q, skip, v);
+    };
+    return descent_step_around(im.tmpl.width, im.tmpl.height, bounds, w, x, y, s, fx, around);
+}
+
 // A turned start's cheap moves, each taken while it is better: the nearest
 // poses an axis at a time (the corners a pixel away, the next size either
 // way at the corner that keeps the centre, the angle by the turn that moves
@@ -61,8 +80,17 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
         if (v < bv) bx = qx, by = qy, bs = qs, ba = qa, bv = v;
         return true;
     };
+    // The eight corners at once (Run::evaluate_around()), in rows.
+    uint32_t skip = 1u << 4;
+    for (int32_t c = 0; c < 9; ++c) {
+        const int32_t qx = *x + c % 3 - 1, qy = *y + c / 3 - 1;
+        if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) skip |= 1u << c;
+    }
+    value corners[9];
+    const real centre[kMaxDim] = {real_from_int(*x), real_from_int(*y), *scale, *angle};
+    if (!run.evaluate_around(centre, skip, corners)) return false;
     for (int32_t c = 0; c < 9; ++c)
-        if (c != 4 && !consider(*x + c % 3 - 1, *y + c / 3 - 1, *scale, *angle)) return false;
+        if ((skip >> c & 1u) == 0 && corners[c] < bv) bx = *x + c % 3 - 1, by = *y + c / 3 - 1, bv = corners[c];
     for (int32_t side = -1; side <= 1; side += 2) {
         if (!w.valid[kSizeSteps + side]) continue;
         const real gs = w.scale[kSizeSteps + side];
@@ -85,25 +113,25 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
 // stay where the size and the angle are off together: a footprint grown at
 // the wrong angle moves its far ends off the pattern, one turned at the
 // wrong size too. *moved: one was better. False if the run stopped.
-template <class Eval>
-bool coupled_turns(const ImageProblem &im, const int32_t bounds[4], int32_t *x, int32_t *y,
-                   real *scale, real *angle, value *fx, bool *moved, Eval &&eval_at) {
+bool coupled_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const real (&turns)[6],
+                   int32_t sizes, int32_t *x, int32_t *y, real *scale, real *angle, value *fx, bool *moved) {
     const real unit = rim_turn(footprint_of(im.tmpl.width, im.tmpl.height, *scale));
-    const real turns[6] = {unit * real(0.5), -(unit * real(0.5)), unit * real(0.25), -(unit * real(0.25)), unit, -unit};
     int32_t bx = *x, by = *y;
     real bs = *scale, ba = *angle;
     value bv = *fx;
     for (const real turn : turns) {
-        const real qa = *angle + turn;
+        const real qa = *angle + unit * turn;
         int32_t qx = *x, qy = *y;
         real qs = *scale;
         value qv;
-        if (!eval_at(qx, qy, qs, qa, &qv)) return false;
+        real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
+        q[kAngle] = qa;
+        if (!run.evaluate(q, &qv)) return false;
         SizeWindow w;
         window_from_table(im.scales, im.scale_count, qs, &w);
-        const auto eval = [&](int32_t ex, int32_t ey, real es, value *v) { return eval_at(ex, ey, es, qa, v); };
-        if (descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &qx, &qy, &qs, &qv, eval) == Step::kStopped)
-            return false;
+        for (int32_t k = 0; k <= 2 * kSizeSteps; ++k)
+            if (k - kSizeSteps > sizes || kSizeSteps - k > sizes) w.valid[k] = false;
+        if (turned_step(run, im, bounds, w, qa, &qx, &qy, &qs, &qv) == Step::kStopped) return false;
         if (qv < bv) bx = qx, by = qy, bs = qs, ba = qa, bv = qv;
     }
     *moved = bv < *fx;
@@ -112,6 +140,23 @@ bool coupled_turns(const ImageProblem &im, const int32_t bounds[4], int32_t *x, 
 }
 
 }  // namespace
+
+bool fine_turns(Run &run, real *start, value *fx) {
+    const Problem &p = run.problem();
+    if (!kRotationBuilt || p.dim <= kAngle || p.images == nullptr || p.images->scales == nullptr ||
+        p.images->scale_count == 0)
+        return true;
+    const int32_t bounds[4] = {real_round(p.lower[0]), real_round(p.lower[1]), real_round(p.upper[0]),
+                               real_round(p.upper[1])};
+    int32_t x = real_round(start[0]), y = real_round(start[1]);
+    real scale = start[2], angle = start[kAngle];
+    bool moved = true;
+    for (int round = 0; round < kFineRounds && moved; ++round)
+        if (!coupled_turns(run, *p.images, bounds, kFineTurns, kShiftedSteps, &x, &y, &scale, &angle, fx, &moved))
+            return false;
+    start[0] = real_from_int(x), start[1] = real_from_int(y), start[2] = scale, start[kAngle] = angle;
+    return true;
+}
 
 bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, bool coupled,
                    bool *best_stays) {
@@ -163,14 +208,15 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, 
                 }
                 // The best start walks wide steps; the others narrow ones.
                 if (k > 0) w.shifted = kShiftedSteps;
-                const Step st = descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
+                const Step st = turned ? turned_step(run, im, bounds, w, angle, &x, &y, &scale, &fx)
+                                       : descent_step(im.tmpl.width, im.tmpl.height, bounds, w, &x, &y, &scale, &fx, eval);
                 if (st == Step::kStopped) return false;
                 if (st != Step::kStayed) continue;
             }
             // It stays: the coupled moves once, walking on if they gain.
             bool moved = false;
             if (turned && k == 0 && !coupled_tried &&
-                !coupled_turns(im, bounds, &x, &y, &scale, &angle, &fx, &moved, eval_at))
+                !coupled_turns(run, im, bounds, kCoupledTurns, kSizeSteps, &x, &y, &scale, &angle, &fx, &moved))
                 return false;
             coupled_tried = !moved;
             if (!moved) {

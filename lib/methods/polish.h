@@ -31,6 +31,18 @@ namespace evoreg {
 bool polish_starts(Run &run, real *starts, value *values, uint32_t count, bool coupled = false,
                    bool *best_stays = nullptr);
 
+// The best turned start's fine moves, after its polish (start, its error
+// *fx; in place): the angle a sixteenth, an eighth and three sixteenths of
+// the turn that moves its rim a pixel either way, each with the descent's
+// step at it over the nearest kShiftedSteps sizes either way, the best
+// taken while one is better (a few times at most). The polish's turns, a
+// quarter and more, step over an exact match's minimum: where the scene
+// holds the template itself, an angle off by a twentieth of that turn
+// already moves pixels at the footprint's edge in or out of it, each one
+// off by the contrast across the edge. Nothing if the run has no angle.
+// False if the run stopped.
+bool fine_turns(Run &run, real *start, value *fx);
+
 // The first n starts sorted best first (a polished start may have overtaken
 // another; equal values keep their order).
 void sort_starts(real *starts, value *values, uint32_t n);

@@ -159,4 +159,16 @@ Evaluation turned_error(const ImageView &scene, const ImageView &tmpl, const Ima
     return Evaluation{Error::error(s, terms), fw, fh, s.n_in, s.n_out};
 }
 
+bool turned_errors_around(const ImageView &scene, const ImageView &tmpl, const ImageView *mask,
+                          int32_t fw, int32_t fh, int32_t x, int32_t y, int32_t angle,
+                          const ErrorTerms &terms, TurnedRoom &room, value *out) {
+    const TurnedFootprint *t = room.get(tmpl, mask, fw, fh, angle);
+    EVOREG_ASSERT(t != nullptr);
+    if (t == nullptr) return false;
+    FootprintSums sums[9];
+    turned_sums_around(scene, *t, x + t->box.ox, y + t->box.oy, Error::moments(terms), sums);
+    for (int32_t k = 0; k < 9; ++k) out[k] = Error::error(sums[k], terms);
+    return true;
+}
+
 }  // namespace evoreg

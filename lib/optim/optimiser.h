@@ -62,6 +62,15 @@ struct ImageProblem {
     const ImageView *mask;
 };
 
+// Problem::around, unset and unread without rotation (as AxisUnits): a
+// build without it makes problems that carry no store of it.
+struct NineFn {
+    bool (*fn)(void *ctx, const real *x, value *out);
+    NineFn() {
+        if constexpr (kRotationBuilt) fn = nullptr;
+    }
+};
+
 struct Problem {
     int dim;                      // 1..kMaxDim
     real lower[kMaxDim];          // inclusive box; integers where discrete
@@ -90,6 +99,12 @@ struct Problem {
     uint64_t (*cost)(void *ctx, const real *x) = nullptr;
     // Optional: the images, for a registration (NULL otherwise).
     const ImageProblem *images = nullptr;
+    // Optional (with rotation): f at the nine points around x a unit apart
+    // on the first two (discrete) axes, in rows (x[0] - 1 .. x[0] + 1, then
+    // x[1] - 1 .. x[1] + 1), the other coordinates x's, into out[9]: the
+    // values f gives, at less than nine times its cost; false where it
+    // cannot (then f at each). Run::evaluate_around() reads it.
+    NineFn around;
     // Optional: starting points found by a pre-processing stage, best
     // first, point i at starts[i * kMaxDim]; already evaluated.
     const real *starts = nullptr;
@@ -119,6 +134,15 @@ public:
     // equals the best's: for a method that has proved x first among equal
     // values in its own order (the exact exhaustive's walk order).
     bool evaluate_preferred(const real *x, value *fx) { return evaluate(x, fx, true); }
+    // evaluate() at the nine points around x (Problem::around's, in its
+    // order) but those whose bit is set in skip (bit k: point k), into
+    // out[k]: the same values, bests and counts as those calls of
+    // evaluate() in that order, and false where one of them would be
+    // (those before it made). At once, through Problem::around, where it
+    // is set, all nine lie in the box, x's first two coordinates are
+    // integers, the budgets hold them all and no progress callback is to
+    // be called between them; else one by one.
+    bool evaluate_around(const real *x, uint32_t skip, value *out);
 
     // Evaluate x on problem().coarse, outside the evaluation budget but
     // inside the pixel budget; false (nothing evaluated) once the run has

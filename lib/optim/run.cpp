@@ -174,6 +174,47 @@ bool Run::evaluate(const real *x, value *fx, bool take_ties) {
     return true;
 }
 
+bool Run::evaluate_around(const real *x, uint32_t skip, value *out) {
+    uint32_t count = 0;
+    for (int32_t k = 0; k < 9; ++k) count += (skip >> k & 1u) == 0;
+    const auto inside = [&](int d) {
+        return real_from_int(real_round(x[d])) == x[d] && x[d] - real(1) >= problem_.lower[d] &&
+               x[d] + real(1) <= problem_.upper[d];
+    };
+    if (kRotationBuilt && problem_.around.fn != nullptr && progress_ == nullptr && count > 0 && !refuse() &&
+        count <= budget_ - used_ && inside(0) && inside(1)) {
+        real p[kMaxDim];
+        snap(x, p);
+        const uint64_t cost = problem_.cost != nullptr ? count * problem_.cost(problem_.ctx, p) : 0;
+        value all[9];
+        const bool fits = pixel_budget_ == 0 || (cost <= pixel_budget_ && pixels_ <= pixel_budget_ - cost);
+        if (fits && problem_.around.fn(problem_.ctx, p, all)) {
+            pixels_ += cost;
+            for (int32_t k = 0; k < 9; ++k) {
+                if (skip >> k & 1u) continue;
+                const value f = all[k];
+                if (value_saturated(f)) saturated_ = true;
+                if (used_ == 0 || f < best_f_) {
+                    best_f_ = f;
+                    for (int d = 0; d < problem_.dim; ++d) best_x_[d] = p[d];
+                    best_x_[0] = p[0] + real_from_int(k % 3 - 1), best_x_[1] = p[1] + real_from_int(k / 3 - 1);
+                }
+                ++used_;
+                out[k] = f;
+            }
+            return true;
+        }
+    }
+    for (int32_t k = 0; k < 9; ++k) {
+        if (skip >> k & 1u) continue;
+        real q[kMaxDim];
+        for (int d = 0; d < problem_.dim; ++d) q[d] = x[d];
+        q[0] = x[0] + real_from_int(k % 3 - 1), q[1] = x[1] + real_from_int(k / 3 - 1);
+        if (!evaluate(q, &out[k])) return false;
+    }
+    return true;
+}
+
 bool Run::evaluate_coarse(const real *x, value *fx) {
     if (cancelled_ || pixels_spent_ || coarse_spent_ || problem_.coarse == nullptr) return false;
     real p[kMaxDim];

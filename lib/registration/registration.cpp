@@ -99,6 +99,7 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
         problem_.upper[kAngle] = real_from_api(cfg.angle_max);
         problem_.discrete[kAngle] = false;
         problem_.unit[kAngle] = rim_turn(f);
+        problem_.around.fn = problem_around;
         turns_ = true;
     }
     images_ = ImageProblem{scene_, tmpl_, &terms_, resampled, this, nullptr, 0, mask()};
@@ -202,6 +203,17 @@ value Registration::problem_f(void *ctx, const real *x) {
     // Run::evaluate() has snapped x: x[0], x[1] are integers in the bounds.
     Registration &r = *static_cast<Registration *>(ctx);
     return r.evaluate(real_round(x[0]), real_round(x[1]), x[2], r.angle_of(x)).error;
+}
+
+bool Registration::problem_around(void *ctx, const real *x, value *out) {
+    // A turned footprint's nine corners (turned_sums_around()); at angle 0
+    // evaluate() takes the unturned objective, which this is not.
+    Registration &r = *static_cast<Registration *>(ctx);
+    const int32_t angle = r.angle_of(x);
+    if (angle == 0) return false;
+    const Footprint f = footprint_of(r.tmpl_.width, r.tmpl_.height, x[2]);
+    return turned_errors_around(r.scene_, r.tmpl_, r.mask(), f.w, f.h, real_round(x[0]),
+                                real_round(x[1]), angle, r.terms_, r.turned_, out);
 }
 
 uint64_t Registration::problem_cost(void *ctx, const real *x) {
@@ -364,15 +376,20 @@ bool Registration::polish_turned(Run &run, bool coupled, bool *best_stays) {
     return polish_lent(run, 1, coupled, best_stays);
 }
 
-bool Registration::polish_lent(Run &run, uint32_t count, bool coupled, bool *best_stays) {
+template <class Walk>
+bool Registration::with_lent_room(const Walk &walk) {
     // The turned search's scratch, free between its runs, as more slots
     // for the turned templates the polish asks for (TurnedRoom::lend()).
     size_t bytes = 0;
     uint8_t *scratch = use_pyramid_ ? turned_search_.scratch(&bytes) : nullptr;
     if (scratch != nullptr) turned_.lend(scratch, bytes);
-    const bool ok = polish_starts(run, starts_, start_values_, count, coupled, best_stays);
+    const bool ok = walk();
     turned_.give_back();
     return ok;
+}
+
+bool Registration::polish_lent(Run &run, uint32_t count, bool coupled, bool *best_stays) {
+    return with_lent_room([&] { return polish_starts(run, starts_, start_values_, count, coupled, best_stays); });
 }
 
 bool Registration::clear_best() {
@@ -404,6 +421,7 @@ void Registration::preprocess_turned(Run &run) {
         ok = turned_starts(run) && polish_turned(run, true, &stays);
     else if (ok)
         ok = polish_lent(run, 1, true, &stays);
+    if (ok && start_count_ > 0) ok = with_lent_room([&] { return fine_turns(run, starts_, &start_values_[0]); });
     if (!ok || start_count_ == 0) return;
     run.set_starts(starts_, start_count_);
     const MethodSpec &spec = *method_spec(cfg_.method);

@@ -60,6 +60,7 @@ private:
     static value coarse_f(void *ctx, const real *x);
     static bool problem_equivalent(void *ctx, const real *a, const real *b);
     static uint64_t problem_cost(void *ctx, const real *x);
+    static bool problem_around(void *ctx, const real *x, value *out);
     static uint64_t coarse_cost(void *ctx, const real *x);
     static const uint8_t *resampled(void *ctx, int32_t fw, int32_t fh);
     static bool progress(void *ctx, uint32_t used, value best_f, const real *best_x);
@@ -103,6 +104,10 @@ private:
     // polish_starts() on the first count starts, the turned room lent the
     // turned search's scratch meanwhile; best_stays as polish_starts()'.
     bool polish_lent(Run &run, uint32_t count, bool coupled, bool *best_stays);
+    // walk() with the turned search's scratch lent to the room for more
+    // turned templates (TurnedRoom::lend()): its result.
+    template <class Walk>
+    bool with_lent_room(const Walk &walk);
     // Whether the best start scores as reliable and clear of the best start
     // well separated from it (the verdict's score and rival rules).
     bool clear_best();
