@@ -11,9 +11,9 @@
 #define EVOREG_TURNED_AVX2_ 1
 #include <immintrin.h>
 #endif
-// A span's sums sixteen pixels at once on x86-64 (x86/turned_sums_sse2.inc).
-#if defined(__x86_64__) && defined(__SSE2__)
-#define EVOREG_TURNED_SSE2_ 1
+// A span's sums sixteen pixels at once on x86-64 (x86/turned_sums_sse2.inc;
+// EVOREG_TURNED_SSE2_ in turned.h).
+#if defined(EVOREG_TURNED_SSE2_)
 #include <emmintrin.h>
 #endif
 

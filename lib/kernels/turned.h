@@ -105,6 +105,17 @@ FootprintSums turned_sums(const ImageView &scene, const TurnedFootprint &f, int3
 // each ranked place, and its steps' corners).
 void turned_sums_around(const ImageView &scene, const TurnedFootprint &f, int32_t x, int32_t y,
                         bool moments, FootprintSums sums[9]);
+// Whether turned_sums_around() has a kernel of its own here (x86-64's
+// SSE2); elsewhere it is turned_sums() nine times, which a caller short of
+// stack may make one at a time (the same sums).
+#if defined(__x86_64__) && defined(__SSE2__)
+#define EVOREG_TURNED_SSE2_ 1
+#endif
+#if defined(EVOREG_TURNED_SSE2_)
+inline constexpr bool kNineAtOnce = true;
+#else
+inline constexpr bool kNineAtOnce = false;
+#endif
 
 }  // namespace evoreg
 

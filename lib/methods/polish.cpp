@@ -6,6 +6,7 @@
 #include "../optim/descent.h"
 #include "polish.h"
 
+#include "../kernels/turned.h"
 #include "../objective/turned_objective.h"
 
 namespace evoreg {
@@ -47,16 +48,28 @@ void sort_starts(real *starts, value *values, uint32_t n) {
 
 namespace {
 
-// descent_step() at angle a, each size's corners at once
-// (Run::evaluate_around()): one walk for every turned caller.
+// descent_step() at angle a, one walk for every turned caller: each size's
+// corners at once (Run::evaluate_around()) where the nine corners' sums
+// have a kernel of their own; elsewhere (the firmware's targets) they
+// would be nine passes anyway, and the walk stays as shallow on the stack
+// as one pose at a time.
 Step turned_step(Run &run, const ImageProblem &im, const int32_t bounds[4], const SizeWindow &w, real a,
                  int32_t *x, int32_t *y, real *s, value *fx) {
-    const auto around = [&](int32_t cx, int32_t cy, real qs, uint32_t skip, value *v) {
-        real q[kMaxDim] = {real_from_int(cx), real_from_int(cy), qs};
-        q[kAngle] = a;
-        return run.evaluate_around(q, skip, v);
-    };
-    return descent_step_around(im.tmpl.width, im.tmpl.height, bounds, w, x, y, s, fx, around);
+    if constexpr (kNineAtOnce) {
+        const auto around = [&](int32_t cx, int32_t cy, real qs, uint32_t skip, value *v) {
+            real q[kMaxDim] = {real_from_int(cx), real_from_int(cy), qs};
+            q[kAngle] = a;
+            return run.evaluate_around(q, skip, v);
+        };
+        return descent_step_around(im.tmpl.width, im.tmpl.height, bounds, w, x, y, s, fx, around);
+    } else {
+        const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
+            real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
+            q[kAngle] = a;
+            return run.evaluate(q, v);
+        };
+        return descent_step(im.tmpl.width, im.tmpl.height, bounds, w, x, y, s, fx, eval);
+    }
 }
 
 // A turned start's cheap moves, each taken while it is better: the nearest
@@ -80,17 +93,24 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
         if (v < bv) bx = qx, by = qy, bs = qs, ba = qa, bv = v;
         return true;
     };
-    // The eight corners at once (Run::evaluate_around()), in rows.
-    uint32_t skip = 1u << 4;
-    for (int32_t c = 0; c < 9; ++c) {
-        const int32_t qx = *x + c % 3 - 1, qy = *y + c / 3 - 1;
-        if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) skip |= 1u << c;
+    // The eight corners, in rows: at once where they have a kernel
+    // (turned_step()).
+    if constexpr (kNineAtOnce) {
+        uint32_t skip = 1u << 4;
+        for (int32_t c = 0; c < 9; ++c) {
+            const int32_t qx = *x + c % 3 - 1, qy = *y + c / 3 - 1;
+            if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) skip |= 1u << c;
+        }
+        value corners[9];
+        real centre[kMaxDim] = {real_from_int(*x), real_from_int(*y), *scale};
+        centre[kAngle] = *angle;
+        if (!run.evaluate_around(centre, skip, corners)) return false;
+        for (int32_t c = 0; c < 9; ++c)
+            if ((skip >> c & 1u) == 0 && corners[c] < bv) bx = *x + c % 3 - 1, by = *y + c / 3 - 1, bv = corners[c];
+    } else {
+        for (int32_t c = 0; c < 9; ++c)
+            if (c != 4 && !consider(*x + c % 3 - 1, *y + c / 3 - 1, *scale, *angle)) return false;
     }
-    value corners[9];
-    const real centre[kMaxDim] = {real_from_int(*x), real_from_int(*y), *scale, *angle};
-    if (!run.evaluate_around(centre, skip, corners)) return false;
-    for (int32_t c = 0; c < 9; ++c)
-        if ((skip >> c & 1u) == 0 && corners[c] < bv) bx = *x + c % 3 - 1, by = *y + c / 3 - 1, bv = corners[c];
     for (int32_t side = -1; side <= 1; side += 2) {
         if (!w.valid[kSizeSteps + side]) continue;
         const real gs = w.scale[kSizeSteps + side];
@@ -113,7 +133,7 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
 // stay where the size and the angle are off together: a footprint grown at
 // the wrong angle moves its far ends off the pattern, one turned at the
 // wrong size too. *moved: one was better. False if the run stopped.
-bool coupled_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const real (&turns)[6],
+__attribute__((always_inline)) inline bool coupled_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const real (&turns)[6],
                    int32_t sizes, int32_t *x, int32_t *y, real *scale, real *angle, value *fx, bool *moved) {
     const real unit = rim_turn(footprint_of(im.tmpl.width, im.tmpl.height, *scale));
     int32_t bx = *x, by = *y;

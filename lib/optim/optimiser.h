@@ -136,7 +136,8 @@ public:
     bool evaluate_preferred(const real *x, value *fx) { return evaluate(x, fx, true); }
     // evaluate() at the nine points around x (Problem::around's, in its
     // order) but those whose bit is set in skip (bit k: point k), into
-    // out[k]: the same values, bests and counts as those calls of
+    // out[k] (out holds nine; a skipped one's may be written too): the
+    // same values, bests and counts as those calls of
     // evaluate() in that order, and false where one of them would be
     // (those before it made). At once, through Problem::around, where it
     // is set, all nine lie in the box, x's first two coordinates are

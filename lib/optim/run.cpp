@@ -186,13 +186,13 @@ bool Run::evaluate_around(const real *x, uint32_t skip, value *out) {
         real p[kMaxDim];
         snap(x, p);
         const uint64_t cost = problem_.cost != nullptr ? count * problem_.cost(problem_.ctx, p) : 0;
-        value all[9];
+        // All nine into out (the skipped ones too: out holds nine).
         const bool fits = pixel_budget_ == 0 || (cost <= pixel_budget_ && pixels_ <= pixel_budget_ - cost);
-        if (fits && problem_.around.fn(problem_.ctx, p, all)) {
+        if (fits && problem_.around.fn(problem_.ctx, p, out)) {
             pixels_ += cost;
             for (int32_t k = 0; k < 9; ++k) {
                 if (skip >> k & 1u) continue;
-                const value f = all[k];
+                const value f = out[k];
                 if (value_saturated(f)) saturated_ = true;
                 if (used_ == 0 || f < best_f_) {
                     best_f_ = f;
@@ -200,7 +200,6 @@ bool Run::evaluate_around(const real *x, uint32_t skip, value *out) {
                     best_x_[0] = p[0] + real_from_int(k % 3 - 1), best_x_[1] = p[1] + real_from_int(k / 3 - 1);
                 }
                 ++used_;
-                out[k] = f;
             }
             return true;
         }

@@ -99,7 +99,8 @@ Registration::Registration(const evoreg_image &scene, const evoreg_image &tmpl,
         problem_.upper[kAngle] = real_from_api(cfg.angle_max);
         problem_.discrete[kAngle] = false;
         problem_.unit[kAngle] = rim_turn(f);
-        problem_.around.fn = problem_around;
+        // The nine corners at once where they have a kernel (kNineAtOnce).
+        if constexpr (kNineAtOnce) problem_.around.fn = problem_around;
         turns_ = true;
     }
     images_ = ImageProblem{scene_, tmpl_, &terms_, resampled, this, nullptr, 0, mask()};
