@@ -15,7 +15,8 @@ namespace {
 
 constexpr uint32_t kPolished = 3;
 // The coupled moves' turns (coupled_turns()), in the rim's pixels
-// (rim_turn()), and the fine moves' (fine_turns()).
+// (rim_turn()), and the fine moves' (fine_turns()): the sixteenths below
+// the coupled moves' finest, a quarter.
 constexpr real kCoupledTurns[6] = {real(0.5), real(-0.5), real(0.25), real(-0.25), real(1), real(-1)};
 constexpr real kFineTurns[6] = {real(0.0625), real(-0.0625), real(0.125), real(-0.125), real(0.1875), real(-0.1875)};
 // The fine moves' walk: a bound on it (each of its steps gains; two or
