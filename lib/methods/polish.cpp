@@ -19,8 +19,8 @@ constexpr uint32_t kPolished = 3;
 // the coupled moves' finest, a quarter.
 constexpr real kCoupledTurns[6] = {real(0.5), real(-0.5), real(0.25), real(-0.25), real(1), real(-1)};
 constexpr real kFineTurns[6] = {real(0.0625), real(-0.0625), real(0.125), real(-0.125), real(0.1875), real(-0.1875)};
-// The fine moves' walk: a bound on it (each of its steps gains; two or
-// three is the most the turned sets take).
+// The fine moves' walk: a bound on it (each round gains; one beyond the
+// first seldom does).
 constexpr int kFineRounds = 4;
 // A rival's walk: a copy of a repeated pattern aligns within a few steps;
 // one that walks on is climbing a valley towards another match (as a
@@ -126,16 +126,21 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
     return true;
 }
 
-// Where the best turned start stays: the angle a half, a quarter and the
-// whole of the rim's pixel turn either way (the whole one, as near_turns()
-// tries it alone), each with a step of the descent over positions and
-// sizes at that angle, the best taken if better than *fx.
+// Where the best turned start stays: the angle turned by each of `turns`
+// rim pixels (rim_turn(); kCoupledTurns: a half, a quarter and the whole
+// either way, the whole as near_turns() tries it alone), each with a step
+// of the descent over positions and the nearest `sizes` sizes either way
+// at that angle, the best taken if better than *fx.
 // An axis at a time (near_turns()) and the descent at a fixed angle both
 // stay where the size and the angle are off together: a footprint grown at
 // the wrong angle moves its far ends off the pattern, one turned at the
 // wrong size too. *moved: one was better. False if the run stopped.
-__attribute__((always_inline)) inline bool coupled_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const real (&turns)[6],
-                   int32_t sizes, int32_t *x, int32_t *y, real *scale, real *angle, value *fx, bool *moved) {
+// (Inlined in its two callers: the firmware's peak stack runs through the
+// polish's.)
+__attribute__((always_inline)) inline bool coupled_turns(Run &run, const ImageProblem &im, const int32_t bounds[4],
+                                                         const real (&turns)[6], int32_t sizes, int32_t *x,
+                                                         int32_t *y, real *scale, real *angle, value *fx,
+                                                         bool *moved) {
     const real unit = rim_turn(footprint_of(im.tmpl.width, im.tmpl.height, *scale));
     int32_t bx = *x, by = *y;
     real bs = *scale, ba = *angle;

@@ -42,7 +42,8 @@ void window_from_limits(int32_t tmpl_w, int32_t tmpl_h, real s_min, real s_max, 
 enum class Step { kStayed, kMoved, kStopped };
 
 // Calls visit(qx, qy, scale) for every neighbour of (x, y, s) inside the
-// bounds, in the descent's order, until visit returns false; false then.
+// bounds {x_min, y_min, x_max, y_max}, in the descent's order, until visit
+// returns false; false then.
 template <typename Visit>
 bool for_each_neighbour(int32_t tmpl_w, int32_t tmpl_h, const int32_t bounds[4],
                         const SizeWindow &w, int32_t x, int32_t y, real s, Visit visit) {
