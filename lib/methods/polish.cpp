@@ -85,8 +85,11 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
     int32_t bx = *x, by = *y;
     real bs = *scale, ba = *angle;
     value bv = *fx;
+    const auto outside = [&](int32_t qx, int32_t qy) {
+        return qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3];
+    };
     const auto consider = [&](int32_t qx, int32_t qy, real qs, real qa) {
-        if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) return true;
+        if (outside(qx, qy)) return true;
         real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
         q[kAngle] = qa;
         value v;
@@ -98,10 +101,8 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
     // (turned_step()).
     if constexpr (kNineAtOnce) {
         uint32_t skip = 1u << 4;
-        for (int32_t c = 0; c < 9; ++c) {
-            const int32_t qx = *x + c % 3 - 1, qy = *y + c / 3 - 1;
-            if (qx < bounds[0] || qy < bounds[1] || qx > bounds[2] || qy > bounds[3]) skip |= 1u << c;
-        }
+        for (int32_t c = 0; c < 9; ++c)
+            if (outside(*x + c % 3 - 1, *y + c / 3 - 1)) skip |= 1u << c;
         value corners[9];
         real centre[kMaxDim] = {real_from_int(*x), real_from_int(*y), *scale};
         centre[kAngle] = *angle;
@@ -165,20 +166,27 @@ __attribute__((always_inline)) inline bool coupled_turns(Run &run, const ImagePr
     return true;
 }
 
+// The run's images with their size table (nullptr without them: no polish
+// then), and its box's corner bounds {x_min, y_min, x_max, y_max}.
+const ImageProblem *polish_images(const Problem &p, int32_t bounds[4]) {
+    if (p.images == nullptr || p.images->scales == nullptr || p.images->scale_count == 0) return nullptr;
+    bounds[0] = real_round(p.lower[0]), bounds[1] = real_round(p.lower[1]);
+    bounds[2] = real_round(p.upper[0]), bounds[3] = real_round(p.upper[1]);
+    return p.images;
+}
+
 }  // namespace
 
 bool fine_turns(Run &run, real *start, value *fx) {
     const Problem &p = run.problem();
-    if (!kRotationBuilt || p.dim <= kAngle || p.images == nullptr || p.images->scales == nullptr ||
-        p.images->scale_count == 0)
-        return true;
-    const int32_t bounds[4] = {real_round(p.lower[0]), real_round(p.lower[1]), real_round(p.upper[0]),
-                               real_round(p.upper[1])};
+    int32_t bounds[4];
+    const ImageProblem *im = polish_images(p, bounds);
+    if (!kRotationBuilt || p.dim <= kAngle || im == nullptr) return true;
     int32_t x = real_round(start[0]), y = real_round(start[1]);
     real scale = start[2], angle = start[kAngle];
     bool moved = true;
     for (int round = 0; round < kFineRounds && moved; ++round)
-        if (!coupled_turns(run, *p.images, bounds, kFineTurns, kShiftedSteps, &x, &y, &scale, &angle, fx, &moved))
+        if (!coupled_turns(run, *im, bounds, kFineTurns, kShiftedSteps, &x, &y, &scale, &angle, fx, &moved))
             return false;
     start[0] = real_from_int(x), start[1] = real_from_int(y), start[2] = scale, start[kAngle] = angle;
     return true;
@@ -187,12 +195,11 @@ bool fine_turns(Run &run, real *start, value *fx) {
 bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, bool coupled,
                    bool *best_stays) {
     const Problem &p = run.problem();
-    if (p.images == nullptr || p.images->scales == nullptr || p.images->scale_count == 0)
-        return true;
-    const ImageProblem &im = *p.images;
+    int32_t bounds[4];
+    const ImageProblem *images = polish_images(p, bounds);
+    if (images == nullptr) return true;
+    const ImageProblem &im = *images;
     const bool turned = kRotationBuilt && p.dim > kAngle;
-    const int32_t bounds[4] = {real_round(p.lower[0]), real_round(p.lower[1]), real_round(p.upper[0]),
-                               real_round(p.upper[1])};
     const uint32_t n = start_count < kPolished ? start_count : kPolished;
     bool first_stays = false;
     for (uint32_t k = 0; k < n; ++k) {
@@ -200,12 +207,11 @@ bool polish_starts(Run &run, real *starts, value *values, uint32_t start_count, 
         int32_t x = real_round(start[0]), y = real_round(start[1]);
         real scale = start[2], angle = turned ? start[kAngle] : real(0);
         value fx = values[k];
-        const auto eval_at = [&](int32_t qx, int32_t qy, real qs, real qa, value *v) {
+        const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) {
             real q[kMaxDim] = {real_from_int(qx), real_from_int(qy), qs};
-            q[kAngle] = qa;
+            q[kAngle] = angle;
             return run.evaluate(q, v);
         };
-        const auto eval = [&](int32_t qx, int32_t qy, real qs, value *v) { return eval_at(qx, qy, qs, angle, v); };
         bool coupled_tried = !coupled;  // coupled_turns() stayed (or not asked)
         // A first start the last polish left where it stays: its cheap moves
         // and its descent would evaluate the same poses and stay again.

@@ -159,34 +159,15 @@ Evaluation turned_error(const ImageView &scene, const ImageView &tmpl, const Ima
     return Evaluation{Error::error(s, terms), fw, fh, s.n_in, s.n_out};
 }
 
-namespace {
-
-// The nine errors of a turned footprint made, in a frame of its own: its
-// nine sums not on the stack while the room resamples, and none of them
-// where the nine are nine turned_sums() anyway (the firmware's peak stack
-// runs through here).
-__attribute__((noinline)) void errors_around(const ImageView &scene, const TurnedFootprint &t, int32_t x,
-                                             int32_t y, const ErrorTerms &terms, value *out) {
-    const int32_t bx = x + t.box.ox, by = y + t.box.oy;
-    if constexpr (kNineAtOnce) {
-        FootprintSums sums[9];
-        turned_sums_around(scene, t, bx, by, Error::moments(terms), sums);
-        for (int32_t k = 0; k < 9; ++k) out[k] = Error::error(sums[k], terms);
-    } else {
-        for (int32_t k = 0; k < 9; ++k)
-            out[k] = Error::error(turned_sums(scene, t, bx + k % 3 - 1, by + k / 3 - 1, Error::moments(terms)), terms);
-    }
-}
-
-}  // namespace
-
 bool turned_errors_around(const ImageView &scene, const ImageView &tmpl, const ImageView *mask,
                           int32_t fw, int32_t fh, int32_t x, int32_t y, int32_t angle,
                           const ErrorTerms &terms, TurnedRoom &room, value *out) {
     const TurnedFootprint *t = room.get(tmpl, mask, fw, fh, angle);
     EVOREG_ASSERT(t != nullptr);
     if (t == nullptr) return false;
-    errors_around(scene, *t, x, y, terms, out);
+    FootprintSums sums[9];
+    turned_sums_around(scene, *t, x + t->box.ox, y + t->box.oy, Error::moments(terms), sums);
+    for (int32_t k = 0; k < 9; ++k) out[k] = Error::error(sums[k], terms);
     return true;
 }
 

@@ -118,7 +118,8 @@ Evaluation turned_error(const ImageView &scene, const ImageView &tmpl, const Ima
                         const ErrorTerms &terms, TurnedRoom &room);
 // turned_error()'s errors at the nine corners x - 1 .. x + 1, y - 1 .. y + 1
 // (in rows) into out[9], the footprint turned once; false if the room
-// could not hold it.
+// could not hold it. For where turned_sums_around() has a kernel of its
+// own (kNineAtOnce): elsewhere its nine sums on the stack buy nothing.
 bool turned_errors_around(const ImageView &scene, const ImageView &tmpl, const ImageView *mask,
                           int32_t fw, int32_t fh, int32_t x, int32_t y, int32_t angle,
                           const ErrorTerms &terms, TurnedRoom &room, value *out);
