@@ -250,6 +250,20 @@ void score_matches_reference(void **) {
     for (int i = 0; i < 400 * 400; ++i) near_copy[i] = uint8_t(255 - big[i]);
     FootprintRows negative_rows(near_copy, bv, 400, 400, nullptr, nullptr);
     assert_true(fabs(double(match_score(bv, negative_rows, 400, 400, 0, 0)) + 1) < 2e-3);
+    // A template of a gray level or two (a crop of a flat, blurred region:
+    // its variance about 1): the means' rounding alone, at a whole gray
+    // level, moved such a score by 0.05 (0.797 for 0.851 in a traced case).
+    for (int k = 0; k < 20; ++k) {
+        const int32_t w = range(&seed, 20, 60), h = range(&seed, 20, 60);
+        const int32_t x = range(&seed, 0, 120 - w), y = range(&seed, 0, 100 - h);
+        for (int i = 0; i < w * h; ++i) {
+            const int v = scene[(y + i / w) * 120 + x + i % w];
+            t[i] = uint8_t(100 + (v > 128) + (next(&seed) % 4 == 0));
+        }
+        const double exact = score_reference(scene + y * 120 + x, 120, t, w, h);
+        FootprintRows rows(t, sv, w, h, nullptr, nullptr);
+        assert_true(fabs(double(match_score(sv, rows, w, h, x, y)) - exact) < 2e-3);
+    }
     // Flat: 0; fully outside: 0.
     memset(t, 7, sizeof t);
     FootprintRows flat(t, sv, 10, 10, nullptr, nullptr);

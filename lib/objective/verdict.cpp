@@ -39,9 +39,12 @@ ScanBox scan_box(int32_t fw, int32_t fh, const RivalScan &scan, int32_t scene_w,
 
 }  // namespace
 
-// Two passes in integers: the means (rounded), then the centred sums, each
-// below n * 255^2 <= 2^46, so nothing overflows; rounding the means changes
-// the covariance by at most n / 4, far below what the thresholds resolve.
+// Two passes in integers: the means in 1/256ths of a gray level (rounded),
+// then the sums of the pixels centred on them, in the same units, each
+// below n * 2^32 <= 2^58 (n <= 2^26 pixels), so nothing overflows. The
+// means' rounding moves a centred sum by at most n / 4 of those units, a
+// 2^-18 share of a template whose spread is a gray level (a flat crop):
+// rounded to whole levels, as first written, it moved such a score by 0.05.
 real match_score(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh, int32_t x,
                  int32_t y) {
     const int32_t i0 = max32(0, -x), i1 = min32(fw, scene.width - x);
@@ -59,28 +62,36 @@ real match_score(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t f
             if (counts(j, i)) sa += a[i], st += b[i], ++n;
     }
     if (n == 0) return real(0);
-    const int32_t ma = int32_t((sa + n / 2) / n), mt = int32_t((st + n / 2) / n);
+    const int64_t ma = int64_t(((sa << 8) + n / 2) / n), mt = int64_t(((st << 8) + n / 2) / n);
     int64_t cov = 0, va = 0, vt = 0;
     for (int32_t j = j0; j < j1; ++j) {
         const uint8_t *a = scene.row(y + j) + x, *b = t.row(j, i0, i1);
         for (int32_t i = i0; i < i1; ++i) {
             if (!counts(j, i)) continue;
-            const int32_t da = int32_t(a[i]) - ma, dt = int32_t(b[i]) - mt;
+            const int64_t da = (int64_t(a[i]) << 8) - ma, dt = (int64_t(b[i]) << 8) - mt;
             cov += da * dt;
             va += da * da;
             vt += dt * dt;
         }
     }
     if (va == 0 || vt == 0) return real(0);
-    // sqrt(va * vt): one root while the product fits 64 bits, else the
-    // product of the roots (both large then, so precise).
-    const uint64_t ua = uint64_t(va), ut = uint64_t(vt);
-    const uint64_t den = (ua < (uint64_t(1) << 31) && ut < (uint64_t(1) << 31))
-                             ? isqrt64(ua * ut)
-                             : isqrt64(ua) * isqrt64(ut);
+    // sqrt(va * vt): the larger side's bits dropped two at a time until the
+    // product fits 64 bits, each pair a bit of the root (a root of at least
+    // 2^31 then: precise), else one root of the product itself.
+    uint64_t ua = uint64_t(va), ut = uint64_t(vt);
+    int32_t dropped = 0;
+    while ((ua >> 32) != 0 || (ut >> 32) != 0) {
+        if (ua > ut) ua >>= 2;
+        else ut >>= 2;
+        ++dropped;
+    }
+    uint64_t den = isqrt64(ua * ut) << dropped;
     if (den == 0) return real(0);
-    const uint64_t num = uint64_t(cov < 0 ? -cov : cov);
-    real r = real_ratio(num > den ? den : num, den);
+    uint64_t num = uint64_t(cov < 0 ? -cov : cov);
+    if (num > den) num = den;
+    // (real_ratio() takes a divisor below 2^47.)
+    while ((den >> 47) != 0) num >>= 1, den >>= 1;
+    real r = real_ratio(num, den);
     return cov < 0 ? real(0) - r : r;
 }
 
