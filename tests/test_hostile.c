@@ -1209,6 +1209,45 @@ static void no_evaluation_only_by_pixels_or_callback(void **state) {
     assert_true(r.preprocess_pixel_comparisons <= ((uint64_t)1 << 24) + 2u * SW * SH + 1000u * 128u);
 }
 
+/* Any turn, and every corner the bounds allow puts the footprint partly
+ * off the scene: the turned search ranks only places where the unturned
+ * footprint lies inside it, so it found none, and auto (simplex,
+ * annealing, genetic and swarm with it) ended "converged" with nothing
+ * evaluated, the error 1e30 (found by a review's fuzzing of the API). The
+ * registration now falls back on the unturned search's places. Neither
+ * the budget nor a callback stopped these runs, so each must evaluate. */
+static void turned_with_no_inner_corner(void **state) {
+    (void)state;
+    test_image scene = image_random(64, 64, 64, 31);
+    test_image tmpl = image_random(16, 16, 16, 32);
+    const int methods[] = {EVOREG_METHOD_AUTO, EVOREG_METHOD_SIMPLEX, EVOREG_METHOD_ANNEALING,
+                           EVOREG_METHOD_GENETIC, EVOREG_METHOD_SWARM};
+    const float ranges[][2] = {{-180, 180}, {45, 45}, {170, 180}};
+    char what[120];
+    for (size_t m = 0; m < COUNT(methods); ++m)
+        for (size_t k = 0; k < COUNT(ranges); ++k) {
+            snprintf(what, sizeof what, "method %d, angles [%g, %g]", methods[m], (double)ranges[k][0],
+                     (double)ranges[k][1]);
+            evoreg_config c;
+            assert_ok(evoreg_config_init(&c, 64, 64, 16, 16));
+            c.method = (evoreg_method)methods[m];
+            c.x_min = -8, c.x_max = -4, c.y_min = 10, c.y_max = 20;
+            c.s_min = c.s_max = 1;
+            c.angle_min = ranges[k][0], c.angle_max = ranges[k][1];
+            size_t need;
+            CHECK(checked_size(&c, 64, 64, 16, 16, &need, what) == EVOREG_OK, what);
+            void *ws = malloc(need);
+            assert_non_null(ws);
+            evoreg_result r;
+            expect(evoreg_register(&scene.view, &tmpl.view, &c, ws, need, &r), EVOREG_OK, what);
+            check_result(&c, &r, what);
+            CHECK(r.evaluations > 0, what);
+            free(ws);
+        }
+    image_free(&scene);
+    image_free(&tmpl);
+}
+
 /* The header: with a pixel budget, the budget bounds the work outside
  * evaluations too, "the pyramid's levels" among it, to 2^24 + budget * 2 *
  * scene pixels units. Fails on main at fed5359: the pyramid tests every
@@ -1303,6 +1342,7 @@ int main(void) {
         cmocka_unit_test_setup_teardown(simplex_grid_step_zero, setup, teardown),
         cmocka_unit_test_setup_teardown(no_evaluation_only_by_pixels_or_callback, setup, teardown),
         cmocka_unit_test(pyramid_size_tests_within_allowance),
+        cmocka_unit_test(turned_with_no_inner_corner),
         cmocka_unit_test_setup_teardown(poses_hostile, setup, teardown),
         cmocka_unit_test_setup_teardown(workspace_overlaps_images, setup, teardown),
         cmocka_unit_test_setup_teardown(callback_wrecks_config, setup, teardown),

@@ -4,7 +4,8 @@
 // budgets' stops), at once where it may and one by one where it may not;
 // descent_step_around() tries descent_step()'s poses in its order and takes
 // its step; fine_turns() reaches an exact match's narrow minimum in angle
-// that the polish's own turns step over.
+// that the polish's own turns step over; the polish's turns stay in the
+// run's angle range, wrapped round a full turn.
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -274,6 +275,58 @@ void fine_turns_reach_a_narrow_minimum(void **) {
     assert_true(run.best_f() == value(0));
 }
 
+// f the angle's distance round the circle from g_aim (degrees), nothing
+// else: the polish's turns are the only moves that gain.
+real g_aim;
+value aimed(void *, const real *x) {
+    real d = x[kAngle] - g_aim;
+    if (d > real(180)) d = d - real(360);
+    if (d < real(-180)) d = d + real(360);
+    return value_from_real(d < real(0) ? real(0) - d : d);
+}
+
+// The polish's turns stay in the run's range, and a start holds the angle
+// its value was evaluated at: past the range's end the run evaluates the
+// end, and the start kept the angle beyond it (a review's fuzzing: 185.95
+// in [170, 180], 22.92 in [0, 10]), from which every further turn was held
+// back at the end. Round a full turn, the turn wraps (the minimum past 180
+// is reached at -179).
+void turns_stay_in_the_range(void **) {
+    real scales[256];
+    const uint32_t n = size_table(20, 16, real(0.5), real(2), scales, 256);
+    uint8_t pixels[1] = {0};
+    ImageProblem im = ImageProblem();
+    im.scene = ImageView{pixels, 100, 100, 100};
+    im.tmpl = ImageView{pixels, 20, 16, 20};
+    im.scales = scales;
+    im.scale_count = n;
+    const real ranges[][3] = {{real(170), real(180), real(200)}, {real(-180), real(180), real(-179)}};
+    for (const auto &range : ranges) {
+        Problem p = square(nullptr);
+        p.f = aimed;
+        p.cost = nullptr;
+        p.lower[kAngle] = range[0], p.upper[kAngle] = range[1];
+        p.unit[kAngle] = rim_turn(footprint_of(20, 16, scales[n / 2]));
+        p.images = &im;
+        g_aim = range[2];
+        Run run(p, 1000000, 1);
+        real start[kMaxDim] = {real_from_int(10), real_from_int(10), scales[n / 2], real(179.5)};
+        value fx;
+        assert_true(run.evaluate(start, &fx));
+        bool stays = false;
+        assert_true(polish_starts(run, start, &fx, 1, true, &stays));
+        assert_true(fine_turns(run, start, &fx));
+        assert_true(start[kAngle] >= range[0] && start[kAngle] <= range[1]);
+        value again;
+        assert_true(run.evaluate(start, &again));
+        assert_true(again == fx);
+        // At the end of [170, 180]; round the full turn, within a rim
+        // pixel's turn of -179.
+        if (range[1] - range[0] < real(360)) assert_true(start[kAngle] == range[1]);
+        else assert_true(fx < value_from_real(p.unit[kAngle]));
+    }
+}
+
 }  // namespace
 
 int main(void) {
@@ -281,6 +334,7 @@ int main(void) {
         cmocka_unit_test(nine_at_once_as_one_by_one),
         cmocka_unit_test(around_takes_the_descents_step),
         cmocka_unit_test(fine_turns_reach_a_narrow_minimum),
+        cmocka_unit_test(turns_stay_in_the_range),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

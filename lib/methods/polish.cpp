@@ -49,6 +49,20 @@ void sort_starts(real *starts, value *values, uint32_t n) {
 
 namespace {
 
+// The angle a turn of a start moves it to, inside the run's range: round a
+// full turn wrapped, else held at the range's end as Run::snap() holds it,
+// so that a start keeps the angle its value was evaluated at and its next
+// turns start from there (turned from an angle past the end, each was
+// held back at the same end and the start could not return).
+real turned_to(const Problem &p, real angle) {
+    const real lo = p.lower[kAngle], hi = p.upper[kAngle];
+    if (hi - lo >= real(360)) {
+        if (angle > hi) angle = angle - real(360);
+        if (angle < lo) angle = angle + real(360);
+    }
+    return angle < lo ? lo : angle > hi ? hi : angle;
+}
+
 // descent_step() at angle a, one walk for every turned caller: each size's
 // corners at once (Run::evaluate_around()) where the nine corners' sums
 // have a kernel of their own; elsewhere (the firmware's targets) they
@@ -121,7 +135,8 @@ bool near_turns(Run &run, const ImageProblem &im, const int32_t bounds[4], const
     }
     for (int halving = 0; halving < 3 && !(bv < *fx); ++halving, unit = unit * real(0.5))
         for (int sign = -1; sign <= 1; sign += 2)
-            if (!consider(*x, *y, *scale, sign < 0 ? *angle - unit : *angle + unit)) return false;
+            if (!consider(*x, *y, *scale, turned_to(run.problem(), sign < 0 ? *angle - unit : *angle + unit)))
+                return false;
     *moved = bv < *fx;
     if (*moved) *x = bx, *y = by, *scale = bs, *angle = ba, *fx = bv;
     return true;
@@ -147,7 +162,7 @@ __attribute__((always_inline)) inline bool coupled_turns(Run &run, const ImagePr
     real bs = *scale, ba = *angle;
     value bv = *fx;
     for (const real turn : turns) {
-        const real qa = *angle + unit * turn;
+        const real qa = turned_to(run.problem(), *angle + unit * turn);
         int32_t qx = *x, qy = *y;
         real qs = *scale;
         value qv;

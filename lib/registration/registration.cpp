@@ -346,6 +346,9 @@ bool Registration::turned_starts(Run &run) {
         const TurnedCandidate &c = turned_search_.candidate(i);
         real *x = start_at(c.x, c.y, c.size);
         x[kAngle] = real_from_api(angle_to_api(c.angle));
+        // The search's descents below its home level do not hold corners
+        // to the bounds: the start is the pose evaluated, in the box.
+        run.clamp(x);
         if (!run.evaluate(x, &start_values_[start_count_])) return false;
         ++start_count_;
     }
@@ -418,9 +421,14 @@ void Registration::preprocess_turned(Run &run) {
     start_count_ = 0;
     bool stays = false;  // the best start stays under the polish's moves
     bool ok = small_turns() ? unturned_starts(run) && polish_turned(run, false, &stays) : true;
-    if (ok && (!small_turns() || !clear_best()))
-        ok = turned_starts(run) && polish_turned(run, true, &stays);
-    else if (ok)
+    if (ok && (!small_turns() || !clear_best())) {
+        ok = turned_starts(run);
+        // No place for the turned search (it ranks the corners that keep the
+        // unturned footprint inside the scene, and the bounds allow none):
+        // the unturned search's places, each at its best angle.
+        if (ok && start_count_ == 0) ok = unturned_starts(run);
+        ok = ok && polish_turned(run, true, &stays);
+    } else if (ok)
         ok = polish_lent(run, 1, true, &stays);
     if (ok && start_count_ > 0) ok = with_lent_room([&] { return fine_turns(run, starts_, &start_values_[0]); });
     if (!ok || start_count_ == 0) return;

@@ -287,6 +287,9 @@ void Registration::verdict_turned(Run &run, evoreg_result *r) {
     for (uint32_t i = 0; i < turned_search_.count(); ++i) {
         const TurnedCandidate &c = turned_search_.candidate(i);
         const Footprint f = pyramid_.footprint_of_size(c.size);
+        // (The search's descents below its home level do not hold corners
+        // to the bounds: one past them is no pose of this run.)
+        if (c.x < cfg_.x_min || c.x > cfg_.x_max || c.y < cfg_.y_min || c.y > cfg_.y_max) continue;
         if (same_match(f, c.x, c.y, here, r->pose.x, r->pose.y) || !(c.error < rival_error)) continue;
         rival_error = c.error;
         rival = turned_score(c.x, c.y, f, c.angle);
