@@ -136,7 +136,7 @@ EVOREG_API int evoreg_version(void);
     X(EVOREG_ERR_NO_FIT, 9, "the template does not fit in the scene at the smallest scale") \
     X(EVOREG_ERR_WORKSPACE, 10, "the workspace is too small")                          \
     X(EVOREG_ERR_METHOD, 11, "unknown method")                                         \
-    X(EVOREG_ERR_POSE, 12, "pose outside the configured scale limits or not finite") \
+    X(EVOREG_ERR_POSE, 12, "pose not finite, its scale or angle outside the configured limits or its position out of range") \
     X(EVOREG_ERR_OVERLAP, 13, "the workspace overlaps an input image")               \
     X(EVOREG_ERR_INTERNAL, 14, "internal error: a library invariant failed (a bug)")  \
     X(EVOREG_ERR_CONFIG_SIZE, 15, "the config's size field is not one this library takes (set it with evoreg_config_init)") \
@@ -754,7 +754,8 @@ typedef struct evoreg_config {
      * without a mask prunes by block bounds of each turned footprint;
      * with ZNCC or a mask every pose of the grid is evaluated. Its scratch
      * is EVOREG_EXHAUSTIVE_TURNED_BYTES. The cost grows with the angles
-     * (about 570 for a 64 px footprint over [-180, 180]): README, Rotation.
+     * (about 570 for a 64 px footprint over [-180, 180]): README, "The API
+     * in short" (its turned runs) and doc/spec.md, Rotation.
      * Refused with rotation (EVOREG_ERR_CONFIG): the simplex's grid
      * pre-processing. evoreg_register_all()
      * with rotation returns its first match alone. A library compiled with

@@ -433,10 +433,16 @@ static void register_exit_status_is_the_verdict(void **state) {
     write_noise("noise.pgm", 64, 11);
     assert_int_equal(run("register data/astronaut.png %s/noise.pgm", scratch), 1);
     assert_one_line("no reliable match (score ");
-    char want[128];
-    snprintf(want, sizeof want, "; thresholds score >= %g, 1 - rival >= %g (1 - score), settled)\n",
+    char want[160];
+    snprintf(want, sizeof want, "; thresholds score >= %g, 1 - rival >= %g (1 - score), settled)"
+             "; if the template may be turned, try --angles -180,180\n",
              EVOREG_RELIABLE_SCORE, EVOREG_RELIABLE_RIVAL_RATIO);
     assert_non_null(strstr(err, want));
+    /* With a turn searched, no such hint. */
+    assert_int_equal(run("register data/astronaut.png %s/noise.pgm --angles -5,5", scratch), 1);
+    assert_one_line("no reliable match (score ");
+    assert_non_null(strstr(err, "settled)\n"));
+    assert_null(strstr(err, "--angles"));
     assert_true(strncmp(out, "x=", 2) == 0);
     assert_non_null(strstr(out, "\nverdict: not reliable, score "));
     assert_int_equal(run("register data/astronaut.png %s/noise.pgm --json", scratch), 1);
@@ -2201,8 +2207,8 @@ static void synth_angle_is_the_truth(void **state) {
                          "-o %s/turned.png", scratch), 0);
     char want[512];
     snprintf(want, sizeof want, "%s/turned.png: 90x75 template; truth x=100 y=100 s=0.666666687 "
-             "angle=30 footprint 60x50 centre (130.0, 125.0)\nregister with: --angles MIN,MAX around "
-             "30 (bench takes no turned case)\n", scratch);
+             "angle=30 footprint 60x50 centre (130.0, 125.0)\nregister with: --angles 20,40 (10 degrees "
+             "either way of 30; -180,180 for any turn; bench takes no turned case)\n", scratch);
     assert_string_equal(out, want);
     assert_int_equal(run("synth data/astronaut.png --crop 100,100,60,50 --upscale 1.5 --angle -12.5 "
                          "-o %s/turned.png --json", scratch), 0);

@@ -436,10 +436,14 @@ int register_no_match(const register_options *o, const registration *g, int brie
     else if (!r->reliable && !o->accept_unreliable && brief)
         snprintf(msg, msg_size, "no reliable match");
     else if (!r->reliable && !o->accept_unreliable)
+        /* Without a turn, the likeliest cause a first run would not guess. */
         snprintf(msg, msg_size, "no reliable match (score %.4f, rival %s, %s; thresholds score "
-                 ">= %g, 1 - rival >= %g (1 - score), settled)", (double)r->score, rival,
+                 ">= %g, 1 - rival >= %g (1 - score), settled)%s", (double)r->score, rival,
                  r->settled ? "settled" : "not settled", EVOREG_RELIABLE_SCORE,
-                 EVOREG_RELIABLE_RIVAL_RATIO);
+                 EVOREG_RELIABLE_RIVAL_RATIO,
+                 g->cfg.angle_min == 0 && g->cfg.angle_max == 0
+                     ? "; if the template may be turned, try --angles -180,180"
+                     : "");
     else
         return 0;
     return 1;
@@ -518,9 +522,11 @@ static void print_text(const register_options *o, const registration *g) {
            EVOREG_RELIABLE_RIVAL_RATIO);
     /* Asked for (--certify) or given (a complete exhaustive walk). */
     if (cfg->certify || r->certified)
-        printf("proof: %s\n", r->certified ? "certified, the objective's exact minimum over every "
-                                             "footprint and position"
-                                           : "not finished within the budget");
+        printf("proof: %s\n", !r->certified ? "not finished within the budget"
+                               : cfg->angle_min != cfg->angle_max
+                                   ? "certified, the objective's exact minimum over every footprint, "
+                                     "position and angle of the proof's grid"
+                                   : "certified, the objective's exact minimum over every footprint and position");
     char ms[48] = "", limit[48] = "", ran[160];
     if (g->seconds >= 0) snprintf(ms, sizeof ms, "%.2f ms; ", 1e3 * g->seconds);
     if (run_timer_stopped(&o->timer, r))

@@ -110,8 +110,14 @@ int cmd_synth(int argc, char **argv) {
         /* bench's truth and distance have no angle: a turned case is
          * register's, with --angles. */
         if (spec.angle == 0) printf("bench with: --truth %d,%d,%.9g\n", truth.x, truth.y, (double)truth.s);
-        else printf("register with: --angles MIN,MAX around %.9g (bench takes no turned case)\n",
-                    spec.angle);
+        else {
+            /* A range a run can take as given: 10 degrees either way, held
+             * to [-180, 180] (a range does not wrap round). */
+            const double lo = spec.angle - 10 < -180 ? -180 : spec.angle - 10;
+            const double hi = spec.angle + 10 > 180 ? 180 : spec.angle + 10;
+            printf("register with: --angles %.9g,%.9g (10 degrees either way of %.9g; -180,180 for any "
+                   "turn; bench takes no turned case)\n", lo, hi, spec.angle);
+        }
     }
     for (int k = 0; k < list.count; ++k) {
         char what[64];

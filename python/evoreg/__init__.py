@@ -384,8 +384,9 @@ def _text_lines(r: Result) -> List[str]:
                  f"score >= {RELIABLE_SCORE:g}, 1 - rival >= {RELIABLE_RIVAL_RATIO:g} "
                  "(1 - score), settled)")
     if r.certified or (run is not None and run.certify):
-        lines.append("proof: " + ("certified, the objective's exact minimum over every "
-                                  "footprint and position" if r.certified
+        over = ("every footprint, position and angle of the proof's grid"
+                if run is not None and run.angles[0] != run.angles[1] else "every footprint and position")
+        lines.append("proof: " + (f"certified, the objective's exact minimum over {over}" if r.certified
                                   else "not finished within the budget"))
     if run is None:
         lines.append(f"{r.method} (objective {r.objective}): {r.evaluations} evaluations at full "
@@ -886,7 +887,7 @@ def register(scene: ImageLike, template: ImageLike, method: str = "auto", *,
     refuses (evoreg.Error ERR_CONFIG) the simplex's grid pre-processing;
     the exhaustive method and certify prove over a grid of angles (a step
     that moves the rim at most half a pixel), not the continuous angle,
-    slowly (README, Rotation); the default budget (None: the library's,
+    slowly (README, "The API in short"); the default budget (None: the library's,
     evoreg_budget()) is 4000 evaluations with rotation, 1000 without
     (README, Turned templates). config: any other field of
     evoreg_config by its C name, e.g. {"swarm.inertia": 0.7,
