@@ -39,12 +39,13 @@ ScanBox scan_box(int32_t fw, int32_t fh, const RivalScan &scan, int32_t scene_w,
 
 }  // namespace
 
-// Two passes in integers: the means in 1/256ths of a gray level (rounded),
-// then the sums of the pixels centred on them, in the same units, each
-// below n * 2^32 <= 2^58 (n <= 2^26 pixels), so nothing overflows. The
-// means' rounding moves a centred sum by at most n / 4 of those units, a
-// 2^-18 share of a template whose spread is a gray level (a flat crop):
-// rounded to whole levels, as first written, it moved such a score by 0.05.
+// Two passes in integers: the means in 1/128ths of a gray level (rounded),
+// then the sums of the pixels centred on them, in the same units: a
+// product below 2^30, each sum below n * 2^30 <= 2^56 (n <= 2^26 pixels),
+// so nothing overflows. The means' rounding moves a centred sum by at most
+// n / 4 of those units, a 2^-16 share of a template whose spread is a gray
+// level (a flat crop): rounded to whole levels, as first written, it moved
+// such a score by 0.05.
 real match_score(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t fh, int32_t x,
                  int32_t y) {
     const int32_t i0 = max32(0, -x), i1 = min32(fw, scene.width - x);
@@ -62,13 +63,13 @@ real match_score(const ImageView &scene, FootprintRows &t, int32_t fw, int32_t f
             if (counts(j, i)) sa += a[i], st += b[i], ++n;
     }
     if (n == 0) return real(0);
-    const int64_t ma = int64_t(((sa << 8) + n / 2) / n), mt = int64_t(((st << 8) + n / 2) / n);
+    const int32_t ma = int32_t(((sa << 7) + n / 2) / n), mt = int32_t(((st << 7) + n / 2) / n);
     int64_t cov = 0, va = 0, vt = 0;
     for (int32_t j = j0; j < j1; ++j) {
         const uint8_t *a = scene.row(y + j) + x, *b = t.row(j, i0, i1);
         for (int32_t i = i0; i < i1; ++i) {
             if (!counts(j, i)) continue;
-            const int64_t da = (int64_t(a[i]) << 8) - ma, dt = (int64_t(b[i]) << 8) - mt;
+            const int32_t da = (int32_t(a[i]) << 7) - ma, dt = (int32_t(b[i]) << 7) - mt;
             cov += da * dt;
             va += da * da;
             vt += dt * dt;
