@@ -57,6 +57,18 @@ constexpr Turn turn_of(int64_t degrees_q16) {
     }
 }
 
+// An angle moved into [lo, hi]: wrapped round a full turn (`full`, in the
+// angle's units) where the range is one, else held at the range's ends.
+// One rule for the turned search's Q16.16 angles and the polish's reals.
+template <typename T>
+inline T angle_within(T a, T lo, T hi, T full) {
+    if (!(hi - lo < full)) {
+        while (a > hi) a = a - full;
+        while (a < lo) a = a + full;
+    }
+    return a < lo ? lo : a > hi ? hi : a;
+}
+
 }  // namespace evoreg
 
 #endif

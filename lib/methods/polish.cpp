@@ -55,12 +55,7 @@ namespace {
 // turns start from there (turned from an angle past the end, each was
 // held back at the same end and the start could not return).
 real turned_to(const Problem &p, real angle) {
-    const real lo = p.lower[kAngle], hi = p.upper[kAngle];
-    if (hi - lo >= real(360)) {
-        if (angle > hi) angle = angle - real(360);
-        if (angle < lo) angle = angle + real(360);
-    }
-    return angle < lo ? lo : angle > hi ? hi : angle;
+    return angle_within(angle, p.lower[kAngle], p.upper[kAngle], real(360));
 }
 
 // descent_step() at angle a, one walk for every turned caller: each size's

@@ -206,11 +206,7 @@ int32_t TurnedSearch::angle_step(int level, int32_t size) const {
 }
 
 int32_t TurnedSearch::within_range(int64_t a) const {
-    if (full_turn_) {
-        while (a > angle_max_) a -= kFullTurnQ16;
-        while (a < angle_min_) a += kFullTurnQ16;
-    }
-    return int32_t(a < angle_min_ ? angle_min_ : a > angle_max_ ? angle_max_ : a);
+    return int32_t(angle_within<int64_t>(a, angle_min_, angle_max_, kFullTurnQ16));
 }
 
 int TurnedSearch::same_place(const TurnedCandidate &a, Footprint f, const TurnedCandidate &b,
