@@ -86,9 +86,9 @@ struct Harness {
 };
 
 void setup(Harness *h, uint64_t seed, int32_t objective, real s_min, real s_max, int32_t a_min,
-           int32_t a_max, int32_t range = 255) {
+           int32_t a_max, int32_t range = 255, real penalty = real(1000)) {
     make_images(&h->im, seed, range);
-    h->terms = error_terms(h->im.t, objective, real(1000));
+    h->terms = error_terms(h->im.t, objective, penalty);
     h->images = ImageProblem{h->im.s, h->im.t, &h->terms, nullptr, h, nullptr, 0, nullptr};
     h->room.set(&h->slot, h->room_bytes, sizeof h->room_bytes, 0, 1);
     h->p = Problem{};
@@ -194,6 +194,29 @@ void ssd_walk_finds_the_scans_least(void **) {
     assert_true(pruned * 2 > poses);
 }
 
+// Footprints about the scene's size (28x24 to 32x27 in 36x28, turned
+// boxes past it at most angles) and penalties from none to heavy: the
+// poses whose penalty alone passes the best's are skipped (the footprint
+// not even made where that is every pose), the rest bounded by the counts
+// of their rows and columns inside, and the walk still finds the scan's
+// least. Without a penalty no pose is skipped that way.
+void ssd_walk_skips_what_the_penalty_rules_out(void **) {
+    const real penalties[] = {real(0), real(0.5), real(4), real(1000)};
+    for (uint64_t seed = 8; seed <= 9; ++seed)
+        for (real c : penalties) {
+            Harness *h = new Harness;
+            setup(h, seed, EVOREG_OBJECTIVE_SSD, real(4), real(4.55), -25 * kDeg, 25 * kDeg, 255, c);
+            TurnedProofCount n;
+            walk_and_check(h, real(4), real(4.55), -25 * kDeg, 25 * kDeg, nullptr, &n);
+            const real poor[kAngle + 1] = {real_from_int(20), real_from_int(-3), real(4), angle_to_real(0)};
+            TurnedProofCount p;
+            walk_and_check(h, real(4), real(4.55), -25 * kDeg, 25 * kDeg, poor, &p);
+            if (c == real(0)) assert_true(n.unmade == 0 && p.unmade == 0);
+            if (c == real(1000)) assert_true(n.unmade > 0 && p.unmade > 0 && p.pruned * 4 > p.poses * 3);
+            delete h;
+        }
+}
+
 void zero_mean_walk_evaluates_every_pose(void **) {
     Harness *h = new Harness;
     setup(h, 7, EVOREG_OBJECTIVE_ZNCC, real(1), real(1), -20 * kDeg, 20 * kDeg);
@@ -208,6 +231,7 @@ void zero_mean_walk_evaluates_every_pose(void **) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(ssd_walk_finds_the_scans_least),
+        cmocka_unit_test(ssd_walk_skips_what_the_penalty_rules_out),
         cmocka_unit_test(zero_mean_walk_evaluates_every_pose),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -301,6 +301,16 @@ TurnedBox turned_box(int32_t fw, int32_t fh, Turn t) {
     return TurnedBox{lo_i, lo_j, hi_i - lo_i + 1, hi_j - lo_j + 1};
 }
 
+uint64_t turned_spans(int32_t fw, int32_t fh, Turn t, const TurnedBox &box, TurnedSpan *spans) {
+    Walk w = walk_from(fw, fh, t, box.ox, box.oy);
+    uint64_t n = 0;
+    for (int32_t j = 0; j < box.h; ++j, w.u += w.du_y, w.v += w.dv_y) {
+        row_span(w, w.u, w.v, box.w, &spans[j].i0, &spans[j].i1);
+        n += uint64_t(spans[j].i1 - spans[j].i0);
+    }
+    return n;
+}
+
 uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
                          Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans,
                          TurnedTotals *totals, bool vectors) {

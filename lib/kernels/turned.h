@@ -58,6 +58,11 @@ struct TurnedSpan {
     int32_t i0, i1;
 };
 
+// The spans of a fw x fh footprint turned by t over its box (box.h of
+// them), the rule turned_resample() makes them by, without its pixels;
+// returns their pixels.
+uint64_t turned_spans(int32_t fw, int32_t fh, Turn t, const TurnedBox &box, TurnedSpan *spans);
+
 // The template's side of a turned footprint: its pixels that count, their
 // sum and their sum of squares (what footprint_sums() would add at every
 // position where the box lies wholly inside the scene).

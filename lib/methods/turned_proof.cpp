@@ -53,7 +53,7 @@ public:
     bool carve(Arena &arena);
     void offer_incumbent();
     bool walk();
-    TurnedProofCount count = {0, 0, 0};
+    TurnedProofCount count = {0, 0, 0, 0};
 
 private:
     bool spend(uint64_t units) { return meter_.spend(units); }
@@ -66,15 +66,15 @@ private:
     }
     bool build_integral();
     bool angle_walk(int32_t angle);
+    bool lay_counts(const TurnedBox &box);
+    uint64_t slack() const;
+    uint64_t rows_in(int32_t by) const;
+    uint64_t columns_in(int32_t bx) const;
     void lay_blocks();
     // The least SSD of a box wholly inside that prunes (false: none does).
     bool least_pruned(bool after, uint64_t *least);
-    bool pose(int32_t x, int32_t y, bool *row_done);
-    enum class RowSkip { kNone, kRow, kRest, kStop };
-    RowSkip row_skip(int32_t y);
-    // kSkipRow: this pose and the rest of its row (their penalty alone
-    // passes the best's).
-    enum class Verdict { kSkip, kSkipRow, kKeep, kStop };
+    bool pose(int32_t x, int32_t y, uint64_t least_in);
+    enum class Verdict { kSkip, kKeep, kStop };
     Verdict inside_verdict(int32_t bx, int32_t by, bool after);
     Verdict clipped_verdict(int32_t bx, int32_t by, bool after);
     bool offer(int32_t x, int32_t y, value e);
@@ -91,6 +91,14 @@ private:
     size_t istride_ = 0;
     Block *blocks_ = nullptr;
     size_t block_room_ = 0;
+    // The turned footprint's geometry before it is made: its spans, and
+    // its pixels in the box's rows and columns before each (prefix sums,
+    // box.h + 1 and box.w + 1 of them; side_room_ entries each).
+    TurnedSpan *spans_ = nullptr;
+    uint32_t *row_prefix_ = nullptr, *column_prefix_ = nullptr;
+    size_t side_room_ = 0;
+    TurnedBox box_ = {0, 0, 0, 0};
+    uint64_t n_ = 0;
     bool bounded_ = false;
 
     bool have_best_ = false, best_indexed_ = false;
@@ -135,7 +143,12 @@ bool TurnedWalk::carve(Arena &arena) {
     integral_ = arena.take_array<uint32_t>(istride_ * (size_t(im_.scene.height) + 1));
     block_room_ = block_capacity(f.w, f.h);
     blocks_ = arena.take_array<Block>(block_room_);
-    bounded_ = integral_ != nullptr && blocks_ != nullptr;
+    side_room_ = size_t(f.w) + size_t(f.h) + 5;
+    spans_ = arena.take_array<TurnedSpan>(side_room_);
+    row_prefix_ = arena.take_array<uint32_t>(side_room_);
+    column_prefix_ = arena.take_array<uint32_t>(side_room_);
+    bounded_ = integral_ != nullptr && blocks_ != nullptr && spans_ != nullptr && row_prefix_ != nullptr &&
+               column_prefix_ != nullptr;
     return true;
 }
 
@@ -194,61 +207,113 @@ bool TurnedWalk::walk() {
     return true;
 }
 
+// Each pose whose penalty alone may stay within the best's is walked:
+// its box's rows inside the scene, then its columns, must each hold all
+// but slack() of the footprint's pixels; every other pose is skipped
+// without its bound (when none is left, the footprint is not even made:
+// most angles of the sizes larger than the scene).
 bool TurnedWalk::angle_walk(int32_t angle) {
     angle_ = angle;
-    // The turned footprint, made once here (the exact evaluations find it in
-    // the room).
     const Turn t = turn_of(angle);
     const TurnedBox box = turned_box(f_.w, f_.h, t);
+    const uint64_t row_poses = uint64_t((x_max_ - x_min_) / stride_) + 1;
+    const uint64_t rows = uint64_t((y_max_ - y_min_) / stride_) + 1;
+    // The walked rows' first and last, the walked columns' (every one
+    // without a bound).
+    int32_t y0 = y_min_, y1 = y_max_, x0 = x_min_, x1 = x_max_;
+    uint64_t least_in = 0;
+    if (bounded_ && !lay_counts(box)) return false;
+    if (bounded_ && have_best_) {
+        const uint64_t s = slack();
+        least_in = s >= n_ ? 0 : n_ - s;
+        while (y0 <= y1 && rows_in(y0 + box.oy) < least_in) y0 += stride_;
+        while (y1 >= y0 && rows_in(y1 + box.oy) < least_in) y1 -= stride_;
+        while (x0 <= x1 && columns_in(x0 + box.ox) < least_in) x0 += stride_;
+        while (x1 >= x0 && columns_in(x1 + box.ox) < least_in) x1 -= stride_;
+        if (y0 > y1 || x0 > x1) {
+            count.poses += rows * row_poses, count.pruned += rows * row_poses;
+            ++count.unmade;
+            return true;
+        }
+    }
+    // The turned footprint, made once here (the exact evaluations find it in
+    // the room).
     if (!spend(uint64_t(box.w) * uint64_t(box.h))) return false;
     made_ = room_.get(im_.tmpl, im_.mask, f_.w, f_.h, angle);
     EVOREG_ASSERT(made_ != nullptr);
     if (made_ == nullptr) return false;
+    EVOREG_ASSERT(!bounded_ || made_->totals.n == n_);
     level_count_ = 0;
     if (bounded_) {
         if (!spend(uint64_t(box.w) * uint64_t(box.h) * 2)) return false;
         lay_blocks();
     }
     limits_valid_ = false;
-    const uint64_t row_poses = uint64_t((x_max_ - x_min_) / stride_) + 1;
-    for (int32_t y = y_min_; y <= y_max_; y += stride_) {
-        const RowSkip skip = row_skip(y);
-        if (skip == RowSkip::kStop) return false;
-        if (skip != RowSkip::kNone) {
-            // The row's poses (and with kRest every row below) skipped.
-            const uint64_t rows = skip == RowSkip::kRest ? uint64_t((y_max_ - y) / stride_) + 1 : 1;
-            count.poses += rows * row_poses, count.pruned += rows * row_poses;
-            if (skip == RowSkip::kRest) break;
+    const uint64_t walked_x = uint64_t((x1 - x0) / stride_) + 1;
+    const uint64_t skipped = (rows - (uint64_t((y1 - y0) / stride_) + 1)) * row_poses;
+    count.poses += skipped, count.pruned += skipped;
+    for (int32_t y = y0; y <= y1; y += stride_) {
+        count.poses += row_poses - walked_x, count.pruned += row_poses - walked_x;
+        if (least_in > 0 && rows_in(y + box.oy) < least_in) {
+            count.poses += walked_x, count.pruned += walked_x;
             continue;
         }
-        for (int32_t x = x_min_; x <= x_max_; x += stride_) {
-            bool row_done = false;
-            if (!pose(x, y, &row_done)) return false;
-            if (row_done) {
-                const uint64_t rest = uint64_t((x_max_ - x) / stride_);
-                count.poses += rest, count.pruned += rest;
-                break;
-            }
-        }
+        for (int32_t x = x0; x <= x1; x += stride_)
+            if (!pose(x, y, least_in)) return false;
     }
     return true;
 }
 
-// A row whose box reaches above or below the scene: its most pixels inside
-// are its rows' spans inside the scene vertically, whole. If the penalty of
-// the rest passes the best's (strictly, whatever the walk order), the row
-// is skipped; below the scene, with the box's top inside, the rows after
-// it lose more pixels, and are skipped too.
-TurnedWalk::RowSkip TurnedWalk::row_skip(int32_t y) {
-    const TurnedFootprint &m = *made_;
-    const int32_t by = y + m.box.oy, h = im_.scene.height;
-    if (!bounded_ || !have_best_ || (by >= 0 && by + m.box.h <= h)) return RowSkip::kNone;
-    if (!spend(uint64_t(m.box.h))) return RowSkip::kStop;
-    uint64_t most_in = 0;
-    for (int32_t j = max32(0, -by); j < m.box.h && by + j < h; ++j)
-        most_in += uint64_t(m.spans[j].i1 - m.spans[j].i0);
-    if (!prunes(error_of(0, most_in, m.totals.n - most_in), false)) return RowSkip::kNone;
-    return by >= 0 ? RowSkip::kRest : RowSkip::kRow;
+// The footprint's spans at the present size and angle, their pixels n_,
+// and the prefix sums of its rows' and columns' pixels (the columns' from
+// each span's ends).
+bool TurnedWalk::lay_counts(const TurnedBox &box) {
+    if (!spend(uint64_t(box.w) + uint64_t(box.h))) return false;
+    EVOREG_ASSERT(size_t(box.w) < side_room_ && size_t(box.h) < side_room_);
+    box_ = box;
+    n_ = turned_spans(f_.w, f_.h, turn_of(angle_), box, spans_);
+    for (int32_t i = 0; i <= box.w; ++i) column_prefix_[i] = 0;
+    row_prefix_[0] = 0;
+    for (int32_t j = 0; j < box.h; ++j) {
+        const TurnedSpan &sp = spans_[j];
+        row_prefix_[j + 1] = row_prefix_[j] + uint32_t(sp.i1 - sp.i0);
+        if (sp.i1 > sp.i0) ++column_prefix_[sp.i0], --column_prefix_[sp.i1];
+    }
+    // From the spans' ends to each column's pixels, then to the prefix.
+    uint32_t here = 0, before = 0;
+    for (int32_t i = 0; i <= box.w; ++i) {
+        here += column_prefix_[i];
+        column_prefix_[i] = before;
+        before += here;
+    }
+    return true;
+}
+
+// The most pixels outside a pose's penalty leaves within the best's
+// (strictly: whatever the walk order): its error is at least the penalty
+// of its pixels outside (error.h: SSD / n_in >= 0), non-decreasing in
+// them.
+uint64_t TurnedWalk::slack() const {
+    if (!prunes(error_of(0, 0, n_), false)) return n_;
+    uint64_t lo = 1, hi = n_;
+    while (lo < hi) {
+        const uint64_t mid = lo + (hi - lo) / 2;
+        if (prunes(error_of(0, 0, mid), false)) hi = mid;
+        else lo = mid + 1;
+    }
+    return lo - 1;
+}
+
+// The footprint's pixels in its box's rows inside the scene, the box's
+// top row at by; in its columns inside, its left column at bx. A pose
+// holds at most the least of the two inside.
+uint64_t TurnedWalk::rows_in(int32_t by) const {
+    const int32_t lo = max32(0, -by), hi = min32(box_.h, im_.scene.height - by);
+    return hi > lo ? row_prefix_[hi] - row_prefix_[lo] : 0;
+}
+uint64_t TurnedWalk::columns_in(int32_t bx) const {
+    const int32_t lo = max32(0, -bx), hi = min32(box_.w, im_.scene.width - bx);
+    return hi > lo ? column_prefix_[hi] - column_prefix_[lo] : 0;
 }
 
 // The levels' blocks over the box: sides c, c/2, c/4 (at least 2), c the
@@ -327,22 +392,16 @@ TurnedWalk::Verdict TurnedWalk::inside_verdict(int32_t bx, int32_t by, bool afte
     return Verdict::kKeep;
 }
 
-// A box partly outside: its counts from the spans, the penalty alone, then
-// each level over its blocks wholly inside the scene.
+// A box partly outside: at most the least of its rows' and its columns'
+// pixels inside (exact when one side alone is cut), the rest outside; the
+// bound's error with those counts and the blocks wholly inside the scene
+// is no more than the pose's own (error.h: the SSD's ratio non-increasing
+// in n_in, the penalty non-decreasing in n_out).
 TurnedWalk::Verdict TurnedWalk::clipped_verdict(int32_t bx, int32_t by, bool after) {
-    const TurnedFootprint &m = *made_;
     const int32_t w = im_.scene.width, h = im_.scene.height;
-    if (!spend(uint64_t(m.box.h))) return Verdict::kStop;
-    uint64_t n_in = 0;
-    for (int32_t j = max32(0, -by); j < m.box.h && by + j < h; ++j) {
-        const int32_t i0 = max32(m.spans[j].i0, -bx), i1 = min32(m.spans[j].i1, w - bx);
-        if (i1 > i0) n_in += uint64_t(i1 - i0);
-    }
-    const uint64_t n_out = m.totals.n - n_in;
-    // With the box's left side inside, the poses right of this one lose
-    // columns to the scene's right side: n_out only grows, and the penalty
-    // alone with it (after the best a pose stays after it).
-    if (prunes(error_of(0, n_in, n_out), after)) return bx >= 0 ? Verdict::kSkipRow : Verdict::kSkip;
+    const uint64_t rows = rows_in(by), columns = columns_in(bx);
+    const uint64_t n_in = rows < columns ? rows : columns, n_out = made_->totals.n - n_in;
+    if (prunes(error_of(0, n_in, n_out), after)) return Verdict::kSkip;
     if (n_in == 0) return Verdict::kKeep;
     for (int level = 0; level < level_count_; ++level) {
         const int32_t b = side_[level];
@@ -364,9 +423,9 @@ TurnedWalk::Verdict TurnedWalk::clipped_verdict(int32_t bx, int32_t by, bool aft
 }
 
 // Pose (x, y) at the present size and angle: skipped if a bound shows it,
-// else evaluated; false if the run stopped. *row_done: the bound skips the
-// rest of the row too.
-bool TurnedWalk::pose(int32_t x, int32_t y, bool *row_done) {
+// else evaluated; false if the run stopped. least_in: the fewest pixels
+// inside a pose's columns may hold (fewer: its penalty alone prunes it).
+bool TurnedWalk::pose(int32_t x, int32_t y, uint64_t least_in) {
     ++count.poses;
     const TurnedIndex idx{size_k_, angle_k_, y, x};
     const bool after = after_best(idx);
@@ -374,11 +433,13 @@ bool TurnedWalk::pose(int32_t x, int32_t y, bool *row_done) {
         const int32_t bx = x + made_->box.ox, by = y + made_->box.oy;
         const bool inside = bx >= 0 && by >= 0 && bx + made_->box.w <= im_.scene.width &&
                             by + made_->box.h <= im_.scene.height;
-        const Verdict v = inside ? inside_verdict(bx, by, after) : clipped_verdict(bx, by, after);
+        Verdict v;
+        if (inside) v = inside_verdict(bx, by, after);
+        else if (columns_in(bx) < least_in) v = Verdict::kSkip;
+        else v = clipped_verdict(bx, by, after);
         if (v == Verdict::kStop) return false;
-        if (v == Verdict::kSkip || v == Verdict::kSkipRow) {
+        if (v == Verdict::kSkip) {
             ++count.pruned;
-            *row_done = v == Verdict::kSkipRow;
             return true;
         }
     }
@@ -437,8 +498,10 @@ size_t turned_proof_bytes(int32_t scene_w, int32_t scene_h, int32_t fw_max, int3
 // What carve() takes, as the header's macro counts it.
 static_assert(sizeof(Block) == 16 && kLevels == 3,
               "EVOREG_EXHAUSTIVE_TURNED_BYTES (evoreg.h) counts 16 bytes a block, 3 levels");
-static_assert(EVOREG_EXHAUSTIVE_TURNED_BYTES(9, 7, 5, 4) ==
-                  round_up(4 * 10 * 8) + EVOREG_TURNED_BYTES(5, 4) + round_up(16 * block_capacity(5, 4)),
+static_assert(sizeof(TurnedSpan) == 8 &&
+                  EVOREG_EXHAUSTIVE_TURNED_BYTES(9, 7, 5, 4) ==
+                      round_up(4 * 10 * 8) + EVOREG_TURNED_BYTES(5, 4) + round_up(16 * block_capacity(5, 4)) +
+                          round_up(8 * (5 + 4 + 5)) + 2 * round_up(4 * (5 + 4 + 5)),
               "EVOREG_EXHAUSTIVE_TURNED_BYTES (evoreg.h) is carve()'s sum");
 
 bool prove_turned(Run &run, const ImageProblem &images, Arena &scratch, int32_t stride,

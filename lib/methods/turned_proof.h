@@ -68,9 +68,10 @@ void angle_range_q16(real lower, real upper, int32_t *lo, int32_t *hi);
 
 // The scratch the walk takes (EVOREG_EXHAUSTIVE_TURNED_BYTES): the whole
 // scene's integral image ((scene_w + 1)(scene_h + 1) uint32_t), one turned
-// footprint of the largest size (turned_room_bytes()) and its blocks (16
-// bytes each, fewer than a third of the largest box's pixels), each part
-// rounded up to 16 bytes.
+// footprint of the largest size (turned_room_bytes()), its blocks (16
+// bytes each, fewer than a third of the largest box's pixels) and its
+// geometry before it is made (spans, row and column counts: fw + fh + 5
+// lines of 8, 4 and 4 bytes), each part rounded up to 16 bytes.
 size_t turned_proof_bytes(int32_t scene_w, int32_t scene_h, int32_t fw_max, int32_t fh_max);
 
 // What the walk did.
@@ -78,6 +79,7 @@ struct TurnedProofCount {
     uint64_t poses;      // poses walked
     uint64_t pruned;     // skipped by a bound (the blocks' or the penalty's)
     uint64_t evaluated;  // evaluated exactly
+    uint64_t unmade;     // sizes' angles whose every pose the penalty skipped, the footprint not made
 };
 
 // Walks run.problem()'s box (x, y, s, angle; images = its ImageProblem)
