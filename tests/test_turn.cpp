@@ -22,6 +22,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <vector>
 
 extern "C" {
@@ -377,6 +378,47 @@ void quarter_turn_moves_pixels(void **) {
     }
 }
 
+// The geometry before the pixels: turned_spans() is turned_resample()'s
+// spans and count; turned_block_sum() over squares wholly inside the
+// footprint (templates small and large, up- and downscaled, edge taps
+// included) the sum of turned_resample()'s pixels there.
+void spans_and_block_sums_before_the_pixels(void **) {
+    uint64_t rng = 977;
+    int blocks = 0;
+    for (int k = 0; k < 80; ++k) {
+        const int32_t tw = test_rand_range(&rng, 1, 90), th = test_rand_range(&rng, 1, 90);
+        const int32_t fw = test_rand_range(&rng, 4, 120), fh = test_rand_range(&rng, 4, 120);
+        const int64_t a16 = int64_t(test_rand(&rng) % (720u << 16)) - (360 << 16);
+        const Template t = make_template(tw, th, &rng);
+        const Turn turn = turn_of(k % 10 == 1 ? 0 : a16);
+        const TurnedBox b = turned_box(fw, fh, turn);
+        std::vector<uint8_t> out(2 * size_t(b.w) * size_t(b.h));
+        std::vector<TurnedSpan> made(size_t(b.h)), geometry(size_t(b.h));
+        const uint64_t n = turned_resample(t.view, nullptr, fw, fh, turn, b, out.data(), made.data());
+        assert_true(turned_spans(fw, fh, turn, b, geometry.data()) == n);
+        for (int32_t j = 0; j < b.h; ++j) {
+            assert_int_equal(geometry[size_t(j)].i0, made[size_t(j)].i0);
+            assert_int_equal(geometry[size_t(j)].i1, made[size_t(j)].i1);
+        }
+        for (int tries = 0; tries < 40; ++tries) {
+            const int32_t side = test_rand_range(&rng, 1, 12);
+            if (side > b.h) continue;
+            const int32_t j0 = test_rand_range(&rng, 0, b.h - side);
+            int32_t i0 = made[size_t(j0)].i0, i1 = made[size_t(j0)].i1;
+            for (int32_t r = 1; r < side; ++r)
+                i0 = std::max(i0, made[size_t(j0 + r)].i0), i1 = std::min(i1, made[size_t(j0 + r)].i1);
+            if (i0 + side > i1) continue;
+            const int32_t x0 = test_rand_range(&rng, i0, i1 - side);
+            uint64_t want = 0;
+            for (int32_t j = j0; j < j0 + side; ++j)
+                for (int32_t i = x0; i < x0 + side; ++i) want += out[size_t(j) * size_t(b.w) + size_t(i)];
+            assert_true(turned_block_sum(t.view, fw, fh, turn, b, x0, j0, side) == want);
+            ++blocks;
+        }
+    }
+    assert_true(blocks > 1000);
+}
+
 // turned_resample()'s spans and totals, and turned_sums() from them: each
 // row's mask within its span (all of it without a template mask), the
 // totals the mask's count and the sums of the pixels it keeps, and at
@@ -524,6 +566,7 @@ int main(void) {
         cmocka_unit_test(quarter_turn_moves_pixels),
         cmocka_unit_test(room_keeps_lent_slots),
         cmocka_unit_test(room_lends_sets),
+        cmocka_unit_test(spans_and_block_sums_before_the_pixels),
         cmocka_unit_test(turned_sums_are_masked_sums),
         cmocka_unit_test(sums_of_large_footprints),
     };

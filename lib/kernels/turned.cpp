@@ -311,6 +311,27 @@ uint64_t turned_spans(int32_t fw, int32_t fh, Turn t, const TurnedBox &box, Turn
     return n;
 }
 
+uint64_t turned_block_sum(const ImageView &tmpl, int32_t fw, int32_t fh, Turn t, const TurnedBox &box,
+                          int32_t i0, int32_t j0, int32_t side) {
+    const int32_t m = tmpl.width, mh = tmpl.height;
+    Walk w = walk_from(fw, fh, t, box.ox, box.oy);
+    w.u += int64_t(j0) * w.du_y, w.v += int64_t(j0) * w.dv_y;
+    SourceRow xs(m, fw, w.du_x), ys(mh, fh, w.dv_x);
+    uint64_t sum = 0;
+    for (int32_t j = j0; j < j0 + side; ++j, w.u += w.du_y, w.v += w.dv_y) {
+        // The row's walk from its span's start, as turned_resample()'s, on
+        // to the block's first column (the walk is linear: the same X).
+        int32_t a, b;
+        row_span(w, w.u, w.v, box.w, &a, &b);
+        xs.start(w.u + int64_t(a) * w.du_x + w.fw30);
+        ys.start(w.v + int64_t(a) * w.dv_x + w.fh30);
+        xs.skip(i0 - a), ys.skip(i0 - a);
+        for (int32_t i = 0; i < side; ++i)
+            sum += bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
+    }
+    return sum;
+}
+
 uint64_t turned_resample(const ImageView &tmpl, const ImageView *mask, int32_t fw, int32_t fh,
                          Turn t, const TurnedBox &box, uint8_t *out, TurnedSpan *spans,
                          TurnedTotals *totals, bool vectors) {

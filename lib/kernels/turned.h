@@ -63,6 +63,12 @@ struct TurnedSpan {
 // returns their pixels.
 uint64_t turned_spans(int32_t fw, int32_t fh, Turn t, const TurnedBox &box, TurnedSpan *spans);
 
+// The sum of turned_resample()'s pixels (no mask) over the side x side
+// square at column i0, row j0 of the box, every pixel of it in the
+// footprint, without the rest (the same pixels, bit for bit).
+uint64_t turned_block_sum(const ImageView &tmpl, int32_t fw, int32_t fh, Turn t, const TurnedBox &box,
+                          int32_t i0, int32_t j0, int32_t side);
+
 // The template's side of a turned footprint: its pixels that count, their
 // sum and their sum of squares (what footprint_sums() would add at every
 // position where the box lies wholly inside the scene).

@@ -19,7 +19,9 @@ constexpr int kLevels = 3;
 
 // One block of a level: its corner in the box (dx, dy), that corner's
 // offset in the integral image from the box's corner, the template's sum
-// over it.
+// over it (kUnread until a bound reads it: a block's sum is at most 255
+// times 4096^2, the largest block's pixels, below it).
+constexpr uint32_t kUnread = UINT32_MAX;
 struct Block {
     int32_t dx, dy;
     uint32_t offset;
@@ -70,9 +72,21 @@ private:
     uint64_t slack() const;
     uint64_t rows_in(int32_t by) const;
     uint64_t columns_in(int32_t bx) const;
-    void lay_blocks();
+    bool make();
+    int32_t level_side() const;
+    void band_span(int32_t j, int32_t c, int32_t *i0, int32_t *i1) const;
+    bool lay_blocks();
+    bool block_sum(uint32_t k, uint32_t *sum);
     // The least SSD of a box wholly inside that prunes (false: none does).
     bool least_pruned(bool after, uint64_t *least);
+    bool first_block_reach(uint32_t *reach);
+    // keep[k]: pose k of the run from box corner (bx, by), stride_ apart,
+    // passes the first block; returns how many do.
+    static constexpr int32_t kRun = 64;
+    // A block side whose sums and their differences fit 31 bits (255 b^2).
+    static constexpr size_t kNarrowSide = 2048;
+    uint32_t first_block_keeps(int32_t bx, int32_t by, uint32_t tsum, uint32_t reach, int32_t run,
+                               uint8_t *keep) const;
     bool pose(int32_t x, int32_t y, uint64_t least_in);
     enum class Verdict { kSkip, kKeep, kStop };
     Verdict inside_verdict(int32_t bx, int32_t by, bool after);
@@ -111,7 +125,7 @@ private:
     real s_ = real(0);
     int32_t angle_ = 0;
     AngleGrid grid_ = {0, 0, 1, 0};
-    const TurnedFootprint *made_ = nullptr;
+    const TurnedFootprint *made_ = nullptr;  // nullptr: not made yet at this angle
     int level_count_ = 0;
     int32_t side_[kLevels] = {};
     uint32_t first_[kLevels + 1] = {};
@@ -236,19 +250,12 @@ bool TurnedWalk::angle_walk(int32_t angle) {
             return true;
         }
     }
-    // The turned footprint, made once here (the exact evaluations find it in
-    // the room).
-    if (!spend(uint64_t(box.w) * uint64_t(box.h))) return false;
-    made_ = room_.get(im_.tmpl, im_.mask, f_.w, f_.h, angle);
-    EVOREG_ASSERT(made_ != nullptr);
-    if (made_ == nullptr) return false;
-    EVOREG_ASSERT(!bounded_ || made_->totals.n == n_);
-    level_count_ = 0;
-    if (bounded_) {
-        if (!spend(uint64_t(box.w) * uint64_t(box.h) * 2)) return false;
-        lay_blocks();
-    }
+    // The blocks' places from the spans, their sums when first read; the
+    // turned footprint made only for an exact evaluation.
+    made_ = nullptr;
     limits_valid_ = false;
+    level_count_ = 0;
+    if (bounded_ && !lay_blocks()) return false;
     const uint64_t walked_x = uint64_t((x1 - x0) / stride_) + 1;
     const uint64_t skipped = (rows - (uint64_t((y1 - y0) / stride_) + 1)) * row_poses;
     count.poses += skipped, count.pruned += skipped;
@@ -258,10 +265,78 @@ bool TurnedWalk::angle_walk(int32_t angle) {
             count.poses += walked_x, count.pruned += walked_x;
             continue;
         }
-        for (int32_t x = x0; x <= x1; x += stride_)
-            if (!pose(x, y, least_in)) return false;
+        // The row's poses wholly inside, [inside_x0, inside_x1], first
+        // through the first block alone.
+        const int32_t by = y + box.oy;
+        int32_t inside_x0 = x1 + 1, inside_x1 = x1;
+        uint32_t reach = 0, first_sum = 0;
+        if (have_best_ && level_count_ > 0 && by >= 0 && by + box.h <= im_.scene.height &&
+            first_block_reach(&reach)) {
+            if (!block_sum(0, &first_sum)) return false;
+            inside_x0 = -box.ox, inside_x1 = im_.scene.width - box.w - box.ox;
+        }
+        for (int32_t x = x0; x <= x1;) {
+            if (x < inside_x0 || x > inside_x1) {
+                if (!pose(x, y, least_in)) return false;
+                x += stride_;
+                continue;
+            }
+            // Up to kRun poses inside at once; those the first block
+            // leaves go on to pose().
+            uint8_t keep[kRun];
+            const int32_t run = min32(kRun, (inside_x1 - x) / stride_ + 1);
+            const uint32_t kept = first_block_keeps(x + box.ox, by, first_sum, reach, run, keep);
+            count.poses += uint64_t(run) - kept, count.pruned += uint64_t(run) - kept;
+            for (int32_t k = 0; kept > 0 && k < run; ++k)
+                if (keep[k] != 0 && !pose(x + k * stride_, y, least_in)) return false;
+            x += run * stride_;
+        }
     }
     return true;
+}
+
+// Before a pose wholly inside is bounded in full, its first block alone:
+// (A - T)^2 / b^2 <= SSD (the first term of inside_verdict()'s sum, which
+// prunes at it nearly every pose it prunes), so |A - T| >= reach prunes it
+// whatever the walk order. False if no such test (no best, no block).
+bool TurnedWalk::first_block_reach(uint32_t *reach) {
+    uint64_t least;
+    if (!least_pruned(false, &least)) return false;
+    const uint64_t b = uint64_t(side_[0]);
+    uint64_t limit;
+    // Past 2^62 no block's square reaches it (|A - T| < 2^31).
+    if (__builtin_mul_overflow(least, b * b, &limit) || limit > (uint64_t(1) << 62)) return false;
+    uint64_t r = isqrt64(limit);
+    if (r * r < limit) ++r;
+    *reach = uint32_t(r);
+    return true;
+}
+
+uint32_t TurnedWalk::first_block_keeps(int32_t bx, int32_t by, uint32_t tsum, uint32_t reach, int32_t run,
+                                       uint8_t *keep) const {
+    const size_t b = size_t(side_[0]), down = b * istride_;
+    const uint32_t *q = integral_ + size_t(by) * istride_ + size_t(bx) + blocks_[0].offset;
+    if (stride_ == 1 && b <= kNarrowSide) {
+        // Contiguous, every difference within 32 bits: a loop the compiler
+        // vectorises.
+        uint8_t out[kRun];
+        uint32_t kept = 0;
+        for (int32_t k = 0; k < run; ++k) {
+            const int32_t d = int32_t(q[down + b + k] - q[b + k] - q[down + k] + q[k] - tsum);
+            const uint32_t ad = uint32_t(d < 0 ? -d : d);
+            out[k] = uint8_t(ad < reach);
+            kept += out[k];
+        }
+        for (int32_t k = 0; k < run; ++k) keep[k] = out[k];
+        return kept;
+    }
+    uint32_t kept = 0;
+    for (int32_t k = 0; k < run; ++k, q += stride_) {
+        const int64_t d = int64_t(q[down + b] - q[b] - q[down] + q[0]) - int64_t(tsum);
+        keep[k] = uint8_t(uint64_t(d < 0 ? -d : d) < reach);
+        kept += keep[k];
+    }
+    return kept;
 }
 
 // The footprint's spans at the present size and angle, their pixels n_,
@@ -316,41 +391,74 @@ uint64_t TurnedWalk::columns_in(int32_t bx) const {
     return hi > lo ? column_prefix_[hi] - column_prefix_[lo] : 0;
 }
 
+// The turned footprint at the present size and angle, for an exact
+// evaluation (which finds it in the room).
+bool TurnedWalk::make() {
+    const TurnedBox box = turned_box(f_.w, f_.h, turn_of(angle_));
+    if (!spend(uint64_t(box.w) * uint64_t(box.h))) return false;
+    made_ = room_.get(im_.tmpl, im_.mask, f_.w, f_.h, angle_);
+    EVOREG_ASSERT(made_ != nullptr);
+    EVOREG_ASSERT(made_ == nullptr || !bounded_ || made_->totals.n == n_);
+    return made_ != nullptr;
+}
+
 // The levels' blocks over the box: sides c, c/2, c/4 (at least 2), c the
-// largest power of two up to a quarter of the footprint's short side. In
-// each band of b rows the blocks run from the band's greatest span start,
-// side by side, while they end within its least span end: every pixel in
-// the footprint (no template mask: a span's pixels all count).
-void TurnedWalk::lay_blocks() {
-    const TurnedFootprint &m = *made_;
+// largest power of two up to a quarter of the footprint's short side
+// (level_side()). In each band of b rows the blocks run from the band's
+// greatest span start (band_span()), side by side, while they end within
+// its least span end: every pixel in the footprint (no template mask: a
+// span's pixels all count). Laid from the spans alone; a block's template
+// sum is read from its own samples when a bound first needs it
+// (block_sum()): most poses are skipped at the first block, and most
+// footprints are never made.
+int32_t TurnedWalk::level_side() const {
     int32_t c = 2;
     while (c * 2 <= min32(f_.w, f_.h) / 4) c *= 2;
+    return c;
+}
+void TurnedWalk::band_span(int32_t j, int32_t c, int32_t *i0, int32_t *i1) const {
+    *i0 = spans_[j].i0, *i1 = spans_[j].i1;
+    for (int32_t r = 1; r < c; ++r) *i0 = max32(*i0, spans_[j + r].i0), *i1 = min32(*i1, spans_[j + r].i1);
+}
+
+bool TurnedWalk::lay_blocks() {
+    if (!spend(uint64_t(box_.h) * kLevels)) return false;
+    int32_t c = level_side();
     uint32_t used = 0;
     for (int level = 0; level < kLevels && c >= 2; ++level, c /= 2) {
         first_[level] = used;
-        for (int32_t j = 0; j + c <= m.box.h; j += c) {
-            int32_t i0 = m.spans[j].i0, i1 = m.spans[j].i1;
-            for (int32_t r = 1; r < c; ++r)
-                i0 = max32(i0, m.spans[j + r].i0), i1 = min32(i1, m.spans[j + r].i1);
-            for (int32_t i = i0; i + c <= i1 && used < block_room_; i += c) {
-                uint32_t sum = 0;
-                for (int32_t r = 0; r < c; ++r) {
-                    const uint8_t *p = m.pixels + size_t(j + r) * size_t(m.box.w) + size_t(i);
-                    for (int32_t q = 0; q < c; ++q) sum += p[q];
-                }
-                blocks_[used++] = Block{i, j, uint32_t(size_t(j) * istride_ + size_t(i)), sum};
-            }
+        for (int32_t j = 0; j + c <= box_.h; j += c) {
+            int32_t i0, i1;
+            band_span(j, c, &i0, &i1);
+            for (int32_t i = i0; i + c <= i1 && used < block_room_; i += c)
+                blocks_[used++] = Block{i, j, uint32_t(size_t(j) * istride_ + size_t(i)), kUnread};
         }
         side_[level] = c;
         if (used > first_[level]) ++level_count_;
         else break;
         first_[level + 1] = used;
     }
+    return spend(used);
+}
+
+// Block k's template sum (its level's side from its place in the list),
+// read once an angle: turned_block_sum() of its pixels, each charged.
+bool TurnedWalk::block_sum(uint32_t k, uint32_t *sum) {
+    Block &b = blocks_[k];
+    if (b.tsum == kUnread) {
+        int level = 0;
+        while (k >= first_[level + 1]) ++level;
+        const int32_t c = side_[level];
+        if (!spend(uint64_t(c) * uint64_t(c))) return false;
+        b.tsum = uint32_t(turned_block_sum(im_.tmpl, f_.w, f_.h, turn_of(angle_), box_, b.dx, b.dy, c));
+    }
+    *sum = b.tsum;
+    return true;
 }
 
 bool TurnedWalk::least_pruned(bool after, uint64_t *least) {
     if (!limits_valid_) {
-        const uint64_t n = made_->totals.n;
+        const uint64_t n = n_;
         for (int k = 0; k < 2; ++k) {
             uint64_t lo = 0, hi = 65025 * n;
             limit_ok_[k] = have_best_ && n > 0 && prunes(error_of(hi, n, 0), k == 1);
@@ -383,8 +491,10 @@ TurnedWalk::Verdict TurnedWalk::inside_verdict(int32_t bx, int32_t by, bool afte
         if (!spend(last - first)) return Verdict::kStop;
         uint64_t acc = 0;
         for (uint32_t k = first; k < last; ++k) {
+            uint32_t tsum;
+            if (!block_sum(k, &tsum)) return Verdict::kStop;
             const uint32_t *q = base + blocks_[k].offset;
-            const int64_t d = int64_t(q[down + b] - q[b] - q[down] + q[0]) - int64_t(blocks_[k].tsum);
+            const int64_t d = int64_t(q[down + b] - q[b] - q[down] + q[0]) - int64_t(tsum);
             acc += uint64_t(d * d);
             if (acc >= limit) return Verdict::kSkip;
         }
@@ -400,7 +510,7 @@ TurnedWalk::Verdict TurnedWalk::inside_verdict(int32_t bx, int32_t by, bool afte
 TurnedWalk::Verdict TurnedWalk::clipped_verdict(int32_t bx, int32_t by, bool after) {
     const int32_t w = im_.scene.width, h = im_.scene.height;
     const uint64_t rows = rows_in(by), columns = columns_in(bx);
-    const uint64_t n_in = rows < columns ? rows : columns, n_out = made_->totals.n - n_in;
+    const uint64_t n_in = rows < columns ? rows : columns, n_out = n_ - n_in;
     if (prunes(error_of(0, n_in, n_out), after)) return Verdict::kSkip;
     if (n_in == 0) return Verdict::kKeep;
     for (int level = 0; level < level_count_; ++level) {
@@ -411,9 +521,11 @@ TurnedWalk::Verdict TurnedWalk::clipped_verdict(int32_t bx, int32_t by, bool aft
         for (uint32_t k = first; k < last; ++k) {
             const int32_t x0 = bx + blocks_[k].dx, y0 = by + blocks_[k].dy;
             if (x0 < 0 || y0 < 0 || x0 + b > w || y0 + b > h) continue;
+            uint32_t tsum;
+            if (!block_sum(k, &tsum)) return Verdict::kStop;
             const uint32_t *q = integral_ + size_t(y0) * istride_ + size_t(x0);
             const size_t down = size_t(b) * istride_;
-            const int64_t d = int64_t(q[down + b] - q[b] - q[down] + q[0]) - int64_t(blocks_[k].tsum);
+            const int64_t d = int64_t(q[down + b] - q[b] - q[down] + q[0]) - int64_t(tsum);
             acc += uint64_t(d * d);
         }
         if (prunes(error_of(acc / (uint64_t(b) * uint64_t(b)), n_in, n_out), after))
@@ -430,9 +542,9 @@ bool TurnedWalk::pose(int32_t x, int32_t y, uint64_t least_in) {
     const TurnedIndex idx{size_k_, angle_k_, y, x};
     const bool after = after_best(idx);
     if (bounded_ && have_best_) {
-        const int32_t bx = x + made_->box.ox, by = y + made_->box.oy;
-        const bool inside = bx >= 0 && by >= 0 && bx + made_->box.w <= im_.scene.width &&
-                            by + made_->box.h <= im_.scene.height;
+        const int32_t bx = x + box_.ox, by = y + box_.oy;
+        const bool inside = bx >= 0 && by >= 0 && bx + box_.w <= im_.scene.width &&
+                            by + box_.h <= im_.scene.height;
         Verdict v;
         if (inside) v = inside_verdict(bx, by, after);
         else if (columns_in(bx) < least_in) v = Verdict::kSkip;
@@ -443,6 +555,7 @@ bool TurnedWalk::pose(int32_t x, int32_t y, uint64_t least_in) {
             return true;
         }
     }
+    if (made_ == nullptr && !make()) return false;
     if (!spend(made_->totals.n)) return false;
     ++count.evaluated;
     run_.count_coarse(1);
