@@ -217,6 +217,114 @@ void ssd_walk_skips_what_the_penalty_rules_out(void **) {
         }
 }
 
+// A larger footprint, so that the walk's gates use the footprint's
+// centred square beside the first block: a 24x20 crop of a 96x80 scene
+// of smoothed noise, exact or brightened by 9 levels (the best pose's
+// residual then as much in the square as anywhere, where the square's
+// bound is most of the SSD: a gate that pruned at 3/4 of its reach would
+// skip the truth), from no incumbent and from the truth's neighbour; the
+// scan's least each time.
+struct Large {
+    uint8_t scene[96 * 80];
+    uint8_t tmpl[24 * 20];
+    ImageView s, t;
+    ErrorTerms terms;
+    ImageProblem images;
+    Problem p;
+    TurnedRoom room;
+    TurnedRoom::Slot slot;
+    alignas(16) uint8_t room_bytes[1 << 14];
+    static value f(void *ctx, const real *x) {
+        Large *h = static_cast<Large *>(ctx);
+        const Footprint fp = footprint_of(24, 20, x[2]);
+        return turned_error(h->s, h->t, nullptr, fp.w, fp.h, real_round(x[0]), real_round(x[1]),
+                            angle_q16(x[kAngle]), h->terms, h->room)
+            .error;
+    }
+};
+
+void ssd_walk_with_a_centred_square(void **) {
+    for (int brighten = 0; brighten <= 1; ++brighten) {
+        Large *h = new Large;
+        uint64_t rng = 31 + uint64_t(brighten);
+        uint8_t noise[96 * 80];
+        for (uint8_t &v : noise) v = uint8_t(test_rand_range(&rng, 0, 255));
+        for (int32_t y = 0; y < 80; ++y)
+            for (int32_t x = 0; x < 96; ++x) {
+                int sum = 0, n = 0;
+                for (int dy = -2; dy <= 2; ++dy)
+                    for (int dx = -2; dx <= 2; ++dx) {
+                        const int32_t u = x + dx, v = y + dy;
+                        if (u < 0 || v < 0 || u >= 96 || v >= 80) continue;
+                        sum += noise[v * 96 + u], ++n;
+                    }
+                h->scene[y * 96 + x] = uint8_t(sum / n);
+            }
+        for (int32_t j = 0; j < 20; ++j)
+            for (int32_t i = 0; i < 24; ++i) {
+                int v = h->scene[(37 + j) * 96 + 41 + i];
+                if (brighten != 0) v = v + 9 > 255 ? 255 : v + 9;
+                h->tmpl[j * 24 + i] = uint8_t(v);
+            }
+        h->s = ImageView{h->scene, 96, 80, 96};
+        h->t = ImageView{h->tmpl, 24, 20, 24};
+        h->terms = error_terms(h->t, EVOREG_OBJECTIVE_SSD, real(1000));
+        h->images = ImageProblem{h->s, h->t, &h->terms, nullptr, h, nullptr, 0, nullptr};
+        h->room.set(&h->slot, h->room_bytes, sizeof h->room_bytes, 0, 1);
+        h->p = Problem{};
+        h->p.dim = kAngle + 1;
+        h->p.lower[0] = real_from_int(0), h->p.upper[0] = real_from_int(72);
+        h->p.lower[1] = real_from_int(0), h->p.upper[1] = real_from_int(60);
+        h->p.lower[2] = real(0.97), h->p.upper[2] = real(1.03);
+        h->p.lower[kAngle] = angle_to_real(-3 * kDeg), h->p.upper[kAngle] = angle_to_real(3 * kDeg);
+        h->p.discrete[0] = h->p.discrete[1] = true;
+        h->p.f = Large::f;
+        h->p.ctx = h;
+        h->p.value_scale = value(1);
+        h->p.cost = Harness::cost;
+        h->p.images = &h->images;
+        // The scan.
+        value best = value(0);
+        int32_t bx = 0, by = 0, bw = 0, ba = 0;
+        bool have = false;
+        FootprintSizes sizes(24, 20, real(0.97), real(1.03));
+        Footprint f;
+        real sc;
+        while (sizes.next(&f, &sc)) {
+            const AngleGrid g = angle_grid(-3 * kDeg, 3 * kDeg, f);
+            for (uint32_t k = 0; k < g.count; ++k)
+                for (int32_t y = 0; y <= 60; ++y)
+                    for (int32_t x = 0; x <= 72; ++x) {
+                        const value e =
+                            turned_error(h->s, h->t, nullptr, f.w, f.h, x, y, g.at(k), h->terms, h->room).error;
+                        if (!have || e < best) best = e, bx = x, by = y, bw = f.w, ba = g.at(k), have = true;
+                    }
+        }
+        for (int from = 0; from <= 1; ++from) {
+            const size_t bytes = turned_proof_bytes(96, 80, footprint_of(24, 20, real(1.03)).w,
+                                                    footprint_of(24, 20, real(1.03)).h) + 64;
+            uint8_t *scratch = static_cast<uint8_t *>(malloc(bytes));
+            Arena arena(scratch, bytes);
+            Run run(h->p, UINT32_MAX, 1, 0);
+            if (from != 0) {
+                const real near[kAngle + 1] = {real_from_int(bx + 1), real_from_int(by), real(1), angle_to_real(0)};
+                value v;
+                assert_true(run.evaluate(near, &v));
+            }
+            TurnedProofCount c;
+            assert_true(prove_turned(run, h->images, arena, 1, &c));
+            assert_true(run.best_f() == best);
+            assert_int_equal(real_round(run.best_x()[0]), bx);
+            assert_int_equal(real_round(run.best_x()[1]), by);
+            assert_int_equal(footprint_of(24, 20, run.best_x()[2]).w, bw);
+            assert_int_equal(angle_q16(run.best_x()[kAngle]), ba);
+            assert_true(c.pruned * 10 > c.poses * 9);
+            free(scratch);
+        }
+        delete h;
+    }
+}
+
 void zero_mean_walk_evaluates_every_pose(void **) {
     Harness *h = new Harness;
     setup(h, 7, EVOREG_OBJECTIVE_ZNCC, real(1), real(1), -20 * kDeg, 20 * kDeg);
@@ -232,6 +340,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(ssd_walk_finds_the_scans_least),
         cmocka_unit_test(ssd_walk_skips_what_the_penalty_rules_out),
+        cmocka_unit_test(ssd_walk_with_a_centred_square),
         cmocka_unit_test(zero_mean_walk_evaluates_every_pose),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

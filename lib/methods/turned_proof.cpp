@@ -79,14 +79,15 @@ private:
     bool block_sum(uint32_t k, uint32_t *sum);
     // The least SSD of a box wholly inside that prunes (false: none does).
     bool least_pruned(bool after, uint64_t *least);
-    bool first_block_reach(uint32_t *reach);
+    bool open_gates(bool *gated);
+    void centre_square();
     // keep[k]: pose k of the run from box corner (bx, by), stride_ apart,
-    // passes the first block; returns how many do.
+    // passes both gates; returns how many do.
     static constexpr int32_t kRun = 64;
     // A block side whose sums and their differences fit 31 bits (255 b^2).
     static constexpr size_t kNarrowSide = 2048;
-    uint32_t first_block_keeps(int32_t bx, int32_t by, uint32_t tsum, uint32_t reach, int32_t run,
-                               uint8_t *keep) const;
+    static constexpr int64_t kGatedPerSample = 8;
+    uint32_t gates_keep(int32_t bx, int32_t by, int32_t run, uint8_t *keep) const;
     bool pose(int32_t x, int32_t y, uint64_t least_in);
     enum class Verdict { kSkip, kKeep, kStop };
     Verdict inside_verdict(int32_t bx, int32_t by, bool after);
@@ -126,6 +127,13 @@ private:
     int32_t angle_ = 0;
     AngleGrid grid_ = {0, 0, 1, 0};
     const TurnedFootprint *made_ = nullptr;  // nullptr: not made yet at this angle
+    // The gates' blocks (open_gates()): the centred square, the first
+    // level's first block; their sums read when a row first needs them.
+    struct Gate {
+        int32_t dx, dy, side;
+        uint32_t offset, tsum, reach;
+    };
+    Gate gates_[2] = {};
     int level_count_ = 0;
     int32_t side_[kLevels] = {};
     uint32_t first_[kLevels + 1] = {};
@@ -266,26 +274,25 @@ bool TurnedWalk::angle_walk(int32_t angle) {
             continue;
         }
         // The row's poses wholly inside, [inside_x0, inside_x1], first
-        // through the first block alone.
+        // through the gates.
         const int32_t by = y + box.oy;
         int32_t inside_x0 = x1 + 1, inside_x1 = x1;
-        uint32_t reach = 0, first_sum = 0;
+        bool gated = false;
         if (have_best_ && level_count_ > 0 && by >= 0 && by + box.h <= im_.scene.height &&
-            first_block_reach(&reach)) {
-            if (!block_sum(0, &first_sum)) return false;
-            inside_x0 = -box.ox, inside_x1 = im_.scene.width - box.w - box.ox;
-        }
+            !open_gates(&gated))
+            return false;
+        if (gated) inside_x0 = -box.ox, inside_x1 = im_.scene.width - box.w - box.ox;
         for (int32_t x = x0; x <= x1;) {
             if (x < inside_x0 || x > inside_x1) {
                 if (!pose(x, y, least_in)) return false;
                 x += stride_;
                 continue;
             }
-            // Up to kRun poses inside at once; those the first block
-            // leaves go on to pose().
+            // Up to kRun poses inside at once; those the gates leave go on
+            // to pose().
             uint8_t keep[kRun];
             const int32_t run = min32(kRun, (inside_x1 - x) / stride_ + 1);
-            const uint32_t kept = first_block_keeps(x + box.ox, by, first_sum, reach, run, keep);
+            const uint32_t kept = gates_keep(x + box.ox, by, run, keep);
             count.poses += uint64_t(run) - kept, count.pruned += uint64_t(run) - kept;
             for (int32_t k = 0; kept > 0 && k < run; ++k)
                 if (keep[k] != 0 && !pose(x + k * stride_, y, least_in)) return false;
@@ -295,45 +302,61 @@ bool TurnedWalk::angle_walk(int32_t angle) {
     return true;
 }
 
-// Before a pose wholly inside is bounded in full, its first block alone:
-// (A - T)^2 / b^2 <= SSD (the first term of inside_verdict()'s sum, which
-// prunes at it nearly every pose it prunes), so |A - T| >= reach prunes it
-// whatever the walk order. False if no such test (no best, no block).
-bool TurnedWalk::first_block_reach(uint32_t *reach) {
+// Before a pose wholly inside is bounded in full, two blocks, each alone:
+// (A - T)^2 / b^2 <= SSD for a b x b block wholly in the footprint, so
+// |A - T| >= reach, the least integer whose square reaches the least
+// pruned SSD times b^2, prunes it whatever the walk order. The first level's
+// first block (inside_verdict()'s first term, which alone prunes nearly
+// every pose the full bound prunes) and the footprint's centred square
+// (centre_square(): a larger block, which needs a smaller mean difference
+// to prune). *gated false: no such test (no bound, or past 2^62).
+bool TurnedWalk::open_gates(bool *gated) {
+    *gated = false;
     uint64_t least;
-    if (!least_pruned(false, &least)) return false;
-    const uint64_t b = uint64_t(side_[0]);
-    uint64_t limit;
-    // Past 2^62 no block's square reaches it (|A - T| < 2^31).
-    if (__builtin_mul_overflow(least, b * b, &limit) || limit > (uint64_t(1) << 62)) return false;
-    uint64_t r = isqrt64(limit);
-    if (r * r < limit) ++r;
-    *reach = uint32_t(r);
+    if (!least_pruned(false, &least)) return true;
+    for (int g = 0; g < 2; ++g) {
+        Gate &gate = gates_[g];
+        const uint64_t b = uint64_t(gate.side);
+        uint64_t limit;
+        // Past 2^62 no block's square reaches it (|A - T| < 2^31).
+        if (__builtin_mul_overflow(least, b * b, &limit) || limit > (uint64_t(1) << 62)) return true;
+        uint64_t r = isqrt64(limit);
+        if (r * r < limit) ++r;
+        gate.reach = uint32_t(r);
+        if (gate.tsum == kUnread) {
+            if (!spend(b * b)) return false;
+            gate.tsum = uint32_t(turned_block_sum(im_.tmpl, f_.w, f_.h, turn_of(angle_), box_, gate.dx, gate.dy,
+                                                  gate.side));
+        }
+    }
+    *gated = true;
     return true;
 }
 
-uint32_t TurnedWalk::first_block_keeps(int32_t bx, int32_t by, uint32_t tsum, uint32_t reach, int32_t run,
-                                       uint8_t *keep) const {
-    const size_t b = size_t(side_[0]), down = b * istride_;
-    const uint32_t *q = integral_ + size_t(by) * istride_ + size_t(bx) + blocks_[0].offset;
-    if (stride_ == 1 && b <= kNarrowSide) {
+uint32_t TurnedWalk::gates_keep(int32_t bx, int32_t by, int32_t run, uint8_t *keep) const {
+    const uint32_t *base = integral_ + size_t(by) * istride_ + size_t(bx);
+    const Gate &g0 = gates_[0], &g1 = gates_[1];
+    const size_t b0 = size_t(g0.side), d0 = b0 * istride_, b1 = size_t(g1.side), d1 = b1 * istride_;
+    const uint32_t *p = base + g0.offset, *q = base + g1.offset;
+    uint32_t kept = 0;
+    if (stride_ == 1 && b0 <= kNarrowSide && b1 <= kNarrowSide) {
         // Contiguous, every difference within 32 bits: a loop the compiler
         // vectorises.
         uint8_t out[kRun];
-        uint32_t kept = 0;
         for (int32_t k = 0; k < run; ++k) {
-            const int32_t d = int32_t(q[down + b + k] - q[b + k] - q[down + k] + q[k] - tsum);
-            const uint32_t ad = uint32_t(d < 0 ? -d : d);
-            out[k] = uint8_t(ad < reach);
+            const int32_t e0 = int32_t(p[d0 + b0 + k] - p[b0 + k] - p[d0 + k] + p[k] - g0.tsum);
+            const int32_t e1 = int32_t(q[d1 + b1 + k] - q[b1 + k] - q[d1 + k] + q[k] - g1.tsum);
+            const uint32_t a0 = uint32_t(e0 < 0 ? -e0 : e0), a1 = uint32_t(e1 < 0 ? -e1 : e1);
+            out[k] = uint8_t((a0 < g0.reach) & (a1 < g1.reach));
             kept += out[k];
         }
         for (int32_t k = 0; k < run; ++k) keep[k] = out[k];
         return kept;
     }
-    uint32_t kept = 0;
-    for (int32_t k = 0; k < run; ++k, q += stride_) {
-        const int64_t d = int64_t(q[down + b] - q[b] - q[down] + q[0]) - int64_t(tsum);
-        keep[k] = uint8_t(uint64_t(d < 0 ? -d : d) < reach);
+    for (int32_t k = 0; k < run; ++k, p += stride_, q += stride_) {
+        const int64_t e0 = int64_t(p[d0 + b0] - p[b0] - p[d0] + p[0]) - int64_t(g0.tsum);
+        const int64_t e1 = int64_t(q[d1 + b1] - q[b1] - q[d1] + q[0]) - int64_t(g1.tsum);
+        keep[k] = uint8_t(uint64_t(e0 < 0 ? -e0 : e0) < g0.reach && uint64_t(e1 < 0 ? -e1 : e1) < g1.reach);
         kept += keep[k];
     }
     return kept;
@@ -438,7 +461,41 @@ bool TurnedWalk::lay_blocks() {
         else break;
         first_[level + 1] = used;
     }
+    if (level_count_ > 0) {
+        const Block &b = blocks_[0];
+        gates_[1] = Gate{b.dx, b.dy, side_[0], b.offset, kUnread, 0};
+        centre_square();
+    }
     return spend(used);
+}
+
+// The largest square about the box's centre whose rows' spans hold it (a
+// search over its side, each side's rows checked; the first block's if
+// none is larger), of no more pixels than the poses wholly inside the
+// scene at this angle over kGatedPerSample: its samples are read once an
+// angle (each a bilinear sample, the time of about that many gated poses:
+// turned_block_sum() against gates_keep(), perf), and pay only where they
+// gate as many poses.
+void TurnedWalk::centre_square() {
+    const auto fits = [&](int32_t side, int32_t *i0, int32_t *j0) {
+        *i0 = (box_.w - side) / 2, *j0 = (box_.h - side) / 2;
+        for (int32_t r = 0; r < side; ++r)
+            if (spans_[*j0 + r].i0 > *i0 || spans_[*j0 + r].i1 < *i0 + side) return false;
+        return true;
+    };
+    int32_t lo = side_[0], hi = min32(box_.w, box_.h);
+    const int64_t inside = int64_t(max32(0, im_.scene.width - box_.w + 1)) *
+                           int64_t(max32(0, im_.scene.height - box_.h + 1)) / kGatedPerSample;
+    while (hi > lo && int64_t(hi) * hi > inside) hi = max32(lo, int32_t(isqrt64(uint64_t(inside))));
+    int32_t i0 = 0, j0 = 0;
+    while (lo < hi) {
+        const int32_t mid = lo + (hi - lo + 1) / 2;
+        if (fits(mid, &i0, &j0)) lo = mid;
+        else hi = mid - 1;
+    }
+    gates_[0] = gates_[1];
+    if (lo > side_[0] && fits(lo, &i0, &j0))
+        gates_[0] = Gate{i0, j0, lo, uint32_t(size_t(j0) * istride_ + size_t(i0)), kUnread, 0};
 }
 
 // Block k's template sum (its level's side from its place in the list),

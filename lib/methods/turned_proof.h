@@ -34,12 +34,27 @@
 // from the spans), so the bound's error, in the build's own arithmetic,
 // never passes the error evaluate() computes.
 //
+// Before the bound, the penalty and two gates (exact too): from the turned
+// footprint's spans alone (no pixels), a pose whose rows or columns inside
+// the scene leave out more pixels than the best's error allows for the
+// penalty alone is skipped (an angle with none left is not made); a pose
+// partly outside takes the least of its rows' and columns' pixels inside
+// as n_in (its SSD's ratio only falls and its penalty only rises from the
+// true counts); a pose wholly inside first meets two blocks each alone,
+// the first level's first block and the footprint's centred square
+// (|A - T| at least the least integer whose square reaches the pruned SSD
+// times the block's area skips it). Blocks are laid from the spans and
+// each one's template sum read from its own samples when first needed
+// (turned_block_sum(), the made pixels bit for bit); the footprint itself
+// is made only for an exact evaluation.
+//
 // Cost, charged to the run as pre-processing before the work (a meter of
-// kMeterChunk units): the integral image, its area; each turned footprint,
-// its box; a level, one unit a block; the counts of a box partly outside,
-// its rows; an exact evaluation, its footprint's pixels (and one
-// pre-processing evaluation). A refused charge
-// ends the walk with the run's stop reason.
+// kMeterChunk units): the integral image, its area; each footprint's
+// spans and counts, its box's sides; its blocks' places, three units a
+// row and one a block; a block's or a gate's template sum, its pixels;
+// a level, one unit a block; a footprint made, its box; an exact
+// evaluation, its footprint's pixels (and one pre-processing evaluation).
+// A refused charge ends the walk with the run's stop reason.
 #ifndef EVOREG_TURNED_PROOF_H
 #define EVOREG_TURNED_PROOF_H
 
