@@ -381,13 +381,15 @@ void quarter_turn_moves_pixels(void **) {
 // The geometry before the pixels: turned_spans() is turned_resample()'s
 // spans and count; turned_block_sum() over squares wholly inside the
 // footprint (templates small and large, up- and downscaled, edge taps
-// included) the sum of turned_resample()'s pixels there.
+// included, runs of interior pixels short and long) the sum of
+// turned_resample()'s pixels there.
 void spans_and_block_sums_before_the_pixels(void **) {
     uint64_t rng = 977;
-    int blocks = 0;
+    int blocks = 0, large = 0;
     for (int k = 0; k < 80; ++k) {
         const int32_t tw = test_rand_range(&rng, 1, 90), th = test_rand_range(&rng, 1, 90);
-        const int32_t fw = test_rand_range(&rng, 4, 120), fh = test_rand_range(&rng, 4, 120);
+        const int32_t most = k % 2 != 0 ? 220 : 120;
+        const int32_t fw = test_rand_range(&rng, 4, most), fh = test_rand_range(&rng, 4, most);
         const int64_t a16 = int64_t(test_rand(&rng) % (720u << 16)) - (360 << 16);
         const Template t = make_template(tw, th, &rng);
         const Turn turn = turn_of(k % 10 == 1 ? 0 : a16);
@@ -401,7 +403,9 @@ void spans_and_block_sums_before_the_pixels(void **) {
             assert_int_equal(geometry[size_t(j)].i1, made[size_t(j)].i1);
         }
         for (int tries = 0; tries < 40; ++tries) {
-            const int32_t side = test_rand_range(&rng, 1, 12);
+            // Small squares, and large ones (runs past a chunk of 64 and
+            // the vector code's eight).
+            const int32_t side = tries % 4 == 0 ? test_rand_range(&rng, 40, 110) : test_rand_range(&rng, 1, 12);
             if (side > b.h) continue;
             const int32_t j0 = test_rand_range(&rng, 0, b.h - side);
             int32_t i0 = made[size_t(j0)].i0, i1 = made[size_t(j0)].i1;
@@ -413,10 +417,10 @@ void spans_and_block_sums_before_the_pixels(void **) {
             for (int32_t j = j0; j < j0 + side; ++j)
                 for (int32_t i = x0; i < x0 + side; ++i) want += out[size_t(j) * size_t(b.w) + size_t(i)];
             assert_true(turned_block_sum(t.view, fw, fh, turn, b, x0, j0, side) == want);
-            ++blocks;
+            ++blocks, large += side > 64;
         }
     }
-    assert_true(blocks > 1000);
+    assert_true(blocks > 1000 && large > 50);
 }
 
 // turned_resample()'s spans and totals, and turned_sums() from them: each

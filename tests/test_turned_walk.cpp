@@ -39,21 +39,28 @@ struct Images {
     ImageView s, t;
 };
 
+// w x h noise of levels 0..range, each pixel the mean of its (2 radius +
+// 1)^2 neighbours inside.
+void smoothed_noise(uint8_t *out, int32_t w, int32_t h, int32_t radius, int32_t range, uint64_t *rng) {
+    uint8_t *noise = static_cast<uint8_t *>(malloc(size_t(w) * size_t(h)));
+    for (int32_t k = 0; k < w * h; ++k) noise[k] = uint8_t(test_rand_range(rng, 0, range));
+    for (int32_t y = 0; y < h; ++y)
+        for (int32_t x = 0; x < w; ++x) {
+            int sum = 0, n = 0;
+            for (int32_t dy = -radius; dy <= radius; ++dy)
+                for (int32_t dx = -radius; dx <= radius; ++dx) {
+                    const int32_t u = x + dx, v = y + dy;
+                    if (u < 0 || v < 0 || u >= w || v >= h) continue;
+                    sum += noise[v * w + u], ++n;
+                }
+            out[y * w + x] = uint8_t(sum / n);
+        }
+    free(noise);
+}
+
 void make_images(Images *im, uint64_t seed, int32_t range) {
     uint64_t rng = seed;
-    uint8_t noise[36 * 28];
-    for (uint8_t &p : noise) p = uint8_t(test_rand_range(&rng, 0, range));
-    for (int32_t y = 0; y < 28; ++y)
-        for (int32_t x = 0; x < 36; ++x) {
-            int sum = 0, n = 0;
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int32_t u = x + dx, v = y + dy;
-                    if (u < 0 || v < 0 || u >= 36 || v >= 28) continue;
-                    sum += noise[v * 36 + u], ++n;
-                }
-            im->scene[y * 36 + x] = uint8_t(sum / n);
-        }
+    smoothed_noise(im->scene, 36, 28, 1, range, &rng);
     const int32_t x0 = test_rand_range(&rng, 4, 24), y0 = test_rand_range(&rng, 4, 18);
     for (int32_t j = 0; j < 6; ++j)
         for (int32_t i = 0; i < 7; ++i)
@@ -247,19 +254,7 @@ void ssd_walk_with_a_centred_square(void **) {
     for (int brighten = 0; brighten <= 1; ++brighten) {
         Large *h = new Large;
         uint64_t rng = 31 + uint64_t(brighten);
-        uint8_t noise[96 * 80];
-        for (uint8_t &v : noise) v = uint8_t(test_rand_range(&rng, 0, 255));
-        for (int32_t y = 0; y < 80; ++y)
-            for (int32_t x = 0; x < 96; ++x) {
-                int sum = 0, n = 0;
-                for (int dy = -2; dy <= 2; ++dy)
-                    for (int dx = -2; dx <= 2; ++dx) {
-                        const int32_t u = x + dx, v = y + dy;
-                        if (u < 0 || v < 0 || u >= 96 || v >= 80) continue;
-                        sum += noise[v * 96 + u], ++n;
-                    }
-                h->scene[y * 96 + x] = uint8_t(sum / n);
-            }
+        smoothed_noise(h->scene, 96, 80, 2, 255, &rng);
         for (int32_t j = 0; j < 20; ++j)
             for (int32_t i = 0; i < 24; ++i) {
                 int v = h->scene[(37 + j) * 96 + 41 + i];

@@ -301,6 +301,16 @@ TurnedBox turned_box(int32_t fw, int32_t fh, Turn t) {
     return TurnedBox{lo_i, lo_j, hi_i - lo_i + 1, hi_j - lo_j + 1};
 }
 
+int32_t turned_line_pixels(int32_t fw, int32_t fh, Turn t, const TurnedBox &box, bool column, int32_t k) {
+    const Walk w = walk_from(fw, fh, t, box.ox, box.oy);
+    int32_t a, b;
+    if (column)
+        line_span(w, w.u + k * w.du_x, w.v + k * w.dv_x, w.du_y, w.dv_y, box.h, &a, &b);
+    else
+        row_span(w, w.u + k * w.du_y, w.v + k * w.dv_y, box.w, &a, &b);
+    return b - a;
+}
+
 uint64_t turned_spans(int32_t fw, int32_t fh, Turn t, const TurnedBox &box, TurnedSpan *spans) {
     Walk w = walk_from(fw, fh, t, box.ox, box.oy);
     uint64_t n = 0;
@@ -326,8 +336,22 @@ uint64_t turned_block_sum(const ImageView &tmpl, int32_t fw, int32_t fh, Turn t,
         xs.start(w.u + int64_t(a) * w.du_x + w.fw30);
         ys.start(w.v + int64_t(a) * w.dv_x + w.fh30);
         xs.skip(i0 - a), ys.skip(i0 - a);
-        for (int32_t i = 0; i < side; ++i)
+        // turned_resample()'s split: the pixels whose taps are interior on
+        // both axes (one run) through interior_samples(), a chunk at a
+        // time, the others one by one.
+        const auto edge = [&]() __attribute__((always_inline)) {
             sum += bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
+        };
+        int32_t p = 0;
+        while (p < side && !(xs.interior(0) && ys.interior(0))) edge(), ++p;
+        int32_t q = side;
+        while (q > p && !(xs.interior(q - 1 - p) && ys.interior(q - 1 - p))) --q;
+        uint32_t row_sum = 0, row_squares = 0;
+        uint8_t chunk[64];
+        for (int32_t k = p; k < q; k += 64)
+            interior_samples(tmpl, xs, ys, chunk, q - k < 64 ? q - k : 64, true, &row_sum, &row_squares);
+        sum += row_sum;
+        for (int32_t i = q; i < side; ++i) edge();
     }
     return sum;
 }

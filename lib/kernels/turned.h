@@ -63,6 +63,10 @@ struct TurnedSpan {
 // returns their pixels.
 uint64_t turned_spans(int32_t fw, int32_t fh, Turn t, const TurnedBox &box, TurnedSpan *spans);
 
+// The pixels of row k (column false) or column k (true) of the box, the
+// same test as the spans' (one line's span, without the others).
+int32_t turned_line_pixels(int32_t fw, int32_t fh, Turn t, const TurnedBox &box, bool column, int32_t k);
+
 // The sum of turned_resample()'s pixels (no mask) over the side x side
 // square at column i0, row j0 of the box, every pixel of it in the
 // footprint, without the rest (the same pixels, bit for bit).

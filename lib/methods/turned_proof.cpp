@@ -69,13 +69,16 @@ private:
     bool build_integral();
     bool angle_walk(int32_t angle);
     bool lay_counts(const TurnedBox &box);
-    uint64_t slack() const;
+    uint64_t slack(uint64_t most) const;
+    // *lines: the lines it read.
+    bool past_the_scene(const TurnedBox &box, Turn t, uint32_t *lines) const;
     uint64_t rows_in(int32_t by) const;
     uint64_t columns_in(int32_t bx) const;
     bool make();
     int32_t level_side() const;
     void band_span(int32_t j, int32_t c, int32_t *i0, int32_t *i1) const;
     bool lay_blocks();
+    int next_level();
     bool block_sum(uint32_t k, uint32_t *sum);
     // The least SSD of a box wholly inside that prunes (false: none does).
     bool least_pruned(bool after, uint64_t *least);
@@ -87,7 +90,7 @@ private:
     // A block side whose sums and their differences fit 31 bits (255 b^2).
     static constexpr size_t kNarrowSide = 2048;
     static constexpr int64_t kGatedPerSample = 8;
-    uint32_t gates_keep(int32_t bx, int32_t by, int32_t run, uint8_t *keep) const;
+    uint32_t gates_keep(int32_t bx, int32_t by, int32_t run, uint8_t *__restrict keep) const;
     bool pose(int32_t x, int32_t y, uint64_t least_in);
     enum class Verdict { kSkip, kKeep, kStop };
     Verdict inside_verdict(int32_t bx, int32_t by, bool after);
@@ -134,7 +137,8 @@ private:
         uint32_t offset, tsum, reach;
     };
     Gate gates_[2] = {};
-    int level_count_ = 0;
+    int level_count_ = 0;      // the levels laid at this angle
+    bool last_level_ = false;  // no more to lay
     int32_t side_[kLevels] = {};
     uint32_t first_[kLevels + 1] = {};
     // The least SSD a box wholly inside prunes at, before and after the
@@ -244,9 +248,17 @@ bool TurnedWalk::angle_walk(int32_t angle) {
     // without a bound).
     int32_t y0 = y_min_, y1 = y_max_, x0 = x_min_, x1 = x_max_;
     uint64_t least_in = 0;
+    uint32_t lines = 0;
+    const bool past = bounded_ && have_best_ && past_the_scene(box, t, &lines);
+    if (!spend(lines)) return false;
+    if (past) {
+        count.poses += rows * row_poses, count.pruned += rows * row_poses;
+        ++count.unmade;
+        return true;
+    }
     if (bounded_ && !lay_counts(box)) return false;
     if (bounded_ && have_best_) {
-        const uint64_t s = slack();
+        const uint64_t s = slack(n_);
         least_in = s >= n_ ? 0 : n_ - s;
         while (y0 <= y1 && rows_in(y0 + box.oy) < least_in) y0 += stride_;
         while (y1 >= y0 && rows_in(y1 + box.oy) < least_in) y1 -= stride_;
@@ -333,7 +345,7 @@ bool TurnedWalk::open_gates(bool *gated) {
     return true;
 }
 
-uint32_t TurnedWalk::gates_keep(int32_t bx, int32_t by, int32_t run, uint8_t *keep) const {
+uint32_t TurnedWalk::gates_keep(int32_t bx, int32_t by, int32_t run, uint8_t *__restrict keep) const {
     const uint32_t *base = integral_ + size_t(by) * istride_ + size_t(bx);
     const Gate &g0 = gates_[0], &g1 = gates_[1];
     const size_t b0 = size_t(g0.side), d0 = b0 * istride_, b1 = size_t(g1.side), d1 = b1 * istride_;
@@ -341,16 +353,14 @@ uint32_t TurnedWalk::gates_keep(int32_t bx, int32_t by, int32_t run, uint8_t *ke
     uint32_t kept = 0;
     if (stride_ == 1 && b0 <= kNarrowSide && b1 <= kNarrowSide) {
         // Contiguous, every difference within 32 bits: a loop the compiler
-        // vectorises.
-        uint8_t out[kRun];
+        // vectorises (keep no alias of the integral image).
         for (int32_t k = 0; k < run; ++k) {
             const int32_t e0 = int32_t(p[d0 + b0 + k] - p[b0 + k] - p[d0 + k] + p[k] - g0.tsum);
             const int32_t e1 = int32_t(q[d1 + b1 + k] - q[b1 + k] - q[d1 + k] + q[k] - g1.tsum);
             const uint32_t a0 = uint32_t(e0 < 0 ? -e0 : e0), a1 = uint32_t(e1 < 0 ? -e1 : e1);
-            out[k] = uint8_t((a0 < g0.reach) & (a1 < g1.reach));
-            kept += out[k];
+            keep[k] = uint8_t((a0 < g0.reach) & (a1 < g1.reach));
+            kept += keep[k];
         }
-        for (int32_t k = 0; k < run; ++k) keep[k] = out[k];
         return kept;
     }
     for (int32_t k = 0; k < run; ++k, p += stride_, q += stride_) {
@@ -387,13 +397,44 @@ bool TurnedWalk::lay_counts(const TurnedBox &box) {
     return true;
 }
 
+// Whether the box, wider or taller than the scene, leaves out more
+// pixels than the penalty allows at every pose: a pose cuts k columns on
+// the left and k' on the right with k + k' at least the excess width; the
+// columns the left side may lose within slack() are counted from its edge
+// (one line's span each), then the right's, and if they do not reach the
+// excess no pose does (likewise the rows; each end's lines within slack()
+// alone, a little weaker than the two ends' together). Most angles of the
+// sizes larger than the scene end here, before their spans.
+bool TurnedWalk::past_the_scene(const TurnedBox &box, Turn t, uint32_t *lines) const {
+    if (box.w <= im_.scene.width && box.h <= im_.scene.height) return false;
+    const uint64_t s = slack(uint64_t(box.w) * uint64_t(box.h));
+    for (int axis = 0; axis < 2; ++axis) {
+        const bool column = axis == 0;
+        const int32_t side = column ? box.w : box.h, excess = side - (column ? im_.scene.width : im_.scene.height);
+        if (excess <= 0) continue;
+        // The lines each end may lose, together up to the excess.
+        int32_t lost = 0;
+        for (int end = 0; end < 2 && lost < excess; ++end) {
+            uint64_t out = 0;
+            for (int32_t k = 0; lost < excess; ++k) {
+                out += uint64_t(turned_line_pixels(f_.w, f_.h, t, box, column, end == 0 ? k : side - 1 - k));
+                ++*lines;
+                if (out > s) break;
+                ++lost;
+            }
+        }
+        if (lost < excess) return true;
+    }
+    return false;
+}
+
 // The most pixels outside a pose's penalty leaves within the best's
 // (strictly: whatever the walk order): its error is at least the penalty
 // of its pixels outside (error.h: SSD / n_in >= 0), non-decreasing in
 // them.
-uint64_t TurnedWalk::slack() const {
-    if (!prunes(error_of(0, 0, n_), false)) return n_;
-    uint64_t lo = 1, hi = n_;
+uint64_t TurnedWalk::slack(uint64_t most) const {
+    if (!prunes(error_of(0, 0, most), false)) return most;
+    uint64_t lo = 1, hi = most;
     while (lo < hi) {
         const uint64_t mid = lo + (hi - lo) / 2;
         if (prunes(error_of(0, 0, mid), false)) hi = mid;
@@ -444,29 +485,48 @@ void TurnedWalk::band_span(int32_t j, int32_t c, int32_t *i0, int32_t *i1) const
     for (int32_t r = 1; r < c; ++r) *i0 = max32(*i0, spans_[j + r].i0), *i1 = min32(*i1, spans_[j + r].i1);
 }
 
+// The first level, and the gates from it; the others when a bound first
+// reaches them (next_level()): nearly every pose is skipped before.
 bool TurnedWalk::lay_blocks() {
-    if (!spend(uint64_t(box_.h) * kLevels)) return false;
-    int32_t c = level_side();
-    uint32_t used = 0;
-    for (int level = 0; level < kLevels && c >= 2; ++level, c /= 2) {
-        first_[level] = used;
-        for (int32_t j = 0; j + c <= box_.h; j += c) {
-            int32_t i0, i1;
-            band_span(j, c, &i0, &i1);
-            for (int32_t i = i0; i + c <= i1 && used < block_room_; i += c)
-                blocks_[used++] = Block{i, j, uint32_t(size_t(j) * istride_ + size_t(i)), kUnread};
-        }
-        side_[level] = c;
-        if (used > first_[level]) ++level_count_;
-        else break;
-        first_[level + 1] = used;
-    }
+    level_count_ = 0;
+    first_[0] = 0;
+    last_level_ = false;
+    if (next_level() < 0) return false;
     if (level_count_ > 0) {
         const Block &b = blocks_[0];
         gates_[1] = Gate{b.dx, b.dy, side_[0], b.offset, kUnread, 0};
         centre_square();
     }
-    return spend(used);
+    return true;
+}
+
+// Lays the next level's blocks: 1 if it has any, 0 if there is none
+// (kLevels laid, sides below 2, or no block fits), -1 if the run stopped.
+int TurnedWalk::next_level() {
+    if (last_level_ || level_count_ == kLevels) return 0;
+    const int level = level_count_;
+    const int32_t c = level == 0 ? level_side() : side_[level - 1] / 2;
+    if (c < 2) {
+        last_level_ = true;
+        return 0;
+    }
+    if (!spend(uint64_t(box_.h))) return -1;
+    uint32_t used = first_[level];
+    for (int32_t j = 0; j + c <= box_.h; j += c) {
+        int32_t i0, i1;
+        band_span(j, c, &i0, &i1);
+        for (int32_t i = i0; i + c <= i1 && used < block_room_; i += c)
+            blocks_[used++] = Block{i, j, uint32_t(size_t(j) * istride_ + size_t(i)), kUnread};
+    }
+    if (!spend(used - first_[level])) return -1;
+    if (used == first_[level]) {
+        last_level_ = true;
+        return 0;
+    }
+    side_[level] = c;
+    first_[level + 1] = used;
+    ++level_count_;
+    return 1;
 }
 
 // The largest square about the box's centre whose rows' spans hold it (a
@@ -540,7 +600,12 @@ TurnedWalk::Verdict TurnedWalk::inside_verdict(int32_t bx, int32_t by, bool afte
     if (!least_pruned(after, &least)) return Verdict::kKeep;
     if (least == 0) return Verdict::kSkip;
     const uint32_t *base = integral_ + size_t(by) * istride_ + size_t(bx);
-    for (int level = 0; level < level_count_; ++level) {
+    for (int level = 0;; ++level) {
+        if (level == level_count_) {
+            const int laid = next_level();
+            if (laid < 0) return Verdict::kStop;
+            if (laid == 0) break;
+        }
         const size_t b = size_t(side_[level]), down = b * istride_;
         uint64_t limit;
         if (__builtin_mul_overflow(least, uint64_t(b * b), &limit)) continue;
@@ -570,7 +635,12 @@ TurnedWalk::Verdict TurnedWalk::clipped_verdict(int32_t bx, int32_t by, bool aft
     const uint64_t n_in = rows < columns ? rows : columns, n_out = n_ - n_in;
     if (prunes(error_of(0, n_in, n_out), after)) return Verdict::kSkip;
     if (n_in == 0) return Verdict::kKeep;
-    for (int level = 0; level < level_count_; ++level) {
+    for (int level = 0;; ++level) {
+        if (level == level_count_) {
+            const int laid = next_level();
+            if (laid < 0) return Verdict::kStop;
+            if (laid == 0) break;
+        }
         const int32_t b = side_[level];
         const uint32_t first = first_[level], last = first_[level + 1];
         if (!spend(last - first)) return Verdict::kStop;
