@@ -382,7 +382,7 @@ void quarter_turn_moves_pixels(void **) {
 // spans and count; turned_block_sum() over squares wholly inside the
 // footprint (templates small and large, up- and downscaled, edge taps
 // included, runs of interior pixels short and long) the sum of
-// turned_resample()'s pixels there.
+// turned_resample()'s pixels there, with the vector code and without.
 void spans_and_block_sums_before_the_pixels(void **) {
     uint64_t rng = 977;
     int blocks = 0, large = 0;
@@ -417,6 +417,7 @@ void spans_and_block_sums_before_the_pixels(void **) {
             for (int32_t j = j0; j < j0 + side; ++j)
                 for (int32_t i = x0; i < x0 + side; ++i) want += out[size_t(j) * size_t(b.w) + size_t(i)];
             assert_true(turned_block_sum(t.view, fw, fh, turn, b, x0, j0, side) == want);
+            assert_true(turned_block_sum(t.view, fw, fh, turn, b, x0, j0, side, false) == want);
             ++blocks, large += side > 64;
         }
     }

@@ -322,7 +322,10 @@ uint64_t turned_spans(int32_t fw, int32_t fh, Turn t, const TurnedBox &box, Turn
 }
 
 uint64_t turned_block_sum(const ImageView &tmpl, int32_t fw, int32_t fh, Turn t, const TurnedBox &box,
-                          int32_t i0, int32_t j0, int32_t side) {
+                          int32_t i0, int32_t j0, int32_t side, bool vectors) {
+#if !defined(EVOREG_TURNED_AVX2_)
+    (void)vectors;
+#endif
     const int32_t m = tmpl.width, mh = tmpl.height;
     Walk w = walk_from(fw, fh, t, box.ox, box.oy);
     w.u += int64_t(j0) * w.du_y, w.v += int64_t(j0) * w.dv_y;
@@ -336,22 +339,29 @@ uint64_t turned_block_sum(const ImageView &tmpl, int32_t fw, int32_t fh, Turn t,
         xs.start(w.u + int64_t(a) * w.du_x + w.fw30);
         ys.start(w.v + int64_t(a) * w.dv_x + w.fh30);
         xs.skip(i0 - a), ys.skip(i0 - a);
-        // turned_resample()'s split: the pixels whose taps are interior on
-        // both axes (one run) through interior_samples(), a chunk at a
-        // time, the others one by one.
         const auto edge = [&]() __attribute__((always_inline)) {
             sum += bilinear_sample(tmpl, tap_at(xs.next(), m), tap_at(ys.next(), mh));
         };
-        int32_t p = 0;
-        while (p < side && !(xs.interior(0) && ys.interior(0))) edge(), ++p;
-        int32_t q = side;
-        while (q > p && !(xs.interior(q - 1 - p) && ys.interior(q - 1 - p))) --q;
-        uint32_t row_sum = 0, row_squares = 0;
-        uint8_t chunk[64];
-        for (int32_t k = p; k < q; k += 64)
-            interior_samples(tmpl, xs, ys, chunk, q - k < 64 ? q - k : 64, true, &row_sum, &row_squares);
-        sum += row_sum;
-        for (int32_t i = q; i < side; ++i) edge();
+#if defined(EVOREG_TURNED_AVX2_)
+        if (vectors) {
+            // turned_resample()'s split: the pixels whose taps are interior
+            // on both axes (one run) through interior_samples(), a chunk at
+            // a time, the others one by one.
+            int32_t p = 0;
+            while (p < side && !(xs.interior(0) && ys.interior(0))) edge(), ++p;
+            int32_t q = side;
+            while (q > p && !(xs.interior(q - 1 - p) && ys.interior(q - 1 - p))) --q;
+            uint32_t row_sum = 0, row_squares = 0;
+            uint8_t chunk[64];
+            for (int32_t k = p; k < q; k += 64)
+                interior_samples(tmpl, xs, ys, chunk, q - k < 64 ? q - k : 64, true, &row_sum, &row_squares);
+            sum += row_sum;
+            for (int32_t i = q; i < side; ++i) edge();
+            continue;
+        }
+#endif
+        // Without the vector code, every pixel one by one (the same).
+        for (int32_t i = 0; i < side; ++i) edge();
     }
     return sum;
 }

@@ -69,9 +69,10 @@ int32_t turned_line_pixels(int32_t fw, int32_t fh, Turn t, const TurnedBox &box,
 
 // The sum of turned_resample()'s pixels (no mask) over the side x side
 // square at column i0, row j0 of the box, every pixel of it in the
-// footprint, without the rest (the same pixels, bit for bit).
+// footprint, without the rest (the same pixels, bit for bit). vectors
+// false: without the CPU's vector code (turned_resample()'s flag).
 uint64_t turned_block_sum(const ImageView &tmpl, int32_t fw, int32_t fh, Turn t, const TurnedBox &box,
-                          int32_t i0, int32_t j0, int32_t side);
+                          int32_t i0, int32_t j0, int32_t side, bool vectors = true);
 
 // The template's side of a turned footprint: its pixels that count, their
 // sum and their sum of squares (what footprint_sums() would add at every

@@ -351,9 +351,11 @@ uint32_t TurnedWalk::gates_keep(int32_t bx, int32_t by, int32_t run, uint8_t *__
     const size_t b0 = size_t(g0.side), d0 = b0 * istride_, b1 = size_t(g1.side), d1 = b1 * istride_;
     const uint32_t *p = base + g0.offset, *q = base + g1.offset;
     uint32_t kept = 0;
+#if defined(__SSE2__) || defined(__ARM_NEON)
     if (stride_ == 1 && b0 <= kNarrowSide && b1 <= kNarrowSide) {
         // Contiguous, every difference within 32 bits: a loop the compiler
-        // vectorises (keep no alias of the integral image).
+        // vectorises (keep no alias of the integral image). A CPU without
+        // vectors (a Cortex-M) runs the loop below alone, the same keeps.
         for (int32_t k = 0; k < run; ++k) {
             const int32_t e0 = int32_t(p[d0 + b0 + k] - p[b0 + k] - p[d0 + k] + p[k] - g0.tsum);
             const int32_t e1 = int32_t(q[d1 + b1 + k] - q[b1 + k] - q[d1 + k] + q[k] - g1.tsum);
@@ -363,6 +365,7 @@ uint32_t TurnedWalk::gates_keep(int32_t bx, int32_t by, int32_t run, uint8_t *__
         }
         return kept;
     }
+#endif
     for (int32_t k = 0; k < run; ++k, p += stride_, q += stride_) {
         const int64_t e0 = int64_t(p[d0 + b0] - p[b0] - p[d0] + p[0]) - int64_t(g0.tsum);
         const int64_t e1 = int64_t(q[d1 + b1] - q[b1] - q[d1] + q[0]) - int64_t(g1.tsum);
