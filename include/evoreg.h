@@ -1167,9 +1167,10 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
 /* With rotation (an angle range other than [0, 0]), the turned walk's
  * instead, whatever the objective: the whole scene's integral image, one
  * turned footprint of the largest size (EVOREG_TURNED_BYTES), its blocks
- * (16 bytes each, fewer than a third of the largest box's pixels) and its
+ * (16 bytes each, fewer than a third of the largest box's pixels), its
  * geometry (its rows' spans and its rows' and columns' pixel counts, 16
- * bytes for each of fw_max + fh_max + 5 lines):
+ * bytes for each of fw_max + fh_max + 5 lines) and a byte a scene pixel
+ * (which positions a group of angles keeps):
  *   EVOREG_EXHAUSTIVE_TURNED_BYTES(scene_w, scene_h, fw_max, fh_max) */
 #define EVOREG_TURNED_BOX_(fw, fh)                                                  \
     (((size_t)(fw) + (size_t)(fh)) * ((size_t)(fw) + (size_t)(fh)) / 2u +            \
@@ -1179,7 +1180,8 @@ EVOREG_API evoreg_status evoreg_layout(const char *type, const char *field, size
      EVOREG_TURNED_BYTES(fw_max, fh_max) +                                                \
      EVOREG_ROUND_UP_(16u * (EVOREG_TURNED_BOX_(fw_max, fh_max) / 3u + 3u)) +            \
      EVOREG_ROUND_UP_(8u * ((size_t)(fw_max) + (size_t)(fh_max) + 5u)) +                 \
-     2u * EVOREG_ROUND_UP_(4u * ((size_t)(fw_max) + (size_t)(fh_max) + 5u)))
+     2u * EVOREG_ROUND_UP_(4u * ((size_t)(fw_max) + (size_t)(fh_max) + 5u)) +            \
+     EVOREG_ROUND_UP_((size_t)(scene_w) * (size_t)(scene_h)))
 /* The registration's own state (its images, settings, the pyramid's and the
  * candidates' records), placed at the workspace's start rather than on the
  * stack, so that a firmware's stack need not hold it: a bound of the

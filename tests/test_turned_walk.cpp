@@ -251,9 +251,14 @@ struct Large {
 };
 
 void ssd_walk_with_a_centred_square(void **) {
-    for (int brighten = 0; brighten <= 1; ++brighten) {
+    for (int trial = 0; trial < 3; ++trial) {
+        // Exact and brightened within 3 degrees; brightened within 30 (a
+        // group of angles whose Q sums differ: a map that kept only the
+        // least would skip the truth).
+        const int brighten = trial > 0 ? 1 : 0;
+        const int32_t range = trial == 2 ? 30 * kDeg : 3 * kDeg;
         Large *h = new Large;
-        uint64_t rng = 31 + uint64_t(brighten);
+        uint64_t rng = 31 + uint64_t(trial);
         smoothed_noise(h->scene, 96, 80, 2, 255, &rng);
         for (int32_t j = 0; j < 20; ++j)
             for (int32_t i = 0; i < 24; ++i) {
@@ -271,7 +276,7 @@ void ssd_walk_with_a_centred_square(void **) {
         h->p.lower[0] = real_from_int(0), h->p.upper[0] = real_from_int(72);
         h->p.lower[1] = real_from_int(0), h->p.upper[1] = real_from_int(60);
         h->p.lower[2] = real(0.97), h->p.upper[2] = real(1.03);
-        h->p.lower[kAngle] = angle_to_real(-3 * kDeg), h->p.upper[kAngle] = angle_to_real(3 * kDeg);
+        h->p.lower[kAngle] = angle_to_real(-range), h->p.upper[kAngle] = angle_to_real(range);
         h->p.discrete[0] = h->p.discrete[1] = true;
         h->p.f = Large::f;
         h->p.ctx = h;
@@ -286,7 +291,7 @@ void ssd_walk_with_a_centred_square(void **) {
         Footprint f;
         real sc;
         while (sizes.next(&f, &sc)) {
-            const AngleGrid g = angle_grid(-3 * kDeg, 3 * kDeg, f);
+            const AngleGrid g = angle_grid(-range, range, f);
             for (uint32_t k = 0; k < g.count; ++k)
                 for (int32_t y = 0; y <= 60; ++y)
                     for (int32_t x = 0; x <= 72; ++x) {

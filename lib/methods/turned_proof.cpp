@@ -35,6 +35,7 @@ struct Block {
 constexpr size_t block_capacity(int32_t fw, int32_t fh) { return EVOREG_TURNED_BOX_(fw, fh) / 3 + kLevels; }
 
 int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
+uint64_t max64(uint64_t a, uint64_t b) { return a > b ? a : b; }
 int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
 
 // A pose's place in the walk.
@@ -82,6 +83,11 @@ private:
     bool block_sum(uint32_t k, uint32_t *sum);
     // The least SSD of a box wholly inside that prunes (false: none does).
     bool least_pruned(bool after, uint64_t *least);
+    bool least_for(uint64_t n, bool after, uint64_t *least) const;
+    bool map_group(uint32_t first, uint32_t end);
+    // The least multiple of stride_ at or above d.
+    int32_t ceil_steps(int32_t d) const { return d <= 0 ? 0 : (d + stride_ - 1) / stride_ * stride_; }
+    static constexpr uint32_t kGroup = 16;
     bool open_gates(bool *gated);
     void centre_square();
     // keep[k]: pose k of the run from box corner (bx, by), stride_ apart,
@@ -115,6 +121,18 @@ private:
     TurnedSpan *spans_ = nullptr;
     uint32_t *row_prefix_ = nullptr, *column_prefix_ = nullptr;
     size_t side_room_ = 0;
+    // The positions a group of angles may keep (map_group()): one byte a
+    // position of the grid whose box lies inside the scene at every angle
+    // of the group, rows map_w_ apart from (map_x_, map_y_); mapped_ false:
+    // no map for the present group.
+    uint8_t *map_ = nullptr;
+    bool mapped_ = false;
+    int32_t map_x_ = 0, map_y_ = 0, map_x1_ = -1, map_y1_ = -1, map_w_ = 0;
+    // Q's side and template sum at each angle of the mapped group: the
+    // first gate there (its samples read once).
+    uint32_t group_first_ = 0;
+    int32_t group_side_ = 0;
+    uint32_t group_sums_[kGroup] = {};
     TurnedBox box_ = {0, 0, 0, 0};
     uint64_t n_ = 0;
     bool bounded_ = false;
@@ -175,6 +193,9 @@ bool TurnedWalk::carve(Arena &arena) {
     column_prefix_ = arena.take_array<uint32_t>(side_room_);
     bounded_ = integral_ != nullptr && blocks_ != nullptr && spans_ != nullptr && row_prefix_ != nullptr &&
                column_prefix_ != nullptr;
+    // Last, and only a speed: without it (a workspace of an older
+    // EVOREG_EXHAUSTIVE_TURNED_BYTES) the same poses, each group unmapped.
+    map_ = arena.take_array<uint8_t>(size_t(im_.scene.width) * size_t(im_.scene.height));
     return true;
 }
 
@@ -227,8 +248,12 @@ bool TurnedWalk::walk() {
     FootprintSizes sizes(im_.tmpl.width, im_.tmpl.height, s_min_, s_max_);
     for (size_k_ = 0; sizes.next(&f_, &s_); ++size_k_) {
         grid_ = angle_grid(lo_, hi_, f_);
-        for (angle_k_ = 0; angle_k_ < grid_.count; ++angle_k_)
-            if (!angle_walk(grid_.at(angle_k_))) return false;
+        for (uint32_t first = 0; first < grid_.count; first += kGroup) {
+            const uint32_t end = grid_.count - first < kGroup ? grid_.count : first + kGroup;
+            if (!map_group(first, end)) return false;
+            for (angle_k_ = first; angle_k_ < end; ++angle_k_)
+                if (!angle_walk(grid_.at(angle_k_))) return false;
+        }
     }
     return true;
 }
@@ -300,17 +325,116 @@ bool TurnedWalk::angle_walk(int32_t angle) {
                 x += stride_;
                 continue;
             }
-            // Up to kRun poses inside at once; those the gates leave go on
-            // to pose().
+            // Up to kRun poses inside at once, within the group's map or
+            // outside it; those the map and the gates leave go on to
+            // pose().
             uint8_t keep[kRun];
-            const int32_t run = min32(kRun, (inside_x1 - x) / stride_ + 1);
-            const uint32_t kept = gates_keep(x + box.ox, by, run, keep);
+            int32_t run = min32(kRun, (inside_x1 - x) / stride_ + 1);
+            const uint8_t *map = nullptr;
+            if (mapped_ && y >= map_y_ && y <= map_y1_) {
+                if (x < map_x_) run = min32(run, (map_x_ - x + stride_ - 1) / stride_);
+                else if (x <= map_x1_) {
+                    run = min32(run, (map_x1_ - x) / stride_ + 1);
+                    map = map_ + size_t((y - map_y_) / stride_) * size_t(map_w_) + size_t((x - map_x_) / stride_);
+                }
+            }
+            uint32_t kept = 0;
+            if (map == nullptr) kept = gates_keep(x + box.ox, by, run, keep);
+            else {
+                uint32_t mapped = 0;
+                for (int32_t k = 0; k < run; ++k) mapped += map[k];
+                if (mapped > 0) {
+                    gates_keep(x + box.ox, by, run, keep);
+                    for (int32_t k = 0; k < run; ++k) keep[k] &= map[k], kept += keep[k];
+                }
+            }
             count.poses += uint64_t(run) - kept, count.pruned += uint64_t(run) - kept;
             for (int32_t k = 0; kept > 0 && k < run; ++k)
                 if (keep[k] != 0 && !pose(x + k * stride_, y, least_in)) return false;
             x += run * stride_;
         }
     }
+    return true;
+}
+
+// A group of angles' map: the square Q about the footprint's centre
+// (corner offset (fw - S) / 2, (fh - S) / 2 from the unturned corner,
+// the same scene pixels at every angle) of the largest side S that every
+// angle's spans hold, its template sum T(a) at each angle, and at each
+// position whose box is wholly inside the scene at every angle of the group
+// its scene sum A: (A - T(a))^2 / S^2 <= SSD at each angle (Cauchy-Schwarz,
+// n_out 0), so with dist(A, [min T, max T]) at least the reach of the
+// group's most pixels (the least pruned SSD only grows with n) the
+// position is skipped at every angle of the group, whatever the walk
+// order. Costs each angle's spans and Q's samples (charged), and the map's
+// positions.
+bool TurnedWalk::map_group(uint32_t first, uint32_t end) {
+    mapped_ = false;
+    if (!bounded_ || !have_best_ || map_ == nullptr) return true;
+    const int32_t w = im_.scene.width, h = im_.scene.height;
+    int32_t x_lo = x_min_, x_hi = x_max_, y_lo = y_min_, y_hi = y_max_;
+    int32_t side = min32(f_.w, f_.h);
+    uint64_t n_most = 0;
+    TurnedBox boxes[kGroup];
+    for (uint32_t k = first; k < end; ++k) {
+        const TurnedBox box = turned_box(f_.w, f_.h, turn_of(grid_.at(k)));
+        boxes[k - first] = box;
+        if (box.w > w || box.h > h) return true;
+        if (!spend(uint64_t(box.h))) return false;
+        n_most = max64(n_most, turned_spans(f_.w, f_.h, turn_of(grid_.at(k)), box, spans_));
+        x_lo = max32(x_lo, -box.ox), x_hi = min32(x_hi, w - box.ox - box.w);
+        y_lo = max32(y_lo, -box.oy), y_hi = min32(y_hi, h - box.oy - box.h);
+        // Q's side at this angle: shrunk while its rows' spans do not hold it.
+        const auto fits = [&](int32_t s) {
+            const int32_t i0 = (f_.w - s) / 2 - box.ox, j0 = (f_.h - s) / 2 - box.oy;
+            if (i0 < 0 || j0 < 0 || i0 + s > box.w || j0 + s > box.h) return false;
+            for (int32_t r = 0; r < s; ++r)
+                if (spans_[j0 + r].i0 > i0 || spans_[j0 + r].i1 < i0 + s) return false;
+            return true;
+        };
+        while (side >= 2 && !fits(side)) --side;
+        if (side < 2) return true;
+    }
+    // The grid's positions in the region; Q no larger than they pay for
+    // (its samples at each angle against the gates they save, as
+    // centre_square()).
+    x_lo = x_min_ + ceil_steps(x_lo - x_min_), y_lo = y_min_ + ceil_steps(y_lo - y_min_);
+    if (x_lo > x_hi || y_lo > y_hi) return true;
+    const int64_t positions = int64_t((x_hi - x_lo) / stride_ + 1) * int64_t((y_hi - y_lo) / stride_ + 1);
+    while (side > 2 && int64_t(side) * side > positions / kGatedPerSample) --side;
+    uint64_t least;
+    if (!least_for(n_most, false, &least)) return true;
+    const uint64_t area = uint64_t(side) * uint64_t(side);
+    uint64_t limit;
+    if (__builtin_mul_overflow(least, area, &limit) || limit > (uint64_t(1) << 62)) return true;
+    uint64_t reach = isqrt64(limit);
+    if (reach * reach < limit) ++reach;
+    uint64_t t_min = UINT64_MAX, t_max = 0;
+    for (uint32_t k = first; k < end; ++k) {
+        const TurnedBox &box = boxes[k - first];
+        if (!spend(area)) return false;
+        const uint64_t t = turned_block_sum(im_.tmpl, f_.w, f_.h, turn_of(grid_.at(k)), box,
+                                            (f_.w - side) / 2 - box.ox, (f_.h - side) / 2 - box.oy, side);
+        t_min = t < t_min ? t : t_min, t_max = t > t_max ? t : t_max;
+        group_sums_[k - first] = uint32_t(t);
+    }
+    group_first_ = first, group_side_ = side;
+    map_x_ = x_lo, map_y_ = y_lo, map_x1_ = x_hi, map_y1_ = y_hi;
+    map_w_ = (x_hi - x_lo) / stride_ + 1;
+    const int32_t map_h = (y_hi - y_lo) / stride_ + 1;
+    if (!spend(uint64_t(map_w_) * uint64_t(map_h))) return false;
+    const size_t b = size_t(side), down = b * istride_;
+    const int64_t lo = int64_t(t_min) - int64_t(reach), hi = int64_t(t_max) + int64_t(reach);
+    for (int32_t r = 0; r < map_h; ++r) {
+        const int32_t y = y_lo + r * stride_;
+        const uint32_t *q = integral_ + size_t(y + (f_.h - side) / 2) * istride_ + size_t(x_lo + (f_.w - side) / 2);
+        uint8_t *row = map_ + size_t(r) * size_t(map_w_);
+        for (int32_t c = 0; c < map_w_; ++c, q += stride_) {
+            const int64_t a = int64_t(q[down + b] - q[b] - q[down] + q[0]);
+            row[c] = uint8_t(a > lo && a < hi);
+        }
+    }
+    mapped_ = true;
     return true;
 }
 
@@ -498,7 +622,13 @@ bool TurnedWalk::lay_blocks() {
     if (level_count_ > 0) {
         const Block &b = blocks_[0];
         gates_[1] = Gate{b.dx, b.dy, side_[0], b.offset, kUnread, 0};
-        centre_square();
+        if (mapped_) {
+            const int32_t i0 = (f_.w - group_side_) / 2 - box_.ox, j0 = (f_.h - group_side_) / 2 - box_.oy;
+            gates_[0] = Gate{i0, j0, group_side_, uint32_t(size_t(j0) * istride_ + size_t(i0)),
+                             group_sums_[angle_k_ - group_first_], 0};
+        } else {
+            centre_square();
+        }
     }
     return true;
 }
@@ -578,22 +708,25 @@ bool TurnedWalk::block_sum(uint32_t k, uint32_t *sum) {
 
 bool TurnedWalk::least_pruned(bool after, uint64_t *least) {
     if (!limits_valid_) {
-        const uint64_t n = n_;
-        for (int k = 0; k < 2; ++k) {
-            uint64_t lo = 0, hi = 65025 * n;
-            limit_ok_[k] = have_best_ && n > 0 && prunes(error_of(hi, n, 0), k == 1);
-            if (!limit_ok_[k]) continue;
-            while (lo < hi) {
-                const uint64_t mid = lo + (hi - lo) / 2;
-                if (prunes(error_of(mid, n, 0), k == 1)) hi = mid;
-                else lo = mid + 1;
-            }
-            limit_[k] = lo;
-        }
+        for (int k = 0; k < 2; ++k) limit_ok_[k] = least_for(n_, k == 1, &limit_[k]);
         limits_valid_ = true;
     }
     *least = limit_[after ? 1 : 0];
     return limit_ok_[after ? 1 : 0];
+}
+
+// The least SSD whose error over n pixels wholly inside prunes (after: a
+// tie prunes too); false if none does.
+bool TurnedWalk::least_for(uint64_t n, bool after, uint64_t *least) const {
+    uint64_t lo = 0, hi = 65025 * n;
+    if (!have_best_ || n == 0 || !prunes(error_of(hi, n, 0), after)) return false;
+    while (lo < hi) {
+        const uint64_t mid = lo + (hi - lo) / 2;
+        if (prunes(error_of(mid, n, 0), after)) hi = mid;
+        else lo = mid + 1;
+    }
+    *least = lo;
+    return true;
 }
 
 // A box wholly inside at corner (bx, by): a level prunes once its partial
@@ -744,7 +877,7 @@ static_assert(sizeof(Block) == 16 && kLevels == 3,
 static_assert(sizeof(TurnedSpan) == 8 &&
                   EVOREG_EXHAUSTIVE_TURNED_BYTES(9, 7, 5, 4) ==
                       round_up(4 * 10 * 8) + EVOREG_TURNED_BYTES(5, 4) + round_up(16 * block_capacity(5, 4)) +
-                          round_up(8 * (5 + 4 + 5)) + 2 * round_up(4 * (5 + 4 + 5)),
+                          round_up(8 * (5 + 4 + 5)) + 2 * round_up(4 * (5 + 4 + 5)) + round_up(9 * 7),
               "EVOREG_EXHAUSTIVE_TURNED_BYTES (evoreg.h) is carve()'s sum");
 
 bool prove_turned(Run &run, const ImageProblem &images, Arena &scratch, int32_t stride,

@@ -86,7 +86,9 @@ void angle_range_q16(real lower, real upper, int32_t *lo, int32_t *hi);
 // footprint of the largest size (turned_room_bytes()), its blocks (16
 // bytes each, fewer than a third of the largest box's pixels) and its
 // geometry before it is made (spans, row and column counts: fw + fh + 5
-// lines of 8, 4 and 4 bytes), each part rounded up to 16 bytes.
+// lines of 8, 4 and 4 bytes) and a byte a scene pixel (the map of what a
+// group of angles keeps; without it the same poses, more slowly), each
+// part rounded up to 16 bytes.
 size_t turned_proof_bytes(int32_t scene_w, int32_t scene_h, int32_t fw_max, int32_t fh_max);
 
 // What the walk did.
