@@ -383,6 +383,21 @@ void quarter_turn_moves_pixels(void **) {
 // footprint (templates small and large, up- and downscaled, edge taps
 // included, runs of interior pixels short and long) the sum of
 // turned_resample()'s pixels there, with the vector code and without.
+// t resampled onto fw x fh turned by turn (*out, its spans *made), and
+// turned_spans() of the same the same spans and count.
+void resample_and_match_spans(const Template &t, int32_t fw, int32_t fh, Turn turn, const TurnedBox &b,
+                              std::vector<uint8_t> *out, std::vector<TurnedSpan> *made) {
+    out->assign(2 * size_t(b.w) * size_t(b.h), 0);
+    made->assign(size_t(b.h), TurnedSpan{0, 0});
+    std::vector<TurnedSpan> geometry(size_t(b.h));
+    const uint64_t n = turned_resample(t.view, nullptr, fw, fh, turn, b, out->data(), made->data());
+    assert_true(turned_spans(fw, fh, turn, b, geometry.data()) == n);
+    for (int32_t j = 0; j < b.h; ++j) {
+        assert_int_equal(geometry[size_t(j)].i0, (*made)[size_t(j)].i0);
+        assert_int_equal(geometry[size_t(j)].i1, (*made)[size_t(j)].i1);
+    }
+}
+
 void spans_and_block_sums_before_the_pixels(void **) {
     uint64_t rng = 977;
     int blocks = 0, large = 0;
@@ -394,14 +409,9 @@ void spans_and_block_sums_before_the_pixels(void **) {
         const Template t = make_template(tw, th, &rng);
         const Turn turn = turn_of(k % 10 == 1 ? 0 : a16);
         const TurnedBox b = turned_box(fw, fh, turn);
-        std::vector<uint8_t> out(2 * size_t(b.w) * size_t(b.h));
-        std::vector<TurnedSpan> made(size_t(b.h)), geometry(size_t(b.h));
-        const uint64_t n = turned_resample(t.view, nullptr, fw, fh, turn, b, out.data(), made.data());
-        assert_true(turned_spans(fw, fh, turn, b, geometry.data()) == n);
-        for (int32_t j = 0; j < b.h; ++j) {
-            assert_int_equal(geometry[size_t(j)].i0, made[size_t(j)].i0);
-            assert_int_equal(geometry[size_t(j)].i1, made[size_t(j)].i1);
-        }
+        std::vector<uint8_t> out;
+        std::vector<TurnedSpan> made;
+        resample_and_match_spans(t, fw, fh, turn, b, &out, &made);
         for (int tries = 0; tries < 40; ++tries) {
             // Small squares, and large ones (runs past a chunk of 64 and
             // the vector code's eight).
@@ -422,6 +432,18 @@ void spans_and_block_sums_before_the_pixels(void **) {
         }
     }
     assert_true(blocks > 1000 && large > 50);
+    // The spans alone over many more sizes and angles (turned_spans()
+    // carries each row's bounds from the last's), the quarter turns among
+    // them.
+    const Template one = make_template(3, 2, &rng);
+    for (int k = 0; k < 1500; ++k) {
+        const int32_t fw = test_rand_range(&rng, 1, 300), fh = test_rand_range(&rng, 1, 300);
+        const int64_t a16 = k % 50 == 0 ? int64_t(k % 4) * (90 << 16) - (180 << 16)
+                                        : int64_t(test_rand(&rng) % (720u << 16)) - (360 << 16);
+        std::vector<uint8_t> out;
+        std::vector<TurnedSpan> made;
+        resample_and_match_spans(one, fw, fh, turn_of(a16), turned_box(fw, fh, turn_of(a16)), &out, &made);
+    }
 }
 
 // turned_resample()'s spans and totals, and turned_sums() from them: each

@@ -311,11 +311,60 @@ int32_t turned_line_pixels(int32_t fw, int32_t fh, Turn t, const TurnedBox &box,
     return b - a;
 }
 
+namespace {
+
+// floor((n0 + j step) / d) for j = 0, 1, ... (d > 0), exactly, by a
+// quotient and a remainder carried from a row to the next: no division a
+// row.
+class FloorWalk {
+public:
+    FloorWalk(int64_t n0, int64_t step, int64_t d) : d_(d) {
+        q_ = floor_div(n0, d), r_ = n0 - q_ * d;
+        qs_ = floor_div(step, d), rs_ = step - qs_ * d;
+    }
+    int64_t value() const { return q_; }
+    void next() {
+        q_ += qs_, r_ += rs_;
+        if (r_ >= d_) r_ -= d_, ++q_;
+    }
+
+private:
+    int64_t d_, q_, r_, qs_, rs_;
+};
+
+// narrow_to()'s bounds on i for t + i d in [lo_limit, hi_limit) as t
+// steps by dt a row (d != 0): the least i, ceil, and the greatest, floor.
+struct LineWalk {
+    FloorWalk least, most;
+    LineWalk(int64_t t, int64_t dt, int64_t d, int64_t lo_limit, int64_t hi_limit)
+        : least(d > 0 ? lo_limit - t + d - 1 : t - (hi_limit - 1) - d - 1, d > 0 ? -dt : dt, d > 0 ? d : -d),
+          most(d > 0 ? hi_limit - 1 - t : t - lo_limit, d > 0 ? -dt : dt, d > 0 ? d : -d) {}
+    void next() { least.next(), most.next(); }
+};
+
+}  // namespace
+
 uint64_t turned_spans(int32_t fw, int32_t fh, Turn t, const TurnedBox &box, TurnedSpan *spans) {
     Walk w = walk_from(fw, fh, t, box.ox, box.oy);
     uint64_t n = 0;
-    for (int32_t j = 0; j < box.h; ++j, w.u += w.du_y, w.v += w.dv_y) {
-        row_span(w, w.u, w.v, box.w, &spans[j].i0, &spans[j].i1);
+    if (w.du_x == 0 || w.dv_x == 0) {
+        // A quarter turn: one coordinate constant along a row.
+        for (int32_t j = 0; j < box.h; ++j, w.u += w.du_y, w.v += w.dv_y) {
+            row_span(w, w.u, w.v, box.w, &spans[j].i0, &spans[j].i1);
+            n += uint64_t(spans[j].i1 - spans[j].i0);
+        }
+        return n;
+    }
+    // row_span()'s bounds, each row's from the last's.
+    LineWalk u(w.u, w.du_y, w.du_x, -w.fw30, w.fw30), v(w.v, w.dv_y, w.dv_x, -w.fh30, w.fh30);
+    for (int32_t j = 0; j < box.h; ++j, u.next(), v.next()) {
+        int64_t lo = u.least.value(), hi = u.most.value();
+        if (v.least.value() > lo) lo = v.least.value();
+        if (v.most.value() < hi) hi = v.most.value();
+        if (lo < 0) lo = 0;
+        if (hi > box.w - 1) hi = box.w - 1;
+        spans[j].i0 = int32_t(lo);
+        spans[j].i1 = hi < lo ? int32_t(lo) : int32_t(hi + 1);
         n += uint64_t(spans[j].i1 - spans[j].i0);
     }
     return n;
