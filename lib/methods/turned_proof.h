@@ -34,27 +34,36 @@
 // from the spans), so the bound's error, in the build's own arithmetic,
 // never passes the error evaluate() computes.
 //
-// Before the bound, the penalty and two gates (exact too): from the turned
-// footprint's spans alone (no pixels), a pose whose rows or columns inside
-// the scene leave out more pixels than the best's error allows for the
-// penalty alone is skipped (an angle with none left is not made); a pose
+// Before the bound, the penalty, a map and two gates (exact too): from the
+// turned footprint's spans alone (no pixels), a pose whose rows or columns
+// inside the scene leave out more pixels than the best's error allows for
+// the penalty alone is skipped (an angle with none left is not made, and
+// one whose box is wider or taller than the scene by more lines than each
+// end may lose is skipped before its spans, from those lines'); a pose
 // partly outside takes the least of its rows' and columns' pixels inside
 // as n_in (its SSD's ratio only falls and its penalty only rises from the
 // true counts); a pose wholly inside first meets two blocks each alone,
 // the first level's first block and the footprint's centred square
 // (|A - T| at least the least integer whose square reaches the pruned SSD
-// times the block's area skips it). Blocks are laid from the spans and
-// each one's template sum read from its own samples when first needed
-// (turned_block_sum(), the made pixels bit for bit); the footprint itself
-// is made only for an exact evaluation.
+// times the block's area skips it); and before those, for each group of
+// 16 angles, a map of the positions whose box is inside the scene at all
+// of them: the scene's sum over the square about the footprint's centre
+// (the same scene pixels at each angle) at least that reach (for the
+// group's most pixels) from every angle's template sum skips the position
+// at all 16. Blocks are laid from the spans and each one's template sum
+// read from its own samples when first needed (turned_block_sum(), the
+// made pixels bit for bit); the footprint itself is made only for an exact
+// evaluation.
 //
 // Cost, charged to the run as pre-processing before the work (a meter of
-// kMeterChunk units): the integral image, its area; each footprint's
-// spans and counts, its box's sides; its blocks' places, three units a
-// row and one a block; a block's or a gate's template sum, its pixels;
-// a level, one unit a block; a footprint made, its box; an exact
-// evaluation, its footprint's pixels (and one pre-processing evaluation).
-// A refused charge ends the walk with the run's stop reason.
+// kMeterChunk units): the integral image, its area; the lines read to
+// skip an angle before its spans, one each; each footprint's spans and
+// counts, its box's sides; its blocks' places, a unit a row a level and a
+// unit a block; a block's or a gate's template sum, its pixels; a
+// group's map, its angles' rows and squares' pixels and its positions;
+// a level's bound at a pose, a unit a block; a footprint made, its box;
+// an exact evaluation, its footprint's pixels (and one pre-processing
+// evaluation). A refused charge ends the walk with the run's stop reason.
 #ifndef EVOREG_TURNED_PROOF_H
 #define EVOREG_TURNED_PROOF_H
 
