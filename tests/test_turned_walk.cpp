@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <vector>
+
 extern "C" {
 #include <cmocka.h>
 
@@ -224,16 +226,15 @@ void ssd_walk_skips_what_the_penalty_rules_out(void **) {
         }
 }
 
-// A larger footprint, so that the walk's gates use the footprint's
-// centred square beside the first block: a 24x20 crop of a 96x80 scene
-// of smoothed noise, exact or brightened by 9 levels (the best pose's
-// residual then as much in the square as anywhere, where the square's
-// bound is most of the SSD: a gate that pruned at 3/4 of its reach would
-// skip the truth), from no incumbent and from the truth's neighbour; the
-// scan's least each time.
-struct Large {
-    uint8_t scene[96 * 80];
-    uint8_t tmpl[24 * 20];
+// A case of any size: its images, penalty, bounds, stride, scales and
+// angles; the plain scan of its grid and the walk against it.
+struct Case {
+    std::vector<uint8_t> scene, tmpl;
+    int32_t sw = 0, sh = 0, tw = 0, th = 0;
+    real penalty = real(1000);
+    int32_t x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0, stride = 1;
+    real s_min = real(1), s_max = real(1);
+    int32_t a_lo = 0, a_hi = 0;
     ImageView s, t;
     ErrorTerms terms;
     ImageProblem images;
@@ -242,85 +243,178 @@ struct Large {
     TurnedRoom::Slot slot;
     alignas(16) uint8_t room_bytes[1 << 14];
     static value f(void *ctx, const real *x) {
-        Large *h = static_cast<Large *>(ctx);
-        const Footprint fp = footprint_of(24, 20, x[2]);
+        Case *h = static_cast<Case *>(ctx);
+        const Footprint fp = footprint_of(h->tw, h->th, x[2]);
         return turned_error(h->s, h->t, nullptr, fp.w, fp.h, real_round(x[0]), real_round(x[1]),
                             angle_q16(x[kAngle]), h->terms, h->room)
             .error;
     }
+    void prepare() {
+        s = ImageView{scene.data(), sw, sh, size_t(sw)};
+        t = ImageView{tmpl.data(), tw, th, size_t(tw)};
+        terms = error_terms(t, EVOREG_OBJECTIVE_SSD, penalty);
+        images = ImageProblem{s, t, &terms, nullptr, this, nullptr, 0, nullptr};
+        room.set(&slot, room_bytes, sizeof room_bytes, 0, 1);
+        p = Problem{};
+        p.dim = kAngle + 1;
+        p.lower[0] = real_from_int(x_lo), p.upper[0] = real_from_int(x_hi);
+        p.lower[1] = real_from_int(y_lo), p.upper[1] = real_from_int(y_hi);
+        p.lower[2] = s_min, p.upper[2] = s_max;
+        p.lower[kAngle] = angle_to_real(a_lo), p.upper[kAngle] = angle_to_real(a_hi);
+        p.discrete[0] = p.discrete[1] = true;
+        p.f = Case::f;
+        p.ctx = this;
+        p.value_scale = value(1);
+        p.cost = Harness::cost;
+        p.images = &images;
+    }
+    // The least (error, walk order) of the grid: every stride-th position
+    // from the lower bounds.
+    Best scan() {
+        Best b = {value(0), 0, 0, 0, 0, 0, 0};
+        bool have = false;
+        FootprintSizes sizes(tw, th, s_min, s_max);
+        Footprint fp;
+        real sc;
+        while (sizes.next(&fp, &sc)) {
+            const AngleGrid g = angle_grid(a_lo, a_hi, fp);
+            for (uint32_t k = 0; k < g.count; ++k)
+                for (int32_t y = y_lo; y <= y_hi; y += stride)
+                    for (int32_t x = x_lo; x <= x_hi; x += stride) {
+                        const value e = turned_error(s, t, nullptr, fp.w, fp.h, x, y, g.at(k), terms, room).error;
+                        ++b.poses;
+                        if (!have || e < b.error) b = Best{e, x, y, fp.w, fp.h, g.at(k), b.poses}, have = true;
+                    }
+        }
+        return b;
+    }
+    // The walk from `from` (nullptr: no incumbent) finds the scan's least.
+    void walk_and_check(const Best &b, const real *from, TurnedProofCount *c) {
+        const Footprint most = footprint_of(tw, th, s_max);
+        const size_t bytes = turned_proof_bytes(sw, sh, most.w, most.h) + 64;
+        uint8_t *scratch = static_cast<uint8_t *>(malloc(bytes));
+        Arena arena(scratch, bytes);
+        Run run(p, UINT32_MAX, 1, 0);
+        if (from != nullptr) {
+            value v;
+            assert_true(run.evaluate(from, &v));
+        }
+        assert_true(prove_turned(run, images, arena, stride, c));
+        assert_true(run.best_f() == b.error);
+        assert_int_equal(real_round(run.best_x()[0]), b.x);
+        assert_int_equal(real_round(run.best_x()[1]), b.y);
+        assert_int_equal(footprint_of(tw, th, run.best_x()[2]).w, b.fw);
+        assert_int_equal(angle_q16(run.best_x()[kAngle]), b.angle);
+        assert_true(c->poses == b.poses && c->pruned + c->evaluated == c->poses);
+        free(scratch);
+    }
 };
 
+// A larger footprint, so that the walk's gates use the footprint's
+// centred square beside the first block: a 24x20 crop of a 96x80 scene
+// of smoothed noise, exact or brightened by 9 levels (the best pose's
+// residual then as much in the square as anywhere, where the square's
+// bound is most of the SSD: a gate that pruned at 3/4 of its reach would
+// skip the truth), from no incumbent and from the truth's neighbour; the
+// scan's least each time.
 void ssd_walk_with_a_centred_square(void **) {
     for (int trial = 0; trial < 3; ++trial) {
         // Exact and brightened within 3 degrees; brightened within 30 (a
-        // group of angles whose Q sums differ: a map that kept only the
-        // least would skip the truth).
+        // group of angles whose Q sums differ).
         const int brighten = trial > 0 ? 1 : 0;
         const int32_t range = trial == 2 ? 30 * kDeg : 3 * kDeg;
-        Large *h = new Large;
+        Case *h = new Case;
+        h->sw = 96, h->sh = 80, h->tw = 24, h->th = 20;
+        h->scene.resize(96 * 80), h->tmpl.resize(24 * 20);
         uint64_t rng = 31 + uint64_t(trial);
-        smoothed_noise(h->scene, 96, 80, 2, 255, &rng);
+        smoothed_noise(h->scene.data(), 96, 80, 2, 255, &rng);
         for (int32_t j = 0; j < 20; ++j)
             for (int32_t i = 0; i < 24; ++i) {
-                int v = h->scene[(37 + j) * 96 + 41 + i];
+                int v = h->scene[size_t((37 + j) * 96 + 41 + i)];
                 if (brighten != 0) v = v + 9 > 255 ? 255 : v + 9;
-                h->tmpl[j * 24 + i] = uint8_t(v);
+                h->tmpl[size_t(j * 24 + i)] = uint8_t(v);
             }
-        h->s = ImageView{h->scene, 96, 80, 96};
-        h->t = ImageView{h->tmpl, 24, 20, 24};
-        h->terms = error_terms(h->t, EVOREG_OBJECTIVE_SSD, real(1000));
-        h->images = ImageProblem{h->s, h->t, &h->terms, nullptr, h, nullptr, 0, nullptr};
-        h->room.set(&h->slot, h->room_bytes, sizeof h->room_bytes, 0, 1);
-        h->p = Problem{};
-        h->p.dim = kAngle + 1;
-        h->p.lower[0] = real_from_int(0), h->p.upper[0] = real_from_int(72);
-        h->p.lower[1] = real_from_int(0), h->p.upper[1] = real_from_int(60);
-        h->p.lower[2] = real(0.97), h->p.upper[2] = real(1.03);
-        h->p.lower[kAngle] = angle_to_real(-range), h->p.upper[kAngle] = angle_to_real(range);
-        h->p.discrete[0] = h->p.discrete[1] = true;
-        h->p.f = Large::f;
-        h->p.ctx = h;
-        h->p.value_scale = value(1);
-        h->p.cost = Harness::cost;
-        h->p.images = &h->images;
-        // The scan.
-        value best = value(0);
-        int32_t bx = 0, by = 0, bw = 0, ba = 0;
-        bool have = false;
-        FootprintSizes sizes(24, 20, real(0.97), real(1.03));
-        Footprint f;
-        real sc;
-        while (sizes.next(&f, &sc)) {
-            const AngleGrid g = angle_grid(-range, range, f);
-            for (uint32_t k = 0; k < g.count; ++k)
-                for (int32_t y = 0; y <= 60; ++y)
-                    for (int32_t x = 0; x <= 72; ++x) {
-                        const value e =
-                            turned_error(h->s, h->t, nullptr, f.w, f.h, x, y, g.at(k), h->terms, h->room).error;
-                        if (!have || e < best) best = e, bx = x, by = y, bw = f.w, ba = g.at(k), have = true;
-                    }
-        }
+        h->x_hi = 72, h->y_hi = 60, h->s_min = real(0.97), h->s_max = real(1.03), h->a_lo = -range, h->a_hi = range;
+        h->prepare();
+        const Best b = h->scan();
         for (int from = 0; from <= 1; ++from) {
-            const size_t bytes = turned_proof_bytes(96, 80, footprint_of(24, 20, real(1.03)).w,
-                                                    footprint_of(24, 20, real(1.03)).h) + 64;
-            uint8_t *scratch = static_cast<uint8_t *>(malloc(bytes));
-            Arena arena(scratch, bytes);
-            Run run(h->p, UINT32_MAX, 1, 0);
-            if (from != 0) {
-                const real near[kAngle + 1] = {real_from_int(bx + 1), real_from_int(by), real(1), angle_to_real(0)};
-                value v;
-                assert_true(run.evaluate(near, &v));
-            }
+            const real near[kAngle + 1] = {real_from_int(b.x + 1), real_from_int(b.y), real(1), angle_to_real(0)};
             TurnedProofCount c;
-            assert_true(prove_turned(run, h->images, arena, 1, &c));
-            assert_true(run.best_f() == best);
-            assert_int_equal(real_round(run.best_x()[0]), bx);
-            assert_int_equal(real_round(run.best_x()[1]), by);
-            assert_int_equal(footprint_of(24, 20, run.best_x()[2]).w, bw);
-            assert_int_equal(angle_q16(run.best_x()[kAngle]), ba);
+            h->walk_and_check(b, from != 0 ? near : nullptr, &c);
             assert_true(c.pruned * 10 > c.poses * 9);
-            free(scratch);
         }
+        delete h;
+    }
+}
+
+// Bounds that are not the scene's and strides past 1 (a review's cases):
+// - a window whose right bound stops short of where the box meets the
+//   scene's right side (the walk once bounded poses past it): a 6x6 copy
+//   at (3, 12) of a crop elsewhere, bounds x 0..10, y 0..14;
+// - stride 3 with the upper bound off the grid (x 0..8: 0, 3, 6), where
+//   the best is the last grid column (the walk once trimmed from 8 and
+//   never tried 6), and likewise along y;
+// - random windows inside, across and past a scene of smoothed noise,
+//   strides 1..3, penalties light to heavy, from no incumbent and a poor
+//   one.
+void ssd_walk_in_windows_and_strides(void **) {
+    {
+        Case *h = new Case;
+        h->sw = 30, h->sh = 20, h->tw = 6, h->th = 6;
+        h->scene.resize(30 * 20), h->tmpl.resize(36);
+        uint64_t rng = 5;
+        for (uint8_t &v : h->scene) v = uint8_t(test_rand_range(&rng, 0, 255));
+        for (int32_t j = 0; j < 6; ++j)
+            for (int32_t i = 0; i < 6; ++i) {
+                h->tmpl[size_t(j * 6 + i)] = uint8_t(h->scene[size_t((5 + j) * 30 + 20 + i)] ^ 1);
+                h->scene[size_t((12 + j) * 30 + 3 + i)] = uint8_t(h->tmpl[size_t(j * 6 + i)] ^ 2);
+            }
+        h->x_hi = 10, h->y_hi = 14;
+        h->prepare();
+        const Best b = h->scan();
+        assert_int_equal(b.x, 3);
+        assert_int_equal(b.y, 12);
+        TurnedProofCount c;
+        h->walk_and_check(b, nullptr, &c);
+        delete h;
+    }
+    for (int axis = 0; axis < 2; ++axis) {
+        Case *h = new Case;
+        h->sw = axis == 0 ? 9 : 4, h->sh = axis == 0 ? 4 : 9, h->tw = 4, h->th = 4;
+        h->scene.resize(36), h->tmpl.assign(16, 100);
+        for (int32_t y = 0; y < h->sh; ++y)
+            for (int32_t x = 0; x < h->sw; ++x) h->scene[size_t(y * h->sw + x)] = (axis == 0 ? x : y) < 6 ? 106 : 100;
+        h->penalty = real(5), h->stride = 3;
+        h->x_hi = axis == 0 ? 8 : 0, h->y_hi = axis == 0 ? 0 : 8;
+        h->prepare();
+        const Best b = h->scan();
+        assert_int_equal(axis == 0 ? b.x : b.y, 6);
+        const real poor[kAngle + 1] = {real_from_int(0), real_from_int(0), real(1), angle_to_real(0)};
+        TurnedProofCount c;
+        h->walk_and_check(b, poor, &c);
+        delete h;
+    }
+    const real penalties[] = {real(0.3), real(5), real(1000)};
+    uint64_t rng = 77;
+    for (int k = 0; k < 24; ++k) {
+        Case *h = new Case;
+        h->sw = 40, h->sh = 30, h->tw = 8, h->th = 6;
+        h->scene.resize(40 * 30), h->tmpl.resize(48);
+        smoothed_noise(h->scene.data(), 40, 30, 1, 255, &rng);
+        const int32_t cx = test_rand_range(&rng, 0, 30), cy = test_rand_range(&rng, 0, 22);
+        for (int32_t j = 0; j < 6; ++j)
+            for (int32_t i = 0; i < 8; ++i) h->tmpl[size_t(j * 8 + i)] = h->scene[size_t((cy + j) * 40 + cx + i)];
+        h->penalty = penalties[k % 3];
+        h->stride = 1 + k % 3;
+        h->x_lo = test_rand_range(&rng, -6, 20), h->x_hi = h->x_lo + test_rand_range(&rng, 0, 28);
+        h->y_lo = test_rand_range(&rng, -6, 14), h->y_hi = h->y_lo + test_rand_range(&rng, 0, 22);
+        h->s_min = real(0.9), h->s_max = real(1.4), h->a_lo = -20 * kDeg, h->a_hi = 20 * kDeg;
+        h->prepare();
+        const Best b = h->scan();
+        TurnedProofCount c;
+        h->walk_and_check(b, nullptr, &c);
+        const real poor[kAngle + 1] = {real_from_int(h->x_lo), real_from_int(h->y_lo), real(1), angle_to_real(0)};
+        h->walk_and_check(b, poor, &c);
         delete h;
     }
 }
@@ -341,6 +435,7 @@ int main(void) {
         cmocka_unit_test(ssd_walk_finds_the_scans_least),
         cmocka_unit_test(ssd_walk_skips_what_the_penalty_rules_out),
         cmocka_unit_test(ssd_walk_with_a_centred_square),
+        cmocka_unit_test(ssd_walk_in_windows_and_strides),
         cmocka_unit_test(zero_mean_walk_evaluates_every_pose),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -36,6 +36,19 @@ constexpr size_t block_capacity(int32_t fw, int32_t fh) { return EVOREG_TURNED_B
 
 int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 uint64_t max64(uint64_t a, uint64_t b) { return a > b ? a : b; }
+
+// Whether any of the n bytes at p is not 0, eight at a time.
+bool any_byte(const uint8_t *p, int32_t n) {
+    uint64_t any = 0;
+    int32_t k = 0;
+    for (; k + 8 <= n; k += 8) {
+        uint64_t word;
+        __builtin_memcpy(&word, p + k, 8);
+        any |= word;
+    }
+    for (; k < n; ++k) any |= p[k];
+    return any != 0;
+}
 int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
 
 // A pose's place in the walk.
@@ -96,7 +109,13 @@ private:
     // A block side whose sums and their differences fit 31 bits (255 b^2).
     static constexpr size_t kNarrowSide = 2048;
     static constexpr int64_t kGatedPerSample = 8;
+    // The gates' and the map's squares at most 4096 a side: their sums,
+    // at most 255 times 4096^2, below 2^32 (their uint32 sums and the
+    // integral image's differences exact).
+    static constexpr int32_t kMaxGateSide = 4096;
     uint32_t gates_keep(int32_t bx, int32_t by, int32_t run, uint8_t *__restrict keep) const;
+    // One pose through both gates.
+    bool gates_pass(int32_t bx, int32_t by) const;
     bool pose(int32_t x, int32_t y, uint64_t least_in);
     enum class Verdict { kSkip, kKeep, kStop };
     Verdict inside_verdict(int32_t bx, int32_t by, bool after);
@@ -133,6 +152,7 @@ private:
     uint32_t group_first_ = 0;
     int32_t group_side_ = 0;
     uint32_t group_sums_[kGroup] = {};
+    bool in_map_[kGroup] = {};  // the map holds at this angle of the group
     TurnedBox box_ = {0, 0, 0, 0};
     uint64_t n_ = 0;
     bool bounded_ = false;
@@ -271,7 +291,9 @@ bool TurnedWalk::angle_walk(int32_t angle) {
     const uint64_t rows = uint64_t((y_max_ - y_min_) / stride_) + 1;
     // The walked rows' first and last, the walked columns' (every one
     // without a bound).
-    int32_t y0 = y_min_, y1 = y_max_, x0 = x_min_, x1 = x_max_;
+    // (The last on the grid: a bound need not be min + k stride.)
+    int32_t y0 = y_min_, y1 = y_min_ + (y_max_ - y_min_) / stride_ * stride_, x0 = x_min_,
+            x1 = x_min_ + (x_max_ - x_min_) / stride_ * stride_;
     uint64_t least_in = 0;
     uint32_t lines = 0;
     const bool past = bounded_ && have_best_ && past_the_scene(box, t, &lines);
@@ -318,7 +340,7 @@ bool TurnedWalk::angle_walk(int32_t angle) {
         if (have_best_ && level_count_ > 0 && by >= 0 && by + box.h <= im_.scene.height &&
             !open_gates(&gated))
             return false;
-        if (gated) inside_x0 = -box.ox, inside_x1 = im_.scene.width - box.w - box.ox;
+        if (gated) inside_x0 = -box.ox, inside_x1 = min32(x1, im_.scene.width - box.w - box.ox);
         for (int32_t x = x0; x <= x1;) {
             if (x < inside_x0 || x > inside_x1) {
                 if (!pose(x, y, least_in)) return false;
@@ -331,23 +353,34 @@ bool TurnedWalk::angle_walk(int32_t angle) {
             uint8_t keep[kRun];
             int32_t run = min32(kRun, (inside_x1 - x) / stride_ + 1);
             const uint8_t *map = nullptr;
-            if (mapped_ && y >= map_y_ && y <= map_y1_) {
+            if (mapped_ && in_map_[angle_k_ - group_first_] && y >= map_y_ && y <= map_y1_) {
                 if (x < map_x_) run = min32(run, (map_x_ - x + stride_ - 1) / stride_);
                 else if (x <= map_x1_) {
                     run = min32(run, (map_x1_ - x) / stride_ + 1);
                     map = map_ + size_t((y - map_y_) / stride_) * size_t(map_w_) + size_t((x - map_x_) / stride_);
                 }
             }
-            uint32_t kept = 0;
-            if (map == nullptr) kept = gates_keep(x + box.ox, by, run, keep);
-            else {
-                uint32_t mapped = 0;
-                for (int32_t k = 0; k < run; ++k) mapped += map[k];
-                if (mapped > 0) {
-                    gates_keep(x + box.ox, by, run, keep);
-                    for (int32_t k = 0; k < run; ++k) keep[k] &= map[k], kept += keep[k];
+            if (map != nullptr) {
+                // The few poses the map keeps (most words of it 0), each
+                // through the gates alone.
+                uint32_t kept = 0;
+                for (int32_t k = 0; k < run;) {
+                    if (k + 8 <= run && !any_byte(map + k, 8)) {
+                        k += 8;
+                        continue;
+                    }
+                    const int32_t px = x + k * stride_;
+                    if (map[k] != 0 && gates_pass(px + box.ox, by)) {
+                        ++kept;
+                        if (!pose(px, y, least_in)) return false;
+                    }
+                    ++k;
                 }
+                count.poses += uint64_t(run) - kept, count.pruned += uint64_t(run) - kept;
+                x += run * stride_;
+                continue;
             }
+            const uint32_t kept = gates_keep(x + box.ox, by, run, keep);
             count.poses += uint64_t(run) - kept, count.pruned += uint64_t(run) - kept;
             for (int32_t k = 0; kept > 0 && k < run; ++k)
                 if (keep[k] != 0 && !pose(x + k * stride_, y, least_in)) return false;
@@ -373,13 +406,18 @@ bool TurnedWalk::map_group(uint32_t first, uint32_t end) {
     if (!bounded_ || !have_best_ || map_ == nullptr) return true;
     const int32_t w = im_.scene.width, h = im_.scene.height;
     int32_t x_lo = x_min_, x_hi = x_max_, y_lo = y_min_, y_hi = y_max_;
-    int32_t side = min32(f_.w, f_.h);
+    int32_t side = min32(min32(f_.w, f_.h), kMaxGateSide);
     uint64_t n_most = 0;
     TurnedBox boxes[kGroup];
+    uint32_t members = 0;
     for (uint32_t k = first; k < end; ++k) {
         const TurnedBox box = turned_box(f_.w, f_.h, turn_of(grid_.at(k)));
         boxes[k - first] = box;
-        if (box.w > w || box.h > h) return true;
+        // An angle whose box the scene cannot hold has no pose wholly
+        // inside: the map need not hold for it.
+        in_map_[k - first] = box.w <= w && box.h <= h;
+        if (!in_map_[k - first]) continue;
+        ++members;
         if (!spend(uint64_t(box.h))) return false;
         n_most = max64(n_most, turned_spans(f_.w, f_.h, turn_of(grid_.at(k)), box, spans_));
         x_lo = max32(x_lo, -box.ox), x_hi = min32(x_hi, w - box.ox - box.w);
@@ -395,13 +433,19 @@ bool TurnedWalk::map_group(uint32_t first, uint32_t end) {
         while (side >= 2 && !fits(side)) --side;
         if (side < 2) return true;
     }
-    // The grid's positions in the region; Q no larger than they pay for
-    // (its samples at each angle against the gates they save, as
+    // Q no larger than the poses wholly inside at every angle pay for (its
+    // samples at each angle against the gates they save, as
     // centre_square()).
-    x_lo = x_min_ + ceil_steps(x_lo - x_min_), y_lo = y_min_ + ceil_steps(y_lo - y_min_);
-    if (x_lo > x_hi || y_lo > y_hi) return true;
+    if (members == 0 || x_lo > x_hi || y_lo > y_hi) return true;
     const int64_t positions = int64_t((x_hi - x_lo) / stride_ + 1) * int64_t((y_hi - y_lo) / stride_ + 1);
     while (side > 2 && int64_t(side) * side > positions / kGatedPerSample) --side;
+    // The map's positions: the grid's whose Q lies inside the scene (a pose
+    // wholly inside at an angle of the group has its Q inside; the walk
+    // reads the map only for those).
+    const int32_t qx = (f_.w - side) / 2, qy = (f_.h - side) / 2;
+    x_lo = x_min_ + ceil_steps(-qx - x_min_), x_hi = min32(x_max_, w - qx - side);
+    y_lo = y_min_ + ceil_steps(-qy - y_min_), y_hi = min32(y_max_, h - qy - side);
+    if (x_lo > x_hi || y_lo > y_hi) return true;
     uint64_t least;
     if (!least_for(n_most, false, &least)) return true;
     const uint64_t area = uint64_t(side) * uint64_t(side);
@@ -411,6 +455,7 @@ bool TurnedWalk::map_group(uint32_t first, uint32_t end) {
     if (reach * reach < limit) ++reach;
     uint64_t t_min = UINT64_MAX, t_max = 0;
     for (uint32_t k = first; k < end; ++k) {
+        if (!in_map_[k - first]) continue;
         const TurnedBox &box = boxes[k - first];
         if (!spend(area)) return false;
         const uint64_t t = turned_block_sum(im_.tmpl, f_.w, f_.h, turn_of(grid_.at(k)), box,
@@ -427,7 +472,7 @@ bool TurnedWalk::map_group(uint32_t first, uint32_t end) {
     const int64_t lo = int64_t(t_min) - int64_t(reach), hi = int64_t(t_max) + int64_t(reach);
     for (int32_t r = 0; r < map_h; ++r) {
         const int32_t y = y_lo + r * stride_;
-        const uint32_t *q = integral_ + size_t(y + (f_.h - side) / 2) * istride_ + size_t(x_lo + (f_.w - side) / 2);
+        const uint32_t *q = integral_ + size_t(y + qy) * istride_ + size_t(x_lo + qx);
         uint8_t *row = map_ + size_t(r) * size_t(map_w_);
         for (int32_t c = 0; c < map_w_; ++c, q += stride_) {
             const int64_t a = int64_t(q[down + b] - q[b] - q[down] + q[0]);
@@ -466,6 +511,17 @@ bool TurnedWalk::open_gates(bool *gated) {
         }
     }
     *gated = true;
+    return true;
+}
+
+bool TurnedWalk::gates_pass(int32_t bx, int32_t by) const {
+    const uint32_t *base = integral_ + size_t(by) * istride_ + size_t(bx);
+    for (const Gate &g : gates_) {
+        const size_t b = size_t(g.side), down = b * istride_;
+        const uint32_t *p = base + g.offset;
+        const int64_t e = int64_t(p[down + b] - p[b] - p[down] + p[0]) - int64_t(g.tsum);
+        if (uint64_t(e < 0 ? -e : e) >= g.reach) return false;
+    }
     return true;
 }
 
@@ -622,7 +678,7 @@ bool TurnedWalk::lay_blocks() {
     if (level_count_ > 0) {
         const Block &b = blocks_[0];
         gates_[1] = Gate{b.dx, b.dy, side_[0], b.offset, kUnread, 0};
-        if (mapped_) {
+        if (mapped_ && in_map_[angle_k_ - group_first_]) {
             const int32_t i0 = (f_.w - group_side_) / 2 - box_.ox, j0 = (f_.h - group_side_) / 2 - box_.oy;
             gates_[0] = Gate{i0, j0, group_side_, uint32_t(size_t(j0) * istride_ + size_t(i0)),
                              group_sums_[angle_k_ - group_first_], 0};
@@ -676,7 +732,7 @@ void TurnedWalk::centre_square() {
             if (spans_[*j0 + r].i0 > *i0 || spans_[*j0 + r].i1 < *i0 + side) return false;
         return true;
     };
-    int32_t lo = side_[0], hi = min32(box_.w, box_.h);
+    int32_t lo = side_[0], hi = min32(min32(box_.w, box_.h), kMaxGateSide);
     const int64_t inside = int64_t(max32(0, im_.scene.width - box_.w + 1)) *
                            int64_t(max32(0, im_.scene.height - box_.h + 1)) / kGatedPerSample;
     while (hi > lo && int64_t(hi) * hi > inside) hi = max32(lo, int32_t(isqrt64(uint64_t(inside))));
@@ -753,7 +809,7 @@ TurnedWalk::Verdict TurnedWalk::inside_verdict(int32_t bx, int32_t by, bool afte
             if (!block_sum(k, &tsum)) return Verdict::kStop;
             const uint32_t *q = base + blocks_[k].offset;
             const int64_t d = int64_t(q[down + b] - q[b] - q[down] + q[0]) - int64_t(tsum);
-            acc += uint64_t(d * d);
+            acc += uint64_t(d < 0 ? -d : d) * uint64_t(d < 0 ? -d : d);
             if (acc >= limit) return Verdict::kSkip;
         }
     }
@@ -789,7 +845,7 @@ TurnedWalk::Verdict TurnedWalk::clipped_verdict(int32_t bx, int32_t by, bool aft
             const uint32_t *q = integral_ + size_t(y0) * istride_ + size_t(x0);
             const size_t down = size_t(b) * istride_;
             const int64_t d = int64_t(q[down + b] - q[b] - q[down] + q[0]) - int64_t(tsum);
-            acc += uint64_t(d * d);
+            acc += uint64_t(d < 0 ? -d : d) * uint64_t(d < 0 ? -d : d);
         }
         if (prunes(error_of(acc / (uint64_t(b) * uint64_t(b)), n_in, n_out), after))
             return Verdict::kSkip;
