@@ -406,6 +406,9 @@ bool TurnedWalk::map_group(uint32_t first, uint32_t end) {
     if (!bounded_ || !have_best_ || map_ == nullptr) return true;
     const int32_t w = im_.scene.width, h = im_.scene.height;
     int32_t x_lo = x_min_, x_hi = x_max_, y_lo = y_min_, y_hi = y_max_;
+    // The positions wholly inside at some angle of the group: their least
+    // box.
+    int32_t ux_lo = INT32_MAX, ux_hi = INT32_MIN, uy_lo = INT32_MAX, uy_hi = INT32_MIN;
     int32_t side = min32(min32(f_.w, f_.h), kMaxGateSide);
     uint64_t n_most = 0;
     TurnedBox boxes[kGroup];
@@ -422,6 +425,8 @@ bool TurnedWalk::map_group(uint32_t first, uint32_t end) {
         n_most = max64(n_most, turned_spans(f_.w, f_.h, turn_of(grid_.at(k)), box, spans_));
         x_lo = max32(x_lo, -box.ox), x_hi = min32(x_hi, w - box.ox - box.w);
         y_lo = max32(y_lo, -box.oy), y_hi = min32(y_hi, h - box.oy - box.h);
+        ux_lo = min32(ux_lo, -box.ox), ux_hi = max32(ux_hi, w - box.ox - box.w);
+        uy_lo = min32(uy_lo, -box.oy), uy_hi = max32(uy_hi, h - box.oy - box.h);
         // Q's side at this angle: shrunk while its rows' spans do not hold it.
         const auto fits = [&](int32_t s) {
             const int32_t i0 = (f_.w - s) / 2 - box.ox, j0 = (f_.h - s) / 2 - box.oy;
@@ -439,12 +444,12 @@ bool TurnedWalk::map_group(uint32_t first, uint32_t end) {
     if (members == 0 || x_lo > x_hi || y_lo > y_hi) return true;
     const int64_t positions = int64_t((x_hi - x_lo) / stride_ + 1) * int64_t((y_hi - y_lo) / stride_ + 1);
     while (side > 2 && int64_t(side) * side > positions / kGatedPerSample) --side;
-    // The map's positions: the grid's whose Q lies inside the scene (a pose
-    // wholly inside at an angle of the group has its Q inside; the walk
-    // reads the map only for those).
+    // The map's positions: the grid's wholly inside at some angle of the
+    // group (the walk reads the map only for those), their Q inside the
+    // scene.
     const int32_t qx = (f_.w - side) / 2, qy = (f_.h - side) / 2;
-    x_lo = x_min_ + ceil_steps(-qx - x_min_), x_hi = min32(x_max_, w - qx - side);
-    y_lo = y_min_ + ceil_steps(-qy - y_min_), y_hi = min32(y_max_, h - qy - side);
+    x_lo = x_min_ + ceil_steps(max32(ux_lo, -qx) - x_min_), x_hi = min32(min32(x_max_, ux_hi), w - qx - side);
+    y_lo = y_min_ + ceil_steps(max32(uy_lo, -qy) - y_min_), y_hi = min32(min32(y_max_, uy_hi), h - qy - side);
     if (x_lo > x_hi || y_lo > y_hi) return true;
     uint64_t least;
     if (!least_for(n_most, false, &least)) return true;
