@@ -30,7 +30,10 @@ struct Walk {
     int64_t fw30, fh30;         // the half-open limits
 };
 
-Walk walk_from(int32_t fw, int32_t fh, Turn t, int32_t i, int32_t j) {
+// Inlined always, as row_span() and SourceRow's constructor: with the
+// proof's kernels as their callers too, -Os would call them, and the
+// turned search's deepest stack on a Cortex-M grew by their frames.
+__attribute__((always_inline)) inline Walk walk_from(int32_t fw, int32_t fh, Turn t, int32_t i, int32_t j) {
     const int64_t dx = 2 * int64_t(i) + 1 - fw, dy = 2 * int64_t(j) + 1 - fh;
     Walk w;
     w.u = int64_t(t.cos) * dx + int64_t(t.sin) * dy;
@@ -76,7 +79,8 @@ void line_span(const Walk &w, int64_t u, int64_t v, int64_t du, int64_t dv, int3
 }
 
 // A row's span: its columns [*i0, *i1) inside, the row starting at (u, v).
-void row_span(const Walk &w, int64_t u, int64_t v, int32_t n, int32_t *i0, int32_t *i1) {
+__attribute__((always_inline)) inline void row_span(const Walk &w, int64_t u, int64_t v, int32_t n, int32_t *i0,
+                                                   int32_t *i1) {
     line_span(w, u, v, w.du_x, w.dv_x, n, i0, i1);
 }
 
@@ -93,7 +97,7 @@ class SourceRow {
 public:
     // m source pixels onto n footprint pixels (1..EVOREG_MAX_DIMENSION), P
     // stepping by dp (Q30, either sign) a pixel.
-    SourceRow(int32_t m, int32_t n, int64_t dp)
+    __attribute__((always_inline)) SourceRow(int32_t m, int32_t n, int64_t dp)
         : m9_(uint64_t(m) << 9), narrow_(((uint64_t(1) << 63) - 1) / m9_), n_(n),
           last_(int64_t(m - 1) << 8) {
         // |dp| m 2^9 < 2^33 2^24.
