@@ -71,6 +71,16 @@ void make_images(Images *im, uint64_t seed, int32_t range) {
     im->t = ImageView{im->tmpl, 7, 6, 7};
 }
 
+// The error of pose x (x, y, s, angle) of template t in scene s: the
+// problems' objective.
+value turned_error_at(const ImageView &s, const ImageView &t, const ErrorTerms &terms, TurnedRoom &room,
+                      const real *x) {
+    const Footprint fp = footprint_of(t.width, t.height, x[2]);
+    return turned_error(s, t, nullptr, fp.w, fp.h, real_round(x[0]), real_round(x[1]), angle_q16(x[kAngle]),
+                        terms, room)
+        .error;
+}
+
 struct Harness {
     Images im;
     ErrorTerms terms;
@@ -82,10 +92,7 @@ struct Harness {
 
     static value f(void *ctx, const real *x) {
         Harness *h = static_cast<Harness *>(ctx);
-        const Footprint fp = footprint_of(7, 6, x[2]);
-        return turned_error(h->im.s, h->im.t, nullptr, fp.w, fp.h, real_round(x[0]),
-                            real_round(x[1]), angle_q16(x[kAngle]), h->terms, h->room)
-            .error;
+        return turned_error_at(h->im.s, h->im.t, h->terms, h->room, x);
     }
     static uint64_t cost(void *ctx, const real *x) {
         (void)ctx;
@@ -244,10 +251,7 @@ struct Case {
     alignas(16) uint8_t room_bytes[1 << 14];
     static value f(void *ctx, const real *x) {
         Case *h = static_cast<Case *>(ctx);
-        const Footprint fp = footprint_of(h->tw, h->th, x[2]);
-        return turned_error(h->s, h->t, nullptr, fp.w, fp.h, real_round(x[0]), real_round(x[1]),
-                            angle_q16(x[kAngle]), h->terms, h->room)
-            .error;
+        return turned_error_at(h->s, h->t, h->terms, h->room, x);
     }
     void prepare() {
         s = ImageView{scene.data(), sw, sh, size_t(sw)};
